@@ -1,0 +1,106 @@
+# Project-wide helpers: warnings, core-library purity, tests on isolated DDS domains.
+
+# usar_warnings(target): the project's warning set (errors when USAR_WERROR=ON).
+function(usar_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                                           -Wold-style-cast -Wcast-align -Wunused -Woverloaded-virtual)
+  if(USAR_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  target_compile_features(${target} PUBLIC cxx_std_17)
+endfunction()
+
+# usar_core_library(name SOURCES ... DEPENDS ...): a middleware-free core library.
+# Cores may not link Fast DDS or yaml-cpp; this is checked here at configure time
+# and by tests/architecture (which also greps the sources for includes).
+function(usar_core_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  foreach(dep IN LISTS ARG_DEPENDS)
+    if(dep MATCHES "fastrtps|fastcdr|yaml-cpp|usar_idl|usar_dds|usar_yaml|usar_profile")
+      message(FATAL_ERROR "core library ${name} may not depend on ${dep}: cores stay middleware- and YAML-free")
+    endif()
+  endforeach()
+  add_library(${name} STATIC ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC ${ARG_DEPENDS})
+  usar_warnings(${name})
+  set_property(GLOBAL APPEND PROPERTY USAR_CORE_LIBRARIES ${name})
+endfunction()
+
+# Each test process gets its own DDS domain so concurrent tests (ctest -j) and
+# concurrent checkouts never talk to each other. Domains are handed out in
+# order at configure time from USAR_TEST_DOMAIN_BASE (default 100); Fast DDS
+# maps domain d to UDP ports 7400 + 250 d + ..., valid up to d = 232.
+set(USAR_TEST_DOMAIN_BASE 100 CACHE STRING "First DDS domain id used by tests")
+set_property(GLOBAL PROPERTY USAR_NEXT_TEST_DOMAIN ${USAR_TEST_DOMAIN_BASE})
+
+function(usar_next_domain out_var)
+  get_property(d GLOBAL PROPERTY USAR_NEXT_TEST_DOMAIN)
+  math(EXPR next "${d} + 1")
+  if(next GREATER 232)
+    set(next ${USAR_TEST_DOMAIN_BASE})
+  endif()
+  set_property(GLOBAL PROPERTY USAR_NEXT_TEST_DOMAIN ${next})
+  set(${out_var} ${d} PARENT_SCOPE)
+endfunction()
+
+# usar_test(NAME name COMMAND cmd... [LABELS ...] [TIMEOUT s] [DDS]): a ctest test.
+# DDS tests get USAR_DOMAIN=<unique id> in their environment.
+function(usar_test)
+  cmake_parse_arguments(ARG "DDS;RUN_SERIAL" "NAME;TIMEOUT;WORKING_DIRECTORY" "COMMAND;LABELS;ENVIRONMENT" ${ARGN})
+  if(NOT ARG_WORKING_DIRECTORY)
+    set(ARG_WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  endif()
+  add_test(NAME ${ARG_NAME} COMMAND ${ARG_COMMAND} WORKING_DIRECTORY ${ARG_WORKING_DIRECTORY})
+  set(env "USAR_SOURCE_DIR=${CMAKE_SOURCE_DIR}" "USAR_BUILD_DIR=${CMAKE_BINARY_DIR}" ${ARG_ENVIRONMENT})
+  if(ARG_DDS)
+    usar_next_domain(domain)
+    list(APPEND env "USAR_DOMAIN=${domain}")
+    list(APPEND ARG_LABELS dds)
+  endif()
+  set_tests_properties(${ARG_NAME} PROPERTIES ENVIRONMENT "${env}")
+  if(ARG_LABELS)
+    set_tests_properties(${ARG_NAME} PROPERTIES LABELS "${ARG_LABELS}")
+  endif()
+  if(ARG_TIMEOUT)
+    set_tests_properties(${ARG_NAME} PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  endif()
+  if(ARG_RUN_SERIAL)
+    set_tests_properties(${ARG_NAME} PROPERTIES RUN_SERIAL TRUE)
+  endif()
+endfunction()
+
+# usar_gtest(name SOURCES ... LINK ... [DDS] [TIMEOUT s] [LABELS ...]): one GoogleTest
+# binary registered as one ctest test (its cases are counted in the gtest output).
+function(usar_gtest name)
+  cmake_parse_arguments(ARG "DDS;RUN_SERIAL" "TIMEOUT" "SOURCES;LINK;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LINK} GTest::gtest GTest::gmock GTest::gtest_main)
+  usar_warnings(${name})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  set(extra)
+  if(ARG_DDS)
+    list(APPEND extra DDS)
+  endif()
+  if(ARG_RUN_SERIAL)
+    list(APPEND extra RUN_SERIAL)
+  endif()
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  usar_test(NAME ${name} COMMAND $<TARGET_FILE:${name}> --gtest_color=no
+            TIMEOUT ${ARG_TIMEOUT} LABELS ${ARG_LABELS} ${extra})
+endfunction()
+
+# usar_benchmark(name SOURCES ... LINK ...): a Google Benchmark binary (not a test;
+# `./usar bench` runs them). A smoke test runs each once with a tiny time budget
+# so a broken benchmark is caught, but no timing is asserted.
+function(usar_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LINK" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LINK} benchmark::benchmark)
+  usar_warnings(${name})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  usar_test(NAME ${name}_smoke COMMAND $<TARGET_FILE:${name}> --benchmark_min_time=0.001
+            TIMEOUT 300 LABELS bench-smoke)
+endfunction()

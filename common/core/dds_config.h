@@ -1,0 +1,78 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace usar {
+
+// Plain descriptions of how a process joins DDS and which QoS each role gets.
+// Loaded from the profile (common/profile), turned into Fast DDS QoS in exactly
+// one place (common/dds/qos.cpp). No middleware types here.
+
+enum class Transport { kUdp, kShm, kUdpShm };
+enum class DiscoveryMode { kMulticast, kServer };
+
+struct DiscoveryConfig {
+  DiscoveryMode mode = DiscoveryMode::kMulticast;
+  /// Discovery Server locators "host:port"; entry i is server id i
+  /// (`fastdds discovery -i i -l host -p port`). Used when mode = server.
+  std::vector<std::string> servers;
+  /// Unicast peers "host" or "host:port" added to multicast discovery (networks
+  /// where multicast is partial). Empty = multicast only.
+  std::vector<std::string> initial_peers;
+  /// A participant not heard from for this long is dropped (s). With the
+  /// announcement period below, a dead host is noticed within lease_s.
+  double lease_s = 3.0;
+  double announce_s = 1.0;
+};
+
+struct DdsConfig {
+  int domain = 0;
+  Transport transport = Transport::kUdp;
+  /// Network interface whitelist (IPv4 addresses); empty = every interface.
+  std::vector<std::string> interfaces;
+  DiscoveryConfig discovery;
+};
+
+enum class Reliability { kBestEffort, kReliable };
+enum class Durability { kVolatile, kTransientLocal };
+enum class Liveliness { kAutomatic, kManualByTopic };
+
+/// One QoS role. Deadlines are in seconds of *sim* time; the DDS layer divides
+/// them by the speed factor in real-time mode and turns them off in lockstep.
+struct QosRole {
+  Reliability reliability = Reliability::kReliable;
+  Durability durability = Durability::kVolatile;
+  int history_depth = 1;      ///< KEEP_LAST depth, per instance
+  double deadline_s = 0.0;    ///< 0 = no deadline
+  Liveliness liveliness = Liveliness::kAutomatic;
+  double lease_s = 0.0;       ///< liveliness lease in wall seconds; 0 = infinite
+};
+
+enum class Role { kSensor, kCommand, kOperator, kReply, kState, kMap, kAlert, kConfig, kClock };
+
+/// Role name as written in profiles ("sensor", ...).
+const char* role_name(Role r);
+
+struct QosRoles {
+  QosRole sensor{Reliability::kBestEffort, Durability::kVolatile, 1, 0.3, Liveliness::kAutomatic, 0.0};
+  QosRole command{Reliability::kReliable, Durability::kVolatile, 1, 0.3, Liveliness::kAutomatic, 0.0};
+  QosRole operator_command{Reliability::kReliable, Durability::kVolatile, 64, 0.0, Liveliness::kAutomatic, 0.0};
+  QosRole reply{Reliability::kReliable, Durability::kVolatile, 64, 0.0, Liveliness::kAutomatic, 0.0};
+  QosRole state{Reliability::kReliable, Durability::kVolatile, 1, 0.0, Liveliness::kManualByTopic, 1.0};
+  QosRole map{Reliability::kReliable, Durability::kVolatile, 64, 0.0, Liveliness::kAutomatic, 0.0};
+  QosRole alert{Reliability::kReliable, Durability::kTransientLocal, 1, 0.0, Liveliness::kAutomatic, 0.0};
+  QosRole config{Reliability::kReliable, Durability::kTransientLocal, 1, 0.0, Liveliness::kAutomatic, 0.0};
+  QosRole clock{Reliability::kBestEffort, Durability::kVolatile, 1, 0.0, Liveliness::kAutomatic, 0.0};
+
+  const QosRole& get(Role r) const;
+  QosRole& get(Role r);
+};
+
+/// How sim-time QoS values map to wall time for this run.
+struct TimeScale {
+  bool lockstep = false;
+  double speed = 1.0;  ///< real-time speed factor (sim s per wall s)
+};
+
+}  // namespace usar

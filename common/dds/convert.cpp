@@ -1,0 +1,41 @@
+#include "common/dds/convert.h"
+
+namespace usar::dds {
+
+builtin_interfaces::msg::dds_::Time_ to_msg(SimTime t) {
+  builtin_interfaces::msg::dds_::Time_ m;
+  std::int64_t sec = t.ns / 1000000000;
+  std::int64_t nsec = t.ns % 1000000000;
+  if (nsec < 0) {
+    nsec += 1000000000;
+    --sec;
+  }
+  m.sec_(static_cast<int32_t>(sec));
+  m.nanosec_(static_cast<uint32_t>(nsec));
+  return m;
+}
+
+SimTime from_msg(const builtin_interfaces::msg::dds_::Time_& t) {
+  return SimTime{static_cast<std::int64_t>(t.sec_()) * 1000000000 + static_cast<std::int64_t>(t.nanosec_())};
+}
+
+usar_msgs::msg::dds_::Pose2D_ to_msg(const Pose2D& p) {
+  usar_msgs::msg::dds_::Pose2D_ m;
+  m.x(p.x);
+  m.y(p.y);
+  m.theta(p.theta);
+  return m;
+}
+
+Pose2D from_msg(const usar_msgs::msg::dds_::Pose2D_& p) { return Pose2D{p.x(), p.y(), p.theta()}; }
+
+usar_msgs::msg::dds_::Point2D_ to_point(const Vec2& v) {
+  usar_msgs::msg::dds_::Point2D_ m;
+  m.x(v.x());
+  m.y(v.y());
+  return m;
+}
+
+Vec2 from_msg(const usar_msgs::msg::dds_::Point2D_& p) { return {p.x(), p.y()}; }
+
+}  // namespace usar::dds

@@ -1,0 +1,22 @@
+#pragma once
+
+#include <usar_idl/builtin_interfaces.h>
+#include <usar_idl/common.h>
+
+#include "common/core/geometry.h"
+#include "common/core/sim_time.h"
+
+namespace usar::dds {
+
+// Conversions between core types and IDL types, written once.
+
+builtin_interfaces::msg::dds_::Time_ to_msg(SimTime t);
+SimTime from_msg(const builtin_interfaces::msg::dds_::Time_& t);
+
+usar_msgs::msg::dds_::Pose2D_ to_msg(const Pose2D& p);
+Pose2D from_msg(const usar_msgs::msg::dds_::Pose2D_& p);
+
+usar_msgs::msg::dds_::Point2D_ to_point(const Vec2& v);
+Vec2 from_msg(const usar_msgs::msg::dds_::Point2D_& p);
+
+}  // namespace usar::dds

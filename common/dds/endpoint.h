@@ -1,0 +1,173 @@
+#pragma once
+
+#include <fastdds/dds/core/status/StatusMask.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <atomic>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/dds/participant.h"
+#include "common/dds/qos.h"
+
+namespace usar::dds {
+
+/// A typed DataWriter on a table topic, with the topic's QoS role (RAII).
+/// Listeners are attached to the writer itself (never only to the participant:
+/// Fast DDS 2.9.1 can crash when a participant listener alone handles a missed deadline).
+template <class PubSubT>
+class Writer final : private eprosima::fastdds::dds::DataWriterListener {
+ public:
+  using Msg = typename PubSubT::type;
+
+  struct Options {
+    std::optional<QosRole> role;   ///< replaces the table role (rarely needed)
+    bool asynchronous = false;     ///< send from Fast DDS's thread (large samples)
+    std::function<void()> on_deadline_missed;
+    std::function<void(int matched)> on_matched;
+  };
+
+  Writer(Participant& p, std::string_view topic_name, Options opts = {}) : p_(p), opts_(std::move(opts)) {
+    auto* topic = p.topic<PubSubT>(topic_name);
+    const QosRole role = opts_.role ? *opts_.role : p.roles().get(Participant::info(topic_name).role);
+    auto qos = writer_qos(role, p.time_scale());
+    if (opts_.asynchronous) qos.publish_mode().kind = eprosima::fastdds::dds::ASYNCHRONOUS_PUBLISH_MODE;
+    writer_ = p.publisher()->create_datawriter(topic, qos, this, eprosima::fastdds::dds::StatusMask::all());
+    if (writer_ == nullptr) throw std::runtime_error("could not create DDS writer on '" + std::string(topic_name) + "'");
+  }
+  ~Writer() override {
+    if (writer_ != nullptr) {
+      writer_->set_listener(nullptr);
+      p_.publisher()->delete_datawriter(writer_);
+    }
+  }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  /// Publishes one sample; false if Fast DDS refused it (never throws).
+  bool write(const Msg& m) { return writer_->write(const_cast<Msg*>(&m)); }
+  /// Disposes the instance whose key fields `m` holds.
+  bool dispose(const Msg& m) {
+    return writer_->dispose(const_cast<Msg*>(&m), eprosima::fastrtps::rtps::c_InstanceHandle_Unknown) ==
+           ReturnCode_t::RETCODE_OK;
+  }
+  /// Asserts liveliness (MANUAL_BY_TOPIC roles) without writing.
+  bool assert_liveliness() { return writer_->assert_liveliness() == ReturnCode_t::RETCODE_OK; }
+  /// Number of matched readers.
+  int matched() const { return matched_.load(); }
+  eprosima::fastdds::dds::DataWriter* native() const { return writer_; }
+
+ private:
+  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                              const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
+    matched_.store(s.current_count);
+    if (opts_.on_matched) opts_.on_matched(s.current_count);
+  }
+  void on_offered_deadline_missed(eprosima::fastdds::dds::DataWriter*,
+                                  const eprosima::fastdds::dds::OfferedDeadlineMissedStatus&) override {
+    if (opts_.on_deadline_missed) opts_.on_deadline_missed();
+  }
+
+  Participant& p_;
+  Options opts_;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  std::atomic<int> matched_{0};
+};
+
+/// A typed DataReader on a table topic, with the topic's QoS role (RAII).
+///
+/// Two ways to consume: give `on_sample` and every valid sample is delivered on
+/// Fast DDS's listener thread (keep the callback short); or leave it empty, get
+/// `on_data_ready` as a wake-up, and call take_next() from your own thread.
+/// Either way ReturnCode and SampleInfo::valid_data are checked here, once.
+template <class PubSubT>
+class Reader final : private eprosima::fastdds::dds::DataReaderListener {
+ public:
+  using Msg = typename PubSubT::type;
+  using Info = eprosima::fastdds::dds::SampleInfo;
+
+  struct Options {
+    std::optional<QosRole> role;
+    /// Only samples whose key (first member, e.g. robot_id) is one of these; empty = all.
+    std::vector<std::string> keys;
+    std::function<void(const Msg&, const Info&)> on_sample;
+    std::function<void()> on_data_ready;
+    std::function<void(const Info&)> on_instance_gone;  ///< disposed or no writers left
+    std::function<void(const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&)> on_deadline_missed;
+    std::function<void(const eprosima::fastdds::dds::LivelinessChangedStatus&)> on_liveliness_changed;
+    std::function<void(int matched)> on_matched;
+  };
+
+  Reader(Participant& p, std::string_view topic_name, Options opts = {}) : p_(p), opts_(std::move(opts)) {
+    auto* topic = p.topic<PubSubT>(topic_name);
+    eprosima::fastdds::dds::TopicDescription* desc = topic;
+    if (!opts_.keys.empty()) {
+      filtered_ = p.key_filtered_topic(topic, opts_.keys);
+      desc = filtered_;
+    }
+    const QosRole role = opts_.role ? *opts_.role : p.roles().get(Participant::info(topic_name).role);
+    reader_ = p.subscriber()->create_datareader(desc, reader_qos(role, p.time_scale()), this,
+                                                eprosima::fastdds::dds::StatusMask::all());
+    if (reader_ == nullptr) throw std::runtime_error("could not create DDS reader on '" + std::string(topic_name) + "'");
+  }
+  ~Reader() override {
+    if (reader_ != nullptr) {
+      reader_->set_listener(nullptr);
+      p_.subscriber()->delete_datareader(reader_);
+    }
+    if (filtered_ != nullptr) p_.delete_filtered_topic(filtered_);
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  /// Takes the next valid sample into `out` (reusing its storage). Returns false
+  /// when none is left. Invalid samples (instance state changes) are reported to
+  /// on_instance_gone and skipped.
+  bool take_next(Msg& out, Info& info) {
+    while (reader_->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) return true;
+      if (opts_.on_instance_gone) opts_.on_instance_gone(info);
+    }
+    return false;
+  }
+  int matched() const { return matched_.load(); }
+  eprosima::fastdds::dds::DataReader* native() const { return reader_; }
+
+ private:
+  void on_data_available(eprosima::fastdds::dds::DataReader*) override {
+    if (opts_.on_sample) {
+      Info info;
+      while (take_next(scratch_, info)) opts_.on_sample(scratch_, info);
+    } else if (opts_.on_data_ready) {
+      opts_.on_data_ready();
+    }
+  }
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
+    matched_.store(s.current_count);
+    if (opts_.on_matched) opts_.on_matched(s.current_count);
+  }
+  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
+                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& s) override {
+    if (opts_.on_deadline_missed) opts_.on_deadline_missed(s);
+  }
+  void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
+                             const eprosima::fastdds::dds::LivelinessChangedStatus& s) override {
+    if (opts_.on_liveliness_changed) opts_.on_liveliness_changed(s);
+  }
+
+  Participant& p_;
+  Options opts_;
+  eprosima::fastdds::dds::ContentFilteredTopic* filtered_ = nullptr;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  Msg scratch_{};
+  std::atomic<int> matched_{0};
+};
+
+}  // namespace usar::dds

@@ -1,0 +1,75 @@
+#pragma once
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "common/core/dds_config.h"
+#include "common/dds/topics.h"
+
+namespace usar::dds {
+
+/// Owns one DomainParticipant with one Publisher and one Subscriber (RAII).
+/// Every topic is created through topic<T>(), which refuses names that are not
+/// in the topic table (common/dds/topics.h) or whose type does not match it.
+/// Readers and writers must be destroyed before their Participant.
+class Participant {
+ public:
+  /// Joins DDS. `name` appears in discovery (and in tools like fastdds/ddsls).
+  /// Throws std::runtime_error if any entity cannot be created.
+  Participant(const DdsConfig& dds, const QosRoles& roles, const TimeScale& scale, const std::string& name);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  /// The topic `name` with type support `PubSubT`, created on first use.
+  template <class PubSubT>
+  eprosima::fastdds::dds::Topic* topic(std::string_view name) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::string key(name);
+    if (auto it = topics_.find(key); it != topics_.end()) return it->second;
+    eprosima::fastdds::dds::TypeSupport type(new PubSubT());
+    return create_topic_locked(key, type);
+  }
+
+  /// A view of `topic` restricted to samples whose first member (the key,
+  /// e.g. robot_id) is one of `keys` (common/dds/key_filter.h). The
+  /// participant owns it until delete_filtered_topic().
+  eprosima::fastdds::dds::ContentFilteredTopic* key_filtered_topic(eprosima::fastdds::dds::Topic* topic,
+                                                                   const std::vector<std::string>& keys);
+  void delete_filtered_topic(eprosima::fastdds::dds::ContentFilteredTopic* t);
+
+  eprosima::fastdds::dds::DomainParticipant* native() const { return participant_; }
+  eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }
+  eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
+  const QosRoles& roles() const { return roles_; }
+  const TimeScale& time_scale() const { return scale_; }
+  int domain() const { return domain_; }
+
+  /// QoS role of a topic in the table (throws for unknown names).
+  static const TopicInfo& info(std::string_view name);
+
+ private:
+  eprosima::fastdds::dds::Topic* create_topic_locked(const std::string& name, eprosima::fastdds::dds::TypeSupport& type);
+
+  QosRoles roles_;
+  TimeScale scale_;
+  int domain_ = 0;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::mutex mutex_;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  int filter_counter_ = 0;
+};
+
+}  // namespace usar::dds

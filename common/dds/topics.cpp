@@ -1,0 +1,38 @@
+#include "common/dds/topics.h"
+
+#include <cctype>
+
+namespace usar::dds {
+namespace {
+
+bool matches(std::string_view pattern, std::string_view name) {
+  constexpr std::string_view kPlaceholder = "{robot}";
+  const auto pos = pattern.find(kPlaceholder);
+  if (pos == std::string_view::npos) return pattern == name;
+  const std::string_view prefix = pattern.substr(0, pos);
+  const std::string_view suffix = pattern.substr(pos + kPlaceholder.size());
+  if (name.size() <= prefix.size() + suffix.size()) return false;
+  if (name.substr(0, prefix.size()) != prefix) return false;
+  if (name.substr(name.size() - suffix.size()) != suffix) return false;
+  const std::string_view middle = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+  for (char c : middle)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+  return true;
+}
+
+}  // namespace
+
+const TopicInfo* find_topic(std::string_view name) {
+  for (const auto& t : kTopics)
+    if (matches(t.name, name)) return &t;
+  return nullptr;
+}
+
+std::string per_robot(std::string_view pattern, std::string_view robot_id) {
+  std::string out(pattern);
+  const auto pos = out.find("{robot}");
+  if (pos != std::string::npos) out.replace(pos, 7, robot_id);
+  return out;
+}
+
+}  // namespace usar::dds

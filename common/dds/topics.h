@@ -1,0 +1,163 @@
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "common/core/dds_config.h"
+
+namespace usar::dds {
+
+// Every DDS topic of the system, in one table: its name, wire type and QoS role.
+// Participant::topic() refuses any name not listed here, and tests/docs check
+// that docs/topics.md documents exactly this table, so code, QoS and docs agree.
+//
+// Names follow ROS 2's mapping ("rt/" + ROS topic name). The internal data plane
+// uses keyed topics (one topic, one instance per robot); ROS 2-standard per-robot
+// streams ("rt/<robot>/scan", ...) are offered when a profile sets ros2.enabled.
+// "{robot}" in a name stands for a robot id.
+
+struct TopicInfo {
+  std::string_view name;
+  std::string_view type;
+  Role role;
+};
+
+namespace topic {
+// Simulation
+inline constexpr std::string_view kClock = "rt/usar/clock";
+inline constexpr std::string_view kWorldInfo = "rt/usar/world";
+inline constexpr std::string_view kSensors = "rt/usar/sensors";
+inline constexpr std::string_view kCmdVel = "rt/usar/cmd_vel";
+inline constexpr std::string_view kSimRobotState = "rt/usar/sim_robot_state";
+// Ground truth: metrics, trials and rendering only (tests/architecture enforces who may read it)
+inline constexpr std::string_view kTruthWorld = "rt/usar/truth/world";
+inline constexpr std::string_view kTruthRobots = "rt/usar/truth/robots";
+// Controllers
+inline constexpr std::string_view kStatus = "rt/usar/status";
+inline constexpr std::string_view kMapUpdates = "rt/usar/map_updates";
+inline constexpr std::string_view kVictimCandidates = "rt/usar/victim_candidates";
+inline constexpr std::string_view kBehaviours = "rt/usar/behaviours";
+// Intervention
+inline constexpr std::string_view kAlerts = "rt/usar/alerts";
+inline constexpr std::string_view kAttention = "rt/usar/attention";
+// HMI bridge (aggregation)
+inline constexpr std::string_view kFleet = "rt/usar/fleet";
+inline constexpr std::string_view kMergedMap = "rt/usar/merged_map";
+inline constexpr std::string_view kVictimRegistry = "rt/usar/victim_registry";
+inline constexpr std::string_view kInteractions = "rt/usar/interactions";
+// Operator API (any DDS client publishes; the bridge validates and replies)
+inline constexpr std::string_view kOpSelect = "rt/usar/operator/select";
+inline constexpr std::string_view kOpJoystick = "rt/usar/operator/joystick";
+inline constexpr std::string_view kOpWaypoints = "rt/usar/operator/waypoints";
+inline constexpr std::string_view kOpBehaviour = "rt/usar/operator/behaviour";
+inline constexpr std::string_view kOpMode = "rt/usar/operator/mode";
+inline constexpr std::string_view kOpEstop = "rt/usar/operator/estop";
+inline constexpr std::string_view kOpLabel = "rt/usar/operator/label";
+inline constexpr std::string_view kOpAlert = "rt/usar/operator/alert";
+inline constexpr std::string_view kOpReplies = "rt/usar/operator/replies";
+// Validated commands, bridge -> controller, and the controllers' answers
+inline constexpr std::string_view kRobotJoystick = "rt/usar/robot/joystick";
+inline constexpr std::string_view kRobotWaypoints = "rt/usar/robot/waypoints";
+inline constexpr std::string_view kRobotBehaviour = "rt/usar/robot/behaviour";
+inline constexpr std::string_view kRobotMode = "rt/usar/robot/mode";
+inline constexpr std::string_view kRobotEstop = "rt/usar/robot/estop";
+inline constexpr std::string_view kRobotReplies = "rt/usar/robot/replies";
+// Trials
+inline constexpr std::string_view kTrialMetrics = "rt/usar/trial_metrics";
+// ROS 2 standard streams (profile: ros2.enabled)
+inline constexpr std::string_view kRosClock = "rt/clock";
+inline constexpr std::string_view kRosTf = "rt/tf";
+inline constexpr std::string_view kRosMap = "rt/map";
+inline constexpr std::string_view kRosGoalPose = "rt/goal_pose";
+inline constexpr std::string_view kRosScan = "rt/{robot}/scan";
+inline constexpr std::string_view kRosOdom = "rt/{robot}/odom";
+inline constexpr std::string_view kRosCmdVel = "rt/{robot}/cmd_vel";
+}  // namespace topic
+
+namespace type {
+inline constexpr std::string_view kSimClock = "usar_msgs::msg::dds_::SimClock_";
+inline constexpr std::string_view kWorldInfo = "usar_msgs::msg::dds_::WorldInfo_";
+inline constexpr std::string_view kWorldDescription = "usar_msgs::msg::dds_::WorldDescription_";
+inline constexpr std::string_view kGroundTruthRobot = "usar_msgs::msg::dds_::GroundTruthRobot_";
+inline constexpr std::string_view kSensorFrame = "usar_msgs::msg::dds_::SensorFrame_";
+inline constexpr std::string_view kVelocityCommand = "usar_msgs::msg::dds_::VelocityCommand_";
+inline constexpr std::string_view kSimRobotState = "usar_msgs::msg::dds_::SimRobotState_";
+inline constexpr std::string_view kRobotStatus = "usar_msgs::msg::dds_::RobotStatus_";
+inline constexpr std::string_view kMapUpdate = "usar_msgs::msg::dds_::MapUpdate_";
+inline constexpr std::string_view kVictimCandidates = "usar_msgs::msg::dds_::VictimCandidates_";
+inline constexpr std::string_view kBehaviourSet = "usar_msgs::msg::dds_::BehaviourSet_";
+inline constexpr std::string_view kAlert = "usar_msgs::msg::dds_::Alert_";
+inline constexpr std::string_view kAttentionState = "usar_msgs::msg::dds_::AttentionState_";
+inline constexpr std::string_view kFleetState = "usar_msgs::msg::dds_::FleetState_";
+inline constexpr std::string_view kVictimRecord = "usar_msgs::msg::dds_::VictimRecord_";
+inline constexpr std::string_view kInteractionCounts = "usar_msgs::msg::dds_::InteractionCounts_";
+inline constexpr std::string_view kSelectRobot = "usar_msgs::msg::dds_::SelectRobot_";
+inline constexpr std::string_view kJoystickCommand = "usar_msgs::msg::dds_::JoystickCommand_";
+inline constexpr std::string_view kWaypointCommand = "usar_msgs::msg::dds_::WaypointCommand_";
+inline constexpr std::string_view kBehaviourCommand = "usar_msgs::msg::dds_::BehaviourCommand_";
+inline constexpr std::string_view kModeCommand = "usar_msgs::msg::dds_::ModeCommand_";
+inline constexpr std::string_view kEmergencyStop = "usar_msgs::msg::dds_::EmergencyStop_";
+inline constexpr std::string_view kVictimLabelCommand = "usar_msgs::msg::dds_::VictimLabelCommand_";
+inline constexpr std::string_view kAlertCommand = "usar_msgs::msg::dds_::AlertCommand_";
+inline constexpr std::string_view kCommandReply = "usar_msgs::msg::dds_::CommandReply_";
+inline constexpr std::string_view kTrialMetrics = "usar_msgs::msg::dds_::TrialMetrics_";
+inline constexpr std::string_view kRosClock = "rosgraph_msgs::msg::dds_::Clock_";
+inline constexpr std::string_view kRosTf = "tf2_msgs::msg::dds_::TFMessage_";
+inline constexpr std::string_view kRosOccupancyGrid = "nav_msgs::msg::dds_::OccupancyGrid_";
+inline constexpr std::string_view kRosPoseStamped = "geometry_msgs::msg::dds_::PoseStamped_";
+inline constexpr std::string_view kRosLaserScan = "sensor_msgs::msg::dds_::LaserScan_";
+inline constexpr std::string_view kRosOdometry = "nav_msgs::msg::dds_::Odometry_";
+inline constexpr std::string_view kRosTwist = "geometry_msgs::msg::dds_::Twist_";
+}  // namespace type
+
+inline constexpr TopicInfo kTopics[] = {
+    {topic::kClock, type::kSimClock, Role::kClock},
+    {topic::kWorldInfo, type::kWorldInfo, Role::kConfig},
+    {topic::kSensors, type::kSensorFrame, Role::kSensor},
+    {topic::kCmdVel, type::kVelocityCommand, Role::kCommand},
+    {topic::kSimRobotState, type::kSimRobotState, Role::kState},
+    {topic::kTruthWorld, type::kWorldDescription, Role::kConfig},
+    {topic::kTruthRobots, type::kGroundTruthRobot, Role::kState},
+    {topic::kStatus, type::kRobotStatus, Role::kState},
+    {topic::kMapUpdates, type::kMapUpdate, Role::kMap},
+    {topic::kVictimCandidates, type::kVictimCandidates, Role::kState},
+    {topic::kBehaviours, type::kBehaviourSet, Role::kConfig},
+    {topic::kAlerts, type::kAlert, Role::kAlert},
+    {topic::kAttention, type::kAttentionState, Role::kConfig},
+    {topic::kFleet, type::kFleetState, Role::kState},
+    {topic::kMergedMap, type::kMapUpdate, Role::kMap},
+    {topic::kVictimRegistry, type::kVictimRecord, Role::kConfig},
+    {topic::kInteractions, type::kInteractionCounts, Role::kState},
+    {topic::kOpSelect, type::kSelectRobot, Role::kOperator},
+    {topic::kOpJoystick, type::kJoystickCommand, Role::kOperator},
+    {topic::kOpWaypoints, type::kWaypointCommand, Role::kOperator},
+    {topic::kOpBehaviour, type::kBehaviourCommand, Role::kOperator},
+    {topic::kOpMode, type::kModeCommand, Role::kOperator},
+    {topic::kOpEstop, type::kEmergencyStop, Role::kOperator},
+    {topic::kOpLabel, type::kVictimLabelCommand, Role::kOperator},
+    {topic::kOpAlert, type::kAlertCommand, Role::kOperator},
+    {topic::kOpReplies, type::kCommandReply, Role::kReply},
+    {topic::kRobotJoystick, type::kJoystickCommand, Role::kOperator},
+    {topic::kRobotWaypoints, type::kWaypointCommand, Role::kOperator},
+    {topic::kRobotBehaviour, type::kBehaviourCommand, Role::kOperator},
+    {topic::kRobotMode, type::kModeCommand, Role::kOperator},
+    {topic::kRobotEstop, type::kEmergencyStop, Role::kOperator},
+    {topic::kRobotReplies, type::kCommandReply, Role::kReply},
+    {topic::kTrialMetrics, type::kTrialMetrics, Role::kState},
+    {topic::kRosClock, type::kRosClock, Role::kClock},
+    {topic::kRosTf, type::kRosTf, Role::kSensor},
+    {topic::kRosMap, type::kRosOccupancyGrid, Role::kConfig},
+    {topic::kRosGoalPose, type::kRosPoseStamped, Role::kOperator},
+    {topic::kRosScan, type::kRosLaserScan, Role::kSensor},
+    {topic::kRosOdom, type::kRosOdometry, Role::kSensor},
+    {topic::kRosCmdVel, type::kRosTwist, Role::kOperator},
+};
+
+/// The table entry whose name matches `name` ("{robot}" matches one path
+/// segment of letters, digits and '_'), or nullptr.
+const TopicInfo* find_topic(std::string_view name);
+
+/// Expands "{robot}" in a pattern: per_robot(topic::kRosScan, "robot_1") == "rt/robot_1/scan".
+std::string per_robot(std::string_view pattern, std::string_view robot_id);
+
+}  // namespace usar::dds

@@ -1,0 +1,53 @@
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/profile/profile.h"
+
+namespace usar::node {
+
+/// Command line shared by every service:
+///   --profile NAME|PATH   (default: default)
+///   --set key=value       profile override, repeatable
+///   --domain N            DDS domain (same as --set dds.domain=N)
+///   --robots a,b,c        robots this process hosts (controllers)
+///   --duration S          stop after S wall seconds (0 = until a signal)
+///   --help
+struct Args {
+  std::string profile = "default";
+  std::vector<std::string> overrides;
+  std::vector<std::string> robots;
+  double duration_s = 0.0;
+  std::vector<std::string> positional;
+};
+
+/// Parses the shared flags; prints `usage` and exits 0 on --help; throws
+/// std::invalid_argument naming a bad flag.
+Args parse_args(int argc, char** argv, const std::string& usage);
+
+/// Loads the profile the arguments name, with their overrides.
+Profile load(const Args& args);
+
+/// SIGINT / SIGTERM set a flag instead of killing the process.
+void install_signal_handlers();
+bool shutdown_requested();
+/// Sleeps until shutdown is requested or `seconds` pass (<= 0: until shutdown);
+/// true if shutdown was requested.
+bool wait_for_shutdown(double seconds);
+/// Requests shutdown from inside the process (e.g. a fatal node error).
+void request_shutdown();
+
+/// The loop condition every node shares: false once `stopping` is set, a
+/// shutdown was requested, or `max_wall_s` (> 0) has passed since `start`.
+bool keep_running(const std::atomic<bool>& stopping, std::chrono::steady_clock::time_point start, double max_wall_s);
+
+/// Runs `body`, turning exceptions into one clear line on stderr and exit code 1
+/// (configuration errors: 2).
+int run(const char* component, const std::function<int()>& body);
+
+}  // namespace usar::node

@@ -1,0 +1,227 @@
+#include "common/profile/profile.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include "common/config/yaml_reader.h"
+#include "common/core/params.h"
+#include "hmi_bridge/config/bridge_config_yaml.h"
+#include "intervention/config/intervention_config_yaml.h"
+#include "intervention/core/recogniser_types.h"
+#include "robot_controller/config/controller_config_yaml.h"
+#include "sim_service/config/sim_config_yaml.h"
+
+#ifndef USAR_SOURCE_CONFIG_DIR
+#define USAR_SOURCE_CONFIG_DIR "config"
+#endif
+
+namespace usar {
+
+using config::ConfigError;
+using config::Errors;
+using config::IntRange;
+using config::MapReader;
+using config::Range;
+
+std::vector<std::string> Profile::robot_ids() const {
+  std::vector<std::string> ids;
+  for (int i = 1; i <= world.generator.robots; ++i) ids.push_back("robot_" + std::to_string(i));
+  return ids;
+}
+
+TimeScale Profile::time_scale() const {
+  return TimeScale{sim.clock.mode == sim::ClockMode::kLockstep, sim.clock.speed};
+}
+
+std::string config_dir() {
+  if (const char* env = std::getenv("USAR_CONFIG_DIR"); env != nullptr && *env != '\0') return env;
+  return USAR_SOURCE_CONFIG_DIR;
+}
+
+std::string resolve_profile_path(const std::string& name_or_path) {
+  if (name_or_path.find('/') != std::string::npos ||
+      (name_or_path.size() > 5 && name_or_path.substr(name_or_path.size() - 5) == ".yaml"))
+    return name_or_path;
+  return config_dir() + "/" + name_or_path + ".yaml";
+}
+
+namespace {
+
+void read_qos_role(MapReader& m, QosRole& r) {
+  m.get_enum<Reliability>("reliability", r.reliability,
+                          {{"reliable", Reliability::kReliable}, {"best_effort", Reliability::kBestEffort}});
+  m.get_enum<Durability>("durability", r.durability,
+                         {{"volatile", Durability::kVolatile}, {"transient_local", Durability::kTransientLocal}});
+  m.get("history", r.history_depth, IntRange{1, 100000});
+  m.get("deadline_s", r.deadline_s, Range{0.0, 3600.0, "s"});
+  m.get_enum<Liveliness>("liveliness", r.liveliness,
+                         {{"automatic", Liveliness::kAutomatic}, {"manual_by_topic", Liveliness::kManualByTopic}});
+  m.get("lease_s", r.lease_s, Range{0.0, 3600.0, "s"});
+}
+
+void read_qos(MapReader& m, QosRoles& q) {
+  for (Role r : {Role::kSensor, Role::kCommand, Role::kOperator, Role::kReply, Role::kState, Role::kMap, Role::kAlert,
+                 Role::kConfig, Role::kClock}) {
+    if (auto sub = m.map(role_name(r))) read_qos_role(*sub, q.get(r));
+  }
+}
+
+void read_dds(MapReader& m, DdsConfig& d) {
+  m.get("domain", d.domain, IntRange{0, 232});
+  m.get_enum<Transport>("transport", d.transport,
+                        {{"udp", Transport::kUdp}, {"shm", Transport::kShm}, {"udp+shm", Transport::kUdpShm}});
+  m.get("interfaces", d.interfaces);
+  if (auto disc = m.map("discovery")) {
+    disc->get_enum<DiscoveryMode>("mode", d.discovery.mode,
+                                  {{"multicast", DiscoveryMode::kMulticast}, {"server", DiscoveryMode::kServer}});
+    disc->get("servers", d.discovery.servers);
+    disc->get("initial_peers", d.discovery.initial_peers);
+    disc->get("lease_s", d.discovery.lease_s, Range{0.5, 3600.0, "s"});
+    disc->get("announce_s", d.discovery.announce_s, Range{0.1, 3600.0, "s"});
+    if (d.discovery.announce_s >= d.discovery.lease_s)
+      disc->error("announce_s", "must be shorter than lease_s (" + format_number(d.discovery.lease_s) +
+                                    " s), or peers are dropped between announcements");
+    if (d.discovery.mode == DiscoveryMode::kServer && d.discovery.servers.empty())
+      disc->error("servers", "mode 'server' needs at least one Discovery Server, e.g. [\"127.0.0.1:11811\"]");
+  }
+}
+
+void read_ros2(MapReader& m, Ros2Config& r) {
+  m.get("enabled", r.enabled);
+  m.get("map_frame", r.map_frame);
+}
+
+void read_launch(MapReader& m, LaunchConfig& l) {
+  m.get("sim", l.sim);
+  m.get("controllers", l.controllers);
+  m.get("intervention", l.intervention);
+  m.get("bridge", l.bridge);
+  m.get("stop_grace_s", l.stop_grace_s, Range{0.1, 120.0, "s"});
+  m.get("run_dir", l.run_dir);
+  m.get("status_period_s", l.status_period_s, Range{0.0, 3600.0, "s"});
+}
+
+void apply_layer(Profile& p, const YAML::Node& node, const std::string& file, Errors& errors) {
+  MapReader root(node, file, "", errors);
+  std::string ignored;
+  root.get("extends", ignored);  // resolved by the chain loader
+  root.get("description", p.description);
+  const std::string dir = std::filesystem::path(file).parent_path().string();
+  if (auto m = root.map("dds")) read_dds(*m, p.dds);
+  if (auto m = root.map("qos")) read_qos(*m, p.qos);
+  if (auto m = root.map("world")) sim::read_world_config(*m, p.world, dir);
+  if (auto m = root.map("sim")) sim::read_sim_config(*m, p.sim);
+  if (auto m = root.map("controller")) controller::read_controller_config(*m, p.controller);
+  if (auto m = root.map("intervention")) intervention::read_intervention_config(*m, p.intervention);
+  if (auto m = root.map("hmi")) bridge::read_bridge_config(*m, p.hmi);
+  if (auto m = root.map("ros2")) read_ros2(*m, p.ros2);
+  if (auto m = root.map("launch")) read_launch(*m, p.launch);
+}
+
+void load_chain(Profile& p, const std::string& file, std::vector<std::string>& stack, Errors& errors) {
+  for (const auto& f : stack)
+    if (std::filesystem::weakly_canonical(f) == std::filesystem::weakly_canonical(file))
+      throw ConfigError(file + ": 'extends' forms a cycle (" + f + " is already being loaded)");
+  YAML::Node node = config::load_file(file);
+  if (node.IsMap() && node["extends"]) {
+    const YAML::Node e = node["extends"];
+    if (!e.IsScalar() || e.Scalar().empty())
+      throw ConfigError(file + ":" + std::to_string(e.Mark().line + 1) +
+                        ": extends: expected the name of a base profile, e.g. 'extends: base'");
+    std::string base = e.Scalar();
+    std::string base_path = base;
+    if (base_path.size() <= 5 || base_path.substr(base_path.size() - 5) != ".yaml") base_path += ".yaml";
+    if (!std::filesystem::path(base_path).is_absolute())
+      base_path = (std::filesystem::path(file).parent_path() / base_path).string();
+    if (!std::filesystem::exists(base_path))
+      throw ConfigError(file + ":" + std::to_string(e.Mark().line + 1) + ": extends: base profile '" + base +
+                        "' not found (looked for " + base_path + ")");
+    stack.push_back(file);
+    load_chain(p, base_path, stack, errors);
+    stack.pop_back();
+  }
+  apply_layer(p, node, file, errors);
+  p.files.push_back(file);
+}
+
+// "a.b.c=value" -> {a: {b: {c: value}}}
+YAML::Node override_node(const std::string& spec) {
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("override '" + spec + "': expected dotted.key=value, e.g. sim.clock.mode=lockstep");
+  const std::string key = spec.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = YAML::Load(spec.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError("override '" + spec + "': the value is not valid YAML: " + e.what());
+  }
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  for (std::string part; std::getline(ss, part, '.');) {
+    if (part.empty()) throw ConfigError("override '" + spec + "': empty key segment");
+    parts.push_back(part);
+  }
+  YAML::Node node = value;
+  for (auto it = parts.rbegin(); it != parts.rend(); ++it) {
+    YAML::Node parent(YAML::NodeType::Map);
+    parent[*it] = node;
+    node = parent;
+  }
+  return node;
+}
+
+}  // namespace
+
+Profile load_profile(const std::string& name_or_path, const std::vector<std::string>& overrides) {
+  const std::string path = resolve_profile_path(name_or_path);
+  if (!std::filesystem::exists(path)) {
+    std::string known;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(config_dir(), ec))
+      if (e.path().extension() == ".yaml") known += (known.empty() ? "" : ", ") + e.path().stem().string();
+    throw ConfigError("profile '" + name_or_path + "' not found (looked for " + path +
+                      "); profiles in " + config_dir() + ": " + (known.empty() ? "none" : known));
+  }
+  Profile p;
+  p.name = std::filesystem::path(path).stem().string();
+  p.intervention.recognisers = intervention::default_recognisers();
+  Errors errors;
+  std::vector<std::string> stack;
+  load_chain(p, path, stack, errors);
+  for (const auto& o : overrides) {
+    apply_layer(p, override_node(o), "override '" + o + "'", errors);
+  }
+  if (const char* env = std::getenv("USAR_DOMAIN"); env != nullptr && *env != '\0') {
+    char* end = nullptr;
+    const long d = std::strtol(env, &end, 10);
+    if (*end != '\0' || d < 0 || d > 232)
+      errors.add({"environment", 0, 0, "USAR_DOMAIN", std::string("'") + env + "' is not a DDS domain (allowed: 0 .. 232)"});
+    else
+      p.dds.domain = static_cast<int>(d);
+  }
+  errors.throw_if_any("invalid profile '" + p.name + "'");
+  return p;
+}
+
+std::string summary(const Profile& p) {
+  std::ostringstream o;
+  o << "profile '" << p.name << "'";
+  if (!p.description.empty()) o << " (" << p.description << ")";
+  o << ": " << p.world.generator.robots << " robots; world ";
+  if (p.world.source == sim::WorldSource::kFile)
+    o << "from " << p.world.file;
+  else
+    o << "generated (seed " << p.world.generator.seed << ", " << format_number(p.world.generator.obstacle_coverage * 100)
+      << " % obstacles, " << format_number(p.world.generator.width_m) << " x " << format_number(p.world.generator.height_m)
+      << " m)";
+  o << "; clock " << (p.sim.clock.mode == sim::ClockMode::kLockstep ? "lockstep" : "real time x" + format_number(p.sim.clock.speed));
+  o << "; DDS domain " << p.dds.domain << " over "
+    << (p.dds.transport == Transport::kUdp ? "UDP" : p.dds.transport == Transport::kShm ? "shared memory" : "UDP + shared memory")
+    << (p.dds.discovery.mode == DiscoveryMode::kServer ? " with a Discovery Server" : " with multicast discovery");
+  return o.str();
+}
+
+}  // namespace usar

@@ -1,0 +1,27 @@
+#pragma once
+
+#include <string>
+
+namespace usar::bridge {
+
+struct EndpointConfig {
+  bool enabled = true;
+  std::string host = "127.0.0.1";
+  int port = 0;
+};
+
+struct BridgeConfig {
+  EndpointConfig foxglove{true, "127.0.0.1", 8765};  ///< Foxglove WebSocket protocol
+  EndpointConfig http{true, "127.0.0.1", 8080};      ///< operator console (static files)
+  std::string web_root;                              ///< console files; empty = the built bundle
+  int client_queue_frames = 256;                     ///< per WebSocket client, oldest visualisation frames dropped first
+  int max_command_bytes = 65536;                     ///< larger operator commands are rejected
+  int max_waypoints_per_command = 100;
+  double reply_timeout_s = 1.0;                      ///< a forwarded command the robot does not answer is rejected
+  double fleet_rate_hz = 2.0;
+  double map_snapshot_period_s = 5.0;                ///< full merged-map snapshots for late joiners
+  double victim_merge_distance_m = 0.5;              ///< candidates this close are the same victim
+  double status_print_period_s = 5.0;                ///< one status line per robot in the log; 0 = off
+};
+
+}  // namespace usar::bridge

@@ -1,0 +1,116 @@
+#include "launcher/monitor.h"
+
+#include <usar_idl/alertsPubSubTypes.h>
+#include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/simPubSubTypes.h>
+
+#include <cstdio>
+#include <map>
+#include <mutex>
+
+#include "common/dds/convert.h"
+#include "common/dds/endpoint.h"
+
+namespace usar::launch {
+
+namespace msg = usar_msgs::msg::dds_;
+
+namespace {
+
+const char* mode_name(msg::Mode_ m) {
+  switch (m) {
+    case msg::MODE_AUTONOMOUS: return "autonomous";
+    case msg::MODE_TELEOPERATED: return "teleoperated";
+    case msg::MODE_WEIGHTED: return "weighted";
+    case msg::MODE_BEHAVIOUR_SWITCHING: return "behaviour-switching";
+    case msg::MODE_BEHAVIOUR_WEIGHTING: return "behaviour-weighting";
+  }
+  return "?";
+}
+
+const char* attention_name(msg::AttentionLevel_ a) {
+  switch (a) {
+    case msg::ATTENTION_OK: return "ok";
+    case msg::ATTENTION_NEEDS_ATTENTION: return "NEEDS ATTENTION";
+    case msg::ATTENTION_OPERATOR_IN_CONTROL: return "operator in control";
+    case msg::ATTENTION_OFFLINE: return "OFFLINE";
+  }
+  return "?";
+}
+
+}  // namespace
+
+struct StatusMonitor::Impl {
+  struct Row {
+    bool has_status = false;
+    msg::RobotStatus_ status;
+    bool has_attention = false;
+    msg::AttentionState_ attention;
+  };
+  dds::Participant participant;
+  mutable std::mutex mutex;
+  std::map<std::string, Row> rows;
+  msg::SimClock_ clock;
+  bool has_clock = false;
+  std::unique_ptr<dds::Reader<msg::RobotStatus_PubSubType>> status;
+  std::unique_ptr<dds::Reader<msg::AttentionState_PubSubType>> attention;
+  std::unique_ptr<dds::Reader<msg::SimClock_PubSubType>> clock_reader;
+
+  explicit Impl(const Profile& p) : participant(p.dds, p.qos, p.time_scale(), "usar_launch_monitor") {
+    dds::Reader<msg::RobotStatus_PubSubType>::Options so;
+    so.on_sample = [this](const msg::RobotStatus_& s, const auto&) {
+      std::lock_guard<std::mutex> lock(mutex);
+      auto& r = rows[s.robot_id()];
+      r.status = s;
+      r.has_status = true;
+    };
+    status = std::make_unique<dds::Reader<msg::RobotStatus_PubSubType>>(participant, dds::topic::kStatus, so);
+    dds::Reader<msg::AttentionState_PubSubType>::Options ao;
+    ao.on_sample = [this](const msg::AttentionState_& a, const auto&) {
+      std::lock_guard<std::mutex> lock(mutex);
+      auto& r = rows[a.robot_id()];
+      r.attention = a;
+      r.has_attention = true;
+    };
+    attention = std::make_unique<dds::Reader<msg::AttentionState_PubSubType>>(participant, dds::topic::kAttention, ao);
+    dds::Reader<msg::SimClock_PubSubType>::Options co;
+    co.on_sample = [this](const msg::SimClock_& c, const auto&) {
+      std::lock_guard<std::mutex> lock(mutex);
+      clock = c;
+      has_clock = true;
+    };
+    clock_reader = std::make_unique<dds::Reader<msg::SimClock_PubSubType>>(participant, dds::topic::kClock, co);
+  }
+};
+
+StatusMonitor::StatusMonitor(const Profile& p) : impl_(std::make_unique<Impl>(p)) {}
+StatusMonitor::~StatusMonitor() = default;
+
+std::vector<std::string> StatusMonitor::lines() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  std::vector<std::string> out;
+  char buf[600];
+  if (impl_->has_clock) {
+    std::snprintf(buf, sizeof buf, "sim t=%.1f s  tick %llu  %.1fx real time", dds::from_msg(impl_->clock.stamp()).seconds(),
+                  static_cast<unsigned long long>(impl_->clock.tick()), impl_->clock.real_time_factor());
+    out.emplace_back(buf);
+  } else {
+    out.emplace_back("sim: waiting for the clock");
+  }
+  for (const auto& [id, r] : impl_->rows) {
+    if (!r.has_status) {
+      std::snprintf(buf, sizeof buf, "%-9s no status yet", id.c_str());
+    } else {
+      const auto& s = r.status;
+      std::string state = r.has_attention ? attention_name(r.attention.level()) : "ok";
+      if (r.has_attention && !r.attention.message().empty()) state += ": " + r.attention.message();
+      if (!s.stop_reason().empty()) state = "STOPPED: " + s.stop_reason();
+      std::snprintf(buf, sizeof buf, "%-9s (%5.2f, %5.2f) %5.2f m/s  %s/%s/%s  %s", id.c_str(), s.pose().x(), s.pose().y(),
+                    s.linear(), mode_name(s.mode()), s.behaviour().c_str(), s.fsm_state().c_str(), state.c_str());
+    }
+    out.emplace_back(buf);
+  }
+  return out;
+}
+
+}  // namespace usar::launch

@@ -1,0 +1,23 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/profile/profile.h"
+
+namespace usar::launch {
+
+/// One process the launcher starts.
+struct ProcessSpec {
+  std::string name;               ///< log prefix, e.g. "sim", "robot_1", "ctl_1-4"
+  std::string program;            ///< executable name in the bin folder
+  std::vector<std::string> args;  ///< arguments after the program
+};
+
+/// The processes a profile runs, in start order: sim, controllers (grouped by
+/// controller.robots_per_process), intervention, hmi_bridge. `profile_path`
+/// and `overrides` are passed to every process so all load the same profile.
+std::vector<ProcessSpec> plan_processes(const Profile& p, const std::string& profile_path,
+                                        const std::vector<std::string>& overrides);
+
+}  // namespace usar::launch

@@ -1,0 +1,57 @@
+#pragma once
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "launcher/process_plan.h"
+
+namespace usar::launch {
+
+/// Starts processes, prefixes their output lines with their names, and stops
+/// them all: SIGTERM, then SIGKILL after a grace period. Each child runs in its
+/// own process group so a terminal's Ctrl-C reaches only the launcher, which
+/// then stops the children in order.
+class Supervisor {
+ public:
+  Supervisor(std::string bin_dir, double stop_grace_s, bool colour);
+  ~Supervisor();
+
+  /// Starts one process; throws std::runtime_error if it cannot.
+  void start(const ProcessSpec& spec);
+
+  /// Forwards output and reaps children for up to `timeout`. Returns the name
+  /// of a child that exited on its own (and its exit description), if any.
+  struct Exit {
+    std::string name;
+    std::string how;  ///< "exited with code 3", "killed by signal 11"
+    bool clean = false;
+  };
+  std::vector<Exit> poll(std::chrono::milliseconds timeout);
+
+  /// Stops every running child (reverse start order), waiting at most the grace period each.
+  /// Returns the children that did not exit cleanly.
+  std::vector<Exit> stop_all();
+
+  bool any_running() const;
+
+ private:
+  struct Child {
+    std::string name;
+    pid_t pid = -1;
+    int out_fd = -1;
+    std::string buffer;
+    bool running = false;
+    int colour = 0;
+  };
+  void drain(Child& c, bool flush_partial);
+  Exit describe(const Child& c, int status) const;
+  std::string bin_dir_;
+  double grace_s_;
+  bool colour_;
+  std::vector<Child> children_;
+};
+
+}  // namespace usar::launch

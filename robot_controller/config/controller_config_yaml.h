@@ -1,0 +1,20 @@
+#pragma once
+
+#include "common/config/yaml_reader.h"
+#include "robot_controller/core/controller_config.h"
+
+namespace usar::controller {
+
+/// Reads the profile's `controller:` section. Behaviours are a mapping of
+/// behaviour name -> {schemas: {instance name -> {type, gain, params}}}; a
+/// behaviour given again in a later profile replaces the earlier one.
+void read_controller_config(config::MapReader& m, ControllerConfig& c);
+
+/// Reads a behaviour set document ({active, behaviours}) as saved by BEHAVIOUR_SAVE.
+void read_behaviour_set(config::MapReader& m, std::string& active, std::vector<BehaviourConfig>& behaviours);
+
+/// Parses a mode name ("autonomous", "teleoperated", "weighted",
+/// "behaviour_switching", "behaviour_weighting").
+const std::vector<std::pair<std::string, Mode>>& mode_names();
+
+}  // namespace usar::controller

@@ -1,0 +1,30 @@
+#pragma once
+
+#include <algorithm>
+
+#include "robot_controller/core/schemas/motor_schema.h"
+
+namespace usar::controller {
+
+/// move-to-goal (thesis eq. 4.3): towards the current point of interest with
+/// magnitude 1/d, d the distance in metres (bounded below by `min_distance` so
+/// the vector stays finite at the goal). Zero when there is no goal.
+class MoveToGoal final : public MotorSchema {
+ public:
+  explicit MoveToGoal(double min_distance) : min_distance_(min_distance) {}
+
+  ActionVector update(const SchemaContext& ctx) override {
+    if (!ctx.goal) return {};
+    const Pose2D& pose = ctx.perception.pose;
+    const double d = std::max(min_distance_, pose.distance_to(*ctx.goal));
+    return ActionVector::polar(1.0 / d, pose.bearing_to(*ctx.goal));
+  }
+  void set_param(const std::string& name, double value) override {
+    if (name == "min_distance") min_distance_ = value;
+  }
+
+ private:
+  double min_distance_;
+};
+
+}  // namespace usar::controller

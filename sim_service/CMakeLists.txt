@@ -1,0 +1,19 @@
+# Simulation service: the thesis's USAR world in Bullet (sim_core), its YAML
+# world files and profile section (sim_config), and the DDS node (usar_sim).
+usar_core_library(sim_core
+  SOURCES core/world.cpp core/generator.cpp core/physics.cpp core/sensors.cpp core/simulation.cpp
+  DEPENDS usar_common_core ${BULLET_LIBRARIES})
+target_include_directories(sim_core SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS})
+
+add_library(sim_config STATIC config/sim_config_yaml.cpp config/world_yaml.cpp)
+target_include_directories(sim_config PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(sim_config PUBLIC usar_yaml sim_core)
+usar_warnings(sim_config)
+
+add_library(sim_node STATIC node/sim_node.cpp node/sim_convert.cpp)
+target_link_libraries(sim_node PUBLIC sim_core sim_config usar_node)
+usar_warnings(sim_node)
+
+add_executable(usar_sim node/main.cpp)
+target_link_libraries(usar_sim PRIVATE sim_node)
+usar_warnings(usar_sim)

@@ -1,0 +1,104 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace usar::sim {
+
+// Configuration of the simulation service (plain structs with defaults; the
+// profile loader in sim_service/config fills them from YAML and validates them).
+
+enum class ClockMode {
+  kRealTime,  ///< paced to the wall clock times `speed`
+  kLockstep   ///< as fast as possible; tick k+1 waits for every robot's command for tick k
+};
+
+struct ClockConfig {
+  ClockMode mode = ClockMode::kRealTime;
+  double speed = 1.0;               ///< real-time speed factor
+  double tick_s = 0.1;              ///< perception cycle (thesis: 100 ms)
+  double lockstep_timeout_s = 2.0;  ///< wall seconds to wait for commands before a tick starts anyway
+  int physics_substeps = 4;         ///< Bullet steps per tick
+  double max_duration_s = 0.0;      ///< stop after this much sim time; 0 = run until stopped
+};
+
+/// Pioneer-like differential-drive body.
+struct RobotBodyConfig {
+  double size_m = 0.4;                ///< side of the square body
+  double max_linear = 0.5;            ///< m/s
+  double max_angular = 1.75;          ///< rad/s (~100 deg/s)
+  double max_linear_accel = 1.0;      ///< m/s^2
+  double max_angular_accel = 4.0;     ///< rad/s^2
+  double mass_kg = 9.0;
+};
+
+struct LaserConfig {
+  double fov_deg = 180.0;
+  int beams = 361;
+  double range_m = 8.0;
+  double range_min_m = 0.0;
+  double noise_sd_m = 0.0;  ///< Gaussian range noise; 0 = exact
+};
+
+struct CameraConfig {
+  double fov_deg = 90.0;          ///< wide-angle lens
+  double range_m = 8.0;           ///< blobs farther than this are not reported
+  double identify_range_m = 3.0;  ///< true colours only within this range (operator identification range)
+};
+
+struct FiducialConfig {
+  double range_m = 2.0;
+  double fov_deg = 180.0;
+};
+
+struct OdometryConfig {
+  bool drift = false;                 ///< perfect localisation (thesis) unless on
+  double linear_noise_per_m = 0.02;   ///< sd of position error added per metre travelled
+  double angular_noise_per_rad = 0.02;
+};
+
+struct SimConfig {
+  ClockConfig clock;
+  RobotBodyConfig robot;
+  LaserConfig laser;
+  CameraConfig camera;
+  FiducialConfig fiducial;
+  OdometryConfig odometry;
+  double command_timeout_s = 0.3;  ///< sim seconds without a command before a safe stop
+  std::uint64_t noise_seed = 1;    ///< sensor-noise and drift seed
+};
+
+/// Inputs of the chapter-5 environment generator.
+struct GeneratorConfig {
+  std::uint32_t seed = 1;
+  double width_m = 20.0;
+  double height_m = 20.0;
+  double obstacle_coverage = 0.10;  ///< target fraction of the area covered by obstacles
+  int max_voids = 20;
+  int real_victims = 10;
+  int negative_victims = 5;
+  int robots = 3;
+  double obstacle_size_m = 0.5;
+  double void_min_m = 1.0;
+  double void_max_m = 3.0;
+  int void_max_openings = 3;
+  double spacing_obstacle_void_m = 1.2;
+  double spacing_obstacle_obstacle_m = 0.5;
+  double spacing_victim_obstacle_m = 0.6;
+  double spacing_victim_victim_m = 0.6;
+  double spacing_robot_obstacle_m = 1.4;
+  double coverage_tolerance = 0.005;  ///< met within half a percentage point
+};
+
+enum class WorldSource { kGenerate, kFile };
+
+struct WorldConfig {
+  WorldSource source = WorldSource::kGenerate;
+  std::string file;  ///< world YAML, when source = file (resolved against the profile's folder)
+  GeneratorConfig generator;
+  /// Whether obstacles block the camera's and fiducial finder's line of sight.
+  /// Default true: see docs/simulation.md for why.
+  bool camera_occluded_by_obstacles = true;
+};
+
+}  // namespace usar::sim

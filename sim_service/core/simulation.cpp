@@ -1,0 +1,108 @@
+#include "sim_service/core/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/core/params.h"
+
+namespace usar::sim {
+
+Simulation::Simulation(World world, const SimConfig& cfg, bool occluded)
+    : world_(std::move(world)), cfg_(cfg), physics_(world_, cfg.robot), sensors_(world_, cfg_, occluded) {
+  actuators_.resize(world_.robots.size());
+  for (auto& a : actuators_) a.stop_reason = "no velocity command received yet";
+  for (const auto& r : world_.robots) noise_.emplace_back(derive_seed(cfg.noise_seed, r.id.c_str()));
+}
+
+Simulation::~Simulation() = default;
+
+std::size_t Simulation::robot_count() const { return world_.robots.size(); }
+const std::string& Simulation::robot_id(std::size_t i) const { return world_.robots[i].id; }
+
+int Simulation::index_of(const std::string& id) const {
+  for (std::size_t i = 0; i < world_.robots.size(); ++i)
+    if (world_.robots[i].id == id) return static_cast<int>(i);
+  return -1;
+}
+
+SimTime Simulation::now() const { return SimTime::from_seconds(cfg_.clock.tick_s * static_cast<double>(tick_)); }
+
+CommandResult Simulation::command(std::size_t i, Velocity v, Tick answered) {
+  ActuatorState& a = actuators_[i];
+  if (!std::isfinite(v.linear) || !std::isfinite(v.angular)) {
+    ++a.refused;
+    a.last_refusal = "refused command (linear " + format_number(v.linear) + " m/s, angular " +
+                     format_number(v.angular) + " rad/s): not a finite number";
+    return {CommandVerdict::kRefused, a.last_refusal};
+  }
+  CommandResult result;
+  const double vmax = cfg_.robot.max_linear, wmax = cfg_.robot.max_angular;
+  if (std::abs(v.linear) > vmax || std::abs(v.angular) > wmax) {
+    ++a.clamped;
+    result.verdict = CommandVerdict::kClamped;
+    result.reason = "clamped command (" + format_number(v.linear) + " m/s, " + format_number(v.angular) +
+                    " rad/s) to the limits (" + format_number(vmax) + " m/s, " + format_number(wmax) + " rad/s)";
+    v.linear = std::clamp(v.linear, -vmax, vmax);
+    v.angular = std::clamp(v.angular, -wmax, wmax);
+  }
+  a.commanded = v;
+  a.has_command = true;
+  a.last_command_tick = answered;
+  a.last_command_time = now();
+  if (a.safe_stopped || !a.stop_reason.empty()) {
+    a.safe_stopped = false;
+    a.stop_reason.clear();
+  }
+  return result;
+}
+
+void Simulation::step() {
+  const double dt = cfg_.clock.tick_s;
+  const SimTime t = now();
+  const SimTime timeout = SimTime::from_seconds(cfg_.command_timeout_s);
+  for (std::size_t i = 0; i < actuators_.size(); ++i) {
+    ActuatorState& a = actuators_[i];
+    Velocity target = a.commanded;
+    if (!a.has_command) {
+      target = {};
+    } else if (t - a.last_command_time > timeout) {
+      if (!a.safe_stopped) {
+        a.safe_stopped = true;
+        a.stop_reason = "safe stop: no velocity command for " + format_number((t - a.last_command_time).seconds()) +
+                        " s (timeout " + format_number(cfg_.command_timeout_s) + " s)";
+      }
+      target = {};
+    }
+    const double dv = cfg_.robot.max_linear_accel * dt, dw = cfg_.robot.max_angular_accel * dt;
+    a.applied.linear = std::clamp(target.linear, a.applied.linear - dv, a.applied.linear + dv);
+    a.applied.angular = std::clamp(target.angular, a.applied.angular - dw, a.applied.angular + dw);
+    physics_.set_drive(i, a.applied.linear, a.applied.angular);
+  }
+  physics_.step(dt, cfg_.clock.physics_substeps);
+  ++tick_;
+}
+
+void Simulation::perceive(std::size_t i, Perception& out) {
+  out.tick = tick_;
+  out.stamp = now();
+  out.pose = physics_.pose(i);
+  out.linear = physics_.linear_velocity(i);
+  out.angular = physics_.angular_velocity(i);
+  sensors_.laser(physics_, i, out.laser, noise_[i]);
+  sensors_.camera(physics_, i, out.blobs);
+  sensors_.fiducials(physics_, i, out.fiducials);
+}
+
+TruthState Simulation::truth(std::size_t i) const {
+  TruthState s;
+  s.pose = physics_.pose(i);
+  s.speed = physics_.linear_velocity(i);
+  s.in_contact = physics_.in_contact(i);
+  const ActuatorState& a = actuators_[i];
+  const bool commanded = std::abs(a.applied.linear) > 0.02;
+  s.wedged = commanded && s.in_contact && std::abs(s.speed) < 0.01;
+  s.safe_stopped = a.safe_stopped;
+  return s;
+}
+
+}  // namespace usar::sim

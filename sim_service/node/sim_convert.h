@@ -1,0 +1,34 @@
+#pragma once
+
+#include <usar_idl/nav_msgs.h>
+#include <usar_idl/sensor_msgs.h>
+#include <usar_idl/sensors.h>
+#include <usar_idl/sim.h>
+#include <usar_idl/control.h>
+#include <usar_idl/tf2_msgs.h>
+
+#include <string>
+
+#include "common/core/perception.h"
+#include "common/profile/profile.h"
+#include "sim_service/core/simulation.h"
+
+namespace usar::sim {
+
+// Core <-> IDL conversions of the simulation node, one place each.
+
+void fill_state(const std::string& robot_id, Tick tick, SimTime now, const ActuatorState& a,
+                usar_msgs::msg::dds_::SimRobotState_& out);
+void fill_truth(const std::string& robot_id, Tick tick, const TruthState& t, usar_msgs::msg::dds_::GroundTruthRobot_& out);
+
+usar_msgs::msg::dds_::WorldInfo_ to_world_info(const Simulation& sim, const Profile& p, const std::string& run_id);
+usar_msgs::msg::dds_::WorldDescription_ to_world_description(const World& w, const std::string& run_id,
+                                                             const std::string& yaml);
+
+sensor_msgs::msg::dds_::LaserScan_ to_ros_scan(const std::string& robot_id, const Perception& p);
+nav_msgs::msg::dds_::Odometry_ to_ros_odom(const std::string& robot_id, const std::string& map_frame, const Perception& p);
+/// map -> <robot>/base_link for every robot, from the poses the robots perceive (odometry, not ground truth).
+tf2_msgs::msg::dds_::TFMessage_ to_ros_tf(const std::vector<std::string>& robot_ids, const std::vector<Pose2D>& poses,
+                                          const std::string& map_frame, SimTime now);
+
+}  // namespace usar::sim

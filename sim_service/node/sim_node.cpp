@@ -1,0 +1,264 @@
+#include "sim_service/node/sim_node.h"
+
+#include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/nav_msgsPubSubTypes.h>
+#include <usar_idl/rosgraph_msgsPubSubTypes.h>
+#include <usar_idl/sensor_msgsPubSubTypes.h>
+#include <usar_idl/sensorsPubSubTypes.h>
+#include <usar_idl/simPubSubTypes.h>
+#include <usar_idl/tf2_msgsPubSubTypes.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include "common/core/log.h"
+#include "common/dds/convert.h"
+#include "common/dds/endpoint.h"
+#include "common/dds/perception_convert.h"
+#include "common/node/node_main.h"
+#include "sim_service/config/world_yaml.h"
+#include "sim_service/core/generator.h"
+#include "sim_service/core/lockstep.h"
+#include "sim_service/core/simulation.h"
+#include "sim_service/node/sim_convert.h"
+
+namespace usar::sim {
+
+namespace msg = usar_msgs::msg::dds_;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+World make_world(const Profile& p) {
+  World w;
+  if (p.world.source == WorldSource::kFile) {
+    w = load_world(p.world.file);
+  } else {
+    w = generate_world(p.world.generator);
+  }
+  if (w.robots.empty()) throw std::runtime_error("world '" + w.name + "' has no robots");
+  return w;
+}
+
+}  // namespace
+
+struct SimNode::Impl {
+  const Profile& profile;
+  Simulation sim;
+  std::string run_id;
+  dds::Participant participant;
+  dds::Writer<msg::SimClock_PubSubType> clock_writer{participant, dds::topic::kClock};
+  dds::Writer<msg::WorldInfo_PubSubType> world_writer{participant, dds::topic::kWorldInfo};
+  dds::Writer<msg::WorldDescription_PubSubType> truth_world_writer{participant, dds::topic::kTruthWorld};
+  dds::Writer<msg::GroundTruthRobot_PubSubType> truth_writer{participant, dds::topic::kTruthRobots};
+  dds::Writer<msg::SensorFrame_PubSubType> sensor_writer{participant, dds::topic::kSensors};
+  dds::Writer<msg::SimRobotState_PubSubType> state_writer{participant, dds::topic::kSimRobotState};
+  std::unique_ptr<dds::Reader<msg::VelocityCommand_PubSubType>> cmd_reader;
+  // ROS 2 standard streams (profile ros2.enabled)
+  std::unique_ptr<dds::Writer<rosgraph_msgs::msg::dds_::Clock_PubSubType>> ros_clock;
+  std::unique_ptr<dds::Writer<tf2_msgs::msg::dds_::TFMessage_PubSubType>> ros_tf;
+  std::vector<std::unique_ptr<dds::Writer<sensor_msgs::msg::dds_::LaserScan_PubSubType>>> ros_scan;
+  std::vector<std::unique_ptr<dds::Writer<nav_msgs::msg::dds_::Odometry_PubSubType>>> ros_odom;
+
+  // Commands arrive on Fast DDS's thread; the loop drains them between ticks.
+  struct PendingCommand {
+    int robot;
+    Velocity v;
+    Tick tick;
+  };
+  std::mutex inbox_mutex;
+  std::condition_variable inbox_cv;
+  std::vector<PendingCommand> inbox;
+  LockstepBarrier barrier;
+  std::uint64_t lockstep_timeouts = 0;
+  std::atomic<bool> stopping{false};
+
+  // Reused message buffers (no allocation in steady state beyond DDS's own).
+  Perception perception;
+  msg::SensorFrame_ frame;
+  msg::SimRobotState_ state_msg;
+  msg::GroundTruthRobot_ truth_msg;
+  msg::SimClock_ clock_msg;
+  std::vector<std::string> robot_ids;
+  std::vector<Pose2D> perceived_poses;
+
+  Impl(const Profile& p)
+      : profile(p),
+        sim(make_world(p), p.sim, p.world.camera_occluded_by_obstacles),
+        run_id(sim.world().name + "-" + std::to_string(Clock::now().time_since_epoch().count() % 1000000)),
+        participant(p.dds, p.qos, p.time_scale(), "usar_sim"),
+        barrier(sim.robot_count()) {
+    inbox.reserve(1024);
+    for (std::size_t i = 0; i < sim.robot_count(); ++i) robot_ids.push_back(sim.robot_id(i));
+    perceived_poses.resize(sim.robot_count());
+    dds::Reader<msg::VelocityCommand_PubSubType>::Options opts;
+    opts.on_sample = [this](const msg::VelocityCommand_& c, const auto&) { on_command(c); };
+    cmd_reader = std::make_unique<dds::Reader<msg::VelocityCommand_PubSubType>>(participant, dds::topic::kCmdVel, opts);
+    if (p.ros2.enabled) {
+      ros_clock = std::make_unique<dds::Writer<rosgraph_msgs::msg::dds_::Clock_PubSubType>>(participant, dds::topic::kRosClock);
+      ros_tf = std::make_unique<dds::Writer<tf2_msgs::msg::dds_::TFMessage_PubSubType>>(participant, dds::topic::kRosTf);
+      for (std::size_t i = 0; i < sim.robot_count(); ++i) {
+        ros_scan.push_back(std::make_unique<dds::Writer<sensor_msgs::msg::dds_::LaserScan_PubSubType>>(
+            participant, dds::per_robot(dds::topic::kRosScan, sim.robot_id(i))));
+        ros_odom.push_back(std::make_unique<dds::Writer<nav_msgs::msg::dds_::Odometry_PubSubType>>(
+            participant, dds::per_robot(dds::topic::kRosOdom, sim.robot_id(i))));
+      }
+    }
+  }
+
+  void on_command(const msg::VelocityCommand_& c) {
+    const int i = sim.index_of(c.robot_id());
+    if (i < 0) {
+      log::warn("sim") << "velocity command for unknown robot '" << c.robot_id() << "' ignored";
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> lock(inbox_mutex);
+      inbox.push_back({i, Velocity{c.linear(), c.angular()}, c.tick()});
+    }
+    inbox_cv.notify_one();
+  }
+
+  void publish_world() {
+    world_writer.write(to_world_info(sim, profile, run_id));
+    truth_world_writer.write(to_world_description(sim.world(), run_id, world_to_yaml(sim.world())));
+  }
+
+  void publish_tick(double achieved_rate) {
+    const Tick tick = sim.tick();
+    for (std::size_t i = 0; i < sim.robot_count(); ++i) {
+      sim.perceive(i, perception);
+      perceived_poses[i] = perception.pose;
+      dds::fill_frame(sim.robot_id(i), perception, frame);
+      sensor_writer.write(frame);
+      fill_state(sim.robot_id(i), tick, sim.now(), sim.actuator(i), state_msg);
+      state_writer.write(state_msg);
+      fill_truth(sim.robot_id(i), tick, sim.truth(i), truth_msg);
+      truth_writer.write(truth_msg);
+      if (!ros_scan.empty()) {
+        ros_scan[i]->write(to_ros_scan(sim.robot_id(i), perception));
+        ros_odom[i]->write(to_ros_odom(sim.robot_id(i), profile.ros2.map_frame, perception));
+      }
+    }
+    clock_msg.tick(tick);
+    clock_msg.stamp(dds::to_msg(sim.now()));
+    clock_msg.mode(profile.sim.clock.mode == ClockMode::kLockstep ? msg::CLOCK_LOCKSTEP : msg::CLOCK_REAL_TIME);
+    clock_msg.tick_period(profile.sim.clock.tick_s);
+    clock_msg.speed(profile.sim.clock.speed);
+    clock_msg.real_time_factor(achieved_rate);
+    clock_msg.lockstep_timeouts(lockstep_timeouts);
+    clock_msg.paused(false);
+    clock_msg.run_id(run_id);
+    clock_writer.write(clock_msg);
+    if (ros_clock) {
+      rosgraph_msgs::msg::dds_::Clock_ c;
+      c.clock_(dds::to_msg(sim.now()));
+      ros_clock->write(c);
+      ros_tf->write(to_ros_tf(robot_ids, perceived_poses, profile.ros2.map_frame, sim.now()));
+    }
+  }
+
+  void drain_commands() {
+    std::vector<PendingCommand> batch;
+    {
+      std::lock_guard<std::mutex> lock(inbox_mutex);
+      batch.swap(inbox);
+      inbox.reserve(batch.capacity());
+    }
+    for (const auto& c : batch) {
+      auto result = sim.command(static_cast<std::size_t>(c.robot), c.v, c.tick);
+      if (result.verdict != CommandVerdict::kAccepted)
+        log::debug("sim") << sim.robot_id(static_cast<std::size_t>(c.robot)) << ": " << result.reason;
+    }
+  }
+
+  // Lockstep: wait until every robot answered tick `k` (or `timeout_s`). Returns
+  // true if every robot answered.
+  bool wait_lockstep(Tick k, double timeout_s, bool count_timeout) {
+    barrier.begin(k);
+    const auto deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+    std::unique_lock<std::mutex> lock(inbox_mutex);
+    while (!stopping.load() && !node::shutdown_requested()) {
+      for (const auto& c : inbox) barrier.answer(static_cast<std::size_t>(c.robot), c.tick);
+      if (barrier.complete()) return true;
+      if (inbox_cv.wait_until(lock, deadline) == std::cv_status::timeout) {
+        for (const auto& c : inbox) barrier.answer(static_cast<std::size_t>(c.robot), c.tick);
+        if (!barrier.complete() && count_timeout) {
+          ++lockstep_timeouts;
+          if (lockstep_timeouts == 1 || lockstep_timeouts % 100 == 0)
+            log::warn("sim") << "lockstep tick " << k << " started without " << barrier.missing()
+                             << " robot(s)' commands (" << lockstep_timeouts << " timeouts so far)";
+        }
+        return barrier.complete();
+      }
+    }
+    return false;
+  }
+
+  // Lockstep start: republish tick 0 until every controller has answered it,
+  // so the run does not begin with a string of timeouts while processes start.
+  void wait_for_controllers() {
+    const auto start = Clock::now();
+    const double startup_s = std::max(20.0, 10 * profile.sim.clock.lockstep_timeout_s);
+    log::info("sim") << "lockstep: waiting for " << sim.robot_count() << " controller(s) to answer tick 0";
+    while (!stopping.load() && !node::shutdown_requested()) {
+      publish_tick(0.0);
+      if (wait_lockstep(sim.tick(), 0.5, false)) {
+        log::info("sim") << "lockstep: every controller answered; running";
+        return;
+      }
+      if (std::chrono::duration<double>(Clock::now() - start).count() > startup_s) {
+        log::warn("sim") << "lockstep: " << barrier.missing() << " controller(s) silent after "
+                         << format_number(startup_s) << " s; starting anyway (their ticks will time out)";
+        return;
+      }
+    }
+  }
+
+  void run(double max_wall_s) {
+    const bool lockstep = profile.sim.clock.mode == ClockMode::kLockstep;
+    log::info("sim") << "world '" << sim.world().name << "': " << sim.world().obstacles.size() << " obstacles, "
+                     << sim.world().victims.size() << " victims, " << sim.robot_count() << " robots; clock "
+                     << (lockstep ? "lockstep" : "real time x" + format_number(profile.sim.clock.speed));
+    publish_world();
+    if (lockstep) wait_for_controllers();
+    const auto start = Clock::now();
+    const double period = profile.sim.clock.tick_s / profile.sim.clock.speed;
+    auto next = start;
+    double rate = 0.0;
+    const SimTime max_sim = SimTime::from_seconds(profile.sim.clock.max_duration_s);
+    while (node::keep_running(stopping, start, max_wall_s)) {
+      const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+      if (profile.sim.clock.max_duration_s > 0 && sim.now() >= max_sim) break;
+      if (wall > 0) rate = sim.now().seconds() / wall;
+      if (!(lockstep && sim.tick() == 0)) publish_tick(rate);  // tick 0 went out while waiting
+      if (lockstep) {
+        if (sim.tick() != 0 || !barrier.complete()) wait_lockstep(sim.tick(), profile.sim.clock.lockstep_timeout_s, true);
+      } else {
+        next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
+        std::unique_lock<std::mutex> lock(inbox_mutex);
+        while (!stopping.load() && !node::shutdown_requested() && Clock::now() < next)
+          inbox_cv.wait_until(lock, std::min(next, Clock::now() + std::chrono::milliseconds(50)));
+        if (Clock::now() > next + std::chrono::seconds(1)) next = Clock::now();  // do not sprint to catch up
+      }
+      drain_commands();
+      sim.step();
+    }
+    log::info("sim") << "stopped at tick " << sim.tick() << " (" << format_number(sim.now().seconds())
+                     << " s sim time, " << lockstep_timeouts << " lockstep timeouts)";
+  }
+};
+
+SimNode::SimNode(const Profile& profile) : impl_(std::make_unique<Impl>(profile)) {}
+SimNode::~SimNode() = default;
+void SimNode::run(double max_wall_s) { impl_->run(max_wall_s); }
+void SimNode::stop() {
+  impl_->stopping.store(true);
+  impl_->inbox_cv.notify_all();
+}
+
+}  // namespace usar::sim
