@@ -32,3 +32,7 @@ add_executable(usar_config tools/usar_config.cpp)
 target_link_libraries(usar_config PRIVATE usar_profile)
 usar_warnings(usar_config)
 
+
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

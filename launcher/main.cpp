@@ -74,6 +74,10 @@ int main(int argc, char** argv) {
     std::atomic<bool> never{false};
     while (node::keep_running(never, start, args.duration_s)) {
       auto exits = sup.poll(std::chrono::milliseconds(100));
+      if (exits.size() == 1 && exits[0].name == "sim" && exits[0].clean) {
+        std::printf("[launch] the simulation finished its run (sim.clock.max_duration_s)\n");
+        break;
+      }
       if (!exits.empty()) {
         for (const auto& e : exits) std::fprintf(stderr, "[launch] %s %s unexpectedly\n", e.name.c_str(), e.how.c_str());
         std::fprintf(stderr, "[launch] stopping the other services because %s died\n", exits.front().name.c_str());

@@ -13,6 +13,8 @@ const char* role_name(Role r) {
     case Role::kAlert: return "alert";
     case Role::kConfig: return "config";
     case Role::kClock: return "clock";
+    case Role::kRosOut: return "ros_out";
+    case Role::kRosIn: return "ros_in";
   }
   return "?";
 }
@@ -30,6 +32,8 @@ QosRole& QosRoles::get(Role r) {
     case Role::kAlert: return alert;
     case Role::kConfig: return config;
     case Role::kClock: return clock;
+    case Role::kRosOut: return ros_out;
+    case Role::kRosIn: return ros_in;
   }
   return state;
 }

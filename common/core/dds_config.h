@@ -49,7 +49,7 @@ struct QosRole {
   double lease_s = 0.0;       ///< liveliness lease in wall seconds; 0 = infinite
 };
 
-enum class Role { kSensor, kCommand, kOperator, kReply, kState, kMap, kAlert, kConfig, kClock };
+enum class Role { kSensor, kCommand, kOperator, kReply, kState, kMap, kAlert, kConfig, kClock, kRosOut, kRosIn };
 
 /// Role name as written in profiles ("sensor", ...).
 const char* role_name(Role r);
@@ -64,6 +64,11 @@ struct QosRoles {
   QosRole alert{Reliability::kReliable, Durability::kTransientLocal, 1, 0.0, Liveliness::kAutomatic, 0.0};
   QosRole config{Reliability::kReliable, Durability::kTransientLocal, 1, 0.0, Liveliness::kAutomatic, 0.0};
   QosRole clock{Reliability::kBestEffort, Durability::kVolatile, 1, 0.0, Liveliness::kAutomatic, 0.0};
+  /// ROS 2 standard streams we publish: a reliable writer matches both reliable
+  /// and best-effort readers (RViz2, nav2, rclcpp's clock subscription).
+  QosRole ros_out{Reliability::kReliable, Durability::kVolatile, 5, 0.0, Liveliness::kAutomatic, 0.0};
+  /// ROS 2 streams we read (teleop, goal pose): a best-effort reader matches any writer.
+  QosRole ros_in{Reliability::kBestEffort, Durability::kVolatile, 10, 0.0, Liveliness::kAutomatic, 0.0};
 
   const QosRole& get(Role r) const;
   QosRole& get(Role r);

@@ -144,13 +144,13 @@ inline constexpr TopicInfo kTopics[] = {
     {topic::kRobotEstop, type::kEmergencyStop, Role::kOperator},
     {topic::kRobotReplies, type::kCommandReply, Role::kReply},
     {topic::kTrialMetrics, type::kTrialMetrics, Role::kState},
-    {topic::kRosClock, type::kRosClock, Role::kClock},
-    {topic::kRosTf, type::kRosTf, Role::kSensor},
+    {topic::kRosClock, type::kRosClock, Role::kRosOut},
+    {topic::kRosTf, type::kRosTf, Role::kRosOut},
     {topic::kRosMap, type::kRosOccupancyGrid, Role::kConfig},
-    {topic::kRosGoalPose, type::kRosPoseStamped, Role::kOperator},
-    {topic::kRosScan, type::kRosLaserScan, Role::kSensor},
-    {topic::kRosOdom, type::kRosOdometry, Role::kSensor},
-    {topic::kRosCmdVel, type::kRosTwist, Role::kOperator},
+    {topic::kRosGoalPose, type::kRosPoseStamped, Role::kRosIn},
+    {topic::kRosScan, type::kRosLaserScan, Role::kRosOut},
+    {topic::kRosOdom, type::kRosOdometry, Role::kRosOut},
+    {topic::kRosCmdVel, type::kRosTwist, Role::kRosIn},
 };
 
 /// The table entry whose name matches `name` ("{robot}" matches one path

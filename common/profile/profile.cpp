@@ -63,7 +63,7 @@ void read_qos_role(MapReader& m, QosRole& r) {
 
 void read_qos(MapReader& m, QosRoles& q) {
   for (Role r : {Role::kSensor, Role::kCommand, Role::kOperator, Role::kReply, Role::kState, Role::kMap, Role::kAlert,
-                 Role::kConfig, Role::kClock}) {
+                 Role::kConfig, Role::kClock, Role::kRosOut, Role::kRosIn}) {
     if (auto sub = m.map(role_name(r))) read_qos_role(*sub, q.get(r));
   }
 }

@@ -1,0 +1,145 @@
+// The DDS layer against real Fast DDS on this test's isolated domain.
+#include <gtest/gtest.h>
+#include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/sensorsPubSubTypes.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "common/dds/endpoint.h"
+#include "common/dds/qos.h"
+#include "common/dds/topics.h"
+
+namespace usar::dds {
+namespace {
+
+namespace msg = usar_msgs::msg::dds_;
+
+DdsConfig test_dds() {
+  DdsConfig d;
+  const char* env = std::getenv("USAR_DOMAIN");
+  d.domain = env ? std::atoi(env) : 151;
+  return d;
+}
+
+bool eventually(const std::function<bool()>& f, int ms = 5000) {
+  for (int i = 0; i < ms / 10; ++i) {
+    if (f()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return f();
+}
+
+TEST(Topics, NamesAreUniqueAndFollowRos2Conventions) {
+  std::set<std::string_view> names;
+  for (const auto& t : kTopics) {
+    EXPECT_TRUE(names.insert(t.name).second) << t.name;
+    EXPECT_EQ(t.name.substr(0, 3), "rt/") << t.name;
+    EXPECT_NE(t.type.find("::msg::dds_::"), std::string_view::npos) << t.type;
+    EXPECT_EQ(t.type.back(), '_') << t.type;
+  }
+}
+
+TEST(Topics, PerRobotPatternsExpandAndMatch) {
+  EXPECT_EQ(per_robot(topic::kRosScan, "robot_1"), "rt/robot_1/scan");
+  ASSERT_NE(find_topic("rt/robot_12/cmd_vel"), nullptr);
+  EXPECT_EQ(find_topic("rt/robot_12/cmd_vel")->type, type::kRosTwist);
+  EXPECT_EQ(find_topic("rt/robot 1/scan"), nullptr);
+  EXPECT_EQ(find_topic("rt/usar/nonexistent"), nullptr);
+}
+
+TEST(Topics, TableTypesMatchTheGeneratedTypeNames) {
+  EXPECT_EQ(msg::RobotStatus_PubSubType().getName(), std::string(type::kRobotStatus));
+  EXPECT_EQ(msg::SensorFrame_PubSubType().getName(), std::string(type::kSensorFrame));
+  EXPECT_EQ(msg::VelocityCommand_PubSubType().getName(), std::string(type::kVelocityCommand));
+}
+
+TEST(Qos, RolesMapToExplicitFastDdsSettings) {
+  QosRoles roles;
+  const TimeScale rt{false, 2.0};
+  const auto sensor_w = writer_qos(roles.sensor, rt);
+  const auto sensor_r = reader_qos(roles.sensor, rt);
+  EXPECT_EQ(sensor_w.reliability().kind, eprosima::fastdds::dds::BEST_EFFORT_RELIABILITY_QOS);
+  EXPECT_EQ(sensor_r.reliability().kind, eprosima::fastdds::dds::BEST_EFFORT_RELIABILITY_QOS);
+  EXPECT_EQ(sensor_w.durability().kind, eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS);
+  EXPECT_EQ(sensor_r.history().kind, eprosima::fastdds::dds::KEEP_LAST_HISTORY_QOS);
+  EXPECT_NEAR(sensor_r.deadline().period.to_ns() * 1e-9, 0.15, 1e-9) << "0.3 s of sim time at 2x speed";
+  const auto alert = writer_qos(roles.alert, rt);
+  EXPECT_EQ(alert.reliability().kind, eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(alert.durability().kind, eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS);
+  const auto state = writer_qos(roles.state, rt);
+  EXPECT_EQ(state.liveliness().kind, eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS);
+  EXPECT_NEAR(state.liveliness().lease_duration.to_ns() * 1e-9, 1.0, 1e-9);
+  EXPECT_EQ(wall_deadline(0.3, TimeScale{true, 1.0}), 0.0) << "no wall-clock deadlines in lockstep";
+}
+
+TEST(Participant, RefusesTopicsOutsideTheTableOrWithTheWrongType) {
+  Participant p(test_dds(), QosRoles{}, TimeScale{}, "dds_test_refuse");
+  EXPECT_THROW(p.topic<msg::RobotStatus_PubSubType>("rt/usar/undocumented"), std::runtime_error);
+  EXPECT_THROW(p.topic<msg::RobotStatus_PubSubType>(topic::kCmdVel), std::runtime_error);
+  EXPECT_NE(p.topic<msg::RobotStatus_PubSubType>(topic::kStatus), nullptr);
+}
+
+TEST(Endpoints, KeyedSamplesRoundTripAndTheKeyFilterSelectsRobots) {
+  Participant pub(test_dds(), QosRoles{}, TimeScale{}, "dds_test_pub");
+  Participant sub(test_dds(), QosRoles{}, TimeScale{}, "dds_test_sub");
+  std::mutex m;
+  std::multiset<std::string> all, only_two;
+  Reader<msg::VelocityCommand_PubSubType>::Options all_opts;
+  all_opts.on_sample = [&](const msg::VelocityCommand_& c, const auto& info) {
+    EXPECT_TRUE(info.valid_data);
+    std::lock_guard<std::mutex> l(m);
+    all.insert(c.robot_id());
+  };
+  Reader<msg::VelocityCommand_PubSubType> reader_all(sub, topic::kCmdVel, all_opts);
+  Reader<msg::VelocityCommand_PubSubType>::Options filtered;
+  filtered.keys = {"robot_2"};
+  filtered.on_sample = [&](const msg::VelocityCommand_& c, const auto&) {
+    std::lock_guard<std::mutex> l(m);
+    only_two.insert(c.robot_id());
+  };
+  Reader<msg::VelocityCommand_PubSubType> reader_two(sub, topic::kCmdVel, filtered);
+  Writer<msg::VelocityCommand_PubSubType> writer(pub, topic::kCmdVel);
+  ASSERT_TRUE(eventually([&] { return writer.matched() == 2; })) << "writer matched " << writer.matched();
+  for (const char* id : {"robot_1", "robot_2", "robot_3"}) {
+    msg::VelocityCommand_ c;
+    c.robot_id(id);
+    c.linear(0.1);
+    ASSERT_TRUE(writer.write(c));
+  }
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard<std::mutex> l(m);
+    return all.size() == 3 && only_two.size() == 1;
+  }));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  std::lock_guard<std::mutex> l(m);
+  EXPECT_EQ(all.size(), 3u);
+  EXPECT_EQ(only_two, (std::multiset<std::string>{"robot_2"}));
+}
+
+TEST(Endpoints, PollingReaderTakesWhatWasWritten) {
+  Participant p(test_dds(), QosRoles{}, TimeScale{}, "dds_test_poll");
+  std::atomic<int> wakeups{0};
+  Reader<msg::RobotStatus_PubSubType>::Options o;
+  o.on_data_ready = [&] { ++wakeups; };
+  Reader<msg::RobotStatus_PubSubType> reader(p, topic::kStatus, o);
+  Writer<msg::RobotStatus_PubSubType> writer(p, topic::kStatus);
+  ASSERT_TRUE(eventually([&] { return writer.matched() == 1; }));
+  msg::RobotStatus_ s;
+  s.robot_id("robot_9");
+  s.tick(42);
+  ASSERT_TRUE(writer.write(s));
+  ASSERT_TRUE(eventually([&] { return wakeups.load() > 0; }));
+  msg::RobotStatus_ got;
+  Reader<msg::RobotStatus_PubSubType>::Info info;
+  ASSERT_TRUE(reader.take_next(got, info));
+  EXPECT_EQ(got.robot_id(), "robot_9");
+  EXPECT_EQ(got.tick(), 42u);
+  EXPECT_FALSE(reader.take_next(got, info));
+}
+
+}  // namespace
+}  // namespace usar::dds

@@ -1,0 +1,217 @@
+#include "common/profile/profile.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "common/config/yaml_reader.h"
+
+namespace usar {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A temporary folder with profiles written by each test, extending the real base.
+class ProfileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("usar_profile_test_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+    fs::copy_file(fs::path(config_dir()) / "base.yaml", dir_ / "base.yaml", fs::copy_options::overwrite_existing);
+    unsetenv("USAR_DOMAIN");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write(const std::string& name, const std::string& text) {
+    const auto p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+
+  // Loads and expects a ConfigError; returns its message.
+  std::string refused(const std::string& path, const std::vector<std::string>& overrides = {}) {
+    try {
+      load_profile(path, overrides);
+    } catch (const config::ConfigError& e) {
+      return e.what();
+    }
+    ADD_FAILURE() << "profile " << path << " was accepted";
+    return {};
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(ProfileTest, EveryShippedProfileIsValid) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(config_dir())) {
+    if (e.path().extension() != ".yaml") continue;
+    EXPECT_NO_THROW(load_profile(e.path().string())) << e.path();
+    ++n;
+  }
+  EXPECT_GE(n, 3);
+}
+
+TEST_F(ProfileTest, DefaultProfileRunsThreeRobotsOnATenPercentWorldInRealTime) {
+  const Profile p = load_profile("default");
+  EXPECT_EQ(p.robot_ids(), (std::vector<std::string>{"robot_1", "robot_2", "robot_3"}));
+  EXPECT_DOUBLE_EQ(p.world.generator.obstacle_coverage, 0.10);
+  EXPECT_EQ(p.sim.clock.mode, sim::ClockMode::kRealTime);
+  EXPECT_DOUBLE_EQ(p.sim.clock.speed, 1.0);
+  ASSERT_EQ(p.files.size(), 2u);
+  EXPECT_EQ(fs::path(p.files[0]).filename(), "base.yaml");
+}
+
+TEST_F(ProfileTest, TypoInAKeyIsRefusedNamingFileKeyAndAllowedKeys) {
+  const auto path = write("typo.yaml", "extends: base\nworld:\n  robts: 3\n");
+  const std::string e = refused(path);
+  EXPECT_NE(e.find(path + ":3:3"), std::string::npos) << e;
+  EXPECT_NE(e.find("world: unknown key 'robts' (did you mean 'robots'?)"), std::string::npos) << e;
+  EXPECT_NE(e.find("allowed here:"), std::string::npos) << e;
+  EXPECT_NE(e.find("generator"), std::string::npos) << e;
+}
+
+TEST_F(ProfileTest, NegativeGainIsRefusedWithTheAllowedRange) {
+  const auto path = write("gain.yaml",
+                          "extends: base\n"
+                          "controller:\n"
+                          "  behaviours:\n"
+                          "    explore:\n"
+                          "      schemas:\n"
+                          "        avoid: {type: avoid_static_obstacles, gain: -5}\n");
+  const std::string e = refused(path);
+  EXPECT_NE(e.find(path + ":6:"), std::string::npos) << e;
+  EXPECT_NE(e.find("controller.behaviours.explore.schemas.avoid.gain: -5 is out of range (allowed: 0 .. 1000)"),
+            std::string::npos)
+      << e;
+}
+
+TEST_F(ProfileTest, ZeroRobotsIsRefused) {
+  const auto path = write("zero.yaml", "extends: base\nworld:\n  robots: 0\n");
+  const std::string e = refused(path);
+  EXPECT_NE(e.find(path + ":3:3: world.robots: 0 is out of range (allowed: 1 .. 10000)"), std::string::npos) << e;
+}
+
+TEST_F(ProfileTest, AllProblemsAreReportedAtOnce) {
+  const auto path = write("many.yaml",
+                          "extends: base\nsim:\n  clock: {mode: turbo, speed: fast}\ndds: {domain: 500}\n");
+  const std::string e = refused(path);
+  EXPECT_NE(e.find("sim.clock.mode: 'turbo' is not allowed (allowed: real_time, lockstep)"), std::string::npos) << e;
+  EXPECT_NE(e.find("sim.clock.speed: expected a number, got 'fast'"), std::string::npos) << e;
+  EXPECT_NE(e.find("dds.domain: 500 is out of range (allowed: 0 .. 232)"), std::string::npos) << e;
+}
+
+TEST_F(ProfileTest, ErrorsNameTheFileThatSetTheValue) {
+  write("middle.yaml", "extends: base\nsim:\n  clock: {speed: 2.0}\n");
+  const auto path = write("leaf.yaml", "extends: middle\nsim:\n  laser: {beams: -1}\n");
+  const std::string e = refused(path);
+  EXPECT_NE(e.find(path + ":3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("sim.laser.beams: -1 is out of range"), std::string::npos) << e;
+}
+
+TEST_F(ProfileTest, ExtendsAppliesBaseFirstThenChild) {
+  write("middle.yaml", "extends: base\nsim:\n  clock: {speed: 2.0, tick_s: 0.05}\n");
+  const auto path = write("leaf.yaml", "extends: middle\nsim:\n  clock: {speed: 4.0}\n");
+  const Profile p = load_profile(path);
+  EXPECT_DOUBLE_EQ(p.sim.clock.speed, 4.0);
+  EXPECT_DOUBLE_EQ(p.sim.clock.tick_s, 0.05);
+  ASSERT_EQ(p.files.size(), 3u);
+}
+
+TEST_F(ProfileTest, ExtendsCycleAndMissingBaseAreRefused) {
+  write("a.yaml", "extends: b\n");
+  const auto b = write("b.yaml", "extends: a\n");
+  EXPECT_NE(refused(b).find("forms a cycle"), std::string::npos);
+  const auto c = write("c.yaml", "extends: nowhere\n");
+  EXPECT_NE(refused(c).find("base profile 'nowhere' not found"), std::string::npos);
+}
+
+TEST_F(ProfileTest, UnknownProfileNameListsTheKnownOnes) {
+  try {
+    load_profile("no_such_profile");
+    FAIL();
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("default"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(ProfileTest, OverridesApplyLastAndAreValidatedToo) {
+  const auto path = write("o.yaml", "extends: base\n");
+  const Profile p = load_profile(path, {"sim.clock.mode=lockstep", "world.robots=5"});
+  EXPECT_EQ(p.sim.clock.mode, sim::ClockMode::kLockstep);
+  EXPECT_EQ(p.robot_ids().size(), 5u);
+  const std::string e = refused(path, {"world.robots=0"});
+  EXPECT_NE(e.find("override 'world.robots=0': world.robots: 0 is out of range"), std::string::npos) << e;
+}
+
+TEST_F(ProfileTest, DomainEnvironmentOverridesTheProfile) {
+  const auto path = write("d.yaml", "extends: base\n");
+  setenv("USAR_DOMAIN", "42", 1);
+  EXPECT_EQ(load_profile(path).dds.domain, 42);
+  setenv("USAR_DOMAIN", "999", 1);
+  EXPECT_NE(refused(path).find("USAR_DOMAIN"), std::string::npos);
+  unsetenv("USAR_DOMAIN");
+}
+
+TEST_F(ProfileTest, RecognisersCanBeAddedUnderANewNameOrDisabled) {
+  const auto path = write("r.yaml",
+                          "extends: base\n"
+                          "intervention:\n"
+                          "  recognisers:\n"
+                          "    stuck_strict: {type: stuck, params: {tolerance_m: 0.005, lookback_cycles: 8}}\n"
+                          "    confused: {enabled: false}\n");
+  const Profile p = load_profile(path);
+  int stuck = 0;
+  for (const auto& r : p.intervention.recognisers) {
+    if (r.type == "stuck") ++stuck;
+    if (r.name == "stuck_strict") {
+      EXPECT_DOUBLE_EQ(r.params.get_or("tolerance_m", 0), 0.005);
+      EXPECT_DOUBLE_EQ(r.params.get_or("lookback_cycles", 0), 8);
+      EXPECT_DOUBLE_EQ(r.params.get_or("min_speed", -1), 0.02) << "unnamed parameters keep their defaults";
+    }
+    if (r.name == "confused") {
+      EXPECT_FALSE(r.enabled);
+    }
+  }
+  EXPECT_EQ(stuck, 2);
+}
+
+TEST_F(ProfileTest, RecogniserParametersAreCheckedAgainstTheirSpecs) {
+  const auto path = write("rp.yaml",
+                          "extends: base\n"
+                          "intervention:\n"
+                          "  recognisers:\n"
+                          "    stuck: {params: {tolerance_m: -1, lookbak_cycles: 3}}\n"
+                          "    mystery: {type: clairvoyance}\n");
+  const std::string e = refused(path);
+  EXPECT_NE(e.find("intervention.recognisers.stuck.params.tolerance_m: -1 is out of range"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key 'lookbak_cycles' (did you mean 'lookback_cycles'?)"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown recogniser type 'clairvoyance'"), std::string::npos) << e;
+}
+
+TEST_F(ProfileTest, BehavioursAreCheckedAgainstSchemaTypes) {
+  const auto path = write("b.yaml",
+                          "extends: base\n"
+                          "controller:\n"
+                          "  active_behaviour: wander\n"
+                          "  behaviours:\n"
+                          "    explore:\n"
+                          "      schemas:\n"
+                          "        jump: {type: teleport}\n");
+  const std::string e = refused(path);
+  EXPECT_NE(e.find("unknown schema type 'teleport'"), std::string::npos) << e;
+  EXPECT_NE(e.find("behaviour 'wander' is not defined (defined: explore)"), std::string::npos) << e;
+}
+
+TEST_F(ProfileTest, WorldFileMustExist) {
+  const auto path = write("w.yaml", "extends: base\nworld: {source: file, file: worlds/none.yaml}\n");
+  const std::string e = refused(path);
+  EXPECT_NE(e.find("world.file: world file '"), std::string::npos) << e;
+  EXPECT_NE(e.find("does not exist"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace usar

@@ -1,0 +1,41 @@
+# Cross-service tests: real processes over DDS on an isolated domain per test,
+# interoperability with a second DDS vendor, architecture and documentation checks.
+add_library(usar_test_support STATIC support/process.cpp)
+target_include_directories(usar_test_support PUBLIC ${CMAKE_SOURCE_DIR})
+usar_warnings(usar_test_support)
+
+# Every test that spawns services needs them built first.
+set(USAR_SERVICE_TARGETS usar_sim usar_controller usar_intervention usar_bridge usar_launch usar_config)
+
+usar_gtest(integration_walking_skeleton_test
+  SOURCES integration/walking_skeleton_test.cpp
+  LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 120)
+add_dependencies(integration_walking_skeleton_test ${USAR_SERVICE_TARGETS})
+
+usar_gtest(integration_launcher_test
+  SOURCES integration/launcher_test.cpp
+  LINK usar_test_support DDS TIMEOUT 180)
+add_dependencies(integration_launcher_test ${USAR_SERVICE_TARGETS})
+
+usar_gtest(docs_topics_test SOURCES docs/topics_doc_test.cpp LINK usar_dds usar_test_support)
+usar_gtest(architecture_test SOURCES architecture/architecture_test.cpp LINK usar_test_support)
+
+# Cyclone DDS interoperability: a C program whose types come from the same idl/ via idlc.
+find_package(CycloneDDS QUIET)
+if(CycloneDDS_FOUND)
+  idlc_generate(TARGET usar_cyclone_types
+    FILES ${CMAKE_SOURCE_DIR}/idl/ros2/builtin_interfaces.idl
+          ${CMAKE_SOURCE_DIR}/idl/usar_msgs/common.idl
+          ${CMAKE_SOURCE_DIR}/idl/usar_msgs/control.idl
+    INCLUDES ${CMAKE_SOURCE_DIR}/idl/ros2 ${CMAKE_SOURCE_DIR}/idl/usar_msgs
+    FEATURES case-sensitive)
+  add_executable(cyclone_peer interop/cyclone_peer.c)
+  target_link_libraries(cyclone_peer PRIVATE usar_cyclone_types CycloneDDS::ddsc)
+  set_target_properties(cyclone_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  usar_gtest(interop_cyclone_test SOURCES interop/cyclone_interop_test.cpp
+    LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 120)
+  add_dependencies(interop_cyclone_test cyclone_peer ${USAR_SERVICE_TARGETS})
+else()
+  message(WARNING "Cyclone DDS not found (apt-get install cyclonedds-dev cyclonedds-tools): interop tests are not built")
+  usar_test(NAME interop_cyclone_test COMMAND ${CMAKE_COMMAND} -E false)
+endif()

@@ -1,0 +1,63 @@
+// Architecture rules that keep the system honest and testable:
+// - core libraries (*/core/) include neither Fast DDS, generated IDL types nor yaml-cpp;
+// - ground truth (rt/usar/truth/*) is read only by metrics and tests: no code of
+//   the controllers, the intervention service or the operator's side touches it.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "tests/support/process.h"
+
+namespace usar {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+std::vector<fs::path> sources_under(const fs::path& dir) {
+  std::vector<fs::path> out;
+  if (!fs::exists(dir)) return out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    const auto ext = e.path().extension();
+    if (ext == ".h" || ext == ".cpp" || ext == ".hpp" || ext == ".cc") out.push_back(e.path());
+  }
+  return out;
+}
+
+TEST(Architecture, CoreLibrariesIncludeNoMiddlewareAndNoYaml) {
+  const fs::path root = testing::source_dir();
+  const std::regex forbidden(R"re(#\s*include\s*[<"](fastdds/|fastrtps/|fastcdr/|yaml-cpp/|usar_idl/))re");
+  int files = 0;
+  for (const char* svc : {"common", "sim_service", "robot_controller", "intervention", "hmi_bridge"}) {
+    for (const auto& p : sources_under(root / svc / "core")) {
+      ++files;
+      EXPECT_FALSE(std::regex_search(read(p), forbidden)) << p << " is in a core library but includes middleware or YAML";
+    }
+  }
+  EXPECT_GT(files, 20);
+}
+
+TEST(Architecture, OnlyMetricsAndTestsReadGroundTruth) {
+  const fs::path root = testing::source_dir();
+  const std::regex truth(R"(kTruthWorld|kTruthRobots|rt/usar/truth|GroundTruthRobot_|WorldDescription_)");
+  // The simulation publishes ground truth; nothing on the robots' or the operator's side may use it.
+  for (const char* dir : {"robot_controller", "intervention", "hmi_bridge", "launcher"}) {
+    for (const auto& p : sources_under(root / dir))
+      EXPECT_FALSE(std::regex_search(read(p), truth)) << p << " refers to ground truth";
+  }
+  for (const char* svc : {"common", "sim_service"})
+    for (const auto& p : sources_under(root / svc / "core"))
+      EXPECT_FALSE(std::regex_search(read(p), truth)) << p << " refers to the ground-truth topics";
+}
+
+}  // namespace
+}  // namespace usar

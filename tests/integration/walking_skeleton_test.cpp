@@ -1,0 +1,60 @@
+// The walking skeleton end to end over DDS: a robot moves in the simulation
+// because its controller commanded it, and only then.
+#include <gtest/gtest.h>
+#include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/simPubSubTypes.h>
+
+#include <cmath>
+#include <thread>
+
+#include "common/profile/profile.h"
+#include "tests/support/observer.h"
+#include "tests/support/process.h"
+
+namespace usar {
+namespace {
+
+namespace msg = usar_msgs::msg::dds_;
+using testing::Latest;
+using testing::Process;
+using testing::wait_until;
+using namespace std::chrono_literals;
+
+double moved(const msg::Pose2D_& a, const msg::Pose2D_& b) { return std::hypot(a.x() - b.x(), a.y() - b.y()); }
+
+TEST(WalkingSkeleton, RobotMovesBecauseItsControllerCommandsIt) {
+  const Profile profile = load_profile("default");  // USAR_DOMAIN isolates this test
+  const std::vector<std::string> common{"--profile", "default", "--set", "sim.clock.speed=3"};
+  dds::Participant observer(profile.dds, profile.qos, profile.time_scale(), "skeleton_test_observer");
+  Latest<msg::GroundTruthRobot_PubSubType> truth(observer, dds::topic::kTruthRobots,
+                                                  [](const msg::GroundTruthRobot_& t) { return t.robot_id(); });
+  Latest<msg::RobotStatus_PubSubType> status(observer, dds::topic::kStatus,
+                                              [](const msg::RobotStatus_& s) { return s.robot_id(); });
+
+  Process sim("skeleton_sim", "usar_sim", common);
+  ASSERT_TRUE(wait_until([&] { return truth.has("robot_1") && truth.has("robot_2"); }, 20s)) << sim.output();
+  const auto start1 = truth.get("robot_1").pose();
+  const auto start2 = truth.get("robot_2").pose();
+
+  // Without a controller nothing moves.
+  std::this_thread::sleep_for(1500ms);
+  EXPECT_LT(moved(truth.get("robot_1").pose(), start1), 0.005);
+  EXPECT_LT(moved(truth.get("robot_2").pose(), start2), 0.005);
+
+  // With robot_1's controller, robot_1 drives away; robot_2 (no controller) stays put.
+  auto args = common;
+  args.insert(args.end(), {"--robots", "robot_1"});
+  Process controller("skeleton_controller", "usar_controller", args);
+  ASSERT_TRUE(wait_until([&] { return moved(truth.get("robot_1").pose(), start1) > 0.3; }, 20s))
+      << "robot_1 did not move\n--- sim ---\n" << sim.output() << "\n--- controller ---\n" << controller.output();
+  EXPECT_LT(moved(truth.get("robot_2").pose(), start2), 0.005);
+  ASSERT_TRUE(status.has("robot_1"));
+  EXPECT_FALSE(status.has("robot_2"));
+  EXPECT_EQ(status.get("robot_1").behaviour(), "explore");
+
+  EXPECT_EQ(controller.stop(), 0) << controller.output();
+  EXPECT_EQ(sim.stop(), 0) << sim.output();
+}
+
+}  // namespace
+}  // namespace usar

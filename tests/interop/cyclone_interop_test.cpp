@@ -1,0 +1,55 @@
+// Interoperability with a second DDS vendor: a Cyclone DDS program whose types
+// come from the same idl/ (via idlc) reads a robot's status published by the
+// Fast DDS services, and drives a robot with velocity commands the Fast DDS
+// simulation accepts.
+#include <gtest/gtest.h>
+#include <usar_idl/simPubSubTypes.h>
+
+#include <cmath>
+
+#include "common/profile/profile.h"
+#include "tests/support/observer.h"
+#include "tests/support/process.h"
+
+namespace usar {
+namespace {
+
+namespace msg = usar_msgs::msg::dds_;
+using testing::Latest;
+using testing::Process;
+using testing::wait_until;
+using namespace std::chrono_literals;
+
+TEST(CycloneInterop, CycloneReadsARobotStatusPublishedByFastDds) {
+  const std::vector<std::string> common{"--profile", "default"};
+  Process sim("cyc_sim", "usar_sim", common);
+  auto args = common;
+  args.insert(args.end(), {"--robots", "robot_1"});
+  Process controller("cyc_controller", "usar_controller", args);
+  Process cyclone("cyc_reader", "cyclone_peer", {"read-status", "30"});
+  const int rc = cyclone.wait(40s);
+  EXPECT_EQ(rc, 0) << cyclone.output() << "\n--- controller ---\n" << controller.output();
+  EXPECT_NE(cyclone.output().find("cyclone read status: robot_id=robot_1"), std::string::npos) << cyclone.output();
+  EXPECT_NE(cyclone.output().find("behaviour=explore"), std::string::npos) << cyclone.output();
+}
+
+TEST(CycloneInterop, FastDdsSimulationObeysACycloneVelocityCommand) {
+  const Profile profile = load_profile("default");
+  dds::Participant observer(profile.dds, profile.qos, profile.time_scale(), "cyc_test_observer");
+  Latest<msg::GroundTruthRobot_PubSubType> truth(observer, dds::topic::kTruthRobots,
+                                                  [](const msg::GroundTruthRobot_& t) { return t.robot_id(); });
+  Process sim("cyc_sim2", "usar_sim", {"--profile", "default"});
+  ASSERT_TRUE(wait_until([&] { return truth.has("robot_2"); }, 20s)) << sim.output();
+  const auto start = truth.get("robot_2").pose();
+  Process cyclone("cyc_writer", "cyclone_peer", {"write-cmd", "robot_2", "20", "0.3"});
+  const bool moved = wait_until(
+      [&] {
+        const auto p = truth.get("robot_2").pose();
+        return std::hypot(p.x() - start.x(), p.y() - start.y()) > 0.2;
+      },
+      25s);
+  EXPECT_TRUE(moved) << "robot_2 did not move\n" << cyclone.output() << "\n--- sim ---\n" << sim.output();
+}
+
+}  // namespace
+}  // namespace usar

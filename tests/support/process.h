@@ -1,0 +1,56 @@
+#pragma once
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace usar::testing {
+
+/// A child process for multi-process tests (RAII: killed when destroyed).
+/// Its stdout and stderr go to <build>/tests/logs/<name>.log, which failing
+/// tests print so the reason is visible in ctest's output.
+class Process {
+ public:
+  /// Starts `program` (a name in <build>/bin, or a path) with `args`.
+  Process(std::string name, const std::string& program, const std::vector<std::string>& args,
+          const std::vector<std::string>& extra_env = {});
+  ~Process();
+  Process(const Process&) = delete;
+  Process& operator=(const Process&) = delete;
+
+  pid_t pid() const { return pid_; }
+  bool alive();
+  /// Sends a signal (SIGTERM, SIGKILL, SIGSTOP, SIGCONT ...).
+  void signal(int sig);
+  /// Waits for exit up to `timeout`; returns the exit code, 128+signal, or -1 on timeout.
+  int wait(std::chrono::milliseconds timeout);
+  /// SIGTERM, wait up to `grace`, then SIGKILL. Returns the exit status as wait().
+  int stop(std::chrono::milliseconds grace = std::chrono::seconds(5));
+  const std::string& log_path() const { return log_; }
+  /// The log's contents so far.
+  std::string output() const;
+
+ private:
+  std::string name_;
+  std::string log_;
+  pid_t pid_ = -1;
+  int status_ = -1;
+  bool reaped_ = false;
+};
+
+/// <build>/bin/<name>.
+std::string bin(const std::string& name);
+/// The source tree root (USAR_SOURCE_DIR).
+std::string source_dir();
+/// The build tree root (USAR_BUILD_DIR).
+std::string build_dir();
+/// This test's DDS domain (USAR_DOMAIN, set per test by CMake).
+int test_domain();
+
+/// Polls `pred` every 20 ms until it is true or `timeout` passes.
+bool wait_until(const std::function<bool()>& pred, std::chrono::milliseconds timeout);
+
+}  // namespace usar::testing
