@@ -1,7 +1,7 @@
 # Simulation service: the thesis's USAR world in Bullet (sim_core), its YAML
 # world files and profile section (sim_config), and the DDS node (usar_sim).
 usar_core_library(sim_core
-  SOURCES core/world.cpp core/generator.cpp core/physics.cpp core/sensors.cpp core/simulation.cpp
+  SOURCES core/world.cpp core/generator.cpp core/physics.cpp core/sensors.cpp core/simulation.cpp core/coverage.cpp
   DEPENDS usar_common_core ${BULLET_LIBRARIES})
 target_include_directories(sim_core SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS})
 

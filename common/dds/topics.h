@@ -40,6 +40,8 @@ inline constexpr std::string_view kBehaviours = "rt/usar/behaviours";
 // Intervention
 inline constexpr std::string_view kAlerts = "rt/usar/alerts";
 inline constexpr std::string_view kAttention = "rt/usar/attention";
+inline constexpr std::string_view kInterventionCommands = "rt/usar/intervention/commands";
+inline constexpr std::string_view kInterventionReplies = "rt/usar/intervention/replies";
 // HMI bridge (aggregation)
 inline constexpr std::string_view kFleet = "rt/usar/fleet";
 inline constexpr std::string_view kMergedMap = "rt/usar/merged_map";
@@ -124,6 +126,8 @@ inline constexpr TopicInfo kTopics[] = {
     {topic::kBehaviours, type::kBehaviourSet, Role::kConfig},
     {topic::kAlerts, type::kAlert, Role::kAlert},
     {topic::kAttention, type::kAttentionState, Role::kConfig},
+    {topic::kInterventionCommands, type::kAlertCommand, Role::kOperator},
+    {topic::kInterventionReplies, type::kCommandReply, Role::kReply},
     {topic::kFleet, type::kFleetState, Role::kState},
     {topic::kMergedMap, type::kMapUpdate, Role::kMap},
     {topic::kVictimRegistry, type::kVictimRecord, Role::kConfig},
