@@ -1,14 +1,40 @@
-# HMI bridge: validation, aggregation and protocol cores (bridge_core, no
-# middleware), its profile section and the DDS node (usar_bridge).
-usar_core_library(bridge_core SOURCES core/fleet_view.cpp DEPENDS usar_common_core)
+# HMI bridge: validation, aggregation and protocol cores (bridge_core: no
+# middleware, no sockets), the network server (bridge_server: Boost.Beast),
+# its profile section and the DDS node (usar_bridge).
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+
+set(schema_json
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/foxglove/schemas/foxglove.FrameTransforms.json
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/foxglove/schemas/foxglove.Grid.json
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/foxglove/schemas/foxglove.LaserScan.json
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/foxglove/schemas/foxglove.SceneUpdate.json)
+set(schema_cpp ${CMAKE_BINARY_DIR}/generated/foxglove_schemas.cpp)
+add_custom_command(OUTPUT ${schema_cpp}
+  COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/core/foxglove/schemas -DOUT=${schema_cpp}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/core/foxglove/embed_schemas.cmake
+  DEPENDS ${schema_json} ${CMAKE_CURRENT_SOURCE_DIR}/core/foxglove/embed_schemas.cmake
+  COMMENT "Embedding Foxglove JSON schemas" VERBATIM)
+
+usar_core_library(bridge_core
+  SOURCES core/commands.cpp core/fleet_knowledge.cpp core/reply_tracker.cpp core/interaction_counter.cpp
+          core/victim_registry.cpp core/fleet_view.cpp core/outbound_queue.cpp core/json_commands.cpp
+          core/foxglove/protocol.cpp core/foxglove/viz.cpp ${schema_cpp}
+  DEPENDS usar_common_core controller_core nlohmann_json::nlohmann_json)
+
+add_library(bridge_server STATIC server/ws_server.cpp)
+target_include_directories(bridge_server PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(bridge_server PUBLIC bridge_core Boost::boost Threads::Threads)
+usar_warnings(bridge_server)
 
 add_library(bridge_config STATIC config/bridge_config_yaml.cpp)
 target_include_directories(bridge_config PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(bridge_config PUBLIC usar_yaml)
 usar_warnings(bridge_config)
 
-add_library(bridge_node STATIC node/bridge_node.cpp)
-target_link_libraries(bridge_node PUBLIC bridge_core usar_node)
+add_library(bridge_node STATIC node/bridge_node.cpp node/bridge_convert.cpp)
+target_link_libraries(bridge_node PUBLIC bridge_core bridge_server usar_node usar_idl_bundle)
+target_compile_definitions(bridge_node PRIVATE USAR_WEB_ROOT="${CMAKE_BINARY_DIR}/web")
 usar_warnings(bridge_node)
 
 add_executable(usar_bridge node/main.cpp)

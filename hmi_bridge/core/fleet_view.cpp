@@ -4,31 +4,61 @@
 
 namespace usar::bridge {
 
-void FleetView::update_status(const RobotSummary& s) {
-  RobotSummary& r = robots_[s.robot_id];
-  const int open = r.open_alerts;
-  const std::string last = r.last_alert;
-  r = s;
-  r.open_alerts = open;
-  r.last_alert = last;
+const char* attention_name(Attention a) {
+  switch (a) {
+    case Attention::kOk: return "ok";
+    case Attention::kNeedsAttention: return "needs attention";
+    case Attention::kOperatorInControl: return "operator in control";
+    case Attention::kOffline: return "offline";
+  }
+  return "?";
 }
 
-void FleetView::alert_changed(const std::string& robot_id, bool opened, const std::string& message) {
-  RobotSummary& r = robots_[robot_id];
-  r.robot_id = robot_id;
-  r.open_alerts += opened ? 1 : -1;
-  if (r.open_alerts < 0) r.open_alerts = 0;
-  if (opened) r.last_alert = message;
-  if (r.open_alerts == 0) r.last_alert.clear();
+void FleetView::update_status(const RobotSummary& s, std::chrono::steady_clock::time_point now) {
+  RobotSummary& r = robots_[s.robot_id];
+  const Attention a = r.attention;
+  const std::string msg = r.attention_message;
+  const int open = r.open_alerts;
+  r = s;
+  r.attention = a;
+  r.attention_message = msg;
+  r.open_alerts = open;
+  r.has_status = true;
+  r.last_status = now;
+  auto& p = paths_[s.robot_id];
+  if (p.empty() || (p.back() - s.pose.position()).norm() >= 0.1) {
+    p.push_back(s.pose.position());
+    if (p.size() > 20000) p.erase(p.begin(), p.begin() + 10000);  // keep memory bounded on long shifts
+  }
+}
+
+void FleetView::update_attention(const std::string& id, Attention a, const std::string& message, int open_alerts) {
+  RobotSummary& r = robots_[id];
+  r.robot_id = id;
+  r.attention = a;
+  r.attention_message = message;
+  r.open_alerts = open_alerts;
+}
+
+const std::vector<Vec2>& FleetView::path(const std::string& id) const {
+  static const std::vector<Vec2> kEmpty;
+  auto it = paths_.find(id);
+  return it == paths_.end() ? kEmpty : it->second;
+}
+
+bool FleetView::online(const std::string& id, std::chrono::steady_clock::time_point now,
+                       std::chrono::steady_clock::duration timeout) const {
+  auto it = robots_.find(id);
+  return it != robots_.end() && it->second.has_status && now - it->second.last_status < timeout;
 }
 
 std::vector<std::string> FleetView::status_lines() const {
   std::vector<std::string> lines;
   for (const auto& [id, r] : robots_) {
     char buf[512];
-    const std::string state = !r.stop_reason.empty() ? "STOPPED: " + r.stop_reason
-                              : r.open_alerts > 0    ? "NEEDS ATTENTION: " + r.last_alert
-                                                     : "ok";
+    std::string state = attention_name(r.attention);
+    if (!r.attention_message.empty()) state += ": " + r.attention_message;
+    if (!r.stop_reason.empty()) state = "STOPPED: " + r.stop_reason;
     std::snprintf(buf, sizeof buf, "%-10s t=%7.1fs (%6.2f,%6.2f) %5.2f m/s %s/%s %s", id.c_str(), r.stamp.seconds(),
                   r.pose.x, r.pose.y, r.linear, r.mode.c_str(), r.behaviour.c_str(), state.c_str());
     lines.emplace_back(buf);

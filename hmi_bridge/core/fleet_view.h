@@ -1,5 +1,6 @@
 #pragma once
 
+#include <chrono>
 #include <map>
 #include <string>
 #include <vector>
@@ -9,33 +10,48 @@
 
 namespace usar::bridge {
 
-/// What the bridge knows about one robot, from its status and alerts.
+enum class Attention { kOk, kNeedsAttention, kOperatorInControl, kOffline };
+const char* attention_name(Attention a);
+
+/// What the bridge knows about one robot, from its status, attention and alerts.
 struct RobotSummary {
   std::string robot_id;
   Tick tick = 0;
   SimTime stamp;
   Pose2D pose;
-  std::string mode;
+  std::string mode;       ///< autonomous, teleoperated, weighted, ...
+  int mode_value = 0;     ///< the IDL enum value
   std::string behaviour;
   std::string fsm_state;
   double linear = 0.0;
   double angular = 0.0;
   std::string stop_reason;
+  std::vector<Vec2> waypoints;
+  Attention attention = Attention::kOk;
+  std::string attention_message;
   int open_alerts = 0;
-  std::string last_alert;
+  bool has_status = false;
+  std::chrono::steady_clock::time_point last_status{};
 };
 
-/// Fleet aggregation: the latest summary of every robot.
+/// Fleet aggregation: the latest summary of every robot, plus each robot's
+/// travelled path (subsampled) for the console and visualisation.
 class FleetView {
  public:
-  void update_status(const RobotSummary& s);
-  void alert_changed(const std::string& robot_id, bool opened, const std::string& message);
+  /// Applies a status; keeps attention and alert counts.
+  void update_status(const RobotSummary& s, std::chrono::steady_clock::time_point now);
+  void update_attention(const std::string& robot_id, Attention a, const std::string& message, int open_alerts);
   const std::map<std::string, RobotSummary>& robots() const { return robots_; }
-  /// One line per robot: "robot_1  (3.20, 4.10)  0.42 m/s  weighted/explore  ok".
+  const std::vector<Vec2>& path(const std::string& robot_id) const;
+  /// A robot is online while its status is younger than `timeout`.
+  bool online(const std::string& robot_id, std::chrono::steady_clock::time_point now,
+              std::chrono::steady_clock::duration timeout) const;
+  /// One line per robot: "robot_1   t=  12.3s (  3.20,  4.10) 0.42 m/s weighted/explore ok".
   std::vector<std::string> status_lines() const;
 
  private:
   std::map<std::string, RobotSummary> robots_;
+  std::map<std::string, std::vector<Vec2>> paths_;
 };
 
 }  // namespace usar::bridge

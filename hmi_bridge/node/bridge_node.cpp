@@ -1,23 +1,71 @@
 #include "hmi_bridge/node/bridge_node.h"
 
 #include <usar_idl/alertsPubSubTypes.h>
+#include <usar_idl/behaviourPubSubTypes.h>
 #include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/fleetPubSubTypes.h>
+#include <usar_idl/geometry_msgsPubSubTypes.h>
+#include <usar_idl/mapPubSubTypes.h>
+#include <usar_idl/operatorPubSubTypes.h>
+#include <usar_idl/sensorsPubSubTypes.h>
+#include <usar_idl/simPubSubTypes.h>
+#include <usar_idl/victimsPubSubTypes.h>
+#include <usar_idl/bundle.h>
 
 #include <atomic>
+#include <filesystem>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "common/core/log.h"
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
+#include "common/dds/perception_convert.h"
 #include "common/node/node_main.h"
+#include "hmi_bridge/core/fleet_knowledge.h"
 #include "hmi_bridge/core/fleet_view.h"
+#include "hmi_bridge/core/foxglove/viz.h"
+#include "hmi_bridge/core/interaction_counter.h"
+#include "hmi_bridge/core/json_commands.h"
+#include "hmi_bridge/core/reply_tracker.h"
+#include "hmi_bridge/core/victim_registry.h"
+#include "hmi_bridge/node/bridge_convert.h"
+#include "hmi_bridge/node/cdr_forward.h"
+#include "hmi_bridge/server/ws_server.h"
+
+#ifndef USAR_WEB_ROOT
+#define USAR_WEB_ROOT ""
+#endif
 
 namespace usar::bridge {
 
-namespace msg = usar_msgs::msg::dds_;
+using Clock = std::chrono::steady_clock;
 
 namespace {
+
+// WebSocket channel ids: DDS passthrough (CDR) below 100, visualisation from 100.
+enum : std::uint32_t {
+  kChClock = 1,
+  kChWorld,
+  kChStatus,
+  kChSensors,
+  kChSimState,
+  kChAlerts,
+  kChAttention,
+  kChBehaviours,
+  kChCandidates,
+  kChRegistry,
+  kChFleet,
+  kChInteractions,
+  kChReplies,
+  kChMapUpdates,
+  kChMergedMap,
+  kChVizScene = 100,
+  kChVizTf,
+  kChVizMap,
+  kChVizScanBase = 1000,
+};
 
 const char* mode_name(msg::Mode_ m) {
   switch (m) {
@@ -30,55 +78,564 @@ const char* mode_name(msg::Mode_ m) {
   return "?";
 }
 
+Attention attention_from(msg::AttentionLevel_ a) {
+  switch (a) {
+    case msg::ATTENTION_NEEDS_ATTENTION: return Attention::kNeedsAttention;
+    case msg::ATTENTION_OPERATOR_IN_CONTROL: return Attention::kOperatorInControl;
+    case msg::ATTENTION_OFFLINE: return Attention::kOffline;
+    default: return Attention::kOk;
+  }
+}
+
+msg::AttentionLevel_ attention_to(Attention a) {
+  switch (a) {
+    case Attention::kNeedsAttention: return msg::ATTENTION_NEEDS_ATTENTION;
+    case Attention::kOperatorInControl: return msg::ATTENTION_OPERATOR_IN_CONTROL;
+    case Attention::kOffline: return msg::ATTENTION_OFFLINE;
+    case Attention::kOk: return msg::ATTENTION_OK;
+  }
+  return msg::ATTENTION_OK;
+}
+
+std::string web_root(const Profile& p) {
+  if (!p.hmi.web_root.empty()) return p.hmi.web_root;
+  if (const char* env = std::getenv("USAR_WEB_ROOT"); env != nullptr && *env != '\0') return env;
+  return USAR_WEB_ROOT;
+}
+
 }  // namespace
 
 struct BridgeNode::Impl {
   const Profile& profile;
   dds::Participant participant;
-  std::mutex mutex;
-  FleetView fleet;
-  std::unique_ptr<dds::Reader<msg::RobotStatus_PubSubType>> status_reader;
-  std::unique_ptr<dds::Reader<msg::Alert_PubSubType>> alert_reader;
-  std::atomic<bool> stopping{false};
 
-  explicit Impl(const Profile& p) : profile(p), participant(p.dds, p.qos, p.time_scale(), "usar_hmi_bridge") {
-    dds::Reader<msg::RobotStatus_PubSubType>::Options so;
-    so.on_sample = [this](const msg::RobotStatus_& s, const auto&) {
+  // Forwarding validated commands, and answering the operator.
+  dds::Writer<msg::JoystickCommand_PubSubType> fwd_joystick{participant, dds::topic::kRobotJoystick};
+  dds::Writer<msg::WaypointCommand_PubSubType> fwd_waypoints{participant, dds::topic::kRobotWaypoints};
+  dds::Writer<msg::BehaviourCommand_PubSubType> fwd_behaviour{participant, dds::topic::kRobotBehaviour};
+  dds::Writer<msg::ModeCommand_PubSubType> fwd_mode{participant, dds::topic::kRobotMode};
+  dds::Writer<msg::EmergencyStop_PubSubType> fwd_estop{participant, dds::topic::kRobotEstop};
+  dds::Writer<msg::AlertCommand_PubSubType> fwd_alert{participant, dds::topic::kInterventionCommands};
+  dds::Writer<msg::CommandReply_PubSubType> reply_writer{participant, dds::topic::kOpReplies};
+  // Aggregation.
+  dds::Writer<msg::FleetState_PubSubType> fleet_writer{participant, dds::topic::kFleet};
+  dds::Writer<msg::VictimRecord_PubSubType> registry_writer{participant, dds::topic::kVictimRegistry};
+  dds::Writer<msg::InteractionCounts_PubSubType> interaction_writer{participant, dds::topic::kInteractions};
+
+  std::vector<std::shared_ptr<void>> readers;  // every reader, destroyed before the participant
+
+  // Core state, guarded by `mutex` (DDS listener threads, the network thread and the periodic thread).
+  std::mutex mutex;
+  FleetKnowledge knowledge;
+  ValidationLimits limits;
+  ReplyTracker tracker;
+  InteractionCounter counter;
+  VictimRegistry registry;
+  FleetView fleet;
+  std::map<std::string, std::string> selected_by_operator;
+  std::string controlled_robot;
+  std::map<std::pair<std::string, std::string>, std::uint64_t> ws_origin;  ///< (operator, command id) -> client
+  SimTime sim_now;
+  Tick sim_tick = 0;
+  std::uint64_t published_interactions_version = 0;
+  std::map<std::string, LaserScan> latest_scans;
+  std::map<std::string, std::uint32_t> scan_channels;
+
+  std::unique_ptr<WsServer> ws;
+  LatestPerInstance cache;
+  std::atomic<bool> stopping{false};
+  std::atomic<std::uint64_t> ws_command_counter{0};
+
+  explicit Impl(const Profile& p)
+      : profile(p),
+        participant(p.dds, p.qos, p.time_scale(), "usar_hmi_bridge"),
+        tracker(p.hmi.reply_timeout_s),
+        counter(p.controller.teleop.joystick_timeout_s),
+        registry(p.hmi.victim_merge_distance_m) {
+    limits.max_command_bytes = static_cast<std::size_t>(p.hmi.max_command_bytes);
+    limits.max_waypoints = static_cast<std::size_t>(p.hmi.max_waypoints_per_command);
+    for (const auto& id : p.robot_ids()) knowledge.robot_seen(id);
+    if (p.hmi.foxglove.enabled) start_server();
+    subscribe();
+  }
+
+  ~Impl() {
+    stopping = true;
+    if (ws) ws->stop();
+    readers.clear();
+  }
+
+  std::uint64_t ts() const { return static_cast<std::uint64_t>(std::max<std::int64_t>(0, sim_now.ns)); }
+
+  // ------------------------------------------------------------------ WebSocket
+  void start_server() {
+    WsServer::Options o;
+    o.ws_host = profile.hmi.foxglove.host;
+    o.ws_port = profile.hmi.foxglove.port;
+    o.http_enabled = profile.hmi.http.enabled;
+    o.http_host = profile.hmi.http.host;
+    o.http_port = profile.hmi.http.port;
+    o.web_root = web_root(profile);
+    o.queue_frames = static_cast<std::size_t>(profile.hmi.client_queue_frames);
+    nlohmann::json cfg{{"profile", profile.name}, {"robots", profile.robot_ids()}, {"ws_path", "/ws"},
+                       {"foxglove_port", profile.hmi.foxglove.port}, {"identify_range_m", profile.sim.camera.identify_range_m},
+                       {"camera_fov_rad", deg_to_rad(profile.sim.camera.fov_deg)}, {"robot_size_m", profile.sim.robot.size_m},
+                       {"max_linear", profile.sim.robot.max_linear}, {"max_angular", profile.sim.robot.max_angular}};
+    o.config_json = cfg.dump();
+    WsServer::Callbacks cb;
+    cb.on_client_message = [this](std::uint64_t client, const foxglove::ClientChannel& ch, std::string_view payload) {
+      on_client_message(client, ch, payload);
+    };
+    cb.on_subscribe = [this](std::uint64_t client, std::uint32_t channel) { cache.send_to(*ws, client, channel, ts()); };
+    ws = std::make_unique<WsServer>(o, cb);
+    ws->start();
+    const std::string bundle(usar::idl::bundle());
+    auto cdr = [&](std::uint32_t id, std::string_view topic, std::string_view type) {
+      return foxglove::Channel{id, std::string(topic), "cdr", std::string(type), bundle, "omgidl"};
+    };
+    auto viz = [&](std::uint32_t id, const std::string& topic, const std::string& type) {
+      return foxglove::Channel{id, topic, "json", type, foxglove::json_schema(type), "jsonschema"};
+    };
+    std::vector<foxglove::Channel> channels{
+        cdr(kChClock, dds::topic::kClock, dds::type::kSimClock),
+        cdr(kChWorld, dds::topic::kWorldInfo, dds::type::kWorldInfo),
+        cdr(kChStatus, dds::topic::kStatus, dds::type::kRobotStatus),
+        cdr(kChSensors, dds::topic::kSensors, dds::type::kSensorFrame),
+        cdr(kChSimState, dds::topic::kSimRobotState, dds::type::kSimRobotState),
+        cdr(kChAlerts, dds::topic::kAlerts, dds::type::kAlert),
+        cdr(kChAttention, dds::topic::kAttention, dds::type::kAttentionState),
+        cdr(kChBehaviours, dds::topic::kBehaviours, dds::type::kBehaviourSet),
+        cdr(kChCandidates, dds::topic::kVictimCandidates, dds::type::kVictimCandidates),
+        cdr(kChRegistry, dds::topic::kVictimRegistry, dds::type::kVictimRecord),
+        cdr(kChFleet, dds::topic::kFleet, dds::type::kFleetState),
+        cdr(kChInteractions, dds::topic::kInteractions, dds::type::kInteractionCounts),
+        cdr(kChReplies, dds::topic::kOpReplies, dds::type::kCommandReply),
+        cdr(kChMapUpdates, dds::topic::kMapUpdates, dds::type::kMapUpdate),
+        viz(kChVizScene, "/viz/scene", "foxglove.SceneUpdate"),
+        viz(kChVizTf, "/viz/tf", "foxglove.FrameTransforms"),
+    };
+    std::uint32_t n = 0;
+    for (const auto& id : profile.robot_ids()) {
+      scan_channels[id] = kChVizScanBase + n;
+      channels.push_back(viz(kChVizScanBase + n++, "/viz/" + id + "/scan", "foxglove.LaserScan"));
+    }
+    ws->add_channels(channels);
+    log::info("hmi") << "Foxglove WebSocket on ws://" << profile.hmi.foxglove.host << ":" << ws->ws_port()
+                     << (profile.hmi.http.enabled ? "; operator console on http://" + profile.hmi.http.host + ":" +
+                                                        std::to_string(ws->http_port()) + "/"
+                                                  : std::string());
+  }
+
+  template <class PubSubT>
+  void forward_ws(std::uint32_t channel, const typename PubSubT::type& m, bool droppable,
+                  const std::string& cache_key = {}) {
+    if (!ws) return;
+    const bool durable = !cache_key.empty();
+    if (!durable && !ws->has_subscribers(channel)) return;
+    std::string payload = to_cdr<PubSubT>(m);
+    if (payload.empty()) return;
+    ws->publish(channel, ts(), payload, droppable);
+    if (durable) cache.put(channel, cache_key, std::move(payload));
+  }
+
+  // ------------------------------------------------------------------ commands
+  // Every operator command, from DDS or a WebSocket client, goes through here.
+  void handle(const OperatorCommand& c, std::uint64_t ws_client) {
+    std::lock_guard<std::mutex> lock(mutex);
+    const CommandHeader& h = header(c);
+    if (!tracker.admit(h)) {
+      finish(reject(c, "duplicate command id '" + h.command_id + "' from operator '" + h.operator_id +
+                           "': each command needs a new id"),
+             ws_client);
+      return;
+    }
+    if (const std::string why = validate(c, knowledge, limits); !why.empty()) {
+      finish(reject(c, why), ws_client);
+      return;
+    }
+    if (ws_client != 0) ws_origin[{h.operator_id, h.command_id}] = ws_client;
+    const auto now = Clock::now();
+    std::visit(
+        [&](const auto& cmd) {
+          using T = std::decay_t<decltype(cmd)>;
+          if constexpr (std::is_same_v<T, SelectCommand>) {
+            selected_by_operator[h.operator_id] = h.robot_id;
+            controlled_robot = h.robot_id;
+            finish(accept(c, "controlling " + h.robot_id), ws_client);
+          } else if constexpr (std::is_same_v<T, LabelCommand>) {
+            if (auto err = registry.label(cmd.victim_id, cmd.label, h.operator_id, sim_now)) {
+              finish(reject(c, *err), ws_client);
+              return;
+            }
+            publish_victim(cmd.victim_id);
+            finish(accept(c), ws_client);
+          } else if constexpr (std::is_same_v<T, AlertCommand>) {
+            tracker.forward(c, now);
+            fwd_alert.write(to_msg(cmd));
+          } else if constexpr (std::is_same_v<T, EstopCommand>) {
+            if (cmd.h.robot_id == "*") {
+              std::vector<std::pair<std::string, std::string>> members;
+              for (const auto& [id, r] : knowledge.robots()) members.emplace_back(h.command_id + "@" + id, id);
+              tracker.forward_group(c, members, now);
+              for (const auto& [mid, robot] : members) {
+                EstopCommand member = cmd;
+                member.h.command_id = mid;
+                member.h.robot_id = robot;
+                fwd_estop.write(to_msg(member));
+              }
+            } else {
+              tracker.forward(c, now);
+              fwd_estop.write(to_msg(cmd));
+            }
+          } else {
+            tracker.forward(c, now);
+            if constexpr (std::is_same_v<T, JoystickCommand>) fwd_joystick.write(to_msg(cmd));
+            if constexpr (std::is_same_v<T, WaypointCommand>) fwd_waypoints.write(to_msg(cmd));
+            if constexpr (std::is_same_v<T, BehaviourCommand>) fwd_behaviour.write(to_msg(cmd));
+            if constexpr (std::is_same_v<T, ModeCommand>) fwd_mode.write(to_msg(cmd));
+          }
+        },
+        c);
+  }
+
+  // The single place a reply leaves the bridge (caller holds the mutex).
+  void finish(const Reply& r, std::uint64_t ws_client = 0) {
+    const auto key = std::make_pair(r.operator_id, r.command_id);
+    if (ws_client == 0) {
+      if (auto it = ws_origin.find(key); it != ws_origin.end()) ws_client = it->second;
+    }
+    ws_origin.erase(key);
+    if (r.accepted) {
+      if (r.interaction == "joystick" || r.interaction == "joystick_release")
+        counter.joystick(r.operator_id, r.robot_id, r.interaction == "joystick_release", Clock::now());
+      else
+        counter.count(r.operator_id, r.robot_id, r.interaction);
+    } else {
+      counter.rejected(r.operator_id);
+      log::info("hmi") << "rejected " << r.command_kind << " '" << r.command_id << "' from " << r.operator_id << ": "
+                       << r.reason;
+    }
+    const auto m = to_msg(r, sim_now);
+    reply_writer.write(m);
+    forward_ws<msg::CommandReply_PubSubType>(kChReplies, m, false);
+    if (ws && ws_client != 0 && !r.accepted)
+      ws->send_status(ws_client, foxglove::StatusLevel::kWarning,
+                      r.command_kind + " '" + r.command_id + "' rejected: " + r.reason);
+  }
+
+  void on_verdict(const msg::CommandReply_& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (auto r = tracker.complete(from_msg(m))) finish(*r);
+  }
+
+  template <class M>
+  void on_command_msg(const M& m) {
+    Converted c = from_msg(m);
+    if (auto* why = std::get_if<std::string>(&c)) {
+      // Malformed (e.g. an out-of-range enum): still exactly one reply.
+      Reply r;
+      const CommandHeader h = header_of(m);
+      r.command_id = h.command_id;
+      r.operator_id = h.operator_id;
+      r.robot_id = h.robot_id;
+      r.command_kind = "malformed";
+      r.reason = "malformed command: " + *why;
+      std::lock_guard<std::mutex> lock(mutex);
+      finish(r);
+      return;
+    }
+    handle(std::get<OperatorCommand>(c), 0);
+  }
+
+  void on_client_message(std::uint64_t client, const foxglove::ClientChannel& ch, std::string_view payload) {
+    if (payload.size() > limits.max_command_bytes) {
+      ws->send_status(client, foxglove::StatusLevel::kWarning,
+                      "message on '" + ch.topic + "' is " + std::to_string(payload.size()) + " bytes; at most " +
+                          std::to_string(limits.max_command_bytes) + " allowed");
+      std::lock_guard<std::mutex> lock(mutex);
+      counter.rejected("ws-" + std::to_string(client));
+      return;
+    }
+    JsonCommand parsed;
+    if (is_operator_topic(ch.topic)) {
+      if (ch.encoding == "json") {
+        parsed = parse_operator_json(ch.topic, payload);
+      } else {
+        parsed = parse_operator_cdr(ch.topic, payload);
+      }
+    } else {
+      if (ch.encoding != "json") {
+        ws->send_status(client, foxglove::StatusLevel::kWarning, "topic '" + ch.topic + "' accepts JSON only");
+        return;
+      }
+      std::string selected;
+      const std::string op = "foxglove-" + std::to_string(client);
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        auto it = selected_by_operator.find(op);
+        selected = it != selected_by_operator.end() ? it->second : controlled_robot;
+      }
+      parsed = parse_standard_json(ch.topic, payload, op, op + "-" + std::to_string(++ws_command_counter), selected,
+                                   profile.sim.robot.max_linear, profile.sim.robot.max_angular);
+    }
+    if (auto* err = std::get_if<JsonCommandError>(&parsed)) {
+      ws->send_status(client, foxglove::StatusLevel::kWarning, "message on '" + ch.topic + "' refused: " + err->reason);
+      std::lock_guard<std::mutex> lock(mutex);
+      counter.rejected("ws-" + std::to_string(client));
+      return;
+    }
+    handle(std::get<OperatorCommand>(parsed), client);
+  }
+
+  // CDR-encoded operator commands from a WebSocket client: the same bytes a DDS writer would send.
+  JsonCommand parse_operator_cdr(const std::string& topic, std::string_view payload) {
+    auto decode = [&](auto type, auto msg_v) -> JsonCommand {
+      using Msg = decltype(msg_v);
+      eprosima::fastrtps::rtps::SerializedPayload_t p(static_cast<std::uint32_t>(payload.size()));
+      std::memcpy(p.data, payload.data(), payload.size());
+      p.length = static_cast<std::uint32_t>(payload.size());
+      Msg m;
+      bool ok = false;
+      try {
+        ok = type.deserialize(&p, &m);
+      } catch (const std::exception&) {
+        ok = false;
+      }
+      if (!ok) return JsonCommandError{std::string("the CDR payload does not decode as ") + type.getName()};
+      Converted c = from_msg(m);
+      if (auto* why = std::get_if<std::string>(&c)) return JsonCommandError{"malformed command: " + *why};
+      return std::get<OperatorCommand>(c);
+    };
+    const std::string kind = topic.substr(std::string("rt/usar/operator/").size());
+    if (kind == "select") return decode(msg::SelectRobot_PubSubType{}, msg::SelectRobot_{});
+    if (kind == "joystick") return decode(msg::JoystickCommand_PubSubType{}, msg::JoystickCommand_{});
+    if (kind == "waypoints") return decode(msg::WaypointCommand_PubSubType{}, msg::WaypointCommand_{});
+    if (kind == "behaviour") return decode(msg::BehaviourCommand_PubSubType{}, msg::BehaviourCommand_{});
+    if (kind == "mode") return decode(msg::ModeCommand_PubSubType{}, msg::ModeCommand_{});
+    if (kind == "estop") return decode(msg::EmergencyStop_PubSubType{}, msg::EmergencyStop_{});
+    if (kind == "label") return decode(msg::VictimLabelCommand_PubSubType{}, msg::VictimLabelCommand_{});
+    return decode(msg::AlertCommand_PubSubType{}, msg::AlertCommand_{});
+  }
+
+  void publish_victim(std::uint32_t id) {
+    const VictimRecord* r = registry.find(id);
+    if (!r) return;
+    knowledge.set_victim({r->id, r->label});
+    const auto m = to_msg(*r);
+    registry_writer.write(m);
+    forward_ws<msg::VictimRecord_PubSubType>(kChRegistry, m, false, std::to_string(id));
+  }
+
+  // ------------------------------------------------------------------ DDS inputs
+  template <class PubSubT, class F>
+  void reader(std::string_view topic, F on_sample) {
+    typename dds::Reader<PubSubT>::Options o;
+    o.on_sample = [on_sample](const typename PubSubT::type& m, const auto&) { on_sample(m); };
+    readers.push_back(std::make_shared<dds::Reader<PubSubT>>(participant, topic, o));
+  }
+
+  void subscribe() {
+    reader<msg::SelectRobot_PubSubType>(dds::topic::kOpSelect, [this](const auto& m) { on_command_msg(m); });
+    reader<msg::JoystickCommand_PubSubType>(dds::topic::kOpJoystick, [this](const auto& m) { on_command_msg(m); });
+    reader<msg::WaypointCommand_PubSubType>(dds::topic::kOpWaypoints, [this](const auto& m) { on_command_msg(m); });
+    reader<msg::BehaviourCommand_PubSubType>(dds::topic::kOpBehaviour, [this](const auto& m) { on_command_msg(m); });
+    reader<msg::ModeCommand_PubSubType>(dds::topic::kOpMode, [this](const auto& m) { on_command_msg(m); });
+    reader<msg::EmergencyStop_PubSubType>(dds::topic::kOpEstop, [this](const auto& m) { on_command_msg(m); });
+    reader<msg::VictimLabelCommand_PubSubType>(dds::topic::kOpLabel, [this](const auto& m) { on_command_msg(m); });
+    reader<msg::AlertCommand_PubSubType>(dds::topic::kOpAlert, [this](const auto& m) { on_command_msg(m); });
+    reader<msg::CommandReply_PubSubType>(dds::topic::kRobotReplies, [this](const auto& m) { on_verdict(m); });
+    reader<msg::CommandReply_PubSubType>(dds::topic::kInterventionReplies, [this](const auto& m) { on_verdict(m); });
+
+    reader<msg::SimClock_PubSubType>(dds::topic::kClock, [this](const msg::SimClock_& m) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        sim_now = dds::from_msg(m.stamp());
+        sim_tick = m.tick();
+      }
+      forward_ws<msg::SimClock_PubSubType>(kChClock, m, true);
+    });
+    reader<msg::WorldInfo_PubSubType>(dds::topic::kWorldInfo, [this](const msg::WorldInfo_& m) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        knowledge.set_arena(m.width(), m.height());
+        for (const auto& r : m.robots()) knowledge.robot_seen(r.robot_id());
+      }
+      forward_ws<msg::WorldInfo_PubSubType>(kChWorld, m, false, "world");
+    });
+    reader<msg::RobotStatus_PubSubType>(dds::topic::kStatus, [this](const msg::RobotStatus_& s) {
       RobotSummary r;
       r.robot_id = s.robot_id();
       r.tick = s.tick();
       r.stamp = dds::from_msg(s.stamp());
       r.pose = dds::from_msg(s.pose());
       r.mode = mode_name(s.mode());
+      r.mode_value = static_cast<int>(s.mode());
       r.behaviour = s.behaviour();
       r.fsm_state = s.fsm_state();
       r.linear = s.linear();
       r.angular = s.angular();
       r.stop_reason = s.stop_reason();
-      std::lock_guard<std::mutex> lock(mutex);
-      fleet.update_status(r);
-    };
-    status_reader = std::make_unique<dds::Reader<msg::RobotStatus_PubSubType>>(participant, dds::topic::kStatus, so);
-    dds::Reader<msg::Alert_PubSubType>::Options ao;
-    ao.on_sample = [this](const msg::Alert_& a, const auto&) {
-      std::lock_guard<std::mutex> lock(mutex);
-      fleet.alert_changed(a.robot_id(), a.state() != msg::ALERT_RESOLVED, a.message());
-    };
-    alert_reader = std::make_unique<dds::Reader<msg::Alert_PubSubType>>(participant, dds::topic::kAlerts, ao);
+      for (const auto& w : s.waypoints()) r.waypoints.push_back(dds::from_msg(w));
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        knowledge.robot_seen(r.robot_id);
+        fleet.update_status(r, Clock::now());
+      }
+      forward_ws<msg::RobotStatus_PubSubType>(kChStatus, s, true);
+    });
+    reader<msg::SensorFrame_PubSubType>(dds::topic::kSensors, [this](const msg::SensorFrame_& f) {
+      forward_ws<msg::SensorFrame_PubSubType>(kChSensors, f, true);
+      if (!ws) return;
+      auto it = scan_channels.find(f.robot_id());
+      if (it == scan_channels.end() || !ws->has_subscribers(it->second)) return;
+      Perception p;
+      dds::from_frame(f, p);
+      ws->publish(it->second, ts(), foxglove::laser_scan(p.stamp, f.robot_id(), p.laser), true);
+    });
+    reader<msg::SimRobotState_PubSubType>(dds::topic::kSimRobotState, [this](const msg::SimRobotState_& m) {
+      forward_ws<msg::SimRobotState_PubSubType>(kChSimState, m, true);
+    });
+    reader<msg::Alert_PubSubType>(dds::topic::kAlerts, [this](const msg::Alert_& a) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        knowledge.set_alert({a.alert_id(), a.robot_id(), a.state() != msg::ALERT_RESOLVED,
+                             a.state() == msg::ALERT_ACKNOWLEDGED, a.acknowledged_by()});
+      }
+      forward_ws<msg::Alert_PubSubType>(kChAlerts, a, false, std::to_string(a.alert_id()));
+    });
+    reader<msg::AttentionState_PubSubType>(dds::topic::kAttention, [this](const msg::AttentionState_& a) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        fleet.update_attention(a.robot_id(), attention_from(a.level()), a.message(), static_cast<int>(a.open_alerts()));
+      }
+      forward_ws<msg::AttentionState_PubSubType>(kChAttention, a, false, a.robot_id());
+    });
+    reader<msg::BehaviourSet_PubSubType>(dds::topic::kBehaviours, [this](const msg::BehaviourSet_& b) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        knowledge.set_behaviours(from_msg(b));
+      }
+      forward_ws<msg::BehaviourSet_PubSubType>(kChBehaviours, b, false, b.robot_id());
+    });
+    reader<msg::VictimCandidates_PubSubType>(dds::topic::kVictimCandidates, [this](const msg::VictimCandidates_& m) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        for (std::uint32_t id : registry.on_candidates(m.robot_id(), from_msg(m), sim_now)) publish_victim(id);
+      }
+      forward_ws<msg::VictimCandidates_PubSubType>(kChCandidates, m, true);
+    });
+    reader<msg::MapUpdate_PubSubType>(dds::topic::kMapUpdates, [this](const msg::MapUpdate_& m) {
+      forward_ws<msg::MapUpdate_PubSubType>(kChMapUpdates, m, false);
+    });
+    if (profile.ros2.enabled) {
+      for (const auto& id : profile.robot_ids()) {
+        reader<geometry_msgs::msg::dds_::Twist_PubSubType>(
+            dds::per_robot(dds::topic::kRosCmdVel, id), [this, id](const geometry_msgs::msg::dds_::Twist_& t) {
+              const std::string cid = "ros2-cmd_vel-" + std::to_string(++ws_command_counter);
+              handle(OperatorCommand{twist_to_joystick({cid, "ros2", id}, t.linear_().x_(), t.angular_().z_(),
+                                                       profile.sim.robot.max_linear, profile.sim.robot.max_angular)},
+                     0);
+            });
+      }
+      reader<geometry_msgs::msg::dds_::PoseStamped_PubSubType>(
+          dds::topic::kRosGoalPose, [this](const geometry_msgs::msg::dds_::PoseStamped_& p) {
+            std::string robot;
+            {
+              std::lock_guard<std::mutex> lock(mutex);
+              robot = controlled_robot;
+            }
+            WaypointCommand w;
+            w.h = {"ros2-goal-" + std::to_string(++ws_command_counter), "ros2", robot};
+            w.points.emplace_back(p.pose_().position_().x_(), p.pose_().position_().y_());
+            handle(OperatorCommand{w}, 0);
+          });
+    }
+  }
+
+  // ------------------------------------------------------------------ periodic work
+  msg::FleetState_ fleet_state(Clock::time_point now) {
+    msg::FleetState_ f;
+    f.stamp(dds::to_msg(sim_now));
+    f.tick(sim_tick);
+    f.controlled_robot(controlled_robot);
+    for (const auto& [id, r] : fleet.robots()) {
+      msg::FleetRobot_ fr;
+      fr.robot_id(id);
+      fr.pose(dds::to_msg(r.pose));
+      fr.mode(static_cast<msg::Mode_>(r.mode_value));
+      fr.behaviour(r.behaviour);
+      fr.fsm_state(r.fsm_state);
+      fr.attention(attention_to(r.attention));
+      fr.attention_message(r.attention_message);
+      fr.open_alerts(static_cast<std::uint32_t>(r.open_alerts));
+      fr.online(fleet.online(id, now, std::chrono::seconds(2)));
+      fr.last_tick(r.tick);
+      f.robots().push_back(fr);
+    }
+    return f;
+  }
+
+  std::vector<foxglove::RobotViz> robot_viz(Clock::time_point now) {
+    std::vector<foxglove::RobotViz> out;
+    for (const auto& [id, r] : fleet.robots()) {
+      if (!r.has_status) continue;
+      foxglove::RobotViz v;
+      v.robot_id = id;
+      v.pose = r.pose;
+      v.controlled = id == controlled_robot;
+      v.needs_attention = r.attention == Attention::kNeedsAttention;
+      v.offline = !fleet.online(id, now, std::chrono::seconds(2)) || r.attention == Attention::kOffline;
+      v.waypoints = r.waypoints;
+      v.path = fleet.path(id);
+      out.push_back(std::move(v));
+    }
+    return out;
+  }
+
+  void periodic(Clock::time_point now, std::uint64_t iteration) {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (const Reply& r : tracker.expire(now)) finish(r);
+    const int fleet_every = std::max(1, static_cast<int>(20.0 / profile.hmi.fleet_rate_hz));
+    if (iteration % static_cast<std::uint64_t>(fleet_every) == 0) {
+      const auto f = fleet_state(now);
+      fleet_writer.write(f);
+      forward_ws<msg::FleetState_PubSubType>(kChFleet, f, false, "fleet");
+    }
+    if (counter.version() != published_interactions_version && iteration % 10 == 0) {
+      published_interactions_version = counter.version();
+      for (const auto& s : counter.snapshot()) {
+        const auto m = to_msg(s, sim_now);
+        interaction_writer.write(m);
+        forward_ws<msg::InteractionCounts_PubSubType>(kChInteractions, m, false, s.operator_id);
+      }
+    }
+    if (ws) {
+      if (iteration % 2 == 0) ws->broadcast_time(ts());
+      if (iteration % 4 == 0 && ws->has_subscribers(kChVizScene)) {
+        std::vector<foxglove::VictimViz> victims;
+        for (const auto& [id, v] : registry.records()) victims.push_back({id, v.position, v.label});
+        ws->publish(kChVizScene, ts(),
+                    foxglove::scene_update(sim_now, profile.ros2.map_frame, profile.sim.robot.size_m, robot_viz(now), victims));
+      }
+      if (iteration % 2 == 0 && ws->has_subscribers(kChVizTf))
+        ws->publish(kChVizTf, ts(), foxglove::frame_transforms(sim_now, profile.ros2.map_frame, robot_viz(now)));
+    }
   }
 
   void run(double max_wall_s) {
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = Clock::now();
     auto last_print = start;
-    const double period = profile.hmi.status_print_period_s;
+    std::uint64_t iteration = 0;
     while (node::keep_running(stopping, start, max_wall_s)) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      if (period <= 0) continue;
-      const auto now = std::chrono::steady_clock::now();
-      if (std::chrono::duration<double>(now - last_print).count() < period) continue;
-      last_print = now;
-      std::lock_guard<std::mutex> lock(mutex);
-      for (const auto& line : fleet.status_lines()) log::info("hmi") << line;
+      const auto now = Clock::now();
+      periodic(now, ++iteration);
+      const double period = profile.hmi.status_print_period_s;
+      if (period > 0 && std::chrono::duration<double>(now - last_print).count() >= period) {
+        last_print = now;
+        std::lock_guard<std::mutex> lock(mutex);
+        for (const auto& line : fleet.status_lines()) log::info("hmi") << line;
+      }
     }
   }
 };
@@ -87,5 +644,7 @@ BridgeNode::BridgeNode(const Profile& p) : impl_(std::make_unique<Impl>(p)) {}
 BridgeNode::~BridgeNode() = default;
 void BridgeNode::run(double max_wall_s) { impl_->run(max_wall_s); }
 void BridgeNode::stop() { impl_->stopping.store(true); }
+int BridgeNode::ws_port() const { return impl_->ws ? impl_->ws->ws_port() : 0; }
+int BridgeNode::http_port() const { return impl_->ws ? impl_->ws->http_port() : 0; }
 
 }  // namespace usar::bridge

@@ -1,0 +1,13 @@
+# Embeds schemas/foxglove.*.json as C++ strings (hmi_bridge/core/foxglove/schema_text.h).
+file(GLOB files ${DIR}/foxglove.*.json)
+list(SORT files)
+set(body "#include \"hmi_bridge/core/foxglove/schema_text.h\"\n#include <map>\nnamespace usar::bridge::foxglove {\nconst std::string& schema_text(const std::string& type) {\n  static const std::map<std::string, std::string> kSchemas = {\n")
+foreach(f IN LISTS files)
+  get_filename_component(name ${f} NAME_WE)
+  get_filename_component(full ${f} NAME)
+  string(REGEX REPLACE "\\.json$" "" type ${full})
+  file(READ ${f} content)
+  string(APPEND body "    {\"${type}\", R\"usarjson(${content})usarjson\"},\n")
+endforeach()
+string(APPEND body "  };\n  static const std::string kEmpty;\n  auto it = kSchemas.find(type);\n  return it == kSchemas.end() ? kEmpty : it->second;\n}\n}  // namespace usar::bridge::foxglove\n")
+file(WRITE ${OUT} "${body}")

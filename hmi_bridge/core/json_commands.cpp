@@ -1,0 +1,284 @@
+#include "hmi_bridge/core/json_commands.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "common/core/params.h"
+
+namespace usar::bridge {
+
+using nlohmann::json;
+
+namespace {
+
+struct Reader {
+  const json& j;
+  std::string error;
+  std::set<std::string> allowed;
+
+  bool ok() const { return error.empty(); }
+
+  void str(const char* key, std::string& out) {
+    allowed.insert(key);
+    if (!ok() || !j.contains(key)) return;
+    if (!j[key].is_string()) {
+      error = std::string("'") + key + "' must be a string";
+      return;
+    }
+    out = j[key].get<std::string>();
+  }
+  void num(const char* key, double& out) {
+    allowed.insert(key);
+    if (!ok() || !j.contains(key)) return;
+    if (!j[key].is_number()) {
+      error = std::string("'") + key + "' must be a number";
+      return;
+    }
+    out = j[key].get<double>();
+  }
+  void boolean(const char* key, bool& out) {
+    allowed.insert(key);
+    if (!ok() || !j.contains(key)) return;
+    if (!j[key].is_boolean()) {
+      error = std::string("'") + key + "' must be true or false";
+      return;
+    }
+    out = j[key].get<bool>();
+  }
+  template <class U>
+  void unsigned_int(const char* key, U& out) {
+    allowed.insert(key);
+    if (!ok() || !j.contains(key)) return;
+    if (!j[key].is_number_unsigned()) {
+      error = std::string("'") + key + "' must be a non-negative whole number";
+      return;
+    }
+    out = j[key].get<U>();
+  }
+  // An enum by IDL name, short name (IDL name without its prefix, lower case) or number.
+  template <class E>
+  void enumeration(const char* key, E& out, const std::vector<std::pair<std::string, E>>& names, const char* prefix) {
+    allowed.insert(key);
+    if (!ok() || !j.contains(key)) return;
+    const json& v = j[key];
+    if (v.is_number_unsigned()) {
+      const auto i = v.get<std::uint64_t>();
+      if (i < names.size()) {
+        out = names[i].second;
+        return;
+      }
+    } else if (v.is_string()) {
+      const std::string s = v.get<std::string>();
+      for (const auto& [n, e] : names) {
+        std::string shortname = n.substr(std::string(prefix).size());
+        for (auto& ch : shortname) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+        if (s == n || s == shortname) {
+          out = e;
+          return;
+        }
+      }
+    }
+    std::string list;
+    for (const auto& [n, e] : names) list += (list.empty() ? "" : ", ") + n;
+    error = std::string("'") + key + "' = " + v.dump() + " is not one of " + list;
+  }
+  void header(CommandHeader& h, bool robot = true) {
+    str("command_id", h.command_id);
+    str("operator_id", h.operator_id);
+    if (robot) str("robot_id", h.robot_id);
+  }
+  // Called last: refuses fields nobody asked for.
+  void finish() {
+    if (!ok()) return;
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (allowed.count(it.key()) == 0) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        error = "unknown field '" + it.key() + "' (allowed: " + list + ")";
+        return;
+      }
+  }
+};
+
+template <class T>
+JsonCommand finish(Reader& r, T&& cmd) {
+  r.finish();
+  if (!r.ok()) return JsonCommandError{r.error};
+  return OperatorCommand{std::forward<T>(cmd)};
+}
+
+constexpr std::string_view kPrefix = "rt/usar/operator/";
+
+}  // namespace
+
+bool is_operator_topic(std::string_view t) {
+  if (t.substr(0, kPrefix.size()) != kPrefix) return false;
+  const auto k = t.substr(kPrefix.size());
+  return k == "select" || k == "joystick" || k == "waypoints" || k == "behaviour" || k == "mode" || k == "estop" ||
+         k == "label" || k == "alert";
+}
+
+JsonCommand parse_operator_json(std::string_view topic, std::string_view text) {
+  if (!is_operator_topic(topic)) return JsonCommandError{"'" + std::string(topic) + "' is not an operator command topic"};
+  const json j = json::parse(text.begin(), text.end(), nullptr, false);
+  if (j.is_discarded()) return JsonCommandError{"the message is not valid JSON"};
+  if (!j.is_object()) return JsonCommandError{"the message must be a JSON object"};
+  const std::string_view kind = topic.substr(kPrefix.size());
+  Reader r{j, {}, {}};
+  if (kind == "select") {
+    SelectCommand c;
+    r.header(c.h);
+    return finish(r, std::move(c));
+  }
+  if (kind == "joystick") {
+    JoystickCommand c;
+    r.header(c.h);
+    r.num("forward", c.forward);
+    r.num("left", c.left);
+    r.boolean("released", c.released);
+    return finish(r, std::move(c));
+  }
+  if (kind == "waypoints") {
+    WaypointCommand c;
+    r.header(c.h);
+    r.enumeration<WaypointAction>("action", c.action,
+                                  {{"WAYPOINT_ADD", WaypointAction::kAdd},
+                                   {"WAYPOINT_CLEAR", WaypointAction::kClear},
+                                   {"WAYPOINT_SET_GAIN", WaypointAction::kSetGain}},
+                                  "WAYPOINT_");
+    r.num("gain", c.gain);
+    r.allowed.insert("points");
+    if (r.ok() && j.contains("points")) {
+      if (!j["points"].is_array()) return JsonCommandError{"'points' must be an array of {x, y}"};
+      for (const auto& p : j["points"]) {
+        if (!p.is_object() || !p.contains("x") || !p.contains("y") || !p["x"].is_number() || !p["y"].is_number() ||
+            p.size() != 2)
+          return JsonCommandError{"each point must be an object {\"x\": number, \"y\": number}"};
+        c.points.emplace_back(p["x"].get<double>(), p["y"].get<double>());
+      }
+    }
+    return finish(r, std::move(c));
+  }
+  if (kind == "behaviour") {
+    BehaviourCommand c;
+    r.header(c.h);
+    r.enumeration<BehaviourAction>("action", c.action,
+                                   {{"BEHAVIOUR_SWITCH", BehaviourAction::kSwitch},
+                                    {"BEHAVIOUR_ADD", BehaviourAction::kAdd},
+                                    {"BEHAVIOUR_REMOVE", BehaviourAction::kRemove},
+                                    {"BEHAVIOUR_ADD_SCHEMA", BehaviourAction::kAddSchema},
+                                    {"BEHAVIOUR_REMOVE_SCHEMA", BehaviourAction::kRemoveSchema},
+                                    {"BEHAVIOUR_SET_PARAM", BehaviourAction::kSetParam},
+                                    {"BEHAVIOUR_SAVE", BehaviourAction::kSave},
+                                    {"BEHAVIOUR_LOAD", BehaviourAction::kLoad}},
+                                   "BEHAVIOUR_");
+    r.str("behaviour", c.behaviour);
+    r.str("schema", c.schema);
+    r.str("schema_type", c.schema_type);
+    r.str("param", c.param);
+    r.num("value", c.value);
+    r.str("document", c.document);
+    return finish(r, std::move(c));
+  }
+  if (kind == "mode") {
+    ModeCommand c;
+    r.header(c.h);
+    r.enumeration<ModeAction>("action", c.action,
+                              {{"MODE_ACTION_SET_MODE", ModeAction::kSetMode},
+                               {"MODE_ACTION_SET_WEIGHT", ModeAction::kSetWeight},
+                               {"MODE_ACTION_SET_OVERRIDE", ModeAction::kSetOverride}},
+                              "MODE_ACTION_");
+    r.enumeration<controller::Mode>("mode", c.mode,
+                                    {{"MODE_AUTONOMOUS", controller::Mode::kAutonomous},
+                                     {"MODE_TELEOPERATED", controller::Mode::kTeleoperated},
+                                     {"MODE_WEIGHTED", controller::Mode::kWeighted},
+                                     {"MODE_BEHAVIOUR_SWITCHING", controller::Mode::kBehaviourSwitching},
+                                     {"MODE_BEHAVIOUR_WEIGHTING", controller::Mode::kBehaviourWeighting}},
+                                    "MODE_");
+    r.num("autonomy_weight", c.autonomy_weight);
+    r.boolean("override_on", c.override_on);
+    return finish(r, std::move(c));
+  }
+  if (kind == "estop") {
+    EstopCommand c;
+    r.header(c.h);
+    bool engage = true;
+    enum class A { kEngage, kRelease } a = A::kEngage;
+    r.enumeration<A>("action", a, {{"STOP_ENGAGE", A::kEngage}, {"STOP_RELEASE", A::kRelease}}, "STOP_");
+    engage = a == A::kEngage;
+    c.engage = engage;
+    return finish(r, std::move(c));
+  }
+  if (kind == "label") {
+    LabelCommand c;
+    r.header(c.h, false);
+    r.unsigned_int("victim_id", c.victim_id);
+    r.enumeration<VictimLabel>("label", c.label,
+                               {{"LABEL_UNKNOWN", VictimLabel::kUnknown},
+                                {"LABEL_REAL", VictimLabel::kReal},
+                                {"LABEL_NEGATIVE", VictimLabel::kNegative}},
+                               "LABEL_");
+    return finish(r, std::move(c));
+  }
+  // alert
+  AlertCommand c;
+  r.header(c.h, false);
+  r.unsigned_int("alert_id", c.alert_id);
+  enum class A { kAck, kResolve } a = A::kAck;
+  r.enumeration<A>("action", a, {{"ALERT_ACKNOWLEDGE", A::kAck}, {"ALERT_RESOLVE", A::kResolve}}, "ALERT_");
+  c.acknowledge = a == A::kAck;
+  r.str("note", c.note);
+  return finish(r, std::move(c));
+}
+
+std::string cmd_vel_robot(std::string_view t) {
+  std::string_view rest;
+  if (t.substr(0, 3) == "rt/") {
+    rest = t.substr(3);
+  } else if (t.substr(0, 1) == "/") {
+    rest = t.substr(1);
+  } else {
+    return {};
+  }
+  constexpr std::string_view kSuffix = "/cmd_vel";
+  if (rest.size() <= kSuffix.size() || rest.substr(rest.size() - kSuffix.size()) != kSuffix) return {};
+  const std::string robot(rest.substr(0, rest.size() - kSuffix.size()));
+  for (unsigned char ch : robot)
+    if (!(std::isalnum(ch) || ch == '_')) return {};
+  return robot;
+}
+
+JsonCommand parse_standard_json(std::string_view topic, std::string_view text, const std::string& operator_id,
+                                const std::string& command_id, const std::string& selected_robot, double max_linear,
+                                double max_angular) {
+  const json j = json::parse(text.begin(), text.end(), nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return JsonCommandError{"the message must be a JSON object"};
+  if (const std::string robot = cmd_vel_robot(topic); !robot.empty()) {
+    auto component = [&](const char* vec, const char* axis) -> double {
+      if (!j.contains(vec) || !j[vec].is_object() || !j[vec].contains(axis) || !j[vec][axis].is_number()) return 0.0;
+      return j[vec][axis].get<double>();
+    };
+    if (!j.contains("linear") || !j.contains("angular"))
+      return JsonCommandError{"a geometry_msgs/Twist needs 'linear' and 'angular'"};
+    const double vx = component("linear", "x"), wz = component("angular", "z");
+    return OperatorCommand{twist_to_joystick({command_id, operator_id, robot}, vx, wz, max_linear, max_angular)};
+  }
+  if (topic == "/goal_pose" || topic == "/move_base_simple/goal" || topic == "rt/goal_pose") {
+    if (!j.contains("pose") || !j["pose"].is_object() || !j["pose"].contains("position"))
+      return JsonCommandError{"a geometry_msgs/PoseStamped needs pose.position"};
+    const json& p = j["pose"]["position"];
+    if (!p.is_object() || !p.contains("x") || !p.contains("y") || !p["x"].is_number() || !p["y"].is_number())
+      return JsonCommandError{"pose.position needs numbers x and y"};
+    if (selected_robot.empty()) return JsonCommandError{"no robot is selected: select one before sending a goal pose"};
+    WaypointCommand c;
+    c.h = {command_id, operator_id, selected_robot};
+    c.action = WaypointAction::kAdd;
+    c.points.emplace_back(p["x"].get<double>(), p["y"].get<double>());
+    return OperatorCommand{c};
+  }
+  return JsonCommandError{"topic '" + std::string(topic) +
+                          "' does not accept client messages (accepted: rt/usar/operator/*, /<robot>/cmd_vel, /goal_pose)"};
+}
+
+}  // namespace usar::bridge

@@ -1,0 +1,74 @@
+#pragma once
+
+#include <chrono>
+#include <deque>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hmi_bridge/core/commands.h"
+
+namespace usar::bridge {
+
+/// Guarantees exactly one reply per operator command. Commands the bridge
+/// forwards to a robot (or the intervention service) wait here for that
+/// component's verdict; if none arrives within the timeout the operator gets
+/// a rejection saying so, and a late verdict is dropped. Command ids are
+/// remembered per operator so a repeated id is refused instead of executed twice.
+class ReplyTracker {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  explicit ReplyTracker(double timeout_s, std::size_t remembered_ids = 20000)
+      : timeout_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s))),
+        remembered_(remembered_ids) {}
+
+  /// Records a command id; false if (operator, id) was seen before.
+  bool admit(const CommandHeader& h);
+
+  /// Registers a command forwarded at `now`, waiting for its verdict.
+  void forward(const OperatorCommand& c, Clock::time_point now);
+
+  /// Registers a command forwarded as several member commands (e.g. an
+  /// emergency stop for every robot, one per robot, with ids `member_ids`).
+  /// The operator gets one reply: accepted once every member was accepted,
+  /// else rejected naming the members that refused or did not answer.
+  void forward_group(const OperatorCommand& c, const std::vector<std::pair<std::string, std::string>>& members,
+                     Clock::time_point now);
+
+  /// A verdict from a robot or service. Returns the reply to relay to the
+  /// operator, or nullopt if it answers nothing pending (unknown, already
+  /// answered, or too late).
+  std::optional<Reply> complete(const Reply& verdict);
+
+  /// Rejections for forwarded commands whose time ran out by `now`.
+  std::vector<Reply> expire(Clock::time_point now);
+
+  std::size_t pending() const { return pending_.size(); }
+
+ private:
+  struct Pending {
+    Reply template_reply;  ///< kind, robot, ids
+    Clock::time_point deadline;
+    std::string group;     ///< command id of the parent, for group members
+    std::string member;    ///< the member's label (robot id), for group members
+  };
+  struct Group {
+    Reply template_reply;
+    std::size_t outstanding = 0;
+    std::vector<std::string> refusals;
+  };
+  using Key = std::pair<std::string, std::string>;  ///< (operator, command id)
+  Clock::duration timeout_;
+  std::size_t remembered_;
+  std::set<Key> seen_;
+  std::deque<Key> seen_order_;
+  std::map<Key, Pending> pending_;
+  std::map<Key, Group> groups_;
+  std::optional<Reply> finish_member(const Pending& p, bool accepted, const std::string& why);
+};
+
+}  // namespace usar::bridge

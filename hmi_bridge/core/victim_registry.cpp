@@ -1,0 +1,66 @@
+#include "hmi_bridge/core/victim_registry.h"
+
+#include <algorithm>
+
+namespace usar::bridge {
+
+std::vector<std::uint32_t> VictimRegistry::on_candidates(const std::string& robot, const std::vector<Candidate>& cs,
+                                                         SimTime now) {
+  std::vector<std::uint32_t> changed;
+  for (const Candidate& c : cs) {
+    if (!std::isfinite(c.position.x()) || !std::isfinite(c.position.y())) continue;
+    VictimRecord* best = nullptr;
+    double best_d = merge_;
+    for (auto& [id, r] : records_) {
+      const double d = (r.position - c.position).norm();
+      if (d <= best_d) {
+        best_d = d;
+        best = &r;
+      }
+    }
+    bool dirty = false;
+    if (best == nullptr) {
+      VictimRecord r;
+      r.id = next_id_++;
+      r.position = c.position;
+      r.first_seen_by = robot;
+      r.first_seen = now;
+      r.sightings = 1;
+      best = &(records_[r.id] = r);
+      dirty = true;
+    } else {
+      ++best->sightings;
+      const double w = 1.0 / std::min<double>(best->sightings, 50.0);
+      best->position = (1 - w) * best->position + w * c.position;
+    }
+    if (c.classified != VictimLabel::kUnknown && best->label == VictimLabel::kUnknown) {
+      best->label = c.classified;
+      best->label_source = "robot";
+      best->labelled_by = robot;
+      best->labelled_at = now;
+      dirty = true;
+    }
+    if (dirty && std::find(changed.begin(), changed.end(), best->id) == changed.end()) changed.push_back(best->id);
+  }
+  return changed;
+}
+
+std::optional<std::string> VictimRegistry::label(std::uint32_t id, VictimLabel label, const std::string& op,
+                                                 SimTime now) {
+  auto it = records_.find(id);
+  if (it == records_.end()) return "no victim " + std::to_string(id) + " in the registry";
+  if (label == VictimLabel::kUnknown) return "a label must be real or negative";
+  VictimRecord& r = it->second;
+  r.label = label;
+  r.label_source = "operator";
+  r.labelled_by = op;
+  r.labelled_at = now;
+  return std::nullopt;
+}
+
+const VictimRecord* VictimRegistry::find(std::uint32_t id) const {
+  auto it = records_.find(id);
+  return it == records_.end() ? nullptr : &it->second;
+}
+
+}  // namespace usar::bridge

@@ -1,0 +1,305 @@
+#include "hmi_bridge/node/bridge_convert.h"
+
+#include "common/dds/convert.h"
+
+namespace usar::bridge {
+
+namespace {
+
+template <class E>
+std::string bad_enum(const char* field, E v, const char* allowed) {
+  return std::string(field) + " = " + std::to_string(static_cast<long long>(v)) + " is not a valid value (allowed: " +
+         allowed + ")";
+}
+
+VictimLabel label_from(msg::VictimLabel_ l) {
+  switch (l) {
+    case msg::LABEL_REAL: return VictimLabel::kReal;
+    case msg::LABEL_NEGATIVE: return VictimLabel::kNegative;
+    default: return VictimLabel::kUnknown;
+  }
+}
+
+msg::VictimLabel_ label_to(VictimLabel l) {
+  switch (l) {
+    case VictimLabel::kReal: return msg::LABEL_REAL;
+    case VictimLabel::kNegative: return msg::LABEL_NEGATIVE;
+    case VictimLabel::kUnknown: return msg::LABEL_UNKNOWN;
+  }
+  return msg::LABEL_UNKNOWN;
+}
+
+}  // namespace
+
+CommandHeader header_of(const msg::SelectRobot_& m) { return {m.command_id(), m.operator_id(), m.robot_id()}; }
+CommandHeader header_of(const msg::VictimLabelCommand_& m) { return {m.command_id(), m.operator_id(), ""}; }
+CommandHeader header_of(const msg::AlertCommand_& m) { return {m.command_id(), m.operator_id(), ""}; }
+
+Converted from_msg(const msg::SelectRobot_& m) { return OperatorCommand{SelectCommand{header_of(m)}}; }
+
+Converted from_msg(const msg::JoystickCommand_& m) {
+  return OperatorCommand{JoystickCommand{header_of(m), m.forward(), m.left(), m.released()}};
+}
+
+Converted from_msg(const msg::WaypointCommand_& m) {
+  WaypointCommand c;
+  c.h = header_of(m);
+  switch (m.action()) {
+    case msg::WAYPOINT_ADD: c.action = WaypointAction::kAdd; break;
+    case msg::WAYPOINT_CLEAR: c.action = WaypointAction::kClear; break;
+    case msg::WAYPOINT_SET_GAIN: c.action = WaypointAction::kSetGain; break;
+    default: return bad_enum("action", m.action(), "WAYPOINT_ADD, WAYPOINT_CLEAR, WAYPOINT_SET_GAIN");
+  }
+  for (const auto& p : m.points()) c.points.emplace_back(p.x(), p.y());
+  c.gain = m.gain();
+  return OperatorCommand{std::move(c)};
+}
+
+Converted from_msg(const msg::BehaviourCommand_& m) {
+  BehaviourCommand c;
+  c.h = header_of(m);
+  switch (m.action()) {
+    case msg::BEHAVIOUR_SWITCH: c.action = BehaviourAction::kSwitch; break;
+    case msg::BEHAVIOUR_ADD: c.action = BehaviourAction::kAdd; break;
+    case msg::BEHAVIOUR_REMOVE: c.action = BehaviourAction::kRemove; break;
+    case msg::BEHAVIOUR_ADD_SCHEMA: c.action = BehaviourAction::kAddSchema; break;
+    case msg::BEHAVIOUR_REMOVE_SCHEMA: c.action = BehaviourAction::kRemoveSchema; break;
+    case msg::BEHAVIOUR_SET_PARAM: c.action = BehaviourAction::kSetParam; break;
+    case msg::BEHAVIOUR_SAVE: c.action = BehaviourAction::kSave; break;
+    case msg::BEHAVIOUR_LOAD: c.action = BehaviourAction::kLoad; break;
+    default:
+      return bad_enum("action", m.action(),
+                      "BEHAVIOUR_SWITCH, BEHAVIOUR_ADD, BEHAVIOUR_REMOVE, BEHAVIOUR_ADD_SCHEMA, BEHAVIOUR_REMOVE_SCHEMA, "
+                      "BEHAVIOUR_SET_PARAM, BEHAVIOUR_SAVE, BEHAVIOUR_LOAD");
+  }
+  c.behaviour = m.behaviour();
+  c.schema = m.schema();
+  c.schema_type = m.schema_type();
+  c.param = m.param();
+  c.value = m.value();
+  c.document = m.document();
+  return OperatorCommand{std::move(c)};
+}
+
+Converted from_msg(const msg::ModeCommand_& m) {
+  ModeCommand c;
+  c.h = header_of(m);
+  switch (m.action()) {
+    case msg::MODE_ACTION_SET_MODE: c.action = ModeAction::kSetMode; break;
+    case msg::MODE_ACTION_SET_WEIGHT: c.action = ModeAction::kSetWeight; break;
+    case msg::MODE_ACTION_SET_OVERRIDE: c.action = ModeAction::kSetOverride; break;
+    default: return bad_enum("action", m.action(), "MODE_ACTION_SET_MODE, MODE_ACTION_SET_WEIGHT, MODE_ACTION_SET_OVERRIDE");
+  }
+  switch (m.mode()) {
+    case msg::MODE_AUTONOMOUS: c.mode = controller::Mode::kAutonomous; break;
+    case msg::MODE_TELEOPERATED: c.mode = controller::Mode::kTeleoperated; break;
+    case msg::MODE_WEIGHTED: c.mode = controller::Mode::kWeighted; break;
+    case msg::MODE_BEHAVIOUR_SWITCHING: c.mode = controller::Mode::kBehaviourSwitching; break;
+    case msg::MODE_BEHAVIOUR_WEIGHTING: c.mode = controller::Mode::kBehaviourWeighting; break;
+    default:
+      if (c.action == ModeAction::kSetMode)
+        return bad_enum("mode", m.mode(),
+                        "MODE_AUTONOMOUS, MODE_TELEOPERATED, MODE_WEIGHTED, MODE_BEHAVIOUR_SWITCHING, "
+                        "MODE_BEHAVIOUR_WEIGHTING");
+  }
+  c.autonomy_weight = m.autonomy_weight();
+  c.override_on = m.override_on();
+  return OperatorCommand{std::move(c)};
+}
+
+Converted from_msg(const msg::EmergencyStop_& m) {
+  EstopCommand c;
+  c.h = header_of(m);
+  switch (m.action()) {
+    case msg::STOP_ENGAGE: c.engage = true; break;
+    case msg::STOP_RELEASE: c.engage = false; break;
+    default: return bad_enum("action", m.action(), "STOP_ENGAGE, STOP_RELEASE");
+  }
+  return OperatorCommand{std::move(c)};
+}
+
+Converted from_msg(const msg::VictimLabelCommand_& m) {
+  LabelCommand c;
+  c.h = header_of(m);
+  c.victim_id = m.victim_id();
+  switch (m.label()) {
+    case msg::LABEL_UNKNOWN: c.label = VictimLabel::kUnknown; break;
+    case msg::LABEL_REAL: c.label = VictimLabel::kReal; break;
+    case msg::LABEL_NEGATIVE: c.label = VictimLabel::kNegative; break;
+    default: return bad_enum("label", m.label(), "LABEL_REAL, LABEL_NEGATIVE");
+  }
+  return OperatorCommand{std::move(c)};
+}
+
+Converted from_msg(const msg::AlertCommand_& m) {
+  AlertCommand c;
+  c.h = header_of(m);
+  c.alert_id = m.alert_id();
+  switch (m.action()) {
+    case msg::ALERT_ACKNOWLEDGE: c.acknowledge = true; break;
+    case msg::ALERT_RESOLVE: c.acknowledge = false; break;
+    default: return bad_enum("action", m.action(), "ALERT_ACKNOWLEDGE, ALERT_RESOLVE");
+  }
+  c.note = m.note();
+  return OperatorCommand{std::move(c)};
+}
+
+namespace {
+template <class M>
+void fill_header(M& m, const CommandHeader& h) {
+  m.command_id(h.command_id);
+  m.operator_id(h.operator_id);
+  m.robot_id(h.robot_id);
+}
+}  // namespace
+
+msg::JoystickCommand_ to_msg(const JoystickCommand& c) {
+  msg::JoystickCommand_ m;
+  fill_header(m, c.h);
+  m.forward(c.forward);
+  m.left(c.left);
+  m.released(c.released);
+  return m;
+}
+
+msg::WaypointCommand_ to_msg(const WaypointCommand& c) {
+  msg::WaypointCommand_ m;
+  fill_header(m, c.h);
+  m.action(c.action == WaypointAction::kAdd ? msg::WAYPOINT_ADD
+           : c.action == WaypointAction::kClear ? msg::WAYPOINT_CLEAR
+                                                : msg::WAYPOINT_SET_GAIN);
+  for (const auto& p : c.points) m.points().push_back(dds::to_point(p));
+  m.gain(c.gain);
+  return m;
+}
+
+msg::BehaviourCommand_ to_msg(const BehaviourCommand& c) {
+  msg::BehaviourCommand_ m;
+  fill_header(m, c.h);
+  static const msg::BehaviourAction_ kActions[] = {msg::BEHAVIOUR_SWITCH,     msg::BEHAVIOUR_ADD,
+                                                   msg::BEHAVIOUR_REMOVE,     msg::BEHAVIOUR_ADD_SCHEMA,
+                                                   msg::BEHAVIOUR_REMOVE_SCHEMA, msg::BEHAVIOUR_SET_PARAM,
+                                                   msg::BEHAVIOUR_SAVE,       msg::BEHAVIOUR_LOAD};
+  m.action(kActions[static_cast<int>(c.action)]);
+  m.behaviour(c.behaviour);
+  m.schema(c.schema);
+  m.schema_type(c.schema_type);
+  m.param(c.param);
+  m.value(c.value);
+  m.document(c.document);
+  return m;
+}
+
+msg::ModeCommand_ to_msg(const ModeCommand& c) {
+  msg::ModeCommand_ m;
+  fill_header(m, c.h);
+  m.action(c.action == ModeAction::kSetMode     ? msg::MODE_ACTION_SET_MODE
+           : c.action == ModeAction::kSetWeight ? msg::MODE_ACTION_SET_WEIGHT
+                                                : msg::MODE_ACTION_SET_OVERRIDE);
+  static const msg::Mode_ kModes[] = {msg::MODE_AUTONOMOUS, msg::MODE_TELEOPERATED, msg::MODE_WEIGHTED,
+                                      msg::MODE_BEHAVIOUR_SWITCHING, msg::MODE_BEHAVIOUR_WEIGHTING};
+  m.mode(kModes[static_cast<int>(c.mode)]);
+  m.autonomy_weight(c.autonomy_weight);
+  m.override_on(c.override_on);
+  return m;
+}
+
+msg::EmergencyStop_ to_msg(const EstopCommand& c) {
+  msg::EmergencyStop_ m;
+  fill_header(m, c.h);
+  m.action(c.engage ? msg::STOP_ENGAGE : msg::STOP_RELEASE);
+  return m;
+}
+
+msg::AlertCommand_ to_msg(const AlertCommand& c) {
+  msg::AlertCommand_ m;
+  m.command_id(c.h.command_id);
+  m.operator_id(c.h.operator_id);
+  m.alert_id(c.alert_id);
+  m.action(c.acknowledge ? msg::ALERT_ACKNOWLEDGE : msg::ALERT_RESOLVE);
+  m.note(c.note);
+  return m;
+}
+
+msg::CommandReply_ to_msg(const Reply& r, SimTime now) {
+  msg::CommandReply_ m;
+  m.command_id(r.command_id);
+  m.operator_id(r.operator_id);
+  m.command_kind(r.command_kind);
+  m.robot_id(r.robot_id);
+  m.status(r.accepted ? msg::REPLY_ACCEPTED : msg::REPLY_REJECTED);
+  m.reason(r.reason);
+  m.detail(r.detail);
+  m.stamp(dds::to_msg(now));
+  return m;
+}
+
+Reply from_msg(const msg::CommandReply_& m) {
+  Reply r;
+  r.command_id = m.command_id();
+  r.operator_id = m.operator_id();
+  r.command_kind = m.command_kind();
+  r.robot_id = m.robot_id();
+  r.accepted = m.status() == msg::REPLY_ACCEPTED;
+  r.reason = m.reason();
+  r.detail = m.detail();
+  return r;
+}
+
+RobotKnowledge from_msg(const msg::BehaviourSet_& m) {
+  RobotKnowledge k;
+  k.robot_id = m.robot_id();
+  k.active_behaviour = m.active();
+  for (const auto& b : m.behaviours()) {
+    BehaviourInfo bi;
+    bi.name = b.name();
+    for (const auto& s : b.schemas()) bi.schemas.push_back({s.name(), s.type()});
+    k.behaviours.push_back(std::move(bi));
+  }
+  for (const auto& t : m.schema_types()) {
+    SchemaTypeRanges r;
+    r.type = t.type();
+    for (const auto& p : t.params())
+      r.params.push_back(ParamSpec{p.name(), p.default_value(), p.min(), p.max(), p.unit(), p.description(), false});
+    k.schema_types.push_back(std::move(r));
+  }
+  return k;
+}
+
+msg::VictimRecord_ to_msg(const VictimRecord& r) {
+  msg::VictimRecord_ m;
+  m.victim_id(r.id);
+  m.position(dds::to_point(r.position));
+  m.label(label_to(r.label));
+  m.label_source(r.label_source);
+  m.labelled_by(r.labelled_by);
+  m.first_seen_by(r.first_seen_by);
+  m.first_seen(dds::to_msg(r.first_seen));
+  m.labelled_at(dds::to_msg(r.labelled_at));
+  m.sightings(r.sightings);
+  return m;
+}
+
+std::vector<Candidate> from_msg(const msg::VictimCandidates_& m) {
+  std::vector<Candidate> out;
+  for (const auto& c : m.candidates()) out.push_back({dds::from_msg(c.position()), label_from(c.classified())});
+  return out;
+}
+
+msg::InteractionCounts_ to_msg(const InteractionCounter::Snapshot& s, SimTime now) {
+  msg::InteractionCounts_ m;
+  m.operator_id(s.operator_id);
+  m.stamp(dds::to_msg(now));
+  m.total(s.total);
+  m.rejected(s.rejected);
+  for (const auto& e : s.entries) {
+    msg::InteractionCount_ c;
+    c.robot_id(e.robot_id);
+    c.kind(e.kind);
+    c.count(e.count);
+    m.counts().push_back(c);
+  }
+  return m;
+}
+
+}  // namespace usar::bridge

@@ -1,0 +1,47 @@
+#pragma once
+
+#include <fastdds/rtps/common/SerializedPayload.h>
+
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <string>
+#include <string_view>
+
+#include "hmi_bridge/server/ws_server.h"
+
+namespace usar::bridge {
+
+/// CDR bytes of a sample, exactly as Fast DDS puts them on the wire
+/// (encapsulation header included), via the generated type support.
+template <class PubSubT>
+std::string to_cdr(const typename PubSubT::type& m) {
+  PubSubT t;
+  void* p = const_cast<void*>(static_cast<const void*>(&m));
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(t.getSerializedSizeProvider(p)());
+  if (!t.serialize(p, &payload)) return {};
+  return std::string(reinterpret_cast<const char*>(payload.data), payload.length);
+}
+
+/// The latest CDR payload of every instance of the durable channels, so a
+/// WebSocket client that subscribes late receives the current state at once
+/// (as a DDS late joiner would from TRANSIENT_LOCAL history).
+class LatestPerInstance {
+ public:
+  void put(std::uint32_t channel, const std::string& key, std::string payload) {
+    std::lock_guard<std::mutex> l(m_);
+    cache_[channel][key] = std::move(payload);
+  }
+  void send_to(WsServer& ws, std::uint64_t client, std::uint32_t channel, std::uint64_t ts) const {
+    std::lock_guard<std::mutex> l(m_);
+    auto it = cache_.find(channel);
+    if (it == cache_.end()) return;
+    for (const auto& [key, payload] : it->second) ws.publish_to(client, channel, ts, payload);
+  }
+
+ private:
+  mutable std::mutex m_;
+  std::map<std::uint32_t, std::map<std::string, std::string>> cache_;
+};
+
+}  // namespace usar::bridge

@@ -1,0 +1,465 @@
+#include "hmi_bridge/server/ws_server.h"
+
+#include <boost/asio.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <stdexcept>
+
+#include "common/core/log.h"
+
+namespace usar::bridge {
+
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace websocket = beast::websocket;
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+
+std::string mime_type(std::string_view path) {
+  auto ends = [&](std::string_view ext) {
+    return path.size() >= ext.size() && path.substr(path.size() - ext.size()) == ext;
+  };
+  if (ends(".html") || ends(".htm")) return "text/html; charset=utf-8";
+  if (ends(".js") || ends(".mjs")) return "text/javascript; charset=utf-8";
+  if (ends(".css")) return "text/css; charset=utf-8";
+  if (ends(".json")) return "application/json";
+  if (ends(".svg")) return "image/svg+xml";
+  if (ends(".png")) return "image/png";
+  if (ends(".ico")) return "image/x-icon";
+  if (ends(".wav")) return "audio/wav";
+  if (ends(".map")) return "application/json";
+  if (ends(".txt") || ends(".md")) return "text/plain; charset=utf-8";
+  return "application/octet-stream";
+}
+
+std::string resolve_static_path(const std::string& root, std::string_view url_path) {
+  if (root.empty() || url_path.empty() || url_path[0] != '/') return {};
+  std::string p(url_path.substr(0, url_path.find_first_of("?#")));
+  if (p.find("..") != std::string::npos || p.find('\\') != std::string::npos || p.find('\0') != std::string::npos)
+    return {};
+  if (p.back() == '/') p += "index.html";
+  return root + p;
+}
+
+namespace {
+
+bool offers_subprotocol(const http::request<http::string_body>& req) {
+  const auto v = req[http::field::sec_websocket_protocol];
+  std::string_view s(v.data(), v.size());
+  std::size_t pos = 0;
+  while (pos <= s.size()) {
+    std::size_t end = s.find(',', pos);
+    if (end == std::string_view::npos) end = s.size();
+    std::string_view t = s.substr(pos, end - pos);
+    while (!t.empty() && t.front() == ' ') t.remove_prefix(1);
+    while (!t.empty() && t.back() == ' ') t.remove_suffix(1);
+    if (t == foxglove::kSubprotocol) return true;
+    pos = end + 1;
+  }
+  return false;
+}
+
+}  // namespace
+
+struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
+  struct Client;
+
+  Options opts;
+  Callbacks cb;
+  net::io_context ioc{1};
+  std::optional<net::executor_work_guard<net::io_context::executor_type>> work;
+  tcp::acceptor ws_acceptor{ioc};
+  tcp::acceptor http_acceptor{ioc};
+  std::thread thread;
+  mutable std::mutex mutex;
+  std::map<std::uint64_t, std::shared_ptr<Client>> clients;
+  std::vector<foxglove::Channel> channels;
+  std::set<std::uint32_t> channel_ids;
+  std::uint64_t next_client = 1;
+  std::atomic<std::uint64_t> dropped{0};
+  std::vector<std::string> encodings{"json", "cdr"};
+  std::string session_id = std::to_string(std::chrono::system_clock::now().time_since_epoch().count());
+
+  struct Client : std::enable_shared_from_this<Client> {
+    Impl& server;
+    std::uint64_t id;
+    websocket::stream<beast::tcp_stream> ws;
+    beast::flat_buffer buffer;
+    foxglove::Session session;
+    OutboundQueue queue;
+    bool writing = false;  // I/O thread only
+    std::atomic<bool> closed{false};
+    Frame current;
+
+    Client(Impl& s, std::uint64_t client_id, tcp::socket socket)
+        : server(s), id(client_id), ws(std::move(socket)), queue(s.opts.queue_frames) {}
+
+    void start(http::request<http::string_body> req) {
+      ws.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+      ws.set_option(websocket::stream_base::decorator([](websocket::response_type& res) {
+        res.set(http::field::sec_websocket_protocol, foxglove::kSubprotocol);
+        res.set(http::field::server, "usar_hmi_bridge");
+      }));
+      ws.read_message_max(server.opts.max_frame_bytes);
+      ws.async_accept(req, [self = shared_from_this()](beast::error_code ec) { self->on_accept(ec); });
+    }
+
+    void on_accept(beast::error_code ec) {
+      if (ec) {
+        log::warn("hmi") << "WebSocket handshake with client " << id << " failed: " << ec.message();
+        return;
+      }
+      {
+        std::lock_guard<std::mutex> lock(server.mutex);
+        server.clients[id] = shared_from_this();
+        enqueue_control(foxglove::server_info(server.opts.name, {"clientPublish", "time"}, server.encodings,
+                                              server.session_id, {{"system", "USAR Teleautonomy"}}));
+        if (!server.channels.empty()) enqueue_control(foxglove::advertise(server.channels));
+      }
+      if (server.cb.on_connect) server.cb.on_connect(id);
+      read();
+    }
+
+    void read() {
+      ws.async_read(buffer, [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
+    }
+
+    void on_read(beast::error_code ec) {
+      if (ec) {
+        close();
+        return;
+      }
+      const std::string data = beast::buffers_to_string(buffer.data());
+      buffer.consume(buffer.size());
+      if (ws.got_text()) {
+        std::set<std::uint32_t> known;
+        {
+          std::lock_guard<std::mutex> lock(server.mutex);
+          known = server.channel_ids;
+        }
+        std::vector<std::pair<std::uint32_t, std::uint32_t>> added;
+        for (auto& reply : session.on_text(data, known, server.encodings, &added)) enqueue_control(std::move(reply));
+        if (server.cb.on_subscribe)
+          for (const auto& [sub, ch] : added) server.cb.on_subscribe(id, ch);
+      } else {
+        auto parsed = foxglove::parse_client_binary(data);
+        if (auto* err = std::get_if<foxglove::ParseError>(&parsed)) {
+          enqueue_control(foxglove::status(foxglove::StatusLevel::kError, "malformed binary message: " + err->message));
+        } else {
+          const auto& msg = std::get<foxglove::ClientData>(parsed);
+          auto channel = session.client_channel(msg.channel_id);
+          if (!channel) {
+            enqueue_control(foxglove::status(foxglove::StatusLevel::kError,
+                                             "message on client channel " + std::to_string(msg.channel_id) +
+                                                 ", which was not advertised"));
+          } else if (server.cb.on_client_message) {
+            server.cb.on_client_message(id, *channel, msg.payload);
+          }
+        }
+      }
+      read();
+    }
+
+    // Any thread.
+    void enqueue(Frame f) {
+      if (closed.load()) return;
+      const bool droppable = f.droppable;
+      const std::size_t before = queue.dropped();
+      if (!queue.push(std::move(f))) {
+        log::warn("hmi") << "client " << id << " cannot keep up with control messages: disconnecting it";
+        net::post(server.ioc, [self = shared_from_this()] { self->close(); });
+        return;
+      }
+      if (droppable && queue.dropped() != before) server.dropped.fetch_add(queue.dropped() - before);
+      net::post(server.ioc, [self = shared_from_this()] { self->kick(); });
+    }
+    void enqueue_control(std::string text) {
+      enqueue(Frame{std::make_shared<const std::string>(std::move(text)), false, false});
+    }
+
+    void kick() {
+      if (!writing) write_next();
+    }
+
+    void write_next() {
+      if (closed.load()) return;
+      auto f = queue.pop();
+      if (!f) {
+        writing = false;
+        return;
+      }
+      writing = true;
+      current = std::move(*f);
+      ws.binary(current.binary);
+      ws.async_write(net::buffer(*current.data), [self = shared_from_this()](beast::error_code ec, std::size_t) {
+        if (ec) {
+          self->close();
+          return;
+        }
+        self->write_next();
+      });
+    }
+
+    void close() {
+      if (closed.exchange(true)) return;
+      beast::error_code ignored;
+      beast::get_lowest_layer(ws).socket().shutdown(tcp::socket::shutdown_both, ignored);
+      beast::get_lowest_layer(ws).socket().close(ignored);
+      {
+        std::lock_guard<std::mutex> lock(server.mutex);
+        server.clients.erase(id);
+      }
+      if (server.cb.on_disconnect) server.cb.on_disconnect(id);
+    }
+  };
+
+  // A plain HTTP connection: static files, /api/config.json, or an upgrade to the WebSocket at /ws.
+  struct HttpConn : std::enable_shared_from_this<HttpConn> {
+    Impl& server;
+    beast::tcp_stream stream;
+    beast::flat_buffer buffer;
+    http::request<http::string_body> req;
+    bool websocket_only;
+
+    HttpConn(Impl& s, tcp::socket socket, bool ws_only) : server(s), stream(std::move(socket)), websocket_only(ws_only) {}
+
+    void read() {
+      req = {};
+      stream.expires_after(std::chrono::seconds(30));
+      http::async_read(stream, buffer, req, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+        if (!ec) self->handle();
+      });
+    }
+
+    template <class Body>
+    void send(http::response<Body>&& res) {
+      auto sp = std::make_shared<http::response<Body>>(std::move(res));
+      http::async_write(stream, *sp, [self = shared_from_this(), sp](beast::error_code ec, std::size_t) {
+        if (ec || sp->need_eof()) {
+          beast::error_code ignored;
+          self->stream.socket().shutdown(tcp::socket::shutdown_send, ignored);
+          return;
+        }
+        self->read();
+      });
+    }
+
+    http::response<http::string_body> text(http::status st, const std::string& body, const std::string& type) {
+      http::response<http::string_body> res{st, req.version()};
+      res.set(http::field::server, "usar_hmi_bridge");
+      res.set(http::field::content_type, type);
+      res.set(http::field::cache_control, "no-cache");
+      res.keep_alive(req.keep_alive());
+      res.body() = body;
+      res.prepare_payload();
+      return res;
+    }
+
+    void handle() {
+      if (websocket::is_upgrade(req)) {
+        const std::string target(req.target());
+        if (!websocket_only && target.rfind("/ws", 0) != 0) {
+          send(text(http::status::not_found, "WebSocket endpoint is /ws\n", "text/plain"));
+          return;
+        }
+        if (!offers_subprotocol(req)) {
+          send(text(http::status::bad_request,
+                    std::string("this server speaks the WebSocket subprotocol ") + foxglove::kSubprotocol + "\n",
+                    "text/plain"));
+          return;
+        }
+        std::uint64_t id;
+        {
+          std::lock_guard<std::mutex> lock(server.mutex);
+          id = server.next_client++;
+        }
+        stream.expires_never();
+        auto c = std::make_shared<Client>(server, id, stream.release_socket());
+        c->start(std::move(req));
+        return;
+      }
+      if (websocket_only) {
+        send(text(http::status::upgrade_required,
+                  std::string("connect with a WebSocket client using subprotocol ") + foxglove::kSubprotocol + "\n",
+                  "text/plain"));
+        return;
+      }
+      if (req.method() != http::verb::get && req.method() != http::verb::head) {
+        send(text(http::status::method_not_allowed, "only GET\n", "text/plain"));
+        return;
+      }
+      const std::string target(req.target());
+      if (target == "/api/config.json") {
+        send(text(http::status::ok, server.opts.config_json, "application/json"));
+        return;
+      }
+      const std::string path = resolve_static_path(server.opts.web_root, target);
+      if (path.empty() || !std::filesystem::is_regular_file(path)) {
+        send(text(http::status::not_found, "not found: " + target + "\n", "text/plain"));
+        return;
+      }
+      http::file_body::value_type body;
+      beast::error_code ec;
+      body.open(path.c_str(), beast::file_mode::scan, ec);
+      if (ec) {
+        send(text(http::status::internal_server_error, "cannot read " + target + "\n", "text/plain"));
+        return;
+      }
+      const auto size = body.size();
+      http::response<http::file_body> res{std::piecewise_construct, std::make_tuple(std::move(body)),
+                                          std::make_tuple(http::status::ok, req.version())};
+      res.set(http::field::server, "usar_hmi_bridge");
+      res.set(http::field::content_type, mime_type(path));
+      res.set(http::field::cache_control, "no-cache");
+      res.content_length(size);
+      res.keep_alive(req.keep_alive());
+      send(std::move(res));
+    }
+  };
+
+  void listen(tcp::acceptor& acc, const std::string& host, int port, const char* what) {
+    beast::error_code ec;
+    const auto addr = net::ip::make_address(host, ec);
+    if (ec) throw std::runtime_error(std::string(what) + ": '" + host + "' is not an IP address");
+    tcp::endpoint ep(addr, static_cast<unsigned short>(port));
+    acc.open(ep.protocol(), ec);
+    if (!ec) acc.set_option(net::socket_base::reuse_address(true), ec);
+    if (!ec) acc.bind(ep, ec);
+    if (!ec) acc.listen(net::socket_base::max_listen_connections, ec);
+    if (ec)
+      throw std::runtime_error(std::string("cannot listen for ") + what + " on " + host + ":" + std::to_string(port) +
+                               ": " + ec.message());
+  }
+
+  void accept(tcp::acceptor& acc, bool ws_only) {
+    acc.async_accept(net::make_strand(ioc), [this, &acc, ws_only](beast::error_code ec, tcp::socket socket) {
+      if (ec) {
+        if (ec == net::error::operation_aborted) return;
+      } else {
+        socket.set_option(tcp::no_delay(true), ec);
+        std::make_shared<HttpConn>(*this, std::move(socket), ws_only)->read();
+      }
+      accept(acc, ws_only);
+    });
+  }
+
+  std::vector<std::shared_ptr<Client>> snapshot() const {
+    std::lock_guard<std::mutex> lock(mutex);
+    std::vector<std::shared_ptr<Client>> out;
+    for (const auto& [id, c] : clients) out.push_back(c);
+    return out;
+  }
+};
+
+WsServer::WsServer(Options opts, Callbacks cb) : impl_(std::make_shared<Impl>()) {
+  impl_->opts = std::move(opts);
+  impl_->cb = std::move(cb);
+}
+
+WsServer::~WsServer() { stop(); }
+
+void WsServer::start() {
+  auto& im = *impl_;
+  im.listen(im.ws_acceptor, im.opts.ws_host, im.opts.ws_port, "the Foxglove WebSocket");
+  ws_port_ = im.ws_acceptor.local_endpoint().port();
+  im.accept(im.ws_acceptor, true);
+  if (im.opts.http_enabled) {
+    im.listen(im.http_acceptor, im.opts.http_host, im.opts.http_port, "the operator console (HTTP)");
+    http_port_ = im.http_acceptor.local_endpoint().port();
+    im.accept(im.http_acceptor, false);
+  }
+  im.work.emplace(im.ioc.get_executor());
+  im.thread = std::thread([&im] {
+    for (;;) {
+      try {
+        im.ioc.run();
+        return;
+      } catch (const std::exception& e) {
+        log::error("hmi") << "network thread: " << e.what() << " (continuing)";
+      }
+    }
+  });
+}
+
+void WsServer::stop() {
+  if (!impl_ || !impl_->thread.joinable()) return;
+  auto& im = *impl_;
+  net::post(im.ioc, [&im] {
+    beast::error_code ec;
+    im.ws_acceptor.close(ec);
+    im.http_acceptor.close(ec);
+    for (auto& c : im.snapshot()) c->close();
+  });
+  im.work.reset();
+  im.ioc.stop();
+  im.thread.join();
+}
+
+void WsServer::add_channels(const std::vector<foxglove::Channel>& chs) {
+  std::vector<std::shared_ptr<Impl::Client>> clients;
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    for (const auto& c : chs) {
+      impl_->channels.push_back(c);
+      impl_->channel_ids.insert(c.id);
+    }
+    for (const auto& [id, c] : impl_->clients) clients.push_back(c);
+  }
+  const std::string msg = foxglove::advertise(chs);
+  for (auto& c : clients) c->enqueue_control(msg);
+}
+
+void WsServer::publish(std::uint32_t channel, std::uint64_t ts, std::string_view payload, bool droppable) {
+  for (auto& c : impl_->snapshot()) {
+    for (std::uint32_t sub : c->session.subscriptions_for(channel))
+      c->enqueue(Frame{std::make_shared<const std::string>(foxglove::message_data(sub, ts, payload)), true, droppable});
+  }
+}
+
+void WsServer::publish_to(std::uint64_t client, std::uint32_t channel, std::uint64_t ts, std::string_view payload) {
+  std::shared_ptr<Impl::Client> c;
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    auto it = impl_->clients.find(client);
+    if (it == impl_->clients.end()) return;
+    c = it->second;
+  }
+  for (std::uint32_t sub : c->session.subscriptions_for(channel))
+    c->enqueue(Frame{std::make_shared<const std::string>(foxglove::message_data(sub, ts, payload)), true, false});
+}
+
+bool WsServer::has_subscribers(std::uint32_t channel) const {
+  for (auto& c : impl_->snapshot())
+    if (!c->session.subscriptions_for(channel).empty()) return true;
+  return false;
+}
+
+void WsServer::broadcast_time(std::uint64_t ts) {
+  auto frame = std::make_shared<const std::string>(foxglove::time_frame(ts));
+  for (auto& c : impl_->snapshot()) c->enqueue(Frame{frame, true, true});
+}
+
+void WsServer::send_status(std::uint64_t client, foxglove::StatusLevel level, const std::string& message) {
+  std::shared_ptr<Impl::Client> c;
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    auto it = impl_->clients.find(client);
+    if (it == impl_->clients.end()) return;
+    c = it->second;
+  }
+  c->enqueue_control(foxglove::status(level, message));
+}
+
+std::size_t WsServer::client_count() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->clients.size();
+}
+
+std::uint64_t WsServer::dropped_frames() const { return impl_->dropped.load(); }
+
+}  // namespace usar::bridge
