@@ -40,3 +40,10 @@ usar_warnings(bridge_node)
 add_executable(usar_bridge node/main.cpp)
 target_link_libraries(usar_bridge PRIVATE bridge_node)
 usar_warnings(usar_bridge)
+
+if(BUILD_TESTING)
+  usar_gtest(bridge_core_test SOURCES tests/bridge_core_test.cpp tests/validation_test.cpp tests/protocol_test.cpp
+             LINK bridge_core)
+endif()
+
+add_subdirectory(web)

@@ -17,6 +17,8 @@ usar_gtest(integration_launcher_test
   LINK usar_test_support DDS TIMEOUT 180)
 add_dependencies(integration_launcher_test ${USAR_SERVICE_TARGETS})
 
+add_subdirectory(js)
+
 usar_gtest(docs_topics_test SOURCES docs/topics_doc_test.cpp LINK usar_dds usar_test_support)
 usar_gtest(architecture_test SOURCES architecture/architecture_test.cpp LINK usar_test_support)
 
@@ -27,10 +29,12 @@ if(CycloneDDS_FOUND)
     FILES ${CMAKE_SOURCE_DIR}/idl/ros2/builtin_interfaces.idl
           ${CMAKE_SOURCE_DIR}/idl/usar_msgs/common.idl
           ${CMAKE_SOURCE_DIR}/idl/usar_msgs/control.idl
+          ${CMAKE_SOURCE_DIR}/idl/usar_msgs/victims.idl
+          ${CMAKE_SOURCE_DIR}/idl/usar_msgs/operator.idl
     INCLUDES ${CMAKE_SOURCE_DIR}/idl/ros2 ${CMAKE_SOURCE_DIR}/idl/usar_msgs
     FEATURES case-sensitive)
   add_executable(cyclone_peer interop/cyclone_peer.c)
-  target_link_libraries(cyclone_peer PRIVATE usar_cyclone_types CycloneDDS::ddsc)
+  target_link_libraries(cyclone_peer PRIVATE usar_cyclone_types CycloneDDS::ddsc m)
   set_target_properties(cyclone_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
   usar_gtest(interop_cyclone_test SOURCES interop/cyclone_interop_test.cpp
     LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 120)

@@ -43,12 +43,18 @@ pid_t find_process(const std::vector<std::string>& parts) {
 
 const std::string kDomain = "dds.domain=" + std::to_string(testing::test_domain());
 
+std::vector<std::string> args(std::vector<std::string> a) {
+  for (const auto& o : testing::port_overrides()) a.push_back(o);
+  return a;
+}
+
 TEST(Launcher, RunsTheDefaultProfileForADurationAndStopsCleanly) {
-  Process launch("launch_duration", "usar_launch", {"default", "--duration", "8"});
+  Process launch("launch_duration", "usar_launch", args({"default", "--duration", "8"}));
   const int rc = launch.wait(60s);
   const std::string out = launch.output();
   EXPECT_EQ(rc, 0) << out;
-  EXPECT_TRUE(contains(out, "operator console: http://127.0.0.1:8080/")) << out;
+  EXPECT_TRUE(contains(out, "operator console: http://127.0.0.1:" + std::to_string(testing::test_http_port()) + "/"))
+      << out;
   for (const char* name : {"sim ", "robot_1 ", "robot_2 ", "robot_3 ", "intervention", "hmi "})
     EXPECT_TRUE(contains(out, name)) << "no output prefixed " << name << "\n" << out;
   EXPECT_TRUE(contains(out, "status      | robot_1")) << "no live status line for robot_1\n" << out;
@@ -56,7 +62,7 @@ TEST(Launcher, RunsTheDefaultProfileForADurationAndStopsCleanly) {
 }
 
 TEST(Launcher, SigtermStopsEveryServiceCleanly) {
-  Process launch("launch_sigterm", "usar_launch", {"default"});
+  Process launch("launch_sigterm", "usar_launch", args({"default"}));
   ASSERT_TRUE(wait_until([&] { return contains(launch.output(), "status      | robot_3"); }, 30s)) << launch.output();
   launch.signal(SIGTERM);
   EXPECT_EQ(launch.wait(30s), 0) << launch.output();
@@ -65,7 +71,7 @@ TEST(Launcher, SigtermStopsEveryServiceCleanly) {
 }
 
 TEST(Launcher, NamesTheServiceThatDiedAndExitsNonZero) {
-  Process launch("launch_crash", "usar_launch", {"default"});
+  Process launch("launch_crash", "usar_launch", args({"default"}));
   pid_t victim = -1;
   ASSERT_TRUE(wait_until([&] { return (victim = find_process({"usar_controller", "robot_2", kDomain})) > 0; }, 30s))
       << launch.output();
@@ -80,7 +86,7 @@ TEST(Launcher, NamesTheServiceThatDiedAndExitsNonZero) {
 }
 
 TEST(Launcher, RefusesAnInvalidProfileBeforeStartingAnything) {
-  Process launch("launch_invalid", "usar_launch", {"default", "--set", "world.robots=0"});
+  Process launch("launch_invalid", "usar_launch", args({"default", "--set", "world.robots=0"}));
   EXPECT_EQ(launch.wait(30s), 2);
   EXPECT_TRUE(contains(launch.output(), "world.robots: 0 is out of range (allowed: 1 .. 10000)")) << launch.output();
   EXPECT_EQ(find_process({"usar_sim", kDomain}), -1);

@@ -3,9 +3,11 @@
 // Fast DDS services, and drives a robot with velocity commands the Fast DDS
 // simulation accepts.
 #include <gtest/gtest.h>
+#include <usar_idl/behaviourPubSubTypes.h>
 #include <usar_idl/simPubSubTypes.h>
 
 #include <cmath>
+#include <thread>
 
 #include "common/profile/profile.h"
 #include "tests/support/observer.h"
@@ -49,6 +51,30 @@ TEST(CycloneInterop, FastDdsSimulationObeysACycloneVelocityCommand) {
       },
       25s);
   EXPECT_TRUE(moved) << "robot_2 did not move\n" << cyclone.output() << "\n--- sim ---\n" << sim.output();
+}
+
+TEST(CycloneInterop, CycloneDrivesTheOperatorApiAndGetsReplies) {
+  std::vector<std::string> common{"--profile", "default"};
+  for (const auto& o : testing::port_overrides()) common.push_back(o);
+  Process sim("cyc_op_sim", "usar_sim", common);
+  auto ctl = common;
+  ctl.insert(ctl.end(), {"--robots", "robot_1"});
+  Process controller("cyc_op_controller", "usar_controller", ctl);
+  Process bridge("cyc_op_bridge", "usar_bridge", common);
+  // Start the operator once robot_1's controller has published its behaviours (as a console would).
+  const Profile profile = load_profile("default");
+  dds::Participant observer(profile.dds, profile.qos, profile.time_scale(), "cyc_op_observer");
+  Latest<msg::BehaviourSet_PubSubType> behaviours(observer, dds::topic::kBehaviours,
+                                                   [](const msg::BehaviourSet_& b) { return b.robot_id(); });
+  ASSERT_TRUE(wait_until([&] { return behaviours.has("robot_1"); }, 30s)) << controller.output();
+  std::this_thread::sleep_for(1s);  // the bridge reads the same durable sample
+  Process cyclone("cyc_operator", "cyclone_peer", {"operator-api", "robot_1", "40"});
+  const int rc = cyclone.wait(60s);
+  const std::string out = cyclone.output();
+  EXPECT_EQ(rc, 0) << out << "\n--- bridge ---\n" << bridge.output() << "\n--- controller ---\n" << controller.output();
+  EXPECT_NE(out.find("reply cyc-wp-1: accepted"), std::string::npos) << out;
+  EXPECT_NE(out.find("reply cyc-gain-1: accepted"), std::string::npos) << out;
+  EXPECT_NE(out.find("reply cyc-bad-1: rejected: forward = nan is not a finite number"), std::string::npos) << out;
 }
 
 }  // namespace

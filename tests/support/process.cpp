@@ -30,6 +30,14 @@ int test_domain() {
   return s ? std::atoi(s) : 150;
 }
 
+int test_ws_port() { return 20000 + 2 * test_domain(); }
+int test_http_port() { return test_ws_port() + 1; }
+
+std::vector<std::string> port_overrides() {
+  return {"--set", "hmi.foxglove.port=" + std::to_string(test_ws_port()), "--set",
+          "hmi.http.port=" + std::to_string(test_http_port())};
+}
+
 std::string bin(const std::string& name) { return build_dir() + "/bin/" + name; }
 
 Process::Process(std::string name, const std::string& program, const std::vector<std::string>& args,

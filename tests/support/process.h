@@ -50,6 +50,13 @@ std::string build_dir();
 /// This test's DDS domain (USAR_DOMAIN, set per test by CMake).
 int test_domain();
 
+/// Ports for this test's HMI bridge, derived from its DDS domain so parallel
+/// tests never collide: Foxglove WebSocket 20000 + 2 domain, HTTP one above.
+int test_ws_port();
+int test_http_port();
+/// {"--set", "hmi.foxglove.port=...", "--set", "hmi.http.port=..."}.
+std::vector<std::string> port_overrides();
+
 /// Polls `pred` every 20 ms until it is true or `timeout` passes.
 bool wait_until(const std::function<bool()>& pred, std::chrono::milliseconds timeout);
 
