@@ -47,3 +47,12 @@ if(BUILD_TESTING)
 endif()
 
 add_subdirectory(web)
+
+add_executable(bridge_load bench/bridge_load.cpp)
+target_link_libraries(bridge_load PRIVATE usar_profile usar_dds Boost::boost nlohmann_json::nlohmann_json Threads::Threads)
+set_target_properties(bridge_load PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+usar_warnings(bridge_load)
+if(BUILD_TESTING)
+  usar_test(NAME bridge_load_smoke COMMAND $<TARGET_FILE:bridge_load> --robots 10 --clients 2 --seconds 2
+            DDS TIMEOUT 120 LABELS bench-smoke)
+endif()

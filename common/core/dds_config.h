@@ -47,6 +47,10 @@ struct QosRole {
   double deadline_s = 0.0;    ///< 0 = no deadline
   Liveliness liveliness = Liveliness::kAutomatic;
   double lease_s = 0.0;       ///< liveliness lease in wall seconds; 0 = infinite
+  /// Most instances (robots, alerts, victims) a reader or writer keeps; 0 =
+  /// unlimited. Fast DDS 2.9's own default is 10, which would silently cap
+  /// every keyed topic at ten robots, so it is always set explicitly.
+  int max_instances = 0;
 };
 
 enum class Role { kSensor, kCommand, kOperator, kReply, kState, kMap, kAlert, kConfig, kClock, kRosOut, kRosIn };

@@ -26,6 +26,11 @@ void apply_common(Qos& q, const QosRole& role, const TimeScale& scale) {
                                                                         : fdds::VOLATILE_DURABILITY_QOS;
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = role.history_depth;
+  // Fast DDS 2.9 defaults to 10 instances per endpoint: set every limit explicitly.
+  // 0 means "unlimited" to its histories (LENGTH_UNLIMITED, -1, makes every write fail in 2.9.1).
+  q.resource_limits().max_instances = role.max_instances > 0 ? role.max_instances : 0;
+  q.resource_limits().max_samples_per_instance = role.history_depth;
+  q.resource_limits().max_samples = 0;
   const double deadline = wall_deadline(role.deadline_s, scale);
   if (deadline > 0.0) q.deadline().period = seconds(deadline);
   if (role.liveliness == Liveliness::kManualByTopic) {

@@ -59,6 +59,7 @@ void read_qos_role(MapReader& m, QosRole& r) {
   m.get_enum<Liveliness>("liveliness", r.liveliness,
                          {{"automatic", Liveliness::kAutomatic}, {"manual_by_topic", Liveliness::kManualByTopic}});
   m.get("lease_s", r.lease_s, Range{0.0, 3600.0, "s"});
+  m.get("max_instances", r.max_instances, IntRange{0, 100000000});
 }
 
 void read_qos(MapReader& m, QosRoles& q) {

@@ -74,6 +74,32 @@ TEST(Qos, RolesMapToExplicitFastDdsSettings) {
   EXPECT_EQ(state.liveliness().kind, eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS);
   EXPECT_NEAR(state.liveliness().lease_duration.to_ns() * 1e-9, 1.0, 1e-9);
   EXPECT_EQ(wall_deadline(0.3, TimeScale{true, 1.0}), 0.0) << "no wall-clock deadlines in lockstep";
+  EXPECT_EQ(state.resource_limits().max_instances, 0)
+      << "unlimited (0): Fast DDS's default of 10 instances would cap keyed topics at ten robots";
+}
+
+TEST(Endpoints, AKeyedTopicCarriesHundredsOfInstances) {
+  Participant pub(test_dds(), QosRoles{}, TimeScale{}, "dds_test_many_pub");
+  Participant sub(test_dds(), QosRoles{}, TimeScale{}, "dds_test_many_sub");
+  std::mutex m;
+  std::set<std::string> seen;
+  Reader<msg::RobotStatus_PubSubType>::Options o;
+  o.on_sample = [&](const msg::RobotStatus_& s, const auto&) {
+    std::lock_guard<std::mutex> l(m);
+    seen.insert(s.robot_id());
+  };
+  Reader<msg::RobotStatus_PubSubType> reader(sub, topic::kStatus, o);
+  Writer<msg::RobotStatus_PubSubType> writer(pub, topic::kStatus);
+  ASSERT_TRUE(eventually([&] { return writer.matched() == 1; }));
+  for (int i = 0; i < 300; ++i) {
+    msg::RobotStatus_ s;
+    s.robot_id("robot_" + std::to_string(i));
+    ASSERT_TRUE(writer.write(s)) << i;
+  }
+  EXPECT_TRUE(eventually([&] {
+    std::lock_guard<std::mutex> l(m);
+    return seen.size() == 300;
+  })) << seen.size();
 }
 
 TEST(Participant, RefusesTopicsOutsideTheTableOrWithTheWrongType) {

@@ -9,11 +9,14 @@
 
 namespace usar::bridge {
 
-/// One frame for one WebSocket client. The payload is shared between clients.
+/// One frame for one WebSocket client: an optional per-client prefix (the
+/// Message Data header with the client's subscription id) and a payload
+/// shared between all clients (never copied per client).
 struct Frame {
   std::shared_ptr<const std::string> data;
   bool binary = true;
   bool droppable = true;  ///< visualisation and high-rate data; control messages are not
+  std::string prefix;     ///< sent before `data` in the same WebSocket message
 };
 
 /// A bounded per-client send queue: a slow or dead client never slows the

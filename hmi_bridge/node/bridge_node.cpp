@@ -230,12 +230,14 @@ struct BridgeNode::Impl {
   void forward_ws(std::uint32_t channel, const typename PubSubT::type& m, bool droppable,
                   const std::string& cache_key = {}) {
     if (!ws) return;
-    const bool durable = !cache_key.empty();
-    if (!durable && !ws->has_subscribers(channel)) return;
-    std::string payload = to_cdr<PubSubT>(m);
+    if (cache_key.empty()) {
+      ws->publish_lazy(channel, ts(), [&] { return to_cdr<PubSubT>(m); }, droppable);
+      return;
+    }
+    std::string payload = to_cdr<PubSubT>(m);  // durable: cached for late subscribers either way
     if (payload.empty()) return;
     ws->publish(channel, ts(), payload, droppable);
-    if (durable) cache.put(channel, cache_key, std::move(payload));
+    cache.put(channel, cache_key, std::move(payload));
   }
 
   // ------------------------------------------------------------------ commands

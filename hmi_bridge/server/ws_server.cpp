@@ -4,6 +4,7 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
+#include <array>
 #include <chrono>
 #include <filesystem>
 #include <map>
@@ -93,6 +94,7 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
     foxglove::Session session;
     OutboundQueue queue;
     bool writing = false;  // I/O thread only
+    std::atomic<bool> kick_scheduled{false};
     std::atomic<bool> closed{false};
     Frame current;
 
@@ -176,13 +178,15 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
         return;
       }
       if (droppable && queue.dropped() != before) server.dropped.fetch_add(queue.dropped() - before);
-      net::post(server.ioc, [self = shared_from_this()] { self->kick(); });
+      // One wake-up per burst, not per frame: the I/O thread drains everything queued.
+      if (!kick_scheduled.exchange(true)) net::post(server.ioc, [self = shared_from_this()] { self->kick(); });
     }
     void enqueue_control(std::string text) {
-      enqueue(Frame{std::make_shared<const std::string>(std::move(text)), false, false});
+      enqueue(Frame{std::make_shared<const std::string>(std::move(text)), false, false, {}});
     }
 
     void kick() {
+      kick_scheduled = false;
       if (!writing) write_next();
     }
 
@@ -196,7 +200,8 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
       writing = true;
       current = std::move(*f);
       ws.binary(current.binary);
-      ws.async_write(net::buffer(*current.data), [self = shared_from_this()](beast::error_code ec, std::size_t) {
+      const std::array<net::const_buffer, 2> bufs{net::buffer(current.prefix), net::buffer(*current.data)};
+      ws.async_write(bufs, [self = shared_from_this()](beast::error_code ec, std::size_t) {
         if (ec) {
           self->close();
           return;
@@ -415,10 +420,22 @@ void WsServer::add_channels(const std::vector<foxglove::Channel>& chs) {
 }
 
 void WsServer::publish(std::uint32_t channel, std::uint64_t ts, std::string_view payload, bool droppable) {
+  publish_lazy(channel, ts, [&] { return std::string(payload); }, droppable);
+}
+
+bool WsServer::publish_lazy(std::uint32_t channel, std::uint64_t ts, const std::function<std::string()>& make,
+                            bool droppable) {
+  std::shared_ptr<const std::string> payload;
   for (auto& c : impl_->snapshot()) {
-    for (std::uint32_t sub : c->session.subscriptions_for(channel))
-      c->enqueue(Frame{std::make_shared<const std::string>(foxglove::message_data(sub, ts, payload)), true, droppable});
+    for (std::uint32_t sub : c->session.subscriptions_for(channel)) {
+      if (!payload) {
+        payload = std::make_shared<const std::string>(make());
+        if (payload->empty()) return false;
+      }
+      c->enqueue(Frame{payload, true, droppable, foxglove::message_data_header(sub, ts)});
+    }
   }
+  return payload != nullptr;
 }
 
 void WsServer::publish_to(std::uint64_t client, std::uint32_t channel, std::uint64_t ts, std::string_view payload) {
@@ -429,8 +446,9 @@ void WsServer::publish_to(std::uint64_t client, std::uint32_t channel, std::uint
     if (it == impl_->clients.end()) return;
     c = it->second;
   }
+  auto shared = std::make_shared<const std::string>(payload);
   for (std::uint32_t sub : c->session.subscriptions_for(channel))
-    c->enqueue(Frame{std::make_shared<const std::string>(foxglove::message_data(sub, ts, payload)), true, false});
+    c->enqueue(Frame{shared, true, false, foxglove::message_data_header(sub, ts)});
 }
 
 bool WsServer::has_subscribers(std::uint32_t channel) const {
@@ -441,7 +459,7 @@ bool WsServer::has_subscribers(std::uint32_t channel) const {
 
 void WsServer::broadcast_time(std::uint64_t ts) {
   auto frame = std::make_shared<const std::string>(foxglove::time_frame(ts));
-  for (auto& c : impl_->snapshot()) c->enqueue(Frame{frame, true, true});
+  for (auto& c : impl_->snapshot()) c->enqueue(Frame{frame, true, true, {}});
 }
 
 void WsServer::send_status(std::uint64_t client, foxglove::StatusLevel level, const std::string& message) {

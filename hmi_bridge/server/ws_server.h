@@ -62,6 +62,11 @@ class WsServer {
   /// `droppable` frames may be dropped for slow clients (visualisation);
   /// others are kept and a client that cannot take them is disconnected.
   void publish(std::uint32_t channel_id, std::uint64_t timestamp_ns, std::string_view payload, bool droppable = true);
+  /// As publish(), but `make_payload` is only called (once) if some client is
+  /// subscribed, so unwatched channels cost no serialisation. Returns whether
+  /// anything was sent.
+  bool publish_lazy(std::uint32_t channel_id, std::uint64_t timestamp_ns,
+                    const std::function<std::string()>& make_payload, bool droppable = true);
   /// Sends one message on a channel to one client, if it is subscribed to it.
   void publish_to(std::uint64_t client, std::uint32_t channel_id, std::uint64_t timestamp_ns, std::string_view payload);
   /// True if any client is subscribed to the channel (to skip serialising otherwise).

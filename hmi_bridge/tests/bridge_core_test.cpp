@@ -123,7 +123,7 @@ TEST(VictimRegistry, MergesNearbySightingsAndKeepsOperatorLabelsAuthoritative) {
 
 TEST(OutboundQueue, DropsOldestVisualisationFirstAndNeverControlMessages) {
   OutboundQueue q(3);
-  auto f = [](const char* s, bool droppable) { return Frame{std::make_shared<const std::string>(s), true, droppable}; };
+  auto f = [](const char* s, bool droppable) { return Frame{std::make_shared<const std::string>(s), true, droppable, {}}; };
   EXPECT_TRUE(q.push(f("viz1", true)));
   EXPECT_TRUE(q.push(f("ctl1", false)));
   EXPECT_TRUE(q.push(f("viz2", true)));

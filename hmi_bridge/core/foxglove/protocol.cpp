@@ -92,6 +92,15 @@ std::string message_data(std::uint32_t sub, std::uint64_t ts, std::string_view p
   return s;
 }
 
+std::string message_data_header(std::uint32_t sub, std::uint64_t ts) {
+  std::string s;
+  s.reserve(13);
+  s.push_back(0x01);
+  put_u32(s, sub);
+  put_u64(s, ts);
+  return s;
+}
+
 std::string time_frame(std::uint64_t ts) {
   std::string s;
   s.push_back(0x02);

@@ -46,6 +46,8 @@ std::string status(StatusLevel level, const std::string& message);
 
 /// Binary Message Data frame: 0x01, uint32 subscription id, uint64 timestamp (ns), payload (little-endian).
 std::string message_data(std::uint32_t subscription_id, std::uint64_t timestamp_ns, std::string_view payload);
+/// Just the 13-byte header of a Message Data frame (the payload follows it).
+std::string message_data_header(std::uint32_t subscription_id, std::uint64_t timestamp_ns);
 /// Binary Time frame: 0x02, uint64 timestamp (ns).
 std::string time_frame(std::uint64_t timestamp_ns);
 

@@ -1,0 +1,272 @@
+// bridge_load: end-to-end load benchmark of the HMI bridge.
+//
+//   bridge_load [--robots 100] [--clients 5] [--seconds 20] [--rate 10] [--cells 200]
+//
+// Starts usar_bridge, publishes every robot's RobotStatus_ and a MapUpdate_
+// (`--cells` cells) at `--rate` Hz over Fast DDS, and connects `--clients`
+// WebSocket clients subscribed to both streams. Each status carries its send
+// time; the clients measure publish -> WebSocket delivery, and a plain DDS
+// subscriber in the same run measures publish -> DDS delivery (the baseline).
+// The bridge's added latency is the difference. Also reports the bridge's CPU
+// use (from /proc) and what each client received. Exit code 1 if any client
+// received nothing.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/mapPubSubTypes.h>
+
+#include <algorithm>
+#include <atomic>
+#include <boost/asio.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/websocket.hpp>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include "common/dds/endpoint.h"
+#include "common/profile/profile.h"
+
+namespace beast = boost::beast;
+namespace websocket = beast::websocket;
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+namespace msg = usar_msgs::msg::dds_;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+std::int64_t now_ns() { return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count(); }
+
+struct Samples {
+  std::mutex m;
+  std::vector<double> us;
+  void add(double v) {
+    std::lock_guard<std::mutex> l(m);
+    us.push_back(v);
+  }
+};
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5))];
+}
+
+double cpu_seconds(pid_t pid) {
+  std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
+  std::string s((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const auto close = s.rfind(')');
+  if (close == std::string::npos) return 0;
+  std::istringstream in(s.substr(close + 2));
+  std::string field;
+  unsigned long utime = 0, stime = 0;
+  for (int i = 3; i <= 15; ++i) {
+    in >> field;
+    if (i == 14) utime = std::stoul(field);
+    if (i == 15) stime = std::stoul(field);
+  }
+  return static_cast<double>(utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
+std::int64_t stamp_ns(const msg::RobotStatus_& s) {
+  return static_cast<std::int64_t>(s.stamp().sec_()) * 1000000000 + s.stamp().nanosec_();
+}
+
+struct ClientStats {
+  std::atomic<std::uint64_t> status{0}, maps{0};
+};
+
+void run_client(int port, std::atomic<bool>& measuring, std::atomic<bool>& done, Samples& lat, ClientStats& st) {
+  try {
+    net::io_context ioc;
+    websocket::stream<tcp::socket> ws(ioc);
+    tcp::resolver resolver(ioc);
+    for (int attempt = 0;; ++attempt) {
+      try {
+        net::connect(ws.next_layer(), resolver.resolve("127.0.0.1", std::to_string(port)));
+        break;
+      } catch (const std::exception&) {
+        if (attempt > 200) throw;
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+    }
+    ws.set_option(websocket::stream_base::decorator([](websocket::request_type& req) {
+      req.set(beast::http::field::sec_websocket_protocol, "foxglove.websocket.v1");
+    }));
+    ws.handshake("127.0.0.1:" + std::to_string(port), "/");
+    beast::flat_buffer buf;
+    std::uint32_t status_ch = 0, map_ch = 0;
+    while (status_ch == 0 || map_ch == 0) {
+      ws.read(buf);
+      const auto text = beast::buffers_to_string(buf.data());
+      buf.consume(buf.size());
+      const auto j = nlohmann::json::parse(text, nullptr, false);
+      if (j.is_object() && j.value("op", "") == "advertise")
+        for (const auto& c : j["channels"]) {
+          if (c["topic"] == "rt/usar/status") status_ch = c["id"];
+          if (c["topic"] == "rt/usar/map_updates") map_ch = c["id"];
+        }
+    }
+    ws.text(true);
+    ws.write(net::buffer(nlohmann::json{{"op", "subscribe"},
+                                        {"subscriptions", {{{"id", 1}, {"channelId", status_ch}}, {{"id", 2}, {"channelId", map_ch}}}}}
+                             .dump()));
+    msg::RobotStatus_PubSubType type;
+    msg::RobotStatus_ s;
+    while (!done.load()) {
+      ws.read(buf);
+      const auto data = beast::buffers_to_string(buf.data());
+      buf.consume(buf.size());
+      if (ws.got_text() || data.size() < 13 || data[0] != 0x01) continue;
+      std::uint32_t sub = 0;
+      std::memcpy(&sub, data.data() + 1, 4);
+      if (sub == 2) {
+        ++st.maps;
+        continue;
+      }
+      eprosima::fastrtps::rtps::SerializedPayload_t p(static_cast<std::uint32_t>(data.size() - 13));
+      std::memcpy(p.data, data.data() + 13, data.size() - 13);
+      p.length = static_cast<std::uint32_t>(data.size() - 13);
+      if (!type.deserialize(&p, &s)) continue;
+      ++st.status;
+      if (measuring.load()) lat.add(static_cast<double>(now_ns() - stamp_ns(s)) / 1000.0);
+    }
+    beast::error_code ec;
+    ws.next_layer().close(ec);
+  } catch (const std::exception& e) {
+    if (!done.load()) std::fprintf(stderr, "client: %s\n", e.what());
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int robots = 100, clients = 5, seconds = 20, rate = 10, cells = 200;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    const int v = std::atoi(argv[i + 1]);
+    if (a == "--robots") robots = v;
+    else if (a == "--clients") clients = v;
+    else if (a == "--seconds") seconds = v;
+    else if (a == "--rate") rate = v;
+    else if (a == "--cells") cells = v;
+    else {
+      std::fprintf(stderr, "unknown option %s\n", a.c_str());
+      return 2;
+    }
+  }
+  const char* env = std::getenv("USAR_DOMAIN");
+  const int domain = env ? std::atoi(env) : 190;
+  const int port = 20000 + 2 * domain;
+  char self[4096];
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  self[n > 0 ? n : 0] = '\0';
+  const std::string bridge = std::string(self).substr(0, std::string(self).rfind("/bench/")) + "/bin/usar_bridge";
+
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string dom = "dds.domain=" + std::to_string(domain), p = "hmi.foxglove.port=" + std::to_string(port),
+                      r = "world.robots=" + std::to_string(robots);
+    execl(bridge.c_str(), bridge.c_str(), "--profile", "default", "--set", dom.c_str(), "--set", p.c_str(), "--set",
+          "hmi.http.enabled=false", "--set", r.c_str(), "--set", "hmi.status_print_period_s=0", nullptr);
+    _exit(127);
+  }
+
+  usar::Profile profile = usar::load_profile("default", {"dds.domain=" + std::to_string(domain)});
+  usar::dds::Participant pub(profile.dds, profile.qos, profile.time_scale(), "bridge_load_pub");
+  usar::dds::Participant baseline_p(profile.dds, profile.qos, profile.time_scale(), "bridge_load_baseline");
+  usar::dds::Writer<msg::RobotStatus_PubSubType> status_writer(pub, usar::dds::topic::kStatus);
+  usar::dds::Writer<msg::MapUpdate_PubSubType> map_writer(pub, usar::dds::topic::kMapUpdates);
+  std::atomic<bool> measuring{false}, done{false};
+  Samples dds_lat, ws_lat;
+  usar::dds::Reader<msg::RobotStatus_PubSubType>::Options o;
+  o.on_sample = [&](const msg::RobotStatus_& s, const auto&) {
+    if (measuring.load()) dds_lat.add(static_cast<double>(now_ns() - stamp_ns(s)) / 1000.0);
+  };
+  usar::dds::Reader<msg::RobotStatus_PubSubType> baseline(baseline_p, usar::dds::topic::kStatus, o);
+
+  std::vector<ClientStats> stats(static_cast<std::size_t>(clients));
+  std::vector<std::thread> threads;
+  for (int c = 0; c < clients; ++c)
+    threads.emplace_back(run_client, port, std::ref(measuring), std::ref(done), std::ref(ws_lat),
+                         std::ref(stats[static_cast<std::size_t>(c)]));
+
+  std::vector<msg::RobotStatus_> status(static_cast<std::size_t>(robots));
+  std::vector<msg::MapUpdate_> maps(static_cast<std::size_t>(robots));
+  for (int r = 0; r < robots; ++r) {
+    auto& s = status[static_cast<std::size_t>(r)];
+    s.robot_id("robot_" + std::to_string(r + 1));
+    s.behaviour("explore");
+    s.fsm_state("explore");
+    s.schemas().resize(4);
+    auto& m = maps[static_cast<std::size_t>(r)];
+    m.source(s.robot_id());
+    m.cells().resize(static_cast<std::size_t>(cells));
+    m.values().resize(static_cast<std::size_t>(cells), 3);
+  }
+  const auto start = Clock::now();
+  const auto warmup = std::chrono::seconds(3);
+  const auto period = std::chrono::nanoseconds(1000000000 / rate);
+  double cpu0 = 0;
+  auto t_measure = start;
+  std::uint64_t tick = 0;
+  for (auto next = start; Clock::now() - start < warmup + std::chrono::seconds(seconds); next += period) {
+    std::this_thread::sleep_until(next);
+    if (!measuring.load() && Clock::now() - start >= warmup) {
+      cpu0 = cpu_seconds(pid);
+      t_measure = Clock::now();
+      measuring = true;
+    }
+    ++tick;
+    for (int r = 0; r < robots; ++r) {
+      auto& s = status[static_cast<std::size_t>(r)];
+      s.tick(tick);
+      const std::int64_t t = now_ns();
+      s.stamp().sec_(static_cast<int32_t>(t / 1000000000));
+      s.stamp().nanosec_(static_cast<uint32_t>(t % 1000000000));
+      status_writer.write(s);
+      maps[static_cast<std::size_t>(r)].tick(tick);
+      map_writer.write(maps[static_cast<std::size_t>(r)]);
+    }
+  }
+  measuring = false;
+  const double wall = std::chrono::duration<double>(Clock::now() - t_measure).count();
+  const double cpu = cpu_seconds(pid) - cpu0;
+  done = true;
+  kill(pid, SIGTERM);
+  for (auto& t : threads) t.join();
+  int st = 0;
+  waitpid(pid, &st, 0);
+
+  std::vector<double> w, d;
+  {
+    std::lock_guard<std::mutex> l1(ws_lat.m), l2(dds_lat.m);
+    w = ws_lat.us;
+    d = dds_lat.us;
+  }
+  std::printf("bridge_load: %d robots, %d WebSocket clients, status + map update (%d cells) per robot at %d Hz, %.1f s measured\n",
+              robots, clients, cells, rate, wall);
+  bool all_received = true;
+  for (int c = 0; c < clients; ++c) {
+    std::printf("  client %d received %llu status, %llu map updates\n", c,
+                static_cast<unsigned long long>(stats[static_cast<std::size_t>(c)].status.load()),
+                static_cast<unsigned long long>(stats[static_cast<std::size_t>(c)].maps.load()));
+    all_received = all_received && stats[static_cast<std::size_t>(c)].status.load() > 0;
+  }
+  std::printf("  DDS baseline (publish -> Fast DDS reader):     p50 %8.1f us  p99 %8.1f us  (%zu samples)\n",
+              percentile(d, 0.5), percentile(d, 0.99), d.size());
+  std::printf("  through the bridge (publish -> WebSocket):     p50 %8.1f us  p99 %8.1f us  (%zu samples)\n",
+              percentile(w, 0.5), percentile(w, 0.99), w.size());
+  std::printf("  bridge's added latency:                        p50 %8.1f us  p99 %8.1f us\n",
+              percentile(w, 0.5) - percentile(d, 0.5), percentile(w, 0.99) - percentile(d, 0.99));
+  std::printf("  bridge CPU: %.1f %% of one core\n", 100.0 * cpu / wall);
+  return all_received ? 0 : 1;
+}
