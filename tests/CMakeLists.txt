@@ -19,6 +19,11 @@ add_dependencies(integration_launcher_test ${USAR_SERVICE_TARGETS})
 
 add_subdirectory(js)
 
+usar_gtest(integration_operator_api_test
+  SOURCES integration/operator_api_test.cpp
+  LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 120)
+add_dependencies(integration_operator_api_test ${USAR_SERVICE_TARGETS})
+
 usar_gtest(docs_topics_test SOURCES docs/topics_doc_test.cpp LINK usar_dds usar_test_support)
 usar_gtest(architecture_test SOURCES architecture/architecture_test.cpp LINK usar_test_support)
 
