@@ -131,7 +131,7 @@ TEST_F(OperatorApiTest, BadCommandsAreRejectedWithReasonsAndTheFleetIsUnaffected
   };
   std::vector<Row> table;
   auto joy = [&](const std::string& id, const std::string& robot, double f, double l, const std::string& why) {
-    table.push_back({id, [=, this] {
+    table.push_back({id, [=] {
                        auto m = with_header<msg::JoystickCommand_>(id, robot);
                        m.forward(f);
                        m.left(l);
