@@ -19,7 +19,7 @@ add_custom_command(OUTPUT ${schema_cpp}
 usar_core_library(bridge_core
   SOURCES core/commands.cpp core/fleet_knowledge.cpp core/reply_tracker.cpp core/interaction_counter.cpp
           core/victim_registry.cpp core/fleet_view.cpp core/outbound_queue.cpp core/json_commands.cpp
-          core/foxglove/protocol.cpp core/foxglove/viz.cpp ${schema_cpp}
+          core/merged_map.cpp core/foxglove/protocol.cpp core/foxglove/viz.cpp ${schema_cpp}
   DEPENDS usar_common_core controller_core nlohmann_json::nlohmann_json)
 
 add_library(bridge_server STATIC server/ws_server.cpp)
@@ -43,6 +43,7 @@ usar_warnings(usar_bridge)
 
 if(BUILD_TESTING)
   usar_gtest(bridge_core_test SOURCES tests/bridge_core_test.cpp tests/validation_test.cpp tests/protocol_test.cpp
+             tests/merged_map_test.cpp
              LINK bridge_core)
 endif()
 

@@ -6,6 +6,7 @@
 #include <usar_idl/fleetPubSubTypes.h>
 #include <usar_idl/geometry_msgsPubSubTypes.h>
 #include <usar_idl/mapPubSubTypes.h>
+#include <usar_idl/nav_msgsPubSubTypes.h>
 #include <usar_idl/operatorPubSubTypes.h>
 #include <usar_idl/sensorsPubSubTypes.h>
 #include <usar_idl/simPubSubTypes.h>
@@ -28,6 +29,7 @@
 #include "hmi_bridge/core/foxglove/viz.h"
 #include "hmi_bridge/core/interaction_counter.h"
 #include "hmi_bridge/core/json_commands.h"
+#include "hmi_bridge/core/merged_map.h"
 #include "hmi_bridge/core/reply_tracker.h"
 #include "hmi_bridge/core/victim_registry.h"
 #include "hmi_bridge/node/bridge_convert.h"
@@ -121,6 +123,9 @@ struct BridgeNode::Impl {
   dds::Writer<msg::FleetState_PubSubType> fleet_writer{participant, dds::topic::kFleet};
   dds::Writer<msg::VictimRecord_PubSubType> registry_writer{participant, dds::topic::kVictimRegistry};
   dds::Writer<msg::InteractionCounts_PubSubType> interaction_writer{participant, dds::topic::kInteractions};
+  dds::Writer<msg::MapUpdate_PubSubType> merged_writer{participant, dds::topic::kMergedMap,
+                                                       dds::Writer<msg::MapUpdate_PubSubType>::Options{std::nullopt, true, {}, {}}};
+  std::unique_ptr<dds::Writer<nav_msgs::msg::dds_::OccupancyGrid_PubSubType>> ros_map;
 
   std::vector<std::shared_ptr<void>> readers;  // every reader, destroyed before the participant
 
@@ -138,7 +143,10 @@ struct BridgeNode::Impl {
   SimTime sim_now;
   Tick sim_tick = 0;
   std::uint64_t published_interactions_version = 0;
-  std::map<std::string, LaserScan> latest_scans;
+  MergedMap merged;
+  std::uint32_t merged_seq = 0;
+  Clock::time_point last_snapshot = Clock::now();
+  msg::MapUpdate_ merged_msg;
   std::map<std::string, std::uint32_t> scan_channels;
 
   std::unique_ptr<WsServer> ws;
@@ -151,10 +159,13 @@ struct BridgeNode::Impl {
         participant(p.dds, p.qos, p.time_scale(), "usar_hmi_bridge"),
         tracker(p.hmi.reply_timeout_s),
         counter(p.controller.teleop.joystick_timeout_s),
-        registry(p.hmi.victim_merge_distance_m) {
+        registry(p.hmi.victim_merge_distance_m),
+        merged(p.controller.map.black_threshold) {
     limits.max_command_bytes = static_cast<std::size_t>(p.hmi.max_command_bytes);
     limits.max_waypoints = static_cast<std::size_t>(p.hmi.max_waypoints_per_command);
     for (const auto& id : p.robot_ids()) knowledge.robot_seen(id);
+    if (p.ros2.enabled)
+      ros_map = std::make_unique<dds::Writer<nav_msgs::msg::dds_::OccupancyGrid_PubSubType>>(participant, dds::topic::kRosMap);
     if (p.hmi.foxglove.enabled) start_server();
     subscribe();
   }
@@ -186,7 +197,19 @@ struct BridgeNode::Impl {
     cb.on_client_message = [this](std::uint64_t client, const foxglove::ClientChannel& ch, std::string_view payload) {
       on_client_message(client, ch, payload);
     };
-    cb.on_subscribe = [this](std::uint64_t client, std::uint32_t channel) { cache.send_to(*ws, client, channel, ts()); };
+    cb.on_subscribe = [this](std::uint64_t client, std::uint32_t channel) {
+      if (channel == kChMergedMap) {
+        // A late subscriber gets the whole merged map at once.
+        std::string payload;
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          payload = to_cdr<msg::MapUpdate_PubSubType>(merged_message(true));
+        }
+        ws->publish_to(client, channel, ts(), payload);
+        return;
+      }
+      cache.send_to(*ws, client, channel, ts());
+    };
     ws = std::make_unique<WsServer>(o, cb);
     ws->start();
     const std::string bundle(usar::idl::bundle());
@@ -211,7 +234,9 @@ struct BridgeNode::Impl {
         cdr(kChInteractions, dds::topic::kInteractions, dds::type::kInteractionCounts),
         cdr(kChReplies, dds::topic::kOpReplies, dds::type::kCommandReply),
         cdr(kChMapUpdates, dds::topic::kMapUpdates, dds::type::kMapUpdate),
+        cdr(kChMergedMap, dds::topic::kMergedMap, dds::type::kMapUpdate),
         viz(kChVizScene, "/viz/scene", "foxglove.SceneUpdate"),
+        viz(kChVizMap, "/viz/map", "foxglove.Grid"),
         viz(kChVizTf, "/viz/tf", "foxglove.FrameTransforms"),
     };
     std::uint32_t n = 0;
@@ -527,6 +552,13 @@ struct BridgeNode::Impl {
       forward_ws<msg::VictimCandidates_PubSubType>(kChCandidates, m, true);
     });
     reader<msg::MapUpdate_PubSubType>(dds::topic::kMapUpdates, [this](const msg::MapUpdate_& m) {
+      {
+        const auto& i = m.info();
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!merged.apply({i.resolution(), i.width(), i.height(), i.origin_x(), i.origin_y()}, m.tick(), m.cells(),
+                          m.values()))
+          log::warn("hmi") << "map update from " << m.source() << " has a different geometry; ignored";
+      }
       forward_ws<msg::MapUpdate_PubSubType>(kChMapUpdates, m, false);
     });
     if (profile.ros2.enabled) {
@@ -577,6 +609,58 @@ struct BridgeNode::Impl {
     return f;
   }
 
+  // The merged map as a MapUpdate_: what changed since the last one, or everything (caller holds the mutex).
+  const msg::MapUpdate_& merged_message(bool full) {
+    merged_msg.source("merged");
+    merged_msg.tick(sim_tick);
+    merged_msg.seq(++merged_seq);
+    merged_msg.full_snapshot(full);
+    if (const auto& g = merged.geometry()) {
+      merged_msg.info().resolution(static_cast<float>(g->resolution));
+      merged_msg.info().width(g->width);
+      merged_msg.info().height(g->height);
+      merged_msg.info().origin_x(g->origin_x);
+      merged_msg.info().origin_y(g->origin_y);
+    }
+    if (full)
+      merged.snapshot(sim_tick, merged_msg.cells(), merged_msg.values());
+    else
+      merged.take_changes(sim_tick, merged_msg.cells(), merged_msg.values());
+    return merged_msg;
+  }
+
+  void publish_map(Clock::time_point now, std::uint64_t iteration) {
+    if (!merged.geometry()) return;
+    const bool full = std::chrono::duration<double>(now - last_snapshot).count() >= profile.hmi.map_snapshot_period_s;
+    if (full) last_snapshot = now;
+    const auto& m = merged_message(full);
+    if (full || !m.cells().empty()) {
+      merged_writer.write(m);
+      forward_ws<msg::MapUpdate_PubSubType>(kChMergedMap, m, false);
+    }
+    if (iteration % 20 != 0) return;
+    if (ws && ws->has_subscribers(kChVizMap))
+      ws->publish(kChVizMap, ts(), foxglove::grid(sim_now, profile.ros2.map_frame, merged.display(sim_tick, 0.1)));
+    if (ros_map) {
+      // ROS 2 layout: -1 unknown, 50 grey (seen, not yet confirmed), 100 black.
+      const auto img = merged.display(sim_tick, merged.geometry()->resolution);
+      nav_msgs::msg::dds_::OccupancyGrid_ g;
+      g.header_().stamp_(dds::to_msg(sim_now));
+      g.header_().frame_id_(profile.ros2.map_frame);
+      g.info_().map_load_time_(dds::to_msg(sim_now));
+      g.info_().resolution_(static_cast<float>(img.resolution));
+      g.info_().width_(img.width);
+      g.info_().height_(img.height);
+      g.info_().origin_().position_().x_(img.origin_x);
+      g.info_().origin_().position_().y_(img.origin_y);
+      g.info_().origin_().orientation_().w_(1.0);
+      g.data_().resize(img.classes.size());
+      for (std::size_t i = 0; i < img.classes.size(); ++i)
+        g.data_()[i] = img.classes[i] == 2 ? 100 : img.classes[i] == 1 ? 50 : -1;
+      ros_map->write(g);
+    }
+  }
+
   std::vector<foxglove::RobotViz> robot_viz(Clock::time_point now) {
     std::vector<foxglove::RobotViz> out;
     for (const auto& [id, r] : fleet.robots()) {
@@ -611,6 +695,7 @@ struct BridgeNode::Impl {
         forward_ws<msg::InteractionCounts_PubSubType>(kChInteractions, m, false, s.operator_id);
       }
     }
+    if (iteration % 4 == 0) publish_map(now, iteration);  // 5 Hz; the Foxglove grid and rt/map at 1 Hz
     if (ws) {
       if (iteration % 2 == 0) ws->broadcast_time(ts());
       if (iteration % 4 == 0 && ws->has_subscribers(kChVizScene)) {

@@ -1,0 +1,80 @@
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "common/core/sim_time.h"
+#include "hmi_bridge/core/foxglove/viz.h"
+
+namespace usar::bridge {
+
+/// Geometry of an occupancy grid (map.idl GridInfo_).
+struct GridGeometry {
+  double resolution = 0.02;
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+  double origin_x = 0.0;
+  double origin_y = 0.0;
+  bool operator==(const GridGeometry& o) const {
+    return resolution == o.resolution && width == o.width && height == o.height && origin_x == o.origin_x &&
+           origin_y == o.origin_y;
+  }
+};
+
+/// The fleet's merged occupancy grid: the cell-wise maximum of every robot's
+/// thesis map (4.8.2: values -1..21, +2 per hit, every cell below the black
+/// threshold loses 1 per cycle).
+///
+/// Every robot's cells decay at the same rate, so the maximum of several
+/// decaying values decays at that rate too: the merged map stores, per cell,
+/// one value and the tick it held it, and decays lazily when read. An update
+/// (cell, value, tick) from any robot is merged as max(merged value at that
+/// tick, update). This makes the merge order-insensitive and tolerant of lost
+/// updates (a lost update only loses hits), and costs O(updated cells).
+class MergedMap {
+ public:
+  explicit MergedMap(int black_threshold = 20) : black_(black_threshold) {}
+
+  /// Applies one robot's update. The first update sets the geometry; updates
+  /// with a different geometry are refused (returns false).
+  bool apply(const GridGeometry& g, Tick tick, const std::vector<std::uint32_t>& cells,
+             const std::vector<std::int8_t>& values);
+
+  /// Value of a cell at `now` (-1 if unknown).
+  int value(std::uint32_t cell, Tick now) const;
+
+  /// Cells whose merged value changed since the last call, plus cells that
+  /// decay has hidden since (value <= 0 now, > 0 before): the merged map's
+  /// incremental update at `now`, values as of `now`.
+  void take_changes(Tick now, std::vector<std::uint32_t>& cells, std::vector<std::int8_t>& values);
+
+  /// Every cell above -1 at `now` (a full snapshot).
+  void snapshot(Tick now, std::vector<std::uint32_t>& cells, std::vector<std::int8_t>& values) const;
+
+  /// Display classes (0 hidden, 1 grey, 2 black) downsampled to `resolution`
+  /// (each display cell takes the highest class of the grid cells it covers).
+  foxglove::GridImage display(Tick now, double resolution) const;
+
+  const std::optional<GridGeometry>& geometry() const { return geometry_; }
+  std::size_t known_cells(Tick now) const;  ///< cells displayed grey or black at `now`
+
+ private:
+  int effective(std::int8_t v, Tick t, Tick now) const {
+    if (v >= black_ || now <= t) return v;
+    const Tick age = now - t;
+    return age >= static_cast<Tick>(v + 1) ? -1 : v - static_cast<int>(age);
+  }
+  int black_;
+  std::optional<GridGeometry> geometry_;
+  std::vector<std::int8_t> value_;
+  std::vector<Tick> tick_;
+  std::vector<std::uint8_t> dirty_flag_;
+  std::vector<std::uint32_t> dirty_;
+  std::map<Tick, std::vector<std::uint32_t>> expiries_;  ///< tick at which a grey cell would reach 0
+  std::vector<std::uint32_t> visible_;  ///< cells that may be above -1 (for snapshots)
+  std::vector<std::uint8_t> visible_flag_;
+};
+
+}  // namespace usar::bridge
