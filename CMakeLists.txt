@@ -39,3 +39,10 @@ add_subdirectory(launcher)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
+
+# `cmake --install build --prefix /opt/usar`: what the container's runtime stage ships.
+install(TARGETS usar_sim usar_controller usar_intervention usar_bridge usar_launch usar_config
+        RUNTIME DESTINATION bin)
+install(DIRECTORY config/ DESTINATION share/usar/config FILES_MATCHING PATTERN "*.yaml")
+install(DIRECTORY ${CMAKE_BINARY_DIR}/web/ DESTINATION share/usar/web OPTIONAL)
+install(PROGRAMS docker/usar-entrypoint docker/usar-healthcheck DESTINATION bin)

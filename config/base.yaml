@@ -10,8 +10,8 @@ dds:
   discovery:
     mode: multicast       # multicast | server (Discovery Server list below)
     servers: []           # e.g. ["127.0.0.1:11811"]; entry i is `fastdds discovery -i i`
-    lease_s: 3.0          # a dead participant is dropped within this
-    announce_s: 1.0
+    lease_s: 2.5          # a dead host is noticed within this (< 3 s)
+    announce_s: 0.5
 
 qos:                      # one entry per QoS role (common/core/dds_config.h); deadlines in sim seconds
   sensor:  {reliability: best_effort, durability: volatile, history: 1, deadline_s: 0.3}

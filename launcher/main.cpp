@@ -13,6 +13,7 @@
 #include "common/core/log.h"
 #include "common/node/node_main.h"
 #include "common/profile/profile.h"
+#include "launcher/compose.h"
 #include "launcher/monitor.h"
 #include "launcher/process_plan.h"
 #include "launcher/supervisor.h"
@@ -33,13 +34,16 @@ int main(int argc, char** argv) {
   using namespace usar;
   return node::run("launch", [&] {
     const char* usage =
-        "usage: usar_launch PROFILE [--duration S] [--domain N] [--set key=value]... [--quiet]\n"
+        "usage: usar_launch PROFILE [--duration S] [--domain N] [--set key=value]... [--quiet] [--compose]\n"
+        "  --compose  print the docker-compose file of PROFILE instead of running it\n"
         "  PROFILE   a name in config/ (default, lockstep, ...) or a path to a YAML profile";
-    bool quiet = false;
+    bool quiet = false, compose = false;
     std::vector<char*> rest;
     for (int i = 0; i < argc; ++i) {
       if (std::string(argv[i]) == "--quiet")
         quiet = true;
+      else if (std::string(argv[i]) == "--compose")
+        compose = true;
       else
         rest.push_back(argv[i]);
     }
@@ -48,6 +52,10 @@ int main(int argc, char** argv) {
     args.profile = args.positional[0];
     const std::string profile_path = std::filesystem::absolute(resolve_profile_path(args.profile)).string();
     const Profile profile = load_profile(profile_path, args.overrides);  // validated once, before anything starts
+    if (compose) {
+      std::fputs(launch::compose_file(profile, profile.name).c_str(), stdout);
+      return 0;
+    }
     // Children load the same file with the same overrides (and the resolved domain).
     auto overrides = args.overrides;
     overrides.push_back("dds.domain=" + std::to_string(profile.dds.domain));

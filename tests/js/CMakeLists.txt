@@ -10,3 +10,6 @@ function(usar_js_test name script)
 endfunction()
 
 usar_js_test(js_foxglove_client_test foxglove_client_test.cjs TIMEOUT 180)
+# Multi-host deployment in network namespaces (root only; ctest reports it skipped otherwise).
+usar_js_test(js_netns_deployment_test netns_test.cjs TIMEOUT 400)
+set_tests_properties(js_netns_deployment_test PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

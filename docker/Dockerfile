@@ -1,0 +1,38 @@
+# USAR Teleautonomy container image: a build stage and a slim runtime stage.
+# Both install from the project's one package list (deps/debian-packages.txt)
+# through `./usar packages ROLES`, so the image and `./usar setup` never drift.
+#
+#   docker build -f docker/Dockerfile -t usar-teleautonomy .
+#   docker compose -f docker/docker-compose.yml up
+FROM debian:bookworm AS build
+ARG DEBIAN_FRONTEND=noninteractive
+WORKDIR /src
+COPY usar deps/debian-packages.txt /src/
+RUN mkdir -p deps && mv debian-packages.txt deps/ \
+ && apt-get update \
+ && apt-get install -y --no-install-recommends $(./usar packages build,node) \
+ && rm -rf /var/lib/apt/lists/*
+COPY . /src
+RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF \
+ && cmake --build /build --parallel "$(nproc)" \
+ && cmake --install /build --prefix /opt/usar
+
+FROM debian:bookworm-slim AS runtime
+ARG DEBIAN_FRONTEND=noninteractive
+COPY usar deps/debian-packages.txt /tmp/usar/
+RUN mkdir -p /tmp/usar/deps && mv /tmp/usar/debian-packages.txt /tmp/usar/deps/ \
+ && apt-get update \
+ && apt-get install -y --no-install-recommends $(/tmp/usar/usar packages runtime) \
+ && rm -rf /var/lib/apt/lists/* /tmp/usar \
+ && useradd --system --create-home --home-dir /var/lib/usar --shell /usr/sbin/nologin usar \
+ && mkdir -p /var/lib/usar/results && chown -R usar:usar /var/lib/usar
+COPY --from=build /opt/usar /opt/usar
+ENV PATH=/opt/usar/bin:$PATH \
+    USAR_CONFIG_DIR=/opt/usar/share/usar/config \
+    USAR_WEB_ROOT=/opt/usar/share/usar/web \
+    USAR_PROFILE=default
+USER usar
+WORKDIR /var/lib/usar
+EXPOSE 8080 8765
+ENTRYPOINT ["/opt/usar/bin/usar-entrypoint"]
+CMD ["usar_launch", "default"]

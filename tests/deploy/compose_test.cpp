@@ -1,0 +1,88 @@
+// The deployment files agree with the launcher: docker/docker-compose.yml is
+// exactly what `usar_launch --compose default` generates from the same process
+// plan, docker-compose accepts it (without an engine), and the Dockerfile
+// installs from the project's one package list.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <yaml-cpp/yaml.h>
+
+#include "common/profile/profile.h"
+#include "launcher/compose.h"
+#include "launcher/process_plan.h"
+#include "tests/support/process.h"
+
+namespace usar {
+namespace {
+
+std::string read(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+const std::string kCompose = testing::source_dir() + "/docker/docker-compose.yml";
+
+TEST(Compose, CommittedFileIsWhatTheLauncherGenerates) {
+  unsetenv("USAR_DOMAIN");
+  const Profile p = load_profile("default");
+  EXPECT_EQ(read(kCompose), launch::compose_file(p, "default"))
+      << "docker/docker-compose.yml is stale: regenerate it with\n"
+         "  ./build/bin/usar_launch default --compose > docker/docker-compose.yml";
+}
+
+TEST(Compose, EveryProcessOfTheProfileIsAServiceWithTheSameCommand) {
+  unsetenv("USAR_DOMAIN");
+  const Profile p = load_profile("default");
+  const YAML::Node doc = YAML::LoadFile(kCompose);
+  const auto plan = launch::plan_processes(p, "${USAR_PROFILE:-default}", {});
+  ASSERT_EQ(plan.size(), 6u) << "sim, three controllers, intervention, bridge";
+  for (const auto& proc : plan) {
+    std::string name = proc.name;
+    for (auto& c : name)
+      if (c == '_') c = '-';
+    const YAML::Node svc = doc["services"][name];
+    ASSERT_TRUE(svc) << "no compose service for " << proc.name;
+    const auto cmd = svc["command"].as<std::vector<std::string>>();
+    ASSERT_FALSE(cmd.empty());
+    EXPECT_EQ(cmd[0], proc.program) << name;
+    // The profile's own arguments appear in order (the compose file adds container settings).
+    std::size_t at = 1;
+    for (const auto& a : proc.args) {
+      while (at < cmd.size() && cmd[at] != a) ++at;
+      EXPECT_LT(at, cmd.size()) << name << " lacks argument " << a;
+    }
+    EXPECT_TRUE(svc["healthcheck"]) << name;
+  }
+  const YAML::Node bridge = doc["services"]["hmi"];
+  ASSERT_TRUE(bridge);
+  const auto ports = bridge["ports"].as<std::vector<std::string>>();
+  EXPECT_EQ(ports.size(), 2u) << "console and Foxglove ports published";
+  EXPECT_TRUE(doc["services"]["discovery-server"]) << "optional Discovery Server";
+  EXPECT_TRUE(doc["volumes"]["usar-state"]) << "alert journal volume";
+}
+
+TEST(Compose, DockerComposeAcceptsTheFile) {
+  const std::string cmd = "docker-compose -f '" + kCompose + "' config -q 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string out;
+  char buf[512];
+  while (fgets(buf, sizeof buf, pipe)) out += buf;
+  const int rc = pclose(pipe);
+  EXPECT_EQ(rc, 0) << "docker-compose config failed (apt-get install docker-compose):\n" << out;
+}
+
+TEST(Compose, TheImageInstallsFromTheOnePackageList) {
+  const std::string dockerfile = read(testing::source_dir() + "/docker/Dockerfile");
+  EXPECT_NE(dockerfile.find("./usar packages build,node"), std::string::npos);
+  EXPECT_NE(dockerfile.find("usar packages runtime"), std::string::npos);
+  EXPECT_NE(dockerfile.find("USER usar"), std::string::npos) << "runs as a non-root user";
+  EXPECT_NE(dockerfile.find("FROM debian:bookworm AS build"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace usar
