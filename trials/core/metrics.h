@@ -1,0 +1,72 @@
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "common/core/geometry.h"
+#include "hmi_bridge/core/commands.h"
+#include "sim_service/core/coverage.h"
+#include "sim_service/core/world.h"
+
+namespace usar::trials {
+
+/// The thesis's four measures (5.5), from ground truth (docs/trials.md):
+/// - coverage: the fraction of free area that has been inside some robot's
+///   camera view within the identification range, with line of sight
+///   (sim::CoverageTracker);
+/// - victims correctly identified: true victims whose registry entry carries
+///   the right label (real as real, negative as negative), by robot or operator;
+/// - time immobile: seconds, summed over robots, that a robot was commanded to
+///   move forward but did not move;
+/// - operator interactions, by kind (the bridge's counts).
+struct TrialSample {
+  double time_s = 0.0;
+  double coverage = 0.0;
+  int victims_correct = 0;
+  int real_correct = 0;
+  int negative_correct = 0;
+  int misclassified = 0;
+  double time_immobile_s = 0.0;
+  std::uint64_t interactions = 0;
+  std::map<std::string, std::uint64_t> interactions_by_kind;
+  /// The thesis's subset: waypoints created, waypoint gain changes, waypoint resets.
+  std::uint64_t thesis_interactions() const;
+};
+
+struct RegistryEntry {
+  Vec2 position;
+  bridge::VictimLabel label = bridge::VictimLabel::kUnknown;
+};
+
+class MetricsRecorder {
+ public:
+  struct Params {
+    sim::CoverageTracker::Params coverage;
+    double immobile_commanded_mps = 0.02;  ///< commanded forward speed that counts as "commanded to move"
+    double immobile_moved_m = 0.005;       ///< moved less than this in a tick = did not move
+    double victim_match_m = 0.6;           ///< a registry entry this close to a true victim is that victim
+  };
+  MetricsRecorder(const sim::World& world, Params p);
+
+  /// One robot's truth for one tick: its pose and the forward speed it was commanded.
+  void on_robot_tick(const std::string& robot_id, const Pose2D& pose, double commanded_linear, double tick_s);
+  void set_registry(std::vector<RegistryEntry> entries) { registry_ = std::move(entries); }
+  void set_interactions(std::uint64_t total, std::map<std::string, std::uint64_t> by_kind);
+
+  TrialSample sample(double time_s) const;
+  double coverage() const { return coverage_.coverage(); }
+
+ private:
+  const sim::World& world_;
+  Params p_;
+  sim::CoverageTracker coverage_;
+  std::map<std::string, Pose2D> last_pose_;
+  double immobile_s_ = 0.0;
+  std::vector<RegistryEntry> registry_;
+  std::uint64_t interactions_ = 0;
+  std::map<std::string, std::uint64_t> by_kind_;
+};
+
+}  // namespace usar::trials

@@ -1,0 +1,130 @@
+#include "trials/core/planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <queue>
+
+namespace usar::trials {
+
+OperatorGrid::OperatorGrid(double w, double h, double cell)
+    : width_(w),
+      height_(h),
+      cell_(cell),
+      nx_(static_cast<std::uint32_t>(std::ceil(w / cell))),
+      ny_(static_cast<std::uint32_t>(std::ceil(h / cell))),
+      obstacle_(static_cast<std::size_t>(nx_) * ny_, 0),
+      explored_(static_cast<std::size_t>(nx_) * ny_, 0),
+      blocked_(static_cast<std::size_t>(nx_) * ny_, 0) {}
+
+std::pair<int, int> OperatorGrid::cell_of(const Vec2& p) const {
+  const int x = std::clamp(static_cast<int>(std::floor(p.x() / cell_)), 0, static_cast<int>(nx_) - 1);
+  const int y = std::clamp(static_cast<int>(std::floor(p.y() / cell_)), 0, static_cast<int>(ny_) - 1);
+  return {x, y};
+}
+
+void OperatorGrid::clear_obstacles() { std::fill(obstacle_.begin(), obstacle_.end(), 0); }
+
+void OperatorGrid::mark_obstacle(const Vec2& p) {
+  if (p.x() < 0 || p.y() < 0 || p.x() >= width_ || p.y() >= height_) return;
+  const auto [x, y] = cell_of(p);
+  obstacle_[index(x, y)] = 1;
+}
+
+void OperatorGrid::mark_explored(const Vec2& p, double radius) {
+  const int r = static_cast<int>(std::ceil(radius / cell_));
+  const auto [cx, cy] = cell_of(p);
+  for (int y = cy - r; y <= cy + r; ++y)
+    for (int x = cx - r; x <= cx + r; ++x)
+      if (inside(x, y) && (centre(x, y) - p).norm() <= radius) explored_[index(x, y)] = 1;
+}
+
+double OperatorGrid::explored_fraction() const {
+  const auto n = std::count(explored_.begin(), explored_.end(), std::uint8_t{1});
+  return static_cast<double>(n) / static_cast<double>(explored_.size());
+}
+
+void OperatorGrid::inflate(double r) {
+  std::fill(blocked_.begin(), blocked_.end(), 0);
+  const int k = static_cast<int>(std::ceil(r / cell_));
+  for (int y = 0; y < static_cast<int>(ny_); ++y)
+    for (int x = 0; x < static_cast<int>(nx_); ++x) {
+      const Vec2 c = centre(x, y);
+      if (c.x() < r || c.y() < r || c.x() > width_ - r || c.y() > height_ - r) blocked_[index(x, y)] = 1;
+      if (!obstacle_[index(x, y)]) continue;
+      for (int dy = -k; dy <= k; ++dy)
+        for (int dx = -k; dx <= k; ++dx)
+          if (inside(x + dx, y + dy) && std::hypot(dx, dy) * cell_ <= r) blocked_[index(x + dx, y + dy)] = 1;
+    }
+}
+
+std::vector<Vec2> OperatorGrid::path_to(const Vec2& from, const std::function<bool(int, int)>& goal,
+                                        std::size_t max_cells) const {
+  const auto [sx, sy] = cell_of(from);
+  const std::size_t n = static_cast<std::size_t>(nx_) * ny_;
+  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
+  std::vector<std::int32_t> prev(n, -1);
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  const std::uint32_t start = static_cast<std::uint32_t>(index(sx, sy));
+  dist[start] = 0;
+  open.push({0.0, start});
+  std::size_t expanded = 0;
+  static const int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  while (!open.empty() && expanded < max_cells) {
+    const auto [d, i] = open.top();
+    open.pop();
+    if (d > dist[i]) continue;
+    ++expanded;
+    const int x = static_cast<int>(i % nx_), y = static_cast<int>(i / nx_);
+    if (i != start && goal(x, y)) {
+      std::vector<Vec2> path;
+      for (std::int32_t c = static_cast<std::int32_t>(i); c != -1; c = prev[static_cast<std::size_t>(c)])
+        path.push_back(centre(c % static_cast<int>(nx_), c / static_cast<int>(nx_)));
+      std::reverse(path.begin(), path.end());
+      return path;
+    }
+    for (int k = 0; k < 8; ++k) {
+      const int x2 = x + kDx[k], y2 = y + kDy[k];
+      if (!inside(x2, y2) || blocked(x2, y2)) continue;
+      // No corner cutting between two blocked cells.
+      if (k >= 4 && (blocked(x + kDx[k], y) || blocked(x, y + kDy[k]))) continue;
+      const std::uint32_t j = static_cast<std::uint32_t>(index(x2, y2));
+      const double nd = d + (k < 4 ? 1.0 : 1.41421356237);
+      if (nd < dist[j]) {
+        dist[j] = nd;
+        prev[j] = static_cast<std::int32_t>(i);
+        open.push({nd, j});
+      }
+    }
+  }
+  return {};
+}
+
+std::vector<Vec2> OperatorGrid::path_to_frontier(const Vec2& from) const {
+  return path_to(from, [this](int x, int y) {
+    if (explored(x, y)) return false;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (inside(x + dx, y + dy) && explored(x + dx, y + dy)) return true;
+    return false;
+  });
+}
+
+std::vector<Vec2> thin_path(const std::vector<Vec2>& path, double spacing) {
+  std::vector<Vec2> out;
+  if (path.empty()) return out;
+  double acc = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    acc += (path[i] - path[i - 1]).norm();
+    if (acc >= spacing) {
+      out.push_back(path[i]);
+      acc = 0;
+    }
+  }
+  if (out.empty() || (out.back() - path.back()).norm() > 1e-9) out.push_back(path.back());
+  return out;
+}
+
+}  // namespace usar::trials

@@ -1,0 +1,59 @@
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "common/core/geometry.h"
+
+namespace usar::trials {
+
+/// What the simulated operator knows of the arena, on a coarse grid: cells the
+/// fleet's map shows as obstacles (grey or black), and cells the operator
+/// considers explored (within the identification range of a path some robot
+/// has travelled: what the console shows as the robots' paths).
+class OperatorGrid {
+ public:
+  OperatorGrid(double width_m, double height_m, double cell_m);
+
+  std::uint32_t width() const { return nx_; }
+  std::uint32_t height() const { return ny_; }
+  double cell() const { return cell_; }
+  bool inside(int x, int y) const { return x >= 0 && y >= 0 && x < static_cast<int>(nx_) && y < static_cast<int>(ny_); }
+  /// Cell containing a world point (clamped into the grid).
+  std::pair<int, int> cell_of(const Vec2& p) const;
+  Vec2 centre(int x, int y) const { return {(x + 0.5) * cell_, (y + 0.5) * cell_}; }
+
+  void clear_obstacles();
+  void mark_obstacle(const Vec2& p);
+  bool obstacle(int x, int y) const { return obstacle_[index(x, y)] != 0; }
+  /// Marks every cell within `radius` of `p` explored.
+  void mark_explored(const Vec2& p, double radius);
+  bool explored(int x, int y) const { return explored_[index(x, y)] != 0; }
+  double explored_fraction() const;
+
+  /// Cells within `r` of an obstacle, or outside the arena margin, are not traversable.
+  void inflate(double r);
+  bool blocked(int x, int y) const { return blocked_[index(x, y)] != 0; }
+
+  /// Shortest 8-connected path of traversable cells from `from` to the
+  /// nearest cell satisfying `goal` (Dijkstra, ties broken deterministically);
+  /// empty if none is reachable within `max_cells` expansions.
+  std::vector<Vec2> path_to(const Vec2& from, const std::function<bool(int, int)>& goal, std::size_t max_cells = 200000) const;
+
+  /// Path to the nearest reachable unexplored cell that borders an explored one (a frontier).
+  std::vector<Vec2> path_to_frontier(const Vec2& from) const;
+
+ private:
+  std::size_t index(int x, int y) const { return static_cast<std::size_t>(y) * nx_ + static_cast<std::size_t>(x); }
+  double width_, height_, cell_;
+  std::uint32_t nx_, ny_;
+  std::vector<std::uint8_t> obstacle_, explored_, blocked_;
+};
+
+/// Keeps every `spacing`-th metre of a cell path, plus its last point: the
+/// waypoints an operator would click.
+std::vector<Vec2> thin_path(const std::vector<Vec2>& path, double spacing);
+
+}  // namespace usar::trials

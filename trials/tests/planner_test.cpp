@@ -1,0 +1,50 @@
+#include "trials/core/planner.h"
+
+#include <gtest/gtest.h>
+
+namespace usar::trials {
+namespace {
+
+TEST(OperatorGrid, PlansAroundKnownObstaclesWithClearance) {
+  OperatorGrid g(10, 10, 0.2);
+  for (double y = 0; y < 8; y += 0.1) g.mark_obstacle({5.0, y});  // a wall with a gap at the top
+  g.inflate(0.3);
+  const Vec2 from(2, 2), to(8, 2);
+  const auto path = g.path_to(from, [&](int x, int y) { return (g.centre(x, y) - to).norm() < 0.2; });
+  ASSERT_FALSE(path.empty());
+  double top = 0;
+  for (const auto& p : path) {
+    top = std::max(top, p.y());
+    EXPECT_FALSE(std::abs(p.x() - 5.0) < 0.3 && p.y() < 8.3) << "path crosses the wall at " << p.transpose();
+  }
+  EXPECT_GT(top, 8.0) << "the route goes through the gap";
+}
+
+TEST(OperatorGrid, FindsTheNearestFrontier) {
+  OperatorGrid g(10, 10, 0.5);
+  g.mark_explored({2, 2}, 1.5);
+  g.inflate(0.2);
+  const auto path = g.path_to_frontier({2, 2});
+  ASSERT_FALSE(path.empty());
+  const auto [x, y] = g.cell_of(path.back());
+  EXPECT_FALSE(g.explored(x, y));
+  EXPECT_LT((path.back() - Vec2(2, 2)).norm(), 2.5);
+}
+
+TEST(OperatorGrid, NoPathWhenEnclosed) {
+  OperatorGrid g(6, 6, 0.2);
+  for (double a = 0; a < 6.3; a += 0.02) g.mark_obstacle({3 + std::cos(a), 3 + std::sin(a)});
+  g.inflate(0.1);
+  EXPECT_TRUE(g.path_to({3, 3}, [&](int x, int y) { return (g.centre(x, y) - Vec2(0.5, 0.5)).norm() < 0.3; }).empty());
+}
+
+TEST(ThinPath, KeepsOnePointPerSpacingAndTheEnd) {
+  std::vector<Vec2> p;
+  for (int i = 0; i <= 35; ++i) p.emplace_back(0.1 * i, 0);
+  const auto t = thin_path(p, 1.0);
+  ASSERT_EQ(t.size(), 4u);
+  EXPECT_NEAR(t.back().x(), 3.5, 1e-9);
+}
+
+}  // namespace
+}  // namespace usar::trials
