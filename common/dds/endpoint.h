@@ -57,6 +57,13 @@ class Writer final : private eprosima::fastdds::dds::DataWriterListener {
     return writer_->dispose(const_cast<Msg*>(&m), eprosima::fastrtps::rtps::c_InstanceHandle_Unknown) ==
            ReturnCode_t::RETCODE_OK;
   }
+  /// Unregisters the instance whose key fields `m` holds: the writer forgets it
+  /// (late joiners no longer receive it) and, with the default autodispose,
+  /// current readers see it disposed.
+  bool unregister(const Msg& m) {
+    return writer_->unregister_instance(const_cast<Msg*>(&m), eprosima::fastrtps::rtps::c_InstanceHandle_Unknown) ==
+           ReturnCode_t::RETCODE_OK;
+  }
   /// Asserts liveliness (MANUAL_BY_TOPIC roles) without writing.
   bool assert_liveliness() { return writer_->assert_liveliness() == ReturnCode_t::RETCODE_OK; }
   /// Number of matched readers.

@@ -4,7 +4,9 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 namespace usar::dds {
@@ -18,6 +20,9 @@ namespace {
 
 Duration_t seconds(double s) { return Duration_t(s); }
 
+/// Instances one reader or writer may hold (robots, alerts, victims, ...).
+constexpr int kMaxInstances = 1000000;
+
 template <class Qos>
 void apply_common(Qos& q, const QosRole& role, const TimeScale& scale) {
   q.reliability().kind =
@@ -26,6 +31,17 @@ void apply_common(Qos& q, const QosRole& role, const TimeScale& scale) {
                                                                         : fdds::VOLATILE_DURABILITY_QOS;
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = role.history_depth;
+  // Keyed topics: the history depth applies per instance, and the number of
+  // instances (robots, alerts, victims) must not be capped by the middleware.
+  // Fast DDS 2.9's default resource limits allow only 10 instances per reader
+  // and writer, so an 11th robot or alert would be silently refused. Fast DDS
+  // sizes a KEEP_LAST history as depth x max_instances (LENGTH_UNLIMITED
+  // there yields a full history), so give a large finite bound instead.
+  const int depth = std::max(1, role.history_depth);
+  const int instances = std::min(kMaxInstances, std::numeric_limits<int>::max() / depth);
+  q.resource_limits().max_instances = instances;
+  q.resource_limits().max_samples_per_instance = depth;
+  q.resource_limits().max_samples = depth * instances;
   const double deadline = wall_deadline(role.deadline_s, scale);
   if (deadline > 0.0) q.deadline().period = seconds(deadline);
   if (role.liveliness == Liveliness::kManualByTopic) {

@@ -120,6 +120,44 @@ TEST(Endpoints, KeyedSamplesRoundTripAndTheKeyFilterSelectsRobots) {
   EXPECT_EQ(only_two, (std::multiset<std::string>{"robot_2"}));
 }
 
+TEST(Endpoints, KeyedTopicsHoldMoreThanTenInstancesForLateJoinersAndForgetUnregisteredOnes) {
+  // Fast DDS's default resource limits cap a reader and a writer at 10
+  // instances; the QoS mapping lifts that (robots, alerts, victims are many).
+  QosRoles roles;
+  roles.alert.history_depth = 1;
+  Participant pub(test_dds(), roles, TimeScale{}, "dds_test_instances_pub");
+  Writer<msg::VelocityCommand_PubSubType>::Options wo;
+  wo.role = roles.alert;  // reliable, transient local, keep last 1 per instance
+  Writer<msg::VelocityCommand_PubSubType> writer(pub, topic::kCmdVel, wo);
+  constexpr int kInstances = 40;
+  for (int i = 0; i < kInstances; ++i) {
+    msg::VelocityCommand_ c;
+    c.robot_id("robot_" + std::to_string(i));
+    ASSERT_TRUE(writer.write(c)) << "instance " << i;
+  }
+  msg::VelocityCommand_ gone;
+  gone.robot_id("robot_0");
+  ASSERT_TRUE(writer.unregister(gone));
+  Participant sub(test_dds(), roles, TimeScale{}, "dds_test_instances_sub");
+  std::mutex m;
+  std::set<std::string> seen;
+  Reader<msg::VelocityCommand_PubSubType>::Options ro;
+  ro.role = roles.alert;
+  ro.on_sample = [&](const msg::VelocityCommand_& c, const auto&) {
+    std::lock_guard<std::mutex> l(m);
+    seen.insert(c.robot_id());
+  };
+  Reader<msg::VelocityCommand_PubSubType> late(sub, topic::kCmdVel, ro);
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard<std::mutex> l(m);
+    return seen.size() == kInstances - 1;
+  })) << "late joiner received " << seen.size() << " of " << kInstances - 1 << " instances";
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  std::lock_guard<std::mutex> l(m);
+  EXPECT_EQ(seen.count("robot_0"), 0u) << "an unregistered instance is not replayed to late joiners";
+  EXPECT_EQ(seen.size(), static_cast<std::size_t>(kInstances - 1));
+}
+
 TEST(Endpoints, PollingReaderTakesWhatWasWritten) {
   Participant p(test_dds(), QosRoles{}, TimeScale{}, "dds_test_poll");
   std::atomic<int> wakeups{0};
