@@ -1,7 +1,18 @@
 # Intervention alert service: recognisers and the alert lifecycle
 # (intervention_core, no middleware), its profile section and the DDS node.
 usar_core_library(intervention_core
-  SOURCES core/recogniser_types.cpp core/recogniser.cpp core/alert_manager.cpp
+  SOURCES core/perception_memory.cpp
+          core/recogniser_types.cpp
+          core/recognisers/stuck.cpp
+          core/recognisers/confused.cpp
+          core/recognisers/victim_spotted.cpp
+          core/recognisers/controller_offline.cpp
+          core/recognisers/safe_stop.cpp
+          core/recognisers/operator_neglect.cpp
+          core/alert_manager.cpp
+          core/attention.cpp
+          core/journal.cpp
+          core/intervention_service.cpp
   DEPENDS usar_common_core)
 
 add_library(intervention_config STATIC config/intervention_config_yaml.cpp)
@@ -9,10 +20,20 @@ target_include_directories(intervention_config PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(intervention_config PUBLIC usar_yaml intervention_core)
 usar_warnings(intervention_config)
 
-add_library(intervention_node STATIC node/intervention_node.cpp)
+add_library(intervention_node STATIC node/intervention_node.cpp node/intervention_convert.cpp)
 target_link_libraries(intervention_node PUBLIC intervention_core usar_node)
 usar_warnings(intervention_node)
 
 add_executable(usar_intervention node/main.cpp)
 target_link_libraries(usar_intervention PRIVATE intervention_node)
 usar_warnings(usar_intervention)
+
+# Records what the service perceives of robots (frames and commands) as CSV,
+# for recogniser tests and bug reports.
+add_executable(usar_record_perception node/record_perception_main.cpp)
+target_link_libraries(usar_record_perception PRIVATE intervention_node)
+usar_warnings(usar_record_perception)
+
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

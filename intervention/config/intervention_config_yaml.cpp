@@ -8,13 +8,12 @@ namespace usar::intervention {
 
 using config::IntRange;
 using config::MapReader;
-using config::Range;
 
 void read_intervention_config(MapReader& m, InterventionConfig& c) {
   m.get("memory_cycles", c.memory_cycles, IntRange{1, 1000});
   m.get("journal_path", c.journal_path);
   m.get("resolved_history", c.resolved_history, IntRange{0, 100000});
-  m.get("offline_lease_s", c.offline_lease_s, Range{0.05, 600.0, "s"});
+  m.get("journal_sync", c.journal_sync);
   for (auto& [name, rm] : m.named_maps("recognisers")) {
     auto it = std::find_if(c.recognisers.begin(), c.recognisers.end(), [&](const auto& r) { return r.name == name; });
     const bool is_new = it == c.recognisers.end();

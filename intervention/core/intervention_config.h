@@ -7,7 +7,11 @@
 
 namespace usar::intervention {
 
-enum class Severity { kInfo, kWarning, kCritical };
+/// How urgently an alert needs the operator. Ordered: a larger value is more urgent.
+enum class Severity { kInfo = 0, kWarning = 1, kCritical = 2 };
+
+/// "info", "warning", "critical".
+const char* severity_name(Severity s);
 
 /// One configured recogniser: a registered type under a user-chosen name, with
 /// its parameters and hysteresis. A profile may configure the same type twice
@@ -22,12 +26,19 @@ struct RecogniserConfig {
   ParamSet params;
 };
 
+/// The intervention service's profile section (`intervention:`).
 struct InterventionConfig {
-  int memory_cycles = 5;                   ///< perception memory depth (thesis: 5)
-  std::vector<RecogniserConfig> recognisers;  ///< filled with default_recognisers() by the profile loader
+  int memory_cycles = 5;                       ///< perception memory depth (thesis 4.7.4: five)
+  std::vector<RecogniserConfig> recognisers;   ///< filled with default_recognisers() by the profile loader
+  /// Append-only alert journal; relative paths are relative to the working
+  /// directory. Empty = no journal (alerts do not survive a restart).
   std::string journal_path = "run/alerts.journal";
-  int resolved_history = 200;              ///< resolved alerts kept for late joiners
-  double offline_lease_s = 1.0;            ///< controller liveliness lease
+  /// Flush each journal record to the disk (fdatasync) before publishing it:
+  /// survives a power loss, not only a killed process.
+  bool journal_sync = true;
+  /// Resolved alerts kept (newest first) for consoles that join late; older
+  /// ones are unregistered from DDS and forgotten (the journal keeps them).
+  int resolved_history = 200;
 };
 
 }  // namespace usar::intervention

@@ -1,51 +1,58 @@
 #include "intervention/core/recogniser_types.h"
 
+#include <functional>
+#include <stdexcept>
+
+#include "intervention/core/recognisers/confused.h"
+#include "intervention/core/recognisers/controller_offline.h"
+#include "intervention/core/recognisers/operator_neglect.h"
+#include "intervention/core/recognisers/safe_stop.h"
+#include "intervention/core/recognisers/stuck.h"
+#include "intervention/core/recognisers/victim_spotted.h"
+
 namespace usar::intervention {
 
-const std::vector<RecogniserTypeInfo>& recogniser_types() {
-  static const std::vector<RecogniserTypeInfo> kTypes = {
-      {"stuck",
-       "Commanded to move but the position has not changed beyond a tolerance since `lookback_cycles` ago (thesis 4.7.4).",
-       Severity::kWarning,
-       3,
-       5,
-       {{"tolerance_m", 0.02, 0.0, 1.0, "m", "movement smaller than this counts as none"},
-        {"lookback_cycles", 4.0, 1.0, 100.0, "cycles", "compare with the position this many cycles ago", true},
-        {"min_speed", 0.02, 0.0, 10.0, "m/s", "commanded speed (linear, or angular x half the body) above this is 'moving'"}}},
-      {"confused",
-       "A landmark (victim beacon) sensed more than `total_threshold` times, or more than `window_threshold` times within `window_s` (thesis 3.4.1).",
-       Severity::kWarning,
-       1,
-       50,
-       {{"total_threshold", 100.0, 1.0, 1e9, "sightings", "sightings of one landmark in total", true},
-        {"window_threshold", 20.0, 1.0, 1e9, "sightings", "sightings of one landmark within the window", true},
-        {"window_s", 300.0, 1.0, 1e6, "s", "the sliding window"},
-        {"revisit_gap_s", 5.0, 0.0, 1e6, "s", "sightings closer together than this count once (one visit)"}}},
-      {"victim_spotted",
-       "An object of interest has been seen and no operator has labelled it yet.",
-       Severity::kInfo,
-       1,
-       1,
-       {{"max_range_m", 8.0, 0.0, 100.0, "m", "only candidates this close to the robot"}}},
-      {"controller_offline",
-       "The robot's controller lost DDS liveliness, or its status lags the sim clock by more than `max_tick_lag` ticks.",
-       Severity::kCritical,
-       1,
-       1,
-       {{"max_tick_lag", 20.0, 1.0, 1e6, "ticks", "status this many ticks behind the clock counts as offline", true}}},
-      {"safe_stop",
-       "The simulation stopped the robot because its velocity commands lapsed.",
-       Severity::kCritical,
-       1,
-       1,
-       {}},
-      {"operator_neglect",
-       "A robot in teleoperated or weighted mode has an open alert and no operator input for `neglect_s`; escalates that alert.",
-       Severity::kWarning,
-       1,
-       1,
-       {{"neglect_s", 30.0, 1.0, 1e6, "s", "seconds without operator input while an alert is open"}}},
+namespace {
+
+using Factory = std::function<std::unique_ptr<Recogniser>(const ParamSet&)>;
+
+struct Registered {
+  RecogniserTypeInfo info;
+  Factory make;
+};
+
+template <class R>
+Registered entry() {
+  return {R::type_info(), [](const ParamSet& p) { return std::make_unique<R>(p); }};
+}
+
+// The knowledge base. A new recogniser type: one class in recognisers/, one line here.
+const std::vector<Registered>& registry() {
+  static const std::vector<Registered> kRegistry = {
+      entry<StuckRecogniser>(),
+      entry<ConfusedRecogniser>(),
+      entry<VictimSpottedRecogniser>(),
+      entry<ControllerOfflineRecogniser>(),
+      entry<SafeStopRecogniser>(),
+      entry<OperatorNeglectRecogniser>(),
   };
+  return kRegistry;
+}
+
+const Registered* find(const std::string& type) {
+  for (const auto& r : registry())
+    if (r.info.type == type) return &r;
+  return nullptr;
+}
+
+}  // namespace
+
+const std::vector<RecogniserTypeInfo>& recogniser_types() {
+  static const std::vector<RecogniserTypeInfo> kTypes = [] {
+    std::vector<RecogniserTypeInfo> out;
+    for (const auto& r : registry()) out.push_back(r.info);
+    return out;
+  }();
   return kTypes;
 }
 
@@ -68,6 +75,39 @@ std::vector<RecogniserConfig> default_recognisers() {
     out.push_back(std::move(r));
   }
   return out;
+}
+
+std::vector<std::string> check_recogniser(const RecogniserConfig& cfg) {
+  std::vector<std::string> problems;
+  const RecogniserTypeInfo* info = find_recogniser_type(cfg.type);
+  if (info == nullptr) {
+    std::string known;
+    for (const auto& t : recogniser_types()) known += (known.empty() ? "" : ", ") + t.type;
+    problems.push_back("recogniser '" + cfg.name + "': unknown type '" + cfg.type + "' (allowed: " + known + ")");
+    return problems;
+  }
+  for (auto& e : check_params(info->params, cfg.params)) problems.push_back("recogniser '" + cfg.name + "': " + e);
+  if (cfg.raise_after_cycles < 1)
+    problems.push_back("recogniser '" + cfg.name + "': raise_after_cycles = " + std::to_string(cfg.raise_after_cycles) +
+                       " is out of range (allowed: 1 .. 100000)");
+  if (cfg.clear_after_cycles < 1)
+    problems.push_back("recogniser '" + cfg.name + "': clear_after_cycles = " + std::to_string(cfg.clear_after_cycles) +
+                       " is out of range (allowed: 1 .. 100000)");
+  return problems;
+}
+
+std::unique_ptr<Recogniser> make_recogniser(const RecogniserConfig& cfg) {
+  const auto problems = check_recogniser(cfg);
+  if (!problems.empty()) {
+    std::string all;
+    for (const auto& p : problems) all += (all.empty() ? "" : "; ") + p;
+    throw std::invalid_argument(all);
+  }
+  // Unnamed parameters take their defaults.
+  const Registered* r = find(cfg.type);
+  ParamSet params = ParamSet::defaults(r->info.params);
+  for (const auto& v : cfg.params.values()) params.set(v.name, v.value);
+  return r->make(params);
 }
 
 }  // namespace usar::intervention

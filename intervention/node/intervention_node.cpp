@@ -2,144 +2,221 @@
 
 #include <usar_idl/alertsPubSubTypes.h>
 #include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/fleetPubSubTypes.h>
+#include <usar_idl/operatorPubSubTypes.h>
 #include <usar_idl/sensorsPubSubTypes.h>
+#include <usar_idl/simPubSubTypes.h>
+#include <usar_idl/victimsPubSubTypes.h>
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <map>
 #include <mutex>
-#include <thread>
+#include <variant>
 
 #include "common/core/log.h"
-#include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "common/node/node_main.h"
-#include "intervention/core/alert_manager.h"
-#include "intervention/core/perception_memory.h"
+#include "intervention/core/intervention_service.h"
+#include "intervention/core/journal.h"
+#include "intervention/node/intervention_convert.h"
 
 namespace usar::intervention {
 
-namespace msg = usar_msgs::msg::dds_;
-
 namespace {
 
-msg::AlertSeverity_ to_msg(Severity s) {
-  switch (s) {
-    case Severity::kInfo: return msg::SEVERITY_INFO;
-    case Severity::kWarning: return msg::SEVERITY_WARNING;
-    case Severity::kCritical: return msg::SEVERITY_CRITICAL;
-  }
-  return msg::SEVERITY_WARNING;
-}
+using Input = std::variant<FrameInput, CommandInput, StatusInput, WriterLivelinessInput, SimStateInput,
+                           CandidatesInput, RegistryInput, ClockInput, FleetInput, AlertCommandInput>;
 
-msg::AlertState_ to_msg(AlertState s) {
-  switch (s) {
-    case AlertState::kRaised: return msg::ALERT_RAISED;
-    case AlertState::kAcknowledged: return msg::ALERT_ACKNOWLEDGED;
-    case AlertState::kResolved: return msg::ALERT_RESOLVED;
+std::unique_ptr<FileJournal> open_journal(const InterventionConfig& cfg, JournalReplay& replay) {
+  if (cfg.journal_path.empty()) {
+    log::warn("intervention") << "intervention.journal_path is empty: alerts will not survive a restart";
+    return nullptr;
   }
-  return msg::ALERT_RAISED;
-}
-
-msg::Alert_ to_msg(const Alert& a) {
-  msg::Alert_ m;
-  m.alert_id(a.id);
-  m.robot_id(a.robot_id);
-  m.recogniser(a.recogniser);
-  m.kind(a.kind);
-  m.severity(to_msg(a.severity));
-  m.state(to_msg(a.state));
-  m.message(a.message);
-  for (const auto& e : a.evidence) {
-    msg::Evidence_ ev;
-    ev.name(e.name);
-    ev.value(e.value);
-    m.evidence().push_back(ev);
+  replay = read_journal(cfg.journal_path);
+  if (replay.exists) {
+    std::size_t open = 0;
+    for (const auto& a : replay.alerts) open += a.open() ? 1 : 0;
+    log::info("intervention") << "journal " << cfg.journal_path << ": " << replay.records << " record(s), "
+                              << replay.alerts.size() << " alert(s), " << open << " open"
+                              << (replay.problems.empty() ? "" : ", " + std::to_string(replay.problems.size()) +
+                                                                     " damaged line(s) skipped");
   }
-  m.raised_tick(a.raised_tick);
-  m.raised_at(dds::to_msg(a.raised_at));
-  m.acknowledged_at(dds::to_msg(a.acknowledged_at));
-  m.acknowledged_by(a.acknowledged_by);
-  m.resolved_at(dds::to_msg(a.resolved_at));
-  m.resolved_by(a.resolved_by);
-  m.escalations(a.escalations);
-  return m;
+  return std::make_unique<FileJournal>(cfg.journal_path, cfg.journal_sync, replay.last_seq + 1, replay.ends_mid_line);
 }
 
 }  // namespace
 
 struct InterventionNode::Impl {
   const Profile& profile;
+  JournalReplay replay;
+  std::unique_ptr<FileJournal> journal;
+  InterventionService service;
   dds::Participant participant;
   dds::Writer<msg::Alert_PubSubType> alert_writer{participant, dds::topic::kAlerts};
+  dds::Writer<msg::AttentionState_PubSubType> attention_writer{participant, dds::topic::kAttention};
+  dds::Writer<msg::CommandReply_PubSubType> reply_writer{participant, dds::topic::kInterventionReplies};
   std::unique_ptr<dds::Reader<msg::SensorFrame_PubSubType>> sensor_reader;
   std::unique_ptr<dds::Reader<msg::VelocityCommand_PubSubType>> cmd_reader;
-  struct Configured {
-    RecogniserConfig config;
-    std::unique_ptr<Recogniser> recogniser;
-  };
-  std::vector<Configured> recognisers;
-  std::mutex mutex;  // guards memories and alerts (DDS callbacks)
-  std::map<std::string, PerceptionMemory> memories;
-  AlertManager alerts;
+  std::unique_ptr<dds::Reader<msg::RobotStatus_PubSubType>> status_reader;
+  std::unique_ptr<dds::Reader<msg::SimRobotState_PubSubType>> sim_state_reader;
+  std::unique_ptr<dds::Reader<msg::VictimCandidates_PubSubType>> candidates_reader;
+  std::unique_ptr<dds::Reader<msg::VictimRecord_PubSubType>> registry_reader;
+  std::unique_ptr<dds::Reader<msg::SimClock_PubSubType>> clock_reader;
+  std::unique_ptr<dds::Reader<msg::FleetState_PubSubType>> fleet_reader;
+  std::unique_ptr<dds::Reader<msg::AlertCommand_PubSubType>> command_reader;
+
+  // DDS callbacks convert and queue; the service runs on the node's own thread.
+  std::mutex queue_mutex;
+  std::condition_variable queue_cv;
+  std::vector<Input> queue;
+  std::mutex registry_mutex;
+  std::map<std::string, std::uint32_t> registry_handles;  // instance handle -> victim id
   std::atomic<bool> stopping{false};
 
-  explicit Impl(const Profile& p) : profile(p), participant(p.dds, p.qos, p.time_scale(), "usar_intervention") {
-    for (const auto& rc : p.intervention.recognisers) {
-      if (!rc.enabled) continue;
-      auto r = make_recogniser(rc);
-      if (!r) {
-        log::warn("intervention") << "recogniser '" << rc.name << "' of type '" << rc.type
-                                  << "' is not implemented in this build; skipped";
-        continue;
+  explicit Impl(const Profile& p)
+      : profile(p),
+        journal(open_journal(p.intervention, replay)),
+        service(p.intervention, journal.get(), p.qos.state.lease_s > 0 ? p.qos.state.lease_s : 1.0),
+        participant(p.dds, p.qos, p.time_scale(), "usar_intervention") {
+    subscribe<msg::SensorFrame_PubSubType>(sensor_reader, dds::topic::kSensors);
+    subscribe<msg::VelocityCommand_PubSubType>(cmd_reader, dds::topic::kCmdVel);
+    subscribe<msg::SimRobotState_PubSubType>(sim_state_reader, dds::topic::kSimRobotState);
+    subscribe<msg::VictimCandidates_PubSubType>(candidates_reader, dds::topic::kVictimCandidates);
+    subscribe<msg::SimClock_PubSubType>(clock_reader, dds::topic::kClock);
+    subscribe<msg::FleetState_PubSubType>(fleet_reader, dds::topic::kFleet);
+    subscribe<msg::AlertCommand_PubSubType>(command_reader, dds::topic::kInterventionCommands);
+
+    dds::Reader<msg::RobotStatus_PubSubType>::Options so;
+    so.on_sample = [this](const msg::RobotStatus_& s, const auto& info) {
+      push(from_msg(s, writer_id(info.publication_handle)));
+    };
+    // A controller's status writer asserts liveliness by topic (state role):
+    // losing it means that process is gone or frozen, for every robot it hosts.
+    so.on_liveliness_changed = [this](const eprosima::fastdds::dds::LivelinessChangedStatus& s) {
+      if (s.alive_count_change == 0 && s.not_alive_count_change == 0) return;
+      push(WriterLivelinessInput{writer_id(s.last_publication_handle), s.alive_count_change > 0});
+    };
+    status_reader = std::make_unique<dds::Reader<msg::RobotStatus_PubSubType>>(participant, dds::topic::kStatus, so);
+
+    dds::Reader<msg::VictimRecord_PubSubType>::Options ro;
+    ro.on_sample = [this](const msg::VictimRecord_& r, const auto& info) {
+      {
+        std::lock_guard<std::mutex> lock(registry_mutex);
+        registry_handles[writer_id(info.instance_handle)] = r.victim_id();
       }
-      recognisers.push_back({rc, std::move(r)});
-    }
-    dds::Reader<msg::SensorFrame_PubSubType>::Options so;
-    so.on_sample = [this](const msg::SensorFrame_& f, const auto&) { on_frame(f); };
-    sensor_reader = std::make_unique<dds::Reader<msg::SensorFrame_PubSubType>>(participant, dds::topic::kSensors, so);
-    dds::Reader<msg::VelocityCommand_PubSubType>::Options co;
-    co.on_sample = [this](const msg::VelocityCommand_& c, const auto&) { on_command(c); };
-    cmd_reader = std::make_unique<dds::Reader<msg::VelocityCommand_PubSubType>>(participant, dds::topic::kCmdVel, co);
+      push(from_msg(r));
+    };
+    ro.on_instance_gone = [this](const auto& info) {
+      if (info.instance_state != eprosima::fastdds::dds::NOT_ALIVE_DISPOSED_INSTANCE_STATE) return;
+      RegistryInput gone;
+      gone.removed = true;
+      {
+        std::lock_guard<std::mutex> lock(registry_mutex);
+        auto it = registry_handles.find(writer_id(info.instance_handle));
+        if (it == registry_handles.end()) return;
+        gone.victim_id = it->second;
+        registry_handles.erase(it);
+      }
+      push(gone);
+    };
+    registry_reader =
+        std::make_unique<dds::Reader<msg::VictimRecord_PubSubType>>(participant, dds::topic::kVictimRegistry, ro);
   }
 
-  void on_frame(const msg::SensorFrame_& f) {
-    std::lock_guard<std::mutex> lock(mutex);
-    auto [it, inserted] = memories.try_emplace(f.robot_id(), static_cast<std::size_t>(profile.intervention.memory_cycles));
-    MemoryCycle c;
-    c.tick = f.tick();
-    c.stamp = dds::from_msg(f.stamp());
-    c.pose = dds::from_msg(f.odom().pose());
-    for (const auto& fid : f.fiducials()) c.fiducials.push_back(fid.id());
-    it->second.push(std::move(c));
+  template <class PubSubT>
+  void subscribe(std::unique_ptr<dds::Reader<PubSubT>>& reader, std::string_view topic) {
+    typename dds::Reader<PubSubT>::Options o;
+    o.on_sample = [this](const typename PubSubT::type& m, const auto&) { push(from_msg(m)); };
+    reader = std::make_unique<dds::Reader<PubSubT>>(participant, topic, o);
   }
 
-  void on_command(const msg::VelocityCommand_& c) {
-    std::lock_guard<std::mutex> lock(mutex);
-    auto it = memories.find(c.robot_id());
-    if (it == memories.end()) return;
-    it->second.set_command(c.tick(), Velocity{c.linear(), c.angular()});
-    if (it->second.empty() || it->second.newest().tick != c.tick()) return;
-    const SimTime now = it->second.newest().stamp;
-    for (const auto& r : recognisers) {
-      const Verdict v = r.recogniser->evaluate(it->second);
-      if (const Alert* a = alerts.update(c.robot_id(), r.config, v, c.tick(), now)) {
-        log::info("intervention") << (a->open() ? "RAISED " : "resolved ") << a->kind << " #" << a->id << " for "
-                                  << a->robot_id << ": " << a->message;
-        alert_writer.write(to_msg(*a));
-      }
+  void push(Input in) {
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex);
+      queue.push_back(std::move(in));
     }
+    queue_cv.notify_one();
+  }
+
+  void handle(const Input& in, ServiceOutput& out) {
+    std::visit(
+        [&](const auto& v) {
+          using T = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, FrameInput>) service.on_frame(v, out);
+          else if constexpr (std::is_same_v<T, CommandInput>) service.on_command(v, out);
+          else if constexpr (std::is_same_v<T, StatusInput>) service.on_status(v, out);
+          else if constexpr (std::is_same_v<T, WriterLivelinessInput>) {
+            if (!v.alive) log::debug("intervention") << "status writer " << v.writer << " lost liveliness";
+            service.on_writer_liveliness(v, out);
+          } else if constexpr (std::is_same_v<T, SimStateInput>) service.on_sim_state(v, out);
+          else if constexpr (std::is_same_v<T, CandidatesInput>) service.on_candidates(v, out);
+          else if constexpr (std::is_same_v<T, RegistryInput>) service.on_registry(v, out);
+          else if constexpr (std::is_same_v<T, ClockInput>) service.on_clock(v, out);
+          else if constexpr (std::is_same_v<T, FleetInput>) service.on_fleet(v, out);
+          else if constexpr (std::is_same_v<T, AlertCommandInput>) service.on_alert_command(v, out);
+        },
+        in);
+  }
+
+  void publish(ServiceOutput& out) {
+    for (const auto& w : out.warnings) log::warn("intervention") << w;
+    for (std::size_t i = 0; i < out.alerts.size(); ++i) {
+      const Alert& a = out.alerts[i];
+      log::info("intervention") << alert_event_name(out.kinds[i]) << " " << a.recogniser << " #" << a.id << " ("
+                                << severity_name(a.severity) << ") for " << a.robot_id << ": " << a.message
+                                << (a.state == AlertState::kResolved ? " [resolved by " + a.resolved_by + "]" : "");
+      if (!alert_writer.write(to_msg(a))) log::error("intervention") << "could not publish alert #" << a.id;
+    }
+    for (std::uint64_t id : out.retired) {
+      msg::Alert_ key;
+      key.alert_id(id);
+      alert_writer.unregister(key);
+    }
+    for (const auto& s : out.attention) attention_writer.write(to_msg(s));
+    for (const auto& r : out.replies) {
+      if (!r.accepted)
+        log::info("intervention") << "refused alert command '" << r.command_id << "' from '" << r.operator_id
+                                  << "': " << r.reason;
+      reply_writer.write(to_msg(r));
+    }
+    out.clear();
   }
 
   void run(double max_wall_s) {
-    log::info("intervention") << recognisers.size() << " recogniser(s) active";
+    std::string names;
+    for (const auto& n : service.recogniser_names()) names += (names.empty() ? "" : ", ") + n;
+    log::info("intervention") << service.recogniser_names().size() << " recogniser(s) active (" << names
+                              << "); perception memory " << service.memory_depth() << " cycles";
+    ServiceOutput out;
+    service.restore(replay, out);
+    replay = JournalReplay{};
+    publish(out);
     const auto start = std::chrono::steady_clock::now();
-    while (node::keep_running(stopping, start, max_wall_s)) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::vector<Input> batch;
+    while (node::keep_running(stopping, start, max_wall_s)) {
+      {
+        std::unique_lock<std::mutex> lock(queue_mutex);
+        queue_cv.wait_for(lock, std::chrono::milliseconds(50), [this] { return !queue.empty() || stopping.load(); });
+        batch.swap(queue);
+      }
+      for (const Input& in : batch) {
+        handle(in, out);
+        if (!out.empty()) publish(out);
+      }
+      batch.clear();
+    }
+    log::info("intervention") << "stopped";
   }
 };
 
 InterventionNode::InterventionNode(const Profile& p) : impl_(std::make_unique<Impl>(p)) {}
 InterventionNode::~InterventionNode() = default;
 void InterventionNode::run(double max_wall_s) { impl_->run(max_wall_s); }
-void InterventionNode::stop() { impl_->stopping.store(true); }
+void InterventionNode::stop() {
+  impl_->stopping.store(true);
+  impl_->queue_cv.notify_all();
+}
 
 }  // namespace usar::intervention

@@ -1,47 +1,53 @@
 #pragma once
 
-#include <cmath>
-#include <string>
+#include <algorithm>
 
 #include "intervention/core/recogniser.h"
 
 namespace usar::intervention {
 
-/// stuck (thesis 4.7.4): the robot is commanded to move (speed above
-/// `min_speed`) but its position moved less than `tolerance_m` since
-/// `lookback_cycles` ago. Turning in place is not "moving" here: the
-/// commanded linear speed is what counts.
+/// stuck (thesis 3.4.1, 4.7.4): the robot is commanded to move but its
+/// position is the same as `lookback_cycles` ago.
+///
+/// "Commanded to move" means every command that drove the robot over the
+/// window (the ones answering the cycles from `lookback_cycles` ago up to the
+/// previous one) asks for a linear speed above `min_speed`, the newest command
+/// (if it has arrived) too, and those commands, integrated as a unicycle,
+/// would have displaced the robot by at least `min_expected_m`. Slow commands
+/// ask for less than that in `lookback_cycles`: the window then grows, up to
+/// `max_lookback_cycles`, until they ask for enough (a robot creeping at
+/// 3 cm/s into a wall is judged over 1.4 s instead of 0.4 s). "The same
+/// position" means it made less than `tolerance_m` of progress in the
+/// direction the commands would have taken it: a robot pivoting or sliding
+/// sideways against an obstacle moves its centre but makes no progress (its
+/// odometry shows it), and is stuck. Odometry that reports forward motion
+/// (mean |speed| over the last `lookback_cycles` above `max_measured_speed`)
+/// is evidence of movement and vetoes the verdict: a robot still slowing down
+/// from the opposite direction has made no progress yet but is not stuck.
+/// A robot turning in place
+/// (no linear speed) or creeping slower than the tolerance can resolve is
+/// therefore never stuck; the alert's hysteresis (raise_after_cycles) is the
+/// minimum duration that keeps contact jitter from flapping it.
 class StuckRecogniser final : public Recogniser {
  public:
-  explicit StuckRecogniser(const ParamSet& p)
-      : tolerance_(p.get_or("tolerance_m", 0.02)),
-        lookback_(static_cast<std::size_t>(p.get_or("lookback_cycles", 4))),
-        min_speed_(p.get_or("min_speed", 0.02)) {}
+  static RecogniserTypeInfo type_info();
+  explicit StuckRecogniser(const ParamSet& p);
 
-  Verdict evaluate(const PerceptionMemory& m) const override {
-    Verdict v;
-    if (m.size() <= lookback_) return v;
-    // Commanded to move in every cycle of the window.
-    double commanded = 1e9;
-    for (std::size_t i = 0; i <= lookback_; ++i) {
-      const MemoryCycle& c = m.ago(i);
-      if (!c.has_command && i > 0) return v;
-      if (c.has_command) commanded = std::min(commanded, std::abs(c.commanded.linear));
-    }
-    if (commanded == 1e9 || commanded <= min_speed_) return v;
-    const double moved = (m.newest().pose.position() - m.ago(lookback_).pose.position()).norm();
-    if (moved >= tolerance_) return v;
-    v.active = true;
-    v.message = "stuck: commanded at " + format_number(commanded) + " m/s but moved " + format_number(moved * 100) +
-                " cm in " + std::to_string(lookback_) + " cycles; guide it out with waypoints or the joystick";
-    v.evidence = {{"commanded_speed", commanded}, {"moved_m", moved}, {"lookback_cycles", static_cast<double>(lookback_)}};
-    return v;
-  }
+  Verdict evaluate(const PerceptionMemory& memory, const SharedKnowledge& shared) const override;
+  std::size_t cycles_needed() const override { return std::max(lookback_, max_lookback_) + 1; }
 
  private:
   double tolerance_;
   std::size_t lookback_;
+  std::size_t max_lookback_;
   double min_speed_;
+  double min_expected_;
+  double max_measured_speed_;
 };
+
+/// Displacement (world frame, m) a unicycle starting at `start` would cover
+/// driving each (velocity, duration s) segment in turn: exact arcs, not a
+/// straight-line guess.
+Vec2 unicycle_displacement(const Pose2D& start, const std::vector<std::pair<Velocity, double>>& segments);
 
 }  // namespace usar::intervention
