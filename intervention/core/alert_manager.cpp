@@ -55,6 +55,7 @@ void AlertManager::update(const std::string& robot, const RecogniserConfig& rc, 
   }
   const int raise_after = std::max(1, rc.raise_after_cycles);
   const int clear_after = std::max(1, rc.clear_after_cycles);
+  if (v.undetermined && !v.active) return;  // no evidence either way: counts nothing
   if (v.active) {
     ++t.holding;
     t.absent = 0;

@@ -20,6 +20,11 @@ struct Evidence {
 /// A recogniser's finding for one robot in one cycle.
 struct Verdict {
   bool active = false;   ///< the condition holds now
+  /// The inputs allow no judgement this cycle (too little memory yet, a hole
+  /// in the commands, invalid numbers): the condition neither holds nor is
+  /// absent, and the hysteresis counts nothing. After a restart this keeps a
+  /// restored alert open until there is evidence either way.
+  bool undetermined = false;
   std::string message;   ///< what is wrong and what the operator can do
   std::vector<Evidence> evidence;
   /// Escalating recognisers (operator_neglect) name the open alerts whose

@@ -21,7 +21,7 @@ std::vector<Episode> wedged_episodes(const std::string& robot_id, const std::vec
     e.end = s.stamp + tick;
     out.push_back(e);
   }
-  for (Episode& e : out) e.counted = (e.end - e.start).seconds() >= cfg.min_episode_s;
+  for (Episode& e : out) e.counted = (e.end - e.start).seconds() >= cfg.min_episode_s && e.start.seconds() >= cfg.from_s;
   return out;
 }
 
@@ -55,6 +55,7 @@ Score score_alerts(const std::map<std::string, std::vector<TruthSample>>& truth,
     if (e.latency_s <= cfg.timely_s) ++s.timely_episodes;
   }
   for (const AlertSpan& a : alerts) {
+    if (a.raised.seconds() < cfg.from_s) continue;
     AlertVerdict v{a, false};
     for (const Episode& e : s.episodes) {
       if (e.robot_id != a.robot_id) continue;

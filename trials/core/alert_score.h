@@ -41,13 +41,16 @@ struct ScoreConfig {
   double slack_s = 1.0;
   /// Latency that counts as timely detection (reported separately).
   double timely_s = 2.0;
+  /// Episodes that began, and alerts raised, before this sim time are left
+  /// out (a warm-up while DDS discovery completes).
+  double from_s = 0.0;
 };
 
 struct Episode {
   std::string robot_id;
   SimTime start;
   SimTime end;               ///< end of the last wedged tick
-  bool counted = false;      ///< long enough to count for recall
+  bool counted = false;      ///< long enough to count for recall (and after the warm-up)
   bool detected = false;
   double latency_s = 0.0;    ///< first matching alert's raise - start (0 if already open)
   std::uint64_t alert_id = 0;

@@ -2,10 +2,14 @@
 // simulation's ground truth (rt/usar/truth/robots: wedged) while a system
 // runs on the same domain, and prints precision and recall per recogniser.
 //
-//   usar_alert_score [--kind stuck] [--drive] [--robots a,b] [--profile P] [--set k=v]... [--domain N] [--duration S]
+//   usar_alert_score [--kind stuck] [--drive] [--skip S] [--robots a,b] [--profile P] [--set k=v]... [--domain N]
+//                    [--duration S]
 //
 // --drive: drive the --robots (default: every robot of the profile) with a
 // blind random driver (trials/core/random_driver.h) instead of controllers.
+// --skip S: ignore the first S seconds of sim time (truth and alerts), e.g.
+// while DDS discovery completes: in lockstep the sim starts as soon as the
+// robots' commands arrive, possibly before the intervention service sees frames.
 // Output: a human-readable report and one machine-readable line per
 // recogniser ("SCORE recogniser=... episodes=... detected=... alerts=... true=...").
 #include <usar_idl/alertsPubSubTypes.h>
@@ -47,11 +51,14 @@ int main(int argc, char** argv) {
   return usar::node::run("alert_score", [&] {
     std::string kind = "stuck";
     bool drive = false;
+    double skip_s = 0.0;
     std::vector<char*> rest{argv[0]};
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
       if (a == "--kind" && i + 1 < argc) {
         kind = argv[++i];
+      } else if (a == "--skip" && i + 1 < argc) {
+        skip_s = std::stod(argv[++i]);
       } else if (a == "--drive") {
         drive = true;
       } else {
@@ -60,7 +67,7 @@ int main(int argc, char** argv) {
     }
     const auto args = usar::node::parse_args(
         static_cast<int>(rest.size()), rest.data(),
-        "usage: usar_alert_score [--kind stuck] [--drive] [--robots a,b] [--profile P] [--set key=value]... "
+        "usage: usar_alert_score [--kind stuck] [--drive] [--skip S] [--robots a,b] [--profile P] [--set key=value]... "
         "[--domain N] [--duration S]");
     const auto profile = usar::node::load(args);
     usar::node::install_signal_handlers();
@@ -131,7 +138,9 @@ int main(int argc, char** argv) {
     std::cout << "alert score (" << kind << ") over " << secs(SimTime::from_seconds(static_cast<double>(newest) * tick_s))
               << " s of sim time, " << truth.size() << " robot(s)" << (drive ? ", random driver" : "") << "\n";
     for (const auto& [name, spans] : by_recogniser) {
-      const usar::trials::Score s = usar::trials::score_alerts(truth, spans, tick_s);
+      usar::trials::ScoreConfig sc;
+      sc.from_s = skip_s;
+      const usar::trials::Score s = usar::trials::score_alerts(truth, spans, tick_s, sc);
       char line[512];
       std::snprintf(line, sizeof line,
                     "%s: wedged episodes >= 1 s: %d, detected %d (recall %.3f; %d within 2 s; latency median %.1f s, "

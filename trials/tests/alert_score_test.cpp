@@ -77,6 +77,18 @@ TEST(Score, AnAlertAlreadyOpenDetectsWithZeroLatencyAndSlackCoversEdges) {
   EXPECT_EQ(late.true_alerts, 0);
 }
 
+TEST(Score, AWarmUpLeavesOutEarlierEpisodesAndAlerts) {
+  std::map<std::string, std::vector<TruthSample>> truth{{"r1", series("WWWWWWWWWWWWWWWWWWWW...............WWWWWWWWWWWWWWW")}};
+  ScoreConfig cfg;
+  cfg.from_s = 1.0;
+  // The first episode (0 .. 2 s) began in the warm-up and is not counted even though the
+  // alert raised for it (also in the warm-up) is dropped; the second one is missed.
+  const Score s = score_alerts(truth, {span(1, "r1", 0.5, 2.0)}, kTick, cfg);
+  EXPECT_EQ(s.counted_episodes, 1);
+  EXPECT_EQ(s.detected_episodes, 0);
+  EXPECT_TRUE(s.alerts.empty());
+}
+
 TEST(Score, NoEpisodesAndNoAlertsIsPerfectNotUndefined) {
   const Score s = score_alerts({{"r1", series("......")}}, {}, kTick);
   EXPECT_DOUBLE_EQ(s.recall, 1.0);

@@ -50,7 +50,10 @@ LandmarkVisits count_visits(std::uint32_t id, const LandmarkLog::Landmark& l, Si
 
 Verdict ConfusedRecogniser::evaluate(const PerceptionMemory& m, const SharedKnowledge&) const {
   Verdict v;
-  if (m.empty()) return v;
+  if (m.empty()) {
+    v.undetermined = true;
+    return v;
+  }
   const SimTime now = m.newest().stamp;
   const SimTime since = now - window_;
   bool found = false;

@@ -28,7 +28,10 @@ ControllerOfflineRecogniser::ControllerOfflineRecogniser(const ParamSet& p)
 
 Verdict ControllerOfflineRecogniser::evaluate(const PerceptionMemory& m, const SharedKnowledge& shared) const {
   Verdict v;
-  if (m.empty()) return v;
+  if (m.empty()) {
+    v.undetermined = true;
+    return v;
+  }
   const ControllerLink& link = m.controller;
   const Tick sim_tick = std::max(shared.tick, m.newest().tick);
   const SimTime now = std::max(shared.now, m.newest().stamp);
@@ -61,7 +64,10 @@ Verdict ControllerOfflineRecogniser::evaluate(const PerceptionMemory& m, const S
     return v;
   }
   const SimTime known = now - m.first_seen();
-  if (known <= startup_grace_) return v;
+  if (known <= startup_grace_) {
+    v.undetermined = true;  // no controller heard yet: too early to tell
+    return v;
+  }
   v.active = true;
   v.message = "no controller has reported for " + m.robot_id() + " in the " + s1(known.seconds()) +
               " s since the simulation started it" + fix;

@@ -23,7 +23,11 @@ SafeStopRecogniser::SafeStopRecogniser(const ParamSet& p)
 Verdict SafeStopRecogniser::evaluate(const PerceptionMemory& m, const SharedKnowledge& shared) const {
   Verdict v;
   const SimActuatorState& a = m.actuator;
-  if (!a.known || !a.safe_stopped) return v;
+  if (!a.known) {
+    v.undetermined = true;
+    return v;
+  }
+  if (!a.safe_stopped) return v;
   const Tick newest = std::max(shared.tick, m.empty() ? Tick{0} : m.newest().tick);
   if (newest > a.tick && newest - a.tick > stale_ticks_) return v;
   const Tick since = a.tick > a.last_command_tick ? a.tick - a.last_command_tick : 0;

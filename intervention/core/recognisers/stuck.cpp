@@ -56,10 +56,12 @@ Vec2 unicycle_displacement(const Pose2D& start, const std::vector<std::pair<Velo
 
 Verdict StuckRecogniser::evaluate(const PerceptionMemory& m, const SharedKnowledge&) const {
   Verdict v;
-  if (m.size() <= lookback_) return v;
+  Verdict unknown;
+  unknown.undetermined = true;
+  if (m.size() <= lookback_) return unknown;
   const MemoryCycle& now = m.newest();
   if (now.has_command && std::abs(now.commanded.linear) <= min_speed_) return v;  // stopped asking
-  if (!is_finite(now.pose)) return v;
+  if (!is_finite(now.pose)) return unknown;
   // The commands answering cycles L .. 1 drove the robot from ago(L) to now.
   // Grow L from lookback_ until they ask for at least min_expected_ of travel.
   const std::size_t longest = std::min(std::max(lookback_, max_lookback_), m.size() - 1);
@@ -70,22 +72,26 @@ Verdict StuckRecogniser::evaluate(const PerceptionMemory& m, const SharedKnowled
   Vec2 expected_vec = Vec2::Zero();
   for (std::size_t l = 1; l <= longest; ++l) {
     const MemoryCycle& c = m.ago(l);
-    if (!c.has_command || !std::isfinite(c.commanded.linear) || !std::isfinite(c.commanded.angular)) return v;
+    if (!c.has_command || !std::isfinite(c.commanded.linear) || !std::isfinite(c.commanded.angular)) return unknown;
     const double speed = std::abs(c.commanded.linear);
     if (speed <= min_speed_) return v;
     const double dt = (m.ago(l - 1).stamp - c.stamp).seconds();
-    if (!(dt > 0.0)) return v;  // stamps out of order: no judgement
+    if (!(dt > 0.0)) return unknown;  // stamps out of order: no judgement
     slowest = std::min(slowest, speed);
     segments.insert(segments.begin(), {c.commanded, dt});
     if (l < lookback_) continue;
-    if (!is_finite(c.pose)) return v;
+    if (!is_finite(c.pose)) return unknown;
     expected_vec = unicycle_displacement(c.pose, segments);
     if (expected_vec.norm() >= min_expected_) {
       window_cycles = l;
       break;
     }
   }
-  if (window_cycles == 0) return v;  // the commands never asked for a measurable move
+  if (window_cycles == 0) {
+    // The commands never asked for a measurable move: over the longest window
+    // that is a verdict (creeping is not stuck); with less memory than that, not yet.
+    return longest < std::max(lookback_, max_lookback_) ? unknown : v;
+  }
   const MemoryCycle& then = m.ago(window_cycles);
   const double expected = expected_vec.norm();
   const Vec2 actual = now.pose.position() - then.pose.position();
@@ -95,14 +101,15 @@ Verdict StuckRecogniser::evaluate(const PerceptionMemory& m, const SharedKnowled
   double measured = 0.0;
   for (std::size_t i = 0; i < lookback_; ++i) measured += std::abs(m.ago(i).measured_linear);
   measured /= static_cast<double>(lookback_);
-  if (!(measured <= max_measured_speed_)) return v;  // odometry says it is moving (or is not a number)
+  if (std::isnan(measured)) return unknown;
+  if (!(measured <= max_measured_speed_)) return v;  // odometry says it is moving
   const double window = (now.stamp - then.stamp).seconds();
   v.active = true;
+  auto cm = [](double metres) { return format_number(std::round(metres * 1000) / 10); };
   v.message = m.robot_id() + " is stuck: commanded at " + format_number(std::round(slowest * 100) / 100) +
-              " m/s, it should have moved " + format_number(std::round(expected * 1000) / 10) + " cm in the last " +
-              format_number(std::round(window * 10) / 10) + " s but moved " +
-              format_number(std::round(moved * 1000) / 10) +
-              " cm; back it out with the joystick or give it a waypoint behind it";
+              " m/s it should have moved " + cm(expected) + " cm in the last " +
+              format_number(std::round(window * 10) / 10) + " s, but made " + cm(std::max(0.0, progress)) +
+              " cm of progress; back it out with the joystick or give it a waypoint behind it";
   v.evidence = {{"commanded_mps", slowest},
                 {"expected_m", expected},
                 {"progress_m", progress},

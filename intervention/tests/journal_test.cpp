@@ -1,0 +1,207 @@
+// The alert journal: record format, damaged and truncated records, replay, appending after a torn write.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "intervention/core/journal.h"
+
+namespace usar::intervention {
+namespace {
+
+namespace fs = std::filesystem;
+
+Alert sample_alert(std::uint64_t id = 7) {
+  Alert a;
+  a.id = id;
+  a.robot_id = "robot_2";
+  a.recogniser = "stuck_strict";
+  a.kind = "stuck";
+  a.severity = Severity::kCritical;
+  a.state = AlertState::kAcknowledged;
+  a.message = "robot_2 is \"stuck\"\n\tat a wall \\ corner, 3\xc2\xb0 off";
+  a.evidence = {{"moved_m", 0.0012345678901234567}, {"bad", NAN}, {"big", 1e300}};
+  a.raised_tick = 1234567890123ull;
+  a.raised_at = SimTime{123456789012345678};
+  a.acknowledged_at = SimTime{-5};
+  a.acknowledged_by = "alice";
+  a.escalations = 2;
+  a.escalated_by = {"operator_neglect"};
+  return a;
+}
+
+class JournalTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("usar_journal_test_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    path_ = (dir_ / "sub" / "alerts.journal").string();
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string read_all() const {
+    std::ifstream f(path_);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+  }
+  void append_raw(const std::string& s) const { std::ofstream(path_, std::ios::app | std::ios::binary) << s; }
+  fs::path dir_;
+  std::string path_;
+};
+
+TEST(JournalFormat, Crc32MatchesTheStandardCheckValue) {
+  EXPECT_EQ(crc32("123456789"), 0xCBF43926u);
+  EXPECT_EQ(crc32(""), 0u);
+}
+
+TEST(JournalFormat, ARecordIsOneLineAndRoundTripsExactly) {
+  JournalRecord r{42, {AlertEventKind::kEscalated, SimTime{987654321}, "operator_neglect", "a \"note\"", sample_alert()}};
+  const std::string line = encode_record(r);
+  ASSERT_EQ(line.back(), '\n');
+  EXPECT_EQ(line.find('\n'), line.size() - 1) << "one line";
+  const DecodedRecord d = decode_record(std::string_view(line).substr(0, line.size() - 1));
+  ASSERT_TRUE(d.record) << d.error;
+  const JournalRecord& g = *d.record;
+  EXPECT_EQ(g.seq, 42u);
+  EXPECT_EQ(g.event.kind, AlertEventKind::kEscalated);
+  EXPECT_EQ(g.event.at, SimTime{987654321});
+  EXPECT_EQ(g.event.by, "operator_neglect");
+  EXPECT_EQ(g.event.note, "a \"note\"");
+  const Alert& a = g.event.alert;
+  const Alert want = sample_alert();
+  EXPECT_EQ(a.id, want.id);
+  EXPECT_EQ(a.robot_id, want.robot_id);
+  EXPECT_EQ(a.recogniser, want.recogniser);
+  EXPECT_EQ(a.kind, want.kind);
+  EXPECT_EQ(a.severity, want.severity);
+  EXPECT_EQ(a.state, want.state);
+  EXPECT_EQ(a.message, want.message);
+  ASSERT_EQ(a.evidence.size(), 3u);
+  EXPECT_EQ(a.evidence[0].value, want.evidence[0].value) << "doubles round-trip bit for bit";
+  EXPECT_TRUE(std::isnan(a.evidence[1].value)) << "NaN is written as null";
+  EXPECT_EQ(a.evidence[2].value, 1e300);
+  EXPECT_EQ(a.raised_tick, want.raised_tick);
+  EXPECT_EQ(a.raised_at, want.raised_at) << "64-bit nanoseconds exactly";
+  EXPECT_EQ(a.acknowledged_at, want.acknowledged_at);
+  EXPECT_EQ(a.acknowledged_by, "alice");
+  EXPECT_EQ(a.escalations, 2u);
+  EXPECT_EQ(a.escalated_by, want.escalated_by);
+}
+
+TEST(JournalFormat, DamagedRecordsAreRefusedWithAReasonNeverACrash) {
+  JournalRecord r{1, {AlertEventKind::kRaised, SimTime{1}, "auto", "", sample_alert()}};
+  std::string line = encode_record(r);
+  line.pop_back();
+  std::string flipped = line;
+  flipped[40] = flipped[40] == 'a' ? 'b' : 'a';
+  EXPECT_NE(decode_record(flipped).error.find("checksum mismatch"), std::string::npos);
+  EXPECT_NE(decode_record("garbage").error.find("not a journal record"), std::string::npos);
+  EXPECT_NE(decode_record("zzzzzzzz {}").error.find("not 8 hex digits"), std::string::npos);
+  // Every prefix of a record (a torn write) is refused, none crashes.
+  for (std::size_t n = 0; n < line.size(); ++n) EXPECT_FALSE(decode_record(line.substr(0, n)).record) << n;
+  // Well-formed JSON with the right checksum but wrong fields.
+  auto signed_line = [](const std::string& json) {
+    char crc[16];
+    std::snprintf(crc, sizeof crc, "%08x", crc32(json));
+    return std::string(crc) + " " + json;
+  };
+  EXPECT_NE(decode_record(signed_line("[1,2]")).error.find("not a JSON object"), std::string::npos);
+  EXPECT_NE(decode_record(signed_line("{\"v\":2,\"seq\":1}")).error.find("field"), std::string::npos);
+  const std::string v2 = line.substr(9);
+  std::string bumped = v2;
+  bumped.replace(bumped.find("\"v\":1"), 5, "\"v\":9");
+  EXPECT_NE(decode_record(signed_line(bumped)).error.find("version 9"), std::string::npos);
+  std::string nested = "{\"a\":";
+  for (int i = 0; i < 100; ++i) nested += "[";
+  EXPECT_NE(decode_record(signed_line(nested)).error.find("too deep"), std::string::npos);
+}
+
+TEST_F(JournalTest, AMissingJournalIsEmpty) {
+  const JournalReplay r = read_journal(path_);
+  EXPECT_FALSE(r.exists);
+  EXPECT_TRUE(r.alerts.empty());
+  EXPECT_TRUE(r.problems.empty());
+}
+
+TEST_F(JournalTest, ReplayKeepsTheNewestStateOfEveryAlert) {
+  {
+    FileJournal j(path_, true, 1, false);
+    Alert a = sample_alert(1);
+    a.state = AlertState::kRaised;
+    j.append({AlertEventKind::kRaised, SimTime{10}, "auto", "", a});
+    Alert b = sample_alert(2);
+    b.state = AlertState::kRaised;
+    j.append({AlertEventKind::kRaised, SimTime{20}, "auto", "", b});
+    a.state = AlertState::kResolved;
+    a.resolved_by = "alice";
+    j.append({AlertEventKind::kResolved, SimTime{30}, "alice", "done", a});
+  }
+  const JournalReplay r = read_journal(path_);
+  EXPECT_TRUE(r.exists);
+  EXPECT_TRUE(r.problems.empty());
+  EXPECT_EQ(r.records, 3u);
+  EXPECT_EQ(r.last_seq, 3u);
+  EXPECT_EQ(r.max_alert_id, 2u);
+  ASSERT_EQ(r.alerts.size(), 2u);
+  EXPECT_EQ(r.alerts[0].id, 1u);
+  EXPECT_EQ(r.alerts[0].state, AlertState::kResolved);
+  EXPECT_EQ(r.alerts[0].resolved_by, "alice");
+  EXPECT_EQ(r.alerts[1].state, AlertState::kRaised);
+}
+
+TEST_F(JournalTest, ACorruptLineAndATruncatedTailAreReportedAndSkipped) {
+  {
+    FileJournal j(path_, false, 1, false);
+    Alert a = sample_alert(1);
+    a.state = AlertState::kRaised;
+    j.append({AlertEventKind::kRaised, SimTime{10}, "auto", "", a});
+  }
+  append_raw("this line was overwritten by a disk error\n");
+  {
+    FileJournal j(path_, false, 2, false);
+    Alert b = sample_alert(2);
+    b.state = AlertState::kRaised;
+    j.append({AlertEventKind::kRaised, SimTime{20}, "auto", "", b});
+  }
+  // A third record cut short by kill -9 in the middle of write().
+  JournalRecord torn{3, {AlertEventKind::kRaised, SimTime{30}, "auto", "", sample_alert(3)}};
+  append_raw(encode_record(torn).substr(0, 57));
+  JournalReplay r = read_journal(path_);
+  ASSERT_EQ(r.problems.size(), 2u);
+  EXPECT_NE(r.problems[0].find(":2: not a journal record"), std::string::npos) << r.problems[0];
+  EXPECT_NE(r.problems[1].find(":4: truncated record (57 bytes"), std::string::npos) << r.problems[1];
+  EXPECT_TRUE(r.ends_mid_line);
+  ASSERT_EQ(r.alerts.size(), 2u);
+  EXPECT_EQ(r.max_alert_id, 2u);
+  // Appending after the torn tail: a newline first, so the new record stands on its own line.
+  {
+    FileJournal j(path_, true, r.last_seq + 1, r.ends_mid_line);
+    Alert c = sample_alert(4);
+    j.append({AlertEventKind::kRaised, SimTime{40}, "auto", "", c});
+  }
+  r = read_journal(path_);
+  EXPECT_FALSE(r.ends_mid_line);
+  ASSERT_EQ(r.alerts.size(), 3u) << read_all();
+  EXPECT_EQ(r.alerts[2].id, 4u);
+  ASSERT_EQ(r.problems.size(), 2u);
+  EXPECT_NE(r.problems[1].find(":4: checksum mismatch"), std::string::npos)
+      << "the torn line stays isolated: " << r.problems[1];
+}
+
+TEST_F(JournalTest, AnUnwritablePathFailsAtConstructionWithThePath) {
+  fs::create_directories(dir_);
+  std::ofstream(dir_ / "file") << "x";
+  const std::string bad = (dir_ / "file" / "alerts.journal").string();
+  try {
+    FileJournal j(bad, true, 1, false);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace usar::intervention
