@@ -17,6 +17,11 @@ usar_gtest(integration_launcher_test
   LINK usar_test_support DDS TIMEOUT 180)
 add_dependencies(integration_launcher_test ${USAR_SERVICE_TARGETS})
 
+usar_gtest(integration_intervention_test
+  SOURCES integration/intervention_test.cpp
+  LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 240)
+add_dependencies(integration_intervention_test ${USAR_SERVICE_TARGETS})
+
 usar_gtest(docs_topics_test SOURCES docs/topics_doc_test.cpp LINK usar_dds usar_test_support)
 usar_gtest(architecture_test SOURCES architecture/architecture_test.cpp LINK usar_test_support)
 

@@ -120,8 +120,9 @@ CommandOutcome AlertManager::acknowledge(std::uint64_t id, const std::string& op
   auto it = alerts_.find(id);
   if (it == alerts_.end()) {
     out.reason = "there is no alert #" + std::to_string(id) +
-                 (id >= next_id_ ? " (no alert with that id was ever raised)"
-                                 : " (it is unknown or was resolved long ago and forgotten)");
+                 (id >= next_id_ || id == 0 ? " (no alert with that id was ever raised)"
+                                            : " (it was resolved and has since been forgotten: only the newest " +
+                                                  std::to_string(resolved_history_) + " resolved alerts are kept)");
     return out;
   }
   Alert& a = it->second;
@@ -154,8 +155,9 @@ CommandOutcome AlertManager::resolve(std::uint64_t id, const std::string& operat
   auto it = alerts_.find(id);
   if (it == alerts_.end()) {
     out.reason = "there is no alert #" + std::to_string(id) +
-                 (id >= next_id_ ? " (no alert with that id was ever raised)"
-                                 : " (it is unknown or was resolved long ago and forgotten)");
+                 (id >= next_id_ || id == 0 ? " (no alert with that id was ever raised)"
+                                            : " (it was resolved and has since been forgotten: only the newest " +
+                                                  std::to_string(resolved_history_) + " resolved alerts are kept)");
     return out;
   }
   Alert& a = it->second;
@@ -224,6 +226,15 @@ void AlertManager::restore(const std::vector<Alert>& alerts, std::uint64_t min_n
       resolved.push_back(&stored);
     }
   }
+  // An operator resolved the newest alert of a condition that may still hold:
+  // as before the restart, it is not raised again until it has cleared.
+  std::map<TrackKey, const Alert*> newest;
+  for (const auto& [id, a] : alerts_) {
+    const Alert*& n = newest[{a.robot_id, a.recogniser}];
+    if (n == nullptr || n->id < a.id) n = &a;
+  }
+  for (const auto& [key, a] : newest)
+    if (!a->open() && a->resolved_by != "auto") tracks_[key].suppressed = true;
   std::sort(resolved.begin(), resolved.end(), [](const Alert* x, const Alert* y) {
     return x->resolved_at != y->resolved_at ? x->resolved_at < y->resolved_at : x->id < y->id;
   });

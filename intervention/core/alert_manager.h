@@ -93,8 +93,10 @@ class AlertManager {
 
   /// Replaces the state with alerts restored from the journal: open alerts
   /// keep their ids and times and own their condition again (no duplicate is
-  /// raised while it holds); the newest `resolved_history` resolved alerts are
-  /// kept. New alerts get ids above every restored id (`min_next_id` too).
+  /// raised while it holds); a condition whose newest alert an operator
+  /// resolved stays quiet until it clears, as before; the newest
+  /// `resolved_history` resolved alerts are kept. New alerts get ids above
+  /// every restored id (`min_next_id` too).
   void restore(const std::vector<Alert>& alerts, std::uint64_t min_next_id = 1);
 
   /// Ids of resolved alerts that left the retention window since the last call.

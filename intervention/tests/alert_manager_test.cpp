@@ -184,6 +184,27 @@ TEST_F(AlertManagerTest, RestoredAlertsKeepIdsAndTimesAndOwnTheirCondition) {
   EXPECT_EQ(events_.back().alert.id, 42u) << "ids are never reused";
 }
 
+TEST_F(AlertManagerTest, AConditionAnOperatorResolvedStaysQuietAfterARestartUntilItClears) {
+  Alert a;
+  a.id = 3;
+  a.robot_id = "robot_1";
+  a.recogniser = "stuck";
+  a.state = AlertState::kResolved;
+  a.resolved_by = "alice";
+  Alert b = a;
+  b.id = 4;
+  b.robot_id = "robot_2";
+  b.resolved_by = "auto";
+  dut_.restore({a, b});
+  feed("11111");
+  feed("111", "robot_2");
+  ASSERT_EQ(events_.size(), 1u) << "robot_2's condition cleared by itself before: it may raise again";
+  EXPECT_EQ(events_[0].alert.robot_id, "robot_2");
+  feed("00111", "robot_1", 5);
+  ASSERT_EQ(events_.size(), 2u) << "robot_1's cleared and came back";
+  EXPECT_EQ(events_[1].alert.robot_id, "robot_1");
+}
+
 TEST_F(AlertManagerTest, RestoreKeepsOnlyTheNewestResolvedHistory) {
   std::vector<Alert> restored;
   for (std::uint64_t i = 1; i <= 6; ++i) {
