@@ -1,7 +1,8 @@
 # Intervention alert service: recognisers and the alert lifecycle
 # (intervention_core, no middleware), its profile section and the DDS node.
 usar_core_library(intervention_core
-  SOURCES core/perception_memory.cpp
+  SOURCES core/intervention_config.cpp
+          core/perception_memory.cpp
           core/recogniser_types.cpp
           core/recognisers/stuck.cpp
           core/recognisers/confused.cpp
@@ -36,4 +37,5 @@ usar_warnings(usar_record_perception)
 
 if(BUILD_TESTING)
   add_subdirectory(tests)
+  usar_benchmark(intervention_bench SOURCES bench/intervention_bench.cpp LINK intervention_core)
 endif()

@@ -2,15 +2,6 @@
 
 namespace usar::intervention {
 
-const char* severity_name(Severity s) {
-  switch (s) {
-    case Severity::kInfo: return "info";
-    case Severity::kWarning: return "warning";
-    case Severity::kCritical: return "critical";
-  }
-  return "warning";
-}
-
 const char* control_mode_name(ControlMode m) {
   switch (m) {
     case ControlMode::kUnknown: return "unknown";

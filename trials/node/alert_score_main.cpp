@@ -148,9 +148,13 @@ int main(int argc, char** argv) {
                     name.c_str(), s.counted_episodes, s.detected_episodes, s.recall, s.timely_episodes,
                     s.median_latency_s, s.max_latency_s, s.alerts.size(), s.true_alerts, s.precision);
       std::cout << line << "\n";
-      for (const auto& e : s.episodes)
+      for (const auto& e : s.episodes) {
         if (e.counted && !e.detected)
           std::cout << "  missed: " << e.robot_id << " wedged " << secs(e.start) << " .. " << secs(e.end) << " s\n";
+        if (e.counted && e.detected && e.latency_s > sc.timely_s)
+          std::cout << "  late: " << e.robot_id << " wedged " << secs(e.start) << " .. " << secs(e.end)
+                    << " s, alert #" << e.alert_id << " after " << e.latency_s << " s\n";
+      }
       for (const auto& a : s.alerts)
         if (!a.true_positive)
           std::cout << "  false alarm: #" << a.alert.id << " " << a.alert.robot_id << " raised at "
