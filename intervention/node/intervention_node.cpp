@@ -53,6 +53,15 @@ struct InterventionNode::Impl {
   JournalReplay replay;
   std::unique_ptr<FileJournal> journal;
   InterventionService service;
+  // DDS callbacks convert and queue; the service runs on the node's own thread.
+  // Declared before the DDS entities so that they outlive every reader (whose
+  // listener may still be running while it is destroyed).
+  std::mutex queue_mutex;
+  std::condition_variable queue_cv;
+  std::vector<Input> queue;
+  std::mutex registry_mutex;
+  std::map<std::string, std::uint32_t> registry_handles;  // instance handle -> victim id
+  std::atomic<bool> stopping{false};
   dds::Participant participant;
   dds::Writer<msg::Alert_PubSubType> alert_writer{participant, dds::topic::kAlerts};
   dds::Writer<msg::AttentionState_PubSubType> attention_writer{participant, dds::topic::kAttention};
@@ -67,13 +76,6 @@ struct InterventionNode::Impl {
   std::unique_ptr<dds::Reader<msg::FleetState_PubSubType>> fleet_reader;
   std::unique_ptr<dds::Reader<msg::AlertCommand_PubSubType>> command_reader;
 
-  // DDS callbacks convert and queue; the service runs on the node's own thread.
-  std::mutex queue_mutex;
-  std::condition_variable queue_cv;
-  std::vector<Input> queue;
-  std::mutex registry_mutex;
-  std::map<std::string, std::uint32_t> registry_handles;  // instance handle -> victim id
-  std::atomic<bool> stopping{false};
 
   explicit Impl(const Profile& p)
       : profile(p),
