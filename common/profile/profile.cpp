@@ -174,6 +174,18 @@ YAML::Node override_node(const std::string& spec) {
   return node;
 }
 
+// Deep-merges mapping `from` into `into` (later values win).
+void merge_into(YAML::Node into, const YAML::Node& from) {
+  for (auto it = from.begin(); it != from.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    if (it->second.IsMap() && into[key] && into[key].IsMap()) {
+      merge_into(into[key], it->second);
+    } else {
+      into[key] = it->second;
+    }
+  }
+}
+
 }  // namespace
 
 Profile load_profile(const std::string& name_or_path, const std::vector<std::string>& overrides) {
@@ -192,8 +204,16 @@ Profile load_profile(const std::string& name_or_path, const std::vector<std::str
   Errors errors;
   std::vector<std::string> stack;
   load_chain(p, path, stack, errors);
-  for (const auto& o : overrides) {
-    apply_layer(p, override_node(o), "override '" + o + "'", errors);
+  // All overrides form one layer, so settings that belong together (a mode and
+  // its parameters) can be given as separate --set arguments.
+  if (!overrides.empty()) {
+    YAML::Node merged(YAML::NodeType::Map);
+    std::string names;
+    for (const auto& o : overrides) {
+      merge_into(merged, override_node(o));
+      names += (names.empty() ? "'" : ", '") + o + "'";
+    }
+    apply_layer(p, merged, "override " + names, errors);
   }
   if (const char* env = std::getenv("USAR_DOMAIN"); env != nullptr && *env != '\0') {
     char* end = nullptr;

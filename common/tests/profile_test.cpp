@@ -147,6 +147,14 @@ TEST_F(ProfileTest, OverridesApplyLastAndAreValidatedToo) {
   EXPECT_NE(e.find("override 'world.robots=0': world.robots: 0 is out of range"), std::string::npos) << e;
 }
 
+TEST_F(ProfileTest, OverridesThatBelongTogetherMayBeSeparate) {
+  const auto path = write("o2.yaml", "extends: base\n");
+  const Profile p = load_profile(path, {"dds.discovery.mode=server", "dds.discovery.servers=[\"10.0.0.1:11811\"]"});
+  EXPECT_EQ(p.dds.discovery.mode, DiscoveryMode::kServer);
+  ASSERT_EQ(p.dds.discovery.servers.size(), 1u);
+  EXPECT_NE(refused(path, {"dds.discovery.mode=server"}).find("needs at least one Discovery Server"), std::string::npos);
+}
+
 TEST_F(ProfileTest, DomainEnvironmentOverridesTheProfile) {
   const auto path = write("d.yaml", "extends: base\n");
   setenv("USAR_DOMAIN", "42", 1);

@@ -42,6 +42,7 @@
 
 namespace usar::bridge {
 
+using dds::TopicInfo;
 using Clock = std::chrono::steady_clock;
 
 namespace {
@@ -384,26 +385,34 @@ struct BridgeNode::Impl {
       return;
     }
     JsonCommand parsed;
-    if (is_operator_topic(ch.topic)) {
-      if (ch.encoding == "json") {
-        parsed = parse_operator_json(ch.topic, payload);
-      } else {
-        parsed = parse_operator_cdr(ch.topic, payload);
-      }
+    if (const auto kind = operator_kind(ch.topic)) {
+      parsed = ch.encoding == "json" ? parse_operator_json(*kind, payload) : parse_operator_cdr(*kind, payload);
+    } else if (ch.encoding != "json") {
+      ws->send_status(client, foxglove::StatusLevel::kWarning, "topic '" + ch.topic + "' accepts JSON only");
+      return;
     } else {
-      if (ch.encoding != "json") {
-        ws->send_status(client, foxglove::StatusLevel::kWarning, "topic '" + ch.topic + "' accepts JSON only");
-        return;
-      }
-      std::string selected;
+      // Standard panels: Foxglove's Teleop (Twist on /<robot>/cmd_vel) and a 3D panel's pose tool.
       const std::string op = "foxglove-" + std::to_string(client);
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        auto it = selected_by_operator.find(op);
-        selected = it != selected_by_operator.end() ? it->second : controlled_robot;
+      const std::string cid = op + "-" + std::to_string(++ws_command_counter);
+      std::string robot = robot_of_topic(ch.topic, "cmd_vel");
+      const TopicInfo* t = dds::find_topic(ch.topic);
+      if (robot.empty() && t != nullptr && t->name == dds::topic::kRosCmdVel)
+        robot = ch.topic.substr(3, ch.topic.size() - 3 - std::string("/cmd_vel").size());
+      if (!robot.empty()) {
+        parsed = parse_twist_json(payload, {cid, op, robot}, profile.sim.robot.max_linear, profile.sim.robot.max_angular);
+      } else if (ch.topic == "/goal_pose" || ch.topic == "/move_base_simple/goal" || ch.topic == dds::topic::kRosGoalPose) {
+        std::string selected;
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          auto it = selected_by_operator.find(op);
+          selected = it != selected_by_operator.end() ? it->second : controlled_robot;
+        }
+        parsed = parse_goal_pose_json(payload, {cid, op, selected});
+      } else {
+        parsed = JsonCommandError{"topic '" + ch.topic +
+                                  "' does not accept client messages (accepted: the operator topics, "
+                                  "/<robot>/cmd_vel, /goal_pose)"};
       }
-      parsed = parse_standard_json(ch.topic, payload, op, op + "-" + std::to_string(++ws_command_counter), selected,
-                                   profile.sim.robot.max_linear, profile.sim.robot.max_angular);
     }
     if (auto* err = std::get_if<JsonCommandError>(&parsed)) {
       ws->send_status(client, foxglove::StatusLevel::kWarning, "message on '" + ch.topic + "' refused: " + err->reason);
@@ -415,7 +424,19 @@ struct BridgeNode::Impl {
   }
 
   // CDR-encoded operator commands from a WebSocket client: the same bytes a DDS writer would send.
-  JsonCommand parse_operator_cdr(const std::string& topic, std::string_view payload) {
+  // The command kind of an operator-API topic (rt/usar/operator/<kind>), if it is one.
+  static std::optional<CommandKind> operator_kind(std::string_view topic) {
+    static const std::pair<std::string_view, CommandKind> kTopics[] = {
+        {dds::topic::kOpSelect, CommandKind::kSelect},       {dds::topic::kOpJoystick, CommandKind::kJoystick},
+        {dds::topic::kOpWaypoints, CommandKind::kWaypoints}, {dds::topic::kOpBehaviour, CommandKind::kBehaviour},
+        {dds::topic::kOpMode, CommandKind::kMode},           {dds::topic::kOpEstop, CommandKind::kEstop},
+        {dds::topic::kOpLabel, CommandKind::kLabel},         {dds::topic::kOpAlert, CommandKind::kAlert}};
+    for (const auto& [t, k] : kTopics)
+      if (t == topic) return k;
+    return std::nullopt;
+  }
+
+  JsonCommand parse_operator_cdr(CommandKind kind, std::string_view payload) {
     auto decode = [&](auto type, auto msg_v) -> JsonCommand {
       using Msg = decltype(msg_v);
       eprosima::fastrtps::rtps::SerializedPayload_t p(static_cast<std::uint32_t>(payload.size()));
@@ -433,15 +454,17 @@ struct BridgeNode::Impl {
       if (auto* why = std::get_if<std::string>(&c)) return JsonCommandError{"malformed command: " + *why};
       return std::get<OperatorCommand>(c);
     };
-    const std::string kind = topic.substr(std::string("rt/usar/operator/").size());
-    if (kind == "select") return decode(msg::SelectRobot_PubSubType{}, msg::SelectRobot_{});
-    if (kind == "joystick") return decode(msg::JoystickCommand_PubSubType{}, msg::JoystickCommand_{});
-    if (kind == "waypoints") return decode(msg::WaypointCommand_PubSubType{}, msg::WaypointCommand_{});
-    if (kind == "behaviour") return decode(msg::BehaviourCommand_PubSubType{}, msg::BehaviourCommand_{});
-    if (kind == "mode") return decode(msg::ModeCommand_PubSubType{}, msg::ModeCommand_{});
-    if (kind == "estop") return decode(msg::EmergencyStop_PubSubType{}, msg::EmergencyStop_{});
-    if (kind == "label") return decode(msg::VictimLabelCommand_PubSubType{}, msg::VictimLabelCommand_{});
-    return decode(msg::AlertCommand_PubSubType{}, msg::AlertCommand_{});
+    switch (kind) {
+      case CommandKind::kSelect: return decode(msg::SelectRobot_PubSubType{}, msg::SelectRobot_{});
+      case CommandKind::kJoystick: return decode(msg::JoystickCommand_PubSubType{}, msg::JoystickCommand_{});
+      case CommandKind::kWaypoints: return decode(msg::WaypointCommand_PubSubType{}, msg::WaypointCommand_{});
+      case CommandKind::kBehaviour: return decode(msg::BehaviourCommand_PubSubType{}, msg::BehaviourCommand_{});
+      case CommandKind::kMode: return decode(msg::ModeCommand_PubSubType{}, msg::ModeCommand_{});
+      case CommandKind::kEstop: return decode(msg::EmergencyStop_PubSubType{}, msg::EmergencyStop_{});
+      case CommandKind::kLabel: return decode(msg::VictimLabelCommand_PubSubType{}, msg::VictimLabelCommand_{});
+      case CommandKind::kAlert: return decode(msg::AlertCommand_PubSubType{}, msg::AlertCommand_{});
+    }
+    return JsonCommandError{"unknown command kind"};
   }
 
   void publish_victim(std::uint32_t id) {

@@ -16,7 +16,7 @@ TEST(Protocol, ServerMessagesFollowTheSpec) {
   EXPECT_EQ(info["op"], "serverInfo");
   EXPECT_EQ(info["capabilities"], json::array({"clientPublish", "time"}));
   EXPECT_EQ(info["supportedEncodings"], json::array({"json", "cdr"}));
-  const json adv = json::parse(advertise({{3, "rt/usar/status", "cdr", "usar_msgs::msg::dds_::RobotStatus_", "idl", "omgidl"}}));
+  const json adv = json::parse(advertise({{3, "status", "cdr", "usar_msgs::msg::dds_::RobotStatus_", "idl", "omgidl"}}));
   EXPECT_EQ(adv["op"], "advertise");
   EXPECT_EQ(adv["channels"][0]["id"], 3);
   EXPECT_EQ(adv["channels"][0]["schemaEncoding"], "omgidl");
@@ -70,9 +70,9 @@ TEST(Protocol, SessionTracksSubscriptionsAndRefusesBadRequests) {
   r = s.on_text(R"({"op":"advertise","channels":[{"id":5,"topic":"t","encoding":"protobuf","schemaName":"x"}]})", {}, {"json"});
   ASSERT_EQ(r.size(), 1u);
   EXPECT_NE(r[0].find("not supported (supported: json)"), std::string::npos);
-  s.on_text(R"({"op":"advertise","channels":[{"id":6,"topic":"rt/usar/operator/joystick","encoding":"json","schemaName":"x"}]})", {}, {"json"});
+  s.on_text(R"({"op":"advertise","channels":[{"id":6,"topic":"joystick","encoding":"json","schemaName":"x"}]})", {}, {"json"});
   ASSERT_TRUE(s.client_channel(6).has_value());
-  EXPECT_EQ(s.client_channel(6)->topic, "rt/usar/operator/joystick");
+  EXPECT_EQ(s.client_channel(6)->topic, "joystick");
 }
 
 TEST(Viz, MessagesCarryFoxgloveSchemasAndFields) {
