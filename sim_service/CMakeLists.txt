@@ -1,7 +1,8 @@
 # Simulation service: the thesis's USAR world in Bullet (sim_core), its YAML
 # world files and profile section (sim_config), and the DDS node (usar_sim).
 usar_core_library(sim_core
-  SOURCES core/world.cpp core/generator.cpp core/physics.cpp core/sensors.cpp core/simulation.cpp core/coverage.cpp
+  SOURCES core/world.cpp core/box_geometry.cpp core/generator.cpp core/physics.cpp core/grid_rays.cpp
+          core/bullet_rays.cpp core/ray_caster.cpp core/sensors.cpp core/odometry.cpp core/simulation.cpp core/coverage.cpp
   DEPENDS usar_common_core ${BULLET_LIBRARIES})
 target_include_directories(sim_core SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS})
 
@@ -17,3 +18,7 @@ usar_warnings(sim_node)
 add_executable(usar_sim node/main.cpp)
 target_link_libraries(usar_sim PRIVATE sim_node)
 usar_warnings(usar_sim)
+
+if(BUILD_TESTING)
+  usar_benchmark(sim_bench SOURCES bench/sim_bench.cpp LINK sim_core)
+endif()

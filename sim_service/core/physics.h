@@ -7,44 +7,42 @@
 #include "sim_service/core/sim_config.h"
 #include "sim_service/core/world.h"
 
-class btCollisionWorld;
-
 namespace usar::sim {
 
 /// Rigid-body physics of the arena in Bullet: walls and obstacles are static
 /// boxes, robots are planar dynamic boxes (x, y, yaw only) driven by setting
-/// their body velocity from the commanded (linear, angular) at every substep.
-/// Bullet's contact solver alone decides whether they move: a robot pushing
-/// into a gap narrower than itself stays wedged, nothing teleports it out.
+/// their body velocity from the commanded (linear, angular) at every substep,
+/// along their current heading (differential drive: no sideways motion of its
+/// own). Bullet's contact solver alone decides whether they move: a robot
+/// pushing into a gap narrower than itself stays wedged, nothing teleports it
+/// out. Deterministic: the same inputs give the same trajectories.
 class Physics {
  public:
-  Physics(const World& world, const RobotBodyConfig& body);
+  /// `statics`: the boxes that never move (static_boxes(world)).
+  Physics(const std::vector<Box>& statics, const std::vector<RobotStart>& robots, const RobotBodyConfig& body);
   ~Physics();
   Physics(const Physics&) = delete;
   Physics& operator=(const Physics&) = delete;
 
   std::size_t robot_count() const;
 
-  /// Sets the velocity robot `i` tries to drive at (m/s, rad/s, robot frame).
+  /// Sets the velocity robot `i` tries to drive at (m/s forward, rad/s counter-clockwise).
   void set_drive(std::size_t i, double linear, double angular);
 
-  /// Advances time by `dt` seconds in `substeps` equal Bullet steps.
+  /// Advances time by `dt` seconds in `substeps` equal Bullet steps. Contacts are
+  /// found once bodies overlap (Bullet's box-box detector), so a body can sink
+  /// into another by about what its fastest point travels in one substep before
+  /// the solver pushes it back: about 1 cm for a robot at 10 substeps per 0.1 s.
   void step(double dt, int substeps);
 
   Pose2D pose(std::size_t i) const;
+  /// Every robot's pose, in robot order (reuses `out`'s storage).
+  void poses(std::vector<Pose2D>& out) const;
   /// Measured body velocity: forward speed (m/s) and yaw rate (rad/s).
   double linear_velocity(std::size_t i) const;
   double angular_velocity(std::size_t i) const;
-  /// True if robot i touches an obstacle, a wall or another robot.
+  /// True if robot i touches an obstacle, a wall or another robot at the end of the last step.
   bool in_contact(std::size_t i) const;
-
-  /// Bullet's collision world (for ray tests). Robots use collision group 2, static geometry group 1.
-  btCollisionWorld* collision_world() const;
-  /// Index of the robot owning a Bullet collision object, or -1 for static geometry.
-  int robot_of(const void* collision_object) const;
-
-  static constexpr int kStaticGroup = 1;
-  static constexpr int kRobotGroup = 2;
 
  private:
   struct Impl;

@@ -1,104 +1,106 @@
 #include "sim_service/core/sensors.h"
 
-#include <btBulletDynamicsCommon.h>
-
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace usar::sim {
-namespace {
-
-/// Closest hit that ignores one collision object (the robot's own body).
-struct IgnoreSelfCallback : btCollisionWorld::ClosestRayResultCallback {
-  IgnoreSelfCallback(const btVector3& from, const btVector3& to, const btCollisionObject* self)
-      : ClosestRayResultCallback(from, to), self_(self) {}
-  bool needsCollision(btBroadphaseProxy* proxy) const override {
-    if (static_cast<const btCollisionObject*>(proxy->m_clientObject) == self_) return false;
-    return ClosestRayResultCallback::needsCollision(proxy);
-  }
-  const btCollisionObject* self_;
-};
-
-}  // namespace
 
 Sensors::Sensors(const World& world, const SimConfig& cfg, bool occluded)
-    : world_(world), cfg_(cfg), occluded_(occluded) {}
+    : world_(world),
+      cfg_(cfg),
+      occluded_(occluded),
+      rays_(make_ray_caster(cfg.rays, static_boxes(world), cfg.robot.size_m)) {
+  const double fov = deg_to_rad(cfg_.laser.fov_deg);
+  beams_.count = cfg_.laser.beams;
+  beams_.angle_min = -fov / 2;
+  beams_.increment = cfg_.laser.beams > 1 ? fov / (cfg_.laser.beams - 1) : 0.0;
+  beams_.range = cfg_.laser.range_m;
+  for (const Victim& v : world_.victims) victim_points_.push_back(v.position);
+  victim_grid_.build(victim_points_, 4.0);
+}
 
-void Sensors::laser(const Physics& physics, std::size_t i, LaserScan& out, Rng& noise) const {
-  const auto& lc = cfg_.laser;
-  const double fov = deg_to_rad(lc.fov_deg);
-  out.angle_min = -fov / 2;
-  out.angle_increment = lc.beams > 1 ? fov / (lc.beams - 1) : 0.0;
-  out.range_min = lc.range_min_m;
-  out.range_max = lc.range_m;
-  out.ranges.resize(static_cast<std::size_t>(lc.beams));
-  const Pose2D p = physics.pose(i);
-  const btCollisionObject* self = nullptr;
-  {
-    // Find our own body: the first object whose owner is robot i.
-    const auto& objs = physics.collision_world()->getCollisionObjectArray();
-    for (int k = 0; k < objs.size(); ++k)
-      if (physics.robot_of(objs[k]) == static_cast<int>(i)) self = objs[k];
-  }
-  const btVector3 from(p.x, p.y, 0);
-  for (int b = 0; b < lc.beams; ++b) {
-    const double a = p.theta + out.angle_min + out.angle_increment * b;
-    const btVector3 to(p.x + lc.range_m * std::cos(a), p.y + lc.range_m * std::sin(a), 0);
-    IgnoreSelfCallback cb(from, to, self);
-    physics.collision_world()->rayTest(from, to, cb);
-    float r = std::numeric_limits<float>::infinity();
-    if (cb.hasHit()) {
-      double d = cb.m_closestHitFraction * lc.range_m;
-      if (lc.noise_sd_m > 0) d = std::max(0.0, d + noise.normal() * lc.noise_sd_m);
-      r = static_cast<float>(d);
+void Sensors::set_robots(const std::vector<Pose2D>& poses) {
+  poses_ = poses;
+  robot_points_.resize(poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) robot_points_[i] = poses[i].position();
+  robot_grid_.build(robot_points_, 4.0);
+  rays_->set_robots(poses);
+}
+
+void Sensors::laser(std::size_t i, LaserScan& out, Rng& noise) {
+  out.angle_min = beams_.angle_min;
+  out.angle_increment = beams_.increment;
+  out.range_min = cfg_.laser.range_min_m;
+  out.range_max = cfg_.laser.range_m;
+  out.ranges.resize(static_cast<std::size_t>(beams_.count));
+  rays_->scan(poses_[i], beams_, static_cast<int>(i), out.ranges.data());
+  if (cfg_.laser.noise_sd_m > 0.0) {
+    for (float& r : out.ranges) {
+      if (!std::isfinite(r)) continue;
+      const double d = std::max(0.0, r + noise.normal() * cfg_.laser.noise_sd_m);
+      r = d <= cfg_.laser.range_m ? static_cast<float>(d) : std::numeric_limits<float>::infinity();
     }
-    out.ranges[static_cast<std::size_t>(b)] = r;
   }
 }
 
-bool Sensors::line_of_sight(const Physics& physics, const Vec2& a, const Vec2& b) const {
-  btCollisionWorld::ClosestRayResultCallback cb(btVector3(a.x(), a.y(), 0), btVector3(b.x(), b.y(), 0));
-  cb.m_collisionFilterGroup = Physics::kRobotGroup;
-  cb.m_collisionFilterMask = Physics::kStaticGroup;
-  physics.collision_world()->rayTest(cb.m_rayFromWorld, cb.m_rayToWorld, cb);
-  return !cb.hasHit();
+bool Sensors::visible(const Vec2& from, const Vec2& to, bool occluded) {
+  return !occluded || rays_->line_of_sight(from, to);
 }
 
-void Sensors::camera(const Physics& physics, std::size_t i, std::vector<Blob>& out) const {
+void Sensors::camera(std::size_t i, std::vector<Blob>& out) {
   out.clear();
-  const Pose2D p = physics.pose(i);
+  const Pose2D& p = poses_[i];
   const double half_fov = deg_to_rad(cfg_.camera.fov_deg) / 2;
-  auto consider = [&](const Vec2& target, double size, BlobColour true_colour, bool is_victim) {
+  const double range = cfg_.camera.range_m;
+  auto consider = [&](const Vec2& target, double size, BlobColour colour) {
     const double d = p.distance_to(target);
-    if (d > cfg_.camera.range_m || d < 1e-6) return;
+    if (d > range || d < 1e-9) return;
     const double bearing = p.bearing_to(target);
     if (std::abs(bearing) > half_fov) return;
-    if (occluded_ && !line_of_sight(physics, p.position(), target)) return;
+    if (!visible(p.position(), target, occluded_)) return;
     Blob blob;
-    blob.colour = (is_victim && d > cfg_.camera.identify_range_m) ? BlobColour::kAmbiguous : true_colour;
+    blob.colour = colour;
     blob.bearing = bearing;
     blob.range = d;
     blob.angular_width = 2 * std::atan2(size / 2, d);
     blob.angular_height = blob.angular_width;
     out.push_back(blob);
   };
-  for (const Victim& v : world_.victims)
-    consider(v.position, kVictimSize, v.real ? BlobColour::kGreen : BlobColour::kBlue, true);
-  for (std::size_t j = 0; j < physics.robot_count(); ++j)
-    if (j != i) consider(physics.pose(j).position(), cfg_.robot.size_m, BlobColour::kRed, false);
+  scratch_.clear();
+  victim_grid_.near(p.position(), range, [&](std::size_t v) { scratch_.push_back(v); });
+  std::sort(scratch_.begin(), scratch_.end());
+  for (std::size_t v : scratch_) {
+    const Victim& victim = world_.victims[v];
+    const double d = p.distance_to(victim.position);
+    // Beyond the identification range a real and a negative victim look the same.
+    const BlobColour c = d > cfg_.camera.identify_range_m ? BlobColour::kAmbiguous
+                                                          : (victim.real ? BlobColour::kGreen : BlobColour::kBlue);
+    consider(victim.position, kVictimSize, c);
+  }
+  scratch_.clear();
+  robot_grid_.near(p.position(), range, [&](std::size_t j) {
+    if (j != i) scratch_.push_back(j);
+  });
+  std::sort(scratch_.begin(), scratch_.end());
+  for (std::size_t j : scratch_) consider(poses_[j].position(), cfg_.robot.size_m, BlobColour::kRed);
 }
 
-void Sensors::fiducials(const Physics& physics, std::size_t i, std::vector<FiducialReading>& out) const {
+void Sensors::fiducials(std::size_t i, std::vector<FiducialReading>& out) {
   out.clear();
-  const Pose2D p = physics.pose(i);
+  const Pose2D& p = poses_[i];
   const double half_fov = deg_to_rad(cfg_.fiducial.fov_deg) / 2;
-  for (const Victim& v : world_.victims) {
-    const double d = p.distance_to(v.position);
+  scratch_.clear();
+  victim_grid_.near(p.position(), cfg_.fiducial.range_m, [&](std::size_t v) { scratch_.push_back(v); });
+  std::sort(scratch_.begin(), scratch_.end());
+  for (std::size_t v : scratch_) {
+    const Victim& victim = world_.victims[v];
+    const double d = p.distance_to(victim.position);
     if (d > cfg_.fiducial.range_m) continue;
-    const double bearing = p.bearing_to(v.position);
+    const double bearing = p.bearing_to(victim.position);
     if (std::abs(bearing) > half_fov) continue;
-    if (!line_of_sight(physics, p.position(), v.position)) continue;
-    out.push_back({v.fiducial_id, bearing, d});
+    if (!visible(p.position(), victim.position, true)) continue;
+    out.push_back({victim.fiducial_id, bearing, d});
   }
 }
 

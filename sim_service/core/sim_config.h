@@ -18,7 +18,7 @@ struct ClockConfig {
   double speed = 1.0;               ///< real-time speed factor
   double tick_s = 0.1;              ///< perception cycle (thesis: 100 ms)
   double lockstep_timeout_s = 2.0;  ///< wall seconds to wait for commands before a tick starts anyway
-  int physics_substeps = 4;         ///< Bullet steps per tick
+  int physics_substeps = 10;        ///< Bullet steps per tick (docs/simulation.md: why 10)
   double max_duration_s = 0.0;      ///< stop after this much sim time; 0 = run until stopped
 };
 
@@ -57,6 +57,12 @@ struct OdometryConfig {
   double angular_noise_per_rad = 0.02;
 };
 
+/// Which ray caster computes laser scans and lines of sight (sim_service/core/ray_caster.h).
+enum class RayBackend {
+  kGrid,   ///< GridRays: the fast static-geometry grid (default)
+  kBullet  ///< BulletRays: Bullet's rayTest against exact box meshes (reference and baseline)
+};
+
 struct SimConfig {
   ClockConfig clock;
   RobotBodyConfig robot;
@@ -64,11 +70,15 @@ struct SimConfig {
   CameraConfig camera;
   FiducialConfig fiducial;
   OdometryConfig odometry;
+  RayBackend rays = RayBackend::kGrid;
   double command_timeout_s = 0.3;  ///< sim seconds without a command before a safe stop
   std::uint64_t noise_seed = 1;    ///< sensor-noise and drift seed
 };
 
-/// Inputs of the chapter-5 environment generator.
+/// Inputs of the chapter-5 environment generator (thesis 5.3.2, 5.4). Distances
+/// between entities are measured centre to centre, except to voids (from the
+/// void's footprint: its interior and walls) and to the arena walls (from their
+/// inner faces).
 struct GeneratorConfig {
   std::uint32_t seed = 1;
   double width_m = 20.0;
@@ -79,14 +89,17 @@ struct GeneratorConfig {
   int negative_victims = 5;
   int robots = 3;
   double obstacle_size_m = 0.5;
-  double void_min_m = 1.0;
+  double void_min_m = 1.0;            ///< interior side lengths, drawn in whole obstacles (0.5 m steps)
   double void_max_m = 3.0;
+  int void_min_openings = 1;
   int void_max_openings = 3;
+  int void_opening_max_obstacles = 2;  ///< an opening is 1 .. this many wall obstacles wide
   double spacing_obstacle_void_m = 1.2;
   double spacing_obstacle_obstacle_m = 0.5;
   double spacing_victim_obstacle_m = 0.6;
   double spacing_victim_victim_m = 0.6;
-  double spacing_robot_obstacle_m = 1.4;
+  double spacing_robot_obstacle_m = 1.4;  ///< also from the arena walls (thesis 5.3.2)
+  double spacing_robot_robot_m = 1.0;     ///< not in the thesis: keeps start poses apart
   double coverage_tolerance = 0.005;  ///< met within half a percentage point
 };
 

@@ -4,14 +4,25 @@
 #include <cmath>
 
 #include "common/core/params.h"
+#include "sim_service/core/ray_caster.h"
 
 namespace usar::sim {
 
 Simulation::Simulation(World world, const SimConfig& cfg, bool occluded)
-    : world_(std::move(world)), cfg_(cfg), physics_(world_, cfg.robot), sensors_(world_, cfg_, occluded) {
+    : world_(std::move(world)),
+      cfg_(cfg),
+      physics_(static_boxes(world_), world_.robots, cfg.robot),
+      sensors_(world_, cfg_, occluded) {
   actuators_.resize(world_.robots.size());
   for (auto& a : actuators_) a.stop_reason = "no velocity command received yet";
-  for (const auto& r : world_.robots) noise_.emplace_back(derive_seed(cfg.noise_seed, r.id.c_str()));
+  physics_.poses(poses_);
+  previous_poses_ = poses_;
+  for (std::size_t i = 0; i < world_.robots.size(); ++i) {
+    const char* id = world_.robots[i].id.c_str();
+    noise_.emplace_back(derive_seed(cfg.noise_seed, id));
+    odometry_.emplace_back(poses_[i], cfg.odometry, derive_seed(cfg.noise_seed + 1, id));
+  }
+  sensors_.set_robots(poses_);
 }
 
 Simulation::~Simulation() = default;
@@ -25,14 +36,16 @@ int Simulation::index_of(const std::string& id) const {
   return -1;
 }
 
-SimTime Simulation::now() const { return SimTime::from_seconds(cfg_.clock.tick_s * static_cast<double>(tick_)); }
+SimTime Simulation::now() const {
+  return SimTime{SimTime::from_seconds(cfg_.clock.tick_s).ns * static_cast<std::int64_t>(tick_)};
+}
 
 CommandResult Simulation::command(std::size_t i, Velocity v, Tick answered) {
   ActuatorState& a = actuators_[i];
   if (!std::isfinite(v.linear) || !std::isfinite(v.angular)) {
     ++a.refused;
     a.last_refusal = "refused command (linear " + format_number(v.linear) + " m/s, angular " +
-                     format_number(v.angular) + " rad/s): not a finite number";
+                     format_number(v.angular) + " rad/s): not a finite number; the previous command stays in force";
     return {CommandVerdict::kRefused, a.last_refusal};
   }
   CommandResult result;
@@ -40,8 +53,10 @@ CommandResult Simulation::command(std::size_t i, Velocity v, Tick answered) {
   if (std::abs(v.linear) > vmax || std::abs(v.angular) > wmax) {
     ++a.clamped;
     result.verdict = CommandVerdict::kClamped;
-    result.reason = "clamped command (" + format_number(v.linear) + " m/s, " + format_number(v.angular) +
-                    " rad/s) to the limits (" + format_number(vmax) + " m/s, " + format_number(wmax) + " rad/s)";
+    result.reason = "clamped command (linear " + format_number(v.linear) + " m/s, angular " +
+                    format_number(v.angular) + " rad/s) to the limits (" + format_number(vmax) + " m/s, " +
+                    format_number(wmax) + " rad/s)";
+    a.last_clamp = result.reason;
     v.linear = std::clamp(v.linear, -vmax, vmax);
     v.angular = std::clamp(v.angular, -wmax, wmax);
   }
@@ -49,12 +64,12 @@ CommandResult Simulation::command(std::size_t i, Velocity v, Tick answered) {
   a.has_command = true;
   a.last_command_tick = answered;
   a.last_command_time = now();
-  if (a.safe_stopped || !a.stop_reason.empty()) {
-    a.safe_stopped = false;
-    a.stop_reason.clear();
-  }
+  a.safe_stopped = false;
+  a.stop_reason.clear();
   return result;
 }
+
+void Simulation::note_deadline_missed(std::size_t i) { ++actuators_[i].deadline_misses; }
 
 void Simulation::step() {
   const double dt = cfg_.clock.tick_s;
@@ -65,11 +80,11 @@ void Simulation::step() {
     Velocity target = a.commanded;
     if (!a.has_command) {
       target = {};
-    } else if (t - a.last_command_time > timeout) {
+    } else if (t - a.last_command_time >= timeout) {
       if (!a.safe_stopped) {
         a.safe_stopped = true;
         a.stop_reason = "safe stop: no velocity command for " + format_number((t - a.last_command_time).seconds()) +
-                        " s (timeout " + format_number(cfg_.command_timeout_s) + " s)";
+                        " s of sim time (timeout " + format_number(cfg_.command_timeout_s) + " s)";
       }
       target = {};
     }
@@ -80,22 +95,26 @@ void Simulation::step() {
   }
   physics_.step(dt, cfg_.clock.physics_substeps);
   ++tick_;
+  previous_poses_.swap(poses_);
+  physics_.poses(poses_);
+  for (std::size_t i = 0; i < odometry_.size(); ++i) odometry_[i].update(previous_poses_[i], poses_[i]);
+  sensors_.set_robots(poses_);
 }
 
 void Simulation::perceive(std::size_t i, Perception& out) {
   out.tick = tick_;
   out.stamp = now();
-  out.pose = physics_.pose(i);
+  out.pose = odometry_[i].pose();
   out.linear = physics_.linear_velocity(i);
   out.angular = physics_.angular_velocity(i);
-  sensors_.laser(physics_, i, out.laser, noise_[i]);
-  sensors_.camera(physics_, i, out.blobs);
-  sensors_.fiducials(physics_, i, out.fiducials);
+  sensors_.laser(i, out.laser, noise_[i]);
+  sensors_.camera(i, out.blobs);
+  sensors_.fiducials(i, out.fiducials);
 }
 
 TruthState Simulation::truth(std::size_t i) const {
   TruthState s;
-  s.pose = physics_.pose(i);
+  s.pose = poses_[i];
   s.speed = physics_.linear_velocity(i);
   s.in_contact = physics_.in_contact(i);
   const ActuatorState& a = actuators_[i];

@@ -57,7 +57,8 @@ struct World {
   std::vector<Victim> victims;
   std::vector<RobotStart> robots;
 
-  /// Fraction of the arena covered by obstacles (overlaps counted once, on a 1 cm raster).
+  /// Fraction of the arena covered by obstacles: exact for boxes that overlap no
+  /// other box; overlapping groups are rasterised at 1 cm so overlaps count once.
   double obstacle_coverage() const;
 };
 
