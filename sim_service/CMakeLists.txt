@@ -3,6 +3,7 @@
 usar_core_library(sim_core
   SOURCES core/world.cpp core/box_geometry.cpp core/generator.cpp core/physics.cpp core/grid_rays.cpp
           core/bullet_rays.cpp core/ray_caster.cpp core/sensors.cpp core/odometry.cpp core/simulation.cpp core/coverage.cpp
+          core/difficulty.cpp
   DEPENDS usar_common_core ${BULLET_LIBRARIES})
 target_include_directories(sim_core SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS})
 
@@ -21,4 +22,24 @@ usar_warnings(usar_sim)
 
 if(BUILD_TESTING)
   usar_benchmark(sim_bench SOURCES bench/sim_bench.cpp LINK sim_core)
+endif()
+
+if(BUILD_TESTING)
+  usar_gtest(sim_generator_test SOURCES tests/generator_test.cpp LINK sim_core)
+endif()
+
+if(BUILD_TESTING)
+  usar_gtest(sim_sensors_test SOURCES tests/sensors_test.cpp LINK sim_core)
+endif()
+
+if(BUILD_TESTING)
+  usar_gtest(sim_physics_test SOURCES tests/physics_test.cpp LINK sim_core)
+endif()
+
+if(BUILD_TESTING)
+  usar_gtest(sim_simulation_test SOURCES tests/simulation_test.cpp LINK sim_core)
+endif()
+
+if(BUILD_TESTING)
+  usar_gtest(sim_world_yaml_test SOURCES tests/world_yaml_test.cpp LINK sim_config)
 endif()

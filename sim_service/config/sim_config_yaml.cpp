@@ -22,16 +22,38 @@ void read_generator_config(MapReader& m, GeneratorConfig& g) {
   m.get("obstacle_size_m", g.obstacle_size_m, Range{0.05, 10.0, "m"});
   m.get("void_min_m", g.void_min_m, Range{0.5, 50.0, "m"});
   m.get("void_max_m", g.void_max_m, Range{0.5, 50.0, "m"});
+  m.get("void_min_openings", g.void_min_openings, IntRange{1, 8});
   m.get("void_max_openings", g.void_max_openings, IntRange{1, 8});
+  m.get("void_opening_max_obstacles", g.void_opening_max_obstacles, IntRange{1, 20});
   m.get("spacing_obstacle_void_m", g.spacing_obstacle_void_m, Range{0.0, 50.0, "m"});
   m.get("spacing_obstacle_obstacle_m", g.spacing_obstacle_obstacle_m, Range{0.0, 50.0, "m"});
   m.get("spacing_victim_obstacle_m", g.spacing_victim_obstacle_m, Range{0.0, 50.0, "m"});
   m.get("spacing_victim_victim_m", g.spacing_victim_victim_m, Range{0.0, 50.0, "m"});
   m.get("spacing_robot_obstacle_m", g.spacing_robot_obstacle_m, Range{0.0, 50.0, "m"});
+  m.get("spacing_robot_robot_m", g.spacing_robot_robot_m, Range{0.0, 50.0, "m"});
   m.get("coverage_tolerance", g.coverage_tolerance, Range{0.0001, 0.1});
   if (g.void_min_m > g.void_max_m)
     m.error("void_min_m", "void_min_m (" + format_number(g.void_min_m) + ") is larger than void_max_m (" +
                               format_number(g.void_max_m) + ")");
+  if (g.void_min_openings > g.void_max_openings)
+    m.error("void_min_openings", "void_min_openings (" + std::to_string(g.void_min_openings) +
+                                     ") is larger than void_max_openings (" + std::to_string(g.void_max_openings) + ")");
+}
+
+void read_difficulty_config(MapReader& m, DifficultyConfig& d) {
+  m.get("cell_m", d.cell_m, Range{0.01, 1.0, "m"});
+  m.get("clearance_m", d.clearance_m, Range{0.0, 5.0, "m"});
+  m.get("influence_m", d.influence_m, Range{0.01, 20.0, "m"});
+  m.get("repulsion_gain", d.repulsion_gain, Range{0.0, 100.0});
+  m.get("goal_radius_m", d.goal_radius_m, Range{0.0, 10.0, "m"});
+  m.get("merge_m", d.merge_m, Range{0.0, 10.0, "m"});
+  m.get("narrow_min_m", d.narrow_min_m, Range{0.0, 10.0, "m"});
+  m.get("narrow_max_m", d.narrow_max_m, Range{0.0, 10.0, "m"});
+  m.get("narrow_link_m", d.narrow_link_m, Range{0.0, 10.0, "m"});
+  m.get("cluster_cell_m", d.cluster_cell_m, Range{0.5, 100.0, "m"});
+  if (d.narrow_min_m >= d.narrow_max_m)
+    m.error("narrow_min_m", "narrow_min_m (" + format_number(d.narrow_min_m) + ") must be below narrow_max_m (" +
+                                format_number(d.narrow_max_m) + ")");
 }
 
 void read_world_config(MapReader& m, WorldConfig& w, const std::string& profile_dir) {
@@ -42,6 +64,7 @@ void read_world_config(MapReader& m, WorldConfig& w, const std::string& profile_
       w.file = (std::filesystem::path(profile_dir) / w.file).lexically_normal().string();
   }
   if (auto g = m.map("generator")) read_generator_config(*g, w.generator);
+  if (auto d = m.map("difficulty")) read_difficulty_config(*d, w.difficulty);
   // `world.robots` is the short form of `world.generator.robots`.
   m.get("robots", w.generator.robots, IntRange{1, 10000});
   m.get("camera_occluded_by_obstacles", w.camera_occluded_by_obstacles);
@@ -93,6 +116,7 @@ void read_sim_config(MapReader& m, SimConfig& s) {
     o->get("linear_noise_per_m", s.odometry.linear_noise_per_m, Range{0.0, 1.0});
     o->get("angular_noise_per_rad", s.odometry.angular_noise_per_rad, Range{0.0, 1.0});
   }
+  m.get_enum<RayBackend>("rays", s.rays, {{"grid", RayBackend::kGrid}, {"bullet", RayBackend::kBullet}});
   m.get("command_timeout_s", s.command_timeout_s, Range{0.01, 60.0, "s"});
   int seed = static_cast<int>(s.noise_seed);
   m.get("noise_seed", seed, IntRange{0, 2147483647});

@@ -17,4 +17,7 @@ void read_sim_config(config::MapReader& m, SimConfig& s);
 /// Reads generator inputs (shared by `world.generator` and the usar_worldgen tool).
 void read_generator_config(config::MapReader& m, GeneratorConfig& g);
 
+/// Reads the difficulty measures' parameters (`world.difficulty`).
+void read_difficulty_config(config::MapReader& m, DifficultyConfig& d);
+
 }  // namespace usar::sim

@@ -97,7 +97,7 @@ World load_world(const std::string& file) { return read_world(config::load_file(
 
 std::string world_to_yaml(const World& w) {
   YAML::Emitter out;
-  out.SetDoublePrecision(9);
+  out.SetDoublePrecision(17);  // exact round trip: load_world(save_world(w)) == w
   out << YAML::BeginMap;
   out << YAML::Key << "name" << YAML::Value << w.name;
   out << YAML::Key << "seed" << YAML::Value << w.seed;

@@ -50,6 +50,42 @@ double distance_to_box(const Vec2& p, const Box& b) {
   return std::hypot(dx, dy);
 }
 
+Vec2 closest_point_on_box(const Vec2& p, const Box& b) {
+  const Vec2 l = to_local(p, b);
+  const double lx = std::clamp(l.x(), -b.width / 2, b.width / 2), ly = std::clamp(l.y(), -b.height / 2, b.height / 2);
+  const double c = std::cos(b.theta), s = std::sin(b.theta);
+  return {b.x + c * lx - s * ly, b.y + s * lx + c * ly};
+}
+
+double box_distance(const Box& a, const Box& b, Vec2* pa, Vec2* pb) {
+  if (box_penetration(a, b) > 0.0) {
+    if (pa) *pa = Vec2(a.x, a.y);
+    if (pb) *pb = Vec2(a.x, a.y);
+    return 0.0;
+  }
+  // Two separated convex polygons are closest at a vertex of one of them.
+  double best = std::numeric_limits<double>::infinity();
+  for (const Vec2& v : box_corners(a)) {
+    const Vec2 q = closest_point_on_box(v, b);
+    const double d = (q - v).norm();
+    if (d < best) {
+      best = d;
+      if (pa) *pa = v;
+      if (pb) *pb = q;
+    }
+  }
+  for (const Vec2& v : box_corners(b)) {
+    const Vec2 q = closest_point_on_box(v, a);
+    const double d = (q - v).norm();
+    if (d < best) {
+      best = d;
+      if (pa) *pa = q;
+      if (pb) *pb = v;
+    }
+  }
+  return best;
+}
+
 double box_penetration(const Box& a, const Box& b) {
   const auto ca = box_corners(a), cb = box_corners(b);
   double depth = std::numeric_limits<double>::infinity();

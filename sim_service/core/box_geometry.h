@@ -35,6 +35,13 @@ double distance_to_box(const Vec2& p, const Box& b);
 /// they are apart or only touch.
 double box_penetration(const Box& a, const Box& b);
 
+/// Shortest distance (m) between two boxes (0 when they touch or overlap), with
+/// the closest points on `a` and on `b` when `pa` / `pb` are given.
+double box_distance(const Box& a, const Box& b, Vec2* pa = nullptr, Vec2* pb = nullptr);
+
+/// The point of the box (boundary or inside) nearest to `p`.
+Vec2 closest_point_on_box(const Vec2& p, const Box& b);
+
 /// Entry distance of the ray `origin + t * dir` (|dir| = 1) into the box, if the
 /// ray starts outside it and enters within [0, max_t]; otherwise a negative value.
 double ray_box_entry(const Vec2& origin, const Vec2& dir, const Box& b, double max_t);

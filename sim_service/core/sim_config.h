@@ -103,14 +103,30 @@ struct GeneratorConfig {
   double coverage_tolerance = 0.005;  ///< met within half a percentage point
 };
 
+/// Parameters of the environment-difficulty measures (thesis 5.3.3), defined in
+/// docs/simulation.md ("Environment difficulty").
+struct DifficultyConfig {
+  double cell_m = 0.1;           ///< grid resolution of the potential and reachability
+  double clearance_m = 0.2;      ///< a cell is free if its centre is this far from every box (half the robot's width)
+  double influence_m = 1.28;     ///< obstacles repel within this distance (the thesis's "influence 1280", in mm)
+  double repulsion_gain = 0.1;   ///< weight of the repulsive potential (per metre of attraction)
+  double goal_radius_m = 0.3;    ///< a minimum this close to a victim is that goal, not a trap
+  double merge_m = 0.5;          ///< trap cells closer than this form one basin
+  double narrow_min_m = 0.4;     ///< a narrow passage is a gap a robot fits through (its width) ...
+  double narrow_max_m = 1.0;     ///< ... that is narrower than this
+  double narrow_link_m = 0.75;   ///< gaps whose midpoints are closer than this belong to one passage
+  double cluster_cell_m = 4.0;   ///< quadrat side of the clustering index
+};
+
 enum class WorldSource { kGenerate, kFile };
 
 struct WorldConfig {
   WorldSource source = WorldSource::kGenerate;
   std::string file;  ///< world YAML, when source = file (resolved against the profile's folder)
   GeneratorConfig generator;
-  /// Whether obstacles block the camera's and fiducial finder's line of sight.
-  /// Default true: see docs/simulation.md for why.
+  DifficultyConfig difficulty;  ///< how usar_worldgen rates worlds
+  /// Whether obstacles block the camera's line of sight (the fiducial finder's
+  /// always is). Default true: see docs/simulation.md for why.
   bool camera_occluded_by_obstacles = true;
 };
 
