@@ -3,7 +3,7 @@
 usar_core_library(sim_core
   SOURCES core/world.cpp core/box_geometry.cpp core/generator.cpp core/physics.cpp core/grid_rays.cpp
           core/bullet_rays.cpp core/ray_caster.cpp core/sensors.cpp core/odometry.cpp core/simulation.cpp core/coverage.cpp
-          core/difficulty.cpp
+          core/difficulty.cpp core/trial_selection.cpp
   DEPENDS usar_common_core ${BULLET_LIBRARIES})
 target_include_directories(sim_core SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS})
 
@@ -11,6 +11,20 @@ add_library(sim_config STATIC config/sim_config_yaml.cpp config/world_yaml.cpp)
 target_include_directories(sim_config PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(sim_config PUBLIC usar_yaml sim_core)
 usar_warnings(sim_config)
+
+# sim_render: draws worlds (with robot paths and coverage) to SVG and PNG (libpng).
+find_package(PNG REQUIRED)
+add_library(sim_render STATIC render/render.cpp)
+target_link_libraries(sim_render PUBLIC sim_core PNG::PNG)
+usar_warnings(sim_render)
+
+# Tools: usar_render (world -> SVG/PNG), usar_worldgen (generate, rate and choose trial worlds).
+add_executable(usar_render tools/usar_render.cpp)
+target_link_libraries(usar_render PRIVATE sim_render sim_config usar_profile)
+usar_warnings(usar_render)
+add_executable(usar_worldgen tools/usar_worldgen.cpp)
+target_link_libraries(usar_worldgen PRIVATE sim_render sim_config usar_profile)
+usar_warnings(usar_worldgen)
 
 add_library(sim_node STATIC node/sim_node.cpp node/sim_convert.cpp)
 target_link_libraries(sim_node PUBLIC sim_core sim_config usar_node)

@@ -30,6 +30,7 @@ class CoverageTracker {
   /// Covered free cells / free cells, in [0, 1].
   double coverage() const;
   std::size_t free_cells() const { return free_cells_; }
+  const Params& params() const { return p_; }
   std::size_t covered_cells() const { return covered_count_; }
   /// Whether the cell containing `p` has been seen (false outside the arena or inside obstacles).
   bool covered(const Vec2& p) const;

@@ -42,6 +42,9 @@ void fill_state(const std::string& robot_id, Tick tick, SimTime now, const Actua
   out.refused_commands(a.refused);
   out.clamped_commands(a.clamped);
   out.last_refusal(a.last_refusal);
+  out.last_clamp(a.last_clamp);
+  out.deadline_misses(a.deadline_misses);
+  out.last_command_stamp(dds::to_msg(a.last_command_time));
 }
 
 void fill_truth(const std::string& robot_id, Tick tick, const TruthState& t, msg::GroundTruthRobot_& out) {

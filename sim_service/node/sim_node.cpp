@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -72,6 +73,11 @@ struct SimNode::Impl {
   std::mutex inbox_mutex;
   std::condition_variable inbox_cv;
   std::vector<PendingCommand> inbox;
+  // Command-stream DDS deadlines (real time): the reader reports an instance,
+  // these map it to a robot; the loop reports the lapse at once.
+  std::map<eprosima::fastrtps::rtps::InstanceHandle_t, int> robot_of_instance;
+  std::vector<bool> instance_known;
+  std::vector<int> deadline_notes;
   LockstepBarrier barrier;
   std::uint64_t lockstep_timeouts = 0;
   std::atomic<bool> stopping{false};
@@ -94,8 +100,12 @@ struct SimNode::Impl {
     inbox.reserve(1024);
     for (std::size_t i = 0; i < sim.robot_count(); ++i) robot_ids.push_back(sim.robot_id(i));
     perceived_poses.resize(sim.robot_count());
+    instance_known.assign(sim.robot_count(), false);
     dds::Reader<msg::VelocityCommand_PubSubType>::Options opts;
-    opts.on_sample = [this](const msg::VelocityCommand_& c, const auto&) { on_command(c); };
+    opts.on_sample = [this](const msg::VelocityCommand_& c, const auto& info) { on_command(c, info); };
+    opts.on_deadline_missed = [this](const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& st) {
+      on_deadline_missed(st);
+    };
     cmd_reader = std::make_unique<dds::Reader<msg::VelocityCommand_PubSubType>>(participant, dds::topic::kCmdVel, opts);
     if (p.ros2.enabled) {
       ros_clock = std::make_unique<dds::Writer<rosgraph_msgs::msg::dds_::Clock_PubSubType>>(participant, dds::topic::kRosClock);
@@ -109,7 +119,7 @@ struct SimNode::Impl {
     }
   }
 
-  void on_command(const msg::VelocityCommand_& c) {
+  void on_command(const msg::VelocityCommand_& c, const eprosima::fastdds::dds::SampleInfo& info) {
     const int i = sim.index_of(c.robot_id());
     if (i < 0) {
       log::warn("sim") << "velocity command for unknown robot '" << c.robot_id() << "' ignored";
@@ -118,8 +128,40 @@ struct SimNode::Impl {
     {
       std::lock_guard<std::mutex> lock(inbox_mutex);
       inbox.push_back({i, Velocity{c.linear(), c.angular()}, c.tick()});
+      if (!instance_known[static_cast<std::size_t>(i)]) {
+        instance_known[static_cast<std::size_t>(i)] = true;
+        robot_of_instance[info.instance_handle] = i;
+      }
     }
     inbox_cv.notify_one();
+  }
+
+  // Fast DDS's thread: a robot's commands missed their (wall-clock) deadline.
+  void on_deadline_missed(const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& st) {
+    {
+      std::lock_guard<std::mutex> lock(inbox_mutex);
+      const auto it = robot_of_instance.find(st.last_instance_handle);
+      if (it == robot_of_instance.end()) return;  // a robot that never sent a command: nothing lapsed
+      deadline_notes.push_back(it->second);
+    }
+    inbox_cv.notify_one();
+  }
+
+  // The loop's thread: counts the lapses and publishes the robots' state now, so
+  // a lapse is visible before the sim-time rule (command_timeout_s) stops the robot.
+  void report_deadline_misses(std::vector<int>& notes) {
+    for (const int i : notes) {
+      const auto r = static_cast<std::size_t>(i);
+      sim.note_deadline_missed(r);
+      const ActuatorState& a = sim.actuator(r);
+      if (a.deadline_misses == 1 || a.deadline_misses % 100 == 0)
+        log::warn("sim") << sim.robot_id(r) << ": velocity commands missed their DDS deadline (" << a.deadline_misses
+                         << " time(s)); a safe stop follows " << format_number(profile.sim.command_timeout_s)
+                         << " s of sim time after the last command";
+      fill_state(sim.robot_id(r), sim.tick(), sim.now(), a, state_msg);
+      state_writer.write(state_msg);
+    }
+    notes.clear();
   }
 
   void publish_world() {
@@ -163,11 +205,14 @@ struct SimNode::Impl {
 
   void drain_commands() {
     std::vector<PendingCommand> batch;
+    std::vector<int> notes;
     {
       std::lock_guard<std::mutex> lock(inbox_mutex);
       batch.swap(inbox);
       inbox.reserve(batch.capacity());
+      notes.swap(deadline_notes);
     }
+    report_deadline_misses(notes);
     for (const auto& c : batch) {
       auto result = sim.command(static_cast<std::size_t>(c.robot), c.v, c.tick);
       if (result.verdict != CommandVerdict::kAccepted)
@@ -241,13 +286,25 @@ struct SimNode::Impl {
       } else {
         next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
         std::unique_lock<std::mutex> lock(inbox_mutex);
-        while (!stopping.load() && !node::shutdown_requested() && Clock::now() < next)
+        std::vector<int> notes;
+        while (!stopping.load() && !node::shutdown_requested() && Clock::now() < next) {
           inbox_cv.wait_until(lock, std::min(next, Clock::now() + std::chrono::milliseconds(50)));
+          if (!deadline_notes.empty()) {
+            notes.swap(deadline_notes);
+            lock.unlock();
+            report_deadline_misses(notes);
+            lock.lock();
+          }
+        }
         if (Clock::now() > next + std::chrono::seconds(1)) next = Clock::now();  // do not sprint to catch up
       }
       drain_commands();
       sim.step();
     }
+    // Let reliable readers (metrics, trials, tests) receive the last tick before the writers go.
+    const eprosima::fastrtps::Duration_t grace(1, 0);
+    truth_writer.native()->wait_for_acknowledgments(grace);
+    state_writer.native()->wait_for_acknowledgments(grace);
     log::info("sim") << "stopped at tick " << sim.tick() << " (" << format_number(sim.now().seconds())
                      << " s sim time, " << lockstep_timeouts << " lockstep timeouts)";
   }
