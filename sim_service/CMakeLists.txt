@@ -57,3 +57,11 @@ endif()
 if(BUILD_TESTING)
   usar_gtest(sim_world_yaml_test SOURCES tests/world_yaml_test.cpp LINK sim_config)
 endif()
+
+if(BUILD_TESTING)
+  usar_gtest(sim_dds_test SOURCES tests/sim_dds_test.cpp LINK usar_test_support usar_profile usar_dds sim_config DDS TIMEOUT 120)
+  add_dependencies(sim_dds_test usar_sim)
+  usar_gtest(sim_lockstep_determinism_test SOURCES tests/lockstep_determinism_test.cpp
+             LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 300)
+  add_dependencies(sim_lockstep_determinism_test usar_sim usar_controller)
+endif()

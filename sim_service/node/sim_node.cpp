@@ -302,7 +302,7 @@ struct SimNode::Impl {
       sim.step();
     }
     // Let reliable readers (metrics, trials, tests) receive the last tick before the writers go.
-    const eprosima::fastrtps::Duration_t grace(1, 0);
+    const eprosima::fastrtps::Duration_t grace(3, 0);
     truth_writer.native()->wait_for_acknowledgments(grace);
     state_writer.native()->wait_for_acknowledgments(grace);
     log::info("sim") << "stopped at tick " << sim.tick() << " (" << format_number(sim.now().seconds())
