@@ -65,3 +65,7 @@ if(BUILD_TESTING)
              LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 300)
   add_dependencies(sim_lockstep_determinism_test usar_sim usar_controller)
 endif()
+
+if(BUILD_TESTING)
+  usar_gtest(sim_coverage_test SOURCES tests/coverage_test.cpp LINK sim_core)
+endif()

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sim_service/core/grid_rays.h"
+
 namespace usar::sim {
 
 bool segment_hits_box(const Vec2& a, const Vec2& b, const Box& box) {
@@ -45,33 +47,27 @@ CoverageTracker::CoverageTracker(const World& world, Params p) : world_(world), 
   nx_ = static_cast<int>(std::ceil(world.width / p_.cell_m));
   ny_ = static_cast<int>(std::ceil(world.height / p_.cell_m));
   state_.assign(static_cast<std::size_t>(nx_) * ny_, 0);
-  for (int iy = 0; iy < ny_; ++iy)
-    for (int ix = 0; ix < nx_; ++ix) {
-      const Vec2 centre((ix + 0.5) * p_.cell_m, (iy + 0.5) * p_.cell_m);
-      for (const Box& b : world.obstacles)
-        if (std::abs(centre.x() - b.x) < b.width + b.height && std::abs(centre.y() - b.y) < b.width + b.height &&
-            inside_box(centre, b)) {
+  // Obstacle cells: those whose centre lies inside some obstacle.
+  for (const Box& b : world.obstacles) {
+    const double r = 0.5 * std::hypot(b.width, b.height);
+    const int x0 = std::max(0, static_cast<int>(std::floor((b.x - r) / p_.cell_m)));
+    const int x1 = std::min(nx_ - 1, static_cast<int>(std::floor((b.x + r) / p_.cell_m)));
+    const int y0 = std::max(0, static_cast<int>(std::floor((b.y - r) / p_.cell_m)));
+    const int y1 = std::min(ny_ - 1, static_cast<int>(std::floor((b.y + r) / p_.cell_m)));
+    for (int iy = y0; iy <= y1; ++iy)
+      for (int ix = x0; ix <= x1; ++ix)
+        if (inside_box(Vec2((ix + 0.5) * p_.cell_m, (iy + 0.5) * p_.cell_m), b))
           state_[static_cast<std::size_t>(iy) * nx_ + ix] = 2;
-          break;
-        }
-    }
+  }
   free_cells_ = static_cast<std::size_t>(std::count(state_.begin(), state_.end(), std::uint8_t{0}));
+  rays_ = std::make_unique<GridRays>(world.obstacles, 0.4);
 }
 
-bool CoverageTracker::line_of_sight(const Vec2& a, const Vec2& b, const std::vector<std::size_t>& near) const {
-  for (std::size_t i : near)
-    if (segment_hits_box(a, b, world_.obstacles[i]) && !inside_box(b, world_.obstacles[i])) return false;
-  return true;
-}
+CoverageTracker::~CoverageTracker() = default;
+CoverageTracker::CoverageTracker(CoverageTracker&&) noexcept = default;
 
 void CoverageTracker::observe(const Pose2D& pose) {
   const double r = p_.range_m;
-  std::vector<std::size_t> near;
-  for (std::size_t i = 0; i < world_.obstacles.size(); ++i) {
-    const Box& b = world_.obstacles[i];
-    const double reach = r + 0.5 * std::hypot(b.width, b.height);
-    if (std::abs(b.x - pose.x) <= reach && std::abs(b.y - pose.y) <= reach) near.push_back(i);
-  }
   const int x0 = std::max(0, static_cast<int>(std::floor((pose.x - r) / p_.cell_m)));
   const int x1 = std::min(nx_ - 1, static_cast<int>(std::floor((pose.x + r) / p_.cell_m)));
   const int y0 = std::max(0, static_cast<int>(std::floor((pose.y - r) / p_.cell_m)));
@@ -85,7 +81,8 @@ void CoverageTracker::observe(const Pose2D& pose) {
       const double d = (centre - eye).norm();
       if (d > r) continue;
       if (d > 1e-9 && std::abs(pose.bearing_to(centre)) > p_.fov_rad / 2) continue;
-      if (!line_of_sight(eye, centre, near)) continue;
+      // A free cell's centre is inside no obstacle, so it is seen iff no obstacle crosses the sight line.
+      if (!rays_->line_of_sight(eye, centre)) continue;
       cell = 1;
       ++covered_count_;
     }

@@ -1,12 +1,15 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "common/core/geometry.h"
 #include "sim_service/core/world.h"
 
 namespace usar::sim {
+
+class GridRays;
 
 /// Environment coverage from ground truth (a metric: trials and tests only).
 ///
@@ -23,6 +26,9 @@ class CoverageTracker {
     double fov_rad = 1.5707963267948966;  ///< camera field of view (90 deg)
   };
   CoverageTracker(const World& world, Params p);
+  ~CoverageTracker();
+  CoverageTracker(CoverageTracker&&) noexcept;
+  CoverageTracker& operator=(CoverageTracker&&) = delete;
 
   /// Marks what a robot at `pose` sees now.
   void observe(const Pose2D& pose);
@@ -36,13 +42,13 @@ class CoverageTracker {
   bool covered(const Vec2& p) const;
 
  private:
-  bool line_of_sight(const Vec2& a, const Vec2& b, const std::vector<std::size_t>& near) const;
   const World& world_;
   Params p_;
   int nx_ = 0, ny_ = 0;
   std::vector<std::uint8_t> state_;  ///< 0 free unseen, 1 free seen, 2 obstacle
   std::size_t free_cells_ = 0;
   std::size_t covered_count_ = 0;
+  std::unique_ptr<GridRays> rays_;  ///< exact segment tests against the obstacles, on a grid
 };
 
 /// True if the segment a-b crosses the (possibly rotated) box.
