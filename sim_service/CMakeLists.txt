@@ -69,3 +69,12 @@ endif()
 if(BUILD_TESTING)
   usar_gtest(sim_coverage_test SOURCES tests/coverage_test.cpp LINK sim_core)
 endif()
+
+if(BUILD_TESTING)
+  usar_gtest(sim_difficulty_test SOURCES tests/difficulty_test.cpp LINK sim_core)
+endif()
+
+if(BUILD_TESTING)
+  usar_gtest(sim_render_test SOURCES tests/render_test.cpp LINK sim_render sim_config usar_test_support)
+  add_dependencies(sim_render_test usar_render usar_worldgen)
+endif()

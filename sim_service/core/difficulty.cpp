@@ -68,10 +68,13 @@ int count_narrow_passages(const World& w, const DifficultyConfig& cfg, int* gaps
       Vec2 pa, pb;
       const double gap = box_distance(boxes[i], boxes[j], &pa, &pb);
       if (gap < cfg.narrow_min_m || gap >= cfg.narrow_max_m) return;
-      // The gap must be open: no third box across its shortest segment.
+      // The gap must be open: no third box across its shortest segment (boxes that
+      // only touch its ends, like the next obstacle of the same wall, do not count).
+      const Vec2 along = (pb - pa) / gap;
+      const Vec2 a = pa + along * 1e-3, b = pb - along * 1e-3;
       bool blocked = false;
       grid.near((pa + pb) / 2, gap / 2 + reach, [&](std::size_t k) {
-        if (!blocked && k != i && k != j && segment_hits_box(pa, pb, boxes[k])) blocked = true;
+        if (!blocked && k != i && k != j && segment_hits_box(a, b, boxes[k])) blocked = true;
       });
       if (!blocked) midpoints.push_back((pa + pb) / 2);
     });
@@ -221,7 +224,8 @@ DifficultyReport evaluate_difficulty(const World& w, const DifficultyConfig& cfg
     return false;
   };
   std::vector<std::size_t> traps;
-  for (std::size_t i = 0; i < n; ++i) {
+  // Without goals nothing pulls a robot anywhere: no traps by definition.
+  for (std::size_t i = 0; i < n && !w.victims.empty(); ++i) {
     if (!reached[i]) continue;
     const int x = static_cast<int>(i % g.nx), y = static_cast<int>(i / g.nx);
     double best = potential[i];
@@ -241,9 +245,14 @@ DifficultyReport evaluate_difficulty(const World& w, const DifficultyConfig& cfg
 
   // Basins: trap cells within merge_m of each other are one local minimum.
   UnionFind uf(traps.size());
+  std::vector<Vec2> trap_points;
+  for (std::size_t t : traps) trap_points.push_back(g.centre(t));
+  PointGrid trap_grid;
+  trap_grid.build(trap_points, std::max(cfg.merge_m, cfg.cell_m));
   for (std::size_t a = 0; a < traps.size(); ++a)
-    for (std::size_t b = a + 1; b < traps.size(); ++b)
-      if ((g.centre(traps[a]) - g.centre(traps[b])).norm() < cfg.merge_m) uf.join(a, b);
+    trap_grid.near(trap_points[a], cfg.merge_m, [&](std::size_t b) {
+      if (b > a && (trap_points[a] - trap_points[b]).norm() < cfg.merge_m) uf.join(a, b);
+    });
   std::vector<std::int64_t> lowest(traps.size(), -1);
   for (std::size_t a = 0; a < traps.size(); ++a) {
     const std::size_t root = uf.find(a);

@@ -13,7 +13,7 @@ struct DifficultyReport {
   /// Basins of the autonomous potential field in which a point robot (with the
   /// robot's clearance) following the field towards the nearest victim gets
   /// trapped: clusters of local minima of the potential, away from every
-  /// victim, in the free space the robots can reach.
+  /// victim, in the free space the robots can reach (none in a world without victims).
   int local_minima = 0;
   std::vector<Vec2> minima;        ///< one point per basin (its lowest cell)
   double trapped_fraction = 0.0;   ///< reachable free area whose descent ends in a trap

@@ -49,6 +49,7 @@ std::vector<std::pair<std::string, std::vector<Pose2D>>> read_paths(const std::s
     std::string id, field;
     std::vector<double> v;
     std::getline(ss, id, ',');
+    if (id == "robot_id" || id == "robot") continue;  // a header line
     while (std::getline(ss, field, ',')) {
       char* end = nullptr;
       const double d = std::strtod(field.c_str(), &end);
@@ -56,7 +57,6 @@ std::vector<std::pair<std::string, std::vector<Pose2D>>> read_paths(const std::s
         throw std::runtime_error(file + ":" + std::to_string(n) + ": '" + field + "' is not a number");
       v.push_back(d);
     }
-    if (id == "robot_id" || id == "robot") continue;  // a header line
     if (v.size() < 2 || v.size() > 3)
       throw std::runtime_error(file + ":" + std::to_string(n) + ": expected robot_id,x,y[,theta]");
     auto it = index.find(id);
