@@ -13,6 +13,7 @@ constexpr int kStaticGroup = 1;
 constexpr int kRobotGroup = 2;
 constexpr double kHalfHeight = 0.25;  // m: every box stands 0.5 m tall around z = 0
 constexpr double kTouching = 0.005;   // m: a manifold point this close counts as contact
+constexpr int kSolverIterations = 5;
 
 btTransform planar(double x, double y, double theta) {
   btTransform t;
@@ -63,6 +64,10 @@ Physics::Physics(const std::vector<Box>& statics, const std::vector<RobotStart>&
   im.world.setGravity(btVector3(0, 0, 0));
   // Static bodies never move: do not recompute their bounding boxes every step.
   im.world.setForceUpdateAllAabbs(false);
+  // Robots meet boxes and each other, never stacks: 5 solver iterations hold
+  // contacts as well as Bullet's default 10 (same penetration, measured in
+  // docs/simulation.md) at two thirds of the cost.
+  im.world.getSolverInfo().m_numIterations = kSolverIterations;
   for (const Box& b : statics) im.add_static(b);
   btBoxShape* shape = im.box_shape(body.size_m, body.size_m);
   btVector3 inertia(0, 0, 0);
