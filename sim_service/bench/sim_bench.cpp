@@ -19,6 +19,8 @@
 #include <map>
 #include <memory>
 
+#include "common/core/rng.h"
+#include "sim_service/core/box_geometry.h"
 #include "sim_service/core/generator.h"
 #include "sim_service/core/physics.h"
 #include "sim_service/core/ray_caster.h"
@@ -131,6 +133,45 @@ void BM_Physics(benchmark::State& state) {
   state.counters["rtf"] = benchmark::Counter(0.1, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_Physics)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Arg(10)->Arg(16)->Unit(benchmark::kMicrosecond);
+
+/// How deep robots sink into boxes against substeps: 6 robots driving at random
+/// (full speed into walls, spinning, pushing each other) in a 15 % world; the
+/// counters are the worst penetration into a static box and into another robot
+/// over all ticks (the substep choice in docs/simulation.md).
+void BM_Penetration(benchmark::State& state) {
+  GeneratorConfig g;
+  g.seed = 3;
+  g.obstacle_coverage = 0.15;
+  g.robots = 6;
+  const World world = generate_world(g);
+  const std::vector<Box> statics = static_boxes(world);
+  const RobotBodyConfig body;
+  Physics physics(statics, world.robots, body);
+  Rng rng(1);
+  std::vector<double> v(world.robots.size()), w(world.robots.size());
+  std::vector<Pose2D> poses;
+  double worst_static = 0.0, worst_robot = 0.0;
+  std::size_t t = 0;
+  for (auto _ : state) {
+    if (t++ % 15 == 0)
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        v[i] = rng.uniform() < 0.8 ? body.max_linear : -body.max_linear;
+        w[i] = rng.uniform() < 0.5 ? rng.uniform(-body.max_angular, body.max_angular) : 0.0;
+      }
+    for (std::size_t i = 0; i < v.size(); ++i) physics.set_drive(i, v[i], w[i]);
+    physics.step(0.1, static_cast<int>(state.range(0)));
+    physics.poses(poses);
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      const Box b = robot_box(poses[i], body.size_m);
+      for (const Box& s : statics) worst_static = std::max(worst_static, box_penetration(b, s));
+      for (std::size_t j = i + 1; j < poses.size(); ++j)
+        worst_robot = std::max(worst_robot, box_penetration(b, robot_box(poses[j], body.size_m)));
+    }
+  }
+  state.counters["worst_static_mm"] = 1000 * worst_static;
+  state.counters["worst_robot_mm"] = 1000 * worst_robot;
+}
+BENCHMARK(BM_Penetration)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Arg(10)->Arg(12)->Iterations(3000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace usar::sim

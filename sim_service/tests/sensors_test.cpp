@@ -333,6 +333,8 @@ TEST(FastRays, LineOfSightAgreesWithBullet) {
   }
   EXPECT_GT(blocked, 5000);
   EXPECT_LE(disagreements, 10) << "Bullet's float rounding may flip a segment that grazes a corner";
+  RecordProperty("blocked", std::to_string(blocked));
+  RecordProperty("bullet_disagreements", std::to_string(disagreements));
 }
 
 TEST(FastRays, HandleRotatedBoxesAndFullCircleScans) {
