@@ -66,6 +66,16 @@ CoverageTracker::CoverageTracker(const World& world, Params p) : world_(world), 
 CoverageTracker::~CoverageTracker() = default;
 CoverageTracker::CoverageTracker(CoverageTracker&&) noexcept = default;
 
+CoverageTracker::CoverageTracker(const CoverageTracker& o)
+    : world_(o.world_),
+      p_(o.p_),
+      nx_(o.nx_),
+      ny_(o.ny_),
+      state_(o.state_),
+      free_cells_(o.free_cells_),
+      covered_count_(o.covered_count_),
+      rays_(std::make_unique<GridRays>(o.world_.obstacles, 0.4)) {}
+
 void CoverageTracker::observe(const Pose2D& pose) {
   const double r = p_.range_m;
   const int x0 = std::max(0, static_cast<int>(std::floor((pose.x - r) / p_.cell_m)));

@@ -27,7 +27,9 @@ class CoverageTracker {
   };
   CoverageTracker(const World& world, Params p);
   ~CoverageTracker();
+  CoverageTracker(const CoverageTracker& other);
   CoverageTracker(CoverageTracker&&) noexcept;
+  CoverageTracker& operator=(const CoverageTracker&) = delete;
   CoverageTracker& operator=(CoverageTracker&&) = delete;
 
   /// Marks what a robot at `pose` sees now.

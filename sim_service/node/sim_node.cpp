@@ -276,9 +276,13 @@ struct SimNode::Impl {
     auto next = start;
     double rate = 0.0;
     const SimTime max_sim = SimTime::from_seconds(profile.sim.clock.max_duration_s);
+    bool finished = false;
     while (node::keep_running(stopping, start, max_wall_s)) {
       const double wall = std::chrono::duration<double>(Clock::now() - start).count();
-      if (profile.sim.clock.max_duration_s > 0 && sim.now() >= max_sim) break;
+      if (profile.sim.clock.max_duration_s > 0 && sim.now() >= max_sim) {
+        finished = true;
+        break;
+      }
       if (wall > 0) rate = sim.now().seconds() / wall;
       if (!(lockstep && sim.tick() == 0)) publish_tick(rate);  // tick 0 went out while waiting
       if (lockstep) {
@@ -301,10 +305,14 @@ struct SimNode::Impl {
       drain_commands();
       sim.step();
     }
-    // Let reliable readers (metrics, trials, tests) receive the last tick before the writers go.
-    const eprosima::fastrtps::Duration_t grace(3, 0);
-    truth_writer.native()->wait_for_acknowledgments(grace);
-    state_writer.native()->wait_for_acknowledgments(grace);
+    // A run that ended by itself lets reliable readers (metrics, trials, tests)
+    // receive its last tick before the writers go (not on a stop request: the
+    // launcher's grace period is for shutting down, not for waiting on peers).
+    if (finished) {
+      const eprosima::fastrtps::Duration_t grace(1, 500000000);
+      truth_writer.native()->wait_for_acknowledgments(grace);
+      state_writer.native()->wait_for_acknowledgments(grace);
+    }
     log::info("sim") << "stopped at tick " << sim.tick() << " (" << format_number(sim.now().seconds())
                      << " s sim time, " << lockstep_timeouts << " lockstep timeouts)";
   }

@@ -63,5 +63,19 @@ TEST(Coverage, EqualsItsDefinitionCellByCell) {
   }
 }
 
+TEST(Coverage, CopiesAreIndependent) {
+  const World w = generate_world(GeneratorConfig{});
+  CoverageTracker a(w, CoverageTracker::Params{});
+  Pose2D p = w.robots[0].pose;  // a free start pose
+  a.observe(p);
+  ASSERT_GT(a.covered_cells(), 0u);
+  CoverageTracker b = a;
+  EXPECT_EQ(b.covered_cells(), a.covered_cells());
+  p.theta += kPi;
+  b.observe(p);
+  EXPECT_GT(b.covered_cells(), a.covered_cells());
+  EXPECT_GT(b.coverage(), a.coverage());
+}
+
 }  // namespace
 }  // namespace usar::sim

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "sim_service/core/generator.h"
+#include "sim_service/core/lockstep.h"
 #include "sim_service/core/simulation.h"
 
 namespace usar::sim {
@@ -179,6 +180,23 @@ TEST(Odometry, PerfectByDefaultDriftingWhenEnabled) {
   }
   EXPECT_GT(last_error, 0.01) << "after ~3 m of driving the odometry has drifted";
   EXPECT_LT(last_error, 1.0);
+}
+
+TEST(LockstepBarrier, CompletesWhenEveryRobotAnsweredTheCurrentTick) {
+  LockstepBarrier b(3);
+  b.begin(7);
+  EXPECT_FALSE(b.complete());
+  b.answer(0, 7);
+  b.answer(0, 7);  // a repeated answer counts once
+  b.answer(1, 6);  // an answer to another tick does not count
+  b.answer(5, 7);  // nor one from a robot that does not exist
+  EXPECT_EQ(b.missing(), 2u);
+  b.answer(1, 7);
+  b.answer(2, 7);
+  EXPECT_TRUE(b.complete());
+  b.begin(8);
+  EXPECT_EQ(b.missing(), 3u);
+  EXPECT_FALSE(b.answered(0));
 }
 
 }  // namespace
