@@ -22,7 +22,7 @@ struct BeamPattern {
 /// Ray queries against what the laser sees: static boxes (arena walls and
 /// obstacles) and robot bodies (squares). Victims are never part of it.
 ///
-/// Two implementations give the same answers (tests/sensors_test checks it beam
+/// Two implementations give the same answers (sim_service/tests/sensors_test.cpp checks it beam
 /// for beam): BulletRays (Bullet's rayTest, the reference) and GridRays (a
 /// uniform grid over the static boxes with exact slab tests, many times faster).
 /// Not thread-safe: queries reuse internal scratch space.
