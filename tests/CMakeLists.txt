@@ -17,6 +17,13 @@ usar_gtest(integration_launcher_test
   LINK usar_test_support DDS TIMEOUT 180)
 add_dependencies(integration_launcher_test ${USAR_SERVICE_TARGETS})
 
+# Three autonomous controllers explore a generated world in the real sim (lockstep);
+# coverage and wedging measured on ground truth by the test.
+usar_gtest(integration_controller_explore_test
+  SOURCES integration/controller_explore_test.cpp
+  LINK usar_test_support usar_profile usar_dds sim_core DDS TIMEOUT 400)
+add_dependencies(integration_controller_explore_test ${USAR_SERVICE_TARGETS})
+
 usar_gtest(docs_topics_test SOURCES docs/topics_doc_test.cpp LINK usar_dds usar_test_support)
 usar_gtest(architecture_test SOURCES architecture/architecture_test.cpp LINK usar_test_support)
 

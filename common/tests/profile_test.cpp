@@ -203,7 +203,7 @@ TEST_F(ProfileTest, BehavioursAreCheckedAgainstSchemaTypes) {
                           "        jump: {type: teleport}\n");
   const std::string e = refused(path);
   EXPECT_NE(e.find("unknown schema type 'teleport'"), std::string::npos) << e;
-  EXPECT_NE(e.find("behaviour 'wander' is not defined (defined: explore)"), std::string::npos) << e;
+  EXPECT_NE(e.find("behaviour 'wander' is not defined (defined: explore, approach)"), std::string::npos) << e;
 }
 
 TEST_F(ProfileTest, WorldFileMustExist) {

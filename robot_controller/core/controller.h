@@ -1,56 +1,141 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "common/core/occupancy_grid.h"
 #include "common/core/perception.h"
 #include "robot_controller/core/action_vector.h"
+#include "robot_controller/core/behaviour.h"
+#include "robot_controller/core/commands.h"
 #include "robot_controller/core/controller_config.h"
-#include "robot_controller/core/schemas/motor_schema.h"
+#include "robot_controller/core/explore/frontier_explorer.h"
+#include "robot_controller/core/explore/search_map.h"
+#include "robot_controller/core/fsm.h"
+#include "robot_controller/core/goal_selection.h"
+#include "robot_controller/core/mediator/mediator.h"
+#include "robot_controller/core/perception/landmarks.h"
+#include "robot_controller/core/perception/obstacles.h"
+#include "robot_controller/core/perception/victims.h"
+#include "robot_controller/core/teleop/joystick.h"
+#include "robot_controller/core/teleop/waypoint_manager.h"
 
 namespace usar::controller {
 
-/// One schema's contribution in the last tick.
-struct SchemaOutput {
-  std::string name;
-  std::string type;
-  double gain = 0.0;
-  ActionVector vector;  ///< gained
-};
-
 /// Everything one control tick decided, for the actuators and the robot's status.
 struct TickOutput {
-  Velocity command;
-  ActionVector autonomy;            ///< active behaviour's vector
-  ActionVector blended;             ///< what drove the robot
-  std::vector<SchemaOutput> schemas;
-  std::string stop_reason;          ///< empty while driving normally
+  Tick tick = 0;
+  SimTime stamp;
+  Pose2D pose;
+  Velocity command;              ///< what goes to the actuators
+  ActionVector autonomy;         ///< the active behaviour's vector, after evaluation (when executed)
+  ActionVector joystick;         ///< after evaluation (when executed)
+  ActionVector waypoint;         ///< after evaluation (when executed)
+  ActionVector blended;          ///< what the mediator chose
+  bool reverse = false;          ///< blended executed backwards (joystick pulled back)
+  std::vector<SchemaOutput> schemas;  ///< kMaxSchemasPerBehaviour entries; the first schema_count are this tick's
+  int schema_count = 0;
+  std::vector<EvaluatorNote> notes;
+  Goal goal;                     ///< move-to-goal's point of interest this tick
+  FsmState fsm_state = FsmState::kExplore;
+  bool fsm_suspended = false;    ///< behaviour_switching: the operator's behaviour runs
+  std::string behaviour;         ///< the behaviour that ran
+  std::string stop_reason;       ///< empty while driving normally
+  int invalid_beams = 0;
 };
 
-/// One robot's controller core: perception in, velocity command out, once per
-/// tick. No middleware; the DDS node converts messages to these types.
+/// One robot's controller: perceptual schemas, behaviours and the FSM (the
+/// autonomy), the joystick, the waypoint manager and behaviour editing (the
+/// three levels of teleoperation), the mediator with its command evaluator,
+/// and the robot's occupancy-grid map. No middleware: the DDS node converts
+/// messages to these types and calls tick() once per sensor frame and the
+/// command functions between ticks, on one thread, so every tick sees one
+/// consistent snapshot of the operator's inputs and parameters.
 class RobotController {
  public:
-  /// Throws std::invalid_argument if the configuration names an unknown behaviour or schema.
+  /// Throws std::invalid_argument if the configuration's behaviours are invalid.
+  /// The map exists from the start if cfg.map gives an extent; otherwise once set_arena() is called.
   RobotController(std::string robot_id, const ControllerConfig& cfg);
 
-  /// Called in the control loop once per sensor tick. Never throws; does not
-  /// allocate in steady state. Non-finite perception gives a stop with a reason.
+  /// The arena the simulation announced (rt/usar/world): [0, width] x [0, height] m.
+  /// Creates the map (allocates) unless cfg.map gives an explicit extent or the
+  /// same arena was set before. Not for the control loop.
+  void set_arena(double width_m, double height_m);
+
+  /// One control cycle. Called in the control loop once per sensor frame.
+  /// Never throws; does not allocate in steady state. Invalid perception gives
+  /// a stop with a reason; an emergency stop gives zero.
   const TickOutput& tick(const Perception& p);
 
+  // Operator commands (between ticks). `now` is the robot's current sim time.
+  // Exactly one result each; refused commands change nothing.
+  CommandResult joystick(const JoystickInput& in, SimTime now);
+  CommandResult waypoints(const WaypointInput& in, SimTime now);
+  CommandResult behaviour(const BehaviourInput& in, SimTime now);
+  CommandResult mode(const ModeInput& in, SimTime now);
+  CommandResult emergency_stop(bool engage, const std::string& operator_id, const std::string& command_id, SimTime now);
+  /// A victim registry entry (the fleet's shared labels).
+  void registry(const RegistryEntry& e) { victims_.apply_registry(e); }
+
   const std::string& robot_id() const { return robot_id_; }
-  const std::string& active_behaviour() const { return active_; }
+  const ControllerConfig& config() const { return cfg_; }
+  Mode current_mode() const { return mode_; }
+  double autonomy_weight() const { return weight_; }
+  bool override_on() const { return override_; }
+  bool emergency_stopped() const { return estop_; }
+  const BehaviourSet& behaviours() const { return *behaviours_; }
+  std::vector<BehaviourConfig> behaviour_configs() const { return behaviours_->configs(); }
+  const WaypointManager& waypoint_queue() const { return waypoints_; }
+  const VictimsSchema& victims() const { return victims_; }
+  const LandmarksSchema& landmarks() const { return landmarks_; }
+  const ObstaclesSchema& obstacles() const { return obstacles_; }
+  const BehaviourFsm& fsm() const { return fsm_; }
+  /// The robot's occupancy grid (null until the extent is known).
+  OccupancyGrid* map() { return map_.get(); }
+  const OccupancyGrid* map() const { return map_.get(); }
+  const SearchMap* search_map() const { return search_.get(); }
+  const FrontierExplorer& explorer() const { return explorer_; }
+  /// Sim seconds since the last accepted operator command; negative if none yet.
+  double operator_input_age(SimTime now) const {
+    return has_operator_input_ ? (now - last_operator_input_).seconds() : -1.0;
+  }
+  const TickOutput& last() const { return out_; }
 
  private:
-  struct Slot {
-    SchemaConfig config;
-    std::unique_ptr<MotorSchema> schema;
-  };
+  void create_maps(const GridGeometry& g);
+  void stop(const char* why);
+  void touch(SimTime now) {
+    has_operator_input_ = true;
+    last_operator_input_ = now;
+  }
+  std::optional<std::pair<Vec2, Vec2>> arena_bounds() const;
+
   std::string robot_id_;
   ControllerConfig cfg_;
-  std::string active_;
-  std::vector<Slot> slots_;
+  std::unique_ptr<BehaviourSet> behaviours_;
+  Behaviour* running_ = nullptr;
+  ObstaclesSchema obstacles_;
+  VictimsSchema victims_;
+  LandmarksSchema landmarks_;
+  BehaviourFsm fsm_;
+  Joystick joystick_;
+  WaypointManager waypoints_;
+  Mediator mediator_;
+  FrontierExplorer explorer_;
+  std::unique_ptr<OccupancyGrid> map_;
+  std::unique_ptr<SearchMap> search_;
+  bool explicit_extent_ = false;
+  double arena_w_ = 0.0, arena_h_ = 0.0;
+
+  Mode mode_;
+  double weight_;
+  bool override_;
+  bool estop_ = false;
+  std::string estop_reason_;
+  bool has_operator_input_ = false;
+  SimTime last_operator_input_;
   TickOutput out_;
 };
 

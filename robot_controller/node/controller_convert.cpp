@@ -2,6 +2,7 @@
 
 #include "common/dds/convert.h"
 #include "common/dds/perception_convert.h"
+#include "robot_controller/core/schema_types.h"
 
 namespace usar::controller {
 
@@ -35,35 +36,245 @@ msg::ActionVector_ to_msg(const ActionVector& v) {
   return m;
 }
 
-void fill_status(const std::string& robot_id, Tick tick, SimTime stamp, const Pose2D& pose, const ControllerConfig& cfg,
-                 const std::string& behaviour, const TickOutput& out, double sensor_age, std::uint32_t compute_us,
+JoystickInput from_msg(const msg::JoystickCommand_& m) { return {m.forward(), m.left(), m.released()}; }
+
+std::optional<WaypointInput> from_msg(const msg::WaypointCommand_& m) {
+  WaypointInput w;
+  switch (m.action()) {
+    case msg::WAYPOINT_ADD: w.action = WaypointInput::Action::kAdd; break;
+    case msg::WAYPOINT_CLEAR: w.action = WaypointInput::Action::kClear; break;
+    case msg::WAYPOINT_SET_GAIN: w.action = WaypointInput::Action::kSetGain; break;
+    default: return std::nullopt;
+  }
+  w.points.reserve(m.points().size());
+  for (const auto& p : m.points()) w.points.emplace_back(p.x(), p.y());
+  w.gain = m.gain();
+  return w;
+}
+
+std::optional<ModeInput> from_msg(const msg::ModeCommand_& m) {
+  ModeInput in;
+  switch (m.action()) {
+    case msg::MODE_ACTION_SET_MODE: in.action = ModeInput::Action::kSetMode; break;
+    case msg::MODE_ACTION_SET_WEIGHT: in.action = ModeInput::Action::kSetWeight; break;
+    case msg::MODE_ACTION_SET_OVERRIDE: in.action = ModeInput::Action::kSetOverride; break;
+    default: return std::nullopt;
+  }
+  // The wire value as received; RobotController::mode() refuses unknown ones.
+  const auto raw = static_cast<std::uint32_t>(m.mode());
+  in.mode = raw > 1000000u ? -1 : static_cast<int>(raw);
+  switch (m.mode()) {
+    case msg::MODE_AUTONOMOUS: in.mode = static_cast<int>(Mode::kAutonomous); break;
+    case msg::MODE_TELEOPERATED: in.mode = static_cast<int>(Mode::kTeleoperated); break;
+    case msg::MODE_WEIGHTED: in.mode = static_cast<int>(Mode::kWeighted); break;
+    case msg::MODE_BEHAVIOUR_SWITCHING: in.mode = static_cast<int>(Mode::kBehaviourSwitching); break;
+    case msg::MODE_BEHAVIOUR_WEIGHTING: in.mode = static_cast<int>(Mode::kBehaviourWeighting); break;
+    default: break;
+  }
+  in.autonomy_weight = m.autonomy_weight();
+  in.override_on = m.override_on();
+  return in;
+}
+
+std::optional<BehaviourInput> from_msg(const msg::BehaviourCommand_& m) {
+  BehaviourInput b;
+  using A = BehaviourInput::Action;
+  switch (m.action()) {
+    case msg::BEHAVIOUR_SWITCH: b.action = A::kSwitch; break;
+    case msg::BEHAVIOUR_ADD: b.action = A::kAdd; break;
+    case msg::BEHAVIOUR_REMOVE: b.action = A::kRemove; break;
+    case msg::BEHAVIOUR_ADD_SCHEMA: b.action = A::kAddSchema; break;
+    case msg::BEHAVIOUR_REMOVE_SCHEMA: b.action = A::kRemoveSchema; break;
+    case msg::BEHAVIOUR_SET_PARAM: b.action = A::kSetParam; break;
+    case msg::BEHAVIOUR_SAVE: b.action = A::kSave; break;
+    case msg::BEHAVIOUR_LOAD: b.action = A::kLoad; break;
+    default: return std::nullopt;
+  }
+  b.behaviour = m.behaviour();
+  b.schema = m.schema();
+  b.schema_type = m.schema_type();
+  b.param = m.param();
+  b.value = m.value();
+  return b;
+}
+
+RegistryEntry from_msg(const msg::VictimRecord_& m) {
+  RegistryEntry e;
+  e.victim_id = m.victim_id();
+  e.position = {m.position().x(), m.position().y()};
+  switch (m.label()) {
+    case msg::LABEL_REAL: e.label = VictimClass::kReal; break;
+    case msg::LABEL_NEGATIVE: e.label = VictimClass::kNegative; break;
+    default: e.label = VictimClass::kUnknown; break;
+  }
+  return e;
+}
+
+namespace {
+
+msg::VictimLabel_ to_label(VictimClass c) {
+  switch (c) {
+    case VictimClass::kReal: return msg::LABEL_REAL;
+    case VictimClass::kNegative: return msg::LABEL_NEGATIVE;
+    case VictimClass::kUnknown: break;
+  }
+  return msg::LABEL_UNKNOWN;
+}
+
+msg::ParamSpec_ to_msg(const ParamSpec& p) {
+  msg::ParamSpec_ m;
+  m.name(p.name);
+  m.default_value(p.default_value);
+  m.min(p.min);
+  m.max(p.max);
+  m.unit(p.unit);
+  m.description(p.description);
+  return m;
+}
+
+}  // namespace
+
+void fill_status(const RobotController& core, const TickOutput& out, double sensor_age, std::uint32_t compute_us,
                  msg::RobotStatus_& s) {
-  s.robot_id(robot_id);
-  s.tick(tick);
-  s.stamp(dds::to_msg(stamp));
-  s.pose(dds::to_msg(pose));
-  s.mode(to_msg(cfg.mediator.mode));
-  s.autonomy_weight(cfg.mediator.autonomy_weight);
-  s.override_active(cfg.mediator.override_on);
-  s.emergency_stop(false);
-  s.behaviour(behaviour);
-  s.fsm_state("explore");
-  s.schemas().resize(out.schemas.size());
-  for (std::size_t i = 0; i < out.schemas.size(); ++i) {
-    auto& so = s.schemas()[i];
-    so.name(out.schemas[i].name);
-    so.type(out.schemas[i].type);
-    so.gain(out.schemas[i].gain);
-    so.vector(to_msg(out.schemas[i].vector));
+  s.robot_id(core.robot_id());
+  s.tick(out.tick);
+  s.stamp(dds::to_msg(out.stamp));
+  s.pose(dds::to_msg(out.pose));
+  s.mode(to_msg(core.current_mode()));
+  s.autonomy_weight(core.autonomy_weight());
+  s.override_active(core.override_on());
+  s.emergency_stop(core.emergency_stopped());
+  s.behaviour(out.behaviour);
+  s.fsm_state(out.fsm_suspended ? "manual" : fsm_state_name(out.fsm_state));
+  s.schemas().resize(static_cast<std::size_t>(out.schema_count));
+  for (int i = 0; i < out.schema_count; ++i) {
+    auto& so = s.schemas()[static_cast<std::size_t>(i)];
+    const SchemaOutput& o = out.schemas[static_cast<std::size_t>(i)];
+    so.name(o.name);
+    so.type(o.type);
+    so.gain(o.gain);
+    so.vector(to_msg(o.vector));
   }
   s.autonomy(to_msg(out.autonomy));
+  s.joystick(to_msg(out.joystick));
+  s.waypoint(to_msg(out.waypoint));
   s.blended(to_msg(out.blended));
   s.linear(out.command.linear);
   s.angular(out.command.angular);
+  s.evaluator().resize(out.notes.size());
+  for (std::size_t i = 0; i < out.notes.size(); ++i) {
+    auto& n = s.evaluator()[i];
+    n.source(source_name(out.notes[i].source));
+    n.reason(out.notes[i].reason == EvaluatorReason::kTooCloseToObstacle ? msg::EVAL_TOO_CLOSE_TO_OBSTACLE
+                                                                         : msg::EVAL_AWAY_FROM_OBJECT_OF_INTEREST);
+    n.factor(out.notes[i].factor);
+    n.applied(out.notes[i].applied);
+    n.message(out.notes[i].message);
+  }
+  const WaypointManager& wq = core.waypoint_queue();
+  s.waypoints().resize(wq.size());
+  for (std::size_t i = 0; i < wq.size(); ++i) s.waypoints()[i] = dds::to_point(wq.at(i));
+  s.waypoint_gain(wq.gain());
+  s.has_goal(out.goal.kind != GoalKind::kNone);
+  s.goal(dds::to_point(out.goal.point));
+  s.goal_kind(goal_kind_name(out.goal.kind));
   s.stop_reason(out.stop_reason);
   s.sensor_age(sensor_age);
-  s.operator_input_age(-1.0);
+  s.operator_input_age(core.operator_input_age(out.stamp));
   s.tick_compute_us(compute_us);
+}
+
+void fill_candidates(const RobotController& core, Tick tick, msg::VictimCandidates_& out) {
+  out.robot_id(core.robot_id());
+  out.tick(tick);
+  const auto& tracked = core.victims().tracked();
+  std::size_t n = 0;
+  for (const auto& v : tracked) n += v.seen_now ? 1 : 0;
+  out.candidates().resize(n);
+  std::size_t k = 0;
+  for (const auto& v : tracked) {
+    if (!v.seen_now) continue;
+    auto& c = out.candidates()[k++];
+    c.position(dds::to_point(v.position));
+    c.range(static_cast<float>(v.range));
+    c.bearing(static_cast<float>(v.bearing));
+    c.classified(to_label(v.classified));
+    c.sightings(v.sightings);
+  }
+}
+
+void fill_behaviours(const RobotController& core, msg::BehaviourSet_& out) {
+  out.robot_id(core.robot_id());
+  out.revision(core.behaviours().revision());
+  out.active(core.behaviours().active_name());
+  out.behaviours().clear();
+  for (const auto& b : core.behaviour_configs()) {
+    msg::BehaviourDef_ d;
+    d.name(b.name);
+    for (const auto& s : b.schemas) {
+      msg::SchemaDef_ sd;
+      sd.name(s.name);
+      sd.type(s.type);
+      sd.gain(s.gain);
+      for (const auto& p : s.params.values()) {
+        msg::Param_ pm;
+        pm.name(p.name);
+        pm.value(p.value);
+        sd.params().push_back(pm);
+      }
+      d.schemas().push_back(sd);
+    }
+    out.behaviours().push_back(d);
+  }
+  out.schema_types().clear();
+  for (const auto& t : schema_types()) {
+    msg::SchemaTypeInfo_ ti;
+    ti.type(t.type);
+    ti.description(t.description);
+    ti.params().push_back(to_msg(t.gain));
+    for (const auto& p : t.params) ti.params().push_back(to_msg(p));
+    out.schema_types().push_back(ti);
+  }
+}
+
+void fill_map_update(const std::string& robot_id, const OccupancyGrid& grid, std::uint32_t seq, bool snapshot,
+                     std::vector<std::uint32_t>& scratch_cells, std::vector<std::int8_t>& scratch_values,
+                     msg::MapUpdate_& out) {
+  out.source(robot_id);
+  out.tick(grid.now());
+  out.seq(seq);
+  out.full_snapshot(snapshot);
+  const GridGeometry& g = grid.geometry();
+  out.info().resolution(static_cast<float>(g.resolution));
+  out.info().width(static_cast<std::uint32_t>(g.width));
+  out.info().height(static_cast<std::uint32_t>(g.height));
+  out.info().origin_x(g.origin_x);
+  out.info().origin_y(g.origin_y);
+  if (snapshot) {
+    grid.snapshot(scratch_cells, scratch_values);
+    out.cells().assign(scratch_cells.begin(), scratch_cells.end());
+    out.values().assign(scratch_values.begin(), scratch_values.end());
+    return;
+  }
+  const auto& changed = grid.changes();
+  out.cells().resize(changed.size());
+  out.values().resize(changed.size());
+  for (std::size_t i = 0; i < changed.size(); ++i) {
+    out.cells()[i] = changed[i];
+    out.values()[i] = static_cast<std::int8_t>(grid.value(changed[i]));
+  }
+}
+
+void fill_reply(const std::string& command_id, const std::string& operator_id, const char* kind,
+                const std::string& robot_id, const CommandResult& r, SimTime stamp, msg::CommandReply_& out) {
+  out.command_id(command_id);
+  out.operator_id(operator_id);
+  out.command_kind(kind);
+  out.robot_id(robot_id);
+  out.status(r.accepted ? msg::REPLY_ACCEPTED : msg::REPLY_REJECTED);
+  out.reason(r.reason);
+  out.detail(r.detail);
+  out.stamp(dds::to_msg(stamp));
 }
 
 }  // namespace usar::controller

@@ -1,17 +1,22 @@
 #pragma once
 
+#include <usar_idl/behaviour.h>
 #include <usar_idl/control.h>
+#include <usar_idl/map.h>
+#include <usar_idl/operator.h>
 #include <usar_idl/sensors.h>
+#include <usar_idl/victims.h>
 
+#include <optional>
 #include <string>
 
+#include "common/core/occupancy_grid.h"
 #include "common/core/perception.h"
 #include "robot_controller/core/controller.h"
-#include "robot_controller/core/controller_config.h"
 
 namespace usar::controller {
 
-// Core <-> IDL conversions of the controller node.
+// Core <-> IDL conversions of the controller node, one per message, in one place.
 
 void from_sensor_frame(const usar_msgs::msg::dds_::SensorFrame_& m, Perception& out);
 
@@ -21,9 +26,33 @@ void fill_command(const std::string& robot_id, Tick tick, SimTime stamp, const V
 usar_msgs::msg::dds_::Mode_ to_msg(Mode m);
 usar_msgs::msg::dds_::ActionVector_ to_msg(const ActionVector& v);
 
-/// Fills the robot's status, reusing the message's storage.
-void fill_status(const std::string& robot_id, Tick tick, SimTime stamp, const Pose2D& pose, const ControllerConfig& cfg,
-                 const std::string& behaviour, const TickOutput& out, double sensor_age, std::uint32_t compute_us,
-                 usar_msgs::msg::dds_::RobotStatus_& status);
+/// Operator commands into core types. A wire enum may hold any value: an
+/// unknown action gives nullopt (the node refuses it with a reason).
+JoystickInput from_msg(const usar_msgs::msg::dds_::JoystickCommand_& m);
+std::optional<WaypointInput> from_msg(const usar_msgs::msg::dds_::WaypointCommand_& m);
+std::optional<ModeInput> from_msg(const usar_msgs::msg::dds_::ModeCommand_& m);
+/// The behaviour command without its document (the node parses that as YAML).
+std::optional<BehaviourInput> from_msg(const usar_msgs::msg::dds_::BehaviourCommand_& m);
+RegistryEntry from_msg(const usar_msgs::msg::dds_::VictimRecord_& m);
+
+/// The robot's status after a tick (or a stop), reusing the message's storage.
+/// `sensor_age` and `compute_us` come from the node.
+void fill_status(const RobotController& core, const TickOutput& out, double sensor_age, std::uint32_t compute_us,
+                 usar_msgs::msg::dds_::RobotStatus_& s);
+
+/// The victims seen this tick (the victim perceptual schema's list).
+void fill_candidates(const RobotController& core, Tick tick, usar_msgs::msg::dds_::VictimCandidates_& out);
+
+/// The robot's behaviour set, with every schema type's parameter ranges.
+void fill_behaviours(const RobotController& core, usar_msgs::msg::dds_::BehaviourSet_& out);
+
+/// A map update: the changed cells (or, with `snapshot`, every cell above -1) at the grid's current cycle.
+void fill_map_update(const std::string& robot_id, const OccupancyGrid& grid, std::uint32_t seq, bool snapshot,
+                     std::vector<std::uint32_t>& scratch_cells, std::vector<std::int8_t>& scratch_values,
+                     usar_msgs::msg::dds_::MapUpdate_& out);
+
+void fill_reply(const std::string& command_id, const std::string& operator_id, const char* kind,
+                const std::string& robot_id, const CommandResult& r, SimTime stamp,
+                usar_msgs::msg::dds_::CommandReply_& out);
 
 }  // namespace usar::controller

@@ -1,17 +1,25 @@
 #include "robot_controller/node/controller_node.h"
 
+#include <usar_idl/behaviourPubSubTypes.h>
 #include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/mapPubSubTypes.h>
+#include <usar_idl/operatorPubSubTypes.h>
 #include <usar_idl/sensorsPubSubTypes.h>
+#include <usar_idl/simPubSubTypes.h>
+#include <usar_idl/victimsPubSubTypes.h>
 
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdio>
 #include <mutex>
+#include <unordered_map>
 
 #include "common/core/log.h"
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "common/node/node_main.h"
+#include "robot_controller/config/behaviour_yaml.h"
 #include "robot_controller/core/controller.h"
 #include "robot_controller/node/controller_convert.h"
 
@@ -20,79 +28,203 @@ namespace usar::controller {
 namespace msg = usar_msgs::msg::dds_;
 using Clock = std::chrono::steady_clock;
 
+// Threads: Fast DDS's listener threads only set a flag and notify (on_data_ready,
+// deadline missed); the one control thread takes every sample itself, applies
+// operator commands between ticks and runs the ticks, so the cores are touched
+// by one thread and no lock is ever held by a DDS callback for longer than a
+// flag write.
 struct ControllerNode::Impl {
   struct Robot {
-    Robot(const std::string& robot_id, const ControllerConfig& cfg) : id(robot_id), core(robot_id, cfg) {}
+    Robot(const std::string& robot_id, std::size_t i, const ControllerConfig& cfg)
+        : id(robot_id), index(i), core(robot_id, cfg) {}
     std::string id;
+    std::size_t index;
     RobotController core;
     bool has_tick = false;
     Tick last_tick = 0;
     SimTime last_stamp;
     Clock::time_point last_frame_wall = Clock::now();
-    bool stale_reported = false;
+    bool stale = false;
+    Clock::time_point last_stale_publish;
+    std::uint64_t ticks = 0;
+    std::uint32_t map_seq = 0;
+    bool map_snapshot_due = true;
+    SimTime next_snapshot;
+    std::uint32_t published_revision = 0;
     msg::VelocityCommand_ cmd;
     msg::RobotStatus_ status;
+    msg::MapUpdate_ map_update;
+    msg::VictimCandidates_ candidates;
+    msg::BehaviourSet_ behaviour_set;
   };
 
   const Profile& profile;
+  const bool lockstep;
   std::vector<std::unique_ptr<Robot>> robots;
+  std::unordered_map<std::string, Robot*> by_id;
   dds::Participant participant;
   dds::Writer<msg::VelocityCommand_PubSubType> cmd_writer{participant, dds::topic::kCmdVel};
   dds::Writer<msg::RobotStatus_PubSubType> status_writer{participant, dds::topic::kStatus};
+  dds::Writer<msg::MapUpdate_PubSubType> map_writer{participant, dds::topic::kMapUpdates, async<msg::MapUpdate_PubSubType>()};
+  dds::Writer<msg::VictimCandidates_PubSubType> candidates_writer{participant, dds::topic::kVictimCandidates};
+  dds::Writer<msg::BehaviourSet_PubSubType> behaviours_writer{participant, dds::topic::kBehaviours, async<msg::BehaviourSet_PubSubType>()};
+  dds::Writer<msg::CommandReply_PubSubType> reply_writer{participant, dds::topic::kRobotReplies};
   std::unique_ptr<dds::Reader<msg::SensorFrame_PubSubType>> sensor_reader;
+  std::unique_ptr<dds::Reader<msg::WorldInfo_PubSubType>> world_reader;
+  std::unique_ptr<dds::Reader<msg::EmergencyStop_PubSubType>> estop_reader;
+  std::unique_ptr<dds::Reader<msg::JoystickCommand_PubSubType>> joystick_reader;
+  std::unique_ptr<dds::Reader<msg::WaypointCommand_PubSubType>> waypoint_reader;
+  std::unique_ptr<dds::Reader<msg::BehaviourCommand_PubSubType>> behaviour_reader;
+  std::unique_ptr<dds::Reader<msg::ModeCommand_PubSubType>> mode_reader;
+  std::unique_ptr<dds::Reader<msg::VictimRecord_PubSubType>> registry_reader;
 
   std::mutex wake_mutex;
   std::condition_variable wake;
   bool data_ready = false;
   std::atomic<bool> stopping{false};
+  std::atomic<std::uint64_t> deadlines_missed{0};
+  std::uint64_t deadlines_reported = 0;
+
+  // Reused buffers (the steady state allocates nothing of its own).
   msg::SensorFrame_ frame;
   Perception perception;
+  msg::EmergencyStop_ estop_msg;
+  msg::JoystickCommand_ joystick_msg;
+  msg::WaypointCommand_ waypoint_msg;
+  msg::BehaviourCommand_ behaviour_msg;
+  msg::ModeCommand_ mode_msg;
+  msg::VictimRecord_ registry_msg;
+  msg::WorldInfo_ world_msg;
+  msg::CommandReply_ reply;
+  std::vector<std::uint32_t> scratch_cells;
+  std::vector<std::int8_t> scratch_values;
+
+  // Large samples (map snapshots, behaviour sets) are sent from Fast DDS's own
+  // thread so the control thread never blocks on the network for them.
+  template <class PubSubT>
+  static typename dds::Writer<PubSubT>::Options async() {
+    typename dds::Writer<PubSubT>::Options o;
+    o.asynchronous = true;
+    return o;
+  }
 
   static std::string participant_name(const std::vector<std::string>& ids) {
     return ids.size() == 1 ? "usar_controller_" + ids[0] : "usar_controller_x" + std::to_string(ids.size());
   }
 
+  void notify() {
+    {
+      std::lock_guard<std::mutex> lock(wake_mutex);
+      data_ready = true;
+    }
+    wake.notify_one();
+  }
+
+  template <class PubSubT>
+  std::unique_ptr<dds::Reader<PubSubT>> wake_reader(std::string_view topic) {
+    typename dds::Reader<PubSubT>::Options o;
+    o.on_data_ready = [this] { notify(); };
+    return std::make_unique<dds::Reader<PubSubT>>(participant, topic, o);
+  }
+
   Impl(const Profile& p, const std::vector<std::string>& ids)
-      : profile(p), participant(p.dds, p.qos, p.time_scale(), participant_name(ids)) {
-    for (const auto& id : ids) robots.push_back(std::make_unique<Robot>(id, p.controller));
+      : profile(p),
+        lockstep(p.sim.clock.mode == sim::ClockMode::kLockstep),
+        participant(p.dds, p.qos, p.time_scale(), participant_name(ids)) {
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      robots.push_back(std::make_unique<Robot>(ids[i], i, p.controller));
+      by_id[ids[i]] = robots.back().get();
+      // Stagger the robots' snapshots over the period.
+      robots.back()->next_snapshot =
+          SimTime::from_seconds(p.controller.map.snapshot_period_s * static_cast<double>(i) / static_cast<double>(ids.size()));
+    }
     dds::Reader<msg::SensorFrame_PubSubType>::Options opts;
-    opts.on_data_ready = [this] {
-      {
-        std::lock_guard<std::mutex> lock(wake_mutex);
-        data_ready = true;
-      }
-      wake.notify_one();
+    opts.on_data_ready = [this] { notify(); };
+    // The sensor role's deadline (sim seconds / speed; off in lockstep) is
+    // watched by the reader itself: a missed deadline wakes the loop, which stops the robot.
+    opts.on_deadline_missed = [this](const auto&) {
+      deadlines_missed.fetch_add(1);
+      notify();
     };
-    // Writer-side content filter: each process receives only its own robots' frames.
-    opts.keys = ids;
+    opts.keys = ids;  // writer-side key filter: this process receives only its own robots' frames
     sensor_reader = std::make_unique<dds::Reader<msg::SensorFrame_PubSubType>>(participant, dds::topic::kSensors, opts);
+    world_reader = wake_reader<msg::WorldInfo_PubSubType>(dds::topic::kWorldInfo);
+    estop_reader = wake_reader<msg::EmergencyStop_PubSubType>(dds::topic::kRobotEstop);
+    joystick_reader = wake_reader<msg::JoystickCommand_PubSubType>(dds::topic::kRobotJoystick);
+    waypoint_reader = wake_reader<msg::WaypointCommand_PubSubType>(dds::topic::kRobotWaypoints);
+    behaviour_reader = wake_reader<msg::BehaviourCommand_PubSubType>(dds::topic::kRobotBehaviour);
+    mode_reader = wake_reader<msg::ModeCommand_PubSubType>(dds::topic::kRobotMode);
+    registry_reader = wake_reader<msg::VictimRecord_PubSubType>(dds::topic::kVictimRegistry);
+    for (auto& r : robots) publish_behaviours(*r);
   }
 
   Robot* find(const std::string& id) {
-    for (auto& r : robots)
-      if (r->id == id) return r.get();
-    return nullptr;
+    auto it = by_id.find(id);
+    return it == by_id.end() ? nullptr : it->second;
   }
 
-  void publish(Robot& r, const TickOutput& out, Tick tick, SimTime stamp, const Pose2D& pose, double sensor_age,
-               std::uint32_t compute_us) {
-    fill_command(r.id, tick, stamp, out.command, r.cmd);
-    cmd_writer.write(r.cmd);
-    fill_status(r.id, tick, stamp, pose, profile.controller, r.core.active_behaviour(), out, sensor_age, compute_us,
-                r.status);
-    status_writer.write(r.status);
+  // ---- publishing ----
+
+  void publish_behaviours(Robot& r) {
+    if (r.published_revision == r.core.behaviours().revision()) return;
+    fill_behaviours(r.core, r.behaviour_set);
+    behaviours_writer.write(r.behaviour_set);
+    r.published_revision = r.core.behaviours().revision();
   }
+
+  void publish_map(Robot& r, const SimTime& stamp) {
+    OccupancyGrid* grid = r.core.map();
+    if (grid == nullptr) return;
+    const MapConfig& mc = profile.controller.map;
+    if (stamp >= r.next_snapshot) {
+      r.map_snapshot_due = true;
+      r.next_snapshot = stamp + SimTime::from_seconds(mc.snapshot_period_s);
+    }
+    if (grid->changes_overflowed()) r.map_snapshot_due = true;
+    if (r.map_snapshot_due) {
+      fill_map_update(r.id, *grid, ++r.map_seq, true, scratch_cells, scratch_values, r.map_update);
+      map_writer.write(r.map_update);
+      r.map_snapshot_due = false;
+    } else if ((r.ticks + r.index) % static_cast<std::uint64_t>(mc.publish_every_ticks) == 0 && !grid->changes().empty()) {
+      fill_map_update(r.id, *grid, ++r.map_seq, false, scratch_cells, scratch_values, r.map_update);
+      map_writer.write(r.map_update);
+    } else {
+      return;  // keep accumulating changes
+    }
+    grid->clear_changes();
+  }
+
+  void publish_tick(Robot& r, const TickOutput& out, double sensor_age, std::uint32_t compute_us) {
+    fill_command(r.id, out.tick, out.stamp, out.command, r.cmd);
+    cmd_writer.write(r.cmd);
+    const PublishConfig& pc = profile.controller.publish;
+    if (r.ticks % static_cast<std::uint64_t>(pc.status_every_ticks) == 0 || !out.stop_reason.empty()) {
+      fill_status(r.core, out, sensor_age, compute_us, r.status);
+      status_writer.write(r.status);
+    }
+    if (r.ticks % static_cast<std::uint64_t>(pc.candidates_every_ticks) == 0) {
+      fill_candidates(r.core, out.tick, r.candidates);
+      candidates_writer.write(r.candidates);
+    }
+    publish_map(r, out.stamp);
+  }
+
+  // ---- sensor frames and ticks ----
 
   void handle_frame(const msg::SensorFrame_& f) {
     Robot* r = find(f.robot_id());
-    if (r == nullptr) return;
+    if (r == nullptr) return;  // not ours (a key filter of another vendor's writer lets everything through)
     r->last_frame_wall = Clock::now();
-    r->stale_reported = false;
+    if (r->stale) log::info("controller") << r->id << ": sensor frames are back";
+    r->stale = false;
     if (r->has_tick && f.tick() == r->last_tick) {
-      // A repeated frame (lockstep start-up): answer again with the same command.
+      // A repeated frame for a tick already answered (lockstep start-up): the same command again.
       cmd_writer.write(r->cmd);
       return;
     }
+    if (r->has_tick && f.tick() < r->last_tick)
+      log::info("controller") << r->id << ": tick went back from " << r->last_tick << " to " << f.tick()
+                              << " (a new simulation run)";
     from_sensor_frame(f, perception);
     const auto t0 = Clock::now();
     const TickOutput& out = r->core.tick(perception);
@@ -100,29 +232,164 @@ struct ControllerNode::Impl {
     r->has_tick = true;
     r->last_tick = f.tick();
     r->last_stamp = perception.stamp;
-    publish(*r, out, f.tick(), perception.stamp, perception.pose, 0.0, static_cast<std::uint32_t>(us));
+    publish_tick(*r, out, 0.0, static_cast<std::uint32_t>(us));
+    ++r->ticks;
   }
 
   // Real time only: a robot whose frames stopped gets an explicit zero command
-  // and a status that says why (in lockstep the sim being slow is not an error).
+  // and a status that says why, repeated while it lasts (in lockstep the sim
+  // being slow is not an error, and the QoS deadline is off).
   void check_stale() {
-    if (profile.sim.clock.mode == sim::ClockMode::kLockstep) return;
-    const double timeout_wall = profile.controller.sensor_timeout_s / profile.sim.clock.speed;
+    if (lockstep) return;
+    const double speed = profile.sim.clock.speed > 0 ? profile.sim.clock.speed : 1.0;
+    const double timeout = profile.controller.sensor_timeout_s;
     const auto now = Clock::now();
+    const std::uint64_t missed = deadlines_missed.load();
+    const bool deadline = missed != deadlines_reported;
+    deadlines_reported = missed;
     for (auto& r : robots) {
-      const double age = std::chrono::duration<double>(now - r->last_frame_wall).count();
-      if (age < timeout_wall || !r->has_tick) continue;
-      TickOutput stop;
-      stop.stop_reason = "sensor data stale: no frame for " + format_number(age * profile.sim.clock.speed) +
-                         " s (timeout " + format_number(profile.controller.sensor_timeout_s) + " s): stopped";
-      if (!r->stale_reported) log::warn("controller") << r->id << ": " << stop.stop_reason;
-      r->stale_reported = true;
-      publish(*r, stop, r->last_tick, r->last_stamp, dds::from_msg(r->status.pose()), age * profile.sim.clock.speed, 0);
+      if (!r->has_tick) continue;
+      const double age = std::chrono::duration<double>(now - r->last_frame_wall).count() * speed;  // sim seconds
+      if (age < timeout) continue;
+      if (r->stale && now - r->last_stale_publish < std::chrono::milliseconds(100)) continue;
+      TickOutput stop = r->core.last();
+      char why[200];
+      std::snprintf(why, sizeof why,
+                    "sensor data stale: no frame for %.2f s (timeout %.2f s%s): stopped until frames return", age,
+                    timeout, deadline ? ", DDS deadline missed" : "");
+      stop.stop_reason = why;
+      stop.command = {};
+      stop.blended = {};
+      stop.notes.clear();
+      if (!r->stale) log::warn("controller") << r->id << ": " << stop.stop_reason;
+      r->stale = true;
+      r->last_stale_publish = now;
+      fill_command(r->id, r->last_tick, r->last_stamp, stop.command, r->cmd);
+      cmd_writer.write(r->cmd);
+      fill_status(r->core, stop, age, 0, r->status);
+      status_writer.write(r->status);
+    }
+  }
+
+  // ---- operator commands ----
+
+  void send_reply(const std::string& command_id, const std::string& operator_id, const char* kind,
+                  const std::string& robot_id, const CommandResult& result, SimTime stamp) {
+    fill_reply(command_id, operator_id, kind, robot_id, result, stamp, reply);
+    reply_writer.write(reply);
+    if (!result.accepted)
+      log::info("controller") << robot_id << ": " << kind << " command '" << command_id << "' refused: " << result.reason;
+  }
+
+  // Runs `apply` for the command's robot (or, for "*", every hosted robot when
+  // `all_allowed`), replying once per robot. Commands for robots hosted
+  // elsewhere are left to their own controller.
+  template <class Apply>
+  void dispatch(const std::string& robot_id, const std::string& command_id, const std::string& operator_id,
+                const char* kind, bool all_allowed, Apply apply) {
+    if (robot_id == "*") {
+      if (!all_allowed) {
+        send_reply(command_id, operator_id, kind, robot_id,
+                   CommandResult::refused(std::string("robot_id '*' (all robots) is only allowed for emergency stops, not ") +
+                                          kind + " commands"),
+                   SimTime{});
+        return;
+      }
+      for (auto& r : robots) send_reply(command_id, operator_id, kind, r->id, apply(*r), r->last_stamp);
+      return;
+    }
+    Robot* r = find(robot_id);
+    if (r == nullptr) return;
+    send_reply(command_id, operator_id, kind, r->id, apply(*r), r->last_stamp);
+  }
+
+  void drain_commands() {
+    dds::Reader<msg::EmergencyStop_PubSubType>::Info info;
+    // Emergency stops first: they win over everything else queued.
+    while (estop_reader->take_next(estop_msg, info)) {
+      const auto& m = estop_msg;
+      dispatch(m.robot_id(), m.command_id(), m.operator_id(), "estop", true, [&](Robot& r) {
+        if (m.action() != msg::STOP_ENGAGE && m.action() != msg::STOP_RELEASE)
+          return CommandResult::refused("unknown emergency-stop action " +
+                                        std::to_string(static_cast<std::uint32_t>(m.action())) +
+                                        " (allowed: STOP_ENGAGE, STOP_RELEASE)");
+        return r.core.emergency_stop(m.action() == msg::STOP_ENGAGE, m.operator_id(), m.command_id(), r.last_stamp);
+      });
+    }
+    while (mode_reader->take_next(mode_msg, info)) {
+      const auto& m = mode_msg;
+      dispatch(m.robot_id(), m.command_id(), m.operator_id(), "mode", false, [&](Robot& r) {
+        auto in = from_msg(m);
+        if (!in)
+          return CommandResult::refused("unknown mode action " + std::to_string(static_cast<std::uint32_t>(m.action())) +
+                                        " (allowed: MODE_ACTION_SET_MODE, MODE_ACTION_SET_WEIGHT, MODE_ACTION_SET_OVERRIDE)");
+        return r.core.mode(*in, r.last_stamp);
+      });
+    }
+    while (joystick_reader->take_next(joystick_msg, info)) {
+      const auto& m = joystick_msg;
+      dispatch(m.robot_id(), m.command_id(), m.operator_id(), "joystick", false,
+               [&](Robot& r) { return r.core.joystick(from_msg(m), r.last_stamp); });
+    }
+    while (waypoint_reader->take_next(waypoint_msg, info)) {
+      const auto& m = waypoint_msg;
+      dispatch(m.robot_id(), m.command_id(), m.operator_id(), "waypoint", false, [&](Robot& r) {
+        auto in = from_msg(m);
+        if (!in)
+          return CommandResult::refused("unknown waypoint action " +
+                                        std::to_string(static_cast<std::uint32_t>(m.action())) +
+                                        " (allowed: WAYPOINT_ADD, WAYPOINT_CLEAR, WAYPOINT_SET_GAIN)");
+        return r.core.waypoints(*in, r.last_stamp);
+      });
+    }
+    while (behaviour_reader->take_next(behaviour_msg, info)) {
+      const auto& m = behaviour_msg;
+      dispatch(m.robot_id(), m.command_id(), m.operator_id(), "behaviour", false, [&](Robot& r) {
+        CommandResult res = apply_behaviour(r, m);
+        if (res.accepted) publish_behaviours(r);
+        return res;
+      });
+    }
+  }
+
+  CommandResult apply_behaviour(Robot& r, const msg::BehaviourCommand_& m) {
+    auto in = from_msg(m);
+    if (!in)
+      return CommandResult::refused("unknown behaviour action " + std::to_string(static_cast<std::uint32_t>(m.action())));
+    if (in->action == BehaviourInput::Action::kLoad) {
+      const ParsedBehaviours parsed = parse_behaviour_set(m.document(), "BEHAVIOUR_LOAD document");
+      if (!parsed.ok) return CommandResult::refused(parsed.error);
+      in->has_document = true;
+      in->behaviours = parsed.behaviours;
+      in->active = parsed.active;
+    } else if (in->action == BehaviourInput::Action::kAdd && !m.document().empty()) {
+      const ParsedBehaviours parsed = parse_behaviour(m.document(), m.behaviour(), "BEHAVIOUR_ADD document");
+      if (!parsed.ok) return CommandResult::refused(parsed.error);
+      in->has_document = true;
+      in->behaviours = parsed.behaviours;
+    }
+    CommandResult res = r.core.behaviour(*in, r.last_stamp);
+    if (res.accepted && in->action == BehaviourInput::Action::kSave)
+      res.detail = behaviour_set_to_yaml(r.core.behaviours().active_name(), r.core.behaviour_configs());
+    return res;
+  }
+
+  void drain_world_and_registry() {
+    dds::Reader<msg::WorldInfo_PubSubType>::Info wi;
+    while (world_reader->take_next(world_msg, wi)) {
+      for (auto& r : robots) r->core.set_arena(world_msg.width(), world_msg.height());
+      log::debug("controller") << "arena " << world_msg.width() << " x " << world_msg.height() << " m";
+    }
+    dds::Reader<msg::VictimRecord_PubSubType>::Info ri;
+    while (registry_reader->take_next(registry_msg, ri)) {
+      const RegistryEntry e = from_msg(registry_msg);
+      for (auto& r : robots) r->core.registry(e);
     }
   }
 
   void run(double max_wall_s) {
-    log::info("controller") << "hosting " << robots.size() << " robot(s)";
+    log::info("controller") << "hosting " << robots.size() << " robot(s), mode "
+                            << mode_name(profile.controller.mediator.mode) << (lockstep ? ", lockstep" : "");
     const auto start = Clock::now();
     auto last_liveliness = Clock::now();
     const double lease = profile.qos.state.lease_s > 0 ? profile.qos.state.lease_s : 1.0;
@@ -132,8 +399,14 @@ struct ControllerNode::Impl {
         wake.wait_for(lock, std::chrono::milliseconds(50), [this] { return data_ready || stopping.load(); });
         data_ready = false;
       }
+      drain_world_and_registry();
+      drain_commands();
       dds::Reader<msg::SensorFrame_PubSubType>::Info info;
-      while (sensor_reader->take_next(frame, info)) handle_frame(frame);
+      while (sensor_reader->take_next(frame, info)) {
+        handle_frame(frame);
+        // Operator commands that arrived meanwhile apply before the next robot's tick.
+        drain_commands();
+      }
       check_stale();
       if (std::chrono::duration<double>(Clock::now() - last_liveliness).count() > lease / 3) {
         status_writer.assert_liveliness();

@@ -50,7 +50,9 @@ TEST(WalkingSkeleton, RobotMovesBecauseItsControllerCommandsIt) {
   EXPECT_LT(moved(truth.get("robot_2").pose(), start2), 0.005);
   ASSERT_TRUE(status.has("robot_1"));
   EXPECT_FALSE(status.has("robot_2"));
-  EXPECT_EQ(status.get("robot_1").behaviour(), "explore");
+  // The FSM runs the active behaviour (explore) unless it is approaching an object of interest.
+  const auto st = status.get("robot_1");
+  EXPECT_EQ(st.behaviour(), st.fsm_state() == "approach" ? "approach" : "explore") << st.fsm_state();
 
   EXPECT_EQ(controller.stop(), 0) << controller.output();
   EXPECT_EQ(sim.stop(), 0) << sim.output();

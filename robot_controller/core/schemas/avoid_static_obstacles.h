@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "robot_controller/core/schemas/motor_schema.h"
@@ -8,40 +9,57 @@ namespace usar::controller {
 
 /// avoid-static-obstacles (thesis eq. 4.4-4.7): the sum of one repulsive vector
 /// per laser return closer than `influence`, each pointing from the return
-/// towards the robot (orientation pi + bearing).
+/// towards the robot (orientation pi + bearing, eq. 4.4), summed in component
+/// form (eq. 4.5-4.6).
 ///
-/// Choice: the thesis's magnitude 1 - 1/d^2 grows with distance (and is
-/// negative below 1 m); we use the intent stated beside it, a magnitude that
-/// falls with distance: 1 at or inside `safety_margin`, falling linearly to 0
-/// at `influence`. Each return is weighted by the beam spacing relative to the
-/// thesis's 0.5 deg, so the schema's strength does not depend on the beam count.
+/// Choice (eq. 4.4 gives the magnitude 1 - 1/d^2, which *grows* with distance
+/// and is negative below 1 m, contradicting "a vector is calculated extending
+/// from every obstacle towards the robot" and the schema's purpose): each
+/// return's magnitude is 1 at or inside `safety_margin` and falls linearly to 0
+/// at `influence`:
+///
+///   m(d) = 1                                        d <= safety_margin
+///        = (influence - d) / (influence - safety_margin)   safety_margin < d < influence
+///        = 0                                        d >= influence
+///
+/// Each return is weighted by the beam spacing relative to the thesis's 0.5 deg
+/// SICK (ObstaclesSchema::beam_weight), so the schema's strength does not depend
+/// on the beam count. Distances in metres (the thesis's "influence 1280" is in
+/// millimetres, as Player reported laser ranges: 1.28 m).
 class AvoidStaticObstacles final : public MotorSchema {
  public:
-  AvoidStaticObstacles(double influence, double safety_margin) : influence_(influence), margin_(safety_margin) {}
+  AvoidStaticObstacles(double influence, double safety_margin, double exponent)
+      : influence_(influence), margin_(safety_margin), exponent_(exponent) {}
+
+  /// m(d) above, exposed for tests.
+  static double falloff(double d, double influence, double margin, double exponent) {
+    if (d >= influence) return 0.0;
+    if (d <= margin) return 1.0;
+    const double f = (influence - d) / std::max(1e-9, influence - margin);
+    return exponent == 1.0 ? f : exponent == 2.0 ? f * f : std::pow(f, exponent);
+  }
 
   ActionVector update(const SchemaContext& ctx) override {
-    const LaserScan& scan = ctx.perception.laser;
-    const double weight = scan.angle_increment > 0 ? scan.angle_increment / (0.5 * kPi / 180.0) : 1.0;
     double x = 0.0, y = 0.0;
-    const double span = std::max(1e-6, influence_ - margin_);
-    for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
-      const double d = scan.ranges[i];
-      if (!(d < influence_)) continue;  // also skips +inf (no return) and NaN
-      const double m = d <= margin_ ? 1.0 : (influence_ - d) / span;
-      const double bearing = scan.bearing(i);
-      x -= m * std::cos(bearing);
-      y -= m * std::sin(bearing);
+    for (const ObstacleReturn& r : ctx.obstacles.returns()) {
+      if (r.range >= influence_) continue;
+      const double m = falloff(r.range, influence_, margin_, exponent_);
+      x -= m * r.cos_b;
+      y -= m * r.sin_b;
     }
-    return ActionVector::components(x * weight, y * weight);
+    const double w = ctx.obstacles.beam_weight();
+    return ActionVector::components(x * w, y * w);
   }
   void set_param(const std::string& name, double value) override {
     if (name == "influence") influence_ = value;
     if (name == "safety_margin") margin_ = value;
+    if (name == "exponent") exponent_ = value;
   }
 
  private:
   double influence_;
   double margin_;
+  double exponent_;
 };
 
 }  // namespace usar::controller

@@ -1,5 +1,7 @@
 #include "robot_controller/core/schemas/motor_schema.h"
 
+#include "robot_controller/core/schema_types.h"
+
 #include "robot_controller/core/schemas/avoid_static_obstacles.h"
 #include "robot_controller/core/schemas/move_ahead.h"
 #include "robot_controller/core/schemas/move_to_goal.h"
@@ -7,12 +9,25 @@
 
 namespace usar::controller {
 
+namespace {
+
+// A parameter's value, or its type's default when the set does not name it.
+double param(const ParamSet& p, const std::string& type, const std::string& name) {
+  if (auto v = p.get(name)) return *v;
+  const SchemaTypeInfo* info = find_schema_type(type);
+  const ParamSpec* spec = info != nullptr ? find_spec(info->params, name) : nullptr;
+  return spec != nullptr ? spec->default_value : 0.0;
+}
+
+}  // namespace
+
 std::unique_ptr<MotorSchema> make_schema(const std::string& type, const ParamSet& p, std::uint64_t seed) {
   if (type == "move_ahead") return std::make_unique<MoveAhead>();
-  if (type == "noise") return std::make_unique<Noise>(static_cast<int>(p.get_or("persistence", 100)), seed);
-  if (type == "move_to_goal") return std::make_unique<MoveToGoal>(p.get_or("min_distance", 0.25));
+  if (type == "noise") return std::make_unique<Noise>(static_cast<int>(param(p, type, "persistence")), seed);
+  if (type == "move_to_goal") return std::make_unique<MoveToGoal>(param(p, type, "min_distance"));
   if (type == "avoid_static_obstacles")
-    return std::make_unique<AvoidStaticObstacles>(p.get_or("influence", 1.28), p.get_or("safety_margin", 0.2));
+    return std::make_unique<AvoidStaticObstacles>(param(p, type, "influence"), param(p, type, "safety_margin"),
+                                                  param(p, type, "exponent"));
   return nullptr;
 }
 

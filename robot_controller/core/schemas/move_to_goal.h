@@ -6,9 +6,14 @@
 
 namespace usar::controller {
 
-/// move-to-goal (thesis eq. 4.3): towards the current point of interest with
-/// magnitude 1/d, d the distance in metres (bounded below by `min_distance` so
-/// the vector stays finite at the goal). Zero when there is no goal.
+/// move-to-goal (thesis eq. 4.3): towards the current point of interest, with
+/// orientation = direction of the point - the robot's heading (eq. 4.3's
+/// Theta-dot - Theta-hat, wrapped to (-pi, pi]) and magnitude 1/d, d the
+/// distance in metres, bounded below by `min_distance` so the vector stays
+/// finite at the goal. Zero when there is no point of interest. The point is
+/// chosen by goal selection (goal_selection.h): an object of interest being
+/// approached, the operator's next waypoint, or a frontier of the robot's own
+/// searched map.
 class MoveToGoal final : public MotorSchema {
  public:
   explicit MoveToGoal(double min_distance) : min_distance_(min_distance) {}

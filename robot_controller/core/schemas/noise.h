@@ -5,13 +5,17 @@
 
 namespace usar::controller {
 
-/// noise (thesis eq. 4.2): magnitude 1 towards a random heading that is held
-/// for `persistence` cycles.
+/// noise (thesis eq. 4.2): magnitude 1 towards a pseudo-random heading that is
+/// held for `persistence` cycles ("the robot will attempt to face the direction
+/// for a constant number of time steps").
 ///
-/// Choices: the heading is drawn uniformly from the full circle and held in the
-/// *world* frame (held in the robot frame, a constant sideways urge would just
-/// make the robot circle); the thesis's "0 to pi/2" range would only ever turn
-/// it one way. The vector is re-expressed in the robot frame each cycle.
+/// Choices: the thesis draws the orientation "from 0 to pi/2", which would only
+/// ever pull the robot to one side; we draw the heading uniformly from the full
+/// circle. It is held in the *world* frame and re-expressed in the robot frame
+/// every cycle (a heading held in the robot frame would be a constant sideways
+/// urge that just makes the robot circle), so for `persistence` cycles the
+/// robot is drawn towards one compass direction, which is what lets it leave
+/// a local minimum. Deterministic for a given seed.
 class Noise final : public MotorSchema {
  public:
   Noise(int persistence, std::uint64_t seed) : persistence_(persistence), rng_(seed) {}
@@ -25,8 +29,13 @@ class Noise final : public MotorSchema {
     return ActionVector::polar(1.0, wrap_angle(heading_ - ctx.perception.pose.theta));
   }
   void set_param(const std::string& name, double value) override {
-    if (name == "persistence") persistence_ = static_cast<int>(value);
+    if (name == "persistence") {
+      persistence_ = static_cast<int>(value);
+      if (cycles_left_ > persistence_) cycles_left_ = persistence_;
+    }
   }
+  /// The world-frame heading currently held (rad).
+  double heading() const { return heading_; }
 
  private:
   int persistence_;

@@ -1,0 +1,77 @@
+#include "robot_controller/core/explore/search_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace usar::controller {
+
+SearchMap::SearchMap(GridGeometry geometry) : geometry_(geometry) {
+  if (!geometry_.valid()) throw std::invalid_argument("search map: invalid geometry");
+  flags_.assign(geometry_.cells(), 0);
+}
+
+void SearchMap::mark_view(const Pose2D& pose, const LaserScan& scan, const ObstaclesSchema& obstacles,
+                          double half_fov, double search_range) {
+  const double cell = geometry_.resolution;
+  set(geometry_.index_of(pose.position()), kSearched);
+  // Follow enough beams that neighbouring rays are at most half a cell apart at search_range.
+  const std::size_t n = scan.ranges.size();
+  std::size_t stride = 1;
+  if (scan.angle_increment > 0.0 && search_range > 0.0)
+    stride = std::max<std::size_t>(1, static_cast<std::size_t>((0.5 * cell / search_range) / scan.angle_increment));
+  const double c0 = std::cos(pose.theta), s0 = std::sin(pose.theta);
+  const double step = 0.5 * cell;
+  for (std::size_t i = 0; i < n; i += stride) {
+    const double b = scan.bearing(i);
+    if (std::abs(b) > half_fov) continue;
+    const double r = scan.ranges[i];
+    if (std::isnan(r)) continue;
+    const double free = std::min(r, search_range);
+    const double cb = std::cos(b), sb = std::sin(b);
+    const double dx = c0 * cb - s0 * sb, dy = s0 * cb + c0 * sb;  // world direction of the beam
+    for (double t = step; t <= free; t += step) set(geometry_.index_of({pose.x + t * dx, pose.y + t * dy}), kSearched);
+  }
+  for (const ObstacleReturn& ret : obstacles.returns()) {
+    if (ret.range > search_range + cell) continue;
+    const Vec2 w = pose.to_world({ret.x(), ret.y()});
+    set(geometry_.index_of(w), kBlocked);
+  }
+}
+
+void SearchMap::blacklist(const Vec2& p, double radius) {
+  const double cell = geometry_.resolution;
+  for (double dy = -radius; dy <= radius + 1e-9; dy += cell)
+    for (double dx = -radius; dx <= radius + 1e-9; dx += cell)
+      if (dx * dx + dy * dy <= radius * radius + 1e-9) {
+        const std::int64_t i = geometry_.index_of({p.x() + dx, p.y() + dy});
+        if (i >= 0) flags_[static_cast<std::size_t>(i)] |= kBlacklisted;
+      }
+}
+
+bool SearchMap::searched(const Vec2& p) const {
+  const std::int64_t i = geometry_.index_of(p);
+  return i >= 0 && (flags_[static_cast<std::size_t>(i)] & kSearched);
+}
+
+bool SearchMap::blocked(const Vec2& p) const {
+  const std::int64_t i = geometry_.index_of(p);
+  return i < 0 || (flags_[static_cast<std::size_t>(i)] & kBlocked);
+}
+
+bool SearchMap::frontier(std::uint32_t i) const {
+  if (flags_[i] != 0) return false;  // searched, blocked or blacklisted
+  const int w = geometry_.width, h = geometry_.height;
+  const int x = static_cast<int>(i % static_cast<std::uint32_t>(w)), y = static_cast<int>(i / static_cast<std::uint32_t>(w));
+  if (x == 0 || y == 0 || x == w - 1 || y == h - 1) return false;  // the border is outside the arena
+  bool next_to_searched = false;
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const std::uint8_t f = flags_[static_cast<std::size_t>((y + dy) * w + (x + dx))];
+      if (f & kBlocked) return false;
+      if ((dx == 0 || dy == 0) && (f & kSearched)) next_to_searched = true;
+    }
+  return next_to_searched;
+}
+
+}  // namespace usar::controller
