@@ -17,20 +17,18 @@ GridGeometry GridGeometry::covering(double x0, double y0, double x1, double y1, 
 }
 
 OccupancyGrid::OccupancyGrid(GridGeometry geometry, OccupancyRule rule, std::size_t max_changes)
-    : geometry_(geometry), rule_(rule), max_changes_(max_changes) {
+    : geometry_(geometry), rule_(rule), inv_resolution_(1.0 / geometry.resolution), max_changes_(max_changes) {
   if (!geometry_.valid() || geometry_.cells() > (std::size_t{1} << 31))
     throw std::invalid_argument("occupancy grid: invalid geometry (" + std::to_string(geometry_.width) + " x " +
                                 std::to_string(geometry_.height) + " cells)");
   if (rule_.hit_increment < 1 || rule_.persist_threshold <= 0 || rule_.persist_threshold > OccupancyRule::kMax)
     throw std::invalid_argument("occupancy grid: invalid rule");
-  values_.assign(geometry_.cells(), static_cast<std::int8_t>(OccupancyRule::kMin));
-  stamps_.assign(geometry_.cells(), 0);
-  changed_bits_.assign((geometry_.cells() + 63) / 64, 0);
+  cells_.assign(geometry_.cells(), Cell{static_cast<std::int8_t>(OccupancyRule::kMin), 0, 0});
   changes_.reserve(max_changes_);
 }
 
 void OccupancyGrid::materialise_all() {
-  for (std::uint32_t i = 0; i < values_.size(); ++i) store(i, value(i));
+  for (std::uint32_t i = 0; i < cells_.size(); ++i) store(i, value(i));
 }
 
 void OccupancyGrid::begin_cycle(Tick t) {
@@ -42,19 +40,19 @@ void OccupancyGrid::begin_cycle(Tick t) {
     const Tick old = now_;
     materialise_all();
     now_ = t;
-    for (std::uint32_t i = 0; i < values_.size(); ++i) store(i, rule_.decayed(values_[i], old, t));
+    for (std::uint32_t i = 0; i < cells_.size(); ++i) store(i, rule_.decayed(cells_[i].value, old, t));
     return;
   }
   now_ = t;
   // Rewrite enough cells that each one is rewritten once per kSweepPeriod cycles.
-  sweep_carry_ += static_cast<double>(values_.size()) * static_cast<double>(elapsed) / static_cast<double>(kSweepPeriod);
+  sweep_carry_ += static_cast<double>(cells_.size()) * static_cast<double>(elapsed) / static_cast<double>(kSweepPeriod);
   auto n = static_cast<std::size_t>(sweep_carry_);
   sweep_carry_ -= static_cast<double>(n);
-  n = std::min(n, values_.size());
+  n = std::min(n, cells_.size());
   for (std::size_t k = 0; k < n; ++k) {
     const auto i = static_cast<std::uint32_t>(sweep_cursor_);
     store(i, value(i));
-    if (++sweep_cursor_ == values_.size()) sweep_cursor_ = 0;
+    if (++sweep_cursor_ == cells_.size()) sweep_cursor_ = 0;
   }
 }
 
@@ -62,12 +60,9 @@ void OccupancyGrid::hit_cell(std::uint32_t index) {
   const int current = value(index);
   const int next = std::min(OccupancyRule::kMax, current + rule_.hit_increment);
   store(index, next);
-  if (next == current) return;
-  std::uint64_t& word = changed_bits_[index >> 6];
-  const std::uint64_t bit = std::uint64_t{1} << (index & 63);
-  if (word & bit) return;
+  if (next == current || cells_[index].changed) return;
   if (changes_.size() < max_changes_) {
-    word |= bit;
+    cells_[index].changed = 1;
     changes_.push_back(index);
   } else {
     overflowed_ = true;
@@ -88,28 +83,23 @@ void OccupancyGrid::merge_max(std::uint32_t index, int v, Tick tick) {
 }
 
 void OccupancyGrid::reset() {
-  std::fill(values_.begin(), values_.end(), static_cast<std::int8_t>(OccupancyRule::kMin));
-  std::fill(stamps_.begin(), stamps_.end(), static_cast<std::uint16_t>(now_));
-  std::fill(changed_bits_.begin(), changed_bits_.end(), 0);
+  std::fill(cells_.begin(), cells_.end(),
+            Cell{static_cast<std::int8_t>(OccupancyRule::kMin), 0, static_cast<std::uint16_t>(now_)});
   changes_.clear();
   overflowed_ = false;
 }
 
 void OccupancyGrid::clear_changes() {
-  if (overflowed_) {
-    std::fill(changed_bits_.begin(), changed_bits_.end(), 0);
-    overflowed_ = false;
-  } else {
-    for (std::uint32_t i : changes_) changed_bits_[i >> 6] &= ~(std::uint64_t{1} << (i & 63));
-  }
+  for (std::uint32_t i : changes_) cells_[i].changed = 0;
+  overflowed_ = false;  // cells changed beyond the list carry no flag: the consumer gets a snapshot
   changes_.clear();
 }
 
 void OccupancyGrid::snapshot(std::vector<std::uint32_t>& cells, std::vector<std::int8_t>& values) const {
   cells.clear();
   values.clear();
-  for (std::uint32_t i = 0; i < values_.size(); ++i) {
-    if (values_[i] <= OccupancyRule::kMin) continue;  // most cells: never hit, or settled at -1
+  for (std::uint32_t i = 0; i < cells_.size(); ++i) {
+    if (cells_[i].value <= OccupancyRule::kMin) continue;  // most cells: never hit, or settled at -1
     const int v = value(i);
     if (v <= OccupancyRule::kMin) continue;
     cells.push_back(i);
@@ -119,7 +109,7 @@ void OccupancyGrid::snapshot(std::vector<std::uint32_t>& cells, std::vector<std:
 
 std::size_t OccupancyGrid::count_at_least(int v) const {
   std::size_t n = 0;
-  for (std::uint32_t i = 0; i < values_.size(); ++i)
+  for (std::uint32_t i = 0; i < cells_.size(); ++i)
     if (value(i) >= v) ++n;
   return n;
 }

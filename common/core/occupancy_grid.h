@@ -89,12 +89,12 @@ inline CellShade shade(int v, const OccupancyRule& rule) {
 /// An occupancy grid under the thesis's rule with lazy decay, so a cycle costs
 /// what its laser returns cost, not what the grid's million cells would.
 ///
-/// Storage: 1 byte of value and 2 bytes of stamp (the cycle it was last written,
-/// modulo 65536) per cell, plus a change bit. So stamps never become
-/// ambiguous, begin_cycle() re-materialises a slice of cells every cycle so each
-/// cell is rewritten at least once every kSweepPeriod cycles (64 cells per cycle
-/// for a 1000 x 1000 grid). Allocation happens only in the constructor (and in
-/// snapshot(), into the caller's vectors).
+/// Storage: 4 bytes per cell, in one place so a hit touches one cache line: the
+/// value, a change flag and the stamp (the cycle the value was last written,
+/// modulo 65536). So stamps never become ambiguous, begin_cycle() re-materialises
+/// a slice of cells every cycle so each cell is rewritten at least once every
+/// kSweepPeriod cycles (64 cells per cycle for a 1000 x 1000 grid). Allocation
+/// happens only in the constructor (and in snapshot(), into the caller's vectors).
 class OccupancyGrid {
  public:
   static constexpr Tick kSweepPeriod = 16384;
@@ -114,18 +114,20 @@ class OccupancyGrid {
 
   /// One laser return at world point `p` in the current cycle. False if `p` is outside the grid.
   bool hit(const Vec2& p) {
-    const std::int64_t i = geometry_.index_of(p);
-    if (i < 0) return false;
-    hit_cell(static_cast<std::uint32_t>(i));
+    const double fx = (p.x() - geometry_.origin_x) * inv_resolution_;
+    const double fy = (p.y() - geometry_.origin_y) * inv_resolution_;
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < geometry_.width && fy < geometry_.height)) return false;
+    hit_cell(static_cast<std::uint32_t>(static_cast<int>(fy) * geometry_.width + static_cast<int>(fx)));
     return true;
   }
   void hit_cell(std::uint32_t index);
 
   /// The cell's value in the current cycle.
   int value(std::uint32_t index) const {
-    const int v = values_[index];
+    const Cell& c = cells_[index];
+    const int v = c.value;
     if (v >= rule_.persist_threshold) return v;
-    const auto age = static_cast<std::uint16_t>(static_cast<std::uint16_t>(now_) - stamps_[index]);
+    const auto age = static_cast<std::uint16_t>(static_cast<std::uint16_t>(now_) - c.stamp);
     return v - age <= OccupancyRule::kMin ? OccupancyRule::kMin : v - age;
   }
   /// The value of the cell containing `p`; -1 outside the grid.
@@ -155,18 +157,22 @@ class OccupancyGrid {
   std::size_t count_at_least(int v) const;
 
  private:
+  struct Cell {
+    std::int8_t value;
+    std::uint8_t changed;   ///< listed in changes_
+    std::uint16_t stamp;
+  };
   void store(std::uint32_t index, int v) {
-    values_[index] = static_cast<std::int8_t>(v);
-    stamps_[index] = static_cast<std::uint16_t>(now_);
+    cells_[index].value = static_cast<std::int8_t>(v);
+    cells_[index].stamp = static_cast<std::uint16_t>(now_);
   }
   void materialise_all();
 
   GridGeometry geometry_;
   OccupancyRule rule_;
+  double inv_resolution_;
   Tick now_ = 0;
-  std::vector<std::int8_t> values_;
-  std::vector<std::uint16_t> stamps_;
-  std::vector<std::uint64_t> changed_bits_;
+  std::vector<Cell> cells_;
   std::vector<std::uint32_t> changes_;
   std::size_t max_changes_;
   bool overflowed_ = false;

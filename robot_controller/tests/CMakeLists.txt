@@ -1,3 +1,9 @@
 # Controller tests: the core without DDS (formulas, invariants, closed loops
 # against a toy world), the YAML of behaviour sets, and the node over DDS.
 usar_gtest(controller_closed_loop_test SOURCES closed_loop_test.cpp LINK controller_core)
+usar_gtest(controller_core_test
+  SOURCES schemas_test.cpp perception_test.cpp fsm_explore_test.cpp teleop_behaviour_test.cpp mediator_test.cpp
+  LINK controller_core)
+usar_gtest(controller_tick_test SOURCES controller_test.cpp LINK controller_core)
+# Its own binary: it replaces the global operator new to count allocations.
+usar_gtest(controller_no_allocation_test SOURCES no_allocation_test.cpp LINK controller_core)

@@ -11,13 +11,14 @@ std::optional<Vec2> FrontierExplorer::choose(const SearchMap& map, const Pose2D&
   std::optional<Vec2> best;
   const double min_d2 = cfg_.min_goal_distance_m * cfg_.min_goal_distance_m;
   for (std::uint32_t i = 0; i < cells; ++i) {
-    if (!map.frontier(i)) continue;
+    if (map.flags(i) != 0) continue;  // searched, blocked or blacklisted: no frontier
     const Vec2 c = g.centre(i);
     const double dx = c.x() - pose.x, dy = c.y() - pose.y;
     const double d2 = dx * dx + dy * dy;
     if (d2 < min_d2) continue;
+    if (best && d2 >= best_cost * best_cost) continue;  // cost >= distance: cannot win
+    if (!map.frontier(i)) continue;
     const double d = std::sqrt(d2);
-    if (best && d >= best_cost) continue;  // cost >= distance: cannot win
     const double cost = d + cfg_.turn_cost_m_per_rad * std::abs(wrap_angle(std::atan2(dy, dx) - pose.theta));
     if (!best || cost < best_cost) {
       best_cost = cost;

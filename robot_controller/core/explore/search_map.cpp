@@ -6,7 +6,7 @@
 
 namespace usar::controller {
 
-SearchMap::SearchMap(GridGeometry geometry) : geometry_(geometry) {
+SearchMap::SearchMap(GridGeometry geometry) : geometry_(geometry), inv_cell_(1.0 / geometry.resolution) {
   if (!geometry_.valid()) throw std::invalid_argument("search map: invalid geometry");
   flags_.assign(geometry_.cells(), 0);
 }
@@ -15,27 +15,27 @@ void SearchMap::mark_view(const Pose2D& pose, const LaserScan& scan, const Obsta
                           double half_fov, double search_range) {
   const double cell = geometry_.resolution;
   set(geometry_.index_of(pose.position()), kSearched);
-  // Follow enough beams that neighbouring rays are at most half a cell apart at search_range.
+  // Follow enough beams that neighbouring rays are at most 0.8 cells apart at
+  // search_range, stepping one cell at a time along each (the beams' unit
+  // vectors come from the obstacles schema's cache: no trigonometry here).
   const std::size_t n = scan.ranges.size();
   std::size_t stride = 1;
   if (scan.angle_increment > 0.0 && search_range > 0.0)
-    stride = std::max<std::size_t>(1, static_cast<std::size_t>((0.5 * cell / search_range) / scan.angle_increment));
+    stride = std::max<std::size_t>(1, static_cast<std::size_t>((0.8 * cell / search_range) / scan.angle_increment));
   const double c0 = std::cos(pose.theta), s0 = std::sin(pose.theta);
-  const double step = 0.5 * cell;
   for (std::size_t i = 0; i < n; i += stride) {
-    const double b = scan.bearing(i);
-    if (std::abs(b) > half_fov) continue;
+    if (std::abs(scan.bearing(i)) > half_fov) continue;
     const double r = scan.ranges[i];
     if (std::isnan(r)) continue;
     const double free = std::min(r, search_range);
-    const double cb = std::cos(b), sb = std::sin(b);
+    const double cb = obstacles.beam_cos(i), sb = obstacles.beam_sin(i);
     const double dx = c0 * cb - s0 * sb, dy = s0 * cb + c0 * sb;  // world direction of the beam
-    for (double t = step; t <= free; t += step) set(geometry_.index_of({pose.x + t * dx, pose.y + t * dy}), kSearched);
+    for (double t = cell; t <= free; t += cell) set(index(pose.x + t * dx, pose.y + t * dy), kSearched);
   }
   for (const ObstacleReturn& ret : obstacles.returns()) {
     if (ret.range > search_range + cell) continue;
-    const Vec2 w = pose.to_world({ret.x(), ret.y()});
-    set(geometry_.index_of(w), kBlocked);
+    const double x = ret.x(), y = ret.y();
+    set(index(pose.x + c0 * x - s0 * y, pose.y + s0 * x + c0 * y), kBlocked);
   }
 }
 

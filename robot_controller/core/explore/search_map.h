@@ -41,6 +41,11 @@ class SearchMap {
   std::size_t searched_cells() const { return searched_; }
 
  private:
+  std::int64_t index(double x, double y) const {
+    const double fx = (x - geometry_.origin_x) * inv_cell_, fy = (y - geometry_.origin_y) * inv_cell_;
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < geometry_.width && fy < geometry_.height)) return -1;
+    return static_cast<std::int64_t>(fy) * geometry_.width + static_cast<std::int64_t>(fx);
+  }
   void set(std::int64_t i, std::uint8_t f) {
     if (i < 0) return;
     auto& c = flags_[static_cast<std::size_t>(i)];
@@ -48,6 +53,7 @@ class SearchMap {
     c |= f;
   }
   GridGeometry geometry_;
+  double inv_cell_;
   std::vector<std::uint8_t> flags_;
   std::size_t searched_ = 0;
 };

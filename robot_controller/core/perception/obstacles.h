@@ -42,6 +42,9 @@ class ObstaclesSchema {
   /// Each return's weight in sums over returns, so their strength does not
   /// depend on the beam count: the beam spacing relative to the thesis's 0.5 deg SICK.
   double beam_weight() const { return beam_weight_; }
+  /// Unit vector of beam `i` of the current scan (robot frame), cached.
+  double beam_cos(std::size_t i) const { return cos_[i]; }
+  double beam_sin(std::size_t i) const { return sin_[i]; }
   /// Field of view of the current scan (rad), for telling what the laser can see.
   double angle_min() const { return angle_min_; }
   double angle_max() const { return angle_max_; }
