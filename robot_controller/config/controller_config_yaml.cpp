@@ -154,6 +154,7 @@ void read_controller_config(MapReader& m, ControllerConfig& c) {
     d->get("max_linear", c.drive.max_linear, Range{0.0, 20.0, "m/s"});
     d->get("max_angular", c.drive.max_angular, Range{0.0, 50.0, "rad/s"});
     d->get("full_speed_magnitude", c.drive.full_speed_magnitude, Range{0.001, 100000.0});
+    d->get("turn_hysteresis_deg", c.drive.turn_hysteresis_deg, Range{0.0, 90.0, "deg"});
   }
   if (auto pb = m.map("publish")) {
     pb->get("status_every_ticks", c.publish.status_every_ticks, IntRange{1, 100000});

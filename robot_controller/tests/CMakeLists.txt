@@ -7,3 +7,8 @@ usar_gtest(controller_core_test
 usar_gtest(controller_tick_test SOURCES controller_test.cpp LINK controller_core)
 # Its own binary: it replaces the global operator new to count allocations.
 usar_gtest(controller_no_allocation_test SOURCES no_allocation_test.cpp LINK controller_core)
+usar_gtest(controller_config_test SOURCES config_test.cpp LINK controller_config)
+# The node over DDS: a real usar_controller process hosting two robots; the test plays sim and bridge.
+usar_gtest(controller_node_test SOURCES controller_node_test.cpp
+  LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 180)
+add_dependencies(controller_node_test usar_controller)

@@ -1,0 +1,363 @@
+// The controller node over DDS, in a real process (usar_controller hosting two
+// robots) on this test's domain. The test plays the simulation (sensor frames,
+// the world's extent) and the HMI bridge (validated operator commands), and
+// checks what the node publishes: one command per tick, exactly one reply per
+// command, status, map updates, behaviour sets, stale-sensor stops.
+#include <gtest/gtest.h>
+#include <usar_idl/behaviourPubSubTypes.h>
+#include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/mapPubSubTypes.h>
+#include <usar_idl/operatorPubSubTypes.h>
+#include <usar_idl/sensorsPubSubTypes.h>
+#include <usar_idl/simPubSubTypes.h>
+#include <usar_idl/victimsPubSubTypes.h>
+
+#include <atomic>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "common/dds/convert.h"
+#include "common/dds/endpoint.h"
+#include "common/dds/perception_convert.h"
+#include "common/profile/profile.h"
+#include "tests/support/observer.h"
+#include "tests/support/process.h"
+
+namespace usar {
+namespace {
+
+namespace msg = usar_msgs::msg::dds_;
+using testing::Latest;
+using testing::Process;
+using testing::wait_until;
+using namespace std::chrono_literals;
+
+/// Keeps every sample of a topic.
+template <class PubSubT>
+class All {
+ public:
+  using Msg = typename PubSubT::type;
+  All(dds::Participant& p, std::string_view topic) {
+    typename dds::Reader<PubSubT>::Options o;
+    QosRole role = p.roles().get(dds::Participant::info(topic).role);
+    role.history_depth = std::max(role.history_depth, 64);
+    o.role = role;
+    o.on_sample = [this](const Msg& m, const auto&) {
+      std::lock_guard<std::mutex> l(mutex_);
+      all_.push_back(m);
+    };
+    reader_ = std::make_unique<dds::Reader<PubSubT>>(p, topic, o);
+  }
+  std::vector<Msg> get() const {
+    std::lock_guard<std::mutex> l(mutex_);
+    return all_;
+  }
+  int matched() const { return reader_->matched(); }
+  template <class Pred>
+  std::size_t count(Pred pred) const {
+    std::lock_guard<std::mutex> l(mutex_);
+    return static_cast<std::size_t>(std::count_if(all_.begin(), all_.end(), pred));
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<Msg> all_;
+  std::unique_ptr<dds::Reader<PubSubT>> reader_;
+};
+
+class ControllerNodeTest : public ::testing::Test {
+ protected:
+  ControllerNodeTest()
+      : profile_(load_profile("default")),
+        dds_(profile_.dds, profile_.qos, profile_.time_scale(), "controller_node_test"),
+        frames_(dds_, dds::topic::kSensors),
+        world_(dds_, dds::topic::kWorldInfo),
+        estop_(dds_, dds::topic::kRobotEstop),
+        joystick_(dds_, dds::topic::kRobotJoystick),
+        waypoints_(dds_, dds::topic::kRobotWaypoints),
+        behaviour_(dds_, dds::topic::kRobotBehaviour),
+        mode_(dds_, dds::topic::kRobotMode),
+        cmds_(dds_, dds::topic::kCmdVel),
+        replies_(dds_, dds::topic::kRobotReplies),
+        maps_(dds_, dds::topic::kMapUpdates),
+        status_(dds_, dds::topic::kStatus, [](const msg::RobotStatus_& s) { return s.robot_id(); }),
+        behaviours_(dds_, dds::topic::kBehaviours, [](const msg::BehaviourSet_& b) { return b.robot_id(); }) {}
+
+  void SetUp() override {
+    msg::WorldInfo_ w;
+    w.name("test arena");
+    w.width(10.0);
+    w.height(8.0);
+    world_.write(w);  // durable: the controller gets it whenever it joins
+    controller_ = std::make_unique<Process>(
+        std::string("node_test_controller_") + ::testing::UnitTest::GetInstance()->current_test_info()->name(),
+        "usar_controller", std::vector<std::string>{"--profile", "default", "--robots", "robot_1,robot_2"});
+    ASSERT_TRUE(wait_until([&] { return cmds_.matched() > 0 && replies_.matched() > 0 && mode_.matched() > 0 &&
+                                        joystick_.matched() > 0 && estop_.matched() > 0 && frames_.matched() > 0 &&
+                                        world_.matched() > 0 && behaviour_.matched() > 0 && waypoints_.matched() > 0; },
+                           15s))
+        << controller_->output();
+    // Frames are best effort: the first ones must not race the reader's matching or the world's delivery.
+    std::this_thread::sleep_for(300ms);
+  }
+  void TearDown() override {
+    stop_pump();
+    if (controller_) {
+      EXPECT_EQ(controller_->stop(), 0) << controller_->output();
+    }
+  }
+
+  // A sensor frame: nothing in range, the robot at (5, 4) facing +x.
+  void send_frame(const std::string& robot, Tick tick) {
+    Perception p;
+    p.tick = tick;
+    p.stamp = SimTime::from_ms(static_cast<std::int64_t>(tick) * 100);
+    p.pose = {5.0, 4.0, 0.0};
+    p.laser.angle_min = -kPi / 2;
+    p.laser.angle_increment = kPi / 360;
+    p.laser.range_max = 8.0;
+    p.laser.ranges.assign(361, std::numeric_limits<float>::infinity());
+    for (std::size_t i = 0; i < 361; ++i)
+      if (std::abs(p.laser.bearing(i)) < 0.3) p.laser.ranges[i] = static_cast<float>(5.0 / std::cos(p.laser.bearing(i)));
+    msg::SensorFrame_ f;
+    dds::fill_frame(robot, p, f);
+    frames_.write(f);
+  }
+  // Frames for both robots at 10 Hz, as the sim in real time.
+  void start_pump() {
+    pumping_ = true;
+    pump_ = std::thread([this] {
+      while (pumping_) {
+        const Tick t = ++tick_;
+        send_frame("robot_1", t);
+        send_frame("robot_2", t);
+        std::this_thread::sleep_for(100ms);
+      }
+    });
+  }
+  void stop_pump() {
+    pumping_ = false;
+    if (pump_.joinable()) pump_.join();
+  }
+  std::size_t replies_to(const std::string& id) const {
+    return replies_.count([&](const msg::CommandReply_& r) { return r.command_id() == id; });
+  }
+  msg::CommandReply_ reply(const std::string& id, const std::string& robot = "robot_1") const {
+    for (const auto& r : replies_.get())
+      if (r.command_id() == id && r.robot_id() == robot) return r;
+    return {};
+  }
+  std::string logs() const { return controller_ ? controller_->output() : ""; }
+
+  Profile profile_;
+  dds::Participant dds_;
+  dds::Writer<msg::SensorFrame_PubSubType> frames_;
+  dds::Writer<msg::WorldInfo_PubSubType> world_;
+  dds::Writer<msg::EmergencyStop_PubSubType> estop_;
+  dds::Writer<msg::JoystickCommand_PubSubType> joystick_;
+  dds::Writer<msg::WaypointCommand_PubSubType> waypoints_;
+  dds::Writer<msg::BehaviourCommand_PubSubType> behaviour_;
+  dds::Writer<msg::ModeCommand_PubSubType> mode_;
+  All<msg::VelocityCommand_PubSubType> cmds_;
+  All<msg::CommandReply_PubSubType> replies_;
+  All<msg::MapUpdate_PubSubType> maps_;
+  Latest<msg::RobotStatus_PubSubType> status_;
+  Latest<msg::BehaviourSet_PubSubType> behaviours_;
+  std::unique_ptr<Process> controller_;
+  std::atomic<bool> pumping_{false};
+  std::atomic<Tick> tick_{0};
+  std::thread pump_;
+};
+
+TEST_F(ControllerNodeTest, AnswersEachTickOnceAndRepeatsTheCachedCommandForARepeatedTick) {
+  for (Tick t = 1; t <= 5; ++t) {
+    send_frame("robot_1", t);
+    std::this_thread::sleep_for(30ms);
+  }
+  send_frame("robot_3", 1);  // not hosted here: never answered
+  auto for_tick = [&](const char* robot, Tick t) {
+    return cmds_.count([&](const msg::VelocityCommand_& c) { return c.robot_id() == robot && c.tick() == t; });
+  };
+  ASSERT_TRUE(wait_until([&] { return for_tick("robot_1", 5) == 1; }, 5s)) << logs();
+  for (Tick t = 1; t <= 5; ++t) EXPECT_EQ(for_tick("robot_1", t), 1u) << t;
+  send_frame("robot_1", 5);  // the same tick again (lockstep start-up)
+  ASSERT_TRUE(wait_until([&] { return for_tick("robot_1", 5) == 2; }, 5s));
+  std::vector<msg::VelocityCommand_> fives;
+  for (const auto& c : cmds_.get())
+    if (c.robot_id() == "robot_1" && c.tick() == 5) fives.push_back(c);
+  ASSERT_EQ(fives.size(), 2u);
+  EXPECT_EQ(fives[0].linear(), fives[1].linear());
+  EXPECT_EQ(fives[0].angular(), fives[1].angular());
+  EXPECT_GT(fives[0].linear(), 0.0);  // the default mode drives the explore behaviour
+  EXPECT_EQ(for_tick("robot_3", 1), 0u);
+  // The status is there, with the fields the console and the intervention service read.
+  ASSERT_TRUE(wait_until([&] { return status_.get("robot_1").tick() == 5; }, 5s));
+  const auto s = status_.get("robot_1");
+  EXPECT_EQ(s.mode(), msg::MODE_WEIGHTED);
+  EXPECT_EQ(s.behaviour(), "explore");
+  EXPECT_EQ(s.fsm_state(), "explore");
+  EXPECT_EQ(s.schemas().size(), 4u);
+  EXPECT_TRUE(s.has_goal());
+  EXPECT_EQ(s.goal_kind(), "frontier");
+  EXPECT_EQ(s.operator_input_age(), -1.0);
+  EXPECT_TRUE(s.stop_reason().empty());
+}
+
+TEST_F(ControllerNodeTest, EveryCommandGetsExactlyOneReplyAcceptedOrRefusedWithAReason) {
+  start_pump();
+  ASSERT_TRUE(wait_until([&] { return status_.has("robot_1") && status_.has("robot_2"); }, 5s)) << logs();
+  msg::ModeCommand_ weight;
+  weight.command_id("w1");
+  weight.operator_id("alice");
+  weight.robot_id("robot_1");
+  weight.action(msg::MODE_ACTION_SET_WEIGHT);
+  weight.autonomy_weight(1.5);
+  mode_.write(weight);
+  msg::ModeCommand_ teleop = weight;
+  teleop.command_id("m1");
+  teleop.action(msg::MODE_ACTION_SET_MODE);
+  teleop.mode(msg::MODE_TELEOPERATED);
+  mode_.write(teleop);
+  msg::JoystickCommand_ nan_stick;
+  nan_stick.command_id("j1");
+  nan_stick.operator_id("alice");
+  nan_stick.robot_id("robot_1");
+  nan_stick.forward(std::nan(""));
+  joystick_.write(nan_stick);
+  msg::BehaviourCommand_ save;
+  save.command_id("b1");
+  save.operator_id("alice");
+  save.robot_id("robot_2");
+  save.action(msg::BEHAVIOUR_SAVE);
+  behaviour_.write(save);
+  msg::BehaviourCommand_ load = save;
+  load.command_id("b2");
+  load.action(msg::BEHAVIOUR_LOAD);
+  load.document("active: explore\nbehaviours: {explore: {schemas: {x: {type: warp}}}}\n");
+  behaviour_.write(load);
+  msg::WaypointCommand_ wp;
+  wp.command_id("p1");
+  wp.operator_id("alice");
+  wp.robot_id("robot_1");
+  wp.action(msg::WAYPOINT_ADD);
+  msg::Point2D_ a;
+  a.x(6.0);
+  a.y(4.0);
+  wp.points().push_back(a);
+  waypoints_.write(wp);
+  msg::WaypointCommand_ elsewhere = wp;
+  elsewhere.command_id("p2");
+  elsewhere.robot_id("robot_9");  // hosted by nobody here: no reply from this process
+  waypoints_.write(elsewhere);
+  msg::EmergencyStop_ all;
+  all.command_id("e1");
+  all.operator_id("bob");
+  all.robot_id("*");
+  all.action(msg::STOP_ENGAGE);
+  estop_.write(all);
+
+  ASSERT_TRUE(wait_until([&] { return replies_to("e1") == 2 && replies_to("p1") == 1 && replies_to("b2") == 1; }, 10s))
+      << logs();
+  std::this_thread::sleep_for(500ms);  // nothing more may come
+  for (const char* id : {"w1", "m1", "j1", "b1", "b2", "p1"}) EXPECT_EQ(replies_to(id), 1u) << id;
+  EXPECT_EQ(replies_to("e1"), 2u);  // one per hosted robot
+  EXPECT_EQ(replies_to("p2"), 0u);
+
+  const auto w1 = reply("w1");
+  EXPECT_EQ(w1.status(), msg::REPLY_REJECTED);
+  EXPECT_NE(w1.reason().find("autonomy weight = 1.5 is out of range (allowed: 0 .. 1)"), std::string::npos);
+  EXPECT_EQ(w1.operator_id(), "alice");
+  EXPECT_EQ(w1.command_kind(), "mode");
+  EXPECT_EQ(reply("m1").status(), msg::REPLY_ACCEPTED);
+  EXPECT_EQ(reply("j1").status(), msg::REPLY_REJECTED);
+  EXPECT_NE(reply("j1").reason().find("not a finite number"), std::string::npos);
+  const auto b1 = reply("b1", "robot_2");
+  EXPECT_EQ(b1.status(), msg::REPLY_ACCEPTED);
+  EXPECT_NE(b1.detail().find("active: explore"), std::string::npos) << b1.detail();
+  EXPECT_NE(b1.detail().find("avoid_static_obstacles"), std::string::npos);
+  const auto b2 = reply("b2", "robot_2");
+  EXPECT_EQ(b2.status(), msg::REPLY_REJECTED);
+  EXPECT_NE(b2.reason().find("unknown schema type 'warp'"), std::string::npos) << b2.reason();
+  EXPECT_EQ(reply("p1").status(), msg::REPLY_ACCEPTED);
+  EXPECT_EQ(reply("e1", "robot_2").status(), msg::REPLY_ACCEPTED);
+
+  // The status shows what the commands did; the emergency stop holds both robots.
+  ASSERT_TRUE(wait_until([&] { return status_.get("robot_1").emergency_stop() && status_.get("robot_2").emergency_stop(); },
+                         5s));
+  const auto s = status_.get("robot_1");
+  EXPECT_EQ(s.mode(), msg::MODE_TELEOPERATED);
+  EXPECT_EQ(s.waypoints().size(), 1u);
+  EXPECT_NE(s.stop_reason().find("emergency stop engaged by operator 'bob'"), std::string::npos) << s.stop_reason();
+  EXPECT_EQ(s.linear(), 0.0);
+  EXPECT_GE(s.operator_input_age(), 0.0);
+  const Tick now = tick_;
+  ASSERT_TRUE(wait_until([&] { return cmds_.count([&](const msg::VelocityCommand_& c) { return c.tick() > now; }) >= 2; }, 5s));
+  for (const auto& c : cmds_.get())
+    if (c.tick() > now) {
+      EXPECT_EQ(c.linear(), 0.0);
+      EXPECT_EQ(c.angular(), 0.0);
+    }
+}
+
+TEST_F(ControllerNodeTest, StaleSensorFramesStopTheRobotWithAReason) {
+  start_pump();
+  ASSERT_TRUE(wait_until([&] { return status_.has("robot_1"); }, 5s)) << logs();
+  stop_pump();
+  ASSERT_TRUE(wait_until([&] { return status_.get("robot_1").stop_reason().find("sensor data stale") != std::string::npos; },
+                         5s))
+      << logs();
+  const auto s = status_.get("robot_1");
+  EXPECT_EQ(s.linear(), 0.0);
+  EXPECT_GE(s.sensor_age(), 0.3);
+  EXPECT_NE(logs().find("sensor data stale"), std::string::npos);
+  // Frames again: moving again, no stop reason.
+  start_pump();
+  ASSERT_TRUE(wait_until([&] { return status_.get("robot_1").stop_reason().empty(); }, 5s)) << logs();
+}
+
+TEST_F(ControllerNodeTest, PublishesItsBehavioursDurablyAndItsMapFromTheAnnouncedArena) {
+  ASSERT_TRUE(wait_until([&] { return behaviours_.has("robot_1") && behaviours_.has("robot_2"); }, 10s)) << logs();
+  const auto b = behaviours_.get("robot_1");
+  EXPECT_EQ(b.active(), "explore");
+  ASSERT_EQ(b.behaviours().size(), 2u);
+  ASSERT_EQ(b.schema_types().size(), 4u);
+  EXPECT_EQ(b.schema_types()[0].params()[0].name(), "gain");
+  const auto revision = b.revision();
+  start_pump();
+  msg::BehaviourCommand_ gain;
+  gain.command_id("g1");
+  gain.operator_id("alice");
+  gain.robot_id("robot_1");
+  gain.action(msg::BEHAVIOUR_SET_PARAM);
+  gain.behaviour("explore");
+  gain.schema("noise");
+  gain.param("gain");
+  gain.value(3.0);
+  behaviour_.write(gain);
+  ASSERT_TRUE(wait_until([&] { return behaviours_.get("robot_1").revision() == revision + 1; }, 5s)) << logs();
+  EXPECT_EQ(reply("g1").status(), msg::REPLY_ACCEPTED);
+  // A late joiner gets the latest set (transient local).
+  dds::Participant late(profile_.dds, profile_.qos, profile_.time_scale(), "late_joiner");
+  Latest<msg::BehaviourSet_PubSubType> late_sets(late, dds::topic::kBehaviours,
+                                                 [](const msg::BehaviourSet_& x) { return x.robot_id(); });
+  ASSERT_TRUE(wait_until([&] { return late_sets.get("robot_1").revision() == revision + 1; }, 5s));
+  // The map: a full snapshot first, then increments; the grid covers the announced 10 x 8 m arena plus the margin.
+  ASSERT_TRUE(wait_until([&] { return maps_.count([](const auto& m) { return m.source() == "robot_1"; }) >= 3; }, 10s))
+      << logs();
+  std::vector<msg::MapUpdate_> mine;
+  for (const auto& m : maps_.get())
+    if (m.source() == "robot_1") mine.push_back(m);
+  EXPECT_TRUE(mine.front().full_snapshot());
+  EXPECT_EQ(mine.front().info().width(), 550u);  // (10 + 2 * 0.5) / 0.02
+  EXPECT_EQ(mine.front().info().height(), 450u);
+  EXPECT_NEAR(mine.front().info().origin_x(), -0.5, 1e-9);
+  for (std::size_t i = 1; i < mine.size(); ++i) EXPECT_EQ(mine[i].seq(), mine[i - 1].seq() + 1);
+  for (const auto& m : mine) {
+    ASSERT_EQ(m.cells().size(), m.values().size());
+    for (auto v : m.values()) EXPECT_TRUE(v >= -1 && v <= 21);
+  }
+}
+
+}  // namespace
+}  // namespace usar
