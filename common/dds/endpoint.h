@@ -31,6 +31,8 @@ class Writer final : private eprosima::fastdds::dds::DataWriterListener {
     bool asynchronous = false;     ///< send from Fast DDS's thread (large samples)
     std::function<void()> on_deadline_missed;
     std::function<void(int matched)> on_matched;
+    /// MANUAL_BY_TOPIC roles: this writer did not assert its liveliness within the lease.
+    std::function<void()> on_liveliness_lost;
   };
 
   Writer(Participant& p, std::string_view topic_name, Options opts = {}) : p_(p), opts_(std::move(opts)) {
@@ -72,6 +74,10 @@ class Writer final : private eprosima::fastdds::dds::DataWriterListener {
   void on_offered_deadline_missed(eprosima::fastdds::dds::DataWriter*,
                                   const eprosima::fastdds::dds::OfferedDeadlineMissedStatus&) override {
     if (opts_.on_deadline_missed) opts_.on_deadline_missed();
+  }
+  void on_liveliness_lost(eprosima::fastdds::dds::DataWriter*,
+                          const eprosima::fastdds::dds::LivelinessLostStatus&) override {
+    if (opts_.on_liveliness_lost) opts_.on_liveliness_lost();
   }
 
   Participant& p_;

@@ -64,6 +64,7 @@ RobotController::RobotController(std::string robot_id, const ControllerConfig& c
     s.type.reserve(32);
   }
   out_.notes.reserve(Mediator::kMaxNotes);
+  near_.reserve(2048);
   out_.stop_reason.reserve(256);
   out_.behaviour.reserve(64);
   estop_reason_.reserve(256);
@@ -82,6 +83,7 @@ void RobotController::create_maps(const GridGeometry& g) {
   const double x1 = g.origin_x + g.width * g.resolution, y1 = g.origin_y + g.height * g.resolution;
   search_ = std::make_unique<SearchMap>(GridGeometry::covering(g.origin_x, g.origin_y, x1, y1, cfg_.explore.search_cell_m));
   explorer_.drop();
+  marked_ = false;
 }
 
 void RobotController::set_arena(double width_m, double height_m) {
@@ -145,9 +147,15 @@ const TickOutput& RobotController::tick(const Perception& p) {
     for (const ObstacleReturn& r : obstacles_.returns())
       map_->hit({pose.x + c * r.x() - s * r.y(), pose.y + s * r.x() + c * r.y()});
   }
-  if (search_)
+  // The searched map changes only when the view does: re-mark after the robot
+  // moved 0.4 of a search cell or turned 2 deg (every cycle when turning fast).
+  if (search_ && (!marked_ || (pose.position() - marked_pose_.position()).norm() > 0.4 * cfg_.explore.search_cell_m ||
+                  std::abs(wrap_angle(pose.theta - marked_pose_.theta)) > deg_to_rad(2.0))) {
     search_->mark_view(pose, p.laser, obstacles_, 0.5 * deg_to_rad(cfg_.perception.camera_fov_deg),
                        cfg_.explore.search_range_m);
+    marked_pose_ = pose;
+    marked_ = true;
+  }
   victims_.update(pose, p.blobs, now);
   landmarks_.update(p.fiducials, now);
   waypoints_.update(pose.position());
@@ -187,6 +195,11 @@ const TickOutput& RobotController::tick(const Perception& p) {
   EvaluationScene scene;
   scene.pose = pose;
   scene.obstacles = &obstacles_;
+  near_.clear();
+  const double reach = mediator_.evaluator().reach();
+  for (const ObstacleReturn& r : obstacles_.returns())
+    if (r.range <= reach) near_.push_back(r);
+  scene.near = &near_;
   scene.map = map_.get();
   if (const TrackedVictim* v = victims_.nearest_of_interest(pose, now, cfg_.fsm.seen_within_s))
     scene.object_of_interest = v->position;

@@ -126,6 +126,9 @@ class RobotController {
   FrontierExplorer explorer_;
   std::unique_ptr<OccupancyGrid> map_;
   std::unique_ptr<SearchMap> search_;
+  std::vector<ObstacleReturn> near_;  ///< returns within the evaluator's reach this cycle
+  Pose2D marked_pose_;                ///< where the searched map was last marked
+  bool marked_ = false;
   bool explicit_extent_ = false;
   double arena_w_ = 0.0, arena_h_ = 0.0;
 

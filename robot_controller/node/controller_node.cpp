@@ -64,7 +64,7 @@ struct ControllerNode::Impl {
   std::unordered_map<std::string, Robot*> by_id;
   dds::Participant participant;
   dds::Writer<msg::VelocityCommand_PubSubType> cmd_writer{participant, dds::topic::kCmdVel};
-  dds::Writer<msg::RobotStatus_PubSubType> status_writer{participant, dds::topic::kStatus};
+  dds::Writer<msg::RobotStatus_PubSubType> status_writer{participant, dds::topic::kStatus, status_options()};
   dds::Writer<msg::MapUpdate_PubSubType> map_writer{participant, dds::topic::kMapUpdates, async<msg::MapUpdate_PubSubType>()};
   dds::Writer<msg::VictimCandidates_PubSubType> candidates_writer{participant, dds::topic::kVictimCandidates};
   dds::Writer<msg::BehaviourSet_PubSubType> behaviours_writer{participant, dds::topic::kBehaviours, async<msg::BehaviourSet_PubSubType>()};
@@ -84,6 +84,10 @@ struct ControllerNode::Impl {
   std::atomic<bool> stopping{false};
   std::atomic<std::uint64_t> deadlines_missed{0};
   std::uint64_t deadlines_reported = 0;
+  std::atomic<std::uint64_t> liveliness_lost{0};
+  std::uint64_t liveliness_reported = 0;
+  std::atomic<bool> sensors_alive{true};
+  bool sensors_alive_reported = true;
 
   // Reused buffers (the steady state allocates nothing of its own).
   msg::SensorFrame_ frame;
@@ -105,6 +109,14 @@ struct ControllerNode::Impl {
   static typename dds::Writer<PubSubT>::Options async() {
     typename dds::Writer<PubSubT>::Options o;
     o.asynchronous = true;
+    return o;
+  }
+
+  // The status writer's liveliness (MANUAL_BY_TOPIC, asserted by the loop) is
+  // what tells the fleet this controller is alive; if it lapses, the loop stalled.
+  dds::Writer<msg::RobotStatus_PubSubType>::Options status_options() {
+    dds::Writer<msg::RobotStatus_PubSubType>::Options o;
+    o.on_liveliness_lost = [this] { liveliness_lost.fetch_add(1); };
     return o;
   }
 
@@ -144,6 +156,11 @@ struct ControllerNode::Impl {
     // watched by the reader itself: a missed deadline wakes the loop, which stops the robot.
     opts.on_deadline_missed = [this](const auto&) {
       deadlines_missed.fetch_add(1);
+      notify();
+    };
+    // The simulation's sensor writer losing liveliness (the sim died) wakes the loop too.
+    opts.on_liveliness_changed = [this](const auto& st) {
+      sensors_alive.store(st.alive_count > 0);
       notify();
     };
     opts.keys = ids;  // writer-side key filter: this process receives only its own robots' frames
@@ -268,6 +285,24 @@ struct ControllerNode::Impl {
       cmd_writer.write(r->cmd);
       fill_status(r->core, stop, age, 0, r->status);
       status_writer.write(r->status);
+    }
+  }
+
+  // Logged from the control thread (the listeners only count).
+  void report_liveliness() {
+    const std::uint64_t lost = liveliness_lost.load();
+    if (lost != liveliness_reported) {
+      liveliness_reported = lost;
+      log::warn("controller") << "status liveliness lapsed: the control loop did not assert it within the "
+                              << format_number(profile.qos.state.lease_s) << " s lease (it stalled)";
+    }
+    const bool alive = sensors_alive.load();
+    if (alive != sensors_alive_reported) {
+      sensors_alive_reported = alive;
+      if (alive)
+        log::info("controller") << "the simulation's sensor writer is alive again";
+      else
+        log::warn("controller") << "the simulation's sensor writer lost liveliness: robots stop when their frames lapse";
     }
   }
 
@@ -408,6 +443,7 @@ struct ControllerNode::Impl {
         drain_commands();
       }
       check_stale();
+      report_liveliness();
       if (std::chrono::duration<double>(Clock::now() - last_liveliness).count() > lease / 3) {
         status_writer.assert_liveliness();
         last_liveliness = Clock::now();

@@ -129,8 +129,8 @@ TEST(SearchMap, AWallEndsTheViewAndBlocksItsCell) {
   m.mark_view({5.0, 5.0, 0.0}, scan, o, kPi / 4, 3.0);
   EXPECT_TRUE(m.searched({6.2, 5.0}));
   EXPECT_FALSE(m.searched({7.0, 5.0}));  // behind the wall
-  EXPECT_TRUE(m.blocked({6.5, 5.0}));
-  EXPECT_TRUE(m.blocked({5.0, 6.5}));   // returns at any bearing block
+  EXPECT_TRUE(m.blocked({6.45, 5.1}));  // the cell x 6.25..6.5, y 5..5.25 holds the returns at 0..10 deg
+  EXPECT_TRUE(m.blocked({5.1, 6.45}));  // returns at any bearing block (here 80..90 deg)
 }
 
 TEST(SearchMap, FrontiersAreUnsearchedFreeCellsNextToSearchedOnes) {

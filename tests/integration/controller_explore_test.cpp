@@ -8,6 +8,7 @@
 #include <usar_idl/controlPubSubTypes.h>
 #include <usar_idl/simPubSubTypes.h>
 
+#include <atomic>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -95,6 +96,15 @@ TEST_P(ExploreTest, ThreeAutonomousRobotsSearchHalfOfAFivePercentWorldInFiveMinu
   deep.history_depth = 1000;  // lockstep runs fast: keep every pose until the callback has it
   ro.role = deep;
   dds::Reader<msg::GroundTruthRobot_PubSubType> robot_reader(observer, dds::topic::kTruthRobots, ro);
+  // Every controller answers every lockstep tick: the sim counts the ticks that started without all answers.
+  std::atomic<std::uint64_t> lockstep_timeouts{0};
+  std::atomic<std::uint64_t> clock_ticks{0};
+  dds::Reader<msg::SimClock_PubSubType>::Options co;
+  co.on_sample = [&](const msg::SimClock_& c, const auto&) {
+    lockstep_timeouts = std::max<std::uint64_t>(lockstep_timeouts, c.lockstep_timeouts());
+    clock_ticks = std::max<std::uint64_t>(clock_ticks, c.tick());
+  };
+  dds::Reader<msg::SimClock_PubSubType> clock_reader(observer, dds::topic::kClock, co);
 
   Process sim("explore_sim_" + std::to_string(seed), "usar_sim", common);
   std::vector<std::unique_ptr<Process>> controllers;
@@ -125,7 +135,8 @@ TEST_P(ExploreTest, ThreeAutonomousRobotsSearchHalfOfAFivePercentWorldInFiveMinu
   EXPECT_GE(truth.coverage_at_5min, 0.5) << "seed " << seed;
   for (const auto& [id, ticks] : truth.longest_wedged)
     EXPECT_LE(kTickS * static_cast<double>(ticks), 30.0) << id << " was wedged for " << kTickS * ticks << " s";
-  EXPECT_NE(sim.output().find("0 lockstep timeouts"), std::string::npos) << sim.output();
+  EXPECT_GE(clock_ticks.load(), kFiveMinutes);
+  EXPECT_EQ(lockstep_timeouts.load(), 0u) << "ticks started without every controller's answer";
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, ExploreTest, ::testing::Values(1, 2, 3));

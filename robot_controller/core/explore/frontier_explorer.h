@@ -16,12 +16,15 @@ namespace usar::controller {
 /// among frontiers at least explore.min_goal_distance_m away (a greedy
 /// nearest-frontier strategy that prefers what lies ahead, so the robot sweeps
 /// rather than zig-zags). The goal is kept until it is searched, blocked or
-/// reached, or explore.reselect_s passes; a goal the robot has not got
+/// reached (and held kMinHoldS), or explore.reselect_s passes; a goal the robot has not got
 /// explore.progress_m closer to within explore.progress_timeout_s (behind a
 /// wall, inside a closed void) is blacklisted with a radius of
 /// explore.blacklist_radius_m. No goal when no frontier is left.
 class FrontierExplorer {
  public:
+  /// A reached or searched goal is replaced no sooner than this after it was chosen (s).
+  static constexpr double kMinHoldS = 0.5;
+
   explicit FrontierExplorer(const ExploreConfig& cfg) : cfg_(cfg) {}
 
   /// Called in the control loop once per cycle. A re-selection scans the

@@ -32,10 +32,18 @@ void SearchMap::mark_view(const Pose2D& pose, const LaserScan& scan, const Obsta
     const double dx = c0 * cb - s0 * sb, dy = s0 * cb + c0 * sb;  // world direction of the beam
     for (double t = cell; t <= free; t += cell) set(index(pose.x + t * dx, pose.y + t * dy), kSearched);
   }
-  for (const ObstacleReturn& ret : obstacles.returns()) {
+  // Blocked cells: every return within reach, thinned like the beams above
+  // (neighbouring returns 0.5 deg apart mostly fall in the same 25 cm cell).
+  std::int64_t last = -1;
+  const auto& returns = obstacles.returns();
+  for (std::size_t k = 0; k < returns.size(); k += stride) {
+    const ObstacleReturn& ret = returns[k];
     if (ret.range > search_range + cell) continue;
     const double x = ret.x(), y = ret.y();
-    set(index(pose.x + c0 * x - s0 * y, pose.y + s0 * x + c0 * y), kBlocked);
+    const std::int64_t i = index(pose.x + c0 * x - s0 * y, pose.y + s0 * x + c0 * y);
+    if (i == last) continue;  // neighbouring beams mostly end in the same cell
+    last = i;
+    set(i, kBlocked);
   }
 }
 

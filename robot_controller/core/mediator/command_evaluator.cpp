@@ -37,7 +37,7 @@ double CommandEvaluator::clearance(const Vec2& local, const EvaluationScene& sce
   double best = std::numeric_limits<double>::infinity();
   const double reach = local.norm() + cfg_.clearance_m;  // returns farther than this cannot be within clearance
   if (scene.obstacles != nullptr) {
-    for (const ObstacleReturn& r : scene.obstacles->returns()) {
+    for (const ObstacleReturn& r : scene.near != nullptr ? *scene.near : scene.obstacles->returns()) {
       if (r.range > reach) continue;
       const double dx = r.x() - local.x(), dy = r.y() - local.y();
       const double d2 = dx * dx + dy * dy;
@@ -79,8 +79,11 @@ Evaluation CommandEvaluator::evaluate(const ActionVector& v, bool reverse, const
     fov_min = scene.obstacles->angle_min();
     fov_max = scene.obstacles->angle_max();
   }
+  // Outside the laser's field of view (the usual 180 deg laser: behind the robot).
+  const bool half_plane = fov_min <= -kPi / 2 + 1e-6 && fov_max >= kPi / 2 - 1e-6 && fov_max - fov_min <= kPi + 1e-6;
   auto unseen = [&](const Vec2& p) {
     if (p.squaredNorm() < 1e-12) return false;
+    if (half_plane) return p.x() < 0.0;
     const double b = std::atan2(p.y(), p.x());
     return b < fov_min || b > fov_max;
   };

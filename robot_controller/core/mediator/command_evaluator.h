@@ -34,6 +34,9 @@ struct EvaluatorNote {
 struct EvaluationScene {
   Pose2D pose;
   const ObstaclesSchema* obstacles = nullptr;
+  /// Optional: the returns within reach() of the robot (a subset of obstacles'),
+  /// gathered once per cycle for every source's evaluation.
+  const std::vector<ObstacleReturn>* near = nullptr;
   const OccupancyGrid* map = nullptr;          ///< may be null (extent not known yet)
   std::optional<Vec2> object_of_interest;      ///< world frame
 };
@@ -89,6 +92,9 @@ class CommandEvaluator {
   int predict(const Velocity& cmd, Vec2* points) const;
 
   const EvaluatorConfig& config() const { return cfg_; }
+  /// How far from the robot an obstacle can matter to any command (m):
+  /// the farthest the drive goes in the horizon plus the clearance.
+  double reach() const { return drive_.max_linear * cfg_.horizon_s + cfg_.clearance_m; }
 
  private:
   double clearance(const Vec2& local, const EvaluationScene& scene, bool use_map) const;

@@ -1,5 +1,6 @@
 #include "robot_controller/core/perception/obstacles.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace usar::controller {
@@ -26,20 +27,22 @@ void ObstaclesSchema::update(const LaserScan& scan) {
   beam_weight_ = scan.angle_increment > 0.0 ? scan.angle_increment / kThesisBeamSpacing : 1.0;
   angle_min_ = scan.angle_min;
   angle_max_ = n > 0 ? scan.bearing(n - 1) : scan.angle_min;
-  returns_.clear();
+  returns_.resize(n);  // within the reserved capacity: no allocation; trimmed below
+  std::size_t k = 0;
   nearest_ = std::numeric_limits<double>::infinity();
   invalid_ = 0;
+  const double rmax = scan.range_max > 0.0 ? scan.range_max : std::numeric_limits<double>::infinity();
+  const double rmin = std::max(0.0, scan.range_min);
   for (std::size_t i = 0; i < n; ++i) {
     const double r = scan.ranges[i];
-    if (std::isinf(r) && r > 0) continue;  // no return within range_max
-    if (!(r >= 0.0) || r < scan.range_min || !std::isfinite(r)) {
-      ++invalid_;
-      continue;
-    }
-    if (scan.range_max > 0.0 && r > scan.range_max) continue;  // beyond the sensor's rated range: no return
-    returns_.push_back({r, scan.bearing(i), cos_[i], sin_[i]});
-    if (r < nearest_) nearest_ = r;
+    if (r >= rmin && r <= rmax) {  // a return (NaN fails both)
+      returns_[k++] = {r, scan.bearing(i), cos_[i], sin_[i]};
+      if (r < nearest_) nearest_ = r;
+    } else if (!(r > rmax)) {
+      ++invalid_;  // NaN, negative, below range_min
+    }              // else: beyond range_max or +inf, no return
   }
+  returns_.resize(k);
 }
 
 }  // namespace usar::controller
