@@ -49,6 +49,7 @@ struct ControllerNode::Impl {
     std::uint64_t ticks = 0;
     std::uint32_t map_seq = 0;
     bool map_snapshot_due = true;
+    GridGeometry map_geometry;  ///< of the last published sample (a new grid starts with a snapshot)
     SimTime next_snapshot;
     std::uint32_t published_revision = 0;
     msg::VelocityCommand_ cmd;
@@ -197,7 +198,8 @@ struct ControllerNode::Impl {
       r.map_snapshot_due = true;
       r.next_snapshot = stamp + SimTime::from_seconds(mc.snapshot_period_s);
     }
-    if (grid->changes_overflowed()) r.map_snapshot_due = true;
+    if (grid->changes_overflowed() || grid->geometry() != r.map_geometry) r.map_snapshot_due = true;
+    r.map_geometry = grid->geometry();
     if (r.map_snapshot_due) {
       fill_map_update(r.id, *grid, ++r.map_seq, true, scratch_cells, scratch_values, r.map_update);
       map_writer.write(r.map_update);
