@@ -144,14 +144,16 @@ void fill_status(const RobotController& core, const TickOutput& out, double sens
   s.autonomy_weight(core.autonomy_weight());
   s.override_active(core.override_on());
   s.emergency_stop(core.emergency_stopped());
-  s.behaviour(out.behaviour);
-  s.fsm_state(out.fsm_suspended ? "manual" : fsm_state_name(out.fsm_state));
+  // Strings are assigned into the message's own storage (no temporaries): the
+  // status is filled every tick and should not allocate once warmed up.
+  s.behaviour().assign(out.behaviour);
+  s.fsm_state().assign(out.fsm_suspended ? "manual" : fsm_state_name(out.fsm_state));
   s.schemas().resize(static_cast<std::size_t>(out.schema_count));
   for (int i = 0; i < out.schema_count; ++i) {
     auto& so = s.schemas()[static_cast<std::size_t>(i)];
     const SchemaOutput& o = out.schemas[static_cast<std::size_t>(i)];
-    so.name(o.name);
-    so.type(o.type);
+    so.name().assign(o.name);
+    so.type().assign(o.type);
     so.gain(o.gain);
     so.vector(to_msg(o.vector));
   }
@@ -164,12 +166,12 @@ void fill_status(const RobotController& core, const TickOutput& out, double sens
   s.evaluator().resize(out.notes.size());
   for (std::size_t i = 0; i < out.notes.size(); ++i) {
     auto& n = s.evaluator()[i];
-    n.source(source_name(out.notes[i].source));
+    n.source().assign(source_name(out.notes[i].source));
     n.reason(out.notes[i].reason == EvaluatorReason::kTooCloseToObstacle ? msg::EVAL_TOO_CLOSE_TO_OBSTACLE
                                                                          : msg::EVAL_AWAY_FROM_OBJECT_OF_INTEREST);
     n.factor(out.notes[i].factor);
     n.applied(out.notes[i].applied);
-    n.message(out.notes[i].message);
+    n.message().assign(out.notes[i].message);
   }
   const WaypointManager& wq = core.waypoint_queue();
   s.waypoints().resize(wq.size());
@@ -177,8 +179,8 @@ void fill_status(const RobotController& core, const TickOutput& out, double sens
   s.waypoint_gain(wq.gain());
   s.has_goal(out.goal.kind != GoalKind::kNone);
   s.goal(dds::to_point(out.goal.point));
-  s.goal_kind(goal_kind_name(out.goal.kind));
-  s.stop_reason(out.stop_reason);
+  s.goal_kind().assign(goal_kind_name(out.goal.kind));
+  s.stop_reason().assign(out.stop_reason);
   s.sensor_age(sensor_age);
   s.operator_input_age(core.operator_input_age(out.stamp));
   s.tick_compute_us(compute_us);
