@@ -68,8 +68,9 @@ class All {
 
 class ControllerNodeTest : public ::testing::Test {
  protected:
-  ControllerNodeTest()
-      : profile_(load_profile("default")),
+  explicit ControllerNodeTest(std::string profile = "default")
+      : profile_name_(std::move(profile)),
+        profile_(load_profile(profile_name_)),
         dds_(profile_.dds, profile_.qos, profile_.time_scale(), "controller_node_test"),
         frames_(dds_, dds::topic::kSensors),
         world_(dds_, dds::topic::kWorldInfo),
@@ -92,7 +93,7 @@ class ControllerNodeTest : public ::testing::Test {
     world_.write(w);  // durable: the controller gets it whenever it joins
     controller_ = std::make_unique<Process>(
         std::string("node_test_controller_") + ::testing::UnitTest::GetInstance()->current_test_info()->name(),
-        "usar_controller", std::vector<std::string>{"--profile", "default", "--robots", "robot_1,robot_2"});
+        "usar_controller", std::vector<std::string>{"--profile", profile_name_, "--robots", "robot_1,robot_2"});
     ASSERT_TRUE(wait_until([&] { return cmds_.matched() > 0 && replies_.matched() > 0 && mode_.matched() > 0 &&
                                         joystick_.matched() > 0 && estop_.matched() > 0 && frames_.matched() > 0 &&
                                         world_.matched() > 0 && behaviour_.matched() > 0 && waypoints_.matched() > 0; },
@@ -150,6 +151,7 @@ class ControllerNodeTest : public ::testing::Test {
   }
   std::string logs() const { return controller_ ? controller_->output() : ""; }
 
+  std::string profile_name_;
   Profile profile_;
   dds::Participant dds_;
   dds::Writer<msg::SensorFrame_PubSubType> frames_;
@@ -170,7 +172,13 @@ class ControllerNodeTest : public ::testing::Test {
   std::thread pump_;
 };
 
-TEST_F(ControllerNodeTest, AnswersEachTickOnceAndRepeatsTheCachedCommandForARepeatedTick) {
+// Lockstep (reliable sensor frames, as the lockstep profile has them): every tick answered exactly once.
+class LockstepNodeTest : public ControllerNodeTest {
+ protected:
+  LockstepNodeTest() : ControllerNodeTest("lockstep") {}
+};
+
+TEST_F(LockstepNodeTest, AnswersEachTickOnceAndRepeatsTheCachedCommandForARepeatedTick) {
   for (Tick t = 1; t <= 5; ++t) {
     send_frame("robot_1", t);
     std::this_thread::sleep_for(30ms);
