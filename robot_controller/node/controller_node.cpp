@@ -36,10 +36,12 @@ using Clock = std::chrono::steady_clock;
 struct ControllerNode::Impl {
   struct Robot {
     Robot(const std::string& robot_id, std::size_t i, const ControllerConfig& cfg)
-        : id(robot_id), index(i), core(robot_id, cfg) {}
+        : id(robot_id), index(i), config(cfg), core(std::make_unique<RobotController>(robot_id, cfg)) {}
     std::string id;
     std::size_t index;
-    RobotController core;
+    const ControllerConfig& config;
+    std::unique_ptr<RobotController> core;
+    double arena_w = 0.0, arena_h = 0.0;  ///< the last announced arena
     bool has_tick = false;
     Tick last_tick = 0;
     SimTime last_stamp;
@@ -184,14 +186,14 @@ struct ControllerNode::Impl {
   // ---- publishing ----
 
   void publish_behaviours(Robot& r) {
-    if (r.published_revision == r.core.behaviours().revision()) return;
-    fill_behaviours(r.core, r.behaviour_set);
+    if (r.published_revision == r.core->behaviours().revision()) return;
+    fill_behaviours(*r.core, r.behaviour_set);
     behaviours_writer.write(r.behaviour_set);
-    r.published_revision = r.core.behaviours().revision();
+    r.published_revision = r.core->behaviours().revision();
   }
 
   void publish_map(Robot& r, const SimTime& stamp) {
-    OccupancyGrid* grid = r.core.map();
+    OccupancyGrid* grid = r.core->map();
     if (grid == nullptr) return;
     const MapConfig& mc = profile.controller.map;
     if (stamp >= r.next_snapshot) {
@@ -218,11 +220,11 @@ struct ControllerNode::Impl {
     cmd_writer.write(r.cmd);
     const PublishConfig& pc = profile.controller.publish;
     if (r.ticks % static_cast<std::uint64_t>(pc.status_every_ticks) == 0 || !out.stop_reason.empty()) {
-      fill_status(r.core, out, sensor_age, compute_us, r.status);
+      fill_status(*r.core, out, sensor_age, compute_us, r.status);
       status_writer.write(r.status);
     }
     if (r.ticks % static_cast<std::uint64_t>(pc.candidates_every_ticks) == 0) {
-      fill_candidates(r.core, out.tick, r.candidates);
+      fill_candidates(*r.core, out.tick, r.candidates);
       candidates_writer.write(r.candidates);
     }
     publish_map(r, out.stamp);
@@ -241,12 +243,20 @@ struct ControllerNode::Impl {
       cmd_writer.write(r->cmd);
       return;
     }
-    if (r->has_tick && f.tick() < r->last_tick)
+    if (r->has_tick && f.tick() < r->last_tick) {
+      // A new simulation run: start this robot afresh (map, memories, FSM, the
+      // operator's inputs), as a controller started with the run would be.
       log::info("controller") << r->id << ": tick went back from " << r->last_tick << " to " << f.tick()
-                              << " (a new simulation run)";
+                              << " (a new simulation run): the controller starts afresh";
+      r->core = std::make_unique<RobotController>(r->id, r->config);
+      if (r->arena_w > 0.0) r->core->set_arena(r->arena_w, r->arena_h);
+      r->map_snapshot_due = true;
+      r->published_revision = 0;
+      publish_behaviours(*r);
+    }
     from_sensor_frame(f, perception);
     const auto t0 = Clock::now();
-    const TickOutput& out = r->core.tick(perception);
+    const TickOutput& out = r->core->tick(perception);
     const auto us = std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - t0).count();
     r->has_tick = true;
     r->last_tick = f.tick();
@@ -271,7 +281,7 @@ struct ControllerNode::Impl {
       const double age = std::chrono::duration<double>(now - r->last_frame_wall).count() * speed;  // sim seconds
       if (age < timeout) continue;
       if (r->stale && now - r->last_stale_publish < std::chrono::milliseconds(100)) continue;
-      TickOutput stop = r->core.last();
+      TickOutput stop = r->core->last();
       char why[200];
       std::snprintf(why, sizeof why,
                     "sensor data stale: no frame for %.2f s (timeout %.2f s%s): stopped until frames return", age,
@@ -285,7 +295,7 @@ struct ControllerNode::Impl {
       r->last_stale_publish = now;
       fill_command(r->id, r->last_tick, r->last_stamp, stop.command, r->cmd);
       cmd_writer.write(r->cmd);
-      fill_status(r->core, stop, age, 0, r->status);
+      fill_status(*r->core, stop, age, 0, r->status);
       status_writer.write(r->status);
     }
   }
@@ -350,7 +360,7 @@ struct ControllerNode::Impl {
           return CommandResult::refused("unknown emergency-stop action " +
                                         std::to_string(static_cast<std::uint32_t>(m.action())) +
                                         " (allowed: STOP_ENGAGE, STOP_RELEASE)");
-        return r.core.emergency_stop(m.action() == msg::STOP_ENGAGE, m.operator_id(), m.command_id(), r.last_stamp);
+        return r.core->emergency_stop(m.action() == msg::STOP_ENGAGE, m.operator_id(), m.command_id(), r.last_stamp);
       });
     }
     while (mode_reader->take_next(mode_msg, info)) {
@@ -360,13 +370,13 @@ struct ControllerNode::Impl {
         if (!in)
           return CommandResult::refused("unknown mode action " + std::to_string(static_cast<std::uint32_t>(m.action())) +
                                         " (allowed: MODE_ACTION_SET_MODE, MODE_ACTION_SET_WEIGHT, MODE_ACTION_SET_OVERRIDE)");
-        return r.core.mode(*in, r.last_stamp);
+        return r.core->mode(*in, r.last_stamp);
       });
     }
     while (joystick_reader->take_next(joystick_msg, info)) {
       const auto& m = joystick_msg;
       dispatch(m.robot_id(), m.command_id(), m.operator_id(), "joystick", false,
-               [&](Robot& r) { return r.core.joystick(from_msg(m), r.last_stamp); });
+               [&](Robot& r) { return r.core->joystick(from_msg(m), r.last_stamp); });
     }
     while (waypoint_reader->take_next(waypoint_msg, info)) {
       const auto& m = waypoint_msg;
@@ -376,7 +386,7 @@ struct ControllerNode::Impl {
           return CommandResult::refused("unknown waypoint action " +
                                         std::to_string(static_cast<std::uint32_t>(m.action())) +
                                         " (allowed: WAYPOINT_ADD, WAYPOINT_CLEAR, WAYPOINT_SET_GAIN)");
-        return r.core.waypoints(*in, r.last_stamp);
+        return r.core->waypoints(*in, r.last_stamp);
       });
     }
     while (behaviour_reader->take_next(behaviour_msg, info)) {
@@ -405,22 +415,26 @@ struct ControllerNode::Impl {
       in->has_document = true;
       in->behaviours = parsed.behaviours;
     }
-    CommandResult res = r.core.behaviour(*in, r.last_stamp);
+    CommandResult res = r.core->behaviour(*in, r.last_stamp);
     if (res.accepted && in->action == BehaviourInput::Action::kSave)
-      res.detail = behaviour_set_to_yaml(r.core.behaviours().active_name(), r.core.behaviour_configs());
+      res.detail = behaviour_set_to_yaml(r.core->behaviours().active_name(), r.core->behaviour_configs());
     return res;
   }
 
   void drain_world_and_registry() {
     dds::Reader<msg::WorldInfo_PubSubType>::Info wi;
     while (world_reader->take_next(world_msg, wi)) {
-      for (auto& r : robots) r->core.set_arena(world_msg.width(), world_msg.height());
+      for (auto& r : robots) {
+        r->arena_w = world_msg.width();
+        r->arena_h = world_msg.height();
+        r->core->set_arena(r->arena_w, r->arena_h);
+      }
       log::debug("controller") << "arena " << world_msg.width() << " x " << world_msg.height() << " m";
     }
     dds::Reader<msg::VictimRecord_PubSubType>::Info ri;
     while (registry_reader->take_next(registry_msg, ri)) {
       const RegistryEntry e = from_msg(registry_msg);
-      for (auto& r : robots) r->core.registry(e);
+      for (auto& r : robots) r->core->registry(e);
     }
   }
 

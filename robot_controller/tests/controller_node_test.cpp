@@ -212,6 +212,26 @@ TEST_F(LockstepNodeTest, AnswersEachTickOnceAndRepeatsTheCachedCommandForARepeat
   EXPECT_TRUE(s.stop_reason().empty());
 }
 
+TEST_F(LockstepNodeTest, ATickGoingBackIsANewRunAndTheRobotStartsAfresh) {
+  for (Tick t = 1; t <= 3; ++t) send_frame("robot_1", t);
+  ASSERT_TRUE(wait_until([&] { return status_.get("robot_1").tick() == 3; }, 5s)) << logs();
+  msg::ModeCommand_ m;
+  m.command_id("m1");
+  m.operator_id("alice");
+  m.robot_id("robot_1");
+  m.action(msg::MODE_ACTION_SET_MODE);
+  m.mode(msg::MODE_TELEOPERATED);
+  mode_.write(m);
+  ASSERT_TRUE(wait_until([&] { return replies_to("m1") == 1; }, 5s));
+  send_frame("robot_1", 4);
+  ASSERT_TRUE(wait_until([&] { return status_.get("robot_1").mode() == msg::MODE_TELEOPERATED; }, 5s));
+  send_frame("robot_1", 1);  // the simulation restarted
+  ASSERT_TRUE(wait_until([&] { return status_.get("robot_1").tick() == 1; }, 5s)) << logs();
+  EXPECT_EQ(status_.get("robot_1").mode(), msg::MODE_WEIGHTED);  // the profile's mode again
+  EXPECT_EQ(status_.get("robot_1").operator_input_age(), -1.0);
+  EXPECT_NE(logs().find("a new simulation run"), std::string::npos);
+}
+
 TEST_F(ControllerNodeTest, EveryCommandGetsExactlyOneReplyAcceptedOrRefusedWithAReason) {
   start_pump();
   ASSERT_TRUE(wait_until([&] { return status_.has("robot_1") && status_.has("robot_2"); }, 5s)) << logs();
