@@ -39,6 +39,7 @@ class Writer final : private eprosima::fastdds::dds::DataWriterListener {
     auto* topic = p.topic<PubSubT>(topic_name);
     const QosRole role = opts_.role ? *opts_.role : p.roles().get(Participant::info(topic_name).role);
     auto qos = writer_qos(role, p.time_scale());
+    with_memory_policy(qos, PubSubT().m_typeSize);
     if (opts_.asynchronous) qos.publish_mode().kind = eprosima::fastdds::dds::ASYNCHRONOUS_PUBLISH_MODE;
     writer_ = p.publisher()->create_datawriter(topic, qos, this, eprosima::fastdds::dds::StatusMask::all());
     if (writer_ == nullptr) throw std::runtime_error("could not create DDS writer on '" + std::string(topic_name) + "'");
@@ -125,8 +126,9 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
       desc = filtered_;
     }
     const QosRole role = opts_.role ? *opts_.role : p.roles().get(Participant::info(topic_name).role);
-    reader_ = p.subscriber()->create_datareader(desc, reader_qos(role, p.time_scale()), this,
-                                                eprosima::fastdds::dds::StatusMask::all());
+    auto qos = reader_qos(role, p.time_scale());
+    with_memory_policy(qos, PubSubT().m_typeSize);
+    reader_ = p.subscriber()->create_datareader(desc, qos, this, eprosima::fastdds::dds::StatusMask::all());
     if (reader_ == nullptr) throw std::runtime_error("could not create DDS reader on '" + std::string(topic_name) + "'");
   }
   ~Reader() override {

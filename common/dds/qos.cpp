@@ -44,12 +44,10 @@ void apply_common(Qos& q, const QosRole& role, const TimeScale& scale) {
     q.liveliness().lease_duration = seconds(role.lease_s);
     q.liveliness().announcement_period = seconds(role.lease_s / 3.0);
   }
-  // Payloads are allocated as samples need them and then reused. The default
-  // (PREALLOCATED_WITH_REALLOC) sizes its pool from the type's maximum size,
-  // which for our unbounded nested sequences (BehaviourSet_: fastddsgen assumes
-  // 100 elements per level) reserves ~28 GB of address space per reader, so
-  // fork() in the same process fails with ENOMEM.
-  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  // Payload pools: preallocated from the type's maximum size and grown when a
+  // sample is larger (the default). Types whose maximum is huge switch to
+  // on-demand pools in endpoint.h (with_memory_policy()).
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
 }
 
 Locator_t udp_locator(const std::string& host_port, int default_port) {

@@ -3,6 +3,7 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <cstdint>
 #include <string>
 
 #include "common/core/dds_config.h"
@@ -23,6 +24,20 @@ eprosima::fastdds::dds::DataReaderQos reader_qos(const QosRole& role, const Time
 /// Discovery Server client), participant lease and announcement period.
 /// Throws std::runtime_error on a malformed locator.
 eprosima::fastdds::dds::DomainParticipantQos participant_qos(const DdsConfig& cfg, const std::string& name);
+
+/// Payload memory for a type of maximum serialized size `max_size` bytes: a
+/// pool preallocated at that size (grown on demand) up to 1 MiB; above it,
+/// payloads allocated as samples need them and reused. fastddsgen sizes
+/// unbounded sequences at 100 elements per level, so BehaviourSet_'s maximum is
+/// ~285 MB: preallocating 100 of those reserved ~28 GB per reader and made
+/// fork() fail. The on-demand pool is not the default because with it, in Fast
+/// DDS 2.9.1, a late-joining reader of a transient-local keyed topic (alerts)
+/// was seen to miss one instance of ten.
+template <class Qos>
+void with_memory_policy(Qos& q, std::uint32_t max_size) {
+  if (max_size > (1u << 20))
+    q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+}
 
 /// The effective deadline in wall seconds (0 = none) for a sim-time deadline.
 double wall_deadline(double sim_deadline_s, const TimeScale& scale);

@@ -109,6 +109,13 @@ std::string web_root(const Profile& p) {
 }  // namespace
 
 struct BridgeNode::Impl {
+  // Full map snapshots can be large: sent from Fast DDS's own thread.
+  static dds::Writer<msg::MapUpdate_PubSubType>::Options asynchronous() {
+    dds::Writer<msg::MapUpdate_PubSubType>::Options o;
+    o.asynchronous = true;
+    return o;
+  }
+
   const Profile& profile;
   dds::Participant participant;
 
@@ -124,8 +131,7 @@ struct BridgeNode::Impl {
   dds::Writer<msg::FleetState_PubSubType> fleet_writer{participant, dds::topic::kFleet};
   dds::Writer<msg::VictimRecord_PubSubType> registry_writer{participant, dds::topic::kVictimRegistry};
   dds::Writer<msg::InteractionCounts_PubSubType> interaction_writer{participant, dds::topic::kInteractions};
-  dds::Writer<msg::MapUpdate_PubSubType> merged_writer{participant, dds::topic::kMergedMap,
-                                                       dds::Writer<msg::MapUpdate_PubSubType>::Options{std::nullopt, true, {}, {}}};
+  dds::Writer<msg::MapUpdate_PubSubType> merged_writer{participant, dds::topic::kMergedMap, asynchronous()};
   std::unique_ptr<dds::Writer<nav_msgs::msg::dds_::OccupancyGrid_PubSubType>> ros_map;
 
   std::vector<std::shared_ptr<void>> readers;  // every reader, destroyed before the participant

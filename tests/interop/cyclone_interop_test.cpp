@@ -32,7 +32,11 @@ TEST(CycloneInterop, CycloneReadsARobotStatusPublishedByFastDds) {
   const int rc = cyclone.wait(40s);
   EXPECT_EQ(rc, 0) << cyclone.output() << "\n--- controller ---\n" << controller.output();
   EXPECT_NE(cyclone.output().find("cyclone read status: robot_id=robot_1"), std::string::npos) << cyclone.output();
-  EXPECT_NE(cyclone.output().find("behaviour=explore"), std::string::npos) << cyclone.output();
+  // The thesis's explore behaviour is a two-state FSM: explore, or approach once a
+  // victim is in view (the generated world may start robot_1 next to one).
+  const bool decoded = cyclone.output().find("behaviour=explore") != std::string::npos ||
+                       cyclone.output().find("behaviour=approach") != std::string::npos;
+  EXPECT_TRUE(decoded) << cyclone.output();
 }
 
 TEST(CycloneInterop, FastDdsSimulationObeysACycloneVelocityCommand) {

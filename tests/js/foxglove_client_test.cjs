@@ -25,7 +25,8 @@ async function main() {
   const replies = new Map();
   t.subscribe(fx, "rt/usar/operator/replies", (r) => replies.set(r.command_id, r));
   await t.waitFor("a decoded status of robot_1", () => status, 20000);
-  assert.strictEqual(status.behaviour, "explore");
+  assert.ok(["explore", "approach"].includes(status.behaviour), `behaviour decodes (${status.behaviour})`);
+  assert.strictEqual(status.behaviour, status.fsm_state, "the FSM picks the active behaviour");
   assert.ok(Number.isFinite(status.pose.x) && Number.isFinite(status.pose.y), "pose decodes");
 
   // Teleoperated: the robot moves only because of the operator's waypoint.
