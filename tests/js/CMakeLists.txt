@@ -10,3 +10,10 @@ function(usar_js_test name script)
 endfunction()
 
 usar_js_test(js_foxglove_client_test foxglove_client_test.cjs TIMEOUT 180)
+
+# The operator console (hmi_bridge/web): its plain logic in node; the page in
+# headless Chromium against a scripted bridge (every input -> its command, every
+# channel -> its drawing), at 100 robots (frame-time measurement), and against
+# the running system (sim, controllers, intervention, bridge).
+usar_js_test(js_console_units_test console_units_test.cjs TIMEOUT 60)
+usar_js_test(js_console_ui_test console_ui_test.cjs TIMEOUT 180)

@@ -1,0 +1,330 @@
+// The console's plain logic (hmi_bridge/web/src/core/), without a browser:
+// command ids and reply matching, the occupancy map's incremental pixels and
+// decay, the CDR key peek, geometry of the joystick, camera boxes and the view,
+// alert ordering, virtual-list windows, paths and chart series.
+"use strict";
+const assert = require("assert");
+const path = require("path");
+const { pathToFileURL } = require("url");
+const { parseIDL } = require("@foxglove/omgidl-parser");
+const { MessageWriter } = require("@foxglove/omgidl-serialization");
+const fs = require("fs");
+
+const SRC = path.join(process.env.USAR_SOURCE_DIR, "hmi_bridge", "web", "src", "core");
+const load = (m) => import(pathToFileURL(path.join(SRC, m)).href);
+
+const tests = [];
+const test = (name, fn) => tests.push({ name, fn });
+
+test("every command gets a unique id and the operator id; a reply completes exactly its command", async () => {
+  const { CommandCenter } = await load("commands.js");
+  const sent = [];
+  let now = 0;
+  const c = new CommandCenter({ operatorId: "alice", send: (topic, m) => (sent.push({ topic, m }), null), now: () => now,
+    idPrefix: "p" });
+  const a = c.select("robot_1");
+  const b = c.waypointAdd("robot_1", [{ x: 1, y: 2 }]);
+  const w = c.weight("robot_2", 0.3);
+  assert.deepStrictEqual(sent.map((s) => s.topic), ["rt/usar/operator/select", "rt/usar/operator/waypoints", "rt/usar/operator/mode"]);
+  const ids = sent.map((s) => s.m.command_id);
+  assert.strictEqual(new Set(ids).size, 3);
+  for (const s of sent) assert.strictEqual(s.m.operator_id, "alice");
+  assert.deepStrictEqual(sent[1].m.points, [{ x: 1, y: 2 }]);
+  assert.strictEqual(sent[1].m.action, "WAYPOINT_ADD");
+  assert.strictEqual(sent[2].m.action, "MODE_ACTION_SET_WEIGHT");
+  assert.strictEqual(sent[2].m.autonomy_weight, 0.3);
+  // Someone else's reply with our id is not ours.
+  assert.strictEqual(c.onReply({ command_id: ids[1], operator_id: "bob", status: 0 }), false);
+  assert.strictEqual(b.state, "pending");
+  assert.strictEqual(c.onReply({ command_id: ids[1], operator_id: "alice", status: 1, reason: "outside the arena" }), true);
+  assert.strictEqual(b.state, "rejected");
+  assert.strictEqual(b.reason, "outside the arena");
+  assert.strictEqual((await b.done).state, "rejected");
+  // A second reply for the same command changes nothing.
+  assert.strictEqual(c.onReply({ command_id: ids[1], operator_id: "alice", status: 0 }), false);
+  assert.strictEqual(b.state, "rejected");
+  c.onReply({ command_id: ids[0], operator_id: "alice", status: 0, reason: "", detail: "" });
+  assert.strictEqual(a.state, "accepted");
+  // No reply: flagged after the timeout, and a late reply still lands.
+  now = 6000;
+  c.expire();
+  assert.strictEqual(w.state, "no reply");
+  c.onReply({ command_id: ids[2], operator_id: "alice", status: 0 });
+  assert.strictEqual(w.state, "accepted");
+  assert.strictEqual(c.pendingCount(), 0);
+});
+
+test("a command that cannot be sent is refused at once with the reason", async () => {
+  const { CommandCenter } = await load("commands.js");
+  const c = new CommandCenter({ operatorId: "o", send: () => "not connected to the HMI bridge" });
+  const e = c.estop("*", true);
+  assert.strictEqual(e.state, "rejected");
+  assert.match(e.reason, /not connected/);
+  assert.strictEqual(c.pendingCount(), 0);
+});
+
+test("joystick messages of one deflection share one log entry; release closes it", async () => {
+  const { CommandCenter } = await load("commands.js");
+  const sent = [];
+  const c = new CommandCenter({ operatorId: "o", send: (t, m) => (sent.push(m), null) });
+  c.joystick("robot_1", 1, 0);
+  c.joystick("robot_1", 0.8, 0.2);
+  const e = c.joystick("robot_1", 0, 0, true);
+  assert.strictEqual(c.log.length, 1);
+  assert.strictEqual(e.sent, 3);
+  assert.strictEqual(sent[2].released, true);
+  for (const m of sent) c.onReply({ command_id: m.command_id, operator_id: "o", status: 0 });
+  assert.strictEqual(e.state, "accepted");
+  assert.strictEqual(e.accepted, 3);
+  c.joystick("robot_1", 1, 0);
+  assert.strictEqual(c.log.length, 2, "a new deflection is a new entry");
+  c.onReply({ command_id: sent[3].command_id, operator_id: "o", status: 1, reason: "emergency stop engaged" });
+  assert.strictEqual(c.log[1].state, "rejected");
+  assert.match(c.log[1].reason, /emergency stop/);
+});
+
+test("enum fields are sent by IDL name", async () => {
+  const { CommandCenter } = await load("commands.js");
+  const { Mode, VictimLabel } = await load("enums.js");
+  const sent = [];
+  const c = new CommandCenter({ operatorId: "o", send: (t, m) => (sent.push(m), null) });
+  c.mode("robot_1", Mode.TELEOPERATED);
+  c.label(7, VictimLabel.NEGATIVE);
+  c.alert(12n, "RESOLVE", "done");
+  c.behaviour("robot_1", "SET_PARAM", { behaviour: "explore", schema: "noise", param: "gain", value: 5 });
+  assert.strictEqual(sent[0].mode, "MODE_TELEOPERATED");
+  assert.strictEqual(sent[1].label, "LABEL_NEGATIVE");
+  assert.strictEqual(sent[1].victim_id, 7);
+  assert.strictEqual(sent[2].alert_id, 12);
+  assert.strictEqual(sent[2].action, "ALERT_RESOLVE");
+  assert.strictEqual(sent[3].action, "BEHAVIOUR_SET_PARAM");
+  assert.strictEqual(JSON.stringify(sent[3]).includes("undefined"), false);
+});
+
+function update(seq, tick, cells, snapshot = false, w = 600, h = 300) {
+  return { source: "merged", tick: BigInt(tick), seq, full_snapshot: snapshot,
+    info: { resolution: 0.02, width: w, height: h, origin_x: 0, origin_y: 0 },
+    cells: Uint32Array.from(cells.map(([x, y]) => y * w + x)), values: Int8Array.from(cells.map((c) => c[2])) };
+}
+
+function pixel(map, ix, iy) {
+  const { TILE } = map.constructor;
+  for (const t of map.tiles.values()) {
+    const lx = ix - t.tx * 256;
+    const ly = iy - t.ty * 256;
+    if (lx < 0 || ly < 0 || lx >= t.w || ly >= t.h) continue;
+    const o = ((t.h - 1 - ly) * t.w + lx) * 4;
+    return Array.from(t.rgba.slice(o, o + 4));
+  }
+  return null;
+  void TILE;
+}
+
+test("the occupancy map shades cells as the thesis says and only touches what changed", async () => {
+  const { OccupancyMap, shadeOf } = await load("occupancy.js");
+  assert.deepStrictEqual([-1, 0, 1, 19, 20, 21].map((v) => shadeOf(v)), [0, 0, 1, 1, 2, 2]);
+  const m = new OccupancyMap();
+  m.apply(update(0, 100, [[10, 10, 21], [300, 200, 5], [599, 299, 20]], true));
+  assert.strictEqual(m.synced, true);
+  assert.deepStrictEqual(pixel(m, 10, 10), [0, 0, 0, 255], "black");
+  assert.deepStrictEqual(pixel(m, 300, 200), [150, 150, 150, 255], "grey");
+  assert.deepStrictEqual(pixel(m, 599, 299), [0, 0, 0, 255], "20 is black (permanent)");
+  assert.strictEqual(m.visibleCells, 3);
+  // Three tiles hold them (600 x 300 cells = 3 x 2 tiles; cells in 3 of them); no other tile exists.
+  assert.strictEqual(m.tiles.size, 3);
+  for (const t of m.tiles.values()) t.dirty = null;
+  m.apply(update(1, 101, [[11, 10, 2]]));
+  const dirty = [...m.tiles.values()].filter((t) => t.dirty);
+  assert.strictEqual(dirty.length, 1);
+  assert.deepStrictEqual([dirty[0].dirty.x1 - dirty[0].dirty.x0, dirty[0].dirty.y1 - dirty[0].dirty.y0], [1, 1],
+    "one changed cell = one pixel to upload");
+  assert.ok(Math.abs(m.everShownArea() - 4 * 0.02 * 0.02) < 1e-12);
+});
+
+test("grey cells fade on time (value v set at tick t is hidden from tick t + v); black ones stay", async () => {
+  const { OccupancyMap } = await load("occupancy.js");
+  const m = new OccupancyMap();
+  m.apply(update(0, 100, [[1, 1, 3], [2, 2, 21], [3, 3, 19]], true));
+  m.advance(102);
+  assert.strictEqual(pixel(m, 1, 1)[3], 255, "still grey at t + 2");
+  assert.strictEqual(m.valueAt(0.03, 0.03), 1);
+  m.advance(103);
+  assert.strictEqual(pixel(m, 1, 1)[3], 0, "hidden at t + 3");
+  assert.strictEqual(m.visibleCells, 2);
+  // Hit again before it fades: the newer value rules.
+  m.apply(update(1, 104, [[3, 3, 19]]));
+  m.advance(119);
+  assert.strictEqual(pixel(m, 3, 3)[3], 255, "refreshed at 104 with 19: visible until 123");
+  m.advance(123);
+  assert.strictEqual(pixel(m, 3, 3)[3], 0);
+  m.advance(100000);
+  assert.deepStrictEqual(pixel(m, 2, 2), [0, 0, 0, 255]);
+  assert.strictEqual(m.everShownCells, 3, "explored area never shrinks");
+});
+
+test("a sequence gap waits for the next snapshot, which replaces the map", async () => {
+  const { OccupancyMap } = await load("occupancy.js");
+  const m = new OccupancyMap();
+  m.apply(update(0, 10, [[5, 5, 21]], true));
+  m.apply(update(2, 12, [[6, 6, 21]]));  // seq 1 lost
+  assert.strictEqual(m.synced, false);
+  assert.strictEqual(m.stats.gaps, 1);
+  assert.deepStrictEqual(pixel(m, 6, 6), [0, 0, 0, 255], "updates still show while waiting");
+  m.apply(update(3, 13, [[7, 7, 21]], true));
+  assert.strictEqual(m.synced, true);
+  assert.strictEqual(pixel(m, 5, 5)[3], 0, "the snapshot does not list (5, 5): gone");
+  assert.deepStrictEqual(pixel(m, 7, 7), [0, 0, 0, 255]);
+  assert.strictEqual(m.visibleCells, 1);
+  // A new geometry starts over.
+  m.apply(update(4, 14, [[1, 1, 21]], false, 100, 100));
+  assert.strictEqual(m.info.width, 100);
+  assert.strictEqual(m.visibleCells, 1);
+  // Unusable geometry or out-of-grid cells are ignored, not thrown.
+  assert.strictEqual(m.apply({ ...update(5, 15, []), info: { resolution: 0, width: 0, height: 0 } }), false);
+  m.apply(update(5, 15, [[99, 99, 21]], false, 100, 100));
+  m.apply({ ...update(6, 16, [], false, 100, 100), cells: Uint32Array.of(100 * 100 + 5), values: Int8Array.of(21) });
+  assert.strictEqual(m.visibleCells, 2);
+});
+
+test("the CDR key peek reads robot_id from real CDR of every per-robot type", async () => {
+  const { peekKeyString } = await load("cdr_peek.js");
+  const cpp = fs.readFileSync(path.join(process.env.USAR_BUILD_DIR, "generated", "usar_idl_bundle.cpp"), "utf8");
+  const start = cpp.indexOf('R"usaridl(') + 10;
+  const defs = parseIDL(cpp.slice(start, cpp.indexOf(')usaridl"', start)));
+  for (const type of ["SensorFrame_", "RobotStatus_", "SimRobotState_", "BehaviourSet_", "VictimCandidates_"]) {
+    const bytes = new MessageWriter(`usar_msgs::msg::dds_::${type}`, defs, { kind: 0x01 }).writeMessage({ robot_id: "robot_42" });
+    assert.strictEqual(peekKeyString(bytes), "robot_42", type);
+  }
+  assert.strictEqual(peekKeyString(new Uint8Array([0, 1, 0, 0, 200, 0, 0, 0, 65])), null, "length beyond the buffer");
+  assert.strictEqual(peekKeyString(new Uint8Array(3)), null);
+  const be = new Uint8Array([0, 0, 0, 0, 0, 0, 0, 9, ...Buffer.from("robot_42"), 0]);
+  assert.strictEqual(peekKeyString(be), "robot_42", "big-endian encapsulation");
+});
+
+test("joystick pad and keys map into the unit disc: up = forward, left = turn left", async () => {
+  const g = await load("geometry.js");
+  assert.deepStrictEqual(g.padDeflection(75, 75, 150), [0, 0]);
+  const [f, l] = g.padDeflection(75, 0, 150);
+  assert.ok(Math.abs(f - 1) < 1e-9 && Math.abs(l) < 1e-9);
+  const [f2, l2] = g.padDeflection(0, 0, 150);  // top-left corner: clamped to the disc
+  assert.ok(Math.abs(Math.hypot(f2, l2) - 1) < 1e-9 && f2 > 0 && l2 > 0);
+  const [f3, l3] = g.padDeflection(150, 150, 150);
+  assert.ok(f3 < 0 && l3 < 0, "down-right = backwards, turning right");
+  assert.deepStrictEqual(g.padDeflection(77, 76, 150), [0, 0], "dead zone at the crosshair");
+  const [kf, kl] = g.keysDeflection(new Set(["up", "left"]));
+  assert.ok(Math.abs(Math.hypot(kf, kl) - 1) < 1e-9 && kf > 0 && kl > 0);
+  assert.deepStrictEqual(g.keysDeflection(new Set(["up"]), true), [0.5, 0]);
+  assert.deepStrictEqual(g.keysDeflection(new Set(["up", "down"])), [0, 0]);
+});
+
+test("camera blobs are placed by bearing (left = left of centre) and sized by angular size", async () => {
+  const g = await load("geometry.js");
+  const fov = Math.PI / 2;
+  const b = g.blobBox({ bearing: 0.3, angular_width: 0.2, angular_height: 0.1 }, fov, 400, 225);
+  assert.ok(Math.abs(b.x + b.w / 2 - (200 - 0.3 * 400 / fov)) < 1e-9);
+  assert.ok(Math.abs(b.w - 0.2 * 400 / fov) < 1e-9);
+  assert.ok(Math.abs(b.h - 0.1 * 400 / fov) < 1e-9);
+  assert.ok(Math.abs(b.y + b.h / 2 - 112.5) < 1e-9, "centred on the horizon");
+  assert.strictEqual(g.blobBox({ bearing: 3, angular_width: 0.1, angular_height: 0.1 }, fov, 400, 225), null);
+  assert.strictEqual(g.blobBox({ bearing: NaN, angular_width: 0.1, angular_height: 0.1 }, fov, 400, 225), null);
+  const [ex, ey] = g.arrowEnd(1, 1, Math.PI / 2, { magnitude: 2, orientation: Math.PI / 2 }, 0.5);
+  assert.ok(Math.abs(ex - 0) < 1e-9 && Math.abs(ey - 1) < 1e-9, "orientation is relative to the heading");
+});
+
+test("the map view round-trips world and screen, zooms about the cursor and fits", async () => {
+  const { MapView } = await load("view.js");
+  const v = new MapView();
+  v.resize(800, 600);
+  v.fit(0, 0, 20, 20, 20);
+  assert.strictEqual(v.scale, (600 - 40) / 20);
+  const [sx, sy] = v.worldToScreen(3, 4);
+  const [wx, wy] = v.screenToWorld(sx, sy);
+  assert.ok(Math.abs(wx - 3) < 1e-9 && Math.abs(wy - 4) < 1e-9);
+  assert.ok(v.worldToScreen(3, 5)[1] < sy, "north is up");
+  v.zoomAt(100, 100, 2);
+  const [zx, zy] = v.screenToWorld(100, 100);
+  const [ox, oy] = [wx + (100 - sx) / (v.scale / 2), wy - (100 - sy) / (v.scale / 2)];
+  assert.ok(Math.abs(zx - ox) < 1e-9 && Math.abs(zy - oy) < 1e-9, "the point under the cursor stays");
+  v.zoomAt(0, 0, 1e9);
+  assert.strictEqual(v.scale, v.maxScale);
+});
+
+test("open alerts: most severe first, then unacknowledged, newest; new ones only once live", async () => {
+  const { openAlertsSorted, AlertTracker } = await load("models.js");
+  const t = (s) => ({ sec_: s, nanosec_: 0 });
+  const a = [
+    { alert_id: 1n, severity: 1, state: 0, raised_at: t(5), robot_id: "r1" },
+    { alert_id: 2n, severity: 2, state: 1, raised_at: t(1), robot_id: "r2" },
+    { alert_id: 3n, severity: 2, state: 0, raised_at: t(2), robot_id: "r3" },
+    { alert_id: 4n, severity: 2, state: 2, raised_at: t(9), robot_id: "r3" },
+    { alert_id: 5n, severity: 1, state: 0, raised_at: t(7), robot_id: "r1" },
+  ];
+  assert.deepStrictEqual(openAlertsSorted(a).map((x) => Number(x.alert_id)), [3, 2, 5, 1]);
+  const tr = new AlertTracker();
+  assert.strictEqual(tr.ingest(a[0]), false, "initial values are not new");
+  tr.goLive();
+  assert.strictEqual(tr.ingest(a[0]), false);
+  assert.strictEqual(tr.ingest(a[2]), true);
+  assert.strictEqual(tr.ingest({ ...a[2], state: 1 }), false, "acknowledging is not new");
+  assert.strictEqual(tr.ingest({ ...a[0], severity: 2 }), true, "an escalation cues again");
+  assert.strictEqual(tr.ingest({ ...a[3] }), false, "a resolved alert never cues");
+  assert.strictEqual(Number(tr.topFor("r1").alert_id), 1);
+});
+
+test("virtual list windows, paths and chart series stay bounded", async () => {
+  const { visibleRange, PathTrack, Series, tabState } = await load("models.js");
+  assert.deepStrictEqual(visibleRange(0, 460, 46, 100, 4), [0, 14]);
+  assert.deepStrictEqual(visibleRange(46 * 50, 460, 46, 100, 4), [46, 64]);
+  assert.deepStrictEqual(visibleRange(46 * 98, 460, 46, 100, 4), [94, 100]);
+  const p = new PathTrack(0.05, 16);
+  assert.strictEqual(p.add(0, 0), true);
+  assert.strictEqual(p.add(0.01, 0), false, "closer than the step");
+  assert.strictEqual(p.add(NaN, 0), false);
+  for (let i = 1; i < 100; i++) p.add(i, 0);
+  assert.ok(p.n <= 16 && p.n >= 8);
+  assert.strictEqual(p.xy[2 * (p.n - 1)], 99, "the newest point is kept");
+  const s = new Series(["a"], 10);
+  for (let i = 0; i < 100; i++) s.push(i, [i * 2]);
+  assert.ok(s.x.length <= 10);
+  assert.strictEqual(s.x[s.x.length - 1], 99);
+  assert.strictEqual(s.ys[0][s.ys[0].length - 1], 198);
+  s.push(50, [0]);
+  assert.strictEqual(s.x[s.x.length - 1], 99, "time never goes back");
+  const st = tabState({ statusAt: 0, attention: null }, 10000);
+  assert.strictEqual(st.level, 3, "no status yet: offline");
+  const ok = tabState({ statusAt: 9500, attention: { level: 1, message: "stuck", open_alerts: 1, top_severity: 2 } }, 10000);
+  assert.deepStrictEqual(ok, { level: 1, message: "stuck", severity: 2 });
+});
+
+test("the store keeps robots in natural order and samples the chart series from the clock", async () => {
+  const { Store } = await load("store.js");
+  const s = new Store({ robots: ["robot_2", "robot_10", "robot_1"], operatorId: "o" });
+  assert.deepStrictEqual(s.robotIds, ["robot_1", "robot_2", "robot_10"]);
+  s.onInteractions({ operator_id: "o", total: 4n, rejected: 1n, counts: [] });
+  s.onClock({ tick: 10n, stamp: { sec_: 1, nanosec_: 0 } });
+  s.onClock({ tick: 11n, stamp: { sec_: 1, nanosec_: 500000000 } });
+  s.onClock({ tick: 30n, stamp: { sec_: 3, nanosec_: 0 } });
+  assert.deepStrictEqual(s.series.x, [1, 3]);
+  assert.deepStrictEqual(s.series.ys[0], [4, 4]);
+  let cued = null;
+  s.onNewAlert = (a) => (cued = a);
+  s.alerts.goLive();
+  s.onAlert({ alert_id: 9n, robot_id: "robot_7", severity: 2, state: 0, raised_at: { sec_: 0, nanosec_: 0 } });
+  assert.strictEqual(Number(cued.alert_id), 9);
+  assert.ok(s.robots.has("robot_7"), "an alert's robot gets a tab");
+});
+
+(async () => {
+  let failed = 0;
+  for (const t of tests) {
+    try {
+      await t.fn();
+      console.log(`ok   ${t.name}`);
+    } catch (e) {
+      failed++;
+      console.error(`FAIL ${t.name}\n${e.stack}`);
+    }
+  }
+  console.log(`${tests.length - failed}/${tests.length} console unit tests passed`);
+  process.exit(failed ? 1 : 0);
+})();
