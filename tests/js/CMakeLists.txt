@@ -17,3 +17,5 @@ usar_js_test(js_foxglove_client_test foxglove_client_test.cjs TIMEOUT 180)
 # the running system (sim, controllers, intervention, bridge).
 usar_js_test(js_console_units_test console_units_test.cjs TIMEOUT 60)
 usar_js_test(js_console_ui_test console_ui_test.cjs TIMEOUT 180)
+usar_js_test(js_console_e2e_test console_e2e_test.cjs TIMEOUT 300)
+usar_js_test(js_console_scale_test console_scale_test.cjs TIMEOUT 180)

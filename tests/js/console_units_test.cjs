@@ -108,16 +108,14 @@ function update(seq, tick, cells, snapshot = false, w = 600, h = 300) {
 }
 
 function pixel(map, ix, iy) {
-  const { TILE } = map.constructor;
   for (const t of map.tiles.values()) {
     const lx = ix - t.tx * 256;
     const ly = iy - t.ty * 256;
     if (lx < 0 || ly < 0 || lx >= t.w || ly >= t.h) continue;
-    const o = ((t.h - 1 - ly) * t.w + lx) * 4;
-    return Array.from(t.rgba.slice(o, o + 4));
+    const py = t.h - 1 - ly;  // image row 0 is the tile's top
+    return Array.from(map.pixels(t, { x0: lx, y0: py, x1: lx + 1, y1: py + 1 }));
   }
   return null;
-  void TILE;
 }
 
 test("the occupancy map shades cells as the thesis says and only touches what changed", async () => {
@@ -132,13 +130,21 @@ test("the occupancy map shades cells as the thesis says and only touches what ch
   assert.strictEqual(m.visibleCells, 3);
   // Three tiles hold them (600 x 300 cells = 3 x 2 tiles; cells in 3 of them); no other tile exists.
   assert.strictEqual(m.tiles.size, 3);
-  for (const t of m.tiles.values()) t.dirty = null;
+  for (const t of m.tiles.values()) t.clean();
   m.apply(update(1, 101, [[11, 10, 2]]));
   const dirty = [...m.tiles.values()].filter((t) => t.dirty);
   assert.strictEqual(dirty.length, 1);
   assert.deepStrictEqual([dirty[0].dirty.x1 - dirty[0].dirty.x0, dirty[0].dirty.y1 - dirty[0].dirty.y0], [1, 1],
     "one changed cell = one pixel to upload");
+  assert.deepStrictEqual(dirty[0].changes, [(255 - 10) * 256 + 11], "listed as a single pixel");
   assert.ok(Math.abs(m.everShownArea() - 4 * 0.02 * 0.02) < 1e-12);
+  // Many scattered changes: the tile falls back to uploading its dirty rectangle.
+  dirty[0].clean();
+  const many = [];
+  for (let k = 0; k < 500; k++) many.push([k % 250, 20 + Math.floor(k / 250) * 9, 21]);
+  m.apply(update(2, 102, many));
+  assert.strictEqual(dirty[0].overflow, true);
+  assert.deepStrictEqual(dirty[0].changes, []);
 });
 
 test("grey cells fade on time (value v set at tick t is hidden from tick t + v); black ones stay", async () => {
@@ -160,6 +166,14 @@ test("grey cells fade on time (value v set at tick t is hidden from tick t + v);
   m.advance(100000);
   assert.deepStrictEqual(pixel(m, 2, 2), [0, 0, 0, 255]);
   assert.strictEqual(m.everShownCells, 3, "explored area never shrinks");
+  // Ticks beyond 2^16 (the stored stamps wrap): still fades on time.
+  m.apply(update(2, 200000, [[4, 4, 2]]));
+  assert.strictEqual(m.valueAt(0.09, 0.09), 2);
+  m.advance(200001);
+  assert.strictEqual(m.valueAt(0.09, 0.09), 1);
+  assert.strictEqual(pixel(m, 4, 4)[3], 255);
+  m.advance(200002);
+  assert.strictEqual(pixel(m, 4, 4)[3], 0);
 });
 
 test("a sequence gap waits for the next snapshot, which replaces the map", async () => {

@@ -1,8 +1,8 @@
 // The operator's view of the fleet's merged occupancy grid (thesis 4.8.2,
-// idl/usar_msgs/map.idl), kept as tiles of RGBA pixels so the map panel redraws
-// only what changed: applying a MapUpdate_ touches the listed cells and marks a
-// dirty rectangle per tile; the panel copies just those rectangles to its
-// offscreen canvases.
+// idl/usar_msgs/map.idl), kept in tiles of 256 x 256 cells (created where cells
+// are) so the map panel redraws only what changed: applying a MapUpdate_ touches
+// the listed cells and marks a dirty rectangle per tile; the panel uploads just
+// those rectangles' pixels into the tiles' canvases.
 //
 // Cell values are -1..21: 0 < v < 20 grey, v >= 20 black (permanent), v <= 0
 // hidden. An update carries each cell's value at `tick`; cells below 20 then lose
@@ -11,6 +11,8 @@
 // grey cells fade on time whether or not the producer re-sends them.
 
 export const TILE = 256;  // cells per tile side
+/** Beyond this many changed cells in a tile per frame, its dirty rectangle is uploaded whole. */
+export const MAX_CELL_CHANGES = 384;
 
 const GREY = [150, 150, 150, 255];
 const BLACK = [0, 0, 0, 255];
@@ -20,6 +22,10 @@ function sameGeometry(a, b) {
     a.origin_x === b.origin_x && a.origin_y === b.origin_y;
 }
 
+// Per cell: its value (1 byte), the tick it was written (2 bytes, modulo 65536:
+// only grey cells need it, and they live at most 19 ticks) and an "ever shown"
+// bit. Pixels are made from the values when a dirty rectangle is uploaded, so a
+// 5000 x 5000-cell map costs ~3 bytes a cell here plus the canvases.
 class Tile {
   constructor(tx, ty, w, h) {
     this.tx = tx;
@@ -27,16 +33,23 @@ class Tile {
     this.w = w;
     this.h = h;
     this.values = new Int8Array(w * h).fill(-1);
-    this.stamps = new Uint32Array(w * h);
-    this.ever = new Uint8Array(w * h);
-    // Row 0 of the image is the tile's top (largest y): drawn y-up without flipping.
-    this.rgba = new Uint8ClampedArray(w * h * 4);
-    this.dirty = null;  // {x0, y0, x1, y1} in image pixels, inclusive-exclusive
+    this.stamps = new Uint16Array(w * h);
+    this.ever = new Uint8Array((w * h + 7) >> 3);
+    this.dirty = null;  // {x0, y0, x1, y1} in image pixels (row 0 = the tile's top, largest y), end exclusive
+    this.changes = [];  // image pixel indices (py * w + px) changed since the last upload, while few
+    this.overflow = false;  // too many: upload the dirty rectangle instead
     this.visible = 0;
     this.surface = null;  // the renderer's canvas for this tile
   }
 
   markDirty(px, py) {
+    if (!this.overflow) {
+      if (this.changes.length < MAX_CELL_CHANGES) this.changes.push(py * this.w + px);
+      else {
+        this.overflow = true;
+        this.changes = [];
+      }
+    }
     const d = this.dirty;
     if (!d) this.dirty = { x0: px, y0: py, x1: px + 1, y1: py + 1 };
     else {
@@ -45,6 +58,49 @@ class Tile {
       if (px + 1 > d.x1) d.x1 = px + 1;
       if (py + 1 > d.y1) d.y1 = py + 1;
     }
+  }
+
+  /** Everything must be uploaded (a new canvas, a snapshot). */
+  markAllDirty() {
+    this.dirty = { x0: 0, y0: 0, x1: this.w, y1: this.h };
+    this.overflow = true;
+    this.changes = [];
+  }
+
+  /** Called by the renderer once it has uploaded the changes. */
+  clean() {
+    this.dirty = null;
+    this.overflow = false;
+    this.changes = [];
+  }
+
+  /** Shade (0 hidden, 1 grey, 2 black) of image pixel (px, py). */
+  shadeAt(px, py, shade) {
+    return shade(this.values[(this.h - 1 - py) * this.w + px]);
+  }
+
+  /**
+   * RGBA pixels of the image rectangle r = {x0, y0, x1, y1} (row 0 = top), as
+   * shown now: grey, black or transparent. `shade(v)` gives 0 / 1 / 2.
+   */
+  pixels(r, shade) {
+    const w = r.x1 - r.x0;
+    const h = r.y1 - r.y0;
+    const out = new Uint8ClampedArray(w * h * 4);
+    for (let py = r.y0; py < r.y1; py++) {
+      const ly = this.h - 1 - py;
+      let o = (py - r.y0) * w * 4;
+      for (let px = r.x0; px < r.x1; px++, o += 4) {
+        const s = shade(this.values[ly * this.w + px]);
+        if (s === 0) continue;
+        const c = s === 2 ? BLACK : GREY;
+        out[o] = c[0];
+        out[o + 1] = c[1];
+        out[o + 2] = c[2];
+        out[o + 3] = c[3];
+      }
+    }
+    return out;
   }
 }
 
@@ -152,7 +208,7 @@ export class OccupancyMap {
     if (!t) return -1;
     const v = t.tile.values[t.local];
     if (v >= this.blackThreshold) return v;
-    return Math.max(-1, v - (this.now - t.tile.stamps[t.local]));
+    return Math.max(-1, v - ((this.now - t.tile.stamps[t.local]) & 0xffff));
   }
 
   indexOf(x, y) {
@@ -174,6 +230,16 @@ export class OccupancyMap {
     return this.info ? this.everShownCells * this.info.resolution ** 2 : 0;
   }
 
+  /** RGBA of a tile's image rectangle r (see Tile.pixels). */
+  pixels(tile, r) {
+    return tile.pixels(r, (v) => shadeOf(v, this.blackThreshold));
+  }
+
+  /** Shade of a tile's image pixel (px, py) now. */
+  shadeAt(tile, px, py) {
+    return tile.shadeAt(px, py, (v) => shadeOf(v, this.blackThreshold));
+  }
+
   /** World rectangle of a tile: {x, y, w, h} with (x, y) its lower-left corner. */
   tileRect(tile) {
     const g = this.info;
@@ -186,9 +252,8 @@ export class OccupancyMap {
     for (const t of this.tiles.values()) {
       if (t.visible === 0) continue;
       t.values.fill(-1);
-      t.rgba.fill(0);
       t.visible = 0;
-      t.dirty = { x0: 0, y0: 0, x1: t.w, y1: t.h };
+      t.markAllDirty();
     }
     this.visibleCells = 0;
     this.expiry = new Map();
@@ -220,7 +285,7 @@ export class OccupancyMap {
     const t = loc.tile;
     const before = shadeOf(this.effective_(t, loc.local), this.blackThreshold);
     t.values[loc.local] = v;
-    t.stamps[loc.local] = tick;
+    t.stamps[loc.local] = tick & 0xffff;
     const after = shadeOf(v, this.blackThreshold);
     if (after === 1) {
       const due = tick + v;
@@ -228,19 +293,20 @@ export class OccupancyMap {
       if (!list) this.expiry.set(due, (list = []));
       list.push(index);
     }
-    if (after !== 0 && !t.ever[loc.local]) {
-      t.ever[loc.local] = 1;
+    const bit = 1 << (loc.local & 7);
+    if (after !== 0 && !(t.ever[loc.local >> 3] & bit)) {
+      t.ever[loc.local >> 3] |= bit;
       this.everShownCells++;
     }
-    if (before !== after) this.paint_(t, loc, before, after);
+    if (before !== after) this.count_(t, loc, before, after);
   }
 
   // Value with decay applied up to the map's clock.
   effective_(t, local) {
     const v = t.values[local];
     if (v >= this.blackThreshold || v <= 0) return v;
-    const age = this.now - t.stamps[local];
-    return age > 0 ? v - age : v;
+    const age = (this.now - t.stamps[local]) & 0xffff;
+    return v - age;
   }
 
   decay_(index, due) {
@@ -249,25 +315,15 @@ export class OccupancyMap {
     const t = loc.tile;
     const v = t.values[loc.local];
     // Rewritten since this entry was queued (a hit raised it, or black now)? Then a newer entry rules.
-    if (v <= 0 || v >= this.blackThreshold || t.stamps[loc.local] + v !== due) return false;
+    if (v <= 0 || v >= this.blackThreshold || t.stamps[loc.local] !== ((due - v) & 0xffff)) return false;
     t.values[loc.local] = 0;
-    t.stamps[loc.local] = due;
-    this.paint_(t, loc, 1, 0);
+    t.stamps[loc.local] = due & 0xffff;
+    this.count_(t, loc, 1, 0);
     this.stats.decayed++;
     return true;
   }
 
-  paint_(t, loc, before, after) {
-    const o = (loc.py * t.w + loc.px) * 4;
-    const c = after === 2 ? BLACK : after === 1 ? GREY : null;
-    if (c) {
-      t.rgba[o] = c[0];
-      t.rgba[o + 1] = c[1];
-      t.rgba[o + 2] = c[2];
-      t.rgba[o + 3] = c[3];
-    } else {
-      t.rgba[o + 3] = 0;
-    }
+  count_(t, loc, before, after) {
     if (before === 0 && after !== 0) {
       t.visible++;
       this.visibleCells++;

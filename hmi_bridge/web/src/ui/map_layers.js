@@ -80,9 +80,10 @@ export function drawGrid(ctx, view) {
 }
 
 /**
- * The merged occupancy grid: each tile's changed rectangle is copied into the
- * tile's own canvas (putImageData of just that rectangle), then visible tiles
- * are drawn scaled. Returns the number of pixels uploaded this frame.
+ * The merged occupancy grid: each tile's changes are uploaded into the tile's
+ * own canvas (its few changed cells one by one, or the rectangle spanning them
+ * with putImageData when there are many), then visible tiles are drawn scaled.
+ * Returns the number of pixels written this frame.
  */
 export function drawOccupancy(ctx, view, map) {
   if (!map.info) return 0;
@@ -96,14 +97,31 @@ export function drawOccupancy(ctx, view, map) {
       tile.surface.width = tile.w;
       tile.surface.height = tile.h;
       tile.ctx = tile.surface.getContext("2d");
-      tile.image = new ImageData(tile.rgba, tile.w, tile.h);
-      tile.dirty = { x0: 0, y0: 0, x1: tile.w, y1: tile.h };
+      tile.markAllDirty();
     }
     if (tile.dirty) {
-      const d = tile.dirty;
-      tile.ctx.putImageData(tile.image, 0, 0, d.x0, d.y0, d.x1 - d.x0, d.y1 - d.y0);
-      uploaded += (d.x1 - d.x0) * (d.y1 - d.y0);
-      tile.dirty = null;
+      if (!tile.overflow) {
+        // A few scattered cells: paint them one by one (cheaper than a rectangle spanning them).
+        const tc = tile.ctx;
+        for (const i of tile.changes) {
+          const px = i % tile.w;
+          const py = (i - px) / tile.w;
+          const shade = map.shadeAt(tile, px, py);
+          if (shade === 0) tc.clearRect(px, py, 1, 1);
+          else {
+            tc.fillStyle = shade === 2 ? "#000000" : "#969696";
+            tc.fillRect(px, py, 1, 1);
+          }
+        }
+        uploaded += tile.changes.length;
+      } else {
+        const d = tile.dirty;
+        const w = d.x1 - d.x0;
+        const h = d.y1 - d.y0;
+        tile.ctx.putImageData(new ImageData(map.pixels(tile, d), w, h), d.x0, d.y0);
+        uploaded += w * h;
+      }
+      tile.clean();
     }
     if (tile.visible === 0) continue;
     const r = map.tileRect(tile);
