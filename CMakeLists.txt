@@ -36,6 +36,14 @@ add_subdirectory(robot_controller)
 add_subdirectory(intervention)
 add_subdirectory(hmi_bridge)
 add_subdirectory(launcher)
+add_subdirectory(trials)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
+
+# `cmake --install build --prefix /opt/usar`: what the container's runtime stage ships.
+install(TARGETS usar_sim usar_controller usar_intervention usar_bridge usar_launch usar_config
+        RUNTIME DESTINATION bin)
+install(DIRECTORY config/ DESTINATION share/usar/config FILES_MATCHING PATTERN "*.yaml")
+install(DIRECTORY ${CMAKE_BINARY_DIR}/web/ DESTINATION share/usar/web OPTIONAL)
+install(PROGRAMS docker/usar-entrypoint docker/usar-healthcheck DESTINATION bin)

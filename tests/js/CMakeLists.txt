@@ -19,3 +19,7 @@ usar_js_test(js_console_units_test console_units_test.cjs TIMEOUT 60)
 usar_js_test(js_console_ui_test console_ui_test.cjs TIMEOUT 180)
 usar_js_test(js_console_e2e_test console_e2e_test.cjs TIMEOUT 300)
 usar_js_test(js_console_scale_test console_scale_test.cjs TIMEOUT 180)
+
+# Multi-host deployment in network namespaces (root only; ctest reports it skipped otherwise).
+usar_js_test(js_netns_deployment_test netns_test.cjs TIMEOUT 400)
+set_tests_properties(js_netns_deployment_test PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
