@@ -26,6 +26,11 @@ add_dependencies(integration_operator_api_test ${USAR_SERVICE_TARGETS})
 
 usar_gtest(deploy_compose_test SOURCES deploy/compose_test.cpp LINK usar_test_support launcher_lib yaml-cpp)
 
+usar_gtest(integration_merged_map_seq_test
+  SOURCES integration/merged_map_seq_test.cpp
+  LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 120)
+add_dependencies(integration_merged_map_seq_test ${USAR_SERVICE_TARGETS})
+
 usar_gtest(docs_topics_test SOURCES docs/topics_doc_test.cpp LINK usar_dds usar_test_support)
 usar_gtest(architecture_test SOURCES architecture/architecture_test.cpp LINK usar_test_support)
 

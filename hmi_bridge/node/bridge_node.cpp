@@ -203,7 +203,9 @@ struct BridgeNode::Impl {
         std::string payload;
         {
           std::lock_guard<std::mutex> lock(mutex);
-          payload = to_cdr<msg::MapUpdate_PubSubType>(merged_message(true));
+          // Numbered like the last broadcast, so the next broadcast (+1) follows it for this client
+          // and the others see no gap.
+          payload = to_cdr<msg::MapUpdate_PubSubType>(merged_message(true, merged_seq));
         }
         ws->publish_to(client, channel, ts(), payload);
         return;
@@ -609,11 +611,12 @@ struct BridgeNode::Impl {
     return f;
   }
 
-  // The merged map as a MapUpdate_: what changed since the last one, or everything (caller holds the mutex).
-  const msg::MapUpdate_& merged_message(bool full) {
+  // The merged map as a MapUpdate_ numbered `seq`: what changed since the last one, or everything
+  // (caller holds the mutex).
+  const msg::MapUpdate_& merged_message(bool full, std::uint32_t seq) {
     merged_msg.source("merged");
     merged_msg.tick(sim_tick);
-    merged_msg.seq(++merged_seq);
+    merged_msg.seq(seq);
     merged_msg.full_snapshot(full);
     if (const auto& g = merged.geometry()) {
       merged_msg.info().resolution(static_cast<float>(g->resolution));
@@ -633,8 +636,10 @@ struct BridgeNode::Impl {
     if (!merged.geometry()) return;
     const bool full = std::chrono::duration<double>(now - last_snapshot).count() >= profile.hmi.map_snapshot_period_s;
     if (full) last_snapshot = now;
-    const auto& m = merged_message(full);
+    // seq counts published samples only (map.idl: a gap means a lost sample, resync).
+    const auto& m = merged_message(full, merged_seq + 1);
     if (full || !m.cells().empty()) {
+      ++merged_seq;
       merged_writer.write(m);
       forward_ws<msg::MapUpdate_PubSubType>(kChMergedMap, m, false);
     }

@@ -45,6 +45,8 @@ async function main() {
   t.subscribe(fx, "rt/usar/victim_registry", (m) => victims.set(m.victim_id, m));
   t.subscribe(fx, "rt/usar/alerts", (m) => alerts.set(String(m.alert_id), m));
   t.subscribe(fx, "rt/usar/operator/replies", (m) => replies.set(m.command_id, m));
+  const mapSeqs = [];
+  t.subscribe(fx, "rt/usar/merged_map", (m) => mapSeqs.push({ seq: m.seq, full: m.full_snapshot, cells: m.cells.length }));
   await t.waitFor("status from all three robots", () => status.size === 3, STEP_MS);
   // Setup by a second operator, at once: robot_2 and robot_3 hold still (teleoperated) so the world stays as placed.
   const mode = t.publisher(fx, "rt/usar/operator/mode", "usar_msgs::msg::dds_::ModeCommand_");
@@ -153,6 +155,13 @@ async function main() {
     await page.waitForSelector(`#alert-list .alert[data-alert='${stuck.alert_id}']`, { timeout: 20000 });
     assert.match(await page.textContent(`#alert-list .alert[data-alert='${stuck.alert_id}']`), /stuck/);
     await accepted(page, "joystick", "the joystick");
+    // The merged map the console drew: robots' maps merged by the bridge, numbered without gaps for the
+    // observer although the console subscribed later (its snapshot must not cost the others a number).
+    assert.ok(mapSeqs.some((s) => s.cells > 0), "the bridge published the merged map");
+    for (let i = 1; i < mapSeqs.length; i++)
+      assert.strictEqual(mapSeqs[i].seq, mapSeqs[i - 1].seq + 1, `merged map seq gap at sample ${i}`);
+    await waitInPage(page, "the console's map in sync with cells shown", () =>
+      window.usarConsole.store.map.synced && window.usarConsole.store.map.visibleCells > 0, null, 20000);
     await page.evaluate(() => window.usarConsole.map.fitArena());
     await sleep(1000);
     await page.screenshot({ path: path.join(shots, "console_e2e.png") });
