@@ -176,6 +176,27 @@ test("grey cells fade on time (value v set at tick t is hidden from tick t + v);
   assert.strictEqual(pixel(m, 4, 4)[3], 0);
 });
 
+test("coarse levels show the darkest cell they cover and follow changes", async () => {
+  const { OccupancyMap } = await load("occupancy.js");
+  const m = new OccupancyMap();
+  m.apply(update(0, 100, [[10, 10, 21], [11, 10, 3], [40, 40, 2]], true));
+  const t = m.tiles.get(0);
+  const at = (k, ix, iy) => t.mips[k - 1].shadeAt(ix >> k, (255 - iy) >> k);
+  assert.deepStrictEqual([at(1, 10, 10), at(2, 10, 10), at(3, 10, 10)], [2, 2, 2], "black wins");
+  assert.deepStrictEqual([at(1, 40, 40), at(3, 40, 40)], [1, 1], "a lone grey cell stays grey above");
+  m.advance(102);
+  assert.deepStrictEqual([at(1, 40, 40), at(3, 40, 40)], [0, 0], "and disappears when it fades");
+  m.advance(103);
+  assert.strictEqual(at(1, 11, 10), 2, "(11, 10) fading leaves its black neighbour");
+  assert.ok(t.mips[2].dirty, "changed coarse pixels are marked for upload");
+  assert.strictEqual(t.mips[0].w, 128);
+  const edge = new OccupancyMap();
+  edge.apply(update(0, 1, [[599, 299, 21]], true));
+  const e = [...edge.tiles.values()][0];
+  assert.deepStrictEqual([e.w, e.h, e.mips[2].w, e.mips[2].h], [88, 44, 11, 6], "edge tiles round up");
+  assert.strictEqual(e.mips[2].shadeAt(87 >> 3, 0), 2);
+});
+
 test("a sequence gap waits for the next snapshot, which replaces the map", async () => {
   const { OccupancyMap } = await load("occupancy.js");
   const m = new OccupancyMap();

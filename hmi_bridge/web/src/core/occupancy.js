@@ -22,24 +22,19 @@ function sameGeometry(a, b) {
     a.origin_x === b.origin_x && a.origin_y === b.origin_y;
 }
 
-// Per cell: its value (1 byte), the tick it was written (2 bytes, modulo 65536:
-// only grey cells need it, and they live at most 19 ticks) and an "ever shown"
-// bit. Pixels are made from the values when a dirty rectangle is uploaded, so a
-// 5000 x 5000-cell map costs ~3 bytes a cell here plus the canvases.
-class Tile {
-  constructor(tx, ty, w, h) {
-    this.tx = tx;
-    this.ty = ty;
+/** Coarser copies of each tile for zoomed-out views: 2, 4 and 8 cells per pixel. */
+export const MIP_LEVELS = 3;
+
+// An image the renderer keeps a canvas of: what changed since the last upload
+// (a few pixels, or a rectangle when many), and each pixel's shade.
+class Surface {
+  constructor(w, h) {
     this.w = w;
     this.h = h;
-    this.values = new Int8Array(w * h).fill(-1);
-    this.stamps = new Uint16Array(w * h);
-    this.ever = new Uint8Array((w * h + 7) >> 3);
-    this.dirty = null;  // {x0, y0, x1, y1} in image pixels (row 0 = the tile's top, largest y), end exclusive
+    this.dirty = null;  // {x0, y0, x1, y1} in image pixels (row 0 = the top, largest y), end exclusive
     this.changes = [];  // image pixel indices (py * w + px) changed since the last upload, while few
     this.overflow = false;  // too many: upload the dirty rectangle instead
-    this.visible = 0;
-    this.surface = null;  // the renderer's canvas for this tile
+    this.surface = null;  // the renderer's canvas
   }
 
   markDirty(px, py) {
@@ -74,24 +69,15 @@ class Tile {
     this.changes = [];
   }
 
-  /** Shade (0 hidden, 1 grey, 2 black) of image pixel (px, py). */
-  shadeAt(px, py, shade) {
-    return shade(this.values[(this.h - 1 - py) * this.w + px]);
-  }
-
-  /**
-   * RGBA pixels of the image rectangle r = {x0, y0, x1, y1} (row 0 = top), as
-   * shown now: grey, black or transparent. `shade(v)` gives 0 / 1 / 2.
-   */
+  /** RGBA pixels of the image rectangle r = {x0, y0, x1, y1}, as shown now: grey, black or transparent. */
   pixels(r, shade) {
     const w = r.x1 - r.x0;
     const h = r.y1 - r.y0;
     const out = new Uint8ClampedArray(w * h * 4);
     for (let py = r.y0; py < r.y1; py++) {
-      const ly = this.h - 1 - py;
       let o = (py - r.y0) * w * 4;
       for (let px = r.x0; px < r.x1; px++, o += 4) {
-        const s = shade(this.values[ly * this.w + px]);
+        const s = this.shadeAt(px, py, shade);
         if (s === 0) continue;
         const c = s === 2 ? BLACK : GREY;
         out[o] = c[0];
@@ -104,6 +90,79 @@ class Tile {
   }
 }
 
+// A coarse level: pixel (x, y) shows the darkest of the 2^k x 2^k cells it
+// covers (max-pooling), so walls one cell thick stay visible when zoomed out.
+class Mip extends Surface {
+  constructor(tileW, tileH, k) {
+    super(Math.ceil(tileW / 2 ** k), Math.ceil(tileH / 2 ** k));
+    this.factor = 2 ** k;
+    this.shades = new Uint8Array(this.w * this.h);
+  }
+
+  shadeAt(px, py) {
+    return px < this.w && py < this.h ? this.shades[py * this.w + px] : 0;
+  }
+}
+
+// Per cell: its value (1 byte), the tick it was written (2 bytes, modulo 65536:
+// only grey cells need it, and they live at most 19 ticks) and an "ever shown"
+// bit. Pixels are made from the values when changes are uploaded, so a
+// 5000 x 5000-cell map costs ~3.4 bytes a cell here (with the coarse levels)
+// plus the canvases.
+class Tile extends Surface {
+  constructor(tx, ty, w, h) {
+    super(w, h);
+    this.tx = tx;
+    this.ty = ty;
+    this.values = new Int8Array(w * h).fill(-1);
+    this.stamps = new Uint16Array(w * h);
+    this.ever = new Uint8Array((w * h + 7) >> 3);
+    this.visible = 0;
+    this.mips = Array.from({ length: MIP_LEVELS }, (_, i) => new Mip(w, h, i + 1));
+  }
+
+  /** Shade (0 hidden, 1 grey, 2 black) of image pixel (px, py). */
+  shadeAt(px, py, shade) {
+    return px < this.w && py < this.h ? shade(this.values[(this.h - 1 - py) * this.w + px]) : 0;
+  }
+
+  /** The surface for level k (0 = full resolution). */
+  level(k) {
+    return k === 0 ? this : this.mips[k - 1];
+  }
+
+  /** After image pixel (px, py) changed shade: recompute the coarse pixels above it, as far as they change. */
+  propagate(px, py, shade) {
+    let x = px;
+    let y = py;
+    for (let k = 1; k <= MIP_LEVELS; k++) {
+      const below = this.level(k - 1);
+      const m = this.mips[k - 1];
+      const cx = x >> 1;
+      const cy = y >> 1;
+      const s = Math.max(below.shadeAt(2 * cx, 2 * cy, shade), below.shadeAt(2 * cx + 1, 2 * cy, shade),
+        below.shadeAt(2 * cx, 2 * cy + 1, shade), below.shadeAt(2 * cx + 1, 2 * cy + 1, shade));
+      const i = cy * m.w + cx;
+      if (m.shades[i] === s) return;
+      m.shades[i] = s;
+      m.markDirty(cx, cy);
+      x = cx;
+      y = cy;
+    }
+  }
+
+  /** Everything hidden (a snapshot replaces the map). */
+  clearAll() {
+    this.values.fill(-1);
+    this.visible = 0;
+    this.markAllDirty();
+    for (const m of this.mips) {
+      m.shades.fill(0);
+      m.markAllDirty();
+    }
+  }
+}
+
 /** Shade of a cell value: 0 hidden, 1 grey, 2 black. */
 export function shadeOf(v, blackThreshold = 20) {
   if (v >= blackThreshold) return 2;
@@ -113,6 +172,7 @@ export function shadeOf(v, blackThreshold = 20) {
 export class OccupancyMap {
   constructor({ blackThreshold = 20 } = {}) {
     this.blackThreshold = blackThreshold;
+    this.shade_ = (v) => shadeOf(v, blackThreshold);
     this.info = null;
     this.tiles = new Map();
     this.tilesX = 0;
@@ -230,14 +290,14 @@ export class OccupancyMap {
     return this.info ? this.everShownCells * this.info.resolution ** 2 : 0;
   }
 
-  /** RGBA of a tile's image rectangle r (see Tile.pixels). */
-  pixels(tile, r) {
-    return tile.pixels(r, (v) => shadeOf(v, this.blackThreshold));
+  /** RGBA of the image rectangle r of a tile or of one of its coarse levels. */
+  pixels(surface, r) {
+    return surface.pixels(r, this.shade_);
   }
 
-  /** Shade of a tile's image pixel (px, py) now. */
-  shadeAt(tile, px, py) {
-    return tile.shadeAt(px, py, (v) => shadeOf(v, this.blackThreshold));
+  /** Shade of image pixel (px, py) of a tile or of one of its coarse levels, now. */
+  shadeAt(surface, px, py) {
+    return surface.shadeAt(px, py, this.shade_);
   }
 
   /** World rectangle of a tile: {x, y, w, h} with (x, y) its lower-left corner. */
@@ -251,9 +311,7 @@ export class OccupancyMap {
   clear_() {
     for (const t of this.tiles.values()) {
       if (t.visible === 0) continue;
-      t.values.fill(-1);
-      t.visible = 0;
-      t.markAllDirty();
+      t.clearAll();
     }
     this.visibleCells = 0;
     this.expiry = new Map();
@@ -332,5 +390,6 @@ export class OccupancyMap {
       this.visibleCells--;
     }
     t.markDirty(loc.px, loc.py);
+    t.propagate(loc.px, loc.py, this.shade_);
   }
 }

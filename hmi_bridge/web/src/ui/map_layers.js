@@ -3,6 +3,7 @@
 
 import { arrowEnd } from "../core/geometry.js";
 import { Attention, VictimLabel } from "../core/enums.js";
+import { MIP_LEVELS } from "../core/occupancy.js";
 
 export const LAYERS = [
   { key: "map", label: "Map (merged occupancy grid)", on: true },
@@ -79,55 +80,67 @@ export function drawGrid(ctx, view) {
   return step;
 }
 
+/** Brings a surface's canvas up to date: its few changed pixels one by one, or the changed rectangle. */
+function upload(map, surf) {
+  if (!surf.surface) {
+    surf.surface = document.createElement("canvas");
+    surf.surface.width = surf.w;
+    surf.surface.height = surf.h;
+    surf.ctx = surf.surface.getContext("2d");
+    surf.markAllDirty();
+  }
+  if (!surf.dirty) return 0;
+  let n;
+  if (!surf.overflow) {
+    // A few scattered cells: paint them one by one (cheaper than a rectangle spanning them).
+    const tc = surf.ctx;
+    for (const i of surf.changes) {
+      const px = i % surf.w;
+      const py = (i - px) / surf.w;
+      const shade = map.shadeAt(surf, px, py);
+      if (shade === 0) tc.clearRect(px, py, 1, 1);
+      else {
+        tc.fillStyle = shade === 2 ? "#000000" : "#969696";
+        tc.fillRect(px, py, 1, 1);
+      }
+    }
+    n = surf.changes.length;
+  } else {
+    const d = surf.dirty;
+    const w = d.x1 - d.x0;
+    const h = d.y1 - d.y0;
+    surf.ctx.putImageData(new ImageData(map.pixels(surf, d), w, h), d.x0, d.y0);
+    n = w * h;
+  }
+  surf.clean();
+  return n;
+}
+
 /**
- * The merged occupancy grid: each tile's changes are uploaded into the tile's
- * own canvas (its few changed cells one by one, or the rectangle spanning them
- * with putImageData when there are many), then visible tiles are drawn scaled.
- * Returns the number of pixels written this frame.
+ * The merged occupancy grid, tile by tile: each visible tile's changes are
+ * uploaded into its canvas, then it is drawn scaled. Zoomed out (a cell under
+ * a pixel) it draws the tile's coarse level instead, each pixel the darkest of
+ * the cells it covers, so one-cell walls do not fade away. Returns the number
+ * of pixels written this frame.
  */
 export function drawOccupancy(ctx, view, map) {
   if (!map.info) return 0;
   let uploaded = 0;
   const vis = view.visibleWorld();
-  const cellPx = map.info.resolution * view.scale;
-  ctx.imageSmoothingEnabled = cellPx < 1;
+  const res = map.info.resolution;
+  const cellPx = res * view.scale;
+  const k = cellPx >= 1 ? 0 : Math.min(MIP_LEVELS, Math.ceil(Math.log2(1 / cellPx) - 1e-9));
+  ctx.imageSmoothingEnabled = cellPx * 2 ** k < 1;
   for (const tile of map.tiles.values()) {
-    if (!tile.surface) {
-      tile.surface = document.createElement("canvas");
-      tile.surface.width = tile.w;
-      tile.surface.height = tile.h;
-      tile.ctx = tile.surface.getContext("2d");
-      tile.markAllDirty();
-    }
-    if (tile.dirty) {
-      if (!tile.overflow) {
-        // A few scattered cells: paint them one by one (cheaper than a rectangle spanning them).
-        const tc = tile.ctx;
-        for (const i of tile.changes) {
-          const px = i % tile.w;
-          const py = (i - px) / tile.w;
-          const shade = map.shadeAt(tile, px, py);
-          if (shade === 0) tc.clearRect(px, py, 1, 1);
-          else {
-            tc.fillStyle = shade === 2 ? "#000000" : "#969696";
-            tc.fillRect(px, py, 1, 1);
-          }
-        }
-        uploaded += tile.changes.length;
-      } else {
-        const d = tile.dirty;
-        const w = d.x1 - d.x0;
-        const h = d.y1 - d.y0;
-        tile.ctx.putImageData(new ImageData(map.pixels(tile, d), w, h), d.x0, d.y0);
-        uploaded += w * h;
-      }
-      tile.clean();
-    }
-    if (tile.visible === 0) continue;
+    if (tile.visible === 0 && !tile.surface) continue;
     const r = map.tileRect(tile);
     if (r.x > vis.x1 || r.x + r.w < vis.x0 || r.y > vis.y1 || r.y + r.h < vis.y0) continue;
+    const surf = tile.level(k);
+    uploaded += upload(map, surf);
+    if (tile.visible === 0) continue;
+    const f = 2 ** k;
     const [sx, sy] = view.worldToScreen(r.x, r.y + r.h);
-    ctx.drawImage(tile.surface, sx, sy, r.w * view.scale, r.h * view.scale);
+    ctx.drawImage(surf.surface, sx, sy, surf.w * f * res * view.scale, surf.h * f * res * view.scale);
   }
   ctx.imageSmoothingEnabled = true;
   return uploaded;
