@@ -143,28 +143,29 @@ async function main() {
     await page.click("#override-toggle");  // operator commands unquestioned: the evaluator would slow it near the wall
     await accepted(page, "mode", "override on for robot_2");
     await t.waitFor("robot_2 override in its status", () => status.get("robot_2").override_active, 20000);
+    await page.evaluate(() => window.usarConsole.map.fitArena());
     await page.click("#map-canvas", { position: { x: 5, y: 5 } });  // focus the page (keys drive the joystick)
+    await page.evaluate(() => window.usarConsole.map.fitArena());  // (that click centred the map there)
     await page.keyboard.down("w");
     let stuck = null;
     try {
       stuck = await t.waitFor("a stuck alert for robot_2", () =>
         [...alerts.values()].find((a) => a.robot_id === "robot_2" && a.kind === "stuck" && a.state !== 2), STEP_MS);
+      await page.waitForSelector(`#alert-list .alert[data-alert='${stuck.alert_id}']`, { timeout: 20000 });
+      assert.match(await page.textContent(`#alert-list .alert[data-alert='${stuck.alert_id}']`), /stuck/);
+      // The merged map the console drew: robots' maps merged by the bridge, numbered without gaps for the
+      // observer although the console subscribed later (its snapshot must not cost the others a number).
+      assert.ok(mapSeqs.some((s) => s.cells > 0), "the bridge published the merged map");
+      for (let i = 1; i < mapSeqs.length; i++)
+        assert.strictEqual(mapSeqs[i].seq, mapSeqs[i - 1].seq + 1, `merged map seq gap at sample ${i}`);
+      await waitInPage(page, "the console's map in sync with cells shown", () =>
+        window.usarConsole.store.map.synced && window.usarConsole.store.map.visibleCells > 0, null, 20000);
+      await sleep(2600);  // the new-alert flash is over: a calm screenshot, the alert still open (still pushing)
+      await page.screenshot({ path: path.join(shots, "console_e2e.png") });
     } finally {
       await page.keyboard.up("w");
     }
-    await page.waitForSelector(`#alert-list .alert[data-alert='${stuck.alert_id}']`, { timeout: 20000 });
-    assert.match(await page.textContent(`#alert-list .alert[data-alert='${stuck.alert_id}']`), /stuck/);
     await accepted(page, "joystick", "the joystick");
-    // The merged map the console drew: robots' maps merged by the bridge, numbered without gaps for the
-    // observer although the console subscribed later (its snapshot must not cost the others a number).
-    assert.ok(mapSeqs.some((s) => s.cells > 0), "the bridge published the merged map");
-    for (let i = 1; i < mapSeqs.length; i++)
-      assert.strictEqual(mapSeqs[i].seq, mapSeqs[i - 1].seq + 1, `merged map seq gap at sample ${i}`);
-    await waitInPage(page, "the console's map in sync with cells shown", () =>
-      window.usarConsole.store.map.synced && window.usarConsole.store.map.visibleCells > 0, null, 20000);
-    await page.evaluate(() => window.usarConsole.map.fitArena());
-    await sleep(1000);
-    await page.screenshot({ path: path.join(shots, "console_e2e.png") });
     if (process.env.USAR_UPDATE_DOCS_SCREENSHOT) {
       fs.copyFileSync(path.join(shots, "console_e2e.png"), path.join(process.env.USAR_SOURCE_DIR, "docs", "console.png"));
     }

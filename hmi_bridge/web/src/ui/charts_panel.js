@@ -15,7 +15,7 @@ function chart(el, title, series, yLabel) {
     ...size(el),
     legend: { show: true, live: false },
     cursor: { show: false },
-    scales: { x: { time: false } },
+    scales: { x: { time: false }, y: { range: (_, _min, max) => [0, max > 0 ? max * 1.15 : 1] } },
     axes: [
       { stroke: "#8b98a5", grid: { stroke: "#2c3a46" }, ticks: { stroke: "#2c3a46" }, size: 28,
         values: (_, ticks) => ticks.map((t) => (t >= 120 ? `${(t / 60).toFixed(0)}m` : `${t.toFixed(0)}s`)) },
