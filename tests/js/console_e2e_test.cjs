@@ -170,6 +170,10 @@ async function main() {
       fs.copyFileSync(path.join(shots, "console_e2e.png"), path.join(process.env.USAR_SOURCE_DIR, "docs", "console.png"));
     }
     assert.deepStrictEqual(b.errors, [], "no errors in the page");
+    const st = await page.evaluate(() => window.usarConsole.stats());
+    console.log(`console at 3 robots (real system, whole run): render work per frame p50 ${st.work.p50.toFixed(1)} ms, ` +
+      `p95 ${st.work.p95.toFixed(1)} ms; frame interval p50 ${st.interval.p50.toFixed(1)} ms; ` +
+      `${st.conn.messages} messages, ${st.longTasks} long tasks`);
     console.log("console end-to-end test passed");
   } catch (e) {
     try {

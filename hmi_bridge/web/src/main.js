@@ -76,7 +76,8 @@ async function main() {
     const changed = store.controlled !== id;
     store.setControlled(id);
     if (changed && joystick) joystick.releaseAll();
-    if (send) commands.select(id);
+    // Clicking the robot already controlled only refocuses the map (no command, no interaction counted).
+    if (send && changed) commands.select(id);
     if (map) map.focusRobot(id);
     if (tabs) {
       const i = tabs.indexOf(id);
