@@ -111,8 +111,8 @@ void run_client(int port, std::atomic<bool>& measuring, std::atomic<bool>& done,
       const auto j = nlohmann::json::parse(text, nullptr, false);
       if (j.is_object() && j.value("op", "") == "advertise")
         for (const auto& c : j["channels"]) {
-          if (c["topic"] == "rt/usar/status") status_ch = c["id"];
-          if (c["topic"] == "rt/usar/map_updates") map_ch = c["id"];
+          if (c["topic"] == std::string(usar::dds::topic::kStatus)) status_ch = c["id"];
+          if (c["topic"] == std::string(usar::dds::topic::kMapUpdates)) map_ch = c["id"];
         }
     }
     ws.text(true);

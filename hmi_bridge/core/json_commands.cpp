@@ -108,30 +108,20 @@ JsonCommand finish(Reader& r, T&& cmd) {
   return OperatorCommand{std::forward<T>(cmd)};
 }
 
-constexpr std::string_view kPrefix = "rt/usar/operator/";
 
 }  // namespace
 
-bool is_operator_topic(std::string_view t) {
-  if (t.substr(0, kPrefix.size()) != kPrefix) return false;
-  const auto k = t.substr(kPrefix.size());
-  return k == "select" || k == "joystick" || k == "waypoints" || k == "behaviour" || k == "mode" || k == "estop" ||
-         k == "label" || k == "alert";
-}
-
-JsonCommand parse_operator_json(std::string_view topic, std::string_view text) {
-  if (!is_operator_topic(topic)) return JsonCommandError{"'" + std::string(topic) + "' is not an operator command topic"};
+JsonCommand parse_operator_json(CommandKind kind, std::string_view text) {
   const json j = json::parse(text.begin(), text.end(), nullptr, false);
   if (j.is_discarded()) return JsonCommandError{"the message is not valid JSON"};
   if (!j.is_object()) return JsonCommandError{"the message must be a JSON object"};
-  const std::string_view kind = topic.substr(kPrefix.size());
   Reader r{j, {}, {}};
-  if (kind == "select") {
+  if (kind == CommandKind::kSelect) {
     SelectCommand c;
     r.header(c.h);
     return finish(r, std::move(c));
   }
-  if (kind == "joystick") {
+  if (kind == CommandKind::kJoystick) {
     JoystickCommand c;
     r.header(c.h);
     r.num("forward", c.forward);
@@ -139,7 +129,7 @@ JsonCommand parse_operator_json(std::string_view topic, std::string_view text) {
     r.boolean("released", c.released);
     return finish(r, std::move(c));
   }
-  if (kind == "waypoints") {
+  if (kind == CommandKind::kWaypoints) {
     WaypointCommand c;
     r.header(c.h);
     r.enumeration<WaypointAction>("action", c.action,
@@ -160,7 +150,7 @@ JsonCommand parse_operator_json(std::string_view topic, std::string_view text) {
     }
     return finish(r, std::move(c));
   }
-  if (kind == "behaviour") {
+  if (kind == CommandKind::kBehaviour) {
     BehaviourCommand c;
     r.header(c.h);
     r.enumeration<BehaviourAction>("action", c.action,
@@ -181,7 +171,7 @@ JsonCommand parse_operator_json(std::string_view topic, std::string_view text) {
     r.str("document", c.document);
     return finish(r, std::move(c));
   }
-  if (kind == "mode") {
+  if (kind == CommandKind::kMode) {
     ModeCommand c;
     r.header(c.h);
     r.enumeration<ModeAction>("action", c.action,
@@ -200,7 +190,7 @@ JsonCommand parse_operator_json(std::string_view topic, std::string_view text) {
     r.boolean("override_on", c.override_on);
     return finish(r, std::move(c));
   }
-  if (kind == "estop") {
+  if (kind == CommandKind::kEstop) {
     EstopCommand c;
     r.header(c.h);
     bool engage = true;
@@ -210,7 +200,7 @@ JsonCommand parse_operator_json(std::string_view topic, std::string_view text) {
     c.engage = engage;
     return finish(r, std::move(c));
   }
-  if (kind == "label") {
+  if (kind == CommandKind::kLabel) {
     LabelCommand c;
     r.header(c.h, false);
     r.unsigned_int("victim_id", c.victim_id);
@@ -232,53 +222,43 @@ JsonCommand parse_operator_json(std::string_view topic, std::string_view text) {
   return finish(r, std::move(c));
 }
 
-std::string cmd_vel_robot(std::string_view t) {
-  std::string_view rest;
-  if (t.substr(0, 3) == "rt/") {
-    rest = t.substr(3);
-  } else if (t.substr(0, 1) == "/") {
-    rest = t.substr(1);
-  } else {
-    return {};
-  }
-  constexpr std::string_view kSuffix = "/cmd_vel";
-  if (rest.size() <= kSuffix.size() || rest.substr(rest.size() - kSuffix.size()) != kSuffix) return {};
-  const std::string robot(rest.substr(0, rest.size() - kSuffix.size()));
+std::string robot_of_topic(std::string_view t, std::string_view leaf) {
+  if (t.size() < 2 || t[0] != '/') return {};
+  const std::string suffix = "/" + std::string(leaf);
+  if (t.size() <= suffix.size() + 1 || t.substr(t.size() - suffix.size()) != suffix) return {};
+  const std::string robot(t.substr(1, t.size() - 1 - suffix.size()));
   for (unsigned char ch : robot)
     if (!(std::isalnum(ch) || ch == '_')) return {};
   return robot;
 }
 
-JsonCommand parse_standard_json(std::string_view topic, std::string_view text, const std::string& operator_id,
-                                const std::string& command_id, const std::string& selected_robot, double max_linear,
-                                double max_angular) {
+JsonCommand parse_twist_json(std::string_view text, CommandHeader h, double max_linear, double max_angular) {
   const json j = json::parse(text.begin(), text.end(), nullptr, false);
   if (j.is_discarded() || !j.is_object()) return JsonCommandError{"the message must be a JSON object"};
-  if (const std::string robot = cmd_vel_robot(topic); !robot.empty()) {
-    auto component = [&](const char* vec, const char* axis) -> double {
-      if (!j.contains(vec) || !j[vec].is_object() || !j[vec].contains(axis) || !j[vec][axis].is_number()) return 0.0;
-      return j[vec][axis].get<double>();
-    };
-    if (!j.contains("linear") || !j.contains("angular"))
-      return JsonCommandError{"a geometry_msgs/Twist needs 'linear' and 'angular'"};
-    const double vx = component("linear", "x"), wz = component("angular", "z");
-    return OperatorCommand{twist_to_joystick({command_id, operator_id, robot}, vx, wz, max_linear, max_angular)};
-  }
-  if (topic == "/goal_pose" || topic == "/move_base_simple/goal" || topic == "rt/goal_pose") {
-    if (!j.contains("pose") || !j["pose"].is_object() || !j["pose"].contains("position"))
-      return JsonCommandError{"a geometry_msgs/PoseStamped needs pose.position"};
-    const json& p = j["pose"]["position"];
-    if (!p.is_object() || !p.contains("x") || !p.contains("y") || !p["x"].is_number() || !p["y"].is_number())
-      return JsonCommandError{"pose.position needs numbers x and y"};
-    if (selected_robot.empty()) return JsonCommandError{"no robot is selected: select one before sending a goal pose"};
-    WaypointCommand c;
-    c.h = {command_id, operator_id, selected_robot};
-    c.action = WaypointAction::kAdd;
-    c.points.emplace_back(p["x"].get<double>(), p["y"].get<double>());
-    return OperatorCommand{c};
-  }
-  return JsonCommandError{"topic '" + std::string(topic) +
-                          "' does not accept client messages (accepted: rt/usar/operator/*, /<robot>/cmd_vel, /goal_pose)"};
+  if (!j.contains("linear") || !j.contains("angular"))
+    return JsonCommandError{"a geometry_msgs/Twist needs 'linear' and 'angular'"};
+  auto component = [&](const char* vec, const char* axis) -> double {
+    if (!j[vec].is_object() || !j[vec].contains(axis) || !j[vec][axis].is_number()) return 0.0;
+    return j[vec][axis].get<double>();
+  };
+  return OperatorCommand{twist_to_joystick(std::move(h), component("linear", "x"), component("angular", "z"), max_linear,
+                                           max_angular)};
+}
+
+JsonCommand parse_goal_pose_json(std::string_view text, CommandHeader h) {
+  const json j = json::parse(text.begin(), text.end(), nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return JsonCommandError{"the message must be a JSON object"};
+  if (!j.contains("pose") || !j["pose"].is_object() || !j["pose"].contains("position"))
+    return JsonCommandError{"a geometry_msgs/PoseStamped needs pose.position"};
+  const json& p = j["pose"]["position"];
+  if (!p.is_object() || !p.contains("x") || !p.contains("y") || !p["x"].is_number() || !p["y"].is_number())
+    return JsonCommandError{"pose.position needs numbers x and y"};
+  if (h.robot_id.empty()) return JsonCommandError{"no robot is selected: select one before sending a goal pose"};
+  WaypointCommand c;
+  c.h = std::move(h);
+  c.action = WaypointAction::kAdd;
+  c.points.emplace_back(p["x"].get<double>(), p["y"].get<double>());
+  return OperatorCommand{c};
 }
 
 }  // namespace usar::bridge

@@ -15,28 +15,22 @@ struct JsonCommandError {
 };
 using JsonCommand = std::variant<OperatorCommand, JsonCommandError>;
 
-/// The operator-API topics accept JSON objects whose fields are the IDL
-/// struct's fields (idl/usar_msgs/operator.idl); enums may be given as their
-/// IDL names ("WAYPOINT_ADD"), short names ("add") or numbers. Unknown fields,
-/// wrong types and unknown enum values are refused with the reason.
-/// `topic` is the operator topic, e.g. "rt/usar/operator/waypoints".
-JsonCommand parse_operator_json(std::string_view topic, std::string_view json);
+/// A command of kind `kind` as a JSON object whose fields are the IDL struct's
+/// fields (idl/usar_msgs/operator.idl); enums may be given as their IDL names
+/// (WAYPOINT_ADD), short names (add) or numbers. Unknown fields, wrong types and
+/// unknown enum values are refused with the reason. (The node maps each
+/// operator topic to its kind.)
+JsonCommand parse_operator_json(CommandKind kind, std::string_view json);
 
-/// True if `topic` is one of the operator-API command topics.
-bool is_operator_topic(std::string_view topic);
+/// A geometry_msgs/Twist in JSON (e.g. from Foxglove's Teleop panel) as the
+/// joystick of the robot in `h` (twist_to_joystick()).
+JsonCommand parse_twist_json(std::string_view json, CommandHeader h, double max_linear, double max_angular);
 
-/// ROS 2 / Foxglove standard messages a client may publish:
-///  - geometry_msgs/Twist on "/<robot>/cmd_vel" (Foxglove's Teleop panel) ->
-///    joystick forward = linear.x / max_linear, left = angular.z / max_angular,
-///    scaled into the unit disc;
-///  - geometry_msgs/PoseStamped on "/goal_pose" or "/move_base_simple/goal"
-///    (a 3D panel's pose tool) -> a waypoint for `selected_robot`.
-/// `operator_id` and `command_id` are supplied by the caller.
-JsonCommand parse_standard_json(std::string_view topic, std::string_view json, const std::string& operator_id,
-                                const std::string& command_id, const std::string& selected_robot, double max_linear,
-                                double max_angular);
+/// A geometry_msgs/PoseStamped in JSON (a 3D panel's pose tool) as a waypoint
+/// for the robot in `h` (refused if no robot is selected).
+JsonCommand parse_goal_pose_json(std::string_view json, CommandHeader h);
 
-/// The robot named by a "/<robot>/cmd_vel" or "rt/<robot>/cmd_vel" topic, or "".
-std::string cmd_vel_robot(std::string_view topic);
+/// The robot of a Foxglove-style per-robot topic "/<robot>/<leaf>", or "".
+std::string robot_of_topic(std::string_view topic, std::string_view leaf);
 
 }  // namespace usar::bridge

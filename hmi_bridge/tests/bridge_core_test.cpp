@@ -144,7 +144,7 @@ TEST(OutboundQueue, DropsOldestVisualisationFirstAndNeverControlMessages) {
 }
 
 TEST(JsonCommands, ParsesTheIdlFieldsStrictly) {
-  auto ok = parse_operator_json("rt/usar/operator/waypoints",
+  auto ok = parse_operator_json(CommandKind::kWaypoints,
                                 R"({"command_id":"w1","operator_id":"op","robot_id":"robot_1","action":"WAYPOINT_ADD",
                                     "points":[{"x":1.5,"y":2}]})");
   ASSERT_TRUE(std::holds_alternative<OperatorCommand>(ok)) << std::get<JsonCommandError>(ok).reason;
@@ -152,7 +152,7 @@ TEST(JsonCommands, ParsesTheIdlFieldsStrictly) {
   EXPECT_EQ(w.h.robot_id, "robot_1");
   ASSERT_EQ(w.points.size(), 1u);
   EXPECT_DOUBLE_EQ(w.points[0].x(), 1.5);
-  auto short_enum = parse_operator_json("rt/usar/operator/mode",
+  auto short_enum = parse_operator_json(CommandKind::kMode,
                                         R"({"command_id":"m","operator_id":"op","robot_id":"r","action":"set_mode","mode":"teleoperated"})");
   ASSERT_TRUE(std::holds_alternative<OperatorCommand>(short_enum));
   EXPECT_EQ(std::get<ModeCommand>(std::get<OperatorCommand>(short_enum)).mode, controller::Mode::kTeleoperated);
@@ -166,31 +166,31 @@ TEST(JsonCommands, ParsesTheIdlFieldsStrictly) {
       {R"({not json)", "not valid JSON"},
   };
   for (const auto& [text, reason] : bad) {
-    auto r = parse_operator_json("rt/usar/operator/waypoints", text);
+    auto r = parse_operator_json(CommandKind::kWaypoints, text);
     ASSERT_TRUE(std::holds_alternative<JsonCommandError>(r)) << text;
     EXPECT_NE(std::get<JsonCommandError>(r).reason.find(reason), std::string::npos)
         << text << " -> " << std::get<JsonCommandError>(r).reason;
   }
-  EXPECT_TRUE(std::holds_alternative<JsonCommandError>(parse_operator_json("rt/usar/status", "{}")));
 }
 
 TEST(JsonCommands, TwistAndGoalPoseFromStandardPanels) {
-  auto t = parse_standard_json("/robot_2/cmd_vel", R"({"linear":{"x":0.25,"y":0,"z":0},"angular":{"x":0,"y":0,"z":-3.5}})",
-                               "fox", "f1", "", 0.5, 1.75);
+  auto t = parse_twist_json(R"({"linear":{"x":0.25,"y":0,"z":0},"angular":{"x":0,"y":0,"z":-3.5}})",
+                            {"f1", "fox", "robot_2"}, 0.5, 1.75);
   ASSERT_TRUE(std::holds_alternative<OperatorCommand>(t));
   const auto& j = std::get<JoystickCommand>(std::get<OperatorCommand>(t));
   EXPECT_EQ(j.h.robot_id, "robot_2");
   EXPECT_LE(std::hypot(j.forward, j.left), 1.0 + 1e-12);
   EXPECT_GT(j.forward, 0);
   EXPECT_LT(j.left, 0);
-  auto g = parse_standard_json("/goal_pose", R"({"header":{},"pose":{"position":{"x":3,"y":4,"z":0}}})", "fox", "f2",
-                               "robot_1", 0.5, 1.75);
+  EXPECT_TRUE(std::holds_alternative<JsonCommandError>(parse_twist_json(R"({"linear":{}})", {"f", "fox", "r"}, 0.5, 1.75)));
+  auto g = parse_goal_pose_json(R"({"header":{},"pose":{"position":{"x":3,"y":4,"z":0}}})", {"f2", "fox", "robot_1"});
   ASSERT_TRUE(std::holds_alternative<OperatorCommand>(g));
   EXPECT_EQ(std::get<WaypointCommand>(std::get<OperatorCommand>(g)).h.robot_id, "robot_1");
-  auto none = parse_standard_json("/goal_pose", R"({"pose":{"position":{"x":3,"y":4}}})", "fox", "f3", "", 0.5, 1.75);
+  auto none = parse_goal_pose_json(R"({"pose":{"position":{"x":3,"y":4}}})", {"f3", "fox", ""});
   EXPECT_TRUE(std::holds_alternative<JsonCommandError>(none)) << "no robot selected";
-  EXPECT_EQ(cmd_vel_robot("rt/robot_7/cmd_vel"), "robot_7");
-  EXPECT_EQ(cmd_vel_robot("/cmd_vel"), "");
+  EXPECT_EQ(robot_of_topic("/robot_7/cmd_vel", "cmd_vel"), "robot_7");
+  EXPECT_EQ(robot_of_topic("/cmd_vel", "cmd_vel"), "");
+  EXPECT_EQ(robot_of_topic("/a b/cmd_vel", "cmd_vel"), "");
 }
 
 }  // namespace

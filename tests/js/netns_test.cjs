@@ -69,10 +69,14 @@ function startIn(host, name, program, args) {
   return child;
 }
 
+const exited = (c) => c.exitCode !== null || c.signalCode !== null;
+
 async function stopProcesses() {
-  for (const l of logs.reverse()) { try { process.kill(-l.child.pid, "SIGTERM"); } catch {} }
-  await t.sleep(1500);
-  for (const l of logs) { try { process.kill(-l.child.pid, "SIGKILL"); } catch {} }
+  for (const l of [...logs].reverse()) { try { process.kill(-l.child.pid, "SIGTERM"); } catch {} }
+  const end = Date.now() + 8000;
+  while (Date.now() < end && !logs.every((l) => exited(l.child))) await t.sleep(100);
+  for (const l of logs) if (!exited(l.child)) { try { process.kill(-l.child.pid, "SIGKILL"); } catch {} }
+  while (!logs.every((l) => exited(l.child))) await t.sleep(50);  // ports and sockets are free again
   logs.length = 0;
 }
 
@@ -92,10 +96,12 @@ function watchFromOps(durationMs) {
 async function scenario(discovery) {
   const common = ["--profile", "default", ...t.portOverrides(), "--set", "hmi.foxglove.host=127.0.0.1",
                   "--set", "sim.command_timeout_s=0.5"];
-  const dds = (h) => ["--set", `dds.interfaces=["${h.ip}"]`,
-                      ...(discovery === "server"
-                            ? ["--set", "dds.discovery.mode=server", "--set", `dds.discovery.servers=["${hosts.ops.ip}:11811"]`]
-                            : [])];
+  // No interface whitelist: each namespace has one interface besides lo. (A Discovery
+  // Server client whitelisted to the very address its server listens on, in the same
+  // namespace, never matched anyone in Fast DDS 2.9.1: see docs/deployment.md.)
+  const dds = (h) => (discovery === "server"
+                        ? ["--set", "dds.discovery.mode=server", "--set", `dds.discovery.servers=["${hosts.ops.ip}:11811"]`]
+                        : []);
   if (discovery === "server")
     startIn(hosts.ops, "netns_discovery", "/usr/bin/fastdds", ["discovery", "-i", "0", "-l", hosts.ops.ip, "-p", "11811"]);
   startIn(hosts.sim, `netns_${discovery}_sim`, "usar_sim", [...common, ...dds(hosts.sim)]);
@@ -141,7 +147,7 @@ async function scenario(discovery) {
     const s = latest();
     return s && s.at > upAt + 1000 && ["robot_1", "robot_2", "robot_3"].every((r) => !s.safe_stopped[r] && s.recent_motion[r] > 0.02);
   }, 45000);
-  for (const l of logs) assert.strictEqual(l.child.exitCode, null, `${l.name} kept running`);
+  for (const l of logs) assert.ok(!exited(l.child), `${l.name} kept running`);
   watcher.kill("SIGTERM");
   await stopProcesses();
 }
