@@ -1,15 +1,38 @@
 # Trials (thesis chapter 5): the simulated operator, ground-truth metrics,
 # alert scoring and the study runner. trials_core is plain C++ (planner,
-# operator model, metrics, alert scoring); metrics only read rt/usar/truth/*.
+# operator model, metrics, alert scoring, study plan, aggregation, report);
+# metrics only read rt/usar/truth/*.
 usar_core_library(trials_core
-  SOURCES core/planner.cpp core/operator_model.cpp core/metrics.cpp core/alert_score.cpp
+  SOURCES core/planner.cpp core/operator_model.cpp core/metrics.cpp core/alert_score.cpp core/study.cpp
+          core/report.cpp
   DEPENDS usar_common_core bridge_core sim_core)
+
+add_library(trials_config STATIC config/trials_yaml.cpp)
+target_include_directories(trials_config PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(trials_config PUBLIC trials_core usar_yaml)
+usar_warnings(trials_config)
 
 add_executable(usar_alert_score node/alert_score_main.cpp)
 target_link_libraries(usar_alert_score PRIVATE trials_core usar_node)
 usar_warnings(usar_alert_score)
 
+# The simulated operator: its own program, reading only what the console shows.
+add_executable(usar_operator node/operator_main.cpp)
+target_link_libraries(usar_operator PRIVATE trials_config bridge_node usar_node)
+usar_warnings(usar_operator)
+
+# The study runner.
+add_executable(usar_trials node/trials_main.cpp)
+target_link_libraries(usar_trials PRIVATE trials_config sim_config usar_node)
+target_compile_definitions(usar_trials PRIVATE USAR_TRIALS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+usar_warnings(usar_trials)
+install(TARGETS usar_operator usar_trials RUNTIME DESTINATION bin)
+install(DIRECTORY config/ DESTINATION share/usar/trials FILES_MATCHING PATTERN "*.yaml")
+
 if(BUILD_TESTING)
   usar_gtest(trials_core_test SOURCES tests/planner_test.cpp tests/operator_test.cpp tests/metrics_test.cpp
-             tests/alert_score_test.cpp LINK trials_core)
+             tests/alert_score_test.cpp tests/study_test.cpp LINK trials_core trials_config)
+endif()
+if(BUILD_TESTING)
+  target_compile_definitions(trials_core_test PRIVATE USAR_TRIALS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
 endif()

@@ -153,6 +153,23 @@ void fill_header(M& m, const CommandHeader& h) {
 }
 }  // namespace
 
+msg::SelectRobot_ to_msg(const SelectCommand& c) {
+  msg::SelectRobot_ m;
+  fill_header(m, c.h);
+  return m;
+}
+
+msg::VictimLabelCommand_ to_msg(const LabelCommand& c) {
+  msg::VictimLabelCommand_ m;  // victims are fleet-wide: no robot in the header
+  m.command_id(c.h.command_id);
+  m.operator_id(c.h.operator_id);
+  m.victim_id(c.victim_id);
+  m.label(c.label == VictimLabel::kReal ? msg::LABEL_REAL
+          : c.label == VictimLabel::kNegative ? msg::LABEL_NEGATIVE
+                                              : msg::LABEL_UNKNOWN);
+  return m;
+}
+
 msg::JoystickCommand_ to_msg(const JoystickCommand& c) {
   msg::JoystickCommand_ m;
   fill_header(m, c.h);

@@ -36,6 +36,8 @@ Converted from_msg(const msg::VictimLabelCommand_& m);
 Converted from_msg(const msg::AlertCommand_& m);
 
 /// The IDL form of a validated command, to forward to the robot.
+msg::SelectRobot_ to_msg(const SelectCommand& c);
+msg::VictimLabelCommand_ to_msg(const LabelCommand& c);
 msg::JoystickCommand_ to_msg(const JoystickCommand& c);
 msg::WaypointCommand_ to_msg(const WaypointCommand& c);
 msg::BehaviourCommand_ to_msg(const BehaviourCommand& c);

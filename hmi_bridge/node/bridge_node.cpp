@@ -14,6 +14,7 @@
 #include <usar_idl/bundle.h>
 
 #include <atomic>
+#include <condition_variable>
 #include <filesystem>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -138,6 +139,7 @@ struct BridgeNode::Impl {
 
   // Core state, guarded by `mutex` (DDS listener threads, the network thread and the periodic thread).
   std::mutex mutex;
+  std::condition_variable clock_cv;  ///< lockstep: a new sim tick arrived
   FleetKnowledge knowledge;
   ValidationLimits limits;
   ReplyTracker tracker;
@@ -510,6 +512,7 @@ struct BridgeNode::Impl {
         sim_now = dds::from_msg(m.stamp());
         sim_tick = m.tick();
       }
+      clock_cv.notify_one();
       forward_ws<msg::SimClock_PubSubType>(kChClock, m, true);
     });
     reader<msg::WorldInfo_PubSubType>(dds::topic::kWorldInfo, [this](const msg::WorldInfo_& m) {
@@ -747,10 +750,26 @@ struct BridgeNode::Impl {
     const auto start = Clock::now();
     auto last_print = start;
     std::uint64_t iteration = 0;
+    // The periodic work runs every 50 ms: of wall time, or in lockstep of sim
+    // time (a lockstep run goes many times faster than real time, and the
+    // fleet, map and interaction cadences are the console's, in sim seconds).
+    const bool sim_paced = profile.sim.clock.mode == sim::ClockMode::kLockstep;
     while (node::keep_running(stopping, start, max_wall_s)) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      if (sim_paced) {
+        std::uint64_t target = 0;
+        {
+          std::unique_lock<std::mutex> lock(mutex);
+          clock_cv.wait_for(lock, std::chrono::milliseconds(50));
+          target = static_cast<std::uint64_t>(std::max(0.0, sim_now.seconds()) / 0.05 + 1e-6);
+        }
+        // Catch up at most a few iterations at once (a long pause must not replay minutes).
+        if (target > iteration + 8) iteration = target - 8;
+        while (iteration < target) periodic(Clock::now(), ++iteration);
+      } else {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        periodic(Clock::now(), ++iteration);
+      }
       const auto now = Clock::now();
-      periodic(now, ++iteration);
       const double period = profile.hmi.status_print_period_s;
       if (period > 0 && std::chrono::duration<double>(now - last_print).count() >= period) {
         last_print = now;

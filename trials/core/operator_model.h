@@ -44,6 +44,7 @@ struct OperatorProfile {
   double no_progress_s = 12.0;          ///< teleoperation: a robot with waypoints that moved < 0.3 m in this long is replanned
   double grid_cell_m = 0.2;             ///< resolution of the operator's planning grid
   double inflation_m = 0.35;            ///< clearance kept from known obstacles when planning
+  double decision_period_s = 0.5;       ///< sim seconds between two looks at the console
   std::uint64_t seed = 1;
 };
 

@@ -1,0 +1,15 @@
+# Beyond the thesis: one simulated operator with 3, 6, 12 and 24 robots in
+# blending mode on 15 % worlds (./usar trials --study fleet_sweep).
+description: "Fleet-size sweep: one operator, blending, 3/6/12/24 robots on 15 % worlds."
+coverage_levels: [0.15]
+worlds_per_level: 3
+candidates_per_level: 10
+control_systems: [autonomous, blending]
+robots: [3, 6, 12, 24]
+duration_s: 600
+sample_period_s: 60
+halt_coverage_5: 1.0
+halt_coverage: 1.0          # the sweep runs its full duration
+parallel: 2
+trial_timeout_s: 900
+operator: operator.yaml

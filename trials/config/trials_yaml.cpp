@@ -1,0 +1,139 @@
+#include "trials/config/trials_yaml.h"
+
+#include <filesystem>
+
+#include "common/config/yaml_reader.h"
+
+namespace usar::trials {
+
+using config::IntRange;
+using config::MapReader;
+using config::Range;
+
+namespace {
+
+MapReader open_map(const std::string& file, YAML::Node& node, config::Errors& errors) {
+  node = config::load_file(file);  // throws ConfigError with file:line for syntax errors
+  if (!node.IsMap()) throw config::ConfigError(file + ": expected a YAML mapping");
+  return MapReader(node, file, "", errors);
+}
+
+const std::vector<std::pair<std::string, ControlSystem>>& system_names() {
+  static const std::vector<std::pair<std::string, ControlSystem>> kNames = {
+      {"autonomous", ControlSystem::kAutonomous},
+      {"teleoperated", ControlSystem::kTeleoperated},
+      {"blending", ControlSystem::kBlending}};
+  return kNames;
+}
+
+}  // namespace
+
+ControlSystem parse_control_system(const std::string& name) {
+  for (const auto& [n, v] : system_names())
+    if (n == name) return v;
+  throw config::ConfigError("unknown control system '" + name + "' (allowed: autonomous, teleoperated, blending)");
+}
+
+OperatorProfile load_operator_profile(const std::string& file) {
+  YAML::Node node;
+  config::Errors errors;
+  OperatorProfile p;
+  {
+    MapReader m = open_map(file, node, errors);
+    m.get_enum("policy", p.policy, {{"teleoperated", Policy::kTeleoperated}, {"blending", Policy::kBlending}});
+    m.get("operator_id", p.operator_id);
+    if (p.operator_id.empty() || p.operator_id.size() > 64) m.error("operator_id", "must be 1-64 characters");
+    m.get("reaction_delay_s", p.reaction_delay_s, Range{0.0, 60.0, "s"});
+    m.get("max_interactions_per_minute", p.max_interactions_per_minute, IntRange{1, 600});
+    m.get("click_sd_m", p.click_sd_m, Range{0.0, 2.0, "m"});
+    m.get("dwell_s", p.dwell_s, Range{1.0, 600.0, "s"});
+    m.get("waypoint_spacing_m", p.waypoint_spacing_m, Range{0.2, 10.0, "m"});
+    m.get("max_route_waypoints", p.max_route_waypoints, IntRange{1, 50});
+    m.get("stuck_escape_m", p.stuck_escape_m, Range{0.2, 10.0, "m"});
+    m.get("gain_step", p.gain_step, Range{0.05, 1.0});
+    m.get("min_avoid_gain", p.min_avoid_gain, Range{0.0, 10.0});
+    m.get("label_range_m", p.label_range_m, Range{0.5, 10.0, "m"});
+    m.get("no_progress_s", p.no_progress_s, Range{1.0, 600.0, "s"});
+    m.get("grid_cell_m", p.grid_cell_m, Range{0.05, 1.0, "m"});
+    m.get("inflation_m", p.inflation_m, Range{0.0, 2.0, "m"});
+    m.get("decision_period_s", p.decision_period_s, Range{0.1, 60.0, "s"});
+    unsigned seed = static_cast<unsigned>(p.seed);
+    m.get("seed", seed);
+    p.seed = seed;
+    m.finish();
+  }
+  errors.throw_if_any("operator profile");
+  return p;
+}
+
+StudyConfig load_study(const std::string& file) {
+  YAML::Node node;
+  config::Errors errors;
+  StudyConfig s;
+  s.name = std::filesystem::path(file).stem().string();
+  {
+    MapReader m = open_map(file, node, errors);
+    m.get("description", s.description);
+    m.get("coverage_levels", s.coverage_levels, Range{0.0, 0.4});
+    if (s.coverage_levels.empty()) m.error("coverage_levels", "needs at least one level");
+    m.get("worlds_per_level", s.worlds_per_level, IntRange{1, 100});
+    m.get("candidates_per_level", s.candidates_per_level, IntRange{1, 1000});
+    m.get("first_seed", s.first_seed, IntRange{0, 2000000000});
+    m.get("selection_band", s.selection_band, IntRange{0, 100});
+    std::vector<std::string> systems;
+    if (m.has("control_systems")) {
+      m.get("control_systems", systems);
+      s.control_systems.clear();
+      for (const auto& n : systems) {
+        bool known = false;
+        for (const auto& [name, v] : system_names())
+          if (name == n) {
+            s.control_systems.push_back(v);
+            known = true;
+          }
+        if (!known) m.error("control_systems", "'" + n + "' is not allowed (allowed: autonomous, teleoperated, blending)");
+      }
+      if (s.control_systems.empty()) m.error("control_systems", "needs at least one control system");
+    }
+    std::vector<double> robots;
+    if (m.has("robots")) {
+      m.get("robots", robots, Range{1, 64});
+      s.robots.clear();
+      for (double r : robots) {
+        if (r != static_cast<int>(r)) m.error("robots", "fleet sizes must be whole numbers");
+        s.robots.push_back(static_cast<int>(r));
+      }
+      if (s.robots.empty()) m.error("robots", "needs at least one fleet size");
+    }
+    m.get("real_victims", s.real_victims, IntRange{0, 100});
+    m.get("negative_victims", s.negative_victims, IntRange{0, 100});
+    std::vector<double> seeds;
+    if (m.has("run_seeds")) {
+      m.get("run_seeds", seeds, Range{0, 2000000000});
+      s.run_seeds.clear();
+      for (double v : seeds) s.run_seeds.push_back(static_cast<std::uint32_t>(v));
+      if (s.run_seeds.empty()) m.error("run_seeds", "needs at least one seed");
+    }
+    std::vector<double> noise;
+    if (m.has("laser_noise_sd_m")) {
+      m.get("laser_noise_sd_m", noise, Range{0.0, 1.0, "m"});
+      s.laser_noise_sd_m = noise;
+      if (s.laser_noise_sd_m.empty()) m.error("laser_noise_sd_m", "needs at least one value (0 = exact)");
+    }
+    m.get("duration_s", s.duration_s, Range{10.0, 36000.0, "s"});
+    m.get("sample_period_s", s.sample_period_s, Range{1.0, 3600.0, "s"});
+    m.get("halt_coverage_5", s.halt_coverage_low, Range{0.0, 1.0});
+    m.get("halt_coverage", s.halt_coverage, Range{0.0, 1.0});
+    m.get("parallel", s.parallel, IntRange{1, 16});
+    m.get("trial_timeout_s", s.trial_timeout_s, Range{10.0, 36000.0, "s"});
+    m.get("operator", s.operator_file);
+    m.get("profile", s.profile);
+    m.finish();
+  }
+  errors.throw_if_any("study");
+  if (!s.operator_file.empty() && std::filesystem::path(s.operator_file).is_relative())
+    s.operator_file = (std::filesystem::path(file).parent_path() / s.operator_file).string();
+  return s;
+}
+
+}  // namespace usar::trials

@@ -1,0 +1,322 @@
+#include "trials/core/report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace usar::trials {
+
+namespace {
+
+std::string num(double v, int digits = 3) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
+std::vector<std::string> split(const std::string& line, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : line) {
+    if (c == sep) {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+const char* colour(ControlSystem s) {
+  switch (s) {
+    case ControlSystem::kAutonomous: return "#d62728";
+    case ControlSystem::kTeleoperated: return "#1f77b4";
+    case ControlSystem::kBlending: return "#2ca02c";
+  }
+  return "#000";
+}
+
+std::string level_name(double level) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g %%", level * 100);
+  return b;
+}
+
+std::vector<const TrialResult*> group(const std::vector<TrialResult>& results, double level, ControlSystem sys) {
+  std::vector<const TrialResult*> g;
+  for (const auto& r : results)
+    if (std::fabs(r.spec.level - level) < 1e-9 && r.spec.system == sys) g.push_back(&r);
+  return g;
+}
+
+}  // namespace
+
+std::string trial_csv(const TrialResult& r) {
+  std::set<std::string> kinds;
+  for (const auto& s : r.samples)
+    for (const auto& [k, v] : s.interactions_by_kind) kinds.insert(k);
+  std::ostringstream o;
+  o << "# trial=" << r.spec.id << " world=" << r.spec.world << " level=" << r.spec.level
+    << " system=" << name(r.spec.system) << " robots=" << r.spec.robots << " seed=" << r.spec.seed
+    << " laser_noise_sd_m=" << r.spec.laser_noise_sd_m << " halted_on_coverage=" << (r.halted_on_coverage ? 1 : 0)
+    << " failed=" << (r.failed ? 1 : 0) << " wall_s=" << num(r.wall_s, 1) << " sim_s=" << num(r.sim_s, 1)
+    << " lockstep_timeouts=" << r.lockstep_timeouts << " operator_commands=" << r.operator_commands << "\n";
+  if (r.failed) o << "# failure: " << r.failure << "\n";
+  o << "time_s,coverage,victims_correct,real_correct,negative_correct,misclassified,time_immobile_s,interactions,"
+       "thesis_interactions";
+  for (const auto& k : kinds) o << ",kind:" << k;
+  o << "\n";
+  for (const auto& s : r.samples) {
+    o << num(s.time_s, 1) << "," << num(s.coverage, 5) << "," << s.victims_correct << "," << s.real_correct << ","
+      << s.negative_correct << "," << s.misclassified << "," << num(s.time_immobile_s, 1) << "," << s.interactions
+      << "," << s.thesis_interactions();
+    for (const auto& k : kinds) {
+      auto it = s.interactions_by_kind.find(k);
+      o << "," << (it == s.interactions_by_kind.end() ? 0 : it->second);
+    }
+    o << "\n";
+  }
+  return o.str();
+}
+
+TrialResult parse_trial_csv(const std::string& text, const std::string& origin) {
+  TrialResult r;
+  std::istringstream in(text);
+  std::string line;
+  std::vector<std::string> header;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    if (line[0] == '#') {
+      if (line.rfind("# failure: ", 0) == 0) r.failure = line.substr(11);
+      for (const auto& field : split(line.substr(1), ' ')) {
+        const auto eq = field.find('=');
+        if (eq == std::string::npos) continue;
+        const std::string k = field.substr(0, eq), v = field.substr(eq + 1);
+        if (k == "trial") r.spec.id = v;
+        else if (k == "world") r.spec.world = v;
+        else if (k == "level") r.spec.level = std::stod(v);
+        else if (k == "system") r.spec.system = v == "autonomous" ? ControlSystem::kAutonomous
+                                               : v == "teleoperated" ? ControlSystem::kTeleoperated
+                                                                     : ControlSystem::kBlending;
+        else if (k == "robots") r.spec.robots = std::stoi(v);
+        else if (k == "seed") r.spec.seed = static_cast<std::uint32_t>(std::stoul(v));
+        else if (k == "laser_noise_sd_m") r.spec.laser_noise_sd_m = std::stod(v);
+        else if (k == "halted_on_coverage") r.halted_on_coverage = v == "1";
+        else if (k == "failed") r.failed = v == "1";
+        else if (k == "wall_s") r.wall_s = std::stod(v);
+        else if (k == "sim_s") r.sim_s = std::stod(v);
+        else if (k == "lockstep_timeouts") r.lockstep_timeouts = std::stoull(v);
+        else if (k == "operator_commands") r.operator_commands = std::stoull(v);
+      }
+      continue;
+    }
+    const auto cols = split(line, ',');
+    if (header.empty()) {
+      header = cols;
+      if (header.size() < 9 || header[0] != "time_s")
+        throw std::runtime_error(origin + ":" + std::to_string(line_no) + ": not a trial CSV header");
+      continue;
+    }
+    if (cols.size() != header.size())
+      throw std::runtime_error(origin + ":" + std::to_string(line_no) + ": expected " + std::to_string(header.size()) +
+                               " columns, found " + std::to_string(cols.size()));
+    TrialSample s;
+    s.time_s = std::stod(cols[0]);
+    s.coverage = std::stod(cols[1]);
+    s.victims_correct = std::stoi(cols[2]);
+    s.real_correct = std::stoi(cols[3]);
+    s.negative_correct = std::stoi(cols[4]);
+    s.misclassified = std::stoi(cols[5]);
+    s.time_immobile_s = std::stod(cols[6]);
+    s.interactions = std::stoull(cols[7]);
+    for (std::size_t i = 9; i < cols.size(); ++i)
+      if (header[i].rfind("kind:", 0) == 0) s.interactions_by_kind[header[i].substr(5)] = std::stoull(cols[i]);
+    r.samples.push_back(std::move(s));
+  }
+  if (header.empty()) throw std::runtime_error(origin + ": no CSV header");
+  return r;
+}
+
+std::string tables_markdown(const std::vector<TrialResult>& results, const StudyConfig& s) {
+  std::ostringstream o;
+  o << "# Results tables (" << s.name << ")\n\n"
+    << "Mean and standard deviation over the worlds of each coverage level, every "
+    << num(s.sample_period_s, 0) << " s of sim time (laid out like the thesis's Appendix A). Trials that halted "
+    << "early on coverage keep their final values.\n";
+  for (double level : s.coverage_levels) {
+    for (Metric m : all_metrics()) {
+      o << "\n## " << title(m) << ", " << level_name(level) << " obstacle coverage\n\n| min |";
+      std::vector<Series> cols;
+      for (ControlSystem sys : s.control_systems) {
+        o << " " << name(sys) << " mean | sd |";
+        cols.push_back(aggregate(group(results, level, sys), m, s.duration_s, s.sample_period_s));
+      }
+      o << "\n|---:|";
+      for (std::size_t i = 0; i < cols.size(); ++i) o << "---:|---:|";
+      o << "\n";
+      if (cols.empty()) continue;
+      for (std::size_t k = 0; k < cols[0].time_s.size(); ++k) {
+        o << "| " << num(cols[0].time_s[k] / 60.0, 0) << " |";
+        for (const auto& c : cols) o << " " << num(c.mean[k], 1) << " | " << num(c.sd[k], 1) << " |";
+        o << "\n";
+      }
+    }
+  }
+  return o.str();
+}
+
+std::string plot_svg(const std::vector<TrialResult>& results, const StudyConfig& s, double level, Metric m) {
+  const double W = 640, H = 400, L = 70, R = 150, T = 40, B = 50;
+  std::vector<std::pair<ControlSystem, Series>> lines;
+  double ymax = m == Metric::kCoverage ? 100.0 : 1.0;
+  for (ControlSystem sys : s.control_systems) {
+    Series ser = aggregate(group(results, level, sys), m, s.duration_s, s.sample_period_s);
+    for (std::size_t k = 0; k < ser.mean.size(); ++k) ymax = std::max(ymax, ser.mean[k] + ser.sd[k]);
+    lines.emplace_back(sys, std::move(ser));
+  }
+  // A round upper bound: 1, 2 or 5 times a power of ten.
+  const double mag = std::pow(10.0, std::floor(std::log10(ymax)));
+  double top = mag;
+  for (double f : {1.0, 2.0, 5.0, 10.0})
+    if (f * mag >= ymax - 1e-9) {
+      top = f * mag;
+      break;
+    }
+  const double tmax = s.duration_s / 60.0;
+  auto X = [&](double t_min) { return L + (W - L - R) * t_min / tmax; };
+  auto Y = [&](double v) { return H - B - (H - T - B) * std::clamp(v / top, 0.0, 1.0); };
+  std::ostringstream o;
+  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H << "' viewBox='0 0 " << W << " " << H
+    << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n";
+  o << "<text x='" << L << "' y='22' font-size='14'>" << title(m) << " - " << level_name(level)
+    << " obstacle coverage</text>\n";
+  for (int i = 0; i <= 5; ++i) {
+    const double v = top * i / 5.0, y = Y(v);
+    o << "<line x1='" << L << "' y1='" << y << "' x2='" << W - R << "' y2='" << y << "' stroke='#ddd'/>";
+    o << "<text x='" << L - 6 << "' y='" << y + 4 << "' text-anchor='end'>" << num(v, v == std::floor(v) ? 0 : 1)
+      << "</text>\n";
+  }
+  const int xticks = 6;
+  for (int i = 0; i <= xticks; ++i) {
+    const double t = tmax * i / xticks;
+    o << "<text x='" << X(t) << "' y='" << H - B + 18 << "' text-anchor='middle'>" << num(t, 0) << "</text>\n";
+  }
+  o << "<text x='" << (L + W - R) / 2 << "' y='" << H - 12 << "' text-anchor='middle'>time (min of sim time)</text>\n";
+  o << "<rect x='" << L << "' y='" << T << "' width='" << W - L - R << "' height='" << H - T - B
+    << "' fill='none' stroke='#333'/>\n";
+  int legend = 0;
+  for (const auto& [sys, ser] : lines) {
+    if (ser.mean.empty() || ser.n.empty() || ser.n[0] == 0) continue;
+    std::ostringstream band_up, band_down, line;
+    for (std::size_t k = 0; k < ser.mean.size(); ++k) {
+      const double t = ser.time_s[k] / 60.0;
+      band_up << (k ? " L" : "M") << X(t) << "," << Y(ser.mean[k] + ser.sd[k]);
+      line << (k ? " L" : "M") << X(t) << "," << Y(ser.mean[k]);
+    }
+    for (std::size_t k = ser.mean.size(); k-- > 0;)
+      band_down << " L" << X(ser.time_s[k] / 60.0) << "," << Y(ser.mean[k] - ser.sd[k]);
+    o << "<path d='" << band_up.str() << band_down.str() << " Z' fill='" << colour(sys)
+      << "' fill-opacity='0.12' stroke='none'/>\n";
+    o << "<path d='" << line.str() << "' fill='none' stroke='" << colour(sys) << "' stroke-width='2'/>\n";
+    const double ly = T + 16 + 20 * legend++;
+    o << "<line x1='" << W - R + 12 << "' y1='" << ly - 4 << "' x2='" << W - R + 36 << "' y2='" << ly - 4
+      << "' stroke='" << colour(sys) << "' stroke-width='3'/><text x='" << W - R + 42 << "' y='" << ly << "'>"
+      << name(sys) << " (n=" << ser.n[0] << ")</text>\n";
+  }
+  o << "</svg>\n";
+  return o.str();
+}
+
+std::string report_markdown(const std::vector<TrialResult>& results, const StudyConfig& s, const RunInfo& info) {
+  int failed = 0, halted = 0;
+  double sim = 0.0;
+  std::uint64_t timeouts = 0;
+  for (const auto& r : results) {
+    failed += r.failed ? 1 : 0;
+    halted += r.halted_on_coverage ? 1 : 0;
+    sim += r.sim_s;
+    timeouts += r.lockstep_timeouts;
+  }
+  std::ostringstream o;
+  o << "# Trials report: " << s.name << "\n\n";
+  if (!s.description.empty()) o << s.description << "\n\n";
+  o << "- Command: `" << info.command << "`\n"
+    << "- Trials: " << results.size() << " (" << failed << " failed, " << halted
+    << " halted early on coverage), " << info.parallel << " in parallel\n"
+    << "- Wall time: " << num(info.wall_s, 0) << " s for " << num(sim / 60.0, 1) << " min of sim time ("
+    << num(info.wall_s > 0 ? sim / info.wall_s : 0.0, 1) << "x real time overall); lockstep timeouts: " << timeouts
+    << "\n"
+    << "- Worlds: " << s.worlds_per_level << " per coverage level, chosen from " << s.candidates_per_level
+    << " generated (thesis 5.3.3); fleet sizes:";
+  for (int r : s.robots) o << " " << r;
+  o << "; " << s.real_victims << " real and " << s.negative_victims << " negative victims\n"
+    << "- Each trial: up to " << num(s.duration_s / 60.0, 0) << " min of sim time, halting at "
+    << num(100 * s.halt_coverage_low, 0) << " % coverage on 5 % worlds and " << num(100 * s.halt_coverage, 0)
+    << " % on the others\n\n";
+  o << "## The thesis's findings, checked against these data\n\n"
+       "A claim holds when the mean at the end of the trials is in the thesis's direction. "
+       "Standard deviations are over worlds.\n\n| claim | scope | holds | evidence |\n|---|---|---|---|\n";
+  for (const auto& f : thesis_findings(results, s))
+    o << "| " << f.claim << " | " << f.scope << " | " << (f.holds ? "yes" : "**no**") << " | " << f.evidence << " |\n";
+  if (!info.plots.empty()) {
+    o << "\n## Plots\n\n";
+    for (const auto& p : info.plots) o << "![" << p << "](" << p << ")\n";
+  }
+  if (s.robots.size() > 1) o << "\n" << fleet_table_markdown(results, s);
+  if (s.run_seeds.size() > 1 || s.laser_noise_sd_m.size() > 1) o << "\n" << robustness_markdown(results, s);
+  if (failed > 0) {
+    o << "\n## Failed trials\n\n";
+    for (const auto& r : results)
+      if (r.failed) o << "- " << r.spec.id << ": " << r.failure << "\n";
+  }
+  o << "\nFull tables: [tables.md](tables.md); one CSV per trial in `trials/`.\n";
+  return o.str();
+}
+
+std::string fleet_table_markdown(const std::vector<TrialResult>& results, const StudyConfig& s) {
+  std::ostringstream o;
+  o << "## Fleet size (one simulated operator)\n\n"
+       "| robots | system | coverage at end (%) | interactions | interactions per robot | thesis interactions per robot | victims correct | time immobile per robot (s) | n |\n"
+       "|---:|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (int robots : s.robots)
+    for (ControlSystem sys : s.control_systems) {
+      std::vector<const TrialResult*> g;
+      for (const auto& r : results)
+        if (r.spec.robots == robots && r.spec.system == sys) g.push_back(&r);
+      if (g.empty()) continue;
+      auto fin = [&](Metric m) { return aggregate(g, m, s.duration_s, s.duration_s).mean.back(); };
+      const int n = aggregate(g, Metric::kCoverage, s.duration_s, s.duration_s).n.back();
+      o << "| " << robots << " | " << name(sys) << " | " << num(fin(Metric::kCoverage), 1) << " | "
+        << num(fin(Metric::kInteractions), 1) << " | " << num(fin(Metric::kInteractions) / robots, 2) << " | "
+        << num(fin(Metric::kThesisInteractions) / robots, 2) << " | " << num(fin(Metric::kVictims), 1) << " | "
+        << num(fin(Metric::kTimeImmobile) / robots, 1) << " | " << n << " |\n";
+    }
+  return o.str();
+}
+
+std::string robustness_markdown(const std::vector<TrialResult>& results, const StudyConfig& s) {
+  std::ostringstream o;
+  o << "## Robustness: do the orderings survive other seeds and laser noise?\n\n"
+       "| seed | laser noise sd (m) | claim | scope | holds | evidence |\n|---:|---:|---|---|---|---|\n";
+  for (std::uint32_t seed : s.run_seeds)
+    for (double noise : s.laser_noise_sd_m) {
+      std::vector<TrialResult> subset;
+      for (const auto& r : results)
+        if (r.spec.seed == seed && std::fabs(r.spec.laser_noise_sd_m - noise) < 1e-12) subset.push_back(r);
+      for (const auto& f : thesis_findings(subset, s))
+        if (f.scope == "all worlds")
+          o << "| " << seed << " | " << noise << " | " << f.claim << " | " << f.scope << " | "
+            << (f.holds ? "yes" : "**no**") << " | " << f.evidence << " |\n";
+    }
+  return o.str();
+}
+
+}  // namespace usar::trials

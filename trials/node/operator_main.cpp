@@ -1,0 +1,283 @@
+// usar_operator: the trials' simulated operator (thesis 5.4) as its own
+// program. It sees only what the operator console shows, read from the same
+// DDS topics the console gets through the HMI bridge: the world's public
+// description (rt/usar/world), robot status (pose, queued waypoints), the
+// bridge's fleet state, merged map and victim registry, the alerts, the
+// camera blobs of the robot it attends, and its own command replies. It never
+// reads ground truth (rt/usar/truth/*, rt/usar/sim_robot_state):
+// tests/integration/operator_truth_test.cpp checks its subscriptions over DDS
+// discovery. It acts only through the operator API (rt/usar/operator/*).
+//
+//   usar_operator --operator trials/config/operator.yaml [--policy teleoperated|blending] [--seed N]
+//                 [--profile P] [--set k=v]... [--domain N] [--duration S]
+#include <usar_idl/alertsPubSubTypes.h>
+#include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/fleetPubSubTypes.h>
+#include <usar_idl/mapPubSubTypes.h>
+#include <usar_idl/operatorPubSubTypes.h>
+#include <usar_idl/sensorsPubSubTypes.h>
+#include <usar_idl/simPubSubTypes.h>
+#include <usar_idl/victimsPubSubTypes.h>
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "common/core/log.h"
+#include "common/dds/convert.h"
+#include "common/dds/endpoint.h"
+#include "common/dds/perception_convert.h"
+#include "common/node/node_main.h"
+#include "hmi_bridge/core/merged_map.h"
+#include "hmi_bridge/node/bridge_convert.h"
+#include "trials/config/trials_yaml.h"
+#include "trials/core/operator_model.h"
+
+namespace {
+
+namespace msg = usar_msgs::msg::dds_;
+namespace udds = usar::dds;
+using namespace usar;
+using namespace usar::trials;
+
+constexpr const char* kUsage =
+    "usage: usar_operator --operator FILE [--policy teleoperated|blending] [--seed N] [--profile P] [--set k=v]...\n"
+    "                     [--domain N] [--duration S]\n"
+    "The trials' simulated operator: watches what the console shows and acts through the operator API.";
+
+/// What the console shows, as the operator last saw it (guarded by `mutex`).
+struct Console {
+  std::mutex mutex;
+  SimTime now;
+  Tick tick = 0;
+  bool have_world = false;
+  double width = 20.0, height = 20.0;
+  std::vector<std::string> robot_ids;
+  std::map<std::string, RobotView> robots;
+  std::map<std::uint64_t, AlertView> alerts;  ///< open (raised or acknowledged)
+  std::map<std::uint32_t, VictimView> victims;
+  std::unique_ptr<bridge::MergedMap> map = std::make_unique<bridge::MergedMap>();
+  Tick map_tick = 0;
+  std::map<std::string, std::vector<Blob>> blobs;
+  std::uint64_t accepted = 0, rejected = 0;
+};
+
+OperatorView view_of(Console& c, double cell_m) {
+  OperatorView v;
+  v.now = c.now;
+  v.arena_width = c.width;
+  v.arena_height = c.height;
+  for (const auto& id : c.robot_ids) {
+    auto it = c.robots.find(id);
+    if (it != c.robots.end()) v.robots.push_back(it->second);
+  }
+  for (const auto& [id, a] : c.alerts) v.open_alerts.push_back(a);
+  for (const auto& [id, vv] : c.victims) v.victims.push_back(vv);
+  if (c.map->geometry()) {
+    const auto img = c.map->display(c.map_tick, cell_m);
+    for (std::uint32_t y = 0; y < img.height; ++y)
+      for (std::uint32_t x = 0; x < img.width; ++x)
+        if (img.classes[y * img.width + x] >= 1)
+          v.obstacles.push_back({img.origin_x + (x + 0.5) * img.resolution, img.origin_y + (y + 0.5) * img.resolution});
+  }
+  return v;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return node::run("operator", [&] {
+    // Our own flags first; the rest are the shared service flags.
+    std::string operator_file, policy;
+    std::optional<unsigned long> seed;
+    std::vector<char*> rest{argv[0]};
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto value = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--operator") operator_file = value();
+      else if (a == "--policy") policy = value();
+      else if (a == "--seed") seed = std::stoul(value());
+      else rest.push_back(argv[i]);
+    }
+    const auto args = node::parse_args(static_cast<int>(rest.size()), rest.data(), kUsage);
+    if (operator_file.empty()) throw std::invalid_argument("--operator FILE is required\n" + std::string(kUsage));
+    const Profile profile = node::load(args);
+    OperatorProfile op = load_operator_profile(operator_file);
+    if (policy == "teleoperated") op.policy = Policy::kTeleoperated;
+    else if (policy == "blending") op.policy = Policy::kBlending;
+    else if (!policy.empty()) throw std::invalid_argument("--policy '" + policy + "' is not allowed (allowed: teleoperated, blending)");
+    if (seed) op.seed = *seed;
+    node::install_signal_handlers();
+
+    Console console;
+    udds::Participant p(profile.dds, profile.qos, profile.time_scale(), "usar_operator");
+
+    udds::Reader<msg::SimClock_PubSubType>::Options clock_o;
+    clock_o.on_sample = [&](const msg::SimClock_& m, const auto&) {
+      std::lock_guard<std::mutex> lock(console.mutex);
+      console.now = udds::from_msg(m.stamp());
+      console.tick = m.tick();
+    };
+    udds::Reader<msg::SimClock_PubSubType> clock_r(p, udds::topic::kClock, clock_o);
+
+    udds::Reader<msg::WorldInfo_PubSubType>::Options world_o;
+    world_o.on_sample = [&](const msg::WorldInfo_& m, const auto&) {
+      std::lock_guard<std::mutex> lock(console.mutex);
+      console.width = m.width();
+      console.height = m.height();
+      console.robot_ids.clear();
+      for (const auto& r : m.robots()) console.robot_ids.push_back(r.robot_id());
+      console.have_world = true;
+    };
+    udds::Reader<msg::WorldInfo_PubSubType> world_r(p, udds::topic::kWorldInfo, world_o);
+
+    udds::Reader<msg::RobotStatus_PubSubType>::Options status_o;
+    status_o.on_sample = [&](const msg::RobotStatus_& m, const auto&) {
+      std::lock_guard<std::mutex> lock(console.mutex);
+      RobotView& r = console.robots[m.robot_id()];
+      r.robot_id = m.robot_id();
+      r.pose = udds::from_msg(m.pose());
+      r.waypoints.clear();
+      for (const auto& w : m.waypoints()) r.waypoints.push_back(udds::from_msg(w));
+    };
+    udds::Reader<msg::RobotStatus_PubSubType> status_r(p, udds::topic::kStatus, status_o);
+
+    udds::Reader<msg::FleetState_PubSubType>::Options fleet_o;
+    fleet_o.on_sample = [&](const msg::FleetState_& m, const auto&) {
+      std::lock_guard<std::mutex> lock(console.mutex);
+      for (const auto& fr : m.robots()) {
+        auto it = console.robots.find(fr.robot_id());
+        if (it != console.robots.end()) it->second.online = fr.online();
+      }
+    };
+    udds::Reader<msg::FleetState_PubSubType> fleet_r(p, udds::topic::kFleet, fleet_o);
+
+    udds::Reader<msg::Alert_PubSubType>::Options alert_o;
+    alert_o.on_sample = [&](const msg::Alert_& a, const auto&) {
+      std::lock_guard<std::mutex> lock(console.mutex);
+      if (a.state() == msg::ALERT_RESOLVED) {
+        console.alerts.erase(a.alert_id());
+        return;
+      }
+      AlertView v;
+      v.id = a.alert_id();
+      v.robot_id = a.robot_id();
+      v.kind = a.kind();
+      v.severity = a.severity() == msg::SEVERITY_CRITICAL ? 2 : a.severity() == msg::SEVERITY_WARNING ? 1 : 0;
+      v.acknowledged = a.state() == msg::ALERT_ACKNOWLEDGED;
+      console.alerts[v.id] = v;
+    };
+    udds::Reader<msg::Alert_PubSubType> alert_r(p, udds::topic::kAlerts, alert_o);
+
+    udds::Reader<msg::VictimRecord_PubSubType>::Options victim_o;
+    victim_o.on_sample = [&](const msg::VictimRecord_& m, const auto&) {
+      std::lock_guard<std::mutex> lock(console.mutex);
+      VictimView& v = console.victims[m.victim_id()];
+      v.id = m.victim_id();
+      v.position = udds::from_msg(m.position());
+      v.label = m.label() == msg::LABEL_REAL       ? bridge::VictimLabel::kReal
+                : m.label() == msg::LABEL_NEGATIVE ? bridge::VictimLabel::kNegative
+                                                   : bridge::VictimLabel::kUnknown;
+    };
+    udds::Reader<msg::VictimRecord_PubSubType> victim_r(p, udds::topic::kVictimRegistry, victim_o);
+
+    udds::Reader<msg::MapUpdate_PubSubType>::Options map_o;
+    map_o.on_sample = [&](const msg::MapUpdate_& m, const auto&) {
+      std::lock_guard<std::mutex> lock(console.mutex);
+      const bridge::GridGeometry g{m.info().resolution(), m.info().width(), m.info().height(), m.info().origin_x(),
+                                   m.info().origin_y()};
+      if (m.full_snapshot()) console.map = std::make_unique<bridge::MergedMap>();
+      if (console.map->apply(g, m.tick(), m.cells(), m.values())) console.map_tick = std::max(console.map_tick, m.tick());
+    };
+    udds::Reader<msg::MapUpdate_PubSubType> map_r(p, udds::topic::kMergedMap, map_o);
+
+    // The vision panel: the camera's blobs (colours are true within the identification range; the model
+    // only trusts them within its label range).
+    udds::Reader<msg::SensorFrame_PubSubType>::Options frame_o;
+    frame_o.on_sample = [&](const msg::SensorFrame_& f, const auto&) {
+      Perception per;
+      udds::from_frame(f, per);
+      std::lock_guard<std::mutex> lock(console.mutex);
+      console.blobs[f.robot_id()] = std::move(per.blobs);
+    };
+    udds::Reader<msg::SensorFrame_PubSubType> frame_r(p, udds::topic::kSensors, frame_o);
+
+    udds::Reader<msg::CommandReply_PubSubType>::Options reply_o;
+    reply_o.on_sample = [&](const msg::CommandReply_& m, const auto&) {
+      if (m.operator_id() != op.operator_id) return;
+      std::lock_guard<std::mutex> lock(console.mutex);
+      if (m.status() == msg::REPLY_ACCEPTED) {
+        ++console.accepted;
+      } else {
+        ++console.rejected;
+        log::debug("operator") << m.command_id() << " rejected: " << m.reason();
+      }
+    };
+    udds::Reader<msg::CommandReply_PubSubType> reply_r(p, udds::topic::kOpReplies, reply_o);
+
+    udds::Writer<msg::SelectRobot_PubSubType> w_select(p, udds::topic::kOpSelect);
+    udds::Writer<msg::JoystickCommand_PubSubType> w_joy(p, udds::topic::kOpJoystick);
+    udds::Writer<msg::WaypointCommand_PubSubType> w_wp(p, udds::topic::kOpWaypoints);
+    udds::Writer<msg::BehaviourCommand_PubSubType> w_beh(p, udds::topic::kOpBehaviour);
+    udds::Writer<msg::ModeCommand_PubSubType> w_mode(p, udds::topic::kOpMode);
+    udds::Writer<msg::EmergencyStop_PubSubType> w_estop(p, udds::topic::kOpEstop);
+    udds::Writer<msg::VictimLabelCommand_PubSubType> w_label(p, udds::topic::kOpLabel);
+    udds::Writer<msg::AlertCommand_PubSubType> w_alert(p, udds::topic::kOpAlert);
+
+    std::unique_ptr<SimulatedOperator> model;
+    SimTime next_decision;
+    std::uint64_t sent = 0;
+    const auto start = std::chrono::steady_clock::now();
+    log::info("operator") << "simulated operator '" << op.operator_id << "' ("
+                          << (op.policy == Policy::kTeleoperated ? "teleoperated" : "blending") << ", seed " << op.seed
+                          << "), deciding every " << op.decision_period_s << " s of sim time";
+    std::atomic<bool> stopping{false};
+    while (node::keep_running(stopping, start, args.duration_s)) {
+      std::vector<bridge::OperatorCommand> commands;
+      {
+        std::lock_guard<std::mutex> lock(console.mutex);
+        if (console.have_world && !model) {
+          model = std::make_unique<SimulatedOperator>(op, console.robot_ids);
+          next_decision = console.now;
+        }
+        if (model && console.now >= next_decision) {
+          OperatorView v = view_of(console, op.grid_cell_m);
+          const auto b = console.blobs.find(model->attended());
+          if (b != console.blobs.end()) v.attended_blobs = b->second;
+          commands = model->decide(v);
+          next_decision = console.now + SimTime::from_seconds(op.decision_period_s);
+        }
+      }
+      for (const auto& c : commands) {
+        ++sent;
+        std::visit(
+            [&](const auto& cmd) {
+              using T = std::decay_t<decltype(cmd)>;
+              if constexpr (std::is_same_v<T, bridge::SelectCommand>) w_select.write(bridge::to_msg(cmd));
+              else if constexpr (std::is_same_v<T, bridge::JoystickCommand>) w_joy.write(bridge::to_msg(cmd));
+              else if constexpr (std::is_same_v<T, bridge::WaypointCommand>) w_wp.write(bridge::to_msg(cmd));
+              else if constexpr (std::is_same_v<T, bridge::BehaviourCommand>) w_beh.write(bridge::to_msg(cmd));
+              else if constexpr (std::is_same_v<T, bridge::ModeCommand>) w_mode.write(bridge::to_msg(cmd));
+              else if constexpr (std::is_same_v<T, bridge::EstopCommand>) w_estop.write(bridge::to_msg(cmd));
+              else if constexpr (std::is_same_v<T, bridge::LabelCommand>) w_label.write(bridge::to_msg(cmd));
+              else if constexpr (std::is_same_v<T, bridge::AlertCommand>) w_alert.write(bridge::to_msg(cmd));
+            },
+            c);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    std::lock_guard<std::mutex> lock(console.mutex);
+    std::printf("OPERATOR commands=%llu accepted=%llu rejected=%llu\n", static_cast<unsigned long long>(sent),
+                static_cast<unsigned long long>(console.accepted), static_cast<unsigned long long>(console.rejected));
+    std::fflush(stdout);
+    return 0;
+  });
+}

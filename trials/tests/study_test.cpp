@@ -1,0 +1,180 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "common/config/yaml_reader.h"
+#include "trials/config/trials_yaml.h"
+#include "trials/core/report.h"
+#include "trials/core/study.h"
+
+namespace usar::trials {
+namespace {
+
+TrialSample sample(double t, double coverage, int victims, std::uint64_t waypoints, double immobile) {
+  TrialSample s;
+  s.time_s = t;
+  s.coverage = coverage;
+  s.victims_correct = victims;
+  s.time_immobile_s = immobile;
+  s.interactions = waypoints + 1;
+  s.interactions_by_kind = {{"waypoint_add", waypoints}, {"select", 1}};
+  return s;
+}
+
+TrialResult trial(ControlSystem sys, double level, std::vector<TrialSample> samples) {
+  TrialResult r;
+  r.spec.system = sys;
+  r.spec.level = level;
+  r.spec.id = std::string(name(sys)) + std::to_string(level);
+  r.samples = std::move(samples);
+  return r;
+}
+
+StudyConfig small_study() {
+  StudyConfig s;
+  s.coverage_levels = {0.10};
+  s.duration_s = 180;
+  s.sample_period_s = 60;
+  return s;
+}
+
+TEST(Study, PlansEveryWorldSystemSizeSeedAndNoiseOnce) {
+  StudyConfig s;
+  s.robots = {3, 6};
+  s.run_seeds = {2, 3};
+  std::map<double, std::vector<std::string>> worlds{{0.05, {"a", "b"}}, {0.10, {"c"}}};
+  const auto plan = plan_trials(s, worlds, "w");
+  EXPECT_EQ(plan.size(), 3u * 2 * 2 * 3);  // worlds x sizes x seeds x systems (levels without worlds skipped)
+  std::set<std::string> ids;
+  for (const auto& t : plan) ids.insert(t.id);
+  EXPECT_EQ(ids.size(), plan.size());
+  EXPECT_EQ(plan.front().world_file, "w/a_r3.yaml");
+  // Consecutive trials mix the control systems (parallel slots run different systems).
+  EXPECT_NE(plan[0].system, plan[1].system);
+}
+
+TEST(Study, HaltedTrialsKeepTheirFinalValuesInTheAggregate) {
+  const TrialResult a = trial(ControlSystem::kBlending, 0.1, {sample(0, 0, 0, 0, 0), sample(60, 0.5, 2, 1, 1)});
+  const TrialResult b = trial(ControlSystem::kBlending, 0.1,
+                              {sample(0, 0, 0, 0, 0), sample(60, 0.3, 1, 3, 2), sample(120, 0.7, 4, 5, 3),
+                               sample(180, 0.9, 6, 7, 4)});
+  const Series s = aggregate({&a, &b}, Metric::kCoverage, 180, 60);
+  ASSERT_EQ(s.mean.size(), 4u);
+  EXPECT_DOUBLE_EQ(s.mean[1], 40.0);
+  EXPECT_DOUBLE_EQ(s.mean[3], (50.0 + 90.0) / 2);  // a halted at 60 s with 50 %
+  EXPECT_NEAR(s.sd[3], std::sqrt(2 * 20.0 * 20.0), 1e-9);
+  EXPECT_EQ(s.n[3], 2);
+  const Series w = aggregate({&a, &b}, Metric::kThesisInteractions, 180, 60);
+  EXPECT_DOUBLE_EQ(w.mean[3], (1 + 7) / 2.0);  // selects are not in the thesis's subset
+  const Series all = aggregate({&a, &b}, Metric::kInteractions, 180, 60);
+  EXPECT_DOUBLE_EQ(all.mean[3], (2 + 8) / 2.0);
+}
+
+TEST(Study, FailedTrialsAreLeftOutOfTheAggregate) {
+  TrialResult a = trial(ControlSystem::kBlending, 0.1, {sample(0, 0.2, 0, 0, 0)});
+  TrialResult b = trial(ControlSystem::kBlending, 0.1, {sample(0, 0.9, 0, 0, 0)});
+  b.failed = true;
+  const Series s = aggregate({&a, &b}, Metric::kCoverage, 0, 60);
+  EXPECT_EQ(s.n[0], 1);
+  EXPECT_DOUBLE_EQ(s.mean[0], 20.0);
+}
+
+TEST(Study, FindingsFollowTheData) {
+  const StudyConfig s = small_study();
+  std::vector<TrialResult> rs{
+      trial(ControlSystem::kAutonomous, 0.1, {sample(180, 0.5, 3, 0, 40)}),
+      trial(ControlSystem::kTeleoperated, 0.1, {sample(180, 0.6, 5, 50, 10)}),
+      trial(ControlSystem::kBlending, 0.1, {sample(180, 0.7, 2, 4, 20)}),
+  };
+  const auto f = thesis_findings(rs, s);
+  ASSERT_EQ(f.size(), 8u);  // 4 claims x (one level + all worlds)
+  std::map<std::string, bool> holds;
+  for (const auto& x : f)
+    if (x.scope == "all worlds") holds[x.claim] = x.holds;
+  EXPECT_TRUE(holds.at("blending covers more of the environment than autonomy"));
+  EXPECT_FALSE(holds.at("blending identifies more victims correctly than autonomy"));  // 2 < 3
+  EXPECT_TRUE(holds.at("blending spends less time immobile than autonomy"));
+  EXPECT_TRUE(holds.at("blending needs fewer operator interactions than teleoperation"));
+}
+
+TEST(Report, TrialCsvRoundTrips) {
+  TrialResult r = trial(ControlSystem::kTeleoperated, 0.15, {sample(0, 0, 0, 0, 0), sample(60, 0.25, 2, 9, 3.5)});
+  r.spec.world = "generated_s4_c15";
+  r.spec.robots = 6;
+  r.spec.seed = 3;
+  r.halted_on_coverage = true;
+  r.wall_s = 12.5;
+  r.sim_s = 60;
+  const TrialResult back = parse_trial_csv(trial_csv(r), "x.csv");
+  EXPECT_EQ(back.spec.id, r.spec.id);
+  EXPECT_EQ(back.spec.world, r.spec.world);
+  EXPECT_EQ(back.spec.system, ControlSystem::kTeleoperated);
+  EXPECT_DOUBLE_EQ(back.spec.level, 0.15);
+  EXPECT_EQ(back.spec.robots, 6);
+  EXPECT_TRUE(back.halted_on_coverage);
+  ASSERT_EQ(back.samples.size(), 2u);
+  EXPECT_NEAR(back.samples[1].coverage, 0.25, 1e-9);
+  EXPECT_EQ(back.samples[1].thesis_interactions(), 9u);
+  EXPECT_EQ(back.samples[1].interactions_by_kind.at("select"), 1u);
+  EXPECT_THROW(parse_trial_csv("time_s,coverage\n1,2\n", "bad.csv"), std::runtime_error);
+}
+
+TEST(Report, TablesPlotsAndReportCarryTheNumbers) {
+  const StudyConfig s = small_study();
+  std::vector<TrialResult> rs{trial(ControlSystem::kAutonomous, 0.1, {sample(0, 0, 0, 0, 0), sample(180, 0.5, 3, 0, 40)}),
+                              trial(ControlSystem::kBlending, 0.1, {sample(0, 0, 0, 0, 0), sample(180, 0.7, 2, 4, 20)})};
+  const std::string tables = tables_markdown(rs, s);
+  EXPECT_NE(tables.find("| 3 | 50.0 | 0.0 |"), std::string::npos) << tables;
+  const std::string svg = plot_svg(rs, s, 0.1, Metric::kCoverage);
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("blending (n=1)"), std::string::npos);
+  RunInfo info;
+  info.command = "usar_trials --quick";
+  const std::string report = report_markdown(rs, s, info);
+  EXPECT_NE(report.find("blending covers more of the environment than autonomy | all worlds | yes"), std::string::npos)
+      << report;
+  EXPECT_NE(report.find("blending 70.0 +/- 0.0 vs autonomous 50.0"), std::string::npos) << report;
+}
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const auto p = std::filesystem::temp_directory_path() / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+TEST(TrialsYaml, LoadsTheShippedStudiesAndOperator) {
+  for (const char* s : {"thesis", "quick", "fleet_sweep", "robustness"}) {
+    const StudyConfig c = load_study(std::string(USAR_TRIALS_CONFIG_DIR) + "/" + s + ".yaml");
+    EXPECT_FALSE(c.coverage_levels.empty()) << s;
+  }
+  const StudyConfig thesis = load_study(std::string(USAR_TRIALS_CONFIG_DIR) + "/thesis.yaml");
+  std::map<double, std::vector<std::string>> worlds;
+  for (double l : thesis.coverage_levels) worlds[l] = {"a", "b", "c", "d", "e"};
+  EXPECT_EQ(plan_trials(thesis, worlds, "w").size(), 60u);  // the thesis's 60 trials
+  const OperatorProfile op = load_operator_profile(std::string(USAR_TRIALS_CONFIG_DIR) + "/operator.yaml");
+  EXPECT_EQ(op.max_interactions_per_minute, 20);
+}
+
+TEST(TrialsYaml, RejectsUnknownKeysAndOutOfRangeValuesNamingThem) {
+  const std::string bad_key = write_temp("usar_bad_study.yaml", "coverage_levels: [0.1]\nworld_per_level: 5\n");
+  try {
+    load_study(bad_key);
+    FAIL() << "unknown key accepted";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("world_per_level"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("usar_bad_study.yaml"), std::string::npos) << e.what();
+  }
+  const std::string bad_value = write_temp("usar_bad_operator.yaml", "reaction_delay_s: -1\n");
+  try {
+    load_operator_profile(bad_value);
+    FAIL() << "negative reaction delay accepted";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("reaction_delay_s"), std::string::npos) << e.what();
+  }
+  const std::string bad_system = write_temp("usar_bad_system.yaml", "control_systems: [autonomous, remote]\n");
+  EXPECT_THROW(load_study(bad_system), config::ConfigError);
+}
+
+}  // namespace
+}  // namespace usar::trials
