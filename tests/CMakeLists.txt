@@ -67,3 +67,18 @@ else()
   message(WARNING "Cyclone DDS not found (apt-get install cyclonedds-dev cyclonedds-tools): interop tests are not built")
   usar_test(NAME interop_cyclone_test COMMAND ${CMAKE_COMMAND} -E false)
 endif()
+
+# Trials (issue 8): the simulated operator never reads ground truth; the quick
+# study runs end to end (worlds, lockstep trials, operator, metrics, report).
+usar_gtest(integration_operator_truth_test
+  SOURCES integration/operator_truth_test.cpp
+  LINK usar_test_support usar_dds DDS TIMEOUT 60)
+target_compile_definitions(integration_operator_truth_test PRIVATE USAR_TRIALS_CONFIG_DIR="${CMAKE_SOURCE_DIR}/trials/config")
+add_dependencies(integration_operator_truth_test usar_operator)
+
+usar_next_domain(trials_domain_a)
+usar_next_domain(trials_domain_b)
+usar_test(NAME trials_quick_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/trials/quick_study_test.sh ${CMAKE_BINARY_DIR}/bin/usar_trials
+          ${CMAKE_BINARY_DIR}/trials_quick ${trials_domain_a},${trials_domain_b}
+  LABELS dds trials TIMEOUT 300)

@@ -59,7 +59,7 @@ using Clock = std::chrono::steady_clock;
 
 constexpr const char* kUsage =
     "usage: usar_trials [--study thesis|quick|fleet_sweep|robustness|FILE] [--out DIR] [--parallel N]\n"
-    "                   [--domain-base N] [--report-only] [--keep-logs]\n"
+    "                   [--domain-base N | --domains A,B] [--report-only] [--keep-logs]\n"
     "Runs a study of the thesis's chapter-5 experiment (lockstep, headless) and writes\n"
     "DIR (default results/<study>): trials/*.csv, tables.md, plots/*.svg, report.md.";
 
@@ -157,6 +157,7 @@ struct Runner {
   StudyConfig study;
   fs::path out;
   int domain_base = 120;
+  std::vector<int> domains;  ///< explicit domain per slot (tests), else domain_base + slot
   bool keep_logs = false;
   fs::path bin;
   Progress progress;
@@ -192,7 +193,7 @@ struct Runner {
     const auto t0 = Clock::now();
     const fs::path dir = out / "logs" / t.id;
     fs::create_directories(dir);
-    const int domain = domain_base + slot;
+    const int domain = domains.empty() ? domain_base + slot : domains[static_cast<std::size_t>(slot) % domains.size()];
     const auto ov = overrides(t, domain);
     std::vector<std::string> common{"--profile", study.profile};
     for (const auto& o : ov) {
@@ -428,6 +429,7 @@ int main(int argc, char** argv) {
   return node::run("trials", [&] {
     std::string study_name = "thesis", out_dir;
     int parallel = 0, domain_base = 120;
+    std::vector<int> domains;
     bool report_only = false, keep_logs = false;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
@@ -440,6 +442,10 @@ int main(int argc, char** argv) {
       else if (a == "--out") out_dir = value();
       else if (a == "--parallel") parallel = std::stoi(value());
       else if (a == "--domain-base") domain_base = std::stoi(value());
+      else if (a == "--domains") {
+        std::stringstream ss(value());
+        for (std::string d; std::getline(ss, d, ',');) domains.push_back(std::stoi(d));
+      }
       else if (a == "--report-only") report_only = true;
       else if (a == "--keep-logs") keep_logs = true;
       else if (a == "--help" || a == "-h") {
@@ -454,6 +460,11 @@ int main(int argc, char** argv) {
     if (parallel > 0) r.study.parallel = parallel;
     r.out = out_dir.empty() ? fs::path("results") / r.study.name : fs::path(out_dir);
     r.domain_base = domain_base;
+    r.domains = domains;
+    if (!domains.empty()) r.study.parallel = std::min<int>(r.study.parallel, static_cast<int>(domains.size()));
+    // Each trial names its own domain (--set dds.domain); a USAR_DOMAIN in the
+    // environment would override that and put every trial on one domain.
+    unsetenv("USAR_DOMAIN");
     r.keep_logs = keep_logs;
     r.bin = self_dir();
     if (r.study.operator_file.empty()) r.study.operator_file = (fs::path(trials_config_dir()) / "operator.yaml").string();
