@@ -262,10 +262,11 @@ std::string report_markdown(const std::vector<TrialResult>& results, const Study
     << num(100 * s.halt_coverage_low, 0) << " % coverage on 5 % worlds and " << num(100 * s.halt_coverage, 0)
     << " % on the others\n\n";
   o << "## The thesis's findings, checked against these data\n\n"
-       "A claim holds when the mean at the end of the trials is in the thesis's direction. "
+       "A claim holds when the mean at the end of the trials is in the thesis's direction by at least half a unit "
+       "(0.5 % coverage, 0.5 victims, 0.5 s, 0.5 interactions); closer is a tie. "
        "Standard deviations are over worlds.\n\n| claim | scope | holds | evidence |\n|---|---|---|---|\n";
   for (const auto& f : thesis_findings(results, s))
-    o << "| " << f.claim << " | " << f.scope << " | " << (f.holds ? "yes" : "**no**") << " | " << f.evidence << " |\n";
+    o << "| " << f.claim << " | " << f.scope << " | " << (f.holds ? "yes" : f.tie ? "tie" : "**no**") << " | " << f.evidence << " |\n";
   if (!info.plots.empty()) {
     o << "\n## Plots\n\n";
     for (const auto& p : info.plots) o << "![" << p << "](" << p << ")\n";
@@ -314,7 +315,7 @@ std::string robustness_markdown(const std::vector<TrialResult>& results, const S
       for (const auto& f : thesis_findings(subset, s))
         if (f.scope == "all worlds")
           o << "| " << seed << " | " << noise << " | " << f.claim << " | " << f.scope << " | "
-            << (f.holds ? "yes" : "**no**") << " | " << f.evidence << " |\n";
+            << (f.holds ? "yes" : f.tie ? "tie" : "**no**") << " | " << f.evidence << " |\n";
     }
   return o.str();
 }

@@ -180,7 +180,8 @@ std::vector<Finding> thesis_findings(const std::vector<TrialResult>& results, co
       Finding f;
       f.claim = c.text;
       f.scope = scope;
-      f.holds = c.higher_is_better ? a.mean > b.mean : a.mean < b.mean;
+      f.tie = std::fabs(a.mean - b.mean) < 0.5;
+      f.holds = !f.tie && (c.higher_is_better ? a.mean > b.mean : a.mean < b.mean);
       f.evidence = std::string(name(c.better)) + " " + fmt(a.mean) + " +/- " + fmt(a.sd) + " vs " + name(c.worse) + " " +
                    fmt(b.mean) + " +/- " + fmt(b.sd) + " (" + title(c.metric) + ", at " + fmt(s.duration_s / 60) +
                    " min, n = " + std::to_string(a.n) + " / " + std::to_string(b.n) + ")";

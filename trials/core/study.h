@@ -100,6 +100,7 @@ struct Finding {
   std::string claim;     ///< "blending covers more than autonomy"
   std::string scope;     ///< "10 % worlds" or "all worlds"
   bool holds = false;
+  bool tie = false;      ///< the means differ by less than half a unit (0.5 % coverage, 0.5 victims, 0.5 s, 0.5 interactions)
   std::string evidence;  ///< the numbers, in words
 };
 
@@ -108,7 +109,7 @@ struct Finding {
 /// coverage, victims correctly identified and time immobile, and needs far
 /// fewer operator interactions (the thesis's subset) than teleoperation; per
 /// coverage level and over all worlds. A claim holds when the mean difference
-/// is in the thesis's direction.
+/// is in the thesis's direction and at least half a unit; smaller is a tie.
 std::vector<Finding> thesis_findings(const std::vector<TrialResult>& results, const StudyConfig& s);
 
 }  // namespace usar::trials

@@ -96,6 +96,13 @@ TEST(Study, FindingsFollowTheData) {
   EXPECT_FALSE(holds.at("blending identifies more victims correctly than autonomy"));  // 2 < 3
   EXPECT_TRUE(holds.at("blending spends less time immobile than autonomy"));
   EXPECT_TRUE(holds.at("blending needs fewer operator interactions than teleoperation"));
+  // Equal means are a tie, not a win.
+  std::vector<TrialResult> same{trial(ControlSystem::kAutonomous, 0.1, {sample(180, 0.85, 3, 0, 40)}),
+                                trial(ControlSystem::kBlending, 0.1, {sample(180, 0.85, 3, 0, 40)})};
+  for (const auto& x : thesis_findings(same, s)) {
+    EXPECT_TRUE(x.tie) << x.claim;
+    EXPECT_FALSE(x.holds) << x.claim;
+  }
 }
 
 TEST(Report, TrialCsvRoundTrips) {
