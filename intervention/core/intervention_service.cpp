@@ -208,6 +208,7 @@ void InterventionService::on_clock(const ClockInput& in, ServiceOutput&) {
   shared_.tick = std::max(shared_.tick, in.tick);
   shared_.now = std::max(shared_.now, in.stamp);
   if (in.tick_period_s > 0.0) shared_.tick_period_s = in.tick_period_s;
+  shared_.lockstep = in.lockstep;
 }
 
 void InterventionService::on_fleet(const FleetInput& in, ServiceOutput& out) {

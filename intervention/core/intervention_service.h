@@ -84,6 +84,7 @@ struct ClockInput {
   Tick tick = 0;
   SimTime stamp;
   double tick_period_s = 0.1;
+  bool lockstep = false;  ///< the clock is in lockstep (the sim waits for every controller)
 };
 
 struct FleetInput {

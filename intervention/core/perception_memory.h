@@ -172,6 +172,10 @@ struct SharedKnowledge {
   SimTime now;                ///< newest sim time perceived (clock or sensor frames)
   Tick tick = 0;              ///< newest sim tick perceived
   bool has_clock = false;     ///< rt/usar/clock was heard
+  /// The clock is in lockstep: the simulation cannot run ahead of a controller
+  /// (it waits for every robot's command), so a tick lag seen here is this
+  /// service's own backlog, not a silent controller.
+  bool lockstep = false;
   double tick_period_s = 0.1; ///< s of sim time per tick
   std::map<std::uint32_t, LabelledVictim> registry;  ///< labelled victims by id
   std::string controlled_robot;  ///< the operator's selected robot ("" = none)

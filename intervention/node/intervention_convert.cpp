@@ -89,7 +89,9 @@ RegistryInput from_msg(const msg::VictimRecord_& m) {
   return r;
 }
 
-ClockInput from_msg(const msg::SimClock_& m) { return ClockInput{m.tick(), dds::from_msg(m.stamp()), m.tick_period()}; }
+ClockInput from_msg(const msg::SimClock_& m) {
+  return ClockInput{m.tick(), dds::from_msg(m.stamp()), m.tick_period(), m.mode() == msg::CLOCK_LOCKSTEP};
+}
 
 FleetInput from_msg(const msg::FleetState_& m) { return FleetInput{m.controlled_robot()}; }
 

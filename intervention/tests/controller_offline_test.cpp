@@ -56,6 +56,33 @@ TEST(ControllerOffline, AControllerThatStoppedAnsweringTheClockIsOfflineBeyondTh
       << "20 ticks behind is within the lag";
 }
 
+TEST(ControllerOffline, InLockstepATickLagIsTheServicesBacklogNotAnOfflineController) {
+  // The same frozen answers, but the clock is in lockstep: the sim cannot have
+  // run ahead of the controller, so the lag is in what this service has read.
+  const auto r = replay(config_of("controller_offline"), parked(40), 5, [](std::size_t, PerceptionMemory& m, SharedKnowledge& s) {
+    s.lockstep = true;
+    m.controller.has_status = true;
+    m.controller.alive = true;
+    m.controller.last_status_tick = std::min<Tick>(m.newest().tick, 5);
+  });
+  EXPECT_EQ(r.active_count(), 0);
+  // A lapsed liveliness still counts in lockstep.
+  const auto dead = replay(config_of("controller_offline"), parked(40), 5, [](std::size_t i, PerceptionMemory& m, SharedKnowledge& s) {
+    s.lockstep = true;
+    ControllerLink& l = m.controller;
+    l.has_status = true;
+    l.writer = "w1";
+    if (i < 10) {
+      l.alive = true;
+      l.last_status_tick = m.newest().tick;
+    } else {
+      if (l.alive) l.lost_at = m.newest().stamp;
+      l.alive = false;
+    }
+  });
+  EXPECT_EQ(dead.of(AlertEventKind::kRaised).size(), 1u);
+}
+
 TEST(ControllerOffline, CommandsAloneCountAsAnswers) {
   const auto r = replay(config_of("controller_offline"), parked(200), 5, [](std::size_t, PerceptionMemory& m, SharedKnowledge&) {
     m.controller.has_command = true;

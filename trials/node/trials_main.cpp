@@ -184,7 +184,10 @@ struct Runner {
             "hmi.http.enabled=false",
             "hmi.status_print_period_s=0",
             "intervention.journal_sync=false",
-            "qos.state.history=100"};
+            "qos.state.history=100",
+            // Every process of a trial is on this host and none restarts: shared memory
+            // carries the data (UDP stays for discovery), which halves the syscall load.
+            "dds.transport=udp+shm"};
   }
 
   TrialResult run_trial(const TrialSpec& t, int slot) {

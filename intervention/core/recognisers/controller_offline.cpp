@@ -51,6 +51,9 @@ Verdict ControllerOfflineRecogniser::evaluate(const PerceptionMemory& m, const S
     return v;
   }
   if (link.has_status || link.has_command) {
+    // In lockstep the sim's barrier holds the clock for a silent controller
+    // (and counts the timeouts); liveliness above still catches a dead one.
+    if (shared.lockstep) return v;
     const Tick answered = link.last_answer_tick();
     const Tick lag = sim_tick > answered ? sim_tick - answered : 0;
     if (lag <= max_tick_lag_) return v;

@@ -10,7 +10,9 @@ namespace usar::intervention {
 ///    within the state role's lease, qos.state.lease_s: a killed, frozen or
 ///    disconnected controller);
 ///  - it stopped answering the clock: its newest status or command answers a
-///    tick more than `max_tick_lag` ticks behind the simulation's;
+///    tick more than `max_tick_lag` ticks behind the simulation's (real-time
+///    clock only: in lockstep the simulation waits for every controller, so a
+///    lag seen here is this service's backlog);
 ///  - no controller ever reported for a robot the simulation has had for
 ///    `startup_grace_s`.
 class ControllerOfflineRecogniser final : public Recogniser {
