@@ -1,10 +1,11 @@
 # Beyond the thesis: one simulated operator with 3, 6, 12 and 24 robots in
-# blending mode on 15 % worlds (./usar trials --study fleet_sweep).
-description: "Fleet-size sweep: one operator, blending, 3/6/12/24 robots on 15 % worlds."
+# blending mode on 15 % worlds (./usar trials --study fleet_sweep). The report
+# adds a table of coverage and interactions per robot per fleet size.
+description: "Fleet-size sweep: one operator, blending, 3/6/12/24 robots on 15 % worlds, 10 sim minutes."
 coverage_levels: [0.15]
-worlds_per_level: 3
-candidates_per_level: 10
-control_systems: [autonomous, blending]
+worlds_per_level: 2
+candidates_per_level: 6
+control_systems: [blending]
 robots: [3, 6, 12, 24]
 duration_s: 600
 sample_period_s: 60

@@ -14,6 +14,7 @@
 // and interaction counts, and computes the metrics (trials/core/metrics.h).
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <usar_idl/controlPubSubTypes.h>
@@ -88,6 +89,10 @@ class Child {
     if (pid_ < 0) throw std::runtime_error("fork failed for " + name);
     if (pid_ == 0) {
       setpgid(0, 0);
+      // A crashing service leaves a core dump next to its log (kept for failed trials),
+      // where the system's core_pattern allows it.
+      const rlimit core{RLIM_INFINITY, RLIM_INFINITY};
+      setrlimit(RLIMIT_CORE, &core);
       const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       if (fd >= 0) {
         dup2(fd, 1);
