@@ -12,6 +12,8 @@ std::string bad_enum(const char* field, E v, const char* allowed) {
          allowed + ")";
 }
 
+}  // namespace
+
 VictimLabel label_from(msg::VictimLabel_ l) {
   switch (l) {
     case msg::LABEL_REAL: return VictimLabel::kReal;
@@ -28,8 +30,6 @@ msg::VictimLabel_ label_to(VictimLabel l) {
   }
   return msg::LABEL_UNKNOWN;
 }
-
-}  // namespace
 
 CommandHeader header_of(const msg::SelectRobot_& m) { return {m.command_id(), m.operator_id(), m.robot_id()}; }
 CommandHeader header_of(const msg::VictimLabelCommand_& m) { return {m.command_id(), m.operator_id(), ""}; }
@@ -164,9 +164,7 @@ msg::VictimLabelCommand_ to_msg(const LabelCommand& c) {
   m.command_id(c.h.command_id);
   m.operator_id(c.h.operator_id);
   m.victim_id(c.victim_id);
-  m.label(c.label == VictimLabel::kReal ? msg::LABEL_REAL
-          : c.label == VictimLabel::kNegative ? msg::LABEL_NEGATIVE
-                                              : msg::LABEL_UNKNOWN);
+  m.label(label_to(c.label));
   return m;
 }
 

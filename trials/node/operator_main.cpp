@@ -183,9 +183,7 @@ int main(int argc, char** argv) {
       VictimView& v = console.victims[m.victim_id()];
       v.id = m.victim_id();
       v.position = udds::from_msg(m.position());
-      v.label = m.label() == msg::LABEL_REAL       ? bridge::VictimLabel::kReal
-                : m.label() == msg::LABEL_NEGATIVE ? bridge::VictimLabel::kNegative
-                                                   : bridge::VictimLabel::kUnknown;
+      v.label = bridge::label_from(m.label());
     };
     udds::Reader<msg::VictimRecord_PubSubType> victim_r(p, udds::topic::kVictimRegistry, victim_o);
 

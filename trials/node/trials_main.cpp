@@ -40,6 +40,7 @@
 #include "common/dds/endpoint.h"
 #include "common/node/node_main.h"
 #include "common/profile/profile.h"
+#include "hmi_bridge/node/bridge_convert.h"
 #include "sim_service/config/world_yaml.h"
 #include "sim_service/core/difficulty.h"
 #include "sim_service/core/generator.h"
@@ -241,9 +242,7 @@ struct Runner {
       std::lock_guard<std::mutex> lock(mutex);
       RegistryEntry& e = registry[v.victim_id()];
       e.position = udds::from_msg(v.position());
-      e.label = v.label() == msg::LABEL_REAL       ? bridge::VictimLabel::kReal
-                : v.label() == msg::LABEL_NEGATIVE ? bridge::VictimLabel::kNegative
-                                                   : bridge::VictimLabel::kUnknown;
+      e.label = bridge::label_from(v.label());
     };
     udds::Reader<msg::VictimRecord_PubSubType> reg_r(p, udds::topic::kVictimRegistry, vo);
     udds::Reader<msg::InteractionCounts_PubSubType>::Options io;
