@@ -507,7 +507,14 @@ int main(int argc, char** argv) {
       for (int slot = 0; slot < r.study.parallel; ++slot)
         workers.emplace_back([&, slot] {
           for (std::size_t i; (i = next.fetch_add(1)) < plan.size() && !g_interrupted;) {
-            results[i] = r.run_trial(plan[i], slot);
+            try {
+              results[i] = r.run_trial(plan[i], slot);
+            } catch (const std::exception& e) {  // e.g. a world file that cannot be read: this trial fails, not the study
+              results[i] = TrialResult{};
+              results[i].spec = plan[i];
+              results[i].failed = true;
+              results[i].failure = e.what();
+            }
             write_file(r.out / "trials" / (plan[i].id + ".csv"), trial_csv(results[i]));
             std::lock_guard<std::mutex> lock(r.progress.mutex);
             ++r.progress.done;
