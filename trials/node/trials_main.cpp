@@ -220,7 +220,6 @@ struct Runner {
     std::map<std::string, double> commanded;
     std::map<std::uint32_t, RegistryEntry> registry;
     SimTime now;
-    Tick last_tick = 0;
     std::uint64_t timeouts = 0;
     const double tick_s = profile.sim.clock.tick_s;
 
@@ -257,7 +256,6 @@ struct Runner {
     ko.on_sample = [&](const msg::SimClock_& c, const auto&) {
       std::lock_guard<std::mutex> lock(mutex);
       now = udds::from_msg(c.stamp());
-      last_tick = c.tick();
       timeouts = c.lockstep_timeouts();
     };
     udds::Reader<msg::SimClock_PubSubType> clock_r(p, udds::topic::kClock, ko);
@@ -328,7 +326,6 @@ struct Runner {
         result.lockstep_timeouts = timeouts;
         done = true;
       }
-      (void)last_tick;
     }
     // Stop the sim first (no more ticks), then the rest.
     for (auto it = children.rbegin(); it != children.rend(); ++it) (*it)->stop(3.0);
