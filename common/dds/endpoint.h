@@ -144,21 +144,26 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
   /// Takes the next valid sample into `out` (reusing its storage). Returns false
   /// when none is left. Invalid samples (instance state changes) are reported to
   /// on_instance_gone and skipped.
-  bool take_next(Msg& out, Info& info) {
-    while (reader_->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK) {
+  bool take_next(Msg& out, Info& info) { return take_from(reader_, out, info); }
+  int matched() const { return matched_.load(); }
+  eprosima::fastdds::dds::DataReader* native() const { return reader_; }
+
+ private:
+  bool take_from(eprosima::fastdds::dds::DataReader* r, Msg& out, Info& info) {
+    if (r == nullptr) return false;
+    while (r->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK) {
       if (info.valid_data) return true;
       if (opts_.on_instance_gone) opts_.on_instance_gone(info);
     }
     return false;
   }
-  int matched() const { return matched_.load(); }
-  eprosima::fastdds::dds::DataReader* native() const { return reader_; }
-
- private:
-  void on_data_available(eprosima::fastdds::dds::DataReader*) override {
+  // Takes from the reader Fast DDS passes in, not from reader_: a matched writer's
+  // data can arrive while create_datareader() is still returning, before reader_
+  // is assigned (that race crashed usar_bridge and usar_intervention in trials).
+  void on_data_available(eprosima::fastdds::dds::DataReader* r) override {
     if (opts_.on_sample) {
       Info info;
-      while (take_next(scratch_, info)) opts_.on_sample(scratch_, info);
+      while (take_from(r, scratch_, info)) opts_.on_sample(scratch_, info);
     } else if (opts_.on_data_ready) {
       opts_.on_data_ready();
     }
