@@ -114,23 +114,30 @@ void AlertManager::escalate(const std::string& robot, const RecogniserConfig& rc
   }
 }
 
-CommandOutcome AlertManager::acknowledge(std::uint64_t id, const std::string& operator_id, const std::string& note,
-                                         SimTime now, std::vector<AlertEvent>& events) {
-  CommandOutcome out;
+Alert* AlertManager::command_target(std::uint64_t id, const std::string& operator_id, const char* needs,
+                                    CommandOutcome& out) {
   auto it = alerts_.find(id);
   if (it == alerts_.end()) {
     out.reason = "there is no alert #" + std::to_string(id) +
                  (id >= next_id_ || id == 0 ? " (no alert with that id was ever raised)"
                                             : " (it was resolved and has since been forgotten: only the newest " +
                                                   std::to_string(resolved_history_) + " resolved alerts are kept)");
-    return out;
+    return nullptr;
   }
-  Alert& a = it->second;
-  out.robot_id = a.robot_id;
+  out.robot_id = it->second.robot_id;
   if (operator_id.empty()) {
-    out.reason = "an acknowledgement needs the operator's id (operator_id is empty)";
-    return out;
+    out.reason = std::string(needs) + " the operator's id (operator_id is empty)";
+    return nullptr;
   }
+  return &it->second;
+}
+
+CommandOutcome AlertManager::acknowledge(std::uint64_t id, const std::string& operator_id, const std::string& note,
+                                         SimTime now, std::vector<AlertEvent>& events) {
+  CommandOutcome out;
+  Alert* found = command_target(id, operator_id, "an acknowledgement needs", out);
+  if (found == nullptr) return out;
+  Alert& a = *found;
   if (a.state == AlertState::kResolved) {
     out.reason = "alert #" + std::to_string(id) + " is already resolved (by " + a.resolved_by + " at " +
                  at_text(a.resolved_at) + "); there is nothing to acknowledge";
@@ -152,20 +159,9 @@ CommandOutcome AlertManager::acknowledge(std::uint64_t id, const std::string& op
 CommandOutcome AlertManager::resolve(std::uint64_t id, const std::string& operator_id, const std::string& note,
                                      SimTime now, std::vector<AlertEvent>& events) {
   CommandOutcome out;
-  auto it = alerts_.find(id);
-  if (it == alerts_.end()) {
-    out.reason = "there is no alert #" + std::to_string(id) +
-                 (id >= next_id_ || id == 0 ? " (no alert with that id was ever raised)"
-                                            : " (it was resolved and has since been forgotten: only the newest " +
-                                                  std::to_string(resolved_history_) + " resolved alerts are kept)");
-    return out;
-  }
-  Alert& a = it->second;
-  out.robot_id = a.robot_id;
-  if (operator_id.empty()) {
-    out.reason = "resolving an alert needs the operator's id (operator_id is empty)";
-    return out;
-  }
+  Alert* found = command_target(id, operator_id, "resolving an alert needs", out);
+  if (found == nullptr) return out;
+  Alert& a = *found;
   if (a.state == AlertState::kResolved) {
     out.reason = "alert #" + std::to_string(id) + " is already resolved (by " + a.resolved_by + " at " +
                  at_text(a.resolved_at) + ")";

@@ -109,6 +109,9 @@ class AlertManager {
   std::uint64_t next_id() const { return next_id_; }
 
  private:
+  /// The alert an operator command names, or nullptr with `out.reason` saying why
+  /// (unknown or forgotten id, missing operator id: "<needs> the operator's id ...").
+  Alert* command_target(std::uint64_t id, const std::string& operator_id, const char* needs, CommandOutcome& out);
   struct Track {
     int holding = 0;  ///< consecutive cycles the condition held
     int absent = 0;   ///< consecutive cycles it was absent
