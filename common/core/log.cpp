@@ -59,4 +59,22 @@ void write(Level l, std::string_view component, std::string_view message) {
   std::fflush(stderr);
 }
 
+bool Throttle::allow(const std::string& key, Clock::time_point now, std::uint64_t* suppressed) {
+  auto it = entries_.find(key);
+  if (it == entries_.end()) {
+    const std::string k = entries_.size() < max_keys_ ? key : std::string("\x01other");
+    it = entries_.try_emplace(k).first;
+  }
+  Entry& e = it->second;
+  if (e.written && now - e.last < period_) {
+    ++e.held;
+    return false;
+  }
+  if (suppressed) *suppressed = e.held;
+  e.written = true;
+  e.last = now;
+  e.held = 0;
+  return true;
+}
+
 }  // namespace usar::log

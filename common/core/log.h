@@ -1,5 +1,8 @@
 #pragma once
 
+#include <chrono>
+#include <cstdint>
+#include <map>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -38,6 +41,30 @@ class Line {
   Level level_;
   std::string component_;
   std::ostringstream out_;
+};
+
+/// Rate limit for messages caused by outside input (a flood of bad samples
+/// must not flood stderr, or slow the thread that writes it): at most one
+/// message per `period` for each key (for example the sending robot), with the
+/// count of those held back. Not thread-safe (call it under the caller's lock).
+class Throttle {
+ public:
+  using Clock = std::chrono::steady_clock;
+  explicit Throttle(Clock::duration period, std::size_t max_keys = 1024) : period_(period), max_keys_(max_keys) {}
+  /// True if a message for `key` may be written now; `*suppressed` (if given)
+  /// receives how many were held back since the last one written.
+  bool allow(const std::string& key, Clock::time_point now, std::uint64_t* suppressed = nullptr);
+  bool allow(const std::string& key, std::uint64_t* suppressed = nullptr) { return allow(key, Clock::now(), suppressed); }
+
+ private:
+  struct Entry {
+    Clock::time_point last{};
+    std::uint64_t held = 0;
+    bool written = false;
+  };
+  Clock::duration period_;
+  std::size_t max_keys_;  ///< beyond this many keys, all new keys share one entry
+  std::map<std::string, Entry> entries_;
 };
 
 inline Line debug(std::string_view c) { return Line(Level::kDebug, c); }

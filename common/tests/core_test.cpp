@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/core/geometry.h"
+#include "common/core/log.h"
 #include "common/core/params.h"
 #include "common/core/rng.h"
 #include "common/core/sim_time.h"
@@ -81,3 +82,21 @@ TEST(Params, CheckNamesValueAndRange) {
 
 }  // namespace
 }  // namespace usar
+
+TEST(LogThrottle, OneMessagePerPeriodPerKeyWithTheCountHeldBack) {
+  using namespace std::chrono_literals;
+  usar::log::Throttle t(10s, 2);
+  const auto t0 = usar::log::Throttle::Clock::time_point{} + 100s;
+  std::uint64_t held = 99;
+  EXPECT_TRUE(t.allow("robot_1", t0, &held));
+  EXPECT_EQ(held, 0u);
+  EXPECT_FALSE(t.allow("robot_1", t0 + 1s, &held));
+  EXPECT_FALSE(t.allow("robot_1", t0 + 9s, &held));
+  EXPECT_TRUE(t.allow("robot_2", t0 + 1s, &held));  // another key is not held back
+  EXPECT_TRUE(t.allow("robot_1", t0 + 10s, &held));
+  EXPECT_EQ(held, 2u);
+  // Beyond max_keys, new keys share one entry (a flood of invented names cannot grow it).
+  EXPECT_TRUE(t.allow("x1", t0 + 11s));
+  EXPECT_FALSE(t.allow("x2", t0 + 12s));
+  EXPECT_FALSE(t.allow("x3", t0 + 13s));
+}
