@@ -7,6 +7,7 @@ dds:
   domain: 0
   transport: udp          # udp | shm | udp+shm  (UDP by default: a restarted peer over shared memory can stay matched yet deaf in Fast DDS 2.9.1)
   interfaces: []          # IPv4 whitelist; empty = all interfaces
+  socket_buffer_bytes: 4194304  # UDP send/receive buffers; capped by net.core.rmem_max/wmem_max
   discovery:
     mode: multicast       # multicast | server (Discovery Server list below)
     servers: []           # e.g. ["127.0.0.1:11811"]; entry i is `fastdds discovery -i i`

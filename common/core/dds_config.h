@@ -31,6 +31,12 @@ struct DdsConfig {
   Transport transport = Transport::kUdp;
   /// Network interface whitelist (IPv4 addresses); empty = every interface.
   std::vector<std::string> interfaces;
+  /// UDP socket send and receive buffers (bytes; 0 = the system default).
+  /// The system default (~208 KiB) loses datagrams when a burst from 100
+  /// robots arrives faster than a reader drains it; each loss costs a
+  /// reliable repair (a heartbeat period) or a best-effort sample. The kernel
+  /// caps the request at net.core.rmem_max / wmem_max (docs/deployment.md).
+  int socket_buffer_bytes = 4 * 1024 * 1024;
   DiscoveryConfig discovery;
 };
 

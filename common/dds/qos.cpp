@@ -106,6 +106,10 @@ fdds::DomainParticipantQos participant_qos(const DdsConfig& cfg, const std::stri
   if (cfg.transport == Transport::kUdp || cfg.transport == Transport::kUdpShm) {
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
     for (const auto& iface : cfg.interfaces) udp->interfaceWhiteList.push_back(iface);
+    if (cfg.socket_buffer_bytes > 0) {
+      udp->receiveBufferSize = static_cast<std::uint32_t>(cfg.socket_buffer_bytes);
+      udp->sendBufferSize = static_cast<std::uint32_t>(cfg.socket_buffer_bytes);
+    }
     q.transport().user_transports.push_back(udp);
   }
   if (cfg.transport == Transport::kShm || cfg.transport == Transport::kUdpShm) {

@@ -74,6 +74,7 @@ void read_dds(MapReader& m, DdsConfig& d) {
   m.get_enum<Transport>("transport", d.transport,
                         {{"udp", Transport::kUdp}, {"shm", Transport::kShm}, {"udp+shm", Transport::kUdpShm}});
   m.get("interfaces", d.interfaces);
+  m.get("socket_buffer_bytes", d.socket_buffer_bytes, IntRange{0, 1 << 30});
   if (auto disc = m.map("discovery")) {
     disc->get_enum<DiscoveryMode>("mode", d.discovery.mode,
                                   {{"multicast", DiscoveryMode::kMulticast}, {"server", DiscoveryMode::kServer}});
