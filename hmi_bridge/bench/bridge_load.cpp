@@ -48,11 +48,20 @@ std::int64_t now_ns() { return std::chrono::duration_cast<std::chrono::nanosecon
 struct Samples {
   std::mutex m;
   std::vector<double> us;
-  void add(double v) {
+  std::vector<std::pair<int, double>> by_robot;  ///< (robot index, us): where in the burst the time goes
+  std::vector<std::int64_t> at_ns;               ///< when each sample arrived (for BRIDGE_LOAD_DUMP)
+  void add(double v, int robot = -1) {
     std::lock_guard<std::mutex> l(m);
     us.push_back(v);
+    if (robot >= 0) by_robot.emplace_back(robot, v);
+    at_ns.push_back(now_ns());
   }
 };
+
+int robot_index(const std::string& id) {
+  const auto u = id.rfind('_');
+  return u == std::string::npos ? -1 : std::atoi(id.c_str() + u + 1) - 1;
+}
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0;
@@ -137,7 +146,7 @@ void run_client(int port, std::atomic<bool>& measuring, std::atomic<bool>& done,
       p.length = static_cast<std::uint32_t>(data.size() - 13);
       if (!type.deserialize(&p, &s)) continue;
       ++st.status;
-      if (measuring.load()) lat.add(static_cast<double>(now_ns() - stamp_ns(s)) / 1000.0);
+      if (measuring.load()) lat.add(static_cast<double>(now_ns() - stamp_ns(s)) / 1000.0, robot_index(s.robot_id()));
     }
     beast::error_code ec;
     ws.next_layer().close(ec);
@@ -207,21 +216,33 @@ int main(int argc, char** argv) {
     s.behaviour("explore");
     s.fsm_state("explore");
     s.schemas().resize(4);
+    // The controller's map of a 20 m arena (2 cm cells); each update touches
+    // `cells` cells of a 1 m square around the robot, as a scan would.
     auto& m = maps[static_cast<std::size_t>(r)];
     m.source(s.robot_id());
+    m.info().resolution(0.02f);
+    m.info().width(1000);
+    m.info().height(1000);
     m.cells().resize(static_cast<std::size_t>(cells));
     m.values().resize(static_cast<std::size_t>(cells), 3);
   }
+  std::uint32_t lcg = 12345;
+  auto next_cell = [&lcg](int robot) {
+    lcg = lcg * 1664525u + 1013904223u;
+    const std::uint32_t x0 = static_cast<std::uint32_t>(robot % 19) * 50, y0 = static_cast<std::uint32_t>(robot / 19) * 50;
+    return (y0 + (lcg >> 8) % 50) * 1000 + x0 + (lcg >> 20) % 50;
+  };
   const auto start = Clock::now();
   const auto warmup = std::chrono::seconds(3);
   const auto period = std::chrono::nanoseconds(1000000000 / rate);
   double cpu0 = 0;
   auto t_measure = start;
-  std::uint64_t tick = 0;
+  std::uint64_t tick = 0, tick_measure = 0;
   for (auto next = start; Clock::now() - start < warmup + std::chrono::seconds(seconds); next += period) {
     std::this_thread::sleep_until(next);
     if (!measuring.load() && Clock::now() - start >= warmup) {
       cpu0 = cpu_seconds(pid);
+      tick_measure = tick;
       t_measure = Clock::now();
       measuring = true;
     }
@@ -233,11 +254,14 @@ int main(int argc, char** argv) {
       s.stamp().sec_(static_cast<int32_t>(t / 1000000000));
       s.stamp().nanosec_(static_cast<uint32_t>(t % 1000000000));
       status_writer.write(s);
-      maps[static_cast<std::size_t>(r)].tick(tick);
-      map_writer.write(maps[static_cast<std::size_t>(r)]);
+      auto& m = maps[static_cast<std::size_t>(r)];
+      m.tick(tick);
+      for (auto& c : m.cells()) c = next_cell(r);
+      map_writer.write(m);
     }
   }
   measuring = false;
+  const std::uint64_t published_measured = static_cast<std::uint64_t>(robots) * (tick - tick_measure);
   const double wall = std::chrono::duration<double>(Clock::now() - t_measure).count();
   const double cpu = cpu_seconds(pid) - cpu0;
   done = true;
@@ -267,6 +291,29 @@ int main(int argc, char** argv) {
               percentile(w, 0.5), percentile(w, 0.99), w.size());
   std::printf("  bridge's added latency:                        p50 %8.1f us  p99 %8.1f us\n",
               percentile(w, 0.5) - percentile(d, 0.5), percentile(w, 0.99) - percentile(d, 0.99));
+  {
+    // Each tick publishes robot 1..N in order: the median by position shows what a burst costs.
+    std::vector<std::vector<double>> pos(4);
+    for (const auto& [r, v] : ws_lat.by_robot)
+      if (r >= 0 && r < robots) pos[static_cast<std::size_t>(r * 4 / robots)].push_back(v);
+    std::printf("  through the bridge by position in the burst (quarters): p50");
+    for (const auto& q : pos) std::printf(" %8.1f", percentile(q, 0.5));
+    std::printf(" us\n");
+  }
+  if (const char* dump = std::getenv("BRIDGE_LOAD_DUMP")) {
+    // arrival time (ns), robot index, latency (us) of every status received through the bridge
+    if (FILE* f = std::fopen(dump, "w")) {
+      for (std::size_t i = 0; i < ws_lat.by_robot.size(); ++i)
+        std::fprintf(f, "%lld %d %.1f\n", static_cast<long long>(ws_lat.at_ns[i]), ws_lat.by_robot[i].first,
+                     ws_lat.by_robot[i].second);
+      std::fclose(f);
+    }
+  }
+  std::printf("  status received per client while measuring: %.2f %% of the %llu published (window edges shift a few)\n",
+              published_measured ? 100.0 * static_cast<double>(w.size()) / static_cast<double>(clients) /
+                                       static_cast<double>(published_measured)
+                                 : 0.0,
+              static_cast<unsigned long long>(published_measured));
   std::printf("  bridge CPU: %.1f %% of one core\n", 100.0 * cpu / wall);
   return all_received ? 0 : 1;
 }

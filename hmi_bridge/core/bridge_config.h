@@ -14,7 +14,7 @@ struct BridgeConfig {
   EndpointConfig foxglove{true, "127.0.0.1", 8765};  ///< Foxglove WebSocket protocol
   EndpointConfig http{true, "127.0.0.1", 8080};      ///< operator console (static files)
   std::string web_root;                              ///< console files; empty = the built bundle
-  int client_queue_frames = 256;                     ///< per WebSocket client, oldest visualisation frames dropped first
+  int client_queue_frames = 1024;                    ///< per WebSocket client, oldest visualisation frames dropped first
   int max_command_bytes = 65536;                     ///< larger operator commands are rejected
   int max_waypoints_per_command = 100;
   double reply_timeout_s = 1.0;                      ///< a forwarded command the robot does not answer is rejected

@@ -16,6 +16,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -139,6 +140,9 @@ struct BridgeNode::Impl {
 
   // Core state, guarded by `mutex` (DDS listener threads, the network thread and the periodic thread).
   std::mutex mutex;
+  std::mutex map_order_mutex;  ///< orders merged-map broadcasts and late-joiner snapshots (taken before `mutex`)
+  std::atomic<std::int64_t> sim_ns{0};  ///< sim_now.ns, for ts() without the mutex
+  log::Throttle bad_input_log{std::chrono::seconds(10)};  ///< reports of bad DDS input, per source
   std::condition_variable clock_cv;  ///< lockstep: a new sim tick arrived
   FleetKnowledge knowledge;
   ValidationLimits limits;
@@ -153,9 +157,21 @@ struct BridgeNode::Impl {
   Tick sim_tick = 0;
   std::uint64_t published_interactions_version = 0;
   MergedMap merged;
+  struct PendingMapUpdate {
+    std::string source;
+    GridGeometry geometry;
+    Tick tick = 0;
+    std::vector<std::uint32_t> cells;
+    std::vector<std::int8_t> values;
+  };
+  std::mutex map_inbox_mutex;               ///< guards map_inbox only (taken alone or after `mutex`)
+  std::vector<PendingMapUpdate> map_inbox;  ///< received, not yet merged
+  std::vector<PendingMapUpdate> map_merging;
+  static constexpr std::size_t kMaxMapInbox = 100000;
+  std::uint64_t map_inbox_dropped = 0;  ///< guarded by map_inbox_mutex
   std::uint32_t merged_seq = 0;
   Clock::time_point last_snapshot = Clock::now();
-  msg::MapUpdate_ merged_msg;
+  msg::MapUpdate_ periodic_map;  ///< the periodic thread's merged-map sample (see publish_map)
   std::map<std::string, std::uint32_t> scan_channels;
 
   std::unique_ptr<WsServer> ws;
@@ -185,7 +201,7 @@ struct BridgeNode::Impl {
     readers.clear();
   }
 
-  std::uint64_t ts() const { return static_cast<std::uint64_t>(std::max<std::int64_t>(0, sim_now.ns)); }
+  std::uint64_t ts() const { return static_cast<std::uint64_t>(std::max<std::int64_t>(0, sim_ns.load())); }
 
   // ------------------------------------------------------------------ WebSocket
   void start_server() {
@@ -208,13 +224,16 @@ struct BridgeNode::Impl {
     };
     cb.on_subscribe = [this](std::uint64_t client, std::uint32_t channel) {
       if (channel == kChMergedMap) {
-        // A late subscriber gets the whole merged map at once.
+        // A late subscriber gets the whole merged map at once, numbered like the last broadcast so
+        // the next broadcast (+1) follows it for this client and the others see no gap.
+        // map_order_mutex keeps it after the broadcast the periodic thread may be sending.
+        std::lock_guard<std::mutex> order(map_order_mutex);
         std::string payload;
         {
           std::lock_guard<std::mutex> lock(mutex);
-          // Numbered like the last broadcast, so the next broadcast (+1) follows it for this client
-          // and the others see no gap.
-          payload = to_cdr<msg::MapUpdate_PubSubType>(merged_message(true, merged_seq));
+          msg::MapUpdate_ m;
+          merged_message(true, merged_seq, m);  // the updates still in the inbox follow in the next broadcast
+          payload = to_cdr<msg::MapUpdate_PubSubType>(m);
         }
         ws->publish_to(client, channel, ts(), payload);
         return;
@@ -510,6 +529,7 @@ struct BridgeNode::Impl {
       {
         std::lock_guard<std::mutex> lock(mutex);
         sim_now = dds::from_msg(m.stamp());
+        sim_ns = sim_now.ns;
         sim_tick = m.tick();
       }
       clock_cv.notify_one();
@@ -587,13 +607,20 @@ struct BridgeNode::Impl {
     });
     reader<msg::MapUpdate_PubSubType>(dds::topic::kMapUpdates, [this](const msg::MapUpdate_& m) {
       {
+        // Merged by the periodic thread (merge_inbox()): the DDS thread that delivers every
+        // robot's status must not spend its time merging cells.
         const auto& i = m.info();
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!merged.apply({i.resolution(), i.width(), i.height(), i.origin_x(), i.origin_y()}, m.tick(), m.cells(),
-                          m.values()))
-          log::warn("hmi") << "map update from " << m.source() << " has a different geometry; ignored";
+        std::lock_guard<std::mutex> lock(map_inbox_mutex);
+        if (map_inbox.size() >= kMaxMapInbox) {  // the periodic thread is stalled: lose hits, not memory
+          ++map_inbox_dropped;
+          return;
+        }
+        map_inbox.push_back({m.source(), {i.resolution(), i.width(), i.height(), i.origin_x(), i.origin_y()}, m.tick(),
+                             m.cells(), m.values()});
       }
-      forward_ws<msg::MapUpdate_PubSubType>(kChMapUpdates, m, false);
+      // Droppable: a robot's map update only adds hits, and a lost one is made good by the next
+      // (map.idl); a full queue drops these before control messages.
+      forward_ws<msg::MapUpdate_PubSubType>(kChMapUpdates, m, true);
     });
     if (profile.ros2.enabled) {
       for (const auto& id : profile.robot_ids()) {
@@ -643,58 +670,88 @@ struct BridgeNode::Impl {
     return f;
   }
 
-  // The merged map as a MapUpdate_ numbered `seq`: what changed since the last one, or everything
-  // (caller holds the mutex).
-  const msg::MapUpdate_& merged_message(bool full, std::uint32_t seq) {
-    merged_msg.source("merged");
-    merged_msg.tick(sim_tick);
-    merged_msg.seq(seq);
-    merged_msg.full_snapshot(full);
+  // The merged map as a MapUpdate_ numbered `seq` into `out`: what changed since the last one, or
+  // everything (caller holds the mutex).
+  void merged_message(bool full, std::uint32_t seq, msg::MapUpdate_& out) {
+    out.source("merged");
+    out.tick(sim_tick);
+    out.seq(seq);
+    out.full_snapshot(full);
     if (const auto& g = merged.geometry()) {
-      merged_msg.info().resolution(static_cast<float>(g->resolution));
-      merged_msg.info().width(g->width);
-      merged_msg.info().height(g->height);
-      merged_msg.info().origin_x(g->origin_x);
-      merged_msg.info().origin_y(g->origin_y);
+      out.info().resolution(static_cast<float>(g->resolution));
+      out.info().width(g->width);
+      out.info().height(g->height);
+      out.info().origin_x(g->origin_x);
+      out.info().origin_y(g->origin_y);
     }
     if (full)
-      merged.snapshot(sim_tick, merged_msg.cells(), merged_msg.values());
+      merged.snapshot(sim_tick, out.cells(), out.values());
     else
-      merged.take_changes(sim_tick, merged_msg.cells(), merged_msg.values());
-    return merged_msg;
+      merged.take_changes(sim_tick, out.cells(), out.values());
   }
 
-  void publish_map(Clock::time_point now, std::uint64_t iteration) {
+  // Work the periodic thread prepares under the mutex and carries out after releasing it: DDS
+  // writes and WebSocket serialisation can take milliseconds (a full map snapshot is megabytes),
+  // and the DDS listeners wait for the mutex.
+  using Deferred = std::vector<std::function<void()>>;
+
+  // Applies the robots' map updates received since the last call (caller holds the mutex).
+  void merge_inbox() {
+    std::uint64_t dropped = 0;
+    {
+      std::lock_guard<std::mutex> lock(map_inbox_mutex);
+      map_merging.swap(map_inbox);
+      std::swap(dropped, map_inbox_dropped);
+    }
+    if (dropped > 0)
+      log::warn("hmi") << dropped << " map updates dropped: more than " << kMaxMapInbox << " waited to be merged";
+    for (const auto& u : map_merging)
+      if (!merged.apply(u.geometry, u.tick, u.cells, u.values))
+        if (std::uint64_t held = 0; bad_input_log.allow("map/" + u.source, &held))
+          log::warn("hmi") << "map update from " << u.source << " has a different geometry; ignored"
+                           << (held ? " (and " + std::to_string(held) + " more since the last report)" : std::string());
+    map_merging.clear();
+  }
+
+  void publish_map(Clock::time_point now, std::uint64_t iteration, Deferred& out) {
+    merge_inbox();
     if (!merged.geometry()) return;
     const bool full = std::chrono::duration<double>(now - last_snapshot).count() >= profile.hmi.map_snapshot_period_s;
     if (full) last_snapshot = now;
     // seq counts published samples only (map.idl: a gap means a lost sample, resync).
-    const auto& m = merged_message(full, merged_seq + 1);
-    if (full || !m.cells().empty()) {
+    // periodic_map is the periodic thread's own: nothing else touches it once the mutex is released.
+    merged_message(full, merged_seq + 1, periodic_map);
+    if (full || !periodic_map.cells().empty()) {
       ++merged_seq;
-      merged_writer.write(m);
-      forward_ws<msg::MapUpdate_PubSubType>(kChMergedMap, m, false);
+      out.emplace_back([this] {
+        merged_writer.write(periodic_map);
+        forward_ws<msg::MapUpdate_PubSubType>(kChMergedMap, periodic_map, false);
+      });
     }
     if (iteration % 20 != 0) return;
+    const SimTime t = sim_now;
     if (ws && ws->has_subscribers(kChVizMap))
-      ws->publish(kChVizMap, ts(), foxglove::grid(sim_now, profile.ros2.map_frame, merged.display(sim_tick, 0.1)));
+      out.emplace_back([this, t, img = merged.display(sim_tick, 0.1)] {
+        ws->publish(kChVizMap, ts(), foxglove::grid(t, profile.ros2.map_frame, img));
+      });
     if (ros_map) {
-      // ROS 2 layout: -1 unknown, 50 grey (seen, not yet confirmed), 100 black.
-      const auto img = merged.display(sim_tick, merged.geometry()->resolution);
-      nav_msgs::msg::dds_::OccupancyGrid_ g;
-      g.header_().stamp_(dds::to_msg(sim_now));
-      g.header_().frame_id_(profile.ros2.map_frame);
-      g.info_().map_load_time_(dds::to_msg(sim_now));
-      g.info_().resolution_(static_cast<float>(img.resolution));
-      g.info_().width_(img.width);
-      g.info_().height_(img.height);
-      g.info_().origin_().position_().x_(img.origin_x);
-      g.info_().origin_().position_().y_(img.origin_y);
-      g.info_().origin_().orientation_().w_(1.0);
-      g.data_().resize(img.classes.size());
-      for (std::size_t i = 0; i < img.classes.size(); ++i)
-        g.data_()[i] = img.classes[i] == 2 ? 100 : img.classes[i] == 1 ? 50 : -1;
-      ros_map->write(g);
+      out.emplace_back([this, t, img = merged.display(sim_tick, merged.geometry()->resolution)] {
+        // ROS 2 layout: -1 unknown, 50 grey (seen, not yet confirmed), 100 black.
+        nav_msgs::msg::dds_::OccupancyGrid_ g;
+        g.header_().stamp_(dds::to_msg(t));
+        g.header_().frame_id_(profile.ros2.map_frame);
+        g.info_().map_load_time_(dds::to_msg(t));
+        g.info_().resolution_(static_cast<float>(img.resolution));
+        g.info_().width_(img.width);
+        g.info_().height_(img.height);
+        g.info_().origin_().position_().x_(img.origin_x);
+        g.info_().origin_().position_().y_(img.origin_y);
+        g.info_().origin_().orientation_().w_(1.0);
+        g.data_().resize(img.classes.size());
+        for (std::size_t i = 0; i < img.classes.size(); ++i)
+          g.data_()[i] = img.classes[i] == 2 ? 100 : img.classes[i] == 1 ? 50 : -1;
+        ros_map->write(g);
+      });
     }
   }
 
@@ -716,34 +773,44 @@ struct BridgeNode::Impl {
   }
 
   void periodic(Clock::time_point now, std::uint64_t iteration) {
-    std::lock_guard<std::mutex> lock(mutex);
-    for (const Reply& r : tracker.expire(now)) finish(r);
-    const int fleet_every = std::max(1, static_cast<int>(20.0 / profile.hmi.fleet_rate_hz));
-    if (iteration % static_cast<std::uint64_t>(fleet_every) == 0) {
-      const auto f = fleet_state(now);
-      fleet_writer.write(f);
-      forward_ws<msg::FleetState_PubSubType>(kChFleet, f, false, "fleet");
-    }
-    if (counter.version() != published_interactions_version && iteration % 10 == 0) {
-      published_interactions_version = counter.version();
-      for (const auto& s : counter.snapshot()) {
-        const auto m = to_msg(s, sim_now);
-        interaction_writer.write(m);
-        forward_ws<msg::InteractionCounts_PubSubType>(kChInteractions, m, false, s.operator_id);
+    std::lock_guard<std::mutex> order(map_order_mutex);  // held until the merged map is sent (see on_subscribe)
+    Deferred out;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      for (const Reply& r : tracker.expire(now)) finish(r);
+      const int fleet_every = std::max(1, static_cast<int>(20.0 / profile.hmi.fleet_rate_hz));
+      if (iteration % static_cast<std::uint64_t>(fleet_every) == 0)
+        out.emplace_back([this, f = fleet_state(now)] {
+          fleet_writer.write(f);
+          forward_ws<msg::FleetState_PubSubType>(kChFleet, f, false, "fleet");
+        });
+      if (counter.version() != published_interactions_version && iteration % 10 == 0) {
+        published_interactions_version = counter.version();
+        for (const auto& snap : counter.snapshot())
+          out.emplace_back([this, m = to_msg(snap, sim_now), op = snap.operator_id] {
+            interaction_writer.write(m);
+            forward_ws<msg::InteractionCounts_PubSubType>(kChInteractions, m, false, op);
+          });
+      }
+      if (iteration % 4 == 0) publish_map(now, iteration, out);  // 5 Hz; the Foxglove grid and rt/map at 1 Hz
+      if (ws) {
+        const SimTime t = sim_now;
+        if (iteration % 4 == 0 && ws->has_subscribers(kChVizScene)) {
+          std::vector<foxglove::VictimViz> victims;
+          for (const auto& [id, v] : registry.records()) victims.push_back({id, v.position, v.label});
+          out.emplace_back([this, t, robots = robot_viz(now), victims = std::move(victims)] {
+            ws->publish(kChVizScene, ts(),
+                        foxglove::scene_update(t, profile.ros2.map_frame, profile.sim.robot.size_m, robots, victims));
+          });
+        }
+        if (iteration % 2 == 0 && ws->has_subscribers(kChVizTf))
+          out.emplace_back([this, t, robots = robot_viz(now)] {
+            ws->publish(kChVizTf, ts(), foxglove::frame_transforms(t, profile.ros2.map_frame, robots));
+          });
       }
     }
-    if (iteration % 4 == 0) publish_map(now, iteration);  // 5 Hz; the Foxglove grid and rt/map at 1 Hz
-    if (ws) {
-      if (iteration % 2 == 0) ws->broadcast_time(ts());
-      if (iteration % 4 == 0 && ws->has_subscribers(kChVizScene)) {
-        std::vector<foxglove::VictimViz> victims;
-        for (const auto& [id, v] : registry.records()) victims.push_back({id, v.position, v.label});
-        ws->publish(kChVizScene, ts(),
-                    foxglove::scene_update(sim_now, profile.ros2.map_frame, profile.sim.robot.size_m, robot_viz(now), victims));
-      }
-      if (iteration % 2 == 0 && ws->has_subscribers(kChVizTf))
-        ws->publish(kChVizTf, ts(), foxglove::frame_transforms(sim_now, profile.ros2.map_frame, robot_viz(now)));
-    }
+    if (ws && iteration % 2 == 0) ws->broadcast_time(ts());
+    for (auto& f : out) f();
   }
 
   void run(double max_wall_s) {

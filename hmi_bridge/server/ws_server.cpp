@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "common/core/log.h"
+#include "hmi_bridge/server/coalescing_stream.h"
 
 namespace usar::bridge {
 
@@ -89,13 +90,14 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
   struct Client : std::enable_shared_from_this<Client> {
     Impl& server;
     std::uint64_t id;
-    websocket::stream<beast::tcp_stream> ws;
+    websocket::stream<CoalescingStream<beast::tcp_stream>> ws;  // one system call per drained burst
     beast::flat_buffer buffer;
     foxglove::Session session;
     OutboundQueue queue;
     bool writing = false;  // I/O thread only
     std::atomic<bool> kick_scheduled{false};
     std::atomic<bool> closed{false};
+    std::atomic<bool> disconnecting{false};  ///< a close is on its way (the queue overflowed)
     Frame current;
 
     Client(Impl& s, std::uint64_t client_id, tcp::socket socket)
@@ -167,19 +169,22 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
       read();
     }
 
-    // Any thread.
-    void enqueue(Frame f) {
-      if (closed.load()) return;
+    // Any thread. `wake` = false when the caller wakes the I/O thread once for many clients (kick_all()).
+    void enqueue(Frame f, bool wake = true) {
+      if (closed.load() || disconnecting.load()) return;
       const bool droppable = f.droppable;
       const std::size_t before = queue.dropped();
       if (!queue.push(std::move(f))) {
-        log::warn("hmi") << "client " << id << " cannot keep up with control messages: disconnecting it";
-        net::post(server.ioc, [self = shared_from_this()] { self->close(); });
+        if (!disconnecting.exchange(true)) {
+          log::warn("hmi") << "client " << id << " cannot keep up with control messages (" << server.opts.queue_frames
+                           << " queued): disconnecting it";
+          net::post(server.ioc, [self = shared_from_this()] { self->close(); });
+        }
         return;
       }
       if (droppable && queue.dropped() != before) server.dropped.fetch_add(queue.dropped() - before);
       // One wake-up per burst, not per frame: the I/O thread drains everything queued.
-      if (!kick_scheduled.exchange(true)) net::post(server.ioc, [self = shared_from_this()] { self->kick(); });
+      if (wake && !kick_scheduled.exchange(true)) net::post(server.ioc, [self = shared_from_this()] { self->kick(); });
     }
     void enqueue_control(std::string text) {
       enqueue(Frame{std::make_shared<const std::string>(std::move(text)), false, false, {}});
@@ -195,6 +200,7 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
       auto f = queue.pop();
       if (!f) {
         writing = false;
+        ws.next_layer().flush();  // the queue is drained: send what the writes buffered
         return;
       }
       writing = true;
@@ -342,7 +348,8 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
   }
 
   void accept(tcp::acceptor& acc, bool ws_only) {
-    acc.async_accept(net::make_strand(ioc), [this, &acc, ws_only](beast::error_code ec, tcp::socket socket) {
+    // One I/O thread runs every handler, so sockets need no strand.
+    acc.async_accept(ioc, [this, &acc, ws_only](beast::error_code ec, tcp::socket socket) {
       if (ec) {
         if (ec == net::error::operation_aborted) return;
       } else {
@@ -350,6 +357,18 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
         std::make_shared<HttpConn>(*this, std::move(socket), ws_only)->read();
       }
       accept(acc, ws_only);
+    });
+  }
+
+  // Any thread: one wake-up of the I/O thread for every client a publish() queued frames for (a
+  // post is a system call; one per client per DDS sample was most of a sample's cost).
+  std::atomic<bool> kick_all_scheduled{false};
+  void kick_all() {
+    if (kick_all_scheduled.exchange(true)) return;
+    net::post(ioc, [this] {
+      kick_all_scheduled = false;
+      for (auto& c : snapshot())
+        if (!c->writing && !c->closed.load()) c->write_next();
     });
   }
 
@@ -432,9 +451,10 @@ bool WsServer::publish_lazy(std::uint32_t channel, std::uint64_t ts, const std::
         payload = std::make_shared<const std::string>(make());
         if (payload->empty()) return false;
       }
-      c->enqueue(Frame{payload, true, droppable, foxglove::message_data_header(sub, ts)});
+      c->enqueue(Frame{payload, true, droppable, foxglove::message_data_header(sub, ts)}, false);
     }
   }
+  if (payload) impl_->kick_all();
   return payload != nullptr;
 }
 
@@ -459,7 +479,8 @@ bool WsServer::has_subscribers(std::uint32_t channel) const {
 
 void WsServer::broadcast_time(std::uint64_t ts) {
   auto frame = std::make_shared<const std::string>(foxglove::time_frame(ts));
-  for (auto& c : impl_->snapshot()) c->enqueue(Frame{frame, true, true, {}});
+  for (auto& c : impl_->snapshot()) c->enqueue(Frame{frame, true, true, {}}, false);
+  impl_->kick_all();
 }
 
 void WsServer::send_status(std::uint64_t client, foxglove::StatusLevel level, const std::string& message) {
