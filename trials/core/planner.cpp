@@ -47,6 +47,7 @@ double OperatorGrid::explored_fraction() const {
 
 void OperatorGrid::inflate(double r) {
   std::fill(blocked_.begin(), blocked_.end(), 0);
+  inflation_ = r;
   const int k = static_cast<int>(std::ceil(r / cell_));
   for (int y = 0; y < static_cast<int>(ny_); ++y)
     for (int x = 0; x < static_cast<int>(nx_); ++x) {
@@ -72,6 +73,11 @@ std::vector<Vec2> OperatorGrid::path_to(const Vec2& from, const std::function<bo
   open.push({0.0, start});
   std::size_t expanded = 0;
   static const int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  const double escape = inflation_ / cell_ + 1.0;  // in cells
+  auto passable = [&](int x, int y) {
+    if (!blocked(x, y)) return true;
+    return !obstacle(x, y) && std::hypot(x - sx, y - sy) <= escape;
+  };
   while (!open.empty() && expanded < max_cells) {
     const auto [d, i] = open.top();
     open.pop();
@@ -87,9 +93,9 @@ std::vector<Vec2> OperatorGrid::path_to(const Vec2& from, const std::function<bo
     }
     for (int k = 0; k < 8; ++k) {
       const int x2 = x + kDx[k], y2 = y + kDy[k];
-      if (!inside(x2, y2) || blocked(x2, y2)) continue;
+      if (!inside(x2, y2) || !passable(x2, y2)) continue;
       // No corner cutting between two blocked cells.
-      if (k >= 4 && (blocked(x + kDx[k], y) || blocked(x, y + kDy[k]))) continue;
+      if (k >= 4 && (!passable(x + kDx[k], y) || !passable(x, y + kDy[k]))) continue;
       const std::uint32_t j = static_cast<std::uint32_t>(index(x2, y2));
       const double nd = d + (k < 4 ? 1.0 : 1.41421356237);
       if (nd < dist[j]) {

@@ -33,13 +33,17 @@ class OperatorGrid {
   bool explored(int x, int y) const { return explored_[index(x, y)] != 0; }
   double explored_fraction() const;
 
-  /// Cells within `r` of an obstacle, or outside the arena margin, are not traversable.
+  /// Cells within `r` of an obstacle, or outside the arena margin, are not traversable
+  /// (except near a path's start, see path_to()).
   void inflate(double r);
   bool blocked(int x, int y) const { return blocked_[index(x, y)] != 0; }
 
   /// Shortest 8-connected path of traversable cells from `from` to the
   /// nearest cell satisfying `goal` (Dijkstra, ties broken deterministically);
-  /// empty if none is reachable within `max_cells` expansions.
+  /// empty if none is reachable within `max_cells` expansions. Within one
+  /// inflation radius (plus a cell) of the start, blocked cells that are not
+  /// obstacles are traversable: a robot that stands closer to an obstacle than
+  /// the clearance (after avoiding it, or wedged) can still be routed away.
   std::vector<Vec2> path_to(const Vec2& from, const std::function<bool(int, int)>& goal, std::size_t max_cells = 200000) const;
 
   /// Path to the nearest reachable unexplored cell that borders an explored one (a frontier).
@@ -48,6 +52,7 @@ class OperatorGrid {
  private:
   std::size_t index(int x, int y) const { return static_cast<std::size_t>(y) * nx_ + static_cast<std::size_t>(x); }
   double width_, height_, cell_;
+  double inflation_ = 0.0;  ///< the last inflate() radius
   std::uint32_t nx_, ny_;
   std::vector<std::uint8_t> obstacle_, explored_, blocked_;
 };

@@ -31,6 +31,27 @@ TEST(OperatorGrid, FindsTheNearestFrontier) {
   EXPECT_LT((path.back() - Vec2(2, 2)).norm(), 2.5);
 }
 
+TEST(OperatorGrid, RoutesARobotAwayFromAnObstacleItStandsTooCloseTo) {
+  // A robot 0.15 m from a wall with a 0.3 m clearance: every neighbouring cell is inflated.
+  OperatorGrid g(10, 10, 0.1);
+  for (double y = 0; y < 10; y += 0.05) g.mark_obstacle({5.0, y});
+  g.mark_explored({5.3, 5}, 1.5);
+  g.inflate(0.3);
+  const Vec2 from(5.15, 5);
+  const auto [sx, sy] = g.cell_of(from);
+  ASSERT_TRUE(g.blocked(sx + 1, sy) && g.blocked(sx, sy + 1) && g.blocked(sx, sy - 1));
+  const auto path = g.path_to_frontier(from);
+  ASSERT_FALSE(path.empty());
+  for (const auto& p : path) {
+    const auto [x, y] = g.cell_of(p);
+    EXPECT_FALSE(g.obstacle(x, y)) << "through the wall at " << p.transpose();
+    EXPECT_GT(p.x(), 5.0) << "the wall has no gap";
+  }
+  // Away from the start the clearance holds again.
+  const auto [ex, ey] = g.cell_of(path.back());
+  EXPECT_FALSE(g.blocked(ex, ey));
+}
+
 TEST(OperatorGrid, NoPathWhenEnclosed) {
   OperatorGrid g(6, 6, 0.2);
   for (double a = 0; a < 6.3; a += 0.02) g.mark_obstacle({3 + std::cos(a), 3 + std::sin(a)});
