@@ -564,18 +564,22 @@ struct BridgeNode::Impl {
       }
       forward_ws<msg::RobotStatus_PubSubType>(kChStatus, s, true);
     });
-    reader<msg::SensorFrame_PubSubType>(dds::topic::kSensors, [this](const msg::SensorFrame_& f) {
-      forward_ws<msg::SensorFrame_PubSubType>(kChSensors, f, true);
-      if (!ws) return;
-      auto it = scan_channels.find(f.robot_id());
-      if (it == scan_channels.end() || !ws->has_subscribers(it->second)) return;
-      Perception p;
-      dds::from_frame(f, p);
-      ws->publish(it->second, ts(), foxglove::laser_scan(p.stamp, f.robot_id(), p.laser), true);
-    });
-    reader<msg::SimRobotState_PubSubType>(dds::topic::kSimRobotState, [this](const msg::SimRobotState_& m) {
-      forward_ws<msg::SimRobotState_PubSubType>(kChSimState, m, true);
-    });
+    // Sensor frames and the sim's robot states only pass through to WebSocket clients: without
+    // the WebSocket server (headless trials) the bridge does not subscribe to them at all.
+    if (ws) {
+      reader<msg::SensorFrame_PubSubType>(dds::topic::kSensors, [this](const msg::SensorFrame_& f) {
+        forward_ws<msg::SensorFrame_PubSubType>(kChSensors, f, true);
+        if (!ws) return;
+        auto it = scan_channels.find(f.robot_id());
+        if (it == scan_channels.end() || !ws->has_subscribers(it->second)) return;
+        Perception p;
+        dds::from_frame(f, p);
+        ws->publish(it->second, ts(), foxglove::laser_scan(p.stamp, f.robot_id(), p.laser), true);
+      });
+      reader<msg::SimRobotState_PubSubType>(dds::topic::kSimRobotState, [this](const msg::SimRobotState_& m) {
+        forward_ws<msg::SimRobotState_PubSubType>(kChSimState, m, true);
+      });
+    }
     reader<msg::Alert_PubSubType>(dds::topic::kAlerts, [this](const msg::Alert_& a) {
       {
         std::lock_guard<std::mutex> lock(mutex);
