@@ -82,3 +82,9 @@ usar_test(NAME trials_quick_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/trials/quick_study_test.sh ${CMAKE_BINARY_DIR}/bin/usar_trials
           ${CMAKE_BINARY_DIR}/trials_quick ${trials_domain_a},${trials_domain_b}
   LABELS dds trials TIMEOUT 300)
+usar_next_domain(trials_domain_c)
+usar_next_domain(trials_domain_d)
+usar_test(NAME trials_reproducible_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/trials/reproducible_trial_test.sh ${CMAKE_BINARY_DIR}/bin/usar_trials
+          ${CMAKE_BINARY_DIR}/trials_reproducible ${trials_domain_c} ${trials_domain_d}
+  LABELS dds trials TIMEOUT 300)

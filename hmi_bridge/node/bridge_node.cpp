@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -26,6 +27,7 @@
 #include "common/dds/endpoint.h"
 #include "common/dds/perception_convert.h"
 #include "common/node/node_main.h"
+#include "hmi_bridge/core/tick_order.h"
 #include "hmi_bridge/core/fleet_knowledge.h"
 #include "hmi_bridge/core/fleet_view.h"
 #include "hmi_bridge/core/foxglove/viz.h"
@@ -157,6 +159,7 @@ struct BridgeNode::Impl {
   Tick sim_tick = 0;
   std::uint64_t published_interactions_version = 0;
   MergedMap merged;
+  std::optional<TickOrdered<std::vector<Candidate>>> candidate_order;  ///< lockstep only
   struct PendingMapUpdate {
     std::string source;
     GridGeometry geometry;
@@ -189,6 +192,7 @@ struct BridgeNode::Impl {
     limits.max_command_bytes = static_cast<std::size_t>(p.hmi.max_command_bytes);
     limits.max_waypoints = static_cast<std::size_t>(p.hmi.max_waypoints_per_command);
     for (const auto& id : p.robot_ids()) knowledge.robot_seen(id);
+    if (p.sim.clock.mode == sim::ClockMode::kLockstep) candidate_order.emplace(p.robot_ids());
     if (p.ros2.enabled)
       ros_map = std::make_unique<dds::Writer<nav_msgs::msg::dds_::OccupancyGrid_PubSubType>>(participant, dds::topic::kRosMap);
     if (p.hmi.foxglove.enabled) start_server();
@@ -201,6 +205,9 @@ struct BridgeNode::Impl {
     readers.clear();
   }
 
+  SimTime tick_time(Tick t) const {
+    return SimTime::from_seconds(static_cast<double>(t) * (profile.sim.clock.tick_s > 0 ? profile.sim.clock.tick_s : 0.1));
+  }
   std::uint64_t ts() const { return static_cast<std::uint64_t>(std::max<std::int64_t>(0, sim_ns.load())); }
 
   // ------------------------------------------------------------------ WebSocket
@@ -605,7 +612,15 @@ struct BridgeNode::Impl {
     reader<msg::VictimCandidates_PubSubType>(dds::topic::kVictimCandidates, [this](const msg::VictimCandidates_& m) {
       {
         std::lock_guard<std::mutex> lock(mutex);
-        for (std::uint32_t id : registry.on_candidates(m.robot_id(), from_msg(m), sim_now)) publish_victim(id);
+        if (candidate_order) {
+          // Lockstep: in (tick, robot) order, stamped with the candidates' tick, so the registry
+          // is the same in every run (the controllers apply it at a fixed delay after that tick).
+          candidate_order->add(m.robot_id(), m.tick(), from_msg(m));
+          for (auto& b : candidate_order->release())
+            for (std::uint32_t id : registry.on_candidates(b.robot, b.data, tick_time(b.tick))) publish_victim(id);
+        } else {
+          for (std::uint32_t id : registry.on_candidates(m.robot_id(), from_msg(m), sim_now)) publish_victim(id);
+        }
       }
       forward_ws<msg::VictimCandidates_PubSubType>(kChCandidates, m, true);
     });

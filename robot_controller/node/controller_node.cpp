@@ -1,3 +1,4 @@
+#include "robot_controller/core/registry_delay.h"
 #include "robot_controller/node/controller_node.h"
 
 #include <usar_idl/behaviourPubSubTypes.h>
@@ -42,6 +43,7 @@ struct ControllerNode::Impl {
     const ControllerConfig& config;
     std::unique_ptr<RobotController> core;
     double arena_w = 0.0, arena_h = 0.0;  ///< the last announced arena
+    int frames_before_arena = 0;          ///< lockstep start: tick-0 frames held back waiting for it
     bool has_tick = false;
     Tick last_tick = 0;
     SimTime last_stamp;
@@ -63,6 +65,14 @@ struct ControllerNode::Impl {
 
   const Profile& profile;
   const bool lockstep;
+  // Lockstep: the shared victim registry applies this many ticks after the bridge decided each
+  // entry, not on arrival, so every run of a trial sees it at the same tick (1 s of sim time:
+  // the bridge has ~100 ms of wall time to catch up at trial speeds).
+  static constexpr Tick kRegistryDelayTicks = 10;
+  // Lockstep start: tick-0 frames ignored while the arena is unknown (the sim republishes tick 0
+  // every 0.5 s until answered, so this is ~10 s) before running without it.
+  static constexpr int kArenaWaitFrames = 20;
+  RegistryDelay registry_delay{kRegistryDelayTicks};
   std::vector<std::unique_ptr<Robot>> robots;
   std::unordered_map<std::string, Robot*> by_id;
   dds::Participant participant;
@@ -235,6 +245,12 @@ struct ControllerNode::Impl {
   void handle_frame(const msg::SensorFrame_& f) {
     Robot* r = find(f.robot_id());
     if (r == nullptr) return;  // not ours (a key filter of another vendor's writer lets everything through)
+    if (lockstep && r->arena_w <= 0.0 && !r->has_tick && ++r->frames_before_arena < kArenaWaitFrames) {
+      // Lockstep start: the arena (WorldInfo, transient-local, so possibly delivered after the
+      // first best-effort frames) sizes the map; answering tick 0 without it would make the run
+      // depend on delivery order. Unanswered, the sim republishes tick 0 until we answer.
+      return;
+    }
     r->last_frame_wall = Clock::now();
     if (r->stale) log::info("controller") << r->id << ": sensor frames are back";
     r->stale = false;
@@ -249,11 +265,13 @@ struct ControllerNode::Impl {
       log::info("controller") << r->id << ": tick went back from " << r->last_tick << " to " << f.tick()
                               << " (a new simulation run): the controller starts afresh";
       r->core = std::make_unique<RobotController>(r->id, r->config);
+      registry_delay.reset();
       if (r->arena_w > 0.0) r->core->set_arena(r->arena_w, r->arena_h);
       r->map_snapshot_due = true;
       r->published_revision = 0;
       publish_behaviours(*r);
     }
+    if (lockstep) apply_due_registry(f.tick());
     from_sensor_frame(f, perception);
     const auto t0 = Clock::now();
     const TickOutput& out = r->core->tick(perception);
@@ -434,8 +452,28 @@ struct ControllerNode::Impl {
     dds::Reader<msg::VictimRecord_PubSubType>::Info ri;
     while (registry_reader->take_next(registry_msg, ri)) {
       const RegistryEntry e = from_msg(registry_msg);
-      for (auto& r : robots) r->core->registry(e);
+      if (lockstep) {
+        // The tick the bridge decided the entry at (it stamps lockstep records with the tick of
+        // the candidates that made them); applied kRegistryDelayTicks later (apply_due_registry).
+        const double decided_s = std::max(dds::from_msg(registry_msg.first_seen()).seconds(),
+                                          dds::from_msg(registry_msg.labelled_at()).seconds());
+        const double tick_s = profile.sim.clock.tick_s > 0 ? profile.sim.clock.tick_s : 0.1;
+        registry_delay.add(e, static_cast<Tick>(std::max(0.0, std::llround(decided_s / tick_s) * 1.0)));
+      } else {
+        for (auto& r : robots) r->core->registry(e);
+      }
     }
+  }
+
+  // Lockstep: the registry entries due at tick `t`, for every hosted robot before any of them ticks.
+  void apply_due_registry(Tick t) {
+    const std::uint64_t late_before = registry_delay.late();
+    for (const RegistryEntry& e : registry_delay.due(t))
+      for (auto& r : robots) r->core->registry(e);
+    if (registry_delay.late() != late_before)
+      log::warn("controller") << registry_delay.late() << " registry entr" << (registry_delay.late() == 1 ? "y" : "ies")
+                              << " arrived after the tick they were due at (" << kRegistryDelayTicks
+                              << " ticks after the bridge's decision): this run is not reproducible tick for tick";
   }
 
   void run(double max_wall_s) {

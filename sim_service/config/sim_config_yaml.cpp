@@ -82,6 +82,7 @@ void read_sim_config(MapReader& m, SimConfig& s) {
     c->get("speed", s.clock.speed, Range{0.01, 100000.0});
     c->get("tick_s", s.clock.tick_s, Range{0.001, 10.0, "s"});
     c->get("lockstep_timeout_s", s.clock.lockstep_timeout_s, Range{0.001, 600.0, "s"});
+    c->get("lockstep_truth_readers", s.clock.lockstep_truth_readers, IntRange{0, 1000});
     c->get("physics_substeps", s.clock.physics_substeps, IntRange{1, 100});
     c->get("max_duration_s", s.clock.max_duration_s, Range{0.0, 1e9, "s"});
   }

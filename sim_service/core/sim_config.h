@@ -18,6 +18,9 @@ struct ClockConfig {
   double speed = 1.0;               ///< real-time speed factor
   double tick_s = 0.1;              ///< perception cycle (thesis: 100 ms)
   double lockstep_timeout_s = 2.0;  ///< wall seconds to wait for commands before a tick starts anyway
+  /// Lockstep start: also wait until this many readers of the ground truth are matched (a
+  /// trial's recorder must see every tick from the first).
+  int lockstep_truth_readers = 0;
   int physics_substeps = 10;        ///< Bullet steps per tick (docs/simulation.md: why 10)
   double max_duration_s = 0.0;      ///< stop after this much sim time; 0 = run until stopped
 };

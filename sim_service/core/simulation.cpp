@@ -121,6 +121,7 @@ TruthState Simulation::truth(std::size_t i) const {
   const bool commanded = std::abs(a.applied.linear) > 0.02;
   s.wedged = commanded && s.in_contact && std::abs(s.speed) < 0.01;
   s.safe_stopped = a.safe_stopped;
+  s.commanded_linear = a.commanded.linear;
   return s;
 }
 

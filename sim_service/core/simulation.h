@@ -45,6 +45,7 @@ struct TruthState {
   bool in_contact = false;
   bool wedged = false;  ///< commanded to move, touching something, not moving
   bool safe_stopped = false;
+  double commanded_linear = 0.0;  ///< the accepted forward command in force during the last step
 };
 
 /// The USAR world in time: physics, sensors, command validation and safe stops.

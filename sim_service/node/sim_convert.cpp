@@ -55,6 +55,7 @@ void fill_truth(const std::string& robot_id, Tick tick, const TruthState& t, msg
   out.in_contact(t.in_contact);
   out.wedged(t.wedged);
   out.safe_stopped(t.safe_stopped);
+  out.commanded_linear(t.commanded_linear);
 }
 
 msg::WorldInfo_ to_world_info(const Simulation& sim, const Profile& p, const std::string& run_id) {

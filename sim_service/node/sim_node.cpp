@@ -251,8 +251,9 @@ struct SimNode::Impl {
     const double startup_s = std::max(20.0, 10 * profile.sim.clock.lockstep_timeout_s);
     log::info("sim") << "lockstep: waiting for " << sim.robot_count() << " controller(s) to answer tick 0";
     while (!stopping.load() && !node::shutdown_requested()) {
+      const bool recorders = truth_writer.matched() >= profile.sim.clock.lockstep_truth_readers;
       publish_tick(0.0);
-      if (wait_lockstep(sim.tick(), 0.5, false)) {
+      if (wait_lockstep(sim.tick(), 0.5, false) && recorders) {
         log::info("sim") << "lockstep: every controller answered; running";
         return;
       }

@@ -10,7 +10,7 @@
 // usar_intervention, usar_bridge (network servers off) and, for teleoperated
 // and blending trials, usar_operator (the simulated operator, which sees only
 // what the console shows). The runner itself reads ground truth
-// (rt/usar/truth/robots), the commanded speeds, the bridge's victim registry
+// (rt/usar/truth/robots: poses and the commands the sim applied), the bridge's victim registry
 // and interaction counts, and computes the metrics (trials/core/metrics.h).
 #include <fcntl.h>
 #include <signal.h>
@@ -191,6 +191,7 @@ struct Runner {
             "hmi.status_print_period_s=0",
             "intervention.journal_sync=false",
             "qos.state.history=100",
+            "sim.clock.lockstep_truth_readers=1",  // the recorder sees every tick from the first
             // Every process of a trial is on this host and none restarts: shared memory
             // carries the data (UDP stays for discovery), which halves the syscall load.
             "dds.transport=udp+shm"};
@@ -217,29 +218,66 @@ struct Runner {
     mp.coverage.fov_rad = profile.sim.camera.fov_deg * M_PI / 180.0;
     MetricsRecorder recorder(world, mp);
     std::mutex mutex;
-    std::map<std::string, double> commanded;
     std::map<std::uint32_t, RegistryEntry> registry;
     SimTime now;
     std::uint64_t timeouts = 0;
     const double tick_s = profile.sim.clock.tick_s;
 
     udds::Participant p(profile.dds, profile.qos, profile.time_scale(), "usar_trials_" + std::to_string(slot));
-    udds::Reader<msg::VelocityCommand_PubSubType>::Options co;
-    co.on_sample = [&](const msg::VelocityCommand_& c, const auto&) {
-      std::lock_guard<std::mutex> lock(mutex);
-      commanded[c.robot_id()] = c.linear();
+    // Metrics are taken at tick boundaries of the truth stream (one writer, in tick order): when
+    // the first sample of tick k+1 arrives, every robot's tick k has been observed and nothing
+    // later, so the rows and the halt are the same in every run of a deterministic trial (they
+    // used to be taken when the clock said so, with whatever truth had arrived by then).
+    const double halt = study.halting_coverage(t.level);
+    double next_sample = 0.0;
+    bool finished = false;  // halted on coverage or reached the duration (guarded by mutex)
+    Tick current = 0;
+    bool have_current = false;
+    std::map<std::uint32_t, Tick> registry_decided;  // victim id -> tick the bridge decided it at
+    auto close_tick = [&](Tick k) {
+      const double ts = static_cast<double>(k) * tick_s;
+      const bool reached = recorder.coverage() >= halt;
+      const bool over = ts >= study.duration_s - 1e-6;
+      if (ts + 1e-6 >= next_sample || reached || over) {
+        std::vector<RegistryEntry> reg;
+        for (const auto& [id, e] : registry)
+          if (registry_decided[id] <= k) reg.push_back(e);
+        recorder.set_registry(std::move(reg));
+        result.samples.push_back(recorder.sample((reached || over) ? std::min(ts, study.duration_s) : next_sample));
+        while (next_sample <= ts + 1e-6) next_sample += study.sample_period_s;
+      }
+      if (reached || over) {
+        finished = true;
+        result.halted_on_coverage = reached && !over;
+        result.sim_s = ts;
+      }
     };
-    udds::Reader<msg::VelocityCommand_PubSubType> cmd_r(p, udds::topic::kCmdVel, co);
     udds::Reader<msg::GroundTruthRobot_PubSubType>::Options to;
+    // USAR_TRIALS_TRUTH_DUMP=1: every truth sample to <trial logs>/truth.txt (to compare runs).
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> truth_dump(
+        std::getenv("USAR_TRIALS_TRUTH_DUMP") ? std::fopen((dir / "truth.txt").c_str(), "w") : nullptr, &std::fclose);
     to.on_sample = [&](const msg::GroundTruthRobot_& g, const auto&) {
+      // Tick 0 is skipped: the sim can publish it before this reader is matched (the sim waits
+      // for the controllers, not for the runner), and a run that missed it would differ.
+      if (g.tick() == 0) return;
       std::lock_guard<std::mutex> lock(mutex);
-      recorder.on_robot_tick(g.robot_id(), udds::from_msg(g.pose()), commanded[g.robot_id()], tick_s);
+      if (finished) return;
+      if (have_current && g.tick() > current) close_tick(current);
+      if (finished) return;
+      current = std::max(current, g.tick());
+      have_current = true;
+      if (truth_dump)
+        std::fprintf(truth_dump.get(), "%llu %s %.17g %.17g %.17g\n", static_cast<unsigned long long>(g.tick()),
+                     g.robot_id().c_str(), g.pose().x(), g.pose().y(), g.pose().theta());
+      recorder.on_robot_tick(g.robot_id(), udds::from_msg(g.pose()), g.commanded_linear(), tick_s);
     };
     udds::Reader<msg::GroundTruthRobot_PubSubType> truth_r(p, udds::topic::kTruthRobots, to);
     udds::Reader<msg::VictimRecord_PubSubType>::Options vo;
     vo.on_sample = [&](const msg::VictimRecord_& v, const auto&) {
       std::lock_guard<std::mutex> lock(mutex);
       RegistryEntry& e = registry[v.victim_id()];
+      registry_decided[v.victim_id()] = static_cast<Tick>(std::llround(
+          std::max(udds::from_msg(v.first_seen()).seconds(), udds::from_msg(v.labelled_at()).seconds()) / tick_s));
       e.position = udds::from_msg(v.position());
       e.label = bridge::label_from(v.label());
     };
@@ -283,8 +321,6 @@ struct Runner {
       spawn("sim", "usar_sim", common);
     }
 
-    const double halt = study.halting_coverage(t.level);
-    double next_sample = 0.0;
     bool done = false;
     while (!done) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -310,19 +346,7 @@ struct Runner {
         std::lock_guard<std::mutex> pl(progress.mutex);
         progress.running_sim[slot] = sim_s;
       }
-      const bool reached = recorder.coverage() >= halt;
-      const bool over = sim_s >= study.duration_s - 1e-6;
-      if (sim_s + 1e-6 >= next_sample || reached || over) {
-        std::vector<RegistryEntry> reg;
-        for (const auto& [id, e] : registry) reg.push_back(e);
-        recorder.set_registry(std::move(reg));
-        const double ts = (reached || over) ? std::min(sim_s, study.duration_s) : next_sample;
-        result.samples.push_back(recorder.sample(ts));
-        while (next_sample <= sim_s + 1e-6) next_sample += study.sample_period_s;
-      }
-      if (reached || over) {
-        result.halted_on_coverage = reached && !over;
-        result.sim_s = sim_s;
+      if (finished) {
         result.lockstep_timeouts = timeouts;
         done = true;
       }

@@ -1,0 +1,67 @@
+#pragma once
+
+#include <map>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/core/sim_time.h"
+
+namespace usar::bridge {
+
+/// Lockstep: releases per-robot batches (victim candidates) in (tick, robot)
+/// order, once every expected robot has reported a tick at least as new, so
+/// what is built from them (the registry's numbering and merging) does not
+/// depend on the order in which DDS happened to deliver them. A robot that
+/// stays silent holds nothing back for more than `max_lag` ticks: batches that
+/// old are released anyway.
+template <class T>
+class TickOrdered {
+ public:
+  struct Batch {
+    Tick tick = 0;
+    std::string robot;
+    T data;
+  };
+
+  explicit TickOrdered(const std::vector<std::string>& robots, Tick max_lag = 50) : max_lag_(max_lag) {
+    for (const auto& r : robots) newest_[r] = 0, seen_[r] = false;
+  }
+
+  void add(const std::string& robot, Tick tick, T data) {
+    auto [it, inserted] = newest_.try_emplace(robot, tick);
+    if (!inserted) it->second = std::max(it->second, tick);
+    seen_[robot] = true;
+    newest_overall_ = std::max(newest_overall_, tick);
+    pending_[{tick, robot}] = std::move(data);  // a repeated (tick, robot) replaces the earlier one
+  }
+
+  /// The batches that are ready, oldest tick first, robots in name order.
+  std::vector<Batch> release() {
+    Tick watermark = newest_overall_;
+    for (const auto& [robot, t] : newest_)
+      if (seen_[robot]) watermark = std::min(watermark, t);
+      else watermark = 0;  // an expected robot that has not reported yet
+    const Tick stale = newest_overall_ > max_lag_ ? newest_overall_ - max_lag_ : 0;
+    std::vector<Batch> out;
+    for (auto it = pending_.begin(); it != pending_.end();) {
+      const Tick t = it->first.first;
+      if (t > watermark && t > stale) break;
+      out.push_back({t, it->first.second, std::move(it->second)});
+      it = pending_.erase(it);
+    }
+    return out;
+  }
+
+  std::size_t pending() const { return pending_.size(); }
+
+ private:
+  Tick max_lag_;
+  Tick newest_overall_ = 0;
+  std::map<std::string, Tick> newest_;
+  std::map<std::string, bool> seen_;
+  std::map<std::pair<Tick, std::string>, T> pending_;
+};
+
+}  // namespace usar::bridge
