@@ -26,4 +26,12 @@ struct SimTime {
 /// Index of a perception cycle; tick k starts at sim time k * tick_period.
 using Tick = std::uint64_t;
 
+/// Sim time at which tick `k` starts, for a tick period of `tick_s` seconds.
+constexpr SimTime tick_start(Tick k, double tick_s) { return SimTime::from_seconds(static_cast<double>(k) * tick_s); }
+/// The tick whose start is nearest to `t` (0 for times before the run).
+constexpr Tick tick_at(SimTime t, double tick_s) {
+  const double k = t.seconds() / tick_s + 0.5;
+  return k <= 0.0 ? 0 : static_cast<Tick>(k);
+}
+
 }  // namespace usar

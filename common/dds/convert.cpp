@@ -1,5 +1,7 @@
 #include "common/dds/convert.h"
 
+#include <algorithm>
+
 namespace usar::dds {
 
 builtin_interfaces::msg::dds_::Time_ to_msg(SimTime t) {
@@ -37,5 +39,9 @@ usar_msgs::msg::dds_::Point2D_ to_point(const Vec2& v) {
 }
 
 Vec2 from_msg(const usar_msgs::msg::dds_::Point2D_& p) { return {p.x(), p.y()}; }
+
+SimTime decided_at(const usar_msgs::msg::dds_::VictimRecord_& r) {
+  return std::max(from_msg(r.first_seen()), from_msg(r.labelled_at()));
+}
 
 }  // namespace usar::dds

@@ -2,6 +2,7 @@
 
 #include <usar_idl/builtin_interfaces.h>
 #include <usar_idl/common.h>
+#include <usar_idl/victims.h>
 
 #include "common/core/geometry.h"
 #include "common/core/sim_time.h"
@@ -18,5 +19,9 @@ Pose2D from_msg(const usar_msgs::msg::dds_::Pose2D_& p);
 
 usar_msgs::msg::dds_::Point2D_ to_point(const Vec2& v);
 Vec2 from_msg(const usar_msgs::msg::dds_::Point2D_& p);
+
+/// When the bridge last changed a registry record (the later of first seen and
+/// labelled): in lockstep, the start of the tick whose candidates decided it.
+SimTime decided_at(const usar_msgs::msg::dds_::VictimRecord_& r);
 
 }  // namespace usar::dds

@@ -1,7 +1,8 @@
 #pragma once
 
+#include <algorithm>
 #include <map>
-#include <set>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -26,13 +27,12 @@ class TickOrdered {
   };
 
   explicit TickOrdered(const std::vector<std::string>& robots, Tick max_lag = 50) : max_lag_(max_lag) {
-    for (const auto& r : robots) newest_[r] = 0, seen_[r] = false;
+    for (const auto& r : robots) newest_[r];  // expected: holds everything back until it reports
   }
 
   void add(const std::string& robot, Tick tick, T data) {
-    auto [it, inserted] = newest_.try_emplace(robot, tick);
-    if (!inserted) it->second = std::max(it->second, tick);
-    seen_[robot] = true;
+    auto& newest = newest_[robot];
+    newest = std::max(newest.value_or(tick), tick);
     newest_overall_ = std::max(newest_overall_, tick);
     pending_[{tick, robot}] = std::move(data);  // a repeated (tick, robot) replaces the earlier one
   }
@@ -40,9 +40,7 @@ class TickOrdered {
   /// The batches that are ready, oldest tick first, robots in name order.
   std::vector<Batch> release() {
     Tick watermark = newest_overall_;
-    for (const auto& [robot, t] : newest_)
-      if (seen_[robot]) watermark = std::min(watermark, t);
-      else watermark = 0;  // an expected robot that has not reported yet
+    for (const auto& [robot, t] : newest_) watermark = std::min(watermark, t.value_or(0));
     const Tick stale = newest_overall_ > max_lag_ ? newest_overall_ - max_lag_ : 0;
     std::vector<Batch> out;
     for (auto it = pending_.begin(); it != pending_.end();) {
@@ -59,8 +57,7 @@ class TickOrdered {
  private:
   Tick max_lag_;
   Tick newest_overall_ = 0;
-  std::map<std::string, Tick> newest_;
-  std::map<std::string, bool> seen_;
+  std::map<std::string, std::optional<Tick>> newest_;  ///< per robot; empty until it reports
   std::map<std::pair<Tick, std::string>, T> pending_;
 };
 

@@ -205,9 +205,6 @@ struct BridgeNode::Impl {
     readers.clear();
   }
 
-  SimTime tick_time(Tick t) const {
-    return SimTime::from_seconds(static_cast<double>(t) * (profile.sim.clock.tick_s > 0 ? profile.sim.clock.tick_s : 0.1));
-  }
   std::uint64_t ts() const { return static_cast<std::uint64_t>(std::max<std::int64_t>(0, sim_ns.load())); }
 
   // ------------------------------------------------------------------ WebSocket
@@ -576,7 +573,6 @@ struct BridgeNode::Impl {
     if (ws) {
       reader<msg::SensorFrame_PubSubType>(dds::topic::kSensors, [this](const msg::SensorFrame_& f) {
         forward_ws<msg::SensorFrame_PubSubType>(kChSensors, f, true);
-        if (!ws) return;
         auto it = scan_channels.find(f.robot_id());
         if (it == scan_channels.end() || !ws->has_subscribers(it->second)) return;
         Perception p;
@@ -617,7 +613,7 @@ struct BridgeNode::Impl {
           // is the same in every run (the controllers apply it at a fixed delay after that tick).
           candidate_order->add(m.robot_id(), m.tick(), from_msg(m));
           for (auto& b : candidate_order->release())
-            for (std::uint32_t id : registry.on_candidates(b.robot, b.data, tick_time(b.tick))) publish_victim(id);
+            for (std::uint32_t id : registry.on_candidates(b.robot, b.data, tick_start(b.tick, profile.sim.clock.tick_s))) publish_victim(id);
         } else {
           for (std::uint32_t id : registry.on_candidates(m.robot_id(), from_msg(m), sim_now)) publish_victim(id);
         }

@@ -21,16 +21,15 @@ class RegistryDelay {
 
   void add(const RegistryEntry& e, Tick decided) {
     if (has_now_ && decided + delay_ <= now_) ++late_;
-    pending_.push_back({decided, e});
+    // Kept in (decided tick, victim id) order, so due() only takes from the front.
+    const Item item{decided, e};
+    pending_.insert(std::upper_bound(pending_.begin(), pending_.end(), item, before), item);
   }
 
   /// Entries due at tick `now`, in (decided tick, victim id) order.
   std::vector<RegistryEntry> due(Tick now) {
     now_ = std::max(now_, now);
     has_now_ = true;
-    std::stable_sort(pending_.begin(), pending_.end(), [](const Item& a, const Item& b) {
-      return std::tie(a.decided, a.entry.victim_id) < std::tie(b.decided, b.entry.victim_id);
-    });
     std::vector<RegistryEntry> out;
     auto it = pending_.begin();
     while (it != pending_.end() && it->decided + delay_ <= now_) out.push_back((it++)->entry);
@@ -53,6 +52,9 @@ class RegistryDelay {
     Tick decided;
     RegistryEntry entry;
   };
+  static bool before(const Item& a, const Item& b) {
+    return std::tie(a.decided, a.entry.victim_id) < std::tie(b.decided, b.entry.victim_id);
+  }
   Tick delay_;
   Tick now_ = 0;
   bool has_now_ = false;

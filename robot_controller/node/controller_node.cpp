@@ -1,4 +1,3 @@
-#include "robot_controller/core/registry_delay.h"
 #include "robot_controller/node/controller_node.h"
 
 #include <usar_idl/behaviourPubSubTypes.h>
@@ -22,6 +21,7 @@
 #include "common/node/node_main.h"
 #include "robot_controller/config/behaviour_yaml.h"
 #include "robot_controller/core/controller.h"
+#include "robot_controller/core/registry_delay.h"
 #include "robot_controller/node/controller_convert.h"
 
 namespace usar::controller {
@@ -455,10 +455,7 @@ struct ControllerNode::Impl {
       if (lockstep) {
         // The tick the bridge decided the entry at (it stamps lockstep records with the tick of
         // the candidates that made them); applied kRegistryDelayTicks later (apply_due_registry).
-        const double decided_s = std::max(dds::from_msg(registry_msg.first_seen()).seconds(),
-                                          dds::from_msg(registry_msg.labelled_at()).seconds());
-        const double tick_s = profile.sim.clock.tick_s > 0 ? profile.sim.clock.tick_s : 0.1;
-        registry_delay.add(e, static_cast<Tick>(std::max(0.0, std::llround(decided_s / tick_s) * 1.0)));
+        registry_delay.add(e, tick_at(dds::decided_at(registry_msg), profile.sim.clock.tick_s));
       } else {
         for (auto& r : robots) r->core->registry(e);
       }

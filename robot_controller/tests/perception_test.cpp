@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "robot_controller/core/registry_delay.h"
 #include "robot_controller/core/perception/landmarks.h"
 #include "robot_controller/core/perception/obstacles.h"
 #include "robot_controller/core/perception/victims.h"
@@ -160,6 +161,25 @@ TEST(Landmarks, CountVisitsAndRememberWhenLastSeen) {
   EXPECT_LT(l.age(99, at(10.0)), 0.0);  // never seen
   l.update({{5, 0.0, 1.5}, {5, 0.0, 1.5}}, at(10.1));  // read twice in one cycle counts once
   EXPECT_EQ(l.find(5)->sightings, 32u);
+}
+
+TEST(RegistryDelay, AppliesEntriesAFixedDelayAfterTheirDecisionInOrderAndCountsLateOnes) {
+  RegistryDelay d(10);
+  d.add({5, {1, 1}, VictimClass::kReal}, 20);
+  d.add({3, {2, 2}, VictimClass::kNegative}, 20);
+  d.add({4, {3, 3}, VictimClass::kReal}, 12);
+  EXPECT_TRUE(d.due(21).empty());
+  auto due = d.due(22);
+  ASSERT_EQ(due.size(), 1u);
+  EXPECT_EQ(due[0].victim_id, 4u);
+  due = d.due(30);
+  ASSERT_EQ(due.size(), 2u);
+  EXPECT_EQ(due[0].victim_id, 3u);  // same decision tick: by victim id
+  EXPECT_EQ(due[1].victim_id, 5u);
+  EXPECT_EQ(d.late(), 0u);
+  d.add({6, {4, 4}, VictimClass::kReal}, 15);  // was due at 25, arrives at 30
+  EXPECT_EQ(d.late(), 1u);
+  EXPECT_EQ(d.due(30).size(), 1u);
 }
 
 }  // namespace

@@ -276,8 +276,7 @@ struct Runner {
     vo.on_sample = [&](const msg::VictimRecord_& v, const auto&) {
       std::lock_guard<std::mutex> lock(mutex);
       RegistryEntry& e = registry[v.victim_id()];
-      registry_decided[v.victim_id()] = static_cast<Tick>(std::llround(
-          std::max(udds::from_msg(v.first_seen()).seconds(), udds::from_msg(v.labelled_at()).seconds()) / tick_s));
+      registry_decided[v.victim_id()] = tick_at(udds::decided_at(v), tick_s);
       e.position = udds::from_msg(v.position());
       e.label = bridge::label_from(v.label());
     };
