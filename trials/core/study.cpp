@@ -86,6 +86,16 @@ std::vector<TrialSpec> plan_trials(const StudyConfig& s, const std::map<double, 
   return out;
 }
 
+std::vector<std::size_t> execution_order(const std::vector<TrialSpec>& plan) {
+  std::vector<std::size_t> order(plan.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (plan[a].robots != plan[b].robots) return plan[a].robots > plan[b].robots;
+    return plan[a].level > plan[b].level;
+  });
+  return order;
+}
+
 double value_at(const TrialResult& r, Metric m, double t) {
   double v = 0.0;
   for (const auto& s : r.samples) {

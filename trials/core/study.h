@@ -73,6 +73,12 @@ struct TrialResult {
 std::vector<TrialSpec> plan_trials(const StudyConfig& s, const std::map<double, std::vector<std::string>>& worlds,
                                    const std::string& world_dir);
 
+/// The order in which the runner starts the planned trials (indices into
+/// `plan`): the likely longest first (most robots, then densest worlds, which
+/// seldom halt early), keeping the plan's order otherwise, so that the last
+/// trials, which may run alone, are short ones (longest-processing-time first).
+std::vector<std::size_t> execution_order(const std::vector<TrialSpec>& plan);
+
 /// Mean and standard deviation (sample, n-1) of one metric at each step.
 struct Series {
   std::vector<double> time_s;

@@ -128,13 +128,20 @@ class Child {
   }
   /// SIGTERM, then SIGKILL after `grace_s`.
   void stop(double grace_s) {
-    if (!running()) return;
-    kill(pid_, SIGTERM);
-    const auto deadline = Clock::now() + std::chrono::duration<double>(grace_s);
+    terminate();
+    wait_or_kill(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(grace_s)));
+  }
+  /// Asks it to exit (SIGTERM) without waiting.
+  void terminate() {
+    if (running()) kill(pid_, SIGTERM);
+  }
+  /// Waits for it to exit until `deadline`, then kills it (and its process group).
+  void wait_or_kill(Clock::time_point deadline) {
     while (Clock::now() < deadline) {
       if (!running()) return;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
+    if (!running()) return;
     kill(-pid_, SIGKILL);
     kill(pid_, SIGKILL);
     int status = 0;
@@ -192,6 +199,12 @@ struct Runner {
             "intervention.journal_sync=false",
             "qos.state.history=100",
             "sim.clock.lockstep_truth_readers=1",  // the recorder sees every tick from the first
+            // Status and victim candidates at 5 Hz instead of 10: each reaches three or two
+            // processes, and per-sample delivery is most of a trial's CPU (docs/trials.md, "Speed").
+            // Nothing a trial measures needs them faster: the operator looks every 0.5 s, the
+            // intervention service takes only the mode from status, metrics come from ground truth.
+            "controller.publish.status_every_ticks=2",
+            "controller.publish.candidates_every_ticks=2",
             // Every process of a trial is on this host and none restarts: shared memory
             // carries the data (UDP stays for discovery), which halves the syscall load.
             "dds.transport=udp+shm"};
@@ -350,8 +363,11 @@ struct Runner {
         done = true;
       }
     }
-    // Stop the sim first (no more ticks), then the rest.
-    for (auto it = children.rbegin(); it != children.rend(); ++it) (*it)->stop(3.0);
+    // Stop the sim first (no more ticks), then the rest at once (each takes a while to leave DDS).
+    children.back()->stop(3.0);
+    for (auto& c : children) c->terminate();
+    const auto deadline = Clock::now() + std::chrono::seconds(3);
+    for (auto& c : children) c->wait_or_kill(deadline);
     if (t.system != ControlSystem::kAutonomous) {
       std::ifstream in(dir / "operator.log");
       std::string line;
@@ -522,11 +538,13 @@ int main(int argc, char** argv) {
       r.progress.total = static_cast<int>(plan.size());
       std::cout << plan.size() << " trials, " << r.study.parallel << " in parallel; results in " << r.out.string()
                 << "\n" << std::flush;
+      const auto order = execution_order(plan);
       std::atomic<std::size_t> next{0};
       std::vector<std::thread> workers;
       for (int slot = 0; slot < r.study.parallel; ++slot)
         workers.emplace_back([&, slot] {
-          for (std::size_t i; (i = next.fetch_add(1)) < plan.size() && !g_interrupted;) {
+          for (std::size_t k; (k = next.fetch_add(1)) < order.size() && !g_interrupted;) {
+            const std::size_t i = order[k];
             try {
               results[i] = r.run_trial(plan[i], slot);
             } catch (const std::exception& e) {  // e.g. a world file that cannot be read: this trial fails, not the study

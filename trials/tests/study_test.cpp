@@ -54,6 +54,26 @@ TEST(Study, PlansEveryWorldSystemSizeSeedAndNoiseOnce) {
   EXPECT_NE(plan[0].system, plan[1].system);
 }
 
+TEST(Study, StartsTheLikelyLongestTrialsFirst) {
+  StudyConfig s;
+  s.robots = {3, 6};
+  std::map<double, std::vector<std::string>> worlds{{0.05, {"a"}}, {0.20, {"b"}}};
+  const auto plan = plan_trials(s, worlds, "w");
+  const auto order = execution_order(plan);
+  ASSERT_EQ(order.size(), plan.size());
+  EXPECT_EQ(std::set<std::size_t>(order.begin(), order.end()).size(), plan.size());  // each trial once
+  for (std::size_t i = 1; i < order.size(); ++i) {
+    const TrialSpec& prev = plan[order[i - 1]];
+    const TrialSpec& cur = plan[order[i]];
+    EXPECT_TRUE(prev.robots > cur.robots || (prev.robots == cur.robots && prev.level >= cur.level)) << i;
+  }
+  EXPECT_EQ(plan[order.front()].robots, 6);
+  EXPECT_DOUBLE_EQ(plan[order.front()].level, 0.20);
+  EXPECT_DOUBLE_EQ(plan[order.back()].level, 0.05);
+  // Within one size and level the plan's order (systems interleaved) is kept.
+  EXPECT_NE(plan[order[0]].system, plan[order[1]].system);
+}
+
 TEST(Study, HaltedTrialsKeepTheirFinalValuesInTheAggregate) {
   const TrialResult a = trial(ControlSystem::kBlending, 0.1, {sample(0, 0, 0, 0, 0), sample(60, 0.5, 2, 1, 1)});
   const TrialResult b = trial(ControlSystem::kBlending, 0.1,
