@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "common/dds/key_filter.h"
 #include "common/dds/participant.h"
 #include "common/dds/qos.h"
 
@@ -36,7 +37,7 @@ class Writer final : private eprosima::fastdds::dds::DataWriterListener {
   };
 
   Writer(Participant& p, std::string_view topic_name, Options opts = {}) : p_(p), opts_(std::move(opts)) {
-    auto* topic = p.topic<PubSubT>(topic_name);
+    auto* topic = p.topic<PubSubT>(topic_name, Participant::Use::kWrite);
     const QosRole role = opts_.role ? *opts_.role : p.roles().get(Participant::info(topic_name).role);
     auto qos = writer_qos(role, p.time_scale());
     with_memory_policy(qos, PubSubT().m_typeSize);
@@ -147,6 +148,15 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
   bool take_next(Msg& out, Info& info) { return take_from(reader_, out, info); }
   int matched() const { return matched_.load(); }
   eprosima::fastdds::dds::DataReader* native() const { return reader_; }
+
+  /// Changes which keys a key-filtered reader (Options::keys) passes; as many
+  /// keys as it was created with. Writers of this vendor filter on the new
+  /// keys once discovery has told them (samples in flight are still filtered
+  /// here). False if this reader has no key filter or Fast DDS refused.
+  bool set_keys(const std::vector<std::string>& keys) {
+    if (filtered_ == nullptr || keys.size() != opts_.keys.size()) return false;
+    return filtered_->set_expression_parameters(key_filter_parameters(keys)) == ReturnCode_t::RETCODE_OK;
+  }
 
  private:
   bool take_from(eprosima::fastdds::dds::DataReader* r, Msg& out, Info& info) {

@@ -19,9 +19,26 @@ bool KeyFilter::matches(const unsigned char* data, std::size_t size) const {
   if (len == 0 || len > size - 8) return false;
   const char* str = reinterpret_cast<const char*>(data + 8);
   const std::size_t n = len - 1;  // CDR strings count their terminating NUL
+  std::lock_guard<std::mutex> lock(mutex_);
   for (const auto& k : keys_)
     if (k.size() == n && std::memcmp(k.data(), str, n) == 0) return true;
   return false;
+}
+
+std::vector<std::string> KeyFilter::keys() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return keys_;
+}
+
+void KeyFilter::set_keys(std::vector<std::string> keys) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  keys_ = std::move(keys);
+}
+
+std::vector<std::string> key_filter_parameters(const std::vector<std::string>& keys) {
+  std::vector<std::string> params;
+  for (const auto& k : keys) params.push_back("'" + k + "'");
+  return params;
 }
 
 bool KeyFilter::evaluate(const SerializedPayload& payload, const FilterSampleInfo&, const GUID_t&) const {
@@ -36,8 +53,10 @@ ReturnCode KeyFilterFactory::create_content_filter(const char*, const char*, con
     if (v.size() >= 2 && v.front() == '\'' && v.back() == '\'') v = v.substr(1, v.size() - 2);
     keys.push_back(std::move(v));
   }
-  if (instance != nullptr) delete static_cast<KeyFilter*>(instance);
-  instance = new KeyFilter(std::move(keys));
+  if (instance != nullptr)
+    static_cast<KeyFilter*>(instance)->set_keys(std::move(keys));  // new parameters: it may be in use
+  else
+    instance = new KeyFilter(std::move(keys));
   return ReturnCode::RETCODE_OK;
 }
 

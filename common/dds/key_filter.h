@@ -3,6 +3,7 @@
 #include <fastdds/dds/topic/IContentFilter.hpp>
 #include <fastdds/dds/topic/IContentFilterFactory.hpp>
 
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -31,11 +32,18 @@ class KeyFilter final : public eprosima::fastdds::dds::IContentFilter {
   bool evaluate(const SerializedPayload& payload, const FilterSampleInfo& info, const GUID_t& reader) const override;
   /// The same test on raw CDR bytes (encapsulation header included).
   bool matches(const unsigned char* data, std::size_t size) const;
-  const std::vector<std::string>& keys() const { return keys_; }
+  std::vector<std::string> keys() const;
+  /// Replaces the keys in place: Fast DDS may be evaluating this filter on its
+  /// own threads while a reader changes its parameters.
+  void set_keys(std::vector<std::string> keys);
 
  private:
+  mutable std::mutex mutex_;
   std::vector<std::string> keys_;
 };
+
+/// Filter parameters for `keys` (each quoted, as the DDS filter grammar wants strings).
+std::vector<std::string> key_filter_parameters(const std::vector<std::string>& keys);
 
 class KeyFilterFactory final : public eprosima::fastdds::dds::IContentFilterFactory {
  public:

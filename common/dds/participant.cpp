@@ -49,14 +49,17 @@ const TopicInfo& Participant::info(std::string_view name) {
   return *t;
 }
 
+void Participant::register_type_locked(fdds::TypeSupport& type) {
+  if (!participant_->find_type(type.get_type_name()).empty()) return;  // check_type_locked() vetted it
+  if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error("could not register DDS type " + type.get_type_name());
+}
+
 fdds::Topic* Participant::create_topic_locked(const std::string& name, fdds::TypeSupport& type) {
   const TopicInfo& t = info(name);
   if (type.get_type_name() != t.type)
     throw std::runtime_error("topic '" + name + "' carries " + std::string(t.type) + ", not " + type.get_type_name());
-  if (participant_->find_type(type.get_type_name()).empty()) {
-    if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
-      throw std::runtime_error("could not register DDS type " + type.get_type_name());
-  }
+  register_type_locked(type);
   fdds::Topic* topic = participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   if (topic == nullptr) throw std::runtime_error("could not create DDS topic '" + name + "'");
   topics_[name] = topic;
@@ -66,8 +69,7 @@ fdds::Topic* Participant::create_topic_locked(const std::string& name, fdds::Typ
 fdds::ContentFilteredTopic* Participant::key_filtered_topic(fdds::Topic* topic, const std::vector<std::string>& keys) {
   std::lock_guard<std::mutex> lock(mutex_);
   const std::string name = topic->get_name() + "/filtered_" + std::to_string(++filter_counter_);
-  std::vector<std::string> params;
-  for (const auto& k : keys) params.push_back("'" + k + "'");
+  const std::vector<std::string> params = key_filter_parameters(keys);
   const std::string expression = key_filter_expression("key", keys.size());
   auto* cft = participant_->create_contentfilteredtopic(name, topic, expression, params, kKeyFilterClass);
   if (cft == nullptr)

@@ -12,8 +12,10 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <typeinfo>
 
 #include "common/core/dds_config.h"
+#include "common/dds/raw_cdr.h"
 #include "common/dds/topics.h"
 
 namespace usar::dds {
@@ -31,14 +33,35 @@ class Participant {
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
+  /// Who will use a topic: the type support it needs depends on it (see topic()).
+  enum class Use { kRead, kWrite };
+
   /// The topic `name` with type support `PubSubT`, created on first use.
+  ///
+  /// A type name has one type support per participant, the first one
+  /// registered. A RawCdr<T> registration (readers that keep the received
+  /// bytes) serves plain T writers too, but not plain T readers, and a plain T
+  /// registration cannot serve RawCdr<T> readers: such a mix throws, naming the
+  /// type. Register a RawCdr<T> with register_type() before creating plain T
+  /// writers when one participant needs both.
   template <class PubSubT>
-  eprosima::fastdds::dds::Topic* topic(std::string_view name) {
+  eprosima::fastdds::dds::Topic* topic(std::string_view name, Use use = Use::kRead) {
     std::lock_guard<std::mutex> lock(mutex_);
+    check_type_locked<PubSubT>(use);
     const std::string key(name);
     if (auto it = topics_.find(key); it != topics_.end()) return it->second;
     eprosima::fastdds::dds::TypeSupport type(new PubSubT());
     return create_topic_locked(key, type);
+  }
+
+  /// Registers `PubSubT` for its type name now (see topic()); a no-op if that
+  /// exact type support is registered already.
+  template <class PubSubT>
+  void register_type() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    check_type_locked<PubSubT>(Use::kRead);
+    eprosima::fastdds::dds::TypeSupport type(new PubSubT());
+    register_type_locked(type);
   }
 
   /// A view of `topic` restricted to samples whose first member (the key,
@@ -60,6 +83,24 @@ class Participant {
 
  private:
   eprosima::fastdds::dds::Topic* create_topic_locked(const std::string& name, eprosima::fastdds::dds::TypeSupport& type);
+  void register_type_locked(eprosima::fastdds::dds::TypeSupport& type);
+
+  template <class PubSubT>
+  void check_type_locked(Use use) {
+    const PubSubT probe;
+    eprosima::fastdds::dds::TypeSupport registered = participant_->find_type(probe.getName());
+    if (registered.empty()) return;
+    const auto& have = typeid(*registered.get());
+    if (have == typeid(PubSubT)) return;
+    if constexpr (!is_raw_cdr<PubSubT>::value) {
+      if (use == Use::kWrite && have == typeid(RawCdr<PubSubT>)) return;  // the raw one serializes a plain sample
+    }
+    throw std::runtime_error(std::string("DDS type ") + probe.getName() +
+                             " is registered on this participant with a different type support: a " +
+                             (is_raw_cdr<PubSubT>::value ? "raw-CDR reader needs it registered first"
+                                                         : "plain reader cannot share it with raw-CDR readers") +
+                             " (Participant::register_type)");
+  }
 
   QosRoles roles_;
   TimeScale scale_;

@@ -4,6 +4,7 @@
 #include <usar_idl/sensorsPubSubTypes.h>
 
 #include <atomic>
+#include <cstring>
 #include <cstdlib>
 #include <mutex>
 #include <set>
@@ -109,6 +110,96 @@ TEST(Participant, RefusesTopicsOutsideTheTableOrWithTheWrongType) {
   EXPECT_NE(p.topic<msg::RobotStatus_PubSubType>(topic::kStatus), nullptr);
 }
 
+// The CDR bytes of `m` as the generated type support encodes them.
+template <class PubSubT>
+std::string encoded(const typename PubSubT::type& m) {
+  PubSubT t;
+  void* p = const_cast<void*>(static_cast<const void*>(&m));
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(t.getSerializedSizeProvider(p)());
+  EXPECT_TRUE(t.serialize(p, &payload));
+  return std::string(reinterpret_cast<const char*>(payload.data), payload.length);
+}
+
+TEST(RawCdr, DecodesLikeTheGeneratedTypeAndKeepsTheBytesItWasGiven) {
+  msg::VelocityCommand_ c;
+  c.robot_id("robot_7");
+  c.tick(42);
+  c.linear(0.25);
+  c.angular(-0.5);
+  const std::string bytes = encoded<msg::VelocityCommand_PubSubType>(c);
+  RawCdr<msg::VelocityCommand_PubSubType> raw;
+  EXPECT_EQ(std::string(raw.getName()), std::string(type::kVelocityCommand));
+  EXPECT_EQ(raw.m_typeSize, msg::VelocityCommand_PubSubType().m_typeSize);
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
+  std::memcpy(payload.data, bytes.data(), bytes.size());
+  payload.length = static_cast<std::uint32_t>(bytes.size());
+  WithCdr<msg::VelocityCommand_> got;
+  ASSERT_TRUE(raw.deserialize(&payload, &got));
+  EXPECT_EQ(got.cdr, bytes);
+  EXPECT_EQ(got.robot_id(), "robot_7");
+  EXPECT_EQ(got.tick(), 42u);
+  EXPECT_DOUBLE_EQ(got.angular(), -0.5);
+  // It encodes a plain sample and its own the same way, and computes the same key.
+  EXPECT_EQ(encoded<RawCdr<msg::VelocityCommand_PubSubType>>(got), bytes);
+  eprosima::fastrtps::rtps::InstanceHandle_t a, b;
+  ASSERT_TRUE(raw.getKey(&c, &a));
+  ASSERT_TRUE(msg::VelocityCommand_PubSubType().getKey(&c, &b));
+  EXPECT_EQ(a, b);
+  // A truncated payload is refused, not read past its end.
+  payload.length = 6;
+  EXPECT_FALSE(raw.deserialize(&payload, &got));
+}
+
+TEST(Participant, RawAndPlainTypeSupportsShareATypeNameOnlyWhereSafe) {
+  {
+    Participant p(test_dds(), QosRoles{}, TimeScale{}, "dds_test_raw_first");
+    p.register_type<RawCdr<msg::RobotStatus_PubSubType>>();
+    EXPECT_NO_THROW(Writer<msg::RobotStatus_PubSubType>(p, topic::kStatus));      // serializes plain samples
+    EXPECT_NO_THROW(Reader<RawCdr<msg::RobotStatus_PubSubType>>(p, topic::kStatus));
+    EXPECT_THROW(Reader<msg::RobotStatus_PubSubType>(p, topic::kStatus), std::runtime_error);  // would overrun
+  }
+  {
+    Participant p(test_dds(), QosRoles{}, TimeScale{}, "dds_test_plain_first");
+    Writer<msg::RobotStatus_PubSubType> w(p, topic::kStatus);
+    EXPECT_THROW(Reader<RawCdr<msg::RobotStatus_PubSubType>>(p, topic::kStatus), std::runtime_error);
+    EXPECT_THROW(p.register_type<RawCdr<msg::RobotStatus_PubSubType>>(), std::runtime_error);
+    EXPECT_NO_THROW(Reader<msg::RobotStatus_PubSubType>(p, topic::kStatus));
+  }
+}
+
+TEST(Endpoints, ARawReaderReceivesTheWritersBytes) {
+  Participant pub(test_dds(), QosRoles{}, TimeScale{}, "dds_test_raw_pub");
+  Participant sub(test_dds(), QosRoles{}, TimeScale{}, "dds_test_raw_sub");
+  std::mutex m;
+  std::vector<std::pair<std::string, std::string>> got;  // robot, cdr
+  Reader<RawCdr<msg::VelocityCommand_PubSubType>>::Options o;
+  o.on_sample = [&](const WithCdr<msg::VelocityCommand_>& c, const auto&) {
+    std::lock_guard<std::mutex> l(m);
+    got.emplace_back(c.robot_id(), c.cdr);
+  };
+  Reader<RawCdr<msg::VelocityCommand_PubSubType>> reader(sub, topic::kCmdVel, o);
+  Writer<msg::VelocityCommand_PubSubType> writer(pub, topic::kCmdVel);
+  ASSERT_TRUE(eventually([&] { return writer.matched() == 1; }));
+  std::vector<std::string> sent;
+  for (int i = 0; i < 3; ++i) {
+    msg::VelocityCommand_ c;
+    c.robot_id("robot_" + std::to_string(i));
+    c.tick(static_cast<std::uint64_t>(100 + i));
+    c.linear(0.1 * i);
+    sent.push_back(encoded<msg::VelocityCommand_PubSubType>(c));
+    ASSERT_TRUE(writer.write(c));
+  }
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard<std::mutex> l(m);
+    return got.size() == 3;
+  }));
+  std::lock_guard<std::mutex> l(m);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(got[static_cast<std::size_t>(i)].first, "robot_" + std::to_string(i));
+    EXPECT_EQ(got[static_cast<std::size_t>(i)].second, sent[static_cast<std::size_t>(i)]) << i;
+  }
+}
+
 TEST(Endpoints, KeyedSamplesRoundTripAndTheKeyFilterSelectsRobots) {
   Participant pub(test_dds(), QosRoles{}, TimeScale{}, "dds_test_pub");
   Participant sub(test_dds(), QosRoles{}, TimeScale{}, "dds_test_sub");
@@ -144,6 +235,50 @@ TEST(Endpoints, KeyedSamplesRoundTripAndTheKeyFilterSelectsRobots) {
   std::lock_guard<std::mutex> l(m);
   EXPECT_EQ(all.size(), 3u);
   EXPECT_EQ(only_two, (std::multiset<std::string>{"robot_2"}));
+}
+
+TEST(Endpoints, AKeyFilteredReaderCanBeReKeyed) {
+  Participant pub(test_dds(), QosRoles{}, TimeScale{}, "dds_test_rekey_pub");
+  Participant sub(test_dds(), QosRoles{}, TimeScale{}, "dds_test_rekey_sub");
+  std::mutex m;
+  std::vector<std::string> got;
+  Reader<msg::VelocityCommand_PubSubType>::Options o;
+  o.keys = {"robot_1"};
+  o.on_sample = [&](const msg::VelocityCommand_& c, const auto&) {
+    std::lock_guard<std::mutex> l(m);
+    got.push_back(c.robot_id());
+  };
+  Reader<msg::VelocityCommand_PubSubType> reader(sub, topic::kCmdVel, o);
+  Writer<msg::VelocityCommand_PubSubType> writer(pub, topic::kCmdVel);
+  ASSERT_TRUE(eventually([&] { return writer.matched() == 1; }));
+  auto write_both = [&] {
+    for (const char* id : {"robot_1", "robot_2"}) {
+      msg::VelocityCommand_ c;
+      c.robot_id(id);
+      ASSERT_TRUE(writer.write(c));
+    }
+  };
+  write_both();
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard<std::mutex> l(m);
+    return !got.empty();
+  }));
+  EXPECT_FALSE(reader.set_keys({"robot_1", "robot_2"}));  // the expression has one parameter
+  ASSERT_TRUE(reader.set_keys({"robot_2"}));
+  // Until the writer has the new filter the reader's own filter applies: never robot_1 again.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  {
+    std::lock_guard<std::mutex> l(m);
+    got.clear();
+  }
+  ASSERT_TRUE(eventually([&] {
+    write_both();
+    std::lock_guard<std::mutex> l(m);
+    return !got.empty();
+  }));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::lock_guard<std::mutex> l(m);
+  for (const auto& id : got) EXPECT_EQ(id, "robot_2");
 }
 
 TEST(Endpoints, KeyedTopicsHoldMoreThanTenInstancesForLateJoinersAndForgetUnregisteredOnes) {

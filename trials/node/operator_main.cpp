@@ -198,8 +198,12 @@ int main(int argc, char** argv) {
     udds::Reader<msg::MapUpdate_PubSubType> map_r(p, udds::topic::kMergedMap, map_o);
 
     // The vision panel: the camera's blobs (colours are true within the identification range; the model
-    // only trusts them within its label range).
+    // only trusts them within its label range). It shows the attended robot's camera only, so the
+    // reader is key-filtered to that robot (the sim's writer filters: the other robots' frames are
+    // not delivered here at all), and re-keyed when the operator turns to another robot. No robot
+    // ("" matches none) until the operator has one.
     udds::Reader<msg::SensorFrame_PubSubType>::Options frame_o;
+    frame_o.keys = {""};
     frame_o.on_sample = [&](const msg::SensorFrame_& f, const auto&) {
       Perception per;
       udds::from_frame(f, per);
@@ -238,8 +242,10 @@ int main(int argc, char** argv) {
                           << (op.policy == Policy::kTeleoperated ? "teleoperated" : "blending") << ", seed " << op.seed
                           << "), deciding every " << op.decision_period_s << " s of sim time";
     std::atomic<bool> stopping{false};
+    std::string watching;  // whose camera the vision panel shows
     while (node::keep_running(stopping, start, args.duration_s)) {
       std::vector<bridge::OperatorCommand> commands;
+      std::string watch;
       {
         std::lock_guard<std::mutex> lock(console.mutex);
         if (console.have_world && !model) {
@@ -253,6 +259,14 @@ int main(int argc, char** argv) {
           commands = model->decide(v);
           next_decision = console.now + SimTime::from_seconds(op.decision_period_s);
         }
+        if (model && model->attended() != watching) {
+          watch = model->attended();
+          console.blobs.clear();  // the panel switches cameras: what it showed before is gone
+        }
+      }
+      if (!watch.empty()) {
+        watching = watch;
+        if (!frame_r.set_keys({watching})) log::warn("operator") << "could not switch the camera view to " << watching;
       }
       for (const auto& c : commands) {
         ++sent;
