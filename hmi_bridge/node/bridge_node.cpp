@@ -122,6 +122,10 @@ struct BridgeNode::Impl {
 
   const Profile& profile;
   dds::Participant participant;
+  // The topics the bridge passes on to WebSocket clients are read with RawCdr type support, so
+  // the bytes go out as DDS delivered them (never re-encoded). MapUpdate_ is also written here
+  // (the merged map): its raw support must be registered before that writer exists.
+  const bool raw_map_type = (participant.register_type<dds::RawCdr<msg::MapUpdate_PubSubType>>(), true);
 
   // Forwarding validated commands, and answering the operator.
   dds::Writer<msg::JoystickCommand_PubSubType> fwd_joystick{participant, dds::topic::kRobotJoystick};
@@ -142,9 +146,13 @@ struct BridgeNode::Impl {
 
   // Core state, guarded by `mutex` (DDS listener threads, the network thread and the periodic thread).
   std::mutex mutex;
-  std::mutex map_order_mutex;  ///< orders merged-map broadcasts and late-joiner snapshots (taken before `mutex`)
+  /// Guards the merged map (merged, map_merging, merged_seq, last_snapshot, periodic_map,
+  /// bad_input_log) and orders merged-map broadcasts with late-joiner snapshots. Taken before
+  /// `mutex`, never inside it: merging and full snapshots take milliseconds, and the DDS threads
+  /// that deliver every robot's status must not wait for them.
+  std::mutex map_order_mutex;
   std::atomic<std::int64_t> sim_ns{0};  ///< sim_now.ns, for ts() without the mutex
-  log::Throttle bad_input_log{std::chrono::seconds(10)};  ///< reports of bad DDS input, per source
+  log::Throttle bad_input_log{std::chrono::seconds(10)};  ///< reports of bad map updates, per source
   std::condition_variable clock_cv;  ///< lockstep: a new sim tick arrived
   FleetKnowledge knowledge;
   ValidationLimits limits;
@@ -158,7 +166,7 @@ struct BridgeNode::Impl {
   SimTime sim_now;
   Tick sim_tick = 0;
   std::uint64_t published_interactions_version = 0;
-  MergedMap merged;
+  MergedMap merged;  ///< guarded by map_order_mutex
   std::optional<TickOrdered<std::vector<Candidate>>> candidate_order;  ///< lockstep only
   struct PendingMapUpdate {
     std::string source;
@@ -232,14 +240,14 @@ struct BridgeNode::Impl {
         // the next broadcast (+1) follows it for this client and the others see no gap.
         // map_order_mutex keeps it after the broadcast the periodic thread may be sending.
         std::lock_guard<std::mutex> order(map_order_mutex);
-        std::string payload;
+        Tick tick = 0;
         {
           std::lock_guard<std::mutex> lock(mutex);
-          msg::MapUpdate_ m;
-          merged_message(true, merged_seq, m);  // the updates still in the inbox follow in the next broadcast
-          payload = to_cdr<msg::MapUpdate_PubSubType>(m);
+          tick = sim_tick;
         }
-        ws->publish_to(client, channel, ts(), payload);
+        msg::MapUpdate_ m;
+        merged_message(true, merged_seq, tick, m);  // the updates still in the inbox follow in the next broadcast
+        ws->publish_to(client, channel, ts(), to_cdr<msg::MapUpdate_PubSubType>(m));
         return;
       }
       cache.send_to(*ws, client, channel, ts());
@@ -283,6 +291,13 @@ struct BridgeNode::Impl {
                      << (profile.hmi.http.enabled ? "; operator console on http://" + profile.hmi.http.host + ":" +
                                                         std::to_string(ws->http_port()) + "/"
                                                   : std::string());
+  }
+
+  /// Passes a sample read with RawCdr type support on to WebSocket clients, as received.
+  void forward_raw(std::uint32_t channel, const std::string& cdr, bool droppable, const std::string& cache_key = {}) {
+    if (!ws || cdr.empty()) return;
+    ws->publish(channel, ts(), cdr, droppable);
+    if (!cache_key.empty()) cache.put(channel, cache_key, cdr);  // durable: for late subscribers
   }
 
   template <class PubSubT>
@@ -517,6 +532,15 @@ struct BridgeNode::Impl {
     readers.push_back(std::make_shared<dds::Reader<PubSubT>>(participant, topic, o));
   }
 
+  /// A reader whose samples keep their received CDR bytes (dds::WithCdr), for forwarding.
+  template <class PubSubT, class F>
+  void raw_reader(std::string_view topic, F on_sample) {
+    using Raw = dds::RawCdr<PubSubT>;
+    typename dds::Reader<Raw>::Options o;
+    o.on_sample = [on_sample](const typename Raw::type& m, const auto&) { on_sample(m); };
+    readers.push_back(std::make_shared<dds::Reader<Raw>>(participant, topic, o));
+  }
+
   void subscribe() {
     reader<msg::SelectRobot_PubSubType>(dds::topic::kOpSelect, [this](const auto& m) { on_command_msg(m); });
     reader<msg::JoystickCommand_PubSubType>(dds::topic::kOpJoystick, [this](const auto& m) { on_command_msg(m); });
@@ -529,7 +553,7 @@ struct BridgeNode::Impl {
     reader<msg::CommandReply_PubSubType>(dds::topic::kRobotReplies, [this](const auto& m) { on_verdict(m); });
     reader<msg::CommandReply_PubSubType>(dds::topic::kInterventionReplies, [this](const auto& m) { on_verdict(m); });
 
-    reader<msg::SimClock_PubSubType>(dds::topic::kClock, [this](const msg::SimClock_& m) {
+    raw_reader<msg::SimClock_PubSubType>(dds::topic::kClock, [this](const dds::WithCdr<msg::SimClock_>& m) {
       {
         std::lock_guard<std::mutex> lock(mutex);
         sim_now = dds::from_msg(m.stamp());
@@ -537,17 +561,17 @@ struct BridgeNode::Impl {
         sim_tick = m.tick();
       }
       clock_cv.notify_one();
-      forward_ws<msg::SimClock_PubSubType>(kChClock, m, true);
+      forward_raw(kChClock, m.cdr, true);
     });
-    reader<msg::WorldInfo_PubSubType>(dds::topic::kWorldInfo, [this](const msg::WorldInfo_& m) {
+    raw_reader<msg::WorldInfo_PubSubType>(dds::topic::kWorldInfo, [this](const dds::WithCdr<msg::WorldInfo_>& m) {
       {
         std::lock_guard<std::mutex> lock(mutex);
         knowledge.set_arena(m.width(), m.height());
         for (const auto& r : m.robots()) knowledge.robot_seen(r.robot_id());
       }
-      forward_ws<msg::WorldInfo_PubSubType>(kChWorld, m, false, "world");
+      forward_raw(kChWorld, m.cdr, false, "world");
     });
-    reader<msg::RobotStatus_PubSubType>(dds::topic::kStatus, [this](const msg::RobotStatus_& s) {
+    raw_reader<msg::RobotStatus_PubSubType>(dds::topic::kStatus, [this](const dds::WithCdr<msg::RobotStatus_>& s) {
       RobotSummary r;
       r.robot_id = s.robot_id();
       r.tick = s.tick();
@@ -566,46 +590,46 @@ struct BridgeNode::Impl {
         knowledge.robot_seen(r.robot_id);
         fleet.update_status(r, Clock::now());
       }
-      forward_ws<msg::RobotStatus_PubSubType>(kChStatus, s, true);
+      forward_raw(kChStatus, s.cdr, true);
     });
     // Sensor frames and the sim's robot states only pass through to WebSocket clients: without
     // the WebSocket server (headless trials) the bridge does not subscribe to them at all.
     if (ws) {
-      reader<msg::SensorFrame_PubSubType>(dds::topic::kSensors, [this](const msg::SensorFrame_& f) {
-        forward_ws<msg::SensorFrame_PubSubType>(kChSensors, f, true);
+      raw_reader<msg::SensorFrame_PubSubType>(dds::topic::kSensors, [this](const dds::WithCdr<msg::SensorFrame_>& f) {
+        forward_raw(kChSensors, f.cdr, true);
         auto it = scan_channels.find(f.robot_id());
         if (it == scan_channels.end() || !ws->has_subscribers(it->second)) return;
         Perception p;
         dds::from_frame(f, p);
         ws->publish(it->second, ts(), foxglove::laser_scan(p.stamp, f.robot_id(), p.laser), true);
       });
-      reader<msg::SimRobotState_PubSubType>(dds::topic::kSimRobotState, [this](const msg::SimRobotState_& m) {
-        forward_ws<msg::SimRobotState_PubSubType>(kChSimState, m, true);
+      raw_reader<msg::SimRobotState_PubSubType>(dds::topic::kSimRobotState, [this](const dds::WithCdr<msg::SimRobotState_>& m) {
+        forward_raw(kChSimState, m.cdr, true);
       });
     }
-    reader<msg::Alert_PubSubType>(dds::topic::kAlerts, [this](const msg::Alert_& a) {
+    raw_reader<msg::Alert_PubSubType>(dds::topic::kAlerts, [this](const dds::WithCdr<msg::Alert_>& a) {
       {
         std::lock_guard<std::mutex> lock(mutex);
         knowledge.set_alert({a.alert_id(), a.robot_id(), a.state() != msg::ALERT_RESOLVED,
                              a.state() == msg::ALERT_ACKNOWLEDGED, a.acknowledged_by()});
       }
-      forward_ws<msg::Alert_PubSubType>(kChAlerts, a, false, std::to_string(a.alert_id()));
+      forward_raw(kChAlerts, a.cdr, false, std::to_string(a.alert_id()));
     });
-    reader<msg::AttentionState_PubSubType>(dds::topic::kAttention, [this](const msg::AttentionState_& a) {
+    raw_reader<msg::AttentionState_PubSubType>(dds::topic::kAttention, [this](const dds::WithCdr<msg::AttentionState_>& a) {
       {
         std::lock_guard<std::mutex> lock(mutex);
         fleet.update_attention(a.robot_id(), attention_from(a.level()), a.message(), static_cast<int>(a.open_alerts()));
       }
-      forward_ws<msg::AttentionState_PubSubType>(kChAttention, a, false, a.robot_id());
+      forward_raw(kChAttention, a.cdr, false, a.robot_id());
     });
-    reader<msg::BehaviourSet_PubSubType>(dds::topic::kBehaviours, [this](const msg::BehaviourSet_& b) {
+    raw_reader<msg::BehaviourSet_PubSubType>(dds::topic::kBehaviours, [this](const dds::WithCdr<msg::BehaviourSet_>& b) {
       {
         std::lock_guard<std::mutex> lock(mutex);
         knowledge.set_behaviours(from_msg(b));
       }
-      forward_ws<msg::BehaviourSet_PubSubType>(kChBehaviours, b, false, b.robot_id());
+      forward_raw(kChBehaviours, b.cdr, false, b.robot_id());
     });
-    reader<msg::VictimCandidates_PubSubType>(dds::topic::kVictimCandidates, [this](const msg::VictimCandidates_& m) {
+    raw_reader<msg::VictimCandidates_PubSubType>(dds::topic::kVictimCandidates, [this](const dds::WithCdr<msg::VictimCandidates_>& m) {
       {
         std::lock_guard<std::mutex> lock(mutex);
         if (candidate_order) {
@@ -618,9 +642,9 @@ struct BridgeNode::Impl {
           for (std::uint32_t id : registry.on_candidates(m.robot_id(), from_msg(m), sim_now)) publish_victim(id);
         }
       }
-      forward_ws<msg::VictimCandidates_PubSubType>(kChCandidates, m, true);
+      forward_raw(kChCandidates, m.cdr, true);
     });
-    reader<msg::MapUpdate_PubSubType>(dds::topic::kMapUpdates, [this](const msg::MapUpdate_& m) {
+    raw_reader<msg::MapUpdate_PubSubType>(dds::topic::kMapUpdates, [this](const dds::WithCdr<msg::MapUpdate_>& m) {
       {
         // Merged by the periodic thread (merge_inbox()): the DDS thread that delivers every
         // robot's status must not spend its time merging cells.
@@ -635,7 +659,7 @@ struct BridgeNode::Impl {
       }
       // Droppable: a robot's map update only adds hits, and a lost one is made good by the next
       // (map.idl); a full queue drops these before control messages.
-      forward_ws<msg::MapUpdate_PubSubType>(kChMapUpdates, m, true);
+      forward_raw(kChMapUpdates, m.cdr, true);
     });
     if (profile.ros2.enabled) {
       for (const auto& id : profile.robot_ids()) {
@@ -687,9 +711,10 @@ struct BridgeNode::Impl {
 
   // The merged map as a MapUpdate_ numbered `seq` into `out`: what changed since the last one, or
   // everything (caller holds the mutex).
-  void merged_message(bool full, std::uint32_t seq, msg::MapUpdate_& out) {
+  // Caller holds map_order_mutex.
+  void merged_message(bool full, std::uint32_t seq, Tick tick, msg::MapUpdate_& out) {
     out.source("merged");
-    out.tick(sim_tick);
+    out.tick(tick);
     out.seq(seq);
     out.full_snapshot(full);
     if (const auto& g = merged.geometry()) {
@@ -700,9 +725,9 @@ struct BridgeNode::Impl {
       out.info().origin_y(g->origin_y);
     }
     if (full)
-      merged.snapshot(sim_tick, out.cells(), out.values());
+      merged.snapshot(tick, out.cells(), out.values());
     else
-      merged.take_changes(sim_tick, out.cells(), out.values());
+      merged.take_changes(tick, out.cells(), out.values());
   }
 
   // Work the periodic thread prepares under the mutex and carries out after releasing it: DDS
@@ -710,7 +735,7 @@ struct BridgeNode::Impl {
   // and the DDS listeners wait for the mutex.
   using Deferred = std::vector<std::function<void()>>;
 
-  // Applies the robots' map updates received since the last call (caller holds the mutex).
+  // Applies the robots' map updates received since the last call (caller holds map_order_mutex).
   void merge_inbox() {
     std::uint64_t dropped = 0;
     {
@@ -728,14 +753,15 @@ struct BridgeNode::Impl {
     map_merging.clear();
   }
 
-  void publish_map(Clock::time_point now, std::uint64_t iteration, Deferred& out) {
+  // Caller holds map_order_mutex (not `mutex`); `tick` and `t` are the sim's tick and time.
+  void publish_map(Clock::time_point now, std::uint64_t iteration, Tick tick, SimTime t, Deferred& out) {
     merge_inbox();
     if (!merged.geometry()) return;
     const bool full = std::chrono::duration<double>(now - last_snapshot).count() >= profile.hmi.map_snapshot_period_s;
     if (full) last_snapshot = now;
     // seq counts published samples only (map.idl: a gap means a lost sample, resync).
     // periodic_map is the periodic thread's own: nothing else touches it once the mutex is released.
-    merged_message(full, merged_seq + 1, periodic_map);
+    merged_message(full, merged_seq + 1, tick, periodic_map);
     if (full || !periodic_map.cells().empty()) {
       ++merged_seq;
       out.emplace_back([this] {
@@ -744,13 +770,12 @@ struct BridgeNode::Impl {
       });
     }
     if (iteration % 20 != 0) return;
-    const SimTime t = sim_now;
     if (ws && ws->has_subscribers(kChVizMap))
-      out.emplace_back([this, t, img = merged.display(sim_tick, 0.1)] {
+      out.emplace_back([this, t, img = merged.display(tick, 0.1)] {
         ws->publish(kChVizMap, ts(), foxglove::grid(t, profile.ros2.map_frame, img));
       });
     if (ros_map) {
-      out.emplace_back([this, t, img = merged.display(sim_tick, merged.geometry()->resolution)] {
+      out.emplace_back([this, t, img = merged.display(tick, merged.geometry()->resolution)] {
         // ROS 2 layout: -1 unknown, 50 grey (seen, not yet confirmed), 100 black.
         nav_msgs::msg::dds_::OccupancyGrid_ g;
         g.header_().stamp_(dds::to_msg(t));
@@ -790,8 +815,12 @@ struct BridgeNode::Impl {
   void periodic(Clock::time_point now, std::uint64_t iteration) {
     std::lock_guard<std::mutex> order(map_order_mutex);  // held until the merged map is sent (see on_subscribe)
     Deferred out;
+    Tick tick = 0;
+    SimTime t;
     {
       std::lock_guard<std::mutex> lock(mutex);
+      tick = sim_tick;
+      t = sim_now;
       for (const Reply& r : tracker.expire(now)) finish(r);
       const int fleet_every = std::max(1, static_cast<int>(20.0 / profile.hmi.fleet_rate_hz));
       if (iteration % static_cast<std::uint64_t>(fleet_every) == 0)
@@ -807,9 +836,7 @@ struct BridgeNode::Impl {
             forward_ws<msg::InteractionCounts_PubSubType>(kChInteractions, m, false, op);
           });
       }
-      if (iteration % 4 == 0) publish_map(now, iteration, out);  // 5 Hz; the Foxglove grid and rt/map at 1 Hz
       if (ws) {
-        const SimTime t = sim_now;
         if (iteration % 4 == 0 && ws->has_subscribers(kChVizScene)) {
           std::vector<foxglove::VictimViz> victims;
           for (const auto& [id, v] : registry.records()) victims.push_back({id, v.position, v.label});
@@ -824,6 +851,8 @@ struct BridgeNode::Impl {
           });
       }
     }
+    // The map outside `mutex` (map_order_mutex is held): 5 Hz; the Foxglove grid and rt/map at 1 Hz.
+    if (iteration % 4 == 0) publish_map(now, iteration, tick, t, out);
     if (ws && iteration % 2 == 0) ws->broadcast_time(ts());
     for (auto& f : out) f();
   }
