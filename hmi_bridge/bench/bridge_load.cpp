@@ -1,6 +1,6 @@
 // bridge_load: end-to-end load benchmark of the HMI bridge.
 //
-//   bridge_load [--robots 100] [--clients 5] [--seconds 20] [--rate 10] [--cells 200]
+//   bridge_load [--robots 100] [--clients 5] [--seconds 20] [--rate 10] [--cells 200] [--harness-nice N]
 //
 // Starts usar_bridge, publishes every robot's RobotStatus_ and a MapUpdate_
 // (`--cells` cells) at `--rate` Hz over Fast DDS, and connects `--clients`
@@ -10,7 +10,15 @@
 // The bridge's added latency is the difference. Also reports the bridge's CPU
 // use (from /proc) and what each client received. Exit code 1 if any client
 // received nothing.
+//
+// `--harness-nice N` runs this process (the publisher, the baseline reader and
+// the clients) at nice N after starting the bridge at the caller's priority: on
+// a small machine the load generator otherwise competes with the bridge for
+// the same cores, as it would not if the robots and clients were elsewhere.
+// The baseline reader runs at the same nice, so the floor is measured as the
+// bridge's samples are published.
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <usar_idl/controlPubSubTypes.h>
@@ -21,6 +29,7 @@
 #include <boost/asio.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/websocket.hpp>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -158,7 +167,7 @@ void run_client(int port, std::atomic<bool>& measuring, std::atomic<bool>& done,
 }  // namespace
 
 int main(int argc, char** argv) {
-  int robots = 100, clients = 5, seconds = 20, rate = 10, cells = 200;
+  int robots = 100, clients = 5, seconds = 20, rate = 10, cells = 200, harness_nice = 0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     const int v = std::atoi(argv[i + 1]);
@@ -167,6 +176,7 @@ int main(int argc, char** argv) {
     else if (a == "--seconds") seconds = v;
     else if (a == "--rate") rate = v;
     else if (a == "--cells") cells = v;
+    else if (a == "--harness-nice") harness_nice = v;
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 2;
@@ -188,6 +198,9 @@ int main(int argc, char** argv) {
           "hmi.http.enabled=false", "--set", r.c_str(), "--set", "hmi.status_print_period_s=0", nullptr);
     _exit(127);
   }
+  // Threads inherit the nice value of the thread that creates them: set before any is started.
+  if (harness_nice != 0 && setpriority(PRIO_PROCESS, 0, harness_nice) != 0)
+    std::fprintf(stderr, "bridge_load: could not set nice %d: %s\n", harness_nice, std::strerror(errno));
 
   usar::Profile profile = usar::load_profile("default", {"dds.domain=" + std::to_string(domain)});
   usar::dds::Participant pub(profile.dds, profile.qos, profile.time_scale(), "bridge_load_pub");
@@ -276,8 +289,9 @@ int main(int argc, char** argv) {
     w = ws_lat.us;
     d = dds_lat.us;
   }
-  std::printf("bridge_load: %d robots, %d WebSocket clients, status + map update (%d cells) per robot at %d Hz, %.1f s measured\n",
-              robots, clients, cells, rate, wall);
+  std::printf("bridge_load: %d robots, %d WebSocket clients, status + map update (%d cells) per robot at %d Hz, %.1f s measured%s\n",
+              robots, clients, cells, rate, wall,
+              harness_nice ? (", harness at nice " + std::to_string(harness_nice)).c_str() : "");
   bool all_received = true;
   for (int c = 0; c < clients; ++c) {
     std::printf("  client %d received %llu status, %llu map updates\n", c,

@@ -20,6 +20,10 @@ bool MergedMap::apply(const GridGeometry& g, Tick tick, const std::vector<std::u
     return false;
   }
   const std::size_t n = std::min(cells.size(), values.size());
+  // The cells of one update mostly share an expiry tick (same tick, same value): look the
+  // list up once per run of equal ticks, not once per cell (std::map values do not move).
+  Tick last_expiry = 0;
+  std::vector<std::uint32_t>* expiring = nullptr;
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t c = cells[i];
     if (c >= value_.size()) continue;
@@ -36,7 +40,14 @@ bool MergedMap::apply(const GridGeometry& g, Tick tick, const std::vector<std::u
       visible_flag_[c] = 1;
       visible_.push_back(c);
     }
-    if (merged > 0 && merged < black_) expiries_[at + static_cast<Tick>(merged)].push_back(c);
+    if (merged > 0 && merged < black_) {
+      const Tick expiry = at + static_cast<Tick>(merged);
+      if (expiring == nullptr || expiry != last_expiry) {
+        expiring = &expiries_[expiry];
+        last_expiry = expiry;
+      }
+      expiring->push_back(c);
+    }
     if (changed && !dirty_flag_[c]) {
       dirty_flag_[c] = 1;
       dirty_.push_back(c);
