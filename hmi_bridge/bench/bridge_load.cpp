@@ -1,6 +1,7 @@
 // bridge_load: end-to-end load benchmark of the HMI bridge.
 //
 //   bridge_load [--robots 100] [--clients 5] [--seconds 20] [--rate 10] [--cells 200] [--harness-nice N]
+//               [--set key=value ...]   (profile overrides for usar_bridge)
 //
 // Starts usar_bridge, publishes every robot's RobotStatus_ and a MapUpdate_
 // (`--cells` cells) at `--rate` Hz over Fast DDS, and connects `--clients`
@@ -168,10 +169,12 @@ void run_client(int port, std::atomic<bool>& measuring, std::atomic<bool>& done,
 
 int main(int argc, char** argv) {
   int robots = 100, clients = 5, seconds = 20, rate = 10, cells = 200, harness_nice = 0;
+  std::vector<std::string> bridge_sets;  // --set key=value, passed on to usar_bridge
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     const int v = std::atoi(argv[i + 1]);
-    if (a == "--robots") robots = v;
+    if (a == "--set") bridge_sets.emplace_back(argv[i + 1]);
+    else if (a == "--robots") robots = v;
     else if (a == "--clients") clients = v;
     else if (a == "--seconds") seconds = v;
     else if (a == "--rate") rate = v;
@@ -194,8 +197,13 @@ int main(int argc, char** argv) {
   if (pid == 0) {
     const std::string dom = "dds.domain=" + std::to_string(domain), p = "hmi.foxglove.port=" + std::to_string(port),
                       r = "world.robots=" + std::to_string(robots);
-    execl(bridge.c_str(), bridge.c_str(), "--profile", "default", "--set", dom.c_str(), "--set", p.c_str(), "--set",
-          "hmi.http.enabled=false", "--set", r.c_str(), "--set", "hmi.status_print_period_s=0", nullptr);
+    std::vector<std::string> args{bridge, "--profile", "default", "--set", dom, "--set", p, "--set",
+                                  "hmi.http.enabled=false", "--set", r, "--set", "hmi.status_print_period_s=0"};
+    for (const auto& s : bridge_sets) args.insert(args.end(), {"--set", s});
+    std::vector<char*> argv_c;
+    for (auto& a : args) argv_c.push_back(a.data());
+    argv_c.push_back(nullptr);
+    execv(bridge.c_str(), argv_c.data());
     _exit(127);
   }
   // Threads inherit the nice value of the thread that creates them: set before any is started.
