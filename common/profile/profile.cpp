@@ -12,6 +12,7 @@
 #include "intervention/core/recogniser_types.h"
 #include "robot_controller/config/controller_config_yaml.h"
 #include "sim_service/config/sim_config_yaml.h"
+#include "sim_service/config/world_yaml.h"
 
 #ifndef USAR_SOURCE_CONFIG_DIR
 #define USAR_SOURCE_CONFIG_DIR "config"
@@ -27,6 +28,10 @@ using config::Range;
 
 std::vector<std::string> Profile::robot_ids() const {
   std::vector<std::string> ids;
+  if (world.source == sim::WorldSource::kFile && !world.file.empty()) {
+    for (const auto& r : sim::load_world(world.file).robots) ids.push_back(r.id);
+    return ids;
+  }
   for (int i = 1; i <= world.generator.robots; ++i) ids.push_back("robot_" + std::to_string(i));
   return ids;
 }

@@ -45,7 +45,8 @@ struct Profile {
   Ros2Config ros2;
   LaunchConfig launch;
 
-  /// Robot ids in order: robot_1 .. robot_N (N = world.generator.robots).
+  /// Robot ids in order: a world file's robots (world.source = file; reads the
+  /// file, throws if it cannot), else robot_1 .. robot_N (N = world.generator.robots).
   std::vector<std::string> robot_ids() const;
   TimeScale time_scale() const;
 };

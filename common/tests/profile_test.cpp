@@ -7,6 +7,8 @@
 #include <fstream>
 
 #include "common/config/yaml_reader.h"
+#include "sim_service/config/world_yaml.h"
+#include "sim_service/core/generator.h"
 
 namespace usar {
 namespace {
@@ -136,6 +138,18 @@ TEST_F(ProfileTest, UnknownProfileNameListsTheKnownOnes) {
   } catch (const config::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("default"), std::string::npos) << e.what();
   }
+}
+
+TEST_F(ProfileTest, RobotIdsOfAWorldFileAreTheFilesRobots) {
+  sim::GeneratorConfig g;
+  g.robots = 2;
+  sim::World w = sim::generate_world(g);
+  w.robots[0].id = "scout_a";
+  w.robots[1].id = "scout_b";
+  const std::string world = (dir_ / "w.yaml").string();
+  sim::save_world(w, world);
+  const auto path = write("f.yaml", "extends: base\nworld:\n  source: file\n  file: w.yaml\n  robots: 5\n");
+  EXPECT_EQ(load_profile(path).robot_ids(), (std::vector<std::string>{"scout_a", "scout_b"}));
 }
 
 TEST_F(ProfileTest, OverridesApplyLastAndAreValidatedToo) {
