@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -599,6 +601,94 @@ JournalReplay read_journal(const std::string& path) {
   }
   for (auto& [id, entry] : newest) out.alerts.push_back(std::move(entry.second));
   return out;
+}
+
+std::vector<Alert> journal_keep_set(const JournalReplay& replay, int resolved_history) {
+  std::set<std::uint64_t> keep;
+  std::vector<const Alert*> resolved;
+  std::map<std::pair<std::string, std::string>, const Alert*> newest_of_track;
+  const Alert* highest = nullptr;
+  for (const Alert& a : replay.alerts) {
+    if (a.open())
+      keep.insert(a.id);
+    else
+      resolved.push_back(&a);
+    const Alert*& n = newest_of_track[{a.robot_id, a.recogniser}];
+    if (n == nullptr || n->id < a.id) n = &a;
+    if (highest == nullptr || highest->id < a.id) highest = &a;
+  }
+  std::sort(resolved.begin(), resolved.end(), [](const Alert* x, const Alert* y) { return x->id > y->id; });
+  for (std::size_t i = 0; i < resolved.size() && i < static_cast<std::size_t>(std::max(0, resolved_history)); ++i)
+    keep.insert(resolved[i]->id);
+  for (const auto& [track, a] : newest_of_track) keep.insert(a->id);
+  if (highest != nullptr) keep.insert(highest->id);
+  std::vector<Alert> out;
+  for (const Alert& a : replay.alerts)
+    if (keep.count(a.id) != 0) out.push_back(a);
+  std::sort(out.begin(), out.end(), [](const Alert& x, const Alert& y) { return x.id < y.id; });
+  return out;
+}
+
+namespace {
+
+void fsync_path(const std::filesystem::path& p, const std::string& what) {
+  const int fd = ::open(p.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error("cannot open " + what + " '" + p.string() + "': " + std::strerror(errno));
+  const int rc = ::fsync(fd);
+  const int err = errno;
+  ::close(fd);
+  if (rc != 0) throw std::runtime_error("cannot flush " + what + " '" + p.string() + "': " + std::strerror(err));
+}
+
+}  // namespace
+
+std::uint64_t compact_journal(const std::string& path, const std::vector<Alert>& keep, std::uint64_t first_seq) {
+  namespace fs = std::filesystem;
+  const fs::path target(path), tmp(path + ".tmp"), backup(path + ".1");
+  std::string bytes;
+  std::uint64_t seq = first_seq;
+  for (const Alert& a : keep) {
+    JournalRecord r;
+    r.seq = seq++;
+    r.event.kind = !a.open() ? AlertEventKind::kResolved
+                   : a.state == AlertState::kAcknowledged ? AlertEventKind::kAcknowledged
+                                                          : AlertEventKind::kRaised;
+    r.event.at = !a.open() ? a.resolved_at : a.state == AlertState::kAcknowledged ? a.acknowledged_at : a.raised_at;
+    r.event.by = "compaction";
+    r.event.alert = a;
+    bytes += encode_record(r);
+  }
+  {
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0)
+      throw std::runtime_error("cannot write the compacted alert journal '" + tmp.string() + "': " + std::strerror(errno));
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+      const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) {
+        const int err = errno;
+        ::close(fd);
+        throw std::runtime_error("cannot write the compacted alert journal '" + tmp.string() + "': " + std::strerror(err));
+      }
+      done += static_cast<std::size_t>(n);
+    }
+    const int rc = ::fsync(fd);
+    const int err = errno;
+    ::close(fd);
+    if (rc != 0)
+      throw std::runtime_error("cannot flush the compacted alert journal '" + tmp.string() + "': " + std::strerror(err));
+  }
+  std::error_code ec;
+  if (fs::exists(target, ec)) {
+    fs::remove(backup, ec);
+    if (::link(target.c_str(), backup.c_str()) != 0)  // the old journal stays whole under its second name
+      throw std::runtime_error("cannot keep the old alert journal as '" + backup.string() + "': " + std::strerror(errno));
+  }
+  if (::rename(tmp.c_str(), target.c_str()) != 0)
+    throw std::runtime_error("cannot replace the alert journal '" + path + "': " + std::strerror(errno));
+  fsync_path(target.has_parent_path() ? target.parent_path() : fs::path("."), "the alert journal's folder");
+  return seq;
 }
 
 FileJournal::FileJournal(const std::string& path, bool sync, std::uint64_t next_seq, bool ends_mid_line)

@@ -56,6 +56,21 @@ struct JournalReplay {
 /// lines are reported in `problems` and skipped; only an unreadable file throws.
 JournalReplay read_journal(const std::string& path);
 
+/// The alerts a compacted journal must keep for a restart to restore the same
+/// state as replaying the whole of `replay` (AlertManager::restore): every
+/// open alert, the newest `resolved_history` resolved ones, the newest alert
+/// of each (robot, recogniser) (an operator's resolve keeps its condition
+/// quiet until it clears) and the alert with the highest id (ids are never
+/// reused). By id.
+std::vector<Alert> journal_keep_set(const JournalReplay& replay, int resolved_history);
+
+/// Rewrites the journal at `path` as one record per alert of `keep`, numbered
+/// from `first_seq`, atomically: written to `<path>.tmp`, flushed to disk, the
+/// old file kept as `<path>.1` (one generation), then renamed over `path` and
+/// the folder flushed, so a crash at any point leaves a whole journal. Returns
+/// the next sequence number. Throws std::runtime_error naming the path.
+std::uint64_t compact_journal(const std::string& path, const std::vector<Alert>& keep, std::uint64_t first_seq);
+
 /// Where the service writes alert events.
 class AlertJournal {
  public:

@@ -43,7 +43,22 @@ std::unique_ptr<FileJournal> open_journal(const InterventionConfig& cfg, Journal
                               << (replay.problems.empty() ? "" : ", " + std::to_string(replay.problems.size()) +
                                                                      " damaged line(s) skipped");
   }
-  return std::make_unique<FileJournal>(cfg.journal_path, cfg.journal_sync, replay.last_seq + 1, replay.ends_mid_line);
+  std::uint64_t next_seq = replay.last_seq + 1;
+  bool torn = replay.ends_mid_line;
+  // Compacted at every start that has something to drop (superseded records, alerts past the
+  // resolved history, damaged lines), so restarts do not let the journal grow without end.
+  const std::vector<Alert> keep = journal_keep_set(replay, cfg.resolved_history);
+  if (replay.exists && (replay.records > keep.size() || !replay.problems.empty() || torn)) {
+    try {
+      next_seq = compact_journal(cfg.journal_path, keep, next_seq);
+      torn = false;
+      log::info("intervention") << "journal compacted: " << replay.records << " record(s) -> " << keep.size()
+                                << " (the previous file is " << cfg.journal_path << ".1)";
+    } catch (const std::exception& e) {
+      log::error("intervention") << "journal not compacted (appending to it as it is): " << e.what();
+    }
+  }
+  return std::make_unique<FileJournal>(cfg.journal_path, cfg.journal_sync, next_seq, torn);
 }
 
 }  // namespace

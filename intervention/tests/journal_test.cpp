@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "intervention/core/journal.h"
@@ -200,6 +201,101 @@ TEST_F(JournalTest, AnUnwritablePathFailsAtConstructionWithThePath) {
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+  }
+}
+
+Alert alert_of(std::uint64_t id, const std::string& robot, const std::string& recogniser, bool open) {
+  Alert a = sample_alert(id);
+  a.robot_id = robot;
+  a.recogniser = recogniser;
+  a.state = open ? AlertState::kRaised : AlertState::kResolved;
+  a.resolved_by = open ? "" : "alice";
+  return a;
+}
+
+std::set<std::uint64_t> ids_of(const std::vector<Alert>& v) {
+  std::set<std::uint64_t> s;
+  for (const auto& a : v) s.insert(a.id);
+  return s;
+}
+
+TEST(JournalCompaction, KeepsWhatARestartNeedsAndNothingElse) {
+  JournalReplay r;
+  r.exists = true;
+  r.alerts = {alert_of(1, "robot_1", "stuck", false), alert_of(2, "robot_1", "stuck", false),
+              alert_of(3, "robot_1", "stuck", true),  alert_of(4, "robot_2", "confused", false),
+              alert_of(5, "robot_3", "stuck", false), alert_of(6, "robot_3", "stuck", false)};
+  r.max_alert_id = 6;
+  // Open 3; the newest resolved (6); the newest of each track (3, 4, 6); the highest id (6).
+  EXPECT_EQ(ids_of(journal_keep_set(r, 1)), (std::set<std::uint64_t>{3, 4, 6}));
+  EXPECT_EQ(ids_of(journal_keep_set(r, 0)), (std::set<std::uint64_t>{3, 4, 6}));
+  EXPECT_EQ(ids_of(journal_keep_set(r, 3)), (std::set<std::uint64_t>{3, 4, 5, 6}));
+  // A restart from the kept alerts restores what a restart from all of them does.
+  for (int history : {0, 1, 3}) {
+    AlertManager all(history), kept(history);
+    all.restore(r.alerts, r.max_alert_id + 1);
+    kept.restore(journal_keep_set(r, history), r.max_alert_id + 1);
+    std::set<std::uint64_t> a, k;
+    for (const auto& [id, x] : all.alerts()) a.insert(id);
+    for (const auto& [id, x] : kept.alerts()) k.insert(id);
+    EXPECT_EQ(a, k) << history;
+    EXPECT_EQ(all.next_id(), kept.next_id()) << history;
+  }
+}
+
+TEST_F(JournalTest, CompactionRewritesTheJournalAtomicallyAndAppendingContinues) {
+  {
+    FileJournal j(path_, false, 1, false);
+    for (int round = 0; round < 5; ++round)
+      for (std::uint64_t id = 1; id <= 3; ++id) {
+        Alert a = alert_of(id, "robot_" + std::to_string(id), "stuck", round < 4 || id == 2);
+        j.append({round < 4 ? AlertEventKind::kRaised : AlertEventKind::kResolved, SimTime{round}, "auto", "", a});
+      }
+  }
+  append_raw("00000000 {damaged}\n");
+  const std::string before = read_all();
+  const JournalReplay r = read_journal(path_);
+  ASSERT_EQ(r.records, 15u);
+  ASSERT_EQ(r.problems.size(), 1u);
+  const auto keep = journal_keep_set(r, 200);
+  ASSERT_EQ(keep.size(), 3u);
+  const std::uint64_t next = compact_journal(path_, keep, r.last_seq + 1);
+  EXPECT_EQ(next, r.last_seq + 1 + 3);
+  EXPECT_FALSE(fs::exists(path_ + ".tmp"));
+  {
+    std::ifstream old(path_ + ".1");
+    std::stringstream ss;
+    ss << old.rdbuf();
+    EXPECT_EQ(ss.str(), before);  // the previous generation, whole
+  }
+  const JournalReplay c = read_journal(path_);
+  EXPECT_TRUE(c.problems.empty());
+  EXPECT_EQ(c.records, 3u);
+  EXPECT_EQ(c.max_alert_id, 3u);
+  ASSERT_EQ(c.alerts.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(c.alerts[i].id, r.alerts[i].id);
+    EXPECT_EQ(c.alerts[i].state, r.alerts[i].state);
+    EXPECT_EQ(c.alerts[i].message, r.alerts[i].message);
+  }
+  EXPECT_EQ(c.alerts[1].state, AlertState::kRaised);  // alert 2 stayed open
+  {
+    FileJournal j(path_, true, next, false);
+    j.append({AlertEventKind::kResolved, SimTime{99}, "alice", "", alert_of(2, "robot_2", "stuck", false)});
+  }
+  const JournalReplay after = read_journal(path_);
+  EXPECT_EQ(after.records, 4u);
+  EXPECT_EQ(after.last_seq, next);
+  EXPECT_EQ(after.alerts[1].state, AlertState::kResolved);
+}
+
+TEST_F(JournalTest, CompactingIntoAnUnwritableFolderFailsWithThePath) {
+  const std::string bad = (dir_ / "missing" / "deeper" / "alerts.journal").string();
+  try {
+    compact_journal(bad, {sample_alert(1)}, 1);
+    FAIL() << "compaction into a missing folder succeeded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(bad + ".tmp"), std::string::npos) << e.what();
   }
 }
 
