@@ -308,10 +308,7 @@ struct BridgeNode::Impl {
       ws->publish_lazy(channel, ts(), [&] { return to_cdr<PubSubT>(m); }, droppable);
       return;
     }
-    std::string payload = to_cdr<PubSubT>(m);  // durable: cached for late subscribers either way
-    if (payload.empty()) return;
-    ws->publish(channel, ts(), payload, droppable);
-    cache.put(channel, cache_key, std::move(payload));
+    forward_raw(channel, to_cdr<PubSubT>(m), droppable, cache_key);  // durable: cached for late subscribers either way
   }
 
   // ------------------------------------------------------------------ commands

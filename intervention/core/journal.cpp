@@ -12,8 +12,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <set>
 #include <memory>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -607,7 +607,6 @@ std::vector<Alert> journal_keep_set(const JournalReplay& replay, int resolved_hi
   std::set<std::uint64_t> keep;
   std::vector<const Alert*> resolved;
   std::map<std::pair<std::string, std::string>, const Alert*> newest_of_track;
-  const Alert* highest = nullptr;
   for (const Alert& a : replay.alerts) {
     if (a.open())
       keep.insert(a.id);
@@ -615,13 +614,12 @@ std::vector<Alert> journal_keep_set(const JournalReplay& replay, int resolved_hi
       resolved.push_back(&a);
     const Alert*& n = newest_of_track[{a.robot_id, a.recogniser}];
     if (n == nullptr || n->id < a.id) n = &a;
-    if (highest == nullptr || highest->id < a.id) highest = &a;
   }
   std::sort(resolved.begin(), resolved.end(), [](const Alert* x, const Alert* y) { return x->id > y->id; });
   for (std::size_t i = 0; i < resolved.size() && i < static_cast<std::size_t>(std::max(0, resolved_history)); ++i)
     keep.insert(resolved[i]->id);
+  // The highest id is the newest alert of its own track, so it is kept here too.
   for (const auto& [track, a] : newest_of_track) keep.insert(a->id);
-  if (highest != nullptr) keep.insert(highest->id);
   std::vector<Alert> out;
   for (const Alert& a : replay.alerts)
     if (keep.count(a.id) != 0) out.push_back(a);
@@ -630,6 +628,18 @@ std::vector<Alert> journal_keep_set(const JournalReplay& replay, int resolved_hi
 }
 
 namespace {
+
+// Writes all of `bytes` to `fd` (retrying short writes and EINTR); 0, or the errno of the failure.
+int write_fully(int fd, const std::string& bytes) {
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) return errno;
+    done += static_cast<std::size_t>(n);
+  }
+  return 0;
+}
 
 void fsync_path(const std::filesystem::path& p, const std::string& what) {
   const int fd = ::open(p.c_str(), O_RDONLY | O_CLOEXEC);
@@ -662,16 +672,9 @@ std::uint64_t compact_journal(const std::string& path, const std::vector<Alert>&
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd < 0)
       throw std::runtime_error("cannot write the compacted alert journal '" + tmp.string() + "': " + std::strerror(errno));
-    std::size_t done = 0;
-    while (done < bytes.size()) {
-      const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-      if (n < 0 && errno == EINTR) continue;
-      if (n < 0) {
-        const int err = errno;
-        ::close(fd);
-        throw std::runtime_error("cannot write the compacted alert journal '" + tmp.string() + "': " + std::strerror(err));
-      }
-      done += static_cast<std::size_t>(n);
+    if (const int err = write_fully(fd, bytes); err != 0) {
+      ::close(fd);
+      throw std::runtime_error("cannot write the compacted alert journal '" + tmp.string() + "': " + std::strerror(err));
     }
     const int rc = ::fsync(fd);
     const int err = errno;
@@ -707,15 +710,8 @@ FileJournal::~FileJournal() {
 }
 
 void FileJournal::write_all(const std::string& bytes) {
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw std::runtime_error("cannot append to the alert journal '" + path_ + "': " + std::strerror(errno));
-    }
-    done += static_cast<std::size_t>(n);
-  }
+  if (const int err = write_fully(fd_, bytes); err != 0)
+    throw std::runtime_error("cannot append to the alert journal '" + path_ + "': " + std::strerror(err));
   if (sync_ && ::fdatasync(fd_) != 0)
     throw std::runtime_error("cannot flush the alert journal '" + path_ + "' to disk: " + std::strerror(errno));
 }

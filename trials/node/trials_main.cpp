@@ -200,7 +200,7 @@ struct Runner {
             "qos.state.history=100",
             "sim.clock.lockstep_truth_readers=1",  // the recorder sees every tick from the first
             // Status and victim candidates at 5 Hz instead of 10: each reaches three or two
-            // processes, and per-sample delivery is most of a trial's CPU (docs/trials.md, "Speed").
+            // processes, and per-sample delivery is most of a trial's CPU (docs/trials.md, "Results of the full study").
             // Nothing a trial measures needs them faster: the operator looks every 0.5 s, the
             // intervention service takes only the mode from status, metrics come from ground truth.
             "controller.publish.status_every_ticks=2",
