@@ -26,6 +26,20 @@ struct DiscoveryConfig {
   double announce_s = 1.0;
 };
 
+/// How reliable writers send heartbeats: the messages that tell a reader what
+/// it may have missed, and that it answers with an acknowledgement.
+struct HeartbeatConfig {
+  /// A heartbeat with (almost) every sample, Fast DDS's default: a lost sample
+  /// is repaired at once, but every reader answers every sample with an
+  /// acknowledgement, which doubles the messages and wake-ups per sample. Off,
+  /// only the periodic heartbeat below remains (plain RTPS either way).
+  bool piggyback = true;
+  /// Periodic heartbeat, wall seconds (Fast DDS's default 3 s): with piggyback
+  /// off it bounds how long a lost sample waits for its repair, and how long a
+  /// writer waits to learn that its last samples arrived.
+  double period_s = 3.0;
+};
+
 struct DdsConfig {
   int domain = 0;
   Transport transport = Transport::kUdp;
@@ -37,6 +51,7 @@ struct DdsConfig {
   /// reliable repair (a heartbeat period) or a best-effort sample. The kernel
   /// caps the request at net.core.rmem_max / wmem_max (docs/deployment.md).
   int socket_buffer_bytes = 4 * 1024 * 1024;
+  HeartbeatConfig heartbeat;
   DiscoveryConfig discovery;
 };
 

@@ -39,7 +39,7 @@ class Writer final : private eprosima::fastdds::dds::DataWriterListener {
   Writer(Participant& p, std::string_view topic_name, Options opts = {}) : p_(p), opts_(std::move(opts)) {
     auto* topic = p.topic<PubSubT>(topic_name, Participant::Use::kWrite);
     const QosRole role = opts_.role ? *opts_.role : p.roles().get(Participant::info(topic_name).role);
-    auto qos = writer_qos(role, p.time_scale());
+    auto qos = writer_qos(role, p.time_scale(), p.heartbeat());
     with_memory_policy(qos, PubSubT().m_typeSize);
     if (opts_.asynchronous) qos.publish_mode().kind = eprosima::fastdds::dds::ASYNCHRONOUS_PUBLISH_MODE;
     writer_ = p.publisher()->create_datawriter(topic, qos, this, eprosima::fastdds::dds::StatusMask::all());

@@ -11,7 +11,7 @@ namespace usar::dds {
 namespace fdds = eprosima::fastdds::dds;
 
 Participant::Participant(const DdsConfig& dds, const QosRoles& roles, const TimeScale& scale, const std::string& name)
-    : roles_(roles), scale_(scale), domain_(dds.domain) {
+    : roles_(roles), scale_(scale), heartbeat_(dds.heartbeat), domain_(dds.domain) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // Entities are enabled on creation; keep the factory default explicit.
   fdds::DomainParticipantFactoryQos fqos;

@@ -76,6 +76,7 @@ class Participant {
   eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
   const QosRoles& roles() const { return roles_; }
   const TimeScale& time_scale() const { return scale_; }
+  const HeartbeatConfig& heartbeat() const { return heartbeat_; }
   int domain() const { return domain_; }
 
   /// QoS role of a topic in the table (throws for unknown names).
@@ -104,6 +105,7 @@ class Participant {
 
   QosRoles roles_;
   TimeScale scale_;
+  HeartbeatConfig heartbeat_;
   int domain_ = 0;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;

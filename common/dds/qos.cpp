@@ -84,12 +84,15 @@ double wall_deadline(double sim_deadline_s, const TimeScale& scale) {
   return sim_deadline_s / (scale.speed > 0.0 ? scale.speed : 1.0);
 }
 
-fdds::DataWriterQos writer_qos(const QosRole& role, const TimeScale& scale) {
+fdds::DataWriterQos writer_qos(const QosRole& role, const TimeScale& scale, const HeartbeatConfig& heartbeat) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   apply_common(q, role, scale);
   // Never block the caller for long: a full reliable history is a KEEP_LAST
   // overwrite, and this bounds any remaining wait.
   q.reliability().max_blocking_time = seconds(0.005);
+  // Writer-side only: readers (of any vendor) see plain RTPS heartbeats either way.
+  q.reliable_writer_qos().disable_heartbeat_piggyback = !heartbeat.piggyback;
+  q.reliable_writer_qos().times.heartbeatPeriod = seconds(heartbeat.period_s);
   return q;
 }
 

@@ -14,8 +14,10 @@ namespace usar::dds {
 // are set explicitly (Fast DDS 2.9 defaults differ between writers and readers:
 // RELIABLE + TRANSIENT_LOCAL vs BEST_EFFORT + VOLATILE).
 
-/// Writer QoS for a role. Deadlines are sim-time seconds scaled by `scale`.
-eprosima::fastdds::dds::DataWriterQos writer_qos(const QosRole& role, const TimeScale& scale);
+/// Writer QoS for a role. Deadlines are sim-time seconds scaled by `scale`;
+/// reliable writers send heartbeats as `heartbeat` says.
+eprosima::fastdds::dds::DataWriterQos writer_qos(const QosRole& role, const TimeScale& scale,
+                                                 const HeartbeatConfig& heartbeat = {});
 
 /// Reader QoS for a role; compatible with writer_qos() of the same role.
 eprosima::fastdds::dds::DataReaderQos reader_qos(const QosRole& role, const TimeScale& scale);

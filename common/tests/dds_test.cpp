@@ -79,6 +79,57 @@ TEST(Qos, RolesMapToExplicitFastDdsSettings) {
       << "unlimited (0): Fast DDS's default of 10 instances would cap keyed topics at ten robots";
 }
 
+TEST(Qos, HeartbeatSettingsReachReliableWriters) {
+  QosRoles roles;
+  const auto fast_dds_default = writer_qos(roles.state, TimeScale{});
+  EXPECT_FALSE(fast_dds_default.reliable_writer_qos().disable_heartbeat_piggyback);
+  EXPECT_NEAR(fast_dds_default.reliable_writer_qos().times.heartbeatPeriod.to_ns() * 1e-9, 3.0, 1e-9);
+  HeartbeatConfig hb;
+  hb.piggyback = false;
+  hb.period_s = 0.05;
+  const auto lean = writer_qos(roles.state, TimeScale{true, 1.0}, hb);
+  EXPECT_TRUE(lean.reliable_writer_qos().disable_heartbeat_piggyback);
+  EXPECT_NEAR(lean.reliable_writer_qos().times.heartbeatPeriod.to_ns() * 1e-9, 0.05, 1e-9);
+}
+
+TEST(Endpoints, WithoutPiggybackHeartbeatsEverySampleArrivesAndIsAcknowledged) {
+  DdsConfig dds = test_dds();
+  dds.heartbeat.piggyback = false;
+  dds.heartbeat.period_s = 0.05;
+  Participant pub(dds, QosRoles{}, TimeScale{}, "dds_test_hb_pub");
+  Participant sub(dds, QosRoles{}, TimeScale{}, "dds_test_hb_sub");
+  QosRole role;  // reliable, keep last 1000: nothing may be overwritten before it is read
+  role.history_depth = 1000;
+  std::mutex m;
+  std::vector<std::uint64_t> ticks;
+  Reader<msg::RobotStatus_PubSubType>::Options o;
+  o.role = role;
+  o.on_sample = [&](const msg::RobotStatus_& s, const auto&) {
+    std::lock_guard<std::mutex> l(m);
+    ticks.push_back(s.tick());
+  };
+  Reader<msg::RobotStatus_PubSubType> r(sub, topic::kStatus, o);
+  Writer<msg::RobotStatus_PubSubType>::Options wo;
+  wo.role = role;
+  Writer<msg::RobotStatus_PubSubType> w(pub, topic::kStatus, wo);
+  ASSERT_TRUE(eventually([&] { return w.matched() == 1; }));
+  msg::RobotStatus_ s;
+  s.robot_id("robot_1");
+  for (std::uint64_t k = 1; k <= 500; ++k) {
+    s.tick(k);
+    ASSERT_TRUE(w.write(s));
+  }
+  // Acknowledged through the periodic heartbeat alone (each period is 50 ms).
+  EXPECT_EQ(w.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0)),
+            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard<std::mutex> l(m);
+    return ticks.size() == 500;
+  }));
+  std::lock_guard<std::mutex> l(m);
+  for (std::size_t i = 0; i < ticks.size(); ++i) EXPECT_EQ(ticks[i], i + 1);
+}
+
 TEST(Endpoints, AKeyedTopicCarriesHundredsOfInstances) {
   Participant pub(test_dds(), QosRoles{}, TimeScale{}, "dds_test_many_pub");
   Participant sub(test_dds(), QosRoles{}, TimeScale{}, "dds_test_many_sub");

@@ -169,6 +169,19 @@ TEST_F(ProfileTest, OverridesThatBelongTogetherMayBeSeparate) {
   EXPECT_NE(refused(path, {"dds.discovery.mode=server"}).find("needs at least one Discovery Server"), std::string::npos);
 }
 
+TEST_F(ProfileTest, LockstepDropsPiggybackHeartbeatsAndTheRangeIsChecked) {
+  const Profile rt = load_profile("default");
+  EXPECT_TRUE(rt.dds.heartbeat.piggyback) << "real time keeps Fast DDS's immediate repairs";
+  EXPECT_DOUBLE_EQ(rt.dds.heartbeat.period_s, 3.0);
+  const Profile ls = load_profile("lockstep");
+  EXPECT_FALSE(ls.dds.heartbeat.piggyback);
+  EXPECT_LT(ls.dds.heartbeat.period_s, ls.sim.clock.lockstep_timeout_s) << "a lost sample is repaired before a timeout";
+  const auto path = write("hb.yaml", "extends: base\n");
+  const std::string e = refused(path, {"dds.heartbeat.period_s=0"});
+  EXPECT_NE(e.find("dds.heartbeat.period_s: 0 is out of range"), std::string::npos) << e;
+  EXPECT_NE(refused(path, {"dds.heartbeat.piggy=false"}).find("unknown key 'piggy'"), std::string::npos);
+}
+
 TEST_F(ProfileTest, DomainEnvironmentOverridesTheProfile) {
   const auto path = write("d.yaml", "extends: base\n");
   setenv("USAR_DOMAIN", "42", 1);
