@@ -6,7 +6,9 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastrtps/rtps/common/WriteParams.h>
 #include <atomic>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -56,6 +58,13 @@ class Writer final : private eprosima::fastdds::dds::DataWriterListener {
 
   /// Publishes one sample; false if Fast DDS refused it (never throws).
   bool write(const Msg& m) { return writer_->write(const_cast<Msg*>(&m)); }
+  /// Publishes one sample and returns the RTPS sequence number it was given (what a reader sees
+  /// as SampleInfo::sample_identity), or 0 if Fast DDS refused it.
+  std::uint64_t write_sequenced(const Msg& m) {
+    eprosima::fastrtps::rtps::WriteParams params;
+    if (!writer_->write(const_cast<Msg*>(&m), params)) return 0;
+    return static_cast<std::uint64_t>(params.sample_identity().sequence_number().to64long());
+  }
   /// Disposes the instance whose key fields `m` holds.
   bool dispose(const Msg& m) {
     return writer_->dispose(const_cast<Msg*>(&m), eprosima::fastrtps::rtps::c_InstanceHandle_Unknown) ==

@@ -46,6 +46,7 @@ inline constexpr std::string_view kInterventionReplies = "rt/usar/intervention/r
 inline constexpr std::string_view kFleet = "rt/usar/fleet";
 inline constexpr std::string_view kMergedMap = "rt/usar/merged_map";
 inline constexpr std::string_view kVictimRegistry = "rt/usar/victim_registry";
+inline constexpr std::string_view kRegistryProgress = "rt/usar/victim_registry/progress";
 inline constexpr std::string_view kInteractions = "rt/usar/interactions";
 // Operator API (any DDS client publishes; the bridge validates and replies)
 inline constexpr std::string_view kOpSelect = "rt/usar/operator/select";
@@ -92,6 +93,7 @@ inline constexpr std::string_view kAlert = "usar_msgs::msg::dds_::Alert_";
 inline constexpr std::string_view kAttentionState = "usar_msgs::msg::dds_::AttentionState_";
 inline constexpr std::string_view kFleetState = "usar_msgs::msg::dds_::FleetState_";
 inline constexpr std::string_view kVictimRecord = "usar_msgs::msg::dds_::VictimRecord_";
+inline constexpr std::string_view kRegistryProgress = "usar_msgs::msg::dds_::RegistryProgress_";
 inline constexpr std::string_view kInteractionCounts = "usar_msgs::msg::dds_::InteractionCounts_";
 inline constexpr std::string_view kSelectRobot = "usar_msgs::msg::dds_::SelectRobot_";
 inline constexpr std::string_view kJoystickCommand = "usar_msgs::msg::dds_::JoystickCommand_";
@@ -131,6 +133,7 @@ inline constexpr TopicInfo kTopics[] = {
     {topic::kFleet, type::kFleetState, Role::kState},
     {topic::kMergedMap, type::kMapUpdate, Role::kMap},
     {topic::kVictimRegistry, type::kVictimRecord, Role::kConfig},
+    {topic::kRegistryProgress, type::kRegistryProgress, Role::kConfig},
     {topic::kInteractions, type::kInteractionCounts, Role::kState},
     {topic::kOpSelect, type::kSelectRobot, Role::kOperator},
     {topic::kOpJoystick, type::kJoystickCommand, Role::kOperator},

@@ -49,14 +49,19 @@ class TickOrdered {
       out.push_back({t, it->first.second, std::move(it->second)});
       it = pending_.erase(it);
     }
+    released_through_ = std::max({released_through_, watermark, stale});
     return out;
   }
 
   std::size_t pending() const { return pending_.size(); }
+  /// After release(): every batch up to this tick has been released. Each robot's ticks only
+  /// grow, so none up to it can still come (except from a robot silent for over `max_lag` ticks).
+  Tick released_through() const { return released_through_; }
 
  private:
   Tick max_lag_;
   Tick newest_overall_ = 0;
+  Tick released_through_ = 0;
   std::map<std::string, std::optional<Tick>> newest_;  ///< per robot; empty until it reports
   std::map<std::pair<Tick, std::string>, T> pending_;
 };

@@ -138,6 +138,8 @@ struct BridgeNode::Impl {
   // Aggregation.
   dds::Writer<msg::FleetState_PubSubType> fleet_writer{participant, dds::topic::kFleet};
   dds::Writer<msg::VictimRecord_PubSubType> registry_writer{participant, dds::topic::kVictimRegistry};
+  // Lockstep: how far the registry is decided, so the controllers can wait for it (RegistryGate).
+  dds::Writer<msg::RegistryProgress_PubSubType> progress_writer{participant, dds::topic::kRegistryProgress};
   dds::Writer<msg::InteractionCounts_PubSubType> interaction_writer{participant, dds::topic::kInteractions};
   dds::Writer<msg::MapUpdate_PubSubType> merged_writer{participant, dds::topic::kMergedMap, asynchronous()};
   std::unique_ptr<dds::Writer<nav_msgs::msg::dds_::OccupancyGrid_PubSubType>> ros_map;
@@ -168,6 +170,8 @@ struct BridgeNode::Impl {
   std::uint64_t published_interactions_version = 0;
   MergedMap merged;  ///< guarded by map_order_mutex
   std::optional<TickOrdered<std::vector<Candidate>>> candidate_order;  ///< lockstep only
+  std::uint64_t registry_sequence = 0;  ///< RTPS sequence number of the newest registry record (guarded by mutex)
+  std::optional<Tick> progress_published;  ///< the decided_through last published (lockstep; guarded by mutex)
   struct PendingMapUpdate {
     std::string source;
     GridGeometry geometry;
@@ -517,7 +521,7 @@ struct BridgeNode::Impl {
     if (!r) return;
     knowledge.set_victim({r->id, r->label});
     const auto m = to_msg(*r);
-    registry_writer.write(m);
+    if (const std::uint64_t seq = registry_writer.write_sequenced(m)) registry_sequence = seq;
     forward_ws<msg::VictimRecord_PubSubType>(kChRegistry, m, false, std::to_string(id));
   }
 
@@ -635,6 +639,14 @@ struct BridgeNode::Impl {
           candidate_order->add(m.robot_id(), m.tick(), from_msg(m));
           for (auto& b : candidate_order->release())
             for (std::uint32_t id : registry.on_candidates(b.robot, b.data, tick_start(b.tick, profile.sim.clock.tick_s))) publish_victim(id);
+          // After the records it covers: the controllers wait for both before applying a tick's entries.
+          const Tick through = candidate_order->released_through();
+          if (!progress_published || through > *progress_published) {
+            msg::RegistryProgress_ pr;
+            pr.decided_through(through);
+            pr.registry_sequence(registry_sequence);
+            if (progress_writer.write(pr)) progress_published = through;
+          }
         } else {
           for (std::uint32_t id : registry.on_candidates(m.robot_id(), from_msg(m), sim_now)) publish_victim(id);
         }

@@ -211,6 +211,23 @@ TEST(TickOrdered, ReleasesInTickThenRobotOrderOnceEveryRobotHasReported) {
   ASSERT_EQ(r.size(), 2u);  // ticks 2 and 3 (8 - 5)
   EXPECT_EQ(r[0].tick, 2u);
   EXPECT_EQ(r[1].tick, 3u);
+  EXPECT_EQ(o.released_through(), 3u);
+}
+
+TEST(TickOrdered, ReportsHowFarEverythingHasBeenReleased) {
+  TickOrdered<int> o({"robot_1", "robot_2"});
+  o.add("robot_1", 2, 0);
+  o.release();
+  EXPECT_EQ(o.released_through(), 0u) << "robot_2 has not reported";
+  o.add("robot_2", 2, 0);
+  o.release();
+  EXPECT_EQ(o.released_through(), 2u);
+  o.add("robot_1", 4, 0);
+  o.release();
+  EXPECT_EQ(o.released_through(), 2u) << "robot_2 may still send tick 3 or 4";
+  o.add("robot_2", 6, 0);
+  EXPECT_EQ(o.release().size(), 1u);  // robot_1's tick 4; robot_2's 6 waits for robot_1
+  EXPECT_EQ(o.released_through(), 4u);
 }
 
 }  // namespace

@@ -66,13 +66,15 @@ struct ControllerNode::Impl {
   const Profile& profile;
   const bool lockstep;
   // Lockstep: the shared victim registry applies this many ticks after the bridge decided each
-  // entry, not on arrival, so every run of a trial sees it at the same tick (1 s of sim time:
-  // the bridge has ~100 ms of wall time to catch up at trial speeds).
-  static constexpr Tick kRegistryDelayTicks = 10;
+  // entry, not on arrival, so every run of a trial sees it at the same tick (await_registry()).
+  static constexpr Tick kRegistryDelayTicks = kLockstepRegistryDelayTicks;
   // Lockstep start: tick-0 frames ignored while the arena is unknown (the sim republishes tick 0
   // every 0.5 s until answered, so this is ~10 s) before running without it.
   static constexpr int kArenaWaitFrames = 20;
   RegistryDelay registry_delay{kRegistryDelayTicks};
+  // Lockstep: what has arrived of the bridge's registry decisions (await_registry()).
+  RegistryGate registry_gate;
+  std::uint64_t registry_waits = 0, registry_wait_timeouts = 0;
   std::vector<std::unique_ptr<Robot>> robots;
   std::unordered_map<std::string, Robot*> by_id;
   dds::Participant participant;
@@ -90,6 +92,7 @@ struct ControllerNode::Impl {
   std::unique_ptr<dds::Reader<msg::BehaviourCommand_PubSubType>> behaviour_reader;
   std::unique_ptr<dds::Reader<msg::ModeCommand_PubSubType>> mode_reader;
   std::unique_ptr<dds::Reader<msg::VictimRecord_PubSubType>> registry_reader;
+  std::unique_ptr<dds::Reader<msg::RegistryProgress_PubSubType>> progress_reader;
 
   std::mutex wake_mutex;
   std::condition_variable wake;
@@ -111,6 +114,7 @@ struct ControllerNode::Impl {
   msg::BehaviourCommand_ behaviour_msg;
   msg::ModeCommand_ mode_msg;
   msg::VictimRecord_ registry_msg;
+  msg::RegistryProgress_ progress_msg;
   msg::WorldInfo_ world_msg;
   msg::CommandReply_ reply;
   std::vector<std::uint32_t> scratch_cells;
@@ -184,7 +188,18 @@ struct ControllerNode::Impl {
     waypoint_reader = wake_reader<msg::WaypointCommand_PubSubType>(dds::topic::kRobotWaypoints);
     behaviour_reader = wake_reader<msg::BehaviourCommand_PubSubType>(dds::topic::kRobotBehaviour);
     mode_reader = wake_reader<msg::ModeCommand_PubSubType>(dds::topic::kRobotMode);
-    registry_reader = wake_reader<msg::VictimRecord_PubSubType>(dds::topic::kVictimRegistry);
+    dds::Reader<msg::VictimRecord_PubSubType>::Options ro;
+    ro.on_data_ready = [this] { notify(); };
+    // Every version of a record, not only the newest: in lockstep each applies at its own tick
+    // (a victim first seen and labelled moments later are two entries; keeping only the last
+    // would make what a robot knew in between depend on when this thread took them).
+    QosRole registry_role = p.qos.get(dds::Participant::info(dds::topic::kVictimRegistry).role);
+    registry_role.history_depth = std::max(registry_role.history_depth, 64);
+    ro.role = registry_role;
+    // A disposal has a sequence number too (taken on this thread, in drain_world_and_registry).
+    ro.on_instance_gone = [this](const auto& info) { registry_gate.on_record(sequence_of(info)); };
+    registry_reader = std::make_unique<dds::Reader<msg::VictimRecord_PubSubType>>(participant, dds::topic::kVictimRegistry, ro);
+    progress_reader = wake_reader<msg::RegistryProgress_PubSubType>(dds::topic::kRegistryProgress);
     for (auto& r : robots) publish_behaviours(*r);
   }
 
@@ -266,12 +281,16 @@ struct ControllerNode::Impl {
                               << " (a new simulation run): the controller starts afresh";
       r->core = std::make_unique<RobotController>(r->id, r->config);
       registry_delay.reset();
+      registry_gate.reset();
       if (r->arena_w > 0.0) r->core->set_arena(r->arena_w, r->arena_h);
       r->map_snapshot_due = true;
       r->published_revision = 0;
       publish_behaviours(*r);
     }
-    if (lockstep) apply_due_registry(f.tick());
+    if (lockstep) {
+      await_registry(f.tick());
+      apply_due_registry(f.tick());
+    }
     from_sensor_frame(f, perception);
     const auto t0 = Clock::now();
     const TickOutput& out = r->core->tick(perception);
@@ -451,6 +470,7 @@ struct ControllerNode::Impl {
     }
     dds::Reader<msg::VictimRecord_PubSubType>::Info ri;
     while (registry_reader->take_next(registry_msg, ri)) {
+      registry_gate.on_record(sequence_of(ri));
       const RegistryEntry e = from_msg(registry_msg);
       if (lockstep) {
         // The tick the bridge decided the entry at (it stamps lockstep records with the tick of
@@ -459,6 +479,46 @@ struct ControllerNode::Impl {
       } else {
         for (auto& r : robots) r->core->registry(e);
       }
+    }
+    dds::Reader<msg::RegistryProgress_PubSubType>::Info pi;
+    while (progress_reader->take_next(progress_msg, pi))
+      registry_gate.on_progress(progress_msg.decided_through(), progress_msg.registry_sequence());
+  }
+
+  static std::uint64_t sequence_of(const eprosima::fastdds::dds::SampleInfo& info) {
+    return static_cast<std::uint64_t>(info.sample_identity.sequence_number().to64long());
+  }
+
+  // Lockstep: the registry entries due at tick `t` were decided by t - kRegistryDelayTicks; wait
+  // until all of those are here. The bridge is outside the sim's barrier, and a bridge that fell
+  // more than the delay behind (a busy machine) used to make an entry late, and that run differ
+  // from the others. Without a bridge (tests, tools) there is nothing to wait for.
+  void await_registry(Tick t) {
+    if (t < kRegistryDelayTicks) return;
+    const Tick needed = t - kRegistryDelayTicks;
+    drain_world_and_registry();
+    if (registry_gate.complete_through(needed)) return;
+    if (progress_reader->matched() == 0 && !registry_gate.has_progress()) return;
+    ++registry_waits;
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(profile.sim.clock.lockstep_timeout_s));
+    while (!registry_gate.complete_through(needed)) {
+      if (stopping.load() || Clock::now() > deadline) {
+        ++registry_wait_timeouts;
+        if (registry_wait_timeouts == 1 || registry_wait_timeouts % 100 == 0)
+          log::warn("controller") << "tick " << t << ": the bridge's registry decisions reached tick "
+                                  << registry_gate.decided_through() << ", not " << needed << ", within "
+                                  << format_number(profile.sim.clock.lockstep_timeout_s) << " s ("
+                                  << registry_wait_timeouts << " time(s)): going on without them; this run is not "
+                                  << "reproducible tick for tick";
+        return;
+      }
+      {
+        std::unique_lock<std::mutex> lock(wake_mutex);
+        wake.wait_for(lock, std::chrono::milliseconds(1), [this] { return data_ready || stopping.load(); });
+        data_ready = false;  // frames and commands that woke us are taken by the loop after this tick
+      }
+      drain_world_and_registry();
     }
   }
 
@@ -500,7 +560,10 @@ struct ControllerNode::Impl {
         last_liveliness = Clock::now();
       }
     }
-    log::info("controller") << "stopped";
+    log::info("controller") << "stopped" << (registry_waits > 0 ? " (waited for the bridge's registry decisions at " +
+                                                                    std::to_string(registry_waits) + " tick(s), " +
+                                                                    std::to_string(registry_wait_timeouts) + " timed out)"
+                                                              : std::string());
   }
 };
 

@@ -212,6 +212,51 @@ TEST_F(LockstepNodeTest, AnswersEachTickOnceAndRepeatsTheCachedCommandForARepeat
   EXPECT_TRUE(s.stop_reason().empty());
 }
 
+// The test plays the bridge's registry: in lockstep a tick's registry entries (decided 10 ticks
+// earlier) apply only once the bridge's progress covers them and its records have arrived.
+TEST_F(LockstepNodeTest, WaitsForTheBridgesRegistryDecisionsBeforeATick) {
+  dds::Writer<msg::RegistryProgress_PubSubType> progress(dds_, dds::topic::kRegistryProgress);
+  dds::Writer<msg::VictimRecord_PubSubType> registry(dds_, dds::topic::kVictimRegistry);
+  ASSERT_TRUE(wait_until([&] { return progress.matched() > 0 && registry.matched() > 0; }, 10s)) << logs();
+  auto answered = [&](Tick t) {
+    return cmds_.count([&](const msg::VelocityCommand_& c) { return c.robot_id() == "robot_1" && c.tick() == t; }) > 0;
+  };
+  auto report = [&](Tick through, std::uint64_t sequence) {
+    msg::RegistryProgress_ pr;
+    pr.decided_through(through);
+    pr.registry_sequence(sequence);
+    ASSERT_TRUE(progress.write(pr));
+  };
+  for (Tick t = 1; t <= 9; ++t) send_frame("robot_1", t);  // nothing can be due before tick 10
+  ASSERT_TRUE(wait_until([&] { return answered(9); }, 5s)) << logs();
+  send_frame("robot_1", 10);  // due: what was decided by tick 0; the bridge has not said
+  std::this_thread::sleep_for(400ms);
+  EXPECT_FALSE(answered(10)) << "answered before the bridge's decisions for tick 0 were known";
+  report(0, 0);
+  ASSERT_TRUE(wait_until([&] { return answered(10); }, 5s)) << logs();
+  // The progress overtakes the record it covers (another writer): the tick waits for the record.
+  msg::VictimRecord_ v;
+  v.victim_id(1);
+  v.label(msg::LABEL_REAL);
+  v.labelled_at(dds::to_msg(SimTime::from_ms(600)));  // decided at tick 6: due at 16
+  report(5, 0);
+  for (Tick t = 11; t <= 15; ++t) send_frame("robot_1", t);
+  ASSERT_TRUE(wait_until([&] { return answered(15); }, 5s)) << logs();
+  report(6, 1);  // the registry writer's first record, not written yet
+  send_frame("robot_1", 16);
+  std::this_thread::sleep_for(400ms);
+  EXPECT_FALSE(answered(16)) << "answered although a record the bridge decided by tick 6 had not arrived";
+  ASSERT_EQ(registry.write_sequenced(v), 1u);
+  ASSERT_TRUE(wait_until([&] { return answered(16); }, 5s)) << logs();
+  EXPECT_EQ(logs().find("not reproducible"), std::string::npos) << logs();
+  // A bridge that stops deciding holds a tick back for the lockstep timeout at most, and says so.
+  send_frame("robot_1", 17);
+  ASSERT_TRUE(wait_until([&] { return answered(17); }, 3s + std::chrono::milliseconds(static_cast<int>(
+                                                                   1000 * profile_.sim.clock.lockstep_timeout_s))))
+      << logs();
+  EXPECT_TRUE(wait_until([&] { return logs().find("not reproducible tick for tick") != std::string::npos; }, 2s)) << logs();
+}
+
 TEST_F(LockstepNodeTest, ATickGoingBackIsANewRunAndTheRobotStartsAfresh) {
   for (Tick t = 1; t <= 3; ++t) send_frame("robot_1", t);
   ASSERT_TRUE(wait_until([&] { return status_.get("robot_1").tick() == 3; }, 5s)) << logs();

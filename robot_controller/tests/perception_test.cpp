@@ -182,5 +182,29 @@ TEST(RegistryDelay, AppliesEntriesAFixedDelayAfterTheirDecisionInOrderAndCountsL
   EXPECT_EQ(d.due(30).size(), 1u);
 }
 
+TEST(RegistryGate, OpensOnceTheProgressCoversTheTickAndItsRecordsHaveArrived) {
+  RegistryGate g;
+  EXPECT_FALSE(g.complete_through(0)) << "nothing is known before the bridge reports";
+  g.on_progress(10, 0);  // decided through tick 10, no record written yet
+  EXPECT_TRUE(g.complete_through(10));
+  EXPECT_FALSE(g.complete_through(11));
+  g.on_progress(20, 7);  // records up to number 7 were written before this progress
+  EXPECT_FALSE(g.complete_through(20)) << "the progress overtook its records";
+  EXPECT_FALSE(g.complete_through(12)) << "the newest progress is the only one kept: its records may be older ones";
+  g.on_record(5);
+  EXPECT_FALSE(g.complete_through(20));
+  g.on_record(7);
+  EXPECT_TRUE(g.complete_through(20));
+  g.on_record(6);  // an older one, superseded: nothing changes
+  EXPECT_TRUE(g.complete_through(20));
+  g.on_progress(22, 9);
+  g.on_record(12);  // a record newer than any progress: covers everything before it
+  EXPECT_TRUE(g.complete_through(22));
+  g.reset();  // a new run: wait for its progress; sequence numbers go on growing
+  EXPECT_FALSE(g.complete_through(0));
+  g.on_progress(4, 12);
+  EXPECT_TRUE(g.complete_through(4));
+}
+
 }  // namespace
 }  // namespace usar::controller
