@@ -3,14 +3,18 @@ extends: base
 description: lockstep clock for experiments (deterministic, as fast as possible)
 dds:
   # Every process waits for the others at every tick, so each message's cost is
-  # on the critical path. Without a heartbeat on every sample the readers no
-  # longer acknowledge every sample (a message and a wake-up each); a sample
-  # lost on the way is repaired within the period instead, far within
-  # the lockstep timeout. About 10 % faster trials (docs/trials.md).
-  heartbeat: {piggyback: false, period_s: 0.05}
+  # on the critical path. The per-tick streams (sensor, command, state) send no
+  # heartbeat with every sample, so readers no longer acknowledge every sample
+  # (a message and a wake-up each); a sample lost on the way is repaired within
+  # this period instead, far within the lockstep timeout (docs/trials.md). The
+  # other roles keep them: they are rare, and a reader that joins late starts at
+  # once instead of at the next periodic heartbeat.
+  heartbeat: {period_s: 0.05}
 qos:
   # In lockstep nothing may be lost: a lost sensor frame would cost a timeout.
-  sensor: {reliability: reliable, history: 1}
+  sensor: {reliability: reliable, history: 1, heartbeat_piggyback: false}
+  command: {heartbeat_piggyback: false}
+  state: {heartbeat_piggyback: false}
 sim:
   clock:
     mode: lockstep

@@ -26,17 +26,13 @@ struct DiscoveryConfig {
   double announce_s = 1.0;
 };
 
-/// How reliable writers send heartbeats: the messages that tell a reader what
-/// it may have missed, and that it answers with an acknowledgement.
+/// How reliable writers send periodic heartbeats: the messages that tell a
+/// reader what it may have missed, and that it answers with an acknowledgement.
 struct HeartbeatConfig {
-  /// A heartbeat with (almost) every sample, Fast DDS's default: a lost sample
-  /// is repaired at once, but every reader answers every sample with an
-  /// acknowledgement, which doubles the messages and wake-ups per sample. Off,
-  /// only the periodic heartbeat below remains (plain RTPS either way).
-  bool piggyback = true;
-  /// Periodic heartbeat, wall seconds (Fast DDS's default 3 s): with piggyback
-  /// off it bounds how long a lost sample waits for its repair, and how long a
-  /// writer waits to learn that its last samples arrived.
+  /// Periodic heartbeat, wall seconds (Fast DDS's default 3 s). For roles
+  /// without piggybacked heartbeats (QosRole::heartbeat_piggyback) it bounds
+  /// how long a lost sample waits for its repair, and how long a writer waits
+  /// to learn that its last samples arrived.
   double period_s = 3.0;
 };
 
@@ -72,6 +68,12 @@ struct QosRole {
   /// unlimited. Fast DDS 2.9's own default is 10, which would silently cap
   /// every keyed topic at ten robots, so it is always set explicitly.
   int max_instances = 0;
+  /// Reliable writers send a heartbeat with (almost) every sample, Fast DDS's
+  /// default: a lost sample is repaired at once, and a new reader starts at
+  /// once, but every reader answers every sample with an acknowledgement,
+  /// which doubles the messages and wake-ups per sample. Off, only the
+  /// periodic heartbeat (DdsConfig::heartbeat) remains; plain RTPS either way.
+  bool heartbeat_piggyback = true;
 };
 
 enum class Role { kSensor, kCommand, kOperator, kReply, kState, kMap, kAlert, kConfig, kClock, kRosOut, kRosIn };

@@ -91,7 +91,7 @@ fdds::DataWriterQos writer_qos(const QosRole& role, const TimeScale& scale, cons
   // overwrite, and this bounds any remaining wait.
   q.reliability().max_blocking_time = seconds(0.005);
   // Writer-side only: readers (of any vendor) see plain RTPS heartbeats either way.
-  q.reliable_writer_qos().disable_heartbeat_piggyback = !heartbeat.piggyback;
+  q.reliable_writer_qos().disable_heartbeat_piggyback = !role.heartbeat_piggyback;
   q.reliable_writer_qos().times.heartbeatPeriod = seconds(heartbeat.period_s);
   return q;
 }

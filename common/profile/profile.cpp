@@ -65,6 +65,7 @@ void read_qos_role(MapReader& m, QosRole& r) {
                          {{"automatic", Liveliness::kAutomatic}, {"manual_by_topic", Liveliness::kManualByTopic}});
   m.get("lease_s", r.lease_s, Range{0.0, 3600.0, "s"});
   m.get("max_instances", r.max_instances, IntRange{0, 100000000});
+  m.get("heartbeat_piggyback", r.heartbeat_piggyback);
 }
 
 void read_qos(MapReader& m, QosRoles& q) {
@@ -80,10 +81,7 @@ void read_dds(MapReader& m, DdsConfig& d) {
                         {{"udp", Transport::kUdp}, {"shm", Transport::kShm}, {"udp+shm", Transport::kUdpShm}});
   m.get("interfaces", d.interfaces);
   m.get("socket_buffer_bytes", d.socket_buffer_bytes, IntRange{0, 1 << 30});
-  if (auto hb = m.map("heartbeat")) {
-    hb->get("piggyback", d.heartbeat.piggyback);
-    hb->get("period_s", d.heartbeat.period_s, Range{0.001, 3600.0, "s"});
-  }
+  if (auto hb = m.map("heartbeat")) hb->get("period_s", d.heartbeat.period_s, Range{0.001, 3600.0, "s"});
   if (auto disc = m.map("discovery")) {
     disc->get_enum<DiscoveryMode>("mode", d.discovery.mode,
                                   {{"multicast", DiscoveryMode::kMulticast}, {"server", DiscoveryMode::kServer}});

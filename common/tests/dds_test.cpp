@@ -85,21 +85,22 @@ TEST(Qos, HeartbeatSettingsReachReliableWriters) {
   EXPECT_FALSE(fast_dds_default.reliable_writer_qos().disable_heartbeat_piggyback);
   EXPECT_NEAR(fast_dds_default.reliable_writer_qos().times.heartbeatPeriod.to_ns() * 1e-9, 3.0, 1e-9);
   HeartbeatConfig hb;
-  hb.piggyback = false;
   hb.period_s = 0.05;
-  const auto lean = writer_qos(roles.state, TimeScale{true, 1.0}, hb);
+  QosRole state = roles.state;
+  state.heartbeat_piggyback = false;
+  const auto lean = writer_qos(state, TimeScale{true, 1.0}, hb);
   EXPECT_TRUE(lean.reliable_writer_qos().disable_heartbeat_piggyback);
   EXPECT_NEAR(lean.reliable_writer_qos().times.heartbeatPeriod.to_ns() * 1e-9, 0.05, 1e-9);
 }
 
 TEST(Endpoints, WithoutPiggybackHeartbeatsEverySampleArrivesAndIsAcknowledged) {
   DdsConfig dds = test_dds();
-  dds.heartbeat.piggyback = false;
   dds.heartbeat.period_s = 0.05;
   Participant pub(dds, QosRoles{}, TimeScale{}, "dds_test_hb_pub");
   Participant sub(dds, QosRoles{}, TimeScale{}, "dds_test_hb_sub");
   QosRole role;  // reliable, keep last 1000: nothing may be overwritten before it is read
   role.history_depth = 1000;
+  role.heartbeat_piggyback = false;
   std::mutex m;
   std::vector<std::uint64_t> ticks;
   Reader<msg::RobotStatus_PubSubType>::Options o;

@@ -171,15 +171,20 @@ TEST_F(ProfileTest, OverridesThatBelongTogetherMayBeSeparate) {
 
 TEST_F(ProfileTest, LockstepDropsPiggybackHeartbeatsAndTheRangeIsChecked) {
   const Profile rt = load_profile("default");
-  EXPECT_TRUE(rt.dds.heartbeat.piggyback) << "real time keeps Fast DDS's immediate repairs";
+  EXPECT_TRUE(rt.qos.sensor.heartbeat_piggyback) << "real time keeps Fast DDS's immediate repairs";
+  EXPECT_TRUE(rt.qos.state.heartbeat_piggyback);
   EXPECT_DOUBLE_EQ(rt.dds.heartbeat.period_s, 3.0);
   const Profile ls = load_profile("lockstep");
-  EXPECT_FALSE(ls.dds.heartbeat.piggyback);
+  EXPECT_FALSE(ls.qos.sensor.heartbeat_piggyback);
+  EXPECT_FALSE(ls.qos.command.heartbeat_piggyback);
+  EXPECT_FALSE(ls.qos.state.heartbeat_piggyback);
+  EXPECT_TRUE(ls.qos.config.heartbeat_piggyback) << "rare, durable samples: a late reader starts at once";
+  EXPECT_EQ(ls.qos.sensor.reliability, Reliability::kReliable) << "the role's other keys stay as set";
   EXPECT_LT(ls.dds.heartbeat.period_s, ls.sim.clock.lockstep_timeout_s) << "a lost sample is repaired before a timeout";
   const auto path = write("hb.yaml", "extends: base\n");
   const std::string e = refused(path, {"dds.heartbeat.period_s=0"});
   EXPECT_NE(e.find("dds.heartbeat.period_s: 0 is out of range"), std::string::npos) << e;
-  EXPECT_NE(refused(path, {"dds.heartbeat.piggy=false"}).find("unknown key 'piggy'"), std::string::npos);
+  EXPECT_NE(refused(path, {"dds.heartbeat.piggyback=false"}).find("unknown key 'piggyback'"), std::string::npos);
 }
 
 TEST_F(ProfileTest, DomainEnvironmentOverridesTheProfile) {

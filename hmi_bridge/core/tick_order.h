@@ -1,6 +1,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -49,6 +50,7 @@ class TickOrdered {
       out.push_back({t, it->first.second, std::move(it->second)});
       it = pending_.erase(it);
     }
+    if (stale > watermark && !out.empty() && out.back().tick > watermark) ++stale_releases_;
     released_through_ = std::max({released_through_, watermark, stale});
     return out;
   }
@@ -57,11 +59,16 @@ class TickOrdered {
   /// After release(): every batch up to this tick has been released. Each robot's ticks only
   /// grow, so none up to it can still come (except from a robot silent for over `max_lag` ticks).
   Tick released_through() const { return released_through_; }
+  /// How many release() calls let batches go only because they were `max_lag` ticks old.
+  std::uint64_t stale_releases() const { return stale_releases_; }
+  /// The newest tick each expected or seen robot reported (none: never).
+  const std::map<std::string, std::optional<Tick>>& newest() const { return newest_; }
 
  private:
   Tick max_lag_;
   Tick newest_overall_ = 0;
   Tick released_through_ = 0;
+  std::uint64_t stale_releases_ = 0;
   std::map<std::string, std::optional<Tick>> newest_;  ///< per robot; empty until it reports
   std::map<std::pair<Tick, std::string>, T> pending_;
 };

@@ -171,6 +171,7 @@ struct BridgeNode::Impl {
   MergedMap merged;  ///< guarded by map_order_mutex
   std::optional<TickOrdered<std::vector<Candidate>>> candidate_order;  ///< lockstep only
   std::uint64_t registry_sequence = 0;  ///< RTPS sequence number of the newest registry record (guarded by mutex)
+  std::uint64_t stale_releases_logged = 0;
   std::optional<Tick> progress_published;  ///< the decided_through last published (lockstep; guarded by mutex)
   struct PendingMapUpdate {
     std::string source;
@@ -639,6 +640,16 @@ struct BridgeNode::Impl {
           candidate_order->add(m.robot_id(), m.tick(), from_msg(m));
           for (auto& b : candidate_order->release())
             for (std::uint32_t id : registry.on_candidates(b.robot, b.data, tick_start(b.tick, profile.sim.clock.tick_s))) publish_victim(id);
+          if (candidate_order->stale_releases() != stale_releases_logged) {
+            stale_releases_logged = candidate_order->stale_releases();
+            if (stale_releases_logged == 1 || stale_releases_logged % 100 == 0) {
+              std::string who;
+              for (const auto& [robot, t] : candidate_order->newest())
+                who += " " + robot + "@" + (t ? std::to_string(*t) : std::string("none"));
+              log::warn("hmi") << "victim candidates released without waiting for every robot (" << stale_releases_logged
+                               << " time(s)); newest tick per robot:" << who;
+            }
+          }
           // After the records it covers: the controllers wait for both before applying a tick's entries.
           const Tick through = candidate_order->released_through();
           if (!progress_published || through > *progress_published) {

@@ -82,6 +82,8 @@ class RegistryGate {
   bool complete_through(Tick tick) const { return has_progress_ && through_ >= tick && received_ >= needed_; }
   bool has_progress() const { return has_progress_; }
   Tick decided_through() const { return through_; }
+  std::uint64_t needed_sequence() const { return needed_; }
+  std::uint64_t received_sequence() const { return received_; }
   /// A new run: forget its progress until the bridge reports again (sequence numbers stay: they
   /// grow for as long as the bridge's writer lives).
   void reset() {

@@ -227,34 +227,42 @@ TEST_F(LockstepNodeTest, WaitsForTheBridgesRegistryDecisionsBeforeATick) {
     pr.registry_sequence(sequence);
     ASSERT_TRUE(progress.write(pr));
   };
-  for (Tick t = 1; t <= 9; ++t) send_frame("robot_1", t);  // nothing can be due before tick 10
-  ASSERT_TRUE(wait_until([&] { return answered(9); }, 5s)) << logs();
-  send_frame("robot_1", 10);  // due: what was decided by tick 0; the bridge has not said
-  std::this_thread::sleep_for(400ms);
-  EXPECT_FALSE(answered(10)) << "answered before the bridge's decisions for tick 0 were known";
-  report(0, 0);
+  // Until the bridge has reported once there is nothing to wait for (it may not have every
+  // robot's candidates yet).
+  for (Tick t = 1; t <= 10; ++t) send_frame("robot_1", t);
   ASSERT_TRUE(wait_until([&] { return answered(10); }, 5s)) << logs();
+  report(0, 0);
+  send_frame("robot_1", 11);  // due: what was decided by tick 1, which the bridge has not reached
+  std::this_thread::sleep_for(150ms);
+  EXPECT_FALSE(answered(11)) << "answered before the bridge's decisions for tick 1 were known";
+  report(5, 0);
+  for (Tick t = 12; t <= 15; ++t) send_frame("robot_1", t);
+  ASSERT_TRUE(wait_until([&] { return answered(15); }, 5s)) << logs();
   // The progress overtakes the record it covers (another writer): the tick waits for the record.
+  report(6, 1);  // the registry writer's first record, not written yet
+  send_frame("robot_1", 16);
+  std::this_thread::sleep_for(150ms);
+  EXPECT_FALSE(answered(16)) << "answered although a record the bridge decided by tick 6 had not arrived";
   msg::VictimRecord_ v;
   v.victim_id(1);
   v.label(msg::LABEL_REAL);
   v.labelled_at(dds::to_msg(SimTime::from_ms(600)));  // decided at tick 6: due at 16
-  report(5, 0);
-  for (Tick t = 11; t <= 15; ++t) send_frame("robot_1", t);
-  ASSERT_TRUE(wait_until([&] { return answered(15); }, 5s)) << logs();
-  report(6, 1);  // the registry writer's first record, not written yet
-  send_frame("robot_1", 16);
-  std::this_thread::sleep_for(400ms);
-  EXPECT_FALSE(answered(16)) << "answered although a record the bridge decided by tick 6 had not arrived";
   ASSERT_EQ(registry.write_sequenced(v), 1u);
   ASSERT_TRUE(wait_until([&] { return answered(16); }, 5s)) << logs();
-  EXPECT_EQ(logs().find("not reproducible"), std::string::npos) << logs();
-  // A bridge that stops deciding holds a tick back for the lockstep timeout at most, and says so.
-  send_frame("robot_1", 17);
-  ASSERT_TRUE(wait_until([&] { return answered(17); }, 3s + std::chrono::milliseconds(static_cast<int>(
-                                                                   1000 * profile_.sim.clock.lockstep_timeout_s))))
+  EXPECT_EQ(logs().find("not reproducible"), std::string::npos) << "every tick so far went through the gate, none timed out\n"
+                                                               << logs();
+  // A bridge that stops deciding holds each tick back a moment, says so, and after a while is
+  // not waited for any more: the run goes on at full speed.
+  for (Tick t = 17; t <= 40; ++t) {
+    send_frame("robot_1", t);
+    ASSERT_TRUE(wait_until([&] { return answered(t); }, 5s)) << t << "\n" << logs();
+  }
+  EXPECT_NE(logs().find("no longer waiting for them; this run is not reproducible tick for tick"), std::string::npos)
       << logs();
-  EXPECT_TRUE(wait_until([&] { return logs().find("not reproducible tick for tick") != std::string::npos; }, 2s)) << logs();
+  const auto before = std::chrono::steady_clock::now();
+  send_frame("robot_1", 41);
+  ASSERT_TRUE(wait_until([&] { return answered(41); }, 5s));
+  EXPECT_LT(std::chrono::steady_clock::now() - before, 200ms) << "still waiting after giving up";
 }
 
 TEST_F(LockstepNodeTest, ATickGoingBackIsANewRunAndTheRobotStartsAfresh) {
