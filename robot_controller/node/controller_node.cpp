@@ -75,7 +75,7 @@ struct ControllerNode::Impl {
   // Lockstep: what has arrived of the bridge's registry decisions (await_registry()).
   RegistryGate registry_gate;
   std::uint64_t registry_waits = 0, registry_wait_timeouts = 0;
-  int registry_wait_streak = 0;  ///< ticks in a row whose wait timed out
+  int registry_wait_run_timeouts = 0;  ///< this simulation run's
   bool registry_wait_given_up = false;
   std::vector<std::unique_ptr<Robot>> robots;
   std::unordered_map<std::string, Robot*> by_id;
@@ -284,7 +284,7 @@ struct ControllerNode::Impl {
       r->core = std::make_unique<RobotController>(r->id, r->config);
       registry_delay.reset();
       registry_gate.reset();
-      registry_wait_streak = 0;
+      registry_wait_run_timeouts = 0;
       registry_wait_given_up = false;
       if (r->arena_w > 0.0) r->core->set_arena(r->arena_w, r->arena_h);
       r->map_snapshot_due = true;
@@ -499,24 +499,21 @@ struct ControllerNode::Impl {
   // from the others. Nothing to wait for until the bridge has reported once (no bridge: tests,
   // tools; or one that has not received every robot's candidates yet). A bridge that does not
   // keep up is waited for at most kRegistryWaitS per tick, and after kRegistryWaitGiveUp such
-  // ticks in a row not at all (the run goes on as fast as before, not reproducibly).
+  // ticks not at all (the run goes on as fast as before, not reproducibly): at most 5 s per run.
   static constexpr double kRegistryWaitS = 0.25;
   static constexpr int kRegistryWaitGiveUp = 20;
   void await_registry(Tick t) {
     if (t < kRegistryDelayTicks || registry_wait_given_up) return;
     const Tick needed = t - kRegistryDelayTicks;
     drain_world_and_registry();
-    if (!registry_gate.has_progress() || registry_gate.complete_through(needed)) {
-      registry_wait_streak = 0;
-      return;
-    }
+    if (!registry_gate.has_progress() || registry_gate.complete_through(needed)) return;
     ++registry_waits;
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                              std::chrono::duration<double>(kRegistryWaitS));
     while (!registry_gate.complete_through(needed)) {
       if (stopping.load() || Clock::now() > deadline) {
         ++registry_wait_timeouts;
-        registry_wait_given_up = ++registry_wait_streak >= kRegistryWaitGiveUp;
+        registry_wait_given_up = ++registry_wait_run_timeouts >= kRegistryWaitGiveUp;
         if (registry_wait_timeouts == 1 || registry_wait_timeouts % 100 == 0 || registry_wait_given_up)
           log::warn("controller") << "tick " << t << ": the bridge's registry decisions reached tick "
                                   << registry_gate.decided_through() << ", not " << needed << " (record #"
