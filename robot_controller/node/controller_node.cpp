@@ -489,8 +489,12 @@ struct ControllerNode::Impl {
       registry_gate.on_progress(progress_msg.decided_through(), progress_msg.registry_sequence());
   }
 
+  // The writer's RTPS sequence number of a sample; 0 if Fast DDS does not say (an unknown one
+  // would read as a huge number and open the gate for good).
   static std::uint64_t sequence_of(const eprosima::fastdds::dds::SampleInfo& info) {
-    return static_cast<std::uint64_t>(info.sample_identity.sequence_number().to64long());
+    const auto& sn = info.sample_identity.sequence_number();
+    if (sn.high < 0 || sn == eprosima::fastrtps::rtps::SequenceNumber_t::unknown()) return 0;
+    return static_cast<std::uint64_t>(sn.to64long());
   }
 
   // Lockstep: the registry entries due at tick `t` were decided by t - kRegistryDelayTicks; wait
