@@ -75,8 +75,7 @@ struct ControllerNode::Impl {
   // Lockstep: what has arrived of the bridge's registry decisions (await_registry()).
   RegistryGate registry_gate;
   std::uint64_t registry_waits = 0, registry_wait_timeouts = 0;
-  int registry_wait_run_timeouts = 0;  ///< this simulation run's
-  bool registry_wait_given_up = false;
+  int registry_wait_run_timeouts = 0;  ///< this simulation run's (kRegistryWaitGiveUp ends the waiting)
   std::vector<std::unique_ptr<Robot>> robots;
   std::unordered_map<std::string, Robot*> by_id;
   dds::Participant participant;
@@ -285,7 +284,6 @@ struct ControllerNode::Impl {
       registry_delay.reset();
       registry_gate.reset();
       registry_wait_run_timeouts = 0;
-      registry_wait_given_up = false;
       if (r->arena_w > 0.0) r->core->set_arena(r->arena_w, r->arena_h);
       r->map_snapshot_due = true;
       r->published_revision = 0;
@@ -507,8 +505,11 @@ struct ControllerNode::Impl {
   static constexpr double kRegistryWaitS = 0.25;
   static constexpr int kRegistryWaitGiveUp = 20;
   void await_registry(Tick t) {
-    if (t < kRegistryDelayTicks || registry_wait_given_up) return;
+    if (t < kRegistryDelayTicks || registry_wait_run_timeouts >= kRegistryWaitGiveUp) return;
     const Tick needed = t - kRegistryDelayTicks;
+    // Usually complete from the loop's own drain: then nothing more is taken here. (Complete means
+    // every record decided by then has been taken, so none can be waiting in the reader.)
+    if (registry_gate.complete_through(needed)) return;
     drain_world_and_registry();
     if (!registry_gate.has_progress() || registry_gate.complete_through(needed)) return;
     ++registry_waits;
@@ -517,14 +518,14 @@ struct ControllerNode::Impl {
     while (!registry_gate.complete_through(needed)) {
       if (stopping.load() || Clock::now() > deadline) {
         ++registry_wait_timeouts;
-        registry_wait_given_up = ++registry_wait_run_timeouts >= kRegistryWaitGiveUp;
-        if (registry_wait_timeouts == 1 || registry_wait_timeouts % 100 == 0 || registry_wait_given_up)
+        const bool give_up = ++registry_wait_run_timeouts >= kRegistryWaitGiveUp;
+        if (registry_wait_timeouts == 1 || registry_wait_timeouts % 100 == 0 || give_up)
           log::warn("controller") << "tick " << t << ": the bridge's registry decisions reached tick "
                                   << registry_gate.decided_through() << ", not " << needed << " (record #"
                                   << registry_gate.received_sequence() << " of #" << registry_gate.needed_sequence()
                                   << " here), within " << format_number(kRegistryWaitS) << " s ("
                                   << registry_wait_timeouts << " time(s)): going on without them"
-                                  << (registry_wait_given_up ? " and no longer waiting for them" : "")
+                                  << (give_up ? " and no longer waiting for them" : "")
                                   << "; this run is not reproducible tick for tick";
         return;
       }
