@@ -48,7 +48,9 @@ TEST(WalkingSkeleton, RobotMovesBecauseItsControllerCommandsIt) {
   ASSERT_TRUE(wait_until([&] { return moved(truth.get("robot_1").pose(), start1) > 0.3; }, 20s))
       << "robot_1 did not move\n--- sim ---\n" << sim.output() << "\n--- controller ---\n" << controller.output();
   EXPECT_LT(moved(truth.get("robot_2").pose(), start2), 0.005);
-  ASSERT_TRUE(status.has("robot_1"));
+  // The status reader matches the controller's writer on its own schedule: robot_1 can be
+  // seen moving (in the truth stream) before its first status has reached this observer.
+  ASSERT_TRUE(wait_until([&] { return status.has("robot_1"); }, 10s)) << controller.output();
   EXPECT_FALSE(status.has("robot_2"));
   // The FSM runs the active behaviour (explore) unless it is approaching an object of interest.
   const auto st = status.get("robot_1");
