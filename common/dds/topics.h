@@ -16,6 +16,13 @@ namespace usar::dds {
 // streams ("rt/<robot>/scan", ...) are offered when a profile sets ros2.enabled.
 // "{robot}" in a name stands for a robot id.
 
+/// Lockstep: victim-candidate batches per robot that the controllers' writers and the bridge's
+/// reader keep (instead of their role's history). The bridge builds the registry from every
+/// batch in tick order, so none may be lost: a reader that matched moments after a batch was
+/// sent (start-up) is repaired from this history, and a repaired burst is not overwritten
+/// before it is taken.
+inline constexpr int kLockstepCandidateHistory = 32;
+
 struct TopicInfo {
   std::string_view name;
   std::string_view type;

@@ -139,7 +139,9 @@ struct BridgeNode::Impl {
   dds::Writer<msg::FleetState_PubSubType> fleet_writer{participant, dds::topic::kFleet};
   dds::Writer<msg::VictimRecord_PubSubType> registry_writer{participant, dds::topic::kVictimRegistry};
   // Lockstep: how far the registry is decided, so the controllers can wait for it (RegistryGate).
-  dds::Writer<msg::RegistryProgress_PubSubType> progress_writer{participant, dds::topic::kRegistryProgress};
+  // Created after the candidates reader (subscribe()): a lockstep controller that sees it matched
+  // knows this bridge's reader exists, and holds its first tick until then (controller.md).
+  std::unique_ptr<dds::Writer<msg::RegistryProgress_PubSubType>> progress_writer;
   dds::Writer<msg::InteractionCounts_PubSubType> interaction_writer{participant, dds::topic::kInteractions};
   dds::Writer<msg::MapUpdate_PubSubType> merged_writer{participant, dds::topic::kMergedMap, asynchronous()};
   std::unique_ptr<dds::Writer<nav_msgs::msg::dds_::OccupancyGrid_PubSubType>> ros_map;
@@ -210,6 +212,7 @@ struct BridgeNode::Impl {
       ros_map = std::make_unique<dds::Writer<nav_msgs::msg::dds_::OccupancyGrid_PubSubType>>(participant, dds::topic::kRosMap);
     if (p.hmi.foxglove.enabled) start_server();
     subscribe();
+    progress_writer = std::make_unique<dds::Writer<msg::RegistryProgress_PubSubType>>(participant, dds::topic::kRegistryProgress);
   }
 
   ~Impl() {
@@ -536,11 +539,23 @@ struct BridgeNode::Impl {
 
   /// A reader whose samples keep their received CDR bytes (dds::WithCdr), for forwarding.
   template <class PubSubT, class F>
-  void raw_reader(std::string_view topic, F on_sample) {
+  void raw_reader(std::string_view topic, F on_sample, std::optional<QosRole> role = std::nullopt) {
     using Raw = dds::RawCdr<PubSubT>;
     typename dds::Reader<Raw>::Options o;
+    o.role = std::move(role);
     o.on_sample = [on_sample](const typename Raw::type& m, const auto&) { on_sample(m); };
     readers.push_back(std::make_shared<dds::Reader<Raw>>(participant, topic, o));
+  }
+
+  // Lockstep: durable, and as many candidate batches per robot as the controllers' writers keep
+  // (dds::kLockstepCandidateHistory): this reader gets every batch, also those written before it
+  // matched, and a burst of them is not overwritten before it is taken.
+  std::optional<QosRole> candidates_role() const {
+    if (!candidate_order) return std::nullopt;
+    QosRole role = profile.qos.get(dds::Participant::info(dds::topic::kVictimCandidates).role);
+    role.durability = Durability::kTransientLocal;
+    role.history_depth = std::max(role.history_depth, dds::kLockstepCandidateHistory);
+    return role;
   }
 
   void subscribe() {
@@ -656,14 +671,14 @@ struct BridgeNode::Impl {
             msg::RegistryProgress_ pr;
             pr.decided_through(through);
             pr.registry_sequence(registry_sequence);
-            if (progress_writer.write(pr)) progress_published = through;
+            if (progress_writer && progress_writer->write(pr)) progress_published = through;
           }
         } else {
           for (std::uint32_t id : registry.on_candidates(m.robot_id(), from_msg(m), sim_now)) publish_victim(id);
         }
       }
       forward_raw(kChCandidates, m.cdr, true);
-    });
+    }, candidates_role());
     raw_reader<msg::MapUpdate_PubSubType>(dds::topic::kMapUpdates, [this](const dds::WithCdr<msg::MapUpdate_>& m) {
       {
         // Merged by the periodic thread (merge_inbox()): the DDS thread that delivers every

@@ -133,7 +133,16 @@ struct PublishConfig {
   /// At most kLockstepRegistryDelayTicks: the bridge decides the registry of a tick once every
   /// robot's candidates have reached it, and the controllers wait for that decision.
   int candidates_every_ticks = 1;
+  /// Lockstep start: a controller answers its first tick only once the bridge is there (its
+  /// registry progress writer, created after its candidates reader, has matched), so the
+  /// registry is built from every candidate from the first tick on, in every run; waited for at
+  /// most kLockstepStartWaitS. Off: no wait (a system without a bridge).
+  bool lockstep_wait_for_bridge = false;
 };
+
+/// Lockstep start: the longest a controller holds tick 0 back for the bridge (then it runs on,
+/// with a warning that the run is not reproducible).
+inline constexpr double kLockstepStartWaitS = 10.0;
 
 struct ControllerConfig {
   std::string active_behaviour = "explore";

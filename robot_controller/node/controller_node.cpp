@@ -13,6 +13,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <mutex>
+#include <optional>
 #include <unordered_map>
 
 #include "common/core/log.h"
@@ -44,6 +45,7 @@ struct ControllerNode::Impl {
     std::unique_ptr<RobotController> core;
     double arena_w = 0.0, arena_h = 0.0;  ///< the last announced arena
     int frames_before_arena = 0;          ///< lockstep start: tick-0 frames held back waiting for it
+    std::optional<msg::SensorFrame_> held_start_frame;  ///< lockstep start: the unanswered tick-0 frame
     bool has_tick = false;
     Tick last_tick = 0;
     SimTime last_stamp;
@@ -76,13 +78,16 @@ struct ControllerNode::Impl {
   RegistryGate registry_gate;
   std::uint64_t registry_waits = 0, registry_wait_timeouts = 0;
   int registry_wait_run_timeouts = 0;  ///< this simulation run's (kRegistryWaitGiveUp ends the waiting)
+  std::optional<Clock::time_point> start_wait_since;  ///< lockstep start: since when tick 0 waits for the bridge
+  bool start_wait_given_up = false;
   std::vector<std::unique_ptr<Robot>> robots;
   std::unordered_map<std::string, Robot*> by_id;
   dds::Participant participant;
   dds::Writer<msg::VelocityCommand_PubSubType> cmd_writer{participant, dds::topic::kCmdVel};
   dds::Writer<msg::RobotStatus_PubSubType> status_writer{participant, dds::topic::kStatus, status_options()};
   dds::Writer<msg::MapUpdate_PubSubType> map_writer{participant, dds::topic::kMapUpdates, async<msg::MapUpdate_PubSubType>()};
-  dds::Writer<msg::VictimCandidates_PubSubType> candidates_writer{participant, dds::topic::kVictimCandidates};
+  dds::Writer<msg::VictimCandidates_PubSubType> candidates_writer{participant, dds::topic::kVictimCandidates,
+                                                                  candidates_options()};
   dds::Writer<msg::BehaviourSet_PubSubType> behaviours_writer{participant, dds::topic::kBehaviours, async<msg::BehaviourSet_PubSubType>()};
   dds::Writer<msg::CommandReply_PubSubType> reply_writer{participant, dds::topic::kRobotReplies};
   std::unique_ptr<dds::Reader<msg::SensorFrame_PubSubType>> sensor_reader;
@@ -127,6 +132,19 @@ struct ControllerNode::Impl {
   static typename dds::Writer<PubSubT>::Options async() {
     typename dds::Writer<PubSubT>::Options o;
     o.asynchronous = true;
+    return o;
+  }
+
+  // Lockstep: the bridge builds the registry from every robot's candidates in tick order, so none
+  // may be lost: durable, and enough of them kept (dds::kLockstepCandidateHistory).
+  dds::Writer<msg::VictimCandidates_PubSubType>::Options candidates_options() {
+    dds::Writer<msg::VictimCandidates_PubSubType>::Options o;
+    if (lockstep) {
+      QosRole role = profile.qos.get(dds::Participant::info(dds::topic::kVictimCandidates).role);
+      role.durability = Durability::kTransientLocal;
+      role.history_depth = std::max(role.history_depth, dds::kLockstepCandidateHistory);
+      o.role = role;
+    }
     return o;
   }
 
@@ -200,7 +218,10 @@ struct ControllerNode::Impl {
     // A disposal has a sequence number too (taken on this thread, in drain_world_and_registry).
     ro.on_instance_gone = [this](const auto& info) { registry_gate.on_record(sequence_of(info)); };
     registry_reader = std::make_unique<dds::Reader<msg::VictimRecord_PubSubType>>(participant, dds::topic::kVictimRegistry, ro);
-    progress_reader = wake_reader<msg::RegistryProgress_PubSubType>(dds::topic::kRegistryProgress);
+    dds::Reader<msg::RegistryProgress_PubSubType>::Options po;
+    po.on_data_ready = [this] { notify(); };
+    po.on_matched = [this](int) { notify(); };  // the bridge is here: a held first tick goes (holds_start)
+    progress_reader = std::make_unique<dds::Reader<msg::RegistryProgress_PubSubType>>(participant, dds::topic::kRegistryProgress, po);
     for (auto& r : robots) publish_behaviours(*r);
   }
 
@@ -258,13 +279,45 @@ struct ControllerNode::Impl {
 
   // ---- sensor frames and ticks ----
 
+  // Lockstep start: whether tick 0 must stay unanswered (the sim republishes it every 0.5 s and
+  // does not start until every robot answered it). `new_frame`: a tick-0 frame just arrived.
+  bool holds_start(Robot& r, bool new_frame) {
+    // The arena (WorldInfo, transient-local, so possibly delivered after the first frames)
+    // sizes the map; answering tick 0 without it would make the run depend on delivery order.
+    if (r.arena_w <= 0.0) {
+      if (new_frame) ++r.frames_before_arena;
+      if (r.frames_before_arena < kArenaWaitFrames) return true;
+    }
+    // The bridge: one that created its candidates reader after the first candidates went out
+    // missed them, and its registry decisions then lagged until the registry wait timed out (the
+    // robots' next candidates were held up by that wait), so that run differed from the others.
+    // Its progress writer is created after that reader; the candidates are durable in lockstep,
+    // so once it is here the reader gets every batch, also any written before it matched.
+    if (profile.controller.publish.lockstep_wait_for_bridge && progress_reader->matched() == 0 && !start_wait_given_up) {
+      if (!start_wait_since) start_wait_since = Clock::now();
+      if (std::chrono::duration<double>(Clock::now() - *start_wait_since).count() < kLockstepStartWaitS) return true;
+      start_wait_given_up = true;
+      log::warn("controller") << "lockstep start: no bridge (registry progress writer) after "
+                              << format_number(kLockstepStartWaitS)
+                              << " s; answering the first tick without it: this run is not reproducible tick for tick";
+    }
+    return false;
+  }
+
+  void answer_held_starts() {
+    for (auto& r : robots) {
+      if (!r->held_start_frame || holds_start(*r, false)) continue;
+      const msg::SensorFrame_ f = std::move(*r->held_start_frame);
+      r->held_start_frame.reset();
+      handle_frame(f);
+    }
+  }
+
   void handle_frame(const msg::SensorFrame_& f) {
     Robot* r = find(f.robot_id());
     if (r == nullptr) return;  // not ours (a key filter of another vendor's writer lets everything through)
-    if (lockstep && r->arena_w <= 0.0 && !r->has_tick && ++r->frames_before_arena < kArenaWaitFrames) {
-      // Lockstep start: the arena (WorldInfo, transient-local, so possibly delivered after the
-      // first best-effort frames) sizes the map; answering tick 0 without it would make the run
-      // depend on delivery order. Unanswered, the sim republishes tick 0 until we answer.
+    if (lockstep && !r->has_tick && holds_start(*r, true)) {
+      r->held_start_frame = f;  // answered by answer_held_starts() once nothing holds it
       return;
     }
     r->last_frame_wall = Clock::now();
@@ -569,6 +622,7 @@ struct ControllerNode::Impl {
         // Operator commands that arrived meanwhile apply before the next robot's tick.
         drain_commands();
       }
+      if (lockstep) answer_held_starts();
       check_stale();
       report_liveliness();
       if (std::chrono::duration<double>(Clock::now() - last_liveliness).count() > lease / 3) {

@@ -92,7 +92,7 @@ TEST(ControllerConfigYaml, ReadsEveryNewSectionStrictly) {
       "explore: {frontiers: false, search_cell_m: 0.5, turn_cost_m_per_rad: 0.5}\n"
       "map: {width_m: 30, height_m: 25, margin_m: 0, publish_every_ticks: 2, snapshot_period_s: 5}\n"
       "drive: {turn_hysteresis_deg: 30}\n"
-      "publish: {status_every_ticks: 2}\n"
+      "publish: {status_every_ticks: 2, lockstep_wait_for_bridge: true}\n"
       "perception: {camera_fov_deg: 60, max_victims: 10}\n",
       &errors);
   EXPECT_TRUE(errors.empty()) << errors;
@@ -105,18 +105,22 @@ TEST(ControllerConfigYaml, ReadsEveryNewSectionStrictly) {
   EXPECT_EQ(c.map.publish_every_ticks, 2);
   EXPECT_EQ(c.drive.turn_hysteresis_deg, 30.0);
   EXPECT_EQ(c.publish.status_every_ticks, 2);
+  EXPECT_TRUE(c.publish.lockstep_wait_for_bridge);
   EXPECT_EQ(c.perception.max_victims, 10);
 }
 
 TEST(ControllerConfigYaml, RefusesBadValuesWithTheirRange) {
   std::string errors;
-  read("map: {width_m: 30}\nevaluator: {}\nfsm: {approach_behaviour: nope}\nexplore: {search_cell_m: 0}\n", &errors);
+  read("map: {width_m: 30}\nevaluator: {}\nfsm: {approach_behaviour: nope}\nexplore: {search_cell_m: 0}\n"
+       "publish: {lockstep_wait_for_bridge: 3}\n",
+       &errors);
   EXPECT_NE(errors.find("give both width_m and height_m"), std::string::npos) << errors;
   EXPECT_NE(errors.find("unknown key 'evaluator'"), std::string::npos) << errors;
   EXPECT_NE(errors.find("the FSM's approach behaviour 'nope' is not defined (defined: explore, approach)"),
             std::string::npos)
       << errors;
   EXPECT_NE(errors.find("search_cell_m: 0 is out of range"), std::string::npos) << errors;
+  EXPECT_NE(errors.find("lockstep_wait_for_bridge: expected true or false, got '3'"), std::string::npos) << errors;
 }
 
 TEST(ControllerConfigYaml, ProfileBehavioursReplaceTheBuiltInsByName) {

@@ -68,8 +68,9 @@ class All {
 
 class ControllerNodeTest : public ::testing::Test {
  protected:
-  explicit ControllerNodeTest(std::string profile = "default")
+  explicit ControllerNodeTest(std::string profile = "default", std::vector<std::string> sets = {})
       : profile_name_(std::move(profile)),
+        sets_(std::move(sets)),
         profile_(load_profile(profile_name_)),
         dds_(profile_.dds, profile_.qos, profile_.time_scale(), "controller_node_test"),
         frames_(dds_, dds::topic::kSensors),
@@ -91,9 +92,11 @@ class ControllerNodeTest : public ::testing::Test {
     w.width(10.0);
     w.height(8.0);
     world_.write(w);  // durable: the controller gets it whenever it joins
+    std::vector<std::string> args{"--profile", profile_name_, "--robots", "robot_1,robot_2"};
+    for (const auto& kv : sets_) args.insert(args.end(), {"--set", kv});
     controller_ = std::make_unique<Process>(
         std::string("node_test_controller_") + ::testing::UnitTest::GetInstance()->current_test_info()->name(),
-        "usar_controller", std::vector<std::string>{"--profile", profile_name_, "--robots", "robot_1,robot_2"});
+        "usar_controller", args);
     ASSERT_TRUE(wait_until([&] { return cmds_.matched() > 0 && replies_.matched() > 0 && mode_.matched() > 0 &&
                                         joystick_.matched() > 0 && estop_.matched() > 0 && frames_.matched() > 0 &&
                                         world_.matched() > 0 && behaviour_.matched() > 0 && waypoints_.matched() > 0; },
@@ -152,6 +155,7 @@ class ControllerNodeTest : public ::testing::Test {
   std::string logs() const { return controller_ ? controller_->output() : ""; }
 
   std::string profile_name_;
+  std::vector<std::string> sets_;  ///< --set overrides for the controller
   Profile profile_;
   dds::Participant dds_;
   dds::Writer<msg::SensorFrame_PubSubType> frames_;
@@ -263,6 +267,63 @@ TEST_F(LockstepNodeTest, WaitsForTheBridgesRegistryDecisionsBeforeATick) {
   send_frame("robot_1", 41);
   ASSERT_TRUE(wait_until([&] { return answered(41); }, 5s));
   EXPECT_LT(std::chrono::steady_clock::now() - before, 200ms) << "still waiting after giving up";
+}
+
+// Lockstep with a bridge expected (the trials set this): the first tick is held back until the
+// bridge is there (its registry progress writer, created after its candidates reader, matched),
+// and the candidates are durable, so the bridge gets every robot's candidates from the first
+// tick on. Before this, a bridge that came up a few ticks into the run never had some robots'
+// first candidates, its registry decisions lagged, and that run differed from the others.
+class LockstepBridgeStartTest : public ControllerNodeTest {
+ protected:
+  LockstepBridgeStartTest() : ControllerNodeTest("lockstep", {"controller.publish.lockstep_wait_for_bridge=true"}) {}
+  std::size_t answered(const std::string& robot, Tick t) const {
+    return cmds_.count([&](const msg::VelocityCommand_& c) { return c.robot_id() == robot && c.tick() == t; });
+  }
+};
+
+TEST_F(LockstepBridgeStartTest, HoldsTheFirstTickUntilTheBridgeIsThereAndItGetsTheFirstCandidates) {
+  // Another reader of the candidates (the intervention service has one) does not count.
+  All<msg::VictimCandidates_PubSubType> other(dds_, dds::topic::kVictimCandidates);
+  send_frame("robot_1", 0);
+  send_frame("robot_2", 0);
+  std::this_thread::sleep_for(500ms);
+  EXPECT_EQ(answered("robot_1", 0), 0u) << "answered before the bridge was there\n" << logs();
+  EXPECT_EQ(answered("robot_2", 0), 0u);
+  // The bridge comes up as the real one does: its (durable, lockstep) candidates reader, then its
+  // progress writer. The held frames are answered now, without the sim sending them again.
+  QosRole durable = profile_.qos.get(dds::Participant::info(dds::topic::kVictimCandidates).role);
+  durable.durability = Durability::kTransientLocal;
+  durable.history_depth = dds::kLockstepCandidateHistory;
+  std::mutex m;
+  std::vector<msg::VictimCandidates_> got;
+  dds::Reader<msg::VictimCandidates_PubSubType>::Options co;
+  co.role = durable;
+  co.on_sample = [&](const msg::VictimCandidates_& c, const auto&) {
+    std::lock_guard<std::mutex> l(m);
+    got.push_back(c);
+  };
+  dds::Reader<msg::VictimCandidates_PubSubType> candidates(dds_, dds::topic::kVictimCandidates, co);
+  dds::Writer<msg::RegistryProgress_PubSubType> progress(dds_, dds::topic::kRegistryProgress);
+  ASSERT_TRUE(wait_until([&] { return answered("robot_1", 0) == 1 && answered("robot_2", 0) == 1; }, 5s)) << logs();
+  auto candidates_at = [&](const std::string& robot, Tick t) {
+    std::lock_guard<std::mutex> l(m);
+    return std::count_if(got.begin(), got.end(), [&](const auto& c) { return c.robot_id() == robot && c.tick() == t; });
+  };
+  ASSERT_TRUE(wait_until([&] { return candidates_at("robot_1", 0) == 1 && candidates_at("robot_2", 0) == 1; }, 5s))
+      << "the first tick's candidates did not reach the reader that was waited for\n" << logs();
+  send_frame("robot_1", 1);  // from then on, ticks go through at once
+  ASSERT_TRUE(wait_until([&] { return answered("robot_1", 1) == 1; }, 5s)) << logs();
+  EXPECT_EQ(logs().find("not reproducible"), std::string::npos) << logs();
+}
+
+TEST_F(LockstepBridgeStartTest, ABridgeThatNeverComesHoldsTheFirstTickBoundedAndIsReported) {
+  const auto before = std::chrono::steady_clock::now();
+  send_frame("robot_1", 0);
+  ASSERT_TRUE(wait_until([&] { return answered("robot_1", 0) == 1; }, 20s)) << logs();
+  EXPECT_GT(std::chrono::steady_clock::now() - before, 9s) << "did not wait for the bridge";
+  EXPECT_NE(logs().find("lockstep start: no bridge (registry progress writer) after 10 s"), std::string::npos) << logs();
+  EXPECT_NE(logs().find("this run is not reproducible tick for tick"), std::string::npos) << logs();
 }
 
 TEST_F(LockstepNodeTest, ATickGoingBackIsANewRunAndTheRobotStartsAfresh) {

@@ -205,6 +205,7 @@ struct Runner {
             // intervention service takes only the mode from status, metrics come from ground truth.
             "controller.publish.status_every_ticks=2",
             "controller.publish.candidates_every_ticks=2",
+            "controller.publish.lockstep_wait_for_bridge=true",  // the bridge sees every candidate from the first tick
             // Every process of a trial is on this host and none restarts: shared memory
             // carries the data (UDP stays for discovery), which halves the syscall load.
             "dds.transport=udp+shm"};
