@@ -51,10 +51,22 @@ struct SimNode::Impl {
   Simulation sim;
   std::string run_id;
   dds::Participant participant;
+  // Lockstep: ground truth is durable, so a recorder (the trials runner) whose reader matched
+  // moments after this writer matched it (the lockstep start waits for the latter) still gets
+  // every tick from the first, from the history, instead of a run-dependent first few missing.
+  dds::Writer<msg::GroundTruthRobot_PubSubType>::Options truth_options() const {
+    dds::Writer<msg::GroundTruthRobot_PubSubType>::Options o;
+    if (profile.sim.clock.mode == ClockMode::kLockstep) {
+      QosRole role = profile.qos.get(dds::Participant::info(dds::topic::kTruthRobots).role);
+      role.durability = Durability::kTransientLocal;
+      o.role = role;
+    }
+    return o;
+  }
   dds::Writer<msg::SimClock_PubSubType> clock_writer{participant, dds::topic::kClock};
   dds::Writer<msg::WorldInfo_PubSubType> world_writer{participant, dds::topic::kWorldInfo};
   dds::Writer<msg::WorldDescription_PubSubType> truth_world_writer{participant, dds::topic::kTruthWorld};
-  dds::Writer<msg::GroundTruthRobot_PubSubType> truth_writer{participant, dds::topic::kTruthRobots};
+  dds::Writer<msg::GroundTruthRobot_PubSubType> truth_writer{participant, dds::topic::kTruthRobots, truth_options()};
   dds::Writer<msg::SensorFrame_PubSubType> sensor_writer{participant, dds::topic::kSensors};
   dds::Writer<msg::SimRobotState_PubSubType> state_writer{participant, dds::topic::kSimRobotState};
   std::unique_ptr<dds::Reader<msg::VelocityCommand_PubSubType>> cmd_reader;

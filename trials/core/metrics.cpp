@@ -33,6 +33,43 @@ void MetricsRecorder::set_interactions(std::uint64_t total, std::map<std::string
   by_kind_ = std::move(by_kind);
 }
 
+TruthTicks::Ready TruthTicks::add(Tick t, TruthObservation o) {
+  Ready out;
+  if (t < next_) {
+    ++late_;
+    return out;
+  }
+  pending_[t][o.robot_id] = std::move(o);  // a repeated sample replaces the earlier one
+  while (!pending_.empty()) {
+    auto it = pending_.begin();
+    const bool complete = it->first == next_ && it->second.size() >= robots_;
+    const bool overdue = pending_.rbegin()->first >= next_ + max_lag_;  // newest vs the tick due
+    if (!complete && !overdue) break;
+    if (!complete) ++incomplete_;
+    std::vector<TruthObservation> obs;
+    for (auto& [id, ob] : it->second) obs.push_back(std::move(ob));
+    out.emplace_back(it->first, std::move(obs));
+    next_ = it->first + 1;
+    pending_.erase(it);
+  }
+  return out;
+}
+
+void RegistryHistory::add(std::uint32_t victim_id, Tick decided, const RegistryEntry& e) {
+  versions_[victim_id].emplace_back(decided, e);
+}
+
+std::vector<RegistryEntry> RegistryHistory::as_of(Tick k) const {
+  std::vector<RegistryEntry> out;
+  for (const auto& [id, versions] : versions_) {
+    const std::pair<Tick, RegistryEntry>* best = nullptr;
+    for (const auto& v : versions)
+      if (v.first <= k && (best == nullptr || v.first >= best->first)) best = &v;
+    if (best != nullptr) out.push_back(best->second);
+  }
+  return out;
+}
+
 TrialSample MetricsRecorder::sample(double t) const {
   TrialSample s;
   s.time_s = t;
@@ -40,9 +77,15 @@ TrialSample MetricsRecorder::sample(double t) const {
   s.time_immobile_s = immobile_s_;
   s.interactions = interactions_;
   s.interactions_by_kind = by_kind_;
+  score_victims(registry_, s);
+  return s;
+}
+
+void MetricsRecorder::score_victims(const std::vector<RegistryEntry>& registry, TrialSample& s) const {
+  s.victims_correct = s.real_correct = s.negative_correct = s.misclassified = 0;
   for (const sim::Victim& v : world_.victims) {
     bool correct = false, wrong = false;
-    for (const RegistryEntry& e : registry_) {
+    for (const RegistryEntry& e : registry) {
       if ((e.position - v.position).norm() > p_.victim_match_m || e.label == bridge::VictimLabel::kUnknown) continue;
       const bool says_real = e.label == bridge::VictimLabel::kReal;
       (says_real == v.real ? correct : wrong) = true;
@@ -54,7 +97,6 @@ TrialSample MetricsRecorder::sample(double t) const {
       ++s.misclassified;
     }
   }
-  return s;
 }
 
 }  // namespace usar::trials

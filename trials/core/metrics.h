@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "common/core/geometry.h"
+#include "common/core/sim_time.h"
 #include "hmi_bridge/core/commands.h"
 #include "sim_service/core/coverage.h"
 #include "sim_service/core/world.h"
@@ -40,6 +41,50 @@ struct RegistryEntry {
   bridge::VictimLabel label = bridge::VictimLabel::kUnknown;
 };
 
+/// One robot's ground truth for one tick.
+struct TruthObservation {
+  std::string robot_id;
+  Pose2D pose;
+  double commanded_linear = 0.0;
+};
+
+/// Ground truth arrives robot by robot, and not always in tick order: a reader that matched a
+/// moment late gets the writer's history instance by instance (robot_3's ticks 1-3, then
+/// robot_2's, ...). This hands out whole ticks, in order, so that the rows do not depend on the
+/// order of delivery: tick k once every robot's sample for it is here (robots sorted by id). A
+/// tick still incomplete when a sample `max_lag` ticks newer is here goes out as it is, and a
+/// missing tick is skipped then (both counted in incomplete()); a sample for a tick already
+/// handed out is dropped (late()).
+class TruthTicks {
+ public:
+  using Ready = std::vector<std::pair<Tick, std::vector<TruthObservation>>>;
+  TruthTicks(std::size_t robots, Tick first, Tick max_lag = 50) : robots_(robots), next_(first), max_lag_(max_lag) {}
+  Ready add(Tick t, TruthObservation o);
+  std::uint64_t incomplete() const { return incomplete_; }
+  std::uint64_t late() const { return late_; }
+
+ private:
+  std::size_t robots_;
+  Tick next_;
+  Tick max_lag_;
+  std::uint64_t incomplete_ = 0, late_ = 0;
+  std::map<Tick, std::map<std::string, TruthObservation>> pending_;
+};
+
+/// Every version of the bridge's registry records, each with the tick the bridge decided it at,
+/// so that a sample taken at tick k counts what the registry said at k, in every run: records
+/// arrive on their own time, and one decided by k may come after the sample was taken, or a
+/// newer version before it.
+class RegistryHistory {
+ public:
+  void add(std::uint32_t victim_id, Tick decided, const RegistryEntry& e);
+  /// Per victim, the newest version decided at or before `k` (of equal ticks, the later written).
+  std::vector<RegistryEntry> as_of(Tick k) const;
+
+ private:
+  std::map<std::uint32_t, std::vector<std::pair<Tick, RegistryEntry>>> versions_;  ///< in arrival order
+};
+
 class MetricsRecorder {
  public:
   struct Params {
@@ -56,6 +101,9 @@ class MetricsRecorder {
   void set_interactions(std::uint64_t total, std::map<std::string, std::uint64_t> by_kind);
 
   TrialSample sample(double time_s) const;
+  /// The victim counts of `s` (victims_correct, real_correct, negative_correct, misclassified)
+  /// from `registry` instead (sample() scores the registry set last).
+  void score_victims(const std::vector<RegistryEntry>& registry, TrialSample& s) const;
   double coverage() const { return coverage_.coverage(); }
 
  private:

@@ -66,7 +66,8 @@ std::string trial_csv(const TrialResult& r) {
     << " system=" << name(r.spec.system) << " robots=" << r.spec.robots << " seed=" << r.spec.seed
     << " laser_noise_sd_m=" << r.spec.laser_noise_sd_m << " halted_on_coverage=" << (r.halted_on_coverage ? 1 : 0)
     << " failed=" << (r.failed ? 1 : 0) << " wall_s=" << num(r.wall_s, 1) << " sim_s=" << num(r.sim_s, 1)
-    << " lockstep_timeouts=" << r.lockstep_timeouts << " operator_commands=" << r.operator_commands << "\n";
+    << " lockstep_timeouts=" << r.lockstep_timeouts << " operator_commands=" << r.operator_commands
+    << " truth_ticks_incomplete=" << r.truth_ticks_incomplete << "\n";
   if (r.failed) o << "# failure: " << r.failure << "\n";
   o << "time_s,coverage,victims_correct,real_correct,negative_correct,misclassified,time_immobile_s,interactions,"
        "thesis_interactions";
@@ -115,6 +116,7 @@ TrialResult parse_trial_csv(const std::string& text, const std::string& origin) 
         else if (k == "sim_s") r.sim_s = std::stod(v);
         else if (k == "lockstep_timeouts") r.lockstep_timeouts = std::stoull(v);
         else if (k == "operator_commands") r.operator_commands = std::stoull(v);
+        else if (k == "truth_ticks_incomplete") r.truth_ticks_incomplete = std::stoull(v);
       }
       continue;
     }

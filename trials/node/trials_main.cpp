@@ -232,32 +232,28 @@ struct Runner {
     mp.coverage.fov_rad = profile.sim.camera.fov_deg * M_PI / 180.0;
     MetricsRecorder recorder(world, mp);
     std::mutex mutex;
-    std::map<std::uint32_t, RegistryEntry> registry;
+    RegistryHistory registry;  // every version of every record (rows are scored again at the end)
+    std::vector<Tick> sample_ticks;  // the truth tick each row of result.samples was taken at
     SimTime now;
     std::uint64_t timeouts = 0;
     const double tick_s = profile.sim.clock.tick_s;
 
     udds::Participant p(profile.dds, profile.qos, profile.time_scale(), "usar_trials_" + std::to_string(slot));
-    // Metrics are taken at tick boundaries of the truth stream (one writer, in tick order): when
-    // the first sample of tick k+1 arrives, every robot's tick k has been observed and nothing
+    // Metrics are taken at tick boundaries of the truth stream: once every robot's sample of tick
+    // k is here (TruthTicks hands them out in tick order), tick k has been observed and nothing
     // later, so the rows and the halt are the same in every run of a deterministic trial (they
     // used to be taken when the clock said so, with whatever truth had arrived by then).
     const double halt = study.halting_coverage(t.level);
     double next_sample = 0.0;
     bool finished = false;  // halted on coverage or reached the duration (guarded by mutex)
-    Tick current = 0;
-    bool have_current = false;
-    std::map<std::uint32_t, Tick> registry_decided;  // victim id -> tick the bridge decided it at
     auto close_tick = [&](Tick k) {
       const double ts = static_cast<double>(k) * tick_s;
       const bool reached = recorder.coverage() >= halt;
       const bool over = ts >= study.duration_s - 1e-6;
       if (ts + 1e-6 >= next_sample || reached || over) {
-        std::vector<RegistryEntry> reg;
-        for (const auto& [id, e] : registry)
-          if (registry_decided[id] <= k) reg.push_back(e);
-        recorder.set_registry(std::move(reg));
+        recorder.set_registry(registry.as_of(k));
         result.samples.push_back(recorder.sample((reached || over) ? std::min(ts, study.duration_s) : next_sample));
+        sample_ticks.push_back(k);
         while (next_sample <= ts + 1e-6) next_sample += study.sample_period_s;
       }
       if (reached || over) {
@@ -267,32 +263,45 @@ struct Runner {
       }
     };
     udds::Reader<msg::GroundTruthRobot_PubSubType>::Options to;
+    // Durable (the sim's lockstep truth writer is): the sim starts once its writer has matched
+    // this reader, but this side may match a moment later. The first ticks then come from the
+    // writer's history (qos.state.history per robot); a volatile reader could miss them, and the
+    // first row (coverage at 0 s) differed between runs of the same trial.
+    QosRole truth_role = profile.qos.get(udds::Participant::info(udds::topic::kTruthRobots).role);
+    truth_role.durability = Durability::kTransientLocal;
+    to.role = truth_role;
     // USAR_TRIALS_TRUTH_DUMP=1: every truth sample to <trial logs>/truth.txt (to compare runs).
     std::unique_ptr<std::FILE, int (*)(std::FILE*)> truth_dump(
         std::getenv("USAR_TRIALS_TRUTH_DUMP") ? std::fopen((dir / "truth.txt").c_str(), "w") : nullptr, &std::fclose);
+    // Whole ticks, in tick order, whatever order the samples come in (TruthTicks).
+    TruthTicks truth_ticks(profile.robot_ids().size(), 1);
     to.on_sample = [&](const msg::GroundTruthRobot_& g, const auto&) {
-      // Tick 0 is skipped: the sim can publish it before this reader is matched (the sim waits
-      // for the controllers, not for the runner), and a run that missed it would differ.
+      // Tick 0 is skipped: the sim republishes it while it waits for the controllers.
       if (g.tick() == 0) return;
       std::lock_guard<std::mutex> lock(mutex);
       if (finished) return;
-      if (have_current && g.tick() > current) close_tick(current);
-      if (finished) return;
-      current = std::max(current, g.tick());
-      have_current = true;
-      if (truth_dump)
-        std::fprintf(truth_dump.get(), "%llu %s %.17g %.17g %.17g\n", static_cast<unsigned long long>(g.tick()),
-                     g.robot_id().c_str(), g.pose().x(), g.pose().y(), g.pose().theta());
-      recorder.on_robot_tick(g.robot_id(), udds::from_msg(g.pose()), g.commanded_linear(), tick_s);
+      for (const auto& [k, obs] : truth_ticks.add(g.tick(), {g.robot_id(), udds::from_msg(g.pose()), g.commanded_linear()})) {
+        for (const TruthObservation& o : obs) {
+          if (truth_dump)
+            std::fprintf(truth_dump.get(), "%llu %s %.17g %.17g %.17g\n", static_cast<unsigned long long>(k),
+                         o.robot_id.c_str(), o.pose.x, o.pose.y, o.pose.theta);
+          recorder.on_robot_tick(o.robot_id, o.pose, o.commanded_linear, tick_s);
+        }
+        close_tick(k);
+        if (finished) break;
+      }
     };
     udds::Reader<msg::GroundTruthRobot_PubSubType> truth_r(p, udds::topic::kTruthRobots, to);
     udds::Reader<msg::VictimRecord_PubSubType>::Options vo;
+    QosRole registry_role = profile.qos.get(udds::Participant::info(udds::topic::kVictimRegistry).role);
+    registry_role.history_depth = std::max(registry_role.history_depth, 64);  // every version, as the controllers
+    vo.role = registry_role;
     vo.on_sample = [&](const msg::VictimRecord_& v, const auto&) {
       std::lock_guard<std::mutex> lock(mutex);
-      RegistryEntry& e = registry[v.victim_id()];
-      registry_decided[v.victim_id()] = tick_at(udds::decided_at(v), tick_s);
+      RegistryEntry e;
       e.position = udds::from_msg(v.position());
       e.label = bridge::label_from(v.label());
+      registry.add(v.victim_id(), tick_at(udds::decided_at(v), tick_s), e);
     };
     udds::Reader<msg::VictimRecord_PubSubType> reg_r(p, udds::topic::kVictimRegistry, vo);
     udds::Reader<msg::InteractionCounts_PubSubType>::Options io;
@@ -361,6 +370,7 @@ struct Runner {
       }
       if (finished) {
         result.lockstep_timeouts = timeouts;
+        result.truth_ticks_incomplete = truth_ticks.incomplete();
         done = true;
       }
     }
@@ -369,6 +379,13 @@ struct Runner {
     for (auto& c : children) c->terminate();
     const auto deadline = Clock::now() + std::chrono::seconds(3);
     for (auto& c : children) c->wait_or_kill(deadline);
+    {
+      // Every record is here now: each row's victims again, from what the registry said at that
+      // row's tick (a record decided by then may have arrived after the row was taken).
+      std::lock_guard<std::mutex> lock(mutex);
+      for (std::size_t i = 0; i < result.samples.size() && i < sample_ticks.size(); ++i)
+        recorder.score_victims(registry.as_of(sample_ticks[i]), result.samples[i]);
+    }
     if (t.system != ControlSystem::kAutonomous) {
       std::ifstream in(dir / "operator.log");
       std::string line;

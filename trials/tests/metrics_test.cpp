@@ -42,6 +42,80 @@ TEST(Metrics, VictimsAreCorrectOnlyWithTheRightLabel) {
   EXPECT_EQ(s.misclassified, 1);
 }
 
+// A row counts what the registry said at its tick, whatever arrived when: a record decided by
+// then that came after the row, or a newer version that came before it, gives the same row.
+TEST(Metrics, ARowIsScoredFromTheRegistryAsDecidedAtItsTick) {
+  const auto w = world();
+  MetricsRecorder m(w, {});
+  RegistryHistory h;
+  h.add(1, 50, {Vec2(2, 2), bridge::VictimLabel::kUnknown});  // victim 101 seen at tick 50
+  h.add(1, 90, {Vec2(2, 2), bridge::VictimLabel::kReal});     // labelled real at tick 90
+  h.add(2, 70, {Vec2(8, 8), bridge::VictimLabel::kReal});     // 102 (a negative) labelled real
+  h.add(2, 70, {Vec2(8, 8), bridge::VictimLabel::kNegative}); // and relabelled in the same tick
+  EXPECT_TRUE(h.as_of(49).empty());
+  TrialSample s = m.sample(0);
+  m.score_victims(h.as_of(60), s);
+  EXPECT_EQ(s.victims_correct, 0);  // 101 only seen
+  m.score_victims(h.as_of(70), s);
+  EXPECT_EQ(s.victims_correct, 1);  // 102's later version of tick 70: negative, right
+  EXPECT_EQ(s.negative_correct, 1);
+  EXPECT_EQ(s.misclassified, 0);
+  m.score_victims(h.as_of(89), s);
+  EXPECT_EQ(s.real_correct, 0) << "the label of tick 90 counted at tick 89";
+  m.score_victims(h.as_of(90), s);
+  EXPECT_EQ(s.victims_correct, 2);
+  EXPECT_EQ(s.real_correct, 1);
+  // Arrival order does not matter across ticks: the label (tick 90) arriving before the first
+  // sighting (tick 50) gives the same answers.
+  RegistryHistory late;
+  late.add(1, 90, {Vec2(2, 2), bridge::VictimLabel::kReal});
+  late.add(1, 50, {Vec2(2, 2), bridge::VictimLabel::kUnknown});
+  m.score_victims(late.as_of(60), s);
+  EXPECT_EQ(s.victims_correct, 0);
+  m.score_victims(late.as_of(95), s);
+  EXPECT_EQ(s.victims_correct, 1);
+}
+
+// A late-matched reader gets the sim's truth history robot by robot; the rows must not care.
+TEST(Metrics, TruthTicksComeOutWholeAndInTickOrderWhateverTheDeliveryOrder) {
+  auto ticks_of = [](const TruthTicks::Ready& r) {
+    std::vector<Tick> t;
+    for (const auto& [k, obs] : r) t.push_back(k);
+    return t;
+  };
+  TruthTicks tt(3, 1);
+  TruthTicks::Ready got;
+  auto add = [&](Tick k, const char* robot) {
+    for (auto& r : tt.add(k, {robot, Pose2D{static_cast<double>(k), 0, 0}, 0.1})) got.push_back(std::move(r));
+  };
+  for (Tick k = 1; k <= 3; ++k) add(k, "robot_3");  // as Fast DDS delivered a durable history
+  EXPECT_TRUE(got.empty()) << "a tick went out before every robot's sample was here";
+  for (Tick k = 1; k <= 3; ++k) add(k, "robot_2");
+  EXPECT_TRUE(got.empty());
+  add(1, "robot_1");
+  ASSERT_EQ(ticks_of(got), std::vector<Tick>({1}));
+  ASSERT_EQ(got[0].second.size(), 3u);
+  EXPECT_EQ(got[0].second[0].robot_id, "robot_1");  // sorted, whatever came first
+  EXPECT_EQ(got[0].second[2].robot_id, "robot_3");
+  add(2, "robot_1");
+  add(3, "robot_1");
+  EXPECT_EQ(ticks_of(got), std::vector<Tick>({1, 2, 3}));
+  add(2, "robot_1");  // a sample for a tick already out: dropped
+  EXPECT_EQ(tt.late(), 1u);
+  EXPECT_EQ(tt.incomplete(), 0u);
+  // A robot that stays silent holds its tick back only until samples 50 ticks newer are here.
+  got.clear();
+  for (Tick k = 4; k <= 54; ++k) {
+    add(k, "robot_1");
+    add(k, "robot_2");
+  }
+  ASSERT_FALSE(got.empty());
+  EXPECT_EQ(got.front().first, 4u);
+  EXPECT_EQ(got.front().second.size(), 2u);
+  EXPECT_EQ(tt.incomplete(), 1u) << "only tick 4 was overdue";
+  EXPECT_EQ(ticks_of(got).back(), 4u);
+}
+
 TEST(Metrics, CoverageGrowsWithWhatTheCamerasHaveSeen) {
   const auto w = world();
   MetricsRecorder m(w, {});
