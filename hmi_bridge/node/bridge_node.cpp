@@ -908,8 +908,9 @@ struct BridgeNode::Impl {
           clock_cv.wait_for(lock, std::chrono::milliseconds(50));
           target = static_cast<std::uint64_t>(std::max(0.0, sim_now.seconds()) / 0.05 + 1e-6);
         }
-        // Catch up at most a few iterations at once (a long pause must not replay minutes).
-        if (target > iteration + 8) iteration = target - 8;
+        // Catch up at most 1 s of sim time at once (a long pause must not replay minutes; the
+        // sim may publish its clock only every 10 ticks: sim.publish.clock_every_ticks).
+        if (target > iteration + 20) iteration = target - 20;
         while (iteration < target) periodic(Clock::now(), ++iteration);
       } else {
         std::this_thread::sleep_for(std::chrono::milliseconds(50));

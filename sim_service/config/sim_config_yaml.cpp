@@ -86,6 +86,10 @@ void read_sim_config(MapReader& m, SimConfig& s) {
     c->get("physics_substeps", s.clock.physics_substeps, IntRange{1, 100});
     c->get("max_duration_s", s.clock.max_duration_s, Range{0.0, 1e9, "s"});
   }
+  if (auto p = m.map("publish")) {
+    p->get("clock_every_ticks", s.publish.clock_every_ticks, IntRange{1, 10});
+    p->get("state_every_ticks", s.publish.state_every_ticks, IntRange{1, 10});
+  }
   if (auto r = m.map("robot")) {
     r->get("size_m", s.robot.size_m, Range{0.05, 5.0, "m"});
     r->get("max_linear", s.robot.max_linear, Range{0.01, 20.0, "m/s"});

@@ -66,8 +66,20 @@ enum class RayBackend {
   kBullet  ///< BulletRays: Bullet's rayTest against exact box meshes (reference and baseline)
 };
 
+/// How often the sim publishes what no reader needs at every tick (sim_service/core/publish_rate.h).
+/// A lockstep trial runs so fast that every delivered sample counts: the trials set both to 5.
+struct PublishConfig {
+  /// rt/usar/clock, also whenever the lockstep timeout count changes. At most 10: the bridge
+  /// paces its console cadences by this clock and catches up 1 s at a time.
+  int clock_every_ticks = 1;
+  /// rt/usar/sim_robot_state per robot, also whenever its safe stop, stop reason or command
+  /// counters change. At most 10: the intervention's safe_stop rule ignores states 20 ticks old.
+  int state_every_ticks = 1;
+};
+
 struct SimConfig {
   ClockConfig clock;
+  PublishConfig publish;
   RobotBodyConfig robot;
   LaserConfig laser;
   CameraConfig camera;

@@ -23,6 +23,7 @@
 #include "sim_service/config/world_yaml.h"
 #include "sim_service/core/generator.h"
 #include "sim_service/core/lockstep.h"
+#include "sim_service/core/publish_rate.h"
 #include "sim_service/core/simulation.h"
 #include "sim_service/node/sim_convert.h"
 
@@ -92,6 +93,7 @@ struct SimNode::Impl {
   std::vector<int> deadline_notes;
   LockstepBarrier barrier;
   std::uint64_t lockstep_timeouts = 0;
+  PublishRate publish_rate{profile.sim.publish, sim.robot_count()};  ///< clock and actuator states (sim.publish)
   std::atomic<bool> stopping{false};
 
   // Reused message buffers (no allocation in steady state beyond DDS's own).
@@ -188,8 +190,10 @@ struct SimNode::Impl {
       perceived_poses[i] = perception.pose;
       dds::fill_frame(sim.robot_id(i), perception, frame);
       sensor_writer.write(frame);
-      fill_state(sim.robot_id(i), tick, sim.now(), sim.actuator(i), state_msg);
-      state_writer.write(state_msg);
+      if (publish_rate.state_due(i, tick, sim.actuator(i))) {
+        fill_state(sim.robot_id(i), tick, sim.now(), sim.actuator(i), state_msg);
+        state_writer.write(state_msg);
+      }
       fill_truth(sim.robot_id(i), tick, sim.truth(i), truth_msg);
       truth_writer.write(truth_msg);
       if (!ros_scan.empty()) {
@@ -197,16 +201,18 @@ struct SimNode::Impl {
         ros_odom[i]->write(to_ros_odom(sim.robot_id(i), profile.ros2.map_frame, perception));
       }
     }
-    clock_msg.tick(tick);
-    clock_msg.stamp(dds::to_msg(sim.now()));
-    clock_msg.mode(profile.sim.clock.mode == ClockMode::kLockstep ? msg::CLOCK_LOCKSTEP : msg::CLOCK_REAL_TIME);
-    clock_msg.tick_period(profile.sim.clock.tick_s);
-    clock_msg.speed(profile.sim.clock.speed);
-    clock_msg.real_time_factor(achieved_rate);
-    clock_msg.lockstep_timeouts(lockstep_timeouts);
-    clock_msg.paused(false);
-    clock_msg.run_id(run_id);
-    clock_writer.write(clock_msg);
+    if (publish_rate.clock_due(tick, lockstep_timeouts)) {
+      clock_msg.tick(tick);
+      clock_msg.stamp(dds::to_msg(sim.now()));
+      clock_msg.mode(profile.sim.clock.mode == ClockMode::kLockstep ? msg::CLOCK_LOCKSTEP : msg::CLOCK_REAL_TIME);
+      clock_msg.tick_period(profile.sim.clock.tick_s);
+      clock_msg.speed(profile.sim.clock.speed);
+      clock_msg.real_time_factor(achieved_rate);
+      clock_msg.lockstep_timeouts(lockstep_timeouts);
+      clock_msg.paused(false);
+      clock_msg.run_id(run_id);
+      clock_writer.write(clock_msg);
+    }
     if (ros_clock) {
       rosgraph_msgs::msg::dds_::Clock_ c;
       c.clock_(dds::to_msg(sim.now()));

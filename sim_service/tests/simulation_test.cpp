@@ -8,6 +8,7 @@
 
 #include "sim_service/core/generator.h"
 #include "sim_service/core/lockstep.h"
+#include "sim_service/core/publish_rate.h"
 #include "sim_service/core/simulation.h"
 
 namespace usar::sim {
@@ -197,6 +198,38 @@ TEST(LockstepBarrier, CompletesWhenEveryRobotAnsweredTheCurrentTick) {
   b.begin(8);
   EXPECT_EQ(b.missing(), 3u);
   EXPECT_FALSE(b.answered(0));
+}
+
+TEST(PublishRate, EveryTickByDefault) {
+  PublishRate r(PublishConfig{}, 2);
+  ActuatorState a;
+  for (Tick t = 0; t < 5; ++t) {
+    EXPECT_TRUE(r.clock_due(t, 0));
+    EXPECT_TRUE(r.state_due(0, t, a));
+    EXPECT_TRUE(r.state_due(1, t, a));
+  }
+}
+
+// Trials publish the clock and actuator states every 5th tick, but never late what a reader
+// acts on: a new lockstep timeout count, a safe stop, a refused or clamped command.
+TEST(PublishRate, LessOftenButAtOnceWhenSomethingAReaderActsOnChanged) {
+  PublishRate r(PublishConfig{5, 5}, 2);
+  ActuatorState a;
+  std::vector<Tick> clock, state;
+  for (Tick t = 0; t <= 10; ++t) {
+    if (r.clock_due(t, t == 7 ? 1 : t > 7 ? 1 : 0)) clock.push_back(t);  // a lockstep timeout at tick 7
+    if (t == 3) {
+      a.safe_stopped = true;
+      a.stop_reason = "commands lapsed";
+    }
+    if (t == 4) ++a.refused;
+    if (r.state_due(0, t, a)) state.push_back(t);
+  }
+  EXPECT_EQ(clock, std::vector<Tick>({0, 5, 7, 10}));
+  EXPECT_EQ(state, std::vector<Tick>({0, 3, 4, 5, 10}));
+  // Each robot on its own: robot 1 has not been published yet, so its first state goes out.
+  EXPECT_TRUE(r.state_due(1, 11, a));
+  EXPECT_FALSE(r.state_due(1, 12, a));
 }
 
 }  // namespace

@@ -206,6 +206,11 @@ struct Runner {
             "controller.publish.status_every_ticks=2",
             "controller.publish.candidates_every_ticks=2",
             "controller.publish.lockstep_wait_for_bridge=true",  // the bridge sees every candidate from the first tick
+            // The clock (to 3 or 4 processes) and the sim's actuator states (to the intervention
+            // service) at 2 Hz instead of 10: the operator decides every 0.5 s, the bridge's console
+            // cadences are 2-5 Hz, frames carry the time, and a safe stop is still sent at once.
+            "sim.publish.clock_every_ticks=5",
+            "sim.publish.state_every_ticks=5",
             // Every process of a trial is on this host and none restarts: shared memory
             // carries the data (UDP stays for discovery), which halves the syscall load.
             "dds.transport=udp+shm"};

@@ -1,0 +1,57 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/core/sim_time.h"
+#include "sim_service/core/sim_config.h"
+#include "sim_service/core/simulation.h"
+
+namespace usar::sim {
+
+/// Which of the streams nothing needs at every tick the sim publishes at a tick (sim.publish).
+/// The clock: every `clock_every_ticks`, and whenever the lockstep timeout count changed (a
+/// recorder reads it from there). A robot's actuator state: every `state_every_ticks`, and
+/// whenever something a reader acts on changed (safe stop, stop reason, refused or clamped
+/// commands, deadline misses), so a safe stop is never reported late. Sensor frames and ground
+/// truth are published every tick regardless.
+class PublishRate {
+ public:
+  PublishRate(const PublishConfig& c, std::size_t robots)
+      : clock_every_(static_cast<Tick>(c.clock_every_ticks)),
+        state_every_(static_cast<Tick>(c.state_every_ticks)),
+        last_(robots) {}
+
+  bool clock_due(Tick t, std::uint64_t lockstep_timeouts) {
+    const bool due = t % clock_every_ == 0 || !timeouts_ || *timeouts_ != lockstep_timeouts;
+    if (due) timeouts_ = lockstep_timeouts;
+    return due;
+  }
+
+  bool state_due(std::size_t robot, Tick t, const ActuatorState& a) {
+    if (robot >= last_.size()) return true;
+    std::optional<Flags>& last = last_[robot];
+    const Flags now{a.safe_stopped, a.stop_reason, a.refused, a.clamped, a.deadline_misses};
+    const bool due = t % state_every_ == 0 || !last || !(*last == now);
+    if (due) last = now;
+    return due;
+  }
+
+ private:
+  struct Flags {
+    bool safe_stopped = false;
+    std::string stop_reason;
+    std::uint32_t refused = 0, clamped = 0, deadline_misses = 0;
+    bool operator==(const Flags& o) const {
+      return safe_stopped == o.safe_stopped && stop_reason == o.stop_reason && refused == o.refused &&
+             clamped == o.clamped && deadline_misses == o.deadline_misses;
+    }
+  };
+  Tick clock_every_, state_every_;
+  std::optional<std::uint64_t> timeouts_;
+  std::vector<std::optional<Flags>> last_;
+};
+
+}  // namespace usar::sim
