@@ -212,7 +212,9 @@ struct BridgeNode::Impl {
       ros_map = std::make_unique<dds::Writer<nav_msgs::msg::dds_::OccupancyGrid_PubSubType>>(participant, dds::topic::kRosMap);
     if (p.hmi.foxglove.enabled) start_server();
     subscribe();
-    progress_writer = std::make_unique<dds::Writer<msg::RegistryProgress_PubSubType>>(participant, dds::topic::kRegistryProgress);
+    auto progress = std::make_unique<dds::Writer<msg::RegistryProgress_PubSubType>>(participant, dds::topic::kRegistryProgress);
+    std::lock_guard<std::mutex> lock(mutex);  // the candidates callback (a DDS thread) may be running already
+    progress_writer = std::move(progress);
   }
 
   ~Impl() {
