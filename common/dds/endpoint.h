@@ -31,6 +31,7 @@ class Writer final : private eprosima::fastdds::dds::DataWriterListener {
 
   struct Options {
     std::optional<QosRole> role;   ///< replaces the table role (rarely needed)
+    RoleAdjust adjust;             ///< on top of the role
     bool asynchronous = false;     ///< send from Fast DDS's thread (large samples)
     std::function<void()> on_deadline_missed;
     std::function<void(int matched)> on_matched;
@@ -40,7 +41,7 @@ class Writer final : private eprosima::fastdds::dds::DataWriterListener {
 
   Writer(Participant& p, std::string_view topic_name, Options opts = {}) : p_(p), opts_(std::move(opts)) {
     auto* topic = p.topic<PubSubT>(topic_name, Participant::Use::kWrite);
-    const QosRole role = opts_.role ? *opts_.role : p.roles().get(Participant::info(topic_name).role);
+    const QosRole role = opts_.adjust.apply(opts_.role ? *opts_.role : p.roles().get(Participant::info(topic_name).role));
     auto qos = writer_qos(role, p.time_scale(), p.heartbeat());
     with_memory_policy(qos, PubSubT().m_typeSize);
     if (opts_.asynchronous) qos.publish_mode().kind = eprosima::fastdds::dds::ASYNCHRONOUS_PUBLISH_MODE;
@@ -118,6 +119,7 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
 
   struct Options {
     std::optional<QosRole> role;
+    RoleAdjust adjust;  ///< on top of the role
     /// Only samples whose key (first member, e.g. robot_id) is one of these; empty = all.
     std::vector<std::string> keys;
     std::function<void(const Msg&, const Info&)> on_sample;
@@ -135,7 +137,7 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
       filtered_ = p.key_filtered_topic(topic, opts_.keys);
       desc = filtered_;
     }
-    const QosRole role = opts_.role ? *opts_.role : p.roles().get(Participant::info(topic_name).role);
+    const QosRole role = opts_.adjust.apply(opts_.role ? *opts_.role : p.roles().get(Participant::info(topic_name).role));
     auto qos = reader_qos(role, p.time_scale());
     with_memory_policy(qos, PubSubT().m_typeSize);
     reader_ = p.subscriber()->create_datareader(desc, qos, this, eprosima::fastdds::dds::StatusMask::all());

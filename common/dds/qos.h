@@ -3,6 +3,7 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <algorithm>
 #include <cstdint>
 #include <string>
 
@@ -13,6 +14,20 @@ namespace usar::dds {
 // The one place where the project's QoS roles become Fast DDS QoS. Both sides
 // are set explicitly (Fast DDS 2.9 defaults differ between writers and readers:
 // RELIABLE + TRANSIENT_LOCAL vs BEST_EFFORT + VOLATILE).
+
+/// What an endpoint may ask for on top of its role (Writer/Reader::Options): more history, and
+/// durability. A durable writer still matches every reader of its topic; a durable reader
+/// matches only durable writers.
+struct RoleAdjust {
+  int min_history = 0;           ///< keep at least this many samples per instance
+  bool transient_local = false;  ///< durable (late joiners get the history) even if the role is not
+
+  QosRole apply(QosRole r) const {
+    r.history_depth = std::max(r.history_depth, min_history);
+    if (transient_local) r.durability = Durability::kTransientLocal;
+    return r;
+  }
+};
 
 /// Writer QoS for a role. Deadlines are sim-time seconds scaled by `scale`;
 /// reliable writers send heartbeats as `heartbeat` says.

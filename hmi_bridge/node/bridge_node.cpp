@@ -541,10 +541,10 @@ struct BridgeNode::Impl {
 
   /// A reader whose samples keep their received CDR bytes (dds::WithCdr), for forwarding.
   template <class PubSubT, class F>
-  void raw_reader(std::string_view topic, F on_sample, std::optional<QosRole> role = std::nullopt) {
+  void raw_reader(std::string_view topic, F on_sample, dds::RoleAdjust adjust = {}) {
     using Raw = dds::RawCdr<PubSubT>;
     typename dds::Reader<Raw>::Options o;
-    o.role = std::move(role);
+    o.adjust = adjust;
     o.on_sample = [on_sample](const typename Raw::type& m, const auto&) { on_sample(m); };
     readers.push_back(std::make_shared<dds::Reader<Raw>>(participant, topic, o));
   }
@@ -552,12 +552,8 @@ struct BridgeNode::Impl {
   // Lockstep: durable, and as many candidate batches per robot as the controllers' writers keep
   // (dds::kLockstepCandidateHistory): this reader gets every batch, also those written before it
   // matched, and a burst of them is not overwritten before it is taken.
-  std::optional<QosRole> candidates_role() const {
-    if (!candidate_order) return std::nullopt;
-    QosRole role = profile.qos.get(dds::Participant::info(dds::topic::kVictimCandidates).role);
-    role.durability = Durability::kTransientLocal;
-    role.history_depth = std::max(role.history_depth, dds::kLockstepCandidateHistory);
-    return role;
+  dds::RoleAdjust candidates_adjust() const {
+    return candidate_order ? dds::RoleAdjust{dds::kLockstepCandidateHistory, true} : dds::RoleAdjust{};
   }
 
   void subscribe() {
@@ -680,7 +676,7 @@ struct BridgeNode::Impl {
         }
       }
       forward_raw(kChCandidates, m.cdr, true);
-    }, candidates_role());
+    }, candidates_adjust());
     raw_reader<msg::MapUpdate_PubSubType>(dds::topic::kMapUpdates, [this](const dds::WithCdr<msg::MapUpdate_>& m) {
       {
         // Merged by the periodic thread (merge_inbox()): the DDS thread that delivers every

@@ -139,12 +139,7 @@ struct ControllerNode::Impl {
   // may be lost: durable, and enough of them kept (dds::kLockstepCandidateHistory).
   dds::Writer<msg::VictimCandidates_PubSubType>::Options candidates_options() {
     dds::Writer<msg::VictimCandidates_PubSubType>::Options o;
-    if (lockstep) {
-      QosRole role = profile.qos.get(dds::Participant::info(dds::topic::kVictimCandidates).role);
-      role.durability = Durability::kTransientLocal;
-      role.history_depth = std::max(role.history_depth, dds::kLockstepCandidateHistory);
-      o.role = role;
-    }
+    if (lockstep) o.adjust = {dds::kLockstepCandidateHistory, true};
     return o;
   }
 
@@ -212,9 +207,7 @@ struct ControllerNode::Impl {
     // Every version of a record, not only the newest: in lockstep each applies at its own tick
     // (a victim first seen and labelled moments later are two entries; keeping only the last
     // would make what a robot knew in between depend on when this thread took them).
-    QosRole registry_role = p.qos.get(dds::Participant::info(dds::topic::kVictimRegistry).role);
-    registry_role.history_depth = std::max(registry_role.history_depth, 64);
-    ro.role = registry_role;
+    ro.adjust.min_history = 64;
     // A disposal has a sequence number too (taken on this thread, in drain_world_and_registry).
     ro.on_instance_gone = [this](const auto& info) { registry_gate.on_record(sequence_of(info)); };
     registry_reader = std::make_unique<dds::Reader<msg::VictimRecord_PubSubType>>(participant, dds::topic::kVictimRegistry, ro);

@@ -38,11 +38,9 @@ template <class PubSubT>
 class All {
  public:
   using Msg = typename PubSubT::type;
-  All(dds::Participant& p, std::string_view topic) {
+  All(dds::Participant& p, std::string_view topic, bool transient_local = false) {
     typename dds::Reader<PubSubT>::Options o;
-    QosRole role = p.roles().get(dds::Participant::info(topic).role);
-    role.history_depth = std::max(role.history_depth, 64);
-    o.role = role;
+    o.adjust = {64, transient_local};
     o.on_sample = [this](const Msg& m, const auto&) {
       std::lock_guard<std::mutex> l(mutex_);
       all_.push_back(m);
@@ -292,23 +290,11 @@ TEST_F(LockstepBridgeStartTest, HoldsTheFirstTickUntilTheBridgeIsThereAndItGetsT
   EXPECT_EQ(answered("robot_2", 0), 0u);
   // The bridge comes up as the real one does: its (durable, lockstep) candidates reader, then its
   // progress writer. The held frames are answered now, without the sim sending them again.
-  QosRole durable = profile_.qos.get(dds::Participant::info(dds::topic::kVictimCandidates).role);
-  durable.durability = Durability::kTransientLocal;
-  durable.history_depth = dds::kLockstepCandidateHistory;
-  std::mutex m;
-  std::vector<msg::VictimCandidates_> got;
-  dds::Reader<msg::VictimCandidates_PubSubType>::Options co;
-  co.role = durable;
-  co.on_sample = [&](const msg::VictimCandidates_& c, const auto&) {
-    std::lock_guard<std::mutex> l(m);
-    got.push_back(c);
-  };
-  dds::Reader<msg::VictimCandidates_PubSubType> candidates(dds_, dds::topic::kVictimCandidates, co);
+  All<msg::VictimCandidates_PubSubType> candidates(dds_, dds::topic::kVictimCandidates, /*transient_local=*/true);
   dds::Writer<msg::RegistryProgress_PubSubType> progress(dds_, dds::topic::kRegistryProgress);
   ASSERT_TRUE(wait_until([&] { return answered("robot_1", 0) == 1 && answered("robot_2", 0) == 1; }, 5s)) << logs();
   auto candidates_at = [&](const std::string& robot, Tick t) {
-    std::lock_guard<std::mutex> l(m);
-    return std::count_if(got.begin(), got.end(), [&](const auto& c) { return c.robot_id() == robot && c.tick() == t; });
+    return candidates.count([&](const msg::VictimCandidates_& c) { return c.robot_id() == robot && c.tick() == t; });
   };
   ASSERT_TRUE(wait_until([&] { return candidates_at("robot_1", 0) == 1 && candidates_at("robot_2", 0) == 1; }, 5s))
       << "the first tick's candidates did not reach the reader that was waited for\n" << logs();

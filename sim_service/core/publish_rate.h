@@ -33,10 +33,9 @@ class PublishRate {
   bool state_due(std::size_t robot, Tick t, const ActuatorState& a) {
     if (robot >= last_.size()) return true;
     std::optional<Flags>& last = last_[robot];
-    const Flags now{a.safe_stopped, a.stop_reason, a.refused, a.clamped, a.deadline_misses};
-    const bool due = t % state_every_ == 0 || !last || !(*last == now);
-    if (due) last = now;
-    return due;
+    const bool changed = !last || !last->same(a);
+    if (changed) last = Flags{a.safe_stopped, a.stop_reason, a.refused, a.clamped, a.deadline_misses};  // copied only then
+    return changed || t % state_every_ == 0;
   }
 
  private:
@@ -44,9 +43,9 @@ class PublishRate {
     bool safe_stopped = false;
     std::string stop_reason;
     std::uint32_t refused = 0, clamped = 0, deadline_misses = 0;
-    bool operator==(const Flags& o) const {
-      return safe_stopped == o.safe_stopped && stop_reason == o.stop_reason && refused == o.refused &&
-             clamped == o.clamped && deadline_misses == o.deadline_misses;
+    bool same(const ActuatorState& a) const {
+      return safe_stopped == a.safe_stopped && stop_reason == a.stop_reason && refused == a.refused &&
+             clamped == a.clamped && deadline_misses == a.deadline_misses;
     }
   };
   Tick clock_every_, state_every_;

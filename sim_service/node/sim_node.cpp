@@ -57,11 +57,7 @@ struct SimNode::Impl {
   // every tick from the first, from the history, instead of a run-dependent first few missing.
   dds::Writer<msg::GroundTruthRobot_PubSubType>::Options truth_options() const {
     dds::Writer<msg::GroundTruthRobot_PubSubType>::Options o;
-    if (profile.sim.clock.mode == ClockMode::kLockstep) {
-      QosRole role = profile.qos.get(dds::Participant::info(dds::topic::kTruthRobots).role);
-      role.durability = Durability::kTransientLocal;
-      o.role = role;
-    }
+    o.adjust.transient_local = profile.sim.clock.mode == ClockMode::kLockstep;
     return o;
   }
   dds::Writer<msg::SimClock_PubSubType> clock_writer{participant, dds::topic::kClock};

@@ -77,7 +77,6 @@ TrialSample MetricsRecorder::sample(double t) const {
   s.time_immobile_s = immobile_s_;
   s.interactions = interactions_;
   s.interactions_by_kind = by_kind_;
-  score_victims(registry_, s);
   return s;
 }
 

@@ -97,12 +97,12 @@ class MetricsRecorder {
 
   /// One robot's truth for one tick: its pose and the forward speed it was commanded.
   void on_robot_tick(const std::string& robot_id, const Pose2D& pose, double commanded_linear, double tick_s);
-  void set_registry(std::vector<RegistryEntry> entries) { registry_ = std::move(entries); }
   void set_interactions(std::uint64_t total, std::map<std::string, std::uint64_t> by_kind);
 
+  /// Coverage, time immobile and interactions now; the victim counts are score_victims()'s.
   TrialSample sample(double time_s) const;
   /// The victim counts of `s` (victims_correct, real_correct, negative_correct, misclassified)
-  /// from `registry` instead (sample() scores the registry set last).
+  /// from `registry` (the runner's RegistryHistory::as_of the row's tick, once every record is in).
   void score_victims(const std::vector<RegistryEntry>& registry, TrialSample& s) const;
   double coverage() const { return coverage_.coverage(); }
 
@@ -112,7 +112,6 @@ class MetricsRecorder {
   sim::CoverageTracker coverage_;
   std::map<std::string, Pose2D> last_pose_;
   double immobile_s_ = 0.0;
-  std::vector<RegistryEntry> registry_;
   std::uint64_t interactions_ = 0;
   std::map<std::string, std::uint64_t> by_kind_;
 };

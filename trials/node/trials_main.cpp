@@ -237,7 +237,7 @@ struct Runner {
     mp.coverage.fov_rad = profile.sim.camera.fov_deg * M_PI / 180.0;
     MetricsRecorder recorder(world, mp);
     std::mutex mutex;
-    RegistryHistory registry;  // every version of every record (rows are scored again at the end)
+    RegistryHistory registry;  // every version of every record (the rows are scored from it at the end)
     std::vector<Tick> sample_ticks;  // the truth tick each row of result.samples was taken at
     SimTime now;
     std::uint64_t timeouts = 0;
@@ -256,7 +256,6 @@ struct Runner {
       const bool reached = recorder.coverage() >= halt;
       const bool over = ts >= study.duration_s - 1e-6;
       if (ts + 1e-6 >= next_sample || reached || over) {
-        recorder.set_registry(registry.as_of(k));
         result.samples.push_back(recorder.sample((reached || over) ? std::min(ts, study.duration_s) : next_sample));
         sample_ticks.push_back(k);
         while (next_sample <= ts + 1e-6) next_sample += study.sample_period_s;
@@ -272,9 +271,7 @@ struct Runner {
     // this reader, but this side may match a moment later. The first ticks then come from the
     // writer's history (qos.state.history per robot); a volatile reader could miss them, and the
     // first row (coverage at 0 s) differed between runs of the same trial.
-    QosRole truth_role = profile.qos.get(udds::Participant::info(udds::topic::kTruthRobots).role);
-    truth_role.durability = Durability::kTransientLocal;
-    to.role = truth_role;
+    to.adjust.transient_local = true;
     // USAR_TRIALS_TRUTH_DUMP=1: every truth sample to <trial logs>/truth.txt (to compare runs).
     std::unique_ptr<std::FILE, int (*)(std::FILE*)> truth_dump(
         std::getenv("USAR_TRIALS_TRUTH_DUMP") ? std::fopen((dir / "truth.txt").c_str(), "w") : nullptr, &std::fclose);
@@ -298,9 +295,7 @@ struct Runner {
     };
     udds::Reader<msg::GroundTruthRobot_PubSubType> truth_r(p, udds::topic::kTruthRobots, to);
     udds::Reader<msg::VictimRecord_PubSubType>::Options vo;
-    QosRole registry_role = profile.qos.get(udds::Participant::info(udds::topic::kVictimRegistry).role);
-    registry_role.history_depth = std::max(registry_role.history_depth, 64);  // every version, as the controllers
-    vo.role = registry_role;
+    vo.adjust.min_history = 64;  // every version, as the controllers keep
     vo.on_sample = [&](const msg::VictimRecord_& v, const auto&) {
       std::lock_guard<std::mutex> lock(mutex);
       RegistryEntry e;
@@ -385,7 +380,7 @@ struct Runner {
     const auto deadline = Clock::now() + std::chrono::seconds(3);
     for (auto& c : children) c->wait_or_kill(deadline);
     {
-      // Every record is here now: each row's victims again, from what the registry said at that
+      // Every record is here now: each row's victims, from what the registry said at that
       // row's tick (a record decided by then may have arrived after the row was taken).
       std::lock_guard<std::mutex> lock(mutex);
       for (std::size_t i = 0; i < result.samples.size() && i < sample_ticks.size(); ++i)

@@ -31,11 +31,12 @@ TEST(Metrics, TimeImmobileCountsOnlyCommandedTicksWithoutMotion) {
 TEST(Metrics, VictimsAreCorrectOnlyWithTheRightLabel) {
   const auto w = world();
   MetricsRecorder m(w, {});
-  m.set_registry({{Vec2(2.2, 2.1), bridge::VictimLabel::kReal},
-                  {Vec2(8, 8.3), bridge::VictimLabel::kReal},        // a negative labelled real
-                  {Vec2(2, 8), bridge::VictimLabel::kUnknown},       // seen, not identified
-                  {Vec2(5, 1), bridge::VictimLabel::kNegative}});    // nowhere near a victim
-  const auto s = m.sample(0);
+  auto s = m.sample(0);
+  m.score_victims({{Vec2(2.2, 2.1), bridge::VictimLabel::kReal},
+                   {Vec2(8, 8.3), bridge::VictimLabel::kReal},        // a negative labelled real
+                   {Vec2(2, 8), bridge::VictimLabel::kUnknown},       // seen, not identified
+                   {Vec2(5, 1), bridge::VictimLabel::kNegative}},     // nowhere near a victim
+                  s);
   EXPECT_EQ(s.victims_correct, 1);
   EXPECT_EQ(s.real_correct, 1);
   EXPECT_EQ(s.negative_correct, 0);
