@@ -211,4 +211,12 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
   std::atomic<int> matched_{0};
 };
 
+/// The writer's RTPS sequence number of a sample; 0 if Fast DDS does not say (an unknown one
+/// would read as a huge number and open a progress gate for good).
+inline std::uint64_t sequence_of(const eprosima::fastdds::dds::SampleInfo& info) {
+  const auto& sn = info.sample_identity.sequence_number();
+  if (sn.high < 0 || sn == eprosima::fastrtps::rtps::SequenceNumber_t::unknown()) return 0;
+  return static_cast<std::uint64_t>(sn.to64long());
+}
+
 }  // namespace usar::dds

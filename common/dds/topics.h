@@ -36,6 +36,7 @@ inline constexpr std::string_view kWorldInfo = "rt/usar/world";
 inline constexpr std::string_view kSensors = "rt/usar/sensors";
 inline constexpr std::string_view kCmdVel = "rt/usar/cmd_vel";
 inline constexpr std::string_view kSimRobotState = "rt/usar/sim_robot_state";
+inline constexpr std::string_view kLockstepReady = "rt/usar/lockstep/ready";
 // Ground truth: metrics, trials and rendering only (tests/architecture enforces who may read it)
 inline constexpr std::string_view kTruthWorld = "rt/usar/truth/world";
 inline constexpr std::string_view kTruthRobots = "rt/usar/truth/robots";
@@ -46,6 +47,7 @@ inline constexpr std::string_view kVictimCandidates = "rt/usar/victim_candidates
 inline constexpr std::string_view kBehaviours = "rt/usar/behaviours";
 // Intervention
 inline constexpr std::string_view kAlerts = "rt/usar/alerts";
+inline constexpr std::string_view kAlertProgress = "rt/usar/alerts/progress";
 inline constexpr std::string_view kAttention = "rt/usar/attention";
 inline constexpr std::string_view kInterventionCommands = "rt/usar/intervention/commands";
 inline constexpr std::string_view kInterventionReplies = "rt/usar/intervention/replies";
@@ -92,11 +94,13 @@ inline constexpr std::string_view kGroundTruthRobot = "usar_msgs::msg::dds_::Gro
 inline constexpr std::string_view kSensorFrame = "usar_msgs::msg::dds_::SensorFrame_";
 inline constexpr std::string_view kVelocityCommand = "usar_msgs::msg::dds_::VelocityCommand_";
 inline constexpr std::string_view kSimRobotState = "usar_msgs::msg::dds_::SimRobotState_";
+inline constexpr std::string_view kLockstepReady = "usar_msgs::msg::dds_::LockstepReady_";
 inline constexpr std::string_view kRobotStatus = "usar_msgs::msg::dds_::RobotStatus_";
 inline constexpr std::string_view kMapUpdate = "usar_msgs::msg::dds_::MapUpdate_";
 inline constexpr std::string_view kVictimCandidates = "usar_msgs::msg::dds_::VictimCandidates_";
 inline constexpr std::string_view kBehaviourSet = "usar_msgs::msg::dds_::BehaviourSet_";
 inline constexpr std::string_view kAlert = "usar_msgs::msg::dds_::Alert_";
+inline constexpr std::string_view kAlertProgress = "usar_msgs::msg::dds_::AlertProgress_";
 inline constexpr std::string_view kAttentionState = "usar_msgs::msg::dds_::AttentionState_";
 inline constexpr std::string_view kFleetState = "usar_msgs::msg::dds_::FleetState_";
 inline constexpr std::string_view kVictimRecord = "usar_msgs::msg::dds_::VictimRecord_";
@@ -127,6 +131,7 @@ inline constexpr TopicInfo kTopics[] = {
     {topic::kSensors, type::kSensorFrame, Role::kSensor},
     {topic::kCmdVel, type::kVelocityCommand, Role::kCommand},
     {topic::kSimRobotState, type::kSimRobotState, Role::kState},
+    {topic::kLockstepReady, type::kLockstepReady, Role::kConfig},
     {topic::kTruthWorld, type::kWorldDescription, Role::kConfig},
     {topic::kTruthRobots, type::kGroundTruthRobot, Role::kState},
     {topic::kStatus, type::kRobotStatus, Role::kState},
@@ -134,6 +139,7 @@ inline constexpr TopicInfo kTopics[] = {
     {topic::kVictimCandidates, type::kVictimCandidates, Role::kState},
     {topic::kBehaviours, type::kBehaviourSet, Role::kConfig},
     {topic::kAlerts, type::kAlert, Role::kAlert},
+    {topic::kAlertProgress, type::kAlertProgress, Role::kConfig},
     {topic::kAttention, type::kAttentionState, Role::kConfig},
     {topic::kInterventionCommands, type::kAlertCommand, Role::kOperator},
     {topic::kInterventionReplies, type::kCommandReply, Role::kReply},

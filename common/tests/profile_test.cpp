@@ -99,10 +99,13 @@ TEST_F(ProfileTest, ZeroRobotsIsRefused) {
 
 TEST_F(ProfileTest, AllProblemsAreReportedAtOnce) {
   const auto path = write("many.yaml",
-                          "extends: base\nsim:\n  clock: {mode: turbo, speed: fast}\n  publish: {clock_every_ticks: 11}\n"
+                          "extends: base\nsim:\n  clock: {mode: turbo, speed: fast, lockstep_operators: 17,"
+                          " lockstep_operator_every_ticks: 0}\n  publish: {clock_every_ticks: 11}\n"
                           "dds: {domain: 500}\n");
   const std::string e = refused(path);
   EXPECT_NE(e.find("sim.publish.clock_every_ticks: 11 is out of range (allowed: 1 .. 10)"), std::string::npos) << e;
+  EXPECT_NE(e.find("sim.clock.lockstep_operators: 17 is out of range (allowed: 0 .. 16)"), std::string::npos) << e;
+  EXPECT_NE(e.find("sim.clock.lockstep_operator_every_ticks: 0 is out of range (allowed: 1 .. 600)"), std::string::npos) << e;
   EXPECT_NE(e.find("sim.clock.mode: 'turbo' is not allowed (allowed: real_time, lockstep)"), std::string::npos) << e;
   EXPECT_NE(e.find("sim.clock.speed: expected a number, got 'fast'"), std::string::npos) << e;
   EXPECT_NE(e.find("dds.domain: 500 is out of range (allowed: 0 .. 232)"), std::string::npos) << e;

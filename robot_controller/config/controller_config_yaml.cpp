@@ -160,6 +160,7 @@ void read_controller_config(MapReader& m, ControllerConfig& c) {
     pb->get("status_every_ticks", c.publish.status_every_ticks, IntRange{1, 100000});
     pb->get("candidates_every_ticks", c.publish.candidates_every_ticks, IntRange{1, kLockstepRegistryDelayTicks});
     pb->get("lockstep_wait_for_bridge", c.publish.lockstep_wait_for_bridge);
+    pb->get("status_on_stop", c.publish.status_on_stop);
   }
   m.get("sensor_timeout_s", c.sensor_timeout_s, Range{0.01, 60.0, "s"});
   int seed = static_cast<int>(c.seed);

@@ -138,6 +138,10 @@ struct PublishConfig {
   /// registry is built from every candidate from the first tick on, in every run; waited for at
   /// most kLockstepStartWaitS. Off: no wait (a system without a bridge).
   bool lockstep_wait_for_bridge = false;
+  /// Also publish a robot's status at every tick it stops (a stop reason), not only every
+  /// status_every_ticks. Off (the trials): a reader in lockstep (the simulated operator, the
+  /// intervention service) then knows which ticks carry a status.
+  bool status_on_stop = true;
 };
 
 /// Lockstep start: the longest a controller holds tick 0 back for the bridge (then it runs on,

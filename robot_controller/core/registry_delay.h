@@ -5,6 +5,7 @@
 #include <tuple>
 #include <vector>
 
+#include "common/core/progress_gate.h"
 #include "common/core/sim_time.h"
 #include "robot_controller/core/perception/victims.h"
 
@@ -62,40 +63,8 @@ class RegistryDelay {
   std::vector<Item> pending_;
 };
 
-/// Lockstep: whether every registry entry decided up to a tick has been received. The bridge
-/// publishes its progress: every record decided up to a tick was written, the last with
-/// sequence number S. Records of one writer arrive in the order they were written, so once
-/// that progress and a record numbered S or later have arrived, nothing decided by then is
-/// still on its way (the progress itself comes from another writer and may overtake them).
-class RegistryGate {
- public:
-  /// A registry record (or a disposal) with its writer's sequence number.
-  void on_record(std::uint64_t sequence) { received_ = std::max(received_, sequence); }
-  /// The bridge's newest progress (its samples arrive in order): decided through
-  /// `decided_through`, written up to `sequence`.
-  void on_progress(Tick decided_through, std::uint64_t sequence) {
-    has_progress_ = true;
-    through_ = decided_through;
-    needed_ = sequence;
-  }
-  /// True once every entry decided at or before `tick` is here.
-  bool complete_through(Tick tick) const { return has_progress_ && through_ >= tick && received_ >= needed_; }
-  bool has_progress() const { return has_progress_; }
-  Tick decided_through() const { return through_; }
-  std::uint64_t needed_sequence() const { return needed_; }
-  std::uint64_t received_sequence() const { return received_; }
-  /// A new run: forget its progress until the bridge reports again (sequence numbers stay: they
-  /// grow for as long as the bridge's writer lives).
-  void reset() {
-    has_progress_ = false;
-    through_ = 0;
-  }
-
- private:
-  bool has_progress_ = false;
-  Tick through_ = 0;
-  std::uint64_t needed_ = 0;
-  std::uint64_t received_ = 0;
-};
+/// Lockstep: whether every registry entry decided up to a tick has been received (the
+/// bridge's RegistryProgress_ over its registry writer; common/core/progress_gate.h).
+using RegistryGate = ProgressGate;
 
 }  // namespace usar::controller

@@ -209,7 +209,7 @@ struct ControllerNode::Impl {
     // would make what a robot knew in between depend on when this thread took them).
     ro.adjust.min_history = 64;
     // A disposal has a sequence number too (taken on this thread, in drain_world_and_registry).
-    ro.on_instance_gone = [this](const auto& info) { registry_gate.on_record(sequence_of(info)); };
+    ro.on_instance_gone = [this](const auto& info) { registry_gate.on_record(dds::sequence_of(info)); };
     registry_reader = std::make_unique<dds::Reader<msg::VictimRecord_PubSubType>>(participant, dds::topic::kVictimRegistry, ro);
     dds::Reader<msg::RegistryProgress_PubSubType>::Options po;
     po.on_data_ready = [this] { notify(); };
@@ -259,15 +259,21 @@ struct ControllerNode::Impl {
     fill_command(r.id, out.tick, out.stamp, out.command, r.cmd);
     cmd_writer.write(r.cmd);
     const PublishConfig& pc = profile.controller.publish;
-    if (r.ticks % static_cast<std::uint64_t>(pc.status_every_ticks) == 0 || !out.stop_reason.empty()) {
+    // The map first: a status says which map update was the last by its tick (map_seq), so a
+    // reader that has the status knows which update it must wait for (the trials' operator).
+    publish_map(r, out.stamp);
+    // At the sim's ticks that are multiples of the period, the same ticks for every robot (a
+    // lockstep reader can tell which status is the last by a tick).
+    if (out.tick % static_cast<std::uint64_t>(pc.status_every_ticks) == 0 ||
+        (pc.status_on_stop && !out.stop_reason.empty())) {
       fill_status(*r.core, out, sensor_age, compute_us, r.status);
+      r.status.map_seq(r.map_seq);
       status_writer.write(r.status);
     }
-    if (r.ticks % static_cast<std::uint64_t>(pc.candidates_every_ticks) == 0) {
+    if (out.tick % static_cast<std::uint64_t>(pc.candidates_every_ticks) == 0) {
       fill_candidates(*r.core, out.tick, r.candidates);
       candidates_writer.write(r.candidates);
     }
-    publish_map(r, out.stamp);
   }
 
   // ---- sensor frames and ticks ----
@@ -381,6 +387,7 @@ struct ControllerNode::Impl {
       fill_command(r->id, r->last_tick, r->last_stamp, stop.command, r->cmd);
       cmd_writer.write(r->cmd);
       fill_status(*r->core, stop, age, 0, r->status);
+      r->status.map_seq(r->map_seq);
       status_writer.write(r->status);
     }
   }
@@ -518,7 +525,7 @@ struct ControllerNode::Impl {
     }
     dds::Reader<msg::VictimRecord_PubSubType>::Info ri;
     while (registry_reader->take_next(registry_msg, ri)) {
-      registry_gate.on_record(sequence_of(ri));
+      registry_gate.on_record(dds::sequence_of(ri));
       const RegistryEntry e = from_msg(registry_msg);
       if (lockstep) {
         // The tick the bridge decided the entry at (it stamps lockstep records with the tick of
@@ -531,14 +538,6 @@ struct ControllerNode::Impl {
     dds::Reader<msg::RegistryProgress_PubSubType>::Info pi;
     while (progress_reader->take_next(progress_msg, pi))
       registry_gate.on_progress(progress_msg.decided_through(), progress_msg.registry_sequence());
-  }
-
-  // The writer's RTPS sequence number of a sample; 0 if Fast DDS does not say (an unknown one
-  // would read as a huge number and open the gate for good).
-  static std::uint64_t sequence_of(const eprosima::fastdds::dds::SampleInfo& info) {
-    const auto& sn = info.sample_identity.sequence_number();
-    if (sn.high < 0 || sn == eprosima::fastrtps::rtps::SequenceNumber_t::unknown()) return 0;
-    return static_cast<std::uint64_t>(sn.to64long());
   }
 
   // Lockstep: the registry entries due at tick `t` were decided by t - kRegistryDelayTicks; wait

@@ -92,7 +92,7 @@ TEST(ControllerConfigYaml, ReadsEveryNewSectionStrictly) {
       "explore: {frontiers: false, search_cell_m: 0.5, turn_cost_m_per_rad: 0.5}\n"
       "map: {width_m: 30, height_m: 25, margin_m: 0, publish_every_ticks: 2, snapshot_period_s: 5}\n"
       "drive: {turn_hysteresis_deg: 30}\n"
-      "publish: {status_every_ticks: 2, lockstep_wait_for_bridge: true}\n"
+      "publish: {status_every_ticks: 2, lockstep_wait_for_bridge: true, status_on_stop: false}\n"
       "perception: {camera_fov_deg: 60, max_victims: 10}\n",
       &errors);
   EXPECT_TRUE(errors.empty()) << errors;
@@ -106,6 +106,7 @@ TEST(ControllerConfigYaml, ReadsEveryNewSectionStrictly) {
   EXPECT_EQ(c.drive.turn_hysteresis_deg, 30.0);
   EXPECT_EQ(c.publish.status_every_ticks, 2);
   EXPECT_TRUE(c.publish.lockstep_wait_for_bridge);
+  EXPECT_FALSE(c.publish.status_on_stop);
   EXPECT_EQ(c.perception.max_victims, 10);
 }
 

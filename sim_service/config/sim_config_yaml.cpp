@@ -83,12 +83,15 @@ void read_sim_config(MapReader& m, SimConfig& s) {
     c->get("tick_s", s.clock.tick_s, Range{0.001, 10.0, "s"});
     c->get("lockstep_timeout_s", s.clock.lockstep_timeout_s, Range{0.001, 600.0, "s"});
     c->get("lockstep_truth_readers", s.clock.lockstep_truth_readers, IntRange{0, 1000});
+    c->get("lockstep_operators", s.clock.lockstep_operators, IntRange{0, 16});
+    c->get("lockstep_operator_every_ticks", s.clock.lockstep_operator_every_ticks, IntRange{1, 600});
     c->get("physics_substeps", s.clock.physics_substeps, IntRange{1, 100});
     c->get("max_duration_s", s.clock.max_duration_s, Range{0.0, 1e9, "s"});
   }
   if (auto p = m.map("publish")) {
     p->get("clock_every_ticks", s.publish.clock_every_ticks, IntRange{1, 10});
     p->get("state_every_ticks", s.publish.state_every_ticks, IntRange{1, 10});
+    p->get("state_on_change", s.publish.state_on_change);
   }
   if (auto r = m.map("robot")) {
     r->get("size_m", s.robot.size_m, Range{0.05, 5.0, "m"});

@@ -22,6 +22,7 @@ class PublishRate {
   PublishRate(const PublishConfig& c, std::size_t robots)
       : clock_every_(static_cast<Tick>(c.clock_every_ticks)),
         state_every_(static_cast<Tick>(c.state_every_ticks)),
+        on_change_(c.state_on_change),
         last_(robots) {}
 
   bool clock_due(Tick t, std::uint64_t lockstep_timeouts) {
@@ -35,7 +36,7 @@ class PublishRate {
     std::optional<Flags>& last = last_[robot];
     const bool changed = !last || !last->same(a);
     if (changed) last = Flags{a.safe_stopped, a.stop_reason, a.refused, a.clamped, a.deadline_misses};  // copied only then
-    return changed || t % state_every_ == 0;
+    return (changed && on_change_) || t % state_every_ == 0;
   }
 
  private:
@@ -49,6 +50,7 @@ class PublishRate {
     }
   };
   Tick clock_every_, state_every_;
+  bool on_change_;
   std::optional<std::uint64_t> timeouts_;
   std::vector<std::optional<Flags>> last_;
 };

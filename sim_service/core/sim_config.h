@@ -21,6 +21,11 @@ struct ClockConfig {
   /// Lockstep start: also wait until this many readers of the ground truth are matched (a
   /// trial's recorder must see every tick from the first).
   int lockstep_truth_readers = 0;
+  /// Lockstep: operators (the trials' simulated operator) the sim also waits for, at every
+  /// `lockstep_operator_every_ticks`-th tick (their decision ticks): tick k+1 starts once each
+  /// reported tick k ready on rt/usar/lockstep/ready, or after `lockstep_timeout_s` (counted).
+  int lockstep_operators = 0;
+  int lockstep_operator_every_ticks = 5;
   int physics_substeps = 10;        ///< Bullet steps per tick (docs/simulation.md: why 10)
   double max_duration_s = 0.0;      ///< stop after this much sim time; 0 = run until stopped
 };
@@ -75,6 +80,10 @@ struct PublishConfig {
   /// rt/usar/sim_robot_state per robot, also whenever its safe stop, stop reason or command
   /// counters change. At most 10: the intervention's safe_stop rule ignores states 20 ticks old.
   int state_every_ticks = 1;
+  /// Also publish a robot's state at once when its safe stop, stop reason or command counters
+  /// change. Off (the trials): only every state_every_ticks, so a reader in lockstep (the
+  /// intervention service's tick sequencer) knows which ticks carry a state.
+  bool state_on_change = true;
 };
 
 struct SimConfig {

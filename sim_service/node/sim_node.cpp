@@ -88,7 +88,10 @@ struct SimNode::Impl {
   std::vector<bool> instance_known;
   std::vector<int> deadline_notes;
   LockstepBarrier barrier;
+  OperatorGate operator_gate{profile.sim.clock.lockstep_operators, profile.sim.clock.lockstep_operator_every_ticks};
+  std::unique_ptr<dds::Reader<msg::LockstepReady_PubSubType>> ready_reader;  ///< lockstep_operators > 0
   std::uint64_t lockstep_timeouts = 0;
+  std::uint64_t operator_timeouts = 0;  ///< of lockstep_timeouts, those of an operator
   PublishRate publish_rate{profile.sim.publish, sim.robot_count()};  ///< clock and actuator states (sim.publish)
   std::atomic<bool> stopping{false};
 
@@ -117,6 +120,17 @@ struct SimNode::Impl {
       on_deadline_missed(st);
     };
     cmd_reader = std::make_unique<dds::Reader<msg::VelocityCommand_PubSubType>>(participant, dds::topic::kCmdVel, opts);
+    if (p.sim.clock.mode == ClockMode::kLockstep && operator_gate.enabled()) {
+      dds::Reader<msg::LockstepReady_PubSubType>::Options ro;
+      ro.on_sample = [this](const msg::LockstepReady_& r, const auto&) {
+        {
+          std::lock_guard<std::mutex> lock(inbox_mutex);
+          operator_gate.ready(r.participant(), r.tick());
+        }
+        inbox_cv.notify_all();
+      };
+      ready_reader = std::make_unique<dds::Reader<msg::LockstepReady_PubSubType>>(participant, dds::topic::kLockstepReady, ro);
+    }
     if (p.ros2.enabled) {
       ros_clock = std::make_unique<dds::Writer<rosgraph_msgs::msg::dds_::Clock_PubSubType>>(participant, dds::topic::kRosClock);
       ros_tf = std::make_unique<dds::Writer<tf2_msgs::msg::dds_::TFMessage_PubSubType>>(participant, dds::topic::kRosTf);
@@ -258,6 +272,26 @@ struct SimNode::Impl {
     return false;
   }
 
+  // Lockstep with operators: at their decision tick `k`, wait until each reported it ready (it
+  // has acted on k and its commands were applied), or `timeout_s` (counted as a lockstep timeout).
+  void wait_operators(Tick k, double timeout_s) {
+    if (!operator_gate.decision_tick(k)) return;
+    const auto deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+    std::unique_lock<std::mutex> lock(inbox_mutex);
+    while (!stopping.load() && !node::shutdown_requested() && !operator_gate.satisfied(k)) {
+      if (inbox_cv.wait_until(lock, deadline) == std::cv_status::timeout && !operator_gate.satisfied(k)) {
+        ++lockstep_timeouts;
+        ++operator_timeouts;
+        if (operator_timeouts == 1 || operator_timeouts % 100 == 0)
+          log::warn("sim") << "lockstep tick " << k + 1 << " started without " << operator_gate.missing(k)
+                           << " operator(s) ready for tick " << k << " (" << operator_timeouts
+                           << " operator timeouts so far)";
+        return;
+      }
+    }
+  }
+
   // Lockstep start: republish tick 0 until every controller has answered it,
   // so the run does not begin with a string of timeouts while processes start.
   void wait_for_controllers() {
@@ -267,9 +301,14 @@ struct SimNode::Impl {
     while (!stopping.load() && !node::shutdown_requested()) {
       const bool recorders = truth_writer.matched() >= profile.sim.clock.lockstep_truth_readers;
       publish_tick(0.0);
-      if (wait_lockstep(sim.tick(), 0.5, false) && recorders) {
-        log::info("sim") << "lockstep: every controller answered; running";
-        return;
+      if (wait_lockstep(sim.tick(), 0.5, false)) {
+        if (recorders) {
+          log::info("sim") << "lockstep: every controller answered; running";
+          return;
+        }
+        // Every controller answered, the recorder is not there yet: republish tick 0 every 50 ms,
+        // not in a loop as fast as the answers come back (that flooded every reader of frames).
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
       }
       if (std::chrono::duration<double>(Clock::now() - start).count() > startup_s) {
         log::warn("sim") << "lockstep: " << barrier.missing() << " controller(s) silent after "
@@ -302,6 +341,9 @@ struct SimNode::Impl {
       if (!(lockstep && sim.tick() == 0)) publish_tick(rate);  // tick 0 went out while waiting
       if (lockstep) {
         if (sim.tick() != 0 || !barrier.complete()) wait_lockstep(sim.tick(), profile.sim.clock.lockstep_timeout_s, true);
+        // Tick 0: the operators start with the run (their world, their readers), so as long as the controllers may.
+        wait_operators(sim.tick(), sim.tick() == 0 ? std::max(20.0, 10 * profile.sim.clock.lockstep_timeout_s)
+                                                   : profile.sim.clock.lockstep_timeout_s);
       } else {
         next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
         std::unique_lock<std::mutex> lock(inbox_mutex);
@@ -329,7 +371,9 @@ struct SimNode::Impl {
       state_writer.native()->wait_for_acknowledgments(grace);
     }
     log::info("sim") << "stopped at tick " << sim.tick() << " (" << format_number(sim.now().seconds())
-                     << " s sim time, " << lockstep_timeouts << " lockstep timeouts)";
+                     << " s sim time, " << lockstep_timeouts << " lockstep timeouts"
+                     << (operator_gate.enabled() ? ", " + std::to_string(operator_timeouts) + " of them operators'" : "")
+                     << ")";
   }
 };
 

@@ -200,6 +200,29 @@ TEST(LockstepBarrier, CompletesWhenEveryRobotAnsweredTheCurrentTick) {
   EXPECT_FALSE(b.answered(0));
 }
 
+// The sim waits for its operators only at their decision ticks, and for each of them.
+TEST(OperatorGate, WaitsAtDecisionTicksForEveryOperator) {
+  OperatorGate off(0, 5);
+  EXPECT_FALSE(off.enabled());
+  EXPECT_FALSE(off.decision_tick(0));
+
+  OperatorGate g(2, 5);
+  EXPECT_TRUE(g.decision_tick(0));
+  EXPECT_TRUE(g.decision_tick(10));
+  EXPECT_FALSE(g.decision_tick(7));
+  EXPECT_EQ(g.missing(0), 2);
+  g.ready("alice", 0);
+  EXPECT_FALSE(g.satisfied(0)) << "one of two operators";
+  g.ready("alice", 5);  // one operator counts once, whatever it reports
+  EXPECT_EQ(g.missing(5), 1);
+  g.ready("bob", 5);
+  EXPECT_TRUE(g.satisfied(5));
+  EXPECT_TRUE(g.satisfied(0)) << "ready for a later tick is ready for an earlier one";
+  EXPECT_FALSE(g.satisfied(10));
+  g.ready("bob", 0);  // a new run: ticks went back
+  EXPECT_FALSE(g.satisfied(5));
+}
+
 TEST(PublishRate, EveryTickByDefault) {
   PublishRate r(PublishConfig{}, 2);
   ActuatorState a;
@@ -230,6 +253,20 @@ TEST(PublishRate, LessOftenButAtOnceWhenSomethingAReaderActsOnChanged) {
   // Each robot on its own: robot 1 has not been published yet, so its first state goes out.
   EXPECT_TRUE(r.state_due(1, 11, a));
   EXPECT_FALSE(r.state_due(1, 12, a));
+}
+
+// The trials: states at exactly the period's ticks, so a lockstep reader knows which carry one.
+TEST(PublishRate, OnlyAtThePeriodsTicksWithoutStateOnChange) {
+  PublishConfig c{5, 5};
+  c.state_on_change = false;
+  PublishRate r(c, 1);
+  ActuatorState a;
+  std::vector<Tick> state;
+  for (Tick t = 0; t <= 10; ++t) {
+    if (t == 3) a.safe_stopped = true;
+    if (r.state_due(0, t, a)) state.push_back(t);
+  }
+  EXPECT_EQ(state, std::vector<Tick>({0, 5, 10}));
 }
 
 }  // namespace
