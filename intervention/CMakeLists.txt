@@ -14,6 +14,7 @@ usar_core_library(intervention_core
           core/attention.cpp
           core/journal.cpp
           core/intervention_service.cpp
+          core/tick_sequencer.cpp
   DEPENDS usar_common_core)
 
 add_library(intervention_config STATIC config/intervention_config_yaml.cpp)

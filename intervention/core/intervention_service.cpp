@@ -50,6 +50,18 @@ const PerceptionMemory* InterventionService::memory(const std::string& robot_id)
   return it == robots_.end() ? nullptr : &it->second.memory;
 }
 
+std::optional<Tick> InterventionService::evaluated_through() const {
+  std::optional<Tick> through;
+  for (const auto& [id, r] : robots_) {
+    if (r.memory.empty()) return std::nullopt;
+    const Tick newest = r.memory.newest().tick;
+    if (!r.newest_evaluated && newest == 0) return std::nullopt;
+    const Tick t = r.newest_evaluated ? newest : newest - 1;
+    through = through ? std::min(*through, t) : t;
+  }
+  return through;
+}
+
 InterventionService::Robot& InterventionService::robot(const std::string& id) {
   auto it = robots_.find(id);
   if (it != robots_.end()) return it->second;

@@ -6,6 +6,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "intervention/core/alert_manager.h"
@@ -78,6 +79,8 @@ struct RegistryInput {
   Vec2 position = Vec2::Zero();
   VictimLabel label = VictimLabel::kUnknown;
   bool removed = false;
+  Tick decided = 0;            ///< the tick the bridge decided it at (lockstep: applied a fixed delay later)
+  std::uint64_t sequence = 0;  ///< its writer's sequence number (lockstep: RegistryProgress_), 0 = unknown
 };
 
 struct ClockInput {
@@ -101,6 +104,10 @@ struct AlertCommandInput {
   AlertAction action = AlertAction::kUnknown;
   std::string note;
 };
+
+/// Any one input, as the node queues them.
+using Input = std::variant<FrameInput, CommandInput, StatusInput, WriterLivelinessInput, SimStateInput,
+                           CandidatesInput, RegistryInput, ClockInput, FleetInput, AlertCommandInput>;
 
 /// The answer to one AlertCommandInput (exactly one per command).
 struct CommandReplyOutput {
@@ -153,6 +160,10 @@ class InterventionService {
   void on_clock(const ClockInput& in, ServiceOutput& out);
   void on_fleet(const FleetInput& in, ServiceOutput& out);
   void on_alert_command(const AlertCommandInput& in, ServiceOutput& out);
+
+  /// Lockstep: the newest tick whose cycle has been evaluated for every robot known (so every
+  /// alert event of ticks up to it is out); none until every known robot has evaluated one.
+  std::optional<Tick> evaluated_through() const;
 
   const AlertManager& alerts() const { return alerts_; }
   const PerceptionMemory* memory(const std::string& robot_id) const;

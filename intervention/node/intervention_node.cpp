@@ -16,18 +16,17 @@
 #include <variant>
 
 #include "common/core/log.h"
+#include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "common/node/node_main.h"
 #include "intervention/core/intervention_service.h"
 #include "intervention/core/journal.h"
+#include "intervention/core/tick_sequencer.h"
 #include "intervention/node/intervention_convert.h"
 
 namespace usar::intervention {
 
 namespace {
-
-using Input = std::variant<FrameInput, CommandInput, StatusInput, WriterLivelinessInput, SimStateInput,
-                           CandidatesInput, RegistryInput, ClockInput, FleetInput, AlertCommandInput>;
 
 std::unique_ptr<FileJournal> open_journal(const InterventionConfig& cfg, JournalReplay& replay) {
   if (cfg.journal_path.empty()) {
@@ -61,6 +60,16 @@ std::unique_ptr<FileJournal> open_journal(const InterventionConfig& cfg, Journal
   return std::make_unique<FileJournal>(cfg.journal_path, cfg.journal_sync, next_seq, torn);
 }
 
+std::unique_ptr<TickSequencer> make_sequencer(const Profile& p) {
+  if (p.sim.clock.mode != sim::ClockMode::kLockstep) return nullptr;
+  TickSequencer::Periods periods;
+  periods.status_every = p.controller.publish.status_every_ticks;
+  periods.candidates_every = p.controller.publish.candidates_every_ticks;
+  periods.state_every = p.sim.publish.state_every_ticks;
+  periods.registry_delay = static_cast<Tick>(controller::kLockstepRegistryDelayTicks);
+  return std::make_unique<TickSequencer>(periods);
+}
+
 }  // namespace
 
 struct InterventionNode::Impl {
@@ -81,6 +90,17 @@ struct InterventionNode::Impl {
   dds::Writer<msg::Alert_PubSubType> alert_writer{participant, dds::topic::kAlerts};
   dds::Writer<msg::AttentionState_PubSubType> attention_writer{participant, dds::topic::kAttention};
   dds::Writer<msg::CommandReply_PubSubType> reply_writer{participant, dds::topic::kInterventionReplies};
+  // Lockstep: the inputs in tick order (TickSequencer), fed the team and the bridge's registry
+  // progress through these inboxes (guarded by queue_mutex), and how far the alerts are
+  // decided, for the trials' simulated operator (alerts.idl).
+  std::unique_ptr<TickSequencer> sequencer = make_sequencer(profile);
+  std::optional<std::vector<std::string>> team_inbox;
+  std::vector<std::pair<Tick, std::uint64_t>> progress_inbox;
+  std::unique_ptr<dds::Reader<msg::WorldInfo_PubSubType>> world_reader;
+  std::unique_ptr<dds::Reader<msg::RegistryProgress_PubSubType>> registry_progress_reader;
+  std::unique_ptr<dds::Writer<msg::AlertProgress_PubSubType>> progress_writer;
+  std::uint64_t alert_sequence = 0;          ///< of the newest alert written
+  std::optional<Tick> progress_published;    ///< the newest processed_through sent
   std::unique_ptr<dds::Reader<msg::SensorFrame_PubSubType>> sensor_reader;
   std::unique_ptr<dds::Reader<msg::VelocityCommand_PubSubType>> cmd_reader;
   std::unique_ptr<dds::Reader<msg::RobotStatus_PubSubType>> status_reader;
@@ -100,7 +120,11 @@ struct InterventionNode::Impl {
     subscribe<msg::SensorFrame_PubSubType>(sensor_reader, dds::topic::kSensors);
     subscribe<msg::VelocityCommand_PubSubType>(cmd_reader, dds::topic::kCmdVel);
     subscribe<msg::SimRobotState_PubSubType>(sim_state_reader, dds::topic::kSimRobotState);
-    subscribe<msg::VictimCandidates_PubSubType>(candidates_reader, dds::topic::kVictimCandidates);
+    // Lockstep: durable like the bridge's reader (the sequencer waits for every robot's batch of a
+    // candidates tick, also one sent before this reader matched).
+    subscribe<msg::VictimCandidates_PubSubType>(
+        candidates_reader, dds::topic::kVictimCandidates,
+        sequencer ? dds::RoleAdjust{dds::kLockstepCandidateHistory, true} : dds::RoleAdjust{});
     subscribe<msg::SimClock_PubSubType>(clock_reader, dds::topic::kClock);
     subscribe<msg::FleetState_PubSubType>(fleet_reader, dds::topic::kFleet);
     subscribe<msg::AlertCommand_PubSubType>(command_reader, dds::topic::kInterventionCommands);
@@ -123,12 +147,16 @@ struct InterventionNode::Impl {
         std::lock_guard<std::mutex> lock(registry_mutex);
         registry_handles[writer_id(info.instance_handle)] = r.victim_id();
       }
-      push(from_msg(r));
+      RegistryInput in = from_msg(r);
+      in.decided = tick_at(dds::decided_at(r), profile.sim.clock.tick_s);
+      in.sequence = dds::sequence_of(info);
+      push(in);
     };
     ro.on_instance_gone = [this](const auto& info) {
       if (info.instance_state != eprosima::fastdds::dds::NOT_ALIVE_DISPOSED_INSTANCE_STATE) return;
       RegistryInput gone;
       gone.removed = true;
+      gone.sequence = dds::sequence_of(info);
       {
         std::lock_guard<std::mutex> lock(registry_mutex);
         auto it = registry_handles.find(writer_id(info.instance_handle));
@@ -140,11 +168,47 @@ struct InterventionNode::Impl {
     };
     registry_reader =
         std::make_unique<dds::Reader<msg::VictimRecord_PubSubType>>(participant, dds::topic::kVictimRegistry, ro);
+    if (sequencer) {
+      dds::Reader<msg::WorldInfo_PubSubType>::Options wo;
+      wo.on_sample = [this](const msg::WorldInfo_& w, const auto&) {
+        std::vector<std::string> ids;
+        for (const auto& r : w.robots()) ids.push_back(r.robot_id());
+        {
+          std::lock_guard<std::mutex> lock(queue_mutex);
+          team_inbox = std::move(ids);
+        }
+        queue_cv.notify_one();
+      };
+      world_reader = std::make_unique<dds::Reader<msg::WorldInfo_PubSubType>>(participant, dds::topic::kWorldInfo, wo);
+      dds::Reader<msg::RegistryProgress_PubSubType>::Options po;
+      po.on_sample = [this](const msg::RegistryProgress_& m, const auto&) {
+        {
+          std::lock_guard<std::mutex> lock(queue_mutex);
+          progress_inbox.emplace_back(m.decided_through(), m.registry_sequence());
+        }
+        queue_cv.notify_one();
+      };
+      registry_progress_reader =
+          std::make_unique<dds::Reader<msg::RegistryProgress_PubSubType>>(participant, dds::topic::kRegistryProgress, po);
+      progress_writer = std::make_unique<dds::Writer<msg::AlertProgress_PubSubType>>(participant, dds::topic::kAlertProgress);
+    }
+  }
+
+  // Lockstep: after the alerts it covers (the operator waits for both before deciding at a tick).
+  void publish_progress() {
+    if (!progress_writer) return;
+    const std::optional<Tick> through = service.evaluated_through();
+    if (!through || (progress_published && *through <= *progress_published)) return;
+    msg::AlertProgress_ pr;
+    pr.processed_through(*through);
+    pr.alert_sequence(alert_sequence);
+    if (progress_writer->write(pr)) progress_published = through;
   }
 
   template <class PubSubT>
-  void subscribe(std::unique_ptr<dds::Reader<PubSubT>>& reader, std::string_view topic) {
+  void subscribe(std::unique_ptr<dds::Reader<PubSubT>>& reader, std::string_view topic, dds::RoleAdjust adjust = {}) {
     typename dds::Reader<PubSubT>::Options o;
+    o.adjust = adjust;
     o.on_sample = [this](const typename PubSubT::type& m, const auto&) { push(from_msg(m)); };
     reader = std::make_unique<dds::Reader<PubSubT>>(participant, topic, o);
   }
@@ -184,7 +248,10 @@ struct InterventionNode::Impl {
       log::info("intervention") << alert_event_name(out.kinds[i]) << " " << a.recogniser << " #" << a.id << " ("
                                 << severity_name(a.severity) << ") for " << a.robot_id << ": " << a.message
                                 << (a.state == AlertState::kResolved ? " [resolved by " + a.resolved_by + "]" : "");
-      if (!alert_writer.write(to_msg(a))) log::error("intervention") << "could not publish alert #" << a.id;
+      if (const std::uint64_t seq = alert_writer.write_sequenced(to_msg(a)))
+        alert_sequence = seq;
+      else
+        log::error("intervention") << "could not publish alert #" << a.id;
     }
     for (std::uint64_t id : out.retired) {
       msg::Alert_ key;
@@ -201,6 +268,34 @@ struct InterventionNode::Impl {
     out.clear();
   }
 
+  // Lockstep: hands the service every complete tick, in order. A tick still incomplete after the
+  // lockstep timeout (a lost frame, a controller that never answered it) goes as it is, counted.
+  void release_ticks(std::vector<Input>& released, std::chrono::steady_clock::time_point& since, Tick& waiting_for) {
+    ServiceOutput out;
+    for (;;) {
+      released.clear();
+      const auto now = std::chrono::steady_clock::now();
+      if (sequencer->next_tick() != waiting_for) {
+        waiting_for = sequencer->next_tick();
+        since = now;
+      }
+      bool ok = sequencer->release(released);
+      if (!ok && sequencer->holding() &&
+          std::chrono::duration<double>(now - since).count() > profile.sim.clock.lockstep_timeout_s) {
+        const std::string why = sequencer->missing();
+        ok = sequencer->release(released, true);
+        if (ok && (sequencer->forced() == 1 || sequencer->forced() % 100 == 0))
+          log::warn("intervention") << "lockstep: released " << why << " missing (" << sequencer->forced()
+                                    << " incomplete tick(s)): this run's alerts are not reproducible";
+      }
+      if (!ok) return;
+      for (const Input& in : released) {
+        handle(in, out);
+        if (!out.empty()) publish(out);
+      }
+    }
+  }
+
   void run(double max_wall_s) {
     std::string names;
     for (const auto& n : service.recogniser_names()) names += (names.empty() ? "" : ", ") + n;
@@ -211,20 +306,41 @@ struct InterventionNode::Impl {
     replay = JournalReplay{};
     publish(out);
     const auto start = std::chrono::steady_clock::now();
-    std::vector<Input> batch;
+    std::vector<Input> batch, released;
+    std::optional<std::vector<std::string>> team;
+    std::vector<std::pair<Tick, std::uint64_t>> progress;
+    auto waiting_since = std::chrono::steady_clock::now();
+    Tick waiting_for = 0;
     while (node::keep_running(stopping, start, max_wall_s)) {
       {
         std::unique_lock<std::mutex> lock(queue_mutex);
         queue_cv.wait_for(lock, std::chrono::milliseconds(50), [this] { return !queue.empty() || stopping.load(); });
         batch.swap(queue);
+        team.swap(team_inbox);
+        progress.swap(progress_inbox);
+      }
+      if (sequencer) {
+        if (team) {
+          sequencer->set_team(std::move(*team));
+          team.reset();
+        }
+        for (const auto& [through, seq] : progress) sequencer->registry().on_progress(through, seq);
+        progress.clear();
       }
       for (const Input& in : batch) {
+        if (sequencer && sequencer->hold(in)) continue;
         handle(in, out);
         if (!out.empty()) publish(out);
       }
+      if (sequencer) release_ticks(released, waiting_since, waiting_for);
+      if (!batch.empty()) publish_progress();
       batch.clear();
     }
-    log::info("intervention") << "stopped";
+    log::info("intervention") << "stopped"
+                              << (sequencer ? " (lockstep: " + std::to_string(sequencer->forced()) +
+                                                  " tick(s) released incomplete, " + std::to_string(sequencer->late()) +
+                                                  " input(s) late)"
+                                            : std::string());
   }
 };
 

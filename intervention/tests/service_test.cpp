@@ -93,6 +93,36 @@ void replay_csv(InterventionService& s, Sink& sink, const std::string& path, Tic
 
 const std::string kCorner = test::data_file("corner_run.csv");
 
+// Lockstep progress: a tick is evaluated for the whole team once every known robot's cycle of it
+// was evaluated (its command came, or the next frame did).
+TEST(Service, EvaluatedThroughIsTheTeamsSlowestEvaluatedCycle) {
+  InterventionService s(config(), nullptr);
+  ServiceOutput out;
+  auto frame = [&](const std::string& robot, Tick k) {
+    FrameInput in;
+    in.robot_id = robot;
+    in.tick = k;
+    in.stamp = tick_start(k, 0.1);
+    s.on_frame(in, out);
+  };
+  EXPECT_FALSE(s.evaluated_through()) << "no robot yet";
+  frame("r1", 0);
+  EXPECT_FALSE(s.evaluated_through()) << "tick 0 not evaluated";
+  s.on_command({"r1", 0, Velocity{0.1, 0.0}}, out);
+  ASSERT_TRUE(s.evaluated_through());
+  EXPECT_EQ(*s.evaluated_through(), 0u);
+  frame("r2", 0);
+  EXPECT_FALSE(s.evaluated_through()) << "r2 has not evaluated a cycle";
+  frame("r1", 1);
+  s.on_command({"r1", 1, Velocity{0.1, 0.0}}, out);
+  s.on_command({"r2", 0, Velocity{0.1, 0.0}}, out);
+  EXPECT_EQ(*s.evaluated_through(), 0u) << "r2 is at tick 0";
+  frame("r2", 1);  // r2's tick 0 closed already; tick 1 is open until its command
+  EXPECT_EQ(*s.evaluated_through(), 0u);
+  s.on_command({"r2", 1, Velocity{0.1, 0.0}}, out);
+  EXPECT_EQ(*s.evaluated_through(), 1u);
+}
+
 TEST(Service, RecordedCornerRunRaisesAndResolvesOneStuckAlertAndTheAttentionFollows) {
   InterventionService s(config(), nullptr);
   Sink sink;

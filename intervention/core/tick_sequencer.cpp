@@ -1,0 +1,139 @@
+#include "intervention/core/tick_sequencer.h"
+
+#include <algorithm>
+#include <type_traits>
+
+namespace usar::intervention {
+
+TickSequencer::TickSequencer(Periods p) : p_(p) {
+  p_.status_every = std::max(1, p_.status_every);
+  p_.candidates_every = std::max(1, p_.candidates_every);
+  p_.state_every = std::max(1, p_.state_every);
+}
+
+void TickSequencer::set_team(std::vector<std::string> robots) {
+  std::sort(robots.begin(), robots.end());
+  team_ = std::move(robots);
+}
+
+bool TickSequencer::hold(const Input& in) {
+  // The robot's inputs of tick t, or null (late: t was released already; counted).
+  auto robot_at = [&](Tick t, const std::string& robot) -> RobotTick* {
+    if (t < next_) {
+      // A repeat of a released tick (the sim republishes tick 0 until the run starts) changes
+      // nothing; an input of a tick released without it is late.
+      if (forced_ticks_.count(t)) ++late_;
+      return nullptr;
+    }
+    return &held_[t].robots[robot];
+  };
+  return std::visit(
+      [&](const auto& v) -> bool {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, FrameInput>) {
+          RobotTick* r = robot_at(v.tick, v.robot_id);
+          if (r) r->frame = v;
+          return r != nullptr;
+        } else if constexpr (std::is_same_v<T, CommandInput>) {
+          RobotTick* r = robot_at(v.tick, v.robot_id);
+          if (r) r->command = v;
+          return r != nullptr;
+        } else if constexpr (std::is_same_v<T, StatusInput>) {
+          RobotTick* r = robot_at(v.tick, v.robot_id);
+          if (r) r->status.push_back(v);
+          return r != nullptr;
+        } else if constexpr (std::is_same_v<T, CandidatesInput>) {
+          RobotTick* r = robot_at(v.tick, v.robot_id);
+          if (r) r->candidates.push_back(v);
+          return r != nullptr;
+        } else if constexpr (std::is_same_v<T, SimStateInput>) {
+          RobotTick* r = robot_at(v.tick, v.robot_id);
+          if (r) r->state.push_back(v);
+          return r != nullptr;
+        } else if constexpr (std::is_same_v<T, ClockInput>) {
+          if (v.tick < next_) return false;  // after its tick's frames: it changes nothing then
+          held_[v.tick].clock.push_back(v);
+          return true;
+        } else if constexpr (std::is_same_v<T, RegistryInput>) {
+          registry_.on_record(v.sequence);
+          if (v.removed) return false;
+          const Tick due_at = v.decided + p_.registry_delay;
+          if (due_at < next_) {
+            ++late_;
+            return false;
+          }
+          registry_due_.emplace(std::make_pair(due_at, v.victim_id), v);
+          return true;
+        } else {
+          return false;  // no tick: alert commands, liveliness, the fleet
+        }
+      },
+      in);
+}
+
+bool TickSequencer::complete(std::string* why) const {
+  if (team_.empty()) {
+    if (why) *why = "the team (world info)";
+    return false;
+  }
+  bool ok = true;
+  auto lack = [&](const std::string& what) {
+    ok = false;
+    if (why) *why += (why->empty() ? "" : ", ") + what;
+  };
+  const Tick t = next_;
+  const auto h = held_.find(t);
+  for (const auto& id : team_) {
+    const RobotTick* r = nullptr;
+    if (h != held_.end()) {
+      const auto it = h->second.robots.find(id);
+      if (it != h->second.robots.end()) r = &it->second;
+    }
+    if (!r || !r->frame) lack(id + " frame");
+    if (!r || !r->command) lack(id + " command");
+    if (due(t, p_.status_every) && (!r || r->status.empty())) lack(id + " status");
+    if (due(t, p_.candidates_every) && (!r || r->candidates.empty())) lack(id + " candidates");
+    if (due(t, p_.state_every) && (!r || r->state.empty())) lack(id + " actuator state");
+    if (!ok && !why) return false;
+  }
+  if (t >= p_.registry_delay && registry_.has_progress() && !registry_.complete_through(t - p_.registry_delay))
+    lack("victim registry through tick " + std::to_string(t - p_.registry_delay));
+  if (why && !ok) *why = "tick " + std::to_string(t) + ": " + *why;
+  return ok;
+}
+
+std::string TickSequencer::missing() const {
+  std::string why;
+  complete(&why);
+  return why;
+}
+
+bool TickSequencer::release(std::vector<Input>& out, bool force) {
+  const Tick t = next_;
+  if (team_.empty() || !complete(nullptr)) {
+    if (!force || team_.empty()) return false;
+    ++forced_;
+    forced_ticks_.insert(t);
+  }
+  while (!registry_due_.empty() && registry_due_.begin()->first.first <= t) {
+    out.emplace_back(registry_due_.begin()->second);
+    registry_due_.erase(registry_due_.begin());
+  }
+  const auto h = held_.find(t);
+  if (h != held_.end()) {
+    for (const auto& c : h->second.clock) out.emplace_back(c);
+    // Robot by robot in id order (a map's order), the team's and any other that sent something.
+    for (auto& [id, r] : h->second.robots) {
+      if (r.frame) out.emplace_back(*r.frame);
+      for (const auto& v : r.state) out.emplace_back(v);
+      for (const auto& v : r.status) out.emplace_back(v);
+      for (const auto& v : r.candidates) out.emplace_back(v);
+      if (r.command) out.emplace_back(*r.command);
+    }
+    held_.erase(h);
+  }
+  ++next_;
+  return true;
+}
+
+}  // namespace usar::intervention
