@@ -346,11 +346,12 @@ struct BridgeNode::Impl {
             controlled_robot = h.robot_id;
             finish(accept(c, "controlling " + h.robot_id), ws_client);
           } else if constexpr (std::is_same_v<T, LabelCommand>) {
-            if (auto err = registry.label(cmd.victim_id, cmd.label, h.operator_id, sim_now)) {
+            if (auto err = registry.label(cmd.victim_id, cmd.label, h.operator_id, decision_now())) {
               finish(reject(c, *err), ws_client);
               return;
             }
             publish_victim(cmd.victim_id);
+            if (candidate_order) publish_registry_progress(true);
             finish(accept(c), ws_client);
           } else if constexpr (std::is_same_v<T, AlertCommand>) {
             tracker.forward(c, now);
@@ -397,6 +398,16 @@ struct BridgeNode::Impl {
       counter.rejected(r.operator_id);
       log::info("hmi") << "rejected " << r.command_kind << " '" << r.command_id << "' from " << r.operator_id << ": "
                        << r.reason;
+    }
+    if (candidate_order) {
+      // Lockstep: the counts at once, stamped with the decision tick (the trials score each row
+      // with the counts as of its tick; a periodic sample stamped with this bridge's clock could
+      // carry a later decision's counts under an earlier time).
+      for (const auto& snap : counter.snapshot()) {
+        const auto m = to_msg(snap, decision_now());
+        interaction_writer.write(m);
+        forward_ws<msg::InteractionCounts_PubSubType>(kChInteractions, m, false, snap.operator_id);
+      }
     }
     const auto m = to_msg(r, sim_now);
     reply_writer.write(m);
@@ -520,6 +531,26 @@ struct BridgeNode::Impl {
       case CommandKind::kAlert: return decode(msg::AlertCommand_PubSubType{}, msg::AlertCommand_{});
     }
     return JsonCommandError{"unknown command kind"};
+  }
+
+  // Lockstep, after the records it covers: the controllers (and the trials' operator) wait for
+  // both before using a tick's entries. `again`: the same tick, with records added to it since
+  // (an operator's label, decided at the released tick).
+  void publish_registry_progress(bool again) {
+    const Tick through = candidate_order->released_through();
+    if (progress_published && (again ? through < *progress_published : through <= *progress_published)) return;
+    msg::RegistryProgress_ pr;
+    pr.decided_through(through);
+    pr.registry_sequence(registry_sequence);
+    if (progress_writer && progress_writer->write(pr)) progress_published = through;
+  }
+
+  // When an operator's action is decided (caller holds the mutex). In lockstep the trials'
+  // operator acts while the sim waits for it at a tick, so nothing of a later tick has been
+  // released: the registry's released tick, not this bridge's clock (which the sim's clock
+  // samples reach at their own time), so every run stamps the action alike.
+  SimTime decision_now() const {
+    return candidate_order ? tick_start(candidate_order->released_through(), profile.sim.clock.tick_s) : sim_now;
   }
 
   void publish_victim(std::uint32_t id) {
@@ -663,14 +694,7 @@ struct BridgeNode::Impl {
                                << " time(s)); newest tick per robot:" << who;
             }
           }
-          // After the records it covers: the controllers wait for both before applying a tick's entries.
-          const Tick through = candidate_order->released_through();
-          if (!progress_published || through > *progress_published) {
-            msg::RegistryProgress_ pr;
-            pr.decided_through(through);
-            pr.registry_sequence(registry_sequence);
-            if (progress_writer && progress_writer->write(pr)) progress_published = through;
-          }
+          publish_registry_progress(false);
         } else {
           for (std::uint32_t id : registry.on_candidates(m.robot_id(), from_msg(m), sim_now)) publish_victim(id);
         }
@@ -861,7 +885,7 @@ struct BridgeNode::Impl {
           fleet_writer.write(f);
           forward_ws<msg::FleetState_PubSubType>(kChFleet, f, false, "fleet");
         });
-      if (counter.version() != published_interactions_version && iteration % 10 == 0) {
+      if (!candidate_order && counter.version() != published_interactions_version && iteration % 10 == 0) {
         published_interactions_version = counter.version();
         for (const auto& snap : counter.snapshot())
           out.emplace_back([this, m = to_msg(snap, sim_now), op = snap.operator_id] {

@@ -12,6 +12,7 @@
 #include <set>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "tests/support/process.h"
 
@@ -37,52 +38,93 @@ class Discovery : public fdds::DomainParticipantListener {
   std::set<std::string> readers, writers;
 };
 
-TEST(OperatorTruth, TheSimulatedOperatorReadsOnlyWhatTheConsoleShows) {
+struct Endpoints {
+  std::set<std::string> readers, writers;
+  bool alive = false;
+  std::string output;
+};
+
+/// The topics a usar_operator started with `extra` arguments reads and writes, over discovery.
+Endpoints announced(const std::vector<std::string>& extra, std::size_t readers_expected, std::size_t writers_expected) {
   const char* env = std::getenv("USAR_DOMAIN");
-  ASSERT_NE(env, nullptr) << "run through ctest (needs USAR_DOMAIN)";
-  const int domain = std::atoi(env);
+  EXPECT_NE(env, nullptr) << "run through ctest (needs USAR_DOMAIN)";
+  const int domain = env ? std::atoi(env) : 0;
   Discovery listener;
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipant* observer =
       factory->create_participant(domain, fdds::PARTICIPANT_QOS_DEFAULT, &listener, fdds::StatusMask::none());
-  ASSERT_NE(observer, nullptr);
-
+  EXPECT_NE(observer, nullptr);
   const std::string op_file = std::string(USAR_TRIALS_CONFIG_DIR) + "/operator.yaml";
-  testing::Process op("operator_truth_op", "usar_operator", {"--operator", op_file, "--profile", "default"});
-  // Its 9 readers and 8 writers are created at start-up; give discovery time to report them all.
+  std::vector<std::string> args{"--operator", op_file, "--profile", "default"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  testing::Process op("operator_truth_op", "usar_operator", args);
+  // Its readers and writers are created at start-up; give discovery time to report them all.
   for (int i = 0; i < 100; ++i) {
     {
       std::lock_guard<std::mutex> lock(listener.mutex);
-      if (listener.readers.size() >= 9 && listener.writers.size() >= 8) break;
+      if (listener.readers.size() >= readers_expected && listener.writers.size() >= writers_expected) break;
     }
     std::this_thread::sleep_for(100ms);
   }
   std::this_thread::sleep_for(1s);
-  std::set<std::string> readers, writers;
+  Endpoints e;
   {
     std::lock_guard<std::mutex> lock(listener.mutex);
-    readers = listener.readers;
-    writers = listener.writers;
+    e.readers = listener.readers;
+    e.writers = listener.writers;
   }
   factory->delete_participant(observer);
-  EXPECT_TRUE(op.alive()) << op.output();
+  e.alive = op.alive();
+  e.output = op.output();
+  op.stop();
+  return e;
+}
 
+void expect_no_truth(const Endpoints& e) {
+  for (const auto& t : e.readers) {
+    EXPECT_EQ(t.rfind("rt/usar/truth", 0), std::string::npos) << "the operator reads ground truth: " << t;
+    EXPECT_NE(t, "rt/usar/sim_robot_state") << "the operator reads the simulator's robot state";
+  }
+}
+
+TEST(OperatorTruth, TheSimulatedOperatorReadsOnlyWhatTheConsoleShows) {
+  const Endpoints e = announced({}, 9, 8);
+  EXPECT_TRUE(e.alive) << e.output;
   // What the console shows: the clock, the world's public description, robot
   // status, camera frames (the vision panel), and the bridge's fleet state,
   // merged map, victim registry, alerts, and replies to its commands.
   const std::set<std::string> console{"rt/usar/clock",          "rt/usar/world",   "rt/usar/status",
                                       "rt/usar/sensors",        "rt/usar/fleet",   "rt/usar/merged_map",
                                       "rt/usar/victim_registry", "rt/usar/alerts", "rt/usar/operator/replies"};
-  EXPECT_EQ(readers, console) << op.output();
-  for (const auto& t : readers) {
-    EXPECT_EQ(t.rfind("rt/usar/truth", 0), std::string::npos) << "the operator reads ground truth: " << t;
-    EXPECT_NE(t, "rt/usar/sim_robot_state") << "the operator reads the simulator's robot state";
-  }
+  EXPECT_EQ(e.readers, console) << e.output;
+  expect_no_truth(e);
   // And it acts only through the operator API.
-  ASSERT_FALSE(writers.empty());
-  for (const auto& t : writers)
+  ASSERT_FALSE(e.writers.empty());
+  for (const auto& t : e.writers)
     EXPECT_EQ(t.rfind("rt/usar/operator/", 0), 0u) << "the operator writes outside the operator API: " << t;
-  op.stop();
+}
+
+// In lockstep it merges the robots' own map updates (the console gets them too, and the
+// bridge's merged map is their merge), reads how far the registry and the alerts are decided,
+// and reports each decision tick ready to the sim: still no ground truth, and still acting on
+// the system only through the operator API.
+TEST(OperatorTruth, InLockstepItAlsoReadsOnlyWhatTheConsoleShows) {
+  const Endpoints e = announced({"--set", "sim.clock.mode=lockstep", "--set", "sim.clock.lockstep_operators=1"}, 11, 9);
+  EXPECT_TRUE(e.alive) << e.output;
+  const std::set<std::string> console{"rt/usar/clock",           "rt/usar/world",
+                                      "rt/usar/status",          "rt/usar/sensors",
+                                      "rt/usar/fleet",           "rt/usar/map_updates",
+                                      "rt/usar/victim_registry", "rt/usar/victim_registry/progress",
+                                      "rt/usar/alerts",          "rt/usar/alerts/progress",
+                                      "rt/usar/operator/replies"};
+  EXPECT_EQ(e.readers, console) << e.output;
+  expect_no_truth(e);
+  ASSERT_FALSE(e.writers.empty());
+  for (const auto& t : e.writers) {
+    if (t == "rt/usar/lockstep/ready") continue;  // lockstep bookkeeping, read by the sim only
+    EXPECT_EQ(t.rfind("rt/usar/operator/", 0), 0u) << "the operator writes outside the operator API: " << t;
+  }
+  EXPECT_TRUE(e.writers.count("rt/usar/lockstep/ready")) << e.output;
 }
 
 }  // namespace

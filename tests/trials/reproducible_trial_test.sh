@@ -1,21 +1,25 @@
 #!/usr/bin/env bash
-# An autonomous lockstep trial is reproducible: two runs of the same trial
-# (same world, same seed; on different DDS domains) give identical metrics at
-# every sample. The sim and controllers are deterministic in lockstep; what
-# this checks is that nothing outside the barrier leaks process timing into
-# the robots (the victim registry is applied at a fixed tick after the
-# bridge's decision) or into the metrics (taken at truth-tick boundaries).
+# Lockstep trials are reproducible: two runs of the same trials (same world,
+# same seed; on different DDS domains) give identical metrics at every sample,
+# for each control system. The sim and controllers are deterministic in
+# lockstep; what this checks is that nothing outside the barrier leaks process
+# timing into the robots (the victim registry is applied at a fixed tick after
+# the bridge's decision), into the simulated operator (it decides at fixed
+# ticks on a view complete through them, the intervention service takes its
+# inputs in tick order, and the sim waits for the operator's commands to be
+# applied) or into the metrics (taken at truth-tick boundaries, interactions
+# as counted by each row's tick).
 set -euo pipefail
 runner="$1" out="$2" domain_a="$3" domain_b="$4"
 here="$(cd "$(dirname "$0")" && pwd)"
 rm -rf "$out"
 mkdir -p "$out"
 cat > "$out/study.yaml" <<YAML
-description: "reproducibility check: one 10 % world, autonomous, 90 sim seconds, no early halt"
+description: "reproducibility check: one 10 % world, the three systems, 90 sim seconds, no early halt"
 coverage_levels: [0.10]
 worlds_per_level: 1
 candidates_per_level: 3
-control_systems: [autonomous]
+control_systems: [autonomous, teleoperated, blending]
 robots: [3]
 duration_s: 90
 halt_coverage: 0.99
@@ -27,11 +31,19 @@ YAML
 "$runner" --study "$out/study.yaml" --out "$out/a" --domains "$domain_a" --keep-logs > "$out/a.log" 2>&1
 "$runner" --study "$out/study.yaml" --out "$out/b" --domains "$domain_b" --keep-logs > "$out/b.log" 2>&1
 fail() { echo "FAIL: $*" >&2; exit 1; }
-a=$(ls "$out"/a/trials/*.csv) b=$(ls "$out"/b/trials/*.csv)
-grep -q 'failed=0' "$a" && grep -q 'failed=0' "$b" || fail "a trial failed (see $out/a.log, $out/b.log)"
-rows=$(grep -vc '^#' "$a")
-[ "$rows" -ge 4 ] || fail "expected a header and at least 3 samples, found $rows lines"
-if ! diff <(grep -v '^#' "$a") <(grep -v '^#' "$b"); then
-  fail "two runs of the same autonomous trial differ (above: < first run, > second)"
-fi
-echo "reproducible: $((rows - 1)) identical samples in two runs"
+n=0
+for a in "$out"/a/trials/*.csv; do
+  b="$out/b/trials/$(basename "$a")"
+  [ -f "$b" ] || fail "the second run has no $(basename "$a")"
+  grep -q 'failed=0' "$a" && grep -q 'failed=0' "$b" || fail "a trial failed (see $out/a.log, $out/b.log)"
+  rows=$(grep -vc '^#' "$a")
+  [ "$rows" -ge 4 ] || fail "expected a header and at least 3 samples in $(basename "$a"), found $rows lines"
+  if ! diff <(grep -v '^#' "$a") <(grep -v '^#' "$b"); then
+    fail "two runs of the same trial $(basename "$a") differ (above: < first run, > second)"
+  fi
+  n=$((n + 1))
+done
+[ "$n" -eq 3 ] || fail "expected 3 trials (autonomous, teleoperated, blending), found $n"
+grep -q 'operator_commands=[1-9]' "$out"/a/trials/*teleoperated*.csv ||
+  fail "the teleoperated trial's operator sent no command: there was nothing of it to reproduce"
+echo "reproducible: $n trials, each identical sample for sample in two runs"

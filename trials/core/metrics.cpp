@@ -70,6 +70,18 @@ std::vector<RegistryEntry> RegistryHistory::as_of(Tick k) const {
   return out;
 }
 
+void InteractionHistory::add(Tick counted, std::uint64_t total, std::map<std::string, std::uint64_t> by_kind) {
+  versions_.push_back({counted, total, std::move(by_kind)});
+}
+
+void InteractionHistory::apply_as_of(Tick k, TrialSample& s) const {
+  const Version* best = nullptr;
+  for (const auto& v : versions_)
+    if (v.tick <= k && (best == nullptr || v.tick >= best->tick)) best = &v;
+  s.interactions = best ? best->total : 0;
+  s.interactions_by_kind = best ? best->by_kind : std::map<std::string, std::uint64_t>{};
+}
+
 TrialSample MetricsRecorder::sample(double t) const {
   TrialSample s;
   s.time_s = t;

@@ -85,6 +85,26 @@ class RegistryHistory {
   std::map<std::uint32_t, std::vector<std::pair<Tick, RegistryEntry>>> versions_;  ///< in arrival order
 };
 
+/// Every version of an operator's interaction counts, each with the tick the bridge counted
+/// it at (in lockstep it publishes them at once, stamped with its decision tick), so a sample
+/// taken at tick k has the counts as of k in every run, whenever they arrived.
+class InteractionHistory {
+ public:
+  void add(Tick counted, std::uint64_t total, std::map<std::string, std::uint64_t> by_kind);
+  /// The newest version counted at or before `k` (of equal ticks, the later written), into `s`;
+  /// none yet = zero.
+  void apply_as_of(Tick k, TrialSample& s) const;
+  bool empty() const { return versions_.empty(); }
+
+ private:
+  struct Version {
+    Tick tick;
+    std::uint64_t total;
+    std::map<std::string, std::uint64_t> by_kind;
+  };
+  std::vector<Version> versions_;  ///< in arrival order
+};
+
 class MetricsRecorder {
  public:
   struct Params {

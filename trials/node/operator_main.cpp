@@ -8,6 +8,18 @@
 // tests/integration/operator_truth_test.cpp checks its subscriptions over DDS
 // discovery. It acts only through the operator API (rt/usar/operator/*).
 //
+// In lockstep with the simulation (sim.clock.lockstep_operators > 0) it decides at exactly
+// every lockstep_operator_every_ticks-th tick, once its view of that tick is complete
+// (ViewCompleteness), sends its commands one at a time, each once the last was answered
+// (the bridge answers forwarded commands when the controller has applied them), and then
+// reports the tick ready on rt/usar/lockstep/ready; the sim starts the next tick only then.
+// That makes an operator trial deterministic for its seed (docs/trials.md, "Reproducibility").
+// In that mode it merges the robots' own map updates (rt/usar/map_updates, which the bridge
+// merges into the console's map with the same MergedMap) instead of reading the bridge's
+// merged map, because each robot's status says which update is its last by a tick; and it
+// receives every robot's camera frames, using only the attended robot's, since a key filter
+// switched during a tick would miss the next frames.
+//
 //   usar_operator --operator trials/config/operator.yaml [--policy teleoperated|blending] [--seed N]
 //                 [--profile P] [--set k=v]... [--domain N] [--duration S]
 #include <usar_idl/alertsPubSubTypes.h>
@@ -20,11 +32,13 @@
 #include <usar_idl/victimsPubSubTypes.h>
 
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -37,6 +51,7 @@
 #include "hmi_bridge/node/bridge_convert.h"
 #include "trials/config/trials_yaml.h"
 #include "trials/core/operator_model.h"
+#include "trials/core/operator_sync.h"
 
 namespace {
 
@@ -65,6 +80,11 @@ struct Console {
   Tick map_tick = 0;
   std::map<std::string, std::vector<Blob>> blobs;
   std::uint64_t accepted = 0, rejected = 0;
+  // Lockstep (sim.clock.lockstep_operators): what has arrived of each decision tick, and the
+  // replies, so a decision waits for its whole view and its commands for their answers.
+  std::condition_variable changed;  ///< notified by every callback
+  std::unique_ptr<ViewCompleteness> view;
+  std::set<std::string> replied;    ///< command ids answered, until the loop takes them
 };
 
 OperatorView view_of(Console& c, double cell_m) {
@@ -119,6 +139,14 @@ int main(int argc, char** argv) {
 
     Console console;
     udds::Participant p(profile.dds, profile.qos, profile.time_scale(), "usar_operator");
+    const bool lockstep = profile.sim.clock.mode == sim::ClockMode::kLockstep && profile.sim.clock.lockstep_operators > 0;
+    const double tick_s = profile.sim.clock.tick_s;
+    const Tick every = static_cast<Tick>(profile.sim.clock.lockstep_operator_every_ticks);
+    if (lockstep && std::abs(static_cast<double>(every) * tick_s - op.decision_period_s) > 1e-9)
+      log::warn("operator") << "lockstep: the sim waits for the operator every " << every << " ticks ("
+                            << format_number(static_cast<double>(every) * tick_s) << " s), not every "
+                            << format_number(op.decision_period_s) << " s (decision_period_s): deciding at the sim's ticks";
+    auto notify = [&] { console.changed.notify_all(); };
 
     udds::Reader<msg::SimClock_PubSubType>::Options clock_o;
     clock_o.on_sample = [&](const msg::SimClock_& m, const auto&) {
@@ -130,23 +158,35 @@ int main(int argc, char** argv) {
 
     udds::Reader<msg::WorldInfo_PubSubType>::Options world_o;
     world_o.on_sample = [&](const msg::WorldInfo_& m, const auto&) {
-      std::lock_guard<std::mutex> lock(console.mutex);
-      console.width = m.width();
-      console.height = m.height();
-      console.robot_ids.clear();
-      for (const auto& r : m.robots()) console.robot_ids.push_back(r.robot_id());
-      console.have_world = true;
+      {
+        std::lock_guard<std::mutex> lock(console.mutex);
+        console.width = m.width();
+        console.height = m.height();
+        console.robot_ids.clear();
+        for (const auto& r : m.robots()) console.robot_ids.push_back(r.robot_id());
+        console.have_world = true;
+        if (console.view) console.view->set_robots(console.robot_ids);
+      }
+      notify();
     };
     udds::Reader<msg::WorldInfo_PubSubType> world_r(p, udds::topic::kWorldInfo, world_o);
+    if (lockstep) {
+      console.view = std::make_unique<ViewCompleteness>(std::vector<std::string>{}, profile.controller.publish.status_every_ticks,
+                                                        profile.controller.publish.candidates_every_ticks);
+    }
 
     udds::Reader<msg::RobotStatus_PubSubType>::Options status_o;
     status_o.on_sample = [&](const msg::RobotStatus_& m, const auto&) {
-      std::lock_guard<std::mutex> lock(console.mutex);
-      RobotView& r = console.robots[m.robot_id()];
-      r.robot_id = m.robot_id();
-      r.pose = udds::from_msg(m.pose());
-      r.waypoints.clear();
-      for (const auto& w : m.waypoints()) r.waypoints.push_back(udds::from_msg(w));
+      {
+        std::lock_guard<std::mutex> lock(console.mutex);
+        RobotView& r = console.robots[m.robot_id()];
+        r.robot_id = m.robot_id();
+        r.pose = udds::from_msg(m.pose());
+        r.waypoints.clear();
+        for (const auto& w : m.waypoints()) r.waypoints.push_back(udds::from_msg(w));
+        if (console.view) console.view->on_status(m.robot_id(), m.tick(), m.map_seq());
+      }
+      notify();
     };
     udds::Reader<msg::RobotStatus_PubSubType> status_r(p, udds::topic::kStatus, status_o);
 
@@ -161,67 +201,127 @@ int main(int argc, char** argv) {
     udds::Reader<msg::FleetState_PubSubType> fleet_r(p, udds::topic::kFleet, fleet_o);
 
     udds::Reader<msg::Alert_PubSubType>::Options alert_o;
-    alert_o.on_sample = [&](const msg::Alert_& a, const auto&) {
-      std::lock_guard<std::mutex> lock(console.mutex);
-      if (a.state() == msg::ALERT_RESOLVED) {
-        console.alerts.erase(a.alert_id());
-        return;
+    alert_o.on_sample = [&](const msg::Alert_& a, const auto& info) {
+      {
+        std::lock_guard<std::mutex> lock(console.mutex);
+        if (console.view) console.view->alerts().on_record(udds::sequence_of(info));
+        if (a.state() == msg::ALERT_RESOLVED) {
+          console.alerts.erase(a.alert_id());
+        } else {
+          AlertView v;
+          v.id = a.alert_id();
+          v.robot_id = a.robot_id();
+          v.kind = a.kind();
+          v.severity = a.severity() == msg::SEVERITY_CRITICAL ? 2 : a.severity() == msg::SEVERITY_WARNING ? 1 : 0;
+          v.acknowledged = a.state() == msg::ALERT_ACKNOWLEDGED;
+          console.alerts[v.id] = v;
+        }
       }
-      AlertView v;
-      v.id = a.alert_id();
-      v.robot_id = a.robot_id();
-      v.kind = a.kind();
-      v.severity = a.severity() == msg::SEVERITY_CRITICAL ? 2 : a.severity() == msg::SEVERITY_WARNING ? 1 : 0;
-      v.acknowledged = a.state() == msg::ALERT_ACKNOWLEDGED;
-      console.alerts[v.id] = v;
+      notify();
+    };
+    alert_o.on_instance_gone = [&](const auto& info) {  // an alert left the retention window (unregistered)
+      {
+        std::lock_guard<std::mutex> lock(console.mutex);
+        if (console.view) console.view->alerts().on_record(udds::sequence_of(info));
+      }
+      notify();
     };
     udds::Reader<msg::Alert_PubSubType> alert_r(p, udds::topic::kAlerts, alert_o);
 
     udds::Reader<msg::VictimRecord_PubSubType>::Options victim_o;
-    victim_o.on_sample = [&](const msg::VictimRecord_& m, const auto&) {
-      std::lock_guard<std::mutex> lock(console.mutex);
-      VictimView& v = console.victims[m.victim_id()];
-      v.id = m.victim_id();
-      v.position = udds::from_msg(m.position());
-      v.label = bridge::label_from(m.label());
+    victim_o.on_sample = [&](const msg::VictimRecord_& m, const auto& info) {
+      {
+        std::lock_guard<std::mutex> lock(console.mutex);
+        VictimView& v = console.victims[m.victim_id()];
+        v.id = m.victim_id();
+        v.position = udds::from_msg(m.position());
+        v.label = bridge::label_from(m.label());
+        if (console.view) console.view->registry().on_record(udds::sequence_of(info));
+      }
+      notify();
+    };
+    victim_o.on_instance_gone = [&](const auto& info) {
+      {
+        std::lock_guard<std::mutex> lock(console.mutex);
+        if (console.view) console.view->registry().on_record(udds::sequence_of(info));
+      }
+      notify();
     };
     udds::Reader<msg::VictimRecord_PubSubType> victim_r(p, udds::topic::kVictimRegistry, victim_o);
 
+    // Lockstep: how far the bridge has decided the registry, and the intervention its alerts.
+    std::unique_ptr<udds::Reader<msg::RegistryProgress_PubSubType>> registry_progress_r;
+    std::unique_ptr<udds::Reader<msg::AlertProgress_PubSubType>> alert_progress_r;
+    if (lockstep) {
+      udds::Reader<msg::RegistryProgress_PubSubType>::Options rpo;
+      rpo.on_sample = [&](const msg::RegistryProgress_& m, const auto&) {
+        {
+          std::lock_guard<std::mutex> lock(console.mutex);
+          console.view->registry().on_progress(m.decided_through(), m.registry_sequence());
+        }
+        notify();
+      };
+      registry_progress_r = std::make_unique<udds::Reader<msg::RegistryProgress_PubSubType>>(p, udds::topic::kRegistryProgress, rpo);
+      udds::Reader<msg::AlertProgress_PubSubType>::Options apo;
+      apo.on_sample = [&](const msg::AlertProgress_& m, const auto&) {
+        {
+          std::lock_guard<std::mutex> lock(console.mutex);
+          console.view->alerts().on_progress(m.processed_through(), m.alert_sequence());
+        }
+        notify();
+      };
+      alert_progress_r = std::make_unique<udds::Reader<msg::AlertProgress_PubSubType>>(p, udds::topic::kAlertProgress, apo);
+    }
+
+    // The map: in real time the bridge's merged map, as the console shows it; in lockstep the
+    // robots' own updates, merged here by the bridge's merge (the same map, complete by a tick).
     udds::Reader<msg::MapUpdate_PubSubType>::Options map_o;
     map_o.on_sample = [&](const msg::MapUpdate_& m, const auto&) {
-      std::lock_guard<std::mutex> lock(console.mutex);
-      const bridge::GridGeometry g{m.info().resolution(), m.info().width(), m.info().height(), m.info().origin_x(),
-                                   m.info().origin_y()};
-      if (m.full_snapshot()) console.map = std::make_unique<bridge::MergedMap>();
-      if (console.map->apply(g, m.tick(), m.cells(), m.values())) console.map_tick = std::max(console.map_tick, m.tick());
+      {
+        std::lock_guard<std::mutex> lock(console.mutex);
+        const bridge::GridGeometry g{m.info().resolution(), m.info().width(), m.info().height(), m.info().origin_x(),
+                                     m.info().origin_y()};
+        if (m.full_snapshot() && !lockstep) console.map = std::make_unique<bridge::MergedMap>();
+        if (console.map->apply(g, m.tick(), m.cells(), m.values())) console.map_tick = std::max(console.map_tick, m.tick());
+        if (console.view) console.view->on_map(m.source(), m.seq());
+      }
+      notify();
     };
-    udds::Reader<msg::MapUpdate_PubSubType> map_r(p, udds::topic::kMergedMap, map_o);
+    udds::Reader<msg::MapUpdate_PubSubType> map_r(p, lockstep ? udds::topic::kMapUpdates : udds::topic::kMergedMap, map_o);
 
     // The vision panel: the camera's blobs (colours are true within the identification range; the model
-    // only trusts them within its label range). It shows the attended robot's camera only, so the
-    // reader is key-filtered to that robot (the sim's writer filters: the other robots' frames are
-    // not delivered here at all), and re-keyed when the operator turns to another robot. No robot
-    // ("" matches none) until the operator has one.
+    // only trusts them within its label range). It shows the attended robot's camera only, so in real
+    // time the reader is key-filtered to that robot (the sim's writer filters: the other robots' frames
+    // are not delivered here at all), and re-keyed when the operator turns to another robot. No robot
+    // ("" matches none) until the operator has one. In lockstep every frame comes (see the top).
     udds::Reader<msg::SensorFrame_PubSubType>::Options frame_o;
-    frame_o.keys = {""};
+    if (!lockstep) frame_o.keys = {""};
     frame_o.on_sample = [&](const msg::SensorFrame_& f, const auto&) {
       Perception per;
       udds::from_frame(f, per);
-      std::lock_guard<std::mutex> lock(console.mutex);
-      console.blobs[f.robot_id()] = std::move(per.blobs);
+      {
+        std::lock_guard<std::mutex> lock(console.mutex);
+        console.blobs[f.robot_id()] = std::move(per.blobs);
+        if (console.view) console.view->on_frame(f.robot_id(), f.tick());
+      }
+      if (lockstep) notify();
     };
     udds::Reader<msg::SensorFrame_PubSubType> frame_r(p, udds::topic::kSensors, frame_o);
 
     udds::Reader<msg::CommandReply_PubSubType>::Options reply_o;
     reply_o.on_sample = [&](const msg::CommandReply_& m, const auto&) {
       if (m.operator_id() != op.operator_id) return;
-      std::lock_guard<std::mutex> lock(console.mutex);
-      if (m.status() == msg::REPLY_ACCEPTED) {
-        ++console.accepted;
-      } else {
-        ++console.rejected;
-        log::debug("operator") << m.command_id() << " rejected: " << m.reason();
+      {
+        std::lock_guard<std::mutex> lock(console.mutex);
+        if (m.status() == msg::REPLY_ACCEPTED) {
+          ++console.accepted;
+        } else {
+          ++console.rejected;
+          log::debug("operator") << m.command_id() << " rejected: " << m.reason();
+        }
+        if (lockstep) console.replied.insert(m.command_id());
       }
+      notify();
     };
     udds::Reader<msg::CommandReply_PubSubType> reply_r(p, udds::topic::kOpReplies, reply_o);
 
@@ -233,17 +333,94 @@ int main(int argc, char** argv) {
     udds::Writer<msg::EmergencyStop_PubSubType> w_estop(p, udds::topic::kOpEstop);
     udds::Writer<msg::VictimLabelCommand_PubSubType> w_label(p, udds::topic::kOpLabel);
     udds::Writer<msg::AlertCommand_PubSubType> w_alert(p, udds::topic::kOpAlert);
+    std::unique_ptr<udds::Writer<msg::LockstepReady_PubSubType>> w_ready;
+    if (lockstep) w_ready = std::make_unique<udds::Writer<msg::LockstepReady_PubSubType>>(p, udds::topic::kLockstepReady);
+
+    std::uint64_t sent = 0;
+    auto send = [&](const bridge::OperatorCommand& c) {
+      ++sent;
+      std::visit(
+          [&](const auto& cmd) {
+            using T = std::decay_t<decltype(cmd)>;
+            if constexpr (std::is_same_v<T, bridge::SelectCommand>) w_select.write(bridge::to_msg(cmd));
+            else if constexpr (std::is_same_v<T, bridge::JoystickCommand>) w_joy.write(bridge::to_msg(cmd));
+            else if constexpr (std::is_same_v<T, bridge::WaypointCommand>) w_wp.write(bridge::to_msg(cmd));
+            else if constexpr (std::is_same_v<T, bridge::BehaviourCommand>) w_beh.write(bridge::to_msg(cmd));
+            else if constexpr (std::is_same_v<T, bridge::ModeCommand>) w_mode.write(bridge::to_msg(cmd));
+            else if constexpr (std::is_same_v<T, bridge::EstopCommand>) w_estop.write(bridge::to_msg(cmd));
+            else if constexpr (std::is_same_v<T, bridge::LabelCommand>) w_label.write(bridge::to_msg(cmd));
+            else if constexpr (std::is_same_v<T, bridge::AlertCommand>) w_alert.write(bridge::to_msg(cmd));
+          },
+          c);
+    };
 
     std::unique_ptr<SimulatedOperator> model;
     SimTime next_decision;
-    std::uint64_t sent = 0;
     const auto start = std::chrono::steady_clock::now();
     log::info("operator") << "simulated operator '" << op.operator_id << "' ("
                           << (op.policy == Policy::kTeleoperated ? "teleoperated" : "blending") << ", seed " << op.seed
-                          << "), deciding every " << op.decision_period_s << " s of sim time";
+                          << "), deciding every "
+                          << (lockstep ? std::to_string(every) + " ticks, in lockstep with the sim"
+                                       : format_number(op.decision_period_s) + " s of sim time");
     std::atomic<bool> stopping{false};
-    std::string watching;  // whose camera the vision panel shows
+    std::string watching;  // whose camera the vision panel shows (real time)
+    // Lockstep: the next decision tick, and the counts that say a run was not reproducible.
+    Tick next_tick = 0;
+    std::uint64_t incomplete_views = 0, unanswered = 0;
+    const auto wall = [](double s) { return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s)); };
+    const double view_wait_s = profile.sim.clock.lockstep_timeout_s;
     while (node::keep_running(stopping, start, args.duration_s)) {
+      if (lockstep) {
+        std::unique_lock<std::mutex> lock(console.mutex);
+        if (!console.have_world) {
+          console.changed.wait_for(lock, std::chrono::milliseconds(20));
+          continue;
+        }
+        if (!model) model = std::make_unique<SimulatedOperator>(op, console.robot_ids);
+        // The whole view of tick next_tick, or what there is after the lockstep timeout (counted).
+        const auto deadline = std::chrono::steady_clock::now() + wall(next_tick == 0 ? 10 * view_wait_s : view_wait_s);
+        bool complete = console.view->complete(next_tick, model->attended());
+        while (!complete && !node::shutdown_requested() && std::chrono::steady_clock::now() < deadline) {
+          console.changed.wait_for(lock, std::chrono::milliseconds(20));
+          complete = console.view->complete(next_tick, model->attended());
+        }
+        if (node::shutdown_requested()) break;
+        if (!complete) {
+          // Also the end of a run: the sim stopped at its duration and nothing more comes.
+          if (++incomplete_views == 1 || incomplete_views % 100 == 0)
+            log::warn("operator") << "lockstep: deciding tick " << next_tick << " without "
+                                  << console.view->missing(next_tick, model->attended()) << " (" << incomplete_views
+                                  << " incomplete view(s)): this run is not reproducible decision for decision";
+        }
+        OperatorView v = view_of(console, op.grid_cell_m);
+        v.now = tick_start(next_tick, tick_s);
+        const auto b = console.blobs.find(model->attended());
+        if (b != console.blobs.end()) v.attended_blobs = b->second;
+        const std::vector<bridge::OperatorCommand> commands = model->decide(v);
+        // One at a time, each once the one before was answered: a forwarded command is answered
+        // after its controller applied it, so all of them apply before tick next_tick + 1, in order.
+        for (const auto& c : commands) {
+          const std::string id = bridge::header(c).command_id;
+          lock.unlock();
+          send(c);
+          lock.lock();
+          const auto reply_deadline = std::chrono::steady_clock::now() + wall(view_wait_s);
+          while (!console.replied.count(id) && !node::shutdown_requested() &&
+                 std::chrono::steady_clock::now() < reply_deadline)
+            console.changed.wait_for(lock, std::chrono::milliseconds(20));
+          if (!console.replied.erase(id) && (++unanswered == 1 || unanswered % 100 == 0))
+            log::warn("operator") << "lockstep: command '" << id << "' unanswered after " << format_number(view_wait_s)
+                                  << " s (" << unanswered << " so far): this run is not reproducible decision for decision";
+        }
+        console.replied.clear();
+        lock.unlock();
+        msg::LockstepReady_ ready;
+        ready.participant(op.operator_id);
+        ready.tick(next_tick);
+        w_ready->write(ready);
+        next_tick += every;
+        continue;
+      }
       std::vector<bridge::OperatorCommand> commands;
       std::string watch;
       {
@@ -268,27 +445,17 @@ int main(int argc, char** argv) {
         watching = watch;
         if (!frame_r.set_keys({watching})) log::warn("operator") << "could not switch the camera view to " << watching;
       }
-      for (const auto& c : commands) {
-        ++sent;
-        std::visit(
-            [&](const auto& cmd) {
-              using T = std::decay_t<decltype(cmd)>;
-              if constexpr (std::is_same_v<T, bridge::SelectCommand>) w_select.write(bridge::to_msg(cmd));
-              else if constexpr (std::is_same_v<T, bridge::JoystickCommand>) w_joy.write(bridge::to_msg(cmd));
-              else if constexpr (std::is_same_v<T, bridge::WaypointCommand>) w_wp.write(bridge::to_msg(cmd));
-              else if constexpr (std::is_same_v<T, bridge::BehaviourCommand>) w_beh.write(bridge::to_msg(cmd));
-              else if constexpr (std::is_same_v<T, bridge::ModeCommand>) w_mode.write(bridge::to_msg(cmd));
-              else if constexpr (std::is_same_v<T, bridge::EstopCommand>) w_estop.write(bridge::to_msg(cmd));
-              else if constexpr (std::is_same_v<T, bridge::LabelCommand>) w_label.write(bridge::to_msg(cmd));
-              else if constexpr (std::is_same_v<T, bridge::AlertCommand>) w_alert.write(bridge::to_msg(cmd));
-            },
-            c);
-      }
+      for (const auto& c : commands) send(c);
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
+    if (lockstep)
+      log::info("operator") << "lockstep: " << incomplete_views << " incomplete view(s), " << unanswered
+                            << " unanswered command(s)";
     std::lock_guard<std::mutex> lock(console.mutex);
-    std::printf("OPERATOR commands=%llu accepted=%llu rejected=%llu\n", static_cast<unsigned long long>(sent),
-                static_cast<unsigned long long>(console.accepted), static_cast<unsigned long long>(console.rejected));
+    std::printf("OPERATOR commands=%llu accepted=%llu rejected=%llu incomplete_views=%llu unanswered=%llu\n",
+                static_cast<unsigned long long>(sent), static_cast<unsigned long long>(console.accepted),
+                static_cast<unsigned long long>(console.rejected), static_cast<unsigned long long>(incomplete_views),
+                static_cast<unsigned long long>(unanswered));
     std::fflush(stdout);
     return 0;
   });

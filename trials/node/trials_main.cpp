@@ -173,6 +173,7 @@ struct Runner {
   std::vector<int> domains;  ///< explicit domain per slot (tests), else domain_base + slot
   bool keep_logs = false;
   fs::path bin;
+  int operator_every_ticks = 5;  ///< the operator profile's decision period in ticks (main sets it)
   Progress progress;
 
   std::vector<std::string> overrides(const TrialSpec& t, int domain) const {
@@ -199,11 +200,12 @@ struct Runner {
             "intervention.journal_sync=false",
             "qos.state.history=100",
             "sim.clock.lockstep_truth_readers=1",  // the recorder sees every tick from the first
-            // Status and victim candidates at 5 Hz instead of 10: each reaches three or two
+            // Status at 2 Hz and victim candidates at 5 Hz instead of 10: each reaches three or two
             // processes, and per-sample delivery is most of a trial's CPU (docs/trials.md, "Results of the full study").
-            // Nothing a trial measures needs them faster: the operator looks every 0.5 s, the
-            // intervention service takes only the mode from status, metrics come from ground truth.
-            "controller.publish.status_every_ticks=2",
+            // Nothing a trial measures needs them faster: the operator looks every 0.5 s (at the
+            // status ticks: it needs every robot's status of its decision tick), the intervention
+            // service takes only the mode from status, metrics come from ground truth.
+            "controller.publish.status_every_ticks=5",
             "controller.publish.candidates_every_ticks=2",
             "controller.publish.lockstep_wait_for_bridge=true",  // the bridge sees every candidate from the first tick
             // The clock (to 3 or 4 processes) and the sim's actuator states (to the intervention
@@ -211,9 +213,19 @@ struct Runner {
             // cadences are 2-5 Hz, frames carry the time, and a safe stop is still sent at once.
             "sim.publish.clock_every_ticks=5",
             "sim.publish.state_every_ticks=5",
+            // Status, candidates and actuator states at exactly those ticks (not also at once on
+            // a stop): in lockstep the intervention service and the operator then know which
+            // ticks carry one, and take them in tick order (docs/trials.md, "Reproducibility").
+            "sim.publish.state_on_change=false",
+            "controller.publish.status_on_stop=false",
             // Every process of a trial is on this host and none restarts: shared memory
             // carries the data (UDP stays for discovery), which halves the syscall load.
-            "dds.transport=udp+shm"};
+            "dds.transport=udp+shm",
+            // The simulated operator is in the lockstep: the sim waits for it at each of its
+            // decision ticks, so it decides on the same view and its commands apply at the same
+            // tick in every run (docs/trials.md, "Reproducibility").
+            "sim.clock.lockstep_operators=" + std::string(t.system == ControlSystem::kAutonomous ? "0" : "1"),
+            "sim.clock.lockstep_operator_every_ticks=" + std::to_string(operator_every_ticks)};
   }
 
   TrialResult run_trial(const TrialSpec& t, int slot) {
@@ -238,6 +250,7 @@ struct Runner {
     MetricsRecorder recorder(world, mp);
     std::mutex mutex;
     RegistryHistory registry;  // every version of every record (the rows are scored from it at the end)
+    InteractionHistory interactions;  // likewise the operator's interaction counts
     std::vector<Tick> sample_ticks;  // the truth tick each row of result.samples was taken at
     SimTime now;
     std::uint64_t timeouts = 0;
@@ -309,6 +322,7 @@ struct Runner {
       std::map<std::string, std::uint64_t> by_kind;
       for (const auto& k : c.counts()) by_kind[k.kind()] += k.count();
       std::lock_guard<std::mutex> lock(mutex);
+      interactions.add(tick_at(udds::from_msg(c.stamp()), tick_s), c.total(), by_kind);
       recorder.set_interactions(c.total(), std::move(by_kind));
     };
     udds::Reader<msg::InteractionCounts_PubSubType> int_r(p, udds::topic::kInteractions, io);
@@ -381,10 +395,13 @@ struct Runner {
     for (auto& c : children) c->wait_or_kill(deadline);
     {
       // Every record is here now: each row's victims, from what the registry said at that
-      // row's tick (a record decided by then may have arrived after the row was taken).
+      // row's tick (a record decided by then may have arrived after the row was taken), and its
+      // interactions, from the counts as of that tick (the same reason).
       std::lock_guard<std::mutex> lock(mutex);
-      for (std::size_t i = 0; i < result.samples.size() && i < sample_ticks.size(); ++i)
+      for (std::size_t i = 0; i < result.samples.size() && i < sample_ticks.size(); ++i) {
         recorder.score_victims(registry.as_of(sample_ticks[i]), result.samples[i]);
+        interactions.apply_as_of(sample_ticks[i], result.samples[i]);
+      }
     }
     if (t.system != ControlSystem::kAutonomous) {
       std::ifstream in(dir / "operator.log");
@@ -530,7 +547,10 @@ int main(int argc, char** argv) {
     r.bin = self_dir();
     if (r.study.operator_file.empty()) r.study.operator_file = (fs::path(trials_config_dir()) / "operator.yaml").string();
     r.study.operator_file = fs::absolute(r.study.operator_file).string();
-    load_operator_profile(r.study.operator_file);  // fail now, not in the first trial
+    // Fail now, not in the first trial; the sim waits for the operator at its decision ticks.
+    const OperatorProfile operator_profile = load_operator_profile(r.study.operator_file);
+    const double tick_s = load_profile(r.study.profile, {}).sim.clock.tick_s;
+    r.operator_every_ticks = std::max(1, static_cast<int>(std::lround(operator_profile.decision_period_s / tick_s)));
     std::string command = "usar_trials";
     for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
 

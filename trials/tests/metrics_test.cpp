@@ -77,6 +77,28 @@ TEST(Metrics, ARowIsScoredFromTheRegistryAsDecidedAtItsTick) {
   EXPECT_EQ(s.victims_correct, 1);
 }
 
+// A row has the interaction counts as of its tick, whenever each version arrived.
+TEST(Metrics, ARowHasTheInteractionCountsAsOfItsTick) {
+  InteractionHistory h;
+  TrialSample s;
+  s.interactions = 99;
+  h.apply_as_of(100, s);
+  EXPECT_EQ(s.interactions, 0u) << "nothing counted yet";
+  h.add(205, 3, {{"waypoint_add", 2}, {"select_robot", 1}});
+  h.add(100, 1, {{"select_robot", 1}});  // arrived after the later version
+  h.add(205, 4, {{"waypoint_add", 3}, {"select_robot", 1}});  // the same tick, written later
+  h.apply_as_of(99, s);
+  EXPECT_EQ(s.interactions, 0u);
+  h.apply_as_of(100, s);
+  EXPECT_EQ(s.interactions, 1u);
+  EXPECT_EQ(s.interactions_by_kind.at("select_robot"), 1u);
+  h.apply_as_of(204, s);
+  EXPECT_EQ(s.interactions, 1u);
+  h.apply_as_of(600, s);
+  EXPECT_EQ(s.interactions, 4u);
+  EXPECT_EQ(s.interactions_by_kind.at("waypoint_add"), 3u);
+}
+
 // A late-matched reader gets the sim's truth history robot by robot; the rows must not care.
 TEST(Metrics, TruthTicksComeOutWholeAndInTickOrderWhateverTheDeliveryOrder) {
   auto ticks_of = [](const TruthTicks::Ready& r) {
