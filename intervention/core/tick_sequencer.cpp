@@ -17,12 +17,13 @@ void TickSequencer::set_team(std::vector<std::string> robots) {
 }
 
 bool TickSequencer::hold(const Input& in) {
-  // The robot's inputs of tick t, or null (late: t was released already; counted).
+  // Where the robot's inputs of tick t go; null for a released tick: a repeat (dropped) or, if
+  // the tick went without it, a late input (counted, handed over).
+  bool late = false;
   auto robot_at = [&](Tick t, const std::string& robot) -> RobotTick* {
     if (t < next_) {
-      // A repeat of a released tick (the sim republishes tick 0 until the run starts) changes
-      // nothing; an input of a tick released without it is late.
-      if (forced_ticks_.count(t)) ++late_;
+      late = forced_ticks_.count(t) > 0;
+      if (late) ++late_;
       return nullptr;
     }
     return &held_[t].robots[robot];
@@ -33,23 +34,23 @@ bool TickSequencer::hold(const Input& in) {
         if constexpr (std::is_same_v<T, FrameInput>) {
           RobotTick* r = robot_at(v.tick, v.robot_id);
           if (r) r->frame = v;
-          return r != nullptr;
+          return !late;
         } else if constexpr (std::is_same_v<T, CommandInput>) {
           RobotTick* r = robot_at(v.tick, v.robot_id);
           if (r) r->command = v;
-          return r != nullptr;
+          return !late;
         } else if constexpr (std::is_same_v<T, StatusInput>) {
           RobotTick* r = robot_at(v.tick, v.robot_id);
-          if (r) r->status.push_back(v);
-          return r != nullptr;
+          if (r) r->status = v;
+          return !late;
         } else if constexpr (std::is_same_v<T, CandidatesInput>) {
           RobotTick* r = robot_at(v.tick, v.robot_id);
-          if (r) r->candidates.push_back(v);
-          return r != nullptr;
+          if (r) r->candidates = v;
+          return !late;
         } else if constexpr (std::is_same_v<T, SimStateInput>) {
           RobotTick* r = robot_at(v.tick, v.robot_id);
-          if (r) r->state.push_back(v);
-          return r != nullptr;
+          if (r) r->state = v;
+          return !late;
         } else if constexpr (std::is_same_v<T, ClockInput>) {
           if (v.tick < next_) return false;  // after its tick's frames: it changes nothing then
           held_[v.tick].clock.push_back(v);
@@ -91,9 +92,9 @@ bool TickSequencer::complete(std::string* why) const {
     }
     if (!r || !r->frame) lack(id + " frame");
     if (!r || !r->command) lack(id + " command");
-    if (due(t, p_.status_every) && (!r || r->status.empty())) lack(id + " status");
-    if (due(t, p_.candidates_every) && (!r || r->candidates.empty())) lack(id + " candidates");
-    if (due(t, p_.state_every) && (!r || r->state.empty())) lack(id + " actuator state");
+    if (due(t, p_.status_every) && (!r || !r->status)) lack(id + " status");
+    if (due(t, p_.candidates_every) && (!r || !r->candidates)) lack(id + " candidates");
+    if (due(t, p_.state_every) && (!r || !r->state)) lack(id + " actuator state");
     if (!ok && !why) return false;
   }
   if (t >= p_.registry_delay && registry_.has_progress() && !registry_.complete_through(t - p_.registry_delay))
@@ -125,9 +126,9 @@ bool TickSequencer::release(std::vector<Input>& out, bool force) {
     // Robot by robot in id order (a map's order), the team's and any other that sent something.
     for (auto& [id, r] : h->second.robots) {
       if (r.frame) out.emplace_back(*r.frame);
-      for (const auto& v : r.state) out.emplace_back(v);
-      for (const auto& v : r.status) out.emplace_back(v);
-      for (const auto& v : r.candidates) out.emplace_back(v);
+      if (r.state) out.emplace_back(*r.state);
+      if (r.status) out.emplace_back(*r.status);
+      if (r.candidates) out.emplace_back(*r.candidates);
       if (r.command) out.emplace_back(*r.command);
     }
     held_.erase(h);

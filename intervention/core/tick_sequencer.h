@@ -27,7 +27,7 @@ namespace usar::intervention {
 /// samples of t, then robot by robot in id order its frame, actuator states, statuses,
 /// candidates and command. Inputs without a tick (alert commands, liveliness, the fleet, a
 /// registry removal) are not held: the caller hands them over at once. So is a timed input
-/// whose tick was already released: a repeat, or late if that tick went without it (counted).
+/// whose tick was released without it (late; counted); a repeat of one it had is dropped.
 class TickSequencer {
  public:
   struct Periods {
@@ -42,8 +42,10 @@ class TickSequencer {
   void set_team(std::vector<std::string> robots);
   bool has_team() const { return !team_.empty(); }
 
-  /// Holds a timed input for its tick. False: the caller hands it to the service now (no tick,
-  /// or late).
+  /// Holds a timed input for its tick (of a status, candidates or state, the last that comes),
+  /// or drops a repeat of a released tick (the sim republishes tick 0 until the run starts, and
+  /// the controllers answer each repeat again). False: the caller hands it to the service now
+  /// (no tick, or late: its tick was released without it).
   bool hold(const Input& in);
   /// The bridge's registry progress (RegistryProgress_) and its records' sequence numbers.
   ProgressGate& registry() { return registry_; }
@@ -64,9 +66,9 @@ class TickSequencer {
   struct RobotTick {
     std::optional<FrameInput> frame;
     std::optional<CommandInput> command;
-    std::vector<StatusInput> status;
-    std::vector<CandidatesInput> candidates;
-    std::vector<SimStateInput> state;
+    std::optional<StatusInput> status;  ///< of each, the last that came (a repeat replaces it)
+    std::optional<CandidatesInput> candidates;
+    std::optional<SimStateInput> state;
   };
   struct TickInputs {
     std::vector<ClockInput> clock;

@@ -92,8 +92,25 @@ TEST(TickSequencer, ReleasesATickOnceTheTeamsInputsOfItAreHereInOneOrder) {
   ASSERT_TRUE(s.release(out));
   EXPECT_EQ(names(out), (std::vector<std::string>{"frame:r1:1", "command:r1:1", "frame:r2:1", "command:r2:1"}));
   EXPECT_EQ(s.next_tick(), 2u);
-  EXPECT_FALSE(s.hold(frame("r1", 0))) << "a repeat of a released tick goes straight through";
+  EXPECT_TRUE(s.hold(frame("r1", 0))) << "a repeat of a released tick is dropped";
+  EXPECT_TRUE(s.hold(status("r1", 0)));
   EXPECT_EQ(s.late(), 0u) << "and is not late";
+  out.clear();
+  // A repeat before its tick is released replaces what came: one of each goes to the service.
+  s.hold(frame("r1", 2));
+  s.hold(frame("r1", 2));
+  s.hold(status("r1", 2));
+  s.hold(status("r1", 2));
+  s.hold(candidates("r1", 2));
+  s.hold(state("r1", 2));
+  s.hold(command("r1", 2));
+  s.hold(frame("r2", 2));
+  s.hold(status("r2", 2));
+  s.hold(candidates("r2", 2));
+  s.hold(state("r2", 2));
+  s.hold(command("r2", 2));
+  ASSERT_TRUE(s.release(out));
+  EXPECT_EQ(out.size(), 10u);
   EXPECT_FALSE(s.hold(AlertCommandInput{})) << "no tick: not held";
 }
 

@@ -85,7 +85,7 @@ struct ControllerNode::Impl {
   dds::Participant participant;
   dds::Writer<msg::VelocityCommand_PubSubType> cmd_writer{participant, dds::topic::kCmdVel};
   dds::Writer<msg::RobotStatus_PubSubType> status_writer{participant, dds::topic::kStatus, status_options()};
-  dds::Writer<msg::MapUpdate_PubSubType> map_writer{participant, dds::topic::kMapUpdates, async<msg::MapUpdate_PubSubType>()};
+  dds::Writer<msg::MapUpdate_PubSubType> map_writer{participant, dds::topic::kMapUpdates, map_options()};
   dds::Writer<msg::VictimCandidates_PubSubType> candidates_writer{participant, dds::topic::kVictimCandidates,
                                                                   candidates_options()};
   dds::Writer<msg::BehaviourSet_PubSubType> behaviours_writer{participant, dds::topic::kBehaviours, async<msg::BehaviourSet_PubSubType>()};
@@ -132,6 +132,14 @@ struct ControllerNode::Impl {
   static typename dds::Writer<PubSubT>::Options async() {
     typename dds::Writer<PubSubT>::Options o;
     o.asynchronous = true;
+    return o;
+  }
+
+  // Lockstep: durable, so a reader that matched after the first updates (the trials' operator
+  // waits for every update a status names) still gets them from the role's history.
+  dds::Writer<msg::MapUpdate_PubSubType>::Options map_options() const {
+    auto o = async<msg::MapUpdate_PubSubType>();
+    o.adjust.transient_local = lockstep;
     return o;
   }
 
@@ -323,8 +331,11 @@ struct ControllerNode::Impl {
     if (r->stale) log::info("controller") << r->id << ": sensor frames are back";
     r->stale = false;
     if (r->has_tick && f.tick() == r->last_tick) {
-      // A repeated frame for a tick already answered (lockstep start-up): the same command again.
+      // A repeated frame for a tick already answered (lockstep start-up): the same command again,
+      // and the same status if that tick had one (a reader that matched late, the intervention
+      // service's or the operator's, needs it to take the tick in order).
       cmd_writer.write(r->cmd);
+      if (!r->status.robot_id().empty() && r->status.tick() == f.tick()) status_writer.write(r->status);
       return;
     }
     if (r->has_tick && f.tick() < r->last_tick) {

@@ -302,12 +302,22 @@ struct SimNode::Impl {
       const bool recorders = truth_writer.matched() >= profile.sim.clock.lockstep_truth_readers;
       publish_tick(0.0);
       if (wait_lockstep(sim.tick(), 0.5, false)) {
-        if (recorders) {
-          log::info("sim") << "lockstep: every controller answered; running";
+        bool operators = true;
+        {
+          std::lock_guard<std::mutex> lock(inbox_mutex);
+          operators = operator_gate.satisfied(0) || !operator_gate.enabled();
+        }
+        // The operators too: an operator's view of tick 0 needs the intervention service's
+        // alerts of it, and a service whose readers matched after tick 0 went out gets it only
+        // from these repeats.
+        if (recorders && operators) {
+          log::info("sim") << "lockstep: every controller answered" << (operator_gate.enabled() ? ", every operator ready" : "")
+                           << "; running";
           return;
         }
-        // Every controller answered, the recorder is not there yet: republish tick 0 every 50 ms,
-        // not in a loop as fast as the answers come back (that flooded every reader of frames).
+        // Every controller answered, a recorder or an operator is not there yet: republish tick 0
+        // every 50 ms, not in a loop as fast as the answers come back (that flooded every reader
+        // of frames).
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
       }
       if (std::chrono::duration<double>(Clock::now() - start).count() > startup_s) {

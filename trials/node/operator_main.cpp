@@ -147,6 +147,10 @@ int main(int argc, char** argv) {
                             << format_number(static_cast<double>(every) * tick_s) << " s), not every "
                             << format_number(op.decision_period_s) << " s (decision_period_s): deciding at the sim's ticks";
     auto notify = [&] { console.changed.notify_all(); };
+    // Before any reader: their callbacks (DDS threads) feed it.
+    if (lockstep)
+      console.view = std::make_unique<ViewCompleteness>(std::vector<std::string>{}, profile.controller.publish.status_every_ticks,
+                                                        profile.controller.publish.candidates_every_ticks);
 
     udds::Reader<msg::SimClock_PubSubType>::Options clock_o;
     clock_o.on_sample = [&](const msg::SimClock_& m, const auto&) {
@@ -170,10 +174,6 @@ int main(int argc, char** argv) {
       notify();
     };
     udds::Reader<msg::WorldInfo_PubSubType> world_r(p, udds::topic::kWorldInfo, world_o);
-    if (lockstep) {
-      console.view = std::make_unique<ViewCompleteness>(std::vector<std::string>{}, profile.controller.publish.status_every_ticks,
-                                                        profile.controller.publish.candidates_every_ticks);
-    }
 
     udds::Reader<msg::RobotStatus_PubSubType>::Options status_o;
     status_o.on_sample = [&](const msg::RobotStatus_& m, const auto&) {
@@ -276,6 +276,7 @@ int main(int argc, char** argv) {
     // The map: in real time the bridge's merged map, as the console shows it; in lockstep the
     // robots' own updates, merged here by the bridge's merge (the same map, complete by a tick).
     udds::Reader<msg::MapUpdate_PubSubType>::Options map_o;
+    map_o.adjust.transient_local = lockstep;  // the controllers' map writers are durable in lockstep
     map_o.on_sample = [&](const msg::MapUpdate_& m, const auto&) {
       {
         std::lock_guard<std::mutex> lock(console.mutex);
