@@ -333,7 +333,7 @@ struct InterventionNode::Impl {
         if (!out.empty()) publish(out);
       }
       if (sequencer) release_ticks(released, waiting_since, waiting_for);
-      if (!batch.empty()) publish_progress();
+      publish_progress();  // also after a tick released on the timeout, with no new input
       batch.clear();
     }
     log::info("intervention") << "stopped"
