@@ -17,40 +17,30 @@ void TickSequencer::set_team(std::vector<std::string> robots) {
 }
 
 bool TickSequencer::hold(const Input& in) {
-  // Where the robot's inputs of tick t go; null for a released tick: a repeat (dropped) or, if
-  // the tick went without it, a late input (counted, handed over).
-  bool late = false;
-  auto robot_at = [&](Tick t, const std::string& robot) -> RobotTick* {
-    if (t < next_) {
-      late = forced_ticks_.count(t) > 0;
-      if (late) ++late_;
-      return nullptr;
+  // A robot's input of tick t into its slot. A released tick's: a repeat (dropped, true) or, if
+  // the tick went without it, late (counted, handed over: false).
+  auto keep = [&](auto RobotTick::*slot, const auto& v) -> bool {
+    if (v.tick < next_) {
+      if (!forced_ticks_.count(v.tick)) return true;
+      ++late_;
+      return false;
     }
-    return &held_[t].robots[robot];
+    held_[v.tick].robots[v.robot_id].*slot = v;
+    return true;
   };
   return std::visit(
       [&](const auto& v) -> bool {
         using T = std::decay_t<decltype(v)>;
         if constexpr (std::is_same_v<T, FrameInput>) {
-          RobotTick* r = robot_at(v.tick, v.robot_id);
-          if (r) r->frame = v;
-          return !late;
+          return keep(&RobotTick::frame, v);
         } else if constexpr (std::is_same_v<T, CommandInput>) {
-          RobotTick* r = robot_at(v.tick, v.robot_id);
-          if (r) r->command = v;
-          return !late;
+          return keep(&RobotTick::command, v);
         } else if constexpr (std::is_same_v<T, StatusInput>) {
-          RobotTick* r = robot_at(v.tick, v.robot_id);
-          if (r) r->status = v;
-          return !late;
+          return keep(&RobotTick::status, v);
         } else if constexpr (std::is_same_v<T, CandidatesInput>) {
-          RobotTick* r = robot_at(v.tick, v.robot_id);
-          if (r) r->candidates = v;
-          return !late;
+          return keep(&RobotTick::candidates, v);
         } else if constexpr (std::is_same_v<T, SimStateInput>) {
-          RobotTick* r = robot_at(v.tick, v.robot_id);
-          if (r) r->state = v;
-          return !late;
+          return keep(&RobotTick::state, v);
         } else if constexpr (std::is_same_v<T, ClockInput>) {
           if (v.tick < next_) return false;  // after its tick's frames: it changes nothing then
           held_[v.tick].clock.push_back(v);

@@ -49,6 +49,18 @@ std::vector<std::string> names(const std::vector<Input>& in) {
   return out;
 }
 
+/// Every input robot `robot` sends for tick `t` (status, candidates and state on even ticks:
+/// periods() publishes them every 2).
+void hold_tick(TickSequencer& s, const std::string& robot, Tick t) {
+  s.hold(frame(robot, t));
+  if (t % 2 == 0) {
+    s.hold(state(robot, t));
+    s.hold(status(robot, t));
+    s.hold(candidates(robot, t));
+  }
+  s.hold(command(robot, t));
+}
+
 TickSequencer::Periods periods() {
   TickSequencer::Periods p;
   p.status_every = 2;
@@ -97,18 +109,9 @@ TEST(TickSequencer, ReleasesATickOnceTheTeamsInputsOfItAreHereInOneOrder) {
   EXPECT_EQ(s.late(), 0u) << "and is not late";
   out.clear();
   // A repeat before its tick is released replaces what came: one of each goes to the service.
-  s.hold(frame("r1", 2));
-  s.hold(frame("r1", 2));
-  s.hold(status("r1", 2));
-  s.hold(status("r1", 2));
-  s.hold(candidates("r1", 2));
-  s.hold(state("r1", 2));
-  s.hold(command("r1", 2));
-  s.hold(frame("r2", 2));
-  s.hold(status("r2", 2));
-  s.hold(candidates("r2", 2));
-  s.hold(state("r2", 2));
-  s.hold(command("r2", 2));
+  hold_tick(s, "r1", 2);
+  hold_tick(s, "r1", 2);
+  hold_tick(s, "r2", 2);
   ASSERT_TRUE(s.release(out));
   EXPECT_EQ(out.size(), 10u);
   EXPECT_FALSE(s.hold(AlertCommandInput{})) << "no tick: not held";
@@ -118,15 +121,7 @@ TEST(TickSequencer, RegistryEntriesApplyAFixedDelayAfterTheirDecisionOnceTheRegi
   TickSequencer s(periods());
   s.set_team({"r1"});
   std::vector<Input> out;
-  auto tick = [&](Tick t) {
-    s.hold(frame("r1", t));
-    s.hold(command("r1", t));
-    if (t % 2 == 0) {
-      s.hold(status("r1", t));
-      s.hold(candidates("r1", t));
-      s.hold(state("r1", t));
-    }
-  };
+  auto tick = [&](Tick t) { hold_tick(s, "r1", t); };
   RegistryInput a;
   a.victim_id = 7;
   a.decided = 1;

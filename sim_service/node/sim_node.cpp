@@ -305,7 +305,7 @@ struct SimNode::Impl {
         bool operators = true;
         {
           std::lock_guard<std::mutex> lock(inbox_mutex);
-          operators = operator_gate.satisfied(0) || !operator_gate.enabled();
+          operators = operator_gate.satisfied(0);  // also with no operators
         }
         // The operators too: an operator's view of tick 0 needs the intervention service's
         // alerts of it, and a service whose readers matched after tick 0 went out gets it only

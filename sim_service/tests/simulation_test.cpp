@@ -205,6 +205,7 @@ TEST(OperatorGate, WaitsAtDecisionTicksForEveryOperator) {
   OperatorGate off(0, 5);
   EXPECT_FALSE(off.enabled());
   EXPECT_FALSE(off.decision_tick(0));
+  EXPECT_TRUE(off.satisfied(0)) << "no operators: nothing to wait for";
 
   OperatorGate g(2, 5);
   EXPECT_TRUE(g.decision_tick(0));

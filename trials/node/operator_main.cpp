@@ -147,6 +147,14 @@ int main(int argc, char** argv) {
                             << format_number(static_cast<double>(every) * tick_s) << " s), not every "
                             << format_number(op.decision_period_s) << " s (decision_period_s): deciding at the sim's ticks";
     auto notify = [&] { console.changed.notify_all(); };
+    // A callback's change to the console, under its mutex, then a wake-up for the deciding loop.
+    auto update = [&](auto&& change) {
+      {
+        std::lock_guard<std::mutex> lock(console.mutex);
+        change();
+      }
+      notify();
+    };
     // Before any reader: their callbacks (DDS threads) feed it.
     if (lockstep)
       console.view = std::make_unique<ViewCompleteness>(std::vector<std::string>{}, profile.controller.publish.status_every_ticks,
@@ -220,11 +228,9 @@ int main(int argc, char** argv) {
       notify();
     };
     alert_o.on_instance_gone = [&](const auto& info) {  // an alert left the retention window (unregistered)
-      {
-        std::lock_guard<std::mutex> lock(console.mutex);
+      update([&] {
         if (console.view) console.view->alerts().on_record(udds::sequence_of(info));
-      }
-      notify();
+      });
     };
     udds::Reader<msg::Alert_PubSubType> alert_r(p, udds::topic::kAlerts, alert_o);
 
@@ -241,11 +247,9 @@ int main(int argc, char** argv) {
       notify();
     };
     victim_o.on_instance_gone = [&](const auto& info) {
-      {
-        std::lock_guard<std::mutex> lock(console.mutex);
+      update([&] {
         if (console.view) console.view->registry().on_record(udds::sequence_of(info));
-      }
-      notify();
+      });
     };
     udds::Reader<msg::VictimRecord_PubSubType> victim_r(p, udds::topic::kVictimRegistry, victim_o);
 
@@ -255,20 +259,12 @@ int main(int argc, char** argv) {
     if (lockstep) {
       udds::Reader<msg::RegistryProgress_PubSubType>::Options rpo;
       rpo.on_sample = [&](const msg::RegistryProgress_& m, const auto&) {
-        {
-          std::lock_guard<std::mutex> lock(console.mutex);
-          console.view->registry().on_progress(m.decided_through(), m.registry_sequence());
-        }
-        notify();
+        update([&] { console.view->registry().on_progress(m.decided_through(), m.registry_sequence()); });
       };
       registry_progress_r = std::make_unique<udds::Reader<msg::RegistryProgress_PubSubType>>(p, udds::topic::kRegistryProgress, rpo);
       udds::Reader<msg::AlertProgress_PubSubType>::Options apo;
       apo.on_sample = [&](const msg::AlertProgress_& m, const auto&) {
-        {
-          std::lock_guard<std::mutex> lock(console.mutex);
-          console.view->alerts().on_progress(m.processed_through(), m.alert_sequence());
-        }
-        notify();
+        update([&] { console.view->alerts().on_progress(m.processed_through(), m.alert_sequence()); });
       };
       alert_progress_r = std::make_unique<udds::Reader<msg::AlertProgress_PubSubType>>(p, udds::topic::kAlertProgress, apo);
     }

@@ -200,12 +200,12 @@ struct Runner {
             "intervention.journal_sync=false",
             "qos.state.history=100",
             "sim.clock.lockstep_truth_readers=1",  // the recorder sees every tick from the first
-            // Status at 2 Hz and victim candidates at 5 Hz instead of 10: each reaches three or two
-            // processes, and per-sample delivery is most of a trial's CPU (docs/trials.md, "Results of the full study").
-            // Nothing a trial measures needs them faster: the operator looks every 0.5 s (at the
-            // status ticks: it needs every robot's status of its decision tick), the intervention
-            // service takes only the mode from status, metrics come from ground truth.
-            "controller.publish.status_every_ticks=5",
+            // Status at the operator's decision period (0.5 s: 2 Hz) and victim candidates at 5 Hz
+            // instead of 10: each reaches three or two processes, and per-sample delivery is most of
+            // a trial's CPU (docs/trials.md, "Results of the full study"). Nothing a trial measures
+            // needs them faster: the operator needs every robot's status of each decision tick, the
+            // intervention service takes only the mode from status, metrics come from ground truth.
+            "controller.publish.status_every_ticks=" + std::to_string(operator_every_ticks),
             "controller.publish.candidates_every_ticks=2",
             "controller.publish.lockstep_wait_for_bridge=true",  // the bridge sees every candidate from the first tick
             // The clock (to 3 or 4 processes) and the sim's actuator states (to the intervention
