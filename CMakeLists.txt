@@ -31,6 +31,7 @@ include(UsarTargets)
 
 add_subdirectory(idl)
 add_subdirectory(common)
+add_subdirectory(system)
 add_subdirectory(sim_service)
 add_subdirectory(robot_controller)
 add_subdirectory(intervention)

@@ -16,24 +16,6 @@ target_include_directories(usar_dds PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(usar_dds PUBLIC usar_common_core usar_idl fastrtps fastcdr)
 usar_warnings(usar_dds)
 
-# usar_profile: whole-system profiles (config/*.yaml) with `extends`, validated once.
-add_library(usar_profile STATIC profile/profile.cpp)
-target_include_directories(usar_profile PUBLIC ${CMAKE_SOURCE_DIR})
-target_compile_definitions(usar_profile PRIVATE USAR_SOURCE_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
-target_link_libraries(usar_profile PUBLIC usar_yaml sim_config controller_config intervention_config bridge_config)
-usar_warnings(usar_profile)
-
-# usar_node: what every service's main() shares (argument parsing, signals, profile + participant setup).
-add_library(usar_node STATIC node/node_main.cpp)
-target_include_directories(usar_node PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(usar_node PUBLIC usar_profile usar_dds)
-usar_warnings(usar_node)
-
-add_executable(usar_config tools/usar_config.cpp)
-target_link_libraries(usar_config PRIVATE usar_profile)
-usar_warnings(usar_config)
-
-
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

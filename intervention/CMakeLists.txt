@@ -23,7 +23,7 @@ target_link_libraries(intervention_config PUBLIC usar_yaml intervention_core)
 usar_warnings(intervention_config)
 
 add_library(intervention_node STATIC node/intervention_node.cpp node/intervention_convert.cpp)
-target_link_libraries(intervention_node PUBLIC intervention_core usar_node)
+target_link_libraries(intervention_node PUBLIC intervention_core usar_node usar_dds)
 usar_warnings(intervention_node)
 
 add_executable(usar_intervention node/main.cpp)

@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "common/profile/profile.h"
+#include "system/profile/profile.h"
 
 namespace usar::launch {
 

@@ -11,8 +11,8 @@
 
 #include "common/config/yaml_reader.h"
 #include "common/core/log.h"
-#include "common/node/node_main.h"
-#include "common/profile/profile.h"
+#include "system/node/node_main.h"
+#include "system/profile/profile.h"
 #include "launcher/compose.h"
 #include "launcher/monitor.h"
 #include "launcher/process_plan.h"

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "common/profile/profile.h"
+#include "system/profile/profile.h"
 
 namespace usar::launch {
 

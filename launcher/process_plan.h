@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "common/profile/profile.h"
+#include "system/profile/profile.h"
 
 namespace usar::launch {
 

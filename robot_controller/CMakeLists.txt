@@ -29,7 +29,7 @@ target_link_libraries(controller_config PUBLIC usar_yaml controller_core)
 usar_warnings(controller_config)
 
 add_library(controller_node STATIC node/controller_node.cpp node/controller_convert.cpp)
-target_link_libraries(controller_node PUBLIC controller_core controller_config usar_node)
+target_link_libraries(controller_node PUBLIC controller_core controller_config usar_node usar_dds)
 usar_warnings(controller_node)
 
 add_executable(usar_controller node/main.cpp)

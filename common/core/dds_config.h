@@ -6,7 +6,7 @@
 namespace usar {
 
 // Plain descriptions of how a process joins DDS and which QoS each role gets.
-// Loaded from the profile (common/profile), turned into Fast DDS QoS in exactly
+// Loaded from the profile (system/profile), turned into Fast DDS QoS in exactly
 // one place (common/dds/qos.cpp). No middleware types here.
 
 enum class Transport { kUdp, kShm, kUdpShm };

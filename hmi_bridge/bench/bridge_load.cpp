@@ -42,7 +42,7 @@
 #include <vector>
 
 #include "common/dds/endpoint.h"
-#include "common/profile/profile.h"
+#include "system/profile/profile.h"
 
 namespace beast = boost::beast;
 namespace websocket = beast::websocket;

@@ -26,7 +26,7 @@
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "common/dds/perception_convert.h"
-#include "common/node/node_main.h"
+#include "system/node/node_main.h"
 #include "hmi_bridge/core/tick_order.h"
 #include "hmi_bridge/core/fleet_knowledge.h"
 #include "hmi_bridge/core/fleet_view.h"

@@ -1,5 +1,5 @@
 // usar_bridge: the HMI bridge (operator API, aggregation, console, Foxglove) over DDS.
-#include "common/node/node_main.h"
+#include "system/node/node_main.h"
 #include "hmi_bridge/node/bridge_node.h"
 
 int main(int argc, char** argv) {

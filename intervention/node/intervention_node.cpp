@@ -18,7 +18,7 @@
 #include "common/core/log.h"
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
-#include "common/node/node_main.h"
+#include "system/node/node_main.h"
 #include "intervention/core/intervention_service.h"
 #include "intervention/core/journal.h"
 #include "intervention/core/tick_sequencer.h"

@@ -1,5 +1,5 @@
 // usar_intervention: the intervention alert service over DDS.
-#include "common/node/node_main.h"
+#include "system/node/node_main.h"
 #include "intervention/node/intervention_node.h"
 
 int main(int argc, char** argv) {

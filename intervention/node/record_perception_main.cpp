@@ -14,7 +14,7 @@
 
 #include "common/core/log.h"
 #include "common/dds/endpoint.h"
-#include "common/node/node_main.h"
+#include "system/node/node_main.h"
 #include "intervention/node/intervention_convert.h"
 
 int main(int argc, char** argv) {

@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "common/config/yaml_reader.h"
-#include "common/profile/profile.h"
+#include "system/profile/profile.h"
 
 namespace usar {
 namespace {

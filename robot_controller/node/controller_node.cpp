@@ -19,7 +19,7 @@
 #include "common/core/log.h"
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
-#include "common/node/node_main.h"
+#include "system/node/node_main.h"
 #include "robot_controller/config/behaviour_yaml.h"
 #include "robot_controller/core/controller.h"
 #include "robot_controller/core/registry_delay.h"

@@ -1,5 +1,5 @@
 // usar_controller: robot controllers (schemas, mediator) for one or more robots over DDS.
-#include "common/node/node_main.h"
+#include "system/node/node_main.h"
 #include "robot_controller/node/controller_node.h"
 
 int main(int argc, char** argv) {

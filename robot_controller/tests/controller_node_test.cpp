@@ -20,7 +20,7 @@
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "common/dds/perception_convert.h"
-#include "common/profile/profile.h"
+#include "system/profile/profile.h"
 #include "tests/support/observer.h"
 #include "tests/support/process.h"
 

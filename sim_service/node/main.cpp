@@ -1,5 +1,5 @@
 // usar_sim: the simulation service (Bullet world, sensors, clock) over DDS.
-#include "common/node/node_main.h"
+#include "system/node/node_main.h"
 #include "sim_service/node/sim_node.h"
 
 int main(int argc, char** argv) {

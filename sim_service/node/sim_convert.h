@@ -10,7 +10,7 @@
 #include <string>
 
 #include "common/core/perception.h"
-#include "common/profile/profile.h"
+#include "system/profile/profile.h"
 #include "sim_service/core/simulation.h"
 
 namespace usar::sim {

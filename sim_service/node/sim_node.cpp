@@ -19,7 +19,7 @@
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "common/dds/perception_convert.h"
-#include "common/node/node_main.h"
+#include "system/node/node_main.h"
 #include "sim_service/config/world_yaml.h"
 #include "sim_service/core/generator.h"
 #include "sim_service/core/lockstep.h"

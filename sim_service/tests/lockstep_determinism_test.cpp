@@ -10,7 +10,7 @@
 
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
-#include "common/profile/profile.h"
+#include "system/profile/profile.h"
 #include "tests/support/process.h"
 
 namespace usar {

@@ -12,7 +12,7 @@
 #include <thread>
 
 #include "common/dds/convert.h"
-#include "common/profile/profile.h"
+#include "system/profile/profile.h"
 #include "sim_service/config/world_yaml.h"
 #include "sim_service/core/generator.h"
 #include "tests/support/observer.h"

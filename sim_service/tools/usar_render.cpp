@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "common/config/yaml_reader.h"
-#include "common/profile/profile.h"
+#include "system/profile/profile.h"
 #include "sim_service/config/world_yaml.h"
 #include "sim_service/core/difficulty.h"
 #include "sim_service/core/generator.h"

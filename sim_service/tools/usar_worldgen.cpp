@@ -11,7 +11,7 @@
 #include <string>
 
 #include "common/config/yaml_reader.h"
-#include "common/profile/profile.h"
+#include "system/profile/profile.h"
 #include "sim_service/config/world_yaml.h"
 #include "sim_service/core/generator.h"
 #include "sim_service/core/trial_selection.h"

@@ -1,5 +1,7 @@
 // Architecture rules that keep the system honest and testable:
 // - core libraries (*/core/) include neither Fast DDS, generated IDL types nor yaml-cpp;
+// - dependencies point one way: common/ includes nothing of the services or the
+//   system level above them, and a service includes no other service's node/;
 // - ground truth (rt/usar/truth/*) is read only by metrics and tests: no code of
 //   the controllers, the intervention service or the operator's side touches it.
 #include <gtest/gtest.h>
@@ -37,13 +39,41 @@ TEST(Architecture, CoreLibrariesIncludeNoMiddlewareAndNoYaml) {
   const fs::path root = testing::source_dir();
   const std::regex forbidden(R"re(#\s*include\s*[<"](fastdds/|fastrtps/|fastcdr/|yaml-cpp/|usar_idl/))re");
   int files = 0;
-  for (const char* svc : {"common", "sim_service", "robot_controller", "intervention", "hmi_bridge"}) {
+  for (const char* svc : {"common", "sim_service", "robot_controller", "intervention", "hmi_bridge", "trials"}) {
     for (const auto& p : sources_under(root / svc / "core")) {
       ++files;
       EXPECT_FALSE(std::regex_search(read(p), forbidden)) << p << " is in a core library but includes middleware or YAML";
     }
   }
   EXPECT_GT(files, 20);
+}
+
+TEST(Architecture, CommonIncludesNothingAboveIt) {
+  const fs::path root = testing::source_dir();
+  const std::regex upward(
+      R"re(#\s*include\s*"(sim_service|robot_controller|intervention|hmi_bridge|trials|launcher|system|tests)/)re");
+  int files = 0;
+  for (const auto& p : sources_under(root / "common")) {
+    if (p.string().find("/tests/") != std::string::npos) continue;  // common's own tests may use the test support
+    ++files;
+    EXPECT_FALSE(std::regex_search(read(p), upward)) << p << " is in common/ but includes a service or the system level";
+  }
+  EXPECT_GT(files, 20);
+}
+
+TEST(Architecture, NoServiceIncludesAnotherServicesNode) {
+  // A service's node/ is its DDS adapter; another program that needs a conversion takes it
+  // from common/dds (one conversion per message) instead of linking that whole node.
+  const fs::path root = testing::source_dir();
+  const char* services[] = {"sim_service", "robot_controller", "intervention", "hmi_bridge", "trials", "launcher"};
+  for (const char* from : services) {
+    for (const char* to : services) {
+      if (std::string(from) == to) continue;
+      const std::regex other_node("#\\s*include\\s*\"" + std::string(to) + "/node/");
+      for (const auto& p : sources_under(root / from))
+        EXPECT_FALSE(std::regex_search(read(p), other_node)) << p << " includes " << to << "/node/";
+    }
+  }
 }
 
 TEST(Architecture, OnlyMetricsAndTestsReadGroundTruth) {

@@ -9,7 +9,7 @@
 #include <sstream>
 #include <yaml-cpp/yaml.h>
 
-#include "common/profile/profile.h"
+#include "system/profile/profile.h"
 #include "launcher/compose.h"
 #include "launcher/process_plan.h"
 #include "tests/support/process.h"

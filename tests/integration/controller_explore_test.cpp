@@ -16,7 +16,7 @@
 
 #include "common/core/sim_time.h"
 #include "common/dds/endpoint.h"
-#include "common/profile/profile.h"
+#include "system/profile/profile.h"
 #include "sim_service/core/coverage.h"
 #include "tests/support/process.h"
 

@@ -22,7 +22,7 @@
 #include <thread>
 
 #include "common/dds/convert.h"
-#include "common/profile/profile.h"
+#include "system/profile/profile.h"
 #include "tests/support/observer.h"
 #include "tests/support/process.h"
 

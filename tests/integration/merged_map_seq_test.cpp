@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "common/dds/endpoint.h"
-#include "common/profile/profile.h"
+#include "system/profile/profile.h"
 #include "tests/support/process.h"
 
 namespace usar {

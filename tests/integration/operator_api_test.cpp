@@ -14,7 +14,7 @@
 #include <mutex>
 #include <thread>
 
-#include "common/profile/profile.h"
+#include "system/profile/profile.h"
 #include "tests/support/observer.h"
 #include "tests/support/process.h"
 

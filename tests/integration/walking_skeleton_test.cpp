@@ -7,7 +7,7 @@
 #include <cmath>
 #include <thread>
 
-#include "common/profile/profile.h"
+#include "system/profile/profile.h"
 #include "tests/support/observer.h"
 #include "tests/support/process.h"
 

@@ -28,7 +28,7 @@
 #include "common/core/log.h"
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
-#include "common/node/node_main.h"
+#include "system/node/node_main.h"
 #include "trials/core/alert_score.h"
 #include "trials/core/random_driver.h"
 

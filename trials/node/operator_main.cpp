@@ -46,7 +46,7 @@
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "common/dds/perception_convert.h"
-#include "common/node/node_main.h"
+#include "system/node/node_main.h"
 #include "hmi_bridge/core/merged_map.h"
 #include "hmi_bridge/node/bridge_convert.h"
 #include "trials/config/trials_yaml.h"

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "common/config/yaml_reader.h"
-#include "common/profile/profile.h"
+#include "system/profile/profile.h"
 
 int main(int argc, char** argv) {
   const char* usage = "usage: usar_config check PROFILE [--set key=value ...]";

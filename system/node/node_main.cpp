@@ -1,4 +1,4 @@
-#include "common/node/node_main.h"
+#include "system/node/node_main.h"
 
 #include <atomic>
 #include <chrono>

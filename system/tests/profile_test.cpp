@@ -1,4 +1,4 @@
-#include "common/profile/profile.h"
+#include "system/profile/profile.h"
 
 #include <gtest/gtest.h>
 
