@@ -1,7 +1,7 @@
 # usar_common_core: geometry, sim time, RNG, parameters, logging, DDS/QoS descriptions,
 # the occupancy grid (thesis 4.8.2) that robots build and the HMI bridge merges.
 usar_core_library(usar_common_core
-  SOURCES core/log.cpp core/params.cpp core/dds_config.cpp core/occupancy_grid.cpp
+  SOURCES core/log.cpp core/params.cpp core/dds_config.cpp core/occupancy_grid.cpp core/args.cpp
   DEPENDS Eigen3::Eigen Threads::Threads)
 
 # usar_yaml: the strict YAML reader every config loader uses.
@@ -15,6 +15,12 @@ add_library(usar_dds STATIC dds/participant.cpp dds/qos.cpp dds/topics.cpp dds/c
 target_include_directories(usar_dds PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(usar_dds PUBLIC usar_common_core usar_idl fastrtps fastcdr)
 usar_warnings(usar_dds)
+
+# usar_process: child processes (plain POSIX): spawn, own process group, output to a
+# file or as lines, wait, stop (SIGTERM, then SIGKILL), no orphans.
+add_library(usar_process STATIC process/child_process.cpp)
+target_include_directories(usar_process PUBLIC ${CMAKE_SOURCE_DIR})
+usar_warnings(usar_process)
 
 if(BUILD_TESTING)
   add_subdirectory(tests)

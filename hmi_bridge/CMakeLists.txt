@@ -1,7 +1,6 @@
 # HMI bridge: validation, aggregation and protocol cores (bridge_core: no
 # middleware, no sockets), the network server (bridge_server: Boost.Beast),
 # its profile section and the DDS node (usar_bridge).
-find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 
 set(schema_json
@@ -51,7 +50,7 @@ endif()
 add_subdirectory(web)
 
 add_executable(bridge_load bench/bridge_load.cpp)
-target_link_libraries(bridge_load PRIVATE usar_profile usar_dds Boost::boost nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(bridge_load PRIVATE usar_profile usar_dds usar_process Boost::boost nlohmann_json::nlohmann_json Threads::Threads)
 set_target_properties(bridge_load PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 usar_warnings(bridge_load)
 if(BUILD_TESTING)

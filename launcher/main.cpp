@@ -33,22 +33,17 @@ std::string bin_dir() {
 int main(int argc, char** argv) {
   using namespace usar;
   return node::run("launch", [&] {
-    const char* usage =
-        "usage: usar_launch PROFILE [--duration S] [--domain N] [--set key=value]... [--quiet] [--compose]\n"
-        "  --compose  print the docker-compose file of PROFILE instead of running it\n"
-        "  PROFILE   a name in config/ (default, lockstep, ...) or a path to a YAML profile";
     bool quiet = false, compose = false;
-    std::vector<char*> rest;
-    for (int i = 0; i < argc; ++i) {
-      if (std::string(argv[i]) == "--quiet")
-        quiet = true;
-      else if (std::string(argv[i]) == "--compose")
-        compose = true;
-      else
-        rest.push_back(argv[i]);
-    }
-    auto args = node::parse_args(static_cast<int>(rest.size()), rest.data(), usage);
-    if (args.positional.size() != 1) throw std::invalid_argument(std::string("expected one profile\n") + usage);
+    node::Args args;
+    cli::ArgParser parser(
+        "usage: usar_launch PROFILE [--duration S] [--domain N] [--set key=value]... [--quiet] [--compose]",
+        "Starts every service of PROFILE as its own process and stops them together.");
+    node::add_service_flags(parser, args);
+    parser.flag("--quiet", "no live status lines", quiet)
+        .flag("--compose", "print the docker-compose file of PROFILE instead of running it", compose)
+        .positionals("PROFILE", "a name in config/ (default, lockstep, ...) or a path to a YAML profile",
+                     args.positional, 1, 1);
+    if (!parser.parse(argc, argv)) return 0;
     args.profile = args.positional[0];
     const std::string profile_path = std::filesystem::absolute(resolve_profile_path(args.profile)).string();
     const Profile profile = load_profile(profile_path, args.overrides);  // validated once, before anything starts

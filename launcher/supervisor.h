@@ -1,11 +1,11 @@
 #pragma once
 
-#include <sys/types.h>
-
 #include <chrono>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "common/process/child_process.h"
 #include "launcher/process_plan.h"
 
 namespace usar::launch {
@@ -26,7 +26,7 @@ class Supervisor {
   /// of a child that exited on its own (and its exit description), if any.
   struct Exit {
     std::string name;
-    std::string how;  ///< "exited with code 3", "killed by signal 11"
+    std::string how;  ///< "exited with code 3", "killed by signal 11 (Segmentation fault)"
     bool clean = false;
   };
   std::vector<Exit> poll(std::chrono::milliseconds timeout);
@@ -40,18 +40,15 @@ class Supervisor {
  private:
   struct Child {
     std::string name;
-    pid_t pid = -1;
-    int out_fd = -1;
-    std::string buffer;
-    bool running = false;
     int colour = 0;
+    std::unique_ptr<process::ChildProcess> process;
+    bool running = true;
   };
-  void drain(Child& c, bool flush_partial);
-  Exit describe(const Child& c, int status) const;
+  void print(const Child& c, std::string_view line) const;
   std::string bin_dir_;
   double grace_s_;
   bool colour_;
-  std::vector<Child> children_;
+  std::vector<std::unique_ptr<Child>> children_;
 };
 
 }  // namespace usar::launch

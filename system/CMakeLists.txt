@@ -22,4 +22,5 @@ usar_warnings(usar_config)
 
 if(BUILD_TESTING)
   usar_gtest(system_profile_test SOURCES tests/profile_test.cpp LINK usar_profile sim_config)
+  usar_gtest(system_node_args_test SOURCES tests/node_args_test.cpp LINK usar_node)
 endif()

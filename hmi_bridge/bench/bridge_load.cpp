@@ -18,9 +18,7 @@
 // the same cores, as it would not if the robots and clients were elsewhere.
 // The baseline reader runs at the same nice, so the floor is measured as the
 // bridge's samples are published.
-#include <signal.h>
 #include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 #include <usar_idl/controlPubSubTypes.h>
 #include <usar_idl/mapPubSubTypes.h>
@@ -41,7 +39,9 @@
 #include <thread>
 #include <vector>
 
+#include "common/core/args.h"
 #include "common/dds/endpoint.h"
+#include "common/process/child_process.h"
 #include "system/profile/profile.h"
 
 namespace beast = boost::beast;
@@ -170,20 +170,22 @@ void run_client(int port, std::atomic<bool>& measuring, std::atomic<bool>& done,
 int main(int argc, char** argv) {
   int robots = 100, clients = 5, seconds = 20, rate = 10, cells = 200, harness_nice = 0;
   std::vector<std::string> bridge_sets;  // --set key=value, passed on to usar_bridge
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i];
-    const int v = std::atoi(argv[i + 1]);
-    if (a == "--set") bridge_sets.emplace_back(argv[i + 1]);
-    else if (a == "--robots") robots = v;
-    else if (a == "--clients") clients = v;
-    else if (a == "--seconds") seconds = v;
-    else if (a == "--rate") rate = v;
-    else if (a == "--cells") cells = v;
-    else if (a == "--harness-nice") harness_nice = v;
-    else {
-      std::fprintf(stderr, "unknown option %s\n", a.c_str());
-      return 2;
-    }
+  usar::cli::ArgParser parser(
+      "usage: bridge_load [--robots 100] [--clients 5] [--seconds 20] [--rate 10] [--cells 200] [--harness-nice N]\n"
+      "                   [--set key=value ...]",
+      "End-to-end load benchmark of the HMI bridge (usar_bridge on USAR_DOMAIN).");
+  parser.option("--robots", "N", "robots publishing status and map updates", robots)
+      .option("--clients", "N", "WebSocket clients", clients)
+      .option("--seconds", "S", "seconds measured (after 3 s of warm-up)", seconds)
+      .option("--rate", "HZ", "publishing rate", rate)
+      .option("--cells", "N", "cells per map update", cells)
+      .option("--harness-nice", "N", "nice value of this process (the load generator), not the bridge's", harness_nice)
+      .repeated("--set", "key=value", "a profile override for usar_bridge", bridge_sets);
+  try {
+    if (!parser.parse(argc, argv)) return 0;
+  } catch (const usar::cli::UsageError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
   }
   const char* env = std::getenv("USAR_DOMAIN");
   const int domain = env ? std::atoi(env) : 190;
@@ -193,19 +195,13 @@ int main(int argc, char** argv) {
   self[n > 0 ? n : 0] = '\0';
   const std::string bridge = std::string(self).substr(0, std::string(self).rfind("/bench/")) + "/bin/usar_bridge";
 
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const std::string dom = "dds.domain=" + std::to_string(domain), p = "hmi.foxglove.port=" + std::to_string(port),
-                      r = "world.robots=" + std::to_string(robots);
-    std::vector<std::string> args{bridge, "--profile", "default", "--set", dom, "--set", p, "--set",
-                                  "hmi.http.enabled=false", "--set", r, "--set", "hmi.status_print_period_s=0"};
-    for (const auto& s : bridge_sets) args.insert(args.end(), {"--set", s});
-    std::vector<char*> argv_c;
-    for (auto& a : args) argv_c.push_back(a.data());
-    argv_c.push_back(nullptr);
-    execv(bridge.c_str(), argv_c.data());
-    _exit(127);
-  }
+  usar::process::ChildOptions bridge_options;
+  bridge_options.argv = {bridge, "--profile", "default", "--set", "dds.domain=" + std::to_string(domain), "--set",
+                         "hmi.foxglove.port=" + std::to_string(port), "--set", "hmi.http.enabled=false", "--set",
+                         "world.robots=" + std::to_string(robots), "--set", "hmi.status_print_period_s=0"};
+  for (const auto& s : bridge_sets) bridge_options.argv.insert(bridge_options.argv.end(), {"--set", s});
+  usar::process::ChildProcess bridge_process(std::move(bridge_options));
+  const pid_t pid = bridge_process.pid();
   // Threads inherit the nice value of the thread that creates them: set before any is started.
   if (harness_nice != 0 && setpriority(PRIO_PROCESS, 0, harness_nice) != 0)
     std::fprintf(stderr, "bridge_load: could not set nice %d: %s\n", harness_nice, std::strerror(errno));
@@ -286,10 +282,9 @@ int main(int argc, char** argv) {
   const double wall = std::chrono::duration<double>(Clock::now() - t_measure).count();
   const double cpu = cpu_seconds(pid) - cpu0;
   done = true;
-  kill(pid, SIGTERM);
+  bridge_process.request_stop();  // its exit closes the clients' connections
   for (auto& t : threads) t.join();
-  int st = 0;
-  waitpid(pid, &st, 0);
+  bridge_process.wait_or_kill(Clock::now() + std::chrono::seconds(10));
 
   std::vector<double> w, d;
   {

@@ -5,7 +5,6 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
-#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -19,46 +18,32 @@ std::atomic<bool> g_shutdown{false};
 
 void on_signal(int) { g_shutdown.store(true); }
 
-std::vector<std::string> split_commas(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string part; std::getline(ss, part, ',');)
-    if (!part.empty()) out.push_back(part);
-  return out;
-}
-
 }  // namespace
+
+void add_service_flags(cli::ArgParser& parser, Args& a) {
+  parser.option("--profile", "NAME|PATH", "the profile: a name in config/ or a YAML file (default: default)", a.profile)
+      .repeated("--set", "key=value", "a profile override", a.overrides)
+      .option("--domain", "N", "the DDS domain (the same as --set dds.domain=N)",
+              [&a](const std::string& v) { a.overrides.push_back("dds.domain=" + v); })
+      .option("--robots", "a,b,c", "the robots this process hosts",
+              [&a](const std::string& v) { a.robots = cli::split_list(v); })
+      .option("--duration", "S", "stop after S wall seconds (0: until a signal)", [&a](const std::string& v) {
+        double s = -1.0;
+        try {
+          s = cli::to_double(v);
+        } catch (const std::invalid_argument&) {
+        }
+        if (s < 0) throw std::invalid_argument("'" + v + "' is not a number of seconds >= 0");
+        a.duration_s = s;
+      });
+}
 
 Args parse_args(int argc, char** argv, const std::string& usage) {
   Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&](const char* flag) -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(std::string(flag) + " needs a value\n" + usage);
-      return argv[++i];
-    };
-    if (arg == "--help" || arg == "-h") {
-      std::printf("%s\n", usage.c_str());
-      std::exit(0);
-    } else if (arg == "--profile") {
-      a.profile = value("--profile");
-    } else if (arg == "--set") {
-      a.overrides.push_back(value("--set"));
-    } else if (arg == "--domain") {
-      a.overrides.push_back("dds.domain=" + value("--domain"));
-    } else if (arg == "--robots") {
-      a.robots = split_commas(value("--robots"));
-    } else if (arg == "--duration") {
-      const std::string v = value("--duration");
-      char* end = nullptr;
-      a.duration_s = std::strtod(v.c_str(), &end);
-      if (*end != '\0' || a.duration_s < 0) throw std::invalid_argument("--duration: '" + v + "' is not a number of seconds >= 0");
-    } else if (!arg.empty() && arg[0] == '-') {
-      throw std::invalid_argument("unknown option '" + arg + "'\n" + usage);
-    } else {
-      a.positional.push_back(arg);
-    }
-  }
+  cli::ArgParser parser(usage);
+  add_service_flags(parser, a);
+  parser.positionals("ARG", "what the program takes besides the options", a.positional);
+  if (!parser.parse(argc, argv)) std::exit(0);
   return a;
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "common/core/args.h"
 #include "system/profile/profile.h"
 
 namespace usar::node {
@@ -26,8 +27,13 @@ struct Args {
   std::vector<std::string> positional;
 };
 
-/// Parses the shared flags; prints `usage` and exits 0 on --help; throws
-/// std::invalid_argument naming a bad flag.
+/// Registers the shared flags on `parser`, filling `args` (for a program
+/// with flags of its own).
+void add_service_flags(cli::ArgParser& parser, Args& args);
+
+/// Parses the shared flags, other arguments into `positional`; `usage` is the
+/// synopsis. Prints the usage and exits 0 on --help; throws cli::UsageError (a
+/// std::invalid_argument) naming a bad flag and what is allowed.
 Args parse_args(int argc, char** argv, const std::string& usage);
 
 /// Loads the profile the arguments name, with their overrides.

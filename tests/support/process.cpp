@@ -1,8 +1,5 @@
 #include "tests/support/process.h"
 
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -40,81 +37,43 @@ std::vector<std::string> port_overrides() {
 
 std::string bin(const std::string& name) { return build_dir() + "/bin/" + name; }
 
-Process::Process(std::string name, const std::string& program, const std::vector<std::string>& args,
-                 const std::vector<std::string>& extra_env)
-    : name_(std::move(name)) {
+namespace {
+
+std::string log_path_for(const std::string& name) {
   const std::string dir = build_dir() + "/tests/logs";
   std::filesystem::create_directories(dir);
-  log_ = dir + "/" + name_ + "." + std::to_string(getpid()) + ".log";
-  const std::string path = program.find('/') == std::string::npos ? bin(program) : program;
-  pid_ = fork();
-  if (pid_ < 0) throw std::runtime_error("fork failed");
-  if (pid_ == 0) {
-    const int fd = open(log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      dup2(fd, STDOUT_FILENO);
-      dup2(fd, STDERR_FILENO);
-    }
-    setpgid(0, 0);
-    for (const auto& e : extra_env) putenv(const_cast<char*>(e.c_str()));
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(path.c_str()));
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(path.c_str(), argv.data());
-    _exit(127);
-  }
+  return dir + "/" + name + "." + std::to_string(getpid()) + ".log";
 }
 
-Process::~Process() {
-  if (!reaped_) stop(std::chrono::seconds(3));
+process::ChildOptions options_for(const std::string& program, const std::vector<std::string>& args,
+                                  const std::vector<std::string>& extra_env, const std::string& log) {
+  process::ChildOptions o;
+  o.argv.push_back(program.find('/') == std::string::npos ? bin(program) : program);
+  o.argv.insert(o.argv.end(), args.begin(), args.end());
+  o.env = extra_env;
+  o.output = process::OutputMode::kFile;
+  o.output_file = log;
+  o.stop_grace = std::chrono::seconds(3);
+  return o;
 }
 
-bool Process::alive() {
-  if (reaped_) return false;
-  int st = 0;
-  if (waitpid(pid_, &st, WNOHANG) == pid_) {
-    reaped_ = true;
-    status_ = st;
-    return false;
-  }
-  return true;
-}
+int code_of(const std::optional<process::ExitStatus>& s) { return s ? s->shell_code() : -1; }
 
-void Process::signal(int sig) {
-  if (!reaped_) kill(pid_, sig);
-}
-
-namespace {
-int decode(int st) {
-  if (WIFEXITED(st)) return WEXITSTATUS(st);
-  if (WIFSIGNALED(st)) return 128 + WTERMSIG(st);
-  return -1;
-}
 }  // namespace
 
-int Process::wait(std::chrono::milliseconds timeout) {
-  if (reaped_) return decode(status_);
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (!alive()) return decode(status_);
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return -1;
-}
+Process::Process(std::string name, const std::string& program, const std::vector<std::string>& args,
+                 const std::vector<std::string>& extra_env)
+    : name_(std::move(name)), log_(log_path_for(name_)), child_(options_for(program, args, extra_env, log_)) {}
 
-int Process::stop(std::chrono::milliseconds grace) {
-  if (reaped_) return decode(status_);
-  kill(pid_, SIGCONT);
-  kill(pid_, SIGTERM);
-  int rc = wait(grace);
-  if (rc == -1) {
-    kill(-pid_, SIGKILL);
-    kill(pid_, SIGKILL);
-    rc = wait(std::chrono::seconds(5));
-  }
-  return rc;
-}
+Process::~Process() = default;
+
+bool Process::alive() { return child_.running(); }
+
+void Process::signal(int sig) { child_.signal(sig); }
+
+int Process::wait(std::chrono::milliseconds timeout) { return code_of(child_.wait(timeout)); }
+
+int Process::stop(std::chrono::milliseconds grace) { return child_.stop(grace).status.shell_code(); }
 
 std::string Process::output() const {
   std::ifstream f(log_);

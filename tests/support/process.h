@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "common/process/child_process.h"
+
 namespace usar::testing {
 
 /// A child process for multi-process tests (RAII: killed when destroyed).
@@ -21,7 +23,7 @@ class Process {
   Process(const Process&) = delete;
   Process& operator=(const Process&) = delete;
 
-  pid_t pid() const { return pid_; }
+  pid_t pid() const { return child_.pid(); }
   bool alive();
   /// Sends a signal (SIGTERM, SIGKILL, SIGSTOP, SIGCONT ...).
   void signal(int sig);
@@ -36,9 +38,7 @@ class Process {
  private:
   std::string name_;
   std::string log_;
-  pid_t pid_ = -1;
-  int status_ = -1;
-  bool reaped_ = false;
+  process::ChildProcess child_;
 };
 
 /// <build>/bin/<name>.

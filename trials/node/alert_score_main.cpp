@@ -52,23 +52,15 @@ int main(int argc, char** argv) {
     std::string kind = "stuck";
     bool drive = false;
     double skip_s = 0.0;
-    std::vector<char*> rest{argv[0]};
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "--kind" && i + 1 < argc) {
-        kind = argv[++i];
-      } else if (a == "--skip" && i + 1 < argc) {
-        skip_s = std::stod(argv[++i]);
-      } else if (a == "--drive") {
-        drive = true;
-      } else {
-        rest.push_back(argv[i]);
-      }
-    }
-    const auto args = usar::node::parse_args(
-        static_cast<int>(rest.size()), rest.data(),
+    usar::node::Args args;
+    usar::cli::ArgParser parser(
         "usage: usar_alert_score [--kind stuck] [--drive] [--skip S] [--robots a,b] [--profile P] [--set key=value]... "
         "[--domain N] [--duration S]");
+    parser.option("--kind", "KIND", "the alert kind scored (default: stuck)", kind)
+        .flag("--drive", "drive the robots (--robots, default all) with random commands", drive)
+        .option("--skip", "S", "ignore the first S seconds of sim time", skip_s);
+    usar::node::add_service_flags(parser, args);
+    if (!parser.parse(argc, argv)) return 0;
     const auto profile = usar::node::load(args);
     usar::node::install_signal_handlers();
     const double tick_s = profile.sim.clock.tick_s;

@@ -112,23 +112,18 @@ OperatorView view_of(Console& c, double cell_m) {
 
 int main(int argc, char** argv) {
   return node::run("operator", [&] {
-    // Our own flags first; the rest are the shared service flags.
+    // Our own flags and the shared service flags.
     std::string operator_file, policy;
     std::optional<unsigned long> seed;
-    std::vector<char*> rest{argv[0]};
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--operator") operator_file = value();
-      else if (a == "--policy") policy = value();
-      else if (a == "--seed") seed = std::stoul(value());
-      else rest.push_back(argv[i]);
-    }
-    const auto args = node::parse_args(static_cast<int>(rest.size()), rest.data(), kUsage);
-    if (operator_file.empty()) throw std::invalid_argument("--operator FILE is required\n" + std::string(kUsage));
+    node::Args args;
+    cli::ArgParser parser(kUsage);
+    parser.option("--operator", "FILE", "the operator model (trials/config/operator.yaml)", operator_file)
+        .option("--policy", "teleoperated|blending", "overrides the file's policy", policy)
+        .option("--seed", "N", "overrides the file's seed",
+                [&](const std::string& v) { seed = static_cast<unsigned long>(cli::to_unsigned(v)); });
+    node::add_service_flags(parser, args);
+    if (!parser.parse(argc, argv)) return 0;
+    if (operator_file.empty()) throw cli::UsageError("--operator FILE is required\n" + std::string(kUsage));
     const Profile profile = node::load(args);
     OperatorProfile op = load_operator_profile(operator_file);
     if (policy == "teleoperated") op.policy = Policy::kTeleoperated;

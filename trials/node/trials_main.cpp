@@ -12,10 +12,7 @@
 // what the console shows). The runner itself reads ground truth
 // (rt/usar/truth/robots: poses and the commands the sim applied), the bridge's victim registry
 // and interaction counts, and computes the metrics (trials/core/metrics.h).
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 #include <usar_idl/controlPubSubTypes.h>
 #include <usar_idl/operatorPubSubTypes.h>
@@ -38,6 +35,7 @@
 #include "common/core/log.h"
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
+#include "common/process/child_process.h"
 #include "system/node/node_main.h"
 #include "system/profile/profile.h"
 #include "hmi_bridge/node/bridge_convert.h"
@@ -85,76 +83,40 @@ class Child {
  public:
   Child(const std::string& name, const fs::path& program, const std::vector<std::string>& args, const fs::path& cwd,
         const fs::path& log)
-      : name_(name) {
-    pid_ = fork();
-    if (pid_ < 0) throw std::runtime_error("fork failed for " + name);
-    if (pid_ == 0) {
-      setpgid(0, 0);
-      // A crashing service leaves a core dump next to its log (kept for failed trials),
-      // where the system's core_pattern allows it.
-      const rlimit core{RLIM_INFINITY, RLIM_INFINITY};
-      setrlimit(RLIMIT_CORE, &core);
-      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (fd >= 0) {
-        dup2(fd, 1);
-        dup2(fd, 2);
-        close(fd);
-      }
-      if (chdir(cwd.c_str()) != 0) _exit(126);
-      std::vector<char*> argv;
-      const std::string path = program.string();
-      argv.push_back(const_cast<char*>(path.c_str()));
-      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      execv(path.c_str(), argv.data());
-      _exit(127);
-    }
-  }
-  ~Child() { stop(5.0); }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
+      : name_(name), process_(options(program, args, cwd, log)) {}
 
   /// Still running? (reaps it if not)
-  bool running() {
-    if (pid_ <= 0) return false;
-    int status = 0;
-    if (waitpid(pid_, &status, WNOHANG) == pid_) {
-      exit_ = WIFEXITED(status) ? "exited with code " + std::to_string(WEXITSTATUS(status))
-                                : "killed by signal " + std::to_string(WTERMSIG(status));
-      pid_ = -1;
-      return false;
-    }
-    return true;
-  }
+  bool running() { return process_.running(); }
   /// SIGTERM, then SIGKILL after `grace_s`.
   void stop(double grace_s) {
-    terminate();
-    wait_or_kill(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(grace_s)));
+    process_.stop(std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::duration<double>(grace_s)));
   }
   /// Asks it to exit (SIGTERM) without waiting.
-  void terminate() {
-    if (running()) kill(pid_, SIGTERM);
-  }
+  void terminate() { process_.request_stop(); }
   /// Waits for it to exit until `deadline`, then kills it (and its process group).
-  void wait_or_kill(Clock::time_point deadline) {
-    while (Clock::now() < deadline) {
-      if (!running()) return;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    if (!running()) return;
-    kill(-pid_, SIGKILL);
-    kill(pid_, SIGKILL);
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    pid_ = -1;
-  }
+  void wait_or_kill(Clock::time_point deadline) { process_.wait_or_kill(deadline); }
   const std::string& name() const { return name_; }
-  const std::string& exit_description() const { return exit_; }
+  std::string exit_description() const {
+    return process_.exit_status() ? process_.exit_status()->describe() : std::string();
+  }
 
  private:
+  static process::ChildOptions options(const fs::path& program, const std::vector<std::string>& args,
+                                       const fs::path& cwd, const fs::path& log) {
+    process::ChildOptions o;
+    o.argv.push_back(program.string());
+    o.argv.insert(o.argv.end(), args.begin(), args.end());
+    o.working_dir = cwd.string();
+    o.output = process::OutputMode::kFile;
+    o.output_file = log.string();
+    // A crashing service leaves a core dump next to its log (kept for failed trials),
+    // where the system's core_pattern allows it.
+    o.core_dumps = true;
+    return o;
+  }
+
   std::string name_;
-  pid_t pid_ = -1;
-  std::string exit_;
+  process::ChildProcess process_;
 };
 
 /// Live figures of the running trials, for the progress bar.
@@ -509,30 +471,19 @@ int main(int argc, char** argv) {
     int parallel = 0, domain_base = 120;
     std::vector<int> domains;
     bool report_only = false, keep_logs = false;
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--study") study_name = value();
-      else if (a == "--quick") study_name = "quick";
-      else if (a == "--out") out_dir = value();
-      else if (a == "--parallel") parallel = std::stoi(value());
-      else if (a == "--domain-base") domain_base = std::stoi(value());
-      else if (a == "--domains") {
-        std::stringstream ss(value());
-        for (std::string d; std::getline(ss, d, ',');) domains.push_back(std::stoi(d));
-      }
-      else if (a == "--report-only") report_only = true;
-      else if (a == "--keep-logs") keep_logs = true;
-      else if (a == "--help" || a == "-h") {
-        std::puts(kUsage);
-        return 0;
-      } else {
-        throw std::invalid_argument("unknown argument '" + a + "'\n" + kUsage);
-      }
-    }
+    cli::ArgParser parser(kUsage);
+    parser.option("--study", "thesis|quick|fleet_sweep|robustness|FILE", "the study (default: thesis)", study_name)
+        .flag("--quick", "the same as --study quick", [&] { study_name = "quick"; })
+        .option("--out", "DIR", "the results folder (default: results/<study>)", out_dir)
+        .option("--parallel", "N", "trials run at once (default: the study's)", parallel)
+        .option("--domain-base", "N", "parallel slot s runs its trials on DDS domain N + s (default: 120)", domain_base)
+        .option("--domains", "A,B", "the DDS domain of each parallel slot (instead of --domain-base)",
+                [&](const std::string& v) {
+                  for (const auto& d : cli::split_list(v)) domains.push_back(cli::to_int(d));
+                })
+        .flag("--report-only", "rewrite the tables, plots and report from DIR/trials/*.csv", report_only)
+        .flag("--keep-logs", "keep every trial's logs (failed trials keep theirs anyway)", keep_logs);
+    if (!parser.parse(argc, argv)) return 0;
     Runner r;
     r.study = load_study(resolve_study(study_name));
     if (parallel > 0) r.study.parallel = parallel;
