@@ -7,12 +7,13 @@
 #include <array>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <memory>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -33,290 +34,50 @@ std::array<std::uint32_t, 256> make_crc_table() {
   return t;
 }
 
-// ---------------------------------------------------------------- JSON writing
+// ---------------------------------------------------------------- JSON (nlohmann)
 
-void put_string(std::string& out, std::string_view s) {
-  out += '"';
-  for (const char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (c < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += ch;
-        }
-    }
-  }
-  out += '"';
-}
+// Members keep the order they are written in, as the format documents them.
+using Json = nlohmann::ordered_json;
 
-void put_double(std::string& out, double v) {
-  if (!std::isfinite(v)) {
-    out += "null";
-    return;
-  }
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  out += buf;
-}
-
-void put_key(std::string& out, std::string_view k) {
-  if (out.back() != '{') out += ',';
-  put_string(out, k);
-  out += ':';
-}
-
-// ---------------------------------------------------------------- JSON reading
-
-struct Json {
-  enum class Type { kNull, kBool, kNumber, kString, kArray, kObject } type = Type::kNull;
-  bool boolean = false;
-  std::string text;  ///< number text or string value
-  std::vector<Json> items;
-  std::vector<std::pair<std::string, Json>> members;
-
-  const Json* get(std::string_view key) const {
-    for (const auto& [k, v] : members)
-      if (k == key) return &v;
-    return nullptr;
-  }
-};
-
-class Parser {
- public:
-  explicit Parser(std::string_view s) : s_(s) {}
-
-  bool parse(Json& out, std::string& error) {
-    if (!value(out, 0)) {
-      error = error_.empty() ? "malformed JSON" : error_;
-      return false;
-    }
-    skip_ws();
-    if (pos_ != s_.size()) {
-      error = "unexpected text after the record at column " + std::to_string(pos_ + 1);
-      return false;
-    }
-    return true;
-  }
-
- private:
-  static constexpr int kMaxDepth = 16;
-
-  void skip_ws() {
-    while (pos_ < s_.size() && (s_[pos_] == ' ' || s_[pos_] == '\t' || s_[pos_] == '\r' || s_[pos_] == '\n')) ++pos_;
-  }
-  bool fail(const std::string& what) {
-    if (error_.empty()) error_ = what + " at column " + std::to_string(pos_ + 1);
-    return false;
-  }
-  bool literal(std::string_view word) {
-    if (s_.substr(pos_, word.size()) != word) return fail("expected '" + std::string(word) + "'");
-    pos_ += word.size();
-    return true;
-  }
-
-  bool value(Json& out, int depth) {
-    if (depth > kMaxDepth) return fail("nesting too deep");
-    skip_ws();
-    if (pos_ >= s_.size()) return fail("unexpected end of record");
-    const char c = s_[pos_];
-    if (c == '{') return object(out, depth);
-    if (c == '[') return array(out, depth);
-    if (c == '"') {
-      out.type = Json::Type::kString;
-      return string(out.text);
-    }
-    if (c == 't') {
-      out.type = Json::Type::kBool;
-      out.boolean = true;
-      return literal("true");
-    }
-    if (c == 'f') {
-      out.type = Json::Type::kBool;
-      out.boolean = false;
-      return literal("false");
-    }
-    if (c == 'n') {
-      out.type = Json::Type::kNull;
-      return literal("null");
-    }
-    return number(out);
-  }
-
-  bool number(Json& out) {
-    const std::size_t start = pos_;
-    if (pos_ < s_.size() && (s_[pos_] == '-' || s_[pos_] == '+')) ++pos_;
-    bool digits = false;
-    while (pos_ < s_.size() && (std::isdigit(static_cast<unsigned char>(s_[pos_])) || s_[pos_] == '.' ||
-                                s_[pos_] == 'e' || s_[pos_] == 'E' || s_[pos_] == '-' || s_[pos_] == '+')) {
-      digits = digits || std::isdigit(static_cast<unsigned char>(s_[pos_]));
-      ++pos_;
-    }
-    if (!digits) return fail("expected a value");
-    out.type = Json::Type::kNumber;
-    out.text = std::string(s_.substr(start, pos_ - start));
-    return true;
-  }
-
-  bool string(std::string& out) {
-    ++pos_;  // opening quote
-    out.clear();
-    while (pos_ < s_.size()) {
-      const char c = s_[pos_++];
-      if (c == '"') return true;
-      if (c != '\\') {
-        out += c;
-        continue;
-      }
-      if (pos_ >= s_.size()) break;
-      const char e = s_[pos_++];
-      switch (e) {
-        case '"': out += '"'; break;
-        case '\\': out += '\\'; break;
-        case '/': out += '/'; break;
-        case 'n': out += '\n'; break;
-        case 'r': out += '\r'; break;
-        case 't': out += '\t'; break;
-        case 'b': out += '\b'; break;
-        case 'f': out += '\f'; break;
-        case 'u': {
-          if (pos_ + 4 > s_.size()) return fail("truncated \\u escape");
-          unsigned code = 0;
-          for (int i = 0; i < 4; ++i) {
-            const char h = s_[pos_++];
-            code <<= 4;
-            if (h >= '0' && h <= '9') code |= static_cast<unsigned>(h - '0');
-            else if (h >= 'a' && h <= 'f') code |= static_cast<unsigned>(h - 'a' + 10);
-            else if (h >= 'A' && h <= 'F') code |= static_cast<unsigned>(h - 'A' + 10);
-            else return fail("bad \\u escape");
-          }
-          // We only write \u00xx for control characters; keep others as UTF-8.
-          if (code < 0x80) {
-            out += static_cast<char>(code);
-          } else if (code < 0x800) {
-            out += static_cast<char>(0xC0 | (code >> 6));
-            out += static_cast<char>(0x80 | (code & 0x3F));
-          } else {
-            out += static_cast<char>(0xE0 | (code >> 12));
-            out += static_cast<char>(0x80 | ((code >> 6) & 0x3F));
-            out += static_cast<char>(0x80 | (code & 0x3F));
-          }
-          break;
-        }
-        default: return fail("bad escape");
-      }
-    }
-    return fail("unterminated string");
-  }
-
-  bool array(Json& out, int depth) {
-    out.type = Json::Type::kArray;
-    ++pos_;
-    skip_ws();
-    if (pos_ < s_.size() && s_[pos_] == ']') {
-      ++pos_;
-      return true;
-    }
-    while (true) {
-      Json item;
-      if (!value(item, depth + 1)) return false;
-      out.items.push_back(std::move(item));
-      skip_ws();
-      if (pos_ >= s_.size()) return fail("unterminated array");
-      if (s_[pos_] == ',') {
-        ++pos_;
-        continue;
-      }
-      if (s_[pos_] == ']') {
-        ++pos_;
-        return true;
-      }
-      return fail("expected ',' or ']'");
-    }
-  }
-
-  bool object(Json& out, int depth) {
-    out.type = Json::Type::kObject;
-    ++pos_;
-    skip_ws();
-    if (pos_ < s_.size() && s_[pos_] == '}') {
-      ++pos_;
-      return true;
-    }
-    while (true) {
-      skip_ws();
-      if (pos_ >= s_.size() || s_[pos_] != '"') return fail("expected a member name");
-      std::string key;
-      if (!string(key)) return false;
-      skip_ws();
-      if (pos_ >= s_.size() || s_[pos_] != ':') return fail("expected ':'");
-      ++pos_;
-      Json v;
-      if (!value(v, depth + 1)) return false;
-      out.members.emplace_back(std::move(key), std::move(v));
-      skip_ws();
-      if (pos_ >= s_.size()) return fail("unterminated object");
-      if (s_[pos_] == ',') {
-        ++pos_;
-        continue;
-      }
-      if (s_[pos_] == '}') {
-        ++pos_;
-        return true;
-      }
-      return fail("expected ',' or '}'");
-    }
-  }
-
-  std::string_view s_;
-  std::size_t pos_ = 0;
-  std::string error_;
-};
+// The deepest nesting a record may have; deeper input is refused before it is built.
+constexpr int kMaxDepth = 16;
 
 // Field readers: each returns false and names the field when it is missing or mistyped.
 class Fields {
  public:
   Fields(const Json& obj, std::string prefix, std::string& error) : obj_(obj), prefix_(std::move(prefix)), error_(error) {}
 
-  bool str(std::string_view key, std::string& out) {
-    const Json* v = obj_.get(key);
-    if (v == nullptr || v->type != Json::Type::kString) return bad(key, "a string");
-    out = v->text;
+  bool str(const char* key, std::string& out) {
+    const Json* v = get(key);
+    if (v == nullptr || !v->is_string()) return bad(key, "a string");
+    out = v->get<std::string>();
     return true;
   }
-  bool u64(std::string_view key, std::uint64_t& out) {
-    const Json* v = obj_.get(key);
-    if (v == nullptr || v->type != Json::Type::kNumber) return bad(key, "a whole number");
-    char* end = nullptr;
-    errno = 0;
-    const unsigned long long x = std::strtoull(v->text.c_str(), &end, 10);
-    if (errno != 0 || end == nullptr || *end != '\0' || v->text[0] == '-') return bad(key, "a whole number >= 0");
-    out = x;
+  bool u64(const char* key, std::uint64_t& out) {
+    const Json* v = get(key);
+    if (v == nullptr || !v->is_number()) return bad(key, "a whole number");
+    if (!v->is_number_unsigned()) return bad(key, "a whole number >= 0");
+    out = v->get<std::uint64_t>();
     return true;
   }
-  bool i64(std::string_view key, std::int64_t& out) {
-    const Json* v = obj_.get(key);
-    if (v == nullptr || v->type != Json::Type::kNumber) return bad(key, "a whole number");
-    char* end = nullptr;
-    errno = 0;
-    const long long x = std::strtoll(v->text.c_str(), &end, 10);
-    if (errno != 0 || end == nullptr || *end != '\0') return bad(key, "a whole number");
-    out = x;
+  bool i64(const char* key, std::int64_t& out) {
+    const Json* v = get(key);
+    const bool fits = v != nullptr && (v->is_number_unsigned()
+                                           ? v->get<std::uint64_t>() <= static_cast<std::uint64_t>(INT64_MAX)
+                                           : v->is_number_integer());
+    if (!fits) return bad(key, "a whole number");
+    out = v->get<std::int64_t>();
     return true;
   }
-  bool time(std::string_view key, SimTime& out) { return i64(key, out.ns); }
+  bool time(const char* key, SimTime& out) { return i64(key, out.ns); }
 
  private:
-  bool bad(std::string_view key, const char* what) {
-    error_ = "field '" + prefix_ + std::string(key) + "' is missing or not " + what;
+  const Json* get(const char* key) const {
+    const auto it = obj_.find(key);
+    return it == obj_.end() ? nullptr : &*it;
+  }
+  bool bad(const char* key, const char* what) {
+    error_ = "field '" + prefix_ + key + "' is missing or not " + what;
     return false;
   }
   const Json& obj_;
@@ -324,15 +85,15 @@ class Fields {
   std::string& error_;
 };
 
+// A number, or null for a NaN (JSON has no NaN; the writer turns it into null).
 bool parse_double(const Json& v, double& out) {
-  if (v.type == Json::Type::kNull) {
+  if (v.is_null()) {
     out = std::nan("");
     return true;
   }
-  if (v.type != Json::Type::kNumber) return false;
-  char* end = nullptr;
-  out = std::strtod(v.text.c_str(), &end);
-  return end != nullptr && *end == '\0';
+  if (!v.is_number()) return false;
+  out = v.get<double>();
+  return true;
 }
 
 template <class E>
@@ -346,7 +107,7 @@ bool parse_enum(const std::string& s, E& out, const std::vector<std::pair<const 
 }
 
 bool decode_alert(const Json& a, Alert& out, std::string& error) {
-  if (a.type != Json::Type::kObject) {
+  if (!a.is_object()) {
     error = "field 'alert' is not an object";
     return false;
   }
@@ -378,34 +139,58 @@ bool decode_alert(const Json& a, Alert& out, std::string& error) {
     error = "unknown alert state '" + state + "'";
     return false;
   }
-  const Json* ev = a.get("evidence");
-  if (ev == nullptr || ev->type != Json::Type::kArray) {
+  const auto ev = a.find("evidence");
+  if (ev == a.end() || !ev->is_array()) {
     error = "field 'alert.evidence' is missing or not a list";
     return false;
   }
-  for (const Json& item : ev->items) {
+  for (const Json& item : *ev) {
     Evidence e;
-    if (item.type != Json::Type::kArray || item.items.size() != 2 || item.items[0].type != Json::Type::kString ||
-        !parse_double(item.items[1], e.value)) {
+    if (!item.is_array() || item.size() != 2 || !item[0].is_string() || !parse_double(item[1], e.value)) {
       error = "field 'alert.evidence' holds an entry that is not [name, number]";
       return false;
     }
-    e.name = item.items[0].text;
+    e.name = item[0].get<std::string>();
     out.evidence.push_back(std::move(e));
   }
-  const Json* by = a.get("escalated_by");
-  if (by != nullptr) {
-    if (by->type != Json::Type::kArray) {
+  const auto by = a.find("escalated_by");
+  if (by != a.end()) {
+    if (!by->is_array()) {
       error = "field 'alert.escalated_by' is not a list";
       return false;
     }
-    for (const Json& item : by->items) {
-      if (item.type != Json::Type::kString) {
+    for (const Json& item : *by) {
+      if (!item.is_string()) {
         error = "field 'alert.escalated_by' holds a non-string";
         return false;
       }
-      out.escalated_by.push_back(item.text);
+      out.escalated_by.push_back(item.get<std::string>());
     }
+  }
+  return true;
+}
+
+// Parses one record's JSON text; on failure `error` says why (nesting deeper
+// than kMaxDepth, or nlohmann's reason with its line and column).
+bool parse_json(std::string_view text, Json& out, std::string& error) {
+  bool too_deep = false;
+  const Json::parser_callback_t limit = [&too_deep](int depth, Json::parse_event_t, Json&) {
+    if (depth > kMaxDepth) too_deep = true;
+    return !too_deep;  // a refused subtree is not built
+  };
+  try {
+    out = Json::parse(text.begin(), text.end(), limit);
+  } catch (const Json::parse_error& e) {
+    if (!too_deep) {
+      const std::string what = e.what();  // "[json.exception.parse_error.101] parse error at ..."
+      const auto bracket = what.find("] ");
+      error = bracket == std::string::npos ? what : what.substr(bracket + 2);
+      return false;
+    }
+  }
+  if (too_deep) {
+    error = "nesting too deep (more than " + std::to_string(kMaxDepth) + " levels)";
+    return false;
   }
   return true;
 }
@@ -422,67 +207,28 @@ std::uint32_t crc32(std::string_view data) {
 std::string encode_record(const JournalRecord& r) {
   const AlertEvent& e = r.event;
   const Alert& a = e.alert;
-  std::string j = "{";
-  put_key(j, "v");
-  j += "1";
-  put_key(j, "seq");
-  j += std::to_string(r.seq);
-  put_key(j, "event");
-  put_string(j, alert_event_name(e.kind));
-  put_key(j, "at_ns");
-  j += std::to_string(e.at.ns);
-  put_key(j, "by");
-  put_string(j, e.by);
-  put_key(j, "note");
-  put_string(j, e.note);
-  put_key(j, "alert");
-  j += "{";
-  put_key(j, "id");
-  j += std::to_string(a.id);
-  put_key(j, "robot");
-  put_string(j, a.robot_id);
-  put_key(j, "recogniser");
-  put_string(j, a.recogniser);
-  put_key(j, "kind");
-  put_string(j, a.kind);
-  put_key(j, "severity");
-  put_string(j, severity_name(a.severity));
-  put_key(j, "state");
-  put_string(j, alert_state_name(a.state));
-  put_key(j, "message");
-  put_string(j, a.message);
-  put_key(j, "evidence");
-  j += "[";
-  for (std::size_t i = 0; i < a.evidence.size(); ++i) {
-    if (i > 0) j += ',';
-    j += '[';
-    put_string(j, a.evidence[i].name);
-    j += ',';
-    put_double(j, a.evidence[i].value);
-    j += ']';
-  }
-  j += "]";
-  put_key(j, "raised_tick");
-  j += std::to_string(a.raised_tick);
-  put_key(j, "raised_at_ns");
-  j += std::to_string(a.raised_at.ns);
-  put_key(j, "acknowledged_at_ns");
-  j += std::to_string(a.acknowledged_at.ns);
-  put_key(j, "acknowledged_by");
-  put_string(j, a.acknowledged_by);
-  put_key(j, "resolved_at_ns");
-  j += std::to_string(a.resolved_at.ns);
-  put_key(j, "resolved_by");
-  put_string(j, a.resolved_by);
-  put_key(j, "escalations");
-  j += std::to_string(a.escalations);
-  put_key(j, "escalated_by");
-  j += "[";
-  for (std::size_t i = 0; i < a.escalated_by.size(); ++i) {
-    if (i > 0) j += ',';
-    put_string(j, a.escalated_by[i]);
-  }
-  j += "]}}";
+  Json evidence = Json::array();
+  for (const Evidence& x : a.evidence) evidence.push_back(Json::array({x.name, x.value}));  // NaN, Inf: null
+  const Json alert = {{"id", a.id},
+                      {"robot", a.robot_id},
+                      {"recogniser", a.recogniser},
+                      {"kind", a.kind},
+                      {"severity", severity_name(a.severity)},
+                      {"state", alert_state_name(a.state)},
+                      {"message", a.message},
+                      {"evidence", std::move(evidence)},
+                      {"raised_tick", a.raised_tick},
+                      {"raised_at_ns", a.raised_at.ns},
+                      {"acknowledged_at_ns", a.acknowledged_at.ns},
+                      {"acknowledged_by", a.acknowledged_by},
+                      {"resolved_at_ns", a.resolved_at.ns},
+                      {"resolved_by", a.resolved_by},
+                      {"escalations", a.escalations},
+                      {"escalated_by", a.escalated_by}};
+  const Json record = {{"v", 1},           {"seq", r.seq}, {"event", alert_event_name(e.kind)}, {"at_ns", e.at.ns},
+                       {"by", e.by},       {"note", e.note}, {"alert", alert}};
+  // Compact, UTF-8 as is; bytes that are not UTF-8 become U+FFFD rather than failing the write.
+  const std::string j = record.dump(-1, ' ', false, Json::error_handler_t::replace);
   char crc[16];
   std::snprintf(crc, sizeof crc, "%08x", crc32(j));
   return std::string(crc) + " " + j + "\n";
@@ -517,11 +263,11 @@ DecodedRecord decode_record(std::string_view line) {
   }
   Json root;
   std::string error;
-  if (!Parser(json).parse(root, error)) {
+  if (!parse_json(json, root, error)) {
     out.error = "bad JSON: " + error;
     return out;
   }
-  if (root.type != Json::Type::kObject) {
+  if (!root.is_object()) {
     out.error = "the record is not a JSON object";
     return out;
   }
@@ -546,8 +292,8 @@ DecodedRecord decode_record(std::string_view line) {
     out.error = "unknown event '" + event + "'";
     return out;
   }
-  const Json* alert = root.get("alert");
-  if (alert == nullptr) {
+  const auto alert = root.find("alert");
+  if (alert == root.end()) {
     out.error = "field 'alert' is missing";
     return out;
   }

@@ -22,6 +22,10 @@ namespace usar::intervention {
 // each alert id and a lost or damaged record costs at most that one change.
 // A line whose checksum, syntax or fields are wrong, and a last line without
 // its newline (the process died while writing it), are reported and skipped.
+// The JSON is written and read with nlohmann_json (members in the order
+// above, numbers exact: 64-bit integers as integers, doubles round-tripping,
+// NaN as null; text that is not UTF-8 is written as U+FFFD). Journals of the
+// earlier hand-written encoder (doubles as %.17g) read the same.
 
 /// CRC-32 (IEEE 802.3, reflected, as zlib's crc32) of `data`.
 std::uint32_t crc32(std::string_view data);
