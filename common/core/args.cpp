@@ -120,13 +120,14 @@ bool ArgParser::parse(const std::vector<std::string>& args) const {
     }
     if (positionals_ == nullptr) fail("unexpected argument '" + arg + "' (this program takes only options)");
     if (++positional_count > positional_max_)
-      fail("unexpected argument '" + arg + "' (at most " + std::to_string(positional_max_) + " " +
+      fail("unexpected argument '" + arg + "' (at most " + std::to_string(positional_max_) + ": " +
            positional_metavar_ + ")");
     positionals_->push_back(arg);
   }
   if (positional_count < positional_min_)
     fail("expected " + std::string(positional_min_ == positional_max_ ? "" : "at least ") +
-         std::to_string(positional_min_) + " " + positional_metavar_ + ", got " + std::to_string(positional_count));
+         std::to_string(positional_min_) + (positional_min_ == 1 ? " argument (" : " arguments (") +
+         positional_metavar_ + "), got " + std::to_string(positional_count));
   return true;
 }
 
@@ -137,14 +138,15 @@ std::string ArgParser::usage() const {
   rows.emplace_back("-h, --help", "print this text and exit");
   std::size_t width = 0;
   for (const auto& [left, help] : rows) width = std::max(width, left.size());
-  if (positionals_ != nullptr) width = std::max(width, positional_metavar_.size());
+  const bool show_positionals = positionals_ != nullptr && !positional_help_.empty();
+  if (show_positionals) width = std::max(width, positional_metavar_.size());
   std::ostringstream out;
   out << synopsis_;
   if (!description_.empty()) out << "\n" << description_;
   auto row = [&](const std::string& left, const std::string& help) {
     out << "\n  " << left << std::string(width - left.size() + 2, ' ') << help;
   };
-  if (positionals_ != nullptr) {
+  if (show_positionals) {
     out << "\narguments:";
     row(positional_metavar_, positional_help_);
   }

@@ -47,7 +47,8 @@ class ArgParser {
                       std::vector<std::string>& target);
 
   /// Arguments that are not flags (not starting with '-'), in order; between
-  /// `min` and `max` of them are allowed. Without this, any is an error.
+  /// `min` and `max` of them are allowed. Without this, any is an error. An
+  /// empty `help` leaves them out of the usage.
   ArgParser& positionals(const std::string& metavar, const std::string& help, std::vector<std::string>& target,
                          std::size_t min = 0, std::size_t max = SIZE_MAX);
 

@@ -87,8 +87,8 @@ TEST_F(ArgParserTest, ABadValueNamesTheFlagAndTheValue) {
 }
 
 TEST_F(ArgParserTest, TooFewOrTooManyPositionalsAreRefused) {
-  EXPECT_NE(error_of({}).find("expected at least 1 FILE, got 0"), std::string::npos) << error_of({});
-  EXPECT_NE(error_of({"a", "b", "c"}).find("unexpected argument 'c' (at most 2 FILE)"), std::string::npos);
+  EXPECT_NE(error_of({}).find("expected at least 1 argument (FILE), got 0"), std::string::npos) << error_of({});
+  EXPECT_NE(error_of({"a", "b", "c"}).find("unexpected argument 'c' (at most 2: FILE)"), std::string::npos);
 }
 
 TEST(ArgParser, WithoutPositionalsAnyArgumentIsRefused) {
@@ -103,6 +103,22 @@ TEST(ArgParser, WithoutPositionalsAnyArgumentIsRefused) {
   }
   EXPECT_TRUE(dut.parse({"--quiet"}));
   EXPECT_TRUE(q);
+}
+
+TEST(ArgParser, ExactlyNPositionalsAndHiddenOnes) {
+  std::vector<std::string> words;
+  ArgParser exact("usage: prog check PROFILE");
+  exact.positionals("check PROFILE", "the command and the profile", words, 2, 2);
+  try {
+    exact.parse({"check"});
+    FAIL();
+  } catch (const UsageError& e) {
+    EXPECT_EQ(std::string(e.what()), "expected 2 arguments (check PROFILE), got 1\nusage: prog check PROFILE");
+  }
+  ArgParser hidden("usage: prog");
+  hidden.positionals("ARG", "", words);
+  EXPECT_EQ(hidden.usage().find("arguments:"), std::string::npos) << "no help, no arguments section";
+  EXPECT_TRUE(hidden.parse({"x", "y"}));
 }
 
 TEST(ArgParser, AUsageErrorIsAnInvalidArgument) {

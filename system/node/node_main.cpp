@@ -42,7 +42,7 @@ Args parse_args(int argc, char** argv, const std::string& usage) {
   Args a;
   cli::ArgParser parser(usage);
   add_service_flags(parser, a);
-  parser.positionals("ARG", "what the program takes besides the options", a.positional);
+  parser.positionals("ARG", "", a.positional);  // a program that takes some says so in `usage`
   if (!parser.parse(argc, argv)) std::exit(0);
   return a;
 }
