@@ -1,4 +1,4 @@
-# usar_common_core: geometry, sim time, RNG, parameters, logging, DDS/QoS descriptions,
+# usar_common_core: geometry, sim time, RNG, parameters, logging, DDS/QoS descriptions, the command-line parser,
 # the occupancy grid (thesis 4.8.2) that robots build and the HMI bridge merges.
 usar_core_library(usar_common_core
   SOURCES core/log.cpp core/params.cpp core/dds_config.cpp core/occupancy_grid.cpp core/args.cpp
