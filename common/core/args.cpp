@@ -180,6 +180,17 @@ double to_double(const std::string& text) {
   return v;
 }
 
+double to_number_in(const std::string& text, double lo, double hi) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !(v >= lo && v <= hi)) {
+    char range[64];
+    std::snprintf(range, sizeof range, "[%g, %g]", lo, hi);
+    throw std::invalid_argument("'" + text + "' is not a number in " + range);
+  }
+  return v;
+}
+
 std::vector<std::string> split_list(const std::string& text, char separator) {
   std::vector<std::string> out;
   std::stringstream ss(text);

@@ -85,6 +85,8 @@ class ArgParser {
 int to_int(const std::string& text);                 ///< a whole number
 std::uint64_t to_unsigned(const std::string& text);  ///< a whole number >= 0
 double to_double(const std::string& text);           ///< a finite number
+/// A number in [lo, hi]: "'0.9' is not a number in [0, 0.5]".
+double to_number_in(const std::string& text, double lo, double hi);
 /// "a,b,,c" -> {"a", "b", "c"} (empty parts dropped).
 std::vector<std::string> split_list(const std::string& text, char separator = ',');
 

@@ -179,6 +179,9 @@ TEST(Conversions, QuoteTheTextAndSayWhatIsAllowed) {
   EXPECT_EQ(message([] { to_int("1.5"); }), "'1.5' is not a whole number");
   EXPECT_EQ(message([] { to_double("inf"); }), "'inf' is not a number");
   EXPECT_EQ(message([] { to_double("1e999"); }), "'1e999' is not a number");
+  EXPECT_EQ(to_number_in("0.5", 0, 0.5), 0.5);
+  EXPECT_EQ(message([] { to_number_in("0.9", 0, 0.5); }), "'0.9' is not a number in [0, 0.5]");
+  EXPECT_EQ(message([] { to_number_in("nan", 0, 2147483647); }), "'nan' is not a number in [0, 2.14748e+09]");
 }
 
 TEST(Conversions, SplitListDropsEmptyParts) {

@@ -13,12 +13,12 @@
 #include <sstream>
 
 #include "common/config/yaml_reader.h"
+#include "common/core/args.h"
 #include "system/profile/profile.h"
 #include "sim_service/config/world_yaml.h"
 #include "sim_service/core/difficulty.h"
 #include "sim_service/core/generator.h"
 #include "sim_service/render/render.h"
-#include "sim_service/tools/tool_args.h"
 
 namespace usar::sim {
 namespace {
@@ -26,15 +26,7 @@ namespace {
 const char* kUsage =
     "usage: usar_render (--world FILE | --seed N [--coverage C]) [--out FILE.svg|FILE.png]\n"
     "                   [--profile P] [--set key=value]... [--scale PX_PER_M] [--paths FILE.csv]\n"
-    "                   [--coverage-overlay] [--minima] [--no-victims]\n"
-    "  --world FILE        a world YAML file\n"
-    "  --seed N            generate the world (the profile's world.generator, this seed)\n"
-    "  --coverage C        target obstacle coverage for --seed (fraction, e.g. 0.15)\n"
-    "  --out FILE          .svg or .png (default world.png)\n"
-    "  --scale PX_PER_M    pixels per metre (default 30)\n"
-    "  --paths FILE.csv    robot paths: robot_id,x,y[,theta] per line\n"
-    "  --coverage-overlay  shade what the paths' cameras covered (the trials' coverage metric)\n"
-    "  --minima            mark the local minima of the difficulty measure";
+    "                   [--coverage-overlay] [--minima] [--no-victims]";
 
 std::vector<std::pair<std::string, std::vector<Pose2D>>> read_paths(const std::string& file) {
   std::ifstream in(file);
@@ -73,43 +65,28 @@ std::vector<std::pair<std::string, std::vector<Pose2D>>> read_paths(const std::s
 }
 
 int run(int argc, char** argv) {
-  tools::ArgReader args(argc, argv, kUsage);
   std::string world_file, out = "world.png", paths_file, profile = "default";
   std::vector<std::string> overrides;
   long seed = -1;
   double coverage = -1.0, scale = 30.0;
   bool coverage_overlay = false, minima = false, victims = true;
-  while (!args.done()) {
-    const std::string a = args.next();
-    if (a == "--help" || a == "-h") {
-      std::printf("%s\n", kUsage);
-      return 0;
-    } else if (a == "--world") {
-      world_file = args.value(a);
-    } else if (a == "--seed") {
-      seed = static_cast<long>(args.number(a, 0, 2147483647));
-    } else if (a == "--coverage") {
-      coverage = args.number(a, 0.0, 0.5);
-    } else if (a == "--out") {
-      out = args.value(a);
-    } else if (a == "--scale") {
-      scale = args.number(a, 1, 1000);
-    } else if (a == "--paths") {
-      paths_file = args.value(a);
-    } else if (a == "--profile") {
-      profile = args.value(a);
-    } else if (a == "--set") {
-      overrides.push_back(args.value(a));
-    } else if (a == "--coverage-overlay") {
-      coverage_overlay = true;
-    } else if (a == "--minima") {
-      minima = true;
-    } else if (a == "--no-victims") {
-      victims = false;
-    } else {
-      args.unknown(a);
-    }
-  }
+  cli::ArgParser args(kUsage);
+  args.option("--world", "FILE", "a world YAML file", world_file)
+      .option("--seed", "N", "generate the world (the profile's world.generator, this seed)",
+              [&](const std::string& v) { seed = static_cast<long>(cli::to_number_in(v, 0, 2147483647)); })
+      .option("--coverage", "C", "target obstacle coverage for --seed (fraction, e.g. 0.15)",
+              [&](const std::string& v) { coverage = cli::to_number_in(v, 0.0, 0.5); })
+      .option("--out", "FILE", ".svg or .png (default world.png)", out)
+      .option("--scale", "PX_PER_M", "pixels per metre (default 30)",
+              [&](const std::string& v) { scale = cli::to_number_in(v, 1, 1000); })
+      .option("--paths", "FILE.csv", "robot paths: robot_id,x,y[,theta] per line", paths_file)
+      .option("--profile", "P", "the profile (default: default)", profile)
+      .repeated("--set", "key=value", "a profile override", overrides)
+      .flag("--coverage-overlay", "shade what the paths' cameras covered (the trials' coverage metric)",
+            coverage_overlay)
+      .flag("--minima", "mark the local minima of the difficulty measure", minima)
+      .flag("--no-victims", "leave the victims out", [&] { victims = false; });
+  if (!args.parse(argc, argv)) return 0;
   if (world_file.empty() == (seed < 0)) throw std::invalid_argument("give exactly one of --world and --seed\n" + std::string(kUsage));
   const Profile p = load_profile(profile, overrides);
   World w;

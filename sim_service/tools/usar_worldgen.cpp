@@ -11,26 +11,20 @@
 #include <string>
 
 #include "common/config/yaml_reader.h"
+#include "common/core/args.h"
 #include "system/profile/profile.h"
 #include "sim_service/config/world_yaml.h"
 #include "sim_service/core/generator.h"
 #include "sim_service/core/trial_selection.h"
 #include "sim_service/render/render.h"
-#include "sim_service/tools/tool_args.h"
 
 namespace usar::sim {
 namespace {
 
 const char* kUsage =
     "usage: usar_worldgen [--profile P] [--set key=value]... [--count N] [--choose K] [--band B]\n"
-    "                     [--coverage C1,C2,...] [--first-seed S] [--save DIR] [--png]\n"
-    "  --count N         worlds generated per coverage level (default 20, as the thesis)\n"
-    "  --choose K        worlds chosen per level (default 5)\n"
-    "  --band B          local minima may differ from the median by B (default 2; widened if too few remain)\n"
-    "  --coverage LIST   target obstacle coverages (default 0.05,0.10,0.15,0.20)\n"
-    "  --first-seed S    seeds S .. S+N-1 (default the profile's world.generator.seed)\n"
-    "  --save DIR        write the chosen worlds to DIR/<name>.yaml\n"
-    "  --png             with --save, also DIR/<name>.png (minima marked)\n"
+    "                     [--coverage C1,C2,...] [--first-seed S] [--save DIR] [--png]";
+const char* kDescription =
     "Generator inputs and difficulty parameters come from the profile (world.generator, world.difficulty).";
 
 const char* verdict_name(Verdict v) {
@@ -44,40 +38,33 @@ const char* verdict_name(Verdict v) {
 }
 
 int run(int argc, char** argv) {
-  tools::ArgReader args(argc, argv, kUsage);
   std::string profile = "default", save_dir;
   std::vector<std::string> overrides;
   std::vector<double> coverages{0.05, 0.10, 0.15, 0.20};
   int count = 20, first_seed = -1;
   SelectionConfig sel;
   bool png = false;
-  while (!args.done()) {
-    const std::string a = args.next();
-    if (a == "--help" || a == "-h") {
-      std::printf("%s\n", kUsage);
-      return 0;
-    } else if (a == "--profile") {
-      profile = args.value(a);
-    } else if (a == "--set") {
-      overrides.push_back(args.value(a));
-    } else if (a == "--count") {
-      count = static_cast<int>(args.number(a, 1, 100000));
-    } else if (a == "--choose") {
-      sel.choose = static_cast<int>(args.number(a, 1, 100000));
-    } else if (a == "--band") {
-      sel.band = static_cast<int>(args.number(a, 0, 100000));
-    } else if (a == "--coverage") {
-      coverages = args.numbers(a, 0.0, 0.5);
-    } else if (a == "--first-seed") {
-      first_seed = static_cast<int>(args.number(a, 0, 2147483647));
-    } else if (a == "--save") {
-      save_dir = args.value(a);
-    } else if (a == "--png") {
-      png = true;
-    } else {
-      args.unknown(a);
-    }
-  }
+  // Whole numbers in a range, read as the numbers they were (2.5 counts as 2).
+  auto whole = [](int& target, double lo, double hi) {
+    return [&target, lo, hi](const std::string& v) { target = static_cast<int>(cli::to_number_in(v, lo, hi)); };
+  };
+  cli::ArgParser args(kUsage, kDescription);
+  args.option("--profile", "P", "the profile (default: default)", profile)
+      .repeated("--set", "key=value", "a profile override", overrides)
+      .option("--count", "N", "worlds generated per coverage level (default 20, as the thesis)", whole(count, 1, 100000))
+      .option("--choose", "K", "worlds chosen per level (default 5)", whole(sel.choose, 1, 100000))
+      .option("--band", "B", "local minima may differ from the median by B (default 2; widened if too few remain)",
+              whole(sel.band, 0, 100000))
+      .option("--coverage", "LIST", "target obstacle coverages (default 0.05,0.10,0.15,0.20)",
+              [&](const std::string& v) {
+                coverages.clear();
+                for (const auto& c : cli::split_list(v)) coverages.push_back(cli::to_number_in(c, 0.0, 0.5));
+              })
+      .option("--first-seed", "S", "seeds S .. S+N-1 (default the profile's world.generator.seed)",
+              whole(first_seed, 0, 2147483647))
+      .option("--save", "DIR", "write the chosen worlds to DIR/<name>.yaml", save_dir)
+      .flag("--png", "with --save, also DIR/<name>.png (minima marked)", png);
+  if (!args.parse(argc, argv)) return 0;
   const Profile p = load_profile(profile, overrides);
   const std::uint32_t seed0 = first_seed >= 0 ? static_cast<std::uint32_t>(first_seed) : p.world.generator.seed;
   if (!save_dir.empty()) std::filesystem::create_directories(save_dir);
