@@ -16,6 +16,9 @@ target_include_directories(usar_dds PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(usar_dds PUBLIC usar_common_core usar_idl fastrtps fastcdr)
 usar_warnings(usar_dds)
 
+# The lockstep protocol: its generic core (usar_lockstep_core) and the nodes' DDS plumbing.
+add_subdirectory(lockstep)
+
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

@@ -33,7 +33,7 @@ target_link_libraries(bridge_config PUBLIC usar_yaml)
 usar_warnings(bridge_config)
 
 add_library(bridge_node STATIC node/bridge_node.cpp node/bridge_convert.cpp)
-target_link_libraries(bridge_node PUBLIC bridge_core bridge_server usar_node usar_dds usar_idl_bundle)
+target_link_libraries(bridge_node PUBLIC bridge_core bridge_server usar_node usar_dds usar_idl_bundle usar_lockstep_node)
 target_compile_definitions(bridge_node PRIVATE USAR_WEB_ROOT="${CMAKE_BINARY_DIR}/web")
 usar_warnings(bridge_node)
 

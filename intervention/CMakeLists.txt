@@ -15,7 +15,7 @@ usar_core_library(intervention_core
           core/journal.cpp
           core/intervention_service.cpp
           core/tick_sequencer.cpp
-  DEPENDS usar_common_core)
+  DEPENDS usar_common_core usar_lockstep_core)
 
 add_library(intervention_config STATIC config/intervention_config_yaml.cpp)
 target_include_directories(intervention_config PUBLIC ${CMAKE_SOURCE_DIR})
@@ -23,7 +23,7 @@ target_link_libraries(intervention_config PUBLIC usar_yaml intervention_core)
 usar_warnings(intervention_config)
 
 add_library(intervention_node STATIC node/intervention_node.cpp node/intervention_convert.cpp)
-target_link_libraries(intervention_node PUBLIC intervention_core usar_node usar_dds)
+target_link_libraries(intervention_node PUBLIC intervention_core usar_node usar_dds usar_lockstep_node)
 usar_warnings(intervention_node)
 
 add_executable(usar_intervention node/main.cpp)

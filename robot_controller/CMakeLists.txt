@@ -25,11 +25,11 @@ usar_core_library(controller_core
 
 add_library(controller_config STATIC config/controller_config_yaml.cpp config/behaviour_yaml.cpp)
 target_include_directories(controller_config PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(controller_config PUBLIC usar_yaml controller_core)
+target_link_libraries(controller_config PUBLIC usar_yaml controller_core usar_lockstep_core)
 usar_warnings(controller_config)
 
 add_library(controller_node STATIC node/controller_node.cpp node/controller_convert.cpp)
-target_link_libraries(controller_node PUBLIC controller_core controller_config usar_node usar_dds)
+target_link_libraries(controller_node PUBLIC controller_core controller_config usar_node usar_dds usar_lockstep_node)
 usar_warnings(controller_node)
 
 add_executable(usar_controller node/main.cpp)

@@ -27,7 +27,7 @@ target_link_libraries(usar_worldgen PRIVATE sim_render sim_config usar_profile)
 usar_warnings(usar_worldgen)
 
 add_library(sim_node STATIC node/sim_node.cpp node/sim_convert.cpp)
-target_link_libraries(sim_node PUBLIC sim_core sim_config usar_node usar_dds)
+target_link_libraries(sim_node PUBLIC sim_core sim_config usar_node usar_dds usar_lockstep_node)
 usar_warnings(sim_node)
 
 add_executable(usar_sim node/main.cpp)

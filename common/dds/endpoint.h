@@ -21,7 +21,8 @@
 
 namespace usar::dds {
 
-/// A typed DataWriter on a table topic, with the topic's QoS role (RAII).
+/// A typed DataWriter on a table topic, with the topic's QoS role and, in lockstep, what the
+/// stream needs there (TopicInfo::lockstep; Participant::endpoint_role()) (RAII).
 /// Listeners are attached to the writer itself (never only to the participant:
 /// Fast DDS 2.9.1 can crash when a participant listener alone handles a missed deadline).
 template <class PubSubT>
@@ -30,8 +31,8 @@ class Writer final : private eprosima::fastdds::dds::DataWriterListener {
   using Msg = typename PubSubT::type;
 
   struct Options {
-    std::optional<QosRole> role;   ///< replaces the table role (rarely needed)
-    RoleAdjust adjust;             ///< on top of the role
+    /// Replaces the table role (tests); the stream's lockstep needs still apply on top.
+    std::optional<QosRole> role;
     bool asynchronous = false;     ///< send from Fast DDS's thread (large samples)
     std::function<void()> on_deadline_missed;
     std::function<void(int matched)> on_matched;
@@ -41,7 +42,7 @@ class Writer final : private eprosima::fastdds::dds::DataWriterListener {
 
   Writer(Participant& p, std::string_view topic_name, Options opts = {}) : p_(p), opts_(std::move(opts)) {
     auto* topic = p.topic<PubSubT>(topic_name, Participant::Use::kWrite);
-    const QosRole role = opts_.adjust.apply(opts_.role ? *opts_.role : p.roles().get(Participant::info(topic_name).role));
+    const QosRole role = p.endpoint_role(topic_name, opts_.role);
     auto qos = writer_qos(role, p.time_scale(), p.heartbeat());
     with_memory_policy(qos, PubSubT().m_typeSize);
     if (opts_.asynchronous) qos.publish_mode().kind = eprosima::fastdds::dds::ASYNCHRONOUS_PUBLISH_MODE;
@@ -105,7 +106,8 @@ class Writer final : private eprosima::fastdds::dds::DataWriterListener {
   std::atomic<int> matched_{0};
 };
 
-/// A typed DataReader on a table topic, with the topic's QoS role (RAII).
+/// A typed DataReader on a table topic, with the topic's QoS role and, in lockstep, what the
+/// stream needs there, exactly as its writers get them (Participant::endpoint_role()) (RAII).
 ///
 /// Two ways to consume: give `on_sample` and every valid sample is delivered on
 /// Fast DDS's listener thread (keep the callback short); or leave it empty, get
@@ -118,8 +120,8 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
   using Info = eprosima::fastdds::dds::SampleInfo;
 
   struct Options {
+    /// Replaces the table role (tests); the stream's lockstep needs still apply on top.
     std::optional<QosRole> role;
-    RoleAdjust adjust;  ///< on top of the role
     /// Only samples whose key (first member, e.g. robot_id) is one of these; empty = all.
     std::vector<std::string> keys;
     std::function<void(const Msg&, const Info&)> on_sample;
@@ -137,7 +139,7 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
       filtered_ = p.key_filtered_topic(topic, opts_.keys);
       desc = filtered_;
     }
-    const QosRole role = opts_.adjust.apply(opts_.role ? *opts_.role : p.roles().get(Participant::info(topic_name).role));
+    const QosRole role = p.endpoint_role(topic_name, opts_.role);
     auto qos = reader_qos(role, p.time_scale());
     with_memory_policy(qos, PubSubT().m_typeSize);
     reader_ = p.subscriber()->create_datareader(desc, qos, this, eprosima::fastdds::dds::StatusMask::all());

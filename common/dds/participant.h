@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -76,6 +77,15 @@ class Participant {
   eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
   const QosRoles& roles() const { return roles_; }
   const TimeScale& time_scale() const { return scale_; }
+  /// Whether this participant runs in lockstep (its profile's clock): lockstep streams then get
+  /// what they need there (TopicInfo::lockstep) at both ends.
+  bool lockstep() const { return scale_.lockstep; }
+  /// The QoS role every writer and reader of topic `name` gets here: the table's role (or
+  /// `replacement`), with the stream's lockstep needs in lockstep (throws for unknown names).
+  QosRole endpoint_role(std::string_view name, const std::optional<QosRole>& replacement = std::nullopt) const {
+    const TopicInfo& t = info(name);
+    return dds::endpoint_role(t, replacement ? *replacement : roles_.get(t.role), lockstep());
+  }
   const HeartbeatConfig& heartbeat() const { return heartbeat_; }
   int domain() const { return domain_; }
 

@@ -102,6 +102,28 @@ fdds::DataReaderQos reader_qos(const QosRole& role, const TimeScale& scale) {
   return q;
 }
 
+std::string incompatibility(const fdds::DataWriterQos& w, const fdds::DataReaderQos& r) {
+  std::string why;
+  auto lack = [&](const std::string& what) { why += (why.empty() ? "" : "; ") + what; };
+  if (w.reliability().kind == fdds::BEST_EFFORT_RELIABILITY_QOS && r.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS)
+    lack("reliability: a best-effort writer cannot serve a reliable reader");
+  if (w.durability().kind < r.durability().kind)
+    lack("durability: the writer's (" + std::to_string(static_cast<int>(w.durability().kind)) +
+         ") is below the reader's (" + std::to_string(static_cast<int>(r.durability().kind)) +
+         "; 0 volatile, 1 transient local)");
+  if (r.deadline().period < w.deadline().period)
+    lack("deadline: the writer offers a period of " + std::to_string(w.deadline().period.to_ns() * 1e-9) +
+         " s, the reader requests " + std::to_string(r.deadline().period.to_ns() * 1e-9) + " s");
+  if (w.liveliness().kind < r.liveliness().kind)
+    lack("liveliness: the writer's kind (" + std::to_string(static_cast<int>(w.liveliness().kind)) +
+         ") is below the reader's (" + std::to_string(static_cast<int>(r.liveliness().kind)) +
+         "; 0 automatic, 2 manual by topic)");
+  if (r.liveliness().lease_duration < w.liveliness().lease_duration)
+    lack("liveliness: the writer's lease is longer than the reader's");
+  if (w.ownership().kind != r.ownership().kind) lack("ownership: the writer's and the reader's kinds differ");
+  return why;
+}
+
 fdds::DomainParticipantQos participant_qos(const DdsConfig& cfg, const std::string& name) {
   fdds::DomainParticipantQos q = fdds::PARTICIPANT_QOS_DEFAULT;
   q.name(name);

@@ -3,7 +3,6 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
-#include <algorithm>
 #include <cstdint>
 #include <string>
 
@@ -15,20 +14,6 @@ namespace usar::dds {
 // are set explicitly (Fast DDS 2.9 defaults differ between writers and readers:
 // RELIABLE + TRANSIENT_LOCAL vs BEST_EFFORT + VOLATILE).
 
-/// What an endpoint may ask for on top of its role (Writer/Reader::Options): more history, and
-/// durability. A durable writer still matches every reader of its topic; a durable reader
-/// matches only durable writers.
-struct RoleAdjust {
-  int min_history = 0;           ///< keep at least this many samples per instance
-  bool transient_local = false;  ///< durable (late joiners get the history) even if the role is not
-
-  QosRole apply(QosRole r) const {
-    r.history_depth = std::max(r.history_depth, min_history);
-    if (transient_local) r.durability = Durability::kTransientLocal;
-    return r;
-  }
-};
-
 /// Writer QoS for a role. Deadlines are sim-time seconds scaled by `scale`;
 /// reliable writers send heartbeats as `heartbeat` says.
 eprosima::fastdds::dds::DataWriterQos writer_qos(const QosRole& role, const TimeScale& scale,
@@ -36,6 +21,12 @@ eprosima::fastdds::dds::DataWriterQos writer_qos(const QosRole& role, const Time
 
 /// Reader QoS for a role; compatible with writer_qos() of the same role.
 eprosima::fastdds::dds::DataReaderQos reader_qos(const QosRole& role, const TimeScale& scale);
+
+/// Why a reader with QoS `r` would not match a writer with QoS `w` by the DDS request-offered
+/// rules: reliability and durability (the writer's at least the reader's), deadline (the
+/// writer's period at most the reader's), liveliness (kind at least, lease at most the
+/// reader's) and ownership (the same). "" = they match.
+std::string incompatibility(const eprosima::fastdds::dds::DataWriterQos& w, const eprosima::fastdds::dds::DataReaderQos& r);
 
 /// Participant QoS: transports, interface whitelist, discovery (multicast or
 /// Discovery Server client), participant lease and announcement period.

@@ -1,5 +1,6 @@
 #include "common/dds/topics.h"
 
+#include <algorithm>
 #include <cctype>
 
 namespace usar::dds {
@@ -26,6 +27,20 @@ const TopicInfo* find_topic(std::string_view name) {
   for (const auto& t : kTopics)
     if (matches(t.name, name)) return &t;
   return nullptr;
+}
+
+QosRole endpoint_role(const TopicInfo& t, QosRole role, bool lockstep) {
+  if (!lockstep) return role;
+  if (t.lockstep.durable) role.durability = Durability::kTransientLocal;
+  role.history_depth = std::max(role.history_depth, t.lockstep.history);
+  return role;
+}
+
+std::string describe(const LockstepQos& q) {
+  std::string out;
+  if (q.durable) out = "durable";
+  if (q.history > 0) out += (out.empty() ? "" : ", ") + std::string("keep last ") + std::to_string(q.history);
+  return out.empty() ? "-" : out;
 }
 
 std::string per_robot(std::string_view pattern, std::string_view robot_id) {

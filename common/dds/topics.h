@@ -7,7 +7,8 @@
 
 namespace usar::dds {
 
-// Every DDS topic of the system, in one table: its name, wire type and QoS role.
+// Every DDS topic of the system, in one table: its name, wire type, QoS role and, for the
+// lockstep streams, what they need in lockstep at both ends (LockstepQos).
 // Participant::topic() refuses any name not listed here, and tests/docs check
 // that docs/topics.md documents exactly this table, so code, QoS and docs agree.
 //
@@ -16,18 +17,54 @@ namespace usar::dds {
 // streams ("rt/<robot>/scan", ...) are offered when a profile sets ros2.enabled.
 // "{robot}" in a name stands for a robot id.
 
-/// Lockstep: victim-candidate batches per robot that the controllers' writers and the bridge's
-/// reader keep (instead of their role's history). The bridge builds the registry from every
-/// batch in tick order, so none may be lost: a reader that matched moments after a batch was
-/// sent (start-up) is repaired from this history, and a repaired burst is not overwritten
-/// before it is taken.
-inline constexpr int kLockstepCandidateHistory = 32;
+/// What a stream needs in lockstep (the participant's clock: Participant::lockstep()) beyond its
+/// role, at both ends: dds::Writer and dds::Reader apply it to every writer and reader of the
+/// topic alike, so the two ends cannot disagree (a transient-local reader against a volatile
+/// writer never matches). docs/topics.md's "lockstep" column says the same for each topic.
+struct LockstepQos {
+  /// Transient-local: a reader that matched a moment after the first samples went out (start-up)
+  /// still gets them from the writer's history.
+  bool durable = false;
+  /// Keep at least this many samples per instance (0 = the role's): none is overwritten before it
+  /// is taken, or before a late reader got it.
+  int history = 0;
+  constexpr bool any() const { return durable || history > 0; }
+};
 
 struct TopicInfo {
   std::string_view name;
   std::string_view type;
   Role role;
+  LockstepQos lockstep = {};
 };
+
+/// Lockstep streams: what each needs, and why.
+namespace lockstep_qos {
+/// Ground truth: the sim starts once its writer matched the recorder (sim.clock.lockstep_truth_readers),
+/// but the recorder's reader may match a moment later; every tick from the first comes from the
+/// history (qos.state.history per robot), so the first row (coverage at 0 s) is the same in every run.
+inline constexpr LockstepQos kTruth{true, 0};
+/// Map updates: the simulated operator waits for every update a status names (RobotStatus_.map_seq),
+/// also those sent before its reader matched.
+inline constexpr LockstepQos kMapUpdates{true, 0};
+/// Victim candidates: the bridge builds the registry from every batch in tick order, and the
+/// intervention service's TickSequencer waits for every robot's batch of a candidates tick, so
+/// none may be lost: a reader that matched moments after a batch was sent is repaired from the
+/// history, and a repaired burst is not overwritten before it is taken.
+inline constexpr LockstepQos kCandidates{true, 32};
+/// The victim registry: every version of a record, not only the newest (the controllers and the
+/// intervention service apply each at its own tick, the trials score each row from the versions
+/// decided by its tick): keeping only the last would make what they knew in between depend on
+/// when a thread took them.
+inline constexpr LockstepQos kRegistry{true, 64};
+}  // namespace lockstep_qos
+
+/// The QoS role an endpoint of topic `t` gets: `role` (the table's, or a replacement), with what
+/// the stream needs in lockstep (t.lockstep) when `lockstep`. The one rule writers and readers share.
+QosRole endpoint_role(const TopicInfo& t, QosRole role, bool lockstep);
+
+/// docs/topics.md's "lockstep" column for `q`: "-", "durable", "keep last 64", "durable, keep last 32".
+std::string describe(const LockstepQos& q);
 
 namespace topic {
 // Simulation
@@ -133,10 +170,10 @@ inline constexpr TopicInfo kTopics[] = {
     {topic::kSimRobotState, type::kSimRobotState, Role::kState},
     {topic::kLockstepReady, type::kLockstepReady, Role::kConfig},
     {topic::kTruthWorld, type::kWorldDescription, Role::kConfig},
-    {topic::kTruthRobots, type::kGroundTruthRobot, Role::kState},
+    {topic::kTruthRobots, type::kGroundTruthRobot, Role::kState, lockstep_qos::kTruth},
     {topic::kStatus, type::kRobotStatus, Role::kState},
-    {topic::kMapUpdates, type::kMapUpdate, Role::kMap},
-    {topic::kVictimCandidates, type::kVictimCandidates, Role::kState},
+    {topic::kMapUpdates, type::kMapUpdate, Role::kMap, lockstep_qos::kMapUpdates},
+    {topic::kVictimCandidates, type::kVictimCandidates, Role::kState, lockstep_qos::kCandidates},
     {topic::kBehaviours, type::kBehaviourSet, Role::kConfig},
     {topic::kAlerts, type::kAlert, Role::kAlert},
     {topic::kAlertProgress, type::kAlertProgress, Role::kConfig},
@@ -145,7 +182,7 @@ inline constexpr TopicInfo kTopics[] = {
     {topic::kInterventionReplies, type::kCommandReply, Role::kReply},
     {topic::kFleet, type::kFleetState, Role::kState},
     {topic::kMergedMap, type::kMapUpdate, Role::kMap},
-    {topic::kVictimRegistry, type::kVictimRecord, Role::kConfig},
+    {topic::kVictimRegistry, type::kVictimRecord, Role::kConfig, lockstep_qos::kRegistry},
     {topic::kRegistryProgress, type::kRegistryProgress, Role::kConfig},
     {topic::kInteractions, type::kInteractionCounts, Role::kState},
     {topic::kOpSelect, type::kSelectRobot, Role::kOperator},

@@ -26,8 +26,9 @@
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "common/dds/perception_convert.h"
+#include "common/lockstep/node/progress_topics.h"
+#include "common/lockstep/tick_order.h"
 #include "system/node/node_main.h"
-#include "hmi_bridge/core/tick_order.h"
 #include "hmi_bridge/core/fleet_knowledge.h"
 #include "hmi_bridge/core/fleet_view.h"
 #include "hmi_bridge/core/foxglove/viz.h"
@@ -138,10 +139,10 @@ struct BridgeNode::Impl {
   // Aggregation.
   dds::Writer<msg::FleetState_PubSubType> fleet_writer{participant, dds::topic::kFleet};
   dds::Writer<msg::VictimRecord_PubSubType> registry_writer{participant, dds::topic::kVictimRegistry};
-  // Lockstep: how far the registry is decided, so the controllers can wait for it (RegistryGate).
+  // Lockstep: how far the registry is decided, so the controllers can wait for it (ProgressGate).
   // Created after the candidates reader (subscribe()): a lockstep controller that sees it matched
   // knows this bridge's reader exists, and holds its first tick until then (controller.md).
-  std::unique_ptr<dds::Writer<msg::RegistryProgress_PubSubType>> progress_writer;
+  std::unique_ptr<lockstep::node::RegistryProgressWriter> progress_writer;
   dds::Writer<msg::InteractionCounts_PubSubType> interaction_writer{participant, dds::topic::kInteractions};
   dds::Writer<msg::MapUpdate_PubSubType> merged_writer{participant, dds::topic::kMergedMap, asynchronous()};
   std::unique_ptr<dds::Writer<nav_msgs::msg::dds_::OccupancyGrid_PubSubType>> ros_map;
@@ -171,10 +172,9 @@ struct BridgeNode::Impl {
   Tick sim_tick = 0;
   std::uint64_t published_interactions_version = 0;
   MergedMap merged;  ///< guarded by map_order_mutex
-  std::optional<TickOrdered<std::vector<Candidate>>> candidate_order;  ///< lockstep only
+  std::optional<lockstep::TickOrdered<std::vector<Candidate>>> candidate_order;  ///< lockstep only
   std::uint64_t registry_sequence = 0;  ///< RTPS sequence number of the newest registry record (guarded by mutex)
   std::uint64_t stale_releases_logged = 0;
-  std::optional<Tick> progress_published;  ///< the decided_through last published (lockstep; guarded by mutex)
   struct PendingMapUpdate {
     std::string source;
     GridGeometry geometry;
@@ -212,7 +212,7 @@ struct BridgeNode::Impl {
       ros_map = std::make_unique<dds::Writer<nav_msgs::msg::dds_::OccupancyGrid_PubSubType>>(participant, dds::topic::kRosMap);
     if (p.hmi.foxglove.enabled) start_server();
     subscribe();
-    auto progress = std::make_unique<dds::Writer<msg::RegistryProgress_PubSubType>>(participant, dds::topic::kRegistryProgress);
+    auto progress = std::make_unique<lockstep::node::RegistryProgressWriter>(participant);
     std::lock_guard<std::mutex> lock(mutex);  // the candidates callback (a DDS thread) may be running already
     progress_writer = std::move(progress);
   }
@@ -537,12 +537,7 @@ struct BridgeNode::Impl {
   // both before using a tick's entries. `again`: the same tick, with records added to it since
   // (an operator's label, decided at the released tick).
   void publish_registry_progress(bool again) {
-    const Tick through = candidate_order->released_through();
-    if (progress_published && (again ? through < *progress_published : through <= *progress_published)) return;
-    msg::RegistryProgress_ pr;
-    pr.decided_through(through);
-    pr.registry_sequence(registry_sequence);
-    if (progress_writer && progress_writer->write(pr)) progress_published = through;
+    if (progress_writer) progress_writer->publish(candidate_order->released_through(), registry_sequence, again);
   }
 
   // When an operator's action is decided (caller holds the mutex). In lockstep the trials'
@@ -572,19 +567,11 @@ struct BridgeNode::Impl {
 
   /// A reader whose samples keep their received CDR bytes (dds::WithCdr), for forwarding.
   template <class PubSubT, class F>
-  void raw_reader(std::string_view topic, F on_sample, dds::RoleAdjust adjust = {}) {
+  void raw_reader(std::string_view topic, F on_sample) {
     using Raw = dds::RawCdr<PubSubT>;
     typename dds::Reader<Raw>::Options o;
-    o.adjust = adjust;
     o.on_sample = [on_sample](const typename Raw::type& m, const auto&) { on_sample(m); };
     readers.push_back(std::make_shared<dds::Reader<Raw>>(participant, topic, o));
-  }
-
-  // Lockstep: durable, and as many candidate batches per robot as the controllers' writers keep
-  // (dds::kLockstepCandidateHistory): this reader gets every batch, also those written before it
-  // matched, and a burst of them is not overwritten before it is taken.
-  dds::RoleAdjust candidates_adjust() const {
-    return candidate_order ? dds::RoleAdjust{dds::kLockstepCandidateHistory, true} : dds::RoleAdjust{};
   }
 
   void subscribe() {
@@ -675,6 +662,9 @@ struct BridgeNode::Impl {
       }
       forward_raw(kChBehaviours, b.cdr, false, b.robot_id());
     });
+    // Durable in lockstep, with as many batches per robot as the controllers' writers keep (the
+    // topic table): this reader gets every batch, also those written before it matched, and a
+    // burst of them is not overwritten before it is taken.
     raw_reader<msg::VictimCandidates_PubSubType>(dds::topic::kVictimCandidates, [this](const dds::WithCdr<msg::VictimCandidates_>& m) {
       {
         std::lock_guard<std::mutex> lock(mutex);
@@ -700,7 +690,7 @@ struct BridgeNode::Impl {
         }
       }
       forward_raw(kChCandidates, m.cdr, true);
-    }, candidates_adjust());
+    });
     raw_reader<msg::MapUpdate_PubSubType>(dds::topic::kMapUpdates, [this](const dds::WithCdr<msg::MapUpdate_>& m) {
       {
         // Merged by the periodic thread (merge_inbox()): the DDS thread that delivers every

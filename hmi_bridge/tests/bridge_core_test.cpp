@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "hmi_bridge/core/tick_order.h"
 #include "hmi_bridge/core/interaction_counter.h"
 #include "hmi_bridge/core/json_commands.h"
 #include "hmi_bridge/core/outbound_queue.h"
@@ -192,42 +191,6 @@ TEST(JsonCommands, TwistAndGoalPoseFromStandardPanels) {
   EXPECT_EQ(robot_of_topic("/robot_7/cmd_vel", "cmd_vel"), "robot_7");
   EXPECT_EQ(robot_of_topic("/cmd_vel", "cmd_vel"), "");
   EXPECT_EQ(robot_of_topic("/a b/cmd_vel", "cmd_vel"), "");
-}
-
-TEST(TickOrdered, ReleasesInTickThenRobotOrderOnceEveryRobotHasReported) {
-  TickOrdered<int> o({"robot_1", "robot_2"}, 5);
-  o.add("robot_2", 1, 21);
-  EXPECT_TRUE(o.release().empty());  // robot_1 has not reported yet
-  o.add("robot_1", 1, 11);
-  o.add("robot_1", 2, 12);
-  auto r = o.release();  // tick 1 from both; tick 2 waits for robot_2
-  ASSERT_EQ(r.size(), 2u);
-  EXPECT_EQ(r[0].robot, "robot_1");
-  EXPECT_EQ(r[1].robot, "robot_2");
-  EXPECT_EQ(o.pending(), 1u);
-  // A silent robot holds nothing back for more than max_lag ticks.
-  for (Tick t = 3; t <= 8; ++t) o.add("robot_1", t, static_cast<int>(t));
-  r = o.release();
-  ASSERT_EQ(r.size(), 2u);  // ticks 2 and 3 (8 - 5)
-  EXPECT_EQ(r[0].tick, 2u);
-  EXPECT_EQ(r[1].tick, 3u);
-  EXPECT_EQ(o.released_through(), 3u);
-}
-
-TEST(TickOrdered, ReportsHowFarEverythingHasBeenReleased) {
-  TickOrdered<int> o({"robot_1", "robot_2"});
-  o.add("robot_1", 2, 0);
-  o.release();
-  EXPECT_EQ(o.released_through(), 0u) << "robot_2 has not reported";
-  o.add("robot_2", 2, 0);
-  o.release();
-  EXPECT_EQ(o.released_through(), 2u);
-  o.add("robot_1", 4, 0);
-  o.release();
-  EXPECT_EQ(o.released_through(), 2u) << "robot_2 may still send tick 3 or 4";
-  o.add("robot_2", 6, 0);
-  EXPECT_EQ(o.release().size(), 1u);  // robot_1's tick 4; robot_2's 6 waits for robot_1
-  EXPECT_EQ(o.released_through(), 4u);
 }
 
 }  // namespace

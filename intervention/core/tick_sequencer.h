@@ -1,21 +1,22 @@
 #pragma once
 
 #include <cstdint>
-#include <map>
-#include <optional>
-#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
-#include "common/core/progress_gate.h"
 #include "common/core/sim_time.h"
+#include "common/lockstep/progress_gate.h"
+#include "common/lockstep/protocol.h"
+#include "common/lockstep/tick_sequencer.h"
 #include "intervention/core/intervention_service.h"
 
 namespace usar::intervention {
 
 /// Lockstep: hands the service its inputs tick by tick and in one order, whatever order DDS
 /// delivered them in, so that the alerts (their ids, their ticks and what they say) are the
-/// same in every run of a trial (the trials' simulated operator acts on them).
+/// same in every run of a trial (the trials' simulated operator acts on them). The service's
+/// inputs on the protocol's lockstep::TickSequencer (its rules are there).
 ///
 /// Tick t is complete once, for every robot of the team, its frame and its command of t are
 /// here, its status if t is a status tick (a multiple of `status_every`), its victim candidates
@@ -34,13 +35,13 @@ class TickSequencer {
     int status_every = 1;
     int candidates_every = 1;
     int state_every = 1;
-    Tick registry_delay = 10;
+    Tick registry_delay = lockstep::kRegistryDelayTicks;
   };
   explicit TickSequencer(Periods p);
 
   /// The team (the world's robots). Nothing is released before it is known.
-  void set_team(std::vector<std::string> robots);
-  bool has_team() const { return !team_.empty(); }
+  void set_team(std::vector<std::string> robots) { seq_.set_team(std::move(robots)); }
+  bool has_team() const { return seq_.has_team(); }
 
   /// Holds a timed input for its tick (of a status, candidates or state, the last that comes),
   /// or drops a repeat of a released tick (the sim republishes tick 0 until the run starts, and
@@ -48,43 +49,22 @@ class TickSequencer {
   /// (no tick, or late: its tick was released without it).
   bool hold(const Input& in);
   /// The bridge's registry progress (RegistryProgress_) and its records' sequence numbers.
-  ProgressGate& registry() { return registry_; }
+  lockstep::ProgressGate& registry() { return seq_.delayed_progress(); }
 
   /// Appends the next tick's inputs, in order, if it is complete; with `force`, whatever there
   /// is of it (the caller gave up waiting; counted). True if a tick was released.
-  bool release(std::vector<Input>& out, bool force = false);
+  bool release(std::vector<Input>& out, bool force = false) { return seq_.release(out, force); }
   /// The tick release() waits for.
-  Tick next_tick() const { return next_; }
+  Tick next_tick() const { return seq_.next_tick(); }
   /// What tick next_tick() still lacks, for a log line (empty = complete).
-  std::string missing() const;
+  std::string missing() const { return seq_.missing(); }
   /// Whether anything is held (a tick is waited for, not just the end of the run).
-  bool holding() const { return !held_.empty() || !registry_due_.empty(); }
-  std::uint64_t forced() const { return forced_; }
-  std::uint64_t late() const { return late_; }
+  bool holding() const { return seq_.holding(); }
+  std::uint64_t forced() const { return seq_.forced(); }
+  std::uint64_t late() const { return seq_.late(); }
 
  private:
-  struct RobotTick {
-    std::optional<FrameInput> frame;
-    std::optional<CommandInput> command;
-    std::optional<StatusInput> status;  ///< of each, the last that came (a repeat replaces it)
-    std::optional<CandidatesInput> candidates;
-    std::optional<SimStateInput> state;
-  };
-  struct TickInputs {
-    std::vector<ClockInput> clock;
-    std::map<std::string, RobotTick> robots;
-  };
-  bool complete(std::string* why) const;
-  static bool due(Tick t, int every) { return t % static_cast<Tick>(every) == 0; }
-
-  Periods p_;
-  std::vector<std::string> team_;
-  Tick next_ = 0;
-  std::map<Tick, TickInputs> held_;
-  std::multimap<std::pair<Tick, std::uint32_t>, RegistryInput> registry_due_;  ///< by (due tick, victim id)
-  ProgressGate registry_;
-  std::set<Tick> forced_ticks_;  ///< released incomplete (an input of one that comes later is late)
-  std::uint64_t forced_ = 0, late_ = 0;
+  lockstep::TickSequencer<Input> seq_;
 };
 
 }  // namespace usar::intervention

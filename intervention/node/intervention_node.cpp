@@ -18,6 +18,8 @@
 #include "common/core/log.h"
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
+#include "common/lockstep/node/progress_topics.h"
+#include "common/lockstep/protocol.h"
 #include "system/node/node_main.h"
 #include "intervention/core/intervention_service.h"
 #include "intervention/core/journal.h"
@@ -66,7 +68,7 @@ std::unique_ptr<TickSequencer> make_sequencer(const Profile& p) {
   periods.status_every = p.controller.publish.status_every_ticks;
   periods.candidates_every = p.controller.publish.candidates_every_ticks;
   periods.state_every = p.sim.publish.state_every_ticks;
-  periods.registry_delay = static_cast<Tick>(controller::kLockstepRegistryDelayTicks);
+  periods.registry_delay = lockstep::kRegistryDelayTicks;
   return std::make_unique<TickSequencer>(periods);
 }
 
@@ -95,12 +97,11 @@ struct InterventionNode::Impl {
   // decided, for the trials' simulated operator (alerts.idl).
   std::unique_ptr<TickSequencer> sequencer = make_sequencer(profile);
   std::optional<std::vector<std::string>> team_inbox;
-  std::vector<std::pair<Tick, std::uint64_t>> progress_inbox;
+  std::vector<lockstep::Progress> progress_inbox;
   std::unique_ptr<dds::Reader<msg::WorldInfo_PubSubType>> world_reader;
-  std::unique_ptr<dds::Reader<msg::RegistryProgress_PubSubType>> registry_progress_reader;
-  std::unique_ptr<dds::Writer<msg::AlertProgress_PubSubType>> progress_writer;
+  std::unique_ptr<lockstep::node::RegistryProgressReader> registry_progress_reader;
+  std::unique_ptr<lockstep::node::AlertProgressWriter> progress_writer;
   std::uint64_t alert_sequence = 0;          ///< of the newest alert written
-  std::optional<Tick> progress_published;    ///< the newest processed_through sent
   std::unique_ptr<dds::Reader<msg::SensorFrame_PubSubType>> sensor_reader;
   std::unique_ptr<dds::Reader<msg::VelocityCommand_PubSubType>> cmd_reader;
   std::unique_ptr<dds::Reader<msg::RobotStatus_PubSubType>> status_reader;
@@ -120,11 +121,9 @@ struct InterventionNode::Impl {
     subscribe<msg::SensorFrame_PubSubType>(sensor_reader, dds::topic::kSensors);
     subscribe<msg::VelocityCommand_PubSubType>(cmd_reader, dds::topic::kCmdVel);
     subscribe<msg::SimRobotState_PubSubType>(sim_state_reader, dds::topic::kSimRobotState);
-    // Lockstep: durable like the bridge's reader (the sequencer waits for every robot's batch of a
-    // candidates tick, also one sent before this reader matched).
-    subscribe<msg::VictimCandidates_PubSubType>(
-        candidates_reader, dds::topic::kVictimCandidates,
-        sequencer ? dds::RoleAdjust{dds::kLockstepCandidateHistory, true} : dds::RoleAdjust{});
+    // Durable in lockstep like the bridge's reader (the topic table): the sequencer waits for
+    // every robot's batch of a candidates tick, also one sent before this reader matched.
+    subscribe<msg::VictimCandidates_PubSubType>(candidates_reader, dds::topic::kVictimCandidates);
     subscribe<msg::SimClock_PubSubType>(clock_reader, dds::topic::kClock);
     subscribe<msg::FleetState_PubSubType>(fleet_reader, dds::topic::kFleet);
     subscribe<msg::AlertCommand_PubSubType>(command_reader, dds::topic::kInterventionCommands);
@@ -180,35 +179,28 @@ struct InterventionNode::Impl {
         queue_cv.notify_one();
       };
       world_reader = std::make_unique<dds::Reader<msg::WorldInfo_PubSubType>>(participant, dds::topic::kWorldInfo, wo);
-      dds::Reader<msg::RegistryProgress_PubSubType>::Options po;
-      po.on_sample = [this](const msg::RegistryProgress_& m, const auto&) {
+      lockstep::node::RegistryProgressReader::Options po;
+      po.on_progress = [this](const lockstep::Progress& pr) {
         {
           std::lock_guard<std::mutex> lock(queue_mutex);
-          progress_inbox.emplace_back(m.decided_through(), m.registry_sequence());
+          progress_inbox.push_back(pr);
         }
         queue_cv.notify_one();
       };
-      registry_progress_reader =
-          std::make_unique<dds::Reader<msg::RegistryProgress_PubSubType>>(participant, dds::topic::kRegistryProgress, po);
-      progress_writer = std::make_unique<dds::Writer<msg::AlertProgress_PubSubType>>(participant, dds::topic::kAlertProgress);
+      registry_progress_reader = std::make_unique<lockstep::node::RegistryProgressReader>(participant, po);
+      progress_writer = std::make_unique<lockstep::node::AlertProgressWriter>(participant);
     }
   }
 
   // Lockstep: after the alerts it covers (the operator waits for both before deciding at a tick).
   void publish_progress() {
     if (!progress_writer) return;
-    const std::optional<Tick> through = service.evaluated_through();
-    if (!through || (progress_published && *through <= *progress_published)) return;
-    msg::AlertProgress_ pr;
-    pr.processed_through(*through);
-    pr.alert_sequence(alert_sequence);
-    if (progress_writer->write(pr)) progress_published = through;
+    if (const std::optional<Tick> through = service.evaluated_through()) progress_writer->publish(*through, alert_sequence);
   }
 
   template <class PubSubT>
-  void subscribe(std::unique_ptr<dds::Reader<PubSubT>>& reader, std::string_view topic, dds::RoleAdjust adjust = {}) {
+  void subscribe(std::unique_ptr<dds::Reader<PubSubT>>& reader, std::string_view topic) {
     typename dds::Reader<PubSubT>::Options o;
-    o.adjust = adjust;
     o.on_sample = [this](const typename PubSubT::type& m, const auto&) { push(from_msg(m)); };
     reader = std::make_unique<dds::Reader<PubSubT>>(participant, topic, o);
   }
@@ -308,7 +300,7 @@ struct InterventionNode::Impl {
     const auto start = std::chrono::steady_clock::now();
     std::vector<Input> batch, released;
     std::optional<std::vector<std::string>> team;
-    std::vector<std::pair<Tick, std::uint64_t>> progress;
+    std::vector<lockstep::Progress> progress;
     auto waiting_since = std::chrono::steady_clock::now();
     Tick waiting_for = 0;
     while (node::keep_running(stopping, start, max_wall_s)) {
@@ -324,7 +316,7 @@ struct InterventionNode::Impl {
           sequencer->set_team(std::move(*team));
           team.reset();
         }
-        for (const auto& [through, seq] : progress) sequencer->registry().on_progress(through, seq);
+        for (const auto& pr : progress) sequencer->registry().on_progress(pr);
         progress.clear();
       }
       for (const Input& in : batch) {

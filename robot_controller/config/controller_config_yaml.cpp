@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "common/lockstep/protocol.h"
 #include "robot_controller/core/behaviour.h"
 #include "robot_controller/core/schema_types.h"
 
@@ -158,7 +159,7 @@ void read_controller_config(MapReader& m, ControllerConfig& c) {
   }
   if (auto pb = m.map("publish")) {
     pb->get("status_every_ticks", c.publish.status_every_ticks, IntRange{1, 100000});
-    pb->get("candidates_every_ticks", c.publish.candidates_every_ticks, IntRange{1, kLockstepRegistryDelayTicks});
+    pb->get("candidates_every_ticks", c.publish.candidates_every_ticks, IntRange{1, static_cast<int>(lockstep::kRegistryDelayTicks)});
     pb->get("lockstep_wait_for_bridge", c.publish.lockstep_wait_for_bridge);
     pb->get("status_on_stop", c.publish.status_on_stop);
   }

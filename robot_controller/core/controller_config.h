@@ -123,14 +123,9 @@ struct DriveConfig {
   double turn_hysteresis_deg = 45.0;   ///< a vector this close to straight behind keeps the last turn direction
 };
 
-/// Lockstep: the shared victim registry applies this many ticks after the tick the bridge
-/// decided each entry at (1 s of sim time), not on arrival, so every run of a trial sees it at
-/// the same tick; the controllers wait for the bridge's decisions up to then.
-inline constexpr int kLockstepRegistryDelayTicks = 10;
-
 struct PublishConfig {
   int status_every_ticks = 1;
-  /// At most kLockstepRegistryDelayTicks: the bridge decides the registry of a tick once every
+  /// At most lockstep::kRegistryDelayTicks: the bridge decides the registry of a tick once every
   /// robot's candidates have reached it, and the controllers wait for that decision.
   int candidates_every_ticks = 1;
   /// Lockstep start: a controller answers its first tick only once the bridge is there (its

@@ -19,10 +19,13 @@
 #include "common/core/log.h"
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
+#include "common/lockstep/node/progress_topics.h"
+#include "common/lockstep/progress_gate.h"
+#include "common/lockstep/protocol.h"
+#include "common/lockstep/tick_delay.h"
 #include "system/node/node_main.h"
 #include "robot_controller/config/behaviour_yaml.h"
 #include "robot_controller/core/controller.h"
-#include "robot_controller/core/registry_delay.h"
 #include "robot_controller/node/controller_convert.h"
 
 namespace usar::controller {
@@ -69,13 +72,13 @@ struct ControllerNode::Impl {
   const bool lockstep;
   // Lockstep: the shared victim registry applies this many ticks after the bridge decided each
   // entry, not on arrival, so every run of a trial sees it at the same tick (await_registry()).
-  static constexpr Tick kRegistryDelayTicks = kLockstepRegistryDelayTicks;
+  static constexpr Tick kRegistryDelayTicks = lockstep::kRegistryDelayTicks;
   // Lockstep start: tick-0 frames ignored while the arena is unknown (the sim republishes tick 0
   // every 0.5 s until answered, so this is ~10 s) before running without it.
   static constexpr int kArenaWaitFrames = 20;
-  RegistryDelay registry_delay{kRegistryDelayTicks};
+  lockstep::TickDelay<RegistryEntry> registry_delay{kRegistryDelayTicks};
   // Lockstep: what has arrived of the bridge's registry decisions (await_registry()).
-  RegistryGate registry_gate;
+  lockstep::ProgressGate registry_gate;
   std::uint64_t registry_waits = 0, registry_wait_timeouts = 0;
   int registry_wait_run_timeouts = 0;  ///< this simulation run's (kRegistryWaitGiveUp ends the waiting)
   std::optional<Clock::time_point> start_wait_since;  ///< lockstep start: since when tick 0 waits for the bridge
@@ -85,9 +88,11 @@ struct ControllerNode::Impl {
   dds::Participant participant;
   dds::Writer<msg::VelocityCommand_PubSubType> cmd_writer{participant, dds::topic::kCmdVel};
   dds::Writer<msg::RobotStatus_PubSubType> status_writer{participant, dds::topic::kStatus, status_options()};
-  dds::Writer<msg::MapUpdate_PubSubType> map_writer{participant, dds::topic::kMapUpdates, map_options()};
-  dds::Writer<msg::VictimCandidates_PubSubType> candidates_writer{participant, dds::topic::kVictimCandidates,
-                                                                  candidates_options()};
+  // Map updates and victim candidates are durable in lockstep, candidates with a deeper history
+  // (the topic table, common/dds/topics.h): their readers get every one, also any sent before
+  // they matched.
+  dds::Writer<msg::MapUpdate_PubSubType> map_writer{participant, dds::topic::kMapUpdates, async<msg::MapUpdate_PubSubType>()};
+  dds::Writer<msg::VictimCandidates_PubSubType> candidates_writer{participant, dds::topic::kVictimCandidates};
   dds::Writer<msg::BehaviourSet_PubSubType> behaviours_writer{participant, dds::topic::kBehaviours, async<msg::BehaviourSet_PubSubType>()};
   dds::Writer<msg::CommandReply_PubSubType> reply_writer{participant, dds::topic::kRobotReplies};
   std::unique_ptr<dds::Reader<msg::SensorFrame_PubSubType>> sensor_reader;
@@ -98,7 +103,7 @@ struct ControllerNode::Impl {
   std::unique_ptr<dds::Reader<msg::BehaviourCommand_PubSubType>> behaviour_reader;
   std::unique_ptr<dds::Reader<msg::ModeCommand_PubSubType>> mode_reader;
   std::unique_ptr<dds::Reader<msg::VictimRecord_PubSubType>> registry_reader;
-  std::unique_ptr<dds::Reader<msg::RegistryProgress_PubSubType>> progress_reader;
+  std::unique_ptr<lockstep::node::RegistryProgressReader> progress_reader;
 
   std::mutex wake_mutex;
   std::condition_variable wake;
@@ -120,7 +125,6 @@ struct ControllerNode::Impl {
   msg::BehaviourCommand_ behaviour_msg;
   msg::ModeCommand_ mode_msg;
   msg::VictimRecord_ registry_msg;
-  msg::RegistryProgress_ progress_msg;
   msg::WorldInfo_ world_msg;
   msg::CommandReply_ reply;
   std::vector<std::uint32_t> scratch_cells;
@@ -132,22 +136,6 @@ struct ControllerNode::Impl {
   static typename dds::Writer<PubSubT>::Options async() {
     typename dds::Writer<PubSubT>::Options o;
     o.asynchronous = true;
-    return o;
-  }
-
-  // Lockstep: durable, so a reader that matched after the first updates (the trials' operator
-  // waits for every update a status names) still gets them from the role's history.
-  dds::Writer<msg::MapUpdate_PubSubType>::Options map_options() const {
-    auto o = async<msg::MapUpdate_PubSubType>();
-    o.adjust.transient_local = lockstep;
-    return o;
-  }
-
-  // Lockstep: the bridge builds the registry from every robot's candidates in tick order, so none
-  // may be lost: durable, and enough of them kept (dds::kLockstepCandidateHistory).
-  dds::Writer<msg::VictimCandidates_PubSubType>::Options candidates_options() {
-    dds::Writer<msg::VictimCandidates_PubSubType>::Options o;
-    if (lockstep) o.adjust = {dds::kLockstepCandidateHistory, true};
     return o;
   }
 
@@ -212,17 +200,15 @@ struct ControllerNode::Impl {
     mode_reader = wake_reader<msg::ModeCommand_PubSubType>(dds::topic::kRobotMode);
     dds::Reader<msg::VictimRecord_PubSubType>::Options ro;
     ro.on_data_ready = [this] { notify(); };
-    // Every version of a record, not only the newest: in lockstep each applies at its own tick
-    // (a victim first seen and labelled moments later are two entries; keeping only the last
-    // would make what a robot knew in between depend on when this thread took them).
-    ro.adjust.min_history = 64;
+    // In lockstep every version of a record, not only the newest (the topic table): each applies
+    // at its own tick (a victim first seen and labelled moments later are two entries).
     // A disposal has a sequence number too (taken on this thread, in drain_world_and_registry).
     ro.on_instance_gone = [this](const auto& info) { registry_gate.on_record(dds::sequence_of(info)); };
     registry_reader = std::make_unique<dds::Reader<msg::VictimRecord_PubSubType>>(participant, dds::topic::kVictimRegistry, ro);
-    dds::Reader<msg::RegistryProgress_PubSubType>::Options po;
+    lockstep::node::RegistryProgressReader::Options po;
     po.on_data_ready = [this] { notify(); };
     po.on_matched = [this](int) { notify(); };  // the bridge is here: a held first tick goes (holds_start)
-    progress_reader = std::make_unique<dds::Reader<msg::RegistryProgress_PubSubType>>(participant, dds::topic::kRegistryProgress, po);
+    progress_reader = std::make_unique<lockstep::node::RegistryProgressReader>(participant, po);
     for (auto& r : robots) publish_behaviours(*r);
   }
 
@@ -541,14 +527,13 @@ struct ControllerNode::Impl {
       if (lockstep) {
         // The tick the bridge decided the entry at (it stamps lockstep records with the tick of
         // the candidates that made them); applied kRegistryDelayTicks later (apply_due_registry).
-        registry_delay.add(e, tick_at(dds::decided_at(registry_msg), profile.sim.clock.tick_s));
+        registry_delay.add(tick_at(dds::decided_at(registry_msg), profile.sim.clock.tick_s), e.victim_id, e);
       } else {
         for (auto& r : robots) r->core->registry(e);
       }
     }
-    dds::Reader<msg::RegistryProgress_PubSubType>::Info pi;
-    while (progress_reader->take_next(progress_msg, pi))
-      registry_gate.on_progress(progress_msg.decided_through(), progress_msg.registry_sequence());
+    lockstep::Progress progress;
+    while (progress_reader->take(progress)) registry_gate.on_progress(progress);
   }
 
   // Lockstep: the registry entries due at tick `t` were decided by t - kRegistryDelayTicks; wait
@@ -567,7 +552,7 @@ struct ControllerNode::Impl {
     // every record decided by then has been taken, so none can be waiting in the reader.)
     if (registry_gate.complete_through(needed)) return;
     drain_world_and_registry();
-    if (!registry_gate.has_progress() || registry_gate.complete_through(needed)) return;
+    if (registry_gate.covers_delayed(t, kRegistryDelayTicks)) return;  // also a bridge that never reported
     ++registry_waits;
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                              std::chrono::duration<double>(kRegistryWaitS));

@@ -40,7 +40,10 @@ class All {
   using Msg = typename PubSubT::type;
   All(dds::Participant& p, std::string_view topic, bool transient_local = false) {
     typename dds::Reader<PubSubT>::Options o;
-    o.adjust = {64, transient_local};
+    QosRole role = p.roles().get(dds::Participant::info(topic).role);
+    role.history_depth = std::max(role.history_depth, 64);
+    if (transient_local) role.durability = Durability::kTransientLocal;
+    o.role = role;
     o.on_sample = [this](const Msg& m, const auto&) {
       std::lock_guard<std::mutex> l(mutex_);
       all_.push_back(m);

@@ -3,7 +3,6 @@
 
 #include <cmath>
 
-#include "robot_controller/core/registry_delay.h"
 #include "robot_controller/core/perception/landmarks.h"
 #include "robot_controller/core/perception/obstacles.h"
 #include "robot_controller/core/perception/victims.h"
@@ -161,49 +160,6 @@ TEST(Landmarks, CountVisitsAndRememberWhenLastSeen) {
   EXPECT_LT(l.age(99, at(10.0)), 0.0);  // never seen
   l.update({{5, 0.0, 1.5}, {5, 0.0, 1.5}}, at(10.1));  // read twice in one cycle counts once
   EXPECT_EQ(l.find(5)->sightings, 32u);
-}
-
-TEST(RegistryDelay, AppliesEntriesAFixedDelayAfterTheirDecisionInOrderAndCountsLateOnes) {
-  RegistryDelay d(10);
-  d.add({5, {1, 1}, VictimClass::kReal}, 20);
-  d.add({3, {2, 2}, VictimClass::kNegative}, 20);
-  d.add({4, {3, 3}, VictimClass::kReal}, 12);
-  EXPECT_TRUE(d.due(21).empty());
-  auto due = d.due(22);
-  ASSERT_EQ(due.size(), 1u);
-  EXPECT_EQ(due[0].victim_id, 4u);
-  due = d.due(30);
-  ASSERT_EQ(due.size(), 2u);
-  EXPECT_EQ(due[0].victim_id, 3u);  // same decision tick: by victim id
-  EXPECT_EQ(due[1].victim_id, 5u);
-  EXPECT_EQ(d.late(), 0u);
-  d.add({6, {4, 4}, VictimClass::kReal}, 15);  // was due at 25, arrives at 30
-  EXPECT_EQ(d.late(), 1u);
-  EXPECT_EQ(d.due(30).size(), 1u);
-}
-
-TEST(RegistryGate, OpensOnceTheProgressCoversTheTickAndItsRecordsHaveArrived) {
-  RegistryGate g;
-  EXPECT_FALSE(g.complete_through(0)) << "nothing is known before the bridge reports";
-  g.on_progress(10, 0);  // decided through tick 10, no record written yet
-  EXPECT_TRUE(g.complete_through(10));
-  EXPECT_FALSE(g.complete_through(11));
-  g.on_progress(20, 7);  // records up to number 7 were written before this progress
-  EXPECT_FALSE(g.complete_through(20)) << "the progress overtook its records";
-  EXPECT_FALSE(g.complete_through(12)) << "the newest progress is the only one kept: its records may be older ones";
-  g.on_record(5);
-  EXPECT_FALSE(g.complete_through(20));
-  g.on_record(7);
-  EXPECT_TRUE(g.complete_through(20));
-  g.on_record(6);  // an older one, superseded: nothing changes
-  EXPECT_TRUE(g.complete_through(20));
-  g.on_progress(22, 9);
-  g.on_record(12);  // a record newer than any progress: covers everything before it
-  EXPECT_TRUE(g.complete_through(22));
-  g.reset();  // a new run: wait for its progress; sequence numbers go on growing
-  EXPECT_FALSE(g.complete_through(0));
-  g.on_progress(4, 12);
-  EXPECT_TRUE(g.complete_through(4));
 }
 
 }  // namespace

@@ -19,10 +19,12 @@
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "common/dds/perception_convert.h"
+#include "common/lockstep/barrier.h"
+#include "common/lockstep/node/ready_topic.h"
+#include "common/lockstep/operator_gate.h"
 #include "system/node/node_main.h"
 #include "sim_service/config/world_yaml.h"
 #include "sim_service/core/generator.h"
-#include "sim_service/core/lockstep.h"
 #include "sim_service/core/publish_rate.h"
 #include "sim_service/core/simulation.h"
 #include "sim_service/node/sim_convert.h"
@@ -52,18 +54,12 @@ struct SimNode::Impl {
   Simulation sim;
   std::string run_id;
   dds::Participant participant;
-  // Lockstep: ground truth is durable, so a recorder (the trials runner) whose reader matched
-  // moments after this writer matched it (the lockstep start waits for the latter) still gets
-  // every tick from the first, from the history, instead of a run-dependent first few missing.
-  dds::Writer<msg::GroundTruthRobot_PubSubType>::Options truth_options() const {
-    dds::Writer<msg::GroundTruthRobot_PubSubType>::Options o;
-    o.adjust.transient_local = profile.sim.clock.mode == ClockMode::kLockstep;
-    return o;
-  }
   dds::Writer<msg::SimClock_PubSubType> clock_writer{participant, dds::topic::kClock};
   dds::Writer<msg::WorldInfo_PubSubType> world_writer{participant, dds::topic::kWorldInfo};
   dds::Writer<msg::WorldDescription_PubSubType> truth_world_writer{participant, dds::topic::kTruthWorld};
-  dds::Writer<msg::GroundTruthRobot_PubSubType> truth_writer{participant, dds::topic::kTruthRobots, truth_options()};
+  // Durable in lockstep (the topic table): a recorder whose reader matched moments after this
+  // writer matched it (the lockstep start waits for the latter) still gets every tick from the first.
+  dds::Writer<msg::GroundTruthRobot_PubSubType> truth_writer{participant, dds::topic::kTruthRobots};
   dds::Writer<msg::SensorFrame_PubSubType> sensor_writer{participant, dds::topic::kSensors};
   dds::Writer<msg::SimRobotState_PubSubType> state_writer{participant, dds::topic::kSimRobotState};
   std::unique_ptr<dds::Reader<msg::VelocityCommand_PubSubType>> cmd_reader;
@@ -87,9 +83,10 @@ struct SimNode::Impl {
   std::map<eprosima::fastrtps::rtps::InstanceHandle_t, int> robot_of_instance;
   std::vector<bool> instance_known;
   std::vector<int> deadline_notes;
-  LockstepBarrier barrier;
-  OperatorGate operator_gate{profile.sim.clock.lockstep_operators, profile.sim.clock.lockstep_operator_every_ticks};
-  std::unique_ptr<dds::Reader<msg::LockstepReady_PubSubType>> ready_reader;  ///< lockstep_operators > 0
+  lockstep::Barrier barrier;
+  lockstep::OperatorGate operator_gate{profile.sim.clock.lockstep_operators,
+                                       profile.sim.clock.lockstep_operator_every_ticks};
+  std::unique_ptr<lockstep::node::ReadyReader> ready_reader;  ///< lockstep_operators > 0
   std::uint64_t lockstep_timeouts = 0;
   std::uint64_t operator_timeouts = 0;  ///< of lockstep_timeouts, those of an operator
   PublishRate publish_rate{profile.sim.publish, sim.robot_count()};  ///< clock and actuator states (sim.publish)
@@ -121,15 +118,13 @@ struct SimNode::Impl {
     };
     cmd_reader = std::make_unique<dds::Reader<msg::VelocityCommand_PubSubType>>(participant, dds::topic::kCmdVel, opts);
     if (p.sim.clock.mode == ClockMode::kLockstep && operator_gate.enabled()) {
-      dds::Reader<msg::LockstepReady_PubSubType>::Options ro;
-      ro.on_sample = [this](const msg::LockstepReady_& r, const auto&) {
+      ready_reader = std::make_unique<lockstep::node::ReadyReader>(participant, [this](const std::string& who, Tick k) {
         {
           std::lock_guard<std::mutex> lock(inbox_mutex);
-          operator_gate.ready(r.participant(), r.tick());
+          operator_gate.ready(who, k);
         }
         inbox_cv.notify_all();
-      };
-      ready_reader = std::make_unique<dds::Reader<msg::LockstepReady_PubSubType>>(participant, dds::topic::kLockstepReady, ro);
+      });
     }
     if (p.ros2.enabled) {
       ros_clock = std::make_unique<dds::Writer<rosgraph_msgs::msg::dds_::Clock_PubSubType>>(participant, dds::topic::kRosClock);

@@ -7,7 +7,6 @@
 #include <limits>
 
 #include "sim_service/core/generator.h"
-#include "sim_service/core/lockstep.h"
 #include "sim_service/core/publish_rate.h"
 #include "sim_service/core/simulation.h"
 
@@ -181,47 +180,6 @@ TEST(Odometry, PerfectByDefaultDriftingWhenEnabled) {
   }
   EXPECT_GT(last_error, 0.01) << "after ~3 m of driving the odometry has drifted";
   EXPECT_LT(last_error, 1.0);
-}
-
-TEST(LockstepBarrier, CompletesWhenEveryRobotAnsweredTheCurrentTick) {
-  LockstepBarrier b(3);
-  b.begin(7);
-  EXPECT_FALSE(b.complete());
-  b.answer(0, 7);
-  b.answer(0, 7);  // a repeated answer counts once
-  b.answer(1, 6);  // an answer to another tick does not count
-  b.answer(5, 7);  // nor one from a robot that does not exist
-  EXPECT_EQ(b.missing(), 2u);
-  b.answer(1, 7);
-  b.answer(2, 7);
-  EXPECT_TRUE(b.complete());
-  b.begin(8);
-  EXPECT_EQ(b.missing(), 3u);
-  EXPECT_FALSE(b.answered(0));
-}
-
-// The sim waits for its operators only at their decision ticks, and for each of them.
-TEST(OperatorGate, WaitsAtDecisionTicksForEveryOperator) {
-  OperatorGate off(0, 5);
-  EXPECT_FALSE(off.enabled());
-  EXPECT_FALSE(off.decision_tick(0));
-  EXPECT_TRUE(off.satisfied(0)) << "no operators: nothing to wait for";
-
-  OperatorGate g(2, 5);
-  EXPECT_TRUE(g.decision_tick(0));
-  EXPECT_TRUE(g.decision_tick(10));
-  EXPECT_FALSE(g.decision_tick(7));
-  EXPECT_EQ(g.missing(0), 2);
-  g.ready("alice", 0);
-  EXPECT_FALSE(g.satisfied(0)) << "one of two operators";
-  g.ready("alice", 5);  // one operator counts once, whatever it reports
-  EXPECT_EQ(g.missing(5), 1);
-  g.ready("bob", 5);
-  EXPECT_TRUE(g.satisfied(5));
-  EXPECT_TRUE(g.satisfied(0)) << "ready for a later tick is ready for an earlier one";
-  EXPECT_FALSE(g.satisfied(10));
-  g.ready("bob", 0);  // a new run: ticks went back
-  EXPECT_FALSE(g.satisfied(5));
 }
 
 TEST(PublishRate, EveryTickByDefault) {

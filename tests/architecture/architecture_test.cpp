@@ -1,5 +1,5 @@
 // Architecture rules that keep the system honest and testable:
-// - core libraries (*/core/) include neither Fast DDS, generated IDL types nor yaml-cpp;
+// - core libraries (*/core/, common/lockstep/) include neither Fast DDS, generated IDL types nor yaml-cpp;
 // - dependencies point one way: common/ includes nothing of the services or the
 //   system level above them, and a service includes no other service's node/;
 // - ground truth (rt/usar/truth/*) is read only by metrics and tests: no code of
@@ -45,6 +45,14 @@ TEST(Architecture, CoreLibrariesIncludeNoMiddlewareAndNoYaml) {
       EXPECT_FALSE(std::regex_search(read(p), forbidden)) << p << " is in a core library but includes middleware or YAML";
     }
   }
+  // The lockstep protocol's core (usar_lockstep_core); its DDS plumbing is common/lockstep/node/.
+  int lockstep_files = 0;
+  for (const auto& p : sources_under(root / "common" / "lockstep")) {
+    if (p.string().find("/node/") != std::string::npos || p.string().find("/tests/") != std::string::npos) continue;
+    ++lockstep_files;
+    EXPECT_FALSE(std::regex_search(read(p), forbidden)) << p << " is in the lockstep core but includes middleware or YAML";
+  }
+  EXPECT_GT(lockstep_files, 5);
   EXPECT_GT(files, 20);
 }
 

@@ -1,6 +1,6 @@
 // docs/topics.md and the code agree: every topic in the table (which is the
-// only way code can create a topic) is documented with its type and QoS role,
-// every documented topic exists, and no code spells a topic name itself.
+// only way code can create a topic) is documented with its type, QoS role and
+// lockstep needs, every documented topic exists, and no code spells a topic name itself.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -20,6 +20,7 @@ namespace fs = std::filesystem;
 struct DocRow {
   std::string type;
   std::string role;
+  std::string lockstep;
 };
 
 std::string read(const fs::path& p) {
@@ -29,14 +30,14 @@ std::string read(const fs::path& p) {
   return ss.str();
 }
 
-// Rows of the form: | `rt/...` | `type` | role | ...
+// Rows of the form: | `rt/...` | `type` | role | lockstep | ...
 std::map<std::string, DocRow> documented_topics() {
   std::map<std::string, DocRow> rows;
   std::istringstream in(read(fs::path(testing::source_dir()) / "docs" / "topics.md"));
-  const std::regex row(R"(^\|\s*`(rt/[^`]+)`\s*\|\s*`([^`]+)`\s*\|\s*([a-z_]+)\s*\|)");
+  const std::regex row(R"(^\|\s*`(rt/[^`]+)`\s*\|\s*`([^`]+)`\s*\|\s*([a-z_]+)\s*\|\s*([^|]*[^|\s])\s*\|)");
   for (std::string line; std::getline(in, line);) {
     std::smatch m;
-    if (std::regex_search(line, m, row)) rows[m[1]] = {m[2], m[3]};
+    if (std::regex_search(line, m, row)) rows[m[1]] = {m[2], m[3], m[4]};
   }
   return rows;
 }
@@ -49,6 +50,7 @@ TEST(TopicsDoc, EveryTopicInTheCodeIsDocumentedWithItsTypeAndRole) {
     ASSERT_NE(it, docs.end()) << t.name << " is not documented in docs/topics.md";
     EXPECT_EQ(it->second.type, t.type) << t.name;
     EXPECT_EQ(it->second.role, role_name(t.role)) << t.name;
+    EXPECT_EQ(it->second.lockstep, dds::describe(t.lockstep)) << t.name << ": its lockstep column";
   }
 }
 

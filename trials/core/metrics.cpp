@@ -33,28 +33,6 @@ void MetricsRecorder::set_interactions(std::uint64_t total, std::map<std::string
   by_kind_ = std::move(by_kind);
 }
 
-TruthTicks::Ready TruthTicks::add(Tick t, TruthObservation o) {
-  Ready out;
-  if (t < next_) {
-    ++late_;
-    return out;
-  }
-  pending_[t][o.robot_id] = std::move(o);  // a repeated sample replaces the earlier one
-  while (!pending_.empty()) {
-    auto it = pending_.begin();
-    const bool complete = it->first == next_ && it->second.size() >= robots_;
-    const bool overdue = pending_.rbegin()->first >= next_ + max_lag_;  // newest vs the tick due
-    if (!complete && !overdue) break;
-    if (!complete) ++incomplete_;
-    std::vector<TruthObservation> obs;
-    for (auto& [id, ob] : it->second) obs.push_back(std::move(ob));
-    out.emplace_back(it->first, std::move(obs));
-    next_ = it->first + 1;
-    pending_.erase(it);
-  }
-  return out;
-}
-
 void RegistryHistory::add(std::uint32_t victim_id, Tick decided, const RegistryEntry& e) {
   versions_[victim_id].emplace_back(decided, e);
 }

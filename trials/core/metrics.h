@@ -41,34 +41,12 @@ struct RegistryEntry {
   bridge::VictimLabel label = bridge::VictimLabel::kUnknown;
 };
 
-/// One robot's ground truth for one tick.
+/// One robot's ground truth for one tick (the runner assembles them into whole ticks:
+/// lockstep::WholeTicks).
 struct TruthObservation {
   std::string robot_id;
   Pose2D pose;
   double commanded_linear = 0.0;
-};
-
-/// Ground truth arrives robot by robot, and not always in tick order: a reader that matched a
-/// moment late gets the writer's history instance by instance (robot_3's ticks 1-3, then
-/// robot_2's, ...). This hands out whole ticks, in order, so that the rows do not depend on the
-/// order of delivery: tick k once every robot's sample for it is here (robots sorted by id). A
-/// tick still incomplete when a sample `max_lag` ticks newer is here goes out as it is, and a
-/// missing tick is skipped then (both counted in incomplete()); a sample for a tick already
-/// handed out is dropped (late()).
-class TruthTicks {
- public:
-  using Ready = std::vector<std::pair<Tick, std::vector<TruthObservation>>>;
-  TruthTicks(std::size_t robots, Tick first, Tick max_lag = 50) : robots_(robots), next_(first), max_lag_(max_lag) {}
-  Ready add(Tick t, TruthObservation o);
-  std::uint64_t incomplete() const { return incomplete_; }
-  std::uint64_t late() const { return late_; }
-
- private:
-  std::size_t robots_;
-  Tick next_;
-  Tick max_lag_;
-  std::uint64_t incomplete_ = 0, late_ = 0;
-  std::map<Tick, std::map<std::string, TruthObservation>> pending_;
 };
 
 /// Every version of the bridge's registry records, each with the tick the bridge decided it at,

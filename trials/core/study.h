@@ -66,8 +66,8 @@ struct TrialResult {
   double sim_s = 0.0;
   std::uint64_t lockstep_timeouts = 0;
   std::uint64_t operator_commands = 0;
-  /// Ground-truth ticks the runner had to take without every robot's sample (TruthTicks); 0
-  /// in a sound run: a row taken from such a tick may differ between runs.
+  /// Ground-truth ticks the runner had to take without every robot's sample
+  /// (lockstep::WholeTicks); 0 in a sound run: a row taken from such a tick may differ between runs.
   std::uint64_t truth_ticks_incomplete = 0;
 };
 

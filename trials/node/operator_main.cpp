@@ -46,12 +46,14 @@
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "common/dds/perception_convert.h"
+#include "common/lockstep/node/progress_topics.h"
+#include "common/lockstep/node/ready_topic.h"
+#include "common/lockstep/view_completeness.h"
 #include "system/node/node_main.h"
 #include "hmi_bridge/core/merged_map.h"
 #include "hmi_bridge/node/bridge_convert.h"
 #include "trials/config/trials_yaml.h"
 #include "trials/core/operator_model.h"
-#include "trials/core/operator_sync.h"
 
 namespace {
 
@@ -83,7 +85,7 @@ struct Console {
   // Lockstep (sim.clock.lockstep_operators): what has arrived of each decision tick, and the
   // replies, so a decision waits for its whole view and its commands for their answers.
   std::condition_variable changed;  ///< notified by every callback
-  std::unique_ptr<ViewCompleteness> view;
+  std::unique_ptr<lockstep::ViewCompleteness> view;
   std::set<std::string> replied;    ///< command ids answered, until the loop takes them
 };
 
@@ -157,8 +159,9 @@ int main(int argc, char** argv) {
     };
     // Before any reader: their callbacks (DDS threads) feed it.
     if (lockstep)
-      console.view = std::make_unique<ViewCompleteness>(std::vector<std::string>{}, profile.controller.publish.status_every_ticks,
-                                                        profile.controller.publish.candidates_every_ticks);
+      console.view = std::make_unique<lockstep::ViewCompleteness>(std::vector<std::string>{},
+                                                                  profile.controller.publish.status_every_ticks,
+                                                                  profile.controller.publish.candidates_every_ticks);
 
     udds::Reader<msg::SimClock_PubSubType>::Options clock_o;
     clock_o.on_sample = [&](const msg::SimClock_& m, const auto&) {
@@ -254,25 +257,22 @@ int main(int argc, char** argv) {
     udds::Reader<msg::VictimRecord_PubSubType> victim_r(p, udds::topic::kVictimRegistry, victim_o);
 
     // Lockstep: how far the bridge has decided the registry, and the intervention its alerts.
-    std::unique_ptr<udds::Reader<msg::RegistryProgress_PubSubType>> registry_progress_r;
-    std::unique_ptr<udds::Reader<msg::AlertProgress_PubSubType>> alert_progress_r;
+    std::unique_ptr<lockstep::node::RegistryProgressReader> registry_progress_r;
+    std::unique_ptr<lockstep::node::AlertProgressReader> alert_progress_r;
     if (lockstep) {
-      udds::Reader<msg::RegistryProgress_PubSubType>::Options rpo;
-      rpo.on_sample = [&](const msg::RegistryProgress_& m, const auto&) {
-        update([&] { console.view->registry().on_progress(m.decided_through(), m.registry_sequence()); });
-      };
-      registry_progress_r = std::make_unique<udds::Reader<msg::RegistryProgress_PubSubType>>(p, udds::topic::kRegistryProgress, rpo);
-      udds::Reader<msg::AlertProgress_PubSubType>::Options apo;
-      apo.on_sample = [&](const msg::AlertProgress_& m, const auto&) {
-        update([&] { console.view->alerts().on_progress(m.processed_through(), m.alert_sequence()); });
-      };
-      alert_progress_r = std::make_unique<udds::Reader<msg::AlertProgress_PubSubType>>(p, udds::topic::kAlertProgress, apo);
+      lockstep::node::RegistryProgressReader::Options rpo;
+      rpo.on_progress = [&](const lockstep::Progress& pr) { update([&] { console.view->registry().on_progress(pr); }); };
+      registry_progress_r = std::make_unique<lockstep::node::RegistryProgressReader>(p, rpo);
+      lockstep::node::AlertProgressReader::Options apo;
+      apo.on_progress = [&](const lockstep::Progress& pr) { update([&] { console.view->alerts().on_progress(pr); }); };
+      alert_progress_r = std::make_unique<lockstep::node::AlertProgressReader>(p, apo);
     }
 
     // The map: in real time the bridge's merged map, as the console shows it; in lockstep the
     // robots' own updates, merged here by the bridge's merge (the same map, complete by a tick).
     udds::Reader<msg::MapUpdate_PubSubType>::Options map_o;
-    map_o.adjust.transient_local = lockstep;  // the controllers' map writers are durable in lockstep
+    // In lockstep the robots' updates are durable at both ends (the topic table): every update a
+    // status names arrives, also one sent before this reader matched.
     map_o.on_sample = [&](const msg::MapUpdate_& m, const auto&) {
       {
         std::lock_guard<std::mutex> lock(console.mutex);
@@ -330,8 +330,8 @@ int main(int argc, char** argv) {
     udds::Writer<msg::EmergencyStop_PubSubType> w_estop(p, udds::topic::kOpEstop);
     udds::Writer<msg::VictimLabelCommand_PubSubType> w_label(p, udds::topic::kOpLabel);
     udds::Writer<msg::AlertCommand_PubSubType> w_alert(p, udds::topic::kOpAlert);
-    std::unique_ptr<udds::Writer<msg::LockstepReady_PubSubType>> w_ready;
-    if (lockstep) w_ready = std::make_unique<udds::Writer<msg::LockstepReady_PubSubType>>(p, udds::topic::kLockstepReady);
+    std::unique_ptr<lockstep::node::ReadyWriter> w_ready;
+    if (lockstep) w_ready = std::make_unique<lockstep::node::ReadyWriter>(p, op.operator_id);
 
     std::uint64_t sent = 0;
     auto send = [&](const bridge::OperatorCommand& c) {
@@ -411,10 +411,7 @@ int main(int argc, char** argv) {
         }
         console.replied.clear();
         lock.unlock();
-        msg::LockstepReady_ ready;
-        ready.participant(op.operator_id);
-        ready.tick(next_tick);
-        w_ready->write(ready);
+        w_ready->ready(next_tick);
         next_tick += every;
         continue;
       }

@@ -38,6 +38,7 @@
 #include "common/core/log.h"
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
+#include "common/lockstep/whole_ticks.h"
 #include "system/node/node_main.h"
 #include "system/profile/profile.h"
 #include "hmi_bridge/node/bridge_convert.h"
@@ -258,7 +259,7 @@ struct Runner {
 
     udds::Participant p(profile.dds, profile.qos, profile.time_scale(), "usar_trials_" + std::to_string(slot));
     // Metrics are taken at tick boundaries of the truth stream: once every robot's sample of tick
-    // k is here (TruthTicks hands them out in tick order), tick k has been observed and nothing
+    // k is here (WholeTicks hands them out in tick order), tick k has been observed and nothing
     // later, so the rows and the halt are the same in every run of a deterministic trial (they
     // used to be taken when the clock said so, with whatever truth had arrived by then).
     const double halt = study.halting_coverage(t.level);
@@ -280,22 +281,22 @@ struct Runner {
       }
     };
     udds::Reader<msg::GroundTruthRobot_PubSubType>::Options to;
-    // Durable (the sim's lockstep truth writer is): the sim starts once its writer has matched
-    // this reader, but this side may match a moment later. The first ticks then come from the
-    // writer's history (qos.state.history per robot); a volatile reader could miss them, and the
-    // first row (coverage at 0 s) differed between runs of the same trial.
-    to.adjust.transient_local = true;
+    // Durable in lockstep at both ends (the topic table): the sim starts once its writer has
+    // matched this reader, but this side may match a moment later. The first ticks then come from
+    // the writer's history (qos.state.history per robot); a volatile reader could miss them, and
+    // the first row (coverage at 0 s) differed between runs of the same trial.
     // USAR_TRIALS_TRUTH_DUMP=1: every truth sample to <trial logs>/truth.txt (to compare runs).
     std::unique_ptr<std::FILE, int (*)(std::FILE*)> truth_dump(
         std::getenv("USAR_TRIALS_TRUTH_DUMP") ? std::fopen((dir / "truth.txt").c_str(), "w") : nullptr, &std::fclose);
-    // Whole ticks, in tick order, whatever order the samples come in (TruthTicks).
-    TruthTicks truth_ticks(profile.robot_ids().size(), 1);
+    // Whole ticks, in tick order, whatever order the samples come in.
+    lockstep::WholeTicks<TruthObservation> truth_ticks(profile.robot_ids().size(), 1);
     to.on_sample = [&](const msg::GroundTruthRobot_& g, const auto&) {
       // Tick 0 is skipped: the sim republishes it while it waits for the controllers.
       if (g.tick() == 0) return;
       std::lock_guard<std::mutex> lock(mutex);
       if (finished) return;
-      for (const auto& [k, obs] : truth_ticks.add(g.tick(), {g.robot_id(), udds::from_msg(g.pose()), g.commanded_linear()})) {
+      for (const auto& [k, obs] :
+           truth_ticks.add(g.tick(), g.robot_id(), {g.robot_id(), udds::from_msg(g.pose()), g.commanded_linear()})) {
         for (const TruthObservation& o : obs) {
           if (truth_dump)
             std::fprintf(truth_dump.get(), "%llu %s %.17g %.17g %.17g\n", static_cast<unsigned long long>(k),
@@ -308,7 +309,7 @@ struct Runner {
     };
     udds::Reader<msg::GroundTruthRobot_PubSubType> truth_r(p, udds::topic::kTruthRobots, to);
     udds::Reader<msg::VictimRecord_PubSubType>::Options vo;
-    vo.adjust.min_history = 64;  // every version, as the controllers keep
+    // Every version (the topic table keeps them in lockstep, for the controllers too).
     vo.on_sample = [&](const msg::VictimRecord_& v, const auto&) {
       std::lock_guard<std::mutex> lock(mutex);
       RegistryEntry e;

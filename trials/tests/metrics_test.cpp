@@ -99,46 +99,6 @@ TEST(Metrics, ARowHasTheInteractionCountsAsOfItsTick) {
   EXPECT_EQ(s.interactions_by_kind.at("waypoint_add"), 3u);
 }
 
-// A late-matched reader gets the sim's truth history robot by robot; the rows must not care.
-TEST(Metrics, TruthTicksComeOutWholeAndInTickOrderWhateverTheDeliveryOrder) {
-  auto ticks_of = [](const TruthTicks::Ready& r) {
-    std::vector<Tick> t;
-    for (const auto& [k, obs] : r) t.push_back(k);
-    return t;
-  };
-  TruthTicks tt(3, 1);
-  TruthTicks::Ready got;
-  auto add = [&](Tick k, const char* robot) {
-    for (auto& r : tt.add(k, {robot, Pose2D{static_cast<double>(k), 0, 0}, 0.1})) got.push_back(std::move(r));
-  };
-  for (Tick k = 1; k <= 3; ++k) add(k, "robot_3");  // as Fast DDS delivered a durable history
-  EXPECT_TRUE(got.empty()) << "a tick went out before every robot's sample was here";
-  for (Tick k = 1; k <= 3; ++k) add(k, "robot_2");
-  EXPECT_TRUE(got.empty());
-  add(1, "robot_1");
-  ASSERT_EQ(ticks_of(got), std::vector<Tick>({1}));
-  ASSERT_EQ(got[0].second.size(), 3u);
-  EXPECT_EQ(got[0].second[0].robot_id, "robot_1");  // sorted, whatever came first
-  EXPECT_EQ(got[0].second[2].robot_id, "robot_3");
-  add(2, "robot_1");
-  add(3, "robot_1");
-  EXPECT_EQ(ticks_of(got), std::vector<Tick>({1, 2, 3}));
-  add(2, "robot_1");  // a sample for a tick already out: dropped
-  EXPECT_EQ(tt.late(), 1u);
-  EXPECT_EQ(tt.incomplete(), 0u);
-  // A robot that stays silent holds its tick back only until samples 50 ticks newer are here.
-  got.clear();
-  for (Tick k = 4; k <= 54; ++k) {
-    add(k, "robot_1");
-    add(k, "robot_2");
-  }
-  ASSERT_FALSE(got.empty());
-  EXPECT_EQ(got.front().first, 4u);
-  EXPECT_EQ(got.front().second.size(), 2u);
-  EXPECT_EQ(tt.incomplete(), 1u) << "only tick 4 was overdue";
-  EXPECT_EQ(ticks_of(got).back(), 4u);
-}
-
 TEST(Metrics, CoverageGrowsWithWhatTheCamerasHaveSeen) {
   const auto w = world();
   MetricsRecorder m(w, {});

@@ -10,14 +10,13 @@
 
 #include "common/core/sim_time.h"
 
-namespace usar::bridge {
+namespace usar::lockstep {
 
-/// Lockstep: releases per-robot batches (victim candidates) in (tick, robot)
-/// order, once every expected robot has reported a tick at least as new, so
-/// what is built from them (the registry's numbering and merging) does not
-/// depend on the order in which DDS happened to deliver them. A robot that
-/// stays silent holds nothing back for more than `max_lag` ticks: batches that
-/// old are released anyway.
+/// Releases per-robot batches in (tick, robot) order, once every expected robot has reported a
+/// tick at least as new, so what is built from them does not depend on the order in which DDS
+/// happened to deliver them (the bridge: victim candidates, from which it numbers and merges the
+/// registry). A robot that stays silent holds nothing back for more than `max_lag` ticks:
+/// batches that old are released anyway (counted).
 template <class T>
 class TickOrdered {
  public:
@@ -73,4 +72,4 @@ class TickOrdered {
   std::map<std::pair<Tick, std::string>, T> pending_;
 };
 
-}  // namespace usar::bridge
+}  // namespace usar::lockstep

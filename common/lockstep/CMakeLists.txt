@@ -1,0 +1,15 @@
+# usar_lockstep_core: the lockstep protocol's generic pieces (plain C++, no DDS): the sim's
+# barrier and operator gate, progress gates, tick ordering, the registry's tick delay, tick
+# sequencing, view completeness and whole-tick assembly (protocol.h says how they fit).
+usar_core_library(usar_lockstep_core
+  SOURCES view_completeness.cpp
+  DEPENDS usar_common_core)
+
+# usar_lockstep_node: the DDS plumbing the nodes share (the progress and ready topics).
+add_library(usar_lockstep_node STATIC node/ready_topic.cpp)
+target_link_libraries(usar_lockstep_node PUBLIC usar_lockstep_core usar_dds)
+usar_warnings(usar_lockstep_node)
+
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

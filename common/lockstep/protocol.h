@@ -1,0 +1,33 @@
+#pragma once
+
+// The lockstep protocol (sim.clock.mode: lockstep), in one place: docs/architecture.md, "The
+// lockstep protocol", draws one tick. The sim advances tick k+1 only once every robot's command
+// for tick k arrived (Barrier) and, at the operators' decision ticks, every operator reported k
+// ready (OperatorGate; sim.clock.lockstep_operators), or after a timeout that is counted.
+// Everything that crosses the barrier asynchronously is made tick-ordered, so trials are
+// reproducible run for run (trials_reproducible_test):
+// - the bridge merges victim candidates in (tick, robot) order (TickOrdered), stamps each
+//   registry record with its tick and publishes how far it has decided (Progress,
+//   rt/usar/victim_registry/progress);
+// - the controllers apply a registry record kRegistryDelayTicks after that tick (TickDelay),
+//   waiting before a tick until the bridge's progress covers it (ProgressGate);
+// - the intervention service takes its inputs tick by tick in one order (TickSequencer) and
+//   publishes how far its alerts are decided (rt/usar/alerts/progress);
+// - the simulated operator decides at its decision ticks on a view complete through them
+//   (ViewCompleteness), then reports the tick ready (rt/usar/lockstep/ready);
+// - the trials' recorder takes ground truth in whole ticks (WholeTicks).
+// Each lockstep stream's QoS (durable, history) is declared once, in the topic table
+// (common/dds/topics.h, TopicInfo::lockstep), and applied to its writers and readers alike.
+// The DDS plumbing the nodes share (progress and ready topics) is common/lockstep/node/.
+
+#include "common/core/sim_time.h"
+
+namespace usar::lockstep {
+
+/// The shared victim registry applies this many ticks after the tick the bridge decided each
+/// entry at (1 s of sim time at 10 Hz), not on arrival, so every run of a trial sees it at the
+/// same tick; the controllers (and the intervention service) wait for the bridge's decisions up
+/// to then. controller.publish.candidates_every_ticks may not exceed it.
+inline constexpr Tick kRegistryDelayTicks = 10;
+
+}  // namespace usar::lockstep

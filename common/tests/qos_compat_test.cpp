@@ -1,0 +1,130 @@
+// Both ends of every stream agree: for every topic of the table, in both clock modes, the QoS a
+// dds::Writer and a dds::Reader get from the table (its role, and in lockstep what the stream
+// needs there: TopicInfo::lockstep) are compatible by the DDS rules. No processes: the QoS are
+// computed as the endpoints compute them. (A transient-local reader against a volatile writer
+// once never matched, and every decision waited for the 2 s lockstep timeout.)
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "common/dds/qos.h"
+#include "common/dds/topics.h"
+
+namespace usar::dds {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+
+/// The role sets the profiles use: the defaults, and config/lockstep.yaml's changes (reliable
+/// sensor frames, no piggybacked heartbeats on the per-tick streams).
+std::vector<std::pair<std::string, QosRoles>> role_sets() {
+  QosRoles lockstep;
+  lockstep.sensor.reliability = Reliability::kReliable;
+  lockstep.sensor.heartbeat_piggyback = false;
+  lockstep.command.heartbeat_piggyback = false;
+  lockstep.state.heartbeat_piggyback = false;
+  lockstep.state.history_depth = 100;  // the trials' qos.state.history
+  return {{"default roles", QosRoles{}}, {"lockstep roles", lockstep}};
+}
+
+std::vector<TimeScale> clock_modes() { return {TimeScale{false, 1.0}, TimeScale{false, 4.0}, TimeScale{true, 1.0}}; }
+
+std::string mode_name(const TimeScale& s) {
+  return s.lockstep ? "lockstep" : "real time x" + std::to_string(static_cast<int>(s.speed));
+}
+
+TEST(QosCompatibility, EveryTopicsWriterAndReaderMatchInBothClockModes) {
+  HeartbeatConfig hb;
+  hb.period_s = 0.05;
+  int checked = 0;
+  for (const auto& [set, roles] : role_sets()) {
+    for (const TimeScale& scale : clock_modes()) {
+      for (const TopicInfo& t : kTopics) {
+        const QosRole role = endpoint_role(t, roles.get(t.role), scale.lockstep);
+        const fdds::DataWriterQos w = writer_qos(role, scale, hb);
+        const fdds::DataReaderQos r = reader_qos(role, scale);
+        EXPECT_EQ(incompatibility(w, r), "") << t.name << ", " << set << ", " << mode_name(scale);
+        // Fast DDS refuses an endpoint whose history is deeper than its per-instance limit.
+        EXPECT_GE(w.resource_limits().max_samples_per_instance, w.history().depth) << t.name;
+        EXPECT_GE(r.resource_limits().max_samples_per_instance, r.history().depth) << t.name;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, static_cast<int>(2 * 3 * std::size(kTopics)));
+}
+
+// In lockstep, a stream the table marks gets what it needs at both ends; in real time its role.
+TEST(QosCompatibility, LockstepStreamsAreDurableWithTheirHistoryAtBothEndsOnlyInLockstep) {
+  const QosRoles roles;
+  int lockstep_streams = 0;
+  for (const TopicInfo& t : kTopics) {
+    const QosRole& base = roles.get(t.role);
+    const QosRole rt = endpoint_role(t, base, false);
+    EXPECT_EQ(rt.durability, base.durability) << t.name;
+    EXPECT_EQ(rt.history_depth, base.history_depth) << t.name;
+    const QosRole ls = endpoint_role(t, base, true);
+    if (!t.lockstep.any()) {
+      EXPECT_EQ(ls.durability, base.durability) << t.name;
+      EXPECT_EQ(ls.history_depth, base.history_depth) << t.name;
+      continue;
+    }
+    ++lockstep_streams;
+    const auto w = writer_qos(ls, TimeScale{true, 1.0});
+    const auto r = reader_qos(ls, TimeScale{true, 1.0});
+    if (t.lockstep.durable) {
+      EXPECT_EQ(w.durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS) << t.name;
+      EXPECT_EQ(r.durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS) << t.name;
+    }
+    EXPECT_GE(w.history().depth, t.lockstep.history) << t.name;
+    EXPECT_GE(r.history().depth, t.lockstep.history) << t.name;
+  }
+  EXPECT_GE(lockstep_streams, 4) << "ground truth, map updates, victim candidates, the victim registry";
+  const TopicInfo* candidates = find_topic(topic::kVictimCandidates);
+  ASSERT_NE(candidates, nullptr);
+  EXPECT_TRUE(candidates->lockstep.durable);
+  EXPECT_EQ(candidates->lockstep.history, 32) << "the bridge builds the registry from every batch";
+}
+
+// An explicit role (tests) still gets the stream's lockstep needs on top.
+TEST(QosCompatibility, AReplacedRoleKeepsTheStreamsLockstepNeeds) {
+  const TopicInfo* truth = find_topic(topic::kTruthRobots);
+  ASSERT_NE(truth, nullptr);
+  QosRole deep;
+  deep.history_depth = 500;
+  const QosRole ls = endpoint_role(*truth, deep, true);
+  EXPECT_EQ(ls.durability, Durability::kTransientLocal);
+  EXPECT_EQ(ls.history_depth, 500);
+}
+
+// The rules themselves: each incompatibility DDS knows is named.
+TEST(QosCompatibility, TheRulesNameWhatDoesNotMatch) {
+  const TimeScale rt{false, 1.0};
+  QosRole durable;
+  durable.durability = Durability::kTransientLocal;
+  QosRole plain;  // reliable, volatile
+  EXPECT_EQ(incompatibility(writer_qos(durable, rt), reader_qos(plain, rt)), "") << "a durable writer serves any reader";
+  EXPECT_NE(incompatibility(writer_qos(plain, rt), reader_qos(durable, rt)).find("durability"), std::string::npos)
+      << "the bug that made every lockstep decision wait 2 s";
+  QosRole best_effort;
+  best_effort.reliability = Reliability::kBestEffort;
+  EXPECT_EQ(incompatibility(writer_qos(plain, rt), reader_qos(best_effort, rt)), "");
+  EXPECT_NE(incompatibility(writer_qos(best_effort, rt), reader_qos(plain, rt)).find("reliability"), std::string::npos);
+  QosRole slow = plain, fast = plain;
+  slow.deadline_s = 1.0;
+  fast.deadline_s = 0.1;
+  EXPECT_EQ(incompatibility(writer_qos(fast, rt), reader_qos(slow, rt)), "");
+  EXPECT_NE(incompatibility(writer_qos(slow, rt), reader_qos(fast, rt)).find("deadline"), std::string::npos);
+  QosRole manual = plain, automatic = plain;
+  manual.liveliness = Liveliness::kManualByTopic;
+  manual.lease_s = 1.0;
+  automatic.lease_s = 2.0;
+  EXPECT_EQ(incompatibility(writer_qos(manual, rt), reader_qos(automatic, rt)), "");
+  EXPECT_NE(incompatibility(writer_qos(automatic, rt), reader_qos(manual, rt)).find("liveliness"), std::string::npos);
+  auto exclusive = reader_qos(plain, rt);
+  exclusive.ownership().kind = fdds::EXCLUSIVE_OWNERSHIP_QOS;
+  EXPECT_NE(incompatibility(writer_qos(plain, rt), exclusive).find("ownership"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace usar::dds
