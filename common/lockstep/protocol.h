@@ -20,6 +20,8 @@
 // (common/dds/topics.h, TopicInfo::lockstep), and applied to its writers and readers alike.
 // The DDS plumbing the nodes share (progress and ready topics) is common/lockstep/node/.
 
+#include <algorithm>
+
 #include "common/core/sim_time.h"
 
 namespace usar::lockstep {
@@ -29,5 +31,10 @@ namespace usar::lockstep {
 /// same tick; the controllers (and the intervention service) wait for the bridge's decisions up
 /// to then. controller.publish.candidates_every_ticks may not exceed it.
 inline constexpr Tick kRegistryDelayTicks = 10;
+
+/// How long (wall seconds) the start waits for tick 0 to be answered by every controller and
+/// reported ready by every operator, for a run whose ticks time out after `lockstep_timeout_s`
+/// (sim.clock.lockstep_timeout_s): the processes are still coming up, so far longer than a tick.
+inline double start_timeout_s(double lockstep_timeout_s) { return std::max(20.0, 10 * lockstep_timeout_s); }
 
 }  // namespace usar::lockstep

@@ -22,6 +22,7 @@
 #include "common/lockstep/barrier.h"
 #include "common/lockstep/node/ready_topic.h"
 #include "common/lockstep/operator_gate.h"
+#include "common/lockstep/protocol.h"
 #include "system/node/node_main.h"
 #include "sim_service/config/world_yaml.h"
 #include "sim_service/core/generator.h"
@@ -291,7 +292,7 @@ struct SimNode::Impl {
   // so the run does not begin with a string of timeouts while processes start.
   void wait_for_controllers() {
     const auto start = Clock::now();
-    const double startup_s = std::max(20.0, 10 * profile.sim.clock.lockstep_timeout_s);
+    const double startup_s = lockstep::start_timeout_s(profile.sim.clock.lockstep_timeout_s);
     log::info("sim") << "lockstep: waiting for " << sim.robot_count() << " controller(s) to answer tick 0";
     while (!stopping.load() && !node::shutdown_requested()) {
       const bool recorders = truth_writer.matched() >= profile.sim.clock.lockstep_truth_readers;
@@ -347,7 +348,7 @@ struct SimNode::Impl {
       if (lockstep) {
         if (sim.tick() != 0 || !barrier.complete()) wait_lockstep(sim.tick(), profile.sim.clock.lockstep_timeout_s, true);
         // Tick 0: the operators start with the run (their world, their readers), so as long as the controllers may.
-        wait_operators(sim.tick(), sim.tick() == 0 ? std::max(20.0, 10 * profile.sim.clock.lockstep_timeout_s)
+        wait_operators(sim.tick(), sim.tick() == 0 ? lockstep::start_timeout_s(profile.sim.clock.lockstep_timeout_s)
                                                    : profile.sim.clock.lockstep_timeout_s);
       } else {
         next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
