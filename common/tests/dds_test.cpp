@@ -26,6 +26,16 @@ DdsConfig test_dds() {
   return d;
 }
 
+// A command written after the samples a test checks: once a reader has it, everything the
+// writer sent it before has come (one reliable writer, in order).
+constexpr std::uint64_t kSentinelTick = 999;
+msg::VelocityCommand_ sentinel(const std::string& robot) {
+  msg::VelocityCommand_ c;
+  c.robot_id(robot);
+  c.tick(kSentinelTick);
+  return c;
+}
+
 bool eventually(const std::function<bool()>& f, int ms = 5000) {
   for (int i = 0; i < ms / 10; ++i) {
     if (f()) return true;
@@ -257,18 +267,25 @@ TEST(Endpoints, KeyedSamplesRoundTripAndTheKeyFilterSelectsRobots) {
   Participant sub(test_dds(), QosRoles{}, TimeScale{}, "dds_test_sub");
   std::mutex m;
   std::multiset<std::string> all, only_two;
+  int sentinels = 0;
   Reader<msg::VelocityCommand_PubSubType>::Options all_opts;
   all_opts.on_sample = [&](const msg::VelocityCommand_& c, const auto& info) {
     EXPECT_TRUE(info.valid_data);
     std::lock_guard<std::mutex> l(m);
-    all.insert(c.robot_id());
+    if (c.tick() == kSentinelTick)
+      ++sentinels;
+    else
+      all.insert(c.robot_id());
   };
   Reader<msg::VelocityCommand_PubSubType> reader_all(sub, topic::kCmdVel, all_opts);
   Reader<msg::VelocityCommand_PubSubType>::Options filtered;
   filtered.keys = {"robot_2"};
   filtered.on_sample = [&](const msg::VelocityCommand_& c, const auto&) {
     std::lock_guard<std::mutex> l(m);
-    only_two.insert(c.robot_id());
+    if (c.tick() == kSentinelTick)
+      ++sentinels;
+    else
+      only_two.insert(c.robot_id());
   };
   Reader<msg::VelocityCommand_PubSubType> reader_two(sub, topic::kCmdVel, filtered);
   Writer<msg::VelocityCommand_PubSubType> writer(pub, topic::kCmdVel);
@@ -283,7 +300,12 @@ TEST(Endpoints, KeyedSamplesRoundTripAndTheKeyFilterSelectsRobots) {
     std::lock_guard<std::mutex> l(m);
     return all.size() == 3 && only_two.size() == 1;
   }));
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // Nothing more comes: both readers have the sentinel, written after the three.
+  ASSERT_TRUE(writer.write(sentinel("robot_2")));
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard<std::mutex> l(m);
+    return sentinels == 2;
+  }));
   std::lock_guard<std::mutex> l(m);
   EXPECT_EQ(all.size(), 3u);
   EXPECT_EQ(only_two, (std::multiset<std::string>{"robot_2"}));
@@ -294,11 +316,15 @@ TEST(Endpoints, AKeyFilteredReaderCanBeReKeyed) {
   Participant sub(test_dds(), QosRoles{}, TimeScale{}, "dds_test_rekey_sub");
   std::mutex m;
   std::vector<std::string> got;
+  int sentinels = 0;
   Reader<msg::VelocityCommand_PubSubType>::Options o;
   o.keys = {"robot_1"};
   o.on_sample = [&](const msg::VelocityCommand_& c, const auto&) {
     std::lock_guard<std::mutex> l(m);
-    got.push_back(c.robot_id());
+    if (c.tick() == kSentinelTick)
+      ++sentinels;
+    else
+      got.push_back(c.robot_id());
   };
   Reader<msg::VelocityCommand_PubSubType> reader(sub, topic::kCmdVel, o);
   Writer<msg::VelocityCommand_PubSubType> writer(pub, topic::kCmdVel);
@@ -316,9 +342,14 @@ TEST(Endpoints, AKeyFilteredReaderCanBeReKeyed) {
     return !got.empty();
   }));
   EXPECT_FALSE(reader.set_keys({"robot_1", "robot_2"}));  // the expression has one parameter
+  // Everything written so far has come (the sentinel was written after it), before the keys change.
+  ASSERT_TRUE(writer.write(sentinel("robot_1")));
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard<std::mutex> l(m);
+    return sentinels == 1;
+  }));
   ASSERT_TRUE(reader.set_keys({"robot_2"}));
   // Until the writer has the new filter the reader's own filter applies: never robot_1 again.
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
   {
     std::lock_guard<std::mutex> l(m);
     got.clear();
@@ -328,7 +359,12 @@ TEST(Endpoints, AKeyFilteredReaderCanBeReKeyed) {
     std::lock_guard<std::mutex> l(m);
     return !got.empty();
   }));
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  // Nothing more comes: the reader has the sentinel, written after every robot_1 sample.
+  ASSERT_TRUE(writer.write(sentinel("robot_2")));
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard<std::mutex> l(m);
+    return sentinels == 2;
+  }));
   std::lock_guard<std::mutex> l(m);
   for (const auto& id : got) EXPECT_EQ(id, "robot_2");
 }
@@ -354,18 +390,29 @@ TEST(Endpoints, KeyedTopicsHoldMoreThanTenInstancesForLateJoinersAndForgetUnregi
   Participant sub(test_dds(), roles, TimeScale{}, "dds_test_instances_sub");
   std::mutex m;
   std::set<std::string> seen;
+  int sentinels = 0;
   Reader<msg::VelocityCommand_PubSubType>::Options ro;
   ro.role = roles.alert;
   ro.on_sample = [&](const msg::VelocityCommand_& c, const auto&) {
     std::lock_guard<std::mutex> l(m);
-    seen.insert(c.robot_id());
+    if (c.tick() == kSentinelTick)
+      ++sentinels;
+    else
+      seen.insert(c.robot_id());
   };
   Reader<msg::VelocityCommand_PubSubType> late(sub, topic::kCmdVel, ro);
   ASSERT_TRUE(eventually([&] {
     std::lock_guard<std::mutex> l(m);
     return seen.size() == kInstances - 1;
   })) << "late joiner received " << seen.size() << " of " << kInstances - 1 << " instances";
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // The whole history has come: a sample written after the late joiner matched (in order after
+  // every one the writer holds for it) has come too.
+  ASSERT_TRUE(eventually([&] { return writer.matched() == 1; }));
+  ASSERT_TRUE(writer.write(sentinel("robot_sentinel")));
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard<std::mutex> l(m);
+    return sentinels == 1;
+  }));
   std::lock_guard<std::mutex> l(m);
   EXPECT_EQ(seen.count("robot_0"), 0u) << "an unregistered instance is not replayed to late joiners";
   EXPECT_EQ(seen.size(), static_cast<std::size_t>(kInstances - 1));

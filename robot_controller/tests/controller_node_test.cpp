@@ -12,6 +12,7 @@
 #include <usar_idl/simPubSubTypes.h>
 #include <usar_idl/victimsPubSubTypes.h>
 
+#include <algorithm>
 #include <atomic>
 #include <map>
 #include <mutex>
@@ -28,41 +29,23 @@ namespace usar {
 namespace {
 
 namespace msg = usar_msgs::msg::dds_;
+using testing::acknowledged;
+using testing::All;
+using testing::kEventDeadline;
 using testing::Latest;
 using testing::Process;
 using testing::wait_until;
 using namespace std::chrono_literals;
 
-/// Keeps every sample of a topic.
-template <class PubSubT>
-class All {
- public:
-  using Msg = typename PubSubT::type;
-  All(dds::Participant& p, std::string_view topic, bool transient_local = false) {
-    typename dds::Reader<PubSubT>::Options o;
-    o.adjust = {64, transient_local};
-    o.on_sample = [this](const Msg& m, const auto&) {
-      std::lock_guard<std::mutex> l(mutex_);
-      all_.push_back(m);
-    };
-    reader_ = std::make_unique<dds::Reader<PubSubT>>(p, topic, o);
-  }
-  std::vector<Msg> get() const {
-    std::lock_guard<std::mutex> l(mutex_);
-    return all_;
-  }
-  int matched() const { return reader_->matched(); }
-  template <class Pred>
-  std::size_t count(Pred pred) const {
-    std::lock_guard<std::mutex> l(mutex_);
-    return static_cast<std::size_t>(std::count_if(all_.begin(), all_.end(), pred));
-  }
+// Every sample of a stream up to 64 per instance (as the controller writes them in a burst).
+constexpr dds::RoleAdjust kKeep64{64, false};
 
- private:
-  mutable std::mutex mutex_;
-  std::vector<Msg> all_;
-  std::unique_ptr<dds::Reader<PubSubT>> reader_;
-};
+/// How often `what` occurs in `text`.
+std::size_t occurrences(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
+}
 
 class ControllerNodeTest : public ::testing::Test {
  protected:
@@ -78,9 +61,9 @@ class ControllerNodeTest : public ::testing::Test {
         waypoints_(dds_, dds::topic::kRobotWaypoints),
         behaviour_(dds_, dds::topic::kRobotBehaviour),
         mode_(dds_, dds::topic::kRobotMode),
-        cmds_(dds_, dds::topic::kCmdVel),
-        replies_(dds_, dds::topic::kRobotReplies),
-        maps_(dds_, dds::topic::kMapUpdates),
+        cmds_(dds_, dds::topic::kCmdVel, kKeep64),
+        replies_(dds_, dds::topic::kRobotReplies, kKeep64),
+        maps_(dds_, dds::topic::kMapUpdates, kKeep64),
         status_(dds_, dds::topic::kStatus, [](const msg::RobotStatus_& s) { return s.robot_id(); }),
         behaviours_(dds_, dds::topic::kBehaviours, [](const msg::BehaviourSet_& b) { return b.robot_id(); }) {}
 
@@ -98,10 +81,13 @@ class ControllerNodeTest : public ::testing::Test {
     ASSERT_TRUE(wait_until([&] { return cmds_.matched() > 0 && replies_.matched() > 0 && mode_.matched() > 0 &&
                                         joystick_.matched() > 0 && estop_.matched() > 0 && frames_.matched() > 0 &&
                                         world_.matched() > 0 && behaviour_.matched() > 0 && waypoints_.matched() > 0; },
-                           15s))
+                           kEventDeadline))
         << controller_->output();
-    // Frames are best effort: the first ones must not race the reader's matching or the world's delivery.
-    std::this_thread::sleep_for(300ms);
+    // The arena is in the controller's reader before the first frame (its map covers it; in
+    // lockstep a first frame is not held back for it). Real-time frames are best effort: the
+    // tests that send them pump at 10 Hz and wait for what the controller publishes, so a
+    // first frame lost while its reader still matches our writer costs nothing.
+    ASSERT_TRUE(acknowledged(world_)) << controller_->output();
   }
   void TearDown() override {
     stop_pump();
@@ -142,6 +128,31 @@ class ControllerNodeTest : public ::testing::Test {
     pumping_ = false;
     if (pump_.joinable()) pump_.join();
   }
+  // A command the controller refuses without changing anything (robot_1's autonomy weight 2),
+  // sent once the one before was answered, and its reply: the control loop passed one of its
+  // command drain points after the command arrived. Those come after every frame it handles and
+  // at the start of every pass, and a pass ends only once no frame is left in its reader.
+  msg::CommandReply_ probe() {
+    msg::ModeCommand_ m;
+    m.command_id("probe-" + std::to_string(++probes_));
+    m.operator_id("probe");
+    m.robot_id("robot_1");
+    m.action(msg::MODE_ACTION_SET_WEIGHT);
+    m.autonomy_weight(2.0);
+    mode_.write(m);
+    const auto r = replies_.wait_for([&](const msg::CommandReply_& x) { return x.command_id() == m.command_id(); });
+    EXPECT_TRUE(r) << "no reply to " << m.command_id() << "\n" << logs();
+    return r.value_or(msg::CommandReply_{});
+  }
+  // Reliable (lockstep) frames: the controller's loop has handled (answered or held) the
+  // `frames` frames written since it last handled one, and then ended a pass (where held first
+  // ticks are answered): the frames are in its reader (acknowledged), and between the drain
+  // points of two probes sent after that lies a frame handled or the end of a pass, so frames + 2
+  // probes pass every frame and a pass end.
+  void await_handled(std::size_t frames) {
+    ASSERT_TRUE(acknowledged(frames_)) << logs();
+    for (std::size_t i = 0; i < frames + 2; ++i) probe();
+  }
   std::size_t replies_to(const std::string& id) const {
     return replies_.count([&](const msg::CommandReply_& r) { return r.command_id() == id; });
   }
@@ -172,6 +183,7 @@ class ControllerNodeTest : public ::testing::Test {
   std::atomic<bool> pumping_{false};
   std::atomic<Tick> tick_{0};
   std::thread pump_;
+  int probes_ = 0;
 };
 
 // Lockstep (reliable sensor frames, as the lockstep profile has them): every tick answered exactly once.
@@ -181,18 +193,20 @@ class LockstepNodeTest : public ControllerNodeTest {
 };
 
 TEST_F(LockstepNodeTest, AnswersEachTickOnceAndRepeatsTheCachedCommandForARepeatedTick) {
-  for (Tick t = 1; t <= 5; ++t) {
-    send_frame("robot_1", t);
-    std::this_thread::sleep_for(30ms);
-  }
-  send_frame("robot_3", 1);  // not hosted here: never answered
   auto for_tick = [&](const char* robot, Tick t) {
     return cmds_.count([&](const msg::VelocityCommand_& c) { return c.robot_id() == robot && c.tick() == t; });
   };
-  ASSERT_TRUE(wait_until([&] { return for_tick("robot_1", 5) == 1; }, 5s)) << logs();
+  // Not hosted here: never answered. Sent first, so the five ticks answered below come after it.
+  send_frame("robot_3", 1);
+  // Each tick once the one before was answered (the lockstep sensor reader keeps one frame per
+  // robot, as the sim sends them).
+  for (Tick t = 1; t <= 5; ++t) {
+    send_frame("robot_1", t);
+    ASSERT_TRUE(wait_until([&] { return for_tick("robot_1", t) >= 1; }, kEventDeadline)) << t << "\n" << logs();
+  }
   for (Tick t = 1; t <= 5; ++t) EXPECT_EQ(for_tick("robot_1", t), 1u) << t;
   send_frame("robot_1", 5);  // the same tick again (lockstep start-up)
-  ASSERT_TRUE(wait_until([&] { return for_tick("robot_1", 5) == 2; }, 5s));
+  ASSERT_TRUE(wait_until([&] { return for_tick("robot_1", 5) == 2; }, kEventDeadline));
   std::vector<msg::VelocityCommand_> fives;
   for (const auto& c : cmds_.get())
     if (c.robot_id() == "robot_1" && c.tick() == 5) fives.push_back(c);
@@ -202,7 +216,7 @@ TEST_F(LockstepNodeTest, AnswersEachTickOnceAndRepeatsTheCachedCommandForARepeat
   EXPECT_GT(fives[0].linear(), 0.0);  // the default mode drives the explore behaviour
   EXPECT_EQ(for_tick("robot_3", 1), 0u);
   // The status is there, with the fields the console and the intervention service read.
-  ASSERT_TRUE(wait_until([&] { return status_.get("robot_1").tick() == 5; }, 5s));
+  ASSERT_TRUE(wait_until([&] { return status_.get("robot_1").tick() == 5; }, kEventDeadline));
   const auto s = status_.get("robot_1");
   EXPECT_EQ(s.mode(), msg::MODE_WEIGHTED);
   EXPECT_EQ(s.behaviour(), "explore");
@@ -219,52 +233,68 @@ TEST_F(LockstepNodeTest, AnswersEachTickOnceAndRepeatsTheCachedCommandForARepeat
 TEST_F(LockstepNodeTest, WaitsForTheBridgesRegistryDecisionsBeforeATick) {
   dds::Writer<msg::RegistryProgress_PubSubType> progress(dds_, dds::topic::kRegistryProgress);
   dds::Writer<msg::VictimRecord_PubSubType> registry(dds_, dds::topic::kVictimRegistry);
-  ASSERT_TRUE(wait_until([&] { return progress.matched() > 0 && registry.matched() > 0; }, 10s)) << logs();
+  ASSERT_TRUE(wait_until([&] { return progress.matched() > 0 && registry.matched() > 0; }, kEventDeadline)) << logs();
   auto answered = [&](Tick t) {
     return cmds_.count([&](const msg::VelocityCommand_& c) { return c.robot_id() == "robot_1" && c.tick() == t; }) > 0;
   };
+  // The report is in the controller's reader before the next frame.
   auto report = [&](Tick through, std::uint64_t sequence) {
     msg::RegistryProgress_ pr;
     pr.decided_through(through);
     pr.registry_sequence(sequence);
     ASSERT_TRUE(progress.write(pr));
+    ASSERT_TRUE(acknowledged(progress)) << logs();
+  };
+  // A tick waits for the bridge at most 0.25 s (docs/controller.md, "The registry in lockstep")
+  // and publishes nothing while it waits, so only time shows the hold; the requirement is that
+  // time, and the test looks inside it: the frame in the controller's reader (acknowledged, at
+  // most one 50-ms heartbeat period after it arrived), 100 ms without an answer, then what the
+  // tick waits for. That leaves the release about 100 ms; had it come too late the tick would go
+  // on its timeout, which the log would say (checked below).
+  auto held = [&](Tick t) {
+    if (!acknowledged(frames_)) return false;
+    std::this_thread::sleep_for(100ms);
+    return !answered(t);
   };
   // Until the bridge has reported once there is nothing to wait for (it may not have every
   // robot's candidates yet).
   for (Tick t = 1; t <= 10; ++t) send_frame("robot_1", t);
-  ASSERT_TRUE(wait_until([&] { return answered(10); }, 5s)) << logs();
+  ASSERT_TRUE(wait_until([&] { return answered(10); }, kEventDeadline)) << logs();
   report(0, 0);
   send_frame("robot_1", 11);  // due: what was decided by tick 1, which the bridge has not reached
-  std::this_thread::sleep_for(150ms);
-  EXPECT_FALSE(answered(11)) << "answered before the bridge's decisions for tick 1 were known";
+  EXPECT_TRUE(held(11)) << "answered before the bridge's decisions for tick 1 were known";
   report(5, 0);
   for (Tick t = 12; t <= 15; ++t) send_frame("robot_1", t);
-  ASSERT_TRUE(wait_until([&] { return answered(15); }, 5s)) << logs();
+  ASSERT_TRUE(wait_until([&] { return answered(15); }, kEventDeadline)) << logs();
   // The progress overtakes the record it covers (another writer): the tick waits for the record.
   report(6, 1);  // the registry writer's first record, not written yet
   send_frame("robot_1", 16);
-  std::this_thread::sleep_for(150ms);
-  EXPECT_FALSE(answered(16)) << "answered although a record the bridge decided by tick 6 had not arrived";
+  EXPECT_TRUE(held(16)) << "answered although a record the bridge decided by tick 6 had not arrived";
   msg::VictimRecord_ v;
   v.victim_id(1);
   v.label(msg::LABEL_REAL);
   v.labelled_at(dds::to_msg(SimTime::from_ms(600)));  // decided at tick 6: due at 16
   ASSERT_EQ(registry.write_sequenced(v), 1u);
-  ASSERT_TRUE(wait_until([&] { return answered(16); }, 5s)) << logs();
+  ASSERT_TRUE(wait_until([&] { return answered(16); }, kEventDeadline)) << logs();
+  // The log is the interface here: each registry wait that times out is reported there as making
+  // the run not reproducible (docs/controller.md), and nowhere else.
   EXPECT_EQ(logs().find("not reproducible"), std::string::npos) << "every tick so far went through the gate, none timed out\n"
                                                                << logs();
   // A bridge that stops deciding holds each tick back a moment, says so, and after a while is
   // not waited for any more: the run goes on at full speed.
   for (Tick t = 17; t <= 40; ++t) {
     send_frame("robot_1", t);
-    ASSERT_TRUE(wait_until([&] { return answered(t); }, 5s)) << t << "\n" << logs();
+    ASSERT_TRUE(wait_until([&] { return answered(t); }, kEventDeadline)) << t << "\n" << logs();
   }
-  EXPECT_NE(logs().find("no longer waiting for them; this run is not reproducible tick for tick"), std::string::npos)
-      << logs();
-  const auto before = std::chrono::steady_clock::now();
-  send_frame("robot_1", 41);
-  ASSERT_TRUE(wait_until([&] { return answered(41); }, 5s));
-  EXPECT_LT(std::chrono::steady_clock::now() - before, 200ms) << "still waiting after giving up";
+  const std::string gave_up = "no longer waiting for them; this run is not reproducible tick for tick";
+  EXPECT_NE(logs().find(gave_up), std::string::npos) << logs();
+  // Not waiting any more: a tick that waited again would time out again (the bridge still
+  // decides nothing) and, past the give-up, say so again; the give-up stays the only one.
+  for (Tick t = 41; t <= 45; ++t) {
+    send_frame("robot_1", t);
+    ASSERT_TRUE(wait_until([&] { return answered(t); }, kEventDeadline)) << t << "\n" << logs();
+  }
+  EXPECT_EQ(occurrences(logs(), gave_up), 1u) << "still waiting after giving up\n" << logs();
 }
 
 // Lockstep with a bridge expected (the trials set this): the first tick is held back until the
@@ -282,39 +312,49 @@ class LockstepBridgeStartTest : public ControllerNodeTest {
 
 TEST_F(LockstepBridgeStartTest, HoldsTheFirstTickUntilTheBridgeIsThereAndItGetsTheFirstCandidates) {
   // Another reader of the candidates (the intervention service has one) does not count.
-  All<msg::VictimCandidates_PubSubType> other(dds_, dds::topic::kVictimCandidates);
+  All<msg::VictimCandidates_PubSubType> other(dds_, dds::topic::kVictimCandidates, kKeep64);
   send_frame("robot_1", 0);
   send_frame("robot_2", 0);
-  std::this_thread::sleep_for(500ms);
+  await_handled(2);  // the loop took both frames, and ended a pass since: they were held
   EXPECT_EQ(answered("robot_1", 0), 0u) << "answered before the bridge was there\n" << logs();
   EXPECT_EQ(answered("robot_2", 0), 0u);
   // The bridge comes up as the real one does: its (durable, lockstep) candidates reader, then its
   // progress writer. The held frames are answered now, without the sim sending them again.
-  All<msg::VictimCandidates_PubSubType> candidates(dds_, dds::topic::kVictimCandidates, /*transient_local=*/true);
+  All<msg::VictimCandidates_PubSubType> candidates(dds_, dds::topic::kVictimCandidates, {64, true});
   dds::Writer<msg::RegistryProgress_PubSubType> progress(dds_, dds::topic::kRegistryProgress);
-  ASSERT_TRUE(wait_until([&] { return answered("robot_1", 0) == 1 && answered("robot_2", 0) == 1; }, 5s)) << logs();
+  ASSERT_TRUE(wait_until([&] { return answered("robot_1", 0) == 1 && answered("robot_2", 0) == 1; }, kEventDeadline))
+      << logs();
   auto candidates_at = [&](const std::string& robot, Tick t) {
     return candidates.count([&](const msg::VictimCandidates_& c) { return c.robot_id() == robot && c.tick() == t; });
   };
-  ASSERT_TRUE(wait_until([&] { return candidates_at("robot_1", 0) == 1 && candidates_at("robot_2", 0) == 1; }, 5s))
+  ASSERT_TRUE(wait_until([&] { return candidates_at("robot_1", 0) == 1 && candidates_at("robot_2", 0) == 1; },
+                         kEventDeadline))
       << "the first tick's candidates did not reach the reader that was waited for\n" << logs();
   send_frame("robot_1", 1);  // from then on, ticks go through at once
-  ASSERT_TRUE(wait_until([&] { return answered("robot_1", 1) == 1; }, 5s)) << logs();
+  ASSERT_TRUE(wait_until([&] { return answered("robot_1", 1) == 1; }, kEventDeadline)) << logs();
+  // The log is the interface: a start without the bridge is reported there only (docs/configuration.md,
+  // publish.lockstep_wait_for_bridge), as is every tick that did not go through the registry gate.
   EXPECT_EQ(logs().find("not reproducible"), std::string::npos) << logs();
 }
 
+// The requirement is a time: the first tick waits for the bridge at most 10 s (kLockstepStartWaitS).
+// The lower bound holds on any machine (load only lengthens the wait); the upper one, 20 s, leaves
+// the start 10 s beyond its own.
 TEST_F(LockstepBridgeStartTest, ABridgeThatNeverComesHoldsTheFirstTickBoundedAndIsReported) {
   const auto before = std::chrono::steady_clock::now();
   send_frame("robot_1", 0);
   ASSERT_TRUE(wait_until([&] { return answered("robot_1", 0) == 1; }, 20s)) << logs();
   EXPECT_GT(std::chrono::steady_clock::now() - before, 9s) << "did not wait for the bridge";
+  // The log is the interface: the start without a bridge is reported there (docs/configuration.md).
   EXPECT_NE(logs().find("lockstep start: no bridge (registry progress writer) after 10 s"), std::string::npos) << logs();
   EXPECT_NE(logs().find("this run is not reproducible tick for tick"), std::string::npos) << logs();
 }
 
 TEST_F(LockstepNodeTest, ATickGoingBackIsANewRunAndTheRobotStartsAfresh) {
   for (Tick t = 1; t <= 3; ++t) send_frame("robot_1", t);
-  ASSERT_TRUE(wait_until([&] { return status_.get("robot_1").tick() == 3; }, 5s)) << logs();
+  ASSERT_TRUE(wait_until([&] { return status_.get("robot_1").tick() == 3; }, kEventDeadline)) << logs();
+  ASSERT_TRUE(wait_until([&] { return behaviours_.has("robot_1"); }, kEventDeadline)) << "published at start";
+  const auto sets_before = behaviours_.count("robot_1");
   msg::ModeCommand_ m;
   m.command_id("m1");
   m.operator_id("alice");
@@ -322,19 +362,22 @@ TEST_F(LockstepNodeTest, ATickGoingBackIsANewRunAndTheRobotStartsAfresh) {
   m.action(msg::MODE_ACTION_SET_MODE);
   m.mode(msg::MODE_TELEOPERATED);
   mode_.write(m);
-  ASSERT_TRUE(wait_until([&] { return replies_to("m1") == 1; }, 5s));
+  ASSERT_TRUE(wait_until([&] { return replies_to("m1") == 1; }, kEventDeadline));
   send_frame("robot_1", 4);
-  ASSERT_TRUE(wait_until([&] { return status_.get("robot_1").mode() == msg::MODE_TELEOPERATED; }, 5s));
+  ASSERT_TRUE(wait_until([&] { return status_.get("robot_1").mode() == msg::MODE_TELEOPERATED; }, kEventDeadline));
   send_frame("robot_1", 1);  // the simulation restarted
-  ASSERT_TRUE(wait_until([&] { return status_.get("robot_1").tick() == 1; }, 5s)) << logs();
+  ASSERT_TRUE(wait_until([&] { return status_.get("robot_1").tick() == 1; }, kEventDeadline)) << logs();
   EXPECT_EQ(status_.get("robot_1").mode(), msg::MODE_WEIGHTED);  // the profile's mode again
   EXPECT_EQ(status_.get("robot_1").operator_input_age(), -1.0);
-  EXPECT_NE(logs().find("a new simulation run"), std::string::npos);
+  // A new run, said in samples: the fresh controller publishes its behaviours again (the
+  // profile's, as at start) before it answers the tick.
+  EXPECT_TRUE(wait_until([&] { return behaviours_.count("robot_1") == sets_before + 1; }, kEventDeadline)) << logs();
+  EXPECT_EQ(behaviours_.get("robot_1").active(), "explore");
 }
 
 TEST_F(ControllerNodeTest, EveryCommandGetsExactlyOneReplyAcceptedOrRefusedWithAReason) {
   start_pump();
-  ASSERT_TRUE(wait_until([&] { return status_.has("robot_1") && status_.has("robot_2"); }, 5s)) << logs();
+  ASSERT_TRUE(wait_until([&] { return status_.has("robot_1") && status_.has("robot_2"); }, kEventDeadline)) << logs();
   msg::ModeCommand_ weight;
   weight.command_id("w1");
   weight.operator_id("alice");
@@ -385,9 +428,13 @@ TEST_F(ControllerNodeTest, EveryCommandGetsExactlyOneReplyAcceptedOrRefusedWithA
   all.action(msg::STOP_ENGAGE);
   estop_.write(all);
 
-  ASSERT_TRUE(wait_until([&] { return replies_to("e1") == 2 && replies_to("p1") == 1 && replies_to("b2") == 1; }, 10s))
+  ASSERT_TRUE(wait_until([&] { return replies_to("e1") == 2 && replies_to("p1") == 1 && replies_to("b2") == 1; },
+                         kEventDeadline))
       << logs();
-  std::this_thread::sleep_for(500ms);  // nothing more may come
+  // Nothing more may come: two probes later (the first drained with or after the commands above,
+  // the second after that whole drain of the five command readers), every command was taken.
+  probe();
+  probe();
   for (const char* id : {"w1", "m1", "j1", "b1", "b2", "p1"}) EXPECT_EQ(replies_to(id), 1u) << id;
   EXPECT_EQ(replies_to("e1"), 2u);  // one per hosted robot
   EXPECT_EQ(replies_to("p2"), 0u);
@@ -412,7 +459,7 @@ TEST_F(ControllerNodeTest, EveryCommandGetsExactlyOneReplyAcceptedOrRefusedWithA
 
   // The status shows what the commands did; the emergency stop holds both robots.
   ASSERT_TRUE(wait_until([&] { return status_.get("robot_1").emergency_stop() && status_.get("robot_2").emergency_stop(); },
-                         5s));
+                         kEventDeadline));
   const auto s = status_.get("robot_1");
   EXPECT_EQ(s.mode(), msg::MODE_TELEOPERATED);
   EXPECT_EQ(s.waypoints().size(), 1u);
@@ -420,7 +467,8 @@ TEST_F(ControllerNodeTest, EveryCommandGetsExactlyOneReplyAcceptedOrRefusedWithA
   EXPECT_EQ(s.linear(), 0.0);
   EXPECT_GE(s.operator_input_age(), 0.0);
   const Tick now = tick_;
-  ASSERT_TRUE(wait_until([&] { return cmds_.count([&](const msg::VelocityCommand_& c) { return c.tick() > now; }) >= 2; }, 5s));
+  ASSERT_TRUE(wait_until([&] { return cmds_.count([&](const msg::VelocityCommand_& c) { return c.tick() > now; }) >= 2; },
+                         kEventDeadline));
   for (const auto& c : cmds_.get())
     if (c.tick() > now) {
       EXPECT_EQ(c.linear(), 0.0);
@@ -430,22 +478,32 @@ TEST_F(ControllerNodeTest, EveryCommandGetsExactlyOneReplyAcceptedOrRefusedWithA
 
 TEST_F(ControllerNodeTest, StaleSensorFramesStopTheRobotWithAReason) {
   start_pump();
-  ASSERT_TRUE(wait_until([&] { return status_.has("robot_1"); }, 5s)) << logs();
+  ASSERT_TRUE(wait_until([&] { return status_.has("robot_1"); }, kEventDeadline)) << logs();
   stop_pump();
   ASSERT_TRUE(wait_until([&] { return status_.get("robot_1").stop_reason().find("sensor data stale") != std::string::npos; },
-                         5s))
+                         kEventDeadline))
       << logs();
   const auto s = status_.get("robot_1");
   EXPECT_EQ(s.linear(), 0.0);
   EXPECT_GE(s.sensor_age(), 0.3);
-  EXPECT_NE(logs().find("sensor data stale"), std::string::npos);
+  // The stop reaches the simulation too: robot_1's newest command is a zero one for the last
+  // tick it had (the status's), sent again while its frames stay away.
+  auto newest_command = [&] {
+    const auto all = cmds_.get();
+    const auto it = std::find_if(all.rbegin(), all.rend(), [](const msg::VelocityCommand_& c) { return c.robot_id() == "robot_1"; });
+    return it == all.rend() ? msg::VelocityCommand_{} : *it;
+  };
+  EXPECT_TRUE(wait_until([&] {
+    const auto c = newest_command();
+    return c.tick() == s.tick() && c.linear() == 0.0 && c.angular() == 0.0;
+  }, kEventDeadline)) << "tick " << newest_command().tick() << ", linear " << newest_command().linear() << "\n" << logs();
   // Frames again: moving again, no stop reason.
   start_pump();
-  ASSERT_TRUE(wait_until([&] { return status_.get("robot_1").stop_reason().empty(); }, 5s)) << logs();
+  ASSERT_TRUE(wait_until([&] { return status_.get("robot_1").stop_reason().empty(); }, kEventDeadline)) << logs();
 }
 
 TEST_F(ControllerNodeTest, PublishesItsBehavioursDurablyAndItsMapFromTheAnnouncedArena) {
-  ASSERT_TRUE(wait_until([&] { return behaviours_.has("robot_1") && behaviours_.has("robot_2"); }, 10s)) << logs();
+  ASSERT_TRUE(wait_until([&] { return behaviours_.has("robot_1") && behaviours_.has("robot_2"); }, kEventDeadline)) << logs();
   const auto b = behaviours_.get("robot_1");
   EXPECT_EQ(b.active(), "explore");
   ASSERT_EQ(b.behaviours().size(), 2u);
@@ -463,15 +521,16 @@ TEST_F(ControllerNodeTest, PublishesItsBehavioursDurablyAndItsMapFromTheAnnounce
   gain.param("gain");
   gain.value(3.0);
   behaviour_.write(gain);
-  ASSERT_TRUE(wait_until([&] { return behaviours_.get("robot_1").revision() == revision + 1; }, 5s)) << logs();
+  ASSERT_TRUE(wait_until([&] { return behaviours_.get("robot_1").revision() == revision + 1; }, kEventDeadline)) << logs();
   EXPECT_EQ(reply("g1").status(), msg::REPLY_ACCEPTED);
   // A late joiner gets the latest set (transient local).
   dds::Participant late(profile_.dds, profile_.qos, profile_.time_scale(), "late_joiner");
   Latest<msg::BehaviourSet_PubSubType> late_sets(late, dds::topic::kBehaviours,
                                                  [](const msg::BehaviourSet_& x) { return x.robot_id(); });
-  ASSERT_TRUE(wait_until([&] { return late_sets.get("robot_1").revision() == revision + 1; }, 5s));
+  ASSERT_TRUE(wait_until([&] { return late_sets.get("robot_1").revision() == revision + 1; }, kEventDeadline));
   // The map: a full snapshot first, then increments; the grid covers the announced 10 x 8 m arena plus the margin.
-  ASSERT_TRUE(wait_until([&] { return maps_.count([](const auto& m) { return m.source() == "robot_1"; }) >= 3; }, 10s))
+  ASSERT_TRUE(wait_until([&] { return maps_.count([](const auto& m) { return m.source() == "robot_1"; }) >= 3; },
+                         kEventDeadline))
       << logs();
   std::vector<msg::MapUpdate_> mine;
   for (const auto& m : maps_.get())

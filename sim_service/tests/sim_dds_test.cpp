@@ -9,7 +9,6 @@
 
 #include <cmath>
 #include <mutex>
-#include <thread>
 
 #include "common/dds/convert.h"
 #include "system/profile/profile.h"
@@ -22,6 +21,7 @@ namespace usar {
 namespace {
 
 namespace msg = usar_msgs::msg::dds_;
+using testing::kEventDeadline;
 using testing::Latest;
 using testing::Process;
 using testing::wait_until;
@@ -88,21 +88,22 @@ TEST_F(SimOverDds, RobotWhoseCommandsStopIsSafeStoppedWithinTheTimeoutAndSaysWhy
   StateLog states(*participant_, "robot_1");
   dds::Writer<msg::VelocityCommand_PubSubType> commands(*participant_, dds::topic::kCmdVel);
   Process sim("sim_safe_stop", "usar_sim", {"--profile", "default"});
-  ASSERT_TRUE(wait_until([&] { return !states.all().empty() && commands.matched() > 0; }, 20s)) << sim.output();
+  ASSERT_TRUE(wait_until([&] { return !states.all().empty() && commands.matched() > 0; }, kEventDeadline)) << sim.output();
   EXPECT_NE(std::string(states.last().stop_reason()).find("no velocity command received yet"), std::string::npos);
 
-  // Drive for 2 s of wall time at 10 Hz (the sim runs at 1x).
-  const auto drive_until = Clock::now() + 2s;
-  while (Clock::now() < drive_until) {
-    commands.write(command("robot_1", 0.3, 0.0, states.last().tick()));
-    std::this_thread::sleep_for(100ms);
+  // Drive for 20 ticks (2 s of sim time), answering each tick the sim reports as a controller does.
+  for (std::uint64_t t = states.last().tick(), until = t + 20; t < until; t = states.last().tick()) {
+    commands.write(command("robot_1", 0.3, 0.0, t));
+    ASSERT_TRUE(wait_until([&] { return states.last().tick() > t; }, kEventDeadline)) << sim.output();
   }
-  ASSERT_TRUE(wait_until([&] { return std::abs(states.last().applied_linear() - 0.3) < 1e-9; }, 2s)) << sim.output();
+  ASSERT_TRUE(wait_until([&] { return std::abs(states.last().applied_linear() - 0.3) < 1e-9; }, kEventDeadline))
+      << sim.output();
   EXPECT_FALSE(states.last().safe_stopped());
   const auto stopped_sending = Clock::now();
 
   // The commands stop: the DDS deadline lapse is reported, then the sim-time rule stops the robot.
-  ASSERT_TRUE(wait_until([&] { return states.any([](const auto& s) { return s.safe_stopped(); }); }, 5s)) << sim.output();
+  ASSERT_TRUE(wait_until([&] { return states.any([](const auto& s) { return s.safe_stopped(); }); }, kEventDeadline))
+      << sim.output();
   const auto log = states.all();
   const msg::SimRobotState_* first_stop = nullptr;
   const StateLog::Entry* first_lapse = nullptr;
@@ -118,13 +119,16 @@ TEST_F(SimOverDds, RobotWhoseCommandsStopIsSafeStoppedWithinTheTimeoutAndSaysWhy
   EXPECT_NE(std::string(first_stop->stop_reason()).find("safe stop: no velocity command for"), std::string::npos)
       << first_stop->stop_reason();
   ASSERT_NE(first_lapse, nullptr) << "the command reader's deadline must be reported";
+  // The requirement is a time: the command reader's DDS deadline (qos.command.deadline_s, 0.3 s
+  // at 1x) lapses in real time; 1.5 s leaves the report 1.2 s for delivery on a loaded machine.
   EXPECT_LT(std::chrono::duration<double>(first_lapse->arrived - stopped_sending).count(), 1.5);
   // The robot brakes to a standstill.
-  ASSERT_TRUE(wait_until([&] { return states.last().applied_linear() == 0.0; }, 3s));
+  ASSERT_TRUE(wait_until([&] { return states.last().applied_linear() == 0.0; }, kEventDeadline));
 
   // A new command ends the safe stop.
   commands.write(command("robot_1", 0.2, 0.0, states.last().tick()));
-  ASSERT_TRUE(wait_until([&] { return !states.last().safe_stopped() && states.last().commanded_linear() == 0.2; }, 3s));
+  ASSERT_TRUE(wait_until([&] { return !states.last().safe_stopped() && states.last().commanded_linear() == 0.2; },
+                         kEventDeadline));
   EXPECT_TRUE(std::string(states.last().stop_reason()).empty());
   EXPECT_EQ(sim.stop(), 0) << sim.output();
 }
@@ -133,25 +137,27 @@ TEST_F(SimOverDds, NaNAndOutOfLimitCommandsAreRefusedOrClampedAndReported) {
   StateLog states(*participant_, "robot_2");
   dds::Writer<msg::VelocityCommand_PubSubType> commands(*participant_, dds::topic::kCmdVel);
   Process sim("sim_bad_commands", "usar_sim", {"--profile", "default"});
-  ASSERT_TRUE(wait_until([&] { return !states.all().empty() && commands.matched() > 0; }, 20s)) << sim.output();
+  ASSERT_TRUE(wait_until([&] { return !states.all().empty() && commands.matched() > 0; }, kEventDeadline)) << sim.output();
 
   commands.write(command("robot_2", std::nan(""), 0.0, 0));
-  ASSERT_TRUE(wait_until([&] { return states.last().refused_commands() >= 1; }, 3s)) << sim.output();
+  ASSERT_TRUE(wait_until([&] { return states.last().refused_commands() >= 1; }, kEventDeadline)) << sim.output();
   EXPECT_NE(std::string(states.last().last_refusal()).find("not a finite number"), std::string::npos)
       << states.last().last_refusal();
   EXPECT_EQ(states.last().commanded_linear(), 0.0) << "a refused command is never applied";
 
   commands.write(command("robot_2", 5.0, -20.0, 0));
-  ASSERT_TRUE(wait_until([&] { return states.last().clamped_commands() >= 1; }, 3s)) << sim.output();
+  ASSERT_TRUE(wait_until([&] { return states.last().clamped_commands() >= 1; }, kEventDeadline)) << sim.output();
   const msg::SimRobotState_ s = states.last();
   EXPECT_DOUBLE_EQ(s.commanded_linear(), profile_.sim.robot.max_linear);
   EXPECT_DOUBLE_EQ(s.commanded_angular(), -profile_.sim.robot.max_angular);
   EXPECT_NE(std::string(s.last_clamp()).find("clamped command (linear 5 m/s"), std::string::npos) << s.last_clamp();
   for (const auto& e : states.all()) EXPECT_LE(std::abs(e.state.applied_linear()), profile_.sim.robot.max_linear + 1e-12);
 
-  // Commands for robots that do not exist change nothing and do not hurt the sim.
+  // Commands for robots that do not exist change nothing and do not hurt the sim: it took the
+  // next command after it (one writer, in order) for robot_2, and runs on.
   commands.write(command("robot_99", 0.1, 0.0, 0));
-  std::this_thread::sleep_for(300ms);
+  commands.write(command("robot_2", 0.1, 0.0, 0));
+  ASSERT_TRUE(wait_until([&] { return states.last().commanded_linear() == 0.1; }, kEventDeadline)) << sim.output();
   EXPECT_TRUE(sim.alive());
   EXPECT_EQ(sim.stop(), 0) << sim.output();
 }
@@ -159,12 +165,12 @@ TEST_F(SimOverDds, NaNAndOutOfLimitCommandsAreRefusedOrClampedAndReported) {
 TEST_F(SimOverDds, TheWorldIsPublishedOnceForLateJoiners) {
   Process sim("sim_world", "usar_sim", {"--profile", "default"});
   Latest<msg::SimClock_PubSubType> clock(*participant_, dds::topic::kClock, [](const auto&) { return std::string("clock"); });
-  ASSERT_TRUE(wait_until([&] { return clock.has("clock") && clock.get("clock").tick() > 10; }, 20s)) << sim.output();
+  ASSERT_TRUE(wait_until([&] { return clock.has("clock") && clock.get("clock").tick() > 10; }, kEventDeadline)) << sim.output();
   // Joined well after the world went out.
   dds::Participant late(profile_.dds, profile_.qos, profile_.time_scale(), "sim_dds_test_late");
   Latest<msg::WorldDescription_PubSubType> world(late, dds::topic::kTruthWorld, [](const auto&) { return std::string("w"); });
   Latest<msg::WorldInfo_PubSubType> info(late, dds::topic::kWorldInfo, [](const auto&) { return std::string("w"); });
-  ASSERT_TRUE(wait_until([&] { return world.has("w") && info.has("w"); }, 10s)) << sim.output();
+  ASSERT_TRUE(wait_until([&] { return world.has("w") && info.has("w"); }, kEventDeadline)) << sim.output();
   const sim::World expected = sim::generate_world(profile_.world.generator);
   const msg::WorldDescription_ d = world.get("w");
   EXPECT_EQ(d.obstacles().size(), expected.obstacles.size());

@@ -31,6 +31,7 @@ namespace {
 
 namespace fs = std::filesystem;
 namespace msg = usar_msgs::msg::dds_;
+using testing::kEventDeadline;
 using testing::Latest;
 using testing::Process;
 using testing::wait_until;
@@ -63,16 +64,18 @@ class Scratch {
   fs::path dir_;
 };
 
-/// Every alert (newest state of each id) and attention state seen on the bus.
+/// Every alert (newest state of each id) and attention state seen on the bus, and the sim's clock.
 struct Observer {
   dds::Participant participant;
   Latest<msg::Alert_PubSubType> alerts;
   Latest<msg::AttentionState_PubSubType> attention;
+  Latest<msg::SimClock_PubSubType> clock;
 
   Observer(const Profile& p, const std::string& name)
       : participant(p.dds, p.qos, p.time_scale(), name),
         alerts(participant, dds::topic::kAlerts, [](const msg::Alert_& a) { return std::to_string(a.alert_id()); }),
-        attention(participant, dds::topic::kAttention, [](const msg::AttentionState_& s) { return s.robot_id(); }) {}
+        attention(participant, dds::topic::kAttention, [](const msg::AttentionState_& s) { return s.robot_id(); }),
+        clock(participant, dds::topic::kClock, [](const msg::SimClock_&) { return std::string("clock"); }) {}
 
   std::vector<msg::Alert_> find(const std::string& recogniser, const std::string& robot = "",
                                 std::optional<msg::AlertState_> state = std::nullopt) const {
@@ -143,6 +146,71 @@ std::string logs(std::initializer_list<Process*> ps) {
   return out;
 }
 
+/// Sends alert commands and collects the replies.
+class Operator {
+ public:
+  explicit Operator(dds::Participant& p) : writer_(p, dds::topic::kInterventionCommands) {
+    dds::Reader<msg::CommandReply_PubSubType>::Options o;
+    o.on_sample = [this](const msg::CommandReply_& r, const auto&) {
+      std::lock_guard<std::mutex> l(m_);
+      replies_.push_back(r);
+    };
+    reader_ = std::make_unique<dds::Reader<msg::CommandReply_PubSubType>>(p, dds::topic::kInterventionReplies, o);
+  }
+  /// Sends and waits for the reply.
+  msg::CommandReply_ send(const std::string& id, std::uint64_t alert, msg::AlertAction_ action) {
+    msg::AlertCommand_ c;
+    c.command_id(id);
+    c.operator_id("alice");
+    c.alert_id(alert);
+    c.action(action);
+    EXPECT_TRUE(wait_until([&] { return writer_.matched() > 0; }, kEventDeadline));
+    writer_.write(c);
+    msg::CommandReply_ out;
+    EXPECT_TRUE(wait_until([&] {
+      std::lock_guard<std::mutex> l(m_);
+      for (const auto& r : replies_)
+        if (r.command_id() == id) {
+          out = r;
+          return true;
+        }
+      return false;
+    }, kEventDeadline)) << "no reply to " << id;
+    return out;
+  }
+  std::size_t replies(const std::string& id) const {
+    std::lock_guard<std::mutex> l(m_);
+    std::size_t n = 0;
+    for (const auto& r : replies_) n += r.command_id() == id ? 1 : 0;
+    return n;
+  }
+  /// The sim time through which the service has handled its inputs: the stamp of its reply to
+  /// a command it refuses without changing anything (acknowledging an alert that never existed).
+  /// It handles every input in arrival order on one thread, and what it writes before the reply
+  /// (alerts, attention) is on its way to this participant ahead of it.
+  SimTime processed() {
+    const msg::CommandReply_ r = send("probe-" + std::to_string(++probes_), kNoAlert, msg::ALERT_ACKNOWLEDGE);
+    EXPECT_EQ(r.status(), msg::REPLY_REJECTED) << r.reason();
+    return dds::from_msg(r.stamp());
+  }
+
+ private:
+  static constexpr std::uint64_t kNoAlert = 1'000'000'000;
+  mutable std::mutex m_;
+  std::vector<msg::CommandReply_> replies_;
+  int probes_ = 0;
+  dds::Writer<msg::AlertCommand_PubSubType> writer_;
+  std::unique_ptr<dds::Reader<msg::CommandReply_PubSubType>> reader_;
+};
+
+/// Waits until the service has handled its inputs through sim time `t`: the sim's clock there
+/// first (so probing starts when it can succeed), then a probe's reply stamped there.
+bool processed_through(const Observer& obs, Operator& op, SimTime t) {
+  return wait_until([&] { return obs.clock.has("clock") && dds::from_msg(obs.clock.get("clock").stamp()) >= t; },
+                    kEventDeadline) &&
+         wait_until([&] { return op.processed() >= t; }, kEventDeadline);
+}
+
 // Runs the corner world with `profile_path`: drives robot_1 into the corner and
 // returns (wedge start, alerts seen) once `done` holds or 30 s pass.
 struct CornerRun {
@@ -160,7 +228,7 @@ CornerRun run_corner(const std::string& tag, const std::string& profile_path,
   Process iv(tag + "_intervention", "usar_intervention", {"--profile", profile_path});
   Process sim(tag + "_sim", "usar_sim", {"--profile", profile_path});
   CornerRun r;
-  const bool finished = wait_until([&] { return done(obs); }, 30s);
+  const bool finished = wait_until([&] { return done(obs); }, kEventDeadline);
   r.wedged = wedge.first();
   r.stuck = obs.find("stuck", "robot_1");
   r.patient = obs.find("stuck_patient", "robot_1");
@@ -212,6 +280,8 @@ TEST(Intervention, AProfileThatDisablesARecogniserChangesWhatTheRunningSystemRai
   });
   ASSERT_EQ(r.patient.size(), 1u) << r.log;
   EXPECT_TRUE(r.stuck.empty()) << "'stuck' is disabled: only stuck_patient may raise" << r.log;
+  // The log is the interface here: the service's start-up line is its only report of the
+  // recognisers it runs (no sample says which are configured).
   EXPECT_NE(r.log.find("6 recogniser(s) active (confused"), std::string::npos) << r.log;
 }
 
@@ -228,11 +298,15 @@ TEST(Intervention, KillingAControllerRaisesControllerOfflineWithinTheLeaseForEve
   auto pair = std::make_unique<Process>("offline_controller_12", "usar_controller",
                                         std::vector<std::string>{"--profile", profile, "--robots", "robot_1,robot_2"});
   Process third("offline_controller_3", "usar_controller", {"--profile", profile, "--robots", "robot_3"});
+  Operator op(obs.participant);
   // Running, answered, attention published.
   ASSERT_TRUE(wait_until([&] {
     return obs.attention.has("robot_1") && obs.attention.has("robot_2") && obs.attention.has("robot_3");
-  }, 20s)) << logs({&iv, &sim, pair.get(), &third});
-  std::this_thread::sleep_for(2s);
+  }, kEventDeadline)) << logs({&iv, &sim, pair.get(), &third});
+  // With every controller answering, the service has handled 2 s of sim time more (20 cycles,
+  // the controllers' allowed tick lag) and raised nothing.
+  const SimTime running = op.processed();
+  ASSERT_TRUE(processed_through(obs, op, running + SimTime::from_seconds(2.0))) << logs({&iv, &sim});
   ASSERT_TRUE(obs.find("controller_offline").empty()) << logs({&iv, &sim, pair.get(), &third});
   EXPECT_EQ(obs.attention.get("robot_1").level(), msg::ATTENTION_OK);
 
@@ -242,12 +316,14 @@ TEST(Intervention, KillingAControllerRaisesControllerOfflineWithinTheLeaseForEve
   ASSERT_TRUE(wait_until([&] {
     fleet.write(f);
     return obs.attention.get("robot_3").level() == msg::ATTENTION_OPERATOR_IN_CONTROL;
-  }, 5s)) << logs({&iv});
+  }, kEventDeadline)) << logs({&iv});
 
+  // The requirement is a time: a dead controller is reported within its liveliness lease
+  // (qos.state.lease_s, 1 s); 0.3 s more for the delivery.
   pair->signal(SIGKILL);
   const auto killed = Clock::now();
   ASSERT_TRUE(wait_until([&] { return obs.open("controller_offline", "robot_1") && obs.open("controller_offline", "robot_2"); },
-                         5s))
+                         kEventDeadline))
       << logs({&iv, &sim});
   const double after = std::chrono::duration<double>(Clock::now() - killed).count();
   std::cout << "[ measured ] controller_offline received " << after << " s after SIGKILL (lease "
@@ -256,12 +332,12 @@ TEST(Intervention, KillingAControllerRaisesControllerOfflineWithinTheLeaseForEve
   const auto off = obs.find("controller_offline", "robot_1")[0];
   EXPECT_EQ(off.severity(), msg::SEVERITY_CRITICAL);
   EXPECT_NE(off.message().find("liveliness lapsed"), std::string::npos) << off.message();
-  EXPECT_TRUE(wait_until([&] { return obs.attention.get("robot_1").level() == msg::ATTENTION_OFFLINE; }, 2s));
+  EXPECT_TRUE(wait_until([&] { return obs.attention.get("robot_1").level() == msg::ATTENTION_OFFLINE; }, kEventDeadline));
   EXPECT_EQ(obs.attention.get("robot_2").level(), msg::ATTENTION_OFFLINE);
   EXPECT_FALSE(obs.open("controller_offline", "robot_3")) << "robot_3's controller is a different process";
   EXPECT_EQ(obs.attention.get("robot_3").level(), msg::ATTENTION_OPERATOR_IN_CONTROL);
   // The sim stops the robots whose commands lapsed.
-  EXPECT_TRUE(wait_until([&] { return obs.open("safe_stop", "robot_1"); }, 3s)) << logs({&iv, &sim});
+  EXPECT_TRUE(wait_until([&] { return obs.open("safe_stop", "robot_1"); }, kEventDeadline)) << logs({&iv, &sim});
 
   // A new controller process: the alerts resolve themselves.
   pair = std::make_unique<Process>("offline_controller_12b", "usar_controller",
@@ -269,61 +345,15 @@ TEST(Intervention, KillingAControllerRaisesControllerOfflineWithinTheLeaseForEve
   EXPECT_TRUE(wait_until([&] {
     return !obs.open("controller_offline", "robot_1") && !obs.open("controller_offline", "robot_2") &&
            !obs.open("safe_stop", "robot_1");
-  }, 15s)) << logs({&iv, &sim, pair.get()});
+  }, kEventDeadline)) << logs({&iv, &sim, pair.get()});
   EXPECT_EQ(obs.find("controller_offline", "robot_1", msg::ALERT_RESOLVED)[0].resolved_by(), "auto");
   EXPECT_EQ(obs.find("controller_offline", "robot_1").size(), 1u) << "one alert, no duplicates";
-  EXPECT_TRUE(wait_until([&] { return obs.attention.get("robot_1").level() == msg::ATTENTION_OK; }, 3s));
+  EXPECT_TRUE(wait_until([&] { return obs.attention.get("robot_1").level() == msg::ATTENTION_OK; }, kEventDeadline));
   EXPECT_EQ(pair->stop(), 0);
   EXPECT_EQ(third.stop(), 0);
   EXPECT_EQ(sim.stop(), 0);
   EXPECT_EQ(iv.stop(), 0);
 }
-
-/// Sends alert commands and collects the replies.
-class Operator {
- public:
-  explicit Operator(dds::Participant& p) : writer_(p, dds::topic::kInterventionCommands) {
-    dds::Reader<msg::CommandReply_PubSubType>::Options o;
-    o.on_sample = [this](const msg::CommandReply_& r, const auto&) {
-      std::lock_guard<std::mutex> l(m_);
-      replies_.push_back(r);
-    };
-    reader_ = std::make_unique<dds::Reader<msg::CommandReply_PubSubType>>(p, dds::topic::kInterventionReplies, o);
-  }
-  /// Sends and waits for the reply.
-  msg::CommandReply_ send(const std::string& id, std::uint64_t alert, msg::AlertAction_ action) {
-    msg::AlertCommand_ c;
-    c.command_id(id);
-    c.operator_id("alice");
-    c.alert_id(alert);
-    c.action(action);
-    EXPECT_TRUE(wait_until([&] { return writer_.matched() > 0; }, 5s));
-    writer_.write(c);
-    msg::CommandReply_ out;
-    EXPECT_TRUE(wait_until([&] {
-      std::lock_guard<std::mutex> l(m_);
-      for (const auto& r : replies_)
-        if (r.command_id() == id) {
-          out = r;
-          return true;
-        }
-      return false;
-    }, 5s)) << "no reply to " << id;
-    return out;
-  }
-  std::size_t replies(const std::string& id) const {
-    std::lock_guard<std::mutex> l(m_);
-    std::size_t n = 0;
-    for (const auto& r : replies_) n += r.command_id() == id ? 1 : 0;
-    return n;
-  }
-
- private:
-  mutable std::mutex m_;
-  std::vector<msg::CommandReply_> replies_;
-  dds::Writer<msg::AlertCommand_PubSubType> writer_;
-  std::unique_ptr<dds::Reader<msg::CommandReply_PubSubType>> reader_;
-};
 
 TEST(Intervention, LateJoinersGetEveryOpenAlertAndRecentResolvedOnesAndKill9RestoresThemFromTheJournal) {
   Scratch s;
@@ -342,10 +372,9 @@ TEST(Intervention, LateJoinersGetEveryOpenAlertAndRecentResolvedOnesAndKill9Rest
   std::vector<std::uint64_t> resolved;
   std::string open_robot, dismissed_robot;
   {
-    dds::Participant op_participant(p.dds, p.qos, p.time_scale(), "late_operator");
-    Operator op(op_participant);
     Observer live(p, "late_live_observer");
-    ASSERT_TRUE(wait_until([&] { return live.find("controller_offline").size() == 12; }, 20s))
+    Operator op(live.participant);
+    ASSERT_TRUE(wait_until([&] { return live.find("controller_offline").size() == 12; }, kEventDeadline))
         << live.find("controller_offline").size() << logs({iv.get(), &sim});
     std::vector<std::uint64_t> ids;
     std::map<std::uint64_t, std::string> robot_of;
@@ -375,13 +404,20 @@ TEST(Intervention, LateJoinersGetEveryOpenAlertAndRecentResolvedOnesAndKill9Rest
     r = op.send("unknown", 9999, msg::ALERT_ACKNOWLEDGE);
     EXPECT_EQ(r.status(), msg::REPLY_REJECTED);
     EXPECT_NE(r.reason().find("no alert #9999"), std::string::npos) << r.reason();
-    std::this_thread::sleep_for(300ms);
+    // Once the reply to a later command came (one writer, in order), any second reply to these had come too.
+    op.processed();
     EXPECT_EQ(op.replies("res-again"), 1u) << "exactly one reply per command";
+    for (const char* id : {"ack-1", "res-1", "res-2", "res-3", "res-4", "res-5", "res-forgotten", "unknown"})
+      EXPECT_EQ(op.replies(id), 1u) << "exactly one reply to " << id;
 
-    // A console that starts now: every open alert (7) and the 3 most recently resolved.
+    // A console that starts now: every open alert (7) and the 3 most recently resolved. It has
+    // all of them once it has the newest alert and attention samples the live observer saw: one
+    // writer each, reliable, in order, so nothing the writers hold for it is still on the way.
     Observer late(p, "late_joiner");
-    ASSERT_TRUE(wait_until([&] { return late.alerts.all().size() >= 10; }, 10s)) << late.alerts.all().size();
-    std::this_thread::sleep_for(500ms);
+    ASSERT_TRUE(wait_until([&] {
+      return late.alerts.newest_sequence() >= live.alerts.newest_sequence() &&
+             late.attention.newest_sequence() >= live.attention.newest_sequence();
+    }, kEventDeadline)) << late.alerts.all().size() << " alerts, " << late.attention.all().size() << " attention states";
     const auto all = late.alerts.all();
     EXPECT_EQ(all.size(), 10u);
     EXPECT_EQ(late.find("controller_offline", "", msg::ALERT_RAISED).size(), 6u);
@@ -398,7 +434,7 @@ TEST(Intervention, LateJoinersGetEveryOpenAlertAndRecentResolvedOnesAndKill9Rest
 
   // kill -9 the service; damage the journal's tail the way a crash and a bad disk would.
   iv->signal(SIGKILL);
-  EXPECT_EQ(iv->wait(5s), 128 + SIGKILL);
+  EXPECT_EQ(iv->wait(kEventDeadline), 128 + SIGKILL);
   {
     std::ofstream j(journal, std::ios::app | std::ios::binary);
     j << "0badf00d {\"v\":1,\"seq\":99999,\"event\":\"raised\"}\n";
@@ -407,9 +443,14 @@ TEST(Intervention, LateJoinersGetEveryOpenAlertAndRecentResolvedOnesAndKill9Rest
   iv = std::make_unique<Process>("late_intervention_restarted", "usar_intervention",
                                  std::vector<std::string>{"--profile", profile});
   Observer after(p, "late_after_restart");
-  ASSERT_TRUE(wait_until([&] { return after.alerts.all().size() >= 10; }, 15s))
+  Operator op(after.participant);
+  ASSERT_TRUE(wait_until([&] { return after.alerts.all().size() >= 10; }, kEventDeadline))
       << after.alerts.all().size() << logs({iv.get()});
-  std::this_thread::sleep_for(3s);  // conditions still hold: nothing new may be raised
+  // Conditions still hold: nothing new may be raised. The restarted service has handled 3 s of
+  // sim time from its first input on (startup_grace_s, 1 s, and 20 cycles beyond it) and raised nothing.
+  SimTime first;
+  ASSERT_TRUE(wait_until([&] { return (first = op.processed()) > SimTime{}; }, kEventDeadline)) << logs({iv.get()});
+  ASSERT_TRUE(processed_through(after, op, first + SimTime::from_seconds(3.0))) << logs({iv.get()});
   const auto restored = after.alerts.all();
   EXPECT_EQ(restored.size(), 10u) << logs({iv.get()});
   for (const auto& [id, old] : before) {
@@ -421,6 +462,7 @@ TEST(Intervention, LateJoinersGetEveryOpenAlertAndRecentResolvedOnesAndKill9Rest
     EXPECT_EQ(a.raised_tick(), old.raised_tick());
     EXPECT_EQ(a.acknowledged_by(), old.acknowledged_by());
   }
+  // The log is the interface: damaged journal lines are reported there (docs/intervention.md).
   const std::string log = iv->output();
   EXPECT_NE(log.find("2 damaged line(s) skipped"), std::string::npos) << log;
   EXPECT_NE(log.find("truncated record"), std::string::npos) << log;

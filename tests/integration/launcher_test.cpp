@@ -7,7 +7,6 @@
 
 #include <fstream>
 #include <sstream>
-#include <thread>
 
 #include "tests/support/process.h"
 
@@ -18,6 +17,9 @@ using testing::Process;
 using testing::wait_until;
 using namespace std::chrono_literals;
 
+// The launcher's output is its interface (docs/architecture.md, "Processes and the launcher"):
+// it is a terminal program, and what it prints (the services' prefixed lines, the culprit's
+// name, "all services stopped cleanly") is what its user reads; the exit code says the rest.
 bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
 
 // The pid of a process whose command line contains every one of `parts`, or -1.
@@ -75,7 +77,8 @@ TEST(Launcher, NamesTheServiceThatDiedAndExitsNonZero) {
   pid_t victim = -1;
   ASSERT_TRUE(wait_until([&] { return (victim = find_process({"usar_controller", "robot_2", kDomain})) > 0; }, 30s))
       << launch.output();
-  std::this_thread::sleep_for(1s);
+  // Every service is up and robot_2's controller runs: the bridge's live status line for it.
+  ASSERT_TRUE(wait_until([&] { return contains(launch.output(), "status      | robot_2"); }, 30s)) << launch.output();
   kill(victim, SIGKILL);
   const int rc = launch.wait(30s);
   const std::string out = launch.output();

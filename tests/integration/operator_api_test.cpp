@@ -22,6 +22,7 @@ namespace usar {
 namespace {
 
 namespace msg = usar_msgs::msg::dds_;
+using testing::kEventDeadline;
 using testing::Latest;
 using testing::Process;
 using testing::wait_until;
@@ -58,14 +59,40 @@ class OperatorApiTest : public ::testing::Test {
     label_ = std::make_unique<dds::Writer<msg::VictimLabelCommand_PubSubType>>(*p_, dds::topic::kOpLabel);
     alert_ = std::make_unique<dds::Writer<msg::AlertCommand_PubSubType>>(*p_, dds::topic::kOpAlert);
     select_ = std::make_unique<dds::Writer<msg::SelectRobot_PubSubType>>(*p_, dds::topic::kOpSelect);
-    ASSERT_TRUE(wait_until([&] { return behaviours_->has("robot_1") && truth_->has("robot_1"); }, 30s))
+    ASSERT_TRUE(wait_until([&] { return behaviours_->has("robot_1") && truth_->has("robot_1"); }, kEventDeadline))
         << controller_->output();
-    ASSERT_TRUE(wait_until([&] { return joystick_->matched() > 0 && select_->matched() > 0 && mode_->matched() > 0; }, 20s))
-        << bridge_->output();
-    std::this_thread::sleep_for(1s);
+    ASSERT_TRUE(wait_until([&] {
+      return joystick_->matched() > 0 && waypoints_->matched() > 0 && behaviour_->matched() > 0 && mode_->matched() > 0 &&
+             label_->matched() > 0 && alert_->matched() > 0 && select_->matched() > 0 && replies_reader_->matched() > 0;
+    }, kEventDeadline)) << bridge_->output();
+    // The bridge knows what the table's reasons need, as its own replies show: robot_1's
+    // behaviours (else "has not published its behaviours yet") and the arena (else it forwards
+    // the waypoint to robot_3, whose controller is not running here, and expires it after 1 s).
+    auto no_sprint = with_header<msg::BehaviourCommand_>("");
+    no_sprint.action(msg::BEHAVIOUR_SWITCH);
+    no_sprint.behaviour("sprint");
+    ASSERT_TRUE(replies_with(*behaviour_, no_sprint, "has no behaviour 'sprint'")) << bridge_->output();
+    auto far = with_header<msg::WaypointCommand_>("", "robot_3");
+    far.action(msg::WAYPOINT_ADD);
+    msg::Point2D_ p;
+    p.x(500);
+    p.y(3);
+    far.points().push_back(p);
+    ASSERT_TRUE(replies_with(*waypoints_, far, "is outside the arena")) << bridge_->output();
   }
 
-  std::optional<msg::CommandReply_> reply(const std::string& id, std::chrono::milliseconds timeout = 5s) {
+  // Sends `m` under a fresh command id until the bridge's reply to it says `reason`.
+  template <class W, class M>
+  bool replies_with(W& writer, M m, const std::string& reason) {
+    return wait_until([&] {
+      m.command_id("probe-" + std::to_string(++probes_));
+      writer.write(m);
+      const auto r = reply(m.command_id());
+      return r && r->reason().find(reason) != std::string::npos;
+    }, kEventDeadline);
+  }
+
+  std::optional<msg::CommandReply_> reply(const std::string& id, std::chrono::milliseconds timeout = kEventDeadline) {
     std::optional<msg::CommandReply_> r;
     wait_until(
         [&] {
@@ -108,6 +135,7 @@ class OperatorApiTest : public ::testing::Test {
   std::unique_ptr<dds::Writer<msg::SelectRobot_PubSubType>> select_;
   std::mutex mutex_;
   std::multimap<std::string, msg::CommandReply_> replies_;
+  int probes_ = 0;
 };
 
 TEST_F(OperatorApiTest, BadCommandsAreRejectedWithReasonsAndTheFleetIsUnaffected) {
@@ -119,8 +147,12 @@ TEST_F(OperatorApiTest, BadCommandsAreRejectedWithReasonsAndTheFleetIsUnaffected
   auto r = reply("mode-tele");
   ASSERT_TRUE(r) << bridge_->output();
   ASSERT_EQ(r->status(), msg::REPLY_ACCEPTED) << r->reason();
-  ASSERT_TRUE(wait_until([&] { return status_->get("robot_1").mode() == msg::MODE_TELEOPERATED; }, 10s));
-  std::this_thread::sleep_for(1s);  // let it come to rest
+  ASSERT_TRUE(wait_until([&] { return status_->get("robot_1").mode() == msg::MODE_TELEOPERATED; }, kEventDeadline));
+  // At rest: the sim applies no forward command and the robot stands still.
+  ASSERT_TRUE(wait_until([&] {
+    const auto t = truth_->get("robot_1");
+    return t.commanded_linear() == 0.0 && std::abs(t.speed()) < 1e-3;
+  }, kEventDeadline)) << "speed " << truth_->get("robot_1").speed();
   const auto rest = truth_->get("robot_1").pose();
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -235,9 +267,18 @@ TEST_F(OperatorApiTest, BadCommandsAreRejectedWithReasonsAndTheFleetIsUnaffected
   select_->write(sel);
   ASSERT_TRUE(reply("select-1"));
   select_->write(sel);
-  ASSERT_TRUE(wait_until([&] { return reply_count("select-1") == 2; }, 5s));
+  ASSERT_TRUE(wait_until([&] { return reply_count("select-1") == 2; }, kEventDeadline));
 
-  std::this_thread::sleep_for(1500ms);
+  // Nothing more comes: a command forwarded to robot_3 (no controller here) gets its one reply
+  // when the bridge expires it, 1 s after; by then anything forwarded earlier was answered or
+  // expired too, and its reply went out before (one writer, in order).
+  auto expire = with_header<msg::ModeCommand_>("expire-1", "robot_3");
+  expire.action(msg::MODE_ACTION_SET_WEIGHT);
+  expire.autonomy_weight(0.5);
+  mode_->write(expire);
+  const auto expired = reply("expire-1");
+  ASSERT_TRUE(expired) << bridge_->output();
+  EXPECT_NE(expired->reason().find("robot_3 did not answer"), std::string::npos) << expired->reason();
   for (const auto& row : table) EXPECT_EQ(reply_count(row.id), 1u) << "exactly one reply for '" << row.id << "'";
   {
     std::lock_guard<std::mutex> l(mutex_);
@@ -252,7 +293,7 @@ TEST_F(OperatorApiTest, BadCommandsAreRejectedWithReasonsAndTheFleetIsUnaffected
   EXPECT_TRUE(bridge_->alive()) << bridge_->output();
   EXPECT_TRUE(controller_->alive()) << controller_->output();
   const auto tick = status_->get("robot_1").tick();
-  EXPECT_TRUE(wait_until([&] { return status_->get("robot_1").tick() > tick + 5; }, 5s)) << "robot_1 stopped ticking";
+  EXPECT_TRUE(wait_until([&] { return status_->get("robot_1").tick() > tick + 5; }, kEventDeadline)) << "robot_1 stopped ticking";
 }
 
 }  // namespace

@@ -11,15 +11,14 @@
 #include <mutex>
 #include <set>
 #include <string>
-#include <thread>
 #include <vector>
 
+#include "tests/support/observer.h"
 #include "tests/support/process.h"
 
 namespace usar {
 namespace {
 
-using namespace std::chrono_literals;
 namespace fdds = eprosima::fastdds::dds;
 
 class Discovery : public fdds::DomainParticipantListener {
@@ -58,15 +57,14 @@ Endpoints announced(const std::vector<std::string>& extra, std::size_t readers_e
   std::vector<std::string> args{"--operator", op_file, "--profile", "default"};
   args.insert(args.end(), extra.begin(), extra.end());
   testing::Process op("operator_truth_op", "usar_operator", args);
-  // Its readers and writers are created at start-up; give discovery time to report them all.
-  for (int i = 0; i < 100; ++i) {
-    {
-      std::lock_guard<std::mutex> lock(listener.mutex);
-      if (listener.readers.size() >= readers_expected && listener.writers.size() >= writers_expected) break;
-    }
-    std::this_thread::sleep_for(100ms);
-  }
-  std::this_thread::sleep_for(1s);
+  // Its readers and writers are created at start-up, before it says it is deciding (its start-up
+  // line is the one report that it is set up; each endpoint was announced over discovery as it was
+  // created, before that line was written), and discovery reported at least as many as expected.
+  testing::wait_until([&] {
+    if (op.output().find("simulated operator '") == std::string::npos) return false;
+    std::lock_guard<std::mutex> lock(listener.mutex);
+    return listener.readers.size() >= readers_expected && listener.writers.size() >= writers_expected;
+  }, testing::kEventDeadline);
   Endpoints e;
   {
     std::lock_guard<std::mutex> lock(listener.mutex);

@@ -4,10 +4,10 @@
 // simulation accepts.
 #include <gtest/gtest.h>
 #include <usar_idl/behaviourPubSubTypes.h>
+#include <usar_idl/operatorPubSubTypes.h>
 #include <usar_idl/simPubSubTypes.h>
 
 #include <cmath>
-#include <thread>
 
 #include "system/profile/profile.h"
 #include "tests/support/observer.h"
@@ -17,6 +17,8 @@ namespace usar {
 namespace {
 
 namespace msg = usar_msgs::msg::dds_;
+using testing::All;
+using testing::kEventDeadline;
 using testing::Latest;
 using testing::Process;
 using testing::wait_until;
@@ -30,6 +32,8 @@ TEST(CycloneInterop, CycloneReadsARobotStatusPublishedByFastDds) {
   Process controller("cyc_controller", "usar_controller", args);
   Process cyclone("cyc_reader", "cyclone_peer", {"read-status", "30"});
   const int rc = cyclone.wait(40s);
+  // The peer is this test's own program: its exit code says whether it read a status, and its
+  // output lines are its report of what it decoded (the interface between it and this test).
   EXPECT_EQ(rc, 0) << cyclone.output() << "\n--- controller ---\n" << controller.output();
   EXPECT_NE(cyclone.output().find("cyclone read status: robot_id=robot_1"), std::string::npos) << cyclone.output();
   // The thesis's explore behaviour is a two-state FSM: explore, or approach once a
@@ -70,10 +74,27 @@ TEST(CycloneInterop, CycloneDrivesTheOperatorApiAndGetsReplies) {
   dds::Participant observer(profile.dds, profile.qos, profile.time_scale(), "cyc_op_observer");
   Latest<msg::BehaviourSet_PubSubType> behaviours(observer, dds::topic::kBehaviours,
                                                    [](const msg::BehaviourSet_& b) { return b.robot_id(); });
-  ASSERT_TRUE(wait_until([&] { return behaviours.has("robot_1"); }, 30s)) << controller.output();
-  std::this_thread::sleep_for(1s);  // the bridge reads the same durable sample
+  ASSERT_TRUE(wait_until([&] { return behaviours.has("robot_1"); }, kEventDeadline)) << controller.output();
+  // The bridge has read the same durable sample once it names robot_1's behaviours in a refusal
+  // (before, it says "has not published its behaviours yet").
+  dds::Writer<msg::BehaviourCommand_PubSubType> behaviour(observer, dds::topic::kOpBehaviour);
+  All<msg::CommandReply_PubSubType> replies(observer, dds::topic::kOpReplies);
+  int probes = 0;
+  ASSERT_TRUE(wait_until([&] {
+    msg::BehaviourCommand_ b;
+    b.command_id("cyc-probe-fastdds-" + std::to_string(++probes));
+    b.operator_id("cyc-test");
+    b.robot_id("robot_1");
+    b.action(msg::BEHAVIOUR_SWITCH);
+    b.behaviour("sprint");
+    behaviour.write(b);
+    const auto r = replies.wait_for([&](const msg::CommandReply_& x) { return x.command_id() == b.command_id(); });
+    return r && r->reason().find("has no behaviour 'sprint'") != std::string::npos;
+  }, kEventDeadline)) << bridge.output();
   Process cyclone("cyc_operator", "cyclone_peer", {"operator-api", "robot_1", "40"});
   const int rc = cyclone.wait(60s);
+  // The peer's exit code says the waypoint and the gain were accepted and the bad joystick
+  // refused; its lines (one per reply) are its report to this test of the replies' fields.
   const std::string out = cyclone.output();
   EXPECT_EQ(rc, 0) << out << "\n--- bridge ---\n" << bridge.output() << "\n--- controller ---\n" << controller.output();
   EXPECT_NE(out.find("reply cyc-wp-1: accepted"), std::string::npos) << out;

@@ -2,9 +2,10 @@
  *
  *   cyclone_peer read-status SECONDS        prints the first RobotStatus_ it reads, exits 0 (1 on timeout)
  *   cyclone_peer write-cmd ROBOT SECONDS V  publishes VelocityCommand_ for ROBOT at 10 Hz
- *   cyclone_peer operator-api ROBOT SECONDS  drives the DDS operator API: a waypoint, a gain change and a
- *                                            malformed joystick command; prints every reply; exits 0 when
- *                                            the first two were accepted and the third rejected
+ *   cyclone_peer operator-api ROBOT SECONDS  drives the DDS operator API: once a malformed probe is
+ *                                            answered, a waypoint, a gain change and a malformed joystick
+ *                                            command; prints every reply; exits 0 when the first two were
+ *                                            accepted and the third rejected
  *
  * The domain comes from USAR_DOMAIN. */
 #include <stdio.h>
@@ -46,6 +47,18 @@ static int wait_matched(dds_entity_t writer, double seconds) {
   return 0;
 }
 
+/* Takes one reply if one is there: prints it, copies its command id, says whether it was accepted. */
+static int take_reply(dds_entity_t replies, void** samples, char* id, size_t id_size, int* accepted) {
+  dds_sample_info_t infos[1];
+  if (dds_take(replies, samples, infos, 1, 1) <= 0 || !infos[0].valid_data) return 0;
+  const usar_msgs_msg_dds__CommandReply_* r = samples[0];
+  *accepted = r->status == usar_msgs_msg_dds__REPLY_ACCEPTED;
+  printf("reply %s: %s%s%s\n", r->command_id, *accepted ? "accepted" : "rejected", *accepted ? "" : ": ",
+         *accepted ? "" : r->reason);
+  snprintf(id, id_size, "%s", r->command_id);
+  return 1;
+}
+
 static int operator_api(dds_entity_t participant, char* robot, double seconds) {
   dds_entity_t replies_topic =
       dds_create_topic(participant, &usar_msgs_msg_dds__CommandReply__desc, "rt/usar/operator/replies", NULL, NULL);
@@ -61,7 +74,38 @@ static int operator_api(dds_entity_t participant, char* robot, double seconds) {
     fprintf(stderr, "the bridge's operator readers did not match\n");
     return 1;
   }
-  dds_sleepfor(DDS_MSECS(500)); /* let the replies reader match the bridge's writer too */
+  const double end = now_s() + seconds;
+  void* samples[1];
+  samples[0] = usar_msgs_msg_dds__CommandReply___alloc();
+  char id[64];
+  int accepted = 0;
+
+  /* A reply reaches this reader only once the bridge's reply writer matched it too: a malformed
+     joystick command (the bridge refuses it itself), again every 0.2 s until one is answered. */
+  usar_msgs_msg_dds__JoystickCommand_ probe;
+  memset(&probe, 0, sizeof probe);
+  probe.operator_id = "cyclone-operator";
+  probe.robot_id = robot;
+  probe.forward = NAN;
+  char probe_id[32];
+  int probes = 0, answered = 0;
+  while (!answered && now_s() < end) {
+    snprintf(probe_id, sizeof probe_id, "cyc-probe-%d", ++probes);
+    probe.command_id = probe_id;
+    dds_write(js, &probe);
+    const double next = now_s() + 0.2;
+    while (!answered && now_s() < next) {
+      if (take_reply(replies, samples, id, sizeof id, &accepted))
+        answered = strncmp(id, "cyc-probe-", 10) == 0;
+      else
+        dds_sleepfor(DDS_MSECS(20));
+    }
+  }
+  if (!answered) {
+    fprintf(stderr, "no reply from the bridge within %.1f s\n", seconds);
+    usar_msgs_msg_dds__CommandReply__free(samples[0], DDS_FREE_ALL);
+    return 1;
+  }
 
   usar_msgs_msg_dds__Point2D_ point = {10.0, 10.0};
   usar_msgs_msg_dds__WaypointCommand_ w;
@@ -97,19 +141,11 @@ static int operator_api(dds_entity_t participant, char* robot, double seconds) {
   dds_write(js, &j);
 
   int got_wp = -1, got_gain = -1, got_bad = -1;
-  void* samples[1];
-  samples[0] = usar_msgs_msg_dds__CommandReply___alloc();
-  dds_sample_info_t infos[1];
-  const double end = now_s() + seconds;
   while (now_s() < end && (got_wp < 0 || got_gain < 0 || got_bad < 0)) {
-    if (dds_take(replies, samples, infos, 1, 1) > 0 && infos[0].valid_data) {
-      const usar_msgs_msg_dds__CommandReply_* r = samples[0];
-      const int accepted = r->status == usar_msgs_msg_dds__REPLY_ACCEPTED;
-      printf("reply %s: %s%s%s\n", r->command_id, accepted ? "accepted" : "rejected", accepted ? "" : ": ",
-             accepted ? "" : r->reason);
-      if (strcmp(r->command_id, "cyc-wp-1") == 0) got_wp = accepted;
-      if (strcmp(r->command_id, "cyc-gain-1") == 0) got_gain = accepted;
-      if (strcmp(r->command_id, "cyc-bad-1") == 0) got_bad = accepted;
+    if (take_reply(replies, samples, id, sizeof id, &accepted)) {
+      if (strcmp(id, "cyc-wp-1") == 0) got_wp = accepted;
+      if (strcmp(id, "cyc-gain-1") == 0) got_gain = accepted;
+      if (strcmp(id, "cyc-bad-1") == 0) got_bad = accepted;
     } else {
       dds_sleepfor(DDS_MSECS(20));
     }

@@ -1,12 +1,33 @@
 #pragma once
 
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
 #include <map>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "common/dds/endpoint.h"
+#include "tests/support/process.h"
 
 namespace usar::testing {
+
+/// How long a test waits for an event before it fails. Generous, for a loaded 2-core
+/// machine: it only bounds a failure; a passing test never waits that long. A test that
+/// asserts a time (a requirement that is itself a time) says so and uses its own bound.
+inline constexpr std::chrono::seconds kEventDeadline{30};
+
+/// Waits until every reader matched to `w` has acknowledged every sample `w` wrote (reliable
+/// roles: the samples are in those readers' histories); false at the deadline.
+template <class PubSubT>
+bool acknowledged(const dds::Writer<PubSubT>& w, std::chrono::seconds deadline = kEventDeadline) {
+  const eprosima::fastrtps::Duration_t wait(static_cast<std::int32_t>(deadline.count()), 0);
+  return w.native()->wait_for_acknowledgments(wait) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+}
 
 /// Keeps the latest sample of every instance (by `key(msg)`) of one topic.
 /// For tests: they may read ground truth, services may not.
@@ -17,10 +38,11 @@ class Latest {
   template <class KeyFn>
   Latest(dds::Participant& p, std::string_view topic, KeyFn key) {
     typename dds::Reader<PubSubT>::Options o;
-    o.on_sample = [this, key](const Msg& m, const auto&) {
+    o.on_sample = [this, key](const Msg& m, const auto& info) {
       std::lock_guard<std::mutex> l(mutex_);
       latest_[key(m)] = m;
       ++count_[key(m)];
+      newest_sequence_ = std::max(newest_sequence_, dds::sequence_of(info));
     };
     reader_ = std::make_unique<dds::Reader<PubSubT>>(p, topic, o);
   }
@@ -42,11 +64,70 @@ class Latest {
     std::lock_guard<std::mutex> l(mutex_);
     return latest_;
   }
+  /// The writer's RTPS sequence number of the newest sample received (0 = none). With one
+  /// writer, reliable and in order, a reader that has sequence number S has every sample the
+  /// writer sent to it before S: a late joiner that reached a sequence number another reader
+  /// saw live has the writer's whole history up to it.
+  std::uint64_t newest_sequence() const {
+    std::lock_guard<std::mutex> l(mutex_);
+    return newest_sequence_;
+  }
+  int matched() const { return reader_->matched(); }
 
  private:
   mutable std::mutex mutex_;
   std::map<std::string, Msg> latest_;
   std::map<std::string, std::size_t> count_;
+  std::uint64_t newest_sequence_ = 0;
+  std::unique_ptr<dds::Reader<PubSubT>> reader_;
+};
+
+/// Keeps every sample of one topic, in arrival order.
+template <class PubSubT>
+class All {
+ public:
+  using Msg = typename PubSubT::type;
+  All(dds::Participant& p, std::string_view topic, dds::RoleAdjust adjust = {}) {
+    typename dds::Reader<PubSubT>::Options o;
+    o.adjust = adjust;
+    o.on_sample = [this](const Msg& m, const auto&) {
+      std::lock_guard<std::mutex> l(mutex_);
+      all_.push_back(m);
+    };
+    reader_ = std::make_unique<dds::Reader<PubSubT>>(p, topic, o);
+  }
+  std::vector<Msg> get() const {
+    std::lock_guard<std::mutex> l(mutex_);
+    return all_;
+  }
+  std::size_t size() const {
+    std::lock_guard<std::mutex> l(mutex_);
+    return all_.size();
+  }
+  int matched() const { return reader_->matched(); }
+  template <class Pred>
+  std::size_t count(Pred pred) const {
+    std::lock_guard<std::mutex> l(mutex_);
+    return static_cast<std::size_t>(std::count_if(all_.begin(), all_.end(), pred));
+  }
+  /// The first sample that satisfies `pred`, if one arrived.
+  template <class Pred>
+  std::optional<Msg> first(Pred pred) const {
+    std::lock_guard<std::mutex> l(mutex_);
+    auto it = std::find_if(all_.begin(), all_.end(), pred);
+    return it == all_.end() ? std::nullopt : std::optional<Msg>(*it);
+  }
+  /// Waits until a sample that satisfies `pred` arrived and returns the first, or nothing at the deadline.
+  template <class Pred>
+  std::optional<Msg> wait_for(Pred pred, std::chrono::milliseconds deadline = kEventDeadline) const {
+    std::optional<Msg> out;
+    wait_until([&] { return (out = first(pred)).has_value(); }, deadline);
+    return out;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<Msg> all_;
   std::unique_ptr<dds::Reader<PubSubT>> reader_;
 };
 
