@@ -490,7 +490,8 @@ TEST_F(ControllerNodeTest, StaleSensorFramesStopTheRobotWithAReason) {
   // tick it had (the status's), sent again while its frames stay away.
   auto newest_command = [&] {
     const auto all = cmds_.get();
-    const auto it = std::find_if(all.rbegin(), all.rend(), [](const msg::VelocityCommand_& c) { return c.robot_id() == "robot_1"; });
+    const auto it =
+        std::find_if(all.rbegin(), all.rend(), [](const msg::VelocityCommand_& c) { return c.robot_id() == "robot_1"; });
     return it == all.rend() ? msg::VelocityCommand_{} : *it;
   };
   EXPECT_TRUE(wait_until([&] {

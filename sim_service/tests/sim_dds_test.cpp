@@ -165,7 +165,8 @@ TEST_F(SimOverDds, NaNAndOutOfLimitCommandsAreRefusedOrClampedAndReported) {
 TEST_F(SimOverDds, TheWorldIsPublishedOnceForLateJoiners) {
   Process sim("sim_world", "usar_sim", {"--profile", "default"});
   Latest<msg::SimClock_PubSubType> clock(*participant_, dds::topic::kClock, [](const auto&) { return std::string("clock"); });
-  ASSERT_TRUE(wait_until([&] { return clock.has("clock") && clock.get("clock").tick() > 10; }, kEventDeadline)) << sim.output();
+  ASSERT_TRUE(wait_until([&] { return clock.has("clock") && clock.get("clock").tick() > 10; }, kEventDeadline))
+      << sim.output();
   // Joined well after the world went out.
   dds::Participant late(profile_.dds, profile_.qos, profile_.time_scale(), "sim_dds_test_late");
   Latest<msg::WorldDescription_PubSubType> world(late, dds::topic::kTruthWorld, [](const auto&) { return std::string("w"); });

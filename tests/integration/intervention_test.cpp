@@ -31,6 +31,7 @@ namespace {
 
 namespace fs = std::filesystem;
 namespace msg = usar_msgs::msg::dds_;
+using testing::All;
 using testing::kEventDeadline;
 using testing::Latest;
 using testing::Process;
@@ -149,14 +150,8 @@ std::string logs(std::initializer_list<Process*> ps) {
 /// Sends alert commands and collects the replies.
 class Operator {
  public:
-  explicit Operator(dds::Participant& p) : writer_(p, dds::topic::kInterventionCommands) {
-    dds::Reader<msg::CommandReply_PubSubType>::Options o;
-    o.on_sample = [this](const msg::CommandReply_& r, const auto&) {
-      std::lock_guard<std::mutex> l(m_);
-      replies_.push_back(r);
-    };
-    reader_ = std::make_unique<dds::Reader<msg::CommandReply_PubSubType>>(p, dds::topic::kInterventionReplies, o);
-  }
+  explicit Operator(dds::Participant& p)
+      : writer_(p, dds::topic::kInterventionCommands), replies_(p, dds::topic::kInterventionReplies) {}
   /// Sends and waits for the reply.
   msg::CommandReply_ send(const std::string& id, std::uint64_t alert, msg::AlertAction_ action) {
     msg::AlertCommand_ c;
@@ -166,23 +161,12 @@ class Operator {
     c.action(action);
     EXPECT_TRUE(wait_until([&] { return writer_.matched() > 0; }, kEventDeadline));
     writer_.write(c);
-    msg::CommandReply_ out;
-    EXPECT_TRUE(wait_until([&] {
-      std::lock_guard<std::mutex> l(m_);
-      for (const auto& r : replies_)
-        if (r.command_id() == id) {
-          out = r;
-          return true;
-        }
-      return false;
-    }, kEventDeadline)) << "no reply to " << id;
-    return out;
+    const auto r = replies_.wait_for([&](const msg::CommandReply_& x) { return x.command_id() == id; });
+    EXPECT_TRUE(r) << "no reply to " << id;
+    return r.value_or(msg::CommandReply_{});
   }
   std::size_t replies(const std::string& id) const {
-    std::lock_guard<std::mutex> l(m_);
-    std::size_t n = 0;
-    for (const auto& r : replies_) n += r.command_id() == id ? 1 : 0;
-    return n;
+    return replies_.count([&](const msg::CommandReply_& r) { return r.command_id() == id; });
   }
   /// The sim time through which the service has handled its inputs: the stamp of its reply to
   /// a command it refuses without changing anything (acknowledging an alert that never existed).
@@ -196,11 +180,9 @@ class Operator {
 
  private:
   static constexpr std::uint64_t kNoAlert = 1'000'000'000;
-  mutable std::mutex m_;
-  std::vector<msg::CommandReply_> replies_;
-  int probes_ = 0;
   dds::Writer<msg::AlertCommand_PubSubType> writer_;
-  std::unique_ptr<dds::Reader<msg::CommandReply_PubSubType>> reader_;
+  All<msg::CommandReply_PubSubType> replies_;
+  int probes_ = 0;
 };
 
 /// Waits until the service has handled its inputs through sim time `t`: the sim's clock there

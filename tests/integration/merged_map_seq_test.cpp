@@ -46,7 +46,9 @@ TEST(MergedMapSeq, ConsecutiveAcrossQuietPeriods) {
   u.info().height(100);
   constexpr int kUpdates = 5;
   auto has_cell = [](std::uint32_t cell) {
-    return [cell](const msg::MapUpdate_& s) { return std::find(s.cells().begin(), s.cells().end(), cell) != s.cells().end(); };
+    return [cell](const msg::MapUpdate_& s) {
+      return std::find(s.cells().begin(), s.cells().end(), cell) != s.cells().end();
+    };
   };
   for (int k = 0; k < kUpdates; ++k) {
     u.tick(static_cast<std::uint64_t>(k));

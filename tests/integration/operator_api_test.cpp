@@ -10,9 +10,7 @@
 
 #include <cmath>
 #include <limits>
-#include <map>
-#include <mutex>
-#include <thread>
+#include <optional>
 
 #include "system/profile/profile.h"
 #include "tests/support/observer.h"
@@ -22,6 +20,7 @@ namespace usar {
 namespace {
 
 namespace msg = usar_msgs::msg::dds_;
+using testing::All;
 using testing::kEventDeadline;
 using testing::Latest;
 using testing::Process;
@@ -46,12 +45,7 @@ class OperatorApiTest : public ::testing::Test {
         *p_, dds::topic::kStatus, [](const msg::RobotStatus_& s) { return s.robot_id(); });
     behaviours_ = std::make_unique<Latest<msg::BehaviourSet_PubSubType>>(
         *p_, dds::topic::kBehaviours, [](const msg::BehaviourSet_& b) { return b.robot_id(); });
-    dds::Reader<msg::CommandReply_PubSubType>::Options o;
-    o.on_sample = [this](const msg::CommandReply_& r, const auto&) {
-      std::lock_guard<std::mutex> l(mutex_);
-      replies_.emplace(r.command_id(), r);
-    };
-    replies_reader_ = std::make_unique<dds::Reader<msg::CommandReply_PubSubType>>(*p_, dds::topic::kOpReplies, o);
+    replies_ = std::make_unique<All<msg::CommandReply_PubSubType>>(*p_, dds::topic::kOpReplies);
     joystick_ = std::make_unique<dds::Writer<msg::JoystickCommand_PubSubType>>(*p_, dds::topic::kOpJoystick);
     waypoints_ = std::make_unique<dds::Writer<msg::WaypointCommand_PubSubType>>(*p_, dds::topic::kOpWaypoints);
     behaviour_ = std::make_unique<dds::Writer<msg::BehaviourCommand_PubSubType>>(*p_, dds::topic::kOpBehaviour);
@@ -63,7 +57,7 @@ class OperatorApiTest : public ::testing::Test {
         << controller_->output();
     ASSERT_TRUE(wait_until([&] {
       return joystick_->matched() > 0 && waypoints_->matched() > 0 && behaviour_->matched() > 0 && mode_->matched() > 0 &&
-             label_->matched() > 0 && alert_->matched() > 0 && select_->matched() > 0 && replies_reader_->matched() > 0;
+             label_->matched() > 0 && alert_->matched() > 0 && select_->matched() > 0 && replies_->matched() > 0;
     }, kEventDeadline)) << bridge_->output();
     // The bridge knows what the table's reasons need, as its own replies show: robot_1's
     // behaviours (else "has not published its behaviours yet") and the arena (else it forwards
@@ -92,22 +86,11 @@ class OperatorApiTest : public ::testing::Test {
     }, kEventDeadline);
   }
 
-  std::optional<msg::CommandReply_> reply(const std::string& id, std::chrono::milliseconds timeout = kEventDeadline) {
-    std::optional<msg::CommandReply_> r;
-    wait_until(
-        [&] {
-          std::lock_guard<std::mutex> l(mutex_);
-          auto it = replies_.find(id);
-          if (it == replies_.end()) return false;
-          r = it->second;
-          return true;
-        },
-        timeout);
-    return r;
+  std::optional<msg::CommandReply_> reply(const std::string& id) {
+    return replies_->wait_for([&](const msg::CommandReply_& r) { return r.command_id() == id; });
   }
-  std::size_t reply_count(const std::string& id) {
-    std::lock_guard<std::mutex> l(mutex_);
-    return replies_.count(id);
+  std::size_t reply_count(const std::string& id) const {
+    return replies_->count([&](const msg::CommandReply_& r) { return r.command_id() == id; });
   }
   template <class M>
   static M with_header(const std::string& id, const std::string& robot = "robot_1") {
@@ -125,7 +108,7 @@ class OperatorApiTest : public ::testing::Test {
   std::unique_ptr<Latest<msg::GroundTruthRobot_PubSubType>> truth_;
   std::unique_ptr<Latest<msg::RobotStatus_PubSubType>> status_;
   std::unique_ptr<Latest<msg::BehaviourSet_PubSubType>> behaviours_;
-  std::unique_ptr<dds::Reader<msg::CommandReply_PubSubType>> replies_reader_;
+  std::unique_ptr<All<msg::CommandReply_PubSubType>> replies_;
   std::unique_ptr<dds::Writer<msg::JoystickCommand_PubSubType>> joystick_;
   std::unique_ptr<dds::Writer<msg::WaypointCommand_PubSubType>> waypoints_;
   std::unique_ptr<dds::Writer<msg::BehaviourCommand_PubSubType>> behaviour_;
@@ -133,8 +116,6 @@ class OperatorApiTest : public ::testing::Test {
   std::unique_ptr<dds::Writer<msg::VictimLabelCommand_PubSubType>> label_;
   std::unique_ptr<dds::Writer<msg::AlertCommand_PubSubType>> alert_;
   std::unique_ptr<dds::Writer<msg::SelectRobot_PubSubType>> select_;
-  std::mutex mutex_;
-  std::multimap<std::string, msg::CommandReply_> replies_;
   int probes_ = 0;
 };
 
@@ -281,10 +262,9 @@ TEST_F(OperatorApiTest, BadCommandsAreRejectedWithReasonsAndTheFleetIsUnaffected
   EXPECT_NE(expired->reason().find("robot_3 did not answer"), std::string::npos) << expired->reason();
   for (const auto& row : table) EXPECT_EQ(reply_count(row.id), 1u) << "exactly one reply for '" << row.id << "'";
   {
-    std::lock_guard<std::mutex> l(mutex_);
-    auto range = replies_.equal_range("select-1");
     int accepted = 0, rejected = 0;
-    for (auto it = range.first; it != range.second; ++it) (it->second.status() == msg::REPLY_ACCEPTED ? accepted : rejected)++;
+    for (const auto& x : replies_->get())
+      if (x.command_id() == "select-1") (x.status() == msg::REPLY_ACCEPTED ? accepted : rejected)++;
     EXPECT_EQ(accepted, 1);
     EXPECT_EQ(rejected, 1);
   }
@@ -293,7 +273,8 @@ TEST_F(OperatorApiTest, BadCommandsAreRejectedWithReasonsAndTheFleetIsUnaffected
   EXPECT_TRUE(bridge_->alive()) << bridge_->output();
   EXPECT_TRUE(controller_->alive()) << controller_->output();
   const auto tick = status_->get("robot_1").tick();
-  EXPECT_TRUE(wait_until([&] { return status_->get("robot_1").tick() > tick + 5; }, kEventDeadline)) << "robot_1 stopped ticking";
+  EXPECT_TRUE(wait_until([&] { return status_->get("robot_1").tick() > tick + 5; }, kEventDeadline))
+      << "robot_1 stopped ticking";
 }
 
 }  // namespace
