@@ -128,7 +128,8 @@ async function main() {
     assert.ok(stats.domRobotRows < 40, `${stats.domRobotRows} robot rows in the DOM for ${N} robots (virtualised)`);
     assert.ok(stats.domAlertRows < 20, `${stats.domAlertRows} alert rows in the DOM`);
     await page.evaluate(() => window.usarConsole.map.fitArena());
-    await sleep(500);
+    // Drawn at the next frame after the fit: wait for the drawing, not for time.
+    await waitInPage(page, "every robot on the map", (n) => window.usarConsole.map.hits.robots.length === n, N, 20000);
     assert.strictEqual(await page.evaluate(() => window.usarConsole.map.hits.robots.length), N, "every robot on the map");
     await page.locator("#robot-list").evaluate((el) => (el.scrollTop = el.scrollHeight));
     const last = `robot_${N}`;
