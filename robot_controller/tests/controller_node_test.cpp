@@ -88,6 +88,8 @@ class ControllerNodeTest : public ::testing::Test {
     // tests that send them pump at 10 Hz and wait for what the controller publishes, so a
     // first frame lost while its reader still matches our writer costs nothing.
     ASSERT_TRUE(acknowledged(world_)) << controller_->output();
+    // Its replies reach this reader (its reply writer matches it on its own schedule).
+    probe();
   }
   void TearDown() override {
     stop_pump();
@@ -134,14 +136,15 @@ class ControllerNodeTest : public ::testing::Test {
   // at the start of every pass, and a pass ends only once no frame is left in its reader.
   msg::CommandReply_ probe() {
     msg::ModeCommand_ m;
-    m.command_id("probe-" + std::to_string(++probes_));
     m.operator_id("probe");
     m.robot_id("robot_1");
     m.action(msg::MODE_ACTION_SET_WEIGHT);
     m.autonomy_weight(2.0);
-    mode_.write(m);
-    const auto r = replies_.wait_for([&](const msg::CommandReply_& x) { return x.command_id() == m.command_id(); });
-    EXPECT_TRUE(r) << "no reply to " << m.command_id() << "\n" << logs();
+    const auto r = testing::request(replies_, [&](const std::string& id) {
+      m.command_id(id);
+      mode_.write(m);
+    });
+    EXPECT_TRUE(r) << "no reply to a probe\n" << logs();
     return r.value_or(msg::CommandReply_{});
   }
   // Reliable (lockstep) frames: the controller's loop has handled (answered or held) the
@@ -183,7 +186,6 @@ class ControllerNodeTest : public ::testing::Test {
   std::atomic<bool> pumping_{false};
   std::atomic<Tick> tick_{0};
   std::thread pump_;
-  int probes_ = 0;
 };
 
 // Lockstep (reliable sensor frames, as the lockstep profile has them): every tick answered exactly once.

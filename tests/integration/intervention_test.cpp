@@ -173,16 +173,24 @@ class Operator {
   /// It handles every input in arrival order on one thread, and what it writes before the reply
   /// (alerts, attention) is on its way to this participant ahead of it.
   SimTime processed() {
-    const msg::CommandReply_ r = send("probe-" + std::to_string(++probes_), kNoAlert, msg::ALERT_ACKNOWLEDGE);
-    EXPECT_EQ(r.status(), msg::REPLY_REJECTED) << r.reason();
-    return dds::from_msg(r.stamp());
+    EXPECT_TRUE(wait_until([&] { return writer_.matched() > 0; }, kEventDeadline));
+    msg::AlertCommand_ c;
+    c.operator_id("probe");
+    c.alert_id(kNoAlert);
+    c.action(msg::ALERT_ACKNOWLEDGE);
+    const auto r = testing::request(replies_, [&](const std::string& id) {
+      c.command_id(id);
+      writer_.write(c);
+    });
+    EXPECT_TRUE(r) << "no reply to a probe";
+    EXPECT_EQ(r.value_or(msg::CommandReply_{}).status(), msg::REPLY_REJECTED);
+    return r ? dds::from_msg(r->stamp()) : SimTime{};
   }
 
  private:
   static constexpr std::uint64_t kNoAlert = 1'000'000'000;
   dds::Writer<msg::AlertCommand_PubSubType> writer_;
   All<msg::CommandReply_PubSubType> replies_;
-  int probes_ = 0;
 };
 
 /// Waits until the service has handled its inputs through sim time `t`: the sim's clock there
@@ -367,6 +375,7 @@ TEST(Intervention, LateJoinersGetEveryOpenAlertAndRecentResolvedOnesAndKill9Rest
     std::sort(ids.begin(), ids.end());
     open_robot = robot_of[ids[0]];
     dismissed_robot = robot_of[ids[5]];
+    op.processed();  // the service's replies reach this participant
     // The operator acknowledges one and resolves five; refusals say why.
     auto r = op.send("ack-1", ids[0], msg::ALERT_ACKNOWLEDGE);
     EXPECT_EQ(r.status(), msg::REPLY_ACCEPTED) << r.reason();

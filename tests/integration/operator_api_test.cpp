@@ -75,13 +75,14 @@ class OperatorApiTest : public ::testing::Test {
     ASSERT_TRUE(replies_with(*waypoints_, far, "is outside the arena")) << bridge_->output();
   }
 
-  // Sends `m` under a fresh command id until the bridge's reply to it says `reason`.
+  // Sends `m` under fresh command ids until the bridge's reply to it says `reason`.
   template <class W, class M>
   bool replies_with(W& writer, M m, const std::string& reason) {
     return wait_until([&] {
-      m.command_id("probe-" + std::to_string(++probes_));
-      writer.write(m);
-      const auto r = reply(m.command_id());
+      const auto r = testing::request(*replies_, [&](const std::string& id) {
+        m.command_id(id);
+        writer.write(m);
+      });
       return r && r->reason().find(reason) != std::string::npos;
     }, kEventDeadline);
   }
@@ -116,7 +117,6 @@ class OperatorApiTest : public ::testing::Test {
   std::unique_ptr<dds::Writer<msg::VictimLabelCommand_PubSubType>> label_;
   std::unique_ptr<dds::Writer<msg::AlertCommand_PubSubType>> alert_;
   std::unique_ptr<dds::Writer<msg::SelectRobot_PubSubType>> select_;
-  int probes_ = 0;
 };
 
 TEST_F(OperatorApiTest, BadCommandsAreRejectedWithReasonsAndTheFleetIsUnaffected) {

@@ -79,16 +79,16 @@ TEST(CycloneInterop, CycloneDrivesTheOperatorApiAndGetsReplies) {
   // (before, it says "has not published its behaviours yet").
   dds::Writer<msg::BehaviourCommand_PubSubType> behaviour(observer, dds::topic::kOpBehaviour);
   All<msg::CommandReply_PubSubType> replies(observer, dds::topic::kOpReplies);
-  int probes = 0;
+  msg::BehaviourCommand_ b;
+  b.operator_id("cyc-test");
+  b.robot_id("robot_1");
+  b.action(msg::BEHAVIOUR_SWITCH);
+  b.behaviour("sprint");
   ASSERT_TRUE(wait_until([&] {
-    msg::BehaviourCommand_ b;
-    b.command_id("cyc-probe-fastdds-" + std::to_string(++probes));
-    b.operator_id("cyc-test");
-    b.robot_id("robot_1");
-    b.action(msg::BEHAVIOUR_SWITCH);
-    b.behaviour("sprint");
-    behaviour.write(b);
-    const auto r = replies.wait_for([&](const msg::CommandReply_& x) { return x.command_id() == b.command_id(); });
+    const auto r = testing::request(replies, [&](const std::string& id) {
+      b.command_id(id);
+      behaviour.write(b);
+    });
     return r && r->reason().find("has no behaviour 'sprint'") != std::string::npos;
   }, kEventDeadline)) << bridge.output();
   Process cyclone("cyc_operator", "cyclone_peer", {"operator-api", "robot_1", "40"});

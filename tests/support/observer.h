@@ -1,6 +1,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <map>
@@ -130,5 +131,27 @@ class All {
   std::vector<Msg> all_;
   std::unique_ptr<dds::Reader<PubSubT>> reader_;
 };
+
+/// A command id not used before in this process: `prefix` and a number.
+inline std::string fresh_id(const std::string& prefix) {
+  static std::atomic<int> n{0};
+  return prefix + std::to_string(++n);
+}
+
+/// Sends a command under a fresh id (`send(id)` writes it) and returns the first of `replies`
+/// to it; if none came within `resend`, sends it again under a new id: a reply writer that has
+/// not matched this reader yet drops the reply (each side matches the other on its own
+/// schedule). Nothing at the deadline. For commands that change nothing when repeated (probes).
+template <class ReplyPubSubT, class Send>
+std::optional<typename ReplyPubSubT::type> request(const All<ReplyPubSubT>& replies, Send send,
+                                                   std::chrono::milliseconds resend = std::chrono::seconds(3)) {
+  const auto end = std::chrono::steady_clock::now() + kEventDeadline;
+  do {
+    const std::string id = fresh_id("probe-");
+    send(id);
+    if (auto r = replies.wait_for([&](const auto& x) { return x.command_id() == id; }, resend)) return r;
+  } while (std::chrono::steady_clock::now() < end);
+  return std::nullopt;
+}
 
 }  // namespace usar::testing
