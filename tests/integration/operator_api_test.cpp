@@ -10,9 +10,7 @@
 
 #include <cmath>
 #include <limits>
-#include <map>
-#include <mutex>
-#include <thread>
+#include <optional>
 
 #include "system/profile/profile.h"
 #include "tests/support/observer.h"
@@ -22,6 +20,8 @@ namespace usar {
 namespace {
 
 namespace msg = usar_msgs::msg::dds_;
+using testing::All;
+using testing::kEventDeadline;
 using testing::Latest;
 using testing::Process;
 using testing::wait_until;
@@ -45,12 +45,7 @@ class OperatorApiTest : public ::testing::Test {
         *p_, dds::topic::kStatus, [](const msg::RobotStatus_& s) { return s.robot_id(); });
     behaviours_ = std::make_unique<Latest<msg::BehaviourSet_PubSubType>>(
         *p_, dds::topic::kBehaviours, [](const msg::BehaviourSet_& b) { return b.robot_id(); });
-    dds::Reader<msg::CommandReply_PubSubType>::Options o;
-    o.on_sample = [this](const msg::CommandReply_& r, const auto&) {
-      std::lock_guard<std::mutex> l(mutex_);
-      replies_.emplace(r.command_id(), r);
-    };
-    replies_reader_ = std::make_unique<dds::Reader<msg::CommandReply_PubSubType>>(*p_, dds::topic::kOpReplies, o);
+    replies_ = std::make_unique<All<msg::CommandReply_PubSubType>>(*p_, dds::topic::kOpReplies);
     joystick_ = std::make_unique<dds::Writer<msg::JoystickCommand_PubSubType>>(*p_, dds::topic::kOpJoystick);
     waypoints_ = std::make_unique<dds::Writer<msg::WaypointCommand_PubSubType>>(*p_, dds::topic::kOpWaypoints);
     behaviour_ = std::make_unique<dds::Writer<msg::BehaviourCommand_PubSubType>>(*p_, dds::topic::kOpBehaviour);
@@ -58,29 +53,45 @@ class OperatorApiTest : public ::testing::Test {
     label_ = std::make_unique<dds::Writer<msg::VictimLabelCommand_PubSubType>>(*p_, dds::topic::kOpLabel);
     alert_ = std::make_unique<dds::Writer<msg::AlertCommand_PubSubType>>(*p_, dds::topic::kOpAlert);
     select_ = std::make_unique<dds::Writer<msg::SelectRobot_PubSubType>>(*p_, dds::topic::kOpSelect);
-    ASSERT_TRUE(wait_until([&] { return behaviours_->has("robot_1") && truth_->has("robot_1"); }, 30s))
+    ASSERT_TRUE(wait_until([&] { return behaviours_->has("robot_1") && truth_->has("robot_1"); }, kEventDeadline))
         << controller_->output();
-    ASSERT_TRUE(wait_until([&] { return joystick_->matched() > 0 && select_->matched() > 0 && mode_->matched() > 0; }, 20s))
-        << bridge_->output();
-    std::this_thread::sleep_for(1s);
+    ASSERT_TRUE(wait_until([&] {
+      return joystick_->matched() > 0 && waypoints_->matched() > 0 && behaviour_->matched() > 0 && mode_->matched() > 0 &&
+             label_->matched() > 0 && alert_->matched() > 0 && select_->matched() > 0 && replies_->matched() > 0;
+    }, kEventDeadline)) << bridge_->output();
+    // The bridge knows what the table's reasons need, as its own replies show: robot_1's
+    // behaviours (else "has not published its behaviours yet") and the arena (else it forwards
+    // the waypoint to robot_3, whose controller is not running here, and expires it after 1 s).
+    auto no_sprint = with_header<msg::BehaviourCommand_>("");
+    no_sprint.action(msg::BEHAVIOUR_SWITCH);
+    no_sprint.behaviour("sprint");
+    ASSERT_TRUE(replies_with(*behaviour_, no_sprint, "has no behaviour 'sprint'")) << bridge_->output();
+    auto far = with_header<msg::WaypointCommand_>("", "robot_3");
+    far.action(msg::WAYPOINT_ADD);
+    msg::Point2D_ p;
+    p.x(500);
+    p.y(3);
+    far.points().push_back(p);
+    ASSERT_TRUE(replies_with(*waypoints_, far, "is outside the arena")) << bridge_->output();
   }
 
-  std::optional<msg::CommandReply_> reply(const std::string& id, std::chrono::milliseconds timeout = 5s) {
-    std::optional<msg::CommandReply_> r;
-    wait_until(
-        [&] {
-          std::lock_guard<std::mutex> l(mutex_);
-          auto it = replies_.find(id);
-          if (it == replies_.end()) return false;
-          r = it->second;
-          return true;
-        },
-        timeout);
-    return r;
+  // Sends `m` under fresh command ids until the bridge's reply to it says `reason`.
+  template <class W, class M>
+  bool replies_with(W& writer, M m, const std::string& reason) {
+    return wait_until([&] {
+      const auto r = testing::request(*replies_, [&](const std::string& id) {
+        m.command_id(id);
+        writer.write(m);
+      });
+      return r && r->reason().find(reason) != std::string::npos;
+    }, kEventDeadline);
   }
-  std::size_t reply_count(const std::string& id) {
-    std::lock_guard<std::mutex> l(mutex_);
-    return replies_.count(id);
+
+  std::optional<msg::CommandReply_> reply(const std::string& id) {
+    return replies_->wait_for([&](const msg::CommandReply_& r) { return r.command_id() == id; });
+  }
+  std::size_t reply_count(const std::string& id) const {
+    return replies_->count([&](const msg::CommandReply_& r) { return r.command_id() == id; });
   }
   template <class M>
   static M with_header(const std::string& id, const std::string& robot = "robot_1") {
@@ -98,7 +109,7 @@ class OperatorApiTest : public ::testing::Test {
   std::unique_ptr<Latest<msg::GroundTruthRobot_PubSubType>> truth_;
   std::unique_ptr<Latest<msg::RobotStatus_PubSubType>> status_;
   std::unique_ptr<Latest<msg::BehaviourSet_PubSubType>> behaviours_;
-  std::unique_ptr<dds::Reader<msg::CommandReply_PubSubType>> replies_reader_;
+  std::unique_ptr<All<msg::CommandReply_PubSubType>> replies_;
   std::unique_ptr<dds::Writer<msg::JoystickCommand_PubSubType>> joystick_;
   std::unique_ptr<dds::Writer<msg::WaypointCommand_PubSubType>> waypoints_;
   std::unique_ptr<dds::Writer<msg::BehaviourCommand_PubSubType>> behaviour_;
@@ -106,8 +117,6 @@ class OperatorApiTest : public ::testing::Test {
   std::unique_ptr<dds::Writer<msg::VictimLabelCommand_PubSubType>> label_;
   std::unique_ptr<dds::Writer<msg::AlertCommand_PubSubType>> alert_;
   std::unique_ptr<dds::Writer<msg::SelectRobot_PubSubType>> select_;
-  std::mutex mutex_;
-  std::multimap<std::string, msg::CommandReply_> replies_;
 };
 
 TEST_F(OperatorApiTest, BadCommandsAreRejectedWithReasonsAndTheFleetIsUnaffected) {
@@ -119,8 +128,12 @@ TEST_F(OperatorApiTest, BadCommandsAreRejectedWithReasonsAndTheFleetIsUnaffected
   auto r = reply("mode-tele");
   ASSERT_TRUE(r) << bridge_->output();
   ASSERT_EQ(r->status(), msg::REPLY_ACCEPTED) << r->reason();
-  ASSERT_TRUE(wait_until([&] { return status_->get("robot_1").mode() == msg::MODE_TELEOPERATED; }, 10s));
-  std::this_thread::sleep_for(1s);  // let it come to rest
+  ASSERT_TRUE(wait_until([&] { return status_->get("robot_1").mode() == msg::MODE_TELEOPERATED; }, kEventDeadline));
+  // At rest: the sim applies no forward command and the robot stands still.
+  ASSERT_TRUE(wait_until([&] {
+    const auto t = truth_->get("robot_1");
+    return t.commanded_linear() == 0.0 && std::abs(t.speed()) < 1e-3;
+  }, kEventDeadline)) << "speed " << truth_->get("robot_1").speed();
   const auto rest = truth_->get("robot_1").pose();
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -235,15 +248,23 @@ TEST_F(OperatorApiTest, BadCommandsAreRejectedWithReasonsAndTheFleetIsUnaffected
   select_->write(sel);
   ASSERT_TRUE(reply("select-1"));
   select_->write(sel);
-  ASSERT_TRUE(wait_until([&] { return reply_count("select-1") == 2; }, 5s));
+  ASSERT_TRUE(wait_until([&] { return reply_count("select-1") == 2; }, kEventDeadline));
 
-  std::this_thread::sleep_for(1500ms);
+  // Nothing more comes: a command forwarded to robot_3 (no controller here) gets its one reply
+  // when the bridge expires it, 1 s after; by then anything forwarded earlier was answered or
+  // expired too, and its reply went out before (one writer, in order).
+  auto expire = with_header<msg::ModeCommand_>("expire-1", "robot_3");
+  expire.action(msg::MODE_ACTION_SET_WEIGHT);
+  expire.autonomy_weight(0.5);
+  mode_->write(expire);
+  const auto expired = reply("expire-1");
+  ASSERT_TRUE(expired) << bridge_->output();
+  EXPECT_NE(expired->reason().find("robot_3 did not answer"), std::string::npos) << expired->reason();
   for (const auto& row : table) EXPECT_EQ(reply_count(row.id), 1u) << "exactly one reply for '" << row.id << "'";
   {
-    std::lock_guard<std::mutex> l(mutex_);
-    auto range = replies_.equal_range("select-1");
     int accepted = 0, rejected = 0;
-    for (auto it = range.first; it != range.second; ++it) (it->second.status() == msg::REPLY_ACCEPTED ? accepted : rejected)++;
+    for (const auto& x : replies_->get())
+      if (x.command_id() == "select-1") (x.status() == msg::REPLY_ACCEPTED ? accepted : rejected)++;
     EXPECT_EQ(accepted, 1);
     EXPECT_EQ(rejected, 1);
   }
@@ -252,7 +273,8 @@ TEST_F(OperatorApiTest, BadCommandsAreRejectedWithReasonsAndTheFleetIsUnaffected
   EXPECT_TRUE(bridge_->alive()) << bridge_->output();
   EXPECT_TRUE(controller_->alive()) << controller_->output();
   const auto tick = status_->get("robot_1").tick();
-  EXPECT_TRUE(wait_until([&] { return status_->get("robot_1").tick() > tick + 5; }, 5s)) << "robot_1 stopped ticking";
+  EXPECT_TRUE(wait_until([&] { return status_->get("robot_1").tick() > tick + 5; }, kEventDeadline))
+      << "robot_1 stopped ticking";
 }
 
 }  // namespace
