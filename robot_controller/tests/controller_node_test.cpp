@@ -322,7 +322,7 @@ TEST_F(LockstepBridgeStartTest, HoldsTheFirstTickUntilTheBridgeIsThereAndItGetsT
   EXPECT_EQ(answered("robot_2", 0), 0u);
   // The bridge comes up as the real one does: its (durable, lockstep) candidates reader, then its
   // progress writer. The held frames are answered now, without the sim sending them again.
-  All<msg::VictimCandidates_PubSubType> candidates(dds_, dds::topic::kVictimCandidates, {64, true});
+  All<msg::VictimCandidates_PubSubType> candidates(dds_, dds::topic::kVictimCandidates, kKeep64, /*durable=*/true);
   dds::Writer<msg::RegistryProgress_PubSubType> progress(dds_, dds::topic::kRegistryProgress);
   ASSERT_TRUE(wait_until([&] { return answered("robot_1", 0) == 1 && answered("robot_2", 0) == 1; }, kEventDeadline))
       << logs();

@@ -88,12 +88,14 @@ template <class PubSubT>
 class All {
  public:
   using Msg = typename PubSubT::type;
-  /// `min_history`: keep at least that many samples per instance (a burst written at once).
-  All(dds::Participant& p, std::string_view topic, int min_history = 0) {
+  /// `min_history`: keep at least that many samples per instance (a burst written at once);
+  /// `durable`: transient-local, so samples written before this reader matched arrive too.
+  All(dds::Participant& p, std::string_view topic, int min_history = 0, bool durable = false) {
     typename dds::Reader<PubSubT>::Options o;
-    if (min_history > 0) {
+    if (min_history > 0 || durable) {
       QosRole role = p.roles().get(dds::Participant::info(topic).role);
       role.history_depth = std::max(role.history_depth, min_history);
+      if (durable) role.durability = Durability::kTransientLocal;
       o.role = role;
     }
     o.on_sample = [this](const Msg& m, const auto&) {
