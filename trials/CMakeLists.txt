@@ -13,7 +13,7 @@ target_link_libraries(trials_config PUBLIC trials_core usar_yaml)
 usar_warnings(trials_config)
 
 add_executable(usar_alert_score node/alert_score_main.cpp)
-target_link_libraries(usar_alert_score PRIVATE trials_core usar_node)
+target_link_libraries(usar_alert_score PRIVATE trials_core usar_node usar_dds)
 usar_warnings(usar_alert_score)
 
 # The simulated operator: its own program, reading only what the console shows.
