@@ -58,7 +58,7 @@ void OccupancyGrid::begin_cycle(Tick t) {
 
 void OccupancyGrid::hit_cell(std::uint32_t index) {
   const int current = value(index);
-  const int next = std::min(OccupancyRule::kMax, current + rule_.hit_increment);
+  const int next = rule_.hit(current);
   store(index, next);
   if (next == current || cells_[index].changed) return;
   if (changes_.size() < max_changes_) {
@@ -71,14 +71,12 @@ void OccupancyGrid::hit_cell(std::uint32_t index) {
 
 void OccupancyGrid::assign(std::uint32_t index, int v, Tick tick) {
   begin_cycle(tick);
-  v = std::clamp(v, OccupancyRule::kMin, OccupancyRule::kMax);
-  store(index, tick >= now_ ? v : rule_.decayed(v, tick, now_));
+  store(index, rule_.decayed(OccupancyRule::clamp(v), tick, now_));
 }
 
 void OccupancyGrid::merge_max(std::uint32_t index, int v, Tick tick) {
   begin_cycle(tick);
-  v = std::clamp(v, OccupancyRule::kMin, OccupancyRule::kMax);
-  const int incoming = tick >= now_ ? v : rule_.decayed(v, tick, now_);
+  const int incoming = rule_.decayed(OccupancyRule::clamp(v), tick, now_);
   if (incoming > value(index)) store(index, incoming);
 }
 

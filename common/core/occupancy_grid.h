@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -68,14 +69,27 @@ struct OccupancyRule {
   int hit_increment = 2;
   int persist_threshold = 20;  ///< at or above: black, no decay
 
-  /// The value in cycle `now` of a cell that held `v` after cycle `stamp`
-  /// (stamp <= now) and was not hit since.
+  /// The value in cycle `now` of a cell that held `v` after cycle `stamp` and
+  /// was not hit since (`v` itself for now <= stamp: nothing decays before its stamp).
   int decayed(int v, Tick stamp, Tick now) const {
-    if (v >= persist_threshold) return v;
+    if (v >= persist_threshold || now <= stamp) return v;
     const Tick age = now - stamp;
     if (age >= static_cast<Tick>(v - kMin)) return kMin;
     return v - static_cast<int>(age);
   }
+  /// The value after one more laser return in the same cycle.
+  int hit(int v) const { return std::min(kMax, v + hit_increment); }
+  /// A received value brought into [-1, 21].
+  static int clamp(int v) { return std::clamp(v, kMin, kMax); }
+  /// The merge of two maps' cells (the fleet's merged map): the larger of the
+  /// values that `a` (held after cycle `a_stamp`) and `b` (after `b_stamp`)
+  /// have in cycle `at`, which is at or after both stamps.
+  int merged(int a, Tick a_stamp, int b, Tick b_stamp, Tick at) const {
+    return std::max(decayed(a, a_stamp, at), decayed(b, b_stamp, at));
+  }
+  /// The cycle in which a grey value `v` (0 < v < persist_threshold) held after
+  /// cycle `stamp` has decayed to 0 (hidden).
+  Tick hidden_at(int v, Tick stamp) const { return stamp + static_cast<Tick>(v); }
 };
 
 enum class CellShade { kHidden, kGrey, kBlack };

@@ -1,6 +1,7 @@
 #include "common/dds/convert.h"
 
 #include <algorithm>
+#include <limits>
 
 namespace usar::dds {
 
@@ -39,6 +40,27 @@ usar_msgs::msg::dds_::Point2D_ to_point(const Vec2& v) {
 }
 
 Vec2 from_msg(const usar_msgs::msg::dds_::Point2D_& p) { return {p.x(), p.y()}; }
+
+usar_msgs::msg::dds_::GridInfo_ to_msg(const GridGeometry& g) {
+  usar_msgs::msg::dds_::GridInfo_ m;
+  m.resolution(static_cast<float>(g.resolution));
+  m.width(static_cast<std::uint32_t>(g.width));
+  m.height(static_cast<std::uint32_t>(g.height));
+  m.origin_x(g.origin_x);
+  m.origin_y(g.origin_y);
+  return m;
+}
+
+GridGeometry from_msg(const usar_msgs::msg::dds_::GridInfo_& m) {
+  constexpr auto kMax = static_cast<std::uint32_t>(std::numeric_limits<int>::max());
+  GridGeometry g;
+  g.resolution = m.resolution();
+  g.width = m.width() > kMax ? 0 : static_cast<int>(m.width());
+  g.height = m.height() > kMax ? 0 : static_cast<int>(m.height());
+  g.origin_x = m.origin_x();
+  g.origin_y = m.origin_y();
+  return g;
+}
 
 SimTime decided_at(const usar_msgs::msg::dds_::VictimRecord_& r) {
   return std::max(from_msg(r.first_seen()), from_msg(r.labelled_at()));

@@ -2,9 +2,11 @@
 
 #include <usar_idl/builtin_interfaces.h>
 #include <usar_idl/common.h>
+#include <usar_idl/map.h>
 #include <usar_idl/victims.h>
 
 #include "common/core/geometry.h"
+#include "common/core/occupancy_grid.h"
 #include "common/core/sim_time.h"
 
 namespace usar::dds {
@@ -19,6 +21,11 @@ Pose2D from_msg(const usar_msgs::msg::dds_::Pose2D_& p);
 
 usar_msgs::msg::dds_::Point2D_ to_point(const Vec2& v);
 Vec2 from_msg(const usar_msgs::msg::dds_::Point2D_& p);
+
+/// A grid's geometry both ways. A width or height beyond what GridGeometry
+/// holds (INT_MAX cells) reads as 0, so the geometry is invalid (refused).
+usar_msgs::msg::dds_::GridInfo_ to_msg(const GridGeometry& g);
+GridGeometry from_msg(const usar_msgs::msg::dds_::GridInfo_& m);
 
 /// When the bridge last changed a registry record (the later of first seen and
 /// labelled): in lockstep, the start of the tick whose candidates decided it.

@@ -2,3 +2,12 @@ usar_gtest(common_yaml_test SOURCES yaml_reader_test.cpp LINK usar_yaml)
 usar_gtest(common_core_test SOURCES core_test.cpp LINK usar_common_core)
 usar_gtest(common_dds_test SOURCES dds_test.cpp key_filter_test.cpp LINK usar_dds DDS)
 usar_gtest(common_occupancy_grid_test SOURCES occupancy_grid_test.cpp LINK usar_common_core)
+
+# The map rule's test vectors, written once and shared with the merged map's
+# test (hmi_bridge/tests) and the console's (tests/js/console_units_test.cjs).
+find_package(nlohmann_json 3 REQUIRED)
+set(USAR_OCCUPANCY_VECTORS ${CMAKE_CURRENT_SOURCE_DIR}/data/occupancy_vectors.json CACHE INTERNAL
+    "The occupancy map rule's test vectors")
+usar_gtest(common_occupancy_vectors_test SOURCES occupancy_vectors_test.cpp
+           LINK usar_common_core nlohmann_json::nlohmann_json)
+target_compile_definitions(common_occupancy_vectors_test PRIVATE USAR_OCCUPANCY_VECTORS="${USAR_OCCUPANCY_VECTORS}")

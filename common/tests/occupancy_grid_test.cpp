@@ -38,6 +38,32 @@ TEST(OccupancyRule, DecaysOnePerCycleBelowTwentyAndNeverBelowMinusOne) {
   EXPECT_EQ(r.decayed(-1, 0, 5), -1);
 }
 
+TEST(OccupancyRule, NothingDecaysBeforeItsStamp) {
+  const OccupancyRule r;
+  EXPECT_EQ(r.decayed(7, 100, 99), 7);  // a reader asked about an earlier cycle (MergedMap::value)
+  EXPECT_EQ(r.decayed(7, 100, 100), 7);
+}
+
+TEST(OccupancyRule, HitsAddTheIncrementUpTo21AndReceivedValuesAreClamped) {
+  const OccupancyRule r;
+  EXPECT_EQ(r.hit(-1), 1);
+  EXPECT_EQ(r.hit(18), 20);
+  EXPECT_EQ(r.hit(20), 21);
+  EXPECT_EQ(r.hit(21), 21);
+  EXPECT_EQ(OccupancyRule::clamp(-5), -1);
+  EXPECT_EQ(OccupancyRule::clamp(30), 21);
+  EXPECT_EQ(OccupancyRule::clamp(7), 7);
+}
+
+TEST(OccupancyRule, MergeKeepsTheLargerValueAtTheLaterCycleAndGreyHidesOnTime) {
+  const OccupancyRule r;
+  EXPECT_EQ(r.merged(10, 20, 12, 15, 20), 10);  // 12 after cycle 15 is 7 in cycle 20
+  EXPECT_EQ(r.merged(5, 50, 20, 1, 50), 20);    // black wins, whenever it was set
+  EXPECT_EQ(r.merged(-1, 0, -1, 0, 9), -1);
+  EXPECT_EQ(r.hidden_at(7, 10), 17u);
+  EXPECT_EQ(r.decayed(7, 10, r.hidden_at(7, 10)), 0);
+}
+
 TEST(OccupancyRule, ShadesAreHiddenGreyBlack) {
   const OccupancyRule r;
   EXPECT_EQ(shade(-1, r), CellShade::kHidden);

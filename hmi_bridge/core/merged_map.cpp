@@ -5,14 +5,17 @@
 
 namespace usar::bridge {
 
+namespace {
+constexpr std::size_t kMaxCells = 100000000;  ///< a larger grid is refused (~1.1 GB here)
+}  // namespace
+
 bool MergedMap::apply(const GridGeometry& g, Tick tick, const std::vector<std::uint32_t>& cells,
                       const std::vector<std::int8_t>& values) {
   if (!geometry_) {
-    if (g.width == 0 || g.height == 0 || !(g.resolution > 0) || static_cast<std::uint64_t>(g.width) * g.height > 100000000ull)
-      return false;
+    if (!g.valid() || g.cells() > kMaxCells) return false;
     geometry_ = g;
-    const std::size_t n = static_cast<std::size_t>(g.width) * g.height;
-    value_.assign(n, -1);
+    const std::size_t n = g.cells();
+    value_.assign(n, static_cast<std::int8_t>(OccupancyRule::kMin));
     tick_.assign(n, 0);
     dirty_flag_.assign(n, 0);
     visible_flag_.assign(n, 0);
@@ -27,21 +30,19 @@ bool MergedMap::apply(const GridGeometry& g, Tick tick, const std::vector<std::u
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t c = cells[i];
     if (c >= value_.size()) continue;
-    const int u = std::clamp<int>(values[i], -1, 21);
     const Tick at = std::max(tick_[c], tick);
-    const int mine = effective(value_[c], tick_[c], at);
-    const int theirs = effective(static_cast<std::int8_t>(u), tick, at);
-    const int merged = std::max(mine, theirs);
+    const int mine = effective(c, at);
+    const int merged = rule_.merged(value_[c], tick_[c], OccupancyRule::clamp(values[i]), tick, at);
     if (merged == mine && at == tick_[c]) continue;
     const bool changed = merged != mine;
     value_[c] = static_cast<std::int8_t>(merged);
     tick_[c] = at;
-    if (merged > -1 && !visible_flag_[c]) {
+    if (merged > OccupancyRule::kMin && !visible_flag_[c]) {
       visible_flag_[c] = 1;
       visible_.push_back(c);
     }
-    if (merged > 0 && merged < black_) {
-      const Tick expiry = at + static_cast<Tick>(merged);
+    if (shade(merged, rule_) == CellShade::kGrey) {
+      const Tick expiry = rule_.hidden_at(merged, at);
       if (expiring == nullptr || expiry != last_expiry) {
         expiring = &expiries_[expiry];
         last_expiry = expiry;
@@ -57,8 +58,8 @@ bool MergedMap::apply(const GridGeometry& g, Tick tick, const std::vector<std::u
 }
 
 int MergedMap::value(std::uint32_t cell, Tick now) const {
-  if (cell >= value_.size()) return -1;
-  return effective(value_[cell], tick_[cell], now);
+  if (cell >= value_.size()) return OccupancyRule::kMin;
+  return effective(cell, now);
 }
 
 void MergedMap::take_changes(Tick now, std::vector<std::uint32_t>& cells, std::vector<std::int8_t>& values) {
@@ -67,7 +68,7 @@ void MergedMap::take_changes(Tick now, std::vector<std::uint32_t>& cells, std::v
   // Cells that decay hides by `now`.
   while (!expiries_.empty() && expiries_.begin()->first <= now) {
     for (std::uint32_t c : expiries_.begin()->second)
-      if (!dirty_flag_[c] && effective(value_[c], tick_[c], now) <= 0 && value_[c] > 0) {
+      if (!dirty_flag_[c] && shade(effective(c, now), rule_) == CellShade::kHidden && value_[c] > 0) {
         dirty_flag_[c] = 1;
         dirty_.push_back(c);
       }
@@ -76,7 +77,7 @@ void MergedMap::take_changes(Tick now, std::vector<std::uint32_t>& cells, std::v
   for (std::uint32_t c : dirty_) {
     dirty_flag_[c] = 0;
     cells.push_back(c);
-    values.push_back(static_cast<std::int8_t>(effective(value_[c], tick_[c], now)));
+    values.push_back(static_cast<std::int8_t>(effective(c, now)));
   }
   dirty_.clear();
 }
@@ -85,8 +86,8 @@ void MergedMap::snapshot(Tick now, std::vector<std::uint32_t>& cells, std::vecto
   cells.clear();
   values.clear();
   for (std::uint32_t c : visible_) {
-    const int v = effective(value_[c], tick_[c], now);
-    if (v > -1) {
+    const int v = effective(c, now);
+    if (v > OccupancyRule::kMin) {
       cells.push_back(c);
       values.push_back(static_cast<std::int8_t>(v));
     }
@@ -96,7 +97,7 @@ void MergedMap::snapshot(Tick now, std::vector<std::uint32_t>& cells, std::vecto
 std::size_t MergedMap::known_cells(Tick now) const {
   std::size_t n = 0;
   for (std::uint32_t c : visible_)
-    if (effective(value_[c], tick_[c], now) > 0) ++n;
+    if (shade(effective(c, now), rule_) != CellShade::kHidden) ++n;
   return n;
 }
 
@@ -106,16 +107,17 @@ foxglove::GridImage MergedMap::display(Tick now, double resolution) const {
   const GridGeometry& g = *geometry_;
   const int factor = std::max(1, static_cast<int>(std::lround(resolution / g.resolution)));
   img.resolution = g.resolution * factor;
-  img.width = (g.width + factor - 1) / factor;
-  img.height = (g.height + factor - 1) / factor;
+  const auto width = static_cast<std::uint32_t>(g.width);
+  img.width = (width + factor - 1) / factor;
+  img.height = (static_cast<std::uint32_t>(g.height) + factor - 1) / factor;
   img.origin_x = g.origin_x;
   img.origin_y = g.origin_y;
   img.classes.assign(static_cast<std::size_t>(img.width) * img.height, 0);
   for (std::uint32_t c : visible_) {
-    const int v = effective(value_[c], tick_[c], now);
-    if (v <= 0) continue;
-    const std::uint8_t cls = v >= black_ ? 2 : 1;
-    const std::uint32_t x = (c % g.width) / factor, y = (c / g.width) / factor;
+    const CellShade s = shade(effective(c, now), rule_);
+    if (s == CellShade::kHidden) continue;
+    const std::uint8_t cls = s == CellShade::kBlack ? 2 : 1;
+    const std::uint32_t x = (c % width) / factor, y = (c / width) / factor;
     auto& d = img.classes[static_cast<std::size_t>(y) * img.width + x];
     d = std::max(d, cls);
   }

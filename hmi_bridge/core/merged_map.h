@@ -5,37 +5,31 @@
 #include <optional>
 #include <vector>
 
+#include "common/core/occupancy_grid.h"
 #include "common/core/sim_time.h"
 #include "hmi_bridge/core/foxglove/viz.h"
 
 namespace usar::bridge {
 
-/// Geometry of an occupancy grid (map.idl GridInfo_).
-struct GridGeometry {
-  double resolution = 0.02;
-  std::uint32_t width = 0;
-  std::uint32_t height = 0;
-  double origin_x = 0.0;
-  double origin_y = 0.0;
-  bool operator==(const GridGeometry& o) const {
-    return resolution == o.resolution && width == o.width && height == o.height && origin_x == o.origin_x &&
-           origin_y == o.origin_y;
-  }
-};
-
 /// The fleet's merged occupancy grid: the cell-wise maximum of every robot's
-/// thesis map (4.8.2: values -1..21, +2 per hit, every cell below the black
-/// threshold loses 1 per cycle).
+/// thesis map, under the one map rule (common/core/occupancy_grid.h:
+/// OccupancyRule, GridGeometry).
 ///
 /// Every robot's cells decay at the same rate, so the maximum of several
 /// decaying values decays at that rate too: the merged map stores, per cell,
 /// one value and the tick it held it, and decays lazily when read. An update
-/// (cell, value, tick) from any robot is merged as max(merged value at that
-/// tick, update). This makes the merge order-insensitive and tolerant of lost
-/// updates (a lost update only loses hits), and costs O(updated cells).
+/// (cell, value, tick) from any robot is merged as OccupancyRule::merged (the
+/// larger value at the later of the two ticks). This makes the merge
+/// order-insensitive and tolerant of lost updates (a lost update only loses
+/// hits), and costs O(updated cells). Unlike OccupancyGrid (one clock for the
+/// whole grid), each cell keeps its own full tick, so the map can be read at
+/// any tick, also one before the newest update.
 class MergedMap {
  public:
-  explicit MergedMap(int black_threshold = 20) : black_(black_threshold) {}
+  /// `persist_threshold`: the rule's black threshold (controller.map.black_threshold).
+  explicit MergedMap(int persist_threshold = OccupancyRule{}.persist_threshold) {
+    rule_.persist_threshold = persist_threshold;
+  }
 
   /// Applies one robot's update. The first update sets the geometry; updates
   /// with a different geometry are refused (returns false).
@@ -61,12 +55,8 @@ class MergedMap {
   std::size_t known_cells(Tick now) const;  ///< cells displayed grey or black at `now`
 
  private:
-  int effective(std::int8_t v, Tick t, Tick now) const {
-    if (v >= black_ || now <= t) return v;
-    const Tick age = now - t;
-    return age >= static_cast<Tick>(v + 1) ? -1 : v - static_cast<int>(age);
-  }
-  int black_;
+  int effective(std::uint32_t c, Tick now) const { return rule_.decayed(value_[c], tick_[c], now); }
+  OccupancyRule rule_;
   std::optional<GridGeometry> geometry_;
   std::vector<std::int8_t> value_;
   std::vector<Tick> tick_;

@@ -711,8 +711,7 @@ struct BridgeNode::Impl {
           ++map_inbox_dropped;
           return;
         }
-        map_inbox.push_back({m.source(), {i.resolution(), i.width(), i.height(), i.origin_x(), i.origin_y()}, m.tick(),
-                             m.cells(), m.values()});
+        map_inbox.push_back({m.source(), dds::from_msg(i), m.tick(), m.cells(), m.values()});
       }
       // Droppable: a robot's map update only adds hits, and a lost one is made good by the next
       // (map.idl); a full queue drops these before control messages.
@@ -774,13 +773,7 @@ struct BridgeNode::Impl {
     out.tick(tick);
     out.seq(seq);
     out.full_snapshot(full);
-    if (const auto& g = merged.geometry()) {
-      out.info().resolution(static_cast<float>(g->resolution));
-      out.info().width(g->width);
-      out.info().height(g->height);
-      out.info().origin_x(g->origin_x);
-      out.info().origin_y(g->origin_y);
-    }
+    if (const auto& g = merged.geometry()) out.info(dds::to_msg(*g));
     if (full)
       merged.snapshot(tick, out.cells(), out.values());
     else

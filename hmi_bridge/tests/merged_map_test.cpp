@@ -4,7 +4,9 @@
 
 #include <algorithm>
 
+#include "common/core/occupancy_grid.h"
 #include "common/core/rng.h"
+#include "common/tests/occupancy_vectors.h"
 
 namespace usar::bridge {
 namespace {
@@ -92,6 +94,89 @@ TEST(MergedMap, RefusesForeignGeometryAndBadIndices) {
   EXPECT_EQ(m.value(1000000, 2), -1);
   MergedMap empty;
   EXPECT_FALSE(empty.apply({0.1, 0, 10, 0, 0}, 1, {}, {}));
+}
+
+// The bridge's merged map and the robots' own grid (common/core/occupancy_grid.h)
+// follow the one map rule: robots build OccupancyGrids from hits and publish
+// their changed cells every cycle (now and then a snapshot), as controllers do; the
+// merged map and an OccupancyGrid merging the same updates with merge_max hold
+// the same cells, and both are the cell-wise maximum of the robots' maps.
+TEST(MergedMap, HoldsTheSameCellsAsTheRobotGridMergingTheSameUpdates) {
+  const GridGeometry geo = GridGeometry::covering(0.0, 0.0, 3.0, 2.0, 0.1);  // 30 x 20 cells
+  std::vector<OccupancyGrid> robots(3, OccupancyGrid(geo, {}));
+  OccupancyGrid grid(geo, {});
+  MergedMap merged;
+  Rng rng(5);
+  std::vector<std::uint32_t> cells, grid_cells;
+  std::vector<std::int8_t> values, grid_values;
+  for (Tick t = 1; t <= 1500; ++t) {
+    for (std::size_t r = 0; r < robots.size(); ++r) {
+      OccupancyGrid& robot = robots[r];
+      robot.begin_cycle(t);
+      // Some cells are hit often (black), others now and then (grey, fading).
+      const int n = static_cast<int>(rng.below(5));
+      for (int k = 0; k < n; ++k)
+        robot.hit_cell(static_cast<std::uint32_t>(rng.below(rng.uniform() < 0.3 ? 12 : geo.cells())));
+      if (t % 97 == r) {  // now and then a snapshot, else the changed cells (both with values now)
+        robot.snapshot(cells, values);
+      } else {
+        cells = robot.changes();
+        values.clear();
+        for (auto c : cells) values.push_back(static_cast<std::int8_t>(robot.value(c)));
+      }
+      robot.clear_changes();
+      ASSERT_TRUE(merged.apply(geo, t, cells, values));
+      for (std::size_t i = 0; i < cells.size(); ++i) grid.merge_max(cells[i], values[i], t);
+    }
+    grid.begin_cycle(t);
+    for (std::uint32_t c = 0; c < geo.cells(); ++c) ASSERT_EQ(merged.value(c, t), grid.value(c)) << "cell " << c << " tick " << t;
+    merged.snapshot(t, cells, values);
+    grid.snapshot(grid_cells, grid_values);
+    std::vector<std::pair<std::uint32_t, int>> a, b;
+    for (std::size_t i = 0; i < cells.size(); ++i) a.emplace_back(cells[i], values[i]);
+    for (std::size_t i = 0; i < grid_cells.size(); ++i) b.emplace_back(grid_cells[i], grid_values[i]);
+    std::sort(a.begin(), a.end());
+    ASSERT_EQ(a, b) << "tick " << t;
+    for (std::uint32_t c = 0; c < geo.cells(); ++c) {
+      int expected = OccupancyRule::kMin;
+      for (const auto& robot : robots) expected = std::max(expected, robot.value(c));
+      ASSERT_EQ(merged.value(c, t), expected) << "cell " << c << " tick " << t;
+    }
+  }
+}
+
+// The map rule's test vectors (common/tests/data/occupancy_vectors.json), which
+// the robots' grid and the console's map are checked against too: one stream,
+// and several sources merged in any order.
+TEST(MergedMap, HoldsTheCellsTheMapRuleVectorsExpect) {
+  const test::OccupancyVectors dut = test::load_occupancy_vectors();
+  std::vector<test::VectorSequence> sequences = dut.streams;
+  sequences.insert(sequences.end(), dut.merges.begin(), dut.merges.end());
+  ASSERT_GT(sequences.size(), dut.streams.size());
+  for (const auto& seq : sequences) {
+    SCOPED_TRACE(seq.name);
+    MergedMap m(dut.rule.persist_threshold);
+    std::vector<std::uint32_t> cells;
+    std::vector<std::int8_t> values;
+    for (const auto& st : seq.steps) {
+      if (st.kind == test::VectorStep::Kind::kUpdate) {
+        ASSERT_TRUE(m.apply(dut.geometry, st.tick, st.cells, st.values));
+        continue;
+      }
+      const std::vector<int> expected = st.expected_values(dut.geometry.cells());
+      std::size_t shown = 0;
+      for (std::uint32_t c = 0; c < expected.size(); ++c) {
+        EXPECT_EQ(m.value(c, st.tick), expected[c]) << "cell " << c << " at tick " << st.tick;
+        shown += expected[c] > 0 ? 1 : 0;
+      }
+      EXPECT_EQ(m.known_cells(st.tick), shown) << "at tick " << st.tick;
+      m.snapshot(st.tick, cells, values);
+      std::vector<std::pair<std::uint32_t, int>> listed;
+      for (std::size_t i = 0; i < cells.size(); ++i) listed.emplace_back(cells[i], values[i]);
+      std::sort(listed.begin(), listed.end());
+      EXPECT_EQ(listed, st.expected) << "snapshot at tick " << st.tick;
+    }
+  }
 }
 
 TEST(MergedMap, DisplayDownsamplesToTheHighestClass) {

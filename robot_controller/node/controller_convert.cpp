@@ -246,12 +246,7 @@ void fill_map_update(const std::string& robot_id, const OccupancyGrid& grid, std
   out.tick(grid.now());
   out.seq(seq);
   out.full_snapshot(snapshot);
-  const GridGeometry& g = grid.geometry();
-  out.info().resolution(static_cast<float>(g.resolution));
-  out.info().width(static_cast<std::uint32_t>(g.width));
-  out.info().height(static_cast<std::uint32_t>(g.height));
-  out.info().origin_x(g.origin_x);
-  out.info().origin_y(g.origin_y);
+  out.info(dds::to_msg(grid.geometry()));
   if (snapshot) {
     grid.snapshot(scratch_cells, scratch_values);
     out.cells().assign(scratch_cells.begin(), scratch_cells.end());

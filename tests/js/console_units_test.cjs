@@ -1,6 +1,7 @@
 // The console's plain logic (hmi_bridge/web/src/core/), without a browser:
 // command ids and reply matching, the occupancy map's incremental pixels and
-// decay, the CDR key peek, geometry of the joystick, camera boxes and the view,
+// decay (also against the map rule's shared test vectors), the CDR key peek,
+// geometry of the joystick, camera boxes and the view,
 // alert ordering, virtual-list windows, paths and chart series.
 "use strict";
 const assert = require("assert");
@@ -219,6 +220,68 @@ test("a sequence gap waits for the next snapshot, which replaces the map", async
   m.apply(update(5, 15, [[99, 99, 21]], false, 100, 100));
   m.apply({ ...update(6, 16, [], false, 100, 100), cells: Uint32Array.of(100 * 100 + 5), values: Int8Array.of(21) });
   assert.strictEqual(m.visibleCells, 2);
+});
+
+// The map rule's test vectors (common/tests/data/occupancy_vectors.json), the same
+// ones the robots' grid and the bridge's merged map are checked against
+// (common/tests/occupancy_vectors_test.cpp, hmi_bridge/tests/merged_map_test.cpp).
+// The console applies one stream (the bridge's merged map), so it runs the
+// vectors' single-source streams; merging several sources is the bridge's job.
+// It keeps what it draws: every cell's shade and the value of every shown cell
+// (grey or black) are exact; a hidden cell reads as hidden (0 or -1), because
+// the console creates no tile for cells that were never shown and stores 16-bit
+// stamps, so a hidden cell's 0 and -1 are not told apart.
+const vectors = JSON.parse(fs.readFileSync(
+  path.join(process.env.USAR_SOURCE_DIR, "common", "tests", "data", "occupancy_vectors.json"), "utf8"));
+const vg = vectors.geometry;
+const vectorCell = (c) => [c % vg.width, Math.floor(c / vg.width)];
+const vectorCentre = (c) => vectorCell(c).map((i, k) => [vg.origin_x, vg.origin_y][k] + (i + 0.5) * vg.resolution);
+const vectorShade = (v) => (v >= vectors.rule.persist_threshold ? 2 : v > 0 ? 1 : 0);
+const vectorUpdate = (seq, tick, cells, values) => ({ source: "merged", tick: BigInt(tick), seq, full_snapshot: seq === 0,
+  info: vg, cells: Uint32Array.from(cells), values: Int8Array.from(values) });
+
+// The value and the drawn shade of vector cell c now, against the expected value.
+function expectVectorCell(m, c, expected, what) {
+  const got = m.valueAt(...vectorCentre(c));
+  if (expected > 0) assert.strictEqual(got, expected, `${what}: value of cell ${c}`);
+  else assert.ok(got === 0 || got === -1, `${what}: cell ${c} reads ${got}, not hidden (expected ${expected})`);
+  const p = pixel(m, ...vectorCell(c));
+  const drawn = p === null || p[3] === 0 ? 0 : p[0] === 0 ? 2 : 1;
+  assert.strictEqual(drawn, vectorShade(expected), `${what}: shade of cell ${c}`);
+}
+
+test("the occupancy map decays, shades and indexes as the map rule's vectors say", async () => {
+  const { OccupancyMap, shadeOf } = await load("occupancy.js");
+  for (const [v, s] of vectors.shade) assert.strictEqual(shadeOf(v, vectors.rule.persist_threshold), s, `shade of ${v}`);
+  for (const [v, stamp, now, expected] of vectors.decay) {
+    const m = new OccupancyMap({ blackThreshold: vectors.rule.persist_threshold });
+    m.apply(vectorUpdate(0, stamp, [0], [v]));
+    m.advance(now);
+    expectVectorCell(m, 0, expected, `${v} after ${stamp}, at ${now}`);
+  }
+  const m = new OccupancyMap();
+  m.reset(vg);
+  for (const [x, y, expected] of vectors.index) assert.strictEqual(m.indexOf(x, y), expected, `(${x}, ${y})`);
+});
+
+test("the occupancy map holds the cells the map rule's vectors expect of one stream", async () => {
+  const { OccupancyMap } = await load("occupancy.js");
+  assert.ok(vectors.streams.length > 0);
+  for (const seq of vectors.streams) {
+    const m = new OccupancyMap({ blackThreshold: vectors.rule.persist_threshold });
+    let n = 0;
+    for (const step of seq.steps) {
+      if (!("expect" in step)) {
+        assert.strictEqual(m.apply(vectorUpdate(n++, step.tick, step.cells, step.values)), true);
+        continue;
+      }
+      m.advance(step.expect);
+      const expected = new Array(vg.width * vg.height).fill(-1);
+      for (const [c, v] of step.cells) expected[c] = v;
+      expected.forEach((v, c) => expectVectorCell(m, c, v, `${seq.name}, tick ${step.expect}`));
+      assert.strictEqual(m.visibleCells, expected.filter((v) => v > 0).length, `${seq.name}: cells shown at ${step.expect}`);
+    }
+  }
 });
 
 test("the CDR key peek reads robot_id from real CDR of every per-robot type", async () => {

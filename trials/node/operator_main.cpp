@@ -276,10 +276,8 @@ int main(int argc, char** argv) {
     map_o.on_sample = [&](const msg::MapUpdate_& m, const auto&) {
       {
         std::lock_guard<std::mutex> lock(console.mutex);
-        const bridge::GridGeometry g{m.info().resolution(), m.info().width(), m.info().height(), m.info().origin_x(),
-                                     m.info().origin_y()};
         if (m.full_snapshot() && !lockstep) console.map = std::make_unique<bridge::MergedMap>();
-        if (console.map->apply(g, m.tick(), m.cells(), m.values())) console.map_tick = std::max(console.map_tick, m.tick());
+        if (console.map->apply(udds::from_msg(m.info()), m.tick(), m.cells(), m.values())) console.map_tick = std::max(console.map_tick, m.tick());
         if (console.view) console.view->on_map(m.source(), m.seq());
       }
       notify();

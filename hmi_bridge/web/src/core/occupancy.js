@@ -8,7 +8,9 @@
 // hidden. An update carries each cell's value at `tick`; cells below 20 then lose
 // 1 per cycle, so a grey cell of value v set at tick t disappears at tick t + v.
 // The map applies that rule itself (the contract lets consumers rely on it), so
-// grey cells fade on time whether or not the producer re-sends them.
+// grey cells fade on time whether or not the producer re-sends them. The rule is
+// written in C++ once (common/core/occupancy_grid.h); this copy is checked
+// against the same test vectors (common/tests/data/occupancy_vectors.json).
 
 export const TILE = 256;  // cells per tile side
 /** Beyond this many changed cells in a tile per frame, its dirty rectangle is uploaded whole. */
