@@ -1,6 +1,7 @@
 # HMI bridge: validation, aggregation and protocol cores (bridge_core: no
 # middleware, no sockets), the network server (bridge_server: Boost.Beast),
-# its profile section and the DDS node (usar_bridge).
+# its profile section, the IDL conversions (bridge_convert) and the DDS node
+# (usar_bridge).
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 
@@ -32,8 +33,16 @@ target_include_directories(bridge_config PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(bridge_config PUBLIC usar_yaml)
 usar_warnings(bridge_config)
 
-add_library(bridge_node STATIC node/bridge_node.cpp node/bridge_convert.cpp)
-target_link_libraries(bridge_node PUBLIC bridge_core bridge_server usar_node usar_dds usar_idl_bundle)
+# The IDL <-> core conversions of the operator API and the bridge's aggregates, one per
+# message: the bridge node and the programs that speak the operator API (usar_operator,
+# usar_trials) link this, not the node (its WebSocket server, Boost).
+add_library(bridge_convert STATIC convert/bridge_convert.cpp)
+target_include_directories(bridge_convert PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(bridge_convert PUBLIC bridge_core usar_dds)
+usar_warnings(bridge_convert)
+
+add_library(bridge_node STATIC node/bridge_node.cpp)
+target_link_libraries(bridge_node PUBLIC bridge_core bridge_convert bridge_server usar_node usar_dds usar_idl_bundle)
 target_compile_definitions(bridge_node PRIVATE USAR_WEB_ROOT="${CMAKE_BINARY_DIR}/web")
 usar_warnings(bridge_node)
 

@@ -36,7 +36,7 @@
 #include "hmi_bridge/core/merged_map.h"
 #include "hmi_bridge/core/reply_tracker.h"
 #include "hmi_bridge/core/victim_registry.h"
-#include "hmi_bridge/node/bridge_convert.h"
+#include "hmi_bridge/convert/bridge_convert.h"
 #include "hmi_bridge/node/cdr_forward.h"
 #include "hmi_bridge/server/ws_server.h"
 

@@ -48,7 +48,7 @@
 #include "common/dds/perception_convert.h"
 #include "system/node/node_main.h"
 #include "hmi_bridge/core/merged_map.h"
-#include "hmi_bridge/node/bridge_convert.h"
+#include "hmi_bridge/convert/bridge_convert.h"
 #include "trials/config/trials_yaml.h"
 #include "trials/core/operator_model.h"
 #include "trials/core/operator_sync.h"

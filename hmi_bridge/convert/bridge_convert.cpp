@@ -1,4 +1,4 @@
-#include "hmi_bridge/node/bridge_convert.h"
+#include "hmi_bridge/convert/bridge_convert.h"
 
 #include "common/dds/convert.h"
 
