@@ -55,6 +55,7 @@ if(BUILD_TESTING)
              tests/merged_map_test.cpp
              LINK bridge_core)
   target_compile_definitions(bridge_core_test PRIVATE USAR_OCCUPANCY_VECTORS="${USAR_OCCUPANCY_VECTORS}")
+  usar_gtest(bridge_convert_test SOURCES tests/convert_test.cpp LINK bridge_convert)
   usar_gtest(bridge_server_test SOURCES tests/ws_server_test.cpp LINK bridge_server nlohmann_json::nlohmann_json TIMEOUT 60)
 endif()
 

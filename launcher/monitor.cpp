@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <utility>
 
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
@@ -16,17 +17,6 @@ namespace usar::launch {
 namespace msg = usar_msgs::msg::dds_;
 
 namespace {
-
-const char* mode_name(msg::Mode_ m) {
-  switch (m) {
-    case msg::MODE_AUTONOMOUS: return "autonomous";
-    case msg::MODE_TELEOPERATED: return "teleoperated";
-    case msg::MODE_WEIGHTED: return "weighted";
-    case msg::MODE_BEHAVIOUR_SWITCHING: return "behaviour-switching";
-    case msg::MODE_BEHAVIOUR_WEIGHTING: return "behaviour-weighting";
-  }
-  return "?";
-}
 
 const char* attention_name(msg::AttentionLevel_ a) {
   switch (a) {
@@ -43,7 +33,7 @@ const char* attention_name(msg::AttentionLevel_ a) {
 struct StatusMonitor::Impl {
   struct Row {
     bool has_status = false;
-    msg::RobotStatus_ status;
+    RobotStatus status;
     bool has_attention = false;
     msg::AttentionState_ attention;
   };
@@ -59,9 +49,10 @@ struct StatusMonitor::Impl {
   explicit Impl(const Profile& p) : participant(p.dds, p.qos, p.time_scale(), "usar_launch_monitor") {
     dds::Reader<msg::RobotStatus_PubSubType>::Options so;
     so.on_sample = [this](const msg::RobotStatus_& s, const auto&) {
+      RobotStatus latest = dds::from_msg(s);
       std::lock_guard<std::mutex> lock(mutex);
-      auto& r = rows[s.robot_id()];
-      r.status = s;
+      auto& r = rows[latest.robot_id];
+      r.status = std::move(latest);
       r.has_status = true;
     };
     status = std::make_unique<dds::Reader<msg::RobotStatus_PubSubType>>(participant, dds::topic::kStatus, so);
@@ -104,9 +95,9 @@ std::vector<std::string> StatusMonitor::lines() const {
       const auto& s = r.status;
       std::string state = r.has_attention ? attention_name(r.attention.level()) : "ok";
       if (r.has_attention && !r.attention.message().empty()) state += ": " + r.attention.message();
-      if (!s.stop_reason().empty()) state = "STOPPED: " + s.stop_reason();
-      std::snprintf(buf, sizeof buf, "%-9s (%5.2f, %5.2f) %5.2f m/s  %s/%s/%s  %s", id.c_str(), s.pose().x(), s.pose().y(),
-                    s.linear(), mode_name(s.mode()), s.behaviour().c_str(), s.fsm_state().c_str(), state.c_str());
+      if (!s.stop_reason.empty()) state = "STOPPED: " + s.stop_reason;
+      std::snprintf(buf, sizeof buf, "%-9s (%5.2f, %5.2f) %5.2f m/s  %s/%s/%s  %s", id.c_str(), s.pose.x, s.pose.y,
+                    s.linear, control_mode_name(s.mode), s.behaviour.c_str(), s.fsm_state.c_str(), state.c_str());
     }
     out.emplace_back(buf);
   }

@@ -41,6 +41,50 @@ usar_msgs::msg::dds_::Point2D_ to_point(const Vec2& v) {
 
 Vec2 from_msg(const usar_msgs::msg::dds_::Point2D_& p) { return {p.x(), p.y()}; }
 
+ControlMode from_msg(usar_msgs::msg::dds_::Mode_ m) {
+  namespace msg = usar_msgs::msg::dds_;
+  switch (m) {
+    case msg::MODE_AUTONOMOUS: return ControlMode::kAutonomous;
+    case msg::MODE_TELEOPERATED: return ControlMode::kTeleoperated;
+    case msg::MODE_WEIGHTED: return ControlMode::kWeighted;
+    case msg::MODE_BEHAVIOUR_SWITCHING: return ControlMode::kBehaviourSwitching;
+    case msg::MODE_BEHAVIOUR_WEIGHTING: return ControlMode::kBehaviourWeighting;
+  }
+  return ControlMode::kUnknown;
+}
+
+usar_msgs::msg::dds_::Mode_ to_msg(ControlMode m) {
+  namespace msg = usar_msgs::msg::dds_;
+  switch (m) {
+    case ControlMode::kAutonomous: return msg::MODE_AUTONOMOUS;
+    case ControlMode::kTeleoperated: return msg::MODE_TELEOPERATED;
+    case ControlMode::kWeighted: return msg::MODE_WEIGHTED;
+    case ControlMode::kBehaviourSwitching: return msg::MODE_BEHAVIOUR_SWITCHING;
+    case ControlMode::kBehaviourWeighting: return msg::MODE_BEHAVIOUR_WEIGHTING;
+    case ControlMode::kUnknown: break;
+  }
+  return kUnknownMode;
+}
+
+RobotStatus from_msg(const usar_msgs::msg::dds_::RobotStatus_& m) {
+  RobotStatus s;
+  s.robot_id = m.robot_id();
+  s.tick = m.tick();
+  s.stamp = from_msg(m.stamp());
+  s.pose = from_msg(m.pose());
+  s.mode = from_msg(m.mode());
+  s.behaviour = m.behaviour();
+  s.fsm_state = m.fsm_state();
+  s.linear = m.linear();
+  s.angular = m.angular();
+  s.stop_reason = m.stop_reason();
+  s.waypoints.reserve(m.waypoints().size());
+  for (const auto& w : m.waypoints()) s.waypoints.push_back(from_msg(w));
+  s.map_seq = m.map_seq();
+  s.operator_input_age = m.operator_input_age();
+  return s;
+}
+
 usar_msgs::msg::dds_::GridInfo_ to_msg(const GridGeometry& g) {
   usar_msgs::msg::dds_::GridInfo_ m;
   m.resolution(static_cast<float>(g.resolution));

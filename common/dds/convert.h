@@ -2,11 +2,13 @@
 
 #include <usar_idl/builtin_interfaces.h>
 #include <usar_idl/common.h>
+#include <usar_idl/control.h>
 #include <usar_idl/map.h>
 #include <usar_idl/victims.h>
 
 #include "common/core/geometry.h"
 #include "common/core/occupancy_grid.h"
+#include "common/core/robot_status.h"
 #include "common/core/sim_time.h"
 
 namespace usar::dds {
@@ -21,6 +23,15 @@ Pose2D from_msg(const usar_msgs::msg::dds_::Pose2D_& p);
 
 usar_msgs::msg::dds_::Point2D_ to_point(const Vec2& v);
 Vec2 from_msg(const usar_msgs::msg::dds_::Point2D_& p);
+
+/// A reported mode both ways: a wire value outside the five reads as kUnknown,
+/// and kUnknown goes out as a value outside them (kUnknownMode).
+inline constexpr auto kUnknownMode = static_cast<usar_msgs::msg::dds_::Mode_>(255);
+ControlMode from_msg(usar_msgs::msg::dds_::Mode_ m);
+usar_msgs::msg::dds_::Mode_ to_msg(ControlMode m);
+
+/// A robot's status as its readers use it (the controller fills the message).
+RobotStatus from_msg(const usar_msgs::msg::dds_::RobotStatus_& m);
 
 /// A grid's geometry both ways. A width or height beyond what GridGeometry
 /// holds (INT_MAX cells) reads as 0, so the geometry is invalid (refused).

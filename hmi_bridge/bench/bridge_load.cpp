@@ -41,6 +41,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "system/profile/profile.h"
 
@@ -95,9 +96,7 @@ double cpu_seconds(pid_t pid) {
   return static_cast<double>(utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
-std::int64_t stamp_ns(const msg::RobotStatus_& s) {
-  return static_cast<std::int64_t>(s.stamp().sec_()) * 1000000000 + s.stamp().nanosec_();
-}
+std::int64_t stamp_ns(const msg::RobotStatus_& s) { return usar::dds::from_msg(s.stamp()).ns; }
 
 struct ClientStats {
   std::atomic<std::uint64_t> status{0}, maps{0};

@@ -261,6 +261,41 @@ Reply from_msg(const msg::CommandReply_& m) {
   return r;
 }
 
+Attention attention_from(msg::AttentionLevel_ a) {
+  switch (a) {
+    case msg::ATTENTION_NEEDS_ATTENTION: return Attention::kNeedsAttention;
+    case msg::ATTENTION_OPERATOR_IN_CONTROL: return Attention::kOperatorInControl;
+    case msg::ATTENTION_OFFLINE: return Attention::kOffline;
+    default: return Attention::kOk;
+  }
+}
+
+msg::AttentionLevel_ attention_to(Attention a) {
+  switch (a) {
+    case Attention::kNeedsAttention: return msg::ATTENTION_NEEDS_ATTENTION;
+    case Attention::kOperatorInControl: return msg::ATTENTION_OPERATOR_IN_CONTROL;
+    case Attention::kOffline: return msg::ATTENTION_OFFLINE;
+    case Attention::kOk: return msg::ATTENTION_OK;
+  }
+  return msg::ATTENTION_OK;
+}
+
+msg::FleetRobot_ to_msg(const RobotSummary& r, bool online) {
+  msg::FleetRobot_ fr;
+  fr.robot_id(r.status.robot_id);
+  fr.pose(dds::to_msg(r.status.pose));
+  // Before a robot's first status (an alert came first) its line has always said MODE_AUTONOMOUS.
+  fr.mode(r.has_status ? dds::to_msg(r.status.mode) : msg::MODE_AUTONOMOUS);
+  fr.behaviour(r.status.behaviour);
+  fr.fsm_state(r.status.fsm_state);
+  fr.attention(attention_to(r.attention));
+  fr.attention_message(r.attention_message);
+  fr.open_alerts(static_cast<std::uint32_t>(r.open_alerts));
+  fr.online(online);
+  fr.last_tick(r.status.tick);
+  return fr;
+}
+
 RobotKnowledge from_msg(const msg::BehaviourSet_& m) {
   RobotKnowledge k;
   k.robot_id = m.robot_id();

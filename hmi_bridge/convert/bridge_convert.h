@@ -13,6 +13,7 @@
 #include "common/core/sim_time.h"
 #include "hmi_bridge/core/commands.h"
 #include "hmi_bridge/core/fleet_knowledge.h"
+#include "hmi_bridge/core/fleet_view.h"
 #include "hmi_bridge/core/interaction_counter.h"
 #include "hmi_bridge/core/victim_registry.h"
 
@@ -51,6 +52,12 @@ msg::AlertCommand_ to_msg(const AlertCommand& c);
 
 msg::CommandReply_ to_msg(const Reply& r, SimTime now);
 Reply from_msg(const msg::CommandReply_& m);
+
+/// Attention levels both ways (an out-of-range IDL value reads as ok).
+Attention attention_from(msg::AttentionLevel_ a);
+msg::AttentionLevel_ attention_to(Attention a);
+/// One robot's line of FleetState_ (`online`: its status is recent).
+msg::FleetRobot_ to_msg(const RobotSummary& r, bool online);
 
 RobotKnowledge from_msg(const msg::BehaviourSet_& m);
 msg::VictimRecord_ to_msg(const VictimRecord& r);

@@ -14,15 +14,9 @@ const char* attention_name(Attention a) {
   return "?";
 }
 
-void FleetView::update_status(const RobotSummary& s, std::chrono::steady_clock::time_point now) {
+void FleetView::update_status(const RobotStatus& s, std::chrono::steady_clock::time_point now) {
   RobotSummary& r = robots_[s.robot_id];
-  const Attention a = r.attention;
-  const std::string msg = r.attention_message;
-  const int open = r.open_alerts;
-  r = s;
-  r.attention = a;
-  r.attention_message = msg;
-  r.open_alerts = open;
+  r.status = s;
   r.has_status = true;
   r.last_status = now;
   auto& p = paths_[s.robot_id];
@@ -34,7 +28,7 @@ void FleetView::update_status(const RobotSummary& s, std::chrono::steady_clock::
 
 void FleetView::update_attention(const std::string& id, Attention a, const std::string& message, int open_alerts) {
   RobotSummary& r = robots_[id];
-  r.robot_id = id;
+  r.status.robot_id = id;
   r.attention = a;
   r.attention_message = message;
   r.open_alerts = open_alerts;
@@ -58,9 +52,10 @@ std::vector<std::string> FleetView::status_lines() const {
     char buf[512];
     std::string state = attention_name(r.attention);
     if (!r.attention_message.empty()) state += ": " + r.attention_message;
-    if (!r.stop_reason.empty()) state = "STOPPED: " + r.stop_reason;
-    std::snprintf(buf, sizeof buf, "%-10s t=%7.1fs (%6.2f,%6.2f) %5.2f m/s %s/%s %s", id.c_str(), r.stamp.seconds(),
-                  r.pose.x, r.pose.y, r.linear, r.mode.c_str(), r.behaviour.c_str(), state.c_str());
+    const RobotStatus& s = r.status;
+    if (!s.stop_reason.empty()) state = "STOPPED: " + s.stop_reason;
+    std::snprintf(buf, sizeof buf, "%-10s t=%7.1fs (%6.2f,%6.2f) %5.2f m/s %s/%s %s", id.c_str(), s.stamp.seconds(),
+                  s.pose.x, s.pose.y, s.linear, control_mode_name(s.mode), s.behaviour.c_str(), state.c_str());
     lines.emplace_back(buf);
   }
   return lines;

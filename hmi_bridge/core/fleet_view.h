@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "common/core/geometry.h"
+#include "common/core/robot_status.h"
 #include "common/core/sim_time.h"
 
 namespace usar::bridge {
@@ -15,18 +16,7 @@ const char* attention_name(Attention a);
 
 /// What the bridge knows about one robot, from its status, attention and alerts.
 struct RobotSummary {
-  std::string robot_id;
-  Tick tick = 0;
-  SimTime stamp;
-  Pose2D pose;
-  std::string mode;       ///< autonomous, teleoperated, weighted, ...
-  int mode_value = 0;     ///< the IDL enum value
-  std::string behaviour;
-  std::string fsm_state;
-  double linear = 0.0;
-  double angular = 0.0;
-  std::string stop_reason;
-  std::vector<Vec2> waypoints;
+  RobotStatus status;  ///< the newest (status.robot_id is the robot's id also before one arrived)
   Attention attention = Attention::kOk;
   std::string attention_message;
   int open_alerts = 0;
@@ -39,7 +29,7 @@ struct RobotSummary {
 class FleetView {
  public:
   /// Applies a status; keeps attention and alert counts.
-  void update_status(const RobotSummary& s, std::chrono::steady_clock::time_point now);
+  void update_status(const RobotStatus& s, std::chrono::steady_clock::time_point now);
   void update_attention(const std::string& robot_id, Attention a, const std::string& message, int open_alerts);
   const std::map<std::string, RobotSummary>& robots() const { return robots_; }
   const std::vector<Vec2>& path(const std::string& robot_id) const;

@@ -74,36 +74,6 @@ enum : std::uint32_t {
   kChVizScanBase = 1000,
 };
 
-const char* mode_name(msg::Mode_ m) {
-  switch (m) {
-    case msg::MODE_AUTONOMOUS: return "autonomous";
-    case msg::MODE_TELEOPERATED: return "teleoperated";
-    case msg::MODE_WEIGHTED: return "weighted";
-    case msg::MODE_BEHAVIOUR_SWITCHING: return "behaviour_switching";
-    case msg::MODE_BEHAVIOUR_WEIGHTING: return "behaviour_weighting";
-  }
-  return "?";
-}
-
-Attention attention_from(msg::AttentionLevel_ a) {
-  switch (a) {
-    case msg::ATTENTION_NEEDS_ATTENTION: return Attention::kNeedsAttention;
-    case msg::ATTENTION_OPERATOR_IN_CONTROL: return Attention::kOperatorInControl;
-    case msg::ATTENTION_OFFLINE: return Attention::kOffline;
-    default: return Attention::kOk;
-  }
-}
-
-msg::AttentionLevel_ attention_to(Attention a) {
-  switch (a) {
-    case Attention::kNeedsAttention: return msg::ATTENTION_NEEDS_ATTENTION;
-    case Attention::kOperatorInControl: return msg::ATTENTION_OPERATOR_IN_CONTROL;
-    case Attention::kOffline: return msg::ATTENTION_OFFLINE;
-    case Attention::kOk: return msg::ATTENTION_OK;
-  }
-  return msg::ATTENTION_OK;
-}
-
 std::string web_root(const Profile& p) {
   if (!p.hmi.web_root.empty()) return p.hmi.web_root;
   if (const char* env = std::getenv("USAR_WEB_ROOT"); env != nullptr && *env != '\0') return env;
@@ -618,19 +588,7 @@ struct BridgeNode::Impl {
       forward_raw(kChWorld, m.cdr, false, "world");
     });
     raw_reader<msg::RobotStatus_PubSubType>(dds::topic::kStatus, [this](const dds::WithCdr<msg::RobotStatus_>& s) {
-      RobotSummary r;
-      r.robot_id = s.robot_id();
-      r.tick = s.tick();
-      r.stamp = dds::from_msg(s.stamp());
-      r.pose = dds::from_msg(s.pose());
-      r.mode = mode_name(s.mode());
-      r.mode_value = static_cast<int>(s.mode());
-      r.behaviour = s.behaviour();
-      r.fsm_state = s.fsm_state();
-      r.linear = s.linear();
-      r.angular = s.angular();
-      r.stop_reason = s.stop_reason();
-      for (const auto& w : s.waypoints()) r.waypoints.push_back(dds::from_msg(w));
+      const RobotStatus r = dds::from_msg(s);
       {
         std::lock_guard<std::mutex> lock(mutex);
         knowledge.robot_seen(r.robot_id);
@@ -748,20 +706,7 @@ struct BridgeNode::Impl {
     f.stamp(dds::to_msg(sim_now));
     f.tick(sim_tick);
     f.controlled_robot(controlled_robot);
-    for (const auto& [id, r] : fleet.robots()) {
-      msg::FleetRobot_ fr;
-      fr.robot_id(id);
-      fr.pose(dds::to_msg(r.pose));
-      fr.mode(static_cast<msg::Mode_>(r.mode_value));
-      fr.behaviour(r.behaviour);
-      fr.fsm_state(r.fsm_state);
-      fr.attention(attention_to(r.attention));
-      fr.attention_message(r.attention_message);
-      fr.open_alerts(static_cast<std::uint32_t>(r.open_alerts));
-      fr.online(fleet.online(id, now, std::chrono::seconds(2)));
-      fr.last_tick(r.tick);
-      f.robots().push_back(fr);
-    }
+    for (const auto& [id, r] : fleet.robots()) f.robots().push_back(to_msg(r, fleet.online(id, now, std::chrono::seconds(2))));
     return f;
   }
 
@@ -851,11 +796,11 @@ struct BridgeNode::Impl {
       if (!r.has_status) continue;
       foxglove::RobotViz v;
       v.robot_id = id;
-      v.pose = r.pose;
+      v.pose = r.status.pose;
       v.controlled = id == controlled_robot;
       v.needs_attention = r.attention == Attention::kNeedsAttention;
       v.offline = !fleet.online(id, now, std::chrono::seconds(2)) || r.attention == Attention::kOffline;
-      v.waypoints = r.waypoints;
+      v.waypoints = r.status.waypoints;
       v.path = fleet.path(id);
       out.push_back(std::move(v));
     }

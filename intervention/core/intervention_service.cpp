@@ -2,10 +2,22 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <utility>
 
 #include "intervention/core/recogniser_types.h"
 
 namespace usar::intervention {
+
+StatusInput status_input(const RobotStatus& s, std::string writer) {
+  StatusInput in;
+  in.robot_id = s.robot_id;
+  in.writer = std::move(writer);
+  in.tick = s.tick;
+  in.stamp = s.stamp;
+  in.mode = s.mode;
+  in.operator_input_age = s.operator_input_age;
+  return in;
+}
 
 void ServiceOutput::clear() {
   alerts.clear();

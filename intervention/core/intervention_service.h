@@ -51,6 +51,9 @@ struct StatusInput {
   double operator_input_age = -1.0;  ///< s; < 0 = never
 };
 
+/// A controller's status as the service takes it; `writer` identifies the DDS writer that published it.
+StatusInput status_input(const RobotStatus& s, std::string writer);
+
 /// DDS liveliness of a status writer changed.
 struct WriterLivelinessInput {
   std::string writer;

@@ -2,18 +2,6 @@
 
 namespace usar::intervention {
 
-const char* control_mode_name(ControlMode m) {
-  switch (m) {
-    case ControlMode::kUnknown: return "unknown";
-    case ControlMode::kAutonomous: return "autonomous";
-    case ControlMode::kTeleoperated: return "teleoperated";
-    case ControlMode::kWeighted: return "weighted";
-    case ControlMode::kBehaviourSwitching: return "behaviour_switching";
-    case ControlMode::kBehaviourWeighting: return "behaviour_weighting";
-  }
-  return "unknown";
-}
-
 void LandmarkLog::record(std::uint32_t id, SimTime t) {
   Landmark& l = landmarks_[id];
   if (!l.runs.empty() && t >= l.runs.back().last && t - l.runs.back().last <= kRunGap) {

@@ -8,6 +8,7 @@
 
 #include "common/core/geometry.h"
 #include "common/core/perception.h"
+#include "common/core/robot_status.h"
 #include "common/core/sim_time.h"
 #include "intervention/core/intervention_config.h"
 
@@ -73,12 +74,6 @@ struct ObjectOfInterest {
   VictimLabel classified = VictimLabel::kUnknown;  ///< the robot's own call (within 1 m)
   std::uint32_t sightings = 0;
 };
-
-/// The mediator mode a controller reports (thesis 3.4.2).
-enum class ControlMode { kUnknown, kAutonomous, kTeleoperated, kWeighted, kBehaviourSwitching, kBehaviourWeighting };
-
-/// "autonomous", "teleoperated", ...
-const char* control_mode_name(ControlMode m);
 
 /// What the service knows about the robot's controller process.
 struct ControllerLink {

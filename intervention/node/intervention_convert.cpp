@@ -23,28 +23,6 @@ CommandInput from_msg(const msg::VelocityCommand_& m) {
   return CommandInput{m.robot_id(), m.tick(), Velocity{m.linear(), m.angular()}};
 }
 
-ControlMode from_msg(msg::Mode_ m) {
-  switch (m) {
-    case msg::MODE_AUTONOMOUS: return ControlMode::kAutonomous;
-    case msg::MODE_TELEOPERATED: return ControlMode::kTeleoperated;
-    case msg::MODE_WEIGHTED: return ControlMode::kWeighted;
-    case msg::MODE_BEHAVIOUR_SWITCHING: return ControlMode::kBehaviourSwitching;
-    case msg::MODE_BEHAVIOUR_WEIGHTING: return ControlMode::kBehaviourWeighting;
-  }
-  return ControlMode::kUnknown;
-}
-
-StatusInput from_msg(const msg::RobotStatus_& m, const std::string& writer) {
-  StatusInput s;
-  s.robot_id = m.robot_id();
-  s.writer = writer;
-  s.tick = m.tick();
-  s.stamp = dds::from_msg(m.stamp());
-  s.mode = from_msg(m.mode());
-  s.operator_input_age = m.operator_input_age();
-  return s;
-}
-
 SimStateInput from_msg(const msg::SimRobotState_& m) {
   SimStateInput s;
   s.robot_id = m.robot_id();

@@ -21,7 +21,6 @@ namespace msg = usar_msgs::msg::dds_;
 
 FrameInput from_msg(const msg::SensorFrame_& m);
 CommandInput from_msg(const msg::VelocityCommand_& m);
-StatusInput from_msg(const msg::RobotStatus_& m, const std::string& writer);
 SimStateInput from_msg(const msg::SimRobotState_& m);
 CandidatesInput from_msg(const msg::VictimCandidates_& m);
 RegistryInput from_msg(const msg::VictimRecord_& m);
@@ -29,7 +28,6 @@ ClockInput from_msg(const msg::SimClock_& m);
 FleetInput from_msg(const msg::FleetState_& m);
 AlertCommandInput from_msg(const msg::AlertCommand_& m);
 
-ControlMode from_msg(msg::Mode_ m);
 VictimLabel from_msg(msg::VictimLabel_ l);
 
 msg::Alert_ to_msg(const Alert& a);

@@ -131,7 +131,7 @@ struct InterventionNode::Impl {
 
     dds::Reader<msg::RobotStatus_PubSubType>::Options so;
     so.on_sample = [this](const msg::RobotStatus_& s, const auto& info) {
-      push(from_msg(s, writer_id(info.publication_handle)));
+      push(status_input(dds::from_msg(s), writer_id(info.publication_handle)));
     };
     // A controller's status writer asserts liveliness by topic (state role):
     // losing it means that process is gone or frozen, for every robot it hosts.

@@ -41,6 +41,7 @@
 #include <set>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "common/core/log.h"
 #include "common/dds/convert.h"
@@ -185,14 +186,14 @@ int main(int argc, char** argv) {
 
     udds::Reader<msg::RobotStatus_PubSubType>::Options status_o;
     status_o.on_sample = [&](const msg::RobotStatus_& m, const auto&) {
+      RobotStatus s = udds::from_msg(m);
       {
         std::lock_guard<std::mutex> lock(console.mutex);
-        RobotView& r = console.robots[m.robot_id()];
-        r.robot_id = m.robot_id();
-        r.pose = udds::from_msg(m.pose());
-        r.waypoints.clear();
-        for (const auto& w : m.waypoints()) r.waypoints.push_back(udds::from_msg(w));
-        if (console.view) console.view->on_status(m.robot_id(), m.tick(), m.map_seq());
+        RobotView& r = console.robots[s.robot_id];
+        r.robot_id = s.robot_id;
+        r.pose = s.pose;
+        r.waypoints = std::move(s.waypoints);
+        if (console.view) console.view->on_status(s.robot_id, s.tick, s.map_seq);
       }
       notify();
     };
