@@ -106,6 +106,29 @@ GridGeometry from_msg(const usar_msgs::msg::dds_::GridInfo_& m) {
   return g;
 }
 
+VictimLabel from_msg(usar_msgs::msg::dds_::VictimLabel_ l) {
+  namespace msg = usar_msgs::msg::dds_;
+  switch (l) {
+    case msg::LABEL_REAL: return VictimLabel::kReal;
+    case msg::LABEL_NEGATIVE: return VictimLabel::kNegative;
+    default: return VictimLabel::kUnknown;
+  }
+}
+
+usar_msgs::msg::dds_::VictimLabel_ to_msg(VictimLabel l) {
+  namespace msg = usar_msgs::msg::dds_;
+  switch (l) {
+    case VictimLabel::kReal: return msg::LABEL_REAL;
+    case VictimLabel::kNegative: return msg::LABEL_NEGATIVE;
+    case VictimLabel::kUnknown: break;
+  }
+  return msg::LABEL_UNKNOWN;
+}
+
+RegistryRecord from_msg(const usar_msgs::msg::dds_::VictimRecord_& m) {
+  return RegistryRecord{m.victim_id(), from_msg(m.position()), from_msg(m.label())};
+}
+
 SimTime decided_at(const usar_msgs::msg::dds_::VictimRecord_& r) {
   return std::max(from_msg(r.first_seen()), from_msg(r.labelled_at()));
 }

@@ -9,6 +9,7 @@
 #include "common/core/geometry.h"
 #include "common/core/occupancy_grid.h"
 #include "common/core/robot_status.h"
+#include "common/core/victims.h"
 #include "common/core/sim_time.h"
 
 namespace usar::dds {
@@ -37,6 +38,13 @@ RobotStatus from_msg(const usar_msgs::msg::dds_::RobotStatus_& m);
 /// holds (INT_MAX cells) reads as 0, so the geometry is invalid (refused).
 usar_msgs::msg::dds_::GridInfo_ to_msg(const GridGeometry& g);
 GridGeometry from_msg(const usar_msgs::msg::dds_::GridInfo_& m);
+
+/// Victim labels both ways (an out-of-range IDL value reads as unknown).
+VictimLabel from_msg(usar_msgs::msg::dds_::VictimLabel_ l);
+usar_msgs::msg::dds_::VictimLabel_ to_msg(VictimLabel l);
+
+/// A registry record as its readers use it (the bridge writes the message).
+RegistryRecord from_msg(const usar_msgs::msg::dds_::VictimRecord_& m);
 
 /// When the bridge last changed a registry record (the later of first seen and
 /// labelled): in lockstep, the start of the tick whose candidates decided it.

@@ -1,6 +1,6 @@
 // The conversions of common/dds/convert.h, each message's one conversion:
-// RobotStatus_ into the readers' RobotStatus, reported modes both ways, grid
-// geometry both ways. No DDS traffic: messages are built and read in memory.
+// RobotStatus_ into the readers' RobotStatus, reported modes both ways, victim
+// labels both ways and registry records, grid geometry both ways. No DDS traffic: messages are built and read in memory.
 #include <gtest/gtest.h>
 
 #include "common/dds/convert.h"
@@ -54,6 +54,23 @@ TEST(Convert, ModesRoundTripAndAValueOutsideTheFiveReadsUnknown) {
   EXPECT_EQ(to_msg(ControlMode::kUnknown), kUnknownMode);
   EXPECT_STREQ(control_mode_name(ControlMode::kBehaviourWeighting), "behaviour_weighting");
   EXPECT_STREQ(control_mode_name(ControlMode::kUnknown), "unknown");
+}
+
+TEST(Convert, VictimLabelsRoundTripAndARegistryRecordCarriesWhatItsReadersUse) {
+  for (VictimLabel l : {VictimLabel::kUnknown, VictimLabel::kReal, VictimLabel::kNegative})
+    EXPECT_EQ(from_msg(to_msg(l)), l);
+  EXPECT_EQ(from_msg(static_cast<msg::VictimLabel_>(9)), VictimLabel::kUnknown);
+  msg::VictimRecord_ m;
+  m.victim_id(12);
+  m.position(to_point({4.5, 6.0}));
+  m.label(msg::LABEL_NEGATIVE);
+  m.first_seen(to_msg(SimTime::from_ms(1000)));
+  m.labelled_at(to_msg(SimTime::from_ms(2500)));
+  const RegistryRecord r = from_msg(m);
+  EXPECT_EQ(r.victim_id, 12u);
+  EXPECT_EQ(r.position, Vec2(4.5, 6.0));
+  EXPECT_EQ(r.label, VictimLabel::kNegative);
+  EXPECT_EQ(decided_at(m), SimTime::from_ms(2500)) << "the later of first seen and labelled";
 }
 
 TEST(Convert, GridGeometryRoundTripsAndAnOversizedGridReadsInvalid) {

@@ -14,23 +14,6 @@ std::string bad_enum(const char* field, E v, const char* allowed) {
 
 }  // namespace
 
-VictimLabel label_from(msg::VictimLabel_ l) {
-  switch (l) {
-    case msg::LABEL_REAL: return VictimLabel::kReal;
-    case msg::LABEL_NEGATIVE: return VictimLabel::kNegative;
-    default: return VictimLabel::kUnknown;
-  }
-}
-
-msg::VictimLabel_ label_to(VictimLabel l) {
-  switch (l) {
-    case VictimLabel::kReal: return msg::LABEL_REAL;
-    case VictimLabel::kNegative: return msg::LABEL_NEGATIVE;
-    case VictimLabel::kUnknown: return msg::LABEL_UNKNOWN;
-  }
-  return msg::LABEL_UNKNOWN;
-}
-
 CommandHeader header_of(const msg::SelectRobot_& m) { return {m.command_id(), m.operator_id(), m.robot_id()}; }
 CommandHeader header_of(const msg::VictimLabelCommand_& m) { return {m.command_id(), m.operator_id(), ""}; }
 CommandHeader header_of(const msg::AlertCommand_& m) { return {m.command_id(), m.operator_id(), ""}; }
@@ -164,7 +147,7 @@ msg::VictimLabelCommand_ to_msg(const LabelCommand& c) {
   m.command_id(c.h.command_id);
   m.operator_id(c.h.operator_id);
   m.victim_id(c.victim_id);
-  m.label(label_to(c.label));
+  m.label(dds::to_msg(c.label));
   return m;
 }
 
@@ -320,7 +303,7 @@ msg::VictimRecord_ to_msg(const VictimRecord& r) {
   msg::VictimRecord_ m;
   m.victim_id(r.id);
   m.position(dds::to_point(r.position));
-  m.label(label_to(r.label));
+  m.label(dds::to_msg(r.label));
   m.label_source(r.label_source);
   m.labelled_by(r.labelled_by);
   m.first_seen_by(r.first_seen_by);
@@ -332,7 +315,7 @@ msg::VictimRecord_ to_msg(const VictimRecord& r) {
 
 std::vector<Candidate> from_msg(const msg::VictimCandidates_& m) {
   std::vector<Candidate> out;
-  for (const auto& c : m.candidates()) out.push_back({dds::from_msg(c.position()), label_from(c.classified())});
+  for (const auto& c : m.candidates()) out.push_back({dds::from_msg(c.position()), dds::from_msg(c.classified())});
   return out;
 }
 

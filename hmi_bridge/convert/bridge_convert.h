@@ -37,9 +37,6 @@ Converted from_msg(const msg::VictimLabelCommand_& m);
 Converted from_msg(const msg::AlertCommand_& m);
 
 /// The IDL form of a validated command, to forward to the robot.
-/// Victim labels both ways (an out-of-range IDL value reads as unknown).
-VictimLabel label_from(msg::VictimLabel_ l);
-msg::VictimLabel_ label_to(VictimLabel l);
 
 msg::SelectRobot_ to_msg(const SelectCommand& c);
 msg::VictimLabelCommand_ to_msg(const LabelCommand& c);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "common/core/geometry.h"
+#include "common/core/victims.h"
 #include "robot_controller/core/controller_config.h"
 
 namespace usar::bridge {
@@ -69,7 +70,6 @@ struct EstopCommand {
   bool engage = true;
 };
 
-enum class VictimLabel { kUnknown, kReal, kNegative };
 struct LabelCommand {
   CommandHeader h;
   std::uint32_t victim_id = 0;

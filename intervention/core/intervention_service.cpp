@@ -8,6 +8,14 @@
 
 namespace usar::intervention {
 
+RegistryInput registry_input(const RegistryRecord& r) {
+  RegistryInput in;
+  in.victim_id = r.victim_id;
+  in.position = r.position;
+  in.label = r.label;
+  return in;
+}
+
 StatusInput status_input(const RobotStatus& s, std::string writer) {
   StatusInput in;
   in.robot_id = s.robot_id;

@@ -86,6 +86,9 @@ struct RegistryInput {
   std::uint64_t sequence = 0;  ///< its writer's sequence number (lockstep: RegistryProgress_), 0 = unknown
 };
 
+/// A registry record as the service takes it (`decided` and `sequence` are the node's to fill).
+RegistryInput registry_input(const RegistryRecord& r);
+
 struct ClockInput {
   Tick tick = 0;
   SimTime stamp;

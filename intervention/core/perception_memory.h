@@ -10,6 +10,7 @@
 #include "common/core/perception.h"
 #include "common/core/robot_status.h"
 #include "common/core/sim_time.h"
+#include "common/core/victims.h"
 #include "intervention/core/intervention_config.h"
 
 namespace usar::intervention {
@@ -63,8 +64,6 @@ class LandmarkLog {
  private:
   std::map<std::uint32_t, Landmark> landmarks_;
 };
-
-enum class VictimLabel { kUnknown, kReal, kNegative };
 
 /// An object of interest from the robot's victim perceptual schema.
 struct ObjectOfInterest {

@@ -33,15 +33,6 @@ SimStateInput from_msg(const msg::SimRobotState_& m) {
   return s;
 }
 
-VictimLabel from_msg(msg::VictimLabel_ l) {
-  switch (l) {
-    case msg::LABEL_REAL: return VictimLabel::kReal;
-    case msg::LABEL_NEGATIVE: return VictimLabel::kNegative;
-    case msg::LABEL_UNKNOWN: return VictimLabel::kUnknown;
-  }
-  return VictimLabel::kUnknown;
-}
-
 CandidatesInput from_msg(const msg::VictimCandidates_& m) {
   CandidatesInput c;
   c.robot_id = m.robot_id();
@@ -52,19 +43,11 @@ CandidatesInput from_msg(const msg::VictimCandidates_& m) {
     o.position = dds::from_msg(v.position());
     o.range = v.range();
     o.bearing = v.bearing();
-    o.classified = from_msg(v.classified());
+    o.classified = dds::from_msg(v.classified());
     o.sightings = v.sightings();
     c.objects.push_back(o);
   }
   return c;
-}
-
-RegistryInput from_msg(const msg::VictimRecord_& m) {
-  RegistryInput r;
-  r.victim_id = m.victim_id();
-  r.position = dds::from_msg(m.position());
-  r.label = from_msg(m.label());
-  return r;
 }
 
 ClockInput from_msg(const msg::SimClock_& m) {

@@ -23,12 +23,10 @@ FrameInput from_msg(const msg::SensorFrame_& m);
 CommandInput from_msg(const msg::VelocityCommand_& m);
 SimStateInput from_msg(const msg::SimRobotState_& m);
 CandidatesInput from_msg(const msg::VictimCandidates_& m);
-RegistryInput from_msg(const msg::VictimRecord_& m);
 ClockInput from_msg(const msg::SimClock_& m);
 FleetInput from_msg(const msg::FleetState_& m);
 AlertCommandInput from_msg(const msg::AlertCommand_& m);
 
-VictimLabel from_msg(msg::VictimLabel_ l);
 
 msg::Alert_ to_msg(const Alert& a);
 msg::AttentionState_ to_msg(const AttentionState& s);

@@ -147,7 +147,7 @@ struct InterventionNode::Impl {
         std::lock_guard<std::mutex> lock(registry_mutex);
         registry_handles[writer_id(info.instance_handle)] = r.victim_id();
       }
-      RegistryInput in = from_msg(r);
+      RegistryInput in = registry_input(dds::from_msg(r));
       in.decided = tick_at(dds::decided_at(r), profile.sim.clock.tick_s);
       in.sequence = dds::sequence_of(info);
       push(in);

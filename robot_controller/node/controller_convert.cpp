@@ -98,28 +98,7 @@ std::optional<BehaviourInput> from_msg(const msg::BehaviourCommand_& m) {
   return b;
 }
 
-RegistryEntry from_msg(const msg::VictimRecord_& m) {
-  RegistryEntry e;
-  e.victim_id = m.victim_id();
-  e.position = {m.position().x(), m.position().y()};
-  switch (m.label()) {
-    case msg::LABEL_REAL: e.label = VictimClass::kReal; break;
-    case msg::LABEL_NEGATIVE: e.label = VictimClass::kNegative; break;
-    default: e.label = VictimClass::kUnknown; break;
-  }
-  return e;
-}
-
 namespace {
-
-msg::VictimLabel_ to_label(VictimClass c) {
-  switch (c) {
-    case VictimClass::kReal: return msg::LABEL_REAL;
-    case VictimClass::kNegative: return msg::LABEL_NEGATIVE;
-    case VictimClass::kUnknown: break;
-  }
-  return msg::LABEL_UNKNOWN;
-}
 
 msg::ParamSpec_ to_msg(const ParamSpec& p) {
   msg::ParamSpec_ m;
@@ -200,7 +179,7 @@ void fill_candidates(const RobotController& core, Tick tick, msg::VictimCandidat
     c.position(dds::to_point(v.position));
     c.range(static_cast<float>(v.range));
     c.bearing(static_cast<float>(v.bearing));
-    c.classified(to_label(v.classified));
+    c.classified(dds::to_msg(v.classified));
     c.sightings(v.sightings);
   }
 }

@@ -33,7 +33,6 @@ std::optional<WaypointInput> from_msg(const usar_msgs::msg::dds_::WaypointComman
 std::optional<ModeInput> from_msg(const usar_msgs::msg::dds_::ModeCommand_& m);
 /// The behaviour command without its document (the node parses that as YAML).
 std::optional<BehaviourInput> from_msg(const usar_msgs::msg::dds_::BehaviourCommand_& m);
-RegistryEntry from_msg(const usar_msgs::msg::dds_::VictimRecord_& m);
 
 /// The robot's status after a tick (or a stop), reusing the message's storage.
 /// `sensor_age` and `compute_us` come from the node.

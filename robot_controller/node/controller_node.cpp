@@ -537,7 +537,7 @@ struct ControllerNode::Impl {
     dds::Reader<msg::VictimRecord_PubSubType>::Info ri;
     while (registry_reader->take_next(registry_msg, ri)) {
       registry_gate.on_record(dds::sequence_of(ri));
-      const RegistryEntry e = from_msg(registry_msg);
+      const RegistryEntry e = dds::from_msg(registry_msg);
       if (lockstep) {
         // The tick the bridge decided the entry at (it stamps lockstep records with the tick of
         // the candidates that made them); applied kRegistryDelayTicks later (apply_due_registry).

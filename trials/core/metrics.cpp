@@ -97,8 +97,8 @@ void MetricsRecorder::score_victims(const std::vector<RegistryEntry>& registry, 
   for (const sim::Victim& v : world_.victims) {
     bool correct = false, wrong = false;
     for (const RegistryEntry& e : registry) {
-      if ((e.position - v.position).norm() > p_.victim_match_m || e.label == bridge::VictimLabel::kUnknown) continue;
-      const bool says_real = e.label == bridge::VictimLabel::kReal;
+      if ((e.position - v.position).norm() > p_.victim_match_m || e.label == VictimLabel::kUnknown) continue;
+      const bool says_real = e.label == VictimLabel::kReal;
       (says_real == v.real ? correct : wrong) = true;
     }
     if (correct) {

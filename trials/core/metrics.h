@@ -7,6 +7,7 @@
 
 #include "common/core/geometry.h"
 #include "common/core/sim_time.h"
+#include "common/core/victims.h"
 #include "hmi_bridge/core/commands.h"
 #include "sim_service/core/coverage.h"
 #include "sim_service/core/world.h"
@@ -38,7 +39,7 @@ struct TrialSample {
 
 struct RegistryEntry {
   Vec2 position;
-  bridge::VictimLabel label = bridge::VictimLabel::kUnknown;
+  VictimLabel label = VictimLabel::kUnknown;
 };
 
 /// One robot's ground truth for one tick.

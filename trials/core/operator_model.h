@@ -11,6 +11,7 @@
 #include "common/core/perception.h"
 #include "common/core/rng.h"
 #include "common/core/sim_time.h"
+#include "common/core/victims.h"
 #include "hmi_bridge/core/commands.h"
 #include "trials/core/planner.h"
 
@@ -66,7 +67,7 @@ struct AlertView {
 struct VictimView {
   std::uint32_t id = 0;
   Vec2 position;
-  bridge::VictimLabel label = bridge::VictimLabel::kUnknown;
+  VictimLabel label = VictimLabel::kUnknown;
 };
 
 struct OperatorView {

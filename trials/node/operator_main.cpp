@@ -239,10 +239,11 @@ int main(int argc, char** argv) {
     victim_o.on_sample = [&](const msg::VictimRecord_& m, const auto& info) {
       {
         std::lock_guard<std::mutex> lock(console.mutex);
-        VictimView& v = console.victims[m.victim_id()];
-        v.id = m.victim_id();
-        v.position = udds::from_msg(m.position());
-        v.label = bridge::label_from(m.label());
+        const RegistryRecord r = udds::from_msg(m);
+        VictimView& v = console.victims[r.victim_id];
+        v.id = r.victim_id;
+        v.position = r.position;
+        v.label = r.label;
         if (console.view) console.view->registry().on_record(udds::sequence_of(info));
       }
       notify();

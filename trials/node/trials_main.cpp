@@ -311,10 +311,11 @@ struct Runner {
     vo.adjust.min_history = 64;  // every version, as the controllers keep
     vo.on_sample = [&](const msg::VictimRecord_& v, const auto&) {
       std::lock_guard<std::mutex> lock(mutex);
+      const RegistryRecord r = udds::from_msg(v);
       RegistryEntry e;
-      e.position = udds::from_msg(v.position());
-      e.label = bridge::label_from(v.label());
-      registry.add(v.victim_id(), tick_at(udds::decided_at(v), tick_s), e);
+      e.position = r.position;
+      e.label = r.label;
+      registry.add(r.victim_id, tick_at(udds::decided_at(v), tick_s), e);
     };
     udds::Reader<msg::VictimRecord_PubSubType> reg_r(p, udds::topic::kVictimRegistry, vo);
     udds::Reader<msg::InteractionCounts_PubSubType>::Options io;

@@ -32,10 +32,10 @@ TEST(Metrics, VictimsAreCorrectOnlyWithTheRightLabel) {
   const auto w = world();
   MetricsRecorder m(w, {});
   auto s = m.sample(0);
-  m.score_victims({{Vec2(2.2, 2.1), bridge::VictimLabel::kReal},
-                   {Vec2(8, 8.3), bridge::VictimLabel::kReal},        // a negative labelled real
-                   {Vec2(2, 8), bridge::VictimLabel::kUnknown},       // seen, not identified
-                   {Vec2(5, 1), bridge::VictimLabel::kNegative}},     // nowhere near a victim
+  m.score_victims({{Vec2(2.2, 2.1), VictimLabel::kReal},
+                   {Vec2(8, 8.3), VictimLabel::kReal},        // a negative labelled real
+                   {Vec2(2, 8), VictimLabel::kUnknown},       // seen, not identified
+                   {Vec2(5, 1), VictimLabel::kNegative}},     // nowhere near a victim
                   s);
   EXPECT_EQ(s.victims_correct, 1);
   EXPECT_EQ(s.real_correct, 1);
@@ -49,10 +49,10 @@ TEST(Metrics, ARowIsScoredFromTheRegistryAsDecidedAtItsTick) {
   const auto w = world();
   MetricsRecorder m(w, {});
   RegistryHistory h;
-  h.add(1, 50, {Vec2(2, 2), bridge::VictimLabel::kUnknown});  // victim 101 seen at tick 50
-  h.add(1, 90, {Vec2(2, 2), bridge::VictimLabel::kReal});     // labelled real at tick 90
-  h.add(2, 70, {Vec2(8, 8), bridge::VictimLabel::kReal});     // 102 (a negative) labelled real
-  h.add(2, 70, {Vec2(8, 8), bridge::VictimLabel::kNegative}); // and relabelled in the same tick
+  h.add(1, 50, {Vec2(2, 2), VictimLabel::kUnknown});  // victim 101 seen at tick 50
+  h.add(1, 90, {Vec2(2, 2), VictimLabel::kReal});     // labelled real at tick 90
+  h.add(2, 70, {Vec2(8, 8), VictimLabel::kReal});     // 102 (a negative) labelled real
+  h.add(2, 70, {Vec2(8, 8), VictimLabel::kNegative}); // and relabelled in the same tick
   EXPECT_TRUE(h.as_of(49).empty());
   TrialSample s = m.sample(0);
   m.score_victims(h.as_of(60), s);
@@ -69,8 +69,8 @@ TEST(Metrics, ARowIsScoredFromTheRegistryAsDecidedAtItsTick) {
   // Arrival order does not matter across ticks: the label (tick 90) arriving before the first
   // sighting (tick 50) gives the same answers.
   RegistryHistory late;
-  late.add(1, 90, {Vec2(2, 2), bridge::VictimLabel::kReal});
-  late.add(1, 50, {Vec2(2, 2), bridge::VictimLabel::kUnknown});
+  late.add(1, 90, {Vec2(2, 2), VictimLabel::kReal});
+  late.add(1, 50, {Vec2(2, 2), VictimLabel::kUnknown});
   m.score_victims(late.as_of(60), s);
   EXPECT_EQ(s.victims_correct, 0);
   m.score_victims(late.as_of(95), s);

@@ -6,12 +6,13 @@
 #include "common/core/geometry.h"
 #include "common/core/perception.h"
 #include "common/core/sim_time.h"
+#include "common/core/victims.h"
 #include "robot_controller/core/controller_config.h"
 
 namespace usar::controller {
 
-/// What is known about a victim-like object.
-enum class VictimClass { kUnknown, kReal, kNegative };
+/// What is known about a victim-like object: the fleet's victim label.
+using VictimClass = VictimLabel;
 
 /// One victim the robot has seen, in the world frame.
 struct TrackedVictim {
@@ -37,11 +38,7 @@ struct TrackedVictim {
 };
 
 /// An entry of the fleet's victim registry (rt/usar/victim_registry).
-struct RegistryEntry {
-  std::uint32_t victim_id = 0;
-  Vec2 position{0.0, 0.0};
-  VictimClass label = VictimClass::kUnknown;
-};
+using RegistryEntry = RegistryRecord;
 
 /// The victims perceptual schema (thesis 4.5.1).
 ///
