@@ -23,7 +23,7 @@ usar_warnings(usar_operator)
 
 # The study runner.
 add_executable(usar_trials node/trials_main.cpp)
-target_link_libraries(usar_trials PRIVATE trials_config sim_config bridge_convert usar_node)
+target_link_libraries(usar_trials PRIVATE trials_config sim_config usar_dds usar_node)
 target_compile_definitions(usar_trials PRIVATE USAR_TRIALS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
 usar_warnings(usar_trials)
 install(TARGETS usar_operator usar_trials RUNTIME DESTINATION bin)

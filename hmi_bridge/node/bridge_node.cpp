@@ -706,7 +706,8 @@ struct BridgeNode::Impl {
     f.stamp(dds::to_msg(sim_now));
     f.tick(sim_tick);
     f.controlled_robot(controlled_robot);
-    for (const auto& [id, r] : fleet.robots()) f.robots().push_back(to_msg(r, fleet.online(id, now, std::chrono::seconds(2))));
+    for (const auto& [id, r] : fleet.robots())
+      f.robots().push_back(to_msg(r, fleet.online(id, now, std::chrono::seconds(2))));
     return f;
   }
 

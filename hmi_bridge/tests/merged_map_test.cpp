@@ -129,7 +129,8 @@ TEST(MergedMap, HoldsTheSameCellsAsTheRobotGridMergingTheSameUpdates) {
       for (std::size_t i = 0; i < cells.size(); ++i) grid.merge_max(cells[i], values[i], t);
     }
     grid.begin_cycle(t);
-    for (std::uint32_t c = 0; c < geo.cells(); ++c) ASSERT_EQ(merged.value(c, t), grid.value(c)) << "cell " << c << " tick " << t;
+    for (std::uint32_t c = 0; c < geo.cells(); ++c)
+      ASSERT_EQ(merged.value(c, t), grid.value(c)) << "cell " << c << " tick " << t;
     merged.snapshot(t, cells, values);
     grid.snapshot(grid_cells, grid_values);
     std::vector<std::pair<std::uint32_t, int>> a, b;

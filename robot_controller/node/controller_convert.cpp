@@ -1,14 +1,12 @@
 #include "robot_controller/node/controller_convert.h"
 
 #include "common/dds/convert.h"
-#include "common/dds/perception_convert.h"
 #include "robot_controller/core/schema_types.h"
 
 namespace usar::controller {
 
 namespace msg = usar_msgs::msg::dds_;
 
-void from_sensor_frame(const msg::SensorFrame_& m, Perception& out) { dds::from_frame(m, out); }
 
 void fill_command(const std::string& robot_id, Tick tick, SimTime stamp, const Velocity& v, msg::VelocityCommand_& out) {
   out.robot_id(robot_id);

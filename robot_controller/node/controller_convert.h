@@ -18,8 +18,6 @@ namespace usar::controller {
 
 // Core <-> IDL conversions of the controller node, one per message, in one place.
 
-void from_sensor_frame(const usar_msgs::msg::dds_::SensorFrame_& m, Perception& out);
-
 void fill_command(const std::string& robot_id, Tick tick, SimTime stamp, const Velocity& v,
                   usar_msgs::msg::dds_::VelocityCommand_& out);
 

@@ -19,6 +19,7 @@
 #include "common/core/log.h"
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
+#include "common/dds/perception_convert.h"
 #include "system/node/node_main.h"
 #include "robot_controller/config/behaviour_yaml.h"
 #include "robot_controller/core/controller.h"
@@ -356,7 +357,7 @@ struct ControllerNode::Impl {
       await_registry(f.tick());
       apply_due_registry(f.tick());
     }
-    from_sensor_frame(f, perception);
+    dds::from_frame(f, perception);
     const auto t0 = Clock::now();
     const TickOutput& out = r->core->tick(perception);
     const auto us = std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - t0).count();

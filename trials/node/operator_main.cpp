@@ -279,7 +279,8 @@ int main(int argc, char** argv) {
       {
         std::lock_guard<std::mutex> lock(console.mutex);
         if (m.full_snapshot() && !lockstep) console.map = std::make_unique<bridge::MergedMap>();
-        if (console.map->apply(udds::from_msg(m.info()), m.tick(), m.cells(), m.values())) console.map_tick = std::max(console.map_tick, m.tick());
+        if (console.map->apply(udds::from_msg(m.info()), m.tick(), m.cells(), m.values()))
+          console.map_tick = std::max(console.map_tick, m.tick());
         if (console.view) console.view->on_map(m.source(), m.seq());
       }
       notify();

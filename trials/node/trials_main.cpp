@@ -40,7 +40,6 @@
 #include "common/dds/endpoint.h"
 #include "system/node/node_main.h"
 #include "system/profile/profile.h"
-#include "hmi_bridge/convert/bridge_convert.h"
 #include "sim_service/config/world_yaml.h"
 #include "sim_service/core/difficulty.h"
 #include "sim_service/core/generator.h"
