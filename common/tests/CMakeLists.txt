@@ -6,3 +6,12 @@ usar_gtest(common_process_test SOURCES child_process_test.cpp LINK usar_process 
 usar_gtest(common_args_test SOURCES args_test.cpp LINK usar_common_core)
 # Both ends of every stream get compatible QoS from the topic table, in both clock modes (no DDS traffic).
 usar_gtest(common_dds_qos_compat_test SOURCES qos_compat_test.cpp LINK usar_dds)
+
+# The map rule's test vectors, written once and shared with the merged map's
+# test (hmi_bridge/tests) and the console's (tests/js/console_units_test.cjs).
+set(USAR_OCCUPANCY_VECTORS ${CMAKE_CURRENT_SOURCE_DIR}/data/occupancy_vectors.json CACHE INTERNAL
+    "The occupancy map rule's test vectors")
+usar_gtest(common_occupancy_vectors_test SOURCES occupancy_vectors_test.cpp
+           LINK usar_common_core nlohmann_json::nlohmann_json)
+target_compile_definitions(common_occupancy_vectors_test PRIVATE USAR_OCCUPANCY_VECTORS="${USAR_OCCUPANCY_VECTORS}")
+usar_gtest(common_convert_test SOURCES convert_test.cpp LINK usar_dds)

@@ -51,6 +51,9 @@ struct StatusInput {
   double operator_input_age = -1.0;  ///< s; < 0 = never
 };
 
+/// A controller's status as the service takes it; `writer` identifies the DDS writer that published it.
+StatusInput status_input(const RobotStatus& s, std::string writer);
+
 /// DDS liveliness of a status writer changed.
 struct WriterLivelinessInput {
   std::string writer;
@@ -82,6 +85,9 @@ struct RegistryInput {
   Tick decided = 0;            ///< the tick the bridge decided it at (lockstep: applied a fixed delay later)
   std::uint64_t sequence = 0;  ///< its writer's sequence number (lockstep: RegistryProgress_), 0 = unknown
 };
+
+/// A registry record as the service takes it (`decided` and `sequence` are the node's to fill).
+RegistryInput registry_input(const RegistryRecord& r);
 
 struct ClockInput {
   Tick tick = 0;

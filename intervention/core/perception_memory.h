@@ -8,7 +8,9 @@
 
 #include "common/core/geometry.h"
 #include "common/core/perception.h"
+#include "common/core/robot_status.h"
 #include "common/core/sim_time.h"
+#include "common/core/victims.h"
 #include "intervention/core/intervention_config.h"
 
 namespace usar::intervention {
@@ -63,8 +65,6 @@ class LandmarkLog {
   std::map<std::uint32_t, Landmark> landmarks_;
 };
 
-enum class VictimLabel { kUnknown, kReal, kNegative };
-
 /// An object of interest from the robot's victim perceptual schema.
 struct ObjectOfInterest {
   Vec2 position = Vec2::Zero();  ///< world frame estimate, m
@@ -73,12 +73,6 @@ struct ObjectOfInterest {
   VictimLabel classified = VictimLabel::kUnknown;  ///< the robot's own call (within 1 m)
   std::uint32_t sightings = 0;
 };
-
-/// The mediator mode a controller reports (thesis 3.4.2).
-enum class ControlMode { kUnknown, kAutonomous, kTeleoperated, kWeighted, kBehaviourSwitching, kBehaviourWeighting };
-
-/// "autonomous", "teleoperated", ...
-const char* control_mode_name(ControlMode m);
 
 /// What the service knows about the robot's controller process.
 struct ControllerLink {

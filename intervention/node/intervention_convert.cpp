@@ -23,28 +23,6 @@ CommandInput from_msg(const msg::VelocityCommand_& m) {
   return CommandInput{m.robot_id(), m.tick(), Velocity{m.linear(), m.angular()}};
 }
 
-ControlMode from_msg(msg::Mode_ m) {
-  switch (m) {
-    case msg::MODE_AUTONOMOUS: return ControlMode::kAutonomous;
-    case msg::MODE_TELEOPERATED: return ControlMode::kTeleoperated;
-    case msg::MODE_WEIGHTED: return ControlMode::kWeighted;
-    case msg::MODE_BEHAVIOUR_SWITCHING: return ControlMode::kBehaviourSwitching;
-    case msg::MODE_BEHAVIOUR_WEIGHTING: return ControlMode::kBehaviourWeighting;
-  }
-  return ControlMode::kUnknown;
-}
-
-StatusInput from_msg(const msg::RobotStatus_& m, const std::string& writer) {
-  StatusInput s;
-  s.robot_id = m.robot_id();
-  s.writer = writer;
-  s.tick = m.tick();
-  s.stamp = dds::from_msg(m.stamp());
-  s.mode = from_msg(m.mode());
-  s.operator_input_age = m.operator_input_age();
-  return s;
-}
-
 SimStateInput from_msg(const msg::SimRobotState_& m) {
   SimStateInput s;
   s.robot_id = m.robot_id();
@@ -53,15 +31,6 @@ SimStateInput from_msg(const msg::SimRobotState_& m) {
   s.stop_reason = m.stop_reason();
   s.last_command_tick = m.last_command_tick();
   return s;
-}
-
-VictimLabel from_msg(msg::VictimLabel_ l) {
-  switch (l) {
-    case msg::LABEL_REAL: return VictimLabel::kReal;
-    case msg::LABEL_NEGATIVE: return VictimLabel::kNegative;
-    case msg::LABEL_UNKNOWN: return VictimLabel::kUnknown;
-  }
-  return VictimLabel::kUnknown;
 }
 
 CandidatesInput from_msg(const msg::VictimCandidates_& m) {
@@ -74,19 +43,11 @@ CandidatesInput from_msg(const msg::VictimCandidates_& m) {
     o.position = dds::from_msg(v.position());
     o.range = v.range();
     o.bearing = v.bearing();
-    o.classified = from_msg(v.classified());
+    o.classified = dds::from_msg(v.classified());
     o.sightings = v.sightings();
     c.objects.push_back(o);
   }
   return c;
-}
-
-RegistryInput from_msg(const msg::VictimRecord_& m) {
-  RegistryInput r;
-  r.victim_id = m.victim_id();
-  r.position = dds::from_msg(m.position());
-  r.label = from_msg(m.label());
-  return r;
 }
 
 ClockInput from_msg(const msg::SimClock_& m) {

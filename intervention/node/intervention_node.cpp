@@ -130,7 +130,7 @@ struct InterventionNode::Impl {
 
     dds::Reader<msg::RobotStatus_PubSubType>::Options so;
     so.on_sample = [this](const msg::RobotStatus_& s, const auto& info) {
-      push(from_msg(s, writer_id(info.publication_handle)));
+      push(status_input(dds::from_msg(s), writer_id(info.publication_handle)));
     };
     // A controller's status writer asserts liveliness by topic (state role):
     // losing it means that process is gone or frozen, for every robot it hosts.
@@ -146,7 +146,7 @@ struct InterventionNode::Impl {
         std::lock_guard<std::mutex> lock(registry_mutex);
         registry_handles[writer_id(info.instance_handle)] = r.victim_id();
       }
-      RegistryInput in = from_msg(r);
+      RegistryInput in = registry_input(dds::from_msg(r));
       in.decided = tick_at(dds::decided_at(r), profile.sim.clock.tick_s);
       in.sequence = dds::sequence_of(info);
       push(in);

@@ -1,14 +1,12 @@
 #include "robot_controller/node/controller_convert.h"
 
 #include "common/dds/convert.h"
-#include "common/dds/perception_convert.h"
 #include "robot_controller/core/schema_types.h"
 
 namespace usar::controller {
 
 namespace msg = usar_msgs::msg::dds_;
 
-void from_sensor_frame(const msg::SensorFrame_& m, Perception& out) { dds::from_frame(m, out); }
 
 void fill_command(const std::string& robot_id, Tick tick, SimTime stamp, const Velocity& v, msg::VelocityCommand_& out) {
   out.robot_id(robot_id);
@@ -98,28 +96,7 @@ std::optional<BehaviourInput> from_msg(const msg::BehaviourCommand_& m) {
   return b;
 }
 
-RegistryEntry from_msg(const msg::VictimRecord_& m) {
-  RegistryEntry e;
-  e.victim_id = m.victim_id();
-  e.position = {m.position().x(), m.position().y()};
-  switch (m.label()) {
-    case msg::LABEL_REAL: e.label = VictimClass::kReal; break;
-    case msg::LABEL_NEGATIVE: e.label = VictimClass::kNegative; break;
-    default: e.label = VictimClass::kUnknown; break;
-  }
-  return e;
-}
-
 namespace {
-
-msg::VictimLabel_ to_label(VictimClass c) {
-  switch (c) {
-    case VictimClass::kReal: return msg::LABEL_REAL;
-    case VictimClass::kNegative: return msg::LABEL_NEGATIVE;
-    case VictimClass::kUnknown: break;
-  }
-  return msg::LABEL_UNKNOWN;
-}
 
 msg::ParamSpec_ to_msg(const ParamSpec& p) {
   msg::ParamSpec_ m;
@@ -200,7 +177,7 @@ void fill_candidates(const RobotController& core, Tick tick, msg::VictimCandidat
     c.position(dds::to_point(v.position));
     c.range(static_cast<float>(v.range));
     c.bearing(static_cast<float>(v.bearing));
-    c.classified(to_label(v.classified));
+    c.classified(dds::to_msg(v.classified));
     c.sightings(v.sightings);
   }
 }
@@ -246,12 +223,7 @@ void fill_map_update(const std::string& robot_id, const OccupancyGrid& grid, std
   out.tick(grid.now());
   out.seq(seq);
   out.full_snapshot(snapshot);
-  const GridGeometry& g = grid.geometry();
-  out.info().resolution(static_cast<float>(g.resolution));
-  out.info().width(static_cast<std::uint32_t>(g.width));
-  out.info().height(static_cast<std::uint32_t>(g.height));
-  out.info().origin_x(g.origin_x);
-  out.info().origin_y(g.origin_y);
+  out.info(dds::to_msg(grid.geometry()));
   if (snapshot) {
     grid.snapshot(scratch_cells, scratch_values);
     out.cells().assign(scratch_cells.begin(), scratch_cells.end());

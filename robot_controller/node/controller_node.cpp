@@ -19,6 +19,7 @@
 #include "common/core/log.h"
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
+#include "common/dds/perception_convert.h"
 #include "common/lockstep/node/progress_topics.h"
 #include "common/lockstep/progress_gate.h"
 #include "common/lockstep/protocol.h"
@@ -342,7 +343,7 @@ struct ControllerNode::Impl {
       await_registry(f.tick());
       apply_due_registry(f.tick());
     }
-    from_sensor_frame(f, perception);
+    dds::from_frame(f, perception);
     const auto t0 = Clock::now();
     const TickOutput& out = r->core->tick(perception);
     const auto us = std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - t0).count();
@@ -523,7 +524,7 @@ struct ControllerNode::Impl {
     dds::Reader<msg::VictimRecord_PubSubType>::Info ri;
     while (registry_reader->take_next(registry_msg, ri)) {
       registry_gate.on_record(dds::sequence_of(ri));
-      const RegistryEntry e = from_msg(registry_msg);
+      const RegistryEntry e = dds::from_msg(registry_msg);
       if (lockstep) {
         // The tick the bridge decided the entry at (it stamps lockstep records with the tick of
         // the candidates that made them); applied kRegistryDelayTicks later (apply_due_registry).

@@ -41,6 +41,7 @@
 #include <set>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "common/core/log.h"
 #include "common/dds/convert.h"
@@ -51,7 +52,7 @@
 #include "common/lockstep/view_completeness.h"
 #include "system/node/node_main.h"
 #include "hmi_bridge/core/merged_map.h"
-#include "hmi_bridge/node/bridge_convert.h"
+#include "hmi_bridge/convert/bridge_convert.h"
 #include "trials/config/trials_yaml.h"
 #include "trials/core/operator_model.h"
 
@@ -183,14 +184,14 @@ int main(int argc, char** argv) {
 
     udds::Reader<msg::RobotStatus_PubSubType>::Options status_o;
     status_o.on_sample = [&](const msg::RobotStatus_& m, const auto&) {
+      RobotStatus s = udds::from_msg(m);
       {
         std::lock_guard<std::mutex> lock(console.mutex);
-        RobotView& r = console.robots[m.robot_id()];
-        r.robot_id = m.robot_id();
-        r.pose = udds::from_msg(m.pose());
-        r.waypoints.clear();
-        for (const auto& w : m.waypoints()) r.waypoints.push_back(udds::from_msg(w));
-        if (console.view) console.view->on_status(m.robot_id(), m.tick(), m.map_seq());
+        RobotView& r = console.robots[s.robot_id];
+        r.robot_id = s.robot_id;
+        r.pose = s.pose;
+        r.waypoints = std::move(s.waypoints);
+        if (console.view) console.view->on_status(s.robot_id, s.tick, s.map_seq);
       }
       notify();
     };
@@ -236,10 +237,11 @@ int main(int argc, char** argv) {
     victim_o.on_sample = [&](const msg::VictimRecord_& m, const auto& info) {
       {
         std::lock_guard<std::mutex> lock(console.mutex);
-        VictimView& v = console.victims[m.victim_id()];
-        v.id = m.victim_id();
-        v.position = udds::from_msg(m.position());
-        v.label = bridge::label_from(m.label());
+        const RegistryRecord r = udds::from_msg(m);
+        VictimView& v = console.victims[r.victim_id];
+        v.id = r.victim_id;
+        v.position = r.position;
+        v.label = r.label;
         if (console.view) console.view->registry().on_record(udds::sequence_of(info));
       }
       notify();
@@ -271,10 +273,9 @@ int main(int argc, char** argv) {
     map_o.on_sample = [&](const msg::MapUpdate_& m, const auto&) {
       {
         std::lock_guard<std::mutex> lock(console.mutex);
-        const bridge::GridGeometry g{m.info().resolution(), m.info().width(), m.info().height(), m.info().origin_x(),
-                                     m.info().origin_y()};
         if (m.full_snapshot() && !lockstep) console.map = std::make_unique<bridge::MergedMap>();
-        if (console.map->apply(g, m.tick(), m.cells(), m.values())) console.map_tick = std::max(console.map_tick, m.tick());
+        if (console.map->apply(udds::from_msg(m.info()), m.tick(), m.cells(), m.values()))
+          console.map_tick = std::max(console.map_tick, m.tick());
         if (console.view) console.view->on_map(m.source(), m.seq());
       }
       notify();

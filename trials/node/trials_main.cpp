@@ -39,7 +39,6 @@
 #include "common/process/child_process.h"
 #include "system/node/node_main.h"
 #include "system/profile/profile.h"
-#include "hmi_bridge/node/bridge_convert.h"
 #include "sim_service/config/world_yaml.h"
 #include "sim_service/core/difficulty.h"
 #include "sim_service/core/generator.h"
@@ -274,10 +273,11 @@ struct Runner {
     // Every version (the topic table keeps them in lockstep, for the controllers too).
     vo.on_sample = [&](const msg::VictimRecord_& v, const auto&) {
       std::lock_guard<std::mutex> lock(mutex);
+      const RegistryRecord r = udds::from_msg(v);
       RegistryEntry e;
-      e.position = udds::from_msg(v.position());
-      e.label = bridge::label_from(v.label());
-      registry.add(v.victim_id(), tick_at(udds::decided_at(v), tick_s), e);
+      e.position = r.position;
+      e.label = r.label;
+      registry.add(r.victim_id, tick_at(udds::decided_at(v), tick_s), e);
     };
     udds::Reader<msg::VictimRecord_PubSubType> reg_r(p, udds::topic::kVictimRegistry, vo);
     udds::Reader<msg::InteractionCounts_PubSubType>::Options io;

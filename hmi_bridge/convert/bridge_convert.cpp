@@ -1,4 +1,4 @@
-#include "hmi_bridge/node/bridge_convert.h"
+#include "hmi_bridge/convert/bridge_convert.h"
 
 #include "common/dds/convert.h"
 
@@ -13,23 +13,6 @@ std::string bad_enum(const char* field, E v, const char* allowed) {
 }
 
 }  // namespace
-
-VictimLabel label_from(msg::VictimLabel_ l) {
-  switch (l) {
-    case msg::LABEL_REAL: return VictimLabel::kReal;
-    case msg::LABEL_NEGATIVE: return VictimLabel::kNegative;
-    default: return VictimLabel::kUnknown;
-  }
-}
-
-msg::VictimLabel_ label_to(VictimLabel l) {
-  switch (l) {
-    case VictimLabel::kReal: return msg::LABEL_REAL;
-    case VictimLabel::kNegative: return msg::LABEL_NEGATIVE;
-    case VictimLabel::kUnknown: return msg::LABEL_UNKNOWN;
-  }
-  return msg::LABEL_UNKNOWN;
-}
 
 CommandHeader header_of(const msg::SelectRobot_& m) { return {m.command_id(), m.operator_id(), m.robot_id()}; }
 CommandHeader header_of(const msg::VictimLabelCommand_& m) { return {m.command_id(), m.operator_id(), ""}; }
@@ -164,7 +147,7 @@ msg::VictimLabelCommand_ to_msg(const LabelCommand& c) {
   m.command_id(c.h.command_id);
   m.operator_id(c.h.operator_id);
   m.victim_id(c.victim_id);
-  m.label(label_to(c.label));
+  m.label(dds::to_msg(c.label));
   return m;
 }
 
@@ -261,6 +244,41 @@ Reply from_msg(const msg::CommandReply_& m) {
   return r;
 }
 
+Attention attention_from(msg::AttentionLevel_ a) {
+  switch (a) {
+    case msg::ATTENTION_NEEDS_ATTENTION: return Attention::kNeedsAttention;
+    case msg::ATTENTION_OPERATOR_IN_CONTROL: return Attention::kOperatorInControl;
+    case msg::ATTENTION_OFFLINE: return Attention::kOffline;
+    default: return Attention::kOk;
+  }
+}
+
+msg::AttentionLevel_ attention_to(Attention a) {
+  switch (a) {
+    case Attention::kNeedsAttention: return msg::ATTENTION_NEEDS_ATTENTION;
+    case Attention::kOperatorInControl: return msg::ATTENTION_OPERATOR_IN_CONTROL;
+    case Attention::kOffline: return msg::ATTENTION_OFFLINE;
+    case Attention::kOk: return msg::ATTENTION_OK;
+  }
+  return msg::ATTENTION_OK;
+}
+
+msg::FleetRobot_ to_msg(const RobotSummary& r, bool online) {
+  msg::FleetRobot_ fr;
+  fr.robot_id(r.status.robot_id);
+  fr.pose(dds::to_msg(r.status.pose));
+  // Before a robot's first status (an alert came first) its line has always said MODE_AUTONOMOUS.
+  fr.mode(r.has_status ? dds::to_msg(r.status.mode) : msg::MODE_AUTONOMOUS);
+  fr.behaviour(r.status.behaviour);
+  fr.fsm_state(r.status.fsm_state);
+  fr.attention(attention_to(r.attention));
+  fr.attention_message(r.attention_message);
+  fr.open_alerts(static_cast<std::uint32_t>(r.open_alerts));
+  fr.online(online);
+  fr.last_tick(r.status.tick);
+  return fr;
+}
+
 RobotKnowledge from_msg(const msg::BehaviourSet_& m) {
   RobotKnowledge k;
   k.robot_id = m.robot_id();
@@ -285,7 +303,7 @@ msg::VictimRecord_ to_msg(const VictimRecord& r) {
   msg::VictimRecord_ m;
   m.victim_id(r.id);
   m.position(dds::to_point(r.position));
-  m.label(label_to(r.label));
+  m.label(dds::to_msg(r.label));
   m.label_source(r.label_source);
   m.labelled_by(r.labelled_by);
   m.first_seen_by(r.first_seen_by);
@@ -297,7 +315,7 @@ msg::VictimRecord_ to_msg(const VictimRecord& r) {
 
 std::vector<Candidate> from_msg(const msg::VictimCandidates_& m) {
   std::vector<Candidate> out;
-  for (const auto& c : m.candidates()) out.push_back({dds::from_msg(c.position()), label_from(c.classified())});
+  for (const auto& c : m.candidates()) out.push_back({dds::from_msg(c.position()), dds::from_msg(c.classified())});
   return out;
 }
 
