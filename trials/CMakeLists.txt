@@ -4,7 +4,7 @@
 # metrics only read rt/usar/truth/*.
 usar_core_library(trials_core
   SOURCES core/planner.cpp core/operator_model.cpp core/metrics.cpp core/alert_score.cpp core/study.cpp
-          core/report.cpp
+          core/report.cpp core/trial_layer.cpp
   DEPENDS usar_common_core bridge_core sim_core)
 
 add_library(trials_config STATIC config/trials_yaml.cpp)
@@ -35,4 +35,8 @@ if(BUILD_TESTING)
 endif()
 if(BUILD_TESTING)
   target_compile_definitions(trials_core_test PRIVATE USAR_TRIALS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+  # The per-trial profile layer against the system's profile loader.
+  usar_gtest(trials_layer_test SOURCES tests/trial_layer_test.cpp LINK trials_config usar_profile)
+  target_compile_definitions(trials_layer_test PRIVATE
+                             USAR_TEST_WORLD_FILE="${CMAKE_SOURCE_DIR}/intervention/tests/data/corner_world.yaml")
 endif()

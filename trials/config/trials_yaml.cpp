@@ -1,6 +1,8 @@
 #include "trials/config/trials_yaml.h"
 
 #include <filesystem>
+#include <fstream>
+#include <stdexcept>
 
 #include "common/config/yaml_reader.h"
 
@@ -133,6 +135,109 @@ StudyConfig load_study(const std::string& file) {
   errors.throw_if_any("study");
   if (!s.operator_file.empty() && std::filesystem::path(s.operator_file).is_relative())
     s.operator_file = (std::filesystem::path(file).parent_path() / s.operator_file).string();
+  return s;
+}
+
+}  // namespace usar::trials
+
+namespace usar::trials {
+
+std::string trial_layer_yaml(const TrialLayer& l, const std::string& extends) {
+  const bool operators = l.system != ControlSystem::kAutonomous;
+  YAML::Emitter y;
+  y.SetDoublePrecision(17);  // the noise exactly as the study gave it
+  y << YAML::BeginMap << YAML::Key << "extends" << YAML::Value << extends;
+  y << YAML::Key << "dds" << YAML::Value << YAML::BeginMap << YAML::Key << "domain" << YAML::Value << l.domain
+    // Every process of a trial is on this host and none restarts: shared memory
+    // carries the data (UDP stays for discovery), which halves the syscall load.
+    << YAML::Key << "transport" << YAML::Value << "udp+shm" << YAML::EndMap;
+  y << YAML::Key << "world" << YAML::Value << YAML::BeginMap << YAML::Key << "source" << YAML::Value << "file"
+    << YAML::Key << "file" << YAML::Value << l.world_file << YAML::Key << "generator" << YAML::Value << YAML::BeginMap
+    << YAML::Key << "robots" << YAML::Value << l.robots << YAML::EndMap << YAML::EndMap;
+  y << YAML::Key << "sim" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "laser" << YAML::Value << YAML::BeginMap << YAML::Key << "noise_sd_m" << YAML::Value
+    << l.laser_noise_sd_m << YAML::EndMap << YAML::Key << "noise_seed" << YAML::Value << l.seed;
+  // The recorder sees every tick from the first. The simulated operator is in the lockstep:
+  // the sim waits for it at each of its decision ticks, so it decides on the same view and
+  // its commands apply at the same tick in every run (docs/trials.md, "Reproducibility").
+  y << YAML::Key << "clock" << YAML::Value << YAML::BeginMap << YAML::Key << "lockstep_truth_readers" << YAML::Value
+    << 1 << YAML::Key << "lockstep_operators" << YAML::Value << (operators ? 1 : 0) << YAML::Key
+    << "lockstep_operator_every_ticks" << YAML::Value << l.operator_every_ticks << YAML::EndMap;
+  // The clock (to 3 or 4 processes) and the sim's actuator states (to the intervention
+  // service) at 2 Hz instead of 10: the operator decides every 0.5 s, the bridge's console
+  // cadences are 2-5 Hz, frames carry the time, and a safe stop is still sent at once.
+  // States at exactly those ticks (not also at once on a stop): in lockstep the intervention
+  // service then knows which ticks carry one, and takes them in tick order.
+  y << YAML::Key << "publish" << YAML::Value << YAML::BeginMap << YAML::Key << "clock_every_ticks" << YAML::Value << 5
+    << YAML::Key << "state_every_ticks" << YAML::Value << 5 << YAML::Key << "state_on_change" << YAML::Value << false
+    << YAML::EndMap << YAML::EndMap;
+  // Status at the operator's decision period and victim candidates at 5 Hz instead of 10: each
+  // reaches three or two processes, and per-sample delivery is most of a trial's CPU
+  // (docs/trials.md, "Results of the full study"). The operator needs every robot's status of
+  // each decision tick, the intervention service takes only the mode from status, metrics come
+  // from ground truth; status only at those ticks (not also on a stop), and the bridge sees
+  // every candidate from the first tick.
+  y << YAML::Key << "controller" << YAML::Value << YAML::BeginMap << YAML::Key << "mediator" << YAML::Value
+    << YAML::BeginMap << YAML::Key << "mode" << YAML::Value << mediator_mode(l.system) << YAML::EndMap << YAML::Key
+    << "robots_per_process" << YAML::Value << l.robots << YAML::Key << "publish" << YAML::Value << YAML::BeginMap
+    << YAML::Key << "status_every_ticks" << YAML::Value << l.operator_every_ticks << YAML::Key
+    << "candidates_every_ticks" << YAML::Value << 2 << YAML::Key << "lockstep_wait_for_bridge" << YAML::Value << true
+    << YAML::Key << "status_on_stop" << YAML::Value << false << YAML::EndMap << YAML::EndMap;
+  y << YAML::Key << "hmi" << YAML::Value << YAML::BeginMap << YAML::Key << "foxglove" << YAML::Value << YAML::BeginMap
+    << YAML::Key << "enabled" << YAML::Value << false << YAML::EndMap << YAML::Key << "http" << YAML::Value
+    << YAML::BeginMap << YAML::Key << "enabled" << YAML::Value << false << YAML::EndMap << YAML::Key
+    << "status_print_period_s" << YAML::Value << 0 << YAML::EndMap;
+  y << YAML::Key << "intervention" << YAML::Value << YAML::BeginMap << YAML::Key << "journal_sync" << YAML::Value
+    << false << YAML::EndMap;
+  y << YAML::Key << "qos" << YAML::Value << YAML::BeginMap << YAML::Key << "state" << YAML::Value << YAML::BeginMap
+    << YAML::Key << "history" << YAML::Value << 100 << YAML::EndMap << YAML::EndMap;
+  y << YAML::EndMap;
+  if (!y.good()) throw std::runtime_error("trial layer: " + y.GetLastError());
+  return std::string(y.c_str()) + "\n";
+}
+
+namespace {
+
+void write_text(const std::string& file, const std::string& text) {
+  std::ofstream o(file);
+  o << text;
+  if (!o) throw std::runtime_error("could not write " + file);
+}
+
+}  // namespace
+
+void write_trial_layer(const TrialLayer& layer, const std::string& extends, const std::string& file) {
+  write_text(file, trial_layer_yaml(layer, extends));
+}
+
+void write_operator_stats(const OperatorStats& s, const std::string& file) {
+  YAML::Emitter y;
+  y << YAML::BeginMap << YAML::Key << "commands" << YAML::Value << s.commands << YAML::Key << "accepted"
+    << YAML::Value << s.accepted << YAML::Key << "rejected" << YAML::Value << s.rejected << YAML::Key
+    << "incomplete_views" << YAML::Value << s.incomplete_views << YAML::Key << "unanswered" << YAML::Value
+    << s.unanswered << YAML::EndMap;
+  write_text(file, std::string(y.c_str()) + "\n");
+}
+
+OperatorStats load_operator_stats(const std::string& file) {
+  YAML::Node node;
+  config::Errors errors;
+  OperatorStats s;
+  {
+    MapReader m = open_map(file, node, errors);
+    auto get = [&](const char* key, std::uint64_t& out) {
+      unsigned v = 0;
+      m.get(key, v);
+      out = v;
+    };
+    get("commands", s.commands);
+    get("accepted", s.accepted);
+    get("rejected", s.rejected);
+    get("incomplete_views", s.incomplete_views);
+    get("unanswered", s.unanswered);
+    m.finish();
+  }
+  errors.throw_if_any("operator stats");
   return s;
 }
 

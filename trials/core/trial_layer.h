@@ -1,0 +1,31 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "trials/core/study.h"
+
+namespace usar::trials {
+
+/// What one trial sets over its study's profile: written per trial as a YAML
+/// profile layer (trial.yaml, `extends: <study profile>`) that every process of
+/// the trial loads with --profile (trials/config/trials_yaml.h, write_trial_layer).
+struct TrialLayer {
+  int domain = 0;                  ///< the trial's DDS domain
+  std::string world_file;          ///< absolute path of the trial's world file
+  int robots = 3;                  ///< robots in the world, all hosted by one controller process
+  double laser_noise_sd_m = 0.0;   ///< laser range noise, m
+  std::uint32_t seed = 1;          ///< the sim's noise seed
+  ControlSystem system = ControlSystem::kBlending;
+  int operator_every_ticks = 5;    ///< the simulated operator's decision period, ticks (>= 1)
+};
+
+/// The layer of trial `t` on DDS domain `domain`; `operator_every_ticks` is the
+/// operator profile's decision period in sim ticks. Makes the world file absolute.
+TrialLayer trial_layer(const TrialSpec& t, int domain, int operator_every_ticks);
+
+/// The controller's mediator mode that runs control system `s`:
+/// "autonomous", "teleoperated" or "weighted" (blending).
+const char* mediator_mode(ControlSystem s);
+
+}  // namespace usar::trials
