@@ -21,7 +21,7 @@
 // switched during a tick would miss the next frames.
 //
 //   usar_operator --operator trials/config/operator.yaml [--policy teleoperated|blending] [--seed N]
-//                 [--profile P] [--set k=v]... [--domain N] [--duration S]
+//                 [--stats FILE] [--profile P] [--set k=v]... [--domain N] [--duration S]
 #include <usar_idl/alertsPubSubTypes.h>
 #include <usar_idl/controlPubSubTypes.h>
 #include <usar_idl/fleetPubSubTypes.h>
@@ -116,14 +116,15 @@ OperatorView view_of(Console& c, double cell_m) {
 int main(int argc, char** argv) {
   return node::run("operator", [&] {
     // Our own flags and the shared service flags.
-    std::string operator_file, policy;
+    std::string operator_file, policy, stats_file;
     std::optional<unsigned long> seed;
     node::Args args;
     cli::ArgParser parser(kUsage);
     parser.option("--operator", "FILE", "the operator model (trials/config/operator.yaml)", operator_file)
         .option("--policy", "teleoperated|blending", "overrides the file's policy", policy)
         .option("--seed", "N", "overrides the file's seed",
-                [&](const std::string& v) { seed = static_cast<unsigned long>(cli::to_unsigned(v)); });
+                [&](const std::string& v) { seed = static_cast<unsigned long>(cli::to_unsigned(v)); })
+        .option("--stats", "FILE", "writes what it did (commands sent, replies) to FILE (YAML) at exit", stats_file);
     node::add_service_flags(parser, args);
     if (!parser.parse(argc, argv)) return 0;
     if (operator_file.empty()) throw cli::UsageError("--operator FILE is required\n" + std::string(kUsage));
@@ -442,11 +443,18 @@ int main(int argc, char** argv) {
       log::info("operator") << "lockstep: " << incomplete_views << " incomplete view(s), " << unanswered
                             << " unanswered command(s)";
     std::lock_guard<std::mutex> lock(console.mutex);
+    OperatorStats stats;
+    stats.commands = sent;
+    stats.accepted = console.accepted;
+    stats.rejected = console.rejected;
+    stats.incomplete_views = incomplete_views;
+    stats.unanswered = unanswered;
     std::printf("OPERATOR commands=%llu accepted=%llu rejected=%llu incomplete_views=%llu unanswered=%llu\n",
-                static_cast<unsigned long long>(sent), static_cast<unsigned long long>(console.accepted),
-                static_cast<unsigned long long>(console.rejected), static_cast<unsigned long long>(incomplete_views),
-                static_cast<unsigned long long>(unanswered));
+                static_cast<unsigned long long>(stats.commands), static_cast<unsigned long long>(stats.accepted),
+                static_cast<unsigned long long>(stats.rejected), static_cast<unsigned long long>(stats.incomplete_views),
+                static_cast<unsigned long long>(stats.unanswered));
     std::fflush(stdout);
+    if (!stats_file.empty()) write_operator_stats(stats, stats_file);
     return 0;
   });
 }

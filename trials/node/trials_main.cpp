@@ -138,58 +138,6 @@ struct Runner {
   int operator_every_ticks = 5;  ///< the operator profile's decision period in ticks (main sets it)
   Progress progress;
 
-  std::vector<std::string> overrides(const TrialSpec& t, int domain) const {
-    auto fmt = [](double v) {
-      std::ostringstream o;
-      o.precision(17);
-      o << v;
-      return o.str();
-    };
-    const char* mode = t.system == ControlSystem::kAutonomous     ? "autonomous"
-                       : t.system == ControlSystem::kTeleoperated ? "teleoperated"
-                                                                  : "weighted";
-    return {"dds.domain=" + std::to_string(domain),
-            "world.source=file",
-            "world.file=" + fs::absolute(t.world_file).string(),
-            "world.generator.robots=" + std::to_string(t.robots),
-            "sim.laser.noise_sd_m=" + fmt(t.laser_noise_sd_m),
-            "sim.noise_seed=" + std::to_string(t.seed),
-            "controller.mediator.mode=" + std::string(mode),
-            "controller.robots_per_process=" + std::to_string(t.robots),
-            "hmi.foxglove.enabled=false",
-            "hmi.http.enabled=false",
-            "hmi.status_print_period_s=0",
-            "intervention.journal_sync=false",
-            "qos.state.history=100",
-            "sim.clock.lockstep_truth_readers=1",  // the recorder sees every tick from the first
-            // Status at the operator's decision period (0.5 s: 2 Hz) and victim candidates at 5 Hz
-            // instead of 10: each reaches three or two processes, and per-sample delivery is most of
-            // a trial's CPU (docs/trials.md, "Results of the full study"). Nothing a trial measures
-            // needs them faster: the operator needs every robot's status of each decision tick, the
-            // intervention service takes only the mode from status, metrics come from ground truth.
-            "controller.publish.status_every_ticks=" + std::to_string(operator_every_ticks),
-            "controller.publish.candidates_every_ticks=2",
-            "controller.publish.lockstep_wait_for_bridge=true",  // the bridge sees every candidate from the first tick
-            // The clock (to 3 or 4 processes) and the sim's actuator states (to the intervention
-            // service) at 2 Hz instead of 10: the operator decides every 0.5 s, the bridge's console
-            // cadences are 2-5 Hz, frames carry the time, and a safe stop is still sent at once.
-            "sim.publish.clock_every_ticks=5",
-            "sim.publish.state_every_ticks=5",
-            // Status, candidates and actuator states at exactly those ticks (not also at once on
-            // a stop): in lockstep the intervention service and the operator then know which
-            // ticks carry one, and take them in tick order (docs/trials.md, "Reproducibility").
-            "sim.publish.state_on_change=false",
-            "controller.publish.status_on_stop=false",
-            // Every process of a trial is on this host and none restarts: shared memory
-            // carries the data (UDP stays for discovery), which halves the syscall load.
-            "dds.transport=udp+shm",
-            // The simulated operator is in the lockstep: the sim waits for it at each of its
-            // decision ticks, so it decides on the same view and its commands apply at the same
-            // tick in every run (docs/trials.md, "Reproducibility").
-            "sim.clock.lockstep_operators=" + std::string(t.system == ControlSystem::kAutonomous ? "0" : "1"),
-            "sim.clock.lockstep_operator_every_ticks=" + std::to_string(operator_every_ticks)};
-  }
-
   TrialResult run_trial(const TrialSpec& t, int slot) {
     TrialResult result;
     result.spec = t;
@@ -197,13 +145,13 @@ struct Runner {
     const fs::path dir = out / "logs" / t.id;
     fs::create_directories(dir);
     const int domain = domains.empty() ? domain_base + slot : domains[static_cast<std::size_t>(slot) % domains.size()];
-    const auto ov = overrides(t, domain);
-    std::vector<std::string> common{"--profile", study.profile};
-    for (const auto& o : ov) {
-      common.push_back("--set");
-      common.push_back(o);
-    }
-    const Profile profile = load_profile(study.profile, ov);
+    // What this trial sets over the study's profile, as a profile layer every process loads.
+    const std::string layer_file = fs::absolute(dir / "trial.yaml").string();
+    write_trial_layer(trial_layer(t, domain, operator_every_ticks), fs::absolute(resolve_profile_path(study.profile)).string(),
+                      layer_file);
+    const std::vector<std::string> common{"--profile", layer_file};
+    const Profile profile = load_profile(layer_file);
+    const std::string stats_file = fs::absolute(dir / "operator_stats.yaml").string();
     const sim::World world = sim::load_world(t.world_file);
 
     MetricsRecorder::Params mp;
@@ -313,7 +261,7 @@ struct Runner {
         auto op = common;
         op.insert(op.end(), {"--operator", study.operator_file, "--policy",
                              t.system == ControlSystem::kTeleoperated ? "teleoperated" : "blending", "--seed",
-                             std::to_string(t.seed)});
+                             std::to_string(t.seed), "--stats", stats_file});
         spawn("operator", "usar_operator", op);
       }
       spawn("controller", "usar_controller", ctl);
@@ -366,12 +314,9 @@ struct Runner {
         interactions.apply_as_of(sample_ticks[i], result.samples[i]);
       }
     }
-    if (t.system != ControlSystem::kAutonomous) {
-      std::ifstream in(dir / "operator.log");
-      std::string line;
-      while (std::getline(in, line))
-        if (line.rfind("OPERATOR commands=", 0) == 0) result.operator_commands = std::stoull(line.substr(18));
-    }
+    // What the operator wrote at its exit (none if it did not get there: the trial failed then).
+    if (t.system != ControlSystem::kAutonomous && fs::exists(stats_file))
+      result.operator_commands = load_operator_stats(stats_file).commands;
     result.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
     if (!result.failed && !keep_logs) fs::remove_all(dir);
     return result;
@@ -492,7 +437,7 @@ int main(int argc, char** argv) {
     r.domain_base = domain_base;
     r.domains = domains;
     if (!domains.empty()) r.study.parallel = std::min<int>(r.study.parallel, static_cast<int>(domains.size()));
-    // Each trial names its own domain (--set dds.domain); a USAR_DOMAIN in the
+    // Each trial names its own domain (dds.domain in its trial.yaml); a USAR_DOMAIN in the
     // environment would override that and put every trial on one domain.
     unsetenv("USAR_DOMAIN");
     r.keep_logs = keep_logs;
