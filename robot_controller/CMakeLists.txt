@@ -21,6 +21,7 @@ usar_core_library(controller_core
     core/mediator/mediator.cpp
     core/drive.cpp
     core/controller.cpp
+    core/publish_schedule.cpp
   DEPENDS usar_common_core)
 
 add_library(controller_config STATIC config/controller_config_yaml.cpp config/behaviour_yaml.cpp)

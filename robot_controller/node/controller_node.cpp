@@ -27,6 +27,8 @@
 #include "system/node/node_main.h"
 #include "robot_controller/config/behaviour_yaml.h"
 #include "robot_controller/core/controller.h"
+#include "robot_controller/core/publish_schedule.h"
+#include "robot_controller/core/start_hold.h"
 #include "robot_controller/node/controller_convert.h"
 
 namespace usar::controller {
@@ -41,14 +43,17 @@ using Clock = std::chrono::steady_clock;
 // flag write.
 struct ControllerNode::Impl {
   struct Robot {
-    Robot(const std::string& robot_id, std::size_t i, const ControllerConfig& cfg)
-        : id(robot_id), index(i), config(cfg), core(std::make_unique<RobotController>(robot_id, cfg)) {}
+    Robot(const std::string& robot_id, std::size_t i, std::size_t count, const ControllerConfig& cfg)
+        : id(robot_id),
+          config(cfg),
+          core(std::make_unique<RobotController>(robot_id, cfg)),
+          schedule(cfg, i, count) {}
     std::string id;
-    std::size_t index;
     const ControllerConfig& config;
     std::unique_ptr<RobotController> core;
+    PublishSchedule schedule;  ///< which outputs a tick publishes
     double arena_w = 0.0, arena_h = 0.0;  ///< the last announced arena
-    int frames_before_arena = 0;          ///< lockstep start: tick-0 frames held back waiting for it
+    ArenaWait arena_wait;                 ///< lockstep start: tick 0 waits for the arena
     std::optional<msg::SensorFrame_> held_start_frame;  ///< lockstep start: the unanswered tick-0 frame
     bool has_tick = false;
     Tick last_tick = 0;
@@ -58,9 +63,6 @@ struct ControllerNode::Impl {
     Clock::time_point last_stale_publish;
     std::uint64_t ticks = 0;
     std::uint32_t map_seq = 0;
-    bool map_snapshot_due = true;
-    GridGeometry map_geometry;  ///< of the last published sample (a new grid starts with a snapshot)
-    SimTime next_snapshot;
     std::uint32_t published_revision = 0;
     msg::VelocityCommand_ cmd;
     msg::RobotStatus_ status;
@@ -74,16 +76,12 @@ struct ControllerNode::Impl {
   // Lockstep: the shared victim registry applies this many ticks after the bridge decided each
   // entry, not on arrival, so every run of a trial sees it at the same tick (await_registry()).
   static constexpr Tick kRegistryDelayTicks = lockstep::kRegistryDelayTicks;
-  // Lockstep start: tick-0 frames ignored while the arena is unknown (the sim republishes tick 0
-  // every 0.5 s until answered, so this is ~10 s) before running without it.
-  static constexpr int kArenaWaitFrames = 20;
   lockstep::TickDelay<RegistryEntry> registry_delay{kRegistryDelayTicks};
   // Lockstep: what has arrived of the bridge's registry decisions (await_registry()).
   lockstep::ProgressGate registry_gate;
   std::uint64_t registry_waits = 0, registry_wait_timeouts = 0;
   int registry_wait_run_timeouts = 0;  ///< this simulation run's (kRegistryWaitGiveUp ends the waiting)
-  std::optional<Clock::time_point> start_wait_since;  ///< lockstep start: since when tick 0 waits for the bridge
-  bool start_wait_given_up = false;
+  BridgeWait bridge_wait;  ///< lockstep start: tick 0 waits for the bridge
   std::vector<std::unique_ptr<Robot>> robots;
   std::unordered_map<std::string, Robot*> by_id;
   dds::Participant participant;
@@ -170,13 +168,11 @@ struct ControllerNode::Impl {
   Impl(const Profile& p, const std::vector<std::string>& ids)
       : profile(p),
         lockstep(p.sim.clock.mode == sim::ClockMode::kLockstep),
+        bridge_wait(p.controller.publish.lockstep_wait_for_bridge),
         participant(p.dds, p.qos, p.time_scale(), participant_name(ids)) {
     for (std::size_t i = 0; i < ids.size(); ++i) {
-      robots.push_back(std::make_unique<Robot>(ids[i], i, p.controller));
+      robots.push_back(std::make_unique<Robot>(ids[i], i, ids.size(), p.controller));
       by_id[ids[i]] = robots.back().get();
-      // Stagger the robots' snapshots over the period.
-      robots.back()->next_snapshot =
-          SimTime::from_seconds(p.controller.map.snapshot_period_s * static_cast<double>(i) / static_cast<double>(ids.size()));
     }
     dds::Reader<msg::SensorFrame_PubSubType>::Options opts;
     opts.on_data_ready = [this] { notify(); };
@@ -230,42 +226,28 @@ struct ControllerNode::Impl {
   void publish_map(Robot& r, const SimTime& stamp) {
     OccupancyGrid* grid = r.core->map();
     if (grid == nullptr) return;
-    const MapConfig& mc = profile.controller.map;
-    if (stamp >= r.next_snapshot) {
-      r.map_snapshot_due = true;
-      r.next_snapshot = stamp + SimTime::from_seconds(mc.snapshot_period_s);
-    }
-    if (grid->changes_overflowed() || grid->geometry() != r.map_geometry) r.map_snapshot_due = true;
-    r.map_geometry = grid->geometry();
-    if (r.map_snapshot_due) {
-      fill_map_update(r.id, *grid, ++r.map_seq, true, scratch_cells, scratch_values, r.map_update);
-      map_writer.write(r.map_update);
-      r.map_snapshot_due = false;
-    } else if ((r.ticks + r.index) % static_cast<std::uint64_t>(mc.publish_every_ticks) == 0 && !grid->changes().empty()) {
-      fill_map_update(r.id, *grid, ++r.map_seq, false, scratch_cells, scratch_values, r.map_update);
-      map_writer.write(r.map_update);
-    } else {
-      return;  // keep accumulating changes
-    }
+    const MapPublish what = r.schedule.map(stamp, r.ticks, *grid);
+    if (what == MapPublish::kNone) return;  // keep accumulating changes
+    fill_map_update(r.id, *grid, ++r.map_seq, what == MapPublish::kSnapshot, scratch_cells, scratch_values,
+                    r.map_update);
+    map_writer.write(r.map_update);
     grid->clear_changes();
   }
 
   void publish_tick(Robot& r, const TickOutput& out, double sensor_age, std::uint32_t compute_us) {
     fill_command(r.id, out.tick, out.stamp, out.command, r.cmd);
     cmd_writer.write(r.cmd);
-    const PublishConfig& pc = profile.controller.publish;
     // The map first: a status says which map update was the last by its tick (map_seq), so a
     // reader that has the status knows which update it must wait for (the trials' operator).
     publish_map(r, out.stamp);
     // At the sim's ticks that are multiples of the period, the same ticks for every robot (a
     // lockstep reader can tell which status is the last by a tick).
-    if (out.tick % static_cast<std::uint64_t>(pc.status_every_ticks) == 0 ||
-        (pc.status_on_stop && !out.stop_reason.empty())) {
+    if (r.schedule.status_due(out.tick, !out.stop_reason.empty())) {
       fill_status(*r.core, out, sensor_age, compute_us, r.status);
       r.status.map_seq(r.map_seq);
       status_writer.write(r.status);
     }
-    if (out.tick % static_cast<std::uint64_t>(pc.candidates_every_ticks) == 0) {
+    if (r.schedule.candidates_due(out.tick)) {
       fill_candidates(*r.core, out.tick, r.candidates);
       candidates_writer.write(r.candidates);
     }
@@ -276,26 +258,13 @@ struct ControllerNode::Impl {
   // Lockstep start: whether tick 0 must stay unanswered (the sim republishes it every 0.5 s and
   // does not start until every robot answered it). `new_frame`: a tick-0 frame just arrived.
   bool holds_start(Robot& r, bool new_frame) {
-    // The arena (WorldInfo, transient-local, so possibly delivered after the first frames)
-    // sizes the map; answering tick 0 without it would make the run depend on delivery order.
-    if (r.arena_w <= 0.0) {
-      if (new_frame) ++r.frames_before_arena;
-      if (r.frames_before_arena < kArenaWaitFrames) return true;
-    }
-    // The bridge: one that created its candidates reader after the first candidates went out
-    // missed them, and its registry decisions then lagged until the registry wait timed out (the
-    // robots' next candidates were held up by that wait), so that run differed from the others.
-    // Its progress writer is created after that reader; the candidates are durable in lockstep,
-    // so once it is here the reader gets every batch, also any written before it matched.
-    if (profile.controller.publish.lockstep_wait_for_bridge && progress_reader->matched() == 0 && !start_wait_given_up) {
-      if (!start_wait_since) start_wait_since = Clock::now();
-      if (std::chrono::duration<double>(Clock::now() - *start_wait_since).count() < kLockstepStartWaitS) return true;
-      start_wait_given_up = true;
+    if (r.arena_wait.holds(r.arena_w > 0.0, new_frame)) return true;
+    const BridgeWait::Verdict v = bridge_wait.holds(progress_reader->matched() > 0, Clock::now());
+    if (v == BridgeWait::Verdict::kGaveUp)
       log::warn("controller") << "lockstep start: no bridge (registry progress writer) after "
                               << format_number(kLockstepStartWaitS)
                               << " s; answering the first tick without it: this run is not reproducible tick for tick";
-    }
-    return false;
+    return v == BridgeWait::Verdict::kHold;
   }
 
   void answer_held_starts() {
@@ -335,7 +304,7 @@ struct ControllerNode::Impl {
       registry_gate.reset();
       registry_wait_run_timeouts = 0;
       if (r->arena_w > 0.0) r->core->set_arena(r->arena_w, r->arena_h);
-      r->map_snapshot_due = true;
+      r->schedule.force_snapshot();
       r->published_revision = 0;
       publish_behaviours(*r);
     }
