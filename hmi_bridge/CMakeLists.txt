@@ -17,7 +17,7 @@ add_custom_command(OUTPUT ${schema_cpp}
   COMMENT "Embedding Foxglove JSON schemas" VERBATIM)
 
 usar_core_library(bridge_core
-  SOURCES core/commands.cpp core/fleet_knowledge.cpp core/reply_tracker.cpp core/interaction_counter.cpp
+  SOURCES core/commands.cpp core/command_gateway.cpp core/fleet_knowledge.cpp core/reply_tracker.cpp core/interaction_counter.cpp
           core/victim_registry.cpp core/fleet_view.cpp core/outbound_queue.cpp core/json_commands.cpp
           core/merged_map.cpp core/foxglove/protocol.cpp core/foxglove/viz.cpp ${schema_cpp}
   DEPENDS usar_common_core controller_core nlohmann_json::nlohmann_json)
@@ -50,7 +50,7 @@ target_link_libraries(usar_bridge PRIVATE bridge_node)
 usar_warnings(usar_bridge)
 
 if(BUILD_TESTING)
-  usar_gtest(bridge_core_test SOURCES tests/bridge_core_test.cpp tests/validation_test.cpp tests/protocol_test.cpp
+  usar_gtest(bridge_core_test SOURCES tests/bridge_core_test.cpp tests/command_gateway_test.cpp tests/validation_test.cpp tests/protocol_test.cpp
              tests/merged_map_test.cpp
              LINK bridge_core)
   target_compile_definitions(bridge_core_test PRIVATE USAR_OCCUPANCY_VECTORS="${USAR_OCCUPANCY_VECTORS}")

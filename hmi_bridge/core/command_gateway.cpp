@@ -1,0 +1,122 @@
+#include "hmi_bridge/core/command_gateway.h"
+
+#include <type_traits>
+
+namespace usar::bridge {
+
+CommandGateway::CommandGateway(const Options& o)
+    : options_(o), tracker_(o.reply_timeout_s), counter_(o.joystick_idle_s) {}
+
+const std::string& CommandGateway::selected_by(const std::string& operator_id) const {
+  auto it = selected_by_operator_.find(operator_id);
+  return it != selected_by_operator_.end() ? it->second : controlled_robot_;
+}
+
+GatewayActions CommandGateway::handle(const OperatorCommand& c, std::uint64_t ws_client,
+                                      const FleetKnowledge& knowledge, VictimRegistry& registry,
+                                      SimTime decision_time, Clock::time_point now) {
+  GatewayActions out;
+  const CommandHeader& h = header(c);
+  if (!tracker_.admit(h)) {
+    finish(reject(c, "duplicate command id '" + h.command_id + "' from operator '" + h.operator_id +
+                         "': each command needs a new id"),
+           ws_client, now, out);
+    return out;
+  }
+  if (const std::string why = validate(c, knowledge, options_.limits); !why.empty()) {
+    finish(reject(c, why), ws_client, now, out);
+    return out;
+  }
+  if (ws_client != 0) ws_origin_[{h.operator_id, h.command_id}] = ws_client;
+  if (const auto* label = std::get_if<LabelCommand>(&c)) {
+    if (auto err = registry.label(label->victim_id, label->label, h.operator_id, decision_time)) {
+      finish(reject(c, *err), ws_client, now, out);
+      return out;
+    }
+    out.emplace_back(PublishVictimAction{label->victim_id});
+    if (options_.lockstep) out.emplace_back(PublishRegistryProgressAction{});
+    finish(accept(c), ws_client, now, out);
+  } else if (std::holds_alternative<SelectCommand>(c)) {
+    selected_by_operator_[h.operator_id] = h.robot_id;
+    controlled_robot_ = h.robot_id;
+    finish(accept(c, "controlling " + h.robot_id), ws_client, now, out);
+  } else {
+    forward(c, now, out, knowledge);
+  }
+  return out;
+}
+
+// A command that waits for its verdict: registered with the tracker, then forwarded.
+void CommandGateway::forward(const OperatorCommand& c, Clock::time_point now, GatewayActions& out,
+                             const FleetKnowledge& knowledge) {
+  if (const auto* estop = std::get_if<EstopCommand>(&c); estop != nullptr && estop->h.robot_id == "*") {
+    std::vector<std::pair<std::string, std::string>> members;
+    for (const auto& [id, r] : knowledge.robots()) members.emplace_back(estop->h.command_id + "@" + id, id);
+    tracker_.forward_group(c, members, now);
+    for (const auto& [mid, robot] : members) {
+      EstopCommand member = *estop;
+      member.h.command_id = mid;
+      member.h.robot_id = robot;
+      out.emplace_back(ForwardAction{Route::kEstop, member});
+    }
+    return;
+  }
+  tracker_.forward(c, now);
+  std::visit(
+      [&](const auto& cmd) {
+        using T = std::decay_t<decltype(cmd)>;
+        if constexpr (std::is_same_v<T, JoystickCommand>) out.emplace_back(ForwardAction{Route::kJoystick, c});
+        if constexpr (std::is_same_v<T, WaypointCommand>) out.emplace_back(ForwardAction{Route::kWaypoints, c});
+        if constexpr (std::is_same_v<T, BehaviourCommand>) out.emplace_back(ForwardAction{Route::kBehaviour, c});
+        if constexpr (std::is_same_v<T, ModeCommand>) out.emplace_back(ForwardAction{Route::kMode, c});
+        if constexpr (std::is_same_v<T, EstopCommand>) out.emplace_back(ForwardAction{Route::kEstop, c});
+        if constexpr (std::is_same_v<T, AlertCommand>) out.emplace_back(ForwardAction{Route::kIntervention, c});
+      },
+      c);
+}
+
+GatewayActions CommandGateway::malformed(const CommandHeader& h, const std::string& why, Clock::time_point now) {
+  Reply r;
+  r.command_id = h.command_id;
+  r.operator_id = h.operator_id;
+  r.robot_id = h.robot_id;
+  r.command_kind = "malformed";
+  r.reason = "malformed command: " + why;
+  GatewayActions out;
+  finish(r, 0, now, out);
+  return out;
+}
+
+GatewayActions CommandGateway::verdict(const Reply& v, Clock::time_point now) {
+  GatewayActions out;
+  if (auto r = tracker_.complete(v)) finish(*r, 0, now, out);
+  return out;
+}
+
+GatewayActions CommandGateway::expire(Clock::time_point now) {
+  GatewayActions out;
+  for (const Reply& r : tracker_.expire(now)) finish(r, 0, now, out);
+  return out;
+}
+
+// The single place a reply is decided: its client, its count.
+void CommandGateway::finish(const Reply& r, std::uint64_t ws_client, Clock::time_point now, GatewayActions& out) {
+  const auto key = std::make_pair(r.operator_id, r.command_id);
+  if (ws_client == 0) {
+    if (auto it = ws_origin_.find(key); it != ws_origin_.end()) ws_client = it->second;
+  }
+  ws_origin_.erase(key);
+  if (r.accepted) {
+    if (r.interaction == "joystick" || r.interaction == "joystick_release")
+      counter_.joystick(r.operator_id, r.robot_id, r.interaction == "joystick_release", now);
+    else
+      counter_.count(r.operator_id, r.robot_id, r.interaction);
+  } else {
+    counter_.rejected(r.operator_id);
+  }
+  ReplyAction a{r, ws_client, options_.lockstep, {}};
+  if (options_.lockstep) a.counts = counter_.snapshot();
+  out.emplace_back(std::move(a));
+}
+
+}  // namespace usar::bridge

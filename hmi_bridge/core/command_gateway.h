@@ -1,0 +1,99 @@
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "common/core/sim_time.h"
+#include "hmi_bridge/core/commands.h"
+#include "hmi_bridge/core/fleet_knowledge.h"
+#include "hmi_bridge/core/interaction_counter.h"
+#include "hmi_bridge/core/reply_tracker.h"
+#include "hmi_bridge/core/victim_registry.h"
+
+namespace usar::bridge {
+
+/// Where a forwarded command goes: a robot controller's command topic, or the intervention service.
+enum class Route { kJoystick, kWaypoints, kBehaviour, kMode, kEstop, kIntervention };
+
+/// Write `command` on the topic of `route` (a `*` emergency stop arrives as one per robot).
+struct ForwardAction {
+  Route route = Route::kJoystick;
+  OperatorCommand command;
+};
+/// Publish the registry's record `victim_id` (it changed).
+struct PublishVictimAction {
+  std::uint32_t victim_id = 0;
+};
+/// Lockstep: publish the registry's progress again for the same tick (an operator's label).
+struct PublishRegistryProgressAction {};
+/// Send `reply` to the operator (it is already counted). `ws_client` is the WebSocket client the
+/// command came from (0: none); `counts` (lockstep only) are the interaction counts as of this
+/// reply, to publish at once.
+struct ReplyAction {
+  Reply reply;
+  std::uint64_t ws_client = 0;
+  bool publish_counts = false;
+  std::vector<InteractionCounter::Snapshot> counts;
+};
+using GatewayAction = std::variant<ForwardAction, PublishVictimAction, PublishRegistryProgressAction, ReplyAction>;
+/// What to do, in this order.
+using GatewayActions = std::vector<GatewayAction>;
+
+/// The bridge's decisions on operator commands, without any middleware: duplicate ids, validation,
+/// selection, labels, where a command is forwarded (the `*` e-stop fanned out per robot), which
+/// replies go at once and which wait for the controller's (or intervention service's) verdict,
+/// and the interaction counts of every reply. Every admitted or refused command gets exactly one
+/// ReplyAction, now or from verdict()/expire(). Not thread-safe: its owner serialises the calls.
+class CommandGateway {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  struct Options {
+    double reply_timeout_s = 2.0;
+    double joystick_idle_s = 0.5;
+    ValidationLimits limits;
+    bool lockstep = false;  ///< counts go out with every reply; labels republish the registry's progress
+  };
+
+  explicit CommandGateway(const Options& o);
+
+  /// A decoded operator command from `ws_client` (0: DDS). `decision_time` stamps a label;
+  /// `knowledge` is what the bridge knows of the fleet; a label is applied to `registry`.
+  GatewayActions handle(const OperatorCommand& c, std::uint64_t ws_client, const FleetKnowledge& knowledge,
+                        VictimRegistry& registry, SimTime decision_time, Clock::time_point now);
+  /// A command that did not decode (e.g. an out-of-range enum): rejected, still one reply.
+  GatewayActions malformed(const CommandHeader& h, const std::string& why, Clock::time_point now);
+  /// A robot's or service's verdict on a forwarded command.
+  GatewayActions verdict(const Reply& v, Clock::time_point now);
+  /// Rejections for forwarded commands whose verdict did not come in time.
+  GatewayActions expire(Clock::time_point now);
+  /// A client message refused before it became a command (too large, unparsable): counted as a rejection.
+  void refuse_message(const std::string& operator_id) { counter_.rejected(operator_id); }
+
+  /// The robot the latest select named ("" before any).
+  const std::string& controlled_robot() const { return controlled_robot_; }
+  /// The robot `operator_id` selected last, else controlled_robot().
+  const std::string& selected_by(const std::string& operator_id) const;
+  const InteractionCounter& counter() const { return counter_; }
+  const ValidationLimits& limits() const { return options_.limits; }
+  std::size_t pending() const { return tracker_.pending(); }
+
+ private:
+  void finish(const Reply& r, std::uint64_t ws_client, Clock::time_point now, GatewayActions& out);
+  void forward(const OperatorCommand& c, Clock::time_point now, GatewayActions& out,
+               const FleetKnowledge& knowledge);
+
+  Options options_;
+  ReplyTracker tracker_;
+  InteractionCounter counter_;
+  std::map<std::string, std::string> selected_by_operator_;
+  std::string controlled_robot_;
+  std::map<std::pair<std::string, std::string>, std::uint64_t> ws_origin_;  ///< (operator, command id) -> client
+};
+
+}  // namespace usar::bridge
