@@ -29,13 +29,12 @@
 #include "common/lockstep/node/progress_topics.h"
 #include "common/lockstep/tick_order.h"
 #include "system/node/node_main.h"
+#include "hmi_bridge/core/command_gateway.h"
 #include "hmi_bridge/core/fleet_knowledge.h"
 #include "hmi_bridge/core/fleet_view.h"
 #include "hmi_bridge/core/foxglove/viz.h"
-#include "hmi_bridge/core/interaction_counter.h"
 #include "hmi_bridge/core/json_commands.h"
 #include "hmi_bridge/core/merged_map.h"
-#include "hmi_bridge/core/reply_tracker.h"
 #include "hmi_bridge/core/victim_registry.h"
 #include "hmi_bridge/convert/bridge_convert.h"
 #include "hmi_bridge/node/cdr_forward.h"
@@ -74,6 +73,16 @@ enum : std::uint32_t {
   kChVizMap,
   kChVizScanBase = 1000,
 };
+
+CommandGateway::Options gateway_options(const Profile& p) {
+  CommandGateway::Options o;
+  o.reply_timeout_s = p.hmi.reply_timeout_s;
+  o.joystick_idle_s = p.controller.teleop.joystick_timeout_s;
+  o.limits.max_command_bytes = static_cast<std::size_t>(p.hmi.max_command_bytes);
+  o.limits.max_waypoints = static_cast<std::size_t>(p.hmi.max_waypoints_per_command);
+  o.lockstep = p.sim.clock.mode == sim::ClockMode::kLockstep;
+  return o;
+}
 
 std::string web_root(const Profile& p) {
   if (!p.hmi.web_root.empty()) return p.hmi.web_root;
@@ -130,14 +139,9 @@ struct BridgeNode::Impl {
   log::Throttle bad_input_log{std::chrono::seconds(10)};  ///< reports of bad map updates, per source
   std::condition_variable clock_cv;  ///< lockstep: a new sim tick arrived
   FleetKnowledge knowledge;
-  ValidationLimits limits;
-  ReplyTracker tracker;
-  InteractionCounter counter;
+  CommandGateway gateway;
   VictimRegistry registry;
   FleetView fleet;
-  std::map<std::string, std::string> selected_by_operator;
-  std::string controlled_robot;
-  std::map<std::pair<std::string, std::string>, std::uint64_t> ws_origin;  ///< (operator, command id) -> client
   SimTime sim_now;
   Tick sim_tick = 0;
   std::uint64_t published_interactions_version = 0;
@@ -170,12 +174,9 @@ struct BridgeNode::Impl {
   explicit Impl(const Profile& p)
       : profile(p),
         participant(p.dds, p.qos, p.time_scale(), "usar_hmi_bridge"),
-        tracker(p.hmi.reply_timeout_s),
-        counter(p.controller.teleop.joystick_timeout_s),
+        gateway(gateway_options(p)),
         registry(p.hmi.victim_merge_distance_m),
         merged(p.controller.map.black_threshold) {
-    limits.max_command_bytes = static_cast<std::size_t>(p.hmi.max_command_bytes);
-    limits.max_waypoints = static_cast<std::size_t>(p.hmi.max_waypoints_per_command);
     for (const auto& id : p.robot_ids()) knowledge.robot_seen(id);
     if (p.sim.clock.mode == sim::ClockMode::kLockstep) candidate_order.emplace(p.robot_ids());
     if (p.ros2.enabled)
@@ -292,88 +293,48 @@ struct BridgeNode::Impl {
   }
 
   // ------------------------------------------------------------------ commands
-  // Every operator command, from DDS or a WebSocket client, goes through here.
+  // Every operator command, from DDS or a WebSocket client, goes through here: the gateway
+  // decides, the node carries out what it returned.
   void handle(const OperatorCommand& c, std::uint64_t ws_client) {
     std::lock_guard<std::mutex> lock(mutex);
-    const CommandHeader& h = header(c);
-    if (!tracker.admit(h)) {
-      finish(reject(c, "duplicate command id '" + h.command_id + "' from operator '" + h.operator_id +
-                           "': each command needs a new id"),
-             ws_client);
-      return;
+    execute(gateway.handle(c, ws_client, knowledge, registry, decision_now(), Clock::now()));
+  }
+
+  // Carries out the gateway's actions in order (caller holds the mutex).
+  void execute(const GatewayActions& actions) {
+    for (const auto& a : actions) {
+      if (const auto* f = std::get_if<ForwardAction>(&a)) forward(*f);
+      if (const auto* v = std::get_if<PublishVictimAction>(&a)) publish_victim(v->victim_id);
+      if (std::holds_alternative<PublishRegistryProgressAction>(a)) publish_registry_progress(true);
+      if (const auto* r = std::get_if<ReplyAction>(&a)) send_reply(*r);
     }
-    if (const std::string why = validate(c, knowledge, limits); !why.empty()) {
-      finish(reject(c, why), ws_client);
-      return;
-    }
-    if (ws_client != 0) ws_origin[{h.operator_id, h.command_id}] = ws_client;
-    const auto now = Clock::now();
+  }
+
+  void forward(const ForwardAction& f) {
     std::visit(
         [&](const auto& cmd) {
           using T = std::decay_t<decltype(cmd)>;
-          if constexpr (std::is_same_v<T, SelectCommand>) {
-            selected_by_operator[h.operator_id] = h.robot_id;
-            controlled_robot = h.robot_id;
-            finish(accept(c, "controlling " + h.robot_id), ws_client);
-          } else if constexpr (std::is_same_v<T, LabelCommand>) {
-            if (auto err = registry.label(cmd.victim_id, cmd.label, h.operator_id, decision_now())) {
-              finish(reject(c, *err), ws_client);
-              return;
-            }
-            publish_victim(cmd.victim_id);
-            if (candidate_order) publish_registry_progress(true);
-            finish(accept(c), ws_client);
-          } else if constexpr (std::is_same_v<T, AlertCommand>) {
-            tracker.forward(c, now);
-            fwd_alert.write(to_msg(cmd));
-          } else if constexpr (std::is_same_v<T, EstopCommand>) {
-            if (cmd.h.robot_id == "*") {
-              std::vector<std::pair<std::string, std::string>> members;
-              for (const auto& [id, r] : knowledge.robots()) members.emplace_back(h.command_id + "@" + id, id);
-              tracker.forward_group(c, members, now);
-              for (const auto& [mid, robot] : members) {
-                EstopCommand member = cmd;
-                member.h.command_id = mid;
-                member.h.robot_id = robot;
-                fwd_estop.write(to_msg(member));
-              }
-            } else {
-              tracker.forward(c, now);
-              fwd_estop.write(to_msg(cmd));
-            }
-          } else {
-            tracker.forward(c, now);
-            if constexpr (std::is_same_v<T, JoystickCommand>) fwd_joystick.write(to_msg(cmd));
-            if constexpr (std::is_same_v<T, WaypointCommand>) fwd_waypoints.write(to_msg(cmd));
-            if constexpr (std::is_same_v<T, BehaviourCommand>) fwd_behaviour.write(to_msg(cmd));
-            if constexpr (std::is_same_v<T, ModeCommand>) fwd_mode.write(to_msg(cmd));
-          }
+          if constexpr (std::is_same_v<T, JoystickCommand>) fwd_joystick.write(to_msg(cmd));
+          if constexpr (std::is_same_v<T, WaypointCommand>) fwd_waypoints.write(to_msg(cmd));
+          if constexpr (std::is_same_v<T, BehaviourCommand>) fwd_behaviour.write(to_msg(cmd));
+          if constexpr (std::is_same_v<T, ModeCommand>) fwd_mode.write(to_msg(cmd));
+          if constexpr (std::is_same_v<T, EstopCommand>) fwd_estop.write(to_msg(cmd));
+          if constexpr (std::is_same_v<T, AlertCommand>) fwd_alert.write(to_msg(cmd));
         },
-        c);
+        f.command);
   }
 
   // The single place a reply leaves the bridge (caller holds the mutex).
-  void finish(const Reply& r, std::uint64_t ws_client = 0) {
-    const auto key = std::make_pair(r.operator_id, r.command_id);
-    if (ws_client == 0) {
-      if (auto it = ws_origin.find(key); it != ws_origin.end()) ws_client = it->second;
-    }
-    ws_origin.erase(key);
-    if (r.accepted) {
-      if (r.interaction == "joystick" || r.interaction == "joystick_release")
-        counter.joystick(r.operator_id, r.robot_id, r.interaction == "joystick_release", Clock::now());
-      else
-        counter.count(r.operator_id, r.robot_id, r.interaction);
-    } else {
-      counter.rejected(r.operator_id);
+  void send_reply(const ReplyAction& a) {
+    const Reply& r = a.reply;
+    if (!r.accepted)
       log::info("hmi") << "rejected " << r.command_kind << " '" << r.command_id << "' from " << r.operator_id << ": "
                        << r.reason;
-    }
-    if (candidate_order) {
+    if (a.publish_counts) {
       // Lockstep: the counts at once, stamped with the decision tick (the trials score each row
       // with the counts as of its tick; a periodic sample stamped with this bridge's clock could
       // carry a later decision's counts under an earlier time).
-      for (const auto& snap : counter.snapshot()) {
+      for (const auto& snap : a.counts) {
         const auto m = to_msg(snap, decision_now());
         interaction_writer.write(m);
         forward_ws<msg::InteractionCounts_PubSubType>(kChInteractions, m, false, snap.operator_id);
@@ -382,14 +343,14 @@ struct BridgeNode::Impl {
     const auto m = to_msg(r, sim_now);
     reply_writer.write(m);
     forward_ws<msg::CommandReply_PubSubType>(kChReplies, m, false);
-    if (ws && ws_client != 0 && !r.accepted)
-      ws->send_status(ws_client, foxglove::StatusLevel::kWarning,
+    if (ws && a.ws_client != 0 && !r.accepted)
+      ws->send_status(a.ws_client, foxglove::StatusLevel::kWarning,
                       r.command_kind + " '" + r.command_id + "' rejected: " + r.reason);
   }
 
   void on_verdict(const msg::CommandReply_& m) {
     std::lock_guard<std::mutex> lock(mutex);
-    if (auto r = tracker.complete(from_msg(m))) finish(*r);
+    execute(gateway.verdict(from_msg(m), Clock::now()));
   }
 
   template <class M>
@@ -397,27 +358,20 @@ struct BridgeNode::Impl {
     Converted c = from_msg(m);
     if (auto* why = std::get_if<std::string>(&c)) {
       // Malformed (e.g. an out-of-range enum): still exactly one reply.
-      Reply r;
-      const CommandHeader h = header_of(m);
-      r.command_id = h.command_id;
-      r.operator_id = h.operator_id;
-      r.robot_id = h.robot_id;
-      r.command_kind = "malformed";
-      r.reason = "malformed command: " + *why;
       std::lock_guard<std::mutex> lock(mutex);
-      finish(r);
+      execute(gateway.malformed(header_of(m), *why, Clock::now()));
       return;
     }
     handle(std::get<OperatorCommand>(c), 0);
   }
 
   void on_client_message(std::uint64_t client, const foxglove::ClientChannel& ch, std::string_view payload) {
-    if (payload.size() > limits.max_command_bytes) {
+    if (payload.size() > gateway.limits().max_command_bytes) {
       ws->send_status(client, foxglove::StatusLevel::kWarning,
                       "message on '" + ch.topic + "' is " + std::to_string(payload.size()) + " bytes; at most " +
-                          std::to_string(limits.max_command_bytes) + " allowed");
+                          std::to_string(gateway.limits().max_command_bytes) + " allowed");
       std::lock_guard<std::mutex> lock(mutex);
-      counter.rejected("ws-" + std::to_string(client));
+      gateway.refuse_message("ws-" + std::to_string(client));
       return;
     }
     JsonCommand parsed;
@@ -440,8 +394,7 @@ struct BridgeNode::Impl {
         std::string selected;
         {
           std::lock_guard<std::mutex> lock(mutex);
-          auto it = selected_by_operator.find(op);
-          selected = it != selected_by_operator.end() ? it->second : controlled_robot;
+          selected = gateway.selected_by(op);
         }
         parsed = parse_goal_pose_json(payload, {cid, op, selected});
       } else {
@@ -453,7 +406,7 @@ struct BridgeNode::Impl {
     if (auto* err = std::get_if<JsonCommandError>(&parsed)) {
       ws->send_status(client, foxglove::StatusLevel::kWarning, "message on '" + ch.topic + "' refused: " + err->reason);
       std::lock_guard<std::mutex> lock(mutex);
-      counter.rejected("ws-" + std::to_string(client));
+      gateway.refuse_message("ws-" + std::to_string(client));
       return;
     }
     handle(std::get<OperatorCommand>(parsed), client);
@@ -680,7 +633,7 @@ struct BridgeNode::Impl {
             std::string robot;
             {
               std::lock_guard<std::mutex> lock(mutex);
-              robot = controlled_robot;
+              robot = gateway.controlled_robot();
             }
             WaypointCommand w;
             w.h = {"ros2-goal-" + std::to_string(++ws_command_counter), "ros2", robot};
@@ -695,7 +648,7 @@ struct BridgeNode::Impl {
     msg::FleetState_ f;
     f.stamp(dds::to_msg(sim_now));
     f.tick(sim_tick);
-    f.controlled_robot(controlled_robot);
+    f.controlled_robot(gateway.controlled_robot());
     for (const auto& [id, r] : fleet.robots())
       f.robots().push_back(to_msg(r, fleet.online(id, now, std::chrono::seconds(2))));
     return f;
@@ -788,7 +741,7 @@ struct BridgeNode::Impl {
       foxglove::RobotViz v;
       v.robot_id = id;
       v.pose = r.status.pose;
-      v.controlled = id == controlled_robot;
+      v.controlled = id == gateway.controlled_robot();
       v.needs_attention = r.attention == Attention::kNeedsAttention;
       v.offline = !fleet.online(id, now, std::chrono::seconds(2)) || r.attention == Attention::kOffline;
       v.waypoints = r.status.waypoints;
@@ -807,16 +760,16 @@ struct BridgeNode::Impl {
       std::lock_guard<std::mutex> lock(mutex);
       tick = sim_tick;
       t = sim_now;
-      for (const Reply& r : tracker.expire(now)) finish(r);
+      execute(gateway.expire(now));
       const int fleet_every = std::max(1, static_cast<int>(20.0 / profile.hmi.fleet_rate_hz));
       if (iteration % static_cast<std::uint64_t>(fleet_every) == 0)
         out.emplace_back([this, f = fleet_state(now)] {
           fleet_writer.write(f);
           forward_ws<msg::FleetState_PubSubType>(kChFleet, f, false, "fleet");
         });
-      if (!candidate_order && counter.version() != published_interactions_version && iteration % 10 == 0) {
-        published_interactions_version = counter.version();
-        for (const auto& snap : counter.snapshot())
+      if (!candidate_order && gateway.counter().version() != published_interactions_version && iteration % 10 == 0) {
+        published_interactions_version = gateway.counter().version();
+        for (const auto& snap : gateway.counter().snapshot())
           out.emplace_back([this, m = to_msg(snap, sim_now), op = snap.operator_id] {
             interaction_writer.write(m);
             forward_ws<msg::InteractionCounts_PubSubType>(kChInteractions, m, false, op);
