@@ -65,14 +65,25 @@ TEST(Protocol, SessionTracksSubscriptionsAndRefusesBadRequests) {
   EXPECT_EQ(s.subscriptions_for(3), std::vector<std::uint32_t>{1});
   r = s.on_text(R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":4}]})", {3, 4}, {"json"});
   ASSERT_EQ(r.size(), 1u) << "subscription ids may not be reused while active";
-  s.on_text(R"({"op":"unsubscribe","subscriptionIds":[1]})", {3, 4}, {"json"});
+  r = s.on_text(R"({"op":"unsubscribe","subscriptionIds":[1]})", {3, 4}, {"json"});
+  EXPECT_TRUE(r.empty()) << "a known subscription is removed without a status";
   EXPECT_TRUE(s.subscriptions_for(3).empty());
+  // An unknown (or already removed) subscription id is a bad request like any other: a warning.
+  r = s.on_text(R"({"op":"unsubscribe","subscriptionIds":[1,77]})", {3, 4}, {"json"});
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_NE(r[0].find("unknown subscription id 1"), std::string::npos) << r[0];
+  EXPECT_NE(r[0].find("\"level\":1"), std::string::npos) << "a warning: " << r[0];
+  EXPECT_NE(r[1].find("unknown subscription id 77"), std::string::npos) << r[1];
   r = s.on_text(R"({"op":"advertise","channels":[{"id":5,"topic":"t","encoding":"protobuf","schemaName":"x"}]})", {}, {"json"});
   ASSERT_EQ(r.size(), 1u);
   EXPECT_NE(r[0].find("not supported (supported: json)"), std::string::npos);
   s.on_text(R"({"op":"advertise","channels":[{"id":6,"topic":"joystick","encoding":"json","schemaName":"x"}]})", {}, {"json"});
   ASSERT_TRUE(s.client_channel(6).has_value());
   EXPECT_EQ(s.client_channel(6)->topic, "joystick");
+  r = s.on_text(R"({"op":"unadvertise","channelIds":[6,8]})", {}, {"json"});
+  ASSERT_EQ(r.size(), 1u) << "only the unknown client channel is refused";
+  EXPECT_NE(r[0].find("unknown client channel id 8"), std::string::npos) << r[0];
+  EXPECT_FALSE(s.client_channel(6).has_value());
 }
 
 TEST(Viz, MessagesCarryFoxgloveSchemasAndFields) {

@@ -187,7 +187,9 @@ std::vector<std::string> Session::on_text(std::string_view text, const std::set<
       if (added != nullptr) added->emplace_back(sub, ch);
     }
   } else if (auto* u = std::get_if<Unsubscribe>(&msg)) {
-    for (auto id : u->subscription_ids) subs_.erase(id);
+    for (auto id : u->subscription_ids)
+      if (subs_.erase(id) == 0)
+        replies.push_back(status(StatusLevel::kWarning, "unsubscribe: unknown subscription id " + std::to_string(id)));
   } else if (auto* a = std::get_if<ClientAdvertise>(&msg)) {
     for (const auto& c : a->channels) {
       bool ok = false;
@@ -203,7 +205,9 @@ std::vector<std::string> Session::on_text(std::string_view text, const std::set<
       client_channels_[c.id] = c;
     }
   } else if (auto* cu = std::get_if<ClientUnadvertise>(&msg)) {
-    for (auto id : cu->channel_ids) client_channels_.erase(id);
+    for (auto id : cu->channel_ids)
+      if (client_channels_.erase(id) == 0)
+        replies.push_back(status(StatusLevel::kWarning, "unadvertise: unknown client channel id " + std::to_string(id)));
   } else if (auto* un = std::get_if<Unsupported>(&msg)) {
     replies.push_back(status(StatusLevel::kWarning, "operation '" + un->op + "' is not supported by this server"));
   } else if (auto* e = std::get_if<ParseError>(&msg)) {
