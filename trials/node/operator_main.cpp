@@ -449,11 +449,9 @@ int main(int argc, char** argv) {
     stats.rejected = console.rejected;
     stats.incomplete_views = incomplete_views;
     stats.unanswered = unanswered;
-    std::printf("OPERATOR commands=%llu accepted=%llu rejected=%llu incomplete_views=%llu unanswered=%llu\n",
-                static_cast<unsigned long long>(stats.commands), static_cast<unsigned long long>(stats.accepted),
-                static_cast<unsigned long long>(stats.rejected), static_cast<unsigned long long>(stats.incomplete_views),
-                static_cast<unsigned long long>(stats.unanswered));
-    std::fflush(stdout);
+    // The log line is for people; programs read the stats file (usar_trials: operator_commands).
+    log::info("operator") << "done: " << stats.commands << " command(s) sent, " << stats.accepted << " accepted, "
+                          << stats.rejected << " rejected";
     if (!stats_file.empty()) write_operator_stats(stats, stats_file);
     return 0;
   });
