@@ -4,7 +4,7 @@
 # metrics only read rt/usar/truth/*.
 usar_core_library(trials_core
   SOURCES core/planner.cpp core/operator_model.cpp core/metrics.cpp core/alert_score.cpp core/study.cpp
-          core/report.cpp core/trial_layer.cpp
+          core/report.cpp core/trial_layer.cpp core/findings.cpp core/wilcoxon.cpp
   DEPENDS usar_common_core bridge_core sim_core)
 
 add_library(trials_config STATIC config/trials_yaml.cpp)
@@ -31,7 +31,7 @@ install(DIRECTORY config/ DESTINATION share/usar/trials FILES_MATCHING PATTERN "
 
 if(BUILD_TESTING)
   usar_gtest(trials_core_test SOURCES tests/planner_test.cpp tests/operator_test.cpp tests/metrics_test.cpp
-             tests/alert_score_test.cpp tests/study_test.cpp LINK trials_core trials_config)
+             tests/alert_score_test.cpp tests/study_test.cpp tests/wilcoxon_test.cpp LINK trials_core trials_config)
 endif()
 if(BUILD_TESTING)
   target_compile_definitions(trials_core_test PRIVATE USAR_TRIALS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")

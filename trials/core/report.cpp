@@ -264,11 +264,19 @@ std::string report_markdown(const std::vector<TrialResult>& results, const Study
     << num(100 * s.halt_coverage_low, 0) << " % coverage on 5 % worlds and " << num(100 * s.halt_coverage, 0)
     << " % on the others\n\n";
   o << "## The thesis's findings, checked against these data\n\n"
-       "A claim holds when the mean at the end of the trials is in the thesis's direction by at least half a unit "
-       "(0.5 % coverage, 0.5 victims, 0.5 s, 0.5 interactions); closer is a tie. "
-       "Standard deviations are over worlds.\n\n| claim | scope | holds | evidence |\n|---|---|---|---|\n";
+       "Each claim compares two control systems on the same worlds (one pair per world), on the trials' final "
+       "values, with a one-sided exact Wilcoxon signed-rank test in the thesis's direction; it holds only at p < 0.05, "
+       "otherwise it is not shown (with 5 worlds, p < 0.05 needs all 5 pairs in the thesis's direction). r is the "
+       "matched-pairs rank-biserial correlation (1: every world in the thesis's direction, -1: every world against "
+       "it). Standard deviations are over worlds.\n\n"
+       "| claim | scope | holds | pairs | p | r | evidence |\n|---|---|---|---:|---:|---:|---|\n";
   for (const auto& f : thesis_findings(results, s))
-    o << "| " << f.claim << " | " << f.scope << " | " << (f.holds ? "yes" : f.tie ? "tie" : "**no**") << " | " << f.evidence << " |\n";
+    o << "| " << f.claim << " | " << f.scope << " | " << (f.holds ? "yes" : "not shown") << " | " << f.pairs << " | "
+      << num(f.p, 3) << " | " << num(f.effect, 2) << " | " << f.evidence << " |\n";
+  if (const auto checks = thesis_shape_checks(results, s); !checks.empty()) {
+    o << "\n## The shape of the thesis's results\n\n| check | met | measured (means over worlds) |\n|---|---|---|\n";
+    for (const auto& c : checks) o << "| " << c.check << " | " << (c.met ? "yes" : "**no**") << " | " << c.measured << " |\n";
+  }
   if (!info.plots.empty()) {
     o << "\n## Plots\n\n";
     for (const auto& p : info.plots) o << "![" << p << "](" << p << ")\n";
@@ -316,8 +324,8 @@ std::string robustness_markdown(const std::vector<TrialResult>& results, const S
         if (r.spec.seed == seed && std::fabs(r.spec.laser_noise_sd_m - noise) < 1e-12) subset.push_back(r);
       for (const auto& f : thesis_findings(subset, s))
         if (f.scope == "all worlds")
-          o << "| " << seed << " | " << noise << " | " << f.claim << " | " << f.scope << " | "
-            << (f.holds ? "yes" : f.tie ? "tie" : "**no**") << " | " << f.evidence << " |\n";
+          o << "| " << seed << " | " << noise << " | " << f.claim << " | " << f.scope << " | " << verdict(f) << " | "
+            << f.evidence << " |\n";
     }
   return o.str();
 }

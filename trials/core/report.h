@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "trials/core/findings.h"
 #include "trials/core/study.h"
 
 namespace usar::trials {

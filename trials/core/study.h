@@ -104,21 +104,5 @@ double value_at(const TrialResult& r, Metric m, double t);
 /// system) at every sample step up to `duration_s`.
 Series aggregate(const std::vector<const TrialResult*>& trials, Metric m, double duration_s, double period_s);
 
-/// A statement of the thesis checked against the data.
-struct Finding {
-  std::string claim;     ///< "blending covers more than autonomy"
-  std::string scope;     ///< "10 % worlds" or "all worlds"
-  bool holds = false;
-  bool tie = false;      ///< the means differ by less than half a unit (0.5 % coverage, 0.5 victims, 0.5 s, 0.5 interactions)
-  std::string evidence;  ///< the numbers, in words
-};
-
-/// The thesis's findings (5.5), computed from final values (at the end of the
-/// trial, halted trials carrying their last values): blending beats autonomy on
-/// coverage, victims correctly identified and time immobile, and needs far
-/// fewer operator interactions (the thesis's subset) than teleoperation; per
-/// coverage level and over all worlds. A claim holds when the mean difference
-/// is in the thesis's direction and at least half a unit; smaller is a tie.
-std::vector<Finding> thesis_findings(const std::vector<TrialResult>& results, const StudyConfig& s);
 
 }  // namespace usar::trials

@@ -549,7 +549,7 @@ int main(int argc, char** argv) {
     std::cout << "report: " << (r.out / "report.md").string() << " (" << results.size() << " trials, " << failed
               << " failed, " << static_cast<int>(info.wall_s) << " s)\n";
     for (const auto& f : thesis_findings(results, r.study))
-      if (f.scope == "all worlds") std::cout << "  " << (f.holds ? "holds:  " : f.tie ? "tie:    " : "FAILS:  ") << f.claim << " - " << f.evidence << "\n";
+      if (f.scope == "all worlds") std::cout << "  " << (f.holds ? "holds:      " : "not shown:  ") << f.claim << " - " << f.evidence << "\n";
     return failed == 0 ? 0 : 3;
   });
 }

@@ -6,6 +6,7 @@
 #include "common/config/yaml_reader.h"
 #include "trials/config/trials_yaml.h"
 #include "trials/core/report.h"
+#include "trials/core/findings.h"
 #include "trials/core/study.h"
 
 namespace usar::trials {
@@ -100,29 +101,69 @@ TEST(Study, FailedTrialsAreLeftOutOfTheAggregate) {
   EXPECT_DOUBLE_EQ(s.mean[0], 20.0);
 }
 
-TEST(Study, FindingsFollowTheData) {
+TEST(Study, FindingsArePairedTestsOverWorlds) {
   const StudyConfig s = small_study();
-  std::vector<TrialResult> rs{
-      trial(ControlSystem::kAutonomous, 0.1, {sample(180, 0.5, 3, 0, 40)}),
-      trial(ControlSystem::kTeleoperated, 0.1, {sample(180, 0.6, 5, 50, 10)}),
-      trial(ControlSystem::kBlending, 0.1, {sample(180, 0.7, 2, 4, 20)}),
-  };
+  // Five worlds, each run under the three systems. Blending beats autonomy on
+  // coverage in every world (p = 1/32), on victims in 3 of 5 (not shown), and
+  // is immobile less in every world; teleoperation needs more waypoints everywhere.
+  std::vector<TrialResult> rs;
+  for (int w = 0; w < 5; ++w) {
+    const double base = 0.4 + 0.05 * w;
+    auto add = [&](ControlSystem sys, double cov, int victims, std::uint64_t waypoints, double immobile) {
+      TrialResult r = trial(sys, 0.1, {sample(180, cov, victims, waypoints, immobile)});
+      r.spec.world = "w" + std::to_string(w);
+      rs.push_back(r);
+    };
+    add(ControlSystem::kAutonomous, base, 3, 0, 400 + 10 * w);
+    add(ControlSystem::kTeleoperated, base + 0.2, 4, 50 + w, 10);
+    add(ControlSystem::kBlending, base + 0.1 + 0.01 * w, w < 3 ? 4 : 2, 4, 20 + w);
+  }
   const auto f = thesis_findings(rs, s);
-  ASSERT_EQ(f.size(), 8u);  // 4 claims x (one level + all worlds)
-  std::map<std::string, bool> holds;
+  ASSERT_EQ(f.size(), 18u);  // 9 claims x (one level + all worlds)
+  std::map<std::string, Finding> all;
   for (const auto& x : f)
-    if (x.scope == "all worlds") holds[x.claim] = x.holds;
-  EXPECT_TRUE(holds.at("blending covers more of the environment than autonomy"));
-  EXPECT_FALSE(holds.at("blending identifies more victims correctly than autonomy"));  // 2 < 3
-  EXPECT_TRUE(holds.at("blending spends less time immobile than autonomy"));
-  EXPECT_TRUE(holds.at("blending needs fewer operator interactions than teleoperation"));
-  // Equal means are a tie, not a win.
+    if (x.scope == "all worlds") all[x.claim] = x;
+  const Finding& cov = all.at("blending covers more of the environment than autonomy");
+  EXPECT_TRUE(cov.holds);
+  EXPECT_EQ(cov.pairs, 5);
+  EXPECT_NEAR(cov.p, 1.0 / 32, 1e-12);
+  EXPECT_DOUBLE_EQ(cov.effect, 1.0);
+  EXPECT_NEAR(cov.median_difference, 10.0 + 1.0 * 2, 1e-9);  // % points: 10 + 1 * w at the median world w = 2
+  EXPECT_FALSE(all.at("blending identifies more victims correctly than autonomy").holds);  // 3 of 5 worlds
+  EXPECT_TRUE(all.at("blending spends less time immobile than autonomy").holds);
+  EXPECT_TRUE(all.at("blending needs fewer operator interactions than teleoperation").holds);
+  EXPECT_TRUE(all.at("teleoperation covers more of the environment than blending").holds);
+  const Finding& stuck = all.at("teleoperation spends less time immobile than blending");
+  EXPECT_TRUE(stuck.holds);
+  EXPECT_GT(stuck.median_difference, 0.0);  // oriented: positive means as the thesis says
+
+  // Equal values are not shown, not a win; nor is a claim with unpaired trials.
   std::vector<TrialResult> same{trial(ControlSystem::kAutonomous, 0.1, {sample(180, 0.85, 3, 0, 40)}),
                                 trial(ControlSystem::kBlending, 0.1, {sample(180, 0.85, 3, 0, 40)})};
   for (const auto& x : thesis_findings(same, s)) {
-    EXPECT_TRUE(x.tie) << x.claim;
     EXPECT_FALSE(x.holds) << x.claim;
+    EXPECT_DOUBLE_EQ(x.p, 1.0) << x.claim;
   }
+}
+
+TEST(Study, ShapeChecksReportTheIssuesTargets) {
+  StudyConfig s = small_study();
+  s.coverage_levels = {0.05, 0.20};
+  std::vector<TrialResult> rs{
+      trial(ControlSystem::kAutonomous, 0.05, {sample(180, 0.8, 3, 0, 200)}),
+      trial(ControlSystem::kAutonomous, 0.20, {sample(180, 0.3, 1, 0, 1200)}),
+      trial(ControlSystem::kTeleoperated, 0.05, {sample(180, 0.8, 3, 20, 0)}),
+      trial(ControlSystem::kTeleoperated, 0.20, {sample(180, 0.5, 3, 40, 0)}),
+      trial(ControlSystem::kBlending, 0.05, {sample(180, 0.8, 3, 1, 0)}),
+      trial(ControlSystem::kBlending, 0.20, {sample(180, 0.5, 3, 10, 0)}),
+  };
+  std::map<std::string, ShapeCheck> c;
+  for (const auto& x : thesis_shape_checks(rs, s)) c[x.check] = x;
+  EXPECT_TRUE(c.at("autonomous time immobile rises with obstacle coverage").met);
+  EXPECT_TRUE(c.at("autonomous time immobile at 20 % >= 1,000 robot-seconds per trial").met);
+  EXPECT_TRUE(c.at("autonomous time immobile at 20 % >= 4x its 5 % value").met);  // 6x
+  // 1 of 20 at 5 % is 5 %: below the 10 % floor.
+  EXPECT_FALSE(c.at("blending interactions between 10 % and 80 % of teleoperation's at every level").met);
 }
 
 TEST(Report, TrialCsvRoundTrips) {
@@ -159,7 +200,9 @@ TEST(Report, TablesPlotsAndReportCarryTheNumbers) {
   RunInfo info;
   info.command = "usar_trials --quick";
   const std::string report = report_markdown(rs, s, info);
-  EXPECT_NE(report.find("blending covers more of the environment than autonomy | all worlds | yes"), std::string::npos)
+  // One world is one pair: a signed-rank test cannot show anything from it (p = 0.5).
+  EXPECT_NE(report.find("blending covers more of the environment than autonomy | all worlds | not shown | 1 | 0.500 |"),
+            std::string::npos)
       << report;
   EXPECT_NE(report.find("blending 70.0 +/- 0.0 vs autonomous 50.0"), std::string::npos) << report;
 }
