@@ -114,8 +114,7 @@ void read_launch(MapReader& m, LaunchConfig& l) {
 
 void apply_layer(Profile& p, const YAML::Node& node, const std::string& file, Errors& errors) {
   MapReader root(node, file, "", errors);
-  std::string ignored;
-  root.get("extends", ignored);  // resolved by the chain loader
+  root.has("extends");  // a name or a list of names, resolved by the chain loader
   root.get("description", p.description);
   const std::string dir = std::filesystem::path(file).parent_path().string();
   if (auto m = root.map("dds")) read_dds(*m, p.dds);
@@ -129,26 +128,45 @@ void apply_layer(Profile& p, const YAML::Node& node, const std::string& file, Er
   if (auto m = root.map("launch")) read_launch(*m, p.launch);
 }
 
+std::string base_profile_path(const std::string& file, const YAML::Node& e) {
+  if (!e.IsScalar() || e.Scalar().empty())
+    throw ConfigError(file + ":" + std::to_string(e.Mark().line + 1) +
+                      ": extends: expected the name of a base profile or a list of them, e.g. 'extends: base' or "
+                      "'extends: [lockstep, thesis]'");
+  const std::string base = e.Scalar();
+  std::string base_path = base;
+  if (base_path.size() <= 5 || base_path.substr(base_path.size() - 5) != ".yaml") base_path += ".yaml";
+  if (!std::filesystem::path(base_path).is_absolute())
+    base_path = (std::filesystem::path(file).parent_path() / base_path).string();
+  if (!std::filesystem::exists(base_path))
+    throw ConfigError(file + ":" + std::to_string(e.Mark().line + 1) + ": extends: base profile '" + base +
+                      "' not found (looked for " + base_path + ")");
+  return base_path;
+}
+
+// Applies `file` after its bases. `extends` names one base or a list, applied
+// in order; a file already applied through an earlier base is not applied
+// again (so `extends: [lockstep, thesis]`, both extending base, applies base,
+// lockstep, thesis, then the file: base's values do not undo lockstep's).
 void load_chain(Profile& p, const std::string& file, std::vector<std::string>& stack, Errors& errors) {
   for (const auto& f : stack)
     if (std::filesystem::weakly_canonical(f) == std::filesystem::weakly_canonical(file))
       throw ConfigError(file + ": 'extends' forms a cycle (" + f + " is already being loaded)");
+  for (const auto& f : p.files)
+    if (std::filesystem::weakly_canonical(f) == std::filesystem::weakly_canonical(file)) return;
   YAML::Node node = config::load_file(file);
   if (node.IsMap() && node["extends"]) {
     const YAML::Node e = node["extends"];
-    if (!e.IsScalar() || e.Scalar().empty())
-      throw ConfigError(file + ":" + std::to_string(e.Mark().line + 1) +
-                        ": extends: expected the name of a base profile, e.g. 'extends: base'");
-    std::string base = e.Scalar();
-    std::string base_path = base;
-    if (base_path.size() <= 5 || base_path.substr(base_path.size() - 5) != ".yaml") base_path += ".yaml";
-    if (!std::filesystem::path(base_path).is_absolute())
-      base_path = (std::filesystem::path(file).parent_path() / base_path).string();
-    if (!std::filesystem::exists(base_path))
-      throw ConfigError(file + ":" + std::to_string(e.Mark().line + 1) + ": extends: base profile '" + base +
-                        "' not found (looked for " + base_path + ")");
+    std::vector<std::string> bases;
+    if (e.IsSequence()) {
+      if (e.size() == 0)
+        throw ConfigError(file + ":" + std::to_string(e.Mark().line + 1) + ": extends: the list of base profiles is empty");
+      for (const auto& b : e) bases.push_back(base_profile_path(file, b));
+    } else {
+      bases.push_back(base_profile_path(file, e));
+    }
     stack.push_back(file);
-    load_chain(p, base_path, stack, errors);
+    for (const auto& b : bases) load_chain(p, b, stack, errors);
     stack.pop_back();
   }
   apply_layer(p, node, file, errors);

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "common/config/yaml_reader.h"
 #include "sim_service/config/world_yaml.h"
@@ -67,6 +68,36 @@ TEST_F(ProfileTest, DefaultProfileRunsThreeRobotsOnATenPercentWorldInRealTime) {
   EXPECT_EQ(fs::path(p.files[0]).filename(), "base.yaml");
 }
 
+// Issue 22: the thesis's system, its explore behaviour with the gains of 5.4 exactly.
+TEST_F(ProfileTest, ThesisProfilesLoadTheThesissGainsExactly) {
+  for (const char* name : {"thesis", "thesis_lockstep"}) {
+    SCOPED_TRACE(name);
+    const Profile p = load_profile(name);
+    EXPECT_FALSE(p.controller.explore.frontiers);
+    EXPECT_FALSE(p.world.camera_occluded_by_obstacles);
+    EXPECT_EQ(p.controller.active_behaviour, "explore");
+    const controller::BehaviourConfig* explore = nullptr;
+    for (const auto& b : p.controller.behaviours)
+      if (b.name == "explore") explore = &b;
+    ASSERT_NE(explore, nullptr);
+    std::map<std::string, const controller::SchemaConfig*> by_type;
+    for (const auto& sc : explore->schemas) by_type[sc.type] = &sc;
+    ASSERT_EQ(by_type.size(), 4u);
+    ASSERT_EQ(explore->schemas.size(), 4u);
+    EXPECT_EQ(by_type.at("noise")->gain, 10.0);
+    EXPECT_EQ(by_type.at("noise")->params.get_or("persistence", -1), 100.0);
+    EXPECT_EQ(by_type.at("move_ahead")->gain, 30.0);
+    EXPECT_EQ(by_type.at("avoid_static_obstacles")->gain, 2.0);
+    EXPECT_EQ(by_type.at("avoid_static_obstacles")->params.get_or("influence", -1), 1.28);  // 1280 mm
+    EXPECT_EQ(by_type.at("avoid_static_obstacles")->params.get_or("safety_margin", -1), 1.28);  // flat: eq. 4.4 in mm
+    EXPECT_EQ(by_type.at("move_to_goal")->gain, 80.0);
+  }
+  EXPECT_EQ(load_profile("thesis").sim.clock.mode, sim::ClockMode::kRealTime);
+  const Profile lock = load_profile("thesis_lockstep");
+  EXPECT_EQ(lock.sim.clock.mode, sim::ClockMode::kLockstep);
+  EXPECT_EQ(lock.qos.sensor.reliability, load_profile("lockstep").qos.sensor.reliability);
+}
+
 TEST_F(ProfileTest, TypoInAKeyIsRefusedNamingFileKeyAndAllowedKeys) {
   const auto path = write("typo.yaml", "extends: base\nworld:\n  robts: 3\n");
   const std::string e = refused(path);
@@ -126,6 +157,24 @@ TEST_F(ProfileTest, ExtendsAppliesBaseFirstThenChild) {
   EXPECT_DOUBLE_EQ(p.sim.clock.speed, 4.0);
   EXPECT_DOUBLE_EQ(p.sim.clock.tick_s, 0.05);
   ASSERT_EQ(p.files.size(), 3u);
+}
+
+TEST_F(ProfileTest, ExtendsAListAppliesEachBaseOnceInOrder) {
+  // Both extend base, which sets sim.clock.mode: real_time; base is applied
+  // once, first, so it does not undo the first layer's lockstep.
+  write("clock.yaml", "extends: base\nsim:\n  clock: {mode: lockstep, speed: 2.0}\n");
+  write("robots.yaml", "extends: base\nsim:\n  clock: {speed: 3.0}\nworld:\n  generator: {robots: 5}\n");
+  const auto path = write("both.yaml", "extends: [clock, robots]\n");
+  const Profile p = load_profile(path);
+  EXPECT_EQ(p.sim.clock.mode, sim::ClockMode::kLockstep);
+  EXPECT_DOUBLE_EQ(p.sim.clock.speed, 3.0);  // the later base wins
+  EXPECT_EQ(p.world.generator.robots, 5);
+  ASSERT_EQ(p.files.size(), 4u);  // base, clock, robots, both
+  EXPECT_EQ(fs::path(p.files[0]).filename(), "base.yaml");
+  EXPECT_EQ(fs::path(p.files[3]).filename(), "both.yaml");
+  EXPECT_NE(refused(write("empty.yaml", "extends: []\n")).find("the list of base profiles is empty"), std::string::npos);
+  EXPECT_NE(refused(write("nested.yaml", "extends: [[base]]\n")).find("expected the name of a base profile or a list"),
+            std::string::npos);
 }
 
 TEST_F(ProfileTest, ExtendsCycleAndMissingBaseAreRefused) {
