@@ -8,11 +8,24 @@ dwell_s: 15.0                     # teleoperation: time given to one robot befor
 waypoint_spacing_m: 1.0
 max_route_waypoints: 5
 stuck_escape_m: 1.5               # how far an escape waypoint leads a stuck robot
-gain_step: 0.5                    # blending: avoid-obstacles gain multiplied by this after repeated stucks
-min_avoid_gain: 0.5
+escape_reverse_s: 1.0             # an escape backs the robot out with the joystick this long first
+escape_timeout_s: 20.0            # blending: a taken-over robot is handed back after this long at the latest
 label_range_m: 3.0                # real and negative victims are told apart within this
 no_progress_s: 12.0               # teleoperation: replan a robot that moved < 0.3 m in this long
 grid_cell_m: 0.2                  # the operator's planning grid
 inflation_m: 0.35                 # clearance kept from known obstacles when planning
+camera_fov_deg: 90.0              # the searched-area layer: the robots' camera field of view ...
+search_range_m: 3.0               # ... and range (victims are told apart within 3 m, thesis 4.5.1)
 decision_period_s: 0.5            # sim seconds between two looks at the console
+# Blending (thesis 5.4): guidance into unsearched space and behaviour tuning.
+guide_idle_s: 30.0                # a robot whose camera found nothing new this long is guided
+guide_period_s: 60.0              # at most one guidance route per robot per this
+dense_fraction: 0.12              # searched area this cluttered (obstacle cells / searched cells) is a complex world
+dense_min_explored_m2: 20.0       # judged once this much is searched
+dense_avoid_gain: 1.5             # complex worlds: bolder robots (thesis start values: gain 2, influence 1.28 m,
+dense_avoid_influence_m: 0.9      #   noise gain 10)
+dense_noise_gain: 5.0
+wall_hits: 3                      # stuck alerts of one robot within 5 min that make it more careful:
+careful_gain_factor: 1.5          #   its avoid gain times this,
+max_avoid_gain: 4.0               #   at most this
 seed: 1

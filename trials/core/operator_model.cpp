@@ -7,6 +7,17 @@ namespace usar::trials {
 
 using namespace bridge;
 
+namespace {
+
+constexpr double kMovedM = 0.3;          ///< less than this in no_progress_s is no progress
+constexpr double kWallHitWindowS = 300;  ///< "keeps hitting walls": wall_hits stuck alerts within 5 min
+constexpr int kClickTries = 5;           ///< a click that lands on or next to an obstacle is made again
+constexpr double kClickClearanceM = 0.2; ///< half the robot's width: a waypoint the body can reach
+
+SimTime secs(double s) { return SimTime::from_seconds(s); }
+
+}  // namespace
+
 SimulatedOperator::SimulatedOperator(OperatorProfile p, std::vector<std::string> robots)
     : p_(std::move(p)), robots_(std::move(robots)), rng_(p_.seed), grid_(20.0, 20.0, p_.grid_cell_m) {}
 
@@ -15,10 +26,9 @@ CommandHeader SimulatedOperator::header(const std::string& robot) {
 }
 
 bool SimulatedOperator::budget_left(SimTime now) const {
-  const SimTime window = SimTime::from_seconds(60.0);
   std::size_t recent = 0;
   for (const SimTime& t : interactions_)
-    if (now - t < window) ++recent;
+    if (now - t < secs(60.0)) ++recent;
   return recent < static_cast<std::size_t>(p_.max_interactions_per_minute);
 }
 
@@ -29,13 +39,35 @@ void SimulatedOperator::spend(SimTime now, std::vector<OperatorCommand>& out, Op
 }
 
 Vec2 SimulatedOperator::click(const Vec2& p) {
-  return {p.x() + rng_.normal() * p_.click_sd_m, p.y() + rng_.normal() * p_.click_sd_m};
+  // A person aims at the point; the hand is off by click_sd_m. One who sees the
+  // click land on or against an obstacle on the map clicks again.
+  for (int i = 0; i < kClickTries; ++i) {
+    const Vec2 c{p.x() + rng_.normal() * p_.click_sd_m, p.y() + rng_.normal() * p_.click_sd_m};
+    if (!grid_.near_obstacle(c, kClickClearanceM)) return c;
+  }
+  return p;
 }
 
 const RobotView* SimulatedOperator::robot(const OperatorView& v, const std::string& id) const {
   for (const auto& r : v.robots)
     if (r.robot_id == id) return &r;
   return nullptr;
+}
+
+bool SimulatedOperator::noticed(const OperatorView& v, std::uint64_t alert_id) const {
+  auto seen = alert_seen_.find(alert_id);
+  return seen != alert_seen_.end() && v.now - seen->second >= secs(p_.reaction_delay_s);
+}
+
+bool SimulatedOperator::no_progress(const OperatorView& v, const RobotView& r) const {
+  auto it = progress_.find(r.robot_id);
+  if (r.waypoints.empty() || it == progress_.end() || it->second.empty()) return false;
+  const auto& hist = it->second;
+  if (v.now - hist.front().first < secs(p_.no_progress_s)) return false;
+  double moved = 0;
+  for (const auto& [t, pos] : hist)
+    if (v.now - t <= secs(p_.no_progress_s)) moved = std::max(moved, (pos - r.pose.position()).norm());
+  return moved < kMovedM;
 }
 
 void SimulatedOperator::update_knowledge(const OperatorView& v) {
@@ -45,37 +77,72 @@ void SimulatedOperator::update_knowledge(const OperatorView& v) {
   grid_.clear_obstacles();
   for (const Vec2& o : v.obstacles) grid_.mark_obstacle(o);
   grid_.inflate(p_.inflation_m);
+  const double half_fov = 0.5 * p_.camera_fov_deg * kPi / 180.0;
   for (const auto& r : v.robots) {
-    grid_.mark_explored(r.pose.position(), p_.label_range_m);
+    // Where a robot has been is free (the console draws each robot's recent path).
+    grid_.mark_explored(r.pose.position(), 0.2);
+    const std::size_t fresh = grid_.mark_view(r.pose, half_fov, p_.search_range_m);
+    auto seen = last_new_view_.emplace(r.robot_id, v.now).first;
+    if (fresh > 0) seen->second = v.now;
     auto& hist = progress_[r.robot_id];
     hist.emplace_back(v.now, r.pose.position());
-    while (!hist.empty() && v.now - hist.front().first > SimTime::from_seconds(60)) hist.pop_front();
+    while (!hist.empty() && v.now - hist.front().first > secs(60)) hist.pop_front();
   }
   for (const auto& a : v.open_alerts) alert_seen_.emplace(a.id, v.now);
 }
 
+std::string SimulatedOperator::teleop_next(const OperatorView& v) const {
+  // The robot that needs a route most: the fewest waypoints queued, then the
+  // one looked at longest ago.
+  const RobotView* best = nullptr;
+  SimTime best_seen;
+  for (const auto& id : robots_) {
+    const RobotView* r = robot(v, id);
+    if (r == nullptr || !r->online) continue;
+    auto it = last_attended_.find(id);
+    const SimTime seen = it == last_attended_.end() ? SimTime{} : it->second;
+    if (best == nullptr || r->waypoints.size() < best->waypoints.size() ||
+        (r->waypoints.size() == best->waypoints.size() && seen < best_seen)) {
+      best = r;
+      best_seen = seen;
+    }
+  }
+  return best ? best->robot_id : attended_;
+}
+
 void SimulatedOperator::choose_attention(const OperatorView& v, std::vector<OperatorCommand>& out) {
+  // A robot being freed keeps the operator's attention until it is handed back.
+  if (!attended_.empty() && escapes_.count(attended_) != 0) return;
   // The most severe alert the operator has had time to notice takes attention.
   const AlertView* urgent = nullptr;
   for (const auto& a : v.open_alerts) {
-    if (handled_alerts_.count(a.id) != 0) continue;
-    auto seen = alert_seen_.find(a.id);
-    if (seen == alert_seen_.end() || v.now - seen->second < SimTime::from_seconds(p_.reaction_delay_s)) continue;
+    if (handled_alerts_.count(a.id) != 0 || !noticed(v, a.id)) continue;
     if (a.kind == "controller_offline" || a.kind == "safe_stop") continue;  // nothing an operator can do from here
     if (urgent == nullptr || a.severity > urgent->severity ||
         (a.severity == urgent->severity && alert_seen_[a.id] < alert_seen_[urgent->id]))
       urgent = &a;
   }
+  const bool dwelt = attended_.empty() || v.now - attended_since_ > secs(p_.dwell_s);
   std::string next = attended_;
   if (urgent != nullptr) {
     next = urgent->robot_id;
-  } else if (p_.policy == Policy::kTeleoperated &&
-             (attended_.empty() || v.now - attended_since_ > SimTime::from_seconds(p_.dwell_s))) {
-    next = robots_[next_robot_++ % robots_.size()];
-  } else if (attended_.empty() && !robots_.empty()) {
-    next = robots_.front();
+  } else if (p_.policy == Policy::kTeleoperated) {
+    // Once the attended robot has a route, move on to one that needs one.
+    const RobotView* cur = robot(v, attended_);
+    const bool routed = cur != nullptr && cur->waypoints.size() > 1 &&
+                        v.now - attended_since_ > secs(p_.reaction_delay_s + p_.decision_period_s);
+    if (dwelt || routed) {
+      const std::string cand = teleop_next(v);
+      const RobotView* c = robot(v, cand);
+      if (dwelt || (c != nullptr && c->waypoints.size() <= 1)) next = cand;
+    }
+  } else if (dwelt && !robots_.empty()) {
+    // Blending: look at each robot in turn.
+    auto it = std::find(robots_.begin(), robots_.end(), attended_);
+    next = it == robots_.end() || std::next(it) == robots_.end() ? robots_.front() : *std::next(it);
   }
   if (next != attended_ && budget_left(v.now)) {
+    if (!attended_.empty()) last_attended_[attended_] = v.now;
     attended_ = next;
     attended_since_ = v.now;
     spend(v.now, out, SelectCommand{header(next)});
@@ -123,65 +190,157 @@ void SimulatedOperator::label_visible_victims(const OperatorView& v, const Robot
   }
 }
 
-void SimulatedOperator::act_teleoperated(const OperatorView& v, const RobotView& r, std::vector<OperatorCommand>& out) {
-  auto& hist = progress_[r.robot_id];
-  const bool stalled = !r.waypoints.empty() && !hist.empty() &&
-                       v.now - hist.front().first >= SimTime::from_seconds(p_.no_progress_s) &&
-                       [&] {
-                         double moved = 0;
-                         for (const auto& [t, p] : hist)
-                           if (v.now - t <= SimTime::from_seconds(p_.no_progress_s))
-                             moved = std::max(moved, (p - r.pose.position()).norm());
-                         return moved < 0.3;
-                       }();
-  if (stalled && budget_left(v.now)) {
+void SimulatedOperator::start_escape(const OperatorView& v, const RobotView& r, bool takeover,
+                                     std::vector<OperatorCommand>& out) {
+  if (!budget_left(v.now)) return;
+  Escape e;
+  e.started = v.now;
+  e.reverse_until = v.now + secs(p_.escape_reverse_s);
+  e.takeover = takeover;
+  if (takeover) {
+    ModeCommand m;
+    m.h = header(r.robot_id);
+    m.action = ModeAction::kSetMode;
+    m.mode = controller::Mode::kTeleoperated;
+    spend(v.now, out, std::move(m));
+  }
+  if (!r.waypoints.empty() && budget_left(v.now)) {
     WaypointCommand clear;
     clear.h = header(r.robot_id);
     clear.action = WaypointAction::kClear;
     spend(v.now, out, std::move(clear));
-    hist.clear();
-    // Back out of whatever holds it: a route to any free cell a little way off.
-    const Vec2 here = r.pose.position();
-    auto path = grid_.path_to(here, [&](int x, int y) { return (grid_.centre(x, y) - here).norm() >= p_.stuck_escape_m; });
+  }
+  escapes_[r.robot_id] = e;
+  progress_[r.robot_id].clear();
+  run_escape(v, r, out);
+}
+
+bool SimulatedOperator::run_escape(const OperatorView& v, const RobotView& r, std::vector<OperatorCommand>& out) {
+  auto it = escapes_.find(r.robot_id);
+  if (it == escapes_.end()) return false;
+  Escape& e = it->second;
+  if (v.now < e.reverse_until) {
+    // Pull the joystick back (held: sent again at every look, within its timeout).
+    if (budget_left(v.now)) spend(v.now, out, JoystickCommand{header(r.robot_id), -1.0, 0.0, false});
+    return true;
+  }
+  if (!e.routed) {
+    if (!budget_left(v.now)) return true;
+    spend(v.now, out, JoystickCommand{header(r.robot_id), 0.0, 0.0, true});
+    auto path = grid_.path_away(r.pose.position(), p_.stuck_escape_m);
+    if (path.empty()) path = grid_.path_to_frontier(r.pose.position(), p_.stuck_escape_m);
     if (!path.empty()) send_route(v, r, path, out);
+    e.routed = true;
+    return true;
+  }
+  if (!r.waypoints.empty() && v.now - e.started < secs(p_.escape_timeout_s)) return true;
+  if (e.takeover) {
+    if (!budget_left(v.now)) return true;
+    ModeCommand m;
+    m.h = header(r.robot_id);
+    m.action = ModeAction::kSetMode;
+    m.mode = controller::Mode::kWeighted;  // hand it back to the blend
+    spend(v.now, out, std::move(m));
+  }
+  escapes_.erase(it);
+  return false;
+}
+
+void SimulatedOperator::act_teleoperated(const OperatorView& v, const RobotView& r, std::vector<OperatorCommand>& out) {
+  for (const auto& a : v.open_alerts) {
+    if (a.robot_id != r.robot_id || handled_alerts_.count(a.id) != 0 || !noticed(v, a.id)) continue;
+    if (a.kind == "victim_spotted") continue;
+    if (!budget_left(v.now)) return;
+    handled_alerts_.insert(a.id);
+    if (a.kind == "stuck" && escapes_.count(r.robot_id) == 0) {
+      ++activity_.stuck_answered;
+      start_escape(v, r, false, out);
+    }
+    if (!a.acknowledged && budget_left(v.now)) spend(v.now, out, AlertCommand{header(""), a.id, true, "handled"});
+  }
+  if (escapes_.count(r.robot_id) != 0) return;
+  if (no_progress(v, r)) {
+    ++activity_.replans;
+    start_escape(v, r, false, out);
     return;
   }
   if (r.waypoints.size() > 1) return;
-  const auto path = grid_.path_to_frontier(r.pose.position());
-  if (!path.empty()) send_route(v, r, path, out);
+  const auto path = grid_.path_to_frontier(r.pose.position(), 1.0);
+  if (path.empty()) return;
+  ++activity_.routes;
+  send_route(v, r, path, out);
+}
+
+void SimulatedOperator::set_param(const OperatorView& v, const std::string& robot, const char* schema,
+                                  const char* param, double value, std::vector<OperatorCommand>& out) {
+  if (!budget_left(v.now)) return;
+  BehaviourCommand b;
+  b.h = header(robot);
+  b.action = BehaviourAction::kSetParam;
+  b.behaviour = "explore";
+  b.schema = schema;
+  b.param = param;
+  b.value = value;
+  ++activity_.tuning_commands;
+  spend(v.now, out, std::move(b));
+}
+
+void SimulatedOperator::tune_blending(const OperatorView& v, const RobotView& r, std::vector<OperatorCommand>& out) {
+  // 5.4: in complex worlds the operator lowered avoid-static-obstacles' gain and
+  // influence (bolder robots, since the operator frees them when stuck) and the
+  // noise gain (waypoints obeyed more directly). Judged from the map, once
+  // enough is searched to tell.
+  if (tuned_.count(r.robot_id) != 0) return;
+  const double area = static_cast<double>(grid_.explored_cells()) * grid_.cell() * grid_.cell();
+  if (area < p_.dense_min_explored_m2 || grid_.obstacle_fraction_explored() < p_.dense_fraction) return;
+  tuned_.insert(r.robot_id);
+  avoid_gain_[r.robot_id] = p_.dense_avoid_gain;
+  set_param(v, r.robot_id, "avoid_static_obstacles", "gain", p_.dense_avoid_gain, out);
+  set_param(v, r.robot_id, "avoid_static_obstacles", "influence", p_.dense_avoid_influence_m, out);
+  set_param(v, r.robot_id, "noise", "gain", p_.dense_noise_gain, out);
 }
 
 void SimulatedOperator::act_blending(const OperatorView& v, const RobotView& r, std::vector<OperatorCommand>& out) {
   for (const auto& a : v.open_alerts) {
-    if (a.robot_id != r.robot_id || handled_alerts_.count(a.id) != 0) continue;
-    auto seen = alert_seen_.find(a.id);
-    if (seen == alert_seen_.end() || v.now - seen->second < SimTime::from_seconds(p_.reaction_delay_s)) continue;
+    if (a.robot_id != r.robot_id || handled_alerts_.count(a.id) != 0 || !noticed(v, a.id)) continue;
+    // Victim alerts are answered by labelling once it is close enough; the rest by acting.
+    if (a.kind == "victim_spotted") continue;
     if (!budget_left(v.now)) return;
-    if (a.kind == "stuck") {
-      const Vec2 here = r.pose.position();
-      auto path = grid_.path_to(here, [&](int x, int y) { return (grid_.centre(x, y) - here).norm() >= p_.stuck_escape_m; });
-      if (!path.empty()) send_route(v, r, path, out);
-      // Stuck again and again here: make the robot bolder, as the thesis's operator did (5.4).
-      if (++stuck_count_[r.robot_id] % 2 == 0 && budget_left(v.now)) {
+    handled_alerts_.insert(a.id);
+    if (a.kind == "stuck" && escapes_.count(r.robot_id) == 0) {
+      ++activity_.stuck_answered;
+      start_escape(v, r, true, out);
+      // One that keeps hitting walls is made more careful (5.4: "if the agent
+      // tended to run into walls, the operator could increase the gain").
+      auto& hits = stucks_[r.robot_id];
+      hits.push_back(v.now);
+      while (!hits.empty() && v.now - hits.front() > secs(kWallHitWindowS)) hits.pop_front();
+      if (static_cast<int>(hits.size()) >= p_.wall_hits) {
         double& gain = avoid_gain_.emplace(r.robot_id, 2.0).first->second;
-        gain = std::max(p_.min_avoid_gain, gain * p_.gain_step);
-        BehaviourCommand b;
-        b.h = header(r.robot_id);
-        b.action = BehaviourAction::kSetParam;
-        b.behaviour = "explore";
-        b.schema = "avoid_static_obstacles";
-        b.param = "gain";
-        b.value = gain;
-        spend(v.now, out, std::move(b));
+        gain = std::min(p_.max_avoid_gain, gain * p_.careful_gain_factor);
+        set_param(v, r.robot_id, "avoid_static_obstacles", "gain", gain, out);
+        hits.clear();
       }
     } else if (a.kind == "confused") {
-      const auto path = grid_.path_to_frontier(r.pose.position());
+      ++activity_.confused_answered;
+      const auto path = grid_.path_to_frontier(r.pose.position(), 2.0);
       if (!path.empty()) send_route(v, r, path, out);
+      last_guided_[r.robot_id] = v.now;
     }
-    // Victim alerts are answered by labelling (below) once it is close enough; the rest needs no action.
-    if (a.kind == "victim_spotted") continue;
-    handled_alerts_.insert(a.id);
     if (!a.acknowledged && budget_left(v.now)) spend(v.now, out, AlertCommand{header(""), a.id, true, "handled"});
+  }
+  if (escapes_.count(r.robot_id) != 0) return;
+  tune_blending(v, r, out);
+  // Guidance: a robot whose camera has found nothing new for a while, with no
+  // route queued, is sent towards the nearest unsearched space.
+  auto guided = last_guided_.find(r.robot_id);
+  const bool may_guide = guided == last_guided_.end() || v.now - guided->second >= secs(p_.guide_period_s);
+  if (r.waypoints.empty() && may_guide && v.now - last_new_view_[r.robot_id] >= secs(p_.guide_idle_s)) {
+    const auto path = grid_.path_to_frontier(r.pose.position(), 2.0);
+    last_guided_[r.robot_id] = v.now;
+    if (path.empty()) return;
+    ++activity_.guidance_routes;
+    send_route(v, r, path, out);
   }
 }
 
@@ -192,8 +351,9 @@ std::vector<OperatorCommand> SimulatedOperator::decide(const OperatorView& v) {
   const RobotView* r = robot(v, attended_);
   if (r == nullptr || !r->online) return out;
   // After switching robots the operator first needs time to take in the new view.
-  if (v.now - attended_since_ < SimTime::from_seconds(p_.reaction_delay_s)) return out;
+  if (v.now - attended_since_ < secs(p_.reaction_delay_s)) return out;
   label_visible_victims(v, *r, out);
+  if (run_escape(v, *r, out)) return out;
   if (p_.policy == Policy::kTeleoperated)
     act_teleoperated(v, *r, out);
   else

@@ -18,15 +18,25 @@
 namespace usar::trials {
 
 // The simulated operator of the trials (thesis 5.4): a model of one person at
-// the console. It sees only what the console shows (the fleet's merged map,
-// robot poses and states, alerts, the registry's victims, and the camera
-// blobs of the robot it attends, with colours true only within 3 m) and acts
-// only through the operator API, within human limits: one robot at a time, a
-// reaction delay, a ceiling on interactions per minute, imprecise clicks.
+// the console. It sees only what the console shows (the fleet's merged map and
+// searched area, robot poses and queued waypoints, alerts, the registry's
+// victims, and the camera blobs of the robot it attends, with colours true only
+// within 3 m) and acts only through the operator API, within human limits: one
+// robot at a time, a reaction delay, a ceiling on interactions per minute,
+// imprecise clicks (docs/trials.md, "The simulated operator", says where each
+// limit's value comes from).
 
 enum class Policy {
-  kTeleoperated,  ///< plans waypoints to unexplored frontiers around known obstacles, robot by robot
-  kBlending       ///< leaves robots autonomous; answers stuck / confused alerts; confirms victims
+  /// Drives every robot by waypoints: routes through space it has seen free,
+  /// with clearance, to the nearest unsearched frontier; attends the robot that
+  /// needs a route most; re-plans a robot that makes no progress.
+  kTeleoperated,
+  /// Leaves robots autonomous; answers every stuck and confused alert (takes the
+  /// robot over, backs it out with the joystick, routes it clear, hands it back);
+  /// guides robots that find nothing new towards unsearched space; makes robots
+  /// bolder in cluttered worlds and more careful when one keeps hitting walls
+  /// (5.4); confirms victims.
+  kBlending
 };
 
 struct OperatorProfile {
@@ -35,17 +45,30 @@ struct OperatorProfile {
   double reaction_delay_s = 2.0;        ///< from seeing something to acting on it
   int max_interactions_per_minute = 20; ///< ceiling on accepted-or-not commands
   double click_sd_m = 0.1;              ///< waypoint imprecision (Gaussian, per axis)
-  double dwell_s = 15.0;                ///< teleoperation: time given to one robot before the next
+  double dwell_s = 15.0;                ///< time given to one robot before looking at the next
   double waypoint_spacing_m = 1.0;      ///< between the waypoints of a planned route
   int max_route_waypoints = 5;
-  double stuck_escape_m = 1.5;          ///< how far an escape waypoint leads a stuck robot
-  double gain_step = 0.5;               ///< blending: avoid-static-obstacles gain multiplied by this after repeated stucks
-  double min_avoid_gain = 0.5;
+  double stuck_escape_m = 1.5;          ///< how far an escape route leads a stuck robot
+  double escape_reverse_s = 1.0;        ///< an escape first backs the robot out with the joystick this long
+  double escape_timeout_s = 20.0;       ///< a blending escape hands the robot back after this long at the latest
   double label_range_m = 3.0;           ///< the operator tells real from negative within this
-  double no_progress_s = 12.0;          ///< teleoperation: a robot with waypoints that moved < 0.3 m in this long is replanned
+  double no_progress_s = 12.0;          ///< a robot with waypoints that moved < 0.3 m in this long is helped
   double grid_cell_m = 0.2;             ///< resolution of the operator's planning grid
-  double inflation_m = 0.35;            ///< clearance kept from known obstacles when planning
+  double inflation_m = 0.35;            ///< clearance kept from known obstacles when planning and clicking
+  double camera_fov_deg = 90.0;         ///< the searched-area layer: the robots' camera field of view
+  double search_range_m = 3.0;          ///< ... and range (victims are told apart within 3 m)
   double decision_period_s = 0.5;       ///< sim seconds between two looks at the console
+  // Blending: guidance and behaviour tuning (5.4).
+  double guide_idle_s = 30.0;           ///< a robot whose camera found nothing new this long is guided
+  double guide_period_s = 60.0;         ///< at most one guidance route per robot per this
+  double dense_fraction = 0.12;         ///< explored area this cluttered (obstacle cells / searched cells) is "complex"
+  double dense_min_explored_m2 = 20.0;  ///< judged once this much is searched
+  double dense_avoid_gain = 1.5;        ///< complex worlds: avoid-static-obstacles gain (thesis start: 2)
+  double dense_avoid_influence_m = 0.9; ///< ... influence (thesis start: 1.28 m)
+  double dense_noise_gain = 5.0;        ///< ... noise gain (thesis start: 10)
+  int wall_hits = 3;                    ///< stuck alerts of one robot within 5 min that make it more careful
+  double careful_gain_factor = 1.5;     ///< its avoid gain is multiplied by this (at most max_avoid_gain)
+  double max_avoid_gain = 4.0;
   std::uint64_t seed = 1;
 };
 
@@ -81,6 +104,16 @@ struct OperatorView {
   double arena_height = 20.0;
 };
 
+/// What the operator has done, by kind, for the trial's stats and report.
+struct OperatorActivity {
+  std::uint64_t stuck_answered = 0;     ///< stuck alerts answered with an escape
+  std::uint64_t confused_answered = 0;  ///< confused alerts answered with a route
+  std::uint64_t guidance_routes = 0;    ///< blending: routes to unsearched space without an alert
+  std::uint64_t tuning_commands = 0;    ///< blending: behaviour parameters changed
+  std::uint64_t replans = 0;            ///< teleoperation: routes replaced after no progress
+  std::uint64_t routes = 0;             ///< teleoperation: routes sent
+};
+
 class SimulatedOperator {
  public:
   SimulatedOperator(OperatorProfile profile, std::vector<std::string> robot_ids);
@@ -91,16 +124,37 @@ class SimulatedOperator {
   /// The robot whose camera the operator watches.
   const std::string& attended() const { return attended_; }
   std::uint64_t commands_sent() const { return sent_; }
+  const OperatorActivity& activity() const { return activity_; }
+  /// The operator's searched-area and obstacle knowledge (tests, diagnostics).
+  const OperatorGrid& grid() const { return grid_; }
 
  private:
+  /// A robot being freed: taken over (blending), backed out with the joystick,
+  /// routed clear, handed back (blending).
+  struct Escape {
+    SimTime started;
+    SimTime reverse_until;
+    bool routed = false;
+    bool takeover = false;  ///< blending: the mode was set to teleoperated and must be handed back
+  };
+
   bool budget_left(SimTime now) const;
   void spend(SimTime now, std::vector<bridge::OperatorCommand>& out, bridge::OperatorCommand c);
   bridge::CommandHeader header(const std::string& robot);
   const RobotView* robot(const OperatorView& v, const std::string& id) const;
+  bool noticed(const OperatorView& v, std::uint64_t alert_id) const;
+  bool no_progress(const OperatorView& v, const RobotView& r) const;
   void update_knowledge(const OperatorView& v);
   void choose_attention(const OperatorView& v, std::vector<bridge::OperatorCommand>& out);
+  std::string teleop_next(const OperatorView& v) const;
   void act_teleoperated(const OperatorView& v, const RobotView& r, std::vector<bridge::OperatorCommand>& out);
   void act_blending(const OperatorView& v, const RobotView& r, std::vector<bridge::OperatorCommand>& out);
+  void tune_blending(const OperatorView& v, const RobotView& r, std::vector<bridge::OperatorCommand>& out);
+  void set_param(const OperatorView& v, const std::string& robot, const char* schema, const char* param, double value,
+                 std::vector<bridge::OperatorCommand>& out);
+  void start_escape(const OperatorView& v, const RobotView& r, bool takeover, std::vector<bridge::OperatorCommand>& out);
+  /// Advances a robot's escape; true while it still holds the operator's attention.
+  bool run_escape(const OperatorView& v, const RobotView& r, std::vector<bridge::OperatorCommand>& out);
   void label_visible_victims(const OperatorView& v, const RobotView& r, std::vector<bridge::OperatorCommand>& out);
   void send_route(const OperatorView& v, const RobotView& r, const std::vector<Vec2>& path,
                   std::vector<bridge::OperatorCommand>& out);
@@ -114,13 +168,18 @@ class SimulatedOperator {
   SimTime attended_since_;
   std::map<std::uint64_t, SimTime> alert_seen_;  ///< when each alert was first seen
   std::set<std::uint64_t> handled_alerts_;
-  std::map<std::string, int> stuck_count_;
-  std::map<std::string, double> avoid_gain_;
+  std::map<std::string, std::deque<SimTime>> stucks_;   ///< blending: when each robot's stuck alerts were answered
+  std::map<std::string, double> avoid_gain_;            ///< blending: the avoid gain the operator last set
+  std::set<std::string> tuned_;                         ///< blending: robots made bolder for a complex world
+  std::map<std::string, SimTime> last_new_view_;        ///< when each robot's camera last swept new cells
+  std::map<std::string, SimTime> last_guided_;
+  std::map<std::string, SimTime> last_attended_;
+  std::map<std::string, Escape> escapes_;
   std::map<std::string, std::deque<std::pair<SimTime, Vec2>>> progress_;
   std::set<std::uint32_t> labelled_;
   std::deque<SimTime> interactions_;
   std::uint64_t sent_ = 0;
-  std::size_t next_robot_ = 0;
+  OperatorActivity activity_;
 };
 
 }  // namespace usar::trials

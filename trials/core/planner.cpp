@@ -40,6 +40,66 @@ void OperatorGrid::mark_explored(const Vec2& p, double radius) {
       if (inside(x, y) && (centre(x, y) - p).norm() <= radius) explored_[index(x, y)] = 1;
 }
 
+std::size_t OperatorGrid::mark_view(const Pose2D& pose, double half_fov, double range) {
+  const Vec2 o = pose.position();
+  const int r = static_cast<int>(std::ceil(range / cell_));
+  const auto [cx, cy] = cell_of(o);
+  std::size_t fresh = 0;
+  for (int y = cy - r; y <= cy + r; ++y)
+    for (int x = cx - r; x <= cx + r; ++x) {
+      if (!inside(x, y)) continue;
+      const Vec2 c = centre(x, y);
+      const double d = (c - o).norm();
+      if (d > range) continue;
+      if (d > 0.5 * cell_ && std::fabs(wrap_angle(std::atan2(c.y() - o.y(), c.x() - o.x()) - pose.theta)) > half_fov)
+        continue;
+      // Line of sight: march from the camera to the cell at half-cell steps; a
+      // known obstacle cell on the way (other than the target) hides it.
+      bool visible = true;
+      const int steps = static_cast<int>(std::ceil(d / (0.5 * cell_)));
+      for (int k = 1; k < steps && visible; ++k) {
+        const auto [ix, iy] = cell_of(o + (c - o) * (static_cast<double>(k) / steps));
+        if ((ix != x || iy != y) && obstacle(ix, iy)) visible = false;
+      }
+      if (!visible) continue;
+      auto& e = explored_[index(x, y)];
+      if (e == 0) {
+        e = 1;
+        ++fresh;
+      }
+    }
+  return fresh;
+}
+
+std::size_t OperatorGrid::explored_cells() const {
+  return static_cast<std::size_t>(std::count(explored_.begin(), explored_.end(), std::uint8_t{1}));
+}
+
+double OperatorGrid::obstacle_fraction_explored() const {
+  std::size_t seen = 0, obst = 0;
+  for (std::size_t i = 0; i < explored_.size(); ++i)
+    if (explored_[i]) {
+      ++seen;
+      obst += obstacle_[i] ? 1 : 0;
+    }
+  return seen == 0 ? 0.0 : static_cast<double>(obst) / static_cast<double>(seen);
+}
+
+bool OperatorGrid::near_obstacle(const Vec2& p, double clearance) const {
+  const int k = static_cast<int>(std::ceil(clearance / cell_)) + 1;
+  const auto [cx, cy] = cell_of(p);
+  for (int y = cy - k; y <= cy + k; ++y)
+    for (int x = cx - k; x <= cx + k; ++x) {
+      if (!inside(x, y) || !obstacle(x, y)) continue;
+      // Distance from p to the obstacle cell's square.
+      const double lx = x * cell_, ly = y * cell_;
+      const double dx = std::max({lx - p.x(), 0.0, p.x() - (lx + cell_)});
+      const double dy = std::max({ly - p.y(), 0.0, p.y() - (ly + cell_)});
+      if (std::hypot(dx, dy) <= clearance) return true;
+    }
+  return false;
+}
+
 double OperatorGrid::explored_fraction() const {
   const auto n = std::count(explored_.begin(), explored_.end(), std::uint8_t{1});
   return static_cast<double>(n) / static_cast<double>(explored_.size());
@@ -61,7 +121,7 @@ void OperatorGrid::inflate(double r) {
 }
 
 std::vector<Vec2> OperatorGrid::path_to(const Vec2& from, const std::function<bool(int, int)>& goal,
-                                        std::size_t max_cells) const {
+                                        std::size_t max_cells, bool known_only) const {
   const auto [sx, sy] = cell_of(from);
   const std::size_t n = static_cast<std::size_t>(nx_) * ny_;
   std::vector<double> dist(n, std::numeric_limits<double>::infinity());
@@ -91,6 +151,8 @@ std::vector<Vec2> OperatorGrid::path_to(const Vec2& from, const std::function<bo
       std::reverse(path.begin(), path.end());
       return path;
     }
+    // Unseen space can end a route but not carry it (the start always does).
+    if (known_only && i != start && !explored(x, y)) continue;
     for (int k = 0; k < 8; ++k) {
       const int x2 = x + kDx[k], y2 = y + kDy[k];
       if (!inside(x2, y2) || !passable(x2, y2)) continue;
@@ -108,14 +170,23 @@ std::vector<Vec2> OperatorGrid::path_to(const Vec2& from, const std::function<bo
   return {};
 }
 
-std::vector<Vec2> OperatorGrid::path_to_frontier(const Vec2& from) const {
-  return path_to(from, [this](int x, int y) {
-    if (explored(x, y)) return false;
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx)
-        if (inside(x + dx, y + dy) && explored(x + dx, y + dy)) return true;
-    return false;
-  });
+std::vector<Vec2> OperatorGrid::path_to_frontier(const Vec2& from, double min_distance) const {
+  return path_to(
+      from,
+      [this, from, min_distance](int x, int y) {
+        if (explored(x, y) || (centre(x, y) - from).norm() < min_distance) return false;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx)
+            if (inside(x + dx, y + dy) && explored(x + dx, y + dy)) return true;
+        return false;
+      },
+      200000, true);
+}
+
+std::vector<Vec2> OperatorGrid::path_away(const Vec2& from, double distance) const {
+  return path_to(
+      from, [this, from, distance](int x, int y) { return explored(x, y) && (centre(x, y) - from).norm() >= distance; },
+      200000, true);
 }
 
 std::vector<Vec2> thin_path(const std::vector<Vec2>& path, double spacing) {

@@ -10,9 +10,11 @@
 namespace usar::trials {
 
 /// What the simulated operator knows of the arena, on a coarse grid: cells the
-/// fleet's map shows as obstacles (grey or black), and cells the operator
-/// considers explored (within the identification range of a path some robot
-/// has travelled: what the console shows as the robots' paths).
+/// fleet's map shows as obstacles (grey or black), and the fleet's searched
+/// area: cells some robot's camera has swept (inside its field of view and
+/// range, with no known obstacle between), which is what the console's
+/// searched-area layer shows. Cells searched and not obstacles are "seen free":
+/// the only space the operator routes a robot through.
 class OperatorGrid {
  public:
   OperatorGrid(double width_m, double height_m, double cell_m);
@@ -30,6 +32,10 @@ class OperatorGrid {
   bool obstacle(int x, int y) const { return obstacle_[index(x, y)] != 0; }
   /// Marks every cell within `radius` of `p` explored.
   void mark_explored(const Vec2& p, double radius);
+  /// Marks what a camera at `pose` sweeps: cells whose centre is within `range`
+  /// and +-`half_fov` of the heading, on a line of sight that no obstacle cell
+  /// blocks (the obstacle cell itself is seen). Returns how many cells were new.
+  std::size_t mark_view(const Pose2D& pose, double half_fov, double range);
   bool explored(int x, int y) const { return explored_[index(x, y)] != 0; }
   double explored_fraction() const;
 
@@ -44,10 +50,27 @@ class OperatorGrid {
   /// inflation radius (plus a cell) of the start, blocked cells that are not
   /// obstacles are traversable: a robot that stands closer to an obstacle than
   /// the clearance (after avoiding it, or wedged) can still be routed away.
-  std::vector<Vec2> path_to(const Vec2& from, const std::function<bool(int, int)>& goal, std::size_t max_cells = 200000) const;
+  /// With `known_only`, the path crosses only explored cells (seen free): an
+  /// unexplored cell can end it but is never passed through.
+  std::vector<Vec2> path_to(const Vec2& from, const std::function<bool(int, int)>& goal, std::size_t max_cells = 200000,
+                            bool known_only = false) const;
 
-  /// Path to the nearest reachable unexplored cell that borders an explored one (a frontier).
-  std::vector<Vec2> path_to_frontier(const Vec2& from) const;
+  /// Path through seen-free space to the nearest reachable unexplored cell
+  /// that borders an explored one (a frontier), at least `min_distance` away.
+  std::vector<Vec2> path_to_frontier(const Vec2& from, double min_distance = 0.0) const;
+
+  /// Path through seen-free space to the nearest cell at least `distance`
+  /// from `from` (a way out for a robot that is stuck there).
+  std::vector<Vec2> path_away(const Vec2& from, double distance) const;
+
+  /// True if `p` lies in a cell the map shows as an obstacle, or within
+  /// `clearance` of one.
+  bool near_obstacle(const Vec2& p, double clearance) const;
+
+  /// Fraction of the explored cells that are obstacle cells: what a person
+  /// reads off the map as "how cluttered is it here". 0 with nothing explored.
+  double obstacle_fraction_explored() const;
+  std::size_t explored_cells() const;
 
  private:
   std::size_t index(int x, int y) const { return static_cast<std::size_t>(y) * nx_ + static_cast<std::size_t>(x); }

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+
 namespace usar::trials {
 namespace {
 
@@ -59,33 +61,131 @@ TEST(SimulatedOperator, RespectsTheInteractionCeiling) {
   EXPECT_GE(total, 3);
 }
 
-TEST(SimulatedOperator, BlendingAnswersTheMostSevereNoticedAlertAndAcknowledgesIt) {
+template <class T>
+const T* first(const std::vector<OperatorCommand>& cs) {
+  for (const auto& c : cs)
+    if (auto* x = std::get_if<T>(&c)) return x;
+  return nullptr;
+}
+
+// The scripted world of issue 22: robot_2 is stuck against a wall; the blending
+// operator notices the alert after its reaction delay, takes the robot over,
+// backs it out with the joystick, routes it clear through space it has seen,
+// and hands it back to the blend once the route is done.
+TEST(SimulatedOperator, BlendingAnswersAStuckAlertInAScriptedWorld) {
   OperatorProfile p;
   p.policy = Policy::kBlending;
   p.reaction_delay_s = 1.0;
+  p.escape_reverse_s = 1.0;
   SimulatedOperator op(p, {"robot_1", "robot_2"});
   std::vector<RobotView> robots{{"robot_1", Pose2D{5, 5, 0}, {}, true}, {"robot_2", Pose2D{12, 12, 0}, {}, true}};
   auto v = view(0, robots);
-  op.decide(v);  // attends robot_1 by default
-  v = view(5, robots);
+  for (double y = 10.0; y <= 14.0; y += 0.1) v.obstacles.push_back(Vec2(12.3, y));  // the wall it faces
+  // robot_2 drove up to the wall from x = 9 (the operator saw it on the map).
+  for (int i = 0; i <= 10; ++i) {
+    v.now = SimTime::from_seconds(0.4 * i);
+    v.robots[1].pose = Pose2D{9.0 + 0.3 * i, 12, 0};
+    op.decide(v);  // attends robot_1 by default
+  }
+  EXPECT_EQ(op.attended(), "robot_1");
+  v.now = SimTime::from_seconds(5);
   v.open_alerts = {{7, "robot_2", "stuck", 1, false}, {8, "robot_1", "victim_spotted", 0, false}};
-  auto noticed = op.decide(v);
-  EXPECT_EQ(count<SelectCommand>(noticed), 0) << "not noticed yet (reaction delay)";
+  EXPECT_EQ(count<SelectCommand>(op.decide(v)), 0) << "not noticed yet (reaction delay)";
   v.now = SimTime::from_seconds(6.5);
-  auto act = op.decide(v);
-  ASSERT_EQ(count<SelectCommand>(act), 1);
+  ASSERT_EQ(count<SelectCommand>(op.decide(v)), 1);
   EXPECT_EQ(op.attended(), "robot_2") << "the warning beats the info";
   v.now = SimTime::from_seconds(8);
-  auto answer = op.decide(v);
-  EXPECT_GT(count<WaypointCommand>(answer), 0) << "an escape route";
-  ASSERT_EQ(count<AlertCommand>(answer), 1);
-  for (const auto& c : answer) {
-    if (auto* a = std::get_if<AlertCommand>(&c)) {
-      EXPECT_EQ(a->alert_id, 7u);
+  auto take = op.decide(v);
+  const auto* mode = first<ModeCommand>(take);
+  ASSERT_NE(mode, nullptr) << "takes the robot over";
+  EXPECT_EQ(mode->mode, controller::Mode::kTeleoperated);
+  const auto* back = first<JoystickCommand>(take);
+  ASSERT_NE(back, nullptr);
+  EXPECT_LT(back->forward, 0.0) << "backs it out";
+  const auto* ack = first<AlertCommand>(take);
+  ASSERT_NE(ack, nullptr);
+  EXPECT_EQ(ack->alert_id, 7u);
+  EXPECT_EQ(op.activity().stuck_answered, 1u);
+  v.now = SimTime::from_seconds(8.5);
+  EXPECT_EQ(count<JoystickCommand>(op.decide(v)), 1) << "the joystick is held back";
+  v.now = SimTime::from_seconds(9.0);
+  auto route = op.decide(v);
+  const auto* release = first<JoystickCommand>(route);
+  ASSERT_NE(release, nullptr);
+  EXPECT_TRUE(release->released);
+  ASSERT_GT(count<WaypointCommand>(route), 0) << "an escape route";
+  for (const auto& c : route)
+    if (auto* w = std::get_if<WaypointCommand>(&c)) {
+      EXPECT_EQ(w->h.robot_id, "robot_2");
+      EXPECT_LT(w->points[0].x(), 12.0) << "away from the wall, through space it has seen";
     }
+  EXPECT_EQ(count<AlertCommand>(route), 0) << "an alert is answered once";
+  // Driving the route: attention stays; then, the route done, the robot is handed back.
+  v.robots[1].waypoints = {Vec2(11, 12)};
+  v.now = SimTime::from_seconds(12);
+  EXPECT_EQ(count<ModeCommand>(op.decide(v)), 0);
+  EXPECT_EQ(op.attended(), "robot_2");
+  v.robots[1].waypoints.clear();
+  v.now = SimTime::from_seconds(14);
+  auto hand = op.decide(v);
+  const auto* again = first<ModeCommand>(hand);
+  ASSERT_NE(again, nullptr) << "hands it back";
+  EXPECT_EQ(again->mode, controller::Mode::kWeighted);
+}
+
+TEST(SimulatedOperator, BlendingMakesRobotsBolderInAClutteredWorldAndCarefulAfterRepeatedStucks) {
+  OperatorProfile p;
+  p.policy = Policy::kBlending;
+  p.reaction_delay_s = 0;
+  p.dense_min_explored_m2 = 1.0;
+  p.max_interactions_per_minute = 100;
+  SimulatedOperator op(p, {"robot_1"});
+  std::vector<RobotView> robots{{"robot_1", Pose2D{5, 5, 0}, {}, true}};
+  auto v = view(0, robots);
+  // A cluttered view: obstacle cells all over what the camera sweeps.
+  for (double x = 5.5; x < 8.0; x += 0.4)
+    for (double y = 3.5; y < 6.5; y += 0.4) v.obstacles.push_back(Vec2(x, y));
+  std::map<std::string, double> set;
+  for (double t : {0.0, 1.0}) {
+    v.now = SimTime::from_seconds(t);
+    for (const auto& c : op.decide(v))
+      if (auto* b = std::get_if<BehaviourCommand>(&c)) set[b->schema + "." + b->param] = b->value;
   }
-  v.now = SimTime::from_seconds(9);
-  EXPECT_EQ(count<AlertCommand>(op.decide(v)), 0) << "an alert is answered once";
+  EXPECT_GE(op.grid().obstacle_fraction_explored(), p.dense_fraction);
+  EXPECT_GE(op.grid().explored_cells() * 0.04, p.dense_min_explored_m2);
+  EXPECT_DOUBLE_EQ(set.at("avoid_static_obstacles.gain"), p.dense_avoid_gain);
+  EXPECT_DOUBLE_EQ(set.at("avoid_static_obstacles.influence"), p.dense_avoid_influence_m);
+  EXPECT_DOUBLE_EQ(set.at("noise.gain"), p.dense_noise_gain);
+  // Three stuck alerts within five minutes: the avoid gain goes up.
+  double gain = 0;
+  for (int k = 0; k < 3; ++k) {
+    v.now = SimTime::from_seconds(10 + 40 * k);
+    v.open_alerts = {{100u + k, "robot_1", "stuck", 1, false}};
+    for (int step = 0; step < 60; ++step) {
+      for (const auto& c : op.decide(v))
+        if (auto* b = std::get_if<BehaviourCommand>(&c)) gain = b->value;
+      v.now = v.now + SimTime::from_seconds(0.5);
+    }
+    v.open_alerts.clear();
+  }
+  EXPECT_EQ(op.activity().stuck_answered, 3u);
+  EXPECT_DOUBLE_EQ(gain, p.dense_avoid_gain * p.careful_gain_factor);
+}
+
+TEST(SimulatedOperator, BlendingGuidesARobotThatFindsNothingNew) {
+  OperatorProfile p;
+  p.policy = Policy::kBlending;
+  p.reaction_delay_s = 0;
+  p.guide_idle_s = 10;
+  SimulatedOperator op(p, {"robot_1"});
+  int routes = 0;
+  for (int i = 0; i <= 60; ++i) {
+    // Turning on the spot in the same place: after one turn, nothing new.
+    auto v = view(i * 0.5, {{"robot_1", Pose2D{5, 5, 0.3 * i}, {}, true}});
+    routes += count<WaypointCommand>(op.decide(v));
+  }
+  EXPECT_GT(routes, 0);
+  EXPECT_EQ(op.activity().guidance_routes, 1u) << "at most one guidance per guide_period_s";
 }
 
 TEST(SimulatedOperator, LabelsWhatItCanTellApartWithinThreeMetres) {
@@ -124,6 +224,49 @@ TEST(SimulatedOperator, IsDeterministicForASeed) {
   };
   EXPECT_EQ(run(4), run(4));
   EXPECT_NE(run(4), run(5)) << "click imprecision depends on the seed";
+}
+
+// Issue 22: however the world looks, a teleoperating operator never clicks a
+// waypoint on or against an obstacle it has seen (routes keep the clearance,
+// and a click that lands next to an obstacle is made again).
+TEST(SimulatedOperator, TeleoperationNeverCommandsAWaypointIntoASeenObstacle) {
+  Rng world(99);
+  int checked = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    OperatorProfile p;
+    p.policy = Policy::kTeleoperated;
+    p.reaction_delay_s = 0;
+    p.max_interactions_per_minute = 600;
+    p.seed = static_cast<std::uint64_t>(trial + 1);
+    p.click_sd_m = 0.3;  // a clumsy hand makes the property harder to keep
+    SimulatedOperator op(p, {"robot_1"});
+    std::vector<Vec2> obstacles;
+    for (int k = 0; k < 60; ++k) {
+      const Vec2 c(world.uniform(1, 19), world.uniform(1, 19));
+      if ((c - Vec2(10, 10)).norm() < 1.5) continue;
+      for (double dx = -0.24; dx <= 0.24; dx += 0.06)
+        for (double dy = -0.24; dy <= 0.24; dy += 0.06) obstacles.push_back(c + Vec2(dx, dy));
+    }
+    Pose2D pose{10, 10, 0};
+    for (int i = 0; i < 80; ++i) {
+      OperatorView v = view(i * 0.5, {{"robot_1", pose, {}, true}});
+      v.obstacles = obstacles;
+      for (const auto& c : op.decide(v)) {
+        const auto* w = std::get_if<WaypointCommand>(&c);
+        if (w == nullptr || w->action != WaypointAction::kAdd) continue;
+        for (const Vec2& pt : w->points) {
+          ++checked;
+          EXPECT_FALSE(op.grid().near_obstacle(pt, 0.0)) << "trial " << trial << ": waypoint (" << pt.x() << ", "
+                                                         << pt.y() << ") on a seen obstacle";
+          if ((pt - pose.position()).norm() > p.inflation_m + 2 * p.grid_cell_m) {
+            EXPECT_FALSE(op.grid().near_obstacle(pt, 0.2)) << "trial " << trial << ": waypoint against an obstacle";
+          }
+        }
+        pose = Pose2D{w->points.back().x(), w->points.back().y(), pose.theta + 0.7};  // the robot gets there
+      }
+    }
+  }
+  EXPECT_GT(checked, 100);
 }
 
 }  // namespace
