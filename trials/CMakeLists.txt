@@ -4,8 +4,8 @@
 # metrics only read rt/usar/truth/*.
 usar_core_library(trials_core
   SOURCES core/planner.cpp core/operator_model.cpp core/metrics.cpp core/alert_score.cpp core/study.cpp
-          core/report.cpp core/trial_layer.cpp
-  DEPENDS usar_common_core bridge_core sim_core)
+          core/report.cpp core/trial_layer.cpp core/operator_console.cpp
+  DEPENDS usar_common_core bridge_core sim_core usar_lockstep_core)
 
 add_library(trials_config STATIC config/trials_yaml.cpp)
 target_include_directories(trials_config PUBLIC ${CMAKE_SOURCE_DIR})
@@ -17,7 +17,8 @@ target_link_libraries(usar_alert_score PRIVATE trials_core usar_node usar_dds)
 usar_warnings(usar_alert_score)
 
 # The simulated operator: its own program, reading only what the console shows.
-add_executable(usar_operator node/operator_main.cpp)
+add_executable(usar_operator node/operator_main.cpp node/operator_node.cpp node/operator_inputs.cpp
+               node/operator_commands.cpp)
 target_link_libraries(usar_operator PRIVATE trials_config bridge_convert usar_node usar_lockstep_node)
 usar_warnings(usar_operator)
 
@@ -31,7 +32,7 @@ install(DIRECTORY config/ DESTINATION share/usar/trials FILES_MATCHING PATTERN "
 
 if(BUILD_TESTING)
   usar_gtest(trials_core_test SOURCES tests/planner_test.cpp tests/operator_test.cpp tests/metrics_test.cpp
-             tests/alert_score_test.cpp tests/study_test.cpp LINK trials_core trials_config)
+             tests/alert_score_test.cpp tests/study_test.cpp tests/operator_console_test.cpp LINK trials_core trials_config)
 endif()
 if(BUILD_TESTING)
   target_compile_definitions(trials_core_test PRIVATE USAR_TRIALS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
