@@ -227,7 +227,12 @@ void write_operator_stats(const OperatorStats& s, const std::string& file) {
   y << YAML::BeginMap << YAML::Key << "commands" << YAML::Value << s.commands << YAML::Key << "accepted"
     << YAML::Value << s.accepted << YAML::Key << "rejected" << YAML::Value << s.rejected << YAML::Key
     << "incomplete_views" << YAML::Value << s.incomplete_views << YAML::Key << "unanswered" << YAML::Value
-    << s.unanswered << YAML::EndMap;
+    << s.unanswered << YAML::Key << "activity" << YAML::Value << YAML::BeginMap << YAML::Key << "stuck_answered"
+    << YAML::Value << s.activity.stuck_answered << YAML::Key << "confused_answered" << YAML::Value
+    << s.activity.confused_answered << YAML::Key << "guidance_routes" << YAML::Value << s.activity.guidance_routes
+    << YAML::Key << "tuning_commands" << YAML::Value << s.activity.tuning_commands << YAML::Key << "replans"
+    << YAML::Value << s.activity.replans << YAML::Key << "routes" << YAML::Value << s.activity.routes << YAML::EndMap
+    << YAML::EndMap;
   write_text(file, std::string(y.c_str()) + "\n");
 }
 
@@ -247,6 +252,19 @@ OperatorStats load_operator_stats(const std::string& file) {
     get("rejected", s.rejected);
     get("incomplete_views", s.incomplete_views);
     get("unanswered", s.unanswered);
+    if (auto a = m.map("activity")) {
+      auto get_a = [&](const char* key, std::uint64_t& out) {
+        unsigned v = 0;
+        a->get(key, v);
+        out = v;
+      };
+      get_a("stuck_answered", s.activity.stuck_answered);
+      get_a("confused_answered", s.activity.confused_answered);
+      get_a("guidance_routes", s.activity.guidance_routes);
+      get_a("tuning_commands", s.activity.tuning_commands);
+      get_a("replans", s.activity.replans);
+      get_a("routes", s.activity.routes);
+    }
     m.finish();
   }
   errors.throw_if_any("operator stats");

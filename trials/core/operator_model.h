@@ -13,6 +13,7 @@
 #include "common/core/sim_time.h"
 #include "common/core/victims.h"
 #include "hmi_bridge/core/commands.h"
+#include "trials/core/operator_stats.h"
 #include "trials/core/planner.h"
 
 namespace usar::trials {
@@ -102,16 +103,6 @@ struct OperatorView {
   std::vector<Vec2> obstacles;       ///< centres of the merged map's grey and black cells
   double arena_width = 20.0;
   double arena_height = 20.0;
-};
-
-/// What the operator has done, by kind, for the trial's stats and report.
-struct OperatorActivity {
-  std::uint64_t stuck_answered = 0;     ///< stuck alerts answered with an escape
-  std::uint64_t confused_answered = 0;  ///< confused alerts answered with a route
-  std::uint64_t guidance_routes = 0;    ///< blending: routes to unsearched space without an alert
-  std::uint64_t tuning_commands = 0;    ///< blending: behaviour parameters changed
-  std::uint64_t replans = 0;            ///< teleoperation: routes replaced after no progress
-  std::uint64_t routes = 0;             ///< teleoperation: routes sent
 };
 
 class SimulatedOperator {

@@ -4,6 +4,17 @@
 
 namespace usar::trials {
 
+/// What the simulated operator did, by purpose (the mechanism behind its
+/// interaction counts; docs/trials.md, "The simulated operator").
+struct OperatorActivity {
+  std::uint64_t stuck_answered = 0;     ///< stuck alerts answered with an escape
+  std::uint64_t confused_answered = 0;  ///< confused alerts answered with a route
+  std::uint64_t guidance_routes = 0;    ///< blending: routes to unsearched space without an alert
+  std::uint64_t tuning_commands = 0;    ///< blending: behaviour parameters changed
+  std::uint64_t replans = 0;            ///< teleoperation: robots freed after no progress
+  std::uint64_t routes = 0;             ///< teleoperation: routes sent
+};
+
 /// What the simulated operator did in a trial, written at its exit as
 /// operator_stats.yaml (usar_operator --stats FILE) and read by the runner.
 struct OperatorStats {
@@ -12,6 +23,7 @@ struct OperatorStats {
   std::uint64_t rejected = 0;          ///< replies that rejected one
   std::uint64_t incomplete_views = 0;  ///< lockstep decision ticks decided on an incomplete view
   std::uint64_t unanswered = 0;        ///< lockstep commands without a reply in time
+  OperatorActivity activity;
 };
 
 }  // namespace usar::trials

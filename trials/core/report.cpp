@@ -67,7 +67,14 @@ std::string trial_csv(const TrialResult& r) {
     << " laser_noise_sd_m=" << r.spec.laser_noise_sd_m << " halted_on_coverage=" << (r.halted_on_coverage ? 1 : 0)
     << " failed=" << (r.failed ? 1 : 0) << " wall_s=" << num(r.wall_s, 1) << " sim_s=" << num(r.sim_s, 1)
     << " lockstep_timeouts=" << r.lockstep_timeouts << " operator_commands=" << r.operator_commands
-    << " truth_ticks_incomplete=" << r.truth_ticks_incomplete << "\n";
+    << " truth_ticks_incomplete=" << r.truth_ticks_incomplete;
+  if (r.spec.system != ControlSystem::kAutonomous) {
+    const OperatorActivity& a = r.operator_activity;
+    o << " stuck_answered=" << a.stuck_answered << " confused_answered=" << a.confused_answered
+      << " guidance_routes=" << a.guidance_routes << " tuning_commands=" << a.tuning_commands
+      << " replans=" << a.replans << " routes=" << a.routes;
+  }
+  o << "\n";
   if (r.failed) o << "# failure: " << r.failure << "\n";
   o << "time_s,coverage,victims_correct,real_correct,negative_correct,misclassified,time_immobile_s,interactions,"
        "thesis_interactions";
@@ -117,6 +124,12 @@ TrialResult parse_trial_csv(const std::string& text, const std::string& origin) 
         else if (k == "lockstep_timeouts") r.lockstep_timeouts = std::stoull(v);
         else if (k == "operator_commands") r.operator_commands = std::stoull(v);
         else if (k == "truth_ticks_incomplete") r.truth_ticks_incomplete = std::stoull(v);
+        else if (k == "stuck_answered") r.operator_activity.stuck_answered = std::stoull(v);
+        else if (k == "confused_answered") r.operator_activity.confused_answered = std::stoull(v);
+        else if (k == "guidance_routes") r.operator_activity.guidance_routes = std::stoull(v);
+        else if (k == "tuning_commands") r.operator_activity.tuning_commands = std::stoull(v);
+        else if (k == "replans") r.operator_activity.replans = std::stoull(v);
+        else if (k == "routes") r.operator_activity.routes = std::stoull(v);
       }
       continue;
     }

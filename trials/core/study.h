@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "trials/core/metrics.h"
+#include "trials/core/operator_stats.h"
 
 namespace usar::trials {
 
@@ -66,6 +67,7 @@ struct TrialResult {
   double sim_s = 0.0;
   std::uint64_t lockstep_timeouts = 0;
   std::uint64_t operator_commands = 0;
+  OperatorActivity operator_activity;  ///< what the operator's commands were for (operator_stats.yaml)
   /// Ground-truth ticks the runner had to take without every robot's sample
   /// (lockstep::WholeTicks); 0 in a sound run: a row taken from such a tick may differ between runs.
   std::uint64_t truth_ticks_incomplete = 0;

@@ -69,6 +69,7 @@ OperatorStats OperatorNode::stats() {
   s.rejected = inputs_.console().rejected();
   s.incomplete_views = rounds_.incomplete_views();
   s.unanswered = rounds_.unanswered();
+  if (model_) s.activity = model_->activity();
   return s;
 }
 

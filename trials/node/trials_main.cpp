@@ -315,8 +315,11 @@ struct Runner {
       }
     }
     // What the operator wrote at its exit (none if it did not get there: the trial failed then).
-    if (t.system != ControlSystem::kAutonomous && fs::exists(stats_file))
-      result.operator_commands = load_operator_stats(stats_file).commands;
+    if (t.system != ControlSystem::kAutonomous && fs::exists(stats_file)) {
+      const OperatorStats stats = load_operator_stats(stats_file);
+      result.operator_commands = stats.commands;
+      result.operator_activity = stats.activity;
+    }
     result.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
     if (!result.failed && !keep_logs) fs::remove_all(dir);
     return result;
