@@ -4,7 +4,8 @@
 # metrics only read rt/usar/truth/*.
 usar_core_library(trials_core
   SOURCES core/planner.cpp core/operator_model.cpp core/metrics.cpp core/alert_score.cpp core/study.cpp
-          core/report.cpp core/trial_layer.cpp
+          core/report.cpp core/trial_layer.cpp core/sample_schedule.cpp core/study_run.cpp core/trial_system.cpp
+          core/world_choice.cpp
   DEPENDS usar_common_core bridge_core sim_core)
 
 add_library(trials_config STATIC config/trials_yaml.cpp)
@@ -22,7 +23,7 @@ target_link_libraries(usar_operator PRIVATE trials_config bridge_convert usar_no
 usar_warnings(usar_operator)
 
 # The study runner.
-add_executable(usar_trials node/trials_main.cpp)
+add_executable(usar_trials node/trials_main.cpp node/study_runner.cpp node/trial_runner.cpp node/trial_processes.cpp)
 target_link_libraries(usar_trials PRIVATE trials_config sim_config usar_dds usar_node usar_process usar_lockstep_core)
 target_compile_definitions(usar_trials PRIVATE USAR_TRIALS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
 usar_warnings(usar_trials)
@@ -31,7 +32,7 @@ install(DIRECTORY config/ DESTINATION share/usar/trials FILES_MATCHING PATTERN "
 
 if(BUILD_TESTING)
   usar_gtest(trials_core_test SOURCES tests/planner_test.cpp tests/operator_test.cpp tests/metrics_test.cpp
-             tests/alert_score_test.cpp tests/study_test.cpp LINK trials_core trials_config)
+             tests/alert_score_test.cpp tests/study_test.cpp tests/study_run_test.cpp LINK trials_core trials_config)
 endif()
 if(BUILD_TESTING)
   target_compile_definitions(trials_core_test PRIVATE USAR_TRIALS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")

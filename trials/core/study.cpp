@@ -57,6 +57,10 @@ double value(const TrialSample& s, Metric m) {
   return 0.0;
 }
 
+std::string world_file_name(const std::string& world, int robots) {
+  return world + "_r" + std::to_string(robots) + ".yaml";
+}
+
 std::vector<TrialSpec> plan_trials(const StudyConfig& s, const std::map<double, std::vector<std::string>>& worlds,
                                    const std::string& world_dir) {
   std::vector<TrialSpec> out;
@@ -71,7 +75,7 @@ std::vector<TrialSpec> plan_trials(const StudyConfig& s, const std::map<double, 
               TrialSpec t;
               t.level = level;
               t.world = it->second[w];
-              t.world_file = (std::filesystem::path(world_dir) / (t.world + "_r" + std::to_string(robots) + ".yaml")).string();
+              t.world_file = (std::filesystem::path(world_dir) / world_file_name(t.world, robots)).string();
               t.system = sys;
               t.robots = robots;
               t.seed = seed;

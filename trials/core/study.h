@@ -71,6 +71,9 @@ struct TrialResult {
   std::uint64_t truth_ticks_incomplete = 0;
 };
 
+/// The file name of world `world` with a fleet of `robots`: "<world>_r<robots>.yaml".
+std::string world_file_name(const std::string& world, int robots);
+
 /// The study's trials, in the order the runner starts them (levels, worlds,
 /// then control systems, so that parallel trials mix the systems).
 std::vector<TrialSpec> plan_trials(const StudyConfig& s, const std::map<double, std::vector<std::string>>& worlds,

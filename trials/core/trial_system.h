@@ -1,0 +1,34 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "trials/core/study.h"
+
+namespace usar::trials {
+
+/// One process of a trial's system.
+struct ProcessSpec {
+  std::string name;               ///< its log is <trial logs>/<name>.log
+  std::string program;            ///< the executable's name, beside the runner's
+  std::vector<std::string> args;
+};
+
+/// What every process of a trial is started with.
+struct TrialFiles {
+  std::string layer_file;     ///< the trial's profile layer (trial.yaml), absolute
+  std::string operator_file;  ///< the simulated operator's profile, absolute
+  std::string stats_file;     ///< where the operator writes its stats at exit, absolute
+};
+
+/// The processes of trial `t` in the order they must start (the sim, last,
+/// waits in lockstep for the controllers): usar_intervention, usar_bridge,
+/// usar_operator (teleoperated and blending trials only), one usar_controller
+/// hosting `robot_ids`, usar_sim.
+std::vector<ProcessSpec> trial_system(const TrialSpec& t, const std::vector<std::string>& robot_ids,
+                                      const TrialFiles& files);
+
+/// Whether trial `t` runs the simulated operator (and so reports its command count).
+bool has_operator(const TrialSpec& t);
+
+}  // namespace usar::trials

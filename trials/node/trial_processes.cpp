@@ -1,0 +1,50 @@
+#include "trials/node/trial_processes.h"
+
+#include <chrono>
+
+#include "trials/core/study_run.h"
+
+namespace usar::trials {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+process::ChildOptions options(const ProcessSpec& spec, const fs::path& bin, const fs::path& dir) {
+  process::ChildOptions o;
+  o.argv.push_back((bin / spec.program).string());
+  o.argv.insert(o.argv.end(), spec.args.begin(), spec.args.end());
+  o.working_dir = dir.string();
+  o.output = process::OutputMode::kFile;
+  o.output_file = (dir / (spec.name + ".log")).string();
+  o.core_dumps = true;
+  return o;
+}
+
+}  // namespace
+
+TrialProcesses::TrialProcesses(const std::vector<ProcessSpec>& system, const fs::path& bin, const fs::path& dir)
+    : dir_(dir) {
+  for (const auto& spec : system)
+    children_.push_back({spec.name, std::make_unique<process::ChildProcess>(options(spec, bin, dir))});
+}
+
+std::optional<std::string> TrialProcesses::exited() {
+  std::optional<std::string> why;
+  for (auto& c : children_)
+    if (!c.process->running()) {
+      const auto& status = c.process->exit_status();
+      why = exited_failure(c.name, status ? status->describe() : std::string(), (dir_ / (c.name + ".log")).string());
+    }
+  return why;
+}
+
+void TrialProcesses::stop() {
+  if (children_.empty()) return;
+  children_.back().process->stop(std::chrono::milliseconds(3000));
+  for (auto& c : children_) c.process->request_stop();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  for (auto& c : children_) c.process->wait_or_kill(deadline);
+}
+
+}  // namespace usar::trials

@@ -1,0 +1,188 @@
+#include "trials/node/trial_runner.h"
+
+#include <cmath>
+#include <map>
+#include <thread>
+
+#include "common/dds/convert.h"
+#include "sim_service/config/world_yaml.h"
+#include "trials/config/trials_yaml.h"
+#include "trials/core/study_run.h"
+#include "trials/core/trial_layer.h"
+
+namespace usar::trials {
+
+namespace fs = std::filesystem;
+namespace msg = usar_msgs::msg::dds_;
+using Clock = std::chrono::steady_clock;
+
+TrialRunner::TrialRunner(const TrialSettings& settings, const TrialSpec& spec, int slot, int domain,
+                         const std::atomic<bool>& interrupted, std::function<void(double)> on_sim_time)
+    : settings_(settings), slot_(slot), domain_(domain), interrupted_(interrupted),
+      on_sim_time_(std::move(on_sim_time)) {
+  result_.spec = spec;
+}
+
+TrialResult TrialRunner::run() {
+  t0_ = Clock::now();
+  prepare();
+  open_readers();
+  // The system, in the order it needs to come up (the sim waits for the controllers in lockstep).
+  const TrialFiles files{layer_file_, settings_.study.operator_file, stats_file_};
+  processes_ = std::make_unique<TrialProcesses>(trial_system(result_.spec, profile_->robot_ids(), files),
+                                                settings_.bin, dir_);
+  wait_until_finished();
+  processes_->stop();
+  score_rows();
+  finish();
+  return result_;
+}
+
+void TrialRunner::prepare() {
+  const TrialSpec& t = result_.spec;
+  dir_ = settings_.out / "logs" / t.id;
+  fs::create_directories(dir_);
+  // What this trial sets over the study's profile, as a profile layer every process loads.
+  layer_file_ = fs::absolute(dir_ / "trial.yaml").string();
+  write_trial_layer(trial_layer(t, domain_, settings_.operator_every_ticks),
+                    fs::absolute(resolve_profile_path(settings_.study.profile)).string(), layer_file_);
+  profile_.emplace(load_profile(layer_file_));
+  stats_file_ = fs::absolute(dir_ / "operator_stats.yaml").string();
+  world_ = sim::load_world(t.world_file);
+  tick_s_ = profile_->sim.clock.tick_s;
+
+  MetricsRecorder::Params mp;
+  mp.coverage.range_m = profile_->sim.camera.identify_range_m;
+  mp.coverage.fov_rad = profile_->sim.camera.fov_deg * M_PI / 180.0;
+  recorder_.emplace(world_, mp);
+  schedule_.emplace(SampleSchedule::Params{tick_s_, settings_.study.duration_s, settings_.study.sample_period_s,
+                                           settings_.study.halting_coverage(t.level)});
+  // Whole ticks, in tick order, whatever order the samples come in.
+  truth_ticks_.emplace(profile_->robot_ids().size(), 1);
+  // USAR_TRIALS_TRUTH_DUMP=1: every truth sample to <trial logs>/truth.txt (to compare runs).
+  if (std::getenv("USAR_TRIALS_TRUTH_DUMP")) truth_dump_.reset(std::fopen((dir_ / "truth.txt").c_str(), "w"));
+}
+
+void TrialRunner::open_readers() {
+  participant_ = std::make_unique<dds::Participant>(profile_->dds, profile_->qos, profile_->time_scale(),
+                                                    "usar_trials_" + std::to_string(slot_));
+  // Durable in lockstep at both ends (the topic table): the sim starts once its writer has
+  // matched this reader, but this side may match a moment later. The first ticks then come from
+  // the writer's history (qos.state.history per robot); a volatile reader could miss them, and
+  // the first row (coverage at 0 s) differed between runs of the same trial.
+  dds::Reader<msg::GroundTruthRobot_PubSubType>::Options to;
+  to.on_sample = [this](const msg::GroundTruthRobot_& g, const auto&) { on_truth(g); };
+  truth_reader_ = std::make_unique<dds::Reader<msg::GroundTruthRobot_PubSubType>>(*participant_,
+                                                                                  dds::topic::kTruthRobots, to);
+  // Every version (the topic table keeps them in lockstep, for the controllers too).
+  dds::Reader<msg::VictimRecord_PubSubType>::Options vo;
+  vo.on_sample = [this](const msg::VictimRecord_& v, const auto&) { on_registry(v); };
+  registry_reader_ = std::make_unique<dds::Reader<msg::VictimRecord_PubSubType>>(*participant_,
+                                                                                 dds::topic::kVictimRegistry, vo);
+  dds::Reader<msg::InteractionCounts_PubSubType>::Options io;
+  io.on_sample = [this](const msg::InteractionCounts_& c, const auto&) { on_interactions(c); };
+  interactions_reader_ = std::make_unique<dds::Reader<msg::InteractionCounts_PubSubType>>(
+      *participant_, dds::topic::kInteractions, io);
+  dds::Reader<msg::SimClock_PubSubType>::Options ko;
+  ko.on_sample = [this](const msg::SimClock_& c, const auto&) { on_clock(c); };
+  clock_reader_ = std::make_unique<dds::Reader<msg::SimClock_PubSubType>>(*participant_, dds::topic::kClock, ko);
+}
+
+void TrialRunner::on_truth(const msg::GroundTruthRobot_& g) {
+  // Tick 0 is skipped: the sim republishes it while it waits for the controllers.
+  if (g.tick() == 0) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (finished_) return;
+  for (const auto& [k, obs] :
+       truth_ticks_->add(g.tick(), g.robot_id(), {g.robot_id(), dds::from_msg(g.pose()), g.commanded_linear()})) {
+    for (const TruthObservation& o : obs) {
+      if (truth_dump_)
+        std::fprintf(truth_dump_.get(), "%llu %s %.17g %.17g %.17g\n", static_cast<unsigned long long>(k),
+                     o.robot_id.c_str(), o.pose.x, o.pose.y, o.pose.theta);
+      recorder_->on_robot_tick(o.robot_id, o.pose, o.commanded_linear, tick_s_);
+    }
+    close_tick(k);
+    if (finished_) break;
+  }
+}
+
+// Metrics are taken at tick boundaries of the truth stream: once every robot's sample of tick
+// k is here (WholeTicks hands them out in tick order), tick k has been observed and nothing
+// later, so the rows and the halt are the same in every run of a deterministic trial.
+void TrialRunner::close_tick(Tick k) {
+  const SampleSchedule::Decision d = schedule_->close_tick(k, recorder_->coverage());
+  if (d.take_sample) {
+    result_.samples.push_back(recorder_->sample(d.sample_t_s));
+    sample_ticks_.push_back(k);
+  }
+  if (d.finished) {
+    finished_ = true;
+    result_.halted_on_coverage = d.halted_on_coverage;
+    result_.sim_s = d.sim_s;
+  }
+}
+
+void TrialRunner::on_registry(const msg::VictimRecord_& v) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const RegistryRecord r = dds::from_msg(v);
+  RegistryEntry e;
+  e.position = r.position;
+  e.label = r.label;
+  registry_.add(r.victim_id, tick_at(dds::decided_at(v), tick_s_), e);
+}
+
+void TrialRunner::on_interactions(const msg::InteractionCounts_& c) {
+  std::map<std::string, std::uint64_t> by_kind;
+  for (const auto& k : c.counts()) by_kind[k.kind()] += k.count();
+  std::lock_guard<std::mutex> lock(mutex_);
+  interactions_.add(tick_at(dds::from_msg(c.stamp()), tick_s_), c.total(), by_kind);
+  recorder_->set_interactions(c.total(), std::move(by_kind));
+}
+
+void TrialRunner::on_clock(const msg::SimClock_& c) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  now_ = dds::from_msg(c.stamp());
+  timeouts_ = c.lockstep_timeouts();
+}
+
+void TrialRunner::wait_until_finished() {
+  for (;;) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::optional<std::string> failure = interrupted_ ? std::optional<std::string>("interrupted") : processes_->exited();
+    if (!failure && std::chrono::duration<double>(Clock::now() - t0_).count() > settings_.study.trial_timeout_s)
+      failure = timeout_failure(settings_.study.trial_timeout_s);
+    if (failure) {
+      result_.failed = true;
+      result_.failure = *failure;
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    on_sim_time_(now_.seconds());
+    if (finished_) {
+      result_.lockstep_timeouts = timeouts_;
+      result_.truth_ticks_incomplete = truth_ticks_->incomplete();
+      return;
+    }
+  }
+}
+
+void TrialRunner::score_rows() {
+  // Every record is here now: each row's victims, from what the registry said at that
+  // row's tick (a record decided by then may have arrived after the row was taken), and its
+  // interactions, from the counts as of that tick (the same reason).
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (std::size_t i = 0; i < result_.samples.size() && i < sample_ticks_.size(); ++i) {
+    recorder_->score_victims(registry_.as_of(sample_ticks_[i]), result_.samples[i]);
+    interactions_.apply_as_of(sample_ticks_[i], result_.samples[i]);
+  }
+}
+
+void TrialRunner::finish() {
+  // What the operator wrote at its exit (none if it did not get there: the trial failed then).
+  if (has_operator(result_.spec) && fs::exists(stats_file_))
+    result_.operator_commands = load_operator_stats(stats_file_).commands;
+  result_.wall_s = std::chrono::duration<double>(Clock::now() - t0_).count();
+  if (!result_.failed && !settings_.keep_logs) fs::remove_all(dir_);
+}
+
+}  // namespace usar::trials
