@@ -5,7 +5,7 @@
 usar_core_library(trials_core
   SOURCES core/planner.cpp core/operator_model.cpp core/metrics.cpp core/alert_score.cpp core/study.cpp
           core/report.cpp core/trial_layer.cpp core/sample_schedule.cpp core/study_run.cpp core/trial_system.cpp
-          core/world_choice.cpp
+          core/world_choice.cpp core/alert_report.cpp
   DEPENDS usar_common_core bridge_core sim_core)
 
 add_library(trials_config STATIC config/trials_yaml.cpp)

@@ -96,4 +96,19 @@ Score combine(const Score& a, const Score& b) {
   return s;
 }
 
+bool append_truth(std::vector<TruthSample>& series, const TruthSample& s) {
+  if (!series.empty() && s.tick <= series.back().tick) return false;
+  series.push_back(s);
+  return true;
+}
+
+std::map<std::string, std::vector<AlertSpan>> alerts_by_recogniser(const std::vector<RaisedAlert>& alerts,
+                                                                   const std::string& kind) {
+  std::map<std::string, std::vector<AlertSpan>> out;
+  for (const RaisedAlert& a : alerts)
+    if (a.kind == kind) out[a.recogniser].push_back(a.span);
+  if (out.empty()) out[kind] = {};
+  return out;
+}
+
 }  // namespace usar::trials

@@ -85,4 +85,20 @@ Score score_alerts(const std::map<std::string, std::vector<TruthSample>>& truth,
 /// Adds b's counts to a (several runs, one figure).
 Score combine(const Score& a, const Score& b);
 
+/// Appends `s` to one robot's truth `series` if it is of a later tick than the
+/// last (a repeated or late tick is dropped); returns whether it did.
+bool append_truth(std::vector<TruthSample>& series, const TruthSample& s);
+
+/// One alert as the intervention service last published it.
+struct RaisedAlert {
+  std::string kind;        ///< e.g. "stuck"
+  std::string recogniser;  ///< the recogniser that raised it
+  AlertSpan span;
+};
+
+/// The spans of the alerts of `kind`, per recogniser, in the order given;
+/// `kind` itself with no spans when no alert is of that kind (so it is still scored).
+std::map<std::string, std::vector<AlertSpan>> alerts_by_recogniser(const std::vector<RaisedAlert>& alerts,
+                                                                   const std::string& kind);
+
 }  // namespace usar::trials

@@ -17,18 +17,18 @@
 #include <usar_idl/sensorsPubSubTypes.h>
 #include <usar_idl/simPubSubTypes.h>
 
-#include <cmath>
-#include <cstdio>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <mutex>
-#include <set>
 #include <string>
+#include <vector>
 
 #include "common/core/log.h"
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "system/node/node_main.h"
+#include "trials/core/alert_report.h"
 #include "trials/core/alert_score.h"
 #include "trials/core/random_driver.h"
 
@@ -38,11 +38,108 @@ namespace msg = usar_msgs::msg::dds_;
 namespace udds = usar::dds;
 using usar::SimTime;
 using usar::Tick;
+using namespace usar::trials;
 
-std::string secs(SimTime t) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.1f", t.seconds());
-  return b;
+/// What a run showed: every robot's truth and the last version of every alert.
+struct Observation {
+  std::map<std::string, std::vector<TruthSample>> truth;
+  std::vector<RaisedAlert> alerts;  ///< in alert id order
+  Tick newest = 0;                  ///< the newest truth tick
+};
+
+/// Reads the truth and the alerts on the profile's domain and, with `drive`,
+/// answers each sensor frame of the `driven` robots with a random driver's command.
+class AlertWatch {
+ public:
+  AlertWatch(const usar::Profile& profile, bool drive, const std::vector<std::string>& driven)
+      : tick_s_(profile.sim.clock.tick_s),
+        participant_(profile.dds, profile.qos, profile.time_scale(), "usar_alert_score") {
+    for (const auto& id : driven)
+      drivers_.emplace(id, RandomDriver(usar::derive_seed(profile.world.generator.seed, id.c_str()),
+                                        profile.sim.robot.max_linear, profile.sim.robot.max_angular));
+    udds::Reader<msg::GroundTruthRobot_PubSubType>::Options to;
+    to.on_sample = [this](const msg::GroundTruthRobot_& t, const auto&) { on_truth(t); };
+    truth_reader_ = std::make_unique<udds::Reader<msg::GroundTruthRobot_PubSubType>>(participant_,
+                                                                                     udds::topic::kTruthRobots, to);
+    udds::Reader<msg::Alert_PubSubType>::Options ao;
+    ao.on_sample = [this](const msg::Alert_& a, const auto&) { on_alert(a); };
+    alert_reader_ = std::make_unique<udds::Reader<msg::Alert_PubSubType>>(participant_, udds::topic::kAlerts, ao);
+    if (!drive) return;
+    cmd_writer_ = std::make_unique<udds::Writer<msg::VelocityCommand_PubSubType>>(participant_, udds::topic::kCmdVel);
+    udds::Reader<msg::SensorFrame_PubSubType>::Options fo;
+    fo.keys = driven;
+    fo.on_sample = [this](const msg::SensorFrame_& f, const auto&) { on_frame(f); };
+    frames_ = std::make_unique<udds::Reader<msg::SensorFrame_PubSubType>>(participant_, udds::topic::kSensors, fo);
+  }
+
+  /// What has been seen so far.
+  Observation observation() {
+    std::lock_guard<std::mutex> l(mutex_);
+    Observation o;
+    o.truth = truth_;
+    o.newest = newest_;
+    for (const auto& [id, a] : alerts_) {
+      RaisedAlert r;
+      r.kind = a.kind();
+      r.recogniser = a.recogniser();
+      r.span.id = id;
+      r.span.robot_id = a.robot_id();
+      r.span.raised = udds::from_msg(a.raised_at());
+      if (a.state() == msg::ALERT_RESOLVED) r.span.resolved = udds::from_msg(a.resolved_at());
+      o.alerts.push_back(std::move(r));
+    }
+    return o;
+  }
+
+ private:
+  void on_truth(const msg::GroundTruthRobot_& t) {
+    std::lock_guard<std::mutex> l(mutex_);
+    if (append_truth(truth_[t.robot_id()],
+                     {t.tick(), SimTime::from_seconds(static_cast<double>(t.tick()) * tick_s_), t.wedged()}))
+      newest_ = std::max(newest_, t.tick());
+  }
+
+  void on_alert(const msg::Alert_& a) {
+    std::lock_guard<std::mutex> l(mutex_);
+    alerts_[a.alert_id()] = a;
+  }
+
+  void on_frame(const msg::SensorFrame_& f) {
+    std::lock_guard<std::mutex> l(mutex_);
+    auto it = drivers_.find(f.robot_id());
+    if (it == drivers_.end()) return;
+    const usar::Velocity v = it->second.command(udds::from_msg(f.stamp()));
+    msg::VelocityCommand_ c;
+    c.robot_id(f.robot_id());
+    c.tick(f.tick());
+    c.stamp(f.stamp());
+    c.linear(v.linear);
+    c.angular(v.angular);
+    cmd_writer_->write(c);
+  }
+
+  const double tick_s_;
+  std::mutex mutex_;  // guards what the callbacks write, below
+  std::map<std::string, std::vector<TruthSample>> truth_;
+  std::map<std::uint64_t, msg::Alert_> alerts_;
+  std::map<std::string, RandomDriver> drivers_;
+  Tick newest_ = 0;
+  udds::Participant participant_;
+  std::unique_ptr<udds::Reader<msg::GroundTruthRobot_PubSubType>> truth_reader_;
+  std::unique_ptr<udds::Reader<msg::Alert_PubSubType>> alert_reader_;
+  std::unique_ptr<udds::Writer<msg::VelocityCommand_PubSubType>> cmd_writer_;
+  std::unique_ptr<udds::Reader<msg::SensorFrame_PubSubType>> frames_;
+};
+
+/// Scores every recogniser of `kind` in `o` and prints the report.
+void print_scores(const Observation& o, const std::string& kind, double skip_s, double tick_s, bool drive) {
+  std::cout << alert_report_header(kind, SimTime::from_seconds(static_cast<double>(o.newest) * tick_s),
+                                   o.truth.size(), drive);
+  for (const auto& [name, spans] : alerts_by_recogniser(o.alerts, kind)) {
+    ScoreConfig sc;
+    sc.from_s = skip_s;
+    std::cout << alert_report(name, score_alerts(o.truth, spans, tick_s, sc), sc);
+  }
 }
 
 }  // namespace
@@ -63,98 +160,11 @@ int main(int argc, char** argv) {
     if (!parser.parse(argc, argv)) return 0;
     const auto profile = usar::node::load(args);
     usar::node::install_signal_handlers();
-    const double tick_s = profile.sim.clock.tick_s;
     const std::vector<std::string> driven = drive ? (args.robots.empty() ? profile.robot_ids() : args.robots)
                                                   : std::vector<std::string>{};
-
-    std::mutex m;
-    std::map<std::string, std::vector<usar::trials::TruthSample>> truth;
-    std::map<std::uint64_t, msg::Alert_> alerts;
-    std::map<std::string, usar::trials::RandomDriver> drivers;
-    for (const auto& id : driven)
-      drivers.emplace(id, usar::trials::RandomDriver(usar::derive_seed(profile.world.generator.seed, id.c_str()),
-                                                    profile.sim.robot.max_linear, profile.sim.robot.max_angular));
-    Tick newest = 0;
-
-    udds::Participant p(profile.dds, profile.qos, profile.time_scale(), "usar_alert_score");
-    udds::Reader<msg::GroundTruthRobot_PubSubType>::Options to;
-    to.on_sample = [&](const msg::GroundTruthRobot_& t, const auto&) {
-      std::lock_guard<std::mutex> l(m);
-      auto& series = truth[t.robot_id()];
-      if (!series.empty() && t.tick() <= series.back().tick) return;
-      series.push_back({t.tick(), SimTime::from_seconds(static_cast<double>(t.tick()) * tick_s), t.wedged()});
-      newest = std::max(newest, t.tick());
-    };
-    udds::Reader<msg::GroundTruthRobot_PubSubType> truth_reader(p, udds::topic::kTruthRobots, to);
-    udds::Reader<msg::Alert_PubSubType>::Options ao;
-    ao.on_sample = [&](const msg::Alert_& a, const auto&) {
-      std::lock_guard<std::mutex> l(m);
-      alerts[a.alert_id()] = a;
-    };
-    udds::Reader<msg::Alert_PubSubType> alert_reader(p, udds::topic::kAlerts, ao);
-    std::unique_ptr<udds::Writer<msg::VelocityCommand_PubSubType>> cmd_writer;
-    std::unique_ptr<udds::Reader<msg::SensorFrame_PubSubType>> frames;
-    if (drive) {
-      cmd_writer = std::make_unique<udds::Writer<msg::VelocityCommand_PubSubType>>(p, udds::topic::kCmdVel);
-      udds::Reader<msg::SensorFrame_PubSubType>::Options fo;
-      fo.keys = driven;
-      fo.on_sample = [&](const msg::SensorFrame_& f, const auto&) {
-        std::lock_guard<std::mutex> l(m);
-        auto it = drivers.find(f.robot_id());
-        if (it == drivers.end()) return;
-        const usar::Velocity v = it->second.command(udds::from_msg(f.stamp()));
-        msg::VelocityCommand_ c;
-        c.robot_id(f.robot_id());
-        c.tick(f.tick());
-        c.stamp(f.stamp());
-        c.linear(v.linear);
-        c.angular(v.angular);
-        cmd_writer->write(c);
-      };
-      frames = std::make_unique<udds::Reader<msg::SensorFrame_PubSubType>>(p, udds::topic::kSensors, fo);
-    }
+    AlertWatch watch(profile, drive, driven);
     usar::node::wait_for_shutdown(args.duration_s);
-
-    std::lock_guard<std::mutex> l(m);
-    std::map<std::string, std::vector<usar::trials::AlertSpan>> by_recogniser;
-    for (const auto& [id, a] : alerts) {
-      if (a.kind() != kind) continue;
-      usar::trials::AlertSpan s;
-      s.id = id;
-      s.robot_id = a.robot_id();
-      s.raised = udds::from_msg(a.raised_at());
-      if (a.state() == msg::ALERT_RESOLVED) s.resolved = udds::from_msg(a.resolved_at());
-      by_recogniser[a.recogniser()].push_back(s);
-    }
-    if (by_recogniser.empty()) by_recogniser[kind] = {};
-    std::cout << "alert score (" << kind << ") over " << secs(SimTime::from_seconds(static_cast<double>(newest) * tick_s))
-              << " s of sim time, " << truth.size() << " robot(s)" << (drive ? ", random driver" : "") << "\n";
-    for (const auto& [name, spans] : by_recogniser) {
-      usar::trials::ScoreConfig sc;
-      sc.from_s = skip_s;
-      const usar::trials::Score s = usar::trials::score_alerts(truth, spans, tick_s, sc);
-      char line[512];
-      std::snprintf(line, sizeof line,
-                    "%s: wedged episodes >= 1 s: %d, detected %d (recall %.3f; %d within 2 s; latency median %.1f s, "
-                    "max %.1f s); alerts %zu, true %d (precision %.3f)",
-                    name.c_str(), s.counted_episodes, s.detected_episodes, s.recall, s.timely_episodes,
-                    s.median_latency_s, s.max_latency_s, s.alerts.size(), s.true_alerts, s.precision);
-      std::cout << line << "\n";
-      for (const auto& e : s.episodes) {
-        if (e.counted && !e.detected)
-          std::cout << "  missed: " << e.robot_id << " wedged " << secs(e.start) << " .. " << secs(e.end) << " s\n";
-        if (e.counted && e.detected && e.latency_s > sc.timely_s)
-          std::cout << "  late: " << e.robot_id << " wedged " << secs(e.start) << " .. " << secs(e.end)
-                    << " s, alert #" << e.alert_id << " after " << e.latency_s << " s\n";
-      }
-      for (const auto& a : s.alerts)
-        if (!a.true_positive)
-          std::cout << "  false alarm: #" << a.alert.id << " " << a.alert.robot_id << " raised at "
-                    << secs(a.alert.raised) << " s\n";
-      std::cout << "SCORE recogniser=" << name << " episodes=" << s.counted_episodes
-                << " detected=" << s.detected_episodes << " timely=" << s.timely_episodes
-                << " alerts=" << s.alerts.size() << " true=" << s.true_alerts << "\n";
-    }
+    print_scores(watch.observation(), kind, skip_s, profile.sim.clock.tick_s, drive);
     return 0;
   });
 }

@@ -1,6 +1,7 @@
 // Alert scoring against wedged episodes: formula tests on hand-made series.
 #include <gtest/gtest.h>
 
+#include "trials/core/alert_report.h"
 #include "trials/core/alert_score.h"
 #include "trials/core/random_driver.h"
 
@@ -121,6 +122,50 @@ TEST(RandomDriver, IsDeterministicAndCoversEverySegmentKind) {
     kinds.insert(a.segment());
   }
   EXPECT_EQ(kinds.size(), 5u);
+}
+
+TEST(AppendTruth, DropsRepeatedAndLateTicks) {
+  std::vector<TruthSample> s;
+  EXPECT_TRUE(append_truth(s, {3, SimTime::from_seconds(0.3), false}));
+  EXPECT_FALSE(append_truth(s, {3, SimTime::from_seconds(0.3), true}));
+  EXPECT_FALSE(append_truth(s, {2, SimTime::from_seconds(0.2), true}));
+  EXPECT_TRUE(append_truth(s, {4, SimTime::from_seconds(0.4), true}));
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_FALSE(s[0].wedged);
+  EXPECT_EQ(s[1].tick, 4u);
+}
+
+TEST(AlertsByRecogniser, KeepsOnlyTheKindInOrderAndScoresTheKindWhenNoneIsOfIt) {
+  const std::vector<RaisedAlert> alerts{{"stuck", "stuck_lidar", span(1, "r1", 1.0)},
+                                        {"collision", "collision", span(2, "r1", 2.0)},
+                                        {"stuck", "stuck_odometry", span(3, "r2", 3.0)},
+                                        {"stuck", "stuck_lidar", span(4, "r2", 4.0)}};
+  const auto by = alerts_by_recogniser(alerts, "stuck");
+  ASSERT_EQ(by.size(), 2u);
+  ASSERT_EQ(by.at("stuck_lidar").size(), 2u);
+  EXPECT_EQ(by.at("stuck_lidar")[0].id, 1u);
+  EXPECT_EQ(by.at("stuck_lidar")[1].id, 4u);
+  EXPECT_EQ(by.at("stuck_odometry").size(), 1u);
+  const auto none = alerts_by_recogniser(alerts, "lost_comms");
+  ASSERT_EQ(none.size(), 1u);
+  EXPECT_TRUE(none.at("lost_comms").empty());
+}
+
+TEST(AlertReport, HeaderFiguresMissesFalseAlarmsAndTheScoreLine) {
+  EXPECT_EQ(alert_report_header("stuck", SimTime::from_seconds(61.24), 3, true),
+            "alert score (stuck) over 61.2 s of sim time, 3 robot(s), random driver\n");
+  EXPECT_EQ(alert_report_header("stuck", SimTime::from_seconds(2.0), 1, false),
+            "alert score (stuck) over 2.0 s of sim time, 1 robot(s)\n");
+  std::map<std::string, std::vector<TruthSample>> truth{
+      {"r1", series("WWWWWWWWWWWWWWW..............................WWWWWWWWWWWWWWW")}};
+  const ScoreConfig sc;
+  const Score s = score_alerts(truth, {span(1, "r1", 0.5, 2.0), span(7, "r1", 3.0, 3.2)}, kTick, sc);
+  EXPECT_EQ(alert_report("stuck", s, sc),
+            "stuck: wedged episodes >= 1 s: 2, detected 1 (recall 0.500; 1 within 2 s; latency median 0.5 s, "
+            "max 0.5 s); alerts 2, true 1 (precision 0.500)\n"
+            "  missed: r1 wedged 4.5 .. 6.0 s\n"
+            "  false alarm: #7 r1 raised at 3.0 s\n"
+            "SCORE recogniser=stuck episodes=2 detected=1 timely=1 alerts=2 true=1\n");
 }
 
 }  // namespace
