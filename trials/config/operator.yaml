@@ -5,15 +5,16 @@ reaction_delay_s: 2.0             # from seeing something to acting on it
 max_interactions_per_minute: 20   # ceiling on commands (accepted or not)
 click_sd_m: 0.1                   # waypoint imprecision, per axis
 dwell_s: 15.0                     # teleoperation: time given to one robot before the next
-waypoint_spacing_m: 1.0
+max_leg_m: 4.0                    # a click where the route must turn, and at least every 4 m
+look_around_s: 3.6                # no route anywhere new: turn the robot on the spot (one turn at 1.75 rad/s)
 max_route_waypoints: 5
 stuck_escape_m: 1.5               # how far an escape waypoint leads a stuck robot
 escape_reverse_s: 1.0             # an escape backs the robot out with the joystick this long first
 escape_timeout_s: 20.0            # blending: a taken-over robot is handed back after this long at the latest
 label_range_m: 3.0                # real and negative victims are told apart within this
 no_progress_s: 12.0               # teleoperation: replan a robot that moved < 0.3 m in this long
-grid_cell_m: 0.2                  # the operator's planning grid
-inflation_m: 0.35                 # clearance kept from known obstacles when planning
+grid_cell_m: 0.1                  # the operator's planning grid (a 40 cm robot through a 60 cm gap needs < 0.2 m)
+inflation_m: 0.25                 # clearance kept from known obstacles when planning: half the robot (0.2 m) + 5 cm
 camera_fov_deg: 90.0              # the searched-area layer: the robots' camera field of view ...
 search_range_m: 3.0               # ... and range (victims are told apart within 3 m, thesis 4.5.1)
 decision_period_s: 0.5            # sim seconds between two looks at the console

@@ -49,7 +49,8 @@ OperatorProfile load_operator_profile(const std::string& file) {
     m.get("max_interactions_per_minute", p.max_interactions_per_minute, IntRange{1, 600});
     m.get("click_sd_m", p.click_sd_m, Range{0.0, 2.0, "m"});
     m.get("dwell_s", p.dwell_s, Range{1.0, 600.0, "s"});
-    m.get("waypoint_spacing_m", p.waypoint_spacing_m, Range{0.2, 10.0, "m"});
+    m.get("max_leg_m", p.max_leg_m, Range{0.2, 50.0, "m"});
+    m.get("look_around_s", p.look_around_s, Range{0.0, 60.0, "s"});
     m.get("max_route_waypoints", p.max_route_waypoints, IntRange{1, 50});
     m.get("stuck_escape_m", p.stuck_escape_m, Range{0.2, 10.0, "m"});
     m.get("escape_reverse_s", p.escape_reverse_s, Range{0.0, 10.0, "s"});

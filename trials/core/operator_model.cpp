@@ -151,7 +151,7 @@ void SimulatedOperator::choose_attention(const OperatorView& v, std::vector<Oper
 
 void SimulatedOperator::send_route(const OperatorView& v, const RobotView& r, const std::vector<Vec2>& path,
                                    std::vector<OperatorCommand>& out) {
-  auto points = thin_path(path, p_.waypoint_spacing_m);
+  auto points = grid_.route_clicks(path, p_.max_leg_m);
   if (static_cast<int>(points.size()) > p_.max_route_waypoints) points.resize(static_cast<std::size_t>(p_.max_route_waypoints));
   for (const Vec2& w : points) {
     if (!budget_left(v.now)) return;
@@ -266,9 +266,33 @@ void SimulatedOperator::act_teleoperated(const OperatorView& v, const RobotView&
   }
   if (r.waypoints.size() > 1) return;
   const auto path = grid_.path_to_frontier(r.pose.position(), 1.0);
-  if (path.empty()) return;
-  ++activity_.routes;
+  if (path.empty()) {
+    // Nowhere new to go through what it has seen: turn it on the spot to look
+    // around (at most once per no_progress_s for one robot).
+    auto last = last_look_.find(r.robot_id);
+    if (r.waypoints.empty() && (last == last_look_.end() || v.now - last->second >= secs(p_.no_progress_s))) {
+      last_look_[r.robot_id] = v.now;
+      looks_[r.robot_id] = LookAround{v.now + secs(p_.look_around_s)};
+      run_look(v, r, out);
+    }
+    return;
+  }
+  const std::size_t before = out.size();
   send_route(v, r, path, out);
+  if (out.size() > before) ++activity_.routes;
+}
+
+bool SimulatedOperator::run_look(const OperatorView& v, const RobotView& r, std::vector<OperatorCommand>& out) {
+  auto it = looks_.find(r.robot_id);
+  if (it == looks_.end()) return false;
+  if (!budget_left(v.now)) return true;
+  if (v.now < it->second.until) {
+    spend(v.now, out, JoystickCommand{header(r.robot_id), 0.0, 1.0, false});  // full left: turn on the spot
+    return true;
+  }
+  spend(v.now, out, JoystickCommand{header(r.robot_id), 0.0, 0.0, true});
+  looks_.erase(it);
+  return false;
 }
 
 void SimulatedOperator::set_param(const OperatorView& v, const std::string& robot, const char* schema,
@@ -353,7 +377,7 @@ std::vector<OperatorCommand> SimulatedOperator::decide(const OperatorView& v) {
   // After switching robots the operator first needs time to take in the new view.
   if (v.now - attended_since_ < secs(p_.reaction_delay_s)) return out;
   label_visible_victims(v, *r, out);
-  if (run_escape(v, *r, out)) return out;
+  if (run_escape(v, *r, out) || run_look(v, *r, out)) return out;
   if (p_.policy == Policy::kTeleoperated)
     act_teleoperated(v, *r, out);
   else

@@ -47,8 +47,9 @@ struct OperatorProfile {
   int max_interactions_per_minute = 20; ///< ceiling on accepted-or-not commands
   double click_sd_m = 0.1;              ///< waypoint imprecision (Gaussian, per axis)
   double dwell_s = 15.0;                ///< time given to one robot before looking at the next
-  double waypoint_spacing_m = 1.0;      ///< between the waypoints of a planned route
+  double max_leg_m = 4.0;               ///< the longest straight leg between two clicked waypoints
   int max_route_waypoints = 5;
+  double look_around_s = 3.6;           ///< no route found: the robot is turned on the spot this long to look
   double stuck_escape_m = 1.5;          ///< how far an escape route leads a stuck robot
   double escape_reverse_s = 1.0;        ///< an escape first backs the robot out with the joystick this long
   double escape_timeout_s = 20.0;       ///< a blending escape hands the robot back after this long at the latest
@@ -128,6 +129,11 @@ class SimulatedOperator {
     bool routed = false;
     bool takeover = false;  ///< blending: the mode was set to teleoperated and must be handed back
   };
+  /// Teleoperation: turning a robot on the spot with the joystick to look
+  /// around, when no route through seen-free space leads anywhere new.
+  struct LookAround {
+    SimTime until;
+  };
 
   bool budget_left(SimTime now) const;
   void spend(SimTime now, std::vector<bridge::OperatorCommand>& out, bridge::OperatorCommand c);
@@ -146,6 +152,8 @@ class SimulatedOperator {
   void start_escape(const OperatorView& v, const RobotView& r, bool takeover, std::vector<bridge::OperatorCommand>& out);
   /// Advances a robot's escape; true while it still holds the operator's attention.
   bool run_escape(const OperatorView& v, const RobotView& r, std::vector<bridge::OperatorCommand>& out);
+  /// Advances a robot's look-around; true while it still turns.
+  bool run_look(const OperatorView& v, const RobotView& r, std::vector<bridge::OperatorCommand>& out);
   void label_visible_victims(const OperatorView& v, const RobotView& r, std::vector<bridge::OperatorCommand>& out);
   void send_route(const OperatorView& v, const RobotView& r, const std::vector<Vec2>& path,
                   std::vector<bridge::OperatorCommand>& out);
@@ -166,6 +174,8 @@ class SimulatedOperator {
   std::map<std::string, SimTime> last_guided_;
   std::map<std::string, SimTime> last_attended_;
   std::map<std::string, Escape> escapes_;
+  std::map<std::string, LookAround> looks_;
+  std::map<std::string, SimTime> last_look_;
   std::map<std::string, std::deque<std::pair<SimTime, Vec2>>> progress_;
   std::set<std::uint32_t> labelled_;
   std::deque<SimTime> interactions_;

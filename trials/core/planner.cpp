@@ -189,18 +189,38 @@ std::vector<Vec2> OperatorGrid::path_away(const Vec2& from, double distance) con
       200000, true);
 }
 
-std::vector<Vec2> thin_path(const std::vector<Vec2>& path, double spacing) {
+std::vector<Vec2> OperatorGrid::route_clicks(const std::vector<Vec2>& path, double max_leg) const {
   std::vector<Vec2> out;
   if (path.empty()) return out;
-  double acc = 0;
-  for (std::size_t i = 1; i < path.size(); ++i) {
-    acc += (path[i] - path[i - 1]).norm();
-    if (acc >= spacing) {
-      out.push_back(path[i]);
-      acc = 0;
+  const auto [sx, sy] = cell_of(path.front());
+  const double escape = inflation_ / cell_ + 1.0;
+  auto passable = [&](int x, int y) {
+    if (obstacle(x, y)) return false;
+    if (std::hypot(x - sx, y - sy) <= escape) return true;  // the start zone, as in path_to()
+    return !blocked(x, y) && explored(x, y);
+  };
+  auto clear = [&](const Vec2& a, const Vec2& b) {
+    const double d = (b - a).norm();
+    const int steps = std::max(1, static_cast<int>(std::ceil(d / (0.25 * cell_))));
+    for (int k = 0; k <= steps; ++k) {
+      const auto [x, y] = cell_of(a + (b - a) * (static_cast<double>(k) / steps));
+      if (!passable(x, y)) return false;
     }
+    return true;
+  };
+  std::size_t at = 0;
+  Vec2 from = path.front();
+  while (at + 1 < path.size()) {
+    std::size_t next = at + 1;
+    for (std::size_t j = at + 1; j < path.size(); ++j) {
+      if ((path[j] - from).norm() > max_leg) break;
+      // The path's last cell may be unexplored (a frontier): reaching it is the point.
+      if (clear(from, path[j]) || (j + 1 == path.size() && clear(from, path[j - 1]))) next = j;
+    }
+    out.push_back(path[next]);
+    from = path[next];
+    at = next;
   }
-  if (out.empty() || (out.back() - path.back()).norm() > 1e-9) out.push_back(path.back());
   return out;
 }
 

@@ -63,6 +63,13 @@ class OperatorGrid {
   /// from `from` (a way out for a robot that is stuck there).
   std::vector<Vec2> path_away(const Vec2& from, double distance) const;
 
+  /// The waypoints a person would click for a cell path: only where it must
+  /// turn. From each click, the next is the farthest point of the path that a
+  /// straight leg of at most `max_leg` reaches through passable, explored cells
+  /// (the path's own start zone counts as passable); the path's end is always
+  /// clicked.
+  std::vector<Vec2> route_clicks(const std::vector<Vec2>& path, double max_leg) const;
+
   /// True if `p` lies in a cell the map shows as an obstacle, or within
   /// `clearance` of one.
   bool near_obstacle(const Vec2& p, double clearance) const;
@@ -80,8 +87,6 @@ class OperatorGrid {
   std::vector<std::uint8_t> obstacle_, explored_, blocked_;
 };
 
-/// Keeps every `spacing`-th metre of a cell path, plus its last point: the
-/// waypoints an operator would click.
-std::vector<Vec2> thin_path(const std::vector<Vec2>& path, double spacing);
+
 
 }  // namespace usar::trials

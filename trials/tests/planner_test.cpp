@@ -59,12 +59,26 @@ TEST(OperatorGrid, NoPathWhenEnclosed) {
   EXPECT_TRUE(g.path_to({3, 3}, [&](int x, int y) { return (g.centre(x, y) - Vec2(0.5, 0.5)).norm() < 0.3; }).empty());
 }
 
-TEST(ThinPath, KeepsOnePointPerSpacingAndTheEnd) {
-  std::vector<Vec2> p;
-  for (int i = 0; i <= 35; ++i) p.emplace_back(0.1 * i, 0);
-  const auto t = thin_path(p, 1.0);
-  ASSERT_EQ(t.size(), 4u);
-  EXPECT_NEAR(t.back().x(), 3.5, 1e-9);
+TEST(OperatorGrid, ClicksOnlyWhereTheRouteMustTurn) {
+  OperatorGrid g(10, 10, 0.1);
+  g.mark_explored({5, 5}, 10);
+  // A wall from (5, 2) to (5, 7): a route from (3, 5) to (7, 5) must pass around its top.
+  for (double y = 2.0; y <= 7.0; y += 0.05) g.mark_obstacle({5.0, y});
+  g.inflate(0.25);
+  const auto path = g.path_to({3, 5}, [&](int x, int y) { return (g.centre(x, y) - Vec2(7, 5)).norm() < 0.1; });
+  ASSERT_FALSE(path.empty());
+  const auto clicks = g.route_clicks(path, 4.0);
+  EXPECT_LE(clicks.size(), 4u) << "a turn at the wall's end, not a click per metre";
+  EXPECT_GE(clicks.size(), 2u);
+  EXPECT_NEAR((clicks.back() - path.back()).norm(), 0.0, 1e-9) << "ends at the route's end";
+  Vec2 from = path.front();
+  for (const Vec2& c : clicks) {
+    EXPECT_LE((c - from).norm(), 4.0 + 1e-9);
+    EXPECT_FALSE(g.near_obstacle(c, 0.2));
+    from = c;
+  }
+  // A straight, clear route of 3 m is one click.
+  EXPECT_EQ(g.route_clicks({{1, 1}, {2, 1}, {3, 1}, {4, 1}}, 4.0).size(), 1u);
 }
 
 }  // namespace
