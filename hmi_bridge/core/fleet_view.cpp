@@ -46,6 +46,24 @@ bool FleetView::online(const std::string& id, std::chrono::steady_clock::time_po
   return it != robots_.end() && it->second.has_status && now - it->second.last_status < timeout;
 }
 
+std::vector<foxglove::RobotViz> FleetView::viz(std::chrono::steady_clock::time_point now,
+                                               const std::string& controlled) const {
+  std::vector<foxglove::RobotViz> out;
+  for (const auto& [id, r] : robots_) {
+    if (!r.has_status) continue;
+    foxglove::RobotViz v;
+    v.robot_id = id;
+    v.pose = r.status.pose;
+    v.controlled = id == controlled;
+    v.needs_attention = r.attention == Attention::kNeedsAttention;
+    v.offline = !online(id, now, kStatusTimeout) || r.attention == Attention::kOffline;
+    v.waypoints = r.status.waypoints;
+    v.path = path(id);
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
 std::vector<std::string> FleetView::status_lines() const {
   std::vector<std::string> lines;
   for (const auto& [id, r] : robots_) {

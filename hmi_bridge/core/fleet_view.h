@@ -8,11 +8,15 @@
 #include "common/core/geometry.h"
 #include "common/core/robot_status.h"
 #include "common/core/sim_time.h"
+#include "hmi_bridge/core/foxglove/viz.h"
 
 namespace usar::bridge {
 
 enum class Attention { kOk, kNeedsAttention, kOperatorInControl, kOffline };
 const char* attention_name(Attention a);
+
+/// A robot is online while its newest status is younger than this (fleet state, visualisation).
+inline constexpr std::chrono::seconds kStatusTimeout{2};
 
 /// What the bridge knows about one robot, from its status, attention and alerts.
 struct RobotSummary {
@@ -36,6 +40,9 @@ class FleetView {
   /// A robot is online while its status is younger than `timeout`.
   bool online(const std::string& robot_id, std::chrono::steady_clock::time_point now,
               std::chrono::steady_clock::duration timeout) const;
+  /// The robots with a status, for the Foxglove scene and transforms at `now`: `controlled` is
+  /// the operator's robot; offline if its status is older than kStatusTimeout or its attention says so.
+  std::vector<foxglove::RobotViz> viz(std::chrono::steady_clock::time_point now, const std::string& controlled) const;
   /// One line per robot: "robot_1   t=  12.3s (  3.20,  4.10) 0.42 m/s weighted/explore ok".
   std::vector<std::string> status_lines() const;
 

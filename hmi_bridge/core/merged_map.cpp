@@ -124,4 +124,8 @@ foxglove::GridImage MergedMap::display(Tick now, double resolution) const {
   return img;
 }
 
+std::int8_t ros_occupancy(std::uint8_t display_class) {
+  return display_class == 2 ? 100 : display_class == 1 ? 50 : -1;
+}
+
 }  // namespace usar::bridge

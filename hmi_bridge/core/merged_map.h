@@ -67,4 +67,8 @@ class MergedMap {
   std::vector<std::uint8_t> visible_flag_;
 };
 
+/// The ROS 2 OccupancyGrid value of a display class (MergedMap::display()): -1 unknown,
+/// 50 grey (seen, not yet confirmed), 100 black.
+std::int8_t ros_occupancy(std::uint8_t display_class);
+
 }  // namespace usar::bridge

@@ -1,0 +1,145 @@
+#include "hmi_bridge/node/bridge_inputs.h"
+
+#include <usar_idl/alertsPubSubTypes.h>
+#include <usar_idl/behaviourPubSubTypes.h>
+#include <usar_idl/geometry_msgsPubSubTypes.h>
+#include <usar_idl/mapPubSubTypes.h>
+#include <usar_idl/operatorPubSubTypes.h>
+#include <usar_idl/sensorsPubSubTypes.h>
+#include <usar_idl/simPubSubTypes.h>
+#include <usar_idl/victimsPubSubTypes.h>
+
+#include <string>
+
+#include "common/dds/convert.h"
+#include "common/dds/perception_convert.h"
+#include "hmi_bridge/convert/bridge_convert.h"
+#include "hmi_bridge/core/foxglove/viz.h"
+
+namespace usar::bridge {
+
+BridgeInputs::BridgeInputs(const Profile& profile, dds::Participant& participant, Targets targets)
+    : profile_(profile), participant_(participant), t_(targets) {
+  subscribe_commands();
+  subscribe_world();
+  subscribe_console_only();
+  subscribe_knowledge();
+  subscribe_victims_and_maps();
+  if (profile.ros2.enabled) subscribe_ros2();
+}
+
+void BridgeInputs::subscribe_commands() {
+  auto on_command = [this](const auto& m) {
+    Converted c = from_msg(m);
+    if (auto* why = std::get_if<std::string>(&c))
+      t_.commands.malformed(header_of(m), *why);  // e.g. an out-of-range enum: still exactly one reply
+    else
+      t_.commands.handle(std::get<OperatorCommand>(c), 0);
+  };
+  reader<msg::SelectRobot_PubSubType>(dds::topic::kOpSelect, on_command);
+  reader<msg::JoystickCommand_PubSubType>(dds::topic::kOpJoystick, on_command);
+  reader<msg::WaypointCommand_PubSubType>(dds::topic::kOpWaypoints, on_command);
+  reader<msg::BehaviourCommand_PubSubType>(dds::topic::kOpBehaviour, on_command);
+  reader<msg::ModeCommand_PubSubType>(dds::topic::kOpMode, on_command);
+  reader<msg::EmergencyStop_PubSubType>(dds::topic::kOpEstop, on_command);
+  reader<msg::VictimLabelCommand_PubSubType>(dds::topic::kOpLabel, on_command);
+  reader<msg::AlertCommand_PubSubType>(dds::topic::kOpAlert, on_command);
+  auto on_verdict = [this](const msg::CommandReply_& m) { t_.commands.verdict(from_msg(m)); };
+  reader<msg::CommandReply_PubSubType>(dds::topic::kRobotReplies, on_verdict);
+  reader<msg::CommandReply_PubSubType>(dds::topic::kInterventionReplies, on_verdict);
+}
+
+void BridgeInputs::subscribe_world() {
+  raw_reader<msg::SimClock_PubSubType>(dds::topic::kClock, [this](const dds::WithCdr<msg::SimClock_>& m) {
+    t_.clock.set(dds::from_msg(m.stamp()), m.tick());
+    t_.console.forward_raw(kChClock, m.cdr, true);
+  });
+  raw_reader<msg::WorldInfo_PubSubType>(dds::topic::kWorldInfo, [this](const dds::WithCdr<msg::WorldInfo_>& m) {
+    std::vector<std::string> robots;
+    for (const auto& r : m.robots()) robots.push_back(r.robot_id());
+    t_.commands.set_world(m.width(), m.height(), robots);
+    t_.console.forward_raw(kChWorld, m.cdr, false, "world");
+  });
+  raw_reader<msg::RobotStatus_PubSubType>(dds::topic::kStatus, [this](const dds::WithCdr<msg::RobotStatus_>& s) {
+    const RobotStatus r = dds::from_msg(s);
+    t_.commands.robot_seen(r.robot_id);
+    t_.fleet.update_status(r, std::chrono::steady_clock::now());
+    t_.console.forward_raw(kChStatus, s.cdr, true);
+  });
+}
+
+// Sensor frames and the sim's robot states only pass through to WebSocket clients: without the
+// WebSocket server (headless trials) the bridge does not subscribe to them at all.
+void BridgeInputs::subscribe_console_only() {
+  if (!t_.console.enabled()) return;
+  raw_reader<msg::SensorFrame_PubSubType>(dds::topic::kSensors, [this](const dds::WithCdr<msg::SensorFrame_>& f) {
+    t_.console.forward_raw(kChSensors, f.cdr, true);
+    const auto channel = t_.console.scan_channel(f.robot_id());
+    if (!channel || !t_.console.has_subscribers(*channel)) return;
+    Perception p;
+    dds::from_frame(f, p);
+    t_.console.publish(*channel, foxglove::laser_scan(p.stamp, f.robot_id(), p.laser), true);
+  });
+  raw_reader<msg::SimRobotState_PubSubType>(dds::topic::kSimRobotState,
+                                            [this](const dds::WithCdr<msg::SimRobotState_>& m) {
+                                              t_.console.forward_raw(kChSimState, m.cdr, true);
+                                            });
+}
+
+void BridgeInputs::subscribe_knowledge() {
+  raw_reader<msg::Alert_PubSubType>(dds::topic::kAlerts, [this](const dds::WithCdr<msg::Alert_>& a) {
+    t_.commands.set_alert({a.alert_id(), a.robot_id(), a.state() != msg::ALERT_RESOLVED,
+                           a.state() == msg::ALERT_ACKNOWLEDGED, a.acknowledged_by()});
+    t_.console.forward_raw(kChAlerts, a.cdr, false, std::to_string(a.alert_id()));
+  });
+  raw_reader<msg::AttentionState_PubSubType>(dds::topic::kAttention, [this](const dds::WithCdr<msg::AttentionState_>& a) {
+    t_.fleet.update_attention(a.robot_id(), attention_from(a.level()), a.message(), static_cast<int>(a.open_alerts()));
+    t_.console.forward_raw(kChAttention, a.cdr, false, a.robot_id());
+  });
+  raw_reader<msg::BehaviourSet_PubSubType>(dds::topic::kBehaviours, [this](const dds::WithCdr<msg::BehaviourSet_>& b) {
+    t_.commands.set_behaviours(from_msg(b));
+    t_.console.forward_raw(kChBehaviours, b.cdr, false, b.robot_id());
+  });
+}
+
+void BridgeInputs::subscribe_victims_and_maps() {
+  // Durable in lockstep, with as many batches per robot as the controllers' writers keep (the
+  // topic table): this reader gets every batch, also those written before it matched, and a
+  // burst of them is not overwritten before it is taken.
+  raw_reader<msg::VictimCandidates_PubSubType>(
+      dds::topic::kVictimCandidates, [this](const dds::WithCdr<msg::VictimCandidates_>& m) {
+        t_.commands.on_candidates(m.robot_id(), m.tick(), from_msg(m));
+        t_.console.forward_raw(kChCandidates, m.cdr, true);
+      });
+  raw_reader<msg::MapUpdate_PubSubType>(dds::topic::kMapUpdates, [this](const dds::WithCdr<msg::MapUpdate_>& m) {
+    // Merged by the periodic thread: the DDS thread that delivers every robot's status must not
+    // spend its time merging cells.
+    if (!t_.maps.receive(m.source(), dds::from_msg(m.info()), m.tick(), m.cells(), m.values())) return;
+    // Droppable: a robot's map update only adds hits, and a lost one is made good by the next
+    // (map.idl); a full queue drops these before control messages.
+    t_.console.forward_raw(kChMapUpdates, m.cdr, true);
+  });
+}
+
+void BridgeInputs::subscribe_ros2() {
+  for (const auto& id : profile_.robot_ids()) {
+    reader<geometry_msgs::msg::dds_::Twist_PubSubType>(
+        dds::per_robot(dds::topic::kRosCmdVel, id), [this, id](const geometry_msgs::msg::dds_::Twist_& t) {
+          const std::string cid = "ros2-cmd_vel-" + std::to_string(t_.commands.next_command_number());
+          t_.commands.handle(OperatorCommand{twist_to_joystick({cid, "ros2", id}, t.linear_().x_(), t.angular_().z_(),
+                                                               profile_.sim.robot.max_linear,
+                                                               profile_.sim.robot.max_angular)},
+                             0);
+        });
+  }
+  reader<geometry_msgs::msg::dds_::PoseStamped_PubSubType>(
+      dds::topic::kRosGoalPose, [this](const geometry_msgs::msg::dds_::PoseStamped_& p) {
+        WaypointCommand w;
+        const std::string robot = t_.commands.controlled_robot();
+        w.h = {"ros2-goal-" + std::to_string(t_.commands.next_command_number()), "ros2", robot};
+        w.points.emplace_back(p.pose_().position_().x_(), p.pose_().position_().y_());
+        t_.commands.handle(OperatorCommand{w}, 0);
+      });
+}
+
+}  // namespace usar::bridge

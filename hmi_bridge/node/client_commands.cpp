@@ -1,0 +1,88 @@
+#include "hmi_bridge/node/client_commands.h"
+
+#include <usar_idl/operatorPubSubTypes.h>
+
+#include <cstring>
+#include <string>
+
+#include "common/core/overloaded.h"
+#include "hmi_bridge/convert/bridge_convert.h"
+#include "hmi_bridge/core/client_topics.h"
+
+namespace usar::bridge {
+
+void ClientCommands::on_message(std::uint64_t client, const foxglove::ClientChannel& ch, std::string_view payload) {
+  if (const auto why = oversized_message(ch.topic, payload.size(), commands_.max_command_bytes())) {
+    refuse(client, *why);
+    return;
+  }
+  const ClientTopic topic = classify_client_topic(ch.topic, ch.encoding);
+  // Every JSON message off the operator topics numbers a command id, also one then refused.
+  const std::string op = "foxglove-" + std::to_string(client);
+  const std::string cid = std::holds_alternative<OperatorTopic>(topic) ||
+                                  (std::holds_alternative<RefusedTopic>(topic) && !std::get<RefusedTopic>(topic).counted)
+                              ? std::string()
+                              : op + "-" + std::to_string(commands_.next_command_number());
+  const JsonCommand parsed = std::visit(
+      Overloaded{[&](const OperatorTopic& t) {
+                   return ch.encoding == "json" ? parse_operator_json(t.kind, payload)
+                                                : parse_operator_cdr(t.kind, payload);
+                 },
+                 [&](const TwistTopic& t) {
+                   return parse_twist_json(payload, {cid, op, t.robot}, profile_.sim.robot.max_linear,
+                                           profile_.sim.robot.max_angular);
+                 },
+                 [&](const GoalPoseTopic&) { return parse_goal_pose_json(payload, {cid, op, commands_.selected_by(op)}); },
+                 [&](const RefusedTopic& r) -> JsonCommand { return JsonCommandError{r.status}; }},
+      topic);
+  if (const auto* err = std::get_if<JsonCommandError>(&parsed)) {
+    if (const auto* r = std::get_if<RefusedTopic>(&topic)) {
+      if (r->counted)
+        refuse(client, r->status);
+      else
+        console_.send_status(client, foxglove::StatusLevel::kWarning, r->status);  // a wrong encoding: not counted
+      return;
+    }
+    refuse(client, "message on '" + ch.topic + "' refused: " + err->reason);
+    return;
+  }
+  commands_.handle(std::get<OperatorCommand>(parsed), client);
+}
+
+void ClientCommands::refuse(std::uint64_t client, const std::string& status) {
+  console_.send_status(client, foxglove::StatusLevel::kWarning, status);
+  commands_.refuse_message("ws-" + std::to_string(client));
+}
+
+JsonCommand ClientCommands::parse_operator_cdr(CommandKind kind, std::string_view payload) {
+  auto decode = [&](auto type, auto msg_v) -> JsonCommand {
+    using Msg = decltype(msg_v);
+    eprosima::fastrtps::rtps::SerializedPayload_t p(static_cast<std::uint32_t>(payload.size()));
+    std::memcpy(p.data, payload.data(), payload.size());
+    p.length = static_cast<std::uint32_t>(payload.size());
+    Msg m;
+    bool ok = false;
+    try {
+      ok = type.deserialize(&p, &m);
+    } catch (const std::exception&) {
+      ok = false;
+    }
+    if (!ok) return JsonCommandError{std::string("the CDR payload does not decode as ") + type.getName()};
+    Converted c = from_msg(m);
+    if (auto* why = std::get_if<std::string>(&c)) return JsonCommandError{"malformed command: " + *why};
+    return std::get<OperatorCommand>(c);
+  };
+  switch (kind) {
+    case CommandKind::kSelect: return decode(msg::SelectRobot_PubSubType{}, msg::SelectRobot_{});
+    case CommandKind::kJoystick: return decode(msg::JoystickCommand_PubSubType{}, msg::JoystickCommand_{});
+    case CommandKind::kWaypoints: return decode(msg::WaypointCommand_PubSubType{}, msg::WaypointCommand_{});
+    case CommandKind::kBehaviour: return decode(msg::BehaviourCommand_PubSubType{}, msg::BehaviourCommand_{});
+    case CommandKind::kMode: return decode(msg::ModeCommand_PubSubType{}, msg::ModeCommand_{});
+    case CommandKind::kEstop: return decode(msg::EmergencyStop_PubSubType{}, msg::EmergencyStop_{});
+    case CommandKind::kLabel: return decode(msg::VictimLabelCommand_PubSubType{}, msg::VictimLabelCommand_{});
+    case CommandKind::kAlert: return decode(msg::AlertCommand_PubSubType{}, msg::AlertCommand_{});
+  }
+  return JsonCommandError{"unknown command kind"};
+}
+
+}  // namespace usar::bridge

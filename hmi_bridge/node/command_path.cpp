@@ -1,0 +1,174 @@
+#include "hmi_bridge/node/command_path.h"
+
+#include <utility>
+#include <variant>
+
+#include "common/core/log.h"
+#include "common/core/overloaded.h"
+#include "hmi_bridge/convert/bridge_convert.h"
+
+namespace usar::bridge {
+namespace {
+
+CommandGateway::Options gateway_options(const Profile& p) {
+  CommandGateway::Options o;
+  o.reply_timeout_s = p.hmi.reply_timeout_s;
+  o.joystick_idle_s = p.controller.teleop.joystick_timeout_s;
+  o.limits.max_command_bytes = static_cast<std::size_t>(p.hmi.max_command_bytes);
+  o.limits.max_waypoints = static_cast<std::size_t>(p.hmi.max_waypoints_per_command);
+  o.lockstep = p.sim.clock.mode == sim::ClockMode::kLockstep;
+  return o;
+}
+
+}  // namespace
+
+CommandPath::CommandPath(const Profile& profile, dds::Participant& participant, const SimClock& clock,
+                         ConsoleServer& console)
+    : clock_(clock),
+      console_(console),
+      fwd_joystick_(participant, dds::topic::kRobotJoystick),
+      fwd_waypoints_(participant, dds::topic::kRobotWaypoints),
+      fwd_behaviour_(participant, dds::topic::kRobotBehaviour),
+      fwd_mode_(participant, dds::topic::kRobotMode),
+      fwd_estop_(participant, dds::topic::kRobotEstop),
+      fwd_alert_(participant, dds::topic::kInterventionCommands),
+      reply_writer_(participant, dds::topic::kOpReplies),
+      interaction_writer_(participant, dds::topic::kInteractions),
+      gateway_(gateway_options(profile)),
+      registry_(profile, participant, console) {
+  for (const auto& id : profile.robot_ids()) knowledge_.robot_seen(id);
+}
+
+void CommandPath::handle(const OperatorCommand& c, std::uint64_t ws_client) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto clock = clock_.now();
+  execute(gateway_.handle(c, ws_client, knowledge_, registry_.registry(), registry_.decision_time(clock.time),
+                          Clock::now()),
+          clock);
+}
+
+void CommandPath::malformed(const CommandHeader& h, const std::string& why) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  execute(gateway_.malformed(h, why, Clock::now()), clock_.now());
+}
+
+void CommandPath::verdict(const Reply& r) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  execute(gateway_.verdict(r, Clock::now()), clock_.now());
+}
+
+void CommandPath::refuse_message(const std::string& operator_id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  gateway_.refuse_message(operator_id);
+}
+
+std::string CommandPath::selected_by(const std::string& operator_id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return gateway_.selected_by(operator_id);
+}
+
+std::string CommandPath::controlled_robot() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return gateway_.controlled_robot();
+}
+
+std::size_t CommandPath::max_command_bytes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return gateway_.limits().max_command_bytes;
+}
+
+void CommandPath::robot_seen(const std::string& robot_id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  knowledge_.robot_seen(robot_id);
+}
+
+void CommandPath::set_world(double width, double height, const std::vector<std::string>& robots) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  knowledge_.set_arena(width, height);
+  for (const auto& r : robots) knowledge_.robot_seen(r);
+}
+
+void CommandPath::set_alert(AlertKnowledge a) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  knowledge_.set_alert(std::move(a));
+}
+
+void CommandPath::set_behaviours(RobotKnowledge k) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  knowledge_.set_behaviours(std::move(k));
+}
+
+void CommandPath::on_candidates(const std::string& robot, Tick tick, std::vector<Candidate> candidates) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  registry_.on_candidates(robot, tick, std::move(candidates), clock_.now().time, knowledge_);
+}
+
+void CommandPath::start_progress(dds::Participant& participant) {
+  auto progress = std::make_unique<lockstep::node::RegistryProgressWriter>(participant);
+  std::lock_guard<std::mutex> lock(mutex_);  // the candidates callback (a DDS thread) may be running already
+  registry_.start_progress(std::move(progress));
+}
+
+CommandPath::Snapshot CommandPath::periodic(Clock::time_point now, const PeriodicWork& work) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Snapshot s;
+  s.clock = clock_.now();
+  execute(gateway_.expire(now), s.clock);
+  s.controlled_robot = gateway_.controlled_robot();
+  if (!registry_.lockstep() && gateway_.counter().version() != published_counts_version_ && work.interactions) {
+    published_counts_version_ = gateway_.counter().version();
+    s.counts = gateway_.counter().snapshot();
+  }
+  if (work.scene && console_.has_subscribers(kChVizScene)) s.victims = registry_.viz();
+  return s;
+}
+
+void CommandPath::publish_counts(const std::vector<InteractionCounter::Snapshot>& counts, SimTime t) {
+  for (const auto& snap : counts) {
+    const auto m = to_msg(snap, t);
+    interaction_writer_.write(m);
+    console_.forward<msg::InteractionCounts_PubSubType>(kChInteractions, m, false, snap.operator_id);
+  }
+}
+
+// Carries out the gateway's actions in order.
+void CommandPath::execute(const GatewayActions& actions, SimClock::Now clock) {
+  for (const auto& action : actions)
+    std::visit(Overloaded{[&](const ForwardAction& f) { forward(f); },
+                          [&](const PublishVictimAction& v) { registry_.publish_victim(v.victim_id, knowledge_); },
+                          [&](const PublishRegistryProgressAction&) { registry_.publish_progress(true); },
+                          [&](const ReplyAction& r) { send_reply(r, clock); }},
+               action);
+}
+
+void CommandPath::forward(const ForwardAction& f) {
+  std::visit(Overloaded{[&](const JoystickCommand& c) { fwd_joystick_.write(to_msg(c)); },
+                        [&](const WaypointCommand& c) { fwd_waypoints_.write(to_msg(c)); },
+                        [&](const BehaviourCommand& c) { fwd_behaviour_.write(to_msg(c)); },
+                        [&](const ModeCommand& c) { fwd_mode_.write(to_msg(c)); },
+                        [&](const EstopCommand& c) { fwd_estop_.write(to_msg(c)); },
+                        [&](const AlertCommand& c) { fwd_alert_.write(to_msg(c)); },
+                        [](const SelectCommand&) {},  // decided by the gateway, never forwarded
+                        [](const LabelCommand&) {}},
+             f.command);
+}
+
+// The single place a reply leaves the bridge.
+void CommandPath::send_reply(const ReplyAction& a, SimClock::Now clock) {
+  const Reply& r = a.reply;
+  if (!r.accepted)
+    log::info("hmi") << "rejected " << r.command_kind << " '" << r.command_id << "' from " << r.operator_id << ": "
+                     << r.reason;
+  // Lockstep: the counts at once, stamped with the decision tick (the trials score each row with
+  // the counts as of its tick; a periodic sample stamped with this bridge's clock could carry a
+  // later decision's counts under an earlier time).
+  if (a.publish_counts) publish_counts(a.counts, registry_.decision_time(clock.time));
+  const auto m = to_msg(r, clock.time);
+  reply_writer_.write(m);
+  console_.forward<msg::CommandReply_PubSubType>(kChReplies, m, false);
+  if (a.ws_client != 0 && !r.accepted)
+    console_.send_status(a.ws_client, foxglove::StatusLevel::kWarning,
+                         r.command_kind + " '" + r.command_id + "' rejected: " + r.reason);
+}
+
+}  // namespace usar::bridge

@@ -1,0 +1,101 @@
+#pragma once
+
+#include <usar_idl/alertsPubSubTypes.h>
+#include <usar_idl/behaviourPubSubTypes.h>
+#include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/fleetPubSubTypes.h>
+#include <usar_idl/operatorPubSubTypes.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "common/dds/endpoint.h"
+#include "hmi_bridge/core/command_gateway.h"
+#include "hmi_bridge/core/fleet_knowledge.h"
+#include "hmi_bridge/core/periodic_schedule.h"
+#include "hmi_bridge/node/console_server.h"
+#include "hmi_bridge/node/registry_publisher.h"
+#include "hmi_bridge/node/sim_clock.h"
+#include "system/profile/profile.h"
+
+namespace usar::bridge {
+
+/// The operator commands' path through the bridge: every command, from DDS or a WebSocket
+/// client, goes to the CommandGateway, and this carries out what it returned (forward to a
+/// robot or the intervention service, publish a victim record, reply, count). It owns what the
+/// gateway decides with: the fleet knowledge (alerts, behaviours, victims) and the victim
+/// registry. Thread-safe: one lock guards all of it and is held while the actions go out (so
+/// replies leave in the gateway's order); under it only leaf locks are taken (SimClock,
+/// ConsoleServer) and no other class of the bridge is called.
+class CommandPath {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  CommandPath(const Profile& profile, dds::Participant& participant, const SimClock& clock, ConsoleServer& console);
+
+  /// A decoded operator command from WebSocket `ws_client` (0: DDS).
+  void handle(const OperatorCommand& c, std::uint64_t ws_client);
+  /// A command that did not decode: still exactly one reply.
+  void malformed(const CommandHeader& h, const std::string& why);
+  /// A robot's or the intervention service's verdict on a forwarded command.
+  void verdict(const Reply& r);
+  /// A client message refused before it became a command: counted as a rejection of `operator_id`.
+  void refuse_message(const std::string& operator_id);
+  /// The robot `operator_id` selected last, else the controlled robot.
+  std::string selected_by(const std::string& operator_id) const;
+  std::string controlled_robot() const;
+  std::size_t max_command_bytes() const;
+  /// A number for the id of a command the bridge makes itself (ROS 2 and Foxglove panels).
+  std::uint64_t next_command_number() { return ++command_counter_; }
+
+  // What the gateway decides with (DDS threads).
+  void robot_seen(const std::string& robot_id);
+  void set_world(double width, double height, const std::vector<std::string>& robots);
+  void set_alert(AlertKnowledge a);
+  void set_behaviours(RobotKnowledge k);
+  void on_candidates(const std::string& robot, Tick tick, std::vector<Candidate> candidates);
+  /// Lockstep: publish the registry's progress from now on (call after the candidates reader exists).
+  void start_progress(dds::Participant& participant);
+
+  /// What the periodic publishers need of this, taken in one go.
+  struct Snapshot {
+    SimClock::Now clock;
+    std::string controlled_robot;
+    std::vector<InteractionCounter::Snapshot> counts;  ///< changed counts, if due (not in lockstep)
+    std::vector<foxglove::VictimViz> victims;          ///< if the scene is due
+  };
+  /// The periodic thread: expires forwarded commands that got no verdict, then the snapshot.
+  Snapshot periodic(Clock::time_point now, const PeriodicWork& work);
+  /// Publishes interaction counts stamped `t` (no lock: the writer is thread-safe).
+  void publish_counts(const std::vector<InteractionCounter::Snapshot>& counts, SimTime t);
+
+ private:
+  void execute(const GatewayActions& actions, SimClock::Now clock);  // caller holds mutex_
+  void forward(const ForwardAction& f);
+  void send_reply(const ReplyAction& a, SimClock::Now clock);  // caller holds mutex_
+
+  const SimClock& clock_;
+  ConsoleServer& console_;
+  dds::Writer<usar_msgs::msg::dds_::JoystickCommand_PubSubType> fwd_joystick_;
+  dds::Writer<usar_msgs::msg::dds_::WaypointCommand_PubSubType> fwd_waypoints_;
+  dds::Writer<usar_msgs::msg::dds_::BehaviourCommand_PubSubType> fwd_behaviour_;
+  dds::Writer<usar_msgs::msg::dds_::ModeCommand_PubSubType> fwd_mode_;
+  dds::Writer<usar_msgs::msg::dds_::EmergencyStop_PubSubType> fwd_estop_;
+  dds::Writer<usar_msgs::msg::dds_::AlertCommand_PubSubType> fwd_alert_;
+  dds::Writer<usar_msgs::msg::dds_::CommandReply_PubSubType> reply_writer_;
+  dds::Writer<usar_msgs::msg::dds_::InteractionCounts_PubSubType> interaction_writer_;
+  std::atomic<std::uint64_t> command_counter_{0};
+
+  mutable std::mutex mutex_;  ///< guards everything below
+  FleetKnowledge knowledge_;
+  CommandGateway gateway_;
+  RegistryPublisher registry_;
+  std::uint64_t published_counts_version_ = 0;
+};
+
+}  // namespace usar::bridge

@@ -1,0 +1,45 @@
+#include "hmi_bridge/node/fleet_monitor.h"
+
+#include "common/dds/convert.h"
+#include "hmi_bridge/convert/bridge_convert.h"
+
+namespace usar::bridge {
+
+FleetMonitor::FleetMonitor(dds::Participant& participant, ConsoleServer& console)
+    : console_(console), writer_(participant, dds::topic::kFleet) {}
+
+void FleetMonitor::update_status(const RobotStatus& s, Clock::time_point now) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  fleet_.update_status(s, now);
+}
+
+void FleetMonitor::update_attention(const std::string& robot_id, Attention a, const std::string& message,
+                                    int open_alerts) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  fleet_.update_attention(robot_id, a, message, open_alerts);
+}
+
+void FleetMonitor::publish(Clock::time_point now, SimClock::Now clock, const std::string& controlled) {
+  msg::FleetState_ f;
+  f.stamp(dds::to_msg(clock.time));
+  f.tick(clock.tick);
+  f.controlled_robot(controlled);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [id, r] : fleet_.robots()) f.robots().push_back(to_msg(r, fleet_.online(id, now, kStatusTimeout)));
+  }
+  writer_.write(f);
+  console_.forward<msg::FleetState_PubSubType>(kChFleet, f, false, "fleet");
+}
+
+std::vector<foxglove::RobotViz> FleetMonitor::robot_viz(Clock::time_point now, const std::string& controlled) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return fleet_.viz(now, controlled);
+}
+
+std::vector<std::string> FleetMonitor::status_lines() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return fleet_.status_lines();
+}
+
+}  // namespace usar::bridge
