@@ -11,7 +11,7 @@
 namespace usar::bridge {
 
 // Which command a WebSocket client's message is, by the topic of its client channel: the
-// bridge's gate before a message is decoded (operator-api.md, "Client messages").
+// bridge's gate before a message is decoded (docs/operator-api.md, "Over the Foxglove WebSocket protocol").
 
 /// An operator-API topic (rt/usar/operator/<kind>): JSON or the CDR a DDS writer would send.
 struct OperatorTopic {

@@ -2,6 +2,7 @@
 
 #include <usar_idl/alertsPubSubTypes.h>
 #include <usar_idl/behaviourPubSubTypes.h>
+#include <usar_idl/controlPubSubTypes.h>
 #include <usar_idl/geometry_msgsPubSubTypes.h>
 #include <usar_idl/mapPubSubTypes.h>
 #include <usar_idl/operatorPubSubTypes.h>

@@ -19,12 +19,8 @@
 
 namespace usar::bridge {
 
-// The bridge's parts, each with its own state and lock. Lock order, by construction: the DDS
-// threads (BridgeInputs), the WebSocket I/O thread (ClientCommands, the merged-map snapshot) and
-// the periodic thread (periodic() below) hold no lock when they call a part; CommandPath,
-// FleetMonitor and MergedMapPublisher each take their own lock and, under it, only leaf locks
-// (SimClock, MergedMapPublisher's inbox, ConsoleServer's cache and WsServer's queues), which call
-// nothing. No part calls another part that has a lock of its own.
+// The parts, wired together (the lock order: bridge_node.h). Members in construction order: the
+// WebSocket server starts once the parts its callbacks reach exist, the readers after it.
 struct BridgeNode::Impl {
   using Clock = std::chrono::steady_clock;
 
@@ -71,7 +67,7 @@ struct BridgeNode::Impl {
     if (work.fleet) fleet.publish(now, s.clock, s.controlled_robot);
     commands.publish_counts(s.counts, s.clock.time);
     const std::string& frame = profile.ros2.map_frame;
-    if (work.scene && console.has_subscribers(kChVizScene))
+    if (s.scene)
       console.publish(kChVizScene, foxglove::scene_update(s.clock.time, frame, profile.sim.robot.size_m,
                                                           fleet.robot_viz(now, s.controlled_robot), s.victims));
     if (work.tf && console.has_subscribers(kChVizTf))

@@ -17,12 +17,11 @@ void ClientCommands::on_message(std::uint64_t client, const foxglove::ClientChan
     return;
   }
   const ClientTopic topic = classify_client_topic(ch.topic, ch.encoding);
-  // Every JSON message off the operator topics numbers a command id, also one then refused.
+  // A JSON message off the operator topics (a standard panel's) gets a command id, numbered
+  // also when it is then refused.
   const std::string op = "foxglove-" + std::to_string(client);
-  const std::string cid = std::holds_alternative<OperatorTopic>(topic) ||
-                                  (std::holds_alternative<RefusedTopic>(topic) && !std::get<RefusedTopic>(topic).counted)
-                              ? std::string()
-                              : op + "-" + std::to_string(commands_.next_command_number());
+  const bool panel = !std::holds_alternative<OperatorTopic>(topic) && ch.encoding == "json";
+  const std::string cid = panel ? op + "-" + std::to_string(commands_.next_command_number()) : std::string();
   const JsonCommand parsed = std::visit(
       Overloaded{[&](const OperatorTopic& t) {
                    return ch.encoding == "json" ? parse_operator_json(t.kind, payload)

@@ -119,7 +119,8 @@ CommandPath::Snapshot CommandPath::periodic(Clock::time_point now, const Periodi
     published_counts_version_ = gateway_.counter().version();
     s.counts = gateway_.counter().snapshot();
   }
-  if (work.scene && console_.has_subscribers(kChVizScene)) s.victims = registry_.viz();
+  s.scene = work.scene && console_.has_subscribers(kChVizScene);
+  if (s.scene) s.victims = registry_.viz();
   return s;
 }
 

@@ -1,9 +1,5 @@
 #pragma once
 
-#include <usar_idl/alertsPubSubTypes.h>
-#include <usar_idl/behaviourPubSubTypes.h>
-#include <usar_idl/controlPubSubTypes.h>
-#include <usar_idl/fleetPubSubTypes.h>
 #include <usar_idl/operatorPubSubTypes.h>
 
 #include <atomic>
@@ -67,7 +63,8 @@ class CommandPath {
     SimClock::Now clock;
     std::string controlled_robot;
     std::vector<InteractionCounter::Snapshot> counts;  ///< changed counts, if due (not in lockstep)
-    std::vector<foxglove::VictimViz> victims;          ///< if the scene is due
+    bool scene = false;                                ///< the scene is due and someone watches it
+    std::vector<foxglove::VictimViz> victims;          ///< the registry, for the scene
   };
   /// The periodic thread: expires forwarded commands that got no verdict, then the snapshot.
   Snapshot periodic(Clock::time_point now, const PeriodicWork& work);
