@@ -30,8 +30,8 @@ ClientTopic classify_client_topic(std::string_view topic, std::string_view encod
   if (!robot.empty()) return TwistTopic{robot};
   if (topic == "/goal_pose" || topic == "/move_base_simple/goal" || topic == dds::topic::kRosGoalPose)
     return GoalPoseTopic{};
-  return RefusedTopic{"message on '" + std::string(topic) + "' refused: " + quoted + " does not accept client messages (accepted: the operator topics, "
-                               "/<robot>/cmd_vel, /goal_pose)",
+  return RefusedTopic{"message on '" + std::string(topic) + "' refused: " + quoted +
+                          " does not accept client messages (accepted: the operator topics, /<robot>/cmd_vel, /goal_pose)",
                       true};
 }
 

@@ -17,11 +17,16 @@ void ClientCommands::on_message(std::uint64_t client, const foxglove::ClientChan
     return;
   }
   const ClientTopic topic = classify_client_topic(ch.topic, ch.encoding);
+  if (const auto* r = std::get_if<RefusedTopic>(&topic); r != nullptr && !r->counted) {
+    console_.send_status(client, foxglove::StatusLevel::kWarning, r->status);  // a wrong encoding: not counted
+    return;
+  }
   // A JSON message off the operator topics (a standard panel's) gets a command id, numbered
   // also when it is then refused.
   const std::string op = "foxglove-" + std::to_string(client);
-  const bool panel = !std::holds_alternative<OperatorTopic>(topic) && ch.encoding == "json";
-  const std::string cid = panel ? op + "-" + std::to_string(commands_.next_command_number()) : std::string();
+  const std::string cid = std::holds_alternative<OperatorTopic>(topic)
+                              ? std::string()
+                              : op + "-" + std::to_string(commands_.next_command_number());
   const JsonCommand parsed = std::visit(
       Overloaded{[&](const OperatorTopic& t) {
                    return ch.encoding == "json" ? parse_operator_json(t.kind, payload)
@@ -35,14 +40,9 @@ void ClientCommands::on_message(std::uint64_t client, const foxglove::ClientChan
                  [&](const RefusedTopic& r) -> JsonCommand { return JsonCommandError{r.status}; }},
       topic);
   if (const auto* err = std::get_if<JsonCommandError>(&parsed)) {
-    if (const auto* r = std::get_if<RefusedTopic>(&topic)) {
-      if (r->counted)
-        refuse(client, r->status);
-      else
-        console_.send_status(client, foxglove::StatusLevel::kWarning, r->status);  // a wrong encoding: not counted
-      return;
-    }
-    refuse(client, "message on '" + ch.topic + "' refused: " + err->reason);
+    // A topic that takes no messages says so itself; a message that did not parse gets the topic.
+    refuse(client, std::holds_alternative<RefusedTopic>(topic) ? err->reason
+                                                              : "message on '" + ch.topic + "' refused: " + err->reason);
     return;
   }
   commands_.handle(std::get<OperatorCommand>(parsed), client);
