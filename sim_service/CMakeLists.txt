@@ -56,6 +56,7 @@ endif()
 
 if(BUILD_TESTING)
   usar_gtest(sim_world_yaml_test SOURCES tests/world_yaml_test.cpp LINK sim_config)
+  usar_gtest(sim_config_yaml_test SOURCES tests/sim_config_yaml_test.cpp LINK sim_config)
 endif()
 
 if(BUILD_TESTING)

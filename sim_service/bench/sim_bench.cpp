@@ -61,11 +61,12 @@ Velocity wander(const Perception& p, std::size_t i) {
   return {0.4, 0.3 * std::sin(0.05 * static_cast<double>(p.tick) + static_cast<double>(i))};
 }
 
-void run_ticks(benchmark::State& state, RayBackend rays, int substeps) {
+void run_ticks(benchmark::State& state, RayBackend rays, int substeps, ContactModel contact = ContactModel::kBullet) {
   const int robots = static_cast<int>(state.range(0));
   const World& world = bench_world(robots);
   SimConfig cfg;
   cfg.rays = rays;
+  cfg.contact = contact;
   cfg.clock.physics_substeps = substeps;
   Simulation sim(world, cfg, true);
   std::vector<Perception> perception(sim.robot_count());
@@ -94,6 +95,12 @@ void BM_SimTick_Grid(benchmark::State& state) { run_ticks(state, RayBackend::kGr
 /// The same with every laser beam and line of sight by Bullet's rayTest (the baseline).
 void BM_SimTick_BulletRays(benchmark::State& state) { run_ticks(state, RayBackend::kBullet, SimConfig{}.clock.physics_substeps); }
 
+/// The whole sim as BM_SimTick_Grid with sim.contact: stall (kinematic robots that stall on contact).
+void BM_SimTick_Stall(benchmark::State& state) {
+  run_ticks(state, RayBackend::kGrid, SimConfig{}.clock.physics_substeps, ContactModel::kStall);
+}
+
+BENCHMARK(BM_SimTick_Stall)->Arg(1)->Arg(3)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimTick_Grid)->Arg(1)->Arg(3)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimTick_BulletRays)->Arg(1)->Arg(3)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 

@@ -125,6 +125,7 @@ void read_sim_config(MapReader& m, SimConfig& s) {
     o->get("angular_noise_per_rad", s.odometry.angular_noise_per_rad, Range{0.0, 1.0});
   }
   m.get_enum<RayBackend>("rays", s.rays, {{"grid", RayBackend::kGrid}, {"bullet", RayBackend::kBullet}});
+  m.get_enum<ContactModel>("contact", s.contact, {{"bullet", ContactModel::kBullet}, {"stall", ContactModel::kStall}});
   m.get("command_timeout_s", s.command_timeout_s, Range{0.01, 60.0, "s"});
   int seed = static_cast<int>(s.noise_seed);
   m.get("noise_seed", seed, IntRange{0, 2147483647});

@@ -2,9 +2,13 @@
 
 #include <btBulletDynamicsCommon.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <utility>
+
+#include "sim_service/core/box_geometry.h"
+#include "sim_service/core/point_grid.h"
 
 namespace usar::sim {
 namespace {
@@ -23,6 +27,25 @@ btTransform planar(double x, double y, double theta) {
   return t;
 }
 
+/// Differential drive for `h` s from `p` at (v m/s, w rad/s), integrated as Bullet integrates
+/// a body whose velocity is set along its heading at the start of the step.
+Pose2D drive(const Pose2D& p, double v, double w, double h) {
+  return Pose2D{p.x + v * std::cos(p.theta) * h, p.y + v * std::sin(p.theta) * h, wrap_angle(p.theta + w * h)};
+}
+
+/// Whether a body overlaps a static box the broadphase reports near it (exact test, touching is free).
+struct StaticOverlap final : btBroadphaseAabbCallback {
+  StaticOverlap(const std::vector<Box>& all, const Box& tested) : boxes(all), body(tested) {}
+  bool process(const btBroadphaseProxy* proxy) override {
+    const int k = static_cast<const btCollisionObject*>(proxy->m_clientObject)->getUserIndex2();
+    if (!hit && k >= 0) hit = box_penetration(body, boxes[static_cast<std::size_t>(k)]) > 0.0;
+    return !hit;
+  }
+  const std::vector<Box>& boxes;
+  const Box& body;
+  bool hit = false;
+};
+
 }  // namespace
 
 struct Physics::Impl {
@@ -36,6 +59,70 @@ struct Physics::Impl {
   std::vector<std::unique_ptr<btRigidBody>> robots;
   std::vector<double> cmd_linear, cmd_angular;
   std::vector<bool> contact;
+
+  // ContactModel::kStall: kinematic robots (no Bullet bodies), reused every substep.
+  ContactModel model = ContactModel::kBullet;
+  double size = 0.0;
+  std::vector<Box> static_boxes;
+  std::vector<Pose2D> kin, candidate;
+  std::vector<double> kin_linear, kin_angular;  // the drive of the last substep if it moved, else 0
+  std::vector<char> moving, clear, blocked;
+  std::vector<Vec2> centres;
+  PointGrid grid;
+
+  bool overlaps_static(const Box& body) {
+    const Aabb a = box_aabb(body);
+    constexpr double kSlack = 1e-3;  // m: Bullet's AABBs are single precision
+    StaticOverlap test(static_boxes, body);
+    broadphase.aabbTest(btVector3(static_cast<btScalar>(a.x0 - kSlack), static_cast<btScalar>(a.y0 - kSlack), -1),
+                        btVector3(static_cast<btScalar>(a.x1 + kSlack), static_cast<btScalar>(a.y1 + kSlack), 1), test);
+    return test.hit;
+  }
+
+  /// One kinematic substep of `h` s: a robot moves to its candidate pose if that
+  /// overlaps no static box, no other robot where it is and no other robot where
+  /// that one moves (if it may: free of statics and of robots where they are);
+  /// otherwise it keeps its pose and stalls. Each robot's verdict depends only
+  /// on the poses at the start of the substep, never on the robots' order.
+  void stall_substep(double h) {
+    const std::size_t n = kin.size();
+    const double pair_reach = 2.0 * size * std::sqrt(0.5);  // centres farther apart than this never overlap
+    double reach = 0.0;                                       // the longest centre move of this substep
+    for (std::size_t i = 0; i < n; ++i) {
+      moving[i] = cmd_linear[i] != 0.0 || cmd_angular[i] != 0.0;
+      candidate[i] = moving[i] ? drive(kin[i], cmd_linear[i], cmd_angular[i], h) : kin[i];
+      reach = std::max(reach, (candidate[i].position() - kin[i].position()).norm());
+      centres[i] = kin[i].position();
+    }
+    grid.build(centres, 1.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      clear[i] = 0;
+      if (!moving[i]) continue;
+      const Box body = robot_box(candidate[i], size);
+      bool ok = !overlaps_static(body);
+      if (ok)
+        grid.near(candidate[i].position(), pair_reach, [&](std::size_t j) {
+          if (ok && j != i) ok = box_penetration(body, robot_box(kin[j], size)) <= 0.0;
+        });
+      clear[i] = ok ? 1 : 0;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      blocked[i] = 0;
+      if (!clear[i]) continue;
+      const Box body = robot_box(candidate[i], size);
+      grid.near(candidate[i].position(), pair_reach + reach, [&](std::size_t j) {
+        if (!blocked[i] && j != i && clear[j] && box_penetration(body, robot_box(candidate[j], size)) > 0.0)
+          blocked[i] = 1;
+      });
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool moves = clear[i] && !blocked[i];
+      if (moves) kin[i] = candidate[i];
+      kin_linear[i] = moves ? cmd_linear[i] : 0.0;
+      kin_angular[i] = moves ? cmd_angular[i] : 0.0;
+      contact[i] = moving[i] && !moves;
+    }
+  }
 
   btBoxShape* box_shape(double w, double h) {
     auto& slot = shapes[{w, h}];
@@ -51,6 +138,7 @@ struct Physics::Impl {
     info.m_friction = 0.3f;
     auto body = std::make_unique<btRigidBody>(info);
     body->setUserIndex(-1);
+    body->setUserIndex2(static_cast<int>(statics.size()));
     // Never simulated: keeps Bullet from refreshing its bounding box every substep.
     body->setActivationState(ISLAND_SLEEPING);
     world.addRigidBody(body.get(), kStaticGroup, kRobotGroup);
@@ -58,9 +146,11 @@ struct Physics::Impl {
   }
 };
 
-Physics::Physics(const std::vector<Box>& statics, const std::vector<RobotStart>& robots, const RobotBodyConfig& body)
+Physics::Physics(const std::vector<Box>& statics, const std::vector<RobotStart>& robots, const RobotBodyConfig& body,
+                 ContactModel contact)
     : impl_(std::make_unique<Impl>()) {
   auto& im = *impl_;
+  im.model = contact;
   im.world.setGravity(btVector3(0, 0, 0));
   // Static bodies never move: do not recompute their bounding boxes every step.
   im.world.setForceUpdateAllAabbs(false);
@@ -69,6 +159,22 @@ Physics::Physics(const std::vector<Box>& statics, const std::vector<RobotStart>&
   // docs/simulation.md) at two thirds of the cost.
   im.world.getSolverInfo().m_numIterations = kSolverIterations;
   for (const Box& b : statics) im.add_static(b);
+  im.cmd_linear.assign(robots.size(), 0.0);
+  im.cmd_angular.assign(robots.size(), 0.0);
+  im.contact.assign(robots.size(), false);
+  if (contact == ContactModel::kStall) {
+    im.size = body.size_m;
+    im.static_boxes = statics;
+    for (const RobotStart& r : robots) im.kin.push_back(Pose2D{r.pose.x, r.pose.y, wrap_angle(r.pose.theta)});
+    im.candidate = im.kin;
+    im.kin_linear.assign(robots.size(), 0.0);
+    im.kin_angular.assign(robots.size(), 0.0);
+    im.moving.assign(robots.size(), 0);
+    im.clear.assign(robots.size(), 0);
+    im.blocked.assign(robots.size(), 0);
+    im.centres.resize(robots.size());
+    return;
+  }
   btBoxShape* shape = im.box_shape(body.size_m, body.size_m);
   btVector3 inertia(0, 0, 0);
   shape->calculateLocalInertia(static_cast<btScalar>(body.mass_kg), inertia);
@@ -87,9 +193,6 @@ Physics::Physics(const std::vector<Box>& statics, const std::vector<RobotStart>&
     im.world.addRigidBody(rb.get(), kRobotGroup, kStaticGroup | kRobotGroup);
     im.robots.push_back(std::move(rb));
   }
-  im.cmd_linear.assign(im.robots.size(), 0.0);
-  im.cmd_angular.assign(im.robots.size(), 0.0);
-  im.contact.assign(im.robots.size(), false);
 }
 
 Physics::~Physics() {
@@ -98,7 +201,7 @@ Physics::~Physics() {
   for (auto& s : im.statics) im.world.removeRigidBody(s.get());
 }
 
-std::size_t Physics::robot_count() const { return impl_->robots.size(); }
+std::size_t Physics::robot_count() const { return impl_->cmd_linear.size(); }
 
 void Physics::set_drive(std::size_t i, double linear, double angular) {
   impl_->cmd_linear[i] = linear;
@@ -107,6 +210,10 @@ void Physics::set_drive(std::size_t i, double linear, double angular) {
 
 void Physics::step(double dt, int substeps) {
   auto& im = *impl_;
+  if (im.model == ContactModel::kStall) {
+    for (int s = 0; s < substeps; ++s) im.stall_substep(dt / substeps);
+    return;
+  }
   const btScalar h = static_cast<btScalar>(dt / substeps);
   std::fill(im.contact.begin(), im.contact.end(), false);
   for (int s = 0; s < substeps; ++s) {
@@ -135,24 +242,29 @@ void Physics::step(double dt, int substeps) {
 }
 
 Pose2D Physics::pose(std::size_t i) const {
+  if (impl_->model == ContactModel::kStall) return impl_->kin[i];
   const btTransform& t = impl_->robots[i]->getCenterOfMassTransform();
   const btVector3 ahead = t.getBasis().getColumn(0);
   return Pose2D{t.getOrigin().x(), t.getOrigin().y(), std::atan2(static_cast<double>(ahead.y()), static_cast<double>(ahead.x()))};
 }
 
 void Physics::poses(std::vector<Pose2D>& out) const {
-  out.resize(impl_->robots.size());
+  out.resize(robot_count());
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = pose(i);
 }
 
 double Physics::linear_velocity(std::size_t i) const {
+  if (impl_->model == ContactModel::kStall) return impl_->kin_linear[i];
   const btRigidBody& rb = *impl_->robots[i];
   const btVector3 v = rb.getLinearVelocity();
   const btVector3 ahead = rb.getCenterOfMassTransform().getBasis().getColumn(0);
   return static_cast<double>(v.x() * ahead.x() + v.y() * ahead.y());
 }
 
-double Physics::angular_velocity(std::size_t i) const { return impl_->robots[i]->getAngularVelocity().z(); }
+double Physics::angular_velocity(std::size_t i) const {
+  if (impl_->model == ContactModel::kStall) return impl_->kin_angular[i];
+  return impl_->robots[i]->getAngularVelocity().z();
+}
 
 bool Physics::in_contact(std::size_t i) const { return impl_->contact[i]; }
 

@@ -16,10 +16,22 @@ namespace usar::sim {
 /// own). Bullet's contact solver alone decides whether they move: a robot
 /// pushing into a gap narrower than itself stays wedged, nothing teleports it
 /// out. Deterministic: the same inputs give the same trajectories.
+///
+/// With ContactModel::kStall (Player/Stage's position model) robots are not
+/// Bullet bodies: each substep every robot's pose is integrated kinematically
+/// from its drive, and a robot whose new footprint would overlap a static box
+/// or another robot's footprint (now, or where that robot moves this substep)
+/// keeps its pose for that substep: it stalls, with zero measured velocity,
+/// until a drive that leads to a free pose (reversing, or a turn that is free
+/// itself). It never slides along what it touches and never overlaps anything.
+/// Exact oriented-box overlap (box_geometry); candidates from Bullet's
+/// broadphase (statics) and a PointGrid (robots). Deterministic and
+/// independent of the robots' order.
 class Physics {
  public:
   /// `statics`: the boxes that never move (static_boxes(world)).
-  Physics(const std::vector<Box>& statics, const std::vector<RobotStart>& robots, const RobotBodyConfig& body);
+  Physics(const std::vector<Box>& statics, const std::vector<RobotStart>& robots, const RobotBodyConfig& body,
+          ContactModel contact = ContactModel::kBullet);
   ~Physics();
   Physics(const Physics&) = delete;
   Physics& operator=(const Physics&) = delete;
@@ -29,7 +41,7 @@ class Physics {
   /// Sets the velocity robot `i` tries to drive at (m/s forward, rad/s counter-clockwise).
   void set_drive(std::size_t i, double linear, double angular);
 
-  /// Advances time by `dt` seconds in `substeps` equal Bullet steps. Contacts are
+  /// Advances time by `dt` seconds in `substeps` equal Bullet (or, kStall, kinematic) steps. Contacts are
   /// found once bodies overlap (Bullet's box-box detector), so a body can sink
   /// into another by about what its fastest point travels in one substep before
   /// the solver pushes it back: about 1 cm for a robot at 10 substeps per 0.1 s.
@@ -41,7 +53,8 @@ class Physics {
   /// Measured body velocity: forward speed (m/s) and yaw rate (rad/s).
   double linear_velocity(std::size_t i) const;
   double angular_velocity(std::size_t i) const;
-  /// True if robot i touches an obstacle, a wall or another robot at the end of the last step.
+  /// True if robot i touches an obstacle, a wall or another robot at the end of the last step
+  /// (kStall: its move of the last substep was refused, i.e. it is stalled).
   bool in_contact(std::size_t i) const;
 
  private:

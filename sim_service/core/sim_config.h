@@ -71,6 +71,13 @@ enum class RayBackend {
   kBullet  ///< BulletRays: Bullet's rayTest against exact box meshes (reference and baseline)
 };
 
+/// What a robot does when its commanded motion meets an obstacle, a wall or another robot
+/// (sim_service/core/physics.h, docs/simulation.md "Contact").
+enum class ContactModel {
+  kBullet,  ///< Bullet's contact solver: robots are pushed back and slide along what they touch (default)
+  kStall    ///< Player/Stage: a move that would overlap anything is not made and the robot stalls
+};
+
 /// How often the sim publishes what no reader needs at every tick (sim_service/core/publish_rate.h).
 /// A lockstep trial runs so fast that every delivered sample counts: the trials set both to 5.
 struct PublishConfig {
@@ -95,6 +102,7 @@ struct SimConfig {
   FiducialConfig fiducial;
   OdometryConfig odometry;
   RayBackend rays = RayBackend::kGrid;
+  ContactModel contact = ContactModel::kBullet;
   double command_timeout_s = 0.3;  ///< sim seconds without a command before a safe stop
   std::uint64_t noise_seed = 1;    ///< sensor-noise and drift seed
 };

@@ -11,7 +11,7 @@ namespace usar::sim {
 Simulation::Simulation(World world, const SimConfig& cfg, bool occluded)
     : world_(std::move(world)),
       cfg_(cfg),
-      physics_(static_boxes(world_), world_.robots, cfg.robot),
+      physics_(static_boxes(world_), world_.robots, cfg.robot, cfg.contact),
       sensors_(world_, cfg_, occluded) {
   actuators_.resize(world_.robots.size());
   for (auto& a : actuators_) a.stop_reason = "no velocity command received yet";

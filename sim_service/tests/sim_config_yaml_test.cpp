@@ -1,0 +1,52 @@
+// The profile's sim section: options are read strictly, bad values are refused
+// naming the file, the key, the value and what is allowed.
+#include <gtest/gtest.h>
+
+#include "common/config/yaml_reader.h"
+#include "sim_service/config/sim_config_yaml.h"
+
+namespace usar::sim {
+namespace {
+
+/// Reads `yaml` as the sim section of `file`; the problems found.
+std::vector<config::Problem> read(const std::string& yaml, SimConfig& out, const std::string& file = "profile.yaml") {
+  config::Errors errors;
+  {
+    config::MapReader m(YAML::Load(yaml), file, "sim", errors);
+    read_sim_config(m, out);
+  }
+  return errors.problems();
+}
+
+TEST(SimConfigYaml, ContactDefaultsToBulletAndReadsStall) {
+  SimConfig cfg;
+  EXPECT_EQ(cfg.contact, ContactModel::kBullet);
+  EXPECT_TRUE(read("rays: grid\n", cfg).empty());
+  EXPECT_EQ(cfg.contact, ContactModel::kBullet);
+  EXPECT_TRUE(read("contact: stall\n", cfg).empty());
+  EXPECT_EQ(cfg.contact, ContactModel::kStall);
+  EXPECT_TRUE(read("contact: bullet\n", cfg).empty());
+  EXPECT_EQ(cfg.contact, ContactModel::kBullet);
+}
+
+TEST(SimConfigYaml, AnUnknownContactModelNamesFileKeyValueAndTheAllowedOnes) {
+  SimConfig cfg;
+  const auto problems = read("contact: slide\n", cfg, "my_profile.yaml");
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0].file, "my_profile.yaml");
+  EXPECT_EQ(problems[0].line, 1);
+  EXPECT_EQ(problems[0].key, "sim.contact");
+  EXPECT_NE(problems[0].message.find("'slide'"), std::string::npos) << problems[0].message;
+  EXPECT_NE(problems[0].message.find("bullet, stall"), std::string::npos) << problems[0].message;
+  EXPECT_EQ(cfg.contact, ContactModel::kBullet) << "a refused value leaves the default";
+}
+
+TEST(SimConfigYaml, AMisspeltContactKeyIsRefused) {
+  SimConfig cfg;
+  const auto problems = read("contacts: stall\n", cfg);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].message.find("did you mean 'contact'"), std::string::npos) << problems[0].message;
+}
+
+}  // namespace
+}  // namespace usar::sim
