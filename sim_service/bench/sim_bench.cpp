@@ -126,20 +126,39 @@ void BM_Scan_BulletRays(benchmark::State& state) { scan_bench(state, RayBackend:
 BENCHMARK(BM_Scan_Grid)->Arg(3)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Scan_BulletRays)->Arg(3)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
-/// Physics alone for 3 robots and 1 .. 16 substeps per tick (the substep choice in docs/simulation.md).
-void BM_Physics(benchmark::State& state) {
-  const World& world = bench_world(3);
-  Physics physics(static_boxes(world), world.robots, RobotBodyConfig{});
-  std::size_t t = 0;
+/// Physics alone: `robots` robots in bench_world(robots) driving forward on slow curves (they
+/// end up pushing into walls), `substeps` per 0.1 s tick; `in_contact` = the fraction of robot
+/// ticks in contact (stall: stalled).
+void physics_ticks(benchmark::State& state, int robots, int substeps, ContactModel contact) {
+  const World& world = bench_world(robots);
+  Physics physics(static_boxes(world), world.robots, RobotBodyConfig{}, contact);
+  std::size_t t = 0, contacts = 0;
   for (auto _ : state) {
     for (std::size_t i = 0; i < physics.robot_count(); ++i)
       physics.set_drive(i, 0.4, 0.5 * std::sin(0.03 * static_cast<double>(t) + static_cast<double>(i)));
-    physics.step(0.1, static_cast<int>(state.range(0)));
+    physics.step(0.1, substeps);
+    for (std::size_t i = 0; i < physics.robot_count(); ++i) contacts += physics.in_contact(i) ? 1 : 0;
     ++t;
   }
   state.counters["rtf"] = benchmark::Counter(0.1, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["in_contact"] = static_cast<double>(contacts) / std::max(1.0, static_cast<double>(t) * robots);
+}
+
+/// Physics alone for 3 robots and 1 .. 16 substeps per tick (the substep choice in docs/simulation.md).
+void BM_Physics(benchmark::State& state) {
+  physics_ticks(state, 3, static_cast<int>(state.range(0)), ContactModel::kBullet);
 }
 BENCHMARK(BM_Physics)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Arg(10)->Arg(16)->Unit(benchmark::kMicrosecond);
+
+/// Physics alone at the default substeps for N robots: Bullet's solver against sim.contact: stall.
+void BM_PhysicsContact_Bullet(benchmark::State& state) {
+  physics_ticks(state, static_cast<int>(state.range(0)), SimConfig{}.clock.physics_substeps, ContactModel::kBullet);
+}
+void BM_PhysicsContact_Stall(benchmark::State& state) {
+  physics_ticks(state, static_cast<int>(state.range(0)), SimConfig{}.clock.physics_substeps, ContactModel::kStall);
+}
+BENCHMARK(BM_PhysicsContact_Bullet)->Arg(3)->Arg(100)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PhysicsContact_Stall)->Arg(3)->Arg(100)->Unit(benchmark::kMicrosecond);
 
 /// How deep robots sink into boxes against substeps: 6 robots driving at random
 /// (full speed into walls, spinning, pushing each other) in a 15 % world; the
