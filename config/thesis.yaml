@@ -11,6 +11,13 @@ world:
   # blob finder sees victims through obstacles.
   camera_occluded_by_obstacles: false
 
+sim:
+  # Player/Stage's position models stall on contact: a robot whose move would
+  # touch an obstacle does not move (no sliding along it) until a command
+  # leads to a free pose. That is how the thesis's reactive robots got stuck
+  # against walls and in openings too small for them (5.6).
+  contact: stall
+
 controller:
   # 5.4: "an explore behavior that consists of four motor schemas move-ahead,
   # noise, move-to-goal and avoid-static-obstacles", with these starting

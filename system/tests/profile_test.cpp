@@ -75,6 +75,7 @@ TEST_F(ProfileTest, ThesisProfilesLoadTheThesissGainsExactly) {
     const Profile p = load_profile(name);
     EXPECT_FALSE(p.controller.explore.frontiers);
     EXPECT_FALSE(p.world.camera_occluded_by_obstacles);
+    EXPECT_EQ(p.sim.contact, sim::ContactModel::kStall);
     EXPECT_EQ(p.controller.active_behaviour, "explore");
     const controller::BehaviourConfig* explore = nullptr;
     for (const auto& b : p.controller.behaviours)
@@ -93,6 +94,7 @@ TEST_F(ProfileTest, ThesisProfilesLoadTheThesissGainsExactly) {
     EXPECT_EQ(by_type.at("move_to_goal")->gain, 80.0);
   }
   EXPECT_EQ(load_profile("thesis").sim.clock.mode, sim::ClockMode::kRealTime);
+  EXPECT_EQ(load_profile("lockstep").sim.contact, sim::ContactModel::kBullet) << "today's system is unchanged";
   const Profile lock = load_profile("thesis_lockstep");
   EXPECT_EQ(lock.sim.clock.mode, sim::ClockMode::kLockstep);
   EXPECT_EQ(lock.qos.sensor.reliability, load_profile("lockstep").qos.sensor.reliability);
