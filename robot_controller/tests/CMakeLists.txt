@@ -5,8 +5,10 @@ usar_gtest(controller_core_test
   SOURCES schemas_test.cpp perception_test.cpp fsm_explore_test.cpp teleop_behaviour_test.cpp mediator_test.cpp
   LINK controller_core)
 usar_gtest(controller_tick_test SOURCES controller_test.cpp LINK controller_core)
-# When a robot's outputs are published and the lockstep start's holds, without DDS.
-usar_gtest(controller_publish_test SOURCES publish_schedule_test.cpp start_hold_test.cpp LINK controller_core)
+# When a robot's outputs are published, the lockstep start's holds, stale frames and the
+# registry wait, without DDS.
+usar_gtest(controller_publish_test SOURCES publish_schedule_test.cpp start_hold_test.cpp frame_watch_test.cpp
+  LINK controller_core)
 # Its own binary: it replaces the global operator new to count allocations.
 usar_gtest(controller_no_allocation_test SOURCES no_allocation_test.cpp LINK controller_core)
 usar_gtest(controller_config_test SOURCES config_test.cpp LINK controller_config)

@@ -1,0 +1,64 @@
+#pragma once
+
+#include <usar_idl/behaviourPubSubTypes.h>
+#include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/mapPubSubTypes.h>
+#include <usar_idl/operatorPubSubTypes.h>
+#include <usar_idl/victimsPubSubTypes.h>
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/dds/endpoint.h"
+#include "robot_controller/core/controller.h"
+#include "robot_controller/node/hosted_robot.h"
+
+namespace usar::controller {
+
+/// The controller node's writers, one per output topic (keyed by robot), and what a tick, a
+/// stop or a command reply writes. Called from the control thread only.
+class ControllerOutputs {
+ public:
+  explicit ControllerOutputs(dds::Participant& participant);
+
+  /// The robot's behaviour set, when its revision changed since it was last published.
+  void publish_behaviours(HostedRobot& r);
+  /// A tick's command, and its map update, status and candidates when r.schedule says so.
+  void publish_tick(HostedRobot& r, const TickOutput& out, double sensor_age, std::uint32_t compute_us);
+  /// A repeated frame for the tick answered last: the same command again, and the same status if
+  /// that tick had one (a reader that matched late needs it to take the tick in order).
+  void republish(const HostedRobot& r, Tick tick);
+  /// A stale robot's stop (`age`: sim seconds since its last frame): a zero command and a status.
+  void publish_stop(HostedRobot& r, const TickOutput& stop, double age);
+  /// The reply to an operator command (`kind`: "joystick", ...); a refusal is logged.
+  void send_reply(const std::string& command_id, const std::string& operator_id, const char* kind,
+                  const std::string& robot_id, const CommandResult& result, SimTime stamp);
+
+  /// Asserts the status writer's liveliness (MANUAL_BY_TOPIC): the fleet's sign this loop is alive.
+  void assert_liveliness() { status_writer_.assert_liveliness(); }
+  /// How often that liveliness lapsed (counted by the writer's listener).
+  std::uint64_t liveliness_lost() const { return liveliness_lost_.load(); }
+
+ private:
+  void publish_map(HostedRobot& r, const SimTime& stamp);
+  void write_status(HostedRobot& r, const TickOutput& out, double sensor_age, std::uint32_t compute_us);
+
+  using StatusWriter = dds::Writer<usar_msgs::msg::dds_::RobotStatus_PubSubType>;
+  StatusWriter::Options status_options();
+
+  std::atomic<std::uint64_t> liveliness_lost_{0};
+  dds::Writer<usar_msgs::msg::dds_::VelocityCommand_PubSubType> cmd_writer_;
+  StatusWriter status_writer_;
+  dds::Writer<usar_msgs::msg::dds_::MapUpdate_PubSubType> map_writer_;
+  dds::Writer<usar_msgs::msg::dds_::VictimCandidates_PubSubType> candidates_writer_;
+  dds::Writer<usar_msgs::msg::dds_::BehaviourSet_PubSubType> behaviours_writer_;
+  dds::Writer<usar_msgs::msg::dds_::CommandReply_PubSubType> reply_writer_;
+  // Reused buffers (the steady state allocates nothing of its own).
+  usar_msgs::msg::dds_::CommandReply_ reply_;
+  std::vector<std::uint32_t> scratch_cells_;
+  std::vector<std::int8_t> scratch_values_;
+};
+
+}  // namespace usar::controller
