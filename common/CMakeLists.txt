@@ -11,7 +11,7 @@ target_link_libraries(usar_yaml PUBLIC usar_common_core yaml-cpp)
 usar_warnings(usar_yaml)
 
 # usar_dds: the thin Fast DDS layer: participant, QoS roles, typed readers/writers, topic table.
-add_library(usar_dds STATIC dds/participant.cpp dds/qos.cpp dds/topics.cpp dds/convert.cpp dds/perception_convert.cpp dds/key_filter.cpp)
+add_library(usar_dds STATIC dds/participant.cpp dds/qos.cpp dds/topics.cpp dds/convert.cpp dds/perception_convert.cpp dds/command_convert.cpp dds/key_filter.cpp)
 target_include_directories(usar_dds PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(usar_dds PUBLIC usar_common_core usar_idl fastrtps fastcdr)
 usar_warnings(usar_dds)

@@ -1,5 +1,6 @@
 #include "hmi_bridge/convert/bridge_convert.h"
 
+#include "common/dds/command_convert.h"
 #include "common/dds/convert.h"
 
 namespace usar::bridge {
@@ -20,73 +21,45 @@ CommandHeader header_of(const msg::AlertCommand_& m) { return {m.command_id(), m
 
 Converted from_msg(const msg::SelectRobot_& m) { return OperatorCommand{SelectCommand{header_of(m)}}; }
 
+// The robot commands' bodies convert with the controller's own conversion (common/dds/command_convert.h);
+// the refusals of malformed enums are the bridge's.
+
 Converted from_msg(const msg::JoystickCommand_& m) {
-  return OperatorCommand{JoystickCommand{header_of(m), m.forward(), m.left(), m.released()}};
+  const JoystickInput in = dds::from_msg(m);
+  return OperatorCommand{JoystickCommand{header_of(m), in.forward, in.left, in.released}};
 }
 
 Converted from_msg(const msg::WaypointCommand_& m) {
-  WaypointCommand c;
-  c.h = header_of(m);
-  switch (m.action()) {
-    case msg::WAYPOINT_ADD: c.action = WaypointAction::kAdd; break;
-    case msg::WAYPOINT_CLEAR: c.action = WaypointAction::kClear; break;
-    case msg::WAYPOINT_SET_GAIN: c.action = WaypointAction::kSetGain; break;
-    default: return bad_enum("action", m.action(), "WAYPOINT_ADD, WAYPOINT_CLEAR, WAYPOINT_SET_GAIN");
-  }
-  for (const auto& p : m.points()) c.points.emplace_back(p.x(), p.y());
-  c.gain = m.gain();
-  return OperatorCommand{std::move(c)};
+  std::optional<WaypointInput> in = dds::from_msg(m);
+  if (!in) return bad_enum("action", m.action(), "WAYPOINT_ADD, WAYPOINT_CLEAR, WAYPOINT_SET_GAIN");
+  return OperatorCommand{WaypointCommand{header_of(m), in->action, std::move(in->points), in->gain}};
 }
 
 Converted from_msg(const msg::BehaviourCommand_& m) {
-  BehaviourCommand c;
-  c.h = header_of(m);
-  switch (m.action()) {
-    case msg::BEHAVIOUR_SWITCH: c.action = BehaviourAction::kSwitch; break;
-    case msg::BEHAVIOUR_ADD: c.action = BehaviourAction::kAdd; break;
-    case msg::BEHAVIOUR_REMOVE: c.action = BehaviourAction::kRemove; break;
-    case msg::BEHAVIOUR_ADD_SCHEMA: c.action = BehaviourAction::kAddSchema; break;
-    case msg::BEHAVIOUR_REMOVE_SCHEMA: c.action = BehaviourAction::kRemoveSchema; break;
-    case msg::BEHAVIOUR_SET_PARAM: c.action = BehaviourAction::kSetParam; break;
-    case msg::BEHAVIOUR_SAVE: c.action = BehaviourAction::kSave; break;
-    case msg::BEHAVIOUR_LOAD: c.action = BehaviourAction::kLoad; break;
-    default:
-      return bad_enum("action", m.action(),
-                      "BEHAVIOUR_SWITCH, BEHAVIOUR_ADD, BEHAVIOUR_REMOVE, BEHAVIOUR_ADD_SCHEMA, BEHAVIOUR_REMOVE_SCHEMA, "
-                      "BEHAVIOUR_SET_PARAM, BEHAVIOUR_SAVE, BEHAVIOUR_LOAD");
-  }
-  c.behaviour = m.behaviour();
-  c.schema = m.schema();
-  c.schema_type = m.schema_type();
-  c.param = m.param();
-  c.value = m.value();
-  c.document = m.document();
-  return OperatorCommand{std::move(c)};
+  std::optional<BehaviourRequest> in = dds::from_msg(m);
+  if (!in)
+    return bad_enum("action", m.action(),
+                    "BEHAVIOUR_SWITCH, BEHAVIOUR_ADD, BEHAVIOUR_REMOVE, BEHAVIOUR_ADD_SCHEMA, BEHAVIOUR_REMOVE_SCHEMA, "
+                    "BEHAVIOUR_SET_PARAM, BEHAVIOUR_SAVE, BEHAVIOUR_LOAD");
+  return OperatorCommand{BehaviourCommand{header_of(m), in->action, std::move(in->behaviour), std::move(in->schema),
+                                          std::move(in->schema_type), std::move(in->param), in->value,
+                                          std::move(in->document)}};
 }
 
 Converted from_msg(const msg::ModeCommand_& m) {
+  const std::optional<ModeInput> in = dds::from_msg(m);
+  if (!in) return bad_enum("action", m.action(), "MODE_ACTION_SET_MODE, MODE_ACTION_SET_WEIGHT, MODE_ACTION_SET_OVERRIDE");
   ModeCommand c;
   c.h = header_of(m);
-  switch (m.action()) {
-    case msg::MODE_ACTION_SET_MODE: c.action = ModeAction::kSetMode; break;
-    case msg::MODE_ACTION_SET_WEIGHT: c.action = ModeAction::kSetWeight; break;
-    case msg::MODE_ACTION_SET_OVERRIDE: c.action = ModeAction::kSetOverride; break;
-    default: return bad_enum("action", m.action(), "MODE_ACTION_SET_MODE, MODE_ACTION_SET_WEIGHT, MODE_ACTION_SET_OVERRIDE");
-  }
-  switch (m.mode()) {
-    case msg::MODE_AUTONOMOUS: c.mode = controller::Mode::kAutonomous; break;
-    case msg::MODE_TELEOPERATED: c.mode = controller::Mode::kTeleoperated; break;
-    case msg::MODE_WEIGHTED: c.mode = controller::Mode::kWeighted; break;
-    case msg::MODE_BEHAVIOUR_SWITCHING: c.mode = controller::Mode::kBehaviourSwitching; break;
-    case msg::MODE_BEHAVIOUR_WEIGHTING: c.mode = controller::Mode::kBehaviourWeighting; break;
-    default:
-      if (c.action == ModeAction::kSetMode)
-        return bad_enum("mode", m.mode(),
-                        "MODE_AUTONOMOUS, MODE_TELEOPERATED, MODE_WEIGHTED, MODE_BEHAVIOUR_SWITCHING, "
-                        "MODE_BEHAVIOUR_WEIGHTING");
-  }
-  c.autonomy_weight = m.autonomy_weight();
-  c.override_on = m.override_on();
+  c.action = in->action;
+  if (in->mode >= 0 && in->mode <= static_cast<int>(controller::Mode::kBehaviourWeighting))
+    c.mode = static_cast<controller::Mode>(in->mode);
+  else if (c.action == ModeAction::kSetMode)
+    return bad_enum("mode", m.mode(),
+                    "MODE_AUTONOMOUS, MODE_TELEOPERATED, MODE_WEIGHTED, MODE_BEHAVIOUR_SWITCHING, "
+                    "MODE_BEHAVIOUR_WEIGHTING");
+  c.autonomy_weight = in->autonomy_weight;
+  c.override_on = in->override_on;
   return OperatorCommand{std::move(c)};
 }
 
@@ -152,53 +125,28 @@ msg::VictimLabelCommand_ to_msg(const LabelCommand& c) {
 }
 
 msg::JoystickCommand_ to_msg(const JoystickCommand& c) {
-  msg::JoystickCommand_ m;
+  msg::JoystickCommand_ m = dds::to_msg(JoystickInput{c.forward, c.left, c.released});
   fill_header(m, c.h);
-  m.forward(c.forward);
-  m.left(c.left);
-  m.released(c.released);
   return m;
 }
 
 msg::WaypointCommand_ to_msg(const WaypointCommand& c) {
-  msg::WaypointCommand_ m;
+  msg::WaypointCommand_ m = dds::to_msg(WaypointInput{c.action, c.points, c.gain});
   fill_header(m, c.h);
-  m.action(c.action == WaypointAction::kAdd ? msg::WAYPOINT_ADD
-           : c.action == WaypointAction::kClear ? msg::WAYPOINT_CLEAR
-                                                : msg::WAYPOINT_SET_GAIN);
-  for (const auto& p : c.points) m.points().push_back(dds::to_point(p));
-  m.gain(c.gain);
   return m;
 }
 
 msg::BehaviourCommand_ to_msg(const BehaviourCommand& c) {
-  msg::BehaviourCommand_ m;
+  msg::BehaviourCommand_ m =
+      dds::to_msg(BehaviourRequest{c.action, c.behaviour, c.schema, c.schema_type, c.param, c.value, c.document});
   fill_header(m, c.h);
-  static const msg::BehaviourAction_ kActions[] = {msg::BEHAVIOUR_SWITCH,     msg::BEHAVIOUR_ADD,
-                                                   msg::BEHAVIOUR_REMOVE,     msg::BEHAVIOUR_ADD_SCHEMA,
-                                                   msg::BEHAVIOUR_REMOVE_SCHEMA, msg::BEHAVIOUR_SET_PARAM,
-                                                   msg::BEHAVIOUR_SAVE,       msg::BEHAVIOUR_LOAD};
-  m.action(kActions[static_cast<int>(c.action)]);
-  m.behaviour(c.behaviour);
-  m.schema(c.schema);
-  m.schema_type(c.schema_type);
-  m.param(c.param);
-  m.value(c.value);
-  m.document(c.document);
   return m;
 }
 
 msg::ModeCommand_ to_msg(const ModeCommand& c) {
-  msg::ModeCommand_ m;
+  msg::ModeCommand_ m =
+      dds::to_msg(ModeInput{c.action, static_cast<int>(c.mode), c.autonomy_weight, c.override_on});
   fill_header(m, c.h);
-  m.action(c.action == ModeAction::kSetMode     ? msg::MODE_ACTION_SET_MODE
-           : c.action == ModeAction::kSetWeight ? msg::MODE_ACTION_SET_WEIGHT
-                                                : msg::MODE_ACTION_SET_OVERRIDE);
-  static const msg::Mode_ kModes[] = {msg::MODE_AUTONOMOUS, msg::MODE_TELEOPERATED, msg::MODE_WEIGHTED,
-                                      msg::MODE_BEHAVIOUR_SWITCHING, msg::MODE_BEHAVIOUR_WEIGHTING};
-  m.mode(kModes[static_cast<int>(c.mode)]);
-  m.autonomy_weight(c.autonomy_weight);
-  m.override_on(c.override_on);
   return m;
 }
 

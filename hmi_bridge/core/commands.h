@@ -6,13 +6,19 @@
 #include <vector>
 
 #include "common/core/geometry.h"
+#include "common/core/operator_commands.h"
 #include "common/core/victims.h"
 #include "robot_controller/core/controller_config.h"
 
 namespace usar::bridge {
 
 // Operator commands as plain types (the node converts the IDL types of
-// idl/usar_msgs/operator.idl into these once, refusing malformed enums there).
+// idl/usar_msgs/operator.idl into these once, refusing malformed enums there). The robot
+// commands' actions, and their conversion, are the controller's too (common/core/operator_commands.h).
+
+using usar::BehaviourAction;
+using usar::ModeAction;
+using usar::WaypointAction;
 
 enum class CommandKind { kSelect, kJoystick, kWaypoints, kBehaviour, kMode, kEstop, kLabel, kAlert };
 
@@ -36,7 +42,6 @@ struct JoystickCommand {
   bool released = false;
 };
 
-enum class WaypointAction { kAdd, kClear, kSetGain };
 struct WaypointCommand {
   CommandHeader h;
   WaypointAction action = WaypointAction::kAdd;
@@ -44,7 +49,6 @@ struct WaypointCommand {
   double gain = 0.0;
 };
 
-enum class BehaviourAction { kSwitch, kAdd, kRemove, kAddSchema, kRemoveSchema, kSetParam, kSave, kLoad };
 struct BehaviourCommand {
   CommandHeader h;
   BehaviourAction action = BehaviourAction::kSwitch;
@@ -56,7 +60,6 @@ struct BehaviourCommand {
   std::string document;
 };
 
-enum class ModeAction { kSetMode, kSetWeight, kSetOverride };
 struct ModeCommand {
   CommandHeader h;
   ModeAction action = ModeAction::kSetMode;

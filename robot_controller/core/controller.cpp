@@ -10,16 +10,16 @@
 
 namespace usar::controller {
 
-const char* behaviour_action_name(BehaviourInput::Action a) {
+const char* behaviour_action_name(BehaviourAction a) {
   switch (a) {
-    case BehaviourInput::Action::kSwitch: return "BEHAVIOUR_SWITCH";
-    case BehaviourInput::Action::kAdd: return "BEHAVIOUR_ADD";
-    case BehaviourInput::Action::kRemove: return "BEHAVIOUR_REMOVE";
-    case BehaviourInput::Action::kAddSchema: return "BEHAVIOUR_ADD_SCHEMA";
-    case BehaviourInput::Action::kRemoveSchema: return "BEHAVIOUR_REMOVE_SCHEMA";
-    case BehaviourInput::Action::kSetParam: return "BEHAVIOUR_SET_PARAM";
-    case BehaviourInput::Action::kSave: return "BEHAVIOUR_SAVE";
-    case BehaviourInput::Action::kLoad: return "BEHAVIOUR_LOAD";
+    case BehaviourAction::kSwitch: return "BEHAVIOUR_SWITCH";
+    case BehaviourAction::kAdd: return "BEHAVIOUR_ADD";
+    case BehaviourAction::kRemove: return "BEHAVIOUR_REMOVE";
+    case BehaviourAction::kAddSchema: return "BEHAVIOUR_ADD_SCHEMA";
+    case BehaviourAction::kRemoveSchema: return "BEHAVIOUR_REMOVE_SCHEMA";
+    case BehaviourAction::kSetParam: return "BEHAVIOUR_SET_PARAM";
+    case BehaviourAction::kSave: return "BEHAVIOUR_SAVE";
+    case BehaviourAction::kLoad: return "BEHAVIOUR_LOAD";
   }
   return "?";
 }
@@ -227,23 +227,23 @@ CommandResult RobotController::joystick(const JoystickInput& in, SimTime now) {
 CommandResult RobotController::waypoints(const WaypointInput& in, SimTime now) {
   CommandResult r;
   switch (in.action) {
-    case WaypointInput::Action::kAdd: r = waypoints_.add(in.points, arena_bounds()); break;
-    case WaypointInput::Action::kClear:
+    case WaypointAction::kAdd: r = waypoints_.add(in.points, arena_bounds()); break;
+    case WaypointAction::kClear:
       waypoints_.clear();
       r = CommandResult::ok();
       break;
-    case WaypointInput::Action::kSetGain: r = waypoints_.set_gain(in.gain); break;
+    case WaypointAction::kSetGain: r = waypoints_.set_gain(in.gain); break;
   }
   if (!r.accepted) return r;
   touch(now);
   const ModePolicy& policy = mode_policy(mode_);
-  if (in.action == WaypointInput::Action::kAdd && !policy.executes_operator && !policy.waypoints_guide_autonomy)
+  if (in.action == WaypointAction::kAdd && !policy.executes_operator && !policy.waypoints_guide_autonomy)
     r.detail = std::string("queued; mode ") + mode_name(mode_) + " neither executes waypoints nor steers towards them";
   return r;
 }
 
 CommandResult RobotController::behaviour(const BehaviourInput& in, SimTime now) {
-  using A = BehaviourInput::Action;
+  using A = BehaviourAction;
   if (in.action == A::kSave) {
     touch(now);
     return CommandResult::ok();
@@ -292,7 +292,7 @@ CommandResult RobotController::behaviour(const BehaviourInput& in, SimTime now) 
 
 CommandResult RobotController::mode(const ModeInput& in, SimTime now) {
   switch (in.action) {
-    case ModeInput::Action::kSetMode: {
+    case ModeAction::kSetMode: {
       if (in.mode < 0 || in.mode > static_cast<int>(Mode::kBehaviourWeighting))
         return CommandResult::refused("mode " + std::to_string(in.mode) +
                                       " is not one of 0 autonomous, 1 teleoperated, 2 weighted, 3 behaviour_switching, "
@@ -300,17 +300,17 @@ CommandResult RobotController::mode(const ModeInput& in, SimTime now) {
       mode_ = static_cast<Mode>(in.mode);
       break;
     }
-    case ModeInput::Action::kSetWeight:
+    case ModeAction::kSetWeight:
       if (!std::isfinite(in.autonomy_weight) || in.autonomy_weight < 0.0 || in.autonomy_weight > 1.0)
         return CommandResult::refused("autonomy weight = " + format_number(in.autonomy_weight) +
                                       " is out of range (allowed: 0 .. 1)");
       weight_ = in.autonomy_weight;
       break;
-    case ModeInput::Action::kSetOverride: override_ = in.override_on; break;
+    case ModeAction::kSetOverride: override_ = in.override_on; break;
   }
   touch(now);
   CommandResult r = CommandResult::ok();
-  if (in.action == ModeInput::Action::kSetWeight && mode_ != Mode::kWeighted)
+  if (in.action == ModeAction::kSetWeight && mode_ != Mode::kWeighted)
     r.detail = std::string("stored; the weight is used in mode weighted (now ") + mode_name(mode_) + ")";
   return r;
 }

@@ -1,5 +1,6 @@
 #include "robot_controller/node/command_drain.h"
 
+#include "common/dds/command_convert.h"
 #include "robot_controller/config/behaviour_yaml.h"
 #include "robot_controller/node/controller_convert.h"
 
@@ -61,7 +62,7 @@ void CommandDrain::drain() {
   while (mode_reader_->take_next(mode_msg_, info)) {
     const auto& m = mode_msg_;
     dispatch(m.robot_id(), m.command_id(), m.operator_id(), "mode", false, [&](HostedRobot& r) {
-      auto in = from_msg(m);
+      auto in = dds::from_msg(m);
       if (!in)
         return CommandResult::refused("unknown mode action " + std::to_string(static_cast<std::uint32_t>(m.action())) +
                                       " (allowed: MODE_ACTION_SET_MODE, MODE_ACTION_SET_WEIGHT, MODE_ACTION_SET_OVERRIDE)");
@@ -71,12 +72,12 @@ void CommandDrain::drain() {
   while (joystick_reader_->take_next(joystick_msg_, info)) {
     const auto& m = joystick_msg_;
     dispatch(m.robot_id(), m.command_id(), m.operator_id(), "joystick", false,
-             [&](HostedRobot& r) { return r.core->joystick(from_msg(m), r.last_stamp); });
+             [&](HostedRobot& r) { return r.core->joystick(dds::from_msg(m), r.last_stamp); });
   }
   while (waypoint_reader_->take_next(waypoint_msg_, info)) {
     const auto& m = waypoint_msg_;
     dispatch(m.robot_id(), m.command_id(), m.operator_id(), "waypoint", false, [&](HostedRobot& r) {
-      auto in = from_msg(m);
+      auto in = dds::from_msg(m);
       if (!in)
         return CommandResult::refused("unknown waypoint action " +
                                       std::to_string(static_cast<std::uint32_t>(m.action())) +
@@ -95,23 +96,25 @@ void CommandDrain::drain() {
 }
 
 CommandResult CommandDrain::apply_behaviour(HostedRobot& r, const msg::BehaviourCommand_& m) {
-  auto in = from_msg(m);
-  if (!in)
+  auto request = dds::from_msg(m);
+  if (!request)
     return CommandResult::refused("unknown behaviour action " + std::to_string(static_cast<std::uint32_t>(m.action())));
-  if (in->action == BehaviourInput::Action::kLoad) {
-    const ParsedBehaviours parsed = parse_behaviour_set(m.document(), "BEHAVIOUR_LOAD document");
+  BehaviourInput in;
+  static_cast<BehaviourRequest&>(in) = std::move(*request);
+  if (in.action == BehaviourAction::kLoad) {
+    const ParsedBehaviours parsed = parse_behaviour_set(in.document, "BEHAVIOUR_LOAD document");
     if (!parsed.ok) return CommandResult::refused(parsed.error);
-    in->has_document = true;
-    in->behaviours = parsed.behaviours;
-    in->active = parsed.active;
-  } else if (in->action == BehaviourInput::Action::kAdd && !m.document().empty()) {
-    const ParsedBehaviours parsed = parse_behaviour(m.document(), m.behaviour(), "BEHAVIOUR_ADD document");
+    in.has_document = true;
+    in.behaviours = parsed.behaviours;
+    in.active = parsed.active;
+  } else if (in.action == BehaviourAction::kAdd && !in.document.empty()) {
+    const ParsedBehaviours parsed = parse_behaviour(in.document, in.behaviour, "BEHAVIOUR_ADD document");
     if (!parsed.ok) return CommandResult::refused(parsed.error);
-    in->has_document = true;
-    in->behaviours = parsed.behaviours;
+    in.has_document = true;
+    in.behaviours = parsed.behaviours;
   }
-  CommandResult res = r.core->behaviour(*in, r.last_stamp);
-  if (res.accepted && in->action == BehaviourInput::Action::kSave)
+  CommandResult res = r.core->behaviour(in, r.last_stamp);
+  if (res.accepted && in.action == BehaviourAction::kSave)
     res.detail = behaviour_set_to_yaml(r.core->behaviours().active_name(), r.core->behaviour_configs());
   return res;
 }

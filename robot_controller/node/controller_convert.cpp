@@ -34,68 +34,6 @@ msg::ActionVector_ to_msg(const ActionVector& v) {
   return m;
 }
 
-JoystickInput from_msg(const msg::JoystickCommand_& m) { return {m.forward(), m.left(), m.released()}; }
-
-std::optional<WaypointInput> from_msg(const msg::WaypointCommand_& m) {
-  WaypointInput w;
-  switch (m.action()) {
-    case msg::WAYPOINT_ADD: w.action = WaypointInput::Action::kAdd; break;
-    case msg::WAYPOINT_CLEAR: w.action = WaypointInput::Action::kClear; break;
-    case msg::WAYPOINT_SET_GAIN: w.action = WaypointInput::Action::kSetGain; break;
-    default: return std::nullopt;
-  }
-  w.points.reserve(m.points().size());
-  for (const auto& p : m.points()) w.points.emplace_back(p.x(), p.y());
-  w.gain = m.gain();
-  return w;
-}
-
-std::optional<ModeInput> from_msg(const msg::ModeCommand_& m) {
-  ModeInput in;
-  switch (m.action()) {
-    case msg::MODE_ACTION_SET_MODE: in.action = ModeInput::Action::kSetMode; break;
-    case msg::MODE_ACTION_SET_WEIGHT: in.action = ModeInput::Action::kSetWeight; break;
-    case msg::MODE_ACTION_SET_OVERRIDE: in.action = ModeInput::Action::kSetOverride; break;
-    default: return std::nullopt;
-  }
-  // The wire value as received; RobotController::mode() refuses unknown ones.
-  const auto raw = static_cast<std::uint32_t>(m.mode());
-  in.mode = raw > 1000000u ? -1 : static_cast<int>(raw);
-  switch (m.mode()) {
-    case msg::MODE_AUTONOMOUS: in.mode = static_cast<int>(Mode::kAutonomous); break;
-    case msg::MODE_TELEOPERATED: in.mode = static_cast<int>(Mode::kTeleoperated); break;
-    case msg::MODE_WEIGHTED: in.mode = static_cast<int>(Mode::kWeighted); break;
-    case msg::MODE_BEHAVIOUR_SWITCHING: in.mode = static_cast<int>(Mode::kBehaviourSwitching); break;
-    case msg::MODE_BEHAVIOUR_WEIGHTING: in.mode = static_cast<int>(Mode::kBehaviourWeighting); break;
-    default: break;
-  }
-  in.autonomy_weight = m.autonomy_weight();
-  in.override_on = m.override_on();
-  return in;
-}
-
-std::optional<BehaviourInput> from_msg(const msg::BehaviourCommand_& m) {
-  BehaviourInput b;
-  using A = BehaviourInput::Action;
-  switch (m.action()) {
-    case msg::BEHAVIOUR_SWITCH: b.action = A::kSwitch; break;
-    case msg::BEHAVIOUR_ADD: b.action = A::kAdd; break;
-    case msg::BEHAVIOUR_REMOVE: b.action = A::kRemove; break;
-    case msg::BEHAVIOUR_ADD_SCHEMA: b.action = A::kAddSchema; break;
-    case msg::BEHAVIOUR_REMOVE_SCHEMA: b.action = A::kRemoveSchema; break;
-    case msg::BEHAVIOUR_SET_PARAM: b.action = A::kSetParam; break;
-    case msg::BEHAVIOUR_SAVE: b.action = A::kSave; break;
-    case msg::BEHAVIOUR_LOAD: b.action = A::kLoad; break;
-    default: return std::nullopt;
-  }
-  b.behaviour = m.behaviour();
-  b.schema = m.schema();
-  b.schema_type = m.schema_type();
-  b.param = m.param();
-  b.value = m.value();
-  return b;
-}
-
 namespace {
 
 msg::ParamSpec_ to_msg(const ParamSpec& p) {

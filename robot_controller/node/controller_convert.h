@@ -7,7 +7,6 @@
 #include <usar_idl/sensors.h>
 #include <usar_idl/victims.h>
 
-#include <optional>
 #include <string>
 
 #include "common/core/occupancy_grid.h"
@@ -16,21 +15,14 @@
 
 namespace usar::controller {
 
-// Core <-> IDL conversions of the controller node, one per message, in one place.
+// Core <-> IDL conversions of the controller node, one per message, in one place. (Operator
+// commands come in through common/dds/command_convert.h, shared with the bridge.)
 
 void fill_command(const std::string& robot_id, Tick tick, SimTime stamp, const Velocity& v,
                   usar_msgs::msg::dds_::VelocityCommand_& out);
 
 usar_msgs::msg::dds_::Mode_ to_msg(Mode m);
 usar_msgs::msg::dds_::ActionVector_ to_msg(const ActionVector& v);
-
-/// Operator commands into core types. A wire enum may hold any value: an
-/// unknown action gives nullopt (the node refuses it with a reason).
-JoystickInput from_msg(const usar_msgs::msg::dds_::JoystickCommand_& m);
-std::optional<WaypointInput> from_msg(const usar_msgs::msg::dds_::WaypointCommand_& m);
-std::optional<ModeInput> from_msg(const usar_msgs::msg::dds_::ModeCommand_& m);
-/// The behaviour command without its document (the node parses that as YAML).
-std::optional<BehaviourInput> from_msg(const usar_msgs::msg::dds_::BehaviourCommand_& m);
 
 /// The robot's status after a tick (or a stop), reusing the message's storage.
 /// `sensor_age` and `compute_us` come from the node.

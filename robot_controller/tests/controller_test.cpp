@@ -88,12 +88,12 @@ TEST_F(ControllerTest, AnUnusableLaserStopsWithAReason) {
 
 TEST_F(ControllerTest, EmergencyStopWinsOverEveryModeAndOverride) {
   RobotController c("robot_1", cfg(Mode::kTeleoperated));
-  c.mode({ModeInput::Action::kSetOverride, 0, 0.0, true}, at(0));
+  c.mode({ModeAction::kSetOverride, 0, 0.0, true}, at(0));
   ASSERT_TRUE(c.joystick({1.0, 0.0, false}, at(0.1)).accepted);
   EXPECT_GT(tick(c, {5, 5, 0}, 1).command.linear, 0.0);
   ASSERT_TRUE(c.emergency_stop(true, "alice", "c1", at(0.1)).accepted);
   for (int mode = 0; mode <= 4; ++mode) {
-    c.mode({ModeInput::Action::kSetMode, mode, 0.0, false}, at(0.1));
+    c.mode({ModeAction::kSetMode, mode, 0.0, false}, at(0.1));
     c.joystick({1.0, 0.0, false}, at(0.15));
     const TickOutput& out = tick(c, {5, 5, 0}, 2 + static_cast<Tick>(mode));
     EXPECT_EQ(out.command.linear, 0.0) << mode;
@@ -102,7 +102,7 @@ TEST_F(ControllerTest, EmergencyStopWinsOverEveryModeAndOverride) {
   }
   EXPECT_TRUE(c.emergency_stopped());
   ASSERT_TRUE(c.emergency_stop(false, "alice", "c2", at(1)).accepted);
-  c.mode({ModeInput::Action::kSetMode, static_cast<int>(Mode::kTeleoperated), 0.0, false}, at(1));
+  c.mode({ModeAction::kSetMode, static_cast<int>(Mode::kTeleoperated), 0.0, false}, at(1));
   c.joystick({1.0, 0.0, false}, at(1));
   const TickOutput& out = tick(c, {5, 5, 0}, 10);
   EXPECT_TRUE(out.stop_reason.empty());
@@ -137,10 +137,10 @@ TEST_F(ControllerTest, CommandVerdictsAreExplicit) {
     const char* reason;  // substring; nullptr = accepted
   };
   BehaviourInput sw;
-  sw.action = BehaviourInput::Action::kSwitch;
+  sw.action = BehaviourAction::kSwitch;
   sw.behaviour = "nope";
   BehaviourInput gain;
-  gain.action = BehaviourInput::Action::kSetParam;
+  gain.action = BehaviourAction::kSetParam;
   gain.behaviour = "explore";
   gain.schema = "noise";
   gain.param = "gain";
@@ -148,20 +148,20 @@ TEST_F(ControllerTest, CommandVerdictsAreExplicit) {
   BehaviourInput bad_gain = gain;
   bad_gain.value = std::nan("");
   BehaviourInput load;
-  load.action = BehaviourInput::Action::kLoad;
+  load.action = BehaviourAction::kLoad;
   WaypointInput far;
   far.points = {{12.0, 3.0}};
   WaypointInput set_gain;
-  set_gain.action = WaypointInput::Action::kSetGain;
+  set_gain.action = WaypointAction::kSetGain;
   set_gain.gain = 1e9;
   const std::vector<Case> cases = {
       {"joystick NaN", c.joystick({std::nan(""), 0, false}, at(0)), "not a finite number"},
       {"joystick too far", c.joystick({1.0, 1.0, false}, at(0)), "out of range"},
       {"joystick", c.joystick({0.3, 0.1, false}, at(0)), nullptr},
-      {"mode 9", c.mode({ModeInput::Action::kSetMode, 9, 0, false}, at(0)), "mode 9 is not one of"},
-      {"weight 1.5", c.mode({ModeInput::Action::kSetWeight, 0, 1.5, false}, at(0)), "out of range (allowed: 0 .. 1)"},
-      {"weight inf", c.mode({ModeInput::Action::kSetWeight, 0, INFINITY, false}, at(0)), "out of range"},
-      {"weight 0.7", c.mode({ModeInput::Action::kSetWeight, 0, 0.7, false}, at(0)), nullptr},
+      {"mode 9", c.mode({ModeAction::kSetMode, 9, 0, false}, at(0)), "mode 9 is not one of"},
+      {"weight 1.5", c.mode({ModeAction::kSetWeight, 0, 1.5, false}, at(0)), "out of range (allowed: 0 .. 1)"},
+      {"weight inf", c.mode({ModeAction::kSetWeight, 0, INFINITY, false}, at(0)), "out of range"},
+      {"weight 0.7", c.mode({ModeAction::kSetWeight, 0, 0.7, false}, at(0)), nullptr},
       {"waypoint outside", c.waypoints(far, at(0)), "outside the arena [0, 10] x [0, 10] m"},
       {"waypoint gain", c.waypoints(set_gain, at(0)), "out of range (allowed: 0 .. 1000)"},
       {"switch unknown", c.behaviour(sw, at(0)), "no behaviour 'nope' (defined: explore, approach)"},
@@ -186,7 +186,7 @@ TEST_F(ControllerTest, CommandVerdictsAreExplicit) {
 TEST_F(ControllerTest, FullyAutonomousRefusesBehaviourEditsAndSaysWhichModesAllowThem) {
   RobotController c("robot_1", cfg(Mode::kAutonomous));
   BehaviourInput gain;
-  gain.action = BehaviourInput::Action::kSetParam;
+  gain.action = BehaviourAction::kSetParam;
   gain.behaviour = "explore";
   gain.schema = "noise";
   gain.param = "gain";
@@ -195,7 +195,7 @@ TEST_F(ControllerTest, FullyAutonomousRefusesBehaviourEditsAndSaysWhichModesAllo
   EXPECT_FALSE(r.accepted);
   EXPECT_NE(r.reason.find("mode autonomous runs its behaviours unchanged"), std::string::npos) << r.reason;
   BehaviourInput save;
-  save.action = BehaviourInput::Action::kSave;
+  save.action = BehaviourAction::kSave;
   EXPECT_TRUE(c.behaviour(save, at(0)).accepted);  // reading is always fine
   // Accepted joystick input in a mode that does not execute it says so.
   const CommandResult j = c.joystick({0.5, 0.0, false}, at(0));
@@ -208,9 +208,9 @@ TEST_F(ControllerTest, BehaviourSwitchingSuspendsTheFsmAndRunsTheChosenBehaviour
   RobotController c("robot_1", cfg(Mode::kAutonomous));
   tick(c, {5, 5, 0}, 1);
   EXPECT_EQ(tick(c, {5, 5, 0}, 2).fsm_state, FsmState::kApproach);  // the victim ahead is an object of interest
-  c.mode({ModeInput::Action::kSetMode, static_cast<int>(Mode::kBehaviourSwitching), 0, false}, at(0.2));
+  c.mode({ModeAction::kSetMode, static_cast<int>(Mode::kBehaviourSwitching), 0, false}, at(0.2));
   BehaviourInput sw;
-  sw.action = BehaviourInput::Action::kSwitch;
+  sw.action = BehaviourAction::kSwitch;
   sw.behaviour = "approach";
   ASSERT_TRUE(c.behaviour(sw, at(0.2)).accepted);
   const TickOutput& out = tick(c, {5, 5, 0}, 3);
