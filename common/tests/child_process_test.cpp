@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "common/process/child_process.h"
+#include "tests/support/temp_dir.h"
 
 namespace usar::process {
 namespace {
@@ -70,14 +71,7 @@ bool exits(pid_t pid, int& signal) {
 
 class ChildProcessTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("usar_child_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  testing::TempDir dir_{"usar_child_test"};
 };
 
 TEST_F(ChildProcessTest, ReportsTheExitCode) {
@@ -151,7 +145,7 @@ TEST_F(ChildProcessTest, OutputGoesToAFileWithStderr) {
 TEST_F(ChildProcessTest, EnvironmentAndWorkingDirectoryAreTheChildsOwn) {
   ChildOptions o = shell("echo \"$USAR_CHILD_TEST $HOME\"; pwd");
   o.env = {"USAR_CHILD_TEST=hello", "HOME=/nowhere"};
-  o.working_dir = dir_.string();
+  o.working_dir = dir_.path().string();
   o.output = OutputMode::kLines;
   std::vector<std::string> lines;
   o.on_line = [&](std::string_view l) { lines.emplace_back(l); };

@@ -8,6 +8,7 @@
 
 #include "common/config/yaml_reader.h"
 #include "system/profile/profile.h"
+#include "tests/support/temp_dir.h"
 
 namespace usar {
 namespace {
@@ -17,13 +18,9 @@ namespace fs = std::filesystem;
 class InterventionConfigTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("usar_intervention_config_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
     fs::copy_file(fs::path(config_dir()) / "base.yaml", dir_ / "base.yaml", fs::copy_options::overwrite_existing);
     unsetenv("USAR_DOMAIN");
   }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string write(const std::string& text) {
     const auto p = dir_ / "p.yaml";
     std::ofstream(p) << "extends: base\n" << text;
@@ -43,7 +40,7 @@ class InterventionConfigTest : public ::testing::Test {
       if (r.name == name) return &r;
     return nullptr;
   }
-  fs::path dir_;
+  testing::TempDir dir_{"usar_intervention_config_test"};
 };
 
 TEST_F(InterventionConfigTest, DefaultsGiveOneRecogniserOfEachTypeAndTheJournal) {

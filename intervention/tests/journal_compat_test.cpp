@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "intervention/core/journal.h"
+#include "tests/support/temp_dir.h"
 
 namespace usar::intervention {
 namespace {
@@ -45,15 +46,10 @@ const char* const kOldJournal =
 class OldJournal : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("usar_journal_compat_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     path_ = (dir_ / "alerts.journal").string();
     std::ofstream(path_, std::ios::binary) << kOldJournal;
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  testing::TempDir dir_{"usar_journal_compat"};
   std::string path_;
 };
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "intervention/core/journal.h"
+#include "tests/support/temp_dir.h"
 
 namespace usar::intervention {
 namespace {
@@ -36,12 +37,8 @@ Alert sample_alert(std::uint64_t id = 7) {
 class JournalTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("usar_journal_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
     path_ = (dir_ / "sub" / "alerts.journal").string();
   }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string read_all() const {
     std::ifstream f(path_);
     std::stringstream ss;
@@ -49,7 +46,7 @@ class JournalTest : public ::testing::Test {
     return ss.str();
   }
   void append_raw(const std::string& s) const { std::ofstream(path_, std::ios::app | std::ios::binary) << s; }
-  fs::path dir_;
+  testing::TempDir dir_{"usar_journal_test", testing::TempDir::Start::kAbsent};
   std::string path_;
 };
 

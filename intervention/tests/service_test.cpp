@@ -9,6 +9,7 @@
 #include "intervention/core/intervention_service.h"
 #include "intervention/core/recogniser_types.h"
 #include "intervention/tests/recording.h"
+#include "tests/support/temp_dir.h"
 
 namespace usar::intervention {
 namespace {
@@ -233,13 +234,9 @@ TEST_F(Commands, AcknowledgeAndResolveAreAnsweredOnceEachAndRefusalsSayWhy) {
 class Restart : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("usar_service_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
     path_ = (dir_ / "alerts.journal").string();
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  testing::TempDir dir_{"usar_service_test", testing::TempDir::Start::kAbsent};
   std::string path_;
 };
 

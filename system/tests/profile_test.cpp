@@ -9,6 +9,7 @@
 #include "common/config/yaml_reader.h"
 #include "sim_service/config/world_yaml.h"
 #include "sim_service/core/generator.h"
+#include "tests/support/temp_dir.h"
 
 namespace usar {
 namespace {
@@ -19,13 +20,9 @@ namespace fs = std::filesystem;
 class ProfileTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("usar_profile_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
     fs::copy_file(fs::path(config_dir()) / "base.yaml", dir_ / "base.yaml", fs::copy_options::overwrite_existing);
     unsetenv("USAR_DOMAIN");
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   std::string write(const std::string& name, const std::string& text) {
     const auto p = dir_ / name;
@@ -44,7 +41,7 @@ class ProfileTest : public ::testing::Test {
     return {};
   }
 
-  fs::path dir_;
+  testing::TempDir dir_{"usar_profile_test"};
 };
 
 TEST_F(ProfileTest, EveryShippedProfileIsValid) {

@@ -25,6 +25,7 @@
 #include "system/profile/profile.h"
 #include "tests/support/observer.h"
 #include "tests/support/process.h"
+#include "tests/support/temp_dir.h"
 
 namespace usar {
 namespace {
@@ -44,13 +45,6 @@ const std::string kCornerWorld = testing::source_dir() + "/intervention/tests/da
 /// A temporary folder with a profile written for one test.
 class Scratch {
  public:
-  Scratch() {
-    dir_ = fs::temp_directory_path() / ("usar_intervention_it_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  ~Scratch() { fs::remove_all(dir_); }
   /// Writes `name`.yaml extending the real default profile; returns its path.
   std::string profile(const std::string& name, const std::string& body) const {
     const fs::path p = dir_ / (name + ".yaml");
@@ -62,7 +56,7 @@ class Scratch {
   std::string path(const std::string& file) const { return (dir_ / file).string(); }
 
  private:
-  fs::path dir_;
+  testing::TempDir dir_{"usar_intervention_it"};
 };
 
 /// Every alert (newest state of each id) and attention state seen on the bus, and the sim's clock.
