@@ -40,6 +40,13 @@ controller:
           gain: 2
           params: {influence: 1.28, safety_margin: 1.28, exponent: 1}
         move_to_goal: {type: move_to_goal, gain: 80}
+  drive:
+    # 4.6: a behaviour's vector "describes the direction and speed that the
+    # action should execute": speed from the magnitude, the orientation only
+    # turns. Ours slows for turns and turns in place for vectors behind; the
+    # thesis's robot drives on while it turns, so avoidance of a wall right
+    # ahead (a large vector pointing back) can run it into that wall (5.6).
+    speed: magnitude
   explore:
     # The thesis's robot has no goal while exploring: move-to-goal points at
     # an object of interest (or the operator's waypoint), and otherwise the

@@ -152,6 +152,7 @@ void read_controller_config(MapReader& m, ControllerConfig& c) {
                                     format_number(mc.resolution_m) + " m cells is too large (at most 4e8 cells)");
   }
   if (auto d = m.map("drive")) {
+    d->get_enum("speed", c.drive.speed, {{"cosine", DriveSpeed::kCosine}, {"magnitude", DriveSpeed::kMagnitude}});
     d->get("max_linear", c.drive.max_linear, Range{0.0, 20.0, "m/s"});
     d->get("max_angular", c.drive.max_angular, Range{0.0, 50.0, "rad/s"});
     d->get("full_speed_magnitude", c.drive.full_speed_magnitude, Range{0.001, 100000.0});

@@ -115,8 +115,15 @@ struct MapConfig {
   double snapshot_period_s = 10.0;  ///< full snapshot period (late joiners, gaps)
 };
 
+/// How the drive turns an action vector's magnitude into forward speed (drive.h).
+enum class DriveSpeed {
+  kCosine,     ///< ours: slows by the cosine of the heading error, turns in place for vectors behind
+  kMagnitude,  ///< the thesis's literal reading (4.6): speed from the magnitude alone, the orientation only turns
+};
+
 /// Action vector -> (linear, angular) mapping for a differential drive (drive.h).
 struct DriveConfig {
+  DriveSpeed speed = DriveSpeed::kCosine;
   double max_linear = 0.5;             ///< m/s, at or below the body's limit
   double max_angular = 1.75;           ///< rad/s
   double full_speed_magnitude = 30.0;  ///< |vector| at which the robot drives at full speed

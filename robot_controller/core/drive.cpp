@@ -10,6 +10,11 @@ Velocity to_velocity(const ActionVector& v, const DriveConfig& cfg, bool reverse
   const double s = std::min(1.0, v.magnitude() / cfg.full_speed_magnitude);
   const double e = v.orientation();
   Velocity out;
+  if (cfg.speed == DriveSpeed::kMagnitude && !reverse) {
+    out.linear = cfg.max_linear * s;
+    out.angular = cfg.max_angular * s * std::clamp(2.0 * e / kPi, -1.0, 1.0);
+    return out;
+  }
   if (std::abs(e) <= kPi / 2) {
     out.linear = cfg.max_linear * s * std::cos(e);
     out.angular = cfg.max_angular * s * std::clamp(2.0 * e / kPi, -1.0, 1.0);
@@ -27,7 +32,8 @@ Velocity to_velocity(const ActionVector& v, const DriveConfig& cfg, bool reverse
 Velocity DriveMapper::map(const ActionVector& v, bool reverse) {
   Velocity out = to_velocity(v, cfg_, reverse);
   const double e = v.orientation();
-  const bool in_place = !reverse && v.is_finite() && !v.is_zero() && std::abs(e) > kPi / 2;
+  const bool in_place = cfg_.speed == DriveSpeed::kCosine && !reverse && v.is_finite() && !v.is_zero() &&
+                        std::abs(e) > kPi / 2;
   if (!in_place) {
     last_turn_ = 0;
     return out;

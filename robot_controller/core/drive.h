@@ -23,6 +23,18 @@ namespace usar::controller {
 ///                         angular = max_angular * s * (2 (e - pi sign(e)) / pi)
 ///                         the rear swings towards the vector, as a car reversing
 ///
+/// With drive.speed = magnitude (the thesis profile), the vector is executed as
+/// the thesis's 4.6 describes it, "the direction and speed that the action
+/// should execute": speed from the magnitude alone, the orientation only turns:
+///
+///   any e, forward mode:  linear  = max_linear  * s
+///                         angular = max_angular * s * clamp(2 e / pi, -1, 1)
+///
+/// so a robot whose avoidance points back at a wall right ahead keeps driving
+/// forward while it turns, and can run into it (5.6: "once autonomous agents
+/// rendered themselves immobile by driving into a wall"). Reverse mode is the
+/// same in both.
+///
 /// So a vector straight ahead with M >= full_speed_magnitude (move-ahead's gain
 /// of 30 alone) drives at full speed; one at 90 deg turns in place; the robot
 /// never drives blind into the half its laser cannot see unless the operator

@@ -253,6 +253,40 @@ TEST(Drive, BehindTurnsInPlaceOrReversesWhenAsked) {
   EXPECT_NEAR(v.angular, 0.0, kEps);
 }
 
+// The thesis profile's drive (4.6: the vector gives "the direction and speed"):
+// speed from the magnitude alone, so a vector pointing back at a wall keeps
+// the robot driving forward while it turns.
+TEST(Drive, MagnitudeSpeedDrivesOnWhileItTurns) {
+  DriveConfig d;
+  d.speed = DriveSpeed::kMagnitude;
+  Velocity v = to_velocity(ActionVector::polar(30.0, 0.0), d);
+  EXPECT_NEAR(v.linear, 0.5, kEps);
+  EXPECT_NEAR(v.angular, 0.0, kEps);
+  v = to_velocity(ActionVector::polar(30.0, kPi / 4), d);
+  EXPECT_NEAR(v.linear, 0.5, kEps) << "no slowing for the turn";
+  EXPECT_NEAR(v.angular, 1.75 * 0.5, kEps);
+  v = to_velocity(ActionVector::polar(300.0, 2.5), d);  // behind, e.g. avoidance of a wall ahead
+  EXPECT_NEAR(v.linear, 0.5, kEps) << "drives on";
+  EXPECT_NEAR(v.angular, 1.75, kEps);
+  v = to_velocity(ActionVector::polar(15.0, -kPi), d);
+  EXPECT_NEAR(v.linear, 0.25, kEps);
+  EXPECT_NEAR(v.angular, -0.875, kEps);
+  // Reverse (the operator's joystick) is the same as in cosine mode.
+  DriveConfig c;
+  for (double th : {kPi - 0.5, kPi, -2.0}) {
+    const Velocity a = to_velocity(ActionVector::polar(30.0, th), d, true);
+    const Velocity b = to_velocity(ActionVector::polar(30.0, th), c, true);
+    EXPECT_DOUBLE_EQ(a.linear, b.linear);
+    EXPECT_DOUBLE_EQ(a.angular, b.angular);
+  }
+  // No turn-in-place memory in this mode: the mapper gives to_velocity()'s answer.
+  DriveMapper m(d);
+  for (double th : {3.0, -3.0, 3.0}) {
+    const Velocity x = m.map(ActionVector::polar(30.0, th), false);
+    EXPECT_NEAR(x.angular, 1.75 * std::clamp(2.0 * th / kPi, -1.0, 1.0), kEps);
+  }
+}
+
 TEST(Drive, ZeroAndNonFiniteGiveExactlyZero) {
   const DriveConfig d;
   for (const ActionVector& a : {ActionVector{}, ActionVector::components(std::nan(""), 1.0),

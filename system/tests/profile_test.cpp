@@ -73,6 +73,7 @@ TEST_F(ProfileTest, ThesisProfilesLoadTheThesissGainsExactly) {
     EXPECT_FALSE(p.controller.explore.frontiers);
     EXPECT_FALSE(p.world.camera_occluded_by_obstacles);
     EXPECT_EQ(p.sim.contact, sim::ContactModel::kStall);
+    EXPECT_EQ(p.controller.drive.speed, controller::DriveSpeed::kMagnitude);
     EXPECT_EQ(p.controller.active_behaviour, "explore");
     const controller::BehaviourConfig* explore = nullptr;
     for (const auto& b : p.controller.behaviours)

@@ -13,8 +13,10 @@ escape_reverse_s: 1.0             # an escape backs the robot out with the joyst
 escape_timeout_s: 20.0            # blending: a taken-over robot is handed back after this long at the latest
 label_range_m: 3.0                # real and negative victims are told apart within this
 no_progress_s: 12.0               # teleoperation: replan a robot that moved < 0.3 m in this long
-grid_cell_m: 0.1                  # the operator's planning grid (a 40 cm robot through a 60 cm gap needs < 0.2 m)
-inflation_m: 0.25                 # clearance kept from known obstacles when planning: half the robot (0.2 m) + 5 cm
+grid_cell_m: 0.2                  # the operator's planning grid (0.1 explored less in the closed-loop test: 57 / 25 % vs 61 / 31 %)
+inflation_m: 0.4                  # clearance from known obstacle cells: the robot's half-diagonal (0.28 m) + a cell's (0.14),
+                                  # so its corners clear an obstacle whatever its heading (stall contact forgives nothing);
+                                  # 0.25 / 0.35 explored 57 / 46 % of a 5 % world in operator_loop_test, 0.4: 61 %
 camera_fov_deg: 90.0              # the searched-area layer: the robots' camera field of view ...
 search_range_m: 3.0               # ... and range (victims are told apart within 3 m, thesis 4.5.1)
 decision_period_s: 0.5            # sim seconds between two looks at the console

@@ -13,6 +13,7 @@ constexpr double kMovedM = 0.3;          ///< less than this in no_progress_s is
 constexpr double kWallHitWindowS = 300;  ///< "keeps hitting walls": wall_hits stuck alerts within 5 min
 constexpr int kClickTries = 5;           ///< a click that lands on or next to an obstacle is made again
 constexpr double kClickClearanceM = 0.2; ///< half the robot's width: a waypoint the body can reach
+constexpr double kRobotBodyRadiusM = 0.3;  ///< a robot on the map: its 40 cm body, corners included
 
 SimTime secs(double s) { return SimTime::from_seconds(s); }
 
@@ -37,6 +38,8 @@ void SimulatedOperator::spend(SimTime now, std::vector<OperatorCommand>& out, Op
   while (interactions_.size() > 1000) interactions_.pop_front();
   out.push_back(std::move(c));
 }
+
+void SimulatedOperator::hold(std::vector<OperatorCommand>& out, OperatorCommand c) { out.push_back(std::move(c)); }
 
 Vec2 SimulatedOperator::click(const Vec2& p) {
   // A person aims at the point; the hand is off by click_sd_m. One who sees the
@@ -76,6 +79,7 @@ void SimulatedOperator::update_knowledge(const OperatorView& v) {
     grid_ = OperatorGrid(v.arena_width, v.arena_height, p_.grid_cell_m);
   grid_.clear_obstacles();
   for (const Vec2& o : v.obstacles) grid_.mark_obstacle(o);
+  for (const auto& r : v.robots) grid_.clear_obstacles_near(r.pose.position(), kRobotBodyRadiusM);
   grid_.inflate(p_.inflation_m);
   const double half_fov = 0.5 * p_.camera_fov_deg * kPi / 180.0;
   for (const auto& r : v.robots) {
@@ -98,7 +102,7 @@ std::string SimulatedOperator::teleop_next(const OperatorView& v) const {
   SimTime best_seen;
   for (const auto& id : robots_) {
     const RobotView* r = robot(v, id);
-    if (r == nullptr || !r->online) continue;
+    if (r == nullptr || !r->online || (id == attended_ && robots_.size() > 1)) continue;
     auto it = last_attended_.find(id);
     const SimTime seen = it == last_attended_.end() ? SimTime{} : it->second;
     if (best == nullptr || r->waypoints.size() < best->waypoints.size() ||
@@ -220,13 +224,20 @@ bool SimulatedOperator::run_escape(const OperatorView& v, const RobotView& r, st
   if (it == escapes_.end()) return false;
   Escape& e = it->second;
   if (v.now < e.reverse_until) {
-    // Pull the joystick back (held: sent again at every look, within its timeout).
-    if (budget_left(v.now)) spend(v.now, out, JoystickCommand{header(r.robot_id), -1.0, 0.0, false});
+    // Pull the joystick back: one gesture, held (sent again at every look, within its timeout).
+    if (!e.pulled) {
+      if (!budget_left(v.now)) return true;
+      spend(v.now, out, JoystickCommand{header(r.robot_id), -1.0, 0.0, false});
+      e.pulled = true;
+      e.reverse_until = v.now + secs(p_.escape_reverse_s);
+    } else {
+      hold(out, JoystickCommand{header(r.robot_id), -1.0, 0.0, false});
+    }
     return true;
   }
   if (!e.routed) {
     if (!budget_left(v.now)) return true;
-    spend(v.now, out, JoystickCommand{header(r.robot_id), 0.0, 0.0, true});
+    hold(out, JoystickCommand{header(r.robot_id), 0.0, 0.0, true});  // letting go ends the gesture
     auto path = grid_.path_away(r.pose.position(), p_.stuck_escape_m);
     if (path.empty()) path = grid_.path_to_frontier(r.pose.position(), p_.stuck_escape_m);
     if (!path.empty()) send_route(v, r, path, out);
@@ -272,7 +283,7 @@ void SimulatedOperator::act_teleoperated(const OperatorView& v, const RobotView&
     auto last = last_look_.find(r.robot_id);
     if (r.waypoints.empty() && (last == last_look_.end() || v.now - last->second >= secs(p_.no_progress_s))) {
       last_look_[r.robot_id] = v.now;
-      looks_[r.robot_id] = LookAround{v.now + secs(p_.look_around_s)};
+      looks_[r.robot_id] = LookAround{};
       run_look(v, r, out);
     }
     return;
@@ -285,12 +296,19 @@ void SimulatedOperator::act_teleoperated(const OperatorView& v, const RobotView&
 bool SimulatedOperator::run_look(const OperatorView& v, const RobotView& r, std::vector<OperatorCommand>& out) {
   auto it = looks_.find(r.robot_id);
   if (it == looks_.end()) return false;
-  if (!budget_left(v.now)) return true;
-  if (v.now < it->second.until) {
+  LookAround& l = it->second;
+  if (!l.started) {
+    if (!budget_left(v.now)) return true;
     spend(v.now, out, JoystickCommand{header(r.robot_id), 0.0, 1.0, false});  // full left: turn on the spot
+    l.started = true;
+    l.until = v.now + secs(p_.look_around_s);
     return true;
   }
-  spend(v.now, out, JoystickCommand{header(r.robot_id), 0.0, 0.0, true});
+  if (v.now < l.until) {
+    hold(out, JoystickCommand{header(r.robot_id), 0.0, 1.0, false});
+    return true;
+  }
+  hold(out, JoystickCommand{header(r.robot_id), 0.0, 0.0, true});
   looks_.erase(it);
   return false;
 }

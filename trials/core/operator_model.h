@@ -56,7 +56,7 @@ struct OperatorProfile {
   double label_range_m = 3.0;           ///< the operator tells real from negative within this
   double no_progress_s = 12.0;          ///< a robot with waypoints that moved < 0.3 m in this long is helped
   double grid_cell_m = 0.2;             ///< resolution of the operator's planning grid
-  double inflation_m = 0.35;            ///< clearance kept from known obstacles when planning and clicking
+  double inflation_m = 0.4;             ///< clearance kept from known obstacles' cells when planning and clicking
   double camera_fov_deg = 90.0;         ///< the searched-area layer: the robots' camera field of view
   double search_range_m = 3.0;          ///< ... and range (victims are told apart within 3 m)
   double decision_period_s = 0.5;       ///< sim seconds between two looks at the console
@@ -126,17 +126,22 @@ class SimulatedOperator {
   struct Escape {
     SimTime started;
     SimTime reverse_until;
+    bool pulled = false;    ///< the joystick has been pulled back
     bool routed = false;
     bool takeover = false;  ///< blending: the mode was set to teleoperated and must be handed back
   };
   /// Teleoperation: turning a robot on the spot with the joystick to look
   /// around, when no route through seen-free space leads anywhere new.
   struct LookAround {
+    bool started = false;
     SimTime until;
   };
 
   bool budget_left(SimTime now) const;
   void spend(SimTime now, std::vector<bridge::OperatorCommand>& out, bridge::OperatorCommand c);
+  /// Sends a command that continues one already counted (a joystick held: one
+  /// gesture, sent again at every look within its timeout), outside the ceiling.
+  void hold(std::vector<bridge::OperatorCommand>& out, bridge::OperatorCommand c);
   bridge::CommandHeader header(const std::string& robot);
   const RobotView* robot(const OperatorView& v, const std::string& id) const;
   bool noticed(const OperatorView& v, std::uint64_t alert_id) const;

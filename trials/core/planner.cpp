@@ -32,6 +32,14 @@ void OperatorGrid::mark_obstacle(const Vec2& p) {
   obstacle_[index(x, y)] = 1;
 }
 
+void OperatorGrid::clear_obstacles_near(const Vec2& p, double radius) {
+  const int r = static_cast<int>(std::ceil(radius / cell_));
+  const auto [cx, cy] = cell_of(p);
+  for (int y = cy - r; y <= cy + r; ++y)
+    for (int x = cx - r; x <= cx + r; ++x)
+      if (inside(x, y) && (centre(x, y) - p).norm() <= radius) obstacle_[index(x, y)] = 0;
+}
+
 void OperatorGrid::mark_explored(const Vec2& p, double radius) {
   const int r = static_cast<int>(std::ceil(radius / cell_));
   const auto [cx, cy] = cell_of(p);

@@ -29,6 +29,9 @@ class OperatorGrid {
 
   void clear_obstacles();
   void mark_obstacle(const Vec2& p);
+  /// Clears the obstacle cells within `radius` of `p` (a robot's own body, which
+  /// the other robots' lasers put on the map: the console draws it as a robot).
+  void clear_obstacles_near(const Vec2& p, double radius);
   bool obstacle(int x, int y) const { return obstacle_[index(x, y)] != 0; }
   /// Marks every cell within `radius` of `p` explored.
   void mark_explored(const Vec2& p, double radius);
