@@ -12,7 +12,7 @@ Velocity to_velocity(const ActionVector& v, const DriveConfig& cfg, bool reverse
   Velocity out;
   if (cfg.speed == DriveSpeed::kMagnitude && !reverse) {
     out.linear = cfg.max_linear * s;
-    out.angular = cfg.max_angular * s * std::clamp(2.0 * e / kPi, -1.0, 1.0);
+    out.angular = cfg.max_angular * std::clamp(2.0 * e / kPi, -1.0, 1.0);
     return out;
   }
   if (std::abs(e) <= kPi / 2) {

@@ -24,13 +24,17 @@ namespace usar::controller {
 ///                         the rear swings towards the vector, as a car reversing
 ///
 /// With drive.speed = magnitude (the thesis profile), the vector is executed as
-/// the thesis's 4.6 describes it, "the direction and speed that the action
-/// should execute": speed from the magnitude alone, the orientation only turns:
+/// the thesis describes it: "the direction and speed that the action should
+/// execute" (4.6), the rotation from the orientation and the forward motion
+/// "directly associated with the urgency" (3.2):
 ///
 ///   any e, forward mode:  linear  = max_linear  * s
-///                         angular = max_angular * s * clamp(2 e / pi, -1, 1)
+///                         angular = max_angular * clamp(2 e / pi, -1, 1)
 ///
-/// so a robot whose avoidance points back at a wall right ahead keeps driving
+/// (the turn does not shrink with the urgency, so a waypoint vector that fades
+/// near its waypoint slows the robot while it still turns: it converges
+/// instead of circling the waypoint);
+/// a robot whose avoidance points back at a wall right ahead keeps driving
 /// forward while it turns, and can run into it (5.6: "once autonomous agents
 /// rendered themselves immobile by driving into a wall"). Reverse mode is the
 /// same in both.

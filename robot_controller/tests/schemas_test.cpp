@@ -270,7 +270,10 @@ TEST(Drive, MagnitudeSpeedDrivesOnWhileItTurns) {
   EXPECT_NEAR(v.angular, 1.75, kEps);
   v = to_velocity(ActionVector::polar(15.0, -kPi), d);
   EXPECT_NEAR(v.linear, 0.25, kEps);
-  EXPECT_NEAR(v.angular, -0.875, kEps);
+  EXPECT_NEAR(v.angular, -1.75, kEps) << "the turn comes from the orientation alone (3.2)";
+  v = to_velocity(ActionVector::polar(3.0, kPi / 4), d);
+  EXPECT_NEAR(v.linear, 0.05, kEps);
+  EXPECT_NEAR(v.angular, 1.75 * 0.5, kEps);
   // Reverse (the operator's joystick) is the same as in cosine mode.
   DriveConfig c;
   for (double th : {kPi - 0.5, kPi, -2.0}) {

@@ -10,7 +10,8 @@ look_around_s: 3.6                # no route anywhere new: turn the robot on the
 max_route_waypoints: 5
 stuck_escape_m: 1.5               # how far an escape waypoint leads a stuck robot
 escape_reverse_s: 1.0             # an escape backs the robot out with the joystick this long first
-escape_timeout_s: 20.0            # blending: a taken-over robot is handed back after this long at the latest
+escape_timeout_s: 20.0            # an escape ends (blending: the robot is handed back) after this long at the latest
+give_up_s: 60.0                   # a robot two escapes in a row did not move is left alone this long
 label_range_m: 3.0                # real and negative victims are told apart within this
 no_progress_s: 12.0               # teleoperation: replan a robot that moved < 0.3 m in this long
 grid_cell_m: 0.2                  # the operator's planning grid (0.1 explored less in the closed-loop test: 57 / 25 % vs 61 / 31 %)

@@ -2,7 +2,9 @@
 # and 20 % obstacle coverage, chosen from 20 generated as in 5.3.3; 3 robots,
 # 10 real and 5 negative victims; autonomous, teleoperated and blending on
 # every world: 60 trials of up to 30 sim minutes, halting at 85 % coverage (5 %
-# worlds) or 80 % (others). Run with ./usar trials.
+# worlds) or 80 % (others), on the thesis's system (config/thesis.yaml: its
+# gains, no frontier goals, stall on contact, the thesis's drive). Run with
+# ./usar trials; today's system on the same experiment: --study ours.
 description: "The thesis's chapter-5 experiment: 60 trials (4 coverage levels x 5 worlds x 3 control systems)."
 coverage_levels: [0.05, 0.10, 0.15, 0.20]
 worlds_per_level: 5
@@ -22,4 +24,4 @@ halt_coverage: 0.80
 parallel: 2
 trial_timeout_s: 900
 operator: operator.yaml
-profile: lockstep
+profile: thesis_lockstep

@@ -55,6 +55,7 @@ OperatorProfile load_operator_profile(const std::string& file) {
     m.get("stuck_escape_m", p.stuck_escape_m, Range{0.2, 10.0, "m"});
     m.get("escape_reverse_s", p.escape_reverse_s, Range{0.0, 10.0, "s"});
     m.get("escape_timeout_s", p.escape_timeout_s, Range{1.0, 600.0, "s"});
+    m.get("give_up_s", p.give_up_s, Range{0.0, 3600.0, "s"});
     m.get("label_range_m", p.label_range_m, Range{0.5, 10.0, "m"});
     m.get("no_progress_s", p.no_progress_s, Range{1.0, 600.0, "s"});
     m.get("grid_cell_m", p.grid_cell_m, Range{0.05, 1.0, "m"});

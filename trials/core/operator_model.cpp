@@ -62,6 +62,11 @@ bool SimulatedOperator::noticed(const OperatorView& v, std::uint64_t alert_id) c
   return seen != alert_seen_.end() && v.now - seen->second >= secs(p_.reaction_delay_s);
 }
 
+bool SimulatedOperator::given_up(const OperatorView& v, const std::string& robot) const {
+  auto it = given_up_until_.find(robot);
+  return it != given_up_until_.end() && v.now < it->second;
+}
+
 bool SimulatedOperator::no_progress(const OperatorView& v, const RobotView& r) const {
   auto it = progress_.find(r.robot_id);
   if (r.waypoints.empty() || it == progress_.end() || it->second.empty()) return false;
@@ -102,7 +107,7 @@ std::string SimulatedOperator::teleop_next(const OperatorView& v) const {
   SimTime best_seen;
   for (const auto& id : robots_) {
     const RobotView* r = robot(v, id);
-    if (r == nullptr || !r->online || (id == attended_ && robots_.size() > 1)) continue;
+    if (r == nullptr || !r->online || (id == attended_ && robots_.size() > 1) || given_up(v, id)) continue;
     auto it = last_attended_.find(id);
     const SimTime seen = it == last_attended_.end() ? SimTime{} : it->second;
     if (best == nullptr || r->waypoints.size() < best->waypoints.size() ||
@@ -120,13 +125,13 @@ void SimulatedOperator::choose_attention(const OperatorView& v, std::vector<Oper
   // The most severe alert the operator has had time to notice takes attention.
   const AlertView* urgent = nullptr;
   for (const auto& a : v.open_alerts) {
-    if (handled_alerts_.count(a.id) != 0 || !noticed(v, a.id)) continue;
+    if (handled_alerts_.count(a.id) != 0 || !noticed(v, a.id) || given_up(v, a.robot_id)) continue;
     if (a.kind == "controller_offline" || a.kind == "safe_stop") continue;  // nothing an operator can do from here
     if (urgent == nullptr || a.severity > urgent->severity ||
         (a.severity == urgent->severity && alert_seen_[a.id] < alert_seen_[urgent->id]))
       urgent = &a;
   }
-  const bool dwelt = attended_.empty() || v.now - attended_since_ > secs(p_.dwell_s);
+  const bool dwelt = attended_.empty() || v.now - attended_since_ > secs(p_.dwell_s) || given_up(v, attended_);
   std::string next = attended_;
   if (urgent != nullptr) {
     next = urgent->robot_id;
@@ -199,6 +204,7 @@ void SimulatedOperator::start_escape(const OperatorView& v, const RobotView& r, 
   if (!budget_left(v.now)) return;
   Escape e;
   e.started = v.now;
+  e.from = r.pose.position();
   e.reverse_until = v.now + secs(p_.escape_reverse_s);
   e.takeover = takeover;
   if (takeover) {
@@ -245,6 +251,14 @@ bool SimulatedOperator::run_escape(const OperatorView& v, const RobotView& r, st
     return true;
   }
   if (!r.waypoints.empty() && v.now - e.started < secs(p_.escape_timeout_s)) return true;
+  // Two escapes in a row that did not get it moving: leave it for a while and
+  // see to the others (a person would; it may be wedged beyond what a route fixes).
+  int& failed = failed_escapes_[r.robot_id];
+  failed = (r.pose.position() - e.from).norm() < kMovedM ? failed + 1 : 0;
+  if (failed >= 2) {
+    given_up_until_[r.robot_id] = v.now + secs(p_.give_up_s);
+    failed = 0;
+  }
   if (e.takeover) {
     if (!budget_left(v.now)) return true;
     ModeCommand m;
@@ -263,13 +277,13 @@ void SimulatedOperator::act_teleoperated(const OperatorView& v, const RobotView&
     if (a.kind == "victim_spotted") continue;
     if (!budget_left(v.now)) return;
     handled_alerts_.insert(a.id);
-    if (a.kind == "stuck" && escapes_.count(r.robot_id) == 0) {
+    if (a.kind == "stuck" && escapes_.count(r.robot_id) == 0 && !given_up(v, r.robot_id)) {
       ++activity_.stuck_answered;
       start_escape(v, r, false, out);
     }
     if (!a.acknowledged && budget_left(v.now)) spend(v.now, out, AlertCommand{header(""), a.id, true, "handled"});
   }
-  if (escapes_.count(r.robot_id) != 0) return;
+  if (escapes_.count(r.robot_id) != 0 || given_up(v, r.robot_id)) return;
   if (no_progress(v, r)) {
     ++activity_.replans;
     start_escape(v, r, false, out);
@@ -349,7 +363,7 @@ void SimulatedOperator::act_blending(const OperatorView& v, const RobotView& r, 
     if (a.kind == "victim_spotted") continue;
     if (!budget_left(v.now)) return;
     handled_alerts_.insert(a.id);
-    if (a.kind == "stuck" && escapes_.count(r.robot_id) == 0) {
+    if (a.kind == "stuck" && escapes_.count(r.robot_id) == 0 && !given_up(v, r.robot_id)) {
       ++activity_.stuck_answered;
       start_escape(v, r, true, out);
       // One that keeps hitting walls is made more careful (5.4: "if the agent

@@ -52,7 +52,8 @@ struct OperatorProfile {
   double look_around_s = 3.6;           ///< no route found: the robot is turned on the spot this long to look
   double stuck_escape_m = 1.5;          ///< how far an escape route leads a stuck robot
   double escape_reverse_s = 1.0;        ///< an escape first backs the robot out with the joystick this long
-  double escape_timeout_s = 20.0;       ///< a blending escape hands the robot back after this long at the latest
+  double escape_timeout_s = 20.0;       ///< an escape ends (a blending one hands the robot back) after this long at the latest
+  double give_up_s = 60.0;              ///< a robot two escapes in a row could not move is left alone this long
   double label_range_m = 3.0;           ///< the operator tells real from negative within this
   double no_progress_s = 12.0;          ///< a robot with waypoints that moved < 0.3 m in this long is helped
   double grid_cell_m = 0.2;             ///< resolution of the operator's planning grid
@@ -126,6 +127,7 @@ class SimulatedOperator {
   struct Escape {
     SimTime started;
     SimTime reverse_until;
+    Vec2 from;              ///< where the robot was when the escape started
     bool pulled = false;    ///< the joystick has been pulled back
     bool routed = false;
     bool takeover = false;  ///< blending: the mode was set to teleoperated and must be handed back
@@ -145,6 +147,7 @@ class SimulatedOperator {
   bridge::CommandHeader header(const std::string& robot);
   const RobotView* robot(const OperatorView& v, const std::string& id) const;
   bool noticed(const OperatorView& v, std::uint64_t alert_id) const;
+  bool given_up(const OperatorView& v, const std::string& robot) const;
   bool no_progress(const OperatorView& v, const RobotView& r) const;
   void update_knowledge(const OperatorView& v);
   void choose_attention(const OperatorView& v, std::vector<bridge::OperatorCommand>& out);
@@ -180,6 +183,8 @@ class SimulatedOperator {
   std::map<std::string, SimTime> last_attended_;
   std::map<std::string, Escape> escapes_;
   std::map<std::string, LookAround> looks_;
+  std::map<std::string, int> failed_escapes_;       ///< escapes in a row that did not move the robot
+  std::map<std::string, SimTime> given_up_until_;   ///< robots the operator leaves alone for a while
   std::map<std::string, SimTime> last_look_;
   std::map<std::string, std::deque<std::pair<SimTime, Vec2>>> progress_;
   std::set<std::uint32_t> labelled_;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <set>
 
 namespace usar::trials {
 namespace {
@@ -165,6 +166,7 @@ TEST(SimulatedOperator, BlendingMakesRobotsBolderInAClutteredWorldAndCarefulAfte
       for (const auto& c : op.decide(v))
         if (auto* b = std::get_if<BehaviourCommand>(&c)) gain = b->value;
       v.now = v.now + SimTime::from_seconds(0.5);
+      if (step == 1) v.robots[0].pose = Pose2D{4.5 - 0.5 * k, 5, 0};  // backed out: the escape worked
     }
     v.open_alerts.clear();
   }
@@ -267,6 +269,43 @@ TEST(SimulatedOperator, TeleoperationNeverCommandsAWaypointIntoASeenObstacle) {
     }
   }
   EXPECT_GT(checked, 100);
+}
+
+}  // namespace
+}  // namespace usar::trials
+
+namespace usar::trials {
+namespace {
+
+// A robot wedged beyond what a route fixes: after two escapes in a row that
+// did not move it, the operator leaves it alone for give_up_s and sees to the
+// others, even while its stuck alerts keep coming.
+TEST(SimulatedOperator, GivesUpOnAWedgedRobotForAWhile) {
+  OperatorProfile p;
+  p.policy = Policy::kTeleoperated;
+  p.reaction_delay_s = 0.5;
+  p.give_up_s = 60;
+  SimulatedOperator op(p, {"robot_1", "robot_2"});
+  int pulls = 0, pulls_after = 0;
+  std::uint64_t alert = 1;
+  std::set<std::string> attended;
+  for (int i = 0; i < 240; ++i) {
+    const double t = i * 0.5;
+    auto v = view(t, {{"robot_1", Pose2D{5, 5, 0}, {Vec2(6, 5)}, true}, {"robot_2", Pose2D{15, 15, 0}, {}, true}});
+    if (i % 10 == 0) ++alert;  // the stuck alert is raised again and again
+    v.open_alerts = {{alert, "robot_1", "stuck", 1, false}};
+    for (const auto& c : op.decide(v))
+      if (auto* j = std::get_if<JoystickCommand>(&c); j && j->forward < 0 && j->h.robot_id == "robot_1") {
+        ++pulls;
+        if (t > 60) ++pulls_after;
+      }
+    attended.insert(op.attended());
+  }
+  EXPECT_GE(pulls, 2);
+  EXPECT_TRUE(attended.count("robot_2")) << "sees to the other robot";
+  // Two escapes (each a pull and its hold), then nothing for give_up_s.
+  EXPECT_EQ(pulls, 6) << "escapes at about 1, 21 and, after 60 s alone, 102 s";
+  EXPECT_EQ(pulls_after, 2);
 }
 
 }  // namespace
