@@ -294,6 +294,7 @@ std::string report_markdown(const std::vector<TrialResult>& results, const Study
     o << "\n## Plots\n\n";
     for (const auto& p : info.plots) o << "![" << p << "](" << p << ")\n";
   }
+  o << "\n" << mechanism_markdown(results, s) << "\n" << thesis_comparison_markdown(results, s);
   if (s.robots.size() > 1) o << "\n" << fleet_table_markdown(results, s);
   if (s.run_seeds.size() > 1 || s.laser_noise_sd_m.size() > 1) o << "\n" << robustness_markdown(results, s);
   if (failed > 0) {
@@ -302,6 +303,168 @@ std::string report_markdown(const std::vector<TrialResult>& results, const Study
       if (r.failed) o << "- " << r.spec.id << ": " << r.failure << "\n";
   }
   o << "\nFull tables: [tables.md](tables.md); one CSV per trial in `trials/`.\n";
+  return o.str();
+}
+
+std::string immobile_by_level_svg(const std::vector<TrialResult>& results, const StudyConfig& s) {
+  const double W = 640, H = 400, L = 70, R = 150, T = 40, B = 50;
+  struct Bar {
+    double level;
+    ControlSystem sys;
+    double mean, sd;
+  };
+  std::vector<Bar> bars;
+  double top = 1.0;
+  for (double level : s.coverage_levels)
+    for (ControlSystem sys : s.control_systems) {
+      const Series ser = aggregate(group(results, level, sys), Metric::kTimeImmobile, s.duration_s, s.duration_s);
+      if (ser.n.empty() || ser.n.back() == 0) continue;
+      bars.push_back({level, sys, ser.mean.back(), ser.sd.back()});
+      top = std::max(top, ser.mean.back() + ser.sd.back());
+    }
+  const double mag = std::pow(10.0, std::floor(std::log10(top)));
+  double ymax = mag;
+  for (double f : {1.0, 2.0, 5.0, 10.0})
+    if (f * mag >= top - 1e-9) {
+      ymax = f * mag;
+      break;
+    }
+  auto Y = [&](double v) { return H - B - (H - T - B) * std::clamp(v / ymax, 0.0, 1.0); };
+  const double group_w = (W - L - R) / std::max<std::size_t>(1, s.coverage_levels.size());
+  const double bar_w = group_w * 0.8 / std::max<std::size_t>(1, s.control_systems.size());
+  std::ostringstream o;
+  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H << "' viewBox='0 0 " << W << " " << H
+    << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n"
+    << "<text x='" << L << "' y='22' font-size='14'>Time immobile at the end of the trials (s, summed over robots)</text>\n";
+  for (int i = 0; i <= 5; ++i) {
+    const double v = ymax * i / 5.0, y = Y(v);
+    o << "<line x1='" << L << "' y1='" << y << "' x2='" << W - R << "' y2='" << y << "' stroke='#ddd'/><text x='" << L - 6
+      << "' y='" << y + 4 << "' text-anchor='end'>" << num(v, 0) << "</text>\n";
+  }
+  for (std::size_t li = 0; li < s.coverage_levels.size(); ++li)
+    o << "<text x='" << L + group_w * (li + 0.5) << "' y='" << H - B + 18 << "' text-anchor='middle'>"
+      << level_name(s.coverage_levels[li]) << "</text>\n";
+  o << "<text x='" << (L + W - R) / 2 << "' y='" << H - 12 << "' text-anchor='middle'>obstacle coverage</text>\n";
+  for (const Bar& b : bars) {
+    const auto li = static_cast<std::size_t>(
+        std::find_if(s.coverage_levels.begin(), s.coverage_levels.end(), [&](double l) { return std::fabs(l - b.level) < 1e-9; }) -
+        s.coverage_levels.begin());
+    const auto si = static_cast<std::size_t>(std::find(s.control_systems.begin(), s.control_systems.end(), b.sys) -
+                                             s.control_systems.begin());
+    const double x = L + group_w * li + group_w * 0.1 + bar_w * si;
+    o << "<rect x='" << x << "' y='" << Y(b.mean) << "' width='" << bar_w * 0.9 << "' height='" << Y(0) - Y(b.mean)
+      << "' fill='" << colour(b.sys) << "'/><line x1='" << x + bar_w * 0.45 << "' y1='" << Y(b.mean + b.sd) << "' x2='"
+      << x + bar_w * 0.45 << "' y2='" << Y(std::max(0.0, b.mean - b.sd)) << "' stroke='#333'/>\n";
+  }
+  int legend = 0;
+  for (ControlSystem sys : s.control_systems) {
+    const double ly = T + 16 + 20 * legend++;
+    o << "<rect x='" << W - R + 12 << "' y='" << ly - 10 << "' width='24' height='10' fill='" << colour(sys)
+      << "'/><text x='" << W - R + 42 << "' y='" << ly << "'>" << name(sys) << "</text>\n";
+  }
+  o << "<rect x='" << L << "' y='" << T << "' width='" << W - L - R << "' height='" << H - T - B
+    << "' fill='none' stroke='#333'/>\n</svg>\n";
+  return o.str();
+}
+
+std::string mechanism_markdown(const std::vector<TrialResult>& results, const StudyConfig& s) {
+  std::ostringstream o;
+  o << "## The mechanism: what the operator did\n\n"
+       "Means over the worlds of each level, per trial. Stuck alerts answered: escapes (blending: take the robot over, "
+       "back it out with the joystick, route it clear, hand it back; teleoperation: the same without the mode change). "
+       "Guidance: blending routes to unsearched space without an alert. Tuning: blending behaviour parameters changed "
+       "(5.4). Routes and replans: teleoperation. Commands by kind: the bridge's counts at the end.\n\n"
+       "| system | level | stuck answered | confused answered | guidance routes | tuning commands | routes | replans | "
+       "commands by kind |\n|---|---|---:|---:|---:|---:|---:|---:|---|\n";
+  for (ControlSystem sys : s.control_systems) {
+    if (sys == ControlSystem::kAutonomous) continue;
+    for (double level : s.coverage_levels) {
+      const auto g = group(results, level, sys);
+      double n = 0;
+      OperatorActivity sum;
+      std::map<std::string, double> kinds;
+      for (const TrialResult* r : g) {
+        if (r->failed || r->samples.empty()) continue;
+        ++n;
+        const OperatorActivity& a = r->operator_activity;
+        sum.stuck_answered += a.stuck_answered;
+        sum.confused_answered += a.confused_answered;
+        sum.guidance_routes += a.guidance_routes;
+        sum.tuning_commands += a.tuning_commands;
+        sum.routes += a.routes;
+        sum.replans += a.replans;
+        for (const auto& [k, v] : r->samples.back().interactions_by_kind) kinds[k] += static_cast<double>(v);
+      }
+      if (n == 0) continue;
+      auto m = [&](std::uint64_t v) { return num(static_cast<double>(v) / n, 1); };
+      o << "| " << name(sys) << " | " << level_name(level) << " | " << m(sum.stuck_answered) << " | "
+        << m(sum.confused_answered) << " | " << m(sum.guidance_routes) << " | " << m(sum.tuning_commands) << " | "
+        << m(sum.routes) << " | " << m(sum.replans) << " | ";
+      bool first = true;
+      for (const auto& [k, v] : kinds) {
+        o << (first ? "" : ", ") << k << " " << num(v / n, 1);
+        first = false;
+      }
+      o << " |\n";
+    }
+  }
+  return o.str();
+}
+
+namespace {
+
+/// What the thesis's text (5.6-5.7) says of a system's final value at a level;
+/// empty when only its figures give it.
+std::string thesis_says(ControlSystem sys, double level, Metric m) {
+  const int l = static_cast<int>(std::lround(level * 100));
+  using CS = ControlSystem;
+  switch (m) {
+    case Metric::kCoverage:
+      if (sys == CS::kTeleoperated && l <= 15) return "80-85 (target reached)";
+      if (sys == CS::kAutonomous && l == 5) return "85 (target reached)";
+      if (sys == CS::kBlending && l <= 10) return l == 5 ? "85 (target, often within 15 min)" : "80 (target, often within 15 min)";
+      return "";
+    case Metric::kVictims:
+      if (sys == CS::kTeleoperated && l >= 15) return "15 (all)";
+      if (sys == CS::kAutonomous && l <= 10) return "14 (all but one)";
+      if (sys == CS::kBlending && l <= 10) return "15 (before 15 min)";
+      return "";
+    case Metric::kTimeImmobile:
+      if (sys == CS::kBlending && l <= 10) return "negligible";
+      if (sys == CS::kBlending && l == 20) return "> 2,000";
+      if (sys == CS::kAutonomous && l == 20) return "~3,000 (blending's is a third less)";
+      return "";
+    case Metric::kThesisInteractions:
+      if (sys == CS::kTeleoperated) return l == 5 ? "~10 / min" : l == 20 ? "~14 / min" : "~12 / min";
+      if (sys == CS::kBlending && l <= 10) return "< 50 (in 15 min)";
+      if (sys == CS::kBlending && l == 15) return "just under 150";
+      if (sys == CS::kBlending && l == 20) return "~2x the 15 % value (~9.5 / min)";
+      return "";
+    case Metric::kInteractions: return "";
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string thesis_comparison_markdown(const std::vector<TrialResult>& results, const StudyConfig& s) {
+  std::ostringstream o;
+  o << "## Our means beside the thesis's\n\n"
+       "Final values (at the end of the trials, halted trials keeping their last values), mean +/- sd over worlds. "
+       "The thesis column quotes its text (5.6-5.7); \"figure only\" means the thesis gives the value only in a figure, "
+       "which the text we have does not include. The teleoperated/blending interaction ratio the thesis gives is 5, "
+       "4.8, 2.5 and 1.5 at 5, 10, 15 and 20 %.\n\n"
+       "| metric | level | system | ours | thesis |\n|---|---|---|---:|---|\n";
+  for (Metric m : {Metric::kCoverage, Metric::kVictims, Metric::kTimeImmobile, Metric::kThesisInteractions})
+    for (double level : s.coverage_levels)
+      for (ControlSystem sys : s.control_systems) {
+        const Series ser = aggregate(group(results, level, sys), m, s.duration_s, s.duration_s);
+        if (ser.n.empty() || ser.n.back() == 0) continue;
+        std::string t = thesis_says(sys, level, m);
+        if (m == Metric::kThesisInteractions && sys == ControlSystem::kAutonomous) t = "0";
+        o << "| " << title(m) << " | " << level_name(level) << " | " << name(sys) << " | " << num(ser.mean.back(), 1)
+          << " +/- " << num(ser.sd.back(), 1) << " | " << (t.empty() ? "figure only" : t) << " |\n";
+      }
   return o.str();
 }
 

@@ -35,6 +35,21 @@ struct RunInfo {
 };
 std::string report_markdown(const std::vector<TrialResult>& results, const StudyConfig& s, const RunInfo& info);
 
+/// Figure 5.15: time immobile at the end of the trials by obstacle coverage,
+/// one bar per control system (mean over worlds, with the sd as a whisker).
+std::string immobile_by_level_svg(const std::vector<TrialResult>& results, const StudyConfig& s);
+
+/// The mechanism behind the numbers: what the simulated operator's commands
+/// were for (stuck alerts answered with an escape, guidance routes, behaviour
+/// tuning, teleoperation routes and replans) and the commands by kind, per
+/// control system and coverage level (means over worlds).
+std::string mechanism_markdown(const std::vector<TrialResult>& results, const StudyConfig& s);
+
+/// Our means beside the thesis's, for every metric, level and system: the
+/// thesis's value where its text (5.6-5.7) gives one, "figure only" where only
+/// its figures (not in the text we have) do.
+std::string thesis_comparison_markdown(const std::vector<TrialResult>& results, const StudyConfig& s);
+
 /// The fleet-size view: per fleet size, final coverage and interactions per robot.
 std::string fleet_table_markdown(const std::vector<TrialResult>& results, const StudyConfig& s);
 

@@ -193,6 +193,8 @@ int StudyRunner::write_report(const std::vector<TrialResult>& results, double wa
     write_file(settings_.out / p.file, plot_svg(results, s, p.level, p.metric));
     info.plots.push_back(p.file);
   }
+  write_file(settings_.out / "plots/immobile_by_level.svg", immobile_by_level_svg(results, s));
+  info.plots.push_back("plots/immobile_by_level.svg");
   const fs::path report = settings_.out / "report.md";
   write_file(report, report_markdown(results, s, info));
   std::cout << study_summary(report.string(), results, info.wall_s, thesis_findings(results, s));

@@ -205,6 +205,13 @@ TEST(Report, TablesPlotsAndReportCarryTheNumbers) {
             std::string::npos)
       << report;
   EXPECT_NE(report.find("blending 70.0 +/- 0.0 vs autonomous 50.0"), std::string::npos) << report;
+  EXPECT_NE(report.find("## The mechanism: what the operator did"), std::string::npos) << report;
+  EXPECT_NE(report.find("| Environment coverage (%) | 10 % | blending | 70.0 +/- 0.0 | 80 (target, often within 15 min) |"),
+            std::string::npos)
+      << report;
+  const std::string bars = immobile_by_level_svg(rs, s);
+  EXPECT_NE(bars.find("<svg"), std::string::npos);
+  EXPECT_NE(bars.find(">blending</text>"), std::string::npos);
 }
 
 std::string write_temp(const std::string& name, const std::string& text) {
