@@ -14,3 +14,4 @@ halt_coverage: 1.0          # the sweep runs its full duration
 parallel: 2
 trial_timeout_s: 900
 operator: operator.yaml
+profile: thesis_lockstep          # the thesis study's system (the question is where one operator saturates when robots need help)

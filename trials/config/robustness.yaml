@@ -13,3 +13,4 @@ sample_period_s: 60
 parallel: 2
 trial_timeout_s: 900
 operator: operator.yaml
+profile: thesis_lockstep          # the thesis study reseeded
