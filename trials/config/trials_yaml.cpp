@@ -233,7 +233,9 @@ void write_operator_stats(const OperatorStats& s, const std::string& file) {
     << YAML::Value << s.activity.stuck_answered << YAML::Key << "confused_answered" << YAML::Value
     << s.activity.confused_answered << YAML::Key << "guidance_routes" << YAML::Value << s.activity.guidance_routes
     << YAML::Key << "tuning_commands" << YAML::Value << s.activity.tuning_commands << YAML::Key << "replans"
-    << YAML::Value << s.activity.replans << YAML::Key << "routes" << YAML::Value << s.activity.routes << YAML::EndMap
+    << YAML::Value << s.activity.replans << YAML::Key << "routes" << YAML::Value << s.activity.routes << YAML::Key
+    << "stuck_alerts_seen" << YAML::Value << s.activity.stuck_alerts_seen << YAML::Key << "freed" << YAML::Value
+    << s.activity.freed << YAML::Key << "median_free_s" << YAML::Value << s.activity.median_free_s << YAML::EndMap
     << YAML::EndMap;
   write_text(file, std::string(y.c_str()) + "\n");
 }
@@ -266,6 +268,9 @@ OperatorStats load_operator_stats(const std::string& file) {
       get_a("tuning_commands", s.activity.tuning_commands);
       get_a("replans", s.activity.replans);
       get_a("routes", s.activity.routes);
+      get_a("stuck_alerts_seen", s.activity.stuck_alerts_seen);
+      get_a("freed", s.activity.freed);
+      a->get("median_free_s", s.activity.median_free_s, Range{0.0, 1e9, "s"});
     }
     m.finish();
   }

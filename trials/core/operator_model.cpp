@@ -97,7 +97,33 @@ void SimulatedOperator::update_knowledge(const OperatorView& v) {
     hist.emplace_back(v.now, r.pose.position());
     while (!hist.empty() && v.now - hist.front().first > secs(60)) hist.pop_front();
   }
-  for (const auto& a : v.open_alerts) alert_seen_.emplace(a.id, v.now);
+  for (const auto& a : v.open_alerts) {
+    alert_seen_.emplace(a.id, v.now);
+    if (a.kind != "stuck" || !stuck_seen_.insert(a.id).second) continue;
+    if (const RobotView* r = robot(v, a.robot_id)) stuck_watch_[a.id] = {a.robot_id, r->pose.position(), v.now};
+  }
+  // A stuck robot is free again once it has moved 0.3 m from where its alert found it.
+  for (auto it = stuck_watch_.begin(); it != stuck_watch_.end();) {
+    const RobotView* r = robot(v, it->second.robot);
+    if (r != nullptr && (r->pose.position() - it->second.at).norm() >= kMovedM) {
+      free_s_.push_back((v.now - it->second.seen).seconds());
+      it = stuck_watch_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+OperatorActivity SimulatedOperator::activity() const {
+  OperatorActivity a = activity_;
+  a.stuck_alerts_seen = stuck_seen_.size();
+  a.freed = free_s_.size();
+  if (!free_s_.empty()) {
+    std::vector<double> s = free_s_;
+    std::sort(s.begin(), s.end());
+    a.median_free_s = s.size() % 2 ? s[s.size() / 2] : 0.5 * (s[s.size() / 2 - 1] + s[s.size() / 2]);
+  }
+  return a;
 }
 
 std::string SimulatedOperator::teleop_next(const OperatorView& v) const {

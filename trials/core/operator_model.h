@@ -117,7 +117,8 @@ class SimulatedOperator {
   /// The robot whose camera the operator watches.
   const std::string& attended() const { return attended_; }
   std::uint64_t commands_sent() const { return sent_; }
-  const OperatorActivity& activity() const { return activity_; }
+  /// What the operator did so far (median_free_s over the robots freed so far).
+  OperatorActivity activity() const;
   /// The operator's searched-area and obstacle knowledge (tests, diagnostics).
   const OperatorGrid& grid() const { return grid_; }
 
@@ -189,6 +190,15 @@ class SimulatedOperator {
   std::map<std::string, std::deque<std::pair<SimTime, Vec2>>> progress_;
   std::set<std::uint32_t> labelled_;
   std::deque<SimTime> interactions_;
+  /// Stuck alerts seen and not yet followed by the robot moving: where and when.
+  struct StuckWatch {
+    std::string robot;
+    Vec2 at;
+    SimTime seen;
+  };
+  std::map<std::uint64_t, StuckWatch> stuck_watch_;
+  std::set<std::uint64_t> stuck_seen_;
+  std::vector<double> free_s_;
   std::uint64_t sent_ = 0;
   OperatorActivity activity_;
 };

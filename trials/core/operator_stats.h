@@ -13,6 +13,9 @@ struct OperatorActivity {
   std::uint64_t tuning_commands = 0;    ///< blending: behaviour parameters changed
   std::uint64_t replans = 0;            ///< teleoperation: robots freed after no progress
   std::uint64_t routes = 0;             ///< teleoperation: routes sent
+  std::uint64_t stuck_alerts_seen = 0;  ///< distinct stuck alerts the operator saw
+  std::uint64_t freed = 0;              ///< of those, robots that then moved 0.3 m from where the alert found them
+  double median_free_s = 0.0;           ///< median time from seeing a stuck alert to the robot moving again (freed ones)
 };
 
 /// What the simulated operator did in a trial, written at its exit as

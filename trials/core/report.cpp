@@ -72,7 +72,8 @@ std::string trial_csv(const TrialResult& r) {
     const OperatorActivity& a = r.operator_activity;
     o << " stuck_answered=" << a.stuck_answered << " confused_answered=" << a.confused_answered
       << " guidance_routes=" << a.guidance_routes << " tuning_commands=" << a.tuning_commands
-      << " replans=" << a.replans << " routes=" << a.routes;
+      << " replans=" << a.replans << " routes=" << a.routes << " stuck_alerts_seen=" << a.stuck_alerts_seen
+      << " freed=" << a.freed << " median_free_s=" << num(a.median_free_s, 1);
   }
   o << "\n";
   if (r.failed) o << "# failure: " << r.failure << "\n";
@@ -130,6 +131,9 @@ TrialResult parse_trial_csv(const std::string& text, const std::string& origin) 
         else if (k == "tuning_commands") r.operator_activity.tuning_commands = std::stoull(v);
         else if (k == "replans") r.operator_activity.replans = std::stoull(v);
         else if (k == "routes") r.operator_activity.routes = std::stoull(v);
+        else if (k == "stuck_alerts_seen") r.operator_activity.stuck_alerts_seen = std::stoull(v);
+        else if (k == "freed") r.operator_activity.freed = std::stoull(v);
+        else if (k == "median_free_s") r.operator_activity.median_free_s = std::stod(v);
       }
       continue;
     }
@@ -374,14 +378,18 @@ std::string mechanism_markdown(const std::vector<TrialResult>& results, const St
        "back it out with the joystick, route it clear, hand it back; teleoperation: the same without the mode change). "
        "Guidance: blending routes to unsearched space without an alert. Tuning: blending behaviour parameters changed "
        "(5.4). Routes and replans: teleoperation. Commands by kind: the bridge's counts at the end.\n\n"
-       "| system | level | stuck answered | confused answered | guidance routes | tuning commands | routes | replans | "
-       "commands by kind |\n|---|---|---:|---:|---:|---:|---:|---:|---|\n";
+       "Stuck alerts seen, and freed: the robot moved 0.3 m from where its alert found it; the median time from seeing "
+       "the alert to that (per trial, then the mean over worlds).\n\n"
+       "| system | level | stuck alerts seen | freed | median time to free (s) | stuck answered | confused answered | "
+       "guidance routes | tuning commands | routes | replans | commands by kind |\n"
+       "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
   for (ControlSystem sys : s.control_systems) {
     if (sys == ControlSystem::kAutonomous) continue;
     for (double level : s.coverage_levels) {
       const auto g = group(results, level, sys);
       double n = 0;
       OperatorActivity sum;
+      double free_s = 0, free_n = 0;
       std::map<std::string, double> kinds;
       for (const TrialResult* r : g) {
         if (r->failed || r->samples.empty()) continue;
@@ -393,11 +401,18 @@ std::string mechanism_markdown(const std::vector<TrialResult>& results, const St
         sum.tuning_commands += a.tuning_commands;
         sum.routes += a.routes;
         sum.replans += a.replans;
+        sum.stuck_alerts_seen += a.stuck_alerts_seen;
+        sum.freed += a.freed;
+        if (a.freed > 0) {
+          free_s += a.median_free_s;
+          ++free_n;
+        }
         for (const auto& [k, v] : r->samples.back().interactions_by_kind) kinds[k] += static_cast<double>(v);
       }
       if (n == 0) continue;
       auto m = [&](std::uint64_t v) { return num(static_cast<double>(v) / n, 1); };
-      o << "| " << name(sys) << " | " << level_name(level) << " | " << m(sum.stuck_answered) << " | "
+      o << "| " << name(sys) << " | " << level_name(level) << " | " << m(sum.stuck_alerts_seen) << " | " << m(sum.freed)
+        << " | " << (free_n > 0 ? num(free_s / free_n, 1) : std::string("-")) << " | " << m(sum.stuck_answered) << " | "
         << m(sum.confused_answered) << " | " << m(sum.guidance_routes) << " | " << m(sum.tuning_commands) << " | "
         << m(sum.routes) << " | " << m(sum.replans) << " | ";
       bool first = true;

@@ -171,6 +171,10 @@ TEST(SimulatedOperator, BlendingMakesRobotsBolderInAClutteredWorldAndCarefulAfte
     v.open_alerts.clear();
   }
   EXPECT_EQ(op.activity().stuck_answered, 3u);
+  EXPECT_EQ(op.activity().stuck_alerts_seen, 3u);
+  EXPECT_EQ(op.activity().freed, 3u) << "each time the robot moved 0.5 m after the alert";
+  EXPECT_GT(op.activity().median_free_s, 0.0);
+  EXPECT_LT(op.activity().median_free_s, 2.0);
   EXPECT_DOUBLE_EQ(gain, p.dense_avoid_gain * p.careful_gain_factor);
 }
 
