@@ -88,4 +88,4 @@ usar_next_domain(trials_domain_d)
 usar_test(NAME trials_reproducible_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/trials/reproducible_trial_test.sh ${CMAKE_BINARY_DIR}/bin/usar_trials
           ${CMAKE_BINARY_DIR}/trials_reproducible ${trials_domain_c} ${trials_domain_d}
-  LABELS dds trials TIMEOUT 300)
+  LABELS dds trials TIMEOUT 600)

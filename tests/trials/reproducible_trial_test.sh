@@ -8,11 +8,16 @@
 # ticks on a view complete through them, the intervention service takes its
 # inputs in tick order, and the sim waits for the operator's commands to be
 # applied) or into the metrics (taken at truth-tick boundaries, interactions
-# as counted by each row's tick).
+# as counted by each row's tick). Checked for both studies' systems: today's
+# (lockstep) and the thesis's (thesis_lockstep: stall contact, its drive).
 set -euo pipefail
 runner="$1" out="$2" domain_a="$3" domain_b="$4"
 here="$(cd "$(dirname "$0")" && pwd)"
-rm -rf "$out"
+root="$out"
+rm -rf "$root"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+for profile in lockstep thesis_lockstep; do
+out="$root/$profile"
 mkdir -p "$out"
 cat > "$out/study.yaml" <<YAML
 description: "reproducibility check: one 10 % world, the three systems, 90 sim seconds, no early halt"
@@ -27,10 +32,10 @@ sample_period_s: 30
 parallel: 1
 trial_timeout_s: 120
 operator: $here/../../trials/config/operator.yaml
+profile: $profile
 YAML
 "$runner" --study "$out/study.yaml" --out "$out/a" --domains "$domain_a" --keep-logs > "$out/a.log" 2>&1
 "$runner" --study "$out/study.yaml" --out "$out/b" --domains "$domain_b" --keep-logs > "$out/b.log" 2>&1
-fail() { echo "FAIL: $*" >&2; exit 1; }
 n=0
 for a in "$out"/a/trials/*.csv; do
   b="$out/b/trials/$(basename "$a")"
@@ -46,4 +51,5 @@ done
 [ "$n" -eq 3 ] || fail "expected 3 trials (autonomous, teleoperated, blending), found $n"
 grep -q 'operator_commands=[1-9]' "$out"/a/trials/*teleoperated*.csv ||
   fail "the teleoperated trial's operator sent no command: there was nothing of it to reproduce"
-echo "reproducible: $n trials, each identical sample for sample in two runs"
+echo "reproducible ($profile): $n trials, each identical sample for sample in two runs"
+done
