@@ -19,12 +19,6 @@ std::string fmt(double v) {
   return b;
 }
 
-std::string fmt_p(double p) {
-  char b[32];
-  std::snprintf(b, sizeof b, p < 0.001 ? "%.1e" : "%.3f", p);
-  return b;
-}
-
 double mean_of(const std::vector<double>& v) {
   double s = 0.0;
   for (double x : v) s += x;
@@ -143,7 +137,7 @@ std::vector<Finding> thesis_findings(const std::vector<TrialResult>& results, co
                    name(c.worse) + " " + fmt(f.mean_worse) + " +/- " + fmt(f.sd_worse) + " (" + title(c.metric) +
                    ", at " + fmt(s.duration_s / 60) + " min; " + std::to_string(f.pairs) +
                    " paired worlds, median difference " + fmt(f.median_difference) + " in the thesis's direction, "
-                   "signed-rank p = " + fmt_p(f.p) + ", r = " + fmt(f.effect) + ")";
+                   "signed-rank p = " + p_text(f.p) + ", r = " + fmt(f.effect) + ")";
       out.push_back(std::move(f));
     }
   }
@@ -192,8 +186,14 @@ std::vector<ShapeCheck> thesis_shape_checks(const std::vector<TrialResult>& resu
   return out;
 }
 
+std::string p_text(double p) {
+  char b[32];
+  std::snprintf(b, sizeof b, p < 0.001 ? "%.1e" : "%.3f", p);
+  return b;
+}
+
 std::string verdict(const Finding& f) {
-  return std::string(f.holds ? "yes" : "not shown") + " (p = " + fmt_p(f.p) + ")";
+  return std::string(f.holds ? "yes" : "not shown") + " (p = " + p_text(f.p) + ")";
 }
 
 }  // namespace usar::trials

@@ -46,6 +46,9 @@ struct ShapeCheck {
 };
 std::vector<ShapeCheck> thesis_shape_checks(const std::vector<TrialResult>& results, const StudyConfig& s);
 
+/// A p-value as the report prints it: 3 decimals, or 2 significant digits below 0.001.
+std::string p_text(double p);
+
 /// "yes (p = 0.031)" / "not shown (p = 0.41)", for tables and the runner's summary.
 std::string verdict(const Finding& f);
 

@@ -289,7 +289,7 @@ std::string report_markdown(const std::vector<TrialResult>& results, const Study
        "| claim | scope | holds | pairs | p | r | evidence |\n|---|---|---|---:|---:|---:|---|\n";
   for (const auto& f : thesis_findings(results, s))
     o << "| " << f.claim << " | " << f.scope << " | " << (f.holds ? "yes" : "not shown") << " | " << f.pairs << " | "
-      << num(f.p, 3) << " | " << num(f.effect, 2) << " | " << f.evidence << " |\n";
+      << p_text(f.p) << " | " << num(f.effect, 2) << " | " << f.evidence << " |\n";
   if (const auto checks = thesis_shape_checks(results, s); !checks.empty()) {
     o << "\n## The shape of the thesis's results\n\n| check | met | measured (means over worlds) |\n|---|---|---|\n";
     for (const auto& c : checks) o << "| " << c.check << " | " << (c.met ? "yes" : "**no**") << " | " << c.measured << " |\n";
