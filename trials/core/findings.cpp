@@ -7,6 +7,7 @@
 #include <map>
 #include <tuple>
 
+#include "trials/core/sample_stats.h"
 #include "trials/core/wilcoxon.h"
 
 namespace usar::trials {
@@ -17,20 +18,6 @@ std::string fmt(double v) {
   char b[32];
   std::snprintf(b, sizeof b, std::fabs(v) >= 100 ? "%.0f" : "%.1f", v);
   return b;
-}
-
-double mean_of(const std::vector<double>& v) {
-  double s = 0.0;
-  for (double x : v) s += x;
-  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
-}
-
-double sd_of(const std::vector<double>& v) {
-  if (v.size() < 2) return 0.0;
-  const double m = mean_of(v);
-  double ss = 0.0;
-  for (double x : v) ss += (x - m) * (x - m);
-  return std::sqrt(ss / static_cast<double>(v.size() - 1));
 }
 
 /// What makes two trials a pair: the same world under the same conditions.
@@ -69,7 +56,7 @@ double final_mean(const std::vector<TrialResult>& results, ControlSystem sys, Me
   for (const auto& [k, x] :
        finals(results, sys, m, duration_s, [level](const TrialResult& r) { return std::fabs(r.spec.level - level) < 1e-9; }))
     v.push_back(x);
-  return mean_of(v);
+  return mean_sd(v).mean;
 }
 
 }  // namespace
@@ -107,10 +94,11 @@ std::vector<Finding> thesis_findings(const std::vector<TrialResult>& results, co
     for (const auto& [scope, in_scope] : scopes_of(s)) {
       const auto a = finals(results, c.better, c.metric, s.duration_s, in_scope);
       const auto b = finals(results, c.worse, c.metric, s.duration_s, in_scope);
-      std::vector<double> xa, xb;
+      std::vector<double> va, vb, xa, xb;  // paired values, and the same oriented so that "greater" is the thesis's direction
       for (const auto& [k, v] : a)
         if (auto it = b.find(k); it != b.end()) {
-          // Oriented so that "greater" is the thesis's direction.
+          va.push_back(v);
+          vb.push_back(it->second);
           xa.push_back(c.higher_is_better ? v : -v);
           xb.push_back(c.higher_is_better ? it->second : -it->second);
         }
@@ -124,15 +112,11 @@ std::vector<Finding> thesis_findings(const std::vector<TrialResult>& results, co
       f.holds = t.p_greater < kFindingAlpha;
       f.effect = t.rank_biserial;
       f.median_difference = t.median_difference;
-      std::vector<double> va, vb;
-      for (std::size_t i = 0; i < xa.size(); ++i) {
-        va.push_back(c.higher_is_better ? xa[i] : -xa[i]);
-        vb.push_back(c.higher_is_better ? xb[i] : -xb[i]);
-      }
-      f.mean_better = mean_of(va);
-      f.sd_better = sd_of(va);
-      f.mean_worse = mean_of(vb);
-      f.sd_worse = sd_of(vb);
+      const MeanSd better = mean_sd(va), worse = mean_sd(vb);
+      f.mean_better = better.mean;
+      f.sd_better = better.sd;
+      f.mean_worse = worse.mean;
+      f.sd_worse = worse.sd;
       f.evidence = std::string(name(c.better)) + " " + fmt(f.mean_better) + " +/- " + fmt(f.sd_better) + " vs " +
                    name(c.worse) + " " + fmt(f.mean_worse) + " +/- " + fmt(f.sd_worse) + " (" + title(c.metric) +
                    ", at " + fmt(s.duration_s / 60) + " min; " + std::to_string(f.pairs) +

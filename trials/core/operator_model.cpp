@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+
+#include "trials/core/sample_stats.h"
 
 namespace usar::trials {
 
@@ -118,11 +121,7 @@ OperatorActivity SimulatedOperator::activity() const {
   OperatorActivity a = activity_;
   a.stuck_alerts_seen = stuck_seen_.size();
   a.freed = free_s_.size();
-  if (!free_s_.empty()) {
-    std::vector<double> s = free_s_;
-    std::sort(s.begin(), s.end());
-    a.median_free_s = s.size() % 2 ? s[s.size() / 2] : 0.5 * (s[s.size() / 2 - 1] + s[s.size() / 2]);
-  }
+  a.median_free_s = median(free_s_);
   return a;
 }
 
@@ -297,18 +296,29 @@ bool SimulatedOperator::run_escape(const OperatorView& v, const RobotView& r, st
   return false;
 }
 
-void SimulatedOperator::act_teleoperated(const OperatorView& v, const RobotView& r, std::vector<OperatorCommand>& out) {
+void SimulatedOperator::answer_alerts(const OperatorView& v, const RobotView& r, std::vector<OperatorCommand>& out,
+                                      const std::function<void(const AlertView&)>& act) {
   for (const auto& a : v.open_alerts) {
     if (a.robot_id != r.robot_id || handled_alerts_.count(a.id) != 0 || !noticed(v, a.id)) continue;
+    // Victim alerts are answered by labelling once it is close enough; the rest by acting.
     if (a.kind == "victim_spotted") continue;
     if (!budget_left(v.now)) return;
     handled_alerts_.insert(a.id);
-    if (a.kind == "stuck" && escapes_.count(r.robot_id) == 0 && !given_up(v, r.robot_id)) {
-      ++activity_.stuck_answered;
-      start_escape(v, r, false, out);
-    }
+    act(a);
     if (!a.acknowledged && budget_left(v.now)) spend(v.now, out, AlertCommand{header(""), a.id, true, "handled"});
   }
+}
+
+bool SimulatedOperator::may_escape(const OperatorView& v, const AlertView& a, const RobotView& r) const {
+  return a.kind == "stuck" && escapes_.count(r.robot_id) == 0 && !given_up(v, r.robot_id);
+}
+
+void SimulatedOperator::act_teleoperated(const OperatorView& v, const RobotView& r, std::vector<OperatorCommand>& out) {
+  answer_alerts(v, r, out, [&](const AlertView& a) {
+    if (!may_escape(v, a, r)) return;
+    ++activity_.stuck_answered;
+    start_escape(v, r, false, out);
+  });
   if (escapes_.count(r.robot_id) != 0 || given_up(v, r.robot_id)) return;
   if (no_progress(v, r)) {
     ++activity_.replans;
@@ -383,13 +393,8 @@ void SimulatedOperator::tune_blending(const OperatorView& v, const RobotView& r,
 }
 
 void SimulatedOperator::act_blending(const OperatorView& v, const RobotView& r, std::vector<OperatorCommand>& out) {
-  for (const auto& a : v.open_alerts) {
-    if (a.robot_id != r.robot_id || handled_alerts_.count(a.id) != 0 || !noticed(v, a.id)) continue;
-    // Victim alerts are answered by labelling once it is close enough; the rest by acting.
-    if (a.kind == "victim_spotted") continue;
-    if (!budget_left(v.now)) return;
-    handled_alerts_.insert(a.id);
-    if (a.kind == "stuck" && escapes_.count(r.robot_id) == 0 && !given_up(v, r.robot_id)) {
+  answer_alerts(v, r, out, [&](const AlertView& a) {
+    if (may_escape(v, a, r)) {
       ++activity_.stuck_answered;
       start_escape(v, r, true, out);
       // One that keeps hitting walls is made more careful (5.4: "if the agent
@@ -409,8 +414,7 @@ void SimulatedOperator::act_blending(const OperatorView& v, const RobotView& r, 
       if (!path.empty()) send_route(v, r, path, out);
       last_guided_[r.robot_id] = v.now;
     }
-    if (!a.acknowledged && budget_left(v.now)) spend(v.now, out, AlertCommand{header(""), a.id, true, "handled"});
-  }
+  });
   if (escapes_.count(r.robot_id) != 0) return;
   tune_blending(v, r, out);
   // Guidance: a robot whose camera has found nothing new for a while, with no

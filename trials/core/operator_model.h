@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -153,6 +154,12 @@ class SimulatedOperator {
   void update_knowledge(const OperatorView& v);
   void choose_attention(const OperatorView& v, std::vector<bridge::OperatorCommand>& out);
   std::string teleop_next(const OperatorView& v) const;
+  /// Each noticed, unanswered alert of robot `r` (victim alerts excepted: labelling answers them): marked
+  /// answered, `act` on it, acknowledged; stops when the interaction budget is spent.
+  void answer_alerts(const OperatorView& v, const RobotView& r, std::vector<bridge::OperatorCommand>& out,
+                     const std::function<void(const AlertView&)>& act);
+  /// A stuck alert on a robot not being freed already and not given up on.
+  bool may_escape(const OperatorView& v, const AlertView& a, const RobotView& r) const;
   void act_teleoperated(const OperatorView& v, const RobotView& r, std::vector<bridge::OperatorCommand>& out);
   void act_blending(const OperatorView& v, const RobotView& r, std::vector<bridge::OperatorCommand>& out);
   void tune_blending(const OperatorView& v, const RobotView& r, std::vector<bridge::OperatorCommand>& out);

@@ -32,21 +32,17 @@ void OperatorGrid::mark_obstacle(const Vec2& p) {
   obstacle_[index(x, y)] = 1;
 }
 
-void OperatorGrid::clear_obstacles_near(const Vec2& p, double radius) {
+void OperatorGrid::set_within(std::vector<std::uint8_t>& layer, const Vec2& p, double radius, std::uint8_t value) {
   const int r = static_cast<int>(std::ceil(radius / cell_));
   const auto [cx, cy] = cell_of(p);
   for (int y = cy - r; y <= cy + r; ++y)
     for (int x = cx - r; x <= cx + r; ++x)
-      if (inside(x, y) && (centre(x, y) - p).norm() <= radius) obstacle_[index(x, y)] = 0;
+      if (inside(x, y) && (centre(x, y) - p).norm() <= radius) layer[index(x, y)] = value;
 }
 
-void OperatorGrid::mark_explored(const Vec2& p, double radius) {
-  const int r = static_cast<int>(std::ceil(radius / cell_));
-  const auto [cx, cy] = cell_of(p);
-  for (int y = cy - r; y <= cy + r; ++y)
-    for (int x = cx - r; x <= cx + r; ++x)
-      if (inside(x, y) && (centre(x, y) - p).norm() <= radius) explored_[index(x, y)] = 1;
-}
+void OperatorGrid::clear_obstacles_near(const Vec2& p, double radius) { set_within(obstacle_, p, radius, 0); }
+
+void OperatorGrid::mark_explored(const Vec2& p, double radius) { set_within(explored_, p, radius, 1); }
 
 std::size_t OperatorGrid::mark_view(const Pose2D& pose, double half_fov, double range) {
   const Vec2 o = pose.position();
@@ -109,8 +105,7 @@ bool OperatorGrid::near_obstacle(const Vec2& p, double clearance) const {
 }
 
 double OperatorGrid::explored_fraction() const {
-  const auto n = std::count(explored_.begin(), explored_.end(), std::uint8_t{1});
-  return static_cast<double>(n) / static_cast<double>(explored_.size());
+  return static_cast<double>(explored_cells()) / static_cast<double>(explored_.size());
 }
 
 void OperatorGrid::inflate(double r) {

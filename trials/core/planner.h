@@ -83,6 +83,8 @@ class OperatorGrid {
   std::size_t explored_cells() const;
 
  private:
+  /// Sets every cell of `layer` whose centre is within `radius` of `p`.
+  void set_within(std::vector<std::uint8_t>& layer, const Vec2& p, double radius, std::uint8_t value);
   std::size_t index(int x, int y) const { return static_cast<std::size_t>(y) * nx_ + static_cast<std::size_t>(x); }
   double width_, height_, cell_;
   double inflation_ = 0.0;  ///< the last inflate() radius

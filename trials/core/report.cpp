@@ -48,6 +48,14 @@ std::string level_name(double level) {
   return b;
 }
 
+/// A round upper bound for a chart's axis: 1, 2 or 5 times a power of ten, at least `v`.
+double round_top(double v) {
+  const double mag = std::pow(10.0, std::floor(std::log10(v)));
+  for (double f : {1.0, 2.0, 5.0})
+    if (f * mag >= v - 1e-9) return f * mag;
+  return 10.0 * mag;
+}
+
 std::vector<const TrialResult*> group(const std::vector<TrialResult>& results, double level, ControlSystem sys) {
   std::vector<const TrialResult*> g;
   for (const auto& r : results)
@@ -201,14 +209,7 @@ std::string plot_svg(const std::vector<TrialResult>& results, const StudyConfig&
     for (std::size_t k = 0; k < ser.mean.size(); ++k) ymax = std::max(ymax, ser.mean[k] + ser.sd[k]);
     lines.emplace_back(sys, std::move(ser));
   }
-  // A round upper bound: 1, 2 or 5 times a power of ten.
-  const double mag = std::pow(10.0, std::floor(std::log10(ymax)));
-  double top = mag;
-  for (double f : {1.0, 2.0, 5.0, 10.0})
-    if (f * mag >= ymax - 1e-9) {
-      top = f * mag;
-      break;
-    }
+  const double top = round_top(ymax);
   const double tmax = s.duration_s / 60.0;
   auto X = [&](double t_min) { return L + (W - L - R) * t_min / tmax; };
   auto Y = [&](double v) { return H - B - (H - T - B) * std::clamp(v / top, 0.0, 1.0); };
@@ -326,13 +327,7 @@ std::string immobile_by_level_svg(const std::vector<TrialResult>& results, const
       bars.push_back({level, sys, ser.mean.back(), ser.sd.back()});
       top = std::max(top, ser.mean.back() + ser.sd.back());
     }
-  const double mag = std::pow(10.0, std::floor(std::log10(top)));
-  double ymax = mag;
-  for (double f : {1.0, 2.0, 5.0, 10.0})
-    if (f * mag >= top - 1e-9) {
-      ymax = f * mag;
-      break;
-    }
+  const double ymax = round_top(top);
   auto Y = [&](double v) { return H - B - (H - T - B) * std::clamp(v / ymax, 0.0, 1.0); };
   const double group_w = (W - L - R) / std::max<std::size_t>(1, s.coverage_levels.size());
   const double bar_w = group_w * 0.8 / std::max<std::size_t>(1, s.control_systems.size());

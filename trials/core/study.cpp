@@ -7,6 +7,8 @@
 #include <functional>
 #include <numeric>
 
+#include "trials/core/sample_stats.h"
+
 namespace usar::trials {
 
 const char* name(ControlSystem s) {
@@ -115,16 +117,10 @@ Series aggregate(const std::vector<const TrialResult*>& trials, Metric m, double
     std::vector<double> xs;
     for (const TrialResult* r : trials)
       if (r != nullptr && !r->failed && !r->samples.empty()) xs.push_back(value_at(*r, m, t));
-    double mean = 0.0, sd = 0.0;
-    if (!xs.empty()) mean = std::accumulate(xs.begin(), xs.end(), 0.0) / static_cast<double>(xs.size());
-    if (xs.size() > 1) {
-      double ss = 0.0;
-      for (double x : xs) ss += (x - mean) * (x - mean);
-      sd = std::sqrt(ss / static_cast<double>(xs.size() - 1));
-    }
+    const MeanSd ms = mean_sd(xs);
     out.time_s.push_back(t);
-    out.mean.push_back(mean);
-    out.sd.push_back(sd);
+    out.mean.push_back(ms.mean);
+    out.sd.push_back(ms.sd);
     out.n.push_back(static_cast<int>(xs.size()));
   }
   return out;

@@ -5,18 +5,9 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "trials/core/sample_stats.h"
+
 namespace usar::trials {
-
-namespace {
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t m = v.size() / 2;
-  return v.size() % 2 == 1 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
-
-}  // namespace
 
 SignedRankResult signed_rank_greater(const std::vector<double>& a, const std::vector<double>& b, double zero) {
   if (a.size() != b.size())

@@ -1,0 +1,17 @@
+#pragma once
+
+#include <vector>
+
+namespace usar::trials {
+
+/// Mean and sample standard deviation (n - 1; 0 with fewer than two values).
+struct MeanSd {
+  double mean = 0.0;
+  double sd = 0.0;
+};
+MeanSd mean_sd(const std::vector<double>& xs);
+
+/// The median (the mean of the middle two for an even count); 0 for none.
+double median(std::vector<double> xs);
+
+}  // namespace usar::trials
