@@ -25,6 +25,7 @@ struct StudyOptions {
   std::vector<int> domains;      ///< explicit DDS domain per slot (instead of domain_base)
   bool report_only = false;      ///< rewrite tables, plots and report from out/trials/*.csv
   bool keep_logs = false;
+  bool record = false;           ///< record each trial to MCAP (out/trials/<trial>.mcap)
   std::string command;           ///< the command line, for the report
 };
 

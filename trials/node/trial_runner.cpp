@@ -1,6 +1,8 @@
 #include "trials/node/trial_runner.h"
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <thread>
 
@@ -27,15 +29,40 @@ TrialResult TrialRunner::run() {
   t0_ = Clock::now();
   prepare();
   open_readers();
+  if (settings_.record) start_recording();
   // The system, in the order it needs to come up (the sim waits for the controllers in lockstep).
   const TrialFiles files{layer_file_, settings_.study.operator_file, stats_file_};
   processes_ = std::make_unique<TrialProcesses>(trial_system(result_.spec, profile_->robot_ids(), files),
                                                 settings_.bin, dir_);
   wait_until_finished();
   processes_->stop();
+  if (recording_) recording_->stop(std::chrono::seconds(10));  // it finishes the file on SIGTERM
   score_rows();
   finish();
   return result_;
+}
+
+// The recorder starts before the system and is ready (its readers exist) before the sim's first tick.
+void TrialRunner::start_recording() {
+  const fs::path file = fs::absolute(settings_.out / fs::path(trial_csv_file(result_.spec)).replace_extension(".mcap"));
+  fs::create_directories(file.parent_path());
+  process::ChildOptions o;
+  o.argv = {(settings_.bin / "usar_record").string(), "--out", file.string(), "--no-viz", "--profile", layer_file_};
+  o.working_dir = dir_.string();
+  o.output = process::OutputMode::kFile;
+  o.output_file = (dir_ / "recorder.log").string();
+  recording_ = std::make_unique<process::ChildProcess>(o);
+  const auto deadline = Clock::now() + std::chrono::seconds(30);
+  auto ready = [&] {
+    std::ifstream log(o.output_file);
+    const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+    return text.find("recording ") != std::string::npos;
+  };
+  while (!ready()) {
+    if (!recording_->running() || Clock::now() > deadline)
+      throw std::runtime_error("usar_record did not start recording (" + o.output_file + ")");
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
 }
 
 void TrialRunner::prepare() {

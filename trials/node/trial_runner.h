@@ -32,6 +32,7 @@ struct TrialSettings {
   std::filesystem::path out;     ///< the results folder (a trial's logs go to out/logs/<id>)
   std::filesystem::path bin;     ///< where the system's programs are
   bool keep_logs = false;        ///< keep the logs of trials that ran (failed trials keep theirs anyway)
+  bool record = false;           ///< record the trial to MCAP (usar_record) beside its CSV
   int operator_every_ticks = 5;  ///< the operator profile's decision period, ticks
 };
 
@@ -52,6 +53,7 @@ class TrialRunner {
 
  private:
   void prepare();
+  void start_recording();
   void open_readers();
   void on_truth(const usar_msgs::msg::dds_::GroundTruthRobot_& g);
   void on_registry(const usar_msgs::msg::dds_::VictimRecord_& v);
@@ -96,6 +98,7 @@ class TrialRunner {
   ReaderPtr<usar_msgs::msg::dds_::InteractionCounts_PubSubType> interactions_reader_;
   ReaderPtr<usar_msgs::msg::dds_::SimClock_PubSubType> clock_reader_;
   std::unique_ptr<TrialProcesses> processes_;
+  std::unique_ptr<process::ChildProcess> recording_;  ///< usar_record, with --record
 };
 
 }  // namespace usar::trials

@@ -25,7 +25,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: usar_trials [--study thesis|ours|quick|fleet_sweep|robustness|FILE] [--out DIR] [--parallel N]\n"
-    "                   [--domain-base N | --domains A,B] [--report-only] [--keep-logs]\n"
+    "                   [--domain-base N | --domains A,B] [--report-only] [--keep-logs] [--record]\n"
     "Runs a study of the thesis's chapter-5 experiment (lockstep, headless) and writes\n"
     "DIR (default results/<study>): trials/*.csv, tables.md, plots/*.svg, report.md.";
 
@@ -52,7 +52,8 @@ int main(int argc, char** argv) {
                   for (const auto& d : usar::cli::split_list(v)) o.domains.push_back(usar::cli::to_int(d));
                 })
         .flag("--report-only", "rewrite the tables, plots and report from DIR/trials/*.csv", o.report_only)
-        .flag("--keep-logs", "keep every trial's logs (failed trials keep theirs anyway)", o.keep_logs);
+        .flag("--keep-logs", "keep every trial's logs (failed trials keep theirs anyway)", o.keep_logs)
+        .flag("--record", "record every trial's DDS samples to DIR/trials/<trial>.mcap (docs/recording.md)", o.record);
     if (!parser.parse(argc, argv)) return 0;
     o.command = "usar_trials";
     for (int i = 1; i < argc; ++i) o.command += std::string(" ") + argv[i];

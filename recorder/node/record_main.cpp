@@ -1,0 +1,139 @@
+// usar_record_dds: the DDS side of `./usar record`. Reads every topic of the system (or the
+// --topics named) with raw-CDR type support and writes each sample, as received, to stdout
+// as recorder pipe frames (recorder/core/frames.h), stamped in sim time (SimStamper). The
+// MCAP side (recorder/js/record.cjs) reads the pipe and writes the file.
+#include <usar_idl/bundle.h>
+
+#include <csignal>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <utility>
+
+#include "common/core/log.h"
+#include "recorder/core/frames.h"
+#include "recorder/core/sim_stamper.h"
+#include "recorder/node/dds_types.h"
+#include "system/node/node_main.h"
+
+namespace usar::recorder {
+namespace {
+
+/// Frames to stdout, one writer at a time; channels numbered per (topic, writer) on first use.
+class PipeOut {
+ public:
+  PipeOut() { std::setvbuf(stdout, nullptr, _IOFBF, 1 << 20); }
+
+  void hello(const nlohmann::json& j) { put(Hello{j.dump()}); }
+
+  void on_change(const Received& r) {
+    std::lock_guard<std::mutex> l(m_);
+    if (failed_) return;
+    const std::uint32_t ch = channel_locked(r);
+    if (r.cdr == nullptr) {
+      put_locked(InstanceChange{ch, r.sequence});
+      ++changes_;
+      return;
+    }
+    if (r.clock_ns) emit_locked(stamper_.on_clock(*r.clock_ns));
+    Sample s;
+    s.channel = ch;
+    s.sequence = r.sequence;
+    s.cdr = *r.cdr;
+    emit_locked(stamper_.on_sample(std::move(s)));
+    ++counts_[std::string(r.topic)];
+    if (r.clock_ns) std::fflush(stdout);
+  }
+
+  /// Writes what is held and flushes; returns the samples written per topic.
+  std::map<std::string, std::size_t> finish() {
+    std::lock_guard<std::mutex> l(m_);
+    emit_locked(stamper_.finish());
+    std::fflush(stdout);
+    return counts_;
+  }
+  std::size_t instance_changes() const { return changes_; }
+  bool failed() const { return failed_; }
+
+ private:
+  std::uint32_t channel_locked(const Received& r) {
+    auto key = std::make_pair(std::string(r.topic), r.writer);
+    auto it = channels_.find(key);
+    if (it != channels_.end()) return it->second;
+    const auto id = static_cast<std::uint32_t>(channels_.size() + 1);
+    const dds::TopicInfo* t = dds::find_topic(r.topic);
+    put_locked(ChannelDef{id, key.first, t ? std::string(t->type) : std::string(), r.writer});
+    channels_.emplace(std::move(key), id);
+    return id;
+  }
+  void emit_locked(const std::vector<Sample>& samples) {
+    for (const auto& s : samples) put_locked(s);
+  }
+  void put(const Frame& f) {
+    std::lock_guard<std::mutex> l(m_);
+    put_locked(f);
+  }
+  void put_locked(const Frame& f) {
+    const std::string bytes = encode(f);
+    if (std::fwrite(bytes.data(), 1, bytes.size(), stdout) != bytes.size()) {
+      failed_ = true;  // the MCAP side is gone
+      node::request_shutdown();
+    }
+  }
+
+  std::mutex m_;
+  SimStamper stamper_;
+  std::map<std::pair<std::string, std::string>, std::uint32_t> channels_;
+  std::map<std::string, std::size_t> counts_;
+  std::size_t changes_ = 0;
+  bool failed_ = false;
+};
+
+int record(int argc, char** argv) {
+  node::Args args;
+  std::vector<std::string> topics;
+  cli::ArgParser parser(
+      "usage: usar_record_dds [--topics t1,t2]... [--profile P] [--set key=value]... [--domain N] [--duration S]",
+      "Writes every DDS sample of the system (or of --topics) to stdout as recorder pipe frames, in sim time.");
+  node::add_service_flags(parser, args);
+  parser.repeated("--topics", "t1,t2", "only these topics (names as in docs/topics.md)", topics);
+  if (!parser.parse(argc, argv)) return 0;
+  const Profile profile = node::load(args);
+  std::vector<std::string> wanted;
+  for (const auto& list : topics)
+    for (auto& t : cli::split_list(list)) wanted.push_back(std::move(t));
+  if (wanted.empty()) wanted = all_topics(profile);
+  node::install_signal_handlers();
+  std::signal(SIGPIPE, SIG_IGN);
+
+  PipeOut out;
+  // Where the bridge's Foxglove WebSocket is (the MCAP side records its /viz/* channels there).
+  nlohmann::json foxglove = nullptr;
+  if (profile.hmi.foxglove.enabled) {
+    const std::string host = profile.hmi.foxglove.host == "0.0.0.0" ? "127.0.0.1" : profile.hmi.foxglove.host;
+    foxglove = "ws://" + host + ":" + std::to_string(profile.hmi.foxglove.port);
+  }
+  out.hello({{"idl", std::string(usar::idl::bundle())}, {"profile", profile.name}, {"topics", wanted},
+             {"foxglove", foxglove}});
+  dds::Participant participant(profile.dds, profile.qos, profile.time_scale(), "usar_record");
+  std::vector<std::unique_ptr<Tap>> taps;
+  for (const auto& t : wanted)
+    taps.push_back(make_tap(participant, t, [&out](const Received& r) { out.on_change(r); }));
+  log::info("record") << "recording " << wanted.size() << " topic(s) on domain " << participant.domain();
+  node::wait_for_shutdown(args.duration_s);
+  taps.clear();  // no callback after this
+  const auto counts = out.finish();
+  std::size_t total = 0;
+  for (const auto& [t, n] : counts) total += n;
+  log::info("record") << total << " sample(s) on " << counts.size() << " topic(s), " << out.instance_changes()
+                      << " instance change(s)";
+  return out.failed() ? 1 : 0;
+}
+
+}  // namespace
+}  // namespace usar::recorder
+
+int main(int argc, char** argv) {
+  return usar::node::run("record", [&] { return usar::recorder::record(argc, argv); });
+}
