@@ -51,3 +51,8 @@ if(BUILD_TESTING)
              LINK usar_test_support usar_profile usar_dds nlohmann_json::nlohmann_json DDS TIMEOUT 300)
   add_dependencies(recorder_record_replay_test usar_sim usar_intervention ${USAR_RECORDER_TARGETS})
 endif()
+if(BUILD_TESTING)
+  # Replay drives the console: a recorded run of the default system fed to a fresh bridge.
+  usar_test(NAME recorder_replay_console_test COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/replay_console_test.cjs
+            DDS TIMEOUT 240 LABELS js ENVIRONMENT "NODE_PATH=${USAR_RECORDER_JS_DIR}/node_modules")
+endif()
