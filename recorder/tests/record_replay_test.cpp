@@ -3,8 +3,8 @@
 // sim, intervention service, a driver answering its frames, and `usar_record`):
 // - the MCAP file, opened with @mcap/core and decoded with @foxglove/omgidl-serialization
 //   (usar_mcap_inspect), holds exactly the samples an independent DDS reader saw during the
-//   same run: the same count per topic, the same (writer, sequence number) pairs, the same CDR
-//   bytes and the same decoded content;
+//   same run while both were matched: the same count per topic, the same (writer, sequence
+//   number) pairs, the same CDR bytes and the same decoded content (tick, robot);
 // - replayed (`usar_replay`) into a fresh intervention service, it raises the same stuck alert
 //   (recogniser, robot, tick, sim time, message); replaying the recording without the driver's
 //   commands, the control case, raises none, so the alert comes from the replayed inputs.
@@ -181,7 +181,7 @@ Episode& episode() {
                              << "hmi: {foxglove: {enabled: false}, http: {enabled: false}}\n"
                              << "world: {source: file, file: " << kCornerWorld << "}\n"
                              << "sim: {clock: {speed: 2.0}}\n"
-                             << "qos: {sensor: {reliability: reliable}}\n"
+                             << "qos: {sensor: {reliability: reliable}, clock: {reliability: reliable}}\n"
                              << "intervention: {journal_path: " << (*r.dir / "live.journal").string() << "}\n";
     r.mcap = (*r.dir / "episode.mcap").string();
     const Profile p = load_profile(r.profile);
@@ -232,16 +232,40 @@ TEST(Recording, HoldsExactlyTheSamplesADdsReaderSawByteForByteAndDecodesWithFoxg
     if (m.contains("raised_tick")) s.tick = m["raised_tick"].get<std::string>();
     recorded[{topic, j["writer"], j["sequence"].get<std::uint64_t>()}] = s;
   }
+  // Per writer, the sequence numbers both readers were matched for: the witness and the
+  // recorder discover the sim's writers at slightly different moments (volatile samples sent
+  // before a reader matched never reach it), so the first few may be in one and not the other.
+  struct Range {
+    std::uint64_t lo = UINT64_MAX, hi = 0;
+    void add(std::uint64_t s) { lo = std::min(lo, s), hi = std::max(hi, s); }
+  };
+  std::map<std::pair<std::string, std::string>, Range> witnessed_range, recorded_range;
+  for (const auto& [k, s] : e.witnessed) witnessed_range[{std::get<0>(k), std::get<1>(k)}].add(std::get<2>(k));
+  for (const auto& [k, s] : recorded) recorded_range[{std::get<0>(k), std::get<1>(k)}].add(std::get<2>(k));
+  auto in_both = [&](const SampleKey& k) {
+    const std::pair<std::string, std::string> w{std::get<0>(k), std::get<1>(k)};
+    if (!witnessed_range.count(w) || !recorded_range.count(w)) return false;
+    const auto lo = std::max(witnessed_range[w].lo, recorded_range[w].lo);
+    const auto hi = std::min(witnessed_range[w].hi, recorded_range[w].hi);
+    return std::get<2>(k) >= lo && std::get<2>(k) <= hi;
+  };
   for (const auto& topic : Witness::topics()) {
-    std::size_t in_file = 0, witnessed = 0;
-    for (const auto& [k, s] : recorded) in_file += std::get<0>(k) == topic;
-    for (const auto& [k, s] : e.witnessed) witnessed += std::get<0>(k) == topic;
+    std::size_t in_file = 0, witnessed = 0, file_total = 0, witness_total = 0;
+    for (const auto& [k, s] : recorded)
+      if (std::get<0>(k) == topic) ++file_total, in_file += in_both(k);
+    for (const auto& [k, s] : e.witnessed)
+      if (std::get<0>(k) == topic) ++witness_total, witnessed += in_both(k);
     EXPECT_GT(witnessed, 0u) << topic << ": the witness saw nothing (the comparison would be empty)";
-    EXPECT_EQ(in_file, witnessed) << topic;
-    std::cout << "[ measured ] " << topic << ": " << witnessed << " sample(s) seen, " << in_file << " recorded\n";
+    EXPECT_EQ(in_file, witnessed) << topic << ": samples in the file and seen by the witness, while both were matched";
+    // Only the start may differ (discovery): at most the first second of the episode (2 s of sim at 2x).
+    EXPECT_GE(witnessed * 10, witness_total * 8) << topic;
+    EXPECT_GE(in_file * 10, file_total * 8) << topic;
+    std::cout << "[ measured ] " << topic << ": " << witnessed << " sample(s) both saw; the witness alone "
+              << witness_total - witnessed << ", the recording alone " << file_total - in_file << "\n";
   }
   std::size_t mismatched = 0;
   for (const auto& [k, w] : e.witnessed) {
+    if (!in_both(k)) continue;
     const auto it = recorded.find(k);
     if (it == recorded.end()) {
       if (++mismatched < 5) ADD_FAILURE() << std::get<0>(k) << " " << std::get<1>(k) << " #" << std::get<2>(k) << " not recorded";
