@@ -56,3 +56,11 @@ if(BUILD_TESTING)
   usar_test(NAME recorder_replay_console_test COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/replay_console_test.cjs
             DDS TIMEOUT 240 LABELS js ENVIRONMENT "NODE_PATH=${USAR_RECORDER_JS_DIR}/node_modules")
 endif()
+if(BUILD_TESTING)
+  # usar_trials --record: the same CSV as without, and a complete recording per trial.
+  usar_next_domain(recorder_trials_domain)
+  usar_test(NAME recorder_trials_record_test
+            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/trials_record_test.sh ${CMAKE_BINARY_DIR}/bin
+                    ${CMAKE_BINARY_DIR}/recorder_trials ${recorder_trials_domain}
+            LABELS dds trials TIMEOUT 400)
+endif()

@@ -1,5 +1,5 @@
 // Opens a recording with @mcap/core and checks it as a Foxglove user's tools would: every
-// channel has a schema, every `cdr` message decodes with @foxglove/omgidl-serialization against
+// channel has a schema, so does every topic the recorder read (usar.recording metadata), every `cdr` message decodes with @foxglove/omgidl-serialization against
 // its `omgidl` schema, every json message parses; per DDS writer, counts samples and sequence
 // gaps (a change without data, recorded in the usar.recording metadata, is not a gap).
 // Prints one JSON summary; --dump FILE writes one JSON line per DDS sample (topic, writer,
@@ -44,7 +44,15 @@ async function main() {
     }
   }
   let changes = {};
-  for await (const m of reader.readMetadata({ name: "usar.recording" })) changes = JSON.parse(m.metadata.get("channels") || "{}");
+  let recordedTypes = {};
+  for await (const m of reader.readMetadata({ name: "usar.recording" })) {
+    changes = JSON.parse(m.metadata.get("channels") || "{}");
+    recordedTypes = JSON.parse(m.metadata.get("topics") || "{}");
+  }
+  // Every topic the recorder read has its type's schema in the file, samples or not.
+  const schemaNames = new Set([...reader.schemasById.values()].map((s) => s.name));
+  for (const [topic, type] of Object.entries(recordedTypes))
+    if (!schemaNames.has(type)) problems.push(`topic ${topic}: no schema ${type}`);
 
   const seqs = new Map(); // channel id -> sequence numbers seen
   let total = 0;
@@ -93,6 +101,7 @@ async function main() {
     messages: total,
     channels: reader.channelsById.size,
     schemas: reader.schemasById.size,
+    recorded_topics: Object.keys(recordedTypes).length,
     sim_seconds: minT === null ? 0 : Number(maxT - minT) / 1e9,
     problems,
     topics,

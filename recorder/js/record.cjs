@@ -78,6 +78,11 @@ async function main() {
     if (f.kind === "hello") {
       hello = f.json;
       idl = f.json.idl;
+      // Every recorded topic's schema, whether or not a sample comes.
+      for (const type of new Set(Object.values(f.json.types || {})))
+        serial.run(async () => {
+          if (!schemas.has(type)) schemas.set(type, await writer.registerSchema({ name: type, encoding: "omgidl", data: Buffer.from(idl) }));
+        });
     } else if (f.kind === "channel") {
       const entry = { mcap: 0, topic: f.topic, writer: f.writer, samples: 0, changes: 0 };
       channels.set(f.id, entry);
@@ -144,7 +149,7 @@ async function main() {
       name: "usar.recording",
       metadata: new Map([
         ["profile", hello ? String(hello.profile) : ""],
-        ["topics", JSON.stringify(hello ? hello.topics : [])],
+        ["topics", JSON.stringify(hello ? hello.types : {})],
         ["time", "sim time (rt/usar/clock); samples before the first clock sample carry its time"],
         ["channels", JSON.stringify(perChannel)],
       ]),

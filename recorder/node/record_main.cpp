@@ -114,8 +114,11 @@ int record(int argc, char** argv) {
     const std::string host = profile.hmi.foxglove.host == "0.0.0.0" ? "127.0.0.1" : profile.hmi.foxglove.host;
     foxglove = "ws://" + host + ":" + std::to_string(profile.hmi.foxglove.port);
   }
+  nlohmann::json types = nlohmann::json::object();  // topic -> DDS type: every schema goes in the file
+  for (const auto& t : wanted)
+    if (const dds::TopicInfo* info = dds::find_topic(t)) types[t] = std::string(info->type);
   out.hello({{"idl", std::string(usar::idl::bundle())}, {"profile", profile.name}, {"topics", wanted},
-             {"foxglove", foxglove}});
+             {"types", types}, {"foxglove", foxglove}});
   dds::Participant participant(profile.dds, profile.qos, profile.time_scale(), "usar_record");
   std::vector<std::unique_ptr<Tap>> taps;
   for (const auto& t : wanted)
