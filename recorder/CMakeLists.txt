@@ -13,7 +13,6 @@ usar_warnings(usar_record_dds)
 add_executable(usar_replay_dds node/replay_main.cpp)
 target_link_libraries(usar_replay_dds PRIVATE recorder_core recorder_dds usar_node)
 usar_warnings(usar_replay_dds)
-install(TARGETS usar_record_dds usar_replay_dds RUNTIME DESTINATION bin)
 
 # The MCAP side's packages, from the committed lock file, beside the console's (build/recorder_js).
 set(USAR_RECORDER_JS_DIR ${CMAKE_BINARY_DIR}/recorder_js CACHE INTERNAL "node_modules of the MCAP recorder")
