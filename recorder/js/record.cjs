@@ -71,6 +71,7 @@ async function main() {
   const schemas = new Map(); // DDS type name -> MCAP schema id
   const channels = new Map(); // pipe channel id -> {mcap, topic, writer, samples, changes}
   const stats = { samples: 0, viz: 0 };
+  const pace = { first: null, last: null }; // sim and wall time of the first and last clock sample
 
   const child = spawn(path.join(bin, "usar_record_dds"), opts.pass, { stdio: ["ignore", "pipe", "inherit"] });
   const decoder = new FrameDecoder();
@@ -101,6 +102,11 @@ async function main() {
       });
     } else if (f.kind === "sample") {
       const entry = channels.get(f.channel);
+      if (entry.topic === "rt/usar/clock") {
+        const wall = process.hrtime.bigint();
+        if (!pace.first) pace.first = { sim: f.logTime, wall };
+        pace.last = { sim: f.logTime, wall };
+      }
       entry.samples++;
       stats.samples++;
       serial.run(() =>
@@ -152,6 +158,9 @@ async function main() {
         ["topics", JSON.stringify(hello ? hello.types : {})],
         ["time", "sim time (rt/usar/clock); samples before the first clock sample carry its time"],
         ["channels", JSON.stringify(perChannel)],
+        // Sim seconds per wall second between the first and last clock sample: the recorded speed.
+        ["speed", pace.first && pace.last.wall > pace.first.wall
+          ? String(Number(pace.last.sim - pace.first.sim) / Number(pace.last.wall - pace.first.wall)) : ""],
       ]),
     });
     await writer.end();

@@ -1,6 +1,7 @@
 // The MCAP side of `./usar replay`: reads an MCAP recording with @mcap/core and feeds its DDS
 // channels (message encoding `cdr`, metadata dds_type) to usar_replay_dds, which publishes the
-// bytes unchanged; paced by the recording's log times (sim time) at --rate R, or --rate max.
+// bytes unchanged; paced by the recording's log times (sim time) at R times the speed it was
+// recorded at (--rate R; measured by the recorder on the clock topic), or --rate max.
 // The /viz/* channels are not replayed: a bridge on the replayed bus draws them again.
 //
 //   node replay.cjs FILE.mcap [--rate 1|R|max] [--topics t1,t2] [--exclude t1,t2] [usar_replay_dds flags...]
@@ -31,7 +32,7 @@ function parseArgs(argv) {
     if (a === "--rate") {
       const v = value();
       o.rate = v === "max" ? Infinity : Number(v);
-      if (!(o.rate > 0)) usage(`--rate '${v}': allowed a number > 0 or max`);
+      if (!(o.rate > 0)) usage(`--rate '${v}': allowed a number > 0 (1: the recorded speed) or max`);
     } else if (a === "--topics") o.topics = new Set(value().split(","));
     else if (a === "--exclude") for (const t of value().split(",")) o.exclude.add(t);
     else if (a === "-h" || a === "--help") usage();
@@ -47,6 +48,15 @@ function parseArgs(argv) {
 
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
+/** Sim seconds per wall second the recording was made at (its usar.recording metadata); 1 if it does not say. */
+async function recordedSpeed(reader) {
+  for await (const m of reader.readMetadata({ name: "usar.recording" })) {
+    const speed = Number(m.metadata.get("speed"));
+    if (speed > 0) return speed;
+  }
+  return 1;
+}
+
 async function main() {
   const opts = parseArgs(process.argv.slice(2));
   const bin = process.env.USAR_BIN || path.join(__dirname, "..", "..", "build", "bin");
@@ -60,6 +70,11 @@ async function main() {
     wanted.push(ch);
   }
   if (wanted.length === 0) throw new Error(`${opts.file}: no DDS channel to replay`);
+  const speed = await recordedSpeed(reader);
+  const pace = opts.rate * speed; // sim seconds per wall second
+  process.stderr.write(
+    `replay: recorded at ${speed.toFixed(2)}x real time; replaying ${opts.rate === Infinity ? "as fast as possible" : `at ${pace.toFixed(2)}x`}\n`,
+  );
 
   const child = spawn(path.join(bin, "usar_replay_dds"), opts.pass, { stdio: ["pipe", "pipe", "inherit"] });
   const exited = new Promise((resolve) => child.on("close", (c) => resolve(c === null ? 128 : c)));
@@ -84,7 +99,7 @@ async function main() {
     if (!ids.has(m.channelId)) continue;
     if (t0 === null) t0 = m.logTime;
     if (opts.rate !== Infinity) {
-      const dueNs = Number(m.logTime - t0) / opts.rate;
+      const dueNs = Number(m.logTime - t0) / pace;
       const aheadMs = (dueNs - Number(process.hrtime.bigint() - wall0)) / 1e6;
       if (aheadMs > 1) await sleep(aheadMs);
     }

@@ -293,7 +293,7 @@ std::optional<msg::Alert_> replay_into_fresh_service(const Episode& e, const std
   Process iv(tag + "_intervention", "usar_intervention",
              {"--profile", e.profile, "--set", "intervention.journal_path=" + (*e.dir / (tag + ".journal")).string()});
   Process replay(tag + "_replay", "usar_replay",
-                 {e.mcap, "--rate", "2", "--exclude", exclude, "--wait-for", "rt/usar/sensors", "--profile", e.profile});
+                 {e.mcap, "--rate", "1", "--exclude", exclude, "--wait-for", "rt/usar/sensors", "--profile", e.profile});
   const int rc = replay.wait(std::chrono::duration_cast<std::chrono::milliseconds>(3 * kEventDeadline));
   // What the service still does with the last inputs: its reply to a probe would prove it, but
   // its alerts are all we read, so wait for the stuck alert itself (bounded).
