@@ -92,6 +92,9 @@ async function main() {
     const span = list[list.length - 1] - list[0] + 1;
     const known = changes[`${ch.topic} ${ch.metadata.get("dds_writer")}`] || { instance_changes: 0 };
     topics[ch.topic].gaps += Math.max(0, span - list.length - known.instance_changes);
+    // > 1: the recorder matched this writer after its first samples (volatile ones are then not
+    // in the file) or the writer's history no longer held them.
+    topics[ch.topic].first_sequence = Math.max(topics[ch.topic].first_sequence || 0, list[0]);
   }
   if (dump) fs.closeSync(dump);
   await handle.close();

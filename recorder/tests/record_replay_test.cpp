@@ -249,17 +249,23 @@ TEST(Recording, HoldsExactlyTheSamplesADdsReaderSawByteForByteAndDecodesWithFoxg
     const auto hi = std::min(witnessed_range[w].hi, recorded_range[w].hi);
     return std::get<2>(k) >= lo && std::get<2>(k) <= hi;
   };
+  // Only the start may differ (whichever reader discovered the sim first): once both are matched,
+  // neither may miss a sample to the end.
+  auto after_both = [&](const SampleKey& k) {
+    const std::pair<std::string, std::string> w{std::get<0>(k), std::get<1>(k)};
+    return witnessed_range.count(w) && recorded_range.count(w) &&
+           std::get<2>(k) > std::min(witnessed_range[w].hi, recorded_range[w].hi);
+  };
   for (const auto& topic : Witness::topics()) {
-    std::size_t in_file = 0, witnessed = 0, file_total = 0, witness_total = 0;
+    std::size_t in_file = 0, witnessed = 0, file_total = 0, witness_total = 0, late = 0;
     for (const auto& [k, s] : recorded)
-      if (std::get<0>(k) == topic) ++file_total, in_file += in_both(k);
+      if (std::get<0>(k) == topic) ++file_total, in_file += in_both(k), late += after_both(k);
     for (const auto& [k, s] : e.witnessed)
-      if (std::get<0>(k) == topic) ++witness_total, witnessed += in_both(k);
+      if (std::get<0>(k) == topic) ++witness_total, witnessed += in_both(k), late += after_both(k);
     EXPECT_GT(witnessed, 0u) << topic << ": the witness saw nothing (the comparison would be empty)";
     EXPECT_EQ(in_file, witnessed) << topic << ": samples in the file and seen by the witness, while both were matched";
-    // Only the start may differ (discovery): at most the first second of the episode (2 s of sim at 2x).
-    EXPECT_GE(witnessed * 10, witness_total * 8) << topic;
-    EXPECT_GE(in_file * 10, file_total * 8) << topic;
+    EXPECT_EQ(late, 0u) << topic << ": one reader has samples after the other's last: it missed the end";
+    EXPECT_GE(witnessed * 2, witness_total) << topic << ": most of the episode is compared";
     std::cout << "[ measured ] " << topic << ": " << witnessed << " sample(s) both saw; the witness alone "
               << witness_total - witnessed << ", the recording alone " << file_total - in_file << "\n";
   }

@@ -25,9 +25,9 @@ operator: $here/../../trials/config/operator.yaml
 profile: thesis_lockstep
 YAML
 "$bin/usar_trials" --study "$out/study.yaml" --out "$out/plain" --domains "$domain" > "$out/plain.log" 2>&1 ||
-  fail "the unrecorded study failed (see $out/plain.log)"
-"$bin/usar_trials" --study "$out/study.yaml" --out "$out/recorded" --domains "$domain" --record > "$out/recorded.log" 2>&1 ||
-  fail "the recorded study failed (see $out/recorded.log)"
+  fail "the unrecorded study failed: $(tail -20 "$out/plain.log")"
+"$bin/usar_trials" --study "$out/study.yaml" --out "$out/recorded" --domains "$domain" --record --keep-logs > "$out/recorded.log" 2>&1 ||
+  fail "the recorded study failed: $(tail -20 "$out/recorded.log"; cat "$out"/recorded/logs/*/recorder.log 2>/dev/null)"
 shopt -s nullglob
 plain_mcaps=("$out"/plain/trials/*.mcap)
 [ "${#plain_mcaps[@]}" -eq 0 ] || fail "an unrecorded study wrote ${plain_mcaps[*]}"
@@ -35,20 +35,26 @@ n=0
 for a in "$out"/plain/trials/*.csv; do
   b="$out/recorded/trials/$(basename "$a")"
   [ -f "$b" ] || fail "the recorded run has no $(basename "$a")"
-  grep -q 'failed=0' "$a" && grep -q 'failed=0' "$b" || fail "a trial failed (see $out/*.log)"
-  diff <(grep -v '^#' "$a") <(grep -v '^#' "$b") || fail "recording changed the trial's CSV $(basename "$a")"
+  grep -q 'failed=0' "$a" && grep -q 'failed=0' "$b" ||
+    fail "a trial failed: $(grep -h '^#' "$a" "$b"); $(tail -5 "$out"/*.log)"
+  diff <(grep -v '^#' "$a") <(grep -v '^#' "$b") || fail "recording changed the trial's CSV $(basename "$a") (above: < unrecorded, > recorded)"
   mcap="${b%.csv}.mcap"
   [ -f "$mcap" ] || fail "no recording $mcap"
   "$bin/usar_mcap_inspect" "$mcap" > "$out/inspect.json" || fail "the recording does not open or decode: $(cat "$out/inspect.json")"
   python3 - "$out/inspect.json" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1]))
-gaps = {t: v["gaps"] for t, v in j["topics"].items() if v["gaps"]}
-assert not gaps, f"sequence gaps: {gaps}"
+# The clock is best effort (docs/topics.md: informational) in every profile: DDS may drop a
+# sample of it before any reader, so a gap there is not the recorder's. Every other stream of a
+# lockstep trial is reliable.
+gaps = {t: v["gaps"] for t, v in j["topics"].items() if v["gaps"] and t != "rt/usar/clock"}
+assert not gaps, f"sequence gaps: {gaps}; {json.dumps(j, indent=1)}"
 for t in ["rt/usar/sensors", "rt/usar/cmd_vel", "rt/usar/status", "rt/usar/lockstep/ready", "rt/usar/alerts/progress"]:
     assert j["topics"].get(t, {}).get("messages", 0) > 0, f"{t} not recorded: {sorted(j['topics'])}"
 assert j["sim_seconds"] >= 39, f"{j['sim_seconds']} s of sim time recorded, expected the trial's 40"
-print(f"[ measured ] {j['messages']} messages, {j['bytes']} bytes, {j['sim_seconds']} s sim, no gap")
+clock_gaps = j["topics"].get("rt/usar/clock", {}).get("gaps", 0)
+print(f"[ measured ] {j['messages']} messages, {j['bytes']} bytes, {j['sim_seconds']} s sim, "
+      f"no gap on reliable streams, {clock_gaps} on the best-effort clock")
 PY
   n=$((n + 1))
 done
