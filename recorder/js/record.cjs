@@ -167,6 +167,10 @@ async function main() {
   });
   await handle.close();
   if (serial.error) throw serial.error;
+  if (code !== 0 && stats.samples === 0) {
+    fs.unlinkSync(opts.out); // the DDS side refused to start (a bad flag, profile or topic): no file
+    process.exit(code);
+  }
   const size = fs.statSync(opts.out).size;
   process.stderr.write(
     `record: ${opts.out}: ${stats.samples} DDS sample(s) on ${channels.size} channel(s), ` +
@@ -239,6 +243,6 @@ function startViz(urlOf, writer, serial, schemas, stats) {
 }
 
 main().catch((e) => {
-  process.stderr.write(`record: ${e.stack || e}\n`);
+  process.stderr.write(`record: ${e.message || e}\n`);
   process.exit(1);
 });

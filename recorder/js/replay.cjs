@@ -114,6 +114,6 @@ async function main() {
 }
 
 main().catch((e) => {
-  process.stderr.write(`replay: ${e.stack || e}\n`);
+  process.stderr.write(`replay: ${e.message || e}\n`);
   process.exit(1);
 });
