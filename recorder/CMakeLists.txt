@@ -63,3 +63,6 @@ if(BUILD_TESTING)
                     ${CMAKE_BINARY_DIR}/recorder_trials ${recorder_trials_domain}
             LABELS dds trials TIMEOUT 400)
 endif()
+if(BUILD_TESTING)
+  usar_gtest(recorder_cdr_passthrough_test SOURCES tests/cdr_passthrough_test.cpp LINK usar_dds)
+endif()
