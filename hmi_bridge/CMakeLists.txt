@@ -17,7 +17,7 @@ add_custom_command(OUTPUT ${schema_cpp}
   COMMENT "Embedding Foxglove JSON schemas" VERBATIM)
 
 usar_core_library(bridge_core
-  SOURCES core/commands.cpp core/command_gateway.cpp core/fleet_knowledge.cpp core/reply_tracker.cpp core/interaction_counter.cpp
+  SOURCES core/commands.cpp core/command_gateway.cpp core/fleet_knowledge.cpp core/reply_tracker.cpp core/interaction_counter.cpp core/rate_limiter.cpp
           core/victim_registry.cpp core/fleet_view.cpp core/outbound_queue.cpp core/json_commands.cpp
           core/merged_map.cpp core/periodic_schedule.cpp core/client_topics.cpp core/foxglove/protocol.cpp core/foxglove/viz.cpp ${schema_cpp}
   DEPENDS usar_common_core controller_core nlohmann_json::nlohmann_json)
@@ -57,7 +57,7 @@ usar_warnings(usar_bridge)
 
 if(BUILD_TESTING)
   usar_gtest(bridge_core_test SOURCES tests/bridge_core_test.cpp tests/command_gateway_test.cpp tests/validation_test.cpp tests/protocol_test.cpp
-             tests/merged_map_test.cpp tests/node_decisions_test.cpp
+             tests/merged_map_test.cpp tests/node_decisions_test.cpp tests/rate_limiter_test.cpp
              LINK bridge_core)
   target_compile_definitions(bridge_core_test PRIVATE USAR_OCCUPANCY_VECTORS="${USAR_OCCUPANCY_VECTORS}")
   usar_gtest(bridge_convert_test SOURCES tests/convert_test.cpp LINK bridge_convert)
@@ -70,6 +70,16 @@ add_executable(bridge_load bench/bridge_load.cpp)
 target_link_libraries(bridge_load PRIVATE usar_profile usar_dds usar_process Boost::boost nlohmann_json::nlohmann_json Threads::Threads)
 set_target_properties(bridge_load PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 usar_warnings(bridge_load)
+# `./usar bench flood`: one participant floods operator commands, another operator is timed.
+add_executable(flood bench/command_flood.cpp)
+target_link_libraries(flood PRIVATE usar_profile usar_dds usar_process Threads::Threads)
+set_target_properties(flood PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+usar_warnings(flood)
+if(BUILD_TESTING)
+  usar_test(NAME bridge_flood_smoke COMMAND $<TARGET_FILE:flood> --seconds 3 --rate 10000
+            DDS TIMEOUT 120 LABELS bench-smoke)
+  add_dependencies(flood usar_sim usar_controller usar_bridge)
+endif()
 if(BUILD_TESTING)
   usar_test(NAME bridge_load_smoke COMMAND $<TARGET_FILE:bridge_load> --robots 10 --clients 2 --seconds 2
             DDS TIMEOUT 120 LABELS bench-smoke)

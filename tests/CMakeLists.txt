@@ -47,6 +47,15 @@ add_dependencies(integration_controller_explore_test ${USAR_SERVICE_TARGETS})
 usar_gtest(docs_topics_test SOURCES docs/topics_doc_test.cpp LINK usar_dds usar_test_support)
 usar_gtest(architecture_test SOURCES architecture/architecture_test.cpp LINK usar_test_support)
 
+# An external operator tool written against the IDL and Fast DDS's own API only (issue 21, item 8).
+add_executable(fastdds_operator_peer interop/fastdds_operator_peer.cpp)
+target_link_libraries(fastdds_operator_peer PRIVATE usar_idl)
+set_target_properties(fastdds_operator_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+usar_warnings(fastdds_operator_peer)
+usar_gtest(interop_fastdds_operator_test SOURCES interop/fastdds_operator_test.cpp
+  LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 180)
+add_dependencies(interop_fastdds_operator_test fastdds_operator_peer ${USAR_SERVICE_TARGETS})
+
 # Cyclone DDS interoperability: a C program whose types come from the same idl/ via idlc.
 find_package(CycloneDDS QUIET)
 if(CycloneDDS_FOUND)

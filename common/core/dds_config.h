@@ -85,7 +85,9 @@ struct QosRoles {
   QosRole sensor{Reliability::kBestEffort, Durability::kVolatile, 1, 0.3, Liveliness::kAutomatic, 0.0};
   QosRole command{Reliability::kReliable, Durability::kVolatile, 1, 0.3, Liveliness::kAutomatic, 0.0};
   QosRole operator_command{Reliability::kReliable, Durability::kVolatile, 64, 0.0, Liveliness::kAutomatic, 0.0};
-  QosRole reply{Reliability::kReliable, Durability::kVolatile, 64, 0.0, Liveliness::kAutomatic, 0.0};
+  /// Verdicts, keyed by operator (CommandReply_.operator_id): durable, so a reader that matches
+  /// after its operator's reply was written still gets it (docs/operator-api.md, "Replies").
+  QosRole reply{Reliability::kReliable, Durability::kTransientLocal, 64, 0.0, Liveliness::kAutomatic, 0.0};
   QosRole state{Reliability::kReliable, Durability::kVolatile, 1, 0.0, Liveliness::kManualByTopic, 1.0};
   QosRole map{Reliability::kReliable, Durability::kVolatile, 64, 0.0, Liveliness::kAutomatic, 0.0};
   QosRole alert{Reliability::kReliable, Durability::kTransientLocal, 1, 0.0, Liveliness::kAutomatic, 0.0};

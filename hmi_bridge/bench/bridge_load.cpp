@@ -43,6 +43,7 @@
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "common/process/child_process.h"
+#include "hmi_bridge/bench/bench_stats.h"
 #include "system/profile/profile.h"
 
 namespace beast = boost::beast;
@@ -74,27 +75,8 @@ int robot_index(const std::string& id) {
   return u == std::string::npos ? -1 : std::atoi(id.c_str() + u + 1) - 1;
 }
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5))];
-}
-
-double cpu_seconds(pid_t pid) {
-  std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
-  std::string s((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  const auto close = s.rfind(')');
-  if (close == std::string::npos) return 0;
-  std::istringstream in(s.substr(close + 2));
-  std::string field;
-  unsigned long utime = 0, stime = 0;
-  for (int i = 3; i <= 15; ++i) {
-    in >> field;
-    if (i == 14) utime = std::stoul(field);
-    if (i == 15) stime = std::stoul(field);
-  }
-  return static_cast<double>(utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
-}
+using usar::bench::cpu_seconds;
+using usar::bench::percentile;
 
 std::int64_t stamp_ns(const msg::RobotStatus_& s) { return usar::dds::from_msg(s.stamp()).ns; }
 

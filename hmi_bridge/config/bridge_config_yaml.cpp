@@ -28,6 +28,12 @@ void read_bridge_config(MapReader& m, BridgeConfig& c) {
   m.get("map_snapshot_period_s", c.map_snapshot_period_s, Range{0.1, 3600.0, "s"});
   m.get("victim_merge_distance_m", c.victim_merge_distance_m, Range{0.0, 10.0, "m"});
   m.get("status_print_period_s", c.status_print_period_s, Range{0.0, 3600.0, "s"});
+  if (auto r = m.map("rate_limit")) {
+    r->get("enabled", c.rate_limit.enabled);
+    r->get("commands_per_s", c.rate_limit.commands_per_s, Range{0.1, 1e6, "commands/s"});
+    r->get("burst", c.rate_limit.burst, Range{1.0, 1e6, "commands"});
+    r->get("refusal_report_s", c.rate_limit.refusal_report_s, Range{0.01, 3600.0, "s"});
+  }
 }
 
 }  // namespace usar::bridge

@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "hmi_bridge/core/rate_limiter.h"
+
 namespace usar::bridge {
 
 struct EndpointConfig {
@@ -22,6 +24,7 @@ struct BridgeConfig {
   double map_snapshot_period_s = 5.0;                ///< full merged-map snapshots for late joiners
   double victim_merge_distance_m = 0.5;              ///< candidates this close are the same victim
   double status_print_period_s = 5.0;                ///< one status line per robot in the log; 0 = off
+  RateLimitConfig rate_limit;                        ///< operator commands per operator id (hmi.rate_limit)
 };
 
 }  // namespace usar::bridge

@@ -5,7 +5,14 @@
 namespace usar::bridge {
 
 CommandGateway::CommandGateway(const Options& o)
-    : options_(o), tracker_(o.reply_timeout_s), counter_(o.joystick_idle_s) {}
+    : options_(o),
+      rate_limiter_([&] {
+        RateLimitConfig r = o.rate_limit;
+        r.enabled = r.enabled && !o.lockstep;  // a wall-clock limit would make lockstep trials machine-dependent
+        return r;
+      }()),
+      tracker_(o.reply_timeout_s),
+      counter_(o.joystick_idle_s) {}
 
 const std::string& CommandGateway::selected_by(const std::string& operator_id) const {
   auto it = selected_by_operator_.find(operator_id);
@@ -17,6 +24,10 @@ GatewayActions CommandGateway::handle(const OperatorCommand& c, std::uint64_t ws
                                       SimTime decision_time, Clock::time_point now) {
   GatewayActions out;
   const CommandHeader& h = header(c);
+  if (auto refusal = over_rate(h, now)) {
+    if (!refusal->empty()) finish(reject(c, *refusal), ws_client, now, out);
+    return out;
+  }
   if (!tracker_.admit(h)) {
     finish(reject(c, "duplicate command id '" + h.command_id + "' from operator '" + h.operator_id +
                          "': each command needs a new id"),
@@ -75,14 +86,24 @@ void CommandGateway::forward(const OperatorCommand& c, Clock::time_point now, Ga
       c);
 }
 
+// The rate limit comes first, before any per-command state (ids, origins) is kept for the command.
+std::optional<std::string> CommandGateway::over_rate(const CommandHeader& h, Clock::time_point now) {
+  auto d = rate_limiter_.admit(h.operator_id, now);
+  if (d.verdict == OperatorRateLimiter::Verdict::kAdmit) return std::nullopt;
+  if (d.verdict == OperatorRateLimiter::Verdict::kRefuseSilently) counter_.rejected(h.operator_id);
+  return std::move(d.reason);
+}
+
 GatewayActions CommandGateway::malformed(const CommandHeader& h, const std::string& why, Clock::time_point now) {
+  GatewayActions out;
+  const auto refusal = over_rate(h, now);
+  if (refusal && refusal->empty()) return out;
   Reply r;
   r.command_id = h.command_id;
   r.operator_id = h.operator_id;
   r.robot_id = h.robot_id;
   r.command_kind = "malformed";
-  r.reason = "malformed command: " + why;
-  GatewayActions out;
+  r.reason = refusal ? *refusal : "malformed command: " + why;
   finish(r, 0, now, out);
   return out;
 }

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <variant>
@@ -12,6 +13,7 @@
 #include "hmi_bridge/core/commands.h"
 #include "hmi_bridge/core/fleet_knowledge.h"
 #include "hmi_bridge/core/interaction_counter.h"
+#include "hmi_bridge/core/rate_limiter.h"
 #include "hmi_bridge/core/reply_tracker.h"
 #include "hmi_bridge/core/victim_registry.h"
 
@@ -48,7 +50,9 @@ using GatewayActions = std::vector<GatewayAction>;
 /// selection, labels, where a command is forwarded (the `*` e-stop fanned out per robot), which
 /// replies go at once and which wait for the controller's (or intervention service's) verdict,
 /// and the interaction counts of every reply. Every admitted or refused command gets exactly one
-/// ReplyAction, now or from verdict()/expire(). Not thread-safe: its owner serialises the calls.
+/// ReplyAction, now or from verdict()/expire(), except commands over an operator's rate limit:
+/// the first of each report window is refused with a reply, the others of the window are counted
+/// as rejections and get none (OperatorRateLimiter). Not thread-safe: its owner serialises the calls.
 class CommandGateway {
  public:
   using Clock = std::chrono::steady_clock;
@@ -58,6 +62,7 @@ class CommandGateway {
     double joystick_idle_s = 0.5;
     ValidationLimits limits;
     bool lockstep = false;  ///< counts go out with every reply; labels republish the registry's progress
+    RateLimitConfig rate_limit;  ///< per operator; not applied in lockstep
   };
 
   explicit CommandGateway(const Options& o);
@@ -81,14 +86,19 @@ class CommandGateway {
   const std::string& selected_by(const std::string& operator_id) const;
   const InteractionCounter& counter() const { return counter_; }
   const ValidationLimits& limits() const { return options_.limits; }
+  const OperatorRateLimiter& rate_limiter() const { return rate_limiter_; }
   std::size_t pending() const { return tracker_.pending(); }
 
  private:
   void finish(const Reply& r, std::uint64_t ws_client, Clock::time_point now, GatewayActions& out);
+  /// Nothing if `h`'s operator is within its rate limit; else the refusal's reason, "" for a
+  /// refusal that gets no reply (counted here as a rejection).
+  std::optional<std::string> over_rate(const CommandHeader& h, Clock::time_point now);
   void forward(const OperatorCommand& c, Clock::time_point now, GatewayActions& out,
                const FleetKnowledge& knowledge);
 
   Options options_;
+  OperatorRateLimiter rate_limiter_;
   ReplyTracker tracker_;
   InteractionCounter counter_;
   std::map<std::string, std::string> selected_by_operator_;

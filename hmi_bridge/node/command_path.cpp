@@ -17,6 +17,7 @@ CommandGateway::Options gateway_options(const Profile& p) {
   o.limits.max_command_bytes = static_cast<std::size_t>(p.hmi.max_command_bytes);
   o.limits.max_waypoints = static_cast<std::size_t>(p.hmi.max_waypoints_per_command);
   o.lockstep = p.sim.clock.mode == sim::ClockMode::kLockstep;
+  o.rate_limit = p.hmi.rate_limit;
   return o;
 }
 
@@ -165,7 +166,9 @@ void CommandPath::send_reply(const ReplyAction& a, SimClock::Now clock) {
   // later decision's counts under an earlier time).
   if (a.publish_counts) publish_counts(a.counts, registry_.decision_time(clock.time));
   const auto m = to_msg(r, clock.time);
-  reply_writer_.write(m);
+  if (!reply_writer_.write(m))
+    log::warn("hmi") << "could not publish the reply to " << r.command_kind << " '" << r.command_id << "' from "
+                     << r.operator_id;
   console_.forward<msg::CommandReply_PubSubType>(kChReplies, m, false);
   if (a.ws_client != 0 && !r.accepted)
     console_.send_status(a.ws_client, foxglove::StatusLevel::kWarning,

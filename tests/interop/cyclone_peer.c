@@ -2,10 +2,11 @@
  *
  *   cyclone_peer read-status SECONDS        prints the first RobotStatus_ it reads, exits 0 (1 on timeout)
  *   cyclone_peer write-cmd ROBOT SECONDS V  publishes VelocityCommand_ for ROBOT at 10 Hz
- *   cyclone_peer operator-api ROBOT SECONDS  drives the DDS operator API: once a malformed probe is
- *                                            answered, a waypoint, a gain change and a malformed joystick
- *                                            command; prints every reply; exits 0 when the first two were
- *                                            accepted and the third rejected
+ *   cyclone_peer operator-api ROBOT SECONDS  drives the DDS operator API as docs/operator-api.md says:
+ *                                            a durable replies reader, then a waypoint, a gain change and a
+ *                                            malformed joystick command, each written once; prints every
+ *                                            reply; exits 0 when the first two were accepted and the third
+ *                                            rejected
  *
  * The domain comes from USAR_DOMAIN. */
 #include <stdio.h>
@@ -59,11 +60,32 @@ static int take_reply(dds_entity_t replies, void** samples, char* id, size_t id_
   return 1;
 }
 
+/* Prints what the replies reader saw, for a run that did not get every reply. */
+static void report_replies_reader(dds_entity_t replies, int taken) {
+  dds_subscription_matched_status_t m;
+  dds_sample_lost_status_t lost;
+  dds_sample_rejected_status_t rejected;
+  dds_requested_incompatible_qos_status_t qos;
+  dds_get_subscription_matched_status(replies, &m);
+  dds_get_sample_lost_status(replies, &lost);
+  dds_get_sample_rejected_status(replies, &rejected);
+  dds_get_requested_incompatible_qos_status(replies, &qos);
+  fprintf(stderr,
+          "replies reader: matched writers %u (total %u), replies taken %d, samples lost %u, rejected %u, "
+          "incompatible QoS %u (last policy %d)\n",
+          (unsigned)m.current_count, (unsigned)m.total_count, taken, (unsigned)lost.total_count,
+          (unsigned)rejected.total_count, (unsigned)qos.total_count, (int)qos.last_policy_id);
+}
+
+/* The operator API as docs/operator-api.md tells a client to use it: the replies reader first,
+   reliable and transient local (the bridge keeps each operator's latest replies for a reader that
+   matches late), then the command writers; one write per command, no probe, no resend. */
 static int operator_api(dds_entity_t participant, char* robot, double seconds) {
   dds_entity_t replies_topic =
       dds_create_topic(participant, &usar_msgs_msg_dds__CommandReply__desc, "rt/usar/operator/replies", NULL, NULL);
   dds_qos_t* rq = dds_create_qos();
   dds_qset_reliability(rq, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_durability(rq, DDS_DURABILITY_TRANSIENT_LOCAL);
   dds_qset_history(rq, DDS_HISTORY_KEEP_LAST, 64);
   dds_entity_t replies = dds_create_reader(participant, replies_topic, rq, NULL);
   dds_delete_qos(rq);
@@ -78,34 +100,7 @@ static int operator_api(dds_entity_t participant, char* robot, double seconds) {
   void* samples[1];
   samples[0] = usar_msgs_msg_dds__CommandReply___alloc();
   char id[64];
-  int accepted = 0;
-
-  /* A reply reaches this reader only once the bridge's reply writer matched it too: a malformed
-     joystick command (the bridge refuses it itself), again every 0.2 s until one is answered. */
-  usar_msgs_msg_dds__JoystickCommand_ probe;
-  memset(&probe, 0, sizeof probe);
-  probe.operator_id = "cyclone-operator";
-  probe.robot_id = robot;
-  probe.forward = NAN;
-  char probe_id[32];
-  int probes = 0, answered = 0;
-  while (!answered && now_s() < end) {
-    snprintf(probe_id, sizeof probe_id, "cyc-probe-%d", ++probes);
-    probe.command_id = probe_id;
-    dds_write(js, &probe);
-    const double next = now_s() + 0.2;
-    while (!answered && now_s() < next) {
-      if (take_reply(replies, samples, id, sizeof id, &accepted))
-        answered = strncmp(id, "cyc-probe-", 10) == 0;
-      else
-        dds_sleepfor(DDS_MSECS(20));
-    }
-  }
-  if (!answered) {
-    fprintf(stderr, "no reply from the bridge within %.1f s\n", seconds);
-    usar_msgs_msg_dds__CommandReply__free(samples[0], DDS_FREE_ALL);
-    return 1;
-  }
+  int accepted = 0, taken = 0;
 
   usar_msgs_msg_dds__Point2D_ point = {10.0, 10.0};
   usar_msgs_msg_dds__WaypointCommand_ w;
@@ -143,6 +138,7 @@ static int operator_api(dds_entity_t participant, char* robot, double seconds) {
   int got_wp = -1, got_gain = -1, got_bad = -1;
   while (now_s() < end && (got_wp < 0 || got_gain < 0 || got_bad < 0)) {
     if (take_reply(replies, samples, id, sizeof id, &accepted)) {
+      ++taken;
       if (strcmp(id, "cyc-wp-1") == 0) got_wp = accepted;
       if (strcmp(id, "cyc-gain-1") == 0) got_gain = accepted;
       if (strcmp(id, "cyc-bad-1") == 0) got_bad = accepted;
@@ -152,6 +148,7 @@ static int operator_api(dds_entity_t participant, char* robot, double seconds) {
   }
   usar_msgs_msg_dds__CommandReply__free(samples[0], DDS_FREE_ALL);
   fflush(stdout);
+  if (got_wp < 0 || got_gain < 0 || got_bad < 0) report_replies_reader(replies, taken);
   return (got_wp == 1 && got_gain == 1 && got_bad == 0) ? 0 : 1;
 }
 

@@ -1,0 +1,245 @@
+// flood: one DDS participant floods the bridge with operator commands while another operator's
+// waypoint commands must still be answered in time (issue 21, item 7).
+//
+//   flood [--seconds 10] [--rate 10000] [--calm-hz 20] [--max-p99-ms 100] [--set key=value ...]
+//
+// Starts usar_sim, usar_controller (robot_1) and usar_bridge on USAR_DOMAIN (logs in
+// $TMPDIR/flood-<domain>-*.log). Once robot_1 answers, participant "flood" writes `--rate`
+// WaypointCommand_ per second for `--seconds` s as operator "flood" (same topic and robot as the
+// calm operator: the worst case), while participant "calm" sends one waypoint command (add or
+// clear, alternately) per 1/`--calm-hz` s as operator "calm" and times each reply (the
+// controller's verdict relayed by the bridge). Prints p50/p99/max of the calm replies, what the
+// flood got back (admitted, refused with a reply) and the bridge's CPU.
+// Exit 1 if a calm command was unanswered or refused, if the flood got more than one refusal
+// reply per report window, or if the p99 exceeds `--max-p99-ms` (0: not checked).
+#include <usar_idl/operatorPubSubTypes.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "common/core/args.h"
+#include "common/dds/endpoint.h"
+#include "common/process/child_process.h"
+#include "hmi_bridge/bench/bench_stats.h"
+#include "system/profile/profile.h"
+
+namespace msg = usar_msgs::msg::dds_;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+namespace {
+
+std::string bin_dir() {
+  char self[4096];
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  self[n > 0 ? n : 0] = '\0';
+  const std::string s(self);
+  return s.substr(0, s.rfind("/bench/")) + "/bin/";
+}
+
+usar::process::ChildProcess start(const std::string& program, std::vector<std::string> args, int domain) {
+  usar::process::ChildOptions o;
+  o.argv = {bin_dir() + program, "--profile", "default", "--set", "dds.domain=" + std::to_string(domain)};
+  o.argv.insert(o.argv.end(), args.begin(), args.end());
+  const char* tmp = std::getenv("TMPDIR");
+  o.output = usar::process::OutputMode::kFile;
+  o.output_file = std::string(tmp ? tmp : "/tmp") + "/flood-" + std::to_string(domain) + "-" + program + ".log";
+  return usar::process::ChildProcess(std::move(o));
+}
+
+// Every reply, by operator and command id, with its arrival time.
+struct Replies {
+  std::mutex m;
+  std::map<std::string, std::pair<Clock::time_point, msg::CommandReply_>> calm;
+  std::size_t flood_accepted = 0, flood_refused = 0, flood_rate_limited = 0;
+  std::string flood_reason;
+};
+
+msg::WaypointCommand_ waypoint(const std::string& id, const std::string& op, bool add) {
+  msg::WaypointCommand_ w;
+  w.command_id(id);
+  w.operator_id(op);
+  w.robot_id("robot_1");
+  w.action(add ? msg::WAYPOINT_ADD : msg::WAYPOINT_CLEAR);
+  if (add) {
+    msg::Point2D_ p;
+    p.x(10.0);
+    p.y(10.0);
+    w.points().push_back(p);
+  }
+  return w;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  double seconds = 10.0, rate = 10000.0, calm_hz = 20.0, max_p99_ms = 100.0;
+  std::vector<std::string> sets;
+  usar::cli::ArgParser parser(
+      "usage: flood [--seconds 10] [--rate 10000] [--calm-hz 20] [--max-p99-ms 100] [--set key=value ...]",
+      "One DDS participant floods the bridge with operator commands; another operator's waypoints are timed.");
+  parser.option("--seconds", "S", "flood duration", seconds)
+      .option("--rate", "N", "flood commands per second", rate)
+      .option("--calm-hz", "HZ", "the other operator's waypoint commands per second", calm_hz)
+      .option("--max-p99-ms", "MS", "fail if the calm replies' p99 exceeds this (0: report only)", max_p99_ms)
+      .repeated("--set", "key=value", "a profile override for usar_bridge", sets);
+  try {
+    if (!parser.parse(argc, argv)) return 0;
+  } catch (const usar::cli::UsageError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  }
+  const char* env = std::getenv("USAR_DOMAIN");
+  const int domain = env ? std::atoi(env) : 191;
+  std::vector<std::string> bridge_args{"--set", "hmi.foxglove.enabled=false", "--set", "hmi.http.enabled=false",
+                                       "--set", "hmi.status_print_period_s=0"};
+  for (const auto& s : sets) bridge_args.insert(bridge_args.end(), {"--set", s});
+  auto sim = start("usar_sim", {}, domain);
+  auto controller = start("usar_controller", {"--robots", "robot_1"}, domain);
+  auto bridge = start("usar_bridge", bridge_args, domain);
+
+  const usar::Profile profile = usar::load_profile("default", {"dds.domain=" + std::to_string(domain)});
+  usar::dds::Participant calm_p(profile.dds, profile.qos, profile.time_scale(), "flood_calm_operator");
+  usar::dds::Participant flood_p(profile.dds, profile.qos, profile.time_scale(), "flood_flooder");
+  usar::dds::Writer<msg::WaypointCommand_PubSubType> calm_writer(calm_p, usar::dds::topic::kOpWaypoints);
+  usar::dds::Writer<msg::WaypointCommand_PubSubType> flood_writer(flood_p, usar::dds::topic::kOpWaypoints);
+  Replies replies;
+  usar::dds::Reader<msg::CommandReply_PubSubType>::Options ro;
+  ro.on_sample = [&](const msg::CommandReply_& r, const auto&) {
+    const auto now = Clock::now();
+    std::lock_guard<std::mutex> l(replies.m);
+    if (r.operator_id() == "calm") {
+      replies.calm.emplace(r.command_id(), std::make_pair(now, r));
+    } else if (r.operator_id() == "flood") {
+      if (r.status() == msg::REPLY_ACCEPTED) {
+        ++replies.flood_accepted;
+      } else {
+        ++replies.flood_refused;
+        if (r.reason().rfind("rate limit:", 0) == 0) {
+          ++replies.flood_rate_limited;
+          replies.flood_reason = r.reason();
+        }
+      }
+    }
+  };
+  usar::dds::Reader<msg::CommandReply_PubSubType> reply_reader(calm_p, usar::dds::topic::kOpReplies, ro);
+
+  // Ready once robot_1's controller answers a calm waypoint (resent under a new id until then).
+  int calm_n = 0;
+  auto answered = [&](const std::string& id) {
+    std::lock_guard<std::mutex> l(replies.m);
+    auto it = replies.calm.find(id);
+    return it != replies.calm.end() && it->second.second.status() == msg::REPLY_ACCEPTED;
+  };
+  bool ready = false;
+  for (const auto give_up = Clock::now() + 60s; !ready && Clock::now() < give_up;) {
+    const std::string id = "warmup-" + std::to_string(++calm_n);
+    calm_writer.write(waypoint(id, "calm", false));
+    for (const auto next = Clock::now() + 1s; !ready && Clock::now() < next; std::this_thread::sleep_for(20ms))
+      ready = answered(id);
+  }
+  if (!ready) {
+    std::fprintf(stderr, "flood: robot_1 never answered a waypoint command (logs in $TMPDIR/flood-%d-*.log)\n", domain);
+    return 1;
+  }
+
+  const double bridge_cpu0 = usar::bench::cpu_seconds(bridge.pid());
+  std::atomic<std::size_t> flood_sent{0};
+  const auto flood_start = Clock::now();
+  const auto flood_end = flood_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  std::thread flooder([&] {
+    // In 1-ms slots: each slot writes what the rate owes up to its end.
+    std::size_t n = 0;
+    for (auto slot = flood_start; slot < flood_end; slot += 1ms) {
+      const double due = rate * std::chrono::duration<double>(slot + 1ms - flood_start).count();
+      for (; static_cast<double>(n) < due; ++n) flood_writer.write(waypoint("flood-" + std::to_string(n), "flood", true));
+      flood_sent.store(n);
+      std::this_thread::sleep_until(slot + 1ms);
+    }
+  });
+  std::vector<std::pair<std::string, Clock::time_point>> sent;
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / calm_hz));
+  for (auto t = flood_start + period; t < flood_end; t += period) {
+    std::this_thread::sleep_until(t);
+    const std::string id = "calm-" + std::to_string(++calm_n);
+    sent.emplace_back(id, Clock::now());
+    calm_writer.write(waypoint(id, "calm", sent.size() % 2 == 1));
+  }
+  flooder.join();
+  const double flood_wall = std::chrono::duration<double>(Clock::now() - flood_start).count();
+  const double bridge_cpu = usar::bench::cpu_seconds(bridge.pid()) - bridge_cpu0;
+  // Every calm command is answered (a verdict, or the bridge's timeout) within reply_timeout_s.
+  const auto wait_end = Clock::now() + 10s;
+  while (Clock::now() < wait_end) {
+    std::size_t got = 0;
+    {
+      std::lock_guard<std::mutex> l(replies.m);
+      for (const auto& [id, at] : sent) got += replies.calm.count(id);
+    }
+    if (got == sent.size()) break;
+    std::this_thread::sleep_for(20ms);
+  }
+
+  std::vector<double> ms;
+  std::size_t unanswered = 0, refused = 0;
+  std::string refusal;
+  std::size_t flood_accepted = 0, flood_refused = 0, flood_rate_limited = 0;
+  std::string flood_reason;
+  {
+    std::lock_guard<std::mutex> l(replies.m);
+    for (const auto& [id, at] : sent) {
+      auto it = replies.calm.find(id);
+      if (it == replies.calm.end()) {
+        ++unanswered;
+        continue;
+      }
+      ms.push_back(std::chrono::duration<double, std::milli>(it->second.first - at).count());
+      if (it->second.second.status() != msg::REPLY_ACCEPTED) {
+        ++refused;
+        refusal = it->second.second.reason();
+      }
+    }
+    flood_accepted = replies.flood_accepted;
+    flood_refused = replies.flood_refused;
+    flood_rate_limited = replies.flood_rate_limited;
+    flood_reason = replies.flood_reason;
+  }
+  const double p50 = usar::bench::percentile(ms, 0.5), p99 = usar::bench::percentile(ms, 0.99);
+  const double max = usar::bench::percentile(ms, 1.0);
+  const double windows = flood_wall / profile.hmi.rate_limit.refusal_report_s + 1.0;
+  std::printf("flood: %zu waypoint commands in %.2f s (%.0f/s) from operator 'flood'\n", flood_sent.load(), flood_wall,
+              static_cast<double>(flood_sent.load()) / flood_wall);
+  std::printf("  flood replies: %zu accepted, %zu refused (%zu by the rate limit; at most %.0f allowed)\n",
+              flood_accepted, flood_refused, flood_rate_limited, windows);
+  if (!flood_reason.empty()) std::printf("  last refusal: %s\n", flood_reason.c_str());
+  std::printf("  calm operator: %zu waypoint commands at %.0f Hz, %zu answered, %zu refused, %zu unanswered\n",
+              sent.size(), calm_hz, ms.size(), refused, unanswered);
+  std::printf("  calm reply latency: p50 %.1f ms  p99 %.1f ms  max %.1f ms\n", p50, p99, max);
+  std::printf("  bridge CPU: %.0f %% of one core\n", 100.0 * bridge_cpu / flood_wall);
+  bool ok = true;
+  if (unanswered > 0 || refused > 0) {
+    std::fprintf(stderr, "FAIL: the calm operator was starved (%zu unanswered, %zu refused%s%s)\n", unanswered,
+                 refused, refusal.empty() ? "" : ": ", refusal.c_str());
+    ok = false;
+  }
+  if (static_cast<double>(flood_rate_limited) > windows) {
+    std::fprintf(stderr, "FAIL: %zu rate-limit refusals for %.0f report windows\n", flood_rate_limited, windows);
+    ok = false;
+  }
+  if (flood_rate_limited == 0) {
+    std::fprintf(stderr, "FAIL: the flood was never refused by the rate limit\n");
+    ok = false;
+  }
+  if (max_p99_ms > 0 && p99 > max_p99_ms) {
+    std::fprintf(stderr, "FAIL: p99 %.1f ms exceeds %.1f ms\n", p99, max_p99_ms);
+    ok = false;
+  }
+  return ok ? 0 : 1;
+}
