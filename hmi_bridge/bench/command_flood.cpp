@@ -5,8 +5,9 @@
 //
 // Starts usar_sim, usar_controller (robot_1) and usar_bridge on USAR_DOMAIN (logs in
 // $TMPDIR/flood-<domain>-*.log). Once robot_1 answers, participant "flood" writes `--rate`
-// WaypointCommand_ per second for `--seconds` s as operator "flood" (same topic and robot as the
-// calm operator: the worst case), while participant "calm" sends one waypoint command (add or
+// WaypointCommand_ (clear) per second for `--seconds` s as operator "flood" (same topic and robot
+// as the calm operator: the worst case; clears, so what the limit admits cannot fill robot_1's
+// waypoint queue and refuse the calm operator's adds for a reason that is not the flood), while participant "calm" sends one waypoint command (add or
 // clear, alternately) per 1/`--calm-hz` s as operator "calm" and times each reply (the
 // controller's verdict relayed by the bridge). Prints p50/p99/max of the calm replies, what the
 // flood got back (admitted, refused with a reply) and the bridge's CPU.
@@ -159,7 +160,7 @@ int main(int argc, char** argv) {
     std::size_t n = 0;
     for (auto slot = flood_start; slot < flood_end; slot += 1ms) {
       const double due = rate * std::chrono::duration<double>(slot + 1ms - flood_start).count();
-      for (; static_cast<double>(n) < due; ++n) flood_writer.write(waypoint("flood-" + std::to_string(n), "flood", true));
+      for (; static_cast<double>(n) < due; ++n) flood_writer.write(waypoint("flood-" + std::to_string(n), "flood", false));
       flood_sent.store(n);
       std::this_thread::sleep_until(slot + 1ms);
     }
