@@ -241,6 +241,21 @@ TEST_F(ProfileTest, LockstepDropsPiggybackHeartbeatsAndTheRangeIsChecked) {
   EXPECT_NE(refused(path, {"dds.heartbeat.piggyback=false"}).find("unknown key 'piggyback'"), std::string::npos);
 }
 
+TEST_F(ProfileTest, OperatorRateLimitsHaveDefaultsAndTheirRangesAreChecked) {
+  const Profile p = load_profile("default");
+  EXPECT_TRUE(p.hmi.rate_limit.enabled);
+  EXPECT_DOUBLE_EQ(p.hmi.rate_limit.commands_per_s, 100.0);
+  EXPECT_DOUBLE_EQ(p.hmi.rate_limit.burst, 200.0);
+  EXPECT_DOUBLE_EQ(p.hmi.rate_limit.refusal_report_s, 1.0);
+  const auto path = write("rl.yaml", "extends: base\n");
+  const Profile set = load_profile(path, {"hmi.rate_limit.commands_per_s=5", "hmi.rate_limit.enabled=false"});
+  EXPECT_DOUBLE_EQ(set.hmi.rate_limit.commands_per_s, 5.0);
+  EXPECT_FALSE(set.hmi.rate_limit.enabled);
+  const std::string e = refused(path, {"hmi.rate_limit.burst=0"});
+  EXPECT_NE(e.find("hmi.rate_limit.burst: 0 is out of range"), std::string::npos) << e;
+  EXPECT_NE(refused(path, {"hmi.rate_limit.per_second=5"}).find("unknown key 'per_second'"), std::string::npos);
+}
+
 TEST_F(ProfileTest, DomainEnvironmentOverridesTheProfile) {
   const auto path = write("d.yaml", "extends: base\n");
   setenv("USAR_DOMAIN", "42", 1);

@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "system/profile/profile.h"
+#include "tests/interop/operator_services.h"
 #include "tests/support/observer.h"
 #include "tests/support/process.h"
 
@@ -17,8 +18,6 @@ namespace usar {
 namespace {
 
 namespace msg = usar_msgs::msg::dds_;
-using testing::All;
-using testing::kEventDeadline;
 using testing::Latest;
 using testing::Process;
 using testing::wait_until;
@@ -62,41 +61,14 @@ TEST(CycloneInterop, FastDdsSimulationObeysACycloneVelocityCommand) {
 }
 
 TEST(CycloneInterop, CycloneDrivesTheOperatorApiAndGetsReplies) {
-  std::vector<std::string> common{"--profile", "default"};
-  for (const auto& o : testing::port_overrides()) common.push_back(o);
-  Process sim("cyc_op_sim", "usar_sim", common);
-  auto ctl = common;
-  ctl.insert(ctl.end(), {"--robots", "robot_1"});
-  Process controller("cyc_op_controller", "usar_controller", ctl);
-  Process bridge("cyc_op_bridge", "usar_bridge", common);
-  // Start the operator once robot_1's controller has published its behaviours (as a console would).
-  const Profile profile = load_profile("default");
-  dds::Participant observer(profile.dds, profile.qos, profile.time_scale(), "cyc_op_observer");
-  Latest<msg::BehaviourSet_PubSubType> behaviours(observer, dds::topic::kBehaviours,
-                                                   [](const msg::BehaviourSet_& b) { return b.robot_id(); });
-  ASSERT_TRUE(wait_until([&] { return behaviours.has("robot_1"); }, kEventDeadline)) << controller.output();
-  // The bridge has read the same durable sample once it names robot_1's behaviours in a refusal
-  // (before, it says "has not published its behaviours yet").
-  dds::Writer<msg::BehaviourCommand_PubSubType> behaviour(observer, dds::topic::kOpBehaviour);
-  All<msg::CommandReply_PubSubType> replies(observer, dds::topic::kOpReplies);
-  msg::BehaviourCommand_ b;
-  b.operator_id("cyc-test");
-  b.robot_id("robot_1");
-  b.action(msg::BEHAVIOUR_SWITCH);
-  b.behaviour("sprint");
-  ASSERT_TRUE(wait_until([&] {
-    const auto r = testing::request(replies, [&](const std::string& id) {
-      b.command_id(id);
-      behaviour.write(b);
-    });
-    return r && r->reason().find("has no behaviour 'sprint'") != std::string::npos;
-  }, kEventDeadline)) << bridge.output();
+  testing::OperatorServices services("cyc_op");
+  ASSERT_TRUE(services.ready()) << services.logs();
   Process cyclone("cyc_operator", "cyclone_peer", {"operator-api", "robot_1", "40"});
   const int rc = cyclone.wait(60s);
   // The peer's exit code says the waypoint and the gain were accepted and the bad joystick
   // refused; its lines (one per reply) are its report to this test of the replies' fields.
   const std::string out = cyclone.output();
-  EXPECT_EQ(rc, 0) << out << "\n--- bridge ---\n" << bridge.output() << "\n--- controller ---\n" << controller.output();
+  EXPECT_EQ(rc, 0) << out << "\n" << services.logs();
   EXPECT_NE(out.find("reply cyc-wp-1: accepted"), std::string::npos) << out;
   EXPECT_NE(out.find("reply cyc-gain-1: accepted"), std::string::npos) << out;
   EXPECT_NE(out.find("reply cyc-bad-1: rejected: forward = nan is not a finite number"), std::string::npos) << out;

@@ -2,13 +2,13 @@
 // that does not use this project's DDS layer) drives the operator API and gets every verdict, and
 // a replies reader that matches after its replies were written still gets them (issue 21, item 8).
 #include <gtest/gtest.h>
-#include <usar_idl/behaviourPubSubTypes.h>
 #include <usar_idl/operatorPubSubTypes.h>
 
 #include <cmath>
 #include <limits>
 
 #include "system/profile/profile.h"
+#include "tests/interop/operator_services.h"
 #include "tests/support/observer.h"
 #include "tests/support/process.h"
 
@@ -17,10 +17,7 @@ namespace {
 
 namespace msg = usar_msgs::msg::dds_;
 using testing::All;
-using testing::kEventDeadline;
-using testing::Latest;
 using testing::Process;
-using testing::wait_until;
 using namespace std::chrono_literals;
 
 std::vector<std::string> service_args() {
@@ -30,35 +27,12 @@ std::vector<std::string> service_args() {
 }
 
 TEST(FastDdsOperatorTool, DrivesTheOperatorApiWithOneWritePerCommandAndGetsEveryVerdict) {
-  Process sim("fdds_op_sim", "usar_sim", service_args());
-  auto ctl = service_args();
-  ctl.insert(ctl.end(), {"--robots", "robot_1"});
-  Process controller("fdds_op_controller", "usar_controller", ctl);
-  Process bridge("fdds_op_bridge", "usar_bridge", service_args());
-  const Profile profile = load_profile("default");
-  dds::Participant observer(profile.dds, profile.qos, profile.time_scale(), "fdds_op_observer");
-  Latest<msg::BehaviourSet_PubSubType> behaviours(observer, dds::topic::kBehaviours,
-                                                   [](const msg::BehaviourSet_& b) { return b.robot_id(); });
-  ASSERT_TRUE(wait_until([&] { return behaviours.has("robot_1"); }, kEventDeadline)) << controller.output();
-  // The bridge has read robot_1's behaviours once it names them in a refusal (the gain change needs them).
-  dds::Writer<msg::BehaviourCommand_PubSubType> behaviour(observer, dds::topic::kOpBehaviour);
-  All<msg::CommandReply_PubSubType> replies(observer, dds::topic::kOpReplies);
-  msg::BehaviourCommand_ b;
-  b.operator_id("fdds-test");
-  b.robot_id("robot_1");
-  b.action(msg::BEHAVIOUR_SWITCH);
-  b.behaviour("sprint");
-  ASSERT_TRUE(wait_until([&] {
-    const auto r = testing::request(replies, [&](const std::string& id) {
-      b.command_id(id);
-      behaviour.write(b);
-    });
-    return r && r->reason().find("has no behaviour 'sprint'") != std::string::npos;
-  }, kEventDeadline)) << bridge.output();
+  testing::OperatorServices services("fdds_op");
+  ASSERT_TRUE(services.ready()) << services.logs();
   Process tool("fdds_operator", "fastdds_operator_peer", {"operator-api", "robot_1", "40"});
   const int rc = tool.wait(60s);
   const std::string out = tool.output();
-  EXPECT_EQ(rc, 0) << out << "\n--- bridge ---\n" << bridge.output() << "\n--- controller ---\n" << controller.output();
+  EXPECT_EQ(rc, 0) << out << "\n" << services.logs();
   EXPECT_NE(out.find("reply fdds-wp-1: accepted"), std::string::npos) << out;
   EXPECT_NE(out.find("reply fdds-gain-1: accepted"), std::string::npos) << out;
   EXPECT_NE(out.find("reply fdds-bad-1: rejected: forward = nan is not a finite number"), std::string::npos) << out;
