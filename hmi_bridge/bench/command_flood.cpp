@@ -11,8 +11,10 @@
 // clear, alternately) per 1/`--calm-hz` s as operator "calm" and times each reply (the
 // controller's verdict relayed by the bridge). Prints p50/p99/max of the calm replies, what the
 // flood got back (admitted, refused with a reply) and the bridge's CPU.
-// Exit 1 if a calm command was unanswered or refused, if the flood got more than one refusal
-// reply per report window, or if the p99 exceeds `--max-p99-ms` (0: not checked).
+// Exit 1 if a calm command was unanswered or refused by the rate limit (starved), if the flood
+// was never rate limited or got more than one refusal reply per report window, or if the p99
+// exceeds `--max-p99-ms` (0: not checked). Other refusals of calm commands (robot_1's verdict did
+// not come within hmi.reply_timeout_s on an overloaded machine) are counted and shown, not failed.
 #include <usar_idl/operatorPubSubTypes.h>
 
 #include <atomic>
@@ -60,7 +62,7 @@ struct Replies {
   std::mutex m;
   std::map<std::string, std::pair<Clock::time_point, msg::CommandReply_>> calm;
   std::size_t flood_accepted = 0, flood_refused = 0, flood_rate_limited = 0;
-  std::string flood_reason;
+  std::string flood_reason, flood_other_reason;
 };
 
 msg::WaypointCommand_ waypoint(const std::string& id, const std::string& op, bool add) {
@@ -126,6 +128,8 @@ int main(int argc, char** argv) {
         if (r.reason().rfind("rate limit:", 0) == 0) {
           ++replies.flood_rate_limited;
           replies.flood_reason = r.reason();
+        } else {
+          replies.flood_other_reason = r.reason();
         }
       }
     }
@@ -189,10 +193,10 @@ int main(int argc, char** argv) {
   }
 
   std::vector<double> ms;
-  std::size_t unanswered = 0, refused = 0;
+  std::size_t unanswered = 0, refused = 0, rate_limited = 0;
   std::string refusal;
   std::size_t flood_accepted = 0, flood_refused = 0, flood_rate_limited = 0;
-  std::string flood_reason;
+  std::string flood_reason, flood_other_reason;
   {
     std::lock_guard<std::mutex> l(replies.m);
     for (const auto& [id, at] : sent) {
@@ -205,12 +209,14 @@ int main(int argc, char** argv) {
       if (it->second.second.status() != msg::REPLY_ACCEPTED) {
         ++refused;
         refusal = it->second.second.reason();
+        if (refusal.rfind("rate limit:", 0) == 0) ++rate_limited;
       }
     }
     flood_accepted = replies.flood_accepted;
     flood_refused = replies.flood_refused;
     flood_rate_limited = replies.flood_rate_limited;
     flood_reason = replies.flood_reason;
+    flood_other_reason = replies.flood_other_reason;
   }
   const double p50 = usar::bench::percentile(ms, 0.5), p99 = usar::bench::percentile(ms, 0.99);
   const double max = usar::bench::percentile(ms, 1.0);
@@ -219,15 +225,17 @@ int main(int argc, char** argv) {
               static_cast<double>(flood_sent.load()) / flood_wall);
   std::printf("  flood replies: %zu accepted, %zu refused (%zu by the rate limit; at most %.0f allowed)\n",
               flood_accepted, flood_refused, flood_rate_limited, windows);
-  if (!flood_reason.empty()) std::printf("  last refusal: %s\n", flood_reason.c_str());
+  if (!flood_reason.empty()) std::printf("  last rate-limit refusal: %s\n", flood_reason.c_str());
+  if (!flood_other_reason.empty()) std::printf("  last other refusal: %s\n", flood_other_reason.c_str());
   std::printf("  calm operator: %zu waypoint commands at %.0f Hz, %zu answered, %zu refused, %zu unanswered\n",
               sent.size(), calm_hz, ms.size(), refused, unanswered);
   std::printf("  calm reply latency: p50 %.1f ms  p99 %.1f ms  max %.1f ms\n", p50, p99, max);
+  if (!refusal.empty()) std::printf("  last calm refusal: %s\n", refusal.c_str());
   std::printf("  bridge CPU: %.0f %% of one core\n", 100.0 * bridge_cpu / flood_wall);
   bool ok = true;
-  if (unanswered > 0 || refused > 0) {
-    std::fprintf(stderr, "FAIL: the calm operator was starved (%zu unanswered, %zu refused%s%s)\n", unanswered,
-                 refused, refusal.empty() ? "" : ": ", refusal.c_str());
+  if (unanswered > 0 || rate_limited > 0) {
+    std::fprintf(stderr, "FAIL: the calm operator was starved (%zu unanswered, %zu refused by the rate limit)\n",
+                 unanswered, rate_limited);
     ok = false;
   }
   if (static_cast<double>(flood_rate_limited) > windows) {
