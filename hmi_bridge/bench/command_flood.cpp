@@ -1,7 +1,7 @@
 // flood: one DDS participant floods the bridge with operator commands while another operator's
 // waypoint commands must still be answered in time (issue 21, item 7).
 //
-//   flood [--seconds 10] [--rate 10000] [--calm-hz 20] [--max-p99-ms 100] [--set key=value ...]
+//   flood [--seconds 10] [--rate 10000] [--calm-hz 20] [--max-p99-ms 100] [--flood-nice N] [--set key=value ...]
 //
 // Starts usar_sim, usar_controller (robot_1) and usar_bridge on USAR_DOMAIN (logs in
 // $TMPDIR/flood-<domain>-*.log). Once robot_1 answers, participant "flood" writes `--rate`
@@ -15,7 +15,13 @@
 // was never rate limited or got more than one refusal reply per report window, or if the p99
 // exceeds `--max-p99-ms` (0: not checked). Other refusals of calm commands (robot_1's verdict did
 // not come within hmi.reply_timeout_s on an overloaded machine) are counted and shown, not failed.
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 #include <usar_idl/operatorPubSubTypes.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <atomic>
 #include <chrono>
@@ -84,14 +90,16 @@ msg::WaypointCommand_ waypoint(const std::string& id, const std::string& op, boo
 
 int main(int argc, char** argv) {
   double seconds = 10.0, rate = 10000.0, calm_hz = 20.0, max_p99_ms = 100.0;
+  int flood_nice = 0;
   std::vector<std::string> sets;
   usar::cli::ArgParser parser(
-      "usage: flood [--seconds 10] [--rate 10000] [--calm-hz 20] [--max-p99-ms 100] [--set key=value ...]",
+      "usage: flood [--seconds 10] [--rate 10000] [--calm-hz 20] [--max-p99-ms 100] [--flood-nice N] [--set key=value ...]",
       "One DDS participant floods the bridge with operator commands; another operator's waypoints are timed.");
   parser.option("--seconds", "S", "flood duration", seconds)
       .option("--rate", "N", "flood commands per second", rate)
       .option("--calm-hz", "HZ", "the other operator's waypoint commands per second", calm_hz)
       .option("--max-p99-ms", "MS", "fail if the calm replies' p99 exceeds this (0: report only)", max_p99_ms)
+      .option("--flood-nice", "N", "nice value of the flooding thread (as if it ran on another machine)", flood_nice)
       .repeated("--set", "key=value", "a profile override for usar_bridge", sets);
   try {
     if (!parser.parse(argc, argv)) return 0;
@@ -160,6 +168,9 @@ int main(int argc, char** argv) {
   const auto flood_start = Clock::now();
   const auto flood_end = flood_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
   std::thread flooder([&] {
+    // Linux: a thread's nice value is its own (setpriority on its thread id).
+    if (flood_nice != 0 && setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), flood_nice) != 0)
+      std::fprintf(stderr, "flood: could not set nice %d: %s\n", flood_nice, std::strerror(errno));
     // In 1-ms slots: each slot writes what the rate owes up to its end.
     std::size_t n = 0;
     for (auto slot = flood_start; slot < flood_end; slot += 1ms) {
