@@ -3,6 +3,7 @@
 # its profile section, the IDL conversions (bridge_convert) and the DDS node
 # (usar_bridge).
 find_package(Boost 1.74 REQUIRED)
+find_package(OpenSSL REQUIRED)  # operator tokens' digests and constant-time compare (core/operator_auth)
 
 set(schema_json
   ${CMAKE_CURRENT_SOURCE_DIR}/core/foxglove/schemas/foxglove.FrameTransforms.json
@@ -19,8 +20,8 @@ add_custom_command(OUTPUT ${schema_cpp}
 usar_core_library(bridge_core
   SOURCES core/commands.cpp core/command_gateway.cpp core/fleet_knowledge.cpp core/reply_tracker.cpp core/interaction_counter.cpp
           core/victim_registry.cpp core/fleet_view.cpp core/outbound_queue.cpp core/json_commands.cpp
-          core/merged_map.cpp core/periodic_schedule.cpp core/client_topics.cpp core/foxglove/protocol.cpp core/foxglove/viz.cpp ${schema_cpp}
-  DEPENDS usar_common_core controller_core nlohmann_json::nlohmann_json)
+          core/merged_map.cpp core/periodic_schedule.cpp core/client_topics.cpp core/operator_auth.cpp core/foxglove/protocol.cpp core/foxglove/viz.cpp ${schema_cpp}
+  DEPENDS usar_common_core controller_core nlohmann_json::nlohmann_json OpenSSL::Crypto)
 
 add_library(bridge_server STATIC server/ws_server.cpp)
 target_include_directories(bridge_server PUBLIC ${CMAKE_SOURCE_DIR})
@@ -31,6 +32,12 @@ add_library(bridge_config STATIC config/bridge_config_yaml.cpp)
 target_include_directories(bridge_config PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(bridge_config PUBLIC usar_yaml)
 usar_warnings(bridge_config)
+
+# The operators' token file (hmi.auth.tokens_file): read by the bridge only, at start.
+add_library(bridge_tokens_config STATIC config/operator_tokens_yaml.cpp)
+target_include_directories(bridge_tokens_config PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(bridge_tokens_config PUBLIC usar_yaml bridge_core)
+usar_warnings(bridge_tokens_config)
 
 # The IDL <-> core conversions of the operator API and the bridge's aggregates, one per
 # message: the bridge node and the programs that speak the operator API (usar_operator,
@@ -47,7 +54,7 @@ usar_warnings(bridge_convert)
 add_library(bridge_node STATIC node/bridge_node.cpp node/bridge_inputs.cpp node/client_commands.cpp node/command_path.cpp
             node/console_server.cpp node/fleet_monitor.cpp node/merged_map_publisher.cpp node/registry_publisher.cpp
             node/sim_clock.cpp)
-target_link_libraries(bridge_node PUBLIC bridge_core bridge_convert bridge_server usar_node usar_dds usar_idl_bundle usar_lockstep_node)
+target_link_libraries(bridge_node PUBLIC bridge_core bridge_convert bridge_server bridge_tokens_config usar_node usar_dds usar_idl_bundle usar_lockstep_node)
 target_compile_definitions(bridge_node PRIVATE USAR_WEB_ROOT="${CMAKE_BINARY_DIR}/web")
 usar_warnings(bridge_node)
 
@@ -57,7 +64,7 @@ usar_warnings(usar_bridge)
 
 if(BUILD_TESTING)
   usar_gtest(bridge_core_test SOURCES tests/bridge_core_test.cpp tests/command_gateway_test.cpp tests/validation_test.cpp tests/protocol_test.cpp
-             tests/merged_map_test.cpp tests/node_decisions_test.cpp
+             tests/merged_map_test.cpp tests/node_decisions_test.cpp tests/operator_auth_test.cpp
              LINK bridge_core)
   target_compile_definitions(bridge_core_test PRIVATE USAR_OCCUPANCY_VECTORS="${USAR_OCCUPANCY_VECTORS}")
   usar_gtest(bridge_convert_test SOURCES tests/convert_test.cpp LINK bridge_convert)

@@ -19,6 +19,7 @@ void read_endpoint(MapReader& m, EndpointConfig& e) {
 void read_bridge_config(MapReader& m, BridgeConfig& c) {
   if (auto f = m.map("foxglove")) read_endpoint(*f, c.foxglove);
   if (auto h = m.map("http")) read_endpoint(*h, c.http);
+  if (auto a = m.map("auth")) a->get("tokens_file", c.auth.tokens_file);
   m.get("web_root", c.web_root);
   m.get("client_queue_frames", c.client_queue_frames, IntRange{1, 1000000});
   m.get("max_command_bytes", c.max_command_bytes, IntRange{256, 64 * 1024 * 1024});

@@ -10,9 +10,15 @@ struct EndpointConfig {
   int port = 0;
 };
 
+/// Operators authenticated at the WebSocket and HTTP endpoints (docs/security-bridge.md).
+struct AuthConfig {
+  std::string tokens_file;  ///< YAML: operator id -> SHA-256 of its bearer token; empty = no authentication
+};
+
 struct BridgeConfig {
   EndpointConfig foxglove{true, "127.0.0.1", 8765};  ///< Foxglove WebSocket protocol
   EndpointConfig http{true, "127.0.0.1", 8080};      ///< operator console (static files)
+  AuthConfig auth;
   std::string web_root;                              ///< console files; empty = the built bundle
   int client_queue_frames = 1024;                    ///< per WebSocket client, oldest visualisation frames dropped first
   int max_command_bytes = 65536;                     ///< larger operator commands are rejected

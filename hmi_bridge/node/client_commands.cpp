@@ -3,15 +3,19 @@
 #include <usar_idl/operatorPubSubTypes.h>
 
 #include <cstring>
+#include <optional>
 #include <string>
 
 #include "common/core/overloaded.h"
 #include "hmi_bridge/convert/bridge_convert.h"
 #include "hmi_bridge/core/client_topics.h"
+#include "hmi_bridge/core/operator_auth.h"
 
 namespace usar::bridge {
 
 void ClientCommands::on_message(std::uint64_t client, const foxglove::ClientChannel& ch, std::string_view payload) {
+  // Whom the connection authenticated as is the operator of everything it sends.
+  const std::optional<std::string> who = console_.operator_of(client);
   if (const auto why = oversized_message(ch.topic, payload.size(), commands_.max_command_bytes())) {
     refuse(client, *why);
     return;
@@ -23,7 +27,7 @@ void ClientCommands::on_message(std::uint64_t client, const foxglove::ClientChan
   }
   // A JSON message off the operator topics (a standard panel's) gets a command id, numbered
   // also when it is then refused.
-  const std::string op = "foxglove-" + std::to_string(client);
+  const std::string op = who ? *who : "foxglove-" + std::to_string(client);
   const std::string cid = std::holds_alternative<OperatorTopic>(topic)
                               ? std::string()
                               : op + "-" + std::to_string(commands_.next_command_number());
@@ -45,12 +49,22 @@ void ClientCommands::on_message(std::uint64_t client, const foxglove::ClientChan
                                                               : "message on '" + ch.topic + "' refused: " + err->reason);
     return;
   }
-  commands_.handle(std::get<OperatorCommand>(parsed), client);
+  OperatorCommand command = std::get<OperatorCommand>(parsed);
+  if (who) {
+    const OperatorIdentity identity{*who};
+    if (auto why = claimed_operator_refusal(identity, header(command).operator_id)) {
+      refuse(client, "message on '" + ch.topic + "' refused: " + *why);
+      return;
+    }
+    std::visit([&](auto& c) { c.h.operator_id = identity.operator_id; }, command);
+  }
+  commands_.handle(command, client);
 }
 
 void ClientCommands::refuse(std::uint64_t client, const std::string& status) {
   console_.send_status(client, foxglove::StatusLevel::kWarning, status);
-  commands_.refuse_message("ws-" + std::to_string(client));
+  const auto who = console_.operator_of(client);
+  commands_.refuse_message(who ? *who : "ws-" + std::to_string(client));
 }
 
 JsonCommand ClientCommands::parse_operator_cdr(CommandKind kind, std::string_view payload) {

@@ -3,11 +3,13 @@
 #include <usar_idl/bundle.h>
 
 #include <cstdlib>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 #include <utility>
 
 #include "common/core/log.h"
 #include "common/dds/topics.h"
+#include "hmi_bridge/config/operator_tokens_yaml.h"
 #include "hmi_bridge/core/foxglove/viz.h"
 
 #ifndef USAR_WEB_ROOT
@@ -23,8 +25,21 @@ std::string web_root(const Profile& p) {
   return USAR_WEB_ROOT;
 }
 
+/// The operators' tokens, if the profile names a file; refuses a non-loopback endpoint without them.
+Authenticator operator_auth(const Profile& p) {
+  Authenticator auth;
+  if (!p.hmi.auth.tokens_file.empty()) auth = load_operator_tokens(p.hmi.auth.tokens_file);
+  auto check = [&](const char* key, const std::string& host) {
+    if (auto why = exposure_refusal(key, host, auth.enabled())) throw std::runtime_error(*why);
+  };
+  check("hmi.foxglove.host", p.hmi.foxglove.host);
+  if (p.hmi.http.enabled) check("hmi.http.host", p.hmi.http.host);
+  return auth;
+}
+
 WsServer::Options server_options(const Profile& p) {
   WsServer::Options o;
+  o.auth = operator_auth(p);
   o.ws_host = p.hmi.foxglove.host;
   o.ws_port = p.hmi.foxglove.port;
   o.http_enabled = p.hmi.http.enabled;
@@ -62,7 +77,8 @@ void ConsoleServer::start(Handlers handlers) {
   ws_ = std::make_unique<WsServer>(server_options(profile_), cb);
   ws_->start();
   ws_->add_channels(chans);
-  log::info("hmi") << "Foxglove WebSocket on ws://" << profile_.hmi.foxglove.host << ":" << ws_->ws_port()
+  log::info("hmi") << (ws_->authenticating() ? "operators authenticated by token; " : "")
+                   << "Foxglove WebSocket on ws://" << profile_.hmi.foxglove.host << ":" << ws_->ws_port()
                    << (profile_.hmi.http.enabled ? "; operator console on http://" + profile_.hmi.http.host + ":" +
                                                        std::to_string(ws_->http_port()) + "/"
                                                  : std::string());
@@ -131,6 +147,10 @@ void ConsoleServer::send_status(std::uint64_t client, foxglove::StatusLevel leve
 
 void ConsoleServer::broadcast_time() {
   if (ws_) ws_->broadcast_time(clock_.ts());
+}
+
+std::optional<std::string> ConsoleServer::operator_of(std::uint64_t client) const {
+  return ws_ ? ws_->operator_of(client) : std::nullopt;
 }
 
 std::optional<std::uint32_t> ConsoleServer::scan_channel(const std::string& robot_id) const {

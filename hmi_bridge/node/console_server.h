@@ -55,7 +55,8 @@ class ConsoleServer {
 
   ConsoleServer(const Profile& profile, const SimClock& clock);
   ~ConsoleServer();
-  /// Starts the server if the profile enables it; throws if a port cannot be bound.
+  /// Starts the server if the profile enables it; throws if a port cannot be bound, the token
+  /// file (hmi.auth.tokens_file) is invalid, or an endpoint is not on loopback without tokens.
   void start(Handlers handlers);
   void stop();
   bool enabled() const { return ws_ != nullptr; }
@@ -78,6 +79,8 @@ class ConsoleServer {
   bool has_subscribers(std::uint32_t channel) const { return ws_ && ws_->has_subscribers(channel); }
   void send_status(std::uint64_t client, foxglove::StatusLevel level, const std::string& message);
   void broadcast_time();
+  /// The operator WebSocket `client` authenticated as; nullopt when operators are not authenticated.
+  std::optional<std::string> operator_of(std::uint64_t client) const;
   /// The LaserScan channel of `robot_id`, if it has one.
   std::optional<std::uint32_t> scan_channel(const std::string& robot_id) const;
 

@@ -4,10 +4,13 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
+#include <algorithm>
 #include <array>
+#include <cctype>
 #include <chrono>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 
@@ -66,6 +69,22 @@ bool offers_subprotocol(const http::request<http::string_body>& req) {
   return false;
 }
 
+std::string_view header(const http::request<http::string_body>& req, http::field f) {
+  const auto v = req[f];
+  return {v.data(), v.size()};
+}
+
+RequestCredentials credentials(const http::request<http::string_body>& req, bool websocket) {
+  return RequestCredentials{header(req, http::field::authorization), header(req, http::field::cookie),
+                            header(req, http::field::origin), header(req, http::field::host), websocket};
+}
+
+/// Pages a browser reaches before it has logged in.
+bool is_login_page(std::string_view target) {
+  target = target.substr(0, target.find_first_of("?#"));
+  return target == "/login.html";
+}
+
 }  // namespace
 
 struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
@@ -99,9 +118,10 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
     std::atomic<bool> closed{false};
     std::atomic<bool> disconnecting{false};  ///< a close is on its way (the queue overflowed)
     Frame current;
+    const std::optional<std::string> operator_id;  ///< whom the client authenticated as
 
-    Client(Impl& s, std::uint64_t client_id, tcp::socket socket)
-        : server(s), id(client_id), ws(std::move(socket)), queue(s.opts.queue_frames) {}
+    Client(Impl& s, std::uint64_t client_id, tcp::socket socket, std::optional<std::string> op)
+        : server(s), id(client_id), ws(std::move(socket)), queue(s.opts.queue_frames), operator_id(std::move(op)) {}
 
     void start(http::request<http::string_body> req) {
       ws.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
@@ -118,6 +138,7 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
         log::warn("hmi") << "WebSocket handshake with client " << id << " failed: " << ec.message();
         return;
       }
+      if (operator_id) log::info("hmi") << "WebSocket client " << id << " authenticated as operator '" << *operator_id << "'";
       {
         std::lock_guard<std::mutex> lock(server.mutex);
         server.clients[id] = shared_from_this();
@@ -271,8 +292,83 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
       return res;
     }
 
+    /// The peer, for log lines about refusals.
+    std::string peer() {
+      beast::error_code ec;
+      const auto ep = stream.socket().remote_endpoint(ec);
+      return ec ? std::string("?") : ep.address().to_string() + ":" + std::to_string(ep.port());
+    }
+
+    /// A request refused for want of authentication: 401 with the reason (never the token).
+    void refuse_unauthenticated(const AuthRefusal& r, bool websocket) {
+      log::warn("hmi") << (websocket ? "WebSocket" : "HTTP") << " request from " << peer() << " refused: " << r.reason;
+      auto res = text(http::status::unauthorized, r.reason + "\n", "text/plain; charset=utf-8");
+      res.set(http::field::www_authenticate, "Bearer realm=\"usar\"");
+      send(std::move(res));
+    }
+
+    /// POST /api/login {"token": "..."}: the console's login form. Success sets the session cookie.
+    void login() {
+      std::string token;
+      try {
+        const auto j = nlohmann::json::parse(req.body());
+        if (j.is_object() && j.contains("token") && j["token"].is_string()) token = j["token"].get<std::string>();
+      } catch (const nlohmann::json::exception&) {
+      }
+      const AuthResult who = server.opts.auth.authenticate(std::string_view(token));
+      if (const auto* r = std::get_if<AuthRefusal>(&who)) {
+        log::warn("hmi") << "console login from " << peer() << " refused: " << r->reason;
+        send(text(http::status::unauthorized, nlohmann::json{{"error", r->reason}}.dump(), "application/json"));
+        return;
+      }
+      const auto cookie_safe = [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.' || c == '~';
+      };
+      if (!std::all_of(token.begin(), token.end(), cookie_safe)) {
+        send(text(http::status::bad_request,
+                  nlohmann::json{{"error", "this token cannot be kept in a cookie (characters other than A-Z a-z 0-9 "
+                                           "- _ . ~): give the operator a generated one"}}.dump(),
+                  "application/json"));
+        return;
+      }
+      const std::string& op = std::get<OperatorIdentity>(who).operator_id;
+      log::info("hmi") << "console login of operator '" << op << "' from " << peer();
+      auto res = text(http::status::ok, nlohmann::json{{"operator_id", op}}.dump(), "application/json");
+      res.set(http::field::set_cookie,
+              std::string(kSessionCookie) + "=" + token + "; Path=/; HttpOnly; SameSite=Strict");
+      send(std::move(res));
+    }
+
     void handle() {
-      if (websocket::is_upgrade(req)) {
+      const bool upgrade = websocket::is_upgrade(req);
+      std::optional<std::string> operator_id;
+      const std::string_view url = std::string_view(req.target().data(), req.target().size());
+      if (server.opts.auth.enabled()) {
+        if (!upgrade && req.method() == http::verb::post && url == "/api/login") {
+          login();
+          return;
+        }
+        if (upgrade || !is_login_page(url)) {
+          const AuthResult who = authenticate_request(server.opts.auth, credentials(req, upgrade));
+          if (const auto* r = std::get_if<AuthRefusal>(&who)) {
+            const bool page = !upgrade && (url == "/" || url.rfind("/index.html", 0) == 0) &&
+                              header(req, http::field::accept).find("text/html") != std::string_view::npos;
+            if (!page) {
+              refuse_unauthenticated(*r, upgrade);
+              return;
+            }
+            http::response<http::string_body> res{http::status::see_other, req.version()};  // a browser: log in first
+            res.set(http::field::location, "/login.html");
+            res.set(http::field::server, "usar_hmi_bridge");
+            res.keep_alive(req.keep_alive());
+            res.prepare_payload();
+            send(std::move(res));
+            return;
+          }
+          operator_id = std::get<OperatorIdentity>(who).operator_id;
+        }
+      }
+      if (upgrade) {
         const std::string target(req.target());
         if (!websocket_only && target.rfind("/ws", 0) != 0) {
           send(text(http::status::not_found, "WebSocket endpoint is /ws\n", "text/plain"));
@@ -290,7 +386,7 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
           id = server.next_client++;
         }
         stream.expires_never();
-        auto c = std::make_shared<Client>(server, id, stream.release_socket());
+        auto c = std::make_shared<Client>(server, id, stream.release_socket(), std::move(operator_id));
         c->start(std::move(req));
         return;
       }
@@ -497,6 +593,15 @@ void WsServer::send_status(std::uint64_t client, foxglove::StatusLevel level, co
 std::size_t WsServer::client_count() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   return impl_->clients.size();
+}
+
+bool WsServer::authenticating() const { return impl_->opts.auth.enabled(); }
+
+std::optional<std::string> WsServer::operator_of(std::uint64_t client) const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  const auto it = impl_->clients.find(client);
+  if (it == impl_->clients.end()) return std::nullopt;
+  return it->second->operator_id;
 }
 
 std::uint64_t WsServer::dropped_frames() const { return impl_->dropped.load(); }

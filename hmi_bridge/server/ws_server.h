@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <string_view>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "hmi_bridge/core/foxglove/protocol.h"
+#include "hmi_bridge/core/operator_auth.h"
 #include "hmi_bridge/core/outbound_queue.h"
 
 namespace usar::bridge {
@@ -37,6 +39,9 @@ class WsServer {
     std::size_t queue_frames = 256;
     std::size_t max_frame_bytes = 4 * 1024 * 1024;  ///< larger incoming frames close the connection
     std::string config_json;  ///< served at /api/config.json
+    /// Operators' tokens; when enabled every WebSocket and every HTTP request but the login
+    /// page (/login.html, POST /api/login) must authenticate (operator_auth.h).
+    Authenticator auth;
   };
   struct Callbacks {
     /// A client message on an advertised client channel (topic, encoding, schema name, payload).
@@ -79,6 +84,9 @@ class WsServer {
   int ws_port() const { return ws_port_.load(); }
   int http_port() const { return http_port_.load(); }
   std::size_t client_count() const;
+  bool authenticating() const;
+  /// The operator WebSocket `client` authenticated as; nullopt without authentication.
+  std::optional<std::string> operator_of(std::uint64_t client) const;
   std::uint64_t dropped_frames() const;
 
  private:
