@@ -58,6 +58,10 @@ target_link_libraries(bridge_node PUBLIC bridge_core bridge_convert bridge_serve
 target_compile_definitions(bridge_node PRIVATE USAR_WEB_ROOT="${CMAKE_BINARY_DIR}/web")
 usar_warnings(bridge_node)
 
+add_executable(usar_bridge_token tools/usar_bridge_token.cpp)
+target_link_libraries(usar_bridge_token PRIVATE bridge_tokens_config)
+usar_warnings(usar_bridge_token)
+
 add_executable(usar_bridge node/main.cpp)
 target_link_libraries(usar_bridge PRIVATE bridge_node)
 usar_warnings(usar_bridge)

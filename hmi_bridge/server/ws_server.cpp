@@ -402,7 +402,14 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
       }
       const std::string target(req.target());
       if (target == "/api/config.json") {
-        send(text(http::status::ok, server.opts.config_json, "application/json"));
+        if (!operator_id) {
+          send(text(http::status::ok, server.opts.config_json, "application/json"));
+          return;
+        }
+        auto cfg = nlohmann::json::parse(server.opts.config_json, nullptr, false);
+        if (!cfg.is_object()) cfg = nlohmann::json::object();
+        cfg["operator_id"] = *operator_id;  // the console acts as the operator who logged in
+        send(text(http::status::ok, cfg.dump(), "application/json"));
         return;
       }
       const std::string path = resolve_static_path(server.opts.web_root, target);

@@ -26,7 +26,7 @@ add_custom_target(usar_npm ALL DEPENDS ${npm_stamp})
 # ${CMAKE_BINARY_DIR}/web (the bridge's default web root), part of ALL, so
 # `./usar run` serves it with no build server and no network.
 set(console_sources
-  src/index.html src/styles.css src/main.js
+  src/index.html src/login.html src/styles.css src/main.js
   src/core/cdr_peek.js src/core/commands.js src/core/enums.js src/core/geometry.js src/core/models.js
   src/core/occupancy.js src/core/store.js src/core/view.js
   src/net/connection.js
@@ -36,7 +36,7 @@ set(console_sources
   src/ui/virtual_list.js src/ui/vision_panel.js)
 list(TRANSFORM console_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 set(USAR_WEB_DIR ${CMAKE_BINARY_DIR}/web CACHE INTERNAL "The operator console as served by the bridge")
-set(console_outputs ${USAR_WEB_DIR}/index.html ${USAR_WEB_DIR}/app.js ${USAR_WEB_DIR}/app.css)
+set(console_outputs ${USAR_WEB_DIR}/index.html ${USAR_WEB_DIR}/login.html ${USAR_WEB_DIR}/app.js ${USAR_WEB_DIR}/app.css)
 add_custom_command(
   OUTPUT ${console_outputs}
   COMMAND ${CMAKE_COMMAND} -E env NODE_PATH=${USAR_JS_DIR}/node_modules

@@ -1,6 +1,6 @@
 // Bundles the operator console into the build tree (called by CMake, see
-// CMakeLists.txt): src/main.js -> app.js + app.css with esbuild, index.html
-// copied. Fails if the bundle uses a source file CMake does not list, so
+// CMakeLists.txt): src/main.js -> app.js + app.css with esbuild, index.html and
+// login.html copied. Fails if the bundle uses a source file CMake does not list, so
 // incremental builds can never serve a stale console.
 //
 //   node build.cjs --src DIR --out DIR [--declared file...]
@@ -37,7 +37,7 @@ function main() {
     metafile: true,
     logLevel: "warning",
   });
-  fs.copyFileSync(path.join(o.src, "index.html"), path.join(o.out, "index.html"));
+  for (const page of ["index.html", "login.html"]) fs.copyFileSync(path.join(o.src, page), path.join(o.out, page));
   if (o.declared.length) {
     const declared = new Set(o.declared.map((f) => path.resolve(f)));
     const missing = Object.keys(result.metafile.inputs)

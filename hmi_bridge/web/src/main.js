@@ -30,6 +30,10 @@ const SCHEMA_OF_TOPIC = Object.fromEntries(Object.entries(TOPICS).map(([k, t]) =
 async function loadConfig() {
   try {
     const r = await fetch("/api/config.json", { cache: "no-store" });
+    if (r.status === 401) {
+      location.assign("/login.html");  // the bridge authenticates operators: log in first
+      return new Promise(() => {});
+    }
     if (r.ok) return await r.json();
   } catch {
     // Served from elsewhere (file, dev server): defaults below, ?ws= names the bridge.
@@ -37,7 +41,8 @@ async function loadConfig() {
   return { profile: "?", robots: [], ws_path: "/ws" };
 }
 
-function operatorId() {
+function operatorId(config) {
+  if (config.operator_id) return config.operator_id;  // authenticated: the bridge says who we are
   const q = new URLSearchParams(location.search).get("operator");
   if (q) {
     localStorage.setItem("usar.operator", q);
@@ -55,7 +60,7 @@ function wsUrl(config) {
 
 async function main() {
   const config = await loadConfig();
-  config.operatorId = operatorId();
+  config.operatorId = operatorId(config);
   const store = new Store(config);
   const scheduler = new Scheduler();
   const toasts = new Toasts();
