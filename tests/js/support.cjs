@@ -77,13 +77,14 @@ async function waitFor(what, pred, timeoutMs) {
   throw new Error(`timed out after ${timeoutMs} ms waiting for ${what}`);
 }
 
-// Connects a real Foxglove client, retrying until the bridge listens.
-async function connect(url = `ws://127.0.0.1:${WS_PORT}`, timeoutMs = 20000) {
+// Connects a real Foxglove client, retrying until the bridge listens. `wsOptions` go to the
+// `ws` package (e.g. { headers: { Authorization: "Bearer ..." } } for an authenticating bridge).
+async function connect(url = `ws://127.0.0.1:${WS_PORT}`, timeoutMs = 20000, wsOptions = undefined) {
   const end = Date.now() + timeoutMs;
   for (;;) {
     try {
       return await new Promise((resolve, reject) => {
-        const ws = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
+        const ws = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL], wsOptions);
         const client = new FoxgloveClient({ ws });
         const state = { client, channels: new Map(), serverInfo: null, statuses: [], handlers: new Map() };
         client.on("serverInfo", (i) => (state.serverInfo = i));
