@@ -25,7 +25,7 @@ usar_core_library(bridge_core
 
 add_library(bridge_server STATIC server/ws_server.cpp)
 target_include_directories(bridge_server PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(bridge_server PUBLIC bridge_core Boost::boost Threads::Threads)
+target_link_libraries(bridge_server PUBLIC bridge_core Boost::boost OpenSSL::SSL Threads::Threads)
 usar_warnings(bridge_server)
 
 add_library(bridge_config STATIC config/bridge_config_yaml.cpp)

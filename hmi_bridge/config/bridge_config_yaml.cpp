@@ -20,6 +20,13 @@ void read_bridge_config(MapReader& m, BridgeConfig& c) {
   if (auto f = m.map("foxglove")) read_endpoint(*f, c.foxglove);
   if (auto h = m.map("http")) read_endpoint(*h, c.http);
   if (auto a = m.map("auth")) a->get("tokens_file", c.auth.tokens_file);
+  if (auto t = m.map("tls")) {
+    t->get("cert_file", c.tls.cert_file);
+    t->get("key_file", c.tls.key_file);
+    if (c.tls.cert_file.empty() != c.tls.key_file.empty())
+      t->error(c.tls.cert_file.empty() ? "cert_file" : "key_file",
+               "TLS needs both cert_file and key_file (PEM), or neither");
+  }
   m.get("web_root", c.web_root);
   m.get("client_queue_frames", c.client_queue_frames, IntRange{1, 1000000});
   m.get("max_command_bytes", c.max_command_bytes, IntRange{256, 64 * 1024 * 1024});

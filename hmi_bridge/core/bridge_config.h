@@ -15,10 +15,17 @@ struct AuthConfig {
   std::string tokens_file;  ///< YAML: operator id -> SHA-256 of its bearer token; empty = no authentication
 };
 
+/// TLS on the WebSocket and HTTP ports (PEM files; both or neither).
+struct TlsConfig {
+  std::string cert_file;  ///< the server's certificate (chain)
+  std::string key_file;   ///< its private key
+};
+
 struct BridgeConfig {
   EndpointConfig foxglove{true, "127.0.0.1", 8765};  ///< Foxglove WebSocket protocol
   EndpointConfig http{true, "127.0.0.1", 8080};      ///< operator console (static files)
   AuthConfig auth;
+  TlsConfig tls;
   std::string web_root;                              ///< console files; empty = the built bundle
   int client_queue_frames = 1024;                    ///< per WebSocket client, oldest visualisation frames dropped first
   int max_command_bytes = 65536;                     ///< larger operator commands are rejected

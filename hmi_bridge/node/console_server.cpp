@@ -40,6 +40,8 @@ Authenticator operator_auth(const Profile& p) {
 WsServer::Options server_options(const Profile& p) {
   WsServer::Options o;
   o.auth = operator_auth(p);
+  o.tls_cert_file = p.hmi.tls.cert_file;
+  o.tls_key_file = p.hmi.tls.key_file;
   o.ws_host = p.hmi.foxglove.host;
   o.ws_port = p.hmi.foxglove.port;
   o.http_enabled = p.hmi.http.enabled;
@@ -77,10 +79,11 @@ void ConsoleServer::start(Handlers handlers) {
   ws_ = std::make_unique<WsServer>(server_options(profile_), cb);
   ws_->start();
   ws_->add_channels(chans);
+  const std::string s = ws_->tls() ? "s" : "";
   log::info("hmi") << (ws_->authenticating() ? "operators authenticated by token; " : "")
-                   << "Foxglove WebSocket on ws://" << profile_.hmi.foxglove.host << ":" << ws_->ws_port()
-                   << (profile_.hmi.http.enabled ? "; operator console on http://" + profile_.hmi.http.host + ":" +
-                                                       std::to_string(ws_->http_port()) + "/"
+                   << "Foxglove WebSocket on ws" << s << "://" << profile_.hmi.foxglove.host << ":" << ws_->ws_port()
+                   << (profile_.hmi.http.enabled ? "; operator console on http" + s + "://" + profile_.hmi.http.host +
+                                                       ":" + std::to_string(ws_->http_port()) + "/"
                                                  : std::string());
 }
 

@@ -1,9 +1,12 @@
 #include "hmi_bridge/server/ws_server.h"
 
 #include <boost/asio.hpp>
+#include <boost/asio/ssl.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
+#include <boost/beast/ssl.hpp>
 #include <boost/beast/websocket.hpp>
+#include <boost/beast/websocket/ssl.hpp>
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -13,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
+#include <type_traits>
 
 #include "common/core/log.h"
 #include "hmi_bridge/server/coalescing_stream.h"
@@ -24,6 +28,8 @@ namespace http = beast::http;
 namespace websocket = beast::websocket;
 namespace net = boost::asio;
 using tcp = net::ip::tcp;
+using PlainStream = beast::tcp_stream;
+using TlsStream = beast::ssl_stream<beast::tcp_stream>;
 
 std::string mime_type(std::string_view path) {
   auto ends = [&](std::string_view ext) {
@@ -105,11 +111,13 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
   std::atomic<std::uint64_t> dropped{0};
   std::vector<std::string> encodings{"json", "cdr"};
   std::string session_id = std::to_string(std::chrono::system_clock::now().time_since_epoch().count());
+  std::optional<net::ssl::context> tls;  ///< set when the options name a certificate
 
+  // A WebSocket client: what does not depend on the stream here, the I/O in ClientOn<NextLayer>
+  // (plain TCP or TLS).
   struct Client : std::enable_shared_from_this<Client> {
     Impl& server;
     std::uint64_t id;
-    websocket::stream<CoalescingStream<beast::tcp_stream>> ws;  // one system call per drained burst
     beast::flat_buffer buffer;
     foxglove::Session session;
     OutboundQueue queue;
@@ -120,24 +128,18 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
     Frame current;
     const std::optional<std::string> operator_id;  ///< whom the client authenticated as
 
-    Client(Impl& s, std::uint64_t client_id, tcp::socket socket, std::optional<std::string> op)
-        : server(s), id(client_id), ws(std::move(socket)), queue(s.opts.queue_frames), operator_id(std::move(op)) {}
+    Client(Impl& s, std::uint64_t client_id, std::optional<std::string> op)
+        : server(s), id(client_id), queue(s.opts.queue_frames), operator_id(std::move(op)) {}
+    virtual ~Client() = default;
+    Client(const Client&) = delete;
+    Client& operator=(const Client&) = delete;
 
-    void start(http::request<http::string_body> req) {
-      ws.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
-      ws.set_option(websocket::stream_base::decorator([](websocket::response_type& res) {
-        res.set(http::field::sec_websocket_protocol, foxglove::kSubprotocol);
-        res.set(http::field::server, "usar_hmi_bridge");
-      }));
-      ws.read_message_max(server.opts.max_frame_bytes);
-      ws.async_accept(req, [self = shared_from_this()](beast::error_code ec) { self->on_accept(ec); });
-    }
+    virtual void start(http::request<http::string_body> req) = 0;
+    virtual void write_next() = 0;  // I/O thread
+    virtual void close() = 0;
 
-    void on_accept(beast::error_code ec) {
-      if (ec) {
-        log::warn("hmi") << "WebSocket handshake with client " << id << " failed: " << ec.message();
-        return;
-      }
+    /// The handshake is done: register, greet, tell the node.
+    void accepted() {
       if (operator_id) log::info("hmi") << "WebSocket client " << id << " authenticated as operator '" << *operator_id << "'";
       {
         std::lock_guard<std::mutex> lock(server.mutex);
@@ -147,21 +149,11 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
         if (!server.channels.empty()) enqueue_control(foxglove::advertise(server.channels));
       }
       if (server.cb.on_connect) server.cb.on_connect(id);
-      read();
     }
 
-    void read() {
-      ws.async_read(buffer, [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
-    }
-
-    void on_read(beast::error_code ec) {
-      if (ec) {
-        close();
-        return;
-      }
-      const std::string data = beast::buffers_to_string(buffer.data());
-      buffer.consume(buffer.size());
-      if (ws.got_text()) {
+    /// One received message (text: the protocol's JSON; binary: client data).
+    void on_message(const std::string& data, bool text) {
+      if (text) {
         std::set<std::uint32_t> known;
         {
           std::lock_guard<std::mutex> lock(server.mutex);
@@ -187,7 +179,6 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
           }
         }
       }
-      read();
     }
 
     // Any thread. `wake` = false when the caller wakes the I/O thread once for many clients (kick_all()).
@@ -215,8 +206,52 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
       kick_scheduled = false;
       if (!writing) write_next();
     }
+  };
 
-    void write_next() {
+  template <class NextLayer>
+  struct ClientOn final : Client {
+    websocket::stream<CoalescingStream<NextLayer>> ws;  // one system call per drained burst
+
+    ClientOn(Impl& s, std::uint64_t client_id, NextLayer next, std::optional<std::string> op)
+        : Client(s, client_id, std::move(op)), ws(std::move(next)) {}
+
+    std::shared_ptr<ClientOn> self() { return std::static_pointer_cast<ClientOn>(shared_from_this()); }
+
+    void start(http::request<http::string_body> req) override {
+      ws.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+      ws.set_option(websocket::stream_base::decorator([](websocket::response_type& res) {
+        res.set(http::field::sec_websocket_protocol, foxglove::kSubprotocol);
+        res.set(http::field::server, "usar_hmi_bridge");
+      }));
+      ws.read_message_max(server.opts.max_frame_bytes);
+      ws.async_accept(req, [self = self()](beast::error_code ec) { self->on_accept(ec); });
+    }
+
+    void on_accept(beast::error_code ec) {
+      if (ec) {
+        log::warn("hmi") << "WebSocket handshake with client " << id << " failed: " << ec.message();
+        return;
+      }
+      accepted();
+      read();
+    }
+
+    void read() {
+      ws.async_read(buffer, [self = self()](beast::error_code ec, std::size_t) { self->on_read(ec); });
+    }
+
+    void on_read(beast::error_code ec) {
+      if (ec) {
+        close();
+        return;
+      }
+      const std::string data = beast::buffers_to_string(buffer.data());
+      buffer.consume(buffer.size());
+      on_message(data, ws.got_text());
+      read();
+    }
+
+    void write_next() override {
       if (closed.load()) return;
       auto f = queue.pop();
       if (!f) {
@@ -228,7 +263,7 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
       current = std::move(*f);
       ws.binary(current.binary);
       const std::array<net::const_buffer, 2> bufs{net::buffer(current.prefix), net::buffer(*current.data)};
-      ws.async_write(bufs, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+      ws.async_write(bufs, [self = self()](beast::error_code ec, std::size_t) {
         if (ec) {
           self->close();
           return;
@@ -237,7 +272,7 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
       });
     }
 
-    void close() {
+    void close() override {
       if (closed.exchange(true)) return;
       beast::error_code ignored;
       beast::get_lowest_layer(ws).socket().shutdown(tcp::socket::shutdown_both, ignored);
@@ -251,19 +286,37 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
   };
 
   // A plain HTTP connection: static files, /api/config.json, or an upgrade to the WebSocket at /ws.
-  struct HttpConn : std::enable_shared_from_this<HttpConn> {
+  // Over plain TCP (PlainStream) or TLS (TlsStream, after the handshake).
+  template <class Stream>
+  struct HttpConn : std::enable_shared_from_this<HttpConn<Stream>> {
+    static constexpr bool kTls = std::is_same_v<Stream, TlsStream>;
     Impl& server;
-    beast::tcp_stream stream;
+    Stream stream;
     beast::flat_buffer buffer;
     http::request<http::string_body> req;
     bool websocket_only;
 
-    HttpConn(Impl& s, tcp::socket socket, bool ws_only) : server(s), stream(std::move(socket)), websocket_only(ws_only) {}
+    HttpConn(Impl& s, Stream st, bool ws_only) : server(s), stream(std::move(st)), websocket_only(ws_only) {}
+
+    void run() {
+      if constexpr (kTls) {
+        beast::get_lowest_layer(stream).expires_after(std::chrono::seconds(30));
+        stream.async_handshake(net::ssl::stream_base::server, [self = this->shared_from_this()](beast::error_code ec) {
+          if (ec) {
+            log::warn("hmi") << "TLS handshake with " << self->peer() << " failed: " << ec.message();
+            return;
+          }
+          self->read();
+        });
+      } else {
+        read();
+      }
+    }
 
     void read() {
       req = {};
-      stream.expires_after(std::chrono::seconds(30));
-      http::async_read(stream, buffer, req, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+      beast::get_lowest_layer(stream).expires_after(std::chrono::seconds(30));
+      http::async_read(stream, buffer, req, [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
         if (!ec) self->handle();
       });
     }
@@ -271,10 +324,10 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
     template <class Body>
     void send(http::response<Body>&& res) {
       auto sp = std::make_shared<http::response<Body>>(std::move(res));
-      http::async_write(stream, *sp, [self = shared_from_this(), sp](beast::error_code ec, std::size_t) {
+      http::async_write(stream, *sp, [self = this->shared_from_this(), sp](beast::error_code ec, std::size_t) {
         if (ec || sp->need_eof()) {
           beast::error_code ignored;
-          self->stream.socket().shutdown(tcp::socket::shutdown_send, ignored);
+          beast::get_lowest_layer(self->stream).socket().shutdown(tcp::socket::shutdown_send, ignored);
           return;
         }
         self->read();
@@ -295,7 +348,7 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
     /// The peer, for log lines about refusals.
     std::string peer() {
       beast::error_code ec;
-      const auto ep = stream.socket().remote_endpoint(ec);
+      const auto ep = beast::get_lowest_layer(stream).socket().remote_endpoint(ec);
       return ec ? std::string("?") : ep.address().to_string() + ":" + std::to_string(ep.port());
     }
 
@@ -335,7 +388,8 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
       log::info("hmi") << "console login of operator '" << op << "' from " << peer();
       auto res = text(http::status::ok, nlohmann::json{{"operator_id", op}}.dump(), "application/json");
       res.set(http::field::set_cookie,
-              std::string(kSessionCookie) + "=" + token + "; Path=/; HttpOnly; SameSite=Strict");
+              std::string(kSessionCookie) + "=" + token + "; Path=/; HttpOnly; SameSite=Strict" +
+                  (kTls ? "; Secure" : ""));
       send(std::move(res));
     }
 
@@ -385,8 +439,13 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
           std::lock_guard<std::mutex> lock(server.mutex);
           id = server.next_client++;
         }
-        stream.expires_never();
-        auto c = std::make_shared<Client>(server, id, stream.release_socket(), std::move(operator_id));
+        beast::get_lowest_layer(stream).expires_never();
+        std::shared_ptr<Client> c;
+        if constexpr (kTls)
+          c = std::make_shared<ClientOn<TlsStream>>(server, id, std::move(stream), std::move(operator_id));
+        else
+          c = std::make_shared<ClientOn<PlainStream>>(server, id, PlainStream(stream.release_socket()),
+                                                      std::move(operator_id));
         c->start(std::move(req));
         return;
       }
@@ -457,7 +516,10 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
         if (ec == net::error::operation_aborted) return;
       } else {
         socket.set_option(tcp::no_delay(true), ec);
-        std::make_shared<HttpConn>(*this, std::move(socket), ws_only)->read();
+        if (tls)
+          std::make_shared<HttpConn<TlsStream>>(*this, TlsStream(std::move(socket), *tls), ws_only)->run();
+        else
+          std::make_shared<HttpConn<PlainStream>>(*this, PlainStream(std::move(socket)), ws_only)->run();
       }
       accept(acc, ws_only);
     });
@@ -492,6 +554,21 @@ WsServer::~WsServer() { stop(); }
 
 void WsServer::start() {
   auto& im = *impl_;
+  if (!im.opts.tls_cert_file.empty()) {
+    im.tls.emplace(net::ssl::context::tls_server);
+    im.tls->set_options(net::ssl::context::default_workarounds | net::ssl::context::no_sslv2 |
+                        net::ssl::context::no_sslv3 | net::ssl::context::no_tlsv1 | net::ssl::context::no_tlsv1_1 |
+                        net::ssl::context::single_dh_use);
+    beast::error_code ec;
+    im.tls->use_certificate_chain_file(im.opts.tls_cert_file, ec);
+    if (ec)
+      throw std::runtime_error("hmi.tls.cert_file: cannot use '" + im.opts.tls_cert_file +
+                               "' as a PEM certificate (chain): " + ec.message());
+    im.tls->use_private_key_file(im.opts.tls_key_file, net::ssl::context::pem, ec);
+    if (ec)
+      throw std::runtime_error("hmi.tls.key_file: cannot use '" + im.opts.tls_key_file +
+                               "' as the PEM private key of " + im.opts.tls_cert_file + ": " + ec.message());
+  }
   im.listen(im.ws_acceptor, im.opts.ws_host, im.opts.ws_port, "the Foxglove WebSocket");
   ws_port_ = im.ws_acceptor.local_endpoint().port();
   im.accept(im.ws_acceptor, true);
@@ -603,6 +680,8 @@ std::size_t WsServer::client_count() const {
 }
 
 bool WsServer::authenticating() const { return impl_->opts.auth.enabled(); }
+
+bool WsServer::tls() const { return impl_->tls.has_value(); }
 
 std::optional<std::string> WsServer::operator_of(std::uint64_t client) const {
   std::lock_guard<std::mutex> lock(impl_->mutex);

@@ -42,6 +42,9 @@ class WsServer {
     /// Operators' tokens; when enabled every WebSocket and every HTTP request but the login
     /// page (/login.html, POST /api/login) must authenticate (operator_auth.h).
     Authenticator auth;
+    /// TLS on both ports when set (PEM files); the key file must be the certificate's key.
+    std::string tls_cert_file;
+    std::string tls_key_file;
   };
   struct Callbacks {
     /// A client message on an advertised client channel (topic, encoding, schema name, payload).
@@ -85,6 +88,7 @@ class WsServer {
   int http_port() const { return http_port_.load(); }
   std::size_t client_count() const;
   bool authenticating() const;
+  bool tls() const;
   /// The operator WebSocket `client` authenticated as; nullopt without authentication.
   std::optional<std::string> operator_of(std::uint64_t client) const;
   std::uint64_t dropped_frames() const;

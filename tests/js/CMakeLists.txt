@@ -13,6 +13,7 @@ usar_js_test(js_foxglove_client_test foxglove_client_test.cjs TIMEOUT 180)
 # Operators authenticated at the bridge (issue 18): tokens on the WebSocket and HTTP, the
 # claimed operator id, the login in the browser, no token in the log.
 usar_js_test(js_bridge_auth_test bridge_auth_test.cjs TIMEOUT 120)
+usar_js_test(js_bridge_tls_test bridge_tls_test.cjs TIMEOUT 120)
 
 # The operator console (hmi_bridge/web): its plain logic in node; the page in
 # headless Chromium against a scripted bridge (every input -> its command, every
