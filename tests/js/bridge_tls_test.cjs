@@ -4,7 +4,8 @@
 //     CA, and its command is answered; over plain ws:// the same port refuses (control);
 //   - a wrong token over TLS is still refused (401 with the reason);
 //   - HTTPS serves the console with a token; the login cookie is Secure;
-//   - a key that is not the certificate's: the bridge refuses to start, naming hmi.tls.key_file.
+//   - a certificate without a key, or with a key that is not its own: the bridge refuses to
+//     start, naming hmi.tls.key_file.
 "use strict";
 const assert = require("assert");
 const { execFileSync } = require("child_process");
@@ -69,6 +70,11 @@ async function main() {
     { stdio: ["ignore", "pipe", "ignore"] }).toString().trim();
   const common = ["--profile", "default", ...t.portOverrides()];
   const auth = [...common, "--set", `hmi.auth.tokens_file=${tokensFile}`];
+
+  // A certificate without its key: the profile is refused, naming the missing key.
+  const half = t.start("tls_no_key", "usar_bridge", [...auth, "--set", `hmi.tls.cert_file=${path.join(dir, "server.pem")}`]);
+  assert.notStrictEqual(await new Promise((resolve) => half.on("exit", (c) => resolve(c))), 0);
+  assert.match(t.log(half), /hmi\.tls\.key_file: TLS needs both cert_file and key_file/, t.log(half));
 
   // A key that does not belong to the certificate: refused at start, naming the key.
   const bad = t.start("tls_bad_key", "usar_bridge", [...auth, "--set", `hmi.tls.cert_file=${path.join(dir, "server.pem")}`,
