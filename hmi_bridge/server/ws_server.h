@@ -20,7 +20,9 @@ namespace usar::bridge {
 
 /// The bridge's network side (Boost.Beast): a Foxglove WebSocket server
 /// (subprotocol foxglove.websocket.v1) and an HTTP server for the operator
-/// console's static files, which also accepts the same WebSocket at /ws.
+/// console's static files, which also accepts the same WebSocket at /ws. Both optionally over
+/// TLS (Options::tls_cert_file); with Options::auth enabled every request but the login page
+/// must authenticate (operator_auth.h), and each WebSocket client has its operator (operator_of()).
 ///
 /// Threading: one I/O thread owns every socket. publish() may be called from
 /// any thread (DDS listeners): it only copies the payload into the bounded
