@@ -1,7 +1,8 @@
 // The bridge's network layer on loopback sockets: the write-coalescing stream
 // under Beast (bytes intact and in order, one socket write per flush, writes
 // held back while the buffer is full) and the WebSocket server end to end
-// (every message of a fast burst delivered once, in order, to every client).
+// (every message of a fast burst delivered once, in order, to every client), and the
+// handshake's authentication.
 #include <gtest/gtest.h>
 
 #include <boost/asio.hpp>
@@ -185,6 +186,68 @@ TEST(WsServer, EveryClientReceivesEveryControlMessageOfABurstInOrder) {
     }
   }
   EXPECT_EQ(server.dropped_frames(), 0u);
+  server.stop();
+}
+
+// Authentication at the handshake: refused with 401 and the reason without a token or with a
+// wrong one; with a valid one the client is that operator.
+TEST(WsServer, UpgradeNeedsAnOperatorsTokenWhenAuthenticating) {
+  const std::string token = "a-valid-token-for-alice-0123456789abcdefghij";
+  WsServer::Options o;
+  o.ws_port = 0;
+  o.http_enabled = false;
+  o.auth = Authenticator({{"alice", token_digest(token)}});
+  std::atomic<std::uint64_t> connected{0};
+  WsServer::Callbacks cb;
+  cb.on_connect = [&](std::uint64_t client) { connected = client; };
+  WsServer server(o, cb);
+  server.start();
+
+  net::io_context ioc;
+  auto attempt = [&](websocket::stream<tcp::socket>& ws, const std::string& authorization) {
+    ws.next_layer().connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), static_cast<unsigned short>(server.ws_port())));
+    ws.set_option(websocket::stream_base::decorator([authorization](websocket::request_type& req) {
+      req.set(beast::http::field::sec_websocket_protocol, "foxglove.websocket.v1");
+      if (!authorization.empty()) req.set(beast::http::field::authorization, authorization);
+    }));
+    beast::error_code ec;
+    ws.handshake("127.0.0.1", "/", ec);
+    return ec;
+  };
+  for (const std::string& auth : {std::string(), std::string("Bearer wrong-token"), "Basic " + token}) {
+    websocket::stream<tcp::socket> ws{ioc};
+    EXPECT_EQ(attempt(ws, auth), websocket::error::upgrade_declined) << auth;
+  }
+  EXPECT_EQ(connected.load(), 0u) << "no refused client reached the node";
+
+  websocket::stream<tcp::socket> ws{ioc};  // the control: kept open while the server is asked
+  EXPECT_FALSE(attempt(ws, "Bearer " + token));
+  for (int tries = 0; tries < 1000 && connected.load() == 0; ++tries)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_NE(connected.load(), 0u);
+  EXPECT_EQ(server.operator_of(connected.load()).value_or("-"), "alice");
+  server.stop();
+}
+
+TEST(WsServer, WithoutAuthenticationClientsHaveNoOperator) {
+  WsServer::Options o;
+  o.ws_port = 0;
+  o.http_enabled = false;
+  std::atomic<std::uint64_t> connected{0};
+  WsServer::Callbacks cb;
+  cb.on_connect = [&](std::uint64_t client) { connected = client; };
+  WsServer server(o, cb);
+  server.start();
+  net::io_context ioc;
+  websocket::stream<tcp::socket> ws{ioc};
+  ws.next_layer().connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), static_cast<unsigned short>(server.ws_port())));
+  ws.set_option(websocket::stream_base::decorator(
+      [](websocket::request_type& req) { req.set(beast::http::field::sec_websocket_protocol, "foxglove.websocket.v1"); }));
+  ws.handshake("127.0.0.1", "/");
+  for (int tries = 0; tries < 1000 && connected.load() == 0; ++tries)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_NE(connected.load(), 0u);
+  EXPECT_FALSE(server.operator_of(connected.load()).has_value());
   server.stop();
 }
 
