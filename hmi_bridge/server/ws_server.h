@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <string_view>
@@ -12,13 +13,16 @@
 #include <vector>
 
 #include "hmi_bridge/core/foxglove/protocol.h"
+#include "hmi_bridge/core/operator_auth.h"
 #include "hmi_bridge/core/outbound_queue.h"
 
 namespace usar::bridge {
 
 /// The bridge's network side (Boost.Beast): a Foxglove WebSocket server
 /// (subprotocol foxglove.websocket.v1) and an HTTP server for the operator
-/// console's static files, which also accepts the same WebSocket at /ws.
+/// console's static files, which also accepts the same WebSocket at /ws. Both optionally over
+/// TLS (Options::tls_cert_file); with Options::auth enabled every request but the login page
+/// must authenticate (operator_auth.h), and each WebSocket client has its operator (operator_of()).
 ///
 /// Threading: one I/O thread owns every socket. publish() may be called from
 /// any thread (DDS listeners): it only copies the payload into the bounded
@@ -37,6 +41,12 @@ class WsServer {
     std::size_t queue_frames = 256;
     std::size_t max_frame_bytes = 4 * 1024 * 1024;  ///< larger incoming frames close the connection
     std::string config_json;  ///< served at /api/config.json
+    /// Operators' tokens; when enabled every WebSocket and every HTTP request but the login
+    /// page (/login.html, POST /api/login) must authenticate (operator_auth.h).
+    Authenticator auth;
+    /// TLS on both ports when set (PEM files); the key file must be the certificate's key.
+    std::string tls_cert_file;
+    std::string tls_key_file;
   };
   struct Callbacks {
     /// A client message on an advertised client channel (topic, encoding, schema name, payload).
@@ -79,6 +89,10 @@ class WsServer {
   int ws_port() const { return ws_port_.load(); }
   int http_port() const { return http_port_.load(); }
   std::size_t client_count() const;
+  bool authenticating() const;
+  bool tls() const;
+  /// The operator WebSocket `client` authenticated as; nullopt without authentication.
+  std::optional<std::string> operator_of(std::uint64_t client) const;
   std::uint64_t dropped_frames() const;
 
  private:
