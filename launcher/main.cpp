@@ -69,7 +69,11 @@ int main(int argc, char** argv) {
     for (const auto& spec : launch::plan_processes(profile, profile_path, overrides)) sup.start(spec);
 
     std::unique_ptr<launch::StatusMonitor> monitor;
-    if (!quiet && profile.launch.status_period_s > 0) monitor = std::make_unique<launch::StatusMonitor>(profile);
+    if (!quiet && profile.launch.status_period_s > 0) {
+      Profile own = profile;  // the launcher's monitor joins DDS as itself (identity "launcher")
+      if (own.dds.security.enabled()) own.dds.security.identity = "launcher";
+      monitor = std::make_unique<launch::StatusMonitor>(own);
+    }
 
     const auto start = std::chrono::steady_clock::now();
     auto last_status = start;

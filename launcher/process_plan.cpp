@@ -11,8 +11,17 @@ std::vector<ProcessSpec> plan_processes(const Profile& p, const std::string& pro
     common.push_back("--set");
     common.push_back(o);
   }
+  // With DDS Security each process joins with its own identity (docs/security.md); without,
+  // the arguments stay as they were.
+  auto as = [&](std::vector<std::string> args, const std::string& identity) {
+    if (p.dds.security.enabled()) {
+      args.push_back("--set");
+      args.push_back("dds.security.identity=" + identity);
+    }
+    return args;
+  };
   std::vector<ProcessSpec> out;
-  if (p.launch.sim) out.push_back({"sim", "usar_sim", common});
+  if (p.launch.sim) out.push_back({"sim", "usar_sim", as(common, "sim")});
   if (p.launch.controllers) {
     const auto ids = p.robot_ids();
     const std::size_t per = static_cast<std::size_t>(std::max(1, p.controller.robots_per_process));
@@ -20,14 +29,14 @@ std::vector<ProcessSpec> plan_processes(const Profile& p, const std::string& pro
       const std::size_t n = std::min(per, ids.size() - i);
       std::string list, name = n == 1 ? ids[i] : "ctl_" + std::to_string(i + 1) + "-" + std::to_string(i + n);
       for (std::size_t k = 0; k < n; ++k) list += (k ? "," : "") + ids[i + k];
-      auto args = common;
+      auto args = as(common, "controller_" + std::to_string(i / per + 1));
       args.push_back("--robots");
       args.push_back(list);
       out.push_back({name, "usar_controller", args});
     }
   }
-  if (p.launch.intervention) out.push_back({"intervention", "usar_intervention", common});
-  if (p.launch.bridge) out.push_back({"hmi", "usar_bridge", common});
+  if (p.launch.intervention) out.push_back({"intervention", "usar_intervention", as(common, "intervention")});
+  if (p.launch.bridge) out.push_back({"hmi", "usar_bridge", as(common, "bridge")});
   return out;
 }
 

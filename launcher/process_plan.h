@@ -16,7 +16,9 @@ struct ProcessSpec {
 
 /// The processes a profile runs, in start order: sim, controllers (grouped by
 /// controller.robots_per_process), intervention, hmi_bridge. `profile_path`
-/// and `overrides` are passed to every process so all load the same profile.
+/// and `overrides` are passed to every process so all load the same profile. With DDS
+/// Security on, each also gets its identity: sim, controller_K (K = 1.. in start order),
+/// intervention, bridge.
 std::vector<ProcessSpec> plan_processes(const Profile& p, const std::string& profile_path,
                                         const std::vector<std::string>& overrides);
 

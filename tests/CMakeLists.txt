@@ -69,6 +69,8 @@ else()
   usar_test(NAME interop_cyclone_test COMMAND ${CMAKE_COMMAND} -E false)
 endif()
 
+add_subdirectory(security)
+
 # Trials (issue 8): the simulated operator never reads ground truth; the quick
 # study runs end to end (worlds, lockstep trials, operator, metrics, report).
 usar_gtest(integration_operator_truth_test

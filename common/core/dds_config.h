@@ -36,6 +36,19 @@ struct HeartbeatConfig {
   double period_s = 3.0;
 };
 
+/// DDS Security (the `secure` profile, docs/security.md): authentication (PKI-DH), access
+/// control and AES-GCM protection with the material `./usar security init` makes.
+struct SecurityConfig {
+  /// The directory `./usar security init` made (ca/, identities/, governance.p7s,
+  /// permissions.p7s); empty = DDS Security off.
+  std::string dir;
+  /// This process's identity: a folder of `dir`/identities. The launcher sets it per process
+  /// (sim, controller_K, intervention, bridge, launcher); other programs pass --set.
+  std::string identity;
+
+  bool enabled() const { return !dir.empty(); }
+};
+
 struct DdsConfig {
   int domain = 0;
   Transport transport = Transport::kUdp;
@@ -49,6 +62,7 @@ struct DdsConfig {
   int socket_buffer_bytes = 4 * 1024 * 1024;
   HeartbeatConfig heartbeat;
   DiscoveryConfig discovery;
+  SecurityConfig security;
 };
 
 enum class Reliability { kBestEffort, kReliable };

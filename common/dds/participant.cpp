@@ -2,6 +2,8 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
+#include <filesystem>
+
 #include "common/core/log.h"
 #include "common/dds/key_filter.h"
 #include "common/dds/qos.h"
@@ -10,6 +12,39 @@ namespace usar::dds {
 
 namespace fdds = eprosima::fastdds::dds;
 
+std::vector<std::pair<std::string, std::string>> security_properties(const SecurityConfig& sec) {
+  if (!sec.enabled()) return {};
+  namespace fs = std::filesystem;
+  if (sec.identity.empty())
+    throw std::runtime_error("dds.security.dir is set (" + sec.dir +
+                             ") but dds.security.identity is empty: name this process's identity, a folder of " +
+                             sec.dir + "/identities (the launcher sets it per process; by hand: --set "
+                             "dds.security.identity=NAME)");
+  const fs::path dir = fs::absolute(sec.dir);
+  const fs::path id = dir / "identities" / sec.identity;
+  const fs::path files[] = {dir / "ca" / "ca.pem", dir / "ca" / "crl.pem", id / "cert.pem", id / "key.pem",
+                            dir / "governance.p7s", dir / "permissions.p7s"};
+  for (const auto& f : files)
+    if (!fs::is_regular_file(f))
+      throw std::runtime_error("DDS Security file " + f.string() + " is missing (identity '" + sec.identity +
+                               "'): run ./usar security init --dir " + dir.string());
+  // Fast DDS 2.9.1 accepts only file:// URIs ("file:/x" fails with "Unsupported URI format").
+  auto uri = [](const fs::path& f) { return "file://" + f.string(); };
+  const std::string auth = "dds.sec.auth.builtin.PKI-DH.", access = "dds.sec.access.builtin.Access-Permissions.";
+  return {
+      {"dds.sec.auth.plugin", "builtin.PKI-DH"},
+      {auth + "identity_ca", uri(dir / "ca" / "ca.pem")},
+      {auth + "identity_certificate", uri(id / "cert.pem")},
+      {auth + "identity_crl", uri(dir / "ca" / "crl.pem")},
+      {auth + "private_key", uri(id / "key.pem")},
+      {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+      {access + "permissions_ca", uri(dir / "ca" / "ca.pem")},
+      {access + "governance", uri(dir / "governance.p7s")},
+      {access + "permissions", uri(dir / "permissions.p7s")},
+      {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"},
+  };
+}
+
 Participant::Participant(const DdsConfig& dds, const QosRoles& roles, const TimeScale& scale, const std::string& name)
     : roles_(roles), scale_(scale), heartbeat_(dds.heartbeat), domain_(dds.domain) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -17,9 +52,18 @@ Participant::Participant(const DdsConfig& dds, const QosRoles& roles, const Time
   fdds::DomainParticipantFactoryQos fqos;
   fqos.entity_factory().autoenable_created_entities = true;
   factory->set_qos(fqos);
-  participant_ = factory->create_participant(dds.domain, participant_qos(dds, name));
-  if (participant_ == nullptr)
-    throw std::runtime_error("could not create DDS participant '" + name + "' on domain " + std::to_string(dds.domain));
+  fdds::DomainParticipantQos qos = participant_qos(dds, name);
+  for (const auto& [key, value] : security_properties(dds.security)) qos.properties().properties().emplace_back(key, value);
+  participant_ = factory->create_participant(dds.domain, qos);
+  if (participant_ == nullptr) {
+    std::string why;
+    if (dds.security.enabled())
+      why = " with DDS Security identity '" + dds.security.identity + "' from " + dds.security.dir +
+            " (Fast DDS 2.9.1 does not say why: an expired or revoked certificate, one from another CA, or no grant "
+            "for it in permissions.p7s; check with openssl x509 -noout -dates -in .../cert.pem)";
+    throw std::runtime_error("could not create DDS participant '" + name + "' on domain " + std::to_string(dds.domain) +
+                             why);
+  }
   // Registered before any endpoint exists so writers can filter for remote readers.
   if (participant_->register_content_filter_factory(kKeyFilterClass, &key_filter_factory()) != ReturnCode_t::RETCODE_OK) {
     factory->delete_participant(participant_);

@@ -14,12 +14,19 @@
 #include <string>
 #include <string_view>
 #include <typeinfo>
+#include <utility>
+#include <vector>
 
 #include "common/core/dds_config.h"
 #include "common/dds/raw_cdr.h"
 #include "common/dds/topics.h"
 
 namespace usar::dds {
+
+/// The DomainParticipantQos properties that turn on DDS Security (PKI-DH authentication with
+/// the CA's CRL, Access-Permissions, AES-GCM-GMAC) for `sec`'s identity, as file:// URIs;
+/// empty when security is off. Throws std::runtime_error naming a missing file or key.
+std::vector<std::pair<std::string, std::string>> security_properties(const SecurityConfig& sec);
 
 /// Owns one DomainParticipant with one Publisher and one Subscriber (RAII).
 /// Every topic is created through topic<T>(), which refuses names that are not

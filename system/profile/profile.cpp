@@ -75,7 +75,7 @@ void read_qos(MapReader& m, QosRoles& q) {
   }
 }
 
-void read_dds(MapReader& m, DdsConfig& d) {
+void read_dds(MapReader& m, DdsConfig& d, const std::string& dir) {
   m.get("domain", d.domain, IntRange{0, 232});
   m.get_enum<Transport>("transport", d.transport,
                         {{"udp", Transport::kUdp}, {"shm", Transport::kShm}, {"udp+shm", Transport::kUdpShm}});
@@ -95,6 +95,26 @@ void read_dds(MapReader& m, DdsConfig& d) {
     if (d.discovery.mode == DiscoveryMode::kServer && d.discovery.servers.empty())
       disc->error("servers", "mode 'server' needs at least one Discovery Server, e.g. [\"127.0.0.1:11811\"]");
   }
+  if (auto sec = m.map("security")) {
+    const std::string before = d.security.dir;
+    sec->get("dir", d.security.dir);
+    if (d.security.dir != before && !d.security.dir.empty()) {
+      // Relative to the profile file that names it (config/secure.yaml: ../security).
+      std::filesystem::path p(d.security.dir);
+      if (p.is_relative() && !dir.empty()) d.security.dir = (std::filesystem::path(dir) / p).lexically_normal().string();
+    }
+    sec->get("identity", d.security.identity);
+    if (!d.security.identity.empty() &&
+        d.security.identity.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.-") !=
+            std::string::npos)
+      sec->error("identity", "'" + d.security.identity +
+                                 "' is not an identity name (allowed: letters, digits, '_', '.', '-'; a folder of "
+                                 "dir/identities)");
+  }
+  if (d.security.enabled() && d.transport != Transport::kUdp)
+    m.error("transport", std::string("'") + (d.transport == Transport::kShm ? "shm" : "udp+shm") +
+                             "' with dds.security.dir set: the secure profile is tested over UDP only (allowed: udp; "
+                             "docs/security.md)");
 }
 
 void read_ros2(MapReader& m, Ros2Config& r) {
@@ -117,7 +137,7 @@ void apply_layer(Profile& p, const YAML::Node& node, const std::string& file, Er
   root.has("extends");  // a name or a list of names, resolved by the chain loader
   root.get("description", p.description);
   const std::string dir = std::filesystem::path(file).parent_path().string();
-  if (auto m = root.map("dds")) read_dds(*m, p.dds);
+  if (auto m = root.map("dds")) read_dds(*m, p.dds, dir);
   if (auto m = root.map("qos")) read_qos(*m, p.qos);
   if (auto m = root.map("world")) sim::read_world_config(*m, p.world, dir);
   if (auto m = root.map("sim")) sim::read_sim_config(*m, p.sim);

@@ -1,0 +1,19 @@
+# DDS Security (docs/security.md): outsiders, per-role permissions, refused certificates, and the
+# wire seen by a raw socket (root), each against its control case; the material is made by
+# system/security/usar-security (openssl) into a temporary directory.
+usar_gtest(security_dds_test SOURCES secure_dds_test.cpp
+  LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 300)
+add_dependencies(security_dds_test ${USAR_SERVICE_TARGETS})
+if(TARGET cyclone_peer)
+  add_dependencies(security_dds_test cyclone_peer)
+endif()
+
+# The secure profile's cost beside the plain one (docs/security.md, "Cost"): run by hand,
+# `build/bin/security_cost_bench [SECONDS]`; prints a table, asserts nothing.
+add_executable(security_cost_bench secure_cost_bench.cpp)
+target_link_libraries(security_cost_bench PRIVATE usar_test_support usar_profile usar_dds)
+target_compile_definitions(security_cost_bench PRIVATE USAR_BENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                       USAR_BENCH_BUILD_DIR="${CMAKE_BINARY_DIR}")
+usar_warnings(security_cost_bench)
+set_target_properties(security_cost_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_dependencies(security_cost_bench ${USAR_SERVICE_TARGETS})

@@ -1,0 +1,369 @@
+// DDS Security (issue 18, item 1; docs/security.md): outsiders of the `secure` profile discover
+// nothing and cannot move a robot, an operator identity cannot write what only the controllers
+// and the bridge may, certificates from another CA, expired or revoked are refused, and an
+// encrypted topic carries no plaintext on the wire. Each check has its control case: the same
+// peer against the default profile, a valid identity, a plain capture.
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <netinet/ip.h>
+#include <sys/socket.h>
+#include <unistd.h>
+#include <usar_idl/behaviourPubSubTypes.h>
+#include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/operatorPubSubTypes.h>
+#include <usar_idl/simPubSubTypes.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <thread>
+
+#include "system/profile/profile.h"
+#include "tests/support/observer.h"
+#include "tests/support/process.h"
+
+namespace usar {
+namespace {
+
+namespace fs = std::filesystem;
+namespace msg = usar_msgs::msg::dds_;
+using testing::All;
+using testing::kEventDeadline;
+using testing::Latest;
+using testing::Process;
+using testing::wait_until;
+using namespace std::chrono_literals;
+
+std::string script() { return testing::source_dir() + "/system/security/usar-security"; }
+
+void run(const std::string& cmd) {
+  ASSERT_EQ(std::system((cmd + " >/dev/null 2>&1").c_str()), 0) << cmd;
+}
+
+// The material, made once per test binary: ours (CA, the roles, operator alice, tests, an
+// expired and a revoked operator) and another CA's (same names, other keys).
+struct Material {
+  fs::path ours, rogue, revoked_kit;
+};
+
+const Material& material() {
+  static const Material m = [] {
+    Material out;
+    const fs::path base = fs::temp_directory_path() / ("usar_secdds_" + std::to_string(::getpid()));
+    fs::remove_all(base);
+    out.ours = base / "ours";
+    out.rogue = base / "rogue";
+    out.revoked_kit = base / "revoked_kit";
+    const std::string s = script();
+    run(s + " init --dir " + out.ours.string() + " --operators alice,mallory --controllers 1 --tests");
+    run(s + " issue operator_expired --role operator --start 20200101000000Z --end 20200102000000Z --dir " +
+        out.ours.string());
+    run(s + " init --dir " + out.rogue.string() + " --operators alice --controllers 1 --tests");
+    // mallory keeps a copy of the material as it was before her revocation (permissions with
+    // her grant, a CRL without her certificate): what an insider who was let go still holds.
+    fs::copy(out.ours, out.revoked_kit, fs::copy_options::recursive);
+    run(s + " revoke operator_mallory --dir " + out.ours.string());
+    return out;
+  }();
+  return m;
+}
+
+std::vector<std::string> secure_set(const fs::path& dir, const std::string& identity) {
+  return {"--set", "dds.security.dir=" + dir.string(), "--set", "dds.security.identity=" + identity};
+}
+
+Profile secure_profile(const fs::path& dir, const std::string& identity) {
+  return load_profile("secure", {"dds.security.dir=" + dir.string(), "dds.security.identity=" + identity});
+}
+
+std::vector<std::string> service_args(bool secure, const std::string& identity) {
+  std::vector<std::string> a{"--profile", secure ? "secure" : "default"};
+  if (secure)
+    for (const auto& s : secure_set(material().ours, identity)) a.push_back(s);
+  return a;
+}
+
+double moved(const msg::GroundTruthRobot_& a, const msg::GroundTruthRobot_& b) {
+  return std::hypot(a.pose().x() - b.pose().x(), a.pose().y() - b.pose().y());
+}
+
+// A sim (no controllers: its robots stand still) and the test's own observer of ground truth
+// (the tests identity under secure).
+class OutsiderTest : public ::testing::TestWithParam<bool> {
+ protected:
+  void SetUp() override {
+    secure_ = GetParam();
+    observer_profile_ = secure_ ? secure_profile(material().ours, "tests") : load_profile("default");
+    observer_ = std::make_unique<dds::Participant>(observer_profile_.dds, observer_profile_.qos,
+                                                   observer_profile_.time_scale(), "secdds_observer");
+    truth_ = std::make_unique<Latest<msg::GroundTruthRobot_PubSubType>>(
+        *observer_, dds::topic::kTruthRobots, [](const msg::GroundTruthRobot_& t) { return t.robot_id(); });
+    sim_ = std::make_unique<Process>(secure_ ? "secdds_sim_secure" : "secdds_sim_plain", "usar_sim",
+                                     service_args(secure_, "sim"));
+    ASSERT_TRUE(wait_until([&] { return truth_->has("robot_2"); }, kEventDeadline)) << sim_->output();
+  }
+
+  // True if robot_2 moved more than 0.2 m from `start` before `done()` (then waits for 20 more
+  // ground-truth samples: the sim had the time to apply what arrived).
+  bool moves_before(const msg::GroundTruthRobot_& start, const std::function<bool()>& done) {
+    bool moved_away = false;
+    wait_until([&] {
+      moved_away = moved(truth_->get("robot_2"), start) > 0.2;
+      return moved_away || done();
+    }, kEventDeadline + 30s);
+    if (moved_away) return true;
+    const std::size_t n = truth_->count("robot_2");
+    wait_until([&] { return truth_->count("robot_2") >= n + 20; }, kEventDeadline);
+    return moved(truth_->get("robot_2"), start) > 0.2;
+  }
+
+  bool secure_ = false;
+  Profile observer_profile_;
+  std::unique_ptr<dds::Participant> observer_;
+  std::unique_ptr<Latest<msg::GroundTruthRobot_PubSubType>> truth_;
+  std::unique_ptr<Process> sim_;
+};
+
+TEST_P(OutsiderTest, AFastDdsParticipantWithoutIdentityDiscoversNothingAndCannotMoveARobot) {
+  const Profile plain = load_profile("default");  // no security: the outsider
+  dds::Participant outsider(plain.dds, plain.qos, plain.time_scale(), "secdds_outsider");
+  std::atomic<int> matched{0};
+  dds::Writer<msg::VelocityCommand_PubSubType>::Options wo;
+  wo.on_matched = [&](int n) { matched = n; };
+  dds::Writer<msg::VelocityCommand_PubSubType> cmd(outsider, dds::topic::kCmdVel, wo);
+  Latest<msg::SimClock_PubSubType> clock(outsider, dds::topic::kClock, [](const msg::SimClock_&) { return "c"; });
+  const auto start = truth_->get("robot_2");
+  std::uint64_t k = 0;
+  std::atomic<bool> stop{false};
+  std::thread writer([&] {
+    msg::VelocityCommand_ c;
+    c.robot_id("robot_2");
+    c.linear(0.3);
+    while (!stop) {
+      c.tick(k++);
+      cmd.write(c);
+      std::this_thread::sleep_for(100ms);
+    }
+  });
+  // Secure: 50 commands (5 s, more than the 10 commands the plain sim needs to move 0.2 m).
+  const bool robot_moved = moves_before(start, [&] { return k >= 50; });
+  stop = true;
+  writer.join();
+  if (secure_) {
+    EXPECT_FALSE(robot_moved) << "robot_2 obeyed an unauthenticated participant\n" << sim_->output();
+    EXPECT_EQ(matched.load(), 0) << "the sim's command reader matched an unauthenticated writer";
+    EXPECT_FALSE(clock.has("c")) << "an unauthenticated reader received the sim's clock";
+  } else {
+    EXPECT_TRUE(robot_moved) << "control: robot_2 did not move under the default profile\n" << sim_->output();
+    EXPECT_GT(matched.load(), 0);
+    EXPECT_TRUE(clock.has("c"));
+  }
+}
+
+TEST_P(OutsiderTest, ACycloneParticipantWithoutIdentityCannotMoveARobot) {
+  if (!fs::exists(testing::bin("cyclone_peer"))) GTEST_FAIL() << "cyclone_peer is not built (Cyclone DDS missing)";
+  const auto start = truth_->get("robot_2");
+  Process cyclone(secure_ ? "secdds_cyclone_secure" : "secdds_cyclone_plain", "cyclone_peer",
+                  {"write-cmd", "robot_2", "5", "0.3"});
+  const bool robot_moved = moves_before(start, [&] { return !cyclone.alive(); });
+  if (secure_)
+    EXPECT_FALSE(robot_moved) << "robot_2 obeyed an unauthenticated Cyclone DDS participant\n" << cyclone.output();
+  else
+    EXPECT_TRUE(robot_moved) << "control: robot_2 did not move under the default profile\n" << cyclone.output();
+}
+
+INSTANTIATE_TEST_SUITE_P(Profiles, OutsiderTest, ::testing::Values(true, false),
+                         [](const auto& info) { return info.param ? "Secure" : "Plain"; });
+
+// The whole path an operator uses: sim, one controller and the bridge, all secure.
+class SecureSystemTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    std::vector<std::string> base = service_args(true, "");
+    for (const auto& o : testing::port_overrides()) base.push_back(o);
+    auto with = [&](const std::string& id) {
+      auto a = base;
+      a.push_back("--set");
+      a.push_back("dds.security.identity=" + id);
+      return a;
+    };
+    sim_ = new Process("secdds_sys_sim", "usar_sim", with("sim"));
+    auto ctl = with("controller_1");
+    ctl.insert(ctl.end(), {"--robots", "robot_1"});
+    controller_ = new Process("secdds_sys_controller", "usar_controller", ctl);
+    bridge_ = new Process("secdds_sys_bridge", "usar_bridge", with("bridge"));
+  }
+  static void TearDownTestSuite() {
+    delete bridge_;
+    delete controller_;
+    delete sim_;
+  }
+  static Process* sim_;
+  static Process* controller_;
+  static Process* bridge_;
+};
+Process* SecureSystemTest::sim_ = nullptr;
+Process* SecureSystemTest::controller_ = nullptr;
+Process* SecureSystemTest::bridge_ = nullptr;
+
+// Sets robot_1 teleoperated through the bridge with `p`'s identity; the reply, if any.
+std::optional<msg::CommandReply_> set_teleoperated(dds::Participant& p, const std::string& op) {
+  dds::Writer<msg::ModeCommand_PubSubType> mode(p, dds::topic::kOpMode);
+  All<msg::CommandReply_PubSubType> replies(p, dds::topic::kOpReplies);
+  return testing::request(replies, [&](const std::string& id) {
+    msg::ModeCommand_ m;
+    m.command_id(id);
+    m.operator_id(op);
+    m.robot_id("robot_1");
+    m.action(msg::MODE_ACTION_SET_MODE);
+    m.mode(msg::MODE_TELEOPERATED);
+    mode.write(m);
+  });
+}
+
+TEST_F(SecureSystemTest, AnOperatorCannotWriteVelocityOrControllerCommandsButItsCommandsWorkThroughTheBridge) {
+  const Profile op = secure_profile(material().ours, "operator_alice");
+  dds::Participant alice(op.dds, op.qos, op.time_scale(), "secdds_alice");
+  EXPECT_THROW(dds::Writer<msg::VelocityCommand_PubSubType>(alice, dds::topic::kCmdVel), std::runtime_error);
+  EXPECT_THROW(dds::Writer<msg::JoystickCommand_PubSubType>(alice, dds::topic::kRobotJoystick), std::runtime_error);
+  EXPECT_THROW(dds::Writer<msg::EmergencyStop_PubSubType>(alice, dds::topic::kRobotEstop), std::runtime_error);
+  EXPECT_THROW(dds::Writer<msg::CommandReply_PubSubType>(alice, dds::topic::kOpReplies), std::runtime_error);
+  // Ground truth is for the trials and the tests only.
+  EXPECT_THROW(dds::Reader<msg::GroundTruthRobot_PubSubType>(alice, dds::topic::kTruthRobots), std::runtime_error);
+  // Control: the operator's own topics, and through the bridge a command the controller applies.
+  EXPECT_NO_THROW(dds::Writer<msg::JoystickCommand_PubSubType>(alice, dds::topic::kOpJoystick));
+  const auto reply = set_teleoperated(alice, "alice");
+  ASSERT_TRUE(reply) << "no reply through the bridge\n" << bridge_->output() << "\n--- controller ---\n"
+                     << controller_->output();
+  EXPECT_EQ(reply->status(), msg::REPLY_ACCEPTED) << reply->reason();
+  // The tests identity may read ground truth (control of the refusal above).
+  const Profile t = secure_profile(material().ours, "tests");
+  dds::Participant tests(t.dds, t.qos, t.time_scale(), "secdds_tests");
+  EXPECT_NO_THROW(dds::Reader<msg::GroundTruthRobot_PubSubType>(tests, dds::topic::kTruthRobots));
+}
+
+// A participant whose own material is complete but that the system must not let in: it reads
+// the world (durable, so it would get it at once) and asks the bridge for a mode change. Once a
+// valid operator, created after it, got both, it must still have neither.
+void expect_refused(const Profile& intruder_profile, const std::string& what) {
+  dds::Participant intruder(intruder_profile.dds, intruder_profile.qos, intruder_profile.time_scale(), "secdds_" + what);
+  Latest<msg::WorldInfo_PubSubType> world(intruder, dds::topic::kWorldInfo, [](const msg::WorldInfo_&) { return "w"; });
+  std::atomic<int> matched{0};
+  dds::Writer<msg::ModeCommand_PubSubType>::Options wo;
+  wo.on_matched = [&](int n) { matched = n; };
+  dds::Writer<msg::ModeCommand_PubSubType> mode(intruder, dds::topic::kOpMode, wo);
+
+  const Profile op = secure_profile(material().ours, "operator_alice");
+  dds::Participant alice(op.dds, op.qos, op.time_scale(), "secdds_alice_control");
+  Latest<msg::WorldInfo_PubSubType> alice_world(alice, dds::topic::kWorldInfo, [](const msg::WorldInfo_&) { return "w"; });
+  const auto reply = set_teleoperated(alice, "alice");
+  ASSERT_TRUE(reply) << "control: a valid operator got no reply";
+  ASSERT_TRUE(wait_until([&] { return alice_world.has("w"); }, kEventDeadline)) << "control: no world for alice";
+  EXPECT_FALSE(world.has("w")) << what << ": received the sim's world";
+  EXPECT_EQ(matched.load(), 0) << what << ": its operator writer matched the bridge";
+}
+
+TEST_F(SecureSystemTest, ACertificateFromAnotherCaIsRefused) {
+  expect_refused(secure_profile(material().rogue, "operator_alice"), "another CA's operator_alice");
+}
+
+TEST_F(SecureSystemTest, ARevokedCertificateIsRefusedEvenWithTheOldPermissions) {
+  // With the re-signed permissions it cannot even join: its grant is gone.
+  const Profile now = secure_profile(material().ours, "operator_mallory");
+  EXPECT_THROW(dds::Participant(now.dds, now.qos, now.time_scale(), "secdds_mallory_now"), std::runtime_error);
+  // With the copy she kept, her participant starts; the system's CRL refuses her certificate.
+  const Profile kept = secure_profile(material().revoked_kit, "operator_mallory");
+  expect_refused(kept, "revoked operator_mallory");
+}
+
+TEST_F(SecureSystemTest, AnExpiredCertificateIsRefused) {
+  const Profile expired = secure_profile(material().ours, "operator_expired");
+  EXPECT_THROW(dds::Participant(expired.dds, expired.qos, expired.time_scale(), "secdds_expired"), std::runtime_error);
+  // Control: the same steps with a valid certificate succeed.
+  const Profile valid = secure_profile(material().ours, "operator_alice");
+  EXPECT_NO_THROW(dds::Participant(valid.dds, valid.qos, valid.time_scale(), "secdds_valid"));
+}
+
+// Every UDP datagram to this host (a raw socket sees a copy of each, loopback included), in
+// the background, until stopped.
+class UdpCapture {
+ public:
+  UdpCapture() : fd_(::socket(AF_INET, SOCK_RAW, IPPROTO_UDP)) {
+    if (fd_ < 0) return;
+    timeval tv{0, 100000};
+    ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    thread_ = std::thread([this] {
+      std::vector<char> buf(70000);
+      while (!stop_) {
+        const ssize_t n = ::recv(fd_, buf.data(), buf.size(), 0);
+        if (n <= 0) continue;
+        std::lock_guard<std::mutex> l(mutex_);
+        bytes_.append(buf.data(), static_cast<std::size_t>(n));
+      }
+    });
+  }
+  ~UdpCapture() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+    if (fd_ >= 0) ::close(fd_);
+  }
+  bool ok() const { return fd_ >= 0; }
+  bool contains(const std::string& s) const {
+    std::lock_guard<std::mutex> l(mutex_);
+    return bytes_.find(s) != std::string::npos;
+  }
+  std::size_t size() const {
+    std::lock_guard<std::mutex> l(mutex_);
+    return bytes_.size();
+  }
+
+ private:
+  int fd_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+  mutable std::mutex mutex_;
+  std::string bytes_;
+};
+
+// The test writes a behaviour command whose behaviour name is a canary to the bridge (another
+// process, so the sample crosses UDP) and waits for the bridge's reply to it.
+void capture_operator_command(bool secure, bool& canary_on_wire, bool& replied) {
+  UdpCapture cap;
+  ASSERT_TRUE(cap.ok()) << "a raw socket needs root (CAP_NET_RAW): " << std::strerror(errno);
+  std::vector<std::string> args = service_args(secure, "bridge");
+  for (const auto& o : testing::port_overrides()) args.push_back(o);
+  Process bridge(secure ? "secdds_cap_bridge_secure" : "secdds_cap_bridge_plain", "usar_bridge", args);
+  const Profile p = secure ? secure_profile(material().ours, "operator_alice") : load_profile("default");
+  dds::Participant op(p.dds, p.qos, p.time_scale(), "secdds_capture_op");
+  dds::Writer<msg::BehaviourCommand_PubSubType> behaviour(op, dds::topic::kOpBehaviour);
+  All<msg::CommandReply_PubSubType> replies(op, dds::topic::kOpReplies);
+  const std::string canary = "CANARY-behaviour-7f3a9c";
+  const auto r = testing::request(replies, [&](const std::string& id) {
+    msg::BehaviourCommand_ b;
+    b.command_id(id);
+    b.operator_id("alice");
+    b.robot_id("robot_1");
+    b.action(msg::BEHAVIOUR_SWITCH);
+    b.behaviour(canary);
+    behaviour.write(b);
+  });
+  replied = r.has_value();
+  canary_on_wire = cap.contains(canary);
+}
+
+TEST(SecureCapture, AnEncryptedTopicCarriesNoPlaintextWhileAPlainOneDoes) {
+  bool secure_leak = true, secure_replied = false, plain_leak = false, plain_replied = false;
+  capture_operator_command(true, secure_leak, secure_replied);
+  capture_operator_command(false, plain_leak, plain_replied);
+  ASSERT_TRUE(secure_replied) << "secure: the bridge did not answer the canary command";
+  ASSERT_TRUE(plain_replied) << "plain: the bridge did not answer the canary command";
+  EXPECT_FALSE(secure_leak) << "secure: the canary crossed UDP in plaintext";
+  EXPECT_TRUE(plain_leak) << "control: the canary was not seen in the plain capture";
+}
+
+}  // namespace
+}  // namespace usar
