@@ -47,7 +47,7 @@ void run(const std::string& cmd) {
 // The material, made once per test binary: ours (CA, the roles, operator alice, tests, an
 // expired and a revoked operator) and another CA's (same names, other keys).
 struct Material {
-  fs::path ours, rogue, revoked_kit;
+  fs::path ours, rogue, revoked_kit, ours_old_crl;
 };
 
 const Material& material() {
@@ -67,6 +67,12 @@ const Material& material() {
     // her grant, a CRL without her certificate): what an insider who was let go still holds.
     fs::copy(out.ours, out.revoked_kit, fs::copy_options::recursive);
     run(s + " revoke operator_mallory --dir " + out.ours.string());
+    // Ours after the revocation but with the CRL from before it: the control that shows the
+    // CRL, not the re-signed permissions, is what keeps her kit out.
+    out.ours_old_crl = base / "ours_old_crl";
+    fs::copy(out.ours, out.ours_old_crl, fs::copy_options::recursive);
+    fs::copy_file(out.revoked_kit / "ca" / "crl.pem", out.ours_old_crl / "ca" / "crl.pem",
+                  fs::copy_options::overwrite_existing);
     return out;
   }();
   return m;
@@ -177,7 +183,7 @@ TEST_P(OutsiderTest, ACycloneParticipantWithoutIdentityCannotMoveARobot) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Profiles, OutsiderTest, ::testing::Values(true, false),
-                         [](const auto& info) { return info.param ? "Secure" : "Plain"; });
+                         [](const auto& p) { return p.param ? "Secure" : "Plain"; });
 
 // The whole path an operator uses: sim, one controller and the bridge, all secure.
 class SecureSystemTest : public ::testing::Test {
@@ -271,14 +277,6 @@ TEST_F(SecureSystemTest, ACertificateFromAnotherCaIsRefused) {
   expect_refused(secure_profile(material().rogue, "operator_alice"), "another CA's operator_alice");
 }
 
-TEST_F(SecureSystemTest, ARevokedCertificateIsRefusedEvenWithTheOldPermissions) {
-  // With the re-signed permissions it cannot even join: its grant is gone.
-  const Profile now = secure_profile(material().ours, "operator_mallory");
-  EXPECT_THROW(dds::Participant(now.dds, now.qos, now.time_scale(), "secdds_mallory_now"), std::runtime_error);
-  // With the copy she kept, her participant starts; the system's CRL refuses her certificate.
-  const Profile kept = secure_profile(material().revoked_kit, "operator_mallory");
-  expect_refused(kept, "revoked operator_mallory");
-}
 
 TEST_F(SecureSystemTest, AnExpiredCertificateIsRefused) {
   const Profile expired = secure_profile(material().ours, "operator_expired");
@@ -286,6 +284,35 @@ TEST_F(SecureSystemTest, AnExpiredCertificateIsRefused) {
   // Control: the same steps with a valid certificate succeed.
   const Profile valid = secure_profile(material().ours, "operator_alice");
   EXPECT_NO_THROW(dds::Participant(valid.dds, valid.qos, valid.time_scale(), "secdds_valid"));
+}
+
+// Whether mallory, with the kit she kept from before her revocation, gets the world from a
+// sim that uses `system` (its CA, CRL and permissions); once a tests participant of `system`
+// got the world and 20 clock samples after it, she must have had the chance.
+bool revoked_kit_reaches_sim(const fs::path& system) {
+  std::vector<std::string> args{"--profile", "secure"};
+  for (const auto& a : secure_set(system, "sim")) args.push_back(a);
+  Process sim("secdds_crl_sim", "usar_sim", args);
+  const Profile kit = secure_profile(material().revoked_kit, "operator_mallory");
+  dds::Participant mallory(kit.dds, kit.qos, kit.time_scale(), "secdds_mallory_kit");
+  Latest<msg::WorldInfo_PubSubType> her_world(mallory, dds::topic::kWorldInfo, [](const msg::WorldInfo_&) { return "w"; });
+  const Profile t = secure_profile(system, "tests");
+  dds::Participant tests(t.dds, t.qos, t.time_scale(), "secdds_crl_tests");
+  Latest<msg::WorldInfo_PubSubType> world(tests, dds::topic::kWorldInfo, [](const msg::WorldInfo_&) { return "w"; });
+  Latest<msg::SimClock_PubSubType> clock(tests, dds::topic::kClock, [](const msg::SimClock_&) { return "c"; });
+  EXPECT_TRUE(wait_until([&] { return world.has("w") && clock.count("c") >= 20; }, kEventDeadline)) << sim.output();
+  wait_until([&] { return her_world.has("w"); }, 2s);  // bounded: she usually has it by now when she may
+  return her_world.has("w");
+}
+
+TEST(Revocation, ARevokedCertificateIsRefusedByTheCrlEvenWithTheOldPermissions) {
+  // With the re-signed permissions she cannot even join: her grant is gone.
+  const Profile now = secure_profile(material().ours, "operator_mallory");
+  EXPECT_THROW(dds::Participant(now.dds, now.qos, now.time_scale(), "secdds_mallory_now"), std::runtime_error);
+  // With the kit she kept her participant starts: the system's CRL refuses her ...
+  EXPECT_FALSE(revoked_kit_reaches_sim(material().ours)) << "a revoked certificate was accepted";
+  // ... and the CRL is what does it (control): the same system with the CRL from before lets her in.
+  EXPECT_TRUE(revoked_kit_reaches_sim(material().ours_old_crl)) << "control: the kit was refused without the CRL";
 }
 
 // Every UDP datagram to this host (a raw socket sees a copy of each, loopback included), in
