@@ -17,3 +17,6 @@ target_compile_definitions(security_cost_bench PRIVATE USAR_BENCH_SOURCE_DIR="${
 usar_warnings(security_cost_bench)
 set_target_properties(security_cost_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_dependencies(security_cost_bench ${USAR_SERVICE_TARGETS})
+
+usar_gtest(security_config_test SOURCES security_config_test.cpp
+  LINK usar_test_support usar_profile usar_dds launcher_lib)

@@ -11,6 +11,7 @@
 #include <unistd.h>
 #include <usar_idl/behaviourPubSubTypes.h>
 #include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/mapPubSubTypes.h>
 #include <usar_idl/operatorPubSubTypes.h>
 #include <usar_idl/simPubSubTypes.h>
 
@@ -229,6 +230,21 @@ std::optional<msg::CommandReply_> set_teleoperated(dds::Participant& p, const st
     m.mode(msg::MODE_TELEOPERATED);
     mode.write(m);
   });
+}
+
+// The streams written by asynchronous writers (large samples) arrive: under payload protection
+// Fast DDS 2.9.1 could not decode them, so the governance signs their submessages instead.
+TEST_F(SecureSystemTest, MapsAndBehavioursArriveUnderSecurity) {
+  const Profile t = secure_profile(material().ours, "tests");
+  dds::Participant tests(t.dds, t.qos, t.time_scale(), "secdds_maps");
+  Latest<msg::BehaviourSet_PubSubType> behaviours(tests, dds::topic::kBehaviours,
+                                                   [](const msg::BehaviourSet_& b) { return b.robot_id(); });
+  Latest<msg::MapUpdate_PubSubType> robot_map(tests, dds::topic::kMapUpdates,
+                                              [](const msg::MapUpdate_& m) { return m.source(); });
+  Latest<msg::MapUpdate_PubSubType> merged(tests, dds::topic::kMergedMap, [](const msg::MapUpdate_&) { return "m"; });
+  EXPECT_TRUE(wait_until([&] { return behaviours.has("robot_1"); }, kEventDeadline)) << controller_->output();
+  EXPECT_TRUE(wait_until([&] { return robot_map.has("robot_1"); }, kEventDeadline)) << controller_->output();
+  EXPECT_TRUE(wait_until([&] { return merged.has("m"); }, kEventDeadline)) << bridge_->output();
 }
 
 TEST_F(SecureSystemTest, AnOperatorCannotWriteVelocityOrControllerCommandsButItsCommandsWorkThroughTheBridge) {

@@ -1,0 +1,96 @@
+// The secure profile's configuration (docs/configuration.md, `dds.security.*`): strict keys,
+// paths relative to the profile file, and the launcher's one identity per process.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "common/config/yaml_reader.h"
+#include "common/dds/participant.h"
+#include "launcher/process_plan.h"
+#include "system/profile/profile.h"
+#include "tests/support/temp_dir.h"
+
+namespace usar {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string refused(const std::string& profile, const std::vector<std::string>& overrides) {
+  try {
+    load_profile(profile, overrides);
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << profile << " was accepted";
+  return {};
+}
+
+// The value of `--set dds.security.identity=...` in a process's arguments, or "".
+std::string identity_of(const launch::ProcessSpec& s) {
+  const std::string key = "dds.security.identity=";
+  for (const auto& a : s.args)
+    if (a.rfind(key, 0) == 0) return a.substr(key.size());
+  return {};
+}
+
+TEST(SecurityConfig, TheSecureProfileNamesTheRepositorysSecurityDirectory) {
+  unsetenv("USAR_DOMAIN");
+  const Profile p = load_profile("secure");
+  EXPECT_TRUE(p.dds.security.enabled());
+  EXPECT_EQ(fs::path(p.dds.security.dir), (fs::path(config_dir()) / ".." / "security").lexically_normal());
+  EXPECT_EQ(p.dds.transport, Transport::kUdp);
+  // Control: the default profile has no security.
+  EXPECT_FALSE(load_profile("default").dds.security.enabled());
+}
+
+TEST(SecurityConfig, BadIdentityNamesAndSharedMemoryAreRefusedNamingKeyAndAllowed) {
+  unsetenv("USAR_DOMAIN");
+  const std::string bad = refused("secure", {"dds.security.identity=../ca"});
+  EXPECT_NE(bad.find("dds.security.identity: '../ca' is not an identity name (allowed: letters, digits"),
+            std::string::npos) << bad;
+  const std::string shm = refused("secure", {"dds.transport=shm"});
+  EXPECT_NE(shm.find("dds.transport: 'shm' with dds.security.dir set"), std::string::npos) << shm;
+  EXPECT_NE(shm.find("allowed: udp"), std::string::npos) << shm;
+  const std::string typo = refused("secure", {"dds.security.identty=sim"});
+  EXPECT_NE(typo.find("unknown key 'identty'"), std::string::npos) << typo;
+  // Control: the same keys with allowed values load.
+  EXPECT_NO_THROW(load_profile("secure", {"dds.security.identity=controller_2", "dds.transport=udp"}));
+}
+
+TEST(SecurityConfig, AParticipantWithoutIdentityOrMaterialIsRefusedNamingWhatIsMissing) {
+  SecurityConfig sec;
+  EXPECT_TRUE(dds::security_properties(sec).empty()) << "security off: no properties";
+  testing::TempDir dir("usar_secconfig");
+  sec.dir = dir.path().string();
+  try {
+    dds::security_properties(sec);
+    ADD_FAILURE() << "no identity was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("dds.security.identity is empty"), std::string::npos) << e.what();
+  }
+  sec.identity = "sim";
+  try {
+    dds::security_properties(sec);
+    ADD_FAILURE() << "an empty directory was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("ca.pem is missing"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("./usar security init"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SecurityConfig, TheLauncherGivesEachProcessItsOwnIdentityOnlyWhenSecure) {
+  unsetenv("USAR_DOMAIN");
+  const Profile secure = load_profile("secure", {"controller.robots_per_process=2"});
+  std::vector<std::string> ids;
+  for (const auto& s : launch::plan_processes(secure, "secure.yaml", {})) ids.push_back(identity_of(s));
+  EXPECT_EQ(ids, (std::vector<std::string>{"sim", "controller_1", "controller_2", "intervention", "bridge"}));
+  // Control: without security the arguments carry no identity (the plain launch is unchanged).
+  for (const auto& s : launch::plan_processes(load_profile("default"), "default.yaml", {}))
+    EXPECT_EQ(identity_of(s), "") << s.name;
+}
+
+}  // namespace
+}  // namespace usar
