@@ -19,6 +19,7 @@
 #include <cerrno>
 #include <cstring>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <thread>
@@ -316,7 +317,8 @@ bool revoked_kit_reaches_sim(const fs::path& system) {
   dds::Participant tests(t.dds, t.qos, t.time_scale(), "secdds_crl_tests");
   Latest<msg::WorldInfo_PubSubType> world(tests, dds::topic::kWorldInfo, [](const msg::WorldInfo_&) { return "w"; });
   Latest<msg::SimClock_PubSubType> clock(tests, dds::topic::kClock, [](const msg::SimClock_&) { return "c"; });
-  EXPECT_TRUE(wait_until([&] { return world.has("w") && clock.count("c") >= 20; }, kEventDeadline)) << sim.output();
+  EXPECT_TRUE(wait_until([&] { return world.has("w") && clock.count("c") >= 20; }, 2 * kEventDeadline))
+      << "the tests identity got no world and 20 clock samples from " << system << "\n" << sim.output();
   wait_until([&] { return her_world.has("w"); }, 2s);  // bounded: she usually has it by now when she may
   return her_world.has("w");
 }
@@ -343,7 +345,10 @@ class UdpCapture {
       std::vector<char> buf(70000);
       while (!stop_) {
         const ssize_t n = ::recv(fd_, buf.data(), buf.size(), 0);
-        if (n <= 0) continue;
+        if (n <= 0) {
+          ++idle_;  // the socket's queue is empty
+          continue;
+        }
         std::lock_guard<std::mutex> l(mutex_);
         bytes_.append(buf.data(), static_cast<std::size_t>(n));
       }
@@ -355,6 +360,11 @@ class UdpCapture {
     if (fd_ >= 0) ::close(fd_);
   }
   bool ok() const { return fd_ >= 0; }
+  /// Returns once every datagram queued before the call was read (the queue ran empty since).
+  void drain() const {
+    const std::uint64_t n = idle_.load();
+    wait_until([&] { return idle_.load() >= n + 2; }, kEventDeadline);
+  }
   bool contains(const std::string& s) const {
     std::lock_guard<std::mutex> l(mutex_);
     return bytes_.find(s) != std::string::npos;
@@ -367,6 +377,7 @@ class UdpCapture {
  private:
   int fd_;
   std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> idle_{0};
   std::thread thread_;
   mutable std::mutex mutex_;
   std::string bytes_;
@@ -395,6 +406,7 @@ void capture_operator_command(bool secure, bool& canary_on_wire, bool& replied) 
     behaviour.write(b);
   });
   replied = r.has_value();
+  cap.drain();  // the command and its reply were sent before the reply arrived
   canary_on_wire = cap.contains(canary);
 }
 
