@@ -1,6 +1,6 @@
 # The default system with DDS Security (docs/security.md): every process authenticates with its
 # own certificate, access is checked against the signed permissions, operator topics and alerts
-# are encrypted, sensor frames and commands signed. Make the material first:
+# and sensor frames are encrypted, commands and the other streams signed. Make the material first:
 #   ./usar security init --operators alice
 extends: default
 description: 3 robots, real time, DDS Security (authentication, access control, encryption)

@@ -333,11 +333,15 @@ TEST(Revocation, ARevokedCertificateIsRefusedByTheCrlEvenWithTheOldPermissions) 
   EXPECT_TRUE(revoked_kit_reaches_sim(material().ours_old_crl)) << "control: the kit was refused without the CRL";
 }
 
-// Every UDP datagram to this host (a raw socket sees a copy of each, loopback included), in
-// the background, until stopped.
+// Every UDP datagram to this host's ports of DDS domain `domain` (a raw socket sees a copy of
+// each, loopback included; other domains, other engineers' tests, are left out), in the
+// background, until stopped.
 class UdpCapture {
  public:
-  UdpCapture() : fd_(::socket(AF_INET, SOCK_RAW, IPPROTO_UDP)) {
+  explicit UdpCapture(int domain)
+      : fd_(::socket(AF_INET, SOCK_RAW, IPPROTO_UDP)),
+        first_port_(7400 + 250 * domain),  // RTPS port mapping: PB + DG * domain, 250 ports each
+        last_port_(7400 + 250 * domain + 249) {
     if (fd_ < 0) return;
     timeval tv{0, 100000};
     ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
@@ -349,6 +353,10 @@ class UdpCapture {
           ++idle_;  // the socket's queue is empty
           continue;
         }
+        const std::size_t ip_header = 4u * (static_cast<unsigned char>(buf[0]) & 0x0fu);
+        if (static_cast<std::size_t>(n) < ip_header + 8) continue;
+        const int port = (static_cast<unsigned char>(buf[ip_header + 2]) << 8) | static_cast<unsigned char>(buf[ip_header + 3]);
+        if (port < first_port_ || port > last_port_) continue;
         std::lock_guard<std::mutex> l(mutex_);
         bytes_.append(buf.data(), static_cast<std::size_t>(n));
       }
@@ -360,14 +368,32 @@ class UdpCapture {
     if (fd_ >= 0) ::close(fd_);
   }
   bool ok() const { return fd_ >= 0; }
-  /// Returns once every datagram queued before the call was read (the queue ran empty since).
+  /// Returns once every datagram queued before the call was read: it sends itself a marker
+  /// datagram (to the domain's last port, which no participant of a test uses) and waits
+  /// until the capture holds it; the socket's queue is in order.
   void drain() const {
-    const std::uint64_t n = idle_.load();
-    wait_until([&] { return idle_.load() >= n + 2; }, kEventDeadline);
+    const std::string marker = "usar-capture-marker-" + std::to_string(++markers_);
+    const int s = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
+    to.sin_port = htons(static_cast<std::uint16_t>(last_port_));
+    to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ::sendto(s, marker.data(), marker.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+    ::close(s);
+    wait_until([&] { return contains(marker); }, kEventDeadline);
   }
   bool contains(const std::string& s) const {
     std::lock_guard<std::mutex> l(mutex_);
     return bytes_.find(s) != std::string::npos;
+  }
+  std::string around(const std::string& s) const {
+    std::lock_guard<std::mutex> l(mutex_);
+    const auto at = bytes_.find(s);
+    if (at == std::string::npos) return {};
+    std::string out = bytes_.substr(at < 200 ? 0 : at - 200, 400);
+    for (auto& c : out)
+      if (c < 32 || c > 126) c = '.';
+    return out;
   }
   std::size_t size() const {
     std::lock_guard<std::mutex> l(mutex_);
@@ -376,8 +402,10 @@ class UdpCapture {
 
  private:
   int fd_;
+  int first_port_, last_port_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> idle_{0};
+  mutable std::atomic<int> markers_{0};
   std::thread thread_;
   mutable std::mutex mutex_;
   std::string bytes_;
@@ -385,8 +413,8 @@ class UdpCapture {
 
 // The test writes a behaviour command whose behaviour name is a canary to the bridge (another
 // process, so the sample crosses UDP) and waits for the bridge's reply to it.
-void capture_operator_command(bool secure, bool& canary_on_wire, bool& replied) {
-  UdpCapture cap;
+void capture_operator_command(bool secure, bool& canary_on_wire, bool& topic_name_on_wire, bool& replied) {
+  UdpCapture cap(testing::test_domain());
   ASSERT_TRUE(cap.ok()) << "a raw socket needs root (CAP_NET_RAW): " << std::strerror(errno);
   std::vector<std::string> args = service_args(secure, "bridge");
   for (const auto& o : testing::port_overrides()) args.push_back(o);
@@ -408,16 +436,24 @@ void capture_operator_command(bool secure, bool& canary_on_wire, bool& replied) 
   replied = r.has_value();
   cap.drain();  // the command and its reply were sent before the reply arrived
   canary_on_wire = cap.contains(canary);
+  // Discovery names the type (the topic names also travel in the permissions document of the
+  // authentication handshake, which DDS Security sends in clear: docs/security.md).
+  topic_name_on_wire = cap.contains("dds_::BehaviourCommand_");
+  if (secure && topic_name_on_wire) ADD_FAILURE() << "around the type name: " << cap.around("dds_::BehaviourCommand_");
 }
 
 TEST(SecureCapture, AnEncryptedTopicCarriesNoPlaintextWhileAPlainOneDoes) {
-  bool secure_leak = true, secure_replied = false, plain_leak = false, plain_replied = false;
-  capture_operator_command(true, secure_leak, secure_replied);
-  capture_operator_command(false, plain_leak, plain_replied);
+  bool secure_leak = true, secure_name = true, secure_replied = false;
+  bool plain_leak = false, plain_name = false, plain_replied = false;
+  capture_operator_command(true, secure_leak, secure_name, secure_replied);
+  capture_operator_command(false, plain_leak, plain_name, plain_replied);
   ASSERT_TRUE(secure_replied) << "secure: the bridge did not answer the canary command";
   ASSERT_TRUE(plain_replied) << "plain: the bridge did not answer the canary command";
   EXPECT_FALSE(secure_leak) << "secure: the canary crossed UDP in plaintext";
   EXPECT_TRUE(plain_leak) << "control: the canary was not seen in the plain capture";
+  // Discovery is encrypted too: no type names on the wire.
+  EXPECT_FALSE(secure_name) << "secure: a type name crossed UDP in plaintext";
+  EXPECT_TRUE(plain_name) << "control: the type name was not seen in the plain capture";
 }
 
 }  // namespace
