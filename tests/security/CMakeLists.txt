@@ -20,3 +20,7 @@ add_dependencies(security_cost_bench ${USAR_SERVICE_TARGETS})
 
 usar_gtest(security_config_test SOURCES security_config_test.cpp
   LINK usar_test_support usar_profile usar_dds launcher_lib)
+
+usar_gtest(security_launch_test SOURCES secure_launch_test.cpp
+  LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 240)
+add_dependencies(security_launch_test ${USAR_SERVICE_TARGETS})

@@ -1,0 +1,79 @@
+// `usar_launch secure` (docs/security.md, "Setup"): every process joins with its own identity
+// (sim, controller_K, intervention, bridge, the launcher's monitor) and the whole system works;
+// a plan that needs an identity the material lacks does not start, naming the missing file.
+#include <gtest/gtest.h>
+#include <unistd.h>
+#include <usar_idl/alertsPubSubTypes.h>
+#include <usar_idl/fleetPubSubTypes.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "system/profile/profile.h"
+#include "tests/support/observer.h"
+#include "tests/support/process.h"
+#include "tests/support/temp_dir.h"
+
+namespace usar {
+namespace {
+
+namespace fs = std::filesystem;
+namespace msg = usar_msgs::msg::dds_;
+using testing::kEventDeadline;
+using testing::Latest;
+using testing::Process;
+using testing::wait_until;
+using namespace std::chrono_literals;
+
+// The launcher's output is its interface (tests/integration/launcher_test.cpp).
+bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
+
+void init(const fs::path& dir, int controllers) {
+  const std::string cmd = testing::source_dir() + "/system/security/usar-security init --tests --controllers " +
+                          std::to_string(controllers) + " --dir " + dir.string() + " >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+std::vector<std::string> launch_args(const fs::path& dir) {
+  std::vector<std::string> a{"secure", "--set", "dds.security.dir=" + dir.string()};
+  for (const auto& o : testing::port_overrides()) a.push_back(o);
+  return a;
+}
+
+TEST(SecureLaunch, EveryProcessJoinsWithItsOwnIdentityAndTheSystemWorks) {
+  testing::TempDir dir("usar_seclaunch");
+  init(dir.path() / "sec", 3);  // the default plan: one controller process per robot
+  const Profile t = load_profile("secure", {"dds.security.dir=" + (dir.path() / "sec").string(),
+                                            "dds.security.identity=tests"});
+  dds::Participant tests(t.dds, t.qos, t.time_scale(), "seclaunch_tests");
+  Latest<msg::AttentionState_PubSubType> attention(tests, dds::topic::kAttention,
+                                                    [](const msg::AttentionState_& a) { return a.robot_id(); });
+  Latest<msg::FleetState_PubSubType> fleet(tests, dds::topic::kFleet, [](const msg::FleetState_&) { return "f"; });
+  Process launch("seclaunch", "usar_launch", launch_args(dir.path() / "sec"));
+  // The intervention service judges every robot from its controller's status and the sim's
+  // frames; the bridge's fleet state lists every robot the controllers reported.
+  const bool all = wait_until([&] {
+    return attention.has("robot_1") && attention.has("robot_2") && attention.has("robot_3") &&
+           fleet.has("f") && fleet.get("f").robots().size() == 3;
+  }, 2 * kEventDeadline);
+  EXPECT_TRUE(all) << "attention for robot_1/2/3: " << attention.has("robot_1") << attention.has("robot_2")
+                    << attention.has("robot_3") << "; fleet: " << fleet.has("f") << " with "
+                    << fleet.get("f").robots().size() << " robots\n" << launch.output();
+  // The launcher's own monitor (identity "launcher") prints the robots' status lines.
+  EXPECT_TRUE(wait_until([&] { return contains(launch.output(), "status      | robot_1"); }, kEventDeadline))
+      << launch.output();
+  EXPECT_EQ(launch.stop(10s), 0) << launch.output();
+}
+
+TEST(SecureLaunch, AMissingIdentityStopsTheStartNamingTheFile) {
+  testing::TempDir dir("usar_seclaunch");
+  init(dir.path() / "sec", 2);  // three controller processes need controller_3
+  Process launch("seclaunch_missing", "usar_launch", launch_args(dir.path() / "sec"));
+  const int rc = launch.wait(60s);
+  const std::string out = launch.output();
+  EXPECT_NE(rc, 0) << out;
+  EXPECT_TRUE(contains(out, "identities/controller_3/cert.pem is missing")) << out;
+}
+
+}  // namespace
+}  // namespace usar
