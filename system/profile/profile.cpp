@@ -75,6 +75,9 @@ void read_qos(MapReader& m, QosRoles& q) {
   }
 }
 
+/// The highest domain the security governance names (system/security/usar-security).
+constexpr int kSecureDomainMax = 230;
+
 void read_dds(MapReader& m, DdsConfig& d, const std::string& dir) {
   m.get("domain", d.domain, IntRange{0, 232});
   m.get_enum<Transport>("transport", d.transport,
@@ -269,6 +272,10 @@ Profile load_profile(const std::string& name_or_path, const std::vector<std::str
     else
       p.dds.domain = static_cast<int>(d);
   }
+  if (p.dds.security.enabled() && p.dds.domain > kSecureDomainMax)
+    errors.add({"profile", 0, 0, "dds.domain",
+                std::to_string(p.dds.domain) + " with dds.security.dir set: the governance covers domains 0 .. " +
+                    std::to_string(kSecureDomainMax) + " (Cyclone DDS refuses higher ids; docs/security.md)"});
   errors.throw_if_any("invalid profile '" + p.name + "'");
   return p;
 }

@@ -56,8 +56,11 @@ TEST(SecurityConfig, BadIdentityNamesAndSharedMemoryAreRefusedNamingKeyAndAllowe
   EXPECT_NE(shm.find("allowed: udp"), std::string::npos) << shm;
   const std::string typo = refused("secure", {"dds.security.identty=sim"});
   EXPECT_NE(typo.find("unknown key 'identty'"), std::string::npos) << typo;
+  const std::string domain = refused("secure", {"dds.domain=231"});
+  EXPECT_NE(domain.find("dds.domain: 231 with dds.security.dir set: the governance covers domains 0 .. 230"),
+            std::string::npos) << domain;
   // Control: the same keys with allowed values load.
-  EXPECT_NO_THROW(load_profile("secure", {"dds.security.identity=controller_2", "dds.transport=udp"}));
+  EXPECT_NO_THROW(load_profile("secure", {"dds.security.identity=controller_2", "dds.transport=udp", "dds.domain=230"}));
 }
 
 TEST(SecurityConfig, AParticipantWithoutIdentityOrMaterialIsRefusedNamingWhatIsMissing) {
