@@ -57,6 +57,14 @@ const Material& material() {
     Material out;
     const fs::path base = fs::temp_directory_path() / ("usar_secdds_" + std::to_string(::getpid()));
     fs::remove_all(base);
+    struct RemovedAtExit {
+      fs::path path;
+      ~RemovedAtExit() {
+        std::error_code ec;  // never throws at exit; a leftover directory is harmless
+        fs::remove_all(path, ec);
+      }
+    };
+    static RemovedAtExit removed{base};
     out.ours = base / "ours";
     out.rogue = base / "rogue";
     out.revoked_kit = base / "revoked_kit";
