@@ -12,7 +12,7 @@ struct EndpointConfig {
   int port = 0;
 };
 
-/// Operators authenticated at the WebSocket and HTTP endpoints (docs/security-bridge.md).
+/// Operators authenticated at the WebSocket and HTTP endpoints (docs/security.md#operators-at-the-bridge).
 struct AuthConfig {
   std::string tokens_file;  ///< YAML: operator id -> SHA-256 of its bearer token; empty = no authentication
 };

@@ -182,7 +182,7 @@ bool is_loopback_host(std::string_view host) {
 std::optional<std::string> exposure_refusal(std::string_view endpoint_key, std::string_view host, bool auth_enabled) {
   if (auth_enabled || is_loopback_host(host)) return std::nullopt;
   return std::string(endpoint_key) + ": '" + std::string(host) + "' is not a loopback address, and operators are "
-         "not authenticated: set hmi.auth.tokens_file (docs/security-bridge.md), or listen on 127.0.0.1";
+         "not authenticated: set hmi.auth.tokens_file (docs/security.md#operators-at-the-bridge), or listen on 127.0.0.1";
 }
 
 }  // namespace usar::bridge

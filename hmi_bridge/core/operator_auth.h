@@ -10,7 +10,7 @@
 
 namespace usar::bridge {
 
-// Operators authenticated at the bridge's WebSocket and HTTP endpoints (docs/security-bridge.md):
+// Operators authenticated at the bridge's WebSocket and HTTP endpoints (docs/security.md#operators-at-the-bridge):
 // a bearer token per operator, known to the bridge only by its SHA-256 digest; the identity a
 // connection authenticated as is the operator id of everything it sends. No sockets here: the
 // server hands in the request's headers and gets a decision back.

@@ -34,7 +34,7 @@ void save(const std::string& file, const YAML::Node& root) {
     std::ofstream out(tmp, std::ios::trunc);
     if (!out) throw std::runtime_error(tmp + ": cannot write");
     out << "# Operators of the HMI bridge: operator id -> SHA-256 of the operator's bearer token\n"
-           "# (hmi.auth.tokens_file; written by ./usar bridge-token, docs/security-bridge.md).\n"
+           "# (hmi.auth.tokens_file; written by ./usar bridge-token, docs/security.md).\n"
         << root << "\n";
   }
   std::filesystem::permissions(tmp, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
