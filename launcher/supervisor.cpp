@@ -1,6 +1,7 @@
 #include "launcher/supervisor.h"
 
 #include <cstdio>
+#include <stdexcept>
 
 namespace usar::launch {
 
@@ -18,18 +19,35 @@ void Supervisor::print(const Child& c, std::string_view line) const {
   std::fflush(stdout);
 }
 
+void Supervisor::spawn(Child& c) {
+  process::ChildOptions o;
+  o.argv.push_back(bin_dir_ + "/" + c.spec.program);
+  o.argv.insert(o.argv.end(), c.spec.args.begin(), c.spec.args.end());
+  o.output = process::OutputMode::kLines;
+  o.on_line = [this, child = &c](std::string_view line) { print(*child, line); };
+  o.stop_grace = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::duration<double>(grace_s_));
+  c.process.reset();  // the ended process's output thread is joined before the new one starts
+  c.process = std::make_unique<process::ChildProcess>(std::move(o));
+  c.running = true;
+}
+
 void Supervisor::start(const ProcessSpec& spec) {
   auto c = std::make_unique<Child>();
+  c->spec = spec;
   c->name = spec.name;
   c->colour = 31 + static_cast<int>(children_.size() % 6);
-  process::ChildOptions o;
-  o.argv.push_back(bin_dir_ + "/" + spec.program);
-  o.argv.insert(o.argv.end(), spec.args.begin(), spec.args.end());
-  o.output = process::OutputMode::kLines;
-  o.on_line = [this, child = c.get()](std::string_view line) { print(*child, line); };
-  o.stop_grace = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::duration<double>(grace_s_));
-  c->process = std::make_unique<process::ChildProcess>(std::move(o));
+  spawn(*c);
   children_.push_back(std::move(c));
+}
+
+void Supervisor::restart(const std::string& name) {
+  for (auto& c : children_) {
+    if (c->name != name) continue;
+    if (c->running) throw std::runtime_error("cannot restart " + name + ": it is still running");
+    spawn(*c);
+    return;
+  }
+  throw std::runtime_error("cannot restart " + name + ": the launcher did not start it");
 }
 
 std::vector<Supervisor::Exit> Supervisor::poll(std::chrono::milliseconds timeout) {
@@ -42,7 +60,7 @@ std::vector<Supervisor::Exit> Supervisor::poll(std::chrono::milliseconds timeout
     if (!c->running || c->process->running()) continue;
     c->running = false;
     const process::ExitStatus& s = *c->process->exit_status();
-    exits.push_back({c->name, s.describe(), s.clean()});
+    exits.push_back({c->name, s.describe(), s.clean(), ExitCause{s.exited, s.code, s.signal}});
   }
   return exits;
 }

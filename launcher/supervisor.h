@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "common/process/child_process.h"
+#include "launcher/core/restart_policy.h"
 #include "launcher/process_plan.h"
 
 namespace usar::launch {
@@ -22,12 +23,17 @@ class Supervisor {
   /// Starts one process; throws std::runtime_error if it cannot.
   void start(const ProcessSpec& spec);
 
+  /// Starts the process `name` again (it must have ended) with the arguments it was first started
+  /// with; throws std::runtime_error if there is no such process or it cannot be started.
+  void restart(const std::string& name);
+
   /// Forwards output and reaps children for up to `timeout`. Returns the name
   /// of a child that exited on its own (and its exit description), if any.
   struct Exit {
     std::string name;
     std::string how;  ///< "exited with code 3", "killed by signal 11 (Segmentation fault)"
     bool clean = false;
+    ExitCause cause;  ///< exit code or signal
   };
   std::vector<Exit> poll(std::chrono::milliseconds timeout);
 
@@ -39,12 +45,14 @@ class Supervisor {
 
  private:
   struct Child {
+    ProcessSpec spec;
     std::string name;
     int colour = 0;
     std::unique_ptr<process::ChildProcess> process;
     bool running = true;
   };
   void print(const Child& c, std::string_view line) const;
+  void spawn(Child& c);
   std::string bin_dir_;
   double grace_s_;
   bool colour_;

@@ -110,6 +110,17 @@ void read_launch(MapReader& m, LaunchConfig& l) {
   m.get("stop_grace_s", l.stop_grace_s, Range{0.1, 120.0, "s"});
   m.get("run_dir", l.run_dir);
   m.get("status_period_s", l.status_period_s, Range{0.0, 3600.0, "s"});
+  if (auto r = m.map("restart")) {
+    r->get("enabled", l.restart.enabled);
+    r->get("initial_backoff_s", l.restart.initial_backoff_s, Range{0.0, 600.0, "s"});
+    r->get("backoff_factor", l.restart.backoff_factor, Range{1.0, 10.0});
+    r->get("max_backoff_s", l.restart.max_backoff_s, Range{0.0, 3600.0, "s"});
+    r->get("max_restarts", l.restart.max_restarts, IntRange{0, 1000});
+    r->get("window_s", l.restart.window_s, Range{1.0, 86400.0, "s"});
+    if (l.restart.max_backoff_s < l.restart.initial_backoff_s)
+      r->error("max_backoff_s", "must be at least initial_backoff_s (" + format_number(l.restart.initial_backoff_s) +
+                                    " s), or the first wait is already past the cap");
+  }
 }
 
 void apply_layer(Profile& p, const YAML::Node& node, const std::string& file, Errors& errors) {

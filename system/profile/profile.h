@@ -6,6 +6,7 @@
 #include "common/core/dds_config.h"
 #include "hmi_bridge/core/bridge_config.h"
 #include "intervention/core/intervention_config.h"
+#include "launcher/core/restart_config.h"
 #include "robot_controller/core/controller_config.h"
 #include "sim_service/core/sim_config.h"
 
@@ -26,6 +27,7 @@ struct LaunchConfig {
   double stop_grace_s = 5.0;     ///< SIGTERM, then SIGKILL after this long
   std::string run_dir = "run";   ///< journals and logs (relative to the working directory)
   double status_period_s = 2.0;  ///< live status lines; 0 = off
+  launch::RestartConfig restart; ///< restarting a service that died (backoff, budget)
 };
 
 /// A whole system configuration: what `./usar launch PROFILE` runs. Built from

@@ -241,6 +241,23 @@ TEST_F(ProfileTest, LockstepDropsPiggybackHeartbeatsAndTheRangeIsChecked) {
   EXPECT_NE(refused(path, {"dds.heartbeat.piggyback=false"}).find("unknown key 'piggyback'"), std::string::npos);
 }
 
+TEST_F(ProfileTest, TheLaunchersRestartPolicyIsReadAndChecked) {
+  const Profile d = load_profile("default");
+  EXPECT_TRUE(d.launch.restart.enabled);
+  EXPECT_EQ(d.launch.restart.max_restarts, 5);
+  const auto path = write("r.yaml", "extends: base\nlaunch:\n  restart: {max_restarts: 2, window_s: 60, initial_backoff_s: 0.2}\n");
+  const Profile p = load_profile(path);
+  EXPECT_EQ(p.launch.restart.max_restarts, 2);
+  EXPECT_DOUBLE_EQ(p.launch.restart.window_s, 60.0);
+  EXPECT_DOUBLE_EQ(p.launch.restart.initial_backoff_s, 0.2);
+  std::string e = refused(path, {"launch.restart.max_restarts=-1"});
+  EXPECT_NE(e.find("launch.restart.max_restarts: -1 is out of range (allowed: 0 .. 1000)"), std::string::npos) << e;
+  e = refused(path, {"launch.restart.max_backoff_s=0.1"});
+  EXPECT_NE(e.find("launch.restart.max_backoff_s"), std::string::npos) << e;
+  EXPECT_NE(e.find("must be at least initial_backoff_s (0.2 s)"), std::string::npos) << e;
+  EXPECT_NE(refused(path, {"launch.restart.budget=3"}).find("unknown key 'budget'"), std::string::npos);
+}
+
 TEST_F(ProfileTest, DomainEnvironmentOverridesTheProfile) {
   const auto path = write("d.yaml", "extends: base\n");
   setenv("USAR_DOMAIN", "42", 1);

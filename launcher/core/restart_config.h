@@ -1,0 +1,19 @@
+#pragma once
+
+namespace usar::launch {
+
+/// The launcher's restart policy (profile `launch.restart`): a service that dies
+/// is started again after a backoff that grows with each restart, at most
+/// `max_restarts` times within any `window_s`; past that budget it stays down
+/// (and, for the bridge, the run stops). The sim is never restarted: its death
+/// ends the mission (docs/architecture.md, "Supervision and restart").
+struct RestartConfig {
+  bool enabled = true;            ///< false: any death stops every service (the launcher before restarts)
+  double initial_backoff_s = 0.5; ///< wait before the first restart within the window (s)
+  double backoff_factor = 2.0;    ///< each further restart within the window waits this much longer
+  double max_backoff_s = 10.0;    ///< the wait never exceeds this (s)
+  int max_restarts = 5;           ///< restarts allowed within window_s; 0 = none
+  double window_s = 300.0;        ///< the budget's sliding window (s, launcher wall time)
+};
+
+}  // namespace usar::launch

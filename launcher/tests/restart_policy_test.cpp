@@ -1,0 +1,135 @@
+// The launcher's restart policy without processes: the backoff schedule, the
+// budget per sliding window, and which services end the run past the budget.
+#include "launcher/core/restart_policy.h"
+
+#include <gtest/gtest.h>
+
+namespace usar::launch {
+namespace {
+
+ExitCause killed(int sig) { return {false, 0, sig}; }
+ExitCause exit_code(int code) { return {true, code, 0}; }
+
+RestartConfig config(int max_restarts, double window_s) {
+  RestartConfig c;
+  c.initial_backoff_s = 0.5;
+  c.backoff_factor = 2.0;
+  c.max_backoff_s = 3.0;
+  c.max_restarts = max_restarts;
+  c.window_s = window_s;
+  return c;
+}
+
+TEST(RestartPolicy, BackoffDoublesFromTheInitialWaitAndIsCapped) {
+  const RestartPolicy dut_(config(10, 300));
+  EXPECT_DOUBLE_EQ(dut_.backoff_s(1), 0.5);
+  EXPECT_DOUBLE_EQ(dut_.backoff_s(2), 1.0);
+  EXPECT_DOUBLE_EQ(dut_.backoff_s(3), 2.0);
+  EXPECT_DOUBLE_EQ(dut_.backoff_s(4), 3.0);  // capped at max_backoff_s
+  EXPECT_DOUBLE_EQ(dut_.backoff_s(9), 3.0);
+}
+
+TEST(RestartPolicy, BackoffNeverDecreasesAndStaysWithinItsBounds) {
+  const RestartPolicy dut_(config(100, 300));
+  double last = 0.0;
+  for (int n = 1; n <= 60; ++n) {
+    const double b = dut_.backoff_s(n);
+    EXPECT_GE(b, last) << n;
+    EXPECT_GE(b, 0.5) << n;
+    EXPECT_LE(b, 3.0) << n;
+    last = b;
+  }
+}
+
+TEST(RestartPolicy, AControllerIsRestartedWithGrowingBackoffUntilItsBudgetThenStaysDown) {
+  RestartPolicy dut_(config(3, 300));
+  double t = 0;
+  for (int n = 1; n <= 3; ++n) {
+    const Decision d = dut_.on_death("robot_2", ServiceRole::kController, killed(9), t += 1);
+    ASSERT_EQ(d.verdict, Verdict::kRestart) << n;
+    EXPECT_EQ(d.restart, n);
+    EXPECT_EQ(d.in_window, n);
+    EXPECT_DOUBLE_EQ(d.delay_s, dut_.backoff_s(n));
+  }
+  const Decision past = dut_.on_death("robot_2", ServiceRole::kController, killed(9), t += 1);
+  EXPECT_EQ(past.verdict, Verdict::kGiveUp);
+  EXPECT_EQ(past.in_window, 3);
+  EXPECT_NE(past.reason.find("launch.restart.max_restarts: 3"), std::string::npos) << past.reason;
+  EXPECT_NE(past.reason.find("the other services keep running"), std::string::npos) << past.reason;
+}
+
+TEST(RestartPolicy, TheInterventionServiceGivesUpAloneButTheBridgeStopsTheRunPastTheBudget) {
+  RestartPolicy dut_(config(1, 300));
+  EXPECT_EQ(dut_.on_death("intervention", ServiceRole::kIntervention, exit_code(1), 1).verdict, Verdict::kRestart);
+  EXPECT_EQ(dut_.on_death("intervention", ServiceRole::kIntervention, exit_code(1), 2).verdict, Verdict::kGiveUp);
+  EXPECT_EQ(dut_.on_death("hmi", ServiceRole::kBridge, killed(9), 3).verdict, Verdict::kRestart);
+  const Decision d = dut_.on_death("hmi", ServiceRole::kBridge, killed(9), 4);
+  EXPECT_EQ(d.verdict, Verdict::kStopAll);
+  EXPECT_NE(d.reason.find("without the bridge"), std::string::npos) << d.reason;
+}
+
+TEST(RestartPolicy, TheSimIsNeverRestartedItsDeathEndsTheMission) {
+  RestartPolicy dut_(config(5, 300));
+  const Decision d = dut_.on_death("sim", ServiceRole::kSim, killed(9), 1);
+  EXPECT_EQ(d.verdict, Verdict::kMissionOver);
+  EXPECT_NE(d.reason.find("the mission is over"), std::string::npos) << d.reason;
+}
+
+TEST(RestartPolicy, TheBudgetIsPerServiceAndSlidesWithTheWindow) {
+  RestartPolicy dut_(config(2, 10));
+  EXPECT_EQ(dut_.on_death("robot_1", ServiceRole::kController, killed(9), 0).verdict, Verdict::kRestart);
+  EXPECT_EQ(dut_.on_death("robot_1", ServiceRole::kController, killed(9), 5).verdict, Verdict::kRestart);
+  // Another service's deaths do not spend robot_1's budget.
+  EXPECT_EQ(dut_.on_death("robot_2", ServiceRole::kController, killed(9), 6).verdict, Verdict::kRestart);
+  EXPECT_EQ(dut_.on_death("robot_1", ServiceRole::kController, killed(9), 9.9).verdict, Verdict::kGiveUp);
+  // At t = 10 the restart of t = 0 leaves the window: one is available again, backoff back to the second step.
+  const Decision d = dut_.on_death("robot_1", ServiceRole::kController, killed(9), 10);
+  EXPECT_EQ(d.verdict, Verdict::kRestart);
+  EXPECT_EQ(d.in_window, 2);
+  EXPECT_EQ(d.restart, 3);
+  EXPECT_DOUBLE_EQ(d.delay_s, 1.0);
+}
+
+TEST(RestartPolicy, ZeroRestartsGivesUpAtTheFirstDeath) {
+  RestartPolicy dut_(config(0, 300));
+  EXPECT_EQ(dut_.on_death("robot_1", ServiceRole::kController, killed(9), 0).verdict, Verdict::kGiveUp);
+  EXPECT_EQ(dut_.on_death("hmi", ServiceRole::kBridge, killed(9), 0).verdict, Verdict::kStopAll);
+}
+
+TEST(RestartPolicy, RestartsOffStopsEverythingAtAnyDeath) {
+  RestartConfig c = config(5, 300);
+  c.enabled = false;
+  RestartPolicy dut_(c);
+  EXPECT_EQ(dut_.on_death("robot_1", ServiceRole::kController, killed(9), 0).verdict, Verdict::kStopAll);
+}
+
+TEST(ServiceStateText, NamesTheRestartCountAndTheLastExit) {
+  ServiceState s{"robot_2", ServiceRole::kController, {"robot_2"}, ServiceStateKind::kRestarting, 2, "signal 9"};
+  EXPECT_EQ(describe(s), "controller restarting (2nd time, last exit: signal 9)");
+  s.state = ServiceStateKind::kRunning;
+  EXPECT_EQ(describe(s), "controller running (restarted 2 times, last exit: signal 9)");
+  s.state = ServiceStateKind::kDown;
+  s.last_exit = "code 1";
+  EXPECT_EQ(describe(s), "controller down (restart budget spent, last exit: code 1)");
+  EXPECT_EQ(describe(ServiceState{"sim", ServiceRole::kSim, {}, ServiceStateKind::kRunning, 0, ""}), "");
+}
+
+TEST(ServiceStateText, Ordinals) {
+  EXPECT_EQ(ordinal(1), "1st");
+  EXPECT_EQ(ordinal(2), "2nd");
+  EXPECT_EQ(ordinal(3), "3rd");
+  EXPECT_EQ(ordinal(4), "4th");
+  EXPECT_EQ(ordinal(11), "11th");
+  EXPECT_EQ(ordinal(12), "12th");
+  EXPECT_EQ(ordinal(13), "13th");
+  EXPECT_EQ(ordinal(21), "21st");
+  EXPECT_EQ(ordinal(112), "112th");
+}
+
+TEST(ServiceStateText, ExitCauses) {
+  EXPECT_EQ(killed(9).text(), "signal 9");
+  EXPECT_EQ(exit_code(3).text(), "code 3");
+}
+
+}  // namespace
+}  // namespace usar::launch
