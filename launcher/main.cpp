@@ -1,7 +1,8 @@
 // usar_launch PROFILE: starts every service of a profile as its own process,
 // prefixes their logs, prints the console's address and a live status line per
-// robot, stops everything cleanly on Ctrl-C / SIGTERM / --duration, and exits
-// non-zero naming the culprit if a service dies.
+// robot, stops everything cleanly on Ctrl-C / SIGTERM / --duration, restarts a
+// service that dies (launch.restart), and exits non-zero naming the culprit if
+// the sim dies or the bridge dies past its restart budget.
 #include <unistd.h>
 
 #include <chrono>
@@ -16,6 +17,7 @@
 #include "launcher/compose.h"
 #include "launcher/monitor.h"
 #include "launcher/process_plan.h"
+#include "launcher/supervision.h"
 #include "launcher/supervisor.h"
 
 namespace {
@@ -66,24 +68,25 @@ int main(int argc, char** argv) {
 
     std::filesystem::create_directories(profile.launch.run_dir);
     launch::Supervisor sup(bin_dir(), profile.launch.stop_grace_s, isatty(STDOUT_FILENO) != 0);
-    for (const auto& spec : launch::plan_processes(profile, profile_path, overrides)) sup.start(spec);
+    const auto plan = launch::plan_processes(profile, profile_path, overrides);
+    for (const auto& spec : plan) sup.start(spec);
 
     std::unique_ptr<launch::StatusMonitor> monitor;
     if (!quiet && profile.launch.status_period_s > 0) monitor = std::make_unique<launch::StatusMonitor>(profile);
+    launch::Supervision supervision(sup, plan, profile.launch.restart, [&](const launch::ServiceState& s) {
+      if (monitor) monitor->set_service(s);
+    });
 
     const auto start = std::chrono::steady_clock::now();
     auto last_status = start;
     int rc = 0;
     std::atomic<bool> never{false};
     while (node::keep_running(never, start, args.duration_s)) {
-      auto exits = sup.poll(std::chrono::milliseconds(100));
-      if (exits.size() == 1 && exits[0].name == "sim" && exits[0].clean) {
-        std::printf("[launch] the simulation finished its run (sim.clock.max_duration_s)\n");
-        break;
-      }
-      if (!exits.empty()) {
-        for (const auto& e : exits) std::fprintf(stderr, "[launch] %s %s unexpectedly\n", e.name.c_str(), e.how.c_str());
-        std::fprintf(stderr, "[launch] stopping the other services because %s died\n", exits.front().name.c_str());
+      const auto exits = sup.poll(std::chrono::milliseconds(100));
+      const double now_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const auto outcome = supervision.step(exits, now_s);
+      if (outcome == launch::Supervision::Outcome::kFinished) break;
+      if (outcome == launch::Supervision::Outcome::kFailed) {
         rc = 3;
         break;
       }

@@ -42,6 +42,8 @@ struct StatusMonitor::Impl {
   std::map<std::string, Row> rows;
   msg::SimClock_ clock;
   bool has_clock = false;
+  std::map<std::string, ServiceState> services;  ///< by service name
+  std::map<std::string, std::string> robot_service;  ///< robot -> its controller process
   std::unique_ptr<dds::Reader<msg::RobotStatus_PubSubType>> status;
   std::unique_ptr<dds::Reader<msg::AttentionState_PubSubType>> attention;
   std::unique_ptr<dds::Reader<msg::SimClock_PubSubType>> clock_reader;
@@ -77,6 +79,15 @@ struct StatusMonitor::Impl {
 StatusMonitor::StatusMonitor(const Profile& p) : impl_(std::make_unique<Impl>(p)) {}
 StatusMonitor::~StatusMonitor() = default;
 
+void StatusMonitor::set_service(const ServiceState& s) {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->services[s.service] = s;
+  for (const auto& r : s.robots) {
+    impl_->robot_service[r] = s.service;
+    impl_->rows[r];  // a robot whose controller never published still gets its line
+  }
+}
+
 std::vector<std::string> StatusMonitor::lines() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   std::vector<std::string> out;
@@ -88,7 +99,18 @@ std::vector<std::string> StatusMonitor::lines() const {
   } else {
     out.emplace_back("sim: waiting for the clock");
   }
+  for (const auto& [name, s] : impl_->services) {
+    if (s.role == ServiceRole::kController || s.state == ServiceStateKind::kRunning) continue;
+    out.push_back(name + ": " + describe(s));
+  }
   for (const auto& [id, r] : impl_->rows) {
+    const ServiceState* controller = nullptr;
+    if (auto it = impl_->robot_service.find(id); it != impl_->robot_service.end())
+      controller = &impl_->services.at(it->second);
+    if (controller && controller->state != ServiceStateKind::kRunning) {
+      out.push_back(id + ": " + describe(*controller));
+      continue;
+    }
     if (!r.has_status) {
       std::snprintf(buf, sizeof buf, "%-9s no status yet", id.c_str());
     } else {
@@ -99,7 +121,9 @@ std::vector<std::string> StatusMonitor::lines() const {
       std::snprintf(buf, sizeof buf, "%-9s (%5.2f, %5.2f) %5.2f m/s  %s/%s/%s  %s", id.c_str(), s.pose.x, s.pose.y,
                     s.linear, control_mode_name(s.mode), s.behaviour.c_str(), s.fsm_state.c_str(), state.c_str());
     }
-    out.emplace_back(buf);
+    std::string line = buf;
+    if (controller && controller->restarts > 0) line += "  [" + describe(*controller) + "]";
+    out.push_back(std::move(line));
   }
   return out;
 }

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "launcher/core/restart_policy.h"
 #include "system/profile/profile.h"
 
 namespace usar::launch {
@@ -14,8 +15,10 @@ class StatusMonitor {
  public:
   explicit StatusMonitor(const Profile& profile);
   ~StatusMonitor();
-  /// One line per known robot, plus the sim clock.
+  /// One line per known robot, plus the sim clock and a line per service that is not running.
   std::vector<std::string> lines() const;
+  /// The supervisor's view of a service (shown on its robots' lines, or on its own line).
+  void set_service(const ServiceState& s);
 
  private:
   struct Impl;

@@ -23,7 +23,7 @@ std::vector<ProcessSpec> plan_processes(const Profile& p, const std::string& pro
       auto args = common;
       args.push_back("--robots");
       args.push_back(list);
-      out.push_back({name, "usar_controller", args});
+      out.push_back({name, "usar_controller", args, {ids.begin() + i, ids.begin() + i + n}});
     }
   }
   if (p.launch.intervention) out.push_back({"intervention", "usar_intervention", common});

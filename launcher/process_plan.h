@@ -12,6 +12,7 @@ struct ProcessSpec {
   std::string name;               ///< log prefix, e.g. "sim", "robot_1", "ctl_1-4"
   std::string program;            ///< executable name in the bin folder
   std::vector<std::string> args;  ///< arguments after the program
+  std::vector<std::string> robots = {};  ///< a controller process's robots (for its status lines)
 };
 
 /// The processes a profile runs, in start order: sim, controllers (grouped by

@@ -19,10 +19,11 @@ void Supervisor::print(const Child& c, std::string_view line) const {
   std::fflush(stdout);
 }
 
-void Supervisor::spawn(Child& c) {
+void Supervisor::spawn(Child& c, const std::vector<std::string>& extra_args) {
   process::ChildOptions o;
   o.argv.push_back(bin_dir_ + "/" + c.spec.program);
   o.argv.insert(o.argv.end(), c.spec.args.begin(), c.spec.args.end());
+  o.argv.insert(o.argv.end(), extra_args.begin(), extra_args.end());
   o.output = process::OutputMode::kLines;
   o.on_line = [this, child = &c](std::string_view line) { print(*child, line); };
   o.stop_grace = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::duration<double>(grace_s_));
@@ -36,15 +37,15 @@ void Supervisor::start(const ProcessSpec& spec) {
   c->spec = spec;
   c->name = spec.name;
   c->colour = 31 + static_cast<int>(children_.size() % 6);
-  spawn(*c);
+  spawn(*c, {});
   children_.push_back(std::move(c));
 }
 
-void Supervisor::restart(const std::string& name) {
+void Supervisor::restart(const std::string& name, const std::vector<std::string>& extra_args) {
   for (auto& c : children_) {
     if (c->name != name) continue;
     if (c->running) throw std::runtime_error("cannot restart " + name + ": it is still running");
-    spawn(*c);
+    spawn(*c, extra_args);
     return;
   }
   throw std::runtime_error("cannot restart " + name + ": the launcher did not start it");
@@ -74,9 +75,9 @@ std::vector<Supervisor::Exit> Supervisor::stop_all() {
         std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::duration<double>(grace_s_)));
     c.running = false;
     if (r.killed)
-      bad.push_back({c.name, "did not stop within " + std::to_string(grace_s_) + " s and was killed", false});
+      bad.push_back({c.name, "did not stop within " + std::to_string(grace_s_) + " s and was killed", false, ExitCause{false, 0, 9}});
     else if (!r.status.clean())
-      bad.push_back({c.name, r.status.describe(), false});
+      bad.push_back({c.name, r.status.describe(), false, ExitCause{r.status.exited, r.status.code, r.status.signal}});
   }
   return bad;
 }

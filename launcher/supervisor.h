@@ -24,8 +24,9 @@ class Supervisor {
   void start(const ProcessSpec& spec);
 
   /// Starts the process `name` again (it must have ended) with the arguments it was first started
-  /// with; throws std::runtime_error if there is no such process or it cannot be started.
-  void restart(const std::string& name);
+  /// with and `extra_args` after them; throws std::runtime_error if there is no such process or it
+  /// cannot be started.
+  void restart(const std::string& name, const std::vector<std::string>& extra_args = {});
 
   /// Forwards output and reaps children for up to `timeout`. Returns the name
   /// of a child that exited on its own (and its exit description), if any.
@@ -52,7 +53,7 @@ class Supervisor {
     bool running = true;
   };
   void print(const Child& c, std::string_view line) const;
-  void spawn(Child& c);
+  void spawn(Child& c, const std::vector<std::string>& extra_args);
   std::string bin_dir_;
   double grace_s_;
   bool colour_;

@@ -25,7 +25,8 @@ usar_core_library(controller_core
     core/frame_watch.cpp
   DEPENDS usar_common_core)
 
-add_library(controller_config STATIC config/controller_config_yaml.cpp config/behaviour_yaml.cpp)
+add_library(controller_config STATIC config/controller_config_yaml.cpp config/behaviour_yaml.cpp
+  config/operator_state_yaml.cpp)
 target_include_directories(controller_config PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(controller_config PUBLIC usar_yaml controller_core usar_lockstep_core)
 usar_warnings(controller_config)
@@ -36,6 +37,7 @@ add_library(controller_node STATIC
   node/controller_outputs.cpp
   node/registry_sync.cpp
   node/command_drain.cpp
+  node/state_file.cpp
   node/controller_convert.cpp)
 target_link_libraries(controller_node PUBLIC controller_core controller_config usar_node usar_dds usar_lockstep_node)
 usar_warnings(controller_node)

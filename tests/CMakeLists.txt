@@ -15,7 +15,7 @@ add_dependencies(integration_walking_skeleton_test ${USAR_SERVICE_TARGETS})
 
 usar_gtest(integration_launcher_test
   SOURCES integration/launcher_test.cpp
-  LINK usar_test_support DDS TIMEOUT 180)
+  LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 400)
 add_dependencies(integration_launcher_test ${USAR_SERVICE_TARGETS})
 
 add_subdirectory(js)

@@ -73,6 +73,8 @@ void read_behaviours(MapReader& m, std::vector<BehaviourConfig>& behaviours) {
 
 void read_controller_config(MapReader& m, ControllerConfig& c) {
   m.get("active_behaviour", c.active_behaviour);
+  m.get("state_dir", c.state_dir);
+  m.get("restore_state", c.restore_state);
   read_behaviours(m, c.behaviours);
   if (auto md = m.map("mediator")) {
     md->get_enum<Mode>("mode", c.mediator.mode, mode_names());

@@ -158,7 +158,7 @@ const TickOutput& RobotController::tick(const Perception& p) {
   }
   victims_.update(pose, p.blobs, now);
   landmarks_.update(p.fiducials, now);
-  waypoints_.update(pose.position());
+  if (waypoints_.update(pose.position()) > 0) ++operator_revision_;
 
   // The FSM picks the behaviour; goal selection picks move-to-goal's point.
   if (policy.runs_fsm) {
@@ -236,6 +236,7 @@ CommandResult RobotController::waypoints(const WaypointInput& in, SimTime now) {
   }
   if (!r.accepted) return r;
   touch(now);
+  ++operator_revision_;
   const ModePolicy& policy = mode_policy(mode_);
   if (in.action == WaypointAction::kAdd && !policy.executes_operator && !policy.waypoints_guide_autonomy)
     r.detail = std::string("queued; mode ") + mode_name(mode_) + " neither executes waypoints nor steers towards them";
@@ -287,6 +288,7 @@ CommandResult RobotController::behaviour(const BehaviourInput& in, SimTime now) 
   }
   if (!e.ok) return CommandResult::refused(e.reason);
   touch(now);
+  ++operator_revision_;
   return CommandResult::ok();
 }
 
@@ -309,6 +311,7 @@ CommandResult RobotController::mode(const ModeInput& in, SimTime now) {
     case ModeAction::kSetOverride: override_ = in.override_on; break;
   }
   touch(now);
+  ++operator_revision_;
   CommandResult r = CommandResult::ok();
   if (in.action == ModeAction::kSetWeight && mode_ != Mode::kWeighted)
     r.detail = std::string("stored; the weight is used in mode weighted (now ") + mode_name(mode_) + ")";
@@ -318,6 +321,7 @@ CommandResult RobotController::mode(const ModeInput& in, SimTime now) {
 CommandResult RobotController::emergency_stop(bool engage, const std::string& operator_id,
                                               const std::string& command_id, SimTime now) {
   touch(now);
+  ++operator_revision_;
   if (engage) {
     estop_ = true;
     estop_reason_ = "emergency stop engaged by operator '" + operator_id + "' (command '" + command_id +
@@ -328,6 +332,49 @@ CommandResult RobotController::emergency_stop(bool engage, const std::string& op
   estop_ = false;
   estop_reason_.clear();
   return CommandResult::ok(was ? "" : "the emergency stop was not engaged");
+}
+
+OperatorState RobotController::operator_state() const {
+  OperatorState s;
+  s.mode = mode_;
+  s.autonomy_weight = weight_;
+  s.override_on = override_;
+  s.emergency_stopped = estop_;
+  s.waypoint_gain = waypoints_.gain();
+  for (std::size_t i = 0; i < waypoints_.size(); ++i) s.waypoints.push_back(waypoints_.at(i));
+  s.active_behaviour = behaviours_->active_name();
+  s.behaviours = behaviours_->configs();
+  return s;
+}
+
+CommandResult RobotController::restore(const OperatorState& s, SimTime now) {
+  const int mode = static_cast<int>(s.mode);
+  if (mode < 0 || mode > static_cast<int>(Mode::kBehaviourWeighting))
+    return CommandResult::refused("restored mode " + std::to_string(mode) + " is not a mediator mode (0 .. 4)");
+  if (!std::isfinite(s.autonomy_weight) || s.autonomy_weight < 0.0 || s.autonomy_weight > 1.0)
+    return CommandResult::refused("restored autonomy weight = " + format_number(s.autonomy_weight) +
+                                  " is out of range (allowed: 0 .. 1)");
+  // Checked on copies first, so that a refusal changes nothing.
+  WaypointManager queue(cfg_.teleop);
+  if (CommandResult r = queue.set_gain(s.waypoint_gain); !r.accepted) return r;
+  if (!s.waypoints.empty())
+    if (CommandResult r = queue.add(s.waypoints, arena_bounds()); !r.accepted) return r;
+  const auto problems = BehaviourSet::check(s.behaviours, s.active_behaviour, {cfg_.fsm.approach_behaviour});
+  if (!problems.empty()) return CommandResult::refused("restored behaviour set: " + problems.front());
+  if (CommandResult r = waypoints_.set_gain(s.waypoint_gain); !r.accepted) return r;
+  waypoints_.clear();
+  if (!s.waypoints.empty()) waypoints_.add(s.waypoints, arena_bounds());
+  if (EditResult e = behaviours_->replace(s.behaviours, s.active_behaviour); !e.ok)
+    return CommandResult::refused("restored behaviour set: " + e.reason);  // check() above refuses the same
+  running_ = nullptr;
+  mode_ = s.mode;
+  weight_ = s.autonomy_weight;
+  override_ = s.override_on;
+  estop_ = s.emergency_stopped;
+  estop_reason_ = estop_ ? "emergency stop engaged before the controller restarted; release it to move again" : "";
+  touch(now);
+  ++operator_revision_;
+  return CommandResult::ok();
 }
 
 }  // namespace usar::controller

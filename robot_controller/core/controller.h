@@ -46,6 +46,20 @@ struct TickOutput {
   int invalid_beams = 0;
 };
 
+/// What the operator set on one robot, which outlives a restart of its controller process:
+/// the mediator's mode, autonomy weight and override, the emergency stop, the waypoint
+/// queue and its gain, and the behaviour set (robot_controller/node/state_file.h keeps it in a file).
+struct OperatorState {
+  Mode mode = Mode::kAutonomous;
+  double autonomy_weight = 0.0;
+  bool override_on = false;
+  bool emergency_stopped = false;
+  double waypoint_gain = 0.0;
+  std::vector<Vec2> waypoints;  ///< world frame, in queue order (the next one first)
+  std::string active_behaviour;
+  std::vector<BehaviourConfig> behaviours;
+};
+
 /// One robot's controller: perceptual schemas, behaviours and the FSM (the
 /// autonomy), the joystick, the waypoint manager and behaviour editing (the
 /// three levels of teleoperation), the mediator with its command evaluator,
@@ -76,6 +90,15 @@ class RobotController {
   CommandResult behaviour(const BehaviourInput& in, SimTime now);
   CommandResult mode(const ModeInput& in, SimTime now);
   CommandResult emergency_stop(bool engage, const std::string& operator_id, const std::string& command_id, SimTime now);
+  /// What the operator set (mode, weight, override, e-stop, waypoints, behaviours). Allocates.
+  OperatorState operator_state() const;
+  /// Counts the changes of operator_state(): every accepted mode, waypoint, behaviour and
+  /// emergency-stop command, and every waypoint reached. Cheap; for the control loop.
+  std::uint64_t operator_revision() const { return operator_revision_; }
+  /// A restarted controller takes back what the operator had set (operator_state() of the
+  /// controller that died). Refuses, changing nothing, a state this configuration cannot hold
+  /// (unknown mode, invalid behaviours, waypoints outside the arena or too many). Not for the control loop.
+  CommandResult restore(const OperatorState& s, SimTime now);
   /// A victim registry entry (the fleet's shared labels).
   void registry(const RegistryEntry& e) { victims_.apply_registry(e); }
 
@@ -139,6 +162,7 @@ class RobotController {
   std::string estop_reason_;
   bool has_operator_input_ = false;
   SimTime last_operator_input_;
+  std::uint64_t operator_revision_ = 0;
   TickOutput out_;
 };
 

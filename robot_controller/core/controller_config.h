@@ -166,6 +166,11 @@ struct ControllerConfig {
   double sensor_timeout_s = 0.3;       ///< sim seconds without a sensor frame before a safe stop
   std::uint64_t seed = 1;              ///< noise schema seed (mixed with the robot id)
   int robots_per_process = 1;          ///< the launcher groups robots into controller processes
+  /// Folder of the operator-state files, one per robot (<robot>.yaml), written on every change;
+  /// relative to the working directory; "" = none (a restarted controller then starts afresh).
+  std::string state_dir = "run/controllers";
+  /// Start from the robot's state file (the launcher sets it when it restarts a controller).
+  bool restore_state = false;
 };
 
 /// Mode names as written in profiles and logs ("autonomous", ...).

@@ -16,6 +16,7 @@
 #include "robot_controller/node/controller_outputs.h"
 #include "robot_controller/node/hosted_robot.h"
 #include "robot_controller/node/registry_sync.h"
+#include "robot_controller/node/state_file.h"
 #include "robot_controller/node/wake.h"
 
 namespace usar::controller {
@@ -35,6 +36,7 @@ struct ControllerNode::Impl {
   const bool lockstep;
   BridgeWait bridge_wait;  ///< lockstep start: tick 0 waits for the bridge
   HostedRobots robots;
+  StateFiles state_files;  ///< restores the operator's state (a restarted controller), then keeps it
   Wake wake;
   std::atomic<std::uint64_t> deadlines_missed{0};
   std::uint64_t deadlines_reported = 0;
@@ -78,6 +80,7 @@ struct ControllerNode::Impl {
         lockstep(p.sim.clock.mode == sim::ClockMode::kLockstep),
         bridge_wait(p.controller.publish.lockstep_wait_for_bridge),
         robots(ids, p.controller),
+        state_files(p.controller, robots),
         participant(p.dds, p.qos, p.time_scale(), participant_name(ids)),
         sensor_reader(make_sensor_reader(ids)),
         registry(participant, wake, p, robots),
@@ -208,6 +211,7 @@ struct ControllerNode::Impl {
       }
       if (lockstep) answer_held_starts();
       check_stale();
+      state_files.save_changed(robots);
       report_liveliness();
       if (std::chrono::duration<double>(Clock::now() - last_liveliness).count() > lease / 3) {
         outputs.assert_liveliness();

@@ -12,6 +12,8 @@ usar_gtest(controller_publish_test SOURCES publish_schedule_test.cpp start_hold_
 # Its own binary: it replaces the global operator new to count allocations.
 usar_gtest(controller_no_allocation_test SOURCES no_allocation_test.cpp LINK controller_core)
 usar_gtest(controller_config_test SOURCES config_test.cpp LINK controller_config)
+# What the operator set outlives the controller process: revision, state file, restore.
+usar_gtest(controller_operator_state_test SOURCES operator_state_test.cpp LINK controller_config)
 # The node over DDS: a real usar_controller process hosting two robots; the test plays sim and bridge.
 usar_gtest(controller_node_test SOURCES controller_node_test.cpp
   LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 180)

@@ -4,6 +4,7 @@
 // installs from the project's one package list.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -63,6 +64,41 @@ TEST(Compose, EveryProcessOfTheProfileIsAServiceWithTheSameCommand) {
   EXPECT_EQ(ports.size(), 2u) << "console and Foxglove ports published";
   EXPECT_TRUE(doc["services"]["discovery-server"]) << "optional Discovery Server";
   EXPECT_TRUE(doc["volumes"]["usar-state"]) << "alert journal volume";
+}
+
+TEST(Compose, RestartPoliciesFollowTheLaunchersRestartSemantics) {
+  unsetenv("USAR_DOMAIN");
+  const Profile p = load_profile("default");
+  const YAML::Node doc = YAML::LoadFile(kCompose);
+  const std::string budget = "on-failure:" + std::to_string(p.launch.restart.max_restarts);
+  EXPECT_EQ(doc["services"]["sim"]["restart"].as<std::string>(), "no") << "a new sim would teleport the robots";
+  for (const char* name : {"robot-1", "robot-2", "robot-3", "intervention", "hmi"})
+    EXPECT_EQ(doc["services"][name]["restart"].as<std::string>(), budget) << name;
+  // The controllers keep the operator's settings where a restarted container finds them.
+  for (const char* name : {"robot-1", "robot-2", "robot-3"}) {
+    const auto cmd = doc["services"][name]["command"].as<std::vector<std::string>>();
+    EXPECT_NE(std::find(cmd.begin(), cmd.end(), "controller.state_dir=/var/lib/usar/controllers"), cmd.end()) << name;
+    const auto volumes = doc["services"][name]["volumes"].as<std::vector<std::string>>();
+    EXPECT_EQ(volumes, std::vector<std::string>{"usar-state:/var/lib/usar"}) << name;
+  }
+  // The policy follows the profile; control cases: none allowed, and restarts off.
+  launch::RestartConfig r;
+  r.max_restarts = 2;
+  EXPECT_EQ(launch::compose_restart("usar_controller", r), "on-failure:2");
+  EXPECT_EQ(launch::compose_restart("usar_bridge", r), "on-failure:2");
+  EXPECT_EQ(launch::compose_restart("usar_sim", r), "\"no\"");
+  r.max_restarts = 0;
+  EXPECT_EQ(launch::compose_restart("usar_controller", r), "\"no\"");
+  r.max_restarts = 2;
+  r.enabled = false;
+  EXPECT_EQ(launch::compose_restart("usar_intervention", r), "\"no\"");
+}
+
+TEST(Compose, TheEntryPointRestoresAControllersStateOnlyWhenDockerRestartsIt) {
+  const std::string entry = read(testing::source_dir() + "/docker/usar-entrypoint");
+  EXPECT_NE(entry.find("controller.restore_state=true"), std::string::npos);
+  EXPECT_NE(entry.find("/tmp/usar-controller-started"), std::string::npos)
+      << "the first start of a container must not restore an earlier mission's state";
 }
 
 TEST(Compose, DockerComposeAcceptsTheFile) {

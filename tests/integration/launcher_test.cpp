@@ -1,14 +1,21 @@
-// The launcher: starts a profile's services, stops them cleanly, and names the
-// culprit when one dies.
+// The launcher: starts a profile's services, stops them cleanly, restarts a
+// service that dies (its robots safe-stop and resume with the operator's
+// settings), and names the culprit when a death ends the run.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <usar_idl/behaviourPubSubTypes.h>
+#include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/operatorPubSubTypes.h>
 
 #include <dirent.h>
 
 #include <fstream>
 #include <sstream>
 
+#include "system/profile/profile.h"
+#include "tests/support/observer.h"
 #include "tests/support/process.h"
+#include "tests/support/temp_dir.h"
 
 namespace usar {
 namespace {
@@ -72,20 +79,258 @@ TEST(Launcher, SigtermStopsEveryServiceCleanly) {
   EXPECT_EQ(find_process({"usar_sim", kDomain}), -1) << "the sim outlived the launcher";
 }
 
-TEST(Launcher, NamesTheServiceThatDiedAndExitsNonZero) {
+TEST(Launcher, TheSimDyingEndsTheMissionAndTheLauncherNamesItAndExitsNonZero) {
   Process launch("launch_crash", "usar_launch", args({"default"}));
   pid_t victim = -1;
-  ASSERT_TRUE(wait_until([&] { return (victim = find_process({"usar_controller", "robot_2", kDomain})) > 0; }, 30s))
-      << launch.output();
-  // Every service is up and robot_2's controller runs: the bridge's live status line for it.
+  ASSERT_TRUE(wait_until([&] { return (victim = find_process({"usar_sim", kDomain})) > 0; }, 30s)) << launch.output();
+  // Every service is up: the live status line for robot_2.
   ASSERT_TRUE(wait_until([&] { return contains(launch.output(), "status      | robot_2"); }, 30s)) << launch.output();
   kill(victim, SIGKILL);
   const int rc = launch.wait(30s);
   const std::string out = launch.output();
   EXPECT_EQ(rc, 3) << out;
-  EXPECT_TRUE(contains(out, "robot_2 killed by signal 9")) << out;
-  EXPECT_TRUE(contains(out, "stopping the other services because robot_2 died")) << out;
+  EXPECT_TRUE(contains(out, "sim killed by signal 9")) << out;
+  EXPECT_TRUE(contains(out, "the mission is over")) << out;
+  EXPECT_TRUE(contains(out, "stopping the other services because sim died")) << out;
+  EXPECT_FALSE(contains(out, "sim: sim restarting")) << "the sim is never restarted\n" << out;
+  EXPECT_EQ(find_process({"usar_controller", "robot_1", kDomain}), -1) << "a controller outlived the launcher";
+}
+
+TEST(Launcher, TheBridgePastItsRestartBudgetStopsTheRun) {
+  Process launch("launch_bridge", "usar_launch", args({"default", "--set", "launch.restart.max_restarts=0"}));
+  pid_t victim = -1;
+  ASSERT_TRUE(wait_until([&] { return contains(launch.output(), "status      | robot_2"); }, 30s)) << launch.output();
+  ASSERT_TRUE(wait_until([&] { return (victim = find_process({"usar_bridge", kDomain})) > 0; }, 30s)) << launch.output();
+  kill(victim, SIGKILL);
+  const int rc = launch.wait(30s);
+  const std::string out = launch.output();
+  EXPECT_EQ(rc, 3) << out;
+  EXPECT_TRUE(contains(out, "past its restart budget")) << out;
+  EXPECT_TRUE(contains(out, "the run cannot go on without the bridge")) << out;
+  EXPECT_TRUE(contains(out, "stopping the other services because hmi died")) << out;
   EXPECT_EQ(find_process({"usar_sim", kDomain}), -1) << "the sim outlived the launcher";
+}
+
+namespace msg = usar_msgs::msg::dds_;
+
+// The whole default system under the launcher, watched and commanded over DDS as an operator
+// client would (its commands go through the bridge's operator API).
+class Supervised : public ::testing::Test {
+ protected:
+  void start(const std::string& name, std::vector<std::string> extra) {
+    std::vector<std::string> a{"default", "--set", "controller.state_dir=" + state_.path().string(), "--set",
+                               "launch.restart.initial_backoff_s=0.2", "--set", "launch.status_period_s=0.5"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    launch_ = std::make_unique<Process>(name, "usar_launch", args(a));
+    profile_ = load_profile("default");
+    p_ = std::make_unique<dds::Participant>(profile_.dds, profile_.qos, profile_.time_scale(), "launcher_test");
+    status_ = std::make_unique<testing::Latest<msg::RobotStatus_PubSubType>>(
+        *p_, dds::topic::kStatus, [](const msg::RobotStatus_& s) { return s.robot_id(); });
+    sim_ = std::make_unique<testing::All<msg::SimRobotState_PubSubType>>(*p_, dds::topic::kSimRobotState);
+    behaviours_ = std::make_unique<testing::Latest<msg::BehaviourSet_PubSubType>>(
+        *p_, dds::topic::kBehaviours, [](const msg::BehaviourSet_& b) { return b.robot_id(); });
+    replies_ = std::make_unique<testing::All<msg::CommandReply_PubSubType>>(*p_, dds::topic::kOpReplies);
+    mode_ = std::make_unique<dds::Writer<msg::ModeCommand_PubSubType>>(*p_, dds::topic::kOpMode);
+    waypoints_ = std::make_unique<dds::Writer<msg::WaypointCommand_PubSubType>>(*p_, dds::topic::kOpWaypoints);
+    behaviour_ = std::make_unique<dds::Writer<msg::BehaviourCommand_PubSubType>>(*p_, dds::topic::kOpBehaviour);
+    ASSERT_TRUE(wait_until([&] {
+      return status_->has("robot_1") && status_->has("robot_2") && status_->has("robot_3") && behaviours_->has("robot_2");
+    }, testing::kEventDeadline)) << launch_->output();
+    ASSERT_TRUE(wait_until([&] {
+      return mode_->matched() > 0 && waypoints_->matched() > 0 && behaviour_->matched() > 0 && replies_->matched() > 0;
+    }, testing::kEventDeadline)) << launch_->output();
+  }
+
+  // Sends a command (fresh ids until the bridge answers: its reply writer may match late) and
+  // expects it accepted.
+  template <class W, class M>
+  void accepted(W& writer, M m) {
+    m.operator_id("launcher-test");
+    m.robot_id("robot_2");
+    const auto r = testing::request(*replies_, [&](const std::string& id) {
+      m.command_id(id);
+      writer.write(m);
+    });
+    ASSERT_TRUE(r) << launch_->output();
+    ASSERT_EQ(r->status(), msg::REPLY_ACCEPTED) << r->reason();
+  }
+
+  // The sim's safe stops of `robot` (a lapse of its velocity commands), in arrival order.
+  std::size_t safe_stops(const std::string& robot) const {
+    return sim_->count([&](const msg::SimRobotState_& s) {
+      return s.robot_id() == robot && s.safe_stopped() && s.stop_reason().rfind("safe stop", 0) == 0;
+    });
+  }
+
+  pid_t pid(const std::string& program, const std::string& robot = {}) const {
+    return robot.empty() ? find_process({program, kDomain}) : find_process({program, "--robots " + robot, kDomain});
+  }
+
+  void stop_cleanly() {
+    launch_->signal(SIGTERM);
+    EXPECT_EQ(launch_->wait(30s), 0) << launch_->output();
+    EXPECT_TRUE(contains(launch_->output(), "all services stopped cleanly")) << launch_->output();
+  }
+
+  testing::TempDir state_{"usar_launch_state"};
+  std::unique_ptr<Process> launch_;
+  Profile profile_;
+  std::unique_ptr<dds::Participant> p_;
+  std::unique_ptr<testing::Latest<msg::RobotStatus_PubSubType>> status_;
+  std::unique_ptr<testing::All<msg::SimRobotState_PubSubType>> sim_;
+  std::unique_ptr<testing::Latest<msg::BehaviourSet_PubSubType>> behaviours_;
+  std::unique_ptr<testing::All<msg::CommandReply_PubSubType>> replies_;
+  std::unique_ptr<dds::Writer<msg::ModeCommand_PubSubType>> mode_;
+  std::unique_ptr<dds::Writer<msg::WaypointCommand_PubSubType>> waypoints_;
+  std::unique_ptr<dds::Writer<msg::BehaviourCommand_PubSubType>> behaviour_;
+};
+
+double schema_gain(const msg::BehaviourSet_& set, const std::string& behaviour, const std::string& schema) {
+  for (const auto& b : set.behaviours())
+    if (b.name() == behaviour)
+      for (const auto& s : b.schemas())
+        if (s.name() == schema) return s.gain();
+  return -1.0;
+}
+
+TEST_F(Supervised, AKilledControllerIsRestartedItsRobotSafeStopsAndResumesWithTheOperatorsSettings) {
+  start("launch_restart", {});
+  // The operator's settings on robot_2: weighted 0.35, override on, three far-apart waypoints with
+  // gain 3 (it reaches at most the first before the end of the test), an edited schema gain.
+  msg::ModeCommand_ m;
+  m.action(msg::MODE_ACTION_SET_MODE);
+  m.mode(msg::MODE_WEIGHTED);
+  accepted(*mode_, m);
+  m.action(msg::MODE_ACTION_SET_WEIGHT);
+  m.autonomy_weight(0.35);
+  accepted(*mode_, m);
+  m.action(msg::MODE_ACTION_SET_OVERRIDE);
+  m.override_on(true);
+  accepted(*mode_, m);
+  msg::WaypointCommand_ w;
+  w.action(msg::WAYPOINT_SET_GAIN);
+  w.gain(3.0);
+  accepted(*waypoints_, w);
+  w.action(msg::WAYPOINT_ADD);
+  const std::vector<std::pair<double, double>> sent{{2.0, 2.0}, {18.0, 18.0}, {2.0, 18.0}};
+  for (const auto& [x, y] : sent) {
+    msg::Point2D_ pt;
+    pt.x(x);
+    pt.y(y);
+    w.points().push_back(pt);
+  }
+  accepted(*waypoints_, w);
+  msg::BehaviourCommand_ b;
+  b.action(msg::BEHAVIOUR_SET_PARAM);
+  b.behaviour("explore");
+  b.schema("avoid_static_obstacles");
+  b.param("gain");
+  b.value(2.75);
+  accepted(*behaviour_, b);
+  ASSERT_TRUE(wait_until([&] { return schema_gain(behaviours_->get("robot_2"), "explore", "avoid_static_obstacles") == 2.75; },
+                         testing::kEventDeadline));
+  ASSERT_TRUE(wait_until([&] { return status_->get("robot_2").waypoints().size() >= 2; }, testing::kEventDeadline));
+
+  const pid_t sim = pid("usar_sim"), r1 = pid("usar_controller", "robot_1"), r3 = pid("usar_controller", "robot_3"),
+              intervention = pid("usar_intervention"), bridge = pid("usar_bridge"),
+              victim = pid("usar_controller", "robot_2");
+  ASSERT_GT(victim, 0);
+  ASSERT_EQ(safe_stops("robot_2"), 0u) << "robot_2 was safe-stopped before its controller died";
+  const std::size_t behaviour_sets = behaviours_->count("robot_2");
+  kill(victim, SIGKILL);
+
+  // Its robot safe-stops (the sim's command timeout), the launcher says so and restarts it.
+  ASSERT_TRUE(wait_until([&] { return safe_stops("robot_2") > 0; }, testing::kEventDeadline)) << launch_->output();
+  ASSERT_TRUE(wait_until([&] {
+    return contains(launch_->output(), "robot_2: controller restarting (1st time, last exit: signal 9)");
+  }, testing::kEventDeadline)) << launch_->output();
+  pid_t back = -1;
+  ASSERT_TRUE(wait_until([&] { return (back = pid("usar_controller", "robot_2")) > 0 && back != victim; },
+                         testing::kEventDeadline)) << launch_->output();
+
+  // Every status sample from now on is the new controller's (the old one is dead): it resumes with
+  // the operator's mode, weight, override, waypoint gain and queue, and behaviour set.
+  const std::size_t before = status_->count("robot_2");
+  ASSERT_TRUE(wait_until([&] { return status_->count("robot_2") > before + 2; }, testing::kEventDeadline))
+      << launch_->output();
+  const msg::RobotStatus_ s = status_->get("robot_2");
+  EXPECT_EQ(s.mode(), msg::MODE_WEIGHTED);
+  EXPECT_DOUBLE_EQ(s.autonomy_weight(), 0.35);
+  EXPECT_TRUE(s.override_active());
+  EXPECT_DOUBLE_EQ(s.waypoint_gain(), 3.0);
+  ASSERT_GE(s.waypoints().size(), 2u) << "the waypoint queue was not restored";
+  ASSERT_LE(s.waypoints().size(), sent.size());
+  const std::size_t skip = sent.size() - s.waypoints().size();  // reached before the restart
+  for (std::size_t i = 0; i < s.waypoints().size(); ++i) {
+    EXPECT_DOUBLE_EQ(s.waypoints()[i].x(), sent[skip + i].first) << i;
+    EXPECT_DOUBLE_EQ(s.waypoints()[i].y(), sent[skip + i].second) << i;
+  }
+  ASSERT_TRUE(wait_until([&] { return schema_gain(behaviours_->get("robot_2"), "explore", "avoid_static_obstacles") == 2.75 &&
+                                      behaviours_->count("robot_2") > behaviour_sets; },
+                         testing::kEventDeadline));
+  // The sim hears from it again: the safe stop ends.
+  const std::size_t stops = sim_->size();
+  ASSERT_TRUE(wait_until([&] {
+    const auto all = sim_->get();
+    for (std::size_t i = stops; i < all.size(); ++i)
+      if (all[i].robot_id() == "robot_2" && !all[i].safe_stopped()) return true;
+    return false;
+  }, testing::kEventDeadline)) << "robot_2 did not resume";
+
+  // Nothing else stopped or restarted.
+  EXPECT_EQ(pid("usar_sim"), sim);
+  EXPECT_EQ(pid("usar_controller", "robot_1"), r1);
+  EXPECT_EQ(pid("usar_controller", "robot_3"), r3);
+  EXPECT_EQ(pid("usar_intervention"), intervention);
+  EXPECT_EQ(pid("usar_bridge"), bridge);
+  EXPECT_EQ(safe_stops("robot_1"), 0u);
+  EXPECT_EQ(safe_stops("robot_3"), 0u);
+  EXPECT_TRUE(contains(launch_->output(), "restored the operator's state")) << launch_->output();
+  stop_cleanly();
+}
+
+TEST_F(Supervised, AControllerPastItsBudgetStaysDownAndTheRestRunsOn) {
+  start("launch_budget", {"--set", "launch.restart.max_restarts=1"});
+  const pid_t first = pid("usar_controller", "robot_2"), r1 = pid("usar_controller", "robot_1"),
+              sim = pid("usar_sim"), bridge = pid("usar_bridge");
+  ASSERT_GT(first, 0);
+  kill(first, SIGKILL);
+  pid_t second = -1;
+  ASSERT_TRUE(wait_until([&] { return (second = pid("usar_controller", "robot_2")) > 0 && second != first; },
+                         testing::kEventDeadline)) << launch_->output();
+  kill(second, SIGKILL);
+  ASSERT_TRUE(wait_until([&] {
+    return contains(launch_->output(), "robot_2: controller down (restart budget spent, last exit: signal 9)");
+  }, testing::kEventDeadline)) << launch_->output();
+  EXPECT_TRUE(contains(launch_->output(), "it stays down, the other services keep running")) << launch_->output();
+  // The status monitor shows it, and the others run on: robot_1 publishes after that.
+  ASSERT_TRUE(wait_until([&] {
+    return contains(launch_->output(), "status      | robot_2: controller down (restart budget spent");
+  }, testing::kEventDeadline)) << launch_->output();
+  const std::size_t r1_before = status_->count("robot_1");
+  ASSERT_TRUE(wait_until([&] { return status_->count("robot_1") > r1_before + 5; }, testing::kEventDeadline));
+  EXPECT_EQ(pid("usar_controller", "robot_2"), -1) << "restarted past its budget";
+  EXPECT_EQ(pid("usar_controller", "robot_1"), r1);
+  EXPECT_EQ(pid("usar_sim"), sim);
+  EXPECT_EQ(pid("usar_bridge"), bridge);
+  EXPECT_EQ(safe_stops("robot_1"), 0u);
+  stop_cleanly();
+}
+
+TEST_F(Supervised, AKilledInterventionServiceIsRestarted) {
+  start("launch_intervention", {});
+  const pid_t first = pid("usar_intervention"), sim = pid("usar_sim");
+  ASSERT_GT(first, 0);
+  kill(first, SIGKILL);
+  ASSERT_TRUE(wait_until([&] {
+    return contains(launch_->output(), "intervention: intervention restarting (1st time, last exit: signal 9)");
+  }, testing::kEventDeadline)) << launch_->output();
+  pid_t back = -1;
+  ASSERT_TRUE(wait_until([&] { return (back = pid("usar_intervention")) > 0 && back != first; },
+                         testing::kEventDeadline)) << launch_->output();
+  EXPECT_EQ(pid("usar_sim"), sim);
+  EXPECT_EQ(safe_stops("robot_1") + safe_stops("robot_2") + safe_stops("robot_3"), 0u);
+  stop_cleanly();
 }
 
 TEST(Launcher, RefusesAnInvalidProfileBeforeStartingAnything) {
