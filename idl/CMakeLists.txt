@@ -5,7 +5,7 @@
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 set(USAR_ROS2_IDL builtin_interfaces std_msgs geometry_msgs sensor_msgs nav_msgs rosgraph_msgs tf2_msgs)
-set(USAR_MSGS_IDL common sensors control map victims behaviour operator alerts sim fleet)
+set(USAR_MSGS_IDL common sensors control map victims behaviour operator alerts sim fleet launch)
 
 set(idl_files)
 foreach(n IN LISTS USAR_ROS2_IDL)

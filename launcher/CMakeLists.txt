@@ -2,7 +2,7 @@
 # (see launcher/main.cpp); the restart policy is a core without middleware.
 usar_core_library(launcher_core SOURCES core/restart_policy.cpp)
 
-add_library(launcher_lib STATIC process_plan.cpp supervisor.cpp supervision.cpp monitor.cpp compose.cpp)
+add_library(launcher_lib STATIC process_plan.cpp supervisor.cpp supervision.cpp service_topic.cpp monitor.cpp compose.cpp)
 target_include_directories(launcher_lib PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(launcher_lib PUBLIC launcher_core usar_profile usar_dds usar_node usar_process)
 usar_warnings(launcher_lib)

@@ -17,6 +17,7 @@
 #include "launcher/compose.h"
 #include "launcher/monitor.h"
 #include "launcher/process_plan.h"
+#include "launcher/service_topic.h"
 #include "launcher/supervision.h"
 #include "launcher/supervisor.h"
 
@@ -73,8 +74,10 @@ int main(int argc, char** argv) {
 
     std::unique_ptr<launch::StatusMonitor> monitor;
     if (!quiet && profile.launch.status_period_s > 0) monitor = std::make_unique<launch::StatusMonitor>(profile);
+    launch::ServiceTopic services(profile);  // the console learns of restarts through the bridge
     launch::Supervision supervision(sup, plan, profile.launch.restart, [&](const launch::ServiceState& s) {
       if (monitor) monitor->set_service(s);
+      services.publish(s);
     });
 
     const auto start = std::chrono::steady_clock::now();

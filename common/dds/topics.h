@@ -79,6 +79,8 @@ inline constexpr std::string_view kTruthWorld = "rt/usar/truth/world";
 inline constexpr std::string_view kTruthRobots = "rt/usar/truth/robots";
 // Controllers
 inline constexpr std::string_view kStatus = "rt/usar/status";
+/// The launcher's state of every process it supervises (restarting, down, ...).
+inline constexpr std::string_view kServiceStates = "rt/usar/launch/services";
 inline constexpr std::string_view kMapUpdates = "rt/usar/map_updates";
 inline constexpr std::string_view kVictimCandidates = "rt/usar/victim_candidates";
 inline constexpr std::string_view kBehaviours = "rt/usar/behaviours";
@@ -139,6 +141,7 @@ inline constexpr std::string_view kBehaviourSet = "usar_msgs::msg::dds_::Behavio
 inline constexpr std::string_view kAlert = "usar_msgs::msg::dds_::Alert_";
 inline constexpr std::string_view kAlertProgress = "usar_msgs::msg::dds_::AlertProgress_";
 inline constexpr std::string_view kAttentionState = "usar_msgs::msg::dds_::AttentionState_";
+inline constexpr std::string_view kServiceState = "usar_msgs::msg::dds_::ServiceState_";
 inline constexpr std::string_view kFleetState = "usar_msgs::msg::dds_::FleetState_";
 inline constexpr std::string_view kVictimRecord = "usar_msgs::msg::dds_::VictimRecord_";
 inline constexpr std::string_view kRegistryProgress = "usar_msgs::msg::dds_::RegistryProgress_";
@@ -185,6 +188,7 @@ inline constexpr TopicInfo kTopics[] = {
     {topic::kVictimRegistry, type::kVictimRecord, Role::kConfig, lockstep_qos::kRegistry},
     {topic::kRegistryProgress, type::kRegistryProgress, Role::kConfig},
     {topic::kInteractions, type::kInteractionCounts, Role::kState},
+    {topic::kServiceStates, type::kServiceState, Role::kConfig},
     {topic::kOpSelect, type::kSelectRobot, Role::kOperator},
     {topic::kOpJoystick, type::kJoystickCommand, Role::kOperator},
     {topic::kOpWaypoints, type::kWaypointCommand, Role::kOperator},

@@ -4,6 +4,7 @@
 #include <usar_idl/behaviourPubSubTypes.h>
 #include <usar_idl/controlPubSubTypes.h>
 #include <usar_idl/geometry_msgsPubSubTypes.h>
+#include <usar_idl/launchPubSubTypes.h>
 #include <usar_idl/mapPubSubTypes.h>
 #include <usar_idl/operatorPubSubTypes.h>
 #include <usar_idl/sensorsPubSubTypes.h>
@@ -92,6 +93,10 @@ void BridgeInputs::subscribe_knowledge() {
     t_.commands.set_alert({a.alert_id(), a.robot_id(), a.state() != msg::ALERT_RESOLVED,
                            a.state() == msg::ALERT_ACKNOWLEDGED, a.acknowledged_by()});
     t_.console.forward_raw(kChAlerts, a.cdr, false, std::to_string(a.alert_id()));
+  });
+  // The launcher's state of its processes: the console shows a restarting controller on its robots' tabs.
+  raw_reader<msg::ServiceState_PubSubType>(dds::topic::kServiceStates, [this](const dds::WithCdr<msg::ServiceState_>& s) {
+    t_.console.forward_raw(kChServices, s.cdr, false, s.service());
   });
   raw_reader<msg::AttentionState_PubSubType>(dds::topic::kAttention, [this](const dds::WithCdr<msg::AttentionState_>& a) {
     t_.fleet.update_attention(a.robot_id(), attention_from(a.level()), a.message(), static_cast<int>(a.open_alerts()));

@@ -94,6 +94,7 @@ std::vector<foxglove::Channel> ConsoleServer::channels() {
       cdr(kChReplies, topic::kOpReplies, type::kCommandReply),
       cdr(kChMapUpdates, topic::kMapUpdates, type::kMapUpdate),
       cdr(kChMergedMap, topic::kMergedMap, type::kMapUpdate),
+      cdr(kChServices, topic::kServiceStates, type::kServiceState),
       viz(kChVizScene, "/viz/scene", "foxglove.SceneUpdate"),
       viz(kChVizMap, "/viz/map", "foxglove.Grid"),
       viz(kChVizTf, "/viz/tf", "foxglove.FrameTransforms"),

@@ -34,6 +34,7 @@ enum : std::uint32_t {
   kChReplies,
   kChMapUpdates,
   kChMergedMap,
+  kChServices,
   kChVizScene = 100,
   kChVizTf,
   kChVizMap,

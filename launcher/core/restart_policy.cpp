@@ -33,8 +33,6 @@ std::string ordinal(int n) {
   return std::to_string(n) + suffix;
 }
 
-namespace {
-
 const char* role_name(ServiceRole r) {
   switch (r) {
     case ServiceRole::kSim: return "sim";
@@ -45,6 +43,8 @@ const char* role_name(ServiceRole r) {
   }
   return "service";
 }
+
+namespace {
 
 std::string number(double v) {
   char buf[32];

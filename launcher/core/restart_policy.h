@@ -14,6 +14,8 @@ enum class ServiceRole { kSim, kController, kIntervention, kBridge, kOther };
 
 /// The role of a program the launcher starts ("usar_sim" -> kSim, ...).
 ServiceRole role_of_program(const std::string& program);
+/// "sim", "controller", "intervention", "bridge", "service".
+const char* role_name(ServiceRole r);
 
 /// How a process ended: by exit(code) or by a signal.
 struct ExitCause {

@@ -5,13 +5,18 @@
 #include <signal.h>
 #include <usar_idl/behaviourPubSubTypes.h>
 #include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/launchPubSubTypes.h>
 #include <usar_idl/operatorPubSubTypes.h>
 
 #include <dirent.h>
 
 #include <fstream>
+#include <map>
+#include <optional>
+#include <random>
 #include <sstream>
 
+#include "common/dds/convert.h"
 #include "system/profile/profile.h"
 #include "tests/support/observer.h"
 #include "tests/support/process.h"
@@ -130,6 +135,7 @@ class Supervised : public ::testing::Test {
     behaviours_ = std::make_unique<testing::Latest<msg::BehaviourSet_PubSubType>>(
         *p_, dds::topic::kBehaviours, [](const msg::BehaviourSet_& b) { return b.robot_id(); });
     replies_ = std::make_unique<testing::All<msg::CommandReply_PubSubType>>(*p_, dds::topic::kOpReplies);
+    services_ = std::make_unique<testing::All<msg::ServiceState_PubSubType>>(*p_, dds::topic::kServiceStates, 64, true);
     mode_ = std::make_unique<dds::Writer<msg::ModeCommand_PubSubType>>(*p_, dds::topic::kOpMode);
     waypoints_ = std::make_unique<dds::Writer<msg::WaypointCommand_PubSubType>>(*p_, dds::topic::kOpWaypoints);
     behaviour_ = std::make_unique<dds::Writer<msg::BehaviourCommand_PubSubType>>(*p_, dds::topic::kOpBehaviour);
@@ -180,6 +186,7 @@ class Supervised : public ::testing::Test {
   std::unique_ptr<testing::All<msg::SimRobotState_PubSubType>> sim_;
   std::unique_ptr<testing::Latest<msg::BehaviourSet_PubSubType>> behaviours_;
   std::unique_ptr<testing::All<msg::CommandReply_PubSubType>> replies_;
+  std::unique_ptr<testing::All<msg::ServiceState_PubSubType>> services_;
   std::unique_ptr<dds::Writer<msg::ModeCommand_PubSubType>> mode_;
   std::unique_ptr<dds::Writer<msg::WaypointCommand_PubSubType>> waypoints_;
   std::unique_ptr<dds::Writer<msg::BehaviourCommand_PubSubType>> behaviour_;
@@ -247,6 +254,17 @@ TEST_F(Supervised, AKilledControllerIsRestartedItsRobotSafeStopsAndResumesWithTh
   pid_t back = -1;
   ASSERT_TRUE(wait_until([&] { return (back = pid("usar_controller", "robot_2")) > 0 && back != victim; },
                          testing::kEventDeadline)) << launch_->output();
+  // The launcher told every DDS reader (the bridge forwards it to the console) with the same words.
+  const auto restarting = services_->wait_for([](const msg::ServiceState_& s) {
+    return s.service() == "robot_2" && s.state() == msg::SERVICE_RESTARTING;
+  });
+  ASSERT_TRUE(restarting) << launch_->output();
+  EXPECT_EQ(restarting->text(), "controller restarting (1st time, last exit: signal 9)");
+  EXPECT_EQ(restarting->robots(), std::vector<std::string>{"robot_2"});
+  EXPECT_EQ(restarting->last_exit(), "signal 9");
+  EXPECT_TRUE(services_->wait_for([](const msg::ServiceState_& s) {
+    return s.service() == "robot_2" && s.state() == msg::SERVICE_RUNNING && s.restarts() == 1;
+  })) << launch_->output();
 
   // Every status sample from now on is the new controller's (the old one is dead): it resumes with
   // the operator's mode, weight, override, waypoint gain and queue, and behaviour set.
@@ -286,6 +304,102 @@ TEST_F(Supervised, AKilledControllerIsRestartedItsRobotSafeStopsAndResumesWithTh
   EXPECT_EQ(safe_stops("robot_1"), 0u);
   EXPECT_EQ(safe_stops("robot_3"), 0u);
   EXPECT_TRUE(contains(launch_->output(), "restored the operator's state")) << launch_->output();
+  stop_cleanly();
+}
+
+// Fault injection, the short version (issue 21, item 5): three kill -9s of services chosen at
+// random (seeded, the sim excepted) while a scripted operator sends waypoints. After each restart:
+// the other robots never safe-stopped, a killed controller's robot safe-stopped at the sim's
+// command timeout (0.3 s of sim time, published with the next 0.1-s tick) and resumed, and no
+// command was answered twice.
+TEST_F(Supervised, FaultInjectionThreeRandomKillsTheRestOfTheFleetKeepsWorking) {
+  start("launch_faults", {});
+  const std::vector<std::string> robots{"robot_1", "robot_2", "robot_3"};
+  std::vector<std::string> services = robots;
+  services.push_back("intervention");
+  services.push_back("hmi");
+  const unsigned seed = 2112;
+  std::mt19937 rng(seed);
+  std::map<std::string, int> restarts;
+  std::vector<std::string> accepted_ids;
+  auto operate = [&](int round) {
+    // One waypoint per robot (inside the 20 m arena), each answered once.
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      msg::WaypointCommand_ w;
+      w.action(msg::WAYPOINT_ADD);
+      w.operator_id("fault-test");
+      w.robot_id(robots[i]);
+      msg::Point2D_ pt;
+      pt.x(3.0 + 4.0 * static_cast<double>(i));
+      pt.y(2.0 + 2.0 * (round % 8));
+      w.points().push_back(pt);
+      // A bridge that just restarted refuses a robot it has not heard from yet: ask again then.
+      std::optional<msg::CommandReply_> r;
+      ASSERT_TRUE(wait_until([&] {
+        r = testing::request(*replies_, [&](const std::string& id) {
+          w.command_id(id);
+          waypoints_->write(w);
+        });
+        return r && r->status() == msg::REPLY_ACCEPTED;
+      }, testing::kEventDeadline)) << "round " << round << ": " << robots[i] << " "
+                                   << (r ? r->reason() : std::string("no reply")) << "\n" << launch_->output();
+      accepted_ids.push_back(r->command_id());
+    }
+  };
+  for (int round = 0; round < 3; ++round) {
+    operate(round);
+    if (HasFatalFailure()) return;
+    const std::string victim = services[std::uniform_int_distribution<std::size_t>(0, services.size() - 1)(rng)];
+    SCOPED_TRACE("round " + std::to_string(round) + ", seed " + std::to_string(seed) + ": kill -9 " + victim);
+    const bool controller = victim.rfind("robot_", 0) == 0;
+    const pid_t first = controller              ? pid("usar_controller", victim)
+                        : victim == "hmi"       ? pid("usar_bridge")
+                                                : pid("usar_intervention");
+    ASSERT_GT(first, 0);
+    std::map<std::string, std::size_t> stops_before;
+    for (const auto& r : robots) stops_before[r] = safe_stops(r);
+    const std::size_t samples_before = sim_->size();
+    kill(first, SIGKILL);
+    ++restarts[victim];
+    const std::string running = victim + ": " + (controller ? "controller" : victim == "hmi" ? "bridge" : "intervention") +
+                                " running (restarted " + std::to_string(restarts[victim]) +
+                                (restarts[victim] == 1 ? " time" : " times");
+    ASSERT_TRUE(wait_until([&] { return contains(launch_->output(), running); }, testing::kEventDeadline))
+        << running << "\n" << launch_->output();
+    if (controller) {
+      // Its robot safe-stopped at the command timeout, then resumed.
+      std::optional<msg::SimRobotState_> stop;
+      ASSERT_TRUE(wait_until([&] {
+        const auto all = sim_->get();
+        for (std::size_t i = samples_before; i < all.size(); ++i)
+          if (all[i].robot_id() == victim && all[i].safe_stopped() && all[i].stop_reason().rfind("safe stop", 0) == 0) {
+            stop = all[i];
+            return true;
+          }
+        return false;
+      }, testing::kEventDeadline)) << launch_->output();
+      const double since = dds::from_msg(stop->stamp()).seconds() - dds::from_msg(stop->last_command_stamp()).seconds();
+      EXPECT_GE(since, 0.3 - 1e-9) << "stopped before the command timeout";
+      EXPECT_LE(since, 0.4 + 1e-9) << "the stop is decided at 0.3 s and published with the next tick";
+      const std::size_t stopped_at = sim_->size();
+      ASSERT_TRUE(wait_until([&] {
+        const auto all = sim_->get();
+        for (std::size_t i = stopped_at; i < all.size(); ++i)
+          if (all[i].robot_id() == victim && !all[i].safe_stopped()) return true;
+        return false;
+      }, testing::kEventDeadline)) << victim << " did not resume\n" << launch_->output();
+    }
+    // The fleet kept working: the next round's commands are answered (operate) and no other robot stopped.
+    operate(round + 10);
+    if (HasFatalFailure()) return;
+    for (const auto& r : robots) {
+      if (r == victim) continue;
+      EXPECT_EQ(safe_stops(r), stops_before[r]) << r << " safe-stopped while " << victim << " was down";
+    }
+  }
+  // Every accepted command was answered exactly once.
+  for (const auto& id : accepted_ids)
+    EXPECT_EQ(replies_->count([&](const msg::CommandReply_& r) { return r.command_id() == id; }), 1u) << id;
   stop_cleanly();
 }
 

@@ -392,6 +392,13 @@ test("virtual list windows, paths and chart series stay bounded", async () => {
   assert.strictEqual(st.level, 3, "no status yet: offline");
   const ok = tabState({ statusAt: 9500, attention: { level: 1, message: "stuck", open_alerts: 1, top_severity: 2 } }, 10000);
   assert.deepStrictEqual(ok, { level: 1, message: "stuck", severity: 2 });
+  // The launcher's state of the robot's controller process wins while it is not running.
+  const text = "controller restarting (2nd time, last exit: signal 9)";
+  const restarting = tabState({ statusAt: 9500, attention: null, service: { state: 1, text } }, 10000);
+  assert.deepStrictEqual(restarting, { level: 3, message: text, severity: -1 });
+  const back = tabState({ statusAt: 9500, attention: null,
+    service: { state: 0, text: "controller running (restarted 2 times, last exit: signal 9)" } }, 10000);
+  assert.strictEqual(back.level, 0, "running again: the status decides");
 });
 
 test("the store keeps robots in natural order and samples the chart series from the clock", async () => {

@@ -58,9 +58,14 @@ export class AlertTracker {
   }
 }
 
+/** ServiceStateKind_ SERVICE_RUNNING (idl/usar_msgs/launch.idl). */
+export const SERVICE_RUNNING = 0;
+
 /**
  * A robot's tab state: the intervention service's attention, refined by what
- * the console knows (controller offline = no status for `staleMs`).
+ * the console knows (controller offline = no status for `staleMs`) and by the
+ * launcher's state of its controller process ("controller restarting (2nd time,
+ * last exit: signal 9)" while it is not running).
  * Returns {level, message, severity}.
  */
 export function tabState(robot, nowMs, staleMs = 2000) {
@@ -69,7 +74,11 @@ export function tabState(robot, nowMs, staleMs = 2000) {
   let message = a ? a.message : "";
   const severity = a && a.open_alerts > 0 ? a.top_severity : -1;
   const stale = !robot.statusAt || nowMs - robot.statusAt > staleMs;
-  if (stale && level !== Attention.OFFLINE) {
+  const svc = robot.service;
+  if (svc && svc.state !== SERVICE_RUNNING && svc.text) {
+    level = Attention.OFFLINE;
+    message = svc.text;
+  } else if (stale && level !== Attention.OFFLINE) {
     level = Attention.OFFLINE;
     message = robot.statusAt ? "no status from the controller" : "waiting for the controller";
   }

@@ -37,7 +37,7 @@ export class Store {
     let r = this.robots.get(id);
     if (!r) {
       r = { id, status: null, statusAt: 0, attention: null, fleet: null, behaviours: null, sensors: null, sensorsAt: 0,
-        sim: null, info: null, path: new PathTrack() };
+        sim: null, info: null, service: null, path: new PathTrack() };
       this.robots.set(id, r);
       this.robotIds.push(id);
       this.robotIds.sort(naturalCompare);
@@ -79,6 +79,12 @@ export class Store {
 
   onAttention(a) {
     this.robot(a.robot_id).attention = a;
+    this.v.attention++;
+  }
+
+  /** The launcher's state of a process (rt/usar/launch/services): kept on the robots it hosts. */
+  onService(m) {
+    for (const id of m.robots) this.robot(id).service = m;
     this.v.attention++;
   }
 
