@@ -10,6 +10,7 @@
 
 #include <dirent.h>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -307,8 +308,8 @@ TEST_F(Supervised, AKilledControllerIsRestartedItsRobotSafeStopsAndResumesWithTh
   stop_cleanly();
 }
 
-// Fault injection, the short version (issue 21, item 5): three kill -9s of services chosen at
-// random (seeded, the sim excepted) while a scripted operator sends waypoints. After each restart:
+// Fault injection, the short version (issue 21, item 5): kill -9 of three different services
+// chosen at random (seeded, the sim excepted) while a scripted operator sends waypoints. After each restart:
 // the other robots never safe-stopped, a killed controller's robot safe-stopped at the sim's
 // command timeout (0.3 s of sim time, published with the next 0.1-s tick) and resumed, and no
 // command was answered twice.
@@ -318,8 +319,10 @@ TEST_F(Supervised, FaultInjectionThreeRandomKillsTheRestOfTheFleetKeepsWorking) 
   std::vector<std::string> services = robots;
   services.push_back("intervention");
   services.push_back("hmi");
+  // Three different services, in a seeded random order (the same on every run here).
   const unsigned seed = 2112;
   std::mt19937 rng(seed);
+  std::shuffle(services.begin(), services.end(), rng);
   std::map<std::string, int> restarts;
   std::vector<std::string> accepted_ids;
   auto operate = [&](int round) {
@@ -349,7 +352,7 @@ TEST_F(Supervised, FaultInjectionThreeRandomKillsTheRestOfTheFleetKeepsWorking) 
   for (int round = 0; round < 3; ++round) {
     operate(round);
     if (HasFatalFailure()) return;
-    const std::string victim = services[std::uniform_int_distribution<std::size_t>(0, services.size() - 1)(rng)];
+    const std::string victim = services[static_cast<std::size_t>(round)];
     SCOPED_TRACE("round " + std::to_string(round) + ", seed " + std::to_string(seed) + ": kill -9 " + victim);
     const bool controller = victim.rfind("robot_", 0) == 0;
     const pid_t first = controller              ? pid("usar_controller", victim)
