@@ -10,6 +10,8 @@ function(usar_js_test name script)
 endfunction()
 
 usar_js_test(js_foxglove_client_test foxglove_client_test.cjs TIMEOUT 180)
+# The launcher's service states through the bridge: a killed controller is "restarting" for a Foxglove client.
+usar_js_test(js_launcher_services_test launcher_services_test.cjs TIMEOUT 120)
 
 # The operator console (hmi_bridge/web): its plain logic in node; the page in
 # headless Chromium against a scripted bridge (every input -> its command, every

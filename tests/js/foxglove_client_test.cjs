@@ -19,6 +19,8 @@ async function main() {
   assert.strictEqual(fx.channels.get("rt/usar/status").schemaEncoding, "omgidl");
   assert.strictEqual(fx.channels.get("rt/usar/status").schemaName, "usar_msgs::msg::dds_::RobotStatus_");
   assert.strictEqual(fx.channels.get("/viz/scene").schemaName, "foxglove.SceneUpdate");
+  assert.strictEqual(fx.channels.get("rt/usar/launch/services").schemaName, "usar_msgs::msg::dds_::ServiceState_",
+    "the launcher's service states reach the console");
 
   let status = null;
   t.subscribe(fx, "rt/usar/status", (m) => { if (m.robot_id === "robot_1") status = m; });
