@@ -11,6 +11,9 @@
 #include <dirent.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -124,15 +127,17 @@ namespace msg = usar_msgs::msg::dds_;
 class Supervised : public ::testing::Test {
  protected:
   void start(const std::string& name, std::vector<std::string> extra) {
+    // A restart 1 s after the death: the sim's 0.3-s command timeout surely passes first, so the
+    // robot's safe stop is an event the tests can wait for.
     std::vector<std::string> a{"default", "--set", "controller.state_dir=" + state_.path().string(), "--set",
-                               "launch.restart.initial_backoff_s=0.2", "--set", "launch.status_period_s=0.5"};
+                               "launch.restart.initial_backoff_s=1", "--set", "launch.status_period_s=0.5"};
     a.insert(a.end(), extra.begin(), extra.end());
     launch_ = std::make_unique<Process>(name, "usar_launch", args(a));
     profile_ = load_profile("default");
     p_ = std::make_unique<dds::Participant>(profile_.dds, profile_.qos, profile_.time_scale(), "launcher_test");
     status_ = std::make_unique<testing::Latest<msg::RobotStatus_PubSubType>>(
         *p_, dds::topic::kStatus, [](const msg::RobotStatus_& s) { return s.robot_id(); });
-    sim_ = std::make_unique<testing::All<msg::SimRobotState_PubSubType>>(*p_, dds::topic::kSimRobotState);
+    sim_ = std::make_unique<testing::All<msg::SimRobotState_PubSubType>>(*p_, dds::topic::kSimRobotState, 64);
     behaviours_ = std::make_unique<testing::Latest<msg::BehaviourSet_PubSubType>>(
         *p_, dds::topic::kBehaviours, [](const msg::BehaviourSet_& b) { return b.robot_id(); });
     replies_ = std::make_unique<testing::All<msg::CommandReply_PubSubType>>(*p_, dds::topic::kOpReplies);
@@ -313,8 +318,13 @@ TEST_F(Supervised, AKilledControllerIsRestartedItsRobotSafeStopsAndResumesWithTh
 // the other robots never safe-stopped, a killed controller's robot safe-stopped at the sim's
 // command timeout (0.3 s of sim time, published with the next 0.1-s tick) and resumed, and no
 // command was answered twice.
+// The long version (`./usar faults --minutes M`, USAR_FAULT_MINUTES): kills until M minutes have
+// passed, every service in turn in a fresh random order per cycle, with the budget raised.
 TEST_F(Supervised, FaultInjectionThreeRandomKillsTheRestOfTheFleetKeepsWorking) {
-  start("launch_faults", {});
+  const char* minutes_env = std::getenv("USAR_FAULT_MINUTES");
+  const double minutes = minutes_env ? std::atof(minutes_env) : 0.0;
+  start("launch_faults", minutes > 0 ? std::vector<std::string>{"--set", "launch.restart.max_restarts=1000"}
+                                     : std::vector<std::string>{});
   const std::vector<std::string> robots{"robot_1", "robot_2", "robot_3"};
   std::vector<std::string> services = robots;
   services.push_back("intervention");
@@ -349,10 +359,16 @@ TEST_F(Supervised, FaultInjectionThreeRandomKillsTheRestOfTheFleetKeepsWorking) 
       accepted_ids.push_back(r->command_id());
     }
   };
-  for (int round = 0; round < 3; ++round) {
+  const auto began = std::chrono::steady_clock::now();
+  const auto elapsed_s = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count(); };
+  std::vector<double> recovery_s;  // kill -> the launcher reports it running again (wall)
+  int round = 0;
+  for (; minutes > 0 ? elapsed_s() < minutes * 60.0 : round < 3; ++round) {
+    if (round > 0 && static_cast<std::size_t>(round) % services.size() == 0)
+      std::shuffle(services.begin(), services.end(), rng);
     operate(round);
     if (HasFatalFailure()) return;
-    const std::string victim = services[static_cast<std::size_t>(round)];
+    const std::string victim = services[static_cast<std::size_t>(round) % services.size()];
     SCOPED_TRACE("round " + std::to_string(round) + ", seed " + std::to_string(seed) + ": kill -9 " + victim);
     const bool controller = victim.rfind("robot_", 0) == 0;
     const pid_t first = controller              ? pid("usar_controller", victim)
@@ -362,6 +378,7 @@ TEST_F(Supervised, FaultInjectionThreeRandomKillsTheRestOfTheFleetKeepsWorking) 
     std::map<std::string, std::size_t> stops_before;
     for (const auto& r : robots) stops_before[r] = safe_stops(r);
     const std::size_t samples_before = sim_->size();
+    const auto killed_at = std::chrono::steady_clock::now();
     kill(first, SIGKILL);
     ++restarts[victim];
     const std::string running = victim + ": " + (controller ? "controller" : victim == "hmi" ? "bridge" : "intervention") +
@@ -369,6 +386,7 @@ TEST_F(Supervised, FaultInjectionThreeRandomKillsTheRestOfTheFleetKeepsWorking) 
                                 (restarts[victim] == 1 ? " time" : " times");
     ASSERT_TRUE(wait_until([&] { return contains(launch_->output(), running); }, testing::kEventDeadline))
         << running << "\n" << launch_->output();
+    recovery_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - killed_at).count());
     if (controller) {
       // Its robot safe-stopped at the command timeout, then resumed.
       std::optional<msg::SimRobotState_> stop;
@@ -400,6 +418,10 @@ TEST_F(Supervised, FaultInjectionThreeRandomKillsTheRestOfTheFleetKeepsWorking) 
       EXPECT_EQ(safe_stops(r), stops_before[r]) << r << " safe-stopped while " << victim << " was down";
     }
   }
+  std::sort(recovery_s.begin(), recovery_s.end());
+  std::printf("fault injection: %d kills in %.1f min, seed %u; restart (kill -> running again, wall): p50 %.2f s, "
+              "max %.2f s; %zu accepted commands\n",
+              round, elapsed_s() / 60.0, seed, recovery_s[recovery_s.size() / 2], recovery_s.back(), accepted_ids.size());
   // Every accepted command was answered exactly once.
   for (const auto& id : accepted_ids)
     EXPECT_EQ(replies_->count([&](const msg::CommandReply_& r) { return r.command_id() == id; }), 1u) << id;
