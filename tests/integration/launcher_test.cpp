@@ -1,14 +1,30 @@
-// The launcher: starts a profile's services, stops them cleanly, and names the
-// culprit when one dies.
+// The launcher: starts a profile's services, stops them cleanly, restarts a
+// service that dies (its robots safe-stop and resume with the operator's
+// settings), and names the culprit when a death ends the run.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <usar_idl/behaviourPubSubTypes.h>
+#include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/launchPubSubTypes.h>
+#include <usar_idl/operatorPubSubTypes.h>
 
 #include <dirent.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <map>
+#include <optional>
+#include <random>
 #include <sstream>
 
+#include "common/dds/convert.h"
+#include "system/profile/profile.h"
+#include "tests/support/observer.h"
 #include "tests/support/process.h"
+#include "tests/support/temp_dir.h"
 
 namespace usar {
 namespace {
@@ -72,20 +88,393 @@ TEST(Launcher, SigtermStopsEveryServiceCleanly) {
   EXPECT_EQ(find_process({"usar_sim", kDomain}), -1) << "the sim outlived the launcher";
 }
 
-TEST(Launcher, NamesTheServiceThatDiedAndExitsNonZero) {
+TEST(Launcher, TheSimDyingEndsTheMissionAndTheLauncherNamesItAndExitsNonZero) {
   Process launch("launch_crash", "usar_launch", args({"default"}));
   pid_t victim = -1;
-  ASSERT_TRUE(wait_until([&] { return (victim = find_process({"usar_controller", "robot_2", kDomain})) > 0; }, 30s))
-      << launch.output();
-  // Every service is up and robot_2's controller runs: the bridge's live status line for it.
+  ASSERT_TRUE(wait_until([&] { return (victim = find_process({"usar_sim", kDomain})) > 0; }, 30s)) << launch.output();
+  // Every service is up: the live status line for robot_2.
   ASSERT_TRUE(wait_until([&] { return contains(launch.output(), "status      | robot_2"); }, 30s)) << launch.output();
   kill(victim, SIGKILL);
   const int rc = launch.wait(30s);
   const std::string out = launch.output();
   EXPECT_EQ(rc, 3) << out;
-  EXPECT_TRUE(contains(out, "robot_2 killed by signal 9")) << out;
-  EXPECT_TRUE(contains(out, "stopping the other services because robot_2 died")) << out;
+  EXPECT_TRUE(contains(out, "sim killed by signal 9")) << out;
+  EXPECT_TRUE(contains(out, "the mission is over")) << out;
+  EXPECT_TRUE(contains(out, "stopping the other services because sim died")) << out;
+  EXPECT_FALSE(contains(out, "sim: sim restarting")) << "the sim is never restarted\n" << out;
+  EXPECT_EQ(find_process({"usar_controller", "robot_1", kDomain}), -1) << "a controller outlived the launcher";
+}
+
+TEST(Launcher, TheBridgePastItsRestartBudgetStopsTheRun) {
+  Process launch("launch_bridge", "usar_launch", args({"default", "--set", "launch.restart.max_restarts=0"}));
+  pid_t victim = -1;
+  ASSERT_TRUE(wait_until([&] { return contains(launch.output(), "status      | robot_2"); }, 30s)) << launch.output();
+  ASSERT_TRUE(wait_until([&] { return (victim = find_process({"usar_bridge", kDomain})) > 0; }, 30s)) << launch.output();
+  kill(victim, SIGKILL);
+  const int rc = launch.wait(30s);
+  const std::string out = launch.output();
+  EXPECT_EQ(rc, 3) << out;
+  EXPECT_TRUE(contains(out, "past its restart budget")) << out;
+  EXPECT_TRUE(contains(out, "the run cannot go on without the bridge")) << out;
+  EXPECT_TRUE(contains(out, "stopping the other services because hmi died")) << out;
   EXPECT_EQ(find_process({"usar_sim", kDomain}), -1) << "the sim outlived the launcher";
+}
+
+namespace msg = usar_msgs::msg::dds_;
+
+// The whole default system under the launcher, watched and commanded over DDS as an operator
+// client would (its commands go through the bridge's operator API).
+class Supervised : public ::testing::Test {
+ protected:
+  void start(const std::string& name, std::vector<std::string> extra) {
+    // A restart 1 s after the death: the sim's 0.3-s command timeout surely passes first, so the
+    // robot's safe stop is an event the tests can wait for.
+    std::vector<std::string> a{"default", "--set", "controller.state_dir=" + state_.path().string(), "--set",
+                               "launch.restart.initial_backoff_s=1", "--set", "launch.status_period_s=0.5"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    launch_ = std::make_unique<Process>(name, "usar_launch", args(a));
+    profile_ = load_profile("default");
+    p_ = std::make_unique<dds::Participant>(profile_.dds, profile_.qos, profile_.time_scale(), "launcher_test");
+    status_ = std::make_unique<testing::Latest<msg::RobotStatus_PubSubType>>(
+        *p_, dds::topic::kStatus, [](const msg::RobotStatus_& s) { return s.robot_id(); });
+    sim_ = std::make_unique<testing::All<msg::SimRobotState_PubSubType>>(*p_, dds::topic::kSimRobotState, 64);
+    behaviours_ = std::make_unique<testing::Latest<msg::BehaviourSet_PubSubType>>(
+        *p_, dds::topic::kBehaviours, [](const msg::BehaviourSet_& b) { return b.robot_id(); });
+    replies_ = std::make_unique<testing::All<msg::CommandReply_PubSubType>>(*p_, dds::topic::kOpReplies);
+    services_ = std::make_unique<testing::All<msg::ServiceState_PubSubType>>(*p_, dds::topic::kServiceStates, 64, true);
+    mode_ = std::make_unique<dds::Writer<msg::ModeCommand_PubSubType>>(*p_, dds::topic::kOpMode);
+    waypoints_ = std::make_unique<dds::Writer<msg::WaypointCommand_PubSubType>>(*p_, dds::topic::kOpWaypoints);
+    behaviour_ = std::make_unique<dds::Writer<msg::BehaviourCommand_PubSubType>>(*p_, dds::topic::kOpBehaviour);
+    ASSERT_TRUE(wait_until([&] {
+      return status_->has("robot_1") && status_->has("robot_2") && status_->has("robot_3") && behaviours_->has("robot_2");
+    }, testing::kEventDeadline)) << launch_->output();
+    ASSERT_TRUE(wait_until([&] {
+      return mode_->matched() > 0 && waypoints_->matched() > 0 && behaviour_->matched() > 0 && replies_->matched() > 0;
+    }, testing::kEventDeadline)) << launch_->output();
+  }
+
+  // Sends a command (fresh ids until the bridge answers: its reply writer may match late) and
+  // expects it accepted.
+  template <class W, class M>
+  void accepted(W& writer, M m) {
+    m.operator_id("launcher-test");
+    m.robot_id("robot_2");
+    const auto r = testing::request(*replies_, [&](const std::string& id) {
+      m.command_id(id);
+      writer.write(m);
+    });
+    ASSERT_TRUE(r) << launch_->output();
+    ASSERT_EQ(r->status(), msg::REPLY_ACCEPTED) << r->reason();
+  }
+
+  // The sim's safe stops of `robot` (a lapse of its velocity commands) among the samples from
+  // index `from` on (a start-up lapse, before the fleet runs, is not what the tests look for).
+  std::size_t safe_stops(const std::string& robot, std::size_t from = 0) const {
+    const auto all = sim_->get();
+    std::size_t n = 0;
+    for (std::size_t i = from; i < all.size(); ++i)
+      if (all[i].robot_id() == robot && all[i].safe_stopped() && all[i].stop_reason().rfind("safe stop", 0) == 0) ++n;
+    return n;
+  }
+
+  pid_t pid(const std::string& program, const std::string& robot = {}) const {
+    return robot.empty() ? find_process({program, kDomain}) : find_process({program, "--robots " + robot, kDomain});
+  }
+
+  void stop_cleanly() {
+    launch_->signal(SIGTERM);
+    EXPECT_EQ(launch_->wait(30s), 0) << launch_->output();
+    EXPECT_TRUE(contains(launch_->output(), "all services stopped cleanly")) << launch_->output();
+  }
+
+  testing::TempDir state_{"usar_launch_state"};
+  std::unique_ptr<Process> launch_;
+  Profile profile_;
+  std::unique_ptr<dds::Participant> p_;
+  std::unique_ptr<testing::Latest<msg::RobotStatus_PubSubType>> status_;
+  std::unique_ptr<testing::All<msg::SimRobotState_PubSubType>> sim_;
+  std::unique_ptr<testing::Latest<msg::BehaviourSet_PubSubType>> behaviours_;
+  std::unique_ptr<testing::All<msg::CommandReply_PubSubType>> replies_;
+  std::unique_ptr<testing::All<msg::ServiceState_PubSubType>> services_;
+  std::unique_ptr<dds::Writer<msg::ModeCommand_PubSubType>> mode_;
+  std::unique_ptr<dds::Writer<msg::WaypointCommand_PubSubType>> waypoints_;
+  std::unique_ptr<dds::Writer<msg::BehaviourCommand_PubSubType>> behaviour_;
+};
+
+double schema_gain(const msg::BehaviourSet_& set, const std::string& behaviour, const std::string& schema) {
+  for (const auto& b : set.behaviours())
+    if (b.name() == behaviour)
+      for (const auto& s : b.schemas())
+        if (s.name() == schema) return s.gain();
+  return -1.0;
+}
+
+TEST_F(Supervised, AKilledControllerIsRestartedItsRobotSafeStopsAndResumesWithTheOperatorsSettings) {
+  start("launch_restart", {});
+  // The operator's settings on robot_2: weighted 0.35, override on, three far-apart waypoints with
+  // gain 3 (it reaches at most the first before the end of the test), an edited schema gain.
+  msg::ModeCommand_ m;
+  m.action(msg::MODE_ACTION_SET_MODE);
+  m.mode(msg::MODE_WEIGHTED);
+  accepted(*mode_, m);
+  m.action(msg::MODE_ACTION_SET_WEIGHT);
+  m.autonomy_weight(0.35);
+  accepted(*mode_, m);
+  m.action(msg::MODE_ACTION_SET_OVERRIDE);
+  m.override_on(true);
+  accepted(*mode_, m);
+  msg::WaypointCommand_ w;
+  w.action(msg::WAYPOINT_SET_GAIN);
+  w.gain(3.0);
+  accepted(*waypoints_, w);
+  w.action(msg::WAYPOINT_ADD);
+  const std::vector<std::pair<double, double>> sent{{2.0, 2.0}, {18.0, 18.0}, {2.0, 18.0}};
+  for (const auto& [x, y] : sent) {
+    msg::Point2D_ pt;
+    pt.x(x);
+    pt.y(y);
+    w.points().push_back(pt);
+  }
+  accepted(*waypoints_, w);
+  msg::BehaviourCommand_ b;
+  b.action(msg::BEHAVIOUR_SET_PARAM);
+  b.behaviour("explore");
+  b.schema("avoid_static_obstacles");
+  b.param("gain");
+  b.value(2.75);
+  accepted(*behaviour_, b);
+  ASSERT_TRUE(wait_until([&] { return schema_gain(behaviours_->get("robot_2"), "explore", "avoid_static_obstacles") == 2.75; },
+                         testing::kEventDeadline));
+  ASSERT_TRUE(wait_until([&] { return status_->get("robot_2").waypoints().size() >= 2; }, testing::kEventDeadline));
+
+  const pid_t sim = pid("usar_sim"), r1 = pid("usar_controller", "robot_1"), r3 = pid("usar_controller", "robot_3"),
+              intervention = pid("usar_intervention"), bridge = pid("usar_bridge"),
+              victim = pid("usar_controller", "robot_2");
+  ASSERT_GT(victim, 0);
+  const std::size_t from = sim_->size();  // the fleet runs: from here on no robot but robot_2 may stop
+  const std::size_t behaviour_sets = behaviours_->count("robot_2");
+  kill(victim, SIGKILL);
+
+  // Its robot safe-stops (the sim's command timeout), the launcher says so and restarts it.
+  ASSERT_TRUE(wait_until([&] { return safe_stops("robot_2", from) > 0; }, testing::kEventDeadline)) << launch_->output();
+  ASSERT_TRUE(wait_until([&] {
+    return contains(launch_->output(), "robot_2: controller restarting (1st time, last exit: signal 9)");
+  }, testing::kEventDeadline)) << launch_->output();
+  pid_t back = -1;
+  ASSERT_TRUE(wait_until([&] { return (back = pid("usar_controller", "robot_2")) > 0 && back != victim; },
+                         testing::kEventDeadline)) << launch_->output();
+  // The launcher told every DDS reader (the bridge forwards it to the console) with the same words.
+  const auto restarting = services_->wait_for([](const msg::ServiceState_& s) {
+    return s.service() == "robot_2" && s.state() == msg::SERVICE_RESTARTING;
+  });
+  ASSERT_TRUE(restarting) << launch_->output();
+  EXPECT_EQ(restarting->text(), "controller restarting (1st time, last exit: signal 9)");
+  EXPECT_EQ(restarting->robots(), std::vector<std::string>{"robot_2"});
+  EXPECT_EQ(restarting->last_exit(), "signal 9");
+  EXPECT_TRUE(services_->wait_for([](const msg::ServiceState_& s) {
+    return s.service() == "robot_2" && s.state() == msg::SERVICE_RUNNING && s.restarts() == 1;
+  })) << launch_->output();
+
+  // Every status sample from now on is the new controller's (the old one is dead): it resumes with
+  // the operator's mode, weight, override, waypoint gain and queue, and behaviour set.
+  const std::size_t before = status_->count("robot_2");
+  ASSERT_TRUE(wait_until([&] { return status_->count("robot_2") > before + 2; }, testing::kEventDeadline))
+      << launch_->output();
+  const msg::RobotStatus_ s = status_->get("robot_2");
+  EXPECT_EQ(s.mode(), msg::MODE_WEIGHTED);
+  EXPECT_DOUBLE_EQ(s.autonomy_weight(), 0.35);
+  EXPECT_TRUE(s.override_active());
+  EXPECT_DOUBLE_EQ(s.waypoint_gain(), 3.0);
+  ASSERT_GE(s.waypoints().size(), 2u) << "the waypoint queue was not restored";
+  ASSERT_LE(s.waypoints().size(), sent.size());
+  const std::size_t skip = sent.size() - s.waypoints().size();  // reached before the restart
+  for (std::size_t i = 0; i < s.waypoints().size(); ++i) {
+    EXPECT_DOUBLE_EQ(s.waypoints()[i].x(), sent[skip + i].first) << i;
+    EXPECT_DOUBLE_EQ(s.waypoints()[i].y(), sent[skip + i].second) << i;
+  }
+  ASSERT_TRUE(wait_until([&] { return schema_gain(behaviours_->get("robot_2"), "explore", "avoid_static_obstacles") == 2.75 &&
+                                      behaviours_->count("robot_2") > behaviour_sets; },
+                         testing::kEventDeadline));
+  // The sim hears from it again: the safe stop ends.
+  const std::size_t stops = sim_->size();
+  ASSERT_TRUE(wait_until([&] {
+    const auto all = sim_->get();
+    for (std::size_t i = stops; i < all.size(); ++i)
+      if (all[i].robot_id() == "robot_2" && !all[i].safe_stopped()) return true;
+    return false;
+  }, testing::kEventDeadline)) << "robot_2 did not resume";
+
+  // Nothing else stopped or restarted.
+  EXPECT_EQ(pid("usar_sim"), sim);
+  EXPECT_EQ(pid("usar_controller", "robot_1"), r1);
+  EXPECT_EQ(pid("usar_controller", "robot_3"), r3);
+  EXPECT_EQ(pid("usar_intervention"), intervention);
+  EXPECT_EQ(pid("usar_bridge"), bridge);
+  EXPECT_EQ(safe_stops("robot_1", from), 0u);
+  EXPECT_EQ(safe_stops("robot_3", from), 0u);
+  EXPECT_TRUE(contains(launch_->output(), "restored the operator's state")) << launch_->output();
+  stop_cleanly();
+}
+
+// Fault injection, the short version (issue 21, item 5): kill -9 of three different services
+// chosen at random (seeded, the sim excepted) while a scripted operator sends waypoints. After each restart:
+// the other robots never safe-stopped, a killed controller's robot safe-stopped at the sim's
+// command timeout (0.3 s of sim time, published with the next 0.1-s tick) and resumed, and no
+// command was answered twice.
+// The long version (`./usar faults --minutes M`, USAR_FAULT_MINUTES): kills until M minutes have
+// passed, every service in turn in a fresh random order per cycle, with the budget raised.
+TEST_F(Supervised, FaultInjectionThreeRandomKillsTheRestOfTheFleetKeepsWorking) {
+  const char* minutes_env = std::getenv("USAR_FAULT_MINUTES");
+  const double minutes = minutes_env ? std::atof(minutes_env) : 0.0;
+  start("launch_faults", minutes > 0 ? std::vector<std::string>{"--set", "launch.restart.max_restarts=1000"}
+                                     : std::vector<std::string>{});
+  const std::vector<std::string> robots{"robot_1", "robot_2", "robot_3"};
+  std::vector<std::string> services = robots;
+  services.push_back("intervention");
+  services.push_back("hmi");
+  // Three different services, in a seeded random order (the same on every run here).
+  const unsigned seed = 2112;
+  std::mt19937 rng(seed);
+  std::shuffle(services.begin(), services.end(), rng);
+  std::map<std::string, int> restarts;
+  std::vector<std::string> accepted_ids;
+  auto operate = [&](int round) {
+    // One waypoint per robot (inside the 20 m arena), each answered once.
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      msg::WaypointCommand_ w;
+      w.action(msg::WAYPOINT_ADD);
+      w.operator_id("fault-test");
+      w.robot_id(robots[i]);
+      msg::Point2D_ pt;
+      pt.x(3.0 + 4.0 * static_cast<double>(i));
+      pt.y(2.0 + 2.0 * (round % 8));
+      w.points().push_back(pt);
+      // A bridge that just restarted refuses a robot it has not heard from yet: ask again then.
+      std::optional<msg::CommandReply_> r;
+      ASSERT_TRUE(wait_until([&] {
+        r = testing::request(*replies_, [&](const std::string& id) {
+          w.command_id(id);
+          waypoints_->write(w);
+        });
+        return r && r->status() == msg::REPLY_ACCEPTED;
+      }, testing::kEventDeadline)) << "round " << round << ": " << robots[i] << " "
+                                   << (r ? r->reason() : std::string("no reply")) << "\n" << launch_->output();
+      accepted_ids.push_back(r->command_id());
+    }
+  };
+  const auto began = std::chrono::steady_clock::now();
+  const auto elapsed_s = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count(); };
+  std::vector<double> recovery_s;  // kill -> the launcher reports it running again (wall)
+  int round = 0;
+  for (; minutes > 0 ? elapsed_s() < minutes * 60.0 : round < 3; ++round) {
+    if (round > 0 && static_cast<std::size_t>(round) % services.size() == 0)
+      std::shuffle(services.begin(), services.end(), rng);
+    operate(round);
+    if (HasFatalFailure()) return;
+    const std::string victim = services[static_cast<std::size_t>(round) % services.size()];
+    SCOPED_TRACE("round " + std::to_string(round) + ", seed " + std::to_string(seed) + ": kill -9 " + victim);
+    const bool controller = victim.rfind("robot_", 0) == 0;
+    const pid_t first = controller              ? pid("usar_controller", victim)
+                        : victim == "hmi"       ? pid("usar_bridge")
+                                                : pid("usar_intervention");
+    ASSERT_GT(first, 0);
+    std::map<std::string, std::size_t> stops_before;
+    for (const auto& r : robots) stops_before[r] = safe_stops(r);
+    const std::size_t samples_before = sim_->size();
+    const auto killed_at = std::chrono::steady_clock::now();
+    kill(first, SIGKILL);
+    ++restarts[victim];
+    const std::string running = victim + ": " + (controller ? "controller" : victim == "hmi" ? "bridge" : "intervention") +
+                                " running (restarted " + std::to_string(restarts[victim]) +
+                                (restarts[victim] == 1 ? " time" : " times");
+    ASSERT_TRUE(wait_until([&] { return contains(launch_->output(), running); }, testing::kEventDeadline))
+        << running << "\n" << launch_->output();
+    recovery_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - killed_at).count());
+    if (controller) {
+      // Its robot safe-stopped at the command timeout, then resumed.
+      std::optional<msg::SimRobotState_> stop;
+      ASSERT_TRUE(wait_until([&] {
+        const auto all = sim_->get();
+        for (std::size_t i = samples_before; i < all.size(); ++i)
+          if (all[i].robot_id() == victim && all[i].safe_stopped() && all[i].stop_reason().rfind("safe stop", 0) == 0) {
+            stop = all[i];
+            return true;
+          }
+        return false;
+      }, testing::kEventDeadline)) << launch_->output();
+      const double since = dds::from_msg(stop->stamp()).seconds() - dds::from_msg(stop->last_command_stamp()).seconds();
+      EXPECT_GE(since, 0.3 - 1e-9) << "stopped before the command timeout";
+      EXPECT_LE(since, 0.4 + 1e-9) << "the stop is decided at 0.3 s and published with the next tick";
+      const std::size_t stopped_at = sim_->size();
+      ASSERT_TRUE(wait_until([&] {
+        const auto all = sim_->get();
+        for (std::size_t i = stopped_at; i < all.size(); ++i)
+          if (all[i].robot_id() == victim && !all[i].safe_stopped()) return true;
+        return false;
+      }, testing::kEventDeadline)) << victim << " did not resume\n" << launch_->output();
+    }
+    // The fleet kept working: the next round's commands are answered (operate) and no other robot stopped.
+    operate(round + 10);
+    if (HasFatalFailure()) return;
+    for (const auto& r : robots) {
+      if (r == victim) continue;
+      EXPECT_EQ(safe_stops(r), stops_before[r]) << r << " safe-stopped while " << victim << " was down";
+    }
+  }
+  std::sort(recovery_s.begin(), recovery_s.end());
+  std::printf("fault injection: %d kills in %.1f min, seed %u; restart (kill -> running again, wall): p50 %.2f s, "
+              "max %.2f s; %zu accepted commands\n",
+              round, elapsed_s() / 60.0, seed, recovery_s[recovery_s.size() / 2], recovery_s.back(), accepted_ids.size());
+  // Every accepted command was answered exactly once.
+  for (const auto& id : accepted_ids)
+    EXPECT_EQ(replies_->count([&](const msg::CommandReply_& r) { return r.command_id() == id; }), 1u) << id;
+  stop_cleanly();
+}
+
+TEST_F(Supervised, AControllerPastItsBudgetStaysDownAndTheRestRunsOn) {
+  start("launch_budget", {"--set", "launch.restart.max_restarts=1"});
+  const pid_t first = pid("usar_controller", "robot_2"), r1 = pid("usar_controller", "robot_1"),
+              sim = pid("usar_sim"), bridge = pid("usar_bridge");
+  ASSERT_GT(first, 0);
+  const std::size_t from = sim_->size();
+  kill(first, SIGKILL);
+  pid_t second = -1;
+  ASSERT_TRUE(wait_until([&] { return (second = pid("usar_controller", "robot_2")) > 0 && second != first; },
+                         testing::kEventDeadline)) << launch_->output();
+  kill(second, SIGKILL);
+  ASSERT_TRUE(wait_until([&] {
+    return contains(launch_->output(), "robot_2: controller down (restart budget spent, last exit: signal 9)");
+  }, testing::kEventDeadline)) << launch_->output();
+  EXPECT_TRUE(contains(launch_->output(), "it stays down, the other services keep running")) << launch_->output();
+  // The status monitor shows it, and the others run on: robot_1 publishes after that.
+  ASSERT_TRUE(wait_until([&] {
+    return contains(launch_->output(), "status      | robot_2: controller down (restart budget spent");
+  }, testing::kEventDeadline)) << launch_->output();
+  const std::size_t r1_before = status_->count("robot_1");
+  ASSERT_TRUE(wait_until([&] { return status_->count("robot_1") > r1_before + 5; }, testing::kEventDeadline));
+  EXPECT_EQ(pid("usar_controller", "robot_2"), -1) << "restarted past its budget";
+  EXPECT_EQ(pid("usar_controller", "robot_1"), r1);
+  EXPECT_EQ(pid("usar_sim"), sim);
+  EXPECT_EQ(pid("usar_bridge"), bridge);
+  EXPECT_EQ(safe_stops("robot_1", from), 0u);
+  stop_cleanly();
+}
+
+TEST_F(Supervised, AKilledInterventionServiceIsRestarted) {
+  start("launch_intervention", {});
+  const pid_t first = pid("usar_intervention"), sim = pid("usar_sim");
+  ASSERT_GT(first, 0);
+  const std::size_t from = sim_->size();
+  kill(first, SIGKILL);
+  ASSERT_TRUE(wait_until([&] {
+    return contains(launch_->output(), "intervention: intervention restarting (1st time, last exit: signal 9)");
+  }, testing::kEventDeadline)) << launch_->output();
+  pid_t back = -1;
+  ASSERT_TRUE(wait_until([&] { return (back = pid("usar_intervention")) > 0 && back != first; },
+                         testing::kEventDeadline)) << launch_->output();
+  EXPECT_EQ(pid("usar_sim"), sim);
+  EXPECT_EQ(safe_stops("robot_1", from) + safe_stops("robot_2", from) + safe_stops("robot_3", from), 0u);
+  stop_cleanly();
 }
 
 TEST(Launcher, RefusesAnInvalidProfileBeforeStartingAnything) {

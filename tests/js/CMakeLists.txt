@@ -14,6 +14,8 @@ usar_js_test(js_foxglove_client_test foxglove_client_test.cjs TIMEOUT 180)
 # claimed operator id, the login in the browser, no token in the log.
 usar_js_test(js_bridge_auth_test bridge_auth_test.cjs TIMEOUT 120)
 usar_js_test(js_bridge_tls_test bridge_tls_test.cjs TIMEOUT 120)
+# The launcher's service states through the bridge: a killed controller is "restarting" for a Foxglove client.
+usar_js_test(js_launcher_services_test launcher_services_test.cjs TIMEOUT 120)
 
 # The operator console (hmi_bridge/web): its plain logic in node; the page in
 # headless Chromium against a scripted bridge (every input -> its command, every
