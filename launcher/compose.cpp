@@ -75,7 +75,9 @@ std::string compose_file(const Profile& p, const std::string& profile_name) {
         << "      - \"${USAR_CONSOLE_PORT:-" << p.hmi.http.port << "}:" << p.hmi.http.port << "\"   # operator console\n"
         << "      - \"${USAR_FOXGLOVE_PORT:-" << p.hmi.foxglove.port << "}:" << p.hmi.foxglove.port
         << "\"   # Foxglove WebSocket\n"
-        << "    volumes:\n      - usar-results:/var/lib/usar/results\n";
+        << "    volumes:\n      - usar-results:/var/lib/usar/results\n"
+        << "      # operators' tokens: ./usar bridge-token add docker/operator-tokens.yaml NAME\n"
+        << "      - ${USAR_TOKENS_FILE:-./operator-tokens.yaml}:/etc/usar/operator-tokens.yaml:ro\n";
     }
     o << "\n";
   }

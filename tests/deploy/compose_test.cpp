@@ -94,6 +94,22 @@ TEST(Compose, RestartPoliciesFollowTheLaunchersRestartSemantics) {
   EXPECT_EQ(launch::compose_restart("usar_intervention", r), "\"no\"");
 }
 
+// The bridge's ports are published beyond the container's loopback, where the
+// bridge refuses to run without operators' tokens (docs/security.md): the
+// compose file names the token file and mounts it read-only.
+TEST(Compose, TheBridgeAuthenticatesOperatorsWithAMountedTokenFile) {
+  const YAML::Node doc = YAML::LoadFile(kCompose);
+  const YAML::Node bridge = doc["services"]["hmi"];
+  ASSERT_TRUE(bridge);
+  const auto cmd = bridge["command"].as<std::vector<std::string>>();
+  EXPECT_NE(std::find(cmd.begin(), cmd.end(), "hmi.foxglove.host=0.0.0.0"), cmd.end());
+  EXPECT_NE(std::find(cmd.begin(), cmd.end(), "hmi.auth.tokens_file=/etc/usar/operator-tokens.yaml"), cmd.end());
+  const auto volumes = bridge["volumes"].as<std::vector<std::string>>();
+  EXPECT_NE(std::find(volumes.begin(), volumes.end(),
+                      "${USAR_TOKENS_FILE:-./operator-tokens.yaml}:/etc/usar/operator-tokens.yaml:ro"),
+            volumes.end());
+}
+
 TEST(Compose, TheEntryPointRestoresAControllersStateOnlyWhenDockerRestartsIt) {
   const std::string entry = read(testing::source_dir() + "/docker/usar-entrypoint");
   EXPECT_NE(entry.find("controller.restore_state=true"), std::string::npos);
