@@ -1,6 +1,6 @@
 # usar_launch: starts a profile's services as processes and supervises them
-# (see launcher/main.cpp); the restart policy is a core without middleware.
-usar_core_library(launcher_core SOURCES core/restart_policy.cpp)
+# (see launcher/main.cpp); the restart policy and the live display are a core without middleware.
+usar_core_library(launcher_core SOURCES core/restart_policy.cpp core/fleet_display.cpp)
 
 add_library(launcher_lib STATIC process_plan.cpp supervisor.cpp supervision.cpp service_topic.cpp monitor.cpp compose.cpp)
 target_include_directories(launcher_lib PUBLIC ${CMAKE_SOURCE_DIR})

@@ -128,4 +128,58 @@ std::vector<std::string> StatusMonitor::lines() const {
   return out;
 }
 
+FleetView StatusMonitor::view() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  FleetView v;
+  char buf[200];
+  if (impl_->has_clock) {
+    std::snprintf(buf, sizeof buf, "sim t=%.1f s  %.1fx real time", dds::from_msg(impl_->clock.stamp()).seconds(),
+                  impl_->clock.real_time_factor());
+    v.clock = buf;
+  } else {
+    v.clock = "sim: waiting for the clock";
+  }
+  for (const auto& [name, s] : impl_->services) {
+    if (s.role == ServiceRole::kController || s.state == ServiceStateKind::kRunning) continue;
+    v.services.push_back(name + ": " + describe(s));
+  }
+  for (const auto& [id, r] : impl_->rows) {
+    RobotView rv;
+    rv.id = id;
+    rv.has_status = r.has_status;
+    if (r.has_status) {
+      rv.mode = control_mode_name(r.status.mode);
+      rv.behaviour = r.status.behaviour;
+      rv.speed_mps = r.status.linear;
+    }
+    rv.urgency = r.has_status ? Urgency::kOk : Urgency::kNoStatus;
+    rv.attention = r.has_status ? "ok" : "no status yet";
+    if (r.has_attention) {
+      switch (r.attention.level()) {
+        case msg::ATTENTION_OK: break;
+        case msg::ATTENTION_NEEDS_ATTENTION: rv.urgency = Urgency::kNeedsAttention; break;
+        case msg::ATTENTION_OPERATOR_IN_CONTROL: rv.urgency = Urgency::kOperatorInControl; break;
+        case msg::ATTENTION_OFFLINE: rv.urgency = Urgency::kOffline; break;
+      }
+      if (r.attention.level() != msg::ATTENTION_OK) rv.attention = attention_name(r.attention.level());
+      rv.alert = r.attention.message();
+    }
+    if (r.has_status && !r.status.stop_reason.empty()) {
+      rv.urgency = Urgency::kStopped;
+      rv.attention = "STOPPED";
+      rv.alert = r.status.stop_reason;
+    }
+    if (auto it = impl_->robot_service.find(id); it != impl_->robot_service.end()) {
+      const ServiceState& c = impl_->services.at(it->second);
+      if (c.state != ServiceStateKind::kRunning) {
+        rv.urgency = Urgency::kServiceDown;
+        rv.attention = c.state == ServiceStateKind::kRestarting ? "RESTARTING" : "CONTROLLER DOWN";
+        rv.alert = describe(c);
+      }
+    }
+    v.robots.push_back(std::move(rv));
+  }
+  return v;
+}
+
 }  // namespace usar::launch

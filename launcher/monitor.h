@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "launcher/core/fleet_display.h"
 #include "launcher/core/restart_policy.h"
 #include "system/profile/profile.h"
 
@@ -17,6 +18,9 @@ class StatusMonitor {
   ~StatusMonitor();
   /// One line per known robot, plus the sim clock and a line per service that is not running.
   std::vector<std::string> lines() const;
+  /// The fleet for the live table and the summary line (clock, services not running, every robot);
+  /// the caller sets the title and the console URL.
+  FleetView view() const;
   /// The supervisor's view of a service (shown on its robots' lines, or on its own line).
   void set_service(const ServiceState& s);
 
