@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 
@@ -15,6 +16,7 @@
 #include "system/node/node_main.h"
 #include "system/profile/profile.h"
 #include "launcher/compose.h"
+#include "launcher/live_display.h"
 #include "launcher/monitor.h"
 #include "launcher/process_plan.h"
 #include "launcher/service_topic.h"
@@ -36,13 +38,14 @@ std::string bin_dir() {
 int main(int argc, char** argv) {
   using namespace usar;
   return node::run("launch", [&] {
-    bool quiet = false, compose = false;
+    bool quiet = false, compose = false, verbose = false;
     node::Args args;
     cli::ArgParser parser(
-        "usage: usar_launch PROFILE [--duration S] [--domain N] [--set key=value]... [--quiet] [--compose]",
+        "usage: usar_launch PROFILE [--duration S] [--domain N] [--set key=value]... [--quiet] [--verbose] [--compose]",
         "Starts every service of PROFILE as its own process and stops them together.");
     node::add_service_flags(parser, args);
     parser.flag("--quiet", "no live status lines", quiet)
+        .flag("--verbose", "every service log line and a status block every launch.status_period_s, on a terminal too", verbose)
         .flag("--compose", "print the docker-compose file of PROFILE instead of running it", compose)
         .positionals("PROFILE", "a name in config/ (default, lockstep, ...) or a path to a YAML profile",
                      args.positional, 1, 1);
@@ -59,21 +62,27 @@ int main(int argc, char** argv) {
     overrides.push_back("dds.domain=" + std::to_string(profile.dds.domain));
     node::install_signal_handlers();
 
-    std::printf("USAR Teleautonomy: %s\n", summary(profile).c_str());
+    const std::string title = "USAR Teleautonomy: " + summary(profile);
+    std::string console_url;
     if (profile.launch.bridge && profile.hmi.http.enabled)
-      std::printf("operator console: http://%s:%d/\n", profile.hmi.http.host.c_str(), profile.hmi.http.port);
+      console_url = "http://" + profile.hmi.http.host + ":" + std::to_string(profile.hmi.http.port) + "/";
+    std::printf("%s\n", title.c_str());
+    if (!console_url.empty()) std::printf("operator console: %s\n", console_url.c_str());
     if (profile.launch.bridge && profile.hmi.foxglove.enabled)
       std::printf("Foxglove / Lichtblick: ws://%s:%d (foxglove.websocket.v1)\n", profile.hmi.foxglove.host.c_str(),
                   profile.hmi.foxglove.port);
     std::fflush(stdout);
 
     std::filesystem::create_directories(profile.launch.run_dir);
-    launch::Supervisor sup(bin_dir(), profile.launch.stop_grace_s, isatty(STDOUT_FILENO) != 0);
-    const auto plan = launch::plan_processes(profile, profile_path, overrides);
-    for (const auto& spec : plan) sup.start(spec);
-
     std::unique_ptr<launch::StatusMonitor> monitor;
     if (!quiet && profile.launch.status_period_s > 0) monitor = std::make_unique<launch::StatusMonitor>(profile);
+    launch::LiveDisplay display(launch::display_mode(verbose, isatty(STDOUT_FILENO) != 0, std::getenv("TERM")), title,
+                                console_url, monitor.get(), profile.launch.status_period_s);
+    launch::Supervisor sup(bin_dir(), profile.launch.stop_grace_s, isatty(STDOUT_FILENO) != 0);
+    const auto plan = launch::plan_processes(profile, profile_path, overrides);
+    sup.set_line_sink([&](const std::string& name, std::string_view line) { display.on_child_line(name, line); });
+    for (const auto& spec : plan) sup.start(spec);
+
     launch::ServiceTopic services(profile);  // the console learns of restarts through the bridge
     launch::Supervision supervision(sup, plan, profile.launch.restart, [&](const launch::ServiceState& s) {
       if (monitor) monitor->set_service(s);
@@ -81,7 +90,6 @@ int main(int argc, char** argv) {
     });
 
     const auto start = std::chrono::steady_clock::now();
-    auto last_status = start;
     int rc = 0;
     std::atomic<bool> never{false};
     while (node::keep_running(never, start, args.duration_s)) {
@@ -93,13 +101,9 @@ int main(int argc, char** argv) {
         rc = 3;
         break;
       }
-      if (monitor && std::chrono::duration<double>(std::chrono::steady_clock::now() - last_status).count() >=
-                         profile.launch.status_period_s) {
-        last_status = std::chrono::steady_clock::now();
-        for (const auto& line : monitor->lines()) std::printf("%-12s| %s\n", "status", line.c_str());
-        std::fflush(stdout);
-      }
+      display.tick(now_s);
     }
+    display.finish();  // the last frame; the children's lines while they stop go straight to stdout
     monitor.reset();
     if (rc == 0) std::printf("[launch] stopping all services\n");
     const auto bad = sup.stop_all();

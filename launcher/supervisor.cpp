@@ -11,6 +11,10 @@ Supervisor::Supervisor(std::string bin_dir, double stop_grace_s, bool colour)
 Supervisor::~Supervisor() { stop_all(); }
 
 void Supervisor::print(const Child& c, std::string_view line) const {
+  if (sink_) {
+    sink_(c.name, line);
+    return;
+  }
   const int n = static_cast<int>(line.size());
   if (colour_)
     std::printf("\033[%dm%-12s\033[0m| %.*s\n", c.colour, c.name.c_str(), n, line.data());

@@ -1,7 +1,9 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <memory>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -19,6 +21,11 @@ class Supervisor {
  public:
   Supervisor(std::string bin_dir, double stop_grace_s, bool colour);
   ~Supervisor();
+
+  /// Where the children's output lines go instead of stdout (the live table keeps them): called
+  /// from the children's output threads with the child's name and the line. Set it before start().
+  using LineSink = std::function<void(const std::string& name, std::string_view line)>;
+  void set_line_sink(LineSink sink) { sink_ = std::move(sink); }
 
   /// Starts one process; throws std::runtime_error if it cannot.
   void start(const ProcessSpec& spec);
@@ -57,6 +64,7 @@ class Supervisor {
   std::string bin_dir_;
   double grace_s_;
   bool colour_;
+  LineSink sink_;
   std::vector<std::unique_ptr<Child>> children_;
 };
 

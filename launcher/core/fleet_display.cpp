@@ -138,6 +138,12 @@ std::string summary_line(const FleetView& view) {
   return line;
 }
 
+DisplayMode display_mode(bool verbose, bool stdout_is_tty, const char* term) {
+  if (verbose) return DisplayMode::kVerbose;
+  if (stdout_is_tty && term != nullptr && *term != '\0' && std::string_view(term) != "dumb") return DisplayMode::kTable;
+  return DisplayMode::kSummary;
+}
+
 bool show_on_tty(std::string_view line) {
   // common/core/log.cpp writes "DEBUG ", "INFO  ", "WARN  ", "ERROR " then "component: message".
   const auto starts = [&](std::string_view p) { return line.substr(0, p.size()) == p; };

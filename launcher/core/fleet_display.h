@@ -60,6 +60,17 @@ std::string shorten(std::string_view text, std::size_t max);
 /// not in that format (a crash message, a library's own output); DEBUG and INFO are not.
 bool show_on_tty(std::string_view line);
 
+/// How usar_launch shows the run.
+enum class DisplayMode {
+  kTable,    ///< a terminal: the live table redrawn in place, WARN+ service lines below it
+  kSummary,  ///< not a terminal (CI, a log file): every service line, and one summary line every 10 s
+  kVerbose,  ///< --verbose: every service line and the status block every launch.status_period_s
+};
+
+/// kVerbose if `verbose`; else kTable when stdout is a terminal and TERM is set and not "dumb"
+/// (`term` may be null); else kSummary.
+DisplayMode display_mode(bool verbose, bool stdout_is_tty, const char* term);
+
 /// True if `a` sorts before `b` with numbers compared by value ("robot_2" < "robot_10").
 bool natural_less(std::string_view a, std::string_view b);
 

@@ -140,6 +140,16 @@ TEST(FleetDisplay, OnlyWarningsErrorsAndUnformattedLinesShowOnATerminal) {
   EXPECT_TRUE(show_on_tty("INFORMATION from a library"));  // not the log format: shown
 }
 
+TEST(FleetDisplay, ModeFollowsTheTerminal) {
+  EXPECT_EQ(display_mode(false, true, "xterm-256color"), DisplayMode::kTable);
+  EXPECT_EQ(display_mode(false, true, "dumb"), DisplayMode::kSummary);
+  EXPECT_EQ(display_mode(false, true, nullptr), DisplayMode::kSummary);
+  EXPECT_EQ(display_mode(false, true, ""), DisplayMode::kSummary);
+  EXPECT_EQ(display_mode(false, false, "xterm"), DisplayMode::kSummary);
+  EXPECT_EQ(display_mode(true, true, "xterm"), DisplayMode::kVerbose);
+  EXPECT_EQ(display_mode(true, false, nullptr), DisplayMode::kVerbose);
+}
+
 TEST(FleetDisplay, NaturalOrder) {
   EXPECT_TRUE(natural_less("robot_2", "robot_10"));
   EXPECT_FALSE(natural_less("robot_10", "robot_2"));
