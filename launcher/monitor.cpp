@@ -162,7 +162,7 @@ FleetView StatusMonitor::view() const {
         case msg::ATTENTION_OFFLINE: rv.urgency = Urgency::kOffline; break;
       }
       if (r.attention.level() != msg::ATTENTION_OK) rv.attention = attention_name(r.attention.level());
-      rv.alert = r.attention.message();
+      if (r.attention.level() != msg::ATTENTION_OK) rv.alert = r.attention.message();
     }
     if (r.has_status && !r.status.stop_reason.empty()) {
       rv.urgency = Urgency::kStopped;

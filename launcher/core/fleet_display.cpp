@@ -44,7 +44,11 @@ std::string row(const RobotView& r, int width) {
                 mode.c_str(), speed.c_str(), kAttentionWidth, shorten(r.attention, kAttentionWidth).c_str());
   std::string line = buf;
   const int left = width - static_cast<int>(line.size());
-  if (left > 0 && !r.alert.empty()) line += shorten(r.alert, static_cast<std::size_t>(left));
+  // "robot_1 has spotted ..." on robot_1's row: the id is already in the first column.
+  std::string_view alert = r.alert;
+  if (alert.size() > r.id.size() && alert.substr(0, r.id.size()) == r.id && alert[r.id.size()] == ' ')
+    alert.remove_prefix(r.id.size() + 1);
+  if (left > 0 && !alert.empty()) line += shorten(alert, static_cast<std::size_t>(left));
   while (!line.empty() && line.back() == ' ') line.pop_back();
   return fit(std::move(line), width);
 }

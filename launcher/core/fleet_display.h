@@ -43,7 +43,7 @@ struct FleetView {
 /// row per robot, most urgent first, then robots in natural id order (robot_2 before
 /// robot_10). When the robots do not fit, the last line says "+N more: ..." with their
 /// counts by state, so the frame is never taller than `height` and no line is wider than
-/// `width` (long alerts are cut with "..."). Pure: same input, same lines.
+/// `width` (long alerts are cut with "...", a leading robot id is dropped). Pure: same input, same lines.
 std::vector<std::string> render_table(const FleetView& view, int width, int height);
 
 /// One line for logs (not a TTY): "summary | sim t=.. | 3 robots: 2 ok, 1 NEEDS ATTENTION | hmi restarting ...".

@@ -107,6 +107,16 @@ TEST(FleetDisplay, LongAlertsAreCutToTheWidth) {
   EXPECT_NE(wide.back().find("stuck: " + std::string(200, 'y')), std::string::npos);
 }
 
+TEST(FleetDisplay, AlertDropsTheRobotIdItsRowAlreadyShows) {
+  FleetView v = fleet(1);
+  v.robots[0] = robot(1, Urgency::kNeedsAttention, "robot_1 has spotted an object");
+  EXPECT_NE(render_table(v, 120, 24).back().find("NEEDS ATTENTION  has spotted an object"), std::string::npos)
+      << render_table(v, 120, 24).back();
+  // Control: another robot's id, or an id that is only a prefix, stays.
+  v.robots[0].alert = "robot_12 is near robot_1";
+  EXPECT_NE(render_table(v, 120, 24).back().find("robot_12 is near robot_1"), std::string::npos);
+}
+
 TEST(FleetDisplay, RobotWithoutStatusShowsDashes) {
   FleetView v = fleet(0);
   RobotView r;
