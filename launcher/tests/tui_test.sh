@@ -9,7 +9,7 @@
 #       lines (one per 10 s) and no status block.
 # Needs USAR_DOMAIN (ctest's DDS label sets it); ports follow tests/support/process.cpp.
 set -euo pipefail
-bin=$1 mode=$2
+bin=$(cd "$1" && pwd) mode=$2
 shift 2
 domain=${USAR_DOMAIN:?USAR_DOMAIN is not set}
 ws=$((20000 + 2 * domain)) http=$((20000 + 2 * domain + 1))
@@ -25,8 +25,10 @@ fail() {
   [ -f "$work/pane.txt" ] && { echo "--- pane:" >&2; cat "$work/pane.txt" >&2; }
   exit 1
 }
-common=(default --domain "$domain" --set "hmi.foxglove.port=$ws" --set "hmi.http.port=$http"
-        --set "launch.run_dir=$work/run")
+# Run in the temp dir: the services' files (run/alerts.journal, run/controllers/...) are relative.
+out_dir=${USAR_BUILD_DIR:-$PWD}  # where the last pane is kept for a person to read
+cd "$work"
+common=(default --domain "$domain" --set "hmi.foxglove.port=$ws" --set "hmi.http.port=$http")
 
 if [ "$mode" = log ]; then
   "$bin/usar_launch" "${common[@]}" --duration 25 >"$work/out.txt" 2>&1 </dev/null || fail "usar_launch exited $?: $(tail -5 "$work/out.txt")"
@@ -45,15 +47,15 @@ robots=$1
 shift
 width=120 height=40
 cmd="TERM=xterm $(printf '%q ' "$bin/usar_launch" "${common[@]}" --set "world.robots=$robots" "$@"); echo \$? >$work/rc; sleep 600"
-tmux -L "$sock" -f /dev/null new-session -d -s tui -x "$width" -y "$height" "$cmd"
-# Wait for the table (the header and every robot heard from), not for a time.
-deadline=$((SECONDS + 50))
+tmux -L "$sock" -f /dev/null new-session -d -c "$work" -s tui -x "$width" -y "$height" "$cmd"
+# Wait for the table (the header and every robot heard from and online), not for a time.
+deadline=$((SECONDS + 55))
 while :; do
   tmux -L "$sock" capture-pane -p -t tui >"$work/pane.txt"
   if grep -q '^ROBOT ' "$work/pane.txt" && grep -q " |  $robots robots: " "$work/pane.txt" &&
-     ! grep -q 'no status yet' "$work/pane.txt"; then break; fi
+     ! grep " |  $robots robots: " "$work/pane.txt" | grep -q 'no status yet\|offline\|service down'; then break; fi
   [ -f "$work/rc" ] && fail "usar_launch ended (exit $(cat "$work/rc")) before its table showed every robot"
-  [ $SECONDS -lt $deadline ] || fail "no table with $robots robots within 50 s"
+  [ $SECONDS -lt $deadline ] || fail "no table with $robots robots online within 55 s"
   sleep 0.2
 done
 head -1 "$work/pane.txt" | grep -q '^USAR Teleautonomy: ' || fail "the title is not on the pane's first line (scrolled off)"
@@ -70,12 +72,13 @@ for i in $(seq 1 $((robots < 3 ? robots : 3))); do
   [ "$robots" -gt 30 ] || grep -q "^robot_$i " "$work/pane.txt" || fail "no row for robot_$i"
 done
 echo "tty $robots robots: $lines lines, $rows rows + ${more:-0} more, fits ${width}x${height}"
-cp "$work/pane.txt" "${USAR_BUILD_DIR:-.}/tui_test_${robots}_robots.txt" 2>/dev/null || true
+cp "$work/pane.txt" "$out_dir/tui_test_${robots}_robots.txt"
 tmux -L "$sock" send-keys -t tui C-c
 deadline=$((SECONDS + 40))
 until [ -f "$work/rc" ]; do
   [ $SECONDS -lt $deadline ] || fail "usar_launch did not stop within 40 s of Ctrl-C"
   sleep 0.2
 done
+tmux -L "$sock" capture-pane -p -t tui >"$work/pane.txt"
 [ "$(cat "$work/rc")" = 0 ] || fail "usar_launch exited $(cat "$work/rc") after Ctrl-C"
 echo "1 passed, 0 failed"

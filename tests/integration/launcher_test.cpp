@@ -58,7 +58,10 @@ pid_t find_process(const std::vector<std::string>& parts) {
 
 const std::string kDomain = "dds.domain=" + std::to_string(testing::test_domain());
 
+// --verbose: these tests read every service line and the status block (without it, off a
+// terminal, the launcher prints one summary line every 10 s; launcher/tests/tui_test.sh tests that).
 std::vector<std::string> args(std::vector<std::string> a) {
+  a.push_back("--verbose");
   for (const auto& o : testing::port_overrides()) a.push_back(o);
   return a;
 }
