@@ -32,7 +32,10 @@ LiveDisplay::LiveDisplay(DisplayMode mode, std::string title, std::string consol
       title_(std::move(title)),
       console_url_(std::move(console_url)),
       monitor_(monitor),
-      period_s_(mode == DisplayMode::kSummary ? kSummaryPeriodS : status_period_s),
+      // A terminal with no monitor (--quiet) still redraws the title and the WARN+ lines, at most once a second.
+      period_s_(mode == DisplayMode::kSummary ? kSummaryPeriodS
+                : mode == DisplayMode::kTable ? std::max(1.0, status_period_s)
+                                              : status_period_s),
       next_s_(mode == DisplayMode::kTable ? 0.0 : period_s_) {}
 
 void LiveDisplay::on_child_line(const std::string& name, std::string_view line) {
