@@ -1,6 +1,6 @@
 // usar_launch PROFILE: starts every service of a profile as its own process,
-// prefixes their logs, prints the console's address and a live status line per
-// robot, stops everything cleanly on Ctrl-C / SIGTERM / --duration, restarts a
+// prefixes their logs, shows the console's address and a live table of the robots
+// (launcher/live_display.h), stops everything cleanly on Ctrl-C / SIGTERM / --duration, restarts a
 // service that dies (launch.restart), and exits non-zero naming the culprit if
 // the sim dies or the bridge dies past its restart budget.
 #include <unistd.h>
