@@ -23,12 +23,12 @@ OccupancyGrid::OccupancyGrid(GridGeometry geometry, OccupancyRule rule, std::siz
                                 std::to_string(geometry_.height) + " cells)");
   if (rule_.hit_increment < 1 || rule_.persist_threshold <= 0 || rule_.persist_threshold > OccupancyRule::kMax)
     throw std::invalid_argument("occupancy grid: invalid rule");
-  cells_.assign(geometry_.cells(), Cell{static_cast<std::int8_t>(OccupancyRule::kMin), 0, 0});
+  cells_ = TiledGrid<Cell>(geometry_.width, geometry_.height, Cell{static_cast<std::int8_t>(OccupancyRule::kMin), 0, 0});
   changes_.reserve(max_changes_);
 }
 
 void OccupancyGrid::materialise_all() {
-  for (std::uint32_t i = 0; i < cells_.size(); ++i) store(i, value(i));
+  cells_.for_each([this](Cell& c) { store(c, value_of(c)); });
 }
 
 void OccupancyGrid::begin_cycle(Tick t) {
@@ -40,29 +40,33 @@ void OccupancyGrid::begin_cycle(Tick t) {
     const Tick old = now_;
     materialise_all();
     now_ = t;
-    for (std::uint32_t i = 0; i < cells_.size(); ++i) store(i, rule_.decayed(cells_[i].value, old, t));
+    cells_.for_each([this, old, t](Cell& c) { store(c, rule_.decayed(c.value, old, t)); });
     return;
   }
   now_ = t;
-  // Rewrite enough cells that each one is rewritten once per kSweepPeriod cycles.
-  sweep_carry_ += static_cast<double>(cells_.size()) * static_cast<double>(elapsed) / static_cast<double>(kSweepPeriod);
+  // Rewrite enough allocated cells that each one is rewritten once per kSweepPeriod
+  // cycles (tiles allocated meanwhile speed the sweep up, so a lap takes under 2 periods).
+  const std::size_t allocated = cells_.tile_count() * TiledGrid<Cell>::kTileCells;
+  if (allocated == 0) return;
+  sweep_carry_ += static_cast<double>(allocated) * static_cast<double>(elapsed) / static_cast<double>(kSweepPeriod);
   auto n = static_cast<std::size_t>(sweep_carry_);
   sweep_carry_ -= static_cast<double>(n);
-  n = std::min(n, cells_.size());
+  n = std::min(n, allocated);
   for (std::size_t k = 0; k < n; ++k) {
-    const auto i = static_cast<std::uint32_t>(sweep_cursor_);
-    store(i, value(i));
-    if (++sweep_cursor_ == cells_.size()) sweep_cursor_ = 0;
+    if (sweep_cursor_ >= allocated) sweep_cursor_ = 0;
+    Cell& c = cells_.storage(sweep_cursor_++);
+    store(c, value_of(c));
   }
 }
 
-void OccupancyGrid::hit_cell(std::uint32_t index) {
-  const int current = value(index);
+void OccupancyGrid::hit_xy(int x, int y, std::uint32_t index) {
+  Cell& c = cells_.at(x, y);
+  const int current = value_of(c);
   const int next = rule_.hit(current);
-  store(index, next);
-  if (next == current || cells_[index].changed) return;
+  store(c, next);
+  if (next == current || c.changed) return;
   if (changes_.size() < max_changes_) {
-    cells_[index].changed = 1;
+    c.changed = 1;
     changes_.push_back(index);
   } else {
     overflowed_ = true;
@@ -71,24 +75,32 @@ void OccupancyGrid::hit_cell(std::uint32_t index) {
 
 void OccupancyGrid::assign(std::uint32_t index, int v, Tick tick) {
   begin_cycle(tick);
-  store(index, rule_.decayed(OccupancyRule::clamp(v), tick, now_));
+  const int incoming = rule_.decayed(OccupancyRule::clamp(v), tick, now_);
+  const int x = column(index), y = row(index);
+  if (Cell* c = cells_.find(x, y)) {
+    store(*c, incoming);
+  } else if (incoming > OccupancyRule::kMin) {  // a cell without a tile reads -1 already
+    store(cells_.at(x, y), incoming);
+  }
 }
 
 void OccupancyGrid::merge_max(std::uint32_t index, int v, Tick tick) {
   begin_cycle(tick);
   const int incoming = rule_.decayed(OccupancyRule::clamp(v), tick, now_);
-  if (incoming > value(index)) store(index, incoming);
+  const int x = column(index), y = row(index);
+  if (incoming > value(x, y)) store(cells_.at(x, y), incoming);
 }
 
 void OccupancyGrid::reset() {
-  std::fill(cells_.begin(), cells_.end(),
-            Cell{static_cast<std::int8_t>(OccupancyRule::kMin), 0, static_cast<std::uint16_t>(now_)});
+  cells_.clear();
+  sweep_cursor_ = 0;
   changes_.clear();
   overflowed_ = false;
 }
 
 void OccupancyGrid::clear_changes() {
-  for (std::uint32_t i : changes_) cells_[i].changed = 0;
+  for (std::uint32_t i : changes_)
+    if (Cell* c = cells_.find(column(i), row(i))) c->changed = 0;
   overflowed_ = false;  // cells changed beyond the list carry no flag: the consumer gets a snapshot
   changes_.clear();
 }
@@ -96,19 +108,22 @@ void OccupancyGrid::clear_changes() {
 void OccupancyGrid::snapshot(std::vector<std::uint32_t>& cells, std::vector<std::int8_t>& values) const {
   cells.clear();
   values.clear();
-  for (std::uint32_t i = 0; i < cells_.size(); ++i) {
-    if (cells_[i].value <= OccupancyRule::kMin) continue;  // most cells: never hit, or settled at -1
-    const int v = value(i);
-    if (v <= OccupancyRule::kMin) continue;
-    cells.push_back(i);
+  const auto width = static_cast<std::uint32_t>(geometry_.width);
+  cells_.for_each_row_major([&](int x, int y, const Cell& c) {
+    if (c.value <= OccupancyRule::kMin) return;  // most cells: never hit, or settled at -1
+    const int v = value_of(c);
+    if (v <= OccupancyRule::kMin) return;
+    cells.push_back(static_cast<std::uint32_t>(y) * width + static_cast<std::uint32_t>(x));
     values.push_back(static_cast<std::int8_t>(v));
-  }
+  });
 }
 
 std::size_t OccupancyGrid::count_at_least(int v) const {
+  if (v <= OccupancyRule::kMin) return geometry_.cells();  // every cell, with a tile or not
   std::size_t n = 0;
-  for (std::uint32_t i = 0; i < cells_.size(); ++i)
-    if (value(i) >= v) ++n;
+  cells_.for_each_row_major([&](int, int, const Cell& c) {
+    if (value_of(c) >= v) ++n;
+  });
   return n;
 }
 

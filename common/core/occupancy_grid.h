@@ -6,6 +6,7 @@
 
 #include "common/core/geometry.h"
 #include "common/core/sim_time.h"
+#include "common/core/tiled_grid.h"
 
 namespace usar {
 
@@ -103,12 +104,18 @@ inline CellShade shade(int v, const OccupancyRule& rule) {
 /// An occupancy grid under the thesis's rule with lazy decay, so a cycle costs
 /// what its laser returns cost, not what the grid's million cells would.
 ///
-/// Storage: 4 bytes per cell, in one place so a hit touches one cache line: the
-/// value, a change flag and the stamp (the cycle the value was last written,
-/// modulo 65536). So stamps never become ambiguous, begin_cycle() re-materialises
-/// a slice of cells every cycle so each cell is rewritten at least once every
-/// kSweepPeriod cycles (64 cells per cycle for a 1000 x 1000 grid). Allocation
-/// happens only in the constructor (and in snapshot(), into the caller's vectors).
+/// Storage: sparse (TiledGrid): tiles of 64 x 64 cells allocated on the first
+/// hit or stored value above -1 in them, so memory grows with the area the
+/// robot has seen, not with the arena (a cell never written reads -1). 4 bytes
+/// per allocated cell, in one place so a hit touches one cache line: the value,
+/// a change flag and the stamp (the cycle the value was last written, modulo
+/// 65536). So stamps never become ambiguous, begin_cycle() re-materialises a
+/// slice of the allocated cells every cycle so each one is rewritten at least
+/// once every 2 * kSweepPeriod cycles (the slice grows with the allocated
+/// cells). Allocation happens in the constructor (the tile table: 4 bytes per
+/// tile of the extent), when a cycle's hits reach a tile for the first time
+/// (one tile, and now and then the tile list), and in snapshot() (into the
+/// caller's vectors).
 class OccupancyGrid {
  public:
   static constexpr Tick kSweepPeriod = 16384;
@@ -127,23 +134,24 @@ class OccupancyGrid {
   void begin_cycle(Tick t);
 
   /// One laser return at world point `p` in the current cycle. False if `p` is outside the grid.
+  /// Allocates a tile the first time a return falls in it.
   bool hit(const Vec2& p) {
     const double fx = (p.x() - geometry_.origin_x) * inv_resolution_;
     const double fy = (p.y() - geometry_.origin_y) * inv_resolution_;
     if (!(fx >= 0.0 && fy >= 0.0 && fx < geometry_.width && fy < geometry_.height)) return false;
-    hit_cell(static_cast<std::uint32_t>(static_cast<int>(fy) * geometry_.width + static_cast<int>(fx)));
+    const int x = static_cast<int>(fx), y = static_cast<int>(fy);
+    hit_xy(x, y, static_cast<std::uint32_t>(y * geometry_.width + x));
     return true;
   }
-  void hit_cell(std::uint32_t index);
+  void hit_cell(std::uint32_t index) { hit_xy(column(index), row(index), index); }
 
-  /// The cell's value in the current cycle.
-  int value(std::uint32_t index) const {
-    const Cell& c = cells_[index];
-    const int v = c.value;
-    if (v >= rule_.persist_threshold) return v;
-    const auto age = static_cast<std::uint16_t>(static_cast<std::uint16_t>(now_) - c.stamp);
-    return v - age <= OccupancyRule::kMin ? OccupancyRule::kMin : v - age;
+  /// The value in the current cycle of cell (x, y) (column, row; inside the grid).
+  int value(int x, int y) const {
+    const Cell* c = cells_.find(x, y);
+    return c == nullptr ? OccupancyRule::kMin : value_of(*c);
   }
+  /// The cell's value in the current cycle.
+  int value(std::uint32_t index) const { return value(column(index), row(index)); }
   /// The value of the cell containing `p`; -1 outside the grid.
   int value_at(const Vec2& p) const {
     const std::int64_t i = geometry_.index_of(p);
@@ -156,7 +164,7 @@ class OccupancyGrid {
   /// Values outside [-1, 21] are clamped.
   void assign(std::uint32_t index, int v, Tick tick);
   void merge_max(std::uint32_t index, int v, Tick tick);
-  /// Every cell back to -1 (a consumer about to apply a full snapshot).
+  /// Every cell back to -1 (a consumer about to apply a full snapshot); frees the tiles.
   void reset();
 
   /// Cells whose value a hit() raised since the last clear_changes(), each listed once.
@@ -167,8 +175,12 @@ class OccupancyGrid {
 
   /// Every cell whose current value is above -1, with that value (row-major order).
   void snapshot(std::vector<std::uint32_t>& cells, std::vector<std::int8_t>& values) const;
-  /// Number of cells whose current value is at least `v` (tests, metrics; scans the grid).
+  /// Number of cells whose current value is at least `v` (tests, metrics; scans the allocated tiles).
   std::size_t count_at_least(int v) const;
+  /// Bytes the cells hold (allocated tiles and the tile table; metrics, tests).
+  std::size_t cell_bytes() const { return cells_.bytes(); }
+  /// Number of 64 x 64-cell tiles allocated.
+  std::size_t tile_count() const { return cells_.tile_count(); }
 
  private:
   struct Cell {
@@ -176,17 +188,26 @@ class OccupancyGrid {
     std::uint8_t changed;   ///< listed in changes_
     std::uint16_t stamp;
   };
-  void store(std::uint32_t index, int v) {
-    cells_[index].value = static_cast<std::int8_t>(v);
-    cells_[index].stamp = static_cast<std::uint16_t>(now_);
+  int column(std::uint32_t index) const { return static_cast<int>(index % static_cast<std::uint32_t>(geometry_.width)); }
+  int row(std::uint32_t index) const { return static_cast<int>(index / static_cast<std::uint32_t>(geometry_.width)); }
+  int value_of(const Cell& c) const {
+    const int v = c.value;
+    if (v >= rule_.persist_threshold) return v;
+    const auto age = static_cast<std::uint16_t>(static_cast<std::uint16_t>(now_) - c.stamp);
+    return v - age <= OccupancyRule::kMin ? OccupancyRule::kMin : v - age;
   }
+  void store(Cell& c, int v) const {
+    c.value = static_cast<std::int8_t>(v);
+    c.stamp = static_cast<std::uint16_t>(now_);
+  }
+  void hit_xy(int x, int y, std::uint32_t index);
   void materialise_all();
 
   GridGeometry geometry_;
   OccupancyRule rule_;
   double inv_resolution_;
   Tick now_ = 0;
-  std::vector<Cell> cells_;
+  TiledGrid<Cell> cells_;
   std::vector<std::uint32_t> changes_;
   std::size_t max_changes_;
   bool overflowed_ = false;

@@ -15,3 +15,7 @@ usar_gtest(common_occupancy_vectors_test SOURCES occupancy_vectors_test.cpp
            LINK usar_common_core nlohmann_json::nlohmann_json)
 target_compile_definitions(common_occupancy_vectors_test PRIVATE USAR_OCCUPANCY_VECTORS="${USAR_OCCUPANCY_VECTORS}")
 usar_gtest(common_convert_test SOURCES convert_test.cpp command_convert_test.cpp LINK usar_dds)
+# The tiled occupancy grid equals the dense grid it replaced (dense_occupancy_grid.h, the
+# reference kept only here) on the vectors, a robot's scans and a consumer's updates.
+usar_gtest(common_sparse_map_test SOURCES sparse_map_test.cpp LINK usar_common_core nlohmann_json::nlohmann_json)
+target_compile_definitions(common_sparse_map_test PRIVATE USAR_OCCUPANCY_VECTORS="${USAR_OCCUPANCY_VECTORS}")

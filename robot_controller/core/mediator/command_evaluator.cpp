@@ -56,7 +56,7 @@ double CommandEvaluator::clearance(const Vec2& local, const EvaluationScene& sce
     for (int y = std::max(0, y0); y <= std::min(g.height - 1, y1); ++y)
       for (int x = std::max(0, x0); x <= std::min(g.width - 1, x1); ++x) {
         const auto i = static_cast<std::uint32_t>(y * g.width + x);
-        if (scene.map->value(i) <= 0) continue;
+        if (scene.map->value(x, y) <= 0) continue;
         const Vec2 c = g.centre(i);
         const double d = (c - w).norm();
         if (d < best) best = d;
