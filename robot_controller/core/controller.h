@@ -65,7 +65,8 @@ class RobotController {
   void set_arena(double width_m, double height_m);
 
   /// One control cycle. Called in the control loop once per sensor frame.
-  /// Never throws; does not allocate in steady state. Invalid perception gives
+  /// Never throws; does not allocate in steady state (except a map tile the
+  /// first time a laser return falls in it). Invalid perception gives
   /// a stop with a reason; an emergency stop gives zero.
   const TickOutput& tick(const Perception& p);
 

@@ -1,6 +1,9 @@
 // The control tick does not allocate in steady state (thesis loop budget:
 // 100 ms; a process hosting a thousand robots cannot afford the allocator in
 // its loop). Every operator new in this binary is counted while a tick runs.
+// The one exception is the map growing: the first laser return in a 64 x 64-cell
+// tile allocates that tile (common/core/tiled_grid.h), so memory follows the area
+// seen; such ticks are counted apart and may allocate only for their new tiles.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -55,15 +58,30 @@ TEST(NoAllocation, SteadyStateTicksAllocateNothing) {
     toy::Plant plant;
     plant.pose = {5.0, 3.0, 0.4};
     Perception p;
-    long total = 0;
+    long total = 0, in_tile_ticks = 0;
+    std::size_t new_tiles = 0, tile_ticks = 0;
     for (Tick k = 0; k < 2000; ++k) {
       w.perceive(plant.pose, k, p);
       if (mode != Mode::kAutonomous && k % 3 == 0) c.joystick({0.4, 0.3 * std::sin(0.01 * static_cast<double>(k)), false}, p.stamp);
+      const std::size_t tiles = c.map()->tile_count();
       const long n = allocations_during(c, p);
-      if (k >= 300) total += n;  // after warm-up: memories and buffers have their sizes
+      const std::size_t added = c.map()->tile_count() - tiles;
+      if (k >= 300) {  // after warm-up: memories and buffers have their sizes
+        if (added == 0) {
+          total += n;
+        } else {
+          in_tile_ticks += n;
+          new_tiles += added;
+          ++tile_ticks;
+        }
+      }
       plant.step(c.last().command, 0.1);
     }
-    EXPECT_EQ(total, 0) << mode_name(mode) << ": the tick allocated " << total << " times in 1700 steady-state ticks";
+    EXPECT_EQ(total, 0) << mode_name(mode) << ": the tick allocated " << total << " times in "
+                        << 1700 - tile_ticks << " steady-state ticks that reached no new map tile";
+    // Per new tile: the tile itself and, now and then, the tile list and its slot list growing.
+    EXPECT_LE(in_tile_ticks, static_cast<long>(3 * new_tiles)) << mode_name(mode) << ": " << tile_ticks << " ticks";
+    EXPECT_LE(tile_ticks, 50u) << mode_name(mode) << ": the map keeps growing in steady state";
   }
 }
 
