@@ -57,7 +57,7 @@ usar_warnings(usar_bridge)
 
 if(BUILD_TESTING)
   usar_gtest(bridge_core_test SOURCES tests/bridge_core_test.cpp tests/command_gateway_test.cpp tests/validation_test.cpp tests/protocol_test.cpp
-             tests/merged_map_test.cpp tests/node_decisions_test.cpp
+             tests/merged_map_test.cpp tests/sparse_merged_map_test.cpp tests/node_decisions_test.cpp
              LINK bridge_core)
   target_compile_definitions(bridge_core_test PRIVATE USAR_OCCUPANCY_VECTORS="${USAR_OCCUPANCY_VECTORS}")
   usar_gtest(bridge_convert_test SOURCES tests/convert_test.cpp LINK bridge_convert)

@@ -6,7 +6,8 @@
 namespace usar::bridge {
 
 namespace {
-constexpr std::size_t kMaxCells = 100000000;  ///< a larger grid is refused (~1.1 GB here)
+/// A larger grid is refused: the cells are sparse, but rt/map's image at full resolution is dense (1 byte a cell).
+constexpr std::size_t kMaxCells = 100000000;
 }  // namespace
 
 bool MergedMap::apply(const GridGeometry& g, Tick tick, const std::vector<std::uint32_t>& cells,
@@ -14,31 +15,30 @@ bool MergedMap::apply(const GridGeometry& g, Tick tick, const std::vector<std::u
   if (!geometry_) {
     if (!g.valid() || g.cells() > kMaxCells) return false;
     geometry_ = g;
-    const std::size_t n = g.cells();
-    value_.assign(n, static_cast<std::int8_t>(OccupancyRule::kMin));
-    tick_.assign(n, 0);
-    dirty_flag_.assign(n, 0);
-    visible_flag_.assign(n, 0);
+    cells_ = TiledGrid<Cell>(g.width, g.height, Cell{0, static_cast<std::int8_t>(OccupancyRule::kMin), 0, 0});
   } else if (!(g == *geometry_)) {
     return false;
   }
   const std::size_t n = std::min(cells.size(), values.size());
+  const std::size_t cell_count = geometry_->cells();
   // The cells of one update mostly share an expiry tick (same tick, same value): look the
   // list up once per run of equal ticks, not once per cell (std::map values do not move).
   Tick last_expiry = 0;
   std::vector<std::uint32_t>* expiring = nullptr;
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t c = cells[i];
-    if (c >= value_.size()) continue;
-    const Tick at = std::max(tick_[c], tick);
-    const int mine = effective(c, at);
-    const int merged = rule_.merged(value_[c], tick_[c], OccupancyRule::clamp(values[i]), tick, at);
-    if (merged == mine && at == tick_[c]) continue;
+    if (c >= cell_count) continue;
+    const Cell& old = cell(c);
+    const Tick at = std::max(old.tick, tick);
+    const int mine = effective(old, at);
+    const int merged = rule_.merged(old.value, old.tick, OccupancyRule::clamp(values[i]), tick, at);
+    if (merged == mine && at == old.tick) continue;
     const bool changed = merged != mine;
-    value_[c] = static_cast<std::int8_t>(merged);
-    tick_[c] = at;
-    if (merged > OccupancyRule::kMin && !visible_flag_[c]) {
-      visible_flag_[c] = 1;
+    Cell& cur = cell_for_write(c);  // allocates the cell's tile on its first update
+    cur.value = static_cast<std::int8_t>(merged);
+    cur.tick = at;
+    if (merged > OccupancyRule::kMin && !cur.visible) {
+      cur.visible = 1;
       visible_.push_back(c);
     }
     if (shade(merged, rule_) == CellShade::kGrey) {
@@ -49,8 +49,8 @@ bool MergedMap::apply(const GridGeometry& g, Tick tick, const std::vector<std::u
       }
       expiring->push_back(c);
     }
-    if (changed && !dirty_flag_[c]) {
-      dirty_flag_[c] = 1;
+    if (changed && !cur.dirty) {
+      cur.dirty = 1;
       dirty_.push_back(c);
     }
   }
@@ -58,8 +58,8 @@ bool MergedMap::apply(const GridGeometry& g, Tick tick, const std::vector<std::u
 }
 
 int MergedMap::value(std::uint32_t cell, Tick now) const {
-  if (cell >= value_.size()) return OccupancyRule::kMin;
-  return effective(cell, now);
+  if (!geometry_ || cell >= geometry_->cells()) return OccupancyRule::kMin;
+  return effective(this->cell(cell), now);
 }
 
 void MergedMap::take_changes(Tick now, std::vector<std::uint32_t>& cells, std::vector<std::int8_t>& values) {
@@ -67,17 +67,20 @@ void MergedMap::take_changes(Tick now, std::vector<std::uint32_t>& cells, std::v
   values.clear();
   // Cells that decay hides by `now`.
   while (!expiries_.empty() && expiries_.begin()->first <= now) {
-    for (std::uint32_t c : expiries_.begin()->second)
-      if (!dirty_flag_[c] && shade(effective(c, now), rule_) == CellShade::kHidden && value_[c] > 0) {
-        dirty_flag_[c] = 1;
+    for (std::uint32_t c : expiries_.begin()->second) {
+      Cell& e = cell_for_write(c);  // listed when it was written: its tile exists
+      if (!e.dirty && shade(effective(e, now), rule_) == CellShade::kHidden && e.value > 0) {
+        e.dirty = 1;
         dirty_.push_back(c);
       }
+    }
     expiries_.erase(expiries_.begin());
   }
   for (std::uint32_t c : dirty_) {
-    dirty_flag_[c] = 0;
+    Cell& d = cell_for_write(c);
+    d.dirty = 0;
     cells.push_back(c);
-    values.push_back(static_cast<std::int8_t>(effective(c, now)));
+    values.push_back(static_cast<std::int8_t>(effective(d, now)));
   }
   dirty_.clear();
 }
@@ -86,7 +89,7 @@ void MergedMap::snapshot(Tick now, std::vector<std::uint32_t>& cells, std::vecto
   cells.clear();
   values.clear();
   for (std::uint32_t c : visible_) {
-    const int v = effective(c, now);
+    const int v = effective(cell(c), now);
     if (v > OccupancyRule::kMin) {
       cells.push_back(c);
       values.push_back(static_cast<std::int8_t>(v));
@@ -97,7 +100,7 @@ void MergedMap::snapshot(Tick now, std::vector<std::uint32_t>& cells, std::vecto
 std::size_t MergedMap::known_cells(Tick now) const {
   std::size_t n = 0;
   for (std::uint32_t c : visible_)
-    if (shade(effective(c, now), rule_) != CellShade::kHidden) ++n;
+    if (shade(effective(cell(c), now), rule_) != CellShade::kHidden) ++n;
   return n;
 }
 
@@ -114,7 +117,7 @@ foxglove::GridImage MergedMap::display(Tick now, double resolution) const {
   img.origin_y = g.origin_y;
   img.classes.assign(static_cast<std::size_t>(img.width) * img.height, 0);
   for (std::uint32_t c : visible_) {
-    const CellShade s = shade(effective(c, now), rule_);
+    const CellShade s = shade(effective(cell(c), now), rule_);
     if (s == CellShade::kHidden) continue;
     const std::uint8_t cls = s == CellShade::kBlack ? 2 : 1;
     const std::uint32_t x = (c % width) / factor, y = (c / width) / factor;

@@ -7,6 +7,7 @@
 
 #include "common/core/occupancy_grid.h"
 #include "common/core/sim_time.h"
+#include "common/core/tiled_grid.h"
 #include "hmi_bridge/core/foxglove/viz.h"
 
 namespace usar::bridge {
@@ -23,7 +24,9 @@ namespace usar::bridge {
 /// order-insensitive and tolerant of lost updates (a lost update only loses
 /// hits), and costs O(updated cells). Unlike OccupancyGrid (one clock for the
 /// whole grid), each cell keeps its own full tick, so the map can be read at
-/// any tick, also one before the newest update.
+/// any tick, also one before the newest update. Storage is sparse (TiledGrid:
+/// 16 bytes per cell in tiles allocated where updates arrive), so memory
+/// grows with the area the fleet has seen, not with the arena.
 class MergedMap {
  public:
   /// `persist_threshold`: the rule's black threshold (controller.map.black_threshold).
@@ -53,18 +56,29 @@ class MergedMap {
 
   const std::optional<GridGeometry>& geometry() const { return geometry_; }
   std::size_t known_cells(Tick now) const;  ///< cells displayed grey or black at `now`
+  /// Bytes the cells hold (allocated tiles and the tile table; metrics, tests).
+  std::size_t cell_bytes() const { return cells_.bytes(); }
 
  private:
-  int effective(std::uint32_t c, Tick now) const { return rule_.decayed(value_[c], tick_[c], now); }
+  /// Per cell: the merged value, the tick it held it, and the change and visibility flags.
+  struct Cell {
+    Tick tick;
+    std::int8_t value;
+    std::uint8_t dirty;    ///< listed in dirty_
+    std::uint8_t visible;  ///< listed in visible_
+  };
+  int effective(const Cell& c, Tick now) const { return rule_.decayed(c.value, c.tick, now); }
+  const Cell& cell(std::uint32_t c) const { return cells_.get(column(c), row(c)); }
+  Cell& cell_for_write(std::uint32_t c) { return cells_.at(column(c), row(c)); }
+  int column(std::uint32_t c) const { return static_cast<int>(c % static_cast<std::uint32_t>(geometry_->width)); }
+  int row(std::uint32_t c) const { return static_cast<int>(c / static_cast<std::uint32_t>(geometry_->width)); }
+
   OccupancyRule rule_;
   std::optional<GridGeometry> geometry_;
-  std::vector<std::int8_t> value_;
-  std::vector<Tick> tick_;
-  std::vector<std::uint8_t> dirty_flag_;
+  TiledGrid<Cell> cells_;  ///< sparse: tiles of the cells updates have reached
   std::vector<std::uint32_t> dirty_;
   std::map<Tick, std::vector<std::uint32_t>> expiries_;  ///< tick at which a grey cell would reach 0
   std::vector<std::uint32_t> visible_;  ///< cells that may be above -1 (for snapshots)
-  std::vector<std::uint8_t> visible_flag_;
 };
 
 /// The ROS 2 OccupancyGrid value of a display class (MergedMap::display()): -1 unknown,
