@@ -12,10 +12,11 @@ constexpr std::size_t kMaxCells = 100000000;
 
 bool MergedMap::apply(const GridGeometry& g, Tick tick, const std::vector<std::uint32_t>& cells,
                       const std::vector<std::int8_t>& values) {
+  if (tick > kMaxTick) return false;
   if (!geometry_) {
     if (!g.valid() || g.cells() > kMaxCells) return false;
     geometry_ = g;
-    cells_ = TiledGrid<Cell>(g.width, g.height, Cell{0, static_cast<std::int8_t>(OccupancyRule::kMin), 0, 0});
+    cells_ = TiledGrid<Cell>(g.width, g.height, Cell{0, 0, static_cast<std::int8_t>(OccupancyRule::kMin), 0, 0});
   } else if (!(g == *geometry_)) {
     return false;
   }
@@ -29,14 +30,15 @@ bool MergedMap::apply(const GridGeometry& g, Tick tick, const std::vector<std::u
     const std::uint32_t c = cells[i];
     if (c >= cell_count) continue;
     const Cell& old = cell(c);
-    const Tick at = std::max(old.tick, tick);
+    const Tick old_tick = old.tick();
+    const Tick at = std::max(old_tick, tick);
     const int mine = effective(old, at);
-    const int merged = rule_.merged(old.value, old.tick, OccupancyRule::clamp(values[i]), tick, at);
-    if (merged == mine && at == old.tick) continue;
+    const int merged = rule_.merged(old.value, old_tick, OccupancyRule::clamp(values[i]), tick, at);
+    if (merged == mine && at == old_tick) continue;
     const bool changed = merged != mine;
     Cell& cur = cell_for_write(c);  // allocates the cell's tile on its first update
     cur.value = static_cast<std::int8_t>(merged);
-    cur.tick = at;
+    cur.set_tick(at);
     if (merged > OccupancyRule::kMin && !cur.visible) {
       cur.visible = 1;
       visible_.push_back(c);

@@ -25,17 +25,20 @@ namespace usar::bridge {
 /// hits), and costs O(updated cells). Unlike OccupancyGrid (one clock for the
 /// whole grid), each cell keeps its own full tick, so the map can be read at
 /// any tick, also one before the newest update. Storage is sparse (TiledGrid:
-/// 16 bytes per cell in tiles allocated where updates arrive), so memory
+/// 8 bytes per cell in tiles allocated where updates arrive), so memory
 /// grows with the area the fleet has seen, not with the arena.
 class MergedMap {
  public:
+  /// The largest tick a cell stores (48 bits: 890 million years of 10 Hz cycles).
+  static constexpr Tick kMaxTick = (Tick{1} << 48) - 1;
+
   /// `persist_threshold`: the rule's black threshold (controller.map.black_threshold).
   explicit MergedMap(int persist_threshold = OccupancyRule{}.persist_threshold) {
     rule_.persist_threshold = persist_threshold;
   }
 
   /// Applies one robot's update. The first update sets the geometry; updates
-  /// with a different geometry are refused (returns false).
+  /// with a different geometry, or a tick above kMaxTick, are refused (returns false).
   bool apply(const GridGeometry& g, Tick tick, const std::vector<std::uint32_t>& cells,
              const std::vector<std::int8_t>& values);
 
@@ -60,14 +63,21 @@ class MergedMap {
   std::size_t cell_bytes() const { return cells_.bytes(); }
 
  private:
-  /// Per cell: the merged value, the tick it held it, and the change and visibility flags.
+  /// Per cell, 8 bytes: the merged value, the tick it held it (48 bits), and the change and visibility flags.
   struct Cell {
-    Tick tick;
+    std::uint32_t tick_lo;
+    std::uint16_t tick_hi;
     std::int8_t value;
-    std::uint8_t dirty;    ///< listed in dirty_
-    std::uint8_t visible;  ///< listed in visible_
+    std::uint8_t dirty : 1;    ///< listed in dirty_
+    std::uint8_t visible : 1;  ///< listed in visible_
+    Tick tick() const { return (static_cast<Tick>(tick_hi) << 32) | tick_lo; }
+    void set_tick(Tick t) {
+      tick_lo = static_cast<std::uint32_t>(t);
+      tick_hi = static_cast<std::uint16_t>(t >> 32);
+    }
   };
-  int effective(const Cell& c, Tick now) const { return rule_.decayed(c.value, c.tick, now); }
+  static_assert(sizeof(Cell) == 8, "a merged map cell is 8 bytes");
+  int effective(const Cell& c, Tick now) const { return rule_.decayed(c.value, c.tick(), now); }
   const Cell& cell(std::uint32_t c) const { return cells_.get(column(c), row(c)); }
   Cell& cell_for_write(std::uint32_t c) { return cells_.at(column(c), row(c)); }
   int column(std::uint32_t c) const { return static_cast<int>(c % static_cast<std::uint32_t>(geometry_->width)); }

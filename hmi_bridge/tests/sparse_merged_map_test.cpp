@@ -130,8 +130,19 @@ TEST(SparseMergedMap, MemoryGrowsWithTheAreaSeenNotWithTheArena) {
   const std::size_t dense_bytes = g.cells() * (1 + 8 + 1 + 1);
   std::printf("merged map, 199 m arena of 2 cm cells: dense %zu bytes, tiled %zu bytes after 20 x 20 m\n", dense_bytes,
               m.cell_bytes());
-  EXPECT_LT(m.cell_bytes(), dense_bytes / 50);  // 19 MB (16 bytes a cell seen) against 1.1 GB
+  EXPECT_LT(m.cell_bytes(), dense_bytes / 100);  // 9.5 MB (8 bytes a cell seen) against 1.1 GB
   EXPECT_GT(m.known_cells(100), 10000u);  // the area is really in the map
+}
+
+// A cell keeps 48 bits of tick: a later tick is refused, not wrapped (control: the largest one is applied).
+TEST(SparseMergedMap, RefusesAnUpdateWhoseTickItCannotStore) {
+  const GridGeometry g{0.5, 10, 10, 0.0, 0.0};
+  MergedMap m;
+  EXPECT_FALSE(m.apply(g, MergedMap::kMaxTick + 1, {5}, {20}));
+  EXPECT_EQ(m.value(5, MergedMap::kMaxTick + 1), -1);
+  ASSERT_TRUE(m.apply(g, MergedMap::kMaxTick, {5}, {7}));
+  EXPECT_EQ(m.value(5, MergedMap::kMaxTick), 7);
+  EXPECT_EQ(m.value(5, MergedMap::kMaxTick + 3), 4);
 }
 
 }  // namespace

@@ -2,7 +2,10 @@
 // camera blobs and fiducials, on frames recorded from a closed loop in a toy
 // world with obstacles and victims (so the map, the search map, the FSM and
 // the evaluator all work as in a run). Baselines in the same run: the laser
-// copy the node does per frame, and the thesis's explore behaviour alone.
+// copy the node does per frame, and the thesis's explore behaviour alone. And
+// the map update alone (one cycle: decay and the frame's returns), in the tiled
+// grid and in the dense grid it replaced (kept as a test reference), for the
+// default arena and for a 200 m one.
 //
 //   build/bench/controller_tick_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -11,6 +14,7 @@
 
 #include "robot_controller/core/controller.h"
 #include "robot_controller/core/schema_types.h"
+#include "common/tests/dense_occupancy_grid.h"
 #include "robot_controller/tests/toy_world.h"
 
 namespace usar::controller {
@@ -128,6 +132,40 @@ void BM_BaselineExploreBehaviourOnly(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_BaselineExploreBehaviourOnly);
+
+// The map update of one tick, as RobotController::tick does it: begin_cycle, then
+// one hit per laser return, on the recorded frames. Arg: the extent in metres.
+template <class Grid>
+void map_cycles(benchmark::State& state) {
+  const auto& f = frames();
+  const double extent = static_cast<double>(state.range(0));
+  Grid grid(GridGeometry::covering(-0.5, -0.5, extent + 0.5, extent + 0.5, 0.02), OccupancyRule{});
+  ObstaclesSchema obstacles;
+  std::vector<std::vector<Vec2>> hits;  // each frame's returns in world coordinates
+  for (const Perception& p : f) {
+    obstacles.update(p.laser);
+    const double c = std::cos(p.pose.theta), s = std::sin(p.pose.theta);
+    auto& h = hits.emplace_back();
+    for (const ObstacleReturn& r : obstacles.returns())
+      h.push_back({p.pose.x + c * r.x() - s * r.y(), p.pose.y + s * r.x() + c * r.y()});
+  }
+  Tick tick = 0;
+  for (; tick < f.size(); ++tick) {  // warm up: every tile the frames reach is allocated
+    grid.begin_cycle(tick + 1);
+    for (const Vec2& p : hits[tick]) grid.hit(p);
+    grid.clear_changes();
+  }
+  for (auto _ : state) {
+    ++tick;
+    grid.begin_cycle(tick);
+    for (const Vec2& p : hits[tick % hits.size()]) grid.hit(p);
+    if (tick % 5 == 0) grid.clear_changes();  // as the node does after each increment
+  }
+}
+void BM_MapCycleTiled(benchmark::State& state) { map_cycles<OccupancyGrid>(state); }
+BENCHMARK(BM_MapCycleTiled)->Arg(20)->Arg(200);
+void BM_MapCycleDenseReference(benchmark::State& state) { map_cycles<test::DenseOccupancyGrid>(state); }
+BENCHMARK(BM_MapCycleDenseReference)->Arg(20)->Arg(200);
 
 }  // namespace
 }  // namespace usar::controller
