@@ -253,5 +253,33 @@ TEST(ControllerConstruction, RefusesAnUnknownActiveBehaviour) {
   EXPECT_THROW(RobotController("robot_1", c), std::invalid_argument);
 }
 
+// The robot's maps are sparse: in a 200 m arena, after a minute of exploring a
+// corner, the occupancy grid holds the tiles it has seen (not 10,050^2 cells of
+// 4 bytes, 404 MB) and the searched map a few tiles (not 804^2 bytes).
+TEST(RobotController, MapsHoldWhatTheRobotHasSeenNotTheArena) {
+  toy::World w(10.0, 8.0);
+  w.add_box({3.0, 2.0, 3.5, 2.5});
+  w.add_box({6.0, 5.0, 6.5, 5.5});
+  ControllerConfig cfg;
+  cfg.map.origin_x_m = -0.5;
+  cfg.map.origin_y_m = -0.5;
+  cfg.map.width_m = 201.0;
+  cfg.map.height_m = 201.0;
+  RobotController c("robot_1", cfg);
+  toy::Plant plant;
+  plant.pose = {5.0, 3.0, 0.4};
+  Perception p;
+  for (Tick k = 0; k < 600; ++k) {
+    w.perceive(plant.pose, k, p);
+    plant.step(c.tick(p).command, 0.1);
+  }
+  const GridGeometry& g = c.map()->geometry();
+  ASSERT_EQ(g.cells(), 10050u * 10050u);
+  EXPECT_GT(c.map()->count_at_least(20), 100u) << "the robot mapped its walls";
+  EXPECT_GT(c.search_map()->searched_cells(), 100u) << "and searched";
+  EXPECT_LT(c.map()->cell_bytes(), 3000000u) << c.map()->tile_count() << " tiles";  // a 10 x 8 m world: ~48 tiles
+  EXPECT_LE(c.search_map()->tile_count(), 4u);  // 64 x 64 search cells of 25 cm: 16 m a side
+}
+
 }  // namespace
 }  // namespace usar::controller

@@ -1,8 +1,9 @@
 // The control tick does not allocate in steady state (thesis loop budget:
 // 100 ms; a process hosting a thousand robots cannot afford the allocator in
 // its loop). Every operator new in this binary is counted while a tick runs.
-// The one exception is the map growing: the first laser return in a 64 x 64-cell
-// tile allocates that tile (common/core/tiled_grid.h), so memory follows the area
+// The one exception is the maps growing: the first laser return (or searched
+// cell) in a 64 x 64-cell tile of the occupancy grid (or of the searched map)
+// allocates that tile (common/core/tiled_grid.h), so memory follows the area
 // seen; such ticks are counted apart and may allocate only for their new tiles.
 #include <gtest/gtest.h>
 
@@ -63,9 +64,10 @@ TEST(NoAllocation, SteadyStateTicksAllocateNothing) {
     for (Tick k = 0; k < 2000; ++k) {
       w.perceive(plant.pose, k, p);
       if (mode != Mode::kAutonomous && k % 3 == 0) c.joystick({0.4, 0.3 * std::sin(0.01 * static_cast<double>(k)), false}, p.stamp);
-      const std::size_t tiles = c.map()->tile_count();
+      auto tile_count = [&c] { return c.map()->tile_count() + c.search_map()->tile_count(); };
+      const std::size_t tiles = tile_count();
       const long n = allocations_during(c, p);
-      const std::size_t added = c.map()->tile_count() - tiles;
+      const std::size_t added = tile_count() - tiles;
       if (k >= 300) {  // after warm-up: memories and buffers have their sizes
         if (added == 0) {
           total += n;

@@ -8,7 +8,7 @@ namespace usar::controller {
 
 SearchMap::SearchMap(GridGeometry geometry) : geometry_(geometry), inv_cell_(1.0 / geometry.resolution) {
   if (!geometry_.valid()) throw std::invalid_argument("search map: invalid geometry");
-  flags_.assign(geometry_.cells(), 0);
+  flags_ = TiledGrid<std::uint8_t>(geometry_.width, geometry_.height, 0);
 }
 
 void SearchMap::mark_view(const Pose2D& pose, const LaserScan& scan, const ObstaclesSchema& obstacles,
@@ -53,29 +53,29 @@ void SearchMap::blacklist(const Vec2& p, double radius) {
     for (double dx = -radius; dx <= radius + 1e-9; dx += cell)
       if (dx * dx + dy * dy <= radius * radius + 1e-9) {
         const std::int64_t i = geometry_.index_of({p.x() + dx, p.y() + dy});
-        if (i >= 0) flags_[static_cast<std::size_t>(i)] |= kBlacklisted;
+        if (i >= 0) set(i, kBlacklisted);
       }
 }
 
 bool SearchMap::searched(const Vec2& p) const {
   const std::int64_t i = geometry_.index_of(p);
-  return i >= 0 && (flags_[static_cast<std::size_t>(i)] & kSearched);
+  return i >= 0 && (flags(static_cast<std::uint32_t>(i)) & kSearched);
 }
 
 bool SearchMap::blocked(const Vec2& p) const {
   const std::int64_t i = geometry_.index_of(p);
-  return i < 0 || (flags_[static_cast<std::size_t>(i)] & kBlocked);
+  return i < 0 || (flags(static_cast<std::uint32_t>(i)) & kBlocked);
 }
 
 bool SearchMap::frontier(std::uint32_t i) const {
-  if (flags_[i] != 0) return false;  // searched, blocked or blacklisted
   const int w = geometry_.width, h = geometry_.height;
-  const int x = static_cast<int>(i % static_cast<std::uint32_t>(w)), y = static_cast<int>(i / static_cast<std::uint32_t>(w));
+  const int x = column(i), y = row(i);
+  if (flags_.get(x, y) != 0) return false;  // searched, blocked or blacklisted
   if (x == 0 || y == 0 || x == w - 1 || y == h - 1) return false;  // the border is outside the arena
   bool next_to_searched = false;
   for (int dy = -1; dy <= 1; ++dy)
     for (int dx = -1; dx <= 1; ++dx) {
-      const std::uint8_t f = flags_[static_cast<std::size_t>((y + dy) * w + (x + dx))];
+      const std::uint8_t f = flags_.get(x + dx, y + dy);
       if (f & kBlocked) return false;
       if ((dx == 0 || dy == 0) && (f & kSearched)) next_to_searched = true;
     }

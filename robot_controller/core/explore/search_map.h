@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "common/core/occupancy_grid.h"
+#include "common/core/tiled_grid.h"
 #include "robot_controller/core/perception/obstacles.h"
 
 namespace usar::controller {
@@ -33,7 +34,9 @@ class SearchMap {
   void blacklist(const Vec2& p, double radius);
 
   const GridGeometry& geometry() const { return geometry_; }
-  std::uint8_t flags(std::uint32_t i) const { return flags_[i]; }
+  std::uint8_t flags(std::uint32_t i) const { return flags_.get(column(i), row(i)); }
+  /// Tiles of 64 x 64 cells allocated (the map is sparse: a tile the first time a cell in it is marked).
+  std::size_t tile_count() const { return flags_.tile_count(); }
   bool searched(const Vec2& p) const;
   bool blocked(const Vec2& p) const;
   /// An unsearched, unblocked, not blacklisted cell next to a searched one, with no blocked neighbour.
@@ -46,15 +49,18 @@ class SearchMap {
     if (!(fx >= 0.0 && fy >= 0.0 && fx < geometry_.width && fy < geometry_.height)) return -1;
     return static_cast<std::int64_t>(fy) * geometry_.width + static_cast<std::int64_t>(fx);
   }
+  int column(std::uint32_t i) const { return static_cast<int>(i % static_cast<std::uint32_t>(geometry_.width)); }
+  int row(std::uint32_t i) const { return static_cast<int>(i / static_cast<std::uint32_t>(geometry_.width)); }
   void set(std::int64_t i, std::uint8_t f) {
     if (i < 0) return;
-    auto& c = flags_[static_cast<std::size_t>(i)];
+    const auto u = static_cast<std::uint32_t>(i);
+    auto& c = flags_.at(column(u), row(u));
     if (f == kSearched && !(c & kSearched)) ++searched_;
     c |= f;
   }
   GridGeometry geometry_;
   double inv_cell_;
-  std::vector<std::uint8_t> flags_;
+  TiledGrid<std::uint8_t> flags_;  ///< sparse: memory follows the area marked
   std::size_t searched_ = 0;
 };
 
