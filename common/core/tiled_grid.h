@@ -78,9 +78,13 @@ class TiledGrid {
   /// The cell, for writing: its tile is allocated (all `empty`) if it was not.
   T& at(int x, int y) {
     const std::size_t s = slot(x, y);
-    std::int32_t t = table_[s];
-    if (t == kNone) t = allocate(s);
-    return tiles_[static_cast<std::size_t>(t)][offset(x, y)];
+    if (s != last_slot_) {  // writes come in runs within a tile (a scan's returns): remember the last one
+      std::int32_t t = table_[s];
+      if (t == kNone) t = allocate(s);
+      last_slot_ = s;
+      last_tile_ = tiles_[static_cast<std::size_t>(t)].get();
+    }
+    return last_tile_[offset(x, y)];
   }
 
   /// Number of allocated tiles.
@@ -97,6 +101,8 @@ class TiledGrid {
     slots_.clear();
     std::fill(table_.begin(), table_.end(), kNone);
     std::fill(row_tiles_.begin(), row_tiles_.end(), 0);
+    last_slot_ = kNoSlot;
+    last_tile_ = nullptr;
   }
 
   /// Storage cell `k` of the allocated tiles in allocation order, 0 <= k < tile_count() * kTileCells
@@ -135,6 +141,7 @@ class TiledGrid {
 
  private:
   static constexpr std::int32_t kNone = -1;
+  static constexpr std::size_t kNoSlot = ~std::size_t{0};
 
   std::size_t slot(int x, int y) const {
     return static_cast<std::size_t>(y >> kTileBits) * static_cast<std::size_t>(tiles_x_) +
@@ -163,6 +170,8 @@ class TiledGrid {
   std::vector<std::int32_t> row_tiles_;  ///< per row of tiles: how many are allocated
   std::vector<std::unique_ptr<T[]>> tiles_;
   std::vector<std::uint32_t> slots_;  ///< per allocated tile: its table slot
+  std::size_t last_slot_ = kNoSlot;  ///< at()'s last tile (tiles never move: a move keeps it valid)
+  T* last_tile_ = nullptr;
 };
 
 }  // namespace usar

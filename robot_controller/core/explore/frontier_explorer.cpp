@@ -19,8 +19,8 @@ std::optional<Vec2> FrontierExplorer::choose(const SearchMap& map, const Pose2D&
   std::optional<Vec2> best;
   auto consider = [&](int x, int y) {
     if (x < 0 || y < 0 || x >= g.width || y >= g.height) return;
+    if (map.flags(x, y) != 0) return;  // searched, blocked or blacklisted: no frontier
     const auto i = static_cast<std::uint32_t>(y * g.width + x);
-    if (map.flags(i) != 0) return;  // searched, blocked or blacklisted: no frontier
     const Vec2 c = g.centre(i);
     const double dx = c.x() - pose.x, dy = c.y() - pose.y;
     const double d2 = dx * dx + dy * dy;

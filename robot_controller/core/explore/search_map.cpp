@@ -30,7 +30,7 @@ void SearchMap::mark_view(const Pose2D& pose, const LaserScan& scan, const Obsta
     const double free = std::min(r, search_range);
     const double cb = obstacles.beam_cos(i), sb = obstacles.beam_sin(i);
     const double dx = c0 * cb - s0 * sb, dy = s0 * cb + c0 * sb;  // world direction of the beam
-    for (double t = cell; t <= free; t += cell) set(index(pose.x + t * dx, pose.y + t * dy), kSearched);
+    for (double t = cell; t <= free; t += cell) mark(pose.x + t * dx, pose.y + t * dy, kSearched);
   }
   // Blocked cells: every return within reach, thinned like the beams above
   // (neighbouring returns 0.5 deg apart mostly fall in the same 25 cm cell).

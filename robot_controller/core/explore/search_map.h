@@ -35,6 +35,8 @@ class SearchMap {
 
   const GridGeometry& geometry() const { return geometry_; }
   std::uint8_t flags(std::uint32_t i) const { return flags_.get(column(i), row(i)); }
+  /// The flags of cell (x, y) (column, row; inside the grid).
+  std::uint8_t flags(int x, int y) const { return flags_.get(x, y); }
   /// Tiles of 64 x 64 cells allocated (the map is sparse: a tile the first time a cell in it is marked).
   std::size_t tile_count() const { return flags_.tile_count(); }
   bool searched(const Vec2& p) const;
@@ -48,6 +50,14 @@ class SearchMap {
     const double fx = (x - geometry_.origin_x) * inv_cell_, fy = (y - geometry_.origin_y) * inv_cell_;
     if (!(fx >= 0.0 && fy >= 0.0 && fx < geometry_.width && fy < geometry_.height)) return -1;
     return static_cast<std::int64_t>(fy) * geometry_.width + static_cast<std::int64_t>(fx);
+  }
+  /// Sets `f` on the cell containing world point (x, y); nothing outside the grid.
+  void mark(double x, double y, std::uint8_t f) {
+    const double fx = (x - geometry_.origin_x) * inv_cell_, fy = (y - geometry_.origin_y) * inv_cell_;
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < geometry_.width && fy < geometry_.height)) return;
+    auto& c = flags_.at(static_cast<int>(fx), static_cast<int>(fy));
+    if (f == kSearched && !(c & kSearched)) ++searched_;
+    c |= f;
   }
   int column(std::uint32_t i) const { return static_cast<int>(i % static_cast<std::uint32_t>(geometry_.width)); }
   int row(std::uint32_t i) const { return static_cast<int>(i / static_cast<std::uint32_t>(geometry_.width)); }
