@@ -7,6 +7,7 @@
 
 #include "common/core/occupancy_grid.h"
 #include "common/core/sim_time.h"
+#include "common/core/tiled_grid.h"
 #include "hmi_bridge/core/foxglove/viz.h"
 
 namespace usar::bridge {
@@ -23,16 +24,21 @@ namespace usar::bridge {
 /// order-insensitive and tolerant of lost updates (a lost update only loses
 /// hits), and costs O(updated cells). Unlike OccupancyGrid (one clock for the
 /// whole grid), each cell keeps its own full tick, so the map can be read at
-/// any tick, also one before the newest update.
+/// any tick, also one before the newest update. Storage is sparse (TiledGrid:
+/// 8 bytes per cell in tiles allocated where updates arrive), so memory
+/// grows with the area the fleet has seen, not with the arena.
 class MergedMap {
  public:
+  /// The largest tick a cell stores (48 bits: 890 million years of 10 Hz cycles).
+  static constexpr Tick kMaxTick = (Tick{1} << 48) - 1;
+
   /// `persist_threshold`: the rule's black threshold (controller.map.black_threshold).
   explicit MergedMap(int persist_threshold = OccupancyRule{}.persist_threshold) {
     rule_.persist_threshold = persist_threshold;
   }
 
   /// Applies one robot's update. The first update sets the geometry; updates
-  /// with a different geometry are refused (returns false).
+  /// with a different geometry, or a tick above kMaxTick, are refused (returns false).
   bool apply(const GridGeometry& g, Tick tick, const std::vector<std::uint32_t>& cells,
              const std::vector<std::int8_t>& values);
 
@@ -53,18 +59,36 @@ class MergedMap {
 
   const std::optional<GridGeometry>& geometry() const { return geometry_; }
   std::size_t known_cells(Tick now) const;  ///< cells displayed grey or black at `now`
+  /// Bytes the cells hold (allocated tiles and the tile table; metrics, tests).
+  std::size_t cell_bytes() const { return cells_.bytes(); }
 
  private:
-  int effective(std::uint32_t c, Tick now) const { return rule_.decayed(value_[c], tick_[c], now); }
+  /// Per cell, 8 bytes: the merged value, the tick it held it (48 bits), and the change and visibility flags.
+  struct Cell {
+    std::uint32_t tick_lo;
+    std::uint16_t tick_hi;
+    std::int8_t value;
+    std::uint8_t dirty : 1;    ///< listed in dirty_
+    std::uint8_t visible : 1;  ///< listed in visible_
+    Tick tick() const { return (static_cast<Tick>(tick_hi) << 32) | tick_lo; }
+    void set_tick(Tick t) {
+      tick_lo = static_cast<std::uint32_t>(t);
+      tick_hi = static_cast<std::uint16_t>(t >> 32);
+    }
+  };
+  static_assert(sizeof(Cell) == 8, "a merged map cell is 8 bytes");
+  int effective(const Cell& c, Tick now) const { return rule_.decayed(c.value, c.tick(), now); }
+  const Cell& cell(std::uint32_t c) const { return cells_.get(column(c), row(c)); }
+  Cell& cell_for_write(std::uint32_t c) { return cells_.at(column(c), row(c)); }
+  int column(std::uint32_t c) const { return static_cast<int>(c % static_cast<std::uint32_t>(geometry_->width)); }
+  int row(std::uint32_t c) const { return static_cast<int>(c / static_cast<std::uint32_t>(geometry_->width)); }
+
   OccupancyRule rule_;
   std::optional<GridGeometry> geometry_;
-  std::vector<std::int8_t> value_;
-  std::vector<Tick> tick_;
-  std::vector<std::uint8_t> dirty_flag_;
+  TiledGrid<Cell> cells_;  ///< sparse: tiles of the cells updates have reached
   std::vector<std::uint32_t> dirty_;
   std::map<Tick, std::vector<std::uint32_t>> expiries_;  ///< tick at which a grey cell would reach 0
   std::vector<std::uint32_t> visible_;  ///< cells that may be above -1 (for snapshots)
-  std::vector<std::uint8_t> visible_flag_;
 };
 
 /// The ROS 2 OccupancyGrid value of a display class (MergedMap::display()): -1 unknown,
