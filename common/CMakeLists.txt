@@ -21,6 +21,8 @@ usar_warnings(usar_dds)
 add_library(usar_process STATIC process/child_process.cpp)
 target_include_directories(usar_process PUBLIC ${CMAKE_SOURCE_DIR})
 usar_warnings(usar_process)
+# The shared journal and missions (common/journal).
+add_subdirectory(journal)
 # The lockstep protocol: its generic core (usar_lockstep_core) and the nodes' DDS plumbing.
 add_subdirectory(lockstep)
 

@@ -6,7 +6,7 @@
 add_library(usar_profile STATIC profile/profile.cpp)
 target_include_directories(usar_profile PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(usar_profile PRIVATE USAR_SOURCE_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
-target_link_libraries(usar_profile PUBLIC usar_yaml sim_config controller_config intervention_config bridge_config)
+target_link_libraries(usar_profile PUBLIC usar_yaml usar_journal sim_config controller_config intervention_config bridge_config)
 usar_warnings(usar_profile)
 
 # usar_node: what every service's main() shares: argument parsing, signals, loading the

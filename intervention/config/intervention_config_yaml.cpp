@@ -14,6 +14,7 @@ void read_intervention_config(MapReader& m, InterventionConfig& c) {
   m.get("journal_path", c.journal_path);
   m.get("resolved_history", c.resolved_history, IntRange{0, 100000});
   m.get("journal_sync", c.journal_sync);
+  m.get("journal_compact_kib", c.journal_compact_kib, IntRange{4, 1 << 30});
   for (auto& [name, rm] : m.named_maps("recognisers")) {
     auto it = std::find_if(c.recognisers.begin(), c.recognisers.end(), [&](const auto& r) { return r.name == name; });
     const bool is_new = it == c.recognisers.end();
@@ -36,6 +37,7 @@ void read_intervention_config(MapReader& m, InterventionConfig& c) {
       r.severity = info->default_severity;
       r.raise_after_cycles = info->default_raise_after;
       r.clear_after_cycles = info->default_clear_after;
+      r.hold_off_s = info->default_hold_off_s;
       r.params = ParamSet::defaults(info->params);
     }
     rm.get("enabled", r.enabled);
@@ -43,6 +45,7 @@ void read_intervention_config(MapReader& m, InterventionConfig& c) {
                           {{"info", Severity::kInfo}, {"warning", Severity::kWarning}, {"critical", Severity::kCritical}});
     rm.get("raise_after_cycles", r.raise_after_cycles, IntRange{1, 100000});
     rm.get("clear_after_cycles", r.clear_after_cycles, IntRange{1, 100000});
+    rm.get("hold_off_s", r.hold_off_s, config::Range{0.0, 86400.0});
     if (auto pm = rm.map("params")) {
       for (const auto& spec : info->params) {
         double v = r.params.get_or(spec.name, spec.default_value);

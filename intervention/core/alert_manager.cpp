@@ -40,7 +40,8 @@ const char* alert_event_name(AlertEventKind k) {
 }
 
 void AlertManager::update(const std::string& robot, const RecogniserConfig& rc, RecogniserEffect effect,
-                          const Verdict& v, Tick tick, SimTime now, std::vector<AlertEvent>& events) {
+                          const Verdict& v, Tick tick, SimTime now, std::vector<AlertEvent>& events,
+                          const Recogniser* recogniser) {
   Track& t = tracks_[{robot, rc.name}];
   if (t.has_tick && tick < t.tick) return;
   if (t.has_tick && tick == t.tick) {
@@ -69,6 +70,14 @@ void AlertManager::update(const std::string& robot, const RecogniserConfig& rc, 
   }
   if (v.active) {
     if (t.open_alert || t.suppressed || t.holding < raise_after) return;
+    if (t.holding_off && now - t.hold_since < SimTime::from_seconds(rc.hold_off_s) &&
+        !(recogniser != nullptr && recogniser->changed(t.hold_evidence, v))) {
+      if (!t.held_now) ++held_off_;
+      t.held_now = true;  // nothing new: the operator saw this alert already
+      return;
+    }
+    t.holding_off = false;
+    t.held_now = false;
     Alert a;
     a.id = next_id_++;
     a.robot_id = robot;
@@ -89,11 +98,20 @@ void AlertManager::update(const std::string& robot, const RecogniserConfig& rc, 
     t.suppressed = false;
     t.absent = 0;
   }
+  if (t.held_now && t.absent >= clear_after) {
+    t.held_now = false;  // the held-off alert would have resolved itself now: the hold-off runs again
+    t.hold_since = now;
+  }
   if (!t.open_alert || t.absent < clear_after) return;
   auto it = alerts_.find(*t.open_alert);
   t.open_alert.reset();
   t.absent = 0;
-  if (it != alerts_.end() && it->second.open()) resolve_locked(it->second, "auto", "", now, events);
+  if (it != alerts_.end() && it->second.open()) {
+    resolve_locked(it->second, "auto", "", now, events);
+    t.holding_off = rc.hold_off_s > 0.0;
+    t.hold_since = now;
+    t.hold_evidence = it->second.evidence;
+  }
 }
 
 void AlertManager::escalate(const std::string& robot, const RecogniserConfig& rc, const Verdict& v, SimTime now,
@@ -229,8 +247,15 @@ void AlertManager::restore(const std::vector<Alert>& alerts, std::uint64_t min_n
     const Alert*& n = newest[{a.robot_id, a.recogniser}];
     if (n == nullptr || n->id < a.id) n = &a;
   }
-  for (const auto& [key, a] : newest)
+  for (const auto& [key, a] : newest) {
     if (!a->open() && a->resolved_by != "auto") tracks_[key].suppressed = true;
+    if (!a->open() && a->resolved_by == "auto") {  // its hold-off runs on from the resolve
+      Track& t = tracks_[key];
+      t.holding_off = true;
+      t.hold_since = a->resolved_at;
+      t.hold_evidence = a->evidence;
+    }
+  }
   std::sort(resolved.begin(), resolved.end(), [](const Alert* x, const Alert* y) {
     return x->resolved_at != y->resolved_at ? x->resolved_at < y->resolved_at : x->id < y->id;
   });

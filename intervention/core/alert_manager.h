@@ -73,6 +73,14 @@ struct CommandOutcome {
 /// before it can raise a new one. Resolved alerts are kept, newest first, up
 /// to `resolved_history`; older ones are retired (take_retired()).
 ///
+/// Hold-off (against churn): after an alert resolved itself, the same
+/// condition (robot, recogniser) does not raise a new one for
+/// `hold_off_s` of sim time unless the recogniser says it changed
+/// (Recogniser::changed, against the evidence of the alert that resolved).
+/// A held-off condition that clears again (the alert would have resolved
+/// again) starts the hold-off anew, so a condition that flickers keeps quiet
+/// until a whole hold-off passes without it clearing again, or it becomes news.
+///
 /// Plain data, single-threaded, no I/O: the service journals and publishes the events.
 class AlertManager {
  public:
@@ -80,9 +88,14 @@ class AlertManager {
 
   /// Feeds recogniser `rc`'s verdict for `robot` in the cycle of `tick`.
   /// A second verdict for the same tick replaces the first (it is not another
-  /// cycle); verdicts for older ticks are ignored. Appends what changed to `events`.
+  /// cycle); verdicts for older ticks are ignored. Appends what changed to
+  /// `events`. `recogniser` (may be null: nothing is news) judges, within the
+  /// hold-off, whether an active verdict is news.
   void update(const std::string& robot, const RecogniserConfig& rc, RecogniserEffect effect, const Verdict& v,
-              Tick tick, SimTime now, std::vector<AlertEvent>& events);
+              Tick tick, SimTime now, std::vector<AlertEvent>& events, const Recogniser* recogniser = nullptr);
+
+  /// Raises this process held off (not raised because of the hold-off), in all.
+  std::uint64_t held_off() const { return held_off_; }
 
   /// An operator acknowledges an open alert: it stays open, now owned by `operator_id`.
   CommandOutcome acknowledge(std::uint64_t id, const std::string& operator_id, const std::string& note, SimTime now,
@@ -121,6 +134,10 @@ class AlertManager {
     int absent_before = 0;
     std::optional<std::uint64_t> open_alert;
     bool suppressed = false;  ///< resolved by an operator while holding: wait until it clears
+    bool holding_off = false;          ///< an auto-resolve started the hold-off at `hold_since`
+    SimTime hold_since;
+    std::vector<Evidence> hold_evidence;  ///< of the alert that resolved itself
+    bool held_now = false;             ///< the condition holds but was held off: its clearing restarts the hold-off
   };
   using TrackKey = std::pair<std::string, std::string>;  // robot, recogniser name
 
@@ -137,6 +154,7 @@ class AlertManager {
   std::map<std::string, std::set<std::uint64_t>> open_by_robot_;
   std::deque<std::uint64_t> resolved_order_;  ///< oldest first
   std::vector<std::uint64_t> retired_;
+  std::uint64_t held_off_ = 0;
 };
 
 }  // namespace usar::intervention

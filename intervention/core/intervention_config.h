@@ -23,6 +23,10 @@ struct RecogniserConfig {
   Severity severity = Severity::kWarning;
   int raise_after_cycles = 1;   ///< the condition must hold this many consecutive cycles
   int clear_after_cycles = 10;  ///< and be absent this many before the alert resolves itself
+  /// After an alert resolved itself, the same condition does not raise it
+  /// again for this long (sim seconds) unless the recogniser says something
+  /// changed (Recogniser::changed); 0 = no hold-off.
+  double hold_off_s = 0.0;
   ParamSet params;
 };
 
@@ -39,6 +43,9 @@ struct InterventionConfig {
   /// Resolved alerts kept (newest first) for consoles that join late; older
   /// ones are unregistered from DDS and forgotten (the journal keeps them).
   int resolved_history = 200;
+  /// The running service compacts its journal (atomically) once the file
+  /// holds more than this many KiB, so a long mission's journal stays bounded.
+  int journal_compact_kib = 1024;
 };
 
 }  // namespace usar::intervention

@@ -40,7 +40,8 @@ InterventionService::InterventionService(const InterventionConfig& cfg, AlertJou
     : cfg_(cfg),
       journal_(journal),
       depth_(static_cast<std::size_t>(std::max(1, cfg.memory_cycles))),
-      alerts_(cfg.resolved_history) {
+      alerts_(cfg.resolved_history),
+      compact_at_bytes_(static_cast<std::uint64_t>(std::max(4, cfg.journal_compact_kib)) * 1024u) {
   shared_.liveliness_lease_s = lease_s;
   std::set<std::string> names;
   for (const auto& rc : cfg.recognisers) {
@@ -93,6 +94,10 @@ InterventionService::Robot& InterventionService::robot(const std::string& id) {
 void InterventionService::restore(const JournalReplay& replay, ServiceOutput& out) {
   for (const auto& p : replay.problems) out.warnings.push_back("alert journal: " + p);
   alerts_.restore(replay.alerts, replay.max_alert_id + 1);
+  for (const Alert& a : journal_keep_set(replay, 0)) {
+    Alert& n = newest_of_track_[{a.robot_id, a.recogniser}];
+    if (n.id < a.id) n = a;
+  }
   // Open alerts of recognisers this profile no longer runs would never clear.
   std::vector<AlertEvent> events;
   std::vector<std::uint64_t> orphans;
@@ -300,7 +305,7 @@ void InterventionService::evaluate(Robot& r, ServiceOutput& out) {
       refreshed = true;
     }
     const Verdict v = c.recogniser->evaluate(m, shared_);
-    alerts_.update(m.robot_id(), c.config, c.effect, v, tick, now, events);
+    alerts_.update(m.robot_id(), c.config, c.effect, v, tick, now, events, c.recogniser.get());
   }
   emit(events, out);
   update_attention(r, out);
@@ -321,12 +326,34 @@ void InterventionService::emit(std::vector<AlertEvent>& events, ServiceOutput& o
     out.alerts.push_back(e.alert);
     out.kinds.push_back(e.kind);
     robots.insert(e.alert.robot_id);
+    Alert& n = newest_of_track_[{e.alert.robot_id, e.alert.recogniser}];
+    if (n.id <= e.alert.id) n = e.alert;
   }
+  if (!events.empty()) compact_journal_if_due(out);
   for (std::uint64_t id : alerts_.take_retired()) out.retired.push_back(id);
   for (const std::string& id : robots) {
     auto it = robots_.find(id);
     if (it != robots_.end()) update_attention(it->second, out);
   }
+}
+
+void InterventionService::compact_journal_if_due(ServiceOutput& out) {
+  if (journal_ == nullptr || journal_->size_bytes() <= compact_at_bytes_) return;
+  std::map<std::uint64_t, Alert> all;
+  for (const auto& [track, a] : newest_of_track_) all[a.id] = a;
+  for (const auto& [id, a] : alerts_.alerts()) all[id] = a;
+  std::vector<Alert> alerts;
+  alerts.reserve(all.size());
+  for (auto& [id, a] : all) alerts.push_back(std::move(a));
+  const std::uint64_t threshold = static_cast<std::uint64_t>(std::max(4, cfg_.journal_compact_kib)) * 1024u;
+  try {
+    journal_->compact(journal_keep_set(alerts, cfg_.resolved_history));
+    ++journal_compactions_;
+  } catch (const std::exception& ex) {
+    out.warnings.push_back(std::string("the alert journal was not compacted (appending to it as it is): ") + ex.what());
+  }
+  // What must be kept may itself be large: compact again only once the file doubled past it.
+  compact_at_bytes_ = std::max(threshold, 2 * journal_->size_bytes());
 }
 
 void InterventionService::update_attention(Robot& r, ServiceOutput& out) {

@@ -179,6 +179,8 @@ class InterventionService {
   std::size_t memory_depth() const { return depth_; }
   /// Journal appends that failed (the alerts were still published).
   std::uint64_t journal_failures() const { return journal_failures_; }
+  /// Compactions of the journal while running (past `journal_compact_kib`).
+  std::uint64_t journal_compactions() const { return journal_compactions_; }
 
  private:
   struct Configured {
@@ -198,6 +200,8 @@ class InterventionService {
   void evaluate(Robot& r, ServiceOutput& out);
   void emit(std::vector<AlertEvent>& events, ServiceOutput& out);
   void update_attention(Robot& r, ServiceOutput& out);
+  /// Compacts the journal once it is past its threshold (keeping what a restart needs).
+  void compact_journal_if_due(ServiceOutput& out);
 
   InterventionConfig cfg_;
   AlertJournal* journal_;
@@ -208,6 +212,11 @@ class InterventionService {
   std::map<std::string, Robot> robots_;
   std::map<std::string, std::set<std::string>> writer_robots_;  ///< status writer -> robots it serves
   std::uint64_t journal_failures_ = 0;
+  std::uint64_t journal_compactions_ = 0;
+  std::uint64_t compact_at_bytes_ = 0;  ///< the next compaction's threshold
+  /// The newest alert of each (robot, recogniser), also once retired: a
+  /// compacted journal keeps it (journal_keep_set), as a replayed one would.
+  std::map<std::pair<std::string, std::string>, Alert> newest_of_track_;
 };
 
 }  // namespace usar::intervention

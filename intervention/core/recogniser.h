@@ -46,6 +46,7 @@ struct RecogniserTypeInfo {
   Severity default_severity = Severity::kWarning;
   int default_raise_after = 1;
   int default_clear_after = 10;
+  double default_hold_off_s = 0.0;
   std::vector<ParamSpec> params;
   RecogniserEffect effect = RecogniserEffect::kRaise;
 };
@@ -61,6 +62,15 @@ class Recogniser {
   virtual Verdict evaluate(const PerceptionMemory& memory, const SharedKnowledge& shared) const = 0;
   /// Perception cycles this recogniser looks back over (the memory keeps at least this many).
   virtual std::size_t cycles_needed() const { return 1; }
+  /// Whether `now` (an active verdict) is news compared with the alert that
+  /// last resolved itself, whose evidence was `before`: a changed condition is
+  /// raised even within the hold-off (RecogniserConfig::hold_off_s). Pure.
+  /// By default nothing is news: the same robot and recogniser is the same condition.
+  virtual bool changed(const std::vector<Evidence>& before, const Verdict& now) const {
+    (void)before;
+    (void)now;
+    return false;
+  }
 };
 
 }  // namespace usar::intervention

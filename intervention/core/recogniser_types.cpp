@@ -71,6 +71,7 @@ std::vector<RecogniserConfig> default_recognisers() {
     r.severity = t.default_severity;
     r.raise_after_cycles = t.default_raise_after;
     r.clear_after_cycles = t.default_clear_after;
+    r.hold_off_s = t.default_hold_off_s;
     r.params = ParamSet::defaults(t.params);
     out.push_back(std::move(r));
   }
@@ -93,6 +94,9 @@ std::vector<std::string> check_recogniser(const RecogniserConfig& cfg) {
   if (cfg.clear_after_cycles < 1)
     problems.push_back("recogniser '" + cfg.name + "': clear_after_cycles = " + std::to_string(cfg.clear_after_cycles) +
                        " is out of range (allowed: 1 .. 100000)");
+  if (!(cfg.hold_off_s >= 0.0 && cfg.hold_off_s <= 86400.0))
+    problems.push_back("recogniser '" + cfg.name + "': hold_off_s = " + format_number(cfg.hold_off_s) +
+                       " is out of range (allowed: 0 .. 86400 s)");
   return problems;
 }
 

@@ -34,7 +34,8 @@ TEST(Docs, EveryRecogniserTypeAndParameterIsDocumented) {
 
 TEST(Docs, EveryInterventionKeyIsInTheConfigurationReference) {
   const std::string doc = read("docs/configuration.md");
-  for (const char* key : {"memory_cycles", "recognisers.<name>", "journal_path", "journal_sync", "resolved_history"})
+  for (const char* key : {"memory_cycles", "recognisers.<name>", "journal_path", "journal_sync", "resolved_history",
+                          "journal_compact_kib", "recognisers.<name>.hold_off_s"})
     EXPECT_NE(doc.find(std::string("| `") + key), std::string::npos) << key;
 }
 

@@ -2,11 +2,13 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <sstream>
 
 #include "common/config/yaml_reader.h"
 #include "common/core/params.h"
+#include "common/journal/mission.h"
 #include "hmi_bridge/config/bridge_config_yaml.h"
 #include "intervention/config/intervention_config_yaml.h"
 #include "intervention/core/recogniser_types.h"
@@ -34,6 +36,27 @@ std::vector<std::string> Profile::robot_ids() const {
   }
   for (int i = 1; i <= world.generator.robots; ++i) ids.push_back("robot_" + std::to_string(i));
   return ids;
+}
+
+std::string Profile::world_identity() const {
+  std::ostringstream w;
+  w.precision(17);
+  if (world.source == sim::WorldSource::kFile) {
+    std::ifstream f(world.file, std::ios::binary);
+    w << "file\n" << f.rdbuf();
+  } else {
+    const sim::GeneratorConfig& g = world.generator;
+    w << "generate\n"
+      << g.seed << ' ' << g.width_m << ' ' << g.height_m << ' ' << g.obstacle_coverage << ' ' << g.max_voids << ' '
+      << g.real_victims << ' ' << g.negative_victims << ' ' << g.robots << ' ' << g.obstacle_size_m << ' '
+      << g.void_min_m << ' ' << g.void_max_m << ' ' << g.void_min_openings << ' ' << g.void_max_openings << ' '
+      << g.void_opening_max_obstacles << ' ' << g.spacing_obstacle_void_m << ' ' << g.spacing_obstacle_obstacle_m
+      << ' ' << g.spacing_victim_obstacle_m << ' ' << g.spacing_victim_victim_m << ' ' << g.spacing_robot_obstacle_m
+      << ' ' << g.spacing_robot_robot_m << ' ' << g.coverage_tolerance;
+  }
+  w << "\nrobots";
+  for (const auto& id : robot_ids()) w << ' ' << id;
+  return journal::world_identity(w.str());
 }
 
 TimeScale Profile::time_scale() const {

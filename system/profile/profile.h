@@ -49,6 +49,10 @@ struct Profile {
   /// file, throws if it cannot), else robot_1 .. robot_N (N = world.generator.robots).
   std::vector<std::string> robot_ids() const;
   TimeScale time_scale() const;
+  /// The world's identity for missions (common/journal/mission.h): a hash of
+  /// the world file's contents, or of the generator's inputs and seed, with
+  /// the robots. Two runs on the same world have the same identity.
+  std::string world_identity() const;
 };
 
 /// Folder holding the profiles: $USAR_CONFIG_DIR, else the source tree's config/.

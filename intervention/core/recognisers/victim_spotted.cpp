@@ -12,10 +12,13 @@ RecogniserTypeInfo VictimSpottedRecogniser::type_info() {
   t.default_severity = Severity::kInfo;
   t.default_raise_after = 2;
   t.default_clear_after = 20;
+  t.default_hold_off_s = 60.0;
   t.params = {
       {"max_range_m", 8.0, 0.0, 100.0, "m", "only objects this close to the robot"},
       {"match_distance_m", 0.5, 0.0, 10.0, "m", "a registry label this close to the object covers it"},
       {"stale_s", 1.0, 0.1, 3600.0, "s", "candidate lists older than this are ignored"},
+      {"classify_range_m", 3.0, 0.0, 100.0, "m",
+       "the operator can tell a real victim from a negative one this close: an object that comes this close is news"},
   };
   return t;
 }
@@ -23,7 +26,21 @@ RecogniserTypeInfo VictimSpottedRecogniser::type_info() {
 VictimSpottedRecogniser::VictimSpottedRecogniser(const ParamSet& p)
     : max_range_(p.get_or("max_range_m", 8.0)),
       match_distance_(p.get_or("match_distance_m", 0.5)),
-      stale_(SimTime::from_seconds(p.get_or("stale_s", 1.0))) {}
+      stale_(SimTime::from_seconds(p.get_or("stale_s", 1.0))),
+      classify_range_(p.get_or("classify_range_m", 3.0)) {}
+
+bool VictimSpottedRecogniser::changed(const std::vector<Evidence>& before, const Verdict& now) const {
+  auto value = [](const std::vector<Evidence>& ev, const char* name) {
+    for (const Evidence& e : ev)
+      if (e.name == name) return e.value;
+    return std::nan("");
+  };
+  const double bx = value(before, "x_m"), by = value(before, "y_m"), br = value(before, "range_m");
+  const double nx = value(now.evidence, "x_m"), ny = value(now.evidence, "y_m"), nr = value(now.evidence, "range_m");
+  if (!std::isfinite(bx) || !std::isfinite(by) || !std::isfinite(nx) || !std::isfinite(ny)) return true;
+  if (std::hypot(nx - bx, ny - by) > match_distance_) return true;             // another object
+  return nr <= classify_range_ && !(br <= classify_range_);                   // it came within classification range
+}
 
 Verdict VictimSpottedRecogniser::evaluate(const PerceptionMemory& m, const SharedKnowledge& shared) const {
   Verdict v;

@@ -18,11 +18,16 @@ class VictimSpottedRecogniser final : public Recogniser {
   explicit VictimSpottedRecogniser(const ParamSet& p);
 
   Verdict evaluate(const PerceptionMemory& memory, const SharedKnowledge& shared) const override;
+  /// News within the hold-off: the nearest unlabelled object is another one
+  /// (more than `match_distance_m` from the last alert's), or it came within
+  /// `classify_range_m` (3 m: close enough to classify) and the last alert's was farther.
+  bool changed(const std::vector<Evidence>& before, const Verdict& now) const override;
 
  private:
   double max_range_;
   double match_distance_;
   SimTime stale_;
+  double classify_range_;
 };
 
 }  // namespace usar::intervention
