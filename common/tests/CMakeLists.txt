@@ -15,3 +15,4 @@ usar_gtest(common_occupancy_vectors_test SOURCES occupancy_vectors_test.cpp
            LINK usar_common_core nlohmann_json::nlohmann_json)
 target_compile_definitions(common_occupancy_vectors_test PRIVATE USAR_OCCUPANCY_VECTORS="${USAR_OCCUPANCY_VECTORS}")
 usar_gtest(common_convert_test SOURCES convert_test.cpp command_convert_test.cpp LINK usar_dds)
+usar_gtest(common_journal_test SOURCES journal_test.cpp LINK usar_journal)

@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "intervention/core/journal.h"
+#include "intervention/core/intervention_service.h"
+#include "intervention/tests/recording.h"
 #include "tests/support/temp_dir.h"
 
 namespace usar::intervention {
@@ -294,6 +296,72 @@ TEST_F(JournalTest, CompactingIntoAnUnwritableFolderFailsWithThePath) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(bad + ".tmp"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace usar::intervention
+
+namespace usar::intervention {
+namespace {
+
+// An hour of a condition that comes and goes every 3 s (victim_spotted without its hold-off,
+// 1200 alerts): the service journals each event and compacts past `compact_kib`.
+struct LongRun {
+  std::uint64_t max_bytes = 0, final_bytes = 0, compactions = 0, raised = 0, next_id = 0;
+};
+LongRun long_run(const std::string& path, int compact_kib) {
+  InterventionConfig cfg;
+  RecogniserConfig vs = test::config_of("victim_spotted");
+  vs.hold_off_s = 0.0;
+  vs.clear_after_cycles = 5;
+  cfg.recognisers = {vs};
+  cfg.journal_compact_kib = compact_kib;
+  cfg.resolved_history = 5;
+  FileJournal journal(path, false, 1, false, "m1-long");
+  InterventionService s(cfg, &journal);
+  ServiceOutput out;
+  LongRun r;
+  ObjectOfInterest o;
+  o.position = Vec2(5, 0);
+  o.range = 4.0;
+  for (Tick k = 0; k < 36000; ++k) {
+    s.on_frame({"robot_1", k, SimTime::from_seconds(static_cast<double>(k) * 0.1), {}, 0, 0, {}}, out);
+    s.on_candidates({"robot_1", k, (k / 15) % 2 == 0 ? std::vector<ObjectOfInterest>{o} : std::vector<ObjectOfInterest>{}},
+                    out);
+    s.on_command({"robot_1", k, {}}, out);
+    for (std::size_t i = 0; i < out.kinds.size(); ++i) r.raised += out.kinds[i] == AlertEventKind::kRaised ? 1 : 0;
+    out.clear();
+    r.max_bytes = std::max(r.max_bytes, journal.size_bytes());
+  }
+  r.final_bytes = journal.size_bytes();
+  r.compactions = s.journal_compactions();
+  r.next_id = s.alerts().next_id();
+  return r;
+}
+
+TEST(RunningCompaction, AnHourOfAlertsKeepsTheJournalBoundedAndARestartRestoresTheSameState) {
+  testing::TempDir dir("usar_journal_running", testing::TempDir::Start::kEmpty);
+  const std::string path = (dir / "alerts.journal").string();
+  const LongRun r = long_run(path, 16);
+  EXPECT_GE(r.raised, 1000u) << "the run churns";
+  EXPECT_GT(r.compactions, 10u);
+  EXPECT_LE(r.max_bytes, 16u * 1024u + 2048u) << "bounded: the threshold plus the record that crossed it";
+  EXPECT_EQ(fs::file_size(path), r.final_bytes);
+  const JournalReplay replay = read_journal(path);
+  EXPECT_TRUE(replay.problems.empty());
+  EXPECT_EQ(replay.mission, "m1-long");
+  EXPECT_EQ(replay.max_alert_id + 1, r.next_id) << "ids continue above the newest";
+  // The numbering runs on across compactions, without a gap.
+  const journal::Replay raw = journal::read(path, "the alert journal");
+  for (std::size_t i = 1; i < raw.entries.size(); ++i) EXPECT_EQ(raw.entries[i].seq, raw.entries[i - 1].seq + 1);
+  EXPECT_GT(raw.entries.front().seq, 1000u) << "numbers are not reused after a compaction";
+}
+
+TEST(RunningCompaction, ControlWithoutReachingTheThresholdTheJournalGrowsWithTheRun) {
+  testing::TempDir dir("usar_journal_running", testing::TempDir::Start::kEmpty);
+  const LongRun r = long_run((dir / "alerts.journal").string(), 1 << 20);
+  EXPECT_EQ(r.compactions, 0u);
+  EXPECT_GT(r.final_bytes, 500u * 1024u) << "about 600 bytes per event";
 }
 
 }  // namespace
