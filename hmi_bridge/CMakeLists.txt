@@ -18,9 +18,9 @@ add_custom_command(OUTPUT ${schema_cpp}
 
 usar_core_library(bridge_core
   SOURCES core/commands.cpp core/command_gateway.cpp core/fleet_knowledge.cpp core/reply_tracker.cpp core/interaction_counter.cpp
-          core/victim_registry.cpp core/fleet_view.cpp core/outbound_queue.cpp core/json_commands.cpp
+          core/victim_registry.cpp core/bridge_journal.cpp core/fleet_view.cpp core/outbound_queue.cpp core/json_commands.cpp
           core/merged_map.cpp core/periodic_schedule.cpp core/client_topics.cpp core/foxglove/protocol.cpp core/foxglove/viz.cpp ${schema_cpp}
-  DEPENDS usar_common_core controller_core nlohmann_json::nlohmann_json)
+  DEPENDS usar_common_core usar_journal controller_core nlohmann_json::nlohmann_json)
 
 add_library(bridge_server STATIC server/ws_server.cpp)
 target_include_directories(bridge_server PUBLIC ${CMAKE_SOURCE_DIR})
@@ -44,7 +44,7 @@ usar_warnings(bridge_convert)
 # (console_server), the DDS inputs (bridge_inputs), the command path with the victim registry
 # (command_path, registry_publisher), the fleet aggregate (fleet_monitor), the merged map
 # (merged_map_publisher), WebSocket client messages (client_commands) and the sim clock.
-add_library(bridge_node STATIC node/bridge_node.cpp node/bridge_inputs.cpp node/client_commands.cpp node/command_path.cpp
+add_library(bridge_node STATIC node/bridge_node.cpp node/bridge_inputs.cpp node/client_commands.cpp node/command_path.cpp node/journal_open.cpp
             node/console_server.cpp node/fleet_monitor.cpp node/merged_map_publisher.cpp node/registry_publisher.cpp
             node/sim_clock.cpp)
 target_link_libraries(bridge_node PUBLIC bridge_core bridge_convert bridge_server usar_node usar_dds usar_idl_bundle usar_lockstep_node)
@@ -57,7 +57,7 @@ usar_warnings(usar_bridge)
 
 if(BUILD_TESTING)
   usar_gtest(bridge_core_test SOURCES tests/bridge_core_test.cpp tests/command_gateway_test.cpp tests/validation_test.cpp tests/protocol_test.cpp
-             tests/merged_map_test.cpp tests/node_decisions_test.cpp
+             tests/merged_map_test.cpp tests/node_decisions_test.cpp tests/bridge_journal_test.cpp
              LINK bridge_core)
   target_compile_definitions(bridge_core_test PRIVATE USAR_OCCUPANCY_VECTORS="${USAR_OCCUPANCY_VECTORS}")
   usar_gtest(bridge_convert_test SOURCES tests/convert_test.cpp LINK bridge_convert)

@@ -2,7 +2,7 @@
 # interoperability with a second DDS vendor, architecture and documentation checks.
 add_library(usar_test_support STATIC support/process.cpp)
 target_include_directories(usar_test_support PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(usar_test_support PUBLIC usar_process)
+target_link_libraries(usar_test_support PUBLIC usar_process GTest::gtest)
 usar_warnings(usar_test_support)
 
 # Every test that spawns services needs them built first.

@@ -264,6 +264,20 @@ std::uint64_t Appender::append(Json record) {
   return seq;
 }
 
+std::uint64_t Appender::append_all(std::vector<Json> records) {
+  const std::uint64_t first = next_seq_;
+  if (records.empty()) return first;
+  std::string bytes;
+  std::uint64_t seq = next_seq_;
+  for (Json& r : records) {
+    r["seq"] = seq++;
+    bytes += frame(r);
+  }
+  write_all(bytes);
+  next_seq_ = seq;
+  return first;
+}
+
 void Appender::compact(std::vector<Json> records) {
   std::uint64_t seq = next_seq_;
   std::string bytes;

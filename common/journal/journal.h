@@ -97,6 +97,9 @@ class Appender {
   /// Sets the record's "seq" (in place if it has one) to the next number and
   /// appends it durably. Returns that number. Throws std::runtime_error on an I/O error.
   std::uint64_t append(Json record);
+  /// Appends `records` (numbered in order) as one write and one flush. Returns
+  /// the first's number (the next number if `records` is empty).
+  std::uint64_t append_all(std::vector<Json> records);
 
   /// Rewrites the file as `records` (the state it must keep, renumbered from
   /// the next sequence number, after the mission header), atomically, and goes

@@ -28,6 +28,9 @@ void read_bridge_config(MapReader& m, BridgeConfig& c) {
   m.get("map_snapshot_period_s", c.map_snapshot_period_s, Range{0.1, 3600.0, "s"});
   m.get("victim_merge_distance_m", c.victim_merge_distance_m, Range{0.0, 10.0, "m"});
   m.get("status_print_period_s", c.status_print_period_s, Range{0.0, 3600.0, "s"});
+  m.get("journal_path", c.journal_path);
+  m.get("journal_sync", c.journal_sync);
+  m.get("journal_compact_kib", c.journal_compact_kib, IntRange{4, 1 << 30});
 }
 
 }  // namespace usar::bridge

@@ -22,6 +22,11 @@ struct BridgeConfig {
   double map_snapshot_period_s = 5.0;                ///< full merged-map snapshots for late joiners
   double victim_merge_distance_m = 0.5;              ///< candidates this close are the same victim
   double status_print_period_s = 5.0;                ///< one status line per robot in the log; 0 = off
+  /// The bridge's journal (victim registry, interaction counts, command ids):
+  /// relative to the working directory; empty = none (they do not survive a restart).
+  std::string journal_path = "run/bridge.journal";
+  bool journal_sync = true;       ///< fdatasync each write before the reply or record it covers goes out
+  int journal_compact_kib = 4096; ///< compacted (atomically) once the file holds more than this
 };
 
 }  // namespace usar::bridge

@@ -80,6 +80,12 @@ class CommandGateway {
   /// The robot `operator_id` selected last, else controlled_robot().
   const std::string& selected_by(const std::string& operator_id) const;
   const InteractionCounter& counter() const { return counter_; }
+  const ReplyTracker& tracker() const { return tracker_; }
+  /// After a restart: the remembered command ids (oldest first) and the interaction counts.
+  void restore(const std::vector<ReplyTracker::Key>& command_ids, const std::vector<InteractionCounter::Snapshot>& counts) {
+    tracker_.restore_window(command_ids);
+    counter_.restore(counts);
+  }
   const ValidationLimits& limits() const { return options_.limits; }
   std::size_t pending() const { return tracker_.pending(); }
 

@@ -44,6 +44,17 @@ std::vector<InteractionCounter::Snapshot> InteractionCounter::snapshot() const {
   return out;
 }
 
+void InteractionCounter::restore(const std::vector<Snapshot>& snapshots) {
+  counts_.clear();
+  rejected_.clear();
+  sticks_.clear();
+  for (const Snapshot& s : snapshots) {
+    for (const Entry& e : s.entries) counts_[{s.operator_id, e.robot_id, e.kind}] = e.count;
+    if (s.rejected > 0) rejected_[s.operator_id] = s.rejected;
+  }
+  ++version_;
+}
+
 std::uint64_t InteractionCounter::total(const std::string& op) const {
   std::uint64_t t = 0;
   for (const auto& [key, n] : counts_)

@@ -37,6 +37,8 @@ class InteractionCounter {
     std::vector<Entry> entries;
   };
   std::vector<Snapshot> snapshot() const;
+  /// Replaces the counts with `snapshots` (after a restart); joystick deflections start anew.
+  void restore(const std::vector<Snapshot>& snapshots);
   std::uint64_t total(const std::string& operator_id) const;
   std::uint64_t count_of(const std::string& operator_id, const std::string& robot_id, const std::string& kind) const;
   /// Incremented on every change (for publishing on change).

@@ -49,6 +49,14 @@ class ReplyTracker {
 
   std::size_t pending() const { return pending_.size(); }
 
+  using Key = std::pair<std::string, std::string>;  ///< (operator, command id)
+  /// The remembered ids, oldest first (the duplicate window).
+  const std::deque<Key>& window() const { return seen_order_; }
+  /// Ids admitted since construction (restored ones included): the journal's high-water mark.
+  std::uint64_t admitted_total() const { return admitted_total_; }
+  /// Remembers `ids` (oldest first) as admitted, after a restart.
+  void restore_window(const std::vector<Key>& ids);
+
  private:
   struct Pending {
     Reply template_reply;  ///< kind, robot, ids
@@ -61,11 +69,11 @@ class ReplyTracker {
     std::size_t outstanding = 0;
     std::vector<std::string> refusals;
   };
-  using Key = std::pair<std::string, std::string>;  ///< (operator, command id)
   Clock::duration timeout_;
   std::size_t remembered_;
   std::set<Key> seen_;
   std::deque<Key> seen_order_;
+  std::uint64_t admitted_total_ = 0;
   std::map<Key, Pending> pending_;
   std::map<Key, Group> groups_;
   std::optional<Reply> finish_member(const Pending& p, bool accepted, const std::string& why);

@@ -58,6 +58,15 @@ std::optional<std::string> VictimRegistry::label(std::uint32_t id, VictimLabel l
   return std::nullopt;
 }
 
+void VictimRegistry::restore(const std::vector<VictimRecord>& records) {
+  records_.clear();
+  next_id_ = 1;
+  for (const VictimRecord& r : records) {
+    records_[r.id] = r;
+    next_id_ = std::max(next_id_, r.id + 1);
+  }
+}
+
 const VictimRecord* VictimRegistry::find(std::uint32_t id) const {
   auto it = records_.find(id);
   return it == records_.end() ? nullptr : &it->second;

@@ -45,6 +45,9 @@ class VictimRegistry {
   /// An operator's label. Returns the reason if it cannot be applied.
   std::optional<std::string> label(std::uint32_t id, VictimLabel label, const std::string& operator_id, SimTime now);
 
+  /// Replaces the records with `records` (after a restart); new ids continue above theirs.
+  void restore(const std::vector<VictimRecord>& records);
+
   const VictimRecord* find(std::uint32_t id) const;
   const std::map<std::uint32_t, VictimRecord>& records() const { return records_; }
 

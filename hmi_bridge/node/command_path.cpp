@@ -6,6 +6,7 @@
 #include "common/core/log.h"
 #include "common/core/overloaded.h"
 #include "hmi_bridge/convert/bridge_convert.h"
+#include "hmi_bridge/node/journal_open.h"
 
 namespace usar::bridge {
 namespace {
@@ -37,6 +38,10 @@ CommandPath::CommandPath(const Profile& profile, dds::Participant& participant, 
       gateway_(gateway_options(profile)),
       registry_(profile, participant, console) {
   for (const auto& id : profile.robot_ids()) knowledge_.robot_seen(id);
+  // The mission's journal: restored, then republished for consoles (a new writer has no history).
+  journal_ = open_bridge_journal(profile, gateway_, registry_.registry());
+  for (const auto& [id, r] : registry_.registry().records()) registry_.publish_victim(id, knowledge_);
+  publish_counts(gateway_.counter().snapshot(), clock_.now().time);
 }
 
 void CommandPath::handle(const OperatorCommand& c, std::uint64_t ws_client) {
@@ -101,6 +106,7 @@ void CommandPath::set_behaviours(RobotKnowledge k) {
 void CommandPath::on_candidates(const std::string& robot, Tick tick, std::vector<Candidate> candidates) {
   std::lock_guard<std::mutex> lock(mutex_);
   registry_.on_candidates(robot, tick, std::move(candidates), clock_.now().time, knowledge_);
+  journal_changes();  // new victims the robots found (nothing was acknowledged for them)
 }
 
 void CommandPath::start_progress(dds::Participant& participant) {
@@ -134,6 +140,7 @@ void CommandPath::publish_counts(const std::vector<InteractionCounter::Snapshot>
 
 // Carries out the gateway's actions in order.
 void CommandPath::execute(const GatewayActions& actions, SimClock::Now clock) {
+  if (!actions.empty()) journal_changes();
   for (const auto& action : actions)
     std::visit(Overloaded{[&](const ForwardAction& f) { forward(f); },
                           [&](const PublishVictimAction& v) { registry_.publish_victim(v.victim_id, knowledge_); },
@@ -152,6 +159,15 @@ void CommandPath::forward(const ForwardAction& f) {
                         [](const SelectCommand&) {},  // decided by the gateway, never forwarded
                         [](const LabelCommand&) {}},
              f.command);
+}
+
+void CommandPath::journal_changes() {
+  if (!journal_) return;
+  try {
+    journal_->record(gateway_, registry_.registry());
+  } catch (const std::exception& e) {
+    log::error("hmi") << "not journaled (it will not survive a restart): " << e.what();
+  }
 }
 
 // The single place a reply leaves the bridge.

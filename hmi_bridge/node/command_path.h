@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/dds/endpoint.h"
+#include "hmi_bridge/core/bridge_journal.h"
 #include "hmi_bridge/core/command_gateway.h"
 #include "hmi_bridge/core/fleet_knowledge.h"
 #include "hmi_bridge/core/periodic_schedule.h"
@@ -75,6 +76,7 @@ class CommandPath {
   void execute(const GatewayActions& actions, SimClock::Now clock);  // caller holds mutex_
   void forward(const ForwardAction& f);
   void send_reply(const ReplyAction& a, SimClock::Now clock);  // caller holds mutex_
+  void journal_changes();  // caller holds mutex_: write-ahead, before anything it covers goes out
 
   const SimClock& clock_;
   ConsoleServer& console_;
@@ -92,6 +94,7 @@ class CommandPath {
   FleetKnowledge knowledge_;
   CommandGateway gateway_;
   RegistryPublisher registry_;
+  std::unique_ptr<BridgeJournal> journal_;  ///< registry, counts, command ids (hmi.journal_path)
   std::uint64_t published_counts_version_ = 0;
 };
 

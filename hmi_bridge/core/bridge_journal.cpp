@@ -1,0 +1,211 @@
+#include "hmi_bridge/core/bridge_journal.h"
+
+#include <algorithm>
+#include <set>
+#include <stdexcept>
+
+namespace usar::bridge {
+
+namespace {
+
+using journal::Json;
+
+constexpr const char* kWhat = "the bridge journal";
+constexpr std::size_t kIdsPerRecord = 500;  ///< command ids per compacted record
+
+Json victim_json(const VictimRecord& r) {
+  return Json{{"v", 1},
+              {"seq", 0},
+              {"kind", "victim"},
+              {"id", r.id},
+              {"x", r.position.x()},
+              {"y", r.position.y()},
+              {"label", victim_label_name(r.label)},
+              {"label_source", r.label_source},
+              {"labelled_by", r.labelled_by},
+              {"first_seen_by", r.first_seen_by},
+              {"first_seen_ns", r.first_seen.ns},
+              {"labelled_at_ns", r.labelled_at.ns},
+              {"sightings", r.sightings}};
+}
+
+Json counts_json(const InteractionCounter::Snapshot& s) {
+  Json entries = Json::array();
+  for (const auto& e : s.entries) entries.push_back(Json::array({e.robot_id, e.kind, e.count}));
+  return Json{{"v", 1}, {"seq", 0}, {"kind", "counts"}, {"operator", s.operator_id}, {"rejected", s.rejected},
+              {"entries", std::move(entries)}};
+}
+
+Json ids_json(std::deque<ReplyTracker::Key>::const_iterator from, std::deque<ReplyTracker::Key>::const_iterator to) {
+  Json ids = Json::array();
+  for (auto it = from; it != to; ++it) ids.push_back(Json::array({it->first, it->second}));
+  return Json{{"v", 1}, {"seq", 0}, {"kind", "commands"}, {"ids", std::move(ids)}};
+}
+
+// Each reader names the member it missed; all throw Json's type_error on a wrong type.
+bool decode_victim(const Json& j, VictimRecord& r, std::string& error) {
+  const std::string label = j.at("label").get<std::string>();
+  if (label == "real") r.label = VictimLabel::kReal;
+  else if (label == "negative") r.label = VictimLabel::kNegative;
+  else if (label == "unknown") r.label = VictimLabel::kUnknown;
+  else {
+    error = "unknown victim label '" + label + "' (allowed: real, negative, unknown)";
+    return false;
+  }
+  r.id = j.at("id").get<std::uint32_t>();
+  r.position = Vec2(j.at("x").get<double>(), j.at("y").get<double>());
+  r.label_source = j.at("label_source").get<std::string>();
+  r.labelled_by = j.at("labelled_by").get<std::string>();
+  r.first_seen_by = j.at("first_seen_by").get<std::string>();
+  r.first_seen = SimTime{j.at("first_seen_ns").get<std::int64_t>()};
+  r.labelled_at = SimTime{j.at("labelled_at_ns").get<std::int64_t>()};
+  r.sightings = j.at("sightings").get<std::uint32_t>();
+  if (r.id == 0) {
+    error = "victim id 0 is not a valid id";
+    return false;
+  }
+  return true;
+}
+
+InteractionCounter::Snapshot decode_counts(const Json& j) {
+  InteractionCounter::Snapshot s;
+  s.operator_id = j.at("operator").get<std::string>();
+  s.rejected = j.at("rejected").get<std::uint64_t>();
+  for (const Json& e : j.at("entries")) {
+    InteractionCounter::Entry x{e.at(0).get<std::string>(), e.at(1).get<std::string>(), e.at(2).get<std::uint64_t>()};
+    s.total += x.count;
+    s.entries.push_back(std::move(x));
+  }
+  return s;
+}
+
+}  // namespace
+
+const char* victim_label_name(VictimLabel l) {
+  switch (l) {
+    case VictimLabel::kReal: return "real";
+    case VictimLabel::kNegative: return "negative";
+    case VictimLabel::kUnknown: return "unknown";
+  }
+  return "unknown";
+}
+
+BridgeReplay decode_bridge_journal(const journal::Replay& raw, const std::string& path) {
+  BridgeReplay out;
+  out.problems = raw.problems;
+  std::map<std::uint32_t, VictimRecord> victims;
+  std::map<std::string, InteractionCounter::Snapshot> counts;
+  for (const journal::Entry& e : raw.entries) {
+    if (journal::mission_of(e.record)) continue;
+    const std::string where = path + ":" + std::to_string(e.line) + ": ";
+    std::string error;
+    try {
+      const auto v = e.record.find("v");
+      if (v == e.record.end() || !v->is_number_unsigned() || v->get<std::uint64_t>() != 1) {
+        out.problems.push_back(where + "record version is missing or not 1 (this build reads version 1); skipped");
+        continue;
+      }
+      const std::string kind = e.record.at("kind").get<std::string>();
+      if (kind == "victim") {
+        VictimRecord r;
+        if (!decode_victim(e.record, r, error)) {
+          out.problems.push_back(where + error + "; skipped");
+          continue;
+        }
+        victims[r.id] = r;
+      } else if (kind == "counts") {
+        InteractionCounter::Snapshot s = decode_counts(e.record);
+        counts[s.operator_id] = std::move(s);
+      } else if (kind == "commands") {
+        for (const Json& id : e.record.at("ids"))
+          out.state.command_ids.emplace_back(id.at(0).get<std::string>(), id.at(1).get<std::string>());
+      } else {
+        out.problems.push_back(where + "unknown record kind '" + kind + "' (allowed: victim, counts, commands); skipped");
+        continue;
+      }
+      ++out.records;
+    } catch (const Json::exception& x) {
+      out.problems.push_back(where + "a field is missing or of the wrong type (" + x.what() + "); skipped");
+    }
+  }
+  for (auto& [id, r] : victims) out.state.victims.push_back(std::move(r));
+  for (auto& [op, s] : counts) out.state.counts.push_back(std::move(s));
+  return out;
+}
+
+std::vector<std::string> drop_foreign_robots(BridgeState& state, const std::vector<std::string>& robots) {
+  const std::set<std::string> running(robots.begin(), robots.end());
+  std::map<std::string, int> dropped;
+  std::vector<VictimRecord> kept;
+  for (VictimRecord& r : state.victims) {
+    if (r.first_seen_by.empty() || running.count(r.first_seen_by) != 0)
+      kept.push_back(std::move(r));
+    else
+      ++dropped[r.first_seen_by];
+  }
+  state.victims = std::move(kept);
+  std::vector<std::string> out;
+  for (const auto& [robot, n] : dropped)
+    out.push_back(std::to_string(n) + " victim(s) first seen by " + robot +
+                  ", which is not in the running world, not restored");
+  return out;
+}
+
+BridgeJournal::BridgeJournal(const std::string& path, bool sync, std::uint64_t next_seq, bool ends_mid_line,
+                             const std::string& mission, int compact_kib, const BridgeState& restored,
+                             std::uint64_t restored_ids_total)
+    : file_(path, kWhat, sync, next_seq, ends_mid_line, mission),
+      compact_at_(static_cast<std::uint64_t>(std::max(4, compact_kib)) * 1024u),
+      threshold_(compact_at_),
+      ids_journaled_(restored_ids_total) {
+  for (const VictimRecord& r : restored.victims)
+    victims_[r.id] = VictimKey{r.label, r.label_source, r.labelled_by, r.labelled_at.ns};
+  for (const auto& s : restored.counts) counts_[s.operator_id] = CountsKey{s.total, s.rejected, s.entries.size()};
+}
+
+std::size_t BridgeJournal::record(const CommandGateway& gateway, const VictimRegistry& registry) {
+  std::vector<Json> out;
+  std::vector<std::pair<std::uint32_t, VictimKey>> victims;
+  for (const auto& [id, r] : registry.records()) {
+    VictimKey k{r.label, r.label_source, r.labelled_by, r.labelled_at.ns};
+    auto it = victims_.find(id);
+    if (it != victims_.end() && it->second == k) continue;
+    out.push_back(victim_json(r));
+    victims.emplace_back(id, std::move(k));
+  }
+  std::vector<std::pair<std::string, CountsKey>> counts;
+  for (const auto& s : gateway.counter().snapshot()) {
+    CountsKey k{s.total, s.rejected, s.entries.size()};
+    auto it = counts_.find(s.operator_id);
+    if (it != counts_.end() && it->second == k) continue;
+    out.push_back(counts_json(s));
+    counts.emplace_back(s.operator_id, k);
+  }
+  const ReplyTracker& t = gateway.tracker();
+  const std::uint64_t fresh = std::min<std::uint64_t>(t.admitted_total() - ids_journaled_, t.window().size());
+  if (fresh > 0) out.push_back(ids_json(t.window().end() - static_cast<std::ptrdiff_t>(fresh), t.window().end()));
+  if (out.empty()) return 0;
+  const std::size_t n = out.size();
+  file_.append_all(std::move(out));  // durable before anything it covers goes out
+  for (auto& [id, k] : victims) victims_[id] = std::move(k);
+  for (auto& [op, k] : counts) counts_[op] = k;
+  ids_journaled_ = t.admitted_total();
+  if (file_.bytes() > compact_at_) compact(gateway, registry);
+  return n;
+}
+
+void BridgeJournal::compact(const CommandGateway& gateway, const VictimRegistry& registry) {
+  std::vector<Json> all;
+  for (const auto& [id, r] : registry.records()) all.push_back(victim_json(r));
+  for (const auto& s : gateway.counter().snapshot()) all.push_back(counts_json(s));
+  const auto& w = gateway.tracker().window();
+  for (std::size_t i = 0; i < w.size(); i += kIdsPerRecord)
+    all.push_back(ids_json(w.begin() + static_cast<std::ptrdiff_t>(i),
+                           w.begin() + static_cast<std::ptrdiff_t>(std::min(w.size(), i + kIdsPerRecord))));
+  file_.compact(std::move(all));
+  ++compactions_;
+  // What must be kept may itself be large: compact again only once the file doubled past it.
+  compact_at_ = std::max(threshold_, 2 * file_.bytes());
+}
+
+}  // namespace usar::bridge

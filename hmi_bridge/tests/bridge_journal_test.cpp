@@ -1,0 +1,161 @@
+// The bridge's journal (victim registry, interaction counts, command ids): what a restart
+// restores equals what was acknowledged, damaged tails are skipped, compaction keeps it bounded.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+
+#include "hmi_bridge/core/bridge_journal.h"
+#include "hmi_bridge/core/command_gateway.h"
+#include "tests/support/temp_dir.h"
+
+namespace usar::bridge {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// One bridge's state and its journal at `path`, restored from what the file holds.
+struct Bridge {
+  explicit Bridge(const std::string& path, int compact_kib = 4096, std::vector<std::string> robots = {"robot_1", "robot_2"})
+      : gateway(CommandGateway::Options{}), registry(0.5) {
+    knowledge.robot_seen("robot_1");
+    knowledge.robot_seen("robot_2");
+    knowledge.set_arena(20, 20);
+    const journal::Replay raw = journal::read(path, "the bridge journal");
+    replay = decode_bridge_journal(raw, path);
+    dropped = drop_foreign_robots(replay.state, robots);
+    registry.restore(replay.state.victims);
+    gateway.restore(replay.state.command_ids, replay.state.counts);
+    for (const auto& [id, r] : registry.records()) knowledge.set_victim({id, r.label});
+    journal = std::make_unique<BridgeJournal>(path, false, raw.last_seq + 1, raw.ends_mid_line, "m1-test", compact_kib,
+                                              replay.state, gateway.tracker().admitted_total());
+  }
+  // A command as CommandPath runs it: the gateway decides, the journal records, then replies go out.
+  std::vector<Reply> command(const OperatorCommand& c) {
+    const GatewayActions a = gateway.handle(c, 0, knowledge, registry, SimTime::from_seconds(3), Clock::now());
+    journal->record(gateway, registry);
+    std::vector<Reply> out;
+    for (const auto& x : a)
+      if (const auto* r = std::get_if<ReplyAction>(&x)) out.push_back(r->reply);
+    return out;
+  }
+  void sight(const std::string& robot, Vec2 where) {
+    for (std::uint32_t id : registry.on_candidates(robot, {{where, VictimLabel::kUnknown}}, SimTime::from_seconds(1)))
+      knowledge.set_victim({id, registry.find(id)->label});
+    journal->record(gateway, registry);
+  }
+  FleetKnowledge knowledge;
+  CommandGateway gateway;
+  VictimRegistry registry;
+  BridgeReplay replay;
+  std::vector<std::string> dropped;
+  std::unique_ptr<BridgeJournal> journal;
+};
+
+TEST(BridgeJournal, ARestartRestoresLabelsWhoLabelledThemCountsAndTheCommandIdWindow) {
+  usar::testing::TempDir dir("usar_bridge_journal");
+  const std::string path = (dir / "bridge.journal").string();
+  {
+    Bridge b(path);
+    b.sight("robot_1", Vec2(5, 5));
+    b.sight("robot_2", Vec2(9, 2));
+    ASSERT_TRUE(b.command(LabelCommand{{"l-1", "alice", "robot_1"}, 1, VictimLabel::kReal})[0].accepted);
+    ASSERT_TRUE(b.command(LabelCommand{{"l-2", "bob", "robot_2"}, 2, VictimLabel::kNegative})[0].accepted);
+    ASSERT_FALSE(b.command(LabelCommand{{"l-3", "bob", "robot_2"}, 99, VictimLabel::kReal})[0].accepted);
+  }  // "killed": only the file survives
+  Bridge r(path);
+  EXPECT_TRUE(r.replay.problems.empty());
+  ASSERT_EQ(r.registry.records().size(), 2u);
+  const VictimRecord* v1 = r.registry.find(1);
+  ASSERT_NE(v1, nullptr);
+  EXPECT_EQ(v1->label, VictimLabel::kReal);
+  EXPECT_EQ(v1->labelled_by, "alice");
+  EXPECT_EQ(v1->label_source, "operator");
+  EXPECT_EQ(v1->first_seen_by, "robot_1");
+  EXPECT_EQ(r.registry.find(2)->labelled_by, "bob");
+  EXPECT_EQ(r.gateway.counter().count_of("alice", "robot_1", "victim_label"), 1u);
+  EXPECT_EQ(r.gateway.counter().snapshot().back().rejected, 1u) << "bob's refused label";
+  // The command-id window survives: a repeated id is refused, not executed twice.
+  const auto again = r.command(LabelCommand{{"l-1", "alice", "robot_1"}, 1, VictimLabel::kNegative});
+  EXPECT_FALSE(again[0].accepted);
+  EXPECT_NE(again[0].reason.find("duplicate command id 'l-1'"), std::string::npos) << again[0].reason;
+  EXPECT_EQ(r.registry.find(1)->label, VictimLabel::kReal);
+  // New victims get new ids (never reused).
+  r.sight("robot_1", Vec2(15, 15));
+  EXPECT_NE(r.registry.find(3), nullptr);
+}
+
+TEST(BridgeJournal, ControlWithoutTheJournalTheSameIdsAreForgotten) {
+  usar::testing::TempDir dir("usar_bridge_journal");
+  {
+    Bridge b((dir / "a.journal").string());
+    b.command(SelectCommand{{"s-1", "alice", "robot_1"}});
+  }
+  Bridge other((dir / "b.journal").string());
+  EXPECT_TRUE(other.command(SelectCommand{{"s-1", "alice", "robot_1"}})[0].accepted);
+  EXPECT_TRUE(other.registry.records().empty());
+}
+
+TEST(BridgeJournal, ATornLastRecordIsSkippedAndEverythingBeforeItRestored) {
+  usar::testing::TempDir dir("usar_bridge_journal");
+  const std::string path = (dir / "bridge.journal").string();
+  {
+    Bridge b(path);
+    b.sight("robot_1", Vec2(5, 5));
+    b.command(LabelCommand{{"l-1", "alice", "robot_1"}, 1, VictimLabel::kReal});
+  }
+  std::ofstream(path, std::ios::app) << "89abcdef {\"v\":1,\"seq\":9,\"kind\":\"vic";
+  Bridge r(path);
+  ASSERT_EQ(r.replay.problems.size(), 1u);
+  EXPECT_NE(r.replay.problems[0].find("truncated record"), std::string::npos);
+  EXPECT_EQ(r.registry.find(1)->label, VictimLabel::kReal);
+  r.command(SelectCommand{{"s-1", "alice", "robot_1"}});
+  Bridge again(path);
+  EXPECT_EQ(again.replay.problems.size(), 1u) << "the torn line stays isolated: " << again.replay.problems.back();
+  EXPECT_EQ(again.gateway.tracker().window().back().second, "s-1");
+}
+
+TEST(BridgeJournal, VictimsOfRobotsNotInTheWorldAreNotRestored) {
+  usar::testing::TempDir dir("usar_bridge_journal");
+  const std::string path = (dir / "bridge.journal").string();
+  {
+    Bridge b(path);
+    b.sight("robot_1", Vec2(5, 5));
+    b.sight("robot_2", Vec2(9, 2));
+  }
+  Bridge one(path, 4096, {"robot_1"});
+  EXPECT_EQ(one.registry.records().size(), 1u);
+  ASSERT_EQ(one.dropped.size(), 1u);
+  EXPECT_NE(one.dropped[0].find("robot_2"), std::string::npos);
+}
+
+TEST(BridgeJournal, ALongMissionIsCompactedWhileRunningAndStaysBoundedWithNothingLost) {
+  usar::testing::TempDir dir("usar_bridge_journal");
+  const std::string path = (dir / "bridge.journal").string();
+  std::uint64_t max_bytes = 0;
+  {
+    Bridge b(path, 64);
+    b.sight("robot_1", Vec2(5, 5));
+    for (int i = 0; i < 30000; ++i) {
+      b.command(SelectCommand{{"s-" + std::to_string(i), "alice", i % 2 ? "robot_1" : "robot_2"}});
+      max_bytes = std::max(max_bytes, b.journal->bytes());
+    }
+    b.command(LabelCommand{{"l-1", "alice", "robot_1"}, 1, VictimLabel::kReal});
+    EXPECT_GT(b.journal->compactions(), 5u);
+  }
+  // Bounded by twice what a compaction keeps (the 20000-id window, about 440 KiB) at most.
+  EXPECT_LE(max_bytes, 2u * 1024u * 1024u);
+  Bridge r(path);
+  EXPECT_TRUE(r.replay.problems.empty());
+  EXPECT_EQ(r.registry.find(1)->label, VictimLabel::kReal);
+  EXPECT_EQ(r.gateway.tracker().window().size(), 20000u) << "the window, whole";
+  EXPECT_FALSE(r.command(SelectCommand{{"s-29999", "alice", "robot_1"}})[0].accepted) << "the newest id is remembered";
+  EXPECT_FALSE(r.command(SelectCommand{{"s-10001", "alice", "robot_1"}})[0].accepted) << "the oldest kept id too";
+  EXPECT_TRUE(r.command(SelectCommand{{"s-5", "alice", "robot_1"}})[0].accepted) << "beyond the window: forgotten";
+  const journal::Replay raw = journal::read(path, "the bridge journal");
+  for (std::size_t i = 1; i < raw.entries.size(); ++i) ASSERT_EQ(raw.entries[i].seq, raw.entries[i - 1].seq + 1);
+}
+
+}  // namespace
+}  // namespace usar::bridge
