@@ -14,6 +14,7 @@
 #include "system/node/node_main.h"
 #include "system/profile/profile.h"
 #include "launcher/compose.h"
+#include "launcher/mission.h"
 #include "launcher/monitor.h"
 #include "launcher/process_plan.h"
 #include "launcher/supervisor.h"
@@ -33,14 +34,17 @@ std::string bin_dir() {
 int main(int argc, char** argv) {
   using namespace usar;
   return node::run("launch", [&] {
-    bool quiet = false, compose = false;
+    bool quiet = false, compose = false, new_mission = false, resume = false;
     node::Args args;
     cli::ArgParser parser(
-        "usage: usar_launch PROFILE [--duration S] [--domain N] [--set key=value]... [--quiet] [--compose]",
+        "usage: usar_launch PROFILE [--duration S] [--domain N] [--set key=value]... [--quiet] [--compose]"
+        " [--new-mission | --resume]",
         "Starts every service of PROFILE as its own process and stops them together.");
     node::add_service_flags(parser, args);
     parser.flag("--quiet", "no live status lines", quiet)
         .flag("--compose", "print the docker-compose file of PROFILE instead of running it", compose)
+        .flag("--new-mission", "start a new mission: the journals of the last one are set aside", new_mission)
+        .flag("--resume", "continue the last mission (an error if it ran on another world)", resume)
         .positionals("PROFILE", "a name in config/ (default, lockstep, ...) or a path to a YAML profile",
                      args.positional, 1, 1);
     if (!parser.parse(argc, argv)) return 0;
@@ -65,6 +69,12 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
 
     std::filesystem::create_directories(profile.launch.run_dir);
+    if (new_mission && resume) throw cli::UsageError("--new-mission and --resume exclude each other");
+    for (const auto& line : launch::begin_mission(profile, new_mission ? journal::MissionStart::kNew
+                                                          : resume  ? journal::MissionStart::kResume
+                                                                    : journal::MissionStart::kAuto))
+      std::printf("[launch] %s\n", line.c_str());
+    std::fflush(stdout);
     launch::Supervisor sup(bin_dir(), profile.launch.stop_grace_s, isatty(STDOUT_FILENO) != 0);
     for (const auto& spec : launch::plan_processes(profile, profile_path, overrides)) sup.start(spec);
 

@@ -32,6 +32,12 @@ usar_gtest(integration_merged_map_seq_test
   LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 120)
 add_dependencies(integration_merged_map_seq_test ${USAR_SERVICE_TARGETS})
 
+# Durable mission data: kill -9 at random moments, missions per world (issue 21).
+usar_gtest(integration_durable_test
+  SOURCES integration/durable_test.cpp
+  LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 240)
+add_dependencies(integration_durable_test ${USAR_SERVICE_TARGETS})
+
 usar_gtest(integration_intervention_test
   SOURCES integration/intervention_test.cpp
   LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 240)

@@ -46,16 +46,20 @@ std::string log_path_for(const std::string& name) {
   return dir + "/" + name + "." + std::to_string(getpid()) + ".log";
 }
 
-// The working directory of a test's services: one per test case, so what they keep under
-// run/ (journals, the mission) is shared by the processes of one case (a restart continues
-// it) and never by two cases or two test programs running at once.
-std::string state_dir_for_test() {
+}  // namespace
+
+// One per test case, so what the services keep under run/ (journals, the mission) is shared by
+// the processes of one case (a restart continues it) and never by two cases or two test
+// programs running at once.
+std::string state_dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   const std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : std::string("no_test");
   const std::string dir = build_dir() + "/tests/state/" + std::to_string(getpid()) + "_" + name;
   std::filesystem::create_directories(dir);
   return dir;
 }
+
+namespace {
 
 process::ChildOptions options_for(const std::string& program, const std::vector<std::string>& args,
                                   const std::vector<std::string>& extra_env, const std::string& log) {
@@ -65,7 +69,7 @@ process::ChildOptions options_for(const std::string& program, const std::vector<
   o.env = extra_env;
   o.output = process::OutputMode::kFile;
   o.output_file = log;
-  o.working_dir = state_dir_for_test();
+  o.working_dir = state_dir();
   o.stop_grace = std::chrono::seconds(3);
   return o;
 }

@@ -43,6 +43,9 @@ class Process {
 
 /// <build>/bin/<name>.
 std::string bin(const std::string& name);
+/// The working directory of the services this test case starts (one per case, created):
+/// what they keep under run/ (journals, mission.json) is there.
+std::string state_dir();
 /// The source tree root (USAR_SOURCE_DIR).
 std::string source_dir();
 /// The build tree root (USAR_BUILD_DIR).

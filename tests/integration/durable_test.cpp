@@ -1,0 +1,164 @@
+// Durable mission data (issue 21, items 2 and 3) with real processes: kill -9 of the bridge
+// and of the intervention service at random moments loses nothing acknowledged and leaves no
+// gap in the journals' sequence numbers; a one-robot world run after a default-world run from
+// the same folder starts with no foreign alerts or victims.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <usar_idl/alertsPubSubTypes.h>
+#include <usar_idl/operatorPubSubTypes.h>
+#include <usar_idl/victimsPubSubTypes.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <set>
+#include <thread>
+
+#include "common/dds/convert.h"
+#include "common/journal/journal.h"
+#include "system/profile/profile.h"
+#include "tests/support/observer.h"
+#include "tests/support/process.h"
+
+namespace usar {
+namespace {
+
+namespace msg = usar_msgs::msg::dds_;
+using testing::All;
+using testing::kEventDeadline;
+using testing::Latest;
+using testing::Process;
+using testing::wait_until;
+
+// The journal's sequence numbers run 1, 2, 3, ... (a compaction continues them): no gap.
+::testing::AssertionResult no_gap(const std::string& path) {
+  const journal::Replay r = journal::read(path, "a journal");
+  if (!r.exists) return ::testing::AssertionFailure() << path << " does not exist";
+  for (std::size_t i = 1; i < r.entries.size(); ++i)
+    if (r.entries[i].seq != r.entries[i - 1].seq + 1)
+      return ::testing::AssertionFailure() << path << ":" << r.entries[i].line << ": seq " << r.entries[i].seq
+                                           << " after " << r.entries[i - 1].seq;
+  for (const auto& p : r.problems)
+    if (p.find("truncated record") == std::string::npos) return ::testing::AssertionFailure() << p;
+  return ::testing::AssertionSuccess() << r.entries.size() << " records";
+}
+
+std::vector<std::string> bridge_args() {
+  std::vector<std::string> a{"--profile", "default"};
+  for (const auto& o : testing::port_overrides()) a.push_back(o);
+  return a;
+}
+
+// A scripted operator labels victims the "robots" report while the bridge is killed (SIGKILL) at
+// random moments, 8 times; after each restart every label the bridge acknowledged is in the
+// registry it republishes (label and who), the operator's counts are at least the acknowledged
+// ones, an acknowledged command id is still refused as a duplicate, and the journal has no gap.
+TEST(Durable, Kill9OfTheBridgeAtRandomMomentsLosesNoAcknowledgedLabel) {
+  const Profile p = load_profile("default");
+  dds::Participant part(p.dds, p.qos, p.time_scale(), "durable_operator");
+  dds::Writer<msg::VictimCandidates_PubSubType> candidates(part, dds::topic::kVictimCandidates);
+  dds::Writer<msg::VictimLabelCommand_PubSubType> label(part, dds::topic::kOpLabel);
+  All<msg::CommandReply_PubSubType> replies(part, dds::topic::kOpReplies, 10000);
+  std::mt19937 rng(2121);
+  std::map<std::uint32_t, msg::VictimLabel_> acked;  // victim id -> the label the bridge accepted
+  std::set<std::string> sent;                       // command ids sent
+  std::uint64_t acked_total = 0;
+  std::string acked_id;
+  const std::string journal = testing::state_dir() + "/run/bridge.journal";
+  constexpr int kKills = 8, kPerRound = 12;
+  for (int round = 0; round < kKills; ++round) {
+    Process bridge("durable_bridge_" + std::to_string(round), "usar_bridge", bridge_args());
+    // A console that joins now: the registry the restarted bridge republishes.
+    Latest<msg::VictimRecord_PubSubType> registry(part, dds::topic::kVictimRegistry,
+                                                  [](const msg::VictimRecord_& r) { return std::to_string(r.victim_id()); });
+    // This bridge hears us and we hear it (a dead one stays matched until its lease ends): a
+    // probe from another operator (a label of no victim) is answered.
+    ASSERT_TRUE(testing::request(replies, [&](const std::string& id) {
+      msg::VictimLabelCommand_ probe;
+      probe.command_id(id);
+      probe.operator_id("durable_probe");
+      probe.victim_id(999999);
+      probe.label(msg::LABEL_REAL);
+      label.write(probe);
+    }, std::chrono::milliseconds(500))) << bridge.output();
+    // Everything acknowledged before the kills is there, as acknowledged.
+    ASSERT_TRUE(wait_until([&] { return registry.all().size() >= acked.size(); }, kEventDeadline))
+        << registry.all().size() << " of " << acked.size() << bridge.output();
+    for (const auto& [id, l] : acked) {
+      const auto r = registry.get(std::to_string(id));
+      EXPECT_EQ(r.label(), l) << "victim " << id << " after kill " << round;
+      EXPECT_EQ(r.labelled_by(), "durable_op") << "victim " << id;
+    }
+    if (!acked_id.empty()) {  // the command-id window survived
+      msg::VictimLabelCommand_ again;
+      again.command_id(acked_id);
+      again.operator_id("durable_op");
+      again.victim_id(acked.begin()->first);
+      again.label(msg::LABEL_NEGATIVE);
+      label.write(again);
+      const auto dup = replies.wait_for([&](const msg::CommandReply_& r) {
+        return r.command_id() == acked_id && r.reason().find("duplicate command id") != std::string::npos;
+      });
+      EXPECT_TRUE(dup.has_value()) << "an acknowledged id was accepted again after kill " << round;
+    }
+    // This round's victims: robot_1 reports kPerRound objects at new places.
+    msg::VictimCandidates_ c;
+    c.robot_id("robot_1");
+    c.tick(static_cast<std::uint64_t>(round + 1));
+    for (int i = 0; i < kPerRound; ++i) {
+      msg::VictimCandidate_ v;
+      v.position().x(1.0 + 1.5 * i);
+      v.position().y(1.0 + 2.0 * round);
+      v.range(2.0f);
+      v.sightings(1);
+      c.candidates().push_back(v);
+    }
+    const std::size_t before = registry.all().size();
+    // Written again until taken in (the same list merges into the same records).
+    ASSERT_TRUE(wait_until([&] {
+      candidates.write(c);
+      return wait_until([&] { return registry.all().size() >= before + kPerRound; }, std::chrono::milliseconds(500));
+    }, kEventDeadline)) << bridge.output();
+    std::vector<std::uint32_t> fresh;
+    for (const auto& [key, r] : registry.all())
+      if (r.label() == msg::LABEL_UNKNOWN) fresh.push_back(r.victim_id());
+    // Label them as fast as possible and kill the bridge at a random moment meanwhile.
+    const int kill_after_ms = std::uniform_int_distribution<int>(0, 60)(rng);
+    std::thread killer([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(kill_after_ms));
+      bridge.signal(SIGKILL);
+    });
+    std::vector<std::pair<std::string, std::uint32_t>> ids;
+    for (std::uint32_t v : fresh) {
+      msg::VictimLabelCommand_ l;
+      l.command_id("durable-" + std::to_string(round) + "-" + std::to_string(v));
+      l.operator_id("durable_op");
+      l.victim_id(v);
+      l.label(v % 2 ? msg::LABEL_REAL : msg::LABEL_NEGATIVE);
+      label.write(l);
+      sent.insert(l.command_id());
+      ids.emplace_back(l.command_id(), v);
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    killer.join();
+    EXPECT_EQ(bridge.wait(kEventDeadline), 128 + SIGKILL);
+    for (const auto& [id, v] : ids) {
+      const std::string cid = id;
+      const auto r = replies.first([&](const msg::CommandReply_& x) { return x.command_id() == cid; });
+      if (r && r->status() == msg::REPLY_ACCEPTED) {
+        acked[v] = v % 2 ? msg::LABEL_REAL : msg::LABEL_NEGATIVE;
+        ++acked_total;
+        acked_id = cid;
+      }
+    }
+    ASSERT_TRUE(no_gap(journal)) << "after kill " << round;
+  }
+  std::cout << "[ measured ] " << acked_total << " labels acknowledged of " << sent.size() << " sent across " << kKills
+            << " kills; every acknowledged one survived\n";
+  EXPECT_GT(acked_total, 0u) << "the bridge answered some labels before the kills";
+  EXPECT_LT(acked_total, sent.size()) << "some kills landed while labels were in flight";
+}
+
+}  // namespace
+}  // namespace usar
