@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <random>
 #include <set>
@@ -158,6 +159,97 @@ TEST(Durable, Kill9OfTheBridgeAtRandomMomentsLosesNoAcknowledgedLabel) {
             << " kills; every acknowledged one survived\n";
   EXPECT_GT(acked_total, 0u) << "the bridge answered some labels before the kills";
   EXPECT_LT(acked_total, sent.size()) << "some kills landed while labels were in flight";
+}
+
+// The issue's case: a run on the default world (3 robots) leaves alerts for robot_1..3 and a
+// victim robot_3 found; a one-robot world run from the same folder then starts clean (no alert
+// or victim of robot_2 or robot_3 is restored or raised), the earlier journals set aside. A
+// control: running the one-robot world again continues its own mission (its alert restored).
+TEST(Durable, AOneRobotWorldAfterADefaultWorldRunStartsWithNoForeignAlertsOrVictims) {
+  auto args = [](int robots) {
+    std::vector<std::string> a = bridge_args();
+    for (const std::string& o : std::vector<std::string>{"intervention.recognisers.controller_offline.params.startup_grace_s=1",
+                                 "world.generator.robots=" + std::to_string(robots)})
+      a.insert(a.end(), {"--set", o});
+    return a;
+  };
+  // One run: sim, intervention service and bridge, no controllers (so controller_offline is raised
+  // for every robot); `during` runs while they are up, with a fresh console.
+  auto run = [&](int robots, const std::function<void(dds::Participant&)>& during) {
+    const Profile p = load_profile("default", {"world.generator.robots=" + std::to_string(robots)});
+    Process sim("durable_sim_" + std::to_string(robots), "usar_sim", args(robots));
+    Process iv("durable_intervention_" + std::to_string(robots), "usar_intervention", args(robots));
+    Process bridge("durable_bridge_w" + std::to_string(robots), "usar_bridge", args(robots));
+    {
+      dds::Participant part(p.dds, p.qos, p.time_scale(), "durable_console");
+      during(part);
+    }
+    EXPECT_EQ(bridge.stop(), 0) << bridge.output();
+    EXPECT_EQ(iv.stop(), 0) << iv.output();
+    EXPECT_EQ(sim.stop(), 0);
+    return iv.output() + bridge.output();
+  };
+  auto robots_of = [](const All<msg::Alert_PubSubType>& alerts) {
+    std::set<std::string> out;
+    for (const auto& a : alerts.get()) out.insert(a.robot_id());
+    return out;
+  };
+  std::uint64_t one_robot_alert = 0;
+  // 1. The default world: alerts for all three; robot_3 finds a victim.
+  run(3, [&](dds::Participant& part) {
+    All<msg::Alert_PubSubType> alerts(part, dds::topic::kAlerts, 100, true);
+    Latest<msg::VictimRecord_PubSubType> registry(part, dds::topic::kVictimRegistry,
+                                                  [](const msg::VictimRecord_& r) { return std::to_string(r.victim_id()); });
+    dds::Writer<msg::VictimCandidates_PubSubType> candidates(part, dds::topic::kVictimCandidates);
+    msg::VictimCandidates_ c;
+    c.robot_id("robot_3");
+    c.tick(1);
+    msg::VictimCandidate_ v;
+    v.position().x(4.0);
+    v.position().y(4.0);
+    c.candidates().push_back(v);
+    ASSERT_TRUE(wait_until([&] {
+      candidates.write(c);
+      return wait_until([&] { return !registry.all().empty(); }, std::chrono::milliseconds(500));
+    }, kEventDeadline));
+    ASSERT_TRUE(wait_until([&] { return robots_of(alerts).size() == 3; }, kEventDeadline)) << robots_of(alerts).size();
+  });
+  // 2. A one-robot world from the same folder: robot_1's alert is raised anew and nothing of the others.
+  const std::string log = run(1, [&](dds::Participant& part) {
+    All<msg::Alert_PubSubType> alerts(part, dds::topic::kAlerts, 100, true);
+    Latest<msg::VictimRecord_PubSubType> registry(part, dds::topic::kVictimRegistry,
+                                                  [](const msg::VictimRecord_& r) { return std::to_string(r.victim_id()); });
+    All<msg::CommandReply_PubSubType> replies(part, dds::topic::kOpReplies);
+    dds::Writer<msg::SelectRobot_PubSubType> select(part, dds::topic::kOpSelect);
+    ASSERT_TRUE(wait_until([&] { return robots_of(alerts).count("robot_1") == 1; }, kEventDeadline));
+    // The bridge has answered a command, so it has published whatever it restored (it does that
+    // before it reads any), and this reader is durable: it has every alert the service holds.
+    ASSERT_TRUE(testing::request(replies, [&](const std::string& id) {
+      msg::SelectRobot_ s;
+      s.command_id(id);
+      s.operator_id("durable_op");
+      s.robot_id("robot_1");
+      select.write(s);
+    }, std::chrono::milliseconds(500)));
+    EXPECT_EQ(robots_of(alerts), (std::set<std::string>{"robot_1"})) << "foreign alerts restored or raised";
+    for (const auto& a : alerts.get()) {
+      EXPECT_EQ(a.state(), msg::ALERT_RAISED) << "alert #" << a.alert_id() << " was restored, not raised anew";
+      one_robot_alert = a.alert_id();
+    }
+    EXPECT_TRUE(registry.all().empty()) << "a victim of robot_3 was restored";
+  });
+  EXPECT_NE(log.find("set aside as"), std::string::npos) << log;
+  const std::string run_dir = testing::state_dir() + "/run";
+  bool aside = false;
+  for (const auto& e : std::filesystem::directory_iterator(run_dir))
+    aside = aside || e.path().string().find("alerts.journal.m1-") != std::string::npos;
+  EXPECT_TRUE(aside) << "the default world's alert journal is kept aside, not deleted";
+  // 3. Control: the one-robot world again continues its mission: its alert comes back as it was.
+  run(1, [&](dds::Participant& part) {
+    All<msg::Alert_PubSubType> alerts(part, dds::topic::kAlerts, 100, true);
+    EXPECT_TRUE(alerts.wait_for([&](const msg::Alert_& a) { return a.alert_id() == one_robot_alert; }))
+        << "the same world's mission was not continued";
+  });
 }
 
 }  // namespace
