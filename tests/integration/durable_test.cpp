@@ -161,6 +161,76 @@ TEST(Durable, Kill9OfTheBridgeAtRandomMomentsLosesNoAcknowledgedLabel) {
   EXPECT_LT(acked_total, sent.size()) << "some kills landed while labels were in flight";
 }
 
+// A scripted operator acknowledges alerts while the intervention service is killed (SIGKILL) at
+// random moments, 6 times (12 robots without controllers: 12 controller_offline alerts); after
+// each restart every acknowledgement the service confirmed is in the alerts it republishes, and
+// its journal has no gap.
+TEST(Durable, Kill9OfTheInterventionServiceAtRandomMomentsLosesNoAcknowledgedAlertState) {
+  std::vector<std::string> args = bridge_args();
+  for (const char* o : {"intervention.recognisers.controller_offline.params.startup_grace_s=1",
+                        "world.generator.robots=12"})
+    args.insert(args.end(), {"--set", o});
+  const Profile p = load_profile("default", {"world.generator.robots=12"});
+  Process sim("durable_alert_sim", "usar_sim", args);
+  dds::Participant part(p.dds, p.qos, p.time_scale(), "durable_alert_operator");
+  dds::Writer<msg::AlertCommand_PubSubType> command(part, dds::topic::kInterventionCommands);
+  All<msg::CommandReply_PubSubType> replies(part, dds::topic::kInterventionReplies, 1000);
+  std::mt19937 rng(2124);
+  std::set<std::uint64_t> acked;
+  std::size_t sent = 0;
+  const std::string journal = testing::state_dir() + "/run/alerts.journal";
+  for (int round = 0; round < 6; ++round) {
+    Process iv("durable_alert_iv_" + std::to_string(round), "usar_intervention", args);
+    Latest<msg::Alert_PubSubType> alerts(part, dds::topic::kAlerts,
+                                         [](const msg::Alert_& a) { return std::to_string(a.alert_id()); });
+    ASSERT_TRUE(testing::request(replies, [&](const std::string& id) {
+      msg::AlertCommand_ probe;
+      probe.command_id(id);
+      probe.operator_id("durable_probe");
+      probe.alert_id(999999);
+      probe.action(msg::ALERT_ACKNOWLEDGE);
+      command.write(probe);
+    }, std::chrono::milliseconds(500))) << iv.output();
+    ASSERT_TRUE(wait_until([&] { return alerts.all().size() >= 12; }, kEventDeadline)) << alerts.all().size() << iv.output();
+    for (std::uint64_t id : acked) {
+      const auto a = alerts.get(std::to_string(id));
+      EXPECT_EQ(a.state(), msg::ALERT_ACKNOWLEDGED) << "alert #" << id << " after kill " << round;
+      EXPECT_EQ(a.acknowledged_by(), "durable_op") << "alert #" << id;
+    }
+    std::vector<std::uint64_t> open;
+    for (const auto& [key, a] : alerts.all())
+      if (a.state() == msg::ALERT_RAISED) open.push_back(a.alert_id());
+    const int kill_after_ms = std::uniform_int_distribution<int>(0, 15)(rng);
+    std::thread killer([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(kill_after_ms));
+      iv.signal(SIGKILL);
+    });
+    std::vector<std::pair<std::string, std::uint64_t>> ids;
+    for (std::size_t i = 0; i < open.size() && i < 2; ++i) {
+      msg::AlertCommand_ c;
+      c.command_id("ack-" + std::to_string(round) + "-" + std::to_string(open[i]));
+      c.operator_id("durable_op");
+      c.alert_id(open[i]);
+      c.action(msg::ALERT_ACKNOWLEDGE);
+      command.write(c);
+      ids.emplace_back(c.command_id(), open[i]);
+      ++sent;
+      std::this_thread::sleep_for(std::chrono::milliseconds(4));
+    }
+    killer.join();
+    EXPECT_EQ(iv.wait(kEventDeadline), 128 + SIGKILL);
+    for (const auto& [cid, alert] : ids) {
+      const std::string id = cid;
+      const auto r = replies.first([&](const msg::CommandReply_& x) { return x.command_id() == id; });
+      if (r && r->status() == msg::REPLY_ACCEPTED) acked.insert(alert);
+    }
+    ASSERT_TRUE(no_gap(journal)) << "after kill " << round;
+  }
+  std::cout << "[ measured ] " << acked.size() << " acknowledgements confirmed of " << sent
+            << " sent across 6 kills; every confirmed one survived\n";
+  EXPECT_EQ(sim.stop(), 0);
+}
+
 // The issue's case: a run on the default world (3 robots) leaves alerts for robot_1..3 and a
 // victim robot_3 found; a one-robot world run from the same folder then starts clean (no alert
 // or victim of robot_2 or robot_3 is restored or raised), the earlier journals set aside. A
