@@ -22,7 +22,7 @@ services:
   sim:
     <<: *usar
     container_name: usar-sim
-    command: ["usar_sim", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal"]
+    command: ["usar_sim", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal"]
     healthcheck:
       test: ["CMD", "/opt/usar/bin/usar-healthcheck", "usar_sim"]
       interval: 10s
@@ -33,7 +33,7 @@ services:
   robot-1:
     <<: *usar
     container_name: usar-robot-1
-    command: ["usar_controller", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--robots", "robot_1"]
+    command: ["usar_controller", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--robots", "robot_1"]
     healthcheck:
       test: ["CMD", "/opt/usar/bin/usar-healthcheck", "usar_controller"]
       interval: 10s
@@ -44,7 +44,7 @@ services:
   robot-2:
     <<: *usar
     container_name: usar-robot-2
-    command: ["usar_controller", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--robots", "robot_2"]
+    command: ["usar_controller", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--robots", "robot_2"]
     healthcheck:
       test: ["CMD", "/opt/usar/bin/usar-healthcheck", "usar_controller"]
       interval: 10s
@@ -55,7 +55,7 @@ services:
   robot-3:
     <<: *usar
     container_name: usar-robot-3
-    command: ["usar_controller", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--robots", "robot_3"]
+    command: ["usar_controller", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--robots", "robot_3"]
     healthcheck:
       test: ["CMD", "/opt/usar/bin/usar-healthcheck", "usar_controller"]
       interval: 10s
@@ -66,7 +66,7 @@ services:
   intervention:
     <<: *usar
     container_name: usar-intervention
-    command: ["usar_intervention", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal"]
+    command: ["usar_intervention", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal"]
     healthcheck:
       test: ["CMD", "/opt/usar/bin/usar-healthcheck", "usar_intervention"]
       interval: 10s
@@ -79,7 +79,7 @@ services:
   hmi:
     <<: *usar
     container_name: usar-hmi
-    command: ["usar_bridge", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal"]
+    command: ["usar_bridge", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal"]
     healthcheck:
       test: ["CMD", "/opt/usar/bin/usar-healthcheck", "usar_bridge"]
       interval: 10s
@@ -90,6 +90,7 @@ services:
       - "${USAR_CONSOLE_PORT:-8080}:8080"   # operator console
       - "${USAR_FOXGLOVE_PORT:-8765}:8765"   # Foxglove WebSocket
     volumes:
+      - usar-state:/var/lib/usar
       - usar-results:/var/lib/usar/results
 
   discovery-server:
