@@ -1,9 +1,13 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace usar::journal {
 
@@ -50,5 +54,29 @@ Mission open_mission(const std::string& folder, const std::string& world, Missio
 
 /// The folder a journal at `journal_path` keeps its mission file in ("." for a bare file name).
 std::string journal_folder(const std::string& journal_path);
+
+/// Drops from `items` (restored from a journal) those whose robot (`robot_of(item)`; "" keeps
+/// it) is not one of `robots`, the running world's: nothing of another robot is ever
+/// restored. Returns one line per robot dropped: "<n> <what> of <robot>, which is not in the
+/// running world, not restored".
+template <class T, class RobotOf>
+std::vector<std::string> drop_foreign_robots(std::vector<T>& items, const std::vector<std::string>& robots,
+                                             RobotOf robot_of, const std::string& what) {
+  const std::set<std::string> running(robots.begin(), robots.end());
+  std::map<std::string, int> dropped;
+  std::vector<T> kept;
+  for (T& x : items) {
+    const std::string& robot = robot_of(x);
+    if (robot.empty() || running.count(robot) != 0)
+      kept.push_back(std::move(x));
+    else
+      ++dropped[robot];
+  }
+  items = std::move(kept);
+  std::vector<std::string> out;
+  for (const auto& [robot, n] : dropped)
+    out.push_back(std::to_string(n) + " " + what + " of " + robot + ", which is not in the running world, not restored");
+  return out;
+}
 
 }  // namespace usar::journal

@@ -1,8 +1,9 @@
 #include "hmi_bridge/core/bridge_journal.h"
 
 #include <algorithm>
-#include <set>
 #include <stdexcept>
+
+#include "common/journal/mission.h"
 
 namespace usar::bridge {
 
@@ -134,21 +135,9 @@ BridgeReplay decode_bridge_journal(const journal::Replay& raw, const std::string
 }
 
 std::vector<std::string> drop_foreign_robots(BridgeState& state, const std::vector<std::string>& robots) {
-  const std::set<std::string> running(robots.begin(), robots.end());
-  std::map<std::string, int> dropped;
-  std::vector<VictimRecord> kept;
-  for (VictimRecord& r : state.victims) {
-    if (r.first_seen_by.empty() || running.count(r.first_seen_by) != 0)
-      kept.push_back(std::move(r));
-    else
-      ++dropped[r.first_seen_by];
-  }
-  state.victims = std::move(kept);
-  std::vector<std::string> out;
-  for (const auto& [robot, n] : dropped)
-    out.push_back(std::to_string(n) + " victim(s) first seen by " + robot +
-                  ", which is not in the running world, not restored");
-  return out;
+  return journal::drop_foreign_robots(
+      state.victims, robots, [](const VictimRecord& r) -> const std::string& { return r.first_seen_by; },
+      "victim(s) (first seen by it)");
 }
 
 BridgeJournal::BridgeJournal(const std::string& path, bool sync, std::uint64_t next_seq, bool ends_mid_line,

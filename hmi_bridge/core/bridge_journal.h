@@ -44,7 +44,7 @@ struct BridgeReplay {
 BridgeReplay decode_bridge_journal(const journal::Replay& raw, const std::string& path);
 
 /// Drops victims first seen by robots that are not in `robots` (the running
-/// world's); returns one line per robot dropped.
+/// world's); returns one line per robot dropped (journal::drop_foreign_robots).
 std::vector<std::string> drop_foreign_robots(BridgeState& state, const std::vector<std::string>& robots);
 
 /// "real", "negative", "unknown".

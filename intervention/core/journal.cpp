@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "common/journal/journal.h"
+#include "common/journal/mission.h"
 
 namespace usar::intervention {
 
@@ -273,21 +274,8 @@ JournalReplay read_journal(const std::string& path) {
 }
 
 std::vector<std::string> drop_foreign_robots(JournalReplay& replay, const std::vector<std::string>& robots) {
-  const std::set<std::string> running(robots.begin(), robots.end());
-  std::map<std::string, int> dropped;
-  std::vector<Alert> kept;
-  for (Alert& a : replay.alerts) {
-    if (running.count(a.robot_id) != 0)
-      kept.push_back(std::move(a));
-    else
-      ++dropped[a.robot_id];
-  }
-  replay.alerts = std::move(kept);
-  std::vector<std::string> out;
-  for (const auto& [robot, n] : dropped)
-    out.push_back(std::to_string(n) + " alert(s) of " + robot +
-                  ", which is not in the running world, not restored");
-  return out;
+  return journal::drop_foreign_robots(replay.alerts, robots, [](const Alert& a) -> const std::string& { return a.robot_id; },
+                                      "alert(s)");
 }
 
 std::vector<Alert> journal_keep_set(const std::vector<Alert>& alerts, int resolved_history) {
