@@ -105,5 +105,34 @@ TEST_F(InterventionConfigTest, MistakesAreNamedWithWhatIsAllowed) {
   EXPECT_NE(e.find("max_range_m: 1000 is out of range"), std::string::npos) << e;
 }
 
+TEST_F(InterventionConfigTest, TheHoldOffIsPerTypeAndTunableAndTheCompactionThresholdIsChecked) {
+  const Profile d = load_profile(write(""));
+  EXPECT_EQ(find(d, "victim_spotted")->hold_off_s, 60.0);
+  EXPECT_EQ(find(d, "controller_offline")->hold_off_s, 0.0) << "a lost controller is always news";
+  EXPECT_EQ(d.intervention.journal_compact_kib, 1024);
+  EXPECT_EQ(d.hmi.journal_path, "run/bridge.journal");
+  EXPECT_EQ(d.hmi.journal_compact_kib, 4096);
+  const Profile p = load_profile(write(
+      "intervention:\n"
+      "  journal_compact_kib: 64\n"
+      "  recognisers:\n"
+      "    stuck: {hold_off_s: 15}\n"
+      "hmi: {journal_path: /tmp/b.journal, journal_sync: false, journal_compact_kib: 8}\n"));
+  EXPECT_EQ(find(p, "stuck")->hold_off_s, 15.0);
+  EXPECT_EQ(p.intervention.journal_compact_kib, 64);
+  EXPECT_EQ(p.hmi.journal_path, "/tmp/b.journal");
+  EXPECT_FALSE(p.hmi.journal_sync);
+  EXPECT_EQ(p.hmi.journal_compact_kib, 8);
+  const std::string e = refused(write(
+      "intervention:\n"
+      "  journal_compact_kib: 1\n"
+      "  recognisers:\n"
+      "    victim_spotted: {hold_off_s: -5}\n"
+      "hmi: {journal_compact_kib: 0}\n"));
+  EXPECT_NE(e.find("journal_compact_kib"), std::string::npos) << e;
+  EXPECT_NE(e.find("hold_off_s"), std::string::npos) << e;
+  EXPECT_NE(e.find("-5"), std::string::npos) << e;
+}
+
 }  // namespace
 }  // namespace usar
