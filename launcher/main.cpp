@@ -60,6 +60,11 @@ int main(int argc, char** argv) {
     overrides.push_back("dds.domain=" + std::to_string(profile.dds.domain));
     node::install_signal_handlers();
 
+    if (new_mission && resume) throw cli::UsageError("--new-mission and --resume exclude each other");
+    for (const auto& line : launch::begin_mission(profile, new_mission ? journal::MissionStart::kNew
+                                                          : resume  ? journal::MissionStart::kResume
+                                                                    : journal::MissionStart::kAuto))
+      std::printf("[launch] %s\n", line.c_str());
     std::printf("USAR Teleautonomy: %s\n", summary(profile).c_str());
     if (profile.launch.bridge && profile.hmi.http.enabled)
       std::printf("operator console: http://%s:%d/\n", profile.hmi.http.host.c_str(), profile.hmi.http.port);
@@ -69,12 +74,6 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
 
     std::filesystem::create_directories(profile.launch.run_dir);
-    if (new_mission && resume) throw cli::UsageError("--new-mission and --resume exclude each other");
-    for (const auto& line : launch::begin_mission(profile, new_mission ? journal::MissionStart::kNew
-                                                          : resume  ? journal::MissionStart::kResume
-                                                                    : journal::MissionStart::kAuto))
-      std::printf("[launch] %s\n", line.c_str());
-    std::fflush(stdout);
     launch::Supervisor sup(bin_dir(), profile.launch.stop_grace_s, isatty(STDOUT_FILENO) != 0);
     for (const auto& spec : launch::plan_processes(profile, profile_path, overrides)) sup.start(spec);
 

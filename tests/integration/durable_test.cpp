@@ -322,5 +322,34 @@ TEST(Durable, AOneRobotWorldAfterADefaultWorldRunStartsWithNoForeignAlertsOrVict
   });
 }
 
+// The launcher decides the mission once: --resume without a mission of this world is refused
+// before anything starts; a plain run starts one and the next continues it; --new-mission starts
+// another on the same world and the last one's journal is set aside.
+TEST(Durable, TheLauncherStartsContinuesOrRenewsTheMission) {
+  auto launch = [](const std::vector<std::string>& extra) {
+    std::vector<std::string> a{"default", "--duration", "1", "--quiet", "--set", "launch.sim=false", "--set",
+                               "launch.controllers=false", "--set", "launch.bridge=false"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    Process l("durable_launch", "usar_launch", a);
+    const int rc = l.wait(kEventDeadline);
+    return std::make_pair(rc, l.output());
+  };
+  const auto resume = launch({"--resume"});
+  EXPECT_EQ(resume.first, 1) << resume.second;
+  EXPECT_NE(resume.second.find("there is no mission to resume"), std::string::npos) << resume.second;
+  EXPECT_EQ(resume.second.find("USAR Teleautonomy"), std::string::npos) << "refused before anything started";
+  const auto first = launch({});
+  EXPECT_EQ(first.first, 0) << first.second;
+  EXPECT_NE(first.second.find("mission m1-"), std::string::npos) << first.second;
+  EXPECT_NE(first.second.find("(new)"), std::string::npos) << first.second;
+  const auto again = launch({"--resume"});
+  EXPECT_EQ(again.first, 0) << again.second;
+  EXPECT_NE(again.second.find("(continued)"), std::string::npos) << again.second;
+  const auto renewed = launch({"--new-mission"});
+  EXPECT_EQ(renewed.first, 0) << renewed.second;
+  EXPECT_NE(renewed.second.find("mission m2-"), std::string::npos) << renewed.second;
+  EXPECT_NE(renewed.second.find("set aside as"), std::string::npos) << "the m1 journal" << renewed.second;
+}
+
 }  // namespace
 }  // namespace usar
