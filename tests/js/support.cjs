@@ -24,7 +24,12 @@ function start(name, program, args) {
   fs.mkdirSync(logDir, { recursive: true });
   const logPath = path.join(logDir, `${name}.${process.pid}.log`);
   const out = fs.openSync(logPath, "w");
+  // One working directory per test program (as tests/support/process.cpp per case): what the
+  // services keep under run/ (journals, mission.json) is never shared with another test.
+  const stateDir = path.join(BUILD, "tests", "state", `js_${process.pid}`);
+  fs.mkdirSync(stateDir, { recursive: true });
   const child = spawn(path.join(BUILD, "bin", program), args, {
+    cwd: stateDir,
     stdio: ["ignore", out, out],
     env: { ...process.env, USAR_DOMAIN: String(DOMAIN) },
     detached: true,
