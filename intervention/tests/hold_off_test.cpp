@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <vector>
 
 #include "intervention/core/intervention_service.h"
@@ -91,6 +92,8 @@ TEST(HoldOff, AVictimGlimpsedThroughANarrowGapFor5MinutesIsRaisedOnce) {
   ASSERT_GE(r.glimpses, 8) << "the world is as described: the victim comes into view at every pass";
   EXPECT_EQ(r.raised.size(), 1u) << r.glimpses << " glimpses";
   EXPECT_EQ(r.held_off, static_cast<std::uint64_t>(r.glimpses - 1)) << "every later glimpse was held off";
+  std::cout << "[ measured ] 5 min past the gap: " << r.glimpses << " glimpses, " << r.raised.size()
+            << " alert(s) raised with the 60 s hold-off\n";
 }
 
 TEST(HoldOff, ControlWithoutTheHoldOffTheSameRunRaisesItAtEveryGlimpse) {
@@ -98,6 +101,7 @@ TEST(HoldOff, ControlWithoutTheHoldOffTheSameRunRaisesItAtEveryGlimpse) {
   EXPECT_GE(r.raised.size(), 7u) << "the issue's churn: raised, auto-resolved, raised again";
   EXPECT_EQ(r.raised.size(), static_cast<std::size_t>(r.glimpses));
   EXPECT_EQ(r.held_off, 0u);
+  std::cout << "[ measured ] the same without the hold-off: " << r.raised.size() << " alerts\n";
 }
 
 TEST(HoldOff, ComingWithinClassificationRangeIsNewsAndRaisesItAgain) {
