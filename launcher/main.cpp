@@ -17,6 +17,7 @@
 #include "system/profile/profile.h"
 #include "launcher/compose.h"
 #include "launcher/live_display.h"
+#include "launcher/mission.h"
 #include "launcher/monitor.h"
 #include "launcher/process_plan.h"
 #include "launcher/service_topic.h"
@@ -38,15 +39,18 @@ std::string bin_dir() {
 int main(int argc, char** argv) {
   using namespace usar;
   return node::run("launch", [&] {
-    bool quiet = false, compose = false, verbose = false;
+    bool quiet = false, compose = false, verbose = false, new_mission = false, resume = false;
     node::Args args;
     cli::ArgParser parser(
-        "usage: usar_launch PROFILE [--duration S] [--domain N] [--set key=value]... [--quiet] [--verbose] [--compose]",
+        "usage: usar_launch PROFILE [--duration S] [--domain N] [--set key=value]... [--quiet] [--verbose] [--compose]"
+        " [--new-mission | --resume]",
         "Starts every service of PROFILE as its own process and stops them together.");
     node::add_service_flags(parser, args);
     parser.flag("--quiet", "no live status lines", quiet)
         .flag("--verbose", "every service log line and a status block every launch.status_period_s, on a terminal too", verbose)
         .flag("--compose", "print the docker-compose file of PROFILE instead of running it", compose)
+        .flag("--new-mission", "start a new mission: the journals of the last one are set aside", new_mission)
+        .flag("--resume", "continue the last mission (an error if it ran on another world)", resume)
         .positionals("PROFILE", "a name in config/ (default, lockstep, ...) or a path to a YAML profile",
                      args.positional, 1, 1);
     if (!parser.parse(argc, argv)) return 0;
@@ -62,6 +66,11 @@ int main(int argc, char** argv) {
     overrides.push_back("dds.domain=" + std::to_string(profile.dds.domain));
     node::install_signal_handlers();
 
+    if (new_mission && resume) throw cli::UsageError("--new-mission and --resume exclude each other");
+    for (const auto& line : launch::begin_mission(profile, new_mission ? journal::MissionStart::kNew
+                                                          : resume  ? journal::MissionStart::kResume
+                                                                    : journal::MissionStart::kAuto))
+      std::printf("[launch] %s\n", line.c_str());
     const std::string title = "USAR Teleautonomy: " + summary(profile);
     std::string console_url;
     if (profile.launch.bridge && profile.hmi.http.enabled)

@@ -2,7 +2,7 @@
 # interoperability with a second DDS vendor, architecture and documentation checks.
 add_library(usar_test_support STATIC support/process.cpp)
 target_include_directories(usar_test_support PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(usar_test_support PUBLIC usar_process)
+target_link_libraries(usar_test_support PUBLIC usar_process GTest::gtest)
 usar_warnings(usar_test_support)
 
 # Every test that spawns services needs them built first.
@@ -31,6 +31,12 @@ usar_gtest(integration_merged_map_seq_test
   SOURCES integration/merged_map_seq_test.cpp
   LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 120)
 add_dependencies(integration_merged_map_seq_test ${USAR_SERVICE_TARGETS})
+
+# Durable mission data: kill -9 at random moments, missions per world (issue 21).
+usar_gtest(integration_durable_test
+  SOURCES integration/durable_test.cpp
+  LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 240)
+add_dependencies(integration_durable_test ${USAR_SERVICE_TARGETS})
 
 usar_gtest(integration_intervention_test
   SOURCES integration/intervention_test.cpp

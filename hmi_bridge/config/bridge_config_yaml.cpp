@@ -42,6 +42,9 @@ void read_bridge_config(MapReader& m, BridgeConfig& c) {
     r->get("burst", c.rate_limit.burst, Range{1.0, 1e6, "commands"});
     r->get("refusal_report_s", c.rate_limit.refusal_report_s, Range{0.01, 3600.0, "s"});
   }
+  m.get("journal_path", c.journal_path);
+  m.get("journal_sync", c.journal_sync);
+  m.get("journal_compact_kib", c.journal_compact_kib, IntRange{4, 1 << 30});
 }
 
 }  // namespace usar::bridge
