@@ -1,5 +1,10 @@
 #include "hmi_bridge/convert/bridge_convert.h"
 
+#include <usar_idl/operatorPubSubTypes.h>
+
+#include <cstring>
+#include <exception>
+
 #include "common/dds/command_convert.h"
 #include "common/dds/convert.h"
 
@@ -281,6 +286,37 @@ msg::InteractionCounts_ to_msg(const InteractionCounter::Snapshot& s, SimTime no
     m.counts().push_back(c);
   }
   return m;
+}
+
+JsonCommand parse_operator_cdr(CommandKind kind, std::string_view payload) {
+  auto decode = [&](auto type, auto msg_v) -> JsonCommand {
+    using Msg = decltype(msg_v);
+    eprosima::fastrtps::rtps::SerializedPayload_t p(static_cast<std::uint32_t>(payload.size()));
+    std::memcpy(p.data, payload.data(), payload.size());
+    p.length = static_cast<std::uint32_t>(payload.size());
+    Msg m;
+    bool ok = false;
+    try {
+      ok = type.deserialize(&p, &m);
+    } catch (const std::exception&) {
+      ok = false;
+    }
+    if (!ok) return JsonCommandError{std::string("the CDR payload does not decode as ") + type.getName()};
+    Converted c = from_msg(m);
+    if (auto* why = std::get_if<std::string>(&c)) return JsonCommandError{"malformed command: " + *why};
+    return std::get<OperatorCommand>(c);
+  };
+  switch (kind) {
+    case CommandKind::kSelect: return decode(msg::SelectRobot_PubSubType{}, msg::SelectRobot_{});
+    case CommandKind::kJoystick: return decode(msg::JoystickCommand_PubSubType{}, msg::JoystickCommand_{});
+    case CommandKind::kWaypoints: return decode(msg::WaypointCommand_PubSubType{}, msg::WaypointCommand_{});
+    case CommandKind::kBehaviour: return decode(msg::BehaviourCommand_PubSubType{}, msg::BehaviourCommand_{});
+    case CommandKind::kMode: return decode(msg::ModeCommand_PubSubType{}, msg::ModeCommand_{});
+    case CommandKind::kEstop: return decode(msg::EmergencyStop_PubSubType{}, msg::EmergencyStop_{});
+    case CommandKind::kLabel: return decode(msg::VictimLabelCommand_PubSubType{}, msg::VictimLabelCommand_{});
+    case CommandKind::kAlert: return decode(msg::AlertCommand_PubSubType{}, msg::AlertCommand_{});
+  }
+  return JsonCommandError{"unknown command kind"};
 }
 
 }  // namespace usar::bridge

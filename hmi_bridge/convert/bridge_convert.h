@@ -8,6 +8,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 
 #include "common/core/sim_time.h"
@@ -15,6 +16,7 @@
 #include "hmi_bridge/core/fleet_knowledge.h"
 #include "hmi_bridge/core/fleet_view.h"
 #include "hmi_bridge/core/interaction_counter.h"
+#include "hmi_bridge/core/json_commands.h"
 #include "hmi_bridge/core/victim_registry.h"
 
 namespace usar::bridge {
@@ -69,5 +71,10 @@ CommandHeader header_of(const M& m) {
 }
 CommandHeader header_of(const msg::VictimLabelCommand_& m);
 CommandHeader header_of(const msg::AlertCommand_& m);
+
+/// An operator-API message of `kind` in CDR (the bytes a DDS writer would send, e.g. a
+/// Foxglove clientPublish with encoding "cdr"), decoded and converted, or why it was refused.
+/// Never throws: bytes that do not decode are a JsonCommandError.
+JsonCommand parse_operator_cdr(CommandKind kind, std::string_view payload);
 
 }  // namespace usar::bridge

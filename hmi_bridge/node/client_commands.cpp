@@ -1,8 +1,5 @@
 #include "hmi_bridge/node/client_commands.h"
 
-#include <usar_idl/operatorPubSubTypes.h>
-
-#include <cstring>
 #include <string>
 
 #include "common/core/overloaded.h"
@@ -51,37 +48,6 @@ void ClientCommands::on_message(std::uint64_t client, const foxglove::ClientChan
 void ClientCommands::refuse(std::uint64_t client, const std::string& status) {
   console_.send_status(client, foxglove::StatusLevel::kWarning, status);
   commands_.refuse_message("ws-" + std::to_string(client));
-}
-
-JsonCommand ClientCommands::parse_operator_cdr(CommandKind kind, std::string_view payload) {
-  auto decode = [&](auto type, auto msg_v) -> JsonCommand {
-    using Msg = decltype(msg_v);
-    eprosima::fastrtps::rtps::SerializedPayload_t p(static_cast<std::uint32_t>(payload.size()));
-    std::memcpy(p.data, payload.data(), payload.size());
-    p.length = static_cast<std::uint32_t>(payload.size());
-    Msg m;
-    bool ok = false;
-    try {
-      ok = type.deserialize(&p, &m);
-    } catch (const std::exception&) {
-      ok = false;
-    }
-    if (!ok) return JsonCommandError{std::string("the CDR payload does not decode as ") + type.getName()};
-    Converted c = from_msg(m);
-    if (auto* why = std::get_if<std::string>(&c)) return JsonCommandError{"malformed command: " + *why};
-    return std::get<OperatorCommand>(c);
-  };
-  switch (kind) {
-    case CommandKind::kSelect: return decode(msg::SelectRobot_PubSubType{}, msg::SelectRobot_{});
-    case CommandKind::kJoystick: return decode(msg::JoystickCommand_PubSubType{}, msg::JoystickCommand_{});
-    case CommandKind::kWaypoints: return decode(msg::WaypointCommand_PubSubType{}, msg::WaypointCommand_{});
-    case CommandKind::kBehaviour: return decode(msg::BehaviourCommand_PubSubType{}, msg::BehaviourCommand_{});
-    case CommandKind::kMode: return decode(msg::ModeCommand_PubSubType{}, msg::ModeCommand_{});
-    case CommandKind::kEstop: return decode(msg::EmergencyStop_PubSubType{}, msg::EmergencyStop_{});
-    case CommandKind::kLabel: return decode(msg::VictimLabelCommand_PubSubType{}, msg::VictimLabelCommand_{});
-    case CommandKind::kAlert: return decode(msg::AlertCommand_PubSubType{}, msg::AlertCommand_{});
-  }
-  return JsonCommandError{"unknown command kind"};
 }
 
 }  // namespace usar::bridge

@@ -23,8 +23,6 @@ class ClientCommands {
   void on_message(std::uint64_t client, const foxglove::ClientChannel& ch, std::string_view payload);
 
  private:
-  /// An operator-API message in CDR: the same bytes a DDS writer would send.
-  static JsonCommand parse_operator_cdr(CommandKind kind, std::string_view payload);
   void refuse(std::uint64_t client, const std::string& status);
 
   const Profile& profile_;
