@@ -99,7 +99,7 @@ void InterventionService::restore(const JournalReplay& replay, ServiceOutput& ou
   for (const auto& [id, a] : alerts_.alerts()) {
     if (!a.open()) continue;
     const bool configured = std::any_of(recognisers_.begin(), recognisers_.end(),
-                                        [&](const Configured& c) { return c.config.name == a.recogniser; });
+                                        [&name = a.recogniser](const Configured& c) { return c.config.name == name; });
     if (!configured) orphans.push_back(id);
   }
   for (const auto& [id, a] : alerts_.alerts()) {

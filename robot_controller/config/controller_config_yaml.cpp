@@ -63,7 +63,7 @@ void read_behaviours(MapReader& m, std::vector<BehaviourConfig>& behaviours) {
     }
     if (static_cast<int>(b.schemas.size()) > kMaxSchemasPerBehaviour)
       bm.error("schemas", "at most " + std::to_string(kMaxSchemasPerBehaviour) + " schemas per behaviour");
-    auto it = std::find_if(behaviours.begin(), behaviours.end(), [&](const auto& x) { return x.name == name; });
+    auto it = std::find_if(behaviours.begin(), behaviours.end(), [&n = name](const auto& x) { return x.name == n; });
     if (it != behaviours.end())
       *it = std::move(b);
     else

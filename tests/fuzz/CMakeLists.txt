@@ -12,6 +12,11 @@ if(USAR_FUZZ)
   set(fuzz_links_operator_json bridge_core)
   set(fuzz_links_foxglove_frames bridge_convert)
   set(fuzz_links_operator_cdr bridge_convert)
+  # Unity builds (one compiler run per 16 sources) keep a cold fuzz build short; only for the
+  # libraries whose files have no clashing file-local names (sim_core's do).
+  foreach(lib usar_idl usar_common_core usar_dds controller_core intervention_core bridge_core)
+    set_target_properties(${lib} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
+  endforeach()
   add_custom_target(usar_fuzz_all)
   foreach(t IN LISTS USAR_FUZZ_TARGETS)
     add_executable(fuzz_${t} targets/${t}_fuzz.cpp)

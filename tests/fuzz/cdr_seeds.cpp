@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
   LabelCommand l;
   l.h = {"op-3", "op", ""};
   l.victim_id = 1;
-  l.label = usar::VictimLabel::kVictim;
+  l.label = usar::VictimLabel::kReal;
   write<msg::VictimLabelCommand_PubSubType>(dir, "label", 6, to_msg(l));
   AlertCommand a;
   a.h = {"op-4", "op", ""};
