@@ -292,7 +292,8 @@ JsonCommand parse_operator_cdr(CommandKind kind, std::string_view payload) {
   auto decode = [&](auto type, auto msg_v) -> JsonCommand {
     using Msg = decltype(msg_v);
     eprosima::fastrtps::rtps::SerializedPayload_t p(static_cast<std::uint32_t>(payload.size()));
-    std::memcpy(p.data, payload.data(), payload.size());
+    // An empty payload has no buffer (p.data is null): memcpy from or to null is undefined.
+    if (!payload.empty()) std::memcpy(p.data, payload.data(), payload.size());
     p.length = static_cast<std::uint32_t>(payload.size());
     Msg m;
     bool ok = false;

@@ -2,6 +2,10 @@
 // integration tests do not reach one by one: a fleet line from a robot's
 // summary, attention levels both ways. No DDS traffic.
 #include <gtest/gtest.h>
+#include <usar_idl/operatorPubSubTypes.h>
+
+#include <string>
+#include <variant>
 
 #include "hmi_bridge/convert/bridge_convert.h"
 
@@ -46,6 +50,27 @@ TEST(BridgeConvert, AttentionLevelsRoundTripAndAnUnknownLevelReadsOk) {
   for (Attention a : {Attention::kOk, Attention::kNeedsAttention, Attention::kOperatorInControl, Attention::kOffline})
     EXPECT_EQ(attention_from(attention_to(a)), a) << attention_name(a);
   EXPECT_EQ(attention_from(static_cast<msg::AttentionLevel_>(9)), Attention::kOk);
+}
+
+// Found by the operator_cdr fuzz target (tests/fuzz/corpus/operator_cdr/empty_select): an
+// empty CDR payload (a clientPublish of 5 bytes) copied from a null buffer, undefined behaviour.
+TEST(BridgeConvert, AnEmptyCdrPayloadIsRefusedForEveryKindAndARealOneDecodes) {
+  for (const CommandKind k : {CommandKind::kSelect, CommandKind::kJoystick, CommandKind::kWaypoints,
+                              CommandKind::kBehaviour, CommandKind::kMode, CommandKind::kEstop, CommandKind::kLabel,
+                              CommandKind::kAlert}) {
+    const JsonCommand r = parse_operator_cdr(k, std::string_view());
+    ASSERT_TRUE(std::holds_alternative<JsonCommandError>(r)) << kind_name(k);
+    EXPECT_NE(std::get<JsonCommandError>(r).reason.find("does not decode as"), std::string::npos)
+        << std::get<JsonCommandError>(r).reason;
+  }
+  msg::SelectRobot_ m = to_msg(SelectCommand{{"c1", "op", "robot_1"}});
+  msg::SelectRobot_PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t p(type.getSerializedSizeProvider(&m)());
+  ASSERT_TRUE(type.serialize(&m, &p));
+  const JsonCommand ok = parse_operator_cdr(
+      CommandKind::kSelect, std::string_view(reinterpret_cast<const char*>(p.data), p.length));
+  ASSERT_TRUE(std::holds_alternative<OperatorCommand>(ok)) << std::get<JsonCommandError>(ok).reason;
+  EXPECT_EQ(std::get<SelectCommand>(std::get<OperatorCommand>(ok)).h.robot_id, "robot_1");
 }
 
 }  // namespace
