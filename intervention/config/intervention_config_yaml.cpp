@@ -16,7 +16,7 @@ void read_intervention_config(MapReader& m, InterventionConfig& c) {
   m.get("journal_sync", c.journal_sync);
   m.get("journal_compact_kib", c.journal_compact_kib, IntRange{4, 1 << 30});
   for (auto& [name, rm] : m.named_maps("recognisers")) {
-    auto it = std::find_if(c.recognisers.begin(), c.recognisers.end(), [&](const auto& r) { return r.name == name; });
+    auto it = std::find_if(c.recognisers.begin(), c.recognisers.end(), [&n = name](const auto& r) { return r.name == n; });
     const bool is_new = it == c.recognisers.end();
     RecogniserConfig r;
     if (!is_new) r = *it;
