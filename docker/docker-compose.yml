@@ -3,6 +3,9 @@
 # Choose another profile with USAR_PROFILE=<name> (its robots must match this file's).
 # docker compose --profile discovery up  adds a Fast DDS Discovery Server; set
 # USAR_DISCOVERY=server to make every process use it.
+# Restarts (launch.restart): a service that fails is restarted by Docker (on-failure:N, Docker's
+# own backoff); the sim never is (a new sim would start the world afresh): when it stops the
+# mission is over (docker compose down).
 version: "3.8"
 
 x-usar: &usar
@@ -15,14 +18,14 @@ x-usar: &usar
     USAR_DOMAIN: ${USAR_DOMAIN:-0}
     USAR_DISCOVERY: ${USAR_DISCOVERY:-multicast}
   networks: [usar]
-  restart: unless-stopped
   stop_grace_period: 10s
 
 services:
   sim:
     <<: *usar
     container_name: usar-sim
-    command: ["usar_sim", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal"]
+    command: ["usar_sim", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "controller.state_dir=/var/lib/usar/controllers", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--set", "hmi.auth.tokens_file=/etc/usar/operator-tokens.yaml"]
+    restart: "no"
     healthcheck:
       test: ["CMD", "/opt/usar/bin/usar-healthcheck", "usar_sim"]
       interval: 10s
@@ -33,40 +36,50 @@ services:
   robot-1:
     <<: *usar
     container_name: usar-robot-1
-    command: ["usar_controller", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--robots", "robot_1"]
+    command: ["usar_controller", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "controller.state_dir=/var/lib/usar/controllers", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--set", "hmi.auth.tokens_file=/etc/usar/operator-tokens.yaml", "--robots", "robot_1"]
+    restart: on-failure:5
     healthcheck:
       test: ["CMD", "/opt/usar/bin/usar-healthcheck", "usar_controller"]
       interval: 10s
       timeout: 5s
       retries: 3
       start_period: 10s
+    volumes:
+      - usar-state:/var/lib/usar
 
   robot-2:
     <<: *usar
     container_name: usar-robot-2
-    command: ["usar_controller", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--robots", "robot_2"]
+    command: ["usar_controller", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "controller.state_dir=/var/lib/usar/controllers", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--set", "hmi.auth.tokens_file=/etc/usar/operator-tokens.yaml", "--robots", "robot_2"]
+    restart: on-failure:5
     healthcheck:
       test: ["CMD", "/opt/usar/bin/usar-healthcheck", "usar_controller"]
       interval: 10s
       timeout: 5s
       retries: 3
       start_period: 10s
+    volumes:
+      - usar-state:/var/lib/usar
 
   robot-3:
     <<: *usar
     container_name: usar-robot-3
-    command: ["usar_controller", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--robots", "robot_3"]
+    command: ["usar_controller", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "controller.state_dir=/var/lib/usar/controllers", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--set", "hmi.auth.tokens_file=/etc/usar/operator-tokens.yaml", "--robots", "robot_3"]
+    restart: on-failure:5
     healthcheck:
       test: ["CMD", "/opt/usar/bin/usar-healthcheck", "usar_controller"]
       interval: 10s
       timeout: 5s
       retries: 3
       start_period: 10s
+    volumes:
+      - usar-state:/var/lib/usar
 
   intervention:
     <<: *usar
     container_name: usar-intervention
-    command: ["usar_intervention", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal"]
+    command: ["usar_intervention", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "controller.state_dir=/var/lib/usar/controllers", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--set", "hmi.auth.tokens_file=/etc/usar/operator-tokens.yaml"]
+    restart: on-failure:5
     healthcheck:
       test: ["CMD", "/opt/usar/bin/usar-healthcheck", "usar_intervention"]
       interval: 10s
@@ -79,7 +92,8 @@ services:
   hmi:
     <<: *usar
     container_name: usar-hmi
-    command: ["usar_bridge", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal"]
+    command: ["usar_bridge", "--profile", "${USAR_PROFILE:-default}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "controller.state_dir=/var/lib/usar/controllers", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--set", "hmi.auth.tokens_file=/etc/usar/operator-tokens.yaml"]
+    restart: on-failure:5
     healthcheck:
       test: ["CMD", "/opt/usar/bin/usar-healthcheck", "usar_bridge"]
       interval: 10s
@@ -92,6 +106,8 @@ services:
     volumes:
       - usar-state:/var/lib/usar
       - usar-results:/var/lib/usar/results
+      # operators' tokens: ./usar bridge-token add docker/operator-tokens.yaml NAME
+      - ${USAR_TOKENS_FILE:-./operator-tokens.yaml}:/etc/usar/operator-tokens.yaml:ro
 
   discovery-server:
     <<: *usar
