@@ -15,10 +15,19 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The gateway's options for these tests: the journal, not the per-operator rate
+// limit (rate_limiter_test), is under test, and a long mission here sends
+// thousands of commands within milliseconds of wall time.
+CommandGateway::Options without_rate_limit() {
+  CommandGateway::Options o;
+  o.rate_limit.enabled = false;
+  return o;
+}
+
 // One bridge's state and its journal at `path`, restored from what the file holds.
 struct Bridge {
   explicit Bridge(const std::string& path, int compact_kib = 4096, std::vector<std::string> robots = {"robot_1", "robot_2"})
-      : gateway(CommandGateway::Options{}), registry(0.5) {
+      : gateway(without_rate_limit()), registry(0.5) {
     knowledge.robot_seen("robot_1");
     knowledge.robot_seen("robot_2");
     knowledge.set_arena(20, 20);
