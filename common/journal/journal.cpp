@@ -189,7 +189,9 @@ Replay read(const std::string& path, const std::string& what) {
 
 void replace_atomically(const std::string& path, const std::string& bytes, bool keep_backup, const std::string& what) {
   namespace fs = std::filesystem;
-  const fs::path target(path), tmp(path + ".tmp"), backup(path + ".1");
+  // The temporary file is this process's own: two services that share a folder may
+  // write the same mission file at once, and one's rename must not take the other's file.
+  const fs::path target(path), tmp(path + ".tmp." + std::to_string(::getpid())), backup(path + ".1");
   std::error_code ec;
   {
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);

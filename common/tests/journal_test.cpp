@@ -91,7 +91,7 @@ TEST(Journal, CompactionIsAtomicContinuesTheNumberingAndKeepsTheOldFileAsGenerat
   const std::string before = slurp(path);
   a.compact({Json{{"x", 9}}});
   EXPECT_EQ(slurp(path + ".1"), before);
-  EXPECT_FALSE(fs::exists(path + ".tmp"));
+  EXPECT_FALSE(fs::exists(path + ".tmp." + std::to_string(::getpid())));
   EXPECT_EQ(a.append(Json{{"x", 10}}), 14u) << "11 before, then the header and one record";
   const Replay r = read(path, "the test journal");
   EXPECT_EQ(r.mission, "m2-abc");

@@ -5,6 +5,7 @@
 #include <usar_idl/controlPubSubTypes.h>
 #include <usar_idl/fleetPubSubTypes.h>
 #include <usar_idl/geometry_msgsPubSubTypes.h>
+#include <usar_idl/launchPubSubTypes.h>
 #include <usar_idl/mapPubSubTypes.h>
 #include <usar_idl/nav_msgsPubSubTypes.h>
 #include <usar_idl/operatorPubSubTypes.h>
@@ -137,6 +138,7 @@ const std::map<std::string, TypeOps>& types() {
       ops<msg::VictimRecord_PubSubType>(),
       ops<msg::RegistryProgress_PubSubType>(),
       ops<msg::InteractionCounts_PubSubType>(),
+      ops<msg::ServiceState_PubSubType>(),
       ops<msg::SelectRobot_PubSubType>(),
       ops<msg::JoystickCommand_PubSubType>(),
       ops<msg::WaypointCommand_PubSubType>(),

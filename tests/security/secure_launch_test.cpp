@@ -35,7 +35,8 @@ void init(const fs::path& dir, int controllers) {
 }
 
 std::vector<std::string> launch_args(const fs::path& dir) {
-  std::vector<std::string> a{"secure", "--set", "dds.security.dir=" + dir.string()};
+  // --verbose: the status block the test reads (without a terminal the launcher prints a summary line)
+  std::vector<std::string> a{"secure", "--verbose", "--set", "dds.security.dir=" + dir.string()};
   for (const auto& o : testing::port_overrides()) a.push_back(o);
   return a;
 }
