@@ -472,7 +472,8 @@ struct WsServer::Impl : std::enable_shared_from_this<WsServer::Impl> {
         return;
       }
       const std::string path = resolve_static_path(server.opts.web_root, target);
-      if (path.empty() || !std::filesystem::is_regular_file(path)) {
+      std::error_code fs_ec;  // a name too long for the file system is "not found", not an exception
+      if (path.empty() || !std::filesystem::is_regular_file(path, fs_ec)) {
         send(text(http::status::not_found, "not found: " + target + "\n", "text/plain"));
         return;
       }

@@ -23,7 +23,12 @@ constexpr const char* kUsage =
     "usage: usar_bridge_token add FILE OPERATOR | remove FILE OPERATOR | list FILE";
 
 YAML::Node load_or_new(const std::string& file) {
-  if (!std::filesystem::exists(file)) return YAML::Node(YAML::NodeType::Map);
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) {
+    if (ec && ec != std::errc::no_such_file_or_directory)
+      throw std::runtime_error(file + ": cannot be read (" + ec.message() + ")");
+    return YAML::Node(YAML::NodeType::Map);
+  }
   (void)usar::bridge::load_operator_tokens(file);  // refuses to edit a file the bridge would refuse
   return usar::config::load_file(file);
 }

@@ -71,8 +71,8 @@ void read_world_config(MapReader& m, WorldConfig& w, const std::string& profile_
   if (w.source == WorldSource::kFile) {
     if (w.file.empty())
       m.error("file", "source is 'file' but no world file is given (world.file: path/to/world.yaml)");
-    else if (!std::filesystem::exists(w.file))
-      m.error("file", "world file '" + w.file + "' does not exist");
+    else if (std::error_code ec; !std::filesystem::exists(w.file, ec))
+      m.error("file", "world file '" + w.file + "' does not exist" + (ec ? " (" + ec.message() + ")" : std::string()));
   }
 }
 

@@ -195,7 +195,12 @@ std::string base_profile_path(const std::string& file, const YAML::Node& e) {
   if (base_path.size() <= 5 || base_path.substr(base_path.size() - 5) != ".yaml") base_path += ".yaml";
   if (!std::filesystem::path(base_path).is_absolute())
     base_path = (std::filesystem::path(file).parent_path() / base_path).string();
-  if (!std::filesystem::exists(base_path))
+  std::error_code ec;
+  const bool found = std::filesystem::exists(base_path, ec);
+  if (ec)  // e.g. a name too long for the file system: refused, never thrown past the loader
+    throw ConfigError(file + ":" + std::to_string(e.Mark().line + 1) + ": extends: base profile '" + base +
+                      "' cannot be looked up (" + ec.message() + ")");
+  if (!found)
     throw ConfigError(file + ":" + std::to_string(e.Mark().line + 1) + ": extends: base profile '" + base +
                       "' not found (looked for " + base_path + ")");
   return base_path;
@@ -205,12 +210,22 @@ std::string base_profile_path(const std::string& file, const YAML::Node& e) {
 // in order; a file already applied through an earlier base is not applied
 // again (so `extends: [lockstep, thesis]`, both extending base, applies base,
 // lockstep, thesis, then the file: base's values do not undo lockstep's).
+// The path that identifies a profile file (symbolic links and ".." resolved); the
+// file exists (base_profile_path checked it), so failing here is a file-system error.
+std::filesystem::path canonical_profile(const std::string& file) {
+  std::error_code ec;
+  auto c = std::filesystem::weakly_canonical(file, ec);
+  if (ec) throw ConfigError(file + ": cannot resolve the profile's path (" + ec.message() + ")");
+  return c;
+}
+
 void load_chain(Profile& p, const std::string& file, std::vector<std::string>& stack, Errors& errors) {
+  const auto me = canonical_profile(file);
   for (const auto& f : stack)
-    if (std::filesystem::weakly_canonical(f) == std::filesystem::weakly_canonical(file))
+    if (canonical_profile(f) == me)
       throw ConfigError(file + ": 'extends' forms a cycle (" + f + " is already being loaded)");
   for (const auto& f : p.files)
-    if (std::filesystem::weakly_canonical(f) == std::filesystem::weakly_canonical(file)) return;
+    if (canonical_profile(f) == me) return;
   YAML::Node node = config::load_file(file);
   if (node.IsMap() && node["extends"]) {
     const YAML::Node e = node["extends"];
@@ -273,13 +288,15 @@ void merge_into(YAML::Node into, const YAML::Node& from) {
 
 Profile load_profile(const std::string& name_or_path, const std::vector<std::string>& overrides) {
   const std::string path = resolve_profile_path(name_or_path);
-  if (!std::filesystem::exists(path)) {
+  std::error_code lookup;
+  if (!std::filesystem::exists(path, lookup)) {
     std::string known;
     std::error_code ec;
     for (const auto& e : std::filesystem::directory_iterator(config_dir(), ec))
       if (e.path().extension() == ".yaml") known += (known.empty() ? "" : ", ") + e.path().stem().string();
     throw ConfigError("profile '" + name_or_path + "' not found (looked for " + path +
-                      "); profiles in " + config_dir() + ": " + (known.empty() ? "none" : known));
+                      (lookup ? ": " + lookup.message() : std::string()) + "); profiles in " + config_dir() + ": " +
+                      (known.empty() ? "none" : known));
   }
   Profile p;
   p.name = std::filesystem::path(path).stem().string();

@@ -185,6 +185,15 @@ TEST_F(ProfileTest, ExtendsCycleAndMissingBaseAreRefused) {
   EXPECT_NE(refused(c).find("base profile 'nowhere' not found"), std::string::npos);
 }
 
+// Found by fuzz_profile_yaml: a base name longer than the file system allows made
+// std::filesystem::exists throw out of the loader (std::terminate in the fuzzer).
+TEST_F(ProfileTest, ABaseNameTheFileSystemCannotLookUpIsRefused) {
+  const auto p = write("long.yaml", "extends: " + std::string(5000, 'b') + "\n");
+  EXPECT_NE(refused(p).find("cannot be looked up (File name too long)"), std::string::npos) << refused(p);
+  const auto q = write("long_list.yaml", "extends: [base, " + std::string(300, 'c') + "]\n");
+  EXPECT_NE(refused(q).find("cannot be looked up"), std::string::npos) << refused(q);
+}
+
 TEST_F(ProfileTest, UnknownProfileNameListsTheKnownOnes) {
   try {
     load_profile("no_such_profile");

@@ -2,7 +2,8 @@
 # - in the fuzz build (USAR_FUZZ=ON, clang, configured by tests/fuzz/fuzz.sh into
 #   build-fuzz/): the fuzz_* executables, linked against the project's real libraries;
 # - in the normal build (BUILD_TESTING): ctest tests that build the fuzz build once
-#   (fixture fuzz_build) and run each target for 10 s on its committed seed corpus.
+#   (fixture fuzz_build) and run each target for 10 s on its committed seed corpus, with a
+#   fixed seed (repeatable: exploration with new seeds is `./usar fuzz`).
 set(USAR_FUZZ_TARGETS profile_yaml behaviour_yaml world_yaml operator_json foxglove_frames operator_cdr)
 
 if(USAR_FUZZ)
@@ -39,7 +40,7 @@ elseif(BUILD_TESTING)
   usar_test(NAME fuzz_build COMMAND ${fuzz_sh} build --build-dir ${fuzz_dir} TIMEOUT 1800 LABELS fuzz)
   set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP usar_fuzz_build RUN_SERIAL TRUE)
   foreach(t IN LISTS USAR_FUZZ_TARGETS)
-    usar_test(NAME fuzz_${t} COMMAND ${fuzz_sh} run --no-build --build-dir ${fuzz_dir} --seconds 10 ${t}
+    usar_test(NAME fuzz_${t} COMMAND ${fuzz_sh} run --no-build --build-dir ${fuzz_dir} --seconds 10 --seed 1 ${t}
               TIMEOUT 120 LABELS fuzz)
     set_tests_properties(fuzz_${t} PROPERTIES FIXTURES_REQUIRED usar_fuzz_build)
   endforeach()

@@ -2,8 +2,10 @@
 # The libFuzzer build and runs (docs/reliability.md, "Fuzzing").
 #
 #   fuzz.sh build [--build-dir D]                       configure (clang, USAR_FUZZ=ON) and build the targets
-#   fuzz.sh run [--seconds S] [--build-dir D] [--no-build] [TARGET...]
-#                                                       run each target S seconds (default 180), one at a time
+#   fuzz.sh run [--seconds S] [--seed N] [--build-dir D] [--no-build] [TARGET...]
+#                                                       run each target S seconds (default 180), one at a time;
+#                                                       --seed N makes the run repeatable (ctest uses it),
+#                                                       default a new seed each run (exploration)
 #   fuzz.sh list                                        the targets
 #
 # A run starts from the committed seeds (tests/fuzz/corpus/<target>/) and the inputs
@@ -16,6 +18,7 @@ ROOT="$(cd "$HERE/../.." && pwd)"
 TARGETS=(profile_yaml behaviour_yaml world_yaml operator_json foxglove_frames operator_cdr)
 BUILD="${USAR_FUZZ_BUILD_DIR:-$ROOT/build-fuzz}"
 SECONDS_EACH=180
+SEED=0
 DO_BUILD=1
 JOBS="${USAR_JOBS:-2}"
 NICE="${USAR_FUZZ_NICE:-15}"
@@ -45,7 +48,11 @@ run_one() {
   local args=(-max_total_time="$SECONDS_EACH" -max_len=8192 -timeout=10 -rss_limit_mb=2048
               -artifact_prefix="$crashes/" -print_final_stats=1)
   [ -f "$HERE/dict/$t.dict" ] && args+=(-dict="$HERE/dict/$t.dict")
-  log "$t: ${SECONDS_EACH} s (seeds $seeds, corpus $work)"
+  # A fixed seed replays the same sequence of mutations (the targets are deterministic), so a
+  # time-limited run explores a prefix of one sequence: a CI run never meets an input that the
+  # same seed's longer run here did not. Seed 0 lets libFuzzer pick one (printed in the log).
+  [ "$SEED" -ne 0 ] && args+=(-seed="$SEED")
+  log "$t: ${SECONDS_EACH} s, seed ${SEED/#0/random} (seeds $seeds, corpus $work)"
   local out="$BUILD/fuzz-$t.log" rc=0
   # shellcheck disable=SC2086
   nice -n "$NICE" "$bin" "${args[@]}" "$work" "$seeds" >"$out" 2>&1 || rc=$?
@@ -66,6 +73,8 @@ main() {
   while [ $# -gt 0 ]; do
     case "$1" in
       --seconds) SECONDS_EACH="$2"; shift 2 ;;
+      --seed) SEED="$2"; shift 2
+              [[ "$SEED" =~ ^[0-9]+$ ]] || die "--seed expects a non-negative integer, got '$SEED'" ;;
       --build-dir) BUILD="$2"; shift 2 ;;
       --no-build) DO_BUILD=0; shift ;;
       -*) die "unknown option $1" ;;
@@ -84,7 +93,7 @@ main() {
         [ "$known" -eq 1 ] || die "unknown target '$t' (targets: ${TARGETS[*]})"
       done
       for t in "${targets[@]}"; do run_one "$t"; done ;;
-    *) die "usage: fuzz.sh build|run|list [--seconds S] [--build-dir D] [--no-build] [TARGET...]" ;;
+    *) die "usage: fuzz.sh build|run|list [--seconds S] [--seed N] [--build-dir D] [--no-build] [TARGET...]" ;;
   esac
 }
 

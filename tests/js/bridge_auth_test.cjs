@@ -150,6 +150,11 @@ async function main() {
   const served = await fetch(`${HTTP}/`, { headers: { Authorization: `Bearer ${token.alice}` } });
   assert.strictEqual(served.status, 200);
   assert.match(await served.text(), /USAR operator console/);
+  // A path the file system cannot look up (a name longer than NAME_MAX) is "not found", and the
+  // server keeps serving (it used to throw out of the request handler and leave the client waiting).
+  const tooLong = await fetch(`${HTTP}/${"a".repeat(300)}.html`, { headers: { Authorization: `Bearer ${token.alice}` } });
+  assert.strictEqual(tooLong.status, 404);
+  assert.match(await tooLong.text(), /not found/);
   const cfg = await (await fetch(`${HTTP}/api/config.json`, { headers: { Authorization: `Bearer ${token.bob}` } })).json();
   assert.strictEqual(cfg.operator_id, "bob");
   const badLogin = await fetch(`${HTTP}/api/login`, { method: "POST", body: JSON.stringify({ token: WRONG }) });
