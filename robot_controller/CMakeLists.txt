@@ -39,7 +39,7 @@ add_library(controller_node STATIC
   node/command_drain.cpp
   node/state_file.cpp
   node/controller_convert.cpp)
-target_link_libraries(controller_node PUBLIC controller_core controller_config usar_node usar_dds usar_lockstep_node)
+target_link_libraries(controller_node PUBLIC controller_core controller_config usar_node usar_dds usar_lockstep_node usar_journal)
 usar_warnings(controller_node)
 
 add_executable(usar_controller node/main.cpp)

@@ -1,15 +1,12 @@
 #include "robot_controller/node/state_file.h"
 
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "common/core/log.h"
+#include "common/journal/journal.h"
 #include "robot_controller/config/operator_state_yaml.h"
 
 namespace usar::controller {
@@ -68,19 +65,15 @@ void StateFiles::restore(HostedRobot& r) {
 
 void StateFiles::write(HostedRobot& r) {
   const std::uint64_t revision = r.core->operator_revision();
-  const std::string file = path(r.id), tmp = file + ".tmp." + std::to_string(::getpid());
-  bool ok = false;
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << operator_state_to_yaml(r.id, r.core->operator_state());
-    out.close();
-    ok = static_cast<bool>(out);
-  }
-  if (ok) ok = std::rename(tmp.c_str(), file.c_str()) == 0;
-  if (!ok) {
+  const std::string file = path(r.id);
+  try {
+    // The journal's atomic replace (own temporary file, fsync, rename, fsync of the
+    // folder): after kill -9 or a power cut the file is the old state or the new, whole.
+    journal::replace_atomically(file, operator_state_to_yaml(r.id, r.core->operator_state()), false,
+                                "the operator state file");
+  } catch (const std::runtime_error& e) {
     if (!failed_[r.id])
-      log::warn("controller") << r.id << ": cannot write the operator state file " << file << ": "
-                              << std::strerror(errno) << " (a restarted controller would lose the operator's settings)";
+      log::warn("controller") << r.id << ": " << e.what() << " (a restarted controller would lose the operator's settings)";
     failed_[r.id] = true;
     return;
   }
