@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <fstream>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -26,6 +27,7 @@
 #include "system/node/node_main.h"
 #include "sim_service/config/world_yaml.h"
 #include "sim_service/core/generator.h"
+#include "sim_service/core/loop_probe.h"
 #include "sim_service/core/publish_rate.h"
 #include "sim_service/core/simulation.h"
 #include "sim_service/node/sim_convert.h"
@@ -92,6 +94,9 @@ struct SimNode::Impl {
   std::uint64_t operator_timeouts = 0;  ///< of lockstep_timeouts, those of an operator
   PublishRate publish_rate{profile.sim.publish, sim.robot_count()};  ///< clock and actuator states (sim.publish)
   std::atomic<bool> stopping{false};
+  // ./usar bench loop (usar_sim --loop-probe FILE): frames written -> commands read, guarded by inbox_mutex.
+  std::string loop_probe_csv;
+  std::unique_ptr<LoopProbe> loop_probe;
 
   // Reused message buffers (no allocation in steady state beyond DDS's own).
   Perception perception;
@@ -102,13 +107,15 @@ struct SimNode::Impl {
   std::vector<std::string> robot_ids;
   std::vector<Pose2D> perceived_poses;
 
-  Impl(const Profile& p)
+  Impl(const Profile& p, std::string probe_csv)
       : profile(p),
         sim(make_world(p), p.sim, p.world.camera_occluded_by_obstacles),
         run_id(sim.world().name + "-" + std::to_string(Clock::now().time_since_epoch().count() % 1000000)),
         participant(p.dds, p.qos, p.time_scale(), "usar_sim"),
-        barrier(sim.robot_count()) {
+        barrier(sim.robot_count()),
+        loop_probe_csv(std::move(probe_csv)) {
     inbox.reserve(1024);
+    if (!loop_probe_csv.empty()) loop_probe = std::make_unique<LoopProbe>(sim.robot_count());
     for (std::size_t i = 0; i < sim.robot_count(); ++i) robot_ids.push_back(sim.robot_id(i));
     perceived_poses.resize(sim.robot_count());
     instance_known.assign(sim.robot_count(), false);
@@ -140,6 +147,7 @@ struct SimNode::Impl {
   }
 
   void on_command(const msg::VelocityCommand_& c, const eprosima::fastdds::dds::SampleInfo& info) {
+    const auto read_at = Clock::now();
     const int i = sim.index_of(c.robot_id());
     if (i < 0) {
       log::warn("sim") << "velocity command for unknown robot '" << c.robot_id() << "' ignored";
@@ -148,6 +156,7 @@ struct SimNode::Impl {
     {
       std::lock_guard<std::mutex> lock(inbox_mutex);
       inbox.push_back({i, Velocity{c.linear(), c.angular()}, c.tick()});
+      if (loop_probe) loop_probe->command_read(static_cast<std::size_t>(i), c.tick(), read_at);
       if (!instance_known[static_cast<std::size_t>(i)]) {
         instance_known[static_cast<std::size_t>(i)] = true;
         robot_of_instance[info.instance_handle] = i;
@@ -195,6 +204,10 @@ struct SimNode::Impl {
       sim.perceive(i, perception);
       perceived_poses[i] = perception.pose;
       dds::fill_frame(sim.robot_id(i), perception, frame);
+      if (loop_probe) {
+        std::lock_guard<std::mutex> lock(inbox_mutex);
+        loop_probe->frame_written(i, tick, Clock::now());
+      }
       sensor_writer.write(frame);
       if (publish_rate.state_due(i, tick, sim.actuator(i))) {
         fill_state(sim.robot_id(i), tick, sim.now(), sim.actuator(i), state_msg);
@@ -324,6 +337,17 @@ struct SimNode::Impl {
     }
   }
 
+  void write_loop_probe() {
+    std::lock_guard<std::mutex> lock(inbox_mutex);
+    std::ofstream out(loop_probe_csv);
+    loop_probe->write_csv(out);
+    out.close();
+    if (!out) throw std::runtime_error("could not write the loop probe's samples to '" + loop_probe_csv + "'");
+    log::info("sim") << "loop probe: " << loop_probe->samples().size() << " frames answered, "
+                     << loop_probe->unanswered_frames() << " unanswered, " << loop_probe->unpaired_commands()
+                     << " commands unpaired; written to " << loop_probe_csv;
+  }
+
   void run(double max_wall_s) {
     const bool lockstep = profile.sim.clock.mode == ClockMode::kLockstep;
     log::info("sim") << "world '" << sim.world().name << "': " << sim.world().obstacles.size() << " obstacles, "
@@ -376,6 +400,7 @@ struct SimNode::Impl {
       truth_writer.native()->wait_for_acknowledgments(grace);
       state_writer.native()->wait_for_acknowledgments(grace);
     }
+    if (loop_probe) write_loop_probe();
     log::info("sim") << "stopped at tick " << sim.tick() << " (" << format_number(sim.now().seconds())
                      << " s sim time, " << lockstep_timeouts << " lockstep timeouts"
                      << (operator_gate.enabled() ? ", " + std::to_string(operator_timeouts) + " of them operators'" : "")
@@ -383,7 +408,8 @@ struct SimNode::Impl {
   }
 };
 
-SimNode::SimNode(const Profile& profile) : impl_(std::make_unique<Impl>(profile)) {}
+SimNode::SimNode(const Profile& profile, std::string loop_probe_csv)
+    : impl_(std::make_unique<Impl>(profile, std::move(loop_probe_csv))) {}
 SimNode::~SimNode() = default;
 void SimNode::run(double max_wall_s) { impl_->run(max_wall_s); }
 void SimNode::stop() {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include "system/profile/profile.h"
 
@@ -12,7 +13,9 @@ namespace usar::sim {
 class SimNode {
  public:
   /// Builds the world (generated or loaded) and joins DDS. Throws on any setup error.
-  explicit SimNode(const Profile& profile);
+  /// `loop_probe_csv` non-empty: every sensor frame's loop latency (written -> the first
+  /// velocity command answering its tick read) is kept (LoopProbe) and written there by run().
+  explicit SimNode(const Profile& profile, std::string loop_probe_csv = {});
   ~SimNode();
 
   /// Runs until stop() or shutdown is requested, or `max_wall_s` (> 0) passes.
