@@ -2,7 +2,7 @@
 //
 //   loop [--robots 3] [--seconds 10] [--per-process K] [--domain N] [--no-ddsperf] [--set key=value]...
 //
-// Three phases on one DDS domain (USAR_DOMAIN, or --domain), one after the other:
+// Three phases on one DDS domain (--domain, else USAR_DOMAIN, else 192), one after the other:
 //  1. system: usar_sim (with --loop-probe) and usar_controller process(es) of the default profile
 //     for N robots (K robots per process; the launcher's plan_processes, without intervention and
 //     bridge). Per sensor frame, at the sim: frame written -> the first velocity command
@@ -52,6 +52,7 @@ using namespace std::chrono_literals;
 
 namespace {
 
+constexpr int kDefaultDomain = 192;  // not a running system's (0); `flood` uses 191
 constexpr auto kEventDeadline = 60s;  // bounds a failure only (start-up of 100 robots on a loaded machine)
 
 struct Stats {
@@ -79,12 +80,12 @@ std::string tmp_dir() {
   return t ? t : "/tmp";
 }
 
-usar::process::ChildProcess spawn(std::vector<std::string> argv, const std::string& log) {
+std::unique_ptr<usar::process::ChildProcess> spawn(std::vector<std::string> cmd, const std::string& log) {
   usar::process::ChildOptions o;
-  o.argv = std::move(argv);
+  o.argv = std::move(cmd);
   o.output = usar::process::OutputMode::kFile;
   o.output_file = log;
-  return usar::process::ChildProcess(std::move(o));
+  return std::make_unique<usar::process::ChildProcess>(std::move(o));
 }
 
 // Every robot's first command tick seen, and the newest tick (phase 1's window, from a reader of
@@ -198,7 +199,7 @@ int main(int argc, char** argv) {
   parser.option("--robots", "N", "robots (world.robots)", robots)
       .option("--seconds", "S", "measured seconds of each phase", seconds)
       .option("--per-process", "K", "robots per controller process (default: 1 up to 10 robots, else 50)", per_process)
-      .option("--domain", "N", "the DDS domain (default: USAR_DOMAIN)", domain)
+      .option("--domain", "N", "the DDS domain (default: USAR_DOMAIN, else 192)", domain)
       .flag("--no-ddsperf", "skip the Cyclone ddsperf phase", no_ddsperf)
       .option("--echo", "a,b,c", "(internal) the ping-pong's echo for these robots", echo)
       .repeated("--set", "key=value", "a profile override for every process", sets);
@@ -208,8 +209,7 @@ int main(int argc, char** argv) {
     if (!(seconds > 0)) throw usar::cli::UsageError("--seconds must be > 0");
     if (domain < 0) {
       const char* env = std::getenv("USAR_DOMAIN");
-      if (env == nullptr) throw usar::cli::UsageError("no DDS domain: pass --domain N or set USAR_DOMAIN");
-      domain = std::atoi(env);
+      domain = env ? std::atoi(env) : kDefaultDomain;
     }
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "%s\n", e.what());
@@ -246,11 +246,11 @@ int main(int argc, char** argv) {
     std::vector<std::unique_ptr<usar::process::ChildProcess>> system;
     std::vector<std::vector<std::string>> groups;  // the controllers' robots, for the echo processes
     for (const auto& spec : plan) {
-      std::vector<std::string> argv{(bin / spec.program).string()};
-      argv.insert(argv.end(), spec.args.begin(), spec.args.end());
-      if (spec.program == "usar_sim") argv.insert(argv.end(), {"--loop-probe", probe_csv});
+      std::vector<std::string> cmd{(bin / spec.program).string()};
+      cmd.insert(cmd.end(), spec.args.begin(), spec.args.end());
+      if (spec.program == "usar_sim") cmd.insert(cmd.end(), {"--loop-probe", probe_csv});
       if (spec.program == "usar_controller") groups.push_back(spec.robots);
-      system.push_back(std::make_unique<usar::process::ChildProcess>(spawn(argv, log + spec.name + ".log")));
+      system.push_back(spawn(cmd, log + spec.name + ".log"));
     }
     usar::dds::Participant bench_p(profile.dds, profile.qos, profile.time_scale(), "loop_bench");
     CommandWatch watch;
@@ -315,12 +315,11 @@ int main(int argc, char** argv) {
     for (std::size_t g = 0; g < groups.size(); ++g) {
       std::string list;
       for (const auto& r : groups[g]) list += (list.empty() ? "" : ",") + r;
-      std::vector<std::string> argv{fs::read_symlink("/proc/self/exe").string(), "--robots", std::to_string(robots),
-                                    "--per-process", std::to_string(per_process), "--domain", std::to_string(domain),
-                                    "--echo", list};
-      for (const auto& s : sets) argv.insert(argv.end(), {"--set", s});
-      echoes.push_back(std::make_unique<usar::process::ChildProcess>(
-          spawn(argv, log + "echo-" + std::to_string(g + 1) + ".log")));
+      std::vector<std::string> cmd{fs::read_symlink("/proc/self/exe").string(), "--robots", std::to_string(robots),
+                                   "--per-process", std::to_string(per_process), "--domain", std::to_string(domain),
+                                   "--echo", list};
+      for (const auto& s : sets) cmd.insert(cmd.end(), {"--set", s});
+      echoes.push_back(spawn(cmd, log + "echo-" + std::to_string(g + 1) + ".log"));
     }
     std::vector<double> raw_us;
     {
@@ -402,9 +401,9 @@ int main(int argc, char** argv) {
       auto ping_p = spawn({"ddsperf", "-i", std::to_string(domain), "-D", secs, "ping", rate, "size",
                            std::to_string(frame_bytes)},
                           log + "ddsperf-ping.log");
-      ping_p.wait(std::chrono::seconds(std::stoi(secs) + 30));
-      pong_p.stop(5s);
-      ping_p.stop(5s);
+      ping_p->wait(std::chrono::seconds(std::stoi(secs) + 30));
+      pong_p->stop(5s);
+      ping_p->stop(5s);
       perf = parse_ddsperf(log + "ddsperf-ping.log");
     }
 
