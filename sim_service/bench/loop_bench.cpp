@@ -241,6 +241,7 @@ int main(int argc, char** argv) {
 
     // ---- 1. the system ----
     const auto plan = usar::launch::plan_processes(profile, "default", overrides);
+    if (plan.empty() || plan.front().program != "usar_sim") throw std::runtime_error("the process plan does not start with the sim");
     const std::string probe_csv = log + "probe.csv";
     fs::remove(probe_csv);
     std::vector<std::unique_ptr<usar::process::ChildProcess>> system;
@@ -268,8 +269,19 @@ int main(int argc, char** argv) {
     // A second of warm-up (the controllers' first ticks: maps, first plans), then the window.
     std::this_thread::sleep_for(1s);
     const usar::Tick from = watch.newest_tick();
+    std::vector<double> cpu0;
+    for (const auto& c : system) cpu0.push_back(usar::bench::cpu_seconds(c->pid()));
+    const auto window_start = Clock::now();
     std::this_thread::sleep_for(measured);
     const usar::Tick to = watch.newest_tick();
+    // CPU per robot and tick in the window: the sim's (every robot) and the controllers' (their robots).
+    const double window_s = std::chrono::duration<double>(Clock::now() - window_start).count();
+    const double ticks = static_cast<double>(to - from);
+    double sim_cpu = 0, ctl_cpu = 0;
+    for (std::size_t i = 0; i < system.size(); ++i) {
+      const double used = usar::bench::cpu_seconds(system[i]->pid()) - cpu0[i];
+      (plan[i].program == "usar_sim" ? sim_cpu : ctl_cpu) += used;
+    }
     // One of robot_1's frames as the sim writes it now: the ping-pong's payload.
     msg::SensorFrame_ sample_frame;
     {
@@ -292,10 +304,10 @@ int main(int argc, char** argv) {
       }
     }
     cmd_watch.reset();
-    // The sim first: it writes the probe's CSV on its way out.
+    // The controllers first, then the sim (it writes the probe's CSV on its way out).
+    for (std::size_t i = system.size(); i-- > 1;) system[i]->stop(5s);
     system.front()->stop(10s);
     const auto sim_status = system.front()->exit_status();
-    for (auto& c : system) c->stop(5s);
     if (!sim_status || !sim_status->clean()) {
       std::fprintf(stderr, "loop: usar_sim %s (log %ssim.log)\n",
                    sim_status ? sim_status->describe().c_str() : "did not stop", log.c_str());
@@ -414,6 +426,11 @@ int main(int argc, char** argv) {
                 sample_frame.fiducials().size(), cmd_bytes);
     std::printf("  load average (1/5/15 min): %s before, %s after the system, %s after the ping-pong\n",
                 load_before.c_str(), load_system.c_str(), load_raw.c_str());
+    if (ticks > 0)
+      std::printf("  CPU in the system's window (%.1f s, %.0f ticks): sim %.0f %% of a core (%.0f us per robot-tick), "
+                  "controllers %.0f %% (%.0f us per robot-tick; a process of K robots works through its frames in turn)\n",
+                  window_s, ticks, 100.0 * sim_cpu / window_s, 1e6 * sim_cpu / (ticks * robots),
+                  100.0 * ctl_cpu / window_s, 1e6 * ctl_cpu / (ticks * robots));
     std::printf("\n  %-48s %7s %9s %9s %9s\n", "round trip (ms)", "n", "p50", "p99", "max");
     std::printf("  %-48s %7zu %9.3f %9.3f %9.3f\n", "system: frame written -> its command read (sim)", sys.n, sys.p50,
                 sys.p99, sys.max);

@@ -146,6 +146,13 @@ struct SimNode::Impl {
     }
   }
 
+  // The readers go first: their listeners (Fast DDS's threads) use the members declared after
+  // them (inbox, its mutex, the loop probe), which would otherwise be destroyed before them.
+  ~Impl() {
+    cmd_reader.reset();
+    ready_reader.reset();
+  }
+
   void on_command(const msg::VelocityCommand_& c, const eprosima::fastdds::dds::SampleInfo& info) {
     const auto read_at = Clock::now();
     const int i = sim.index_of(c.robot_id());
