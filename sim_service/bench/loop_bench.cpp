@@ -41,6 +41,7 @@
 #include "common/process/child_process.h"
 #include "hmi_bridge/bench/bench_stats.h"
 #include "launcher/process_plan.h"
+#include "robot_controller/node/wake.h"
 #include "sim_service/core/loop_probe.h"
 #include "system/node/node_main.h"
 #include "system/profile/profile.h"
@@ -166,21 +167,37 @@ DdsperfSummary parse_ddsperf(const std::string& path) {
 }
 
 // --echo: answers every frame of its robots with a command for the frame's tick, in the listener.
-int run_echo(const usar::Profile& profile, const std::vector<std::string>& robots) {
+// `thread`: the listener only wakes a thread that takes the frames and answers (the controller's
+// Wake and loop shape, robot_controller/node/controller_node.cpp).
+int run_echo(const usar::Profile& profile, const std::vector<std::string>& robots, bool thread) {
   usar::node::install_signal_handlers();
   usar::dds::Participant p(profile.dds, profile.qos, profile.time_scale(), "loop_echo");
   usar::dds::Writer<msg::VelocityCommand_PubSubType> writer(p, usar::dds::topic::kCmdVel);
   msg::VelocityCommand_ cmd;
   usar::dds::Reader<msg::SensorFrame_PubSubType>::Options o;
   o.keys = robots;
-  o.on_sample = [&](const msg::SensorFrame_& f, const auto&) {
+  auto answer = [&](const msg::SensorFrame_& f) {
     cmd.robot_id(f.robot_id());
     cmd.tick(f.tick());
     cmd.stamp(f.stamp());
     writer.write(cmd);
   };
+  usar::controller::Wake wake;
+  if (thread)
+    o.on_data_ready = [&] { wake.notify(); };
+  else
+    o.on_sample = [&](const msg::SensorFrame_& f, const auto&) { answer(f); };
   usar::dds::Reader<msg::SensorFrame_PubSubType> reader(p, usar::dds::topic::kSensors, o);
-  usar::node::wait_for_shutdown(0.0);
+  if (!thread) {
+    usar::node::wait_for_shutdown(0.0);
+    return 0;
+  }
+  msg::SensorFrame_ f;
+  usar::dds::Reader<msg::SensorFrame_PubSubType>::Info info;
+  while (!usar::node::shutdown_requested()) {
+    wake.wait(std::chrono::milliseconds(50));
+    while (reader.take_next(f, info)) answer(f);
+  }
   return 0;
 }
 
@@ -189,7 +206,7 @@ int run_echo(const usar::Profile& profile, const std::vector<std::string>& robot
 int main(int argc, char** argv) {
   int robots = 3, per_process = 0, domain = -1;
   double seconds = 10.0;
-  bool no_ddsperf = false;
+  bool no_ddsperf = false, echo_thread = false;
   std::string echo;
   std::vector<std::string> sets;
   usar::cli::ArgParser parser(
@@ -202,6 +219,7 @@ int main(int argc, char** argv) {
       .option("--domain", "N", "the DDS domain (default: USAR_DOMAIN, else 192)", domain)
       .flag("--no-ddsperf", "skip the Cyclone ddsperf phase", no_ddsperf)
       .option("--echo", "a,b,c", "(internal) the ping-pong's echo for these robots", echo)
+      .flag("--echo-thread", "(internal) the echo answers from a thread the listener wakes", echo_thread)
       .repeated("--set", "key=value", "a profile override for every process", sets);
   try {
     if (!parser.parse(argc, argv)) return 0;
@@ -228,7 +246,7 @@ int main(int argc, char** argv) {
 
   try {
     const usar::Profile profile = usar::load_profile("default", overrides);
-    if (!echo.empty()) return run_echo(profile, usar::cli::split_list(echo));
+    if (!echo.empty()) return run_echo(profile, usar::cli::split_list(echo), echo_thread);
     if (profile.sim.clock.mode != usar::sim::ClockMode::kRealTime)
       throw std::runtime_error("the loop is measured in real time (sim.clock.mode: real_time)");
     const fs::path bin = fs::read_symlink("/proc/self/exe").parent_path().parent_path() / "bin";
@@ -323,6 +341,9 @@ int main(int argc, char** argv) {
     const std::string load_system = load_average();
 
     // ---- 2. raw Fast DDS ping-pong, the same topics, sizes and QoS ----
+    // `hop`: the echo answers from its own thread woken by the listener (the controller's Wake),
+    // as the controller does; otherwise in the listener itself (the floor).
+    auto ping_pong = [&](bool hop) -> std::optional<std::vector<double>> {
     std::vector<std::unique_ptr<usar::process::ChildProcess>> echoes;
     for (std::size_t g = 0; g < groups.size(); ++g) {
       std::string list;
@@ -330,8 +351,9 @@ int main(int argc, char** argv) {
       std::vector<std::string> cmd{fs::read_symlink("/proc/self/exe").string(), "--robots", std::to_string(robots),
                                    "--per-process", std::to_string(per_process), "--domain", std::to_string(domain),
                                    "--echo", list};
+      if (hop) cmd.push_back("--echo-thread");
       for (const auto& s : sets) cmd.insert(cmd.end(), {"--set", s});
-      echoes.push_back(spawn(cmd, log + "echo-" + std::to_string(g + 1) + ".log"));
+      echoes.push_back(spawn(cmd, log + "echo-" + std::to_string(g + 1) + (hop ? "-thread" : "") + ".log"));
     }
     std::vector<double> raw_us;
     {
@@ -382,7 +404,7 @@ int main(int argc, char** argv) {
         all = cv.wait_until(l, next, [&] { return answered_count == ids.size(); });
         if (!all && Clock::now() > give_up) {
           std::fprintf(stderr, "loop: the echo processes did not answer (logs in %secho-*.log)\n", log.c_str());
-          return 1;
+          return std::nullopt;
         }
       }
       const usar::Tick raw_from = k + 10;  // a second of warm-up, as for the system
@@ -398,7 +420,12 @@ int main(int argc, char** argv) {
         if (s.tick > raw_from) raw_us.push_back(s.latency_us);
     }
     for (auto& e : echoes) e->stop(5s);
-    const Stats raw = stats_ms(raw_us);
+    return raw_us;
+    };
+    const auto raw_us = ping_pong(false);
+    const auto hop_us = raw_us ? ping_pong(true) : std::nullopt;
+    if (!raw_us || !hop_us) return 1;
+    const Stats raw = stats_ms(*raw_us), hop = stats_ms(*hop_us);
     const std::string load_raw = load_average();
 
     // ---- 3. Cyclone ddsperf ----
@@ -436,6 +463,8 @@ int main(int argc, char** argv) {
                 sys.p99, sys.max);
     std::printf("  %-48s %7zu %9.3f %9.3f %9.3f\n", "raw Fast DDS ping-pong (same sizes, QoS)", raw.n, raw.p50, raw.p99,
                 raw.max);
+    std::printf("  %-48s %7zu %9.3f %9.3f %9.3f\n", "  the same, answered from a woken thread", hop.n, hop.p50, hop.p99,
+                hop.max);
     if (perf)
       std::printf("  %-48s %7zu %9.3f %9.3f %9.3f   (median of per-second p50, largest per-second p99)\n",
                   "Cyclone ddsperf ping-pong (frame size both ways)", perf->count, perf->p50_median, perf->p99_max,
@@ -448,11 +477,13 @@ int main(int argc, char** argv) {
                 sys.p99, sys.max);
     std::printf("result raw robots=%d n=%zu p50_ms=%.3f p99_ms=%.3f max_ms=%.3f\n", robots, raw.n, raw.p50, raw.p99,
                 raw.max);
+    std::printf("result raw_thread robots=%d n=%zu p50_ms=%.3f p99_ms=%.3f max_ms=%.3f\n", robots, hop.n, hop.p50,
+                hop.p99, hop.max);
     if (perf)
       std::printf("result ddsperf robots=%d n=%zu p50_ms=%.3f p99_ms=%.3f max_ms=%.3f\n", robots, perf->count,
                   perf->p50_median, perf->p99_max, perf->max);
     std::printf("result ratio robots=%d p50=%.3f p99=%.3f\n", robots, r50, r99);
-    if (sys.n == 0 || raw.n == 0 || (perf && perf->count == 0)) {
+    if (sys.n == 0 || raw.n == 0 || hop.n == 0 || (perf && perf->count == 0)) {
       std::fprintf(stderr, "loop: a phase gathered no samples (logs in %s*.log)\n", log.c_str());
       return 1;
     }
