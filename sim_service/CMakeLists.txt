@@ -38,19 +38,6 @@ if(BUILD_TESTING)
   usar_benchmark(sim_bench SOURCES bench/sim_bench.cpp LINK sim_core)
 endif()
 
-# `./usar bench loop`: sensor frame written -> its velocity command read, at the sim, against a raw
-# Fast DDS ping-pong of the same sizes and QoS and Cyclone's ddsperf (docs/performance.md).
-add_executable(loop bench/loop_bench.cpp)
-target_link_libraries(loop PRIVATE launcher_lib sim_core usar_profile usar_dds usar_node usar_process Threads::Threads)
-set_target_properties(loop PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
-usar_warnings(loop)
-add_dependencies(loop usar_sim usar_controller)
-if(BUILD_TESTING)
-  # The tool works and its output parses (sim_service/tests/loop_smoke.sh); no timing is asserted.
-  usar_test(NAME sim_loop_bench_smoke COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/loop_smoke.sh $<TARGET_FILE:loop>
-            DDS TIMEOUT 180 LABELS bench-smoke)
-endif()
-
 if(BUILD_TESTING)
   usar_gtest(sim_generator_test SOURCES tests/generator_test.cpp LINK sim_core)
 endif()

@@ -106,3 +106,6 @@ usar_test(NAME trials_reproducible_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/trials/reproducible_trial_test.sh ${CMAKE_BINARY_DIR}/bin/usar_trials
           ${CMAKE_BINARY_DIR}/trials_reproducible ${trials_domain_c} ${trials_domain_d}
   LABELS dds trials TIMEOUT 600)
+
+# Cross-service benchmarks (./usar bench NAME): the sensor-to-command loop.
+add_subdirectory(bench)
