@@ -473,6 +473,8 @@ int main(int argc, char** argv) {
       std::printf("  Cyclone ddsperf: %s\n", no_ddsperf ? "skipped (--no-ddsperf)" : "not installed (cyclonedds-tools)");
     const double r50 = raw.p50 > 0 ? sys.p50 / raw.p50 : 0, r99 = raw.p99 > 0 ? sys.p99 / raw.p99 : 0;
     std::printf("  %-48s %7s %8.2fx %8.2fx\n", "ratio system / raw Fast DDS", "", r50, r99);
+    const double t50 = hop.p50 > 0 ? sys.p50 / hop.p50 : 0, t99 = hop.p99 > 0 ? sys.p99 / hop.p99 : 0;
+    std::printf("  %-48s %7s %8.2fx %8.2fx\n", "ratio system / raw, answered from a woken thread", "", t50, t99);
     std::printf("\nresult system robots=%d n=%zu p50_ms=%.3f p99_ms=%.3f max_ms=%.3f\n", robots, sys.n, sys.p50,
                 sys.p99, sys.max);
     std::printf("result raw robots=%d n=%zu p50_ms=%.3f p99_ms=%.3f max_ms=%.3f\n", robots, raw.n, raw.p50, raw.p99,
@@ -483,6 +485,7 @@ int main(int argc, char** argv) {
       std::printf("result ddsperf robots=%d n=%zu p50_ms=%.3f p99_ms=%.3f max_ms=%.3f\n", robots, perf->count,
                   perf->p50_median, perf->p99_max, perf->max);
     std::printf("result ratio robots=%d p50=%.3f p99=%.3f\n", robots, r50, r99);
+    std::printf("result ratio_thread robots=%d p50=%.3f p99=%.3f\n", robots, t50, t99);
     if (sys.n == 0 || raw.n == 0 || hop.n == 0 || (perf && perf->count == 0)) {
       std::fprintf(stderr, "loop: a phase gathered no samples (logs in %s*.log)\n", log.c_str());
       return 1;
