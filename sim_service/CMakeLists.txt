@@ -3,7 +3,7 @@
 usar_core_library(sim_core
   SOURCES core/world.cpp core/box_geometry.cpp core/generator.cpp core/physics.cpp core/grid_rays.cpp
           core/bullet_rays.cpp core/ray_caster.cpp core/sensors.cpp core/odometry.cpp core/simulation.cpp core/coverage.cpp
-          core/difficulty.cpp core/trial_selection.cpp
+          core/difficulty.cpp core/trial_selection.cpp core/loop_probe.cpp
   DEPENDS usar_common_core ${BULLET_LIBRARIES})
 target_include_directories(sim_core SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS})
 
@@ -52,6 +52,7 @@ endif()
 
 if(BUILD_TESTING)
   usar_gtest(sim_simulation_test SOURCES tests/simulation_test.cpp LINK sim_core)
+  usar_gtest(sim_loop_probe_test SOURCES tests/loop_probe_test.cpp LINK sim_core)
 endif()
 
 if(BUILD_TESTING)
