@@ -55,7 +55,7 @@ if(BUILD_TESTING)
 endif()
 
 # `cmake --install build --prefix /opt/usar`: what the container's runtime stage ships.
-install(TARGETS usar_sim usar_controller usar_intervention usar_bridge usar_launch usar_config
+install(TARGETS usar_sim usar_controller usar_intervention usar_bridge usar_bridge_token usar_launch usar_config
         RUNTIME DESTINATION bin)
 install(DIRECTORY config/ DESTINATION share/usar/config FILES_MATCHING PATTERN "*.yaml")
 install(DIRECTORY ${CMAKE_BINARY_DIR}/web/ DESTINATION share/usar/web OPTIONAL)

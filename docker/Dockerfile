@@ -6,16 +6,26 @@
 #   docker compose -f docker/docker-compose.yml up
 FROM debian:bookworm AS build
 ARG DEBIAN_FRONTEND=noninteractive
-WORKDIR /src
-COPY usar deps/debian-packages.txt /src/
+# The tree sits at /work/src and builds in /work/src/build, the layout of a worktree under
+# /work, so that a compiler cache shared with the host (ccache base_dir=/work) finds its keys.
+WORKDIR /work/src
+COPY usar deps/debian-packages.txt /work/src/
 RUN mkdir -p deps && mv debian-packages.txt deps/ \
  && apt-get update \
  && apt-get install -y --no-install-recommends $(./usar packages build,node) \
  && rm -rf /var/lib/apt/lists/*
-COPY . /src
-RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF \
- && cmake --build /build --parallel "$(nproc)" \
- && cmake --install /build --prefix /opt/usar
+COPY . /work/src
+# ccache: a cache mount kept by the builder between builds (docker BuildKit, podman), or the
+# host's own cache when docker/image.sh bind-mounts it (podman build --volume) and names it here.
+ARG USAR_CCACHE_DIR=/ccache
+RUN --mount=type=cache,id=usar-ccache,target=/ccache \
+    export CCACHE_DIR="$USAR_CCACHE_DIR" CCACHE_BASEDIR=/work CCACHE_NOHASHDIR=1 CCACHE_MAXSIZE=20G \
+ && ccache -z >/dev/null \
+ && cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF -DUSAR_WERROR=ON \
+          -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache \
+ && cmake --build build --parallel "$(nproc)" \
+ && cmake --install build --prefix /opt/usar \
+ && ccache -s | sed -n '1,6p'
 
 FROM debian:bookworm-slim AS runtime
 ARG DEBIAN_FRONTEND=noninteractive

@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# ./usar image: build the container image (docker/Dockerfile) with docker when a
+# Docker engine answers, else with podman. With podman it first does, only when
+# missing, the setup this machine kind needs (docs/deployment.md#building-the-image):
+#   - Debian's podman, runc, debootstrap, podman-compose (role "image" of deps/debian-packages.txt);
+#   - /etc/containers/containers.conf: [containers] default_ulimits = [] (the sandbox forbids
+#     raising RLIMIT_NOFILE) and [engine] runtime = "runc" (crun: no cgroups in hybrid mode);
+#   - the Dockerfile's base images (FROM debian:bookworm, debian:bookworm-slim), made locally
+#     with debootstrap --variant=minbase from the host's Debian mirror and `podman import`
+#     (no image registry is reachable here).
+# Idempotent: each step says whether it did something. Prints the image sizes at the end.
+#
+#   docker/image.sh [--tag NAME] [--no-ccache] [--engine docker|podman]
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+TAG="usar-teleautonomy:latest"
+ENGINE=""
+USE_CCACHE=1
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --tag) TAG="$2"; shift 2 ;;
+    --engine) ENGINE="$2"; shift 2 ;;
+    --no-ccache) USE_CCACHE=0; shift ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    *) echo "image.sh: unknown argument '$1' (allowed: --tag NAME, --engine docker|podman, --no-ccache)" >&2; exit 2 ;;
+  esac
+done
+
+# shellcheck source=docker/engine.sh
+. "$ROOT/docker/engine.sh"
+
+t0=$(date +%s)
+step() { printf '[image %4ds] %s\n' "$(( $(date +%s) - t0 ))" "$*"; }
+
+[ -n "$ENGINE" ] || ENGINE="$(usar_engine_detect)"
+usar_engine_select "$ENGINE"
+step "engine: $ENGINE"
+
+if [ "$ENGINE" = podman ]; then
+  usar_podman_setup step
+fi
+
+# The base images the Dockerfile names (every FROM that is not a build stage of its own).
+mapfile -t bases < <(awk 'toupper($1) == "FROM" { print $2 }' "$ROOT/docker/Dockerfile" | sort -u)
+for base in "${bases[@]}"; do
+  if usar_engine image inspect "$base" >/dev/null 2>&1; then
+    step "base image $base: present"
+  elif [ "$ENGINE" = podman ]; then
+    usar_podman_make_base "$base" step
+  else
+    step "base image $base: missing, docker build will pull it"
+  fi
+done
+
+build_args=()
+if [ "$ENGINE" = podman ] && [ "$USE_CCACHE" = 1 ]; then
+  # podman can bind-mount a host directory into the build's RUN steps: the build stage's
+  # compiler then shares the host's ccache (its paths mirror a worktree under /work, so the
+  # keys match: base_dir=/work, hash_dir=false). docker uses the Dockerfile's cache mount.
+  host_ccache="$(ccache -k cache_dir 2>/dev/null || true)"
+  if [ -n "$host_ccache" ] && [ -d "$host_ccache" ]; then
+    build_args+=(--volume "$host_ccache:/ccache-host" --build-arg "USAR_CCACHE_DIR=/ccache-host")
+    step "compiler cache: the host's ccache ($host_ccache)"
+  fi
+fi
+
+step "building $TAG (nice -n 10; the build stage compiles everything)"
+cd "$ROOT"
+nice -n 10 "${USAR_ENGINE_CMD[@]}" build "${build_args[@]}" -f docker/Dockerfile -t "$TAG" --target runtime .
+step "built $TAG"
+
+usar_engine images --format '{{.Repository}}:{{.Tag}} {{.Size}}' \
+  | awk -v tag="$TAG" '{ sub(/^localhost\//, "", $1); sub(/^docker.io\/library\//, "", $1) }
+                       $1 == tag || $1 ~ /^debian:/ { printf "[image] size %-32s %s %s\n", $1, $2, $3 }'
+step "done"
