@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 #include <yaml-cpp/yaml.h>
 
 #include "system/profile/profile.h"
@@ -134,6 +136,41 @@ TEST(Compose, TheImageInstallsFromTheOnePackageList) {
   EXPECT_NE(dockerfile.find("usar packages runtime"), std::string::npos);
   EXPECT_NE(dockerfile.find("USER usar"), std::string::npos) << "runs as a non-root user";
   EXPECT_NE(dockerfile.find("FROM debian:bookworm AS build"), std::string::npos);
+}
+
+// Packages of one role in deps/debian-packages.txt (the format `./usar packages` reads).
+std::vector<std::string> packages_of(const std::string& role) {
+  std::istringstream list(read(testing::source_dir() + "/deps/debian-packages.txt"));
+  std::vector<std::string> out;
+  std::string line;
+  while (std::getline(list, line)) {
+    std::istringstream fields(line);
+    std::string name, roles;
+    if (!(fields >> name >> roles) || name[0] == '#') continue;
+    std::istringstream each(roles);
+    for (std::string r; std::getline(each, r, ',');)
+      if (r == role) out.push_back(name);
+  }
+  return out;
+}
+
+// The runtime stage ships no compiler and no Node (docs/deployment.md): its role names none,
+// and the stage copies built files only. Control: the build and node roles do name them.
+TEST(Compose, TheRuntimeImageHoldsNoCompilerAndNoNode) {
+  const std::vector<std::string> toolchain = {"build-essential", "g++", "gcc", "clang-14", "cmake",
+                                              "ccache", "fastddsgen", "nodejs", "npm"};
+  const auto has = [](const std::vector<std::string>& v, const std::string& p) {
+    return std::find(v.begin(), v.end(), p) != v.end();
+  };
+  const auto runtime = packages_of("runtime");
+  ASSERT_FALSE(runtime.empty());
+  for (const auto& p : toolchain) EXPECT_FALSE(has(runtime, p)) << p << " in the runtime role";
+  EXPECT_TRUE(has(packages_of("build"), "build-essential"));
+  EXPECT_TRUE(has(packages_of("node"), "nodejs"));
+  const std::string dockerfile = read(testing::source_dir() + "/docker/Dockerfile");
+  const std::string runtime_stage = dockerfile.substr(dockerfile.find("AS runtime"));
+  EXPECT_EQ(runtime_stage.find("packages build"), std::string::npos) << "the runtime stage installs build packages";
+  EXPECT_NE(runtime_stage.find("COPY --from=build /opt/usar /opt/usar"), std::string::npos);
 }
 
 }  // namespace
