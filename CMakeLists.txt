@@ -60,3 +60,7 @@ install(TARGETS usar_sim usar_controller usar_intervention usar_bridge usar_brid
 install(DIRECTORY config/ DESTINATION share/usar/config FILES_MATCHING PATTERN "*.yaml")
 install(DIRECTORY ${CMAKE_BINARY_DIR}/web/ DESTINATION share/usar/web OPTIONAL)
 install(PROGRAMS docker/usar-entrypoint docker/usar-healthcheck DESTINATION bin)
+# What the install needs and no more (docker/Dockerfile builds this: no benchmarks, fuzzers, tools).
+add_custom_target(usar_runtime)
+add_dependencies(usar_runtime usar_sim usar_controller usar_intervention usar_bridge usar_bridge_token usar_launch
+                 usar_config usar_operator usar_trials usar_console)

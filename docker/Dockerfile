@@ -23,7 +23,7 @@ RUN --mount=type=cache,id=usar-ccache,target=/ccache \
  && ccache -z >/dev/null \
  && cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF -DUSAR_WERROR=ON \
           -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache \
- && cmake --build build --parallel "$(nproc)" \
+ && cmake --build build --parallel "$(nproc)" --target usar_runtime \
  && cmake --install build --prefix /opt/usar \
  && ccache -s | sed -n '1,6p'
 

@@ -54,7 +54,12 @@ info() { printf '[deploy-test %s s]      %s\n' "$(elapsed)" "$*"; }
 WORK="$(mktemp -d /tmp/usar-deploytest.XXXXXX)"
 LOGS="$WORK/logs"; mkdir -p "$LOGS"
 down() {
-  "${COMPOSE[@]}" down -v -t 10 >"$LOGS/down.log" 2>&1
+  "${COMPOSE[@]}" down -v -t 10 >"$LOGS/down.log" 2>&1 || return 1
+  # podman-compose 1.0.3 leaves the project's networks behind
+  local net
+  for net in $(usar_engine network ls --format '{{.Name}}' | grep "^${PROJECT}_" || true); do
+    usar_engine network rm "$net" >>"$LOGS/down.log" 2>&1 || return 1
+  done
 }
 cleanup() {
   local rc=$?
@@ -135,16 +140,19 @@ VICTIM_SVC="$(printf '%s\n' "${SERVICES[@]}" | grep -m1 '^robot-')"
 [ "${#ROBOTS[@]}" -lt 2 ] || VICTIM_SVC="robot-2"
 VICTIM="usar-$VICTIM_SVC"; VICTIM_ROBOT="${VICTIM_SVC/-/_}"
 before="$(usar_engine inspect --format '{{.RestartCount}}' "$VICTIM")"
+# SIGKILL to the container's process from the host, as a crash would: `podman kill` (and
+# `docker kill`) mark the container stopped by the user, and then no restart policy applies.
+VICTIM_PID="$(usar_engine inspect --format '{{.State.Pid}}' "$VICTIM")"
 if node "$ROOT/docker/deploy_client.cjs" restart "$URL" "$TOKEN" "$VICTIM_ROBOT" "$TIMEOUT" \
-     "${USAR_ENGINE_CMD[@]}" kill "$VICTIM" >"$LOGS/restart.log" 2>&1; then
+     kill -KILL "$VICTIM_PID" >"$LOGS/restart.log" 2>&1; then
   after="$(usar_engine inspect --format '{{.RestartCount}} {{.State.Status}}' "$VICTIM")"
   if [ "${after%% *}" -gt "$before" ]; then
-    pass "kill $VICTIM: $(grep -E '^(alert|back)' "$LOGS/restart.log" | paste -sd' ' | cut -c1-200); restarts $before -> ${after}"
+    pass "kill -9 $VICTIM (pid $VICTIM_PID): controller_offline $(grep -o '^alert after [0-9.]* s' "$LOGS/restart.log" | cut -d' ' -f2-), status again $(grep -o '^back after [0-9.]* s' "$LOGS/restart.log" | cut -d' ' -f2-); restarts $before -> ${after}"
   else
     fail "kill $VICTIM: its status came back but the restart count is still $before ($after)"
   fi
 else
-  fail "kill $VICTIM: $(tail -1 "$LOGS/restart.log")"
+  fail "kill -9 $VICTIM (pid $VICTIM_PID): $(tail -1 "$LOGS/restart.log")"
 fi
 
 # ---- 5. down: nothing of the project is left
