@@ -75,7 +75,7 @@ trap cleanup EXIT
 # ---- what the host side needs: the image, cyclone_peer and the JS client's node_modules
 usar_engine image inspect "$IMAGE" >/dev/null 2>&1 \
   || { fail "image $IMAGE is missing: run ./usar image first"; exit 1; }
-[ -f "$BUILD/CMakeCache.txt" ] || cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >"$LOGS/configure.log" 2>&1
+[ -f "$BUILD/CMakeCache.txt" ] || { fail "no build tree in $BUILD: run ./usar deploy-test (it configures one) or ./usar setup"; exit 1; }
 nice -n 10 cmake --build "$BUILD" -j2 --target cyclone_peer usar_npm >"$LOGS/host-build.log" 2>&1 \
   || { fail "host build of cyclone_peer and usar_npm (see $LOGS/host-build.log)"; exit 1; }
 info "engine $ENGINE, image $IMAGE, project $PROJECT, DDS domain $DOMAIN"

@@ -65,7 +65,7 @@ if [ "$ENGINE" = podman ] && [ "$USE_CCACHE" = 1 ]; then
   fi
 fi
 
-step "building $TAG (nice -n 10; the build stage compiles everything)"
+step "building $TAG (nice -n 10; the build stage compiles the target usar_runtime)"
 cd "$ROOT"
 nice -n 10 "${USAR_ENGINE_CMD[@]}" build "${build_args[@]}" -f docker/Dockerfile -t "$TAG" --target runtime .
 step "built $TAG"
