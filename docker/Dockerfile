@@ -4,6 +4,11 @@
 #
 #   docker build -f docker/Dockerfile -t usar-teleautonomy .
 #   docker compose -f docker/docker-compose.yml up
+# Where the runtime stage's /opt/usar comes from: "build" (compiled here, the default) or
+# "prebuilt" (`./usar image --from-build`: the install tree of the host's own build, given as the
+# build context usar-prebuilt; the build stage is then skipped).
+ARG USAR_BINARIES=build
+
 FROM debian:bookworm AS build
 ARG DEBIAN_FRONTEND=noninteractive
 # The tree sits at /work/src and builds in /work/src/build, the layout of a worktree under
@@ -27,6 +32,11 @@ RUN --mount=type=cache,id=usar-ccache,target=/ccache \
  && cmake --install build --prefix /opt/usar \
  && ccache -s | sed -n '1,6p'
 
+FROM scratch AS prebuilt
+COPY --from=usar-prebuilt . /opt/usar/
+
+FROM ${USAR_BINARIES} AS binaries
+
 FROM debian:bookworm-slim AS runtime
 ARG DEBIAN_FRONTEND=noninteractive
 COPY usar deps/debian-packages.txt /tmp/usar/
@@ -36,7 +46,7 @@ RUN mkdir -p /tmp/usar/deps && mv /tmp/usar/debian-packages.txt /tmp/usar/deps/ 
  && rm -rf /var/lib/apt/lists/* /tmp/usar \
  && useradd --system --create-home --home-dir /var/lib/usar --shell /usr/sbin/nologin usar \
  && mkdir -p /var/lib/usar/results && chown -R usar:usar /var/lib/usar
-COPY --from=build /opt/usar /opt/usar
+COPY --from=binaries /opt/usar /opt/usar
 ENV PATH=/opt/usar/bin:$PATH \
     USAR_CONFIG_DIR=/opt/usar/share/usar/config \
     USAR_WEB_ROOT=/opt/usar/share/usar/web \

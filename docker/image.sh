@@ -10,20 +10,24 @@
 #     (no image registry is reachable here).
 # Idempotent: each step says whether it did something. Prints the image sizes at the end.
 #
-#   docker/image.sh [--tag NAME] [--no-ccache] [--engine docker|podman]
+#   docker/image.sh [--tag NAME] [--no-ccache] [--engine docker|podman] [--from-build]
+#     --from-build: the runtime stage takes the install tree of the host's build (build/, target
+#     usar_runtime, built here first) instead of compiling in the build stage: minutes, not an hour.
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 TAG="usar-teleautonomy:latest"
 ENGINE=""
 USE_CCACHE=1
+FROM_BUILD=""
 while [ $# -gt 0 ]; do
   case "$1" in
+    --from-build) FROM_BUILD="${USAR_BUILD_DIR:-$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/build}"; shift ;;
     --tag) TAG="$2"; shift 2 ;;
     --engine) ENGINE="$2"; shift 2 ;;
     --no-ccache) USE_CCACHE=0; shift ;;
     -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
-    *) echo "image.sh: unknown argument '$1' (allowed: --tag NAME, --engine docker|podman, --no-ccache)" >&2; exit 2 ;;
+    *) echo "image.sh: unknown argument '$1' (allowed: --tag NAME, --engine docker|podman, --no-ccache, --from-build)" >&2; exit 2 ;;
   esac
 done
 
@@ -42,7 +46,9 @@ if [ "$ENGINE" = podman ]; then
 fi
 
 # The base images the Dockerfile names (every FROM that is not a build stage of its own).
-mapfile -t bases < <(awk 'toupper($1) == "FROM" { print $2 }' "$ROOT/docker/Dockerfile" | sort -u)
+mapfile -t bases < <(awk 'toupper($1) == "FROM" { from[$2] = 1; if (toupper($3) == "AS") stage[$4] = 1 }
+                         END { for (f in from) if (!(f in stage) && f != "scratch" && f !~ /^\$/) print f }' \
+                         "$ROOT/docker/Dockerfile" | sort)
 for base in "${bases[@]}"; do
   if usar_engine image inspect "$base" >/dev/null 2>&1; then
     step "base image $base: present"
@@ -54,7 +60,7 @@ for base in "${bases[@]}"; do
 done
 
 build_args=()
-if [ "$ENGINE" = podman ] && [ "$USE_CCACHE" = 1 ]; then
+if [ "$ENGINE" = podman ] && [ "$USE_CCACHE" = 1 ] && [ -z "$FROM_BUILD" ]; then
   # podman can bind-mount a host directory into the build's RUN steps: the build stage's
   # compiler then shares the host's ccache (its paths mirror a worktree under /work, so the
   # keys match: base_dir=/work, hash_dir=false). docker uses the Dockerfile's cache mount.
@@ -65,8 +71,19 @@ if [ "$ENGINE" = podman ] && [ "$USE_CCACHE" = 1 ]; then
   fi
 fi
 
-step "building $TAG (nice -n 10; the build stage compiles the target usar_runtime)"
 cd "$ROOT"
+if [ -n "$FROM_BUILD" ]; then
+  [ -f "$FROM_BUILD/CMakeCache.txt" ] || { echo "image.sh: no build tree in $FROM_BUILD (./usar build first)" >&2; exit 1; }
+  step "host build of usar_runtime in $FROM_BUILD (nice -n 10)"
+  nice -n 10 cmake --build "$FROM_BUILD" -j2 --target usar_runtime >/dev/null
+  prebuilt="$(mktemp -d /tmp/usar-prebuilt.XXXXXX)"
+  trap 'rm -rf "$prebuilt"' EXIT
+  cmake --install "$FROM_BUILD" --prefix "$prebuilt" >/dev/null
+  build_args=(--build-context "usar-prebuilt=$prebuilt" --build-arg USAR_BINARIES=prebuilt)
+  step "building $TAG from the host's install tree (the build stage is skipped)"
+else
+  step "building $TAG (nice -n 10; the build stage compiles the target usar_runtime)"
+fi
 nice -n 10 "${USAR_ENGINE_CMD[@]}" build "${build_args[@]}" -f docker/Dockerfile -t "$TAG" --target runtime .
 step "built $TAG"
 

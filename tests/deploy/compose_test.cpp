@@ -170,7 +170,7 @@ TEST(Compose, TheRuntimeImageHoldsNoCompilerAndNoNode) {
   const std::string dockerfile = read(testing::source_dir() + "/docker/Dockerfile");
   const std::string runtime_stage = dockerfile.substr(dockerfile.find("AS runtime"));
   EXPECT_EQ(runtime_stage.find("packages build"), std::string::npos) << "the runtime stage installs build packages";
-  EXPECT_NE(runtime_stage.find("COPY --from=build /opt/usar /opt/usar"), std::string::npos);
+  EXPECT_NE(runtime_stage.find("COPY --from=binaries /opt/usar /opt/usar"), std::string::npos);
 }
 
 }  // namespace
