@@ -31,6 +31,21 @@ usar_engine_select() {
   esac
 }
 
+# Sets KEY in [SECTION] of /etc/containers/containers.conf (or $USAR_CONTAINERS_CONF) unless set already.
+# $1 SECTION, $2 KEY, $3 the line to add, $4 a comment saying why, $5 the progress function.
+usar_containers_conf_ensure() {
+  local section="$1" key="$2" line="$3" why="$4" say="$5" conf="${USAR_CONTAINERS_CONF:-/etc/containers/containers.conf}"
+  if [ -f "$conf" ] && grep -q "^[[:space:]]*$key[[:space:]]*=" "$conf"; then
+    "$say" "$conf: $key set already ($(grep -m1 "^[[:space:]]*$key[[:space:]]*=" "$conf" | tr -d ' '))"
+  elif [ -f "$conf" ] && grep -q "^\[$section\]" "$conf"; then
+    usar_as_root sed -i "/^\[$section\]/a # $why\n$line" "$conf"
+    "$say" "$conf: added $line under [$section]"
+  else
+    printf '\n[%s]\n# %s\n%s\n' "$section" "$why" "$line" | usar_as_root tee -a "$conf" >/dev/null
+    "$say" "$conf: wrote [$section] $line"
+  fi
+}
+
 # The packages (role "image"), containers.conf. $1: a function that prints a progress line.
 usar_podman_setup() {
   local say="$1" missing="" p
@@ -45,27 +60,10 @@ usar_podman_setup() {
   else
     "$say" "packages $("$USAR_ENGINE_ROOT/usar" packages image): installed"
   fi
-  local conf=/etc/containers/containers.conf
-  if [ -f "$conf" ] && grep -q '^[[:space:]]*default_ulimits[[:space:]]*=' "$conf"; then
-    "$say" "$conf: default_ulimits set already"
-  elif [ -f "$conf" ] && grep -q '^\[containers\]' "$conf"; then
-    usar_as_root sed -i '/^\[containers\]/a default_ulimits = []' "$conf"
-    "$say" "$conf: added default_ulimits = [] under [containers]"
-  else
-    printf '\n[containers]\n# the sandbox forbids raising RLIMIT_NOFILE (setrlimit: Operation not permitted)\ndefault_ulimits = []\n' \
-      | usar_as_root tee -a "$conf" >/dev/null
-    "$say" "$conf: wrote [containers] default_ulimits = []"
-  fi
-  if grep -q '^[[:space:]]*runtime[[:space:]]*=' "$conf"; then
-    "$say" "$conf: runtime set already ($(grep -m1 '^[[:space:]]*runtime[[:space:]]*=' "$conf" | tr -d ' '))"
-  elif grep -q '^\[engine\]' "$conf"; then
-    usar_as_root sed -i '/^\[engine\]/a runtime = "runc"' "$conf"
-    "$say" "$conf: added runtime = \"runc\" under [engine]"
-  else
-    printf '\n[engine]\n# crun: "cgroups in hybrid mode not supported"; restarts (podman container cleanup) use this too\nruntime = "runc"\n' \
-      | usar_as_root tee -a "$conf" >/dev/null
-    "$say" "$conf: wrote [engine] runtime = \"runc\""
-  fi
+  usar_containers_conf_ensure containers default_ulimits "default_ulimits = []" \
+    "the sandbox forbids raising RLIMIT_NOFILE (setrlimit: Operation not permitted)" "$say"
+  usar_containers_conf_ensure engine runtime 'runtime = "runc"' \
+    'crun: "cgroups in hybrid mode not supported"; restarts (podman container cleanup) use this too' "$say"
 }
 
 # The host's Debian mirror (first URIs of /etc/apt/sources.list.d/debian.sources, else sources.list).
