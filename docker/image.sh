@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # ./usar image: build the container image (docker/Dockerfile) with docker when a
 # Docker engine answers, else with podman. With podman it first does, only when
-# missing, the setup this machine kind needs (docs/deployment.md#building-the-image):
+# missing, the setup this machine kind needs (docs/deployment.md, "Building the image here"):
 #   - Debian's podman, runc, debootstrap, podman-compose (role "image" of deps/debian-packages.txt);
 #   - /etc/containers/containers.conf: [containers] default_ulimits = [] (the sandbox forbids
 #     raising RLIMIT_NOFILE) and [engine] runtime = "runc" (crun: no cgroups in hybrid mode);
