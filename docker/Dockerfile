@@ -4,18 +4,38 @@
 #
 #   docker build -f docker/Dockerfile -t usar-teleautonomy .
 #   docker compose -f docker/docker-compose.yml up
+# Where the runtime stage's /opt/usar comes from: "build" (compiled here, the default) or
+# "prebuilt" (`./usar image --from-build`: the install tree of the host's own build, given as the
+# build context usar-prebuilt; the build stage is then skipped).
+ARG USAR_BINARIES=build
+
 FROM debian:bookworm AS build
 ARG DEBIAN_FRONTEND=noninteractive
-WORKDIR /src
-COPY usar deps/debian-packages.txt /src/
+# The tree sits at /work/src and builds in /work/src/build, the layout of a worktree under
+# /work, so that a compiler cache shared with the host (ccache base_dir=/work) finds its keys.
+WORKDIR /work/src
+COPY usar deps/debian-packages.txt /work/src/
 RUN mkdir -p deps && mv debian-packages.txt deps/ \
  && apt-get update \
  && apt-get install -y --no-install-recommends $(./usar packages build,node) \
  && rm -rf /var/lib/apt/lists/*
-COPY . /src
-RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF \
- && cmake --build /build --parallel "$(nproc)" \
- && cmake --install /build --prefix /opt/usar
+COPY . /work/src
+# ccache: a cache mount kept by the builder between builds (docker BuildKit, podman), or the
+# host's own cache when docker/image.sh bind-mounts it (podman build --volume) and names it here.
+ARG USAR_CCACHE_DIR=/ccache
+RUN --mount=type=cache,id=usar-ccache,target=/ccache \
+    export CCACHE_DIR="$USAR_CCACHE_DIR" CCACHE_BASEDIR=/work CCACHE_NOHASHDIR=1 CCACHE_MAXSIZE=20G \
+ && ccache -z >/dev/null \
+ && cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF -DUSAR_WERROR=ON \
+          -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache \
+ && cmake --build build --parallel "$(nproc)" --target usar_runtime \
+ && cmake --install build --prefix /opt/usar \
+ && ccache -s | sed -n '1,6p'
+
+FROM scratch AS prebuilt
+COPY --from=usar-prebuilt . /opt/usar/
+
+FROM ${USAR_BINARIES} AS binaries
 
 FROM debian:bookworm-slim AS runtime
 ARG DEBIAN_FRONTEND=noninteractive
@@ -26,7 +46,7 @@ RUN mkdir -p /tmp/usar/deps && mv /tmp/usar/debian-packages.txt /tmp/usar/deps/ 
  && rm -rf /var/lib/apt/lists/* /tmp/usar \
  && useradd --system --create-home --home-dir /var/lib/usar --shell /usr/sbin/nologin usar \
  && mkdir -p /var/lib/usar/results && chown -R usar:usar /var/lib/usar
-COPY --from=build /opt/usar /opt/usar
+COPY --from=binaries /opt/usar /opt/usar
 ENV PATH=/opt/usar/bin:$PATH \
     USAR_CONFIG_DIR=/opt/usar/share/usar/config \
     USAR_WEB_ROOT=/opt/usar/share/usar/web \
