@@ -26,8 +26,10 @@ endforeach()
 
 add_custom_command(
   OUTPUT ${gen_sources} ${gen_headers}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
-  COMMAND ${FASTDDSGEN} -cs -replace -d ${gen_dir}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir} ${gen_dir}/tmp
+  # -t: fastddsgen preprocesses each file into <temp>/<name>.idl.cc, /tmp by default: builds of
+  # several trees at once overwrote each other's (truncated or foreign types in the output).
+  COMMAND ${FASTDDSGEN} -cs -replace -d ${gen_dir} -t ${gen_dir}/tmp
           -I ${CMAKE_CURRENT_SOURCE_DIR}/ros2 -I ${CMAKE_CURRENT_SOURCE_DIR}/usar_msgs
           ${idl_files} > ${gen_dir}/fastddsgen.log
   DEPENDS ${idl_files}

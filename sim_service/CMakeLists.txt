@@ -73,6 +73,7 @@ endif()
 
 if(BUILD_TESTING)
   usar_gtest(sim_difficulty_test SOURCES tests/difficulty_test.cpp LINK sim_core)
+  usar_gtest(sim_partition_guard_test SOURCES tests/partition_guard_test.cpp LINK sim_core)
 endif()
 
 if(BUILD_TESTING)

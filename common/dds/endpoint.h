@@ -21,6 +21,29 @@
 
 namespace usar::dds {
 
+/// The partitions a reader of `topic_name` that names none reads: in the secure profile every
+/// robot's partition for velocity commands (their writers are per robot, docs/security.md);
+/// otherwise none (the default partition, as without security).
+inline std::vector<std::string> read_partitions(const Participant& p, std::string_view topic_name) {
+  if (p.secure() && topic_name == topic::kCmdVel) return {std::string(kAnyRobotPartition)};
+  return {};
+}
+
+/// " in partition 'a', 'b'" for an error message; empty for none.
+inline std::string in_partitions(const std::vector<std::string>& partitions) {
+  std::string out;
+  for (const auto& name : partitions) out += (out.empty() ? " in partition '" : ", '") + name + "'";
+  return out;
+}
+
+/// Why an endpoint of a secure participant may be refused, for an error message; empty without security.
+inline std::string security_hint(const Participant& p) {
+  if (!p.secure()) return {};
+  return " (DDS Security identity '" + p.identity() +
+         "': its grant in permissions.p7s does not allow this topic and partition; see docs/security.md, "
+         "\"Permissions\")";
+}
+
 /// A typed DataWriter on a table topic, with the topic's QoS role and, in lockstep, what the
 /// stream needs there (TopicInfo::lockstep; Participant::endpoint_role()) (RAII).
 /// Listeners are attached to the writer itself (never only to the participant:
@@ -38,6 +61,9 @@ class Writer final : private eprosima::fastdds::dds::DataWriterListener {
     std::function<void(int matched)> on_matched;
     /// MANUAL_BY_TOPIC roles: this writer did not assert its liveliness within the lease.
     std::function<void()> on_liveliness_lost;
+    /// The writer's DDS partitions (its own Publisher); empty = the default partition. The
+    /// secure profile puts each robot's velocity commands in dds::robot_partition(id).
+    std::vector<std::string> partitions;
   };
 
   Writer(Participant& p, std::string_view topic_name, Options opts = {}) : p_(p), opts_(std::move(opts)) {
@@ -46,13 +72,16 @@ class Writer final : private eprosima::fastdds::dds::DataWriterListener {
     auto qos = writer_qos(role, p.time_scale(), p.heartbeat());
     with_memory_policy(qos, PubSubT().m_typeSize);
     if (opts_.asynchronous) qos.publish_mode().kind = eprosima::fastdds::dds::ASYNCHRONOUS_PUBLISH_MODE;
-    writer_ = p.publisher()->create_datawriter(topic, qos, this, eprosima::fastdds::dds::StatusMask::all());
-    if (writer_ == nullptr) throw std::runtime_error("could not create DDS writer on '" + std::string(topic_name) + "'");
+    publisher_ = p.publisher(opts_.partitions);
+    writer_ = publisher_->create_datawriter(topic, qos, this, eprosima::fastdds::dds::StatusMask::all());
+    if (writer_ == nullptr)
+      throw std::runtime_error("could not create DDS writer on '" + std::string(topic_name) + "'" +
+                               in_partitions(opts_.partitions) + security_hint(p));
   }
   ~Writer() override {
     if (writer_ != nullptr) {
       writer_->set_listener(nullptr);
-      p_.publisher()->delete_datawriter(writer_);
+      publisher_->delete_datawriter(writer_);
     }
   }
   Writer(const Writer&) = delete;
@@ -102,6 +131,7 @@ class Writer final : private eprosima::fastdds::dds::DataWriterListener {
 
   Participant& p_;
   Options opts_;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   std::atomic<int> matched_{0};
 };
@@ -130,9 +160,13 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
     std::function<void(const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&)> on_deadline_missed;
     std::function<void(const eprosima::fastdds::dds::LivelinessChangedStatus&)> on_liveliness_changed;
     std::function<void(int matched)> on_matched;
+    /// The reader's DDS partitions (its own Subscriber); empty = read_partitions(): the default
+    /// partition, or in the secure profile every robot's for velocity commands.
+    std::vector<std::string> partitions;
   };
 
   Reader(Participant& p, std::string_view topic_name, Options opts = {}) : p_(p), opts_(std::move(opts)) {
+    if (opts_.partitions.empty()) opts_.partitions = read_partitions(p, topic_name);
     auto* topic = p.topic<PubSubT>(topic_name);
     eprosima::fastdds::dds::TopicDescription* desc = topic;
     if (!opts_.keys.empty()) {
@@ -142,13 +176,16 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
     const QosRole role = p.endpoint_role(topic_name, opts_.role);
     auto qos = reader_qos(role, p.time_scale());
     with_memory_policy(qos, PubSubT().m_typeSize);
-    reader_ = p.subscriber()->create_datareader(desc, qos, this, eprosima::fastdds::dds::StatusMask::all());
-    if (reader_ == nullptr) throw std::runtime_error("could not create DDS reader on '" + std::string(topic_name) + "'");
+    subscriber_ = p.subscriber(opts_.partitions);
+    reader_ = subscriber_->create_datareader(desc, qos, this, eprosima::fastdds::dds::StatusMask::all());
+    if (reader_ == nullptr)
+      throw std::runtime_error("could not create DDS reader on '" + std::string(topic_name) + "'" +
+                               in_partitions(opts_.partitions) + security_hint(p));
   }
   ~Reader() override {
     if (reader_ != nullptr) {
       reader_->set_listener(nullptr);
-      p_.subscriber()->delete_datareader(reader_);
+      subscriber_->delete_datareader(reader_);
     }
     if (filtered_ != nullptr) p_.delete_filtered_topic(filtered_);
   }
@@ -207,6 +244,7 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
 
   Participant& p_;
   Options opts_;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::ContentFilteredTopic* filtered_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   Msg scratch_{};

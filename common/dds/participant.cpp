@@ -46,7 +46,11 @@ std::vector<std::pair<std::string, std::string>> security_properties(const Secur
 }
 
 Participant::Participant(const DdsConfig& dds, const QosRoles& roles, const TimeScale& scale, const std::string& name)
-    : roles_(roles), scale_(scale), heartbeat_(dds.heartbeat), domain_(dds.domain) {
+    : roles_(roles),
+      scale_(scale),
+      heartbeat_(dds.heartbeat),
+      domain_(dds.domain),
+      identity_(dds.security.enabled() ? dds.security.identity : std::string()) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // Entities are enabled on creation; keep the factory default explicit.
   fdds::DomainParticipantFactoryQos fqos;
@@ -83,6 +87,38 @@ Participant::~Participant() {
   if (participant_ == nullptr) return;
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Publisher* Participant::publisher(const std::vector<std::string>& partitions) {
+  if (partitions.empty()) return publisher_;
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto& slot = partitioned_publishers_[partitions];
+  if (slot == nullptr) {
+    fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
+    for (const auto& name : partitions) qos.partition().push_back(name.c_str());
+    slot = participant_->create_publisher(qos);
+    if (slot == nullptr) {
+      partitioned_publishers_.erase(partitions);
+      throw std::runtime_error("could not create a DDS publisher in partition '" + partitions.front() + "'");
+    }
+  }
+  return slot;
+}
+
+fdds::Subscriber* Participant::subscriber(const std::vector<std::string>& partitions) {
+  if (partitions.empty()) return subscriber_;
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto& slot = partitioned_subscribers_[partitions];
+  if (slot == nullptr) {
+    fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+    for (const auto& name : partitions) qos.partition().push_back(name.c_str());
+    slot = participant_->create_subscriber(qos);
+    if (slot == nullptr) {
+      partitioned_subscribers_.erase(partitions);
+      throw std::runtime_error("could not create a DDS subscriber in partition '" + partitions.front() + "'");
+    }
+  }
+  return slot;
 }
 
 const TopicInfo& Participant::info(std::string_view name) {

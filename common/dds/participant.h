@@ -82,6 +82,15 @@ class Participant {
   eprosima::fastdds::dds::DomainParticipant* native() const { return participant_; }
   eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }
   eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
+  /// The Publisher (Subscriber) whose PartitionQosPolicy is `partitions` (DDS puts partitions
+  /// on these, not on endpoints), created on first use and owned here; the default one for an
+  /// empty list. Throws std::runtime_error if Fast DDS cannot create it.
+  eprosima::fastdds::dds::Publisher* publisher(const std::vector<std::string>& partitions);
+  eprosima::fastdds::dds::Subscriber* subscriber(const std::vector<std::string>& partitions);
+  /// Whether this participant joined with a DDS Security identity (dds.security.dir set).
+  bool secure() const { return !identity_.empty(); }
+  /// Its DDS Security identity (a folder of dds.security.dir/identities); empty without.
+  const std::string& identity() const { return identity_; }
   const QosRoles& roles() const { return roles_; }
   const TimeScale& time_scale() const { return scale_; }
   /// Whether this participant runs in lockstep (its profile's clock): lockstep streams then get
@@ -124,11 +133,14 @@ class Participant {
   TimeScale scale_;
   HeartbeatConfig heartbeat_;
   int domain_ = 0;
+  std::string identity_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::mutex mutex_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  std::map<std::vector<std::string>, eprosima::fastdds::dds::Publisher*> partitioned_publishers_;
+  std::map<std::vector<std::string>, eprosima::fastdds::dds::Subscriber*> partitioned_subscribers_;
   int filter_counter_ = 0;
 };
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <stdexcept>
+#include <string>
 
 namespace usar::dds {
 namespace {
@@ -48,6 +50,16 @@ std::string per_robot(std::string_view pattern, std::string_view robot_id) {
   const auto pos = out.find("{robot}");
   if (pos != std::string::npos) out.replace(pos, 7, robot_id);
   return out;
+}
+
+std::string robot_partition(std::string_view robot_id) {
+  const bool ok = !robot_id.empty() && std::all_of(robot_id.begin(), robot_id.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '-';
+  });
+  if (!ok)
+    throw std::runtime_error("robot id '" + std::string(robot_id) +
+                             "' cannot name a DDS Security partition: allowed are letters, digits, '_', '.', '-'");
+  return "robot/" + std::string(robot_id);
 }
 
 }  // namespace usar::dds

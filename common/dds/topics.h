@@ -221,4 +221,12 @@ const TopicInfo* find_topic(std::string_view name);
 /// Expands "{robot}" in a pattern: per_robot(topic::kRosScan, "robot_1") == "rt/robot_1/scan".
 std::string per_robot(std::string_view pattern, std::string_view robot_id);
 
+/// Secure profile (docs/security.md, "A controller only for its own robots"): the partition
+/// that carries robot `robot_id`'s velocity commands, "robot/<robot_id>", which a controller's
+/// grant names for each robot it hosts. Throws std::runtime_error for an id that is empty or
+/// holds anything but letters, digits, '_', '.', '-' (a '*' would be a partition pattern).
+std::string robot_partition(std::string_view robot_id);
+/// The pattern matching every robot's partition: what readers of all robots' commands use.
+inline constexpr std::string_view kAnyRobotPartition = "robot/*";
+
 }  // namespace usar::dds

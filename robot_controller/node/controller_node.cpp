@@ -44,7 +44,7 @@ struct ControllerNode::Impl {
   std::atomic<bool> sensors_alive{true};
   bool sensors_alive_reported = true;
   dds::Participant participant;
-  ControllerOutputs outputs{participant};
+  ControllerOutputs outputs;
   std::unique_ptr<dds::Reader<msg::SensorFrame_PubSubType>> sensor_reader;
   RegistrySync registry;
   CommandDrain commands;
@@ -82,6 +82,7 @@ struct ControllerNode::Impl {
         robots(ids, p.controller),
         state_files(p.controller, robots),
         participant(p.dds, p.qos, p.time_scale(), participant_name(ids)),
+        outputs(participant, ids),
         sensor_reader(make_sensor_reader(ids)),
         registry(participant, wake, p, robots),
         commands(participant, wake, robots, outputs) {

@@ -23,13 +23,34 @@ typename dds::Writer<PubSubT>::Options async() {
 // Map updates and victim candidates are durable in lockstep, candidates with a deeper history
 // (the topic table, common/dds/topics.h): their readers get every one, also any sent before
 // they matched.
-ControllerOutputs::ControllerOutputs(dds::Participant& participant)
-    : cmd_writer_(participant, dds::topic::kCmdVel),
-      status_writer_(participant, dds::topic::kStatus, status_options()),
+ControllerOutputs::ControllerOutputs(dds::Participant& participant, const std::vector<std::string>& robot_ids)
+    : status_writer_(participant, dds::topic::kStatus, status_options()),
       map_writer_(participant, dds::topic::kMapUpdates, async<msg::MapUpdate_PubSubType>()),
       candidates_writer_(participant, dds::topic::kVictimCandidates),
       behaviours_writer_(participant, dds::topic::kBehaviours, async<msg::BehaviourSet_PubSubType>()),
-      reply_writer_(participant, dds::topic::kRobotReplies) {}
+      reply_writer_(participant, dds::topic::kRobotReplies) {
+  if (!participant.secure()) {
+    cmd_writer_ = std::make_unique<CommandWriter>(participant, dds::topic::kCmdVel);
+    return;
+  }
+  for (const auto& id : robot_ids) {
+    CommandWriter::Options o;
+    o.partitions = {dds::robot_partition(id)};
+    try {
+      robot_cmd_writers_.emplace(id, std::make_unique<CommandWriter>(participant, dds::topic::kCmdVel, o));
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error("identity '" + participant.identity() + "' may not publish velocity commands for " +
+                               id + " (partition " + o.partitions.front() +
+                               "): make the security material with the launcher's robots per controller "
+                               "(./usar security init --robots-per-controller N, docs/security.md): " + e.what());
+    }
+  }
+}
+
+ControllerOutputs::CommandWriter& ControllerOutputs::cmd_writer(const std::string& robot_id) {
+  if (cmd_writer_) return *cmd_writer_;
+  return *robot_cmd_writers_.find(robot_id)->second;  // one per hosted robot (constructor)
+}
 
 // The status writer's liveliness (MANUAL_BY_TOPIC, asserted by the loop) is
 // what tells the fleet this controller is alive; if it lapses, the loop stalled.
@@ -67,7 +88,7 @@ void ControllerOutputs::write_status(HostedRobot& r, const TickOutput& out, doub
 void ControllerOutputs::publish_tick(HostedRobot& r, const TickOutput& out, double sensor_age,
                                      std::uint32_t compute_us) {
   fill_command(r.id, out.tick, out.stamp, out.command, r.cmd);
-  cmd_writer_.write(r.cmd);
+  cmd_writer(r.id).write(r.cmd);
   // The map first: a status says which map update was the last by its tick (map_seq), so a
   // reader that has the status knows which update it must wait for (the trials' operator).
   publish_map(r, out.stamp);
@@ -81,13 +102,13 @@ void ControllerOutputs::publish_tick(HostedRobot& r, const TickOutput& out, doub
 }
 
 void ControllerOutputs::republish(const HostedRobot& r, Tick tick) {
-  cmd_writer_.write(r.cmd);
+  cmd_writer(r.id).write(r.cmd);
   if (!r.status.robot_id().empty() && r.status.tick() == tick) status_writer_.write(r.status);
 }
 
 void ControllerOutputs::publish_stop(HostedRobot& r, const TickOutput& stop, double age) {
   fill_command(r.id, r.last_tick, r.last_stamp, stop.command, r.cmd);
-  cmd_writer_.write(r.cmd);
+  cmd_writer(r.id).write(r.cmd);
   write_status(r, stop, age, 0);
 }
 

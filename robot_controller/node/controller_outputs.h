@@ -8,6 +8,9 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -19,9 +22,14 @@ namespace usar::controller {
 
 /// The controller node's writers, one per output topic (keyed by robot), and what a tick, a
 /// stop or a command reply writes. Called from the control thread only.
+/// In the secure profile velocity commands have one writer per hosted robot, in that robot's
+/// partition (dds::robot_partition), which only this process's identity may write to
+/// (docs/security.md, "A controller only for its own robots").
 class ControllerOutputs {
  public:
-  explicit ControllerOutputs(dds::Participant& participant);
+  /// Throws std::runtime_error naming the robot and the identity if the identity's grant does
+  /// not allow a hosted robot's partition (secure profile).
+  ControllerOutputs(dds::Participant& participant, const std::vector<std::string>& robot_ids);
 
   /// The robot's behaviour set, when its revision changed since it was last published.
   void publish_behaviours(HostedRobot& r);
@@ -46,10 +54,14 @@ class ControllerOutputs {
   void write_status(HostedRobot& r, const TickOutput& out, double sensor_age, std::uint32_t compute_us);
 
   using StatusWriter = dds::Writer<usar_msgs::msg::dds_::RobotStatus_PubSubType>;
+  using CommandWriter = dds::Writer<usar_msgs::msg::dds_::VelocityCommand_PubSubType>;
   StatusWriter::Options status_options();
+  /// The writer of robot `robot_id`'s velocity commands (a hosted robot).
+  CommandWriter& cmd_writer(const std::string& robot_id);
 
   std::atomic<std::uint64_t> liveliness_lost_{0};
-  dds::Writer<usar_msgs::msg::dds_::VelocityCommand_PubSubType> cmd_writer_;
+  std::unique_ptr<CommandWriter> cmd_writer_;  ///< default profile: every hosted robot's commands
+  std::map<std::string, std::unique_ptr<CommandWriter>, std::less<>> robot_cmd_writers_;  ///< secure profile
   StatusWriter status_writer_;
   dds::Writer<usar_msgs::msg::dds_::MapUpdate_PubSubType> map_writer_;
   dds::Writer<usar_msgs::msg::dds_::VictimCandidates_PubSubType> candidates_writer_;

@@ -13,6 +13,7 @@
 #include <condition_variable>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "common/core/log.h"
@@ -26,6 +27,7 @@
 #include "system/node/node_main.h"
 #include "sim_service/config/world_yaml.h"
 #include "sim_service/core/generator.h"
+#include "sim_service/core/partition_guard.h"
 #include "sim_service/core/publish_rate.h"
 #include "sim_service/core/simulation.h"
 #include "sim_service/node/sim_convert.h"
@@ -63,7 +65,10 @@ struct SimNode::Impl {
   dds::Writer<msg::GroundTruthRobot_PubSubType> truth_writer{participant, dds::topic::kTruthRobots};
   dds::Writer<msg::SensorFrame_PubSubType> sensor_writer{participant, dds::topic::kSensors};
   dds::Writer<msg::SimRobotState_PubSubType> state_writer{participant, dds::topic::kSimRobotState};
-  std::unique_ptr<dds::Reader<msg::VelocityCommand_PubSubType>> cmd_reader;
+  using CommandReader = dds::Reader<msg::VelocityCommand_PubSubType>;
+  std::unique_ptr<CommandReader> cmd_reader;  ///< default profile: every robot's commands
+  /// Secure profile: one reader per robot, in that robot's partition (docs/security.md).
+  std::vector<std::unique_ptr<CommandReader>> robot_cmd_readers;
   // ROS 2 standard streams (profile ros2.enabled)
   std::unique_ptr<dds::Writer<rosgraph_msgs::msg::dds_::Clock_PubSubType>> ros_clock;
   std::unique_ptr<dds::Writer<tf2_msgs::msg::dds_::TFMessage_PubSubType>> ros_tf;
@@ -84,6 +89,7 @@ struct SimNode::Impl {
   std::map<eprosima::fastrtps::rtps::InstanceHandle_t, int> robot_of_instance;
   std::vector<bool> instance_known;
   std::vector<int> deadline_notes;
+  PartitionGuard partition_guard{sim.robot_count()};  ///< secure profile; under inbox_mutex
   lockstep::Barrier barrier;
   lockstep::OperatorGate operator_gate{profile.sim.clock.lockstep_operators,
                                        profile.sim.clock.lockstep_operator_every_ticks};
@@ -112,12 +118,23 @@ struct SimNode::Impl {
     for (std::size_t i = 0; i < sim.robot_count(); ++i) robot_ids.push_back(sim.robot_id(i));
     perceived_poses.resize(sim.robot_count());
     instance_known.assign(sim.robot_count(), false);
-    dds::Reader<msg::VelocityCommand_PubSubType>::Options opts;
-    opts.on_sample = [this](const msg::VelocityCommand_& c, const auto& info) { on_command(c, info); };
+    CommandReader::Options opts;
     opts.on_deadline_missed = [this](const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& st) {
       on_deadline_missed(st);
     };
-    cmd_reader = std::make_unique<dds::Reader<msg::VelocityCommand_PubSubType>>(participant, dds::topic::kCmdVel, opts);
+    if (participant.secure()) {
+      // Each robot's commands only from its own partition, which only the controller identity
+      // hosting it may write to; a sample there naming another robot is refused (on_command).
+      for (std::size_t i = 0; i < sim.robot_count(); ++i) {
+        CommandReader::Options own = opts;
+        own.partitions = {dds::robot_partition(sim.robot_id(i))};
+        own.on_sample = [this, i](const msg::VelocityCommand_& c, const auto& info) { on_command(c, info, i); };
+        robot_cmd_readers.push_back(std::make_unique<CommandReader>(participant, dds::topic::kCmdVel, own));
+      }
+    } else {
+      opts.on_sample = [this](const msg::VelocityCommand_& c, const auto& info) { on_command(c, info, std::nullopt); };
+      cmd_reader = std::make_unique<CommandReader>(participant, dds::topic::kCmdVel, opts);
+    }
     if (p.sim.clock.mode == ClockMode::kLockstep && operator_gate.enabled()) {
       ready_reader = std::make_unique<lockstep::node::ReadyReader>(participant, [this](const std::string& who, Tick k) {
         {
@@ -139,8 +156,25 @@ struct SimNode::Impl {
     }
   }
 
-  void on_command(const msg::VelocityCommand_& c, const eprosima::fastdds::dds::SampleInfo& info) {
+  // `partition_robot`: the robot whose partition the sample came through (secure profile).
+  void on_command(const msg::VelocityCommand_& c, const eprosima::fastdds::dds::SampleInfo& info,
+                  std::optional<std::size_t> partition_robot) {
     const int i = sim.index_of(c.robot_id());
+    if (partition_robot) {
+      std::uint64_t refused = 0;
+      PartitionGuard::Verdict verdict;
+      {
+        std::lock_guard<std::mutex> lock(inbox_mutex);
+        verdict = partition_guard.check(*partition_robot, i);
+        refused = partition_guard.refused_total();
+      }
+      if (verdict == PartitionGuard::Verdict::kRefuseFirst)
+        log::warn("sim") << "velocity command for '" << c.robot_id() << "' arrived through "
+                         << dds::robot_partition(sim.robot_id(*partition_robot))
+                         << ", the partition of another robot: refused (a controller commands only its own robots; "
+                         << refused << " refused so far, logged once per partition)";
+      if (verdict != PartitionGuard::Verdict::kAccept) return;
+    }
     if (i < 0) {
       log::warn("sim") << "velocity command for unknown robot '" << c.robot_id() << "' ignored";
       return;
@@ -379,7 +413,16 @@ struct SimNode::Impl {
     log::info("sim") << "stopped at tick " << sim.tick() << " (" << format_number(sim.now().seconds())
                      << " s sim time, " << lockstep_timeouts << " lockstep timeouts"
                      << (operator_gate.enabled() ? ", " + std::to_string(operator_timeouts) + " of them operators'" : "")
+                     << (participant.secure() ? ", " + std::to_string(refused_commands()) +
+                                                    " velocity commands refused for naming another robot than "
+                                                    "their partition's"
+                                              : "")
                      << ")";
+  }
+
+  std::uint64_t refused_commands() {
+    std::lock_guard<std::mutex> lock(inbox_mutex);
+    return partition_guard.refused_total();
   }
 };
 

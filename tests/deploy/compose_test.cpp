@@ -26,6 +26,17 @@ std::string read(const std::string& path) {
 }
 
 const std::string kCompose = testing::source_dir() + "/docker/docker-compose.yml";
+const std::string kSecureCompose = testing::source_dir() + "/docker/docker-compose.secure.yml";
+
+std::string compose_config(const std::string& file) {
+  const std::string cmd = "docker-compose -f '" + file + "' config -q 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return "popen failed";
+  std::string out;
+  char buf[512];
+  while (fgets(buf, sizeof buf, pipe)) out += buf;
+  return pclose(pipe) == 0 ? std::string() : "docker-compose config failed (apt-get install docker-compose):\n" + out;
+}
 
 TEST(Compose, CommittedFileIsWhatTheLauncherGenerates) {
   unsetenv("USAR_DOMAIN");
@@ -117,16 +128,64 @@ TEST(Compose, TheEntryPointRestoresAControllersStateOnlyWhenDockerRestartsIt) {
       << "the first start of a container must not restore an earlier mission's state";
 }
 
-TEST(Compose, DockerComposeAcceptsTheFile) {
-  const std::string cmd = "docker-compose -f '" + kCompose + "' config -q 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string out;
-  char buf[512];
-  while (fgets(buf, sizeof buf, pipe)) out += buf;
-  const int rc = pclose(pipe);
-  EXPECT_EQ(rc, 0) << "docker-compose config failed (apt-get install docker-compose):\n" << out;
+TEST(Compose, DockerComposeAcceptsTheFile) { EXPECT_EQ(compose_config(kCompose), ""); }
+
+// The secure profile's file (docs/security.md): each service has its own identity and mounts,
+// read-only, the CA's certificate and CRL, the signed documents and its own identity's folder:
+// no other service's key and never the CA's key.
+TEST(SecureCompose, CommittedFileIsWhatTheLauncherGenerates) {
+  unsetenv("USAR_DOMAIN");
+  const Profile p = load_profile("secure");
+  EXPECT_EQ(read(kSecureCompose), launch::compose_file(p, "secure"))
+      << "docker/docker-compose.secure.yml is stale: regenerate it with\n"
+         "  ./build/bin/usar_launch secure --compose > docker/docker-compose.secure.yml";
 }
+
+TEST(SecureCompose, EachServiceMountsOnlyItsOwnIdentityReadOnly) {
+  unsetenv("USAR_DOMAIN");
+  const Profile p = load_profile("secure");
+  const YAML::Node doc = YAML::LoadFile(kSecureCompose);
+  const auto plan = launch::plan_processes(p, "${USAR_PROFILE:-secure}", {});
+  ASSERT_EQ(plan.size(), 6u) << "sim, three controllers, intervention, bridge";
+  for (const auto& proc : plan) {
+    std::string name = proc.name;
+    for (auto& c : name)
+      if (c == '_') c = '-';
+    const YAML::Node svc = doc["services"][name];
+    ASSERT_TRUE(svc) << "no compose service for " << proc.name;
+    const auto cmd = svc["command"].as<std::vector<std::string>>();
+    std::string identity;
+    for (const auto& a : cmd)
+      if (a.rfind("dds.security.identity=", 0) == 0) identity = a.substr(22);
+    ASSERT_FALSE(identity.empty()) << name << " has no identity";
+    EXPECT_NE(std::find(cmd.begin(), cmd.end(), "dds.security.dir=/etc/usar/security"), cmd.end()) << name;
+    const auto volumes = svc["volumes"].as<std::vector<std::string>>();
+    int identities = 0;
+    for (const auto& v : volumes) {
+      if (v.find("/etc/usar/security") == std::string::npos) continue;
+      EXPECT_EQ(v.substr(v.size() - 3), ":ro") << name << ": " << v;
+      EXPECT_EQ(v.find("ca.key"), std::string::npos) << name << " mounts the CA's key: " << v;
+      if (v.find("/identities/") != std::string::npos) {
+        ++identities;
+        EXPECT_NE(v.find("/identities/" + identity + ":"), std::string::npos) << name << " mounts another identity: " << v;
+      }
+    }
+    EXPECT_EQ(identities, 1) << name;
+    for (const char* f : {"ca/ca.pem:", "ca/crl.pem:", "governance.p7s:", "permissions.p7s:"})
+      EXPECT_TRUE(std::any_of(volumes.begin(), volumes.end(), [&](const std::string& v) { return v.find(f) != std::string::npos; }))
+          << name << " lacks " << f;
+  }
+  EXPECT_EQ(doc["services"]["robot-3"]["command"].as<std::vector<std::string>>().back(), "robot_3");
+  // Control: the default file mounts no security material at all.
+  const YAML::Node plain = YAML::LoadFile(kCompose);
+  for (const auto& svc : plain["services"]) {
+    if (!svc.second["volumes"]) continue;
+    for (const auto& v : svc.second["volumes"].as<std::vector<std::string>>())
+      EXPECT_EQ(v.find("security"), std::string::npos) << svc.first.as<std::string>() << ": " << v;
+  }
+}
+
+TEST(SecureCompose, DockerComposeAcceptsTheFile) { EXPECT_EQ(compose_config(kSecureCompose), ""); }
 
 TEST(Compose, TheImageInstallsFromTheOnePackageList) {
   const std::string dockerfile = read(testing::source_dir() + "/docker/Dockerfile");

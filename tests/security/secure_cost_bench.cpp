@@ -167,7 +167,7 @@ int main(int argc, char** argv) {
   const fs::path base = fs::temp_directory_path() / ("usar_secbench_" + std::to_string(::getpid()));
   const std::string script = usar::testing::source_dir() + "/system/security/usar-security";
   for (const char* kind : {"SIGN", "ENCRYPT"}) {
-    const std::string cmd = script + " init --tests --controllers 1 --sensors " + kind + " --dir " +
+    const std::string cmd = script + " init --tests --controllers 1 --robots-per-controller 3 --sensors " + kind + " --dir " +
                             (base / kind).string() + " >/dev/null 2>&1";
     if (std::system(cmd.c_str()) != 0) {
       std::fprintf(stderr, "failed: %s\n", cmd.c_str());

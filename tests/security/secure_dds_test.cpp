@@ -69,7 +69,8 @@ const Material& material() {
     out.rogue = base / "rogue";
     out.revoked_kit = base / "revoked_kit";
     const std::string s = script();
-    run(s + " init --dir " + out.ours.string() + " --operators alice,mallory --controllers 1 --tests");
+    // controller_K hosts robot_K (the default plan): controller_1 may command robot_1 only.
+    run(s + " init --dir " + out.ours.string() + " --operators alice,mallory --controllers 3 --tests");
     run(s + " issue operator_expired --role operator --start 20200101000000Z --end 20200102000000Z --dir " +
         out.ours.string());
     run(s + " init --dir " + out.rogue.string() + " --operators alice --controllers 1 --tests");
@@ -194,6 +195,83 @@ TEST_P(OutsiderTest, ACycloneParticipantWithoutIdentityCannotMoveARobot) {
 
 INSTANTIATE_TEST_SUITE_P(Profiles, OutsiderTest, ::testing::Values(true, false),
                          [](const auto& p) { return p.param ? "Secure" : "Plain"; });
+
+// A controller only for its own robots (docs/security.md): velocity commands travel in one
+// partition per robot; controller_K's grant names only robot_K's (the material above).
+dds::Writer<msg::VelocityCommand_PubSubType>::Options in_partition_of(const std::string& robot) {
+  dds::Writer<msg::VelocityCommand_PubSubType>::Options o;
+  o.partitions = {dds::robot_partition(robot)};
+  return o;
+}
+
+TEST(RobotPartitions, AControllerIdentityCanCreateACommandWriterOnlyInItsOwnRobotsPartition) {
+  using CmdWriter = dds::Writer<msg::VelocityCommand_PubSubType>;
+  const Profile one = secure_profile(material().ours, "controller_1");
+  dds::Participant controller_1(one.dds, one.qos, one.time_scale(), "secdds_controller_1");
+  EXPECT_THROW(CmdWriter(controller_1, dds::topic::kCmdVel, in_partition_of("robot_3")), std::runtime_error)
+      << "controller_1 created a writer in robot_3's partition";
+  EXPECT_THROW(CmdWriter(controller_1, dds::topic::kCmdVel), std::runtime_error)
+      << "controller_1 created a command writer outside every robot's partition";
+  EXPECT_NO_THROW(CmdWriter(controller_1, dds::topic::kCmdVel, in_partition_of("robot_1")))
+      << "control: controller_1 could not create a writer in its own robot's partition";
+  // Control for the refusal of robot_3's partition: its own controller may.
+  const Profile three = secure_profile(material().ours, "controller_3");
+  dds::Participant controller_3(three.dds, three.qos, three.time_scale(), "secdds_controller_3");
+  EXPECT_NO_THROW(CmdWriter(controller_3, dds::topic::kCmdVel, in_partition_of("robot_3")));
+  EXPECT_THROW(CmdWriter(controller_3, dds::topic::kCmdVel, in_partition_of("robot_1")), std::runtime_error);
+}
+
+// controller_1 may write robot_1's partition; a command there that names robot_3 must not move
+// robot_3, while the same command through robot_3's partition (controller_3) does.
+TEST(RobotPartitions, ACommandForRobot3ThroughRobot1sPartitionDoesNotMoveItThroughItsOwnItDoes) {
+  const Profile obs = secure_profile(material().ours, "tests");
+  dds::Participant observer(obs.dds, obs.qos, obs.time_scale(), "secdds_partition_observer");
+  Latest<msg::GroundTruthRobot_PubSubType> truth(observer, dds::topic::kTruthRobots,
+                                                 [](const msg::GroundTruthRobot_& t) { return t.robot_id(); });
+  Process sim("secdds_partition_sim", "usar_sim", service_args(true, "sim"));
+  ASSERT_TRUE(wait_until([&] { return truth.has("robot_3"); }, kEventDeadline)) << sim.output();
+  const auto start = truth.get("robot_3");
+
+  // Writes robot_3's commands through `robot`'s partition as `identity` until `done()`.
+  auto command_robot_3 = [&](const std::string& identity, const std::string& robot, const std::function<bool()>& done) {
+    const Profile p = secure_profile(material().ours, identity);
+    dds::Participant ctl(p.dds, p.qos, p.time_scale(), "secdds_" + identity);
+    dds::Writer<msg::VelocityCommand_PubSubType> cmd(ctl, dds::topic::kCmdVel, in_partition_of(robot));
+    EXPECT_TRUE(wait_until([&] { return cmd.matched() > 0; }, kEventDeadline))
+        << identity << ": the sim's reader of " << robot << "'s partition never matched
+" << sim.output();
+    msg::VelocityCommand_ c;
+    c.robot_id("robot_3");
+    c.linear(0.3);
+    std::uint64_t k = 0;
+    wait_until([&] {
+      c.tick(k++);
+      cmd.write(c);
+      return done();
+    }, kEventDeadline + 30s);
+    return k;
+  };
+
+  // The attack: until the sim says it refused one and then 30 more commands were sent.
+  std::uint64_t sent = 0, after_refusal = 0;
+  sent = command_robot_3("controller_1", "robot_1", [&] {
+    if (after_refusal == 0 && sim.output().find("arrived through robot/robot_1") != std::string::npos) after_refusal = 1;
+    return after_refusal > 0 && ++after_refusal > 30;
+  });
+  ASSERT_GT(after_refusal, 30u) << "the sim never reported the refusal (" << sent << " commands sent)
+" << sim.output();
+  const std::size_t n = truth.count("robot_3");
+  ASSERT_TRUE(wait_until([&] { return truth.count("robot_3") >= n + 20; }, kEventDeadline));
+  EXPECT_LT(moved(truth.get("robot_3"), start), 0.05)
+      << "robot_3 obeyed a command that came through robot_1's partition
+" << sim.output();
+
+  // The control: the same command through robot_3's own partition, by its own controller.
+  bool moved_away = false;
+  command_robot_3("controller_3", "robot_3", [&] { return moved_away = moved(truth.get("robot_3"), start) > 0.2; });
+  EXPECT_TRUE(moved_away) << "control: robot_3 did not move through its own partition
+" << sim.output();
+}
 
 // The whole path an operator uses: sim, one controller and the bridge, all secure.
 class SecureSystemTest : public ::testing::Test {
