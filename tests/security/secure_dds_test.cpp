@@ -238,8 +238,7 @@ TEST(RobotPartitions, ACommandForRobot3ThroughRobot1sPartitionDoesNotMoveItThrou
     dds::Participant ctl(p.dds, p.qos, p.time_scale(), "secdds_" + identity);
     dds::Writer<msg::VelocityCommand_PubSubType> cmd(ctl, dds::topic::kCmdVel, in_partition_of(robot));
     EXPECT_TRUE(wait_until([&] { return cmd.matched() > 0; }, kEventDeadline))
-        << identity << ": the sim's reader of " << robot << "'s partition never matched
-" << sim.output();
+        << identity << ": the sim's reader of " << robot << "'s partition never matched\n" << sim.output();
     msg::VelocityCommand_ c;
     c.robot_id("robot_3");
     c.linear(0.3);
@@ -258,19 +257,16 @@ TEST(RobotPartitions, ACommandForRobot3ThroughRobot1sPartitionDoesNotMoveItThrou
     if (after_refusal == 0 && sim.output().find("arrived through robot/robot_1") != std::string::npos) after_refusal = 1;
     return after_refusal > 0 && ++after_refusal > 30;
   });
-  ASSERT_GT(after_refusal, 30u) << "the sim never reported the refusal (" << sent << " commands sent)
-" << sim.output();
+  ASSERT_GT(after_refusal, 30u) << "the sim never reported the refusal (" << sent << " commands sent)\n" << sim.output();
   const std::size_t n = truth.count("robot_3");
   ASSERT_TRUE(wait_until([&] { return truth.count("robot_3") >= n + 20; }, kEventDeadline));
   EXPECT_LT(moved(truth.get("robot_3"), start), 0.05)
-      << "robot_3 obeyed a command that came through robot_1's partition
-" << sim.output();
+      << "robot_3 obeyed a command that came through robot_1's partition\n" << sim.output();
 
   // The control: the same command through robot_3's own partition, by its own controller.
   bool moved_away = false;
   command_robot_3("controller_3", "robot_3", [&] { return moved_away = moved(truth.get("robot_3"), start) > 0.2; });
-  EXPECT_TRUE(moved_away) << "control: robot_3 did not move through its own partition
-" << sim.output();
+  EXPECT_TRUE(moved_away) << "control: robot_3 did not move through its own partition\n" << sim.output();
 }
 
 // The whole path an operator uses: sim, one controller and the bridge, all secure.
