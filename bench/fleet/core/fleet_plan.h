@@ -1,0 +1,39 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace usar::bench::fleet {
+
+/// The world and process layout `./usar bench fleet --robots N` runs.
+struct FleetPlan {
+  int robots = 3;
+  int robots_per_process = 1;  ///< controller.robots_per_process
+  int controller_processes = 3;
+  int arena_m = 20;            ///< square arena side (world.generator.width_m = height_m)
+  int real_victims = 10;       ///< scaled with the area from the default 10 per 20 m x 20 m
+  int negative_victims = 5;    ///< 5 per 20 m x 20 m
+  std::uint64_t expected_rss_bytes = 0;  ///< every process of the run, by the model below
+};
+
+/// Resident memory the model expects per robot in a controller process (docs/performance.md:
+/// 2.9 MB per robot with sparse maps), per controller process, and for the rest (sim,
+/// intervention, bridge with its merged map, launcher, this bench).
+inline constexpr std::uint64_t kRssPerRobot = 3ull << 20;
+inline constexpr std::uint64_t kRssPerControllerProcess = 60ull << 20;
+inline constexpr std::uint64_t kRssFixed = 400ull << 20;
+
+/// The plan for `robots` robots: arena side max(20, ceil(sqrt(N) * 6)) m (issue 20: 100 robots
+/// in ~63 m, 1,000 in ~200 m), victims scaled with the area, controllers in
+/// min(N, 4) processes unless `robots_per_process` > 0 says how many robots each holds.
+FleetPlan plan_fleet(int robots, int robots_per_process = 0);
+
+/// Empty if the plan's expected memory fits in `available_bytes` (MemAvailable); else why not,
+/// with both figures.
+std::string memory_refusal(const FleetPlan& plan, std::uint64_t available_bytes);
+
+/// The profile overrides (`key=value`) that give the plan's world and layout.
+std::vector<std::string> plan_overrides(const FleetPlan& plan);
+
+}  // namespace usar::bench::fleet

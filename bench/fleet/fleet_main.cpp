@@ -1,0 +1,651 @@
+// fleet: `./usar bench fleet --robots N [--seconds S]`, the whole system at fleet scale.
+//
+// Starts usar_launch on the default profile in real time, on a generated world sized for N
+// robots (bench/fleet/core/fleet_plan.h), in a fresh working directory (a new mission), with
+// one WebSocket client subscribed to the bridge's rt/usar/fleet and rt/usar/merged_map
+// channels and one passive DDS participant reading every topic. Once every robot's commands
+// reach the sim and a warm-up has passed, it measures for S seconds and prints, per process,
+// CPU % and peak/end RSS (/proc), the busiest threads (the profile), the sim's real-time
+// factor, command deadlines missed, alert latency and bytes per robot per second; the last
+// line is the same as JSON ("fleet-result: {...}"). See docs/performance.md.
+#include <unistd.h>
+#include <usar_idl/alertsPubSubTypes.h>
+#include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/simPubSubTypes.h>
+#include <usar_idl/victimsPubSubTypes.h>
+
+#include <algorithm>
+#include <atomic>
+#include <boost/asio.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/websocket.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bench/fleet/core/alert_latency.h"
+#include "bench/fleet/core/fleet_plan.h"
+#include "bench/fleet/core/proc_stats.h"
+#include "common/core/args.h"
+#include "common/dds/convert.h"
+#include "common/dds/topics.h"
+#include "common/process/child_process.h"
+#include "hmi_bridge/bench/bench_stats.h"
+#include "recorder/node/dds_types.h"
+#include "system/profile/profile.h"
+
+namespace {
+
+namespace beast = boost::beast;
+namespace websocket = beast::websocket;
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+namespace msg = usar_msgs::msg::dds_;
+namespace fleet = usar::bench::fleet;
+using Clock = std::chrono::steady_clock;
+using usar::bench::percentile;
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+template <class PubSubT>
+bool decode(const std::string& cdr, typename PubSubT::type& out) {
+  PubSubT type;
+  eprosima::fastrtps::rtps::SerializedPayload_t p(static_cast<std::uint32_t>(cdr.size()));
+  std::memcpy(p.data, cdr.data(), cdr.size());
+  p.length = static_cast<std::uint32_t>(cdr.size());
+  return type.deserialize(&p, &out);
+}
+
+/// Samples and serialized bytes one topic carried (every sample once, as a reader receives it).
+struct TopicCount {
+  std::atomic<std::uint64_t> samples{0}, bytes{0};
+};
+
+/// What the passive participant has learned, under one mutex.
+struct Observed {
+  std::mutex m;
+  // The sim's clock: the first sample and the newest (wall time of arrival, sim seconds).
+  bool clock_seen = false;
+  Clock::time_point first_clock_wall, last_clock_wall;
+  double first_clock_sim = 0, last_clock_sim = 0, tick_s = 0.1, speed = 1.0;
+  std::vector<std::pair<double, double>> clock_trace;  ///< (wall s since start, sim s), while measuring
+  bool tracing = false;
+  Clock::time_point start = Clock::now();
+  // Per robot: the sim's command deadline misses so far, and whether a command has arrived.
+  std::map<std::string, std::uint32_t> deadline_misses;
+  std::set<std::string> commanded;
+  // Labelled victims of the registry (the recogniser's `match_distance_m` applies to them).
+  std::map<std::uint32_t, std::pair<double, double>> labelled;
+  fleet::AlertLatency latency;
+  std::uint64_t alerts_raised = 0;
+
+  /// Sim seconds now: the newest clock sample plus the wall time since it, at most one tick on.
+  double sim_now_locked() const {
+    const double ahead = std::min(tick_s, seconds_since(last_clock_wall) * speed);
+    return last_clock_sim + std::max(0.0, ahead);
+  }
+};
+
+struct WsCount {
+  std::atomic<std::uint64_t> fleet_msgs{0}, map_msgs{0}, bytes{0};
+  std::atomic<bool> subscribed{false};
+};
+
+/// One Foxglove WebSocket client subscribed to the fleet and the merged map; counts what arrives.
+void run_ws_client(int port, std::atomic<bool>& done, WsCount& count) {
+  try {
+    net::io_context ioc;
+    websocket::stream<tcp::socket> ws(ioc);
+    tcp::resolver resolver(ioc);
+    for (;;) {
+      try {
+        net::connect(ws.next_layer(), resolver.resolve("127.0.0.1", std::to_string(port)));
+        break;
+      } catch (const std::exception&) {
+        if (done.load()) return;
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the bridge is starting
+      }
+    }
+    ws.set_option(websocket::stream_base::decorator([](websocket::request_type& req) {
+      req.set(beast::http::field::sec_websocket_protocol, "foxglove.websocket.v1");
+    }));
+    ws.handshake("127.0.0.1:" + std::to_string(port), "/");
+    beast::flat_buffer buf;
+    std::int64_t fleet_ch = -1, map_ch = -1;
+    while (fleet_ch < 0 || map_ch < 0) {
+      ws.read(buf);
+      const auto j = nlohmann::json::parse(beast::buffers_to_string(buf.data()), nullptr, false);
+      buf.consume(buf.size());
+      if (j.is_object() && j.value("op", "") == "advertise")
+        for (const auto& c : j["channels"]) {
+          if (c["topic"] == std::string(usar::dds::topic::kFleet)) fleet_ch = c["id"];
+          if (c["topic"] == std::string(usar::dds::topic::kMergedMap)) map_ch = c["id"];
+        }
+    }
+    ws.text(true);
+    ws.write(net::buffer(nlohmann::json{{"op", "subscribe"},
+                                        {"subscriptions", {{{"id", 1}, {"channelId", fleet_ch}}, {{"id", 2}, {"channelId", map_ch}}}}}
+                             .dump()));
+    count.subscribed = true;
+    while (!done.load()) {
+      ws.read(buf);
+      const std::size_t n = buf.size();
+      std::uint32_t sub = 0;
+      if (!ws.got_text() && n >= 5 && static_cast<const char*>(buf.data().data())[0] == 0x01) {
+        std::memcpy(&sub, static_cast<const char*>(buf.data().data()) + 1, 4);
+        count.bytes += n;
+        if (sub == 1) ++count.fleet_msgs;
+        if (sub == 2) ++count.map_msgs;
+      }
+      buf.consume(n);
+    }
+  } catch (const std::exception& e) {
+    if (!done.load()) std::fprintf(stderr, "fleet: WebSocket client: %s\n", e.what());
+  }
+}
+
+/// One process of the run, followed across restarts by its name.
+struct ProcTrack {
+  std::string name;
+  pid_t pid = 0;
+  std::uint64_t hwm = 0, rss = 0;
+  double cpu0 = 0, cpu1 = 0;  ///< CPU seconds at the start and the end of the measurement
+  std::map<std::string, std::uint64_t> threads0, threads1;  ///< thread name -> CPU ticks
+  int restarts = 0;
+};
+
+std::string process_name(pid_t pid, const std::string& comm) {
+  const auto args = fleet::cmdline_of(pid);
+  std::string prog = args.empty() ? comm : std::filesystem::path(args[0]).filename().string();
+  for (std::size_t i = 0; i + 1 < args.size(); ++i)
+    if (args[i] == "--robots") {
+      const std::string& list = args[i + 1];
+      const auto comma = list.find(',');
+      const auto last = list.rfind(',');
+      prog += " " + (comma == std::string::npos ? list : list.substr(0, comma) + ".." + list.substr(last + 1));
+    }
+  return prog;
+}
+
+std::map<std::string, std::uint64_t> thread_ticks(pid_t pid) {
+  std::map<std::string, std::uint64_t> out;
+  for (const auto& t : fleet::threads_of(pid)) out[t.name] += t.cpu_ticks;  // threads of one name summed
+  return out;
+}
+
+std::string mib(std::uint64_t b) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%.0f", static_cast<double>(b) / 1048576.0);
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int robots = 3, seconds = 20, per_process = 0, domain = -1, startup_timeout = 600;
+  double warmup = 5;
+  bool no_wire = false;
+  std::string keep;
+  usar::cli::ArgParser parser(
+      "usage: fleet [--robots N] [--seconds S] [--warmup S] [--per-process K] [--domain D] [--no-wire]\n"
+      "             [--startup-timeout S] [--keep DIR]",
+      "The whole system in real time at fleet scale (usar_launch, default profile): per process CPU and RSS,\n"
+      "the sim's real-time factor, missed command deadlines, alert latency, bytes per robot per second.");
+  parser.option("--robots", "N", "robots (the arena grows with sqrt(N))", robots)
+      .option("--seconds", "S", "seconds measured, after the warm-up", seconds)
+      .option("--warmup", "S", "seconds between every robot's first command and the measurement", warmup)
+      .option("--per-process", "K", "robots per controller process (default: N spread over min(N, 4) processes)",
+              per_process)
+      .option("--domain", "D", "DDS domain (default: USAR_DOMAIN, else 83)", domain)
+      .option("--startup-timeout", "S", "give up if the robots are not all commanded after this long", startup_timeout)
+      .flag("--no-wire", "no passive DDS reader of every topic (no byte counts: the readers' own cost is not added)",
+            no_wire)
+      .option("--keep", "DIR", "run in DIR and keep it (the launcher's log, journals); default: a temporary folder",
+              keep);
+  try {
+    if (!parser.parse(argc, argv)) return 0;
+    if (robots < 1 || seconds < 1 || warmup < 0 || per_process < 0)
+      throw usar::cli::UsageError("--robots and --seconds must be >= 1, --warmup and --per-process >= 0");
+  } catch (const usar::cli::UsageError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  }
+  if (domain < 0) domain = std::getenv("USAR_DOMAIN") ? std::atoi(std::getenv("USAR_DOMAIN")) : 83;
+  const bool tty = isatty(STDOUT_FILENO) != 0;
+
+  const fleet::FleetPlan plan = fleet::plan_fleet(robots, per_process);
+  const std::uint64_t available = fleet::parse_mem_available(fleet::read_text("/proc/meminfo"));
+  if (const std::string why = fleet::memory_refusal(plan, available); !why.empty()) {
+    std::fprintf(stderr, "fleet: refused: %s\n", why.c_str());
+    return 2;
+  }
+
+  try {
+    char self[4096];
+    const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    self[n > 0 ? n : 0] = '\0';
+    const std::filesystem::path build_dir = std::filesystem::path(self).parent_path().parent_path();
+    const std::string profile_path = std::filesystem::absolute(usar::resolve_profile_path("default")).string();
+    const int port = 20000 + 2 * domain;
+    std::vector<std::string> sets = fleet::plan_overrides(plan);
+    for (const std::string& s : {std::string("hmi.http.enabled=false"), "hmi.foxglove.port=" + std::to_string(port),
+                                 std::string("launch.status_period_s=0"), std::string("hmi.status_print_period_s=0")})
+      sets.push_back(s);
+    std::vector<std::string> bench_sets = sets;
+    bench_sets.push_back("dds.domain=" + std::to_string(domain));
+    const usar::Profile profile = usar::load_profile(profile_path, bench_sets);  // validated before anything starts
+
+    std::filesystem::path dir = keep;
+    if (dir.empty()) {
+      std::string tmpl = (std::filesystem::temp_directory_path() / "usar-fleet-XXXXXX").string();
+      if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("cannot create a folder in /tmp");
+      dir = tmpl;
+    }
+    std::filesystem::create_directories(dir);
+    const std::string log_path = (dir / "launch.log").string();
+
+    std::printf("fleet: %d robots in a %d m x %d m arena (%d real, %d negative victims), %d controller process%s of %d,"
+                " domain %d; expected RSS %s MiB of %s MiB available\n",
+                plan.robots, plan.arena_m, plan.arena_m, plan.real_victims, plan.negative_victims,
+                plan.controller_processes, plan.controller_processes == 1 ? "" : "es", plan.robots_per_process, domain,
+                mib(plan.expected_rss_bytes).c_str(), mib(available).c_str());
+    std::printf("fleet: launcher log %s\n", log_path.c_str());
+    std::fflush(stdout);
+
+    // The passive participant first, so it sees the clock from its first sample.
+    Observed obs;
+    double max_range = -1, match_distance = 0.5;
+    for (const auto& r : profile.intervention.recognisers)
+      if (r.type == "victim_spotted" && r.enabled) {
+        max_range = r.params.get_or("max_range_m", 8.0);
+        match_distance = r.params.get_or("match_distance_m", 0.5);
+      }
+    usar::dds::Participant participant(profile.dds, profile.qos, profile.time_scale(), "usar_fleet_bench");
+    std::map<std::string, std::unique_ptr<TopicCount>> counts;
+    std::vector<std::unique_ptr<usar::recorder::Tap>> taps;
+    std::vector<std::string> topics;
+    for (const std::string& t : usar::recorder::all_topics(profile)) {
+      const bool needed = t == usar::dds::topic::kClock || t == usar::dds::topic::kSimRobotState ||
+                          t == usar::dds::topic::kVictimCandidates || t == usar::dds::topic::kAlerts ||
+                          t == usar::dds::topic::kVictimRegistry;
+      if (no_wire && !needed) continue;
+      if (t.rfind("rt/usar/truth/", 0) == 0) continue;  // nobody else reads ground truth in a run: not on the wire
+      topics.push_back(t);
+    }
+    for (const std::string& t : topics) {
+      auto& c = counts[t];
+      c = std::make_unique<TopicCount>();
+      TopicCount* cp = c.get();
+      taps.push_back(usar::recorder::make_tap(participant, t, [&obs, cp, max_range, match_distance](
+                                                                    const usar::recorder::Received& r) {
+        if (r.cdr == nullptr) return;
+        ++cp->samples;
+        cp->bytes += r.cdr->size();
+        if (r.topic == usar::dds::topic::kClock) {
+          msg::SimClock_ clock;
+          if (!decode<msg::SimClock_PubSubType>(*r.cdr, clock)) return;
+          std::lock_guard<std::mutex> l(obs.m);
+          const auto now = Clock::now();
+          const double sim = usar::dds::from_msg(clock.stamp()).seconds();
+          if (!obs.clock_seen) {
+            obs.clock_seen = true;
+            obs.first_clock_wall = now;
+            obs.first_clock_sim = sim;
+          }
+          obs.last_clock_wall = now;
+          obs.last_clock_sim = sim;
+          if (clock.tick_period() > 0) obs.tick_s = clock.tick_period();
+          if (clock.speed() > 0) obs.speed = clock.speed();
+          if (obs.tracing) obs.clock_trace.emplace_back(std::chrono::duration<double>(now - obs.start).count(), sim);
+        } else if (r.topic == usar::dds::topic::kSimRobotState) {
+          msg::SimRobotState_ s;
+          if (!decode<msg::SimRobotState_PubSubType>(*r.cdr, s)) return;
+          std::lock_guard<std::mutex> l(obs.m);
+          auto& d = obs.deadline_misses[s.robot_id()];
+          d = std::max(d, s.deadline_misses());
+          if (s.last_command_tick() > 0) obs.commanded.insert(s.robot_id());
+        } else if (r.topic == usar::dds::topic::kVictimRegistry) {
+          msg::VictimRecord_ v;
+          if (!decode<msg::VictimRecord_PubSubType>(*r.cdr, v)) return;
+          std::lock_guard<std::mutex> l(obs.m);
+          if (v.label() == msg::LABEL_UNKNOWN)
+            obs.labelled.erase(v.victim_id());
+          else
+            obs.labelled[v.victim_id()] = {v.position().x(), v.position().y()};
+        } else if (r.topic == usar::dds::topic::kVictimCandidates && max_range >= 0) {
+          msg::VictimCandidates_ v;
+          if (!decode<msg::VictimCandidates_PubSubType>(*r.cdr, v)) return;
+          std::lock_guard<std::mutex> l(obs.m);
+          // victim_spotted's condition: an object within max_range_m that no label covers.
+          bool holds = false;
+          for (const auto& cand : v.candidates()) {
+            if (!std::isfinite(cand.range()) || cand.range() > max_range) continue;
+            bool covered = false;
+            for (const auto& [id, p] : obs.labelled)
+              covered = covered || std::hypot(p.first - cand.position().x(), p.second - cand.position().y()) <= match_distance;
+            holds = holds || !covered;
+          }
+          obs.latency.on_condition(v.robot_id(), v.tick(), static_cast<double>(v.tick()) * obs.tick_s, holds);
+        } else if (r.topic == usar::dds::topic::kAlerts) {
+          msg::Alert_ a;
+          if (!decode<msg::Alert_PubSubType>(*r.cdr, a)) return;
+          if (a.state() != msg::ALERT_RAISED || a.kind() != "victim_spotted") return;
+          std::lock_guard<std::mutex> l(obs.m);
+          ++obs.alerts_raised;
+          obs.latency.on_alert_raised(a.alert_id(), a.robot_id(), usar::dds::from_msg(a.raised_at()).seconds(),
+                                      obs.sim_now_locked());
+        }
+      }));
+    }
+
+    // The system.
+    usar::process::ChildOptions lo;
+    lo.argv = {(build_dir / "bin" / "usar_launch").string(), profile_path, "--domain", std::to_string(domain),
+               "--new-mission", "--quiet"};
+    for (const auto& s : sets) lo.argv.insert(lo.argv.end(), {"--set", s});
+    lo.working_dir = dir.string();
+    lo.output = usar::process::OutputMode::kFile;
+    lo.output_file = log_path;
+    lo.stop_grace = std::chrono::milliseconds(30000);
+    usar::process::ChildProcess launcher(std::move(lo));
+    const auto t_start = Clock::now();
+
+    std::atomic<bool> ws_done{false};
+    WsCount ws;
+    std::thread ws_thread(run_ws_client, port, std::ref(ws_done), std::ref(ws));
+
+    // Phases: starting (until every robot's commands reach the sim), warm-up, measuring.
+    enum class Phase { kStarting, kWarmup, kMeasuring } phase = Phase::kStarting;
+    Clock::time_point t_up{}, t_measure{}, t_end{};
+    std::map<std::string, ProcTrack> procs;
+    std::map<std::string, std::uint32_t> misses_at_measure;
+    std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> counts_at_measure, counts_at_end;
+    std::uint64_t ws_at_measure[3] = {0, 0, 0};
+    double last_plain = -1e9, sim_at_measure = 0, startup_s = 0;
+    std::uint32_t startup_misses = 0;
+    double bench_cpu0 = 0, bench_cpu1 = 0;
+    const long hz = sysconf(_SC_CLK_TCK);
+    auto sample_processes = [&](bool at_start, bool at_end) {
+      for (pid_t pid : fleet::children_of(launcher.pid())) {
+        const auto st = fleet::parse_stat(fleet::read_text("/proc/" + std::to_string(pid) + "/stat"));
+        if (!st) continue;
+        const std::string name = process_name(pid, st->comm);
+        ProcTrack& p = procs[name];
+        if (p.pid != 0 && p.pid != pid) ++p.restarts;
+        p.name = name;
+        p.pid = pid;
+        const auto mem = fleet::parse_status_memory(fleet::read_text("/proc/" + std::to_string(pid) + "/status"));
+        p.hwm = std::max(p.hwm, mem.hwm);
+        p.rss = mem.rss;
+        const double cpu = static_cast<double>(st->cpu_ticks) / static_cast<double>(hz);
+        if (at_start) {
+          p.cpu0 = cpu;
+          p.threads0 = thread_ticks(pid);
+        }
+        if (at_end) {
+          p.cpu1 = cpu;
+          p.threads1 = thread_ticks(pid);
+        }
+      }
+    };
+    const auto snapshot_counts = [&] {
+      std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> out;
+      for (const auto& [t, c] : counts) out[t] = {c->samples.load(), c->bytes.load()};
+      return out;
+    };
+
+    bool failed = false;
+    std::string failure;
+    for (;;) {
+      if (!launcher.running()) {
+        failed = true;
+        failure = "the launcher ended (" + launcher.exit_status()->describe() + "); see " + log_path;
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(250));
+      const double elapsed = seconds_since(t_start);
+      std::size_t up = 0;
+      double rtf_now = 0;
+      {
+        std::lock_guard<std::mutex> l(obs.m);
+        up = obs.commanded.size();
+        if (obs.clock_seen && obs.last_clock_wall > obs.first_clock_wall)
+          rtf_now = (obs.last_clock_sim - obs.first_clock_sim) /
+                    std::chrono::duration<double>(obs.last_clock_wall - obs.first_clock_wall).count();
+      }
+      if (phase == Phase::kStarting && up >= static_cast<std::size_t>(plan.robots)) {
+        phase = Phase::kWarmup;
+        t_up = Clock::now();
+        startup_s = elapsed;
+      }
+      if (phase == Phase::kStarting && elapsed > startup_timeout) {
+        failed = true;
+        failure = "only " + std::to_string(up) + " of " + std::to_string(plan.robots) + " robots commanded after " +
+                  std::to_string(startup_timeout) + " s; see " + log_path;
+        break;
+      }
+      if (phase == Phase::kWarmup && seconds_since(t_up) >= warmup) {
+        sample_processes(true, false);
+        {
+          std::lock_guard<std::mutex> l(obs.m);
+          misses_at_measure = obs.deadline_misses;
+          for (const auto& [r, m] : misses_at_measure) startup_misses += m;
+          obs.latency.reset_counts();
+          obs.tracing = true;
+          obs.clock_trace.clear();
+          sim_at_measure = obs.last_clock_sim;
+        }
+        counts_at_measure = snapshot_counts();
+        ws_at_measure[0] = ws.fleet_msgs;
+        ws_at_measure[1] = ws.map_msgs;
+        ws_at_measure[2] = ws.bytes;
+        bench_cpu0 = usar::bench::cpu_seconds(getpid());
+        t_measure = Clock::now();
+        phase = Phase::kMeasuring;
+      }
+      if (phase == Phase::kMeasuring && seconds_since(t_measure) >= seconds) {
+        sample_processes(false, true);
+        counts_at_end = snapshot_counts();
+        bench_cpu1 = usar::bench::cpu_seconds(getpid());
+        t_end = Clock::now();
+        break;
+      }
+      if (phase != Phase::kMeasuring || static_cast<int>(elapsed * 4) % 4 == 0) sample_processes(false, false);
+
+      // Progress: one line in place on a terminal, a plain line every 10 s otherwise.
+      char line[256];
+      const double eta_total = phase == Phase::kMeasuring ? seconds - seconds_since(t_measure)
+                               : phase == Phase::kWarmup  ? warmup - seconds_since(t_up) + seconds
+                                                          : -1;
+      std::uint64_t total_rss = 0;
+      for (const auto& [name, p] : procs) total_rss += p.rss;
+      std::snprintf(line, sizeof line, "fleet: %5.0f s  %-10s robots commanded %zu/%d  sim %.2fx  RSS %s MiB  %s",
+                    elapsed,
+                    phase == Phase::kStarting ? "starting" : phase == Phase::kWarmup ? "warm-up" : "measuring", up,
+                    plan.robots, rtf_now, mib(total_rss).c_str(),
+                    eta_total >= 0 ? ("ETA " + std::to_string(static_cast<int>(std::ceil(eta_total))) + " s").c_str()
+                                   : "ETA: after start-up");
+      if (tty) {
+        std::printf("\r\033[K%s", line);
+        std::fflush(stdout);
+      } else if (elapsed - last_plain >= 10) {
+        last_plain = elapsed;
+        std::printf("%s\n", line);
+        std::fflush(stdout);
+      }
+    }
+    if (tty) std::printf("\n");
+
+    // The results, before the system stops (stopping changes nothing measured).
+    const double wall = std::chrono::duration<double>(t_end - t_measure).count();
+    double rtf = 0, rtf_min10 = 0;
+    std::uint32_t missed = 0;
+    std::vector<double> lat, stamped;
+    int unmatched = 0, unanswered = 0, runs = 0;
+    std::uint64_t alerts = 0;
+    if (!failed) {
+      std::lock_guard<std::mutex> l(obs.m);
+      const auto& tr = obs.clock_trace;
+      if (tr.size() >= 2) rtf = (tr.back().second - tr.front().second) / (tr.back().first - tr.front().first);
+      // The slowest 10 s window of sim progress (the whole window if shorter).
+      rtf_min10 = rtf;
+      for (std::size_t i = 0, j = 0; i < tr.size(); ++i) {
+        while (j < tr.size() && tr[j].first - tr[i].first < 10.0) ++j;
+        if (j == tr.size()) break;
+        rtf_min10 = std::min(rtf_min10, (tr[j].second - tr[i].second) / (tr[j].first - tr[i].first));
+      }
+      for (const auto& [r, m] : obs.deadline_misses) {
+        const auto it = misses_at_measure.find(r);
+        missed += m - (it == misses_at_measure.end() ? 0 : it->second);
+      }
+      lat = obs.latency.latencies_s();
+      stamped = obs.latency.stamped_latencies_s();
+      unmatched = obs.latency.alerts_without_condition();
+      unanswered = obs.latency.runs_without_alert();
+      runs = obs.latency.runs();
+      alerts = obs.alerts_raised;
+      (void)sim_at_measure;
+    }
+
+    ws_done = true;
+    launcher.request_stop();
+    const auto stopped = launcher.wait_or_kill(Clock::now() + std::chrono::seconds(60));
+    ws_thread.join();
+    taps.clear();
+    if (failed) {
+      std::fprintf(stderr, "fleet: failed: %s\n", failure.c_str());
+      return 1;
+    }
+
+    nlohmann::json j;
+    j["robots"] = plan.robots;
+    j["arena_m"] = plan.arena_m;
+    j["controller_processes"] = plan.controller_processes;
+    j["robots_per_process"] = plan.robots_per_process;
+    j["startup_s"] = startup_s;
+    j["warmup_s"] = warmup;
+    j["measured_s"] = wall;
+    j["real_time_factor"] = rtf;
+    j["real_time_factor_min_10s"] = rtf_min10;
+    j["missed_deadlines"] = missed;
+    j["missed_deadlines_before"] = startup_misses;
+    j["alerts_raised"] = alerts;
+    j["alert_latency"] = {{"timed", lat.size()},
+                          {"p50_s", percentile(lat, 0.5)},
+                          {"p99_s", percentile(lat, 0.99)},
+                          {"max_s", lat.empty() ? 0.0 : *std::max_element(lat.begin(), lat.end())},
+                          {"stamped_p99_s", percentile(stamped, 0.99)},
+                          {"conditions", runs},
+                          {"conditions_without_alert", unanswered},
+                          {"alerts_without_condition", unmatched}};
+    std::uint64_t total_bytes = 0, total_samples = 0;
+    nlohmann::json jt = nlohmann::json::array();
+    std::vector<std::pair<std::uint64_t, std::string>> by_bytes;
+    for (const auto& [t, c] : counts_at_end) {
+      const auto b0 = counts_at_measure[t];
+      const std::uint64_t s = c.first - b0.first, b = c.second - b0.second;
+      total_bytes += b;
+      total_samples += s;
+      by_bytes.emplace_back(b, t);
+      jt.push_back({{"topic", t}, {"samples", s}, {"bytes_per_s", static_cast<double>(b) / wall}});
+    }
+    std::sort(by_bytes.rbegin(), by_bytes.rend());
+    j["wire"] = no_wire ? nlohmann::json(nullptr)
+                        : nlohmann::json{{"bytes_per_robot_per_s", static_cast<double>(total_bytes) / wall / plan.robots},
+                                         {"samples_per_s", static_cast<double>(total_samples) / wall},
+                                         {"topics", jt}};
+    j["websocket"] = {{"subscribed", ws.subscribed.load()},
+                      {"fleet_msgs", ws.fleet_msgs - ws_at_measure[0]},
+                      {"merged_map_msgs", ws.map_msgs - ws_at_measure[1]},
+                      {"bytes_per_s", static_cast<double>(ws.bytes - ws_at_measure[2]) / wall}};
+    std::uint64_t rss_end = 0, rss_peak = 0;
+    double cpu_total = 0;
+    nlohmann::json jp = nlohmann::json::array();
+    for (const auto& [name, p] : procs) {
+      const double cpu = 100.0 * (p.cpu1 - p.cpu0) / wall;
+      rss_end += p.rss;
+      rss_peak += p.hwm;
+      cpu_total += cpu;
+      std::vector<std::pair<double, std::string>> threads;
+      for (const auto& [tn, t1] : p.threads1) {
+        const auto it = p.threads0.find(tn);
+        const std::uint64_t t0 = it == p.threads0.end() ? 0 : it->second;
+        threads.emplace_back(100.0 * static_cast<double>(t1 - t0) / static_cast<double>(hz) / wall, tn);
+      }
+      std::sort(threads.rbegin(), threads.rend());
+      nlohmann::json jth = nlohmann::json::array();
+      for (std::size_t i = 0; i < std::min<std::size_t>(3, threads.size()); ++i)
+        jth.push_back({{"thread", threads[i].second}, {"cpu_percent", threads[i].first}});
+      jp.push_back({{"name", name},
+                    {"cpu_percent", cpu},
+                    {"rss_peak_bytes", p.hwm},
+                    {"rss_end_bytes", p.rss},
+                    {"restarts", p.restarts},
+                    {"top_threads", jth}});
+    }
+    j["processes"] = jp;
+    j["cpu_percent_total"] = cpu_total;
+    j["rss_end_bytes_total"] = rss_end;
+    j["rss_peak_bytes_total"] = rss_peak;
+    j["bench_cpu_percent"] = 100.0 * (bench_cpu1 - bench_cpu0) / wall;
+    j["stopped_cleanly"] = stopped.status.clean() && !stopped.killed;
+
+    // The table.
+    std::printf("fleet: %d robots, %d controller processes, start-up %.0f s, warm-up %.0f s, measured %.1f s\n",
+                plan.robots, plan.controller_processes, startup_s, warmup, wall);
+    std::printf("  %-34s %7s %10s %10s  %s\n", "process", "CPU %", "peak MiB", "end MiB", "busiest threads (CPU %)");
+    for (const auto& p : jp) {
+      std::string th;
+      for (const auto& t : p["top_threads"]) {
+        char s[96];
+        std::snprintf(s, sizeof s, "%s%s %.0f", th.empty() ? "" : ", ", t["thread"].get<std::string>().c_str(),
+                      t["cpu_percent"].get<double>());
+        th += s;
+      }
+      std::printf("  %-34s %7.1f %10s %10s  %s\n", p["name"].get<std::string>().c_str(), p["cpu_percent"].get<double>(),
+                  mib(p["rss_peak_bytes"]).c_str(), mib(p["rss_end_bytes"]).c_str(), th.c_str());
+    }
+    std::printf("  %-34s %7.1f %10s %10s\n", "total", cpu_total, mib(rss_peak).c_str(), mib(rss_end).c_str());
+    std::printf("  %-34s %7.1f  (this bench: the passive reader and the WebSocket client, not in the total)\n", "fleet bench",
+                j["bench_cpu_percent"].get<double>());
+    std::printf("  sim real-time factor: %.3f (slowest 10 s: %.3f)\n", rtf, rtf_min10);
+    std::printf("  command deadlines missed: %u while measuring (%u before it)\n", missed, startup_misses);
+    std::printf("  victim_spotted alert latency (condition on the wire -> alert received, sim time): p50 %.2f s, p99 %.2f s,"
+                " max %.2f s over %zu alerts; %d conditions, %d without an alert, %d alerts without a seen condition\n",
+                j["alert_latency"]["p50_s"].get<double>(), j["alert_latency"]["p99_s"].get<double>(),
+                j["alert_latency"]["max_s"].get<double>(), lat.size(), runs, unanswered, unmatched);
+    if (!no_wire) {
+      std::printf("  DDS payload (serialized samples, each counted once): %.0f bytes per robot per second; largest:",
+                  static_cast<double>(total_bytes) / wall / plan.robots);
+      for (std::size_t i = 0; i < std::min<std::size_t>(4, by_bytes.size()); ++i)
+        std::printf(" %s %.0f B/robot/s", by_bytes[i].second.c_str(),
+                    static_cast<double>(by_bytes[i].first) / wall / plan.robots);
+      std::printf("\n");
+    }
+    std::printf("  WebSocket client: %llu fleet, %llu merged-map messages, %.0f bytes/s\n",
+                static_cast<unsigned long long>(j["websocket"]["fleet_msgs"].get<std::uint64_t>()),
+                static_cast<unsigned long long>(j["websocket"]["merged_map_msgs"].get<std::uint64_t>()),
+                j["websocket"]["bytes_per_s"].get<double>());
+    std::printf("fleet-result: %s\n", j.dump().c_str());
+    if (keep.empty()) {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fleet: %s\n", e.what());
+    return 1;
+  }
+}

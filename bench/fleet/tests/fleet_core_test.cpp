@@ -1,0 +1,126 @@
+// The fleet bench's pieces that need no system: the plan and its memory guard, /proc parsing,
+// and the condition -> alert latency bookkeeping.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <string>
+
+#include "bench/fleet/core/alert_latency.h"
+#include "bench/fleet/core/fleet_plan.h"
+#include "bench/fleet/core/proc_stats.h"
+
+namespace {
+
+using namespace usar::bench::fleet;
+
+TEST(FleetPlan, ArenaVictimsAndProcessesGrowWithTheFleet) {
+  const FleetPlan three = plan_fleet(3);
+  EXPECT_EQ(three.arena_m, 20);  // the default world
+  EXPECT_EQ(three.real_victims, 10);
+  EXPECT_EQ(three.negative_victims, 5);
+  EXPECT_EQ(three.controller_processes, 3);
+  EXPECT_EQ(three.robots_per_process, 1);
+  const FleetPlan hundred = plan_fleet(100);
+  EXPECT_EQ(hundred.arena_m, 60);
+  EXPECT_EQ(hundred.real_victims, 90);
+  EXPECT_EQ(hundred.controller_processes, 4);
+  EXPECT_EQ(hundred.robots_per_process, 25);
+  const FleetPlan thousand = plan_fleet(1000);
+  EXPECT_EQ(thousand.arena_m, 190);
+  EXPECT_EQ(thousand.robots_per_process, 250);
+  const FleetPlan odd = plan_fleet(30, 7);
+  EXPECT_EQ(odd.robots_per_process, 7);
+  EXPECT_EQ(odd.controller_processes, 5);  // 7+7+7+7+2
+}
+
+TEST(FleetPlan, OverridesNameTheWorldAndTheLayout) {
+  const auto o = plan_overrides(plan_fleet(100));
+  EXPECT_NE(std::find(o.begin(), o.end(), "world.robots=100"), o.end());
+  EXPECT_NE(std::find(o.begin(), o.end(), "world.generator.width_m=60"), o.end());
+  EXPECT_NE(std::find(o.begin(), o.end(), "controller.robots_per_process=25"), o.end());
+}
+
+TEST(FleetPlan, MemoryGuardRefusesWhatDoesNotFitAndOnlyThat) {
+  const FleetPlan p = plan_fleet(1000);
+  EXPECT_EQ(p.expected_rss_bytes, kRssFixed + 4 * kRssPerControllerProcess + 1000 * kRssPerRobot);
+  EXPECT_TRUE(memory_refusal(p, p.expected_rss_bytes).empty());  // control: exactly fits
+  const std::string why = memory_refusal(p, p.expected_rss_bytes - 1);
+  EXPECT_NE(why.find("1000 robots"), std::string::npos) << why;
+  EXPECT_NE(why.find("MemAvailable"), std::string::npos) << why;
+  EXPECT_FALSE(memory_refusal(plan_fleet(10000), 24ull << 30).empty());  // 10,000 robots: ~30 GiB > 24 GiB
+}
+
+TEST(ProcStats, ParsesStatWithSpacesAndParenthesesInTheName) {
+  const auto s = parse_stat("4242 (my (odd) name) S 17 4242 4242 0 -1 4194560 100 0 0 0 250 50 0 0 20 0 9 0 1 2 3");
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->comm, "my (odd) name");
+  EXPECT_EQ(s->ppid, 17);
+  EXPECT_EQ(s->cpu_ticks, 300u);
+  EXPECT_FALSE(parse_stat("garbage"));
+  EXPECT_FALSE(parse_stat("1 (short) S 2"));
+}
+
+TEST(ProcStats, ParsesMemoryFields) {
+  const auto m = parse_status_memory("Name:\tx\nVmHWM:\t  2048 kB\nVmRSS:\t  1024 kB\n");
+  EXPECT_EQ(m.rss, 1024u * 1024);
+  EXPECT_EQ(m.hwm, 2048u * 1024);
+  EXPECT_EQ(parse_status_memory("Name:\tkernel thread\n").rss, 0u);
+  EXPECT_EQ(parse_mem_available("MemTotal: 100 kB\nMemFree: 5 kB\nMemAvailable: 40 kB\n"), 40u * 1024);
+  EXPECT_EQ(parse_mem_available("MemAvailable: 7 kB\n"), 7u * 1024);
+}
+
+TEST(ProcStats, ReadsThisProcess) {
+  const auto s = parse_stat(read_text("/proc/self/stat"));
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->ppid, getppid());
+  EXPECT_GT(parse_status_memory(read_text("/proc/self/status")).hwm, 0u);
+  EXPECT_FALSE(threads_of(getpid()).empty());
+  EXPECT_FALSE(cmdline_of(getpid()).empty());
+  EXPECT_NE(std::find(children_of(getppid()).begin(), children_of(getppid()).end(), getpid()),
+            children_of(getppid()).end());
+}
+
+TEST(AlertLatency, TimesFromTheOnsetOfTheRunToTheArrival) {
+  AlertLatency dut_;
+  dut_.on_condition("r1", 10, 1.0, false);
+  dut_.on_condition("r1", 11, 1.1, true);  // onset
+  dut_.on_condition("r1", 12, 1.2, true);
+  dut_.on_alert_raised(7, "r1", 1.2, 1.35);
+  ASSERT_EQ(dut_.latencies_s().size(), 1u);
+  EXPECT_NEAR(dut_.latencies_s()[0], 0.25, 1e-9);
+  EXPECT_NEAR(dut_.stamped_latencies_s()[0], 0.1, 1e-9);
+  dut_.on_alert_raised(7, "r1", 1.2, 1.5);  // the same alert again (another state, a repeat): once
+  EXPECT_EQ(dut_.latencies_s().size(), 1u);
+  EXPECT_EQ(dut_.alerts_without_condition(), 0);
+}
+
+TEST(AlertLatency, CountsAlertsWithoutConditionAndRunsWithoutAlert) {
+  AlertLatency dut_;
+  dut_.on_alert_raised(1, "r2", 0.0, 0.1);  // never seen the condition
+  EXPECT_EQ(dut_.alerts_without_condition(), 1);
+  dut_.on_condition("r2", 1, 0.1, true);
+  dut_.on_condition("r2", 2, 0.2, false);  // a run that ended unanswered (shorter than raise_after)
+  EXPECT_EQ(dut_.runs_without_alert(), 1);
+  dut_.on_condition("r2", 3, 0.3, true);   // a new run: its own onset
+  dut_.on_condition("r2", 1, 0.1, false);  // older than the newest: ignored
+  dut_.on_alert_raised(2, "r2", 0.4, 0.5);
+  ASSERT_EQ(dut_.latencies_s().size(), 1u);
+  EXPECT_NEAR(dut_.latencies_s()[0], 0.2, 1e-9);
+  dut_.on_alert_raised(3, "r2", 0.6, 0.6);  // a second alert for a run already answered
+  EXPECT_EQ(dut_.alerts_without_condition(), 2);
+  EXPECT_EQ(dut_.runs(), 2);
+}
+
+TEST(AlertLatency, ResetKeepsOpenRunsSoAlertsAfterTheWarmupAreTimed) {
+  AlertLatency dut_;
+  dut_.on_condition("r3", 1, 0.1, true);
+  dut_.on_alert_raised(1, "r4", 0.0, 0.0);
+  dut_.reset_counts();
+  EXPECT_EQ(dut_.alerts_without_condition(), 0);
+  EXPECT_EQ(dut_.runs(), 1);  // r3's run is still open
+  dut_.on_alert_raised(2, "r3", 0.3, 0.4);
+  ASSERT_EQ(dut_.latencies_s().size(), 1u);
+  EXPECT_NEAR(dut_.latencies_s()[0], 0.3, 1e-9);
+}
+
+}  // namespace
