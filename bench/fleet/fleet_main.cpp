@@ -179,9 +179,12 @@ std::string process_name(pid_t pid, const std::string& comm) {
   return prog;
 }
 
+/// CPU ticks per thread, named "name" for the main thread and "name/TID" for the others
+/// (Fast DDS's threads keep the process's name).
 std::map<std::string, std::uint64_t> thread_ticks(pid_t pid) {
   std::map<std::string, std::uint64_t> out;
-  for (const auto& t : fleet::threads_of(pid)) out[t.name] += t.cpu_ticks;  // threads of one name summed
+  for (const auto& t : fleet::threads_of(pid))
+    out[t.tid == pid ? t.name + " (main)" : t.name + "/" + std::to_string(t.tid)] = t.cpu_ticks;
   return out;
 }
 
@@ -282,6 +285,7 @@ int main(int argc, char** argv) {
                           t == usar::dds::topic::kVictimRegistry;
       if (no_wire && !needed) continue;
       if (t.rfind("rt/usar/truth/", 0) == 0) continue;  // nobody else reads ground truth in a run: not on the wire
+      if (!profile.ros2.enabled && t.rfind("rt/usar/", 0) != 0) continue;  // the ROS 2 streams are off
       topics.push_back(t);
     }
     for (const std::string& t : topics) {
@@ -559,7 +563,7 @@ int main(int argc, char** argv) {
       total_bytes += b;
       total_samples += s;
       by_bytes.emplace_back(b, t);
-      jt.push_back({{"topic", t}, {"samples", s}, {"bytes_per_s", static_cast<double>(b) / wall}});
+      if (s > 0) jt.push_back({{"topic", t}, {"samples", s}, {"bytes_per_s", static_cast<double>(b) / wall}});
     }
     std::sort(by_bytes.rbegin(), by_bytes.rend());
     j["wire"] = no_wire ? nlohmann::json(nullptr)
