@@ -273,6 +273,7 @@ int main(int argc, char** argv) {
     for (const auto& r : profile.intervention.recognisers)
       if (r.type == "victim_spotted" && r.enabled) {
         max_range = r.params.get_or("max_range_m", 8.0);
+        obs.latency.set_hold_off(r.hold_off_s);
         match_distance = r.params.get_or("match_distance_m", 0.5);
       }
     usar::dds::Participant participant(profile.dds, profile.qos, profile.time_scale(), "usar_fleet_bench");
@@ -345,8 +346,11 @@ int main(int argc, char** argv) {
         } else if (r.topic == usar::dds::topic::kAlerts) {
           msg::Alert_ a;
           if (!decode<msg::Alert_PubSubType>(*r.cdr, a)) return;
-          if (a.state() != msg::ALERT_RAISED || a.kind() != "victim_spotted") return;
+          if (a.kind() != "victim_spotted") return;
           std::lock_guard<std::mutex> l(obs.m);
+          if (a.state() == msg::ALERT_RESOLVED)
+            obs.latency.on_alert_resolved(a.robot_id(), usar::dds::from_msg(a.resolved_at()).seconds());
+          if (a.state() != msg::ALERT_RAISED) return;
           ++obs.alerts_raised;
           obs.latency.on_alert_raised(a.alert_id(), a.robot_id(), usar::dds::from_msg(a.raised_at()).seconds(),
                                       obs.sim_now_locked());
@@ -496,8 +500,8 @@ int main(int argc, char** argv) {
     const double wall = std::chrono::duration<double>(t_end - t_measure).count();
     double rtf = 0, rtf_min10 = 0;
     std::uint32_t missed = 0;
-    std::vector<double> lat, stamped;
-    int unmatched = 0, unanswered = 0, runs = 0;
+    std::vector<double> lat, stamped, lags;
+    int unmatched = 0, unanswered = 0, runs = 0, held = 0;
     std::uint64_t alerts = 0;
     if (!failed) {
       std::lock_guard<std::mutex> l(obs.m);
@@ -519,6 +523,8 @@ int main(int argc, char** argv) {
       unmatched = obs.latency.alerts_without_condition();
       unanswered = obs.latency.runs_without_alert();
       runs = obs.latency.runs();
+      held = obs.latency.held_runs();
+      lags = obs.latency.lags_s();
       alerts = obs.alerts_raised;
       (void)sim_at_measure;
     }
@@ -551,6 +557,10 @@ int main(int argc, char** argv) {
                           {"p99_s", percentile(lat, 0.99)},
                           {"max_s", lat.empty() ? 0.0 : *std::max_element(lat.begin(), lat.end())},
                           {"stamped_p99_s", percentile(stamped, 0.99)},
+                          {"lag_p50_s", percentile(lags, 0.5)},
+                          {"lag_p99_s", percentile(lags, 0.99)},
+                          {"lag_max_s", lags.empty() ? 0.0 : *std::max_element(lags.begin(), lags.end())},
+                          {"held", held},
                           {"conditions", runs},
                           {"conditions_without_alert", unanswered},
                           {"alerts_without_condition", unmatched}};
@@ -627,9 +637,13 @@ int main(int argc, char** argv) {
     std::printf("  sim real-time factor: %.3f (slowest 10 s: %.3f)\n", rtf, rtf_min10);
     std::printf("  command deadlines missed: %u while measuring (%u before it)\n", missed, startup_misses);
     std::printf("  victim_spotted alert latency (condition on the wire -> alert received, sim time): p50 %.2f s, p99 %.2f s,"
-                " max %.2f s over %zu alerts; %d conditions, %d without an alert, %d alerts without a seen condition\n",
+                " max %.2f s over %zu alerts; %d conditions, %d without an alert, %d held off, %d alerts without a seen"
+                " condition\n",
                 j["alert_latency"]["p50_s"].get<double>(), j["alert_latency"]["p99_s"].get<double>(),
-                j["alert_latency"]["max_s"].get<double>(), lat.size(), runs, unanswered, unmatched);
+                j["alert_latency"]["max_s"].get<double>(), lat.size(), runs, unanswered, held, unmatched);
+    std::printf("  alert lag (raised_at -> received, sim time): p50 %.2f s, p99 %.2f s, max %.2f s over %zu alerts\n",
+                percentile(lags, 0.5), percentile(lags, 0.99), lags.empty() ? 0.0 : *std::max_element(lags.begin(), lags.end()),
+                lags.size());
     if (!no_wire) {
       std::printf("  DDS payload (serialized samples, each counted once): %.0f bytes per robot per second; largest:",
                   static_cast<double>(total_bytes) / wall / plan.robots);

@@ -123,4 +123,25 @@ TEST(AlertLatency, ResetKeepsOpenRunsSoAlertsAfterTheWarmupAreTimed) {
   EXPECT_NEAR(dut_.latencies_s()[0], 0.3, 1e-9);
 }
 
+TEST(AlertLatency, RunsInTheHoldOffAreHeldNotTimed) {
+  AlertLatency dut_(60.0);
+  dut_.on_condition("r5", 1, 0.1, true);
+  dut_.on_alert_raised(1, "r5", 0.3, 0.3);
+  dut_.on_condition("r5", 2, 0.2 + 10, false);
+  dut_.on_alert_resolved("r5", 10.0);
+  dut_.on_condition("r5", 3, 20.0, true);  // 10 s after it resolved: held
+  dut_.on_alert_raised(2, "r5", 24.0, 24.1);  // raised because something changed
+  EXPECT_EQ(dut_.latencies_s().size(), 1u);
+  EXPECT_EQ(dut_.held_runs(), 1);
+  EXPECT_EQ(dut_.alerts_without_condition(), 0);
+  ASSERT_EQ(dut_.lags_s().size(), 2u);
+  EXPECT_NEAR(dut_.lags_s()[1], 0.1, 1e-9);
+  dut_.on_condition("r5", 4, 25.0, false);
+  EXPECT_EQ(dut_.runs_without_alert(), 0);
+  dut_.on_condition("r5", 5, 80.0, true);  // control: 70 s after it resolved, past the hold-off: timed
+  dut_.on_alert_raised(3, "r5", 80.2, 80.3);
+  ASSERT_EQ(dut_.latencies_s().size(), 2u);
+  EXPECT_NEAR(dut_.latencies_s()[1], 0.3, 1e-9);
+}
+
 }  // namespace

@@ -30,7 +30,7 @@ foreach(key robots arena_m controller_processes measured_s real_time_factor real
             missed_deadlines_before alerts_raised rss_end_bytes_total rss_peak_bytes_total cpu_percent_total bench_cpu_percent)
   expect_number(${key})
 endforeach()
-foreach(key timed p50_s p99_s max_s conditions conditions_without_alert alerts_without_condition)
+foreach(key timed p50_s p99_s max_s lag_p50_s lag_p99_s held conditions conditions_without_alert alerts_without_condition)
   expect_number(alert_latency ${key})
 endforeach()
 expect_number(wire bytes_per_robot_per_s)
