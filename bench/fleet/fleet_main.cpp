@@ -80,6 +80,8 @@ struct Observed {
   bool clock_seen = false;
   Clock::time_point first_clock_wall, last_clock_wall;
   double first_clock_sim = 0, last_clock_sim = 0, tick_s = 0.1, speed = 1.0;
+  double sim_reported_rtf = 0;  ///< SimClock_.real_time_factor of the newest sample (the sim's own figure)
+  std::uint64_t clock_samples = 0;
   std::vector<std::pair<double, double>> clock_trace;  ///< (wall s since start, sim s), while measuring
   bool tracing = false;
   Clock::time_point start = Clock::now();
@@ -197,7 +199,7 @@ std::string mib(std::uint64_t b) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int robots = 3, seconds = 20, per_process = 0, domain = -1, startup_timeout = 600;
+  int robots = 3, seconds = 20, per_process = 0, domain = -1, startup_timeout = 180;
   double warmup = 5;
   bool no_wire = false;
   std::string keep;
@@ -212,7 +214,9 @@ int main(int argc, char** argv) {
       .option("--per-process", "K", "robots per controller process (default: N spread over min(N, 4) processes)",
               per_process)
       .option("--domain", "D", "DDS domain (default: USAR_DOMAIN, else 83)", domain)
-      .option("--startup-timeout", "S", "give up if the robots are not all commanded after this long", startup_timeout)
+      .option("--startup-timeout", "S",
+              "warm up and measure after this long even if not every robot is commanded yet (the result says how many)",
+              startup_timeout)
       .flag("--no-wire", "no passive DDS reader of every topic (no byte counts: the readers' own cost is not added)",
             no_wire)
       .option("--keep", "DIR", "run in DIR and keep it (the launcher's log, journals); default: a temporary folder",
@@ -311,8 +315,10 @@ int main(int argc, char** argv) {
           }
           obs.last_clock_wall = now;
           obs.last_clock_sim = sim;
+          ++obs.clock_samples;
           if (clock.tick_period() > 0) obs.tick_s = clock.tick_period();
           if (clock.speed() > 0) obs.speed = clock.speed();
+          obs.sim_reported_rtf = clock.real_time_factor();
           if (obs.tracing) obs.clock_trace.emplace_back(std::chrono::duration<double>(now - obs.start).count(), sim);
         } else if (r.topic == usar::dds::topic::kSimRobotState) {
           msg::SimRobotState_ s;
@@ -439,10 +445,12 @@ int main(int argc, char** argv) {
         startup_s = elapsed;
       }
       if (phase == Phase::kStarting && elapsed > startup_timeout) {
-        failed = true;
-        failure = "only " + std::to_string(up) + " of " + std::to_string(plan.robots) + " robots commanded after " +
-                  std::to_string(startup_timeout) + " s; see " + log_path;
-        break;
+        // A fleet that never gets every robot going is a result too: measure what there is.
+        std::printf("%sfleet: only %zu of %d robots commanded after %d s: measuring anyway\n", tty ? "\n" : "", up,
+                    plan.robots, startup_timeout);
+        phase = Phase::kWarmup;
+        t_up = Clock::now();
+        startup_s = elapsed;
       }
       if (phase == Phase::kWarmup && seconds_since(t_up) >= warmup) {
         sample_processes(true, false);
@@ -500,6 +508,9 @@ int main(int argc, char** argv) {
     const double wall = std::chrono::duration<double>(t_end - t_measure).count();
     double rtf = 0, rtf_min10 = 0;
     std::uint32_t missed = 0;
+    std::size_t commanded = 0;
+    double sim_rtf = 0;
+    std::uint64_t clock_samples = 0;
     std::vector<double> lat, stamped, lags;
     int unmatched = 0, unanswered = 0, runs = 0, held = 0;
     std::uint64_t alerts = 0;
@@ -526,6 +537,9 @@ int main(int argc, char** argv) {
       held = obs.latency.held_runs();
       lags = obs.latency.lags_s();
       alerts = obs.alerts_raised;
+      commanded = obs.commanded.size();
+      sim_rtf = obs.sim_reported_rtf;
+      clock_samples = obs.clock_trace.size();
       (void)sim_at_measure;
     }
 
@@ -549,6 +563,9 @@ int main(int argc, char** argv) {
     j["measured_s"] = wall;
     j["real_time_factor"] = rtf;
     j["real_time_factor_min_10s"] = rtf_min10;
+    j["real_time_factor_sim_reported"] = sim_rtf;
+    j["clock_samples"] = clock_samples;
+    j["robots_commanded"] = commanded;
     j["missed_deadlines"] = missed;
     j["missed_deadlines_before"] = startup_misses;
     j["alerts_raised"] = alerts;
@@ -634,7 +651,9 @@ int main(int argc, char** argv) {
     std::printf("  %-34s %7.1f %10s %10s\n", "total", cpu_total, mib(rss_peak).c_str(), mib(rss_end).c_str());
     std::printf("  %-34s %7.1f  (this bench: the passive reader and the WebSocket client, not in the total)\n", "fleet bench",
                 j["bench_cpu_percent"].get<double>());
-    std::printf("  sim real-time factor: %.3f (slowest 10 s: %.3f)\n", rtf, rtf_min10);
+    std::printf("  robots commanded: %zu of %d\n", commanded, plan.robots);
+    std::printf("  sim real-time factor: %.3f (slowest 10 s: %.3f; the sim's own figure %.3f; %llu clock samples received)\n",
+                rtf, rtf_min10, sim_rtf, static_cast<unsigned long long>(clock_samples));
     std::printf("  command deadlines missed: %u while measuring (%u before it)\n", missed, startup_misses);
     std::printf("  victim_spotted alert latency (condition on the wire -> alert received, sim time): p50 %.2f s, p99 %.2f s,"
                 " max %.2f s over %zu alerts; %d conditions, %d without an alert, %d held off, %d alerts without a seen"
