@@ -379,6 +379,18 @@ int main(int argc, char** argv) {
     std::atomic<bool> ws_done{false};
     WsCount ws;
     std::thread ws_thread(run_ws_client, port, std::ref(ws_done), std::ref(ws));
+    // Whatever ends this scope: the system is asked to stop (its bridge closes the client's
+    // connection) and the client's thread joined.
+    struct StopOnExit {
+      std::atomic<bool>& done;
+      usar::process::ChildProcess& system;
+      std::thread& client;
+      ~StopOnExit() {
+        done = true;
+        system.request_stop();
+        if (client.joinable()) client.join();
+      }
+    } stop_on_exit{ws_done, launcher, ws_thread};
 
     // Phases: starting (until every robot's commands reach the sim), warm-up, measuring.
     enum class Phase { kStarting, kWarmup, kMeasuring } phase = Phase::kStarting;
@@ -546,7 +558,7 @@ int main(int argc, char** argv) {
     ws_done = true;
     launcher.request_stop();
     const auto stopped = launcher.wait_or_kill(Clock::now() + std::chrono::seconds(60));
-    ws_thread.join();
+    if (ws_thread.joinable()) ws_thread.join();
     taps.clear();
     if (failed) {
       std::fprintf(stderr, "fleet: failed: %s\n", failure.c_str());

@@ -59,7 +59,10 @@ std::string read_text(const std::string& path) {
 std::vector<pid_t> children_of(pid_t parent) {
   std::vector<pid_t> out;
   std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
+  // Processes come and go while the folder is read: every step takes an error code, never throws.
+  for (auto it = std::filesystem::directory_iterator("/proc", ec); !ec && it != std::filesystem::directory_iterator();
+       it.increment(ec)) {
+    const auto& e = *it;
     const std::string name = e.path().filename().string();
     if (name.empty() || !std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; })) continue;
     const auto s = parse_stat(read_text(e.path().string() + "/stat"));
@@ -72,7 +75,9 @@ std::vector<pid_t> children_of(pid_t parent) {
 std::vector<ThreadCpu> threads_of(pid_t pid) {
   std::vector<ThreadCpu> out;
   std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task", ec)) {
+  for (auto it = std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task", ec);
+       !ec && it != std::filesystem::directory_iterator(); it.increment(ec)) {
+    const auto& e = *it;
     const auto s = parse_stat(read_text(e.path().string() + "/stat"));
     if (!s) continue;
     out.push_back({static_cast<pid_t>(std::atoi(e.path().filename().c_str())), s->comm, s->cpu_ticks});
