@@ -39,7 +39,8 @@ TEST(Architecture, CoreLibrariesIncludeNoMiddlewareAndNoYaml) {
   const fs::path root = testing::source_dir();
   const std::regex forbidden(R"re(#\s*include\s*[<"](fastdds/|fastrtps/|fastcdr/|yaml-cpp/|usar_idl/))re");
   int files = 0;
-  for (const char* svc : {"common", "sim_service", "robot_controller", "intervention", "hmi_bridge", "trials", "recorder"}) {
+  for (const char* svc :
+       {"common", "sim_service", "robot_controller", "intervention", "hmi_bridge", "trials", "recorder", "bench/fleet"}) {
     for (const auto& p : sources_under(root / svc / "core")) {
       ++files;
       EXPECT_FALSE(std::regex_search(read(p), forbidden)) << p << " is in a core library but includes middleware or YAML";

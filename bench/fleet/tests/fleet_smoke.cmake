@@ -12,7 +12,8 @@ if(NOT line)
 endif()
 set(j "${CMAKE_MATCH_1}")
 
-function(expect_number path)
+function(expect_number)
+  set(path ${ARGV})  # the keys from the top, e.g. alert_latency p99_s
   string(JSON v ERROR_VARIABLE e GET "${j}" ${path})
   if(e)
     message(FATAL_ERROR "fleet-result: ${path}: ${e}")
