@@ -263,6 +263,7 @@ msg::VictimRecord_ to_msg(const VictimRecord& r) {
   m.first_seen(dds::to_msg(r.first_seen));
   m.labelled_at(dds::to_msg(r.labelled_at));
   m.sightings(r.sightings);
+  m.revision(r.revision);
   return m;
 }
 

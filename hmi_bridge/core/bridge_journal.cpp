@@ -27,7 +27,8 @@ Json victim_json(const VictimRecord& r) {
               {"first_seen_by", r.first_seen_by},
               {"first_seen_ns", r.first_seen.ns},
               {"labelled_at_ns", r.labelled_at.ns},
-              {"sightings", r.sightings}};
+              {"sightings", r.sightings},
+              {"revision", r.revision}};
 }
 
 Json counts_json(const InteractionCounter::Snapshot& s) {
@@ -61,6 +62,8 @@ bool decode_victim(const Json& j, VictimRecord& r, std::string& error) {
   r.first_seen = SimTime{j.at("first_seen_ns").get<std::int64_t>()};
   r.labelled_at = SimTime{j.at("labelled_at_ns").get<std::int64_t>()};
   r.sightings = j.at("sightings").get<std::uint32_t>();
+  // Journals written before records had revisions: 0 (the registry's count starts above them).
+  r.revision = j.contains("revision") ? j.at("revision").get<std::uint64_t>() : 0;
   if (r.id == 0) {
     error = "victim id 0 is not a valid id";
     return false;
@@ -148,7 +151,7 @@ BridgeJournal::BridgeJournal(const std::string& path, bool sync, std::uint64_t n
       threshold_(compact_at_),
       ids_journaled_(restored_ids_total) {
   for (const VictimRecord& r : restored.victims)
-    victims_[r.id] = VictimKey{r.label, r.label_source, r.labelled_by, r.labelled_at.ns};
+    victims_[r.id] = VictimKey{r.label, r.label_source, r.labelled_by, r.labelled_at.ns, r.revision};
   for (const auto& s : restored.counts) counts_[s.operator_id] = CountsKey{s.total, s.rejected, s.entries.size()};
 }
 
@@ -156,7 +159,7 @@ std::size_t BridgeJournal::record(const CommandGateway& gateway, const VictimReg
   std::vector<Json> out;
   std::vector<std::pair<std::uint32_t, VictimKey>> victims;
   for (const auto& [id, r] : registry.records()) {
-    VictimKey k{r.label, r.label_source, r.labelled_by, r.labelled_at.ns};
+    VictimKey k{r.label, r.label_source, r.labelled_by, r.labelled_at.ns, r.revision};
     auto it = victims_.find(id);
     if (it != victims_.end() && it->second == k) continue;
     out.push_back(victim_json(r));

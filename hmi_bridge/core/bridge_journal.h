@@ -75,7 +75,7 @@ class BridgeJournal {
   std::uint64_t compactions() const { return compactions_; }
 
  private:
-  using VictimKey = std::tuple<VictimLabel, std::string, std::string, std::int64_t>;  ///< label, source, by, at
+  using VictimKey = std::tuple<VictimLabel, std::string, std::string, std::int64_t, std::uint64_t>;  ///< label, source, by, at, revision
   using CountsKey = std::tuple<std::uint64_t, std::uint64_t, std::size_t>;           ///< total, rejected, entries
 
   journal::Appender file_;

@@ -42,6 +42,7 @@ std::vector<std::uint32_t> VictimRegistry::on_candidates(const std::string& robo
     }
     if (dirty && std::find(changed.begin(), changed.end(), best->id) == changed.end()) changed.push_back(best->id);
   }
+  for (std::uint32_t id : changed) records_[id].revision = ++revision_;
   return changed;
 }
 
@@ -55,15 +56,18 @@ std::optional<std::string> VictimRegistry::label(std::uint32_t id, VictimLabel l
   r.label_source = "operator";
   r.labelled_by = op;
   r.labelled_at = now;
+  r.revision = ++revision_;
   return std::nullopt;
 }
 
 void VictimRegistry::restore(const std::vector<VictimRecord>& records) {
   records_.clear();
   next_id_ = 1;
+  revision_ = 0;
   for (const VictimRecord& r : records) {
     records_[r.id] = r;
     next_id_ = std::max(next_id_, r.id + 1);
+    revision_ = std::max(revision_, r.revision);
   }
 }
 

@@ -28,6 +28,9 @@ struct VictimRecord {
   SimTime first_seen;
   SimTime labelled_at;
   std::uint32_t sightings = 0;
+  /// The registry's change number when this record last changed (new or relabelled): registry-wide,
+  /// 1, 2, 3, ... without gaps over the mission (journaled, so a restart continues the count).
+  std::uint64_t revision = 0;
 };
 
 /// The fleet's shared victim registry (thesis 4.8.2: once an operator labels a
@@ -45,15 +48,18 @@ class VictimRegistry {
   /// An operator's label. Returns the reason if it cannot be applied.
   std::optional<std::string> label(std::uint32_t id, VictimLabel label, const std::string& operator_id, SimTime now);
 
-  /// Replaces the records with `records` (after a restart); new ids continue above theirs.
+  /// Replaces the records with `records` (after a restart); new ids and revisions continue above theirs.
   void restore(const std::vector<VictimRecord>& records);
 
   const VictimRecord* find(std::uint32_t id) const;
   const std::map<std::uint32_t, VictimRecord>& records() const { return records_; }
+  /// The newest revision given to a record (0 = none yet).
+  std::uint64_t revision() const { return revision_; }
 
  private:
   double merge_;
   std::uint32_t next_id_ = 1;
+  std::uint64_t revision_ = 0;
   std::map<std::uint32_t, VictimRecord> records_;
 };
 

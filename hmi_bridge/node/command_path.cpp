@@ -106,8 +106,11 @@ void CommandPath::set_behaviours(RobotKnowledge k) {
 
 void CommandPath::on_candidates(const std::string& robot, Tick tick, std::vector<Candidate> candidates) {
   std::lock_guard<std::mutex> lock(mutex_);
-  registry_.on_candidates(robot, tick, std::move(candidates), clock_.now().time, knowledge_);
-  journal_changes();  // new victims the robots found (nothing was acknowledged for them)
+  const auto changed = registry_.on_candidates(robot, tick, std::move(candidates), clock_.now().time);
+  // Write-ahead, as for commands: new victims the robots found are journaled before anyone sees
+  // them, so a kill -9 between the two cannot make a restart give their ids and revisions to others.
+  journal_changes();
+  registry_.publish_changes(changed, knowledge_);
 }
 
 void CommandPath::start_progress(dds::Participant& participant) {

@@ -14,20 +14,23 @@ RegistryPublisher::RegistryPublisher(const Profile& profile, dds::Participant& p
   if (profile.sim.clock.mode == sim::ClockMode::kLockstep) order_.emplace(profile.robot_ids());
 }
 
-void RegistryPublisher::on_candidates(const std::string& robot, Tick tick, std::vector<Candidate> candidates,
-                                      SimTime now, FleetKnowledge& knowledge) {
-  if (!order_) {
-    for (std::uint32_t id : registry_.on_candidates(robot, candidates, now)) publish_victim(id, knowledge);
-    return;
-  }
+std::vector<std::uint32_t> RegistryPublisher::on_candidates(const std::string& robot, Tick tick,
+                                                            std::vector<Candidate> candidates, SimTime now) {
+  if (!order_) return registry_.on_candidates(robot, candidates, now);
   // Lockstep: in (tick, robot) order, stamped with the candidates' tick, so the registry is the
   // same in every run (the controllers apply it at a fixed delay after that tick).
+  std::vector<std::uint32_t> changed;
   order_->add(robot, tick, std::move(candidates));
   for (auto& b : order_->release())
     for (std::uint32_t id : registry_.on_candidates(b.robot, b.data, tick_start(b.tick, profile_.sim.clock.tick_s)))
-      publish_victim(id, knowledge);
+      changed.push_back(id);
   if (order_->stale_releases() != stale_releases_logged_) warn_stale_release();
-  publish_progress(false);
+  return changed;
+}
+
+void RegistryPublisher::publish_changes(const std::vector<std::uint32_t>& ids, FleetKnowledge& knowledge) {
+  for (std::uint32_t id : ids) publish_victim(id, knowledge);
+  if (order_) publish_progress(false);
 }
 
 void RegistryPublisher::warn_stale_release() {

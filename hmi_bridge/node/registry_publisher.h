@@ -29,10 +29,14 @@ class RegistryPublisher {
   VictimRegistry& registry() { return registry_; }
   /// Lockstep: from now on the registry's progress is published (after the candidates reader exists).
   void start_progress(std::unique_ptr<lockstep::node::RegistryProgressWriter> writer) { progress_ = std::move(writer); }
-  /// A robot's candidates of sim tick `tick`, received at `now`; changed records are published
-  /// and noted in `knowledge`.
-  void on_candidates(const std::string& robot, Tick tick, std::vector<Candidate> candidates, SimTime now,
-                     FleetKnowledge& knowledge);
+  /// A robot's candidates of sim tick `tick`, received at `now`: merged into the registry. Returns
+  /// the ids of the records that changed, not yet published: the caller journals them first
+  /// (write-ahead: a record anyone saw is one a restart restores), then calls publish_changes().
+  std::vector<std::uint32_t> on_candidates(const std::string& robot, Tick tick, std::vector<Candidate> candidates,
+                                           SimTime now);
+  /// Publishes the records `ids` (they changed), notes them in `knowledge`, and in lockstep then
+  /// the registry's progress.
+  void publish_changes(const std::vector<std::uint32_t>& ids, FleetKnowledge& knowledge);
   /// Publishes record `id` (it changed) and notes its label in `knowledge`.
   void publish_victim(std::uint32_t id, FleetKnowledge& knowledge);
   /// Lockstep, after the records it covers: the controllers (and the trials' operator) wait for

@@ -121,6 +121,36 @@ TEST(VictimRegistry, MergesNearbySightingsAndKeepsOperatorLabelsAuthoritative) {
   EXPECT_TRUE(r.label(99, VictimLabel::kReal, "op", SimTime::from_seconds(6)).has_value());
 }
 
+// The registry's revision (what a reader checks for gaps, issue 21 item 5): +1 per record that
+// changes (new, labelled by a robot or an operator), never for a sighting that changes no label,
+// and a restored registry continues above the newest revision it was given.
+TEST(VictimRegistry, EveryChangeGetsTheNextRevisionAndARestoreContinuesTheCount) {
+  VictimRegistry r(0.5);
+  EXPECT_EQ(r.revision(), 0u);
+  r.on_candidates("robot_1", {{Vec2(5, 5), VictimLabel::kUnknown}, {Vec2(8, 8), VictimLabel::kUnknown}},
+                  SimTime::from_seconds(1));
+  EXPECT_EQ(r.find(1)->revision, 1u);
+  EXPECT_EQ(r.find(2)->revision, 2u);
+  // The control: a sighting that only moves the mean changes no revision.
+  EXPECT_TRUE(r.on_candidates("robot_2", {{Vec2(5.1, 5), VictimLabel::kUnknown}}, SimTime::from_seconds(2)).empty());
+  EXPECT_EQ(r.revision(), 2u);
+  EXPECT_EQ(r.find(1)->revision, 1u);
+  r.on_candidates("robot_2", {{Vec2(8, 8), VictimLabel::kReal}}, SimTime::from_seconds(3));  // a robot's label
+  EXPECT_EQ(r.find(2)->revision, 3u);
+  EXPECT_FALSE(r.label(1, VictimLabel::kNegative, "op", SimTime::from_seconds(4)));
+  EXPECT_EQ(r.find(1)->revision, 4u);
+  EXPECT_TRUE(r.label(1, VictimLabel::kUnknown, "op", SimTime::from_seconds(5)).has_value());
+  EXPECT_EQ(r.revision(), 4u) << "a refused label changes nothing";
+
+  VictimRegistry restored(0.5);
+  std::vector<VictimRecord> records;
+  for (const auto& [id, rec] : r.records()) records.push_back(rec);
+  restored.restore(records);
+  EXPECT_EQ(restored.revision(), 4u);
+  restored.on_candidates("robot_3", {{Vec2(15, 15), VictimLabel::kUnknown}}, SimTime::from_seconds(6));
+  EXPECT_EQ(restored.find(3)->revision, 5u);
+}
+
 TEST(OutboundQueue, DropsOldestVisualisationFirstAndNeverControlMessages) {
   OutboundQueue q(3);
   auto f = [](const char* s, bool droppable) { return Frame{std::make_shared<const std::string>(s), true, droppable, {}}; };

@@ -90,9 +90,13 @@ TEST(BridgeJournal, ARestartRestoresLabelsWhoLabelledThemCountsAndTheCommandIdWi
   EXPECT_FALSE(again[0].accepted);
   EXPECT_NE(again[0].reason.find("duplicate command id 'l-1'"), std::string::npos) << again[0].reason;
   EXPECT_EQ(r.registry.find(1)->label, VictimLabel::kReal);
-  // New victims get new ids (never reused).
+  // Revisions survive: sightings 1, 2, alice's label 3, bob's 4; the next change is 5.
+  EXPECT_EQ(v1->revision, 3u);
+  EXPECT_EQ(r.registry.find(2)->revision, 4u);
+  // New victims get new ids and revisions (never reused).
   r.sight("robot_1", Vec2(15, 15));
-  EXPECT_NE(r.registry.find(3), nullptr);
+  ASSERT_NE(r.registry.find(3), nullptr);
+  EXPECT_EQ(r.registry.find(3)->revision, 5u);
 }
 
 TEST(BridgeJournal, ControlWithoutTheJournalTheSameIdsAreForgotten) {

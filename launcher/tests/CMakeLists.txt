@@ -11,3 +11,11 @@ usar_test(NAME launcher_tui_100_robots_test DDS TIMEOUT 150
           --set world.generator.width_m=63 --set world.generator.height_m=63 --set controller.robots_per_process=50)
 usar_test(NAME launcher_summary_lines_test DDS TIMEOUT 120
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tui_test.sh ${CMAKE_BINARY_DIR}/bin log)
+# The fault-injection checks without processes or DDS (launcher/faults/core).
+usar_gtest(launcher_fault_checks_test SOURCES ../faults/tests/fault_checks_test.cpp LINK faults_core)
+# Fault injection, the short versions (issue 21, item 5; ./usar faults is the long one): three
+# kill -9 of random services but the sim (seeded), real time and lockstep, checked by usar_faults.
+usar_test(NAME launcher_faults_realtime_test DDS TIMEOUT 180
+  COMMAND $<TARGET_FILE:usar_faults> --kills 3 --seed 2112 --min-wait 0.5 --max-wait 2)
+usar_test(NAME launcher_faults_lockstep_test DDS TIMEOUT 180
+  COMMAND $<TARGET_FILE:usar_faults> --lockstep --kills 3 --seed 2112 --min-wait 0.5 --max-wait 2)

@@ -1,0 +1,759 @@
+// usar_faults: fault injection (issue 21, item 5; docs/reliability.md).
+//
+//   usar_faults [--lockstep] [--kills N | --minutes M] [--seed S] [--domain D] [--kill-sim]
+//               [--wait MIN MAX] [--set key=value]...
+//
+// Runs the default (or lockstep) profile under usar_launch and kills (SIGKILL) a service chosen
+// at random (seeded; the seed is printed) at random moments, N times or for M minutes, while a
+// scripted operator sends every robot waypoints and labels the victims in the registry through
+// the bridge's operator API. After each restart it checks and prints:
+//   - the other robots never stopped (no command-lapse safe stop);
+//   - a killed controller's robots safe-stopped within the command timeout (0.3 s of sim time,
+//     published with the next tick) and resumed;
+//   - every command got exactly one reply (at the end: none lost, none twice);
+//   - the registry's revisions and the alerts' ids have no gap and none was reused;
+//   - what a console sees over the Foxglove WebSocket (victim registry, fleet state) equals what
+//     the bridge publishes on DDS.
+// With --kill-sim the sim is among the services killed: its death ends the mission (the
+// launcher exits 3, "the mission is over"), so the run starts the launcher again with --resume
+// and checks that the mission's data came back (the same revisions, ids and labels) and that
+// the numbering continues without a gap. The checks are launcher/faults/core/fault_checks.h.
+// Exit code 0 when every check passed, 1 when one failed, 2 for a bad command line.
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <usar_idl/alertsPubSubTypes.h>
+#include <usar_idl/fleetPubSubTypes.h>
+#include <usar_idl/operatorPubSubTypes.h>
+#include <usar_idl/simPubSubTypes.h>
+#include <usar_idl/victimsPubSubTypes.h>
+
+#include <algorithm>
+#include <atomic>
+#include <boost/asio.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/websocket.hpp>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "common/core/args.h"
+#include "common/dds/convert.h"
+#include "common/dds/endpoint.h"
+#include "common/process/child_process.h"
+#include "hmi_bridge/bench/bench_stats.h"
+#include "hmi_bridge/node/cdr_forward.h"
+#include "launcher/faults/core/fault_checks.h"
+#include "system/profile/profile.h"
+
+namespace {
+
+namespace msg = usar_msgs::msg::dds_;
+namespace beast = boost::beast;
+namespace websocket = beast::websocket;
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+using usar::bridge::to_cdr;
+namespace faults = usar::faults;
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+/// Polls `pred` every 20 ms until it holds or `timeout` passes.
+bool wait_for(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
+  const auto end = Clock::now() + timeout;
+  while (!pred()) {
+    if (Clock::now() >= end) return false;
+    std::this_thread::sleep_for(20ms);
+  }
+  return true;
+}
+
+/// How long any one awaited event may take before the run calls it a failure (a loaded 2-core
+/// machine; in lockstep a dead controller costs the sim's 2-s barrier timeout per tick).
+constexpr auto kDeadline = 60s;
+
+/// The pids of processes whose command line contains every one of `parts`.
+std::vector<pid_t> find_processes(const std::vector<std::string>& parts) {
+  std::vector<pid_t> out;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream f(entry.path() / "cmdline");
+    std::string cmd((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    std::replace(cmd.begin(), cmd.end(), '\0', ' ');
+    bool all = !cmd.empty();
+    for (const auto& p : parts) all = all && cmd.find(p) != std::string::npos;
+    if (all) out.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return out;
+}
+
+struct Options {
+  bool lockstep = false;
+  int kills = 0;
+  double minutes = 0.0;
+  int seed = 2112;
+  int domain = 0;
+  bool kill_sim = false;
+  double min_wait_s = 1.0, max_wait_s = 4.0;
+  std::vector<std::string> sets;
+};
+
+/// The newest 64 samples of a stream, by key (fleet states by tick), in arrival order: a resumed
+/// mission starts its ticks at 0 again.
+class RecentSamples {
+ public:
+  void put(const std::string& k, std::string v) {
+    if (items_.count(k) == 0) order_.push_back(k);
+    items_[k] = std::move(v);
+    while (order_.size() > 64) {
+      items_.erase(order_.front());
+      order_.pop_front();
+    }
+  }
+  const std::map<std::string, std::string>& items() const { return items_; }
+  void clear() {
+    items_.clear();
+    order_.clear();
+  }
+
+ private:
+  std::map<std::string, std::string> items_;
+  std::deque<std::string> order_;
+};
+
+/// What the run observes over DDS, as the checks need it. Callbacks run on Fast DDS threads.
+class Observer {
+ public:
+  Observer(const usar::Profile& profile, faults::ReplyLedger& replies)
+      : p_(profile.dds, profile.qos, profile.time_scale(), "usar_faults"), replies_(replies) {
+    using usar::dds::Participant;
+    auto deep = [&](std::string_view topic, bool durable) {
+      usar::QosRole role = p_.roles().get(Participant::info(topic).role);
+      role.history_depth = std::max(role.history_depth, 64);
+      if (durable) role.durability = usar::Durability::kTransientLocal;
+      return role;
+    };
+    {
+      usar::dds::Reader<msg::SimRobotState_PubSubType>::Options o;
+      o.role = deep(usar::dds::topic::kSimRobotState, false);
+      o.on_sample = [this](const msg::SimRobotState_& s, const auto&) {
+        std::lock_guard<std::mutex> l(m_);
+        sim_.push_back({s.robot_id(), usar::dds::from_msg(s.stamp()).seconds(),
+                        usar::dds::from_msg(s.last_command_stamp()).seconds(), s.safe_stopped(),
+                        s.stop_reason().rfind("safe stop", 0) == 0});
+      };
+      sim_reader_ = std::make_unique<usar::dds::Reader<msg::SimRobotState_PubSubType>>(p_, usar::dds::topic::kSimRobotState, o);
+    }
+    {
+      usar::dds::Reader<msg::CommandReply_PubSubType>::Options o;
+      o.role = deep(usar::dds::topic::kOpReplies, true);
+      o.on_sample = [this](const msg::CommandReply_& r, const auto&) {
+        std::lock_guard<std::mutex> l(m_);
+        if (r.operator_id() != kOperator) return;
+        replies_.replied(r.command_id(), r.status() == msg::REPLY_ACCEPTED);
+        answers_[r.command_id()] = r;
+      };
+      reply_reader_ = std::make_unique<usar::dds::Reader<msg::CommandReply_PubSubType>>(p_, usar::dds::topic::kOpReplies, o);
+    }
+    {
+      usar::dds::Reader<msg::VictimRecord_PubSubType>::Options o;
+      o.role = deep(usar::dds::topic::kVictimRegistry, true);
+      o.on_sample = [this](const msg::VictimRecord_& v, const auto&) {
+        std::lock_guard<std::mutex> l(m_);
+        if (v.revision() > 0) revisions_.seen(v.revision(), identity(v));
+        registry_[std::to_string(v.victim_id())] = to_cdr<msg::VictimRecord_PubSubType>(v);
+        victims_[v.victim_id()] = v;
+      };
+      registry_reader_ = std::make_unique<usar::dds::Reader<msg::VictimRecord_PubSubType>>(p_, usar::dds::topic::kVictimRegistry, o);
+    }
+    {
+      usar::dds::Reader<msg::Alert_PubSubType>::Options o;
+      o.role = deep(usar::dds::topic::kAlerts, true);
+      o.on_sample = [this](const msg::Alert_& a, const auto&) {
+        std::lock_guard<std::mutex> l(m_);
+        alerts_.seen(a.alert_id(), a.robot_id() + " " + a.recogniser() + " @" + std::to_string(a.raised_tick()),
+                     static_cast<int>(a.state()));
+      };
+      alert_reader_ = std::make_unique<usar::dds::Reader<msg::Alert_PubSubType>>(p_, usar::dds::topic::kAlerts, o);
+    }
+    {
+      usar::dds::Reader<msg::FleetState_PubSubType>::Options o;
+      o.on_sample = [this](const msg::FleetState_& f, const auto&) {
+        std::lock_guard<std::mutex> l(m_);
+        fleet_.put(std::to_string(f.tick()), to_cdr<msg::FleetState_PubSubType>(f));
+      };
+      fleet_reader_ = std::make_unique<usar::dds::Reader<msg::FleetState_PubSubType>>(p_, usar::dds::topic::kFleet, o);
+    }
+    auto count_matches = [](std::atomic<int>& events) {
+      return [&events, last = std::make_shared<int>(0)](int matched) {
+        if (matched > *last) ++events;
+        *last = matched;
+      };
+    };
+    usar::dds::Writer<msg::WaypointCommand_PubSubType>::Options wo;
+    wo.on_matched = count_matches(waypoint_matches_);
+    waypoints_ = std::make_unique<usar::dds::Writer<msg::WaypointCommand_PubSubType>>(p_, usar::dds::topic::kOpWaypoints, wo);
+    usar::dds::Writer<msg::VictimLabelCommand_PubSubType>::Options lo;
+    lo.on_matched = count_matches(label_matches_);
+    labels_ = std::make_unique<usar::dds::Writer<msg::VictimLabelCommand_PubSubType>>(p_, usar::dds::topic::kOpLabel, lo);
+  }
+
+  static constexpr const char* kOperator = "faults";
+
+  static std::string identity(const msg::VictimRecord_& v) {
+    return "victim " + std::to_string(v.victim_id()) + " label " + std::to_string(static_cast<int>(v.label())) + " by '" +
+           v.labelled_by() + "'";
+  }
+
+  std::size_t sim_size() const {
+    std::lock_guard<std::mutex> l(m_);
+    return sim_.size();
+  }
+  std::vector<faults::SimSample> sim_since(std::size_t from) const {
+    std::lock_guard<std::mutex> l(m_);
+    return {sim_.begin() + static_cast<std::ptrdiff_t>(std::min(from, sim_.size())), sim_.end()};
+  }
+  std::optional<msg::CommandReply_> answer(const std::string& id) const {
+    std::lock_guard<std::mutex> l(m_);
+    auto it = answers_.find(id);
+    return it == answers_.end() ? std::nullopt : std::optional<msg::CommandReply_>(it->second);
+  }
+  std::map<std::uint32_t, msg::VictimRecord_> victims() const {
+    std::lock_guard<std::mutex> l(m_);
+    return victims_;
+  }
+  std::map<std::string, std::string> registry_view() const {
+    std::lock_guard<std::mutex> l(m_);
+    return registry_;
+  }
+  std::map<std::string, std::string> fleet_view() const {
+    std::lock_guard<std::mutex> l(m_);
+    return fleet_.items();
+  }
+  std::vector<std::string> sequence_problems() const {
+    std::lock_guard<std::mutex> l(m_);
+    auto out = revisions_.problems();
+    const auto a = alerts_.problems();
+    out.insert(out.end(), a.begin(), a.end());
+    return out;
+  }
+  std::uint64_t newest_revision() const {
+    std::lock_guard<std::mutex> l(m_);
+    return revisions_.newest();
+  }
+  std::uint64_t newest_alert() const {
+    std::lock_guard<std::mutex> l(m_);
+    return alerts_.newest();
+  }
+
+  /// The number of times each command writer matched a new reader (a restarted bridge's).
+  int bridge_matches() const { return std::min(waypoint_matches_.load(), label_matches_.load()); }
+  usar::dds::Writer<msg::WaypointCommand_PubSubType>& waypoints() { return *waypoints_; }
+  usar::dds::Writer<msg::VictimLabelCommand_PubSubType>& labels() { return *labels_; }
+  bool replies_matched() const { return reply_reader_->matched() > 0; }
+
+ private:
+  usar::dds::Participant p_;
+  faults::ReplyLedger& replies_;
+  mutable std::mutex m_;
+  std::vector<faults::SimSample> sim_;
+  std::map<std::string, msg::CommandReply_> answers_;
+  faults::SequenceLedger revisions_{"registry revision"};
+  faults::SequenceLedger alerts_{"alert id"};
+  std::map<std::string, std::string> registry_;  ///< victim id -> CDR, the bridge's view
+  std::map<std::uint32_t, msg::VictimRecord_> victims_;
+  RecentSamples fleet_;                          ///< tick -> CDR
+  std::atomic<int> waypoint_matches_{0}, label_matches_{0};
+  std::unique_ptr<usar::dds::Reader<msg::SimRobotState_PubSubType>> sim_reader_;
+  std::unique_ptr<usar::dds::Reader<msg::CommandReply_PubSubType>> reply_reader_;
+  std::unique_ptr<usar::dds::Reader<msg::VictimRecord_PubSubType>> registry_reader_;
+  std::unique_ptr<usar::dds::Reader<msg::Alert_PubSubType>> alert_reader_;
+  std::unique_ptr<usar::dds::Reader<msg::FleetState_PubSubType>> fleet_reader_;
+  std::unique_ptr<usar::dds::Writer<msg::WaypointCommand_PubSubType>> waypoints_;
+  std::unique_ptr<usar::dds::Writer<msg::VictimLabelCommand_PubSubType>> labels_;
+};
+
+/// A console as a browser is one: a Foxglove WebSocket client of the bridge, subscribed to the
+/// victim registry and the fleet state, reconnecting whenever the bridge goes away (its view
+/// starts empty again and is what the bridge sends a new client).
+class ConsoleClient {
+ public:
+  explicit ConsoleClient(int port) : port_(port), thread_([this] { run(); }) {}
+  ~ConsoleClient() {
+    done_ = true;
+    {
+      std::lock_guard<std::mutex> l(m_);
+      if (socket_) {
+        beast::error_code ec;
+        socket_->shutdown(tcp::socket::shutdown_both, ec);
+      }
+    }
+    thread_.join();
+  }
+  std::map<std::string, std::string> registry_view() const {
+    std::lock_guard<std::mutex> l(m_);
+    return registry_;
+  }
+  std::map<std::string, std::string> fleet_view() const {
+    std::lock_guard<std::mutex> l(m_);
+    return fleet_.items();
+  }
+  int connections() const { return connections_.load(); }
+
+ private:
+  void run() {
+    while (!done_) {
+      try {
+        session();
+      } catch (const std::exception&) {
+      }
+      {
+        std::lock_guard<std::mutex> l(m_);
+        socket_ = nullptr;
+        registry_.clear();
+        fleet_.clear();
+      }
+      if (!done_) std::this_thread::sleep_for(100ms);
+    }
+  }
+  void session() {
+    net::io_context ioc;
+    websocket::stream<tcp::socket> ws(ioc);
+    tcp::resolver resolver(ioc);
+    net::connect(ws.next_layer(), resolver.resolve("127.0.0.1", std::to_string(port_)));
+    {
+      std::lock_guard<std::mutex> l(m_);
+      socket_ = &ws.next_layer();
+    }
+    ws.set_option(websocket::stream_base::decorator([](websocket::request_type& req) {
+      req.set(beast::http::field::sec_websocket_protocol, "foxglove.websocket.v1");
+    }));
+    ws.handshake("127.0.0.1:" + std::to_string(port_), "/");
+    beast::flat_buffer buf;
+    std::uint32_t registry_ch = 0, fleet_ch = 0;
+    while (!done_ && (registry_ch == 0 || fleet_ch == 0)) {
+      ws.read(buf);
+      const auto text = beast::buffers_to_string(buf.data());
+      buf.consume(buf.size());
+      const auto j = nlohmann::json::parse(text, nullptr, false);
+      if (j.is_object() && j.value("op", "") == "advertise")
+        for (const auto& c : j["channels"]) {
+          if (c["topic"] == std::string(usar::dds::topic::kVictimRegistry)) registry_ch = c["id"];
+          if (c["topic"] == std::string(usar::dds::topic::kFleet)) fleet_ch = c["id"];
+        }
+    }
+    ws.text(true);
+    ws.write(net::buffer(nlohmann::json{{"op", "subscribe"},
+                                        {"subscriptions",
+                                         {{{"id", 1}, {"channelId", registry_ch}}, {{"id", 2}, {"channelId", fleet_ch}}}}}
+                             .dump()));
+    ++connections_;
+    while (!done_) {
+      ws.read(buf);
+      const auto data = beast::buffers_to_string(buf.data());
+      buf.consume(buf.size());
+      if (ws.got_text() || data.size() < 13 || data[0] != 0x01) continue;
+      std::uint32_t sub = 0;
+      std::memcpy(&sub, data.data() + 1, 4);
+      eprosima::fastrtps::rtps::SerializedPayload_t p(static_cast<std::uint32_t>(data.size() - 13));
+      std::memcpy(p.data, data.data() + 13, data.size() - 13);
+      p.length = static_cast<std::uint32_t>(data.size() - 13);
+      std::lock_guard<std::mutex> l(m_);
+      if (sub == 1) {
+        msg::VictimRecord_PubSubType t;
+        msg::VictimRecord_ v;
+        if (t.deserialize(&p, &v)) registry_[std::to_string(v.victim_id())] = to_cdr<msg::VictimRecord_PubSubType>(v);
+      } else if (sub == 2) {
+        msg::FleetState_PubSubType t;
+        msg::FleetState_ f;
+        if (t.deserialize(&p, &f)) fleet_.put(std::to_string(f.tick()), to_cdr<msg::FleetState_PubSubType>(f));
+      }
+    }
+  }
+
+  int port_;
+  std::atomic<bool> done_{false};
+  std::atomic<int> connections_{0};
+  mutable std::mutex m_;
+  tcp::socket* socket_ = nullptr;
+  std::map<std::string, std::string> registry_;
+  RecentSamples fleet_;
+  std::thread thread_;
+};
+
+/// usar_launch running the profile, its output in a file this run reads.
+class Launch {
+ public:
+  Launch(const std::string& bin, const std::string& dir, const std::vector<std::string>& args, int n)
+      : log_(dir + "/launch-" + std::to_string(n) + ".log") {
+    usar::process::ChildOptions o;
+    o.argv = {bin + "/usar_launch"};
+    o.argv.insert(o.argv.end(), args.begin(), args.end());
+    o.working_dir = dir;
+    o.output = usar::process::OutputMode::kFile;
+    o.output_file = log_;
+    o.stop_grace = 30s;
+    child_ = std::make_unique<usar::process::ChildProcess>(std::move(o));
+  }
+  std::string output() const {
+    std::ifstream f(log_);
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  }
+  bool says(const std::string& what) const { return output().find(what) != std::string::npos; }
+  usar::process::ChildProcess& child() { return *child_; }
+  const std::string& log() const { return log_; }
+
+ private:
+  std::string log_;
+  std::unique_ptr<usar::process::ChildProcess> child_;
+};
+
+class FaultRun {
+ public:
+  FaultRun(Options o, std::string bin) : o_(std::move(o)), bin_(std::move(bin)) {
+    char tmpl[] = "/tmp/usar_faults.XXXXXX";
+    if (!mkdtemp(tmpl)) throw std::runtime_error("cannot create a folder in /tmp for the run's state");
+    dir_ = tmpl;
+    const int ws_port = 20000 + 2 * o_.domain;
+    overrides_ = {"dds.domain=" + std::to_string(o_.domain), "hmi.foxglove.port=" + std::to_string(ws_port),
+                  "hmi.http.port=" + std::to_string(ws_port + 1), "controller.state_dir=" + dir_ + "/controllers",
+                  // A restart 1 s after the death: the sim's command timeout surely passes first, so
+                  // the robots' safe stop is an event to wait for; the budget never runs out here.
+                  "launch.restart.initial_backoff_s=1", "launch.restart.max_restarts=100000",
+                  "launch.status_period_s=0.5"};
+    overrides_.insert(overrides_.end(), o_.sets.begin(), o_.sets.end());
+    profile_ = usar::load_profile(profile_name(), overrides_);
+    robots_ = profile_.robot_ids();
+    ws_port_ = ws_port;
+  }
+
+  int run() {
+    std::printf("[faults] %s, %zu robots, seed %d, %s; domain %d; state and logs in %s\n", profile_name().c_str(),
+                robots_.size(), o_.seed,
+                o_.kills > 0 ? (std::to_string(o_.kills) + " kills").c_str()
+                             : (std::to_string(o_.minutes) + " min").c_str(),
+                o_.domain, dir_.c_str());
+    std::fflush(stdout);
+    observer_ = std::make_unique<Observer>(profile_, replies_);
+    console_ = std::make_unique<ConsoleClient>(ws_port_);
+    start_launch(false);
+    if (!await_fleet(0, 0)) return finish(false);
+    std::vector<std::string> services = robots_;
+    services.push_back("intervention");
+    services.push_back("hmi");
+    if (o_.kill_sim) services.push_back("sim");
+    faults::KillPlan plan(static_cast<std::uint64_t>(o_.seed), services, o_.min_wait_s, o_.max_wait_s);
+    began_ = Clock::now();
+    const double budget_s = o_.minutes * 60.0;
+    int round = 0;
+    bool ok = true;
+    while (ok && (o_.kills > 0 ? round < o_.kills : since(began_) < budget_s)) {
+      ok = operate(round) && kill_and_check(round, plan.next());
+      ++round;
+      std::printf("[faults] %s\n", faults::progress_line(round, o_.kills, since(began_), budget_s).c_str());
+      std::fflush(stdout);
+    }
+    kills_ = round;
+    return finish(ok && operate(round));
+  }
+
+ private:
+  std::string profile_name() const { return o_.lockstep ? "lockstep" : "default"; }
+
+  void start_launch(bool resume) {
+    std::vector<std::string> a{profile_name(), "--verbose"};
+    a.push_back(resume ? "--resume" : "--new-mission");
+    for (const auto& s : overrides_) a.insert(a.end(), {"--set", s});
+    launch_ = std::make_unique<Launch>(bin_, dir_, a, ++launches_);
+  }
+
+  bool fail(const std::string& why) {
+    problems_.push_back(why);
+    std::printf("[faults] FAILED: %s (launcher log: %s)\n", why.c_str(), launch_->log().c_str());
+    std::fflush(stdout);
+    return false;
+  }
+
+  // Every robot runs (a sample not stopped since sample `from`) and a bridge matched the
+  // operator's writers after `matches` matches: the fleet is up.
+  bool await_fleet(std::size_t from, int matches) {
+    if (!wait_for([&] {
+          const auto s = observer_->sim_since(from);
+          std::set<std::string> moving;
+          for (const auto& x : s)
+            if (!x.safe_stopped) moving.insert(x.robot);
+          return moving.size() == robots_.size() && observer_->bridge_matches() > matches && observer_->replies_matched();
+        }, kDeadline))
+      return fail("the fleet did not come up");
+    return true;
+  }
+
+  // One command through the operator API, answered once: a bridge that has not heard from the
+  // robot yet (just restarted) refuses it, and the operator asks again under a new id.
+  template <class W, class M>
+  bool command(W& writer, M m, const std::string& what, bool retry_refused) {
+    const auto end = Clock::now() + kDeadline;
+    std::string last;
+    while (Clock::now() < end) {
+      const std::string id = "f" + std::to_string(o_.seed) + "-" + std::to_string(++commands_);
+      m.command_id(id);
+      m.operator_id(Observer::kOperator);
+      replies_.sent(id);
+      writer.write(m);
+      std::optional<msg::CommandReply_> r;
+      if (!wait_for([&] { return (r = observer_->answer(id)).has_value(); }, kDeadline)) return fail(what + ": no reply to " + id);
+      if (r->status() == msg::REPLY_ACCEPTED) return true;
+      last = r->reason();
+      if (!retry_refused) return true;  // a verdict is all that is asked
+      std::this_thread::sleep_for(200ms);
+    }
+    return fail(what + ": refused until the deadline: " + last);
+  }
+
+  // The scripted operator: a waypoint per robot and a label for every victim it has not labelled.
+  bool operate(int round) {
+    for (std::size_t i = 0; i < robots_.size(); ++i) {
+      msg::WaypointCommand_ w;
+      w.action(msg::WAYPOINT_ADD);
+      w.robot_id(robots_[i]);
+      msg::Point2D_ pt;
+      pt.x(3.0 + 4.0 * static_cast<double>(i % 4));
+      pt.y(2.0 + 2.0 * (round % 8));
+      w.points().push_back(pt);
+      if (!command(observer_->waypoints(), w, "waypoint for " + robots_[i], true)) return false;
+    }
+    for (const auto& [id, v] : observer_->victims()) {
+      if (v.labelled_by() == Observer::kOperator) continue;
+      msg::VictimLabelCommand_ l;
+      l.victim_id(id);
+      l.label(id % 2 == 0 ? msg::LABEL_NEGATIVE : msg::LABEL_REAL);
+      if (!command(observer_->labels(), l, "label of victim " + std::to_string(id), false)) return false;
+      ++labels_;
+    }
+    return true;
+  }
+
+  std::vector<pid_t> pids_of(const std::string& service) const {
+    const std::string dom = "dds.domain=" + std::to_string(o_.domain);
+    if (service == "sim") return find_processes({"usar_sim", dom});
+    if (service == "hmi") return find_processes({"usar_bridge", dom});
+    if (service == "intervention") return find_processes({"usar_intervention", dom});
+    return find_processes({"usar_controller", "--robots " + service, dom});
+  }
+
+  static std::string role_of(const std::string& service) {
+    if (service == "hmi") return "bridge";
+    if (service == "intervention" || service == "sim") return service;
+    return "controller";
+  }
+
+  bool kill_and_check(int round, const std::pair<std::string, double>& next) {
+    const auto& [victim, wait_s] = next;
+    // A random moment: the fleet runs on for `wait_s` before the kill.
+    std::this_thread::sleep_for(std::chrono::duration<double>(wait_s));
+    const auto pids = pids_of(victim);
+    if (pids.size() != 1) return fail("kill " + std::to_string(round + 1) + ": " + std::to_string(pids.size()) +
+                                      " processes for " + victim + " (one expected)");
+    const std::size_t from = observer_->sim_size();
+    const int matches = observer_->bridge_matches();
+    const auto killed_at = Clock::now();
+    kill(pids[0], SIGKILL);
+    ++restarts_[victim];
+    if (victim == "sim") return sim_killed(round, killed_at);
+    const int n = restarts_[victim];
+    const std::string running = victim + ": " + role_of(victim) + " running (restarted " + std::to_string(n) +
+                                (n == 1 ? " time" : " times");
+    if (!wait_for([&] { return launch_->says(running); }, kDeadline)) return fail("no '" + running + "'");
+    const double back_s = since(killed_at);
+    recovery_[role_of(victim)].push_back(back_s);
+    char line[512];
+    std::string detail;
+    std::set<std::string> excused;
+    if (role_of(victim) == "controller") {
+      excused.insert(victim);
+      faults::SafeStop stop;
+      if (!wait_for([&] {
+            stop = faults::check_safe_stop(observer_->sim_since(from), victim, profile_.sim.command_timeout_s,
+                                           profile_.sim.clock.tick_s);
+            return stop.problem.empty() || (stop.after_s && stop.problem.find("did not resume") == std::string::npos);
+          }, kDeadline))
+        return fail(stop.problem);
+      if (!stop.problem.empty()) return fail(stop.problem);
+      std::snprintf(line, sizeof line, "; %s safe-stopped %.2f s of sim time after its last command and resumed",
+                    victim.c_str(), *stop.after_s);
+      detail = line;
+    }
+    if (victim == "hmi" && !wait_for([&] { return observer_->bridge_matches() > matches; }, kDeadline))
+      return fail("the operator's writers never matched the restarted bridge");
+    // The fleet works: the operator's next commands are answered, nobody else stopped.
+    if (!operate(round + 100)) return false;
+    const auto stopped = faults::lapse_stopped(observer_->sim_since(from), excused);
+    if (!stopped.empty()) {
+      std::string who;
+      for (const auto& r : stopped) who += " " + r;
+      return fail("robots stopped while " + victim + " was down:" + who);
+    }
+    if (!sequences_and_views()) return false;
+    std::snprintf(line, sizeof line, "[faults] kill %d: %s (%s) back in %.2f s%s; others never stopped; %zu commands, "
+                  "each answered; registry revisions 1..%llu and alert ids 1..%llu without gaps; console = bridge\n",
+                  round + 1, victim.c_str(), role_of(victim).c_str(), back_s, detail.c_str(), replies_.sent_count(),
+                  static_cast<unsigned long long>(observer_->newest_revision()),
+                  static_cast<unsigned long long>(observer_->newest_alert()));
+    std::fputs(line, stdout);
+    std::fflush(stdout);
+    return true;
+  }
+
+  // The sim's death ends the mission: the launcher says so and stops; the mission is resumed
+  // with --resume and its data must come back whole.
+  bool sim_killed(int round, Clock::time_point killed_at) {
+    const auto st = launch_->child().wait(kDeadline);
+    if (!st || st->shell_code() != 3 || !launch_->says("the mission is over"))
+      return fail("the sim's death did not end the mission (exit 3, 'the mission is over')");
+    const auto before = observer_->victims();
+    const std::uint64_t revision = observer_->newest_revision();
+    const std::size_t from = observer_->sim_size();
+    const int matches = observer_->bridge_matches();
+    restarts_.clear();  // a new launcher counts its restarts afresh
+    start_launch(true);
+    if (!await_fleet(from, matches)) return false;
+    const double back_s = since(killed_at);
+    recovery_["sim (mission resumed)"].push_back(back_s);
+    // Every record the operator saw before is back as it was (or newer).
+    if (!wait_for([&] {
+          const auto now = observer_->victims();
+          for (const auto& [id, v] : before) {
+            auto it = now.find(id);
+            if (it == now.end() || it->second.revision() < v.revision()) return false;
+          }
+          return true;
+        }, kDeadline))
+      return fail("the resumed mission lost registry records");
+    if (!operate(round + 100) || !sequences_and_views()) return false;
+    std::printf("[faults] kill %d: sim: the mission ended (exit 3) and was resumed in %.2f s; %zu victims back, "
+                "registry revisions continue above %llu without gaps; console = bridge\n",
+                round + 1, back_s, before.size(), static_cast<unsigned long long>(revision));
+    std::fflush(stdout);
+    return true;
+  }
+
+  // Sequence numbers without gaps; the console's view equals the bridge's.
+  bool sequences_and_views() {
+    const auto seq = observer_->sequence_problems();
+    if (!seq.empty()) return fail(seq.front() + (seq.size() > 1 ? " (and " + std::to_string(seq.size() - 1) + " more)" : ""));
+    std::vector<std::string> diff;
+    if (!wait_for([&] {
+          diff = faults::view_differences("victim", console_->registry_view(), observer_->registry_view(), false);
+          const auto f = faults::view_differences("fleet tick", console_->fleet_view(), observer_->fleet_view(), true);
+          diff.insert(diff.end(), f.begin(), f.end());
+          return diff.empty();
+        }, kDeadline))
+      return fail(diff.front());
+    return true;
+  }
+
+  int finish(bool ok) {
+    // Every reply that will come has come: the ledger is complete.
+    wait_for([&] { return replies_.problems().empty(); }, 10s);
+    for (const auto& p : replies_.problems()) problems_.push_back(p);
+    for (const auto& p : observer_->sequence_problems()) problems_.push_back(p);
+    if (launch_) {
+      launch_->child().request_stop();
+      const auto r = launch_->child().wait_or_kill(Clock::now() + 30s);
+      if (ok && !launch_->says("all services stopped cleanly")) problems_.push_back("the launcher did not stop cleanly");
+      (void)r;
+    }
+    std::printf("[faults] %s: %d kills in %.1f min, seed %d; %zu commands sent, %zu accepted, each answered once; "
+                "%zu labels; registry revisions 1..%llu, alert ids 1..%llu; console reconnections %d\n",
+                ok && problems_.empty() ? "passed" : "FAILED", kills_, since(began_) / 60.0, o_.seed,
+                replies_.sent_count(), replies_.accepted_count(), labels_,
+                static_cast<unsigned long long>(observer_->newest_revision()),
+                static_cast<unsigned long long>(observer_->newest_alert()), console_ ? console_->connections() : 0);
+    for (const auto& [role, v] : recovery_)
+      std::printf("[faults] recovery of %s (kill -> running again, wall): p50 %.2f s, max %.2f s (n=%zu)\n", role.c_str(),
+                  usar::bench::percentile(v, 0.5), usar::bench::percentile(v, 1.0), v.size());
+    std::printf("[faults] samples lost: %zu (replies missing or doubled, registry revisions and alert ids missing or reused)\n",
+                problems_.size());
+    for (const auto& p : problems_) std::printf("[faults] problem: %s\n", p.c_str());
+    std::fflush(stdout);
+    return ok && problems_.empty() ? 0 : 1;
+  }
+
+  Options o_;
+  std::string bin_, dir_;
+  std::vector<std::string> overrides_;
+  usar::Profile profile_;
+  std::vector<std::string> robots_;
+  int ws_port_ = 0;
+  faults::ReplyLedger replies_;
+  std::unique_ptr<Observer> observer_;
+  std::unique_ptr<ConsoleClient> console_;
+  std::unique_ptr<Launch> launch_;
+  int launches_ = 0, commands_ = 0, kills_ = 0;
+  std::size_t labels_ = 0;
+  std::map<std::string, int> restarts_;
+  std::map<std::string, std::vector<double>> recovery_;
+  std::vector<std::string> problems_;
+  Clock::time_point began_ = Clock::now();
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  usar::cli::ArgParser parser(
+      "usage: usar_faults [--lockstep] [--kills N | --minutes M] [--seed S] [--domain D] [--kill-sim]\n"
+      "                   [--min-wait S] [--max-wait S] [--set key=value]...",
+      "Fault injection: kill -9 of random services of a supervised run under a scripted operator, with checks after "
+      "each restart (docs/reliability.md).");
+  parser.flag("--lockstep", "the lockstep profile instead of the default (real time)", o.lockstep)
+      .option("--kills", "N", "kill this many times (default: 20 unless --minutes)", o.kills)
+      .option("--minutes", "M", "kill until M minutes have passed", o.minutes)
+      .option("--seed", "S", "the seed of which service dies and when (default 2112)", o.seed)
+      .option("--domain", "D", "DDS domain (not 0; default: $USAR_DOMAIN, else 42)", o.domain)
+      .flag("--kill-sim", "the sim may be killed too: the mission ends and is resumed (--resume)", o.kill_sim)
+      .option("--min-wait", "S", "shortest wait before a kill (s, default 1)", o.min_wait_s)
+      .option("--max-wait", "S", "longest wait before a kill (s, default 4)", o.max_wait_s)
+      .repeated("--set", "key=value", "a profile override for every service", o.sets);
+  try {
+    if (!parser.parse(argc, argv)) return 0;
+    if (o.domain == 0) {
+      const char* env = std::getenv("USAR_DOMAIN");
+      o.domain = env ? std::atoi(env) : 42;
+    }
+    if (o.domain <= 0 || o.domain > 232) throw usar::cli::UsageError("--domain: " + std::to_string(o.domain) +
+                                                                     " (allowed: 1 .. 232; never 0, it kills processes on that domain)");
+    if (o.kills < 0 || o.minutes < 0) throw usar::cli::UsageError("--kills and --minutes must not be negative");
+    if (o.kills == 0 && o.minutes == 0) o.kills = 20;
+    if (o.min_wait_s < 0 || o.max_wait_s < o.min_wait_s)
+      throw usar::cli::UsageError("--min-wait and --max-wait: 0 <= min <= max");
+  } catch (const usar::cli::UsageError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  }
+  char self[4096];
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  self[n > 0 ? n : 0] = '\0';
+  const std::string exe(self);
+  const std::string bin = exe.substr(0, exe.rfind('/'));
+  try {
+    FaultRun run(o, bin);
+    return run.run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "usar_faults: %s\n", e.what());
+    return 1;
+  }
+}
