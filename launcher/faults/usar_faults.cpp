@@ -25,7 +25,7 @@
 #include <usar_idl/alertsPubSubTypes.h>
 #include <usar_idl/fleetPubSubTypes.h>
 #include <usar_idl/operatorPubSubTypes.h>
-#include <usar_idl/simPubSubTypes.h>
+#include <usar_idl/controlPubSubTypes.h>
 #include <usar_idl/victimsPubSubTypes.h>
 
 #include <algorithm>

@@ -15,9 +15,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <map>
-#include <optional>
-#include <random>
 #include <sstream>
 
 #include "common/dds/convert.h"
@@ -319,120 +316,8 @@ TEST_F(Supervised, AKilledControllerIsRestartedItsRobotSafeStopsAndResumesWithTh
   stop_cleanly();
 }
 
-// Fault injection, the short version (issue 21, item 5): kill -9 of three different services
-// chosen at random (seeded, the sim excepted) while a scripted operator sends waypoints. After each restart:
-// the other robots never safe-stopped, a killed controller's robot safe-stopped at the sim's
-// command timeout (0.3 s of sim time, published with the next 0.1-s tick) and resumed, and no
-// command was answered twice.
-// The long version (`./usar faults --minutes M`, USAR_FAULT_MINUTES): kills until M minutes have
-// passed, every service in turn in a fresh random order per cycle, with the budget raised.
-TEST_F(Supervised, FaultInjectionThreeRandomKillsTheRestOfTheFleetKeepsWorking) {
-  const char* minutes_env = std::getenv("USAR_FAULT_MINUTES");
-  const double minutes = minutes_env ? std::atof(minutes_env) : 0.0;
-  start("launch_faults", minutes > 0 ? std::vector<std::string>{"--set", "launch.restart.max_restarts=1000"}
-                                     : std::vector<std::string>{});
-  const std::vector<std::string> robots{"robot_1", "robot_2", "robot_3"};
-  std::vector<std::string> services = robots;
-  services.push_back("intervention");
-  services.push_back("hmi");
-  // Three different services, in a seeded random order (the same on every run here).
-  const unsigned seed = 2112;
-  std::mt19937 rng(seed);
-  std::shuffle(services.begin(), services.end(), rng);
-  std::map<std::string, int> restarts;
-  std::vector<std::string> accepted_ids;
-  auto operate = [&](int round) {
-    // One waypoint per robot (inside the 20 m arena), each answered once.
-    for (std::size_t i = 0; i < robots.size(); ++i) {
-      msg::WaypointCommand_ w;
-      w.action(msg::WAYPOINT_ADD);
-      w.operator_id("fault-test");
-      w.robot_id(robots[i]);
-      msg::Point2D_ pt;
-      pt.x(3.0 + 4.0 * static_cast<double>(i));
-      pt.y(2.0 + 2.0 * (round % 8));
-      w.points().push_back(pt);
-      // A bridge that just restarted refuses a robot it has not heard from yet: ask again then.
-      std::optional<msg::CommandReply_> r;
-      ASSERT_TRUE(wait_until([&] {
-        r = testing::request(*replies_, [&](const std::string& id) {
-          w.command_id(id);
-          waypoints_->write(w);
-        });
-        return r && r->status() == msg::REPLY_ACCEPTED;
-      }, testing::kEventDeadline)) << "round " << round << ": " << robots[i] << " "
-                                   << (r ? r->reason() : std::string("no reply")) << "\n" << launch_->output();
-      accepted_ids.push_back(r->command_id());
-    }
-  };
-  const auto began = std::chrono::steady_clock::now();
-  const auto elapsed_s = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count(); };
-  std::vector<double> recovery_s;  // kill -> the launcher reports it running again (wall)
-  int round = 0;
-  for (; minutes > 0 ? elapsed_s() < minutes * 60.0 : round < 3; ++round) {
-    if (round > 0 && static_cast<std::size_t>(round) % services.size() == 0)
-      std::shuffle(services.begin(), services.end(), rng);
-    operate(round);
-    if (HasFatalFailure()) return;
-    const std::string victim = services[static_cast<std::size_t>(round) % services.size()];
-    SCOPED_TRACE("round " + std::to_string(round) + ", seed " + std::to_string(seed) + ": kill -9 " + victim);
-    const bool controller = victim.rfind("robot_", 0) == 0;
-    const pid_t first = controller              ? pid("usar_controller", victim)
-                        : victim == "hmi"       ? pid("usar_bridge")
-                                                : pid("usar_intervention");
-    ASSERT_GT(first, 0);
-    std::map<std::string, std::size_t> stops_before;
-    for (const auto& r : robots) stops_before[r] = safe_stops(r);
-    const std::size_t samples_before = sim_->size();
-    const auto killed_at = std::chrono::steady_clock::now();
-    kill(first, SIGKILL);
-    ++restarts[victim];
-    const std::string running = victim + ": " + (controller ? "controller" : victim == "hmi" ? "bridge" : "intervention") +
-                                " running (restarted " + std::to_string(restarts[victim]) +
-                                (restarts[victim] == 1 ? " time" : " times");
-    ASSERT_TRUE(wait_until([&] { return contains(launch_->output(), running); }, testing::kEventDeadline))
-        << running << "\n" << launch_->output();
-    recovery_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - killed_at).count());
-    if (controller) {
-      // Its robot safe-stopped at the command timeout, then resumed.
-      std::optional<msg::SimRobotState_> stop;
-      ASSERT_TRUE(wait_until([&] {
-        const auto all = sim_->get();
-        for (std::size_t i = samples_before; i < all.size(); ++i)
-          if (all[i].robot_id() == victim && all[i].safe_stopped() && all[i].stop_reason().rfind("safe stop", 0) == 0) {
-            stop = all[i];
-            return true;
-          }
-        return false;
-      }, testing::kEventDeadline)) << launch_->output();
-      const double since = dds::from_msg(stop->stamp()).seconds() - dds::from_msg(stop->last_command_stamp()).seconds();
-      EXPECT_GE(since, 0.3 - 1e-9) << "stopped before the command timeout";
-      EXPECT_LE(since, 0.4 + 1e-9) << "the stop is decided at 0.3 s and published with the next tick";
-      const std::size_t stopped_at = sim_->size();
-      ASSERT_TRUE(wait_until([&] {
-        const auto all = sim_->get();
-        for (std::size_t i = stopped_at; i < all.size(); ++i)
-          if (all[i].robot_id() == victim && !all[i].safe_stopped()) return true;
-        return false;
-      }, testing::kEventDeadline)) << victim << " did not resume\n" << launch_->output();
-    }
-    // The fleet kept working: the next round's commands are answered (operate) and no other robot stopped.
-    operate(round + 10);
-    if (HasFatalFailure()) return;
-    for (const auto& r : robots) {
-      if (r == victim) continue;
-      EXPECT_EQ(safe_stops(r), stops_before[r]) << r << " safe-stopped while " << victim << " was down";
-    }
-  }
-  std::sort(recovery_s.begin(), recovery_s.end());
-  std::printf("fault injection: %d kills in %.1f min, seed %u; restart (kill -> running again, wall): p50 %.2f s, "
-              "max %.2f s; %zu accepted commands\n",
-              round, elapsed_s() / 60.0, seed, recovery_s[recovery_s.size() / 2], recovery_s.back(), accepted_ids.size());
-  // Every accepted command was answered exactly once.
-  for (const auto& id : accepted_ids)
-    EXPECT_EQ(replies_->count([&](const msg::CommandReply_& r) { return r.command_id() == id; }), 1u) << id;
-  stop_cleanly();
-}
+// Fault injection (issue 21, item 5) is usar_faults (launcher/faults/), its short versions
+// launcher_faults_realtime_test and launcher_faults_lockstep_test.
 
 TEST_F(Supervised, AControllerPastItsBudgetStaysDownAndTheRestRunsOn) {
   start("launch_budget", {"--set", "launch.restart.max_restarts=1"});
