@@ -137,8 +137,8 @@ class RecentSamples {
 /// What the run observes over DDS, as the checks need it. Callbacks run on Fast DDS threads.
 class Observer {
  public:
-  Observer(const usar::Profile& profile, faults::ReplyLedger& replies)
-      : p_(profile.dds, profile.qos, profile.time_scale(), "usar_faults"), replies_(replies) {
+  explicit Observer(const usar::Profile& profile)
+      : p_(profile.dds, profile.qos, profile.time_scale(), "usar_faults") {
     using usar::dds::Participant;
     auto deep = [&](std::string_view topic, bool durable) {
       usar::QosRole role = p_.roles().get(Participant::info(topic).role);
@@ -250,6 +250,23 @@ class Observer {
     out.insert(out.end(), a.begin(), a.end());
     return out;
   }
+  /// The operator's ledger of commands and replies (the replies arrive on a DDS thread).
+  void sent(const std::string& id) {
+    std::lock_guard<std::mutex> l(m_);
+    replies_.sent(id);
+  }
+  std::vector<std::string> reply_problems() const {
+    std::lock_guard<std::mutex> l(m_);
+    return replies_.problems();
+  }
+  std::size_t sent_count() const {
+    std::lock_guard<std::mutex> l(m_);
+    return replies_.sent_count();
+  }
+  std::size_t accepted_count() const {
+    std::lock_guard<std::mutex> l(m_);
+    return replies_.accepted_count();
+  }
   std::uint64_t newest_revision() const {
     std::lock_guard<std::mutex> l(m_);
     return revisions_.newest();
@@ -267,8 +284,8 @@ class Observer {
 
  private:
   usar::dds::Participant p_;
-  faults::ReplyLedger& replies_;
   mutable std::mutex m_;
+  faults::ReplyLedger replies_;
   std::vector<faults::SimSample> sim_;
   std::map<std::string, msg::CommandReply_> answers_;
   faults::SequenceLedger revisions_{"registry revision"};
@@ -432,7 +449,7 @@ class FaultRun {
                   "hmi.http.port=" + std::to_string(ws_port + 1), "controller.state_dir=" + dir_ + "/controllers",
                   // A restart 1 s after the death: the sim's command timeout surely passes first, so
                   // the robots' safe stop is an event to wait for; the budget never runs out here.
-                  "launch.restart.initial_backoff_s=1", "launch.restart.max_restarts=100000",
+                  "launch.restart.initial_backoff_s=1", "launch.restart.max_restarts=1000",
                   "launch.status_period_s=0.5"};
     overrides_.insert(overrides_.end(), o_.sets.begin(), o_.sets.end());
     profile_ = usar::load_profile(profile_name(), overrides_);
@@ -447,7 +464,7 @@ class FaultRun {
                              : (std::to_string(o_.minutes) + " min").c_str(),
                 o_.domain, dir_.c_str());
     std::fflush(stdout);
-    observer_ = std::make_unique<Observer>(profile_, replies_);
+    observer_ = std::make_unique<Observer>(profile_);
     console_ = std::make_unique<ConsoleClient>(ws_port_);
     start_launch(false);
     if (!await_fleet(0, 0)) return finish(false);
@@ -511,7 +528,7 @@ class FaultRun {
       const std::string id = "f" + std::to_string(o_.seed) + "-" + std::to_string(++commands_);
       m.command_id(id);
       m.operator_id(Observer::kOperator);
-      replies_.sent(id);
+      observer_->sent(id);
       writer.write(m);
       std::optional<msg::CommandReply_> r;
       if (!wait_for([&] { return (r = observer_->answer(id)).has_value(); }, kDeadline)) return fail(what + ": no reply to " + id);
@@ -609,7 +626,7 @@ class FaultRun {
     if (!sequences_and_views()) return false;
     std::snprintf(line, sizeof line, "[faults] kill %d: %s (%s) back in %.2f s%s; others never stopped; %zu commands, "
                   "each answered; registry revisions 1..%llu and alert ids 1..%llu without gaps; console = bridge\n",
-                  round + 1, victim.c_str(), role_of(victim).c_str(), back_s, detail.c_str(), replies_.sent_count(),
+                  round + 1, victim.c_str(), role_of(victim).c_str(), back_s, detail.c_str(), observer_->sent_count(),
                   static_cast<unsigned long long>(observer_->newest_revision()),
                   static_cast<unsigned long long>(observer_->newest_alert()));
     std::fputs(line, stdout);
@@ -667,8 +684,8 @@ class FaultRun {
 
   int finish(bool ok) {
     // Every reply that will come has come: the ledger is complete.
-    wait_for([&] { return replies_.problems().empty(); }, 10s);
-    for (const auto& p : replies_.problems()) problems_.push_back(p);
+    wait_for([&] { return observer_->reply_problems().empty(); }, 10s);
+    for (const auto& p : observer_->reply_problems()) problems_.push_back(p);
     for (const auto& p : observer_->sequence_problems()) problems_.push_back(p);
     if (launch_) {
       launch_->child().request_stop();
@@ -679,7 +696,7 @@ class FaultRun {
     std::printf("[faults] %s: %d kills in %.1f min, seed %d; %zu commands sent, %zu accepted, each answered once; "
                 "%zu labels; registry revisions 1..%llu, alert ids 1..%llu; console reconnections %d\n",
                 ok && problems_.empty() ? "passed" : "FAILED", kills_, since(began_) / 60.0, o_.seed,
-                replies_.sent_count(), replies_.accepted_count(), labels_,
+                observer_->sent_count(), observer_->accepted_count(), labels_,
                 static_cast<unsigned long long>(observer_->newest_revision()),
                 static_cast<unsigned long long>(observer_->newest_alert()), console_ ? console_->connections() : 0);
     for (const auto& [role, v] : recovery_)
@@ -698,7 +715,6 @@ class FaultRun {
   usar::Profile profile_;
   std::vector<std::string> robots_;
   int ws_port_ = 0;
-  faults::ReplyLedger replies_;
   std::unique_ptr<Observer> observer_;
   std::unique_ptr<ConsoleClient> console_;
   std::unique_ptr<Launch> launch_;
