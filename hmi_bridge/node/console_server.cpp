@@ -132,9 +132,11 @@ void ConsoleServer::stop() {
 
 void ConsoleServer::forward_raw(std::uint32_t channel, const std::string& cdr, bool droppable,
                                 const std::string& cache_key) {
-  if (!ws_ || cdr.empty()) return;
-  ws_->publish(channel, clock_.ts(), cdr, droppable);
-  if (!cache_key.empty()) cache_.put(channel, cache_key, cdr);  // durable: for late subscribers
+  if (cdr.empty()) return;
+  // Durable: cached for late subscribers even before the server runs (a restarted bridge
+  // republishes its restored registry while it starts; a console that connects then sees it).
+  if (!cache_key.empty()) cache_.put(channel, cache_key, cdr);
+  if (ws_) ws_->publish(channel, clock_.ts(), cdr, droppable);
 }
 
 void ConsoleServer::publish(std::uint32_t channel, std::string_view payload, bool droppable) {

@@ -67,7 +67,7 @@ class ConsoleServer {
   /// Sends `m` as CDR (serialised only if someone listens, unless durable: `cache_key`).
   template <class PubSubT>
   void forward(std::uint32_t channel, const typename PubSubT::type& m, bool droppable, const std::string& cache_key = {}) {
-    if (!ws_) return;
+    if (!ws_ && cache_key.empty()) return;
     if (cache_key.empty()) {
       ws_->publish_lazy(channel, clock_.ts(), [&] { return to_cdr<PubSubT>(m); }, droppable);
       return;
