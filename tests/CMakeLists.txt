@@ -1,9 +1,13 @@
 # Cross-service tests: real processes over DDS on an isolated domain per test,
 # interoperability with a second DDS vendor, architecture and documentation checks.
-add_library(usar_test_support STATIC support/process.cpp)
+add_library(usar_test_support STATIC support/process.cpp support/proc_table.cpp)
 target_include_directories(usar_test_support PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(usar_test_support PUBLIC usar_process GTest::gtest)
 usar_warnings(usar_test_support)
+# The scripted operator of the fault injection and the soak (the bridge's operator API over DDS).
+add_library(usar_scripted_operator STATIC support/scripted_operator.cpp)
+target_link_libraries(usar_scripted_operator PUBLIC usar_test_support usar_dds)
+usar_warnings(usar_scripted_operator)
 
 # Every test that spawns services needs them built first.
 set(USAR_SERVICE_TARGETS usar_sim usar_controller usar_intervention usar_bridge usar_launch usar_config)
@@ -15,8 +19,10 @@ add_dependencies(integration_walking_skeleton_test ${USAR_SERVICE_TARGETS})
 
 usar_gtest(integration_launcher_test
   SOURCES integration/launcher_test.cpp
-  LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 400)
+  LINK usar_scripted_operator usar_profile usar_dds DDS TIMEOUT 400)
 add_dependencies(integration_launcher_test ${USAR_SERVICE_TARGETS})
+
+add_subdirectory(soak)
 
 add_subdirectory(js)
 

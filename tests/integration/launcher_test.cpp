@@ -8,8 +8,6 @@
 #include <usar_idl/launchPubSubTypes.h>
 #include <usar_idl/operatorPubSubTypes.h>
 
-#include <dirent.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -23,12 +21,15 @@
 #include "common/dds/convert.h"
 #include "system/profile/profile.h"
 #include "tests/support/observer.h"
+#include "tests/support/proc_table.h"
 #include "tests/support/process.h"
+#include "tests/support/scripted_operator.h"
 #include "tests/support/temp_dir.h"
 
 namespace usar {
 namespace {
 
+using testing::find_process;
 using testing::Process;
 using testing::wait_until;
 using namespace std::chrono_literals;
@@ -37,27 +38,6 @@ using namespace std::chrono_literals;
 // it is a terminal program, and what it prints (the services' prefixed lines, the culprit's
 // name, "all services stopped cleanly") is what its user reads; the exit code says the rest.
 bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
-
-// The pid of a process whose command line contains every one of `parts`, or -1.
-pid_t find_process(const std::vector<std::string>& parts) {
-  DIR* d = opendir("/proc");
-  pid_t found = -1;
-  while (dirent* e = readdir(d)) {
-    const pid_t pid = std::atoi(e->d_name);
-    if (pid <= 0) continue;
-    std::ifstream f(std::string("/proc/") + e->d_name + "/cmdline");
-    std::stringstream ss;
-    ss << f.rdbuf();
-    std::string cmd = ss.str();
-    for (auto& c : cmd)
-      if (c == '\0') c = ' ';
-    bool all = true;
-    for (const auto& p : parts) all = all && contains(cmd, p);
-    if (all) found = pid;
-  }
-  closedir(d);
-  return found;
-}
 
 const std::string kDomain = "dds.domain=" + std::to_string(testing::test_domain());
 
@@ -340,29 +320,16 @@ TEST_F(Supervised, FaultInjectionThreeRandomKillsTheRestOfTheFleetKeepsWorking) 
   std::mt19937 rng(seed);
   std::shuffle(services.begin(), services.end(), rng);
   std::map<std::string, int> restarts;
-  std::vector<std::string> accepted_ids;
+  testing::ScriptedOperator op(*p_, "fault-test");
+  ASSERT_TRUE(wait_until([&] { return op.matched(); }, testing::kEventDeadline)) << launch_->output();
   auto operate = [&](int round) {
     // One waypoint per robot (inside the 20 m arena), each answered once.
     for (std::size_t i = 0; i < robots.size(); ++i) {
-      msg::WaypointCommand_ w;
-      w.action(msg::WAYPOINT_ADD);
-      w.operator_id("fault-test");
-      w.robot_id(robots[i]);
-      msg::Point2D_ pt;
-      pt.x(3.0 + 4.0 * static_cast<double>(i));
-      pt.y(2.0 + 2.0 * (round % 8));
-      w.points().push_back(pt);
-      // A bridge that just restarted refuses a robot it has not heard from yet: ask again then.
-      std::optional<msg::CommandReply_> r;
-      ASSERT_TRUE(wait_until([&] {
-        r = testing::request(*replies_, [&](const std::string& id) {
-          w.command_id(id);
-          waypoints_->write(w);
-        });
-        return r && r->status() == msg::REPLY_ACCEPTED;
-      }, testing::kEventDeadline)) << "round " << round << ": " << robots[i] << " "
-                                   << (r ? r->reason() : std::string("no reply")) << "\n" << launch_->output();
-      accepted_ids.push_back(r->command_id());
+      std::optional<msg::CommandReply_> last;
+      ASSERT_TRUE(op.until_accepted([&] { return op.waypoint(robots[i], 3.0 + 4.0 * static_cast<double>(i),
+                                                             2.0 + 2.0 * (round % 8)); }, &last))
+          << "round " << round << ": " << robots[i] << " " << (last ? last->reason() : std::string("no reply")) << "\n"
+          << launch_->output();
     }
   };
   const auto began = std::chrono::steady_clock::now();
@@ -427,10 +394,9 @@ TEST_F(Supervised, FaultInjectionThreeRandomKillsTheRestOfTheFleetKeepsWorking) 
   std::sort(recovery_s.begin(), recovery_s.end());
   std::printf("fault injection: %d kills in %.1f min, seed %u; restart (kill -> running again, wall): p50 %.2f s, "
               "max %.2f s; %zu accepted commands\n",
-              round, elapsed_s() / 60.0, seed, recovery_s[recovery_s.size() / 2], recovery_s.back(), accepted_ids.size());
+              round, elapsed_s() / 60.0, seed, recovery_s[recovery_s.size() / 2], recovery_s.back(), op.accepted().size());
   // Every accepted command was answered exactly once.
-  for (const auto& id : accepted_ids)
-    EXPECT_EQ(replies_->count([&](const msg::CommandReply_& r) { return r.command_id() == id; }), 1u) << id;
+  for (const auto& [id, n] : op.not_answered_once()) EXPECT_EQ(n, 1u) << id;
   stop_cleanly();
 }
 

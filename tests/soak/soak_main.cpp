@@ -1,0 +1,416 @@
+// usar_soak (`./usar soak [--robots 50] [--minutes 30]`): the whole system in real time under
+// usar_launch with a scripted operator (waypoints, gain edits, victim labels at a steady rate);
+// every --sample seconds the RSS of every process (/proc), the deadline counters and the
+// journals' sizes; at the end a table and PASS/FAIL (RSS growth after the warm-up, deadline
+// misses, journals bounded). docs/reliability.md, "Soak".
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/simPubSubTypes.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "common/core/args.h"
+#include "common/dds/convert.h"
+#include "common/dds/endpoint.h"
+#include "common/dds/topics.h"
+#include "common/process/child_process.h"
+#include "system/profile/profile.h"
+#include "tests/soak/soak_report.h"
+#include "tests/support/proc_table.h"
+#include "tests/support/process.h"
+#include "tests/support/scripted_operator.h"
+
+namespace usar {
+namespace {
+
+namespace msg = usar_msgs::msg::dds_;
+using Clock = std::chrono::steady_clock;
+
+struct Options {
+  int robots = 50;
+  double minutes = 30;
+  double sample_s = 10;
+  double warmup_minutes = 2;
+  double period_s = 1.0;
+  int journal_kib = 256;
+  int domain = -1;
+  std::string profile = "default";
+  std::string out;
+  std::vector<std::string> sets;
+};
+
+std::string mmss(double s) {
+  const long t = static_cast<long>(s + 0.5);
+  char b[32];
+  std::snprintf(b, sizeof b, "%ld:%02ld", t / 60, t % 60);
+  return b;
+}
+
+std::string loadavg() {
+  std::ifstream f("/proc/loadavg");
+  std::string a, b, c;
+  f >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
+// What the fleet reports over DDS: the deadline counters per robot, the sim's real-time factor.
+class FleetWatch {
+ public:
+  explicit FleetWatch(dds::Participant& p) {
+    dds::Reader<msg::RobotStatus_PubSubType>::Options so;
+    so.on_sample = [this](const msg::RobotStatus_& s, const auto&) {
+      std::lock_guard<std::mutex> l(mutex_);
+      Robot& r = robots_[s.robot_id()];
+      r.online = true;
+      // A stale-sensor stop (the controller's sensor deadline or its sim-time timeout) counts once per episode.
+      const bool stale = s.stop_reason().rfind("sensor data stale", 0) == 0;
+      if (stale && !r.stale) ++r.stale_stops;
+      r.stale = stale;
+    };
+    status_ = std::make_unique<dds::Reader<msg::RobotStatus_PubSubType>>(p, dds::topic::kStatus, so);
+    dds::Reader<msg::SimRobotState_PubSubType>::Options to;
+    to.on_sample = [this](const msg::SimRobotState_& s, const auto&) {
+      std::lock_guard<std::mutex> l(mutex_);
+      Robot& r = robots_[s.robot_id()];
+      r.command_misses = std::max<std::uint64_t>(r.command_misses, s.deadline_misses());
+    };
+    sim_ = std::make_unique<dds::Reader<msg::SimRobotState_PubSubType>>(p, dds::topic::kSimRobotState, to);
+    dds::Reader<msg::SimClock_PubSubType>::Options co;
+    co.on_sample = [this](const msg::SimClock_& c, const auto&) {
+      std::lock_guard<std::mutex> l(mutex_);
+      rtf_ = c.real_time_factor();
+      sim_s_ = dds::from_msg(c.stamp()).seconds();
+      if (measuring_) min_rtf_ = std::min(min_rtf_, rtf_);
+    };
+    clock_ = std::make_unique<dds::Reader<msg::SimClock_PubSubType>>(p, dds::topic::kClock, co);
+  }
+  std::size_t online(const std::vector<std::string>& ids) const {
+    std::lock_guard<std::mutex> l(mutex_);
+    std::size_t n = 0;
+    for (const auto& id : ids) n += robots_.count(id) && robots_.at(id).online ? 1 : 0;
+    return n;
+  }
+  /// Deadlines the robot missed so far: the sim's command-deadline counter and stale-sensor stops.
+  std::uint64_t misses(const std::string& id) const {
+    std::lock_guard<std::mutex> l(mutex_);
+    auto it = robots_.find(id);
+    return it == robots_.end() ? 0 : it->second.command_misses + it->second.stale_stops;
+  }
+  void start_measuring() {
+    std::lock_guard<std::mutex> l(mutex_);
+    measuring_ = true;
+  }
+  double rtf() const {
+    std::lock_guard<std::mutex> l(mutex_);
+    return rtf_;
+  }
+  double min_rtf() const {
+    std::lock_guard<std::mutex> l(mutex_);
+    return min_rtf_;
+  }
+  double sim_s() const {
+    std::lock_guard<std::mutex> l(mutex_);
+    return sim_s_;
+  }
+
+ private:
+  struct Robot {
+    bool online = false, stale = false;
+    std::uint64_t stale_stops = 0, command_misses = 0;
+  };
+  mutable std::mutex mutex_;
+  std::map<std::string, Robot> robots_;
+  double rtf_ = 0, min_rtf_ = 1e9, sim_s_ = 0;
+  bool measuring_ = false;
+  std::unique_ptr<dds::Reader<msg::RobotStatus_PubSubType>> status_;
+  std::unique_ptr<dds::Reader<msg::SimRobotState_PubSubType>> sim_;
+  std::unique_ptr<dds::Reader<msg::SimClock_PubSubType>> clock_;
+};
+
+// A journal's size and the compactions seen (its `<path>.1` renewed, or the file shrank).
+class JournalWatch {
+ public:
+  JournalWatch(std::string name, std::string path) : name_(std::move(name)), path_(std::move(path)) {}
+  void sample(double t, std::vector<soak::Sample>& out) {
+    struct stat st {};
+    const std::uint64_t bytes = ::stat(path_.c_str(), &st) == 0 ? static_cast<std::uint64_t>(st.st_size) : 0;
+    struct stat bk {};
+    std::string backup;
+    if (::stat((path_ + ".1").c_str(), &bk) == 0)
+      backup = std::to_string(bk.st_ino) + ":" + std::to_string(bk.st_mtim.tv_sec) + "." + std::to_string(bk.st_mtim.tv_nsec);
+    if ((!backup.empty() && backup != backup_) || bytes < bytes_) ++compactions_;
+    backup_ = backup;
+    bytes_ = bytes;
+    out.push_back({t, "journal_bytes", name_, 0, bytes});
+    out.push_back({t, "journal_compactions", name_, 0, compactions_});
+  }
+  const std::string& name() const { return name_; }
+  std::uint64_t bytes() const { return bytes_; }
+
+ private:
+  std::string name_, path_, backup_;
+  std::uint64_t bytes_ = 0, compactions_ = 0;
+};
+
+// The launcher's service name for a child's command line ("usar_controller ... --robots robot_3 ..." -> robot_3).
+std::string service_of(const std::string& cmdline, std::vector<std::string>& robots) {
+  robots.clear();
+  std::istringstream in(cmdline);
+  std::string program, word, prev;
+  in >> program;
+  const std::string base = program.substr(program.find_last_of('/') + 1);
+  while (in >> word) {
+    if (prev == "--robots") {
+      std::stringstream ids(word);
+      std::string id;
+      while (std::getline(ids, id, ',')) robots.push_back(id);
+    }
+    prev = word;
+  }
+  if (base == "usar_sim") return "sim";
+  if (base == "usar_intervention") return "intervention";
+  if (base == "usar_bridge") return "hmi";
+  if (base == "usar_controller" && !robots.empty())
+    return robots.size() == 1 ? robots[0] : robots.front() + ".." + robots.back();
+  return base;
+}
+
+// The scripted operator at a steady rate: one action per period, in turn a waypoint (the
+// robot's queue cleared first, so it stays one long), a gain edit, a victim label (a new one
+// while unlabelled victims remain, else one relabelled).
+void operate(testing::ScriptedOperator& op, const Options& o, const std::vector<std::string>& robots, double width,
+             double height, const std::atomic<bool>& stop) {
+  std::mt19937 rng(2121);
+  std::uniform_real_distribution<double> x(1.0, width - 1.0), y(1.0, height - 1.0);
+  auto next = Clock::now();
+  for (std::uint64_t step = 0; !stop.load(); ++step) {
+    const std::string& robot = robots[(step / 3) % robots.size()];
+    switch (step % 3) {
+      case 0:
+        op.clear_waypoints(robot);
+        op.waypoint(robot, x(rng), y(rng));
+        break;
+      case 1:
+        op.set_param(robot, "explore", "avoid_static_obstacles", "gain", 1.0 + 0.25 * static_cast<double>(step % 5));
+        break;
+      default: {
+        const auto reg = op.registry();
+        if (reg.empty()) {
+          op.waypoint(robot, x(rng), y(rng));
+          break;
+        }
+        const msg::VictimRecord_* pick = nullptr;
+        for (const auto& [id, r] : reg)
+          if (r.label() == msg::LABEL_UNKNOWN) {
+            pick = &r;
+            break;
+          }
+        if (pick == nullptr) pick = &std::next(reg.begin(), static_cast<long>((step / 3) % reg.size()))->second;
+        op.label(pick->victim_id(), pick->label() == msg::LABEL_REAL ? msg::LABEL_NEGATIVE : msg::LABEL_REAL);
+      }
+    }
+    next += std::chrono::microseconds(static_cast<long>(o.period_s * 1e6));
+    while (!stop.load() && Clock::now() < next) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+int run(const Options& o) {
+  namespace fs = std::filesystem;
+  const std::string out = fs::absolute(o.out).string();
+  fs::create_directories(out);
+  setenv("USAR_DOMAIN", std::to_string(o.domain).c_str(), 1);
+  std::vector<std::string> sets = o.sets;
+  sets.push_back("world.robots=" + std::to_string(o.robots));
+  sets.push_back("hmi.journal_compact_kib=" + std::to_string(o.journal_kib));
+  sets.push_back("intervention.journal_compact_kib=" + std::to_string(o.journal_kib));
+  const auto ports = testing::port_overrides();
+  for (std::size_t i = 1; i < ports.size(); i += 2) sets.push_back(ports[i]);
+  const Profile profile = load_profile(o.profile, sets);
+  const std::vector<std::string> robots = profile.robot_ids();
+
+  process::ChildOptions lo;
+  lo.argv = {testing::bin("usar_launch"), o.profile};
+  for (const auto& s : sets) {
+    lo.argv.push_back("--set");
+    lo.argv.push_back(s);
+  }
+  lo.working_dir = out;
+  lo.output = process::OutputMode::kFile;
+  lo.output_file = out + "/launch.log";
+  lo.stop_grace = std::chrono::seconds(60);
+  std::printf("soak: %d robots, %.1f min, sample every %.0f s, warm-up %.1f min, an operator action every %.2f s, "
+              "journals compacted past %d KiB; domain %d; in %s; load average %s\n",
+              o.robots, o.minutes, o.sample_s, o.warmup_minutes, o.period_s, o.journal_kib, o.domain, out.c_str(),
+              loadavg().c_str());
+  std::fflush(stdout);
+  process::ChildProcess launch(lo);
+
+  dds::Participant participant(profile.dds, profile.qos, profile.time_scale(), "usar_soak");
+  FleetWatch fleet(participant);
+  testing::ScriptedOperator op(participant, "soak");
+  const auto up_by = Clock::now() + std::chrono::seconds(60 + 2 * o.robots);
+  while (fleet.online(robots) < robots.size() || !op.matched()) {
+    if (!launch.running() || Clock::now() > up_by) {
+      std::fprintf(stderr, "soak: the fleet did not come up: %zu of %zu robots online, operator API %s (%s)\n",
+                   fleet.online(robots), robots.size(), op.matched() ? "matched" : "not matched",
+                   launch.running() ? "timed out" : "the launcher exited");
+      return 3;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  const auto t0 = Clock::now();
+  const double total_s = o.minutes * 60.0, warmup_s = o.warmup_minutes * 60.0;
+  std::printf("soak: %zu robots online; measuring\n", robots.size());
+  std::fflush(stdout);
+
+  std::atomic<bool> stop{false};
+  std::thread operator_thread(
+      [&] { operate(op, o, robots, profile.world.generator.width_m, profile.world.generator.height_m, stop); });
+  std::ofstream csv(out + "/samples.csv");
+  csv << soak::kCsvHeader;
+  std::vector<JournalWatch> journals;
+  if (!profile.intervention.journal_path.empty())
+    journals.emplace_back("alerts", fs::path(out) / profile.intervention.journal_path);
+  if (!profile.hmi.journal_path.empty()) journals.emplace_back("bridge", fs::path(out) / profile.hmi.journal_path);
+  std::vector<soak::Sample> all;
+  const bool tty = isatty(STDOUT_FILENO);
+  double last_line = -1e9;
+  bool died = false, measuring = false;
+  for (double next = 0;; next += o.sample_s) {
+    while (Clock::now() < t0 + std::chrono::duration<double>(next)) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    const double t = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (!measuring && t >= warmup_s) {
+      fleet.start_measuring();
+      measuring = true;
+    }
+    if (!launch.running()) {
+      died = true;
+      break;
+    }
+    std::vector<soak::Sample> s;
+    std::uint64_t rss_total = 0, misses = 0;
+    std::size_t processes = 0;
+    std::vector<std::string> ids;
+    for (const auto& e : testing::list_processes()) {
+      if (e.pid != launch.pid() && e.ppid != launch.pid()) continue;
+      const auto rss = testing::rss_kib(e.pid);
+      if (!rss) continue;
+      const std::string name = e.pid == launch.pid() ? "launch" : service_of(e.cmdline, ids);
+      s.push_back({t, "rss_kib", name, e.pid, *rss});
+      std::uint64_t m = 0;
+      for (const auto& id : ids) m += fleet.misses(id);
+      s.push_back({t, "deadline_misses", name, e.pid, m});
+      rss_total += *rss;
+      misses += m;
+      ++processes;
+    }
+    for (auto& j : journals) j.sample(t, s);
+    for (const auto& x : s) csv << soak::to_csv(x);
+    csv.flush();
+    all.insert(all.end(), s.begin(), s.end());
+    char line[512];
+    std::string js;
+    for (const auto& j : journals)
+      js += (js.empty() ? "" : ", ") + j.name() + " " + std::to_string(j.bytes() / 1024) + "/" + std::to_string(o.journal_kib);
+    std::snprintf(line, sizeof line,
+                  "[soak] %s / %s, ETA %s | %zu processes, %.0f MiB | sim t=%.0f s, x%.2f | misses %llu | journals %s KiB | "
+                  "%zu commands, %zu accepted",
+                  mmss(t).c_str(), mmss(total_s).c_str(), mmss(std::max(0.0, total_s - t)).c_str(), processes,
+                  static_cast<double>(rss_total) / 1024.0, fleet.sim_s(), fleet.rtf(),
+                  static_cast<unsigned long long>(misses), js.c_str(), op.answered() + op.unanswered(),
+                  op.accepted().size());
+    if (tty) {
+      std::printf("\r%s\033[K", line);
+      std::fflush(stdout);
+    } else if (t - last_line >= 60.0 || t >= total_s) {
+      std::printf("%s\n", line);
+      std::fflush(stdout);
+      last_line = t;
+    }
+    if (t >= total_s) break;
+  }
+  if (tty) std::printf("\n");
+  stop.store(true);
+  operator_thread.join();
+  const auto unanswered_once = op.not_answered_once();
+  const auto stopped = launch.stop(std::chrono::seconds(60));
+  csv.close();
+
+  soak::Limits limits;
+  limits.warmup_s = warmup_s;
+  for (const auto& j : journals) limits.journal_threshold[j.name()] = static_cast<std::uint64_t>(o.journal_kib) * 1024u;
+  const soak::Report report = soak::summarise(all, limits);
+  std::ostringstream r;
+  r << "# Soak: " << o.robots << " robots, " << o.minutes << " min (real time)\n\n"
+    << soak::format(report, limits) << "\n"
+    << "operator: " << op.answered() + op.unanswered() << " commands, " << op.accepted().size() << " accepted, "
+    << op.refused() << " refused, " << op.unanswered() << " unanswered; accepted but not answered exactly once: "
+    << unanswered_once.size() << "\n"
+    << "sim: t=" << fleet.sim_s() << " s, real-time factor after the warm-up: min " << fleet.min_rtf() << "\n"
+    << "load average at the end: " << loadavg() << "\n";
+  const bool operator_ok = unanswered_once.empty() && op.unanswered() == 0;
+  const bool pass = report.pass && operator_ok && !died;
+  if (!operator_ok) r << "FAIL: the operator's commands were not each answered exactly once\n";
+  if (died) r << "FAIL: the launcher exited before the end (" << out << "/launch.log)\n";
+  r << (pass ? "SOAK PASS" : "SOAK FAIL") << " (samples: " << out << "/samples.csv, launcher output: " << out
+    << "/launch.log; launcher " << stopped.status.describe() << ")\n";
+  std::ofstream(out + "/report.md") << r.str();
+  std::cout << r.str();
+  return pass ? 0 : 1;
+}
+
+}  // namespace
+}  // namespace usar
+
+int main(int argc, char** argv) {
+  usar::Options o;
+  usar::cli::ArgParser parser(
+      "usage: usar_soak [--robots 50] [--minutes 30] [--sample S] [--warmup-minutes W] [--period S]\n"
+      "                 [--journal-kib K] [--domain N] [--profile P] [--out DIR] [--set key=value]...",
+      "The whole system in real time under a scripted operator; RSS, deadline misses and journal sizes sampled;\n"
+      "PASS/FAIL at the end (exit 0 / 1; 2 usage, 3 the fleet did not come up).");
+  parser.option("--robots", "N", "robots (50)", o.robots)
+      .option("--minutes", "M", "minutes measured after the fleet is up (30)", o.minutes)
+      .option("--sample", "S", "seconds between samples (10)", o.sample_s)
+      .option("--warmup-minutes", "W", "RSS and misses are compared from here on (2)", o.warmup_minutes)
+      .option("--period", "S", "seconds between the operator's actions (1)", o.period_s)
+      .option("--journal-kib", "K", "both journals' compaction threshold, KiB (256)", o.journal_kib)
+      .option("--domain", "N", "DDS domain, not 0 (USAR_DOMAIN, else 43)", o.domain)
+      .option("--profile", "P", "profile (default)", o.profile)
+      .option("--out", "DIR", "working directory: journals, samples.csv, launch.log, report.md (soak-out)", o.out)
+      .repeated("--set", "key=value", "a profile override", o.sets);
+  try {
+    if (!parser.parse(argc, argv)) return 0;
+    if (o.domain < 0) o.domain = std::getenv("USAR_DOMAIN") ? std::atoi(std::getenv("USAR_DOMAIN")) : 43;
+    if (o.domain == 0) throw usar::cli::UsageError("--domain: use a domain other than 0 (the soak starts a whole system on it)");
+    if (o.robots < 1 || o.minutes <= 0 || o.sample_s <= 0 || o.period_s <= 0 || o.warmup_minutes < 0 ||
+        o.warmup_minutes >= o.minutes || o.journal_kib < 4)
+      throw usar::cli::UsageError(
+          "--robots >= 1, --minutes > 0, --sample > 0, --period > 0, 0 <= --warmup-minutes < --minutes, --journal-kib >= 4");
+    if (o.out.empty()) o.out = "soak-out";
+    if (!std::getenv("USAR_BUILD_DIR"))
+      setenv("USAR_BUILD_DIR", std::filesystem::absolute(argv[0]).parent_path().parent_path().c_str(), 1);
+  } catch (const usar::cli::UsageError& e) {
+    std::fprintf(stderr, "usar_soak: %s\n%s\n", e.what(), parser.synopsis().c_str());
+    return 2;
+  }
+  try {
+    return usar::run(o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "usar_soak: %s\n", e.what());
+    return 1;
+  }
+}

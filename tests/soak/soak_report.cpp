@@ -1,0 +1,194 @@
+#include "tests/soak/soak_report.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <istream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "launcher/core/fleet_display.h"
+
+namespace usar::soak {
+
+namespace {
+
+const std::set<std::string> kKinds{"rss_kib", "deadline_misses", "journal_bytes", "journal_compactions"};
+
+std::string fixed(double v, int decimals) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", decimals, v);
+  return b;
+}
+
+// The mean of `n` values from the start (`from_end` false) or the end of `v`.
+double mean(const std::vector<double>& v, std::size_t n, bool from_end) {
+  n = std::min(n, v.size());
+  double sum = 0;
+  for (std::size_t i = 0; i < n; ++i) sum += from_end ? v[v.size() - 1 - i] : v[i];
+  return n ? sum / static_cast<double>(n) : 0.0;
+}
+
+}  // namespace
+
+std::string to_csv(const Sample& s) {
+  return fixed(s.t_s, 1) + "," + s.kind + "," + s.name + "," + std::to_string(s.pid) + "," + std::to_string(s.value) +
+         "\n";
+}
+
+std::vector<Sample> read_samples(std::istream& in, const std::string& what) {
+  std::vector<Sample> out;
+  std::string line;
+  std::size_t n = 0;
+  auto fail = [&](const std::string& why) {
+    throw std::runtime_error(what + ":" + std::to_string(n) + ": " + why + " (expected t_s,kind,name,pid,value): '" +
+                             line + "'");
+  };
+  while (std::getline(in, line)) {
+    ++n;
+    if (n == 1) {
+      if (line + "\n" != kCsvHeader) fail("not a soak samples file: the header is wrong");
+      continue;
+    }
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) f.push_back(cell);
+    if (f.size() != 5) fail(std::to_string(f.size()) + " fields");
+    Sample s;
+    try {
+      std::size_t used = 0;
+      s.t_s = std::stod(f[0], &used);
+      if (used != f[0].size() || s.t_s < 0) fail("t_s '" + f[0] + "' is not a time >= 0");
+      s.pid = std::stol(f[3], &used);
+      if (used != f[3].size()) fail("pid '" + f[3] + "' is not a number");
+      if (f[4].empty() || f[4][0] == '-') fail("value '" + f[4] + "' is not a count >= 0");
+      s.value = std::stoull(f[4], &used);
+      if (used != f[4].size()) fail("value '" + f[4] + "' is not a count >= 0");
+    } catch (const std::logic_error&) {
+      fail("a number does not parse");
+    }
+    if (!kKinds.count(f[1])) fail("unknown kind '" + f[1] + "' (allowed: rss_kib, deadline_misses, journal_bytes, journal_compactions)");
+    if (f[2].empty()) fail("empty name");
+    s.kind = f[1];
+    s.name = f[2];
+    out.push_back(std::move(s));
+  }
+  if (n == 0) throw std::runtime_error(what + ": empty (no header)");
+  return out;
+}
+
+Report summarise(const std::vector<Sample>& samples, const Limits& limits) {
+  Report r;
+  r.pass = true;
+  struct Series {
+    std::vector<double> warm;  // RSS from the warm-up on
+    std::set<long> pids;
+    std::uint64_t misses_at_warmup = 0, misses_end = 0;
+    bool before_warmup = false;
+  };
+  std::map<std::string, Series> procs;
+  std::map<std::string, JournalRow> journals;
+  bool first = true;
+  for (const auto& s : samples) {
+    r.first_s = first ? s.t_s : std::min(r.first_s, s.t_s);
+    r.last_s = std::max(r.last_s, s.t_s);
+    first = false;
+    if (s.kind == "rss_kib") {
+      Series& p = procs[s.name];
+      p.pids.insert(s.pid);
+      if (s.t_s < limits.warmup_s)
+        p.before_warmup = true;
+      else
+        p.warm.push_back(static_cast<double>(s.value));
+    } else if (s.kind == "deadline_misses") {
+      Series& p = procs[s.name];
+      if (s.t_s <= limits.warmup_s) p.misses_at_warmup = s.value;
+      p.misses_end = s.value;
+    } else {
+      JournalRow& j = journals[s.name];
+      j.name = s.name;
+      if (s.kind == "journal_bytes") {
+        j.max_bytes = std::max(j.max_bytes, s.value);
+        j.end_bytes = s.value;
+      } else {
+        j.compactions = s.value;
+      }
+    }
+  }
+  for (auto& [name, p] : procs) {
+    ProcessRow row;
+    row.name = name;
+    row.incarnations = static_cast<int>(p.pids.size());
+    row.misses = p.misses_end >= p.misses_at_warmup ? p.misses_end - p.misses_at_warmup : p.misses_end;
+    const std::size_t w = static_cast<std::size_t>(std::max(1, limits.window));
+    if (!p.before_warmup || p.warm.size() < w) {
+      row.why = !p.before_warmup ? "first sampled after the warm-up (started late or restarted)"
+                                 : "fewer than " + std::to_string(w) + " samples after the warm-up";
+    } else {
+      row.rss_warm_kib = mean(p.warm, w, false);
+      row.rss_end_kib = mean(p.warm, w, true);
+      row.growth_pct = row.rss_warm_kib > 0 ? 100.0 * (row.rss_end_kib - row.rss_warm_kib) / row.rss_warm_kib : 0.0;
+      if (row.growth_pct > limits.max_growth_pct)
+        row.why = "RSS grew " + fixed(row.growth_pct, 1) + " % (allowed: <= " + fixed(limits.max_growth_pct, 1) + " %)";
+    }
+    if (row.misses > limits.max_misses)
+      row.why += (row.why.empty() ? "" : "; ") + std::to_string(row.misses) + " deadline misses after the warm-up (allowed: " +
+                 std::to_string(limits.max_misses) + ")";
+    if (row.incarnations > 1)
+      row.why += (row.why.empty() ? "" : "; ") + std::string("restarted (") + std::to_string(row.incarnations) + " pids)";
+    row.pass = row.why.empty();
+    r.pass = r.pass && row.pass;
+    r.processes.push_back(row);
+  }
+  std::sort(r.processes.begin(), r.processes.end(),
+            [](const ProcessRow& a, const ProcessRow& b) { return launch::natural_less(a.name, b.name); });
+  for (const auto& [name, threshold] : limits.journal_threshold) {
+    JournalRow j;
+    if (journals.count(name)) j = journals[name];
+    j.name = name;
+    j.threshold = threshold;
+    if (!journals.count(name))
+      j.why = "never sampled";
+    else if (j.max_bytes > threshold + limits.journal_slack_bytes)
+      j.why = "held " + std::to_string(j.max_bytes) + " bytes (allowed: <= " + std::to_string(threshold) + " + " +
+              std::to_string(limits.journal_slack_bytes) + ")";
+    else if (j.compactions == 0)
+      j.why = "never compacted (it did not reach its threshold: not shown to be bounded)";
+    j.pass = j.why.empty();
+    r.pass = r.pass && j.pass;
+    r.journals.push_back(j);
+  }
+  if (r.processes.empty()) r.pass = false;
+  return r;
+}
+
+std::string format(const Report& r, const Limits& limits) {
+  std::ostringstream o;
+  o << "| process | pids | RSS at warm-up (MiB) | RSS at end (MiB) | growth | deadline misses | verdict |\n"
+    << "|---|---|---|---|---|---|---|\n";
+  int failed = 0;
+  for (const auto& p : r.processes) {
+    o << "| " << p.name << " | " << p.incarnations << " | " << fixed(p.rss_warm_kib / 1024.0, 1) << " | "
+      << fixed(p.rss_end_kib / 1024.0, 1) << " | " << (p.growth_pct >= 0 ? "+" : "") << fixed(p.growth_pct, 2) << " % | "
+      << p.misses << " | " << (p.pass ? "ok" : "FAIL: " + p.why) << " |\n";
+    failed += p.pass ? 0 : 1;
+  }
+  o << "\n| journal | max (KiB) | end (KiB) | threshold (KiB) | compactions seen | verdict |\n|---|---|---|---|---|---|\n";
+  for (const auto& j : r.journals)
+    o << "| " << j.name << " | " << fixed(static_cast<double>(j.max_bytes) / 1024.0, 1) << " | "
+      << fixed(static_cast<double>(j.end_bytes) / 1024.0, 1) << " | " << j.threshold / 1024 << " | " << j.compactions
+      << " | " << (j.pass ? "ok" : "FAIL: " + j.why) << " |\n";
+  o << "\nRSS: mean of the first " << limits.window << " samples from " << fixed(limits.warmup_s, 0)
+    << " s on vs the last " << limits.window << " (" << fixed(r.last_s, 0) << " s); limits: growth <= "
+    << fixed(limits.max_growth_pct, 1) << " %, deadline misses <= " << limits.max_misses
+    << ", journals <= threshold + " << limits.journal_slack_bytes / 1024 << " KiB and compacted\n";
+  o << (r.pass ? "PASS" : "FAIL") << ": " << r.processes.size() - static_cast<std::size_t>(failed) << "/"
+    << r.processes.size() << " processes ok, ";
+  std::size_t jok = 0;
+  for (const auto& j : r.journals) jok += j.pass ? 1 : 0;
+  o << jok << "/" << r.journals.size() << " journals ok\n";
+  return o.str();
+}
+
+}  // namespace usar::soak

@@ -1,0 +1,78 @@
+#pragma once
+
+#include <cstdint>
+#include <iosfwd>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace usar::soak {
+
+// The soak's samples and its verdict (`./usar soak`, docs/reliability.md): plain C++, no DDS,
+// so the rules are tested on their own (soak_report_test).
+
+/// One measurement. `kind`:
+///   rss_kib          a process's resident set (KiB); `pid` says which incarnation
+///   deadline_misses  deadlines a process's robots missed so far (the sim's command-deadline
+///                    counter of SimRobotState_ plus the controllers' stale-sensor stops)
+///   journal_bytes    a journal's size
+///   journal_compactions  compactions of that journal seen so far (its `.1` renewed, or it shrank)
+struct Sample {
+  double t_s = 0;  ///< wall seconds since the fleet was up
+  std::string kind;
+  std::string name;  ///< process ("sim", "robot_7", "intervention", "hmi", "launch") or journal
+  long pid = 0;
+  std::uint64_t value = 0;
+};
+
+/// One CSV line "t_s,kind,name,pid,value" (t_s with 0.1-s resolution), ending in '\n'.
+std::string to_csv(const Sample& s);
+/// The header line written before the samples.
+inline constexpr const char* kCsvHeader = "t_s,kind,name,pid,value\n";
+/// Reads a samples file (header first). Throws std::runtime_error naming `what`, the line and
+/// what is wrong on a malformed line or an unknown kind.
+std::vector<Sample> read_samples(std::istream& in, const std::string& what);
+
+/// What passes.
+struct Limits {
+  double warmup_s = 120;        ///< RSS and misses are compared from here on
+  double max_growth_pct = 5.0;  ///< RSS at the end vs after warm-up
+  std::uint64_t max_misses = 0;  ///< deadline misses after warm-up, per process
+  /// Per journal: the configured compaction threshold (bytes). A journal passes if it was
+  /// compacted at least once and never held more than threshold + `journal_slack_bytes`.
+  std::map<std::string, std::uint64_t> journal_threshold;
+  std::uint64_t journal_slack_bytes = 16 * 1024;  ///< one batch appended past the threshold
+  int window = 3;  ///< samples averaged at each end (RSS is noisy sample to sample)
+};
+
+struct ProcessRow {
+  std::string name;
+  double rss_warm_kib = 0, rss_end_kib = 0, growth_pct = 0;
+  std::uint64_t misses = 0;  ///< after warm-up
+  int incarnations = 0;      ///< distinct pids seen (1 = never restarted)
+  bool pass = false;
+  std::string why;  ///< empty if it passed
+};
+
+struct JournalRow {
+  std::string name;
+  std::uint64_t max_bytes = 0, end_bytes = 0, threshold = 0, compactions = 0;
+  bool pass = false;
+  std::string why;
+};
+
+struct Report {
+  std::vector<ProcessRow> processes;  ///< by name, in natural order (robot_2 before robot_10)
+  std::vector<JournalRow> journals;
+  double first_s = 0, last_s = 0;
+  bool pass = false;
+};
+
+/// The verdict: every process's RSS growth and misses, every journal bounded. A process first
+/// sampled after the warm-up, or with fewer samples than the window, fails (nothing to compare).
+Report summarise(const std::vector<Sample>& samples, const Limits& limits);
+
+/// The report as a Markdown table plus one PASS/FAIL line per rule and overall.
+std::string format(const Report& r, const Limits& limits);
+
+}  // namespace usar::soak

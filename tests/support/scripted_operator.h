@@ -1,0 +1,84 @@
+#pragma once
+
+#include <usar_idl/behaviourPubSubTypes.h>
+#include <usar_idl/operatorPubSubTypes.h>
+#include <usar_idl/victimsPubSubTypes.h>
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/dds/endpoint.h"
+#include "tests/support/observer.h"
+
+namespace usar::testing {
+
+/// A scripted operator on the bridge's operator API (DDS), shared by the fault injection
+/// (integration_launcher_test, `./usar faults`) and the soak (`./usar soak`): it sends
+/// waypoints, gain edits and victim labels, each under a fresh command id until the bridge
+/// answers (a reply writer may match late), remembers what was accepted, and checks at the end
+/// that every accepted command was answered exactly once.
+class ScriptedOperator {
+ public:
+  using Reply = usar_msgs::msg::dds_::CommandReply_;
+
+  ScriptedOperator(dds::Participant& p, std::string operator_id);
+
+  /// True once the bridge's command readers and reply writer matched this operator's endpoints.
+  bool matched() const;
+
+  /// One WAYPOINT_ADD of (x, y) (m, world frame) for `robot`; the reply, or nothing within kEventDeadline.
+  std::optional<Reply> waypoint(const std::string& robot, double x, double y);
+  /// WAYPOINT_CLEAR for `robot`.
+  std::optional<Reply> clear_waypoints(const std::string& robot);
+  /// BEHAVIOUR_SET_PARAM: `param` of `schema` in `behaviour` of `robot` set to `value`.
+  std::optional<Reply> set_param(const std::string& robot, const std::string& behaviour, const std::string& schema,
+                                 const std::string& param, double value);
+  /// Labels victim `victim_id` of the registry.
+  std::optional<Reply> label(std::uint32_t victim_id, usar_msgs::msg::dds_::VictimLabel_ label);
+
+  /// Repeats `send` (one of the above) until the bridge accepts it, or nothing within
+  /// kEventDeadline: a bridge that just restarted refuses a robot it has not heard from yet.
+  /// The last reply is in `last` (a refusal's reason, for the failure message).
+  template <class Send>
+  std::optional<Reply> until_accepted(Send send, std::optional<Reply>* last = nullptr) {
+    std::optional<Reply> r;
+    const bool ok = wait_until([&] {
+      r = send();
+      return r && r->status() == usar_msgs::msg::dds_::REPLY_ACCEPTED;
+    }, kEventDeadline);
+    if (last != nullptr) *last = r;
+    return ok ? r : std::nullopt;
+  }
+
+  /// The victim registry as the bridge publishes it (victim id -> record).
+  std::map<std::uint32_t, usar_msgs::msg::dds_::VictimRecord_> registry() const;
+
+  /// Command ids the bridge accepted, in order.
+  const std::vector<std::string>& accepted() const { return accepted_; }
+  /// Commands answered (accepted or refused) and those that got no reply at all.
+  std::size_t answered() const { return answered_; }
+  std::size_t refused() const { return answered_ - accepted_.size(); }
+  std::size_t unanswered() const { return unanswered_; }
+  /// Accepted command ids with a number of replies other than one (id, replies).
+  std::vector<std::pair<std::string, std::size_t>> not_answered_once() const;
+
+ private:
+  template <class W, class M>
+  std::optional<Reply> send(W& writer, M m);
+
+  std::string operator_id_;
+  All<usar_msgs::msg::dds_::CommandReply_PubSubType> replies_;
+  Latest<usar_msgs::msg::dds_::VictimRecord_PubSubType> registry_;
+  dds::Writer<usar_msgs::msg::dds_::WaypointCommand_PubSubType> waypoints_;
+  dds::Writer<usar_msgs::msg::dds_::BehaviourCommand_PubSubType> behaviour_;
+  dds::Writer<usar_msgs::msg::dds_::VictimLabelCommand_PubSubType> labels_;
+  std::vector<std::string> accepted_;
+  std::size_t answered_ = 0, unanswered_ = 0;
+};
+
+}  // namespace usar::testing
