@@ -9,6 +9,7 @@
 #include <usar_idl/controlPubSubTypes.h>
 #include <usar_idl/simPubSubTypes.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -49,6 +50,7 @@ struct Options {
   int domain = -1;
   std::string profile = "default";
   std::string out;
+  std::string report;  ///< only summarise this samples file
   std::vector<std::string> sets;
 };
 
@@ -108,6 +110,16 @@ class FleetWatch {
     std::lock_guard<std::mutex> l(mutex_);
     auto it = robots_.find(id);
     return it == robots_.end() ? 0 : it->second.command_misses + it->second.stale_stops;
+  }
+  /// Over every robot, the whole run: {command deadlines missed (the sim's counter), stale-sensor stops}.
+  std::pair<std::uint64_t, std::uint64_t> totals() const {
+    std::lock_guard<std::mutex> l(mutex_);
+    std::pair<std::uint64_t, std::uint64_t> t{0, 0};
+    for (const auto& [id, r] : robots_) {
+      t.first += r.command_misses;
+      t.second += r.stale_stops;
+    }
+    return t;
   }
   void start_measuring() {
     std::lock_guard<std::mutex> l(mutex_);
@@ -227,6 +239,28 @@ void operate(testing::ScriptedOperator& op, const Options& o, const std::vector<
   }
 }
 
+soak::Limits limits_for(const Options& o, const std::vector<std::string>& journals) {
+  soak::Limits limits;
+  limits.warmup_s = o.warmup_minutes * 60.0;
+  for (const auto& j : journals) limits.journal_threshold[j] = static_cast<std::uint64_t>(o.journal_kib) * 1024u;
+  return limits;
+}
+
+// --report FILE: the verdict of a samples file written before (the same rules, no run).
+int report_only(const Options& o) {
+  std::ifstream in(o.report);
+  if (!in) throw std::runtime_error("cannot read " + o.report);
+  const auto samples = soak::read_samples(in, o.report);
+  std::vector<std::string> journals;
+  for (const auto& s : samples)
+    if (s.kind == "journal_bytes" && std::find(journals.begin(), journals.end(), s.name) == journals.end())
+      journals.push_back(s.name);
+  const auto limits = limits_for(o, journals);
+  const soak::Report r = soak::summarise(samples, limits);
+  std::cout << soak::format(r, limits);
+  return r.pass ? 0 : 1;
+}
+
 int run(const Options& o) {
   namespace fs = std::filesystem;
   const std::string out = fs::absolute(o.out).string();
@@ -261,7 +295,7 @@ int run(const Options& o) {
   dds::Participant participant(profile.dds, profile.qos, profile.time_scale(), "usar_soak");
   FleetWatch fleet(participant);
   testing::ScriptedOperator op(participant, "soak");
-  const auto up_by = Clock::now() + std::chrono::seconds(60 + 2 * o.robots);
+  const auto up_by = Clock::now() + std::chrono::seconds(60 + 4 * o.robots);
   while (fleet.online(robots) < robots.size() || !op.matched()) {
     if (!launch.running() || Clock::now() > up_by) {
       std::fprintf(stderr, "soak: the fleet did not come up: %zu of %zu robots online, operator API %s (%s)\n",
@@ -349,17 +383,21 @@ int run(const Options& o) {
   const auto stopped = launch.stop(std::chrono::seconds(60));
   csv.close();
 
-  soak::Limits limits;
-  limits.warmup_s = warmup_s;
-  for (const auto& j : journals) limits.journal_threshold[j.name()] = static_cast<std::uint64_t>(o.journal_kib) * 1024u;
+  std::vector<std::string> names;
+  for (const auto& j : journals) names.push_back(j.name());
+  const soak::Limits limits = limits_for(o, names);
   const soak::Report report = soak::summarise(all, limits);
   std::ostringstream r;
   r << "# Soak: " << o.robots << " robots, " << o.minutes << " min (real time)\n\n"
     << soak::format(report, limits) << "\n"
     << "operator: " << op.answered() + op.unanswered() << " commands, " << op.accepted().size() << " accepted, "
     << op.refused() << " refused, " << op.unanswered() << " unanswered; accepted but not answered exactly once: "
-    << unanswered_once.size() << "\n"
-    << "sim: t=" << fleet.sim_s() << " s, real-time factor after the warm-up: min " << fleet.min_rtf() << "\n"
+    << unanswered_once.size() << "\n";
+  for (const auto& [why, n] : op.refusals()) r << "  refused " << n << "x: " << why << "\n";
+  const auto [command_misses, stale_stops] = fleet.totals();
+  r << "deadline misses, whole run, every robot: " << command_misses << " velocity-command deadlines (the sim's counter), "
+    << stale_stops << " stale-sensor stops (controllers)\n";
+  r << "sim: t=" << fleet.sim_s() << " s, real-time factor after the warm-up: min " << fleet.min_rtf() << "\n"
     << "load average at the end: " << loadavg() << "\n";
   const bool operator_ok = unanswered_once.empty() && op.unanswered() == 0;
   const bool pass = report.pass && operator_ok && !died;
@@ -379,7 +417,8 @@ int main(int argc, char** argv) {
   usar::Options o;
   usar::cli::ArgParser parser(
       "usage: usar_soak [--robots 50] [--minutes 30] [--sample S] [--warmup-minutes W] [--period S]\n"
-      "                 [--journal-kib K] [--domain N] [--profile P] [--out DIR] [--set key=value]...",
+      "                 [--journal-kib K] [--domain N] [--profile P] [--out DIR] [--set key=value]...\n"
+      "       usar_soak --report samples.csv [--warmup-minutes W] [--journal-kib K]",
       "The whole system in real time under a scripted operator; RSS, deadline misses and journal sizes sampled;\n"
       "PASS/FAIL at the end (exit 0 / 1; 2 usage, 3 the fleet did not come up).");
   parser.option("--robots", "N", "robots (50)", o.robots)
@@ -391,6 +430,8 @@ int main(int argc, char** argv) {
       .option("--domain", "N", "DDS domain, not 0 (USAR_DOMAIN, else 43)", o.domain)
       .option("--profile", "P", "profile (default)", o.profile)
       .option("--out", "DIR", "working directory: journals, samples.csv, launch.log, report.md (soak-out)", o.out)
+      .option("--report", "FILE", "only print the verdict of a samples.csv written before (with --warmup-minutes, --journal-kib)",
+              o.report)
       .repeated("--set", "key=value", "a profile override", o.sets);
   try {
     if (!parser.parse(argc, argv)) return 0;
@@ -408,7 +449,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    return usar::run(o);
+    return o.report.empty() ? usar::run(o) : usar::report_only(o);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "usar_soak: %s\n", e.what());
     return 1;

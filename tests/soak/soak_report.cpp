@@ -112,6 +112,12 @@ Report summarise(const std::vector<Sample>& samples, const Limits& limits) {
         j.max_bytes = std::max(j.max_bytes, s.value);
         j.end_bytes = s.value;
       } else {
+        // A compaction seen at this sample: the size just sampled (at the same time) is what it kept, or a little more.
+        if (s.value > j.compactions) {
+          if (j.kept_first == 0) j.kept_first = j.end_bytes;
+          j.kept_last = j.end_bytes;
+          j.kept_max = std::max(j.kept_max, j.end_bytes);
+        }
         j.compactions = s.value;
       }
     }
@@ -148,11 +154,12 @@ Report summarise(const std::vector<Sample>& samples, const Limits& limits) {
     if (journals.count(name)) j = journals[name];
     j.name = name;
     j.threshold = threshold;
+    j.bound = std::max(threshold, 2 * j.kept_max) + limits.journal_slack_bytes;
     if (!journals.count(name))
       j.why = "never sampled";
-    else if (j.max_bytes > threshold + limits.journal_slack_bytes)
-      j.why = "held " + std::to_string(j.max_bytes) + " bytes (allowed: <= " + std::to_string(threshold) + " + " +
-              std::to_string(limits.journal_slack_bytes) + ")";
+    else if (j.max_bytes > j.bound)
+      j.why = "held " + std::to_string(j.max_bytes) + " bytes (allowed: <= max(" + std::to_string(threshold) + ", 2 x " +
+              std::to_string(j.kept_max) + " kept) + " + std::to_string(limits.journal_slack_bytes) + ")";
     else if (j.compactions == 0)
       j.why = "never compacted (it did not reach its threshold: not shown to be bounded)";
     j.pass = j.why.empty();
@@ -174,15 +181,17 @@ std::string format(const Report& r, const Limits& limits) {
       << p.misses << " | " << (p.pass ? "ok" : "FAIL: " + p.why) << " |\n";
     failed += p.pass ? 0 : 1;
   }
-  o << "\n| journal | max (KiB) | end (KiB) | threshold (KiB) | compactions seen | verdict |\n|---|---|---|---|---|---|\n";
+  const auto kib = [](std::uint64_t b) { return fixed(static_cast<double>(b) / 1024.0, 1); };
+  o << "\n| journal | max (KiB) | end (KiB) | threshold (KiB) | compactions seen | kept: first, last, max (KiB) | bound (KiB) "
+       "| verdict |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& j : r.journals)
-    o << "| " << j.name << " | " << fixed(static_cast<double>(j.max_bytes) / 1024.0, 1) << " | "
-      << fixed(static_cast<double>(j.end_bytes) / 1024.0, 1) << " | " << j.threshold / 1024 << " | " << j.compactions
-      << " | " << (j.pass ? "ok" : "FAIL: " + j.why) << " |\n";
+    o << "| " << j.name << " | " << kib(j.max_bytes) << " | " << kib(j.end_bytes) << " | " << j.threshold / 1024 << " | "
+      << j.compactions << " | " << kib(j.kept_first) << ", " << kib(j.kept_last) << ", " << kib(j.kept_max) << " | "
+      << kib(j.bound) << " | " << (j.pass ? "ok" : "FAIL: " + j.why) << " |\n";
   o << "\nRSS: mean of the first " << limits.window << " samples from " << fixed(limits.warmup_s, 0)
     << " s on vs the last " << limits.window << " (" << fixed(r.last_s, 0) << " s); limits: growth <= "
     << fixed(limits.max_growth_pct, 1) << " %, deadline misses <= " << limits.max_misses
-    << ", journals <= threshold + " << limits.journal_slack_bytes / 1024 << " KiB and compacted\n";
+    << ", journals compacted and <= max(threshold, 2 x kept) + " << limits.journal_slack_bytes / 1024 << " KiB\n";
   o << (r.pass ? "PASS" : "FAIL") << ": " << r.processes.size() - static_cast<std::size_t>(failed) << "/"
     << r.processes.size() << " processes ok, ";
   std::size_t jok = 0;

@@ -38,8 +38,11 @@ struct Limits {
   double warmup_s = 120;        ///< RSS and misses are compared from here on
   double max_growth_pct = 5.0;  ///< RSS at the end vs after warm-up
   std::uint64_t max_misses = 0;  ///< deadline misses after warm-up, per process
-  /// Per journal: the configured compaction threshold (bytes). A journal passes if it was
-  /// compacted at least once and never held more than threshold + `journal_slack_bytes`.
+  /// Per journal: the configured compaction threshold (bytes). The services compact a journal
+  /// once it holds more than max(threshold, 2 x what its last compaction kept)
+  /// (common/journal users: a large kept state is not rewritten at every append). A journal
+  /// passes if it was compacted at least once and never held more than that bound (with the
+  /// largest kept size sampled) + `journal_slack_bytes`.
   std::map<std::string, std::uint64_t> journal_threshold;
   std::uint64_t journal_slack_bytes = 16 * 1024;  ///< one batch appended past the threshold
   int window = 3;  ///< samples averaged at each end (RSS is noisy sample to sample)
@@ -57,6 +60,9 @@ struct ProcessRow {
 struct JournalRow {
   std::string name;
   std::uint64_t max_bytes = 0, end_bytes = 0, threshold = 0, compactions = 0;
+  /// The size sampled right after a compaction was seen (>= what it kept): first, last, largest.
+  std::uint64_t kept_first = 0, kept_last = 0, kept_max = 0;
+  std::uint64_t bound = 0;  ///< max(threshold, 2 x kept_max) + slack
   bool pass = false;
   std::string why;
 };

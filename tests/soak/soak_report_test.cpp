@@ -24,10 +24,13 @@ Limits limits() {
   return l;
 }
 
-void journal(std::vector<Sample>& s, std::uint64_t max_bytes, std::uint64_t compactions) {
+// The bridge journal: grows to `max_bytes`, then `compactions` (if any) leave `kept` bytes.
+void journal(std::vector<Sample>& s, std::uint64_t max_bytes, std::uint64_t compactions, std::uint64_t kept = 1000) {
   s.push_back({10, "journal_bytes", "bridge", 0, max_bytes / 2});
+  s.push_back({10, "journal_compactions", "bridge", 0, 0});
   s.push_back({20, "journal_bytes", "bridge", 0, max_bytes});
-  s.push_back({30, "journal_bytes", "bridge", 0, 1000});
+  s.push_back({20, "journal_compactions", "bridge", 0, 0});
+  s.push_back({30, "journal_bytes", "bridge", 0, compactions ? kept : max_bytes});
   s.push_back({30, "journal_compactions", "bridge", 0, compactions});
 }
 
@@ -104,18 +107,23 @@ TEST(SoakReport, OnlyDeadlineMissesAfterTheWarmUpCountAndARestartFails) {
   EXPECT_EQ(row(r, "robot_3").incarnations, 2);
 }
 
-TEST(SoakReport, AJournalPassesOnlyIfCompactedAndNeverPastItsThreshold) {
-  for (const auto& [max, compactions, pass] : {std::tuple<std::uint64_t, std::uint64_t, bool>{70 * 1024, 3, true},
-                                                {(64 + 17) * 1024, 3, false},
-                                                {30 * 1024, 0, false}}) {
+// The bound is max(threshold 64 KiB, 2 x kept) + 16 KiB.
+TEST(SoakReport, AJournalPassesOnlyIfCompactedAndNeverPastItsBound) {
+  for (const auto& [max, compactions, kept, pass] :
+       {std::tuple<std::uint64_t, std::uint64_t, std::uint64_t, bool>{70 * 1024, 3, 1000, true},
+        {(64 + 17) * 1024, 3, 1000, false},
+        {30 * 1024, 0, 1000, false},
+        {150 * 1024, 2, 70 * 1024, true},  // a large kept state: compacted again at 2 x 70 KiB
+        {160 * 1024, 2, 70 * 1024, false}}) {
     std::vector<Sample> s;
     rss(s, "hmi", 80000);
-    journal(s, max, compactions);
+    journal(s, max, compactions, kept);
     const Report r = summarise(s, limits());
     ASSERT_EQ(r.journals.size(), 1u);
     EXPECT_EQ(r.journals[0].pass, pass) << max << " bytes, " << compactions << " compactions: " << r.journals[0].why;
     EXPECT_EQ(r.pass, pass);
     EXPECT_EQ(r.journals[0].max_bytes, max);
+    EXPECT_EQ(r.journals[0].kept_max, compactions ? kept : 0u);
   }
   std::vector<Sample> s;
   rss(s, "hmi", 80000);

@@ -31,7 +31,10 @@ std::optional<ScriptedOperator::Reply> ScriptedOperator::send(W& writer, M m) {
     return r;
   }
   ++answered_;
-  if (r->status() == msg::REPLY_ACCEPTED) accepted_.push_back(r->command_id());
+  if (r->status() == msg::REPLY_ACCEPTED)
+    accepted_.push_back(r->command_id());
+  else
+    ++refusals_[r->command_kind() + ": " + r->reason()];
   return r;
 }
 

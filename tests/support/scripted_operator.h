@@ -64,6 +64,8 @@ class ScriptedOperator {
   std::size_t answered() const { return answered_; }
   std::size_t refused() const { return answered_ - accepted_.size(); }
   std::size_t unanswered() const { return unanswered_; }
+  /// Refusals by kind and reason ("waypoint: ..." -> how many).
+  const std::map<std::string, std::size_t>& refusals() const { return refusals_; }
   /// Accepted command ids with a number of replies other than one (id, replies).
   std::vector<std::pair<std::string, std::size_t>> not_answered_once() const;
 
@@ -78,6 +80,7 @@ class ScriptedOperator {
   dds::Writer<usar_msgs::msg::dds_::BehaviourCommand_PubSubType> behaviour_;
   dds::Writer<usar_msgs::msg::dds_::VictimLabelCommand_PubSubType> labels_;
   std::vector<std::string> accepted_;
+  std::map<std::string, std::size_t> refusals_;
   std::size_t answered_ = 0, unanswered_ = 0;
 };
 
