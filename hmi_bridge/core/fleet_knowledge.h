@@ -59,6 +59,10 @@ class FleetKnowledge {
   void set_behaviours(RobotKnowledge k);
   void set_arena(double width, double height);
   void set_alert(AlertKnowledge a);
+  /// Drops an alert the intervention service retired (unregistered: past its resolved history),
+  /// so the bridge keeps no more alerts than the service does. Unknown ids are ignored.
+  void forget_alert(std::uint64_t id) { alerts_.erase(id); }
+  std::size_t alert_count() const { return alerts_.size(); }
   void set_victim(VictimKnowledge v);
 
   bool knows_robot(const std::string& id) const { return robots_.count(id) != 0; }

@@ -11,6 +11,7 @@
 #include <usar_idl/simPubSubTypes.h>
 #include <usar_idl/victimsPubSubTypes.h>
 
+#include <map>
 #include <string>
 
 #include "common/dds/convert.h"
@@ -89,11 +90,31 @@ void BridgeInputs::subscribe_console_only() {
 }
 
 void BridgeInputs::subscribe_knowledge() {
-  raw_reader<msg::Alert_PubSubType>(dds::topic::kAlerts, [this](const dds::WithCdr<msg::Alert_>& a) {
-    t_.commands.set_alert({a.alert_id(), a.robot_id(), a.state() != msg::ALERT_RESOLVED,
-                           a.state() == msg::ALERT_ACKNOWLEDGED, a.acknowledged_by()});
-    t_.console.forward_raw(kChAlerts, a.cdr, false, std::to_string(a.alert_id()));
-  });
+  {
+    // Alerts: every one the service publishes, until it retires it (past its resolved history
+    // it unregisters the instance, which readers see disposed): then the bridge forgets it too,
+    // or it would keep every alert of the mission (found by the soak, docs/reliability.md). A
+    // writer that only died (NOT_ALIVE_NO_WRITERS) retires nothing: its successor republishes.
+    using Raw = dds::RawCdr<msg::Alert_PubSubType>;
+    dds::Reader<Raw>::Options o;
+    // The reader's listener thread only (on_sample and on_instance_gone are called from its take loop).
+    auto alert_of = std::make_shared<std::map<eprosima::fastrtps::rtps::InstanceHandle_t, std::uint64_t>>();
+    o.on_sample = [this, alert_of](const Raw::type& a, const auto& info) {
+      (*alert_of)[info.instance_handle] = a.alert_id();
+      t_.commands.set_alert({a.alert_id(), a.robot_id(), a.state() != msg::ALERT_RESOLVED,
+                             a.state() == msg::ALERT_ACKNOWLEDGED, a.acknowledged_by()});
+      t_.console.forward_raw(kChAlerts, a.cdr, false, std::to_string(a.alert_id()));
+    };
+    o.on_instance_gone = [this, alert_of](const auto& info) {
+      if (info.instance_state != eprosima::fastdds::dds::NOT_ALIVE_DISPOSED_INSTANCE_STATE) return;
+      const auto it = alert_of->find(info.instance_handle);
+      if (it == alert_of->end()) return;
+      t_.commands.forget_alert(it->second);
+      t_.console.forget(kChAlerts, std::to_string(it->second));
+      alert_of->erase(it);
+    };
+    readers_.push_back(std::make_shared<dds::Reader<Raw>>(participant_, dds::topic::kAlerts, o));
+  }
   // The launcher's state of its processes: the console shows a restarting controller on its robots' tabs.
   raw_reader<msg::ServiceState_PubSubType>(dds::topic::kServiceStates, [this](const dds::WithCdr<msg::ServiceState_>& s) {
     t_.console.forward_raw(kChServices, s.cdr, false, s.service());

@@ -32,6 +32,17 @@ class LatestPerInstance {
     std::lock_guard<std::mutex> l(m_);
     cache_[channel][key] = std::move(payload);
   }
+  /// Drops one instance (the DDS instance was disposed: a late subscriber must not get it).
+  void erase(std::uint32_t channel, const std::string& key) {
+    std::lock_guard<std::mutex> l(m_);
+    auto it = cache_.find(channel);
+    if (it != cache_.end()) it->second.erase(key);
+  }
+  std::size_t size(std::uint32_t channel) const {
+    std::lock_guard<std::mutex> l(m_);
+    auto it = cache_.find(channel);
+    return it == cache_.end() ? 0 : it->second.size();
+  }
   void send_to(WsServer& ws, std::uint64_t client, std::uint32_t channel, std::uint64_t ts) const {
     std::lock_guard<std::mutex> l(m_);
     auto it = cache_.find(channel);

@@ -99,6 +99,11 @@ void CommandPath::set_alert(AlertKnowledge a) {
   knowledge_.set_alert(std::move(a));
 }
 
+void CommandPath::forget_alert(std::uint64_t id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  knowledge_.forget_alert(id);
+}
+
 void CommandPath::set_behaviours(RobotKnowledge k) {
   std::lock_guard<std::mutex> lock(mutex_);
   knowledge_.set_behaviours(std::move(k));

@@ -54,6 +54,7 @@ class CommandPath {
   void robot_seen(const std::string& robot_id);
   void set_world(double width, double height, const std::vector<std::string>& robots);
   void set_alert(AlertKnowledge a);
+  void forget_alert(std::uint64_t id);
   void set_behaviours(RobotKnowledge k);
   void on_candidates(const std::string& robot, Tick tick, std::vector<Candidate> candidates);
   /// Lockstep: publish the registry's progress from now on (call after the candidates reader exists).

@@ -64,6 +64,8 @@ class ConsoleServer {
 
   /// Passes a sample read with RawCdr type support on, as received; durable if `cache_key` is set.
   void forward_raw(std::uint32_t channel, const std::string& cdr, bool droppable, const std::string& cache_key = {});
+  /// Forgets a durable instance (disposed on DDS): late subscribers no longer receive it.
+  void forget(std::uint32_t channel, const std::string& cache_key) { cache_.erase(channel, cache_key); }
   /// Sends `m` as CDR (serialised only if someone listens, unless durable: `cache_key`).
   template <class PubSubT>
   void forward(std::uint32_t channel, const typename PubSubT::type& m, bool droppable, const std::string& cache_key = {}) {

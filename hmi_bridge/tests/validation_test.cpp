@@ -97,6 +97,18 @@ TEST_F(ValidationTest, TheBadCommandTableIsRefusedWithTheRightReason) {
   }
 }
 
+// An alert the intervention service retired is forgotten: the bridge keeps no more alerts than
+// the service does (the soak's finding, docs/reliability.md); the others stay.
+TEST_F(ValidationTest, AForgottenAlertIsUnknownAndTheOthersStay) {
+  EXPECT_EQ(fleet_.alert_count(), 3u);
+  EXPECT_EQ(check(AlertCommand{{"c", "op", ""}, 4, false, ""}), "alert 4 is already resolved");
+  fleet_.forget_alert(4);
+  fleet_.forget_alert(99);  // unknown: ignored
+  EXPECT_EQ(check(AlertCommand{{"c", "op", ""}, 4, false, ""}), "no alert 4");
+  EXPECT_EQ(check(AlertCommand{{"c", "op", ""}, 3, true, "on it"}), "");
+  EXPECT_EQ(fleet_.alert_count(), 2u);
+}
+
 TEST_F(ValidationTest, GoodCommandsPass) {
   const std::vector<OperatorCommand> good = {
       SelectCommand{h()},

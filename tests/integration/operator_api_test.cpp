@@ -3,6 +3,7 @@
 // in teleoperated mode, so it moves only on a valid command) stays where it
 // is, and the bridge and controller keep running.
 #include <gtest/gtest.h>
+#include <usar_idl/alertsPubSubTypes.h>
 #include <usar_idl/behaviourPubSubTypes.h>
 #include <usar_idl/controlPubSubTypes.h>
 #include <usar_idl/operatorPubSubTypes.h>
@@ -275,6 +276,27 @@ TEST_F(OperatorApiTest, BadCommandsAreRejectedWithReasonsAndTheFleetIsUnaffected
   const auto tick = status_->get("robot_1").tick();
   EXPECT_TRUE(wait_until([&] { return status_->get("robot_1").tick() > tick + 5; }, kEventDeadline))
       << "robot_1 stopped ticking";
+}
+
+// The intervention service retires an alert past its resolved history by unregistering it
+// (readers see it disposed); the bridge then forgets it, or it would keep every alert of a
+// mission (the soak found its RSS growing with them, docs/reliability.md). Control: before the
+// retirement the bridge knows the alert (its refusal says "already resolved").
+TEST_F(OperatorApiTest, AnAlertTheInterventionServiceRetiresIsForgottenByTheBridge) {
+  dds::Writer<msg::Alert_PubSubType> alerts(*p_, dds::topic::kAlerts);
+  ASSERT_TRUE(wait_until([&] { return alerts.matched() > 0; }, kEventDeadline)) << bridge_->output();
+  msg::Alert_ a;
+  a.alert_id(4242);
+  a.robot_id("robot_1");
+  a.state(msg::ALERT_RESOLVED);
+  ASSERT_TRUE(alerts.write(a));
+  msg::AlertCommand_ ack;
+  ack.operator_id("opapi-test");
+  ack.alert_id(4242);
+  ack.action(msg::ALERT_ACKNOWLEDGE);
+  ASSERT_TRUE(replies_with(*alert_, ack, "alert 4242 is already resolved")) << bridge_->output();
+  ASSERT_TRUE(alerts.unregister(a));
+  EXPECT_TRUE(replies_with(*alert_, ack, "no alert 4242")) << bridge_->output();
 }
 
 }  // namespace
