@@ -44,9 +44,10 @@ TEST(SoakShort, ThreeRobotsFortySecondsTheToolRunsItsSamplesParseAndTheJournalsS
   limits.journal_threshold = {{"alerts", 4096}, {"bridge", 4096}};
   const soak::Report r = soak::summarise(samples, limits);
   ASSERT_EQ(r.journals.size(), 2u);
+  // Under the services' own bound: max(threshold, 2 x what a compaction kept) + one batch.
   for (const auto& j : r.journals) {
     EXPECT_GT(j.max_bytes, 0u) << j.name << " journal never written";
-    EXPECT_LE(j.max_bytes, j.threshold + limits.journal_slack_bytes) << j.name;
+    EXPECT_LE(j.max_bytes, j.bound) << j.name << ": " << j.why << "\n" << soak::format(r, limits);
   }
   // The bridge's journal takes every accepted command's id: past 4 KiB within 40 s at 5 commands/s.
   EXPECT_GT(r.journals[1].compactions, 0u) << "the bridge journal was never compacted";
