@@ -8,8 +8,6 @@
 #include <usar_idl/launchPubSubTypes.h>
 #include <usar_idl/operatorPubSubTypes.h>
 
-#include <dirent.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -20,12 +18,14 @@
 #include "common/dds/convert.h"
 #include "system/profile/profile.h"
 #include "tests/support/observer.h"
+#include "tests/support/proc_table.h"
 #include "tests/support/process.h"
 #include "tests/support/temp_dir.h"
 
 namespace usar {
 namespace {
 
+using testing::find_process;
 using testing::Process;
 using testing::wait_until;
 using namespace std::chrono_literals;
@@ -34,27 +34,6 @@ using namespace std::chrono_literals;
 // it is a terminal program, and what it prints (the services' prefixed lines, the culprit's
 // name, "all services stopped cleanly") is what its user reads; the exit code says the rest.
 bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
-
-// The pid of a process whose command line contains every one of `parts`, or -1.
-pid_t find_process(const std::vector<std::string>& parts) {
-  DIR* d = opendir("/proc");
-  pid_t found = -1;
-  while (dirent* e = readdir(d)) {
-    const pid_t pid = std::atoi(e->d_name);
-    if (pid <= 0) continue;
-    std::ifstream f(std::string("/proc/") + e->d_name + "/cmdline");
-    std::stringstream ss;
-    ss << f.rdbuf();
-    std::string cmd = ss.str();
-    for (auto& c : cmd)
-      if (c == '\0') c = ' ';
-    bool all = true;
-    for (const auto& p : parts) all = all && contains(cmd, p);
-    if (all) found = pid;
-  }
-  closedir(d);
-  return found;
-}
 
 const std::string kDomain = "dds.domain=" + std::to_string(testing::test_domain());
 
