@@ -16,7 +16,6 @@ constexpr double kMovedM = 0.3;          ///< less than this in no_progress_s is
 constexpr double kWallHitWindowS = 300;  ///< "keeps hitting walls": wall_hits stuck alerts within 5 min
 constexpr int kClickTries = 5;           ///< a click that lands on or next to an obstacle is made again
 constexpr double kClickClearanceM = 0.2; ///< half the robot's width: a waypoint the body can reach
-constexpr double kRobotBodyRadiusM = 0.3;  ///< a robot on the map: its 40 cm body, corners included
 
 SimTime secs(double s) { return SimTime::from_seconds(s); }
 
@@ -85,17 +84,16 @@ void SimulatedOperator::update_knowledge(const OperatorView& v) {
   if (grid_.width() != static_cast<std::uint32_t>(std::ceil(v.arena_width / p_.grid_cell_m)) ||
       grid_.height() != static_cast<std::uint32_t>(std::ceil(v.arena_height / p_.grid_cell_m)))
     grid_ = OperatorGrid(v.arena_width, v.arena_height, p_.grid_cell_m);
-  grid_.clear_obstacles();
-  for (const Vec2& o : v.obstacles) grid_.mark_obstacle(o);
-  for (const auto& r : v.robots) grid_.clear_obstacles_near(r.pose.position(), kRobotBodyRadiusM);
+  // The searched-area layer as the bridge keeps it (SearchedArea::look(), the same inputs:
+  // the merged map's cells, the robots' poses; where a robot has been counts as searched).
+  std::vector<Pose2D> poses;
+  for (const auto& r : v.robots) poses.push_back(r.pose);
+  const auto fresh = grid_.area().look(v.obstacles, poses, searched_half_fov(p_.camera_fov_deg), p_.search_range_m);
   grid_.inflate(p_.inflation_m);
-  const double half_fov = 0.5 * p_.camera_fov_deg * kPi / 180.0;
-  for (const auto& r : v.robots) {
-    // Where a robot has been is free (the console draws each robot's recent path).
-    grid_.mark_explored(r.pose.position(), 0.2);
-    const std::size_t fresh = grid_.mark_view(r.pose, half_fov, p_.search_range_m);
+  for (std::size_t i = 0; i < v.robots.size(); ++i) {
+    const RobotView& r = v.robots[i];
     auto seen = last_new_view_.emplace(r.robot_id, v.now).first;
-    if (fresh > 0) seen->second = v.now;
+    if (fresh[i] > 0) seen->second = v.now;
     auto& hist = progress_[r.robot_id];
     hist.emplace_back(v.now, r.pose.position());
     while (!hist.empty() && v.now - hist.front().first > secs(60)) hist.pop_front();

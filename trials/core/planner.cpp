@@ -9,124 +9,53 @@
 namespace usar::trials {
 
 OperatorGrid::OperatorGrid(double w, double h, double cell)
-    : width_(w),
-      height_(h),
-      cell_(cell),
-      nx_(static_cast<std::uint32_t>(std::ceil(w / cell))),
-      ny_(static_cast<std::uint32_t>(std::ceil(h / cell))),
-      obstacle_(static_cast<std::size_t>(nx_) * ny_, 0),
-      explored_(static_cast<std::size_t>(nx_) * ny_, 0),
-      blocked_(static_cast<std::size_t>(nx_) * ny_, 0) {}
+    : area_(w, h, cell), blocked_(static_cast<std::size_t>(area_.width()) * area_.height(), 0) {}
 
-std::pair<int, int> OperatorGrid::cell_of(const Vec2& p) const {
-  const int x = std::clamp(static_cast<int>(std::floor(p.x() / cell_)), 0, static_cast<int>(nx_) - 1);
-  const int y = std::clamp(static_cast<int>(std::floor(p.y() / cell_)), 0, static_cast<int>(ny_) - 1);
-  return {x, y};
-}
-
-void OperatorGrid::clear_obstacles() { std::fill(obstacle_.begin(), obstacle_.end(), 0); }
-
-void OperatorGrid::mark_obstacle(const Vec2& p) {
-  if (p.x() < 0 || p.y() < 0 || p.x() >= width_ || p.y() >= height_) return;
-  const auto [x, y] = cell_of(p);
-  obstacle_[index(x, y)] = 1;
-}
-
-void OperatorGrid::set_within(std::vector<std::uint8_t>& layer, const Vec2& p, double radius, std::uint8_t value) {
-  const int r = static_cast<int>(std::ceil(radius / cell_));
-  const auto [cx, cy] = cell_of(p);
-  for (int y = cy - r; y <= cy + r; ++y)
-    for (int x = cx - r; x <= cx + r; ++x)
-      if (inside(x, y) && (centre(x, y) - p).norm() <= radius) layer[index(x, y)] = value;
-}
-
-void OperatorGrid::clear_obstacles_near(const Vec2& p, double radius) { set_within(obstacle_, p, radius, 0); }
-
-void OperatorGrid::mark_explored(const Vec2& p, double radius) { set_within(explored_, p, radius, 1); }
-
-std::size_t OperatorGrid::mark_view(const Pose2D& pose, double half_fov, double range) {
-  const Vec2 o = pose.position();
-  const int r = static_cast<int>(std::ceil(range / cell_));
-  const auto [cx, cy] = cell_of(o);
-  std::size_t fresh = 0;
-  for (int y = cy - r; y <= cy + r; ++y)
-    for (int x = cx - r; x <= cx + r; ++x) {
-      if (!inside(x, y)) continue;
-      const Vec2 c = centre(x, y);
-      const double d = (c - o).norm();
-      if (d > range) continue;
-      if (d > 0.5 * cell_ && std::fabs(wrap_angle(std::atan2(c.y() - o.y(), c.x() - o.x()) - pose.theta)) > half_fov)
-        continue;
-      // Line of sight: march from the camera to the cell at half-cell steps; a
-      // known obstacle cell on the way (other than the target) hides it.
-      bool visible = true;
-      const int steps = static_cast<int>(std::ceil(d / (0.5 * cell_)));
-      for (int k = 1; k < steps && visible; ++k) {
-        const auto [ix, iy] = cell_of(o + (c - o) * (static_cast<double>(k) / steps));
-        if ((ix != x || iy != y) && obstacle(ix, iy)) visible = false;
-      }
-      if (!visible) continue;
-      auto& e = explored_[index(x, y)];
-      if (e == 0) {
-        e = 1;
-        ++fresh;
-      }
-    }
-  return fresh;
-}
-
-std::size_t OperatorGrid::explored_cells() const {
-  return static_cast<std::size_t>(std::count(explored_.begin(), explored_.end(), std::uint8_t{1}));
-}
+std::size_t OperatorGrid::explored_cells() const { return area_.searched_cells(); }
 
 double OperatorGrid::obstacle_fraction_explored() const {
-  std::size_t seen = 0, obst = 0;
-  for (std::size_t i = 0; i < explored_.size(); ++i)
-    if (explored_[i]) {
-      ++seen;
-      obst += obstacle_[i] ? 1 : 0;
-    }
-  return seen == 0 ? 0.0 : static_cast<double>(obst) / static_cast<double>(seen);
+  const std::size_t seen = area_.searched_cells();
+  return seen == 0 ? 0.0 : static_cast<double>(area_.searched_obstacle_cells()) / static_cast<double>(seen);
 }
 
 bool OperatorGrid::near_obstacle(const Vec2& p, double clearance) const {
-  const int k = static_cast<int>(std::ceil(clearance / cell_)) + 1;
+  const int k = static_cast<int>(std::ceil(clearance / cell())) + 1;
   const auto [cx, cy] = cell_of(p);
   for (int y = cy - k; y <= cy + k; ++y)
     for (int x = cx - k; x <= cx + k; ++x) {
       if (!inside(x, y) || !obstacle(x, y)) continue;
       // Distance from p to the obstacle cell's square.
-      const double lx = x * cell_, ly = y * cell_;
-      const double dx = std::max({lx - p.x(), 0.0, p.x() - (lx + cell_)});
-      const double dy = std::max({ly - p.y(), 0.0, p.y() - (ly + cell_)});
+      const double lx = x * cell(), ly = y * cell();
+      const double dx = std::max({lx - p.x(), 0.0, p.x() - (lx + cell())});
+      const double dy = std::max({ly - p.y(), 0.0, p.y() - (ly + cell())});
       if (std::hypot(dx, dy) <= clearance) return true;
     }
   return false;
 }
 
 double OperatorGrid::explored_fraction() const {
-  return static_cast<double>(explored_cells()) / static_cast<double>(explored_.size());
+  return static_cast<double>(explored_cells()) / static_cast<double>(blocked_.size());
 }
 
 void OperatorGrid::inflate(double r) {
   std::fill(blocked_.begin(), blocked_.end(), 0);
   inflation_ = r;
-  const int k = static_cast<int>(std::ceil(r / cell_));
-  for (int y = 0; y < static_cast<int>(ny_); ++y)
-    for (int x = 0; x < static_cast<int>(nx_); ++x) {
+  const int k = static_cast<int>(std::ceil(r / cell()));
+  for (int y = 0; y < static_cast<int>(height()); ++y)
+    for (int x = 0; x < static_cast<int>(width()); ++x) {
       const Vec2 c = centre(x, y);
-      if (c.x() < r || c.y() < r || c.x() > width_ - r || c.y() > height_ - r) blocked_[index(x, y)] = 1;
-      if (!obstacle_[index(x, y)]) continue;
+      if (c.x() < r || c.y() < r || c.x() > area_.width_m() - r || c.y() > area_.height_m() - r) blocked_[index(x, y)] = 1;
+      if (!obstacle(x, y)) continue;
       for (int dy = -k; dy <= k; ++dy)
         for (int dx = -k; dx <= k; ++dx)
-          if (inside(x + dx, y + dy) && std::hypot(dx, dy) * cell_ <= r) blocked_[index(x + dx, y + dy)] = 1;
+          if (inside(x + dx, y + dy) && std::hypot(dx, dy) * cell() <= r) blocked_[index(x + dx, y + dy)] = 1;
     }
 }
 
 std::vector<Vec2> OperatorGrid::path_to(const Vec2& from, const std::function<bool(int, int)>& goal,
                                         std::size_t max_cells, bool known_only) const {
   const auto [sx, sy] = cell_of(from);
-  const std::size_t n = static_cast<std::size_t>(nx_) * ny_;
+  const std::size_t n = static_cast<std::size_t>(width()) * height();
   std::vector<double> dist(n, std::numeric_limits<double>::infinity());
   std::vector<std::int32_t> prev(n, -1);
   using Item = std::pair<double, std::uint32_t>;
@@ -136,7 +65,7 @@ std::vector<Vec2> OperatorGrid::path_to(const Vec2& from, const std::function<bo
   open.push({0.0, start});
   std::size_t expanded = 0;
   static const int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
-  const double escape = inflation_ / cell_ + 1.0;  // in cells
+  const double escape = inflation_ / cell() + 1.0;  // in cells
   auto passable = [&](int x, int y) {
     if (!blocked(x, y)) return true;
     return !obstacle(x, y) && std::hypot(x - sx, y - sy) <= escape;
@@ -146,11 +75,11 @@ std::vector<Vec2> OperatorGrid::path_to(const Vec2& from, const std::function<bo
     open.pop();
     if (d > dist[i]) continue;
     ++expanded;
-    const int x = static_cast<int>(i % nx_), y = static_cast<int>(i / nx_);
+    const int x = static_cast<int>(i % width()), y = static_cast<int>(i / width());
     if (i != start && goal(x, y)) {
       std::vector<Vec2> path;
       for (std::int32_t c = static_cast<std::int32_t>(i); c != -1; c = prev[static_cast<std::size_t>(c)])
-        path.push_back(centre(c % static_cast<int>(nx_), c / static_cast<int>(nx_)));
+        path.push_back(centre(c % static_cast<int>(width()), c / static_cast<int>(width())));
       std::reverse(path.begin(), path.end());
       return path;
     }
@@ -196,7 +125,7 @@ std::vector<Vec2> OperatorGrid::route_clicks(const std::vector<Vec2>& path, doub
   std::vector<Vec2> out;
   if (path.empty()) return out;
   const auto [sx, sy] = cell_of(path.front());
-  const double escape = inflation_ / cell_ + 1.0;
+  const double escape = inflation_ / cell() + 1.0;
   auto passable = [&](int x, int y) {
     if (obstacle(x, y)) return false;
     if (std::hypot(x - sx, y - sy) <= escape) return true;  // the start zone, as in path_to()
@@ -204,7 +133,7 @@ std::vector<Vec2> OperatorGrid::route_clicks(const std::vector<Vec2>& path, doub
   };
   auto clear = [&](const Vec2& a, const Vec2& b) {
     const double d = (b - a).norm();
-    const int steps = std::max(1, static_cast<int>(std::ceil(d / (0.25 * cell_))));
+    const int steps = std::max(1, static_cast<int>(std::ceil(d / (0.25 * cell()))));
     for (int k = 0; k <= steps; ++k) {
       const auto [x, y] = cell_of(a + (b - a) * (static_cast<double>(k) / steps));
       if (!passable(x, y)) return false;

@@ -6,40 +6,45 @@
 #include <vector>
 
 #include "common/core/geometry.h"
+#include "common/core/searched_area.h"
 
 namespace usar::trials {
 
 /// What the simulated operator knows of the arena, on a coarse grid: cells the
 /// fleet's map shows as obstacles (grey or black), and the fleet's searched
 /// area: cells some robot's camera has swept (inside its field of view and
-/// range, with no known obstacle between), which is what the console's
-/// searched-area layer shows. Cells searched and not obstacles are "seen free":
-/// the only space the operator routes a robot through.
+/// range, with no known obstacle between), kept by the one SearchedArea
+/// (common/core/searched_area.h) the bridge publishes and the console draws.
+/// Cells searched and not obstacles are "seen free": the only space the
+/// operator routes a robot through.
 class OperatorGrid {
  public:
   OperatorGrid(double width_m, double height_m, double cell_m);
 
-  std::uint32_t width() const { return nx_; }
-  std::uint32_t height() const { return ny_; }
-  double cell() const { return cell_; }
-  bool inside(int x, int y) const { return x >= 0 && y >= 0 && x < static_cast<int>(nx_) && y < static_cast<int>(ny_); }
+  std::uint32_t width() const { return area_.width(); }
+  std::uint32_t height() const { return area_.height(); }
+  double cell() const { return area_.cell(); }
+  bool inside(int x, int y) const { return area_.inside(x, y); }
   /// Cell containing a world point (clamped into the grid).
-  std::pair<int, int> cell_of(const Vec2& p) const;
-  Vec2 centre(int x, int y) const { return {(x + 0.5) * cell_, (y + 0.5) * cell_}; }
+  std::pair<int, int> cell_of(const Vec2& p) const { return area_.cell_of(p); }
+  Vec2 centre(int x, int y) const { return area_.centre(x, y); }
 
-  void clear_obstacles();
-  void mark_obstacle(const Vec2& p);
+  /// The obstacle and searched layers (SearchedArea::look() updates both).
+  SearchedArea& area() { return area_; }
+  const SearchedArea& area() const { return area_; }
+  void clear_obstacles() { area_.clear_obstacles(); }
+  void mark_obstacle(const Vec2& p) { area_.mark_obstacle(p); }
   /// Clears the obstacle cells within `radius` of `p` (a robot's own body, which
   /// the other robots' lasers put on the map: the console draws it as a robot).
-  void clear_obstacles_near(const Vec2& p, double radius);
-  bool obstacle(int x, int y) const { return obstacle_[index(x, y)] != 0; }
+  void clear_obstacles_near(const Vec2& p, double radius) { area_.clear_obstacles_near(p, radius); }
+  bool obstacle(int x, int y) const { return area_.obstacle(x, y); }
   /// Marks every cell within `radius` of `p` explored.
-  void mark_explored(const Vec2& p, double radius);
-  /// Marks what a camera at `pose` sweeps: cells whose centre is within `range`
-  /// and +-`half_fov` of the heading, on a line of sight that no obstacle cell
-  /// blocks (the obstacle cell itself is seen). Returns how many cells were new.
-  std::size_t mark_view(const Pose2D& pose, double half_fov, double range);
-  bool explored(int x, int y) const { return explored_[index(x, y)] != 0; }
+  void mark_explored(const Vec2& p, double radius) { area_.mark_searched(p, radius); }
+  /// Marks what a camera at `pose` sweeps (SearchedArea::mark_view()). Returns how many cells were new.
+  std::size_t mark_view(const Pose2D& pose, double half_fov, double range) {
+    return area_.mark_view(pose, half_fov, range);
+  }
+  bool explored(int x, int y) const { return area_.searched(x, y); }
   double explored_fraction() const;
 
   /// Cells within `r` of an obstacle, or outside the arena margin, are not traversable
@@ -83,13 +88,10 @@ class OperatorGrid {
   std::size_t explored_cells() const;
 
  private:
-  /// Sets every cell of `layer` whose centre is within `radius` of `p`.
-  void set_within(std::vector<std::uint8_t>& layer, const Vec2& p, double radius, std::uint8_t value);
-  std::size_t index(int x, int y) const { return static_cast<std::size_t>(y) * nx_ + static_cast<std::size_t>(x); }
-  double width_, height_, cell_;
+  std::size_t index(int x, int y) const { return static_cast<std::size_t>(y) * width() + static_cast<std::size_t>(x); }
+  SearchedArea area_;
   double inflation_ = 0.0;  ///< the last inflate() radius
-  std::uint32_t nx_, ny_;
-  std::vector<std::uint8_t> obstacle_, explored_, blocked_;
+  std::vector<std::uint8_t> blocked_;
 };
 
 
