@@ -34,7 +34,7 @@ install(DIRECTORY config/ DESTINATION share/usar/trials FILES_MATCHING PATTERN "
 if(BUILD_TESTING)
   usar_gtest(trials_core_test SOURCES tests/planner_test.cpp tests/operator_test.cpp tests/metrics_test.cpp
              tests/alert_score_test.cpp tests/study_test.cpp tests/operator_console_test.cpp tests/study_run_test.cpp
-             tests/wilcoxon_test.cpp tests/operator_loop_test.cpp
+             tests/wilcoxon_test.cpp tests/operator_loop_test.cpp tests/searched_equality_test.cpp
              LINK trials_core trials_config)
 endif()
 if(BUILD_TESTING)

@@ -93,6 +93,7 @@ inline constexpr std::string_view kInterventionReplies = "rt/usar/intervention/r
 // HMI bridge (aggregation)
 inline constexpr std::string_view kFleet = "rt/usar/fleet";
 inline constexpr std::string_view kMergedMap = "rt/usar/merged_map";
+inline constexpr std::string_view kSearchedArea = "rt/usar/searched_area";
 inline constexpr std::string_view kVictimRegistry = "rt/usar/victim_registry";
 inline constexpr std::string_view kRegistryProgress = "rt/usar/victim_registry/progress";
 inline constexpr std::string_view kInteractions = "rt/usar/interactions";
@@ -185,6 +186,7 @@ inline constexpr TopicInfo kTopics[] = {
     {topic::kInterventionReplies, type::kCommandReply, Role::kReply},
     {topic::kFleet, type::kFleetState, Role::kState},
     {topic::kMergedMap, type::kMapUpdate, Role::kMap},
+    {topic::kSearchedArea, type::kMapUpdate, Role::kMap},
     {topic::kVictimRegistry, type::kVictimRecord, Role::kConfig, lockstep_qos::kRegistry},
     {topic::kRegistryProgress, type::kRegistryProgress, Role::kConfig},
     {topic::kInteractions, type::kInteractionCounts, Role::kState},

@@ -42,6 +42,16 @@ void read_bridge_config(MapReader& m, BridgeConfig& c) {
     r->get("burst", c.rate_limit.burst, Range{1.0, 1e6, "commands"});
     r->get("refusal_report_s", c.rate_limit.refusal_report_s, Range{0.01, 3600.0, "s"});
   }
+  if (auto a = m.map("searched")) {
+    a->get("cell_m", c.searched.cell_m, Range{0.01, 10.0, "m"});
+    a->get("camera_fov_deg", c.searched.camera_fov_deg, Range{1.0, 360.0, "deg"});
+    a->get("range_m", c.searched.range_m, Range{0.1, 100.0, "m"});
+  }
+  if (auto p = m.map("paths")) {
+    p->get("window_s", c.paths.window_s, Range{1.0, 86400.0, "s"});
+    p->get("spacing_m", c.paths.spacing_m, Range{0.0, 100.0, "m"});
+    p->get("max_points", c.paths.max_points, IntRange{2, 100000});
+  }
   m.get("journal_path", c.journal_path);
   m.get("journal_sync", c.journal_sync);
   m.get("journal_compact_kib", c.journal_compact_kib, IntRange{4, 1 << 30});

@@ -23,6 +23,21 @@ struct TlsConfig {
   std::string key_file;   ///< its private key
 };
 
+/// The fleet's searched area the bridge publishes (hmi.searched): the cameras' sweep over the
+/// robots' poses, occluded by the merged map's cells (common/core/searched_area.h).
+struct SearchedConfig {
+  double cell_m = 0.2;           ///< the layer's resolution
+  double camera_fov_deg = 90.0;  ///< the robots' camera field of view (sim.camera)
+  double range_m = 3.0;          ///< how far a camera searches: victims are told apart within 3 m (thesis 4.5.1)
+};
+
+/// Each robot's recent path (hmi.paths): a bounded, decimated polyline.
+struct PathsConfig {
+  double window_s = 60.0;   ///< sim seconds of path kept
+  double spacing_m = 0.1;   ///< a new point only this far from the last one
+  int max_points = 600;     ///< per robot, oldest dropped first
+};
+
 struct BridgeConfig {
   EndpointConfig foxglove{true, "127.0.0.1", 8765};  ///< Foxglove WebSocket protocol
   EndpointConfig http{true, "127.0.0.1", 8080};      ///< operator console (static files)
@@ -38,6 +53,8 @@ struct BridgeConfig {
   double victim_merge_distance_m = 0.5;              ///< candidates this close are the same victim
   double status_print_period_s = 5.0;                ///< one status line per robot in the log; 0 = off
   RateLimitConfig rate_limit;                        ///< operator commands per operator id (hmi.rate_limit)
+  SearchedConfig searched;                           ///< the searched-area layer (rt/usar/searched_area)
+  PathsConfig paths;                                 ///< the robots' recent paths (the Foxglove scene)
   /// The bridge's journal (victim registry, interaction counts, command ids):
   /// relative to the working directory; empty = none (they do not survive a restart).
   std::string journal_path = "run/bridge.journal";

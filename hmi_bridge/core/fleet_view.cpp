@@ -19,11 +19,7 @@ void FleetView::update_status(const RobotStatus& s, std::chrono::steady_clock::t
   r.status = s;
   r.has_status = true;
   r.last_status = now;
-  auto& p = paths_[s.robot_id];
-  if (p.empty() || (p.back() - s.pose.position()).norm() >= 0.1) {
-    p.push_back(s.pose.position());
-    if (p.size() > 20000) p.erase(p.begin(), p.begin() + 10000);  // keep memory bounded on long shifts
-  }
+  paths_.add(s.robot_id, s.stamp, s.pose.position());
 }
 
 void FleetView::update_attention(const std::string& id, Attention a, const std::string& message, int open_alerts) {
@@ -34,10 +30,11 @@ void FleetView::update_attention(const std::string& id, Attention a, const std::
   r.open_alerts = open_alerts;
 }
 
-const std::vector<Vec2>& FleetView::path(const std::string& id) const {
-  static const std::vector<Vec2> kEmpty;
-  auto it = paths_.find(id);
-  return it == paths_.end() ? kEmpty : it->second;
+std::vector<Pose2D> FleetView::poses() const {
+  std::vector<Pose2D> out;
+  for (const auto& [id, r] : robots_)
+    if (r.has_status) out.push_back(r.status.pose);
+  return out;
 }
 
 bool FleetView::online(const std::string& id, std::chrono::steady_clock::time_point now,

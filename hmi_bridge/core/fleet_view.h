@@ -8,7 +8,9 @@
 #include "common/core/geometry.h"
 #include "common/core/robot_status.h"
 #include "common/core/sim_time.h"
+#include "hmi_bridge/core/bridge_config.h"
 #include "hmi_bridge/core/foxglove/viz.h"
+#include "hmi_bridge/core/searched_layer.h"
 
 namespace usar::bridge {
 
@@ -29,14 +31,19 @@ struct RobotSummary {
 };
 
 /// Fleet aggregation: the latest summary of every robot, plus each robot's
-/// travelled path (subsampled) for the console and visualisation.
+/// recent path (RecentPaths: hmi.paths) for the console and visualisation.
 class FleetView {
  public:
+  explicit FleetView(PathsConfig paths = {}) : paths_(paths) {}
   /// Applies a status; keeps attention and alert counts.
   void update_status(const RobotStatus& s, std::chrono::steady_clock::time_point now);
   void update_attention(const std::string& robot_id, Attention a, const std::string& message, int open_alerts);
   const std::map<std::string, RobotSummary>& robots() const { return robots_; }
-  const std::vector<Vec2>& path(const std::string& robot_id) const;
+  /// The robot's recent path, oldest first.
+  std::vector<Vec2> path(const std::string& robot_id) const { return paths_.positions(robot_id); }
+  const RecentPaths& paths() const { return paths_; }
+  /// The pose of every robot with a status, by robot id.
+  std::vector<Pose2D> poses() const;
   /// A robot is online while its status is younger than `timeout`.
   bool online(const std::string& robot_id, std::chrono::steady_clock::time_point now,
               std::chrono::steady_clock::duration timeout) const;
@@ -48,7 +55,7 @@ class FleetView {
 
  private:
   std::map<std::string, RobotSummary> robots_;
-  std::map<std::string, std::vector<Vec2>> paths_;
+  RecentPaths paths_;
 };
 
 }  // namespace usar::bridge

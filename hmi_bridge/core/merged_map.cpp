@@ -129,6 +129,15 @@ foxglove::GridImage MergedMap::display(Tick now, double resolution) const {
   return img;
 }
 
+std::vector<Vec2> shown_cell_centres(const foxglove::GridImage& img) {
+  std::vector<Vec2> out;
+  for (std::uint32_t y = 0; y < img.height; ++y)
+    for (std::uint32_t x = 0; x < img.width; ++x)
+      if (img.classes[y * img.width + x] >= 1)
+        out.push_back({img.origin_x + (x + 0.5) * img.resolution, img.origin_y + (y + 0.5) * img.resolution});
+  return out;
+}
+
 std::int8_t ros_occupancy(std::uint8_t display_class) {
   return display_class == 2 ? 100 : display_class == 1 ? 50 : -1;
 }

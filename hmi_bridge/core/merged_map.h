@@ -91,6 +91,11 @@ class MergedMap {
   std::vector<std::uint32_t> visible_;  ///< cells that may be above -1 (for snapshots)
 };
 
+/// World positions (m) of the centres of the cells `img` shows grey or black, row by row from
+/// the lower-left corner: the obstacles a person reads off the map at the image's resolution
+/// (the searched-area layer's occluders, the simulated operator's planning grid).
+std::vector<Vec2> shown_cell_centres(const foxglove::GridImage& img);
+
 /// The ROS 2 OccupancyGrid value of a display class (MergedMap::display()): -1 unknown,
 /// 50 grey (seen, not yet confirmed), 100 black.
 std::int8_t ros_occupancy(std::uint8_t display_class);

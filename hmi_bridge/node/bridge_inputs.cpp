@@ -60,6 +60,7 @@ void BridgeInputs::subscribe_world() {
     std::vector<std::string> robots;
     for (const auto& r : m.robots()) robots.push_back(r.robot_id());
     t_.commands.set_world(m.width(), m.height(), robots);
+    t_.maps.set_arena(m.width(), m.height());
     t_.console.forward_raw(kChWorld, m.cdr, false, "world");
   });
   raw_reader<msg::RobotStatus_PubSubType>(dds::topic::kStatus, [this](const dds::WithCdr<msg::RobotStatus_>& s) {

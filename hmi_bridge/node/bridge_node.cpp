@@ -33,7 +33,7 @@ struct BridgeNode::Impl {
   SimClock clock;
   ConsoleServer console{profile, clock};
   CommandPath commands{profile, participant, clock, console};
-  FleetMonitor fleet{participant, console};
+  FleetMonitor fleet{participant, console, profile.hmi.paths};
   MergedMapPublisher maps{profile, participant, clock, console};
   ClientCommands client_commands{profile, commands, console};
   std::unique_ptr<BridgeInputs> inputs;
@@ -43,7 +43,7 @@ struct BridgeNode::Impl {
     console.start({[this](std::uint64_t client, const foxglove::ClientChannel& ch, std::string_view payload) {
                      client_commands.on_message(client, ch, payload);
                    },
-                   [this](std::uint64_t client) { maps.send_snapshot(client); }});
+                   [this](std::uint64_t client, std::uint32_t channel) { maps.send_snapshot(client, channel); }});
     inputs = std::make_unique<BridgeInputs>(profile, participant,
                                             BridgeInputs::Targets{clock, console, commands, fleet, maps});
     // After the candidates reader: a lockstep controller that sees the progress writer matched
@@ -72,7 +72,7 @@ struct BridgeNode::Impl {
                                                           fleet.robot_viz(now, s.controlled_robot), s.victims));
     if (work.tf && console.has_subscribers(kChVizTf))
       console.publish(kChVizTf, foxglove::frame_transforms(s.clock.time, frame, fleet.robot_viz(now, s.controlled_robot)));
-    if (work.merged_map) maps.publish(now, s.clock, work.map_image);
+    if (work.merged_map) maps.publish(now, s.clock, work.map_image, fleet.poses());
   }
 
   void run(double max_wall_s) {

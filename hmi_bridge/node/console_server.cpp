@@ -67,10 +67,10 @@ void ConsoleServer::start(Handlers handlers) {
   if (!profile_.hmi.foxglove.enabled) return;
   WsServer::Callbacks cb;
   cb.on_client_message = std::move(handlers.on_message);
-  cb.on_subscribe = [this, on_map = std::move(handlers.on_merged_map_subscribe)](std::uint64_t client,
-                                                                                   std::uint32_t channel) {
-    if (channel == kChMergedMap) {
-      on_map(client);
+  cb.on_subscribe = [this, on_map = std::move(handlers.on_map_subscribe)](std::uint64_t client,
+                                                                           std::uint32_t channel) {
+    if (channel == kChMergedMap || channel == kChSearchedArea) {
+      on_map(client, channel);
       return;
     }
     cache_.send_to(*ws_, client, channel, clock_.ts());
@@ -114,6 +114,7 @@ std::vector<foxglove::Channel> ConsoleServer::channels() {
       cdr(kChMapUpdates, topic::kMapUpdates, type::kMapUpdate),
       cdr(kChMergedMap, topic::kMergedMap, type::kMapUpdate),
       cdr(kChServices, topic::kServiceStates, type::kServiceState),
+      cdr(kChSearchedArea, topic::kSearchedArea, type::kMapUpdate),
       viz(kChVizScene, "/viz/scene", "foxglove.SceneUpdate"),
       viz(kChVizMap, "/viz/map", "foxglove.Grid"),
       viz(kChVizTf, "/viz/tf", "foxglove.FrameTransforms"),

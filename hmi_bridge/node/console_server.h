@@ -35,6 +35,7 @@ enum : std::uint32_t {
   kChMapUpdates,
   kChMergedMap,
   kChServices,
+  kChSearchedArea,
   kChVizScene = 100,
   kChVizTf,
   kChVizMap,
@@ -50,8 +51,8 @@ class ConsoleServer {
   struct Handlers {
     /// A client message on one of its advertised channels (the I/O thread).
     std::function<void(std::uint64_t client, const foxglove::ClientChannel& ch, std::string_view payload)> on_message;
-    /// A client subscribed to kChMergedMap: send it the whole map (publish_to()).
-    std::function<void(std::uint64_t client)> on_merged_map_subscribe;
+    /// A client subscribed to kChMergedMap or kChSearchedArea: send it the whole layer (publish_to()).
+    std::function<void(std::uint64_t client, std::uint32_t channel)> on_map_subscribe;
   };
 
   ConsoleServer(const Profile& profile, const SimClock& clock);

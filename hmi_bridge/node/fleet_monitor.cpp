@@ -5,8 +5,8 @@
 
 namespace usar::bridge {
 
-FleetMonitor::FleetMonitor(dds::Participant& participant, ConsoleServer& console)
-    : console_(console), writer_(participant, dds::topic::kFleet) {}
+FleetMonitor::FleetMonitor(dds::Participant& participant, ConsoleServer& console, PathsConfig paths)
+    : console_(console), writer_(participant, dds::topic::kFleet), fleet_(paths) {}
 
 void FleetMonitor::update_status(const RobotStatus& s, Clock::time_point now) {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -35,6 +35,11 @@ void FleetMonitor::publish(Clock::time_point now, SimClock::Now clock, const std
 std::vector<foxglove::RobotViz> FleetMonitor::robot_viz(Clock::time_point now, const std::string& controlled) const {
   std::lock_guard<std::mutex> lock(mutex_);
   return fleet_.viz(now, controlled);
+}
+
+std::vector<Pose2D> FleetMonitor::poses() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return fleet_.poses();
 }
 
 std::vector<std::string> FleetMonitor::status_lines() const {

@@ -22,7 +22,7 @@ class FleetMonitor {
  public:
   using Clock = std::chrono::steady_clock;
 
-  FleetMonitor(dds::Participant& participant, ConsoleServer& console);
+  FleetMonitor(dds::Participant& participant, ConsoleServer& console, PathsConfig paths = {});
 
   void update_status(const RobotStatus& s, Clock::time_point now);
   void update_attention(const std::string& robot_id, Attention a, const std::string& message, int open_alerts);
@@ -30,6 +30,8 @@ class FleetMonitor {
   void publish(Clock::time_point now, SimClock::Now clock, const std::string& controlled);
   /// The robots with a status, for the Foxglove scene and transforms.
   std::vector<foxglove::RobotViz> robot_viz(Clock::time_point now, const std::string& controlled) const;
+  /// The pose of every robot with a status (the searched area's cameras).
+  std::vector<Pose2D> poses() const;
   /// One log line per robot (FleetView::status_lines()).
   std::vector<std::string> status_lines() const;
 

@@ -22,7 +22,9 @@ MergedMapPublisher::MergedMapPublisher(const Profile& profile, dds::Participant&
       clock_(clock),
       console_(console),
       writer_(participant, dds::topic::kMergedMap, asynchronous()),
-      merged_(profile.controller.map.black_threshold) {
+      searched_writer_(participant, dds::topic::kSearchedArea, asynchronous()),
+      merged_(profile.controller.map.black_threshold),
+      searched_(profile.hmi.searched) {
   if (profile.ros2.enabled)
     ros_map_ = std::make_unique<dds::Writer<nav_msgs::msg::dds_::OccupancyGrid_PubSubType>>(participant, dds::topic::kRosMap);
 }
@@ -38,12 +40,24 @@ bool MergedMapPublisher::receive(const std::string& source, const GridGeometry& 
   return true;
 }
 
+void MergedMapPublisher::set_arena(double width_m, double height_m) {
+  std::lock_guard<std::mutex> lock(inbox_mutex_);
+  arena_ = std::make_pair(width_m, height_m);
+}
+
 void MergedMapPublisher::merge_inbox() {
   std::uint64_t dropped = 0;
+  std::optional<std::pair<double, double>> arena;
   {
     std::lock_guard<std::mutex> lock(inbox_mutex_);
     merging_.swap(inbox_);
     std::swap(dropped, inbox_dropped_);
+    arena = arena_;
+  }
+  if (arena) {
+    const auto before = searched_.geometry();
+    searched_.set_arena(arena->first, arena->second);
+    if (!before || !(*before == *searched_.geometry())) searched_full_ = true;  // a new layer: start with a snapshot
   }
   if (dropped > 0) log::warn("hmi") << dropped << " map updates dropped: more than " << kMaxInbox << " waited to be merged";
   for (const auto& u : merging_)
@@ -67,20 +81,43 @@ void MergedMapPublisher::message(bool full, std::uint32_t seq, Tick tick, usar_m
     merged_.take_changes(tick, out.cells(), out.values());
 }
 
-void MergedMapPublisher::publish(Clock::time_point now, SimClock::Now clock, bool image) {
+void MergedMapPublisher::publish(Clock::time_point now, SimClock::Now clock, bool image,
+                                 const std::vector<Pose2D>& poses) {
   std::lock_guard<std::mutex> lock(mutex_);  // held until the sample is sent (see send_snapshot)
   merge_inbox();
-  if (!merged_.geometry()) return;
   const bool full = full_snapshot_due(now - last_snapshot_, profile_.hmi.map_snapshot_period_s);
   if (full) last_snapshot_ = now;
-  // seq counts published samples only (map.idl: a gap means a lost sample, resync).
-  message(full, seq_ + 1, clock.tick, sample_);
-  if (full || !sample_.cells().empty()) {
-    ++seq_;
-    writer_.write(sample_);
-    console_.forward<usar_msgs::msg::dds_::MapUpdate_PubSubType>(kChMergedMap, sample_, false);
+  if (merged_.geometry()) {
+    // seq counts published samples only (map.idl: a gap means a lost sample, resync).
+    message(full, seq_ + 1, clock.tick, sample_);
+    if (full || !sample_.cells().empty()) {
+      ++seq_;
+      writer_.write(sample_);
+      console_.forward<usar_msgs::msg::dds_::MapUpdate_PubSubType>(kChMergedMap, sample_, false);
+    }
+    if (image) publish_images(clock);
   }
-  if (image) publish_images(clock);
+  if (!searched_.geometry()) return;
+  searched_.look(merged_, clock.tick, poses);
+  const bool searched_full = full || searched_full_;
+  searched_full_ = false;
+  searched_message(searched_full, searched_seq_ + 1, clock.tick, sample_);
+  if (searched_full || !sample_.cells().empty()) {
+    ++searched_seq_;
+    searched_writer_.write(sample_);
+    console_.forward<usar_msgs::msg::dds_::MapUpdate_PubSubType>(kChSearchedArea, sample_, false);
+  }
+}
+
+void MergedMapPublisher::searched_message(bool full, std::uint32_t seq, Tick tick,
+                                          usar_msgs::msg::dds_::MapUpdate_& out) {
+  out.source("searched");
+  out.tick(tick);
+  out.seq(seq);
+  out.full_snapshot(full);
+  out.info(dds::to_msg(*searched_.geometry()));
+  searched_.take_changes(out.cells(), out.values());
+  if (full) searched_.snapshot(out.cells(), out.values());
 }
 
 void MergedMapPublisher::publish_images(SimClock::Now clock) {
@@ -104,13 +141,24 @@ void MergedMapPublisher::publish_images(SimClock::Now clock) {
   ros_map_->write(g);
 }
 
-void MergedMapPublisher::send_snapshot(std::uint64_t client) {
+void MergedMapPublisher::send_snapshot(std::uint64_t client, std::uint32_t channel) {
   // Numbered like the last broadcast, so the next broadcast (+1) follows it for this client and
   // the others see no gap; the updates still in the inbox follow in that broadcast.
   std::lock_guard<std::mutex> lock(mutex_);
   usar_msgs::msg::dds_::MapUpdate_ m;
-  message(true, seq_, clock_.now().tick, m);
-  console_.publish_to(client, kChMergedMap, to_cdr<usar_msgs::msg::dds_::MapUpdate_PubSubType>(m));
+  if (channel == kChSearchedArea) {
+    if (!searched_.geometry()) return;
+    m.source("searched");
+    m.tick(clock_.now().tick);
+    m.seq(searched_seq_);
+    m.full_snapshot(true);
+    m.info(dds::to_msg(*searched_.geometry()));
+    // Cells searched since the last broadcast are in it too: the next broadcast repeats them (harmless).
+    searched_.snapshot(m.cells(), m.values());
+  } else {
+    message(true, seq_, clock_.now().tick, m);
+  }
+  console_.publish_to(client, channel, to_cdr<usar_msgs::msg::dds_::MapUpdate_PubSubType>(m));
 }
 
 }  // namespace usar::bridge

@@ -13,6 +13,7 @@
 #include "common/core/log.h"
 #include "common/dds/endpoint.h"
 #include "hmi_bridge/core/merged_map.h"
+#include "hmi_bridge/core/searched_layer.h"
 #include "hmi_bridge/node/console_server.h"
 #include "hmi_bridge/node/sim_clock.h"
 #include "system/profile/profile.h"
@@ -21,7 +22,9 @@ namespace usar::bridge {
 
 /// The fleet's merged map: the robots' map updates queue here (a DDS thread only appends), the
 /// periodic thread merges them and publishes the merged map's changes (rt/usar/map/merged, the
-/// console) and, at 1 Hz, the Foxglove grid and rt/map; a WebSocket client that subscribes late
+/// console) and, at 1 Hz, the Foxglove grid and rt/map; at the same rate as the map's changes,
+/// the fleet's searched area (SearchedLayer: the robots' poses and this map) on
+/// rt/usar/searched_area and the console's channel; a WebSocket client that subscribes late
 /// gets the whole map, numbered so the next broadcast follows it. Thread-safe. Two locks of its
 /// own: `mutex_` (the map and its numbering, held while a broadcast or snapshot goes out, so the
 /// two stay in order) and, inside it or alone, `inbox_mutex_` (the queue, taken by the DDS
@@ -41,11 +44,15 @@ class MergedMapPublisher {
   /// queue is full: the periodic thread is stalled).
   bool receive(const std::string& source, const GridGeometry& geometry, Tick tick, std::vector<std::uint32_t> cells,
                std::vector<std::int8_t> values);
+  /// The world's arena (m): the searched area covers it (a DDS thread).
+  void set_arena(double width_m, double height_m);
   /// Merges what arrived and publishes the changes as of `clock`, a full snapshot every
   /// hmi.map_snapshot_period_s; `image`: also the Foxglove grid and rt/map (the periodic thread).
-  void publish(Clock::time_point now, SimClock::Now clock, bool image);
-  /// Sends the whole merged map to WebSocket `client` (it just subscribed to kChMergedMap).
-  void send_snapshot(std::uint64_t client);
+  /// Then the searched area, after a look from `poses` (every robot with a status).
+  void publish(Clock::time_point now, SimClock::Now clock, bool image, const std::vector<Pose2D>& poses);
+  /// Sends the whole merged map (kChMergedMap) or searched area (kChSearchedArea) to WebSocket
+  /// `client` (it just subscribed to `channel`).
+  void send_snapshot(std::uint64_t client, std::uint32_t channel);
 
  private:
   struct PendingUpdate {
@@ -60,11 +67,15 @@ class MergedMapPublisher {
   void merge_inbox();  // caller holds mutex_
   void message(bool full, std::uint32_t seq, Tick tick, usar_msgs::msg::dds_::MapUpdate_& out);  // caller holds mutex_
   void publish_images(SimClock::Now clock);  // caller holds mutex_
+  /// The searched area as a MapUpdate_ numbered `seq` (source "searched", every value 1): the
+  /// cells searched since the last one, or all of them.
+  void searched_message(bool full, std::uint32_t seq, Tick tick, usar_msgs::msg::dds_::MapUpdate_& out);  // caller holds mutex_
 
   const Profile& profile_;
   const SimClock& clock_;
   ConsoleServer& console_;
   dds::Writer<usar_msgs::msg::dds_::MapUpdate_PubSubType> writer_;
+  dds::Writer<usar_msgs::msg::dds_::MapUpdate_PubSubType> searched_writer_;
   std::unique_ptr<dds::Writer<nav_msgs::msg::dds_::OccupancyGrid_PubSubType>> ros_map_;
 
   std::mutex mutex_;
@@ -72,6 +83,10 @@ class MergedMapPublisher {
   std::uint32_t seq_ = 0;  ///< of the last published sample
   Clock::time_point last_snapshot_ = Clock::now();
   usar_msgs::msg::dds_::MapUpdate_ sample_;  ///< the periodic thread's sample, reused
+  SearchedLayer searched_;
+  std::uint32_t searched_seq_ = 0;  ///< of the last published searched-area sample
+  bool searched_full_ = true;       ///< the next searched-area sample is a snapshot
+  std::optional<std::pair<double, double>> arena_;  ///< set by a DDS thread (inbox_mutex_), used by the periodic one
   std::vector<PendingUpdate> merging_;
   log::Throttle bad_input_log_{std::chrono::seconds(10)};  ///< reports of bad map updates, per source
 

@@ -28,7 +28,7 @@ add_custom_target(usar_npm ALL DEPENDS ${npm_stamp})
 set(console_sources
   src/index.html src/login.html src/styles.css src/main.js
   src/core/cdr_peek.js src/core/commands.js src/core/enums.js src/core/geometry.js src/core/models.js
-  src/core/occupancy.js src/core/store.js src/core/view.js
+  src/core/occupancy.js src/core/searched.js src/core/store.js src/core/view.js
   src/net/connection.js
   src/ui/alerts_panel.js src/ui/behaviour_panel.js src/ui/charts_panel.js src/ui/command_log.js
   src/ui/control_panel.js src/ui/dom.js src/ui/joystick_pad.js src/ui/keyboard.js src/ui/map_layers.js

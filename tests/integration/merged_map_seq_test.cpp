@@ -4,7 +4,9 @@
 // really lost a sample.
 #include <gtest/gtest.h>
 #include <usar_idl/fleetPubSubTypes.h>
+#include <usar_idl/controlPubSubTypes.h>
 #include <usar_idl/mapPubSubTypes.h>
+#include <usar_idl/simPubSubTypes.h>
 
 #include <algorithm>
 #include <vector>
@@ -68,6 +70,71 @@ TEST(MergedMapSeq, ConsecutiveAcrossQuietPeriods) {
   for (std::size_t i = 1; i < got.size(); ++i) {
     EXPECT_EQ(got[i].seq(), got[i - 1].seq() + 1) << "sample " << i << " of " << got.size();
     EXPECT_EQ(got[i].source(), "merged");
+  }
+}
+
+// The fleet's searched area over DDS (rt/usar/searched_area): the bridge sweeps a robot's camera
+// wedge from its status over the world's arena, occluded by the merged map's cells.
+TEST(SearchedAreaTopic, TheBridgePublishesWhatARobotsCameraSweptBehindNoWall) {
+  std::vector<std::string> common{"--profile", "default"};
+  for (const auto& o : testing::port_overrides()) common.push_back(o);
+  Process bridge("searched_bridge", "usar_bridge", common);
+  const Profile profile = load_profile("default");
+  dds::Participant p(profile.dds, profile.qos, profile.time_scale(), "searched_test");
+  All<msg::MapUpdate_PubSubType> searched(p, dds::topic::kSearchedArea);
+  dds::Writer<msg::WorldInfo_PubSubType> world(p, dds::topic::kWorldInfo);
+  dds::Writer<msg::RobotStatus_PubSubType> status(p, dds::topic::kStatus);
+  dds::Writer<msg::MapUpdate_PubSubType> robot_map(p, dds::topic::kMapUpdates);
+  ASSERT_TRUE(wait_until([&] { return world.matched() > 0 && status.matched() > 0 && robot_map.matched() > 0 &&
+                                      searched.matched() > 0; },
+                         kEventDeadline))
+      << bridge.output();
+  msg::WorldInfo_ w;
+  w.width(10.0);
+  w.height(10.0);
+  msg::RobotInfo_ ri;
+  ri.robot_id("robot_1");
+  w.robots({ri});
+  world.write(w);
+  // A wall 1 m ahead of the robot, above its axis: it hides the cells behind it, not those below.
+  msg::MapUpdate_ u;
+  u.source("robot_1");
+  u.info().resolution(0.1f);
+  u.info().width(100);
+  u.info().height(100);
+  u.tick(1);
+  u.seq(0);
+  u.full_snapshot(true);
+  for (int y = 52; y <= 70; ++y) {
+    u.cells().push_back(static_cast<std::uint32_t>(y * 100 + 60));
+    u.values().push_back(21);
+  }
+  robot_map.write(u);
+  msg::RobotStatus_ s;
+  s.robot_id("robot_1");
+  s.tick(1);
+  s.pose().x(5.0);
+  s.pose().y(5.0);
+  s.pose().theta(0.3);  // looking a little up, past the wall's lower end and at it
+  // The layer: 0.2 m cells over the 10 m arena (hmi.searched.cell_m); cell (x, y) is y * 50 + x.
+  auto cell = [](double x, double y) { return static_cast<std::uint32_t>(static_cast<int>(y / 0.2) * 50 + static_cast<int>(x / 0.2)); };
+  auto searched_cell = [&](std::uint32_t c) {
+    for (const auto& m : searched.get())
+      if (std::find(m.cells().begin(), m.cells().end(), c) != m.cells().end()) return true;
+    return false;
+  };
+  const std::uint32_t open = cell(7.3, 5.1), hidden = cell(7.5, 6.3), wall = cell(6.05, 5.9);
+  ASSERT_TRUE(wait_until([&] {
+    status.write(s);  // statuses come at 10 Hz; the bridge looks at its 5 Hz map period
+    return searched_cell(open) && searched_cell(wall);
+  }, kEventDeadline)) << searched.size() << " searched-area samples\n" << bridge.output();
+  EXPECT_FALSE(searched_cell(hidden)) << "behind the wall";
+  const auto got = searched.get();
+  EXPECT_TRUE(got.front().full_snapshot()) << "a new layer starts with a snapshot";
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].source(), "searched");
+    EXPECT_EQ(got[i].info().width(), 50u);
+    if (i > 0) EXPECT_EQ(got[i].seq(), got[i - 1].seq() + 1);
   }
 }
 

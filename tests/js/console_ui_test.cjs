@@ -241,6 +241,35 @@ async function main() {
     await page.keyboard.press("Escape");
     await redrawn(page);
     assert.deepStrictEqual(await pixelAt(page, 4.01, 4.01), [0, 0, 0], "map layer on again");
+    // ---- searched area: drawn from the bridge's layer, on by default, under the map's cells
+    assert.ok(await page.isChecked("#layers-menu input[data-layer='searched']"), "the searched layer is on by default");
+    const unsearched = await pixelAt(page, 3.3, 4.3);
+    // The bridge's layer: 0.2 m cells over a 20 m arena; cells (15..21, 20..22) = x 3.0 .. 4.4, y 4.0 .. 4.6 m.
+    const swept = [];
+    for (let ix = 15; ix < 22; ix++) for (let iy = 20; iy < 23; iy++) swept.push([ix, iy, 1]);
+    const layer = { width: 100, height: 100, resolution: 0.2, source: "searched" };
+    bridge.publish("rt/usar/searched_area", fx.mapUpdate(0, tick, swept, { snapshot: true, ...layer }));
+    await waitInPage(page, "the searched area", () => window.usarConsole.store.searched.count === 21, null, W);
+    await redrawn(page);
+    const SEARCHED = [214, 235, 247];
+    assert.deepStrictEqual(await pixelAt(page, 3.3, 4.3), SEARCHED, "a searched cell is pale blue");
+    assert.notDeepStrictEqual(unsearched, SEARCHED, "control: the same cell before the layer said searched");
+    assert.deepStrictEqual(await pixelAt(page, 4.7, 4.3), unsearched, "an unsearched cell keeps the arena's colour");
+    assert.deepStrictEqual(await pixelAt(page, 4.01, 4.01), [0, 0, 0], "the map's cells are drawn over it");
+    bridge.publish("rt/usar/searched_area", fx.mapUpdate(1, tick, [[23, 21, 1]], layer));
+    await waitInPage(page, "a newly searched cell", () => window.usarConsole.store.searched.count === 22, null, W);
+    await redrawn(page);
+    assert.deepStrictEqual(await pixelAt(page, 4.7, 4.3), SEARCHED, "an increment adds its cell");
+    await page.click("#layers-button");
+    await page.uncheck("#layers-menu input[data-layer='searched']");
+    await redrawn(page);
+    assert.deepStrictEqual(await pixelAt(page, 3.3, 4.3), unsearched, "searched layer off");
+    await page.check("#layers-menu input[data-layer='searched']");
+    await page.keyboard.press("Escape");
+    await redrawn(page);
+    assert.deepStrictEqual(await pixelAt(page, 3.3, 4.3), SEARCHED, "searched layer on again");
+    assert.match(await page.textContent("#map-status"), /searched 0\.9 m²/);
+
     // A lost update: the map says it waits for a snapshot.
     bridge.publish("rt/usar/merged_map", fx.mapUpdate(5, tick, [[270, 200, 21]]));
     await page.waitForFunction(() => /waiting for a snapshot/.test(document.getElementById("map-status").textContent), null,

@@ -119,6 +119,34 @@ function pixel(map, ix, iy) {
   return null;
 }
 
+test("the searched area takes the bridge's cells, only grows and lists what to upload", async () => {
+  const { SearchedArea } = await load("searched.js");
+  const a = new SearchedArea();
+  const info = { resolution: 0.2, width: 100, height: 50, origin_x: 0, origin_y: 0 };
+  const sample = (seq, cells, full = false) => ({ source: "searched", seq, full_snapshot: full, info, tick: 1n,
+    cells: Uint32Array.from(cells), values: Int8Array.from(cells.map(() => 1)) });
+  assert.strictEqual(a.apply(sample(0, [0, 101, 4999], true)), true);
+  assert.strictEqual(a.count, 3);
+  assert.deepStrictEqual(a.pending, [0, 101, 4999]);
+  assert.strictEqual(a.searchedAt(0.3, 0.3), true, "cell (1, 1)");
+  assert.strictEqual(a.searchedAt(0.5, 0.3), false, "cell (2, 1) was not searched");
+  assert.strictEqual(a.searchedAt(19.9, 9.9), true, "the last cell");
+  assert.strictEqual(a.searchedAt(-0.1, 0.1), false, "outside");
+  a.pending = [];
+  a.apply(sample(1, [101, 102, 5000]));  // one repeat, one new, one outside the grid
+  assert.strictEqual(a.count, 4);
+  assert.deepStrictEqual(a.pending, [102], "only the new cell is uploaded");
+  assert.ok(Math.abs(a.area() - 4 * 0.04) < 1e-12);
+  a.apply(sample(5, [103]));
+  assert.strictEqual(a.gaps, 1, "a lost sample is counted; the next snapshot heals it");
+  a.apply(sample(6, [0, 101, 102, 103, 4999], true));
+  assert.strictEqual(a.count, 5);
+  assert.strictEqual(a.apply({ ...sample(7, [1]), info: { ...info, width: 0 } }), false, "an unusable geometry");
+  a.apply({ ...sample(8, [7]), info: { ...info, width: 10, height: 10 } });
+  assert.strictEqual(a.count, 1, "a new geometry starts the layer afresh");
+  assert.strictEqual(a.resetPending, true);
+});
+
 test("the occupancy map shades cells as the thesis says and only touches what changed", async () => {
   const { OccupancyMap, shadeOf } = await load("occupancy.js");
   assert.deepStrictEqual([-1, 0, 1, 19, 20, 21].map((v) => shadeOf(v)), [0, 0, 1, 1, 2, 2]);

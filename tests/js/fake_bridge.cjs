@@ -35,6 +35,7 @@ const CHANNELS = {
   "rt/usar/operator/replies": ["CommandReply_", null],
   "rt/usar/map_updates": ["MapUpdate_", null],
   "rt/usar/merged_map": ["MapUpdate_", null],
+  "rt/usar/searched_area": ["MapUpdate_", null],
 };
 
 /** The IDL bundle the real bridge advertises, read from the generated source. */
@@ -260,9 +261,10 @@ function victim(id, x, y, label = 0) {
 }
 
 /** A MapUpdate_ of the merged map: cells as [[ix, iy, value], ...]. */
-function mapUpdate(seq, tick, cells, { snapshot = false, width = 1000, height = 1000, resolution = 0.02 } = {}) {
+function mapUpdate(seq, tick, cells, { snapshot = false, width = 1000, height = 1000, resolution = 0.02,
+  source = "merged" } = {}) {
   return {
-    source: "merged", tick: BigInt(tick), seq, full_snapshot: snapshot,
+    source, tick: BigInt(tick), seq, full_snapshot: snapshot,
     info: { resolution, width, height, origin_x: 0, origin_y: 0 },
     cells: Uint32Array.from(cells.map(([ix, iy]) => iy * width + ix)),
     values: Int8Array.from(cells.map(([, , v]) => v)),

@@ -94,13 +94,7 @@ OperatorView OperatorConsole::view(double cell_m, const std::string& attended) c
   }
   for (const auto& [id, a] : alerts_) v.open_alerts.push_back(a);
   for (const auto& [id, vv] : victims_) v.victims.push_back(vv);
-  if (map_->geometry()) {
-    const auto img = map_->display(map_tick_, cell_m);
-    for (std::uint32_t y = 0; y < img.height; ++y)
-      for (std::uint32_t x = 0; x < img.width; ++x)
-        if (img.classes[y * img.width + x] >= 1)
-          v.obstacles.push_back({img.origin_x + (x + 0.5) * img.resolution, img.origin_y + (y + 0.5) * img.resolution});
-  }
+  if (map_->geometry()) v.obstacles = bridge::shown_cell_centres(map_->display(map_tick_, cell_m));
   const auto b = blobs_.find(attended);
   if (b != blobs_.end()) v.attended_blobs = b->second;
   return v;

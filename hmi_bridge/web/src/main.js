@@ -140,6 +140,7 @@ async function main() {
   conn.want("rt/usar/interactions", (m) => store.onInteractions(m));
   conn.want("rt/usar/operator/replies", (m) => commands.onReply(m));
   conn.want("rt/usar/merged_map", (m) => store.onMapUpdate(m));
+  conn.want("rt/usar/searched_area", (m) => store.onSearchedUpdate(m));
   conn.want("rt/usar/launch/services", (m) => store.onService(m));
   conn.start();
 

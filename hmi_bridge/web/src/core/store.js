@@ -3,6 +3,7 @@
 // touches the DOM.
 
 import { OccupancyMap } from "./occupancy.js";
+import { SearchedArea } from "./searched.js";
 import { AlertTracker, PathTrack, Series, seconds } from "./models.js";
 
 function naturalCompare(a, b) {
@@ -23,6 +24,7 @@ export class Store {
     this.victims = new Map();  // victim id -> VictimRecord_
     this.interactions = new Map();  // operator id -> InteractionCounts_
     this.map = new OccupancyMap();
+    this.searched = new SearchedArea();
     this.series = new Series(["interactions", "refused", "mapped (ever)", "mapped (now)"]);
     this.lastSampleSec = -Infinity;
     this.sampleEverySec = 2;
@@ -124,6 +126,10 @@ export class Store {
 
   onMapUpdate(u) {
     this.map.apply(u);
+  }
+
+  onSearchedUpdate(u) {
+    this.searched.apply(u);
   }
 
   onClock(c) {

@@ -6,9 +6,10 @@ import { Attention, VictimLabel } from "../core/enums.js";
 import { MIP_LEVELS } from "../core/occupancy.js";
 
 export const LAYERS = [
+  { key: "searched", label: "Searched area (the cameras' sweep)", on: true },
   { key: "map", label: "Map (merged occupancy grid)", on: true },
   { key: "grid", label: "Grid", on: true },
-  { key: "paths", label: "Paths travelled", on: true },
+  { key: "paths", label: "Recent paths", on: true },
   { key: "waypoints", label: "Waypoints", on: true },
   { key: "laser", label: "Laser (controlled robot)", on: true },
   { key: "vectors", label: "Schema vectors (controlled robot)", on: true },
@@ -22,6 +23,7 @@ export const COLOURS = {
   background: "#f4f1ea",
   arena: "#fbfaf6",
   arenaLine: "#9a968c",
+  searched: [214, 235, 247],  // the searched area: pale blue under the map's cells
   grid: "#e2ddd2",
   gridMajor: "#cfc8b9",
   robot: "#1565c0",
@@ -113,6 +115,41 @@ function upload(map, surf) {
     n = w * h;
   }
   surf.clean();
+  return n;
+}
+
+/**
+ * The fleet's searched area (SearchedArea): one pixel per cell in an offscreen
+ * canvas, only the newly searched cells uploaded, drawn scaled under the map's
+ * cells. `cache` holds the canvas between frames. Returns the pixels written.
+ */
+export function drawSearched(ctx, view, area, cache) {
+  if (!area.info) return 0;
+  const { width, height, resolution, origin_x: ox, origin_y: oy } = area.info;
+  if (area.resetPending || !cache.canvas || cache.canvas.width !== width || cache.canvas.height !== height) {
+    cache.canvas = document.createElement("canvas");
+    cache.canvas.width = width;
+    cache.canvas.height = height;
+    cache.ctx = cache.canvas.getContext("2d");
+    area.resetPending = false;
+    area.pending = [];
+    for (let c = 0; c < area.cells.length; c++) if (area.cells[c]) area.pending.push(c);
+  }
+  const n = area.pending.length;
+  if (n > 0) {
+    const [r, g, b] = COLOURS.searched;
+    cache.ctx.fillStyle = `rgb(${r}, ${g}, ${b})`;
+    for (const c of area.pending) {
+      const x = c % width;
+      const y = (c - x) / width;
+      cache.ctx.fillRect(x, height - 1 - y, 1, 1);  // row 0 of the image is the top (largest y)
+    }
+    area.pending = [];
+  }
+  const [sx, sy] = view.worldToScreen(ox, oy + height * resolution);
+  ctx.imageSmoothingEnabled = false;
+  ctx.drawImage(cache.canvas, sx, sy, width * resolution * view.scale, height * resolution * view.scale);
+  ctx.imageSmoothingEnabled = true;
   return n;
 }
 

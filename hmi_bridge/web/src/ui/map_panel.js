@@ -8,7 +8,7 @@ import { h, setText } from "./dom.js";
 import { MapView } from "../core/view.js";
 import { VictimLabel, VICTIM_LABEL_TEXT } from "../core/enums.js";
 import {
-  LAYERS, TrailCache, drawBackground, drawControlledPath, drawGoal, drawGrid, drawLaser, drawOccupancy, drawRobots,
+  LAYERS, TrailCache, drawBackground, drawSearched, drawControlledPath, drawGoal, drawGrid, drawLaser, drawOccupancy, drawRobots,
   drawVectors, drawVictims, drawWaypoints,
 } from "./map_layers.js";
 
@@ -29,13 +29,14 @@ export class MapPanel {
     this.status = document.getElementById("map-status");
     this.view = new MapView();
     this.trails = new TrailCache();
+    this.searchedCache = {};  // drawSearched()'s canvas
     this.layers = this.loadLayers_();
     this.follow = false;
     this.fitted = false;
     this.dirty = true;
     this.seen = "";
     this.hits = { robots: [], victims: [] };
-    this.stats = { frames: 0, uploadedPx: 0, laserPoints: 0 };
+    this.stats = { frames: 0, uploadedPx: 0, searchedPx: 0, laserPoints: 0 };
     this.legendKey = "";
     this.buildLayerMenu_();
     this.bindToolbar_();
@@ -138,7 +139,7 @@ export class MapPanel {
     const c = s.controlledRobot();
     if (this.follow && c && c.status) this.view.centreOn(c.status.pose.x, c.status.pose.y);
     const key = `${s.v.status}|${s.v.sensors}|${s.v.victims}|${s.v.world}|${s.v.controlled}|${s.v.attention}|` +
-      `${s.map.version}|${this.view.version}`;
+      `${s.map.version}|${s.searched.version}|${this.view.version}`;
     if (key === this.seen && !this.dirty && !this.trails.pending) return;
     this.seen = key;
     this.dirty = false;
@@ -152,6 +153,7 @@ export class MapPanel {
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     const L = this.layers;
     drawBackground(ctx, view, s.world);
+    if (L.searched) this.stats.searchedPx += drawSearched(ctx, view, s.searched, this.searchedCache);
     if (L.grid) drawGrid(ctx, view);
     // With the layer off, tiles keep their dirty rectangles until it is on again.
     if (L.map) this.stats.uploadedPx += drawOccupancy(ctx, view, s.map);
@@ -170,9 +172,11 @@ export class MapPanel {
     this.stats.frames++;
     const m = s.map;
     setText(this.status, m.info
-      ? `map ${m.synced ? "in sync" : "waiting for a snapshot"} · ${m.visibleCells} cells · ${m.everShownArea().toFixed(2)} m²`
+      ? `map ${m.synced ? "in sync" : "waiting for a snapshot"} · ${m.visibleCells} cells · ${m.everShownArea().toFixed(2)} m²` +
+        ` · searched ${s.searched.area().toFixed(1)} m²`
       : "merged map: no data yet");
-    this.status.title = "the fleet's merged occupancy grid: cells shown now, and the area it has ever shown";
+    this.status.title = "the fleet's merged occupancy grid: cells shown now, and the area it has ever shown; " +
+      "the area the robots' cameras have searched";
   }
 
   updateLegend_(items) {
