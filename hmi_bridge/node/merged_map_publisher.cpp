@@ -85,9 +85,9 @@ void MergedMapPublisher::publish(Clock::time_point now, SimClock::Now clock, boo
                                  const std::vector<Pose2D>& poses) {
   std::lock_guard<std::mutex> lock(mutex_);  // held until the sample is sent (see send_snapshot)
   merge_inbox();
-  const bool full = full_snapshot_due(now - last_snapshot_, profile_.hmi.map_snapshot_period_s);
-  if (full) last_snapshot_ = now;
   if (merged_.geometry()) {
+    const bool full = full_snapshot_due(now - last_snapshot_, profile_.hmi.map_snapshot_period_s);
+    if (full) last_snapshot_ = now;
     // seq counts published samples only (map.idl: a gap means a lost sample, resync).
     message(full, seq_ + 1, clock.tick, sample_);
     if (full || !sample_.cells().empty()) {
@@ -99,7 +99,9 @@ void MergedMapPublisher::publish(Clock::time_point now, SimClock::Now clock, boo
   }
   if (!searched_.geometry()) return;
   searched_.look(merged_, clock.tick, poses);
-  const bool searched_full = full || searched_full_;
+  const bool searched_full =
+      searched_full_ || full_snapshot_due(now - last_searched_snapshot_, profile_.hmi.map_snapshot_period_s);
+  if (searched_full) last_searched_snapshot_ = now;
   searched_full_ = false;
   searched_message(searched_full, searched_seq_ + 1, clock.tick, sample_);
   if (searched_full || !sample_.cells().empty()) {

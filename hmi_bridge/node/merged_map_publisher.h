@@ -86,6 +86,7 @@ class MergedMapPublisher {
   SearchedLayer searched_;
   std::uint32_t searched_seq_ = 0;  ///< of the last published searched-area sample
   bool searched_full_ = true;       ///< the next searched-area sample is a snapshot
+  Clock::time_point last_searched_snapshot_ = Clock::now();
   std::optional<std::pair<double, double>> arena_;  ///< set by a DDS thread (inbox_mutex_), used by the periodic one
   std::vector<PendingUpdate> merging_;
   log::Throttle bad_input_log_{std::chrono::seconds(10)};  ///< reports of bad map updates, per source

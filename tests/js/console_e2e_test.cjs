@@ -160,6 +160,9 @@ async function main() {
         assert.strictEqual(mapSeqs[i].seq, mapSeqs[i - 1].seq + 1, `merged map seq gap at sample ${i}`);
       await waitInPage(page, "the console's map in sync with cells shown", () =>
         window.usarConsole.store.map.synced && window.usarConsole.store.map.visibleCells > 0, null, 20000);
+      // The bridge's searched area (rt/usar/searched_area) reached the console: the robots' cameras have swept cells.
+      await waitInPage(page, "the searched area from the bridge", () => window.usarConsole.store.searched.count > 0 &&
+        window.usarConsole.store.searched.info.resolution > 0.19, null, 20000);
       await sleep(2600);  // the new-alert flash is over: a calm screenshot, the alert still open (still pushing)
       await page.screenshot({ path: path.join(shots, "console_e2e.png") });
     } finally {
