@@ -47,7 +47,7 @@ TEST(SearchedArea, ALookIgnoresTheRobotsOwnBodiesAndMarksTheirFootprints) {
   // robot_2 stands 1 m ahead of robot_1; the lasers put its body on the map as obstacle cells.
   const std::vector<Pose2D> robots{{5.0, 5.0, 0.0}, {6.0, 5.0, kPi}};
   std::vector<Vec2> obstacles;
-  for (double y = 4.8; y <= 5.2; y += 0.1) obstacles.push_back({6.0, y});
+  for (double y = 4.85; y < 5.2; y += 0.1) obstacles.push_back({6.0, y});  // cells within 0.3 m of its centre
   obstacles.push_back({9.0, 9.0});  // a real obstacle, away from both
   SearchedArea a(10, 10, 0.2);
   const auto fresh = a.look(obstacles, robots, kHalfFov, 3.0);

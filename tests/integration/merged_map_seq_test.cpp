@@ -134,7 +134,9 @@ TEST(SearchedAreaTopic, TheBridgePublishesWhatARobotsCameraSweptBehindNoWall) {
   for (std::size_t i = 0; i < got.size(); ++i) {
     EXPECT_EQ(got[i].source(), "searched");
     EXPECT_EQ(got[i].info().width(), 50u);
-    if (i > 0) EXPECT_EQ(got[i].seq(), got[i - 1].seq() + 1);
+    if (i > 0) {
+      EXPECT_EQ(got[i].seq(), got[i - 1].seq() + 1);
+    }
   }
 }
 

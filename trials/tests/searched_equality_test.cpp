@@ -76,7 +76,9 @@ TEST(SearchedEquality, TheOperatorsGridEqualsTheBridgesPublishedLayer) {
     if (k == 3) wall(g, {6.0, 2.0}, {6.0, 9.0}, 21, cells, values);     // black: permanent
     if (k == 10) wall(g, {10.0, 10.0}, {13.0, 14.0}, 8, cells, values);  // grey: decays away
     if (k == 20) wall(g, {2.0, 12.0}, {9.0, 12.5}, 21, cells, values);
-    if (!cells.empty()) ASSERT_TRUE(bridge_map.apply(g, tick, cells, values));
+    if (!cells.empty()) {
+      ASSERT_TRUE(bridge_map.apply(g, tick, cells, values));
+    }
     std::vector<std::uint32_t> changed;
     std::vector<std::int8_t> changed_values;
     bridge_map.take_changes(tick, changed, changed_values);
