@@ -43,6 +43,7 @@
 #include "common/dds/topics.h"
 #include "common/process/child_process.h"
 #include "hmi_bridge/bench/bench_stats.h"
+#include "hmi_bridge/tools/foxglove_ws_client.h"
 #include "recorder/node/dds_types.h"
 #include "system/profile/profile.h"
 
@@ -120,26 +121,12 @@ void run_ws_client(int port, std::atomic<bool>& done, WsCount& count) {
         std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the bridge is starting
       }
     }
-    ws.set_option(websocket::stream_base::decorator([](websocket::request_type& req) {
-      req.set(beast::http::field::sec_websocket_protocol, "foxglove.websocket.v1");
-    }));
-    ws.handshake("127.0.0.1:" + std::to_string(port), "/");
+    namespace fc = usar::bridge::foxglove_client;
+    fc::handshake(ws, port);
+    // Subscription 1: the fleet, 2: the merged map.
+    if (!fc::subscribe_topics(ws, {usar::dds::topic::kFleet, usar::dds::topic::kMergedMap}, [&] { return done.load(); }))
+      return;
     beast::flat_buffer buf;
-    std::int64_t fleet_ch = -1, map_ch = -1;
-    while (fleet_ch < 0 || map_ch < 0) {
-      ws.read(buf);
-      const auto j = nlohmann::json::parse(beast::buffers_to_string(buf.data()), nullptr, false);
-      buf.consume(buf.size());
-      if (j.is_object() && j.value("op", "") == "advertise")
-        for (const auto& c : j["channels"]) {
-          if (c["topic"] == std::string(usar::dds::topic::kFleet)) fleet_ch = c["id"];
-          if (c["topic"] == std::string(usar::dds::topic::kMergedMap)) map_ch = c["id"];
-        }
-    }
-    ws.text(true);
-    ws.write(net::buffer(nlohmann::json{{"op", "subscribe"},
-                                        {"subscriptions", {{{"id", 1}, {"channelId", fleet_ch}}, {{"id", 2}, {"channelId", map_ch}}}}}
-                             .dump()));
     count.subscribed = true;
     while (!done.load()) {
       ws.read(buf);

@@ -40,10 +40,12 @@
 #include <vector>
 
 #include "common/core/args.h"
+#include "common/dds/cdr.h"
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "common/process/child_process.h"
 #include "hmi_bridge/bench/bench_stats.h"
+#include "hmi_bridge/tools/foxglove_ws_client.h"
 #include "system/profile/profile.h"
 
 namespace beast = boost::beast;
@@ -98,44 +100,23 @@ void run_client(int port, std::atomic<bool>& measuring, std::atomic<bool>& done,
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
       }
     }
-    ws.set_option(websocket::stream_base::decorator([](websocket::request_type& req) {
-      req.set(beast::http::field::sec_websocket_protocol, "foxglove.websocket.v1");
-    }));
-    ws.handshake("127.0.0.1:" + std::to_string(port), "/");
+    namespace fc = usar::bridge::foxglove_client;
+    fc::handshake(ws, port);
+    // Subscription 1: statuses, 2: map updates.
+    fc::subscribe_topics(ws, {usar::dds::topic::kStatus, usar::dds::topic::kMapUpdates});
     beast::flat_buffer buf;
-    std::uint32_t status_ch = 0, map_ch = 0;
-    while (status_ch == 0 || map_ch == 0) {
-      ws.read(buf);
-      const auto text = beast::buffers_to_string(buf.data());
-      buf.consume(buf.size());
-      const auto j = nlohmann::json::parse(text, nullptr, false);
-      if (j.is_object() && j.value("op", "") == "advertise")
-        for (const auto& c : j["channels"]) {
-          if (c["topic"] == std::string(usar::dds::topic::kStatus)) status_ch = c["id"];
-          if (c["topic"] == std::string(usar::dds::topic::kMapUpdates)) map_ch = c["id"];
-        }
-    }
-    ws.text(true);
-    ws.write(net::buffer(nlohmann::json{{"op", "subscribe"},
-                                        {"subscriptions", {{{"id", 1}, {"channelId", status_ch}}, {{"id", 2}, {"channelId", map_ch}}}}}
-                             .dump()));
-    msg::RobotStatus_PubSubType type;
     msg::RobotStatus_ s;
     while (!done.load()) {
       ws.read(buf);
       const auto data = beast::buffers_to_string(buf.data());
       buf.consume(buf.size());
-      if (ws.got_text() || data.size() < 13 || data[0] != 0x01) continue;
-      std::uint32_t sub = 0;
-      std::memcpy(&sub, data.data() + 1, 4);
-      if (sub == 2) {
+      const auto m = fc::message_data(ws.got_text(), data);
+      if (!m) continue;
+      if (m->subscription == 2) {
         ++st.maps;
         continue;
       }
-      eprosima::fastrtps::rtps::SerializedPayload_t p(static_cast<std::uint32_t>(data.size() - 13));
-      std::memcpy(p.data, data.data() + 13, data.size() - 13);
-      p.length = static_cast<std::uint32_t>(data.size() - 13);
-      if (!type.deserialize(&p, &s)) continue;
+      if (!usar::dds::from_cdr<msg::RobotStatus_PubSubType>(m->payload, s)) continue;
       ++st.status;
       if (measuring.load()) lat.add(static_cast<double>(now_ns() - stamp_ns(s)) / 1000.0, robot_index(s.robot_id()));
     }

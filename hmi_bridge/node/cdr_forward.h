@@ -8,20 +8,12 @@
 #include <string>
 #include <string_view>
 
+#include "common/dds/cdr.h"
 #include "hmi_bridge/server/ws_server.h"
 
 namespace usar::bridge {
 
-/// CDR bytes of a sample, exactly as Fast DDS puts them on the wire
-/// (encapsulation header included), via the generated type support.
-template <class PubSubT>
-std::string to_cdr(const typename PubSubT::type& m) {
-  PubSubT t;
-  void* p = const_cast<void*>(static_cast<const void*>(&m));
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(t.getSerializedSizeProvider(p)());
-  if (!t.serialize(p, &payload)) return {};
-  return std::string(reinterpret_cast<const char*>(payload.data), payload.length);
-}
+using dds::to_cdr;
 
 /// The latest CDR payload of every instance of the durable channels, so a
 /// WebSocket client that subscribes late receives the current state at once

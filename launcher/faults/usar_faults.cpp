@@ -48,11 +48,12 @@
 #include <thread>
 
 #include "common/core/args.h"
+#include "common/dds/cdr.h"
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "common/process/child_process.h"
 #include "hmi_bridge/bench/bench_stats.h"
-#include "hmi_bridge/node/cdr_forward.h"
+#include "hmi_bridge/tools/foxglove_ws_client.h"
 #include "launcher/faults/core/fault_checks.h"
 #include "system/profile/profile.h"
 
@@ -65,7 +66,8 @@ namespace net = boost::asio;
 using tcp = net::ip::tcp;
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
-using usar::bridge::to_cdr;
+using usar::dds::from_cdr;
+using usar::dds::to_cdr;
 namespace faults = usar::faults;
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -355,48 +357,27 @@ class ConsoleClient {
       std::lock_guard<std::mutex> l(m_);
       socket_ = &ws.next_layer();
     }
-    ws.set_option(websocket::stream_base::decorator([](websocket::request_type& req) {
-      req.set(beast::http::field::sec_websocket_protocol, "foxglove.websocket.v1");
-    }));
-    ws.handshake("127.0.0.1:" + std::to_string(port_), "/");
+    namespace fc = usar::bridge::foxglove_client;
+    fc::handshake(ws, port_);
+    // Subscription 1: the victim registry, 2: the fleet.
+    if (!fc::subscribe_topics(ws, {usar::dds::topic::kVictimRegistry, usar::dds::topic::kFleet}, [&] { return done_.load(); }))
+      return;
     beast::flat_buffer buf;
-    std::uint32_t registry_ch = 0, fleet_ch = 0;
-    while (!done_ && (registry_ch == 0 || fleet_ch == 0)) {
-      ws.read(buf);
-      const auto text = beast::buffers_to_string(buf.data());
-      buf.consume(buf.size());
-      const auto j = nlohmann::json::parse(text, nullptr, false);
-      if (j.is_object() && j.value("op", "") == "advertise")
-        for (const auto& c : j["channels"]) {
-          if (c["topic"] == std::string(usar::dds::topic::kVictimRegistry)) registry_ch = c["id"];
-          if (c["topic"] == std::string(usar::dds::topic::kFleet)) fleet_ch = c["id"];
-        }
-    }
-    ws.text(true);
-    ws.write(net::buffer(nlohmann::json{{"op", "subscribe"},
-                                        {"subscriptions",
-                                         {{{"id", 1}, {"channelId", registry_ch}}, {{"id", 2}, {"channelId", fleet_ch}}}}}
-                             .dump()));
     ++connections_;
     while (!done_) {
       ws.read(buf);
       const auto data = beast::buffers_to_string(buf.data());
       buf.consume(buf.size());
-      if (ws.got_text() || data.size() < 13 || data[0] != 0x01) continue;
-      std::uint32_t sub = 0;
-      std::memcpy(&sub, data.data() + 1, 4);
-      eprosima::fastrtps::rtps::SerializedPayload_t p(static_cast<std::uint32_t>(data.size() - 13));
-      std::memcpy(p.data, data.data() + 13, data.size() - 13);
-      p.length = static_cast<std::uint32_t>(data.size() - 13);
+      const auto m = fc::message_data(ws.got_text(), data);
+      if (!m) continue;
       std::lock_guard<std::mutex> l(m_);
-      if (sub == 1) {
-        msg::VictimRecord_PubSubType t;
+      if (m->subscription == 1) {
         msg::VictimRecord_ v;
-        if (t.deserialize(&p, &v)) registry_[std::to_string(v.victim_id())] = to_cdr<msg::VictimRecord_PubSubType>(v);
-      } else if (sub == 2) {
-        msg::FleetState_PubSubType t;
+        if (from_cdr<msg::VictimRecord_PubSubType>(m->payload, v))
+          registry_[std::to_string(v.victim_id())] = to_cdr<msg::VictimRecord_PubSubType>(v);
+      } else if (m->subscription == 2) {
         msg::FleetState_ f;
-        if (t.deserialize(&p, &f)) fleet_.put(std::to_string(f.tick()), to_cdr<msg::FleetState_PubSubType>(f));
+        if (from_cdr<msg::FleetState_PubSubType>(m->payload, f)) fleet_.put(std::to_string(f.tick()), to_cdr<msg::FleetState_PubSubType>(f));
       }
     }
   }
@@ -604,13 +585,18 @@ class FaultRun {
       faults::SafeStop stop;
       if (!wait_for([&] {
             stop = faults::check_safe_stop(observer_->sim_since(from), victim, profile_.sim.command_timeout_s,
-                                           profile_.sim.clock.tick_s);
+                                           profile_.sim.clock.tick_s, o_.lockstep);
             return stop.problem.empty() || (stop.after_s && stop.problem.find("did not resume") == std::string::npos);
           }, kDeadline))
         return fail(stop.problem);
       if (!stop.problem.empty()) return fail(stop.problem);
-      std::snprintf(line, sizeof line, "; %s safe-stopped %.2f s of sim time after its last command and resumed",
-                    victim.c_str(), *stop.after_s);
+      if (stop.required)
+        std::snprintf(line, sizeof line, "; %s safe-stopped %.2f s of sim time after its last command and resumed",
+                      victim.c_str(), *stop.after_s);
+      else  // lockstep: the sim waited for the controller
+        std::snprintf(line, sizeof line,
+                      "; %s's commands came back after %.2f s of sim time without them (no safe stop due)",
+                      victim.c_str(), stop.longest_lapse_s);
       detail = line;
     }
     if (victim == "hmi" && !wait_for([&] { return observer_->bridge_matches() > matches; }, kDeadline))

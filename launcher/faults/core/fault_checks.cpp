@@ -7,20 +7,32 @@
 namespace usar::faults {
 
 SafeStop check_safe_stop(const std::vector<SimSample>& since_kill, const std::string& robot, double timeout_s,
-                         double tick_s) {
+                         double tick_s, bool lockstep) {
   SafeStop out;
   constexpr double kEps = 1e-6;
+  std::optional<double> first_command;
+  bool commands_back = false;
   for (const SimSample& s : since_kill) {
     if (s.robot != robot) continue;
+    if (!first_command) first_command = s.last_command_s;
     if (!out.after_s) {
-      if (s.safe_stopped && s.command_lapse) out.after_s = s.stamp_s - s.last_command_s;
+      if (s.safe_stopped && s.command_lapse) {
+        out.after_s = s.stamp_s - s.last_command_s;
+      } else if (lockstep && s.last_command_s > *first_command + kEps) {
+        commands_back = true;  // a command from the restarted controller, and no stop before it
+        break;
+      } else {
+        out.longest_lapse_s = std::max(out.longest_lapse_s, s.stamp_s - s.last_command_s);
+      }
     } else if (!s.safe_stopped) {
       out.resumed = true;
       break;
     }
   }
   char buf[160];
-  if (!out.after_s) {
+  if (!out.after_s && commands_back && out.longest_lapse_s < timeout_s - kEps) {
+    out.required = false;  // sim time never ran a command timeout past the last command
+  } else if (!out.after_s) {
     out.problem = robot + " never safe-stopped";
   } else if (*out.after_s < timeout_s - kEps || *out.after_s > timeout_s + tick_s + kEps) {
     std::snprintf(buf, sizeof buf, "%s safe-stopped %.3f s of sim time after its last command (allowed: %.3f .. %.3f s)",

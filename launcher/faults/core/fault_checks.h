@@ -26,6 +26,11 @@ struct SimSample {
 struct SafeStop {
   std::optional<double> after_s;  ///< the first lapse stop's stamp - last command (s of sim time)
   bool resumed = false;           ///< a sample after that stop is not stopped
+  /// False when the robot's commands came back before its sim time ran `timeout_s` past the last
+  /// one: in lockstep the sim waits for a dead controller's commands (its barrier), so sim time
+  /// may barely move while the controller restarts, and no safe stop is due.
+  bool required = true;
+  double longest_lapse_s = 0.0;   ///< the longest stamp - last command seen before the stop or the comeback
   /// Empty when the robot stopped within [timeout_s, timeout_s + tick_s] of its last command and
   /// resumed; else what went wrong.
   std::string problem;
@@ -33,9 +38,12 @@ struct SafeStop {
 
 /// Judges `robot` from the samples received since its controller was killed (arrival order): the
 /// sim must stop it at its command timeout `timeout_s` (decided then, published with the next
-/// tick: at most `tick_s` later) and a later sample must show it going again.
+/// tick: at most `tick_s` later) and a later sample must show it going again; or its commands
+/// must come back (a sample with a newer command than the first one's) before any sample shows
+/// `timeout_s` of sim time without them (then no stop is due: `required` is false). The latter
+/// only with `lockstep` (the sim waits for commands); in real time the stop is always due.
 SafeStop check_safe_stop(const std::vector<SimSample>& since_kill, const std::string& robot, double timeout_s,
-                         double tick_s);
+                         double tick_s, bool lockstep = false);
 
 /// The robots, other than those in `except`, with a command-lapse stop among `samples`.
 std::set<std::string> lapse_stopped(const std::vector<SimSample>& samples, const std::set<std::string>& except);

@@ -38,6 +38,28 @@ TEST(SafeStop, TooLateTooEarlyNeverAndNotResumedAreEachNamed) {
   EXPECT_EQ(check_safe_stop({estop}, "robot_2", 0.3, 0.1).problem, "robot_2 never safe-stopped");
 }
 
+// Lockstep: the sim waits for the dead controller's commands, so sim time moved 0.1 s before the
+// restarted controller's next command: no safe stop is due. The control: the same comeback after
+// 0.5 s of sim time without a stop is a robot that drove on uncommanded.
+TEST(SafeStop, CommandsBackBeforeTheTimeoutNeedNoStop) {
+  const std::vector<SimSample> back{sample("robot_2", 10.0, 10.0, false), sample("robot_2", 10.1, 10.0, false),
+                                    sample("robot_2", 10.2, 10.2, false)};
+  const SafeStop r = check_safe_stop(back, "robot_2", 0.3, 0.1, true);
+  EXPECT_FALSE(r.required);
+  EXPECT_EQ(r.problem, "");
+  EXPECT_NEAR(r.longest_lapse_s, 0.1, 1e-9);
+  const SafeStop late = check_safe_stop({sample("robot_2", 10.0, 10.0, false), sample("robot_2", 10.5, 10.0, false),
+                                         sample("robot_2", 10.6, 10.6, false)},
+                                        "robot_2", 0.3, 0.1, true);
+  EXPECT_TRUE(late.required);
+  EXPECT_EQ(late.problem, "robot_2 never safe-stopped");
+  // No comeback yet: still waiting for the stop (the caller keeps polling).
+  EXPECT_EQ(check_safe_stop({sample("robot_2", 10.1, 10.0, false)}, "robot_2", 0.3, 0.1, true).problem,
+            "robot_2 never safe-stopped");
+  // In real time the stop is always due, commands back or not.
+  EXPECT_EQ(check_safe_stop(back, "robot_2", 0.3, 0.1).problem, "robot_2 never safe-stopped");
+}
+
 TEST(LapseStopped, NamesOnlyTheRobotsThatStoppedAndWereNotExcused) {
   const std::vector<SimSample> s{sample("robot_1", 1, 1, false), sample("robot_2", 1, 0.6, true),
                                  sample("robot_3", 1, 0.6, true)};
