@@ -30,8 +30,11 @@ SafeStop check_safe_stop(const std::vector<SimSample>& since_kill, const std::st
     }
   }
   char buf[160];
-  if (!out.after_s && commands_back && out.longest_lapse_s < timeout_s - kEps) {
-    out.required = false;  // sim time never ran a command timeout past the last command
+  // A sample stamped `timeout_s` after the last command precedes the tick that would stop the
+  // robot (decided at its start, published at its end: stamp - last command = timeout + tick);
+  // a command for that tick still comes in time.
+  if (!out.after_s && commands_back && out.longest_lapse_s < timeout_s + tick_s - kEps) {
+    out.required = false;  // sim time never reached the tick that stops the robot
   } else if (!out.after_s) {
     out.problem = robot + " never safe-stopped";
   } else if (*out.after_s < timeout_s - kEps || *out.after_s > timeout_s + tick_s + kEps) {

@@ -40,7 +40,8 @@ struct SafeStop {
 /// sim must stop it at its command timeout `timeout_s` (decided then, published with the next
 /// tick: at most `tick_s` later) and a later sample must show it going again; or its commands
 /// must come back (a sample with a newer command than the first one's) before any sample shows
-/// `timeout_s` of sim time without them (then no stop is due: `required` is false). The latter
+/// `timeout_s` + `tick_s` of sim time without them, the stamp of the tick that stops the robot
+/// (then no stop is due: `required` is false). The latter
 /// only with `lockstep` (the sim waits for commands); in real time the stop is always due.
 SafeStop check_safe_stop(const std::vector<SimSample>& since_kill, const std::string& robot, double timeout_s,
                          double tick_s, bool lockstep = false);

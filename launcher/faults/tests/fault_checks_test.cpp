@@ -53,6 +53,12 @@ TEST(SafeStop, CommandsBackBeforeTheTimeoutNeedNoStop) {
                                         "robot_2", 0.3, 0.1, true);
   EXPECT_TRUE(late.required);
   EXPECT_EQ(late.problem, "robot_2 never safe-stopped");
+  // 0.3 s without commands, then the next tick's command: the stop would have come with the
+  // tick after (stamped 0.4 s after the last command), so none was due.
+  EXPECT_FALSE(check_safe_stop({sample("robot_2", 10.0, 10.0, false), sample("robot_2", 10.3, 10.0, false),
+                                sample("robot_2", 10.4, 10.4, false)},
+                               "robot_2", 0.3, 0.1, true)
+                   .required);
   // No comeback yet: still waiting for the stop (the caller keeps polling).
   EXPECT_EQ(check_safe_stop({sample("robot_2", 10.1, 10.0, false)}, "robot_2", 0.3, 0.1, true).problem,
             "robot_2 never safe-stopped");
