@@ -206,10 +206,6 @@ std::string base_profile_path(const std::string& file, const YAML::Node& e) {
   return base_path;
 }
 
-// Applies `file` after its bases. `extends` names one base or a list, applied
-// in order; a file already applied through an earlier base is not applied
-// again (so `extends: [lockstep, thesis]`, both extending base, applies base,
-// lockstep, thesis, then the file: base's values do not undo lockstep's).
 // The path that identifies a profile file (symbolic links and ".." resolved); the
 // file exists (base_profile_path checked it), so failing here is a file-system error.
 std::filesystem::path canonical_profile(const std::string& file) {
@@ -219,6 +215,10 @@ std::filesystem::path canonical_profile(const std::string& file) {
   return c;
 }
 
+// Applies `file` after its bases. `extends` names one base or a list, applied
+// in order; a file already applied through an earlier base is not applied
+// again (so `extends: [lockstep, thesis]`, both extending base, applies base,
+// lockstep, thesis, then the file: base's values do not undo lockstep's).
 void load_chain(Profile& p, const std::string& file, std::vector<std::string>& stack, Errors& errors) {
   const auto me = canonical_profile(file);
   for (const auto& f : stack)
