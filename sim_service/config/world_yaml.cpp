@@ -2,8 +2,10 @@
 
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "common/config/yaml_reader.h"
+#include "sim_service/core/generator.h"
 
 namespace usar::sim {
 
@@ -141,6 +143,12 @@ void save_world(const World& w, const std::string& file) {
   if (!f) throw std::runtime_error("cannot write world file '" + file + "'");
   f << world_to_yaml(w);
   if (!f) throw std::runtime_error("error writing world file '" + file + "'");
+}
+
+World make_world(const WorldConfig& c) {
+  World w = c.source == WorldSource::kFile ? load_world(c.file) : generate_world(c.generator);
+  if (w.robots.empty()) throw std::runtime_error("world '" + w.name + "' has no robots");
+  return w;
 }
 
 }  // namespace usar::sim

@@ -58,6 +58,37 @@ void fill_truth(const std::string& robot_id, Tick tick, const TruthState& t, msg
   out.commanded_linear(t.commanded_linear);
 }
 
+IncomingCommand to_incoming(const msg::VelocityCommand_& c, int robot, std::optional<std::size_t> partition_robot,
+                            const eprosima::fastdds::dds::SampleInfo& info, LoopProbe::TimePoint read_at) {
+  IncomingCommand in;
+  in.robot = robot;
+  in.v = Velocity{c.linear(), c.angular()};
+  in.tick = c.tick();
+  in.partition_robot = partition_robot;
+  in.instance = to_instance_key(info.instance_handle);
+  in.read_at = read_at;
+  return in;
+}
+
+InstanceKey to_instance_key(const eprosima::fastrtps::rtps::InstanceHandle_t& h) {
+  InstanceKey k{};
+  for (std::size_t i = 0; i < k.size(); ++i) k[i] = h.value[i];  // the 16 octets of the key hash
+  return k;
+}
+
+void fill_clock(Tick tick, SimTime now, const Profile& p, double achieved_rate, std::uint64_t lockstep_timeouts,
+                const std::string& run_id, msg::SimClock_& out) {
+  out.tick(tick);
+  out.stamp(dds::to_msg(now));
+  out.mode(p.sim.clock.mode == ClockMode::kLockstep ? msg::CLOCK_LOCKSTEP : msg::CLOCK_REAL_TIME);
+  out.tick_period(p.sim.clock.tick_s);
+  out.speed(p.sim.clock.speed);
+  out.real_time_factor(achieved_rate);
+  out.lockstep_timeouts(lockstep_timeouts);
+  out.paused(false);
+  out.run_id(run_id);
+}
+
 msg::WorldInfo_ to_world_info(const Simulation& sim, const Profile& p, const std::string& run_id) {
   msg::WorldInfo_ w;
   w.name(sim.world().name);

@@ -7,10 +7,13 @@
 #include <usar_idl/control.h>
 #include <usar_idl/tf2_msgs.h>
 
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <optional>
 #include <string>
 
 #include "common/core/perception.h"
 #include "system/profile/profile.h"
+#include "sim_service/core/command_intake.h"
 #include "sim_service/core/simulation.h"
 
 namespace usar::sim {
@@ -24,6 +27,17 @@ void fill_truth(const std::string& robot_id, Tick tick, const TruthState& t, usa
 usar_msgs::msg::dds_::WorldInfo_ to_world_info(const Simulation& sim, const Profile& p, const std::string& run_id);
 usar_msgs::msg::dds_::WorldDescription_ to_world_description(const World& w, const std::string& run_id,
                                                              const std::string& yaml);
+
+/// A velocity command for the intake: `robot` is the index of the robot it names (-1 unknown),
+/// `partition_robot` the robot whose partition it came through (secure profile).
+IncomingCommand to_incoming(const usar_msgs::msg::dds_::VelocityCommand_& c, int robot,
+                            std::optional<std::size_t> partition_robot, const eprosima::fastdds::dds::SampleInfo& info,
+                            LoopProbe::TimePoint read_at);
+InstanceKey to_instance_key(const eprosima::fastrtps::rtps::InstanceHandle_t& h);
+
+/// The clock sample of tick `tick` at `now`; `lockstep` and the clock's settings from `p`.
+void fill_clock(Tick tick, SimTime now, const Profile& p, double achieved_rate, std::uint64_t lockstep_timeouts,
+                const std::string& run_id, usar_msgs::msg::dds_::SimClock_& out);
 
 sensor_msgs::msg::dds_::LaserScan_ to_ros_scan(const std::string& robot_id, const Perception& p);
 nav_msgs::msg::dds_::Odometry_ to_ros_odom(const std::string& robot_id, const std::string& map_frame, const Perception& p);

@@ -1,18 +1,13 @@
 #include "sim_service/node/sim_node.h"
 
 #include <usar_idl/controlPubSubTypes.h>
-#include <usar_idl/nav_msgsPubSubTypes.h>
-#include <usar_idl/rosgraph_msgsPubSubTypes.h>
-#include <usar_idl/sensor_msgsPubSubTypes.h>
 #include <usar_idl/sensorsPubSubTypes.h>
 #include <usar_idl/simPubSubTypes.h>
-#include <usar_idl/tf2_msgsPubSubTypes.h>
 
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <fstream>
-#include <map>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -27,32 +22,16 @@
 #include "common/lockstep/protocol.h"
 #include "system/node/node_main.h"
 #include "sim_service/config/world_yaml.h"
-#include "sim_service/core/generator.h"
-#include "sim_service/core/loop_probe.h"
-#include "sim_service/core/partition_guard.h"
+#include "sim_service/core/command_intake.h"
 #include "sim_service/core/publish_rate.h"
 #include "sim_service/core/simulation.h"
+#include "sim_service/node/ros2_streams.h"
 #include "sim_service/node/sim_convert.h"
 
 namespace usar::sim {
 
 namespace msg = usar_msgs::msg::dds_;
 using Clock = std::chrono::steady_clock;
-
-namespace {
-
-World make_world(const Profile& p) {
-  World w;
-  if (p.world.source == WorldSource::kFile) {
-    w = load_world(p.world.file);
-  } else {
-    w = generate_world(p.world.generator);
-  }
-  if (w.robots.empty()) throw std::runtime_error("world '" + w.name + "' has no robots");
-  return w;
-}
-
-}  // namespace
 
 struct SimNode::Impl {
   const Profile& profile;
@@ -71,27 +50,15 @@ struct SimNode::Impl {
   std::unique_ptr<CommandReader> cmd_reader;  ///< default profile: every robot's commands
   /// Secure profile: one reader per robot, in that robot's partition (docs/security.md).
   std::vector<std::unique_ptr<CommandReader>> robot_cmd_readers;
-  // ROS 2 standard streams (profile ros2.enabled)
-  std::unique_ptr<dds::Writer<rosgraph_msgs::msg::dds_::Clock_PubSubType>> ros_clock;
-  std::unique_ptr<dds::Writer<tf2_msgs::msg::dds_::TFMessage_PubSubType>> ros_tf;
-  std::vector<std::unique_ptr<dds::Writer<sensor_msgs::msg::dds_::LaserScan_PubSubType>>> ros_scan;
-  std::vector<std::unique_ptr<dds::Writer<nav_msgs::msg::dds_::Odometry_PubSubType>>> ros_odom;
+  std::unique_ptr<Ros2Streams> ros2;  ///< profile ros2.enabled
 
-  // Commands arrive on Fast DDS's thread; the loop drains them between ticks.
-  struct PendingCommand {
-    int robot;
-    Velocity v;
-    Tick tick;
-  };
+  // Commands and their DDS deadline lapses arrive on Fast DDS's threads, pass the intake (the
+  // secure profile's partition rule, the loop probe) and wait there; the loop takes them between ticks.
   std::mutex inbox_mutex;
   std::condition_variable inbox_cv;
-  std::vector<PendingCommand> inbox;
-  // Command-stream DDS deadlines (real time): the reader reports an instance,
-  // these map it to a robot; the loop reports the lapse at once.
-  std::map<eprosima::fastrtps::rtps::InstanceHandle_t, int> robot_of_instance;
-  std::vector<bool> instance_known;
-  std::vector<int> deadline_notes;
-  PartitionGuard partition_guard{sim.robot_count()};  ///< secure profile; under inbox_mutex
+  std::string loop_probe_csv;  ///< ./usar bench loop (usar_sim --loop-probe FILE)
+  CommandIntake intake;        ///< under inbox_mutex
+  std::vector<PendingCommand> batch;  ///< the loop's: the commands of the tick being drained
   lockstep::Barrier barrier;
   lockstep::OperatorGate operator_gate{profile.sim.clock.lockstep_operators,
                                        profile.sim.clock.lockstep_operator_every_ticks};
@@ -100,9 +67,6 @@ struct SimNode::Impl {
   std::uint64_t operator_timeouts = 0;  ///< of lockstep_timeouts, those of an operator
   PublishRate publish_rate{profile.sim.publish, sim.robot_count()};  ///< clock and actuator states (sim.publish)
   std::atomic<bool> stopping{false};
-  // ./usar bench loop (usar_sim --loop-probe FILE): frames written -> commands read, guarded by inbox_mutex.
-  std::string loop_probe_csv;
-  std::unique_ptr<LoopProbe> loop_probe;
 
   // Reused message buffers (no allocation in steady state beyond DDS's own).
   Perception perception;
@@ -110,28 +74,25 @@ struct SimNode::Impl {
   msg::SimRobotState_ state_msg;
   msg::GroundTruthRobot_ truth_msg;
   msg::SimClock_ clock_msg;
-  std::vector<std::string> robot_ids;
   std::vector<Pose2D> perceived_poses;
 
   Impl(const Profile& p, std::string probe_csv)
       : profile(p),
-        sim(make_world(p), p.sim, p.world.camera_occluded_by_obstacles),
+        sim(make_world(p.world), p.sim, p.world.camera_occluded_by_obstacles),
         run_id(sim.world().name + "-" + std::to_string(Clock::now().time_since_epoch().count() % 1000000)),
         participant(p.dds, p.qos, p.time_scale(), "usar_sim"),
-        barrier(sim.robot_count()),
-        loop_probe_csv(std::move(probe_csv)) {
-    inbox.reserve(1024);
-    if (!loop_probe_csv.empty()) loop_probe = std::make_unique<LoopProbe>(sim.robot_count());
-    for (std::size_t i = 0; i < sim.robot_count(); ++i) robot_ids.push_back(sim.robot_id(i));
+        loop_probe_csv(std::move(probe_csv)),
+        intake(sim.robot_count(), !loop_probe_csv.empty()),
+        barrier(sim.robot_count()) {
+    batch.reserve(1024);
     perceived_poses.resize(sim.robot_count());
-    instance_known.assign(sim.robot_count(), false);
     CommandReader::Options opts;
     opts.on_deadline_missed = [this](const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& st) {
       on_deadline_missed(st);
     };
     if (participant.secure()) {
       // Each robot's commands only from its own partition, which only the controller identity
-      // hosting it may write to; a sample there naming another robot is refused (on_command).
+      // hosting it may write to; a sample there naming another robot is refused (CommandIntake).
       for (std::size_t i = 0; i < sim.robot_count(); ++i) {
         CommandReader::Options own = opts;
         own.partitions = {dds::robot_partition(sim.robot_id(i))};
@@ -151,20 +112,11 @@ struct SimNode::Impl {
         inbox_cv.notify_all();
       });
     }
-    if (p.ros2.enabled) {
-      ros_clock = std::make_unique<dds::Writer<rosgraph_msgs::msg::dds_::Clock_PubSubType>>(participant, dds::topic::kRosClock);
-      ros_tf = std::make_unique<dds::Writer<tf2_msgs::msg::dds_::TFMessage_PubSubType>>(participant, dds::topic::kRosTf);
-      for (std::size_t i = 0; i < sim.robot_count(); ++i) {
-        ros_scan.push_back(std::make_unique<dds::Writer<sensor_msgs::msg::dds_::LaserScan_PubSubType>>(
-            participant, dds::per_robot(dds::topic::kRosScan, sim.robot_id(i))));
-        ros_odom.push_back(std::make_unique<dds::Writer<nav_msgs::msg::dds_::Odometry_PubSubType>>(
-            participant, dds::per_robot(dds::topic::kRosOdom, sim.robot_id(i))));
-      }
-    }
+    if (p.ros2.enabled) ros2 = std::make_unique<Ros2Streams>(participant, sim, p.ros2.map_frame);
   }
 
   // The readers go first: their listeners (Fast DDS's threads) use the members declared after
-  // them (inbox, its mutex, the partition guard, the loop probe), which would otherwise be
+  // them (the intake and its mutex), which would otherwise be
   // destroyed before them.
   ~Impl() {
     cmd_reader.reset();
@@ -176,47 +128,34 @@ struct SimNode::Impl {
   void on_command(const msg::VelocityCommand_& c, const eprosima::fastdds::dds::SampleInfo& info,
                   std::optional<std::size_t> partition_robot) {
     const auto read_at = Clock::now();
-    const int i = sim.index_of(c.robot_id());
-    if (partition_robot) {
-      std::uint64_t refused = 0;
-      PartitionGuard::Verdict verdict;
-      {
-        std::lock_guard<std::mutex> lock(inbox_mutex);
-        verdict = partition_guard.check(*partition_robot, i);
-        refused = partition_guard.refused_total();
-      }
-      if (verdict == PartitionGuard::Verdict::kRefuseFirst)
-        log::warn("sim") << "velocity command for '" << c.robot_id() << "' arrived through "
-                         << dds::robot_partition(sim.robot_id(*partition_robot))
-                         << ", the partition of another robot: refused (a controller commands only its own robots; "
-                         << refused << " refused so far, logged once per partition)";
-      if (verdict != PartitionGuard::Verdict::kAccept) return;
-    }
-    if (i < 0) {
-      log::warn("sim") << "velocity command for unknown robot '" << c.robot_id() << "' ignored";
-      return;
-    }
+    const IncomingCommand in = to_incoming(c, sim.index_of(c.robot_id()), partition_robot, info, read_at);
+    IntakeResult result;
+    std::uint64_t refused = 0;
     {
       std::lock_guard<std::mutex> lock(inbox_mutex);
-      inbox.push_back({i, Velocity{c.linear(), c.angular()}, c.tick()});
-      if (loop_probe) loop_probe->command_read(static_cast<std::size_t>(i), c.tick(), read_at);
-      if (!instance_known[static_cast<std::size_t>(i)]) {
-        instance_known[static_cast<std::size_t>(i)] = true;
-        robot_of_instance[info.instance_handle] = i;
-      }
+      result = intake.receive(in);
+      refused = intake.refused_partition_total();
     }
-    inbox_cv.notify_one();
+    if (result.verdict == IntakeVerdict::kAccepted) {
+      inbox_cv.notify_one();
+    } else if (result.verdict == IntakeVerdict::kRefusedPartitionFirst) {
+      log::warn("sim") << "velocity command for '" << c.robot_id() << "' arrived through "
+                       << dds::robot_partition(sim.robot_id(*partition_robot))
+                       << ", the partition of another robot: refused (a controller commands only its own robots; "
+                       << refused << " refused so far, logged once per partition)";
+    } else if (result.verdict == IntakeVerdict::kUnknownRobot) {
+      log::warn("sim") << "velocity command for unknown robot '" << c.robot_id() << "' ignored";
+    }  // kRefusedPartition: counted, logged once per partition
   }
 
   // Fast DDS's thread: a robot's commands missed their (wall-clock) deadline.
   void on_deadline_missed(const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& st) {
+    bool noted = false;
     {
       std::lock_guard<std::mutex> lock(inbox_mutex);
-      const auto it = robot_of_instance.find(st.last_instance_handle);
-      if (it == robot_of_instance.end()) return;  // a robot that never sent a command: nothing lapsed
-      deadline_notes.push_back(it->second);
+      noted = intake.deadline_missed(to_instance_key(st.last_instance_handle));
     }
-    inbox_cv.notify_one();
+    if (noted) inbox_cv.notify_one();
   }
 
   // The loop's thread: counts the lapses and publishes the robots' state now, so
@@ -247,9 +186,9 @@ struct SimNode::Impl {
       sim.perceive(i, perception);
       perceived_poses[i] = perception.pose;
       dds::fill_frame(sim.robot_id(i), perception, frame);
-      if (loop_probe) {
+      if (!loop_probe_csv.empty()) {
         std::lock_guard<std::mutex> lock(inbox_mutex);
-        loop_probe->frame_written(i, tick, Clock::now());
+        intake.frame_written(i, tick, Clock::now());
       }
       sensor_writer.write(frame);
       if (publish_rate.state_due(i, tick, sim.actuator(i))) {
@@ -258,39 +197,21 @@ struct SimNode::Impl {
       }
       fill_truth(sim.robot_id(i), tick, sim.truth(i), truth_msg);
       truth_writer.write(truth_msg);
-      if (!ros_scan.empty()) {
-        ros_scan[i]->write(to_ros_scan(sim.robot_id(i), perception));
-        ros_odom[i]->write(to_ros_odom(sim.robot_id(i), profile.ros2.map_frame, perception));
-      }
+      if (ros2) ros2->write_robot(i, perception);
     }
     if (publish_rate.clock_due(tick, lockstep_timeouts)) {
-      clock_msg.tick(tick);
-      clock_msg.stamp(dds::to_msg(sim.now()));
-      clock_msg.mode(profile.sim.clock.mode == ClockMode::kLockstep ? msg::CLOCK_LOCKSTEP : msg::CLOCK_REAL_TIME);
-      clock_msg.tick_period(profile.sim.clock.tick_s);
-      clock_msg.speed(profile.sim.clock.speed);
-      clock_msg.real_time_factor(achieved_rate);
-      clock_msg.lockstep_timeouts(lockstep_timeouts);
-      clock_msg.paused(false);
-      clock_msg.run_id(run_id);
+      fill_clock(tick, sim.now(), profile, achieved_rate, lockstep_timeouts, run_id, clock_msg);
       clock_writer.write(clock_msg);
     }
-    if (ros_clock) {
-      rosgraph_msgs::msg::dds_::Clock_ c;
-      c.clock_(dds::to_msg(sim.now()));
-      ros_clock->write(c);
-      ros_tf->write(to_ros_tf(robot_ids, perceived_poses, profile.ros2.map_frame, sim.now()));
-    }
+    if (ros2) ros2->write_clock_and_tf(sim.now(), perceived_poses);
   }
 
   void drain_commands() {
-    std::vector<PendingCommand> batch;
     std::vector<int> notes;
     {
       std::lock_guard<std::mutex> lock(inbox_mutex);
-      batch.swap(inbox);
-      inbox.reserve(batch.capacity());
-      notes.swap(deadline_notes);
+      intake.take_commands(batch);
+      intake.take_deadline_notes(notes);
     }
     report_deadline_misses(notes);
     for (const auto& c : batch) {
@@ -308,10 +229,10 @@ struct SimNode::Impl {
         Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
     std::unique_lock<std::mutex> lock(inbox_mutex);
     while (!stopping.load() && !node::shutdown_requested()) {
-      for (const auto& c : inbox) barrier.answer(static_cast<std::size_t>(c.robot), c.tick);
+      for (const auto& c : intake.pending()) barrier.answer(static_cast<std::size_t>(c.robot), c.tick);
       if (barrier.complete()) return true;
       if (inbox_cv.wait_until(lock, deadline) == std::cv_status::timeout) {
-        for (const auto& c : inbox) barrier.answer(static_cast<std::size_t>(c.robot), c.tick);
+        for (const auto& c : intake.pending()) barrier.answer(static_cast<std::size_t>(c.robot), c.tick);
         if (!barrier.complete() && count_timeout) {
           ++lockstep_timeouts;
           if (lockstep_timeouts == 1 || lockstep_timeouts % 100 == 0)
@@ -382,12 +303,13 @@ struct SimNode::Impl {
 
   void write_loop_probe() {
     std::lock_guard<std::mutex> lock(inbox_mutex);
+    const LoopProbe& probe = *intake.loop_probe();
     std::ofstream out(loop_probe_csv);
-    loop_probe->write_csv(out);
+    probe.write_csv(out);
     out.close();
     if (!out) throw std::runtime_error("could not write the loop probe's samples to '" + loop_probe_csv + "'");
-    log::info("sim") << "loop probe: " << loop_probe->samples().size() << " frames answered, "
-                     << loop_probe->unanswered_frames() << " unanswered, " << loop_probe->unpaired_commands()
+    log::info("sim") << "loop probe: " << probe.samples().size() << " frames answered, "
+                     << probe.unanswered_frames() << " unanswered, " << probe.unpaired_commands()
                      << " commands unpaired; written to " << loop_probe_csv;
   }
 
@@ -423,8 +345,8 @@ struct SimNode::Impl {
         std::vector<int> notes;
         while (!stopping.load() && !node::shutdown_requested() && Clock::now() < next) {
           inbox_cv.wait_until(lock, std::min(next, Clock::now() + std::chrono::milliseconds(50)));
-          if (!deadline_notes.empty()) {
-            notes.swap(deadline_notes);
+          if (intake.has_deadline_notes()) {
+            intake.take_deadline_notes(notes);
             lock.unlock();
             report_deadline_misses(notes);
             lock.lock();
@@ -443,7 +365,7 @@ struct SimNode::Impl {
       truth_writer.native()->wait_for_acknowledgments(grace);
       state_writer.native()->wait_for_acknowledgments(grace);
     }
-    if (loop_probe) write_loop_probe();
+    if (!loop_probe_csv.empty()) write_loop_probe();
     log::info("sim") << "stopped at tick " << sim.tick() << " (" << format_number(sim.now().seconds())
                      << " s sim time, " << lockstep_timeouts << " lockstep timeouts"
                      << (operator_gate.enabled() ? ", " + std::to_string(operator_timeouts) + " of them operators'" : "")
@@ -456,7 +378,7 @@ struct SimNode::Impl {
 
   std::uint64_t refused_commands() {
     std::lock_guard<std::mutex> lock(inbox_mutex);
-    return partition_guard.refused_total();
+    return intake.refused_partition_total();
   }
 };
 
