@@ -19,6 +19,9 @@ endif()
 # Fault injection (issue 21, item 5): the checks as a core, `usar_faults` the run (./usar faults).
 usar_core_library(faults_core SOURCES faults/core/fault_checks.cpp)
 find_package(Boost 1.74 REQUIRED)
-add_executable(usar_faults faults/usar_faults.cpp)
-target_link_libraries(usar_faults PRIVATE faults_core usar_profile usar_dds usar_process Boost::boost nlohmann_json::nlohmann_json Threads::Threads)
-usar_warnings(usar_faults)
+if(BUILD_TESTING)  # like usar_soak, its operator is the tests' ScriptedOperator (tests/support)
+  add_executable(usar_faults faults/usar_faults.cpp)
+  target_link_libraries(usar_faults PRIVATE faults_core usar_scripted_operator usar_profile usar_dds usar_process
+                        Boost::boost nlohmann_json::nlohmann_json Threads::Threads)
+  usar_warnings(usar_faults)
+endif()

@@ -24,7 +24,6 @@
 #include <unistd.h>
 #include <usar_idl/alertsPubSubTypes.h>
 #include <usar_idl/fleetPubSubTypes.h>
-#include <usar_idl/operatorPubSubTypes.h>
 #include <usar_idl/controlPubSubTypes.h>
 #include <usar_idl/victimsPubSubTypes.h>
 
@@ -39,6 +38,7 @@
 #include <deque>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -56,6 +56,8 @@
 #include "hmi_bridge/tools/foxglove_ws_client.h"
 #include "launcher/faults/core/fault_checks.h"
 #include "system/profile/profile.h"
+#include "tests/support/proc_table.h"
+#include "tests/support/scripted_operator.h"
 
 namespace {
 
@@ -69,18 +71,11 @@ using namespace std::chrono_literals;
 using usar::dds::from_cdr;
 using usar::dds::to_cdr;
 namespace faults = usar::faults;
+using Reply = usar::testing::ScriptedOperator::Reply;
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-/// Polls `pred` every 20 ms until it holds or `timeout` passes.
-bool wait_for(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
-  const auto end = Clock::now() + timeout;
-  while (!pred()) {
-    if (Clock::now() >= end) return false;
-    std::this_thread::sleep_for(20ms);
-  }
-  return true;
-}
+using usar::testing::wait_until;
 
 /// How long any one awaited event may take before the run calls it a failure (a loaded 2-core
 /// machine; in lockstep a dead controller costs the sim's 2-s barrier timeout per tick).
@@ -89,15 +84,10 @@ constexpr auto kDeadline = 60s;
 /// The pids of processes whose command line contains every one of `parts`.
 std::vector<pid_t> find_processes(const std::vector<std::string>& parts) {
   std::vector<pid_t> out;
-  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
-    const std::string name = entry.path().filename().string();
-    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream f(entry.path() / "cmdline");
-    std::string cmd((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    std::replace(cmd.begin(), cmd.end(), '\0', ' ');
-    bool all = !cmd.empty();
-    for (const auto& p : parts) all = all && cmd.find(p) != std::string::npos;
-    if (all) out.push_back(static_cast<pid_t>(std::stol(name)));
+  for (const auto& p : usar::testing::list_processes()) {
+    bool all = !p.cmdline.empty();
+    for (const auto& part : parts) all = all && p.cmdline.find(part) != std::string::npos;
+    if (all) out.push_back(p.pid);
   }
   return out;
 }
@@ -136,14 +126,28 @@ class RecentSamples {
   std::deque<std::string> order_;
 };
 
-/// What the run observes over DDS, as the checks need it. Callbacks run on Fast DDS threads.
+/// The operator of this run (its command ids and its replies' operator_id).
+constexpr const char* kOperator = "faults";
+
+/// What the run observes over DDS, as the checks need it, at one moment.
+struct Observation {
+  std::size_t sim_total = 0;                  ///< actuator-state samples received so far
+  std::vector<faults::SimSample> sim;         ///< those from the index asked for on
+  std::map<std::uint32_t, msg::VictimRecord_> victims;
+  std::map<std::string, std::string> registry;  ///< victim id -> CDR, the bridge's view
+  std::map<std::string, std::string> fleet;     ///< tick -> CDR, the newest 64
+  std::vector<std::string> sequence_problems;   ///< registry revisions and alert ids
+  std::uint64_t newest_revision = 0, newest_alert = 0;
+};
+
+/// What the run observes over DDS. Callbacks run on Fast DDS threads; snapshot() reads it all
+/// under one lock.
 class Observer {
  public:
-  explicit Observer(const usar::Profile& profile)
-      : p_(profile.dds, profile.qos, profile.time_scale(), "usar_faults") {
+  explicit Observer(usar::dds::Participant& p) {
     using usar::dds::Participant;
     auto deep = [&](std::string_view topic, bool durable) {
-      usar::QosRole role = p_.roles().get(Participant::info(topic).role);
+      usar::QosRole role = p.roles().get(Participant::info(topic).role);
       role.history_depth = std::max(role.history_depth, 64);
       if (durable) role.durability = usar::Durability::kTransientLocal;
       return role;
@@ -157,18 +161,7 @@ class Observer {
                         usar::dds::from_msg(s.last_command_stamp()).seconds(), s.safe_stopped(),
                         s.stop_reason().rfind("safe stop", 0) == 0});
       };
-      sim_reader_ = std::make_unique<usar::dds::Reader<msg::SimRobotState_PubSubType>>(p_, usar::dds::topic::kSimRobotState, o);
-    }
-    {
-      usar::dds::Reader<msg::CommandReply_PubSubType>::Options o;
-      o.role = deep(usar::dds::topic::kOpReplies, true);
-      o.on_sample = [this](const msg::CommandReply_& r, const auto&) {
-        std::lock_guard<std::mutex> l(m_);
-        if (r.operator_id() != kOperator) return;
-        replies_.replied(r.command_id(), r.status() == msg::REPLY_ACCEPTED);
-        answers_[r.command_id()] = r;
-      };
-      reply_reader_ = std::make_unique<usar::dds::Reader<msg::CommandReply_PubSubType>>(p_, usar::dds::topic::kOpReplies, o);
+      sim_reader_ = std::make_unique<usar::dds::Reader<msg::SimRobotState_PubSubType>>(p, usar::dds::topic::kSimRobotState, o);
     }
     {
       usar::dds::Reader<msg::VictimRecord_PubSubType>::Options o;
@@ -179,7 +172,7 @@ class Observer {
         registry_[std::to_string(v.victim_id())] = to_cdr<msg::VictimRecord_PubSubType>(v);
         victims_[v.victim_id()] = v;
       };
-      registry_reader_ = std::make_unique<usar::dds::Reader<msg::VictimRecord_PubSubType>>(p_, usar::dds::topic::kVictimRegistry, o);
+      registry_reader_ = std::make_unique<usar::dds::Reader<msg::VictimRecord_PubSubType>>(p, usar::dds::topic::kVictimRegistry, o);
     }
     {
       usar::dds::Reader<msg::Alert_PubSubType>::Options o;
@@ -189,7 +182,7 @@ class Observer {
         alerts_.seen(a.alert_id(), a.robot_id() + " " + a.recogniser() + " @" + std::to_string(a.raised_tick()),
                      static_cast<int>(a.state()));
       };
-      alert_reader_ = std::make_unique<usar::dds::Reader<msg::Alert_PubSubType>>(p_, usar::dds::topic::kAlerts, o);
+      alert_reader_ = std::make_unique<usar::dds::Reader<msg::Alert_PubSubType>>(p, usar::dds::topic::kAlerts, o);
     }
     {
       usar::dds::Reader<msg::FleetState_PubSubType>::Options o;
@@ -197,112 +190,45 @@ class Observer {
         std::lock_guard<std::mutex> l(m_);
         fleet_.put(std::to_string(f.tick()), to_cdr<msg::FleetState_PubSubType>(f));
       };
-      fleet_reader_ = std::make_unique<usar::dds::Reader<msg::FleetState_PubSubType>>(p_, usar::dds::topic::kFleet, o);
+      fleet_reader_ = std::make_unique<usar::dds::Reader<msg::FleetState_PubSubType>>(p, usar::dds::topic::kFleet, o);
     }
-    auto count_matches = [](std::atomic<int>& events) {
-      return [&events, last = std::make_shared<int>(0)](int matched) {
-        if (matched > *last) ++events;
-        *last = matched;
-      };
-    };
-    usar::dds::Writer<msg::WaypointCommand_PubSubType>::Options wo;
-    wo.on_matched = count_matches(waypoint_matches_);
-    waypoints_ = std::make_unique<usar::dds::Writer<msg::WaypointCommand_PubSubType>>(p_, usar::dds::topic::kOpWaypoints, wo);
-    usar::dds::Writer<msg::VictimLabelCommand_PubSubType>::Options lo;
-    lo.on_matched = count_matches(label_matches_);
-    labels_ = std::make_unique<usar::dds::Writer<msg::VictimLabelCommand_PubSubType>>(p_, usar::dds::topic::kOpLabel, lo);
   }
-
-  static constexpr const char* kOperator = "faults";
 
   static std::string identity(const msg::VictimRecord_& v) {
     return "victim " + std::to_string(v.victim_id()) + " label " + std::to_string(static_cast<int>(v.label())) + " by '" +
            v.labelled_by() + "'";
   }
 
-  std::size_t sim_size() const {
+  /// Everything observed so far, consistent (one lock); the actuator-state samples from index
+  /// `sim_from` on (none by default: they are many).
+  Observation snapshot(std::size_t sim_from = std::numeric_limits<std::size_t>::max()) const {
     std::lock_guard<std::mutex> l(m_);
-    return sim_.size();
-  }
-  std::vector<faults::SimSample> sim_since(std::size_t from) const {
-    std::lock_guard<std::mutex> l(m_);
-    return {sim_.begin() + static_cast<std::ptrdiff_t>(std::min(from, sim_.size())), sim_.end()};
-  }
-  std::optional<msg::CommandReply_> answer(const std::string& id) const {
-    std::lock_guard<std::mutex> l(m_);
-    auto it = answers_.find(id);
-    return it == answers_.end() ? std::nullopt : std::optional<msg::CommandReply_>(it->second);
-  }
-  std::map<std::uint32_t, msg::VictimRecord_> victims() const {
-    std::lock_guard<std::mutex> l(m_);
-    return victims_;
-  }
-  std::map<std::string, std::string> registry_view() const {
-    std::lock_guard<std::mutex> l(m_);
-    return registry_;
-  }
-  std::map<std::string, std::string> fleet_view() const {
-    std::lock_guard<std::mutex> l(m_);
-    return fleet_.items();
-  }
-  std::vector<std::string> sequence_problems() const {
-    std::lock_guard<std::mutex> l(m_);
-    auto out = revisions_.problems();
+    Observation o;
+    o.sim_total = sim_.size();
+    o.sim.assign(sim_.begin() + static_cast<std::ptrdiff_t>(std::min(sim_from, sim_.size())), sim_.end());
+    o.victims = victims_;
+    o.registry = registry_;
+    o.fleet = fleet_.items();
+    o.sequence_problems = revisions_.problems();
     const auto a = alerts_.problems();
-    out.insert(out.end(), a.begin(), a.end());
-    return out;
+    o.sequence_problems.insert(o.sequence_problems.end(), a.begin(), a.end());
+    o.newest_revision = revisions_.newest();
+    o.newest_alert = alerts_.newest();
+    return o;
   }
-  /// The operator's ledger of commands and replies (the replies arrive on a DDS thread).
-  void sent(const std::string& id) {
-    std::lock_guard<std::mutex> l(m_);
-    replies_.sent(id);
-  }
-  std::vector<std::string> reply_problems() const {
-    std::lock_guard<std::mutex> l(m_);
-    return replies_.problems();
-  }
-  std::size_t sent_count() const {
-    std::lock_guard<std::mutex> l(m_);
-    return replies_.sent_count();
-  }
-  std::size_t accepted_count() const {
-    std::lock_guard<std::mutex> l(m_);
-    return replies_.accepted_count();
-  }
-  std::uint64_t newest_revision() const {
-    std::lock_guard<std::mutex> l(m_);
-    return revisions_.newest();
-  }
-  std::uint64_t newest_alert() const {
-    std::lock_guard<std::mutex> l(m_);
-    return alerts_.newest();
-  }
-
-  /// The number of times each command writer matched a new reader (a restarted bridge's).
-  int bridge_matches() const { return std::min(waypoint_matches_.load(), label_matches_.load()); }
-  usar::dds::Writer<msg::WaypointCommand_PubSubType>& waypoints() { return *waypoints_; }
-  usar::dds::Writer<msg::VictimLabelCommand_PubSubType>& labels() { return *labels_; }
-  bool replies_matched() const { return reply_reader_->matched() > 0; }
 
  private:
-  usar::dds::Participant p_;
   mutable std::mutex m_;
-  faults::ReplyLedger replies_;
   std::vector<faults::SimSample> sim_;
-  std::map<std::string, msg::CommandReply_> answers_;
   faults::SequenceLedger revisions_{"registry revision"};
   faults::SequenceLedger alerts_{"alert id"};
   std::map<std::string, std::string> registry_;  ///< victim id -> CDR, the bridge's view
   std::map<std::uint32_t, msg::VictimRecord_> victims_;
   RecentSamples fleet_;                          ///< tick -> CDR
-  std::atomic<int> waypoint_matches_{0}, label_matches_{0};
   std::unique_ptr<usar::dds::Reader<msg::SimRobotState_PubSubType>> sim_reader_;
-  std::unique_ptr<usar::dds::Reader<msg::CommandReply_PubSubType>> reply_reader_;
   std::unique_ptr<usar::dds::Reader<msg::VictimRecord_PubSubType>> registry_reader_;
   std::unique_ptr<usar::dds::Reader<msg::Alert_PubSubType>> alert_reader_;
   std::unique_ptr<usar::dds::Reader<msg::FleetState_PubSubType>> fleet_reader_;
-  std::unique_ptr<usar::dds::Writer<msg::WaypointCommand_PubSubType>> waypoints_;
-  std::unique_ptr<usar::dds::Writer<msg::VictimLabelCommand_PubSubType>> labels_;
 };
 
 /// A console as a browser is one: a Foxglove WebSocket client of the bridge, subscribed to the
@@ -445,7 +371,14 @@ class FaultRun {
                              : (std::to_string(o_.minutes) + " min").c_str(),
                 o_.domain, dir_.c_str());
     std::fflush(stdout);
-    observer_ = std::make_unique<Observer>(profile_);
+    participant_ = std::make_unique<usar::dds::Participant>(profile_.dds, profile_.qos, profile_.time_scale(), "usar_faults");
+    observer_ = std::make_unique<Observer>(*participant_);
+    usar::testing::ScriptedOperatorOptions oo;
+    oo.resend = oo.deadline = kDeadline;  // one id per command: each must be answered exactly once
+    oo.refused_pause = 200ms;
+    oo.durable_replies = true;
+    oo.id_prefix = "f" + std::to_string(o_.seed) + "-";
+    operator_ = std::make_unique<usar::testing::ScriptedOperator>(*participant_, kOperator, oo);
     console_ = std::make_unique<ConsoleClient>(ws_port_);
     start_launch(false);
     if (!await_fleet(0, 0)) return finish(false);
@@ -488,60 +421,50 @@ class FaultRun {
   // Every robot runs (a sample not stopped since sample `from`) and a bridge matched the
   // operator's writers after `matches` matches: the fleet is up.
   bool await_fleet(std::size_t from, int matches) {
-    if (!wait_for([&] {
-          const auto s = observer_->sim_since(from);
+    if (!wait_until([&] {
           std::set<std::string> moving;
-          for (const auto& x : s)
+          for (const auto& x : observer_->snapshot(from).sim)
             if (!x.safe_stopped) moving.insert(x.robot);
-          return moving.size() == robots_.size() && observer_->bridge_matches() > matches && observer_->replies_matched();
+          return moving.size() == robots_.size() && operator_->bridge_matches() > matches && operator_->matched();
         }, kDeadline))
       return fail("the fleet did not come up");
     return true;
   }
 
-  // One command through the operator API, answered once: a bridge that has not heard from the
-  // robot yet (just restarted) refuses it, and the operator asks again under a new id.
-  template <class W, class M>
-  bool command(W& writer, M m, const std::string& what, bool retry_refused) {
-    const auto end = Clock::now() + kDeadline;
-    std::string last;
-    while (Clock::now() < end) {
-      const std::string id = "f" + std::to_string(o_.seed) + "-" + std::to_string(++commands_);
-      m.command_id(id);
-      m.operator_id(Observer::kOperator);
-      observer_->sent(id);
-      writer.write(m);
-      std::optional<msg::CommandReply_> r;
-      if (!wait_for([&] { return (r = observer_->answer(id)).has_value(); }, kDeadline)) return fail(what + ": no reply to " + id);
-      if (r->status() == msg::REPLY_ACCEPTED) return true;
-      last = r->reason();
-      if (!retry_refused) return true;  // a verdict is all that is asked
-      std::this_thread::sleep_for(200ms);
-    }
-    return fail(what + ": refused until the deadline: " + last);
+  // One command through the operator API (`send`, one of the scripted operator's), answered
+  // once: a bridge that has not heard from the robot yet (just restarted) refuses it, and with
+  // `retry_refused` the operator asks again under a new id.
+  bool command(const std::function<std::optional<Reply>()>& send, const std::string& what, bool retry_refused) {
+    std::optional<Reply> last;
+    const auto r = retry_refused ? operator_->until_accepted(send, &last) : (last = send());
+    if (r) return true;  // accepted, or (not retried) a verdict, which is all that is asked
+    if (!last) return fail(what + ": no reply to " + operator_->sent().back());
+    return fail(what + ": refused until the deadline: " + last->reason());
   }
 
   // The scripted operator: a waypoint per robot and a label for every victim it has not labelled.
   bool operate(int round) {
     for (std::size_t i = 0; i < robots_.size(); ++i) {
-      msg::WaypointCommand_ w;
-      w.action(msg::WAYPOINT_ADD);
-      w.robot_id(robots_[i]);
-      msg::Point2D_ pt;
-      pt.x(3.0 + 4.0 * static_cast<double>(i % 4));
-      pt.y(2.0 + 2.0 * (round % 8));
-      w.points().push_back(pt);
-      if (!command(observer_->waypoints(), w, "waypoint for " + robots_[i], true)) return false;
+      const double x = 3.0 + 4.0 * static_cast<double>(i % 4), y = 2.0 + 2.0 * (round % 8);
+      if (!command([&] { return operator_->waypoint(robots_[i], x, y); }, "waypoint for " + robots_[i], true)) return false;
     }
-    for (const auto& [id, v] : observer_->victims()) {
-      if (v.labelled_by() == Observer::kOperator) continue;
-      msg::VictimLabelCommand_ l;
-      l.victim_id(id);
-      l.label(id % 2 == 0 ? msg::LABEL_NEGATIVE : msg::LABEL_REAL);
-      if (!command(observer_->labels(), l, "label of victim " + std::to_string(id), false)) return false;
+    for (const auto& [id, v] : observer_->snapshot().victims) {
+      if (v.labelled_by() == kOperator) continue;
+      const auto label = id % 2 == 0 ? msg::LABEL_NEGATIVE : msg::LABEL_REAL;
+      if (!command([&, id = id] { return operator_->label(id, label); }, "label of victim " + std::to_string(id), false))
+        return false;
       ++labels_;
     }
     return true;
+  }
+
+  // Every command the operator sent and every reply to it: each must be answered exactly once.
+  faults::ReplyLedger reply_ledger() const {
+    faults::ReplyLedger ledger;
+    for (const auto& id : operator_->sent()) ledger.sent(id);
+    for (const auto& r : operator_->replies())
+      if (r.operator_id() == kOperator) ledger.replied(r.command_id(), r.status() == msg::REPLY_ACCEPTED);
+    return ledger;
   }
 
   std::vector<pid_t> pids_of(const std::string& service) const {
@@ -565,8 +488,8 @@ class FaultRun {
     const auto pids = pids_of(victim);
     if (pids.size() != 1) return fail("kill " + std::to_string(round + 1) + ": " + std::to_string(pids.size()) +
                                       " processes for " + victim + " (one expected)");
-    const std::size_t from = observer_->sim_size();
-    const int matches = observer_->bridge_matches();
+    const std::size_t from = observer_->snapshot().sim_total;
+    const int matches = operator_->bridge_matches();
     const auto killed_at = Clock::now();
     kill(pids[0], SIGKILL);
     ++restarts_[victim];
@@ -574,7 +497,7 @@ class FaultRun {
     const int n = restarts_[victim];
     const std::string running = victim + ": " + role_of(victim) + " running (restarted " + std::to_string(n) +
                                 (n == 1 ? " time" : " times");
-    if (!wait_for([&] { return launch_->says(running); }, kDeadline)) return fail("no '" + running + "'");
+    if (!wait_until([&] { return launch_->says(running); }, kDeadline)) return fail("no '" + running + "'");
     const double back_s = since(killed_at);
     recovery_[role_of(victim)].push_back(back_s);
     char line[512];
@@ -583,8 +506,8 @@ class FaultRun {
     if (role_of(victim) == "controller") {
       excused.insert(victim);
       faults::SafeStop stop;
-      if (!wait_for([&] {
-            stop = faults::check_safe_stop(observer_->sim_since(from), victim, profile_.sim.command_timeout_s,
+      if (!wait_until([&] {
+            stop = faults::check_safe_stop(observer_->snapshot(from).sim, victim, profile_.sim.command_timeout_s,
                                            profile_.sim.clock.tick_s, o_.lockstep);
             return stop.problem.empty() || (stop.after_s && stop.problem.find("did not resume") == std::string::npos);
           }, kDeadline))
@@ -599,22 +522,23 @@ class FaultRun {
                       victim.c_str(), stop.longest_lapse_s);
       detail = line;
     }
-    if (victim == "hmi" && !wait_for([&] { return observer_->bridge_matches() > matches; }, kDeadline))
+    if (victim == "hmi" && !wait_until([&] { return operator_->bridge_matches() > matches; }, kDeadline))
       return fail("the operator's writers never matched the restarted bridge");
     // The fleet works: the operator's next commands are answered, nobody else stopped.
     if (!operate(round + 100)) return false;
-    const auto stopped = faults::lapse_stopped(observer_->sim_since(from), excused);
+    const auto stopped = faults::lapse_stopped(observer_->snapshot(from).sim, excused);
     if (!stopped.empty()) {
       std::string who;
       for (const auto& r : stopped) who += " " + r;
       return fail("robots stopped while " + victim + " was down:" + who);
     }
     if (!sequences_and_views()) return false;
+    const Observation seen = observer_->snapshot();
     std::snprintf(line, sizeof line, "[faults] kill %d: %s (%s) back in %.2f s%s; others never stopped; %zu commands, "
                   "each answered; registry revisions 1..%llu and alert ids 1..%llu without gaps; console = bridge\n",
-                  round + 1, victim.c_str(), role_of(victim).c_str(), back_s, detail.c_str(), observer_->sent_count(),
-                  static_cast<unsigned long long>(observer_->newest_revision()),
-                  static_cast<unsigned long long>(observer_->newest_alert()));
+                  round + 1, victim.c_str(), role_of(victim).c_str(), back_s, detail.c_str(), operator_->sent().size(),
+                  static_cast<unsigned long long>(seen.newest_revision),
+                  static_cast<unsigned long long>(seen.newest_alert));
     std::fputs(line, stdout);
     std::fflush(stdout);
     return true;
@@ -626,18 +550,19 @@ class FaultRun {
     const auto st = launch_->child().wait(kDeadline);
     if (!st || st->shell_code() != 3 || !launch_->says("the mission is over"))
       return fail("the sim's death did not end the mission (exit 3, 'the mission is over')");
-    const auto before = observer_->victims();
-    const std::uint64_t revision = observer_->newest_revision();
-    const std::size_t from = observer_->sim_size();
-    const int matches = observer_->bridge_matches();
+    const Observation seen = observer_->snapshot();
+    const auto& before = seen.victims;
+    const std::uint64_t revision = seen.newest_revision;
+    const std::size_t from = seen.sim_total;
+    const int matches = operator_->bridge_matches();
     restarts_.clear();  // a new launcher counts its restarts afresh
     start_launch(true);
     if (!await_fleet(from, matches)) return false;
     const double back_s = since(killed_at);
     recovery_["sim (mission resumed)"].push_back(back_s);
     // Every record the operator saw before is back as it was (or newer).
-    if (!wait_for([&] {
-          const auto now = observer_->victims();
+    if (!wait_until([&] {
+          const auto now = observer_->snapshot().victims;
           for (const auto& [id, v] : before) {
             auto it = now.find(id);
             if (it == now.end() || it->second.revision() < v.revision()) return false;
@@ -655,12 +580,13 @@ class FaultRun {
 
   // Sequence numbers without gaps; the console's view equals the bridge's.
   bool sequences_and_views() {
-    const auto seq = observer_->sequence_problems();
+    const auto seq = observer_->snapshot().sequence_problems;
     if (!seq.empty()) return fail(seq.front() + (seq.size() > 1 ? " (and " + std::to_string(seq.size() - 1) + " more)" : ""));
     std::vector<std::string> diff;
-    if (!wait_for([&] {
-          diff = faults::view_differences("victim", console_->registry_view(), observer_->registry_view(), false);
-          const auto f = faults::view_differences("fleet tick", console_->fleet_view(), observer_->fleet_view(), true);
+    if (!wait_until([&] {
+          const Observation bridge = observer_->snapshot();
+          diff = faults::view_differences("victim", console_->registry_view(), bridge.registry, false);
+          const auto f = faults::view_differences("fleet tick", console_->fleet_view(), bridge.fleet, true);
           diff.insert(diff.end(), f.begin(), f.end());
           return diff.empty();
         }, kDeadline))
@@ -670,9 +596,11 @@ class FaultRun {
 
   int finish(bool ok) {
     // Every reply that will come has come: the ledger is complete.
-    wait_for([&] { return observer_->reply_problems().empty(); }, 10s);
-    for (const auto& p : observer_->reply_problems()) problems_.push_back(p);
-    for (const auto& p : observer_->sequence_problems()) problems_.push_back(p);
+    wait_until([&] { return reply_ledger().problems().empty(); }, 10s);
+    const faults::ReplyLedger ledger = reply_ledger();
+    const Observation seen = observer_->snapshot();
+    for (const auto& p : ledger.problems()) problems_.push_back(p);
+    for (const auto& p : seen.sequence_problems) problems_.push_back(p);
     if (launch_) {
       launch_->child().request_stop();
       const auto r = launch_->child().wait_or_kill(Clock::now() + 30s);
@@ -682,9 +610,9 @@ class FaultRun {
     std::printf("[faults] %s: %d kills in %.1f min, seed %d; %zu commands sent, %zu accepted, each answered once; "
                 "%zu labels; registry revisions 1..%llu, alert ids 1..%llu; console reconnections %d\n",
                 ok && problems_.empty() ? "passed" : "FAILED", kills_, since(began_) / 60.0, o_.seed,
-                observer_->sent_count(), observer_->accepted_count(), labels_,
-                static_cast<unsigned long long>(observer_->newest_revision()),
-                static_cast<unsigned long long>(observer_->newest_alert()), console_ ? console_->connections() : 0);
+                ledger.sent_count(), ledger.accepted_count(), labels_,
+                static_cast<unsigned long long>(seen.newest_revision),
+                static_cast<unsigned long long>(seen.newest_alert), console_ ? console_->connections() : 0);
     for (const auto& [role, v] : recovery_)
       std::printf("[faults] recovery of %s (kill -> running again, wall): p50 %.2f s, max %.2f s (n=%zu)\n", role.c_str(),
                   usar::bench::percentile(v, 0.5), usar::bench::percentile(v, 1.0), v.size());
@@ -701,7 +629,9 @@ class FaultRun {
   usar::Profile profile_;
   std::vector<std::string> robots_;
   int ws_port_ = 0;
+  std::unique_ptr<usar::dds::Participant> participant_;  ///< declared first: destroyed after its readers and writers
   std::unique_ptr<Observer> observer_;
+  std::unique_ptr<usar::testing::ScriptedOperator> operator_;
   std::unique_ptr<ConsoleClient> console_;
   std::unique_ptr<Launch> launch_;
   int launches_ = 0, commands_ = 0, kills_ = 0;

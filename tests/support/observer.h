@@ -145,16 +145,19 @@ inline std::string fresh_id(const std::string& prefix) {
   return prefix + std::to_string(++n);
 }
 
-/// Sends a command under a fresh id (`send(id)` writes it) and returns the first of `replies`
-/// to it; if none came within `resend`, sends it again under a new id: a reply writer that has
-/// not matched this reader yet drops the reply (each side matches the other on its own
-/// schedule). Nothing at the deadline. For commands that change nothing when repeated (probes).
+/// Sends a command under a fresh id (`id_prefix` and a number; `send(id)` writes it) and returns
+/// the first of `replies` to it; if none came within `resend`, sends it again under a new id: a
+/// reply writer that has not matched this reader yet drops the reply (each side matches the
+/// other on its own schedule). Nothing after `deadline`. For commands that change nothing when
+/// repeated (probes), or with `resend` >= `deadline` (one id, one command).
 template <class ReplyPubSubT, class Send>
 std::optional<typename ReplyPubSubT::type> request(const All<ReplyPubSubT>& replies, Send send,
-                                                   std::chrono::milliseconds resend = std::chrono::seconds(3)) {
-  const auto end = std::chrono::steady_clock::now() + kEventDeadline;
+                                                   std::chrono::milliseconds resend = std::chrono::seconds(3),
+                                                   std::chrono::milliseconds deadline = kEventDeadline,
+                                                   const std::string& id_prefix = "probe-") {
+  const auto end = std::chrono::steady_clock::now() + deadline;
   do {
-    const std::string id = fresh_id("probe-");
+    const std::string id = fresh_id(id_prefix);
     send(id);
     if (auto r = replies.wait_for([&](const auto& x) { return x.command_id() == id; }, resend)) return r;
   } while (std::chrono::steady_clock::now() < end);

@@ -1,31 +1,57 @@
 #include "tests/support/scripted_operator.h"
 
+#include <algorithm>
+
 #include "common/dds/topics.h"
 
 namespace usar::testing {
 
 namespace msg = usar_msgs::msg::dds_;
 
-ScriptedOperator::ScriptedOperator(dds::Participant& p, std::string operator_id)
+namespace {
+
+/// Writer options that count the times the writer matched a new reader in `events`.
+template <class PubSubT>
+typename dds::Writer<PubSubT>::Options counting_matches(std::atomic<int>& events) {
+  typename dds::Writer<PubSubT>::Options o;
+  o.on_matched = [&events, last = std::make_shared<int>(0)](int matched) {
+    if (matched > *last) ++events;
+    *last = matched;
+  };
+  return o;
+}
+
+}  // namespace
+
+ScriptedOperator::ScriptedOperator(dds::Participant& p, std::string operator_id, ScriptedOperatorOptions options)
     : operator_id_(std::move(operator_id)),
+      options_(std::move(options)),
       // Every reply kept (the topic keeps the latest per operator; a burst must not overwrite one unread).
-      replies_(p, dds::topic::kOpReplies, 256),
+      replies_(p, dds::topic::kOpReplies, 256, options_.durable_replies),
       registry_(p, dds::topic::kVictimRegistry, [](const msg::VictimRecord_& r) { return std::to_string(r.victim_id()); }),
-      waypoints_(p, dds::topic::kOpWaypoints),
-      behaviour_(p, dds::topic::kOpBehaviour),
-      labels_(p, dds::topic::kOpLabel) {}
+      waypoints_(p, dds::topic::kOpWaypoints, counting_matches<msg::WaypointCommand_PubSubType>(waypoint_matches_)),
+      behaviour_(p, dds::topic::kOpBehaviour, counting_matches<msg::BehaviourCommand_PubSubType>(behaviour_matches_)),
+      labels_(p, dds::topic::kOpLabel, counting_matches<msg::VictimLabelCommand_PubSubType>(label_matches_)) {}
 
 bool ScriptedOperator::matched() const {
   return waypoints_.matched() > 0 && behaviour_.matched() > 0 && labels_.matched() > 0 && replies_.matched() > 0;
 }
 
+int ScriptedOperator::bridge_matches() const {
+  return std::min({waypoint_matches_.load(), behaviour_matches_.load(), label_matches_.load()});
+}
+
 template <class W, class M>
 std::optional<ScriptedOperator::Reply> ScriptedOperator::send(W& writer, M m) {
   m.operator_id(operator_id_);
-  const auto r = request(replies_, [&](const std::string& id) {
-    m.command_id(id);
-    writer.write(m);
-  });
+  const auto r = request(
+      replies_,
+      [&](const std::string& id) {
+        m.command_id(id);
+        sent_.push_back(id);
+        writer.write(m);
+      },
+      options_.resend, options_.deadline, options_.id_prefix);
   if (!r) {
     ++unanswered_;
     return r;

@@ -4,18 +4,35 @@
 #include <usar_idl/operatorPubSubTypes.h>
 #include <usar_idl/victimsPubSubTypes.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "common/dds/endpoint.h"
 #include "tests/support/observer.h"
 
 namespace usar::testing {
+
+/// How a ScriptedOperator sends and waits (the defaults are the tests' and the soak's).
+struct ScriptedOperatorOptions {
+  /// A command unanswered this long is sent again under a new id (a reply writer may match
+  /// late); >= `deadline`: each command is sent once, under one id.
+  std::chrono::milliseconds resend{std::chrono::seconds(3)};
+  /// How long a command (and until_accepted()) waits for its reply before it gives up.
+  std::chrono::milliseconds deadline{kEventDeadline};
+  /// until_accepted(): the pause after a refusal before the next attempt.
+  std::chrono::milliseconds refused_pause{0};
+  /// Replies transient-local (a reader that matched late still gets the replies kept).
+  bool durable_replies = false;
+  /// Command ids: this prefix and a number unique in the process.
+  std::string id_prefix = "probe-";
+};
 
 /// A scripted operator on the bridge's operator API (DDS), shared by the fault injection
 /// (integration_launcher_test, `./usar faults`) and the soak (`./usar soak`): it sends
@@ -26,10 +43,13 @@ class ScriptedOperator {
  public:
   using Reply = usar_msgs::msg::dds_::CommandReply_;
 
-  ScriptedOperator(dds::Participant& p, std::string operator_id);
+  ScriptedOperator(dds::Participant& p, std::string operator_id, ScriptedOperatorOptions options = {});
 
   /// True once the bridge's command readers and reply writer matched this operator's endpoints.
   bool matched() const;
+  /// How many times every command writer matched a new reader (a restarted bridge's): the
+  /// fewest over the writers.
+  int bridge_matches() const;
 
   /// One WAYPOINT_ADD of (x, y) (m, world frame) for `robot`; the reply, or nothing within kEventDeadline.
   std::optional<Reply> waypoint(const std::string& robot, double x, double y);
@@ -41,16 +61,17 @@ class ScriptedOperator {
   /// Labels victim `victim_id` of the registry.
   std::optional<Reply> label(std::uint32_t victim_id, usar_msgs::msg::dds_::VictimLabel_ label);
 
-  /// Repeats `send` (one of the above) until the bridge accepts it, or nothing within
-  /// kEventDeadline: a bridge that just restarted refuses a robot it has not heard from yet.
+  /// Repeats `send` (one of the above) until the bridge accepts it, or nothing within the
+  /// options' deadline: a bridge that just restarted refuses a robot it has not heard from yet.
   /// The last reply is in `last` (a refusal's reason, for the failure message).
   template <class Send>
   std::optional<Reply> until_accepted(Send send, std::optional<Reply>* last = nullptr) {
     std::optional<Reply> r;
     const bool ok = wait_until([&] {
+      if (r && options_.refused_pause.count() > 0) std::this_thread::sleep_for(options_.refused_pause);
       r = send();
       return r && r->status() == usar_msgs::msg::dds_::REPLY_ACCEPTED;
-    }, kEventDeadline);
+    }, options_.deadline);
     if (last != nullptr) *last = r;
     return ok ? r : std::nullopt;
   }
@@ -60,6 +81,10 @@ class ScriptedOperator {
 
   /// Command ids the bridge accepted, in order.
   const std::vector<std::string>& accepted() const { return accepted_; }
+  /// Every command id written (a resent command's too), in order.
+  const std::vector<std::string>& sent() const { return sent_; }
+  /// Every reply read on the operators' reply topic (any operator's), in arrival order.
+  std::vector<Reply> replies() const { return replies_.get(); }
   /// Commands answered (accepted or refused) and those that got no reply at all.
   std::size_t answered() const { return answered_; }
   std::size_t refused() const { return answered_ - accepted_.size(); }
@@ -74,12 +99,15 @@ class ScriptedOperator {
   std::optional<Reply> send(W& writer, M m);
 
   std::string operator_id_;
+  ScriptedOperatorOptions options_;
+  std::atomic<int> waypoint_matches_{0}, behaviour_matches_{0}, label_matches_{0};
   All<usar_msgs::msg::dds_::CommandReply_PubSubType> replies_;
   Latest<usar_msgs::msg::dds_::VictimRecord_PubSubType> registry_;
   dds::Writer<usar_msgs::msg::dds_::WaypointCommand_PubSubType> waypoints_;
   dds::Writer<usar_msgs::msg::dds_::BehaviourCommand_PubSubType> behaviour_;
   dds::Writer<usar_msgs::msg::dds_::VictimLabelCommand_PubSubType> labels_;
   std::vector<std::string> accepted_;
+  std::vector<std::string> sent_;
   std::map<std::string, std::size_t> refusals_;
   std::size_t answered_ = 0, unanswered_ = 0;
 };
