@@ -448,7 +448,8 @@ class FaultRun {
       const double x = 3.0 + 4.0 * static_cast<double>(i % 4), y = 2.0 + 2.0 * (round % 8);
       if (!command([&] { return operator_->waypoint(robots_[i], x, y); }, "waypoint for " + robots_[i], true)) return false;
     }
-    for (const auto& [id, v] : observer_->snapshot().victims) {
+    const auto victims = observer_->snapshot().victims;
+    for (const auto& [id, v] : victims) {
       if (v.labelled_by() == kOperator) continue;
       const auto label = id % 2 == 0 ? msg::LABEL_NEGATIVE : msg::LABEL_REAL;
       if (!command([&, id = id] { return operator_->label(id, label); }, "label of victim " + std::to_string(id), false))
@@ -634,7 +635,7 @@ class FaultRun {
   std::unique_ptr<usar::testing::ScriptedOperator> operator_;
   std::unique_ptr<ConsoleClient> console_;
   std::unique_ptr<Launch> launch_;
-  int launches_ = 0, commands_ = 0, kills_ = 0;
+  int launches_ = 0, kills_ = 0;
   std::size_t labels_ = 0;
   std::map<std::string, int> restarts_;
   std::map<std::string, std::vector<double>> recovery_;

@@ -10,6 +10,7 @@
 # applied) or into the metrics (taken at truth-tick boundaries, interactions
 # as counted by each row's tick). Checked for both studies' systems: today's
 # (lockstep) and the thesis's (thesis_lockstep: stall contact, its drive).
+# Then the whole files: both runs give the same study digest (trials/tools/csv_digest.sh).
 set -euo pipefail
 runner="$1" out="$2" domain_a="$3" domain_b="$4"
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -49,7 +50,12 @@ for a in "$out"/a/trials/*.csv; do
   n=$((n + 1))
 done
 [ "$n" -eq 3 ] || fail "expected 3 trials (autonomous, teleoperated, blending), found $n"
+# The whole files too, headers included but their wall time: the study digest of both runs.
+digest_a="$("$here/../../trials/tools/csv_digest.sh" "$out/a")"
+digest_b="$("$here/../../trials/tools/csv_digest.sh" "$out/b")"
+[ "$digest_a" = "$digest_b" ] ||
+  fail "the two runs' samples agree but their study digests differ (trials/tools/csv_digest.sh: $digest_a; $digest_b): a header differs beyond wall_s"
 grep -q 'operator_commands=[1-9]' "$out"/a/trials/*teleoperated*.csv ||
   fail "the teleoperated trial's operator sent no command: there was nothing of it to reproduce"
-echo "reproducible ($profile): $n trials, each identical sample for sample in two runs"
+echo "reproducible ($profile): $n trials, each identical sample for sample in two runs; $digest_a"
 done
