@@ -93,7 +93,7 @@ endif()
 add_subdirectory(security)
 
 # Trials (issue 8): the simulated operator never reads ground truth; the quick
-# study runs end to end (worlds, lockstep trials, operator, metrics, report).
+# study runs end to end (worlds, lockstep trials, operator, metrics, report); the study digest.
 usar_gtest(integration_operator_truth_test
   SOURCES integration/operator_truth_test.cpp
   LINK usar_test_support usar_dds DDS TIMEOUT 60)
@@ -106,6 +106,9 @@ usar_test(NAME trials_quick_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/trials/quick_study_test.sh ${CMAKE_BINARY_DIR}/bin/usar_trials
           ${CMAKE_BINARY_DIR}/trials_quick ${trials_domain_a},${trials_domain_b}
   LABELS dds trials TIMEOUT 300)
+usar_test(NAME trials_csv_digest_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/trials/csv_digest_test.sh ${CMAKE_SOURCE_DIR}/trials/tools/csv_digest.sh
+          ${CMAKE_BINARY_DIR}/trials_csv_digest LABELS trials)
 usar_next_domain(trials_domain_c)
 usar_next_domain(trials_domain_d)
 usar_test(NAME trials_reproducible_test
