@@ -366,19 +366,21 @@ struct SimNode::Impl {
       state_writer.native()->wait_for_acknowledgments(grace);
     }
     if (!loop_probe_csv.empty()) write_loop_probe();
+    std::uint64_t refused = 0, unknown = 0;
+    {
+      std::lock_guard<std::mutex> lock(inbox_mutex);
+      refused = intake.refused_partition_total();
+      unknown = intake.unknown_robot_total();
+    }
     log::info("sim") << "stopped at tick " << sim.tick() << " (" << format_number(sim.now().seconds())
                      << " s sim time, " << lockstep_timeouts << " lockstep timeouts"
                      << (operator_gate.enabled() ? ", " + std::to_string(operator_timeouts) + " of them operators'" : "")
-                     << (participant.secure() ? ", " + std::to_string(refused_commands()) +
+                     << (participant.secure() ? ", " + std::to_string(refused) +
                                                     " velocity commands refused for naming another robot than "
                                                     "their partition's"
                                               : "")
+                     << (unknown > 0 ? ", " + std::to_string(unknown) + " velocity commands for unknown robots ignored" : "")
                      << ")";
-  }
-
-  std::uint64_t refused_commands() {
-    std::lock_guard<std::mutex> lock(inbox_mutex);
-    return intake.refused_partition_total();
   }
 };
 
