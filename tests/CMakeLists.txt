@@ -113,5 +113,3 @@ usar_test(NAME trials_reproducible_test
           ${CMAKE_BINARY_DIR}/trials_reproducible ${trials_domain_c} ${trials_domain_d}
   LABELS dds trials TIMEOUT 600)
 
-# Cross-service benchmarks (./usar bench NAME): the sensor-to-command loop.
-add_subdirectory(bench)

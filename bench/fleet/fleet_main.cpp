@@ -37,12 +37,14 @@
 
 #include "bench/fleet/core/alert_latency.h"
 #include "bench/fleet/core/fleet_plan.h"
-#include "bench/fleet/core/proc_stats.h"
+#include "bench/support/proc.h"
+#include "bench/support/report.h"
+#include "bench/support/run.h"
+#include "bench/support/stats.h"
 #include "common/core/args.h"
 #include "common/dds/convert.h"
 #include "common/dds/topics.h"
 #include "common/process/child_process.h"
-#include "hmi_bridge/bench/bench_stats.h"
 #include "hmi_bridge/tools/foxglove_ws_client.h"
 #include "recorder/node/dds_types.h"
 #include "system/profile/profile.h"
@@ -56,7 +58,7 @@ using tcp = net::ip::tcp;
 namespace msg = usar_msgs::msg::dds_;
 namespace fleet = usar::bench::fleet;
 using Clock = std::chrono::steady_clock;
-using usar::bench::percentile;
+namespace bench = usar::bench;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -156,7 +158,7 @@ struct ProcTrack {
 };
 
 std::string process_name(pid_t pid, const std::string& comm) {
-  const auto args = fleet::cmdline_of(pid);
+  const auto args = bench::cmdline_of(pid);
   std::string prog = args.empty() ? comm : std::filesystem::path(args[0]).filename().string();
   for (std::size_t i = 0; i + 1 < args.size(); ++i)
     if (args[i] == "--robots") {
@@ -172,7 +174,7 @@ std::string process_name(pid_t pid, const std::string& comm) {
 /// (Fast DDS's threads keep the process's name).
 std::map<std::string, std::uint64_t> thread_ticks(pid_t pid) {
   std::map<std::string, std::uint64_t> out;
-  for (const auto& t : fleet::threads_of(pid))
+  for (const auto& t : bench::threads_of(pid))
     out[t.tid == pid ? t.name + " (main)" : t.name + "/" + std::to_string(t.tid)] = t.cpu_ticks;
   return out;
 }
@@ -216,21 +218,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", e.what());
     return 2;
   }
-  if (domain < 0) domain = std::getenv("USAR_DOMAIN") ? std::atoi(std::getenv("USAR_DOMAIN")) : 83;
+  if (domain < 0) domain = bench::domain_from_env(83);
   const bool tty = isatty(STDOUT_FILENO) != 0;
 
   const fleet::FleetPlan plan = fleet::plan_fleet(robots, per_process);
-  const std::uint64_t available = fleet::parse_mem_available(fleet::read_text("/proc/meminfo"));
-  if (const std::string why = fleet::memory_refusal(plan, available); !why.empty()) {
+  if (const std::string why = fleet::memory_refusal(plan, bench::mem_available()); !why.empty()) {
     std::fprintf(stderr, "fleet: refused: %s\n", why.c_str());
     return 2;
   }
 
   try {
-    char self[4096];
-    const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-    self[n > 0 ? n : 0] = '\0';
-    const std::filesystem::path build_dir = std::filesystem::path(self).parent_path().parent_path();
+    const std::filesystem::path build_dir = bench::build_dir();
     const std::string profile_path = std::filesystem::absolute(usar::resolve_profile_path("default")).string();
     const int port = 20000 + 2 * domain;
     std::vector<std::string> sets = fleet::plan_overrides(plan);
@@ -391,15 +389,15 @@ int main(int argc, char** argv) {
     double bench_cpu0 = 0, bench_cpu1 = 0;
     const long hz = sysconf(_SC_CLK_TCK);
     auto sample_processes = [&](bool at_start, bool at_end) {
-      for (pid_t pid : fleet::children_of(launcher.pid())) {
-        const auto st = fleet::parse_stat(fleet::read_text("/proc/" + std::to_string(pid) + "/stat"));
+      for (pid_t pid : bench::children_of(launcher.pid())) {
+        const auto st = bench::parse_stat(bench::read_text("/proc/" + std::to_string(pid) + "/stat"));
         if (!st) continue;
         const std::string name = process_name(pid, st->comm);
         ProcTrack& p = procs[name];
         if (p.pid != 0 && p.pid != pid) ++p.restarts;
         p.name = name;
         p.pid = pid;
-        const auto mem = fleet::parse_status_memory(fleet::read_text("/proc/" + std::to_string(pid) + "/status"));
+        const auto mem = bench::parse_status_memory(bench::read_text("/proc/" + std::to_string(pid) + "/status"));
         p.hwm = std::max(p.hwm, mem.hwm);
         p.rss = mem.rss;
         const double cpu = static_cast<double>(st->cpu_ticks) / static_cast<double>(hz);
@@ -466,14 +464,14 @@ int main(int argc, char** argv) {
         ws_at_measure[0] = ws.fleet_msgs;
         ws_at_measure[1] = ws.map_msgs;
         ws_at_measure[2] = ws.bytes;
-        bench_cpu0 = usar::bench::cpu_seconds(getpid());
+        bench_cpu0 = bench::cpu_seconds(getpid());
         t_measure = Clock::now();
         phase = Phase::kMeasuring;
       }
       if (phase == Phase::kMeasuring && seconds_since(t_measure) >= seconds) {
         sample_processes(false, true);
         counts_at_end = snapshot_counts();
-        bench_cpu1 = usar::bench::cpu_seconds(getpid());
+        bench_cpu1 = bench::cpu_seconds(getpid());
         t_end = Clock::now();
         break;
       }
@@ -568,14 +566,20 @@ int main(int argc, char** argv) {
     j["missed_deadlines"] = missed;
     j["missed_deadlines_before"] = startup_misses;
     j["alerts_raised"] = alerts;
-    j["alert_latency"] = {{"timed", lat.size()},
-                          {"p50_s", percentile(lat, 0.5)},
-                          {"p99_s", percentile(lat, 0.99)},
-                          {"max_s", lat.empty() ? 0.0 : *std::max_element(lat.begin(), lat.end())},
-                          {"stamped_p99_s", percentile(stamped, 0.99)},
-                          {"lag_p50_s", percentile(lags, 0.5)},
-                          {"lag_p99_s", percentile(lags, 0.99)},
-                          {"lag_max_s", lags.empty() ? 0.0 : *std::max_element(lags.begin(), lags.end())},
+    bench::ResultTable alert_table("victim_spotted alerts, sim time", "s");
+    alert_table.add("latency", "latency: condition on the wire -> alert received", bench::summarize(lat))
+        .add("stamped", "the same to the alert's raised_at", bench::summarize(stamped))
+        .add("lag", "lag: raised_at -> received (every alert)", bench::summarize(lags));
+    const bench::Summary& al = alert_table.row("latency");
+    const bench::Summary& lag = alert_table.row("lag");
+    j["alert_latency"] = {{"timed", al.n},
+                          {"p50_s", al.p50},
+                          {"p99_s", al.p99},
+                          {"max_s", al.max},
+                          {"stamped_p99_s", alert_table.row("stamped").p99},
+                          {"lag_p50_s", lag.p50},
+                          {"lag_p99_s", lag.p99},
+                          {"lag_max_s", lag.max},
                           {"held", held},
                           {"conditions", runs},
                           {"conditions_without_alert", unanswered},
@@ -654,14 +658,9 @@ int main(int argc, char** argv) {
     std::printf("  sim real-time factor: %.3f (slowest 10 s: %.3f; the sim's own figure %.3f; %llu clock samples received)\n",
                 rtf, rtf_min10, sim_rtf, static_cast<unsigned long long>(clock_samples));
     std::printf("  command deadlines missed: %u while measuring (%u before it)\n", missed, startup_misses);
-    std::printf("  victim_spotted alert latency (condition on the wire -> alert received, sim time): p50 %.2f s, p99 %.2f s,"
-                " max %.2f s over %zu alerts; %d conditions, %d without an alert, %d held off, %d alerts without a seen"
-                " condition\n",
-                j["alert_latency"]["p50_s"].get<double>(), j["alert_latency"]["p99_s"].get<double>(),
-                j["alert_latency"]["max_s"].get<double>(), lat.size(), runs, unanswered, held, unmatched);
-    std::printf("  alert lag (raised_at -> received, sim time): p50 %.2f s, p99 %.2f s, max %.2f s over %zu alerts\n",
-                percentile(lags, 0.5), percentile(lags, 0.99), lags.empty() ? 0.0 : *std::max_element(lags.begin(), lags.end()),
-                lags.size());
+    alert_table.print();
+    std::printf("  victim_spotted conditions: %d, %d without an alert, %d held off, %d alerts without a seen condition\n",
+                runs, unanswered, held, unmatched);
     if (!no_wire) {
       std::printf("  DDS payload (serialized samples, each counted once): %.0f bytes per robot per second; largest:",
                   static_cast<double>(total_bytes) / wall / plan.robots);
@@ -674,7 +673,7 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(j["websocket"]["fleet_msgs"].get<std::uint64_t>()),
                 static_cast<unsigned long long>(j["websocket"]["merged_map_msgs"].get<std::uint64_t>()),
                 j["websocket"]["bytes_per_s"].get<double>());
-    std::printf("fleet-result: %s\n", j.dump().c_str());
+    bench::print_result_line("fleet", j);
     if (keep.empty()) {
       std::error_code ec;
       std::filesystem::remove_all(dir, ec);

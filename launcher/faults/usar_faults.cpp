@@ -52,7 +52,7 @@
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "common/process/child_process.h"
-#include "hmi_bridge/bench/bench_stats.h"
+#include "bench/support/stats.h"
 #include "hmi_bridge/tools/foxglove_ws_client.h"
 #include "launcher/faults/core/fault_checks.h"
 #include "system/profile/profile.h"

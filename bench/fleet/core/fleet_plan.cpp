@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bench/support/memory_guard.h"
+
 namespace usar::bench::fleet {
 
 FleetPlan plan_fleet(int robots, int robots_per_process) {
@@ -21,11 +23,9 @@ FleetPlan plan_fleet(int robots, int robots_per_process) {
 }
 
 std::string memory_refusal(const FleetPlan& plan, std::uint64_t available_bytes) {
-  if (plan.expected_rss_bytes <= available_bytes) return {};
-  auto mib = [](std::uint64_t b) { return std::to_string(b >> 20) + " MiB"; };
-  return std::to_string(plan.robots) + " robots would need about " + mib(plan.expected_rss_bytes) +
-         " resident (3 MiB per robot, 60 MiB per controller process, 400 MiB for the rest) but only " +
-         mib(available_bytes) + " is available (MemAvailable in /proc/meminfo); use fewer robots";
+  return usar::bench::memory_refusal(std::to_string(plan.robots) + " robots", plan.expected_rss_bytes,
+                                     "3 MiB per robot, 60 MiB per controller process, 400 MiB for the rest",
+                                     available_bytes, "use fewer robots");
 }
 
 std::vector<std::string> plan_overrides(const FleetPlan& plan) {

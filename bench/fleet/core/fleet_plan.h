@@ -29,8 +29,8 @@ inline constexpr std::uint64_t kRssFixed = 400ull << 20;
 /// min(N, 4) processes unless `robots_per_process` > 0 says how many robots each holds.
 FleetPlan plan_fleet(int robots, int robots_per_process = 0);
 
-/// Empty if the plan's expected memory fits in `available_bytes` (MemAvailable); else why not,
-/// with both figures.
+/// Empty if the plan's expected memory fits in bench::kMemoryPercent % of `available_bytes`
+/// (MemAvailable; bench/support/memory_guard.h); else why not, with both figures.
 std::string memory_refusal(const FleetPlan& plan, std::uint64_t available_bytes);
 
 /// The profile overrides (`key=value`) that give the plan's world and layout.

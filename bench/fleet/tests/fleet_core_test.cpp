@@ -1,5 +1,5 @@
-// The fleet bench's pieces that need no system: the plan and its memory guard, /proc parsing,
-// and the condition -> alert latency bookkeeping.
+// The fleet bench's pieces that need no system: the plan and its memory guard (/proc parsing is
+// bench/support's, tested there), and the condition -> alert latency bookkeeping.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -7,7 +7,7 @@
 
 #include "bench/fleet/core/alert_latency.h"
 #include "bench/fleet/core/fleet_plan.h"
-#include "bench/fleet/core/proc_stats.h"
+#include "bench/support/memory_guard.h"
 
 namespace {
 
@@ -43,41 +43,14 @@ TEST(FleetPlan, OverridesNameTheWorldAndTheLayout) {
 TEST(FleetPlan, MemoryGuardRefusesWhatDoesNotFitAndOnlyThat) {
   const FleetPlan p = plan_fleet(1000);
   EXPECT_EQ(p.expected_rss_bytes, kRssFixed + 4 * kRssPerControllerProcess + 1000 * kRssPerRobot);
-  EXPECT_TRUE(memory_refusal(p, p.expected_rss_bytes).empty());  // control: exactly fits
-  const std::string why = memory_refusal(p, p.expected_rss_bytes - 1);
+  // MemAvailable of which the expected memory is exactly the share allowed (80 %): it fits.
+  const std::uint64_t fits = p.expected_rss_bytes * 100 / usar::bench::kMemoryPercent;
+  ASSERT_EQ(fits * usar::bench::kMemoryPercent, p.expected_rss_bytes * 100);  // no rounding in the test itself
+  EXPECT_TRUE(memory_refusal(p, fits).empty());  // control: exactly fits
+  const std::string why = memory_refusal(p, fits - 1);
   EXPECT_NE(why.find("1000 robots"), std::string::npos) << why;
   EXPECT_NE(why.find("MemAvailable"), std::string::npos) << why;
   EXPECT_FALSE(memory_refusal(plan_fleet(10000), 24ull << 30).empty());  // 10,000 robots: ~30 GiB > 24 GiB
-}
-
-TEST(ProcStats, ParsesStatWithSpacesAndParenthesesInTheName) {
-  const auto s = parse_stat("4242 (my (odd) name) S 17 4242 4242 0 -1 4194560 100 0 0 0 250 50 0 0 20 0 9 0 1 2 3");
-  ASSERT_TRUE(s);
-  EXPECT_EQ(s->comm, "my (odd) name");
-  EXPECT_EQ(s->ppid, 17);
-  EXPECT_EQ(s->cpu_ticks, 300u);
-  EXPECT_FALSE(parse_stat("garbage"));
-  EXPECT_FALSE(parse_stat("1 (short) S 2"));
-}
-
-TEST(ProcStats, ParsesMemoryFields) {
-  const auto m = parse_status_memory("Name:\tx\nVmHWM:\t  2048 kB\nVmRSS:\t  1024 kB\n");
-  EXPECT_EQ(m.rss, 1024u * 1024);
-  EXPECT_EQ(m.hwm, 2048u * 1024);
-  EXPECT_EQ(parse_status_memory("Name:\tkernel thread\n").rss, 0u);
-  EXPECT_EQ(parse_mem_available("MemTotal: 100 kB\nMemFree: 5 kB\nMemAvailable: 40 kB\n"), 40u * 1024);
-  EXPECT_EQ(parse_mem_available("MemAvailable: 7 kB\n"), 7u * 1024);
-}
-
-TEST(ProcStats, ReadsThisProcess) {
-  const auto s = parse_stat(read_text("/proc/self/stat"));
-  ASSERT_TRUE(s);
-  EXPECT_EQ(s->ppid, getppid());
-  EXPECT_GT(parse_status_memory(read_text("/proc/self/status")).hwm, 0u);
-  EXPECT_FALSE(threads_of(getpid()).empty());
-  EXPECT_FALSE(cmdline_of(getpid()).empty());
-  EXPECT_NE(std::find(children_of(getppid()).begin(), children_of(getppid()).end(), getpid()),
-            children_of(getppid()).end());
 }
 
 TEST(AlertLatency, TimesFromTheOnsetOfTheRunToTheArrival) {

@@ -39,12 +39,15 @@
 #include <thread>
 #include <vector>
 
+#include "bench/support/proc.h"
+#include "bench/support/report.h"
+#include "bench/support/run.h"
+#include "bench/support/stats.h"
 #include "common/core/args.h"
 #include "common/dds/cdr.h"
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "common/process/child_process.h"
-#include "hmi_bridge/bench/bench_stats.h"
 #include "hmi_bridge/tools/foxglove_ws_client.h"
 #include "system/profile/profile.h"
 
@@ -77,8 +80,8 @@ int robot_index(const std::string& id) {
   return u == std::string::npos ? -1 : std::atoi(id.c_str() + u + 1) - 1;
 }
 
-using usar::bench::cpu_seconds;
-using usar::bench::percentile;
+namespace bench = usar::bench;
+using bench::cpu_seconds;
 
 std::int64_t stamp_ns(const msg::RobotStatus_& s) { return usar::dds::from_msg(s.stamp()).ns; }
 
@@ -149,13 +152,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", e.what());
     return 2;
   }
-  const char* env = std::getenv("USAR_DOMAIN");
-  const int domain = env ? std::atoi(env) : 190;
+  const int domain = bench::domain_from_env(190);
   const int port = 20000 + 2 * domain;
-  char self[4096];
-  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-  self[n > 0 ? n : 0] = '\0';
-  const std::string bridge = std::string(self).substr(0, std::string(self).rfind("/bench/")) + "/bin/usar_bridge";
+  const std::string bridge = (bench::build_dir() / "bin" / "usar_bridge").string();
 
   usar::process::ChildOptions bridge_options;
   bridge_options.argv = {bridge, "--profile", "default", "--set", "dds.domain=" + std::to_string(domain), "--set",
@@ -264,19 +263,23 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(stats[static_cast<std::size_t>(c)].maps.load()));
     all_received = all_received && stats[static_cast<std::size_t>(c)].status.load() > 0;
   }
-  std::printf("  DDS baseline (publish -> Fast DDS reader):     p50 %8.1f us  p99 %8.1f us  (%zu samples)\n",
-              percentile(d, 0.5), percentile(d, 0.99), d.size());
-  std::printf("  through the bridge (publish -> WebSocket):     p50 %8.1f us  p99 %8.1f us  (%zu samples)\n",
-              percentile(w, 0.5), percentile(w, 0.99), w.size());
-  std::printf("  bridge's added latency:                        p50 %8.1f us  p99 %8.1f us\n",
-              percentile(w, 0.5) - percentile(d, 0.5), percentile(w, 0.99) - percentile(d, 0.99));
+  bench::ResultTable table("latency", "us");
+  table.add("dds", "DDS baseline (publish -> Fast DDS reader)", bench::summarize(d))
+      .add("bridge", "through the bridge (publish -> WebSocket)", bench::summarize(w))
+      .add_difference("added", "bridge's added latency (bridge - baseline)", "bridge", "dds")
+      .add_ratio("ratio", "ratio bridge / baseline", "bridge", "dds");
+  table.print();
+  // Each tick publishes robot 1..N in order: the median by position shows what a burst costs.
+  nlohmann::json quarters = nlohmann::json::array();
   {
-    // Each tick publishes robot 1..N in order: the median by position shows what a burst costs.
     std::vector<std::vector<double>> pos(4);
     for (const auto& [r, v] : ws_lat.by_robot)
       if (r >= 0 && r < robots) pos[static_cast<std::size_t>(r * 4 / robots)].push_back(v);
     std::printf("  through the bridge by position in the burst (quarters): p50");
-    for (const auto& q : pos) std::printf(" %8.1f", percentile(q, 0.5));
+    for (const auto& q : pos) {
+      quarters.push_back(bench::percentile(q, 0.5));
+      std::printf(" %8.1f", quarters.back().get<double>());
+    }
     std::printf(" us\n");
   }
   if (const char* dump = std::getenv("BRIDGE_LOAD_DUMP")) {
@@ -288,11 +291,23 @@ int main(int argc, char** argv) {
       std::fclose(f);
     }
   }
+  const double received_percent = published_measured ? 100.0 * static_cast<double>(w.size()) /
+                                                           static_cast<double>(clients) /
+                                                           static_cast<double>(published_measured)
+                                                     : 0.0;
   std::printf("  status received per client while measuring: %.2f %% of the %llu published (window edges shift a few)\n",
-              published_measured ? 100.0 * static_cast<double>(w.size()) / static_cast<double>(clients) /
-                                       static_cast<double>(published_measured)
-                                 : 0.0,
-              static_cast<unsigned long long>(published_measured));
+              received_percent, static_cast<unsigned long long>(published_measured));
   std::printf("  bridge CPU: %.1f %% of one core\n", 100.0 * cpu / wall);
+  nlohmann::json per_client = nlohmann::json::array();
+  for (const auto& c : stats) per_client.push_back({{"status", c.status.load()}, {"map_updates", c.maps.load()}});
+  bench::print_result_line("bridge_load", {{"robots", robots},
+                                           {"clients", per_client},
+                                           {"rate_hz", rate},
+                                           {"cells", cells},
+                                           {"measured_s", wall},
+                                           {"table", table.json()},
+                                           {"burst_quarters_p50_us", quarters},
+                                           {"status_received_percent", received_percent},
+                                           {"bridge_cpu_percent", 100.0 * cpu / wall}});
   return all_received ? 0 : 1;
 }

@@ -36,10 +36,13 @@
 #include <thread>
 #include <vector>
 
+#include "bench/support/proc.h"
+#include "bench/support/report.h"
+#include "bench/support/run.h"
+#include "bench/support/stats.h"
 #include "common/core/args.h"
 #include "common/dds/endpoint.h"
 #include "common/process/child_process.h"
-#include "hmi_bridge/bench/bench_stats.h"
 #include "launcher/process_plan.h"
 #include "robot_controller/node/wake.h"
 #include "sim_service/core/loop_probe.h"
@@ -47,6 +50,7 @@
 #include "system/profile/profile.h"
 
 namespace msg = usar_msgs::msg::dds_;
+namespace bench = usar::bench;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
@@ -56,25 +60,7 @@ namespace {
 constexpr int kDefaultDomain = 192;  // not a running system's (0); `flood` uses 191
 constexpr auto kEventDeadline = 60s;  // bounds a failure only (start-up of 100 robots on a loaded machine)
 
-struct Stats {
-  std::size_t n = 0;
-  double p50 = 0, p99 = 0, max = 0;  // ms
-};
-
-Stats stats_ms(const std::vector<double>& us) {
-  std::vector<double> ms;
-  ms.reserve(us.size());
-  for (double v : us) ms.push_back(v / 1000.0);
-  return {ms.size(), usar::bench::percentile(ms, 0.5), usar::bench::percentile(ms, 0.99),
-          usar::bench::percentile(ms, 1.0)};
-}
-
-std::string load_average() {
-  std::ifstream f("/proc/loadavg");
-  std::string a, b, c;
-  f >> a >> b >> c;
-  return a + " " + b + " " + c;
-}
+bench::Summary summary_ms(const std::vector<double>& us) { return bench::summarize(bench::scaled(us, 1e-3)); }
 
 std::string tmp_dir() {
   const char* t = std::getenv("TMPDIR");
@@ -162,7 +148,7 @@ DdsperfSummary parse_ddsperf(const std::string& path) {
     s.p99_max = std::max(s.p99_max, *p99 / 1000.0);
     s.max = std::max(s.max, *mx / 1000.0);
   }
-  s.p50_median = usar::bench::percentile(p50s, 0.5);
+  s.p50_median = bench::percentile(p50s, 0.5);
   return s;
 }
 
@@ -225,10 +211,7 @@ int main(int argc, char** argv) {
     if (!parser.parse(argc, argv)) return 0;
     if (robots < 1) throw usar::cli::UsageError("--robots must be >= 1, got " + std::to_string(robots));
     if (!(seconds > 0)) throw usar::cli::UsageError("--seconds must be > 0");
-    if (domain < 0) {
-      const char* env = std::getenv("USAR_DOMAIN");
-      domain = env ? std::atoi(env) : kDefaultDomain;
-    }
+    if (domain < 0) domain = bench::domain_from_env(kDefaultDomain);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 2;
@@ -249,13 +232,13 @@ int main(int argc, char** argv) {
     if (!echo.empty()) return run_echo(profile, usar::cli::split_list(echo), echo_thread);
     if (profile.sim.clock.mode != usar::sim::ClockMode::kRealTime)
       throw std::runtime_error("the loop is measured in real time (sim.clock.mode: real_time)");
-    const fs::path bin = fs::read_symlink("/proc/self/exe").parent_path().parent_path() / "bin";
+    const fs::path bin = bench::build_dir() / "bin";
     const std::string log = tmp_dir() + "/loop-" + std::to_string(domain) + "-";
     const std::vector<std::string> ids = profile.robot_ids();
     const auto period = std::chrono::duration_cast<Clock::duration>(
         std::chrono::duration<double>(profile.sim.clock.tick_s / profile.sim.clock.speed));
     const auto measured = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
-    const std::string load_before = load_average();
+    const std::string load_before = bench::load_average();
 
     // ---- 1. the system ----
     const auto plan = usar::launch::plan_processes(profile, "default", overrides);
@@ -288,7 +271,7 @@ int main(int argc, char** argv) {
     std::this_thread::sleep_for(1s);
     const usar::Tick from = watch.newest_tick();
     std::vector<double> cpu0;
-    for (const auto& c : system) cpu0.push_back(usar::bench::cpu_seconds(c->pid()));
+    for (const auto& c : system) cpu0.push_back(bench::cpu_seconds(c->pid()));
     const auto window_start = Clock::now();
     std::this_thread::sleep_for(measured);
     const usar::Tick to = watch.newest_tick();
@@ -297,7 +280,7 @@ int main(int argc, char** argv) {
     const double ticks = static_cast<double>(to - from);
     double sim_cpu = 0, ctl_cpu = 0;
     for (std::size_t i = 0; i < system.size(); ++i) {
-      const double used = usar::bench::cpu_seconds(system[i]->pid()) - cpu0[i];
+      const double used = bench::cpu_seconds(system[i]->pid()) - cpu0[i];
       (plan[i].program == "usar_sim" ? sim_cpu : ctl_cpu) += used;
     }
     // One of robot_1's frames as the sim writes it now: the ping-pong's payload.
@@ -331,14 +314,14 @@ int main(int argc, char** argv) {
                    sim_status ? sim_status->describe().c_str() : "did not stop", log.c_str());
       return 1;
     }
-    const Stats sys = stats_ms(read_probe(probe_csv, from, to));
+    const bench::Summary sys = summary_ms(read_probe(probe_csv, from, to));
     msg::SensorFrame_PubSubType frame_type;
     msg::VelocityCommand_PubSubType cmd_type;
     msg::VelocityCommand_ sample_cmd;
     sample_cmd.robot_id(ids.front());
     const std::uint32_t frame_bytes = frame_type.getSerializedSizeProvider(&sample_frame)();
     const std::uint32_t cmd_bytes = cmd_type.getSerializedSizeProvider(&sample_cmd)();
-    const std::string load_system = load_average();
+    const std::string load_system = bench::load_average();
 
     // ---- 2. raw Fast DDS ping-pong, the same topics, sizes and QoS ----
     // `hop`: the echo answers from its own thread woken by the listener (the controller's Wake),
@@ -425,8 +408,8 @@ int main(int argc, char** argv) {
     const auto raw_us = ping_pong(false);
     const auto hop_us = raw_us ? ping_pong(true) : std::nullopt;
     if (!raw_us || !hop_us) return 1;
-    const Stats raw = stats_ms(*raw_us), hop = stats_ms(*hop_us);
-    const std::string load_raw = load_average();
+    const bench::Summary raw = summary_ms(*raw_us), hop = summary_ms(*hop_us);
+    const std::string load_raw = bench::load_average();
 
     // ---- 3. Cyclone ddsperf ----
     std::optional<DdsperfSummary> perf;
@@ -458,34 +441,31 @@ int main(int argc, char** argv) {
                   "controllers %.0f %% (%.0f us per robot-tick; a process of K robots works through its frames in turn)\n",
                   window_s, ticks, 100.0 * sim_cpu / window_s, 1e6 * sim_cpu / (ticks * robots),
                   100.0 * ctl_cpu / window_s, 1e6 * ctl_cpu / (ticks * robots));
-    std::printf("\n  %-48s %7s %9s %9s %9s\n", "round trip (ms)", "n", "p50", "p99", "max");
-    std::printf("  %-48s %7zu %9.3f %9.3f %9.3f\n", "system: frame written -> its command read (sim)", sys.n, sys.p50,
-                sys.p99, sys.max);
-    std::printf("  %-48s %7zu %9.3f %9.3f %9.3f\n", "raw Fast DDS ping-pong (same sizes, QoS)", raw.n, raw.p50, raw.p99,
-                raw.max);
-    std::printf("  %-48s %7zu %9.3f %9.3f %9.3f\n", "  the same, answered from a woken thread", hop.n, hop.p50, hop.p99,
-                hop.max);
+    bench::ResultTable table("round trip", "ms");
+    table.add("system", "system: frame written -> its command read (sim)", sys)
+        .add("raw", "raw Fast DDS ping-pong (same sizes, QoS)", raw)
+        .add("raw_thread", "  the same, answered from a woken thread", hop);
     if (perf)
-      std::printf("  %-48s %7zu %9.3f %9.3f %9.3f   (median of per-second p50, largest per-second p99)\n",
-                  "Cyclone ddsperf ping-pong (frame size both ways)", perf->count, perf->p50_median, perf->p99_max,
-                  perf->max);
-    else
+      table.add("ddsperf", "Cyclone ddsperf ping-pong (frame size both ways)",
+                {perf->count, perf->p50_median, perf->p99_max, perf->max},
+                "(median of per-second p50, largest per-second p99)");
+    table.add_ratio("ratio", "ratio system / raw Fast DDS", "system", "raw")
+        .add_ratio("ratio_thread", "ratio system / raw, answered from a woken thread", "system", "raw_thread");
+    std::printf("\n");
+    table.print();
+    if (!perf)
       std::printf("  Cyclone ddsperf: %s\n", no_ddsperf ? "skipped (--no-ddsperf)" : "not installed (cyclonedds-tools)");
-    const double r50 = raw.p50 > 0 ? sys.p50 / raw.p50 : 0, r99 = raw.p99 > 0 ? sys.p99 / raw.p99 : 0;
-    std::printf("  %-48s %7s %8.2fx %8.2fx\n", "ratio system / raw Fast DDS", "", r50, r99);
-    const double t50 = hop.p50 > 0 ? sys.p50 / hop.p50 : 0, t99 = hop.p99 > 0 ? sys.p99 / hop.p99 : 0;
-    std::printf("  %-48s %7s %8.2fx %8.2fx\n", "ratio system / raw, answered from a woken thread", "", t50, t99);
-    std::printf("\nresult system robots=%d n=%zu p50_ms=%.3f p99_ms=%.3f max_ms=%.3f\n", robots, sys.n, sys.p50,
-                sys.p99, sys.max);
-    std::printf("result raw robots=%d n=%zu p50_ms=%.3f p99_ms=%.3f max_ms=%.3f\n", robots, raw.n, raw.p50, raw.p99,
-                raw.max);
-    std::printf("result raw_thread robots=%d n=%zu p50_ms=%.3f p99_ms=%.3f max_ms=%.3f\n", robots, hop.n, hop.p50,
-                hop.p99, hop.max);
-    if (perf)
-      std::printf("result ddsperf robots=%d n=%zu p50_ms=%.3f p99_ms=%.3f max_ms=%.3f\n", robots, perf->count,
-                  perf->p50_median, perf->p99_max, perf->max);
-    std::printf("result ratio robots=%d p50=%.3f p99=%.3f\n", robots, r50, r99);
-    std::printf("result ratio_thread robots=%d p50=%.3f p99=%.3f\n", robots, t50, t99);
+    std::printf("\n");
+    nlohmann::json result{{"robots", robots},
+                          {"controller_processes", groups.size()},
+                          {"seconds", seconds},
+                          {"frame_bytes", frame_bytes},
+                          {"command_bytes", cmd_bytes},
+                          {"table", table.json()}};
+    if (ticks > 0)
+      result["cpu_us_per_robot_tick"] = {{"sim", 1e6 * sim_cpu / (ticks * robots)},
+                                         {"controllers", 1e6 * ctl_cpu / (ticks * robots)}};
+    bench::print_result_line("loop", result);
     if (sys.n == 0 || raw.n == 0 || hop.n == 0 || (perf && perf->count == 0)) {
       std::fprintf(stderr, "loop: a phase gathered no samples (logs in %s*.log)\n", log.c_str());
       return 1;

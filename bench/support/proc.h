@@ -7,7 +7,9 @@
 #include <string>
 #include <vector>
 
-namespace usar::bench::fleet {
+/// What the benches read from /proc: CPU time, resident memory, MemAvailable, the processes and
+/// threads they watch. Parsers take the file's text (tested on known text); readers read /proc now.
+namespace usar::bench {
 
 /// The fields of /proc/PID/stat (or /proc/PID/task/TID/stat) the bench uses.
 struct ProcStat {
@@ -46,4 +48,13 @@ std::vector<ThreadCpu> threads_of(pid_t pid);
 /// The command line of `pid` as its arguments.
 std::vector<std::string> cmdline_of(pid_t pid);
 
-}  // namespace usar::bench::fleet
+/// CPU seconds (user + system) process `pid` has used so far, from /proc/PID/stat; 0 if it is gone.
+double cpu_seconds(pid_t pid);
+
+/// MemAvailable of /proc/meminfo now, in bytes (0 if it cannot be read).
+std::uint64_t mem_available();
+
+/// The 1-, 5- and 15-minute load averages of /proc/loadavg, as "a b c".
+std::string load_average();
+
+}  // namespace usar::bench

@@ -33,29 +33,25 @@
 #include <thread>
 #include <vector>
 
+#include "bench/support/proc.h"
+#include "bench/support/report.h"
+#include "bench/support/run.h"
+#include "bench/support/stats.h"
 #include "common/core/args.h"
 #include "common/dds/endpoint.h"
 #include "common/process/child_process.h"
-#include "hmi_bridge/bench/bench_stats.h"
 #include "system/profile/profile.h"
 
 namespace msg = usar_msgs::msg::dds_;
+namespace bench = usar::bench;
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
 namespace {
 
-std::string bin_dir() {
-  char self[4096];
-  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-  self[n > 0 ? n : 0] = '\0';
-  const std::string s(self);
-  return s.substr(0, s.rfind("/bench/")) + "/bin/";
-}
-
 usar::process::ChildProcess start(const std::string& program, std::vector<std::string> args, int domain) {
   usar::process::ChildOptions o;
-  o.argv = {bin_dir() + program, "--profile", "default", "--set", "dds.domain=" + std::to_string(domain)};
+  o.argv = {(bench::build_dir() / "bin" / program).string(), "--profile", "default", "--set", "dds.domain=" + std::to_string(domain)};
   o.argv.insert(o.argv.end(), args.begin(), args.end());
   const char* tmp = std::getenv("TMPDIR");
   o.output = usar::process::OutputMode::kFile;
@@ -107,8 +103,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", e.what());
     return 2;
   }
-  const char* env = std::getenv("USAR_DOMAIN");
-  const int domain = env ? std::atoi(env) : 191;
+  const int domain = bench::domain_from_env(191);
   std::vector<std::string> bridge_args{"--set", "hmi.foxglove.enabled=false", "--set", "hmi.http.enabled=false",
                                        "--set", "hmi.status_print_period_s=0"};
   for (const auto& s : sets) bridge_args.insert(bridge_args.end(), {"--set", s});
@@ -163,7 +158,7 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  const double bridge_cpu0 = usar::bench::cpu_seconds(bridge.pid());
+  const double bridge_cpu0 = bench::cpu_seconds(bridge.pid());
   std::atomic<std::size_t> flood_sent{0};
   const auto flood_start = Clock::now();
   const auto flood_end = flood_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
@@ -190,7 +185,7 @@ int main(int argc, char** argv) {
   }
   flooder.join();
   const double flood_wall = std::chrono::duration<double>(Clock::now() - flood_start).count();
-  const double bridge_cpu = usar::bench::cpu_seconds(bridge.pid()) - bridge_cpu0;
+  const double bridge_cpu = bench::cpu_seconds(bridge.pid()) - bridge_cpu0;
   // Every calm command is answered (a verdict, or the bridge's timeout) within reply_timeout_s.
   const auto wait_end = Clock::now() + 10s;
   while (Clock::now() < wait_end) {
@@ -229,8 +224,9 @@ int main(int argc, char** argv) {
     flood_reason = replies.flood_reason;
     flood_other_reason = replies.flood_other_reason;
   }
-  const double p50 = usar::bench::percentile(ms, 0.5), p99 = usar::bench::percentile(ms, 0.99);
-  const double max = usar::bench::percentile(ms, 1.0);
+  bench::ResultTable table("reply latency", "ms");
+  table.add("calm", "calm operator's waypoint commands (sent -> reply)", bench::summarize(ms));
+  const double p99 = table.row("calm").p99;
   const double windows = flood_wall / profile.hmi.rate_limit.refusal_report_s + 1.0;
   std::printf("flood: %zu waypoint commands in %.2f s (%.0f/s) from operator 'flood'\n", flood_sent.load(), flood_wall,
               static_cast<double>(flood_sent.load()) / flood_wall);
@@ -240,9 +236,20 @@ int main(int argc, char** argv) {
   if (!flood_other_reason.empty()) std::printf("  last other refusal: %s\n", flood_other_reason.c_str());
   std::printf("  calm operator: %zu waypoint commands at %.0f Hz, %zu answered, %zu refused, %zu unanswered\n",
               sent.size(), calm_hz, ms.size(), refused, unanswered);
-  std::printf("  calm reply latency: p50 %.1f ms  p99 %.1f ms  max %.1f ms\n", p50, p99, max);
+  table.print();
   if (!refusal.empty()) std::printf("  last calm refusal: %s\n", refusal.c_str());
   std::printf("  bridge CPU: %.0f %% of one core\n", 100.0 * bridge_cpu / flood_wall);
+  bench::print_result_line("flood", {{"flood_sent", flood_sent.load()},
+                                     {"flood_s", flood_wall},
+                                     {"flood_accepted", flood_accepted},
+                                     {"flood_refused", flood_refused},
+                                     {"flood_rate_limited", flood_rate_limited},
+                                     {"rate_limit_windows", windows},
+                                     {"calm_sent", sent.size()},
+                                     {"calm_refused", refused},
+                                     {"calm_unanswered", unanswered},
+                                     {"table", table.json()},
+                                     {"bridge_cpu_percent", 100.0 * bridge_cpu / flood_wall}});
   bool ok = true;
   if (unanswered > 0 || rate_limited > 0) {
     std::fprintf(stderr, "FAIL: the calm operator was starved (%zu unanswered, %zu refused by the rate limit)\n",

@@ -1,4 +1,6 @@
-#include "bench/fleet/core/proc_stats.h"
+#include "bench/support/proc.h"
+
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -7,7 +9,7 @@
 #include <iterator>
 #include <sstream>
 
-namespace usar::bench::fleet {
+namespace usar::bench {
 
 std::optional<ProcStat> parse_stat(const std::string& text) {
   // "pid (comm) state ppid ...": comm may hold spaces and parentheses, so it ends at the last ')'.
@@ -101,4 +103,18 @@ std::vector<std::string> cmdline_of(pid_t pid) {
   return out;
 }
 
-}  // namespace usar::bench::fleet
+double cpu_seconds(pid_t pid) {
+  const auto s = parse_stat(read_text("/proc/" + std::to_string(pid) + "/stat"));
+  return s ? static_cast<double>(s->cpu_ticks) / static_cast<double>(sysconf(_SC_CLK_TCK)) : 0.0;
+}
+
+std::uint64_t mem_available() { return parse_mem_available(read_text("/proc/meminfo")); }
+
+std::string load_average() {
+  std::istringstream in(read_text("/proc/loadavg"));
+  std::string a, b, c;
+  in >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
+}  // namespace usar::bench

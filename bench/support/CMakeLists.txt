@@ -1,0 +1,8 @@
+# One support library for every benchmark (`./usar bench`): percentiles and the same-run ratio,
+# the memory guard, the result table and its JSON line, /proc sampling. No middleware.
+usar_core_library(bench_support SOURCES stats.cpp memory_guard.cpp report.cpp proc.cpp run.cpp
+                  DEPENDS nlohmann_json::nlohmann_json)
+
+if(BUILD_TESTING)
+  usar_gtest(bench_support_test SOURCES tests/bench_support_test.cpp LINK bench_support)
+endif()

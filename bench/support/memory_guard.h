@@ -1,0 +1,18 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace usar::bench {
+
+/// The share of MemAvailable a bench run may expect to use (the machine is shared: the rest is
+/// left to everything else running on it).
+inline constexpr int kMemoryPercent = 80;
+
+/// Empty if `expected_bytes` (the run's estimated resident memory, by the model `model`
+/// describes) is at most `percent` % of `available_bytes` (MemAvailable); else why the run is
+/// refused, with the run, both figures in MiB, the share allowed and `advice`.
+std::string memory_refusal(const std::string& run, std::uint64_t expected_bytes, const std::string& model,
+                           std::uint64_t available_bytes, const std::string& advice, int percent = kMemoryPercent);
+
+}  // namespace usar::bench
