@@ -6,3 +6,11 @@ usar_core_library(bench_support SOURCES stats.cpp memory_guard.cpp report.cpp pr
 if(BUILD_TESTING)
   usar_gtest(bench_support_test SOURCES tests/bench_support_test.cpp LINK bench_support)
 endif()
+
+# The same figures for the Google Benchmark binaries (usar_benchmark): their ratios to same-run
+# baselines and the result line.
+if(BUILD_TESTING)
+  add_library(bench_gbench STATIC gbench.cpp)
+  target_link_libraries(bench_gbench PUBLIC bench_support benchmark::benchmark)
+  usar_warnings(bench_gbench)
+endif()

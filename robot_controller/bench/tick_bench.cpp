@@ -8,10 +8,14 @@
 // default arena and for a 200 m one.
 //
 //   build/bench/controller_tick_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
+//
+// After Google Benchmark's table it prints the ratios to the same-run baselines and the
+// controller_tick_bench-result line (bench/support/gbench.h).
 #include <benchmark/benchmark.h>
 
 #include <vector>
 
+#include "bench/support/gbench.h"
 #include "robot_controller/core/controller.h"
 #include "robot_controller/core/schema_types.h"
 #include "common/tests/dense_occupancy_grid.h"
@@ -170,4 +174,11 @@ BENCHMARK(BM_MapCycleDenseReference)->Arg(20)->Arg(200);
 }  // namespace
 }  // namespace usar::controller
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  return usar::bench::run_benchmarks(
+      argc, argv, "controller_tick_bench",
+      {{"tick_over_explore_behaviour", "BM_ControlTickAutonomous", "BM_BaselineExploreBehaviourOnly"},
+       {"weighted_over_autonomous", "BM_ControlTickWeightedWithOperator", "BM_ControlTickAutonomous"},
+       {"map_tiled_over_dense_20m", "BM_MapCycleTiled/20", "BM_MapCycleDenseReference/20"},
+       {"map_tiled_over_dense_200m", "BM_MapCycleTiled/200", "BM_MapCycleDenseReference/200"}});
+}

@@ -11,7 +11,7 @@ endif()
 # The secure profile's cost beside the plain one (docs/security.md, "Cost"): run by hand,
 # `build/bin/security_cost_bench [SECONDS]`; prints a table, asserts nothing.
 add_executable(security_cost_bench secure_cost_bench.cpp)
-target_link_libraries(security_cost_bench PRIVATE usar_test_support usar_profile usar_dds)
+target_link_libraries(security_cost_bench PRIVATE bench_support usar_test_support usar_profile usar_dds)
 target_compile_definitions(security_cost_bench PRIVATE USAR_BENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                        USAR_BENCH_BUILD_DIR="${CMAKE_BINARY_DIR}")
 usar_warnings(security_cost_bench)

@@ -25,6 +25,8 @@
 #include <sstream>
 #include <thread>
 
+#include "bench/support/proc.h"
+#include "bench/support/stats.h"
 #include "common/dds/endpoint.h"
 #include "system/profile/profile.h"
 #include "tests/support/process.h"
@@ -41,25 +43,8 @@ double now_ms() {
   return std::chrono::duration<double, std::milli>(Clock::now().time_since_epoch()).count();
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
-}
-
-// utime + stime of a process, seconds.
-double cpu_s(pid_t pid) {
-  std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
-  std::string s((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  std::istringstream in(s.substr(s.rfind(')') + 2));
-  std::string field;
-  double ut = 0, st = 0;
-  for (int i = 3; i <= 15 && in >> field; ++i) {
-    if (i == 14) ut = std::stod(field);
-    if (i == 15) st = std::stod(field);
-  }
-  return (ut + st) / static_cast<double>(sysconf(_SC_CLK_TCK));
-}
+using usar::bench::cpu_seconds;
+using usar::bench::percentile;
 
 struct Result {
   std::string name;
@@ -125,7 +110,7 @@ Result measure(const std::string& name, const std::string& dir, double seconds) 
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   std::this_thread::sleep_for(std::chrono::seconds(3));
-  const double sim0 = cpu_s(sim.pid()), ctl0 = cpu_s(controller.pid()), br0 = cpu_s(bridge.pid());
+  const double sim0 = cpu_seconds(sim.pid()), ctl0 = cpu_seconds(controller.pid()), br0 = cpu_seconds(bridge.pid());
   {
     std::lock_guard<std::mutex> l(m);
     measuring = true;
@@ -151,9 +136,9 @@ Result measure(const std::string& name, const std::string& dir, double seconds) 
     std::lock_guard<std::mutex> l(m);
     measuring = false;
   }
-  r.sim_cpu = 100.0 * (cpu_s(sim.pid()) - sim0) / seconds;
-  r.controller_cpu = 100.0 * (cpu_s(controller.pid()) - ctl0) / seconds;
-  r.bridge_cpu = 100.0 * (cpu_s(bridge.pid()) - br0) / seconds;
+  r.sim_cpu = 100.0 * (cpu_seconds(sim.pid()) - sim0) / seconds;
+  r.controller_cpu = 100.0 * (cpu_seconds(controller.pid()) - ctl0) / seconds;
+  r.bridge_cpu = 100.0 * (cpu_seconds(bridge.pid()) - br0) / seconds;
   return r;
 }
 
