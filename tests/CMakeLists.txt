@@ -2,7 +2,7 @@
 # interoperability with a second DDS vendor, architecture and documentation checks.
 add_library(usar_test_support STATIC support/process.cpp support/proc_table.cpp)
 target_include_directories(usar_test_support PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(usar_test_support PUBLIC usar_process GTest::gtest)
+target_link_libraries(usar_test_support PUBLIC usar_process bench_support GTest::gtest)
 usar_warnings(usar_test_support)
 # The scripted operator of the fault injection and the soak (the bridge's operator API over DDS).
 add_library(usar_scripted_operator STATIC support/scripted_operator.cpp)

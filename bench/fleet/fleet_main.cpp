@@ -222,7 +222,8 @@ int main(int argc, char** argv) {
   const bool tty = isatty(STDOUT_FILENO) != 0;
 
   const fleet::FleetPlan plan = fleet::plan_fleet(robots, per_process);
-  if (const std::string why = fleet::memory_refusal(plan, bench::mem_available()); !why.empty()) {
+  const std::uint64_t available = bench::mem_available();
+  if (const std::string why = fleet::memory_refusal(plan, available); !why.empty()) {
     std::fprintf(stderr, "fleet: refused: %s\n", why.c_str());
     return 2;
   }

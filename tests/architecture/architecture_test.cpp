@@ -46,6 +46,11 @@ TEST(Architecture, CoreLibrariesIncludeNoMiddlewareAndNoYaml) {
       EXPECT_FALSE(std::regex_search(read(p), forbidden)) << p << " is in a core library but includes middleware or YAML";
     }
   }
+  // The benches' support library (bench_support, a core: percentiles, the guard, the result line).
+  for (const auto& p : sources_under(root / "bench" / "support")) {
+    ++files;
+    EXPECT_FALSE(std::regex_search(read(p), forbidden)) << p << " is in bench/support but includes middleware or YAML";
+  }
   // The lockstep protocol's core (usar_lockstep_core); its DDS plumbing is common/lockstep/node/.
   int lockstep_files = 0;
   for (const auto& p : sources_under(root / "common" / "lockstep")) {

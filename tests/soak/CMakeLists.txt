@@ -7,7 +7,7 @@ target_compile_features(usar_soak_report PUBLIC cxx_std_17)
 usar_warnings(usar_soak_report)
 
 add_executable(usar_soak soak_main.cpp)
-target_link_libraries(usar_soak PRIVATE usar_soak_report usar_scripted_operator usar_profile usar_dds usar_process)
+target_link_libraries(usar_soak PRIVATE usar_soak_report usar_scripted_operator bench_support usar_profile usar_dds usar_process)
 set_target_properties(usar_soak PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 usar_warnings(usar_soak)
 

@@ -23,6 +23,7 @@
 #include <sstream>
 #include <thread>
 
+#include "bench/support/proc.h"
 #include "common/core/args.h"
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
@@ -59,13 +60,6 @@ std::string mmss(double s) {
   char b[32];
   std::snprintf(b, sizeof b, "%ld:%02ld", t / 60, t % 60);
   return b;
-}
-
-std::string loadavg() {
-  std::ifstream f("/proc/loadavg");
-  std::string a, b, c;
-  f >> a >> b >> c;
-  return a + " " + b + " " + c;
 }
 
 // What the fleet reports over DDS: the deadline counters per robot, the sim's real-time factor.
@@ -288,7 +282,7 @@ int run(const Options& o) {
   std::printf("soak: %d robots, %.1f min, sample every %.0f s, warm-up %.1f min, an operator action every %.2f s, "
               "journals compacted past %d KiB; domain %d; in %s; load average %s\n",
               o.robots, o.minutes, o.sample_s, o.warmup_minutes, o.period_s, o.journal_kib, o.domain, out.c_str(),
-              loadavg().c_str());
+              bench::load_average().c_str());
   std::fflush(stdout);
   process::ChildProcess launch(lo);
 
@@ -398,7 +392,7 @@ int run(const Options& o) {
   r << "deadline misses, whole run, every robot: " << command_misses << " velocity-command deadlines (the sim's counter), "
     << stale_stops << " stale-sensor stops (controllers)\n";
   r << "sim: t=" << fleet.sim_s() << " s, real-time factor after the warm-up: min " << fleet.min_rtf() << "\n"
-    << "load average at the end: " << loadavg() << "\n";
+    << "load average at the end: " << bench::load_average() << "\n";
   const bool operator_ok = unanswered_once.empty() && op.unanswered() == 0;
   const bool pass = report.pass && operator_ok && !died;
   if (!operator_ok) r << "FAIL: the operator's commands were not each answered exactly once\n";

@@ -1,35 +1,22 @@
 #include "tests/support/proc_table.h"
 
-#include <dirent.h>
-
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
+#include <filesystem>
+
+#include "bench/support/proc.h"
 
 namespace usar::testing {
 
 namespace {
 
 std::optional<ProcEntry> read_entry(pid_t pid) {
-  const std::string dir = "/proc/" + std::to_string(pid);
-  std::ifstream c(dir + "/cmdline");
-  std::stringstream ss;
-  ss << c.rdbuf();
+  // The /proc parsing is bench/support's (one reader of stat, cmdline and status).
+  const auto stat = bench::parse_stat(bench::read_text("/proc/" + std::to_string(pid) + "/stat"));
+  if (!stat) return std::nullopt;
   ProcEntry e;
   e.pid = pid;
-  e.cmdline = ss.str();
-  while (!e.cmdline.empty() && e.cmdline.back() == '\0') e.cmdline.pop_back();
-  for (auto& ch : e.cmdline)
-    if (ch == '\0') ch = ' ';
-  // /proc/<pid>/stat: "pid (comm) state ppid ...": comm may hold spaces and parentheses.
-  std::ifstream s(dir + "/stat");
-  std::string stat((std::istreambuf_iterator<char>(s)), std::istreambuf_iterator<char>());
-  const auto close = stat.rfind(')');
-  if (close == std::string::npos) return std::nullopt;
-  std::istringstream rest(stat.substr(close + 1));
-  char state = 0;
-  rest >> state >> e.ppid;
-  if (!rest) return std::nullopt;
+  e.ppid = stat->ppid;
+  for (const auto& arg : bench::cmdline_of(pid)) e.cmdline += (e.cmdline.empty() ? "" : " ") + arg;
   return e;
 }
 
@@ -37,14 +24,13 @@ std::optional<ProcEntry> read_entry(pid_t pid) {
 
 std::vector<ProcEntry> list_processes() {
   std::vector<ProcEntry> out;
-  DIR* d = opendir("/proc");
-  if (d == nullptr) return out;
-  while (dirent* e = readdir(d)) {
-    const pid_t pid = std::atoi(e->d_name);
+  std::error_code ec;
+  for (auto it = std::filesystem::directory_iterator("/proc", ec); !ec && it != std::filesystem::directory_iterator();
+       it.increment(ec)) {
+    const pid_t pid = std::atoi(it->path().filename().c_str());
     if (pid <= 0) continue;
     if (auto entry = read_entry(pid)) out.push_back(std::move(*entry));
   }
-  closedir(d);
   return out;
 }
 
@@ -59,11 +45,9 @@ pid_t find_process(const std::vector<std::string>& parts) {
 }
 
 std::optional<std::uint64_t> rss_kib(pid_t pid) {
-  std::ifstream f("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind("VmRSS:", 0) == 0) return std::strtoull(line.c_str() + 6, nullptr, 10);
-  return std::nullopt;
+  const std::string status = bench::read_text("/proc/" + std::to_string(pid) + "/status");
+  if (status.find("\nVmRSS:") == std::string::npos) return std::nullopt;  // gone, or a kernel thread
+  return bench::parse_status_memory(status).rss / 1024;
 }
 
 }  // namespace usar::testing

@@ -1,31 +1,17 @@
 # fleet_bench_smoke: `fleet --robots 3 --seconds 3` completes, and every field of its
 # fleet-result JSON line is there and of the right kind. No timing thresholds.
+include(${CMAKE_CURRENT_LIST_DIR}/../../support/result_check.cmake)
 execute_process(COMMAND ${FLEET} --robots 3 --seconds 3 --warmup 1 --startup-timeout 150
                 OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
 message("${out}")
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "fleet exited with ${rc}: ${err}")
 endif()
-string(REGEX MATCH "fleet-result: ([^\n]*)" line "${out}")
-if(NOT line)
-  message(FATAL_ERROR "no fleet-result line in the output")
-endif()
-set(j "${CMAKE_MATCH_1}")
-
-function(expect_number)
-  set(path ${ARGV})  # the keys from the top, e.g. alert_latency p99_s
-  string(JSON v ERROR_VARIABLE e GET "${j}" ${path})
-  if(e)
-    message(FATAL_ERROR "fleet-result: ${path}: ${e}")
-  endif()
-  string(JSON t TYPE "${j}" ${path})
-  if(NOT t STREQUAL "NUMBER")
-    message(FATAL_ERROR "fleet-result: ${path} is ${t} (${v}), not a number")
-  endif()
-  if(v MATCHES "^-")
-    message(FATAL_ERROR "fleet-result: ${path} = ${v} is negative")
-  endif()
-endfunction()
+bench_result_json("${out}" fleet j)
+# expect_number(keys...): the value at that path from the top (e.g. alert_latency p99_s) is a number >= 0.
+macro(expect_number)
+  bench_expect_number("${j}" ${ARGV})
+endmacro()
 
 foreach(key robots arena_m controller_processes measured_s real_time_factor real_time_factor_min_10s missed_deadlines
             missed_deadlines_before alerts_raised rss_end_bytes_total rss_peak_bytes_total cpu_percent_total bench_cpu_percent)
