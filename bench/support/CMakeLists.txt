@@ -5,6 +5,10 @@ usar_core_library(bench_support SOURCES stats.cpp memory_guard.cpp report.cpp pr
 
 if(BUILD_TESTING)
   usar_gtest(bench_support_test SOURCES tests/bench_support_test.cpp LINK bench_support)
+  # The result-line checks of the bench-smoke tests, on good and bad fake output.
+  usar_test(NAME bench_result_check_test
+            COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/result_check_test
+                    -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/result_check_test.cmake)
 endif()
 
 # The same figures for the Google Benchmark binaries (usar_benchmark): their ratios to same-run

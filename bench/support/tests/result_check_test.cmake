@@ -1,0 +1,37 @@
+# bench_result_check_test: the bench-smoke checks fail on a bad result line and pass on a good
+# one (their control case), by running loop_smoke.cmake on fake `loop` programs.
+# Usage: cmake -DSRC=<source dir> -DWORK=<scratch dir> -P result_check_test.cmake
+file(MAKE_DIRECTORY ${WORK})
+find_program(DDSPERF ddsperf)
+set(row "{\"n\":5,\"p50\":1.5,\"p99\":12.25,\"max\":20.0}")
+set(rows "\"system\":${row},\"raw\":${row},\"raw_thread\":${row}")
+if(DDSPERF)
+  string(APPEND rows ",\"ddsperf\":${row}")
+endif()
+set(ratios "\"ratios\":{\"ratio\":{\"p50\":1.0,\"p99\":1.0},\"ratio_thread\":{\"p50\":1.0,\"p99\":1.0}}")
+set(good "{\"robots\":3,\"table\":{\"unit\":\"ms\",\"rows\":{${rows}},${ratios}}}")
+string(REPLACE "\"p50\":1.5,\"p99\":12.25" "\"p50\":13.5,\"p99\":12.25" unordered "${good}")
+string(REPLACE "\"robots\":3" "\"robots\":2" wrong_robots "${good}")
+string(REPLACE "\"n\":5" "\"n\":0" no_samples "${good}")
+string(REPLACE "\"ratio_thread\"" "\"other\"" no_ratio "${good}")
+
+function(expect name line want_pass)
+  file(WRITE ${WORK}/${name}.sh "#!/bin/sh\necho 'some table'\necho '${line}'\n")
+  file(CHMOD ${WORK}/${name}.sh PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE)
+  execute_process(COMMAND ${CMAKE_COMMAND} -DLOOP=${WORK}/${name}.sh -P ${SRC}/bench/loop/loop_smoke.cmake
+                  RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+  if(want_pass AND NOT rc EQUAL 0)
+    message(FATAL_ERROR "${name}: the check failed on a good line: ${err}")
+  elseif(NOT want_pass AND rc EQUAL 0)
+    message(FATAL_ERROR "${name}: the check passed a bad line")
+  endif()
+  message("${name}: ${rc} as expected")
+endfunction()
+
+expect(good "loop-result: ${good}" TRUE)
+expect(no_line "result system robots=3" FALSE)
+expect(unordered "loop-result: ${unordered}" FALSE)
+expect(wrong_robots "loop-result: ${wrong_robots}" FALSE)
+expect(no_samples "loop-result: ${no_samples}" FALSE)
+expect(no_ratio "loop-result: ${no_ratio}" FALSE)
+expect(not_json "loop-result: {\"robots\":3," FALSE)
