@@ -36,6 +36,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/support/memory_guard.h"
 #include "bench/support/proc.h"
 #include "bench/support/report.h"
 #include "bench/support/run.h"
@@ -217,6 +218,19 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (per_process <= 0) per_process = robots <= 10 ? 1 : 50;
+  if (echo.empty()) {
+    // The sim, this bench and its echo processes (one per controller process, after the system): 200 MiB.
+    const int processes = (robots + per_process - 1) / per_process;
+    const std::string why = bench::memory_refusal(
+        std::to_string(robots) + " robots in " + std::to_string(processes) + " controller processes",
+        bench::expected_rss(robots, processes, 200ull << 20),
+        "3 MiB per robot, 60 MiB per controller process, 200 MiB for the rest", bench::mem_available(),
+        "use fewer robots");
+    if (!why.empty()) {
+      std::fprintf(stderr, "loop: refused: %s\n", why.c_str());
+      return 2;
+    }
+  }
   std::vector<std::string> overrides{"dds.domain=" + std::to_string(domain), "world.robots=" + std::to_string(robots),
                                      "controller.robots_per_process=" + std::to_string(per_process),
                                      "launch.intervention=false", "launch.bridge=false"};

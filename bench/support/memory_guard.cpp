@@ -2,6 +2,11 @@
 
 namespace usar::bench {
 
+std::uint64_t expected_rss(int robots, int controller_processes, std::uint64_t rest_bytes) {
+  return rest_bytes + kRssPerControllerProcess * static_cast<std::uint64_t>(controller_processes) +
+         kRssPerRobot * static_cast<std::uint64_t>(robots);
+}
+
 std::string memory_refusal(const std::string& run, std::uint64_t expected_bytes, const std::string& model,
                            std::uint64_t available_bytes, const std::string& advice, int percent) {
   // In integers: expected <= available * percent / 100, without rounding at the boundary.

@@ -17,8 +17,7 @@ FleetPlan plan_fleet(int robots, int robots_per_process) {
   const double area_ratio = static_cast<double>(p.arena_m) * p.arena_m / 400.0;
   p.real_victims = static_cast<int>(std::lround(10.0 * area_ratio));
   p.negative_victims = static_cast<int>(std::lround(5.0 * area_ratio));
-  p.expected_rss_bytes = kRssFixed + kRssPerControllerProcess * static_cast<std::uint64_t>(p.controller_processes) +
-                         kRssPerRobot * static_cast<std::uint64_t>(p.robots);
+  p.expected_rss_bytes = usar::bench::expected_rss(p.robots, p.controller_processes, kRssFixed);
   return p;
 }
 

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "bench/support/memory_guard.h"
+
 namespace usar::bench::fleet {
 
 /// The world and process layout `./usar bench fleet --robots N` runs.
@@ -17,11 +19,10 @@ struct FleetPlan {
   std::uint64_t expected_rss_bytes = 0;  ///< every process of the run, by the model below
 };
 
-/// Resident memory the model expects per robot in a controller process (docs/performance.md:
-/// 2.9 MB per robot with sparse maps), per controller process, and for the rest (sim,
-/// intervention, bridge with its merged map, launcher, this bench).
-inline constexpr std::uint64_t kRssPerRobot = 3ull << 20;
-inline constexpr std::uint64_t kRssPerControllerProcess = 60ull << 20;
+/// Resident memory the model expects per robot and per controller process (bench/support's
+/// model), and for the rest (sim, intervention, bridge with its merged map, launcher, this bench).
+using usar::bench::kRssPerControllerProcess;
+using usar::bench::kRssPerRobot;
 inline constexpr std::uint64_t kRssFixed = 400ull << 20;
 
 /// The plan for `robots` robots: arena side max(20, ceil(sqrt(N) * 6)) m (issue 20: 100 robots

@@ -73,6 +73,12 @@ TEST(MemoryGuard, RefusesAboveTheShareOfMemAvailableAndOnlyThere) {
   EXPECT_FALSE(memory_refusal("run", 1, "m", 0, "a").empty());  // nothing available (or /proc unreadable)
 }
 
+TEST(MemoryGuard, TheEstimateAddsRobotsProcessesAndTheRest) {
+  EXPECT_EQ(expected_rss(0, 0, 5), 5u);
+  EXPECT_EQ(expected_rss(10, 2, 5), 5 + 2 * kRssPerControllerProcess + 10 * kRssPerRobot);
+  EXPECT_EQ(expected_rss(1000, 20, 200ull << 20), (200ull + 20 * 60 + 1000 * 3) << 20);  // loop, 1,000 robots
+}
+
 TEST(ResultTable, RowsRatiosAndDifferencesInTheJson) {
   ResultTable dut_("round trip", "ms");
   dut_.add("system", "system", summarize({2, 4, 6})).add("raw", "raw", summarize({1, 2, 3}), "(a note)");
