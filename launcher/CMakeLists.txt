@@ -21,7 +21,7 @@ usar_core_library(faults_core SOURCES faults/core/fault_checks.cpp)
 find_package(Boost 1.74 REQUIRED)
 if(BUILD_TESTING)  # like usar_soak, its operator is the tests' ScriptedOperator (tests/support)
   add_executable(usar_faults faults/usar_faults.cpp)
-  target_link_libraries(usar_faults PRIVATE faults_core usar_scripted_operator usar_profile usar_dds usar_process
-                        Boost::boost nlohmann_json::nlohmann_json Threads::Threads)
+  target_link_libraries(usar_faults PRIVATE faults_core usar_scripted_operator bench_support usar_profile usar_dds
+                        usar_process Boost::boost nlohmann_json::nlohmann_json Threads::Threads)
   usar_warnings(usar_faults)
 endif()
