@@ -18,7 +18,7 @@ add_custom_command(OUTPUT ${schema_cpp}
   COMMENT "Embedding Foxglove JSON schemas" VERBATIM)
 
 usar_core_library(bridge_core
-  SOURCES core/commands.cpp core/command_gateway.cpp core/fleet_knowledge.cpp core/reply_tracker.cpp core/interaction_counter.cpp core/rate_limiter.cpp
+  SOURCES core/commands.cpp core/command_gateway.cpp core/command_ledger.cpp core/fleet_knowledge.cpp core/reply_tracker.cpp core/interaction_counter.cpp core/rate_limiter.cpp
           core/victim_registry.cpp core/bridge_journal.cpp core/fleet_view.cpp core/outbound_queue.cpp core/json_commands.cpp
           core/merged_map.cpp core/searched_layer.cpp core/periodic_schedule.cpp core/client_topics.cpp core/operator_auth.cpp core/foxglove/protocol.cpp core/foxglove/viz.cpp ${schema_cpp}
   DEPENDS usar_common_core usar_journal controller_core nlohmann_json::nlohmann_json OpenSSL::Crypto)

@@ -38,10 +38,68 @@ Json counts_json(const InteractionCounter::Snapshot& s) {
               {"entries", std::move(entries)}};
 }
 
-Json ids_json(std::deque<ReplyTracker::Key>::const_iterator from, std::deque<ReplyTracker::Key>::const_iterator to) {
+using KeyIt = std::deque<CommandLedger::Key>::const_iterator;
+
+// Admitted ids as appended (`answered_flag` false) or compacted (answered ids whose verdict is gone marked 1).
+Json ids_json(const CommandLedger& ledger, KeyIt from, KeyIt to, bool answered_flag) {
   Json ids = Json::array();
-  for (auto it = from; it != to; ++it) ids.push_back(Json::array({it->first, it->second}));
+  for (auto it = from; it != to; ++it) {
+    const CommandLedger::Entry* e = ledger.find(*it);
+    Json id = Json::array({it->first, it->second, e != nullptr ? e->digest : std::string()});
+    if (answered_flag && e != nullptr && e->answered && !e->verdict) id.push_back(1);
+    ids.push_back(std::move(id));
+  }
   return Json{{"v", 1}, {"seq", 0}, {"kind", "commands"}, {"ids", std::move(ids)}};
+}
+
+// The verdicts of the ids in [from, to) that are answered (`only_kept`: those whose verdict is kept).
+Json verdicts_json(const CommandLedger& ledger, KeyIt from, KeyIt to, bool only_kept) {
+  Json replies = Json::array();
+  for (auto it = from; it != to; ++it) {
+    const CommandLedger::Entry* e = ledger.find(*it);
+    if (e == nullptr || !e->answered || (only_kept && !e->verdict)) continue;
+    if (!e->verdict) {
+      replies.push_back(Json::array({it->first, it->second}));
+      continue;
+    }
+    const Reply& r = *e->verdict;
+    replies.push_back(Json::array({it->first, it->second, r.accepted, r.command_kind, r.robot_id, r.reason, r.detail}));
+  }
+  return Json{{"v", 1}, {"seq", 0}, {"kind", "verdicts"}, {"replies", std::move(replies)}};
+}
+
+// The ids (oldest first) and the verdicts (merged into the newest record of their id).
+void decode_commands(const Json& j, std::vector<CommandLedger::Entry>& entries,
+                     std::map<CommandLedger::Key, std::size_t>& index) {
+  for (const Json& id : j.at("ids")) {
+    CommandLedger::Entry e;
+    e.operator_id = id.at(0).get<std::string>();
+    e.command_id = id.at(1).get<std::string>();
+    if (id.size() > 2) e.digest = id.at(2).get<std::string>();
+    e.answered = id.size() > 3 && id.at(3).get<int>() == 1;
+    index[{e.operator_id, e.command_id}] = entries.size();
+    entries.push_back(std::move(e));
+  }
+}
+
+void decode_verdicts(const Json& j, std::vector<CommandLedger::Entry>& entries,
+                     const std::map<CommandLedger::Key, std::size_t>& index) {
+  for (const Json& v : j.at("replies")) {
+    auto it = index.find({v.at(0).get<std::string>(), v.at(1).get<std::string>()});
+    if (it == index.end()) continue;  // an id the window had already forgotten
+    CommandLedger::Entry& e = entries[it->second];
+    e.answered = true;
+    if (v.size() < 7) continue;
+    Reply r;
+    r.operator_id = e.operator_id;
+    r.command_id = e.command_id;
+    r.accepted = v.at(2).get<bool>();
+    r.command_kind = v.at(3).get<std::string>();
+    r.robot_id = v.at(4).get<std::string>();
+    r.reason = v.at(5).get<std::string>();
+    r.detail = v.at(6).get<std::string>();
+    e.verdict = std::move(r);
+  }
 }
 
 // Each reader names the member it missed; all throw Json's type_error on a wrong type.
@@ -99,6 +157,7 @@ BridgeReplay decode_bridge_journal(const journal::Replay& raw, const std::string
   out.problems = raw.problems;
   std::map<std::uint32_t, VictimRecord> victims;
   std::map<std::string, InteractionCounter::Snapshot> counts;
+  std::map<CommandLedger::Key, std::size_t> id_index;
   for (const journal::Entry& e : raw.entries) {
     if (journal::mission_of(e.record)) continue;
     const std::string where = path + ":" + std::to_string(e.line) + ": ";
@@ -121,10 +180,12 @@ BridgeReplay decode_bridge_journal(const journal::Replay& raw, const std::string
         InteractionCounter::Snapshot s = decode_counts(e.record);
         counts[s.operator_id] = std::move(s);
       } else if (kind == "commands") {
-        for (const Json& id : e.record.at("ids"))
-          out.state.command_ids.emplace_back(id.at(0).get<std::string>(), id.at(1).get<std::string>());
+        decode_commands(e.record, out.state.command_ids, id_index);
+      } else if (kind == "verdicts") {
+        decode_verdicts(e.record, out.state.command_ids, id_index);
       } else {
-        out.problems.push_back(where + "unknown record kind '" + kind + "' (allowed: victim, counts, commands); skipped");
+        out.problems.push_back(where + "unknown record kind '" + kind +
+                               "' (allowed: victim, counts, commands, verdicts); skipped");
         continue;
       }
       ++out.records;
@@ -145,11 +206,12 @@ std::vector<std::string> drop_foreign_robots(BridgeState& state, const std::vect
 
 BridgeJournal::BridgeJournal(const std::string& path, bool sync, std::uint64_t next_seq, bool ends_mid_line,
                              const std::string& mission, int compact_kib, const BridgeState& restored,
-                             std::uint64_t restored_ids_total)
+                             std::uint64_t restored_ids_total, std::uint64_t restored_verdicts_total)
     : file_(path, kWhat, sync, next_seq, ends_mid_line, mission),
       compact_at_(static_cast<std::uint64_t>(std::max(4, compact_kib)) * 1024u),
       threshold_(compact_at_),
-      ids_journaled_(restored_ids_total) {
+      ids_journaled_(restored_ids_total),
+      verdicts_journaled_(restored_verdicts_total) {
   for (const VictimRecord& r : restored.victims)
     victims_[r.id] = VictimKey{r.label, r.label_source, r.labelled_by, r.labelled_at.ns, r.revision};
   for (const auto& s : restored.counts) counts_[s.operator_id] = CountsKey{s.total, s.rejected, s.entries.size()};
@@ -173,15 +235,22 @@ std::size_t BridgeJournal::record(const CommandGateway& gateway, const VictimReg
     out.push_back(counts_json(s));
     counts.emplace_back(s.operator_id, k);
   }
-  const ReplyTracker& t = gateway.tracker();
+  const CommandLedger& t = gateway.tracker().ledger();
   const std::uint64_t fresh = std::min<std::uint64_t>(t.admitted_total() - ids_journaled_, t.window().size());
-  if (fresh > 0) out.push_back(ids_json(t.window().end() - static_cast<std::ptrdiff_t>(fresh), t.window().end()));
+  if (fresh > 0)
+    out.push_back(ids_json(t, t.window().end() - static_cast<std::ptrdiff_t>(fresh), t.window().end(), false));
+  const std::uint64_t answered =
+      std::min<std::uint64_t>(t.verdicts_total() - verdicts_journaled_, t.answer_log().size());
+  if (answered > 0)
+    out.push_back(verdicts_json(t, t.answer_log().end() - static_cast<std::ptrdiff_t>(answered), t.answer_log().end(),
+                                false));
   if (out.empty()) return 0;
   const std::size_t n = out.size();
   file_.append_all(std::move(out));  // durable before anything it covers goes out
   for (auto& [id, k] : victims) victims_[id] = std::move(k);
   for (auto& [op, k] : counts) counts_[op] = k;
   ids_journaled_ = t.admitted_total();
+  verdicts_journaled_ = t.verdicts_total();
   if (file_.bytes() > compact_at_) compact(gateway, registry);
   return n;
 }
@@ -190,10 +259,15 @@ void BridgeJournal::compact(const CommandGateway& gateway, const VictimRegistry&
   std::vector<Json> all;
   for (const auto& [id, r] : registry.records()) all.push_back(victim_json(r));
   for (const auto& s : gateway.counter().snapshot()) all.push_back(counts_json(s));
-  const auto& w = gateway.tracker().window();
+  const CommandLedger& ledger = gateway.tracker().ledger();
+  const auto& w = ledger.window();
+  const auto chunk = [&](std::size_t i) { return w.begin() + static_cast<std::ptrdiff_t>(std::min(w.size(), i)); };
   for (std::size_t i = 0; i < w.size(); i += kIdsPerRecord)
-    all.push_back(ids_json(w.begin() + static_cast<std::ptrdiff_t>(i),
-                           w.begin() + static_cast<std::ptrdiff_t>(std::min(w.size(), i + kIdsPerRecord))));
+    all.push_back(ids_json(ledger, chunk(i), chunk(i + kIdsPerRecord), true));
+  for (std::size_t i = 0; i < w.size(); i += kIdsPerRecord) {
+    Json v = verdicts_json(ledger, chunk(i), chunk(i + kIdsPerRecord), true);
+    if (!v.at("replies").empty()) all.push_back(std::move(v));
+  }
   file_.compact(std::move(all));
   ++compactions_;
   // What must be kept may itself be large: compact again only once the file doubled past it.

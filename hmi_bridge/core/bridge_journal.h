@@ -23,7 +23,12 @@ namespace usar::bridge {
 //   {"v":1,"seq":N,"kind":"victim","id":3,"x":..,"y":..,"label":"real","label_source":"operator",
 //    "labelled_by":"alice","first_seen_by":"robot_2","first_seen_ns":..,"labelled_at_ns":..,"sightings":7}
 //   {"v":1,"seq":N,"kind":"counts","operator":"alice","rejected":1,"entries":[["robot_1","waypoint",4],...]}
-//   {"v":1,"seq":N,"kind":"commands","ids":[["alice","cmd-17"],...]}   (admitted ids, oldest first)
+//   {"v":1,"seq":N,"kind":"commands","ids":[["alice","cmd-17","3f09c1d2aa41e0b7"],...]}
+//       (admitted ids, oldest first, with their command's digest; a 4th element 1: answered, its
+//       verdict no longer kept; journals from before digests hold [operator, id])
+//   {"v":1,"seq":N,"kind":"verdicts","replies":[["alice","cmd-17",true,"waypoint","robot_2","",""],...]}
+//       (the replies the ids got: operator, id, accepted, kind, robot, reason, detail; [operator,
+//       id]: answered, the verdict not kept)
 //
 // Write-ahead: record() journals what a command changed, durably, before its
 // reply or record goes out, so nothing acknowledged is lost to a kill -9.
@@ -32,7 +37,7 @@ namespace usar::bridge {
 struct BridgeState {
   std::vector<VictimRecord> victims;                  ///< by id
   std::vector<InteractionCounter::Snapshot> counts;   ///< by operator
-  std::vector<ReplyTracker::Key> command_ids;         ///< oldest first
+  std::vector<CommandLedger::Entry> command_ids;      ///< oldest first, with their digests and verdicts
 };
 
 /// A journal decoded: the newest record of each victim and operator, the command ids in order.
@@ -58,11 +63,11 @@ class BridgeJournal {
   /// Throws std::runtime_error naming the path if it cannot be opened.
   BridgeJournal(const std::string& path, bool sync, std::uint64_t next_seq, bool ends_mid_line,
                 const std::string& mission, int compact_kib, const BridgeState& restored,
-                std::uint64_t restored_ids_total);
+                std::uint64_t restored_ids_total, std::uint64_t restored_verdicts_total = 0);
 
   /// Journals, as one durable write, what changed since the last call: new
   /// or relabelled victims of `registry`, the counts of operators whose counts
-  /// changed, the command ids admitted since; then compacts if due. Returns the
+  /// changed, the command ids admitted and the verdicts given since; then compacts if due. Returns the
   /// records written. Throws std::runtime_error on an I/O error (the state is
   /// then journaled again at the next call).
   std::size_t record(const CommandGateway& gateway, const VictimRegistry& registry);
@@ -84,6 +89,7 @@ class BridgeJournal {
   std::map<std::uint32_t, VictimKey> victims_;      ///< as journaled
   std::map<std::string, CountsKey> counts_;         ///< as journaled
   std::uint64_t ids_journaled_ = 0;                 ///< tracker.admitted_total() as journaled
+  std::uint64_t verdicts_journaled_ = 0;            ///< ledger.verdicts_total() as journaled
   std::uint64_t compactions_ = 0;
 };
 

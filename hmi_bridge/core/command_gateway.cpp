@@ -11,7 +11,7 @@ CommandGateway::CommandGateway(const Options& o)
         r.enabled = r.enabled && !o.lockstep;  // a wall-clock limit would make lockstep trials machine-dependent
         return r;
       }()),
-      tracker_(o.reply_timeout_s),
+      tracker_(o.reply_timeout_s, o.command_ids, o.verdicts_per_operator),
       counter_(o.joystick_idle_s) {}
 
 const std::string& CommandGateway::selected_by(const std::string& operator_id) const {
@@ -25,15 +25,10 @@ GatewayActions CommandGateway::handle(const OperatorCommand& c, std::uint64_t ws
   GatewayActions out;
   const CommandHeader& h = header(c);
   if (auto refusal = over_rate(h, now)) {
-    if (!refusal->empty()) finish(reject(c, *refusal), ws_client, now, out);
+    if (!refusal->empty()) finish(reject(c, *refusal), ws_client, now, out, false);
     return out;
   }
-  if (!tracker_.admit(h)) {
-    finish(reject(c, "duplicate command id '" + h.command_id + "' from operator '" + h.operator_id +
-                         "': each command needs a new id"),
-           ws_client, now, out);
-    return out;
-  }
+  if (resent(c, ws_client, now, out)) return out;
   if (const std::string why = validate(c, knowledge, options_.limits); !why.empty()) {
     finish(reject(c, why), ws_client, now, out);
     return out;
@@ -55,6 +50,47 @@ GatewayActions CommandGateway::handle(const OperatorCommand& c, std::uint64_t ws
     forward(c, now, out, knowledge);
   }
   return out;
+}
+
+// The command ids as idempotency keys (docs/operator-api.md, "Command ids").
+bool CommandGateway::resent(const OperatorCommand& c, std::uint64_t ws_client, Clock::time_point now,
+                            GatewayActions& out) {
+  const CommandHeader& h = header(c);
+  const CommandLedger::Admission seen = tracker_.ledger().admit(h, command_digest(c));
+  const std::string id = "command id '" + h.command_id + "'";
+  switch (seen.seen) {
+    case CommandLedger::Seen::kNew:
+      return false;
+    case CommandLedger::Seen::kOtherCommand:
+      finish(reject(c, "duplicate " + id + " from operator '" + h.operator_id +
+                           "': it names another command; each command needs a new id"),
+             ws_client, now, out, false);
+      return true;
+    case CommandLedger::Seen::kPending:
+      // Answered by the replayed verdict once it comes (finish()).
+      resent_while_pending_[{h.operator_id, h.command_id}].push_back(ws_client);
+      return true;
+    case CommandLedger::Seen::kAnswered:
+      replay(as_replay(*seen.verdict), ws_client, out);
+      return true;
+    case CommandLedger::Seen::kVerdictForgotten:
+      replay(reject(c, std::string(kReplayPrefix) + id + " was answered before and is not applied again; its verdict is " +
+                           "no longer kept (the bridge keeps each operator's newest " +
+                           std::to_string(tracker_.ledger().verdicts_per_operator()) + ")"),
+             ws_client, out);
+      return true;
+    case CommandLedger::Seen::kUnanswered: {
+      // The command's only verdict: what the bridge knows, counted as a rejection, kept for re-sends.
+      const std::string who = kind_of(c) == CommandKind::kAlert ? std::string("the intervention service")
+                              : h.robot_id == "*"                ? std::string("every robot")
+                                                                 : h.robot_id;
+      finish(reject(c, "the bridge restarted before " + who + " answered " + id +
+                           "; the command may have been applied (check before sending it again under a new id)"),
+             ws_client, now, out);
+      return true;
+    }
+  }
+  return false;
 }
 
 // A command that waits for its verdict: registered with the tracker, then forwarded.
@@ -104,7 +140,7 @@ GatewayActions CommandGateway::malformed(const CommandHeader& h, const std::stri
   r.robot_id = h.robot_id;
   r.command_kind = "malformed";
   r.reason = refusal ? *refusal : "malformed command: " + why;
-  finish(r, 0, now, out);
+  finish(r, 0, now, out, false);
   return out;
 }
 
@@ -121,7 +157,9 @@ GatewayActions CommandGateway::expire(Clock::time_point now) {
 }
 
 // The single place a reply is decided: its client, its count.
-void CommandGateway::finish(const Reply& r, std::uint64_t ws_client, Clock::time_point now, GatewayActions& out) {
+void CommandGateway::finish(const Reply& r, std::uint64_t ws_client, Clock::time_point now, GatewayActions& out,
+                            bool verdict) {
+  if (verdict) tracker_.ledger().answer(r);
   const auto key = std::make_pair(r.operator_id, r.command_id);
   if (ws_client == 0) {
     if (auto it = ws_origin_.find(key); it != ws_origin_.end()) ws_client = it->second;
@@ -135,6 +173,19 @@ void CommandGateway::finish(const Reply& r, std::uint64_t ws_client, Clock::time
   } else {
     counter_.rejected(r.operator_id);
   }
+  ReplyAction a{r, ws_client, options_.lockstep, {}};
+  if (options_.lockstep) a.counts = counter_.snapshot();
+  out.emplace_back(std::move(a));
+  if (!verdict) return;
+  if (auto it = resent_while_pending_.find(key); it != resent_while_pending_.end()) {
+    const std::vector<std::uint64_t> clients = std::move(it->second);
+    resent_while_pending_.erase(it);
+    for (std::uint64_t client : clients) replay(as_replay(r), client, out);
+  }
+}
+
+void CommandGateway::replay(const Reply& r, std::uint64_t ws_client, GatewayActions& out) {
+  ++replays_;
   ReplyAction a{r, ws_client, options_.lockstep, {}};
   if (options_.lockstep) a.counts = counter_.snapshot();
   out.emplace_back(std::move(a));

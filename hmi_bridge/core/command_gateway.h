@@ -46,13 +46,18 @@ using GatewayAction = std::variant<ForwardAction, PublishVictimAction, PublishRe
 /// What to do, in this order.
 using GatewayActions = std::vector<GatewayAction>;
 
-/// The bridge's decisions on operator commands, without any middleware: duplicate ids, validation,
+/// The bridge's decisions on operator commands, without any middleware: command ids as
+/// idempotency keys (CommandLedger: a re-sent id gets its verdict again, marked as a replay, and
+/// is never applied twice; an id naming another command is refused), validation,
 /// selection, labels, where a command is forwarded (the `*` e-stop fanned out per robot), which
 /// replies go at once and which wait for the controller's (or intervention service's) verdict,
 /// and the interaction counts of every reply. Every admitted or refused command gets exactly one
 /// ReplyAction, now or from verdict()/expire(), except commands over an operator's rate limit:
 /// the first of each report window is refused with a reply, the others of the window are counted
-/// as rejections and get none (OperatorRateLimiter). Not thread-safe: its owner serialises the calls.
+/// as rejections and get none (OperatorRateLimiter). A re-send of a remembered id is not a second
+/// command: it gets the verdict again, marked as a replay and not counted (a re-send while the
+/// verdict is pending gets it once the verdict comes, after the first reply). Not thread-safe:
+/// its owner serialises the calls.
 class CommandGateway {
  public:
   using Clock = std::chrono::steady_clock;
@@ -63,6 +68,8 @@ class CommandGateway {
     ValidationLimits limits;
     bool lockstep = false;  ///< counts go out with every reply; labels republish the registry's progress
     RateLimitConfig rate_limit;  ///< per operator; not applied in lockstep
+    std::size_t command_ids = 20000;           ///< ids remembered (all operators), oldest forgotten first
+    std::size_t verdicts_per_operator = 1000;  ///< of those, each operator's newest answered ids keep their verdict
   };
 
   explicit CommandGateway(const Options& o);
@@ -86,17 +93,27 @@ class CommandGateway {
   const std::string& selected_by(const std::string& operator_id) const;
   const InteractionCounter& counter() const { return counter_; }
   const ReplyTracker& tracker() const { return tracker_; }
-  /// After a restart: the remembered command ids (oldest first) and the interaction counts.
-  void restore(const std::vector<ReplyTracker::Key>& command_ids, const std::vector<InteractionCounter::Snapshot>& counts) {
-    tracker_.restore_window(command_ids);
+  /// After a restart: the remembered command ids with their digests and verdicts (oldest first)
+  /// and the interaction counts.
+  void restore(const std::vector<CommandLedger::Entry>& command_ids,
+               const std::vector<InteractionCounter::Snapshot>& counts) {
+    tracker_.ledger().restore(command_ids);
     counter_.restore(counts);
   }
+  /// Re-sent ids answered with their kept verdict (or that it is no longer kept) since construction.
+  std::uint64_t replays() const { return replays_; }
   const ValidationLimits& limits() const { return options_.limits; }
   const OperatorRateLimiter& rate_limiter() const { return rate_limiter_; }
   std::size_t pending() const { return tracker_.pending(); }
 
  private:
-  void finish(const Reply& r, std::uint64_t ws_client, Clock::time_point now, GatewayActions& out);
+  /// `verdict`: `r` answers an admitted command (the ledger keeps it for re-sends of its id).
+  void finish(const Reply& r, std::uint64_t ws_client, Clock::time_point now, GatewayActions& out,
+              bool verdict = true);
+  /// A re-sent id's reply: not counted, not kept again.
+  void replay(const Reply& r, std::uint64_t ws_client, GatewayActions& out);
+  /// What a re-send of the id `c` names gets, if it was seen before; false: `c` is new.
+  bool resent(const OperatorCommand& c, std::uint64_t ws_client, Clock::time_point now, GatewayActions& out);
   /// Nothing if `h`'s operator is within its rate limit; else the refusal's reason, "" for a
   /// refusal that gets no reply (counted here as a rejection).
   std::optional<std::string> over_rate(const CommandHeader& h, Clock::time_point now);
@@ -110,6 +127,8 @@ class CommandGateway {
   std::map<std::string, std::string> selected_by_operator_;
   std::string controlled_robot_;
   std::map<std::pair<std::string, std::string>, std::uint64_t> ws_origin_;  ///< (operator, command id) -> client
+  std::uint64_t replays_ = 0;
+  std::map<std::pair<std::string, std::string>, std::vector<std::uint64_t>> resent_while_pending_;  ///< -> clients
 };
 
 }  // namespace usar::bridge

@@ -99,4 +99,11 @@ Reply reject(const OperatorCommand& c, std::string reason) {
   return r;
 }
 
+Reply as_replay(Reply verdict) {
+  verdict.reason = kReplayPrefix + (verdict.accepted ? std::string("accepted before; not applied again") : verdict.reason);
+  return verdict;
+}
+
+bool is_replay(const Reply& r) { return r.reason.rfind(kReplayPrefix, 0) == 0; }
+
 }  // namespace usar::bridge

@@ -119,4 +119,13 @@ Reply accept(const OperatorCommand& c, std::string detail = {});
 JoystickCommand twist_to_joystick(CommandHeader h, double vx, double wz, double max_linear, double max_angular);
 Reply reject(const OperatorCommand& c, std::string reason);
 
+/// How a replayed verdict's reason begins (a re-send of an answered command id,
+/// docs/operator-api.md "Command ids"): then the first reply's reason, or "accepted before".
+inline constexpr const char* kReplayPrefix = "replay: ";
+/// `verdict` as the reply to a re-send of its id: the same status, kind, robot and detail; the
+/// reason kReplayPrefix followed by the verdict's reason, or by "accepted before; not applied again".
+Reply as_replay(Reply verdict);
+/// Whether `r` is a replayed verdict (its reason begins with kReplayPrefix).
+bool is_replay(const Reply& r);
+
 }  // namespace usar::bridge

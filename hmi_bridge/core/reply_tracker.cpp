@@ -4,22 +4,6 @@
 
 namespace usar::bridge {
 
-bool ReplyTracker::admit(const CommandHeader& h) {
-  Key k{h.operator_id, h.command_id};
-  if (!seen_.insert(k).second) return false;
-  seen_order_.push_back(std::move(k));
-  ++admitted_total_;
-  while (seen_order_.size() > remembered_) {
-    seen_.erase(seen_order_.front());
-    seen_order_.pop_front();
-  }
-  return true;
-}
-
-void ReplyTracker::restore_window(const std::vector<Key>& ids) {
-  for (const Key& k : ids) admit(CommandHeader{k.second, k.first, {}});
-}
-
 void ReplyTracker::forward(const OperatorCommand& c, Clock::time_point now) {
   const auto& h = header(c);
   pending_[{h.operator_id, h.command_id}] = Pending{reject(c, {}), now + timeout_, {}, {}};

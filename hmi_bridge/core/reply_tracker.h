@@ -4,11 +4,11 @@
 #include <deque>
 #include <map>
 #include <optional>
-#include <set>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "hmi_bridge/core/command_ledger.h"
 #include "hmi_bridge/core/commands.h"
 
 namespace usar::bridge {
@@ -17,17 +17,20 @@ namespace usar::bridge {
 /// forwards to a robot (or the intervention service) wait here for that
 /// component's verdict; if none arrives within the timeout the operator gets
 /// a rejection saying so, and a late verdict is dropped. Command ids are
-/// remembered per operator so a repeated id is refused instead of executed twice.
+/// remembered per operator (CommandLedger) so a repeated id is never executed twice.
 class ReplyTracker {
  public:
   using Clock = std::chrono::steady_clock;
 
-  explicit ReplyTracker(double timeout_s, std::size_t remembered_ids = 20000)
+  explicit ReplyTracker(double timeout_s, std::size_t remembered_ids = 20000, std::size_t verdicts_per_operator = 1000)
       : timeout_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s))),
-        remembered_(remembered_ids) {}
+        ledger_(remembered_ids, verdicts_per_operator) {}
 
-  /// Records a command id; false if (operator, id) was seen before.
-  bool admit(const CommandHeader& h);
+  /// Records a command id (no digest); false if (operator, id) is remembered.
+  bool admit(const CommandHeader& h) { return ledger_.admit(h, {}).seen == CommandLedger::Seen::kNew; }
+  /// The remembered ids, their commands' digests and verdicts.
+  CommandLedger& ledger() { return ledger_; }
+  const CommandLedger& ledger() const { return ledger_; }
 
   /// Registers a command forwarded at `now`, waiting for its verdict.
   void forward(const OperatorCommand& c, Clock::time_point now);
@@ -49,13 +52,11 @@ class ReplyTracker {
 
   std::size_t pending() const { return pending_.size(); }
 
-  using Key = std::pair<std::string, std::string>;  ///< (operator, command id)
+  using Key = CommandLedger::Key;  ///< (operator, command id)
   /// The remembered ids, oldest first (the duplicate window).
-  const std::deque<Key>& window() const { return seen_order_; }
+  const std::deque<Key>& window() const { return ledger_.window(); }
   /// Ids admitted since construction (restored ones included): the journal's high-water mark.
-  std::uint64_t admitted_total() const { return admitted_total_; }
-  /// Remembers `ids` (oldest first) as admitted, after a restart.
-  void restore_window(const std::vector<Key>& ids);
+  std::uint64_t admitted_total() const { return ledger_.admitted_total(); }
 
  private:
   struct Pending {
@@ -70,10 +71,7 @@ class ReplyTracker {
     std::vector<std::string> refusals;
   };
   Clock::duration timeout_;
-  std::size_t remembered_;
-  std::set<Key> seen_;
-  std::deque<Key> seen_order_;
-  std::uint64_t admitted_total_ = 0;
+  CommandLedger ledger_;
   std::map<Key, Pending> pending_;
   std::map<Key, Group> groups_;
   std::optional<Reply> finish_member(const Pending& p, bool accepted, const std::string& why);

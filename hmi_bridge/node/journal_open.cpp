@@ -37,7 +37,8 @@ std::unique_ptr<BridgeJournal> open_bridge_journal(const Profile& profile, Comma
   }
   auto j = std::make_unique<BridgeJournal>(cfg.journal_path, cfg.journal_sync, raw.last_seq + 1, raw.ends_mid_line,
                                            mission.id, cfg.journal_compact_kib, replay.state,
-                                           gateway.tracker().admitted_total());
+                                           gateway.tracker().admitted_total(),
+                                           gateway.tracker().ledger().verdicts_total());
   if (!replay.problems.empty() || raw.ends_mid_line) {
     try {
       j->compact(gateway, registry);

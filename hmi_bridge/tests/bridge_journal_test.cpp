@@ -163,7 +163,11 @@ TEST(BridgeJournal, ALongMissionIsCompactedWhileRunningAndStaysBoundedWithNothin
   EXPECT_TRUE(r.replay.problems.empty());
   EXPECT_EQ(r.registry.find(1)->label, VictimLabel::kReal);
   EXPECT_EQ(r.gateway.tracker().window().size(), 20000u) << "the window, whole";
-  EXPECT_FALSE(r.command(SelectCommand{{"s-29999", "alice", "robot_1"}})[0].accepted) << "the newest id is remembered";
+  // s-29999 selected robot_1 (odd ids robot_1): under its id robot_2 is another command, refused;
+  // the same select again is its verdict replayed, not applied again.
+  EXPECT_FALSE(r.command(SelectCommand{{"s-29999", "alice", "robot_2"}})[0].accepted) << "the newest id is remembered";
+  const auto replayed = r.command(SelectCommand{{"s-29999", "alice", "robot_1"}});
+  EXPECT_TRUE(replayed[0].accepted && is_replay(replayed[0])) << replayed[0].reason;
   EXPECT_FALSE(r.command(SelectCommand{{"s-10001", "alice", "robot_1"}})[0].accepted) << "the oldest kept id too";
   EXPECT_TRUE(r.command(SelectCommand{{"s-5", "alice", "robot_1"}})[0].accepted) << "beyond the window: forgotten";
   const journal::Replay raw = journal::read(path, "the bridge journal");

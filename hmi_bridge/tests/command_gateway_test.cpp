@@ -221,5 +221,167 @@ TEST_F(CommandGatewayTest, SweepEveryCommandGetsExactlyOneReply) {
   for (const auto& id : ids) EXPECT_EQ(replies_of[id], 2) << id << ": one reply for it, one for its repeat";
 }
 
+// Command ids as idempotency keys (docs/operator-api.md, "Command ids").
+
+TEST_F(CommandGatewayTest, AReSentAnsweredIdGetsTheSameVerdictAgainMarkedAsAReplayNotAppliedNotCounted) {
+  const OperatorCommand w = WaypointCommand{{"w-1", "op", "robot_1"}, WaypointAction::kAdd, {Vec2(1, 1)}, 0};
+  ASSERT_EQ(forwards(handle(w)).size(), 1u);
+  ASSERT_EQ(replies(dut_.verdict(verdict("w-1", true), t0_)).size(), 1u);
+  const OperatorCommand bad = WaypointCommand{{"w-2", "op", "robot_1"}, WaypointAction::kAdd, {Vec2(2, 2)}, 0};
+  ASSERT_EQ(forwards(handle(bad)).size(), 1u);
+  ASSERT_EQ(replies(dut_.verdict(verdict("w-2", false, "robot_1", "no path"), t0_)).size(), 1u);
+  const OperatorCommand label = LabelCommand{{"l-1", "op", "robot_1"}, 1, VictimLabel::kReal};
+  ASSERT_TRUE(replies(handle(label))[0].reply.accepted);
+  const auto total = dut_.counter().total("op");
+  const auto rejected = dut_.counter().snapshot().at(0).rejected;
+
+  const auto again = handle(w);
+  EXPECT_TRUE(forwards(again).empty()) << "not forwarded twice";
+  const auto again_replies = replies(again);
+  ASSERT_EQ(again_replies.size(), 1u);
+  const Reply& r = again_replies[0].reply;
+  EXPECT_TRUE(r.accepted);
+  EXPECT_TRUE(is_replay(r));
+  EXPECT_EQ(r.reason, "replay: accepted before; not applied again");
+  EXPECT_EQ(r.command_kind, "waypoint");
+  EXPECT_EQ(r.robot_id, "robot_1");
+  const auto refused = replies(handle(bad));
+  ASSERT_EQ(refused.size(), 1u);
+  EXPECT_FALSE(refused[0].reply.accepted) << "the same status";
+  EXPECT_EQ(refused[0].reply.reason, "replay: no path") << "the same reason, marked";
+  const auto relabel = handle(label);
+  ASSERT_EQ(relabel.size(), 1u) << "no victim record published again";
+  EXPECT_TRUE(replies(relabel)[0].reply.accepted);
+  EXPECT_TRUE(is_replay(replies(relabel)[0].reply));
+  EXPECT_EQ(dut_.counter().total("op"), total) << "a replay is not a second interaction";
+  EXPECT_EQ(dut_.counter().snapshot().at(0).rejected, rejected) << "nor a rejection";
+  EXPECT_EQ(dut_.replays(), 3u);
+  // Control: a new id with the same content is a new command.
+  const auto fresh = handle(WaypointCommand{{"w-3", "op", "robot_1"}, WaypointAction::kAdd, {Vec2(1, 1)}, 0});
+  EXPECT_EQ(forwards(fresh).size(), 1u);
+  const auto fresh_reply = replies(dut_.verdict(verdict("w-3", true), t0_));
+  ASSERT_EQ(fresh_reply.size(), 1u);
+  EXPECT_FALSE(is_replay(fresh_reply[0].reply));
+  EXPECT_EQ(dut_.counter().total("op"), total + 1);
+}
+
+TEST_F(CommandGatewayTest, AReSentIdNamingAnotherCommandIsRefusedAndTheFirstVerdictStays) {
+  const OperatorCommand w = WaypointCommand{{"w", "op", "robot_1"}, WaypointAction::kAdd, {Vec2(1, 1)}, 0};
+  handle(w);
+  dut_.verdict(verdict("w", true), t0_);
+  for (const OperatorCommand& other : std::vector<OperatorCommand>{
+           WaypointCommand{{"w", "op", "robot_1"}, WaypointAction::kAdd, {Vec2(1, 1.5)}, 0},  // another point
+           WaypointCommand{{"w", "op", "robot_2"}, WaypointAction::kAdd, {Vec2(1, 1)}, 0},    // another robot
+           WaypointCommand{{"w", "op", "robot_1"}, WaypointAction::kClear, {Vec2(1, 1)}, 0},  // another action
+           SelectCommand{{"w", "op", "robot_1"}}}) {                                          // another kind
+    const auto a = handle(other);
+    EXPECT_TRUE(forwards(a).empty());
+    ASSERT_EQ(replies(a).size(), 1u);
+    EXPECT_FALSE(replies(a)[0].reply.accepted);
+    EXPECT_FALSE(is_replay(replies(a)[0].reply));
+    EXPECT_NE(replies(a)[0].reply.reason.find("duplicate command id 'w'"), std::string::npos) << replies(a)[0].reply.reason;
+  }
+  EXPECT_EQ(dut_.controlled_robot(), "") << "the select under the reused id was not applied";
+  const auto again = replies(handle(w));
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_TRUE(again[0].reply.accepted) << "the id still names its first command: " << again[0].reply.reason;
+  // Ids are per operator: another operator's "w" is its own command.
+  EXPECT_EQ(forwards(handle(WaypointCommand{{"w", "other", "robot_1"}, WaypointAction::kAdd, {Vec2(1, 1)}, 0})).size(), 1u);
+}
+
+TEST_F(CommandGatewayTest, AReSendWhileTheVerdictIsPendingGetsItAfterTheFirstReplyFromTheClientThatReSentIt) {
+  const OperatorCommand m = ModeCommand{{"m", "op", "robot_1"}, ModeAction::kSetWeight, controller::Mode::kWeighted, 0.5, false};
+  ASSERT_EQ(forwards(handle(m, 4)).size(), 1u);  // over WebSocket client 4
+  EXPECT_TRUE(handle(m).empty()) << "re-sent over DDS while robot_1 has not answered: not forwarded, no reply yet";
+  EXPECT_TRUE(handle(m, 9).empty()) << "and from WebSocket client 9";
+  const auto done = replies(dut_.verdict(verdict("m", true), t0_));
+  ASSERT_EQ(done.size(), 3u);
+  EXPECT_FALSE(is_replay(done[0].reply));
+  EXPECT_EQ(done[0].ws_client, 4u);
+  EXPECT_TRUE(done[1].reply.accepted);
+  EXPECT_TRUE(is_replay(done[1].reply));
+  EXPECT_EQ(done[1].ws_client, 0u);
+  EXPECT_TRUE(is_replay(done[2].reply));
+  EXPECT_EQ(done[2].ws_client, 9u);
+  EXPECT_EQ(dut_.counter().total("op"), 1u);
+  // Expired: the timeout's refusal is the verdict, replayed the same way.
+  const OperatorCommand j = JoystickCommand{{"j", "op", "robot_1"}, 0.5, 0, false};
+  handle(j);
+  handle(j);
+  const auto expired = replies(dut_.expire(t0_ + 2s));
+  ASSERT_EQ(expired.size(), 2u);
+  EXPECT_FALSE(expired[1].reply.accepted);
+  EXPECT_EQ(expired[1].reply.reason, "replay: " + expired[0].reply.reason);
+}
+
+TEST_F(CommandGatewayTest, OverDdsAndOverTheWebSocketTheSameIdIsTheSameCommand) {
+  const OperatorCommand s = SelectCommand{{"s", "op", "robot_2"}};
+  ASSERT_TRUE(replies(handle(s))[0].reply.accepted);  // DDS
+  const auto again = replies(handle(s, 12));         // the same command from a WebSocket client
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_TRUE(is_replay(again[0].reply));
+  EXPECT_EQ(again[0].ws_client, 12u) << "the replay goes to the client that re-sent it";
+}
+
+TEST(CommandLedger, KeepsTheNewestIdsAndEachOperatorsNewestVerdictsOldestForgottenFirst) {
+  CommandLedger l(4, 2);
+  using Seen = CommandLedger::Seen;
+  const auto answer = [&](const std::string& op, const std::string& id) {
+    Reply r;
+    r.operator_id = op;
+    r.command_id = id;
+    r.accepted = true;
+    return l.answer(r);
+  };
+  for (const char* id : {"a", "b", "c"}) {
+    ASSERT_EQ(l.admit({id, "op", "robot_1"}, "d").seen, Seen::kNew);
+    ASSERT_TRUE(answer("op", id));
+  }
+  EXPECT_FALSE(answer("op", "a")) << "one verdict per id";
+  EXPECT_EQ(l.admit({"a", "op", "robot_1"}, "d").seen, Seen::kVerdictForgotten) << "a's verdict: the op's oldest";
+  EXPECT_EQ(l.admit({"b", "op", "robot_1"}, "d").seen, Seen::kAnswered);
+  EXPECT_EQ(l.admit({"c", "op", "robot_1"}, "d").seen, Seen::kAnswered);
+  EXPECT_EQ(l.admit({"b", "op", "robot_1"}, "other").seen, Seen::kOtherCommand);
+  EXPECT_EQ(l.admit({"x", "other", "robot_1"}, "d").seen, Seen::kNew);
+  EXPECT_TRUE(answer("other", "x"));
+  EXPECT_EQ(l.admit({"b", "op", "robot_1"}, "d").seen, Seen::kAnswered) << "another operator's verdicts do not push out op's";
+  EXPECT_EQ(l.admit({"y", "other", "robot_1"}, "d").seen, Seen::kNew);
+  EXPECT_EQ(l.admit({"y", "other", "robot_1"}, "d").seen, Seen::kPending);
+  EXPECT_EQ(l.window().size(), 4u);
+  EXPECT_EQ(l.window().front().second, "b") << "the oldest id, a, is forgotten first";
+  EXPECT_EQ(l.admit({"a", "op", "robot_1"}, "d2").seen, Seen::kNew) << "forgotten: a new command";
+  EXPECT_EQ(l.find({"op", "b"}), nullptr);
+  EXPECT_LE(l.verdicts_kept(), 3u);
+  // Restored: what was not answered before the restart says so, the bounds apply again.
+  CommandLedger r(4, 2);
+  std::vector<CommandLedger::Entry> entries;
+  for (const auto& k : l.window()) entries.push_back(*l.find(k));
+  r.restore(entries);
+  EXPECT_EQ(r.admit({"y", "other", "robot_1"}, "d").seen, Seen::kUnanswered);
+  EXPECT_EQ(r.admit({"x", "other", "robot_1"}, "d").seen, Seen::kAnswered);
+  EXPECT_EQ(r.admit({"c", "op", "robot_1"}, "d").seen, Seen::kAnswered);
+  EXPECT_EQ(r.window(), l.window());
+}
+
+TEST(CommandDigest, NamesTheCommandWithoutItsIdFieldByField) {
+  const WaypointCommand w{{"id-1", "op", "robot_1"}, WaypointAction::kAdd, {Vec2(1, 2)}, 0.5};
+  WaypointCommand renamed = w;
+  renamed.h.command_id = "id-2";
+  EXPECT_EQ(command_digest(w), command_digest(renamed));
+  EXPECT_EQ(command_digest(w).size(), 16u);
+  std::vector<OperatorCommand> changed;
+  for (int i = 0; i < 5; ++i) changed.push_back(w);
+  std::get<WaypointCommand>(changed[0]).h.operator_id = "op2";
+  std::get<WaypointCommand>(changed[1]).h.robot_id = "robot_2";
+  std::get<WaypointCommand>(changed[2]).points[0] = Vec2(1, 2.000001);
+  std::get<WaypointCommand>(changed[3]).gain = 0.25;
+  std::get<WaypointCommand>(changed[4]).action = WaypointAction::kClear;
+  for (const auto& c : changed) EXPECT_NE(command_digest(c), command_digest(w));
+  EXPECT_NE(command_digest(BehaviourCommand{{"b", "op", "robot_1"}, BehaviourAction::kSetParam, "explore", "s", "", "gain", 1, ""}),
+            command_digest(BehaviourCommand{{"b", "op", "robot_1"}, BehaviourAction::kSetParam, "explore", "s", "", "gain", 2, ""}));
+  EXPECT_NE(command_digest(AlertCommand{{"a", "op", ""}, 7, true, ""}), command_digest(AlertCommand{{"a", "op", ""}, 7, false, ""}));
+  EXPECT_NE(command_digest(SelectCommand{{"s", "op", "robot_1"}}), command_digest(EstopCommand{{"s", "op", "robot_1"}, true}));
+}
+
 }  // namespace
 }  // namespace usar::bridge

@@ -1,0 +1,95 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hmi_bridge/core/commands.h"
+
+namespace usar::bridge {
+
+/// 16 lower-case hex digits: the first 64 bits of the SHA-256 of `c`'s canonical JSON without
+/// its command id (kind, operator, robot and every field). The same command decoded from DDS or
+/// from a WebSocket message has the same digest.
+std::string command_digest(const OperatorCommand& c);
+
+/// The operator API's idempotency keys (docs/operator-api.md, "Command ids"): which
+/// (operator, command id) pairs the bridge remembers, the digest of the command each names, and
+/// the verdict it got. Bounded: the newest `max_ids` ids (all operators; the oldest forgotten
+/// first), of which the newest `verdicts_per_operator` answered ids of each operator keep their
+/// verdict (by admission order, the oldest forgotten first); an older answered id is still
+/// known as answered. No time limit: a mission's ids stay until pushed out by newer ones.
+/// Not thread-safe.
+class CommandLedger {
+ public:
+  using Key = std::pair<std::string, std::string>;  ///< (operator, command id)
+
+  struct Entry {
+    std::string operator_id;
+    std::string command_id;
+    std::string digest;            ///< command_digest(); "" = unknown (journals from before digests)
+    bool answered = false;         ///< its reply went out (or was journaled to go out)
+    std::optional<Reply> verdict;  ///< that reply, while kept
+  };
+
+  enum class Seen {
+    kNew,               ///< not remembered: handle it (now remembered)
+    kPending,           ///< admitted by this bridge, its verdict not given yet
+    kAnswered,          ///< answered, `verdict` is the reply it got
+    kVerdictForgotten,  ///< answered, the verdict no longer kept
+    kUnanswered,        ///< admitted before a restart, no verdict journaled
+    kOtherCommand,      ///< the id names another command (digests differ)
+  };
+  struct Admission {
+    Seen seen = Seen::kNew;
+    const Reply* verdict = nullptr;  ///< for kAnswered; valid until the next non-const call
+  };
+
+  explicit CommandLedger(std::size_t max_ids = 20000, std::size_t verdicts_per_operator = 1000);
+
+  /// Looks (h.operator_id, h.command_id) up; remembers it with `digest` if new.
+  Admission admit(const CommandHeader& h, const std::string& digest);
+  /// Records `r` as the verdict of (r.operator_id, r.command_id) if that id is remembered and
+  /// not answered yet; false otherwise.
+  bool answer(const Reply& r);
+  /// After a restart: `entries` oldest first, as decoded from the journal (the same bounds apply;
+  /// unanswered ones become kUnanswered).
+  void restore(const std::vector<Entry>& entries);
+
+  const Entry* find(const Key& k) const;
+  /// The remembered ids, oldest first.
+  const std::deque<Key>& window() const { return order_; }
+  /// Ids admitted since construction (restored ones included): the journal's high-water mark.
+  std::uint64_t admitted_total() const { return admitted_total_; }
+  /// Ids answered, newest last (at most max_ids): with verdicts_total(), what the journal appends.
+  const std::deque<Key>& answer_log() const { return answer_log_; }
+  std::uint64_t verdicts_total() const { return verdicts_total_; }
+  std::size_t verdicts_kept() const;
+  std::size_t verdicts_per_operator() const { return verdicts_per_operator_; }
+
+ private:
+  struct Slot {
+    Entry entry;
+    std::uint64_t ordinal = 0;  ///< admission number
+    bool restored = false;
+  };
+  Slot& insert(Entry e, bool restored);
+  void keep_verdict(Slot& s);
+  void evict_oldest();
+
+  std::size_t max_ids_;
+  std::size_t verdicts_per_operator_;
+  std::map<Key, Slot> slots_;
+  std::deque<Key> order_;
+  std::uint64_t admitted_total_ = 0;
+  std::deque<Key> answer_log_;
+  std::uint64_t verdicts_total_ = 0;
+  std::map<std::string, std::map<std::uint64_t, Key>> with_verdict_;  ///< operator -> ordinal -> id
+};
+
+}  // namespace usar::bridge
