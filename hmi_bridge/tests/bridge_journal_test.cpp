@@ -49,6 +49,20 @@ struct Bridge {
       if (const auto* r = std::get_if<ReplyAction>(&x)) out.push_back(r->reply);
     return out;
   }
+  // A robot's verdict, as CommandPath runs it.
+  std::vector<Reply> verdict(const std::string& id, const std::string& op, bool accepted, const std::string& why = {}) {
+    Reply v;
+    v.command_id = id;
+    v.operator_id = op;
+    v.accepted = accepted;
+    v.reason = why;
+    const GatewayActions a = gateway.verdict(v, Clock::now());
+    journal->record(gateway, registry);
+    std::vector<Reply> out;
+    for (const auto& x : a)
+      if (const auto* r = std::get_if<ReplyAction>(&x)) out.push_back(r->reply);
+    return out;
+  }
   void sight(const std::string& robot, Vec2 where) {
     for (std::uint32_t id : registry.on_candidates(robot, {{where, VictimLabel::kUnknown}}, SimTime::from_seconds(1)))
       knowledge.set_victim({id, registry.find(id)->label});
@@ -172,6 +186,113 @@ TEST(BridgeJournal, ALongMissionIsCompactedWhileRunningAndStaysBoundedWithNothin
   EXPECT_TRUE(r.command(SelectCommand{{"s-5", "alice", "robot_1"}})[0].accepted) << "beyond the window: forgotten";
   const journal::Replay raw = journal::read(path, "the bridge journal");
   for (std::size_t i = 1; i < raw.entries.size(); ++i) ASSERT_EQ(raw.entries[i].seq, raw.entries[i - 1].seq + 1);
+}
+
+// Command ids as idempotency keys across a restart (docs/operator-api.md, "Command ids").
+TEST(BridgeJournal, AfterARestartAReSentIdGetsTheVerdictItGotBeforeAndIsNotAppliedAgain) {
+  usar::testing::TempDir dir("usar_bridge_journal");
+  const std::string path = (dir / "bridge.journal").string();
+  const OperatorCommand label = LabelCommand{{"l-1", "alice", "robot_1"}, 1, VictimLabel::kReal};
+  const OperatorCommand nobody = LabelCommand{{"l-2", "alice", "robot_1"}, 99, VictimLabel::kReal};
+  const OperatorCommand go = WaypointCommand{{"w-1", "alice", "robot_2"}, WaypointAction::kAdd, {Vec2(3, 3)}, 0};
+  const OperatorCommand blocked = WaypointCommand{{"w-2", "alice", "robot_2"}, WaypointAction::kAdd, {Vec2(4, 4)}, 0};
+  std::string refusal;
+  {
+    Bridge b(path);
+    b.sight("robot_1", Vec2(5, 5));
+    ASSERT_TRUE(b.command(label)[0].accepted);
+    const auto r = b.command(nobody);
+    ASSERT_FALSE(r[0].accepted);
+    refusal = r[0].reason;
+    ASSERT_TRUE(b.command(go).empty()) << "forwarded to robot_2";
+    ASSERT_TRUE(b.command(blocked).empty());
+    ASSERT_TRUE(b.verdict("w-1", "alice", true)[0].accepted);
+    ASSERT_FALSE(b.verdict("w-2", "alice", false, "no path")[0].accepted);
+  }  // killed
+  Bridge r(path);
+  const std::uint64_t total = r.gateway.counter().total("alice");
+  const std::uint64_t rejected = r.gateway.counter().snapshot().at(0).rejected;
+  const std::uint64_t revision = r.registry.find(1)->revision;
+  const auto l = r.command(label);
+  ASSERT_EQ(l.size(), 1u);
+  EXPECT_TRUE(l[0].accepted);
+  EXPECT_EQ(l[0].reason, "replay: accepted before; not applied again");
+  EXPECT_EQ(r.registry.find(1)->revision, revision) << "not labelled again";
+  const auto n = r.command(nobody);
+  EXPECT_FALSE(n[0].accepted);
+  EXPECT_EQ(n[0].reason, "replay: " + refusal);
+  const auto g = r.command(go);
+  ASSERT_EQ(g.size(), 1u) << "answered at once, not forwarded";
+  EXPECT_TRUE(g[0].accepted);
+  EXPECT_TRUE(is_replay(g[0]));
+  EXPECT_EQ(g[0].command_kind, "waypoint");
+  EXPECT_EQ(g[0].robot_id, "robot_2");
+  EXPECT_EQ(r.command(blocked)[0].reason, "replay: no path");
+  EXPECT_EQ(r.gateway.pending(), 0u);
+  EXPECT_EQ(r.gateway.counter().total("alice"), total) << "replays are not interactions";
+  EXPECT_EQ(r.gateway.counter().snapshot().at(0).rejected, rejected);
+  // Control: a new id is handled normally.
+  EXPECT_TRUE(r.command(WaypointCommand{{"w-3", "alice", "robot_2"}, WaypointAction::kAdd, {Vec2(3, 3)}, 0}).empty());
+  EXPECT_EQ(r.gateway.pending(), 1u);
+}
+
+TEST(BridgeJournal, AnIdAdmittedButNotAnsweredBeforeTheRestartGetsATruthfulAnswerOnce) {
+  usar::testing::TempDir dir("usar_bridge_journal");
+  const std::string path = (dir / "bridge.journal").string();
+  const OperatorCommand go = WaypointCommand{{"w-1", "alice", "robot_2"}, WaypointAction::kAdd, {Vec2(3, 3)}, 0};
+  {
+    Bridge b(path);
+    ASSERT_TRUE(b.command(go).empty());
+    ASSERT_EQ(b.gateway.pending(), 1u);
+  }  // killed before robot_2 answered
+  const std::string lost =
+      "the bridge restarted before robot_2 answered command id 'w-1'; the command may have been applied "
+      "(check before sending it again under a new id)";
+  {
+    Bridge r(path);
+    const auto first = r.command(go);
+    ASSERT_EQ(first.size(), 1u);
+    EXPECT_FALSE(first[0].accepted);
+    EXPECT_EQ(first[0].reason, lost);
+    EXPECT_FALSE(is_replay(first[0])) << "the command's first and only verdict";
+    EXPECT_EQ(r.gateway.pending(), 0u) << "not forwarded again";
+    EXPECT_EQ(r.gateway.counter().snapshot().at(0).rejected, 1u) << "counted once, as its verdict";
+    EXPECT_EQ(r.command(go)[0].reason, "replay: " + lost);
+    EXPECT_EQ(r.gateway.counter().snapshot().at(0).rejected, 1u);
+    // The id still names its command: another under it is refused.
+    const auto other = r.command(WaypointCommand{{"w-1", "alice", "robot_2"}, WaypointAction::kAdd, {Vec2(9, 9)}, 0});
+    EXPECT_NE(other[0].reason.find("duplicate command id 'w-1'"), std::string::npos) << other[0].reason;
+  }
+  Bridge again(path);
+  EXPECT_EQ(again.command(go)[0].reason, "replay: " + lost) << "that verdict is journaled too";
+}
+
+TEST(BridgeJournal, EachOperatorsNewestVerdictsSurviveARestartOlderAnsweredIdsAreStillNotAppliedAgain) {
+  usar::testing::TempDir dir("usar_bridge_journal");
+  const std::string path = (dir / "bridge.journal").string();
+  const auto select = [](int i, const std::string& op = "alice") {
+    return OperatorCommand{SelectCommand{{"s-" + std::to_string(i), op, i % 2 ? "robot_1" : "robot_2"}}};
+  };
+  {
+    Bridge b(path, 16);  // compacted while running
+    b.command(select(0, "bob"));
+    for (int i = 0; i < 1500; ++i) b.command(select(i));
+    EXPECT_GT(b.journal->compactions(), 0u);
+  }
+  Bridge r(path);
+  EXPECT_TRUE(r.replay.problems.empty());
+  EXPECT_EQ(r.gateway.tracker().ledger().verdicts_kept(), 1001u) << "alice's newest 1000 and bob's one";
+  const auto newest = r.command(select(1499));
+  EXPECT_TRUE(newest[0].accepted && is_replay(newest[0])) << newest[0].reason;
+  EXPECT_EQ(newest[0].detail, "controlling robot_1");
+  const auto oldest_kept = r.command(select(500));
+  EXPECT_TRUE(oldest_kept[0].accepted && is_replay(oldest_kept[0])) << oldest_kept[0].reason;
+  const auto forgotten = r.command(select(499));
+  EXPECT_FALSE(forgotten[0].accepted);
+  EXPECT_NE(forgotten[0].reason.find("replay: command id 's-499' was answered before and is not applied again"),
+            std::string::npos) << forgotten[0].reason;
+  EXPECT_TRUE(r.command(select(0, "bob"))[0].accepted) << "bob's verdict is his own";
+  EXPECT_EQ(r.gateway.controlled_robot(), "") << "no replay selected a robot (a restart selects none)";
 }
 
 }  // namespace

@@ -295,6 +295,72 @@ TEST_F(Supervised, AKilledControllerIsRestartedItsRobotSafeStopsAndResumesWithTh
   stop_cleanly();
 }
 
+// Command ids as idempotency keys across a bridge crash (docs/operator-api.md, "Command ids"): an
+// operator client re-sends an accepted command under its id after the bridge was killed (as if
+// the reply had been lost with it); the restarted bridge answers with the verdict replayed, and
+// robot_2's waypoint queue holds the waypoint once.
+TEST_F(Supervised, AReSentCommandAfterABridgeCrashGetsItsVerdictReplayedAndTheRobotGotItOnce) {
+  start("launch_idem", {});
+  testing::All<msg::WaypointCommand_PubSubType> forwarded(*p_, dds::topic::kRobotWaypoints, 64);
+  ASSERT_TRUE(wait_until([&] { return forwarded.matched() > 0; }, testing::kEventDeadline));
+  const auto waypoint = [](const std::string& id, double x, double y) {
+    msg::WaypointCommand_ w;
+    w.command_id(id);
+    w.operator_id("launcher-test");
+    w.robot_id("robot_2");
+    w.action(msg::WAYPOINT_ADD);
+    msg::Point2D_ pt;
+    pt.x(x);
+    pt.y(y);
+    w.points().push_back(pt);
+    return w;
+  };
+  // Sent until answered, under the same id (a re-send is safe: it is never applied twice).
+  const auto answer = [&](const msg::WaypointCommand_& w, bool replay) {
+    const auto end = std::chrono::steady_clock::now() + testing::kEventDeadline;
+    do {
+      waypoints_->write(w);
+      if (auto r = replies_->wait_for([&](const msg::CommandReply_& x) {
+            return x.command_id() == w.command_id() && (x.reason().rfind("replay: ", 0) == 0) == replay;
+          }, 1s))
+        return r;
+    } while (std::chrono::steady_clock::now() < end);
+    return std::optional<msg::CommandReply_>{};
+  };
+  const msg::WaypointCommand_ far = waypoint("idem-far", 18.0, 18.0);
+  const auto first = answer(far, false);
+  ASSERT_TRUE(first) << launch_->output();
+  ASSERT_EQ(first->status(), msg::REPLY_ACCEPTED) << first->reason();
+  ASSERT_TRUE(wait_until([&] { return status_->get("robot_2").waypoints().size() == 1; }, testing::kEventDeadline));
+
+  const pid_t bridge = pid("usar_bridge");
+  ASSERT_GT(bridge, 0);
+  kill(bridge, SIGKILL);
+  pid_t back = -1;
+  ASSERT_TRUE(wait_until([&] { return (back = pid("usar_bridge")) > 0 && back != bridge; }, testing::kEventDeadline))
+      << launch_->output();
+
+  const auto again = answer(far, true);
+  ASSERT_TRUE(again) << "no replayed verdict from the restarted bridge\n" << launch_->output();
+  EXPECT_EQ(again->status(), msg::REPLY_ACCEPTED) << again->reason();
+  EXPECT_EQ(again->reason(), "replay: accepted before; not applied again");
+  EXPECT_EQ(again->command_kind(), "waypoint");
+  EXPECT_EQ(again->robot_id(), "robot_2");
+  // Control: a new id is a new command; once robot_2 has it, its queue shows what it got.
+  const auto next = answer(waypoint("idem-next", 2.0, 18.0), false);
+  ASSERT_TRUE(next) << launch_->output();
+  ASSERT_EQ(next->status(), msg::REPLY_ACCEPTED) << next->reason();
+  ASSERT_TRUE(wait_until([&] {
+    const auto w = status_->get("robot_2").waypoints();
+    return !w.empty() && w.back().x() == 2.0 && w.back().y() == 18.0;
+  }, testing::kEventDeadline)) << launch_->output();
+  const auto queue = status_->get("robot_2").waypoints();
+  EXPECT_EQ(std::count_if(queue.begin(), queue.end(), [](const auto& w) { return w.x() == 18.0 && w.y() == 18.0; }), 1)
+      << "robot_2 got the re-sent waypoint " << queue.size() - 1 << " times";
+  EXPECT_EQ(forwarded.count([](const msg::WaypointCommand_& w) { return w.command_id() == "idem-far"; }), 1u);
+  stop_cleanly();
+}
+
 // Fault injection (issue 21, item 5) is usar_faults (launcher/faults/), its short versions
 // launcher_faults_realtime_test and launcher_faults_lockstep_test.
 
