@@ -66,6 +66,7 @@ TEST(Durable, Kill9OfTheBridgeAtRandomMomentsLosesNoAcknowledgedLabel) {
   std::set<std::string> sent;                       // command ids sent
   std::uint64_t acked_total = 0;
   std::string acked_id;
+  std::uint32_t acked_victim = 0;  // the victim acked_id labelled
   const std::string journal = testing::state_dir() + "/run/bridge.journal";
   constexpr int kKills = 8, kPerRound = 12;
   for (int round = 0; round < kKills; ++round) {
@@ -92,16 +93,25 @@ TEST(Durable, Kill9OfTheBridgeAtRandomMomentsLosesNoAcknowledgedLabel) {
       EXPECT_EQ(r.labelled_by(), "durable_op") << "victim " << id;
     }
     if (!acked_id.empty()) {  // the command-id window survived
+      // Another command under the acknowledged id (the other label): refused.
       msg::VictimLabelCommand_ again;
       again.command_id(acked_id);
       again.operator_id("durable_op");
-      again.victim_id(acked.begin()->first);
-      again.label(msg::LABEL_NEGATIVE);
+      again.victim_id(acked_victim);
+      again.label(acked.at(acked_victim) == msg::LABEL_REAL ? msg::LABEL_NEGATIVE : msg::LABEL_REAL);
       label.write(again);
       const auto dup = replies.wait_for([&](const msg::CommandReply_& r) {
         return r.command_id() == acked_id && r.reason().find("duplicate command id") != std::string::npos;
       });
       EXPECT_TRUE(dup.has_value()) << "an acknowledged id was accepted again after kill " << round;
+      // The same command again: its verdict replayed (docs/operator-api.md, "Command ids").
+      again.label(acked.at(acked_victim));
+      label.write(again);
+      const auto replay = replies.wait_for([&](const msg::CommandReply_& r) {
+        return r.command_id() == acked_id && r.reason() == "replay: accepted before; not applied again";
+      });
+      EXPECT_TRUE(replay.has_value() && replay->status() == msg::REPLY_ACCEPTED)
+          << "no replayed verdict for " << acked_id << " after kill " << round;
     }
     // This round's victims: robot_1 reports kPerRound objects at new places.
     msg::VictimCandidates_ c;
@@ -151,6 +161,7 @@ TEST(Durable, Kill9OfTheBridgeAtRandomMomentsLosesNoAcknowledgedLabel) {
         acked[v] = v % 2 ? msg::LABEL_REAL : msg::LABEL_NEGATIVE;
         ++acked_total;
         acked_id = cid;
+        acked_victim = v;
       }
     }
     ASSERT_TRUE(no_gap(journal)) << "after kill " << round;
