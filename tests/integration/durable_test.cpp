@@ -54,7 +54,8 @@ std::vector<std::string> bridge_args() {
 // A scripted operator labels victims the "robots" report while the bridge is killed (SIGKILL) at
 // random moments, 8 times; after each restart every label the bridge acknowledged is in the
 // registry it republishes (label and who), the operator's counts are at least the acknowledged
-// ones, an acknowledged command id is still refused as a duplicate, and the journal has no gap.
+// ones, an acknowledged command id still names its command (another under it is refused, the
+// same one gets its verdict replayed), and the journal has no gap.
 TEST(Durable, Kill9OfTheBridgeAtRandomMomentsLosesNoAcknowledgedLabel) {
   const Profile p = load_profile("default");
   dds::Participant part(p.dds, p.qos, p.time_scale(), "durable_operator");
