@@ -54,7 +54,8 @@ std::vector<std::string> bridge_args() {
 // A scripted operator labels victims the "robots" report while the bridge is killed (SIGKILL) at
 // random moments, 8 times; after each restart every label the bridge acknowledged is in the
 // registry it republishes (label and who), the operator's counts are at least the acknowledged
-// ones, an acknowledged command id is still refused as a duplicate, and the journal has no gap.
+// ones, an acknowledged command id still names its command (another under it is refused, the
+// same one gets its verdict replayed), and the journal has no gap.
 TEST(Durable, Kill9OfTheBridgeAtRandomMomentsLosesNoAcknowledgedLabel) {
   const Profile p = load_profile("default");
   dds::Participant part(p.dds, p.qos, p.time_scale(), "durable_operator");
@@ -66,6 +67,7 @@ TEST(Durable, Kill9OfTheBridgeAtRandomMomentsLosesNoAcknowledgedLabel) {
   std::set<std::string> sent;                       // command ids sent
   std::uint64_t acked_total = 0;
   std::string acked_id;
+  std::uint32_t acked_victim = 0;  // the victim acked_id labelled
   const std::string journal = testing::state_dir() + "/run/bridge.journal";
   constexpr int kKills = 8, kPerRound = 12;
   for (int round = 0; round < kKills; ++round) {
@@ -92,16 +94,25 @@ TEST(Durable, Kill9OfTheBridgeAtRandomMomentsLosesNoAcknowledgedLabel) {
       EXPECT_EQ(r.labelled_by(), "durable_op") << "victim " << id;
     }
     if (!acked_id.empty()) {  // the command-id window survived
+      // Another command under the acknowledged id (the other label): refused.
       msg::VictimLabelCommand_ again;
       again.command_id(acked_id);
       again.operator_id("durable_op");
-      again.victim_id(acked.begin()->first);
-      again.label(msg::LABEL_NEGATIVE);
+      again.victim_id(acked_victim);
+      again.label(acked.at(acked_victim) == msg::LABEL_REAL ? msg::LABEL_NEGATIVE : msg::LABEL_REAL);
       label.write(again);
       const auto dup = replies.wait_for([&](const msg::CommandReply_& r) {
         return r.command_id() == acked_id && r.reason().find("duplicate command id") != std::string::npos;
       });
       EXPECT_TRUE(dup.has_value()) << "an acknowledged id was accepted again after kill " << round;
+      // The same command again: its verdict replayed (docs/operator-api.md, "Command ids").
+      again.label(acked.at(acked_victim));
+      label.write(again);
+      const auto replay = replies.wait_for([&](const msg::CommandReply_& r) {
+        return r.command_id() == acked_id && r.reason() == "replay: accepted before; not applied again";
+      });
+      EXPECT_TRUE(replay.has_value() && replay->status() == msg::REPLY_ACCEPTED)
+          << "no replayed verdict for " << acked_id << " after kill " << round;
     }
     // This round's victims: robot_1 reports kPerRound objects at new places.
     msg::VictimCandidates_ c;
@@ -151,6 +162,7 @@ TEST(Durable, Kill9OfTheBridgeAtRandomMomentsLosesNoAcknowledgedLabel) {
         acked[v] = v % 2 ? msg::LABEL_REAL : msg::LABEL_NEGATIVE;
         ++acked_total;
         acked_id = cid;
+        acked_victim = v;
       }
     }
     ASSERT_TRUE(no_gap(journal)) << "after kill " << round;
