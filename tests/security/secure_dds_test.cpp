@@ -4,6 +4,8 @@
 // encrypted topic carries no plaintext on the wire. Each check has its control case: the same
 // peer against the default profile, a valid identity, a plain capture.
 #include <arpa/inet.h>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <netinet/ip.h>
@@ -22,6 +24,8 @@
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "system/profile/profile.h"
@@ -292,6 +296,9 @@ class SecureSystemTest : public ::testing::Test {
     delete controller_;
     delete sim_;
   }
+  static std::string services();
+  // A participant whose own material is complete but that the system must not let in.
+  void expect_refused(const Profile& intruder_profile, const std::string& what);
   static Process* sim_;
   static Process* controller_;
   static Process* bridge_;
@@ -300,11 +307,83 @@ Process* SecureSystemTest::sim_ = nullptr;
 Process* SecureSystemTest::controller_ = nullptr;
 Process* SecureSystemTest::bridge_ = nullptr;
 
-// Sets robot_1 teleoperated through the bridge with `p`'s identity; the reply, if any.
-std::optional<msg::CommandReply_> set_teleoperated(dds::Participant& p, const std::string& op) {
+// What one participant saw of the others (discovery, authentication), with the time since it
+// was attached, for failure messages: a test that got no reply says whom it never authenticated.
+class PeerLog : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  explicit PeerLog(dds::Participant& p) : participant_(p), start_(std::chrono::steady_clock::now()) {
+    // No status in the mask: with DATA_ON_READERS here this listener would take every sample
+    // before the readers' own listeners (the DDS precedence rule); discovery and authentication
+    // callbacks come regardless of the mask.
+    participant_.native()->set_listener(this, eprosima::fastdds::dds::StatusMask::none());
+  }
+  ~PeerLog() override { participant_.native()->set_listener(nullptr); }
+  PeerLog(const PeerLog&) = delete;
+  PeerLog& operator=(const PeerLog&) = delete;
+
+  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    const char* what = info.status == S::DISCOVERED_PARTICIPANT    ? "discovered"
+                       : info.status == S::CHANGED_QOS_PARTICIPANT ? "changed"
+                       : info.status == S::REMOVED_PARTICIPANT     ? "removed"
+                                                                   : "dropped";
+    std::ostringstream guid;
+    guid << info.info.m_guid.guidPrefix;
+    std::lock_guard<std::mutex> l(mutex_);
+    names_[guid.str()] = info.info.m_participantName.to_string();
+    add_locked(std::string(what) + " '" + info.info.m_participantName.to_string() + "' " + guid.str());
+  }
+  void onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    std::ostringstream guid;
+    guid << info.guid.guidPrefix;
+    std::lock_guard<std::mutex> l(mutex_);
+    const auto name = names_.find(guid.str());
+    add_locked(std::string(info.status == info.AUTHORIZED_PARTICIPANT ? "authenticated" : "refused") + " '" +
+               (name == names_.end() ? std::string("?") : name->second) + "' " + guid.str());
+  }
+  std::string str() const {
+    std::ostringstream guid;
+    guid << participant_.native()->guid().guidPrefix;
+    std::lock_guard<std::mutex> l(mutex_);
+    return "peers of " + participant_.native()->get_qos().name().to_string() + " " + guid.str() + ":\n" + lines_;
+  }
+
+ private:
+  void add_locked(const std::string& line) {
+    const auto t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    std::ostringstream out;
+    out.setf(std::ios::fixed);
+    out.precision(2);
+    out << "  +" << t << " s " << line << "\n";
+    lines_ += out.str();
+  }
+  dds::Participant& participant_;
+  const std::chrono::steady_clock::time_point start_;
+  mutable std::mutex mutex_;
+  std::map<std::string, std::string> names_;
+  std::string lines_;
+};
+
+// The services' logs, for failure messages.
+std::string SecureSystemTest::services() {
+  return "--- sim ---\n" + sim_->output() + "\n--- controller ---\n" + controller_->output() + "\n--- bridge ---\n" +
+         bridge_->output();
+}
+
+// One request through the bridge: its reply, if any, and what the requester's endpoints matched.
+struct Request {
+  std::optional<msg::CommandReply_> reply;
+  std::string matched;
+};
+
+// Sets robot_1 teleoperated through the bridge with `p`'s identity.
+Request set_teleoperated(dds::Participant& p, const std::string& op) {
   dds::Writer<msg::ModeCommand_PubSubType> mode(p, dds::topic::kOpMode);
   All<msg::CommandReply_PubSubType> replies(p, dds::topic::kOpReplies);
-  return testing::request(replies, [&](const std::string& id) {
+  Request out;
+  out.reply = testing::request(replies, [&](const std::string& id) {
     msg::ModeCommand_ m;
     m.command_id(id);
     m.operator_id(op);
@@ -313,6 +392,9 @@ std::optional<msg::CommandReply_> set_teleoperated(dds::Participant& p, const st
     m.mode(msg::MODE_TELEOPERATED);
     mode.write(m);
   });
+  out.matched = "its mode writer matched " + std::to_string(mode.matched()) + " reader(s), its reply reader " +
+                std::to_string(replies.matched()) + " writer(s), " + std::to_string(replies.size()) + " replies";
+  return out;
 }
 
 // The streams written by asynchronous writers (large samples) arrive: under payload protection
@@ -320,14 +402,20 @@ std::optional<msg::CommandReply_> set_teleoperated(dds::Participant& p, const st
 TEST_F(SecureSystemTest, MapsAndBehavioursArriveUnderSecurity) {
   const Profile t = secure_profile(material().ours, "tests");
   dds::Participant tests(t.dds, t.qos, t.time_scale(), "secdds_maps");
+  PeerLog peers(tests);
   Latest<msg::BehaviourSet_PubSubType> behaviours(tests, dds::topic::kBehaviours,
                                                    [](const msg::BehaviourSet_& b) { return b.robot_id(); });
   Latest<msg::MapUpdate_PubSubType> robot_map(tests, dds::topic::kMapUpdates,
                                               [](const msg::MapUpdate_& m) { return m.source(); });
   Latest<msg::MapUpdate_PubSubType> merged(tests, dds::topic::kMergedMap, [](const msg::MapUpdate_&) { return "m"; });
-  EXPECT_TRUE(wait_until([&] { return behaviours.has("robot_1"); }, kEventDeadline)) << controller_->output();
-  EXPECT_TRUE(wait_until([&] { return robot_map.has("robot_1"); }, kEventDeadline)) << controller_->output();
-  EXPECT_TRUE(wait_until([&] { return merged.has("m"); }, kEventDeadline)) << bridge_->output();
+  auto matched = [&] {
+    return "readers matched: behaviours " + std::to_string(behaviours.matched()) + ", map updates " +
+           std::to_string(robot_map.matched()) + ", merged map " + std::to_string(merged.matched()) + "\n" +
+           peers.str() + services();
+  };
+  EXPECT_TRUE(wait_until([&] { return behaviours.has("robot_1"); }, kEventDeadline)) << "no behaviours; " << matched();
+  EXPECT_TRUE(wait_until([&] { return robot_map.has("robot_1"); }, kEventDeadline)) << "no map update; " << matched();
+  EXPECT_TRUE(wait_until([&] { return merged.has("m"); }, kEventDeadline)) << "no merged map; " << matched();
 }
 
 TEST_F(SecureSystemTest, AnOperatorCannotWriteVelocityOrControllerCommandsButItsCommandsWorkThroughTheBridge) {
@@ -341,10 +429,10 @@ TEST_F(SecureSystemTest, AnOperatorCannotWriteVelocityOrControllerCommandsButIts
   EXPECT_THROW(dds::Reader<msg::GroundTruthRobot_PubSubType>(alice, dds::topic::kTruthRobots), std::runtime_error);
   // Control: the operator's own topics, and through the bridge a command the controller applies.
   EXPECT_NO_THROW(dds::Writer<msg::JoystickCommand_PubSubType>(alice, dds::topic::kOpJoystick));
-  const auto reply = set_teleoperated(alice, "alice");
-  ASSERT_TRUE(reply) << "no reply through the bridge\n" << bridge_->output() << "\n--- controller ---\n"
-                     << controller_->output();
-  EXPECT_EQ(reply->status(), msg::REPLY_ACCEPTED) << reply->reason();
+  PeerLog peers(alice);
+  const auto request = set_teleoperated(alice, "alice");
+  ASSERT_TRUE(request.reply) << "no reply through the bridge: " << request.matched << "\n" << peers.str() << services();
+  EXPECT_EQ(request.reply->status(), msg::REPLY_ACCEPTED) << request.reply->reason();
   // The tests identity may read ground truth (control of the refusal above).
   const Profile t = secure_profile(material().ours, "tests");
   dds::Participant tests(t.dds, t.qos, t.time_scale(), "secdds_tests");
@@ -354,8 +442,9 @@ TEST_F(SecureSystemTest, AnOperatorCannotWriteVelocityOrControllerCommandsButIts
 // A participant whose own material is complete but that the system must not let in: it reads
 // the world (durable, so it would get it at once) and asks the bridge for a mode change. Once a
 // valid operator, created after it, got both, it must still have neither.
-void expect_refused(const Profile& intruder_profile, const std::string& what) {
+void SecureSystemTest::expect_refused(const Profile& intruder_profile, const std::string& what) {
   dds::Participant intruder(intruder_profile.dds, intruder_profile.qos, intruder_profile.time_scale(), "secdds_" + what);
+  PeerLog intruder_peers(intruder);
   Latest<msg::WorldInfo_PubSubType> world(intruder, dds::topic::kWorldInfo, [](const msg::WorldInfo_&) { return "w"; });
   std::atomic<int> matched{0};
   dds::Writer<msg::ModeCommand_PubSubType>::Options wo;
@@ -364,10 +453,14 @@ void expect_refused(const Profile& intruder_profile, const std::string& what) {
 
   const Profile op = secure_profile(material().ours, "operator_alice");
   dds::Participant alice(op.dds, op.qos, op.time_scale(), "secdds_alice_control");
+  PeerLog alice_peers(alice);
   Latest<msg::WorldInfo_PubSubType> alice_world(alice, dds::topic::kWorldInfo, [](const msg::WorldInfo_&) { return "w"; });
-  const auto reply = set_teleoperated(alice, "alice");
-  ASSERT_TRUE(reply) << "control: a valid operator got no reply";
-  ASSERT_TRUE(wait_until([&] { return alice_world.has("w"); }, kEventDeadline)) << "control: no world for alice";
+  const auto request = set_teleoperated(alice, "alice");
+  ASSERT_TRUE(request.reply) << "control: a valid operator got no reply: " << request.matched << "\n"
+                             << alice_peers.str() << intruder_peers.str() << services();
+  ASSERT_TRUE(wait_until([&] { return alice_world.has("w"); }, kEventDeadline))
+      << "control: no world for alice (world reader matched " << alice_world.matched() << ")\n"
+      << alice_peers.str() << services();
   EXPECT_FALSE(world.has("w")) << what << ": received the sim's world";
   EXPECT_EQ(matched.load(), 0) << what << ": its operator writer matched the bridge";
 }
