@@ -309,6 +309,9 @@ Process* SecureSystemTest::bridge_ = nullptr;
 
 // What one participant saw of the others (discovery, authentication), with the time since it
 // was attached, for failure messages: a test that got no reply says whom it never authenticated.
+// Attached after the participant was created, it can miss a discovery that came first (the
+// services answer a new participant's first announcement at once); the authentication of a
+// peer always comes later (docs/security.md, "Open: secure participants that never converge").
 class PeerLog : public eprosima::fastdds::dds::DomainParticipantListener {
  public:
   explicit PeerLog(dds::Participant& p) : participant_(p), start_(std::chrono::steady_clock::now()) {
