@@ -2,7 +2,7 @@
 // experiment headless and writes a results folder: one CSV per trial, the
 // aggregate tables, SVG plots and a one-page report.
 //
-//   usar_trials [--study thesis|ours|quick|fleet_sweep|robustness|FILE] [--out DIR] [--parallel N]
+//   usar_trials [--study thesis|ours|quick|fleet_sweep|robustness|robustness_noise|FILE] [--out DIR] [--parallel N]
 //               [--domain-base N] [--report-only] [--keep-logs]
 //
 // Each trial is the real system on its own DDS domain, in lockstep: usar_sim
@@ -24,7 +24,7 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: usar_trials [--study thesis|ours|quick|fleet_sweep|robustness|FILE] [--out DIR] [--parallel N]\n"
+    "usage: usar_trials [--study thesis|ours|quick|fleet_sweep|robustness|robustness_noise|FILE] [--out DIR] [--parallel N]\n"
     "                   [--domain-base N | --domains A,B] [--report-only] [--keep-logs] [--record]\n"
     "Runs a study of the thesis's chapter-5 experiment (lockstep, headless) and writes\n"
     "DIR (default results/<study>): trials/*.csv, tables.md, plots/*.svg, report.md.";
@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
     usar::trials::StudyOptions o;
     o.config_dir = trials_config_dir();
     usar::cli::ArgParser parser(kUsage);
-    parser.option("--study", "thesis|ours|quick|fleet_sweep|robustness|FILE", "the study (default: thesis)", o.study)
+    parser.option("--study", "thesis|ours|quick|fleet_sweep|robustness|robustness_noise|FILE", "the study (default: thesis)", o.study)
         .flag("--quick", "the same as --study quick", [&] { o.study = "quick"; })
         .option("--out", "DIR", "the results folder (default: results/<study>)", o.out)
         .option("--parallel", "N", "trials run at once (default: the study's)", o.parallel)

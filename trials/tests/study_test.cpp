@@ -221,7 +221,7 @@ std::string write_temp(const std::string& name, const std::string& text) {
 }
 
 TEST(TrialsYaml, LoadsTheShippedStudiesAndOperator) {
-  for (const char* s : {"thesis", "ours", "quick", "fleet_sweep", "robustness"}) {
+  for (const char* s : {"thesis", "ours", "quick", "fleet_sweep", "robustness", "robustness_noise"}) {
     const StudyConfig c = load_study(std::string(USAR_TRIALS_CONFIG_DIR) + "/" + s + ".yaml");
     EXPECT_FALSE(c.coverage_levels.empty()) << s;
   }
