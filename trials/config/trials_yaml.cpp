@@ -123,6 +123,7 @@ StudyConfig load_study(const std::string& file) {
     }
     m.get("real_victims", s.real_victims, IntRange{0, 100});
     m.get("negative_victims", s.negative_victims, IntRange{0, 100});
+    m.get("arena_scales_with_robots", s.arena_scales_with_robots);
     std::vector<double> seeds;
     if (m.has("run_seeds")) {
       m.get("run_seeds", seeds, Range{0, 2000000000});
@@ -235,8 +236,14 @@ void write_operator_stats(const OperatorStats& s, const std::string& file) {
     << YAML::Key << "tuning_commands" << YAML::Value << s.activity.tuning_commands << YAML::Key << "replans"
     << YAML::Value << s.activity.replans << YAML::Key << "routes" << YAML::Value << s.activity.routes << YAML::Key
     << "stuck_alerts_seen" << YAML::Value << s.activity.stuck_alerts_seen << YAML::Key << "freed" << YAML::Value
-    << s.activity.freed << YAML::Key << "median_free_s" << YAML::Value << s.activity.median_free_s << YAML::EndMap
-    << YAML::EndMap;
+    << s.activity.freed << YAML::Key << "median_free_s" << YAML::Value << s.activity.median_free_s;
+  const OperatorLoadSummary& l = s.activity.load;
+  y << YAML::Key << "load" << YAML::Value << YAML::BeginMap << YAML::Key << "help_alerts" << YAML::Value
+    << l.help_alerts << YAML::Key << "answered" << YAML::Value << l.answered << YAML::Key << "cleared_first"
+    << YAML::Value << l.cleared_first << YAML::Key << "open_at_end" << YAML::Value << l.open_at_end << YAML::Key
+    << "wait_median_s" << YAML::Value << l.wait_median_s << YAML::Key << "wait_p90_s" << YAML::Value << l.wait_p90_s
+    << YAML::Key << "neglect_mean_s" << YAML::Value << l.neglect_mean_s << YAML::Key << "neglect_max_s"
+    << YAML::Value << l.neglect_max_s << YAML::EndMap << YAML::EndMap << YAML::EndMap;
   write_text(file, std::string(y.c_str()) + "\n");
 }
 
@@ -271,6 +278,22 @@ OperatorStats load_operator_stats(const std::string& file) {
       get_a("stuck_alerts_seen", s.activity.stuck_alerts_seen);
       get_a("freed", s.activity.freed);
       a->get("median_free_s", s.activity.median_free_s, Range{0.0, 1e9, "s"});
+      if (auto l = a->map("load")) {
+        OperatorLoadSummary& o = s.activity.load;
+        auto get_l = [&](const char* key, std::uint64_t& out) {
+          unsigned v = 0;
+          l->get(key, v);
+          out = v;
+        };
+        get_l("help_alerts", o.help_alerts);
+        get_l("answered", o.answered);
+        get_l("cleared_first", o.cleared_first);
+        get_l("open_at_end", o.open_at_end);
+        l->get("wait_median_s", o.wait_median_s, Range{0.0, 1e9, "s"});
+        l->get("wait_p90_s", o.wait_p90_s, Range{0.0, 1e9, "s"});
+        l->get("neglect_mean_s", o.neglect_mean_s, Range{0.0, 1e9, "s"});
+        l->get("neglect_max_s", o.neglect_max_s, Range{0.0, 1e9, "s"});
+      }
     }
     m.finish();
   }

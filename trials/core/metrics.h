@@ -104,6 +104,10 @@ class MetricsRecorder {
   /// from `registry` (the runner's RegistryHistory::as_of the row's tick, once every record is in).
   void score_victims(const std::vector<RegistryEntry>& registry, TrialSample& s) const;
   double coverage() const { return coverage_.coverage(); }
+  /// The free area coverage is a fraction of (m^2).
+  double free_area_m2() const {
+    return static_cast<double>(coverage_.free_cells()) * p_.coverage.cell_m * p_.coverage.cell_m;
+  }
 
  private:
   const sim::World& world_;

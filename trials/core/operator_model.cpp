@@ -22,7 +22,8 @@ SimTime secs(double s) { return SimTime::from_seconds(s); }
 }  // namespace
 
 SimulatedOperator::SimulatedOperator(OperatorProfile p, std::vector<std::string> robots)
-    : p_(std::move(p)), robots_(std::move(robots)), rng_(p_.seed), grid_(20.0, 20.0, p_.grid_cell_m) {}
+    : p_(std::move(p)), robots_(std::move(robots)), rng_(p_.seed), grid_(20.0, 20.0, p_.grid_cell_m),
+      load_(OperatorLoad::Params{}, robots_) {}
 
 CommandHeader SimulatedOperator::header(const std::string& robot) {
   return CommandHeader{p_.operator_id + "-" + std::to_string(++sent_), p_.operator_id, robot};
@@ -120,6 +121,7 @@ OperatorActivity SimulatedOperator::activity() const {
   a.stuck_alerts_seen = stuck_seen_.size();
   a.freed = free_s_.size();
   a.median_free_s = median(free_s_);
+  a.load = load_.summary(last_look_at_);
   return a;
 }
 
@@ -429,6 +431,16 @@ void SimulatedOperator::act_blending(const OperatorView& v, const RobotView& r, 
 }
 
 std::vector<OperatorCommand> SimulatedOperator::decide(const OperatorView& v) {
+  std::vector<OperatorLoad::OpenAlert> open;
+  for (const AlertView& a : v.open_alerts) open.push_back({a.id, a.robot_id, a.kind, a.raised_at});
+  load_.on_look(v.now, open);
+  last_look_at_ = v.now;
+  std::vector<OperatorCommand> out = decide_commands(v);
+  for (const OperatorCommand& c : out) load_.on_command(v.now, c);
+  return out;
+}
+
+std::vector<OperatorCommand> SimulatedOperator::decide_commands(const OperatorView& v) {
   std::vector<OperatorCommand> out;
   update_knowledge(v);
   choose_attention(v, out);

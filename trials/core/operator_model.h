@@ -14,6 +14,7 @@
 #include "common/core/sim_time.h"
 #include "common/core/victims.h"
 #include "hmi_bridge/core/commands.h"
+#include "trials/core/operator_load.h"
 #include "trials/core/operator_stats.h"
 #include "trials/core/planner.h"
 
@@ -89,6 +90,7 @@ struct AlertView {
   std::string kind;      ///< stuck, confused, victim_spotted, controller_offline, safe_stop, operator_neglect
   int severity = 1;      ///< 0 info, 1 warning, 2 critical
   bool acknowledged = false;
+  SimTime raised_at;     ///< when the intervention service raised it (sim time)
 };
 
 struct VictimView {
@@ -118,7 +120,8 @@ class SimulatedOperator {
   /// The robot whose camera the operator watches.
   const std::string& attended() const { return attended_; }
   std::uint64_t commands_sent() const { return sent_; }
-  /// What the operator did so far (median_free_s over the robots freed so far).
+  /// What the operator did so far (median_free_s over the robots freed so far; the alert waits
+  /// and neglect stretches up to its latest look).
   OperatorActivity activity() const;
   /// The operator's searched-area and obstacle knowledge (tests, diagnostics).
   const OperatorGrid& grid() const { return grid_; }
@@ -141,6 +144,8 @@ class SimulatedOperator {
     SimTime until;
   };
 
+  /// decide() without the load measurement.
+  std::vector<bridge::OperatorCommand> decide_commands(const OperatorView& view);
   bool budget_left(SimTime now) const;
   void spend(SimTime now, std::vector<bridge::OperatorCommand>& out, bridge::OperatorCommand c);
   /// Sends a command that continues one already counted (a joystick held: one
@@ -208,6 +213,8 @@ class SimulatedOperator {
   std::vector<double> free_s_;
   std::uint64_t sent_ = 0;
   OperatorActivity activity_;
+  OperatorLoad load_;
+  SimTime last_look_at_;
 };
 
 }  // namespace usar::trials

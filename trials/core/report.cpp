@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "trials/core/sample_stats.h"
+
 namespace usar::trials {
 
 namespace {
@@ -75,13 +77,18 @@ std::string trial_csv(const TrialResult& r) {
     << " laser_noise_sd_m=" << r.spec.laser_noise_sd_m << " halted_on_coverage=" << (r.halted_on_coverage ? 1 : 0)
     << " failed=" << (r.failed ? 1 : 0) << " wall_s=" << num(r.wall_s, 1) << " sim_s=" << num(r.sim_s, 1)
     << " lockstep_timeouts=" << r.lockstep_timeouts << " operator_commands=" << r.operator_commands
-    << " truth_ticks_incomplete=" << r.truth_ticks_incomplete;
+    << " truth_ticks_incomplete=" << r.truth_ticks_incomplete << " free_area_m2=" << num(r.free_area_m2, 2);
   if (r.spec.system != ControlSystem::kAutonomous) {
     const OperatorActivity& a = r.operator_activity;
     o << " stuck_answered=" << a.stuck_answered << " confused_answered=" << a.confused_answered
       << " guidance_routes=" << a.guidance_routes << " tuning_commands=" << a.tuning_commands
       << " replans=" << a.replans << " routes=" << a.routes << " stuck_alerts_seen=" << a.stuck_alerts_seen
       << " freed=" << a.freed << " median_free_s=" << num(a.median_free_s, 1);
+    const OperatorLoadSummary& l = a.load;
+    o << " help_alerts=" << l.help_alerts << " alerts_answered=" << l.answered << " alerts_cleared_first="
+      << l.cleared_first << " alerts_open_at_end=" << l.open_at_end << " alert_wait_median_s="
+      << num(l.wait_median_s, 1) << " alert_wait_p90_s=" << num(l.wait_p90_s, 1) << " neglect_mean_s="
+      << num(l.neglect_mean_s, 1) << " neglect_max_s=" << num(l.neglect_max_s, 1);
   }
   o << "\n";
   if (r.failed) o << "# failure: " << r.failure << "\n";
@@ -142,6 +149,15 @@ TrialResult parse_trial_csv(const std::string& text, const std::string& origin) 
         else if (k == "stuck_alerts_seen") r.operator_activity.stuck_alerts_seen = std::stoull(v);
         else if (k == "freed") r.operator_activity.freed = std::stoull(v);
         else if (k == "median_free_s") r.operator_activity.median_free_s = std::stod(v);
+        else if (k == "help_alerts") r.operator_activity.load.help_alerts = std::stoull(v);
+        else if (k == "alerts_answered") r.operator_activity.load.answered = std::stoull(v);
+        else if (k == "alerts_cleared_first") r.operator_activity.load.cleared_first = std::stoull(v);
+        else if (k == "alerts_open_at_end") r.operator_activity.load.open_at_end = std::stoull(v);
+        else if (k == "alert_wait_median_s") r.operator_activity.load.wait_median_s = std::stod(v);
+        else if (k == "alert_wait_p90_s") r.operator_activity.load.wait_p90_s = std::stod(v);
+        else if (k == "neglect_mean_s") r.operator_activity.load.neglect_mean_s = std::stod(v);
+        else if (k == "neglect_max_s") r.operator_activity.load.neglect_max_s = std::stod(v);
+        else if (k == "free_area_m2") r.free_area_m2 = std::stod(v);
       }
       continue;
     }
@@ -481,8 +497,17 @@ std::string thesis_comparison_markdown(const std::vector<TrialResult>& results, 
 std::string fleet_table_markdown(const std::vector<TrialResult>& results, const StudyConfig& s) {
   std::ostringstream o;
   o << "## Fleet size (one simulated operator)\n\n"
-       "| robots | system | coverage at end (%) | interactions | interactions per robot | thesis interactions per robot | victims correct | time immobile per robot (s) | n |\n"
-       "|---:|---|---:|---:|---:|---:|---:|---:|---:|\n";
+       "Means over the worlds of each fleet size, at the end of the trials. Coverage per robot: the covered "
+       "free area divided by the robots. Help alerts: stuck and confused alerts the operator saw; an alert "
+       "waits from its raise to the operator's first command to its robot (joystick, waypoints, behaviour, "
+       "mode, stop), or to the first look at which it had cleared; alerts still waiting at the end are "
+       "counted, not timed. Neglect: the stretches a robot ran without a command (commands less than 1 s "
+       "apart are one interaction), from the trial's start to its end.\n\n"
+       "| robots | system | arena free (m^2) | coverage at end (%) | coverage per robot (m^2) | interactions | "
+       "interactions per robot | thesis interactions per robot | help alerts per robot | answered (%) | "
+       "cleared first (%) | waiting at end | alert wait median (s) | alert wait p90 (s) | neglect mean (s) | "
+       "neglect max (s) | victims correct | time immobile per robot (s) | n |\n"
+       "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (int robots : s.robots)
     for (ControlSystem sys : s.control_systems) {
       std::vector<const TrialResult*> g;
@@ -491,10 +516,30 @@ std::string fleet_table_markdown(const std::vector<TrialResult>& results, const 
       if (g.empty()) continue;
       auto fin = [&](Metric m) { return aggregate(g, m, s.duration_s, s.duration_s).mean.back(); };
       const int n = aggregate(g, Metric::kCoverage, s.duration_s, s.duration_s).n.back();
-      o << "| " << robots << " | " << name(sys) << " | " << num(fin(Metric::kCoverage), 1) << " | "
-        << num(fin(Metric::kInteractions), 1) << " | " << num(fin(Metric::kInteractions) / robots, 2) << " | "
-        << num(fin(Metric::kThesisInteractions) / robots, 2) << " | " << num(fin(Metric::kVictims), 1) << " | "
-        << num(fin(Metric::kTimeImmobile) / robots, 1) << " | " << n << " |\n";
+      std::vector<double> free_m2, per_robot_m2, help, answered, cleared, open, wait_med, wait_p90, neglect, neglect_max;
+      for (const TrialResult* r : g) {
+        if (r->failed || r->samples.empty()) continue;
+        const OperatorLoadSummary& l = r->operator_activity.load;
+        free_m2.push_back(r->free_area_m2);
+        per_robot_m2.push_back(r->samples.back().coverage * r->free_area_m2 / robots);
+        help.push_back(static_cast<double>(l.help_alerts) / robots);
+        const double seen = static_cast<double>(l.help_alerts);
+        answered.push_back(seen > 0 ? 100.0 * static_cast<double>(l.answered) / seen : 0.0);
+        cleared.push_back(seen > 0 ? 100.0 * static_cast<double>(l.cleared_first) / seen : 0.0);
+        open.push_back(static_cast<double>(l.open_at_end));
+        wait_med.push_back(l.wait_median_s);
+        wait_p90.push_back(l.wait_p90_s);
+        neglect.push_back(l.neglect_mean_s);
+        neglect_max.push_back(l.neglect_max_s);
+      }
+      auto m = [](const std::vector<double>& xs, int digits) { return num(mean_sd(xs).mean, digits); };
+      o << "| " << robots << " | " << name(sys) << " | " << m(free_m2, 0) << " | " << num(fin(Metric::kCoverage), 1)
+        << " | " << m(per_robot_m2, 1) << " | " << num(fin(Metric::kInteractions), 1) << " | "
+        << num(fin(Metric::kInteractions) / robots, 2) << " | " << num(fin(Metric::kThesisInteractions) / robots, 2)
+        << " | " << m(help, 2) << " | " << m(answered, 0) << " | " << m(cleared, 0) << " | " << m(open, 1) << " | "
+        << m(wait_med, 1) << " | " << m(wait_p90, 1) << " | " << m(neglect, 1) << " | " << m(neglect_max, 0) << " | "
+        << num(fin(Metric::kVictims), 1) << " | " << num(fin(Metric::kTimeImmobile) / robots, 1) << " | " << n
+        << " |\n";
     }
   return o.str();
 }

@@ -30,6 +30,9 @@ struct StudyConfig {
   std::vector<int> robots{3};      ///< fleet sizes (the sweep lists several)
   int real_victims = 10;
   int negative_victims = 5;
+  /// The fleet sweep: the arena's area, its victims and voids grow in proportion to the fleet
+  /// (from those of the first fleet size), so every robot has as much to search at every size.
+  bool arena_scales_with_robots = false;
   std::vector<std::uint32_t> run_seeds{1};   ///< sensor-noise / operator seeds per world (robustness: several)
   std::vector<double> laser_noise_sd_m{0.0}; ///< laser range noise levels (robustness: several)
   double duration_s = 1800.0;      ///< sim seconds per trial (thesis: 30 min)
@@ -71,6 +74,8 @@ struct TrialResult {
   /// Ground-truth ticks the runner had to take without every robot's sample
   /// (lockstep::WholeTicks); 0 in a sound run: a row taken from such a tick may differ between runs.
   std::uint64_t truth_ticks_incomplete = 0;
+  /// The world's free area that coverage is a fraction of (m^2; sim::CoverageTracker's free cells).
+  double free_area_m2 = 0.0;
 };
 
 /// The file name of world `world` with a fleet of `robots`: "<world>_r<robots>.yaml".

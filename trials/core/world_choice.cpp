@@ -1,5 +1,7 @@
 #include "trials/core/world_choice.h"
 
+#include <cmath>
+
 #include "sim_service/core/difficulty.h"
 #include "sim_service/core/generator.h"
 
@@ -13,6 +15,15 @@ sim::GeneratorConfig study_generator(const sim::GeneratorConfig& base, const Stu
   g.robots = robots;
   g.real_victims = s.real_victims;
   g.negative_victims = s.negative_victims;
+  if (s.arena_scales_with_robots && !s.robots.empty() && robots != s.robots.front()) {
+    const double f = static_cast<double>(robots) / static_cast<double>(s.robots.front());
+    g.width_m = base.width_m * std::sqrt(f);
+    g.height_m = base.height_m * std::sqrt(f);
+    auto scaled = [f](int n) { return static_cast<int>(std::lround(n * f)); };
+    g.real_victims = scaled(s.real_victims);
+    g.negative_victims = scaled(s.negative_victims);
+    g.max_voids = scaled(base.max_voids);
+  }
   return g;
 }
 

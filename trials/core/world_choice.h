@@ -10,7 +10,9 @@
 namespace usar::trials {
 
 /// The generator settings of a study's world: the profile's generator `base`
-/// with the study's victims, generator seed `seed`, obstacle coverage `level` (0..1) and `robots`.
+/// with the study's victims, generator seed `seed`, obstacle coverage `level` (0..1) and `robots`;
+/// with `arena_scales_with_robots`, a fleet f times the first size gets f times the arena's area
+/// (each side sqrt(f) times), victims and voids.
 sim::GeneratorConfig study_generator(const sim::GeneratorConfig& base, const StudyConfig& s, std::uint32_t seed,
                                      double level, int robots);
 

@@ -20,6 +20,7 @@ AlertView alert_view_of(const msg::Alert_& a) {
   v.kind = a.kind();
   v.severity = a.severity() == msg::SEVERITY_CRITICAL ? 2 : a.severity() == msg::SEVERITY_WARNING ? 1 : 0;
   v.acknowledged = a.state() == msg::ALERT_ACKNOWLEDGED;
+  v.raised_at = dds::from_msg(a.raised_at());
   return v;
 }
 

@@ -188,6 +188,7 @@ void TrialRunner::wait_until_finished() {
     if (finished_) {
       result_.lockstep_timeouts = timeouts_;
       result_.truth_ticks_incomplete = truth_ticks_->incomplete();
+      result_.free_area_m2 = recorder_->free_area_m2();
       return;
     }
   }

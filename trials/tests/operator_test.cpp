@@ -90,7 +90,7 @@ TEST(SimulatedOperator, BlendingAnswersAStuckAlertInAScriptedWorld) {
   }
   EXPECT_EQ(op.attended(), "robot_1");
   v.now = SimTime::from_seconds(5);
-  v.open_alerts = {{7, "robot_2", "stuck", 1, false}, {8, "robot_1", "victim_spotted", 0, false}};
+  v.open_alerts = {{7, "robot_2", "stuck", 1, false, {}}, {8, "robot_1", "victim_spotted", 0, false, {}}};
   EXPECT_EQ(count<SelectCommand>(op.decide(v)), 0) << "not noticed yet (reaction delay)";
   v.now = SimTime::from_seconds(6.5);
   ASSERT_EQ(count<SelectCommand>(op.decide(v)), 1);
@@ -161,7 +161,7 @@ TEST(SimulatedOperator, BlendingMakesRobotsBolderInAClutteredWorldAndCarefulAfte
   double gain = 0;
   for (int k = 0; k < 3; ++k) {
     v.now = SimTime::from_seconds(10 + 40 * k);
-    v.open_alerts = {{100u + k, "robot_1", "stuck", 1, false}};
+    v.open_alerts = {{100u + k, "robot_1", "stuck", 1, false, {}}};
     for (int step = 0; step < 60; ++step) {
       for (const auto& c : op.decide(v))
         if (auto* b = std::get_if<BehaviourCommand>(&c)) gain = b->value;
@@ -297,7 +297,7 @@ TEST(SimulatedOperator, GivesUpOnAWedgedRobotForAWhile) {
     const double t = i * 0.5;
     auto v = view(t, {{"robot_1", Pose2D{5, 5, 0}, {Vec2(6, 5)}, true}, {"robot_2", Pose2D{15, 15, 0}, {}, true}});
     if (i % 10 == 0) ++alert;  // the stuck alert is raised again and again
-    v.open_alerts = {{alert, "robot_1", "stuck", 1, false}};
+    v.open_alerts = {{alert, "robot_1", "stuck", 1, false, {}}};
     for (const auto& c : op.decide(v))
       if (auto* j = std::get_if<JoystickCommand>(&c); j && j->forward < 0 && j->h.robot_id == "robot_1") {
         ++pulls;

@@ -248,5 +248,29 @@ TEST(WorldChoice, TheStudysGeneratorAndAFleetWorldNamedLikeItsCandidate) {
   EXPECT_EQ(five.robots.size(), 5u);
 }
 
+TEST(WorldChoice, AScalingArenaGivesEveryRobotAsMuchToSearchAtEverySize) {
+  StudyConfig s;
+  s.robots = {3, 12};
+  s.real_victims = 10;
+  s.negative_victims = 5;
+  const sim::GeneratorConfig base;  // 20 x 20 m, 20 voids
+  // The control: a fixed arena at every size.
+  const sim::GeneratorConfig fixed = study_generator(base, s, 7, 0.15, 12);
+  EXPECT_DOUBLE_EQ(fixed.width_m, 20.0);
+  EXPECT_EQ(fixed.real_victims, 10);
+  s.arena_scales_with_robots = true;
+  const sim::GeneratorConfig first = study_generator(base, s, 7, 0.15, 3);
+  EXPECT_DOUBLE_EQ(first.width_m, 20.0);
+  EXPECT_DOUBLE_EQ(first.height_m, 20.0);
+  EXPECT_EQ(first.real_victims, 10);
+  const sim::GeneratorConfig four = study_generator(base, s, 7, 0.15, 12);  // 4 x the robots: 4 x the area
+  EXPECT_DOUBLE_EQ(four.width_m, 40.0);
+  EXPECT_DOUBLE_EQ(four.height_m, 40.0);
+  EXPECT_EQ(four.real_victims, 40);
+  EXPECT_EQ(four.negative_victims, 20);
+  EXPECT_EQ(four.max_voids, 4 * base.max_voids);
+  EXPECT_DOUBLE_EQ(four.obstacle_coverage, 0.15);
+}
+
 }  // namespace
 }  // namespace usar::trials

@@ -174,7 +174,19 @@ TEST(Report, TrialCsvRoundTrips) {
   r.halted_on_coverage = true;
   r.wall_s = 12.5;
   r.sim_s = 60;
+  r.free_area_m2 = 312.25;
+  r.operator_activity.load = {7, 4, 2, 1, 3.5, 9.25, 48.5, 600.0};
   const TrialResult back = parse_trial_csv(trial_csv(r), "x.csv");
+  EXPECT_DOUBLE_EQ(back.free_area_m2, 312.25);
+  const OperatorLoadSummary& l = back.operator_activity.load;
+  EXPECT_EQ(l.help_alerts, 7u);
+  EXPECT_EQ(l.answered, 4u);
+  EXPECT_EQ(l.cleared_first, 2u);
+  EXPECT_EQ(l.open_at_end, 1u);
+  EXPECT_DOUBLE_EQ(l.wait_median_s, 3.5);
+  EXPECT_NEAR(l.wait_p90_s, 9.25, 0.05);  // one decimal in the file
+  EXPECT_DOUBLE_EQ(l.neglect_mean_s, 48.5);
+  EXPECT_DOUBLE_EQ(l.neglect_max_s, 600.0);
   EXPECT_EQ(back.spec.id, r.spec.id);
   EXPECT_EQ(back.spec.world, r.spec.world);
   EXPECT_EQ(back.spec.system, ControlSystem::kTeleoperated);
@@ -212,6 +224,31 @@ TEST(Report, TablesPlotsAndReportCarryTheNumbers) {
   const std::string bars = immobile_by_level_svg(rs, s);
   EXPECT_NE(bars.find("<svg"), std::string::npos);
   EXPECT_NE(bars.find(">blending</text>"), std::string::npos);
+}
+
+TEST(Report, TheFleetTableHasCoverageAndLoadPerRobot) {
+  StudyConfig s = small_study();
+  s.control_systems = {ControlSystem::kBlending};
+  s.robots = {3, 6};
+  std::vector<TrialResult> rs;
+  for (int robots : {3, 6})
+    for (double cov : {0.4, 0.6}) {
+      TrialResult r = trial(ControlSystem::kBlending, 0.1, {sample(0, 0, 0, 0, 0), sample(180, cov, 3, 0, 30)});
+      r.spec.robots = robots;
+      r.free_area_m2 = 300.0 * robots / 3;
+      // 3 robots: 6 help alerts, 3 answered, 1 cleared; waits 2 and 4 s; 6 robots: twice the alerts, longer waits.
+      r.operator_activity.load = {static_cast<std::uint64_t>(2 * robots), static_cast<std::uint64_t>(robots), 1, 0,
+                                  robots == 3 ? 2.0 : 8.0, robots == 3 ? 4.0 : 16.0, robots == 3 ? 60.0 : 120.0, 180.0};
+      rs.push_back(r);
+    }
+  const std::string t = fleet_table_markdown(rs, s);
+  // 3 robots: 300 m^2 free, 50 % covered = 150 m^2 = 50 per robot; 2 alerts per robot, 50 % answered, 1 in 6 cleared.
+  EXPECT_NE(t.find("| 3 | blending | 300 | 50.0 | 50.0 | 1.0 | 0.33 | 0.00 | 2.00 | 50 | 17 | 0.0 | 2.0 | 4.0 | 60.0 | 180 |"),
+            std::string::npos)
+      << t;
+  EXPECT_NE(t.find("| 6 | blending | 600 | 50.0 | 50.0 | 1.0 | 0.17 | 0.00 | 2.00 | 50 | 8 | 0.0 | 8.0 | 16.0 | 120.0 | 180 |"),
+            std::string::npos)
+      << t;
 }
 
 std::string write_temp(const std::string& name, const std::string& text) {

@@ -137,6 +137,7 @@ TEST(OperatorStats, RoundTripsAndRejectsUnknownKeys) {
   s.rejected = 2;
   s.incomplete_views = 1;
   s.unanswered = 3;
+  s.activity.load = {7, 4, 2, 1, 3.5, 9.25, 48.5, 600.0};
   usar::trials::write_operator_stats(s, file.string());
   const auto r = usar::trials::load_operator_stats(file.string());
   EXPECT_EQ(r.commands, 42u);
@@ -144,6 +145,14 @@ TEST(OperatorStats, RoundTripsAndRejectsUnknownKeys) {
   EXPECT_EQ(r.rejected, 2u);
   EXPECT_EQ(r.incomplete_views, 1u);
   EXPECT_EQ(r.unanswered, 3u);
+  EXPECT_EQ(r.activity.load.help_alerts, 7u);
+  EXPECT_EQ(r.activity.load.answered, 4u);
+  EXPECT_EQ(r.activity.load.cleared_first, 2u);
+  EXPECT_EQ(r.activity.load.open_at_end, 1u);
+  EXPECT_DOUBLE_EQ(r.activity.load.wait_median_s, 3.5);
+  EXPECT_DOUBLE_EQ(r.activity.load.wait_p90_s, 9.25);
+  EXPECT_DOUBLE_EQ(r.activity.load.neglect_mean_s, 48.5);
+  EXPECT_DOUBLE_EQ(r.activity.load.neglect_max_s, 600.0);
   {
     std::ofstream o(file, std::ios::app);
     o << "sent: 1\n";
