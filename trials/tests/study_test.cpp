@@ -175,7 +175,7 @@ TEST(Report, TrialCsvRoundTrips) {
   r.wall_s = 12.5;
   r.sim_s = 60;
   r.free_area_m2 = 312.25;
-  r.operator_activity.load = {7, 4, 2, 1, 3.5, 9.25, 48.5, 600.0};
+  r.operator_activity.load = {7, 4, 2, 1, 3.5, 9.3, 48.5, 600.0};  // the file keeps one decimal
   const TrialResult back = parse_trial_csv(trial_csv(r), "x.csv");
   EXPECT_DOUBLE_EQ(back.free_area_m2, 312.25);
   const OperatorLoadSummary& l = back.operator_activity.load;
@@ -184,7 +184,7 @@ TEST(Report, TrialCsvRoundTrips) {
   EXPECT_EQ(l.cleared_first, 2u);
   EXPECT_EQ(l.open_at_end, 1u);
   EXPECT_DOUBLE_EQ(l.wait_median_s, 3.5);
-  EXPECT_NEAR(l.wait_p90_s, 9.25, 0.05);  // one decimal in the file
+  EXPECT_DOUBLE_EQ(l.wait_p90_s, 9.3);
   EXPECT_DOUBLE_EQ(l.neglect_mean_s, 48.5);
   EXPECT_DOUBLE_EQ(l.neglect_max_s, 600.0);
   EXPECT_EQ(back.spec.id, r.spec.id);
