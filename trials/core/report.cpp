@@ -498,7 +498,8 @@ std::string fleet_table_markdown(const std::vector<TrialResult>& results, const 
   std::ostringstream o;
   o << "## Fleet size (one simulated operator)\n\n"
        "Means over the worlds of each fleet size, at the end of the trials. Coverage per robot: the covered "
-       "free area divided by the robots. Help alerts: stuck and confused alerts the operator saw; an alert "
+       "free area divided by the robots. Help alerts: stuck and confused alerts the operator saw (answered and cleared first: "
+       "shares of all of them, pooled over the worlds); an alert "
        "waits from its raise to the operator's first command to its robot (joystick, waypoints, behaviour, "
        "mode, stop), or to the first look at which it had cleared; alerts still waiting at the end are "
        "counted, not timed. Neglect: the stretches a robot ran without a command (commands less than 1 s "
@@ -516,16 +517,17 @@ std::string fleet_table_markdown(const std::vector<TrialResult>& results, const 
       if (g.empty()) continue;
       auto fin = [&](Metric m) { return aggregate(g, m, s.duration_s, s.duration_s).mean.back(); };
       const int n = aggregate(g, Metric::kCoverage, s.duration_s, s.duration_s).n.back();
-      std::vector<double> free_m2, per_robot_m2, help, answered, cleared, open, wait_med, wait_p90, neglect, neglect_max;
+      std::vector<double> free_m2, per_robot_m2, help, open, wait_med, wait_p90, neglect, neglect_max;
+      double seen = 0.0, answered = 0.0, cleared = 0.0;  // pooled over the trials
       for (const TrialResult* r : g) {
         if (r->failed || r->samples.empty()) continue;
         const OperatorLoadSummary& l = r->operator_activity.load;
         free_m2.push_back(r->free_area_m2);
         per_robot_m2.push_back(r->samples.back().coverage * r->free_area_m2 / robots);
         help.push_back(static_cast<double>(l.help_alerts) / robots);
-        const double seen = static_cast<double>(l.help_alerts);
-        answered.push_back(seen > 0 ? 100.0 * static_cast<double>(l.answered) / seen : 0.0);
-        cleared.push_back(seen > 0 ? 100.0 * static_cast<double>(l.cleared_first) / seen : 0.0);
+        seen += static_cast<double>(l.help_alerts);
+        answered += static_cast<double>(l.answered);
+        cleared += static_cast<double>(l.cleared_first);
         open.push_back(static_cast<double>(l.open_at_end));
         wait_med.push_back(l.wait_median_s);
         wait_p90.push_back(l.wait_p90_s);
@@ -533,10 +535,11 @@ std::string fleet_table_markdown(const std::vector<TrialResult>& results, const 
         neglect_max.push_back(l.neglect_max_s);
       }
       auto m = [](const std::vector<double>& xs, int digits) { return num(mean_sd(xs).mean, digits); };
+      auto share = [&](double k) { return seen > 0 ? num(100.0 * k / seen, 0) : std::string("-"); };
       o << "| " << robots << " | " << name(sys) << " | " << m(free_m2, 0) << " | " << num(fin(Metric::kCoverage), 1)
         << " | " << m(per_robot_m2, 1) << " | " << num(fin(Metric::kInteractions), 1) << " | "
         << num(fin(Metric::kInteractions) / robots, 2) << " | " << num(fin(Metric::kThesisInteractions) / robots, 2)
-        << " | " << m(help, 2) << " | " << m(answered, 0) << " | " << m(cleared, 0) << " | " << m(open, 1) << " | "
+        << " | " << m(help, 2) << " | " << share(answered) << " | " << share(cleared) << " | " << m(open, 1) << " | "
         << m(wait_med, 1) << " | " << m(wait_p90, 1) << " | " << m(neglect, 1) << " | " << m(neglect_max, 0) << " | "
         << num(fin(Metric::kVictims), 1) << " | " << num(fin(Metric::kTimeImmobile) / robots, 1) << " | " << n
         << " |\n";
