@@ -293,7 +293,10 @@ std::string report_markdown(const std::vector<TrialResult>& results, const Study
     << "- Worlds: " << s.worlds_per_level << " per coverage level, chosen from " << s.candidates_per_level
     << " generated (thesis 5.3.3); fleet sizes:";
   for (int r : s.robots) o << " " << r;
-  o << "; " << s.real_victims << " real and " << s.negative_victims << " negative victims\n"
+  o << "; " << s.real_victims << " real and " << s.negative_victims << " negative victims";
+  if (s.arena_scales_with_robots)
+    o << " at " << s.robots.front() << " robots; the arena's area, victims and voids grow in proportion to the fleet";
+  o << "\n"
     << "- Each trial: up to " << num(s.duration_s / 60.0, 0) << " min of sim time, halting at "
     << num(100 * s.halt_coverage_low, 0) << " % coverage on 5 % worlds and " << num(100 * s.halt_coverage, 0)
     << " % on the others\n\n";
