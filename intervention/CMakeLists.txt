@@ -15,6 +15,7 @@ usar_core_library(intervention_core
           core/journal.cpp
           core/intervention_service.cpp
           core/tick_sequencer.cpp
+          core/input_backlog.cpp
   DEPENDS usar_common_core usar_lockstep_core usar_journal nlohmann_json::nlohmann_json)
 
 add_library(intervention_config STATIC config/intervention_config_yaml.cpp)

@@ -15,6 +15,7 @@ void read_intervention_config(MapReader& m, InterventionConfig& c) {
   m.get("resolved_history", c.resolved_history, IntRange{0, 100000});
   m.get("journal_sync", c.journal_sync);
   m.get("journal_compact_kib", c.journal_compact_kib, IntRange{4, 1 << 30});
+  m.get("lag_conflate_ticks", c.lag_conflate_ticks, IntRange{0, 100000});
   for (auto& [name, rm] : m.named_maps("recognisers")) {
     auto it = std::find_if(c.recognisers.begin(), c.recognisers.end(), [&n = name](const auto& r) { return r.name == n; });
     const bool is_new = it == c.recognisers.end();

@@ -46,6 +46,10 @@ struct InterventionConfig {
   /// The running service compacts its journal (atomically) once the file
   /// holds more than this many KiB, so a long mission's journal stays bounded.
   int journal_compact_kib = 1024;
+  /// Real time: once the service is this many ticks behind (a drained batch holds more than
+  /// ticks x robots x 5 inputs), superseded periodic inputs are dropped (conflate_backlog());
+  /// 0 = never. Lockstep never drops.
+  int lag_conflate_ticks = 10;
 };
 
 }  // namespace usar::intervention

@@ -21,6 +21,7 @@
 #include "common/lockstep/node/progress_topics.h"
 #include "common/lockstep/protocol.h"
 #include "system/node/node_main.h"
+#include "intervention/core/input_backlog.h"
 #include "intervention/core/intervention_service.h"
 #include "common/journal/mission.h"
 #include "intervention/core/journal.h"
@@ -213,6 +214,27 @@ struct InterventionNode::Impl {
     if (const std::optional<Tick> through = service.evaluated_through()) progress_writer->publish(*through, alert_sequence);
   }
 
+  // Real time: a service that fell behind decides from each robot's newest inputs (conflate_backlog),
+  // said in the log at most every 10 s with how many it dropped.
+  const std::size_t backlog_limit = static_cast<std::size_t>(profile.intervention.lag_conflate_ticks) *
+                                    profile.robot_ids().size() * 5;
+  std::size_t backlog_dropped = 0;
+  std::chrono::steady_clock::time_point backlog_said{};
+  void catch_up(std::vector<Input>& batch) {
+    const std::size_t waiting = batch.size();
+    const BacklogConflation c = conflate_backlog(batch, backlog_limit);
+    if (c.dropped == 0) return;
+    backlog_dropped += c.dropped;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - backlog_said < std::chrono::seconds(10)) return;
+    log::warn("intervention") << "behind real time: " << waiting << " inputs waited (more than "
+                              << profile.intervention.lag_conflate_ticks << " ticks of the fleet's); dropped "
+                              << backlog_dropped << " superseded frames, commands and states since the last note, "
+                              << "deciding from each robot's newest";
+    backlog_said = now;
+    backlog_dropped = 0;
+  }
+
   template <class PubSubT>
   void subscribe(std::unique_ptr<dds::Reader<PubSubT>>& reader, std::string_view topic) {
     typename dds::Reader<PubSubT>::Options o;
@@ -326,6 +348,7 @@ struct InterventionNode::Impl {
         team.swap(team_inbox);
         progress.swap(progress_inbox);
       }
+      if (!sequencer) catch_up(batch);
       if (sequencer) {
         if (team) {
           sequencer->set_team(std::move(*team));
