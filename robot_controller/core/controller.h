@@ -120,6 +120,11 @@ class RobotController {
   OccupancyGrid* map() { return map_.get(); }
   const OccupancyGrid* map() const { return map_.get(); }
   const SearchMap* search_map() const { return search_.get(); }
+  /// Bytes this robot's maps hold (occupancy grid and search map: tiles allocated where the
+  /// robot has seen something, and their tables); they grow with what it has seen, up to the arena.
+  std::size_t map_bytes() const {
+    return (map_ ? map_->cell_bytes() : 0) + (search_ ? search_->bytes() : 0);
+  }
   const FrontierExplorer& explorer() const { return explorer_; }
   /// Sim seconds since the last accepted operator command; negative if none yet.
   double operator_input_age(SimTime now) const {

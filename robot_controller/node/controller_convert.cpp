@@ -99,6 +99,7 @@ void fill_status(const RobotController& core, const TickOutput& out, double sens
   s.sensor_age(sensor_age);
   s.operator_input_age(core.operator_input_age(out.stamp));
   s.tick_compute_us(compute_us);
+  s.map_kib(static_cast<std::uint32_t>(core.map_bytes() / 1024));
 }
 
 void fill_candidates(const RobotController& core, Tick tick, msg::VictimCandidates_& out) {

@@ -18,6 +18,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <mutex>
 #include <random>
 #include <sstream>
@@ -81,6 +82,7 @@ class FleetWatch {
       const bool stale = s.stop_reason().rfind("sensor data stale", 0) == 0;
       if (stale && !r.stale) ++r.stale_stops;
       r.stale = stale;
+      r.map_kib = s.map_kib();
     };
     status_ = std::make_unique<dds::Reader<msg::RobotStatus_PubSubType>>(p, dds::topic::kStatus, so);
     dds::Reader<msg::SimRobotState_PubSubType>::Options to;
@@ -112,6 +114,14 @@ class FleetWatch {
     return it == robots_.end() ? 0 : it->second.command_misses + it->second.stale_stops;
   }
   /// Over every robot, the whole run: {command deadlines missed (the sim's counter), stale-sensor stops}.
+  /// What the robots' maps hold (KiB, from their statuses), or nothing if none of them reported.
+  std::optional<std::uint64_t> map_kib(const std::vector<std::string>& ids) const {
+    std::lock_guard<std::mutex> l(mutex_);
+    std::optional<std::uint64_t> sum;
+    for (const auto& id : ids)
+      if (auto it = robots_.find(id); it != robots_.end() && it->second.online) sum = sum.value_or(0) + it->second.map_kib;
+    return sum;
+  }
   std::pair<std::uint64_t, std::uint64_t> totals() const {
     std::lock_guard<std::mutex> l(mutex_);
     std::pair<std::uint64_t, std::uint64_t> t{0, 0};
@@ -141,7 +151,7 @@ class FleetWatch {
  private:
   struct Robot {
     bool online = false, stale = false;
-    std::uint64_t stale_stops = 0, command_misses = 0;
+    std::uint64_t stale_stops = 0, command_misses = 0, map_kib = 0;
   };
   mutable std::mutex mutex_;
   std::map<std::string, Robot> robots_;
@@ -347,6 +357,7 @@ int run(const Options& o) {
       std::uint64_t m = 0;
       for (const auto& id : ids) m += fleet.misses(id);
       s.push_back({t, "deadline_misses", name, e.pid, m});
+      if (const auto maps = fleet.map_kib(ids)) s.push_back({t, "map_kib", name, e.pid, *maps});
       rss_total += *rss;
       misses += m;
       ++processes;

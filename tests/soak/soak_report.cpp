@@ -13,7 +13,7 @@ namespace usar::soak {
 
 namespace {
 
-const std::set<std::string> kKinds{"rss_kib", "deadline_misses", "journal_bytes", "journal_compactions"};
+const std::set<std::string> kKinds{"rss_kib", "deadline_misses", "journal_bytes", "journal_compactions", "map_kib"};
 
 std::string fixed(double v, int decimals) {
   char b[64];
@@ -68,7 +68,7 @@ std::vector<Sample> read_samples(std::istream& in, const std::string& what) {
     } catch (const std::logic_error&) {
       fail("a number does not parse");
     }
-    if (!kKinds.count(f[1])) fail("unknown kind '" + f[1] + "' (allowed: rss_kib, deadline_misses, journal_bytes, journal_compactions)");
+    if (!kKinds.count(f[1])) fail("unknown kind '" + f[1] + "' (allowed: rss_kib, deadline_misses, journal_bytes, journal_compactions, map_kib)");
     if (f[2].empty()) fail("empty name");
     s.kind = f[1];
     s.name = f[2];
@@ -82,7 +82,8 @@ Report summarise(const std::vector<Sample>& samples, const Limits& limits) {
   Report r;
   r.pass = true;
   struct Series {
-    std::vector<double> warm;  // RSS from the warm-up on
+    std::vector<std::pair<double, double>> warm;  // (t_s, RSS) from the warm-up on
+    std::map<double, double> maps;                // t_s -> the robots' maps
     std::set<long> pids;
     std::uint64_t misses_at_warmup = 0, misses_end = 0;
     bool before_warmup = false;
@@ -100,7 +101,9 @@ Report summarise(const std::vector<Sample>& samples, const Limits& limits) {
       if (s.t_s < limits.warmup_s)
         p.before_warmup = true;
       else
-        p.warm.push_back(static_cast<double>(s.value));
+        p.warm.push_back({s.t_s, static_cast<double>(s.value)});
+    } else if (s.kind == "map_kib") {
+      procs[s.name].maps[s.t_s] = static_cast<double>(s.value);
     } else if (s.kind == "deadline_misses") {
       Series& p = procs[s.name];
       if (s.t_s <= limits.warmup_s) p.misses_at_warmup = s.value;
@@ -132,11 +135,22 @@ Report summarise(const std::vector<Sample>& samples, const Limits& limits) {
       row.why = !p.before_warmup ? "first sampled after the warm-up (started late or restarted)"
                                  : "fewer than " + std::to_string(w) + " samples after the warm-up";
     } else {
-      row.rss_warm_kib = mean(p.warm, w, false);
-      row.rss_end_kib = mean(p.warm, w, true);
-      row.growth_pct = row.rss_warm_kib > 0 ? 100.0 * (row.rss_end_kib - row.rss_warm_kib) / row.rss_warm_kib : 0.0;
+      std::vector<double> rss, maps;
+      for (const auto& [t, v] : p.warm) {
+        rss.push_back(v);
+        auto m = p.maps.find(t);
+        maps.push_back(m == p.maps.end() ? 0.0 : m->second);
+      }
+      row.has_maps = !p.maps.empty();
+      row.rss_warm_kib = mean(rss, w, false);
+      row.rss_end_kib = mean(rss, w, true);
+      row.map_warm_kib = mean(maps, w, false);
+      row.map_end_kib = mean(maps, w, true);
+      const double net_warm = row.rss_warm_kib - row.map_warm_kib, net_end = row.rss_end_kib - row.map_end_kib;
+      row.growth_pct = net_warm > 0 ? 100.0 * (net_end - net_warm) / net_warm : 0.0;
       if (row.growth_pct > limits.max_growth_pct)
-        row.why = "RSS grew " + fixed(row.growth_pct, 1) + " % (allowed: <= " + fixed(limits.max_growth_pct, 1) + " %)";
+        row.why = std::string(row.has_maps ? "RSS net of its robots' maps" : "RSS") + " grew " + fixed(row.growth_pct, 1) +
+                  " % (allowed: <= " + fixed(limits.max_growth_pct, 1) + " %)";
     }
     if (row.misses > limits.max_misses)
       row.why += (row.why.empty() ? "" : "; ") + std::to_string(row.misses) + " deadline misses after the warm-up (allowed: " +
@@ -172,12 +186,15 @@ Report summarise(const std::vector<Sample>& samples, const Limits& limits) {
 
 std::string format(const Report& r, const Limits& limits) {
   std::ostringstream o;
-  o << "| process | pids | RSS at warm-up (MiB) | RSS at end (MiB) | growth | deadline misses | verdict |\n"
-    << "|---|---|---|---|---|---|---|\n";
+  o << "| process | pids | RSS at warm-up (MiB) | RSS at end (MiB) | of which maps, warm-up / end (MiB) | growth "
+       "(net of maps) | deadline misses | verdict |\n"
+    << "|---|---|---|---|---|---|---|---|\n";
   int failed = 0;
   for (const auto& p : r.processes) {
     o << "| " << p.name << " | " << p.incarnations << " | " << fixed(p.rss_warm_kib / 1024.0, 1) << " | "
-      << fixed(p.rss_end_kib / 1024.0, 1) << " | " << (p.growth_pct >= 0 ? "+" : "") << fixed(p.growth_pct, 2) << " % | "
+      << fixed(p.rss_end_kib / 1024.0, 1) << " | "
+      << (p.has_maps ? fixed(p.map_warm_kib / 1024.0, 1) + " / " + fixed(p.map_end_kib / 1024.0, 1) : std::string("-"))
+      << " | " << (p.growth_pct >= 0 ? "+" : "") << fixed(p.growth_pct, 2) << " % | "
       << p.misses << " | " << (p.pass ? "ok" : "FAIL: " + p.why) << " |\n";
     failed += p.pass ? 0 : 1;
   }
@@ -191,7 +208,9 @@ std::string format(const Report& r, const Limits& limits) {
   o << "\nRSS: mean of the first " << limits.window << " samples from " << fixed(limits.warmup_s, 0)
     << " s on vs the last " << limits.window << " (" << fixed(r.last_s, 0) << " s); limits: growth <= "
     << fixed(limits.max_growth_pct, 1) << " %, deadline misses <= " << limits.max_misses
-    << ", journals compacted and <= max(threshold, 2 x kept) + " << limits.journal_slack_bytes / 1024 << " KiB\n";
+    << ", journals compacted and <= max(threshold, 2 x kept) + " << limits.journal_slack_bytes / 1024
+    << " KiB; a controller process's growth is that of its RSS net of its robots' maps (which grow with what they "
+       "have seen, up to the arena)\n";
   o << (r.pass ? "PASS" : "FAIL") << ": " << r.processes.size() - static_cast<std::size_t>(failed) << "/"
     << r.processes.size() << " processes ok, ";
   std::size_t jok = 0;

@@ -87,6 +87,34 @@ TEST(SoakReport, RssGrowthIsMeasuredFromTheWarmUpOnAndPast5PercentFails) {
   EXPECT_NE(format(r, limits()).find("FAIL: 3/4 processes ok, 1/1 journals ok"), std::string::npos) << format(r, limits());
 }
 
+TEST(SoakReport, AControllersGrowthIsThatOfItsRssNetOfItsRobotsMaps) {
+  // Two controller processes whose maps grow by 30,000 KiB (the robots see more of the arena);
+  // robot_1's RSS grows by exactly that, robot_2's by 7,000 KiB more (+7 % of the rest).
+  std::vector<Sample> s;
+  for (int t = 0; t <= 600; t += 10) {
+    const double maps = 10000.0 + 50.0 * t;  // 10,000 KiB at 0 s, 40,000 at 600 s
+    s.push_back({double(t), "rss_kib", "robot_1", 100, std::uint64_t(100000 + maps)});
+    s.push_back({double(t), "map_kib", "robot_1", 100, std::uint64_t(maps)});
+    s.push_back({double(t), "rss_kib", "robot_2", 101, std::uint64_t(100000 + maps + (t >= 300 ? 7000 : 0))});
+    s.push_back({double(t), "map_kib", "robot_2", 101, std::uint64_t(maps)});
+  }
+  rss(s, "sim", 100000);
+  journal(s, 60 * 1024, 2);
+  const Report r = summarise(s, limits());
+  const ProcessRow& one = row(r, "robot_1");
+  EXPECT_TRUE(one.pass) << one.why;
+  EXPECT_TRUE(one.has_maps);
+  EXPECT_NEAR(one.growth_pct, 0.0, 1e-9);
+  EXPECT_NEAR(one.map_end_kib - one.map_warm_kib, 50.0 * (590 - 130), 1e-6) << "the maps' growth is shown";
+  EXPECT_GT(one.rss_end_kib, one.rss_warm_kib * 1.1) << "the raw RSS is shown as measured";
+  const ProcessRow& two = row(r, "robot_2");
+  EXPECT_FALSE(two.pass);
+  EXPECT_NEAR(two.growth_pct, 7.0, 1e-6);
+  EXPECT_NE(two.why.find("RSS net of its robots' maps grew 7.0 %"), std::string::npos) << two.why;
+  EXPECT_FALSE(row(r, "sim").has_maps);
+  EXPECT_NE(format(r, limits()).find("| - |"), std::string::npos) << "a process without maps shows none";
+}
+
 TEST(SoakReport, OnlyDeadlineMissesAfterTheWarmUpCountAndARestartFails) {
   std::vector<Sample> s;
   rss(s, "robot_1", 50000);

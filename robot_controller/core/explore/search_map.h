@@ -39,6 +39,8 @@ class SearchMap {
   std::uint8_t flags(int x, int y) const { return flags_.get(x, y); }
   /// Tiles of 64 x 64 cells allocated (the map is sparse: a tile the first time a cell in it is marked).
   std::size_t tile_count() const { return flags_.tile_count(); }
+  /// Bytes held: the allocated tiles and the tile table.
+  std::size_t bytes() const { return flags_.bytes(); }
   bool searched(const Vec2& p) const;
   bool blocked(const Vec2& p) const;
   /// An unsearched, unblocked, not blacklisted cell next to a searched one, with no blocked neighbour.
