@@ -63,8 +63,10 @@ OperatorProfile load_operator_profile(const std::string& file) {
     m.get("camera_fov_deg", p.camera_fov_deg, Range{1.0, 360.0, "deg"});
     m.get("search_range_m", p.search_range_m, Range{0.1, 20.0, "m"});
     m.get("decision_period_s", p.decision_period_s, Range{0.1, 60.0, "s"});
+    m.get("region_destinations", p.region_destinations);
     m.get("guide_idle_s", p.guide_idle_s, Range{1.0, 3600.0, "s"});
     m.get("guide_period_s", p.guide_period_s, Range{1.0, 3600.0, "s"});
+    m.get("guide_searched_out", p.guide_searched_out);
     m.get("dense_fraction", p.dense_fraction, Range{0.0, 1.0});
     m.get("dense_min_explored_m2", p.dense_min_explored_m2, Range{0.0, 1e6, "m^2"});
     m.get("dense_avoid_gain", p.dense_avoid_gain, Range{0.0, 1000.0});

@@ -181,6 +181,21 @@ void SimulatedOperator::choose_attention(const OperatorView& v, std::vector<Oper
   }
 }
 
+std::vector<Vec2> SimulatedOperator::route_to_unsearched(const OperatorView& v, const RobotView& r,
+                                                         double min_distance) const {
+  if (!p_.region_destinations) return grid_.path_to_frontier(r.pose.position(), min_distance);
+  // Where the other robots are headed (their last queued waypoint): a person sends robots to
+  // different regions.
+  std::vector<Vec2> claimed;
+  for (const auto& o : v.robots)
+    if (o.robot_id != r.robot_id && !o.waypoints.empty()) claimed.push_back(o.waypoints.back());
+  return grid_.path_to_best_region(r.pose.position(), min_distance, p_.search_range_m, claimed);
+}
+
+bool SimulatedOperator::searched_out(const RobotView& r) const {
+  return !grid_.unsearched_within(r.pose.position(), p_.search_range_m);
+}
+
 void SimulatedOperator::send_route(const OperatorView& v, const RobotView& r, const std::vector<Vec2>& path,
                                    std::vector<OperatorCommand>& out) {
   auto points = grid_.route_clicks(path, p_.max_leg_m);
@@ -324,7 +339,7 @@ void SimulatedOperator::act_teleoperated(const OperatorView& v, const RobotView&
     return;
   }
   if (r.waypoints.size() > 1) return;
-  const auto path = grid_.path_to_frontier(r.pose.position(), 1.0);
+  const auto path = route_to_unsearched(v, r, 1.0);
   if (path.empty()) {
     // Nowhere new to go through what it has seen: turn it on the spot to look
     // around (at most once per no_progress_s for one robot).
@@ -408,19 +423,21 @@ void SimulatedOperator::act_blending(const OperatorView& v, const RobotView& r, 
       }
     } else if (a.kind == "confused") {
       ++activity_.confused_answered;
-      const auto path = grid_.path_to_frontier(r.pose.position(), 2.0);
+      const auto path = route_to_unsearched(v, r, 2.0);
       if (!path.empty()) send_route(v, r, path, out);
       last_guided_[r.robot_id] = v.now;
     }
   });
   if (escapes_.count(r.robot_id) != 0) return;
   tune_blending(v, r, out);
-  // Guidance: a robot whose camera has found nothing new for a while, with no
-  // route queued, is sent towards the nearest unsearched space.
+  // Guidance: a robot whose camera has found nothing new for a while (or, with
+  // guide_searched_out, whose neighbourhood is searched out), with no route
+  // queued, is sent towards unsearched space.
   auto guided = last_guided_.find(r.robot_id);
   const bool may_guide = guided == last_guided_.end() || v.now - guided->second >= secs(p_.guide_period_s);
-  if (r.waypoints.empty() && may_guide && v.now - last_new_view_[r.robot_id] >= secs(p_.guide_idle_s)) {
-    const auto path = grid_.path_to_frontier(r.pose.position(), 2.0);
+  if (r.waypoints.empty() && may_guide &&
+      (v.now - last_new_view_[r.robot_id] >= secs(p_.guide_idle_s) || (p_.guide_searched_out && searched_out(r)))) {
+    const auto path = route_to_unsearched(v, r, 2.0);
     last_guided_[r.robot_id] = v.now;
     if (path.empty()) return;
     ++activity_.guidance_routes;

@@ -62,9 +62,16 @@ struct OperatorProfile {
   double camera_fov_deg = 90.0;         ///< the searched-area layer: the robots' camera field of view
   double search_range_m = 3.0;          ///< ... and range (victims are told apart within 3 m)
   double decision_period_s = 0.5;       ///< sim seconds between two looks at the console
+  /// Routes (teleoperation's, blending's guidance and confused answers) lead to the frontier
+  /// region worth most on the whole map (OperatorGrid::path_to_best_region()), not to the nearest
+  /// unsearched cell.
+  bool region_destinations = false;
   // Blending: guidance and behaviour tuning (5.4).
   double guide_idle_s = 30.0;           ///< a robot whose camera found nothing new this long is guided
   double guide_period_s = 60.0;         ///< at most one guidance route per robot per this
+  /// Also guide a robot whose neighbourhood is searched out: no unsearched cell within
+  /// search_range_m of it along a route through seen-free space.
+  bool guide_searched_out = false;
   double dense_fraction = 0.12;         ///< explored area this cluttered (obstacle cells / searched cells) is "complex"
   double dense_min_explored_m2 = 20.0;  ///< judged once this much is searched
   double dense_avoid_gain = 1.5;        ///< complex worlds: avoid-static-obstacles gain (thesis start: 2)
@@ -171,6 +178,11 @@ class SimulatedOperator {
   /// Advances a robot's look-around; true while it still turns.
   bool run_look(const OperatorView& v, const RobotView& r, std::vector<bridge::OperatorCommand>& out);
   void label_visible_victims(const OperatorView& v, const RobotView& r, std::vector<bridge::OperatorCommand>& out);
+  /// Route from `r` to unsearched space at least `min_distance` away: the nearest frontier, or
+  /// with region_destinations the region worth most that no other robot is headed for.
+  std::vector<Vec2> route_to_unsearched(const OperatorView& v, const RobotView& r, double min_distance) const;
+  /// Nothing unsearched within search_range_m of `r` along a route through seen-free space.
+  bool searched_out(const RobotView& r) const;
   void send_route(const OperatorView& v, const RobotView& r, const std::vector<Vec2>& path,
                   std::vector<bridge::OperatorCommand>& out);
   Vec2 click(const Vec2& p);

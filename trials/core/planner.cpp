@@ -52,12 +52,12 @@ void OperatorGrid::inflate(double r) {
     }
 }
 
-std::vector<Vec2> OperatorGrid::path_to(const Vec2& from, const std::function<bool(int, int)>& goal,
-                                        std::size_t max_cells, bool known_only) const {
+std::int32_t OperatorGrid::search(const Vec2& from, const std::function<bool(int, int)>& goal, std::size_t max_cells,
+                                  bool known_only, std::vector<double>& dist, std::vector<std::int32_t>& prev) const {
   const auto [sx, sy] = cell_of(from);
   const std::size_t n = static_cast<std::size_t>(width()) * height();
-  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
-  std::vector<std::int32_t> prev(n, -1);
+  dist.assign(n, std::numeric_limits<double>::infinity());
+  prev.assign(n, -1);
   using Item = std::pair<double, std::uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
   const std::uint32_t start = static_cast<std::uint32_t>(index(sx, sy));
@@ -76,13 +76,7 @@ std::vector<Vec2> OperatorGrid::path_to(const Vec2& from, const std::function<bo
     if (d > dist[i]) continue;
     ++expanded;
     const int x = static_cast<int>(i % width()), y = static_cast<int>(i / width());
-    if (i != start && goal(x, y)) {
-      std::vector<Vec2> path;
-      for (std::int32_t c = static_cast<std::int32_t>(i); c != -1; c = prev[static_cast<std::size_t>(c)])
-        path.push_back(centre(c % static_cast<int>(width()), c / static_cast<int>(width())));
-      std::reverse(path.begin(), path.end());
-      return path;
-    }
+    if (i != start && goal(x, y)) return static_cast<std::int32_t>(i);
     // Unseen space can end a route but not carry it (the start always does).
     if (known_only && i != start && !explored(x, y)) continue;
     for (int k = 0; k < 8; ++k) {
@@ -99,7 +93,114 @@ std::vector<Vec2> OperatorGrid::path_to(const Vec2& from, const std::function<bo
       }
     }
   }
-  return {};
+  return -1;
+}
+
+std::vector<Vec2> OperatorGrid::trace(std::int32_t end, const std::vector<std::int32_t>& prev) const {
+  std::vector<Vec2> path;
+  for (std::int32_t c = end; c != -1; c = prev[static_cast<std::size_t>(c)])
+    path.push_back(centre(c % static_cast<int>(width()), c / static_cast<int>(width())));
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+std::vector<Vec2> OperatorGrid::path_to(const Vec2& from, const std::function<bool(int, int)>& goal,
+                                        std::size_t max_cells, bool known_only) const {
+  std::vector<double> dist;
+  std::vector<std::int32_t> prev;
+  const std::int32_t end = search(from, goal, max_cells, known_only, dist, prev);
+  return end < 0 ? std::vector<Vec2>{} : trace(end, prev);
+}
+
+std::vector<FrontierRegion> OperatorGrid::frontier_regions(const Vec2& from, double min_distance,
+                                                           double view_range) const {
+  std::vector<double> dist;
+  std::vector<std::int32_t> prev;
+  search(from, [](int, int) { return false; }, std::numeric_limits<std::size_t>::max(), true, dist, prev);
+  const std::size_t n = dist.size();
+  // Frontier cells: unsearched, not obstacles, reached by a route through seen-free space (so
+  // next to a searched cell), at least min_distance away.
+  std::vector<std::uint8_t> frontier(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int x = static_cast<int>(i % width()), y = static_cast<int>(i / width());
+    if (std::isfinite(dist[i]) && !explored(x, y) && !obstacle(x, y) && (centre(x, y) - from).norm() >= min_distance)
+      frontier[i] = 1;
+  }
+  static const int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  const int reach = static_cast<int>(std::floor(view_range / cell()));
+  const double swath = 2.0 * view_range;  // what a camera sweeps across while driving (m), see header
+  std::vector<std::int32_t> region_of(n, -1);
+  std::vector<std::int32_t> counted(n, -1);  // the region whose unsearched area already counts a cell
+  std::vector<FrontierRegion> out;
+  for (std::size_t seed = 0; seed < n; ++seed) {
+    if (frontier[seed] == 0 || region_of[seed] != -1) continue;
+    const auto id = static_cast<std::int32_t>(out.size());
+    FrontierRegion r;
+    std::int32_t nearest = static_cast<std::int32_t>(seed);
+    std::vector<std::uint32_t> cells{static_cast<std::uint32_t>(seed)};
+    region_of[seed] = id;
+    for (std::size_t k = 0; k < cells.size(); ++k) {  // 8-connected component of frontier cells
+      const std::uint32_t i = cells[k];
+      if (dist[i] < dist[static_cast<std::size_t>(nearest)]) nearest = static_cast<std::int32_t>(i);
+      const int x = static_cast<int>(i % width()), y = static_cast<int>(i / width());
+      for (int d = 0; d < 8; ++d) {
+        const int x2 = x + kDx[d], y2 = y + kDy[d];
+        if (!inside(x2, y2)) continue;
+        const std::size_t j = index(x2, y2);
+        if (frontier[j] == 0 || region_of[j] != -1) continue;
+        region_of[j] = id;
+        cells.push_back(static_cast<std::uint32_t>(j));
+      }
+    }
+    // Its unsearched area: unsearched, non-obstacle cells connected to it through unsearched
+    // space, within view_range of the frontier cell the flood came from.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> flood;  // (cell, frontier cell it came from)
+    for (std::uint32_t c : cells) {
+      counted[c] = id;
+      flood.push_back({c, c});
+    }
+    for (std::size_t k = 0; k < flood.size(); ++k) {
+      const auto [i, src] = flood[k];
+      const int x = static_cast<int>(i % width()), y = static_cast<int>(i / width());
+      const int ox = static_cast<int>(src % width()), oy = static_cast<int>(src / width());
+      for (int d = 0; d < 4; ++d) {
+        const int x2 = x + kDx[d], y2 = y + kDy[d];
+        if (!inside(x2, y2) || explored(x2, y2) || obstacle(x2, y2)) continue;
+        if ((x2 - ox) * (x2 - ox) + (y2 - oy) * (y2 - oy) > reach * reach) continue;
+        const std::size_t j = index(x2, y2);
+        if (counted[j] == id) continue;
+        counted[j] = id;
+        flood.push_back({static_cast<std::uint32_t>(j), src});
+      }
+    }
+    r.frontier_cells = cells.size();
+    r.unsearched_m2 = static_cast<double>(flood.size()) * cell() * cell();
+    r.path = trace(nearest, prev);
+    r.route_m = dist[static_cast<std::size_t>(nearest)] * cell();
+    r.worth = r.unsearched_m2 / (r.route_m + r.unsearched_m2 / swath);
+    r.cells = std::move(cells);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::vector<Vec2> OperatorGrid::path_to_best_region(const Vec2& from, double min_distance, double view_range,
+                                                    const std::vector<Vec2>& claimed) const {
+  const auto regions = frontier_regions(from, min_distance, view_range);
+  const FrontierRegion* best = nullptr;
+  const FrontierRegion* best_free = nullptr;
+  auto is_claimed = [&](const FrontierRegion& r) {
+    for (const Vec2& c : claimed)
+      for (std::uint32_t i : r.cells)
+        if ((centre(static_cast<int>(i % width()), static_cast<int>(i / width())) - c).norm() <= view_range) return true;
+    return false;
+  };
+  for (const auto& r : regions) {
+    if (best == nullptr || r.worth > best->worth) best = &r;
+    if ((best_free == nullptr || r.worth > best_free->worth) && !is_claimed(r)) best_free = &r;
+  }
+  if (best_free != nullptr) return best_free->path;
+  return best == nullptr ? std::vector<Vec2>{} : best->path;
 }
 
 std::vector<Vec2> OperatorGrid::path_to_frontier(const Vec2& from, double min_distance) const {
@@ -113,6 +214,14 @@ std::vector<Vec2> OperatorGrid::path_to_frontier(const Vec2& from, double min_di
         return false;
       },
       200000, true);
+}
+
+bool OperatorGrid::unsearched_within(const Vec2& from, double route_m) const {
+  std::vector<double> dist;
+  std::vector<std::int32_t> prev;
+  const std::int32_t end = search(
+      from, [this](int x, int y) { return !explored(x, y); }, 200000, true, dist, prev);
+  return end >= 0 && dist[static_cast<std::size_t>(end)] * cell() <= route_m;
 }
 
 std::vector<Vec2> OperatorGrid::path_away(const Vec2& from, double distance) const {

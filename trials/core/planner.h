@@ -17,6 +17,19 @@ namespace usar::trials {
 /// (common/core/searched_area.h) the bridge publishes and the console draws.
 /// Cells searched and not obstacles are "seen free": the only space the
 /// operator routes a robot through.
+/// A region of unsearched space that a route through seen-free space reaches: one 8-connected
+/// component of frontier cells (unsearched, not obstacles, next to seen-free space), with the
+/// unsearched area behind it that a camera arriving there could sweep, and the route to its
+/// nearest cell.
+struct FrontierRegion {
+  std::vector<std::uint32_t> cells;  ///< its frontier cells (row-major indices), in discovery order
+  std::size_t frontier_cells = 0;
+  double unsearched_m2 = 0;          ///< unsearched, non-obstacle area connected to it within the view range
+  double route_m = 0;                ///< length of the route to its nearest cell
+  double worth = 0;                  ///< new area per metre driven (see frontier_regions())
+  std::vector<Vec2> path;            ///< the route, cell centres from the start to its nearest cell
+};
+
 class OperatorGrid {
  public:
   OperatorGrid(double width_m, double height_m, double cell_m);
@@ -67,6 +80,27 @@ class OperatorGrid {
   /// that borders an explored one (a frontier), at least `min_distance` away.
   std::vector<Vec2> path_to_frontier(const Vec2& from, double min_distance = 0.0) const;
 
+  /// The frontier regions reachable from `from` through seen-free space (their nearest cell at
+  /// least `min_distance` away, as the crow flies), in row-major order of their first cell. A
+  /// region's unsearched area counts the unsearched, non-obstacle cells joined to its frontier
+  /// through unsearched space within `view_range` (m) of a frontier cell: what a camera of that
+  /// range sees on arriving, from what the map shows (known walls bound it, unknown space does
+  /// not). Its worth is the area per metre a robot drives to sweep it: area / (route + area /
+  /// swath), with swath = 2 x view_range (the camera's sweep while driving, of the order of its
+  /// wedge's width): a small pocket is worth little however near, and of two large regions the
+  /// nearer is worth more.
+  std::vector<FrontierRegion> frontier_regions(const Vec2& from, double min_distance, double view_range) const;
+
+  /// Route to the frontier region worth most (frontier_regions()), preferring regions none of
+  /// the `claimed` points (other robots' destinations) lies within `view_range` of; empty if no
+  /// region is reachable. How a person at the console picks a destination from the whole map.
+  std::vector<Vec2> path_to_best_region(const Vec2& from, double min_distance, double view_range,
+                                        const std::vector<Vec2>& claimed = {}) const;
+
+  /// Whether some unsearched cell lies within a route of `route_m` (m) from `from` through
+  /// seen-free space; false once the neighbourhood is searched out.
+  bool unsearched_within(const Vec2& from, double route_m) const;
+
   /// Path through seen-free space to the nearest cell at least `distance`
   /// from `from` (a way out for a robot that is stuck there).
   std::vector<Vec2> path_away(const Vec2& from, double distance) const;
@@ -88,6 +122,12 @@ class OperatorGrid {
   std::size_t explored_cells() const;
 
  private:
+  /// Dijkstra from `from` (see path_to()): fills `dist` (in cells) and `prev`; returns the first
+  /// cell satisfying `goal`, or -1.
+  std::int32_t search(const Vec2& from, const std::function<bool(int, int)>& goal, std::size_t max_cells,
+                      bool known_only, std::vector<double>& dist, std::vector<std::int32_t>& prev) const;
+  /// The cell path from the search's start to `end`.
+  std::vector<Vec2> trace(std::int32_t end, const std::vector<std::int32_t>& prev) const;
   std::size_t index(int x, int y) const { return static_cast<std::size_t>(y) * width() + static_cast<std::size_t>(x); }
   SearchedArea area_;
   double inflation_ = 0.0;  ///< the last inflate() radius

@@ -235,12 +235,16 @@ TEST(SimulatedOperator, IsDeterministicForASeed) {
 // Issue 22: however the world looks, a teleoperating operator never clicks a
 // waypoint on or against an obstacle it has seen (routes keep the clearance,
 // and a click that lands next to an obstacle is made again).
-TEST(SimulatedOperator, TeleoperationNeverCommandsAWaypointIntoASeenObstacle) {
+// With destinations from the nearest frontier (the default) and from the whole map.
+class TeleoperationDestinations : public ::testing::TestWithParam<bool> {};
+
+TEST_P(TeleoperationDestinations, NeverCommandsAWaypointIntoASeenObstacle) {
   Rng world(99);
   int checked = 0;
   for (int trial = 0; trial < 30; ++trial) {
     OperatorProfile p;
     p.policy = Policy::kTeleoperated;
+    p.region_destinations = GetParam();
     p.reaction_delay_s = 0;
     p.max_interactions_per_minute = 600;
     p.seed = static_cast<std::uint64_t>(trial + 1);
@@ -273,6 +277,45 @@ TEST(SimulatedOperator, TeleoperationNeverCommandsAWaypointIntoASeenObstacle) {
     }
   }
   EXPECT_GT(checked, 100);
+}
+
+INSTANTIATE_TEST_SUITE_P(NearestAndWholeMap, TeleoperationDestinations, ::testing::Bool());
+
+// A robot that turns on the spot at four points 1 m apart (searching a disc of 3 m around
+// each): while unsearched space lies within 3 m of it (the first point) it is left alone; once
+// its neighbourhood is searched out (the third point: the three discs cover 3 m around it),
+// with guide_searched_out blending guides it at once towards unsearched space; without (the
+// control), not before guide_idle_s.
+int guidance_of_a_searched_out_robot(bool guide_searched_out, std::uint64_t* routes_counted) {
+  OperatorProfile p;
+  p.policy = Policy::kBlending;
+  p.reaction_delay_s = 0;
+  p.guide_idle_s = 3600;
+  p.guide_searched_out = guide_searched_out;
+  p.region_destinations = true;
+  SimulatedOperator op(p, {"robot_1"});
+  int routes = 0;
+  double t = 0;
+  const Vec2 spins[4] = {{9, 10}, {11, 10}, {10, 9}, {10, 11}};
+  for (int s = 0; s < 4; ++s)
+    for (int k = 0; k < 14; ++k, t += 0.5)
+      for (const auto& c : op.decide(view(t, {{"robot_1", Pose2D{spins[s].x(), spins[s].y(), 0.5 * k}, {}, true}})))
+        if (const auto* w = std::get_if<WaypointCommand>(&c); w && w->action == WaypointAction::kAdd) {
+          ++routes;
+          EXPECT_GE(s, 2) << "guided with unsearched space within 3 m, at " << spins[s].transpose();
+          EXPECT_FALSE(op.grid().unsearched_within(spins[s], p.search_range_m));
+          EXPECT_GT((w->points.back() - spins[s]).norm(), 2.0) << "leads out of the searched neighbourhood";
+        }
+  *routes_counted = op.activity().guidance_routes;
+  return routes;
+}
+
+TEST(SimulatedOperator, BlendingGuidesARobotWhoseNeighbourhoodIsSearchedOut) {
+  std::uint64_t guided = 0;
+  EXPECT_GT(guidance_of_a_searched_out_robot(true, &guided), 0);
+  EXPECT_EQ(guided, 1u);
+  EXPECT_EQ(guidance_of_a_searched_out_robot(false, &guided), 0) << "control: only after guide_idle_s";
+  EXPECT_EQ(guided, 0u);
 }
 
 }  // namespace

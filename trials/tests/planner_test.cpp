@@ -81,5 +81,68 @@ TEST(OperatorGrid, ClicksOnlyWhereTheRouteMustTurn) {
   EXPECT_EQ(g.route_clicks({{1, 1}, {2, 1}, {3, 1}, {4, 1}}, 4.0).size(), 1u);
 }
 
+
+// A corridor along y = 10, searched from x = 2.4 to 15, closed at its west end, with a small
+// alcove in its north wall at x = 6-8 (2 x 2 m, unsearched) and, past x = 14 where
+// its walls end, open unsearched space.
+OperatorGrid corridor_world() {
+  OperatorGrid g(20, 20, 0.2);
+  for (double x = 1.8; x <= 14.0; x += 0.05) {
+    g.mark_obstacle({x, 8.8});
+    if (x < 6.0 || x > 8.0) g.mark_obstacle({x, 11.2});
+  }
+  for (double y = 8.8; y <= 11.2; y += 0.05) g.mark_obstacle({1.8, y});
+  for (double y = 11.2; y <= 13.2; y += 0.05) {
+    g.mark_obstacle({6.0, y});
+    g.mark_obstacle({8.0, y});
+  }
+  for (double x = 6.0; x <= 8.0; x += 0.05) g.mark_obstacle({x, 13.2});
+  for (double x = 2.4; x <= 15.0; x += 0.1) g.mark_explored({x, 10}, 1.0);
+  g.inflate(0.4);
+  return g;
+}
+
+TEST(OperatorGrid, ChoosesTheRegionWorthMostFromTheWholeMapNotTheNearestCell) {
+  const OperatorGrid g = corridor_world();
+  const Vec2 robot(5, 10);
+  // Control: the nearest unsearched cell is the alcove's.
+  const auto nearest = g.path_to_frontier(robot, 1.0);
+  ASSERT_FALSE(nearest.empty());
+  EXPECT_GT(nearest.back().y(), 11.0) << "nearest frontier " << nearest.back().transpose();
+  EXPECT_LT(std::abs(nearest.back().x() - 7.0), 1.0);
+  // The regions: the alcove (small, near) and the open end (large, far).
+  const auto regions = g.frontier_regions(robot, 1.0, 3.0);
+  ASSERT_EQ(regions.size(), 2u);
+  const FrontierRegion* alcove = nullptr;
+  const FrontierRegion* open = nullptr;
+  for (const auto& r : regions) (r.path.back().x() < 10 ? alcove : open) = &r;
+  ASSERT_TRUE(alcove != nullptr && open != nullptr);
+  EXPECT_LE(alcove->unsearched_m2, 2.0 * 2.0) << "bounded by the alcove's known walls";
+  EXPECT_GT(open->unsearched_m2, 10.0);
+  EXPECT_LT(alcove->route_m, open->route_m);
+  EXPECT_GT(open->worth, alcove->worth);
+  EXPECT_NEAR(open->worth, open->unsearched_m2 / (open->route_m + open->unsearched_m2 / 6.0), 1e-9);
+  // The choice: the open end, along the corridor, through seen-free space only.
+  const auto best = g.path_to_best_region(robot, 1.0, 3.0);
+  ASSERT_FALSE(best.empty());
+  EXPECT_GT(best.back().x(), 13.5);
+  for (std::size_t i = 0; i + 1 < best.size(); ++i) {
+    const auto [x, y] = g.cell_of(best[i]);
+    EXPECT_TRUE(g.explored(x, y) && !g.obstacle(x, y)) << "through unseen or obstacle at " << best[i].transpose();
+  }
+  // Another robot already headed for the open end: the next best region, the alcove.
+  const auto other = g.path_to_best_region(robot, 1.0, 3.0, {Vec2(16, 10)});
+  ASSERT_FALSE(other.empty());
+  EXPECT_GT(other.back().y(), 11.0);
+  EXPECT_LT(other.back().x(), 8.0);
+}
+
+TEST(OperatorGrid, TellsASearchedOutNeighbourhood) {
+  const OperatorGrid g = corridor_world();
+  EXPECT_TRUE(g.unsearched_within({5, 10}, 3.0)) << "the alcove is 1-2 m away";
+  EXPECT_FALSE(g.unsearched_within({3, 10}, 3.0)) << "the alcove is more than 3.5 m along the corridor";
+  EXPECT_TRUE(g.unsearched_within({3, 10}, 5.0));
+}
+
 }  // namespace
 }  // namespace usar::trials
