@@ -21,9 +21,14 @@ inflation_m: 0.4                  # clearance from known obstacle cells: the rob
 camera_fov_deg: 90.0              # the searched-area layer: the robots' camera field of view ...
 search_range_m: 3.0               # ... and range (victims are told apart within 3 m, thesis 4.5.1)
 decision_period_s: 0.5            # sim seconds between two looks at the console
+region_destinations: false        # true: routes lead to the unsearched region worth most on the whole map
+                                  # (its reachable unsearched area per metre driven), not the nearest unsearched cell
+attend_stalled: false             # true: teleoperation attends a robot standing still on its route (no_progress_s)
+                                  # before robots that need a route
 # Blending (thesis 5.4): guidance into unsearched space and behaviour tuning.
 guide_idle_s: 30.0                # a robot whose camera found nothing new this long is guided
 guide_period_s: 60.0              # at most one guidance route per robot per this
+guide_searched_out: false         # true: also guide a robot with nothing unsearched within search_range_m along a route
 dense_fraction: 0.12              # searched area this cluttered (obstacle cells / searched cells) is a complex world
 dense_min_explored_m2: 20.0       # judged once this much is searched
 dense_avoid_gain: 1.5             # complex worlds: bolder robots (thesis start values: gain 2, influence 1.28 m,

@@ -125,18 +125,26 @@ OperatorActivity SimulatedOperator::activity() const {
 
 std::string SimulatedOperator::teleop_next(const OperatorView& v) const {
   // The robot that needs a route most: the fewest waypoints queued, then the
-  // one looked at longest ago.
+  // one looked at longest ago. With attend_stalled, a robot standing still on
+  // its route comes first (on the map it is the one not moving along its path).
   const RobotView* best = nullptr;
   SimTime best_seen;
+  bool best_stalled = false;
   for (const auto& id : robots_) {
     const RobotView* r = robot(v, id);
     if (r == nullptr || !r->online || (id == attended_ && robots_.size() > 1) || given_up(v, id)) continue;
     auto it = last_attended_.find(id);
     const SimTime seen = it == last_attended_.end() ? SimTime{} : it->second;
-    if (best == nullptr || r->waypoints.size() < best->waypoints.size() ||
-        (r->waypoints.size() == best->waypoints.size() && seen < best_seen)) {
+    const bool stalled = p_.attend_stalled && no_progress(v, *r);
+    const bool better = best == nullptr || (stalled && !best_stalled) ||
+                        (stalled == best_stalled &&
+                         (stalled ? seen < best_seen
+                                  : r->waypoints.size() < best->waypoints.size() ||
+                                        (r->waypoints.size() == best->waypoints.size() && seen < best_seen)));
+    if (better) {
       best = r;
       best_seen = seen;
+      best_stalled = stalled;
     }
   }
   return best ? best->robot_id : attended_;
@@ -166,7 +174,8 @@ void SimulatedOperator::choose_attention(const OperatorView& v, std::vector<Oper
     if (dwelt || routed) {
       const std::string cand = teleop_next(v);
       const RobotView* c = robot(v, cand);
-      if (dwelt || (c != nullptr && c->waypoints.size() <= 1)) next = cand;
+      if (dwelt || (c != nullptr && (c->waypoints.size() <= 1 || (p_.attend_stalled && no_progress(v, *c)))))
+        next = cand;
     }
   } else if (dwelt && !robots_.empty()) {
     // Blending: look at each robot in turn.

@@ -310,6 +310,40 @@ int guidance_of_a_searched_out_robot(bool guide_searched_out, std::uint64_t* rou
   return routes;
 }
 
+// Three teleoperated robots: robot_1 stands still on its route (a waypoint queued, never
+// reached, no alert), the other two, each walled in by a ring of seen obstacles, have no
+// route anywhere and no waypoints (so by the fewest-waypoints rule they need a route most:
+// the operator turns them to look around). With attend_stalled the operator
+// turns to robot_1 and frees it (joystick back); without (the control) the two that need
+// routes keep its attention and robot_1 is never looked at.
+int pulls_on_a_stalled_robot(bool attend_stalled) {
+  OperatorProfile p;
+  p.policy = Policy::kTeleoperated;
+  p.reaction_delay_s = 0.5;
+  p.attend_stalled = attend_stalled;
+  SimulatedOperator op(p, {"robot_1", "robot_2", "robot_3"});
+  std::vector<Vec2> rings;
+  for (double a = 0; a < 2 * kPi; a += 0.05) {
+    rings.push_back(Vec2(15, 15) + 1.0 * Vec2(std::cos(a), std::sin(a)));
+    rings.push_back(Vec2(15, 5) + 1.0 * Vec2(std::cos(a), std::sin(a)));
+  }
+  int pulls = 0;
+  for (int i = 0; i < 120; ++i) {
+    auto v = view(i * 0.5, {{"robot_1", Pose2D{5, 5, 0}, {Vec2(8, 5)}, true},
+                            {"robot_2", Pose2D{15, 15, 0}, {}, true},
+                            {"robot_3", Pose2D{15, 5, 0}, {}, true}});
+    v.obstacles = rings;
+    for (const auto& c : op.decide(v))
+      if (auto* j = std::get_if<JoystickCommand>(&c); j && j->forward < 0 && j->h.robot_id == "robot_1") ++pulls;
+  }
+  return pulls;
+}
+
+TEST(SimulatedOperator, TeleoperationAttendsARobotStandingStillOnItsRoute) {
+  EXPECT_GT(pulls_on_a_stalled_robot(true), 0);
+  EXPECT_EQ(pulls_on_a_stalled_robot(false), 0) << "control: the robots that need a route win its attention";
+}
+
 TEST(SimulatedOperator, BlendingGuidesARobotWhoseNeighbourhoodIsSearchedOut) {
   std::uint64_t guided = 0;
   EXPECT_GT(guidance_of_a_searched_out_robot(true, &guided), 0);
