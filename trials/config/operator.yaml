@@ -23,7 +23,7 @@ search_range_m: 3.0               # ... and range (victims are told apart within
 decision_period_s: 0.5            # sim seconds between two looks at the console
 region_destinations: false        # true: routes lead to the unsearched region worth most on the whole map
                                   # (its reachable unsearched area per metre driven), not the nearest unsearched cell
-attend_stalled: true              # true: teleoperation attends a robot standing still on its route (no_progress_s)
+attend_stalled: false             # true: teleoperation attends a robot standing still on its route (no_progress_s)
                                   # before robots that need a route
 # Blending (thesis 5.4): guidance into unsearched space and behaviour tuning.
 guide_idle_s: 30.0                # a robot whose camera found nothing new this long is guided

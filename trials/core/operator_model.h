@@ -68,7 +68,7 @@ struct OperatorProfile {
   bool region_destinations = false;
   /// Teleoperation: a robot whose route has made no progress for no_progress_s (it stands still
   /// with waypoints queued) is the one attended next, before robots that need a route.
-  bool attend_stalled = true;
+  bool attend_stalled = false;
   // Blending: guidance and behaviour tuning (5.4).
   double guide_idle_s = 30.0;           ///< a robot whose camera found nothing new this long is guided
   double guide_period_s = 60.0;         ///< at most one guidance route per robot per this
