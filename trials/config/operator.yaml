@@ -25,6 +25,8 @@ region_destinations: false        # true: routes lead to the unsearched region w
                                   # (its reachable unsearched area per metre driven), not the nearest unsearched cell
 attend_stalled: false             # true: teleoperation attends a robot standing still on its route (no_progress_s)
                                   # before robots that need a route
+squeeze_inflation_m: 0.0          # > 0: teleoperation with no route anywhere new plans with this clearance instead
+                                  # (0.34 = half-width 0.2 + a cell's half-diagonal 0.14: a gap passed head-on)
 # Blending (thesis 5.4): guidance into unsearched space and behaviour tuning.
 guide_idle_s: 30.0                # a robot whose camera found nothing new this long is guided
 guide_period_s: 60.0              # at most one guidance route per robot per this

@@ -65,6 +65,7 @@ OperatorProfile load_operator_profile(const std::string& file) {
     m.get("decision_period_s", p.decision_period_s, Range{0.1, 60.0, "s"});
     m.get("region_destinations", p.region_destinations);
     m.get("attend_stalled", p.attend_stalled);
+    m.get("squeeze_inflation_m", p.squeeze_inflation_m, Range{0.0, 2.0, "m"});
     m.get("guide_idle_s", p.guide_idle_s, Range{1.0, 3600.0, "s"});
     m.get("guide_period_s", p.guide_period_s, Range{1.0, 3600.0, "s"});
     m.get("guide_searched_out", p.guide_searched_out);

@@ -348,7 +348,22 @@ void SimulatedOperator::act_teleoperated(const OperatorView& v, const RobotView&
     return;
   }
   if (r.waypoints.size() > 1) return;
-  const auto path = route_to_unsearched(v, r, 1.0);
+  auto path = route_to_unsearched(v, r, 1.0);
+  if (path.empty() && p_.squeeze_inflation_m > 0) {
+    // Nowhere new with the full clearance: through a tighter gap, the robot
+    // driven straight through it (squeeze_inflation_m), planned and clicked on
+    // that grid; the full clearance is back for everything else.
+    grid_.inflate(p_.squeeze_inflation_m);
+    path = route_to_unsearched(v, r, 1.0);
+    const std::size_t before = out.size();
+    if (!path.empty()) send_route(v, r, path, out);
+    grid_.inflate(p_.inflation_m);
+    if (out.size() > before) {
+      ++activity_.routes;
+      return;
+    }
+    path.clear();
+  }
   if (path.empty()) {
     // Nowhere new to go through what it has seen: turn it on the spot to look
     // around (at most once per no_progress_s for one robot).

@@ -69,6 +69,10 @@ struct OperatorProfile {
   /// Teleoperation: a robot whose route has made no progress for no_progress_s (it stands still
   /// with waypoints queued) is the one attended next, before robots that need a route.
   bool attend_stalled = false;
+  /// Teleoperation: with no route anywhere new at inflation_m, plan with this clearance (m; 0 =
+  /// never): the robot's half-width (0.2 m) and a cell's half-diagonal (0.14 m) let it pass a gap
+  /// head-on that the full clearance (any heading) does not.
+  double squeeze_inflation_m = 0.0;
   // Blending: guidance and behaviour tuning (5.4).
   double guide_idle_s = 30.0;           ///< a robot whose camera found nothing new this long is guided
   double guide_period_s = 60.0;         ///< at most one guidance route per robot per this

@@ -344,6 +344,44 @@ TEST(SimulatedOperator, TeleoperationAttendsARobotStandingStillOnItsRoute) {
   EXPECT_EQ(pulls_on_a_stalled_robot(false), 0) << "control: the robots that need a route win its attention";
 }
 
+// A 4 x 4 m room whose only way out is a 1 m gap in its east wall: too narrow for the full
+// 0.4 m clearance on the 0.2 m grid, wide enough for 0.34 m. With squeeze_inflation_m the
+// teleoperator routes the robot through it; without (the control) no waypoint leads out.
+int waypoints_past_a_tight_gap(double squeeze) {
+  OperatorProfile p;
+  p.policy = Policy::kTeleoperated;
+  p.reaction_delay_s = 0;
+  p.max_interactions_per_minute = 600;
+  p.squeeze_inflation_m = squeeze;
+  SimulatedOperator op(p, {"robot_1"});
+  std::vector<Vec2> walls;
+  for (double t = 3.0; t <= 7.0; t += 0.05) {
+    walls.push_back({t, 8.0});
+    walls.push_back({t, 12.0});
+    walls.push_back({3.0, 8.0 + (t - 3.0)});
+    const double y = 8.0 + (t - 3.0);
+    if (y < 9.5 || y > 10.5) walls.push_back({7.0, y});
+  }
+  int past = 0;
+  for (int i = 0; i < 60; ++i) {
+    const double heading = i < 14 ? 0.5 * i : 0.0;  // looks around the room, then through the gap
+    OperatorView v = view(i * 0.5, {{"robot_1", Pose2D{5.5, 10, heading}, {}, true}});
+    v.obstacles = walls;
+    for (const auto& c : op.decide(v))
+      if (const auto* w = std::get_if<WaypointCommand>(&c); w && w->action == WaypointAction::kAdd)
+        for (const Vec2& pt : w->points) {
+          EXPECT_FALSE(op.grid().near_obstacle(pt, 0.0)) << "a waypoint on a seen obstacle at " << pt.transpose();
+          if (pt.x() > 7.3) ++past;
+        }
+  }
+  return past;
+}
+
+TEST(SimulatedOperator, TeleoperationSqueezesThroughATightGapWhenNothingElseIsLeft) {
+  EXPECT_GT(waypoints_past_a_tight_gap(0.34), 0);
+  EXPECT_EQ(waypoints_past_a_tight_gap(0.0), 0) << "control: the full clearance does not pass the gap";
+}
+
 TEST(SimulatedOperator, BlendingGuidesARobotWhoseNeighbourhoodIsSearchedOut) {
   std::uint64_t guided = 0;
   EXPECT_GT(guidance_of_a_searched_out_robot(true, &guided), 0);
