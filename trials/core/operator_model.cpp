@@ -127,18 +127,26 @@ OperatorActivity SimulatedOperator::activity() const {
 
 std::string SimulatedOperator::teleop_next(const OperatorView& v) const {
   // The robot that needs a route most: the fewest waypoints queued, then the
-  // one looked at longest ago.
+  // one looked at longest ago. With attend_stalled, a robot standing still on
+  // its route comes first (on the map it is the one not moving along its path).
   const RobotView* best = nullptr;
   SimTime best_seen;
+  bool best_stalled = false;
   for (const auto& id : robots_) {
     const RobotView* r = robot(v, id);
     if (r == nullptr || !r->online || (id == attended_ && robots_.size() > 1) || given_up(v, id)) continue;
     auto it = last_attended_.find(id);
     const SimTime seen = it == last_attended_.end() ? SimTime{} : it->second;
-    if (best == nullptr || r->waypoints.size() < best->waypoints.size() ||
-        (r->waypoints.size() == best->waypoints.size() && seen < best_seen)) {
+    const bool stalled = p_.attend_stalled && no_progress(v, *r);
+    const bool better = best == nullptr || (stalled && !best_stalled) ||
+                        (stalled == best_stalled &&
+                         (stalled ? seen < best_seen
+                                  : r->waypoints.size() < best->waypoints.size() ||
+                                        (r->waypoints.size() == best->waypoints.size() && seen < best_seen)));
+    if (better) {
       best = r;
       best_seen = seen;
+      best_stalled = stalled;
     }
   }
   return best ? best->robot_id : attended_;
@@ -168,7 +176,8 @@ void SimulatedOperator::choose_attention(const OperatorView& v, std::vector<Oper
     if (dwelt || routed) {
       const std::string cand = teleop_next(v);
       const RobotView* c = robot(v, cand);
-      if (dwelt || (c != nullptr && c->waypoints.size() <= 1)) next = cand;
+      if (dwelt || (c != nullptr && (c->waypoints.size() <= 1 || (p_.attend_stalled && no_progress(v, *c)))))
+        next = cand;
     }
   } else if (dwelt && !robots_.empty()) {
     // Blending: look at each robot in turn.
@@ -181,6 +190,21 @@ void SimulatedOperator::choose_attention(const OperatorView& v, std::vector<Oper
     attended_since_ = v.now;
     spend(v.now, out, SelectCommand{header(next)});
   }
+}
+
+std::vector<Vec2> SimulatedOperator::route_to_unsearched(const OperatorView& v, const RobotView& r,
+                                                         double min_distance) const {
+  if (!p_.region_destinations) return grid_.path_to_frontier(r.pose.position(), min_distance);
+  // Where the other robots are headed (their last queued waypoint): a person sends robots to
+  // different regions.
+  std::vector<Vec2> claimed;
+  for (const auto& o : v.robots)
+    if (o.robot_id != r.robot_id && !o.waypoints.empty()) claimed.push_back(o.waypoints.back());
+  return grid_.path_to_best_region(r.pose.position(), min_distance, p_.search_range_m, claimed);
+}
+
+bool SimulatedOperator::searched_out(const RobotView& r) const {
+  return !grid_.unsearched_within(r.pose.position(), p_.search_range_m);
 }
 
 void SimulatedOperator::send_route(const OperatorView& v, const RobotView& r, const std::vector<Vec2>& path,
@@ -326,7 +350,22 @@ void SimulatedOperator::act_teleoperated(const OperatorView& v, const RobotView&
     return;
   }
   if (r.waypoints.size() > 1) return;
-  const auto path = grid_.path_to_frontier(r.pose.position(), 1.0);
+  auto path = route_to_unsearched(v, r, 1.0);
+  if (path.empty() && p_.squeeze_inflation_m > 0) {
+    // Nowhere new with the full clearance: through a tighter gap, the robot
+    // driven straight through it (squeeze_inflation_m), planned and clicked on
+    // that grid; the full clearance is back for everything else.
+    grid_.inflate(p_.squeeze_inflation_m);
+    path = route_to_unsearched(v, r, 1.0);
+    const std::size_t before = out.size();
+    if (!path.empty()) send_route(v, r, path, out);
+    grid_.inflate(p_.inflation_m);
+    if (out.size() > before) {
+      ++activity_.routes;
+      return;
+    }
+    path.clear();
+  }
   if (path.empty()) {
     // Nowhere new to go through what it has seen: turn it on the spot to look
     // around (at most once per no_progress_s for one robot).
@@ -410,19 +449,21 @@ void SimulatedOperator::act_blending(const OperatorView& v, const RobotView& r, 
       }
     } else if (a.kind == "confused") {
       ++activity_.confused_answered;
-      const auto path = grid_.path_to_frontier(r.pose.position(), 2.0);
+      const auto path = route_to_unsearched(v, r, 2.0);
       if (!path.empty()) send_route(v, r, path, out);
       last_guided_[r.robot_id] = v.now;
     }
   });
   if (escapes_.count(r.robot_id) != 0) return;
   tune_blending(v, r, out);
-  // Guidance: a robot whose camera has found nothing new for a while, with no
-  // route queued, is sent towards the nearest unsearched space.
+  // Guidance: a robot whose camera has found nothing new for a while (or, with
+  // guide_searched_out, whose neighbourhood is searched out), with no route
+  // queued, is sent towards unsearched space.
   auto guided = last_guided_.find(r.robot_id);
   const bool may_guide = guided == last_guided_.end() || v.now - guided->second >= secs(p_.guide_period_s);
-  if (r.waypoints.empty() && may_guide && v.now - last_new_view_[r.robot_id] >= secs(p_.guide_idle_s)) {
-    const auto path = grid_.path_to_frontier(r.pose.position(), 2.0);
+  if (r.waypoints.empty() && may_guide &&
+      (v.now - last_new_view_[r.robot_id] >= secs(p_.guide_idle_s) || (p_.guide_searched_out && searched_out(r)))) {
+    const auto path = route_to_unsearched(v, r, 2.0);
     last_guided_[r.robot_id] = v.now;
     if (path.empty()) return;
     ++activity_.guidance_routes;

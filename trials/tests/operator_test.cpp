@@ -235,12 +235,16 @@ TEST(SimulatedOperator, IsDeterministicForASeed) {
 // Issue 22: however the world looks, a teleoperating operator never clicks a
 // waypoint on or against an obstacle it has seen (routes keep the clearance,
 // and a click that lands next to an obstacle is made again).
-TEST(SimulatedOperator, TeleoperationNeverCommandsAWaypointIntoASeenObstacle) {
+// With destinations from the nearest frontier (the default) and from the whole map.
+class TeleoperationDestinations : public ::testing::TestWithParam<bool> {};
+
+TEST_P(TeleoperationDestinations, NeverCommandsAWaypointIntoASeenObstacle) {
   Rng world(99);
   int checked = 0;
   for (int trial = 0; trial < 30; ++trial) {
     OperatorProfile p;
     p.policy = Policy::kTeleoperated;
+    p.region_destinations = GetParam();
     p.reaction_delay_s = 0;
     p.max_interactions_per_minute = 600;
     p.seed = static_cast<std::uint64_t>(trial + 1);
@@ -273,6 +277,117 @@ TEST(SimulatedOperator, TeleoperationNeverCommandsAWaypointIntoASeenObstacle) {
     }
   }
   EXPECT_GT(checked, 100);
+}
+
+INSTANTIATE_TEST_SUITE_P(NearestAndWholeMap, TeleoperationDestinations, ::testing::Bool());
+
+// A robot that turns on the spot at four points 1 m apart (searching a disc of 3 m around
+// each): while unsearched space lies within 3 m of it (the first point) it is left alone; once
+// its neighbourhood is searched out (the third point: the three discs cover 3 m around it),
+// with guide_searched_out blending guides it at once towards unsearched space; without (the
+// control), not before guide_idle_s.
+int guidance_of_a_searched_out_robot(bool guide_searched_out, std::uint64_t* routes_counted) {
+  OperatorProfile p;
+  p.policy = Policy::kBlending;
+  p.reaction_delay_s = 0;
+  p.guide_idle_s = 3600;
+  p.guide_searched_out = guide_searched_out;
+  p.region_destinations = true;
+  SimulatedOperator op(p, {"robot_1"});
+  int routes = 0;
+  double t = 0;
+  const Vec2 spins[4] = {{9, 10}, {11, 10}, {10, 9}, {10, 11}};
+  for (int s = 0; s < 4; ++s)
+    for (int k = 0; k < 14; ++k, t += 0.5)
+      for (const auto& c : op.decide(view(t, {{"robot_1", Pose2D{spins[s].x(), spins[s].y(), 0.5 * k}, {}, true}})))
+        if (const auto* w = std::get_if<WaypointCommand>(&c); w && w->action == WaypointAction::kAdd) {
+          ++routes;
+          EXPECT_GE(s, 2) << "guided with unsearched space within 3 m, at " << spins[s].transpose();
+          EXPECT_FALSE(op.grid().unsearched_within(spins[s], p.search_range_m));
+          EXPECT_GT((w->points.back() - spins[s]).norm(), 2.0) << "leads out of the searched neighbourhood";
+        }
+  *routes_counted = op.activity().guidance_routes;
+  return routes;
+}
+
+// Three teleoperated robots: robot_1 stands still on its route (a waypoint queued, never
+// reached, no alert), the other two, each walled in by a ring of seen obstacles, have no
+// route anywhere and no waypoints (so by the fewest-waypoints rule they need a route most:
+// the operator turns them to look around). With attend_stalled the operator
+// turns to robot_1 and frees it (joystick back); without (the control) the two that need
+// routes keep its attention and robot_1 is never looked at.
+int pulls_on_a_stalled_robot(bool attend_stalled) {
+  OperatorProfile p;
+  p.policy = Policy::kTeleoperated;
+  p.reaction_delay_s = 0.5;
+  p.attend_stalled = attend_stalled;
+  SimulatedOperator op(p, {"robot_1", "robot_2", "robot_3"});
+  std::vector<Vec2> rings;
+  for (double a = 0; a < 2 * kPi; a += 0.05) {
+    rings.push_back(Vec2(15, 15) + 1.0 * Vec2(std::cos(a), std::sin(a)));
+    rings.push_back(Vec2(15, 5) + 1.0 * Vec2(std::cos(a), std::sin(a)));
+  }
+  int pulls = 0;
+  for (int i = 0; i < 120; ++i) {
+    auto v = view(i * 0.5, {{"robot_1", Pose2D{5, 5, 0}, {Vec2(8, 5)}, true},
+                            {"robot_2", Pose2D{15, 15, 0}, {}, true},
+                            {"robot_3", Pose2D{15, 5, 0}, {}, true}});
+    v.obstacles = rings;
+    for (const auto& c : op.decide(v))
+      if (auto* j = std::get_if<JoystickCommand>(&c); j && j->forward < 0 && j->h.robot_id == "robot_1") ++pulls;
+  }
+  return pulls;
+}
+
+TEST(SimulatedOperator, TeleoperationAttendsARobotStandingStillOnItsRoute) {
+  EXPECT_GT(pulls_on_a_stalled_robot(true), 0);
+  EXPECT_EQ(pulls_on_a_stalled_robot(false), 0) << "control: the robots that need a route win its attention";
+}
+
+// A 4 x 4 m room whose only way out is a 1 m gap in its east wall: too narrow for the full
+// 0.4 m clearance on the 0.2 m grid, wide enough for 0.34 m. With squeeze_inflation_m the
+// teleoperator routes the robot through it; without (the control) no waypoint leads out.
+int waypoints_past_a_tight_gap(double squeeze) {
+  OperatorProfile p;
+  p.policy = Policy::kTeleoperated;
+  p.reaction_delay_s = 0;
+  p.max_interactions_per_minute = 600;
+  p.squeeze_inflation_m = squeeze;
+  SimulatedOperator op(p, {"robot_1"});
+  std::vector<Vec2> walls;
+  for (double t = 3.0; t <= 7.0; t += 0.05) {
+    walls.push_back({t, 8.0});
+    walls.push_back({t, 12.0});
+    walls.push_back({3.0, 8.0 + (t - 3.0)});
+    const double y = 8.0 + (t - 3.0);
+    if (y < 9.5 || y > 10.5) walls.push_back({7.0, y});
+  }
+  int past = 0;
+  for (int i = 0; i < 60; ++i) {
+    const double heading = i < 14 ? 0.5 * i : 0.0;  // looks around the room, then through the gap
+    OperatorView v = view(i * 0.5, {{"robot_1", Pose2D{5.5, 10, heading}, {}, true}});
+    v.obstacles = walls;
+    for (const auto& c : op.decide(v))
+      if (const auto* w = std::get_if<WaypointCommand>(&c); w && w->action == WaypointAction::kAdd)
+        for (const Vec2& pt : w->points) {
+          EXPECT_FALSE(op.grid().near_obstacle(pt, 0.0)) << "a waypoint on a seen obstacle at " << pt.transpose();
+          if (pt.x() > 7.3) ++past;
+        }
+  }
+  return past;
+}
+
+TEST(SimulatedOperator, TeleoperationSqueezesThroughATightGapWhenNothingElseIsLeft) {
+  EXPECT_GT(waypoints_past_a_tight_gap(0.34), 0);
+  EXPECT_EQ(waypoints_past_a_tight_gap(0.0), 0) << "control: the full clearance does not pass the gap";
+}
+
+TEST(SimulatedOperator, BlendingGuidesARobotWhoseNeighbourhoodIsSearchedOut) {
+  std::uint64_t guided = 0;
+  EXPECT_GT(guidance_of_a_searched_out_robot(true, &guided), 0);
+  EXPECT_EQ(guided, 1u);
+  EXPECT_EQ(guidance_of_a_searched_out_robot(false, &guided), 0) << "control: only after guide_idle_s";
+  EXPECT_EQ(guided, 0u);
 }
 
 }  // namespace
