@@ -27,6 +27,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <string>
@@ -49,8 +50,10 @@ using namespace std::chrono_literals;
 
 namespace {
 
-usar::process::ChildProcess start(const std::string& program, std::vector<std::string> args, int domain) {
+usar::process::ChildProcess start(const std::string& program, std::vector<std::string> args, int domain,
+                                  const std::filesystem::path& run_dir) {
   usar::process::ChildOptions o;
+  o.working_dir = run_dir.string();  // journals and controller state start empty: a new mission per run
   o.argv = {(bench::build_dir() / "bin" / program).string(), "--profile", "default", "--set", "dds.domain=" + std::to_string(domain)};
   o.argv.insert(o.argv.end(), args.begin(), args.end());
   const char* tmp = std::getenv("TMPDIR");
@@ -107,9 +110,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> bridge_args{"--set", "hmi.foxglove.enabled=false", "--set", "hmi.http.enabled=false",
                                        "--set", "hmi.status_print_period_s=0"};
   for (const auto& s : sets) bridge_args.insert(bridge_args.end(), {"--set", s});
-  auto sim = start("usar_sim", {}, domain);
-  auto controller = start("usar_controller", {"--robots", "robot_1"}, domain);
-  auto bridge = start("usar_bridge", bridge_args, domain);
+  const std::filesystem::path run_dir = bench::fresh_run_dir("flood-" + std::to_string(domain));
+  auto sim = start("usar_sim", {}, domain, run_dir);
+  auto controller = start("usar_controller", {"--robots", "robot_1"}, domain, run_dir);
+  auto bridge = start("usar_bridge", bridge_args, domain, run_dir);
 
   const usar::Profile profile = usar::load_profile("default", {"dds.domain=" + std::to_string(domain)});
   usar::dds::Participant calm_p(profile.dds, profile.qos, profile.time_scale(), "flood_calm_operator");

@@ -1,6 +1,10 @@
 #include "bench/support/run.h"
 
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+#include <vector>
 
 namespace usar::bench {
 
@@ -9,6 +13,16 @@ std::filesystem::path build_dir() { return std::filesystem::read_symlink("/proc/
 int domain_from_env(int fallback) {
   const char* env = std::getenv("USAR_DOMAIN");
   return env ? std::atoi(env) : fallback;
+}
+
+std::filesystem::path fresh_run_dir(const std::string& prefix) {
+  const char* tmp = std::getenv("TMPDIR");
+  std::string templ = std::string(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp") + "/" + prefix + "-XXXXXX";
+  std::vector<char> buf(templ.begin(), templ.end());
+  buf.push_back('\0');
+  if (mkdtemp(buf.data()) == nullptr)
+    throw std::runtime_error("cannot make a run folder " + templ + ": " + std::strerror(errno));
+  return std::filesystem::path(buf.data());
 }
 
 }  // namespace usar::bench

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 namespace usar::bench {
 
@@ -10,5 +11,11 @@ std::filesystem::path build_dir();
 
 /// USAR_DOMAIN from the environment (ctest sets it per test), else `fallback`.
 int domain_from_env(int fallback);
+
+/// A new, empty folder under TMPDIR (or /tmp), "<prefix>-XXXXXX", for the working directory of
+/// the services a bench starts: their journals and state start empty, so every run is a new
+/// mission (a bridge that remembers the last run's command ids would replay their verdicts).
+/// Throws std::runtime_error naming the folder if it cannot be made.
+std::filesystem::path fresh_run_dir(const std::string& prefix);
 
 }  // namespace usar::bench
