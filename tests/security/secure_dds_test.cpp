@@ -24,7 +24,9 @@
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -381,23 +383,58 @@ struct Request {
   std::string matched;
 };
 
-// Sets robot_1 teleoperated through the bridge with `p`'s identity.
+// Sets robot_1 teleoperated through the bridge with `p`'s identity (idempotent). The bridge's
+// own "robot_1 did not answer within 1 s" means its path to the controller was not up yet (a
+// command it forwarded before the controller's reader matched its writer is lost): sent again
+// under a fresh id until another verdict comes, within kEventDeadline.
 Request set_teleoperated(dds::Participant& p, const std::string& op) {
   dds::Writer<msg::ModeCommand_PubSubType> mode(p, dds::topic::kOpMode);
   All<msg::CommandReply_PubSubType> replies(p, dds::topic::kOpReplies);
   Request out;
-  out.reply = testing::request(replies, [&](const std::string& id) {
-    msg::ModeCommand_ m;
-    m.command_id(id);
-    m.operator_id(op);
-    m.robot_id("robot_1");
-    m.action(msg::MODE_ACTION_SET_MODE);
-    m.mode(msg::MODE_TELEOPERATED);
-    mode.write(m);
-  });
+  const auto bridge_timeout = [](const msg::CommandReply_& r) {
+    return r.status() != msg::REPLY_ACCEPTED && r.reason().find("did not answer within") != std::string::npos;
+  };
+  wait_until([&] {
+    out.reply = testing::request(replies, [&](const std::string& id) {
+      msg::ModeCommand_ m;
+      m.command_id(id);
+      m.operator_id(op);
+      m.robot_id("robot_1");
+      m.action(msg::MODE_ACTION_SET_MODE);
+      m.mode(msg::MODE_TELEOPERATED);
+      mode.write(m);
+    });
+    return !out.reply || !bridge_timeout(*out.reply);
+  }, kEventDeadline);
   out.matched = "its mode writer matched " + std::to_string(mode.matched()) + " reader(s), its reply reader " +
                 std::to_string(replies.matched()) + " writer(s), " + std::to_string(replies.size()) + " replies";
   return out;
+}
+
+// Fast DDS 2.9.1 now and then never completes a new secure participant's handshake with one of
+// the services, or never pairs its endpoints after it (docs/security.md, "Open: secure
+// participants that never converge"). So a valid operator whose request got no reply at all is
+// made again, once, as a person would restart the tool: the new participant must get its reply.
+// What the first one saw stays in `first_attempt` for the failure message.
+struct ValidOperator {
+  std::unique_ptr<dds::Participant> participant;
+  std::unique_ptr<PeerLog> peers;
+  Request request;
+  std::string first_attempt;
+  std::string str() const { return request.matched + "\n" + peers->str() + first_attempt; }
+};
+
+ValidOperator valid_operator(const Profile& op, const std::string& name) {
+  ValidOperator v;
+  for (int attempt = 1; attempt <= 2; ++attempt) {
+    v.peers.reset();
+    v.participant = std::make_unique<dds::Participant>(op.dds, op.qos, op.time_scale(), name + "_" + std::to_string(attempt));
+    v.peers = std::make_unique<PeerLog>(*v.participant);
+    v.request = set_teleoperated(*v.participant, "alice");
+    if (v.request.reply) break;
+    v.first_attempt = "first participant, no reply: " + v.request.matched + "\n" + v.peers->str();
+  }
+  return v;
 }
 
 // The streams written by asynchronous writers (large samples) arrive: under payload protection
@@ -432,10 +469,9 @@ TEST_F(SecureSystemTest, AnOperatorCannotWriteVelocityOrControllerCommandsButIts
   EXPECT_THROW(dds::Reader<msg::GroundTruthRobot_PubSubType>(alice, dds::topic::kTruthRobots), std::runtime_error);
   // Control: the operator's own topics, and through the bridge a command the controller applies.
   EXPECT_NO_THROW(dds::Writer<msg::JoystickCommand_PubSubType>(alice, dds::topic::kOpJoystick));
-  PeerLog peers(alice);
-  const auto request = set_teleoperated(alice, "alice");
-  ASSERT_TRUE(request.reply) << "no reply through the bridge: " << request.matched << "\n" << peers.str() << services();
-  EXPECT_EQ(request.reply->status(), msg::REPLY_ACCEPTED) << request.reply->reason();
+  const ValidOperator v = valid_operator(op, "secdds_alice_op");
+  ASSERT_TRUE(v.request.reply) << "no reply through the bridge: " << v.str() << services();
+  EXPECT_EQ(v.request.reply->status(), msg::REPLY_ACCEPTED) << v.request.reply->reason();
   // The tests identity may read ground truth (control of the refusal above).
   const Profile t = secure_profile(material().ours, "tests");
   dds::Participant tests(t.dds, t.qos, t.time_scale(), "secdds_tests");
@@ -455,15 +491,15 @@ void SecureSystemTest::expect_refused(const Profile& intruder_profile, const std
   dds::Writer<msg::ModeCommand_PubSubType> mode(intruder, dds::topic::kOpMode, wo);
 
   const Profile op = secure_profile(material().ours, "operator_alice");
-  dds::Participant alice(op.dds, op.qos, op.time_scale(), "secdds_alice_control");
-  PeerLog alice_peers(alice);
-  Latest<msg::WorldInfo_PubSubType> alice_world(alice, dds::topic::kWorldInfo, [](const msg::WorldInfo_&) { return "w"; });
-  const auto request = set_teleoperated(alice, "alice");
-  ASSERT_TRUE(request.reply) << "control: a valid operator got no reply: " << request.matched << "\n"
-                             << alice_peers.str() << intruder_peers.str() << services();
+  const ValidOperator alice = valid_operator(op, "secdds_alice_control");
+  ASSERT_TRUE(alice.request.reply) << "control: a valid operator got no reply: " << alice.str() << intruder_peers.str()
+                                   << services();
+  // The world is durable: a reader made now gets it at once.
+  Latest<msg::WorldInfo_PubSubType> alice_world(*alice.participant, dds::topic::kWorldInfo,
+                                                [](const msg::WorldInfo_&) { return "w"; });
   ASSERT_TRUE(wait_until([&] { return alice_world.has("w"); }, kEventDeadline))
       << "control: no world for alice (world reader matched " << alice_world.matched() << ")\n"
-      << alice_peers.str() << services();
+      << alice.str() << services();
   EXPECT_FALSE(world.has("w")) << what << ": received the sim's world";
   EXPECT_EQ(matched.load(), 0) << what << ": its operator writer matched the bridge";
 }
