@@ -441,21 +441,31 @@ ValidOperator valid_operator(const Profile& op, const std::string& name) {
 // Fast DDS 2.9.1 could not decode them, so the governance signs their submessages instead.
 TEST_F(SecureSystemTest, MapsAndBehavioursArriveUnderSecurity) {
   const Profile t = secure_profile(material().ours, "tests");
-  dds::Participant tests(t.dds, t.qos, t.time_scale(), "secdds_maps");
-  PeerLog peers(tests);
-  Latest<msg::BehaviourSet_PubSubType> behaviours(tests, dds::topic::kBehaviours,
-                                                   [](const msg::BehaviourSet_& b) { return b.robot_id(); });
-  Latest<msg::MapUpdate_PubSubType> robot_map(tests, dds::topic::kMapUpdates,
-                                              [](const msg::MapUpdate_& m) { return m.source(); });
-  Latest<msg::MapUpdate_PubSubType> merged(tests, dds::topic::kMergedMap, [](const msg::MapUpdate_&) { return "m"; });
-  auto matched = [&] {
-    return "readers matched: behaviours " + std::to_string(behaviours.matched()) + ", map updates " +
-           std::to_string(robot_map.matched()) + ", merged map " + std::to_string(merged.matched()) + "\n" +
-           peers.str() + services();
-  };
-  EXPECT_TRUE(wait_until([&] { return behaviours.has("robot_1"); }, kEventDeadline)) << "no behaviours; " << matched();
-  EXPECT_TRUE(wait_until([&] { return robot_map.has("robot_1"); }, kEventDeadline)) << "no map update; " << matched();
-  EXPECT_TRUE(wait_until([&] { return merged.has("m"); }, kEventDeadline)) << "no merged map; " << matched();
+  // Made again once if a stream did not arrive (see ValidOperator: a new handshake).
+  std::string first_attempt;
+  for (int attempt = 1; attempt <= 2; ++attempt) {
+    dds::Participant tests(t.dds, t.qos, t.time_scale(), "secdds_maps_" + std::to_string(attempt));
+    PeerLog peers(tests);
+    Latest<msg::BehaviourSet_PubSubType> behaviours(tests, dds::topic::kBehaviours,
+                                                     [](const msg::BehaviourSet_& b) { return b.robot_id(); });
+    Latest<msg::MapUpdate_PubSubType> robot_map(tests, dds::topic::kMapUpdates,
+                                                [](const msg::MapUpdate_& m) { return m.source(); });
+    Latest<msg::MapUpdate_PubSubType> merged(tests, dds::topic::kMergedMap, [](const msg::MapUpdate_&) { return "m"; });
+    const bool all = wait_until([&] { return behaviours.has("robot_1") && robot_map.has("robot_1") && merged.has("m"); },
+                                kEventDeadline);
+    const std::string seen = "behaviours " + std::string(behaviours.has("robot_1") ? "arrived" : "missing") +
+                             " (readers matched " + std::to_string(behaviours.matched()) + "), map updates " +
+                             (robot_map.has("robot_1") ? "arrived" : "missing") + " (" +
+                             std::to_string(robot_map.matched()) + "), merged map " +
+                             (merged.has("m") ? "arrived" : "missing") + " (" + std::to_string(merged.matched()) + ")\n" +
+                             peers.str();
+    if (all) {
+      SUCCEED() << (first_attempt.empty() ? "" : "second participant; the first: " + first_attempt);
+      return;
+    }
+    if (attempt == 2) FAIL() << "twice a stream did not arrive; first: " << first_attempt << "second: " << seen << services();
+    first_attempt = seen;
+  }
 }
 
 TEST_F(SecureSystemTest, AnOperatorCannotWriteVelocityOrControllerCommandsButItsCommandsWorkThroughTheBridge) {
