@@ -1,5 +1,6 @@
 # `./usar bench fleet --robots N [--seconds S]`: the whole system at fleet scale (fleet_main.cpp).
-usar_core_library(fleet_bench_core SOURCES core/fleet_plan.cpp core/proc_stats.cpp core/alert_latency.cpp)
+usar_core_library(fleet_bench_core SOURCES core/fleet_plan.cpp core/proc_stats.cpp core/alert_latency.cpp
+                   core/stream_figures.cpp)
 
 find_package(Boost 1.74 REQUIRED)
 add_executable(fleet fleet_main.cpp)

@@ -9,6 +9,8 @@
 // factor, command deadlines missed, alert latency and bytes per robot per second; the last
 // line is the same as JSON ("fleet-result: {...}"). See docs/performance.md.
 #include <unistd.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <usar_idl/alertsPubSubTypes.h>
 #include <usar_idl/controlPubSubTypes.h>
 #include <usar_idl/simPubSubTypes.h>
@@ -38,8 +40,10 @@
 #include "bench/fleet/core/alert_latency.h"
 #include "bench/fleet/core/fleet_plan.h"
 #include "bench/fleet/core/proc_stats.h"
+#include "bench/fleet/core/stream_figures.h"
 #include "common/core/args.h"
 #include "common/dds/convert.h"
+#include "common/dds/qos.h"
 #include "common/dds/topics.h"
 #include "common/process/child_process.h"
 #include "hmi_bridge/bench/bench_stats.h"
@@ -68,6 +72,67 @@ bool decode(const std::string& cdr, typename PubSubT::type& out) {
   p.length = static_cast<std::uint32_t>(cdr.size());
   return type.deserialize(&p, &out);
 }
+
+/// Every reader and writer of the system, per topic, as discovery announces them to a participant
+/// of its own (the passive reader's endpoints, `ignore`, left out): who each stream reaches.
+class EndpointCount : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  EndpointCount(const usar::DdsConfig& dds, int domain) {
+    participant_ = eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->create_participant(
+        domain, usar::dds::participant_qos(dds, "usar_fleet_bench_discovery"), this,
+        eprosima::fastdds::dds::StatusMask::none());
+    if (participant_ == nullptr) throw std::runtime_error("fleet: cannot create the discovery participant");
+  }
+  ~EndpointCount() override {
+    participant_->set_listener(nullptr);
+    eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+  EndpointCount(const EndpointCount&) = delete;
+  EndpointCount& operator=(const EndpointCount&) = delete;
+
+  void ignore(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) {
+    std::lock_guard<std::mutex> l(m_);
+    ignored_ = prefix;
+  }
+  /// Per topic: writers, unfiltered readers, filtered readers, now.
+  std::map<std::string, usar::bench::fleet::StreamEndpoints> snapshot() {
+    std::lock_guard<std::mutex> l(m_);
+    std::map<std::string, usar::bench::fleet::StreamEndpoints> out;
+    for (const auto& [g, t] : writers_) ++out[t].writers;
+    for (const auto& [g, r] : readers_) ++(r.second ? out[r.first].filtered_readers : out[r.first].readers);
+    return out;
+  }
+
+  void on_subscriber_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                               eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
+    using S = eprosima::fastrtps::rtps::ReaderDiscoveryInfo;
+    const auto& guid = info.info.guid();
+    std::lock_guard<std::mutex> l(m_);
+    if (guid.guidPrefix == ignored_) return;
+    if (info.status == S::DISCOVERED_READER || info.status == S::CHANGED_QOS_READER)
+      readers_[guid] = {info.info.topicName().to_string(), info.info.content_filter().filter_class_name.size() > 0};
+    else
+      readers_.erase(guid);
+  }
+  void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    using S = eprosima::fastrtps::rtps::WriterDiscoveryInfo;
+    const auto& guid = info.info.guid();
+    std::lock_guard<std::mutex> l(m_);
+    if (guid.guidPrefix == ignored_) return;
+    if (info.status == S::DISCOVERED_WRITER || info.status == S::CHANGED_QOS_WRITER)
+      writers_[guid] = info.info.topicName().to_string();
+    else
+      writers_.erase(guid);
+  }
+
+ private:
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  std::mutex m_;
+  eprosima::fastrtps::rtps::GuidPrefix_t ignored_;
+  std::map<eprosima::fastrtps::rtps::GUID_t, std::pair<std::string, bool>> readers_;  ///< topic, filtered
+  std::map<eprosima::fastrtps::rtps::GUID_t, std::string> writers_;
+};
 
 /// Samples and serialized bytes one topic carried (every sample once, as a reader receives it).
 struct TopicCount {
@@ -268,6 +333,8 @@ int main(int argc, char** argv) {
         match_distance = r.params.get_or("match_distance_m", 0.5);
       }
     usar::dds::Participant participant(profile.dds, profile.qos, profile.time_scale(), "usar_fleet_bench");
+    EndpointCount endpoints(profile.dds, domain);
+    endpoints.ignore(participant.native()->guid().guidPrefix);
     std::map<std::string, std::unique_ptr<TopicCount>> counts;
     std::vector<std::unique_ptr<usar::recorder::Tap>> taps;
     std::vector<std::string> topics;
@@ -385,6 +452,8 @@ int main(int argc, char** argv) {
     std::map<std::string, ProcTrack> procs;
     std::map<std::string, std::uint32_t> misses_at_measure;
     std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> counts_at_measure, counts_at_end;
+    std::map<std::string, fleet::StreamEndpoints> ends_at_end;
+    const double wall_tick_s = profile.sim.clock.tick_s / profile.sim.clock.speed;
     std::uint64_t ws_at_measure[3] = {0, 0, 0};
     double last_plain = -1e9, sim_at_measure = 0, startup_s = 0;
     std::uint32_t startup_misses = 0;
@@ -473,6 +542,7 @@ int main(int argc, char** argv) {
       if (phase == Phase::kMeasuring && seconds_since(t_measure) >= seconds) {
         sample_processes(false, true);
         counts_at_end = snapshot_counts();
+        ends_at_end = endpoints.snapshot();
         bench_cpu1 = usar::bench::cpu_seconds(getpid());
         t_end = Clock::now();
         break;
@@ -589,7 +659,19 @@ int main(int argc, char** argv) {
       total_bytes += b;
       total_samples += s;
       by_bytes.emplace_back(b, t);
-      if (s > 0) jt.push_back({{"topic", t}, {"samples", s}, {"bytes_per_s", static_cast<double>(b) / wall}});
+      if (s == 0) continue;
+      const fleet::StreamEndpoints e = ends_at_end[t];
+      const fleet::StreamFigures f = fleet::stream_figures(s, b, wall, wall_tick_s, e);
+      jt.push_back({{"topic", t},
+                    {"samples", s},
+                    {"bytes_per_s", static_cast<double>(b) / wall},
+                    {"samples_per_s", f.samples_per_s},
+                    {"bytes_per_sample", f.bytes_per_sample},
+                    {"writers", e.writers},
+                    {"readers", e.readers},
+                    {"filtered_readers", e.filtered_readers},
+                    {"deliveries_per_tick", f.deliveries_per_tick},
+                    {"delivered_bytes_per_s", f.delivered_bytes_per_s}});
     }
     std::sort(by_bytes.rbegin(), by_bytes.rend());
     j["wire"] = no_wire ? nlohmann::json(nullptr)
@@ -669,6 +751,22 @@ int main(int argc, char** argv) {
         std::printf(" %s %.0f B/robot/s", by_bytes[i].second.c_str(),
                     static_cast<double>(by_bytes[i].first) / wall / plan.robots);
       std::printf("\n");
+    }
+    if (!no_wire) {
+      std::printf("  per stream (samples the passive reader received; writers and readers from discovery, this bench's"
+                  " left out; deliveries = samples x the readers each reaches, a key filter's readers counted once):\n");
+      std::printf("  %-34s %9s %9s %7s %8s %12s %12s\n", "topic", "samples/s", "B/sample", "writers", "readers",
+                  "deliv./tick", "deliv. kB/s");
+      for (const auto& t : j["wire"]["topics"]) {
+        char readers[32];
+        std::snprintf(readers, sizeof readers, "%d%s", t["readers"].get<int>(),
+                      t["filtered_readers"].get<int>() > 0
+                          ? ("+" + std::to_string(t["filtered_readers"].get<int>()) + "f").c_str()
+                          : "");
+        std::printf("  %-34s %9.1f %9.0f %7d %8s %12.1f %12.1f\n", t["topic"].get<std::string>().c_str(),
+                    t["samples_per_s"].get<double>(), t["bytes_per_sample"].get<double>(), t["writers"].get<int>(),
+                    readers, t["deliveries_per_tick"].get<double>(), t["delivered_bytes_per_s"].get<double>() / 1000.0);
+      }
     }
     std::printf("  WebSocket client: %llu fleet, %llu merged-map messages, %.0f bytes/s\n",
                 static_cast<unsigned long long>(j["websocket"]["fleet_msgs"].get<std::uint64_t>()),

@@ -8,6 +8,7 @@
 #include "bench/fleet/core/alert_latency.h"
 #include "bench/fleet/core/fleet_plan.h"
 #include "bench/fleet/core/proc_stats.h"
+#include "bench/fleet/core/stream_figures.h"
 
 namespace {
 
@@ -142,6 +143,30 @@ TEST(AlertLatency, RunsInTheHoldOffAreHeldNotTimed) {
   dut_.on_alert_raised(3, "r5", 80.2, 80.3);
   ASSERT_EQ(dut_.latencies_s().size(), 2u);
   EXPECT_NEAR(dut_.latencies_s()[1], 0.3, 1e-9);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(StreamFigures, DeliveriesCountEveryUnfilteredReaderAndOneFilteredOne) {
+  // 100 robots' frames at 10 Hz for 2 s: 2,000 samples of 1,500 B; read by the intervention service
+  // and the bridge, and by 4 key-filtered controllers.
+  const StreamFigures f = stream_figures(2000, 3'000'000, 2.0, 0.1, StreamEndpoints{1, 2, 4});
+  EXPECT_DOUBLE_EQ(f.samples_per_s, 1000.0);
+  EXPECT_DOUBLE_EQ(f.bytes_per_sample, 1500.0);
+  EXPECT_DOUBLE_EQ(f.samples_per_tick, 100.0);
+  EXPECT_DOUBLE_EQ(f.deliveries_per_tick, 300.0);
+  EXPECT_DOUBLE_EQ(f.delivered_bytes_per_s, 4'500'000.0);
+  // Without filtered readers each sample reaches the unfiltered ones only.
+  EXPECT_DOUBLE_EQ(stream_figures(2000, 3'000'000, 2.0, 0.1, StreamEndpoints{4, 3, 0}).deliveries_per_tick, 300.0);
+}
+
+TEST(StreamFigures, NoSamplesOrNoTimeGiveZeroesNotNaN) {
+  const StreamFigures none = stream_figures(0, 0, 2.0, 0.1, StreamEndpoints{1, 2, 0});
+  EXPECT_EQ(none.bytes_per_sample, 0.0);
+  EXPECT_EQ(none.deliveries_per_tick, 0.0);
+  EXPECT_EQ(stream_figures(10, 100, 0.0, 0.1, StreamEndpoints{1, 1, 0}).samples_per_s, 0.0);
 }
 
 }  // namespace
