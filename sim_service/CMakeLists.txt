@@ -61,6 +61,7 @@ if(BUILD_TESTING)
 endif()
 
 if(BUILD_TESTING)
+  usar_gtest(sim_state_batch_test SOURCES tests/state_batch_test.cpp LINK sim_node)
   usar_gtest(sim_dds_test SOURCES tests/sim_dds_test.cpp LINK usar_test_support usar_profile usar_dds sim_config DDS TIMEOUT 120)
   add_dependencies(sim_dds_test usar_sim)
   usar_gtest(sim_lockstep_determinism_test SOURCES tests/lockstep_determinism_test.cpp

@@ -159,6 +159,13 @@ struct Observed {
   fleet::AlertLatency latency;
   std::uint64_t alerts_raised = 0;
 
+  /// One robot's actuator state (per robot or from a batch); under `m`.
+  void on_sim_state(const msg::SimRobotState_& s) {
+    auto& d = deadline_misses[s.robot_id()];
+    d = std::max(d, s.deadline_misses());
+    if (s.last_command_tick() > 0) commanded.insert(s.robot_id());
+  }
+
   /// Sim seconds now: the newest clock sample plus the wall time since it, at most one tick on.
   double sim_now_locked() const {
     const double ahead = std::min(tick_s, seconds_since(last_clock_wall) * speed);
@@ -254,10 +261,10 @@ int main(int argc, char** argv) {
   int robots = 3, seconds = 20, per_process = 0, domain = -1, startup_timeout = 180;
   double warmup = 5;
   bool no_wire = false;
-  std::string keep;
+  std::string keep, robot_states;
   usar::cli::ArgParser parser(
       "usage: fleet [--robots N] [--seconds S] [--warmup S] [--per-process K] [--domain D] [--no-wire]\n"
-      "             [--startup-timeout S] [--keep DIR]",
+      "             [--startup-timeout S] [--keep DIR] [--robot-states per_robot|batch|both]",
       "The whole system in real time at fleet scale (usar_launch, default profile): per process CPU and RSS,\n"
       "the sim's real-time factor, missed command deadlines, alert latency, bytes per robot per second.");
   parser.option("--robots", "N", "robots (the arena grows with sqrt(N))", robots)
@@ -272,7 +279,11 @@ int main(int argc, char** argv) {
       .flag("--no-wire", "no passive DDS reader of every topic (no byte counts: the readers' own cost is not added)",
             no_wire)
       .option("--keep", "DIR", "run in DIR and keep it (the launcher's log, journals); default: a temporary folder",
-              keep);
+              keep)
+      .option("--robot-states", "MODE",
+              "sim.publish.robot_states: the sim's actuator states per robot, in one batch per tick, or both "
+              "(default: the profile's)",
+              robot_states);
   try {
     if (!parser.parse(argc, argv)) return 0;
     if (robots < 1 || seconds < 1 || warmup < 0 || per_process < 0)
@@ -302,6 +313,7 @@ int main(int argc, char** argv) {
     for (const std::string& s : {std::string("hmi.http.enabled=false"), "hmi.foxglove.port=" + std::to_string(port),
                                  std::string("launch.status_period_s=0"), std::string("hmi.status_print_period_s=0")})
       sets.push_back(s);
+    if (!robot_states.empty()) sets.push_back("sim.publish.robot_states=" + robot_states);
     std::vector<std::string> bench_sets = sets;
     bench_sets.push_back("dds.domain=" + std::to_string(domain));
     const usar::Profile profile = usar::load_profile(profile_path, bench_sets);  // validated before anything starts
@@ -340,6 +352,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> topics;
     for (const std::string& t : usar::recorder::all_topics(profile)) {
       const bool needed = t == usar::dds::topic::kClock || t == usar::dds::topic::kSimRobotState ||
+                          t == usar::dds::topic::kSimRobotStates ||
                           t == usar::dds::topic::kVictimCandidates || t == usar::dds::topic::kAlerts ||
                           t == usar::dds::topic::kVictimRegistry;
       if (no_wire && !needed) continue;
@@ -378,9 +391,12 @@ int main(int argc, char** argv) {
           msg::SimRobotState_ s;
           if (!decode<msg::SimRobotState_PubSubType>(*r.cdr, s)) return;
           std::lock_guard<std::mutex> l(obs.m);
-          auto& d = obs.deadline_misses[s.robot_id()];
-          d = std::max(d, s.deadline_misses());
-          if (s.last_command_tick() > 0) obs.commanded.insert(s.robot_id());
+          obs.on_sim_state(s);
+        } else if (r.topic == usar::dds::topic::kSimRobotStates) {
+          msg::SimRobotStates_ b;
+          if (!decode<msg::SimRobotStates_PubSubType>(*r.cdr, b)) return;
+          std::lock_guard<std::mutex> l(obs.m);
+          for (const auto& s : b.states()) obs.on_sim_state(s);
         } else if (r.topic == usar::dds::topic::kVictimRegistry) {
           msg::VictimRecord_ v;
           if (!decode<msg::VictimRecord_PubSubType>(*r.cdr, v)) return;

@@ -73,6 +73,8 @@ inline constexpr std::string_view kWorldInfo = "rt/usar/world";
 inline constexpr std::string_view kSensors = "rt/usar/sensors";
 inline constexpr std::string_view kCmdVel = "rt/usar/cmd_vel";
 inline constexpr std::string_view kSimRobotState = "rt/usar/sim_robot_state";
+/// The same states, one sample per tick for the whole fleet (sim.publish.robot_states).
+inline constexpr std::string_view kSimRobotStates = "rt/usar/sim_robot_states";
 inline constexpr std::string_view kLockstepReady = "rt/usar/lockstep/ready";
 // Ground truth: metrics, trials and rendering only (tests/architecture enforces who may read it)
 inline constexpr std::string_view kTruthWorld = "rt/usar/truth/world";
@@ -134,6 +136,7 @@ inline constexpr std::string_view kGroundTruthRobot = "usar_msgs::msg::dds_::Gro
 inline constexpr std::string_view kSensorFrame = "usar_msgs::msg::dds_::SensorFrame_";
 inline constexpr std::string_view kVelocityCommand = "usar_msgs::msg::dds_::VelocityCommand_";
 inline constexpr std::string_view kSimRobotState = "usar_msgs::msg::dds_::SimRobotState_";
+inline constexpr std::string_view kSimRobotStates = "usar_msgs::msg::dds_::SimRobotStates_";
 inline constexpr std::string_view kLockstepReady = "usar_msgs::msg::dds_::LockstepReady_";
 inline constexpr std::string_view kRobotStatus = "usar_msgs::msg::dds_::RobotStatus_";
 inline constexpr std::string_view kMapUpdate = "usar_msgs::msg::dds_::MapUpdate_";
@@ -172,6 +175,7 @@ inline constexpr TopicInfo kTopics[] = {
     {topic::kSensors, type::kSensorFrame, Role::kSensor},
     {topic::kCmdVel, type::kVelocityCommand, Role::kCommand},
     {topic::kSimRobotState, type::kSimRobotState, Role::kState},
+    {topic::kSimRobotStates, type::kSimRobotStates, Role::kState},
     {topic::kLockstepReady, type::kLockstepReady, Role::kConfig},
     {topic::kTruthWorld, type::kWorldDescription, Role::kConfig},
     {topic::kTruthRobots, type::kGroundTruthRobot, Role::kState, lockstep_qos::kTruth},

@@ -14,6 +14,7 @@
 #include <map>
 #include <string>
 
+#include "common/dds/cdr.h"
 #include "common/dds/convert.h"
 #include "common/dds/perception_convert.h"
 #include "hmi_bridge/convert/bridge_convert.h"
@@ -84,10 +85,18 @@ void BridgeInputs::subscribe_console_only() {
     dds::from_frame(f, p);
     t_.console.publish(*channel, foxglove::laser_scan(p.stamp, f.robot_id(), p.laser), true);
   });
-  raw_reader<msg::SimRobotState_PubSubType>(dds::topic::kSimRobotState,
-                                            [this](const dds::WithCdr<msg::SimRobotState_>& m) {
-                                              t_.console.forward_raw(kChSimState, m.cdr, true);
-                                            });
+  if (sim::states_batched(profile_.sim)) {
+    // The batch (sim.publish.robot_states): the console's channel still carries one
+    // rt/usar/sim_robot_state sample per robot, serialized here.
+    reader<msg::SimRobotStates_PubSubType>(dds::topic::kSimRobotStates, [this](const msg::SimRobotStates_& b) {
+      for (const auto& s : b.states()) t_.console.forward_raw(kChSimState, dds::to_cdr<msg::SimRobotState_PubSubType>(s), true);
+    });
+  } else {
+    raw_reader<msg::SimRobotState_PubSubType>(dds::topic::kSimRobotState,
+                                              [this](const dds::WithCdr<msg::SimRobotState_>& m) {
+                                                t_.console.forward_raw(kChSimState, m.cdr, true);
+                                              });
+  }
 }
 
 void BridgeInputs::subscribe_knowledge() {

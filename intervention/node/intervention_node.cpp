@@ -121,6 +121,7 @@ struct InterventionNode::Impl {
   std::unique_ptr<dds::Reader<msg::VelocityCommand_PubSubType>> cmd_reader;
   std::unique_ptr<dds::Reader<msg::RobotStatus_PubSubType>> status_reader;
   std::unique_ptr<dds::Reader<msg::SimRobotState_PubSubType>> sim_state_reader;
+  std::unique_ptr<dds::Reader<msg::SimRobotStates_PubSubType>> sim_states_reader;  ///< sim.publish.robot_states batch
   std::unique_ptr<dds::Reader<msg::VictimCandidates_PubSubType>> candidates_reader;
   std::unique_ptr<dds::Reader<msg::VictimRecord_PubSubType>> registry_reader;
   std::unique_ptr<dds::Reader<msg::SimClock_PubSubType>> clock_reader;
@@ -135,7 +136,17 @@ struct InterventionNode::Impl {
         participant(p.dds, p.qos, p.time_scale(), "usar_intervention") {
     subscribe<msg::SensorFrame_PubSubType>(sensor_reader, dds::topic::kSensors);
     subscribe<msg::VelocityCommand_PubSubType>(cmd_reader, dds::topic::kCmdVel);
-    subscribe<msg::SimRobotState_PubSubType>(sim_state_reader, dds::topic::kSimRobotState);
+    if (sim::states_batched(p.sim)) {
+      // One sample per tick: its states in the order the sim would have written them alone.
+      dds::Reader<msg::SimRobotStates_PubSubType>::Options bo;
+      bo.on_sample = [this](const msg::SimRobotStates_& b, const auto&) {
+        for (const auto& s : b.states()) push(from_msg(s));
+      };
+      sim_states_reader =
+          std::make_unique<dds::Reader<msg::SimRobotStates_PubSubType>>(participant, dds::topic::kSimRobotStates, bo);
+    } else {
+      subscribe<msg::SimRobotState_PubSubType>(sim_state_reader, dds::topic::kSimRobotState);
+    }
     // Durable in lockstep like the bridge's reader (the topic table): the sequencer waits for
     // every robot's batch of a candidates tick, also one sent before this reader matched.
     subscribe<msg::VictimCandidates_PubSubType>(candidates_reader, dds::topic::kVictimCandidates);

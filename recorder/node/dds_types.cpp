@@ -124,6 +124,7 @@ const std::map<std::string, TypeOps>& types() {
       ops<msg::SensorFrame_PubSubType>(),
       ops<msg::VelocityCommand_PubSubType>(),
       ops<msg::SimRobotState_PubSubType>(),
+      ops<msg::SimRobotStates_PubSubType>(),
       ops<msg::LockstepReady_PubSubType>(),
       ops<msg::WorldDescription_PubSubType>(),
       ops<msg::GroundTruthRobot_PubSubType>(),

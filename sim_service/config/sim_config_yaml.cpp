@@ -92,6 +92,10 @@ void read_sim_config(MapReader& m, SimConfig& s) {
     p->get("clock_every_ticks", s.publish.clock_every_ticks, IntRange{1, 10});
     p->get("state_every_ticks", s.publish.state_every_ticks, IntRange{1, 10});
     p->get("state_on_change", s.publish.state_on_change);
+    p->get_enum<RobotStatesStream>("robot_states", s.publish.robot_states,
+                                   {{"per_robot", RobotStatesStream::kPerRobot},
+                                    {"batch", RobotStatesStream::kBatch},
+                                    {"both", RobotStatesStream::kBoth}});
   }
   if (auto r = m.map("robot")) {
     r->get("size_m", s.robot.size_m, Range{0.05, 5.0, "m"});

@@ -78,6 +78,13 @@ enum class ContactModel {
   kStall    ///< Player/Stage: a move that would overlap anything is not made and the robot stalls
 };
 
+/// Which stream carries the robots' actuator states (sim.publish.robot_states).
+enum class RobotStatesStream {
+  kPerRobot,  ///< rt/usar/sim_robot_state, one sample per robot (default)
+  kBatch,     ///< rt/usar/sim_robot_states, one sample per tick with every state due at it
+  kBoth       ///< both: the service readers take the batch, external tools keep the per-robot topic
+};
+
 /// How often the sim publishes what no reader needs at every tick (sim_service/core/publish_rate.h).
 /// A lockstep trial runs so fast that every delivered sample counts: the trials set both to 5.
 struct PublishConfig {
@@ -91,6 +98,8 @@ struct PublishConfig {
   /// change. Off (the trials): only every state_every_ticks, so a reader in lockstep (the
   /// intervention service's tick sequencer) knows which ticks carry a state.
   bool state_on_change = true;
+  /// The per-robot topic, the batch, or both. In lockstep always per robot (robot_states_stream).
+  RobotStatesStream robot_states = RobotStatesStream::kPerRobot;
 };
 
 struct SimConfig {
@@ -106,6 +115,18 @@ struct SimConfig {
   double command_timeout_s = 0.3;  ///< sim seconds without a command before a safe stop
   std::uint64_t noise_seed = 1;    ///< sensor-noise and drift seed
 };
+
+/// The actuator-state stream the sim writes and the services read: publish.robot_states in real
+/// time; per robot in lockstep, whose readers (the intervention service's tick sequencer, the
+/// trials) take the states per robot in tick order.
+inline RobotStatesStream robot_states_stream(const SimConfig& s) {
+  return s.clock.mode == ClockMode::kLockstep ? RobotStatesStream::kPerRobot : s.publish.robot_states;
+}
+/// Whether the sim writes the batch topic (rt/usar/sim_robot_states), which the services then
+/// read instead of the per-robot one.
+inline bool states_batched(const SimConfig& s) { return robot_states_stream(s) != RobotStatesStream::kPerRobot; }
+/// Whether the sim writes the per-robot topic (rt/usar/sim_robot_state).
+inline bool states_per_robot(const SimConfig& s) { return robot_states_stream(s) != RobotStatesStream::kBatch; }
 
 /// Inputs of the chapter-5 environment generator (thesis 5.3.2, 5.4). Distances
 /// between entities are measured centre to centre, except to voids (from the

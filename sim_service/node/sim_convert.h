@@ -19,6 +19,34 @@ namespace usar::sim {
 
 void fill_state(const std::string& robot_id, Tick tick, SimTime now, const ActuatorState& a,
                 usar_msgs::msg::dds_::SimRobotState_& out);
+/// One sample of rt/usar/sim_robot_states: the states of one tick, each element filled by
+/// fill_state exactly as the robot's rt/usar/sim_robot_state sample, in the order they are added.
+/// The elements' buffers are reused from tick to tick.
+class StateBatch {
+ public:
+  explicit StateBatch(std::string source) { msg_.source(std::move(source)); }
+  /// Starts the batch of tick `tick` (empty).
+  void begin(Tick tick) {
+    msg_.tick(tick);
+    used_ = 0;
+  }
+  /// Adds robot `robot_id`'s state as fill_state writes it.
+  void add(const std::string& robot_id, Tick tick, SimTime now, const ActuatorState& a) {
+    if (used_ == msg_.states().size()) msg_.states().emplace_back();
+    fill_state(robot_id, tick, now, a, msg_.states()[used_++]);
+  }
+  bool empty() const { return used_ == 0; }
+  /// The sample to write: the states added since begin().
+  const usar_msgs::msg::dds_::SimRobotStates_& sample() {
+    msg_.states().resize(used_);
+    return msg_;
+  }
+
+ private:
+  usar_msgs::msg::dds_::SimRobotStates_ msg_;
+  std::size_t used_ = 0;
+};
+
 void fill_truth(const std::string& robot_id, Tick tick, const TruthState& t, usar_msgs::msg::dds_::GroundTruthRobot_& out);
 
 usar_msgs::msg::dds_::WorldInfo_ to_world_info(const Simulation& sim, const Profile& p, const std::string& run_id);

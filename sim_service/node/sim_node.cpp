@@ -67,6 +67,9 @@ struct SimNode::Impl {
   dds::Writer<msg::GroundTruthRobot_PubSubType> truth_writer{participant, dds::topic::kTruthRobots};
   dds::Writer<msg::SensorFrame_PubSubType> sensor_writer{participant, dds::topic::kSensors};
   dds::Writer<msg::SimRobotState_PubSubType> state_writer{participant, dds::topic::kSimRobotState};
+  /// sim.publish.robot_states batch or both (real time): every tick's states in one sample.
+  std::unique_ptr<dds::Writer<msg::SimRobotStates_PubSubType>> states_writer;
+  const bool states_per_robot = sim::states_per_robot(profile.sim);
   using CommandReader = dds::Reader<msg::VelocityCommand_PubSubType>;
   std::unique_ptr<CommandReader> cmd_reader;  ///< default profile: every robot's commands
   /// Secure profile: one reader per robot, in that robot's partition (docs/security.md).
@@ -108,6 +111,7 @@ struct SimNode::Impl {
   Perception perception;
   msg::SensorFrame_ frame;
   msg::SimRobotState_ state_msg;
+  StateBatch state_batch{"usar_sim"};
   msg::GroundTruthRobot_ truth_msg;
   msg::SimClock_ clock_msg;
   std::vector<std::string> robot_ids;
@@ -121,6 +125,8 @@ struct SimNode::Impl {
         barrier(sim.robot_count()),
         loop_probe_csv(std::move(probe_csv)) {
     inbox.reserve(1024);
+    if (states_batched(p.sim))
+      states_writer = std::make_unique<dds::Writer<msg::SimRobotStates_PubSubType>>(participant, dds::topic::kSimRobotStates);
     if (!loop_probe_csv.empty()) loop_probe = std::make_unique<LoopProbe>(sim.robot_count());
     for (std::size_t i = 0; i < sim.robot_count(); ++i) robot_ids.push_back(sim.robot_id(i));
     perceived_poses.resize(sim.robot_count());
@@ -222,6 +228,8 @@ struct SimNode::Impl {
   // The loop's thread: counts the lapses and publishes the robots' state now, so
   // a lapse is visible before the sim-time rule (command_timeout_s) stops the robot.
   void report_deadline_misses(std::vector<int>& notes) {
+    if (notes.empty()) return;
+    state_batch.begin(sim.tick());
     for (const int i : notes) {
       const auto r = static_cast<std::size_t>(i);
       sim.note_deadline_missed(r);
@@ -230,10 +238,23 @@ struct SimNode::Impl {
         log::warn("sim") << sim.robot_id(r) << ": velocity commands missed their DDS deadline (" << a.deadline_misses
                          << " time(s)); a safe stop follows " << format_number(profile.sim.command_timeout_s)
                          << " s of sim time after the last command";
-      fill_state(sim.robot_id(r), sim.tick(), sim.now(), a, state_msg);
+      write_state(r, sim.tick());
+    }
+    flush_states();
+    notes.clear();
+  }
+
+  // A robot's actuator state: on the per-robot topic at once, and/or into this tick's batch
+  // (written by flush_states), as sim.publish.robot_states says.
+  void write_state(std::size_t r, Tick tick) {
+    if (states_per_robot) {
+      fill_state(sim.robot_id(r), tick, sim.now(), sim.actuator(r), state_msg);
       state_writer.write(state_msg);
     }
-    notes.clear();
+    if (states_writer) state_batch.add(sim.robot_id(r), tick, sim.now(), sim.actuator(r));
+  }
+  void flush_states() {
+    if (states_writer && !state_batch.empty()) states_writer->write(state_batch.sample());
   }
 
   void publish_world() {
@@ -243,6 +264,7 @@ struct SimNode::Impl {
 
   void publish_tick(double achieved_rate) {
     const Tick tick = sim.tick();
+    state_batch.begin(tick);
     for (std::size_t i = 0; i < sim.robot_count(); ++i) {
       sim.perceive(i, perception);
       perceived_poses[i] = perception.pose;
@@ -252,10 +274,7 @@ struct SimNode::Impl {
         loop_probe->frame_written(i, tick, Clock::now());
       }
       sensor_writer.write(frame);
-      if (publish_rate.state_due(i, tick, sim.actuator(i))) {
-        fill_state(sim.robot_id(i), tick, sim.now(), sim.actuator(i), state_msg);
-        state_writer.write(state_msg);
-      }
+      if (publish_rate.state_due(i, tick, sim.actuator(i))) write_state(i, tick);
       fill_truth(sim.robot_id(i), tick, sim.truth(i), truth_msg);
       truth_writer.write(truth_msg);
       if (!ros_scan.empty()) {
@@ -263,6 +282,7 @@ struct SimNode::Impl {
         ros_odom[i]->write(to_ros_odom(sim.robot_id(i), profile.ros2.map_frame, perception));
       }
     }
+    flush_states();
     if (publish_rate.clock_due(tick, lockstep_timeouts)) {
       clock_msg.tick(tick);
       clock_msg.stamp(dds::to_msg(sim.now()));
@@ -442,6 +462,7 @@ struct SimNode::Impl {
       const eprosima::fastrtps::Duration_t grace(1, 500000000);
       truth_writer.native()->wait_for_acknowledgments(grace);
       state_writer.native()->wait_for_acknowledgments(grace);
+      if (states_writer) states_writer->native()->wait_for_acknowledgments(grace);
     }
     if (loop_probe) write_loop_probe();
     log::info("sim") << "stopped at tick " << sim.tick() << " (" << format_number(sim.now().seconds())

@@ -8,8 +8,11 @@
 #include <usar_idl/simPubSubTypes.h>
 
 #include <cmath>
+#include <map>
 #include <mutex>
+#include <vector>
 
+#include "common/dds/cdr.h"
 #include "common/dds/convert.h"
 #include "system/profile/profile.h"
 #include "sim_service/config/world_yaml.h"
@@ -159,6 +162,55 @@ TEST_F(SimOverDds, NaNAndOutOfLimitCommandsAreRefusedOrClampedAndReported) {
   commands.write(command("robot_2", 0.1, 0.0, 0));
   ASSERT_TRUE(wait_until([&] { return states.last().commanded_linear() == 0.1; }, kEventDeadline)) << sim.output();
   EXPECT_TRUE(sim.alive());
+  EXPECT_EQ(sim.stop(), 0) << sim.output();
+}
+
+// sim.publish.robot_states: both: over the wire, every element of a tick's batch is the robot's
+// per-robot sample of that tick, byte for byte (CDR), and each batch has every robot's state.
+TEST_F(SimOverDds, TheBatchOfStatesCarriesTheSamePerRobotSamples) {
+  std::mutex m;
+  std::map<std::pair<std::string, std::uint64_t>, std::string> alone;      // (robot, tick) -> CDR
+  std::map<std::uint64_t, std::vector<msg::SimRobotState_>> batches;      // tick -> elements
+  dds::Reader<msg::SimRobotState_PubSubType>::Options so;
+  so.on_sample = [&](const msg::SimRobotState_& st, const auto&) {
+    std::lock_guard<std::mutex> l(m);
+    alone[{st.robot_id(), st.tick()}] = dds::to_cdr<msg::SimRobotState_PubSubType>(st);
+  };
+  dds::Reader<msg::SimRobotState_PubSubType> per_robot(*participant_, dds::topic::kSimRobotState, so);
+  dds::Reader<msg::SimRobotStates_PubSubType>::Options bo;
+  bo.on_sample = [&](const msg::SimRobotStates_& b, const auto&) {
+    std::lock_guard<std::mutex> l(m);
+    batches[b.tick()] = b.states();
+  };
+  dds::Reader<msg::SimRobotStates_PubSubType> batch(*participant_, dds::topic::kSimRobotStates, bo);
+  Process sim("sim_state_batch", "usar_sim", {"--profile", "default", "--set", "sim.publish.robot_states=both"});
+  const std::size_t robots = profile_.world.generator.robots;
+  // Ticks whose batch and every robot's own sample both arrived (the per-robot stream keeps the
+  // last sample per robot, so a slow reader may miss some: those ticks are not compared).
+  const auto complete_ticks = [&] {
+    std::lock_guard<std::mutex> l(m);
+    std::vector<std::uint64_t> ticks;
+    for (const auto& [t, states] : batches) {
+      bool all = states.size() == robots;
+      for (const auto& st : states) all = all && alone.count({st.robot_id(), t}) > 0;
+      if (all) ticks.push_back(t);
+    }
+    return ticks;
+  };
+  ASSERT_TRUE(wait_until([&] { return complete_ticks().size() >= 10; }, kEventDeadline)) << sim.output();
+  std::lock_guard<std::mutex> l(m);
+  std::size_t compared = 0;
+  for (const auto& [t, states] : batches) {
+    EXPECT_EQ(states.size(), robots) << "tick " << t << ": every robot's state is due at every tick";
+    for (const auto& st : states) {
+      EXPECT_EQ(st.tick(), t);
+      const auto it = alone.find({st.robot_id(), t});
+      if (it == alone.end()) continue;
+      EXPECT_EQ(dds::to_cdr<msg::SimRobotState_PubSubType>(st), it->second) << st.robot_id() << " tick " << t;
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 10 * robots);
   EXPECT_EQ(sim.stop(), 0) << sim.output();
 }
 
