@@ -41,6 +41,32 @@ TEST(SimConfigYaml, AnUnknownContactModelNamesFileKeyValueAndTheAllowedOnes) {
   EXPECT_EQ(cfg.contact, ContactModel::kBullet) << "a refused value leaves the default";
 }
 
+TEST(SimConfigYaml, RobotStatesDefaultToPerRobotAndLockstepAlwaysUsesThePerRobotTopic) {
+  SimConfig cfg;
+  EXPECT_EQ(cfg.publish.robot_states, RobotStatesStream::kPerRobot);
+  EXPECT_TRUE(states_per_robot(cfg));
+  EXPECT_FALSE(states_batched(cfg));
+  EXPECT_TRUE(read("publish: {robot_states: batch}\n", cfg).empty());
+  EXPECT_EQ(cfg.publish.robot_states, RobotStatesStream::kBatch);
+  EXPECT_TRUE(states_batched(cfg));
+  EXPECT_FALSE(states_per_robot(cfg));
+  EXPECT_TRUE(read("publish: {robot_states: both}\n", cfg).empty());
+  EXPECT_TRUE(states_batched(cfg));
+  EXPECT_TRUE(states_per_robot(cfg));
+  cfg.clock.mode = ClockMode::kLockstep;  // lockstep readers take the states per robot in tick order
+  EXPECT_EQ(robot_states_stream(cfg), RobotStatesStream::kPerRobot);
+  EXPECT_FALSE(states_batched(cfg));
+}
+
+TEST(SimConfigYaml, AnUnknownRobotStatesStreamNamesTheKeyValueAndTheAllowedOnes) {
+  SimConfig cfg;
+  const auto problems = read("publish:\n  robot_states: batched\n", cfg, "my_profile.yaml");
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0].key, "sim.publish.robot_states");
+  EXPECT_NE(problems[0].message.find("'batched'"), std::string::npos) << problems[0].message;
+  EXPECT_NE(problems[0].message.find("per_robot, batch, both"), std::string::npos) << problems[0].message;
+}
+
 TEST(SimConfigYaml, AMisspeltContactKeyIsRefused) {
   SimConfig cfg;
   const auto problems = read("contacts: stall\n", cfg);
