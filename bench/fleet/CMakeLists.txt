@@ -1,5 +1,6 @@
 # `./usar bench fleet --robots N [--seconds S]`: the whole system at fleet scale (fleet_main.cpp).
-usar_core_library(fleet_bench_core SOURCES core/fleet_plan.cpp core/alert_latency.cpp DEPENDS bench_support)
+usar_core_library(fleet_bench_core SOURCES core/fleet_plan.cpp core/alert_latency.cpp core/stream_figures.cpp
+                  DEPENDS bench_support)
 
 find_package(Boost 1.74 REQUIRED)
 add_executable(fleet fleet_main.cpp)

@@ -9,6 +9,8 @@
 // factor, command deadlines missed, alert latency and bytes per robot per second; the last
 // line is the same as JSON ("fleet-result: {...}"). See docs/performance.md.
 #include <unistd.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <usar_idl/alertsPubSubTypes.h>
 #include <usar_idl/controlPubSubTypes.h>
 #include <usar_idl/simPubSubTypes.h>
@@ -37,12 +39,14 @@
 
 #include "bench/fleet/core/alert_latency.h"
 #include "bench/fleet/core/fleet_plan.h"
+#include "bench/fleet/core/stream_figures.h"
 #include "bench/support/proc.h"
 #include "bench/support/report.h"
 #include "bench/support/run.h"
 #include "bench/support/stats.h"
 #include "common/core/args.h"
 #include "common/dds/convert.h"
+#include "common/dds/qos.h"
 #include "common/dds/topics.h"
 #include "common/process/child_process.h"
 #include "hmi_bridge/tools/foxglove_ws_client.h"
@@ -71,6 +75,67 @@ bool decode(const std::string& cdr, typename PubSubT::type& out) {
   return type.deserialize(&p, &out);
 }
 
+/// Every reader and writer of the system, per topic, as discovery announces them to a participant
+/// of its own (the passive reader's endpoints, `ignore`, left out): who each stream reaches.
+class EndpointCount : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  EndpointCount(const usar::DdsConfig& dds, int domain) {
+    participant_ = eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->create_participant(
+        domain, usar::dds::participant_qos(dds, "usar_fleet_bench_discovery"), this,
+        eprosima::fastdds::dds::StatusMask::none());
+    if (participant_ == nullptr) throw std::runtime_error("fleet: cannot create the discovery participant");
+  }
+  ~EndpointCount() override {
+    participant_->set_listener(nullptr);
+    eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+  EndpointCount(const EndpointCount&) = delete;
+  EndpointCount& operator=(const EndpointCount&) = delete;
+
+  void ignore(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) {
+    std::lock_guard<std::mutex> l(m_);
+    ignored_ = prefix;
+  }
+  /// Per topic: writers, unfiltered readers, filtered readers, now.
+  std::map<std::string, usar::bench::fleet::StreamEndpoints> snapshot() {
+    std::lock_guard<std::mutex> l(m_);
+    std::map<std::string, usar::bench::fleet::StreamEndpoints> out;
+    for (const auto& [g, t] : writers_) ++out[t].writers;
+    for (const auto& [g, r] : readers_) ++(r.second ? out[r.first].filtered_readers : out[r.first].readers);
+    return out;
+  }
+
+  void on_subscriber_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                               eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
+    using S = eprosima::fastrtps::rtps::ReaderDiscoveryInfo;
+    const auto& guid = info.info.guid();
+    std::lock_guard<std::mutex> l(m_);
+    if (guid.guidPrefix == ignored_) return;
+    if (info.status == S::DISCOVERED_READER || info.status == S::CHANGED_QOS_READER)
+      readers_[guid] = {info.info.topicName().to_string(), info.info.content_filter().filter_class_name.size() > 0};
+    else
+      readers_.erase(guid);
+  }
+  void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    using S = eprosima::fastrtps::rtps::WriterDiscoveryInfo;
+    const auto& guid = info.info.guid();
+    std::lock_guard<std::mutex> l(m_);
+    if (guid.guidPrefix == ignored_) return;
+    if (info.status == S::DISCOVERED_WRITER || info.status == S::CHANGED_QOS_WRITER)
+      writers_[guid] = info.info.topicName().to_string();
+    else
+      writers_.erase(guid);
+  }
+
+ private:
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  std::mutex m_;
+  eprosima::fastrtps::rtps::GuidPrefix_t ignored_;
+  std::map<eprosima::fastrtps::rtps::GUID_t, std::pair<std::string, bool>> readers_;  ///< topic, filtered
+  std::map<eprosima::fastrtps::rtps::GUID_t, std::string> writers_;
+};
+
 /// Samples and serialized bytes one topic carried (every sample once, as a reader receives it).
 struct TopicCount {
   std::atomic<std::uint64_t> samples{0}, bytes{0};
@@ -95,6 +160,13 @@ struct Observed {
   std::map<std::uint32_t, std::pair<double, double>> labelled;
   fleet::AlertLatency latency;
   std::uint64_t alerts_raised = 0;
+
+  /// One robot's actuator state (per robot or from a batch); under `m`.
+  void on_sim_state(const msg::SimRobotState_& s) {
+    auto& d = deadline_misses[s.robot_id()];
+    d = std::max(d, s.deadline_misses());
+    if (s.last_command_tick() > 0) commanded.insert(s.robot_id());
+  }
 
   /// Sim seconds now: the newest clock sample plus the wall time since it, at most one tick on.
   double sim_now_locked() const {
@@ -191,10 +263,10 @@ int main(int argc, char** argv) {
   int robots = 3, seconds = 20, per_process = 0, domain = -1, startup_timeout = 180;
   double warmup = 5;
   bool no_wire = false;
-  std::string keep;
+  std::string keep, robot_states;
   usar::cli::ArgParser parser(
       "usage: fleet [--robots N] [--seconds S] [--warmup S] [--per-process K] [--domain D] [--no-wire]\n"
-      "             [--startup-timeout S] [--keep DIR]",
+      "             [--startup-timeout S] [--keep DIR] [--robot-states per_robot|batch|both]",
       "The whole system in real time at fleet scale (usar_launch, default profile): per process CPU and RSS,\n"
       "the sim's real-time factor, missed command deadlines, alert latency, bytes per robot per second.");
   parser.option("--robots", "N", "robots (the arena grows with sqrt(N))", robots)
@@ -209,7 +281,11 @@ int main(int argc, char** argv) {
       .flag("--no-wire", "no passive DDS reader of every topic (no byte counts: the readers' own cost is not added)",
             no_wire)
       .option("--keep", "DIR", "run in DIR and keep it (the launcher's log, journals); default: a temporary folder",
-              keep);
+              keep)
+      .option("--robot-states", "MODE",
+              "sim.publish.robot_states: the sim's actuator states per robot, in one batch per tick, or both "
+              "(default: the profile's)",
+              robot_states);
   try {
     if (!parser.parse(argc, argv)) return 0;
     if (robots < 1 || seconds < 1 || warmup < 0 || per_process < 0)
@@ -236,6 +312,7 @@ int main(int argc, char** argv) {
     for (const std::string& s : {std::string("hmi.http.enabled=false"), "hmi.foxglove.port=" + std::to_string(port),
                                  std::string("launch.status_period_s=0"), std::string("hmi.status_print_period_s=0")})
       sets.push_back(s);
+    if (!robot_states.empty()) sets.push_back("sim.publish.robot_states=" + robot_states);
     std::vector<std::string> bench_sets = sets;
     bench_sets.push_back("dds.domain=" + std::to_string(domain));
     const usar::Profile profile = usar::load_profile(profile_path, bench_sets);  // validated before anything starts
@@ -267,11 +344,14 @@ int main(int argc, char** argv) {
         match_distance = r.params.get_or("match_distance_m", 0.5);
       }
     usar::dds::Participant participant(profile.dds, profile.qos, profile.time_scale(), "usar_fleet_bench");
+    EndpointCount endpoints(profile.dds, domain);
+    endpoints.ignore(participant.native()->guid().guidPrefix);
     std::map<std::string, std::unique_ptr<TopicCount>> counts;
     std::vector<std::unique_ptr<usar::recorder::Tap>> taps;
     std::vector<std::string> topics;
     for (const std::string& t : usar::recorder::all_topics(profile)) {
       const bool needed = t == usar::dds::topic::kClock || t == usar::dds::topic::kSimRobotState ||
+                          t == usar::dds::topic::kSimRobotStates ||
                           t == usar::dds::topic::kVictimCandidates || t == usar::dds::topic::kAlerts ||
                           t == usar::dds::topic::kVictimRegistry;
       if (no_wire && !needed) continue;
@@ -310,9 +390,12 @@ int main(int argc, char** argv) {
           msg::SimRobotState_ s;
           if (!decode<msg::SimRobotState_PubSubType>(*r.cdr, s)) return;
           std::lock_guard<std::mutex> l(obs.m);
-          auto& d = obs.deadline_misses[s.robot_id()];
-          d = std::max(d, s.deadline_misses());
-          if (s.last_command_tick() > 0) obs.commanded.insert(s.robot_id());
+          obs.on_sim_state(s);
+        } else if (r.topic == usar::dds::topic::kSimRobotStates) {
+          msg::SimRobotStates_ b;
+          if (!decode<msg::SimRobotStates_PubSubType>(*r.cdr, b)) return;
+          std::lock_guard<std::mutex> l(obs.m);
+          for (const auto& s : b.states()) obs.on_sim_state(s);
         } else if (r.topic == usar::dds::topic::kVictimRegistry) {
           msg::VictimRecord_ v;
           if (!decode<msg::VictimRecord_PubSubType>(*r.cdr, v)) return;
@@ -384,6 +467,8 @@ int main(int argc, char** argv) {
     std::map<std::string, ProcTrack> procs;
     std::map<std::string, std::uint32_t> misses_at_measure;
     std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> counts_at_measure, counts_at_end;
+    std::map<std::string, fleet::StreamEndpoints> ends_at_end;
+    const double wall_tick_s = profile.sim.clock.tick_s / profile.sim.clock.speed;
     std::uint64_t ws_at_measure[3] = {0, 0, 0};
     double last_plain = -1e9, sim_at_measure = 0, startup_s = 0;
     std::uint32_t startup_misses = 0;
@@ -472,6 +557,7 @@ int main(int argc, char** argv) {
       if (phase == Phase::kMeasuring && seconds_since(t_measure) >= seconds) {
         sample_processes(false, true);
         counts_at_end = snapshot_counts();
+        ends_at_end = endpoints.snapshot();
         bench_cpu1 = bench::cpu_seconds(getpid());
         t_end = Clock::now();
         break;
@@ -594,7 +680,19 @@ int main(int argc, char** argv) {
       total_bytes += b;
       total_samples += s;
       by_bytes.emplace_back(b, t);
-      if (s > 0) jt.push_back({{"topic", t}, {"samples", s}, {"bytes_per_s", static_cast<double>(b) / wall}});
+      if (s == 0) continue;
+      const fleet::StreamEndpoints e = ends_at_end[t];
+      const fleet::StreamFigures f = fleet::stream_figures(s, b, wall, wall_tick_s, e);
+      jt.push_back({{"topic", t},
+                    {"samples", s},
+                    {"bytes_per_s", static_cast<double>(b) / wall},
+                    {"samples_per_s", f.samples_per_s},
+                    {"bytes_per_sample", f.bytes_per_sample},
+                    {"writers", e.writers},
+                    {"readers", e.readers},
+                    {"filtered_readers", e.filtered_readers},
+                    {"deliveries_per_tick", f.deliveries_per_tick},
+                    {"delivered_bytes_per_s", f.delivered_bytes_per_s}});
     }
     std::sort(by_bytes.rbegin(), by_bytes.rend());
     j["wire"] = no_wire ? nlohmann::json(nullptr)
@@ -669,6 +767,22 @@ int main(int argc, char** argv) {
         std::printf(" %s %.0f B/robot/s", by_bytes[i].second.c_str(),
                     static_cast<double>(by_bytes[i].first) / wall / plan.robots);
       std::printf("\n");
+    }
+    if (!no_wire) {
+      std::printf("  per stream (samples the passive reader received; writers and readers from discovery, this bench's"
+                  " left out; deliveries = samples x the readers each reaches, a key filter's readers counted once):\n");
+      std::printf("  %-34s %9s %9s %7s %8s %12s %12s\n", "topic", "samples/s", "B/sample", "writers", "readers",
+                  "deliv./tick", "deliv. kB/s");
+      for (const auto& t : j["wire"]["topics"]) {
+        char readers[32];
+        std::snprintf(readers, sizeof readers, "%d%s", t["readers"].get<int>(),
+                      t["filtered_readers"].get<int>() > 0
+                          ? ("+" + std::to_string(t["filtered_readers"].get<int>()) + "f").c_str()
+                          : "");
+        std::printf("  %-34s %9.1f %9.0f %7d %8s %12.1f %12.1f\n", t["topic"].get<std::string>().c_str(),
+                    t["samples_per_s"].get<double>(), t["bytes_per_sample"].get<double>(), t["writers"].get<int>(),
+                    readers, t["deliveries_per_tick"].get<double>(), t["delivered_bytes_per_s"].get<double>() / 1000.0);
+      }
     }
     std::printf("  WebSocket client: %llu fleet, %llu merged-map messages, %.0f bytes/s\n",
                 static_cast<unsigned long long>(j["websocket"]["fleet_msgs"].get<std::uint64_t>()),
