@@ -9,36 +9,37 @@ namespace usar::bridge {
 
 namespace {
 
-using Json = nlohmann::json;
+// nlohmann::json, not the journal's ordered_json: objects sorted by key, one text per command.
+using SortedJson = nlohmann::json;
 
-Json header_json(const CommandHeader& h, const char* kind) {
-  return Json{{"kind", kind}, {"operator", h.operator_id}, {"robot", h.robot_id}};
+SortedJson header_json(const CommandHeader& h, const char* kind) {
+  return SortedJson{{"kind", kind}, {"operator", h.operator_id}, {"robot", h.robot_id}};
 }
 
 }  // namespace
 
 std::string command_digest(const OperatorCommand& c) {
-  const Json canonical = std::visit(
+  const SortedJson canonical = std::visit(
       Overloaded{
           [](const SelectCommand& x) { return header_json(x.h, "select"); },
           [](const JoystickCommand& x) {
-            Json j = header_json(x.h, "joystick");
+            SortedJson j = header_json(x.h, "joystick");
             j["forward"] = x.forward;
             j["left"] = x.left;
             j["released"] = x.released;
             return j;
           },
           [](const WaypointCommand& x) {
-            Json j = header_json(x.h, "waypoint");
-            Json pts = Json::array();
-            for (const Vec2& p : x.points) pts.push_back(Json::array({p.x(), p.y()}));
+            SortedJson j = header_json(x.h, "waypoint");
+            SortedJson pts = SortedJson::array();
+            for (const Vec2& p : x.points) pts.push_back(SortedJson::array({p.x(), p.y()}));
             j["action"] = static_cast<int>(x.action);
             j["points"] = std::move(pts);
             j["gain"] = x.gain;
             return j;
           },
           [](const BehaviourCommand& x) {
-            Json j = header_json(x.h, "behaviour");
+            SortedJson j = header_json(x.h, "behaviour");
             j["action"] = static_cast<int>(x.action);
             j["behaviour"] = x.behaviour;
             j["schema"] = x.schema;
@@ -49,7 +50,7 @@ std::string command_digest(const OperatorCommand& c) {
             return j;
           },
           [](const ModeCommand& x) {
-            Json j = header_json(x.h, "mode");
+            SortedJson j = header_json(x.h, "mode");
             j["action"] = static_cast<int>(x.action);
             j["mode"] = static_cast<int>(x.mode);
             j["autonomy_weight"] = x.autonomy_weight;
@@ -57,25 +58,25 @@ std::string command_digest(const OperatorCommand& c) {
             return j;
           },
           [](const EstopCommand& x) {
-            Json j = header_json(x.h, "estop");
+            SortedJson j = header_json(x.h, "estop");
             j["engage"] = x.engage;
             return j;
           },
           [](const LabelCommand& x) {
-            Json j = header_json(x.h, "label");
+            SortedJson j = header_json(x.h, "label");
             j["victim_id"] = x.victim_id;
             j["label"] = static_cast<int>(x.label);
             return j;
           },
           [](const AlertCommand& x) {
-            Json j = header_json(x.h, "alert");
+            SortedJson j = header_json(x.h, "alert");
             j["alert_id"] = x.alert_id;
             j["acknowledge"] = x.acknowledge;
             j["note"] = x.note;
             return j;
           }},
       c);
-  // Json's objects are ordered by key, and its doubles printed to round-trip: one text per command.
+  // SortedJson's objects are ordered by key, and its doubles printed to round-trip: one text per command.
   // NaN and Inf (refused later by validation) print as null.
   return format_token_digest(token_digest(canonical.dump())).substr(0, 16);
 }
