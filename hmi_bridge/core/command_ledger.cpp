@@ -76,9 +76,12 @@ std::string command_digest(const OperatorCommand& c) {
             return j;
           }},
       c);
-  // SortedJson's objects are ordered by key, and its doubles printed to round-trip: one text per command.
-  // NaN and Inf (refused later by validation) print as null.
-  return format_token_digest(token_digest(canonical.dump())).substr(0, 16);
+  // The sorted JSON as CBOR (RFC 8949): keys in order, doubles exact (NaN and Inf too, refused later
+  // by validation), strings as their bytes. dump() would throw on a string that is not UTF-8 (a
+  // CDR client may send one; found by fuzz_operator_cdr): here it has its own digest like any other.
+  const std::vector<std::uint8_t> bytes = SortedJson::to_cbor(canonical);
+  return format_token_digest(token_digest(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size())))
+      .substr(0, 16);
 }
 
 CommandLedger::CommandLedger(std::size_t max_ids, std::size_t verdicts_per_operator)

@@ -383,5 +383,20 @@ TEST(CommandDigest, NamesTheCommandWithoutItsIdFieldByField) {
   EXPECT_NE(command_digest(SelectCommand{{"s", "op", "robot_1"}}), command_digest(EstopCommand{{"s", "op", "robot_1"}, true}));
 }
 
+// A CDR client can send strings that are not UTF-8 (fuzz_operator_cdr found that the digest threw
+// on them, out of the gateway): each still gets its own digest, and the gateway answers the command.
+TEST(CommandDigest, StringsThatAreNotUtf8HaveTheirOwnDigest) {
+  const auto param = [](std::string p) {
+    return BehaviourCommand{{"b", "op", "robot_1"}, BehaviourAction::kSetParam, "explore", "avoid", "", std::move(p), 1, ""};
+  };
+  std::string a, b;
+  EXPECT_NO_THROW(a = command_digest(param("gai\x88\xff")));
+  EXPECT_NO_THROW(b = command_digest(param("gai\x89\xff")));
+  EXPECT_EQ(a.size(), 16u);
+  EXPECT_NE(a, b) << "two different byte strings, two digests";
+  EXPECT_EQ(a, command_digest(param("gai\x88\xff")));
+  EXPECT_NE(a, command_digest(param("gain")));
+}
+
 }  // namespace
 }  // namespace usar::bridge

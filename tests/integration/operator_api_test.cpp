@@ -244,12 +244,16 @@ TEST_F(OperatorApiTest, BadCommandsAreRejectedWithReasonsAndTheFleetIsUnaffected
     EXPECT_EQ(rep->status(), msg::REPLY_REJECTED) << row.id;
     EXPECT_NE(rep->reason().find(row.reason), std::string::npos) << row.id << ": " << rep->reason();
   }
-  // A repeated command id is refused, not executed twice.
+  // A command id is an idempotency key (docs/operator-api.md, "Command ids"): the same command
+  // sent again gets its first verdict replayed, never a second execution; another command under
+  // that id is refused.
   auto sel = with_header<msg::SelectRobot_>("select-1");
   select_->write(sel);
   ASSERT_TRUE(reply("select-1"));
   select_->write(sel);
   ASSERT_TRUE(wait_until([&] { return reply_count("select-1") == 2; }, kEventDeadline));
+  select_->write(with_header<msg::SelectRobot_>("select-1", "robot_2"));
+  ASSERT_TRUE(wait_until([&] { return reply_count("select-1") == 3; }, kEventDeadline));
 
   // Nothing more comes: a command forwarded to robot_3 (no controller here) gets its one reply
   // when the bridge expires it, 1 s after; by then anything forwarded earlier was answered or
@@ -263,11 +267,20 @@ TEST_F(OperatorApiTest, BadCommandsAreRejectedWithReasonsAndTheFleetIsUnaffected
   EXPECT_NE(expired->reason().find("robot_3 did not answer"), std::string::npos) << expired->reason();
   for (const auto& row : table) EXPECT_EQ(reply_count(row.id), 1u) << "exactly one reply for '" << row.id << "'";
   {
-    int accepted = 0, rejected = 0;
-    for (const auto& x : replies_->get())
-      if (x.command_id() == "select-1") (x.status() == msg::REPLY_ACCEPTED ? accepted : rejected)++;
+    int accepted = 0, replayed = 0, rejected = 0;
+    for (const auto& x : replies_->get()) {
+      if (x.command_id() != "select-1") continue;
+      const bool replay = x.reason().rfind("replay: ", 0) == 0;
+      if (x.status() == msg::REPLY_ACCEPTED) {
+        ++(replay ? replayed : accepted);
+      } else {
+        ++rejected;
+        EXPECT_NE(x.reason().find("it names another command"), std::string::npos) << x.reason();
+      }
+    }
     EXPECT_EQ(accepted, 1);
-    EXPECT_EQ(rejected, 1);
+    EXPECT_EQ(replayed, 1) << "the same command again: its verdict replayed";
+    EXPECT_EQ(rejected, 1) << "another command under the same id";
   }
   const auto after = truth_->get("robot_1").pose();
   EXPECT_LT(std::hypot(after.x() - rest.x(), after.y() - rest.y()), 0.02) << "a rejected command moved the robot";
