@@ -93,12 +93,20 @@ fdds::DataWriterQos writer_qos(const QosRole& role, const TimeScale& scale, cons
   // Writer-side only: readers (of any vendor) see plain RTPS heartbeats either way.
   q.reliable_writer_qos().disable_heartbeat_piggyback = !role.heartbeat_piggyback;
   q.reliable_writer_qos().times.heartbeatPeriod = seconds(heartbeat.period_s);
+  // No data-sharing delivery. Fast DDS uses it on its own (AUTO) for bounded types between
+  // processes on one host: the writer's history in a shared-memory file, guarded by interprocess
+  // mutexes. A process killed while it holds one makes its peers throw "Interprocess mutex
+  // timeout when locking" out of Fast DDS's threads and abort: the bridge died that way in the
+  // lockstep fault-injection test when a controller was killed (CI, stop 21). Every sample goes
+  // through the profile's transports instead (dds.transport: UDP by default, for the same reason).
+  q.data_sharing().off();
   return q;
 }
 
 fdds::DataReaderQos reader_qos(const QosRole& role, const TimeScale& scale) {
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
   apply_common(q, role, scale);
+  q.data_sharing().off();  // as the writers (writer_qos)
   return q;
 }
 

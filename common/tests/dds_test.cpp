@@ -88,6 +88,11 @@ TEST(Qos, RolesMapToExplicitFastDdsSettings) {
   EXPECT_EQ(wall_deadline(0.3, TimeScale{true, 1.0}), 0.0) << "no wall-clock deadlines in lockstep";
   EXPECT_EQ(state.resource_limits().max_instances, 0)
       << "unlimited (0): Fast DDS's default of 10 instances would cap keyed topics at ten robots";
+  // No data-sharing delivery (its interprocess mutexes abort a peer of a killed process).
+  for (const QosRole* role : {&roles.sensor, &roles.state, &roles.alert, &roles.command}) {
+    EXPECT_EQ(writer_qos(*role, rt).data_sharing().kind(), eprosima::fastdds::dds::OFF);
+    EXPECT_EQ(reader_qos(*role, rt).data_sharing().kind(), eprosima::fastdds::dds::OFF);
+  }
 }
 
 TEST(Qos, HeartbeatSettingsReachReliableWriters) {
