@@ -75,7 +75,8 @@ OperatorLoadSummary OperatorLoad::summary(SimTime end) const {
   std::vector<double> stretches = stretches_s_;
   for (const std::string& r : robots_) {
     auto it = last_command_.find(r);
-    stretches.push_back((end - (it == last_command_.end() ? SimTime{} : it->second)).seconds());
+    // A command after `end` (the trial's end, when the operator looked on past it) closes nothing here.
+    stretches.push_back(std::max(0.0, (end - (it == last_command_.end() ? SimTime{} : it->second)).seconds()));
   }
   if (!stretches.empty()) {
     s.neglect_mean_s = std::accumulate(stretches.begin(), stretches.end(), 0.0) / static_cast<double>(stretches.size());

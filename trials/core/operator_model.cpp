@@ -116,12 +116,14 @@ void SimulatedOperator::update_knowledge(const OperatorView& v) {
   }
 }
 
-OperatorActivity SimulatedOperator::activity() const {
+OperatorActivity SimulatedOperator::activity() const { return activity(std::nullopt); }
+
+OperatorActivity SimulatedOperator::activity(std::optional<SimTime> trial_end) const {
   OperatorActivity a = activity_;
   a.stuck_alerts_seen = stuck_seen_.size();
   a.freed = free_s_.size();
   a.median_free_s = median(free_s_);
-  a.load = load_.summary(last_look_at_);
+  a.load = load_.summary(trial_end && *trial_end < last_look_at_ ? *trial_end : last_look_at_);
   return a;
 }
 

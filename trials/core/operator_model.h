@@ -4,6 +4,7 @@
 #include <deque>
 #include <functional>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -137,6 +138,10 @@ class SimulatedOperator {
   /// What the operator did so far (median_free_s over the robots freed so far; the alert waits
   /// and neglect stretches up to its latest look).
   OperatorActivity activity() const;
+  /// The same with the load summary (alert waits, neglect) closed at `trial_end` if that is before
+  /// the last look: the trial runner's end, so that looks after it (the system runs on for a tick
+  /// or two until it is stopped, a different number in each run) do not change the figures.
+  OperatorActivity activity(std::optional<SimTime> trial_end) const;
   /// The operator's searched-area and obstacle knowledge (tests, diagnostics).
   const OperatorGrid& grid() const { return grid_; }
 

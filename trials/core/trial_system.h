@@ -19,6 +19,9 @@ struct TrialFiles {
   std::string layer_file;     ///< the trial's profile layer (trial.yaml), absolute
   std::string operator_file;  ///< the simulated operator's profile, absolute
   std::string stats_file;     ///< where the operator writes its stats at exit, absolute
+  /// Where the runner writes the trial's end (sim s) before it stops the system; the operator's
+  /// figures end there (empty: none, they end at its last look).
+  std::string trial_end_file = {};
 };
 
 /// The processes of trial `t` in the order they must start (the sim, last,

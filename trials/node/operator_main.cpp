@@ -25,6 +25,8 @@
 //
 //   usar_operator --operator trials/config/operator.yaml [--policy teleoperated|blending] [--seed N]
 //                 [--stats FILE] [--profile P] [--set k=v]... [--domain N] [--duration S]
+#include <cmath>
+#include <fstream>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -60,7 +62,7 @@ OperatorProfile operator_profile(const std::string& file, const std::string& pol
 int main(int argc, char** argv) {
   return node::run("operator", [&] {
     // Our own flags and the shared service flags.
-    std::string operator_file, policy, stats_file;
+    std::string operator_file, policy, stats_file, trial_end_file;
     std::optional<unsigned long> seed;
     node::Args args;
     cli::ArgParser parser(kUsage);
@@ -68,7 +70,9 @@ int main(int argc, char** argv) {
         .option("--policy", "teleoperated|blending", "overrides the file's policy", policy)
         .option("--seed", "N", "overrides the file's seed",
                 [&](const std::string& v) { seed = static_cast<unsigned long>(cli::to_unsigned(v)); })
-        .option("--stats", "FILE", "writes what it did (commands sent, replies) to FILE (YAML) at exit", stats_file);
+        .option("--stats", "FILE", "writes what it did (commands sent, replies) to FILE (YAML) at exit", stats_file)
+        .option("--trial-end", "FILE", "at exit, the trial's end (sim s) from FILE if it is there: its figures end there",
+                trial_end_file);
     node::add_service_flags(parser, args);
     if (!parser.parse(argc, argv)) return 0;
     if (operator_file.empty()) throw cli::UsageError("--operator FILE is required\n" + std::string(kUsage));
@@ -78,7 +82,12 @@ int main(int argc, char** argv) {
 
     OperatorNode operator_node(profile, std::move(op));
     operator_node.run(args.duration_s);
-    const OperatorStats stats = operator_node.stats();
+    std::optional<SimTime> trial_end;
+    if (std::ifstream in{trial_end_file}; !trial_end_file.empty() && in) {
+      double s = 0.0;
+      if (in >> s && std::isfinite(s) && s >= 0.0) trial_end = SimTime::from_seconds(s);
+    }
+    const OperatorStats stats = operator_node.stats(trial_end);
     // The log line is for people; programs read the stats file (usar_trials: operator_commands).
     log::info("operator") << "done: " << stats.commands << " command(s) sent, " << stats.accepted << " accepted, "
                           << stats.rejected << " rejected";

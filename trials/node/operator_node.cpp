@@ -61,7 +61,7 @@ void OperatorNode::run(double duration_s) {
   }
 }
 
-OperatorStats OperatorNode::stats() {
+OperatorStats OperatorNode::stats(std::optional<SimTime> trial_end) {
   auto lock = inputs_.lock();
   OperatorStats s;
   s.commands = commands_.sent();
@@ -69,7 +69,7 @@ OperatorStats OperatorNode::stats() {
   s.rejected = inputs_.console().rejected();
   s.incomplete_views = rounds_.incomplete_views();
   s.unanswered = rounds_.unanswered();
-  if (model_) s.activity = model_->activity();
+  if (model_) s.activity = model_->activity(trial_end);
   return s;
 }
 

@@ -38,7 +38,7 @@ class OperatorNode {
   /// Makes run() return after its current step.
   void stop() { stopping_ = true; }
   /// What it did: commands sent, replies, and in lockstep what made the run not reproducible.
-  OperatorStats stats();
+  OperatorStats stats(std::optional<SimTime> trial_end = std::nullopt);
 
  private:
   /// Real time: one look at the console every decision_period_s of sim time.

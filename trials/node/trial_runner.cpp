@@ -31,10 +31,12 @@ TrialResult TrialRunner::run() {
   open_readers();
   if (settings_.record) start_recording();
   // The system, in the order it needs to come up (the sim waits for the controllers in lockstep).
-  const TrialFiles files{layer_file_, settings_.study.operator_file, stats_file_};
+  const TrialFiles files{layer_file_, settings_.study.operator_file, stats_file_, (dir_ / "trial_end_s").string()};
   processes_ = std::make_unique<TrialProcesses>(trial_system(result_.spec, profile_->robot_ids(), files),
                                                 settings_.bin, dir_);
   wait_until_finished();
+  // The operator closes its figures at the trial's end, not at its last look (which varies run to run).
+  if (finished_) std::ofstream(dir_ / "trial_end_s") << std::to_string(result_.sim_s) << "\n";
   processes_->stop();
   if (recording_) recording_->stop(std::chrono::seconds(10));  // it finishes the file on SIGTERM
   score_rows();
