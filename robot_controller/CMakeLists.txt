@@ -23,6 +23,7 @@ usar_core_library(controller_core
     core/controller.cpp
     core/publish_schedule.cpp
     core/frame_watch.cpp
+    core/held_replies.cpp
   DEPENDS usar_common_core)
 
 add_library(controller_config STATIC config/controller_config_yaml.cpp config/behaviour_yaml.cpp

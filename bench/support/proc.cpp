@@ -55,7 +55,13 @@ std::uint64_t parse_mem_available(const std::string& text) { return kib_field(te
 
 std::string read_text(const std::string& path) {
   std::ifstream f(path);
-  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  try {
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  } catch (const std::ios_base::failure&) {
+    // A process that exits while its /proc file is read fails the read with ESRCH, which
+    // libstdc++'s filebuf throws ("basic_filebuf::underflow error reading the file").
+    return {};
+  }
 }
 
 std::vector<pid_t> children_of(pid_t parent) {

@@ -20,4 +20,4 @@ usar_gtest(common_convert_test SOURCES convert_test.cpp command_convert_test.cpp
 # reference kept only here) on the vectors, a robot's scans and a consumer's updates.
 usar_gtest(common_sparse_map_test SOURCES sparse_map_test.cpp LINK usar_common_core nlohmann_json::nlohmann_json)
 target_compile_definitions(common_sparse_map_test PRIVATE USAR_OCCUPANCY_VECTORS="${USAR_OCCUPANCY_VECTORS}")
-usar_gtest(common_journal_test SOURCES journal_test.cpp LINK usar_journal)
+usar_gtest(common_journal_test SOURCES journal_test.cpp background_replacer_test.cpp LINK usar_journal)

@@ -15,10 +15,12 @@ std::unique_ptr<dds::Reader<PubSubT>> CommandDrain::reader(dds::Participant& par
   return std::make_unique<dds::Reader<PubSubT>>(participant, topic, o);
 }
 
-CommandDrain::CommandDrain(dds::Participant& participant, Wake& wake, HostedRobots& robots, ControllerOutputs& outputs)
+CommandDrain::CommandDrain(dds::Participant& participant, Wake& wake, HostedRobots& robots, ControllerOutputs& outputs,
+                           StateFiles& state_files)
     : wake_(wake),
       robots_(robots),
       outputs_(outputs),
+      state_files_(state_files),
       estop_reader_(reader<msg::EmergencyStop_PubSubType>(participant, dds::topic::kRobotEstop)),
       joystick_reader_(reader<msg::JoystickCommand_PubSubType>(participant, dds::topic::kRobotJoystick)),
       waypoint_reader_(reader<msg::WaypointCommand_PubSubType>(participant, dds::topic::kRobotWaypoints)),
@@ -39,12 +41,30 @@ void CommandDrain::dispatch(const std::string& robot_id, const std::string& comm
                           SimTime{});
       return;
     }
-    for (auto& r : robots_) outputs_.send_reply(command_id, operator_id, kind, r->id, apply(*r), r->last_stamp);
+    for (auto& r : robots_) apply_and_answer(*r, command_id, operator_id, kind, apply);
     return;
   }
   HostedRobot* r = robots_.find(robot_id);
   if (r == nullptr) return;
-  outputs_.send_reply(command_id, operator_id, kind, r->id, apply(*r), r->last_stamp);
+  apply_and_answer(*r, command_id, operator_id, kind, apply);
+}
+
+template <class Apply>
+void CommandDrain::apply_and_answer(HostedRobot& r, const std::string& command_id, const std::string& operator_id,
+                                    const char* kind, Apply& apply) {
+  const std::uint64_t before = r.core->operator_revision();
+  CommandResult result = apply(r);
+  const std::uint64_t after = r.core->operator_revision();
+  if (after != before) state_files_.save_changed(r);  // to the writer thread now, not after the ticks
+  auto now = held_.offer(HeldReply{command_id, operator_id, kind, r.id, std::move(result), r.last_stamp, after},
+                         after != before, state_files_.settled_revision(r.id));
+  if (now) outputs_.send_reply(now->command_id, now->operator_id, kind, now->robot_id, now->result, now->stamp);
+}
+
+void CommandDrain::release_settled() {
+  if (held_.size() == 0) return;
+  for (const HeldReply& h : held_.release([this](const std::string& id) { return state_files_.settled_revision(id); }))
+    outputs_.send_reply(h.command_id, h.operator_id, h.kind.c_str(), h.robot_id, h.result, h.stamp);
 }
 
 void CommandDrain::drain() {

@@ -36,8 +36,8 @@ struct ControllerNode::Impl {
   const bool lockstep;
   BridgeWait bridge_wait;  ///< lockstep start: tick 0 waits for the bridge
   HostedRobots robots;
+  Wake wake;               ///< before state_files: its writer thread wakes the loop
   StateFiles state_files;  ///< restores the operator's state (a restarted controller), then keeps it
-  Wake wake;
   std::atomic<std::uint64_t> deadlines_missed{0};
   std::uint64_t deadlines_reported = 0;
   std::uint64_t liveliness_reported = 0;
@@ -80,12 +80,12 @@ struct ControllerNode::Impl {
         lockstep(p.sim.clock.mode == sim::ClockMode::kLockstep),
         bridge_wait(p.controller.publish.lockstep_wait_for_bridge),
         robots(ids, p.controller),
-        state_files(p.controller, robots),
+        state_files(p.controller, robots, [this] { wake.notify(); }),
         participant(p.dds, p.qos, p.time_scale(), participant_name(ids)),
         outputs(participant, ids),
         sensor_reader(make_sensor_reader(ids)),
         registry(participant, wake, p, robots),
-        commands(participant, wake, robots, outputs) {
+        commands(participant, wake, robots, outputs, state_files) {
     for (auto& r : robots) outputs.publish_behaviours(*r);
   }
 
@@ -213,12 +213,15 @@ struct ControllerNode::Impl {
       if (lockstep) answer_held_starts();
       check_stale();
       state_files.save_changed(robots);
+      commands.release_settled();  // replies whose state reached the disk (the writer woke us)
       report_liveliness();
       if (std::chrono::duration<double>(Clock::now() - last_liveliness).count() > lease / 3) {
         outputs.assert_liveliness();
         last_liveliness = Clock::now();
       }
     }
+    state_files.flush();  // a clean stop: what was accepted is on disk, and answered
+    commands.release_settled();
     log::info("controller") << "stopped" << registry.wait_summary();
   }
 };

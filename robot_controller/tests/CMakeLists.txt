@@ -8,6 +8,7 @@ usar_gtest(controller_tick_test SOURCES controller_test.cpp LINK controller_core
 # When a robot's outputs are published, the lockstep start's holds, stale frames and the
 # registry wait, without DDS.
 usar_gtest(controller_publish_test SOURCES publish_schedule_test.cpp start_hold_test.cpp frame_watch_test.cpp
+  held_replies_test.cpp
   LINK controller_core)
 # Its own binary: it replaces the global operator new to count allocations.
 usar_gtest(controller_no_allocation_test SOURCES no_allocation_test.cpp LINK controller_core)

@@ -156,3 +156,12 @@ TEST(ProcStats, ReadsThisProcess) {
 
 }  // namespace
 }  // namespace usar::bench
+
+// A read that fails after the open (a process exiting while its /proc file is read: ESRCH; here a
+// folder: EISDIR) made libstdc++ throw "basic_filebuf::underflow error reading the file", which
+// ended a launcher test while it listed processes. It reads as "" instead.
+TEST(ReadText, AReadThatFailsAfterTheOpenIsEmptyNotAnException) {
+  EXPECT_EQ(usar::bench::read_text("/"), "");
+  EXPECT_EQ(usar::bench::read_text("/nonexistent/usar"), "");
+  EXPECT_NE(usar::bench::read_text("/proc/self/stat"), "");
+}
