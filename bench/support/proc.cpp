@@ -55,7 +55,13 @@ std::uint64_t parse_mem_available(const std::string& text) { return kib_field(te
 
 std::string read_text(const std::string& path) {
   std::ifstream f(path);
-  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  // A process or thread that exits between open and read makes read() fail with ESRCH, which
+  // libstdc++'s filebuf throws past the iterator (it ended 1,000-robot fleet runs): gone = "".
+  try {
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  } catch (const std::ios_base::failure&) {
+    return {};
+  }
 }
 
 std::vector<pid_t> children_of(pid_t parent) {
