@@ -1,16 +1,27 @@
 #include "hmi_bridge/core/command_gateway.h"
 
 #include <type_traits>
+#include <utility>
+
+#include "common/core/overloaded.h"
 
 namespace usar::bridge {
+namespace {
+
+Reply malformed_reply(const CommandHeader& h, std::string reason) {
+  Reply r;
+  r.command_id = h.command_id;
+  r.operator_id = h.operator_id;
+  r.robot_id = h.robot_id;
+  r.command_kind = "malformed";
+  r.reason = std::move(reason);
+  return r;
+}
+
+}  // namespace
 
 CommandGateway::CommandGateway(const Options& o)
     : options_(o),
-      rate_limiter_([&] {
-        RateLimitConfig r = o.rate_limit;
-        r.enabled = r.enabled && !o.lockstep;  // a wall-clock limit would make lockstep trials machine-dependent
-        return r;
-      }()),
       tracker_(o.reply_timeout_s, o.command_ids, o.verdicts_per_operator),
       counter_(o.joystick_idle_s) {}
 
@@ -24,10 +35,6 @@ GatewayActions CommandGateway::handle(const OperatorCommand& c, std::uint64_t ws
                                       SimTime decision_time, Clock::time_point now) {
   GatewayActions out;
   const CommandHeader& h = header(c);
-  if (auto refusal = over_rate(h, now)) {
-    if (!refusal->empty()) finish(reject(c, *refusal), ws_client, now, out, false);
-    return out;
-  }
   if (resent(c, ws_client, now, out)) return out;
   if (const std::string why = validate(c, knowledge, options_.limits); !why.empty()) {
     finish(reject(c, why), ws_client, now, out);
@@ -122,26 +129,33 @@ void CommandGateway::forward(const OperatorCommand& c, Clock::time_point now, Ga
       c);
 }
 
-// The rate limit comes first, before any per-command state (ids, origins) is kept for the command.
-std::optional<std::string> CommandGateway::over_rate(const CommandHeader& h, Clock::time_point now) {
-  auto d = rate_limiter_.admit(h.operator_id, now);
-  if (d.verdict == OperatorRateLimiter::Verdict::kAdmit) return std::nullopt;
-  if (d.verdict == OperatorRateLimiter::Verdict::kRefuseSilently) counter_.rejected(h.operator_id);
-  return std::move(d.reason);
-}
-
 GatewayActions CommandGateway::malformed(const CommandHeader& h, const std::string& why, Clock::time_point now) {
   GatewayActions out;
-  const auto refusal = over_rate(h, now);
-  if (refusal && refusal->empty()) return out;
-  Reply r;
-  r.command_id = h.command_id;
-  r.operator_id = h.operator_id;
-  r.robot_id = h.robot_id;
-  r.command_kind = "malformed";
-  r.reason = refusal ? *refusal : "malformed command: " + why;
-  finish(r, 0, now, out, false);
+  finish(malformed_reply(h, "malformed command: " + why), 0, now, out, false);
   return out;
+}
+
+GatewayActions CommandGateway::handle(const IntakeItem& item, const FleetKnowledge& knowledge,
+                                      VictimRegistry& registry, SimTime decision_time, Clock::time_point now) {
+  if (item.refusal) {
+    // Refused before any check: no id kept, no state left behind; one reply.
+    GatewayActions out;
+    const Reply r = std::visit(Overloaded{[&](const OperatorCommand& c) { return reject(c, *item.refusal); },
+                                          [&](const MalformedCommand& m) { return malformed_reply(m.h, *item.refusal); }},
+                               item.message);
+    finish(r, item.ws_client, now, out, false);
+    return out;
+  }
+  return std::visit(Overloaded{[&](const OperatorCommand& c) {
+                                 return handle(c, item.ws_client, knowledge, registry, decision_time, now);
+                               },
+                               [&](const MalformedCommand& m) { return malformed(m.h, m.why, now); }},
+                    item.message);
+}
+
+void CommandGateway::refused_silently(const std::map<std::string, std::uint64_t>& by_operator) {
+  for (const auto& [op, n] : by_operator)
+    for (std::uint64_t i = 0; i < n; ++i) counter_.rejected(op);
 }
 
 GatewayActions CommandGateway::verdict(const Reply& v, Clock::time_point now) {

@@ -13,7 +13,7 @@
 #include "hmi_bridge/core/commands.h"
 #include "hmi_bridge/core/fleet_knowledge.h"
 #include "hmi_bridge/core/interaction_counter.h"
-#include "hmi_bridge/core/rate_limiter.h"
+#include "hmi_bridge/core/operator_intake.h"
 #include "hmi_bridge/core/reply_tracker.h"
 #include "hmi_bridge/core/victim_registry.h"
 
@@ -52,9 +52,10 @@ using GatewayActions = std::vector<GatewayAction>;
 /// selection, labels, where a command is forwarded (the `*` e-stop fanned out per robot), which
 /// replies go at once and which wait for the controller's (or intervention service's) verdict,
 /// and the interaction counts of every reply. Every admitted or refused command gets exactly one
-/// ReplyAction, now or from verdict()/expire(), except commands over an operator's rate limit:
-/// the first of each report window is refused with a reply, the others of the window are counted
-/// as rejections and get none (OperatorRateLimiter). A re-send of a remembered id is not a second
+/// ReplyAction, now or from verdict()/expire(), except commands over an operator's rate limit,
+/// which OperatorIntake refuses before they reach the gateway: the first of each report window
+/// comes here as a refusal to answer (handle(const IntakeItem&)), the others of the window are
+/// only counted as rejections (refused_silently()) and get none. A re-send of a remembered id is not a second
 /// command: it gets the verdict again, marked as a replay and not counted (a re-send while the
 /// verdict is pending gets it once the verdict comes, after the first reply). Not thread-safe:
 /// its owner serialises the calls.
@@ -67,7 +68,6 @@ class CommandGateway {
     double joystick_idle_s = 0.5;
     ValidationLimits limits;
     bool lockstep = false;  ///< counts go out with every reply; labels republish the registry's progress
-    RateLimitConfig rate_limit;  ///< per operator; not applied in lockstep
     std::size_t command_ids = 20000;           ///< ids remembered (all operators), oldest forgotten first
     std::size_t verdicts_per_operator = 1000;  ///< of those, each operator's newest answered ids keep their verdict
   };
@@ -80,6 +80,12 @@ class CommandGateway {
                         VictimRegistry& registry, SimTime decision_time, Clock::time_point now);
   /// A command that did not decode (e.g. an out-of-range enum): rejected, still one reply.
   GatewayActions malformed(const CommandHeader& h, const std::string& why, Clock::time_point now);
+  /// What OperatorIntake handed on: a refusal it decided (rejected with its reason, not kept as the
+  /// id's verdict), else the command as handle() or the malformed message as malformed().
+  GatewayActions handle(const IntakeItem& item, const FleetKnowledge& knowledge, VictimRegistry& registry,
+                        SimTime decision_time, Clock::time_point now);
+  /// Commands OperatorIntake refused without a reply: counted as rejections of their operators.
+  void refused_silently(const std::map<std::string, std::uint64_t>& by_operator);
   /// A robot's or service's verdict on a forwarded command.
   GatewayActions verdict(const Reply& v, Clock::time_point now);
   /// Rejections for forwarded commands whose verdict did not come in time.
@@ -103,7 +109,6 @@ class CommandGateway {
   /// Re-sent ids answered with their kept verdict (or that it is no longer kept) since construction.
   std::uint64_t replays() const { return replays_; }
   const ValidationLimits& limits() const { return options_.limits; }
-  const OperatorRateLimiter& rate_limiter() const { return rate_limiter_; }
   std::size_t pending() const { return tracker_.pending(); }
 
  private:
@@ -114,14 +119,10 @@ class CommandGateway {
   void replay(const Reply& r, std::uint64_t ws_client, GatewayActions& out);
   /// What a re-send of the id `c` names gets, if it was seen before; false: `c` is new.
   bool resent(const OperatorCommand& c, std::uint64_t ws_client, Clock::time_point now, GatewayActions& out);
-  /// Nothing if `h`'s operator is within its rate limit; else the refusal's reason, "" for a
-  /// refusal that gets no reply (counted here as a rejection).
-  std::optional<std::string> over_rate(const CommandHeader& h, Clock::time_point now);
   void forward(const OperatorCommand& c, Clock::time_point now, GatewayActions& out,
                const FleetKnowledge& knowledge);
 
   Options options_;
-  OperatorRateLimiter rate_limiter_;
   ReplyTracker tracker_;
   InteractionCounter counter_;
   std::map<std::string, std::string> selected_by_operator_;

@@ -33,12 +33,15 @@ BridgeInputs::BridgeInputs(const Profile& profile, dds::Participant& participant
 }
 
 void BridgeInputs::subscribe_commands() {
+  // Only the rate limit on this (Fast DDS's) thread, then the conversion of what it did not refuse
+  // silently; the command thread decides (CommandPath).
   auto on_command = [this](const auto& m) {
-    Converted c = from_msg(m);
-    if (auto* why = std::get_if<std::string>(&c))
-      t_.commands.malformed(header_of(m), *why);  // e.g. an out-of-range enum: still exactly one reply
-    else
-      t_.commands.handle(std::get<OperatorCommand>(c), 0);
+    t_.commands.offer(m.operator_id(), [&]() -> std::variant<OperatorCommand, MalformedCommand> {
+      Converted c = from_msg(m);
+      if (auto* why = std::get_if<std::string>(&c))
+        return MalformedCommand{header_of(m), *why};  // e.g. an out-of-range enum: still exactly one reply
+      return std::get<OperatorCommand>(std::move(c));
+    });
   };
   reader<msg::SelectRobot_PubSubType>(dds::topic::kOpSelect, on_command);
   reader<msg::JoystickCommand_PubSubType>(dds::topic::kOpJoystick, on_command);

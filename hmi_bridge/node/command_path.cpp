@@ -1,5 +1,6 @@
 #include "hmi_bridge/node/command_path.h"
 
+#include <map>
 #include <utility>
 #include <variant>
 
@@ -18,7 +19,13 @@ CommandGateway::Options gateway_options(const Profile& p) {
   o.limits.max_command_bytes = static_cast<std::size_t>(p.hmi.max_command_bytes);
   o.limits.max_waypoints = static_cast<std::size_t>(p.hmi.max_waypoints_per_command);
   o.lockstep = p.sim.clock.mode == sim::ClockMode::kLockstep;
+  return o;
+}
+
+OperatorIntake::Options intake_options(const Profile& p) {
+  OperatorIntake::Options o;
   o.rate_limit = p.hmi.rate_limit;
+  o.lockstep = p.sim.clock.mode == sim::ClockMode::kLockstep;
   return o;
 }
 
@@ -37,30 +44,88 @@ CommandPath::CommandPath(const Profile& profile, dds::Participant& participant, 
       reply_writer_(participant, dds::topic::kOpReplies),
       interaction_writer_(participant, dds::topic::kInteractions),
       gateway_(gateway_options(profile)),
-      registry_(profile, participant, console) {
+      registry_(profile, participant, console),
+      intake_(intake_options(profile)) {
   for (const auto& id : profile.robot_ids()) knowledge_.robot_seen(id);
   // The mission's journal: restored, then republished for consoles (a new writer has no history).
   journal_ = open_bridge_journal(profile, gateway_, registry_.registry());
   for (const auto& [id, r] : registry_.registry().records()) registry_.publish_victim(id, knowledge_);
   publish_counts(gateway_.counter().snapshot(), clock_.now().time);
+  worker_ = std::thread([this] { run(); });
 }
 
-void CommandPath::handle(const OperatorCommand& c, std::uint64_t ws_client) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const auto clock = clock_.now();
-  execute(gateway_.handle(c, ws_client, knowledge_, registry_.registry(), registry_.decision_time(clock.time),
-                          Clock::now()),
-          clock);
+CommandPath::~CommandPath() {
+  {
+    std::lock_guard<std::mutex> lock(intake_mutex_);
+    stop_ = true;
+  }
+  work_.notify_one();
+  worker_.join();
 }
+
+void CommandPath::handle(const OperatorCommand& c, std::uint64_t ws_client) { push(IntakeItem{c, ws_client, {}}); }
 
 void CommandPath::malformed(const CommandHeader& h, const std::string& why) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  execute(gateway_.malformed(h, why, Clock::now()), clock_.now());
+  push(IntakeItem{MalformedCommand{h, why}, 0, {}});
+}
+
+// The delivering thread's whole share of a command: the rate limit and its operator's queue.
+void CommandPath::push(IntakeItem item) {
+  bool wake = false;
+  {
+    std::lock_guard<std::mutex> lock(intake_mutex_);
+    const bool had_work = intake_.has_work();
+    // A silent refusal only wakes an idle command thread (to count it), not once per refusal.
+    wake = intake_.push(std::move(item), Clock::now()) != OperatorIntake::Outcome::kRefusedSilently || !had_work;
+  }
+  if (wake) work_.notify_one();
+}
+
+void CommandPath::queue(IntakeItem item) {
+  {
+    std::lock_guard<std::mutex> lock(intake_mutex_);
+    intake_.queue(std::move(item));
+  }
+  work_.notify_one();
 }
 
 void CommandPath::verdict(const Reply& r) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  execute(gateway_.verdict(r, Clock::now()), clock_.now());
+  {
+    std::lock_guard<std::mutex> lock(intake_mutex_);
+    verdicts_.push_back(r);
+  }
+  work_.notify_one();
+}
+
+// The command thread: each round, the verdicts that came, then one message of each operator with
+// one waiting (OperatorIntake::round), decided under the lock and journaled once before any of
+// their actions goes out.
+void CommandPath::run() {
+  for (;;) {
+    std::vector<Reply> verdicts;
+    std::vector<IntakeItem> items;
+    std::map<std::string, std::uint64_t> silent;
+    {
+      std::unique_lock<std::mutex> lock(intake_mutex_);
+      work_.wait(lock, [&] { return stop_ || !verdicts_.empty() || intake_.has_work(); });
+      if (stop_) return;
+      verdicts.swap(verdicts_);
+      items = intake_.round();
+      silent = intake_.take_silent_refusals();
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto clock = clock_.now();
+    const auto now = Clock::now();
+    GatewayActions actions;
+    auto append = [&](GatewayActions a) {
+      for (auto& x : a) actions.push_back(std::move(x));
+    };
+    for (const Reply& v : verdicts) append(gateway_.verdict(v, now));
+    for (const IntakeItem& item : items)
+      append(gateway_.handle(item, knowledge_, registry_.registry(), registry_.decision_time(clock.time), now));
+    gateway_.refused_silently(silent);
+    execute(actions, clock);
+  }
 }
 
 void CommandPath::refuse_message(const std::string& operator_id) {

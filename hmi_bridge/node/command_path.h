@@ -4,16 +4,19 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "common/dds/endpoint.h"
 #include "hmi_bridge/core/bridge_journal.h"
 #include "hmi_bridge/core/command_gateway.h"
 #include "hmi_bridge/core/fleet_knowledge.h"
+#include "hmi_bridge/core/operator_intake.h"
 #include "hmi_bridge/core/periodic_schedule.h"
 #include "hmi_bridge/node/console_server.h"
 #include "hmi_bridge/node/registry_publisher.h"
@@ -23,23 +26,49 @@
 namespace usar::bridge {
 
 /// The operator commands' path through the bridge: every command, from DDS or a WebSocket
-/// client, goes to the CommandGateway, and this carries out what it returned (forward to a
-/// robot or the intervention service, publish a victim record, reply, count). It owns what the
-/// gateway decides with: the fleet knowledge (alerts, behaviours, victims) and the victim
-/// registry. Thread-safe: one lock guards all of it and is held while the actions go out (so
-/// replies leave in the gateway's order); under it only leaf locks are taken (SimClock,
+/// client, goes to the OperatorIntake (the per-operator rate limit and queues), and the command
+/// thread feeds the CommandGateway from it in rounds, one command of each waiting operator per
+/// round, and carries out what it returned (forward to a robot or the intervention service,
+/// publish a victim record, reply, count), journaling each round once before its actions go out.
+/// The threads that deliver commands and verdicts (DDS, WebSocket) only queue them: one
+/// operator's flood, and the journal's fdatasync, never hold up another operator's command on
+/// them. It owns what the gateway decides with: the fleet knowledge (alerts, behaviours,
+/// victims) and the victim registry. Thread-safe: `intake_mutex_` guards the intake and the
+/// verdicts waiting (a leaf lock); `mutex_` guards the rest and is held while the actions go out
+/// (so replies leave in the gateway's order); under it only leaf locks are taken (SimClock,
 /// ConsoleServer) and no other class of the bridge is called.
 class CommandPath {
  public:
   using Clock = std::chrono::steady_clock;
 
   CommandPath(const Profile& profile, dds::Participant& participant, const SimClock& clock, ConsoleServer& console);
+  /// Stops the command thread (what is still queued is dropped: the bridge is going down).
+  ~CommandPath();
+  CommandPath(const CommandPath&) = delete;
+  CommandPath& operator=(const CommandPath&) = delete;
 
-  /// A decoded operator command from WebSocket `ws_client` (0: DDS).
+  /// A decoded operator command from WebSocket `ws_client` (0: DDS): queued for the command thread.
   void handle(const OperatorCommand& c, std::uint64_t ws_client);
-  /// A command that did not decode: still exactly one reply.
+  /// A DDS operator command of `operator_id`: the rate limit first; `decode()` (returning the
+  /// OperatorCommand or the MalformedCommand) is called only for a message that is not refused
+  /// silently, so a flood's refused samples are never converted or validated.
+  template <class Decode>
+  void offer(const std::string& operator_id, Decode&& decode) {
+    OperatorIntake::Admission a;
+    {
+      std::lock_guard<std::mutex> lock(intake_mutex_);
+      const bool had_work = intake_.has_work();
+      a = intake_.admit(operator_id, Clock::now());
+      if (a.outcome == OperatorIntake::Outcome::kRefusedSilently) {
+        if (!had_work) work_.notify_one();  // only to count it; not once per refusal
+        return;
+      }
+    }
+    queue(IntakeItem{decode(), 0, std::move(a.refusal)});
+  }
+  /// A command that did not decode: still exactly one reply (queued as a command).
   void malformed(const CommandHeader& h, const std::string& why);
-  /// A robot's or the intervention service's verdict on a forwarded command.
+  /// A robot's or the intervention service's verdict on a forwarded command (queued; never dropped).
   void verdict(const Reply& r);
   /// A client message refused before it became a command: counted as a rejection of `operator_id`.
   void refuse_message(const std::string& operator_id);
@@ -74,6 +103,9 @@ class CommandPath {
   void publish_counts(const std::vector<InteractionCounter::Snapshot>& counts, SimTime t);
 
  private:
+  void push(IntakeItem item);   // admit, then queue
+  void queue(IntakeItem item);  // an admitted (or refused with a reply) message
+  void run();  // the command thread
   void execute(const GatewayActions& actions, SimClock::Now clock);  // caller holds mutex_
   void forward(const ForwardAction& f);
   void send_reply(const ReplyAction& a, SimClock::Now clock);  // caller holds mutex_
@@ -97,6 +129,13 @@ class CommandPath {
   RegistryPublisher registry_;
   std::unique_ptr<BridgeJournal> journal_;  ///< registry, counts, command ids (hmi.journal_path)
   std::uint64_t published_counts_version_ = 0;
+
+  std::mutex intake_mutex_;  ///< guards the four below (a leaf lock, never held while deciding)
+  OperatorIntake intake_;
+  std::vector<Reply> verdicts_;
+  bool stop_ = false;
+  std::condition_variable work_;
+  std::thread worker_;  ///< last: starts once everything above exists
 };
 
 }  // namespace usar::bridge

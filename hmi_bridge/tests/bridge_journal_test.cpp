@@ -15,14 +15,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// The gateway's options for these tests: the journal, not the per-operator rate
-// limit (rate_limiter_test), is under test, and a long mission here sends
-// thousands of commands within milliseconds of wall time.
-CommandGateway::Options without_rate_limit() {
-  CommandGateway::Options o;
-  o.rate_limit.enabled = false;
-  return o;
-}
+// The gateway's options for these tests. The per-operator rate limit is OperatorIntake's, in
+// front of the gateway (rate_limiter_test), so the gateway alone takes the thousands of commands a
+// long mission here sends within milliseconds of wall time.
+CommandGateway::Options without_rate_limit() { return CommandGateway::Options{}; }
 
 // One bridge's state and its journal at `path`, restored from what the file holds.
 struct Bridge {

@@ -120,16 +120,16 @@ TEST(OperatorRateLimiter, DisabledAdmitsEverything) {
   for (int i = 0; i < 1000; ++i) ASSERT_EQ(dut.admit("op", t0).verdict, Verdict::kAdmit);
 }
 
-// The gateway: the flood is refused before it costs anything (no forward, no tracked id), one
-// reply per window; another operator's waypoint still goes to its robot.
+// The intake in front of the gateway: the flood is refused before it costs anything (no
+// forward, no tracked id), one reply per window; another operator's waypoint still goes to its robot.
 class RateLimitedGatewayTest : public ::testing::Test {
  protected:
-  RateLimitedGatewayTest() : dut_(options(false)), registry_(0.5) {
+  RateLimitedGatewayTest() : dut_(CommandGateway::Options{}), intake_(options(false)), registry_(0.5) {
     knowledge_.robot_seen("robot_1");
     knowledge_.set_arena(20, 20);
   }
-  static CommandGateway::Options options(bool lockstep) {
-    CommandGateway::Options o;
+  static OperatorIntake::Options options(bool lockstep) {
+    OperatorIntake::Options o;
     o.lockstep = lockstep;
     o.rate_limit = limit(10.0, 5.0, 1.0);
     return o;
@@ -141,10 +141,21 @@ class RateLimitedGatewayTest : public ::testing::Test {
     w.points = {Vec2(3, 3)};
     return w;
   }
-  GatewayActions handle(CommandGateway& dut, const OperatorCommand& c, Clock::time_point t) {
-    return dut.handle(c, 0, knowledge_, registry_, SimTime::from_seconds(1), t);
+  // One message through the intake, then what it hands the gateway at once.
+  GatewayActions feed(CommandGateway& dut, OperatorIntake& intake, IntakeItem item, Clock::time_point t) {
+    intake.push(std::move(item), t);
+    GatewayActions out;
+    for (const IntakeItem& i : intake.round())
+      for (auto& a : dut.handle(i, knowledge_, registry_, SimTime::from_seconds(1), t)) out.push_back(std::move(a));
+    dut.refused_silently(intake.take_silent_refusals());
+    return out;
   }
+  GatewayActions handle(CommandGateway& dut, OperatorIntake& intake, const OperatorCommand& c, Clock::time_point t) {
+    return feed(dut, intake, IntakeItem{c, 0, {}}, t);
+  }
+  GatewayActions handle(const OperatorCommand& c, Clock::time_point t) { return handle(dut_, intake_, c, t); }
   CommandGateway dut_;
+  OperatorIntake intake_;
   FleetKnowledge knowledge_;
   VictimRegistry registry_;
   Clock::time_point t0_ = Clock::now();
@@ -155,7 +166,7 @@ TEST_F(RateLimitedGatewayTest, AFloodGetsOneRefusalPerWindowAndAnotherOperatorIs
   std::string reason;
   for (int i = 0; i < 5000; ++i) {  // 10,000 commands/s for 0.5 s
     const auto t = t0_ + std::chrono::microseconds(100 * i);
-    for (const auto& a : handle(dut_, waypoint("f" + std::to_string(i), "flood"), t)) {
+    for (const auto& a : handle(waypoint("f" + std::to_string(i), "flood"), t)) {
       forwarded += std::holds_alternative<ForwardAction>(a);
       if (const auto* r = std::get_if<ReplyAction>(&a)) {
         ++replies;
@@ -172,7 +183,7 @@ TEST_F(RateLimitedGatewayTest, AFloodGetsOneRefusalPerWindowAndAnotherOperatorIs
   for (const auto& snap : dut_.counter().snapshot())
     if (snap.operator_id == "flood") rejected = snap.rejected;
   EXPECT_EQ(rejected, 5000u - forwarded) << "every refusal is counted, answered or not";
-  const auto calm = handle(dut_, waypoint("c1", "calm"), t0_ + 500ms);
+  const auto calm = handle(waypoint("c1", "calm"), t0_ + 500ms);
   ASSERT_EQ(calm.size(), 1u);
   EXPECT_TRUE(std::holds_alternative<ForwardAction>(calm[0])) << "the other operator's waypoint goes to the robot";
 }
@@ -180,15 +191,17 @@ TEST_F(RateLimitedGatewayTest, AFloodGetsOneRefusalPerWindowAndAnotherOperatorIs
 TEST_F(RateLimitedGatewayTest, MalformedCommandsAreLimitedToo) {
   std::size_t replies = 0;
   for (int i = 0; i < 100; ++i)
-    replies += dut_.malformed({"m" + std::to_string(i), "flood", "robot_1"}, "bad enum", t0_).size();
+    replies +=
+        feed(dut_, intake_, IntakeItem{MalformedCommand{{"m" + std::to_string(i), "flood", "robot_1"}, "bad enum"}, 0, {}}, t0_)
+            .size();
   EXPECT_EQ(replies, 5u + 1u) << "the burst answered as malformed, then one rate-limit refusal";
 }
 
 TEST_F(RateLimitedGatewayTest, LockstepIsNeverRateLimited) {
-  CommandGateway lockstep(options(true));
+  OperatorIntake lockstep(options(true));
   std::size_t forwarded = 0;
   for (int i = 0; i < 100; ++i)
-    for (const auto& a : handle(lockstep, waypoint("l" + std::to_string(i), "trials"), t0_))
+    for (const auto& a : handle(dut_, lockstep, waypoint("l" + std::to_string(i), "trials"), t0_))
       forwarded += std::holds_alternative<ForwardAction>(a);
   EXPECT_EQ(forwarded, 100u) << "trials must not depend on the wall clock";
 }
