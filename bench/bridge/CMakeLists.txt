@@ -16,12 +16,11 @@ usar_warnings(flood)
 add_dependencies(flood usar_sim usar_controller usar_bridge)
 
 if(BUILD_TESTING)
-  # No starvation and bounded refusals, asserted; and calm's p99 within the bridge's 1-s reply
-  # timeout (hmi.reply_timeout_s): no calm command waits behind the flood until it times out
-  # (before the command thread 4 of 5 runs here exceeded it, 1.1-2.3 s; after, 86-313 ms at
-  # load 26-33). The 100-ms p99 is the bench's (timing on a shared CI machine is the machine's,
-  # see docs/operator-api.md "Rate limits").
-  usar_test(NAME bridge_flood_smoke COMMAND $<TARGET_FILE:flood> --seconds 3 --rate 10000 --max-p99-ms 1000
+  # No starvation (every calm command answered, none refused by the intake's rate limit or a full
+  # queue), bounded refusals and the flood's accepted commands within what the limit admits,
+  # asserted; the 100-ms p99 is the bench's (timing on a shared CI machine is the machine's, see
+  # docs/operator-api.md "Rate limits").
+  usar_test(NAME bridge_flood_smoke COMMAND $<TARGET_FILE:flood> --seconds 3 --rate 10000 --max-p99-ms 0
             DDS TIMEOUT 120 LABELS bench-smoke)
   usar_test(NAME bridge_load_smoke COMMAND $<TARGET_FILE:bridge_load> --robots 10 --clients 2 --seconds 2
             DDS TIMEOUT 120 LABELS bench-smoke)

@@ -11,8 +11,9 @@
 // clear, alternately) per 1/`--calm-hz` s as operator "calm" and times each reply (the
 // controller's verdict relayed by the bridge). Prints p50/p99/max of the calm replies, what the
 // flood got back (admitted, refused with a reply) and the bridge's CPU.
-// Exit 1 if a calm command was unanswered or refused by the rate limit (starved), if the flood
-// was never rate limited or got more than one refusal reply per report window, or if the p99
+// Exit 1 if a calm command was unanswered or refused by the rate limit or a full queue (starved),
+// if the flood was never rate limited, got more than one refusal reply per report window or more
+// commands accepted than the limit admits (burst + rate x duration), or if the p99
 // exceeds `--max-p99-ms` (0: not checked). Other refusals of calm commands (robot_1's verdict did
 // not come within hmi.reply_timeout_s on an overloaded machine) are counted and shown, not failed.
 #include <sys/resource.h>
@@ -23,6 +24,7 @@
 #include <cerrno>
 #include <cstring>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -68,6 +70,7 @@ struct Replies {
   std::map<std::string, std::pair<Clock::time_point, msg::CommandReply_>> calm;
   std::size_t flood_accepted = 0, flood_refused = 0, flood_rate_limited = 0;
   std::string flood_reason, flood_other_reason;
+  Clock::time_point flood_last_reply{};  ///< the bridge admitted nothing of the flood after this
 };
 
 msg::WaypointCommand_ waypoint(const std::string& id, const std::string& op, bool add) {
@@ -128,6 +131,7 @@ int main(int argc, char** argv) {
     if (r.operator_id() == "calm") {
       replies.calm.emplace(r.command_id(), std::make_pair(now, r));
     } else if (r.operator_id() == "flood") {
+      replies.flood_last_reply = now;
       if (r.status() == msg::REPLY_ACCEPTED) {
         ++replies.flood_accepted;
       } else {
@@ -219,7 +223,8 @@ int main(int argc, char** argv) {
       if (it->second.second.status() != msg::REPLY_ACCEPTED) {
         ++refused;
         refusal = it->second.second.reason();
-        if (refusal.rfind("rate limit:", 0) == 0) ++rate_limited;
+        // Refused by the intake (its rate limit, or its queue full, OperatorIntake): starved.
+        if (refusal.rfind("rate limit:", 0) == 0 || refusal.rfind("the bridge has ", 0) == 0) ++rate_limited;
       }
     }
     flood_accepted = replies.flood_accepted;
@@ -262,6 +267,21 @@ int main(int argc, char** argv) {
   }
   if (static_cast<double>(flood_rate_limited) > windows) {
     std::fprintf(stderr, "FAIL: %zu rate-limit refusals for %.0f report windows\n", flood_rate_limited, windows);
+    ok = false;
+  }
+  // What the limit can admit: the burst and the rate over the span in which the bridge took the
+  // flood's commands (it may still work through a backlog after the last write: until its last
+  // reply to the flood at the latest), +1 for rounding.
+  double admit_span = flood_wall;
+  {
+    std::lock_guard<std::mutex> l(replies.m);
+    if (replies.flood_last_reply > flood_start)
+      admit_span = std::max(admit_span, std::chrono::duration<double>(replies.flood_last_reply - flood_start).count());
+  }
+  const double admissible = profile.hmi.rate_limit.burst + profile.hmi.rate_limit.commands_per_s * admit_span + 1.0;
+  if (static_cast<double>(flood_accepted) > admissible) {
+    std::fprintf(stderr, "FAIL: %zu flood commands accepted, the rate limit admits at most %.0f\n", flood_accepted,
+                 admissible);
     ok = false;
   }
   if (flood_rate_limited == 0) {
