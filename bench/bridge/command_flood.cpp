@@ -118,7 +118,10 @@ int main(int argc, char** argv) {
   auto controller = start("usar_controller", {"--robots", "robot_1"}, domain, run_dir);
   auto bridge = start("usar_bridge", bridge_args, domain, run_dir);
 
-  const usar::Profile profile = usar::load_profile("default", {"dds.domain=" + std::to_string(domain)});
+  // The bridge's overrides too: the limits checked below are the ones the bridge runs with.
+  std::vector<std::string> overrides{"dds.domain=" + std::to_string(domain)};
+  overrides.insert(overrides.end(), sets.begin(), sets.end());
+  const usar::Profile profile = usar::load_profile("default", overrides);
   usar::dds::Participant calm_p(profile.dds, profile.qos, profile.time_scale(), "flood_calm_operator");
   usar::dds::Participant flood_p(profile.dds, profile.qos, profile.time_scale(), "flood_flooder");
   usar::dds::Writer<msg::WaypointCommand_PubSubType> calm_writer(calm_p, usar::dds::topic::kOpWaypoints);
@@ -279,7 +282,7 @@ int main(int argc, char** argv) {
       admit_span = std::max(admit_span, std::chrono::duration<double>(replies.flood_last_reply - flood_start).count());
   }
   const double admissible = profile.hmi.rate_limit.burst + profile.hmi.rate_limit.commands_per_s * admit_span + 1.0;
-  if (static_cast<double>(flood_accepted) > admissible) {
+  if (profile.hmi.rate_limit.enabled && static_cast<double>(flood_accepted) > admissible) {
     std::fprintf(stderr, "FAIL: %zu flood commands accepted, the rate limit admits at most %.0f\n", flood_accepted,
                  admissible);
     ok = false;
