@@ -16,8 +16,10 @@ usar_warnings(flood)
 add_dependencies(flood usar_sim usar_controller usar_bridge)
 
 if(BUILD_TESTING)
-  # No starvation and bounded refusals, asserted; the 100-ms p99 is the bench's (timing on a
-  # shared CI machine is the machine's, see docs/operator-api.md "Rate limits").
+  # No starvation (every calm command answered, none refused by the intake's rate limit or a full
+  # queue), bounded refusals and the flood's accepted commands within what the limit admits,
+  # asserted; the 100-ms p99 is the bench's (timing on a shared CI machine is the machine's, see
+  # docs/operator-api.md "Rate limits").
   usar_test(NAME bridge_flood_smoke COMMAND $<TARGET_FILE:flood> --seconds 3 --rate 10000 --max-p99-ms 0
             DDS TIMEOUT 120 LABELS bench-smoke)
   usar_test(NAME bridge_load_smoke COMMAND $<TARGET_FILE:bridge_load> --robots 10 --clients 2 --seconds 2
