@@ -3,7 +3,7 @@
 usar_core_library(sim_core
   SOURCES core/world.cpp core/box_geometry.cpp core/generator.cpp core/physics.cpp core/grid_rays.cpp
           core/bullet_rays.cpp core/ray_caster.cpp core/sensors.cpp core/odometry.cpp core/simulation.cpp core/coverage.cpp
-          core/difficulty.cpp core/trial_selection.cpp core/loop_probe.cpp core/command_intake.cpp
+          core/difficulty.cpp core/trial_selection.cpp core/loop_probe.cpp core/command_intake.cpp core/tick_output.cpp
   DEPENDS usar_common_core ${BULLET_LIBRARIES})
 target_include_directories(sim_core SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS})
 
@@ -26,7 +26,7 @@ add_executable(usar_worldgen tools/usar_worldgen.cpp)
 target_link_libraries(usar_worldgen PRIVATE sim_render sim_config usar_profile)
 usar_warnings(usar_worldgen)
 
-add_library(sim_node STATIC node/sim_node.cpp node/sim_convert.cpp node/ros2_streams.cpp)
+add_library(sim_node STATIC node/sim_node.cpp node/sim_convert.cpp node/ros2_streams.cpp node/state_streams.cpp)
 target_link_libraries(sim_node PUBLIC sim_core sim_config usar_node usar_dds usar_lockstep_node)
 usar_warnings(sim_node)
 
@@ -77,6 +77,7 @@ if(BUILD_TESTING)
   usar_gtest(sim_difficulty_test SOURCES tests/difficulty_test.cpp LINK sim_core)
   usar_gtest(sim_partition_guard_test SOURCES tests/partition_guard_test.cpp LINK sim_core)
   usar_gtest(sim_command_intake_test SOURCES tests/command_intake_test.cpp LINK sim_core)
+  usar_gtest(sim_tick_output_test SOURCES tests/tick_output_test.cpp LINK sim_core)
 endif()
 
 if(BUILD_TESTING)

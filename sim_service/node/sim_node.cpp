@@ -23,10 +23,11 @@
 #include "system/node/node_main.h"
 #include "sim_service/config/world_yaml.h"
 #include "sim_service/core/command_intake.h"
-#include "sim_service/core/publish_rate.h"
 #include "sim_service/core/simulation.h"
+#include "sim_service/core/tick_output.h"
 #include "sim_service/node/ros2_streams.h"
 #include "sim_service/node/sim_convert.h"
+#include "sim_service/node/state_streams.h"
 
 namespace usar::sim {
 
@@ -45,10 +46,9 @@ struct SimNode::Impl {
   // writer matched it (the lockstep start waits for the latter) still gets every tick from the first.
   dds::Writer<msg::GroundTruthRobot_PubSubType> truth_writer{participant, dds::topic::kTruthRobots};
   dds::Writer<msg::SensorFrame_PubSubType> sensor_writer{participant, dds::topic::kSensors};
-  dds::Writer<msg::SimRobotState_PubSubType> state_writer{participant, dds::topic::kSimRobotState};
-  /// sim.publish.robot_states batch or both (real time): every tick's states in one sample.
-  std::unique_ptr<dds::Writer<msg::SimRobotStates_PubSubType>> states_writer;
-  const bool states_per_robot = sim::states_per_robot(profile.sim);
+  /// What each tick's output carries (the clock, which states on which stream): the core decides.
+  TickOutput output{profile.sim, sim.robot_count()};
+  StateStreams states{participant, output.batched()};  ///< actuator states, where `output` routes them
   using CommandReader = dds::Reader<msg::VelocityCommand_PubSubType>;
   std::unique_ptr<CommandReader> cmd_reader;  ///< default profile: every robot's commands
   /// Secure profile: one reader per robot, in that robot's partition (docs/security.md).
@@ -68,14 +68,11 @@ struct SimNode::Impl {
   std::unique_ptr<lockstep::node::ReadyReader> ready_reader;  ///< lockstep_operators > 0
   std::uint64_t lockstep_timeouts = 0;
   std::uint64_t operator_timeouts = 0;  ///< of lockstep_timeouts, those of an operator
-  PublishRate publish_rate{profile.sim.publish, sim.robot_count()};  ///< clock and actuator states (sim.publish)
   std::atomic<bool> stopping{false};
 
   // Reused message buffers (no allocation in steady state beyond DDS's own).
   Perception perception;
   msg::SensorFrame_ frame;
-  msg::SimRobotState_ state_msg;
-  StateBatch state_batch{"usar_sim"};
   msg::GroundTruthRobot_ truth_msg;
   msg::SimClock_ clock_msg;
   std::vector<Pose2D> perceived_poses;
@@ -89,8 +86,6 @@ struct SimNode::Impl {
         intake(sim.robot_count(), !loop_probe_csv.empty()),
         barrier(sim.robot_count()) {
     batch.reserve(1024);
-    if (states_batched(p.sim))
-      states_writer = std::make_unique<dds::Writer<msg::SimRobotStates_PubSubType>>(participant, dds::topic::kSimRobotStates);
     perceived_poses.resize(sim.robot_count());
     CommandReader::Options opts;
     opts.on_deadline_missed = [this](const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& st) {
@@ -168,7 +163,7 @@ struct SimNode::Impl {
   // a lapse is visible before the sim-time rule (command_timeout_s) stops the robot.
   void report_deadline_misses(std::vector<int>& notes) {
     if (notes.empty()) return;
-    state_batch.begin(sim.tick());
+    states.begin(sim.tick());
     for (const int i : notes) {
       const auto r = static_cast<std::size_t>(i);
       sim.note_deadline_missed(r);
@@ -177,23 +172,10 @@ struct SimNode::Impl {
         log::warn("sim") << sim.robot_id(r) << ": velocity commands missed their DDS deadline (" << a.deadline_misses
                          << " time(s)); a safe stop follows " << format_number(profile.sim.command_timeout_s)
                          << " s of sim time after the last command";
-      write_state(r, sim.tick());
+      states.write(output.lapse(), sim.robot_id(r), sim.tick(), sim.now(), a);
     }
-    flush_states();
+    states.flush();
     notes.clear();
-  }
-
-  // A robot's actuator state: on the per-robot topic at once, and/or into this tick's batch
-  // (written by flush_states), as sim.publish.robot_states says.
-  void write_state(std::size_t r, Tick tick) {
-    if (states_per_robot) {
-      fill_state(sim.robot_id(r), tick, sim.now(), sim.actuator(r), state_msg);
-      state_writer.write(state_msg);
-    }
-    if (states_writer) state_batch.add(sim.robot_id(r), tick, sim.now(), sim.actuator(r));
-  }
-  void flush_states() {
-    if (states_writer && !state_batch.empty()) states_writer->write(state_batch.sample());
   }
 
   void publish_world() {
@@ -203,7 +185,7 @@ struct SimNode::Impl {
 
   void publish_tick(double achieved_rate) {
     const Tick tick = sim.tick();
-    state_batch.begin(tick);
+    states.begin(tick);
     for (std::size_t i = 0; i < sim.robot_count(); ++i) {
       sim.perceive(i, perception);
       perceived_poses[i] = perception.pose;
@@ -213,13 +195,13 @@ struct SimNode::Impl {
         intake.frame_written(i, tick, Clock::now());
       }
       sensor_writer.write(frame);
-      if (publish_rate.state_due(i, tick, sim.actuator(i))) write_state(i, tick);
+      states.write(output.state(i, tick, sim.actuator(i)), sim.robot_id(i), tick, sim.now(), sim.actuator(i));
       fill_truth(sim.robot_id(i), tick, sim.truth(i), truth_msg);
       truth_writer.write(truth_msg);
       if (ros2) ros2->write_robot(i, perception);
     }
-    flush_states();
-    if (publish_rate.clock_due(tick, lockstep_timeouts)) {
+    states.flush();
+    if (output.clock(tick, lockstep_timeouts)) {
       fill_clock(tick, sim.now(), profile, achieved_rate, lockstep_timeouts, run_id, clock_msg);
       clock_writer.write(clock_msg);
     }
@@ -383,8 +365,7 @@ struct SimNode::Impl {
     if (finished) {
       const eprosima::fastrtps::Duration_t grace(1, 500000000);
       truth_writer.native()->wait_for_acknowledgments(grace);
-      state_writer.native()->wait_for_acknowledgments(grace);
-      if (states_writer) states_writer->native()->wait_for_acknowledgments(grace);
+      states.wait_for_acknowledgments(grace);
     }
     if (!loop_probe_csv.empty()) write_loop_probe();
     std::uint64_t refused = 0, unknown = 0;
