@@ -49,7 +49,7 @@ Json ids_json(const CommandLedger& ledger, KeyIt from, KeyIt to, bool answered_f
     if (answered_flag && e != nullptr && e->answered && !e->verdict) id.push_back(1);
     ids.push_back(std::move(id));
   }
-  return Json{{"v", 1}, {"seq", 0}, {"kind", "commands"}, {"ids", std::move(ids)}};
+  return Json{{"v", 1}, {"seq", 0}, {"kind", "commands"}, {"digests", kCommandDigestVersion}, {"ids", std::move(ids)}};
 }
 
 // The verdicts of the ids in [from, to) that are answered (`only_kept`: those whose verdict is kept).
@@ -68,14 +68,17 @@ Json verdicts_json(const CommandLedger& ledger, KeyIt from, KeyIt to, bool only_
   return Json{{"v", 1}, {"seq", 0}, {"kind", "verdicts"}, {"replies", std::move(replies)}};
 }
 
-// The ids (oldest first) and the verdicts (merged into the newest record of their id).
+// The ids (oldest first) and the verdicts (merged into the newest record of their id). Digests
+// of another version than this build's (records without "digests": version 1) restore as
+// unknown: the id is still known, a re-send of it a replay.
 void decode_commands(const Json& j, std::vector<CommandLedger::Entry>& entries,
                      std::map<CommandLedger::Key, std::size_t>& index) {
+  const bool digests_current = j.value("digests", 1) == kCommandDigestVersion;
   for (const Json& id : j.at("ids")) {
     CommandLedger::Entry e;
     e.operator_id = id.at(0).get<std::string>();
     e.command_id = id.at(1).get<std::string>();
-    if (id.size() > 2) e.digest = id.at(2).get<std::string>();
+    if (id.size() > 2 && digests_current) e.digest = id.at(2).get<std::string>();
     e.answered = id.size() > 3 && id.at(3).get<int>() == 1;
     index[{e.operator_id, e.command_id}] = entries.size();
     entries.push_back(std::move(e));

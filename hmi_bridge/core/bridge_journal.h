@@ -23,8 +23,9 @@ namespace usar::bridge {
 //   {"v":1,"seq":N,"kind":"victim","id":3,"x":..,"y":..,"label":"real","label_source":"operator",
 //    "labelled_by":"alice","first_seen_by":"robot_2","first_seen_ns":..,"labelled_at_ns":..,"sightings":7}
 //   {"v":1,"seq":N,"kind":"counts","operator":"alice","rejected":1,"entries":[["robot_1","waypoint",4],...]}
-//   {"v":1,"seq":N,"kind":"commands","ids":[["alice","cmd-17","3f09c1d2aa41e0b7"],...]}
-//       (admitted ids, oldest first, with their command's digest; a 4th element 1: answered, its
+//   {"v":1,"seq":N,"kind":"commands","digests":2,"ids":[["alice","cmd-17","3f09c1d2aa41e0b7"],...]}
+//       (admitted ids, oldest first, with their command's digest of version "digests"
+//       (kCommandDigestVersion; absent: 1, restored as unknown); a 4th element 1: answered, its
 //       verdict no longer kept; journals from before digests hold [operator, id])
 //   {"v":1,"seq":N,"kind":"verdicts","replies":[["alice","cmd-17",true,"waypoint","robot_2","",""],...]}
 //       (the replies the ids got: operator, id, accepted, kind, robot, reason, detail; [operator,

@@ -2,84 +2,21 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/core/overloaded.h"
+#include "hmi_bridge/core/json_commands.h"
 #include "hmi_bridge/core/operator_auth.h"
 
 namespace usar::bridge {
 
-namespace {
-
-// nlohmann::json, not the journal's ordered_json: objects sorted by key, one text per command.
-using SortedJson = nlohmann::json;
-
-SortedJson header_json(const CommandHeader& h, const char* kind) {
-  return SortedJson{{"kind", kind}, {"operator", h.operator_id}, {"robot", h.robot_id}};
-}
-
-}  // namespace
-
 std::string command_digest(const OperatorCommand& c) {
-  const SortedJson canonical = std::visit(
-      Overloaded{
-          [](const SelectCommand& x) { return header_json(x.h, "select"); },
-          [](const JoystickCommand& x) {
-            SortedJson j = header_json(x.h, "joystick");
-            j["forward"] = x.forward;
-            j["left"] = x.left;
-            j["released"] = x.released;
-            return j;
-          },
-          [](const WaypointCommand& x) {
-            SortedJson j = header_json(x.h, "waypoint");
-            SortedJson pts = SortedJson::array();
-            for (const Vec2& p : x.points) pts.push_back(SortedJson::array({p.x(), p.y()}));
-            j["action"] = static_cast<int>(x.action);
-            j["points"] = std::move(pts);
-            j["gain"] = x.gain;
-            return j;
-          },
-          [](const BehaviourCommand& x) {
-            SortedJson j = header_json(x.h, "behaviour");
-            j["action"] = static_cast<int>(x.action);
-            j["behaviour"] = x.behaviour;
-            j["schema"] = x.schema;
-            j["schema_type"] = x.schema_type;
-            j["param"] = x.param;
-            j["value"] = x.value;
-            j["document"] = x.document;
-            return j;
-          },
-          [](const ModeCommand& x) {
-            SortedJson j = header_json(x.h, "mode");
-            j["action"] = static_cast<int>(x.action);
-            j["mode"] = static_cast<int>(x.mode);
-            j["autonomy_weight"] = x.autonomy_weight;
-            j["override_on"] = x.override_on;
-            return j;
-          },
-          [](const EstopCommand& x) {
-            SortedJson j = header_json(x.h, "estop");
-            j["engage"] = x.engage;
-            return j;
-          },
-          [](const LabelCommand& x) {
-            SortedJson j = header_json(x.h, "label");
-            j["victim_id"] = x.victim_id;
-            j["label"] = static_cast<int>(x.label);
-            return j;
-          },
-          [](const AlertCommand& x) {
-            SortedJson j = header_json(x.h, "alert");
-            j["alert_id"] = x.alert_id;
-            j["acknowledge"] = x.acknowledge;
-            j["note"] = x.note;
-            return j;
-          }},
-      c);
-  // The sorted JSON as CBOR (RFC 8949): keys in order, doubles exact (NaN and Inf too, refused later
-  // by validation), strings as their bytes. dump() would throw on a string that is not UTF-8 (a
+  // The command's canonical JSON (json_commands: every IDL field; nlohmann::json, not the
+  // journal's ordered_json, so objects are sorted by key), its id left out, its kind added.
+  nlohmann::json canonical = operator_command_json(c);
+  canonical.erase("command_id");
+  canonical["kind"] = kind_name(kind_of(c));
+  // As CBOR (RFC 8949): keys in order, doubles exact (NaN and Inf too, refused later by
+  // validation), strings as their bytes. dump() would throw on a string that is not UTF-8 (a
   // CDR client may send one; found by fuzz_operator_cdr): here it has its own digest like any other.
-  const std::vector<std::uint8_t> bytes = SortedJson::to_cbor(canonical);
+  const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(canonical);
   return format_token_digest(token_digest(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size())))
       .substr(0, 16);
 }

@@ -13,10 +13,17 @@
 
 namespace usar::bridge {
 
-/// 16 lower-case hex digits: the first 64 bits of the SHA-256 of `c`'s canonical JSON without
-/// its command id (kind, operator, robot and every field). The same command decoded from DDS or
-/// from a WebSocket message has the same digest.
+/// 16 lower-case hex digits: the first 64 bits of the SHA-256 of the CBOR of `c`'s canonical
+/// JSON (operator_command_json(): every field of its IDL struct; keys sorted) without its command
+/// id, with its kind. The same command decoded from DDS or from a WebSocket message has the same
+/// digest; a field added to the IDL and the JSON form is part of it.
 std::string command_digest(const OperatorCommand& c);
+
+/// The version of command_digest() the bridge journal's "commands" records name ("digests"): 2
+/// since the digest is taken over operator_command_json(); records without one hold version 1
+/// digests (a hand-written form), which this build cannot compute again: their ids restore with
+/// an unknown digest (a re-send is a replay whatever its content, as before digests).
+inline constexpr int kCommandDigestVersion = 2;
 
 /// The operator API's idempotency keys (docs/operator-api.md, "Command ids"): which
 /// (operator, command id) pairs the bridge remembers, the digest of the command each names, and

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "common/core/overloaded.h"
 #include "common/core/params.h"
 
 namespace usar::bridge {
@@ -11,6 +12,65 @@ namespace usar::bridge {
 using nlohmann::json;
 
 namespace {
+
+// Each enum's IDL names, in IDL order (a number names the entry at that index): the parser and
+// the writer use the same table.
+template <class E>
+using Names = std::vector<std::pair<std::string, E>>;
+
+const Names<WaypointAction>& waypoint_actions() {
+  static const Names<WaypointAction> n{{"WAYPOINT_ADD", WaypointAction::kAdd},
+                                       {"WAYPOINT_CLEAR", WaypointAction::kClear},
+                                       {"WAYPOINT_SET_GAIN", WaypointAction::kSetGain}};
+  return n;
+}
+const Names<BehaviourAction>& behaviour_actions() {
+  static const Names<BehaviourAction> n{{"BEHAVIOUR_SWITCH", BehaviourAction::kSwitch},
+                                        {"BEHAVIOUR_ADD", BehaviourAction::kAdd},
+                                        {"BEHAVIOUR_REMOVE", BehaviourAction::kRemove},
+                                        {"BEHAVIOUR_ADD_SCHEMA", BehaviourAction::kAddSchema},
+                                        {"BEHAVIOUR_REMOVE_SCHEMA", BehaviourAction::kRemoveSchema},
+                                        {"BEHAVIOUR_SET_PARAM", BehaviourAction::kSetParam},
+                                        {"BEHAVIOUR_SAVE", BehaviourAction::kSave},
+                                        {"BEHAVIOUR_LOAD", BehaviourAction::kLoad}};
+  return n;
+}
+const Names<ModeAction>& mode_actions() {
+  static const Names<ModeAction> n{{"MODE_ACTION_SET_MODE", ModeAction::kSetMode},
+                                   {"MODE_ACTION_SET_WEIGHT", ModeAction::kSetWeight},
+                                   {"MODE_ACTION_SET_OVERRIDE", ModeAction::kSetOverride}};
+  return n;
+}
+const Names<controller::Mode>& modes() {
+  static const Names<controller::Mode> n{{"MODE_AUTONOMOUS", controller::Mode::kAutonomous},
+                                         {"MODE_TELEOPERATED", controller::Mode::kTeleoperated},
+                                         {"MODE_WEIGHTED", controller::Mode::kWeighted},
+                                         {"MODE_BEHAVIOUR_SWITCHING", controller::Mode::kBehaviourSwitching},
+                                         {"MODE_BEHAVIOUR_WEIGHTING", controller::Mode::kBehaviourWeighting}};
+  return n;
+}
+const Names<bool>& stop_actions() {  // EstopCommand::engage
+  static const Names<bool> n{{"STOP_ENGAGE", true}, {"STOP_RELEASE", false}};
+  return n;
+}
+const Names<VictimLabel>& victim_labels() {
+  static const Names<VictimLabel> n{{"LABEL_UNKNOWN", VictimLabel::kUnknown},
+                                    {"LABEL_REAL", VictimLabel::kReal},
+                                    {"LABEL_NEGATIVE", VictimLabel::kNegative}};
+  return n;
+}
+const Names<bool>& alert_actions() {  // AlertCommand::acknowledge
+  static const Names<bool> n{{"ALERT_ACKNOWLEDGE", true}, {"ALERT_RESOLVE", false}};
+  return n;
+}
+
+// `e`'s IDL name; a value the table does not have (a malformed CDR enum) as its number.
+template <class E>
+json name_of(const Names<E>& names, E e) {
+  for (const auto& [n, v] : names)
+    if (v == e) return n;
+  return static_cast<std::int64_t>(e);
+}
 
 struct Reader {
   const json& j;
@@ -132,11 +192,7 @@ JsonCommand parse_operator_json(CommandKind kind, std::string_view text) {
   if (kind == CommandKind::kWaypoints) {
     WaypointCommand c;
     r.header(c.h);
-    r.enumeration<WaypointAction>("action", c.action,
-                                  {{"WAYPOINT_ADD", WaypointAction::kAdd},
-                                   {"WAYPOINT_CLEAR", WaypointAction::kClear},
-                                   {"WAYPOINT_SET_GAIN", WaypointAction::kSetGain}},
-                                  "WAYPOINT_");
+    r.enumeration("action", c.action, waypoint_actions(), "WAYPOINT_");
     r.num("gain", c.gain);
     r.allowed.insert("points");
     if (r.ok() && j.contains("points")) {
@@ -153,16 +209,7 @@ JsonCommand parse_operator_json(CommandKind kind, std::string_view text) {
   if (kind == CommandKind::kBehaviour) {
     BehaviourCommand c;
     r.header(c.h);
-    r.enumeration<BehaviourAction>("action", c.action,
-                                   {{"BEHAVIOUR_SWITCH", BehaviourAction::kSwitch},
-                                    {"BEHAVIOUR_ADD", BehaviourAction::kAdd},
-                                    {"BEHAVIOUR_REMOVE", BehaviourAction::kRemove},
-                                    {"BEHAVIOUR_ADD_SCHEMA", BehaviourAction::kAddSchema},
-                                    {"BEHAVIOUR_REMOVE_SCHEMA", BehaviourAction::kRemoveSchema},
-                                    {"BEHAVIOUR_SET_PARAM", BehaviourAction::kSetParam},
-                                    {"BEHAVIOUR_SAVE", BehaviourAction::kSave},
-                                    {"BEHAVIOUR_LOAD", BehaviourAction::kLoad}},
-                                   "BEHAVIOUR_");
+    r.enumeration("action", c.action, behaviour_actions(), "BEHAVIOUR_");
     r.str("behaviour", c.behaviour);
     r.str("schema", c.schema);
     r.str("schema_type", c.schema_type);
@@ -174,18 +221,8 @@ JsonCommand parse_operator_json(CommandKind kind, std::string_view text) {
   if (kind == CommandKind::kMode) {
     ModeCommand c;
     r.header(c.h);
-    r.enumeration<ModeAction>("action", c.action,
-                              {{"MODE_ACTION_SET_MODE", ModeAction::kSetMode},
-                               {"MODE_ACTION_SET_WEIGHT", ModeAction::kSetWeight},
-                               {"MODE_ACTION_SET_OVERRIDE", ModeAction::kSetOverride}},
-                              "MODE_ACTION_");
-    r.enumeration<controller::Mode>("mode", c.mode,
-                                    {{"MODE_AUTONOMOUS", controller::Mode::kAutonomous},
-                                     {"MODE_TELEOPERATED", controller::Mode::kTeleoperated},
-                                     {"MODE_WEIGHTED", controller::Mode::kWeighted},
-                                     {"MODE_BEHAVIOUR_SWITCHING", controller::Mode::kBehaviourSwitching},
-                                     {"MODE_BEHAVIOUR_WEIGHTING", controller::Mode::kBehaviourWeighting}},
-                                    "MODE_");
+    r.enumeration("action", c.action, mode_actions(), "MODE_ACTION_");
+    r.enumeration("mode", c.mode, modes(), "MODE_");
     r.num("autonomy_weight", c.autonomy_weight);
     r.boolean("override_on", c.override_on);
     return finish(r, std::move(c));
@@ -193,33 +230,86 @@ JsonCommand parse_operator_json(CommandKind kind, std::string_view text) {
   if (kind == CommandKind::kEstop) {
     EstopCommand c;
     r.header(c.h);
-    bool engage = true;
-    enum class A { kEngage, kRelease } a = A::kEngage;
-    r.enumeration<A>("action", a, {{"STOP_ENGAGE", A::kEngage}, {"STOP_RELEASE", A::kRelease}}, "STOP_");
-    engage = a == A::kEngage;
-    c.engage = engage;
+    r.enumeration("action", c.engage, stop_actions(), "STOP_");
     return finish(r, std::move(c));
   }
   if (kind == CommandKind::kLabel) {
     LabelCommand c;
     r.header(c.h, false);
     r.unsigned_int("victim_id", c.victim_id);
-    r.enumeration<VictimLabel>("label", c.label,
-                               {{"LABEL_UNKNOWN", VictimLabel::kUnknown},
-                                {"LABEL_REAL", VictimLabel::kReal},
-                                {"LABEL_NEGATIVE", VictimLabel::kNegative}},
-                               "LABEL_");
+    r.enumeration("label", c.label, victim_labels(), "LABEL_");
     return finish(r, std::move(c));
   }
   // alert
   AlertCommand c;
   r.header(c.h, false);
   r.unsigned_int("alert_id", c.alert_id);
-  enum class A { kAck, kResolve } a = A::kAck;
-  r.enumeration<A>("action", a, {{"ALERT_ACKNOWLEDGE", A::kAck}, {"ALERT_RESOLVE", A::kResolve}}, "ALERT_");
-  c.acknowledge = a == A::kAck;
+  r.enumeration("action", c.acknowledge, alert_actions(), "ALERT_");
   r.str("note", c.note);
   return finish(r, std::move(c));
+}
+
+nlohmann::json operator_command_json(const OperatorCommand& c) {
+  const auto head = [](const CommandHeader& h, bool robot = true) {
+    json j{{"command_id", h.command_id}, {"operator_id", h.operator_id}};
+    if (robot) j["robot_id"] = h.robot_id;
+    return j;
+  };
+  return std::visit(
+      Overloaded{[&](const SelectCommand& x) { return head(x.h); },
+                 [&](const JoystickCommand& x) {
+                   json j = head(x.h);
+                   j["forward"] = x.forward;
+                   j["left"] = x.left;
+                   j["released"] = x.released;
+                   return j;
+                 },
+                 [&](const WaypointCommand& x) {
+                   json j = head(x.h);
+                   j["action"] = name_of(waypoint_actions(), x.action);
+                   j["points"] = json::array();
+                   for (const Vec2& p : x.points) j["points"].push_back({{"x", p.x()}, {"y", p.y()}});
+                   j["gain"] = x.gain;
+                   return j;
+                 },
+                 [&](const BehaviourCommand& x) {
+                   json j = head(x.h);
+                   j["action"] = name_of(behaviour_actions(), x.action);
+                   j["behaviour"] = x.behaviour;
+                   j["schema"] = x.schema;
+                   j["schema_type"] = x.schema_type;
+                   j["param"] = x.param;
+                   j["value"] = x.value;
+                   j["document"] = x.document;
+                   return j;
+                 },
+                 [&](const ModeCommand& x) {
+                   json j = head(x.h);
+                   j["action"] = name_of(mode_actions(), x.action);
+                   j["mode"] = name_of(modes(), x.mode);
+                   j["autonomy_weight"] = x.autonomy_weight;
+                   j["override_on"] = x.override_on;
+                   return j;
+                 },
+                 [&](const EstopCommand& x) {
+                   json j = head(x.h);
+                   j["action"] = name_of(stop_actions(), x.engage);
+                   return j;
+                 },
+                 [&](const LabelCommand& x) {
+                   json j = head(x.h, false);
+                   j["victim_id"] = x.victim_id;
+                   j["label"] = name_of(victim_labels(), x.label);
+                   return j;
+                 },
+                 [&](const AlertCommand& x) {
+                   json j = head(x.h, false);
+                   j["alert_id"] = x.alert_id;
+                   j["action"] = name_of(alert_actions(), x.acknowledge);
+                   j["note"] = x.note;
+                   return j;
+                 }},
+      c);
 }
 
 std::string robot_of_topic(std::string_view t, std::string_view leaf) {

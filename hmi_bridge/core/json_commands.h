@@ -1,5 +1,6 @@
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -21,6 +22,11 @@ using JsonCommand = std::variant<OperatorCommand, JsonCommandError>;
 /// unknown enum values are refused with the reason. (The node maps each
 /// operator topic to its kind.)
 JsonCommand parse_operator_json(CommandKind kind, std::string_view json);
+
+/// `c` as the JSON object parse_operator_json(kind_of(c), ...) reads back into the same command:
+/// every field of its IDL struct by its IDL name, enums by their IDL names (a value without one,
+/// as its number). The canonical form of a command (command_digest() hashes it).
+nlohmann::json operator_command_json(const OperatorCommand& c);
 
 /// A geometry_msgs/Twist in JSON (e.g. from Foxglove's Teleop panel) as the
 /// joystick of the robot in `h` (twist_to_joystick()).

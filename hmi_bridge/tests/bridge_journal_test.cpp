@@ -5,6 +5,8 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <sstream>
 
 #include "hmi_bridge/core/bridge_journal.h"
 #include "hmi_bridge/core/command_gateway.h"
@@ -293,6 +295,85 @@ TEST(BridgeJournal, EachOperatorsNewestVerdictsSurviveARestartOlderAnsweredIdsAr
             std::string::npos) << forgotten[0].reason;
   EXPECT_TRUE(r.command(select(0, "bob"))[0].accepted) << "bob's verdict is his own";
   EXPECT_EQ(r.gateway.controlled_robot(), "") << "no replay selected a robot (a restart selects none)";
+}
+
+// A journal written before command digests were versioned (f39fa8e, by the bridge of that commit:
+// version-1 digests, over a hand-written form, in "commands" records without "digests"). After
+// the update its ids are still known: a re-send of each gets the verdict it got, not applied again.
+// Their digests cannot be computed again, so they restore as unknown; new ids get version 2.
+constexpr const char* kVersion1Journal = R"(57013b8b {"v":1,"seq":1,"mission":"m1-test"}
+bc876ccd {"v":1,"seq":2,"kind":"commands","ids":[["alice","w-1","48756264ddd23112"]]}
+5a74bb02 {"v":1,"seq":3,"kind":"commands","ids":[["alice","w-2","9e0e63078fc0ee14"]]}
+49a6e163 {"v":1,"seq":4,"kind":"commands","ids":[["alice","m-1","8f20d4f1ab0c847c"]]}
+a0c94f21 {"v":1,"seq":5,"kind":"counts","operator":"alice","rejected":0,"entries":[["robot_2","waypoint_add",1]]}
+bee3d31e {"v":1,"seq":6,"kind":"verdicts","replies":[["alice","w-1",true,"waypoint","robot_2","",""]]}
+bc1968af {"v":1,"seq":7,"kind":"counts","operator":"alice","rejected":1,"entries":[["robot_2","waypoint_add",1]]}
+e100d996 {"v":1,"seq":8,"kind":"verdicts","replies":[["alice","w-2",false,"waypoint","robot_2","no path",""]]}
+a063293a {"v":1,"seq":9,"kind":"counts","operator":"alice","rejected":1,"entries":[["robot_1","weight_set",1],["robot_2","waypoint_add",1]]}
+91b391ab {"v":1,"seq":10,"kind":"verdicts","replies":[["alice","m-1",true,"mode","robot_1","",""]]}
+)";
+
+TEST(BridgeJournal, AJournalWithVersion1DigestsStillRecognisesItsIdsAfterTheUpdate) {
+  usar::testing::TempDir dir("usar_bridge_journal");
+  const std::string path = (dir / "bridge.journal").string();
+  std::ofstream(path) << kVersion1Journal;
+  const OperatorCommand w1 = WaypointCommand{{"w-1", "alice", "robot_2"}, WaypointAction::kAdd, {Vec2(3, 3)}, 0};
+  const OperatorCommand w2 = WaypointCommand{{"w-2", "alice", "robot_2"}, WaypointAction::kAdd, {Vec2(4, 4)}, 0};
+  const OperatorCommand m1 =
+      ModeCommand{{"m-1", "alice", "robot_1"}, ModeAction::kSetWeight, controller::Mode::kWeighted, 0.7, false};
+  {
+    Bridge r(path);
+    EXPECT_TRUE(r.replay.problems.empty()) << r.replay.problems.front();
+    ASSERT_EQ(r.replay.state.command_ids.size(), 3u);
+    for (const auto& e : r.replay.state.command_ids) EXPECT_EQ(e.digest, "") << e.command_id << ": version 1, unknown";
+    const auto a = r.command(w1);
+    ASSERT_EQ(a.size(), 1u) << "answered at once, not forwarded again";
+    EXPECT_TRUE(a[0].accepted);
+    EXPECT_TRUE(is_replay(a[0]));
+    EXPECT_EQ(r.command(w2).at(0).reason, "replay: no path");
+    EXPECT_TRUE(is_replay(r.command(m1).at(0)));
+    EXPECT_EQ(r.gateway.pending(), 0u);
+    EXPECT_TRUE(r.command(WaypointCommand{{"w-3", "alice", "robot_2"}, WaypointAction::kAdd, {Vec2(5, 5)}, 0}).empty())
+        << "a new id is forwarded";
+    ASSERT_TRUE(r.verdict("w-3", "alice", true)[0].accepted);
+  }
+  // What the updated bridge appended names its version: after another restart w-3's digest is
+  // known again, so another command under its id is refused, while its own re-send is a replay.
+  std::ifstream in(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"digests\":2"), std::string::npos) << text;
+  Bridge again(path);
+  EXPECT_TRUE(is_replay(again.command(w1).at(0)));
+  EXPECT_TRUE(is_replay(again.command(WaypointCommand{{"w-3", "alice", "robot_2"}, WaypointAction::kAdd, {Vec2(5, 5)}, 0}).at(0)));
+  const auto other = again.command(WaypointCommand{{"w-3", "alice", "robot_2"}, WaypointAction::kAdd, {Vec2(6, 6)}, 0});
+  ASSERT_EQ(other.size(), 1u);
+  EXPECT_FALSE(other[0].accepted);
+  EXPECT_FALSE(is_replay(other[0])) << other[0].reason;
+}
+
+// Control: the same records named as version 2 keep their digests, which this version's digest
+// of the same commands does not match: the version, not the decoder, is what restores them as unknown.
+TEST(BridgeJournal, ControlVersion1DigestsReadAsTheCurrentVersionDoNotMatch) {
+  usar::testing::TempDir dir("usar_bridge_journal");
+  const std::string path = (dir / "bridge.journal").string();
+  {
+    std::istringstream old(kVersion1Journal);
+    std::ofstream out(path);
+    for (std::string line; std::getline(old, line);) {
+      const journal::Unframed u = journal::unframe(line);
+      ASSERT_TRUE(u.record.has_value()) << line;
+      journal::Json rec = *u.record;
+      if (rec.value("kind", "") == "commands") rec["digests"] = kCommandDigestVersion;
+      out << journal::frame(rec) << "\n";
+    }
+  }
+  Bridge r(path);
+  ASSERT_EQ(r.replay.state.command_ids.size(), 3u);
+  EXPECT_EQ(r.replay.state.command_ids[0].digest, "48756264ddd23112");
+  const auto a = r.command(WaypointCommand{{"w-1", "alice", "robot_2"}, WaypointAction::kAdd, {Vec2(3, 3)}, 0});
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_FALSE(a[0].accepted) << "taken for another command under the same id";
+  EXPECT_FALSE(is_replay(a[0]));
 }
 
 }  // namespace
