@@ -2,6 +2,7 @@
 # the occupancy grid (thesis 4.8.2) that robots build and the HMI bridge merges.
 usar_core_library(usar_common_core
   SOURCES core/log.cpp core/params.cpp core/dds_config.cpp core/occupancy_grid.cpp core/searched_area.cpp core/robot_status.cpp core/args.cpp
+          core/progress.cpp
   DEPENDS Eigen3::Eigen Threads::Threads)
 
 # usar_yaml: the strict YAML reader every config loader uses.

@@ -17,7 +17,7 @@ if(BUILD_TESTING)
 endif()
 
 # Fault injection (issue 21, item 5): the checks as a core, `usar_faults` the run (./usar faults).
-usar_core_library(faults_core SOURCES faults/core/fault_checks.cpp)
+usar_core_library(faults_core SOURCES faults/core/fault_checks.cpp DEPENDS usar_common_core)
 find_package(Boost 1.74 REQUIRED)
 if(BUILD_TESTING)  # like usar_soak, its operator is the tests' ScriptedOperator (tests/support)
   add_executable(usar_faults faults/usar_faults.cpp)

@@ -1,9 +1,9 @@
 // bridge_load: end-to-end load benchmark of the HMI bridge.
 //
 //   bridge_load [--robots 100] [--clients 5] [--seconds 20] [--rate 10] [--cells 200] [--harness-nice N]
-//               [--set key=value ...]   (profile overrides for usar_bridge)
+//               [--domain D] [--set key=value ...]   (profile overrides for usar_bridge)
 //
-// Starts usar_bridge, publishes every robot's RobotStatus_ and a MapUpdate_
+// Starts usar_bridge (in a fresh working directory: its journal starts empty), publishes every robot's RobotStatus_ and a MapUpdate_
 // (`--cells` cells) at `--rate` Hz over Fast DDS, and connects `--clients`
 // WebSocket clients subscribed to both streams. Each status carries its send
 // time; the clients measure publish -> WebSocket delivery, and a plain DDS
@@ -42,6 +42,7 @@
 #include "bench/support/proc.h"
 #include "bench/support/report.h"
 #include "bench/support/run.h"
+#include "bench/support/service.h"
 #include "bench/support/stats.h"
 #include "common/core/args.h"
 #include "common/dds/cdr.h"
@@ -134,34 +135,27 @@ void run_client(int port, std::atomic<bool>& measuring, std::atomic<bool>& done,
 
 int main(int argc, char** argv) {
   int robots = 100, clients = 5, seconds = 20, rate = 10, cells = 200, harness_nice = 0;
-  std::vector<std::string> bridge_sets;  // --set key=value, passed on to usar_bridge
+  bench::ServiceFlags flags;  // --domain, --set key=value (passed on to usar_bridge)
   usar::cli::ArgParser parser(
       "usage: bridge_load [--robots 100] [--clients 5] [--seconds 20] [--rate 10] [--cells 200] [--harness-nice N]\n"
-      "                   [--set key=value ...]",
+      "                   [--domain D] [--set key=value ...]",
       "End-to-end load benchmark of the HMI bridge (usar_bridge on USAR_DOMAIN).");
   parser.option("--robots", "N", "robots publishing status and map updates", robots)
       .option("--clients", "N", "WebSocket clients", clients)
       .option("--seconds", "S", "seconds measured (after 3 s of warm-up)", seconds)
       .option("--rate", "HZ", "publishing rate", rate)
       .option("--cells", "N", "cells per map update", cells)
-      .option("--harness-nice", "N", "nice value of this process (the load generator), not the bridge's", harness_nice)
-      .repeated("--set", "key=value", "a profile override for usar_bridge", bridge_sets);
-  try {
-    if (!parser.parse(argc, argv)) return 0;
-  } catch (const usar::cli::UsageError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return 2;
-  }
-  const int domain = bench::domain_from_env(190);
+      .option("--harness-nice", "N", "nice value of this process (the load generator), not the bridge's", harness_nice);
+  bench::add_service_flags(parser, flags, 190, "a profile override for usar_bridge");
+  if (const auto exit_code = bench::parse_or_exit(parser, argc, argv)) return *exit_code;
+  const int domain = flags.resolved_domain(190);
   const int port = 20000 + 2 * domain;
-  const std::string bridge = (bench::build_dir() / "bin" / "usar_bridge").string();
 
-  usar::process::ChildOptions bridge_options;
-  bridge_options.argv = {bridge, "--profile", "default", "--set", "dds.domain=" + std::to_string(domain), "--set",
-                         "hmi.foxglove.port=" + std::to_string(port), "--set", "hmi.http.enabled=false", "--set",
-                         "world.robots=" + std::to_string(robots), "--set", "hmi.status_print_period_s=0"};
-  for (const auto& s : bridge_sets) bridge_options.argv.insert(bridge_options.argv.end(), {"--set", s});
-  usar::process::ChildProcess bridge_process(std::move(bridge_options));
+  std::vector<std::string> bridge_sets{"hmi.foxglove.port=" + std::to_string(port), "hmi.http.enabled=false",
+                                       "world.robots=" + std::to_string(robots), "hmi.status_print_period_s=0"};
+  bridge_sets.insert(bridge_sets.end(), flags.sets.begin(), flags.sets.end());
+  usar::process::ChildProcess bridge_process = bench::start_service(
+      {"usar_bridge", bench::profile_args("default", domain, bridge_sets), bench::fresh_run_dir("bridge_load-" + std::to_string(domain)), ""});
   const pid_t pid = bridge_process.pid();
   // Threads inherit the nice value of the thread that creates them: set before any is started.
   if (harness_nice != 0 && setpriority(PRIO_PROCESS, 0, harness_nice) != 0)

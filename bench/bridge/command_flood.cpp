@@ -1,7 +1,8 @@
 // flood: one DDS participant floods the bridge with operator commands while another operator's
 // waypoint commands must still be answered in time (issue 21, item 7).
 //
-//   flood [--seconds 10] [--rate 10000] [--calm-hz 20] [--max-p99-ms 100] [--flood-nice N] [--set key=value ...]
+//   flood [--seconds 10] [--rate 10000] [--calm-hz 20] [--max-p99-ms 100] [--flood-nice N] [--domain D]
+//         [--set key=value ...]
 //
 // Starts usar_sim, usar_controller (robot_1) and usar_bridge on USAR_DOMAIN (logs in
 // $TMPDIR/flood-<domain>-*.log). Once robot_1 answers, participant "flood" writes `--rate`
@@ -37,6 +38,7 @@
 #include "bench/support/proc.h"
 #include "bench/support/report.h"
 #include "bench/support/run.h"
+#include "bench/support/service.h"
 #include "bench/support/stats.h"
 #include "common/core/args.h"
 #include "common/dds/endpoint.h"
@@ -50,16 +52,15 @@ using namespace std::chrono_literals;
 
 namespace {
 
-usar::process::ChildProcess start(const std::string& program, std::vector<std::string> args, int domain,
+// `program` on the default profile and `domain`, then `args`, in `run_dir` (journals and
+// controller state start empty: a new mission per run), its log $TMPDIR/flood-<domain>-<program>.log.
+usar::process::ChildProcess start(const std::string& program, const std::vector<std::string>& args, int domain,
                                   const std::filesystem::path& run_dir) {
-  usar::process::ChildOptions o;
-  o.working_dir = run_dir.string();  // journals and controller state start empty: a new mission per run
-  o.argv = {(bench::build_dir() / "bin" / program).string(), "--profile", "default", "--set", "dds.domain=" + std::to_string(domain)};
-  o.argv.insert(o.argv.end(), args.begin(), args.end());
+  std::vector<std::string> a = bench::profile_args("default", domain);
+  a.insert(a.end(), args.begin(), args.end());
   const char* tmp = std::getenv("TMPDIR");
-  o.output = usar::process::OutputMode::kFile;
-  o.output_file = std::string(tmp ? tmp : "/tmp") + "/flood-" + std::to_string(domain) + "-" + program + ".log";
-  return usar::process::ChildProcess(std::move(o));
+  return bench::start_service(
+      {program, a, run_dir, std::string(tmp ? tmp : "/tmp") + "/flood-" + std::to_string(domain) + "-" + program + ".log"});
 }
 
 // Every reply, by operator and command id, with its arrival time.
@@ -90,26 +91,22 @@ msg::WaypointCommand_ waypoint(const std::string& id, const std::string& op, boo
 int main(int argc, char** argv) {
   double seconds = 10.0, rate = 10000.0, calm_hz = 20.0, max_p99_ms = 100.0;
   int flood_nice = 0;
-  std::vector<std::string> sets;
+  bench::ServiceFlags flags;
   usar::cli::ArgParser parser(
-      "usage: flood [--seconds 10] [--rate 10000] [--calm-hz 20] [--max-p99-ms 100] [--flood-nice N] [--set key=value ...]",
+      "usage: flood [--seconds 10] [--rate 10000] [--calm-hz 20] [--max-p99-ms 100] [--flood-nice N] [--domain D]\n"
+      "             [--set key=value ...]",
       "One DDS participant floods the bridge with operator commands; another operator's waypoints are timed.");
   parser.option("--seconds", "S", "flood duration", seconds)
       .option("--rate", "N", "flood commands per second", rate)
       .option("--calm-hz", "HZ", "the other operator's waypoint commands per second", calm_hz)
       .option("--max-p99-ms", "MS", "fail if the calm replies' p99 exceeds this (0: report only)", max_p99_ms)
-      .option("--flood-nice", "N", "nice value of the flooding thread (as if it ran on another machine)", flood_nice)
-      .repeated("--set", "key=value", "a profile override for usar_bridge", sets);
-  try {
-    if (!parser.parse(argc, argv)) return 0;
-  } catch (const usar::cli::UsageError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return 2;
-  }
-  const int domain = bench::domain_from_env(191);
+      .option("--flood-nice", "N", "nice value of the flooding thread (as if it ran on another machine)", flood_nice);
+  bench::add_service_flags(parser, flags, 191, "a profile override for usar_bridge");
+  if (const auto exit_code = bench::parse_or_exit(parser, argc, argv)) return *exit_code;
+  const int domain = flags.resolved_domain(191);
   std::vector<std::string> bridge_args{"--set", "hmi.foxglove.enabled=false", "--set", "hmi.http.enabled=false",
                                        "--set", "hmi.status_print_period_s=0"};
-  for (const auto& s : sets) bridge_args.insert(bridge_args.end(), {"--set", s});
+  for (const auto& s : flags.sets) bridge_args.insert(bridge_args.end(), {"--set", s});
   const std::filesystem::path run_dir = bench::fresh_run_dir("flood-" + std::to_string(domain));
   auto sim = start("usar_sim", {}, domain, run_dir);
   auto controller = start("usar_controller", {"--robots", "robot_1"}, domain, run_dir);

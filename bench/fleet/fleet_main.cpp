@@ -43,8 +43,10 @@
 #include "bench/support/proc.h"
 #include "bench/support/report.h"
 #include "bench/support/run.h"
+#include "bench/support/service.h"
 #include "bench/support/stats.h"
 #include "common/core/args.h"
+#include "common/core/progress.h"
 #include "common/dds/convert.h"
 #include "common/dds/qos.h"
 #include "common/dds/topics.h"
@@ -108,27 +110,30 @@ class EndpointCount : public eprosima::fastdds::dds::DomainParticipantListener {
   void on_subscriber_discovery(eprosima::fastdds::dds::DomainParticipant*,
                                eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
     using S = eprosima::fastrtps::rtps::ReaderDiscoveryInfo;
-    const auto& guid = info.info.guid();
-    std::lock_guard<std::mutex> l(m_);
-    if (guid.guidPrefix == ignored_) return;
-    if (info.status == S::DISCOVERED_READER || info.status == S::CHANGED_QOS_READER)
-      readers_[guid] = {info.info.topicName().to_string(), info.info.content_filter().filter_class_name.size() > 0};
-    else
-      readers_.erase(guid);
+    track(readers_, info.info.guid(), info.status == S::DISCOVERED_READER || info.status == S::CHANGED_QOS_READER,
+          std::make_pair(info.info.topicName().to_string(), info.info.content_filter().filter_class_name.size() > 0));
   }
   void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant*,
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
     using S = eprosima::fastrtps::rtps::WriterDiscoveryInfo;
-    const auto& guid = info.info.guid();
-    std::lock_guard<std::mutex> l(m_);
-    if (guid.guidPrefix == ignored_) return;
-    if (info.status == S::DISCOVERED_WRITER || info.status == S::CHANGED_QOS_WRITER)
-      writers_[guid] = info.info.topicName().to_string();
-    else
-      writers_.erase(guid);
+    track(writers_, info.info.guid(), info.status == S::DISCOVERED_WRITER || info.status == S::CHANGED_QOS_WRITER,
+          info.info.topicName().to_string());
   }
 
  private:
+  // An endpoint discovered or changed (`present`: kept with `value`) or gone, unless it is the
+  // passive reader's.
+  template <class Value>
+  void track(std::map<eprosima::fastrtps::rtps::GUID_t, Value>& table, const eprosima::fastrtps::rtps::GUID_t& guid,
+             bool present, Value value) {
+    std::lock_guard<std::mutex> l(m_);
+    if (guid.guidPrefix == ignored_) return;
+    if (present)
+      table[guid] = std::move(value);
+    else
+      table.erase(guid);
+  }
+
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   std::mutex m_;
   eprosima::fastrtps::rtps::GuidPrefix_t ignored_;
@@ -260,13 +265,14 @@ std::string mib(std::uint64_t b) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int robots = 3, seconds = 20, per_process = 0, domain = -1, startup_timeout = 180;
+  int robots = 3, seconds = 20, per_process = 0, startup_timeout = 180;
+  bench::ServiceFlags flags;  // --domain, --set (for the whole system)
   double warmup = 5;
   bool no_wire = false;
   std::string keep, robot_states;
   usar::cli::ArgParser parser(
       "usage: fleet [--robots N] [--seconds S] [--warmup S] [--per-process K] [--domain D] [--no-wire]\n"
-      "             [--startup-timeout S] [--keep DIR] [--robot-states per_robot|batch|both]",
+      "             [--startup-timeout S] [--keep DIR] [--robot-states per_robot|batch|both] [--set key=value ...]",
       "The whole system in real time at fleet scale (usar_launch, default profile): per process CPU and RSS,\n"
       "the sim's real-time factor, missed command deadlines, alert latency, bytes per robot per second.");
   parser.option("--robots", "N", "robots (the arena grows with sqrt(N))", robots)
@@ -274,7 +280,6 @@ int main(int argc, char** argv) {
       .option("--warmup", "S", "seconds between every robot's first command and the measurement", warmup)
       .option("--per-process", "K", "robots per controller process (default: N spread over min(N, 4) processes)",
               per_process)
-      .option("--domain", "D", "DDS domain (default: USAR_DOMAIN, else 83)", domain)
       .option("--startup-timeout", "S",
               "warm up and measure after this long even if not every robot is commanded yet (the result says how many)",
               startup_timeout)
@@ -286,15 +291,13 @@ int main(int argc, char** argv) {
               "sim.publish.robot_states: the sim's actuator states per robot, in one batch per tick, or both "
               "(default: the profile's)",
               robot_states);
-  try {
-    if (!parser.parse(argc, argv)) return 0;
-    if (robots < 1 || seconds < 1 || warmup < 0 || per_process < 0)
-      throw usar::cli::UsageError("--robots and --seconds must be >= 1, --warmup and --per-process >= 0");
-  } catch (const usar::cli::UsageError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return 2;
-  }
-  if (domain < 0) domain = bench::domain_from_env(83);
+  bench::add_service_flags(parser, flags, 83, "a profile override for the system (usar_launch --set)");
+  if (const auto exit_code = bench::parse_or_exit(parser, argc, argv, [&] {
+        if (robots < 1 || seconds < 1 || warmup < 0 || per_process < 0)
+          throw usar::cli::UsageError("--robots and --seconds must be >= 1, --warmup and --per-process >= 0");
+      }))
+    return *exit_code;
+  const int domain = flags.resolved_domain(83);
   const bool tty = isatty(STDOUT_FILENO) != 0;
 
   const fleet::FleetPlan plan = fleet::plan_fleet(robots, per_process);
@@ -305,7 +308,6 @@ int main(int argc, char** argv) {
   }
 
   try {
-    const std::filesystem::path build_dir = bench::build_dir();
     const std::string profile_path = std::filesystem::absolute(usar::resolve_profile_path("default")).string();
     const int port = 20000 + 2 * domain;
     std::vector<std::string> sets = fleet::plan_overrides(plan);
@@ -313,16 +315,12 @@ int main(int argc, char** argv) {
                                  std::string("launch.status_period_s=0"), std::string("hmi.status_print_period_s=0")})
       sets.push_back(s);
     if (!robot_states.empty()) sets.push_back("sim.publish.robot_states=" + robot_states);
+    sets.insert(sets.end(), flags.sets.begin(), flags.sets.end());
     std::vector<std::string> bench_sets = sets;
     bench_sets.push_back("dds.domain=" + std::to_string(domain));
     const usar::Profile profile = usar::load_profile(profile_path, bench_sets);  // validated before anything starts
 
-    std::filesystem::path dir = keep;
-    if (dir.empty()) {
-      std::string tmpl = (std::filesystem::temp_directory_path() / "usar-fleet-XXXXXX").string();
-      if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("cannot create a folder in /tmp");
-      dir = tmpl;
-    }
+    const std::filesystem::path dir = keep.empty() ? bench::fresh_run_dir("usar-fleet") : std::filesystem::path(keep);
     std::filesystem::create_directories(dir);
     const std::string log_path = (dir / "launch.log").string();
 
@@ -434,15 +432,10 @@ int main(int argc, char** argv) {
     }
 
     // The system.
-    usar::process::ChildOptions lo;
-    lo.argv = {(build_dir / "bin" / "usar_launch").string(), profile_path, "--domain", std::to_string(domain),
-               "--new-mission", "--quiet"};
-    for (const auto& s : sets) lo.argv.insert(lo.argv.end(), {"--set", s});
-    lo.working_dir = dir.string();
-    lo.output = usar::process::OutputMode::kFile;
-    lo.output_file = log_path;
-    lo.stop_grace = std::chrono::milliseconds(30000);
-    usar::process::ChildProcess launcher(std::move(lo));
+    std::vector<std::string> launch_args{profile_path, "--domain", std::to_string(domain), "--new-mission", "--quiet"};
+    for (const auto& s : sets) launch_args.insert(launch_args.end(), {"--set", s});
+    usar::process::ChildProcess launcher =
+        bench::start_service({"usar_launch", launch_args, dir, log_path, std::chrono::milliseconds(30000)});
     const auto t_start = Clock::now();
 
     std::atomic<bool> ws_done{false};
@@ -470,7 +463,8 @@ int main(int argc, char** argv) {
     std::map<std::string, fleet::StreamEndpoints> ends_at_end;
     const double wall_tick_s = profile.sim.clock.tick_s / profile.sim.clock.speed;
     std::uint64_t ws_at_measure[3] = {0, 0, 0};
-    double last_plain = -1e9, sim_at_measure = 0, startup_s = 0;
+    double sim_at_measure = 0, startup_s = 0;
+    usar::progress::Printer progress(stdout, tty, 10.0);  // in place on a terminal, every 10 s otherwise
     std::uint32_t startup_misses = 0;
     double bench_cpu0 = 0, bench_cpu1 = 0;
     const long hz = sysconf(_SC_CLK_TCK);
@@ -571,22 +565,14 @@ int main(int argc, char** argv) {
                                                           : -1;
       std::uint64_t total_rss = 0;
       for (const auto& [name, p] : procs) total_rss += p.rss;
-      std::snprintf(line, sizeof line, "fleet: %5.0f s  %-10s robots commanded %zu/%d  sim %.2fx  RSS %s MiB  %s",
-                    elapsed,
+      std::snprintf(line, sizeof line, "fleet: %s  %-10s robots commanded %zu/%d  sim %.2fx  RSS %s MiB  %s",
+                    usar::progress::clock_text(elapsed).c_str(),
                     phase == Phase::kStarting ? "starting" : phase == Phase::kWarmup ? "warm-up" : "measuring", up,
                     plan.robots, rtf_now, mib(total_rss).c_str(),
-                    eta_total >= 0 ? ("ETA " + std::to_string(static_cast<int>(std::ceil(eta_total))) + " s").c_str()
-                                   : "ETA: after start-up");
-      if (tty) {
-        std::printf("\r\033[K%s", line);
-        std::fflush(stdout);
-      } else if (elapsed - last_plain >= 10) {
-        last_plain = elapsed;
-        std::printf("%s\n", line);
-        std::fflush(stdout);
-      }
+                    eta_total >= 0 ? usar::progress::eta_text(eta_total).c_str() : "ETA: after start-up");
+      progress.show(line, elapsed);
     }
-    if (tty) std::printf("\n");
+    progress.finish();
 
     // The results, before the system stops (stopping changes nothing measured).
     const double wall = std::chrono::duration<double>(t_end - t_measure).count();

@@ -40,6 +40,7 @@
 #include "bench/support/proc.h"
 #include "bench/support/report.h"
 #include "bench/support/run.h"
+#include "bench/support/service.h"
 #include "bench/support/stats.h"
 #include "common/core/args.h"
 #include "common/dds/endpoint.h"
@@ -68,12 +69,11 @@ std::string tmp_dir() {
   return t ? t : "/tmp";
 }
 
-std::unique_ptr<usar::process::ChildProcess> spawn(std::vector<std::string> cmd, const std::string& log) {
-  usar::process::ChildOptions o;
-  o.argv = std::move(cmd);
-  o.output = usar::process::OutputMode::kFile;
-  o.output_file = log;
-  return std::make_unique<usar::process::ChildProcess>(std::move(o));
+// `cmd` (its program from `bin`; `bin` empty: from PATH), its output into `log`.
+std::unique_ptr<usar::process::ChildProcess> spawn(const std::vector<std::string>& cmd, const std::string& log,
+                                                   const fs::path& bin) {
+  const bench::Service s{cmd.front(), {cmd.begin() + 1, cmd.end()}, {}, log};
+  return std::make_unique<usar::process::ChildProcess>(bench::service_options(s, bin));
 }
 
 // Every robot's first command tick seen, and the newest tick (phase 1's window, from a reader of
@@ -191,11 +191,11 @@ int run_echo(const usar::Profile& profile, const std::vector<std::string>& robot
 }  // namespace
 
 int main(int argc, char** argv) {
-  int robots = 3, per_process = 0, domain = -1;
+  int robots = 3, per_process = 0;
   double seconds = 10.0;
   bool no_ddsperf = false, echo_thread = false;
   std::string echo;
-  std::vector<std::string> sets;
+  bench::ServiceFlags flags;  // --domain, --set
   usar::cli::ArgParser parser(
       "usage: loop [--robots 3] [--seconds 10] [--per-process K] [--domain N] [--no-ddsperf] [--set key=value]...",
       "The sensor-to-command loop (sim -> controller -> sim) in real time against a raw Fast DDS ping-pong\n"
@@ -203,20 +203,17 @@ int main(int argc, char** argv) {
   parser.option("--robots", "N", "robots (world.robots)", robots)
       .option("--seconds", "S", "measured seconds of each phase", seconds)
       .option("--per-process", "K", "robots per controller process (default: 1 up to 10 robots, else 50)", per_process)
-      .option("--domain", "N", "the DDS domain (default: USAR_DOMAIN, else 192)", domain)
       .flag("--no-ddsperf", "skip the Cyclone ddsperf phase", no_ddsperf)
       .option("--echo", "a,b,c", "(internal) the ping-pong's echo for these robots", echo)
-      .flag("--echo-thread", "(internal) the echo answers from a thread the listener wakes", echo_thread)
-      .repeated("--set", "key=value", "a profile override for every process", sets);
-  try {
-    if (!parser.parse(argc, argv)) return 0;
-    if (robots < 1) throw usar::cli::UsageError("--robots must be >= 1, got " + std::to_string(robots));
-    if (!(seconds > 0)) throw usar::cli::UsageError("--seconds must be > 0");
-    if (domain < 0) domain = bench::domain_from_env(kDefaultDomain);
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return 2;
-  }
+      .flag("--echo-thread", "(internal) the echo answers from a thread the listener wakes", echo_thread);
+  bench::add_service_flags(parser, flags, kDefaultDomain, "a profile override for every process");
+  if (const auto exit_code = bench::parse_or_exit(parser, argc, argv, [&] {
+        if (robots < 1) throw usar::cli::UsageError("--robots must be >= 1, got " + std::to_string(robots));
+        if (!(seconds > 0)) throw usar::cli::UsageError("--seconds must be > 0");
+      }))
+    return *exit_code;
+  const int domain = flags.resolved_domain(kDefaultDomain);
+  const std::vector<std::string>& sets = flags.sets;
   if (per_process <= 0) per_process = robots <= 10 ? 1 : 50;
   if (echo.empty()) {
     // The sim, this bench and its echo processes (one per controller process, after the system): 200 MiB.
@@ -262,11 +259,11 @@ int main(int argc, char** argv) {
     std::vector<std::unique_ptr<usar::process::ChildProcess>> system;
     std::vector<std::vector<std::string>> groups;  // the controllers' robots, for the echo processes
     for (const auto& spec : plan) {
-      std::vector<std::string> cmd{(bin / spec.program).string()};
+      std::vector<std::string> cmd{spec.program};
       cmd.insert(cmd.end(), spec.args.begin(), spec.args.end());
       if (spec.program == "usar_sim") cmd.insert(cmd.end(), {"--loop-probe", probe_csv});
       if (spec.program == "usar_controller") groups.push_back(spec.robots);
-      system.push_back(spawn(cmd, log + spec.name + ".log"));
+      system.push_back(spawn(cmd, log + spec.name + ".log", bin));
     }
     usar::dds::Participant bench_p(profile.dds, profile.qos, profile.time_scale(), "loop_bench");
     CommandWatch watch;
@@ -350,7 +347,7 @@ int main(int argc, char** argv) {
                                    "--echo", list};
       if (hop) cmd.push_back("--echo-thread");
       for (const auto& s : sets) cmd.insert(cmd.end(), {"--set", s});
-      echoes.push_back(spawn(cmd, log + "echo-" + std::to_string(g + 1) + (hop ? "-thread" : "") + ".log"));
+      echoes.push_back(spawn(cmd, log + "echo-" + std::to_string(g + 1) + (hop ? "-thread" : "") + ".log", bin));
     }
     std::vector<double> raw_us;
     {
@@ -433,10 +430,10 @@ int main(int argc, char** argv) {
       const std::string rate = std::to_string(static_cast<int>(std::lround(
                                    static_cast<double>(ids.size()) / std::chrono::duration<double>(period).count()))) +
                                "Hz";
-      auto pong_p = spawn({"ddsperf", "-i", std::to_string(domain), "-D", secs, "pong"}, log + "ddsperf-pong.log");
+      auto pong_p = spawn({"ddsperf", "-i", std::to_string(domain), "-D", secs, "pong"}, log + "ddsperf-pong.log", {});
       auto ping_p = spawn({"ddsperf", "-i", std::to_string(domain), "-D", secs, "ping", rate, "size",
                            std::to_string(frame_bytes)},
-                          log + "ddsperf-ping.log");
+                          log + "ddsperf-ping.log", {});
       ping_p->wait(std::chrono::seconds(std::stoi(secs) + 30));
       pong_p->stop(5s);
       ping_p->stop(5s);

@@ -26,6 +26,7 @@
 
 #include "bench/support/proc.h"
 #include "common/core/args.h"
+#include "common/core/progress.h"
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "common/dds/topics.h"
@@ -56,12 +57,6 @@ struct Options {
   std::vector<std::string> sets;
 };
 
-std::string mmss(double s) {
-  const long t = static_cast<long>(s + 0.5);
-  char b[32];
-  std::snprintf(b, sizeof b, "%ld:%02ld", t / 60, t % 60);
-  return b;
-}
 
 // What the fleet reports over DDS: the deadline counters per robot, the sim's real-time factor.
 class FleetWatch {
@@ -324,8 +319,8 @@ int run(const Options& o) {
     journals.emplace_back("alerts", fs::path(out) / profile.intervention.journal_path);
   if (!profile.hmi.journal_path.empty()) journals.emplace_back("bridge", fs::path(out) / profile.hmi.journal_path);
   std::vector<soak::Sample> all;
-  const bool tty = isatty(STDOUT_FILENO);
-  double last_line = -1e9;
+  // On a terminal in place, otherwise a line a minute and the last.
+  usar::progress::Printer progress(stdout, isatty(STDOUT_FILENO) != 0, 60.0);
   bool died = false, measuring = false;
   for (double next = 0;; next += o.sample_s) {
     while (Clock::now() < t0 + std::chrono::duration<double>(next)) std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -365,23 +360,17 @@ int run(const Options& o) {
     for (const auto& j : journals)
       js += (js.empty() ? "" : ", ") + j.name() + " " + std::to_string(j.bytes() / 1024) + "/" + std::to_string(o.journal_kib);
     std::snprintf(line, sizeof line,
-                  "[soak] %s / %s, ETA %s | %zu processes, %.0f MiB | sim t=%.0f s, x%.2f | misses %llu | journals %s KiB | "
+                  "[soak] %s / %s, %s | %zu processes, %.0f MiB | sim t=%.0f s, x%.2f | misses %llu | journals %s KiB | "
                   "%zu commands, %zu accepted",
-                  mmss(t).c_str(), mmss(total_s).c_str(), mmss(std::max(0.0, total_s - t)).c_str(), processes,
+                  usar::progress::clock_text(t).c_str(), usar::progress::clock_text(total_s).c_str(),
+                  usar::progress::eta_text(total_s - t).c_str(), processes,
                   static_cast<double>(rss_total) / 1024.0, fleet.sim_s(), fleet.rtf(),
                   static_cast<unsigned long long>(misses), js.c_str(), op.answered() + op.unanswered(),
                   op.accepted().size());
-    if (tty) {
-      std::printf("\r%s\033[K", line);
-      std::fflush(stdout);
-    } else if (t - last_line >= 60.0 || t >= total_s) {
-      std::printf("%s\n", line);
-      std::fflush(stdout);
-      last_line = t;
-    }
+    progress.show(line, t, t >= total_s);
     if (t >= total_s) break;
   }
-  if (tty) std::printf("\n");
+  progress.finish();
   stop.store(true);
   operator_thread.join();
   const auto unanswered_once = op.not_answered_once();

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/core/progress.h"
+
 namespace usar::faults {
 
 SafeStop check_safe_stop(const std::vector<SimSample>& since_kill, const std::string& robot, double timeout_s,
@@ -140,25 +142,14 @@ std::pair<std::string, double> KillPlan::next() {
   return {s, wait(rng_)};
 }
 
-namespace {
-std::string clock_text(double s) {
-  const long t = std::lround(std::max(0.0, s));
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
-  return buf;
-}
-}  // namespace
-
 std::string progress_line(int done, int total, double elapsed_s, double budget_s) {
+  using progress::clock_text;
   std::string out = "kill " + std::to_string(done);
-  if (total > 0) {
-    out += "/" + std::to_string(total) + ", " + clock_text(elapsed_s) + " elapsed, ETA ";
-    out += done > 0 ? clock_text(elapsed_s / done * (total - done)) : std::string("?");
-  } else {
-    out += ", " + clock_text(elapsed_s) + " elapsed of " + clock_text(budget_s) + ", ETA " +
-           clock_text(budget_s - elapsed_s);
-  }
-  return out;
+  if (total > 0)
+    return out + "/" + std::to_string(total) + ", " + clock_text(elapsed_s) + " elapsed, " +
+           progress::eta_text(progress::seconds_left(done, total, elapsed_s));
+  return out + ", " + clock_text(elapsed_s) + " elapsed of " + clock_text(budget_s) + ", " +
+         progress::eta_text(budget_s - elapsed_s);
 }
 
 }  // namespace usar::faults
