@@ -5,7 +5,7 @@
 usar_core_library(trials_core
   SOURCES core/planner.cpp core/operator_model.cpp core/metrics.cpp core/alert_score.cpp core/study.cpp
           core/report.cpp core/trial_layer.cpp core/operator_console.cpp core/sample_schedule.cpp core/study_run.cpp
-          core/trial_system.cpp core/world_choice.cpp core/alert_report.cpp core/findings.cpp core/wilcoxon.cpp core/sample_stats.cpp core/operator_load.cpp
+          core/trial_system.cpp core/trial_security.cpp core/world_choice.cpp core/alert_report.cpp core/findings.cpp core/wilcoxon.cpp core/sample_stats.cpp core/operator_load.cpp
   DEPENDS usar_common_core bridge_core sim_core usar_lockstep_core)
 
 add_library(trials_config STATIC config/trials_yaml.cpp)
@@ -26,7 +26,8 @@ usar_warnings(usar_operator)
 # The study runner.
 add_executable(usar_trials node/trials_main.cpp node/study_runner.cpp node/trial_runner.cpp node/trial_processes.cpp)
 target_link_libraries(usar_trials PRIVATE trials_config sim_config usar_dds usar_node usar_process usar_lockstep_core)
-target_compile_definitions(usar_trials PRIVATE USAR_TRIALS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+target_compile_definitions(usar_trials PRIVATE USAR_TRIALS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config"
+                                               USAR_SECURITY_SCRIPT="${CMAKE_SOURCE_DIR}/system/security/usar-security")
 usar_warnings(usar_trials)
 install(TARGETS usar_operator usar_trials RUNTIME DESTINATION bin)
 install(DIRECTORY config/ DESTINATION share/usar/trials FILES_MATCHING PATTERN "*.yaml")
@@ -35,7 +36,7 @@ if(BUILD_TESTING)
   usar_gtest(trials_core_test SOURCES tests/planner_test.cpp tests/operator_test.cpp tests/metrics_test.cpp
              tests/alert_score_test.cpp tests/study_test.cpp tests/operator_console_test.cpp tests/study_run_test.cpp
              tests/wilcoxon_test.cpp tests/operator_loop_test.cpp tests/searched_equality_test.cpp
-             tests/operator_load_test.cpp
+             tests/operator_load_test.cpp tests/trial_security_test.cpp
              LINK trials_core trials_config)
 endif()
 if(BUILD_TESTING)

@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstdio>
 #include <map>
+#include <stdexcept>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <utility>
@@ -99,11 +100,14 @@ int record(int argc, char** argv) {
   node::add_service_flags(parser, args);
   parser.repeated("--topics", "t1,t2", "only these topics (names as in docs/topics.md)", topics);
   if (!parser.parse(argc, argv)) return 0;
-  const Profile profile = node::load(args);
+  Profile profile = node::load(args);
+  // Under DDS Security the recorder joins as `recorder` unless told otherwise (docs/security.md).
+  if (profile.dds.security.enabled() && profile.dds.security.identity.empty()) profile.dds.security.identity = "recorder";
   std::vector<std::string> wanted;
   for (const auto& list : topics)
     for (auto& t : cli::split_list(list)) wanted.push_back(std::move(t));
-  if (wanted.empty()) wanted = all_topics(profile);
+  const bool every_topic = wanted.empty();
+  if (every_topic) wanted = all_topics(profile);
   node::install_signal_handlers();
   std::signal(SIGPIPE, SIG_IGN);
 
@@ -117,9 +121,25 @@ int record(int argc, char** argv) {
   nlohmann::json types = nlohmann::json::object();  // topic -> DDS type: every schema goes in the file
   for (const auto& t : wanted)
     if (const dds::TopicInfo* info = dds::find_topic(t)) types[t] = std::string(info->type);
+  dds::Participant participant(profile.dds, profile.qos, profile.time_scale(), "usar_record");
+  if (every_topic && participant.secure()) {
+    // Every topic but those this identity's grant refuses (the recorder's: ground truth), found
+    // with a reader that is dropped at once, before the pipe's hello names the topics; a topic
+    // named with --topics must be recorded.
+    std::vector<std::string> allowed;
+    for (const auto& t : wanted) {
+      try {
+        make_tap(participant, t, [](const Received&) {});
+        allowed.push_back(t);
+      } catch (const std::runtime_error& e) {
+        log::warn("record") << "not recorded: " << t << ": " << e.what();
+        types.erase(t);
+      }
+    }
+    wanted = std::move(allowed);
+  }
   out.hello({{"idl", std::string(usar::idl::bundle())}, {"profile", profile.name}, {"topics", wanted},
              {"types", types}, {"foxglove", foxglove}});
-  dds::Participant participant(profile.dds, profile.qos, profile.time_scale(), "usar_record");
   std::vector<std::unique_ptr<Tap>> taps;
   for (const auto& t : wanted)
     taps.push_back(make_tap(participant, t, [&out](const Received& r) { out.on_change(r); }));

@@ -168,8 +168,13 @@ std::string trial_layer_yaml(const TrialLayer& l, const std::string& extends) {
   y << YAML::BeginMap << YAML::Key << "extends" << YAML::Value << extends;
   y << YAML::Key << "dds" << YAML::Value << YAML::BeginMap << YAML::Key << "domain" << YAML::Value << l.domain
     // Every process of a trial is on this host and none restarts: shared memory
-    // carries the data (UDP stays for discovery), which halves the syscall load.
-    << YAML::Key << "transport" << YAML::Value << "udp+shm" << YAML::EndMap;
+    // carries the data (UDP stays for discovery), which halves the syscall load. Under DDS
+    // Security UDP only: its protection of shared memory is not tested (docs/security.md).
+    << YAML::Key << "transport" << YAML::Value << (l.security_dir.empty() ? "udp+shm" : "udp");
+  if (!l.security_dir.empty())
+    y << YAML::Key << "security" << YAML::Value << YAML::BeginMap << YAML::Key << "dir" << YAML::Value << l.security_dir
+      << YAML::EndMap;
+  y << YAML::EndMap;
   y << YAML::Key << "world" << YAML::Value << YAML::BeginMap << YAML::Key << "source" << YAML::Value << "file"
     << YAML::Key << "file" << YAML::Value << l.world_file << YAML::Key << "generator" << YAML::Value << YAML::BeginMap
     << YAML::Key << "robots" << YAML::Value << l.robots << YAML::EndMap << YAML::EndMap;

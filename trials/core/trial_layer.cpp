@@ -4,7 +4,7 @@
 
 namespace usar::trials {
 
-TrialLayer trial_layer(const TrialSpec& t, int domain, int operator_every_ticks) {
+TrialLayer trial_layer(const TrialSpec& t, int domain, int operator_every_ticks, const std::string& security_dir) {
   TrialLayer l;
   l.domain = domain;
   l.world_file = std::filesystem::absolute(t.world_file).string();
@@ -13,6 +13,7 @@ TrialLayer trial_layer(const TrialSpec& t, int domain, int operator_every_ticks)
   l.seed = t.seed;
   l.system = t.system;
   l.operator_every_ticks = operator_every_ticks;
+  if (!security_dir.empty()) l.security_dir = std::filesystem::absolute(security_dir).lexically_normal().string();
   return l;
 }
 

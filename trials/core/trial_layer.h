@@ -18,11 +18,15 @@ struct TrialLayer {
   std::uint32_t seed = 1;          ///< the sim's noise seed
   ControlSystem system = ControlSystem::kBlending;
   int operator_every_ticks = 5;    ///< the simulated operator's decision period, ticks (>= 1)
+  /// DDS Security: the trials kit's folder (absolute; each process names its identity), or
+  /// empty: security off (docs/trials.md, "Secure trials").
+  std::string security_dir;
 };
 
 /// The layer of trial `t` on DDS domain `domain`; `operator_every_ticks` is the
-/// operator profile's decision period in sim ticks. Makes the world file absolute.
-TrialLayer trial_layer(const TrialSpec& t, int domain, int operator_every_ticks);
+/// operator profile's decision period in sim ticks; `security_dir` the trials kit's folder, or
+/// empty (plain). Makes the world file and the folder absolute.
+TrialLayer trial_layer(const TrialSpec& t, int domain, int operator_every_ticks, const std::string& security_dir = {});
 
 /// The controller's mediator mode that runs control system `s`:
 /// "autonomous", "teleoperated" or "weighted" (blending).

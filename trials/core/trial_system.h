@@ -1,9 +1,11 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "trials/core/study.h"
+#include "trials/core/trial_security.h"
 
 namespace usar::trials {
 
@@ -22,12 +24,14 @@ struct TrialFiles {
   /// Where the runner writes the trial's end (sim s) before it stops the system; the operator's
   /// figures end there (empty: none, they end at its last look).
   std::string trial_end_file = {};
+  /// Under DDS Security each process's identity (`--set dds.security.identity=NAME`); none: plain.
+  std::optional<TrialIdentities> identities = std::nullopt;
 };
 
 /// The processes of trial `t` in the order they must start (the sim, last,
 /// waits in lockstep for the controllers): usar_intervention, usar_bridge,
 /// usar_operator (teleoperated and blending trials only), one usar_controller
-/// hosting `robot_ids`, usar_sim.
+/// hosting `robot_ids`, usar_sim; with `files.identities`, each with its identity.
 std::vector<ProcessSpec> trial_system(const TrialSpec& t, const std::vector<std::string>& robot_ids,
                                       const TrialFiles& files);
 

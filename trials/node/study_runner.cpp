@@ -3,12 +3,14 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
+#include "common/process/child_process.h"
 #include "sim_service/config/world_yaml.h"
 #include "trials/config/trials_yaml.h"
 #include "trials/core/report.h"
@@ -23,6 +25,12 @@ namespace {
 
 std::atomic<bool> g_interrupted{false};
 void on_signal(int) { g_interrupted.store(true); }
+
+// system/security/usar-security (the source tree's, or USAR_SECURITY_SCRIPT).
+std::string security_script() {
+  if (const char* s = std::getenv("USAR_SECURITY_SCRIPT")) return s;
+  return USAR_SECURITY_SCRIPT;
+}
 
 void write_file(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());
@@ -71,7 +79,15 @@ StudyRunner::StudyRunner(const StudyOptions& options) : options_(options) {
   study.operator_file = fs::absolute(study.operator_file).string();
   // Fail now, not in the first trial; the sim waits for the operator at its decision ticks.
   const OperatorProfile operator_profile = load_operator_profile(study.operator_file);
-  const double tick_s = load_profile(study.profile, {}).sim.clock.tick_s;
+  const Profile base = load_profile(study.profile, {});
+  const double tick_s = base.sim.clock.tick_s;
+  // DDS Security: asked for, or the study's profile has it (then its material's folder gets
+  // the trials' identities); otherwise the kit is the study's own, in its results folder.
+  if (options.secure || base.dds.security.enabled())
+    settings_.security_dir =
+        fs::absolute(base.dds.security.enabled() ? fs::path(base.dds.security.dir) : settings_.out / "security")
+            .lexically_normal()
+            .string();
   settings_.operator_every_ticks = decision_every_ticks(operator_profile.decision_period_s, tick_s);
 }
 
@@ -106,6 +122,7 @@ std::vector<TrialResult> StudyRunner::run_trials() {
   std::cout << "study '" << study.name << "': choosing worlds\n" << std::flush;
   const auto worlds = prepare_worlds(base);
   const auto plan = plan_trials(study, worlds, (settings_.out / "worlds").string());
+  if (!settings_.security_dir.empty()) make_trials_kit(plan);
   std::vector<TrialResult> results(plan.size());
   StudyProgress progress(static_cast<int>(plan.size()));
   std::cout << plan.size() << " trials, " << study.parallel << " in parallel; results in " << settings_.out.string()
@@ -143,6 +160,36 @@ std::map<double, std::vector<std::string>> StudyRunner::prepare_worlds(const Pro
     std::cout << "\n";
   }
   return chosen;
+}
+
+// The identities of secure trials, once per study and idempotently (usar-security trials-kit):
+// one controller identity per robot list of the planned worlds, its grant exactly those robots.
+void StudyRunner::make_trials_kit(const std::vector<TrialSpec>& plan) {
+  std::vector<std::vector<std::string>> robot_lists;
+  for (const TrialSpec& t : plan) {
+    std::vector<std::string> ids;
+    for (const auto& r : sim::load_world(t.world_file).robots) ids.push_back(r.id);
+    robot_lists.push_back(std::move(ids));
+  }
+  settings_.controller_grants = controller_grants(robot_lists);
+  const fs::path log = settings_.out / "logs" / "security.log";
+  fs::create_directories(log.parent_path());
+  process::ChildOptions o;
+  o.argv = {security_script()};
+  for (auto& a : trials_kit_args(settings_.security_dir, settings_.controller_grants)) o.argv.push_back(std::move(a));
+  o.output = process::OutputMode::kFile;
+  o.output_file = log.string();
+  std::cout << "DDS Security: the trials' identities in " << settings_.security_dir << " (" << log.string() << ")\n"
+            << std::flush;
+  process::ChildProcess kit(o);
+  const std::optional<process::ExitStatus> status = kit.wait(std::chrono::minutes(5));
+  if (!status || !status->clean()) {
+    std::ifstream in(log);
+    std::stringstream text;
+    text << in.rdbuf();
+    throw std::runtime_error("could not make the trials' DDS Security material (" + o.argv[0] + ", " +
+                             (status ? status->describe() : std::string("did not finish in 5 min")) + "): " + text.str());
+  }
 }
 
 void StudyRunner::run_slot(int slot, const std::vector<TrialSpec>& plan, TrialQueue& queue,

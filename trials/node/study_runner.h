@@ -26,6 +26,7 @@ struct StudyOptions {
   bool report_only = false;      ///< rewrite tables, plots and report from out/trials/*.csv
   bool keep_logs = false;
   bool record = false;           ///< record each trial to MCAP (out/trials/<trial>.mcap)
+  bool secure = false;           ///< DDS Security for every trial (docs/trials.md, "Secure trials")
   std::string command;           ///< the command line, for the report
 };
 
@@ -62,6 +63,7 @@ class StudyRunner {
   std::vector<TrialResult> read_results() const;
   std::vector<TrialResult> run_trials();
   std::map<double, std::vector<std::string>> prepare_worlds(const Profile& base) const;
+  void make_trials_kit(const std::vector<TrialSpec>& plan);
   void run_slot(int slot, const std::vector<TrialSpec>& plan, TrialQueue& queue, std::vector<TrialResult>& results,
                 StudyProgress& progress);
   void show_progress(const StudyProgress& progress) const;

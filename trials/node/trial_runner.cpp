@@ -1,9 +1,11 @@
 #include "trials/node/trial_runner.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <sstream>
 #include <thread>
 
 #include "common/dds/convert.h"
@@ -18,6 +20,45 @@ namespace fs = std::filesystem;
 namespace msg = usar_msgs::msg::dds_;
 using Clock = std::chrono::steady_clock;
 
+PeerAuthentication::PeerAuthentication(dds::Participant& p) : participant_(p) {
+  // No status in the mask: discovery and authentication callbacks come regardless, and the
+  // readers' own listeners keep their samples (the DDS precedence rule).
+  participant_.native()->set_listener(this, eprosima::fastdds::dds::StatusMask::none());
+}
+
+PeerAuthentication::~PeerAuthentication() { participant_.native()->set_listener(nullptr); }
+
+namespace {
+template <class Guid>
+std::string prefix_of(const Guid& g) {
+  std::ostringstream o;
+  o << g.guidPrefix;
+  return o.str();
+}
+}  // namespace
+
+void PeerAuthentication::on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                                  eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
+  std::lock_guard<std::mutex> l(mutex_);
+  names_[prefix_of(info.info.m_guid)] = info.info.m_participantName.to_string();
+}
+
+void PeerAuthentication::onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant*,
+                                                     eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) {
+  if (info.status != info.AUTHORIZED_PARTICIPANT) return;
+  std::lock_guard<std::mutex> l(mutex_);
+  authenticated_.insert(prefix_of(info.guid));
+}
+
+std::vector<std::string> PeerAuthentication::not_authenticated() const {
+  std::lock_guard<std::mutex> l(mutex_);
+  std::vector<std::string> out;
+  for (const auto& [prefix, name] : names_)
+    if (authenticated_.count(prefix) == 0) out.push_back("'" + name + "'");
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 TrialRunner::TrialRunner(const TrialSettings& settings, const TrialSpec& spec, int slot, int domain,
                          const std::atomic<bool>& interrupted, std::function<void(double)> on_sim_time)
     : settings_(settings), slot_(slot), domain_(domain), interrupted_(interrupted),
@@ -31,7 +72,8 @@ TrialResult TrialRunner::run() {
   open_readers();
   if (settings_.record) start_recording();
   // The system, in the order it needs to come up (the sim waits for the controllers in lockstep).
-  const TrialFiles files{layer_file_, settings_.study.operator_file, stats_file_, (dir_ / "trial_end_s").string()};
+  const TrialFiles files{layer_file_, settings_.study.operator_file, stats_file_, (dir_ / "trial_end_s").string(),
+                         identities_};
   processes_ = std::make_unique<TrialProcesses>(trial_system(result_.spec, profile_->robot_ids(), files),
                                                 settings_.bin, dir_);
   wait_until_finished();
@@ -50,6 +92,7 @@ void TrialRunner::start_recording() {
   fs::create_directories(file.parent_path());
   process::ChildOptions o;
   o.argv = {(settings_.bin / "usar_record").string(), "--out", file.string(), "--no-viz", "--profile", layer_file_};
+  if (identities_) o.argv.insert(o.argv.end(), {"--set", "dds.security.identity=" + identities_->recorder});
   o.working_dir = dir_.string();
   o.output = process::OutputMode::kFile;
   o.output_file = (dir_ / "recorder.log").string();
@@ -73,9 +116,14 @@ void TrialRunner::prepare() {
   fs::create_directories(dir_);
   // What this trial sets over the study's profile, as a profile layer every process loads.
   layer_file_ = fs::absolute(dir_ / "trial.yaml").string();
-  write_trial_layer(trial_layer(t, domain_, settings_.operator_every_ticks),
+  write_trial_layer(trial_layer(t, domain_, settings_.operator_every_ticks, settings_.security_dir),
                     fs::absolute(resolve_profile_path(settings_.study.profile)).string(), layer_file_);
   profile_.emplace(load_profile(layer_file_));
+  if (!settings_.security_dir.empty()) {
+    // Each process of the trial with its own identity; the runner's reads ground truth.
+    identities_ = trial_identities(settings_.controller_grants, profile_->robot_ids());
+    profile_->dds.security.identity = identities_->runner;
+  }
   stats_file_ = fs::absolute(dir_ / "operator_stats.yaml").string();
   world_ = sim::load_world(t.world_file);
   tick_s_ = profile_->sim.clock.tick_s;
@@ -95,6 +143,7 @@ void TrialRunner::prepare() {
 void TrialRunner::open_readers() {
   participant_ = std::make_unique<dds::Participant>(profile_->dds, profile_->qos, profile_->time_scale(),
                                                     "usar_trials_" + std::to_string(slot_));
+  if (identities_) peers_ = std::make_unique<PeerAuthentication>(*participant_);
   // Durable in lockstep at both ends (the topic table): the sim starts once its writer has
   // matched this reader, but this side may match a moment later. The first ticks then come from
   // the writer's history (qos.state.history per robot); a volatile reader could miss them, and
@@ -121,6 +170,7 @@ void TrialRunner::on_truth(const msg::GroundTruthRobot_& g) {
   // Tick 0 is skipped: the sim republishes it while it waits for the controllers.
   if (g.tick() == 0) return;
   std::lock_guard<std::mutex> lock(mutex_);
+  started_ = true;
   if (finished_) return;
   for (const auto& [k, obs] :
        truth_ticks_->add(g.tick(), g.robot_id(), {g.robot_id(), dds::from_msg(g.pose()), g.commanded_linear()})) {
@@ -180,6 +230,16 @@ void TrialRunner::wait_until_finished() {
     std::optional<std::string> failure = interrupted_ ? std::optional<std::string>("interrupted") : processes_->exited();
     if (!failure && std::chrono::duration<double>(Clock::now() - t0_).count() > settings_.study.trial_timeout_s)
       failure = timeout_failure(settings_.study.trial_timeout_s);
+    if (!failure && identities_) {
+      bool started = false;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        started = started_;
+      }
+      if (!started)
+        failure = secure_start_failure(std::chrono::duration<double>(Clock::now() - t0_).count(),
+                                       peers_->not_authenticated());
+    }
     if (failure) {
       result_.failed = true;
       result_.failure = *failure;
@@ -209,10 +269,22 @@ void TrialRunner::score_rows() {
 
 void TrialRunner::finish() {
   // What the operator wrote at its exit (none if it did not get there: the trial failed then).
+  SecureTrialHealth health{result_.lockstep_timeouts, result_.truth_ticks_incomplete};
   if (has_operator(result_.spec) && fs::exists(stats_file_)) {
     const OperatorStats stats = load_operator_stats(stats_file_);
     result_.operator_commands = stats.commands;
     result_.operator_activity = stats.activity;
+    health.incomplete_views = stats.incomplete_views;
+    health.unanswered = stats.unanswered;
+  }
+  // Under DDS Security a peer that never converged makes the robots do other things than in the
+  // plain run: the trial fails with that reason and keeps no rows (docs/trials.md, "Secure trials").
+  if (identities_ && !result_.failed) {
+    if (const auto why = secure_trial_failure(health)) {
+      result_.failed = true;
+      result_.failure = *why;
+      result_.samples.clear();
+    }
   }
   result_.wall_s = std::chrono::duration<double>(Clock::now() - t0_).count();
   if (!result_.failed && !settings_.keep_logs) fs::remove_all(dir_);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <usar_idl/operatorPubSubTypes.h>
 #include <usar_idl/simPubSubTypes.h>
 #include <usar_idl/victimsPubSubTypes.h>
@@ -10,8 +11,10 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -22,6 +25,7 @@
 #include "trials/core/metrics.h"
 #include "trials/core/sample_schedule.h"
 #include "trials/core/study.h"
+#include "trials/core/trial_security.h"
 #include "trials/node/trial_processes.h"
 
 namespace usar::trials {
@@ -34,6 +38,32 @@ struct TrialSettings {
   bool keep_logs = false;        ///< keep the logs of trials that ran (failed trials keep theirs anyway)
   bool record = false;           ///< record the trial to MCAP (usar_record) beside its CSV
   int operator_every_ticks = 5;  ///< the operator profile's decision period, ticks
+  /// DDS Security (usar_trials --secure): the trials kit's folder, or empty (plain).
+  std::string security_dir;
+  /// The kit's controller identities (one per robot list of the study), with security.
+  std::vector<ControllerGrant> controller_grants;
+};
+
+/// Which participants the runner's own participant discovered and authenticated (DDS Security),
+/// by name: what a secure trial that never started reports. Attached before the processes start.
+class PeerAuthentication : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  explicit PeerAuthentication(dds::Participant& p);
+  ~PeerAuthentication() override;
+  PeerAuthentication(const PeerAuthentication&) = delete;
+  PeerAuthentication& operator=(const PeerAuthentication&) = delete;
+  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+  void onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
+  /// The names of the participants discovered but not (yet) authenticated, sorted.
+  std::vector<std::string> not_authenticated() const;
+
+ private:
+  dds::Participant& participant_;
+  mutable std::mutex mutex_;
+  std::map<std::string, std::string> names_;  // GUID prefix -> participant name
+  std::set<std::string> authenticated_;       // GUID prefixes
 };
 
 /// One trial: the real system on its own DDS domain, in lockstep (trial_system),
@@ -90,9 +120,12 @@ class TrialRunner {
   SimTime now_;
   std::uint64_t timeouts_ = 0;
   bool finished_ = false;  // halted on coverage or reached the duration
+  bool started_ = false;   // a ground-truth sample past tick 0 arrived (the system left its start)
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> truth_dump_{nullptr, &std::fclose};
 
+  std::optional<TrialIdentities> identities_;  // under DDS Security
   std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<PeerAuthentication> peers_;  // under DDS Security
   ReaderPtr<usar_msgs::msg::dds_::GroundTruthRobot_PubSubType> truth_reader_;
   ReaderPtr<usar_msgs::msg::dds_::VictimRecord_PubSubType> registry_reader_;
   ReaderPtr<usar_msgs::msg::dds_::InteractionCounts_PubSubType> interactions_reader_;

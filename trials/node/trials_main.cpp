@@ -3,7 +3,7 @@
 // aggregate tables, SVG plots and a one-page report.
 //
 //   usar_trials [--study thesis|ours|quick|fleet_sweep|robustness|robustness_noise|FILE] [--out DIR] [--parallel N]
-//               [--domain-base N] [--report-only] [--keep-logs]
+//               [--domain-base N] [--report-only] [--keep-logs] [--record] [--secure]
 //
 // Each trial is the real system on its own DDS domain, in lockstep: usar_sim
 // (the trial's world file), one usar_controller hosting every robot,
@@ -25,7 +25,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: usar_trials [--study thesis|ours|quick|fleet_sweep|robustness|robustness_noise|FILE] [--out DIR] [--parallel N]\n"
-    "                   [--domain-base N | --domains A,B] [--report-only] [--keep-logs] [--record]\n"
+    "                   [--domain-base N | --domains A,B] [--report-only] [--keep-logs] [--record] [--secure]\n"
     "Runs a study of the thesis's chapter-5 experiment (lockstep, headless) and writes\n"
     "DIR (default results/<study>): trials/*.csv, tables.md, plots/*.svg, report.md.";
 
@@ -53,7 +53,11 @@ int main(int argc, char** argv) {
                 })
         .flag("--report-only", "rewrite the tables, plots and report from DIR/trials/*.csv", o.report_only)
         .flag("--keep-logs", "keep every trial's logs (failed trials keep theirs anyway)", o.keep_logs)
-        .flag("--record", "record every trial's DDS samples to DIR/trials/<trial>.mcap (docs/recording.md)", o.record);
+        .flag("--record", "record every trial's DDS samples to DIR/trials/<trial>.mcap (docs/recording.md)", o.record)
+        .flag("--secure",
+              "DDS Security for every trial: each process its own identity, made in DIR/security (or the study "
+              "profile's dds.security.dir) by system/security/usar-security trials-kit (docs/trials.md)",
+              o.secure);
     if (!parser.parse(argc, argv)) return 0;
     o.command = "usar_trials";
     for (int i = 1; i < argc; ++i) o.command += std::string(" ") + argv[i];

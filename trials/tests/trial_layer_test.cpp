@@ -117,6 +117,38 @@ TEST(TrialLayer, LoadsIntoTheProfileTheOverridesGave) {
   fs::remove_all(dir);
 }
 
+// Secure trials: the same profile but for DDS Security on over UDP only (the secure profile's
+// transport; the profile refuses shared memory with security on).
+TEST(TrialLayer, ASecureLayerDiffersOnlyInSecurityAndTransport) {
+  const fs::path dir = fs::temp_directory_path() / ("trial_layer_secure_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  usar::trials::TrialSpec t;
+  t.world_file = USAR_TEST_WORLD_FILE;
+  t.system = ControlSystem::kBlending;
+  const std::string plain = (dir / "plain.yaml").string(), secure = (dir / "secure.yaml").string();
+  const std::string base = fs::absolute(usar::resolve_profile_path("lockstep")).string();
+  usar::trials::write_trial_layer(usar::trials::trial_layer(t, 17, 5), base, plain);
+  usar::trials::write_trial_layer(usar::trials::trial_layer(t, 17, 5, (dir / "kit").string()), base, secure);
+  Profile a = usar::load_profile(secure);
+  const Profile b = usar::load_profile(plain);
+  EXPECT_TRUE(a.dds.security.enabled());
+  EXPECT_EQ(a.dds.security.dir, (dir / "kit").string());
+  EXPECT_EQ(a.dds.transport, usar::Transport::kUdp);
+  EXPECT_FALSE(b.dds.security.enabled());
+  EXPECT_EQ(b.dds.transport, usar::Transport::kUdpShm);
+  // The rest is the plain trial's: with those two put back, the same one-paragraph summary.
+  a.dds.transport = b.dds.transport;
+  a.dds.security = b.dds.security;
+  std::string sa = usar::summary(a), sb = usar::summary(b);
+  sa.replace(sa.find("'" + a.name + "'"), a.name.size() + 2, "''");
+  sb.replace(sb.find("'" + b.name + "'"), b.name.size() + 2, "''");
+  EXPECT_EQ(sa, sb);
+  EXPECT_EQ(a.robot_ids(), b.robot_ids());
+  EXPECT_EQ(a.controller.mediator.mode, b.controller.mediator.mode);
+  EXPECT_EQ(a.sim.clock.lockstep_operators, b.sim.clock.lockstep_operators);
+  fs::remove_all(dir);
+}
+
 TEST(TrialLayer, ValidatesStrictly) {
   const fs::path dir = fs::temp_directory_path() / ("trial_layer_bad_" + std::to_string(::getpid()));
   fs::create_directories(dir);
