@@ -65,6 +65,17 @@ std::optional<std::string> secure_start_failure(double waited_s, const std::vect
   return why;
 }
 
+std::optional<std::uint64_t> intervention_incomplete_ticks(const std::string& log_text) {
+  static const std::string kStart = "stopped (lockstep: ", kEnd = " tick(s) released incomplete";
+  const std::size_t at = log_text.rfind(kStart);
+  if (at == std::string::npos) return std::nullopt;
+  const std::size_t from = at + kStart.size(), end = log_text.find(kEnd, from);
+  if (end == std::string::npos || end == from) return std::nullopt;
+  const std::string n = log_text.substr(from, end - from);
+  if (n.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
+  return std::stoull(n);
+}
+
 std::optional<std::string> secure_trial_failure(const SecureTrialHealth& h) {
   std::vector<std::string> seen;
   if (h.lockstep_timeouts > 0) seen.push_back(std::to_string(h.lockstep_timeouts) + " lockstep timeout(s)");
@@ -72,6 +83,11 @@ std::optional<std::string> secure_trial_failure(const SecureTrialHealth& h) {
     seen.push_back(std::to_string(h.truth_ticks_incomplete) + " ground-truth tick(s) without every robot");
   if (h.incomplete_views > 0) seen.push_back(std::to_string(h.incomplete_views) + " incomplete operator view(s)");
   if (h.unanswered > 0) seen.push_back(std::to_string(h.unanswered) + " unanswered operator command(s)");
+  if (!h.intervention_incomplete_ticks)
+    seen.push_back("no final count of incomplete ticks from the intervention service");
+  else if (*h.intervention_incomplete_ticks > 0)
+    seen.push_back(std::to_string(*h.intervention_incomplete_ticks) +
+                   " tick(s) the intervention service released without every input");
   if (seen.empty()) return std::nullopt;
   return "under DDS Security " + joined(seen, ", ") +
          ": a peer whose handshake or endpoints never converged (" + kFlakeDoc +

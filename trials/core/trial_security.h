@@ -52,7 +52,14 @@ struct SecureTrialHealth {
   std::uint64_t truth_ticks_incomplete = 0;  ///< ground-truth ticks without every robot's sample
   std::uint64_t incomplete_views = 0;        ///< the simulated operator decided on a view not whole
   std::uint64_t unanswered = 0;              ///< the simulated operator's commands without a reply
+  /// Ticks the intervention service released without every input (its last line; none: it
+  /// did not say, e.g. it was killed): its alerts, which the operator acts on, then differ.
+  std::optional<std::uint64_t> intervention_incomplete_ticks = std::uint64_t{0};
 };
+
+/// The ticks the intervention service released incomplete, from its log's last line
+/// ("stopped (lockstep: N tick(s) released incomplete, M input(s) late)"); none without it.
+std::optional<std::uint64_t> intervention_incomplete_ticks(const std::string& log_text);
 
 /// Why a finished secure trial fails (none when sound): under DDS Security any of `h`'s counts
 /// above zero is the Fast DDS 2.9.1 symptom of a peer whose handshake or endpoints never

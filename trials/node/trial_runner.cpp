@@ -50,6 +50,11 @@ void PeerAuthentication::onParticipantAuthentication(eprosima::fastdds::dds::Dom
   authenticated_.insert(prefix_of(info.guid));
 }
 
+std::size_t PeerAuthentication::authenticated() const {
+  std::lock_guard<std::mutex> l(mutex_);
+  return authenticated_.size();
+}
+
 std::vector<std::string> PeerAuthentication::not_authenticated() const {
   std::lock_guard<std::mutex> l(mutex_);
   std::vector<std::string> out;
@@ -74,8 +79,9 @@ TrialResult TrialRunner::run() {
   // The system, in the order it needs to come up (the sim waits for the controllers in lockstep).
   const TrialFiles files{layer_file_, settings_.study.operator_file, stats_file_, (dir_ / "trial_end_s").string(),
                          identities_};
-  processes_ = std::make_unique<TrialProcesses>(trial_system(result_.spec, profile_->robot_ids(), files),
-                                                settings_.bin, dir_);
+  const std::vector<ProcessSpec> system = trial_system(result_.spec, profile_->robot_ids(), files);
+  expected_peers_ = system.size();
+  processes_ = std::make_unique<TrialProcesses>(system, settings_.bin, dir_);
   wait_until_finished();
   // The operator closes its figures at the trial's end, not at its last look (which varies run to run).
   if (finished_) std::ofstream(dir_ / "trial_end_s") << std::to_string(result_.sim_s) << "\n";
@@ -148,10 +154,7 @@ void TrialRunner::open_readers() {
   // matched this reader, but this side may match a moment later. The first ticks then come from
   // the writer's history (qos.state.history per robot); a volatile reader could miss them, and
   // the first row (coverage at 0 s) differed between runs of the same trial.
-  dds::Reader<msg::GroundTruthRobot_PubSubType>::Options to;
-  to.on_sample = [this](const msg::GroundTruthRobot_& g, const auto&) { on_truth(g); };
-  truth_reader_ = std::make_unique<dds::Reader<msg::GroundTruthRobot_PubSubType>>(*participant_,
-                                                                                  dds::topic::kTruthRobots, to);
+  if (!identities_) open_truth_reader();
   // Every version (the topic table keeps them in lockstep, for the controllers too).
   dds::Reader<msg::VictimRecord_PubSubType>::Options vo;
   vo.on_sample = [this](const msg::VictimRecord_& v, const auto&) { on_registry(v); };
@@ -164,6 +167,22 @@ void TrialRunner::open_readers() {
   dds::Reader<msg::SimClock_PubSubType>::Options ko;
   ko.on_sample = [this](const msg::SimClock_& c, const auto&) { on_clock(c); };
   clock_reader_ = std::make_unique<dds::Reader<msg::SimClock_PubSubType>>(*participant_, dds::topic::kClock, ko);
+}
+
+// The sim leaves tick 0 once its ground truth has a reader (sim.clock.lockstep_truth_readers),
+// so under DDS Security this one comes once the runner has authenticated every process of the
+// trial and its other readers have their writers: the handshakes and key exchanges of the start
+// have then had their time before tick 1 (secure_start_gate_open).
+void TrialRunner::open_truth_reader() {
+  dds::Reader<msg::GroundTruthRobot_PubSubType>::Options to;
+  to.on_sample = [this](const msg::GroundTruthRobot_& g, const auto&) { on_truth(g); };
+  truth_reader_ = std::make_unique<dds::Reader<msg::GroundTruthRobot_PubSubType>>(*participant_,
+                                                                                  dds::topic::kTruthRobots, to);
+}
+
+bool TrialRunner::secure_start_gate_open() const {
+  return peers_->authenticated() >= expected_peers_ && registry_reader_->matched() > 0 &&
+         interactions_reader_->matched() > 0 && clock_reader_->matched() > 0;
 }
 
 void TrialRunner::on_truth(const msg::GroundTruthRobot_& g) {
@@ -230,6 +249,7 @@ void TrialRunner::wait_until_finished() {
     std::optional<std::string> failure = interrupted_ ? std::optional<std::string>("interrupted") : processes_->exited();
     if (!failure && std::chrono::duration<double>(Clock::now() - t0_).count() > settings_.study.trial_timeout_s)
       failure = timeout_failure(settings_.study.trial_timeout_s);
+    if (!failure && identities_ && !truth_reader_ && secure_start_gate_open()) open_truth_reader();
     if (!failure && identities_) {
       bool started = false;
       {
@@ -280,6 +300,9 @@ void TrialRunner::finish() {
   // Under DDS Security a peer that never converged makes the robots do other things than in the
   // plain run: the trial fails with that reason and keeps no rows (docs/trials.md, "Secure trials").
   if (identities_ && !result_.failed) {
+    std::ifstream log(dir_ / "intervention.log");
+    const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+    health.intervention_incomplete_ticks = intervention_incomplete_ticks(text);
     if (const auto why = secure_trial_failure(health)) {
       result_.failed = true;
       result_.failure = *why;

@@ -56,6 +56,8 @@ class PeerAuthentication : public eprosima::fastdds::dds::DomainParticipantListe
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
   void onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant*,
                                    eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
+  /// How many participants it has authenticated.
+  std::size_t authenticated() const;
   /// The names of the participants discovered but not (yet) authenticated, sorted.
   std::vector<std::string> not_authenticated() const;
 
@@ -85,6 +87,8 @@ class TrialRunner {
   void prepare();
   void start_recording();
   void open_readers();
+  void open_truth_reader();
+  bool secure_start_gate_open() const;
   void on_truth(const usar_msgs::msg::dds_::GroundTruthRobot_& g);
   void on_registry(const usar_msgs::msg::dds_::VictimRecord_& v);
   void on_interactions(const usar_msgs::msg::dds_::InteractionCounts_& c);
@@ -126,6 +130,7 @@ class TrialRunner {
   std::optional<TrialIdentities> identities_;  // under DDS Security
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<PeerAuthentication> peers_;  // under DDS Security
+  std::size_t expected_peers_ = 0;             // the trial's processes (each a participant)
   ReaderPtr<usar_msgs::msg::dds_::GroundTruthRobot_PubSubType> truth_reader_;
   ReaderPtr<usar_msgs::msg::dds_::VictimRecord_PubSubType> registry_reader_;
   ReaderPtr<usar_msgs::msg::dds_::InteractionCounts_PubSubType> interactions_reader_;

@@ -110,6 +110,27 @@ TEST(SecureTrialVerdict, ASoundTrialPassesAndEveryMissingPeerSymptomFailsIt) {
     (which == 0 ? one.truth_ticks_incomplete : which == 1 ? one.incomplete_views : one.unanswered) = 1;
     EXPECT_TRUE(secure_trial_failure(one)) << which;
   }
+  SecureTrialHealth late_inputs;
+  late_inputs.intervention_incomplete_ticks = 1;
+  ASSERT_TRUE(secure_trial_failure(late_inputs));
+  EXPECT_NE(secure_trial_failure(late_inputs)->find("1 tick(s) the intervention service released"), std::string::npos);
+  SecureTrialHealth unknown;
+  unknown.intervention_incomplete_ticks.reset();
+  EXPECT_TRUE(secure_trial_failure(unknown));
+}
+
+// The intervention service's last line (intervention/node/intervention_node.cpp), as it writes it.
+TEST(SecureTrialVerdict, TheInterventionServicesIncompleteTicksAreReadFromItsLastLine) {
+  EXPECT_EQ(intervention_incomplete_ticks("INFO  intervention: raised ...\n"
+                                          "INFO  intervention: stopped (lockstep: 0 tick(s) released incomplete, 0 "
+                                          "input(s) late)\n"),
+            std::optional<std::uint64_t>(0));
+  EXPECT_EQ(intervention_incomplete_ticks("WARN  intervention: lockstep: released tick 1: ... missing\n"
+                                          "INFO  intervention: stopped (lockstep: 1 tick(s) released incomplete, 6 "
+                                          "input(s) late)\n"),
+            std::optional<std::uint64_t>(1));
+  EXPECT_FALSE(intervention_incomplete_ticks("INFO  intervention: 6 recogniser(s) active\n"));
+  EXPECT_FALSE(intervention_incomplete_ticks("INFO  intervention: stopped\n"));
 }
 
 }  // namespace
