@@ -81,7 +81,17 @@ TrialResult TrialRunner::run() {
                          identities_};
   const std::vector<ProcessSpec> system = trial_system(result_.spec, profile_->robot_ids(), files);
   expected_peers_ = system.size();
-  processes_ = std::make_unique<TrialProcesses>(system, settings_.bin, dir_);
+  // Under DDS Security one process joins at a time: the next starts once the runner has
+  // authenticated the ones before (or the start's deadline has passed: the trial then fails on
+  // it). Fast DDS 2.9.1's handshakes stall less when fewer run at once (docs/security.md).
+  std::function<void(std::size_t)> one_at_a_time;
+  if (identities_)
+    one_at_a_time = [this](std::size_t started) {
+      const auto deadline = t0_ + std::chrono::duration<double>(kSecureStartTimeoutS);
+      while (peers_->authenticated() < started && Clock::now() < deadline && !interrupted_)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    };
+  processes_ = std::make_unique<TrialProcesses>(system, settings_.bin, dir_, one_at_a_time);
   wait_until_finished();
   // The operator closes its figures at the trial's end, not at its last look (which varies run to run).
   if (finished_) std::ofstream(dir_ / "trial_end_s") << std::to_string(result_.sim_s) << "\n";
@@ -252,13 +262,26 @@ void TrialRunner::wait_until_finished() {
     if (!failure && identities_ && !truth_reader_ && secure_start_gate_open()) open_truth_reader();
     if (!failure && identities_) {
       bool started = false;
+      SecureTrialHealth health;
       {
         std::lock_guard<std::mutex> lock(mutex_);
         started = started_;
+        health.lockstep_timeouts = timeouts_;
       }
-      if (!started)
-        failure = secure_start_failure(std::chrono::duration<double>(Clock::now() - t0_).count(),
-                                       peers_->not_authenticated());
+      if (!started) {
+        std::vector<std::string> missing = peers_->not_authenticated();
+        if (!truth_reader_)
+          missing.push_back("(its ground-truth reader not opened yet: " + std::to_string(peers_->authenticated()) +
+                            " of " + std::to_string(expected_peers_) + " processes authenticated, readers matched: registry " +
+                            std::to_string(registry_reader_->matched()) + ", interactions " +
+                            std::to_string(interactions_reader_->matched()) + ", clock " +
+                            std::to_string(clock_reader_->matched()) + ")");
+        failure = secure_start_failure(std::chrono::duration<double>(Clock::now() - t0_).count(), missing);
+      } else {
+        // A lockstep timeout under security: a peer that never converged; fail now, not at the
+        // trial's timeout (each of its ticks would wait sim.clock.lockstep_timeout_s).
+        failure = secure_trial_failure(health);
+      }
     }
     if (failure) {
       result_.failed = true;
@@ -306,8 +329,11 @@ void TrialRunner::finish() {
     if (const auto why = secure_trial_failure(health)) {
       result_.failed = true;
       result_.failure = *why;
-      result_.samples.clear();
     }
+  }
+  if (identities_ && result_.failed) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    result_.samples.clear();  // rows of a secure trial that failed would not be the plain run's
   }
   result_.wall_s = std::chrono::duration<double>(Clock::now() - t0_).count();
   if (!result_.failed && !settings_.keep_logs) fs::remove_all(dir_);
