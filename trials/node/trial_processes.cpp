@@ -23,13 +23,10 @@ process::ChildOptions options(const ProcessSpec& spec, const fs::path& bin, cons
 
 }  // namespace
 
-TrialProcesses::TrialProcesses(const std::vector<ProcessSpec>& system, const fs::path& bin, const fs::path& dir,
-                               const std::function<void(std::size_t)>& after_start)
+TrialProcesses::TrialProcesses(const std::vector<ProcessSpec>& system, const fs::path& bin, const fs::path& dir)
     : dir_(dir) {
-  for (const auto& spec : system) {
-    if (after_start && !children_.empty()) after_start(children_.size());
+  for (const auto& spec : system)
     children_.push_back({spec.name, std::make_unique<process::ChildProcess>(options(spec, bin, dir))});
-  }
 }
 
 std::optional<std::string> TrialProcesses::exited() {

@@ -1,7 +1,6 @@
 #pragma once
 
 #include <filesystem>
-#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -17,10 +16,9 @@ namespace usar::trials {
 /// core_pattern allows, kept for failed trials). Never leaves one running.
 class TrialProcesses {
  public:
-  /// Starts `system` in order, the programs from `bin`, each in working dir `dir`; after each
-  /// but the last, `after_start(n)` (if any) with the number started so far, before the next.
+  /// Starts `system` in order, the programs from `bin`, each in working dir `dir`.
   TrialProcesses(const std::vector<ProcessSpec>& system, const std::filesystem::path& bin,
-                 const std::filesystem::path& dir, const std::function<void(std::size_t)>& after_start = {});
+                 const std::filesystem::path& dir);
 
   /// Why the trial fails if a process has exited (the first found, reaped), else none.
   std::optional<std::string> exited();

@@ -81,17 +81,7 @@ TrialResult TrialRunner::run() {
                          identities_};
   const std::vector<ProcessSpec> system = trial_system(result_.spec, profile_->robot_ids(), files);
   expected_peers_ = system.size();
-  // Under DDS Security one process joins at a time: the next starts once the runner has
-  // authenticated the ones before (or the start's deadline has passed: the trial then fails on
-  // it). Fast DDS 2.9.1's handshakes stall less when fewer run at once (docs/security.md).
-  std::function<void(std::size_t)> one_at_a_time;
-  if (identities_)
-    one_at_a_time = [this](std::size_t started) {
-      const auto deadline = t0_ + std::chrono::duration<double>(kSecureStartTimeoutS);
-      while (peers_->authenticated() < started && Clock::now() < deadline && !interrupted_)
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    };
-  processes_ = std::make_unique<TrialProcesses>(system, settings_.bin, dir_, one_at_a_time);
+  processes_ = std::make_unique<TrialProcesses>(system, settings_.bin, dir_);
   wait_until_finished();
   // The operator closes its figures at the trial's end, not at its last look (which varies run to run).
   if (finished_) std::ofstream(dir_ / "trial_end_s") << std::to_string(result_.sim_s) << "\n";
