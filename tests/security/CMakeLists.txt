@@ -28,7 +28,7 @@ add_dependencies(security_launch_test ${USAR_SERVICE_TARGETS})
 # usar_trials --secure (docs/trials.md, "Secure trials"): one blending trial plain and secure give
 # byte-identical CSVs, and an unauthenticated reader gets nothing of the secure one (control: the
 # plain one's samples); the secure trial on the test's domain, the plain one on the next; a
-# secure run that hits the Fast DDS 2.9.1 handshake stall is made again once.
+# secure run that hits the Fast DDS 2.9.1 handshake stall is made again, up to twice.
 usar_next_domain(security_trials_plain_domain)
 usar_test(NAME security_trials_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/secure_trials_test.sh ${CMAKE_BINARY_DIR}/bin

@@ -9,8 +9,9 @@
 #      the plain trial's domain receives its samples.
 #   3. Fast DDS 2.9.1 now and then never completes a secure handshake (docs/security.md, "Open:
 #      secure participants that never converge"); the runner then fails the trial saying so.
-#      Such a secure run is made again once, with new participants, as the secure system tests
-#      do; every check above applies to the run that is kept.
+#      Such a secure run is made again with new participants, as the secure system tests do, but
+#      up to twice: a trial's six secure participants join at once and meet the stall in about 4
+#      of 10 runs here (docs/security.md); every check above applies to the run that is kept.
 set -euo pipefail
 bin="$1" out="$2" plain_domain="$3" secure_domain="${USAR_DOMAIN:?USAR_DOMAIN, set by usar_test DDS}"
 unset USAR_DOMAIN  # it would override every --domain below
@@ -64,7 +65,7 @@ plain_seen="$(cat "$out/plain.outsider_samples")"
 [ "$plain_seen" -gt 0 ] || fail "control: the unauthenticated reader received nothing from the plain trial ($out/plain.outsider.log)"
 
 secure_ok=0
-for attempt in 1 2; do
+for attempt in 1 2 3; do
   name="secure$attempt"
   run "$name" "$secure_domain" --secure || true
   csv=("$out/$name"/trials/*.csv)
@@ -76,7 +77,7 @@ for attempt in 1 2; do
     fail "the secure trial failed: $why ($(tail -20 "$out/$name.log"))"
   fi
   echo "[ retry ] secure run $attempt hit the Fast DDS 2.9.1 handshake stall: $why"
-  [ "$attempt" -eq 1 ] || fail "twice the secure trial hit the handshake stall: $why"
+  [ "$attempt" -lt 3 ] || fail "three times the secure trial hit the handshake stall: $why"
   # The runner failed it with rows withheld, never a wrong CSV.
   [ "$(grep -vc '^#' "${csv[0]}" || true)" -le 1 ] || fail "a trial failed for the stall but wrote rows: ${csv[0]}"
 done
