@@ -67,7 +67,7 @@ plain_seen="$(cat "$out/plain.outsider_samples")"
 secure_ok=0
 for attempt in 1 2 3; do
   name="secure$attempt"
-  run "$name" "$secure_domain" --secure || true
+  run "$name" "$secure_domain" --secure --keep-logs || true  # the logs stay for a CSV that differs
   csv=("$out/$name"/trials/*.csv)
   [ -f "${csv[0]}" ] || fail "the secure study wrote no trial CSV: $(tail -20 "$out/$name.log")"
   if grep -q 'failed=0' "${csv[0]}"; then secure_ok=1; break; fi
