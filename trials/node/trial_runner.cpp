@@ -1,9 +1,11 @@
 #include "trials/node/trial_runner.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <sstream>
 #include <thread>
 
 #include "common/dds/convert.h"
@@ -18,6 +20,50 @@ namespace fs = std::filesystem;
 namespace msg = usar_msgs::msg::dds_;
 using Clock = std::chrono::steady_clock;
 
+PeerAuthentication::PeerAuthentication(dds::Participant& p) : participant_(p) {
+  // No status in the mask: discovery and authentication callbacks come regardless, and the
+  // readers' own listeners keep their samples (the DDS precedence rule).
+  participant_.native()->set_listener(this, eprosima::fastdds::dds::StatusMask::none());
+}
+
+PeerAuthentication::~PeerAuthentication() { participant_.native()->set_listener(nullptr); }
+
+namespace {
+template <class Guid>
+std::string prefix_of(const Guid& g) {
+  std::ostringstream o;
+  o << g.guidPrefix;
+  return o.str();
+}
+}  // namespace
+
+void PeerAuthentication::on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                                  eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
+  std::lock_guard<std::mutex> l(mutex_);
+  names_[prefix_of(info.info.m_guid)] = info.info.m_participantName.to_string();
+}
+
+void PeerAuthentication::onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant*,
+                                                     eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) {
+  if (info.status != info.AUTHORIZED_PARTICIPANT) return;
+  std::lock_guard<std::mutex> l(mutex_);
+  authenticated_.insert(prefix_of(info.guid));
+}
+
+std::size_t PeerAuthentication::authenticated() const {
+  std::lock_guard<std::mutex> l(mutex_);
+  return authenticated_.size();
+}
+
+std::vector<std::string> PeerAuthentication::not_authenticated() const {
+  std::lock_guard<std::mutex> l(mutex_);
+  std::vector<std::string> out;
+  for (const auto& [prefix, name] : names_)
+    if (authenticated_.count(prefix) == 0) out.push_back("'" + name + "'");
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 TrialRunner::TrialRunner(const TrialSettings& settings, const TrialSpec& spec, int slot, int domain,
                          const std::atomic<bool>& interrupted, std::function<void(double)> on_sim_time)
     : settings_(settings), slot_(slot), domain_(domain), interrupted_(interrupted),
@@ -31,9 +77,11 @@ TrialResult TrialRunner::run() {
   open_readers();
   if (settings_.record) start_recording();
   // The system, in the order it needs to come up (the sim waits for the controllers in lockstep).
-  const TrialFiles files{layer_file_, settings_.study.operator_file, stats_file_, (dir_ / "trial_end_s").string()};
-  processes_ = std::make_unique<TrialProcesses>(trial_system(result_.spec, profile_->robot_ids(), files),
-                                                settings_.bin, dir_);
+  const TrialFiles files{layer_file_, settings_.study.operator_file, stats_file_, (dir_ / "trial_end_s").string(),
+                         identities_};
+  const std::vector<ProcessSpec> system = trial_system(result_.spec, profile_->robot_ids(), files);
+  expected_peers_ = system.size();
+  processes_ = std::make_unique<TrialProcesses>(system, settings_.bin, dir_);
   wait_until_finished();
   // The operator closes its figures at the trial's end, not at its last look (which varies run to run).
   if (finished_) std::ofstream(dir_ / "trial_end_s") << std::to_string(result_.sim_s) << "\n";
@@ -50,6 +98,7 @@ void TrialRunner::start_recording() {
   fs::create_directories(file.parent_path());
   process::ChildOptions o;
   o.argv = {(settings_.bin / "usar_record").string(), "--out", file.string(), "--no-viz", "--profile", layer_file_};
+  if (identities_) o.argv.insert(o.argv.end(), {"--set", "dds.security.identity=" + identities_->recorder});
   o.working_dir = dir_.string();
   o.output = process::OutputMode::kFile;
   o.output_file = (dir_ / "recorder.log").string();
@@ -73,9 +122,14 @@ void TrialRunner::prepare() {
   fs::create_directories(dir_);
   // What this trial sets over the study's profile, as a profile layer every process loads.
   layer_file_ = fs::absolute(dir_ / "trial.yaml").string();
-  write_trial_layer(trial_layer(t, domain_, settings_.operator_every_ticks),
+  write_trial_layer(trial_layer(t, domain_, settings_.operator_every_ticks, settings_.security_dir),
                     fs::absolute(resolve_profile_path(settings_.study.profile)).string(), layer_file_);
   profile_.emplace(load_profile(layer_file_));
+  if (!settings_.security_dir.empty()) {
+    // Each process of the trial with its own identity; the runner's reads ground truth.
+    identities_ = trial_identities(settings_.controller_grants, profile_->robot_ids());
+    profile_->dds.security.identity = identities_->runner;
+  }
   stats_file_ = fs::absolute(dir_ / "operator_stats.yaml").string();
   world_ = sim::load_world(t.world_file);
   tick_s_ = profile_->sim.clock.tick_s;
@@ -95,14 +149,12 @@ void TrialRunner::prepare() {
 void TrialRunner::open_readers() {
   participant_ = std::make_unique<dds::Participant>(profile_->dds, profile_->qos, profile_->time_scale(),
                                                     "usar_trials_" + std::to_string(slot_));
+  if (identities_) peers_ = std::make_unique<PeerAuthentication>(*participant_);
   // Durable in lockstep at both ends (the topic table): the sim starts once its writer has
   // matched this reader, but this side may match a moment later. The first ticks then come from
   // the writer's history (qos.state.history per robot); a volatile reader could miss them, and
   // the first row (coverage at 0 s) differed between runs of the same trial.
-  dds::Reader<msg::GroundTruthRobot_PubSubType>::Options to;
-  to.on_sample = [this](const msg::GroundTruthRobot_& g, const auto&) { on_truth(g); };
-  truth_reader_ = std::make_unique<dds::Reader<msg::GroundTruthRobot_PubSubType>>(*participant_,
-                                                                                  dds::topic::kTruthRobots, to);
+  if (!identities_) open_truth_reader();
   // Every version (the topic table keeps them in lockstep, for the controllers too).
   dds::Reader<msg::VictimRecord_PubSubType>::Options vo;
   vo.on_sample = [this](const msg::VictimRecord_& v, const auto&) { on_registry(v); };
@@ -117,10 +169,27 @@ void TrialRunner::open_readers() {
   clock_reader_ = std::make_unique<dds::Reader<msg::SimClock_PubSubType>>(*participant_, dds::topic::kClock, ko);
 }
 
+// The sim leaves tick 0 once its ground truth has a reader (sim.clock.lockstep_truth_readers),
+// so under DDS Security this one comes once the runner has authenticated every process of the
+// trial and its other readers have their writers: the handshakes and key exchanges of the start
+// have then had their time before tick 1 (secure_start_gate_open).
+void TrialRunner::open_truth_reader() {
+  dds::Reader<msg::GroundTruthRobot_PubSubType>::Options to;
+  to.on_sample = [this](const msg::GroundTruthRobot_& g, const auto&) { on_truth(g); };
+  truth_reader_ = std::make_unique<dds::Reader<msg::GroundTruthRobot_PubSubType>>(*participant_,
+                                                                                  dds::topic::kTruthRobots, to);
+}
+
+bool TrialRunner::secure_start_gate_open() const {
+  return peers_->authenticated() >= expected_peers_ && registry_reader_->matched() > 0 &&
+         interactions_reader_->matched() > 0 && clock_reader_->matched() > 0;
+}
+
 void TrialRunner::on_truth(const msg::GroundTruthRobot_& g) {
   // Tick 0 is skipped: the sim republishes it while it waits for the controllers.
   if (g.tick() == 0) return;
   std::lock_guard<std::mutex> lock(mutex_);
+  started_ = true;
   if (finished_) return;
   for (const auto& [k, obs] :
        truth_ticks_->add(g.tick(), g.robot_id(), {g.robot_id(), dds::from_msg(g.pose()), g.commanded_linear()})) {
@@ -180,6 +249,30 @@ void TrialRunner::wait_until_finished() {
     std::optional<std::string> failure = interrupted_ ? std::optional<std::string>("interrupted") : processes_->exited();
     if (!failure && std::chrono::duration<double>(Clock::now() - t0_).count() > settings_.study.trial_timeout_s)
       failure = timeout_failure(settings_.study.trial_timeout_s);
+    if (!failure && identities_ && !truth_reader_ && secure_start_gate_open()) open_truth_reader();
+    if (!failure && identities_) {
+      bool started = false;
+      SecureTrialHealth health;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        started = started_;
+        health.lockstep_timeouts = timeouts_;
+      }
+      if (!started) {
+        std::vector<std::string> missing = peers_->not_authenticated();
+        if (!truth_reader_)
+          missing.push_back("(its ground-truth reader not opened yet: " + std::to_string(peers_->authenticated()) +
+                            " of " + std::to_string(expected_peers_) + " processes authenticated, readers matched: registry " +
+                            std::to_string(registry_reader_->matched()) + ", interactions " +
+                            std::to_string(interactions_reader_->matched()) + ", clock " +
+                            std::to_string(clock_reader_->matched()) + ")");
+        failure = secure_start_failure(std::chrono::duration<double>(Clock::now() - t0_).count(), missing);
+      } else {
+        // A lockstep timeout under security: a peer that never converged; fail now, not at the
+        // trial's timeout (each of its ticks would wait sim.clock.lockstep_timeout_s).
+        failure = secure_trial_failure(health);
+      }
+    }
     if (failure) {
       result_.failed = true;
       result_.failure = *failure;
@@ -209,10 +302,28 @@ void TrialRunner::score_rows() {
 
 void TrialRunner::finish() {
   // What the operator wrote at its exit (none if it did not get there: the trial failed then).
+  SecureTrialHealth health{result_.lockstep_timeouts, result_.truth_ticks_incomplete};
   if (has_operator(result_.spec) && fs::exists(stats_file_)) {
     const OperatorStats stats = load_operator_stats(stats_file_);
     result_.operator_commands = stats.commands;
     result_.operator_activity = stats.activity;
+    health.incomplete_views = stats.incomplete_views;
+    health.unanswered = stats.unanswered;
+  }
+  // Under DDS Security a peer that never converged makes the robots do other things than in the
+  // plain run: the trial fails with that reason and keeps no rows (docs/trials.md, "Secure trials").
+  if (identities_ && !result_.failed) {
+    std::ifstream log(dir_ / "intervention.log");
+    const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+    health.intervention_incomplete_ticks = intervention_incomplete_ticks(text);
+    if (const auto why = secure_trial_failure(health)) {
+      result_.failed = true;
+      result_.failure = *why;
+    }
+  }
+  if (identities_ && result_.failed) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    result_.samples.clear();  // rows of a secure trial that failed would not be the plain run's
   }
   result_.wall_s = std::chrono::duration<double>(Clock::now() - t0_).count();
   if (!result_.failed && !settings_.keep_logs) fs::remove_all(dir_);
