@@ -4,13 +4,20 @@
 
 namespace usar::bridge {
 
+namespace {
+
+RateLimitConfig rate_limit(const CommandGateway::Options& o) {
+  RateLimitConfig r = o.rate_limit;
+  r.enabled = r.enabled && !o.lockstep;  // a wall-clock limit would make lockstep trials machine-dependent
+  return r;
+}
+
+}  // namespace
+
 CommandGateway::CommandGateway(const Options& o)
     : options_(o),
-      rate_limiter_([&] {
-        RateLimitConfig r = o.rate_limit;
-        r.enabled = r.enabled && !o.lockstep;  // a wall-clock limit would make lockstep trials machine-dependent
-        return r;
-      }()),
+      rate_limiter_(rate_limit(o)),
+      replay_limiter_(rate_limit(o), "replays"),
       tracker_(o.reply_timeout_s, o.command_ids, o.verdicts_per_operator),
       counter_(o.joystick_idle_s) {}
 
@@ -24,7 +31,7 @@ GatewayActions CommandGateway::handle(const OperatorCommand& c, std::uint64_t ws
                                       SimTime decision_time, Clock::time_point now) {
   GatewayActions out;
   const CommandHeader& h = header(c);
-  if (auto refusal = over_rate(h, now)) {
+  if (auto refusal = over_rate(h, now, is_resend(c))) {
     if (!refusal->empty()) finish(reject(c, *refusal), ws_client, now, out, false);
     return out;
   }
@@ -104,7 +111,7 @@ void CommandGateway::forward(const OperatorCommand& c, Clock::time_point now, Ga
       EstopCommand member = *estop;
       member.h.command_id = mid;
       member.h.robot_id = robot;
-      out.emplace_back(ForwardAction{Route::kEstop, member});
+      route(Route::kEstop, member, out);
     }
     return;
   }
@@ -112,19 +119,52 @@ void CommandGateway::forward(const OperatorCommand& c, Clock::time_point now, Ga
   std::visit(
       [&](const auto& cmd) {
         using T = std::decay_t<decltype(cmd)>;
-        if constexpr (std::is_same_v<T, JoystickCommand>) out.emplace_back(ForwardAction{Route::kJoystick, c});
-        if constexpr (std::is_same_v<T, WaypointCommand>) out.emplace_back(ForwardAction{Route::kWaypoints, c});
-        if constexpr (std::is_same_v<T, BehaviourCommand>) out.emplace_back(ForwardAction{Route::kBehaviour, c});
-        if constexpr (std::is_same_v<T, ModeCommand>) out.emplace_back(ForwardAction{Route::kMode, c});
-        if constexpr (std::is_same_v<T, EstopCommand>) out.emplace_back(ForwardAction{Route::kEstop, c});
-        if constexpr (std::is_same_v<T, AlertCommand>) out.emplace_back(ForwardAction{Route::kIntervention, c});
+        if constexpr (std::is_same_v<T, JoystickCommand>) route(Route::kJoystick, c, out);
+        if constexpr (std::is_same_v<T, WaypointCommand>) route(Route::kWaypoints, c, out);
+        if constexpr (std::is_same_v<T, BehaviourCommand>) route(Route::kBehaviour, c, out);
+        if constexpr (std::is_same_v<T, ModeCommand>) route(Route::kMode, c, out);
+        if constexpr (std::is_same_v<T, EstopCommand>) route(Route::kEstop, c, out);
+        if constexpr (std::is_same_v<T, AlertCommand>) route(Route::kIntervention, c, out);
       },
       c);
 }
 
+// A sample written before the controller's reader matched the bridge's writer would be lost:
+// held until the route is up (docs/operator-api.md, "After a controller starts").
+void CommandGateway::route(Route r, const OperatorCommand& c, GatewayActions& out) {
+  if (options_.hold_until_route_up && routes_.state(r, header(c).robot_id) != RouteGate::State::kUp) {
+    routes_.hold(r, c);
+    return;
+  }
+  out.emplace_back(ForwardAction{r, c});
+}
+
+void CommandGateway::released(std::vector<std::pair<Route, OperatorCommand>> forwards, GatewayActions& out) {
+  for (auto& [r, c] : forwards) out.emplace_back(ForwardAction{r, std::move(c)});
+}
+
+GatewayActions CommandGateway::status_from(const std::string& robot, const ParticipantKey& p) {
+  GatewayActions out;
+  released(routes_.status_from(robot, p), out);
+  return out;
+}
+
+GatewayActions CommandGateway::reader_changed(Route r, const ParticipantKey& p, bool matched) {
+  GatewayActions out;
+  released(routes_.reader_changed(r, p, matched), out);
+  return out;
+}
+
+bool CommandGateway::is_resend(const OperatorCommand& c) const {
+  const CommandHeader& h = header(c);
+  const CommandLedger::Entry* e = tracker_.ledger().find({h.operator_id, h.command_id});
+  return e != nullptr && (e->digest.empty() || e->digest == command_digest(c));
+}
+
 // The rate limit comes first, before any per-command state (ids, origins) is kept for the command.
-std::optional<std::string> CommandGateway::over_rate(const CommandHeader& h, Clock::time_point now) {
-  auto d = rate_limiter_.admit(h.operator_id, now);
+// A replay (is_resend()) draws on the operator's replay bucket instead (docs/operator-api.md, "Rate limits").
+std::optional<std::string> CommandGateway::over_rate(const CommandHeader& h, Clock::time_point now, bool replay) {
+  auto d = (replay ? replay_limiter_ : rate_limiter_).admit(h.operator_id, now);
   if (d.verdict == OperatorRateLimiter::Verdict::kAdmit) return std::nullopt;
   if (d.verdict == OperatorRateLimiter::Verdict::kRefuseSilently) counter_.rejected(h.operator_id);
   return std::move(d.reason);
@@ -152,7 +192,8 @@ GatewayActions CommandGateway::verdict(const Reply& v, Clock::time_point now) {
 
 GatewayActions CommandGateway::expire(Clock::time_point now) {
   GatewayActions out;
-  for (const Reply& r : tracker_.expire(now)) finish(r, 0, now, out);
+  const auto held = [this](const CommandLedger::Key& k) { return routes_.drop(k); };
+  for (const Reply& r : tracker_.expire(now, held)) finish(r, 0, now, out);
   return out;
 }
 

@@ -15,12 +15,10 @@
 #include "hmi_bridge/core/interaction_counter.h"
 #include "hmi_bridge/core/rate_limiter.h"
 #include "hmi_bridge/core/reply_tracker.h"
+#include "hmi_bridge/core/route_gate.h"
 #include "hmi_bridge/core/victim_registry.h"
 
 namespace usar::bridge {
-
-/// Where a forwarded command goes: a robot controller's command topic, or the intervention service.
-enum class Route { kJoystick, kWaypoints, kBehaviour, kMode, kEstop, kIntervention };
 
 /// Write `command` on the topic of `route` (a `*` emergency stop arrives as one per robot).
 struct ForwardAction {
@@ -56,8 +54,11 @@ using GatewayActions = std::vector<GatewayAction>;
 /// the first of each report window is refused with a reply, the others of the window are counted
 /// as rejections and get none (OperatorRateLimiter). A re-send of a remembered id is not a second
 /// command: it gets the verdict again, marked as a replay and not counted (a re-send while the
-/// verdict is pending gets it once the verdict comes, after the first reply). Not thread-safe:
-/// its owner serialises the calls.
+/// verdict is pending gets it once the verdict comes, after the first reply); it takes a token of
+/// the operator's replay bucket, not of its command bucket (a client re-sending after a lost
+/// reply is not starved, a flood of replays is still bounded). A forward to a robot whose
+/// controller's reader has not matched the bridge's writer yet is held (RouteGate) until it has,
+/// at most the reply timeout. Not thread-safe: its owner serialises the calls.
 class CommandGateway {
  public:
   using Clock = std::chrono::steady_clock;
@@ -70,6 +71,9 @@ class CommandGateway {
     RateLimitConfig rate_limit;  ///< per operator; not applied in lockstep
     std::size_t command_ids = 20000;           ///< ids remembered (all operators), oldest forgotten first
     std::size_t verdicts_per_operator = 1000;  ///< of those, each operator's newest answered ids keep their verdict
+    /// Hold a forward until its route is up (RouteGate); false: write it at once (the behaviour
+    /// that loses a first command to a controller that just started; tests' control case only).
+    bool hold_until_route_up = true;
   };
 
   explicit CommandGateway(const Options& o);
@@ -84,6 +88,10 @@ class CommandGateway {
   GatewayActions verdict(const Reply& v, Clock::time_point now);
   /// Rejections for forwarded commands whose verdict did not come in time.
   GatewayActions expire(Clock::time_point now);
+  /// `robot`'s status came from DDS participant `p` (every status sample): the held forwards it released.
+  GatewayActions status_from(const std::string& robot, const ParticipantKey& p);
+  /// The bridge's writer on `route` matched (or lost) a reader of participant `p`: the held forwards it released.
+  GatewayActions reader_changed(Route route, const ParticipantKey& p, bool matched);
   /// A client message refused before it became a command (too large, unparsable): counted as a rejection.
   void refuse_message(const std::string& operator_id) { counter_.rejected(operator_id); }
 
@@ -105,6 +113,8 @@ class CommandGateway {
   const ValidationLimits& limits() const { return options_.limits; }
   const OperatorRateLimiter& rate_limiter() const { return rate_limiter_; }
   std::size_t pending() const { return tracker_.pending(); }
+  const RouteGate& routes() const { return routes_; }
+  const OperatorRateLimiter& replay_limiter() const { return replay_limiter_; }
 
  private:
   /// `verdict`: `r` answers an admitted command (the ledger keeps it for re-sends of its id).
@@ -116,12 +126,19 @@ class CommandGateway {
   bool resent(const OperatorCommand& c, std::uint64_t ws_client, Clock::time_point now, GatewayActions& out);
   /// Nothing if `h`'s operator is within its rate limit; else the refusal's reason, "" for a
   /// refusal that gets no reply (counted here as a rejection).
-  std::optional<std::string> over_rate(const CommandHeader& h, Clock::time_point now);
+  std::optional<std::string> over_rate(const CommandHeader& h, Clock::time_point now, bool replay = false);
+  /// Whether `c` re-sends a remembered id with the same command (a replay; no state changes).
+  bool is_resend(const OperatorCommand& c) const;
   void forward(const OperatorCommand& c, Clock::time_point now, GatewayActions& out,
                const FleetKnowledge& knowledge);
+  /// Writes `c` on `route` now if the route is up, else holds it.
+  void route(Route route, const OperatorCommand& c, GatewayActions& out);
+  static void released(std::vector<std::pair<Route, OperatorCommand>> forwards, GatewayActions& out);
 
   Options options_;
   OperatorRateLimiter rate_limiter_;
+  OperatorRateLimiter replay_limiter_;  ///< re-sends of remembered ids: the same limits, their own buckets
+  RouteGate routes_;
   ReplyTracker tracker_;
   InteractionCounter counter_;
   std::map<std::string, std::string> selected_by_operator_;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace usar::bridge {
 
@@ -27,7 +28,8 @@ double TokenBucket::tokens(Clock::time_point now) {
   return tokens_;
 }
 
-OperatorRateLimiter::OperatorRateLimiter(const RateLimitConfig& c) : config_(c) {}
+OperatorRateLimiter::OperatorRateLimiter(const RateLimitConfig& c, std::string what)
+    : config_(c), what_(std::move(what)) {}
 
 namespace {
 
@@ -56,8 +58,8 @@ OperatorRateLimiter::Decision OperatorRateLimiter::admit(const std::string& oper
     return {Verdict::kRefuseSilently, {}};
   }
   Decision d{Verdict::kRefuseWithReply,
-             "rate limit: " + number(config_.commands_per_s) + " commands/s for operator '" + operator_id +
-                 "' (burst " + number(config_.burst) + "); further commands refused within " +
+             "rate limit: " + number(config_.commands_per_s) + " " + what_ + "/s for operator '" + operator_id +
+                 "' (burst " + number(config_.burst) + "); further " + what_ + " refused within " +
                  number(config_.refusal_report_s) + " s get no reply; " + std::to_string(op.unreported) +
                  " refused without a reply since the last report"};
   op.reported = true;

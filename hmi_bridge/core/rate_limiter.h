@@ -51,7 +51,8 @@ class OperatorRateLimiter {
     std::string reason;               ///< kRefuseWithReply: "rate limit: 100 commands/s for operator 'x' ..."
   };
 
-  explicit OperatorRateLimiter(const RateLimitConfig& c);
+  /// `what`: what the limit counts, for the refusal's reason ("commands", "replays").
+  explicit OperatorRateLimiter(const RateLimitConfig& c, std::string what = "commands");
 
   /// Admits or refuses one command of `operator_id` arriving at `now`.
   Decision admit(const std::string& operator_id, Clock::time_point now);
@@ -72,6 +73,7 @@ class OperatorRateLimiter {
   void forget_idle(Clock::time_point now);
 
   RateLimitConfig config_;
+  std::string what_;
   std::unordered_map<std::string, Operator> operators_;
   std::uint64_t refused_ = 0;
   Clock::time_point last_sweep_{};

@@ -47,7 +47,7 @@ std::optional<Reply> ReplyTracker::complete(const Reply& verdict) {
   return r;
 }
 
-std::vector<Reply> ReplyTracker::expire(Clock::time_point now) {
+std::vector<Reply> ReplyTracker::expire(Clock::time_point now, const HeldReason& held) {
   std::vector<Reply> out;
   const double secs = std::chrono::duration<double>(timeout_).count();
   for (auto it = pending_.begin(); it != pending_.end();) {
@@ -57,16 +57,21 @@ std::vector<Reply> ReplyTracker::expire(Clock::time_point now) {
     }
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.3g", secs);
+    const std::optional<std::string> unsent = held ? held(it->first) : std::nullopt;
     if (!it->second.group.empty()) {
       const Pending p = it->second;
       it = pending_.erase(it);
-      if (auto r = finish_member(p, false, std::string("did not answer within ") + buf + " s")) out.push_back(*r);
+      if (auto r = finish_member(p, false, unsent ? *unsent : std::string("did not answer within ") + buf + " s"))
+        out.push_back(*r);
       continue;
     }
     Reply r = it->second.template_reply;
     r.accepted = false;
     const std::string who = r.command_kind == "alert" ? std::string("the intervention service") : r.robot_id;
-    r.reason = who + " did not answer within " + buf + " s; the command may not have been applied";
+    if (unsent)
+      r.reason = who + "'s " + *unsent + " after " + buf + " s; the command was not sent";
+    else
+      r.reason = who + " did not answer within " + buf + " s; the command may not have been applied";
     out.push_back(std::move(r));
     it = pending_.erase(it);
   }

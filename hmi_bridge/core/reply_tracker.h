@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <deque>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -47,8 +48,11 @@ class ReplyTracker {
   /// answered, or too late).
   std::optional<Reply> complete(const Reply& verdict);
 
-  /// Rejections for forwarded commands whose time ran out by `now`.
-  std::vector<Reply> expire(Clock::time_point now);
+  /// Why a forward whose time ran out was never sent (RouteGate::drop()), or nullopt if it was.
+  using HeldReason = std::function<std::optional<std::string>(const CommandLedger::Key&)>;
+  /// Rejections for forwarded commands whose time ran out by `now`: "R did not answer within T s"
+  /// for a sent one, "R's controller is not reachable yet (...)" for one `held` says was never sent.
+  std::vector<Reply> expire(Clock::time_point now, const HeldReason& held = {});
 
   std::size_t pending() const { return pending_.size(); }
 

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "hmi_bridge/core/command_gateway.h"
+#include "hmi_bridge/tests/route_fixture.h"
 
 namespace usar::bridge {
 namespace {
@@ -47,6 +48,7 @@ class CommandGatewayTest : public ::testing::Test {
     knowledge_.set_alert({7, "robot_1", true, false, ""});
     registry_.on_candidates("robot_1", {{Vec2(5, 5), VictimLabel::kUnknown}}, SimTime::from_seconds(1));
     knowledge_.set_victim({1, VictimLabel::kUnknown});
+    testing::routes_up(dut_, {"robot_1", "robot_2"});
   }
   static CommandGateway::Options options(bool lockstep) {
     CommandGateway::Options o;

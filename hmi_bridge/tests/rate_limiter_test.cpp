@@ -5,6 +5,7 @@
 
 #include "hmi_bridge/core/command_gateway.h"
 #include "hmi_bridge/core/rate_limiter.h"
+#include "hmi_bridge/tests/route_fixture.h"
 
 namespace usar::bridge {
 namespace {
@@ -122,11 +123,18 @@ TEST(OperatorRateLimiter, DisabledAdmitsEverything) {
 
 // The gateway: the flood is refused before it costs anything (no forward, no tracked id), one
 // reply per window; another operator's waypoint still goes to its robot.
+std::size_t forwards_in(const GatewayActions& a) {
+  std::size_t n = 0;
+  for (const auto& x : a) n += std::holds_alternative<ForwardAction>(x);
+  return n;
+}
+
 class RateLimitedGatewayTest : public ::testing::Test {
  protected:
   RateLimitedGatewayTest() : dut_(options(false)), registry_(0.5) {
     knowledge_.robot_seen("robot_1");
     knowledge_.set_arena(20, 20);
+    testing::routes_up(dut_, {"robot_1"});
   }
   static CommandGateway::Options options(bool lockstep) {
     CommandGateway::Options o;
@@ -177,6 +185,52 @@ TEST_F(RateLimitedGatewayTest, AFloodGetsOneRefusalPerWindowAndAnotherOperatorIs
   EXPECT_TRUE(std::holds_alternative<ForwardAction>(calm[0])) << "the other operator's waypoint goes to the robot";
 }
 
+// A replay (a re-send of an answered id, what a client does after losing a reply) draws on the
+// operator's replay bucket, not its command bucket (docs/operator-api.md, "Rate limits"): replays
+// do not starve the operator's next commands, and a flood of replays is bounded like any flood.
+TEST_F(RateLimitedGatewayTest, AReplayTakesNoCommandTokenAndAFloodOfReplaysIsStillBounded) {
+  ASSERT_EQ(forwards_in(handle(dut_, waypoint("w0", "flood"), t0_)), 1u);
+  Reply v;
+  v.command_id = "w0";
+  v.operator_id = "flood";
+  v.robot_id = "robot_1";
+  v.accepted = true;
+  ASSERT_EQ(dut_.verdict(v, t0_).size(), 1u);
+  for (int i = 0; i < 3; ++i) {
+    const auto r = handle(dut_, waypoint("w0", "flood"), t0_);
+    ASSERT_EQ(r.size(), 1u);
+    const auto& reply = std::get<ReplyAction>(r[0]).reply;
+    EXPECT_TRUE(reply.accepted);
+    EXPECT_TRUE(is_replay(reply)) << reply.reason;
+  }
+  // The burst (5) holds 4 more commands: the 3 replays took none of its tokens.
+  for (int i = 1; i <= 4; ++i)
+    EXPECT_EQ(forwards_in(handle(dut_, waypoint("w" + std::to_string(i), "flood"), t0_)), 1u) << i;
+  const auto over = handle(dut_, waypoint("w5", "flood"), t0_);
+  ASSERT_EQ(over.size(), 1u);
+  EXPECT_NE(std::get<ReplyAction>(over[0]).reply.reason.find("rate limit: 10 commands/s for operator 'flood'"),
+            std::string::npos);
+  // A flood of replays: the replay bucket's burst (5, 3 used) answered, one refusal, then silence.
+  std::size_t replayed = 0, refused = 0, replies = 0;
+  std::string reason;
+  for (int i = 0; i < 100; ++i)
+    for (const auto& a : handle(dut_, waypoint("w0", "flood"), t0_))
+      if (const auto* r = std::get_if<ReplyAction>(&a)) {
+        ++replies;
+        if (is_replay(r->reply)) {
+          ++replayed;
+        } else {
+          ++refused;
+          reason = r->reply.reason;
+        }
+      }
+  EXPECT_EQ(replayed, 2u);
+  EXPECT_EQ(refused, 1u);
+  EXPECT_EQ(replies, 3u);
+  EXPECT_NE(reason.find("rate limit: 10 replays/s for operator 'flood'"), std::string::npos) << reason;
+  EXPECT_EQ(dut_.replay_limiter().refused(), 98u);
+}
+
 TEST_F(RateLimitedGatewayTest, MalformedCommandsAreLimitedToo) {
   std::size_t replies = 0;
   for (int i = 0; i < 100; ++i)
@@ -186,6 +240,7 @@ TEST_F(RateLimitedGatewayTest, MalformedCommandsAreLimitedToo) {
 
 TEST_F(RateLimitedGatewayTest, LockstepIsNeverRateLimited) {
   CommandGateway lockstep(options(true));
+  testing::routes_up(lockstep, {"robot_1"});
   std::size_t forwarded = 0;
   for (int i = 0; i < 100; ++i)
     for (const auto& a : handle(lockstep, waypoint("l" + std::to_string(i), "trials"), t0_))

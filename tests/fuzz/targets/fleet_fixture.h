@@ -10,6 +10,7 @@
 #include "hmi_bridge/core/commands.h"
 #include "hmi_bridge/core/fleet_knowledge.h"
 #include "hmi_bridge/core/victim_registry.h"
+#include "hmi_bridge/tests/route_fixture.h"
 
 // A small fleet the bridge's command gateway validates fuzzed commands against (as in
 // hmi_bridge/tests/command_gateway_test.cpp): robot_1 with behaviour explore, robot_2,
@@ -30,6 +31,7 @@ struct FleetFixture {
     knowledge.set_alert({7, "robot_1", true, false, ""});
     registry.on_candidates("robot_1", {{Vec2(5, 5), VictimLabel::kUnknown}}, SimTime::from_seconds(1));
     knowledge.set_victim({1, VictimLabel::kUnknown});
+    bridge::testing::routes_up(gateway, {"robot_1", "robot_2"});
   }
 
   /// Validates and routes `c` as a command from WebSocket client 1; every command gets a reply.

@@ -1,0 +1,76 @@
+#include "hmi_bridge/core/route_gate.h"
+
+namespace usar::bridge {
+
+std::vector<std::pair<Route, OperatorCommand>> RouteGate::status_from(const std::string& robot,
+                                                                      const ParticipantKey& p) {
+  auto it = status_participant_.find(robot);
+  if (it != status_participant_.end() && it->second == p) return {};
+  status_participant_[robot] = p;
+  return release();
+}
+
+std::vector<std::pair<Route, OperatorCommand>> RouteGate::reader_changed(Route route, const ParticipantKey& p,
+                                                                         bool matched) {
+  const auto key = std::make_pair(route, p);
+  if (matched) {
+    ++matched_[key];
+    return release();
+  }
+  auto it = matched_.find(key);
+  if (it != matched_.end() && --it->second <= 0) matched_.erase(it);
+  return {};
+}
+
+RouteGate::State RouteGate::state(Route route, const std::string& robot) const {
+  if (route == Route::kIntervention) return State::kUp;
+  auto it = status_participant_.find(robot);
+  if (it == status_participant_.end()) return State::kNoStatus;
+  return matched_.count({route, it->second}) > 0 ? State::kUp : State::kNoMatchedReader;
+}
+
+void RouteGate::hold(Route route, const OperatorCommand& c) {
+  const auto& h = header(c);
+  const std::uint64_t n = next_++;
+  held_.emplace(n, Held{route, c});
+  held_by_key_[{h.operator_id, h.command_id}] = n;
+}
+
+std::optional<std::string> RouteGate::drop(const std::pair<std::string, std::string>& key) {
+  auto k = held_by_key_.find(key);
+  if (k == held_by_key_.end()) return std::nullopt;
+  auto it = held_.find(k->second);
+  held_by_key_.erase(k);
+  if (it == held_.end()) return std::nullopt;
+  const State s = state(it->second.route, header(it->second.command).robot_id);
+  held_.erase(it);
+  return reason(s == State::kUp ? State::kNoMatchedReader : s);  // kUp cannot be held: released at once
+}
+
+std::string RouteGate::reason(State s) {
+  switch (s) {
+    case State::kNoStatus:
+      return "controller is not reachable yet (no status from it)";
+    case State::kNoMatchedReader:
+    case State::kUp:
+      break;
+  }
+  return "controller is not reachable yet (no matched reader)";
+}
+
+std::vector<std::pair<Route, OperatorCommand>> RouteGate::release() {
+  std::vector<std::pair<Route, OperatorCommand>> out;
+  for (auto it = held_.begin(); it != held_.end();) {
+    const auto& h = header(it->second.command);
+    if (state(it->second.route, h.robot_id) != State::kUp) {
+      ++it;
+      continue;
+    }
+    held_by_key_.erase({h.operator_id, h.command_id});
+    out.emplace_back(it->second.route, std::move(it->second.command));
+    it = held_.erase(it);
+  }
+  return out;
+}
+
+}  // namespace usar::bridge

@@ -1,0 +1,70 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hmi_bridge/core/commands.h"
+
+namespace usar::bridge {
+
+/// Where a forwarded command goes: a robot controller's command topic, or the intervention service.
+enum class Route { kJoystick, kWaypoints, kBehaviour, kMode, kEstop, kIntervention };
+
+/// A DDS participant as the core sees it: its GUID prefix (the first 12 bytes of any of its
+/// endpoints' GUIDs, so a reader's and a writer's of one participant compare equal).
+using ParticipantKey = std::array<std::uint8_t, 12>;
+
+/// Whether the bridge's path to a robot's controller is up, per controller-command topic, and the
+/// forwards held until it is (docs/operator-api.md, "After a controller starts"). A route to robot
+/// R on topic T is up once the bridge's writer on T has matched a reader of the participant that
+/// published R's newest status; a sample written before that would be lost (the controller's
+/// reader has not matched yet: a controller that just started or restarted). A new participant
+/// publishing R's status (a restarted controller) takes the route down until its reader matches.
+/// The intervention route is never held (no status names its participant). Plain data, no
+/// clock: the deadline of a held forward is its ReplyTracker entry's. Not thread-safe.
+class RouteGate {
+ public:
+  /// Why a route is not up.
+  enum class State { kUp, kNoStatus, kNoMatchedReader };
+
+  /// `robot`'s status came from participant `p` (every status sample; cheap when unchanged).
+  /// Returns the forwards this released, in the order they were held.
+  std::vector<std::pair<Route, OperatorCommand>> status_from(const std::string& robot, const ParticipantKey& p);
+  /// The bridge's writer on `route` matched (`matched` true) or lost a reader of participant `p`.
+  /// Returns the forwards this released, in the order they were held.
+  std::vector<std::pair<Route, OperatorCommand>> reader_changed(Route route, const ParticipantKey& p, bool matched);
+
+  /// Whether a forward on `route` to `robot` goes now.
+  State state(Route route, const std::string& robot) const;
+  /// Holds the forward `c` on `route` until that route is up; it is identified by its header's
+  /// (operator, command id) (a group member's own id).
+  void hold(Route route, const OperatorCommand& c);
+  /// Removes the held forward (operator, command id) (its time ran out): the reason its route is
+  /// still down, without the robot's name ("controller is not reachable yet (no matched reader)"),
+  /// or nullopt if it is not held (it was sent).
+  std::optional<std::string> drop(const std::pair<std::string, std::string>& key);
+  std::size_t held() const { return held_.size(); }
+
+  /// The text of a State other than kUp, without the robot's name.
+  static std::string reason(State s);
+
+ private:
+  struct Held {
+    Route route;
+    OperatorCommand command;
+  };
+  std::vector<std::pair<Route, OperatorCommand>> release();
+
+  std::map<std::string, ParticipantKey> status_participant_;           ///< robot -> publisher of its status
+  std::map<std::pair<Route, ParticipantKey>, int> matched_;            ///< readers matched per route and participant
+  std::map<std::uint64_t, Held> held_;                                 ///< by arrival number (release order)
+  std::map<std::pair<std::string, std::string>, std::uint64_t> held_by_key_;
+  std::uint64_t next_ = 0;
+};
+
+}  // namespace usar::bridge
