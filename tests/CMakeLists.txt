@@ -22,6 +22,12 @@ usar_gtest(integration_launcher_test
   LINK usar_scripted_operator usar_profile usar_dds DDS TIMEOUT 400)
 add_dependencies(integration_launcher_test ${USAR_SERVICE_TARGETS})
 
+# The bridge holds a forward until the controller's reader matched (issue 21, "replies that always arrive").
+usar_gtest(integration_controller_route_test
+  SOURCES integration/controller_route_test.cpp
+  LINK usar_scripted_operator usar_profile usar_dds DDS TIMEOUT 120)
+add_dependencies(integration_controller_route_test usar_bridge)
+
 add_subdirectory(soak)
 
 add_subdirectory(js)

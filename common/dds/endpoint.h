@@ -59,6 +59,9 @@ class Writer final : private eprosima::fastdds::dds::DataWriterListener {
     bool asynchronous = false;     ///< send from Fast DDS's thread (large samples)
     std::function<void()> on_deadline_missed;
     std::function<void(int matched)> on_matched;
+    /// Every publication-matched event with Fast DDS's status: `last_subscription_handle` is the
+    /// reader that matched (current_count_change > 0) or went (< 0).
+    std::function<void(const eprosima::fastdds::dds::PublicationMatchedStatus&)> on_match_status;
     /// MANUAL_BY_TOPIC roles: this writer did not assert its liveliness within the lease.
     std::function<void()> on_liveliness_lost;
     /// The writer's DDS partitions (its own Publisher); empty = the default partition. The
@@ -119,6 +122,7 @@ class Writer final : private eprosima::fastdds::dds::DataWriterListener {
                               const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
     matched_.store(s.current_count);
     if (opts_.on_matched) opts_.on_matched(s.current_count);
+    if (opts_.on_match_status) opts_.on_match_status(s);
   }
   void on_offered_deadline_missed(eprosima::fastdds::dds::DataWriter*,
                                   const eprosima::fastdds::dds::OfferedDeadlineMissedStatus&) override {

@@ -321,4 +321,10 @@ JsonCommand parse_operator_cdr(CommandKind kind, std::string_view payload) {
   return JsonCommandError{"unknown command kind"};
 }
 
+ParticipantKey participant_of(const eprosima::fastrtps::rtps::InstanceHandle_t& h) {
+  ParticipantKey k{};
+  for (std::size_t i = 0; i < k.size(); ++i) k[i] = h.value[i];  // GUID prefix, then entity id (InstanceHandle_t = GUID)
+  return k;
+}
+
 }  // namespace usar::bridge

@@ -5,6 +5,7 @@
 #include <usar_idl/fleet.h>
 #include <usar_idl/operator.h>
 #include <usar_idl/victims.h>
+#include <fastdds/rtps/common/InstanceHandle.h>
 
 #include <optional>
 #include <string>
@@ -17,6 +18,7 @@
 #include "hmi_bridge/core/fleet_view.h"
 #include "hmi_bridge/core/interaction_counter.h"
 #include "hmi_bridge/core/json_commands.h"
+#include "hmi_bridge/core/route_gate.h"
 #include "hmi_bridge/core/victim_registry.h"
 
 namespace usar::bridge {
@@ -76,5 +78,9 @@ CommandHeader header_of(const msg::AlertCommand_& m);
 /// Foxglove clientPublish with encoding "cdr"), decoded and converted, or why it was refused.
 /// Never throws: bytes that do not decode are a JsonCommandError.
 JsonCommand parse_operator_cdr(CommandKind kind, std::string_view payload);
+
+/// The participant of the endpoint whose handle is `h` (a sample's publication_handle, a
+/// matched status's last_subscription_handle): its GUID prefix.
+ParticipantKey participant_of(const eprosima::fastrtps::rtps::InstanceHandle_t& h);
 
 }  // namespace usar::bridge

@@ -65,9 +65,11 @@ void BridgeInputs::subscribe_world() {
     t_.maps.set_arena(m.width(), m.height());
     t_.console.forward_raw(kChWorld, m.cdr, false, "world");
   });
-  raw_reader<msg::RobotStatus_PubSubType>(dds::topic::kStatus, [this](const dds::WithCdr<msg::RobotStatus_>& s) {
+  raw_reader<msg::RobotStatus_PubSubType>(dds::topic::kStatus, [this](const dds::WithCdr<msg::RobotStatus_>& s,
+                                                                      const eprosima::fastdds::dds::SampleInfo& info) {
     const RobotStatus r = dds::from_msg(s);
-    t_.commands.robot_seen(r.robot_id);
+    // Its writer's participant is the robot's controller: the route of a held forward (CommandPath).
+    t_.commands.robot_status(r.robot_id, participant_of(info.publication_handle));
     t_.fleet.update_status(r, std::chrono::steady_clock::now());
     t_.console.forward_raw(kChStatus, s.cdr, true);
   });

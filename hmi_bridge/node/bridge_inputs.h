@@ -2,6 +2,7 @@
 
 #include <memory>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "common/dds/endpoint.h"
@@ -47,12 +48,18 @@ class BridgeInputs {
     o.on_sample = [on_sample](const typename PubSubT::type& m, const auto&) { on_sample(m); };
     readers_.push_back(std::make_shared<dds::Reader<PubSubT>>(participant_, topic, o));
   }
-  /// A reader whose samples keep their received CDR bytes (dds::WithCdr), for forwarding.
+  /// A reader whose samples keep their received CDR bytes (dds::WithCdr), for forwarding;
+  /// `on_sample(m)`, or `on_sample(m, info)` to see the SampleInfo too.
   template <class PubSubT, class F>
   void raw_reader(std::string_view topic, F on_sample) {
     using Raw = dds::RawCdr<PubSubT>;
     typename dds::Reader<Raw>::Options o;
-    o.on_sample = [on_sample](const typename Raw::type& m, const auto&) { on_sample(m); };
+    o.on_sample = [on_sample](const typename Raw::type& m, const typename dds::Reader<Raw>::Info& info) {
+      if constexpr (std::is_invocable_v<F, const typename Raw::type&, const typename dds::Reader<Raw>::Info&>)
+        on_sample(m, info);
+      else
+        on_sample(m);
+    };
     readers_.push_back(std::make_shared<dds::Reader<Raw>>(participant_, topic, o));
   }
 

@@ -28,11 +28,6 @@ CommandPath::CommandPath(const Profile& profile, dds::Participant& participant, 
                          ConsoleServer& console)
     : clock_(clock),
       console_(console),
-      fwd_joystick_(participant, dds::topic::kRobotJoystick),
-      fwd_waypoints_(participant, dds::topic::kRobotWaypoints),
-      fwd_behaviour_(participant, dds::topic::kRobotBehaviour),
-      fwd_mode_(participant, dds::topic::kRobotMode),
-      fwd_estop_(participant, dds::topic::kRobotEstop),
       fwd_alert_(participant, dds::topic::kInterventionCommands),
       reply_writer_(participant, dds::topic::kOpReplies),
       interaction_writer_(participant, dds::topic::kInteractions),
@@ -43,14 +38,40 @@ CommandPath::CommandPath(const Profile& profile, dds::Participant& participant, 
   journal_ = open_bridge_journal(profile, gateway_, registry_.registry());
   for (const auto& [id, r] : registry_.registry().records()) registry_.publish_victim(id, knowledge_);
   publish_counts(gateway_.counter().snapshot(), clock_.now().time);
+  // Last: from here on their match events reach the gateway (docs/operator-api.md, "After a controller starts").
+  fwd_joystick_ = route_writer<msg::JoystickCommand_PubSubType>(participant, dds::topic::kRobotJoystick, Route::kJoystick);
+  fwd_waypoints_ = route_writer<msg::WaypointCommand_PubSubType>(participant, dds::topic::kRobotWaypoints, Route::kWaypoints);
+  fwd_behaviour_ = route_writer<msg::BehaviourCommand_PubSubType>(participant, dds::topic::kRobotBehaviour, Route::kBehaviour);
+  fwd_mode_ = route_writer<msg::ModeCommand_PubSubType>(participant, dds::topic::kRobotMode, Route::kMode);
+  fwd_estop_ = route_writer<msg::EmergencyStop_PubSubType>(participant, dds::topic::kRobotEstop, Route::kEstop);
+}
+
+template <class PubSubT>
+std::unique_ptr<dds::Writer<PubSubT>> CommandPath::route_writer(dds::Participant& participant, std::string_view topic,
+                                                                Route route) {
+  typename dds::Writer<PubSubT>::Options o;
+  o.on_match_status = [this, route](const eprosima::fastdds::dds::PublicationMatchedStatus& s) { route_matched(route, s); };
+  return std::make_unique<dds::Writer<PubSubT>>(participant, topic, std::move(o));
+}
+
+void CommandPath::route_matched(Route route, const eprosima::fastdds::dds::PublicationMatchedStatus& s) {
+  if (s.current_count_change == 0) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  execute(gateway_.reader_changed(route, participant_of(s.last_subscription_handle), s.current_count_change > 0),
+          clock_.now());
 }
 
 void CommandPath::handle(const OperatorCommand& c, std::uint64_t ws_client) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto clock = clock_.now();
+  const std::size_t held = gateway_.routes().held();
   execute(gateway_.handle(c, ws_client, knowledge_, registry_.registry(), registry_.decision_time(clock.time),
                           Clock::now()),
           clock);
+  if (gateway_.routes().held() > held)
+    log::info("hmi") << "holding " << kind_name(kind_of(c)) << " '" << header(c).command_id << "' for "
+                     << header(c).robot_id << " until its controller's reader matched ("
+                     << gateway_.routes().held() << " held)";
 }
 
 void CommandPath::malformed(const CommandHeader& h, const std::string& why) {
@@ -83,9 +104,10 @@ std::size_t CommandPath::max_command_bytes() const {
   return gateway_.limits().max_command_bytes;
 }
 
-void CommandPath::robot_seen(const std::string& robot_id) {
+void CommandPath::robot_status(const std::string& robot_id, const ParticipantKey& publisher) {
   std::lock_guard<std::mutex> lock(mutex_);
   knowledge_.robot_seen(robot_id);
+  execute(gateway_.status_from(robot_id, publisher), clock_.now());
 }
 
 void CommandPath::set_world(double width, double height, const std::vector<std::string>& robots) {
@@ -159,11 +181,11 @@ void CommandPath::execute(const GatewayActions& actions, SimClock::Now clock) {
 }
 
 void CommandPath::forward(const ForwardAction& f) {
-  std::visit(Overloaded{[&](const JoystickCommand& c) { fwd_joystick_.write(to_msg(c)); },
-                        [&](const WaypointCommand& c) { fwd_waypoints_.write(to_msg(c)); },
-                        [&](const BehaviourCommand& c) { fwd_behaviour_.write(to_msg(c)); },
-                        [&](const ModeCommand& c) { fwd_mode_.write(to_msg(c)); },
-                        [&](const EstopCommand& c) { fwd_estop_.write(to_msg(c)); },
+  std::visit(Overloaded{[&](const JoystickCommand& c) { fwd_joystick_->write(to_msg(c)); },
+                        [&](const WaypointCommand& c) { fwd_waypoints_->write(to_msg(c)); },
+                        [&](const BehaviourCommand& c) { fwd_behaviour_->write(to_msg(c)); },
+                        [&](const ModeCommand& c) { fwd_mode_->write(to_msg(c)); },
+                        [&](const EstopCommand& c) { fwd_estop_->write(to_msg(c)); },
                         [&](const AlertCommand& c) { fwd_alert_.write(to_msg(c)); },
                         [](const SelectCommand&) {},  // decided by the gateway, never forwarded
                         [](const LabelCommand&) {}},

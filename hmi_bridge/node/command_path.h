@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/dds/endpoint.h"
@@ -51,7 +52,9 @@ class CommandPath {
   std::uint64_t next_command_number() { return ++command_counter_; }
 
   // What the gateway decides with (DDS threads).
-  void robot_seen(const std::string& robot_id);
+  /// A status sample of `robot_id` written by participant `publisher`: the robot is known and
+  /// its controller is that participant (a held forward to it may go now).
+  void robot_status(const std::string& robot_id, const ParticipantKey& publisher);
   void set_world(double width, double height, const std::vector<std::string>& robots);
   void set_alert(AlertKnowledge a);
   void forget_alert(std::uint64_t id);
@@ -78,14 +81,14 @@ class CommandPath {
   void forward(const ForwardAction& f);
   void send_reply(const ReplyAction& a, SimClock::Now clock);  // caller holds mutex_
   void journal_changes();  // caller holds mutex_: write-ahead, before anything it covers goes out
+  /// A controller-command writer matched or lost a reader (a DDS thread, in the writer's
+  /// publication-matched callback; takes mutex_).
+  void route_matched(Route route, const eprosima::fastdds::dds::PublicationMatchedStatus& s);
+  template <class PubSubT>
+  std::unique_ptr<dds::Writer<PubSubT>> route_writer(dds::Participant& participant, std::string_view topic, Route route);
 
   const SimClock& clock_;
   ConsoleServer& console_;
-  dds::Writer<usar_msgs::msg::dds_::JoystickCommand_PubSubType> fwd_joystick_;
-  dds::Writer<usar_msgs::msg::dds_::WaypointCommand_PubSubType> fwd_waypoints_;
-  dds::Writer<usar_msgs::msg::dds_::BehaviourCommand_PubSubType> fwd_behaviour_;
-  dds::Writer<usar_msgs::msg::dds_::ModeCommand_PubSubType> fwd_mode_;
-  dds::Writer<usar_msgs::msg::dds_::EmergencyStop_PubSubType> fwd_estop_;
   dds::Writer<usar_msgs::msg::dds_::AlertCommand_PubSubType> fwd_alert_;
   dds::Writer<usar_msgs::msg::dds_::CommandReply_PubSubType> reply_writer_;
   dds::Writer<usar_msgs::msg::dds_::InteractionCounts_PubSubType> interaction_writer_;
@@ -97,6 +100,14 @@ class CommandPath {
   RegistryPublisher registry_;
   std::unique_ptr<BridgeJournal> journal_;  ///< registry, counts, command ids (hmi.journal_path)
   std::uint64_t published_counts_version_ = 0;
+
+  // The controller-command writers, created last (their match events go to gateway_) and
+  // destroyed first (none fires into a destroyed member).
+  std::unique_ptr<dds::Writer<usar_msgs::msg::dds_::JoystickCommand_PubSubType>> fwd_joystick_;
+  std::unique_ptr<dds::Writer<usar_msgs::msg::dds_::WaypointCommand_PubSubType>> fwd_waypoints_;
+  std::unique_ptr<dds::Writer<usar_msgs::msg::dds_::BehaviourCommand_PubSubType>> fwd_behaviour_;
+  std::unique_ptr<dds::Writer<usar_msgs::msg::dds_::ModeCommand_PubSubType>> fwd_mode_;
+  std::unique_ptr<dds::Writer<usar_msgs::msg::dds_::EmergencyStop_PubSubType>> fwd_estop_;
 };
 
 }  // namespace usar::bridge

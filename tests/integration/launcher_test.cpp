@@ -131,24 +131,21 @@ class Supervised : public ::testing::Test {
     ASSERT_TRUE(wait_until([&] {
       return mode_->matched() > 0 && waypoints_->matched() > 0 && behaviour_->matched() > 0 && replies_->matched() > 0;
     }, testing::kEventDeadline)) << launch_->output();
-    // The bridge's path to robot_2's controller is up. Its status reaching this test says nothing
-    // of that path: a command the bridge forwards before the controller's command reader and the
-    // bridge's writer have matched is lost, and the bridge answers "robot_2 did not answer within
-    // 1 s" (CI, under load). So a no-op, the mode robot_2 is in, is resent under fresh ids until
-    // robot_2 accepts it; every command the tests send after it must be accepted as sent.
+    // The first command, sent the moment robot_2's status reaches this test, is accepted: the
+    // bridge holds a forward until its writer has matched the reader of the controller that
+    // publishes robot_2's status (docs/operator-api.md, "After a controller starts"). A no-op, the
+    // mode robot_2 is in; sent again only if no reply came (this test's reply reader may match late).
     msg::ModeCommand_ probe;
     probe.action(msg::MODE_ACTION_SET_MODE);
     probe.mode(status_->get("robot_2").mode());
     probe.operator_id("launcher-test");
     probe.robot_id("robot_2");
-    std::optional<msg::CommandReply_> r;
-    ASSERT_TRUE(wait_until([&] {
-      r = testing::request(*replies_, [&](const std::string& id) {
-        probe.command_id(id);
-        mode_->write(probe);
-      });
-      return r && r->status() == msg::REPLY_ACCEPTED;
-    }, testing::kEventDeadline)) << (r ? r->reason() : std::string("no reply")) << "\n" << launch_->output();
+    const auto r = testing::request(*replies_, [&](const std::string& id) {
+      probe.command_id(id);
+      mode_->write(probe);
+    });
+    ASSERT_TRUE(r) << "no reply\n" << launch_->output();
+    ASSERT_EQ(r->status(), msg::REPLY_ACCEPTED) << r->reason() << "\n" << launch_->output();
   }
 
   // Sends a command (fresh ids until the bridge answers: its reply writer may match late) and

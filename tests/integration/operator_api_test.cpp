@@ -255,8 +255,9 @@ TEST_F(OperatorApiTest, BadCommandsAreRejectedWithReasonsAndTheFleetIsUnaffected
   select_->write(with_header<msg::SelectRobot_>("select-1", "robot_2"));
   ASSERT_TRUE(wait_until([&] { return reply_count("select-1") == 3; }, kEventDeadline));
 
-  // Nothing more comes: a command forwarded to robot_3 (no controller here) gets its one reply
-  // when the bridge expires it, 1 s after; by then anything forwarded earlier was answered or
+  // Nothing more comes: a command for robot_3 (no controller here: the bridge holds it, as it has
+  // no status from robot_3, docs/operator-api.md "After a controller starts") gets its one reply
+  // when the bridge expires it, 1 s after, saying it was never sent; by then anything forwarded earlier was answered or
   // expired too, and its reply went out before (one writer, in order).
   auto expire = with_header<msg::ModeCommand_>("expire-1", "robot_3");
   expire.action(msg::MODE_ACTION_SET_WEIGHT);
@@ -264,7 +265,8 @@ TEST_F(OperatorApiTest, BadCommandsAreRejectedWithReasonsAndTheFleetIsUnaffected
   mode_->write(expire);
   const auto expired = reply("expire-1");
   ASSERT_TRUE(expired) << bridge_->output();
-  EXPECT_NE(expired->reason().find("robot_3 did not answer"), std::string::npos) << expired->reason();
+  EXPECT_NE(expired->reason().find("robot_3's controller is not reachable yet (no status from it)"), std::string::npos)
+      << expired->reason();
   for (const auto& row : table) EXPECT_EQ(reply_count(row.id), 1u) << "exactly one reply for '" << row.id << "'";
   {
     int accepted = 0, replayed = 0, rejected = 0;

@@ -383,29 +383,23 @@ struct Request {
   std::string matched;
 };
 
-// Sets robot_1 teleoperated through the bridge with `p`'s identity (idempotent). The bridge's
-// own "robot_1 did not answer within 1 s" means its path to the controller was not up yet (a
-// command it forwarded before the controller's reader matched its writer is lost): sent again
-// under a fresh id until another verdict comes, within kEventDeadline.
+// Sets robot_1 teleoperated through the bridge with `p`'s identity (idempotent): one command,
+// sent again under a fresh id only if no reply came (the reply writer may match late). The bridge
+// holds its forward until robot_1's controller's reader matched (docs/operator-api.md, "After a
+// controller starts"), so its first verdict is the controller's.
 Request set_teleoperated(dds::Participant& p, const std::string& op) {
   dds::Writer<msg::ModeCommand_PubSubType> mode(p, dds::topic::kOpMode);
   All<msg::CommandReply_PubSubType> replies(p, dds::topic::kOpReplies);
   Request out;
-  const auto bridge_timeout = [](const msg::CommandReply_& r) {
-    return r.status() != msg::REPLY_ACCEPTED && r.reason().find("did not answer within") != std::string::npos;
-  };
-  wait_until([&] {
-    out.reply = testing::request(replies, [&](const std::string& id) {
-      msg::ModeCommand_ m;
-      m.command_id(id);
-      m.operator_id(op);
-      m.robot_id("robot_1");
-      m.action(msg::MODE_ACTION_SET_MODE);
-      m.mode(msg::MODE_TELEOPERATED);
-      mode.write(m);
-    });
-    return !out.reply || !bridge_timeout(*out.reply);
-  }, kEventDeadline);
+  out.reply = testing::request(replies, [&](const std::string& id) {
+    msg::ModeCommand_ m;
+    m.command_id(id);
+    m.operator_id(op);
+    m.robot_id("robot_1");
+    m.action(msg::MODE_ACTION_SET_MODE);
+    m.mode(msg::MODE_TELEOPERATED);
+    mode.write(m);
+  });
   out.matched = "its mode writer matched " + std::to_string(mode.matched()) + " reader(s), its reply reader " +
                 std::to_string(replies.matched()) + " writer(s), " + std::to_string(replies.size()) + " replies";
   return out;

@@ -4,6 +4,7 @@
 #include <usar_idl/operatorPubSubTypes.h>
 #include <usar_idl/victimsPubSubTypes.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -66,12 +67,19 @@ class ScriptedOperator {
   /// The last reply is in `last` (a refusal's reason, for the failure message).
   template <class Send>
   std::optional<Reply> until_accepted(Send send, std::optional<Reply>* last = nullptr) {
+    // Nothing is sent once the deadline passed (wait_until() would try once more after it).
+    const auto end = std::chrono::steady_clock::now() + options_.deadline;
     std::optional<Reply> r;
-    const bool ok = wait_until([&] {
-      if (r && options_.refused_pause.count() > 0) std::this_thread::sleep_for(options_.refused_pause);
+    bool ok = false;
+    for (bool first = true; !ok && std::chrono::steady_clock::now() < end; first = false) {
+      if (!first && options_.refused_pause.count() > 0) {
+        std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(
+            options_.refused_pause, end - std::chrono::steady_clock::now()));
+        if (std::chrono::steady_clock::now() >= end) break;
+      }
       r = send();
-      return r && r->status() == usar_msgs::msg::dds_::REPLY_ACCEPTED;
-    }, options_.deadline);
+      ok = r && r->status() == usar_msgs::msg::dds_::REPLY_ACCEPTED;
+    }
     if (last != nullptr) *last = r;
     return ok ? r : std::nullopt;
   }
