@@ -3,7 +3,7 @@
 // bridge has, but whose command reader has not matched the bridge's writer yet, gets the command
 // once it has. The fake controllers here make that order certain (status first, the command
 // reader only after the bridge has the command), so without the hold every command below is lost
-// (the bridge's "did not answer"); hmi_bridge/tests/route_gate_test.cpp is the control case with
+// (the bridge's "did not answer", 10 s after); hmi_bridge/tests/route_gate_test.cpp is the control case with
 // the hold switched off. Also: ScriptedOperator::until_accepted sends nothing after its deadline.
 #include <gtest/gtest.h>
 #include <usar_idl/controlPubSubTypes.h>
@@ -75,7 +75,9 @@ struct FakeController {
 class ControllerRouteTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::vector<std::string> a{"--profile", "default"};
+    // A held command waits at most hmi.reply_timeout_s: 10 s here, so that a new reader's
+    // discovery on a loaded machine (it took > 1 s here at load 27) stays within it.
+    std::vector<std::string> a{"--profile", "default", "--set", "hmi.reply_timeout_s=10"};
     for (const auto& o : testing::port_overrides()) a.push_back(o);
     bridge_ = std::make_unique<Process>("route_bridge", "usar_bridge", a);
     profile_ = load_profile("default");
@@ -121,11 +123,11 @@ TEST_F(ControllerRouteTest, TheFirstCommandSentWhenTheBridgeHasAControllersStatu
     ASSERT_TRUE(controller->publish_status()) << "start " << start << "\n" << bridge_->output();
     const std::string id = send(start);
     controller->open_commands();
-    // Either the new controller gets the command, or the bridge gives up on it (1 s).
+    // Either the new controller gets the command, or the bridge gives up on it (10 s).
     ASSERT_TRUE(wait_until([&] { return controller->got(id) || reply(id, 0ms); }, kEventDeadline))
         << "start " << start << "\n" << bridge_->output();
     ASSERT_TRUE(controller->got(id)) << "start " << start << ": the command was lost; the bridge replied '"
-                                     << reply(id)->reason() << "'";
+                                     << reply(id)->reason() << "'\n" << bridge_->output();
     ASSERT_TRUE(controller->accept(id));
     const auto r = reply(id);
     ASSERT_TRUE(r) << "start " << start << "\n" << bridge_->output();
@@ -146,7 +148,7 @@ TEST_F(ControllerRouteTest, AReaderOfAnotherParticipantIsNoRouteAndTheReplySaysT
   ASSERT_TRUE(r) << bridge_->output();
   EXPECT_EQ(r->status(), msg::REPLY_REJECTED);
   EXPECT_EQ(r->reason(),
-            "robot_1's controller is not reachable yet (no matched reader) after 1 s; the command was not sent");
+            "robot_1's controller is not reachable yet (no matched reader) after 10 s; the command was not sent");
   EXPECT_FALSE(bystander.got(id)) << "held, never written";
 }
 
