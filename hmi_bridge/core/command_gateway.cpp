@@ -111,7 +111,7 @@ void CommandGateway::forward(const OperatorCommand& c, Clock::time_point now, Ga
       EstopCommand member = *estop;
       member.h.command_id = mid;
       member.h.robot_id = robot;
-      out.emplace_back(ForwardAction{Route::kEstop, member});
+      route(Route::kEstop, member, out);
     }
     return;
   }
@@ -119,14 +119,40 @@ void CommandGateway::forward(const OperatorCommand& c, Clock::time_point now, Ga
   std::visit(
       [&](const auto& cmd) {
         using T = std::decay_t<decltype(cmd)>;
-        if constexpr (std::is_same_v<T, JoystickCommand>) out.emplace_back(ForwardAction{Route::kJoystick, c});
-        if constexpr (std::is_same_v<T, WaypointCommand>) out.emplace_back(ForwardAction{Route::kWaypoints, c});
-        if constexpr (std::is_same_v<T, BehaviourCommand>) out.emplace_back(ForwardAction{Route::kBehaviour, c});
-        if constexpr (std::is_same_v<T, ModeCommand>) out.emplace_back(ForwardAction{Route::kMode, c});
-        if constexpr (std::is_same_v<T, EstopCommand>) out.emplace_back(ForwardAction{Route::kEstop, c});
-        if constexpr (std::is_same_v<T, AlertCommand>) out.emplace_back(ForwardAction{Route::kIntervention, c});
+        if constexpr (std::is_same_v<T, JoystickCommand>) route(Route::kJoystick, c, out);
+        if constexpr (std::is_same_v<T, WaypointCommand>) route(Route::kWaypoints, c, out);
+        if constexpr (std::is_same_v<T, BehaviourCommand>) route(Route::kBehaviour, c, out);
+        if constexpr (std::is_same_v<T, ModeCommand>) route(Route::kMode, c, out);
+        if constexpr (std::is_same_v<T, EstopCommand>) route(Route::kEstop, c, out);
+        if constexpr (std::is_same_v<T, AlertCommand>) route(Route::kIntervention, c, out);
       },
       c);
+}
+
+// A sample written before the controller's reader matched the bridge's writer would be lost:
+// held until the route is up (docs/operator-api.md, "After a controller starts").
+void CommandGateway::route(Route r, const OperatorCommand& c, GatewayActions& out) {
+  if (options_.hold_until_route_up && routes_.state(r, header(c).robot_id) != RouteGate::State::kUp) {
+    routes_.hold(r, c);
+    return;
+  }
+  out.emplace_back(ForwardAction{r, c});
+}
+
+void CommandGateway::released(std::vector<std::pair<Route, OperatorCommand>> forwards, GatewayActions& out) {
+  for (auto& [r, c] : forwards) out.emplace_back(ForwardAction{r, std::move(c)});
+}
+
+GatewayActions CommandGateway::status_from(const std::string& robot, const ParticipantKey& p) {
+  GatewayActions out;
+  released(routes_.status_from(robot, p), out);
+  return out;
+}
+
+GatewayActions CommandGateway::reader_changed(Route r, const ParticipantKey& p, bool matched) {
+  GatewayActions out;
+  released(routes_.reader_changed(r, p, matched), out);
+  return out;
 }
 
 GatewayActions CommandGateway::malformed(const CommandHeader& h, const std::string& why, Clock::time_point now) {
@@ -166,7 +192,8 @@ GatewayActions CommandGateway::verdict(const Reply& v, Clock::time_point now) {
 
 GatewayActions CommandGateway::expire(Clock::time_point now) {
   GatewayActions out;
-  for (const Reply& r : tracker_.expire(now)) finish(r, 0, now, out);
+  const auto held = [this](const CommandLedger::Key& k) { return routes_.drop(k); };
+  for (const Reply& r : tracker_.expire(now, held)) finish(r, 0, now, out);
   return out;
 }
 

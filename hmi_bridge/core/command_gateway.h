@@ -15,12 +15,10 @@
 #include "hmi_bridge/core/interaction_counter.h"
 #include "hmi_bridge/core/operator_intake.h"
 #include "hmi_bridge/core/reply_tracker.h"
+#include "hmi_bridge/core/route_gate.h"
 #include "hmi_bridge/core/victim_registry.h"
 
 namespace usar::bridge {
-
-/// Where a forwarded command goes: a robot controller's command topic, or the intervention service.
-enum class Route { kJoystick, kWaypoints, kBehaviour, kMode, kEstop, kIntervention };
 
 /// Write `command` on the topic of `route` (a `*` emergency stop arrives as one per robot).
 struct ForwardAction {
@@ -57,8 +55,10 @@ using GatewayActions = std::vector<GatewayAction>;
 /// comes here as a refusal to answer (handle(const IntakeItem&)), the others of the window are
 /// only counted as rejections (refused_silently()) and get none. A re-send of a remembered id is not a second
 /// command: it gets the verdict again, marked as a replay and not counted (a re-send while the
-/// verdict is pending gets it once the verdict comes, after the first reply). Not thread-safe:
-/// its owner serialises the calls.
+/// verdict is pending gets it once the verdict comes, after the first reply); it passed the
+/// operator's rate limit in OperatorIntake like any command. A forward to a robot whose
+/// controller's reader has not matched the bridge's writer yet is held (RouteGate) until it has,
+/// at most the reply timeout. Not thread-safe: its owner serialises the calls.
 class CommandGateway {
  public:
   using Clock = std::chrono::steady_clock;
@@ -70,6 +70,9 @@ class CommandGateway {
     bool lockstep = false;  ///< counts go out with every reply; labels republish the registry's progress
     std::size_t command_ids = 20000;           ///< ids remembered (all operators), oldest forgotten first
     std::size_t verdicts_per_operator = 1000;  ///< of those, each operator's newest answered ids keep their verdict
+    /// Hold a forward until its route is up (RouteGate); false: write it at once (the behaviour
+    /// that loses a first command to a controller that just started; tests' control case only).
+    bool hold_until_route_up = true;
   };
 
   explicit CommandGateway(const Options& o);
@@ -90,6 +93,10 @@ class CommandGateway {
   GatewayActions verdict(const Reply& v, Clock::time_point now);
   /// Rejections for forwarded commands whose verdict did not come in time.
   GatewayActions expire(Clock::time_point now);
+  /// `robot`'s status came from DDS participant `p` (every status sample): the held forwards it released.
+  GatewayActions status_from(const std::string& robot, const ParticipantKey& p);
+  /// The bridge's writer on `route` matched (or lost) a reader of participant `p`: the held forwards it released.
+  GatewayActions reader_changed(Route route, const ParticipantKey& p, bool matched);
   /// A client message refused before it became a command (too large, unparsable): counted as a rejection.
   void refuse_message(const std::string& operator_id) { counter_.rejected(operator_id); }
 
@@ -110,6 +117,7 @@ class CommandGateway {
   std::uint64_t replays() const { return replays_; }
   const ValidationLimits& limits() const { return options_.limits; }
   std::size_t pending() const { return tracker_.pending(); }
+  const RouteGate& routes() const { return routes_; }
 
  private:
   /// `verdict`: `r` answers an admitted command (the ledger keeps it for re-sends of its id).
@@ -121,8 +129,12 @@ class CommandGateway {
   bool resent(const OperatorCommand& c, std::uint64_t ws_client, Clock::time_point now, GatewayActions& out);
   void forward(const OperatorCommand& c, Clock::time_point now, GatewayActions& out,
                const FleetKnowledge& knowledge);
+  /// Writes `c` on `route` now if the route is up, else holds it.
+  void route(Route route, const OperatorCommand& c, GatewayActions& out);
+  static void released(std::vector<std::pair<Route, OperatorCommand>> forwards, GatewayActions& out);
 
   Options options_;
+  RouteGate routes_;
   ReplyTracker tracker_;
   InteractionCounter counter_;
   std::map<std::string, std::string> selected_by_operator_;

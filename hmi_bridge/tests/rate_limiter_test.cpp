@@ -5,6 +5,7 @@
 
 #include "hmi_bridge/core/command_gateway.h"
 #include "hmi_bridge/core/rate_limiter.h"
+#include "hmi_bridge/tests/route_fixture.h"
 
 namespace usar::bridge {
 namespace {
@@ -127,6 +128,7 @@ class RateLimitedGatewayTest : public ::testing::Test {
   RateLimitedGatewayTest() : dut_(CommandGateway::Options{}), intake_(options(false)), registry_(0.5) {
     knowledge_.robot_seen("robot_1");
     knowledge_.set_arena(20, 20);
+    testing::routes_up(dut_, {"robot_1"});
   }
   static OperatorIntake::Options options(bool lockstep) {
     OperatorIntake::Options o;
