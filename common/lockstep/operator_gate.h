@@ -4,6 +4,7 @@
 #include <string>
 
 #include "common/core/sim_time.h"
+#include "common/lockstep/peer_wait.h"
 
 namespace usar::lockstep {
 
@@ -27,6 +28,14 @@ class OperatorGate {
     int n = 0;
     for (const auto& [who, t] : ready_) n += t >= k ? 1 : 0;
     return n >= operators_ ? 0 : operators_ - n;
+  }
+  /// Of missing(k), how many are operators that reported before and are alive by `liveness`
+  /// (PeerWait waits for those as long as they live; the others are gone or never came).
+  int missing_alive(Tick k, const PeerLiveness& liveness) const {
+    int alive = 0;
+    for (const auto& [who, t] : ready_) alive += t < k && liveness.alive(who) ? 1 : 0;
+    const int m = missing(k);
+    return alive < m ? alive : m;
   }
 
  private:
