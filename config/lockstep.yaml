@@ -10,6 +10,10 @@ dds:
   # other roles keep them: they are rare, and a reader that joins late starts at
   # once instead of at the next periodic heartbeat.
   heartbeat: {period_s: 0.05}
+  # The sim waits for a peer as long as its writers are matched (common/lockstep/peer_wait.h), so
+  # a participant is dropped only after this much silence: far longer than a loaded machine or a
+  # stopped process (SIGSTOP) keeps one quiet. Under usar_launch a dead controller is known at once.
+  discovery: {lease_s: 30.0}
 qos:
   # In lockstep nothing may be lost: a lost sensor frame would cost a timeout.
   sensor: {reliability: reliable, history: 1, heartbeat_piggyback: false}
@@ -18,4 +22,5 @@ qos:
 sim:
   clock:
     mode: lockstep
-    lockstep_timeout_s: 2.0
+    lockstep_timeout_s: 2.0   # for a peer that is gone; a live one is waited for
+    lockstep_wedged_s: 120.0  # a live peer silent this long: the sim stops, "lockstep wedged"

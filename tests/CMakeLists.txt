@@ -115,4 +115,12 @@ usar_test(NAME trials_reproducible_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/trials/reproducible_trial_test.sh ${CMAKE_BINARY_DIR}/bin/usar_trials
           ${CMAKE_BINARY_DIR}/trials_reproducible ${trials_domain_c} ${trials_domain_d}
   LABELS dds trials TIMEOUT 600)
+usar_next_domain(trials_domain_e)
+usar_next_domain(trials_domain_f)
+# Lockstep does not depend on the load: a controller, then the operator, stopped (SIGSTOP) for 5 s
+# costs no timeout and changes no CSV; the control: past a 3-s wedged bound it is a named failure.
+usar_test(NAME trials_lockstep_sigstop_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/trials/lockstep_sigstop_test.sh ${CMAKE_BINARY_DIR}/bin/usar_trials
+          ${CMAKE_BINARY_DIR}/trials_lockstep_sigstop ${trials_domain_e} ${trials_domain_f}
+  LABELS dds trials TIMEOUT 400)
 

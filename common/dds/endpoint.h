@@ -160,6 +160,8 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
     std::function<void(const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&)> on_deadline_missed;
     std::function<void(const eprosima::fastdds::dds::LivelinessChangedStatus&)> on_liveliness_changed;
     std::function<void(int matched)> on_matched;
+    /// Each change of the matched writers, with the one that (un)matched (last_publication_handle).
+    std::function<void(const eprosima::fastdds::dds::SubscriptionMatchedStatus&)> on_match_status;
     /// The reader's DDS partitions (its own Subscriber); empty = read_partitions(): the default
     /// partition, or in the secure profile every robot's for velocity commands.
     std::vector<std::string> partitions;
@@ -232,6 +234,7 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
     matched_.store(s.current_count);
     if (opts_.on_matched) opts_.on_matched(s.current_count);
+    if (opts_.on_match_status) opts_.on_match_status(s);
   }
   void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
                                     const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& s) override {

@@ -4,7 +4,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
-#include <optional>
 #include <set>
 #include <string>
 
@@ -88,23 +87,26 @@ class PeerWait {
   /// Starts waiting at `now_s` for the answers of a new tick.
   void begin(double now_s) {
     since_ = now_s;
-    gone_since_.reset();
+    gone_waiting_ = false;
   }
   /// With `alive_missing` live and `gone_missing` gone peers still to answer at `now_s`. Nothing
   /// missing is kGoOn (the tick is complete).
   WaitVerdict decide(double now_s, std::size_t alive_missing, std::size_t gone_missing) {
     if (alive_missing > 0) {
-      gone_since_.reset();  // the gone ones' time counts once only they are left
+      gone_waiting_ = false;  // the gone ones' time counts once only they are left
       return now_s - since_ >= wedged_s_ ? WaitVerdict::kWedged : WaitVerdict::kWait;
     }
     if (gone_missing == 0) return WaitVerdict::kGoOn;
-    if (!gone_since_) gone_since_ = now_s;
-    return now_s - *gone_since_ >= gone_timeout_s_ ? WaitVerdict::kGoOn : WaitVerdict::kWait;
+    if (!gone_waiting_) {
+      gone_waiting_ = true;
+      gone_since_ = now_s;
+    }
+    return now_s - gone_since_ >= gone_timeout_s_ ? WaitVerdict::kGoOn : WaitVerdict::kWait;
   }
   /// When decide() next needs to be asked even if nothing changes (wall seconds, the caller's clock).
   double next_check_s(double now_s) const {
     const double wedge = since_ + wedged_s_;
-    const double gone = gone_since_ ? *gone_since_ + gone_timeout_s_ : wedge;
+    const double gone = gone_waiting_ ? gone_since_ + gone_timeout_s_ : wedge;
     const double at = gone < wedge ? gone : wedge;
     return at > now_s ? at : now_s;
   }
@@ -115,7 +117,8 @@ class PeerWait {
   double gone_timeout_s_;
   double wedged_s_;
   double since_ = 0.0;
-  std::optional<double> gone_since_;
+  bool gone_waiting_ = false;  ///< only gone peers are missing, since gone_since_
+  double gone_since_ = 0.0;
 };
 
 }  // namespace usar::lockstep

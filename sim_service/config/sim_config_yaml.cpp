@@ -82,6 +82,10 @@ void read_sim_config(MapReader& m, SimConfig& s) {
     c->get("speed", s.clock.speed, Range{0.01, 100000.0});
     c->get("tick_s", s.clock.tick_s, Range{0.001, 10.0, "s"});
     c->get("lockstep_timeout_s", s.clock.lockstep_timeout_s, Range{0.001, 600.0, "s"});
+    c->get("lockstep_wedged_s", s.clock.lockstep_wedged_s, Range{1.0, 86400.0, "s"});
+    if (s.clock.lockstep_wedged_s <= s.clock.lockstep_timeout_s)
+      c->error("lockstep_wedged_s", "must be longer than lockstep_timeout_s (" +
+                                        format_number(s.clock.lockstep_timeout_s) + " s)");
     c->get("lockstep_truth_readers", s.clock.lockstep_truth_readers, IntRange{0, 1000});
     c->get("lockstep_operators", s.clock.lockstep_operators, IntRange{0, 16});
     c->get("lockstep_operator_every_ticks", s.clock.lockstep_operator_every_ticks, IntRange{1, 600});

@@ -17,7 +17,13 @@ struct ClockConfig {
   ClockMode mode = ClockMode::kRealTime;
   double speed = 1.0;               ///< real-time speed factor
   double tick_s = 0.1;              ///< perception cycle (thesis: 100 ms)
-  double lockstep_timeout_s = 2.0;  ///< wall seconds to wait for commands before a tick starts anyway
+  /// Lockstep: wall seconds a tick waits for the commands of robots whose controller is gone
+  /// (its writer unmatched, or the launcher saw it die) before it starts without them (counted).
+  /// A live controller is waited for, however slow (common/lockstep/peer_wait.h).
+  double lockstep_timeout_s = 2.0;
+  /// Lockstep: wall seconds a tick waits for a live peer (controller, operator) before the run
+  /// fails as wedged (the sim stops with that error); longer than lockstep_timeout_s.
+  double lockstep_wedged_s = 120.0;
   /// Lockstep start: also wait until this many readers of the ground truth are matched (a
   /// trial's recorder must see every tick from the first).
   int lockstep_truth_readers = 0;

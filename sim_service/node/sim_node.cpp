@@ -1,6 +1,7 @@
 #include "sim_service/node/sim_node.h"
 
 #include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/launchPubSubTypes.h>
 #include <usar_idl/sensorsPubSubTypes.h>
 #include <usar_idl/simPubSubTypes.h>
 
@@ -8,6 +9,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <fstream>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -18,7 +20,9 @@
 #include "common/dds/perception_convert.h"
 #include "common/lockstep/barrier.h"
 #include "common/lockstep/node/ready_topic.h"
+#include "common/lockstep/node/writer_key.h"
 #include "common/lockstep/operator_gate.h"
+#include "common/lockstep/peer_wait.h"
 #include "common/lockstep/protocol.h"
 #include "system/node/node_main.h"
 #include "sim_service/config/world_yaml.h"
@@ -63,6 +67,10 @@ struct SimNode::Impl {
   CommandIntake intake;        ///< under inbox_mutex
   std::vector<PendingCommand> batch;  ///< the loop's: the commands of the tick being drained
   lockstep::Barrier barrier;
+  /// Lockstep: whose answers are still coming (their writers matched; the launcher's word), under
+  /// inbox_mutex; the barrier and the operator gate wait for those (PeerWait).
+  lockstep::PeerLiveness liveness;
+  std::unique_ptr<dds::Reader<msg::ServiceState_PubSubType>> services_reader;  ///< lockstep: the launcher's word
   lockstep::OperatorGate operator_gate{profile.sim.clock.lockstep_operators,
                                        profile.sim.clock.lockstep_operator_every_ticks};
   std::unique_ptr<lockstep::node::ReadyReader> ready_reader;  ///< lockstep_operators > 0
@@ -92,7 +100,12 @@ struct SimNode::Impl {
     if (states_batched(p.sim))
       states_writer = std::make_unique<dds::Writer<msg::SimRobotStates_PubSubType>>(participant, dds::topic::kSimRobotStates);
     perceived_poses.resize(sim.robot_count());
+    const bool lockstep = p.sim.clock.mode == ClockMode::kLockstep;
     CommandReader::Options opts;
+    if (lockstep)
+      opts.on_match_status = [this](const eprosima::fastdds::dds::SubscriptionMatchedStatus& st) {
+        on_writer(lockstep::node::writer_key(st.last_publication_handle), st.current_count_change > 0);
+      };
     opts.on_deadline_missed = [this](const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& st) {
       on_deadline_missed(st);
     };
@@ -109,14 +122,31 @@ struct SimNode::Impl {
       opts.on_sample = [this](const msg::VelocityCommand_& c, const auto& info) { on_command(c, info, std::nullopt); };
       cmd_reader = std::make_unique<CommandReader>(participant, dds::topic::kCmdVel, opts);
     }
-    if (p.sim.clock.mode == ClockMode::kLockstep && operator_gate.enabled()) {
-      ready_reader = std::make_unique<lockstep::node::ReadyReader>(participant, [this](const std::string& who, Tick k) {
+    if (lockstep && operator_gate.enabled()) {
+      ready_reader = std::make_unique<lockstep::node::ReadyReader>(
+          participant,
+          [this](const std::string& who, Tick k, const lockstep::WriterKey& w) {
+            {
+              std::lock_guard<std::mutex> lock(inbox_mutex);
+              operator_gate.ready(who, k);
+              liveness.answered_by(who, w);
+            }
+            inbox_cv.notify_all();
+          },
+          [this](const lockstep::WriterKey& w, bool matched) { on_writer(w, matched); });
+    }
+    if (lockstep) {
+      // A supervised run (usar_launch): a controller the launcher saw die is gone at once, not
+      // only once discovery drops its participant (dds.discovery.lease_s).
+      dds::Reader<msg::ServiceState_PubSubType>::Options so;
+      so.on_sample = [this](const msg::ServiceState_& st, const auto&) {
         {
           std::lock_guard<std::mutex> lock(inbox_mutex);
-          operator_gate.ready(who, k);
+          for (const auto& r : st.robots()) liveness.supervisor_says(r, st.state() == msg::SERVICE_RUNNING);
         }
         inbox_cv.notify_all();
-      });
+      };
+      services_reader = std::make_unique<dds::Reader<msg::ServiceState_PubSubType>>(participant, dds::topic::kServiceStates, so);
     }
     if (p.ros2.enabled) ros2 = std::make_unique<Ros2Streams>(participant, sim, p.ros2.map_frame);
   }
@@ -128,6 +158,17 @@ struct SimNode::Impl {
     cmd_reader.reset();
     robot_cmd_readers.clear();
     ready_reader.reset();
+    services_reader.reset();
+  }
+
+  // Fast DDS's thread: a command or ready writer matched, or was lost (left, or its participant's
+  // lease ran out).
+  void on_writer(const lockstep::WriterKey& w, bool matched) {
+    {
+      std::lock_guard<std::mutex> lock(inbox_mutex);
+      liveness.writer_matched(w, matched);
+    }
+    inbox_cv.notify_all();
   }
 
   // `partition_robot`: the robot whose partition the sample came through (secure profile).
@@ -141,6 +182,8 @@ struct SimNode::Impl {
       std::lock_guard<std::mutex> lock(inbox_mutex);
       result = intake.receive(in);
       refused = intake.refused_partition_total();
+      if (result.verdict == IntakeVerdict::kAccepted && in.robot >= 0)
+        liveness.answered_by(sim.robot_id(static_cast<std::size_t>(in.robot)), lockstep::node::writer_key(info.publication_handle));
     }
     if (result.verdict == IntakeVerdict::kAccepted) {
       inbox_cv.notify_one();
@@ -241,48 +284,98 @@ struct SimNode::Impl {
     }
   }
 
-  // Lockstep: wait until every robot answered tick `k` (or `timeout_s`). Returns
-  // true if every robot answered.
-  bool wait_lockstep(Tick k, double timeout_s, bool count_timeout) {
+  static double wall_s() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
+
+  // Lockstep start: wait until every robot answered tick `k`, at most `timeout_s`. True if every
+  // robot answered.
+  bool wait_start(Tick k, double timeout_s) {
     barrier.begin(k);
     const auto deadline =
         Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
     std::unique_lock<std::mutex> lock(inbox_mutex);
     while (!stopping.load() && !node::shutdown_requested()) {
       for (const auto& c : intake.pending()) barrier.answer(static_cast<std::size_t>(c.robot), c.tick);
-      if (barrier.complete()) return true;
-      if (inbox_cv.wait_until(lock, deadline) == std::cv_status::timeout) {
+      if (barrier.complete() || inbox_cv.wait_until(lock, deadline) == std::cv_status::timeout) {
         for (const auto& c : intake.pending()) barrier.answer(static_cast<std::size_t>(c.robot), c.tick);
-        if (!barrier.complete() && count_timeout) {
-          ++lockstep_timeouts;
-          if (lockstep_timeouts == 1 || lockstep_timeouts % 100 == 0)
-            log::warn("sim") << "lockstep tick " << k << " started without " << barrier.missing()
-                             << " robot(s)' commands (" << lockstep_timeouts << " timeouts so far)";
-        }
         return barrier.complete();
       }
     }
     return false;
   }
 
-  // Lockstep with operators: at their decision tick `k`, wait until each reported it ready (it
-  // has acted on k and its commands were applied), or `timeout_s` (counted as a lockstep timeout).
-  void wait_operators(Tick k, double timeout_s) {
-    if (!operator_gate.decision_tick(k)) return;
-    const auto deadline =
-        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
-    std::unique_lock<std::mutex> lock(inbox_mutex);
-    while (!stopping.load() && !node::shutdown_requested() && !operator_gate.satisfied(k)) {
-      if (inbox_cv.wait_until(lock, deadline) == std::cv_status::timeout && !operator_gate.satisfied(k)) {
-        ++lockstep_timeouts;
-        ++operator_timeouts;
-        if (operator_timeouts == 1 || operator_timeouts % 100 == 0)
-          log::warn("sim") << "lockstep tick " << k + 1 << " started without " << operator_gate.missing(k)
-                           << " operator(s) ready for tick " << k << " (" << operator_timeouts
-                           << " operator timeouts so far)";
-        return;
-      }
+  // Waits under `lock` until `missing` (alive, gone) says the gate may open, by PeerWait's rule:
+  // as long as a missing peer is alive, `gone_timeout_s` for gone ones (kGoOn with some still
+  // missing: the caller counts it), and throws, naming `what`, for a live one silent for
+  // sim.clock.lockstep_wedged_s. kWait: the run is stopping.
+  template <class Missing>
+  lockstep::WaitVerdict wait_peers(std::unique_lock<std::mutex>& lock, double gone_timeout_s, const Missing& missing,
+                                   const std::function<std::string()>& what) {
+    lockstep::PeerWait wait(gone_timeout_s, profile.sim.clock.lockstep_wedged_s);
+    wait.begin(wall_s());
+    while (!stopping.load() && !node::shutdown_requested()) {
+      const auto [alive, gone] = missing();
+      const double now = wall_s();
+      const lockstep::WaitVerdict v = wait.decide(now, alive, gone);
+      if (v == lockstep::WaitVerdict::kWedged)
+        throw std::runtime_error("lockstep wedged: " + what() + " for " + format_number(wait.waited_s(now)) +
+                                 " s while alive (sim.clock.lockstep_wedged_s: " +
+                                 format_number(profile.sim.clock.lockstep_wedged_s) + "); the run stops");
+      if (v == lockstep::WaitVerdict::kGoOn) return v;
+      // Woken by every answer and every change of liveness; at the latest when the rule next may change.
+      const double until = std::min(wait.next_check_s(now), now + 1.0);
+      inbox_cv.wait_for(lock, std::chrono::duration<double>(until - now + 1e-3));
     }
+    return lockstep::WaitVerdict::kWait;
+  }
+
+  // Lockstep: wait until every robot answered tick `k`: as long as each missing robot's controller
+  // is alive; sim.clock.lockstep_timeout_s for one that is gone (counted).
+  void wait_lockstep(Tick k) {
+    barrier.begin(k);
+    std::unique_lock<std::mutex> lock(inbox_mutex);
+    auto missing = [&] {
+      for (const auto& c : intake.pending()) barrier.answer(static_cast<std::size_t>(c.robot), c.tick);
+      std::size_t alive = 0, gone = 0;
+      for (std::size_t i = 0; i < sim.robot_count(); ++i)
+        if (!barrier.answered(i)) ++(liveness.alive(sim.robot_id(i)) ? alive : gone);
+      return std::pair<std::size_t, std::size_t>{alive, gone};
+    };
+    auto what = [&] {
+      std::string who;
+      for (std::size_t i = 0; i < sim.robot_count(); ++i)
+        if (!barrier.answered(i) && liveness.alive(sim.robot_id(i))) who += (who.empty() ? "" : ", ") + sim.robot_id(i);
+      return "no command for tick " + std::to_string(k) + " from " + who + "'s controller";
+    };
+    if (wait_peers(lock, profile.sim.clock.lockstep_timeout_s, missing, what) != lockstep::WaitVerdict::kGoOn ||
+        barrier.complete())
+      return;
+    ++lockstep_timeouts;
+    if (lockstep_timeouts == 1 || lockstep_timeouts % 100 == 0)
+      log::warn("sim") << "lockstep tick " << k + 1 << " started without " << barrier.missing()
+                       << " robot(s)' commands for tick " << k << ", their controllers gone ("
+                       << lockstep_timeouts << " timeouts so far)";
+  }
+
+  // Lockstep with operators: at their decision tick `k`, wait until each reported it ready (it
+  // has acted on k and its commands were applied): as long as it is alive; `gone_timeout_s` for
+  // one that is gone or never came (counted as a lockstep timeout).
+  void wait_operators(Tick k, double gone_timeout_s) {
+    if (!operator_gate.decision_tick(k)) return;
+    std::unique_lock<std::mutex> lock(inbox_mutex);
+    auto missing = [&] {
+      const int m = operator_gate.missing(k);
+      const int alive = operator_gate.missing_alive(k, liveness);
+      return std::pair<std::size_t, std::size_t>{static_cast<std::size_t>(alive), static_cast<std::size_t>(m - alive)};
+    };
+    auto what = [&] { return "an operator has not reported tick " + std::to_string(k) + " ready"; };
+    if (wait_peers(lock, gone_timeout_s, missing, what) != lockstep::WaitVerdict::kGoOn || operator_gate.satisfied(k))
+      return;
+    ++lockstep_timeouts;
+    ++operator_timeouts;
+    if (operator_timeouts == 1 || operator_timeouts % 100 == 0)
+      log::warn("sim") << "lockstep tick " << k + 1 << " started without " << operator_gate.missing(k)
+                       << " operator(s) ready for tick " << k << ", gone (" << operator_timeouts
+                       << " operator timeouts so far)";
   }
 
   // Lockstep start: republish tick 0 until every controller has answered it,
@@ -294,7 +387,7 @@ struct SimNode::Impl {
     while (!stopping.load() && !node::shutdown_requested()) {
       const bool recorders = truth_writer.matched() >= profile.sim.clock.lockstep_truth_readers;
       publish_tick(0.0);
-      if (wait_lockstep(sim.tick(), 0.5, false)) {
+      if (wait_start(sim.tick(), 0.5)) {
         bool operators = true;
         {
           std::lock_guard<std::mutex> lock(inbox_mutex);
@@ -355,7 +448,7 @@ struct SimNode::Impl {
       if (wall > 0) rate = sim.now().seconds() / wall;
       if (!(lockstep && sim.tick() == 0)) publish_tick(rate);  // tick 0 went out while waiting
       if (lockstep) {
-        if (sim.tick() != 0 || !barrier.complete()) wait_lockstep(sim.tick(), profile.sim.clock.lockstep_timeout_s, true);
+        if (sim.tick() != 0 || !barrier.complete()) wait_lockstep(sim.tick());
         // Tick 0: the operators start with the run (their world, their readers), so as long as the controllers may.
         wait_operators(sim.tick(), sim.tick() == 0 ? lockstep::start_timeout_s(profile.sim.clock.lockstep_timeout_s)
                                                    : profile.sim.clock.lockstep_timeout_s);

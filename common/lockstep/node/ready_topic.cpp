@@ -27,18 +27,22 @@ bool ReadyWriter::ready(Tick t) {
 
 struct ReadyReader::Impl {
   dds::Reader<msg::LockstepReady_PubSubType> reader;
-  static dds::Reader<msg::LockstepReady_PubSubType>::Options options(
-      std::function<void(const std::string&, Tick)> on_ready) {
+  static dds::Reader<msg::LockstepReady_PubSubType>::Options options(OnReady on_ready, OnWriter on_writer) {
     dds::Reader<msg::LockstepReady_PubSubType>::Options o;
-    o.on_sample = [f = std::move(on_ready)](const msg::LockstepReady_& r, const auto&) { f(r.participant(), r.tick()); };
+    o.on_sample = [f = std::move(on_ready)](const msg::LockstepReady_& r, const auto& info) {
+      f(r.participant(), r.tick(), writer_key(info.publication_handle));
+    };
+    o.on_match_status = [f = std::move(on_writer)](const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) {
+      f(writer_key(s.last_publication_handle), s.current_count_change > 0);
+    };
     return o;
   }
-  Impl(dds::Participant& p, std::function<void(const std::string&, Tick)> on_ready)
-      : reader(p, dds::topic::kLockstepReady, options(std::move(on_ready))) {}
+  Impl(dds::Participant& p, OnReady on_ready, OnWriter on_writer)
+      : reader(p, dds::topic::kLockstepReady, options(std::move(on_ready), std::move(on_writer))) {}
 };
 
-ReadyReader::ReadyReader(dds::Participant& p, std::function<void(const std::string&, Tick)> on_ready)
-    : impl_(std::make_unique<Impl>(p, std::move(on_ready))) {}
+ReadyReader::ReadyReader(dds::Participant& p, OnReady on_ready, OnWriter on_writer)
+    : impl_(std::make_unique<Impl>(p, std::move(on_ready), std::move(on_writer))) {}
 ReadyReader::~ReadyReader() = default;
 
 }  // namespace usar::lockstep::node

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "common/core/sim_time.h"
+#include "common/lockstep/node/writer_key.h"
 
 namespace usar::dds {
 class Participant;
@@ -27,11 +28,14 @@ class ReadyWriter {
   std::unique_ptr<Impl> impl_;
 };
 
-/// The sim's side: each report, as (participant, tick), for OperatorGate::ready(), on Fast DDS's
+/// The sim's side: each report, as (participant, tick, the writer it came from), for
+/// OperatorGate::ready() and PeerLiveness, and each ready writer (un)matched, on Fast DDS's
 /// listener thread.
 class ReadyReader {
  public:
-  ReadyReader(dds::Participant& p, std::function<void(const std::string& participant, Tick tick)> on_ready);
+  using OnReady = std::function<void(const std::string& participant, Tick tick, const WriterKey& writer)>;
+  using OnWriter = std::function<void(const WriterKey& writer, bool matched)>;
+  ReadyReader(dds::Participant& p, OnReady on_ready, OnWriter on_writer);
   ~ReadyReader();
 
  private:

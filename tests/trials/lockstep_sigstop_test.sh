@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# Lockstep does not depend on the machine's load (common/lockstep/peer_wait.h): a peer the sim
+# waits for that is alive but slow, here stopped outright (SIGSTOP) for 5 s, more than
+# sim.clock.lockstep_timeout_s (2 s), then resumed (SIGCONT), costs no lockstep timeout and
+# changes nothing in the trial: its CSV equals an undisturbed run's, byte for byte but wall_s.
+# Done for the controller (an autonomous trial) and for the simulated operator (a teleoperated
+# trial). The control: the same stop under sim.clock.lockstep_wedged_s: 3 fails the trial with
+# the named "lockstep wedged" error, so the stop did land inside the run and the sim did wait
+# for the stopped peer (the former rule gave up after 2 s and counted timeouts instead).
+#   lockstep_sigstop_test.sh USAR_TRIALS OUT_DIR DOMAIN_A DOMAIN_B
+set -euo pipefail
+runner="$1" out="$2" domain_a="$3" domain_b="$4"
+here="$(cd "$(dirname "$0")" && pwd)"
+config="$(cd "$here/../../config" && pwd)"
+rm -rf "$out"
+mkdir -p "$out"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+stop_s=5
+
+# study NAME SYSTEM PROFILE: a one-trial study file.
+study() {
+  cat > "$out/$1.yaml" <<YAML
+description: "lockstep under SIGSTOP: one 10 % world, $2, 60 sim seconds, no early halt"
+coverage_levels: [0.10]
+worlds_per_level: 1
+candidates_per_level: 3
+control_systems: [$2]
+robots: [3]
+duration_s: 60
+halt_coverage: 0.99
+sample_period_s: 20
+parallel: 1
+trial_timeout_s: 150
+operator: $here/../../trials/config/operator.yaml
+profile: $3
+YAML
+}
+# The control's profile: the thesis study's, with a wedged bound shorter than the stop.
+cat > "$out/wedged_3s.yaml" <<YAML
+extends: [$config/thesis_lockstep.yaml]
+description: "thesis_lockstep with a 3-s wedged bound (lockstep_sigstop_test's control)"
+sim:
+  clock:
+    lockstep_wedged_s: 3.0
+YAML
+
+# disturb RUN_DIR PROGRAM: once the run's sim is running, SIGSTOP its PROGRAM for $stop_s s, then
+# SIGCONT; writes RUN_DIR.stopped with the pid when it did.
+disturb() {
+  local dir="$1" program="$2" pid="" t=0
+  while [ "$t" -lt 3000 ]; do  # 60 s at most, in 20-ms steps
+    pid="$(pgrep -f "$program.*$dir/" | head -1 || true)"
+    if [ -n "$pid" ] && grep -qs "running" "$dir"/logs/*/sim.log; then
+      kill -STOP "$pid"
+      sleep "$stop_s"
+      kill -CONT "$pid"
+      echo "$pid" > "$dir.stopped"
+      return 0
+    fi
+    sleep 0.02
+    t=$((t + 1))
+  done
+}
+
+# run NAME DIR DOMAIN [PROGRAM]: runs study NAME into DIR, disturbing PROGRAM if given.
+run() {
+  local name="$1" dir="$2" domain="$3" program="${4:-}" rc=0
+  [ -n "$program" ] && { disturb "$dir" "$program" & }
+  "$runner" --study "$out/$name.yaml" --out "$dir" --domains "$domain" --keep-logs > "$dir.log" 2>&1 || rc=$?
+  wait
+  return $rc
+}
+
+check_same() {  # NAME: the undisturbed and the disturbed run of study NAME agree
+  local name="$1" a b
+  [ -f "$out/$name-b.stopped" ] || fail "$name: the disturbed run's process was never stopped (see $out/$name-b.log)"
+  a="$(ls "$out/$name-a"/trials/*.csv)"
+  b="$(ls "$out/$name-b"/trials/*.csv)"
+  grep -q 'failed=0' "$a" && grep -q 'failed=0' "$b" || fail "$name: a trial failed (see $out/$name-a.log, $out/$name-b.log)"
+  grep -q 'lockstep_timeouts=0 ' "$b" || fail "$name: the stopped run counted lockstep timeouts: $(grep -o 'lockstep_timeouts=[0-9]*' "$b")"
+  wall="$(grep -o ' wall_s=[0-9.]*' "$b" | cut -d= -f2)"
+  awk -v w="$wall" -v s="$stop_s" 'BEGIN { exit !(w >= s) }' ||
+    fail "$name: the stopped run took $wall s of wall time, less than the $stop_s-s stop: it ended before the stop"
+  diff <(sed -E 's/ wall_s=[0-9.]+//' "$a") <(sed -E 's/ wall_s=[0-9.]+//' "$b") ||
+    fail "$name: the run with a $stop_s-s SIGSTOP differs from the undisturbed one (above: < undisturbed, > stopped)"
+  echo "$name: a $stop_s-s SIGSTOP, 0 lockstep timeouts, the same CSV (wall $wall s)"
+}
+
+study controller autonomous thesis_lockstep
+run controller "$out/controller-a" "$domain_a"
+run controller "$out/controller-b" "$domain_b" usar_controller
+check_same controller
+
+study operator teleoperated thesis_lockstep
+run operator "$out/operator-a" "$domain_a"
+run operator "$out/operator-b" "$domain_b" usar_operator
+check_same operator
+
+# The control: a live peer silent past the wedged bound is a named failure, not a timeout.
+study wedged autonomous "$out/wedged_3s.yaml"
+run wedged "$out/wedged-b" "$domain_b" usar_controller || true
+[ -f "$out/wedged-b.stopped" ] || fail "control: the controller was never stopped (see $out/wedged-b.log)"
+grep -qs "lockstep wedged" "$out"/wedged-b/logs/*/sim.log ||
+  fail "control: a controller stopped for $stop_s s past a 3-s wedged bound did not fail the run as wedged (sim.log: $(tail -3 "$out"/wedged-b/logs/*/sim.log 2>/dev/null))"
+echo "control: the same stop past a 3-s wedged bound: 'lockstep wedged' ($(grep -ho 'lockstep wedged[^;]*' "$out"/wedged-b/logs/*/sim.log | head -1))"
