@@ -19,6 +19,9 @@ namespace usar::trials {
 /// end). Commands that reach the robot count (joystick, waypoints, behaviour, mode, stop);
 /// selecting a robot, labelling a victim or acknowledging an alert do not. Commands to a robot
 /// less than `merge_s` apart are one interaction (a held joystick is resent at every look).
+/// Every look and command is kept with its time, and summary(end) counts only those at or before
+/// the trial's end: the operator looks on for a tick or two until the system is stopped, and what
+/// it saw or sent then (an alert answered or cleared, a stretch closed) would differ run to run.
 /// Plain C++, deterministic for a sequence of calls.
 class OperatorLoad {
  public:
@@ -40,7 +43,8 @@ class OperatorLoad {
   void on_look(SimTime now, const std::vector<OpenAlert>& open);
   /// A command the operator sent at `now`.
   void on_command(SimTime now, const bridge::OperatorCommand& c);
-  /// The summary with the trial ending at `end` (open stretches and alerts closed there).
+  /// The summary with the trial ending at `end`, of the looks and commands at or before it (open
+  /// stretches and alerts closed there).
   OperatorLoadSummary summary(SimTime end) const;
 
  private:
@@ -48,14 +52,27 @@ class OperatorLoad {
     std::string robot_id;
     SimTime raised_at;
   };
+  /// A look (its open help alerts) or a command (the robot it reached), with its time.
+  struct Event {
+    SimTime at;
+    bool look = false;
+    std::vector<OpenAlert> open;  ///< look: the help alerts open
+    std::string robot_id;         ///< command: the robot it reached
+  };
+  /// The figures of the events replayed so far.
+  struct Tally {
+    std::map<std::uint64_t, Waiting> waiting;  ///< help alerts seen, open and not yet answered
+    std::set<std::uint64_t> known;             ///< every help alert seen
+    std::vector<double> waits_s;
+    std::uint64_t answered = 0, cleared = 0;
+    std::map<std::string, SimTime> last_command;  ///< per robot, its latest command
+    std::vector<double> stretches_s;              ///< closed neglect stretches
+  };
+  void replay(const Event& e, Tally& t) const;
+
   Params p_;
   std::vector<std::string> robots_;
-  std::map<std::uint64_t, Waiting> waiting_;  ///< help alerts seen, open and not yet answered
-  std::set<std::uint64_t> known_;             ///< every help alert seen
-  std::vector<double> waits_s_;
-  std::uint64_t answered_ = 0, cleared_ = 0;
-  std::map<std::string, SimTime> last_command_;  ///< per robot, its latest command
-  std::vector<double> stretches_s_;              ///< closed neglect stretches
+  std::vector<Event> events_;  ///< in call order (their times never decrease)
 };
 
 }  // namespace usar::trials

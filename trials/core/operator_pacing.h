@@ -26,19 +26,23 @@ class DecisionTimer {
 
 /// Lockstep: the simulated operator's decision ticks (0, every, 2 every, ...), how long it
 /// waits for a view or a reply (wall seconds), and the counts that say a run was not
-/// reproducible decision for decision.
+/// reproducible decision for decision. After the start it waits as long as the sim would wait
+/// for a live peer (the view and the replies come from processes the sim waits for too, however
+/// slow the machine makes them: common/lockstep/peer_wait.h), not the timeout for a gone one.
 class LockstepRounds {
  public:
-  /// `every`: sim.clock.lockstep_operator_every_ticks; `timeout_s`: sim.clock.lockstep_timeout_s.
-  LockstepRounds(Tick every, double timeout_s) : every_(every), timeout_s_(timeout_s) {}
+  /// `every`: sim.clock.lockstep_operator_every_ticks; `timeout_s`: sim.clock.lockstep_timeout_s;
+  /// `wedged_s`: sim.clock.lockstep_wedged_s.
+  LockstepRounds(Tick every, double timeout_s, double wedged_s)
+      : every_(every), timeout_s_(timeout_s), wedged_s_(wedged_s) {}
 
   /// The tick the next decision is at.
   Tick tick() const { return tick_; }
   /// How long to wait for the whole view of tick(): ten timeouts for tick 0 (every service is
-  /// still starting), one after.
-  double view_wait_s() const { return tick_ == 0 ? 10 * timeout_s_ : timeout_s_; }
-  /// How long to wait for the reply to one command.
-  double reply_wait_s() const { return timeout_s_; }
+  /// still starting), the wedged bound after.
+  double view_wait_s() const { return tick_ == 0 ? 10 * timeout_s_ : wedged_s_; }
+  /// How long to wait for the reply to one command: the wedged bound.
+  double reply_wait_s() const { return wedged_s_; }
   /// The decision of tick() is done (reported ready): on to the next decision tick.
   void next() { tick_ += every_; }
 
@@ -54,6 +58,7 @@ class LockstepRounds {
 
   Tick every_;
   double timeout_s_;
+  double wedged_s_;
   Tick tick_ = 0;
   std::uint64_t incomplete_views_ = 0;
   std::uint64_t unanswered_ = 0;

@@ -37,7 +37,8 @@ OperatorNode::OperatorNode(const Profile& profile, OperatorProfile op)
       commands_(participant_),
       ready_(lockstep_ ? std::make_unique<lockstep::node::ReadyWriter>(participant_, op_.operator_id) : nullptr),
       timer_(op_.decision_period_s),
-      rounds_(static_cast<Tick>(profile.sim.clock.lockstep_operator_every_ticks), profile.sim.clock.lockstep_timeout_s) {
+      rounds_(static_cast<Tick>(profile.sim.clock.lockstep_operator_every_ticks), profile.sim.clock.lockstep_timeout_s,
+              profile.sim.clock.lockstep_wedged_s) {
   const Tick every = static_cast<Tick>(profile.sim.clock.lockstep_operator_every_ticks);
   if (lockstep_ && lockstep_period_differs(every, tick_s_, op_.decision_period_s))
     log::warn("operator") << "lockstep: the sim waits for the operator every " << every << " ticks ("

@@ -148,13 +148,13 @@ TEST(DecisionTimer, FirstDecisionAtOnceThenEveryPeriodOfSimTime) {
 }
 
 TEST(LockstepRounds, DecisionTicksWaitsAndThrottledCounts) {
-  LockstepRounds dut_(5, 2.0);
+  LockstepRounds dut_(5, 2.0, 120.0);
   EXPECT_EQ(dut_.tick(), 0u);
   EXPECT_DOUBLE_EQ(dut_.view_wait_s(), 20.0) << "tick 0 waits for every service to start";
   dut_.next();
   EXPECT_EQ(dut_.tick(), 5u);
-  EXPECT_DOUBLE_EQ(dut_.view_wait_s(), 2.0);
-  EXPECT_DOUBLE_EQ(dut_.reply_wait_s(), 2.0);
+  EXPECT_DOUBLE_EQ(dut_.view_wait_s(), 120.0) << "a slow controller's status is waited for, as the sim waits for it";
+  EXPECT_DOUBLE_EQ(dut_.reply_wait_s(), 120.0);
   std::vector<std::uint64_t> logged;
   for (int i = 0; i < 250; ++i)
     if (dut_.count_incomplete_view()) logged.push_back(dut_.incomplete_views());

@@ -64,6 +64,35 @@ TEST_F(OperatorLoadTest, WithoutCommandsEveryRobotIsNeglectedForTheWholeTrial) {
   EXPECT_DOUBLE_EQ(s.neglect_max_s, 600.0);
 }
 
+// The operator looks on for a tick or two after the trial's end until it is stopped: what it saw
+// or sent then does not count, however many ticks it got (the control: the same events with the
+// end after them do count).
+TEST_F(OperatorLoadTest, LooksAndCommandsAfterTheEndDoNotCount) {
+  auto feed = [](OperatorLoad& d) {
+    d.on_look(at(10), {{1, "r1", "stuck", at(9)}, {2, "r2", "confused", at(10)}});
+    d.on_command(at(20), command_to<bridge::WaypointCommand>("r1"));  // answers alert 1 at 20 s
+    d.on_command(at(60.1), command_to<bridge::WaypointCommand>("r2"));  // after the end: answers nothing
+    d.on_look(at(60.2), {});                                           // after the end: clears nothing
+    d.on_command(at(60.3), command_to<bridge::JoystickCommand>("r1"));  // after the end: closes no stretch
+  };
+  feed(dut_);
+  const OperatorLoadSummary s = dut_.summary(at(60));
+  EXPECT_EQ(s.help_alerts, 2u);
+  EXPECT_EQ(s.answered, 1u);
+  EXPECT_EQ(s.cleared_first, 0u);
+  EXPECT_EQ(s.open_at_end, 1u) << "alert 2 was open at the end";
+  EXPECT_DOUBLE_EQ(s.wait_median_s, 11.0);
+  // r1: 0 -> 20, 20 -> 60; r2: 0 -> 60.
+  EXPECT_NEAR(s.neglect_mean_s, (20.0 + 40.0 + 60.0) / 3.0, 1e-9);
+  EXPECT_DOUBLE_EQ(s.neglect_max_s, 60.0);
+
+  OperatorLoad later{OperatorLoad::Params{}, {"r1", "r2"}};
+  feed(later);
+  const OperatorLoadSummary c = later.summary(at(61));
+  EXPECT_EQ(c.answered, 2u) << "the control: with the end after them, the same events count";
+  EXPECT_EQ(c.open_at_end, 0u);
+}
+
 TEST(SampleStats, QuantileInterpolatesBetweenOrderStatistics) {
   EXPECT_DOUBLE_EQ(quantile({}, 0.9), 0.0);
   EXPECT_DOUBLE_EQ(quantile({4.0}, 0.9), 4.0);
