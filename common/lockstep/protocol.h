@@ -3,7 +3,10 @@
 // The lockstep protocol (sim.clock.mode: lockstep), in one place: docs/architecture.md, "The
 // lockstep protocol", draws one tick. The sim advances tick k+1 only once every robot's command
 // for tick k arrived (Barrier) and, at the operators' decision ticks, every operator reported k
-// ready (OperatorGate; sim.clock.lockstep_operators), or after a timeout that is counted.
+// ready (OperatorGate; sim.clock.lockstep_operators). Both wait for a live peer as long as it
+// takes and time out (counted) only on one that is gone (PeerWait, PeerLiveness: peer_wait.h), so
+// the ticks do not depend on the machine's load; a live peer silent for sim.clock.lockstep_wedged_s
+// stops the run with a named error.
 // Everything that crosses the barrier asynchronously is made tick-ordered, so trials are
 // reproducible run for run (trials_reproducible_test):
 // - the bridge merges victim candidates in (tick, robot) order (TickOrdered), stamps each
