@@ -41,6 +41,20 @@ TEST(SimConfigYaml, AnUnknownContactModelNamesFileKeyValueAndTheAllowedOnes) {
   EXPECT_EQ(cfg.contact, ContactModel::kBullet) << "a refused value leaves the default";
 }
 
+// The lockstep's wedged bound (a live peer silent this long fails the run) must exceed the
+// timeout for a gone one; the control: a longer one is read.
+TEST(SimConfigYaml, TheLockstepWedgedBoundMustBeLongerThanTheTimeout) {
+  SimConfig cfg;
+  EXPECT_DOUBLE_EQ(cfg.clock.lockstep_wedged_s, 120.0);
+  EXPECT_TRUE(read("clock: {lockstep_timeout_s: 2.0, lockstep_wedged_s: 30.0}\n", cfg).empty());
+  EXPECT_DOUBLE_EQ(cfg.clock.lockstep_wedged_s, 30.0);
+  const auto problems = read("clock: {lockstep_timeout_s: 5.0, lockstep_wedged_s: 5.0}\n", cfg, "my_profile.yaml");
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0].file, "my_profile.yaml");
+  EXPECT_EQ(problems[0].key, "sim.clock.lockstep_wedged_s");
+  EXPECT_NE(problems[0].message.find("longer than lockstep_timeout_s (5 s)"), std::string::npos) << problems[0].message;
+}
+
 TEST(SimConfigYaml, RobotStatesDefaultToPerRobotAndLockstepAlwaysUsesThePerRobotTopic) {
   SimConfig cfg;
   EXPECT_EQ(cfg.publish.robot_states, RobotStatesStream::kPerRobot);
