@@ -4,8 +4,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
+
+#include "common/core/sim_time.h"
 
 namespace usar::lockstep {
 
@@ -120,5 +123,17 @@ class PeerWait {
   bool gone_waiting_ = false;  ///< only gone peers are missing, since gone_since_
   double gone_since_ = 0.0;
 };
+
+/// Whether a consumer that has waited `waited_s` for the inputs of tick `waiting_for` may take the
+/// tick as it is (the intervention service's TickSequencer): once the sim has started a later
+/// tick (`newest_sim_tick`, from its clock; none yet: nothing) the sim has had or given up on every
+/// answer of it, so a missing input is from a peer that is gone, and `timeout_s` (the lockstep
+/// timeout) applies; while the sim still waits at `waiting_for` (a live peer, however slow), only
+/// `wedged_s` does.
+inline bool may_force_tick(Tick waiting_for, const std::optional<Tick>& newest_sim_tick, double waited_s,
+                           double timeout_s, double wedged_s) {
+  if (waited_s >= wedged_s) return true;
+  return newest_sim_tick && *newest_sim_tick > waiting_for && waited_s > timeout_s;
+}
 
 }  // namespace usar::lockstep

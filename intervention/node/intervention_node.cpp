@@ -19,6 +19,7 @@
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "common/lockstep/node/progress_topics.h"
+#include "common/lockstep/peer_wait.h"
 #include "common/lockstep/protocol.h"
 #include "system/node/node_main.h"
 #include "intervention/core/input_backlog.h"
@@ -308,6 +309,8 @@ struct InterventionNode::Impl {
     out.clear();
   }
 
+  std::optional<Tick> newest_sim_tick;  ///< lockstep: the newest tick the sim's clock announced (the loop's)
+
   // Lockstep: hands the service every complete tick, in order. A tick still incomplete after the
   // lockstep timeout (a lost frame, a controller that never answered it) goes as it is, counted.
   void release_ticks(std::vector<Input>& released, std::chrono::steady_clock::time_point& since, Tick& waiting_for) {
@@ -320,8 +323,11 @@ struct InterventionNode::Impl {
         since = now;
       }
       bool ok = sequencer->release(released);
+      // A tick goes incomplete only once the sim moved past it (it gave up on a gone controller),
+      // not while it still waits there for a slow one (common/lockstep/peer_wait.h).
       if (!ok && sequencer->holding() &&
-          std::chrono::duration<double>(now - since).count() > profile.sim.clock.lockstep_timeout_s) {
+          lockstep::may_force_tick(waiting_for, newest_sim_tick, std::chrono::duration<double>(now - since).count(),
+                                   profile.sim.clock.lockstep_timeout_s, profile.sim.clock.lockstep_wedged_s)) {
         const std::string why = sequencer->missing();
         ok = sequencer->release(released, true);
         if (ok && (sequencer->forced() == 1 || sequencer->forced() % 100 == 0))
@@ -369,6 +375,8 @@ struct InterventionNode::Impl {
         progress.clear();
       }
       for (const Input& in : batch) {
+        if (const auto* c = std::get_if<ClockInput>(&in))
+          newest_sim_tick = std::max(newest_sim_tick.value_or(c->tick), c->tick);
         if (sequencer && sequencer->hold(in)) continue;
         handle(in, out);
         if (!out.empty()) publish(out);

@@ -113,5 +113,15 @@ TEST(OperatorGate, CountsTheMissingOperatorsThatAreAlive) {
   EXPECT_EQ(g.missing_alive(5, l), 0);
 }
 
+// The intervention service takes a tick incomplete only once the sim has moved past it (it gave up
+// on a gone peer) and the timeout passed; while the sim still waits there, only the wedged bound.
+TEST(MayForceTick, OnlyOnceTheSimMovedPastTheTickOrAtTheWedgedBound) {
+  EXPECT_FALSE(may_force_tick(21, std::nullopt, 5.0, kTimeout, kWedged)) << "no clock yet";
+  EXPECT_FALSE(may_force_tick(21, Tick{21}, 5.0, kTimeout, kWedged)) << "the sim waits at 21 (a stopped controller)";
+  EXPECT_FALSE(may_force_tick(21, Tick{22}, 1.0, kTimeout, kWedged)) << "the sim moved on, the timeout has not passed";
+  EXPECT_TRUE(may_force_tick(21, Tick{22}, 2.5, kTimeout, kWedged)) << "the sim gave up on a gone peer";
+  EXPECT_TRUE(may_force_tick(21, Tick{21}, kWedged, kTimeout, kWedged));
+}
+
 }  // namespace
 }  // namespace usar::lockstep
