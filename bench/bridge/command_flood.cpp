@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
 
   // The bridge's overrides too: the limits checked below are the ones the bridge runs with.
   std::vector<std::string> overrides{"dds.domain=" + std::to_string(domain)};
-  overrides.insert(overrides.end(), sets.begin(), sets.end());
+  overrides.insert(overrides.end(), flags.sets.begin(), flags.sets.end());
   const usar::Profile profile = usar::load_profile("default", overrides);
   usar::dds::Participant calm_p(profile.dds, profile.qos, profile.time_scale(), "flood_calm_operator");
   usar::dds::Participant flood_p(profile.dds, profile.qos, profile.time_scale(), "flood_flooder");
