@@ -10,15 +10,18 @@
 #     (no image registry is reachable here).
 # Idempotent: each step says whether it did something. Prints the image sizes at the end.
 #
-#   docker/image.sh [--tag NAME] [--no-ccache] [--engine docker|podman] [--from-build]
+#   docker/image.sh [--tag NAME] [--no-ccache] [--fresh] [--engine docker|podman] [--from-build]
 #     --from-build: the runtime stage takes the install tree of the host's build (build/, target
 #     usar_runtime, built here first) instead of compiling in the build stage: minutes, not an hour.
+#     --fresh: as on a fresh machine: no layer of an earlier build reused (build --no-cache) and
+#     the compiler cache off (every file compiled).
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 TAG="usar-teleautonomy:latest"
 ENGINE=""
 USE_CCACHE=1
+FRESH=0
 FROM_BUILD=""
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -26,8 +29,9 @@ while [ $# -gt 0 ]; do
     --tag) TAG="$2"; shift 2 ;;
     --engine) ENGINE="$2"; shift 2 ;;
     --no-ccache) USE_CCACHE=0; shift ;;
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
-    *) echo "image.sh: unknown argument '$1' (allowed: --tag NAME, --engine docker|podman, --no-ccache, --from-build)" >&2; exit 2 ;;
+    --fresh) FRESH=1; USE_CCACHE=0; shift ;;
+    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
+    *) echo "image.sh: unknown argument '$1' (allowed: --tag NAME, --engine docker|podman, --no-ccache, --fresh, --from-build)" >&2; exit 2 ;;
   esac
 done
 
@@ -69,6 +73,12 @@ if [ "$ENGINE" = podman ] && [ "$USE_CCACHE" = 1 ] && [ -z "$FROM_BUILD" ]; then
     build_args+=(--volume "$host_ccache:/ccache-host" --build-arg "USAR_CCACHE_DIR=/ccache-host")
     step "compiler cache: the host's ccache ($host_ccache)"
   fi
+fi
+
+if [ "$FRESH" = 1 ]; then
+  [ -z "$FROM_BUILD" ] || { echo "image.sh: --fresh compiles in the image; --from-build does not" >&2; exit 2; }
+  build_args+=(--no-cache --build-arg USAR_CCACHE=off)
+  step "fresh: no cached layer, no compiler cache"
 fi
 
 cd "$ROOT"
