@@ -23,17 +23,20 @@ COPY . /work/src
 # ccache: a cache mount kept by the builder between builds (docker BuildKit, podman), or the
 # host's own cache when docker/image.sh bind-mounts it (podman build --volume) and names it here.
 # USAR_CCACHE=off compiles without it, as on a fresh machine (./usar image --fresh).
+# This build's own hits and misses go to a stats log (a shared cache's counters are not zeroed).
 ARG USAR_CCACHE_DIR=/ccache
 ARG USAR_CCACHE=on
 RUN --mount=type=cache,id=usar-ccache,target=/ccache \
     export CCACHE_DIR="$USAR_CCACHE_DIR" CCACHE_BASEDIR=/work CCACHE_NOHASHDIR=1 CCACHE_MAXSIZE=20G \
+           CCACHE_STATSLOG=/tmp/usar-ccache-stats.log \
  && if [ "$USAR_CCACHE" = off ]; then export CCACHE_DISABLE=1; fi \
- && ccache -z >/dev/null \
  && cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF -DUSAR_WERROR=ON \
           -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache \
  && cmake --build build --parallel "$(nproc)" --target usar_runtime \
  && cmake --install build --prefix /opt/usar \
- && ccache -s | sed -n '1,6p'
+ && if [ "$USAR_CCACHE" = off ]; then echo "ccache: off"; \
+    elif [ -f /tmp/usar-ccache-stats.log ]; then ccache --show-log-stats | sed -n '1,8p'; fi \
+ && rm -f /tmp/usar-ccache-stats.log
 
 FROM scratch AS prebuilt
 COPY --from=usar-prebuilt . /opt/usar/
