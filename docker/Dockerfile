@@ -7,6 +7,9 @@
 # Where the runtime stage's /opt/usar comes from: "build" (compiled here, the default) or
 # "prebuilt" (`./usar image --from-build`: the install tree of the host's own build, given as the
 # build context usar-prebuilt; the build stage is then skipped).
+# With podman give it explicitly (docker/image.sh does: --build-arg USAR_BINARIES=build): buildah 1.28
+# skips a stage that a FROM names only through an ARG's default, then looks "build" up as an image
+# ("short-name did not resolve"; containers/buildah#4312).
 ARG USAR_BINARIES=build
 
 FROM debian:bookworm AS build

@@ -92,10 +92,18 @@ if [ -n "$FROM_BUILD" ]; then
   build_args=(--build-context "usar-prebuilt=$prebuilt" --build-arg USAR_BINARIES=prebuilt)
   step "building $TAG from the host's install tree (the build stage is skipped)"
 else
+  # explicit: buildah skips the build stage when only the ARG's default names it (Dockerfile)
+  build_args+=(--build-arg USAR_BINARIES=build)
   step "building $TAG (nice -n 10; the build stage compiles the target usar_runtime)"
 fi
-nice -n 10 "${USAR_ENGINE_CMD[@]}" build "${build_args[@]}" -f docker/Dockerfile -t "$TAG" --target runtime .
-step "built $TAG"
+# The image's ID is written only when the build succeeded: a build that podman ends early (a
+# signal) may still exit 0, and the tag would then name an older image.
+iidfile="$(mktemp /tmp/usar-image-iid.XXXXXX)"
+rm -f "$iidfile"
+nice -n 10 "${USAR_ENGINE_CMD[@]}" build "${build_args[@]}" --iidfile "$iidfile" -f docker/Dockerfile -t "$TAG" --target runtime .
+[ -s "$iidfile" ] || { rm -f "$iidfile"; echo "image.sh: the build of $TAG did not finish (no image ID written)" >&2; exit 1; }
+step "built $TAG ($(cut -c1-19 "$iidfile"))"
+rm -f "$iidfile"
 
 usar_engine images --format '{{.Repository}}:{{.Tag}} {{.Size}}' \
   | awk -v tag="$TAG" '{ sub(/^localhost\//, "", $1); sub(/^docker.io\/library\//, "", $1) }
