@@ -22,6 +22,11 @@ RUN mkdir -p deps && mv debian-packages.txt deps/ \
  && apt-get update \
  && apt-get install -y --no-install-recommends $(./usar packages build,node) \
  && rm -rf /var/lib/apt/lists/*
+# With the host's ccache bound (docker/image.sh), the packages that ship headers move to the host's
+# versions where the mirror has them, so that the host's cache keys can match (match-host-packages.sh).
+ARG USAR_HOST_PACKAGES=""
+COPY docker/match-host-packages.sh /work/src/docker/
+RUN if [ -n "$USAR_HOST_PACKAGES" ]; then docker/match-host-packages.sh "$USAR_HOST_PACKAGES"; fi
 COPY . /work/src
 # ccache: a cache mount kept by the builder between builds (docker BuildKit, podman), or the
 # host's own cache when docker/image.sh bind-mounts it (podman build --volume) and names it here.

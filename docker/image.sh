@@ -70,8 +70,11 @@ if [ "$ENGINE" = podman ] && [ "$USE_CCACHE" = 1 ] && [ -z "$FROM_BUILD" ]; then
   # keys match: base_dir=/work, hash_dir=false). docker uses the Dockerfile's cache mount.
   host_ccache="$(ccache -k cache_dir 2>/dev/null || true)"
   if [ -n "$host_ccache" ] && [ -d "$host_ccache" ]; then
-    build_args+=(--volume "$host_ccache:/ccache-host" --build-arg "USAR_CCACHE_DIR=/ccache-host")
-    step "compiler cache: the host's ccache ($host_ccache)"
+    # and the build stage takes the host's versions of the packages that ship headers (every
+    # header is in the cache key; docker/match-host-packages.sh)
+    build_args+=(--volume "$host_ccache:/ccache-host" --build-arg "USAR_CCACHE_DIR=/ccache-host"
+                 --build-arg "USAR_HOST_PACKAGES=$(dpkg-query -W -f '${Package}=${Version} ')")
+    step "compiler cache: the host's ccache ($host_ccache); header packages at the host's versions"
   fi
 fi
 
