@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # ./usar deploy-test: the compose stack for real, checked from the host (docs/deployment.md).
+#   0. the image holds no toolchain, runs as usar, its programs find their config (image-check.sh);
 #   1. up: docker/docker-compose.yml's services (not the optional discovery-server) from the
 #      image ./usar image built, on a test DDS domain, non-default ports and project name;
 #   2. a @foxglove/ws-protocol client on the host sees the fleet and sends a waypoint, answered ACCEPTED;
@@ -26,7 +27,7 @@ while [ $# -gt 0 ]; do
     --project) PROJECT="$2"; shift 2 ;;
     --timeout) TIMEOUT="$2"; shift 2 ;;
     --keep) KEEP=1; shift ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
     *) echo "deploy-test.sh: unknown argument '$1' (allowed: --domain N, --project NAME, --timeout S, --keep)" >&2; exit 2 ;;
   esac
 done
@@ -75,6 +76,12 @@ trap cleanup EXIT
 # ---- what the host side needs: the image, cyclone_peer and the JS client's node_modules
 usar_engine image inspect "$IMAGE" >/dev/null 2>&1 \
   || { fail "image $IMAGE is missing: run ./usar image first"; exit 1; }
+# ---- 0. the image's contents (docker/image-check.sh, also ctest's deploy_image_test)
+if "$ROOT/docker/image-check.sh" "$IMAGE" >"$LOGS/image-check.log" 2>&1; then
+  pass "image contents: $(tail -1 "$LOGS/image-check.log" | sed 's/^PASS: //')"
+else
+  fail "image contents: $(grep -m1 FAIL "$LOGS/image-check.log" || tail -1 "$LOGS/image-check.log")"
+fi
 [ -f "$BUILD/CMakeCache.txt" ] || { fail "no build tree in $BUILD: run ./usar deploy-test (it configures one) or ./usar setup"; exit 1; }
 nice -n 10 cmake --build "$BUILD" -j2 --target cyclone_peer usar_npm >"$LOGS/host-build.log" 2>&1 \
   || { fail "host build of cyclone_peer and usar_npm (see $LOGS/host-build.log)"; exit 1; }

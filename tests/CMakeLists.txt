@@ -32,6 +32,10 @@ usar_gtest(integration_operator_api_test
 add_dependencies(integration_operator_api_test ${USAR_SERVICE_TARGETS})
 
 usar_gtest(deploy_compose_test SOURCES deploy/compose_test.cpp LINK usar_test_support launcher_lib yaml-cpp)
+# The built runtime image in a container (seconds): no toolchain, its programs, user usar. Skipped
+# (77) without an engine or image; ./usar deploy-test (minutes) is the end-to-end check.
+usar_test(NAME deploy_image_test COMMAND bash ${CMAKE_SOURCE_DIR}/docker/image-check.sh LABELS deploy TIMEOUT 120)
+set_tests_properties(deploy_image_test PROPERTIES SKIP_RETURN_CODE 77)
 
 usar_gtest(integration_merged_map_seq_test
   SOURCES integration/merged_map_seq_test.cpp
