@@ -27,7 +27,7 @@ while [ $# -gt 0 ]; do
     --project) PROJECT="$2"; shift 2 ;;
     --timeout) TIMEOUT="$2"; shift 2 ;;
     --keep) KEEP=1; shift ;;
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     *) echo "deploy-test.sh: unknown argument '$1' (allowed: --domain N, --project NAME, --timeout S, --keep)" >&2; exit 2 ;;
   esac
 done

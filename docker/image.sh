@@ -30,7 +30,7 @@ while [ $# -gt 0 ]; do
     --engine) ENGINE="$2"; shift 2 ;;
     --no-ccache) USE_CCACHE=0; shift ;;
     --fresh) FRESH=1; USE_CCACHE=0; shift ;;
-    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
     *) echo "image.sh: unknown argument '$1' (allowed: --tag NAME, --engine docker|podman, --no-ccache, --fresh, --from-build)" >&2; exit 2 ;;
   esac
 done
