@@ -32,11 +32,15 @@ COPY . /work/src
 # host's own cache when docker/image.sh bind-mounts it (podman build --volume) and names it here.
 # USAR_CCACHE=off compiles without it, as on a fresh machine (./usar image --fresh).
 # This build's own hits and misses go to a stats log (a shared cache's counters are not zeroed).
+# ccache keys include the locale variables (LANG, LC_*): USAR_CCACHE_LOCALE sets them as the host's
+# builds had them (docker/image.sh passes the host's).
 ARG USAR_CCACHE_DIR=/ccache
 ARG USAR_CCACHE=on
+ARG USAR_CCACHE_LOCALE="LANG=C.UTF-8"
 RUN --mount=type=cache,id=usar-ccache,target=/ccache \
     export CCACHE_DIR="$USAR_CCACHE_DIR" CCACHE_BASEDIR=/work CCACHE_NOHASHDIR=1 CCACHE_MAXSIZE=20G \
            CCACHE_STATSLOG=/tmp/usar-ccache-stats.log \
+ && for kv in $USAR_CCACHE_LOCALE; do export "$kv"; done \
  && if [ "$USAR_CCACHE" = off ]; then export CCACHE_DISABLE=1; fi \
  && cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF -DUSAR_WERROR=ON \
           -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache \

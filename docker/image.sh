@@ -73,7 +73,8 @@ if [ "$ENGINE" = podman ] && [ "$USE_CCACHE" = 1 ] && [ -z "$FROM_BUILD" ]; then
     # and the build stage takes the host's versions of the packages that ship headers (every
     # header is in the cache key; docker/match-host-packages.sh)
     build_args+=(--volume "$host_ccache:/ccache-host" --build-arg "USAR_CCACHE_DIR=/ccache-host"
-                 --build-arg "USAR_HOST_PACKAGES=$(dpkg-query -W -f '${Package}=${Version} ')")
+                 --build-arg "USAR_HOST_PACKAGES=$(dpkg-query -W -f '${Package}=${Version} ')"
+                 --build-arg "USAR_CCACHE_LOCALE=$(env | grep -E '^(LANG|LC_ALL|LC_CTYPE|LC_MESSAGES)=.' | tr '\n' ' ')")
     step "compiler cache: the host's ccache ($host_ccache); header packages at the host's versions"
   fi
 fi
