@@ -37,11 +37,15 @@ COPY . /work/src
 ARG USAR_CCACHE_DIR=/ccache
 ARG USAR_CCACHE=on
 ARG USAR_CCACHE_LOCALE="LANG=C.UTF-8"
+# npm ci (the console's packages) trusts this CA bundle too, when given: docker/image.sh mounts the
+# host's, which holds the CA of a TLS-inspecting proxy (else: SELF_SIGNED_CERT_IN_CHAIN).
+ARG USAR_EXTRA_CA=""
 RUN --mount=type=cache,id=usar-ccache,target=/ccache \
     export CCACHE_DIR="$USAR_CCACHE_DIR" CCACHE_BASEDIR=/work CCACHE_NOHASHDIR=1 CCACHE_MAXSIZE=20G \
            CCACHE_STATSLOG=/tmp/usar-ccache-stats.log \
  && for kv in $USAR_CCACHE_LOCALE; do export "$kv"; done \
  && if [ "$USAR_CCACHE" = off ]; then export CCACHE_DISABLE=1; fi \
+ && if [ -n "$USAR_EXTRA_CA" ]; then export NODE_EXTRA_CA_CERTS="$USAR_EXTRA_CA"; fi \
  && cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF -DUSAR_WERROR=ON \
           -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache \
  && cmake --build build --parallel "$(nproc)" --target usar_runtime \

@@ -79,6 +79,15 @@ if [ "$ENGINE" = podman ] && [ "$USE_CCACHE" = 1 ] && [ -z "$FROM_BUILD" ]; then
   fi
 fi
 
+# npm in the build stage reaches its registry through whatever TLS-inspecting proxy the host uses:
+# it trusts the host's CA bundle (podman mounts it into the RUN steps; with docker, not needed
+# unless such a proxy is there: pass the bundle the same way with a BuildKit secret).
+host_ca=/etc/ssl/certs/ca-certificates.crt
+if [ "$ENGINE" = podman ] && [ -f "$host_ca" ]; then
+  build_args+=(--volume "$host_ca:/usr/local/share/usar-host-ca.pem:ro" --build-arg USAR_EXTRA_CA=/usr/local/share/usar-host-ca.pem)
+  step "npm in the build stage trusts the host's CA bundle ($host_ca)"
+fi
+
 if [ "$FRESH" = 1 ]; then
   [ -z "$FROM_BUILD" ] || { echo "image.sh: --fresh compiles in the image; --from-build does not" >&2; exit 2; }
   build_args+=(--no-cache --build-arg USAR_CCACHE=off)
