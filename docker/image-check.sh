@@ -20,7 +20,8 @@ if [ "$ENGINE" = podman ] && { ! command -v podman >/dev/null 2>&1 || [ "$(id -u
 fi
 usar_engine_select "$ENGINE"
 usar_engine image inspect "$IMAGE" >/dev/null 2>&1 || { echo "SKIP: no image $IMAGE (./usar image)"; exit 77; }
-echo "image $IMAGE ($(usar_engine image inspect --format '{{.Id}} created {{.Created}}' "$IMAGE" | cut -c1-12,65-))"
+id="$(usar_engine image inspect --format '{{.Id}}' "$IMAGE")"; id="${id#sha256:}"
+echo "image $IMAGE (${id:0:12}, created $(usar_engine image inspect --format '{{.Created}}' "$IMAGE"))"
 
 toolchain="gcc g++ cc c++ cpp clang clang-14 ld make cmake ccache node nodejs npm java javac fastddsgen"
 expected="sh usar_sim usar_controller usar_intervention usar_bridge usar_bridge_token usar_launch usar_config usar_trials"
