@@ -33,4 +33,4 @@ usar_next_domain(security_trials_plain_domain)
 usar_test(NAME security_trials_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/secure_trials_test.sh ${CMAKE_BINARY_DIR}/bin
           ${CMAKE_BINARY_DIR}/security_trials ${security_trials_plain_domain}
-  LABELS trials security DDS TIMEOUT 300)
+  LABELS trials security open-defect DDS TIMEOUT 300)
