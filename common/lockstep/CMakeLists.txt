@@ -5,8 +5,9 @@ usar_core_library(usar_lockstep_core
   SOURCES view_completeness.cpp
   DEPENDS usar_common_core)
 
-# usar_lockstep_node: the DDS plumbing the nodes share (the progress and ready topics).
-add_library(usar_lockstep_node STATIC node/ready_topic.cpp)
+# usar_lockstep_node: the DDS plumbing the nodes share (the progress and ready topics; the sim's
+# waiting on live peers and the intervention service's release rule: LiveBarrier, LiveRelease).
+add_library(usar_lockstep_node STATIC node/ready_topic.cpp node/live_barrier.cpp)
 target_link_libraries(usar_lockstep_node PUBLIC usar_lockstep_core usar_dds)
 usar_warnings(usar_lockstep_node)
 

@@ -12,7 +12,7 @@
 
 namespace usar::lockstep {
 
-/// A DDS writer, by its 16-byte handle (converted at the edge, in the node).
+/// A DDS writer, by its 16-byte handle (converted at the edge: dds::handle_key).
 using WriterKey = std::array<std::uint8_t, 16>;
 
 /// Whether each peer a gate waits for (a robot's controller, an operator) is still there. A peer
@@ -135,5 +135,39 @@ inline bool may_force_tick(Tick waiting_for, const std::optional<Tick>& newest_s
   if (waited_s >= wedged_s) return true;
   return newest_sim_tick && *newest_sim_tick > waiting_for && waited_s > timeout_s;
 }
+
+/// A consumer's side of may_force_tick, over its rounds (the intervention service's loop): which
+/// tick it waits for since when, and the newest tick the sim announced; wall seconds on any
+/// monotonic clock (the caller's).
+class TickForcing {
+ public:
+  TickForcing(double timeout_s, double wedged_s) : timeout_s_(timeout_s), wedged_s_(wedged_s) {}
+
+  /// Starts waiting at `now_s` for tick 0.
+  void begin(double now_s) {
+    waiting_for_ = 0;
+    since_ = now_s;
+  }
+  /// The sim announced tick `t` (its clock; ticks arrive in any order, the newest counts).
+  void sim_at(Tick t) { newest_sim_tick_ = newest_sim_tick_ && *newest_sim_tick_ > t ? *newest_sim_tick_ : t; }
+  /// The consumer waits for tick `next` at `now_s` (each round, before it releases): a tick other
+  /// than the one waited for so far starts its wait now.
+  void waiting_for(Tick next, double now_s) {
+    if (next == waiting_for_) return;
+    waiting_for_ = next;
+    since_ = now_s;
+  }
+  /// Whether the tick waited for may be taken as it is at `now_s` (may_force_tick).
+  bool may_force(double now_s) const {
+    return may_force_tick(waiting_for_, newest_sim_tick_, now_s - since_, timeout_s_, wedged_s_);
+  }
+
+ private:
+  double timeout_s_;
+  double wedged_s_;
+  std::optional<Tick> newest_sim_tick_;
+  Tick waiting_for_ = 0;
+  double since_ = 0.0;
+};
 
 }  // namespace usar::lockstep

@@ -21,7 +21,9 @@
 // - the trials' recorder takes ground truth in whole ticks (WholeTicks).
 // Each lockstep stream's QoS (durable, history) is declared once, in the topic table
 // (common/dds/topics.h, TopicInfo::lockstep), and applied to its writers and readers alike.
-// The DDS plumbing the nodes share (progress and ready topics) is common/lockstep/node/.
+// The DDS plumbing the nodes share is common/lockstep/node/: the progress and ready topics, the
+// sim's waiting on live peers (LiveBarrier: its liveness sources, Barrier, OperatorGate and wait
+// loop, called once a tick) and the intervention service's release rule (LiveRelease).
 
 #include <algorithm>
 

@@ -18,8 +18,8 @@
 #include "common/core/log.h"
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
+#include "common/lockstep/node/live_barrier.h"
 #include "common/lockstep/node/progress_topics.h"
-#include "common/lockstep/peer_wait.h"
 #include "common/lockstep/protocol.h"
 #include "system/node/node_main.h"
 #include "intervention/core/input_backlog.h"
@@ -309,25 +309,20 @@ struct InterventionNode::Impl {
     out.clear();
   }
 
-  std::optional<Tick> newest_sim_tick;  ///< lockstep: the newest tick the sim's clock announced (the loop's)
+  /// Lockstep: when the tick the sequencer waits for may go incomplete (the loop's).
+  lockstep::node::LiveRelease release{profile.sim.clock.lockstep_timeout_s, profile.sim.clock.lockstep_wedged_s};
 
   // Lockstep: hands the service every complete tick, in order. A tick still incomplete after the
   // lockstep timeout (a lost frame, a controller that never answered it) goes as it is, counted.
-  void release_ticks(std::vector<Input>& released, std::chrono::steady_clock::time_point& since, Tick& waiting_for) {
+  void release_ticks(std::vector<Input>& released) {
     ServiceOutput out;
     for (;;) {
       released.clear();
-      const auto now = std::chrono::steady_clock::now();
-      if (sequencer->next_tick() != waiting_for) {
-        waiting_for = sequencer->next_tick();
-        since = now;
-      }
+      release.waiting_for(sequencer->next_tick());
       bool ok = sequencer->release(released);
       // A tick goes incomplete only once the sim moved past it (it gave up on a gone controller),
       // not while it still waits there for a slow one (common/lockstep/peer_wait.h).
-      if (!ok && sequencer->holding() &&
-          lockstep::may_force_tick(waiting_for, newest_sim_tick, std::chrono::duration<double>(now - since).count(),
-                                   profile.sim.clock.lockstep_timeout_s, profile.sim.clock.lockstep_wedged_s)) {
+      if (!ok && sequencer->holding() && release.may_force()) {
         const std::string why = sequencer->missing();
         ok = sequencer->release(released, true);
         if (ok && (sequencer->forced() == 1 || sequencer->forced() % 100 == 0))
@@ -355,8 +350,7 @@ struct InterventionNode::Impl {
     std::vector<Input> batch, released;
     std::optional<std::vector<std::string>> team;
     std::vector<lockstep::Progress> progress;
-    auto waiting_since = std::chrono::steady_clock::now();
-    Tick waiting_for = 0;
+    release.begin();
     while (node::keep_running(stopping, start, max_wall_s)) {
       {
         std::unique_lock<std::mutex> lock(queue_mutex);
@@ -375,13 +369,12 @@ struct InterventionNode::Impl {
         progress.clear();
       }
       for (const Input& in : batch) {
-        if (const auto* c = std::get_if<ClockInput>(&in))
-          newest_sim_tick = std::max(newest_sim_tick.value_or(c->tick), c->tick);
+        if (const auto* c = std::get_if<ClockInput>(&in)) release.sim_at(c->tick);
         if (sequencer && sequencer->hold(in)) continue;
         handle(in, out);
         if (!out.empty()) publish(out);
       }
-      if (sequencer) release_ticks(released, waiting_since, waiting_for);
+      if (sequencer) release_ticks(released);
       publish_progress();  // also after a tick released on the timeout, with no new input
       batch.clear();
     }

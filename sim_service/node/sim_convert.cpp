@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/dds/convert.h"
+#include "common/dds/handle_key.h"
 
 namespace usar::sim {
 
@@ -65,15 +66,9 @@ IncomingCommand to_incoming(const msg::VelocityCommand_& c, int robot, std::opti
   in.v = Velocity{c.linear(), c.angular()};
   in.tick = c.tick();
   in.partition_robot = partition_robot;
-  in.instance = to_instance_key(info.instance_handle);
+  in.instance = dds::handle_key(info.instance_handle);  // the 16 octets of the key hash
   in.read_at = read_at;
   return in;
-}
-
-InstanceKey to_instance_key(const eprosima::fastrtps::rtps::InstanceHandle_t& h) {
-  InstanceKey k{};
-  for (std::size_t i = 0; i < k.size(); ++i) k[i] = h.value[i];  // the 16 octets of the key hash
-  return k;
 }
 
 void fill_clock(Tick tick, SimTime now, const Profile& p, double achieved_rate, std::uint64_t lockstep_timeouts,

@@ -61,7 +61,6 @@ usar_msgs::msg::dds_::WorldDescription_ to_world_description(const World& w, con
 IncomingCommand to_incoming(const usar_msgs::msg::dds_::VelocityCommand_& c, int robot,
                             std::optional<std::size_t> partition_robot, const eprosima::fastdds::dds::SampleInfo& info,
                             LoopProbe::TimePoint read_at);
-InstanceKey to_instance_key(const eprosima::fastrtps::rtps::InstanceHandle_t& h);
 
 /// The clock sample of tick `tick` at `now`; `lockstep` and the clock's settings from `p`.
 void fill_clock(Tick tick, SimTime now, const Profile& p, double achieved_rate, std::uint64_t lockstep_timeouts,

@@ -1,7 +1,6 @@
 #include "sim_service/node/sim_node.h"
 
 #include <usar_idl/controlPubSubTypes.h>
-#include <usar_idl/launchPubSubTypes.h>
 #include <usar_idl/sensorsPubSubTypes.h>
 #include <usar_idl/simPubSubTypes.h>
 
@@ -9,7 +8,6 @@
 #include <chrono>
 #include <condition_variable>
 #include <fstream>
-#include <functional>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -17,12 +15,9 @@
 #include "common/core/log.h"
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
+#include "common/dds/handle_key.h"
 #include "common/dds/perception_convert.h"
-#include "common/lockstep/barrier.h"
-#include "common/lockstep/node/ready_topic.h"
-#include "common/lockstep/node/writer_key.h"
-#include "common/lockstep/operator_gate.h"
-#include "common/lockstep/peer_wait.h"
+#include "common/lockstep/node/live_barrier.h"
 #include "common/lockstep/protocol.h"
 #include "system/node/node_main.h"
 #include "sim_service/config/world_yaml.h"
@@ -66,17 +61,9 @@ struct SimNode::Impl {
   std::string loop_probe_csv;  ///< ./usar bench loop (usar_sim --loop-probe FILE)
   CommandIntake intake;        ///< under inbox_mutex
   std::vector<PendingCommand> batch;  ///< the loop's: the commands of the tick being drained
-  lockstep::Barrier barrier;
-  /// Lockstep: whose answers are still coming (their writers matched; the launcher's word), under
-  /// inbox_mutex; the barrier and the operator gate wait for those (PeerWait).
-  lockstep::PeerLiveness liveness;
-  std::unique_ptr<dds::Reader<msg::ServiceState_PubSubType>> services_reader;  ///< lockstep: the launcher's word
-  lockstep::OperatorGate operator_gate{profile.sim.clock.lockstep_operators,
-                                       profile.sim.clock.lockstep_operator_every_ticks};
-  std::unique_ptr<lockstep::node::ReadyReader> ready_reader;  ///< lockstep_operators > 0
-  std::uint64_t lockstep_timeouts = 0;
-  std::uint64_t operator_timeouts = 0;  ///< of lockstep_timeouts, those of an operator
   std::atomic<bool> stopping{false};
+  /// Lockstep: the barrier and the operator gate, waiting on live peers (it waits on this inbox).
+  std::unique_ptr<lockstep::node::LiveBarrier> live;
 
   // Reused message buffers (no allocation in steady state beyond DDS's own).
   Perception perception;
@@ -91,16 +78,19 @@ struct SimNode::Impl {
         run_id(sim.world().name + "-" + std::to_string(Clock::now().time_since_epoch().count() % 1000000)),
         participant(p.dds, p.qos, p.time_scale(), "usar_sim"),
         loop_probe_csv(std::move(probe_csv)),
-        intake(sim.robot_count(), !loop_probe_csv.empty()),
-        barrier(sim.robot_count()) {
+        intake(sim.robot_count(), !loop_probe_csv.empty()) {
     batch.reserve(1024);
     perceived_poses.resize(sim.robot_count());
-    const bool lockstep = p.sim.clock.mode == ClockMode::kLockstep;
     CommandReader::Options opts;
-    if (lockstep)
-      opts.on_match_status = [this](const eprosima::fastdds::dds::SubscriptionMatchedStatus& st) {
-        on_writer(lockstep::node::writer_key(st.last_publication_handle), st.current_count_change > 0);
-      };
+    if (p.sim.clock.mode == ClockMode::kLockstep) {
+      live = std::make_unique<lockstep::node::LiveBarrier>(
+          participant, live_settings(), inbox_mutex, inbox_cv,
+          [this](lockstep::Barrier& b) {
+            for (const auto& c : intake.pending()) b.answer(static_cast<std::size_t>(c.robot), c.tick);
+          },
+          [this] { return stopping.load() || node::shutdown_requested(); });
+      opts.on_match_status = live->command_match();
+    }
     opts.on_deadline_missed = [this](const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& st) {
       on_deadline_missed(st);
     };
@@ -117,53 +107,25 @@ struct SimNode::Impl {
       opts.on_sample = [this](const msg::VelocityCommand_& c, const auto& info) { on_command(c, info, std::nullopt); };
       cmd_reader = std::make_unique<CommandReader>(participant, dds::topic::kCmdVel, opts);
     }
-    if (lockstep && operator_gate.enabled()) {
-      ready_reader = std::make_unique<lockstep::node::ReadyReader>(
-          participant,
-          [this](const std::string& who, Tick k, const lockstep::WriterKey& w) {
-            {
-              std::lock_guard<std::mutex> lock(inbox_mutex);
-              operator_gate.ready(who, k);
-              liveness.answered_by(who, w);
-            }
-            inbox_cv.notify_all();
-          },
-          [this](const lockstep::WriterKey& w, bool matched) { on_writer(w, matched); });
-    }
-    if (lockstep) {
-      // A supervised run (usar_launch): a controller the launcher saw die is gone at once, not
-      // only once discovery drops its participant (dds.discovery.lease_s).
-      dds::Reader<msg::ServiceState_PubSubType>::Options so;
-      so.on_sample = [this](const msg::ServiceState_& st, const auto&) {
-        {
-          std::lock_guard<std::mutex> lock(inbox_mutex);
-          for (const auto& r : st.robots()) liveness.supervisor_says(r, st.state() == msg::SERVICE_RUNNING);
-        }
-        inbox_cv.notify_all();
-      };
-      services_reader = std::make_unique<dds::Reader<msg::ServiceState_PubSubType>>(participant, dds::topic::kServiceStates, so);
-    }
     if (p.ros2.enabled) ros2 = std::make_unique<Ros2Streams>(participant, sim, p.ros2.map_frame);
   }
 
   // The readers go first: their listeners (Fast DDS's threads) use the members declared after
-  // them (the intake and its mutex), which would otherwise be
-  // destroyed before them.
+  // them (the intake and its mutex, the barrier), which would otherwise be destroyed before them.
   ~Impl() {
     cmd_reader.reset();
     robot_cmd_readers.clear();
-    ready_reader.reset();
-    services_reader.reset();
+    live.reset();
   }
 
-  // Fast DDS's thread: a command or ready writer matched, or was lost (left, or its participant's
-  // lease ran out).
-  void on_writer(const lockstep::WriterKey& w, bool matched) {
-    {
-      std::lock_guard<std::mutex> lock(inbox_mutex);
-      liveness.writer_matched(w, matched);
-    }
-    inbox_cv.notify_all();
+  lockstep::node::LiveBarrier::Settings live_settings() const {
+    lockstep::node::LiveBarrier::Settings s;
+    for (std::size_t i = 0; i < sim.robot_count(); ++i) s.robots.push_back(sim.robot_id(i));
+    s.timeout_s = profile.sim.clock.lockstep_timeout_s;
+    s.wedged_s = profile.sim.clock.lockstep_wedged_s;
+    s.operators = profile.sim.clock.lockstep_operators;
+    s.operator_every_ticks = profile.sim.clock.lockstep_operator_every_ticks;
+    return s;
   }
 
   // `partition_robot`: the robot whose partition the sample came through (secure profile).
@@ -177,8 +139,8 @@ struct SimNode::Impl {
       std::lock_guard<std::mutex> lock(inbox_mutex);
       result = intake.receive(in);
       refused = intake.refused_partition_total();
-      if (result.verdict == IntakeVerdict::kAccepted && in.robot >= 0)
-        liveness.answered_by(sim.robot_id(static_cast<std::size_t>(in.robot)), lockstep::node::writer_key(info.publication_handle));
+      if (live && result.verdict == IntakeVerdict::kAccepted && in.robot >= 0)
+        live->answered(static_cast<std::size_t>(in.robot), info.publication_handle);
     }
     if (result.verdict == IntakeVerdict::kAccepted) {
       inbox_cv.notify_one();
@@ -197,7 +159,7 @@ struct SimNode::Impl {
     bool noted = false;
     {
       std::lock_guard<std::mutex> lock(inbox_mutex);
-      noted = intake.deadline_missed(to_instance_key(st.last_instance_handle));
+      noted = intake.deadline_missed(dds::handle_key(st.last_instance_handle));
     }
     if (noted) inbox_cv.notify_one();
   }
@@ -244,8 +206,9 @@ struct SimNode::Impl {
       if (ros2) ros2->write_robot(i, perception);
     }
     states.flush();
-    if (output.clock(tick, lockstep_timeouts)) {
-      fill_clock(tick, sim.now(), profile, achieved_rate, lockstep_timeouts, run_id, clock_msg);
+    const std::uint64_t timeouts = live ? live->timeouts() : 0;
+    if (output.clock(tick, timeouts)) {
+      fill_clock(tick, sim.now(), profile, achieved_rate, timeouts, run_id, clock_msg);
       clock_writer.write(clock_msg);
     }
     if (ros2) ros2->write_clock_and_tf(sim.now(), perceived_poses);
@@ -266,100 +229,6 @@ struct SimNode::Impl {
     }
   }
 
-  static double wall_s() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
-
-  // Lockstep start: wait until every robot answered tick `k`, at most `timeout_s`. True if every
-  // robot answered.
-  bool wait_start(Tick k, double timeout_s) {
-    barrier.begin(k);
-    const auto deadline =
-        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
-    std::unique_lock<std::mutex> lock(inbox_mutex);
-    while (!stopping.load() && !node::shutdown_requested()) {
-      for (const auto& c : intake.pending()) barrier.answer(static_cast<std::size_t>(c.robot), c.tick);
-      if (barrier.complete() || inbox_cv.wait_until(lock, deadline) == std::cv_status::timeout) {
-        for (const auto& c : intake.pending()) barrier.answer(static_cast<std::size_t>(c.robot), c.tick);
-        return barrier.complete();
-      }
-    }
-    return false;
-  }
-
-  // Waits under `lock` until `missing` (alive, gone) says the gate may open, by PeerWait's rule:
-  // as long as a missing peer is alive, `gone_timeout_s` for gone ones (kGoOn with some still
-  // missing: the caller counts it), and throws, naming `what`, for a live one silent for
-  // sim.clock.lockstep_wedged_s. kWait: the run is stopping.
-  template <class Missing>
-  lockstep::WaitVerdict wait_peers(std::unique_lock<std::mutex>& lock, double gone_timeout_s, const Missing& missing,
-                                   const std::function<std::string()>& what) {
-    lockstep::PeerWait wait(gone_timeout_s, profile.sim.clock.lockstep_wedged_s);
-    wait.begin(wall_s());
-    while (!stopping.load() && !node::shutdown_requested()) {
-      const auto [alive, gone] = missing();
-      const double now = wall_s();
-      const lockstep::WaitVerdict v = wait.decide(now, alive, gone);
-      if (v == lockstep::WaitVerdict::kWedged)
-        throw std::runtime_error("lockstep wedged: " + what() + " for " + format_number(wait.waited_s(now)) +
-                                 " s while alive (sim.clock.lockstep_wedged_s: " +
-                                 format_number(profile.sim.clock.lockstep_wedged_s) + "); the run stops");
-      if (v == lockstep::WaitVerdict::kGoOn) return v;
-      // Woken by every answer and every change of liveness; at the latest when the rule next may change.
-      const double until = std::min(wait.next_check_s(now), now + 1.0);
-      inbox_cv.wait_for(lock, std::chrono::duration<double>(until - now + 1e-3));
-    }
-    return lockstep::WaitVerdict::kWait;
-  }
-
-  // Lockstep: wait until every robot answered tick `k`: as long as each missing robot's controller
-  // is alive; sim.clock.lockstep_timeout_s for one that is gone (counted).
-  void wait_lockstep(Tick k) {
-    barrier.begin(k);
-    std::unique_lock<std::mutex> lock(inbox_mutex);
-    auto missing = [&] {
-      for (const auto& c : intake.pending()) barrier.answer(static_cast<std::size_t>(c.robot), c.tick);
-      std::size_t alive = 0, gone = 0;
-      for (std::size_t i = 0; i < sim.robot_count(); ++i)
-        if (!barrier.answered(i)) ++(liveness.alive(sim.robot_id(i)) ? alive : gone);
-      return std::pair<std::size_t, std::size_t>{alive, gone};
-    };
-    auto what = [&] {
-      std::string who;
-      for (std::size_t i = 0; i < sim.robot_count(); ++i)
-        if (!barrier.answered(i) && liveness.alive(sim.robot_id(i))) who += (who.empty() ? "" : ", ") + sim.robot_id(i);
-      return "no command for tick " + std::to_string(k) + " from " + who + "'s controller";
-    };
-    if (wait_peers(lock, profile.sim.clock.lockstep_timeout_s, missing, what) != lockstep::WaitVerdict::kGoOn ||
-        barrier.complete())
-      return;
-    ++lockstep_timeouts;
-    if (lockstep_timeouts == 1 || lockstep_timeouts % 100 == 0)
-      log::warn("sim") << "lockstep tick " << k + 1 << " started without " << barrier.missing()
-                       << " robot(s)' commands for tick " << k << ", their controllers gone ("
-                       << lockstep_timeouts << " timeouts so far)";
-  }
-
-  // Lockstep with operators: at their decision tick `k`, wait until each reported it ready (it
-  // has acted on k and its commands were applied): as long as it is alive; `gone_timeout_s` for
-  // one that is gone or never came (counted as a lockstep timeout).
-  void wait_operators(Tick k, double gone_timeout_s) {
-    if (!operator_gate.decision_tick(k)) return;
-    std::unique_lock<std::mutex> lock(inbox_mutex);
-    auto missing = [&] {
-      const int m = operator_gate.missing(k);
-      const int alive = operator_gate.missing_alive(k, liveness);
-      return std::pair<std::size_t, std::size_t>{static_cast<std::size_t>(alive), static_cast<std::size_t>(m - alive)};
-    };
-    auto what = [&] { return "an operator has not reported tick " + std::to_string(k) + " ready"; };
-    if (wait_peers(lock, gone_timeout_s, missing, what) != lockstep::WaitVerdict::kGoOn || operator_gate.satisfied(k))
-      return;
-    ++lockstep_timeouts;
-    ++operator_timeouts;
-    if (operator_timeouts == 1 || operator_timeouts % 100 == 0)
-      log::warn("sim") << "lockstep tick " << k + 1 << " started without " << operator_gate.missing(k)
-                       << " operator(s) ready for tick " << k << ", gone (" << operator_timeouts
-                       << " operator timeouts so far)";
-  }
-
   // Lockstep start: republish tick 0 until every controller has answered it,
   // so the run does not begin with a string of timeouts while processes start.
   void wait_for_controllers() {
@@ -369,17 +238,13 @@ struct SimNode::Impl {
     while (!stopping.load() && !node::shutdown_requested()) {
       const bool recorders = truth_writer.matched() >= profile.sim.clock.lockstep_truth_readers;
       publish_tick(0.0);
-      if (wait_start(sim.tick(), 0.5)) {
-        bool operators = true;
-        {
-          std::lock_guard<std::mutex> lock(inbox_mutex);
-          operators = operator_gate.satisfied(0);  // also with no operators
-        }
+      if (live->start(sim.tick(), 0.5)) {
+        const bool operators = live->operators_ready(0);  // also with no operators
         // The operators too: an operator's view of tick 0 needs the intervention service's
         // alerts of it, and a service whose readers matched after tick 0 went out gets it only
         // from these repeats.
         if (recorders && operators) {
-          log::info("sim") << "lockstep: every controller answered" << (operator_gate.enabled() ? ", every operator ready" : "")
+          log::info("sim") << "lockstep: every controller answered" << (live->operators_enabled() ? ", every operator ready" : "")
                            << "; running";
           return;
         }
@@ -389,7 +254,7 @@ struct SimNode::Impl {
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
       }
       if (std::chrono::duration<double>(Clock::now() - start).count() > startup_s) {
-        log::warn("sim") << "lockstep: " << barrier.missing() << " controller(s) silent after "
+        log::warn("sim") << "lockstep: " << live->missing() << " controller(s) silent after "
                          << format_number(startup_s) << " s; starting anyway (their ticks will time out)";
         return;
       }
@@ -430,10 +295,7 @@ struct SimNode::Impl {
       if (wall > 0) rate = sim.now().seconds() / wall;
       if (!(lockstep && sim.tick() == 0)) publish_tick(rate);  // tick 0 went out while waiting
       if (lockstep) {
-        if (sim.tick() != 0 || !barrier.complete()) wait_lockstep(sim.tick());
-        // Tick 0: the operators start with the run (their world, their readers), so as long as the controllers may.
-        wait_operators(sim.tick(), sim.tick() == 0 ? lockstep::start_timeout_s(profile.sim.clock.lockstep_timeout_s)
-                                                   : profile.sim.clock.lockstep_timeout_s);
+        live->wait(sim.tick());
       } else {
         next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
         std::unique_lock<std::mutex> lock(inbox_mutex);
@@ -468,8 +330,10 @@ struct SimNode::Impl {
       unknown = intake.unknown_robot_total();
     }
     log::info("sim") << "stopped at tick " << sim.tick() << " (" << format_number(sim.now().seconds())
-                     << " s sim time, " << lockstep_timeouts << " lockstep timeouts"
-                     << (operator_gate.enabled() ? ", " + std::to_string(operator_timeouts) + " of them operators'" : "")
+                     << " s sim time, " << (live ? live->timeouts() : 0) << " lockstep timeouts"
+                     << (live && live->operators_enabled()
+                             ? ", " + std::to_string(live->operator_timeouts()) + " of them operators'"
+                             : "")
                      << (participant.secure() ? ", " + std::to_string(refused) +
                                                     " velocity commands refused for naming another robot than "
                                                     "their partition's"

@@ -3,6 +3,7 @@
 #include <usar_idl/simPubSubTypes.h>
 
 #include "common/dds/endpoint.h"
+#include "common/dds/handle_key.h"
 
 namespace usar::lockstep::node {
 
@@ -30,10 +31,10 @@ struct ReadyReader::Impl {
   static dds::Reader<msg::LockstepReady_PubSubType>::Options options(OnReady on_ready, OnWriter on_writer) {
     dds::Reader<msg::LockstepReady_PubSubType>::Options o;
     o.on_sample = [f = std::move(on_ready)](const msg::LockstepReady_& r, const auto& info) {
-      f(r.participant(), r.tick(), writer_key(info.publication_handle));
+      f(r.participant(), r.tick(), dds::handle_key(info.publication_handle));
     };
     o.on_match_status = [f = std::move(on_writer)](const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) {
-      f(writer_key(s.last_publication_handle), s.current_count_change > 0);
+      f(dds::handle_key(s.last_publication_handle), s.current_count_change > 0);
     };
     return o;
   }

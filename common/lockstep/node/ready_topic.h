@@ -5,7 +5,7 @@
 #include <string>
 
 #include "common/core/sim_time.h"
-#include "common/lockstep/node/writer_key.h"
+#include "common/lockstep/peer_wait.h"
 
 namespace usar::dds {
 class Participant;

@@ -123,5 +123,29 @@ TEST(MayForceTick, OnlyOnceTheSimMovedPastTheTickOrAtTheWedgedBound) {
   EXPECT_TRUE(may_force_tick(21, Tick{21}, kWedged, kTimeout, kWedged));
 }
 
+// Over rounds: the wait for a tick counts from the round it became the one waited for, and the
+// newest tick the sim announced counts, in whatever order the clock's samples came.
+TEST(TickForcing, CountsEachTicksWaitFromWhenItBecameTheOneWaitedFor) {
+  TickForcing f(kTimeout, kWedged);
+  f.begin(10.0);
+  EXPECT_FALSE(f.may_force(10.0 + kWedged - 0.001)) << "no clock yet: only the wedged bound";
+  EXPECT_TRUE(f.may_force(10.0 + kWedged)) << "tick 0 waited for since begin()";
+
+  f.waiting_for(21, 100.0);
+  f.sim_at(22);
+  f.sim_at(20);  // an older clock sample arriving late does not move the newest back
+  EXPECT_FALSE(f.may_force(101.0)) << "the sim moved past 21, the timeout has not passed";
+  EXPECT_TRUE(f.may_force(102.5)) << "the sim gave up on a gone peer, 2.5 s ago";
+  f.waiting_for(21, 102.5);  // the same tick: its wait goes on
+  EXPECT_TRUE(f.may_force(102.5));
+
+  // The control: a new tick starts its own wait, and one the sim still waits at is not forced.
+  f.waiting_for(22, 103.0);
+  EXPECT_FALSE(f.may_force(105.5)) << "the sim waits at 22 (a stopped controller): wait for it";
+  f.sim_at(23);
+  EXPECT_TRUE(f.may_force(105.5));
+  EXPECT_FALSE(f.may_force(104.0)) << "22 waited for since 103.0 only";
+}
+
 }  // namespace
 }  // namespace usar::lockstep
