@@ -4,6 +4,8 @@
 //   system level above them, and a service includes no other service's node/;
 // - ground truth (rt/usar/truth/*) is read only by metrics and tests: no code of
 //   the controllers, the intervention service or the operator's side touches it.
+// - a node file (any node/ folder's sources) stays thin: at most 400 lines; decisions go to a
+//   core, a protocol shared by processes to its one module (common/lockstep/).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -101,6 +103,40 @@ TEST(Architecture, OnlyMetricsAndTestsReadGroundTruth) {
   for (const char* svc : {"common", "sim_service"})
     for (const auto& p : sources_under(root / svc / "core"))
       EXPECT_FALSE(std::regex_search(read(p), truth)) << p << " refers to the ground-truth topics";
+}
+
+std::size_t line_count(const std::string& text) {
+  std::size_t n = 0;
+  for (const char c : text) n += c == '\n' ? 1 : 0;
+  return n + (!text.empty() && text.back() != '\n' ? 1 : 0);
+}
+
+TEST(Architecture, NodeFilesStayThin) {
+  constexpr std::size_t kMaxNodeLines = 400;
+  EXPECT_EQ(line_count("a\nb\n"), 2u);  // the count the limit is in: lines, as `wc -l` (or one unterminated)
+  EXPECT_EQ(line_count("a\nb"), 2u);
+  const fs::path root = testing::source_dir();
+  int files = 0;
+  bool saw_sim_node = false;
+  for (auto it = fs::recursive_directory_iterator(root); it != fs::recursive_directory_iterator(); ++it) {
+    const fs::directory_entry& e = *it;
+    const std::string p = e.path().lexically_relative(root).generic_string();
+    const std::string name = e.path().filename().string();
+    if (e.is_directory() && (name == "node_modules" || name.rfind('.', 0) == 0 || (it.depth() == 0 && name.rfind("build", 0) == 0))) {
+      it.disable_recursion_pending();  // not sources: build trees, npm packages, .git
+      continue;
+    }
+    if (p.find("/node/") == std::string::npos || p.find("/tests/") != std::string::npos) continue;
+    const auto ext = e.path().extension();
+    if (ext != ".h" && ext != ".cpp") continue;
+    ++files;
+    saw_sim_node = saw_sim_node || p == "sim_service/node/sim_node.cpp";
+    EXPECT_LE(line_count(read(e.path())), kMaxNodeLines)
+        << p << " is a node file over " << kMaxNodeLines << " lines: move its decisions into a core, a shared "
+        << "protocol into its module (common/lockstep/), not by squeezing lines";
+  }
+  EXPECT_TRUE(saw_sim_node) << "the scan did not reach the node folders";
+  EXPECT_GT(files, 30);
 }
 
 }  // namespace
