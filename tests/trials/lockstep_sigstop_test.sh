@@ -44,36 +44,45 @@ sim:
     lockstep_wedged_s: 3.0
 YAML
 
-# disturb RUN_DIR PROGRAM: once the run's sim is running, SIGSTOP its PROGRAM for $stop_s s, then
-# SIGCONT; writes RUN_DIR.stopped with the pid when it did.
+# disturb RUNNER_PID RUN_DIR PROGRAM: waits for the event that the run's sim is running (its own
+# log line "...; running", written once every controller answered tick 0 and every operator
+# reported it ready), for as long as the runner lives (no budget to run out while the runner
+# generates and rates its worlds), then SIGSTOPs the runner's child PROGRAM (its direct child:
+# no pattern over every process of the machine) for $stop_s s and SIGCONTs it; writes
+# RUN_DIR.stopped with the pid and the seconds from the event to the stop (milliseconds, against
+# the ~4 s the trial's 600 ticks take after it; check_same checks that the stop landed inside
+# the run, by the run's wall time, and the control by its "lockstep wedged").
 disturb() {
-  local dir="$1" program="$2" pid="" t=0
-  while [ "$t" -lt 3000 ]; do  # 60 s at most, in 20-ms steps
-    pid="$(pgrep -f "$program.*$dir/" | head -1 || true)"
-    if [ -n "$pid" ] && grep -qs "running" "$dir"/logs/*/sim.log; then
-      kill -STOP "$pid"
-      sleep "$stop_s"
-      kill -CONT "$pid"
-      echo "$pid" > "$dir.stopped"
-      return 0
-    fi
-    sleep 0.02
-    t=$((t + 1))
+  local runner_pid="$1" dir="$2" program="$3" pid="" seen
+  until grep -qs "; running" "$dir"/logs/*/sim.log; do
+    kill -0 "$runner_pid" 2>/dev/null || return 0  # the runner ended before its sim ran
+    sleep 0.005
   done
+  seen="$(date +%s.%N)"
+  pid="$(pgrep -P "$runner_pid" -x "$program" | head -1 || true)"
+  [ -n "$pid" ] || { echo "no $program child of the runner ($runner_pid) once its sim ran" > "$dir.nostop"; return 0; }
+  kill -STOP "$pid"
+  echo "$pid $(awk -v a="$seen" -v b="$(date +%s.%N)" 'BEGIN { printf "%.3f", b - a }')" > "$dir.stopping"
+  sleep "$stop_s"
+  kill -CONT "$pid"
+  mv "$dir.stopping" "$dir.stopped"
 }
 
 # run NAME DIR DOMAIN [PROGRAM]: runs study NAME into DIR, disturbing PROGRAM if given.
 run() {
-  local name="$1" dir="$2" domain="$3" program="${4:-}" rc=0
-  [ -n "$program" ] && { disturb "$dir" "$program" & }
-  "$runner" --study "$out/$name.yaml" --out "$dir" --domains "$domain" --keep-logs > "$dir.log" 2>&1 || rc=$?
+  local name="$1" dir="$2" domain="$3" program="${4:-}" rc=0 runner_pid
+  "$runner" --study "$out/$name.yaml" --out "$dir" --domains "$domain" --keep-logs > "$dir.log" 2>&1 &
+  runner_pid=$!
+  [ -n "$program" ] && disturb "$runner_pid" "$dir" "$program" &
+  wait "$runner_pid" || rc=$?
   wait
   return $rc
 }
 
 check_same() {  # NAME: the undisturbed and the disturbed run of study NAME agree
   local name="$1" a b
-  [ -f "$out/$name-b.stopped" ] || fail "$name: the disturbed run's process was never stopped (see $out/$name-b.log)"
+  [ -f "$out/$name-b.stopped" ] ||
+    fail "$name: the disturbed run's process was never stopped ($(cat "$out/$name-b.nostop" 2>/dev/null); see $out/$name-b.log)"
   a="$(ls "$out/$name-a"/trials/*.csv)"
   b="$(ls "$out/$name-b"/trials/*.csv)"
   grep -q 'failed=0' "$a" && grep -q 'failed=0' "$b" || fail "$name: a trial failed (see $out/$name-a.log, $out/$name-b.log)"
@@ -83,7 +92,7 @@ check_same() {  # NAME: the undisturbed and the disturbed run of study NAME agre
     fail "$name: the stopped run took $wall s of wall time, less than the $stop_s-s stop: it ended before the stop"
   diff <(sed -E 's/ wall_s=[0-9.]+//' "$a") <(sed -E 's/ wall_s=[0-9.]+//' "$b") ||
     fail "$name: the run with a $stop_s-s SIGSTOP differs from the undisturbed one (above: < undisturbed, > stopped)"
-  echo "$name: a $stop_s-s SIGSTOP, 0 lockstep timeouts, the same CSV (wall $wall s)"
+  echo "$name: a $stop_s-s SIGSTOP $(cut -d' ' -f2 "$out/$name-b.stopped") s after the sim ran, 0 lockstep timeouts, the same CSV (wall $wall s)"
 }
 
 study controller autonomous thesis_lockstep
