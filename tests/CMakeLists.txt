@@ -132,7 +132,7 @@ usar_next_domain(trials_domain_f)
 usar_test(NAME trials_lockstep_sigstop_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/trials/lockstep_sigstop_test.sh ${CMAKE_BINARY_DIR}/bin/usar_trials
           ${CMAKE_BINARY_DIR}/trials_lockstep_sigstop ${trials_domain_e} ${trials_domain_f}
-  LABELS dds trials open-defect TIMEOUT 400)
+  LABELS dds trials TIMEOUT 400)
 # open-defect: a test that shows a known, documented defect or harness race and fails some of
 # the time; `./usar test` leaves these out, `./usar test -L open-defect` runs them (README).
 
