@@ -1,6 +1,9 @@
 #include "common/dds/key_filter.h"
 
 #include <cstring>
+#include <stdexcept>
+
+#include "common/dds/key_filter_limits.h"
 
 namespace usar::dds {
 
@@ -35,10 +38,54 @@ void KeyFilter::set_keys(std::vector<std::string> keys) {
   keys_ = std::move(keys);
 }
 
+// The keys in order, joined by ',' into as few quoted parameters of at most
+// kKeyFilterParameterChars characters as they fit in: 250 ids like robot_123 take 10 parameters,
+// 1,000 take 40, 2,000 take 84 (key_filter_limits.h says why).
 std::vector<std::string> key_filter_parameters(const std::vector<std::string>& keys) {
   std::vector<std::string> params;
-  for (const auto& k : keys) params.push_back("'" + k + "'");
+  std::string current;  // the open parameter's keys, without its quotes
+  bool open = false;
+  for (const auto& k : keys) {
+    if (k.find_first_of(",'") != std::string::npos)
+      throw std::invalid_argument("key filter: the key '" + k +
+                                  "' holds ',' or a quote, which separate and quote keys in the filter's parameters");
+    if (k.size() + 2 > kKeyFilterParameterChars)
+      throw std::invalid_argument("key filter: the key '" + k.substr(0, 40) + "...' has " + std::to_string(k.size()) +
+                                  " characters; a filter parameter holds at most " +
+                                  std::to_string(kKeyFilterParameterChars - 2));
+    if (open && current.size() + 1 + k.size() + 2 > kKeyFilterParameterChars) {
+      params.push_back("'" + current + "'");
+      open = false;
+    }
+    if (open)
+      current += "," + k;
+    else
+      current = k;
+    open = true;
+  }
+  if (open) params.push_back("'" + current + "'");
   return params;
+}
+
+std::vector<std::string> key_filter_keys(const std::vector<std::string>& parameters) {
+  std::vector<std::string> keys;
+  for (std::string_view v : parameters) {
+    if (v.size() >= 2 && v.front() == '\'' && v.back() == '\'') v = v.substr(1, v.size() - 2);
+    for (std::size_t start = 0;;) {
+      const std::size_t comma = v.find(',', start);
+      keys.emplace_back(v.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
+      if (comma == std::string_view::npos) break;
+      start = comma + 1;
+    }
+  }
+  return keys;
+}
+
+std::string key_filter_too_large(const std::vector<std::string>& parameters, std::size_t keys) {
+  if (parameters.size() <= kKeyFilterMaxParameters) return {};
+  return std::to_string(keys) + " keys take " + std::to_string(parameters.size()) +
+         " filter parameters; remote Fast DDS writers parse at most " + std::to_string(kKeyFilterMaxParameters) +
+         " and would send every key's samples (put fewer robots in one process: controller.robots_per_process)";
 }
 
 bool KeyFilter::evaluate(const SerializedPayload& payload, const FilterSampleInfo&, const GUID_t&) const {
@@ -47,12 +94,9 @@ bool KeyFilter::evaluate(const SerializedPayload& payload, const FilterSampleInf
 
 ReturnCode KeyFilterFactory::create_content_filter(const char*, const char*, const fdds::TopicDataType*, const char*,
                                                    const ParameterSeq& params, fdds::IContentFilter*& instance) {
-  std::vector<std::string> keys;
-  for (fdds::LoanableCollection::size_type i = 0; i < params.length(); ++i) {
-    std::string v = params[i];
-    if (v.size() >= 2 && v.front() == '\'' && v.back() == '\'') v = v.substr(1, v.size() - 2);
-    keys.push_back(std::move(v));
-  }
+  std::vector<std::string> parameters;
+  for (fdds::LoanableCollection::size_type i = 0; i < params.length(); ++i) parameters.emplace_back(params[i]);
+  std::vector<std::string> keys = key_filter_keys(parameters);
   if (instance != nullptr)
     static_cast<KeyFilter*>(instance)->set_keys(std::move(keys));  // new parameters: it may be in use
   else

@@ -42,7 +42,10 @@ class KeyFilter final : public eprosima::fastdds::dds::IContentFilter {
   std::vector<std::string> keys_;
 };
 
-/// Filter parameters for `keys` (each quoted, as the DDS filter grammar wants strings).
+/// Filter parameters for `keys`: the keys in order, comma-separated, in as few quoted strings (as
+/// the DDS filter grammar wants them) of at most 255 characters as they fit in, so that remote
+/// Fast DDS writers parse the whole filter (common/dds/key_filter_limits.h). Throws
+/// std::invalid_argument for a key that holds ',' or a quote or does not fit in one parameter.
 std::vector<std::string> key_filter_parameters(const std::vector<std::string>& keys);
 
 class KeyFilterFactory final : public eprosima::fastdds::dds::IContentFilterFactory {
@@ -60,7 +63,8 @@ class KeyFilterFactory final : public eprosima::fastdds::dds::IContentFilterFact
 /// The process-wide factory (stateless; shared by every participant).
 KeyFilterFactory& key_filter_factory();
 
-/// The filter expression for a key list: "robot_id = %0 OR robot_id = %1 ...".
+/// The filter expression for `count` parameters: "robot_id = %0 OR robot_id = %1 ...", each
+/// parameter a list of keys (only USAR_KEY filters read it).
 std::string key_filter_expression(std::string_view field, std::size_t count);
 
 }  // namespace usar::dds

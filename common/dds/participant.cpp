@@ -6,6 +6,7 @@
 
 #include "common/core/log.h"
 #include "common/dds/key_filter.h"
+#include "common/dds/key_filter_limits.h"
 #include "common/dds/qos.h"
 
 namespace usar::dds {
@@ -150,7 +151,9 @@ fdds::ContentFilteredTopic* Participant::key_filtered_topic(fdds::Topic* topic, 
   std::lock_guard<std::mutex> lock(mutex_);
   const std::string name = topic->get_name() + "/filtered_" + std::to_string(++filter_counter_);
   const std::vector<std::string> params = key_filter_parameters(keys);
-  const std::string expression = key_filter_expression("key", keys.size());
+  const std::string expression = key_filter_expression("key", params.size());
+  if (const std::string why = key_filter_too_large(params, keys.size()); !why.empty())
+    throw std::runtime_error("could not create key filter on '" + topic->get_name() + "': " + why);
   auto* cft = participant_->create_contentfilteredtopic(name, topic, expression, params, kKeyFilterClass);
   if (cft == nullptr)
     throw std::runtime_error("could not create key filter (" + std::to_string(keys.size()) + " keys) on '" +
