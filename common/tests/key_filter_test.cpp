@@ -66,6 +66,15 @@ TEST(KeyFilter, ParametersPackKeysIntoFewQuotedStringsThatFitFastDdsAnnouncement
   EXPECT_EQ(key_filter_parameters({}), std::vector<std::string>{});
 }
 
+// The default plan hosts one robot per controller process (and the secure launch does): its
+// reader announces exactly what it announced before the packing, one quoted key and "key = %0".
+TEST(KeyFilter, AOneKeyFilterIsAnnouncedAsBeforeThePacking) {
+  EXPECT_EQ(key_filter_parameters({"robot_1"}), std::vector<std::string>{"'robot_1'"});
+  EXPECT_EQ(key_filter_expression("key", key_filter_parameters({"robot_1"}).size()), "key = %0");
+  // The control: more keys than one do change (one parameter of three keys, not three).
+  EXPECT_EQ(key_filter_parameters({"robot_1", "robot_2", "robot_3"}), std::vector<std::string>{"'robot_1,robot_2,robot_3'"});
+}
+
 TEST(KeyFilter, ParametersKeepEmptyKeysAndReadUnquotedOnes) {
   EXPECT_EQ(key_filter_parameters({""}), std::vector<std::string>{"''"});
   EXPECT_EQ(key_filter_keys({"''"}), std::vector<std::string>{""}) << "one empty key: it passes only an empty id";

@@ -34,3 +34,8 @@ usar_test(NAME security_trials_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/secure_trials_test.sh ${CMAKE_BINARY_DIR}/bin
           ${CMAKE_BINARY_DIR}/security_trials ${security_trials_plain_domain}
   LABELS trials security open-defect DDS TIMEOUT 300)
+
+# The key filter under DDS Security (docs/topics.md): the packed filter through encrypted discovery,
+# the writer filtering encrypted frames, at 3, 250 and 1,000 keys; its control an unfiltered reader.
+usar_gtest(security_key_filter_test SOURCES secure_key_filter_test.cpp
+  LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 120)
