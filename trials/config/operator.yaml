@@ -31,6 +31,10 @@ squeeze_inflation_m: 0.0          # > 0: teleoperation with no route anywhere ne
 guide_idle_s: 30.0                # a robot whose camera found nothing new this long is guided
 guide_period_s: 60.0              # at most one guidance route per robot per this
 guide_searched_out: false         # true: also guide a robot with nothing unsearched within search_range_m along a route
+guide_open_worlds: false          # true: in a world judged open (below dense_fraction), also guide a robot that added
+                                  # < guide_low_yield_m2 of searched area in guide_idle_s, or is searched out, to the
+                                  # unsearched region worth most that no other robot is headed for
+guide_low_yield_m2: 7.1           # one camera view (90 deg x 3 m)
 dense_fraction: 0.12              # searched area this cluttered (obstacle cells / searched cells) is a complex world
 dense_min_explored_m2: 20.0       # judged once this much is searched
 dense_avoid_gain: 1.5             # complex worlds: bolder robots (thesis start values: gain 2, influence 1.28 m,

@@ -85,6 +85,7 @@ void SimulatedOperator::update_knowledge(const OperatorView& v) {
   if (grid_.width() != static_cast<std::uint32_t>(std::ceil(v.arena_width / p_.grid_cell_m)) ||
       grid_.height() != static_cast<std::uint32_t>(std::ceil(v.arena_height / p_.grid_cell_m)))
     grid_ = OperatorGrid(v.arena_width, v.arena_height, p_.grid_cell_m);
+  if (!first_look_) first_look_ = v.now;
   // The searched-area layer as the bridge keeps it (SearchedArea::look(), the same inputs:
   // the merged map's cells, the robots' poses; where a robot has been counts as searched).
   std::vector<Pose2D> poses;
@@ -95,6 +96,9 @@ void SimulatedOperator::update_knowledge(const OperatorView& v) {
     const RobotView& r = v.robots[i];
     auto seen = last_new_view_.emplace(r.robot_id, v.now).first;
     if (fresh[i] > 0) seen->second = v.now;
+    auto& got = yield_[r.robot_id];
+    got.emplace_back(v.now, fresh[i]);
+    while (!got.empty() && v.now - got.front().first > secs(p_.guide_idle_s)) got.pop_front();
     auto& hist = progress_[r.robot_id];
     hist.emplace_back(v.now, r.pose.position());
     while (!hist.empty() && v.now - hist.front().first > secs(60)) hist.pop_front();
@@ -207,6 +211,21 @@ std::vector<Vec2> SimulatedOperator::route_to_unsearched(const OperatorView& v, 
 
 bool SimulatedOperator::searched_out(const RobotView& r) const {
   return !grid_.unsearched_within(r.pose.position(), p_.search_range_m);
+}
+
+bool SimulatedOperator::open_world() const {
+  const double area = static_cast<double>(grid_.explored_cells()) * grid_.cell() * grid_.cell();
+  return area >= p_.dense_min_explored_m2 && grid_.obstacle_fraction_explored() < p_.dense_fraction;
+}
+
+bool SimulatedOperator::low_yield(const OperatorView& v, const RobotView& r) const {
+  if (!first_look_ || v.now - *first_look_ < secs(p_.guide_idle_s)) return false;
+  auto it = yield_.find(r.robot_id);
+  std::size_t cells = 0;
+  if (it != yield_.end())
+    for (const auto& [t, n] : it->second) cells += n;
+  const double added_m2 = static_cast<double>(cells) * grid_.cell() * grid_.cell();
+  return added_m2 < p_.guide_low_yield_m2 || searched_out(r);
 }
 
 void SimulatedOperator::send_route(const OperatorView& v, const RobotView& r, const std::vector<Vec2>& path,
@@ -463,9 +482,22 @@ void SimulatedOperator::act_blending(const OperatorView& v, const RobotView& r, 
   // queued, is sent towards unsearched space.
   auto guided = last_guided_.find(r.robot_id);
   const bool may_guide = guided == last_guided_.end() || v.now - guided->second >= secs(p_.guide_period_s);
-  if (r.waypoints.empty() && may_guide &&
-      (v.now - last_new_view_[r.robot_id] >= secs(p_.guide_idle_s) || (p_.guide_searched_out && searched_out(r)))) {
+  if (!r.waypoints.empty() || !may_guide) return;
+  if (v.now - last_new_view_[r.robot_id] >= secs(p_.guide_idle_s) || (p_.guide_searched_out && searched_out(r))) {
     const auto path = route_to_unsearched(v, r, 2.0);
+    last_guided_[r.robot_id] = v.now;
+    if (path.empty()) return;
+    ++activity_.guidance_routes;
+    send_route(v, r, path, out);
+    return;
+  }
+  // Open worlds: the robot the autonomy keeps in searched space is sent to the region no other
+  // robot is headed for, judged from the whole searched-area layer.
+  if (p_.guide_open_worlds && open_world() && low_yield(v, r)) {
+    std::vector<Vec2> claimed;
+    for (const auto& o : v.robots)
+      if (o.robot_id != r.robot_id && !o.waypoints.empty()) claimed.push_back(o.waypoints.back());
+    const auto path = grid_.path_to_best_region(r.pose.position(), 2.0, p_.search_range_m, claimed);
     last_guided_[r.robot_id] = v.now;
     if (path.empty()) return;
     ++activity_.guidance_routes;

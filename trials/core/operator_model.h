@@ -81,6 +81,14 @@ struct OperatorProfile {
   /// Also guide a robot whose neighbourhood is searched out: no unsearched cell within
   /// search_range_m of it along a route through seen-free space.
   bool guide_searched_out = false;
+  /// In a world the operator judges open (dense_min_explored_m2 searched, fewer than dense_fraction
+  /// of its cells obstacles), also guide a robot whose camera added less than guide_low_yield_m2 of
+  /// searched area in the last guide_idle_s, or whose neighbourhood is searched out, to the unsearched
+  /// region worth most that no other robot is headed for (5.4: the operator steered robots towards
+  /// unexplored areas; in complex worlds it relies on the alerts, since a route into the gap a region
+  /// opens on is where the thesis's drive stalls).
+  bool guide_open_worlds = false;
+  double guide_low_yield_m2 = 7.1;      ///< one camera view (90 deg x 3 m)
   double dense_fraction = 0.12;         ///< explored area this cluttered (obstacle cells / searched cells) is "complex"
   double dense_min_explored_m2 = 20.0;  ///< judged once this much is searched
   double dense_avoid_gain = 1.5;        ///< complex worlds: avoid-static-obstacles gain (thesis start: 2)
@@ -200,6 +208,11 @@ class SimulatedOperator {
   std::vector<Vec2> route_to_unsearched(const OperatorView& v, const RobotView& r, double min_distance) const;
   /// Nothing unsearched within search_range_m of `r` along a route through seen-free space.
   bool searched_out(const RobotView& r) const;
+  /// The world judged from the map: enough searched, and fewer than dense_fraction of it obstacles.
+  bool open_world() const;
+  /// Blending, open worlds: `r` added less than guide_low_yield_m2 of searched area in the last
+  /// guide_idle_s (watched that long), or its neighbourhood is searched out.
+  bool low_yield(const OperatorView& v, const RobotView& r) const;
   void send_route(const OperatorView& v, const RobotView& r, const std::vector<Vec2>& path,
                   std::vector<bridge::OperatorCommand>& out);
   Vec2 click(const Vec2& p);
@@ -216,6 +229,9 @@ class SimulatedOperator {
   std::map<std::string, double> avoid_gain_;            ///< blending: the avoid gain the operator last set
   std::set<std::string> tuned_;                         ///< blending: robots made bolder for a complex world
   std::map<std::string, SimTime> last_new_view_;        ///< when each robot's camera last swept new cells
+  /// Blending: the cells each robot's camera added at each look within the last guide_idle_s.
+  std::map<std::string, std::deque<std::pair<SimTime, std::size_t>>> yield_;
+  std::optional<SimTime> first_look_;
   std::map<std::string, SimTime> last_guided_;
   std::map<std::string, SimTime> last_attended_;
   std::map<std::string, Escape> escapes_;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <set>
 
@@ -388,6 +389,60 @@ TEST(SimulatedOperator, BlendingGuidesARobotWhoseNeighbourhoodIsSearchedOut) {
   EXPECT_EQ(guided, 1u);
   EXPECT_EQ(guidance_of_a_searched_out_robot(false, &guided), 0) << "control: only after guide_idle_s";
   EXPECT_EQ(guided, 0u);
+}
+
+// A blending robot creeping along (0.03 m a look: its camera adds a sliver of searched area at
+// most looks, so the "nothing new" rule never fires) in a world the operator can judge. With
+// guide_open_worlds, in an open world (no obstacles) it is guided, after guide_idle_s, along a
+// route through seen-free space to unsearched space more than 2 m away; the controls: the same
+// robot with the option off, in a cluttered world (a corridor 1.2 m wide
+// between walls: more than dense_fraction of the searched cells are obstacles), and a robot driving 0.3 m a look (it keeps finding new
+// ground) are never guided. Returns the waypoints clicked.
+struct CreepRun {
+  int waypoints = 0;
+  std::uint64_t guided = 0;
+  double first_at_s = -1;
+};
+CreepRun creeping_robot(bool guide_open_worlds, bool cluttered, double step_m) {
+  OperatorProfile p;
+  p.policy = Policy::kBlending;
+  p.reaction_delay_s = 0;
+  p.guide_idle_s = 10;
+  p.guide_period_s = 600;
+  p.dense_min_explored_m2 = 5;
+  p.guide_open_worlds = guide_open_worlds;
+  SimulatedOperator op(p, {"robot_1"});
+  std::vector<Vec2> posts;
+  if (cluttered)
+    for (double x = 1.0; x < 12; x += 0.1) {
+      posts.push_back(Vec2(x, 9.4));
+      posts.push_back(Vec2(x, 10.6));
+    }
+  CreepRun run;
+  for (int i = 0; i < 60; ++i) {
+    const Pose2D pose{2.0 + step_m * i, 10.0, 0.0};
+    auto v = view(i * 0.5, {{"robot_1", pose, {}, true}});
+    v.obstacles = posts;
+    for (const auto& c : op.decide(v))
+      if (const auto* w = std::get_if<WaypointCommand>(&c); w && w->action == WaypointAction::kAdd) {
+        if (run.first_at_s < 0) run.first_at_s = i * 0.5;
+        ++run.waypoints;
+        EXPECT_FALSE(op.grid().near_obstacle(w->points.back(), 0.0));
+        EXPECT_GT((w->points.back() - pose.position()).norm(), 1.5) << "leads away from the searched stretch";
+      }
+  }
+  run.guided = op.activity().guidance_routes;
+  return run;
+}
+
+TEST(SimulatedOperator, BlendingGuidesALowYieldRobotInAnOpenWorld) {
+  const CreepRun open = creeping_robot(true, false, 0.03);
+  EXPECT_GT(open.waypoints, 0);
+  EXPECT_EQ(open.guided, 1u) << "at most one guidance per guide_period_s";
+  EXPECT_GE(open.first_at_s, 10.0) << "not before guide_idle_s of watching";
+  EXPECT_EQ(creeping_robot(false, false, 0.03).waypoints, 0) << "control: the option off";
+  EXPECT_EQ(creeping_robot(true, true, 0.03).waypoints, 0) << "control: a cluttered world relies on the alerts";
+  EXPECT_EQ(creeping_robot(true, false, 0.3).waypoints, 0) << "control: a robot finding new ground is left alone";
 }
 
 }  // namespace
