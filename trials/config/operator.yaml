@@ -35,6 +35,7 @@ guide_open_worlds: false          # true: in a world judged open (below dense_fr
                                   # < guide_low_yield_m2 of searched area in guide_idle_s, or is searched out, to the
                                   # unsearched region worth most that no other robot is headed for
 guide_low_yield_m2: 7.1           # one camera view (90 deg x 3 m)
+guide_timeout_s: 0.0              # > 0: a guidance route still queued this long after it was sent is cleared
 dense_fraction: 0.12              # searched area this cluttered (obstacle cells / searched cells) is a complex world
 dense_min_explored_m2: 20.0       # judged once this much is searched
 dense_avoid_gain: 1.5             # complex worlds: bolder robots (thesis start values: gain 2, influence 1.28 m,

@@ -71,6 +71,7 @@ OperatorProfile load_operator_profile(const std::string& file) {
     m.get("guide_searched_out", p.guide_searched_out);
     m.get("guide_open_worlds", p.guide_open_worlds);
     m.get("guide_low_yield_m2", p.guide_low_yield_m2, Range{0.0, 1000.0, "m^2"});
+    m.get("guide_timeout_s", p.guide_timeout_s, Range{0.0, 3600.0, "s"});
     m.get("dense_fraction", p.dense_fraction, Range{0.0, 1.0});
     m.get("dense_min_explored_m2", p.dense_min_explored_m2, Range{0.0, 1e6, "m^2"});
     m.get("dense_avoid_gain", p.dense_avoid_gain, Range{0.0, 1000.0});

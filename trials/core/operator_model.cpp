@@ -291,6 +291,7 @@ void SimulatedOperator::start_escape(const OperatorView& v, const RobotView& r, 
     spend(v.now, out, std::move(clear));
   }
   escapes_[r.robot_id] = e;
+  guide_pending_.erase(r.robot_id);  // an escape replaces a guidance route
   progress_[r.robot_id].clear();
   run_escape(v, r, out);
 }
@@ -482,6 +483,20 @@ void SimulatedOperator::act_blending(const OperatorView& v, const RobotView& r, 
   // queued, is sent towards unsearched space.
   auto guided = last_guided_.find(r.robot_id);
   const bool may_guide = guided == last_guided_.end() || v.now - guided->second >= secs(p_.guide_period_s);
+  // A guidance route the robot has not finished within guide_timeout_s is taken back.
+  auto pending = guide_pending_.find(r.robot_id);
+  if (pending != guide_pending_.end() && r.waypoints.empty()) {
+    guide_pending_.erase(pending);
+  } else if (pending != guide_pending_.end() && p_.guide_timeout_s > 0 &&
+             v.now - pending->second >= secs(p_.guide_timeout_s)) {
+    if (!budget_left(v.now)) return;
+    WaypointCommand clear;
+    clear.h = header(r.robot_id);
+    clear.action = WaypointAction::kClear;
+    spend(v.now, out, std::move(clear));
+    guide_pending_.erase(pending);
+    return;
+  }
   if (!r.waypoints.empty() || !may_guide) return;
   if (v.now - last_new_view_[r.robot_id] >= secs(p_.guide_idle_s) || (p_.guide_searched_out && searched_out(r))) {
     const auto path = route_to_unsearched(v, r, 2.0);
@@ -489,6 +504,7 @@ void SimulatedOperator::act_blending(const OperatorView& v, const RobotView& r, 
     if (path.empty()) return;
     ++activity_.guidance_routes;
     send_route(v, r, path, out);
+    guide_pending_[r.robot_id] = v.now;
     return;
   }
   // Open worlds: the robot the autonomy keeps in searched space is sent to the region no other
@@ -502,6 +518,7 @@ void SimulatedOperator::act_blending(const OperatorView& v, const RobotView& r, 
     if (path.empty()) return;
     ++activity_.guidance_routes;
     send_route(v, r, path, out);
+    guide_pending_[r.robot_id] = v.now;
   }
 }
 

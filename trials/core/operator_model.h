@@ -89,6 +89,9 @@ struct OperatorProfile {
   /// opens on is where the thesis's drive stalls).
   bool guide_open_worlds = false;
   double guide_low_yield_m2 = 7.1;      ///< one camera view (90 deg x 3 m)
+  /// A guidance route still queued this long after it was sent is taken back (cleared): the robot
+  /// has not got there (the destination may lie behind what the map does not show yet). 0 = never.
+  double guide_timeout_s = 0.0;
   double dense_fraction = 0.12;         ///< explored area this cluttered (obstacle cells / searched cells) is "complex"
   double dense_min_explored_m2 = 20.0;  ///< judged once this much is searched
   double dense_avoid_gain = 1.5;        ///< complex worlds: avoid-static-obstacles gain (thesis start: 2)
@@ -233,6 +236,7 @@ class SimulatedOperator {
   std::map<std::string, std::deque<std::pair<SimTime, std::size_t>>> yield_;
   std::optional<SimTime> first_look_;
   std::map<std::string, SimTime> last_guided_;
+  std::map<std::string, SimTime> guide_pending_;  ///< blending: guidance routes sent and not yet done
   std::map<std::string, SimTime> last_attended_;
   std::map<std::string, Escape> escapes_;
   std::map<std::string, LookAround> looks_;

@@ -435,6 +435,47 @@ CreepRun creeping_robot(bool guide_open_worlds, bool cluttered, double step_m) {
   return run;
 }
 
+// A blending robot guided (it found nothing new for guide_idle_s) that never gets anywhere: its
+// route stays queued. With guide_timeout_s the operator takes the route back (one clear) once
+// that long has passed since it sent it, and not before; the control (0: never) leaves it queued.
+int clears_of_an_unfinished_guidance_route(double guide_timeout_s, double* cleared_after_s) {
+  OperatorProfile p;
+  p.policy = Policy::kBlending;
+  p.reaction_delay_s = 0;
+  p.guide_idle_s = 10;
+  p.guide_period_s = 600;
+  p.guide_timeout_s = guide_timeout_s;
+  SimulatedOperator op(p, {"robot_1"});
+  std::vector<Vec2> queued;
+  double sent_at = -1;
+  int clears = 0;
+  for (int i = 0; i <= 240; ++i) {
+    const double t = i * 0.5;
+    for (const auto& c : op.decide(view(t, {{"robot_1", Pose2D{5, 5, 0.3 * i}, queued, true}}))) {
+      const auto* w = std::get_if<WaypointCommand>(&c);
+      if (w == nullptr) continue;
+      if (w->action == WaypointAction::kAdd) {
+        if (sent_at < 0) sent_at = t;
+        queued.insert(queued.end(), w->points.begin(), w->points.end());
+      } else if (w->action == WaypointAction::kClear) {
+        ++clears;
+        *cleared_after_s = t - sent_at;
+        queued.clear();
+      }
+    }
+  }
+  EXPECT_GE(sent_at, 10.0) << "guided after guide_idle_s";
+  return clears;
+}
+
+TEST(SimulatedOperator, BlendingTakesBackAGuidanceRouteTheRobotDoesNotFinish) {
+  double after = -1;
+  EXPECT_EQ(clears_of_an_unfinished_guidance_route(30, &after), 1);
+  EXPECT_GE(after, 30.0);
+  EXPECT_LT(after, 31.0);
+  EXPECT_EQ(clears_of_an_unfinished_guidance_route(0, &after), 0) << "control: never taken back";
+}
+
 TEST(SimulatedOperator, BlendingGuidesALowYieldRobotInAnOpenWorld) {
   const CreepRun open = creeping_robot(true, false, 0.03);
   EXPECT_GT(open.waypoints, 0);
