@@ -1,5 +1,7 @@
 # The trials' simulated operator (thesis 5.4): one person at the console.
-# Every key is optional; these are the defaults of trials/core/operator_model.h.
+# Every key is optional; these are the defaults of trials/core/operator_model.h, except the
+# options turned on in stop 23 (docs/trials.md): attend_stalled, squeeze_inflation_m,
+# guide_open_worlds, guide_timeout_s (off in the model's defaults).
 operator_id: sim_operator
 reaction_delay_s: 2.0             # from seeing something to acting on it
 max_interactions_per_minute: 20   # ceiling on commands (accepted or not)
@@ -23,19 +25,19 @@ search_range_m: 3.0               # ... and range (victims are told apart within
 decision_period_s: 0.5            # sim seconds between two looks at the console
 region_destinations: false        # true: routes lead to the unsearched region worth most on the whole map
                                   # (its reachable unsearched area per metre driven), not the nearest unsearched cell
-attend_stalled: false             # true: teleoperation attends a robot standing still on its route (no_progress_s)
+attend_stalled: true              # true: teleoperation attends a robot standing still on its route (no_progress_s)
                                   # before robots that need a route
-squeeze_inflation_m: 0.0          # > 0: teleoperation with no route anywhere new plans with this clearance instead
+squeeze_inflation_m: 0.34         # > 0: teleoperation with no route anywhere new plans with this clearance instead
                                   # (0.34 = half-width 0.2 + a cell's half-diagonal 0.14: a gap passed head-on)
 # Blending (thesis 5.4): guidance into unsearched space and behaviour tuning.
 guide_idle_s: 30.0                # a robot whose camera found nothing new this long is guided
 guide_period_s: 60.0              # at most one guidance route per robot per this
 guide_searched_out: false         # true: also guide a robot with nothing unsearched within search_range_m along a route
-guide_open_worlds: false          # true: in a world judged open (below dense_fraction), also guide a robot that added
+guide_open_worlds: true           # true: in a world judged open (below dense_fraction), also guide a robot that added
                                   # < guide_low_yield_m2 of searched area in guide_idle_s, or is searched out, to the
                                   # unsearched region worth most that no other robot is headed for
 guide_low_yield_m2: 7.1           # one camera view (90 deg x 3 m)
-guide_timeout_s: 0.0              # > 0: a guidance route still queued this long after it was sent is cleared
+guide_timeout_s: 60.0             # > 0: a guidance route still queued this long after it was sent is cleared
 dense_fraction: 0.12              # searched area this cluttered (obstacle cells / searched cells) is a complex world
 dense_min_explored_m2: 20.0       # judged once this much is searched
 dense_avoid_gain: 1.5             # complex worlds: bolder robots (thesis start values: gain 2, influence 1.28 m,
