@@ -201,6 +201,11 @@ void SimulatedOperator::choose_attention(const OperatorView& v, std::vector<Oper
 std::vector<Vec2> SimulatedOperator::route_to_unsearched(const OperatorView& v, const RobotView& r,
                                                          double min_distance) const {
   if (!p_.region_destinations) return grid_.path_to_frontier(r.pose.position(), min_distance);
+  return route_to_best_region(v, r, min_distance);
+}
+
+std::vector<Vec2> SimulatedOperator::route_to_best_region(const OperatorView& v, const RobotView& r,
+                                                          double min_distance) const {
   // Where the other robots are headed (their last queued waypoint): a person sends robots to
   // different regions.
   std::vector<Vec2> claimed;
@@ -510,10 +515,7 @@ void SimulatedOperator::act_blending(const OperatorView& v, const RobotView& r, 
   // Open worlds: the robot the autonomy keeps in searched space is sent to the region no other
   // robot is headed for, judged from the whole searched-area layer.
   if (p_.guide_open_worlds && open_world() && low_yield(v, r)) {
-    std::vector<Vec2> claimed;
-    for (const auto& o : v.robots)
-      if (o.robot_id != r.robot_id && !o.waypoints.empty()) claimed.push_back(o.waypoints.back());
-    const auto path = grid_.path_to_best_region(r.pose.position(), 2.0, p_.search_range_m, claimed);
+    const auto path = route_to_best_region(v, r, 2.0);
     last_guided_[r.robot_id] = v.now;
     if (path.empty()) return;
     ++activity_.guidance_routes;

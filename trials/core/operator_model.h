@@ -209,6 +209,8 @@ class SimulatedOperator {
   /// Route from `r` to unsearched space at least `min_distance` away: the nearest frontier, or
   /// with region_destinations the region worth most that no other robot is headed for.
   std::vector<Vec2> route_to_unsearched(const OperatorView& v, const RobotView& r, double min_distance) const;
+  /// Route from `r` to the frontier region worth most that no other robot is headed for.
+  std::vector<Vec2> route_to_best_region(const OperatorView& v, const RobotView& r, double min_distance) const;
   /// Nothing unsearched within search_range_m of `r` along a route through seen-free space.
   bool searched_out(const RobotView& r) const;
   /// The world judged from the map: enough searched, and fewer than dense_fraction of it obstacles.
