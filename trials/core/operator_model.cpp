@@ -85,6 +85,7 @@ void SimulatedOperator::update_knowledge(const OperatorView& v) {
   if (grid_.width() != static_cast<std::uint32_t>(std::ceil(v.arena_width / p_.grid_cell_m)) ||
       grid_.height() != static_cast<std::uint32_t>(std::ceil(v.arena_height / p_.grid_cell_m)))
     grid_ = OperatorGrid(v.arena_width, v.arena_height, p_.grid_cell_m);
+  if (!first_look_) first_look_ = v.now;
   // The searched-area layer as the bridge keeps it (SearchedArea::look(), the same inputs:
   // the merged map's cells, the robots' poses; where a robot has been counts as searched).
   std::vector<Pose2D> poses;
@@ -95,6 +96,9 @@ void SimulatedOperator::update_knowledge(const OperatorView& v) {
     const RobotView& r = v.robots[i];
     auto seen = last_new_view_.emplace(r.robot_id, v.now).first;
     if (fresh[i] > 0) seen->second = v.now;
+    auto& got = yield_[r.robot_id];
+    got.emplace_back(v.now, fresh[i]);
+    while (!got.empty() && v.now - got.front().first > secs(p_.guide_idle_s)) got.pop_front();
     auto& hist = progress_[r.robot_id];
     hist.emplace_back(v.now, r.pose.position());
     while (!hist.empty() && v.now - hist.front().first > secs(60)) hist.pop_front();
@@ -197,6 +201,11 @@ void SimulatedOperator::choose_attention(const OperatorView& v, std::vector<Oper
 std::vector<Vec2> SimulatedOperator::route_to_unsearched(const OperatorView& v, const RobotView& r,
                                                          double min_distance) const {
   if (!p_.region_destinations) return grid_.path_to_frontier(r.pose.position(), min_distance);
+  return route_to_best_region(v, r, min_distance);
+}
+
+std::vector<Vec2> SimulatedOperator::route_to_best_region(const OperatorView& v, const RobotView& r,
+                                                          double min_distance) const {
   // Where the other robots are headed (their last queued waypoint): a person sends robots to
   // different regions.
   std::vector<Vec2> claimed;
@@ -207,6 +216,21 @@ std::vector<Vec2> SimulatedOperator::route_to_unsearched(const OperatorView& v, 
 
 bool SimulatedOperator::searched_out(const RobotView& r) const {
   return !grid_.unsearched_within(r.pose.position(), p_.search_range_m);
+}
+
+bool SimulatedOperator::open_world() const {
+  const double area = static_cast<double>(grid_.explored_cells()) * grid_.cell() * grid_.cell();
+  return area >= p_.dense_min_explored_m2 && grid_.obstacle_fraction_explored() < p_.dense_fraction;
+}
+
+bool SimulatedOperator::low_yield(const OperatorView& v, const RobotView& r) const {
+  if (!first_look_ || v.now - *first_look_ < secs(p_.guide_idle_s)) return false;
+  auto it = yield_.find(r.robot_id);
+  std::size_t cells = 0;
+  if (it != yield_.end())
+    for (const auto& [t, n] : it->second) cells += n;
+  const double added_m2 = static_cast<double>(cells) * grid_.cell() * grid_.cell();
+  return added_m2 < p_.guide_low_yield_m2 || searched_out(r);
 }
 
 void SimulatedOperator::send_route(const OperatorView& v, const RobotView& r, const std::vector<Vec2>& path,
@@ -272,6 +296,7 @@ void SimulatedOperator::start_escape(const OperatorView& v, const RobotView& r, 
     spend(v.now, out, std::move(clear));
   }
   escapes_[r.robot_id] = e;
+  guide_pending_.erase(r.robot_id);  // an escape replaces a guidance route
   progress_[r.robot_id].clear();
   run_escape(v, r, out);
 }
@@ -463,13 +488,39 @@ void SimulatedOperator::act_blending(const OperatorView& v, const RobotView& r, 
   // queued, is sent towards unsearched space.
   auto guided = last_guided_.find(r.robot_id);
   const bool may_guide = guided == last_guided_.end() || v.now - guided->second >= secs(p_.guide_period_s);
-  if (r.waypoints.empty() && may_guide &&
-      (v.now - last_new_view_[r.robot_id] >= secs(p_.guide_idle_s) || (p_.guide_searched_out && searched_out(r)))) {
+  // A guidance route the robot has not finished within guide_timeout_s is taken back.
+  auto pending = guide_pending_.find(r.robot_id);
+  if (pending != guide_pending_.end() && r.waypoints.empty()) {
+    guide_pending_.erase(pending);
+  } else if (pending != guide_pending_.end() && p_.guide_timeout_s > 0 &&
+             v.now - pending->second >= secs(p_.guide_timeout_s)) {
+    if (!budget_left(v.now)) return;
+    WaypointCommand clear;
+    clear.h = header(r.robot_id);
+    clear.action = WaypointAction::kClear;
+    spend(v.now, out, std::move(clear));
+    guide_pending_.erase(pending);
+    return;
+  }
+  if (!r.waypoints.empty() || !may_guide) return;
+  if (v.now - last_new_view_[r.robot_id] >= secs(p_.guide_idle_s) || (p_.guide_searched_out && searched_out(r))) {
     const auto path = route_to_unsearched(v, r, 2.0);
     last_guided_[r.robot_id] = v.now;
     if (path.empty()) return;
     ++activity_.guidance_routes;
     send_route(v, r, path, out);
+    guide_pending_[r.robot_id] = v.now;
+    return;
+  }
+  // Open worlds: the robot the autonomy keeps in searched space is sent to the region no other
+  // robot is headed for, judged from the whole searched-area layer.
+  if (p_.guide_open_worlds && open_world() && low_yield(v, r)) {
+    const auto path = route_to_best_region(v, r, 2.0);
+    last_guided_[r.robot_id] = v.now;
+    if (path.empty()) return;
+    ++activity_.guidance_routes;
+    send_route(v, r, path, out);
+    guide_pending_[r.robot_id] = v.now;
   }
 }
 
