@@ -57,6 +57,13 @@ inline constexpr LockstepQos kCandidates{true, 32};
 /// decided by its tick): keeping only the last would make what they knew in between depend on
 /// when a thread took them.
 inline constexpr LockstepQos kRegistry{true, 64};
+/// The operator's interaction counts: the trials score each row from every version counted by its
+/// tick, the first row (0 s) from the commands of tick 0. Those are answered while the system still
+/// waits at tick 0, when the runner's reader may not have matched the bridge's writer yet (under
+/// DDS Security its handshake with the bridge can end after them): a volatile writer dropped them
+/// and that row counted 0 interactions instead of 1 (security_trials_test, 1 run in ~20). Every
+/// version, from the history.
+inline constexpr LockstepQos kInteractions{true, 64};
 }  // namespace lockstep_qos
 
 /// The QoS role an endpoint of topic `t` gets: `role` (the table's, or a replacement), with what
@@ -193,7 +200,7 @@ inline constexpr TopicInfo kTopics[] = {
     {topic::kSearchedArea, type::kMapUpdate, Role::kMap},
     {topic::kVictimRegistry, type::kVictimRecord, Role::kConfig, lockstep_qos::kRegistry},
     {topic::kRegistryProgress, type::kRegistryProgress, Role::kConfig},
-    {topic::kInteractions, type::kInteractionCounts, Role::kState},
+    {topic::kInteractions, type::kInteractionCounts, Role::kState, lockstep_qos::kInteractions},
     {topic::kServiceStates, type::kServiceState, Role::kConfig},
     {topic::kOpSelect, type::kSelectRobot, Role::kOperator},
     {topic::kOpJoystick, type::kJoystickCommand, Role::kOperator},

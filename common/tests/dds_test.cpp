@@ -1,6 +1,7 @@
 // The DDS layer against real Fast DDS on this test's isolated domain.
 #include <gtest/gtest.h>
 #include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/operatorPubSubTypes.h>
 #include <usar_idl/sensorsPubSubTypes.h>
 #include <usar_idl/victimsPubSubTypes.h>
 
@@ -485,6 +486,48 @@ TEST(LockstepStreams, WriterAndReaderFromTheTableMatchAndALateReaderGetsWhatWent
   EXPECT_GE(wq.history().depth, lockstep_qos::kCandidates.history);
   EXPECT_GE(rq.history().depth, lockstep_qos::kCandidates.history);
   EXPECT_EQ(incompatibility(wq, rq), "");
+}
+
+// The operator's interaction counts of tick 0 go out while a trial still waits at tick 0, maybe
+// before the trials runner's reader matched the bridge's writer (under DDS Security its handshake
+// can end later): in lockstep that reader still gets every version counted before it, or the first
+// row of a trial counts 0 interactions instead of 1 (security_trials_test). The control: in real
+// time the same late reader gets only what is written after it matched.
+std::vector<std::uint64_t> interaction_totals_seen_by_a_late_reader(bool lockstep, const std::string& name) {
+  const TimeScale clock{lockstep, 1.0};
+  Participant pub(test_dds(), QosRoles{}, clock, name + "_pub");
+  Participant sub(test_dds(), QosRoles{}, clock, name + "_sub");
+  Writer<msg::InteractionCounts_PubSubType> w(pub, topic::kInteractions);
+  msg::InteractionCounts_ c;
+  c.operator_id("trials_operator");
+  for (std::uint64_t total = 1; total <= 3; ++total) {  // before any reader exists
+    c.total(total);
+    EXPECT_TRUE(w.write(c));
+  }
+  std::mutex m;
+  std::vector<std::uint64_t> totals;
+  Reader<msg::InteractionCounts_PubSubType>::Options o;
+  o.on_sample = [&](const msg::InteractionCounts_& s, const auto&) {
+    std::lock_guard<std::mutex> l(m);
+    totals.push_back(s.total());
+  };
+  Reader<msg::InteractionCounts_PubSubType> r(sub, topic::kInteractions, o);
+  EXPECT_TRUE(eventually([&] { return w.matched() == 1 && r.matched() == 1; }, 10000)) << name << ": not matched";
+  c.total(4);  // after the match: once it is here, everything the writer would give the reader has come
+  EXPECT_TRUE(w.write(c));
+  EXPECT_TRUE(eventually([&] {
+    std::lock_guard<std::mutex> l(m);
+    return !totals.empty() && totals.back() == 4;
+  }, 10000)) << name << ": the sample written after the match did not arrive";
+  std::lock_guard<std::mutex> l(m);
+  return totals;
+}
+
+TEST(LockstepStreams, ALateReaderOfTheInteractionCountsGetsEveryVersionCountedBeforeIt) {
+  EXPECT_EQ(interaction_totals_seen_by_a_late_reader(true, "dds_test_counts_lockstep"),
+            (std::vector<std::uint64_t>{1, 2, 3, 4}));
+  // Control: volatile in real time, so the check above can fail.
+  EXPECT_EQ(interaction_totals_seen_by_a_late_reader(false, "dds_test_counts_rt"), (std::vector<std::uint64_t>{4}));
 }
 
 TEST(LockstepStreams, InRealTimeTheSameStreamKeepsItsRole) {
