@@ -16,7 +16,7 @@ const { FrameDecoder } = require("./frames.cjs");
 function usage(msg) {
   process.stderr.write(
     `${msg ? `record: ${msg}\n` : ""}usage: ./usar record --out FILE.mcap [--topics t1,t2] [--duration S] ` +
-      `[--no-viz] [--bridge ws://HOST:PORT] [--profile P] [--set key=value]... [--domain N]\n`,
+      `[--no-viz] [--bridge ws://HOST:PORT] [--profile P] [--set key=value]... [--domain N] [--trial-end FILE]\n`,
   );
   process.exit(msg ? 2 : 0);
 }

@@ -4,12 +4,17 @@
 // MCAP side (recorder/js/record.cjs) reads the pipe and writes the file.
 #include <usar_idl/bundle.h>
 
+#include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <stdexcept>
 #include <mutex>
+#include <optional>
 #include <nlohmann/json.hpp>
+#include <thread>
 #include <utility>
 
 #include "common/core/log.h"
@@ -55,7 +60,15 @@ class PipeOut {
     return counts_;
   }
   std::size_t instance_changes() const { return changes_; }
-  bool failed() const { return failed_; }
+  bool failed() const {
+    std::lock_guard<std::mutex> l(m_);
+    return failed_;
+  }
+  /// The newest sim time (ns) the clock announced, if any came.
+  std::optional<std::uint64_t> clock_ns() const {
+    std::lock_guard<std::mutex> l(m_);
+    return stamper_.now();
+  }
 
  private:
   std::uint32_t channel_locked(const Received& r) {
@@ -83,7 +96,7 @@ class PipeOut {
     }
   }
 
-  std::mutex m_;
+  mutable std::mutex m_;
   SimStamper stamper_;
   std::map<std::pair<std::string, std::string>, std::uint32_t> channels_;
   std::map<std::string, std::size_t> counts_;
@@ -91,14 +104,51 @@ class PipeOut {
   bool failed_ = false;
 };
 
+// The trial's end (sim seconds) from `file` (usar_trials writes it when a trial ends), if it is there.
+std::optional<std::uint64_t> trial_end_ns(const std::string& file) {
+  std::ifstream in(file);
+  double s = 0.0;
+  if (file.empty() || !in || !(in >> s) || !std::isfinite(s) || s < 0.0) return std::nullopt;
+  return static_cast<std::uint64_t>(std::llround(s * 1e9));
+}
+
+// At a stop request with --trial-end: records on until the clock has reached the trial's end, so a
+// recorder that lags behind the system (it is one more reader, outside the lockstep barrier) has
+// the whole trial before it stops; the trials runner stops it before the system, whose writers
+// are then still there to repair what is in flight. At most kDrainLimit: a system that is gone
+// sends nothing more.
+constexpr std::chrono::seconds kDrainLimit{8};
+void drain_to_trial_end(const PipeOut& out, const std::string& trial_end_file) {
+  const std::optional<std::uint64_t> end = trial_end_ns(trial_end_file);
+  if (!end) return;
+  const auto deadline = std::chrono::steady_clock::now() + kDrainLimit;
+  for (;;) {
+    const std::optional<std::uint64_t> now = out.clock_ns();
+    if ((now && *now >= *end) || out.failed()) return;
+    if (std::chrono::steady_clock::now() > deadline) {
+      log::warn("record") << "stopped before the trial's end (" << static_cast<double>(*end) / 1e9
+                          << " s sim time): the clock reached "
+                          << (now ? std::to_string(static_cast<double>(*now) / 1e9) + " s" : std::string("nothing"))
+                          << " within " << kDrainLimit.count() << " s";
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
 int record(int argc, char** argv) {
   node::Args args;
   std::vector<std::string> topics;
+  std::string trial_end_file;
   cli::ArgParser parser(
-      "usage: usar_record_dds [--topics t1,t2]... [--profile P] [--set key=value]... [--domain N] [--duration S]",
+      "usage: usar_record_dds [--topics t1,t2]... [--profile P] [--set key=value]... [--domain N] [--duration S]"
+      " [--trial-end FILE]",
       "Writes every DDS sample of the system (or of --topics) to stdout as recorder pipe frames, in sim time.");
   node::add_service_flags(parser, args);
   parser.repeated("--topics", "t1,t2", "only these topics (names as in docs/topics.md)", topics);
+  parser.option("--trial-end", "FILE",
+                "at a stop request, if FILE names the trial's end (sim s), records on until the clock reaches it",
+                trial_end_file);
   if (!parser.parse(argc, argv)) return 0;
   Profile profile = node::load(args);
   // Under DDS Security the recorder joins as `recorder` unless told otherwise (docs/security.md).
@@ -144,7 +194,7 @@ int record(int argc, char** argv) {
   for (const auto& t : wanted)
     taps.push_back(make_tap(participant, t, [&out](const Received& r) { out.on_change(r); }));
   log::info("record") << "recording " << wanted.size() << " topic(s) on domain " << participant.domain();
-  node::wait_for_shutdown(args.duration_s);
+  if (node::wait_for_shutdown(args.duration_s)) drain_to_trial_end(out, trial_end_file);
   taps.clear();  // no callback after this
   const auto counts = out.finish();
   std::size_t total = 0;

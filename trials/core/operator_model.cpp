@@ -123,7 +123,7 @@ OperatorActivity SimulatedOperator::activity(std::optional<SimTime> trial_end) c
   a.stuck_alerts_seen = stuck_seen_.size();
   a.freed = free_s_.size();
   a.median_free_s = median(free_s_);
-  a.load = load_.summary(trial_end && *trial_end < last_look_at_ ? *trial_end : last_look_at_);
+  a.load = load_.summary(trial_end ? *trial_end : last_look_at_);
   return a;
 }
 

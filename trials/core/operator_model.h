@@ -138,9 +138,11 @@ class SimulatedOperator {
   /// What the operator did so far (median_free_s over the robots freed so far; the alert waits
   /// and neglect stretches up to its latest look).
   OperatorActivity activity() const;
-  /// The same with the load summary (alert waits, neglect) closed at `trial_end` if that is before
-  /// the last look: the trial runner's end, so that looks after it (the system runs on for a tick
-  /// or two until it is stopped, a different number in each run) do not change the figures.
+  /// The same with the load summary (alert waits, neglect) closed at `trial_end`, the trial runner's
+  /// end, whether the last look came after it (the system runs on for a tick or two until it is
+  /// stopped, a different number in each run) or before it (an operator stopped before it looked at
+  /// the end tick): the figures are those of the trial's end in every run. The runner stops the
+  /// system only once every decision up to the end was made (TrialRunner::wait_past_end).
   OperatorActivity activity(std::optional<SimTime> trial_end) const;
   /// The operator's searched-area and obstacle knowledge (tests, diagnostics).
   const OperatorGrid& grid() const { return grid_; }

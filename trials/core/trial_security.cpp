@@ -65,6 +65,14 @@ std::optional<std::string> secure_start_failure(double waited_s, const std::vect
   return why;
 }
 
+std::optional<std::string> secure_stall_failure(double idle_s, std::uint64_t tick) {
+  if (idle_s < kSecureStartTimeoutS) return std::nullopt;
+  return "the secure system stopped at tick " + std::to_string(tick) + ": no tick for " +
+         std::to_string(static_cast<int>(kSecureStartTimeoutS)) +
+         " s of wall time, a peer whose DDS Security handshake or endpoint pairing never completed (" + kFlakeDoc +
+         "); no rows written";
+}
+
 std::optional<std::uint64_t> intervention_incomplete_ticks(const std::string& log_text) {
   static const std::string kStart = "stopped (lockstep: ", kEnd = " tick(s) released incomplete";
   const std::size_t at = log_text.rfind(kStart);

@@ -46,6 +46,13 @@ inline constexpr double kSecureStartTimeoutS = 30.0;
 /// discovered but never authenticated.
 std::optional<std::string> secure_start_failure(double waited_s, const std::vector<std::string>& not_authenticated);
 
+/// Why a secure trial that left tick 0 fails when its system has made no tick for `idle_s` wall
+/// seconds since tick `tick` (none before kSecureStartTimeoutS): a peer that never converged, which
+/// the sim waits for as long as its writer is matched (e.g. the sim started without it after its
+/// start bound, and then waits at the operator's first decision tick), so the trial would otherwise
+/// run into its timeout without saying why.
+std::optional<std::string> secure_stall_failure(double idle_s, std::uint64_t tick);
+
 /// What a finished secure trial reports that tells whether every peer was there all along.
 struct SecureTrialHealth {
   std::uint64_t lockstep_timeouts = 0;       ///< the sim's: a barrier or operator gate passed on its timeout

@@ -83,10 +83,13 @@ TrialResult TrialRunner::run() {
   expected_peers_ = system.size();
   processes_ = std::make_unique<TrialProcesses>(system, settings_.bin, dir_);
   wait_until_finished();
+  if (finished_) wait_past_end();
   // The operator closes its figures at the trial's end, not at its last look (which varies run to run).
   if (finished_) std::ofstream(dir_ / "trial_end_s") << std::to_string(result_.sim_s) << "\n";
+  // The recorder first, while the system runs on: it records until the clock reaches the trial's
+  // end (--trial-end), whatever it lagged, with the writers still there to repair what is in flight.
+  if (recording_) recording_->stop(std::chrono::seconds(20));  // it finishes the file on SIGTERM
   processes_->stop();
-  if (recording_) recording_->stop(std::chrono::seconds(10));  // it finishes the file on SIGTERM
   score_rows();
   finish();
   return result_;
@@ -97,7 +100,8 @@ void TrialRunner::start_recording() {
   const fs::path file = fs::absolute(settings_.out / fs::path(trial_csv_file(result_.spec)).replace_extension(".mcap"));
   fs::create_directories(file.parent_path());
   process::ChildOptions o;
-  o.argv = {(settings_.bin / "usar_record").string(), "--out", file.string(), "--no-viz", "--profile", layer_file_};
+  o.argv = {(settings_.bin / "usar_record").string(), "--out", file.string(), "--no-viz", "--profile", layer_file_,
+            "--trial-end", fs::absolute(dir_ / "trial_end_s").string()};
   if (identities_) o.argv.insert(o.argv.end(), {"--set", "dds.security.identity=" + identities_->recorder});
   o.working_dir = dir_.string();
   o.output = process::OutputMode::kFile;
@@ -190,6 +194,10 @@ void TrialRunner::on_truth(const msg::GroundTruthRobot_& g) {
   if (g.tick() == 0) return;
   std::lock_guard<std::mutex> lock(mutex_);
   started_ = true;
+  if (g.tick() > newest_tick_) {
+    newest_tick_ = g.tick();
+    newest_tick_at_ = Clock::now();
+  }
   if (finished_) return;
   for (const auto& [k, obs] :
        truth_ticks_->add(g.tick(), g.robot_id(), {g.robot_id(), dds::from_msg(g.pose()), g.commanded_linear()})) {
@@ -215,6 +223,7 @@ void TrialRunner::close_tick(Tick k) {
   }
   if (d.finished) {
     finished_ = true;
+    end_tick_ = k;
     result_.halted_on_coverage = d.halted_on_coverage;
     result_.sim_s = d.sim_s;
   }
@@ -253,10 +262,14 @@ void TrialRunner::wait_until_finished() {
     if (!failure && identities_) {
       bool started = false;
       SecureTrialHealth health;
+      Tick tick = 0;
+      double idle_s = 0.0;
       {
         std::lock_guard<std::mutex> lock(mutex_);
         started = started_;
         health.lockstep_timeouts = timeouts_;
+        tick = newest_tick_;
+        if (started_) idle_s = std::chrono::duration<double>(Clock::now() - newest_tick_at_).count();
       }
       if (!started) {
         std::vector<std::string> missing = peers_->not_authenticated();
@@ -271,6 +284,7 @@ void TrialRunner::wait_until_finished() {
         // A lockstep timeout under security: a peer that never converged; fail now, not at the
         // trial's timeout (each of its ticks would wait sim.clock.lockstep_timeout_s).
         failure = secure_trial_failure(health);
+        if (!failure) failure = secure_stall_failure(idle_s, tick);
       }
     }
     if (failure) {
@@ -286,6 +300,24 @@ void TrialRunner::wait_until_finished() {
       result_.free_area_m2 = recorder_->free_area_m2();
       return;
     }
+  }
+}
+
+// The sim starts tick k+1 only once every controller answered tick k and, at a decision tick, the
+// operator reported it ready (each of its commands answered): a truth sample past the end tick says
+// every decision up to the end was made. Only then is the system stopped, so the operator's figures
+// (closed at the trial's end) are the same in every run, however loaded the machine; before, a run
+// whose operator was stopped before its look at the end tick closed them at its previous look.
+void TrialRunner::wait_past_end() {
+  for (;;) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (newest_tick_ > end_tick_) return;
+    }
+    if (interrupted_ || processes_->exited() ||
+        std::chrono::duration<double>(Clock::now() - t0_).count() > settings_.study.trial_timeout_s)
+      return;  // the system is gone or out of time: what it decided up to now is all there is
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
 }
 

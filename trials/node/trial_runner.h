@@ -95,6 +95,7 @@ class TrialRunner {
   void on_clock(const usar_msgs::msg::dds_::SimClock_& c);
   void close_tick(Tick k);
   void wait_until_finished();
+  void wait_past_end();
   void score_rows();
   void finish();
 
@@ -125,6 +126,9 @@ class TrialRunner {
   std::uint64_t timeouts_ = 0;
   bool finished_ = false;  // halted on coverage or reached the duration
   bool started_ = false;   // a ground-truth sample past tick 0 arrived (the system left its start)
+  Tick end_tick_ = 0;      // the truth tick the trial finished at
+  Tick newest_tick_ = 0;   // the newest truth tick that arrived
+  std::chrono::steady_clock::time_point newest_tick_at_;  // when it arrived (wall)
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> truth_dump_{nullptr, &std::fclose};
 
   std::optional<TrialIdentities> identities_;  // under DDS Security

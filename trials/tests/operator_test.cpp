@@ -62,6 +62,25 @@ TEST(SimulatedOperator, RespectsTheInteractionCeiling) {
   EXPECT_GE(total, 3);
 }
 
+// The trial's end closes the figures however far the operator got before it was stopped: one
+// stopped after its look at 39.5 s and one that also looked at 40.0 s give the same neglect for a
+// trial that ended at 40 s (security_trials_test once saw 39.5 against 40.0).
+TEST(SimulatedOperator, TheLoadFiguresEndAtTheTrialsEndWhereverItsLastLookWas) {
+  OperatorProfile p;
+  p.policy = Policy::kBlending;
+  const std::vector<RobotView> robots{{"robot_1", Pose2D{3, 3, 0}, {}, true}, {"robot_2", Pose2D{10, 10, 0}, {}, true}};
+  SimulatedOperator behind(p, {"robot_1", "robot_2"}), at_end(p, {"robot_1", "robot_2"});
+  for (SimulatedOperator* op : {&behind, &at_end})
+    for (int i = 0; i <= 79; ++i) op->decide(view(i * 0.5, robots));  // looks through 39.5 s
+  at_end.decide(view(40.0, robots));
+  const SimTime end = SimTime::from_seconds(40.0);
+  const OperatorLoadSummary a = behind.activity(end).load, b = at_end.activity(end).load;
+  EXPECT_DOUBLE_EQ(a.neglect_max_s, b.neglect_max_s);
+  EXPECT_DOUBLE_EQ(a.neglect_mean_s, b.neglect_mean_s);
+  // Control: closed at the last look, the operator that was behind has other figures.
+  EXPECT_NE(behind.activity().load.neglect_max_s, b.neglect_max_s);
+}
+
 template <class T>
 const T* first(const std::vector<OperatorCommand>& cs) {
   for (const auto& c : cs)

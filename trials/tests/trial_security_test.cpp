@@ -98,6 +98,17 @@ TEST(SecureTrialVerdict, AStartThatNeverLeavesTickZeroFailsNamingWhomTheRunnerNe
   EXPECT_NE(none->find("authenticated every participant it discovered"), std::string::npos) << *none;
 }
 
+// Seen twice in 18 runs of security_trials_test at load 50: the sim started without a peer after
+// its 20-s start bound, then waited at tick 6 for it until the trial's 120-s timeout.
+TEST(SecureTrialVerdict, ASystemThatStopsTickingAfterItsStartFailsAsAPeerThatNeverConverged) {
+  EXPECT_FALSE(secure_stall_failure(kSecureStartTimeoutS - 0.1, 6));
+  const auto why = secure_stall_failure(kSecureStartTimeoutS, 6);
+  ASSERT_TRUE(why);
+  EXPECT_NE(why->find("stopped at tick 6: no tick for 30 s"), std::string::npos) << *why;
+  EXPECT_NE(why->find("docs/security.md \"Open: secure participants that never converge\""), std::string::npos)
+      << *why;
+}
+
 TEST(SecureTrialVerdict, ASoundTrialPassesAndEveryMissingPeerSymptomFailsIt) {
   EXPECT_FALSE(secure_trial_failure({}));
   SecureTrialHealth h;
