@@ -77,8 +77,9 @@ TEST(SimulatedOperator, TheLoadFiguresEndAtTheTrialsEndWhereverItsLastLookWas) {
   const OperatorLoadSummary a = behind.activity(end).load, b = at_end.activity(end).load;
   EXPECT_DOUBLE_EQ(a.neglect_max_s, b.neglect_max_s);
   EXPECT_DOUBLE_EQ(a.neglect_mean_s, b.neglect_mean_s);
-  // Control: closed at the last look, the operator that was behind has other figures.
-  EXPECT_NE(behind.activity().load.neglect_max_s, b.neglect_max_s);
+  // Control: closed at its last look (what the old rule did for it), the operator that was behind
+  // has other figures: each robot's open stretch is 0.5 s shorter.
+  EXPECT_NE(behind.activity().load.neglect_mean_s, b.neglect_mean_s);
 }
 
 template <class T>
