@@ -126,9 +126,20 @@ OperatorActivity SimulatedOperator::activity(std::optional<SimTime> trial_end) c
   OperatorActivity a = activity_;
   a.stuck_alerts_seen = stuck_seen_.size();
   a.freed = free_s_.size();
-  a.median_free_s = median(free_s_);
+  if (trial_end) {
+    const Counts& c = counts_.as_of(*trial_end);
+    a = c.activity;
+    a.stuck_alerts_seen = c.stuck_seen;
+    a.freed = c.freed;
+  }
+  // free_s_ only grows: the robots freed by then are its first `freed` entries.
+  a.median_free_s = median(std::vector<double>(free_s_.begin(), free_s_.begin() + static_cast<std::ptrdiff_t>(a.freed)));
   a.load = load_.summary(trial_end ? *trial_end : last_look_at_);
   return a;
+}
+
+std::uint64_t SimulatedOperator::commands_decided(std::optional<SimTime> trial_end) const {
+  return trial_end ? counts_.as_of(*trial_end).decided : decided_;
 }
 
 std::string SimulatedOperator::teleop_next(const OperatorView& v) const {
@@ -531,6 +542,8 @@ std::vector<OperatorCommand> SimulatedOperator::decide(const OperatorView& v) {
   last_look_at_ = v.now;
   std::vector<OperatorCommand> out = decide_commands(v);
   for (const OperatorCommand& c : out) load_.on_command(v.now, c);
+  decided_ += out.size();
+  counts_.record(v.now, Counts{activity_, decided_, stuck_seen_.size(), free_s_.size()});
   return out;
 }
 

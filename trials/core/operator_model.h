@@ -15,6 +15,7 @@
 #include "common/core/sim_time.h"
 #include "common/core/victims.h"
 #include "hmi_bridge/core/commands.h"
+#include "trials/core/as_of_history.h"
 #include "trials/core/operator_load.h"
 #include "trials/core/operator_stats.h"
 #include "trials/core/planner.h"
@@ -146,11 +147,15 @@ class SimulatedOperator {
   /// The robot whose camera the operator watches.
   const std::string& attended() const { return attended_; }
   std::uint64_t commands_sent() const { return sent_; }
+  /// Commands decided (returned by decide()) at looks at or before `trial_end` (all of them
+  /// without one): what a trial counts, whatever the operator did in the ticks the system ran on
+  /// after the end.
+  std::uint64_t commands_decided(std::optional<SimTime> trial_end) const;
   /// What the operator did so far (median_free_s over the robots freed so far; the alert waits
   /// and neglect stretches up to its latest look).
   OperatorActivity activity() const;
-  /// The same with the load summary (alert waits, neglect) closed at `trial_end`, the trial runner's
-  /// end, whether the last look came after it (the system runs on for a tick or two until it is
+  /// The same as of `trial_end`, the trial runner's end: the counters as they were after the last
+  /// look at or before it, and the load summary (alert waits, neglect) closed there, whether the last look came after it (the system runs on for a tick or two until it is
   /// stopped, a different number in each run) or before it (an operator stopped before it looked at
   /// the end tick): the figures are those of the trial's end in every run. The runner stops the
   /// system only once every decision up to the end was made (TrialRunner::wait_past_end).
@@ -261,6 +266,14 @@ class SimulatedOperator {
   std::vector<double> free_s_;
   std::uint64_t sent_ = 0;
   OperatorActivity activity_;
+  std::uint64_t decided_ = 0;  ///< commands decide() returned
+  /// After each decision: the counters, commands decided, stuck alerts seen and robots freed so far.
+  struct Counts {
+    OperatorActivity activity;
+    std::uint64_t decided = 0;
+    std::size_t stuck_seen = 0, freed = 0;
+  };
+  AsOfHistory<Counts> counts_{Counts{}};
   OperatorLoad load_;
   SimTime last_look_at_;
 };

@@ -65,7 +65,9 @@ void OperatorNode::run(double duration_s) {
 OperatorStats OperatorNode::stats(std::optional<SimTime> trial_end) {
   auto lock = inputs_.lock();
   OperatorStats s;
-  s.commands = commands_.sent();
+  // The commands of looks up to the trial's end (the system runs on for a tick or two after it,
+  // a different number in each run); every command the model decided is sent (CommandSender).
+  s.commands = model_ && trial_end ? model_->commands_decided(trial_end) : commands_.sent();
   s.accepted = inputs_.console().accepted();
   s.rejected = inputs_.console().rejected();
   s.incomplete_views = rounds_.incomplete_views();

@@ -83,6 +83,44 @@ TEST(SimulatedOperator, TheLoadFiguresEndAtTheTrialsEndWhereverItsLastLookWas) {
   EXPECT_NE(behind.activity().load.neglect_mean_s, b.neglect_mean_s);
 }
 
+// The other end: the system runs on for a tick or two after the trial's end before it is stopped,
+// a different number of ticks in each run, and the operator goes on deciding. Its counts as of the
+// end are those of an operator stopped at the end (trials_reproducible_test once saw
+// operator_commands 41 against 40 and routes 17 against 16).
+TEST(SimulatedOperator, ItsCountsAtTheTrialsEndIgnoreLooksAfterIt) {
+  OperatorProfile p;
+  p.policy = Policy::kTeleoperated;
+  p.reaction_delay_s = 0;
+  const std::vector<RobotView> robots{{"robot_1", Pose2D{3, 3, 0}, {}, true}, {"robot_2", Pose2D{10, 10, 0}, {}, true}};
+  SimulatedOperator stopped(p, {"robot_1", "robot_2"}), ran_on(p, {"robot_1", "robot_2"});
+  for (SimulatedOperator* op : {&stopped, &ran_on})
+    for (int i = 0; i <= 80; ++i) op->decide(view(i * 0.5, robots));  // looks through 40.0 s
+  std::size_t after = 0;
+  for (int i = 81; i <= 200; ++i) after += ran_on.decide(view(i * 0.5, robots)).size();
+  ASSERT_GT(after, 0u) << "the control needs commands after the end";
+  const SimTime end = SimTime::from_seconds(40.0);
+  EXPECT_EQ(ran_on.commands_decided(end), stopped.commands_decided(std::nullopt));
+  EXPECT_EQ(ran_on.activity(end).routes, stopped.activity().routes);
+  EXPECT_EQ(ran_on.activity(end).replans, stopped.activity().replans);
+  // Control: without the end, the commands after it count.
+  EXPECT_EQ(ran_on.commands_decided(std::nullopt), stopped.commands_decided(std::nullopt) + after);
+}
+
+TEST(AsOfHistory, ReadsTheValueOfTheLastRecordAtOrBeforeATime) {
+  AsOfHistory<int> h(0, 3);
+  EXPECT_EQ(h.as_of(SimTime::from_seconds(5.0)), 0) << "nothing recorded: the initial value";
+  h.record(SimTime::from_seconds(1.0), 10);
+  h.record(SimTime::from_seconds(2.0), 20);
+  h.record(SimTime::from_seconds(2.0), 21);  // the same time: replaced
+  EXPECT_EQ(h.as_of(SimTime::from_seconds(0.5)), 0);
+  EXPECT_EQ(h.as_of(SimTime::from_seconds(1.5)), 10);
+  EXPECT_EQ(h.as_of(SimTime::from_seconds(2.0)), 21);
+  h.record(SimTime::from_seconds(3.0), 30);
+  h.record(SimTime::from_seconds(4.0), 40);  // 1.0 s is trimmed
+  EXPECT_EQ(h.as_of(SimTime::from_seconds(1.5)), 21) << "before the oldest kept: the oldest kept";
+  EXPECT_EQ(h.latest(), 40);
+}
+
 template <class T>
 const T* first(const std::vector<OperatorCommand>& cs) {
   for (const auto& c : cs)
