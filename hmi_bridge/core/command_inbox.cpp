@@ -40,20 +40,11 @@ void CommandInbox::status(const std::string& robot_id, const ParticipantKey& pub
   work_.notify_one();
 }
 
-void CommandInbox::learn(KnowledgeUpdate u) {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    knowledge_.push_back(std::move(u));
-  }
-  work_.notify_one();
-}
-
 std::optional<CommandInbox::Round> CommandInbox::next() {
   std::unique_lock<std::mutex> lock(mutex_);
   work_.wait(lock, [&] { return stop_ || has_work(); });
   if (stop_) return std::nullopt;
   Round r;
-  r.knowledge.swap(knowledge_);
   r.statuses.swap(statuses_);
   r.verdicts.swap(verdicts_);
   r.items = intake_.round();
@@ -71,7 +62,7 @@ void CommandInbox::stop() {
 
 std::size_t CommandInbox::waiting() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return knowledge_.size() + statuses_.size() + verdicts_.size() + intake_.waiting();
+  return statuses_.size() + verdicts_.size() + intake_.waiting();
 }
 
 }  // namespace usar::bridge

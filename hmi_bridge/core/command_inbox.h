@@ -8,37 +8,13 @@
 #include <optional>
 #include <string>
 #include <utility>
-#include <variant>
 #include <vector>
 
-#include "common/core/sim_time.h"
 #include "hmi_bridge/core/commands.h"
-#include "hmi_bridge/core/fleet_knowledge.h"
 #include "hmi_bridge/core/operator_intake.h"
 #include "hmi_bridge/core/route_gate.h"
-#include "hmi_bridge/core/victim_registry.h"
 
 namespace usar::bridge {
-
-/// The world's size and robots (rt/usar/world_info).
-struct WorldUpdate {
-  double width = 0.0, height = 0.0;  ///< m
-  std::vector<std::string> robots;
-};
-/// An alert the intervention service retired (its instance disposed).
-struct AlertGone {
-  std::uint64_t id = 0;
-};
-/// A robot's victim candidates of `tick`, received at the bridge's sim time `received`.
-struct CandidateBatch {
-  std::string robot;
-  Tick tick = 0;
-  std::vector<Candidate> candidates;
-  SimTime received{};
-};
-/// What the bridge learns from the fleet and decides commands with (FleetKnowledge, the victim
-/// registry): applied by the command thread, in arrival order, before the round's commands.
-using KnowledgeUpdate = std::variant<WorldUpdate, AlertKnowledge, AlertGone, RobotKnowledge, CandidateBatch>;
 
 /// Everything the threads that deliver samples (Fast DDS's, the WebSocket's) hand to the bridge's
 /// command thread, and nothing else they touch (issue 21, item 7): operator commands (through the
@@ -50,10 +26,9 @@ class CommandInbox {
  public:
   using Clock = std::chrono::steady_clock;
 
-  /// What the command thread takes in one go: knowledge, statuses (they can release held
-  /// forwards), verdicts, then one message of each waiting operator (OperatorIntake::round()).
+  /// What the command thread takes in one go: statuses first (they can release held forwards),
+  /// then verdicts, then one message of each waiting operator (OperatorIntake::round()).
   struct Round {
-    std::vector<KnowledgeUpdate> knowledge;                        ///< in arrival order
     std::vector<std::pair<std::string, ParticipantKey>> statuses;  ///< robot, publisher: new ones only
     std::vector<Reply> verdicts;                                   ///< in arrival order
     std::vector<IntakeItem> items;
@@ -89,8 +64,6 @@ class CommandInbox {
   /// publisher is not the one this robot's previous status came from (a robot's first status, a
   /// restarted controller), so the 10-Hz samples of a running fleet cost one map lookup.
   void status(const std::string& robot_id, const ParticipantKey& publisher);
-  /// Something the fleet told the bridge (never dropped).
-  void learn(KnowledgeUpdate u);
 
   /// Waits for work and takes it; nullopt once stop() was called (what is still queued is dropped).
   std::optional<Round> next();
@@ -101,13 +74,12 @@ class CommandInbox {
   std::size_t waiting() const;
 
  private:
-  bool has_work() const { return !knowledge_.empty() || !statuses_.empty() || !verdicts_.empty() || intake_.has_work(); }
+  bool has_work() const { return !statuses_.empty() || !verdicts_.empty() || intake_.has_work(); }
 
   mutable std::mutex mutex_;  ///< guards the members below; a leaf lock
   std::condition_variable work_;
   OperatorIntake intake_;
   std::vector<Reply> verdicts_;
-  std::vector<KnowledgeUpdate> knowledge_;
   std::vector<std::pair<std::string, ParticipantKey>> statuses_;
   std::map<std::string, ParticipantKey> status_publisher_;  ///< robot -> publisher of its latest queued status
   bool stop_ = false;

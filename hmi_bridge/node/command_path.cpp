@@ -88,13 +88,10 @@ void CommandPath::verdict(const Reply& r) { inbox_.verdict(r); }
 // under the lock and journaled once before any of their actions goes out.
 void CommandPath::run() {
   while (auto round = inbox_.next()) {
-    auto& [knowledge, statuses, verdicts, items, silent] = *round;
+    auto& [statuses, verdicts, items, silent] = *round;
     std::lock_guard<std::mutex> lock(mutex_);
     const auto clock = clock_.now();
     const auto now = Clock::now();
-    // What the fleet said first: the round's commands are decided with it.
-    std::vector<std::vector<std::uint32_t>> found;  // victims changed, per candidate batch
-    for (auto& k : knowledge) learn(k, found);
     GatewayActions actions;
     auto append = [&](GatewayActions a) {
       for (auto& x : a) actions.push_back(std::move(x));
@@ -114,29 +111,8 @@ void CommandPath::run() {
                            << gateway_.routes().held() << " held)";
     }
     gateway_.refused_silently(silent);
-    if (!found.empty()) {
-      // Write-ahead, as for commands (and in the same write as the round's decisions): new victims
-      // the robots found are journaled before anyone sees them, so a kill -9 between the two
-      // cannot make a restart give their ids and revisions to others.
-      journal_changes();
-      for (const auto& ids : found) registry_.publish_changes(ids, knowledge_);
-    }
-    execute(actions, clock);  // its journal write has nothing left to add for the candidates
+    execute(actions, clock);
   }
-}
-
-void CommandPath::learn(KnowledgeUpdate& k, std::vector<std::vector<std::uint32_t>>& found) {
-  std::visit(Overloaded{[&](WorldUpdate& w) {
-                          knowledge_.set_arena(w.width, w.height);
-                          for (const auto& r : w.robots) knowledge_.robot_seen(r);
-                        },
-                        [&](AlertKnowledge& a) { knowledge_.set_alert(std::move(a)); },
-                        [&](AlertGone& g) { knowledge_.forget_alert(g.id); },
-                        [&](RobotKnowledge& r) { knowledge_.set_behaviours(std::move(r)); },
-                        [&](CandidateBatch& c) {
-                          found.push_back(registry_.on_candidates(c.robot, c.tick, std::move(c.candidates), c.received));
-                        }},
-             k);
 }
 
 void CommandPath::refuse_message(const std::string& operator_id) {
@@ -163,19 +139,34 @@ void CommandPath::robot_status(const std::string& robot_id, const ParticipantKey
   inbox_.status(robot_id, publisher);
 }
 
-// What the fleet tells the bridge (DDS threads): queued for the command thread, which decides with it.
 void CommandPath::set_world(double width, double height, const std::vector<std::string>& robots) {
-  inbox_.learn(WorldUpdate{width, height, robots});
+  std::lock_guard<std::mutex> lock(mutex_);
+  knowledge_.set_arena(width, height);
+  for (const auto& r : robots) knowledge_.robot_seen(r);
 }
 
-void CommandPath::set_alert(AlertKnowledge a) { inbox_.learn(std::move(a)); }
+void CommandPath::set_alert(AlertKnowledge a) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  knowledge_.set_alert(std::move(a));
+}
 
-void CommandPath::forget_alert(std::uint64_t id) { inbox_.learn(AlertGone{id}); }
+void CommandPath::forget_alert(std::uint64_t id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  knowledge_.forget_alert(id);
+}
 
-void CommandPath::set_behaviours(RobotKnowledge k) { inbox_.learn(std::move(k)); }
+void CommandPath::set_behaviours(RobotKnowledge k) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  knowledge_.set_behaviours(std::move(k));
+}
 
 void CommandPath::on_candidates(const std::string& robot, Tick tick, std::vector<Candidate> candidates) {
-  inbox_.learn(CandidateBatch{robot, tick, std::move(candidates), clock_.now().time});
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto changed = registry_.on_candidates(robot, tick, std::move(candidates), clock_.now().time);
+  // Write-ahead, as for commands: new victims the robots found are journaled before anyone sees
+  // them, so a kill -9 between the two cannot make a restart give their ids and revisions to others.
+  journal_changes();
+  registry_.publish_changes(changed, knowledge_);
 }
 
 void CommandPath::start_progress(dds::Participant& participant) {

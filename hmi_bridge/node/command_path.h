@@ -31,9 +31,9 @@ namespace usar::bridge {
 /// thread feeds the CommandGateway from it in rounds, one command of each waiting operator per
 /// round, and carries out what it returned (forward to a robot or the intervention service,
 /// publish a victim record, reply, count), journaling each round once before its actions go out.
-/// The threads that deliver commands, verdicts, statuses and fleet knowledge (DDS, WebSocket) only
-/// queue them (CommandInbox): one operator's flood, and the journal's fdatasync, never hold up
-/// another operator's command, a verdict or a status sample on them. It owns what the gateway decides with: the fleet knowledge (alerts, behaviours,
+/// The threads that deliver commands and verdicts (DDS, WebSocket) only queue them: one
+/// operator's flood, and the journal's fdatasync, never hold up another operator's command on
+/// them. It owns what the gateway decides with: the fleet knowledge (alerts, behaviours,
 /// victims) and the victim registry. Thread-safe: the CommandInbox (its own leaf lock) holds what
 /// waits for the command thread (commands, verdicts, status publishers); `mutex_` guards the rest and is held while the actions go out
 /// (so replies leave in the gateway's order); under it only leaf locks are taken (SimClock,
@@ -70,8 +70,7 @@ class CommandPath {
   /// A number for the id of a command the bridge makes itself (ROS 2 and Foxglove panels).
   std::uint64_t next_command_number() { return ++command_counter_; }
 
-  // What the gateway decides with (DDS threads): queued in the CommandInbox, applied by the
-  // command thread before its next round's commands; none of these waits for a round.
+  // What the gateway decides with (DDS threads).
   /// A status sample of `robot_id` written by participant `publisher`: the robot is known and
   /// its controller is that participant (a held forward to it may go now). Queued for the command
   /// thread (CommandInbox::status): never waits for a round.
@@ -99,8 +98,6 @@ class CommandPath {
 
  private:
   void run();  // the command thread
-  // Applies one update (caller holds mutex_); a candidate batch adds the victims it changed to `found`.
-  void learn(KnowledgeUpdate& k, std::vector<std::vector<std::uint32_t>>& found);
   void execute(const GatewayActions& actions, SimClock::Now clock);  // caller holds mutex_
   void forward(const ForwardAction& f);
   void send_reply(const ReplyAction& a, SimClock::Now clock);  // caller holds mutex_

@@ -163,27 +163,6 @@ TEST_F(CommandInboxTest, VerdictsAndCommandsAreQueuedWhileARoundIsBlocked) {
   EXPECT_EQ(header(r[1].items[0]).command_id, "c2");
 }
 
-TEST_F(CommandInboxTest, WhatTheFleetSaysIsQueuedWhileARoundIsBlockedAndComesOutInArrivalOrder) {
-  RoundThread rounds(dut_, journal_);
-  dut_.push(waypoint_clear("c1", "calm"));
-  ASSERT_TRUE(journal_.wait_writing());
-  AlertKnowledge a;
-  a.id = 7;
-  a.robot_id = "robot_1";
-  EXPECT_TRUE(returns_while_blocked([&] { dut_.learn(a); }));
-  EXPECT_TRUE(returns_while_blocked([&] { dut_.learn(CandidateBatch{"robot_1", 12, {}, {}}); }));
-  EXPECT_TRUE(returns_while_blocked([&] { dut_.learn(AlertGone{7}); }));
-  EXPECT_TRUE(journal_.writing()) << "control: the round must still be blocked";
-  journal_.release();
-  ASSERT_TRUE(journal_.wait_written(2));
-  const auto r = rounds.rounds();
-  ASSERT_EQ(r.size(), 2u);
-  ASSERT_EQ(r[1].knowledge.size(), 3u);
-  EXPECT_EQ(std::get<AlertKnowledge>(r[1].knowledge[0]).id, 7u);
-  EXPECT_EQ(std::get<CandidateBatch>(r[1].knowledge[1]).tick, 12u);
-  EXPECT_EQ(std::get<AlertGone>(r[1].knowledge[2]).id, 7u);
-}
-
 TEST_F(CommandInboxTest, AStatusFromTheSamePublisherIsNotQueuedAgainButANewPublisherIs) {
   dut_.status("robot_1", participant(1));
   dut_.status("robot_1", participant(1));  // the running controller's next sample: nothing changes
