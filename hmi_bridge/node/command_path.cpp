@@ -40,7 +40,7 @@ CommandPath::CommandPath(const Profile& profile, dds::Participant& participant, 
       interaction_writer_(participant, dds::topic::kInteractions),
       gateway_(gateway_options(profile)),
       registry_(profile, participant, console),
-      inbox_(intake_options(profile)) {
+      intake_(intake_options(profile)) {
   for (const auto& id : profile.robot_ids()) knowledge_.robot_seen(id);
   // The mission's journal: restored, then republished for consoles (a new writer has no history).
   journal_ = open_bridge_journal(profile, gateway_, registry_.registry());
@@ -56,7 +56,11 @@ CommandPath::CommandPath(const Profile& profile, dds::Participant& participant, 
 }
 
 CommandPath::~CommandPath() {
-  inbox_.stop();
+  {
+    std::lock_guard<std::mutex> lock(intake_mutex_);
+    stop_ = true;
+  }
+  work_.notify_one();
   worker_.join();
 }
 
@@ -75,20 +79,56 @@ void CommandPath::route_matched(Route route, const eprosima::fastdds::dds::Publi
           clock_.now());
 }
 
-void CommandPath::handle(const OperatorCommand& c, std::uint64_t ws_client) { inbox_.push(IntakeItem{c, ws_client, {}}); }
+void CommandPath::handle(const OperatorCommand& c, std::uint64_t ws_client) { push(IntakeItem{c, ws_client, {}}); }
 
 void CommandPath::malformed(const CommandHeader& h, const std::string& why) {
-  inbox_.push(IntakeItem{MalformedCommand{h, why}, 0, {}});
+  push(IntakeItem{MalformedCommand{h, why}, 0, {}});
 }
 
-void CommandPath::verdict(const Reply& r) { inbox_.verdict(r); }
+// The delivering thread's whole share of a command: the rate limit and its operator's queue.
+void CommandPath::push(IntakeItem item) {
+  bool wake = false;
+  {
+    std::lock_guard<std::mutex> lock(intake_mutex_);
+    const bool had_work = intake_.has_work();
+    // A silent refusal only wakes an idle command thread (to count it), not once per refusal.
+    wake = intake_.push(std::move(item), Clock::now()) != OperatorIntake::Outcome::kRefusedSilently || !had_work;
+  }
+  if (wake) work_.notify_one();
+}
 
-// The command thread: each round (CommandInbox::next), the new status publishers and the verdicts
-// that came, then one message of each operator with one waiting (OperatorIntake::round), decided
-// under the lock and journaled once before any of their actions goes out.
+void CommandPath::queue(IntakeItem item) {
+  {
+    std::lock_guard<std::mutex> lock(intake_mutex_);
+    intake_.queue(std::move(item));
+  }
+  work_.notify_one();
+}
+
+void CommandPath::verdict(const Reply& r) {
+  {
+    std::lock_guard<std::mutex> lock(intake_mutex_);
+    verdicts_.push_back(r);
+  }
+  work_.notify_one();
+}
+
+// The command thread: each round, the verdicts that came, then one message of each operator with
+// one waiting (OperatorIntake::round), decided under the lock and journaled once before any of
+// their actions goes out.
 void CommandPath::run() {
-  while (auto round = inbox_.next()) {
-    auto& [statuses, verdicts, items, silent] = *round;
+  for (;;) {
+    std::vector<Reply> verdicts;
+    std::vector<IntakeItem> items;
+    std::map<std::string, std::uint64_t> silent;
+    {
+      std::unique_lock<std::mutex> lock(intake_mutex_);
+      work_.wait(lock, [&] { return stop_ || !verdicts_.empty() || intake_.has_work(); });
+      if (stop_) return;
+      verdicts.swap(verdicts_);
+      items = intake_.round();
+      silent = intake_.take_silent_refusals();
+    }
     std::lock_guard<std::mutex> lock(mutex_);
     const auto clock = clock_.now();
     const auto now = Clock::now();
@@ -96,10 +136,6 @@ void CommandPath::run() {
     auto append = [&](GatewayActions a) {
       for (auto& x : a) actions.push_back(std::move(x));
     };
-    for (const auto& [robot, publisher] : statuses) {
-      knowledge_.robot_seen(robot);
-      append(gateway_.status_from(robot, publisher));
-    }
     for (const Reply& v : verdicts) append(gateway_.verdict(v, now));
     for (const IntakeItem& item : items) {
       const std::size_t held = gateway_.routes().held();
@@ -136,7 +172,9 @@ std::size_t CommandPath::max_command_bytes() const {
 }
 
 void CommandPath::robot_status(const std::string& robot_id, const ParticipantKey& publisher) {
-  inbox_.status(robot_id, publisher);
+  std::lock_guard<std::mutex> lock(mutex_);
+  knowledge_.robot_seen(robot_id);
+  execute(gateway_.status_from(robot_id, publisher), clock_.now());
 }
 
 void CommandPath::set_world(double width, double height, const std::vector<std::string>& robots) {

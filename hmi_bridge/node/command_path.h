@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -15,7 +16,6 @@
 #include "common/dds/endpoint.h"
 #include "hmi_bridge/core/bridge_journal.h"
 #include "hmi_bridge/core/command_gateway.h"
-#include "hmi_bridge/core/command_inbox.h"
 #include "hmi_bridge/core/fleet_knowledge.h"
 #include "hmi_bridge/core/operator_intake.h"
 #include "hmi_bridge/core/periodic_schedule.h"
@@ -34,8 +34,8 @@ namespace usar::bridge {
 /// The threads that deliver commands and verdicts (DDS, WebSocket) only queue them: one
 /// operator's flood, and the journal's fdatasync, never hold up another operator's command on
 /// them. It owns what the gateway decides with: the fleet knowledge (alerts, behaviours,
-/// victims) and the victim registry. Thread-safe: the CommandInbox (its own leaf lock) holds what
-/// waits for the command thread (commands, verdicts, status publishers); `mutex_` guards the rest and is held while the actions go out
+/// victims) and the victim registry. Thread-safe: `intake_mutex_` guards the intake and the
+/// verdicts waiting (a leaf lock); `mutex_` guards the rest and is held while the actions go out
 /// (so replies leave in the gateway's order); under it only leaf locks are taken (SimClock,
 /// ConsoleServer) and no other class of the bridge is called.
 class CommandPath {
@@ -55,7 +55,17 @@ class CommandPath {
   /// silently, so a flood's refused samples are never converted or validated.
   template <class Decode>
   void offer(const std::string& operator_id, Decode&& decode) {
-    inbox_.offer(operator_id, std::forward<Decode>(decode));
+    OperatorIntake::Admission a;
+    {
+      std::lock_guard<std::mutex> lock(intake_mutex_);
+      const bool had_work = intake_.has_work();
+      a = intake_.admit(operator_id, Clock::now());
+      if (a.outcome == OperatorIntake::Outcome::kRefusedSilently) {
+        if (!had_work) work_.notify_one();  // only to count it; not once per refusal
+        return;
+      }
+    }
+    queue(IntakeItem{decode(), 0, std::move(a.refusal)});
   }
   /// A command that did not decode: still exactly one reply (queued as a command).
   void malformed(const CommandHeader& h, const std::string& why);
@@ -72,8 +82,7 @@ class CommandPath {
 
   // What the gateway decides with (DDS threads).
   /// A status sample of `robot_id` written by participant `publisher`: the robot is known and
-  /// its controller is that participant (a held forward to it may go now). Queued for the command
-  /// thread (CommandInbox::status): never waits for a round.
+  /// its controller is that participant (a held forward to it may go now).
   void robot_status(const std::string& robot_id, const ParticipantKey& publisher);
   void set_world(double width, double height, const std::vector<std::string>& robots);
   void set_alert(AlertKnowledge a);
@@ -97,6 +106,8 @@ class CommandPath {
   void publish_counts(const std::vector<InteractionCounter::Snapshot>& counts, SimTime t);
 
  private:
+  void push(IntakeItem item);   // admit, then queue
+  void queue(IntakeItem item);  // an admitted (or refused with a reply) message
   void run();  // the command thread
   void execute(const GatewayActions& actions, SimClock::Now clock);  // caller holds mutex_
   void forward(const ForwardAction& f);
@@ -130,7 +141,11 @@ class CommandPath {
   std::unique_ptr<dds::Writer<usar_msgs::msg::dds_::ModeCommand_PubSubType>> fwd_mode_;
   std::unique_ptr<dds::Writer<usar_msgs::msg::dds_::EmergencyStop_PubSubType>> fwd_estop_;
 
-  CommandInbox inbox_;  ///< what the delivering threads hand the command thread (its own leaf lock)
+  std::mutex intake_mutex_;  ///< guards the four below (a leaf lock, never held while deciding)
+  OperatorIntake intake_;
+  std::vector<Reply> verdicts_;
+  bool stop_ = false;
+  std::condition_variable work_;
   std::thread worker_;  ///< last: starts once everything above exists
 };
 
