@@ -5,8 +5,8 @@
 #      image ./usar image built, on a test DDS domain, non-default ports and project name;
 #   2. a @foxglove/ws-protocol client on the host sees the fleet and sends a waypoint, answered ACCEPTED;
 #   3. cyclone_peer (a second DDS vendor, on the host) reads a status from the containers;
-#   4. a controller container is killed (SIGKILL) and comes back through its restart policy:
-#      the system's controller_offline alert, then its status again, and its restart count;
+#   4. a controller container is frozen (SIGSTOP: the system's controller_offline alert), then
+#      killed (SIGKILL) and comes back through its restart policy: its status again, its restart count;
 #   5. down: the stack stops, no container of the project is left.
 # Each step prints PASS/FAIL and its time; exits non-zero if any failed. With podman the stack
 # runs under podman-compose (see docs/deployment.md for why not docker-compose); with a Docker
@@ -62,10 +62,19 @@ down() {
     usar_engine network rm "$net" >>"$LOGS/down.log" 2>&1 || return 1
   done
 }
+# Each started container's log, with timestamps (`podman-compose logs` names every service of the
+# file and gives up at the first one not started: the optional discovery-server).
+service_logs() {
+  local svc
+  : >"$LOGS/services.log"
+  for svc in "${SERVICES[@]}"; do
+    { echo "==== usar-$svc"; usar_engine logs -t "usar-$svc" 2>&1 || true; } >>"$LOGS/services.log"
+  done
+}
 cleanup() {
   local rc=$?
   if [ "$KEEP" = 0 ] && [ -n "${STACK_UP:-}" ]; then
-    "${COMPOSE[@]}" logs >"$LOGS/services.log" 2>&1 || true
+    service_logs
     down || true
   fi
   echo "[deploy-test] logs in $LOGS"
@@ -143,30 +152,34 @@ else
 fi
 
 # ---- 4. kill a controller container; its restart policy brings it back
-VICTIM_SVC="$(printf '%s\n' "${SERVICES[@]}" | grep -m1 '^robot-')"
+# awk reads all its input: `grep -m1` quits at the first match, and printf's SIGPIPE then ended
+# the script (exit 141 under pipefail, seen once here).
+VICTIM_SVC="$(printf '%s\n' "${SERVICES[@]}" | awk '/^robot-/ && !n++')"
 [ "${#ROBOTS[@]}" -lt 2 ] || VICTIM_SVC="robot-2"
 VICTIM="usar-$VICTIM_SVC"; VICTIM_ROBOT="${VICTIM_SVC/-/_}"
 before="$(usar_engine inspect --format '{{.RestartCount}}' "$VICTIM")"
 # SIGKILL to the container's process from the host, as a crash would: `podman kill` (and
 # `docker kill`) mark the container stopped by the user, and then no restart policy applies.
+# SIGSTOP first, until the controller_offline alert: a restart here can take 0.46 s, less than
+# the 1-s liveliness lease, and then no outage is left for liveliness to see (docs/deployment.md).
 VICTIM_PID="$(usar_engine inspect --format '{{.State.Pid}}' "$VICTIM")"
-if node "$ROOT/docker/deploy_client.cjs" restart "$URL" "$TOKEN" "$VICTIM_ROBOT" "$TIMEOUT" \
-     kill -KILL "$VICTIM_PID" >"$LOGS/restart.log" 2>&1; then
+if node "$ROOT/docker/deploy_client.cjs" restart "$URL" "$TOKEN" "$VICTIM_ROBOT" "$TIMEOUT" "$VICTIM_PID" \
+     >"$LOGS/restart.log" 2>&1; then
   after="$(usar_engine inspect --format '{{.RestartCount}} {{.State.Status}}' "$VICTIM")"
   if [ "${after%% *}" -gt "$before" ]; then
-    pass "kill -9 $VICTIM (pid $VICTIM_PID): controller_offline $(grep -o '^alert after [0-9.]* s' "$LOGS/restart.log" | cut -d' ' -f2-), status again $(grep -o '^back after [0-9.]* s' "$LOGS/restart.log" | cut -d' ' -f2-); restarts $before -> ${after}"
+    pass "kill -STOP, then -9 $VICTIM (pid $VICTIM_PID): controller_offline $(grep -o '^alert after [0-9.]* s' "$LOGS/restart.log" | cut -d' ' -f2-), status again $(grep -o '^back after [0-9.]* s' "$LOGS/restart.log" | cut -d' ' -f2-); restarts $before -> ${after}"
   else
     fail "kill $VICTIM: its status came back but the restart count is still $before ($after)"
   fi
 else
-  fail "kill -9 $VICTIM (pid $VICTIM_PID): $(tail -1 "$LOGS/restart.log")"
+  fail "kill -STOP, then -9 $VICTIM (pid $VICTIM_PID): $(tail -1 "$LOGS/restart.log")"
 fi
 
 # ---- 5. down: nothing of the project is left
 if [ "$KEEP" = 1 ]; then
   info "--keep: the stack stays up (${COMPOSE[*]} down -v to stop it)"
 else
-  "${COMPOSE[@]}" logs >"$LOGS/services.log" 2>&1 || true
+  service_logs
   if down; then
     left="$(usar_engine ps -a --format '{{.Names}}' | grep -c '^usar-' || true)"
     nets="$(usar_engine network ls --format '{{.Name}}' | grep -c "^${PROJECT}_" || true)"

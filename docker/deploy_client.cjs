@@ -4,10 +4,13 @@
 //   node docker/deploy_client.cjs fleet URL TOKEN ROBOTS TIMEOUT_S
 //       sees the whole fleet (a decoded status of every robot in ROBOTS, comma separated) and
 //       sends robot 1 a waypoint that the controller answers ACCEPTED
-//   node docker/deploy_client.cjs restart URL TOKEN ROBOT TIMEOUT_S KILL_COMMAND...
-//       with ROBOT's status flowing, runs KILL_COMMAND (e.g. podman kill usar-robot-2), waits for
-//       the intervention service's controller_offline alert about ROBOT (the death, seen by the
-//       system), then for a status of ROBOT received after it (the restarted container is back)
+//   node docker/deploy_client.cjs restart URL TOKEN ROBOT TIMEOUT_S PID
+//       with ROBOT's status flowing, freezes its controller (SIGSTOP to PID, its process seen from
+//       the host), waits for the intervention service's controller_offline alert about ROBOT (its
+//       liveliness lapsed: seen by the system), then kills it (SIGKILL, as a crash) and waits for
+//       a status of ROBOT received after that (the restart policy brought the container back).
+//       Frozen first because a restart can be faster than the 1-s liveliness lease (0.46 s
+//       measured here): a bare kill then leaves no outage for liveliness to see, by design.
 //
 // Exits 0 when every step held, 1 otherwise, naming the step. NODE_PATH: the build tree's
 // js/node_modules, as for the other JS tests.
@@ -56,34 +59,41 @@ async function fleet(url, token, robots, timeoutMs) {
   console.log(`waypoint ${reply.command_id} for ${robots[0]} answered ACCEPTED (operator '${reply.operator_id}')`);
 }
 
-async function restart(url, token, robot, timeoutMs, killCommand) {
+async function restart(url, token, robot, timeoutMs, pid) {
   const fx = await open(url, token, timeoutMs);
-  let killed = false, offline = null, back = null, last = null;
+  let frozen = false, killed = false, offline = null, back = null, last = null;
   t.subscribe(fx, "rt/usar/status", (m) => {
     if (m.robot_id !== robot) return;
     last = m;
-    if (offline && !back) back = m;
+    if (killed && !back) back = m;
   });
   t.subscribe(fx, "rt/usar/alerts", (a) => {
-    if (killed && !offline && a.robot_id === robot && a.kind === "controller_offline") offline = a;
+    if (frozen && !offline && a.robot_id === robot && a.kind === "controller_offline") offline = a;
   });
   await t.waitFor(`a status of ${robot}`, () => last, timeoutMs);
   const t0 = Date.now();
-  execFileSync(killCommand[0], killCommand.slice(1), { stdio: ["ignore", "ignore", "inherit"] });
+  process.kill(pid, "SIGSTOP");
+  frozen = true;
+  console.log(`frozen: kill -STOP ${pid}`);
+  try {
+    await t.waitFor(`the controller_offline alert about ${robot}`, () => offline, timeoutMs);
+  } finally {
+    process.kill(pid, "SIGKILL");  // never leave it frozen: a frozen container is not restarted
+  }
   killed = true;
-  console.log(`killed: ${killCommand.join(" ")}`);
-  await t.waitFor(`the controller_offline alert about ${robot}`, () => offline, timeoutMs);
-  console.log(`alert after ${((Date.now() - t0) / 1000).toFixed(1)} s: ${offline.message}`);
-  await t.waitFor(`a status of ${robot} after the alert`, () => back, timeoutMs);
-  console.log(`back after ${((Date.now() - t0) / 1000).toFixed(1)} s: ${fmt(back)}`);
+  const t1 = Date.now();
+  console.log(`alert after ${((t1 - t0) / 1000).toFixed(1)} s: ${offline.message}`);
+  console.log(`killed: kill -KILL ${pid}`);
+  await t.waitFor(`a status of ${robot} after the kill`, () => back, timeoutMs);
+  console.log(`back after ${((Date.now() - t1) / 1000).toFixed(1)} s: ${fmt(back)}`);
 }
 
 async function main() {
   const [mode, url, token, robots, timeoutS, ...rest] = process.argv.slice(2);
   const timeoutMs = 1000 * Number(timeoutS || 60);
   if (mode === "fleet" && robots) return fleet(url, token, robots.split(","), timeoutMs);
-  if (mode === "restart" && robots && rest.length) return restart(url, token, robots, timeoutMs, rest);
-  throw new Error("usage: deploy_client.cjs fleet URL TOKEN ROBOTS TIMEOUT_S | restart URL TOKEN ROBOT TIMEOUT_S CMD...");
+  if (mode === "restart" && robots && rest.length === 1) return restart(url, token, robots, timeoutMs, Number(rest[0]));
+  throw new Error("usage: deploy_client.cjs fleet URL TOKEN ROBOTS TIMEOUT_S | restart URL TOKEN ROBOT TIMEOUT_S PID");
 }
 
 main()
