@@ -515,24 +515,23 @@ void SimulatedOperator::act_blending(const OperatorView& v, const RobotView& r, 
   }
   if (!r.waypoints.empty() || !may_guide) return;
   if (v.now - last_new_view_[r.robot_id] >= secs(p_.guide_idle_s) || (p_.guide_searched_out && searched_out(r))) {
-    const auto path = route_to_unsearched(v, r, 2.0);
-    last_guided_[r.robot_id] = v.now;
-    if (path.empty()) return;
-    ++activity_.guidance_routes;
-    send_route(v, r, path, out);
-    guide_pending_[r.robot_id] = v.now;
+    guide(v, r, &SimulatedOperator::route_to_unsearched, out);
     return;
   }
   // Open worlds: the robot the autonomy keeps in searched space is sent to the region no other
   // robot is headed for, judged from the whole searched-area layer.
-  if (p_.guide_open_worlds && open_world() && low_yield(v, r)) {
-    const auto path = route_to_best_region(v, r, 2.0);
-    last_guided_[r.robot_id] = v.now;
-    if (path.empty()) return;
-    ++activity_.guidance_routes;
-    send_route(v, r, path, out);
-    guide_pending_[r.robot_id] = v.now;
-  }
+  if (p_.guide_open_worlds && open_world() && low_yield(v, r))
+    guide(v, r, &SimulatedOperator::route_to_best_region, out);
+}
+
+void SimulatedOperator::guide(const OperatorView& v, const RobotView& r, Planner plan,
+                              std::vector<OperatorCommand>& out) {
+  const auto path = (this->*plan)(v, r, 2.0);
+  last_guided_[r.robot_id] = v.now;
+  if (path.empty()) return;
+  ++activity_.guidance_routes;
+  send_route(v, r, path, out);
+  guide_pending_[r.robot_id] = v.now;
 }
 
 std::vector<OperatorCommand> SimulatedOperator::decide(const OperatorView& v) {

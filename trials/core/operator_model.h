@@ -227,6 +227,11 @@ class SimulatedOperator {
   bool low_yield(const OperatorView& v, const RobotView& r) const;
   void send_route(const OperatorView& v, const RobotView& r, const std::vector<Vec2>& path,
                   std::vector<bridge::OperatorCommand>& out);
+  /// A planner of guidance routes (route_to_unsearched, route_to_best_region).
+  using Planner = std::vector<Vec2> (SimulatedOperator::*)(const OperatorView&, const RobotView&, double) const;
+  /// Blending guidance: plans with `plan` (2 m at least), marks the robot guided now, and sends a
+  /// non-empty route as a guidance route the robot has pending.
+  void guide(const OperatorView& v, const RobotView& r, Planner plan, std::vector<bridge::OperatorCommand>& out);
   Vec2 click(const Vec2& p);
 
   OperatorProfile p_;
