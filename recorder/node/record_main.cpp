@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -14,7 +15,6 @@
 #include <mutex>
 #include <optional>
 #include <nlohmann/json.hpp>
-#include <thread>
 #include <utility>
 
 #include "common/core/log.h"
@@ -49,7 +49,10 @@ class PipeOut {
     s.cdr = *r.cdr;
     emit_locked(stamper_.on_sample(std::move(s)));
     ++counts_[std::string(r.topic)];
-    if (r.clock_ns) std::fflush(stdout);
+    if (r.clock_ns) {
+      std::fflush(stdout);
+      clock_cv_.notify_all();  // the clock moved: a drain to the trial's end may be done
+    }
   }
 
   /// Writes what is held and flushes; returns the samples written per topic.
@@ -68,6 +71,15 @@ class PipeOut {
   std::optional<std::uint64_t> clock_ns() const {
     std::lock_guard<std::mutex> l(m_);
     return stamper_.now();
+  }
+  /// Blocks until the clock has announced `end_ns` (sim ns) or later or the MCAP side is gone
+  /// (true), or until `deadline` (false); woken by each clock sample, not by polling.
+  bool wait_for_clock(std::uint64_t end_ns, std::chrono::steady_clock::time_point deadline) const {
+    std::unique_lock<std::mutex> l(m_);
+    return clock_cv_.wait_until(l, deadline, [&] {
+      const std::optional<std::uint64_t> now = stamper_.now();
+      return failed_ || (now && *now >= end_ns);
+    });
   }
 
  private:
@@ -92,11 +104,13 @@ class PipeOut {
     const std::string bytes = encode(f);
     if (std::fwrite(bytes.data(), 1, bytes.size(), stdout) != bytes.size()) {
       failed_ = true;  // the MCAP side is gone
+      clock_cv_.notify_all();
       node::request_shutdown();
     }
   }
 
   mutable std::mutex m_;
+  mutable std::condition_variable clock_cv_;  ///< a clock sample came, or the pipe failed
   SimStamper stamper_;
   std::map<std::pair<std::string, std::string>, std::uint32_t> channels_;
   std::map<std::string, std::size_t> counts_;
@@ -121,19 +135,12 @@ constexpr std::chrono::seconds kDrainLimit{8};
 void drain_to_trial_end(const PipeOut& out, const std::string& trial_end_file) {
   const std::optional<std::uint64_t> end = trial_end_ns(trial_end_file);
   if (!end) return;
-  const auto deadline = std::chrono::steady_clock::now() + kDrainLimit;
-  for (;;) {
-    const std::optional<std::uint64_t> now = out.clock_ns();
-    if ((now && *now >= *end) || out.failed()) return;
-    if (std::chrono::steady_clock::now() > deadline) {
-      log::warn("record") << "stopped before the trial's end (" << static_cast<double>(*end) / 1e9
-                          << " s sim time): the clock reached "
-                          << (now ? std::to_string(static_cast<double>(*now) / 1e9) + " s" : std::string("nothing"))
-                          << " within " << kDrainLimit.count() << " s";
-      return;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  if (out.wait_for_clock(*end, std::chrono::steady_clock::now() + kDrainLimit)) return;
+  const std::optional<std::uint64_t> now = out.clock_ns();
+  log::warn("record") << "stopped before the trial's end (" << static_cast<double>(*end) / 1e9
+                      << " s sim time): the clock reached "
+                      << (now ? std::to_string(static_cast<double>(*now) / 1e9) + " s" : std::string("nothing"))
+                      << " within " << kDrainLimit.count() << " s";
 }
 
 int record(int argc, char** argv) {
