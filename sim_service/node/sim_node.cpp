@@ -282,6 +282,7 @@ struct SimNode::Impl {
     if (lockstep) wait_for_controllers();
     const auto start = Clock::now();
     const double period = profile.sim.clock.tick_s / profile.sim.clock.speed;
+    const auto tick_wall = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
     auto next = start;
     double rate = 0.0;
     const SimTime max_sim = SimTime::from_seconds(profile.sim.clock.max_duration_s);
@@ -297,7 +298,7 @@ struct SimNode::Impl {
       if (lockstep) {
         live->wait(sim.tick());
       } else {
-        next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
+        next += tick_wall;
         std::unique_lock<std::mutex> lock(inbox_mutex);
         std::vector<int> notes;
         while (!stopping.load() && !node::shutdown_requested() && Clock::now() < next) {
@@ -309,7 +310,11 @@ struct SimNode::Impl {
             lock.lock();
           }
         }
-        if (Clock::now() > next + std::chrono::seconds(1)) next = Clock::now();  // do not sprint to catch up
+        // Late by more than a tick (the loop was not scheduled: a loaded host), continue from now.
+        // Catching up would run ticks back to back: their frames get no answer before the next
+        // step, so sim time passes without commands and the command timeout stops healthy robots
+        // (docs/simulation.md, "Clocks"; measured: safe stops of every robot after 0.4-0.7-s stalls).
+        if (Clock::now() > next + tick_wall) next = Clock::now();
       }
       drain_commands();
       sim.step();

@@ -2,14 +2,18 @@
 // commands stop is safe-stopped within command_timeout_s of sim time and its
 // SimRobotState_ says why (and the DDS deadline lapse is reported first); NaN
 // and out-of-limit commands are refused or clamped and reported; the world is
-// published once, durably, for late joiners.
+// published once, durably, for late joiners; a sim that stalled does not stop robots whose
+// commands answer every tick.
 #include <gtest/gtest.h>
 #include <usar_idl/controlPubSubTypes.h>
 #include <usar_idl/simPubSubTypes.h>
 
+#include <signal.h>
+
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <thread>
 #include <vector>
 
 #include "common/dds/cdr.h"
@@ -133,6 +137,43 @@ TEST_F(SimOverDds, RobotWhoseCommandsStopIsSafeStoppedWithinTheTimeoutAndSaysWhy
   ASSERT_TRUE(wait_until([&] { return !states.last().safe_stopped() && states.last().commanded_linear() == 0.2; },
                          kEventDeadline));
   EXPECT_TRUE(std::string(states.last().stop_reason()).empty());
+  EXPECT_EQ(sim.stop(), 0) << sim.output();
+}
+
+// A sim that was not scheduled for a while (a loaded host: run-queue waits of 0.5-0.7 s were
+// measured here) continues from now: it does not run the missed ticks back to back, whose frames
+// no controller could answer before the next step, so a robot whose commands answer every tick
+// is not safe-stopped for the sim's own stall. Control: the same robot left unanswered is.
+TEST_F(SimOverDds, AStalledSimDoesNotSafeStopARobotWhoseCommandsAnswerEveryTick) {
+  StateLog states(*participant_, "robot_1");
+  dds::Writer<msg::VelocityCommand_PubSubType> commands(*participant_, dds::topic::kCmdVel);
+  Process sim("sim_stall", "usar_sim", {"--profile", "default"});
+  ASSERT_TRUE(wait_until([&] { return !states.all().empty() && commands.matched() > 0; }, kEventDeadline)) << sim.output();
+  // Answers each tick the sim reports, as a controller does, for `ticks` ticks.
+  const auto drive = [&](std::uint64_t ticks) {
+    for (std::uint64_t t = states.last().tick(), until = t + ticks; t < until; t = states.last().tick()) {
+      commands.write(command("robot_1", 0.3, 0.0, t));
+      if (!wait_until([&] { return states.last().tick() > t; }, kEventDeadline)) return false;
+    }
+    return true;
+  };
+  ASSERT_TRUE(drive(10)) << sim.output();
+  ASSERT_TRUE(wait_until([&] { return !states.last().safe_stopped(); }, kEventDeadline)) << sim.output();
+  const std::size_t from = states.all().size();
+  const std::uint64_t stalled_at = states.last().tick();
+  // The stall: 0.6 s, twice the command timeout, and under the 1-s bound past which the sim has
+  // always continued from now.
+  sim.signal(SIGSTOP);
+  std::this_thread::sleep_for(600ms);
+  sim.signal(SIGCONT);
+  ASSERT_TRUE(drive(20)) << sim.output();
+  const auto log = states.all();
+  for (std::size_t i = from; i < log.size(); ++i)
+    EXPECT_FALSE(log[i].state.safe_stopped()) << "tick " << log[i].state.tick() << " (stalled at tick " << stalled_at
+                                              << "): " << log[i].state.stop_reason();
+  // Control: unanswered, the robot is safe-stopped.
+  ASSERT_TRUE(wait_until([&] { return states.last().safe_stopped(); }, kEventDeadline)) << sim.output();
+  EXPECT_NE(std::string(states.last().stop_reason()).find("safe stop: no velocity command for"), std::string::npos);
   EXPECT_EQ(sim.stop(), 0) << sim.output();
 }
 
