@@ -35,6 +35,11 @@ using namespace std::chrono_literals;
 // it is a terminal program, and what it prints (the services' prefixed lines, the culprit's
 // name, "all services stopped cleanly") is what its user reads; the exit code says the rest.
 bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
+std::size_t occurrences(const std::string& s, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = s.find(what); at != std::string::npos; at = s.find(what, at + what.size())) ++n;
+  return n;
+}
 
 const std::string kDomain = "dds.domain=" + std::to_string(testing::test_domain());
 
@@ -170,6 +175,16 @@ class Supervised : public ::testing::Test {
     for (std::size_t i = from; i < all.size(); ++i)
       if (all[i].robot_id() == robot && all[i].safe_stopped() && all[i].stop_reason().rfind("safe stop", 0) == 0) ++n;
     return n;
+  }
+
+  // The safe-stopped samples from index `from` on, one line each (what a failure shows).
+  std::string stop_reasons(std::size_t from) const {
+    const auto all = sim_->get();
+    std::ostringstream out;
+    for (std::size_t i = from; i < all.size(); ++i)
+      if (all[i].safe_stopped())
+        out << all[i].robot_id() << " tick " << all[i].tick() << " (last command tick " << all[i].last_command_tick() << "): " << all[i].stop_reason() << "\n";
+    return out.str();
   }
 
   pid_t pid(const std::string& program, const std::string& robot = {}) const {
@@ -318,7 +333,25 @@ TEST_F(Supervised, AKilledControllerIsRestartedItsRobotSafeStopsAndResumesWithTh
 TEST_F(Supervised, AReSentCommandAfterABridgeCrashGetsItsVerdictReplayedAndTheRobotGotItOnce) {
   start("launch_idem", {});
   testing::All<msg::WaypointCommand_PubSubType> forwarded(*p_, dds::topic::kRobotWaypoints, 64);
-  ASSERT_TRUE(wait_until([&] { return forwarded.matched() > 0; }, testing::kEventDeadline));
+  // The spy's reader having matched the bridge's writer does not mean that writer has matched the
+  // spy: each side matches on its own discovery message, and a volatile forward written in
+  // between reaches robot_2 but not the spy (it once counted 0 forwards of "idem-far"). The event
+  // that proves the writer's side: a forward the spy received. A no-op, robot_2's own waypoint
+  // gain, sent under fresh ids until one reaches the spy.
+  msg::WaypointCommand_ probe;
+  probe.operator_id("launcher-test");
+  probe.robot_id("robot_2");
+  probe.action(msg::WAYPOINT_SET_GAIN);
+  probe.gain(status_->get("robot_2").waypoint_gain());
+  const auto is_probe = [](const msg::WaypointCommand_& w) { return w.command_id().rfind("idem-probe-", 0) == 0; };
+  bool spy_hears = false;
+  const auto probing_ends = std::chrono::steady_clock::now() + testing::kEventDeadline;
+  for (int n = 1; !spy_hears && std::chrono::steady_clock::now() < probing_ends; ++n) {
+    probe.command_id("idem-probe-" + std::to_string(n));
+    waypoints_->write(probe);
+    spy_hears = forwarded.wait_for(is_probe, 1s).has_value();
+  }
+  ASSERT_TRUE(spy_hears) << "no forward of the bridge reached this test's reader\n" << launch_->output();
   const auto waypoint = [](const std::string& id, double x, double y) {
     msg::WaypointCommand_ w;
     w.command_id(id);
@@ -421,8 +454,13 @@ TEST_F(Supervised, AKilledInterventionServiceIsRestarted) {
   pid_t back = -1;
   ASSERT_TRUE(wait_until([&] { return (back = pid("usar_intervention")) > 0 && back != first; },
                          testing::kEventDeadline)) << launch_->output();
+  // Up again, not only started: its start-up line a second time (written once its signal handlers
+  // are in place; stopped before that, it dies of the SIGTERM and the stop is not clean).
+  ASSERT_TRUE(wait_until([&] { return occurrences(launch_->output(), "intervention: 6 recogniser(s) active") >= 2; },
+                         testing::kEventDeadline)) << launch_->output();
   EXPECT_EQ(pid("usar_sim"), sim);
-  EXPECT_EQ(safe_stops("robot_1", from) + safe_stops("robot_2", from) + safe_stops("robot_3", from), 0u);
+  EXPECT_EQ(safe_stops("robot_1", from) + safe_stops("robot_2", from) + safe_stops("robot_3", from), 0u)
+      << stop_reasons(from) << launch_->output();
   stop_cleanly();
 }
 
