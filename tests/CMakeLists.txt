@@ -133,6 +133,15 @@ usar_test(NAME trials_lockstep_sigstop_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/trials/lockstep_sigstop_test.sh ${CMAKE_BINARY_DIR}/bin/usar_trials
           ${CMAKE_BINARY_DIR}/trials_lockstep_sigstop ${trials_domain_e} ${trials_domain_f}
   LABELS dds trials TIMEOUT 400)
+usar_next_domain(trials_domain_g)
+usar_next_domain(trials_domain_h)
+# Lockstep does not depend on the load, measured: one teleoperated trial run twice, the second
+# beside busy loops on every core; the CSVs (and the lockstep digests) must be identical.
+usar_test(NAME trials_lockstep_load_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/trials/lockstep_load_test.sh ${CMAKE_BINARY_DIR}/bin/usar_trials
+          ${CMAKE_BINARY_DIR}/bin/usar_lockstep_diff ${CMAKE_BINARY_DIR}/trials_lockstep_load
+          ${trials_domain_g} ${trials_domain_h}
+  LABELS dds trials TIMEOUT 240)
 # open-defect: a test that shows a known, documented defect or harness race and fails some of
 # the time; `./usar test` leaves these out, `./usar test -L open-defect` runs them (README).
 

@@ -5,7 +5,7 @@
 usar_core_library(trials_core
   SOURCES core/planner.cpp core/operator_model.cpp core/metrics.cpp core/alert_score.cpp core/study.cpp
           core/report.cpp core/trial_layer.cpp core/operator_console.cpp core/sample_schedule.cpp core/study_run.cpp
-          core/trial_system.cpp core/trial_security.cpp core/world_choice.cpp core/alert_report.cpp core/findings.cpp core/wilcoxon.cpp core/sample_stats.cpp core/operator_load.cpp
+          core/trial_system.cpp core/trial_security.cpp core/world_choice.cpp core/alert_report.cpp core/findings.cpp core/wilcoxon.cpp core/sample_stats.cpp core/operator_load.cpp core/view_digest.cpp
   DEPENDS usar_common_core bridge_core sim_core usar_lockstep_core)
 
 add_library(trials_config STATIC config/trials_yaml.cpp)

@@ -33,6 +33,13 @@ const TopicInfo* find_topic(std::string_view name) {
 
 QosRole endpoint_role(const TopicInfo& t, QosRole role, bool lockstep) {
   if (!lockstep) return role;
+  // A liveliness lease is wall time: in lockstep a live writer is silent for as long as the sim
+  // holds a tick (waiting, however long, for a slow peer), so under load a controller's status
+  // writer "lost liveliness" at some ticks of one run and not of another, and the intervention
+  // service raised controller_offline alerts by the machine's load. The lockstep's own rule for a
+  // peer that is gone is its writer unmatched (it left, or its participant's discovery lease ran
+  // out: common/lockstep/peer_wait.h); Fast DDS reports that as a liveliness change too.
+  role.lease_s = 0.0;
   if (t.lockstep.durable) role.durability = Durability::kTransientLocal;
   role.history_depth = std::max(role.history_depth, t.lockstep.history);
   return role;

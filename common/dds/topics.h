@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -43,7 +44,11 @@ namespace lockstep_qos {
 /// Ground truth: the sim starts once its writer matched the recorder (sim.clock.lockstep_truth_readers),
 /// but the recorder's reader may match a moment later; every tick from the first comes from the
 /// history (qos.state.history per robot), so the first row (coverage at 0 s) is the same in every run.
-inline constexpr LockstepQos kTruth{true, 0};
+/// Keep-last depth per robot: the recorder is outside the barrier, so under load its listener
+/// falls behind the sim; with the trial layer's 100 a robot whose samples came 50 ticks behind
+/// the others made WholeTicks take 50 ticks incomplete (truth_ticks_incomplete=50, seen once at
+/// load ~40). The recorder's WholeTicks waits as long as this depth keeps a sample (kTruthLagTicks).
+inline constexpr LockstepQos kTruth{true, 2000};
 /// Map updates: the simulated operator waits for every update a status names (RobotStatus_.map_seq),
 /// also those sent before its reader matched.
 inline constexpr LockstepQos kMapUpdates{true, 0};
@@ -62,8 +67,15 @@ inline constexpr LockstepQos kRegistry{true, 64};
 /// waits at tick 0, when the runner's reader may not have matched the bridge's writer yet (under
 /// DDS Security its handshake with the bridge can end after them): a volatile writer dropped them
 /// and that row counted 0 interactions instead of 1 (security_trials_test, 1 run in ~20). Every
-/// version, from the history.
-inline constexpr LockstepQos kInteractions{true, 64};
+/// version, from the history. The runner is outside the barrier: with 64 kept, a runner whose
+/// listener fell 64 replies behind under load lost versions, and a row then counted an older one
+/// (rows differed, the header's counts did not: c20_w1 teleoperated). One version per reply, so
+/// this depth is more than any trial answers (a 30-min trial: about 1,000 commands).
+inline constexpr LockstepQos kInteractions{true, 20000};
+/// How far (ticks) one robot's ground truth may lag the others' before a reader takes a tick
+/// without it: as deep as the writer's history keeps it, so only a lost sample makes a tick
+/// incomplete, never a late one.
+inline constexpr std::uint64_t kTruthLagTicks = static_cast<std::uint64_t>(kTruth.history);
 }  // namespace lockstep_qos
 
 /// The QoS role an endpoint of topic `t` gets: `role` (the table's, or a replacement), with what

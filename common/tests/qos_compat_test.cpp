@@ -91,10 +91,29 @@ TEST(QosCompatibility, AReplacedRoleKeepsTheStreamsLockstepNeeds) {
   const TopicInfo* truth = find_topic(topic::kTruthRobots);
   ASSERT_NE(truth, nullptr);
   QosRole deep;
-  deep.history_depth = 500;
+  deep.history_depth = 5000;
   const QosRole ls = endpoint_role(*truth, deep, true);
   EXPECT_EQ(ls.durability, Durability::kTransientLocal);
-  EXPECT_EQ(ls.history_depth, 500);
+  EXPECT_EQ(ls.history_depth, 5000) << "a deeper role stays deeper";
+  QosRole shallow;
+  shallow.history_depth = 100;  // the trial layer's qos.state.history
+  EXPECT_EQ(endpoint_role(*truth, shallow, true).history_depth, truth->lockstep.history);
+  EXPECT_EQ(static_cast<std::uint64_t>(truth->lockstep.history), lockstep_qos::kTruthLagTicks)
+      << "a reader waits for a late robot as long as the writer keeps its samples";
+}
+
+// A liveliness lease is wall time, which a lockstep hold stretches: in lockstep no role has one
+// (a peer that is gone is one whose writer is unmatched); in real time the role's lease stands.
+TEST(QosCompatibility, InLockstepNoLivelinessLeaseInRealTimeTheRoles) {
+  QosRole state;
+  state.liveliness = Liveliness::kManualByTopic;
+  state.lease_s = 1.0;
+  const TopicInfo* status = find_topic(topic::kStatus);
+  ASSERT_NE(status, nullptr);
+  EXPECT_DOUBLE_EQ(endpoint_role(*status, state, false).lease_s, 1.0);
+  const QosRole ls = endpoint_role(*status, state, true);
+  EXPECT_DOUBLE_EQ(ls.lease_s, 0.0);
+  EXPECT_EQ(writer_qos(ls, TimeScale{true, 1.0}).liveliness().lease_duration, eprosima::fastrtps::c_TimeInfinite);
 }
 
 // The rules themselves: each incompatibility DDS knows is named.

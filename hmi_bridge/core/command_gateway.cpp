@@ -23,7 +23,7 @@ Reply malformed_reply(const CommandHeader& h, std::string reason) {
 CommandGateway::CommandGateway(const Options& o)
     : options_(o),
       tracker_(o.reply_timeout_s, o.command_ids, o.verdicts_per_operator),
-      counter_(o.joystick_idle_s) {}
+      counter_(o.lockstep ? std::nullopt : std::optional<double>(o.joystick_idle_s)) {}
 
 const std::string& CommandGateway::selected_by(const std::string& operator_id) const {
   auto it = selected_by_operator_.find(operator_id);

@@ -67,7 +67,9 @@ class CommandGateway {
     double reply_timeout_s = 2.0;
     double joystick_idle_s = 0.5;
     ValidationLimits limits;
-    bool lockstep = false;  ///< counts go out with every reply; labels republish the registry's progress
+    /// Counts go out with every reply; labels republish the registry's progress; a joystick
+    /// deflection ends only at its release (no wall-clock idleness: InteractionCounter).
+    bool lockstep = false;
     std::size_t command_ids = 20000;           ///< ids remembered (all operators), oldest forgotten first
     std::size_t verdicts_per_operator = 1000;  ///< of those, each operator's newest answered ids keep their verdict
     /// Hold a forward until its route is up (RouteGate); false: write it at once (the behaviour

@@ -11,7 +11,7 @@ bool InteractionCounter::joystick(const std::string& op, const std::string& robo
                                   Clock::time_point now) {
   StickState& s = sticks_[{op, robot}];
   bool counted = false;
-  if (!released && (!s.deflected || now - s.last > idle_)) {
+  if (!released && (!s.deflected || (idle_ && now - s.last > *idle_))) {
     count(op, robot, "joystick");
     counted = true;
   }

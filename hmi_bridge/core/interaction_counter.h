@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -17,8 +18,13 @@ class InteractionCounter {
  public:
   using Clock = std::chrono::steady_clock;
 
-  explicit InteractionCounter(double joystick_idle_s = 0.5)
-      : idle_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(joystick_idle_s))) {}
+  /// `joystick_idle_s`: a held joystick silent this long (wall s) starts a new deflection; none:
+  /// only a release ends one (lockstep, where wall time says nothing about the operator's time:
+  /// a wall-clock idleness made the counts depend on the machine's load).
+  explicit InteractionCounter(std::optional<double> joystick_idle_s = 0.5) {
+    if (joystick_idle_s)
+      idle_ = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(*joystick_idle_s));
+  }
 
   void count(const std::string& operator_id, const std::string& robot_id, const std::string& kind);
   /// A joystick message; counts when it starts a new deflection. Returns true if counted.
@@ -49,7 +55,7 @@ class InteractionCounter {
     bool deflected = false;
     Clock::time_point last;
   };
-  Clock::duration idle_;
+  std::optional<Clock::duration> idle_;
   std::map<std::tuple<std::string, std::string, std::string>, std::uint64_t> counts_;
   std::map<std::string, std::uint64_t> rejected_;
   std::map<std::pair<std::string, std::string>, StickState> sticks_;

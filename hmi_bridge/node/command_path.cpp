@@ -1,5 +1,6 @@
 #include "hmi_bridge/node/command_path.h"
 
+#include <algorithm>
 #include <map>
 #include <utility>
 #include <variant>
@@ -19,6 +20,10 @@ CommandGateway::Options gateway_options(const Profile& p) {
   o.limits.max_command_bytes = static_cast<std::size_t>(p.hmi.max_command_bytes);
   o.limits.max_waypoints = static_cast<std::size_t>(p.hmi.max_waypoints_per_command);
   o.lockstep = p.sim.clock.mode == sim::ClockMode::kLockstep;
+  // Lockstep: a live controller is waited for as long as the sim waits for it (the operator waits
+  // for the reply that long too); hmi.reply_timeout_s of wall time would, under load, answer a
+  // command "not applied" that the controller then applies a tick or more later than in another run.
+  if (o.lockstep) o.reply_timeout_s = std::max(o.reply_timeout_s, p.sim.clock.lockstep_wedged_s);
   return o;
 }
 

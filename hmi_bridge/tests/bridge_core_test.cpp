@@ -98,6 +98,19 @@ TEST(InteractionCounter, CountsKindsPerRobotAndJoystickDeflectionsNotMessages) {
   EXPECT_EQ(snap[0].rejected, 1u);
 }
 
+// Lockstep: wall time between two messages of one held joystick says only how loaded the machine
+// was, so a deflection ends at its release alone; the control above: with an idleness, it counts.
+TEST(InteractionCounter, WithoutAnIdlenessOnlyAReleaseEndsADeflection) {
+  InteractionCounter c(std::nullopt);
+  const auto t0 = Clock::now();
+  c.joystick("op", "robot_1", false, t0);
+  c.joystick("op", "robot_1", false, t0 + 3s);  // a long wait (a loaded machine): the same deflection
+  EXPECT_EQ(c.count_of("op", "robot_1", "joystick"), 1u);
+  c.joystick("op", "robot_1", true, t0 + 4s);
+  c.joystick("op", "robot_1", false, t0 + 4100ms);
+  EXPECT_EQ(c.count_of("op", "robot_1", "joystick"), 2u) << "a push after the release";
+}
+
 TEST(VictimRegistry, MergesNearbySightingsAndKeepsOperatorLabelsAuthoritative) {
   VictimRegistry r(0.5);
   auto changed = r.on_candidates("robot_1", {{Vec2(5, 5), VictimLabel::kUnknown}, {Vec2(8, 8), VictimLabel::kUnknown}},

@@ -89,6 +89,7 @@ void read_sim_config(MapReader& m, SimConfig& s) {
     c->get("lockstep_truth_readers", s.clock.lockstep_truth_readers, IntRange{0, 1000});
     c->get("lockstep_operators", s.clock.lockstep_operators, IntRange{0, 16});
     c->get("lockstep_operator_every_ticks", s.clock.lockstep_operator_every_ticks, IntRange{1, 600});
+    c->get("lockstep_digest_dir", s.clock.lockstep_digest_dir);
     c->get("physics_substeps", s.clock.physics_substeps, IntRange{1, 100});
     c->get("max_duration_s", s.clock.max_duration_s, Range{0.0, 1e9, "s"});
   }

@@ -32,6 +32,11 @@ struct ClockConfig {
   /// reported tick k ready on rt/usar/lockstep/ready, or after `lockstep_timeout_s` (counted).
   int lockstep_operators = 0;
   int lockstep_operator_every_ticks = 5;
+  /// Lockstep debugging: a folder where each lockstep participant that supports it (the trials'
+  /// simulated operator and runner) writes a per-tick digest of what it decided from
+  /// (`<dir>/<process>.digest`), for usar_lockstep_diff to find where two runs first differ.
+  /// "" (the default): off, nothing is digested.
+  std::string lockstep_digest_dir;
   int physics_substeps = 10;        ///< Bullet steps per tick (docs/simulation.md: why 10)
   double max_duration_s = 0.0;      ///< stop after this much sim time; 0 = run until stopped
 };

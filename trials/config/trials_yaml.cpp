@@ -189,7 +189,9 @@ std::string trial_layer_yaml(const TrialLayer& l, const std::string& extends) {
   // its commands apply at the same tick in every run (docs/trials.md, "Reproducibility").
   y << YAML::Key << "clock" << YAML::Value << YAML::BeginMap << YAML::Key << "lockstep_truth_readers" << YAML::Value
     << 1 << YAML::Key << "lockstep_operators" << YAML::Value << (operators ? 1 : 0) << YAML::Key
-    << "lockstep_operator_every_ticks" << YAML::Value << l.operator_every_ticks << YAML::EndMap;
+    << "lockstep_operator_every_ticks" << YAML::Value << l.operator_every_ticks;
+  if (!l.digest_dir.empty()) y << YAML::Key << "lockstep_digest_dir" << YAML::Value << l.digest_dir;
+  y << YAML::EndMap;
   // The clock (to 3 or 4 processes) and the sim's actuator states (to the intervention
   // service) at 2 Hz instead of 10: the operator decides every 0.5 s, the bridge's console
   // cadences are 2-5 Hz, frames carry the time, and a safe stop is still sent at once.

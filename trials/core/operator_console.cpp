@@ -29,7 +29,13 @@ void OperatorConsole::on_status(RobotStatus s) {
   if (complete_) complete_->on_status(s.robot_id, s.tick, s.map_seq);
 }
 
+// In lockstep the fleet state's online flag is not part of the view: the bridge judges it by its
+// own wall clock (a status older than kStatusTimeout), so under load a robot whose status the sim
+// held back for 2 s of wall time showed offline at some decisions and not in another run (the
+// operator then skipped it). A lockstep view has every robot's status of the tick (a robot whose
+// controller is gone makes the view incomplete, counted), so every robot in it is online.
 void OperatorConsole::on_fleet(const std::string& robot_id, bool online) {
+  if (lockstep_) return;
   auto it = robots_.find(robot_id);
   if (it != robots_.end()) it->second.online = online;
 }

@@ -43,7 +43,9 @@ class OperatorConsole {
   /// The world's public description: the arena (m) and the team.
   void on_world(double width_m, double height_m, std::vector<std::string> robot_ids);
   void on_status(RobotStatus s);
-  /// The bridge's fleet state for one robot; robots without a status yet are skipped.
+  /// The bridge's fleet state for one robot; robots without a status yet are skipped. Real time
+  /// only: in lockstep a robot is online when its status of the decision tick is here (the view
+  /// is complete), not by the bridge's wall clock.
   void on_fleet(const std::string& robot_id, bool online);
   /// An alert record numbered `sequence` by its writer; a resolved alert leaves the view.
   void on_alert(std::uint64_t sequence, const AlertView& alert, bool resolved);

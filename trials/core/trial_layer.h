@@ -21,6 +21,9 @@ struct TrialLayer {
   /// DDS Security: the trials kit's folder (absolute; each process names its identity), or
   /// empty: security off (docs/trials.md, "Secure trials").
   std::string security_dir;
+  /// Lockstep debugging (usar_trials --digest): the folder for the processes' per-tick digests
+  /// (sim.clock.lockstep_digest_dir, absolute), or empty: off.
+  std::string digest_dir;
 };
 
 /// The layer of trial `t` on DDS domain `domain`; `operator_every_ticks` is the

@@ -6,6 +6,7 @@
 
 #include "common/core/log.h"
 #include "system/node/node_main.h"
+#include "trials/core/view_digest.h"
 
 namespace usar::trials {
 
@@ -39,6 +40,11 @@ OperatorNode::OperatorNode(const Profile& profile, OperatorProfile op)
       timer_(op_.decision_period_s),
       rounds_(static_cast<Tick>(profile.sim.clock.lockstep_operator_every_ticks), profile.sim.clock.lockstep_timeout_s,
               profile.sim.clock.lockstep_wedged_s) {
+  if (lockstep_ && !profile.sim.clock.lockstep_digest_dir.empty()) {
+    const std::string file = profile.sim.clock.lockstep_digest_dir + "/operator.digest";
+    digest_.open(file, "operator");
+    log::info("operator") << "lockstep digest of every decision to " << file;
+  }
   const Tick every = static_cast<Tick>(profile.sim.clock.lockstep_operator_every_ticks);
   if (lockstep_ && lockstep_period_differs(every, tick_s_, op_.decision_period_s))
     log::warn("operator") << "lockstep: the sim waits for the operator every " << every << " ticks ("
@@ -129,7 +135,11 @@ bool OperatorNode::decide_tick(std::unique_lock<std::mutex>& lock) {
                           << " incomplete view(s)): this run is not reproducible decision for decision";
   OperatorView v = inputs_.console().view(op_.grid_cell_m, model_->attended());
   v.now = tick_start(rounds_.tick(), tick_s_);
-  send_in_order(lock, model_->decide(v));
+  digest_view(digest_, rounds_.tick(), v, model_->attended());
+  const auto commands = model_->decide(v);
+  digest_commands(digest_, rounds_.tick(), commands);
+  digest_.flush();
+  send_in_order(lock, commands);
   inputs_.console().clear_replies();
   return true;
 }

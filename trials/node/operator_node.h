@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/dds/participant.h"
+#include "common/lockstep/tick_digest.h"
 #include "common/lockstep/node/ready_topic.h"
 #include "system/profile/profile.h"
 #include "trials/core/operator_model.h"
@@ -64,6 +65,7 @@ class OperatorNode {
   std::unique_ptr<SimulatedOperator> model_;
   DecisionTimer timer_;
   LockstepRounds rounds_;
+  lockstep::DigestLog digest_;  ///< lockstep debugging (sim.clock.lockstep_digest_dir); off by default
   std::atomic<bool> stopping_{false};
 };
 

@@ -74,6 +74,7 @@ StudyRunner::StudyRunner(const StudyOptions& options) : options_(options) {
   unsetenv("USAR_DOMAIN");
   settings_.keep_logs = options.keep_logs;
   settings_.record = options.record;
+  settings_.digest = options.digest;
   settings_.bin = fs::read_symlink("/proc/self/exe").parent_path();
   if (study.operator_file.empty()) study.operator_file = (fs::path(options.config_dir) / "operator.yaml").string();
   study.operator_file = fs::absolute(study.operator_file).string();

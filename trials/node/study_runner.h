@@ -26,6 +26,7 @@ struct StudyOptions {
   bool report_only = false;      ///< rewrite tables, plots and report from out/trials/*.csv
   bool keep_logs = false;
   bool record = false;           ///< record each trial to MCAP (out/trials/<trial>.mcap)
+  bool digest = false;           ///< lockstep digests of each trial to out/digests/<trial>/ (usar_lockstep_diff)
   bool secure = false;           ///< DDS Security for every trial (docs/trials.md, "Secure trials")
   std::string command;           ///< the command line, for the report
 };

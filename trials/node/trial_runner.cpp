@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "common/dds/convert.h"
+#include "common/dds/topics.h"
 #include "sim_service/config/world_yaml.h"
 #include "trials/config/trials_yaml.h"
 #include "trials/core/study_run.h"
@@ -126,9 +127,15 @@ void TrialRunner::prepare() {
   fs::create_directories(dir_);
   // What this trial sets over the study's profile, as a profile layer every process loads.
   layer_file_ = fs::absolute(dir_ / "trial.yaml").string();
-  write_trial_layer(trial_layer(t, domain_, settings_.operator_every_ticks, settings_.security_dir),
-                    fs::absolute(resolve_profile_path(settings_.study.profile)).string(), layer_file_);
+  TrialLayer layer = trial_layer(t, domain_, settings_.operator_every_ticks, settings_.security_dir);
+  if (settings_.digest) {
+    const fs::path digests = fs::absolute(settings_.out / "digests" / t.id);
+    fs::create_directories(digests);
+    layer.digest_dir = digests.string();
+  }
+  write_trial_layer(layer, fs::absolute(resolve_profile_path(settings_.study.profile)).string(), layer_file_);
   profile_.emplace(load_profile(layer_file_));
+  if (!layer.digest_dir.empty()) digest_.open((fs::path(layer.digest_dir) / "runner.digest").string(), "runner");
   if (!settings_.security_dir.empty()) {
     // Each process of the trial with its own identity; the runner's reads ground truth.
     identities_ = trial_identities(settings_.controller_grants, profile_->robot_ids());
@@ -145,7 +152,9 @@ void TrialRunner::prepare() {
   schedule_.emplace(SampleSchedule::Params{tick_s_, settings_.study.duration_s, settings_.study.sample_period_s,
                                            settings_.study.halting_coverage(t.level)});
   // Whole ticks, in tick order, whatever order the samples come in.
-  truth_ticks_.emplace(profile_->robot_ids().size(), 1);
+  // A robot's ticks may come late (its listener behind the others' under load), lost only once
+  // the sim's writer kept kTruthLagTicks newer ones: waited for that long.
+  truth_ticks_.emplace(profile_->robot_ids().size(), 1, dds::lockstep_qos::kTruthLagTicks);
   // USAR_TRIALS_TRUTH_DUMP=1: every truth sample to <trial logs>/truth.txt (to compare runs).
   if (std::getenv("USAR_TRIALS_TRUTH_DUMP")) truth_dump_.reset(std::fopen((dir_ / "truth.txt").c_str(), "w"));
 }
@@ -206,6 +215,9 @@ void TrialRunner::on_truth(const msg::GroundTruthRobot_& g) {
         std::fprintf(truth_dump_.get(), "%llu %s %.17g %.17g %.17g\n", static_cast<unsigned long long>(k),
                      o.robot_id.c_str(), o.pose.x, o.pose.y, o.pose.theta);
       recorder_->on_robot_tick(o.robot_id, o.pose, o.commanded_linear, tick_s_);
+      if (digest_.on())
+        digest_.record(k, "truth:" + o.robot_id,
+                       lockstep::Digest().add(o.pose.x).add(o.pose.y).add(o.pose.theta).add(o.commanded_linear).value());
     }
     close_tick(k);
     if (finished_) break;
@@ -235,7 +247,12 @@ void TrialRunner::on_registry(const msg::VictimRecord_& v) {
   RegistryEntry e;
   e.position = r.position;
   e.label = r.label;
-  registry_.add(r.victim_id, tick_at(dds::decided_at(v), tick_s_), e);
+  const Tick decided = tick_at(dds::decided_at(v), tick_s_);
+  registry_.add(r.victim_id, decided, e);
+  if (digest_.on())
+    digest_.record(decided, "registry",
+                   lockstep::Digest().add(r.victim_id).add(static_cast<int>(r.label)).add(r.position.x()).add(r.position.y()).value(),
+                   std::to_string(r.victim_id) + ":" + std::to_string(static_cast<int>(r.label)));
 }
 
 void TrialRunner::on_interactions(const msg::InteractionCounts_& c) {
@@ -243,6 +260,13 @@ void TrialRunner::on_interactions(const msg::InteractionCounts_& c) {
   for (const auto& k : c.counts()) by_kind[k.kind()] += k.count();
   std::lock_guard<std::mutex> lock(mutex_);
   interactions_.add(tick_at(dds::from_msg(c.stamp()), tick_s_), c.total(), by_kind);
+  if (digest_.on()) {
+    lockstep::Digest d;
+    d.add(c.operator_id()).add(c.total());
+    for (const auto& [kind, n] : by_kind) d.add(kind).add(n);
+    digest_.record(tick_at(dds::from_msg(c.stamp()), tick_s_), "interactions", d.value(),
+                   c.operator_id() + " total " + std::to_string(c.total()));
+  }
   recorder_->set_interactions(c.total(), std::move(by_kind));
 }
 

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "common/dds/endpoint.h"
+#include "common/lockstep/tick_digest.h"
 #include "common/lockstep/whole_ticks.h"
 #include "sim_service/core/world.h"
 #include "system/profile/profile.h"
@@ -37,6 +38,7 @@ struct TrialSettings {
   std::filesystem::path bin;     ///< where the system's programs are
   bool keep_logs = false;        ///< keep the logs of trials that ran (failed trials keep theirs anyway)
   bool record = false;           ///< record the trial to MCAP (usar_record) beside its CSV
+  bool digest = false;           ///< lockstep digests of each trial to out/digests/<trial>/ (usar_lockstep_diff)
   int operator_every_ticks = 5;  ///< the operator profile's decision period, ticks
   /// DDS Security (usar_trials --secure): the trials kit's folder, or empty (plain).
   std::string security_dir;
@@ -130,6 +132,9 @@ class TrialRunner {
   Tick newest_tick_ = 0;   // the newest truth tick that arrived
   std::chrono::steady_clock::time_point newest_tick_at_;  // when it arrived (wall)
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> truth_dump_{nullptr, &std::fclose};
+  /// usar_trials --digest: ground truth of each whole tick (the commands the sim applied and the
+  /// poses), every registry version and interaction count at its tick (under mutex_).
+  lockstep::DigestLog digest_;
 
   std::optional<TrialIdentities> identities_;  // under DDS Security
   std::unique_ptr<dds::Participant> participant_;

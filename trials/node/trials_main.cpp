@@ -3,7 +3,7 @@
 // aggregate tables, SVG plots and a one-page report.
 //
 //   usar_trials [--study thesis|ours|quick|fleet_sweep|robustness|robustness_noise|FILE] [--out DIR] [--parallel N]
-//               [--domain-base N] [--report-only] [--keep-logs] [--record] [--secure]
+//               [--domain-base N] [--report-only] [--keep-logs] [--record] [--digest] [--secure]
 //
 // Each trial is the real system on its own DDS domain, in lockstep: usar_sim
 // (the trial's world file), one usar_controller hosting every robot,
@@ -54,6 +54,10 @@ int main(int argc, char** argv) {
         .flag("--report-only", "rewrite the tables, plots and report from DIR/trials/*.csv", o.report_only)
         .flag("--keep-logs", "keep every trial's logs (failed trials keep theirs anyway)", o.keep_logs)
         .flag("--record", "record every trial's DDS samples to DIR/trials/<trial>.mcap (docs/recording.md)", o.record)
+        .flag("--digest",
+              "lockstep digests of what each trial's operator and runner decided from, tick by tick, to "
+              "DIR/digests/<trial>/ (compare two runs with usar_lockstep_diff; docs/trials.md)",
+              o.digest)
         .flag("--secure",
               "DDS Security for every trial: each process its own identity, made in DIR/security (or the study "
               "profile's dds.security.dir) by system/security/usar-security trials-kit (docs/trials.md)",

@@ -67,6 +67,26 @@ TEST(OperatorConsole, ViewListsRobotsInTheWorldsOrderOpenAlertsVictimsAndTheAtte
   EXPECT_TRUE(v.obstacles.empty()) << "no map yet";
 }
 
+// The bridge judges online by its wall clock; in lockstep that made a decision depend on the
+// machine's load (a robot shown offline in one run, not in the other), so a lockstep view takes
+// every robot with its status of the tick as online. The control: in real time the flag counts.
+TEST(OperatorConsole, InLockstepTheFleetStatesWallClockOnlineFlagIsNotPartOfTheView) {
+  OperatorConsole lockstep(OperatorConsole::Lockstep{5, 2});
+  OperatorConsole realtime;
+  for (OperatorConsole* c : {&lockstep, &realtime}) {
+    c->on_world(20.0, 20.0, {"r1", "r2"});
+    c->on_status(status("r1", 5, 0));
+    c->on_status(status("r2", 5, 0));
+    c->on_fleet("r2", false);
+  }
+  const OperatorView l = lockstep.view(0.2, "");
+  ASSERT_EQ(l.robots.size(), 2u);
+  EXPECT_TRUE(l.robots[1].online) << "its status of the tick is here";
+  const OperatorView r = realtime.view(0.2, "");
+  ASSERT_EQ(r.robots.size(), 2u);
+  EXPECT_FALSE(r.robots[1].online) << "real time: the bridge's fleet state says so";
+}
+
 TEST(OperatorConsole, ObstaclesAreTheCentresOfTheMapsGreyAndBlackCells) {
   OperatorConsole dut_;
   dut_.on_world(2.0, 2.0, {"r1"});
