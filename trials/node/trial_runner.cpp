@@ -155,8 +155,6 @@ void TrialRunner::prepare() {
   // A robot's ticks may come late (its listener behind the others' under load), lost only once
   // the sim's writer kept kTruthLagTicks newer ones: waited for that long.
   truth_ticks_.emplace(profile_->robot_ids().size(), 1, dds::lockstep_qos::kTruthLagTicks);
-  // USAR_TRIALS_TRUTH_DUMP=1: every truth sample to <trial logs>/truth.txt (to compare runs).
-  if (std::getenv("USAR_TRIALS_TRUTH_DUMP")) truth_dump_.reset(std::fopen((dir_ / "truth.txt").c_str(), "w"));
 }
 
 void TrialRunner::open_readers() {
@@ -211,9 +209,6 @@ void TrialRunner::on_truth(const msg::GroundTruthRobot_& g) {
   for (const auto& [k, obs] :
        truth_ticks_->add(g.tick(), g.robot_id(), {g.robot_id(), dds::from_msg(g.pose()), g.commanded_linear()})) {
     for (const TruthObservation& o : obs) {
-      if (truth_dump_)
-        std::fprintf(truth_dump_.get(), "%llu %s %.17g %.17g %.17g\n", static_cast<unsigned long long>(k),
-                     o.robot_id.c_str(), o.pose.x, o.pose.y, o.pose.theta);
       recorder_->on_robot_tick(o.robot_id, o.pose, o.commanded_linear, tick_s_);
       if (digest_.on())
         digest_.record(k, "truth:" + o.robot_id,

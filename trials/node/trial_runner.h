@@ -7,7 +7,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -131,7 +130,6 @@ class TrialRunner {
   Tick end_tick_ = 0;      // the truth tick the trial finished at
   Tick newest_tick_ = 0;   // the newest truth tick that arrived
   std::chrono::steady_clock::time_point newest_tick_at_;  // when it arrived (wall)
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> truth_dump_{nullptr, &std::fclose};
   /// usar_trials --digest: ground truth of each whole tick (the commands the sim applied and the
   /// poses), every registry version and interaction count at its tick (under mutex_).
   lockstep::DigestLog digest_;
