@@ -52,7 +52,9 @@ void RegistryPublisher::publish_victim(std::uint32_t id, FleetKnowledge& knowled
 }
 
 void RegistryPublisher::publish_progress(bool again) {
-  if (progress_) progress_->publish(order_->released_through(), sequence_, again);
+  // Nothing is decided before every robot reported its first candidates: no progress yet (a
+  // "through 0" then would let a reader take tick 0 as decided).
+  if (progress_ && order_->released_any()) progress_->publish(order_->released_through(), sequence_, again);
 }
 
 SimTime RegistryPublisher::decision_time(SimTime now) const {

@@ -29,6 +29,23 @@ TEST(TickOrdered, ReleasesInTickThenRobotOrderOnceEveryRobotHasReported) {
   EXPECT_EQ(o.stale_releases(), 1u) << "released because they were old, not because robot_2 reported";
 }
 
+// Tick 0 is a tick like any other: nothing of it goes before every robot reported (the control:
+// once they have, it goes, in robot order), and nothing counts as released before.
+TEST(TickOrdered, TickZeroWaitsForEveryRobotToo) {
+  TickOrdered<int> o({"robot_1", "robot_2"}, 5);
+  o.add("robot_2", 0, 20);
+  EXPECT_TRUE(o.release().empty()) << "robot_1 may still send tick 0";
+  EXPECT_FALSE(o.released_any());
+  o.add("robot_1", 0, 10);
+  const auto r = o.release();
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r[0].robot, "robot_1");
+  EXPECT_EQ(r[1].robot, "robot_2");
+  EXPECT_TRUE(o.released_any());
+  EXPECT_EQ(o.released_through(), 0u);
+  EXPECT_EQ(o.stale_releases(), 0u);
+}
+
 TEST(TickOrdered, ReportsHowFarEverythingHasBeenReleased) {
   TickOrdered<int> o({"robot_1", "robot_2"});
   o.add("robot_1", 2, 0);
