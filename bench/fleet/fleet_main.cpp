@@ -691,6 +691,11 @@ int main(int argc, char** argv) {
                       {"bytes_per_s", static_cast<double>(ws.bytes - ws_at_measure[2]) / wall}};
     std::uint64_t rss_end = 0, rss_peak = 0;
     double cpu_total = 0;
+    // Sim seconds the window covered: the passive reader's clock figure, else the sim's own (a
+    // starved run may deliver no clock sample to the bench). CPU seconds per sim second are what
+    // the machine's load changes least (the load slows the sim, and the work per tick stays).
+    const double sim_s = (rtf > 0 ? rtf : sim_rtf) * wall;
+    const auto per_sim_s = [&](double cpu_s) { return sim_s > 0 ? cpu_s / sim_s : 0.0; };
     nlohmann::json jp = nlohmann::json::array();
     for (const auto& [name, p] : procs) {
       const double cpu = 100.0 * (p.cpu1 - p.cpu0) / wall;
@@ -701,20 +706,29 @@ int main(int argc, char** argv) {
       for (const auto& [tn, t1] : p.threads1) {
         const auto it = p.threads0.find(tn);
         const std::uint64_t t0 = it == p.threads0.end() ? 0 : it->second;
-        threads.emplace_back(100.0 * static_cast<double>(t1 - t0) / static_cast<double>(hz) / wall, tn);
+        threads.emplace_back(static_cast<double>(t1 - t0) / static_cast<double>(hz), tn);  // CPU s
       }
       std::sort(threads.rbegin(), threads.rend());
-      nlohmann::json jth = nlohmann::json::array();
-      for (std::size_t i = 0; i < std::min<std::size_t>(3, threads.size()); ++i)
-        jth.push_back({{"thread", threads[i].second}, {"cpu_percent", threads[i].first}});
+      nlohmann::json jth = nlohmann::json::array(), jall = nlohmann::json::array();
+      for (std::size_t i = 0; i < threads.size(); ++i) {
+        const nlohmann::json t = {{"thread", threads[i].second},
+                                  {"cpu_percent", 100.0 * threads[i].first / wall},
+                                  {"cpu_s_per_sim_s", per_sim_s(threads[i].first)}};
+        if (i < 3) jth.push_back(t);
+        if (threads[i].first > 0) jall.push_back(t);
+      }
       jp.push_back({{"name", name},
                     {"cpu_percent", cpu},
+                    {"cpu_s_per_sim_s", per_sim_s(p.cpu1 - p.cpu0)},
                     {"rss_peak_bytes", p.hwm},
                     {"rss_end_bytes", p.rss},
                     {"restarts", p.restarts},
-                    {"top_threads", jth}});
+                    {"top_threads", jth},
+                    {"threads", jall}});
     }
     j["processes"] = jp;
+    j["sim_seconds_measured"] = sim_s;
+    j["cpu_s_per_sim_s_total"] = per_sim_s(cpu_total * wall / 100.0);
     j["cpu_percent_total"] = cpu_total;
     j["rss_end_bytes_total"] = rss_end;
     j["rss_peak_bytes_total"] = rss_peak;
@@ -724,7 +738,8 @@ int main(int argc, char** argv) {
     // The table.
     std::printf("fleet: %d robots, %d controller processes, start-up %.0f s, warm-up %.0f s, measured %.1f s\n",
                 plan.robots, plan.controller_processes, startup_s, warmup, wall);
-    std::printf("  %-34s %7s %10s %10s  %s\n", "process", "CPU %", "peak MiB", "end MiB", "busiest threads (CPU %)");
+    std::printf("  %-34s %7s %9s %10s %10s  %s\n", "process", "CPU %", "CPU-s/sim-s", "peak MiB", "end MiB",
+                "busiest threads (CPU %)");
     for (const auto& p : jp) {
       std::string th;
       for (const auto& t : p["top_threads"]) {
@@ -733,10 +748,12 @@ int main(int argc, char** argv) {
                       t["cpu_percent"].get<double>());
         th += s;
       }
-      std::printf("  %-34s %7.1f %10s %10s  %s\n", p["name"].get<std::string>().c_str(), p["cpu_percent"].get<double>(),
-                  mib(p["rss_peak_bytes"]).c_str(), mib(p["rss_end_bytes"]).c_str(), th.c_str());
+      std::printf("  %-34s %7.1f %9.3f %10s %10s  %s\n", p["name"].get<std::string>().c_str(),
+                  p["cpu_percent"].get<double>(), p["cpu_s_per_sim_s"].get<double>(), mib(p["rss_peak_bytes"]).c_str(),
+                  mib(p["rss_end_bytes"]).c_str(), th.c_str());
     }
-    std::printf("  %-34s %7.1f %10s %10s\n", "total", cpu_total, mib(rss_peak).c_str(), mib(rss_end).c_str());
+    std::printf("  %-34s %7.1f %9.3f %10s %10s  (over %.1f sim s)\n", "total", cpu_total,
+                j["cpu_s_per_sim_s_total"].get<double>(), mib(rss_peak).c_str(), mib(rss_end).c_str(), sim_s);
     std::printf("  %-34s %7.1f  (this bench: the passive reader and the WebSocket client, not in the total)\n", "fleet bench",
                 j["bench_cpu_percent"].get<double>());
     std::printf("  robots commanded: %zu of %d\n", commanded, plan.robots);
