@@ -23,6 +23,7 @@ usar_core_library(controller_core
     core/controller.cpp
     core/publish_schedule.cpp
     core/frame_watch.cpp
+    core/sim_pace.cpp
     core/held_replies.cpp
   DEPENDS usar_common_core)
 

@@ -16,4 +16,9 @@ if(BUILD_TESTING)
   usar_test(NAME fleet_bench_smoke
             COMMAND ${CMAKE_COMMAND} -DFLEET=$<TARGET_FILE:fleet> -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/fleet_smoke.cmake
             DDS TIMEOUT 240 LABELS bench-smoke)
+  # `./usar bench fleet --help` never builds (tests/usar_help.cmake).
+  usar_test(NAME usar_bench_help_test
+            COMMAND ${CMAKE_COMMAND} -DUSAR=${CMAKE_SOURCE_DIR}/usar -DBUILD=${CMAKE_BINARY_DIR}
+                    -DWORK=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/usar_help.cmake
+            TIMEOUT 60)
 endif()

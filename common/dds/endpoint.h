@@ -179,7 +179,8 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
       filtered_ = p.key_filtered_topic(topic, opts_.keys);
       desc = filtered_;
     }
-    const QosRole role = p.endpoint_role(topic_name, opts_.role);
+    // The deadline only where a missed one is acted on (reader_role: its cost grows with the robots).
+    const QosRole role = reader_role(p.endpoint_role(topic_name, opts_.role), static_cast<bool>(opts_.on_deadline_missed));
     auto qos = reader_qos(role, p.time_scale());
     with_memory_policy(qos, PubSubT().m_typeSize);
     subscriber_ = p.subscriber(opts_.partitions);

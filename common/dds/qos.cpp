@@ -103,6 +103,11 @@ fdds::DataWriterQos writer_qos(const QosRole& role, const TimeScale& scale, cons
   return q;
 }
 
+QosRole reader_role(QosRole role, bool watches_deadline) {
+  if (!watches_deadline) role.deadline_s = 0.0;
+  return role;
+}
+
 fdds::DataReaderQos reader_qos(const QosRole& role, const TimeScale& scale) {
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
   apply_common(q, role, scale);

@@ -22,6 +22,14 @@ eprosima::fastdds::dds::DataWriterQos writer_qos(const QosRole& role, const Time
 /// Reader QoS for a role; compatible with writer_qos() of the same role.
 eprosima::fastdds::dds::DataReaderQos reader_qos(const QosRole& role, const TimeScale& scale);
 
+/// The role a reader requests: `role`, and its deadline only if the reader acts on a missed one
+/// (`watches_deadline`: the controllers' sensor reader, the sim's command reader). A keyed
+/// reader with a deadline scans all its instances for the next one at every sample and every
+/// missed deadline (Fast DDS 2.9.1, DataReaderHistory::get_next_deadline): O(robots) per
+/// sample, O(robots^2) per tick for a reader of the whole fleet. Without one it still matches
+/// every writer (an infinite requested period accepts any offered).
+QosRole reader_role(QosRole role, bool watches_deadline);
+
 /// Why a reader with QoS `r` would not match a writer with QoS `w` by the DDS request-offered
 /// rules: reliability and durability (the writer's at least the reader's), deadline (the
 /// writer's period at most the reader's), liveliness (kind at least, lease at most the

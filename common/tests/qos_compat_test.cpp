@@ -44,6 +44,9 @@ TEST(QosCompatibility, EveryTopicsWriterAndReaderMatchInBothClockModes) {
         const fdds::DataWriterQos w = writer_qos(role, scale, hb);
         const fdds::DataReaderQos r = reader_qos(role, scale);
         EXPECT_EQ(incompatibility(w, r), "") << t.name << ", " << set << ", " << mode_name(scale);
+        // A reader that does not act on a missed deadline requests none (reader_role) and matches too.
+        EXPECT_EQ(incompatibility(w, reader_qos(reader_role(role, false), scale)), "")
+            << t.name << " (reader without a deadline), " << set << ", " << mode_name(scale);
         // Fast DDS refuses an endpoint whose history is deeper than its per-instance limit.
         EXPECT_GE(w.resource_limits().max_samples_per_instance, w.history().depth) << t.name;
         EXPECT_GE(r.resource_limits().max_samples_per_instance, r.history().depth) << t.name;
@@ -84,6 +87,31 @@ TEST(QosCompatibility, LockstepStreamsAreDurableWithTheirHistoryAtBothEndsOnlyIn
   ASSERT_NE(candidates, nullptr);
   EXPECT_TRUE(candidates->lockstep.durable);
   EXPECT_EQ(candidates->lockstep.history, 32) << "the bridge builds the registry from every batch";
+}
+
+// Only a reader that acts on a missed deadline requests one: the others (the intervention
+// service's and the bridge's readers of every robot's frames and commands) are spared Fast DDS's
+// per-sample scan of every instance; everything else of the role is kept.
+TEST(QosCompatibility, OnlyAReaderThatWatchesTheDeadlineRequestsIt) {
+  const QosRoles roles;
+  const TimeScale rt{false, 1.0};
+  for (const QosRole& role : {roles.sensor, roles.command}) {
+    ASSERT_GT(role.deadline_s, 0.0) << "the sensor and command roles have deadlines (config/base.yaml)";
+    const QosRole watched = reader_role(role, true);
+    EXPECT_EQ(watched.deadline_s, role.deadline_s);
+    EXPECT_EQ(reader_qos(watched, rt).deadline().period, reader_qos(role, rt).deadline().period);
+    const QosRole unwatched = reader_role(role, false);
+    EXPECT_EQ(unwatched.deadline_s, 0.0);
+    EXPECT_EQ(reader_qos(unwatched, rt).deadline().period, eprosima::fastrtps::c_TimeInfinite);
+    EXPECT_EQ(unwatched.reliability, role.reliability);
+    EXPECT_EQ(unwatched.durability, role.durability);
+    EXPECT_EQ(unwatched.history_depth, role.history_depth);
+    // The control case: a writer that offers no deadline does not satisfy a watching reader.
+    QosRole no_deadline = role;
+    no_deadline.deadline_s = 0.0;
+    EXPECT_NE(incompatibility(writer_qos(no_deadline, rt), reader_qos(watched, rt)).find("deadline"), std::string::npos);
+    EXPECT_EQ(incompatibility(writer_qos(no_deadline, rt), reader_qos(unwatched, rt)), "");
+  }
 }
 
 // An explicit role (tests) still gets the stream's lockstep needs on top.

@@ -11,6 +11,7 @@
 #include "system/node/node_main.h"
 #include "robot_controller/core/controller.h"
 #include "robot_controller/core/frame_watch.h"
+#include "robot_controller/core/sim_pace.h"
 #include "robot_controller/core/start_hold.h"
 #include "robot_controller/node/command_drain.h"
 #include "robot_controller/node/controller_outputs.h"
@@ -43,6 +44,7 @@ struct ControllerNode::Impl {
   std::uint64_t liveliness_reported = 0;
   std::atomic<bool> sensors_alive{true};
   bool sensors_alive_reported = true;
+  SimPace pace;  ///< real time: how fast the sim runs, from the frames (the stale watch's sim seconds)
   dds::Participant participant;
   ControllerOutputs outputs;
   std::unique_ptr<dds::Reader<msg::SensorFrame_PubSubType>> sensor_reader;
@@ -81,6 +83,7 @@ struct ControllerNode::Impl {
         bridge_wait(p.controller.publish.lockstep_wait_for_bridge),
         robots(ids, p.controller),
         state_files(p.controller, robots, [this] { wake.notify(); }),
+        pace(p.sim.clock.speed),
         participant(p.dds, p.qos, p.time_scale(), participant_name(ids)),
         outputs(participant, ids),
         sensor_reader(make_sensor_reader(ids)),
@@ -150,16 +153,18 @@ struct ControllerNode::Impl {
     r.has_tick = true;
     r.last_tick = f.tick();
     r.last_stamp = perception.stamp;
+    pace.frame(perception.stamp, Clock::now());
     outputs.publish_tick(r, out, 0.0, static_cast<std::uint32_t>(us));
     ++r.ticks;
   }
 
   // Real time only: a robot whose frames stopped gets an explicit zero command
   // and a status that says why, repeated while it lasts (in lockstep the sim
-  // being slow is not an error, and the QoS deadline is off).
+  // being slow is not an error, and the QoS deadline is off). Frame ages are sim
+  // seconds at the sim's measured pace: a sim slower than real time is not stale sensors.
   void check_stale() {
     if (lockstep) return;
-    const double speed = profile.sim.clock.speed > 0 ? profile.sim.clock.speed : 1.0;
+    const double speed = pace.rate();
     const double timeout = profile.controller.sensor_timeout_s;
     const auto now = Clock::now();
     const std::uint64_t missed = deadlines_missed.load();

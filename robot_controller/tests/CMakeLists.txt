@@ -5,9 +5,9 @@ usar_gtest(controller_core_test
   SOURCES schemas_test.cpp perception_test.cpp fsm_explore_test.cpp teleop_behaviour_test.cpp mediator_test.cpp
   LINK controller_core)
 usar_gtest(controller_tick_test SOURCES controller_test.cpp LINK controller_core)
-# When a robot's outputs are published, the lockstep start's holds, stale frames and the
+# When a robot's outputs are published, the lockstep start's holds, stale frames (and the sim's pace) and the
 # registry wait, without DDS.
-usar_gtest(controller_publish_test SOURCES publish_schedule_test.cpp start_hold_test.cpp frame_watch_test.cpp
+usar_gtest(controller_publish_test SOURCES publish_schedule_test.cpp start_hold_test.cpp frame_watch_test.cpp sim_pace_test.cpp
   held_replies_test.cpp
   LINK controller_core)
 # Its own binary: it replaces the global operator new to count allocations.
