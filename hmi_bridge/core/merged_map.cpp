@@ -99,6 +99,14 @@ void MergedMap::snapshot(Tick now, std::vector<std::uint32_t>& cells, std::vecto
   }
 }
 
+std::size_t MergedMap::bytes() const {
+  // A std::map node: the value plus about four pointers' worth of links and colour.
+  constexpr std::size_t kNode = sizeof(std::pair<const Tick, std::vector<std::uint32_t>>) + 4 * sizeof(void*);
+  std::size_t n = cells_.bytes() + (visible_.capacity() + dirty_.capacity()) * sizeof(std::uint32_t);
+  for (const auto& [tick, list] : expiries_) n += kNode + list.capacity() * sizeof(std::uint32_t);
+  return n;
+}
+
 std::size_t MergedMap::known_cells(Tick now) const {
   std::size_t n = 0;
   for (std::uint32_t c : visible_)

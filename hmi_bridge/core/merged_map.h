@@ -61,6 +61,9 @@ class MergedMap {
   std::size_t known_cells(Tick now) const;  ///< cells displayed grey or black at `now`
   /// Bytes the cells hold (allocated tiles and the tile table; metrics, tests).
   std::size_t cell_bytes() const { return cells_.bytes(); }
+  /// Bytes the whole map holds: its cells (cell_bytes()) and its lists of cells (seen, changed,
+  /// due to fade), what the bridge reports as its map's memory (FleetState_.map_kib).
+  std::size_t bytes() const;
 
  private:
   /// Per cell, 8 bytes: the merged value, the tick it held it (48 bits), and the change and visibility flags.

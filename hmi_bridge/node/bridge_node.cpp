@@ -64,7 +64,7 @@ struct BridgeNode::Impl {
     const PeriodicWork work = periodic_work(iteration, profile.hmi.fleet_rate_hz);
     const CommandPath::Snapshot s = commands.periodic(now, work);
     if (work.time) console.broadcast_time();
-    if (work.fleet) fleet.publish(now, s.clock, s.controlled_robot);
+    if (work.fleet) fleet.publish(now, s.clock, s.controlled_robot, maps.map_bytes());
     commands.publish_counts(s.counts, s.clock.time);
     const std::string& frame = profile.ros2.map_frame;
     if (s.scene)

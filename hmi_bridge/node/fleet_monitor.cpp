@@ -19,11 +19,13 @@ void FleetMonitor::update_attention(const std::string& robot_id, Attention a, co
   fleet_.update_attention(robot_id, a, message, open_alerts);
 }
 
-void FleetMonitor::publish(Clock::time_point now, SimClock::Now clock, const std::string& controlled) {
+void FleetMonitor::publish(Clock::time_point now, SimClock::Now clock, const std::string& controlled,
+                           std::size_t map_bytes) {
   msg::FleetState_ f;
   f.stamp(dds::to_msg(clock.time));
   f.tick(clock.tick);
   f.controlled_robot(controlled);
+  f.map_kib(static_cast<std::uint32_t>(map_bytes / 1024));
   {
     std::lock_guard<std::mutex> lock(mutex_);
     for (const auto& [id, r] : fleet_.robots()) f.robots().push_back(to_msg(r, fleet_.online(id, now, kStatusTimeout)));

@@ -26,8 +26,9 @@ class FleetMonitor {
 
   void update_status(const RobotStatus& s, Clock::time_point now);
   void update_attention(const std::string& robot_id, Attention a, const std::string& message, int open_alerts);
-  /// Writes the fleet state at `now`, stamped with `clock`; `controlled` is the operator's robot.
-  void publish(Clock::time_point now, SimClock::Now clock, const std::string& controlled);
+  /// Writes the fleet state at `now`, stamped with `clock`; `controlled` is the operator's robot,
+  /// `map_bytes` what the bridge's maps hold (MergedMapPublisher::map_bytes()).
+  void publish(Clock::time_point now, SimClock::Now clock, const std::string& controlled, std::size_t map_bytes);
   /// The robots with a status, for the Foxglove scene and transforms.
   std::vector<foxglove::RobotViz> robot_viz(Clock::time_point now, const std::string& controlled) const;
   /// The pose of every robot with a status (the searched area's cameras).

@@ -97,6 +97,7 @@ void MergedMapPublisher::publish(Clock::time_point now, SimClock::Now clock, boo
     }
     if (image) publish_images(clock);
   }
+  map_bytes_.store(merged_.bytes() + (searched_.area() ? searched_.area()->bytes() : 0), std::memory_order_relaxed);
   if (!searched_.geometry()) return;
   searched_.look(merged_, clock.tick, poses);
   const bool searched_full =

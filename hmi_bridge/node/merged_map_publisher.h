@@ -3,6 +3,7 @@
 #include <usar_idl/mapPubSubTypes.h>
 #include <usar_idl/nav_msgsPubSubTypes.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -53,6 +54,9 @@ class MergedMapPublisher {
   /// Sends the whole merged map (kChMergedMap) or searched area (kChSearchedArea) to WebSocket
   /// `client` (it just subscribed to `channel`).
   void send_snapshot(std::uint64_t client, std::uint32_t channel);
+  /// Bytes the merged map and the searched layer held at the end of the last publish()
+  /// (MergedMap::bytes(), SearchedArea::bytes()): FleetState_.map_kib. Any thread.
+  std::size_t map_bytes() const { return map_bytes_.load(std::memory_order_relaxed); }
 
  private:
   struct PendingUpdate {
@@ -89,6 +93,7 @@ class MergedMapPublisher {
   Clock::time_point last_searched_snapshot_ = Clock::now();
   std::optional<std::pair<double, double>> arena_;  ///< set by a DDS thread (inbox_mutex_), used by the periodic one
   std::vector<PendingUpdate> merging_;
+  std::atomic<std::size_t> map_bytes_{0};
   log::Throttle bad_input_log_{std::chrono::seconds(10)};  ///< reports of bad map updates, per source
 
   std::mutex inbox_mutex_;

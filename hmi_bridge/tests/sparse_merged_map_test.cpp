@@ -145,5 +145,34 @@ TEST(SparseMergedMap, RefusesAnUpdateWhoseTickItCannotStore) {
   EXPECT_EQ(m.value(5, MergedMap::kMaxTick + 3), 4);
 }
 
+// What the bridge reports as its map's memory (FleetState_.map_kib) counts the cells and the
+// lists of cells, and stays flat while the fleet keeps seeing the same area: every grey cell a
+// robot sees again goes back on the list of cells due to fade, and the list must not keep those
+// it has passed. Control: new area makes it grow.
+TEST(SparseMergedMap, ItsMemoryStaysFlatWhileTheSameAreaIsSeenAgain) {
+  const GridGeometry g = GridGeometry::covering(-0.5, -0.5, 20.5, 20.5, 0.05);
+  MergedMap m;
+  Rng rng(21);
+  std::vector<std::uint32_t> changed_cells;
+  std::vector<std::int8_t> changed_values;
+  const auto look = [&](Tick t, double x0, double x1) {
+    std::vector<std::uint32_t> cells;
+    std::vector<std::int8_t> values;
+    for (int k = 0; k < 2000; ++k) {
+      cells.push_back(static_cast<std::uint32_t>(g.index_of({rng.uniform(x0, x1), rng.uniform(0.0, 5.0)})));
+      values.push_back(static_cast<std::int8_t>(1 + rng.below(18)));  // grey: each is due to fade
+    }
+    ASSERT_TRUE(m.apply(g, t, cells, values));
+    m.take_changes(t, changed_cells, changed_values);  // the bridge's publish, every tick
+  };
+  for (Tick t = 1; t <= 200; ++t) look(t, 0.0, 5.0);
+  const std::size_t warm = m.bytes();
+  EXPECT_GT(warm, m.cell_bytes());  // the lists are counted
+  for (Tick t = 201; t <= 1200; ++t) look(t, 0.0, 5.0);
+  EXPECT_LE(m.bytes(), warm + warm / 20) << "after 200 ticks " << warm << " bytes";
+  for (Tick t = 1201; t <= 1400; ++t) look(t, 10.0, 15.0);  // control: new area
+  EXPECT_GT(m.bytes(), warm + warm / 5);
+}
+
 }  // namespace
 }  // namespace usar::bridge

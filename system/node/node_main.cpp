@@ -1,11 +1,20 @@
 #include "system/node/node_main.h"
 
+#include <malloc.h>
+#include <unistd.h>
+
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <mutex>
+#include <optional>
 #include <stdexcept>
+#include <string>
 #include <thread>
 
 #include "common/config/yaml_reader.h"
@@ -17,6 +26,73 @@ namespace {
 std::atomic<bool> g_shutdown{false};
 
 void on_signal(int) { g_shutdown.store(true); }
+
+/// USAR_HEAP_STATS_S=S (a diagnostic, docs/reliability.md "Soak"): every S wall seconds one log
+/// line with glibc's heap figures (mallinfo2(), malloc_info()) beside the process's RSS, so that
+/// heap growth (in use) can be told from memory the allocator keeps (free in its arenas).
+class HeapStats {
+ public:
+  HeapStats(const char* component, double period_s) : component_(component), period_s_(period_s) {
+    thread_ = std::thread([this] { loop(); });
+  }
+  ~HeapStats() {
+    {
+      std::lock_guard<std::mutex> l(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+  HeapStats(const HeapStats&) = delete;
+  HeapStats& operator=(const HeapStats&) = delete;
+
+ private:
+  void loop() {
+    std::unique_lock<std::mutex> l(mutex_);
+    while (!cv_.wait_for(l, std::chrono::duration<double>(period_s_), [this] { return stop_; })) sample();
+  }
+  void sample() const {
+    const struct mallinfo2 m = mallinfo2();
+    // malloc_info(): one <heap nr=...> element per arena.
+    char* text = nullptr;
+    std::size_t size = 0;
+    int arenas = 0;
+    if (FILE* f = open_memstream(&text, &size)) {
+      malloc_info(0, f);
+      std::fclose(f);
+      for (const char* p = text; p != nullptr && (p = std::strstr(p, "<heap nr=")) != nullptr; ++p) ++arenas;
+      std::free(text);
+    }
+    long rss_pages = 0, total_pages = 0;
+    std::ifstream("/proc/self/statm") >> total_pages >> rss_pages;
+    const auto kib = [](std::size_t b) { return std::to_string(b / 1024); };
+    log::info(component_) << "heap: rss " << kib(static_cast<std::size_t>(rss_pages) * static_cast<std::size_t>(sysconf(_SC_PAGESIZE)))
+                          << " KiB, in use " << kib(m.uordblks + m.hblkhd) << " KiB (mmapped " << kib(m.hblkhd)
+                          << "), free in arenas " << kib(m.fordblks) << " KiB (trimmable at the top " << kib(m.keepcost)
+                          << "), arenas " << arenas << " holding " << kib(m.arena) << " KiB";
+  }
+
+  const char* component_;
+  double period_s_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+/// USAR_HEAP_STATS_S, if set: the period of HeapStats (> 0 s); throws naming the value otherwise.
+std::optional<double> heap_stats_period() {
+  const char* v = std::getenv("USAR_HEAP_STATS_S");
+  if (v == nullptr || *v == '\0') return std::nullopt;
+  double s = 0.0;
+  try {
+    s = cli::to_double(v);
+  } catch (const std::invalid_argument&) {
+  }
+  if (!(s > 0.0))
+    throw std::invalid_argument(std::string("USAR_HEAP_STATS_S='") + v + "': expected seconds > 0 between heap reports");
+  return s;
+}
 
 }  // namespace
 
@@ -79,6 +155,8 @@ bool keep_running(const std::atomic<bool>& stopping, std::chrono::steady_clock::
 
 int run(const char* component, const std::function<int()>& body) {
   try {
+    std::optional<HeapStats> heap_stats;
+    if (const auto period = heap_stats_period()) heap_stats.emplace(component, *period);
     return body();
   } catch (const config::ConfigError& e) {
     log::error(component) << e.what();

@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/fleetPubSubTypes.h>
 #include <usar_idl/simPubSubTypes.h>
 
 #include <algorithm>
@@ -89,6 +90,12 @@ class FleetWatch {
       if (measuring_) min_rtf_ = std::min(min_rtf_, rtf_);
     };
     clock_ = std::make_unique<dds::Reader<msg::SimClock_PubSubType>>(p, dds::topic::kClock, co);
+    dds::Reader<msg::FleetState_PubSubType>::Options fo;
+    fo.on_sample = [this](const msg::FleetState_& f, const auto&) {
+      std::lock_guard<std::mutex> l(mutex_);
+      bridge_map_kib_ = f.map_kib();
+    };
+    fleet_ = std::make_unique<dds::Reader<msg::FleetState_PubSubType>>(p, dds::topic::kFleet, fo);
   }
   std::size_t online(const std::vector<std::string>& ids) const {
     std::lock_guard<std::mutex> l(mutex_);
@@ -110,6 +117,11 @@ class FleetWatch {
     for (const auto& id : ids)
       if (auto it = robots_.find(id); it != robots_.end() && it->second.online) sum = sum.value_or(0) + it->second.map_kib;
     return sum;
+  }
+  /// What the bridge's maps hold (KiB, FleetState_.map_kib), or nothing before its first fleet state.
+  std::optional<std::uint64_t> bridge_map_kib() const {
+    std::lock_guard<std::mutex> l(mutex_);
+    return bridge_map_kib_;
   }
   std::pair<std::uint64_t, std::uint64_t> totals() const {
     std::lock_guard<std::mutex> l(mutex_);
@@ -146,9 +158,11 @@ class FleetWatch {
   std::map<std::string, Robot> robots_;
   double rtf_ = 0, min_rtf_ = 1e9, sim_s_ = 0;
   bool measuring_ = false;
+  std::optional<std::uint64_t> bridge_map_kib_;
   std::unique_ptr<dds::Reader<msg::RobotStatus_PubSubType>> status_;
   std::unique_ptr<dds::Reader<msg::SimRobotState_PubSubType>> sim_;
   std::unique_ptr<dds::Reader<msg::SimClock_PubSubType>> clock_;
+  std::unique_ptr<dds::Reader<msg::FleetState_PubSubType>> fleet_;
 };
 
 // A journal's size and the compactions seen (its `<path>.1` renewed, or the file shrank).
@@ -346,7 +360,8 @@ int run(const Options& o) {
       std::uint64_t m = 0;
       for (const auto& id : ids) m += fleet.misses(id);
       s.push_back({t, "deadline_misses", name, e.pid, m});
-      if (const auto maps = fleet.map_kib(ids)) s.push_back({t, "map_kib", name, e.pid, *maps});
+      const auto maps = name == "hmi" ? fleet.bridge_map_kib() : fleet.map_kib(ids);
+      if (maps) s.push_back({t, "map_kib", name, e.pid, *maps});
       rss_total += *rss;
       misses += m;
       ++processes;

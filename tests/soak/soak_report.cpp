@@ -209,8 +209,8 @@ std::string format(const Report& r, const Limits& limits) {
     << " s on vs the last " << limits.window << " (" << fixed(r.last_s, 0) << " s); limits: growth <= "
     << fixed(limits.max_growth_pct, 1) << " %, deadline misses <= " << limits.max_misses
     << ", journals compacted and <= max(threshold, 2 x kept) + " << limits.journal_slack_bytes / 1024
-    << " KiB; a controller process's growth is that of its RSS net of its robots' maps (which grow with what they "
-       "have seen, up to the arena)\n";
+    << " KiB; a controller process's (and the bridge's) growth is that of its RSS net of its robots' maps (the bridge: "
+       "its merged map and searched area), which grow with what the robots have seen, up to the arena\n";
   o << (r.pass ? "PASS" : "FAIL") << ": " << r.processes.size() - static_cast<std::size_t>(failed) << "/"
     << r.processes.size() << " processes ok, ";
   std::size_t jok = 0;

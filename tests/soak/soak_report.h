@@ -17,8 +17,9 @@ namespace usar::soak {
 ///                    counter of SimRobotState_ plus the controllers' stale-sensor stops)
 ///   journal_bytes    a journal's size
 ///   journal_compactions  compactions of that journal seen so far (its `.1` renewed, or it shrank)
-///   map_kib          memory the maps of a controller process's robots hold (RobotStatus_.map_kib,
-///                    summed), sampled with its rss_kib at the same t_s
+///   map_kib          memory a process's maps hold, sampled with its rss_kib at the same t_s: a
+///                    controller process's robots' (RobotStatus_.map_kib, summed), the bridge's
+///                    merged map and searched area (FleetState_.map_kib)
 struct Sample {
   double t_s = 0;  ///< wall seconds since the fleet was up
   std::string kind;
@@ -53,9 +54,9 @@ struct Limits {
 struct ProcessRow {
   std::string name;
   double rss_warm_kib = 0, rss_end_kib = 0, growth_pct = 0;
-  /// A controller process's robots' maps at the same two ends (0: it reports none). The maps grow
-  /// with what the robots have seen, up to the arena (docs/performance.md, "Map memory"), so such a
-  /// process's growth is that of its RSS net of its maps.
+  /// A process's maps (a controller's robots', the bridge's) at the same two ends (0: it reports
+  /// none). The maps grow with what the robots have seen, up to the arena (docs/performance.md,
+  /// "Map memory"), so such a process's growth is that of its RSS net of its maps.
   double map_warm_kib = 0, map_end_kib = 0;
   bool has_maps = false;
   std::uint64_t misses = 0;  ///< after warm-up
