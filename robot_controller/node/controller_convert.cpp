@@ -164,9 +164,12 @@ void fill_map_update(const std::string& robot_id, const OccupancyGrid& grid, std
   out.full_snapshot(snapshot);
   out.info(dds::to_msg(grid.geometry()));
   if (snapshot) {
+    // The snapshot's cells move into `out` and `out`'s buffers into the scratch, and back once the
+    // sample is written (return_snapshot_buffers()): the large buffers stay with the scratch (one
+    // per process), not with every robot's message (docs/reliability.md, "Soak").
     grid.snapshot(scratch_cells, scratch_values);
-    out.cells().assign(scratch_cells.begin(), scratch_cells.end());
-    out.values().assign(scratch_values.begin(), scratch_values.end());
+    out.cells().swap(scratch_cells);
+    out.values().swap(scratch_values);
     return;
   }
   const auto& changed = grid.changes();
@@ -176,6 +179,13 @@ void fill_map_update(const std::string& robot_id, const OccupancyGrid& grid, std
     out.cells()[i] = changed[i];
     out.values()[i] = static_cast<std::int8_t>(grid.value(changed[i]));
   }
+}
+
+void return_snapshot_buffers(msg::MapUpdate_& out, std::vector<std::uint32_t>& scratch_cells,
+                             std::vector<std::int8_t>& scratch_values) {
+  if (!out.full_snapshot()) return;
+  out.cells().swap(scratch_cells);
+  out.values().swap(scratch_values);
 }
 
 void fill_reply(const std::string& command_id, const std::string& operator_id, const char* kind,

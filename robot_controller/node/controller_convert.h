@@ -36,9 +36,16 @@ void fill_candidates(const RobotController& core, Tick tick, usar_msgs::msg::dds
 void fill_behaviours(const RobotController& core, usar_msgs::msg::dds_::BehaviourSet_& out);
 
 /// A map update: the changed cells (or, with `snapshot`, every cell above -1) at the grid's current cycle.
+/// A snapshot swaps its cells into `out` from the scratch vectors (which then hold `out`'s old
+/// buffers): give them back with return_snapshot_buffers() once `out` is written.
 void fill_map_update(const std::string& robot_id, const OccupancyGrid& grid, std::uint32_t seq, bool snapshot,
                      std::vector<std::uint32_t>& scratch_cells, std::vector<std::int8_t>& scratch_values,
                      usar_msgs::msg::dds_::MapUpdate_& out);
+/// After a snapshot from fill_map_update() is written: its buffers go back to the scratch and
+/// `out` gets its own (incremental-sized) ones again, so of every robot's messages only the
+/// scratch (one per process) keeps a snapshot-sized buffer. No-op for an incremental update.
+void return_snapshot_buffers(usar_msgs::msg::dds_::MapUpdate_& out, std::vector<std::uint32_t>& scratch_cells,
+                             std::vector<std::int8_t>& scratch_values);
 
 void fill_reply(const std::string& command_id, const std::string& operator_id, const char* kind,
                 const std::string& robot_id, const CommandResult& r, SimTime stamp,

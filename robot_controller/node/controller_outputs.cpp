@@ -75,6 +75,7 @@ void ControllerOutputs::publish_map(HostedRobot& r, const SimTime& stamp) {
   fill_map_update(r.id, *grid, ++r.map_seq, what == MapPublish::kSnapshot, scratch_cells_, scratch_values_,
                   r.map_update);
   map_writer_.write(r.map_update);
+  return_snapshot_buffers(r.map_update, scratch_cells_, scratch_values_);
   grid->clear_changes();
 }
 

@@ -15,6 +15,8 @@ usar_gtest(controller_no_allocation_test SOURCES no_allocation_test.cpp LINK con
 usar_gtest(controller_config_test SOURCES config_test.cpp LINK controller_config)
 # What the operator set outlives the controller process: revision, state file, restore.
 usar_gtest(controller_operator_state_test SOURCES operator_state_test.cpp LINK controller_config)
+# The node's map samples: a snapshot's buffers stay with the process, not with every robot's message.
+usar_gtest(controller_map_update_test SOURCES map_update_buffers_test.cpp LINK controller_node)
 # The node over DDS: a real usar_controller process hosting two robots; the test plays sim and bridge.
 usar_gtest(controller_node_test SOURCES controller_node_test.cpp
   LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 180)
