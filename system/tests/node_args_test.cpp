@@ -1,6 +1,8 @@
 // The flags every service shares (node::parse_args), and a program adding its own to them.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include "system/node/node_main.h"
 
 namespace usar::node {
@@ -64,6 +66,27 @@ TEST(NodeArgs, AProgramAddsItsOwnFlagsToTheSharedOnes) {
   EXPECT_EQ(a.positional, (std::vector<std::string>{"default"}));
   EXPECT_EQ(a.overrides, (std::vector<std::string>{"dds.domain=3"}));
   EXPECT_THROW(parser.parse({"a", "b"}), cli::UsageError);
+}
+
+// USAR_HEAP_STATS_S (the heap diagnostic of every service): a value that is not seconds > 0 stops
+// the service with exit code 2 before its body runs; a good one runs the body with the reports
+// beside it. Control: unset, the body runs.
+TEST(NodeRun, AHeapStatsPeriodThatIsNotSecondsStopsTheService) {
+  int ran = 0;
+  const auto body = [&ran] {
+    ++ran;
+    return 0;
+  };
+  setenv("USAR_HEAP_STATS_S", "ten", 1);
+  EXPECT_EQ(run("test", body), 2);
+  setenv("USAR_HEAP_STATS_S", "0", 1);
+  EXPECT_EQ(run("test", body), 2);
+  EXPECT_EQ(ran, 0);
+  setenv("USAR_HEAP_STATS_S", "0.01", 1);
+  EXPECT_EQ(run("test", body), 0);
+  unsetenv("USAR_HEAP_STATS_S");
+  EXPECT_EQ(run("test", body), 0);
+  EXPECT_EQ(ran, 2);
 }
 
 }  // namespace
