@@ -29,10 +29,12 @@ void on_signal(int) { g_shutdown.store(true); }
 
 /// USAR_HEAP_STATS_S=S (a diagnostic, docs/reliability.md "Soak"): every S wall seconds one log
 /// line with glibc's heap figures (mallinfo2(), malloc_info()) beside the process's RSS, so that
-/// heap growth (in use) can be told from memory the allocator keeps (free in its arenas).
+/// heap growth (in use) can be told from memory the allocator keeps (free in its arenas). With
+/// USAR_HEAP_TRIM=1, malloc_trim(0) after each line (what returning that memory would give).
 class HeapStats {
  public:
-  HeapStats(const char* component, double period_s) : component_(component), period_s_(period_s) {
+  HeapStats(const char* component, double period_s, bool trim)
+      : component_(component), period_s_(period_s), trim_(trim) {
     thread_ = std::thread([this] { loop(); });
   }
   ~HeapStats() {
@@ -49,7 +51,10 @@ class HeapStats {
  private:
   void loop() {
     std::unique_lock<std::mutex> l(mutex_);
-    while (!cv_.wait_for(l, std::chrono::duration<double>(period_s_), [this] { return stop_; })) sample();
+    while (!cv_.wait_for(l, std::chrono::duration<double>(period_s_), [this] { return stop_; })) {
+      sample();
+      if (trim_) malloc_trim(0);
+    }
   }
   void sample() const {
     const struct mallinfo2 m = mallinfo2();
@@ -74,6 +79,7 @@ class HeapStats {
 
   const char* component_;
   double period_s_;
+  bool trim_;
   std::mutex mutex_;
   std::condition_variable cv_;
   bool stop_ = false;
@@ -156,7 +162,10 @@ bool keep_running(const std::atomic<bool>& stopping, std::chrono::steady_clock::
 int run(const char* component, const std::function<int()>& body) {
   try {
     std::optional<HeapStats> heap_stats;
-    if (const auto period = heap_stats_period()) heap_stats.emplace(component, *period);
+    if (const auto period = heap_stats_period()) {
+      const char* trim = std::getenv("USAR_HEAP_TRIM");
+      heap_stats.emplace(component, *period, trim != nullptr && std::string(trim) == "1");
+    }
     return body();
   } catch (const config::ConfigError& e) {
     log::error(component) << e.what();
