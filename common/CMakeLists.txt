@@ -1,7 +1,7 @@
 # usar_common_core: geometry, sim time, RNG, parameters, logging, DDS/QoS descriptions, the command-line parser,
 # the occupancy grid (thesis 4.8.2) that robots build and the HMI bridge merges.
 usar_core_library(usar_common_core
-  SOURCES core/log.cpp core/params.cpp core/dds_config.cpp core/occupancy_grid.cpp core/searched_area.cpp core/robot_status.cpp core/args.cpp
+  SOURCES core/log.cpp core/params.cpp core/dds_config.cpp core/handshake_watch.cpp core/occupancy_grid.cpp core/searched_area.cpp core/robot_status.cpp core/args.cpp
           core/progress.cpp
   DEPENDS Eigen3::Eigen Threads::Threads)
 
@@ -12,7 +12,7 @@ target_link_libraries(usar_yaml PUBLIC usar_common_core yaml-cpp)
 usar_warnings(usar_yaml)
 
 # usar_dds: the thin Fast DDS layer: participant, QoS roles, typed readers/writers, topic table.
-add_library(usar_dds STATIC dds/participant.cpp dds/qos.cpp dds/topics.cpp dds/convert.cpp dds/perception_convert.cpp dds/command_convert.cpp dds/key_filter.cpp)
+add_library(usar_dds STATIC dds/participant.cpp dds/peer_authentication.cpp dds/qos.cpp dds/topics.cpp dds/convert.cpp dds/perception_convert.cpp dds/command_convert.cpp dds/key_filter.cpp)
 target_include_directories(usar_dds PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(usar_dds PUBLIC usar_common_core usar_idl fastrtps fastcdr)
 usar_warnings(usar_dds)

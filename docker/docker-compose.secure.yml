@@ -26,7 +26,7 @@ services:
   sim:
     <<: *usar
     container_name: usar-sim
-    command: ["usar_sim", "--profile", "${USAR_PROFILE:-secure}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "controller.state_dir=/var/lib/usar/controllers", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--set", "hmi.auth.tokens_file=/etc/usar/operator-tokens.yaml", "--set", "dds.security.dir=/etc/usar/security", "--set", "dds.security.identity=sim"]
+    command: ["usar_sim", "--profile", "${USAR_PROFILE:-secure}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "controller.state_dir=/var/lib/usar/controllers", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--set", "hmi.auth.tokens_file=/etc/usar/operator-tokens.yaml", "--set", "dds.security.dir=/etc/usar/security", "--set", "dds.security.identity=sim", "--set", "dds.security.handshake_timeout_s=15"]
     restart: "no"
     healthcheck:
       test: ["CMD", "/opt/usar/bin/usar-healthcheck", "usar_sim"]
@@ -45,7 +45,7 @@ services:
   robot-1:
     <<: *usar
     container_name: usar-robot-1
-    command: ["usar_controller", "--profile", "${USAR_PROFILE:-secure}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "controller.state_dir=/var/lib/usar/controllers", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--set", "hmi.auth.tokens_file=/etc/usar/operator-tokens.yaml", "--set", "dds.security.dir=/etc/usar/security", "--set", "dds.security.identity=controller_1", "--robots", "robot_1"]
+    command: ["usar_controller", "--profile", "${USAR_PROFILE:-secure}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "controller.state_dir=/var/lib/usar/controllers", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--set", "hmi.auth.tokens_file=/etc/usar/operator-tokens.yaml", "--set", "dds.security.dir=/etc/usar/security", "--set", "dds.security.identity=controller_1", "--set", "dds.security.handshake_timeout_s=15", "--robots", "robot_1"]
     restart: on-failure:5
     healthcheck:
       test: ["CMD", "/opt/usar/bin/usar-healthcheck", "usar_controller"]
@@ -65,7 +65,7 @@ services:
   robot-2:
     <<: *usar
     container_name: usar-robot-2
-    command: ["usar_controller", "--profile", "${USAR_PROFILE:-secure}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "controller.state_dir=/var/lib/usar/controllers", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--set", "hmi.auth.tokens_file=/etc/usar/operator-tokens.yaml", "--set", "dds.security.dir=/etc/usar/security", "--set", "dds.security.identity=controller_2", "--robots", "robot_2"]
+    command: ["usar_controller", "--profile", "${USAR_PROFILE:-secure}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "controller.state_dir=/var/lib/usar/controllers", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--set", "hmi.auth.tokens_file=/etc/usar/operator-tokens.yaml", "--set", "dds.security.dir=/etc/usar/security", "--set", "dds.security.identity=controller_2", "--set", "dds.security.handshake_timeout_s=15", "--robots", "robot_2"]
     restart: on-failure:5
     healthcheck:
       test: ["CMD", "/opt/usar/bin/usar-healthcheck", "usar_controller"]
@@ -85,7 +85,7 @@ services:
   robot-3:
     <<: *usar
     container_name: usar-robot-3
-    command: ["usar_controller", "--profile", "${USAR_PROFILE:-secure}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "controller.state_dir=/var/lib/usar/controllers", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--set", "hmi.auth.tokens_file=/etc/usar/operator-tokens.yaml", "--set", "dds.security.dir=/etc/usar/security", "--set", "dds.security.identity=controller_3", "--robots", "robot_3"]
+    command: ["usar_controller", "--profile", "${USAR_PROFILE:-secure}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "controller.state_dir=/var/lib/usar/controllers", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--set", "hmi.auth.tokens_file=/etc/usar/operator-tokens.yaml", "--set", "dds.security.dir=/etc/usar/security", "--set", "dds.security.identity=controller_3", "--set", "dds.security.handshake_timeout_s=15", "--robots", "robot_3"]
     restart: on-failure:5
     healthcheck:
       test: ["CMD", "/opt/usar/bin/usar-healthcheck", "usar_controller"]
@@ -105,7 +105,7 @@ services:
   intervention:
     <<: *usar
     container_name: usar-intervention
-    command: ["usar_intervention", "--profile", "${USAR_PROFILE:-secure}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "controller.state_dir=/var/lib/usar/controllers", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--set", "hmi.auth.tokens_file=/etc/usar/operator-tokens.yaml", "--set", "dds.security.dir=/etc/usar/security", "--set", "dds.security.identity=intervention"]
+    command: ["usar_intervention", "--profile", "${USAR_PROFILE:-secure}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "controller.state_dir=/var/lib/usar/controllers", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--set", "hmi.auth.tokens_file=/etc/usar/operator-tokens.yaml", "--set", "dds.security.dir=/etc/usar/security", "--set", "dds.security.identity=intervention", "--set", "dds.security.handshake_timeout_s=15"]
     restart: on-failure:5
     healthcheck:
       test: ["CMD", "/opt/usar/bin/usar-healthcheck", "usar_intervention"]
@@ -125,7 +125,7 @@ services:
   hmi:
     <<: *usar
     container_name: usar-hmi
-    command: ["usar_bridge", "--profile", "${USAR_PROFILE:-secure}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "controller.state_dir=/var/lib/usar/controllers", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--set", "hmi.auth.tokens_file=/etc/usar/operator-tokens.yaml", "--set", "dds.security.dir=/etc/usar/security", "--set", "dds.security.identity=bridge"]
+    command: ["usar_bridge", "--profile", "${USAR_PROFILE:-secure}", "--set", "dds.transport=udp", "--set", "dds.interfaces=[]", "--set", "hmi.foxglove.host=0.0.0.0", "--set", "hmi.http.host=0.0.0.0", "--set", "intervention.journal_path=/var/lib/usar/alerts.journal", "--set", "controller.state_dir=/var/lib/usar/controllers", "--set", "hmi.journal_path=/var/lib/usar/bridge.journal", "--set", "hmi.auth.tokens_file=/etc/usar/operator-tokens.yaml", "--set", "dds.security.dir=/etc/usar/security", "--set", "dds.security.identity=bridge", "--set", "dds.security.handshake_timeout_s=15"]
     restart: on-failure:5
     healthcheck:
       test: ["CMD", "/opt/usar/bin/usar-healthcheck", "usar_bridge"]

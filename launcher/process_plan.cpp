@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "common/core/params.h"
+
 namespace usar::launch {
 
 std::vector<ProcessSpec> plan_processes(const Profile& p, const std::string& profile_path,
@@ -11,12 +13,18 @@ std::vector<ProcessSpec> plan_processes(const Profile& p, const std::string& pro
     common.push_back("--set");
     common.push_back(o);
   }
-  // With DDS Security each process joins with its own identity (docs/security.md); without,
+  // With DDS Security each process joins with its own identity (docs/security.md), and a service
+  // whose handshake stalls exits to be restarted (launch.restart.handshake_timeout_s); without,
   // the arguments stay as they were.
+  const bool restart_stalls = p.launch.restart.enabled && p.launch.restart.handshake_timeout_s > 0.0;
   auto as = [&](std::vector<std::string> args, const std::string& identity) {
     if (p.dds.security.enabled()) {
       args.push_back("--set");
       args.push_back("dds.security.identity=" + identity);
+      if (restart_stalls) {
+        args.push_back("--set");
+        args.push_back("dds.security.handshake_timeout_s=" + format_number(p.launch.restart.handshake_timeout_s));
+      }
     }
     return args;
   };

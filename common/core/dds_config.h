@@ -45,6 +45,11 @@ struct SecurityConfig {
   /// This process's identity: a folder of `dir`/identities. The launcher sets it per process
   /// (sim, controller_K, intervention, bridge, launcher); other programs pass --set.
   std::string identity;
+  /// A service whose handshake with a peer that announced an identity has neither ended in
+  /// authentication nor in refusal this long after discovering it exits to be restarted with a
+  /// new participant (Fast DDS 2.9.1's handshake stall, docs/security.md); the sim only logs it.
+  /// Wall seconds; 0 = off.
+  double handshake_timeout_s = 0.0;
 
   bool enabled() const { return !dir.empty(); }
 };

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "common/core/log.h"
+#include "common/dds/peer_authentication.h"
 #include "hmi_bridge/core/periodic_schedule.h"
 #include "hmi_bridge/node/bridge_inputs.h"
 #include "hmi_bridge/node/client_commands.h"
@@ -26,6 +27,10 @@ struct BridgeNode::Impl {
 
   const Profile& profile;
   dds::Participant participant;
+  // Fast DDS 2.9.1 can leave a handshake unfinished for good: past dds.security.handshake_timeout_s
+  // this service exits to be restarted with a new participant (docs/security.md).
+  dds::PeerAuthentication peers{participant, profile.dds.security.handshake_timeout_s,
+                                [](const std::string& why) { node::request_restart("hmi", why); }};
   // The topics the bridge passes on to WebSocket clients are read with RawCdr type support, so
   // the bytes go out as DDS delivered them (never re-encoded). MapUpdate_ is also written here
   // (the merged map): its raw support must be registered before that writer exists.

@@ -18,6 +18,7 @@
 #include "common/core/log.h"
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
+#include "common/dds/peer_authentication.h"
 #include "common/lockstep/node/live_barrier.h"
 #include "common/lockstep/node/progress_topics.h"
 #include "common/lockstep/protocol.h"
@@ -106,6 +107,10 @@ struct InterventionNode::Impl {
   std::map<std::string, std::uint32_t> registry_handles;  // instance handle -> victim id
   std::atomic<bool> stopping{false};
   dds::Participant participant;
+  // Fast DDS 2.9.1 can leave a handshake unfinished for good: past dds.security.handshake_timeout_s
+  // this service exits to be restarted with a new participant (docs/security.md).
+  dds::PeerAuthentication peers{participant, profile.dds.security.handshake_timeout_s,
+                                [](const std::string& why) { node::request_restart("intervention", why); }};
   dds::Writer<msg::Alert_PubSubType> alert_writer{participant, dds::topic::kAlerts};
   dds::Writer<msg::AttentionState_PubSubType> attention_writer{participant, dds::topic::kAttention};
   dds::Writer<msg::CommandReply_PubSubType> reply_writer{participant, dds::topic::kInterventionReplies};

@@ -14,6 +14,10 @@ struct RestartConfig {
   double max_backoff_s = 10.0;    ///< the wait never exceeds this (s)
   int max_restarts = 5;           ///< restarts allowed within window_s; 0 = none
   double window_s = 300.0;        ///< the budget's sliding window (s, launcher wall time)
+  /// Under DDS Security: a service whose handshake with a peer has not ended this long after
+  /// discovering it exits to be restarted (Fast DDS 2.9.1's stall, docs/security.md); passed
+  /// to each service as dds.security.handshake_timeout_s. Wall seconds; 0 = off.
+  double handshake_timeout_s = 15.0;
 };
 
 }  // namespace usar::launch

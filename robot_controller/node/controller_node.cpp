@@ -7,6 +7,7 @@
 
 #include "common/core/log.h"
 #include "common/dds/endpoint.h"
+#include "common/dds/peer_authentication.h"
 #include "common/dds/perception_convert.h"
 #include "system/node/node_main.h"
 #include "robot_controller/core/controller.h"
@@ -44,6 +45,10 @@ struct ControllerNode::Impl {
   std::atomic<bool> sensors_alive{true};
   bool sensors_alive_reported = true;
   dds::Participant participant;
+  // Fast DDS 2.9.1 can leave a handshake unfinished for good: past dds.security.handshake_timeout_s
+  // this service exits to be restarted with a new participant (docs/security.md).
+  dds::PeerAuthentication peers{participant, profile.dds.security.handshake_timeout_s,
+                                [](const std::string& why) { node::request_restart("controller", why); }};
   ControllerOutputs outputs;
   std::unique_ptr<dds::Reader<msg::SensorFrame_PubSubType>> sensor_reader;
   RegistrySync registry;

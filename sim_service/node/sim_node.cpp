@@ -16,6 +16,7 @@
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "common/dds/handle_key.h"
+#include "common/dds/peer_authentication.h"
 #include "common/dds/perception_convert.h"
 #include "common/lockstep/node/live_barrier.h"
 #include "common/lockstep/protocol.h"
@@ -38,6 +39,10 @@ struct SimNode::Impl {
   Simulation sim;
   std::string run_id;
   dds::Participant participant;
+  // A stalled handshake (docs/security.md) is only logged here: a new sim would end the mission;
+  // the peer's own watch restarts the peer.
+  dds::PeerAuthentication peers{participant, profile.dds.security.handshake_timeout_s,
+                                [](const std::string& why) { log::warn("sim") << why << "; the peer restarts"; }};
   dds::Writer<msg::SimClock_PubSubType> clock_writer{participant, dds::topic::kClock};
   dds::Writer<msg::WorldInfo_PubSubType> world_writer{participant, dds::topic::kWorldInfo};
   dds::Writer<msg::WorldDescription_PubSubType> truth_world_writer{participant, dds::topic::kTruthWorld};

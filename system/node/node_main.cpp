@@ -61,6 +61,19 @@ void install_signal_handlers() {
 bool shutdown_requested() { return g_shutdown.load(); }
 void request_shutdown() { g_shutdown.store(true); }
 
+namespace {
+std::atomic<bool> g_restart{false};
+}  // namespace
+
+void request_restart(const char* component, const std::string& why) {
+  log::error(component) << why << "; exiting (code " << kRestartExitCode
+                        << ") to be restarted with a new participant";
+  g_restart.store(true);
+  g_shutdown.store(true);
+}
+
+bool restart_requested() { return g_restart.load(); }
+
 bool wait_for_shutdown(double seconds) {
   const auto start = std::chrono::steady_clock::now();
   while (!g_shutdown.load()) {
@@ -79,7 +92,8 @@ bool keep_running(const std::atomic<bool>& stopping, std::chrono::steady_clock::
 
 int run(const char* component, const std::function<int()>& body) {
   try {
-    return body();
+    const int rc = body();
+    return g_restart.load() ? kRestartExitCode : rc;
   } catch (const config::ConfigError& e) {
     log::error(component) << e.what();
     return 2;

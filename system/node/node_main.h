@@ -47,13 +47,21 @@ bool shutdown_requested();
 bool wait_for_shutdown(double seconds);
 /// Requests shutdown from inside the process (e.g. a fatal node error).
 void request_shutdown();
+/// The exit code of a service that asked to be restarted (EX_TEMPFAIL): the launcher restarts
+/// every service that ends; this one says it ended on purpose.
+inline constexpr int kRestartExitCode = 75;
+/// Logs `why` as an error of `component` and shuts the process down as SIGTERM would; run() then
+/// returns kRestartExitCode. Safe from any thread.
+void request_restart(const char* component, const std::string& why);
+/// Whether request_restart() was called.
+bool restart_requested();
 
 /// The loop condition every node shares: false once `stopping` is set, a
 /// shutdown was requested, or `max_wall_s` (> 0) has passed since `start`.
 bool keep_running(const std::atomic<bool>& stopping, std::chrono::steady_clock::time_point start, double max_wall_s);
 
 /// Runs `body`, turning exceptions into one clear line on stderr and exit code 1
-/// (configuration errors: 2).
+/// (configuration errors: 2); kRestartExitCode after request_restart().
 int run(const char* component, const std::function<int()>& body);
 
 }  // namespace usar::node

@@ -130,6 +130,7 @@ void read_dds(MapReader& m, DdsConfig& d, const std::string& dir) {
       if (p.is_relative() && !dir.empty()) d.security.dir = (std::filesystem::path(dir) / p).lexically_normal().string();
     }
     sec->get("identity", d.security.identity);
+    sec->get("handshake_timeout_s", d.security.handshake_timeout_s, Range{0.0, 3600.0, "s"});
     if (!d.security.identity.empty() &&
         d.security.identity.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.-") !=
             std::string::npos)
@@ -163,6 +164,7 @@ void read_launch(MapReader& m, LaunchConfig& l) {
     r->get("max_backoff_s", l.restart.max_backoff_s, Range{0.0, 3600.0, "s"});
     r->get("max_restarts", l.restart.max_restarts, IntRange{0, 1000});
     r->get("window_s", l.restart.window_s, Range{1.0, 86400.0, "s"});
+    r->get("handshake_timeout_s", l.restart.handshake_timeout_s, Range{0.0, 3600.0, "s"});
     if (l.restart.max_backoff_s < l.restart.initial_backoff_s)
       r->error("max_backoff_s", "must be at least initial_backoff_s (" + format_number(l.restart.initial_backoff_s) +
                                     " s), or the first wait is already past the cap");

@@ -95,5 +95,38 @@ TEST(SecurityConfig, TheLauncherGivesEachProcessItsOwnIdentityOnlyWhenSecure) {
     EXPECT_EQ(identity_of(s), "") << s.name;
 }
 
+// The value after `--set KEY=` in a plan's arguments, or "" if it has none.
+std::string setting_of(const launch::ProcessSpec& s, const std::string& key) {
+  for (std::size_t i = 0; i + 1 < s.args.size(); ++i)
+    if (s.args[i] == "--set" && s.args[i + 1].rfind(key + "=", 0) == 0) return s.args[i + 1].substr(key.size() + 1);
+  return "";
+}
+
+TEST(SecurityConfig, TheLauncherTellsEverySecureServiceToRestartOnAStalledHandshake) {
+  unsetenv("USAR_DOMAIN");
+  for (const auto& s : launch::plan_processes(load_profile("secure"), "secure.yaml", {}))
+    EXPECT_EQ(setting_of(s, "dds.security.handshake_timeout_s"), "15") << s.name;
+  for (const auto& s : launch::plan_processes(load_profile("secure", {"launch.restart.handshake_timeout_s=7.5"}),
+                                              "secure.yaml", {}))
+    EXPECT_EQ(setting_of(s, "dds.security.handshake_timeout_s"), "7.5") << s.name;
+  // Controls: off when the launcher restarts nothing, when set to 0, and without security; a
+  // service started by hand keeps the key's default, off.
+  for (const auto& s : launch::plan_processes(load_profile("secure", {"launch.restart.enabled=false"}), "secure.yaml", {}))
+    EXPECT_EQ(setting_of(s, "dds.security.handshake_timeout_s"), "") << s.name;
+  for (const auto& s : launch::plan_processes(load_profile("secure", {"launch.restart.handshake_timeout_s=0"}),
+                                              "secure.yaml", {}))
+    EXPECT_EQ(setting_of(s, "dds.security.handshake_timeout_s"), "") << s.name;
+  for (const auto& s : launch::plan_processes(load_profile("default"), "default.yaml", {}))
+    EXPECT_EQ(setting_of(s, "dds.security.handshake_timeout_s"), "") << s.name;
+  EXPECT_DOUBLE_EQ(load_profile("secure").dds.security.handshake_timeout_s, 0.0);
+  EXPECT_DOUBLE_EQ(load_profile("secure", {"dds.security.handshake_timeout_s=15"}).dds.security.handshake_timeout_s, 15.0);
+  try {
+    load_profile("secure", {"dds.security.handshake_timeout_s=-1"});
+    ADD_FAILURE() << "a negative timeout was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("handshake_timeout_s"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace usar

@@ -1,0 +1,94 @@
+#include "common/dds/peer_authentication.h"
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+
+#include <cstdio>
+#include <sstream>
+
+namespace usar::dds {
+
+namespace {
+
+template <class Guid>
+std::string prefix_of(const Guid& g) {
+  std::ostringstream o;
+  o << g.guidPrefix;
+  return o.str();
+}
+
+}  // namespace
+
+std::string handshake_stall_message(const std::string& self, const HandshakeStall& s) {
+  char waited[32];
+  std::snprintf(waited, sizeof waited, "%.1f", s.waited_s);
+  return "DDS Security: the handshake of '" + self + "' with '" + s.name + "' (" + s.peer + ") has not ended " +
+         waited + " s after its discovery (neither authenticated nor refused: the Fast DDS 2.9.1 handshake stall, "
+         "docs/security.md \"A handshake that never completes\")";
+}
+
+PeerAuthentication::PeerAuthentication(Participant& p, double stall_timeout_s, OnStall on_stall)
+    : participant_(p), stall_timeout_s_(stall_timeout_s), on_stall_(std::move(on_stall)) {
+  participant_.native()->set_listener(this, eprosima::fastdds::dds::StatusMask::none());
+  if (stall_timeout_s_ > 0.0 && on_stall_) thread_ = std::thread([this] { watch_loop(); });
+}
+
+PeerAuthentication::~PeerAuthentication() {
+  participant_.native()->set_listener(nullptr);
+  {
+    std::lock_guard<std::mutex> l(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+double PeerAuthentication::now_s() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void PeerAuthentication::on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                                  eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
+  using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+  const std::string peer = prefix_of(info.info.m_guid);
+  std::lock_guard<std::mutex> l(mutex_);
+  if (info.status == S::DISCOVERED_PARTICIPANT || info.status == S::CHANGED_QOS_PARTICIPANT) {
+    // A participant with DDS Security announces its identity token (PKI-DH); one without has none
+    // and is never authenticated, which is no stall.
+    const bool secure = !info.info.identity_token_.class_id().empty();
+    watch_.discovered(peer, info.info.m_participantName.to_string(), secure, now_s());
+  } else {
+    watch_.removed(peer);
+  }
+}
+
+void PeerAuthentication::onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant*,
+                                                     eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) {
+  std::lock_guard<std::mutex> l(mutex_);
+  watch_.ended(prefix_of(info.guid), info.status == info.AUTHORIZED_PARTICIPANT);
+}
+
+std::size_t PeerAuthentication::authenticated() const {
+  std::lock_guard<std::mutex> l(mutex_);
+  return watch_.authenticated();
+}
+
+std::vector<std::string> PeerAuthentication::not_authenticated() const {
+  std::lock_guard<std::mutex> l(mutex_);
+  return watch_.not_authenticated();
+}
+
+void PeerAuthentication::watch_loop() {
+  std::unique_lock<std::mutex> l(mutex_);
+  while (!stopping_) {
+    wake_.wait_for(l, std::chrono::milliseconds(500));
+    if (stopping_) return;
+    if (const auto s = watch_.stalled(now_s(), stall_timeout_s_)) {
+      const std::string why = handshake_stall_message(participant_.native()->get_qos().name().to_string(), *s);
+      l.unlock();
+      on_stall_(why);
+      return;  // once: the service restarts (or logs) and this watch has done its part
+    }
+  }
+}
+
+}  // namespace usar::dds

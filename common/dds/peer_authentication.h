@@ -1,0 +1,62 @@
+#pragma once
+
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+
+#include <chrono>
+#include <condition_variable>
+#include <cstddef>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "common/core/handshake_watch.h"
+#include "common/dds/participant.h"
+
+namespace usar::dds {
+
+/// Which participants `p` discovered and authenticated under DDS Security (HandshakeWatch), as
+/// the participant's listener (no status in its mask: the readers' own listeners keep their
+/// samples). With `stall_timeout_s` > 0 it also watches for Fast DDS 2.9.1's handshake stall
+/// (docs/security.md, "A handshake that never completes"): once a peer that announced an
+/// identity has been neither authenticated nor refused for that long, `on_stall` is called once,
+/// from the watch's own thread, with a line that names the peer and the wait. Attach it before
+/// the first peer can be discovered (right after the participant). Replaces any other
+/// participant listener; at most one per participant.
+class PeerAuthentication : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  using OnStall = std::function<void(const std::string& why)>;
+  explicit PeerAuthentication(Participant& p, double stall_timeout_s = 0.0, OnStall on_stall = {});
+  ~PeerAuthentication() override;
+  PeerAuthentication(const PeerAuthentication&) = delete;
+  PeerAuthentication& operator=(const PeerAuthentication&) = delete;
+
+  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+  void onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
+  /// How many participants it has authenticated (and not lost since).
+  std::size_t authenticated() const;
+  /// The names of the participants discovered but not (yet) authenticated, quoted and sorted.
+  std::vector<std::string> not_authenticated() const;
+
+ private:
+  double now_s() const;
+  void watch_loop();
+
+  Participant& participant_;
+  const double stall_timeout_s_;
+  const OnStall on_stall_;
+  const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stopping_ = false;
+  HandshakeWatch watch_;
+  std::thread thread_;  // last: started once everything above exists
+};
+
+/// The line a service logs before it asks to be restarted for a stalled handshake.
+std::string handshake_stall_message(const std::string& self, const HandshakeStall& s);
+
+}  // namespace usar::dds
