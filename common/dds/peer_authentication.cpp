@@ -28,12 +28,13 @@ std::string handshake_stall_message(const std::string& self, const HandshakeStal
 
 PeerAuthentication::PeerAuthentication(Participant& p, double stall_timeout_s, OnStall on_stall)
     : participant_(p), stall_timeout_s_(stall_timeout_s), on_stall_(std::move(on_stall)) {
+  if (!participant_.secure()) return;  // without DDS Security there is no handshake to watch
   participant_.native()->set_listener(this, eprosima::fastdds::dds::StatusMask::none());
   if (stall_timeout_s_ > 0.0 && on_stall_) thread_ = std::thread([this] { watch_loop(); });
 }
 
 PeerAuthentication::~PeerAuthentication() {
-  participant_.native()->set_listener(nullptr);
+  if (participant_.secure()) participant_.native()->set_listener(nullptr);
   {
     std::lock_guard<std::mutex> l(mutex_);
     stopping_ = true;

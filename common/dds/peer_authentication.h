@@ -23,7 +23,8 @@ namespace usar::dds {
 /// identity has been neither authenticated nor refused for that long, `on_stall` is called once,
 /// from the watch's own thread, with a line that names the peer and the wait. Attach it before
 /// the first peer can be discovered (right after the participant). Replaces any other
-/// participant listener; at most one per participant.
+/// participant listener; at most one per participant. A participant without DDS Security gets
+/// no listener (and reports nothing).
 class PeerAuthentication : public eprosima::fastdds::dds::DomainParticipantListener {
  public:
   using OnStall = std::function<void(const std::string& why)>;

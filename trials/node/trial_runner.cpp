@@ -20,50 +20,6 @@ namespace fs = std::filesystem;
 namespace msg = usar_msgs::msg::dds_;
 using Clock = std::chrono::steady_clock;
 
-PeerAuthentication::PeerAuthentication(dds::Participant& p) : participant_(p) {
-  // No status in the mask: discovery and authentication callbacks come regardless, and the
-  // readers' own listeners keep their samples (the DDS precedence rule).
-  participant_.native()->set_listener(this, eprosima::fastdds::dds::StatusMask::none());
-}
-
-PeerAuthentication::~PeerAuthentication() { participant_.native()->set_listener(nullptr); }
-
-namespace {
-template <class Guid>
-std::string prefix_of(const Guid& g) {
-  std::ostringstream o;
-  o << g.guidPrefix;
-  return o.str();
-}
-}  // namespace
-
-void PeerAuthentication::on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
-                                                  eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
-  std::lock_guard<std::mutex> l(mutex_);
-  names_[prefix_of(info.info.m_guid)] = info.info.m_participantName.to_string();
-}
-
-void PeerAuthentication::onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant*,
-                                                     eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) {
-  if (info.status != info.AUTHORIZED_PARTICIPANT) return;
-  std::lock_guard<std::mutex> l(mutex_);
-  authenticated_.insert(prefix_of(info.guid));
-}
-
-std::size_t PeerAuthentication::authenticated() const {
-  std::lock_guard<std::mutex> l(mutex_);
-  return authenticated_.size();
-}
-
-std::vector<std::string> PeerAuthentication::not_authenticated() const {
-  std::lock_guard<std::mutex> l(mutex_);
-  std::vector<std::string> out;
-  for (const auto& [prefix, name] : names_)
-    if (authenticated_.count(prefix) == 0) out.push_back("'" + name + "'");
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
 TrialRunner::TrialRunner(const TrialSettings& settings, const TrialSpec& spec, int slot, int domain,
                          const std::atomic<bool>& interrupted, std::function<void(double)> on_sim_time)
     : settings_(settings), slot_(slot), domain_(domain), interrupted_(interrupted),

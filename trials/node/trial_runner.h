@@ -1,6 +1,5 @@
 #pragma once
 
-#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <usar_idl/operatorPubSubTypes.h>
 #include <usar_idl/simPubSubTypes.h>
 #include <usar_idl/victimsPubSubTypes.h>
@@ -19,6 +18,7 @@
 #include <vector>
 
 #include "common/dds/endpoint.h"
+#include "common/dds/peer_authentication.h"
 #include "common/lockstep/whole_ticks.h"
 #include "sim_service/core/world.h"
 #include "system/profile/profile.h"
@@ -46,27 +46,7 @@ struct TrialSettings {
 
 /// Which participants the runner's own participant discovered and authenticated (DDS Security),
 /// by name: what a secure trial that never started reports. Attached before the processes start.
-class PeerAuthentication : public eprosima::fastdds::dds::DomainParticipantListener {
- public:
-  explicit PeerAuthentication(dds::Participant& p);
-  ~PeerAuthentication() override;
-  PeerAuthentication(const PeerAuthentication&) = delete;
-  PeerAuthentication& operator=(const PeerAuthentication&) = delete;
-  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
-                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
-  void onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant*,
-                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
-  /// How many participants it has authenticated.
-  std::size_t authenticated() const;
-  /// The names of the participants discovered but not (yet) authenticated, sorted.
-  std::vector<std::string> not_authenticated() const;
-
- private:
-  dds::Participant& participant_;
-  mutable std::mutex mutex_;
-  std::map<std::string, std::string> names_;  // GUID prefix -> participant name
-  std::set<std::string> authenticated_;       // GUID prefixes
-};
+using PeerAuthentication = dds::PeerAuthentication;
 
 /// One trial: the real system on its own DDS domain, in lockstep (trial_system),
 /// with a profile layer (trial.yaml) every process loads. The runner reads
