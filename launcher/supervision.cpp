@@ -1,10 +1,15 @@
 #include "launcher/supervision.h"
 
+#include "system/node/node_main.h"
+
 #include <cstdio>
 #include <stdexcept>
 #include <utility>
 
 namespace usar::launch {
+
+static_assert(kHandshakeRestartCode == node::kRestartExitCode,
+              "the launcher must know the exit code of a service restarting for a stalled handshake");
 
 Supervision::Supervision(Supervisor& supervisor, const std::vector<ProcessSpec>& plan, RestartConfig config,
                          std::function<void(const ServiceState&)> on_change)
@@ -43,6 +48,7 @@ Supervision::Outcome Supervision::step(const std::vector<Supervisor::Exit>& exit
     std::fprintf(stderr, "[launch] %s %s unexpectedly\n", e.name.c_str(), e.how.c_str());
     const Decision d = policy_.on_death(e.name, s.role, e.cause, now_s);
     std::fprintf(stderr, "[launch] %s\n", d.reason.c_str());
+    if (d.handshake_watch_off) watch_off_.insert(e.name);
     switch (d.verdict) {
       case Verdict::kRestart:
         s.state = ServiceStateKind::kRestarting;
@@ -74,10 +80,11 @@ Supervision::Outcome Supervision::step(const std::vector<Supervisor::Exit>& exit
     }
     ServiceState& s = state(it->first);
     // A restarted controller takes back what the operator had set on its robots (its state files).
-    if (s.role == ServiceRole::kController)
-      supervisor_.restart(s.service, {"--set", "controller.restore_state=true"});
-    else
-      supervisor_.restart(s.service);
+    std::vector<std::string> extra;
+    if (s.role == ServiceRole::kController) extra = {"--set", "controller.restore_state=true"};
+    // Later arguments win: past its handshake restarts a service runs without the stall watch.
+    if (watch_off_.count(s.service)) extra.insert(extra.end(), {"--set", "dds.security.handshake_timeout_s=0"});
+    supervisor_.restart(s.service, extra);
     s.state = ServiceStateKind::kRunning;
     std::printf("[launch] %s: %s\n", s.service.c_str(), describe(s).c_str());
     std::fflush(stdout);

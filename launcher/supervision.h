@@ -2,6 +2,7 @@
 
 #include <functional>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,7 @@ class Supervision {
   std::function<void(const ServiceState&)> on_change_;
   std::vector<ServiceState> states_;
   std::map<std::string, double> due_;  ///< pending restarts: service -> when (now_s)
+  std::set<std::string> watch_off_;     ///< services past their handshake restarts: started without the stall watch
 };
 
 }  // namespace usar::launch

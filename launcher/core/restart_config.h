@@ -18,6 +18,15 @@ struct RestartConfig {
   /// discovering it exits to be restarted (Fast DDS 2.9.1's stall, docs/security.md); passed
   /// to each service as dds.security.handshake_timeout_s. Wall seconds; 0 = off.
   double handshake_timeout_s = 15.0;
+  /// Restarts of one service for a stalled handshake (exit code kHandshakeRestartCode) in the
+  /// whole run, apart from the crash budget above. Past them the service is started again with
+  /// the stall watch off, so a peer that announces an identity and never answers its handshake
+  /// (an outsider can do that) restarts each service at most this often and never ends the run.
+  int max_handshake_restarts = 3;
 };
+
+/// The exit code of a service that ends itself to be restarted for a stalled DDS Security
+/// handshake (system/node/node_main.h, kRestartExitCode, is the same number).
+inline constexpr int kHandshakeRestartCode = 75;
 
 }  // namespace usar::launch

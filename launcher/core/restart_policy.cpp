@@ -94,6 +94,22 @@ Decision RestartPolicy::on_death(const std::string& service, ServiceRole role, c
     return d;
   }
   History& h = history_[service];
+  // A stalled DDS Security handshake is not a crash: it has its own budget for the whole run, and
+  // past it the service runs on without the stall watch rather than staying down, because a peer
+  // that never answers its handshake may be an outsider, which must not take a service down.
+  if (cause.exited && cause.code == kHandshakeRestartCode) {
+    ++h.handshake;
+    ++h.total;
+    d.verdict = Verdict::kRestart;
+    d.restart = h.total;
+    d.delay_s = config_.initial_backoff_s;
+    d.handshake_watch_off = h.handshake > config_.max_handshake_restarts;
+    d.reason = how + ", a stalled DDS Security handshake: restarting it in " + number(d.delay_s) + " s (" +
+               ordinal(h.handshake) + " handshake restart; launch.restart.max_handshake_restarts: " +
+               std::to_string(config_.max_handshake_restarts) + ")";
+    if (d.handshake_watch_off) d.reason += " with the stall watch off from now on (a stalled peer no longer restarts it)";
+    return d;
+  }
   while (!h.restarts_at.empty() && now_s - h.restarts_at.front() >= config_.window_s) h.restarts_at.pop_front();
   const int spent = static_cast<int>(h.restarts_at.size());
   if (spent >= config_.max_restarts) {

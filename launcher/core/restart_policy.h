@@ -40,6 +40,9 @@ struct Decision {
   int restart = 0;        ///< kRestart: this is its n-th restart in this run (1 = first)
   int in_window = 0;      ///< restarts within the window, this one included (kRestart) or the budget spent
   std::string reason;     ///< one line for the operator: why this verdict
+  /// kRestart after a stalled handshake past launch.restart.max_handshake_restarts: start it with
+  /// the stall watch off (dds.security.handshake_timeout_s=0) from now on.
+  bool handshake_watch_off = false;
 };
 
 /// The state of one supervised process, as the status monitor and the console show it.
@@ -81,6 +84,7 @@ class RestartPolicy {
   struct History {
     std::deque<double> restarts_at;  ///< within the window
     int total = 0;
+    int handshake = 0;  ///< restarts for a stalled handshake (not in restarts_at)
   };
   std::map<std::string, History> history_;
 };

@@ -20,6 +20,38 @@ RestartConfig config(int max_restarts, double window_s) {
   return c;
 }
 
+// A peer that announces an identity and never answers its handshake (an outsider can) makes a
+// secure service exit with code 75 every handshake_timeout_s: that must never spend the crash
+// budget nor end the run; past max_handshake_restarts the service runs on without the watch.
+TEST(RestartPolicy, StalledHandshakesNeverEndTheRunAndPastTheirBudgetTurnTheWatchOff) {
+  RestartConfig c = config(2, 300);
+  c.max_handshake_restarts = 3;
+  RestartPolicy dut_(c);
+  double t = 0;
+  for (int n = 1; n <= 10; ++n) {
+    const Decision d = dut_.on_death("hmi", ServiceRole::kBridge, exit_code(kHandshakeRestartCode), t += 1);
+    ASSERT_EQ(d.verdict, Verdict::kRestart) << n << ": " << d.reason;
+    EXPECT_EQ(d.handshake_watch_off, n > 3) << n;
+    EXPECT_DOUBLE_EQ(d.delay_s, 0.5) << n;
+    EXPECT_NE(d.reason.find("stalled DDS Security handshake"), std::string::npos) << d.reason;
+  }
+  // The crash budget is untouched: two crashes are still restarted, the third ends the run.
+  EXPECT_EQ(dut_.on_death("hmi", ServiceRole::kBridge, killed(9), t += 1).verdict, Verdict::kRestart);
+  EXPECT_EQ(dut_.on_death("hmi", ServiceRole::kBridge, killed(9), t += 1).verdict, Verdict::kRestart);
+  EXPECT_EQ(dut_.on_death("hmi", ServiceRole::kBridge, killed(9), t += 1).verdict, Verdict::kStopAll);
+}
+
+// Control: any other exit code is a crash, counted in the budget: the bridge's third ends the run.
+TEST(RestartPolicy, AnotherExitCodeIsACrashThatSpendsTheBudget) {
+  RestartPolicy dut_(config(2, 300));
+  double t = 0;
+  EXPECT_EQ(dut_.on_death("hmi", ServiceRole::kBridge, exit_code(kHandshakeRestartCode + 1), t += 1).verdict,
+            Verdict::kRestart);
+  EXPECT_FALSE(dut_.on_death("hmi", ServiceRole::kBridge, exit_code(1), t += 1).handshake_watch_off);
+  EXPECT_EQ(dut_.on_death("hmi", ServiceRole::kBridge, exit_code(kHandshakeRestartCode + 1), t += 1).verdict,
+            Verdict::kStopAll);
+}
+
 TEST(RestartPolicy, BackoffDoublesFromTheInitialWaitAndIsCapped) {
   const RestartPolicy dut_(config(10, 300));
   EXPECT_DOUBLE_EQ(dut_.backoff_s(1), 0.5);

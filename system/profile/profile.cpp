@@ -165,6 +165,7 @@ void read_launch(MapReader& m, LaunchConfig& l) {
     r->get("max_restarts", l.restart.max_restarts, IntRange{0, 1000});
     r->get("window_s", l.restart.window_s, Range{1.0, 86400.0, "s"});
     r->get("handshake_timeout_s", l.restart.handshake_timeout_s, Range{0.0, 3600.0, "s"});
+    r->get("max_handshake_restarts", l.restart.max_handshake_restarts, IntRange{0, 1000});
     if (l.restart.max_backoff_s < l.restart.initial_backoff_s)
       r->error("max_backoff_s", "must be at least initial_backoff_s (" + format_number(l.restart.initial_backoff_s) +
                                     " s), or the first wait is already past the cap");
