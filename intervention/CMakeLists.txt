@@ -23,7 +23,8 @@ target_include_directories(intervention_config PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(intervention_config PUBLIC usar_yaml intervention_core)
 usar_warnings(intervention_config)
 
-add_library(intervention_node STATIC node/intervention_node.cpp node/intervention_convert.cpp)
+add_library(intervention_node STATIC node/intervention_node.cpp node/intervention_convert.cpp
+            node/intervention_journal.cpp)
 target_link_libraries(intervention_node PUBLIC intervention_core usar_node usar_dds usar_lockstep_node)
 usar_warnings(intervention_node)
 
