@@ -20,10 +20,10 @@ CommandGateway::Options gateway_options(const Profile& p) {
   o.limits.max_command_bytes = static_cast<std::size_t>(p.hmi.max_command_bytes);
   o.limits.max_waypoints = static_cast<std::size_t>(p.hmi.max_waypoints_per_command);
   o.lockstep = p.sim.clock.mode == sim::ClockMode::kLockstep;
-  // Lockstep: a live controller is waited for as long as the sim waits for it (the operator waits
-  // for the reply that long too); hmi.reply_timeout_s of wall time would, under load, answer a
-  // command "not applied" that the controller then applies a tick or more later than in another run.
-  if (o.lockstep) o.reply_timeout_s = std::max(o.reply_timeout_s, p.sim.clock.lockstep_wedged_s);
+  // Lockstep keeps hmi.reply_timeout_s (wall time). Waiting lockstep_wedged_s instead (stop 24)
+  // left a command forwarded to a controller that had just been killed without a reply for 120 s
+  // (launcher_faults_lockstep_test: "no reply to f2112-24"); a longer wait only for a live
+  // controller needs the bridge to know the controller is gone (open, docs/trials.md).
   return o;
 }
 
