@@ -1,6 +1,5 @@
 #include "hmi_bridge/node/command_path.h"
 
-#include <algorithm>
 #include <map>
 #include <utility>
 #include <variant>
