@@ -39,3 +39,13 @@ usar_test(NAME security_trials_test
 # the writer filtering encrypted frames, at 3, 250 and 1,000 keys; its control an unfiltered reader.
 usar_gtest(security_key_filter_test SOURCES secure_key_filter_test.cpp
   LINK usar_test_support usar_profile usar_dds DDS TIMEOUT 120)
+
+# The outsider of docs/security.md "A peer that never answers its handshake": a secure participant
+# with another CA's identity that announces itself for the whole run (security_outsider_test).
+add_executable(security_hostile_peer hostile_peer.cpp)
+target_link_libraries(security_hostile_peer PRIVATE usar_node usar_profile usar_dds)
+set_target_properties(security_hostile_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+usar_warnings(security_hostile_peer)
+usar_gtest(security_outsider_test SOURCES secure_outsider_test.cpp
+  LINK usar_scripted_operator usar_profile usar_dds DDS TIMEOUT 400)
+add_dependencies(security_outsider_test security_hostile_peer ${USAR_SERVICE_TARGETS})

@@ -1,0 +1,134 @@
+// An outsider under `usar_launch secure` (docs/security.md, "A peer that never answers its
+// handshake"): security_hostile_peer announces an identity from another CA for the whole run.
+// Every service whose GUID prefix is lower than the outsider's initiates the handshake, and the
+// outsider drops the request (it cannot validate our certificate): that handshake never ends, the
+// service's stall watch restarts it. With the bound (launch.restart.max_handshake_restarts: 3)
+// each such service restarts at most 3 times with the watch on and once more with it off, and
+// the system keeps working; the control, without the bound, shows the outsider restarting the
+// bridge again and again.
+#include <gtest/gtest.h>
+#include <usar_idl/simPubSubTypes.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include "system/profile/profile.h"
+#include "tests/support/observer.h"
+#include "tests/support/process.h"
+#include "tests/support/scripted_operator.h"
+#include "tests/support/temp_dir.h"
+
+namespace usar {
+namespace {
+
+namespace fs = std::filesystem;
+namespace msg = usar_msgs::msg::dds_;
+using testing::kEventDeadline;
+using testing::Latest;
+using testing::Process;
+using testing::wait_until;
+using namespace std::chrono_literals;
+
+bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
+
+void run(const std::string& cmd) { ASSERT_EQ(std::system((cmd + " >/dev/null 2>&1").c_str()), 0) << cmd; }
+
+std::string script() { return testing::source_dir() + "/system/security/usar-security"; }
+
+// A stall is noticed after this (wall s): short, so that the bound is reached within the test.
+constexpr const char* kStallTimeout = "launch.restart.handshake_timeout_s=3";
+
+// The launcher's line for the n-th handshake restart of `service` (RestartPolicy::on_death).
+std::string handshake_restart(const std::string& service, const std::string& nth) {
+  return service + " ended (code 75), a stalled DDS Security handshake: restarting it in 0.5 s (" + nth +
+         " handshake restart";
+}
+
+class HostilePeer : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // Ours: 3 controller identities and the tests identity; the outsider's: another CA.
+    run(script() + " init --tests --controllers 3 --dir " + ours_.string());
+    run(script() + " init --operators alice --controllers 1 --dir " + rogue_.string());
+    // The outsider announces operator_alice of the other CA (GUID prefix db.1a..., derived from
+    // its subject): above the bridge's (b0.eb...) and robot_1's (9d.92...), so those two initiate
+    // and stall; robot_2's (eb.68...) is above it: the outsider initiates and robot_2 refuses it.
+    hostile_ = std::make_unique<Process>(
+        "secout_hostile", "security_hostile_peer",
+        std::vector<std::string>{"--profile", "secure", "--set", "dds.security.dir=" + rogue_.string(), "--set",
+                                 "dds.security.identity=operator_alice"});
+    ASSERT_TRUE(wait_until([&] { return contains(hostile_->output(), "outsider hostile_operator_alice"); },
+                           kEventDeadline)) << hostile_->output();
+  }
+
+  std::unique_ptr<Process> launch(const std::string& name, const std::vector<std::string>& sets) {
+    std::vector<std::string> a{"secure", "--verbose", "--set", "dds.security.dir=" + ours_.string()};
+    for (const auto& s : sets) a.insert(a.end(), {"--set", s});
+    for (const auto& o : testing::port_overrides()) a.push_back(o);
+    return std::make_unique<Process>(name, "usar_launch", a);
+  }
+
+  testing::TempDir dir_{"usar_secout"};
+  fs::path ours_ = dir_.path() / "ours";
+  fs::path rogue_ = dir_.path() / "rogue";
+  std::unique_ptr<Process> hostile_;
+};
+
+TEST_F(HostilePeer, NeverAnsweringCostsEachServiceBoundedRestartsAndTheSystemKeepsWorking) {
+  const Profile t = load_profile("secure", {"dds.security.dir=" + ours_.string(), "dds.security.identity=tests"});
+  dds::Participant tests(t.dds, t.qos, t.time_scale(), "secout_tests");
+  Latest<msg::GroundTruthRobot_PubSubType> truth(tests, dds::topic::kTruthRobots,
+                                                 [](const msg::GroundTruthRobot_& g) { return g.robot_id(); });
+  testing::ScriptedOperator op(tests, "alice");
+  const auto sys = launch("secout_bounded", {kStallTimeout});
+  // The bridge and robot_1 stall with the outsider again after every restart, until the bound.
+  const std::string off = " with the stall watch off from now on";
+  for (const std::string s : {"hmi", "robot_1"})
+    ASSERT_TRUE(wait_until([&] { return contains(sys->output(), handshake_restart(s, "4th") + "; launch.restart.max_handshake_restarts: 3)" + off); },
+                           4 * kEventDeadline)) << s << " never got its watch turned off\n" << sys->output() << hostile_->output();
+  ASSERT_TRUE(wait_until([&] {
+    return contains(sys->output(), "hmi: bridge running (restarted 4 times") &&
+           contains(sys->output(), "robot_1: controller running (restarted 4 times");
+  }, kEventDeadline)) << sys->output();
+  // What each service logged names the outsider.
+  EXPECT_TRUE(contains(sys->output(), "the handshake of 'usar_hmi_bridge' with 'hostile_operator_alice'")) << sys->output();
+
+  // The system works through the bridge: robot_1 drives towards a waypoint across the arena.
+  ASSERT_TRUE(wait_until([&] { return truth.has("robot_1"); }, kEventDeadline)) << sys->output();
+  const msg::GroundTruthRobot_ start = truth.get("robot_1");
+  const double gx = start.pose().x() < 10.0 ? 17.0 : 3.0, gy = start.pose().y() < 10.0 ? 17.0 : 3.0;
+  const auto dist = [&](const msg::GroundTruthRobot_& g) { return std::hypot(g.pose().x() - gx, g.pose().y() - gy); };
+  ASSERT_TRUE(op.matched() || wait_until([&] { return op.matched(); }, kEventDeadline)) << sys->output();
+  std::optional<testing::ScriptedOperator::Reply> last;
+  const auto accepted = op.until_accepted([&] { return op.waypoint("robot_1", gx, gy); }, &last);
+  ASSERT_TRUE(accepted) << "the bridge did not accept a waypoint: " << (last ? last->reason() : "no reply") << "\n"
+                        << sys->output();
+  const double d0 = dist(start);
+  EXPECT_TRUE(wait_until([&] { return dist(truth.get("robot_1")) < d0 - 1.5; }, 2 * kEventDeadline))
+      << "robot_1 did not approach its waypoint: " << d0 << " m -> " << dist(truth.get("robot_1")) << " m\n"
+      << sys->output();
+
+  // Bounded as documented: no service restarted a 5th time for a stalled handshake, the bridge
+  // is not down, the run was not stopped.
+  const std::string out = sys->output();
+  EXPECT_FALSE(contains(out, "(5th handshake restart")) << out;
+  EXPECT_FALSE(contains(out, "bridge down")) << out;
+  EXPECT_FALSE(contains(out, "stopping the other services")) << out;
+  EXPECT_TRUE(sys->alive()) << out;
+  EXPECT_EQ(sys->stop(10s), 0) << sys->output();
+  EXPECT_TRUE(contains(sys->output(), "all services stopped cleanly")) << sys->output();
+}
+
+// Control: without the bound (as many handshake restarts as the configuration allows), the same
+// outsider restarts the bridge past the 4th time: the check above can fail.
+TEST_F(HostilePeer, WithoutTheBoundTheOutsiderKeepsRestartingTheBridge) {
+  const auto sys = launch("secout_unbounded", {kStallTimeout, "launch.restart.max_handshake_restarts=1000"});
+  EXPECT_TRUE(wait_until([&] { return contains(sys->output(), handshake_restart("hmi", "5th")); }, 5 * kEventDeadline))
+      << sys->output() << hostile_->output();
+  EXPECT_FALSE(contains(sys->output(), "with the stall watch off")) << sys->output();
+  sys->stop(10s);
+}
+
+}  // namespace
+}  // namespace usar
