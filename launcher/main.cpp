@@ -89,17 +89,21 @@ std::pair<std::string, std::string> announce(const Profile& profile, const Launc
 int supervise(const Profile& profile, const std::vector<launch::ProcessSpec>& plan, const LaunchArgs& a,
               const std::string& title, const std::string& console_url) {
   std::filesystem::create_directories(profile.launch.run_dir);
-  std::unique_ptr<launch::StatusMonitor> monitor;
   Profile own = profile;  // the launcher joins DDS as itself (identity "launcher")
   if (own.dds.security.enabled()) own.dds.security.identity = "launcher";
-  if (!a.quiet && profile.launch.status_period_s > 0) monitor = std::make_unique<launch::StatusMonitor>(own);
+  // One participant for the monitor and the service states: two participants of one identity in
+  // one process left the bridge unable to decode the service states under DDS Security
+  // ("Error decoding encoded payload", docs/security.md).
+  usar::dds::Participant participant(own.dds, own.qos, own.time_scale(), "usar_launch");
+  std::unique_ptr<launch::StatusMonitor> monitor;
+  if (!a.quiet && profile.launch.status_period_s > 0) monitor = std::make_unique<launch::StatusMonitor>(participant);
   launch::LiveDisplay display(launch::display_mode(a.verbose, isatty(STDOUT_FILENO) != 0, std::getenv("TERM")), title,
                               console_url, monitor.get(), profile.launch.status_period_s);
   launch::Supervisor sup(bin_dir(), profile.launch.stop_grace_s, isatty(STDOUT_FILENO) != 0);
   sup.set_line_sink([&](const std::string& name, std::string_view line) { display.on_child_line(name, line); });
   for (const auto& spec : plan) sup.start(spec);
 
-  launch::ServiceTopic services(own);  // the console learns of restarts through the bridge
+  launch::ServiceTopic services(participant);  // the console learns of restarts through the bridge
   launch::Supervision supervision(sup, plan, profile.launch.restart, [&](const launch::ServiceState& s) {
     if (monitor) monitor->set_service(s);
     services.publish(s);

@@ -37,7 +37,7 @@ struct StatusMonitor::Impl {
     bool has_attention = false;
     msg::AttentionState_ attention;
   };
-  dds::Participant participant;
+  dds::Participant& participant;
   mutable std::mutex mutex;
   std::map<std::string, Row> rows;
   msg::SimClock_ clock;
@@ -48,7 +48,7 @@ struct StatusMonitor::Impl {
   std::unique_ptr<dds::Reader<msg::AttentionState_PubSubType>> attention;
   std::unique_ptr<dds::Reader<msg::SimClock_PubSubType>> clock_reader;
 
-  explicit Impl(const Profile& p) : participant(p.dds, p.qos, p.time_scale(), "usar_launch_monitor") {
+  explicit Impl(dds::Participant& p) : participant(p) {
     dds::Reader<msg::RobotStatus_PubSubType>::Options so;
     so.on_sample = [this](const msg::RobotStatus_& s, const auto&) {
       RobotStatus latest = dds::from_msg(s);
@@ -76,7 +76,7 @@ struct StatusMonitor::Impl {
   }
 };
 
-StatusMonitor::StatusMonitor(const Profile& p) : impl_(std::make_unique<Impl>(p)) {}
+StatusMonitor::StatusMonitor(dds::Participant& p) : impl_(std::make_unique<Impl>(p)) {}
 StatusMonitor::~StatusMonitor() = default;
 
 void StatusMonitor::set_service(const ServiceState& s) {

@@ -4,17 +4,18 @@
 #include <string>
 #include <vector>
 
+#include "common/dds/participant.h"
 #include "launcher/core/fleet_display.h"
 #include "launcher/core/restart_policy.h"
-#include "system/profile/profile.h"
 
 namespace usar::launch {
 
 /// The launcher's live view: subscribes to every robot's status and attention
-/// state and renders one line per robot.
+/// state and renders one line per robot. Reads through the launcher's one participant
+/// (`participant` must outlive it).
 class StatusMonitor {
  public:
-  explicit StatusMonitor(const Profile& profile);
+  explicit StatusMonitor(dds::Participant& participant);
   ~StatusMonitor();
   /// One line per known robot, plus the sim clock and a line per service that is not running.
   std::vector<std::string> lines() const;

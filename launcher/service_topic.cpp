@@ -24,13 +24,11 @@ msg::ServiceStateKind_ to_msg(ServiceStateKind k) {
 }  // namespace
 
 struct ServiceTopic::Impl {
-  dds::Participant participant;
   dds::Writer<msg::ServiceState_PubSubType> writer;
-  explicit Impl(const Profile& p)
-      : participant(p.dds, p.qos, p.time_scale(), "usar_launch"), writer(participant, dds::topic::kServiceStates) {}
+  explicit Impl(dds::Participant& p) : writer(p, dds::topic::kServiceStates) {}
 };
 
-ServiceTopic::ServiceTopic(const Profile& profile) : impl_(std::make_unique<Impl>(profile)) {}
+ServiceTopic::ServiceTopic(dds::Participant& participant) : impl_(std::make_unique<Impl>(participant)) {}
 ServiceTopic::~ServiceTopic() = default;
 
 void ServiceTopic::publish(const ServiceState& s) {
