@@ -60,14 +60,16 @@ run() {
 }
 
 t0=$SECONDS
-run plain "$plain_domain" || fail "the plain study failed: $(tail -20 "$out/plain.log")"
+# --digest: what each decision was made from, tick by tick, so that a secure CSV that differs says
+# where (usar_lockstep_diff below).
+run plain "$plain_domain" --digest || fail "the plain study failed: $(tail -20 "$out/plain.log")"
 plain_seen="$(cat "$out/plain.outsider_samples")"
 [ "$plain_seen" -gt 0 ] || fail "control: the unauthenticated reader received nothing from the plain trial ($out/plain.outsider.log)"
 
 secure_ok=0
 for attempt in 1 2 3; do
   name="secure$attempt"
-  run "$name" "$secure_domain" --secure --keep-logs || true  # the logs stay for a CSV that differs
+  run "$name" "$secure_domain" --secure --keep-logs --digest || true  # the logs stay for a CSV that differs
   csv=("$out/$name"/trials/*.csv)
   [ -f "${csv[0]}" ] || fail "the secure study wrote no trial CSV: $(tail -20 "$out/$name.log")"
   if grep -q 'failed=0' "${csv[0]}"; then secure_ok=1; break; fi
@@ -111,6 +113,7 @@ plain_digest="$("$root/trials/tools/csv_digest.sh" "$out/plain")"
 secure_digest="$("$root/trials/tools/csv_digest.sh" "$out/$name")"
 if [ "$plain_digest" != "$secure_digest" ]; then
   diff <(grep -v '^#' "$out"/plain/trials/*.csv) <(grep -v '^#' "$out/$name"/trials/*.csv) || true
+  [ ! -x "$bin/usar_lockstep_diff" ] || "$bin/usar_lockstep_diff" "$out/plain" "$out/$name" || true
   fail "the secure trial's CSV differs from the plain one (csv_digest.sh: plain $plain_digest; secure $secure_digest)"
 fi
 rows="$(grep -vc '^#' "$out"/plain/trials/*.csv)"
