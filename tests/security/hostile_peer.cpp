@@ -7,10 +7,8 @@
 // which is what its stall watch reacts to. The outsider keeps announcing itself until SIGTERM,
 // so every restarted service meets it again.
 //
-// Prints one line per event: "outsider <name> <guid prefix>" once, then "discovered '<name>'
-// <prefix>", "authenticated ..." or "refused ...", "removed ..." as they come.
-#include <fastdds/dds/domain/DomainParticipantListener.hpp>
-
+// Prints "outsider <name> <guid prefix>" once, then each peer event as it comes (PeerLog:
+// "discovered '<name>' <prefix>", "authenticated ...", "refused ...", "removed ...").
 #include <cstdio>
 #include <mutex>
 #include <sstream>
@@ -18,15 +16,9 @@
 
 #include "common/dds/participant.h"
 #include "system/node/node_main.h"
+#include "tests/support/peer_log.h"
 
 namespace {
-
-template <class Guid>
-std::string prefix_of(const Guid& g) {
-  std::ostringstream o;
-  o << g.guidPrefix;
-  return o.str();
-}
 
 void print_line(const std::string& line) {
   static std::mutex m;
@@ -34,25 +26,6 @@ void print_line(const std::string& line) {
   std::printf("%s\n", line.c_str());
   std::fflush(stdout);
 }
-
-// Prints what the outsider's participant sees (no status in the mask: it has no endpoints).
-class Events : public eprosima::fastdds::dds::DomainParticipantListener {
- public:
-  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
-                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
-    using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
-    const char* what = info.status == S::DISCOVERED_PARTICIPANT    ? "discovered"
-                       : info.status == S::CHANGED_QOS_PARTICIPANT ? "changed"
-                       : info.status == S::REMOVED_PARTICIPANT     ? "removed"
-                                                                   : "dropped";
-    print_line(std::string(what) + " '" + info.info.m_participantName.to_string() + "' " + prefix_of(info.info.m_guid));
-  }
-  void onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant*,
-                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
-    print_line(std::string(info.status == info.AUTHORIZED_PARTICIPANT ? "authenticated " : "refused ") +
-               prefix_of(info.guid));
-  }
-};
 
 }  // namespace
 
@@ -68,11 +41,11 @@ int main(int argc, char** argv) {
     usar::node::install_signal_handlers();
     const std::string name = "hostile_" + p.dds.security.identity;
     usar::dds::Participant participant(p.dds, p.qos, p.time_scale(), name);
-    Events events;
-    participant.native()->set_listener(&events, eprosima::fastdds::dds::StatusMask::none());
-    print_line("outsider " + name + " " + prefix_of(participant.native()->guid()));
+    const usar::testing::PeerLog peers(participant, print_line);
+    std::ostringstream guid;
+    guid << participant.native()->guid().guidPrefix;
+    print_line("outsider " + name + " " + guid.str());
     usar::node::wait_for_shutdown(args.duration_s);
-    participant.native()->set_listener(nullptr);
     return 0;
   });
 }
