@@ -46,6 +46,8 @@ add_executable(security_hostile_peer hostile_peer.cpp)
 target_link_libraries(security_hostile_peer PRIVATE usar_node usar_profile usar_dds)
 set_target_properties(security_hostile_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 usar_warnings(security_hostile_peer)
+# usar_launch secure with that outsider on the domain: bounded handshake restarts and a working
+# system (44-88 s), and the control without the bound (about 30 s).
 usar_gtest(security_outsider_test SOURCES secure_outsider_test.cpp
   LINK usar_scripted_operator usar_profile usar_dds DDS TIMEOUT 400)
 add_dependencies(security_outsider_test security_hostile_peer ${USAR_SERVICE_TARGETS})
