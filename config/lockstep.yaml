@@ -24,3 +24,10 @@ sim:
     mode: lockstep
     lockstep_timeout_s: 2.0   # for a peer that is gone; a live one is waited for
     lockstep_wedged_s: 120.0  # a live peer silent this long: the sim stops, "lockstep wedged"
+controller:
+  publish:
+    # Each controller process writes its robots' victim candidates of a tick in one sample
+    # (rt/usar/victim_candidates/batch), which the bridge and the intervention service decode to
+    # the same per-robot lists in the same order: fewer deliveries per tick (docs/performance.md,
+    # "The batch: the controllers' victim candidates").
+    candidates: batch

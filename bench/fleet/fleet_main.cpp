@@ -47,6 +47,7 @@
 #include "bench/support/stats.h"
 #include "common/core/args.h"
 #include "common/core/progress.h"
+#include "common/dds/candidates_batch.h"
 #include "common/dds/convert.h"
 #include "common/dds/qos.h"
 #include "common/dds/topics.h"
@@ -269,10 +270,11 @@ int main(int argc, char** argv) {
   bench::ServiceFlags flags;  // --domain, --set (for the whole system)
   double warmup = 5;
   bool no_wire = false;
-  std::string keep, robot_states;
+  std::string keep, robot_states, candidates;
   usar::cli::ArgParser parser(
       "usage: fleet [--robots N] [--seconds S] [--warmup S] [--per-process K] [--domain D] [--no-wire]\n"
-      "             [--startup-timeout S] [--keep DIR] [--robot-states per_robot|batch|both] [--set key=value ...]",
+      "             [--startup-timeout S] [--keep DIR] [--robot-states per_robot|batch|both]\n"
+      "             [--candidates per_robot|batch|both] [--set key=value ...]",
       "The whole system in real time at fleet scale (usar_launch, default profile): per process CPU and RSS,\n"
       "the sim's real-time factor, missed command deadlines, alert latency, bytes per robot per second.");
   parser.option("--robots", "N", "robots (the arena grows with sqrt(N))", robots)
@@ -290,7 +292,11 @@ int main(int argc, char** argv) {
       .option("--robot-states", "MODE",
               "sim.publish.robot_states: the sim's actuator states per robot, in one batch per tick, or both "
               "(default: the profile's)",
-              robot_states);
+              robot_states)
+      .option("--candidates", "MODE",
+              "controller.publish.candidates: the controllers' victim candidates per robot, in one batch per "
+              "process and tick, or both (default: the profile's)",
+              candidates);
   bench::add_service_flags(parser, flags, 83, "a profile override for the system (usar_launch --set)");
   if (const auto exit_code = bench::parse_or_exit(parser, argc, argv, [&] {
         if (robots < 1 || seconds < 1 || warmup < 0 || per_process < 0)
@@ -315,6 +321,7 @@ int main(int argc, char** argv) {
                                  std::string("launch.status_period_s=0"), std::string("hmi.status_print_period_s=0")})
       sets.push_back(s);
     if (!robot_states.empty()) sets.push_back("sim.publish.robot_states=" + robot_states);
+    if (!candidates.empty()) sets.push_back("controller.publish.candidates=" + candidates);
     sets.insert(sets.end(), flags.sets.begin(), flags.sets.end());
     std::vector<std::string> bench_sets = sets;
     bench_sets.push_back("dds.domain=" + std::to_string(domain));
@@ -350,7 +357,8 @@ int main(int argc, char** argv) {
     for (const std::string& t : usar::recorder::all_topics(profile)) {
       const bool needed = t == usar::dds::topic::kClock || t == usar::dds::topic::kSimRobotState ||
                           t == usar::dds::topic::kSimRobotStates ||
-                          t == usar::dds::topic::kVictimCandidates || t == usar::dds::topic::kAlerts ||
+                          t == usar::dds::topic::kVictimCandidates ||
+                          t == usar::dds::topic::kVictimCandidatesBatch || t == usar::dds::topic::kAlerts ||
                           t == usar::dds::topic::kVictimRegistry;
       if (no_wire && !needed) continue;
       if (t.rfind("rt/usar/truth/", 0) == 0) continue;  // nobody else reads ground truth in a run: not on the wire
@@ -402,20 +410,31 @@ int main(int argc, char** argv) {
             obs.labelled.erase(v.victim_id());
           else
             obs.labelled[v.victim_id()] = {v.position().x(), v.position().y()};
-        } else if (r.topic == usar::dds::topic::kVictimCandidates && max_range >= 0) {
-          msg::VictimCandidates_ v;
-          if (!decode<msg::VictimCandidates_PubSubType>(*r.cdr, v)) return;
-          std::lock_guard<std::mutex> l(obs.m);
+        } else if ((r.topic == usar::dds::topic::kVictimCandidates ||
+                    r.topic == usar::dds::topic::kVictimCandidatesBatch) && max_range >= 0) {
           // victim_spotted's condition: an object within max_range_m that no label covers.
-          bool holds = false;
-          for (const auto& cand : v.candidates()) {
-            if (!std::isfinite(cand.range()) || cand.range() > max_range) continue;
-            bool covered = false;
-            for (const auto& [id, p] : obs.labelled)
-              covered = covered || std::hypot(p.first - cand.position().x(), p.second - cand.position().y()) <= match_distance;
-            holds = holds || !covered;
+          const auto spotted = [&](const msg::VictimCandidates_& v) {
+            bool holds = false;
+            for (const auto& cand : v.candidates()) {
+              if (!std::isfinite(cand.range()) || cand.range() > max_range) continue;
+              bool covered = false;
+              for (const auto& [id, p] : obs.labelled)
+                covered = covered || std::hypot(p.first - cand.position().x(), p.second - cand.position().y()) <= match_distance;
+              holds = holds || !covered;
+            }
+            obs.latency.on_condition(v.robot_id(), v.tick(), static_cast<double>(v.tick()) * obs.tick_s, holds);
+          };
+          if (r.topic == usar::dds::topic::kVictimCandidatesBatch) {
+            msg::VictimCandidatesBatch_ b;
+            if (!decode<msg::VictimCandidatesBatch_PubSubType>(*r.cdr, b)) return;
+            std::lock_guard<std::mutex> l(obs.m);
+            usar::dds::for_each_robot(b, spotted);
+          } else {
+            msg::VictimCandidates_ v;
+            if (!decode<msg::VictimCandidates_PubSubType>(*r.cdr, v)) return;
+            std::lock_guard<std::mutex> l(obs.m);
+            spotted(v);
           }
-          obs.latency.on_condition(v.robot_id(), v.tick(), static_cast<double>(v.tick()) * obs.tick_s, holds);
         } else if (r.topic == usar::dds::topic::kAlerts) {
           msg::Alert_ a;
           if (!decode<msg::Alert_PubSubType>(*r.cdr, a)) return;

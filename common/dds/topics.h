@@ -57,6 +57,11 @@ inline constexpr LockstepQos kMapUpdates{true, 0};
 /// none may be lost: a reader that matched moments after a batch was sent is repaired from the
 /// history, and a repaired burst is not overwritten before it is taken.
 inline constexpr LockstepQos kCandidates{true, 32};
+/// The same candidates batched per controller process (controller.publish.candidates): one
+/// instance per process, and a process writes a tick's batch in as many samples as drains of its
+/// frames it took (one when all its robots' frames came at once, at most one per robot), so 128
+/// batches keep at least 32 candidate ticks of a 4-robot process, and 42 of the trials' 3-robot one.
+inline constexpr LockstepQos kCandidatesBatch{true, 128};
 /// The victim registry: every version of a record, not only the newest (the controllers and the
 /// intervention service apply each at its own tick, the trials score each row from the versions
 /// decided by its tick): keeping only the last would make what they knew in between depend on
@@ -104,6 +109,8 @@ inline constexpr std::string_view kStatus = "rt/usar/status";
 inline constexpr std::string_view kServiceStates = "rt/usar/launch/services";
 inline constexpr std::string_view kMapUpdates = "rt/usar/map_updates";
 inline constexpr std::string_view kVictimCandidates = "rt/usar/victim_candidates";
+/// The same candidates, one sample per controller process per tick (controller.publish.candidates).
+inline constexpr std::string_view kVictimCandidatesBatch = "rt/usar/victim_candidates/batch";
 inline constexpr std::string_view kBehaviours = "rt/usar/behaviours";
 // Intervention
 inline constexpr std::string_view kAlerts = "rt/usar/alerts";
@@ -160,6 +167,7 @@ inline constexpr std::string_view kLockstepReady = "usar_msgs::msg::dds_::Lockst
 inline constexpr std::string_view kRobotStatus = "usar_msgs::msg::dds_::RobotStatus_";
 inline constexpr std::string_view kMapUpdate = "usar_msgs::msg::dds_::MapUpdate_";
 inline constexpr std::string_view kVictimCandidates = "usar_msgs::msg::dds_::VictimCandidates_";
+inline constexpr std::string_view kVictimCandidatesBatch = "usar_msgs::msg::dds_::VictimCandidatesBatch_";
 inline constexpr std::string_view kBehaviourSet = "usar_msgs::msg::dds_::BehaviourSet_";
 inline constexpr std::string_view kAlert = "usar_msgs::msg::dds_::Alert_";
 inline constexpr std::string_view kAlertProgress = "usar_msgs::msg::dds_::AlertProgress_";
@@ -201,6 +209,7 @@ inline constexpr TopicInfo kTopics[] = {
     {topic::kStatus, type::kRobotStatus, Role::kState},
     {topic::kMapUpdates, type::kMapUpdate, Role::kMap, lockstep_qos::kMapUpdates},
     {topic::kVictimCandidates, type::kVictimCandidates, Role::kState, lockstep_qos::kCandidates},
+    {topic::kVictimCandidatesBatch, type::kVictimCandidatesBatch, Role::kState, lockstep_qos::kCandidatesBatch},
     {topic::kBehaviours, type::kBehaviourSet, Role::kConfig},
     {topic::kAlerts, type::kAlert, Role::kAlert},
     {topic::kAlertProgress, type::kAlertProgress, Role::kConfig},

@@ -14,6 +14,7 @@
 #include <map>
 #include <string>
 
+#include "common/dds/candidates_batch.h"
 #include "common/dds/cdr.h"
 #include "common/dds/convert.h"
 #include "common/dds/perception_convert.h"
@@ -148,11 +149,25 @@ void BridgeInputs::subscribe_victims_and_maps() {
   // Durable in lockstep, with as many batches per robot as the controllers' writers keep (the
   // topic table): this reader gets every batch, also those written before it matched, and a
   // burst of them is not overwritten before it is taken.
-  raw_reader<msg::VictimCandidates_PubSubType>(
-      dds::topic::kVictimCandidates, [this](const dds::WithCdr<msg::VictimCandidates_>& m) {
-        t_.commands.on_candidates(m.robot_id(), m.tick(), from_msg(m));
-        t_.console.forward_raw(kChCandidates, m.cdr, true);
-      });
+  if (controller::candidates_batched(profile_.controller.publish)) {
+    // The batch (controller.publish.candidates): each robot's list as its own sample would
+    // have come; the console's channel still carries one rt/usar/victim_candidates sample per
+    // robot, serialized here.
+    reader<msg::VictimCandidatesBatch_PubSubType>(
+        dds::topic::kVictimCandidatesBatch, [this](const msg::VictimCandidatesBatch_& b) {
+          dds::for_each_robot(b, [this](const msg::VictimCandidates_& m) {
+            t_.commands.on_candidates(m.robot_id(), m.tick(), from_msg(m));
+            if (t_.console.enabled())
+              t_.console.forward_raw(kChCandidates, dds::to_cdr<msg::VictimCandidates_PubSubType>(m), true);
+          });
+        });
+  } else {
+    raw_reader<msg::VictimCandidates_PubSubType>(
+        dds::topic::kVictimCandidates, [this](const dds::WithCdr<msg::VictimCandidates_>& m) {
+          t_.commands.on_candidates(m.robot_id(), m.tick(), from_msg(m));
+          t_.console.forward_raw(kChCandidates, m.cdr, true);
+        });
+  }
   raw_reader<msg::MapUpdate_PubSubType>(dds::topic::kMapUpdates, [this](const dds::WithCdr<msg::MapUpdate_>& m) {
     // Merged by the periodic thread: the DDS thread that delivers every robot's status must not
     // spend its time merging cells.

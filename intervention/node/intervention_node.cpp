@@ -16,6 +16,7 @@
 #include <variant>
 
 #include "common/core/log.h"
+#include "common/dds/candidates_batch.h"
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "common/dds/peer_authentication.h"
@@ -84,6 +85,7 @@ struct InterventionNode::Impl {
   std::unique_ptr<dds::Reader<msg::SimRobotState_PubSubType>> sim_state_reader;
   std::unique_ptr<dds::Reader<msg::SimRobotStates_PubSubType>> sim_states_reader;  ///< sim.publish.robot_states batch
   std::unique_ptr<dds::Reader<msg::VictimCandidates_PubSubType>> candidates_reader;
+  std::unique_ptr<dds::Reader<msg::VictimCandidatesBatch_PubSubType>> candidates_batch_reader;  ///< candidates batched
   std::unique_ptr<dds::Reader<msg::VictimRecord_PubSubType>> registry_reader;
   std::unique_ptr<dds::Reader<msg::SimClock_PubSubType>> clock_reader;
   std::unique_ptr<dds::Reader<msg::FleetState_PubSubType>> fleet_reader;
@@ -110,7 +112,18 @@ struct InterventionNode::Impl {
     }
     // Durable in lockstep like the bridge's reader (the topic table): the sequencer waits for
     // every robot's batch of a candidates tick, also one sent before this reader matched.
-    subscribe<msg::VictimCandidates_PubSubType>(candidates_reader, dds::topic::kVictimCandidates);
+    if (controller::candidates_batched(p.controller.publish)) {
+      // One sample per controller process and tick (controller.publish.candidates): its robots'
+      // lists, each as the robot's own sample would have come.
+      dds::Reader<msg::VictimCandidatesBatch_PubSubType>::Options co;
+      co.on_sample = [this](const msg::VictimCandidatesBatch_& b, const auto&) {
+        dds::for_each_robot(b, [this](const msg::VictimCandidates_& c) { push(from_msg(c)); });
+      };
+      candidates_batch_reader = std::make_unique<dds::Reader<msg::VictimCandidatesBatch_PubSubType>>(
+          participant, dds::topic::kVictimCandidatesBatch, co);
+    } else {
+      subscribe<msg::VictimCandidates_PubSubType>(candidates_reader, dds::topic::kVictimCandidates);
+    }
     subscribe<msg::SimClock_PubSubType>(clock_reader, dds::topic::kClock);
     subscribe<msg::FleetState_PubSubType>(fleet_reader, dds::topic::kFleet);
     subscribe<msg::AlertCommand_PubSubType>(command_reader, dds::topic::kInterventionCommands);

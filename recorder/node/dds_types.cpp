@@ -131,6 +131,7 @@ const std::map<std::string, TypeOps>& types() {
       ops<msg::RobotStatus_PubSubType>(),
       ops<msg::MapUpdate_PubSubType>(),
       ops<msg::VictimCandidates_PubSubType>(),
+      ops<msg::VictimCandidatesBatch_PubSubType>(),
       ops<msg::BehaviourSet_PubSubType>(),
       ops<msg::Alert_PubSubType>(),
       ops<msg::AlertProgress_PubSubType>(),

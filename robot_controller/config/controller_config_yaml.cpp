@@ -165,6 +165,10 @@ void read_controller_config(MapReader& m, ControllerConfig& c) {
     pb->get("candidates_every_ticks", c.publish.candidates_every_ticks, IntRange{1, static_cast<int>(lockstep::kRegistryDelayTicks)});
     pb->get("lockstep_wait_for_bridge", c.publish.lockstep_wait_for_bridge);
     pb->get("status_on_stop", c.publish.status_on_stop);
+    pb->get_enum<CandidatesStream>("candidates", c.publish.candidates,
+                                   {{"per_robot", CandidatesStream::kPerRobot},
+                                    {"batch", CandidatesStream::kBatch},
+                                    {"both", CandidatesStream::kBoth}});
   }
   m.get("sensor_timeout_s", c.sensor_timeout_s, Range{0.01, 60.0, "s"});
   int seed = static_cast<int>(c.seed);

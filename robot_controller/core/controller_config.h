@@ -130,6 +130,13 @@ struct DriveConfig {
   double turn_hysteresis_deg = 45.0;   ///< a vector this close to straight behind keeps the last turn direction
 };
 
+/// Which stream carries a controller process's victim candidates (controller.publish.candidates).
+enum class CandidatesStream {
+  kPerRobot,  ///< rt/usar/victim_candidates, one sample per robot and candidates tick
+  kBatch,     ///< rt/usar/victim_candidates/batch, one sample per process per tick with its robots' lists
+  kBoth,      ///< both: the services read the batch, external tools keep the per-robot topic
+};
+
 struct PublishConfig {
   int status_every_ticks = 1;
   /// At most lockstep::kRegistryDelayTicks: the bridge decides the registry of a tick once every
@@ -144,7 +151,15 @@ struct PublishConfig {
   /// status_every_ticks. Off (the trials): a reader in lockstep (the simulated operator, the
   /// intervention service) then knows which ticks carry a status.
   bool status_on_stop = true;
+  /// The per-robot topic, the batch, or both; in real time and lockstep alike.
+  CandidatesStream candidates = CandidatesStream::kPerRobot;
 };
+
+/// Whether the controllers write the candidates' batch topic, which the intervention service,
+/// the bridge and the fleet bench then read instead of the per-robot topic.
+inline bool candidates_batched(const PublishConfig& p) { return p.candidates != CandidatesStream::kPerRobot; }
+/// Whether the controllers write the per-robot candidates topic.
+inline bool candidates_per_robot(const PublishConfig& p) { return p.candidates != CandidatesStream::kBatch; }
 
 /// Lockstep start: the longest a controller holds tick 0 back for the bridge (then it runs on,
 /// with a warning that the run is not reproducible).

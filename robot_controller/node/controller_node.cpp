@@ -90,7 +90,7 @@ struct ControllerNode::Impl {
         state_files(p.controller, robots, [this] { wake.notify(); }),
         pace(p.sim.clock.speed),
         participant(p.dds, p.qos, p.time_scale(), participant_name(ids)),
-        outputs(participant, ids),
+        outputs(participant, ids, p.controller.publish.candidates),
         sensor_reader(make_sensor_reader(ids)),
         registry(participant, wake, p, robots),
         commands(participant, wake, robots, outputs, state_files) {
@@ -143,6 +143,9 @@ struct ControllerNode::Impl {
         break;
       case FrameOrder::kNext: break;
     }
+    // Another tick's candidates go out before anything waits: the bridge may need them to decide
+    // the registry this tick waits for.
+    outputs.begin_tick(f.tick());
     if (lockstep) {
       registry.await(f.tick());
       registry.apply_due(f.tick());
@@ -221,6 +224,7 @@ struct ControllerNode::Impl {
         commands.drain();
       }
       if (lockstep) answer_held_starts();
+      outputs.flush();  // the candidates' batch of the frames just answered
       check_stale();
       state_files.save_changed(robots);
       commands.release_settled();  // replies whose state reached the disk (the writer woke us)

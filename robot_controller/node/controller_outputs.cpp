@@ -23,12 +23,20 @@ typename dds::Writer<PubSubT>::Options async() {
 // Map updates and victim candidates are durable in lockstep, candidates with a deeper history
 // (the topic table, common/dds/topics.h): their readers get every one, also any sent before
 // they matched.
-ControllerOutputs::ControllerOutputs(dds::Participant& participant, const std::vector<std::string>& robot_ids)
+// The batch's key names the process by its first robot (a process hosts a robot at most once).
+ControllerOutputs::ControllerOutputs(dds::Participant& participant, const std::vector<std::string>& robot_ids,
+                                     CandidatesStream candidates)
     : status_writer_(participant, dds::topic::kStatus, status_options()),
       map_writer_(participant, dds::topic::kMapUpdates, async<msg::MapUpdate_PubSubType>()),
-      candidates_writer_(participant, dds::topic::kVictimCandidates),
+      candidates_batch_("usar_controller:" + (robot_ids.empty() ? std::string() : robot_ids.front())),
       behaviours_writer_(participant, dds::topic::kBehaviours, async<msg::BehaviourSet_PubSubType>()),
       reply_writer_(participant, dds::topic::kRobotReplies) {
+  PublishConfig streams;
+  streams.candidates = candidates;
+  if (candidates_per_robot(streams))
+    candidates_writer_ = std::make_unique<CandidatesWriter>(participant, dds::topic::kVictimCandidates);
+  if (candidates_batched(streams))
+    candidates_batch_writer_ = std::make_unique<CandidatesBatchWriter>(participant, dds::topic::kVictimCandidatesBatch);
   if (!participant.secure()) {
     cmd_writer_ = std::make_unique<CommandWriter>(participant, dds::topic::kCmdVel);
     return;
@@ -97,9 +105,22 @@ void ControllerOutputs::publish_tick(HostedRobot& r, const TickOutput& out, doub
   // lockstep reader can tell which status is the last by a tick).
   if (r.schedule.status_due(out.tick, !out.stop_reason.empty())) write_status(r, out, sensor_age, compute_us);
   if (r.schedule.candidates_due(out.tick)) {
-    fill_candidates(*r.core, out.tick, r.candidates);
-    candidates_writer_.write(r.candidates);
+    if (candidates_batch_writer_) {
+      if (candidates_batch_.holds_other_tick(out.tick)) flush();
+      msg::VictimCandidates_& entry = candidates_batch_.next(out.tick);
+      fill_candidates(*r.core, out.tick, entry);
+      if (candidates_writer_) candidates_writer_->write(entry);
+    } else {
+      fill_candidates(*r.core, out.tick, r.candidates);
+      candidates_writer_->write(r.candidates);
+    }
   }
+}
+
+void ControllerOutputs::flush() {
+  if (!candidates_batch_writer_ || candidates_batch_.empty()) return;
+  candidates_batch_writer_->write(candidates_batch_.sample());
+  candidates_batch_.clear();
 }
 
 void ControllerOutputs::republish(const HostedRobot& r, Tick tick) {

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "common/dds/candidates_batch.h"
 #include "common/dds/endpoint.h"
 #include "robot_controller/core/controller.h"
 #include "robot_controller/node/hosted_robot.h"
@@ -25,11 +26,15 @@ namespace usar::controller {
 /// In the secure profile velocity commands have one writer per hosted robot, in that robot's
 /// partition (dds::robot_partition), which only this process's identity may write to
 /// (docs/security.md, "A controller only for its own robots").
+/// Victim candidates go per robot, in one batch per tick for all hosted robots, or both
+/// (controller.publish.candidates): a batch is written when a list of another tick comes, and
+/// at flush(), which the node calls once it has answered the frames it took.
 class ControllerOutputs {
  public:
   /// Throws std::runtime_error naming the robot and the identity if the identity's grant does
   /// not allow a hosted robot's partition (secure profile).
-  ControllerOutputs(dds::Participant& participant, const std::vector<std::string>& robot_ids);
+  ControllerOutputs(dds::Participant& participant, const std::vector<std::string>& robot_ids,
+                    CandidatesStream candidates);
 
   /// The robot's behaviour set, when its revision changed since it was last published.
   void publish_behaviours(HostedRobot& r);
@@ -40,6 +45,13 @@ class ControllerOutputs {
   void republish(const HostedRobot& r, Tick tick);
   /// A stale robot's stop (`age`: sim seconds since its last frame): a zero command and a status.
   void publish_stop(HostedRobot& r, const TickOutput& stop, double age);
+  /// A frame of tick `tick` is about to be answered: writes the candidates' batch if it holds
+  /// another tick's lists (a batch holds one tick; a reader may be waiting for those).
+  void begin_tick(Tick tick) {
+    if (candidates_batch_.holds_other_tick(tick)) flush();
+  }
+  /// Writes the candidates' batch of the frames answered so far, if it holds any.
+  void flush();
   /// The reply to an operator command (`kind`: "joystick", ...); a refusal is logged.
   void send_reply(const std::string& command_id, const std::string& operator_id, const char* kind,
                   const std::string& robot_id, const CommandResult& result, SimTime stamp);
@@ -64,7 +76,11 @@ class ControllerOutputs {
   std::map<std::string, std::unique_ptr<CommandWriter>, std::less<>> robot_cmd_writers_;  ///< secure profile
   StatusWriter status_writer_;
   dds::Writer<usar_msgs::msg::dds_::MapUpdate_PubSubType> map_writer_;
-  dds::Writer<usar_msgs::msg::dds_::VictimCandidates_PubSubType> candidates_writer_;
+  using CandidatesWriter = dds::Writer<usar_msgs::msg::dds_::VictimCandidates_PubSubType>;
+  using CandidatesBatchWriter = dds::Writer<usar_msgs::msg::dds_::VictimCandidatesBatch_PubSubType>;
+  std::unique_ptr<CandidatesWriter> candidates_writer_;          ///< per robot (per_robot, both)
+  std::unique_ptr<CandidatesBatchWriter> candidates_batch_writer_;  ///< batch, both
+  dds::CandidatesBatch candidates_batch_;
   dds::Writer<usar_msgs::msg::dds_::BehaviourSet_PubSubType> behaviours_writer_;
   dds::Writer<usar_msgs::msg::dds_::CommandReply_PubSubType> reply_writer_;
   // Reused buffers (the steady state allocates nothing of its own).

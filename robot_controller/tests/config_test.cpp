@@ -110,6 +110,31 @@ TEST(ControllerConfigYaml, ReadsEveryNewSectionStrictly) {
   EXPECT_EQ(c.perception.max_victims, 10);
 }
 
+TEST(ControllerConfigYaml, CandidatesDefaultToPerRobotAndBatchOrBothAreRead) {
+  std::string errors;
+  ControllerConfig c = read("{}\n", &errors);
+  EXPECT_EQ(c.publish.candidates, CandidatesStream::kPerRobot);
+  EXPECT_TRUE(candidates_per_robot(c.publish));
+  EXPECT_FALSE(candidates_batched(c.publish));
+  c = read("publish: {candidates: batch}\n", &errors);
+  EXPECT_TRUE(errors.empty()) << errors;
+  EXPECT_EQ(c.publish.candidates, CandidatesStream::kBatch);
+  EXPECT_TRUE(candidates_batched(c.publish));
+  EXPECT_FALSE(candidates_per_robot(c.publish));
+  c = read("publish: {candidates: both}\n", &errors);
+  EXPECT_TRUE(errors.empty()) << errors;
+  EXPECT_TRUE(candidates_batched(c.publish));
+  EXPECT_TRUE(candidates_per_robot(c.publish));
+}
+
+TEST(ControllerConfigYaml, AnUnknownCandidatesStreamNamesTheKeyValueAndTheAllowedOnes) {
+  std::string errors;
+  read("publish: {candidates: batched}\n", &errors);
+  EXPECT_NE(errors.find("candidates"), std::string::npos) << errors;
+  EXPECT_NE(errors.find("'batched'"), std::string::npos) << errors;
+  EXPECT_NE(errors.find("per_robot, batch, both"), std::string::npos) << errors;
+}
+
 TEST(ControllerConfigYaml, RefusesBadValuesWithTheirRange) {
   std::string errors;
   read("map: {width_m: 30}\nevaluator: {}\nfsm: {approach_behaviour: nope}\nexplore: {search_cell_m: 0}\n"

@@ -16,8 +16,11 @@
 #include <atomic>
 #include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 
+#include "common/dds/candidates_batch.h"
+#include "common/dds/cdr.h"
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "common/dds/perception_convert.h"
@@ -98,8 +101,9 @@ class ControllerNodeTest : public ::testing::Test {
     }
   }
 
-  // A sensor frame: nothing in range, the robot at (5, 4) facing +x.
-  void send_frame(const std::string& robot, Tick tick) {
+  // A sensor frame: nothing in range, the robot at (5, 4) facing +x; with `victims`, an ambiguous
+  // blob (a victim beyond the identification range) in view, and a real one at 0.8 m from tick 4.
+  void send_frame(const std::string& robot, Tick tick, bool victims = false) {
     Perception p;
     p.tick = tick;
     p.stamp = SimTime::from_ms(static_cast<std::int64_t>(tick) * 100);
@@ -110,18 +114,22 @@ class ControllerNodeTest : public ::testing::Test {
     p.laser.ranges.assign(361, std::numeric_limits<float>::infinity());
     for (std::size_t i = 0; i < 361; ++i)
       if (std::abs(p.laser.bearing(i)) < 0.3) p.laser.ranges[i] = static_cast<float>(5.0 / std::cos(p.laser.bearing(i)));
+    if (victims) {
+      p.blobs.push_back({BlobColour::kAmbiguous, 0.4, 3.0, 0.1, 0.1});
+      if (tick >= 4) p.blobs.push_back({BlobColour::kGreen, -0.2, 0.8, 0.2, 0.2});
+    }
     msg::SensorFrame_ f;
     dds::fill_frame(robot, p, f);
     frames_.write(f);
   }
   // Frames for both robots at 10 Hz, as the sim in real time.
-  void start_pump() {
+  void start_pump(bool victims = false) {
     pumping_ = true;
-    pump_ = std::thread([this] {
+    pump_ = std::thread([this, victims] {
       while (pumping_) {
         const Tick t = ++tick_;
-        send_frame("robot_1", t);
-        send_frame("robot_2", t);
+        send_frame("robot_1", t, victims);
+        send_frame("robot_2", t, victims);
         std::this_thread::sleep_for(100ms);
       }
     });
@@ -306,7 +314,9 @@ TEST_F(LockstepNodeTest, WaitsForTheBridgesRegistryDecisionsBeforeATick) {
 // first candidates, its registry decisions lagged, and that run differed from the others.
 class LockstepBridgeStartTest : public ControllerNodeTest {
  protected:
-  LockstepBridgeStartTest() : ControllerNodeTest("lockstep", {"controller.publish.lockstep_wait_for_bridge=true"}) {}
+  explicit LockstepBridgeStartTest(const char* candidates = "per_robot")
+      : ControllerNodeTest("lockstep", {"controller.publish.lockstep_wait_for_bridge=true",
+                                        std::string("controller.publish.candidates=") + candidates}) {}
   std::size_t answered(const std::string& robot, Tick t) const {
     return cmds_.count([&](const msg::VelocityCommand_& c) { return c.robot_id() == robot && c.tick() == t; });
   }
@@ -336,6 +346,43 @@ TEST_F(LockstepBridgeStartTest, HoldsTheFirstTickUntilTheBridgeIsThereAndItGetsT
   ASSERT_TRUE(wait_until([&] { return answered("robot_1", 1) == 1; }, kEventDeadline)) << logs();
   // The log is the interface: a start without the bridge is reported there only (docs/configuration.md,
   // publish.lockstep_wait_for_bridge), as is every tick that did not go through the registry gate.
+  EXPECT_EQ(logs().find("not reproducible"), std::string::npos) << logs();
+}
+
+// The same with the candidates batched (the lockstep profile's controller.publish.candidates): the
+// bridge's batch reader is the one waited for, and it gets both robots' first lists, each in a batch.
+class LockstepBridgeStartBatchTest : public LockstepBridgeStartTest {
+ protected:
+  LockstepBridgeStartBatchTest() : LockstepBridgeStartTest("batch") {}
+};
+
+TEST_F(LockstepBridgeStartBatchTest, HoldsTheFirstTickUntilTheBridgeIsThereAndItGetsTheFirstBatches) {
+  All<msg::VictimCandidatesBatch_PubSubType> other(dds_, dds::topic::kVictimCandidatesBatch, kKeep64);
+  send_frame("robot_1", 0);
+  send_frame("robot_2", 0);
+  await_handled(2);
+  EXPECT_EQ(answered("robot_1", 0), 0u) << "answered before the bridge was there\n" << logs();
+  EXPECT_EQ(answered("robot_2", 0), 0u);
+  All<msg::VictimCandidatesBatch_PubSubType> batches(dds_, dds::topic::kVictimCandidatesBatch, kKeep64,
+                                                     /*durable=*/true);
+  dds::Writer<msg::RegistryProgress_PubSubType> progress(dds_, dds::topic::kRegistryProgress);
+  ASSERT_TRUE(wait_until([&] { return answered("robot_1", 0) == 1 && answered("robot_2", 0) == 1; }, kEventDeadline))
+      << logs();
+  auto lists_at = [&](const std::string& robot, Tick t) {
+    std::size_t n = 0;
+    for (const auto& b : batches.get())
+      dds::for_each_robot(b, [&](const msg::VictimCandidates_& c) { n += c.robot_id() == robot && c.tick() == t; });
+    return n;
+  };
+  ASSERT_TRUE(wait_until([&] { return lists_at("robot_1", 0) == 1 && lists_at("robot_2", 0) == 1; }, kEventDeadline))
+      << "the first tick's candidates did not reach the batch reader that was waited for\n" << logs();
+  // Batch only: the process has no per-robot candidates writer. The control case is a reader of
+  // its status made at the same moment: once the controller's status writer matched that one, it
+  // has seen both readers.
+  All<msg::VictimCandidates_PubSubType> singles(dds_, dds::topic::kVictimCandidates, kKeep64, /*durable=*/true);
+  All<msg::RobotStatus_PubSubType> statuses(dds_, dds::topic::kStatus);
+  ASSERT_TRUE(wait_until([&] { return statuses.matched() > 0; }, kEventDeadline)) << logs();
+  EXPECT_EQ(singles.matched(), 0) << "a per-robot candidates writer matched with publish.candidates batch";
   EXPECT_EQ(logs().find("not reproducible"), std::string::npos) << logs();
 }
 
@@ -547,6 +594,81 @@ TEST_F(ControllerNodeTest, PublishesItsBehavioursDurablyAndItsMapFromTheAnnounce
     ASSERT_EQ(m.cells().size(), m.values().size());
     for (auto v : m.values()) EXPECT_TRUE(v >= -1 && v <= 21);
   }
+}
+
+}  // namespace
+}  // namespace usar
+
+namespace usar {
+namespace {
+
+// controller.publish.candidates both: every batch holds one tick, and its elements, decoded as a
+// reader gets them (dds::for_each_robot), are byte for byte (CDR) the per-robot samples the
+// process wrote for those robots at that tick, each (robot, tick) in exactly one batch, in the
+// order the per-robot samples came; with victims in view, so the lists are not empty.
+class CandidatesBatchNodeTest : public ControllerNodeTest {
+ protected:
+  CandidatesBatchNodeTest() : ControllerNodeTest("default", {"controller.publish.candidates=both"}) {}
+};
+
+TEST_F(CandidatesBatchNodeTest, EachBatchDecodesToThePerRobotSamplesOfItsTick) {
+  All<msg::VictimCandidates_PubSubType> per_robot(dds_, dds::topic::kVictimCandidates, kKeep64);
+  All<msg::VictimCandidatesBatch_PubSubType> batches(dds_, dds::topic::kVictimCandidatesBatch, kKeep64);
+  ASSERT_TRUE(wait_until([&] { return per_robot.matched() > 0 && batches.matched() > 0; }, kEventDeadline)) << logs();
+  start_pump(/*victims=*/true);
+  // 20 ticks of both robots in the batches, with a non-empty list among them.
+  auto lists = [&] {
+    std::vector<msg::VictimCandidates_> out;
+    for (const auto& b : batches.get()) dds::for_each_robot(b, [&](const msg::VictimCandidates_& c) { out.push_back(c); });
+    return out;
+  };
+  ASSERT_TRUE(wait_until([&] { return lists().size() >= 40; }, kEventDeadline)) << logs();
+  stop_pump();
+  // What was written by then has arrived on both topics (reliable, the same writer process).
+  const std::vector<msg::VictimCandidatesBatch_> bs = batches.get();
+  ASSERT_TRUE(wait_until(
+      [&] {
+        std::size_t n = 0;
+        for (const auto& b : bs) n += b.robots().size();
+        return per_robot.size() >= n;
+      },
+      kEventDeadline));
+  const std::vector<msg::VictimCandidates_> singles = per_robot.get();
+  std::map<std::pair<std::string, Tick>, std::string> single_cdr;  // (robot, tick) -> CDR of its sample
+  std::map<std::string, std::vector<Tick>> single_order;
+  for (const auto& c : singles) {
+    EXPECT_TRUE(single_cdr.emplace(std::make_pair(c.robot_id(), c.tick()), dds::to_cdr<msg::VictimCandidates_PubSubType>(c)).second)
+        << c.robot_id() << " tick " << c.tick() << " written twice";
+    single_order[c.robot_id()].push_back(c.tick());
+  }
+  std::set<std::pair<std::string, Tick>> in_batches;
+  std::map<std::string, std::vector<Tick>> batch_order;
+  std::size_t non_empty = 0;
+  for (const auto& b : bs) {
+    ASSERT_FALSE(b.robots().empty()) << "an empty batch was written";
+    EXPECT_EQ(b.source(), "usar_controller:robot_1");
+    // The batch through CDR and back, as a reader of the wire gets it.
+    msg::VictimCandidatesBatch_ wire;
+    ASSERT_TRUE(dds::from_cdr<msg::VictimCandidatesBatch_PubSubType>(dds::to_cdr<msg::VictimCandidatesBatch_PubSubType>(b), wire));
+    dds::for_each_robot(wire, [&](const msg::VictimCandidates_& c) {
+      EXPECT_EQ(c.tick(), b.tick()) << "a batch holds one tick";
+      const auto key = std::make_pair(c.robot_id(), c.tick());
+      EXPECT_TRUE(in_batches.insert(key).second) << c.robot_id() << " tick " << c.tick() << " in two batches";
+      const auto it = single_cdr.find(key);
+      ASSERT_NE(it, single_cdr.end()) << c.robot_id() << " tick " << c.tick() << " in a batch, not per robot";
+      EXPECT_EQ(dds::to_cdr<msg::VictimCandidates_PubSubType>(c), it->second) << c.robot_id() << " tick " << c.tick();
+      batch_order[c.robot_id()].push_back(c.tick());
+      non_empty += c.candidates().empty() ? 0 : 1;
+    });
+  }
+  EXPECT_GT(non_empty, 0u) << "no list had a candidate: the comparison saw only empty lists";
+  // Every per-robot sample of the ticks the batches reached is in one, in the same order.
+  for (const auto& [robot, ticks] : batch_order) {
+    const auto& all = single_order[robot];
+    ASSERT_GE(all.size(), ticks.size()) << robot;
+    EXPECT_EQ(std::vector<Tick>(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(ticks.size())), ticks) << robot;
+  }
+  EXPECT_EQ(batch_order.size(), 2u);
 }
 
 }  // namespace
