@@ -96,6 +96,11 @@ TEST_F(ProfileTest, ThesisProfilesLoadTheThesissGainsExactly) {
   const Profile lock = load_profile("thesis_lockstep");
   EXPECT_EQ(lock.sim.clock.mode, sim::ClockMode::kLockstep);
   EXPECT_EQ(lock.qos.sensor.reliability, load_profile("lockstep").qos.sensor.reliability);
+  // The studies' profiles batch the victim candidates (config/lockstep.yaml); real time keeps the
+  // per-robot topic by default.
+  EXPECT_EQ(lock.controller.publish.candidates, controller::CandidatesStream::kBatch);
+  EXPECT_EQ(load_profile("lockstep").controller.publish.candidates, controller::CandidatesStream::kBatch);
+  EXPECT_EQ(load_profile("default").controller.publish.candidates, controller::CandidatesStream::kPerRobot);
 }
 
 TEST_F(ProfileTest, TypoInAKeyIsRefusedNamingFileKeyAndAllowedKeys) {
