@@ -16,6 +16,7 @@
 #include <usar_idl/mapPubSubTypes.h>
 #include <usar_idl/operatorPubSubTypes.h>
 #include <usar_idl/simPubSubTypes.h>
+#include <usar_idl/victimsPubSubTypes.h>
 
 #include <atomic>
 #include <cerrno>
@@ -225,6 +226,30 @@ TEST(RobotPartitions, AControllerIdentityCanCreateACommandWriterOnlyInItsOwnRobo
   dds::Participant controller_3(three.dds, three.qos, three.time_scale(), "secdds_controller_3");
   EXPECT_NO_THROW(CmdWriter(controller_3, dds::topic::kCmdVel, in_partition_of("robot_3")));
   EXPECT_THROW(CmdWriter(controller_3, dds::topic::kCmdVel, in_partition_of("robot_1")), std::runtime_error);
+}
+
+// The controllers' candidates batch (controller.publish.candidates) has the per-robot topic's
+// grant: a controller identity may write both, the bridge (which reads them) and an operator
+// neither. Controls: the refusals hold for the per-robot topic too, and the bridge writes its own.
+TEST(CandidatesBatch, OnlyAControllerIdentityMayWriteTheCandidatesBatchAsThePerRobotTopic) {
+  using Batch = dds::Writer<msg::VictimCandidatesBatch_PubSubType>;
+  using PerRobot = dds::Writer<msg::VictimCandidates_PubSubType>;
+  const Profile c = secure_profile(material().ours, "controller_1");
+  dds::Participant controller(c.dds, c.qos, c.time_scale(), "secdds_batch_controller");
+  EXPECT_NO_THROW(Batch(controller, dds::topic::kVictimCandidatesBatch)) << "a controller may not write the batch";
+  EXPECT_NO_THROW(PerRobot(controller, dds::topic::kVictimCandidates));
+  for (const char* identity : {"bridge", "operator_alice"}) {
+    const Profile o = secure_profile(material().ours, identity);
+    dds::Participant other(o.dds, o.qos, o.time_scale(), std::string("secdds_batch_") + identity);
+    EXPECT_THROW(Batch(other, dds::topic::kVictimCandidatesBatch), std::runtime_error) << identity << " wrote the batch";
+    EXPECT_THROW(PerRobot(other, dds::topic::kVictimCandidates), std::runtime_error) << identity;
+    EXPECT_NO_THROW(dds::Reader<msg::VictimCandidatesBatch_PubSubType>(other, dds::topic::kVictimCandidatesBatch))
+        << identity << " may read it";
+  }
+  const Profile b = secure_profile(material().ours, "bridge");
+  dds::Participant bridge(b.dds, b.qos, b.time_scale(), "secdds_batch_bridge_own");
+  EXPECT_NO_THROW(dds::Writer<msg::VictimRecord_PubSubType>(bridge, dds::topic::kVictimRegistry))
+      << "control: the bridge identity writes its own topics";
 }
 
 // controller_1 may write robot_1's partition; a command there that names robot_3 must not move
