@@ -29,6 +29,7 @@ void Supervisor::spawn(Child& c, const std::vector<std::string>& extra_args) {
   o.argv.insert(o.argv.end(), c.spec.args.begin(), c.spec.args.end());
   o.argv.insert(o.argv.end(), extra_args.begin(), extra_args.end());
   o.output = process::OutputMode::kLines;
+  o.block_stop_signals = true;  // every service unblocks them once its handlers are installed
   o.on_line = [this, child = &c](std::string_view line) { print(*child, line); };
   o.stop_grace = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::duration<double>(grace_s_));
   c.process.reset();  // the ended process's output thread is joined before the new one starts

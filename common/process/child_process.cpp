@@ -131,9 +131,13 @@ ChildProcess::ChildProcess(ChildOptions options) : options_(std::move(options)) 
     ::setpgid(0, 0);
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::getppid() != parent) _exit(127);  // the parent died before prctl took effect
-    sigset_t none;
-    sigemptyset(&none);
-    ::sigprocmask(SIG_SETMASK, &none, nullptr);
+    sigset_t mask;
+    sigemptyset(&mask);
+    if (options_.block_stop_signals) {
+      sigaddset(&mask, SIGTERM);
+      sigaddset(&mask, SIGINT);
+    }
+    ::sigprocmask(SIG_SETMASK, &mask, nullptr);  // kept across exec
     ::signal(SIGINT, SIG_DFL);
     ::signal(SIGTERM, SIG_DFL);
     ::signal(SIGPIPE, SIG_DFL);

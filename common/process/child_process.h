@@ -56,6 +56,10 @@ struct ChildOptions {
   bool core_dumps = false;
   /// How long the destructor waits after SIGTERM before SIGKILL.
   std::chrono::milliseconds stop_grace{5000};
+  /// The child starts (execs) with SIGTERM and SIGINT blocked, so a stop sent before it has
+  /// installed its handlers stays pending instead of killing it; only for programs that unblock
+  /// them once their handlers are in place (every service: node::install_signal_handlers()).
+  bool block_stop_signals = false;
 };
 
 /// A child process (plain POSIX, no middleware). It runs in its own process

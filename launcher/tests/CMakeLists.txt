@@ -19,3 +19,12 @@ usar_test(NAME launcher_faults_realtime_test DDS TIMEOUT 180
   COMMAND $<TARGET_FILE:usar_faults> --kills 3 --seed 2112 --min-wait 0.5 --max-wait 2)
 usar_test(NAME launcher_faults_lockstep_test DDS TIMEOUT 180
   COMMAND $<TARGET_FILE:usar_faults> --lockstep --kills 3 --seed 2112 --min-wait 0.5 --max-wait 2)
+# A stop sent at once after a spawn, before the service's signal handlers exist, stops it cleanly
+# (the launcher starts services with SIGTERM/SIGINT blocked; node::install_signal_handlers() unblocks).
+add_executable(launcher_signal_probe signal_probe.cpp)
+target_link_libraries(launcher_signal_probe PRIVATE usar_node)
+usar_warnings(launcher_signal_probe)
+set_target_properties(launcher_signal_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+usar_gtest(launcher_stop_signals_test SOURCES stop_signals_test.cpp LINK launcher_lib TIMEOUT 120)
+target_compile_definitions(launcher_stop_signals_test PRIVATE USAR_PROBE_DIR="${CMAKE_BINARY_DIR}/tests")
+add_dependencies(launcher_stop_signals_test launcher_signal_probe)

@@ -1,6 +1,8 @@
 #include "system/node/node_main.h"
 
 #include <malloc.h>
+#include <pthread.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -138,6 +140,13 @@ void install_signal_handlers() {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
+  // A launcher starts services with these blocked (ChildOptions::block_stop_signals), so that a
+  // stop sent before this point waits for the handlers: one sent meanwhile is delivered now.
+  sigset_t stop;
+  sigemptyset(&stop);
+  sigaddset(&stop, SIGINT);
+  sigaddset(&stop, SIGTERM);
+  pthread_sigmask(SIG_UNBLOCK, &stop, nullptr);
 }
 
 bool shutdown_requested() { return g_shutdown.load(); }

@@ -39,7 +39,8 @@ Args parse_args(int argc, char** argv, const std::string& usage);
 /// Loads the profile the arguments name, with their overrides.
 Profile load(const Args& args);
 
-/// SIGINT / SIGTERM set a flag instead of killing the process.
+/// SIGINT / SIGTERM set a flag instead of killing the process; then unblocks them in the calling
+/// thread (call it from main()), so one that arrived while they were blocked is taken now.
 void install_signal_handlers();
 bool shutdown_requested();
 /// Sleeps until shutdown is requested or `seconds` pass (<= 0: until shutdown);

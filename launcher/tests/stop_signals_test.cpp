@@ -1,0 +1,68 @@
+// A stop that reaches a service before it has installed its signal handlers (issue 21, found by
+// the fault injection: docs/reliability.md): the launcher starts every service with SIGTERM and
+// SIGINT blocked and node::install_signal_handlers() unblocks them, so the stop waits for the
+// handlers and the service stops cleanly. The probe is a service's start-up (launcher/tests/signal_probe.cpp).
+#include <gtest/gtest.h>
+
+#include <signal.h>
+
+#include <chrono>
+#include <string>
+
+#include "common/process/child_process.h"
+#include "launcher/supervisor.h"
+
+namespace usar {
+namespace {
+
+using namespace std::chrono_literals;
+
+const std::string kBinDir = USAR_PROBE_DIR;
+
+launch::ProcessSpec probe(int startup_ms) {
+  return {"probe", "launcher_signal_probe", {"--startup-ms", std::to_string(startup_ms)}};
+}
+
+TEST(StopSignals, AServiceStoppedAtOnceAfterItsSpawnStopsCleanlyEveryTime) {
+  // The window is exec -> install_signal_handlers(): the loader and main() (startup 0) or a
+  // start-up that takes a while (every 5th run: 150 ms, as a profile load does).
+  for (int i = 0; i < 60; ++i) {
+    launch::Supervisor dut(kBinDir, 20.0, false);
+    dut.set_line_sink([](const std::string&, std::string_view) {});
+    dut.start(probe(i % 5 == 4 ? 150 : 0));
+    const auto bad = dut.stop_all();  // SIGTERM at once after the spawn
+    ASSERT_TRUE(bad.empty()) << "run " << i << ": " << bad.front().name << " " << bad.front().how;
+  }
+}
+
+TEST(StopSignals, AStopAfterTheHandlersAreInstalledIsHandledAsBefore) {
+  bool ready = false;
+  process::ChildOptions o;
+  o.argv = {kBinDir + "/launcher_signal_probe"};
+  o.block_stop_signals = true;
+  o.output = process::OutputMode::kLines;
+  o.on_line = [&](std::string_view line) { ready = ready || line == "ready"; };
+  process::ChildProcess dut(o);
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (!ready && dut.running() && std::chrono::steady_clock::now() < deadline) process::wait_any({&dut}, 100ms);
+  ASSERT_TRUE(ready);
+  const process::StopResult r = dut.stop(20s);
+  EXPECT_FALSE(r.killed);
+  EXPECT_TRUE(r.status.clean()) << r.status.describe();
+}
+
+// The control: started without the block, the same early stop kills the service by its signal.
+TEST(StopSignals, WithoutTheBlockAStopBeforeTheHandlersKillsTheService) {
+  process::ChildOptions o;
+  o.argv = {kBinDir + "/launcher_signal_probe", "--startup-ms", "3000"};
+  o.output = process::OutputMode::kLines;
+  o.on_line = [](std::string_view) {};
+  process::ChildProcess dut(o);
+  const process::StopResult r = dut.stop(20s);
+  EXPECT_FALSE(r.killed);
+  EXPECT_FALSE(r.status.exited) << r.status.describe();
+  EXPECT_EQ(r.status.signal, SIGTERM);
+}
+
+}  // namespace
+}  // namespace usar
