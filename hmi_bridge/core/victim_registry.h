@@ -4,6 +4,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "common/core/geometry.h"
@@ -37,10 +38,17 @@ struct VictimRecord {
 /// victim every robot knows, so none is identified twice). Candidates within
 /// `merge_distance` of a record are that victim (its position is the running
 /// mean of sightings); a robot's own classification labels an unknown victim;
-/// an operator's label is authoritative and may correct a robot's.
+/// an operator's label is authoritative and may correct a robot's. A candidate is matched to the
+/// nearest record within `merge_distance` (of equally near ones, the highest id), found through a
+/// grid of records by position, so a batch costs O(candidates), not O(candidates x records).
 class VictimRegistry {
  public:
-  explicit VictimRegistry(double merge_distance_m) : merge_(merge_distance_m) {}
+  explicit VictimRegistry(double merge_distance_m);
+  /// A copy has its own grid (of its own records); a move keeps the records where they are.
+  VictimRegistry(const VictimRegistry& other);
+  VictimRegistry& operator=(const VictimRegistry& other);
+  VictimRegistry(VictimRegistry&&) = default;
+  VictimRegistry& operator=(VictimRegistry&&) = default;
 
   /// Merges a robot's current candidates; returns the ids of records that changed.
   std::vector<std::uint32_t> on_candidates(const std::string& robot_id, const std::vector<Candidate>& candidates,
@@ -57,10 +65,25 @@ class VictimRegistry {
   std::uint64_t revision() const { return revision_; }
 
  private:
+  /// The record a candidate at `p` merges into: the nearest within merge_, ties to the highest id.
+  VictimRecord* nearest(const Vec2& p);
+  /// Files every record anew (after records_ was replaced).
+  void reindex();
+  /// The grid cell of `p`; nothing if it is too far out (or not finite) for one.
+  std::optional<std::uint64_t> cell_key(const Vec2& p) const;
+  /// Files `r` under `key` (the far records without one); unfile() takes it out.
+  void file(VictimRecord* r, std::optional<std::uint64_t> key);
+  void unfile(VictimRecord* r, std::optional<std::uint64_t> key);
+
   double merge_;
+  double cell_m_;  ///< the grid's cell side (>= merge_, so a match lies in the 3 x 3 cells around)
   std::uint32_t next_id_ = 1;
   std::uint64_t revision_ = 0;
   std::map<std::uint32_t, VictimRecord> records_;
+  /// The records by grid cell (packed cell coordinates; records_ keeps them in place); records
+  /// too far out for a cell (or not finite) are in far_, looked at for every candidate.
+  std::unordered_map<std::uint64_t, std::vector<VictimRecord*>> grid_;
+  std::vector<VictimRecord*> far_;
 };
 
 }  // namespace usar::bridge
