@@ -40,30 +40,37 @@ Json counts_json(const InteractionCounter::Snapshot& s) {
 
 using KeyIt = std::deque<CommandLedger::Key>::const_iterator;
 
+const CommandLedger::Key* key_of(const CommandLedger::Key& k) { return &k; }
+const CommandLedger::Key* key_of(const CommandLedger::Key* k) { return k; }  // the answer log's (nullptr: forgotten)
+
 // Admitted ids as appended (`answered_flag` false) or compacted (answered ids whose verdict is gone marked 1).
 Json ids_json(const CommandLedger& ledger, KeyIt from, KeyIt to, bool answered_flag) {
   Json ids = Json::array();
   for (auto it = from; it != to; ++it) {
-    const CommandLedger::Entry* e = ledger.find(*it);
-    Json id = Json::array({it->first, it->second, e != nullptr ? e->digest : std::string()});
-    if (answered_flag && e != nullptr && e->answered && !e->verdict) id.push_back(1);
+    const auto e = ledger.find(*it);
+    Json id = Json::array({it->first, it->second, e ? e->digest : std::string()});
+    if (answered_flag && e && e->answered && !e->verdict) id.push_back(1);
     ids.push_back(std::move(id));
   }
   return Json{{"v", 1}, {"seq", 0}, {"kind", "commands"}, {"digests", kCommandDigestVersion}, {"ids", std::move(ids)}};
 }
 
-// The verdicts of the ids in [from, to) that are answered (`only_kept`: those whose verdict is kept).
-Json verdicts_json(const CommandLedger& ledger, KeyIt from, KeyIt to, bool only_kept) {
+// The verdicts of the ids in [from, to) (the window's or the answer log's) that are answered
+// (`only_kept`: those whose verdict is kept).
+template <class It>
+Json verdicts_json(const CommandLedger& ledger, It from, It to, bool only_kept) {
   Json replies = Json::array();
   for (auto it = from; it != to; ++it) {
-    const CommandLedger::Entry* e = ledger.find(*it);
-    if (e == nullptr || !e->answered || (only_kept && !e->verdict)) continue;
+    const CommandLedger::Key* k = key_of(*it);
+    if (k == nullptr) continue;
+    const auto e = ledger.find(*k);
+    if (!e || !e->answered || (only_kept && !e->verdict)) continue;
     if (!e->verdict) {
-      replies.push_back(Json::array({it->first, it->second}));
+      replies.push_back(Json::array({k->first, k->second}));
       continue;
     }
     const Reply& r = *e->verdict;
-    replies.push_back(Json::array({it->first, it->second, r.accepted, r.command_kind, r.robot_id, r.reason, r.detail}));
+    replies.push_back(Json::array({k->first, k->second, r.accepted, r.command_kind, r.robot_id, r.reason, r.detail}));
   }
   return Json{{"v", 1}, {"seq", 0}, {"kind", "verdicts"}, {"replies", std::move(replies)}};
 }

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -31,6 +32,8 @@ inline constexpr int kCommandDigestVersion = 2;
 /// first), of which the newest `verdicts_per_operator` answered ids of each operator keep their
 /// verdict (by admission order, the oldest forgotten first); an older answered id is still
 /// known as answered. No time limit: a mission's ids stay until pushed out by newer ones.
+/// An id costs about 280 bytes when its verdict is not kept (the verdict, a Reply, is held apart
+/// only while kept; the answer log holds references, not copies of the ids).
 /// Not thread-safe.
 class CommandLedger {
  public:
@@ -68,35 +71,60 @@ class CommandLedger {
   /// unanswered ones become kUnanswered).
   void restore(const std::vector<Entry>& entries);
 
-  const Entry* find(const Key& k) const;
+  /// What is remembered of id `k` (a copy), if it is.
+  std::optional<Entry> find(const Key& k) const;
   /// The remembered ids, oldest first.
   const std::deque<Key>& window() const { return order_; }
   /// Ids admitted since construction (restored ones included): the journal's high-water mark.
   std::uint64_t admitted_total() const { return admitted_total_; }
-  /// Ids answered, newest last (at most max_ids): with verdicts_total(), what the journal appends.
-  const std::deque<Key>& answer_log() const { return answer_log_; }
+  /// Ids answered, newest last (at most max_ids), each the id in window() (nullptr once the
+  /// window forgot it): with verdicts_total(), what the journal appends.
+  const std::deque<const Key*>& answer_log() const { return answer_log_; }
   std::uint64_t verdicts_total() const { return verdicts_total_; }
   std::size_t verdicts_kept() const;
   std::size_t verdicts_per_operator() const { return verdicts_per_operator_; }
 
  private:
+  /// What is kept per id beside its key (the map's): no second copy of the ids, the verdict only
+  /// while kept.
+  /// A digest as kept: command_digest()'s 16 hex digits as their 64 bits; any other string
+  /// ("" = unknown, or a journal's odd one) as is, apart.
+  class StoredDigest {
+   public:
+    StoredDigest() = default;
+    explicit StoredDigest(const std::string& d);
+    bool empty() const { return !bits_ && !other_; }
+    bool operator==(const std::string& d) const;
+    std::string str() const;
+
+   private:
+    std::optional<std::uint64_t> bits_;
+    std::unique_ptr<std::string> other_;
+  };
   struct Slot {
-    Entry entry;
-    std::uint64_t ordinal = 0;  ///< admission number
+    StoredDigest digest;
+    std::unique_ptr<Reply> verdict;
+    std::uint64_t ordinal = 0;      ///< admission number
+    std::uint64_t answer_seq = 0;   ///< its place in the answer log (answer_log_base_ + index); 0: none
+    bool answered = false;
     bool restored = false;
   };
-  Slot& insert(Entry e, bool restored);
-  void keep_verdict(Slot& s);
+  using Slots = std::map<Key, Slot>;
+  Slots::iterator insert(Entry e, bool restored);
+  void keep_verdict(Slots::iterator s);
   void evict_oldest();
+  /// Takes `s` out of the answer log (its entry becomes nullptr).
+  void unlog(const Slot& s);
 
   std::size_t max_ids_;
   std::size_t verdicts_per_operator_;
-  std::map<Key, Slot> slots_;
+  Slots slots_;
   std::deque<Key> order_;
   std::uint64_t admitted_total_ = 0;
-  std::deque<Key> answer_log_;
+  std::deque<const Key*> answer_log_;  ///< keys of slots_ (map nodes stay put)
+  std::uint64_t answer_log_base_ = 1;  ///< the answer_seq of answer_log_.front()
   std::uint64_t verdicts_total_ = 0;
-  std::map<std::string, std::map<std::uint64_t, Key>> with_verdict_;  ///< operator -> ordinal -> id
+  std::map<std::string, std::map<std::uint64_t, const Key*>> with_verdict_;  ///< operator -> ordinal -> id (slots_'s key)
 };
 
 }  // namespace usar::bridge

@@ -352,7 +352,7 @@ TEST(CommandLedger, KeepsTheNewestIdsAndEachOperatorsNewestVerdictsOldestForgott
   EXPECT_EQ(l.window().size(), 4u);
   EXPECT_EQ(l.window().front().second, "b") << "the oldest id, a, is forgotten first";
   EXPECT_EQ(l.admit({"a", "op", "robot_1"}, "d2").seen, Seen::kNew) << "forgotten: a new command";
-  EXPECT_EQ(l.find({"op", "b"}), nullptr);
+  EXPECT_FALSE(l.find({"op", "b"}).has_value());
   EXPECT_LE(l.verdicts_kept(), 3u);
   // Restored: what was not answered before the restart says so, the bounds apply again.
   CommandLedger r(4, 2);
