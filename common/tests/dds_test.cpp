@@ -12,6 +12,7 @@
 #include <set>
 #include <thread>
 
+#include "common/dds/cdr_only.h"
 #include "common/dds/endpoint.h"
 #include "common/dds/qos.h"
 #include "common/dds/topics.h"
@@ -217,6 +218,72 @@ TEST(RawCdr, DecodesLikeTheGeneratedTypeAndKeepsTheBytesItWasGiven) {
   // A truncated payload is refused, not read past its end.
   payload.length = 6;
   EXPECT_FALSE(raw.deserialize(&payload, &got));
+}
+
+// The bridge's pass-through readers (sensor frames, sim robot states): the bytes as received and
+// nothing decoded on receipt; a sample is decoded (from_cdr) only when something needs it.
+TEST(CdrOnly, KeepsTheBytesDecodesNothingAndTakesTheKeyFromTheBytes) {
+  msg::VelocityCommand_ c;
+  c.robot_id("robot_7");
+  c.tick(42);
+  c.angular(-0.5);
+  const std::string bytes = encoded<msg::VelocityCommand_PubSubType>(c);
+  CdrOnly<msg::VelocityCommand_PubSubType> dut;
+  EXPECT_EQ(std::string(dut.getName()), std::string(type::kVelocityCommand));
+  EXPECT_EQ(dut.m_typeSize, msg::VelocityCommand_PubSubType().m_typeSize);
+  EXPECT_EQ(dut.m_isGetKeyDefined, msg::VelocityCommand_PubSubType().m_isGetKeyDefined);
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
+  std::memcpy(payload.data, bytes.data(), bytes.size());
+  payload.length = static_cast<std::uint32_t>(bytes.size());
+  CdrBytes<msg::VelocityCommand_> got;
+  ASSERT_TRUE(dut.deserialize(&payload, &got));
+  EXPECT_EQ(got.cdr, bytes);
+  msg::VelocityCommand_ decoded;
+  ASSERT_TRUE(from_cdr<msg::VelocityCommand_PubSubType>(got.cdr, decoded));
+  EXPECT_EQ(decoded.robot_id(), "robot_7");
+  EXPECT_EQ(decoded.tick(), 42u);
+  eprosima::fastrtps::rtps::InstanceHandle_t a, b;
+  ASSERT_TRUE(dut.getKey(&got, &a));
+  ASSERT_TRUE(msg::VelocityCommand_PubSubType().getKey(&c, &b));
+  EXPECT_EQ(a, b);
+  EXPECT_FALSE(dut.serialize(&got, &payload)) << "for readers only";
+  // Nothing decoded: a payload that is not a sample is kept as it came (and has no key), where the
+  // decoding type support refuses it (the control).
+  payload.length = 6;
+  ASSERT_TRUE(dut.deserialize(&payload, &got));
+  EXPECT_EQ(got.cdr, bytes.substr(0, 6));
+  EXPECT_FALSE(dut.getKey(&got, &a));
+  WithCdr<msg::VelocityCommand_> raw;
+  EXPECT_FALSE(RawCdr<msg::VelocityCommand_PubSubType>().deserialize(&payload, &raw));
+}
+
+TEST(Endpoints, ABytesOnlyReaderReceivesTheWritersBytes) {
+  Participant pub(test_dds(), QosRoles{}, TimeScale{}, "dds_test_bytes_pub");
+  Participant sub(test_dds(), QosRoles{}, TimeScale{}, "dds_test_bytes_sub");
+  std::mutex m;
+  std::vector<std::string> got;
+  Reader<CdrOnly<msg::VelocityCommand_PubSubType>>::Options o;
+  o.on_sample = [&](const CdrBytes<msg::VelocityCommand_>& c, const auto&) {
+    std::lock_guard<std::mutex> l(m);
+    got.push_back(c.cdr);
+  };
+  Reader<CdrOnly<msg::VelocityCommand_PubSubType>> reader(sub, topic::kCmdVel, o);
+  Writer<msg::VelocityCommand_PubSubType> writer(pub, topic::kCmdVel);
+  ASSERT_TRUE(eventually([&] { return writer.matched() == 1; }));
+  std::vector<std::string> sent;
+  for (int i = 0; i < 3; ++i) {
+    msg::VelocityCommand_ c;
+    c.robot_id("robot_" + std::to_string(i));
+    c.tick(static_cast<std::uint64_t>(100 + i));
+    sent.push_back(encoded<msg::VelocityCommand_PubSubType>(c));
+    ASSERT_TRUE(writer.write(c));
+  }
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard<std::mutex> l(m);
+    return got.size() == 3;
+  }));
+  std::lock_guard<std::mutex> l(m);
+  EXPECT_EQ(got, sent);
 }
 
 TEST(Participant, RawAndPlainTypeSupportsShareATypeNameOnlyWhereSafe) {

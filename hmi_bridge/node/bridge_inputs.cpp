@@ -11,6 +11,7 @@
 #include <usar_idl/simPubSubTypes.h>
 #include <usar_idl/victimsPubSubTypes.h>
 
+#include <exception>
 #include <map>
 #include <string>
 
@@ -21,6 +22,19 @@
 #include "hmi_bridge/core/foxglove/viz.h"
 
 namespace usar::bridge {
+namespace {
+
+/// Decodes a sample kept as its bytes (dds::CdrOnly); false if they are not one.
+template <class PubSubT>
+bool decode(const std::string& cdr, typename PubSubT::type& out) {
+  try {
+    return dds::from_cdr<PubSubT>(cdr, out);
+  } catch (const std::exception&) {
+    return false;  // fastcdr throws on truncated input
+  }
+}
+
+}  // namespace
 
 BridgeInputs::BridgeInputs(const Profile& profile, dds::Participant& participant, Targets targets)
     : profile_(profile), participant_(participant), t_(targets) {
@@ -78,29 +92,39 @@ void BridgeInputs::subscribe_world() {
   });
 }
 
-// Sensor frames and the sim's robot states only pass through to WebSocket clients: without the
-// WebSocket server (headless trials) the bridge does not subscribe to them at all.
+// Sensor frames and the sim's robot states only pass through to WebSocket clients: nothing else in
+// the bridge reads them (the fleet view and the searched area come from statuses, the registry from
+// victim candidates). Without the WebSocket server (headless trials) the bridge does not subscribe
+// to them at all; with it, their samples are kept as received and decoded only for a client that
+// subscribes to what needs the decoded sample (a robot's laser scan, the batch's per-robot states).
 void BridgeInputs::subscribe_console_only() {
   if (!t_.console.enabled()) return;
-  raw_reader<msg::SensorFrame_PubSubType>(dds::topic::kSensors, [this](const dds::WithCdr<msg::SensorFrame_>& f) {
+  bytes_reader<msg::SensorFrame_PubSubType>(dds::topic::kSensors, [this](const dds::CdrBytes<msg::SensorFrame_>& f) {
     t_.console.forward_raw(kChSensors, f.cdr, true);
-    const auto channel = t_.console.scan_channel(f.robot_id());
+    if (!t_.console.has_scan_subscribers()) return;
+    msg::SensorFrame_ m;
+    if (!decode<msg::SensorFrame_PubSubType>(f.cdr, m)) return;
+    const auto channel = t_.console.scan_channel(m.robot_id());
     if (!channel || !t_.console.has_subscribers(*channel)) return;
     Perception p;
-    dds::from_frame(f, p);
-    t_.console.publish(*channel, foxglove::laser_scan(p.stamp, f.robot_id(), p.laser), true);
+    dds::from_frame(m, p);
+    t_.console.publish(*channel, foxglove::laser_scan(p.stamp, m.robot_id(), p.laser), true);
   });
   if (sim::states_batched(profile_.sim)) {
     // The batch (sim.publish.robot_states): the console's channel still carries one
-    // rt/usar/sim_robot_state sample per robot, serialized here.
-    reader<msg::SimRobotStates_PubSubType>(dds::topic::kSimRobotStates, [this](const msg::SimRobotStates_& b) {
+    // rt/usar/sim_robot_state sample per robot, serialized here for a client that subscribes.
+    bytes_reader<msg::SimRobotStates_PubSubType>(dds::topic::kSimRobotStates,
+                                                 [this](const dds::CdrBytes<msg::SimRobotStates_>& bytes) {
+      if (!t_.console.has_subscribers(kChSimState)) return;
+      msg::SimRobotStates_ b;
+      if (!decode<msg::SimRobotStates_PubSubType>(bytes.cdr, b)) return;
       for (const auto& s : b.states()) t_.console.forward_raw(kChSimState, dds::to_cdr<msg::SimRobotState_PubSubType>(s), true);
     });
   } else {
-    raw_reader<msg::SimRobotState_PubSubType>(dds::topic::kSimRobotState,
-                                              [this](const dds::WithCdr<msg::SimRobotState_>& m) {
-                                                t_.console.forward_raw(kChSimState, m.cdr, true);
-                                              });
+    bytes_reader<msg::SimRobotState_PubSubType>(dds::topic::kSimRobotState,
+                                                [this](const dds::CdrBytes<msg::SimRobotState_>& m) {
+                                                  t_.console.forward_raw(kChSimState, m.cdr, true);
+                                                });
   }
 }
 

@@ -5,6 +5,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "common/dds/cdr_only.h"
 #include "common/dds/endpoint.h"
 #include "hmi_bridge/node/command_path.h"
 #include "hmi_bridge/node/console_server.h"
@@ -63,6 +64,14 @@ class BridgeInputs {
     readers_.push_back(std::make_shared<dds::Reader<Raw>>(participant_, topic, o));
   }
 
+  /// A reader whose samples are only their received CDR bytes (dds::CdrOnly: nothing decoded).
+  template <class PubSubT, class F>
+  void bytes_reader(std::string_view topic, F on_sample) {
+    using Bytes = dds::CdrOnly<PubSubT>;
+    typename dds::Reader<Bytes>::Options o;
+    o.on_sample = [on_sample](const typename Bytes::type& m, const auto&) { on_sample(m); };
+    readers_.push_back(std::make_shared<dds::Reader<Bytes>>(participant_, topic, o));
+  }
   const Profile& profile_;
   dds::Participant& participant_;
   Targets t_;

@@ -160,6 +160,10 @@ std::optional<std::string> ConsoleServer::operator_of(std::uint64_t client) cons
   return ws_ ? ws_->operator_of(client) : std::nullopt;
 }
 
+bool ConsoleServer::has_scan_subscribers() const {
+  return ws_ && ws_->has_subscribers_in(kChVizScanBase, static_cast<std::uint32_t>(scan_channels_.size()));
+}
+
 std::optional<std::uint32_t> ConsoleServer::scan_channel(const std::string& robot_id) const {
   const auto it = scan_channels_.find(robot_id);
   if (it == scan_channels_.end()) return std::nullopt;

@@ -81,6 +81,8 @@ class ConsoleServer {
   void publish(std::uint32_t channel, std::string_view payload, bool droppable = true);
   void publish_to(std::uint64_t client, std::uint32_t channel, std::string_view payload);
   bool has_subscribers(std::uint32_t channel) const { return ws_ && ws_->has_subscribers(channel); }
+  /// Whether any client subscribes to a robot's laser-scan channel (scan_channel()).
+  bool has_scan_subscribers() const;
   void send_status(std::uint64_t client, foxglove::StatusLevel level, const std::string& message);
   void broadcast_time();
   /// The operator WebSocket `client` authenticated as; nullopt when operators are not authenticated.

@@ -658,6 +658,12 @@ bool WsServer::has_subscribers(std::uint32_t channel) const {
   return false;
 }
 
+bool WsServer::has_subscribers_in(std::uint32_t first, std::uint32_t count) const {
+  for (auto& c : impl_->snapshot())
+    if (c->session.subscribes_in(first, count)) return true;
+  return false;
+}
+
 void WsServer::broadcast_time(std::uint64_t ts) {
   auto frame = std::make_shared<const std::string>(foxglove::time_frame(ts));
   for (auto& c : impl_->snapshot()) c->enqueue(Frame{frame, true, true, {}}, false);

@@ -81,6 +81,8 @@ class WsServer {
   void publish_to(std::uint64_t client, std::uint32_t channel_id, std::uint64_t timestamp_ns, std::string_view payload);
   /// True if any client is subscribed to the channel (to skip serialising otherwise).
   bool has_subscribers(std::uint32_t channel_id) const;
+  /// Whether any client subscribes to a channel in [first, first + count).
+  bool has_subscribers_in(std::uint32_t first, std::uint32_t count) const;
   /// Sends a Time frame to every client.
   void broadcast_time(std::uint64_t timestamp_ns);
   /// Sends a status message to one client.

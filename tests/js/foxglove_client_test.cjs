@@ -31,6 +31,16 @@ async function main() {
   assert.strictEqual(status.behaviour, status.fsm_state, "the FSM picks the active behaviour");
   assert.ok(Number.isFinite(status.pose.x) && Number.isFinite(status.pose.y), "pose decodes");
 
+  // The pass-through channels (kept as received, decoded only for a subscribed client): a robot's
+  // sensor frame and sim state as CDR, and its laser scan decoded into a foxglove.LaserScan.
+  let frame = null, simState = null, scan = null;
+  t.subscribe(fx, "rt/usar/sensors", (m) => { if (m.robot_id === "robot_1") frame = m; });
+  t.subscribe(fx, "rt/usar/sim_robot_state", (m) => { if (m.robot_id === "robot_1") simState = m; });
+  t.subscribe(fx, "/viz/robot_1/scan", (m) => { scan = m; });
+  await t.waitFor("a sensor frame, a sim state and a scan of robot_1", () => frame && simState && scan, 20000);
+  assert.ok(frame.laser.ranges.length > 0, "the frame's laser decodes");
+  assert.strictEqual(scan.ranges.length, frame.laser.ranges.length, "the scan has the frame's beams");
+
   // Teleoperated: the robot moves only because of the operator's waypoint.
   const mode = t.publisher(fx, "rt/usar/operator/mode", "usar_msgs::msg::dds_::ModeCommand_");
   mode({ command_id: "fx-mode-1", operator_id: "fx-test", robot_id: "robot_1", action: "MODE_ACTION_SET_MODE",

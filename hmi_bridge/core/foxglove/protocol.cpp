@@ -224,6 +224,13 @@ std::vector<std::uint32_t> Session::subscriptions_for(std::uint32_t channel_id) 
   return out;
 }
 
+bool Session::subscribes_in(std::uint32_t first, std::uint32_t count) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto& [sub, ch] : subs_)
+    if (ch >= first && ch - first < count) return true;
+  return false;
+}
+
 std::optional<ClientChannel> Session::client_channel(std::uint32_t id) const {
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = client_channels_.find(id);

@@ -97,6 +97,8 @@ class Session {
 
   /// Subscription ids this client has on a channel (normally zero or one).
   std::vector<std::uint32_t> subscriptions_for(std::uint32_t channel_id) const;
+  /// Whether this client subscribes to any channel in [first, first + count).
+  bool subscribes_in(std::uint32_t first, std::uint32_t count) const;
   /// The advertised client channel, if any.
   std::optional<ClientChannel> client_channel(std::uint32_t id) const;
   std::size_t subscription_count() const;
