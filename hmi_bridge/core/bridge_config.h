@@ -47,7 +47,7 @@ struct BridgeConfig {
   int client_queue_frames = 1024;                    ///< per WebSocket client, oldest visualisation frames dropped first
   int max_command_bytes = 65536;                     ///< larger operator commands are rejected
   int max_waypoints_per_command = 100;
-  double reply_timeout_s = 1.0;                      ///< a forwarded command the robot does not answer is rejected
+  double reply_timeout_s = 1.0;                      ///< a forwarded command the robot does not answer is rejected (lockstep: a live one is waited for, docs/operator-api.md)
   double fleet_rate_hz = 2.0;
   double map_snapshot_period_s = 5.0;                ///< full merged-map snapshots for late joiners
   double victim_merge_distance_m = 0.5;              ///< candidates this close are the same victim

@@ -1,5 +1,6 @@
 #include "hmi_bridge/core/command_gateway.h"
 
+#include <iterator>
 #include <type_traits>
 #include <utility>
 
@@ -22,7 +23,7 @@ Reply malformed_reply(const CommandHeader& h, std::string reason) {
 
 CommandGateway::CommandGateway(const Options& o)
     : options_(o),
-      tracker_(o.reply_timeout_s, o.command_ids, o.verdicts_per_operator),
+      tracker_(o.reply_timeout_s, o.command_ids, o.verdicts_per_operator, o.live_reply_wait_s),
       counter_(o.lockstep ? std::nullopt : std::optional<double>(o.joystick_idle_s)) {}
 
 const std::string& CommandGateway::selected_by(const std::string& operator_id) const {
@@ -136,11 +137,26 @@ void CommandGateway::route(Route r, const OperatorCommand& c, GatewayActions& ou
     routes_.hold(r, c);
     return;
   }
-  out.emplace_back(ForwardAction{r, c});
+  send(r, c, out);
+}
+
+void CommandGateway::send(Route r, OperatorCommand c, GatewayActions& out) {
+  if (options_.live_reply_wait_s > options_.reply_timeout_s) {
+    const CommandHeader& h = header(c);
+    sent_to_[{h.operator_id, h.command_id}] = routes_.recipient(r, h.robot_id);
+  }
+  out.emplace_back(ForwardAction{r, std::move(c)});
 }
 
 void CommandGateway::released(std::vector<std::pair<Route, OperatorCommand>> forwards, GatewayActions& out) {
-  for (auto& [r, c] : forwards) out.emplace_back(ForwardAction{r, std::move(c)});
+  for (auto& [r, c] : forwards) send(r, std::move(c), out);
+}
+
+void CommandGateway::supervisor_says(const std::string& role, const std::vector<std::string>& robots, bool running) {
+  if (running) return;  // a restarted process answers from a new participant (its new status, its new reader)
+  if (role == "controller")
+    for (const auto& r : robots) routes_.controller_down(r);
+  if (role == "intervention") routes_.intervention_down();
 }
 
 GatewayActions CommandGateway::status_from(const std::string& robot, const ParticipantKey& p) {
@@ -186,6 +202,7 @@ void CommandGateway::refused_silently(const std::map<std::string, std::uint64_t>
 
 GatewayActions CommandGateway::verdict(const Reply& v, Clock::time_point now) {
   GatewayActions out;
+  sent_to_.erase({v.operator_id, v.command_id});
   if (auto r = tracker_.complete(v)) finish(*r, 0, now, out);
   return out;
 }
@@ -193,7 +210,13 @@ GatewayActions CommandGateway::verdict(const Reply& v, Clock::time_point now) {
 GatewayActions CommandGateway::expire(Clock::time_point now) {
   GatewayActions out;
   const auto held = [this](const CommandLedger::Key& k) { return routes_.drop(k); };
-  for (const Reply& r : tracker_.expire(now, held)) finish(r, 0, now, out);
+  const auto alive = [this](const CommandLedger::Key& k) {
+    const auto it = sent_to_.find(k);
+    return it != sent_to_.end() && routes_.reaches(it->second);
+  };
+  for (const Reply& r : tracker_.expire(now, held, alive)) finish(r, 0, now, out);
+  for (auto it = sent_to_.begin(); it != sent_to_.end();)
+    it = tracker_.waiting(it->first) ? std::next(it) : sent_to_.erase(it);
   return out;
 }
 

@@ -58,7 +58,11 @@ using GatewayActions = std::vector<GatewayAction>;
 /// verdict is pending gets it once the verdict comes, after the first reply); it passed the
 /// operator's rate limit in OperatorIntake like any command. A forward to a robot whose
 /// controller's reader has not matched the bridge's writer yet is held (RouteGate) until it has,
-/// at most the reply timeout. Not thread-safe: its owner serialises the calls.
+/// at most the reply timeout. In lockstep a sent forward waits for its verdict past the reply
+/// timeout (up to `live_reply_wait_s`) while its recipient is alive (RouteGate::reaches(): the
+/// lockstep's rule, common/lockstep/peer_wait.h), so a loaded machine does not change the
+/// operator's outcomes; a gone recipient gets the reply timeout. Not thread-safe: its owner
+/// serialises the calls.
 class CommandGateway {
  public:
   using Clock = std::chrono::steady_clock;
@@ -75,6 +79,9 @@ class CommandGateway {
     /// Hold a forward until its route is up (RouteGate); false: write it at once (the behaviour
     /// that loses a first command to a controller that just started; tests' control case only).
     bool hold_until_route_up = true;
+    /// > reply_timeout_s (lockstep: sim.clock.lockstep_wedged_s): a sent forward whose recipient
+    /// is alive waits for its verdict up to this long; 0: reply_timeout_s for every forward (real time).
+    double live_reply_wait_s = 0.0;
   };
 
   explicit CommandGateway(const Options& o);
@@ -99,6 +106,9 @@ class CommandGateway {
   GatewayActions status_from(const std::string& robot, const ParticipantKey& p);
   /// The bridge's writer on `route` matched (or lost) a reader of participant `p`: the held forwards it released.
   GatewayActions reader_changed(Route route, const ParticipantKey& p, bool matched);
+  /// A supervisor says the process of `role` ("controller", hosting `robots`; "intervention") runs
+  /// or not (rt/usar/launch/services): a forward to one that does not is not waited for past the timeout.
+  void supervisor_says(const std::string& role, const std::vector<std::string>& robots, bool running);
   /// A client message refused before it became a command (too large, unparsable): counted as a rejection.
   void refuse_message(const std::string& operator_id) { counter_.rejected(operator_id); }
 
@@ -133,7 +143,9 @@ class CommandGateway {
                const FleetKnowledge& knowledge);
   /// Writes `c` on `route` now if the route is up, else holds it.
   void route(Route route, const OperatorCommand& c, GatewayActions& out);
-  static void released(std::vector<std::pair<Route, OperatorCommand>> forwards, GatewayActions& out);
+  void released(std::vector<std::pair<Route, OperatorCommand>> forwards, GatewayActions& out);
+  /// Writes `c` on `route` now, remembering its recipient (live wait only).
+  void send(Route route, OperatorCommand c, GatewayActions& out);
 
   Options options_;
   RouteGate routes_;
@@ -144,6 +156,7 @@ class CommandGateway {
   std::map<std::pair<std::string, std::string>, std::uint64_t> ws_origin_;  ///< (operator, command id) -> client
   std::uint64_t replays_ = 0;
   std::map<std::pair<std::string, std::string>, std::vector<std::uint64_t>> resent_while_pending_;  ///< -> clients
+  std::map<CommandLedger::Key, RouteGate::Recipient> sent_to_;  ///< live wait: sent forwards' recipients
 };
 
 }  // namespace usar::bridge

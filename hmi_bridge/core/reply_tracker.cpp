@@ -6,7 +6,7 @@ namespace usar::bridge {
 
 void ReplyTracker::forward(const OperatorCommand& c, Clock::time_point now) {
   const auto& h = header(c);
-  pending_[{h.operator_id, h.command_id}] = Pending{reject(c, {}), now + timeout_, {}, {}};
+  pending_[{h.operator_id, h.command_id}] = Pending{reject(c, {}), now + timeout_, now + live_wait_, {}, {}};
 }
 
 void ReplyTracker::forward_group(const OperatorCommand& c,
@@ -16,7 +16,7 @@ void ReplyTracker::forward_group(const OperatorCommand& c,
   Group g{reject(c, {}), members.size(), {}};
   groups_[{h.operator_id, h.command_id}] = g;
   for (const auto& [id, label] : members)
-    pending_[{h.operator_id, id}] = Pending{reject(c, {}), now + timeout_, h.command_id, label};
+    pending_[{h.operator_id, id}] = Pending{reject(c, {}), now + timeout_, now + live_wait_, h.command_id, label};
 }
 
 std::optional<Reply> ReplyTracker::finish_member(const Pending& p, bool accepted, const std::string& why) {
@@ -47,16 +47,21 @@ std::optional<Reply> ReplyTracker::complete(const Reply& verdict) {
   return r;
 }
 
-std::vector<Reply> ReplyTracker::expire(Clock::time_point now, const HeldReason& held) {
+std::vector<Reply> ReplyTracker::expire(Clock::time_point now, const HeldReason& held, const Alive& alive) {
   std::vector<Reply> out;
-  const double secs = std::chrono::duration<double>(timeout_).count();
   for (auto it = pending_.begin(); it != pending_.end();) {
     if (it->second.deadline > now) {
       ++it;
       continue;
     }
+    // Before `held`: it drops a held forward (a held one was never sent, so it is not alive).
+    const bool live = live_wait_ > timeout_ && alive && alive(it->first);
+    if (live && it->second.live_deadline > now) {
+      ++it;
+      continue;
+    }
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%.3g", secs);
+    std::snprintf(buf, sizeof buf, "%.3g", std::chrono::duration<double>(live ? live_wait_ : timeout_).count());
     const std::optional<std::string> unsent = held ? held(it->first) : std::nullopt;
     if (!it->second.group.empty()) {
       const Pending p = it->second;

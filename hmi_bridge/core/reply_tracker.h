@@ -23,8 +23,12 @@ class ReplyTracker {
  public:
   using Clock = std::chrono::steady_clock;
 
-  explicit ReplyTracker(double timeout_s, std::size_t remembered_ids = 20000, std::size_t verdicts_per_operator = 1000)
-      : timeout_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s))),
+  /// `live_wait_s` > 0 (lockstep: sim.clock.lockstep_wedged_s): a forward whose recipient is
+  /// still alive (expire()'s `alive`) waits for its verdict past `timeout_s`, up to that long.
+  explicit ReplyTracker(double timeout_s, std::size_t remembered_ids = 20000, std::size_t verdicts_per_operator = 1000,
+                        double live_wait_s = 0.0)
+      : timeout_(seconds(timeout_s)),
+        live_wait_(seconds(live_wait_s)),
         ledger_(remembered_ids, verdicts_per_operator) {}
 
   /// Records a command id (no digest); false if (operator, id) is remembered.
@@ -50,11 +54,18 @@ class ReplyTracker {
 
   /// Why a forward whose time ran out was never sent (RouteGate::drop()), or nullopt if it was.
   using HeldReason = std::function<std::optional<std::string>(const CommandLedger::Key&)>;
+  /// Whether the recipient of the sent forward (operator, command id) is still alive (RouteGate::reaches()).
+  using Alive = std::function<bool(const CommandLedger::Key&)>;
   /// Rejections for forwarded commands whose time ran out by `now`: "R did not answer within T s"
   /// for a sent one, "R's controller is not reachable yet (...)" for one `held` says was never sent.
-  std::vector<Reply> expire(Clock::time_point now, const HeldReason& held = {});
+  /// With a live wait (the constructor), a forward `alive` says is still alive waits past the
+  /// timeout, up to the live wait (then "did not answer within <live wait> s"); a gone one gets
+  /// the timeout.
+  std::vector<Reply> expire(Clock::time_point now, const HeldReason& held = {}, const Alive& alive = {});
 
   std::size_t pending() const { return pending_.size(); }
+  /// Whether (operator, command id) (a group member's own id) still waits for its verdict.
+  bool waiting(const CommandLedger::Key& k) const { return pending_.count(k) > 0; }
 
   using Key = CommandLedger::Key;  ///< (operator, command id)
   /// The remembered ids, oldest first (the duplicate window).
@@ -65,7 +76,8 @@ class ReplyTracker {
  private:
   struct Pending {
     Reply template_reply;  ///< kind, robot, ids
-    Clock::time_point deadline;
+    Clock::time_point deadline;       ///< forwarded + timeout
+    Clock::time_point live_deadline;  ///< forwarded + live wait: the bound for a live recipient
     std::string group;     ///< command id of the parent, for group members
     std::string member;    ///< the member's label (robot id), for group members
   };
@@ -74,7 +86,11 @@ class ReplyTracker {
     std::size_t outstanding = 0;
     std::vector<std::string> refusals;
   };
+  static Clock::duration seconds(double s) {
+    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+  }
   Clock::duration timeout_;
+  Clock::duration live_wait_;
   CommandLedger ledger_;
   std::map<Key, Pending> pending_;
   std::map<Key, Group> groups_;

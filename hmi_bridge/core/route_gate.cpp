@@ -4,6 +4,7 @@ namespace usar::bridge {
 
 std::vector<std::pair<Route, OperatorCommand>> RouteGate::status_from(const std::string& robot,
                                                                       const ParticipantKey& p) {
+  if (down_.count(p)) return {};  // a late sample of a controller a supervisor declared gone
   auto it = status_participant_.find(robot);
   if (it != status_participant_.end() && it->second == p) return {};
   status_participant_[robot] = p;
@@ -56,6 +57,41 @@ std::string RouteGate::reason(State s) {
       break;
   }
   return "controller is not reachable yet (no matched reader)";
+}
+
+RouteGate::Recipient RouteGate::recipient(Route route, const std::string& robot) const {
+  Recipient r{route, robot, {}};
+  if (route == Route::kIntervention) {
+    for (const auto& [key, n] : matched_)
+      if (key.first == Route::kIntervention && !down_.count(key.second)) r.participants.push_back(key.second);
+    return r;
+  }
+  if (state(route, robot) != State::kUp) return r;
+  const ParticipantKey& p = status_participant_.at(robot);
+  if (!down_.count(p)) r.participants.push_back(p);
+  return r;
+}
+
+bool RouteGate::reaches(const Recipient& r) const {
+  if (r.route == Route::kIntervention) {
+    for (const auto& p : r.participants)
+      if (matched_.count({Route::kIntervention, p}) && !down_.count(p)) return true;
+    return false;
+  }
+  if (r.participants.empty()) return false;
+  const ParticipantKey& p = r.participants.front();
+  const auto it = status_participant_.find(r.robot);
+  return it != status_participant_.end() && it->second == p && matched_.count({r.route, p}) > 0 && !down_.count(p);
+}
+
+void RouteGate::controller_down(const std::string& robot) {
+  const auto it = status_participant_.find(robot);
+  if (it != status_participant_.end()) down_.insert(it->second);
+}
+
+void RouteGate::intervention_down() {
+  for (const auto& [key, n] : matched_)
+    if (key.first == Route::kIntervention) down_.insert(key.second);
 }
 
 std::vector<std::pair<Route, OperatorCommand>> RouteGate::release() {

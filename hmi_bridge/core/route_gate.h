@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -25,8 +26,10 @@ using ParticipantKey = std::array<std::uint8_t, 12>;
 /// published R's newest status; a sample written before that would be lost (the controller's
 /// reader has not matched yet: a controller that just started or restarted). A new participant
 /// publishing R's status (a restarted controller) takes the route down until its reader matches.
-/// The intervention route is never held (no status names its participant). Plain data, no
-/// clock: the deadline of a held forward is its ReplyTracker entry's. Not thread-safe.
+/// The intervention route is never held (no status names its participant). It also says whether
+/// the recipient of a sent forward is still alive (reaches(): the lockstep waits for a live one's
+/// verdict). Plain data, no clock: the deadline of a held forward is its ReplyTracker entry's.
+/// Not thread-safe.
 class RouteGate {
  public:
   /// Why a route is not up.
@@ -53,6 +56,28 @@ class RouteGate {
   /// The text of a State other than kUp, without the robot's name.
   static std::string reason(State s);
 
+  /// Who a forward on `route` to `robot` written now goes to: the participant that published the
+  /// robot's newest status (its reader matched on `route`), or for the intervention route every
+  /// participant with a reader matched on it; none declared not running. Empty if nobody.
+  struct Recipient {
+    Route route = Route::kJoystick;
+    std::string robot;
+    std::vector<ParticipantKey> participants;
+  };
+  Recipient recipient(Route route, const std::string& robot) const;
+  /// Whether a forward written to `r` may still be answered: for a robot, its participant still
+  /// publishes the robot's newest status, still has a reader matched on the route and was not
+  /// declared not running; for the intervention route, one of its participants still has.
+  bool reaches(const Recipient& r) const;
+  /// A supervisor (the launcher, rt/usar/launch/services) says the process of `robot`'s
+  /// controller is not running (exited, restarting, down): the participant that published its
+  /// status is gone for good (discovery drops a killed process's readers only after the lease),
+  /// and a late status sample of it is ignored; a restarted controller publishes from a new one.
+  void controller_down(const std::string& robot);
+  /// A supervisor says the intervention service's process is not running: every participant
+  /// with a reader matched on the intervention route now is gone for good.
+  void intervention_down();
+
  private:
   struct Held {
     Route route;
@@ -64,6 +89,7 @@ class RouteGate {
   std::map<std::pair<Route, ParticipantKey>, int> matched_;            ///< readers matched per route and participant
   std::map<std::uint64_t, Held> held_;                                 ///< by arrival number (release order)
   std::map<std::pair<std::string, std::string>, std::uint64_t> held_by_key_;
+  std::set<ParticipantKey> down_;  ///< declared not running by a supervisor: never alive again
   std::uint64_t next_ = 0;
 };
 

@@ -130,8 +130,10 @@ void BridgeInputs::subscribe_knowledge() {
     };
     readers_.push_back(std::make_shared<dds::Reader<Raw>>(participant_, dds::topic::kAlerts, o));
   }
-  // The launcher's state of its processes: the console shows a restarting controller on its robots' tabs.
+  // The launcher's state of its processes: the console shows a restarting controller on its
+  // robots' tabs, and a forward to a process that is not running is not waited for (CommandPath).
   raw_reader<msg::ServiceState_PubSubType>(dds::topic::kServiceStates, [this](const dds::WithCdr<msg::ServiceState_>& s) {
+    t_.commands.service_state(s.role(), s.robots(), s.state() == msg::SERVICE_RUNNING);
     t_.console.forward_raw(kChServices, s.cdr, false, s.service());
   });
   raw_reader<msg::AttentionState_PubSubType>(dds::topic::kAttention, [this](const dds::WithCdr<msg::AttentionState_>& a) {

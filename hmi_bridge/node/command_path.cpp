@@ -19,10 +19,11 @@ CommandGateway::Options gateway_options(const Profile& p) {
   o.limits.max_command_bytes = static_cast<std::size_t>(p.hmi.max_command_bytes);
   o.limits.max_waypoints = static_cast<std::size_t>(p.hmi.max_waypoints_per_command);
   o.lockstep = p.sim.clock.mode == sim::ClockMode::kLockstep;
-  // Lockstep keeps hmi.reply_timeout_s (wall time). Waiting lockstep_wedged_s instead (stop 24)
-  // left a command forwarded to a controller that had just been killed without a reply for 120 s
-  // (launcher_faults_lockstep_test: "no reply to f2112-24"); a longer wait only for a live
-  // controller needs the bridge to know the controller is gone (open, docs/trials.md).
+  // Lockstep: a forward whose recipient is alive (its reader matched, no supervisor said its
+  // process is not running) waits for its verdict as long as a lockstep peer is waited for, so
+  // the operator's outcomes do not depend on the machine's load; a gone one gets
+  // hmi.reply_timeout_s (a controller killed just after the forward: launcher_faults_lockstep_test).
+  if (o.lockstep) o.live_reply_wait_s = p.sim.clock.lockstep_wedged_s;
   return o;
 }
 
@@ -39,7 +40,6 @@ CommandPath::CommandPath(const Profile& profile, dds::Participant& participant, 
                          ConsoleServer& console)
     : clock_(clock),
       console_(console),
-      fwd_alert_(participant, dds::topic::kInterventionCommands),
       reply_writer_(participant, dds::topic::kOpReplies),
       interaction_writer_(participant, dds::topic::kInteractions),
       gateway_(gateway_options(profile)),
@@ -56,6 +56,7 @@ CommandPath::CommandPath(const Profile& profile, dds::Participant& participant, 
   fwd_behaviour_ = route_writer<msg::BehaviourCommand_PubSubType>(participant, dds::topic::kRobotBehaviour, Route::kBehaviour);
   fwd_mode_ = route_writer<msg::ModeCommand_PubSubType>(participant, dds::topic::kRobotMode, Route::kMode);
   fwd_estop_ = route_writer<msg::EmergencyStop_PubSubType>(participant, dds::topic::kRobotEstop, Route::kEstop);
+  fwd_alert_ = route_writer<msg::AlertCommand_PubSubType>(participant, dds::topic::kInterventionCommands, Route::kIntervention);
   worker_ = std::thread([this] { run(); });
 }
 
@@ -181,6 +182,11 @@ void CommandPath::robot_status(const std::string& robot_id, const ParticipantKey
   execute(gateway_.status_from(robot_id, publisher), clock_.now());
 }
 
+void CommandPath::service_state(const std::string& role, const std::vector<std::string>& robots, bool running) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  gateway_.supervisor_says(role, robots, running);
+}
+
 void CommandPath::set_world(double width, double height, const std::vector<std::string>& robots) {
   std::lock_guard<std::mutex> lock(mutex_);
   knowledge_.set_arena(width, height);
@@ -257,7 +263,7 @@ void CommandPath::forward(const ForwardAction& f) {
                         [&](const BehaviourCommand& c) { fwd_behaviour_->write(to_msg(c)); },
                         [&](const ModeCommand& c) { fwd_mode_->write(to_msg(c)); },
                         [&](const EstopCommand& c) { fwd_estop_->write(to_msg(c)); },
-                        [&](const AlertCommand& c) { fwd_alert_.write(to_msg(c)); },
+                        [&](const AlertCommand& c) { fwd_alert_->write(to_msg(c)); },
                         [](const SelectCommand&) {},  // decided by the gateway, never forwarded
                         [](const LabelCommand&) {}},
              f.command);

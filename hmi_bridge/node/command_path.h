@@ -84,6 +84,9 @@ class CommandPath {
   /// A status sample of `robot_id` written by participant `publisher`: the robot is known and
   /// its controller is that participant (a held forward to it may go now).
   void robot_status(const std::string& robot_id, const ParticipantKey& publisher);
+  /// The launcher's state of a process (rt/usar/launch/services): its `role`, the `robots` it
+  /// hosts, whether it runs. A forward to one that does not is not waited for past the reply timeout.
+  void service_state(const std::string& role, const std::vector<std::string>& robots, bool running);
   void set_world(double width, double height, const std::vector<std::string>& robots);
   void set_alert(AlertKnowledge a);
   void forget_alert(std::uint64_t id);
@@ -121,7 +124,6 @@ class CommandPath {
 
   const SimClock& clock_;
   ConsoleServer& console_;
-  dds::Writer<usar_msgs::msg::dds_::AlertCommand_PubSubType> fwd_alert_;
   dds::Writer<usar_msgs::msg::dds_::CommandReply_PubSubType> reply_writer_;
   dds::Writer<usar_msgs::msg::dds_::InteractionCounts_PubSubType> interaction_writer_;
   std::atomic<std::uint64_t> command_counter_{0};
@@ -133,13 +135,14 @@ class CommandPath {
   std::unique_ptr<BridgeJournal> journal_;  ///< registry, counts, command ids (hmi.journal_path)
   std::uint64_t published_counts_version_ = 0;
 
-  // The controller-command writers, created last (their match events go to gateway_) and
+  // The forwards' writers (controller commands, the intervention service's), created last (their match events go to gateway_) and
   // destroyed before the members their match events use (the command thread is joined first).
   std::unique_ptr<dds::Writer<usar_msgs::msg::dds_::JoystickCommand_PubSubType>> fwd_joystick_;
   std::unique_ptr<dds::Writer<usar_msgs::msg::dds_::WaypointCommand_PubSubType>> fwd_waypoints_;
   std::unique_ptr<dds::Writer<usar_msgs::msg::dds_::BehaviourCommand_PubSubType>> fwd_behaviour_;
   std::unique_ptr<dds::Writer<usar_msgs::msg::dds_::ModeCommand_PubSubType>> fwd_mode_;
   std::unique_ptr<dds::Writer<usar_msgs::msg::dds_::EmergencyStop_PubSubType>> fwd_estop_;
+  std::unique_ptr<dds::Writer<usar_msgs::msg::dds_::AlertCommand_PubSubType>> fwd_alert_;  ///< Route::kIntervention
 
   std::mutex intake_mutex_;  ///< guards the four below (a leaf lock, never held while deciding)
   OperatorIntake intake_;

@@ -10,6 +10,14 @@ namespace usar::bridge::testing {
 /// The participant of the controller the core tests' robots run on.
 inline constexpr ParticipantKey kController{{0xc0, 0x17, 0x01, 0, 0, 0, 0, 0, 0, 0, 0, 1}};
 
+/// The `n`th participant of a route test (a controller, a restarted one, a recorder).
+inline ParticipantKey participant(std::uint8_t n) { return ParticipantKey{{0xab, n, 0, 0, 0, 0, 0, 0, 0, 0, 0, n}}; }
+
+/// A mode command `id` of operator "op" to `robot`: forwarded on Route::kMode.
+inline ModeCommand mode(const std::string& id, const std::string& robot = "robot_2") {
+  return ModeCommand{{id, "op", robot}, ModeAction::kSetWeight, controller::Mode::kWeighted, 0.5, false};
+}
+
 /// Every controller-command route to `robots` up, as the node reports it once a controller runs:
 /// their status from kController and its reader matched on every route.
 inline void routes_up(CommandGateway& g, const std::vector<std::string>& robots) {

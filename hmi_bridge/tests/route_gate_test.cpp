@@ -11,6 +11,7 @@
 
 #include "hmi_bridge/core/command_gateway.h"
 #include "hmi_bridge/core/route_gate.h"
+#include "hmi_bridge/tests/route_fixture.h"
 
 namespace usar::bridge {
 namespace {
@@ -18,11 +19,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
-ParticipantKey participant(std::uint8_t n) { return ParticipantKey{{0xab, n, 0, 0, 0, 0, 0, 0, 0, 0, 0, n}}; }
-
-ModeCommand mode(const std::string& id, const std::string& robot = "robot_2") {
-  return ModeCommand{{id, "op", robot}, ModeAction::kSetWeight, controller::Mode::kWeighted, 0.5, false};
-}
+using testing::mode;
+using testing::participant;
 
 std::vector<ReplyAction> replies(const GatewayActions& a) {
   std::vector<ReplyAction> out;
