@@ -18,7 +18,7 @@ add_custom_command(OUTPUT ${schema_cpp}
   COMMENT "Embedding Foxglove JSON schemas" VERBATIM)
 
 usar_core_library(bridge_core
-  SOURCES core/commands.cpp core/command_gateway.cpp core/command_ledger.cpp core/fleet_knowledge.cpp core/reply_tracker.cpp core/route_gate.cpp core/interaction_counter.cpp core/rate_limiter.cpp core/operator_intake.cpp
+  SOURCES core/commands.cpp core/command_gateway.cpp core/command_ledger.cpp core/fleet_knowledge.cpp core/reply_tracker.cpp core/route_gate.cpp core/interaction_counter.cpp core/rate_limiter.cpp core/operator_intake.cpp core/command_inbox.cpp
           core/victim_registry.cpp core/bridge_journal.cpp core/fleet_view.cpp core/outbound_queue.cpp core/json_commands.cpp
           core/merged_map.cpp core/searched_layer.cpp core/periodic_schedule.cpp core/client_topics.cpp core/operator_auth.cpp core/foxglove/protocol.cpp core/foxglove/viz.cpp ${schema_cpp}
   DEPENDS usar_common_core usar_journal controller_core nlohmann_json::nlohmann_json OpenSSL::Crypto)
@@ -68,7 +68,7 @@ usar_warnings(usar_bridge)
 
 if(BUILD_TESTING)
   usar_gtest(bridge_core_test SOURCES tests/bridge_core_test.cpp tests/command_gateway_test.cpp tests/validation_test.cpp tests/protocol_test.cpp
-             tests/merged_map_test.cpp tests/sparse_merged_map_test.cpp tests/node_decisions_test.cpp tests/operator_auth_test.cpp tests/rate_limiter_test.cpp tests/operator_intake_test.cpp tests/route_gate_test.cpp tests/reply_wait_test.cpp tests/bridge_journal_test.cpp
+             tests/merged_map_test.cpp tests/sparse_merged_map_test.cpp tests/node_decisions_test.cpp tests/operator_auth_test.cpp tests/rate_limiter_test.cpp tests/operator_intake_test.cpp tests/command_inbox_test.cpp tests/route_gate_test.cpp tests/reply_wait_test.cpp tests/bridge_journal_test.cpp
              tests/command_json_test.cpp LINK bridge_core)
   target_compile_definitions(bridge_core_test PRIVATE USAR_OCCUPANCY_VECTORS="${USAR_OCCUPANCY_VECTORS}"
                                                    USAR_OPERATOR_IDL="${CMAKE_SOURCE_DIR}/idl/usar_msgs/operator.idl")

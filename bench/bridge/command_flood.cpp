@@ -1,8 +1,8 @@
 // flood: one DDS participant floods the bridge with operator commands while another operator's
 // waypoint commands must still be answered in time (issue 21, item 7).
 //
-//   flood [--seconds 10] [--rate 10000] [--calm-hz 20] [--max-p99-ms 100] [--flood-nice N] [--domain D]
-//         [--set key=value ...]
+//   flood [--seconds 10] [--rate 10000] [--calm-hz 20] [--max-p99-ms 100] [--flood-nice N] [--stages]
+//         [--domain D] [--set key=value ...]
 //
 // Starts usar_sim, usar_controller (robot_1) and usar_bridge on USAR_DOMAIN (logs in
 // $TMPDIR/flood-<domain>-*.log). Once robot_1 answers, participant "flood" writes `--rate`
@@ -12,6 +12,10 @@
 // clear, alternately) per 1/`--calm-hz` s as operator "calm" and times each reply (the
 // controller's verdict relayed by the bridge). Prints p50/p99/max of the calm replies, what the
 // flood got back (admitted, refused with a reply) and the bridge's CPU.
+// --stages: also reads what the bridge forwards to robot_1 (rt/usar/robot/waypoints) and robot_1's
+// verdicts (rt/usar/robot/replies), on a participant of their own, and prints where each calm
+// command's time went: write -> forwarded by the bridge, forwarded -> robot_1's verdict, verdict ->
+// the bridge's reply (each stage p50/p99/max, plus the same for the calm commands of the worst 1 %).
 // Exit 1 if a calm command was unanswered or refused by the rate limit or a full queue (starved),
 // if the flood was never rate limited, got more than one refusal reply per report window or more
 // commands accepted than the limit admits (burst + rate x duration), or if the p99
@@ -32,6 +36,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -72,6 +77,7 @@ struct Replies {
   std::size_t flood_accepted = 0, flood_refused = 0, flood_rate_limited = 0;
   std::string flood_reason, flood_other_reason;
   Clock::time_point flood_last_reply{};  ///< the bridge admitted nothing of the flood after this
+  std::map<std::string, Clock::time_point> calm_forwarded, calm_verdict;  ///< --stages: by command id
 };
 
 msg::WaypointCommand_ waypoint(const std::string& id, const std::string& op, bool add) {
@@ -94,16 +100,18 @@ msg::WaypointCommand_ waypoint(const std::string& id, const std::string& op, boo
 int main(int argc, char** argv) {
   double seconds = 10.0, rate = 10000.0, calm_hz = 20.0, max_p99_ms = 100.0;
   int flood_nice = 0;
+  bool stages = false;
   bench::ServiceFlags flags;
   usar::cli::ArgParser parser(
-      "usage: flood [--seconds 10] [--rate 10000] [--calm-hz 20] [--max-p99-ms 100] [--flood-nice N] [--domain D]\n"
-      "             [--set key=value ...]",
+      "usage: flood [--seconds 10] [--rate 10000] [--calm-hz 20] [--max-p99-ms 100] [--flood-nice N] [--stages]\n"
+      "             [--domain D] [--set key=value ...]",
       "One DDS participant floods the bridge with operator commands; another operator's waypoints are timed.");
   parser.option("--seconds", "S", "flood duration", seconds)
       .option("--rate", "N", "flood commands per second", rate)
       .option("--calm-hz", "HZ", "the other operator's waypoint commands per second", calm_hz)
       .option("--max-p99-ms", "MS", "fail if the calm replies' p99 exceeds this (0: report only)", max_p99_ms)
-      .option("--flood-nice", "N", "nice value of the flooding thread (as if it ran on another machine)", flood_nice);
+      .option("--flood-nice", "N", "nice value of the flooding thread (as if it ran on another machine)", flood_nice)
+      .flag("--stages", "also time the calm commands' stages: forwarded to robot_1, its verdict, the reply", stages);
   bench::add_service_flags(parser, flags, 191, "a profile override for usar_bridge");
   if (const auto exit_code = bench::parse_or_exit(parser, argc, argv)) return *exit_code;
   const int domain = flags.resolved_domain(191);
@@ -146,6 +154,31 @@ int main(int argc, char** argv) {
     }
   };
   usar::dds::Reader<msg::CommandReply_PubSubType> reply_reader(calm_p, usar::dds::topic::kOpReplies, ro);
+  // --stages: the bridge's side of the controller's topics, seen from a participant of its own.
+  std::unique_ptr<usar::dds::Participant> stage_p;
+  std::unique_ptr<usar::dds::Reader<msg::WaypointCommand_PubSubType>> forwarded_reader;
+  std::unique_ptr<usar::dds::Reader<msg::CommandReply_PubSubType>> verdict_reader;
+  if (stages) {
+    stage_p = std::make_unique<usar::dds::Participant>(profile.dds, profile.qos, profile.time_scale(), "flood_stages");
+    usar::dds::Reader<msg::WaypointCommand_PubSubType>::Options fo;
+    fo.on_sample = [&](const msg::WaypointCommand_& w, const auto&) {
+      if (w.operator_id() != "calm") return;
+      const auto now = Clock::now();
+      std::lock_guard<std::mutex> l(replies.m);
+      replies.calm_forwarded.emplace(w.command_id(), now);
+    };
+    forwarded_reader = std::make_unique<usar::dds::Reader<msg::WaypointCommand_PubSubType>>(
+        *stage_p, usar::dds::topic::kRobotWaypoints, fo);
+    usar::dds::Reader<msg::CommandReply_PubSubType>::Options vo;
+    vo.on_sample = [&](const msg::CommandReply_& r, const auto&) {
+      if (r.operator_id() != "calm") return;
+      const auto now = Clock::now();
+      std::lock_guard<std::mutex> l(replies.m);
+      replies.calm_verdict.emplace(r.command_id(), now);
+    };
+    verdict_reader =
+        std::make_unique<usar::dds::Reader<msg::CommandReply_PubSubType>>(*stage_p, usar::dds::topic::kRobotReplies, vo);
+  }
 
   // Ready once robot_1's controller answers a calm waypoint (resent under a new id until then).
   int calm_n = 0;
@@ -235,6 +268,41 @@ int main(int argc, char** argv) {
   }
   bench::ResultTable table("reply latency", "ms");
   table.add("calm", "calm operator's waypoint commands (sent -> reply)", bench::summarize(ms));
+  if (stages) {
+    // Per calm command with every stamp: the three stages; then the same for the slowest 1 %.
+    struct Row {
+      double total, to_forward, in_controller, to_reply;
+    };
+    std::vector<Row> rows;
+    {
+      std::lock_guard<std::mutex> l(replies.m);
+      for (const auto& [id, at] : sent) {
+        const auto r = replies.calm.find(id);
+        const auto f = replies.calm_forwarded.find(id);
+        const auto v = replies.calm_verdict.find(id);
+        if (r == replies.calm.end() || f == replies.calm_forwarded.end() || v == replies.calm_verdict.end()) continue;
+        auto ms_between = [](Clock::time_point a, Clock::time_point b) {
+          return std::chrono::duration<double, std::milli>(b - a).count();
+        };
+        rows.push_back({ms_between(at, r->second.first), ms_between(at, f->second), ms_between(f->second, v->second),
+                        ms_between(v->second, r->second.first)});
+      }
+    }
+    std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.total > b.total; });
+    const std::size_t worst = std::max<std::size_t>(1, rows.size() / 100);
+    auto column = [&](double Row::*stage, std::size_t n) {
+      std::vector<double> v;
+      for (std::size_t i = 0; i < std::min(n, rows.size()); ++i) v.push_back(rows[i].*stage);
+      return bench::summarize(v);
+    };
+    table.add("to_forward", "calm: written -> forwarded to robot_1 by the bridge", column(&Row::to_forward, rows.size()));
+    table.add("in_controller", "calm: forwarded -> robot_1's verdict", column(&Row::in_controller, rows.size()));
+    table.add("to_reply", "calm: robot_1's verdict -> the bridge's reply", column(&Row::to_reply, rows.size()));
+    table.add("worst_to_forward", "slowest 1 %: written -> forwarded", column(&Row::to_forward, worst));
+    table.add("worst_in_controller", "slowest 1 %: forwarded -> verdict", column(&Row::in_controller, worst));
+    table.add("worst_to_reply", "slowest 1 %: verdict -> reply", column(&Row::to_reply, worst));
+    std::printf("  stages: %zu of %zu calm commands seen at every stage\n", rows.size(), sent.size());
+  }
   const double p99 = table.row("calm").p99;
   const double windows = flood_wall / profile.hmi.rate_limit.refusal_report_s + 1.0;
   std::printf("flood: %zu waypoint commands in %.2f s (%.0f/s) from operator 'flood'\n", flood_sent.load(), flood_wall,

@@ -18,8 +18,9 @@ namespace usar::bridge {
 /// messages) and SimClock. Lock order, by construction, in two levels:
 ///   1. CommandPath, FleetMonitor, MergedMapPublisher: each takes only its own lock, never
 ///      while holding another's; no part calls another part of this level.
-///   2. leaves, which call nothing under their lock: SimClock, CommandPath's intake (the DDS and
-///      WebSocket threads only queue commands and verdicts there; CommandPath's command thread
+///   2. leaves, which call nothing under their lock: SimClock, CommandPath's CommandInbox (the DDS
+///      and WebSocket threads only queue commands, verdicts, statuses and fleet knowledge there
+///      (RouteGate's writer-match events excepted); CommandPath's command thread
 ///      takes them out, then decides under CommandPath's lock), MergedMapPublisher's inbox,
 ///      WsServer's queues, and ConsoleServer's cache (which hands a late subscriber its
 ///      samples into WsServer's queues, the one nesting at this level).

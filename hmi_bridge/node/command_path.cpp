@@ -44,7 +44,7 @@ CommandPath::CommandPath(const Profile& profile, dds::Participant& participant, 
       interaction_writer_(participant, dds::topic::kInteractions),
       gateway_(gateway_options(profile)),
       registry_(profile, participant, console),
-      intake_(intake_options(profile)) {
+      inbox_(intake_options(profile)) {
   for (const auto& id : profile.robot_ids()) knowledge_.robot_seen(id);
   // The mission's journal: restored, then republished for consoles (a new writer has no history).
   journal_ = open_bridge_journal(profile, gateway_, registry_.registry());
@@ -61,11 +61,7 @@ CommandPath::CommandPath(const Profile& profile, dds::Participant& participant, 
 }
 
 CommandPath::~CommandPath() {
-  {
-    std::lock_guard<std::mutex> lock(intake_mutex_);
-    stop_ = true;
-  }
-  work_.notify_one();
+  inbox_.stop();
   worker_.join();
 }
 
@@ -84,63 +80,34 @@ void CommandPath::route_matched(Route route, const eprosima::fastdds::dds::Publi
           clock_.now());
 }
 
-void CommandPath::handle(const OperatorCommand& c, std::uint64_t ws_client) { push(IntakeItem{c, ws_client, {}}); }
+void CommandPath::handle(const OperatorCommand& c, std::uint64_t ws_client) { inbox_.push(IntakeItem{c, ws_client, {}}); }
 
 void CommandPath::malformed(const CommandHeader& h, const std::string& why) {
-  push(IntakeItem{MalformedCommand{h, why}, 0, {}});
+  inbox_.push(IntakeItem{MalformedCommand{h, why}, 0, {}});
 }
 
-// The delivering thread's whole share of a command: the rate limit and its operator's queue.
-void CommandPath::push(IntakeItem item) {
-  bool wake = false;
-  {
-    std::lock_guard<std::mutex> lock(intake_mutex_);
-    const bool had_work = intake_.has_work();
-    // A silent refusal only wakes an idle command thread (to count it), not once per refusal.
-    wake = intake_.push(std::move(item), Clock::now()) != OperatorIntake::Outcome::kRefusedSilently || !had_work;
-  }
-  if (wake) work_.notify_one();
-}
+void CommandPath::verdict(const Reply& r) { inbox_.verdict(r); }
 
-void CommandPath::queue(IntakeItem item) {
-  {
-    std::lock_guard<std::mutex> lock(intake_mutex_);
-    intake_.queue(std::move(item));
-  }
-  work_.notify_one();
-}
-
-void CommandPath::verdict(const Reply& r) {
-  {
-    std::lock_guard<std::mutex> lock(intake_mutex_);
-    verdicts_.push_back(r);
-  }
-  work_.notify_one();
-}
-
-// The command thread: each round, the verdicts that came, then one message of each operator with
-// one waiting (OperatorIntake::round), decided under the lock and journaled once before any of
-// their actions goes out.
+// The command thread: each round (CommandInbox::next), the new status publishers and the verdicts
+// that came, then one message of each operator with one waiting (OperatorIntake::round), decided
+// under the lock and journaled once before any of their actions goes out.
 void CommandPath::run() {
-  for (;;) {
-    std::vector<Reply> verdicts;
-    std::vector<IntakeItem> items;
-    std::map<std::string, std::uint64_t> silent;
-    {
-      std::unique_lock<std::mutex> lock(intake_mutex_);
-      work_.wait(lock, [&] { return stop_ || !verdicts_.empty() || intake_.has_work(); });
-      if (stop_) return;
-      verdicts.swap(verdicts_);
-      items = intake_.round();
-      silent = intake_.take_silent_refusals();
-    }
+  while (auto round = inbox_.next()) {
+    auto& [knowledge, statuses, verdicts, items, silent] = *round;
     std::lock_guard<std::mutex> lock(mutex_);
     const auto clock = clock_.now();
     const auto now = Clock::now();
+    // What the fleet said first: the round's commands are decided with it.
+    std::vector<std::vector<std::uint32_t>> found;  // victims changed, per candidate batch
+    for (auto& k : knowledge) learn(k, found);
     GatewayActions actions;
     auto append = [&](GatewayActions a) {
       for (auto& x : a) actions.push_back(std::move(x));
     };
+    for (const auto& [robot, publisher] : statuses) {
+      knowledge_.robot_seen(robot);
+      append(gateway_.status_from(robot, publisher));
+    }
     for (const Reply& v : verdicts) append(gateway_.verdict(v, now));
     for (const IntakeItem& item : items) {
       const std::size_t held = gateway_.routes().held();
@@ -152,8 +119,29 @@ void CommandPath::run() {
                            << gateway_.routes().held() << " held)";
     }
     gateway_.refused_silently(silent);
-    execute(actions, clock);
+    if (!found.empty()) {
+      // Write-ahead, as for commands (and in the same write as the round's decisions): new victims
+      // the robots found are journaled before anyone sees them, so a kill -9 between the two
+      // cannot make a restart give their ids and revisions to others.
+      journal_changes();
+      for (const auto& ids : found) registry_.publish_changes(ids, knowledge_);
+    }
+    execute(actions, clock);  // its journal write has nothing left to add for the candidates
   }
+}
+
+void CommandPath::learn(KnowledgeUpdate& k, std::vector<std::vector<std::uint32_t>>& found) {
+  std::visit(Overloaded{[&](WorldUpdate& w) {
+                          knowledge_.set_arena(w.width, w.height);
+                          for (const auto& r : w.robots) knowledge_.robot_seen(r);
+                        },
+                        [&](AlertKnowledge& a) { knowledge_.set_alert(std::move(a)); },
+                        [&](AlertGone& g) { knowledge_.forget_alert(g.id); },
+                        [&](RobotKnowledge& r) { knowledge_.set_behaviours(std::move(r)); },
+                        [&](CandidateBatch& c) {
+                          found.push_back(registry_.on_candidates(c.robot, c.tick, std::move(c.candidates), c.received));
+                        }},
+             k);
 }
 
 void CommandPath::refuse_message(const std::string& operator_id) {
@@ -177,44 +165,28 @@ std::size_t CommandPath::max_command_bytes() const {
 }
 
 void CommandPath::robot_status(const std::string& robot_id, const ParticipantKey& publisher) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  knowledge_.robot_seen(robot_id);
-  execute(gateway_.status_from(robot_id, publisher), clock_.now());
+  inbox_.status(robot_id, publisher);
 }
 
+// A process's state changes a few times a run: decided at once (only expire() reads it).
 void CommandPath::service_state(const std::string& role, const std::vector<std::string>& robots, bool running) {
   std::lock_guard<std::mutex> lock(mutex_);
   gateway_.supervisor_says(role, robots, running);
 }
 
+// What the fleet tells the bridge (DDS threads): queued for the command thread, which decides with it.
 void CommandPath::set_world(double width, double height, const std::vector<std::string>& robots) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  knowledge_.set_arena(width, height);
-  for (const auto& r : robots) knowledge_.robot_seen(r);
+  inbox_.learn(WorldUpdate{width, height, robots});
 }
 
-void CommandPath::set_alert(AlertKnowledge a) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  knowledge_.set_alert(std::move(a));
-}
+void CommandPath::set_alert(AlertKnowledge a) { inbox_.learn(std::move(a)); }
 
-void CommandPath::forget_alert(std::uint64_t id) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  knowledge_.forget_alert(id);
-}
+void CommandPath::forget_alert(std::uint64_t id) { inbox_.learn(AlertGone{id}); }
 
-void CommandPath::set_behaviours(RobotKnowledge k) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  knowledge_.set_behaviours(std::move(k));
-}
+void CommandPath::set_behaviours(RobotKnowledge k) { inbox_.learn(std::move(k)); }
 
 void CommandPath::on_candidates(const std::string& robot, Tick tick, std::vector<Candidate> candidates) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const auto changed = registry_.on_candidates(robot, tick, std::move(candidates), clock_.now().time);
-  // Write-ahead, as for commands: new victims the robots found are journaled before anyone sees
-  // them, so a kill -9 between the two cannot make a restart give their ids and revisions to others.
-  journal_changes();
-  registry_.publish_changes(changed, knowledge_);
+  inbox_.learn(CandidateBatch{robot, tick, std::move(candidates), clock_.now().time});
 }
 
 void CommandPath::start_progress(dds::Participant& participant) {

@@ -4,7 +4,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -16,6 +15,7 @@
 #include "common/dds/endpoint.h"
 #include "hmi_bridge/core/bridge_journal.h"
 #include "hmi_bridge/core/command_gateway.h"
+#include "hmi_bridge/core/command_inbox.h"
 #include "hmi_bridge/core/fleet_knowledge.h"
 #include "hmi_bridge/core/operator_intake.h"
 #include "hmi_bridge/core/periodic_schedule.h"
@@ -31,11 +31,11 @@ namespace usar::bridge {
 /// thread feeds the CommandGateway from it in rounds, one command of each waiting operator per
 /// round, and carries out what it returned (forward to a robot or the intervention service,
 /// publish a victim record, reply, count), journaling each round once before its actions go out.
-/// The threads that deliver commands and verdicts (DDS, WebSocket) only queue them: one
-/// operator's flood, and the journal's fdatasync, never hold up another operator's command on
-/// them. It owns what the gateway decides with: the fleet knowledge (alerts, behaviours,
-/// victims) and the victim registry. Thread-safe: `intake_mutex_` guards the intake and the
-/// verdicts waiting (a leaf lock); `mutex_` guards the rest and is held while the actions go out
+/// The threads that deliver commands, verdicts, statuses and fleet knowledge (DDS, WebSocket) only
+/// queue them (CommandInbox): one operator's flood, and the journal's fdatasync, never hold up
+/// another operator's command, a verdict or a status sample on them. It owns what the gateway decides with: the fleet knowledge (alerts, behaviours,
+/// victims) and the victim registry. Thread-safe: the CommandInbox (its own leaf lock) holds what
+/// waits for the command thread (commands, verdicts, status publishers); `mutex_` guards the rest and is held while the actions go out
 /// (so replies leave in the gateway's order); under it only leaf locks are taken (SimClock,
 /// ConsoleServer) and no other class of the bridge is called.
 class CommandPath {
@@ -55,17 +55,7 @@ class CommandPath {
   /// silently, so a flood's refused samples are never converted or validated.
   template <class Decode>
   void offer(const std::string& operator_id, Decode&& decode) {
-    OperatorIntake::Admission a;
-    {
-      std::lock_guard<std::mutex> lock(intake_mutex_);
-      const bool had_work = intake_.has_work();
-      a = intake_.admit(operator_id, Clock::now());
-      if (a.outcome == OperatorIntake::Outcome::kRefusedSilently) {
-        if (!had_work) work_.notify_one();  // only to count it; not once per refusal
-        return;
-      }
-    }
-    queue(IntakeItem{decode(), 0, std::move(a.refusal)});
+    inbox_.offer(operator_id, std::forward<Decode>(decode));
   }
   /// A command that did not decode: still exactly one reply (queued as a command).
   void malformed(const CommandHeader& h, const std::string& why);
@@ -80,9 +70,11 @@ class CommandPath {
   /// A number for the id of a command the bridge makes itself (ROS 2 and Foxglove panels).
   std::uint64_t next_command_number() { return ++command_counter_; }
 
-  // What the gateway decides with (DDS threads).
+  // What the gateway decides with (DDS threads): queued in the CommandInbox, applied by the
+  // command thread before its next round's commands; none of these waits for a round.
   /// A status sample of `robot_id` written by participant `publisher`: the robot is known and
-  /// its controller is that participant (a held forward to it may go now).
+  /// its controller is that participant (a held forward to it may go now). Queued for the command
+  /// thread (CommandInbox::status): never waits for a round.
   void robot_status(const std::string& robot_id, const ParticipantKey& publisher);
   /// The launcher's state of a process (rt/usar/launch/services): its `role`, the `robots` it
   /// hosts, whether it runs. A forward to one that does not is not waited for past the reply timeout.
@@ -109,9 +101,9 @@ class CommandPath {
   void publish_counts(const std::vector<InteractionCounter::Snapshot>& counts, SimTime t);
 
  private:
-  void push(IntakeItem item);   // admit, then queue
-  void queue(IntakeItem item);  // an admitted (or refused with a reply) message
   void run();  // the command thread
+  // Applies one update (caller holds mutex_); a candidate batch adds the victims it changed to `found`.
+  void learn(KnowledgeUpdate& k, std::vector<std::vector<std::uint32_t>>& found);
   void execute(const GatewayActions& actions, SimClock::Now clock);  // caller holds mutex_
   void forward(const ForwardAction& f);
   void send_reply(const ReplyAction& a, SimClock::Now clock);  // caller holds mutex_
@@ -144,11 +136,7 @@ class CommandPath {
   std::unique_ptr<dds::Writer<usar_msgs::msg::dds_::EmergencyStop_PubSubType>> fwd_estop_;
   std::unique_ptr<dds::Writer<usar_msgs::msg::dds_::AlertCommand_PubSubType>> fwd_alert_;  ///< Route::kIntervention
 
-  std::mutex intake_mutex_;  ///< guards the four below (a leaf lock, never held while deciding)
-  OperatorIntake intake_;
-  std::vector<Reply> verdicts_;
-  bool stop_ = false;
-  std::condition_variable work_;
+  CommandInbox inbox_;  ///< what the delivering threads hand the command thread (its own leaf lock)
   std::thread worker_;  ///< last: starts once everything above exists
 };
 
