@@ -98,7 +98,7 @@ void CommandPath::run() {
     const auto clock = clock_.now();
     const auto now = Clock::now();
     // What the fleet said first: the round's commands are decided with it.
-    std::vector<std::vector<std::uint32_t>> found;  // victims changed, per candidate batch
+    std::vector<RegistryChanges> found;  // per candidate batch, as it stood after that batch
     for (auto& k : knowledge) learn(k, found);
     GatewayActions actions;
     auto append = [&](GatewayActions a) {
@@ -124,13 +124,13 @@ void CommandPath::run() {
       // the robots found are journaled before anyone sees them, so a kill -9 between the two
       // cannot make a restart give their ids and revisions to others.
       journal_changes();
-      for (const auto& ids : found) registry_.publish_changes(ids, knowledge_);
+      for (const auto& changes : found) registry_.publish_changes(changes, knowledge_);
     }
     execute(actions, clock);  // its journal write has nothing left to add for the candidates
   }
 }
 
-void CommandPath::learn(KnowledgeUpdate& k, std::vector<std::vector<std::uint32_t>>& found) {
+void CommandPath::learn(KnowledgeUpdate& k, std::vector<RegistryChanges>& found) {
   std::visit(Overloaded{[&](WorldUpdate& w) {
                           knowledge_.set_arena(w.width, w.height);
                           for (const auto& r : w.robots) knowledge_.robot_seen(r);

@@ -102,8 +102,9 @@ class CommandPath {
 
  private:
   void run();  // the command thread
-  // Applies one update (caller holds mutex_); a candidate batch adds the victims it changed to `found`.
-  void learn(KnowledgeUpdate& k, std::vector<std::vector<std::uint32_t>>& found);
+  // Applies one update (caller holds mutex_); a candidate batch adds what it changed, as it stood
+  // after that batch, to `found` (published in order after the round's journal write).
+  void learn(KnowledgeUpdate& k, std::vector<RegistryChanges>& found);
   void execute(const GatewayActions& actions, SimClock::Now clock);  // caller holds mutex_
   void forward(const ForwardAction& f);
   void send_reply(const ReplyAction& a, SimClock::Now clock);  // caller holds mutex_

@@ -14,23 +14,34 @@ RegistryPublisher::RegistryPublisher(const Profile& profile, dds::Participant& p
   if (profile.sim.clock.mode == sim::ClockMode::kLockstep) order_.emplace(profile.robot_ids());
 }
 
-std::vector<std::uint32_t> RegistryPublisher::on_candidates(const std::string& robot, Tick tick,
-                                                            std::vector<Candidate> candidates, SimTime now) {
-  if (!order_) return registry_.on_candidates(robot, candidates, now);
-  // Lockstep: in (tick, robot) order, stamped with the candidates' tick, so the registry is the
-  // same in every run (the controllers apply it at a fixed delay after that tick).
+RegistryChanges RegistryPublisher::on_candidates(const std::string& robot, Tick tick, std::vector<Candidate> candidates,
+                                                 SimTime now) {
   std::vector<std::uint32_t> changed;
-  order_->add(robot, tick, std::move(candidates));
-  for (auto& b : order_->release())
-    for (std::uint32_t id : registry_.on_candidates(b.robot, b.data, tick_start(b.tick, profile_.sim.clock.tick_s)))
-      changed.push_back(id);
-  if (order_->stale_releases() != stale_releases_logged_) warn_stale_release();
-  return changed;
+  if (!order_) {
+    changed = registry_.on_candidates(robot, candidates, now);
+  } else {
+    // Lockstep: in (tick, robot) order, stamped with the candidates' tick, so the registry is the
+    // same in every run (the controllers apply it at a fixed delay after that tick).
+    order_->add(robot, tick, std::move(candidates));
+    for (auto& b : order_->release())
+      for (std::uint32_t id : registry_.on_candidates(b.robot, b.data, tick_start(b.tick, profile_.sim.clock.tick_s)))
+        changed.push_back(id);
+    if (order_->stale_releases() != stale_releases_logged_) warn_stale_release();
+  }
+  RegistryChanges out;
+  for (std::uint32_t id : changed)
+    if (const VictimRecord* r = registry_.find(id)) out.records.push_back(*r);
+  if (order_ && order_->released_any()) {
+    out.progress = true;
+    out.through = order_->released_through();
+  }
+  return out;
 }
 
-void RegistryPublisher::publish_changes(const std::vector<std::uint32_t>& ids, FleetKnowledge& knowledge) {
-  for (std::uint32_t id : ids) publish_victim(id, knowledge);
-  if (order_) publish_progress(false);
+void RegistryPublisher::publish_changes(const RegistryChanges& changes, FleetKnowledge& knowledge) {
+  for (const VictimRecord& r : changes.records) publish_record(r, knowledge);
+  // As publish_progress(false), with the tick released then (sequence_: the newest record written).
+  if (progress_ && changes.progress) progress_->publish(changes.through, sequence_, false);
 }
 
 void RegistryPublisher::warn_stale_release() {
@@ -43,12 +54,14 @@ void RegistryPublisher::warn_stale_release() {
 }
 
 void RegistryPublisher::publish_victim(std::uint32_t id, FleetKnowledge& knowledge) {
-  const VictimRecord* r = registry_.find(id);
-  if (!r) return;
-  knowledge.set_victim({r->id, r->label});
-  const auto m = to_msg(*r);
+  if (const VictimRecord* r = registry_.find(id)) publish_record(*r, knowledge);
+}
+
+void RegistryPublisher::publish_record(const VictimRecord& r, FleetKnowledge& knowledge) {
+  knowledge.set_victim({r.id, r.label});
+  const auto m = to_msg(r);
   if (const std::uint64_t seq = writer_.write_sequenced(m)) sequence_ = seq;
-  console_.forward<msg::VictimRecord_PubSubType>(kChRegistry, m, false, std::to_string(id));
+  console_.forward<msg::VictimRecord_PubSubType>(kChRegistry, m, false, std::to_string(r.id));
 }
 
 void RegistryPublisher::publish_progress(bool again) {

@@ -19,6 +19,16 @@
 
 namespace usar::bridge {
 
+/// What one batch of candidates changed, as it stood right after that batch: the records, and in
+/// lockstep the registry's progress then. Published later (after the journal write), a later
+/// batch of the same round must not show in it, or what a reader of the registry sees at a tick
+/// would depend on how the command thread batched its rounds.
+struct RegistryChanges {
+  std::vector<VictimRecord> records;
+  bool progress = false;  ///< lockstep: progress is due (something was released), through `through`
+  Tick through = 0;
+};
+
 /// The fleet's victim registry and its publication (rt/usar/victims/registry; in lockstep the
 /// robots' candidates in (tick, robot) order, and the registry's progress). Not thread-safe,
 /// and takes no lock: CommandPath owns it and calls it under its own lock.
@@ -30,13 +40,12 @@ class RegistryPublisher {
   /// Lockstep: from now on the registry's progress is published (after the candidates reader exists).
   void start_progress(std::unique_ptr<lockstep::node::RegistryProgressWriter> writer) { progress_ = std::move(writer); }
   /// A robot's candidates of sim tick `tick`, received at `now`: merged into the registry. Returns
-  /// the ids of the records that changed, not yet published: the caller journals them first
-  /// (write-ahead: a record anyone saw is one a restart restores), then calls publish_changes().
-  std::vector<std::uint32_t> on_candidates(const std::string& robot, Tick tick, std::vector<Candidate> candidates,
-                                           SimTime now);
-  /// Publishes the records `ids` (they changed), notes them in `knowledge`, and in lockstep then
-  /// the registry's progress.
-  void publish_changes(const std::vector<std::uint32_t>& ids, FleetKnowledge& knowledge);
+  /// the records that changed as they stand now, not yet published: the caller journals them
+  /// first (write-ahead: a record anyone saw is one a restart restores), then calls publish_changes().
+  RegistryChanges on_candidates(const std::string& robot, Tick tick, std::vector<Candidate> candidates, SimTime now);
+  /// Publishes `changes`'s records, notes them in `knowledge`, and in lockstep then the
+  /// registry's progress as it was with them.
+  void publish_changes(const RegistryChanges& changes, FleetKnowledge& knowledge);
   /// Publishes record `id` (it changed) and notes its label in `knowledge`.
   void publish_victim(std::uint32_t id, FleetKnowledge& knowledge);
   /// Lockstep, after the records it covers: the controllers (and the trials' operator) wait for
@@ -54,6 +63,7 @@ class RegistryPublisher {
 
  private:
   void warn_stale_release();
+  void publish_record(const VictimRecord& r, FleetKnowledge& knowledge);
 
   const Profile& profile_;
   ConsoleServer& console_;
