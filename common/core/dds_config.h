@@ -93,6 +93,12 @@ struct QosRole {
   /// which doubles the messages and wake-ups per sample. Off, only the
   /// periodic heartbeat (DdsConfig::heartbeat) remains; plain RTPS either way.
   bool heartbeat_piggyback = true;
+  /// The histories' payload buffers. false: a pool whose buffers are reused and grown to the
+  /// largest sample each held, never shrunk (Fast DDS PREALLOCATED_WITH_REALLOC). true: each
+  /// sample's buffer allocated at its size and freed once the sample leaves the history
+  /// (DYNAMIC_RESERVE), for roles whose samples grow without bound in a run (map snapshots grow
+  /// with the map): with a pool, every buffer of a 64-deep history ends at the largest snapshot.
+  bool payloads_on_demand = false;
 };
 
 enum class Role { kSensor, kCommand, kOperator, kReply, kState, kMap, kAlert, kConfig, kClock, kRosOut, kRosIn };
@@ -108,7 +114,7 @@ struct QosRoles {
   /// after its operator's reply was written still gets it (docs/operator-api.md, "Replies").
   QosRole reply{Reliability::kReliable, Durability::kTransientLocal, 64, 0.0, Liveliness::kAutomatic, 0.0};
   QosRole state{Reliability::kReliable, Durability::kVolatile, 1, 0.0, Liveliness::kManualByTopic, 1.0};
-  QosRole map{Reliability::kReliable, Durability::kVolatile, 64, 0.0, Liveliness::kAutomatic, 0.0};
+  QosRole map{Reliability::kReliable, Durability::kVolatile, 64, 0.0, Liveliness::kAutomatic, 0.0, 0, true, true};
   QosRole alert{Reliability::kReliable, Durability::kTransientLocal, 1, 0.0, Liveliness::kAutomatic, 0.0};
   QosRole config{Reliability::kReliable, Durability::kTransientLocal, 1, 0.0, Liveliness::kAutomatic, 0.0};
   QosRole clock{Reliability::kBestEffort, Durability::kVolatile, 1, 0.0, Liveliness::kAutomatic, 0.0};

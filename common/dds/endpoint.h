@@ -181,6 +181,7 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
     }
     // The deadline only where a missed one is acted on (reader_role: its cost grows with the robots).
     const QosRole role = reader_role(p.endpoint_role(topic_name, opts_.role), static_cast<bool>(opts_.on_deadline_missed));
+    release_scratch_ = role.payloads_on_demand;
     auto qos = reader_qos(role, p.time_scale());
     with_memory_policy(qos, PubSubT().m_typeSize);
     subscriber_ = p.subscriber(opts_.partitions);
@@ -230,7 +231,11 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
   void on_data_available(eprosima::fastdds::dds::DataReader* r) override {
     if (opts_.on_sample) {
       Info info;
-      while (take_from(r, scratch_, info)) opts_.on_sample(scratch_, info);
+      while (take_from(r, scratch_, info)) {
+        opts_.on_sample(scratch_, info);
+        // A role whose samples grow in a run (map snapshots) leaves no buffer at its largest sample.
+        if (release_scratch_) scratch_ = Msg{};
+      }
     } else if (opts_.on_data_ready) {
       opts_.on_data_ready();
     }
@@ -255,7 +260,8 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::ContentFilteredTopic* filtered_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
-  Msg scratch_{};
+  Msg scratch_{};  ///< the sample on_sample() sees, reused (its buffers kept) unless release_scratch_
+  bool release_scratch_ = false;  ///< QosRole::payloads_on_demand: scratch_ emptied after each sample
   std::atomic<int> matched_{0};
 };
 

@@ -45,9 +45,12 @@ void apply_common(Qos& q, const QosRole& role, const TimeScale& scale) {
     q.liveliness().announcement_period = seconds(role.lease_s / 3.0);
   }
   // Payload pools: preallocated from the type's maximum size and grown when a
-  // sample is larger (the default). Types whose maximum is huge switch to
-  // on-demand pools in endpoint.h (with_memory_policy()).
-  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  // sample is larger (the default); a role whose samples grow in a run (QosRole::
+  // payloads_on_demand) allocates each payload at its size and frees it with its sample.
+  // Types whose maximum is huge switch to on-demand pools in endpoint.h (with_memory_policy()).
+  q.endpoint().history_memory_policy = role.payloads_on_demand
+                                           ? eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE
+                                           : eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
 }
 
 Locator_t udp_locator(const std::string& host_port, int default_port) {

@@ -48,10 +48,12 @@ eprosima::fastdds::dds::DomainParticipantQos participant_qos(const DdsConfig& cf
 /// ~285 MB: preallocating 100 of those reserved ~28 GB per reader and made
 /// fork() fail. The on-demand pool is not the default because with it, in Fast
 /// DDS 2.9.1, a late-joining reader of a transient-local keyed topic (alerts)
-/// was seen to miss one instance of ten.
+/// was seen to miss one instance of ten. A role that frees each payload with its sample
+/// (QosRole::payloads_on_demand) keeps that policy.
 template <class Qos>
 void with_memory_policy(Qos& q, std::uint32_t max_size) {
-  if (max_size > (1u << 20))
+  if (max_size > (1u << 20) &&
+      q.endpoint().history_memory_policy == eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE)
     q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
 }
 

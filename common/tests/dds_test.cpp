@@ -1,6 +1,8 @@
 // The DDS layer against real Fast DDS on this test's isolated domain.
 #include <gtest/gtest.h>
+#include <malloc.h>
 #include <usar_idl/controlPubSubTypes.h>
+#include <usar_idl/mapPubSubTypes.h>
 #include <usar_idl/operatorPubSubTypes.h>
 #include <usar_idl/sensorsPubSubTypes.h>
 #include <usar_idl/victimsPubSubTypes.h>
@@ -170,6 +172,69 @@ TEST(Endpoints, AKeyedTopicCarriesHundredsOfInstances) {
     std::lock_guard<std::mutex> l(m);
     return seen.size() == 300;
   })) << seen.size();
+}
+
+// Bytes the heap holds now (glibc: in use in the arenas plus mmapped chunks).
+std::size_t heap_in_use() {
+  const struct mallinfo2 mi = mallinfo2();
+  return mi.uordblks + mi.hblkhd;
+}
+
+// Heap the map topic's writer and reader still hold for one large sample (a snapshot of
+// `cells` cells) once 70 small updates of the same robot have pushed it out of both 64-deep
+// histories; measured against the heap after the small updates alone.
+std::size_t map_payload_kept_after_a_large_sample(const QosRoles& roles, const std::string& name) {
+  Participant p(test_dds(), roles, TimeScale{}, name);
+  std::mutex m;
+  std::uint32_t last_seq = 0;
+  Reader<msg::MapUpdate_PubSubType>::Options o;
+  o.on_sample = [&](const msg::MapUpdate_& u, const auto&) {
+    std::lock_guard<std::mutex> l(m);
+    last_seq = u.seq();
+  };
+  Reader<msg::MapUpdate_PubSubType> reader(p, topic::kMapUpdates, o);
+  Writer<msg::MapUpdate_PubSubType> writer(p, topic::kMapUpdates);
+  EXPECT_TRUE(eventually([&] { return writer.matched() == 1; }));
+  std::uint32_t seq = 0;
+  auto send = [&](std::size_t cells) {
+    msg::MapUpdate_ u;
+    u.source("robot_1");
+    u.seq(++seq);
+    u.cells(std::vector<std::uint32_t>(cells, 7u));
+    u.values(std::vector<std::int8_t>(cells, 50));
+    EXPECT_TRUE(writer.write(u)) << seq;
+    EXPECT_TRUE(eventually([&] {
+      std::lock_guard<std::mutex> l(m);
+      return last_seq == seq;
+    })) << "update " << seq << " not received";
+  };
+  for (int i = 0; i < 70; ++i) send(10);
+  const std::size_t before = heap_in_use();
+  send(1'000'000);  // 5 MB of cells and values
+  for (int i = 0; i < 70; ++i) send(10);
+  const std::size_t after = heap_in_use();
+  return after > before ? after - before : 0;
+}
+
+// The map role frees each payload with its sample (QosRole::payloads_on_demand), so a map
+// snapshot, which grows with the map, leaves no buffer at its size behind once it is out of the
+// histories. Control: the same with the pool other roles use keeps it.
+TEST(Endpoints, AMapSnapshotsPayloadIsFreedOnceItLeavesTheHistories) {
+  QosRoles on_demand;
+  ASSERT_TRUE(on_demand.map.payloads_on_demand) << "the map role's default";
+  EXPECT_EQ(writer_qos(on_demand.map, TimeScale{}).endpoint().history_memory_policy,
+            eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE);
+  EXPECT_EQ(writer_qos(on_demand.sensor, TimeScale{}).endpoint().history_memory_policy,
+            eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE);
+  const std::size_t kept = map_payload_kept_after_a_large_sample(on_demand, "dds_test_map_on_demand");
+  EXPECT_LT(kept, 1'000'000u) << "bytes still held for a 5-MB snapshot that left the histories";
+
+  QosRoles pooled;
+  pooled.map.payloads_on_demand = false;
+  const std::size_t kept_pooled = map_payload_kept_after_a_large_sample(pooled, "dds_test_map_pooled");
+  EXPECT_GT(kept_pooled, 4'000'000u) << "control: a pool keeps the buffer at the snapshot's size";
+  RecordProperty("kept_on_demand_bytes", static_cast<int>(kept));
+  RecordProperty("kept_pooled_bytes", static_cast<int>(kept_pooled));
 }
 
 TEST(Participant, RefusesTopicsOutsideTheTableOrWithTheWrongType) {
