@@ -32,6 +32,8 @@ void read_bridge_config(MapReader& m, BridgeConfig& c) {
   m.get("max_command_bytes", c.max_command_bytes, IntRange{256, 64 * 1024 * 1024});
   m.get("max_waypoints_per_command", c.max_waypoints_per_command, IntRange{1, 100000});
   m.get("reply_timeout_s", c.reply_timeout_s, Range{0.01, 60.0, "s"});
+  m.get("command_ids", c.command_ids, IntRange{1, 100000000});
+  m.get("verdicts_per_operator", c.verdicts_per_operator, IntRange{1, 100000000});
   m.get("fleet_rate_hz", c.fleet_rate_hz, Range{0.1, 100.0, "Hz"});
   m.get("map_snapshot_period_s", c.map_snapshot_period_s, Range{0.1, 3600.0, "s"});
   m.get("victim_merge_distance_m", c.victim_merge_distance_m, Range{0.0, 10.0, "m"});

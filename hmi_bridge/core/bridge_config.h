@@ -48,6 +48,11 @@ struct BridgeConfig {
   int max_command_bytes = 65536;                     ///< larger operator commands are rejected
   int max_waypoints_per_command = 100;
   double reply_timeout_s = 1.0;                      ///< a forwarded command the robot does not answer is rejected
+  /// The operator API's command-id window (docs/operator-api.md, "Command ids"): ids remembered,
+  /// all operators, oldest forgotten first; of those, each operator's newest answered ids that
+  /// keep their verdict. Its memory grows until the window is full (about 600 B an id).
+  int command_ids = 20000;
+  int verdicts_per_operator = 1000;
   double fleet_rate_hz = 2.0;
   double map_snapshot_period_s = 5.0;                ///< full merged-map snapshots for late joiners
   double victim_merge_distance_m = 0.5;              ///< candidates this close are the same victim

@@ -15,6 +15,8 @@ namespace {
 CommandGateway::Options gateway_options(const Profile& p) {
   CommandGateway::Options o;
   o.reply_timeout_s = p.hmi.reply_timeout_s;
+  o.command_ids = static_cast<std::size_t>(p.hmi.command_ids);
+  o.verdicts_per_operator = static_cast<std::size_t>(p.hmi.verdicts_per_operator);
   o.joystick_idle_s = p.controller.teleop.joystick_timeout_s;
   o.limits.max_command_bytes = static_cast<std::size_t>(p.hmi.max_command_bytes);
   o.limits.max_waypoints = static_cast<std::size_t>(p.hmi.max_waypoints_per_command);

@@ -32,6 +32,7 @@
 #include "common/dds/endpoint.h"
 #include "common/dds/topics.h"
 #include "common/process/child_process.h"
+#include "system/node/node_main.h"
 #include "system/profile/profile.h"
 #include "tests/soak/soak_report.h"
 #include "tests/support/proc_table.h"
@@ -43,6 +44,8 @@ namespace {
 
 namespace msg = usar_msgs::msg::dds_;
 using Clock = std::chrono::steady_clock;
+/// The exit code of a run stopped by SIGINT / SIGTERM (128 + SIGINT, as a shell reports Ctrl-C).
+constexpr int kInterrupted = 130;
 
 struct Options {
   int robots = 50;
@@ -276,10 +279,20 @@ int report_only(const Options& o) {
 
 int run(const Options& o) {
   namespace fs = std::filesystem;
+  // Ctrl-C / SIGTERM: stop sampling, stop the launcher (and so every service) and report what
+  // was measured; the launcher's own process group does not get the terminal's SIGINT.
+  node::install_signal_handlers();
   const std::string out = fs::absolute(o.out).string();
   fs::create_directories(out);
   setenv("USAR_DOMAIN", std::to_string(o.domain).c_str(), 1);
-  std::vector<std::string> sets = o.sets;
+  // The bridge's command-id window is sized to fill in the first half of the warm-up, so that
+  // what it holds is at its bound when RSS is compared: the profile's 20,000 ids would take 5.6 h
+  // at one command a second to fill, and a window filling is growth that stops, not a leak
+  // (docs/reliability.md, "Soak"). A --set of either key wins.
+  const int window = std::max(1, static_cast<int>(0.5 * o.warmup_minutes * 60.0 / o.period_s));
+  std::vector<std::string> sets = {"hmi.command_ids=" + std::to_string(window),
+                                   "hmi.verdicts_per_operator=" + std::to_string(window)};
+  sets.insert(sets.end(), o.sets.begin(), o.sets.end());
   sets.push_back("world.robots=" + std::to_string(o.robots));
   sets.push_back("hmi.journal_compact_kib=" + std::to_string(o.journal_kib));
   sets.push_back("intervention.journal_compact_kib=" + std::to_string(o.journal_kib));
@@ -299,8 +312,8 @@ int run(const Options& o) {
   lo.output_file = out + "/launch.log";
   lo.stop_grace = std::chrono::seconds(60);
   std::printf("soak: %d robots, %.1f min, sample every %.0f s, warm-up %.1f min, an operator action every %.2f s, "
-              "journals compacted past %d KiB; domain %d; in %s; load average %s\n",
-              o.robots, o.minutes, o.sample_s, o.warmup_minutes, o.period_s, o.journal_kib, o.domain, out.c_str(),
+              "journals compacted past %d KiB, command-id window %d ids (unless --set); domain %d; in %s; load average %s\n",
+              o.robots, o.minutes, o.sample_s, o.warmup_minutes, o.period_s, o.journal_kib, window, o.domain, out.c_str(),
               bench::load_average().c_str());
   std::fflush(stdout);
   process::ChildProcess launch(lo);
@@ -310,6 +323,12 @@ int run(const Options& o) {
   testing::ScriptedOperator op(participant, "soak");
   const auto up_by = Clock::now() + std::chrono::seconds(60 + 4 * o.robots);
   while (fleet.online(robots) < robots.size() || !op.matched()) {
+    if (node::shutdown_requested()) {
+      const auto stopped = launch.stop(std::chrono::seconds(60));
+      std::fprintf(stderr, "soak: interrupted before the fleet was up (%zu of %zu robots online); launcher %s\n",
+                   fleet.online(robots), robots.size(), stopped.status.describe().c_str());
+      return kInterrupted;
+    }
     if (!launch.running() || Clock::now() > up_by) {
       std::fprintf(stderr, "soak: the fleet did not come up: %zu of %zu robots online, operator API %s (%s)\n",
                    fleet.online(robots), robots.size(), op.matched() ? "matched" : "not matched",
@@ -320,7 +339,7 @@ int run(const Options& o) {
   }
   const auto t0 = Clock::now();
   const double total_s = o.minutes * 60.0, warmup_s = o.warmup_minutes * 60.0;
-  std::printf("soak: %zu robots online; measuring\n", robots.size());
+  std::printf("soak: %zu robots online (launcher pid %ld); measuring\n", robots.size(), static_cast<long>(launch.pid()));
   std::fflush(stdout);
 
   std::atomic<bool> stop{false};
@@ -335,10 +354,17 @@ int run(const Options& o) {
   std::vector<soak::Sample> all;
   // On a terminal in place, otherwise a line a minute and the last.
   usar::progress::Printer progress(stdout, isatty(STDOUT_FILENO) != 0, 60.0);
-  bool died = false, measuring = false;
+  bool died = false, measuring = false, interrupted = false;
+  double t_end = 0;
   for (double next = 0;; next += o.sample_s) {
-    while (Clock::now() < t0 + std::chrono::duration<double>(next)) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    while (Clock::now() < t0 + std::chrono::duration<double>(next) && !node::shutdown_requested())
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
     const double t = std::chrono::duration<double>(Clock::now() - t0).count();
+    t_end = t;
+    if (node::shutdown_requested()) {
+      interrupted = true;
+      break;
+    }
     if (!measuring && t >= warmup_s) {
       fleet.start_measuring();
       measuring = true;
@@ -386,6 +412,8 @@ int run(const Options& o) {
     if (t >= total_s) break;
   }
   progress.finish();
+  if (interrupted) std::printf("soak: interrupted at %.0f s of %.0f; stopping the launcher and reporting what was sampled\n", t_end, total_s);
+  std::fflush(stdout);
   stop.store(true);
   operator_thread.join();
   const auto unanswered_once = op.not_answered_once();
@@ -397,7 +425,8 @@ int run(const Options& o) {
   const soak::Limits limits = limits_for(o, names);
   const soak::Report report = soak::summarise(all, limits);
   std::ostringstream r;
-  r << "# Soak: " << o.robots << " robots, " << o.minutes << " min (real time)\n\n"
+  r << "# Soak: " << o.robots << " robots, " << o.minutes << " min (real time)"
+    << (interrupted ? ", interrupted at " + std::to_string(static_cast<int>(t_end)) + " s" : std::string()) << "\n\n"
     << soak::format(report, limits) << "\n"
     << "operator: " << op.answered() + op.unanswered() << " commands, " << op.accepted().size() << " accepted, "
     << op.refused() << " refused, " << op.unanswered() << " unanswered; accepted but not answered exactly once: "
@@ -409,14 +438,14 @@ int run(const Options& o) {
   r << "sim: t=" << fleet.sim_s() << " s, real-time factor after the warm-up: min " << fleet.min_rtf() << "\n"
     << "load average at the end: " << bench::load_average() << "\n";
   const bool operator_ok = unanswered_once.empty() && op.unanswered() == 0;
-  const bool pass = report.pass && operator_ok && !died;
+  const bool pass = report.pass && operator_ok && !died && !interrupted;
   if (!operator_ok) r << "FAIL: the operator's commands were not each answered exactly once\n";
   if (died) r << "FAIL: the launcher exited before the end (" << out << "/launch.log)\n";
-  r << (pass ? "SOAK PASS" : "SOAK FAIL") << " (samples: " << out << "/samples.csv, launcher output: " << out
+  r << (interrupted ? "SOAK INTERRUPTED" : pass ? "SOAK PASS" : "SOAK FAIL") << " (samples: " << out << "/samples.csv, launcher output: " << out
     << "/launch.log; launcher " << stopped.status.describe() << ")\n";
   std::ofstream(out + "/report.md") << r.str();
   std::cout << r.str();
-  return pass ? 0 : 1;
+  return interrupted ? kInterrupted : pass ? 0 : 1;
 }
 
 }  // namespace
@@ -429,7 +458,8 @@ int main(int argc, char** argv) {
       "                 [--journal-kib K] [--domain N] [--profile P] [--out DIR] [--set key=value]...\n"
       "       usar_soak --report samples.csv [--warmup-minutes W] [--journal-kib K]",
       "The whole system in real time under a scripted operator; RSS, deadline misses and journal sizes sampled;\n"
-      "PASS/FAIL at the end (exit 0 / 1; 2 usage, 3 the fleet did not come up).");
+      "PASS/FAIL at the end (exit 0 / 1; 2 usage, 3 the fleet did not come up, 130 interrupted: Ctrl-C or SIGTERM\n"
+      "stops the services and reports what was sampled).");
   parser.option("--robots", "N", "robots (50)", o.robots)
       .option("--minutes", "M", "minutes measured after the fleet is up (30)", o.minutes)
       .option("--sample", "S", "seconds between samples (10)", o.sample_s)
