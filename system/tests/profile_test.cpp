@@ -128,6 +128,20 @@ TEST_F(ProfileTest, ZeroRobotsIsRefused) {
   EXPECT_NE(e.find(path + ":3:3: world.robots: 0 is out of range (allowed: 1 .. 10000)"), std::string::npos) << e;
 }
 
+// The bridge's command-id window (docs/operator-api.md, "Command ids"): settings since the soak
+// sizes it to its warm-up; the defaults are the bridge's former constants.
+TEST_F(ProfileTest, TheCommandIdWindowIsASettingWithTheFormerDefaultsAndARange) {
+  const auto defaults = load_profile(write("window.yaml", "extends: base\n"));
+  EXPECT_EQ(defaults.hmi.command_ids, 20000);
+  EXPECT_EQ(defaults.hmi.verdicts_per_operator, 1000);
+  const auto set = load_profile(write("window60.yaml", "extends: base\nhmi: {command_ids: 60, verdicts_per_operator: 30}\n"));
+  EXPECT_EQ(set.hmi.command_ids, 60);
+  EXPECT_EQ(set.hmi.verdicts_per_operator, 30);
+  const auto path = write("window0.yaml", "extends: base\nhmi:\n  command_ids: 0\n");
+  const std::string e = refused(path);
+  EXPECT_NE(e.find(path + ":3:3: hmi.command_ids: 0 is out of range (allowed: 1 .. 100000000)"), std::string::npos) << e;
+}
+
 TEST_F(ProfileTest, AllProblemsAreReportedAtOnce) {
   const auto path = write("many.yaml",
                           "extends: base\nsim:\n  clock: {mode: turbo, speed: fast, lockstep_operators: 17,"

@@ -46,6 +46,8 @@ namespace msg = usar_msgs::msg::dds_;
 using Clock = std::chrono::steady_clock;
 /// The exit code of a run stopped by SIGINT / SIGTERM (128 + SIGINT, as a shell reports Ctrl-C).
 constexpr int kInterrupted = 130;
+/// intervention.resolved_history in a soak (the profile's 200 would fill after about an hour).
+constexpr int kResolvedAlertsKept = 5;
 
 struct Options {
   int robots = 50;
@@ -288,10 +290,14 @@ int run(const Options& o) {
   // The bridge's command-id window is sized to fill in the first half of the warm-up, so that
   // what it holds is at its bound when RSS is compared: the profile's 20,000 ids would take 5.6 h
   // at one command a second to fill, and a window filling is growth that stops, not a leak
-  // (docs/reliability.md, "Soak"). A --set of either key wins.
+  // (docs/reliability.md, "Soak"). Likewise the alerts the intervention service keeps for late
+  // joiners: each live alert instance holds a payload of Alert_'s maximum size in the alert
+  // writer's pool (about 29 KB), and the profile's 200 resolved ones take about an hour of the
+  // soak's alerts to fill; 5 fill in its first minutes. A --set of any of these keys wins.
   const int window = std::max(1, static_cast<int>(0.5 * o.warmup_minutes * 60.0 / o.period_s));
   std::vector<std::string> sets = {"hmi.command_ids=" + std::to_string(window),
-                                   "hmi.verdicts_per_operator=" + std::to_string(window)};
+                                   "hmi.verdicts_per_operator=" + std::to_string(window),
+                                   "intervention.resolved_history=" + std::to_string(kResolvedAlertsKept)};
   sets.insert(sets.end(), o.sets.begin(), o.sets.end());
   sets.push_back("world.robots=" + std::to_string(o.robots));
   sets.push_back("hmi.journal_compact_kib=" + std::to_string(o.journal_kib));
@@ -312,8 +318,10 @@ int run(const Options& o) {
   lo.output_file = out + "/launch.log";
   lo.stop_grace = std::chrono::seconds(60);
   std::printf("soak: %d robots, %.1f min, sample every %.0f s, warm-up %.1f min, an operator action every %.2f s, "
-              "journals compacted past %d KiB, command-id window %d ids (unless --set); domain %d; in %s; load average %s\n",
-              o.robots, o.minutes, o.sample_s, o.warmup_minutes, o.period_s, o.journal_kib, window, o.domain, out.c_str(),
+              "journals compacted past %d KiB, command-id window %d ids and %d resolved alerts kept (unless --set); domain %d; "
+              "in %s; load average %s\n",
+              o.robots, o.minutes, o.sample_s, o.warmup_minutes, o.period_s, o.journal_kib, window, kResolvedAlertsKept,
+              o.domain, out.c_str(),
               bench::load_average().c_str());
   std::fflush(stdout);
   process::ChildProcess launch(lo);
