@@ -51,3 +51,10 @@ usar_warnings(security_hostile_peer)
 usar_gtest(security_outsider_test SOURCES secure_outsider_test.cpp
   LINK usar_scripted_operator usar_profile usar_dds DDS TIMEOUT 400)
 add_dependencies(security_outsider_test security_hostile_peer ${USAR_SERVICE_TARGETS})
+
+# The secure tests that start secure services do not run beside each other: each one's
+# participants handshake with many at once, and Fast DDS 2.9.1's stall (docs/security.md, "Open:
+# secure participants that never converge") came more often with two such tests side by side
+# (measured there); other tests still run beside them.
+set_tests_properties(security_dds_test security_outsider_test security_launch_test security_key_filter_test
+  PROPERTIES RESOURCE_LOCK dds_security)

@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -302,28 +303,29 @@ TEST(RobotPartitions, ACommandForRobot3ThroughRobot1sPartitionDoesNotMoveItThrou
   EXPECT_TRUE(moved_away) << "control: robot_3 did not move through its own partition\n" << sim.output();
 }
 
-// The whole path an operator uses: sim, one controller and the bridge, all secure.
+// The whole path an operator uses: sim, one controller and the bridge, all secure. Fast DDS
+// 2.9.1 now and then leaves two of the services unpaired for good after they started together
+// (the bridge never hears robot_1's controller: docs/security.md, "Open: secure participants
+// that never converge"); the suite starts on a system whose services reached each other, as a
+// person would restart one that did not (the launcher restarts a stalled handshake by itself),
+// up to kStarts times, and says what each start lacked.
 class SecureSystemTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    std::vector<std::string> base = service_args(true, "");
-    for (const auto& o : testing::port_overrides()) base.push_back(o);
-    auto with = [&](const std::string& id) {
-      auto a = base;
-      a.push_back("--set");
-      a.push_back("dds.security.identity=" + id);
-      return a;
-    };
-    sim_ = new Process("secdds_sys_sim", "usar_sim", with("sim"));
-    auto ctl = with("controller_1");
-    ctl.insert(ctl.end(), {"--robots", "robot_1"});
-    controller_ = new Process("secdds_sys_controller", "usar_controller", ctl);
-    bridge_ = new Process("secdds_sys_bridge", "usar_bridge", with("bridge"));
+  static constexpr int kStarts = 3;
+  static void SetUpTestSuite();
+  static void TearDownTestSuite() { stop_services(); }
+  void SetUp() override {
+    if (!converged_) GTEST_FAIL() << "the secure services never reached each other in " << kStarts << " starts:\n" << starts_;
+    if (!starts_.empty()) std::cout << "[ note     ] the services converged at a later start; earlier:\n" << starts_;
   }
-  static void TearDownTestSuite() {
+  static void start_services(int n);
+  static void stop_services() {
     delete bridge_;
     delete controller_;
     delete sim_;
+    bridge_ = nullptr;
+    controller_ = nullptr;
+    sim_ = nullptr;
   }
   static std::string services();
   // A participant whose own material is complete but that the system must not let in.
@@ -331,10 +333,32 @@ class SecureSystemTest : public ::testing::Test {
   static Process* sim_;
   static Process* controller_;
   static Process* bridge_;
+  static bool converged_;
+  static std::string starts_;  // what each start that did not converge lacked
 };
 Process* SecureSystemTest::sim_ = nullptr;
 Process* SecureSystemTest::controller_ = nullptr;
 Process* SecureSystemTest::bridge_ = nullptr;
+bool SecureSystemTest::converged_ = false;
+std::string SecureSystemTest::starts_;
+
+// The n-th start (its own log files).
+void SecureSystemTest::start_services(int n) {
+  std::vector<std::string> base = service_args(true, "");
+  for (const auto& o : testing::port_overrides()) base.push_back(o);
+  auto with = [&](const std::string& id) {
+    auto a = base;
+    a.push_back("--set");
+    a.push_back("dds.security.identity=" + id);
+    return a;
+  };
+  const std::string suffix = n == 1 ? "" : "_" + std::to_string(n);
+  sim_ = new Process("secdds_sys_sim" + suffix, "usar_sim", with("sim"));
+  auto ctl = with("controller_1");
+  ctl.insert(ctl.end(), {"--robots", "robot_1"});
+  controller_ = new Process("secdds_sys_controller" + suffix, "usar_controller", ctl);
+  bridge_ = new Process("secdds_sys_bridge" + suffix, "usar_bridge", with("bridge"));
+}
 
 // The services' logs, for failure messages.
 std::string SecureSystemTest::services() {
@@ -394,6 +418,45 @@ ValidOperator valid_operator(const Profile& op, const std::string& name) {
     v.first_attempt = "first participant, no reply: " + v.request.matched + "\n" + v.peers->str();
   }
   return v;
+}
+
+// A start converged when robot_1's map reaches a tests participant and, merged, comes back from
+// the bridge (so the bridge hears the controller, which hears the sim), and a valid operator's
+// command through the bridge is accepted by robot_1's controller (the path both ways).
+void SecureSystemTest::SetUpTestSuite() {
+  const Profile t = secure_profile(material().ours, "tests");
+  const Profile op = secure_profile(material().ours, "operator_alice");
+  for (int n = 1; n <= kStarts; ++n) {
+    start_services(n);
+    std::string lacked;
+    {
+      dds::Participant tests(t.dds, t.qos, t.time_scale(), "secdds_start_" + std::to_string(n));
+      PeerLog peers(tests);
+      Latest<msg::MapUpdate_PubSubType> robot_map(tests, dds::topic::kMapUpdates,
+                                                  [](const msg::MapUpdate_& m) { return m.source(); });
+      // Keyed "m" once the merged map has a grid: the bridge merged a controller's map into it.
+      Latest<msg::MapUpdate_PubSubType> merged(tests, dds::topic::kMergedMap,
+                                               [](const msg::MapUpdate_& m) { return m.info().width() > 0 ? "m" : "-"; });
+      if (!wait_until([&] { return robot_map.has("robot_1") && merged.has("m"); }, kEventDeadline))
+        lacked = "robot_1's map " + std::string(robot_map.has("robot_1") ? "arrived" : "missing") + " (reader matched " +
+                 std::to_string(robot_map.matched()) + "), the merged map with a grid " +
+                 (merged.has("m") ? "arrived" : merged.has("-") ? "missing (only empty ones)" : "missing") +
+                 " (reader matched " + std::to_string(merged.matched()) + ")\n" + peers.str();
+    }
+    if (lacked.empty()) {
+      const ValidOperator v = valid_operator(op, "secdds_start_alice_" + std::to_string(n));
+      if (!v.request.reply)
+        lacked = "a valid operator got no reply: " + v.str();
+      else if (v.request.reply->status() != msg::REPLY_ACCEPTED)
+        lacked = "a valid operator's command was not accepted: " + v.request.reply->reason() + "\n" + v.str();
+    }
+    if (lacked.empty()) {
+      converged_ = true;
+      return;
+    }
+    starts_ += "--- start " + std::to_string(n) + ": " + lacked + services() + "\n";
+    stop_services();
+  }
 }
 
 // The streams written by asynchronous writers (large samples) arrive: under payload protection
@@ -487,23 +550,38 @@ TEST_F(SecureSystemTest, AnExpiredCertificateIsRefused) {
 }
 
 // Whether mallory, with the kit she kept from before her revocation, gets the world from a
-// sim that uses `system` (its CA, CRL and permissions); once a tests participant of `system`
-// got the world and 20 clock samples after it, she must have had the chance.
-bool revoked_kit_reaches_sim(const fs::path& system) {
+// sim that uses `system` (its CA, CRL and permissions). Where she must be refused, she has had
+// her chance once a tests participant of `system`, made after her, got the world and 20 clock
+// samples, and 2 s more. Where she may join (the control), her world is waited for as an event;
+// a participant of hers, or the tests one, that got nothing is made again once (a new handshake:
+// the Fast DDS 2.9.1 stall of docs/security.md, as in valid_operator()). `why` gets what each saw.
+bool revoked_kit_reaches_sim(const fs::path& system, bool may_join, std::string& why) {
   std::vector<std::string> args{"--profile", "secure"};
   for (const auto& a : secure_set(system, "sim")) args.push_back(a);
-  Process sim("secdds_crl_sim", "usar_sim", args);
+  Process sim(std::string("secdds_crl_sim") + (may_join ? "_old_crl" : ""), "usar_sim", args);
   const Profile kit = secure_profile(material().revoked_kit, "operator_mallory");
-  dds::Participant mallory(kit.dds, kit.qos, kit.time_scale(), "secdds_mallory_kit");
-  Latest<msg::WorldInfo_PubSubType> her_world(mallory, dds::topic::kWorldInfo, [](const msg::WorldInfo_&) { return "w"; });
   const Profile t = secure_profile(system, "tests");
-  dds::Participant tests(t.dds, t.qos, t.time_scale(), "secdds_crl_tests");
-  Latest<msg::WorldInfo_PubSubType> world(tests, dds::topic::kWorldInfo, [](const msg::WorldInfo_&) { return "w"; });
-  Latest<msg::SimClock_PubSubType> clock(tests, dds::topic::kClock, [](const msg::SimClock_&) { return "c"; });
-  EXPECT_TRUE(wait_until([&] { return world.has("w") && clock.count("c") >= 20; }, 2 * kEventDeadline))
-      << "the tests identity got no world and 20 clock samples from " << system << "\n" << sim.output();
-  wait_until([&] { return her_world.has("w"); }, 2s);  // bounded: she usually has it by now when she may
-  return her_world.has("w");
+  for (int attempt = 1; attempt <= 2; ++attempt) {
+    const std::string n = std::to_string(attempt);
+    dds::Participant mallory(kit.dds, kit.qos, kit.time_scale(), "secdds_mallory_kit_" + n);
+    PeerLog her_peers(mallory);
+    Latest<msg::WorldInfo_PubSubType> her_world(mallory, dds::topic::kWorldInfo, [](const msg::WorldInfo_&) { return "w"; });
+    dds::Participant tests(t.dds, t.qos, t.time_scale(), "secdds_crl_tests_" + n);
+    PeerLog tests_peers(tests);
+    Latest<msg::WorldInfo_PubSubType> world(tests, dds::topic::kWorldInfo, [](const msg::WorldInfo_&) { return "w"; });
+    Latest<msg::SimClock_PubSubType> clock(tests, dds::topic::kClock, [](const msg::SimClock_&) { return "c"; });
+    const bool tests_got_it = wait_until([&] { return world.has("w") && clock.count("c") >= 20; }, 2 * kEventDeadline);
+    if (may_join)
+      wait_until([&] { return her_world.has("w"); }, kEventDeadline);
+    else if (tests_got_it)
+      wait_until([&] { return her_world.has("w"); }, 2s);  // bounded: she usually has it by now when she may
+    if (her_world.has("w")) return true;
+    why += "attempt " + n + ": the tests identity " + (tests_got_it ? "got" : "did not get") +
+           " the world and 20 clock samples; she got no world\n" + her_peers.str() + tests_peers.str();
+    if (!may_join && tests_got_it) return false;  // she had her chance
+  }
+  why += sim.output();
+  return false;
 }
 
 TEST(Revocation, ARevokedCertificateIsRefusedByTheCrlEvenWithTheOldPermissions) {
@@ -511,9 +589,14 @@ TEST(Revocation, ARevokedCertificateIsRefusedByTheCrlEvenWithTheOldPermissions) 
   const Profile now = secure_profile(material().ours, "operator_mallory");
   EXPECT_THROW(dds::Participant(now.dds, now.qos, now.time_scale(), "secdds_mallory_now"), std::runtime_error);
   // With the kit she kept her participant starts: the system's CRL refuses her ...
-  EXPECT_FALSE(revoked_kit_reaches_sim(material().ours)) << "a revoked certificate was accepted";
+  std::string refused;
+  EXPECT_FALSE(revoked_kit_reaches_sim(material().ours, false, refused)) << "a revoked certificate was accepted";
+  EXPECT_NE(refused.find("the tests identity got the world"), std::string::npos)
+      << "the refusal was not shown: the tests identity never got the world\n" << refused;
   // ... and the CRL is what does it (control): the same system with the CRL from before lets her in.
-  EXPECT_TRUE(revoked_kit_reaches_sim(material().ours_old_crl)) << "control: the kit was refused without the CRL";
+  std::string control;
+  EXPECT_TRUE(revoked_kit_reaches_sim(material().ours_old_crl, true, control))
+      << "control: the kit was refused without the CRL\n" << control;
 }
 
 // Every UDP datagram to this host's ports of DDS domain `domain` (a raw socket sees a copy of

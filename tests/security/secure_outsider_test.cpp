@@ -15,6 +15,7 @@
 
 #include "system/profile/profile.h"
 #include "tests/support/observer.h"
+#include "tests/support/peer_log.h"
 #include "tests/support/process.h"
 #include "tests/support/scripted_operator.h"
 #include "tests/support/temp_dir.h"
@@ -75,12 +76,25 @@ class HostilePeer : public ::testing::Test {
   std::unique_ptr<Process> hostile_;
 };
 
+// The test's own view of the system: a tests participant with ground truth and a scripted
+// operator. Made again (a new participant, new handshakes) when it got no ground truth: the
+// services stalled with the outsider are restarted by the launcher, the test's participant only
+// by the test (the Fast DDS 2.9.1 stall can strike it too: docs/security.md).
+struct TestsView {
+  TestsView(const Profile& t, const std::string& name)
+      : participant(t.dds, t.qos, t.time_scale(), name),
+        peers(participant),
+        truth(participant, dds::topic::kTruthRobots, [](const msg::GroundTruthRobot_& g) { return g.robot_id(); }),
+        op(participant, "alice") {}
+  dds::Participant participant;
+  testing::PeerLog peers;
+  Latest<msg::GroundTruthRobot_PubSubType> truth;
+  testing::ScriptedOperator op;
+};
+
 TEST_F(HostilePeer, NeverAnsweringCostsEachServiceBoundedRestartsAndTheSystemKeepsWorking) {
   const Profile t = load_profile("secure", {"dds.security.dir=" + ours_.string(), "dds.security.identity=tests"});
-  dds::Participant tests(t.dds, t.qos, t.time_scale(), "secout_tests");
-  Latest<msg::GroundTruthRobot_PubSubType> truth(tests, dds::topic::kTruthRobots,
-                                                 [](const msg::GroundTruthRobot_& g) { return g.robot_id(); });
-  testing::ScriptedOperator op(tests, "alice");
+  auto view = std::make_unique<TestsView>(t, "secout_tests");
   const auto sys = launch("secout_bounded", {kStallTimeout});
   // The bridge and robot_1 stall with the outsider again after every restart, until the bound.
   const std::string off = " with the stall watch off from now on";
@@ -94,8 +108,15 @@ TEST_F(HostilePeer, NeverAnsweringCostsEachServiceBoundedRestartsAndTheSystemKee
   // What each service logged names the outsider.
   EXPECT_TRUE(contains(sys->output(), "the handshake of 'usar_hmi_bridge' with 'hostile_operator_alice'")) << sys->output();
 
+  if (!wait_until([&] { return view->truth.has("robot_1"); }, kEventDeadline)) {
+    const std::string first = view->peers.str();
+    view = std::make_unique<TestsView>(t, "secout_tests_2");
+    ASSERT_TRUE(wait_until([&] { return view->truth.has("robot_1"); }, kEventDeadline))
+        << "twice no ground truth; the first participant's peers:\n" << first << view->peers.str() << sys->output();
+  }
+  auto& truth = view->truth;
+  auto& op = view->op;
   // The system works through the bridge: robot_1 drives towards a waypoint across the arena.
-  ASSERT_TRUE(wait_until([&] { return truth.has("robot_1"); }, kEventDeadline)) << sys->output();
   const msg::GroundTruthRobot_ start = truth.get("robot_1");
   const double gx = start.pose().x() < 10.0 ? 17.0 : 3.0, gy = start.pose().y() < 10.0 ? 17.0 : 3.0;
   const auto dist = [&](const msg::GroundTruthRobot_& g) { return std::hypot(g.pose().x() - gx, g.pose().y() - gy); };

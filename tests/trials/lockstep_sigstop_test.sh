@@ -109,6 +109,8 @@ check_same operator
 study wedged autonomous "$out/wedged_3s.yaml"
 run wedged "$out/wedged-b" "$domain_b" usar_controller || true
 [ -f "$out/wedged-b.stopped" ] || fail "control: the controller was never stopped (see $out/wedged-b.log)"
+# On failure: when the stop landed (s after the sim ran), the trial's own line and wall time,
+# and the ends of the runner's and the sim's logs (this control failed twice without them).
 grep -qs "lockstep wedged" "$out"/wedged-b/logs/*/sim.log ||
-  fail "control: a controller stopped for $stop_s s past a 3-s wedged bound did not fail the run as wedged (sim.log: $(tail -3 "$out"/wedged-b/logs/*/sim.log 2>/dev/null))"
+  fail "control: a controller stopped for $stop_s s past a 3-s wedged bound did not fail the run as wedged (stop $(cut -d' ' -f2 "$out/wedged-b.stopped") s after the sim ran; trial: $(grep -ho 'failed=[0-9]*\|lockstep_timeouts=[0-9]*\| wall_s=[0-9.]*' "$out"/wedged-b/trials/*.csv 2>/dev/null | tr '\n' ' '); runner: $(tail -5 "$out/wedged-b.log" 2>/dev/null); sim.log: $(tail -5 "$out"/wedged-b/logs/*/sim.log 2>/dev/null))"
 echo "control: the same stop past a 3-s wedged bound: 'lockstep wedged' ($(grep -ho 'lockstep wedged[^;]*' "$out"/wedged-b/logs/*/sim.log | head -1))"
