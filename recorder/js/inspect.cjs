@@ -1,7 +1,8 @@
 // Opens a recording with @mcap/core and checks it as a Foxglove user's tools would: every
 // channel has a schema, so does every topic the recorder read (usar.recording metadata), every `cdr` message decodes with @foxglove/omgidl-serialization against
 // its `omgidl` schema, every json message parses; per DDS writer, counts samples and sequence
-// gaps (a change without data, recorded in the usar.recording metadata, is not a gap).
+// gaps (a change without data, recorded in the usar.recording metadata, is not a gap) and the
+// serialized bytes of its DDS samples (cdr_bytes: CDR with its encapsulation, as received).
 // Prints one JSON summary; --dump FILE writes one JSON line per DDS sample (topic, writer,
 // sequence, log time, the CDR bytes in hex and the decoded message), for tests.
 //
@@ -32,7 +33,7 @@ async function main() {
       problems.push(`channel ${ch.topic} has no schema`);
       continue;
     }
-    topics[ch.topic] = topics[ch.topic] || { schema: schema.name, encoding: schema.encoding, messages: 0, writers: 0, gaps: 0 };
+    topics[ch.topic] = topics[ch.topic] || { schema: schema.name, encoding: schema.encoding, messages: 0, writers: 0, gaps: 0, cdr_bytes: 0 };
     if (ch.messageEncoding === "cdr") {
       topics[ch.topic].writers++;
       const text = Buffer.from(schema.data).toString("utf8");
@@ -72,6 +73,7 @@ async function main() {
     }
     topics[ch.topic].messages++;
     if (ch.messageEncoding !== "cdr") continue;
+    topics[ch.topic].cdr_bytes += m.data.byteLength;
     if (!seqs.has(m.channelId)) seqs.set(m.channelId, []);
     seqs.get(m.channelId).push(m.sequence);
     if (dump) {

@@ -15,6 +15,7 @@
 #include <usar_idl/simPubSubTypes.h>
 
 #include <atomic>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -222,10 +223,12 @@ TEST(Recording, HoldsExactlyTheSamplesADdsReaderSawByteForByteAndDecodesWithFoxg
             << summary["sim_seconds"] << " s of sim time\n";
 
   std::map<SampleKey, Seen> recorded;
+  std::map<std::string, std::uint64_t> dumped_bytes;  // per topic, the CDR bytes of its samples in the file
   std::ifstream in(dump);
   for (std::string line; std::getline(in, line);) {
     const auto j = nlohmann::json::parse(line);
     const std::string topic = j["topic"];
+    dumped_bytes[topic] += j["cdr_hex"].get<std::string>().size() / 2;
     const auto& m = j["message"];
     Seen s{j["cdr_hex"], "", m.contains("robot_id") ? m["robot_id"].get<std::string>() : ""};
     if (m.contains("tick")) s.tick = m["tick"].get<std::string>();
@@ -286,6 +289,11 @@ TEST(Recording, HoldsExactlyTheSamplesADdsReaderSawByteForByteAndDecodesWithFoxg
   }
   EXPECT_EQ(mismatched, 0u);
   EXPECT_TRUE(summary["problems"].empty()) << summary.dump(1);
+  // The summary's bytes per topic (what docs/performance.md's stream table quotes) are the
+  // samples' serialized bytes in the file.
+  EXPECT_FALSE(dumped_bytes.empty());
+  for (const auto& [topic, bytes] : dumped_bytes)
+    EXPECT_EQ(summary["topics"][topic].value("cdr_bytes", std::uint64_t{0}), bytes) << topic;
   EXPECT_EQ(summary["topics"]["rt/usar/sensors"]["schema"], "usar_msgs::msg::dds_::SensorFrame_");
   EXPECT_EQ(summary["topics"]["rt/usar/sensors"]["encoding"], "omgidl");
 }
