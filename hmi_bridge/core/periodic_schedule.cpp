@@ -24,6 +24,13 @@ IterationRange lockstep_iterations(double sim_s, std::uint64_t done) {
   return {done, std::max(done, target)};
 }
 
+PeriodicPass periodic_pass(bool sim_paced, double sim_s, std::uint64_t done) {
+  PeriodicPass p;
+  p.iterations = sim_paced ? lockstep_iterations(sim_s, done) : IterationRange{done, done + 1};
+  p.expire_replies = true;  // wall-clock deadlines: whether or not sim time moved
+  return p;
+}
+
 bool full_snapshot_due(std::chrono::steady_clock::duration since_last, double snapshot_period_s) {
   return std::chrono::duration<double>(since_last).count() >= snapshot_period_s;
 }

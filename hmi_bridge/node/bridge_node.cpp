@@ -62,12 +62,11 @@ struct BridgeNode::Impl {
     inputs.reset();  // no DDS callback runs after this
   }
 
-  // One iteration of the periodic work (periodic_work(): which publications are due). Replies
-  // to expired commands, fleet state, interaction counts and the Foxglove scene, then the
-  // merged map, in this order.
+  // One iteration of the periodic work (periodic_work(): which publications are due): fleet
+  // state, interaction counts and the Foxglove scene, then the merged map, in this order.
   void periodic(Clock::time_point now, std::uint64_t iteration) {
     const PeriodicWork work = periodic_work(iteration, profile.hmi.fleet_rate_hz);
-    const CommandPath::Snapshot s = commands.periodic(now, work);
+    const CommandPath::Snapshot s = commands.periodic(work);
     if (work.time) console.broadcast_time();
     if (work.fleet) fleet.publish(now, s.clock, s.controlled_robot, maps.map_bytes());
     commands.publish_counts(s.counts, s.clock.time);
@@ -87,14 +86,17 @@ struct BridgeNode::Impl {
     // In lockstep the periodic work is paced by sim time (a lockstep run goes many times faster
     // than real time, and the fleet, map and interaction cadences are the console's, in sim seconds).
     const bool sim_paced = profile.sim.clock.mode == sim::ClockMode::kLockstep;
+    // Replies to forwarded commands that got no verdict in time go first, on every pass: their
+    // deadlines are in wall time, also in lockstep, where the sim may be held (periodic_pass()).
     while (node::keep_running(stopping, start, max_wall_s)) {
-      if (sim_paced) {
-        const auto due = lockstep_iterations(clock.wait(std::chrono::milliseconds(50)).seconds(), iteration);
-        for (iteration = due.from; iteration < due.to;) periodic(Clock::now(), ++iteration);
-      } else {
+      double sim_s = 0.0;
+      if (sim_paced)
+        sim_s = clock.wait(std::chrono::milliseconds(50)).seconds();
+      else
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
-        periodic(Clock::now(), ++iteration);
-      }
+      const PeriodicPass pass = periodic_pass(sim_paced, sim_s, iteration);
+      if (pass.expire_replies) commands.expire(Clock::now());
+      for (iteration = pass.iterations.from; iteration < pass.iterations.to;) periodic(Clock::now(), ++iteration);
       const auto now = Clock::now();
       const double period = profile.hmi.status_print_period_s;
       if (period > 0 && std::chrono::duration<double>(now - last_print).count() >= period) {

@@ -197,11 +197,15 @@ void CommandPath::start_progress(dds::Participant& participant) {
   registry_.start_progress(std::move(progress));
 }
 
-CommandPath::Snapshot CommandPath::periodic(Clock::time_point now, const PeriodicWork& work) {
+void CommandPath::expire(Clock::time_point now) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  execute(gateway_.expire(now), clock_.now());
+}
+
+CommandPath::Snapshot CommandPath::periodic(const PeriodicWork& work) {
   std::lock_guard<std::mutex> lock(mutex_);
   Snapshot s;
   s.clock = clock_.now();
-  execute(gateway_.expire(now), s.clock);
   s.controlled_robot = gateway_.controlled_robot();
   if (!registry_.lockstep() && gateway_.counter().version() != published_counts_version_ && work.interactions) {
     published_counts_version_ = gateway_.counter().version();

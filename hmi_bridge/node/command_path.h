@@ -95,8 +95,11 @@ class CommandPath {
     bool scene = false;                                ///< the scene is due and someone watches it
     std::vector<foxglove::VictimViz> victims;          ///< the registry, for the scene
   };
-  /// The periodic thread: expires forwarded commands that got no verdict, then the snapshot.
-  Snapshot periodic(Clock::time_point now, const PeriodicWork& work);
+  /// The periodic thread: replies to the forwarded commands whose verdict did not come by `now`
+  /// (wall time; every pass of the periodic loop, also while a lockstep sim is held).
+  void expire(Clock::time_point now);
+  /// The periodic thread: what one iteration of the periodic work publishes.
+  Snapshot periodic(const PeriodicWork& work);
   /// Publishes interaction counts stamped `t` (no lock: the writer is thread-safe).
   void publish_counts(const std::vector<InteractionCounter::Snapshot>& counts, SimTime t);
 
