@@ -153,10 +153,16 @@ void CommandGateway::released(std::vector<std::pair<Route, OperatorCommand>> for
 }
 
 void CommandGateway::supervisor_says(const std::string& role, const std::vector<std::string>& robots, bool running) {
-  if (running) return;  // a restarted process answers from a new participant (its new status, its new reader)
+  // Running: a forward held for its reader is waited for; a sent one's recipient is unchanged (a
+  // restarted process answers from a new participant: its new status, its new reader).
   if (role == "controller")
-    for (const auto& r : robots) routes_.controller_down(r);
-  if (role == "intervention") routes_.intervention_down();
+    for (const auto& r : robots) {
+      if (running)
+        routes_.controller_running(r);
+      else
+        routes_.controller_down(r);
+    }
+  if (role == "intervention" && !running) routes_.intervention_down();
 }
 
 GatewayActions CommandGateway::status_from(const std::string& robot, const ParticipantKey& p) {
@@ -210,9 +216,11 @@ GatewayActions CommandGateway::verdict(const Reply& v, Clock::time_point now) {
 GatewayActions CommandGateway::expire(Clock::time_point now) {
   GatewayActions out;
   const auto held = [this](const CommandLedger::Key& k) { return routes_.drop(k); };
+  // A sent forward: its recipient still reachable; a held one: its controller starting (the
+  // supervisor says it runs), so its reader's match is waited for like a verdict.
   const auto alive = [this](const CommandLedger::Key& k) {
     const auto it = sent_to_.find(k);
-    return it != sent_to_.end() && routes_.reaches(it->second);
+    return it != sent_to_.end() ? routes_.reaches(it->second) : routes_.held_for_running(k);
   };
   for (const Reply& r : tracker_.expire(now, held, alive)) finish(r, 0, now, out);
   for (auto it = sent_to_.begin(); it != sent_to_.end();)

@@ -60,9 +60,10 @@ using GatewayActions = std::vector<GatewayAction>;
 /// controller's reader has not matched the bridge's writer yet is held (RouteGate) until it has,
 /// at most the reply timeout. In lockstep a sent forward waits for its verdict past the reply
 /// timeout (up to `live_reply_wait_s`) while its recipient is alive (RouteGate::reaches(): the
-/// lockstep's rule, common/lockstep/peer_wait.h), so a loaded machine does not change the
-/// operator's outcomes; a gone recipient gets the reply timeout. Not thread-safe: its owner
-/// serialises the calls.
+/// lockstep's rule, common/lockstep/peer_wait.h), and a held one waits for its route as long while
+/// a supervisor says its controller runs (RouteGate::held_for_running(): starting), so a loaded
+/// machine does not change the operator's outcomes; a gone recipient (or a held forward nobody
+/// vouches for) gets the reply timeout. Not thread-safe: its owner serialises the calls.
 class CommandGateway {
  public:
   using Clock = std::chrono::steady_clock;
@@ -80,7 +81,8 @@ class CommandGateway {
     /// that loses a first command to a controller that just started; tests' control case only).
     bool hold_until_route_up = true;
     /// > reply_timeout_s (lockstep: sim.clock.lockstep_wedged_s): a sent forward whose recipient
-    /// is alive waits for its verdict up to this long; 0: reply_timeout_s for every forward (real time).
+    /// is alive (a held one whose controller a supervisor says runs) waits up to this long; 0:
+    /// reply_timeout_s for every forward (real time).
     double live_reply_wait_s = 0.0;
   };
 
@@ -107,7 +109,8 @@ class CommandGateway {
   /// The bridge's writer on `route` matched (or lost) a reader of participant `p`: the held forwards it released.
   GatewayActions reader_changed(Route route, const ParticipantKey& p, bool matched);
   /// A supervisor says the process of `role` ("controller", hosting `robots`; "intervention") runs
-  /// or not (rt/usar/launch/services): a forward to one that does not is not waited for past the timeout.
+  /// or not (rt/usar/launch/services): a forward to one that does not is not waited for past the
+  /// timeout; a forward held for a controller that runs (starting) is.
   void supervisor_says(const std::string& role, const std::vector<std::string>& robots, bool running);
   /// A client message refused before it became a command (too large, unparsable): counted as a rejection.
   void refuse_message(const std::string& operator_id) { counter_.rejected(operator_id); }

@@ -54,7 +54,7 @@ std::vector<Reply> ReplyTracker::expire(Clock::time_point now, const HeldReason&
       ++it;
       continue;
     }
-    // Before `held`: it drops a held forward (a held one was never sent, so it is not alive).
+    // Before `held`, which drops a held forward: one still waited for stays held.
     const bool live = live_wait_ > timeout_ && alive && alive(it->first);
     if (live && it->second.live_deadline > now) {
       ++it;

@@ -54,13 +54,13 @@ class ReplyTracker {
 
   /// Why a forward whose time ran out was never sent (RouteGate::drop()), or nullopt if it was.
   using HeldReason = std::function<std::optional<std::string>(const CommandLedger::Key&)>;
-  /// Whether the recipient of the sent forward (operator, command id) is still alive (RouteGate::reaches()).
+  /// Whether the recipient of the forward (operator, command id) is still alive: for a sent one,
+  /// RouteGate::reaches(); for a held one, whether its controller is starting (RouteGate::held_for_running()).
   using Alive = std::function<bool(const CommandLedger::Key&)>;
   /// Rejections for forwarded commands whose time ran out by `now`: "R did not answer within T s"
-  /// for a sent one, "R's controller is not reachable yet (...)" for one `held` says was never sent.
-  /// With a live wait (the constructor), a forward `alive` says is still alive waits past the
-  /// timeout, up to the live wait (then "did not answer within <live wait> s"); a gone one gets
-  /// the timeout.
+  /// for a sent one, "R's controller is not reachable yet (...) after T s" for one `held` says was
+  /// never sent. With a live wait (the constructor), a forward `alive` says is still alive waits
+  /// past the timeout, up to the live wait (then T is the live wait); a gone one gets the timeout.
   std::vector<Reply> expire(Clock::time_point now, const HeldReason& held = {}, const Alive& alive = {});
 
   std::size_t pending() const { return pending_.size(); }

@@ -85,8 +85,18 @@ bool RouteGate::reaches(const Recipient& r) const {
 }
 
 void RouteGate::controller_down(const std::string& robot) {
+  running_.erase(robot);
   const auto it = status_participant_.find(robot);
   if (it != status_participant_.end()) down_.insert(it->second);
+}
+
+void RouteGate::controller_running(const std::string& robot) { running_.insert(robot); }
+
+bool RouteGate::held_for_running(const std::pair<std::string, std::string>& key) const {
+  const auto k = held_by_key_.find(key);
+  if (k == held_by_key_.end()) return false;
+  const auto it = held_.find(k->second);
+  return it != held_.end() && running_.count(header(it->second.command).robot_id) > 0;
 }
 
 void RouteGate::intervention_down() {

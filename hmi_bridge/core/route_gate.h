@@ -28,8 +28,8 @@ using ParticipantKey = std::array<std::uint8_t, 12>;
 /// publishing R's status (a restarted controller) takes the route down until its reader matches.
 /// The intervention route is never held (no status names its participant). It also says whether
 /// the recipient of a sent forward is still alive (reaches(): the lockstep waits for a live one's
-/// verdict). Plain data, no clock: the deadline of a held forward is its ReplyTracker entry's.
-/// Not thread-safe.
+/// verdict), and whether a held one's controller is starting (held_for_running(): waited for too).
+/// Plain data, no clock: the deadline of a held forward is its ReplyTracker entry's. Not thread-safe.
 class RouteGate {
  public:
   /// Why a route is not up.
@@ -74,6 +74,14 @@ class RouteGate {
   /// status is gone for good (discovery drops a killed process's readers only after the lease),
   /// and a late status sample of it is ignored; a restarted controller publishes from a new one.
   void controller_down(const std::string& robot);
+  /// A supervisor says the process of `robot`'s controller runs (started, or started again): its
+  /// readers will match. Until it says otherwise (controller_down()), a forward held for `robot`
+  /// is waited for like a sent one (held_for_running()).
+  void controller_running(const std::string& robot);
+  /// Whether the held forward (operator, command id) is for a robot whose controller a supervisor
+  /// last said runs (a controller starting: its reader has not matched yet). False if it is not
+  /// held (sent, or dropped), or if no supervisor said so (nobody vouches for that controller).
+  bool held_for_running(const std::pair<std::string, std::string>& key) const;
   /// A supervisor says the intervention service's process is not running: every participant
   /// with a reader matched on the intervention route now is gone for good.
   void intervention_down();
@@ -90,6 +98,7 @@ class RouteGate {
   std::map<std::uint64_t, Held> held_;                                 ///< by arrival number (release order)
   std::map<std::pair<std::string, std::string>, std::uint64_t> held_by_key_;
   std::set<ParticipantKey> down_;  ///< declared not running by a supervisor: never alive again
+  std::set<std::string> running_;  ///< robots whose controller a supervisor last said runs
   std::uint64_t next_ = 0;
 };
 

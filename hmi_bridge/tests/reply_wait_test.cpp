@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "hmi_bridge/core/command_gateway.h"
+#include "hmi_bridge/core/periodic_schedule.h"
 #include "hmi_bridge/core/route_gate.h"
 #include "hmi_bridge/tests/route_fixture.h"
 
@@ -104,6 +105,14 @@ TEST_F(RealTimeReplyTest, ALiveControllerGetsTheTimeout) {
   EXPECT_TRUE(replies(dut_.verdict(verdict_on("m"), t0_ + 2s)).empty()) << "a late verdict is dropped";
 }
 
+// The control of AHeldForwardForAControllerTheSupervisorSaysRunsWaitsForItsReader: real time keeps 1 s.
+TEST_F(RealTimeReplyTest, AHeldForwardForAControllerTheSupervisorSaysRunsGetsTheTimeout) {
+  dut_.supervisor_says("controller", {"robot_2"}, true);
+  dut_.status_from("robot_2", controller_);
+  EXPECT_TRUE(handle(mode("m"), t0_).empty());
+  EXPECT_EQ(replies(dut_.expire(t0_ + 1s)).size(), 1u);
+}
+
 TEST_F(ReplyWaitTest, ALiveControllerSilentForTheWedgedBoundGetsARejectionNamingIt) {
   controller_up("robot_2", controller_);
   EXPECT_TRUE(sent_then_expired("m", 119s).empty());
@@ -176,6 +185,7 @@ TEST_F(ReplyWaitTest, AHeldForwardReleasedToALiveControllerIsWaitedFor) {
   EXPECT_EQ(replies(dut_.verdict(verdict_on("m"), t0_ + 11s)).size(), 1u);
 }
 
+// Nobody vouches for the controller (no supervisor said it runs): the timeout.
 TEST_F(ReplyWaitTest, AHeldForwardWhoseRouteNeverCameUpGetsTheTimeout) {
   dut_.status_from("robot_2", controller_);
   EXPECT_TRUE(handle(mode("m"), t0_).empty());
@@ -183,6 +193,82 @@ TEST_F(ReplyWaitTest, AHeldForwardWhoseRouteNeverCameUpGetsTheTimeout) {
   ASSERT_EQ(r.size(), 1u);
   EXPECT_EQ(r[0].reason,
             "robot_2's controller is not reachable yet (no matched reader) after 1 s; the command was not sent");
+}
+
+// docs/operator-api.md, "After a controller starts": a controller the launcher started (or
+// restarted) whose reader has not matched yet is starting; its held forward waits for the match
+// like a sent one for its verdict, not hmi.reply_timeout_s of a loaded machine's wall time.
+TEST_F(ReplyWaitTest, AHeldForwardForAControllerTheSupervisorSaysRunsWaitsForItsReader) {
+  dut_.supervisor_says("controller", {"robot_1", "robot_2"}, true);
+  dut_.status_from("robot_2", controller_);
+  EXPECT_TRUE(handle(mode("m"), t0_).empty()) << "held: no matched reader yet";
+  EXPECT_TRUE(replies(dut_.expire(t0_ + 1s)).empty());
+  EXPECT_TRUE(replies(dut_.expire(t0_ + 60s)).empty()) << "a loaded machine: a minute for discovery";
+  EXPECT_EQ(forwards(dut_.reader_changed(Route::kMode, controller_, true)), 1u) << "still held, released now";
+  EXPECT_TRUE(replies(dut_.expire(t0_ + 61s)).empty()) << "sent to a live controller: its verdict is waited for";
+  const auto r = replies(dut_.verdict(verdict_on("m"), t0_ + 62s));
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_TRUE(r[0].accepted) << r[0].reason;
+}
+
+TEST_F(ReplyWaitTest, AHeldForwardForARunningControllerWhoseReaderNeverMatchesGetsTheLiveWaitsBound) {
+  dut_.supervisor_says("controller", {"robot_2"}, true);
+  EXPECT_TRUE(handle(mode("m"), t0_).empty()) << "held: no status yet";
+  EXPECT_TRUE(replies(dut_.expire(t0_ + 119s)).empty());
+  const auto r = replies(dut_.expire(t0_ + 120s));
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0].reason,
+            "robot_2's controller is not reachable yet (no status from it) after 120 s; the command was not sent");
+  EXPECT_EQ(dut_.routes().held(), 0u);
+}
+
+// The controls: the supervisor says the controller is not running (killed, restarting, down).
+TEST_F(ReplyWaitTest, AHeldForwardForAControllerTheSupervisorSaysIsNotRunningGetsTheTimeout) {
+  dut_.supervisor_says("controller", {"robot_2"}, true);
+  dut_.supervisor_says("controller", {"robot_2"}, false);
+  dut_.status_from("robot_2", controller_);
+  EXPECT_TRUE(handle(mode("m"), t0_).empty());
+  const auto r = replies(dut_.expire(t0_ + 1s));
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0].reason,
+            "robot_2's controller is not reachable yet (no matched reader) after 1 s; the command was not sent");
+}
+
+TEST_F(ReplyWaitTest, AHeldForwardWhoseControllerDiesWhileWaitingIsRejectedAtTheNextExpiry) {
+  dut_.supervisor_says("controller", {"robot_1", "robot_2"}, true);
+  dut_.status_from("robot_2", controller_);
+  EXPECT_TRUE(handle(mode("m"), t0_).empty());
+  EXPECT_TRUE(handle(mode("other", "robot_1"), t0_).empty());
+  EXPECT_TRUE(replies(dut_.expire(t0_ + 5s)).empty());
+  dut_.supervisor_says("controller", {"robot_2"}, false);  // its process hosts robot_2 only
+  const auto r = replies(dut_.expire(t0_ + 5s));
+  ASSERT_EQ(r.size(), 1u) << "robot_1's controller still starting: waited for";
+  EXPECT_EQ(r[0].command_id, "m");
+  EXPECT_EQ(r[0].reason,
+            "robot_2's controller is not reachable yet (no matched reader) after 1 s; the command was not sent");
+}
+
+// The bridge's periodic loop while the lockstep sim is held at a tick (here it could be waiting on
+// the very controller that died): a pass every 50 ms of wall time, none with periodic work due
+// (periodic_pass()), and the reply deadlines, in wall time, checked on each.
+TEST_F(ReplyWaitTest, AControllerKilledWhileTheSimIsHeldIsAnsweredWithinTheTimeoutOfWallTime) {
+  controller_up("robot_2", controller_);
+  EXPECT_EQ(forwards(handle(mode("m"), t0_)), 1u);
+  dut_.supervisor_says("controller", {"robot_2"}, false);
+  const double held_at_s = 5.0;  // sim time
+  std::uint64_t done = lockstep_iterations(held_at_s, 0).to;
+  std::vector<Reply> r;
+  Clock::time_point answered{};
+  for (auto t = t0_ + 50ms; r.empty() && t <= t0_ + 10s; t += 50ms) {
+    const PeriodicPass pass = periodic_pass(true, held_at_s, done);
+    EXPECT_EQ(pass.iterations.from, pass.iterations.to) << "the sim is held: no periodic work is due";
+    done = pass.iterations.to;
+    if (pass.expire_replies) r = replies(dut_.expire(t));
+    answered = t;
+  }
+  ASSERT_EQ(r.size(), 1u) << "not answered while the sim is held";
+  EXPECT_LE(answered - t0_, 1s + 50ms) << "hmi.reply_timeout_s plus one pass";
+  EXPECT_EQ(r[0].reason, "robot_2 did not answer within 1 s; the command may not have been applied");
 }
 
 TEST_F(ReplyWaitTest, AnEstopForEveryRobotWaitsForTheLiveMembersOnly) {
