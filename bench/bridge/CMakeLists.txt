@@ -10,7 +10,7 @@ usar_warnings(bridge_load)
 add_dependencies(bridge_load usar_bridge)
 
 add_executable(flood command_flood.cpp)
-target_link_libraries(flood PRIVATE bench_support usar_profile usar_dds usar_process Threads::Threads)
+target_link_libraries(flood PRIVATE bench_support bridge_core usar_profile usar_dds usar_process Threads::Threads)
 set_target_properties(flood PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 usar_warnings(flood)
 add_dependencies(flood usar_sim usar_controller usar_bridge)

@@ -18,7 +18,10 @@
 // the bridge's reply (each stage p50/p99/max, plus the same for the calm commands of the worst 1 %).
 // Exit 1 if a calm command was unanswered or refused by the rate limit or a full queue (starved),
 // if the flood was never rate limited, got more than one refusal reply per report window or more
-// commands accepted than the limit admits (burst + rate x duration), or if the p99
+// commands accepted than the limit admits (burst + rate x the span in which the bridge received
+// them, on its clock: usar::bridge::most_admitted(); here from the flood's first write to the
+// bridge's last accepted reply to it, which can be longer than `--seconds` when the bridge's
+// receive thread falls behind the flood), or if the p99
 // exceeds `--max-p99-ms` (0: not checked). Other refusals of calm commands (robot_1's verdict did
 // not come within hmi.reply_timeout_s on an overloaded machine) are counted and shown, not failed.
 #include <sys/resource.h>
@@ -50,6 +53,7 @@
 #include "common/core/args.h"
 #include "common/dds/endpoint.h"
 #include "common/process/child_process.h"
+#include "hmi_bridge/core/rate_limiter.h"
 #include "system/profile/profile.h"
 
 namespace msg = usar_msgs::msg::dds_;
@@ -76,7 +80,7 @@ struct Replies {
   std::map<std::string, std::pair<Clock::time_point, msg::CommandReply_>> calm;
   std::size_t flood_accepted = 0, flood_refused = 0, flood_rate_limited = 0;
   std::string flood_reason, flood_other_reason;
-  Clock::time_point flood_last_reply{};  ///< the bridge admitted nothing of the flood after this
+  Clock::time_point flood_last_accepted{};  ///< the flood's last accepted command arrived at the bridge before this
   std::map<std::string, Clock::time_point> calm_forwarded, calm_verdict;  ///< --stages: by command id
 };
 
@@ -139,8 +143,8 @@ int main(int argc, char** argv) {
     if (r.operator_id() == "calm") {
       replies.calm.emplace(r.command_id(), std::make_pair(now, r));
     } else if (r.operator_id() == "flood") {
-      replies.flood_last_reply = now;
       if (r.status() == msg::REPLY_ACCEPTED) {
+        replies.flood_last_accepted = now;
         ++replies.flood_accepted;
       } else {
         ++replies.flood_refused;
@@ -303,12 +307,29 @@ int main(int argc, char** argv) {
     table.add("worst_to_reply", "slowest 1 %: verdict -> reply", column(&Row::to_reply, worst));
     std::printf("  stages: %zu of %zu calm commands seen at every stage\n", rows.size(), sent.size());
   }
+  // What the limit can admit: the burst and the rate over the span in which the bridge received
+  // the flood's accepted commands, on its clock (most_admitted()). That span starts at the first
+  // write at the earliest and ends before the bridge's last accepted reply to the flood (it may
+  // still take a backlog of the flood's samples after the last write), +1 for rounding.
+  double admit_span = 0.0;
+  {
+    std::lock_guard<std::mutex> l(replies.m);
+    if (replies.flood_last_accepted > flood_start)
+      admit_span = std::chrono::duration<double>(replies.flood_last_accepted - flood_start).count();
+  }
+  const double admissible = usar::bridge::most_admitted(profile.hmi.rate_limit, admit_span) + 1.0;
   const double p99 = table.row("calm").p99;
   const double windows = flood_wall / profile.hmi.rate_limit.refusal_report_s + 1.0;
   std::printf("flood: %zu waypoint commands in %.2f s (%.0f/s) from operator 'flood'\n", flood_sent.load(), flood_wall,
               static_cast<double>(flood_sent.load()) / flood_wall);
   std::printf("  flood replies: %zu accepted, %zu refused (%zu by the rate limit; at most %.0f allowed)\n",
               flood_accepted, flood_refused, flood_rate_limited, windows);
+  if (profile.hmi.rate_limit.enabled)
+    std::printf(
+        "  the limit admits at most %.0f: burst %.0f + %.0f/s x %.2f s, from the first write to the last "
+        "accepted reply (%.0f for the %.0f s written)\n",
+        admissible, profile.hmi.rate_limit.burst, profile.hmi.rate_limit.commands_per_s, admit_span,
+        usar::bridge::most_admitted(profile.hmi.rate_limit, seconds), seconds);
   if (!flood_reason.empty()) std::printf("  last rate-limit refusal: %s\n", flood_reason.c_str());
   if (!flood_other_reason.empty()) std::printf("  last other refusal: %s\n", flood_other_reason.c_str());
   std::printf("  calm operator: %zu waypoint commands at %.0f Hz, %zu answered, %zu refused, %zu unanswered\n",
@@ -322,6 +343,8 @@ int main(int argc, char** argv) {
                                      {"flood_refused", flood_refused},
                                      {"flood_rate_limited", flood_rate_limited},
                                      {"rate_limit_windows", windows},
+                                     {"flood_admit_span_s", admit_span},
+                                     {"flood_admissible", profile.hmi.rate_limit.enabled ? admissible : -1.0},
                                      {"calm_sent", sent.size()},
                                      {"calm_refused", refused},
                                      {"calm_unanswered", unanswered},
@@ -337,19 +360,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "FAIL: %zu rate-limit refusals for %.0f report windows\n", flood_rate_limited, windows);
     ok = false;
   }
-  // What the limit can admit: the burst and the rate over the span in which the bridge took the
-  // flood's commands (it may still work through a backlog after the last write: until its last
-  // reply to the flood at the latest), +1 for rounding.
-  double admit_span = flood_wall;
-  {
-    std::lock_guard<std::mutex> l(replies.m);
-    if (replies.flood_last_reply > flood_start)
-      admit_span = std::max(admit_span, std::chrono::duration<double>(replies.flood_last_reply - flood_start).count());
-  }
-  const double admissible = profile.hmi.rate_limit.burst + profile.hmi.rate_limit.commands_per_s * admit_span + 1.0;
   if (profile.hmi.rate_limit.enabled && static_cast<double>(flood_accepted) > admissible) {
-    std::fprintf(stderr, "FAIL: %zu flood commands accepted, the rate limit admits at most %.0f\n", flood_accepted,
-                 admissible);
+    std::fprintf(stderr, "FAIL: %zu flood commands accepted, the rate limit admits at most %.0f (in %.2f s)\n",
+                 flood_accepted, admissible, admit_span);
     ok = false;
   }
   if (flood_rate_limited == 0) {

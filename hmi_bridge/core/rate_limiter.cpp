@@ -2,9 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace usar::bridge {
+
+double most_admitted(const RateLimitConfig& c, double span_s) {
+  if (!c.enabled) return std::numeric_limits<double>::infinity();
+  return c.burst + c.commands_per_s * std::max(0.0, span_s);
+}
 
 TokenBucket::TokenBucket(double rate, double capacity, Clock::time_point now)
     : rate_(rate), capacity_(capacity), tokens_(capacity), last_(now) {}

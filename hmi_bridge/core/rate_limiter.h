@@ -15,6 +15,13 @@ struct RateLimitConfig {
   double refusal_report_s = 1.0;    ///< under a flood, one refusal reply per operator per this period
 };
 
+/// The most commands the limit `c` admits of one operator whose commands reached the bridge
+/// within `span_s` seconds (from the first to the last, on the bridge's clock: when its receiving
+/// thread took them): the burst and the rate over that span (unbounded when disabled). The span is
+/// the bridge's, not the sender's: a flood written for 10 s that the bridge receives over 10.16 s
+/// (its receive thread 160 ms behind by the end) may have 200 + 100 x 10.16 = 1,216 admitted.
+double most_admitted(const RateLimitConfig& c, double span_s);
+
 /// A token bucket: `rate` tokens per second up to `capacity`; each admitted event takes one.
 /// Starts full. Plain arithmetic on the given time points: no clock, no allocation.
 class TokenBucket {

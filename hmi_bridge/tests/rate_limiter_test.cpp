@@ -54,6 +54,28 @@ TEST(TokenBucket, SweptOverTimeItAdmitsAtMostBurstPlusRateTimesElapsed) {
   EXPECT_GE(admitted, 20 + 200 - 1) << "and it admits the whole rate";
 }
 
+// `./usar bench flood` saw 1,203 and 1,216 of a 10-s flood accepted, against 200 + 100 x 10 s =
+// 1,200: the bucket counts on the bridge's clock, and the bridge's receive thread fell behind the
+// flood's 10,000 samples/s, so it took the 10 s of writes over a longer span. Written at 10,000/s
+// for 10 s, received with a backlog that grows to 160 ms by the end:
+TEST(OperatorRateLimiter, AFloodIsLimitedOverTheSpanTheBridgeReceivedItInNotTheSpanItWasWrittenIn) {
+  const RateLimitConfig c = limit(100.0, 200.0, 1.0);
+  OperatorRateLimiter dut(c);
+  const auto t0 = Clock::now();
+  double admitted = 0;
+  Clock::time_point last = t0;
+  for (int i = 0; i < 100'000; ++i) {
+    last = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(i * 1e-4 * 1.016));
+    if (dut.admit("flood", last).verdict == Verdict::kAdmit) ++admitted;
+  }
+  const double span_s = std::chrono::duration<double>(last - t0).count();
+  EXPECT_NEAR(span_s, 10.16, 1e-3);
+  EXPECT_GT(admitted, most_admitted(c, 10.0)) << "more than the limit over the 10 s of writes";
+  EXPECT_LE(admitted, most_admitted(c, span_s)) << "never more than the limit over the bridge's span";
+  EXPECT_GE(admitted, most_admitted(c, span_s) - 1.0) << "and the whole of it";
+  EXPECT_DOUBLE_EQ(most_admitted(c, 10.0), 1200.0);
+}
+
 TEST(OperatorRateLimiter, RefusesAFloodWithOneReplyPerWindowThatNamesTheLimitAndTheSilentCount) {
   const auto t0 = Clock::now();
   OperatorRateLimiter dut(limit(10.0, 5.0, 1.0));
