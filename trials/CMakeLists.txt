@@ -43,6 +43,12 @@ if(BUILD_TESTING)
   target_compile_definitions(trials_core_test PRIVATE USAR_TRIALS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
   # The per-trial profile layer against the system's profile loader.
   usar_gtest(trials_layer_test SOURCES tests/trial_layer_test.cpp LINK trials_config usar_profile)
+  # An early stop of a trial ends its services with code 0, not by SIGTERM (the stop signals
+  # blocked until each service's handlers are installed, as the launcher starts them).
+  usar_gtest(trials_processes_test SOURCES tests/trial_processes_test.cpp node/trial_processes.cpp
+             LINK trials_core usar_process TIMEOUT 120)
+  target_compile_definitions(trials_processes_test PRIVATE USAR_PROBE_DIR="${CMAKE_BINARY_DIR}/tests")
+  add_dependencies(trials_processes_test launcher_signal_probe)
   target_compile_definitions(trials_layer_test PRIVATE
                              USAR_TEST_WORLD_FILE="${CMAKE_SOURCE_DIR}/intervention/tests/data/corner_world.yaml")
 endif()

@@ -1,16 +1,33 @@
 #include "bench/support/service.h"
 
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <stdexcept>
+#include <string_view>
 
 #include "bench/support/run.h"
 
 namespace usar::bench {
 
+// The programs whose main() calls node::install_signal_handlers() on every path that runs for
+// longer than its start-up (a program added there belongs here).
+constexpr std::array<std::string_view, 14> kUnblockingPrograms{
+    "usar_sim",         "usar_controller", "usar_intervention",      "usar_bridge",     "usar_operator",
+    "usar_launch",      "usar_soak",       "usar_record_dds",        "usar_replay_dds", "usar_record_perception",
+    "usar_alert_score", "loop",            "security_hostile_peer",  "launcher_signal_probe"};
+
+bool unblocks_stop_signals(const std::string& program) {
+  const std::string name = std::filesystem::path(program).filename().string();
+  return std::find(kUnblockingPrograms.begin(), kUnblockingPrograms.end(), name) != kUnblockingPrograms.end();
+}
+
 process::ChildOptions service_options(const Service& s, const std::filesystem::path& bin) {
   process::ChildOptions o;
   o.argv = {s.program.find('/') != std::string::npos || bin.empty() ? s.program : (bin / s.program).string()};
   o.argv.insert(o.argv.end(), s.args.begin(), s.args.end());
+  o.env = s.env;
+  o.block_stop_signals = unblocks_stop_signals(s.program);
   o.working_dir = s.run_dir.string();
   if (!s.log.empty()) {
     o.output = process::OutputMode::kFile;

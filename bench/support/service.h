@@ -19,10 +19,19 @@ struct Service {
   std::filesystem::path run_dir;   ///< its working directory (fresh_run_dir()); empty: this process's
   std::string log;                 ///< its stdout and stderr, into this file; empty: this process's
   std::chrono::milliseconds stop_grace{5000};  ///< SIGTERM -> SIGKILL when it is stopped
+  std::vector<std::string> env = {};           ///< "KEY=VALUE" set on top of this process's environment
 };
 
+/// Whether `program` (a name or a path: its file name counts) is one of this project's programs
+/// that unblock SIGTERM and SIGINT once their handlers are installed (node::install_signal_handlers()):
+/// those start with the two blocked (ChildOptions::block_stop_signals), so a stop sent before
+/// their handlers exist waits for them instead of killing them. Any other program (cyclone_peer,
+/// the Node programs usar_record and usar_replay, a shell, ddsperf) never unblocks them: false.
+bool unblocks_stop_signals(const std::string& program);
+
 /// The child options that start `s`: argv[0] `bin`/program (a program with a '/' as is; `bin`
-/// empty: the bare name, searched in PATH), then its arguments.
+/// empty: the bare name, searched in PATH), then its arguments; the stop signals blocked where
+/// the program unblocks them (unblocks_stop_signals()).
 process::ChildOptions service_options(const Service& s, const std::filesystem::path& bin);
 
 /// Starts `s` from build_dir()/bin. Throws std::runtime_error naming the program if it cannot.

@@ -9,8 +9,10 @@
 #include <chrono>
 #include <string>
 
+#include "bench/support/service.h"
 #include "common/process/child_process.h"
 #include "launcher/supervisor.h"
+#include "tests/support/process.h"
 
 namespace usar {
 namespace {
@@ -49,6 +51,25 @@ TEST(StopSignals, AStopAfterTheHandlersAreInstalledIsHandledAsBefore) {
   const process::StopResult r = dut.stop(20s);
   EXPECT_FALSE(r.killed);
   EXPECT_TRUE(r.status.clean()) << r.status.describe();
+}
+
+// The other spawners of services start them the same way: a test's Process and a bench's
+// service (bench::service_options). The probe takes a while before its handlers (150 ms).
+TEST(StopSignals, ATestsProcessStoppedAtOnceAfterItsStartStopsCleanly) {
+  for (int i = 0; i < 5; ++i) {
+    testing::Process dut("stop_signals_probe", kBinDir + "/launcher_signal_probe", {"--startup-ms", "150"});
+    ASSERT_EQ(dut.stop(20s), 0) << "run " << i << ": " << dut.output();
+  }
+}
+
+TEST(StopSignals, ABenchsServiceStoppedAtOnceAfterItsStartStopsCleanly) {
+  for (int i = 0; i < 5; ++i) {
+    const bench::Service probe{"launcher_signal_probe", {"--startup-ms", "150"}, {}, ""};
+    process::ChildProcess dut(bench::service_options(probe, kBinDir));
+    const process::StopResult r = dut.stop(20s);
+    EXPECT_FALSE(r.killed);
+    ASSERT_TRUE(r.status.clean()) << "run " << i << ": " << r.status.describe();
+  }
 }
 
 // The control: started without the block, the same early stop kills the service by its signal.

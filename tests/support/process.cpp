@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "bench/support/service.h"
+
 namespace usar::testing {
 
 std::string source_dir() {
@@ -61,17 +63,12 @@ std::string state_dir() {
 
 namespace {
 
+// A bench's services and a test's start alike (bench::service_options): the program from
+// <build>/bin unless it is a path, its stop signals blocked where it unblocks them.
 process::ChildOptions options_for(const std::string& program, const std::vector<std::string>& args,
                                   const std::vector<std::string>& extra_env, const std::string& log) {
-  process::ChildOptions o;
-  o.argv.push_back(program.find('/') == std::string::npos ? bin(program) : program);
-  o.argv.insert(o.argv.end(), args.begin(), args.end());
-  o.env = extra_env;
-  o.output = process::OutputMode::kFile;
-  o.output_file = log;
-  o.working_dir = state_dir();
-  o.stop_grace = std::chrono::seconds(3);
-  return o;
+  const bench::Service s{program, args, state_dir(), log, std::chrono::seconds(3), extra_env};
+  return bench::service_options(s, build_dir() + "/bin");
 }
 
 int code_of(const std::optional<process::ExitStatus>& s) { return s ? s->shell_code() : -1; }

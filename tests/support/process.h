@@ -16,7 +16,9 @@ namespace usar::testing {
 /// tests print so the reason is visible in ctest's output.
 class Process {
  public:
-  /// Starts `program` (a name in <build>/bin, or a path) with `args`.
+  /// Starts `program` (a name in <build>/bin, or a path) with `args`; one of ours that unblocks
+  /// SIGTERM and SIGINT once its handlers exist starts with them blocked
+  /// (bench::unblocks_stop_signals()), so a stop at once after the start stops it cleanly.
   Process(std::string name, const std::string& program, const std::vector<std::string>& args,
           const std::vector<std::string>& extra_env = {});
   ~Process();

@@ -18,6 +18,9 @@ process::ChildOptions options(const ProcessSpec& spec, const fs::path& bin, cons
   o.output = process::OutputMode::kFile;
   o.output_file = (dir / (spec.name + ".log")).string();
   o.core_dumps = true;
+  // Every program of a trial is a service (trial_system()): each unblocks them once its
+  // handlers are installed, so a stop sent before that waits for them (an early stop ends cleanly).
+  o.block_stop_signals = true;
   return o;
 }
 
@@ -39,12 +42,19 @@ std::optional<std::string> TrialProcesses::exited() {
   return why;
 }
 
-void TrialProcesses::stop() {
-  if (children_.empty()) return;
-  children_.back().process->stop(std::chrono::milliseconds(3000));
+std::vector<std::string> TrialProcesses::stop() {
+  std::vector<std::string> unclean;
+  if (children_.empty()) return unclean;
+  auto note = [&](const Child& c, const process::StopResult& r) {
+    if (r.killed || !r.status.clean())
+      unclean.push_back(c.name + ": " + r.status.describe() + (r.killed ? " (killed)" : ""));
+  };
+  note(children_.back(), children_.back().process->stop(std::chrono::milliseconds(3000)));
   for (auto& c : children_) c.process->request_stop();
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
-  for (auto& c : children_) c.process->wait_or_kill(deadline);
+  for (std::size_t i = 0; i + 1 < children_.size(); ++i)
+    note(children_[i], children_[i].process->wait_or_kill(deadline));
+  return unclean;
 }
 
 }  // namespace usar::trials

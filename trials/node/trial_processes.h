@@ -23,8 +23,10 @@ class TrialProcesses {
   /// Why the trial fails if a process has exited (the first found, reaped), else none.
   std::optional<std::string> exited();
   /// Stops the sim first (no more ticks, SIGKILL after 3 s), then the rest at once
-  /// (each takes a while to leave DDS): SIGTERM, SIGKILL after 3 s.
-  void stop();
+  /// (each takes a while to leave DDS): SIGTERM, SIGKILL after 3 s. Each starts with SIGTERM and
+  /// SIGINT blocked until its handlers are installed, so even a stop at once after the start
+  /// ends it cleanly. Those that did not exit with code 0 by themselves: "name: how".
+  std::vector<std::string> stop();
 
  private:
   struct Child {

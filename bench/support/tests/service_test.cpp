@@ -41,6 +41,20 @@ TEST(ServiceTest, WithoutALogItInheritsThisProcesssOutputAPathIsRunAsIsAndNoBinM
   EXPECT_EQ(service_options({"ddsperf", {}, {}, ""}, {}).argv.front(), "ddsperf");
 }
 
+// Ours that unblock SIGTERM/SIGINT once their handlers exist start with them blocked (by name or
+// path); a program that never unblocks them must not (a stop would wait for SIGKILL).
+TEST(ServiceTest, OnlyProgramsThatUnblockTheStopSignalsStartWithThemBlockedAndTheEnvironmentIsPassed) {
+  for (const char* p : {"usar_sim", "usar_controller", "usar_intervention", "usar_bridge", "usar_operator",
+                        "usar_launch", "/b/bin/usar_soak", "/b/bench/loop"})
+    EXPECT_TRUE(service_options({p, {}, {}, ""}, "/b/bin").block_stop_signals) << p;
+  for (const char* p : {"cyclone_peer", "fastdds_operator_peer", "usar_record", "usar_replay", "usar_render", "sh",
+                        "ddsperf", "/usr/bin/node", "/b/bin/usar_sim_x"})
+    EXPECT_FALSE(service_options({p, {}, {}, ""}, "/b/bin").block_stop_signals) << p;
+  Service s{"usar_sim", {}, {}, ""};
+  s.env = {"USAR_DOMAIN=7"};
+  EXPECT_EQ(service_options(s, "/b/bin").env, (std::vector<std::string>{"USAR_DOMAIN=7"}));
+}
+
 TEST(ServiceTest, AStartedChildRunsInItsFreshFolderAndLogsThere) {
   const std::filesystem::path dir = fresh_run_dir("usar-service-test");
   ASSERT_TRUE(std::filesystem::is_empty(dir)) << "a fresh run folder starts empty";
