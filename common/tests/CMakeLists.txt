@@ -1,6 +1,7 @@
 usar_gtest(common_yaml_test SOURCES yaml_reader_test.cpp LINK usar_yaml)
 usar_gtest(common_core_test SOURCES core_test.cpp progress_test.cpp handshake_watch_test.cpp LINK usar_common_core)
-usar_gtest(common_dds_test SOURCES dds_test.cpp key_filter_test.cpp key_filter_fleet_test.cpp LINK usar_dds DDS)
+usar_gtest(common_dds_test SOURCES dds_test.cpp key_filter_test.cpp key_filter_fleet_test.cpp
+           LINK usar_dds usar_test_support DDS)
 usar_gtest(common_occupancy_grid_test SOURCES occupancy_grid_test.cpp LINK usar_common_core)
 usar_gtest(common_searched_area_test SOURCES searched_area_test.cpp LINK usar_common_core)
 usar_gtest(common_process_test SOURCES child_process_test.cpp LINK usar_process TIMEOUT 120)

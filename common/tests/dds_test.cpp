@@ -18,6 +18,7 @@
 #include "common/dds/endpoint.h"
 #include "common/dds/qos.h"
 #include "common/dds/topics.h"
+#include "tests/support/process.h"
 
 namespace usar::dds {
 namespace {
@@ -26,8 +27,7 @@ namespace msg = usar_msgs::msg::dds_;
 
 DdsConfig test_dds() {
   DdsConfig d;
-  const char* env = std::getenv("USAR_DOMAIN");
-  d.domain = env ? std::atoi(env) : 151;
+  d.domain = usar::testing::test_domain();  // the test's domain, as every test's (USAR_DOMAIN)
   return d;
 }
 

@@ -9,6 +9,7 @@
 
 #include "common/dds/topics.h"
 #include "common/tests/key_filter_fleet.h"
+#include "tests/support/process.h"
 
 namespace usar::dds {
 namespace {
@@ -18,8 +19,7 @@ namespace msg = usar_msgs::msg::dds_;
 
 DdsConfig test_dds() {
   DdsConfig d;
-  const char* env = std::getenv("USAR_DOMAIN");
-  d.domain = env ? std::atoi(env) : 151;
+  d.domain = usar::testing::test_domain();  // the test's domain, as every test's (USAR_DOMAIN)
   return d;
 }
 

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "bench/support/run.h"
 #include "bench/support/service.h"
 
 namespace usar::testing {
@@ -25,10 +26,7 @@ std::string build_dir() {
   return s ? s : ".";
 }
 
-int test_domain() {
-  const char* s = std::getenv("USAR_DOMAIN");
-  return s ? std::atoi(s) : 150;
-}
+int test_domain() { return bench::domain_from_env(150); }
 
 int test_ws_port() { return 20000 + 2 * test_domain(); }
 int test_http_port() { return test_ws_port() + 1; }
