@@ -11,6 +11,7 @@
 #include <netinet/ip.h>
 #include <sys/socket.h>
 #include <unistd.h>
+#include <usar_idl/alertsPubSubTypes.h>
 #include <usar_idl/behaviourPubSubTypes.h>
 #include <usar_idl/controlPubSubTypes.h>
 #include <usar_idl/mapPubSubTypes.h>
@@ -29,7 +30,10 @@
 #include <mutex>
 #include <optional>
 #include <sstream>
+#include <string>
+#include <string_view>
 #include <thread>
+#include <vector>
 
 #include "system/profile/profile.h"
 #include "tests/support/observer.h"
@@ -230,28 +234,48 @@ TEST(RobotPartitions, AControllerIdentityCanCreateACommandWriterOnlyInItsOwnRobo
   EXPECT_THROW(CmdWriter(controller_3, dds::topic::kCmdVel, in_partition_of("robot_1")), std::runtime_error);
 }
 
+// A batch has its per-robot topic's grant: `owner` may write both; each of `others` may write
+// neither and may read the batch.
+template <typename BatchType, typename PerRobotType>
+void expect_only_the_owner_writes(const std::string& owner, std::string_view batch, std::string_view per_robot,
+                                  const std::vector<std::string>& others) {
+  const Profile w = secure_profile(material().ours, owner);
+  dds::Participant writer(w.dds, w.qos, w.time_scale(), "secdds_batch_" + owner);
+  EXPECT_NO_THROW((dds::Writer<BatchType>(writer, batch))) << owner << " may not write " << batch;
+  EXPECT_NO_THROW((dds::Writer<PerRobotType>(writer, per_robot))) << owner << " may not write " << per_robot;
+  for (const auto& identity : others) {
+    const Profile o = secure_profile(material().ours, identity);
+    dds::Participant other(o.dds, o.qos, o.time_scale(), "secdds_batch_" + identity);
+    EXPECT_THROW((dds::Writer<BatchType>(other, batch)), std::runtime_error) << identity << " wrote " << batch;
+    EXPECT_THROW((dds::Writer<PerRobotType>(other, per_robot)), std::runtime_error)
+        << identity << " wrote " << per_robot;
+    EXPECT_NO_THROW((dds::Reader<BatchType>(other, batch))) << identity << " may not read " << batch;
+  }
+}
+
 // The controllers' candidates batch (controller.publish.candidates) has the per-robot topic's
 // grant: a controller identity may write both, the bridge (which reads them) and an operator
 // neither. Controls: the refusals hold for the per-robot topic too, and the bridge writes its own.
 TEST(CandidatesBatch, OnlyAControllerIdentityMayWriteTheCandidatesBatchAsThePerRobotTopic) {
-  using Batch = dds::Writer<msg::VictimCandidatesBatch_PubSubType>;
-  using PerRobot = dds::Writer<msg::VictimCandidates_PubSubType>;
-  const Profile c = secure_profile(material().ours, "controller_1");
-  dds::Participant controller(c.dds, c.qos, c.time_scale(), "secdds_batch_controller");
-  EXPECT_NO_THROW(Batch(controller, dds::topic::kVictimCandidatesBatch)) << "a controller may not write the batch";
-  EXPECT_NO_THROW(PerRobot(controller, dds::topic::kVictimCandidates));
-  for (const char* identity : {"bridge", "operator_alice"}) {
-    const Profile o = secure_profile(material().ours, identity);
-    dds::Participant other(o.dds, o.qos, o.time_scale(), std::string("secdds_batch_") + identity);
-    EXPECT_THROW(Batch(other, dds::topic::kVictimCandidatesBatch), std::runtime_error) << identity << " wrote the batch";
-    EXPECT_THROW(PerRobot(other, dds::topic::kVictimCandidates), std::runtime_error) << identity;
-    EXPECT_NO_THROW(dds::Reader<msg::VictimCandidatesBatch_PubSubType>(other, dds::topic::kVictimCandidatesBatch))
-        << identity << " may read it";
-  }
+  expect_only_the_owner_writes<msg::VictimCandidatesBatch_PubSubType, msg::VictimCandidates_PubSubType>(
+      "controller_1", dds::topic::kVictimCandidatesBatch, dds::topic::kVictimCandidates, {"bridge", "operator_alice"});
   const Profile b = secure_profile(material().ours, "bridge");
   dds::Participant bridge(b.dds, b.qos, b.time_scale(), "secdds_batch_bridge_own");
   EXPECT_NO_THROW(dds::Writer<msg::VictimRecord_PubSubType>(bridge, dds::topic::kVictimRegistry))
       << "control: the bridge identity writes its own topics";
+}
+
+// The sim's actuator states (sim.publish.robot_states): the sim identity may write the batch
+// (batch, both) beside the per-robot topic (every mode); the services that read the batch (the
+// intervention service, the bridge) and a controller may read it and not write it. Control: the
+// intervention identity writes its own.
+TEST(SimRobotStates, OnlyTheSimMayWriteTheStatesBatchAsThePerRobotTopicItsReadersReadIt) {
+  expect_only_the_owner_writes<msg::SimRobotStates_PubSubType, msg::SimRobotState_PubSubType>(
+      "sim", dds::topic::kSimRobotStates, dds::topic::kSimRobotState, {"intervention", "bridge", "controller_1"});
+  const Profile i = secure_profile(material().ours, "intervention");
+  dds::Participant intervention(i.dds, i.qos, i.time_scale(), "secdds_states_intervention_own");
+  EXPECT_NO_THROW(dds::Writer<msg::Alert_PubSubType>(intervention, dds::topic::kAlerts))
+      << "control: the intervention identity writes its own topics";
 }
 
 // controller_1 may write robot_1's partition; a command there that names robot_3 must not move

@@ -1,16 +1,23 @@
 // The secure profile's configuration (docs/configuration.md, `dds.security.*`): strict keys,
-// paths relative to the profile file, and the launcher's one identity per process.
+// paths relative to the profile file, the launcher's one identity per process; and the material
+// (system/security/usar-security): `init` on material made by an older version.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <sstream>
+#include <string_view>
 
 #include "common/config/yaml_reader.h"
 #include "common/dds/participant.h"
+#include "common/process/child_process.h"
 #include "launcher/process_plan.h"
 #include "system/profile/profile.h"
+#include "tests/support/process.h"
 #include "tests/support/temp_dir.h"
 
 namespace usar {
@@ -126,6 +133,88 @@ TEST(SecurityConfig, TheLauncherTellsEverySecureServiceToRestartOnAStalledHandsh
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("handshake_timeout_s"), std::string::npos) << e.what();
   }
+}
+
+// usar-security (docs/security.md, "Material"): what `cmd` prints on stdout, and its exit code.
+struct Outcome {
+  int code = -1;
+  std::string out;
+};
+
+Outcome shell(const std::string& cmd) {
+  Outcome r;
+  process::ChildOptions o;
+  o.argv = {"sh", "-c", cmd + " 2>/dev/null"};
+  o.output = process::OutputMode::kLines;
+  o.on_line = [&](std::string_view line) { r.out.append(line).append("\n"); };
+  process::ChildProcess child(o);
+  const std::optional<process::ExitStatus> status = child.wait(std::chrono::minutes(2));
+  r.code = status ? status->shell_code() : -1;
+  return r;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+// Material made by an older usar-security lacks the grants added since (the candidates batch,
+// the sim's states batch): `init` on it brings the signed permissions up to date, keeps the keys
+// and certificates and the revocations, says so, and leaves up-to-date documents as they are.
+TEST(SecurityMaterial, InitOnOldMaterialRestoresTheNewGrantsKeepsKeysAndRevocationsAndSaysSo) {
+  testing::TempDir dir("usar_secmaterial");
+  const std::string script = testing::source_dir() + "/system/security/usar-security";
+  const std::string d = dir.path().string();
+  const std::string init = script + " init --dir " + d + " --controllers 2 --operators bob";
+  const Outcome made = shell(init);
+  ASSERT_EQ(made.code, 0) << made.out;
+  EXPECT_TRUE(has(made.out, "permissions.p7s made")) << made.out;
+  ASSERT_EQ(shell(script + " revoke operator_bob --dir " + d).code, 0);
+  const std::string cert = slurp(dir / "identities" / "controller_1" / "cert.pem");
+  const std::string key = slurp(dir / "identities" / "controller_1" / "key.pem");
+  const std::string ca = slurp(dir / "ca" / "ca.pem");
+  ASSERT_FALSE(cert.empty());
+
+  // The old material: the permissions without the grants added since, signed by the same CA.
+  const fs::path xml = dir / "permissions.xml";
+  std::string old = slurp(xml);
+  for (const char* topic : {"rt/usar/victim_candidates/batch", "rt/usar/sim_robot_states"}) {
+    const std::string line = "<topic>" + std::string(topic) + "</topic>";
+    ASSERT_TRUE(has(old, line)) << "the generated permissions lack " << topic;
+    for (std::size_t at; (at = old.find(line)) != std::string::npos;) old.erase(at, line.size());
+  }
+  std::ofstream(xml) << old;
+  const std::string sign = "openssl smime -sign -text -in " + xml.string() + " -out " + d +
+                           "/permissions.p7s -signer " + d + "/ca/ca.pem -inkey " + d + "/ca/ca.key";
+  ASSERT_EQ(shell(sign).code, 0);
+
+  const Outcome updated = shell(init);
+  ASSERT_EQ(updated.code, 0) << updated.out;
+  EXPECT_TRUE(has(updated.out, "permissions.p7s updated and re-signed, keys and certificates kept")) << updated.out;
+  EXPECT_TRUE(has(updated.out, "changed: controller_1 controller_2 sim")) << updated.out;
+  EXPECT_TRUE(has(updated.out, "governance.p7s is up to date")) << updated.out;
+  // What the participants load: the signed document verifies and carries the grants again.
+  const Outcome signed_doc = shell("openssl smime -verify -text -in " + d + "/permissions.p7s -CAfile " + d + "/ca/ca.pem");
+  ASSERT_EQ(signed_doc.code, 0) << "permissions.p7s does not verify against the CA";
+  EXPECT_TRUE(has(signed_doc.out, "<topic>rt/usar/victim_candidates/batch</topic>"));
+  EXPECT_TRUE(has(signed_doc.out, "<topic>rt/usar/sim_robot_states</topic>"));
+  // The revoked identity stays out; the control: the others are in.
+  EXPECT_FALSE(has(signed_doc.out, "operator_bob")) << "init gave the revoked operator_bob its grant back";
+  EXPECT_TRUE(has(signed_doc.out, "<grant name=\"controller_2\">"));
+  EXPECT_EQ(slurp(dir / "identities" / "controller_1" / "cert.pem"), cert);
+  EXPECT_EQ(slurp(dir / "identities" / "controller_1" / "key.pem"), key);
+  EXPECT_EQ(slurp(dir / "ca" / "ca.pem"), ca);
+
+  // Up to date now: init again changes neither signed document.
+  const std::string p7s = slurp(dir / "permissions.p7s");
+  const Outcome again = shell(init);
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_TRUE(has(again.out, "permissions.p7s is up to date")) << again.out;
+  EXPECT_EQ(slurp(dir / "permissions.p7s"), p7s) << "an up-to-date permissions.p7s was signed again";
 }
 
 }  // namespace
