@@ -9,6 +9,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <set>
 
 #include "system/profile/profile.h"
@@ -43,29 +44,48 @@ std::vector<std::string> launch_args(const fs::path& dir) {
   return a;
 }
 
+// Made again once when it did not come up (as in the test below: Fast DDS 2.9.1's pairs that
+// authenticate and never pair, or diverge, are not restarted by the launcher; a stalled
+// handshake is, within the run); fails only if both launches did not, with both outputs.
 TEST(SecureLaunch, EveryProcessJoinsWithItsOwnIdentityAndTheSystemWorks) {
   testing::TempDir dir("usar_seclaunch");
   init(dir.path() / "sec", 3);  // the default plan: one controller process per robot
   const Profile t = load_profile("secure", {"dds.security.dir=" + (dir.path() / "sec").string(),
                                             "dds.security.identity=tests"});
-  dds::Participant tests(t.dds, t.qos, t.time_scale(), "seclaunch_tests");
-  Latest<msg::AttentionState_PubSubType> attention(tests, dds::topic::kAttention,
-                                                    [](const msg::AttentionState_& a) { return a.robot_id(); });
-  Latest<msg::FleetState_PubSubType> fleet(tests, dds::topic::kFleet, [](const msg::FleetState_&) { return "f"; });
-  Process launch("seclaunch", "usar_launch", launch_args(dir.path() / "sec"));
-  // The intervention service judges every robot from its controller's status and the sim's
-  // frames; the bridge's fleet state lists every robot the controllers reported.
-  const bool all = wait_until([&] {
-    return attention.has("robot_1") && attention.has("robot_2") && attention.has("robot_3") &&
-           fleet.has("f") && fleet.get("f").robots().size() == 3;
-  }, 2 * kEventDeadline);
-  EXPECT_TRUE(all) << "attention for robot_1/2/3: " << attention.has("robot_1") << attention.has("robot_2")
-                    << attention.has("robot_3") << "; fleet: " << fleet.has("f") << " with "
-                    << fleet.get("f").robots().size() << " robots\n" << launch.output();
-  // The launcher's own monitor (identity "launcher") prints the robots' status lines.
-  EXPECT_TRUE(wait_until([&] { return contains(launch.output(), "status      | robot_1"); }, kEventDeadline))
-      << launch.output();
-  EXPECT_EQ(launch.stop(10s), 0) << launch.output();
+  std::string earlier;
+  for (int attempt = 1; attempt <= 2; ++attempt) {
+    const std::string n = attempt == 1 ? "" : "_" + std::to_string(attempt);
+    dds::Participant tests(t.dds, t.qos, t.time_scale(), "seclaunch_tests" + n);
+    Latest<msg::AttentionState_PubSubType> attention(tests, dds::topic::kAttention,
+                                                      [](const msg::AttentionState_& a) { return a.robot_id(); });
+    Latest<msg::FleetState_PubSubType> fleet(tests, dds::topic::kFleet, [](const msg::FleetState_&) { return "f"; });
+    Process launch("seclaunch" + n, "usar_launch", launch_args(dir.path() / "sec"));
+    // The intervention service judges every robot from its controller's status and the sim's
+    // frames; the bridge's fleet state lists every robot the controllers reported.
+    const bool all = wait_until([&] {
+      return attention.has("robot_1") && attention.has("robot_2") && attention.has("robot_3") &&
+             fleet.has("f") && fleet.get("f").robots().size() == 3;
+    }, 2 * kEventDeadline);
+    // The launcher's own monitor (identity "launcher") prints the robots' status lines.
+    const bool monitor =
+        all && wait_until([&] { return contains(launch.output(), "status      | robot_1"); }, kEventDeadline);
+    const std::string what = "attention for robot_1/2/3: " + std::to_string(attention.has("robot_1")) +
+                             std::to_string(attention.has("robot_2")) + std::to_string(attention.has("robot_3")) +
+                             "; fleet: " + std::to_string(fleet.has("f")) + " with " +
+                             std::to_string(fleet.get("f").robots().size()) + " robots; the monitor's robot_1 line " +
+                             (monitor ? "printed" : "missing") + "\n";
+    const int stopped = launch.stop(10s);
+    if (all && monitor && stopped == 0) {
+      if (!earlier.empty()) std::cout << "[ note     ] the second launch passed; the first:\n" << earlier;
+      return;
+    }
+    if (attempt == 2) {
+      EXPECT_TRUE(all) << what << launch.output() << "--- the first launch: " << earlier;
+      EXPECT_TRUE(monitor) << what;
+      EXPECT_EQ(stopped, 0) << what;
+    }
+    earlier = what + launch.output();
+  }
 }
 
 std::size_t count_of(const std::string& s, const std::string& what) {
@@ -87,24 +107,47 @@ constexpr const char* kDecodeError = "Error decoding encoded payload";
 // The launcher's service states under DDS Security (docs/security.md, "Governance"): a reader of
 // the tests identity gets every service's state, and the bridge (which forwards them to the
 // console's services channel) decodes every sample: Fast DDS logs no decode error in the run,
-// through two of the launcher's 3-s status blocks after the states arrived.
+// through two of the launcher's 3-s status blocks after the states arrived. The regression this
+// guards (the states under a rule that signs their payload) fails every launch (the control
+// below); Fast DDS 2.9.1's random divergence of one writer's keys (docs/security.md, "Open:
+// secure participants that never converge") strikes one now and then, with decode errors and a
+// stalled monitor alike: so a launch that fails is made again once (new processes, new
+// handshakes), and the test fails only if both did, with both launches' output.
 TEST(SecureLaunch, TheLaunchersServiceStatesReachAReaderAndTheBridgeDecodesThem) {
   testing::TempDir dir("usar_seclaunch");
   init(dir.path() / "sec", 3);
   const Profile t = load_profile("secure", {"dds.security.dir=" + (dir.path() / "sec").string(),
                                             "dds.security.identity=tests"});
-  dds::Participant tests(t.dds, t.qos, t.time_scale(), "seclaunch_services");
-  testing::All<msg::ServiceState_PubSubType> states(tests, dds::topic::kServiceStates, 64, true);
-  Process launch("seclaunch_services", "usar_launch", launch_args(dir.path() / "sec"));
-  // sim, robot_1..3, intervention, hmi
-  EXPECT_TRUE(wait_until([&] { return running(states).size() == 6; }, 2 * kEventDeadline))
-      << running(states).size() << " of 6 services' states (reader matched " << states.matched() << ")\n"
-      << launch.output();
-  const std::size_t blocks = count_of(launch.output(), "status      | sim t=");
-  EXPECT_TRUE(wait_until([&] { return count_of(launch.output(), "status      | sim t=") >= blocks + 2; }, kEventDeadline))
-      << launch.output();
-  EXPECT_EQ(count_of(launch.output(), kDecodeError), 0u) << launch.output();
-  EXPECT_EQ(launch.stop(10s), 0) << launch.output();
+  std::string earlier;
+  for (int attempt = 1; attempt <= 2; ++attempt) {
+    const std::string n = attempt == 1 ? "" : "_" + std::to_string(attempt);
+    dds::Participant tests(t.dds, t.qos, t.time_scale(), "seclaunch_services" + n);
+    testing::All<msg::ServiceState_PubSubType> states(tests, dds::topic::kServiceStates, 64, true);
+    Process launch("seclaunch_services" + n, "usar_launch", launch_args(dir.path() / "sec"));
+    // sim, robot_1..3, intervention, hmi
+    const bool all_running = wait_until([&] { return running(states).size() == 6; }, 2 * kEventDeadline);
+    const std::size_t blocks = count_of(launch.output(), "status      | sim t=");
+    const bool monitor_went_on =
+        all_running &&
+        wait_until([&] { return count_of(launch.output(), "status      | sim t=") >= blocks + 2; }, kEventDeadline);
+    const std::size_t decode_errors = count_of(launch.output(), kDecodeError);
+    const int stopped = launch.stop(10s);
+    if (all_running && monitor_went_on && decode_errors == 0 && stopped == 0) {
+      if (!earlier.empty()) std::cout << "[ note     ] the second launch passed; the first:\n" << earlier;
+      return;
+    }
+    const std::string what = std::to_string(running(states).size()) + " of 6 services' states (reader matched " +
+                             std::to_string(states.matched()) + "), the monitor's status blocks " +
+                             (monitor_went_on ? "went on" : "stopped") + ", " + std::to_string(decode_errors) +
+                             " decode error(s), the launcher's exit " + std::to_string(stopped) + "\n";
+    if (attempt == 2) {
+      EXPECT_TRUE(all_running) << what << launch.output() << "--- the first launch: " << earlier;
+      EXPECT_TRUE(monitor_went_on) << what;
+      EXPECT_EQ(decode_errors, 0u) << what;
+      EXPECT_EQ(stopped, 0) << what;
+    }
+    earlier = what + launch.output();
+  }
 }
 
 // Control: with the governance of before (the service states under the catch-all rule, payload
