@@ -68,7 +68,7 @@ usar_warnings(usar_bridge)
 
 if(BUILD_TESTING)
   usar_gtest(bridge_core_test SOURCES tests/bridge_core_test.cpp tests/command_gateway_test.cpp tests/validation_test.cpp tests/protocol_test.cpp
-             tests/merged_map_test.cpp tests/sparse_merged_map_test.cpp tests/node_decisions_test.cpp tests/operator_auth_test.cpp tests/rate_limiter_test.cpp tests/operator_intake_test.cpp tests/command_inbox_test.cpp tests/route_gate_test.cpp tests/reply_wait_test.cpp tests/bridge_journal_test.cpp
+             tests/merged_map_test.cpp tests/sparse_merged_map_test.cpp tests/merged_map_display_test.cpp tests/node_decisions_test.cpp tests/operator_auth_test.cpp tests/rate_limiter_test.cpp tests/operator_intake_test.cpp tests/command_inbox_test.cpp tests/route_gate_test.cpp tests/reply_wait_test.cpp tests/bridge_journal_test.cpp
              tests/command_json_test.cpp tests/victim_registry_index_test.cpp tests/command_ledger_memory_test.cpp LINK bridge_core)
   target_compile_definitions(bridge_core_test PRIVATE USAR_OCCUPANCY_VECTORS="${USAR_OCCUPANCY_VECTORS}"
                                                    USAR_OPERATOR_IDL="${CMAKE_SOURCE_DIR}/idl/usar_msgs/operator.idl")

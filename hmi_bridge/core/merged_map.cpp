@@ -16,7 +16,7 @@ bool MergedMap::apply(const GridGeometry& g, Tick tick, const std::vector<std::u
   if (!geometry_) {
     if (!g.valid() || g.cells() > kMaxCells) return false;
     geometry_ = g;
-    cells_ = TiledGrid<Cell>(g.width, g.height, Cell{0, 0, static_cast<std::int8_t>(OccupancyRule::kMin), 0, 0});
+    cells_ = TiledGrid<Cell>(g.width, g.height, Cell{0, 0, static_cast<std::int8_t>(OccupancyRule::kMin), 0, 0, 0, 0});
   } else if (!(g == *geometry_)) {
     return false;
   }
@@ -50,6 +50,10 @@ bool MergedMap::apply(const GridGeometry& g, Tick tick, const std::vector<std::u
         last_expiry = expiry;
       }
       expiring->push_back(c);
+    }
+    if (display_tick_ && !cur.queued) {  // display() has images to bring up to date
+      cur.queued = 1;
+      display_queue_.push_back(c);
     }
     if (changed && !cur.dirty) {
       cur.dirty = 1;
@@ -104,6 +108,10 @@ std::size_t MergedMap::bytes() const {
   constexpr std::size_t kNode = sizeof(std::pair<const Tick, std::vector<std::uint32_t>>) + 4 * sizeof(void*);
   std::size_t n = cells_.bytes() + (visible_.capacity() + dirty_.capacity()) * sizeof(std::uint32_t);
   for (const auto& [tick, list] : expiries_) n += kNode + list.capacity() * sizeof(std::uint32_t);
+  for (const auto& [tick, list] : display_expiries_) n += kNode + list.capacity() * sizeof(std::uint32_t);
+  n += display_queue_.capacity() * sizeof(std::uint32_t);
+  for (const DisplayImage& d : images_)
+    n += d.image.classes.capacity() + (d.grey.capacity() + d.black.capacity()) * sizeof(std::uint16_t);
   return n;
 }
 
@@ -114,27 +122,116 @@ std::size_t MergedMap::known_cells(Tick now) const {
   return n;
 }
 
-foxglove::GridImage MergedMap::display(Tick now, double resolution) const {
-  foxglove::GridImage img;
-  if (!geometry_) return img;
+std::uint8_t MergedMap::display_class(const Cell& c, Tick now) const {
+  const CellShade s = shade(effective(c, now), rule_);
+  return s == CellShade::kBlack ? 2 : s == CellShade::kGrey ? 1 : 0;
+}
+
+void MergedMap::fill_image(DisplayImage& d) const {
   const GridGeometry& g = *geometry_;
-  const int factor = std::max(1, static_cast<int>(std::lround(resolution / g.resolution)));
+  const std::uint32_t factor = d.factor;
+  foxglove::GridImage& img = d.image;
   img.resolution = g.resolution * factor;
   const auto width = static_cast<std::uint32_t>(g.width);
   img.width = (width + factor - 1) / factor;
   img.height = (static_cast<std::uint32_t>(g.height) + factor - 1) / factor;
   img.origin_x = g.origin_x;
   img.origin_y = g.origin_y;
-  img.classes.assign(static_cast<std::size_t>(img.width) * img.height, 0);
-  for (std::uint32_t c : visible_) {
-    const CellShade s = shade(effective(cell(c), now), rule_);
-    if (s == CellShade::kHidden) continue;
-    const std::uint8_t cls = s == CellShade::kBlack ? 2 : 1;
-    const std::uint32_t x = (c % width) / factor, y = (c / width) / factor;
-    auto& d = img.classes[static_cast<std::size_t>(y) * img.width + x];
-    d = std::max(d, cls);
+  const std::size_t pixels = static_cast<std::size_t>(img.width) * img.height;
+  img.classes.assign(pixels, 0);
+  if (factor > 1) {
+    d.grey.assign(pixels, 0);
+    d.black.assign(pixels, 0);
   }
-  return img;
+  for (std::uint32_t c : visible_) {
+    const std::uint8_t cls = cell(c).shown;
+    if (cls == 0) continue;
+    const std::size_t p = static_cast<std::size_t>((c / width) / factor) * img.width + (c % width) / factor;
+    if (factor > 1) ++(cls == 2 ? d.black : d.grey)[p];
+    img.classes[p] = std::max(img.classes[p], cls);
+  }
+}
+
+void MergedMap::set_shown(std::uint32_t c, Cell& e, std::uint8_t cls) const {
+  const std::uint8_t old = e.shown;
+  if (old == cls) return;
+  e.shown = cls & 3u;
+  const auto width = static_cast<std::uint32_t>(geometry_->width);
+  for (DisplayImage& d : images_) {
+    const std::size_t p = static_cast<std::size_t>((c / width) / d.factor) * d.image.width + (c % width) / d.factor;
+    if (d.factor == 1) {
+      d.image.classes[p] = cls;
+      continue;
+    }
+    if (old != 0) --(old == 2 ? d.black : d.grey)[p];
+    if (cls != 0) ++(cls == 2 ? d.black : d.grey)[p];
+    d.image.classes[p] = d.black[p] > 0 ? 2 : d.grey[p] > 0 ? 1 : 0;
+  }
+}
+
+void MergedMap::rebuild_display(Tick now) const {
+  for (std::uint32_t c : display_queue_) cell_for_write(c).queued = 0;
+  display_queue_.clear();
+  display_expiries_.clear();
+  for (std::uint32_t c : visible_) {
+    Cell& e = cell_for_write(c);  // listed when it was written: its tile exists
+    e.shown = display_class(e, now) & 3u;
+    if (e.shown == 1) display_expiries_[rule_.hidden_at(e.value, e.tick())].push_back(c);
+  }
+  display_tick_ = now;
+  for (DisplayImage& d : images_) fill_image(d);
+}
+
+void MergedMap::advance_display(Tick now) const {
+  // Grey cells that decay hides by `now` (an entry whose cell was written since is rechecked harmlessly).
+  while (!display_expiries_.empty() && display_expiries_.begin()->first <= now) {
+    for (std::uint32_t c : display_expiries_.begin()->second) {
+      Cell& e = cell_for_write(c);
+      set_shown(c, e, display_class(e, now));
+    }
+    display_expiries_.erase(display_expiries_.begin());
+  }
+  // Cells written since the last read: their class now, and when decay would hide them if grey
+  // (the list is looked up once per run of equal expiry ticks, as in apply()).
+  Tick last_expiry = 0;
+  std::vector<std::uint32_t>* expiring = nullptr;
+  for (std::uint32_t c : display_queue_) {
+    Cell& e = cell_for_write(c);
+    e.queued = 0;
+    const std::uint8_t cls = display_class(e, now);
+    set_shown(c, e, cls);
+    if (cls != 1) continue;
+    const Tick expiry = rule_.hidden_at(e.value, e.tick());
+    if (expiring == nullptr || expiry != last_expiry) {
+      expiring = &display_expiries_[expiry];
+      last_expiry = expiry;
+    }
+    expiring->push_back(c);
+  }
+  display_queue_.clear();
+  display_tick_ = now;
+}
+
+foxglove::GridImage MergedMap::display(Tick now, double resolution) const {
+  if (!geometry_) return {};
+  const GridGeometry& g = *geometry_;
+  const auto factor = static_cast<std::uint32_t>(std::max(1, static_cast<int>(std::lround(resolution / g.resolution))));
+  if (!display_tick_ || now < *display_tick_)
+    rebuild_display(now);
+  else
+    advance_display(now);
+  auto it = std::find_if(images_.begin(), images_.end(), [&](const DisplayImage& d) { return d.factor == factor; });
+  // A downsampled image counts up to factor^2 cells per display cell in 16 bits: a coarser one is not kept.
+  if (it == images_.end() && factor <= 255) {
+    if (images_.size() >= kDisplayImages) images_.erase(images_.begin());
+    images_.push_back({factor, {}, {}, {}});
+    fill_image(images_.back());
+    it = images_.end() - 1;
+  }
+  if (it != images_.end()) return it->image;
+  DisplayImage once{factor, {}, {}, {}};
+  fill_image(once);
+  return once.image;
 }
 
 std::vector<Vec2> shown_cell_centres(const foxglove::GridImage& img) {

@@ -55,7 +55,16 @@ class MergedMap {
 
   /// Display classes (0 hidden, 1 grey, 2 black) downsampled to `resolution`
   /// (each display cell takes the highest class of the grid cells it covers).
+  ///
+  /// Costs what changed, not what exists: the map keeps an image per resolution read (at most
+  /// kDisplayImages) at the tick of the last read, and brings it to `now` from the cells applied
+  /// since and the grey cells that decay has hidden by `now` (a cell's class changes with time
+  /// only there: grey to hidden at OccupancyRule::hidden_at; black never decays). A read at a
+  /// tick before the last one rebuilds the images from every cell (as the first read does).
+  /// Not thread-safe, though const (the images are a cache).
   foxglove::GridImage display(Tick now, double resolution) const;
+  /// At most this many resolutions keep an image (the bridge reads three); another one replaces the oldest.
+  static constexpr std::size_t kDisplayImages = 4;
 
   const std::optional<GridGeometry>& geometry() const { return geometry_; }
   std::size_t known_cells(Tick now) const;  ///< cells displayed grey or black at `now`
@@ -73,6 +82,8 @@ class MergedMap {
     std::int8_t value;
     std::uint8_t dirty : 1;    ///< listed in dirty_
     std::uint8_t visible : 1;  ///< listed in visible_
+    std::uint8_t queued : 1;   ///< listed in display_queue_
+    std::uint8_t shown : 2;    ///< display class in the images at display_tick_ (0 hidden, 1 grey, 2 black)
     Tick tick() const { return (static_cast<Tick>(tick_hi) << 32) | tick_lo; }
     void set_tick(Tick t) {
       tick_lo = static_cast<std::uint32_t>(t);
@@ -82,16 +93,37 @@ class MergedMap {
   static_assert(sizeof(Cell) == 8, "a merged map cell is 8 bytes");
   int effective(const Cell& c, Tick now) const { return rule_.decayed(c.value, c.tick(), now); }
   const Cell& cell(std::uint32_t c) const { return cells_.get(column(c), row(c)); }
-  Cell& cell_for_write(std::uint32_t c) { return cells_.at(column(c), row(c)); }
+  Cell& cell_for_write(std::uint32_t c) const { return cells_.at(column(c), row(c)); }
   int column(std::uint32_t c) const { return static_cast<int>(c % static_cast<std::uint32_t>(geometry_->width)); }
   int row(std::uint32_t c) const { return static_cast<int>(c / static_cast<std::uint32_t>(geometry_->width)); }
 
+  /// One resolution's image at display_tick_ and, when it downsamples, per display cell the number
+  /// of grey and of black grid cells it covers (so a cell that leaves a class updates it in O(1)).
+  struct DisplayImage {
+    std::uint32_t factor = 1;
+    foxglove::GridImage image;
+    std::vector<std::uint16_t> grey, black;  ///< empty for factor 1
+  };
+  std::uint8_t display_class(const Cell& c, Tick now) const;
+  void rebuild_display(Tick now) const;                 ///< every cell's class at `now`, every image afresh
+  void fill_image(DisplayImage& d) const;               ///< d's image from the cells' shown classes
+  void set_shown(std::uint32_t c, Cell& e, std::uint8_t cls) const;  ///< updates every image
+  void advance_display(Tick now) const;                 ///< brings the images from display_tick_ to `now`
+
   OccupancyRule rule_;
   std::optional<GridGeometry> geometry_;
-  TiledGrid<Cell> cells_;  ///< sparse: tiles of the cells updates have reached
+  /// Sparse: tiles of the cells updates have reached. Mutable for display()'s cache flags (Cell::queued,
+  /// Cell::shown), which it sets only in cells already listed, so in allocated tiles.
+  mutable TiledGrid<Cell> cells_;
   std::vector<std::uint32_t> dirty_;
   std::map<Tick, std::vector<std::uint32_t>> expiries_;  ///< tick at which a grey cell would reach 0
   std::vector<std::uint32_t> visible_;  ///< cells that may be above -1 (for snapshots)
+  // The display cache (display()): the images, the tick they show, the cells applied since, and
+  // when the grey cells they show as grey would be hidden by decay.
+  mutable std::vector<DisplayImage> images_;
+  mutable std::optional<Tick> display_tick_;
+  mutable std::vector<std::uint32_t> display_queue_;
+  mutable std::map<Tick, std::vector<std::uint32_t>> display_expiries_;
 };
 
 /// World positions (m) of the centres of the cells `img` shows grey or black, row by row from
