@@ -76,6 +76,8 @@ if(BUILD_TESTING)
   usar_gtest(bridge_server_test SOURCES tests/ws_server_test.cpp LINK bridge_server nlohmann_json::nlohmann_json TIMEOUT 60)
   # The victim registry's merge at 10 / 1,000 / 10,000 records, grid against the linear scan (docs/performance.md).
   usar_benchmark(bridge_registry_bench SOURCES bench/registry_bench.cpp LINK bridge_core bench_gbench)
+  # The merged map's display() per publish cycle, kept images against the full rebuild (docs/performance.md).
+  usar_benchmark(bridge_map_display_bench SOURCES bench/map_display_bench.cpp LINK bridge_core bench_gbench)
 endif()
 
 add_subdirectory(web)
