@@ -634,9 +634,19 @@ TEST_F(CandidatesBatchNodeTest, EachBatchDecodesToThePerRobotSamplesOfItsTick) {
       },
       kEventDeadline));
   const std::vector<msg::VictimCandidates_> singles = per_robot.get();
+  ASSERT_FALSE(singles.empty());
+  // Each of our two readers matched the controller's writer on its own schedule (reliable,
+  // volatile: a writer that has not yet matched a reader does not send it what it writes), so
+  // one of them can have missed a first tick the other got. Compare from the first tick both
+  // got, and require most of the run to be compared.
+  Tick first_single = singles.front().tick(), first_batch = bs.front().tick();
+  for (const auto& c : singles) first_single = std::min(first_single, c.tick());
+  for (const auto& b : bs) first_batch = std::min(first_batch, b.tick());
+  const Tick from = std::max(first_single, first_batch);
   std::map<std::pair<std::string, Tick>, std::string> single_cdr;  // (robot, tick) -> CDR of its sample
   std::map<std::string, std::vector<Tick>> single_order;
   for (const auto& c : singles) {
+    if (c.tick() < from) continue;
     EXPECT_TRUE(single_cdr.emplace(std::make_pair(c.robot_id(), c.tick()), dds::to_cdr<msg::VictimCandidates_PubSubType>(c)).second)
         << c.robot_id() << " tick " << c.tick() << " written twice";
     single_order[c.robot_id()].push_back(c.tick());
@@ -652,6 +662,7 @@ TEST_F(CandidatesBatchNodeTest, EachBatchDecodesToThePerRobotSamplesOfItsTick) {
     ASSERT_TRUE(dds::from_cdr<msg::VictimCandidatesBatch_PubSubType>(dds::to_cdr<msg::VictimCandidatesBatch_PubSubType>(b), wire));
     dds::for_each_robot(wire, [&](const msg::VictimCandidates_& c) {
       EXPECT_EQ(c.tick(), b.tick()) << "a batch holds one tick";
+      if (c.tick() < from) return;
       const auto key = std::make_pair(c.robot_id(), c.tick());
       EXPECT_TRUE(in_batches.insert(key).second) << c.robot_id() << " tick " << c.tick() << " in two batches";
       const auto it = single_cdr.find(key);
@@ -664,6 +675,8 @@ TEST_F(CandidatesBatchNodeTest, EachBatchDecodesToThePerRobotSamplesOfItsTick) {
   EXPECT_GT(non_empty, 0u) << "no list had a candidate: the comparison saw only empty lists";
   // Every per-robot sample of the ticks the batches reached is in one, in the same order.
   for (const auto& [robot, ticks] : batch_order) {
+    EXPECT_GE(ticks.size(), 15u) << robot << ": compared only from tick " << from << " (first per robot " << first_single
+                                 << ", first batch " << first_batch << ")";
     const auto& all = single_order[robot];
     ASSERT_GE(all.size(), ticks.size()) << robot;
     EXPECT_EQ(std::vector<Tick>(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(ticks.size())), ticks) << robot;

@@ -327,6 +327,26 @@ test("the CDR key peek reads robot_id from real CDR of every per-robot type", as
   assert.strictEqual(peekKeyString(be), "robot_42", "big-endian encapsulation");
 });
 
+test("joystick: a new press right after a release sends its deflection at once, not only the release", async () => {
+  // A quick tap on the pad within the 50-ms send gap of the keyboard's last command (as a person
+  // who lets go of W and taps the pad) must still reach the robot: only a continued deflection is
+  // rate-limited, a new one is sent when it starts.
+  const { JoystickPad } = await import(pathToFileURL(path.join(SRC, "..", "ui", "joystick_pad.js")).href);
+  const sent = [];
+  const pad = new JoystickPad({ store: { controlled: "robot_2" },
+    commands: { joystick: (robot, forward, left, released) => sent.push({ robot, forward, left, released }) } });
+  pad.setKeys(new Set(["up"]), false);
+  pad.setKeys(new Set(), false);
+  pad.pointer = [0.8, 0.4];  // what pointerdown sets
+  pad.update_();
+  pad.pointer = null;  // pointerup
+  pad.update_();
+  assert.deepStrictEqual(sent, [
+    { robot: "robot_2", forward: 1, left: 0, released: false }, { robot: "robot_2", forward: 0, left: 0, released: true },
+    { robot: "robot_2", forward: 0.8, left: 0.4, released: false }, { robot: "robot_2", forward: 0, left: 0, released: true }]);
+  assert.strictEqual(pad.timer, null, "no timer left after the release");
+});
+
 test("joystick pad and keys map into the unit disc: up = forward, left = turn left", async () => {
   const g = await load("geometry.js");
   assert.deepStrictEqual(g.padDeflection(75, 75, 150), [0, 0]);

@@ -577,16 +577,18 @@ TEST_F(SecureSystemTest, AnExpiredCertificateIsRefused) {
 // sim that uses `system` (its CA, CRL and permissions). Where she must be refused, she has had
 // her chance once a tests participant of `system`, made after her, got the world and 20 clock
 // samples, and 2 s more. Where she may join (the control), her world is waited for as an event;
-// a participant of hers, or the tests one, that got nothing is made again once (a new handshake:
-// the Fast DDS 2.9.1 stall of docs/security.md, as in valid_operator()). `why` gets what each saw.
+// an attempt in which her participant, or the tests one, got nothing is made again once, with a
+// new sim and new participants (new handshakes on both sides: the Fast DDS 2.9.1 stall of
+// docs/security.md can leave the sim's side unpaired with peers it authenticated, so new
+// participants alone are not enough, as a CI run showed). `why` gets what each saw.
 bool revoked_kit_reaches_sim(const fs::path& system, bool may_join, std::string& why) {
   std::vector<std::string> args{"--profile", "secure"};
   for (const auto& a : secure_set(system, "sim")) args.push_back(a);
-  Process sim(std::string("secdds_crl_sim") + (may_join ? "_old_crl" : ""), "usar_sim", args);
   const Profile kit = secure_profile(material().revoked_kit, "operator_mallory");
   const Profile t = secure_profile(system, "tests");
   for (int attempt = 1; attempt <= 2; ++attempt) {
     const std::string n = std::to_string(attempt);
+    Process sim(std::string("secdds_crl_sim") + (may_join ? "_old_crl_" : "_") + n, "usar_sim", args);
     dds::Participant mallory(kit.dds, kit.qos, kit.time_scale(), "secdds_mallory_kit_" + n);
     PeerLog her_peers(mallory);
     Latest<msg::WorldInfo_PubSubType> her_world(mallory, dds::topic::kWorldInfo, [](const msg::WorldInfo_&) { return "w"; });
@@ -603,8 +605,8 @@ bool revoked_kit_reaches_sim(const fs::path& system, bool may_join, std::string&
     why += "attempt " + n + ": the tests identity " + (tests_got_it ? "got" : "did not get") +
            " the world and 20 clock samples; she got no world\n" + her_peers.str() + tests_peers.str();
     if (!may_join && tests_got_it) return false;  // she had her chance
+    why += "its sim:\n" + sim.output();
   }
-  why += sim.output();
   return false;
 }
 

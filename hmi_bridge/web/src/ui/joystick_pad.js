@@ -85,8 +85,14 @@ export class JoystickPad {
     // Switching robots mid-deflection releases the old one first.
     if (this.robot && this.robot !== target) this.release_();
     if (this.active() && target) {
-      if (!this.robot) this.robot = target;
-      this.sendNow_();
+      // A new deflection is sent when it starts; only a continued one (pointer moves) is held
+      // to MIN_GAP_MS, so a quick tap right after a release still reaches the robot.
+      if (!this.robot) {
+        this.robot = target;
+        this.send_();
+      } else {
+        this.sendNow_();
+      }
       if (!this.timer) this.timer = setInterval(() => this.tick_(), PERIOD_MS);
     } else if (this.robot) {
       this.release_();
