@@ -347,6 +347,38 @@ test("joystick: a new press right after a release sends its deflection at once, 
   assert.strictEqual(pad.timer, null, "no timer left after the release");
 });
 
+test("joystick: a held deflection is re-sent every 100 ms by one timer, which the release stops", async () => {
+  // The 10-Hz period, on a fake timer (the browser test cannot time it on a loaded machine: its
+  // timers there fire late). The controller treats input older than 0.5 s as released.
+  const { JoystickPad } = await import(pathToFileURL(path.join(SRC, "..", "ui", "joystick_pad.js")).href);
+  const timers = [];
+  const cleared = [];
+  const [realSet, realClear] = [global.setInterval, global.clearInterval];
+  global.setInterval = (fn, ms) => (timers.push({ fn, ms }), timers.length);
+  global.clearInterval = (id) => cleared.push(id);
+  try {
+    const sent = [];
+    const pad = new JoystickPad({ store: { controlled: "robot_1" },
+      commands: { joystick: (robot, forward, left, released) => sent.push({ robot, forward, left, released }) } });
+    pad.setKeys(new Set(["up", "left"]), true);
+    assert.deepStrictEqual(timers.map((t) => t.ms), [100]);
+    for (let i = 0; i < 3; i++) timers[0].fn();
+    pad.setKeys(new Set(["up", "left"]), true);  // a repeat of the same keys starts no second timer
+    assert.strictEqual(timers.length, 1);
+    pad.setKeys(new Set(), false);
+    assert.deepStrictEqual(cleared, [1]);
+    const held = sent.filter((c) => !c.released);
+    assert.ok(held.length >= 4, `${held.length} held commands: the first and one per timer tick`);
+    for (const c of held) assert.deepStrictEqual([c.robot, c.forward, c.left], ["robot_1", 0.354, 0.354]);
+    assert.deepStrictEqual(sent[sent.length - 1], { robot: "robot_1", forward: 0, left: 0, released: true });
+    timers[0].fn();  // a late tick after the release sends nothing
+    assert.strictEqual(sent.filter((c) => c.released).length, 1);
+    assert.strictEqual(sent.length, held.length + 1);
+  } finally {
+    [global.setInterval, global.clearInterval] = [realSet, realClear];
+  }
+});
+
 test("joystick pad and keys map into the unit disc: up = forward, left = turn left", async () => {
   const g = await load("geometry.js");
   assert.deepStrictEqual(g.padDeflection(75, 75, 150), [0, 0]);
