@@ -109,20 +109,21 @@ async function main() {
     await page.click("#release-robot");
     await bridge.waitForCommand("estop", (m) => m.action === "STOP_RELEASE" && m.robot_id === "robot_2", W);
 
-    // ---- joystick: keyboard held ~1 s = 10 Hz commands, then exactly one release
+    // ---- joystick: a held key repeats its command (10 Hz: the period is checked on a fake timer
+    // in console_units_test), then exactly one release. Held until 3 commands came, not for a
+    // fixed second: on a loaded machine the browser's timers fire late (1 command in 1 s was seen).
     await page.click("#map-canvas", { position: { x: 5, y: 5 } });  // focus the page, away from inputs
     const before = bridge.received("joystick").length;
     await page.keyboard.down("w");
-    await sleep(1000);
+    await bridge.waitForCommand("joystick", () => bridge.received("joystick").slice(before).filter((c) => !c.msg.released).length >= 3, W,
+      "3 joystick commands while W is held");
     await page.keyboard.up("w");
     await bridge.waitForCommand("joystick", (m) => m.released === true, W);
     const js = bridge.received("joystick").slice(before);
     const held = js.filter((c) => !c.msg.released);
-    assert.ok(held.length >= 3 && held.length <= 25, `${held.length} joystick commands in 1 s (10 Hz expected)`);
+    assert.ok(held.length >= 3, `${held.length} joystick commands while W was held`);
     for (const c of held) assert.deepStrictEqual([c.msg.forward, c.msg.left, c.msg.robot_id], [1, 0, "robot_2"]);
     assert.strictEqual(js.filter((c) => c.msg.released).length, 1);
-    // The 100-ms period itself is checked on a fake timer in console_units_test: here, on a
-    // loaded machine, the browser's timers fire late (median gaps of 226 ms and more were seen).
     // Pointer on the pad: up-left of the centre = forward and turning left.
     const pad = await page.locator("#joystick").boundingBox();
     const n0 = bridge.received("joystick").length;
