@@ -131,7 +131,9 @@ async function main() {
     await page.mouse.down();
     await redrawn(page);
     await page.mouse.up();
-    await bridge.waitForCommand("joystick", (m) => m.released === true && bridge.received("joystick").length > n0 + 1, W);
+    // The pad's own release (the keyboard's, before n0, does not count).
+    await bridge.waitForCommand("joystick", () => bridge.received("joystick").slice(n0 + 1).some((c) => c.msg.released), W,
+      "the pad's release");
     const padCmds = bridge.received("joystick").slice(n0);
     assert.ok(padCmds[0].msg.forward > 0.5 && padCmds[0].msg.left > 0.3, JSON.stringify(padCmds[0].msg));
     assert.strictEqual(padCmds[padCmds.length - 1].msg.released, true);
