@@ -48,6 +48,7 @@ async function main() {
     await page.waitForSelector("body[data-ready='1']", { timeout: 20000 });
 
     // ---- robot tabs, selection
+    step("robot tabs, selection");
     await page.waitForFunction(() => document.querySelectorAll("#robot-list .tab:not([hidden])").length === 3, null,
       { timeout: 20000 });
     const names = await page.$$eval("#robot-list .tab:not([hidden]) .name", (els) => els.map((e) => e.textContent));
@@ -67,6 +68,7 @@ async function main() {
     await bridge.waitForCommand("select", (m) => m.robot_id === "robot_2" && bridge.received("select").length >= 3, W);
 
     // ---- right-click adds a waypoint where the operator clicked
+    step("right-click adds a waypoint where the operator clicked");
     const target = { x: 12.5, y: 7.25 };
     const at = await page.evaluate(({ x, y }) => window.usarConsole.map.worldToClient(x, y), target);
     await page.mouse.click(at.x, at.y, { button: "right" });
@@ -83,6 +85,7 @@ async function main() {
     assert.ok(Math.abs(gain.gain - 50) <= 6, `gain ${gain.gain}`);
 
     // ---- autonomy slider: robot_2 is teleoperated, so it asks for weighted mode and the weight
+    step("autonomy slider");
     await clickRange(page, "#autonomy-slider", 0.8);
     const weight = await bridge.waitForCommand("mode", (m) => m.action === "MODE_ACTION_SET_WEIGHT", W);
     assert.ok(Math.abs(weight.autonomy_weight - 0.8) <= 0.051, `weight ${weight.autonomy_weight}`);
@@ -91,6 +94,7 @@ async function main() {
     await bridge.waitForCommand("mode", (m) => m.action === "MODE_ACTION_SET_OVERRIDE" && m.override_on === true, W);
 
     // ---- a refusal is shown with its reason (log and toast)
+    step("a refusal is shown with its reason");
     bridge.replyWith = (c) => (c.topic.endsWith("/mode") ? { status: 1, reason: "robot_2 is emergency-stopped: release it first" }
       : { status: 0 });
     await page.selectOption("#mode-select", "4");
@@ -112,6 +116,7 @@ async function main() {
     // ---- joystick: a held key repeats its command (10 Hz: the period is checked on a fake timer
     // in console_units_test), then exactly one release. Held until 3 commands came, not for a
     // fixed second: on a loaded machine the browser's timers fire late (1 command in 1 s was seen).
+    step("joystick");
     await page.click("#map-canvas", { position: { x: 5, y: 5 } });  // focus the page, away from inputs
     const before = bridge.received("joystick").length;
     await page.keyboard.down("w");
@@ -139,6 +144,7 @@ async function main() {
     assert.strictEqual(padCmds[padCmds.length - 1].msg.released, true);
 
     // ---- Space: emergency stop of every robot, but not while typing a name
+    step("Space");
     await page.click("#new-behaviour-name");
     await page.keyboard.type("a b");
     assert.strictEqual(bridge.received("estop", (m) => m.robot_id === "*").length, 0);
@@ -152,6 +158,7 @@ async function main() {
     await bridge.waitForCommand("estop", (m) => m.robot_id === "*" && m.action === "STOP_RELEASE", W);
 
     // ---- behaviours: switch, sliders with the published ranges, add/remove, save/load
+    step("behaviours");
     await page.waitForSelector("#behaviour-list .behaviour-item[data-behaviour='approach']", { timeout: W });
     await page.check("#behaviour-list .behaviour-item[data-behaviour='approach'] input[type=radio]");
     await bridge.waitForCommand("behaviour", (m) => m.action === "BEHAVIOUR_SWITCH" && m.behaviour === "approach", W);
@@ -189,6 +196,7 @@ async function main() {
       { timeout: W });
 
     // ---- vision: boxes by bearing and angular size
+    step("vision");
     blobs = [
       { colour: 1, bearing: 0.3, range: 2, angular_width: 0.2, angular_height: 0.15 },
       { colour: 0, bearing: -0.5, range: 4, angular_width: 0.1, angular_height: 0.08 },
@@ -207,6 +215,7 @@ async function main() {
     assert.match(await page.textContent("#vision-title"), /1 victim, 1 robot, 1 unidentified/);
 
     // ---- merged map: exact pixels, incremental upload, decay, layer toggle
+    step("merged map");
     await page.evaluate(() => {
       const m = window.usarConsole.map;
       m.setFollow(false);
@@ -245,6 +254,7 @@ async function main() {
     await redrawn(page);
     assert.deepStrictEqual(await pixelAt(page, 4.01, 4.01), [0, 0, 0], "map layer on again");
     // ---- searched area: drawn from the bridge's layer, on by default, under the map's cells
+    step("searched area");
     assert.ok(await page.isChecked("#layers-menu input[data-layer='searched']"), "the searched layer is on by default");
     const unsearched = await pixelAt(page, 3.3, 4.3);
     // The bridge's layer: 0.2 m cells over a 20 m arena; cells (15..21, 20..22) = x 3.0 .. 4.4, y 4.0 .. 4.6 m.
@@ -279,6 +289,7 @@ async function main() {
       { timeout: W });
 
     // ---- victims: click an unidentified one, label it, see its colour change
+    step("victims");
     bridge.publish("rt/usar/victim_registry", fx.victim(7, 4.5, 3.5, 0));
     await waitInPage(page, "victim 7", () => window.usarConsole.store.victims.has(7), null, W);
     await redrawn(page);
@@ -305,6 +316,7 @@ async function main() {
     assert.ok(Math.hypot(centred[0] - 3.2, centred[1] - 4.6) < 0.02, `centred at ${centred}`);
 
     // ---- a new alert: listed by severity, cued, acknowledged and resolved
+    step("a new alert");
     const played = await page.evaluate(() => window.usarConsole.sound.played);
     bridge.publish("rt/usar/alerts", fx.alert(41, "robot_1", { severity: 1, kind: "confused", message: "robot_1 keeps seeing beacon 3" }));
     bridge.publish("rt/usar/alerts", fx.alert(42, "robot_3", { severity: 2, kind: "stuck", message: "robot_3 is stuck: drive it out" }));
@@ -332,6 +344,7 @@ async function main() {
     await bridge.waitForCommand("select", (m) => m.robot_id === "robot_1" && bridge.received("select").length >= 4, W);
 
     // ---- help overlay and the interaction counts
+    step("help overlay and the interaction counts");
     await page.keyboard.press("?");
     await page.waitForSelector("#help:not([hidden])", { timeout: W });
     assert.match(await page.textContent("#help"), /EMERGENCY STOP every robot/);
@@ -358,6 +371,11 @@ async function main() {
 }
 
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+/** Logs the section that starts (so a run stopped at its timeout shows where it was). */
+const t0 = Date.now();
+function step(name) {
+  console.log(`[${((Date.now() - t0) / 1000).toFixed(1)} s] ${name}`);
+}
 
 /** Clicks a range input at `fraction` of its width (what a person does to move a slider). */
 async function clickRange(page, selector, fraction) {
