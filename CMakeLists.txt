@@ -53,6 +53,7 @@ add_subdirectory(bench)
 add_subdirectory(tests/fuzz)
 if(BUILD_TESTING)
   add_subdirectory(tests)
+  usar_check_test_costs()
 endif()
 
 # `cmake --install build --prefix /opt/usar`: what the container's runtime stage ships.

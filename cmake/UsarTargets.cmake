@@ -44,6 +44,22 @@ function(usar_next_domain out_var)
   set(${out_var} ${d} PARENT_SCOPE)
 endfunction()
 
+# The order ctest starts tests in where it has no history of its own (a new machine: CI).
+# With -j, ctest starts tests in descending COST; without COST or history, in the order they
+# were added, so in a CI run from a fresh clone (21 Dec 2026) the two secure tests that share
+# the dds_security lock started last and ran one after the other, with little beside them, for
+# the last 4.5 of the 13 minutes. COST = seconds each took in that run; the RUN_SERIAL tests
+# (which run alone, after the running ones end) go first, where nothing has to drain for them.
+# ctest's own measurements (build/Testing/Temporary/CTestCostData.txt) replace these once
+# it has run the tests here.
+set(USAR_TEST_COSTS
+    fuzz_build=10000 js_netns_deployment_test=9000
+    security_dds_test=176 security_launch_test=77 soak_short_test=43 trials_reproducible_test=37
+    integration_controller_route_test=35 js_console_ui_test=30 integration_launcher_test=30
+    trials_lockstep_sigstop_test=26 launcher_summary_lines_test=26 controller_node_test=23
+    js_console_scale_test=19 js_console_e2e_test=18 integration_durable_test=18
+    integration_intervention_test=16 sim_loop_bench_smoke=15)
+
 # usar_test(NAME name COMMAND cmd... [LABELS ...] [TIMEOUT s] [DDS]): a ctest test.
 # DDS tests get USAR_DOMAIN=<unique id> in their environment.
 function(usar_test)
@@ -68,6 +84,12 @@ function(usar_test)
   if(ARG_RUN_SERIAL)
     set_tests_properties(${ARG_NAME} PROPERTIES RUN_SERIAL TRUE)
   endif()
+  foreach(entry IN LISTS USAR_TEST_COSTS)
+    if(entry MATCHES "^${ARG_NAME}=([0-9]+)$")
+      set_tests_properties(${ARG_NAME} PROPERTIES COST ${CMAKE_MATCH_1})
+      set_property(GLOBAL APPEND PROPERTY USAR_TEST_COSTS_APPLIED ${ARG_NAME})
+    endif()
+  endforeach()
 endfunction()
 
 # usar_gtest(name SOURCES ... LINK ... [DDS] [TIMEOUT s] [LABELS ...]): one GoogleTest
@@ -103,4 +125,16 @@ function(usar_benchmark name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   usar_test(NAME ${name}_smoke COMMAND $<TARGET_FILE:${name}> --benchmark_min_time=0.001
             TIMEOUT 300 LABELS bench-smoke)
+endfunction()
+
+# usar_check_test_costs(): every test USAR_TEST_COSTS names exists (a renamed test would
+# silently lose its place at the front).
+function(usar_check_test_costs)
+  get_property(applied GLOBAL PROPERTY USAR_TEST_COSTS_APPLIED)
+  foreach(entry IN LISTS USAR_TEST_COSTS)
+    string(REGEX REPLACE "=.*" "" name "${entry}")
+    if(NOT name IN_LIST applied)
+      message(FATAL_ERROR "cmake/UsarTargets.cmake: USAR_TEST_COSTS names ${name}, which is not a test")
+    endif()
+  endforeach()
 endfunction()
