@@ -27,7 +27,6 @@ IterationRange lockstep_iterations(double sim_s, std::uint64_t done) {
 PeriodicPass periodic_pass(bool sim_paced, double sim_s, std::uint64_t done) {
   PeriodicPass p;
   p.iterations = sim_paced ? lockstep_iterations(sim_s, done) : IterationRange{done, done + 1};
-  p.expire_replies = true;  // wall-clock deadlines: whether or not sim time moved
   return p;
 }
 

@@ -34,15 +34,15 @@ struct IterationRange {
 IterationRange lockstep_iterations(double sim_s, std::uint64_t done);
 
 /// One pass of the bridge's periodic loop, which wakes at least every kPeriodicStepS of wall time
-/// (lockstep: also at each sim clock sample): the iterations of periodic work due, and whether to
-/// check forwarded commands' reply deadlines. Those are in wall time in both modes
+/// (lockstep: also at each sim clock sample): the iterations of periodic work due. Forwarded
+/// commands' reply deadlines are not part of it: they are in wall time in both modes
 /// (hmi.reply_timeout_s; in lockstep a live recipient's wait, sim.clock.lockstep_wedged_s, as the
-/// sim's barrier waits for a live peer), so they are checked on every pass, also while a lockstep
-/// sim is held at a tick (a command to a dead controller is answered within the timeout and one
-/// pass, even if the sim waits on that very controller; docs/operator-api.md, "Replies in lockstep").
+/// sim's barrier waits for a live peer), so the loop checks them on every pass, also while a
+/// lockstep sim is held at a tick and no iteration is due (a command to a dead controller is
+/// answered within the timeout and one pass, even if the sim waits on that very controller;
+/// docs/operator-api.md, "Replies in lockstep").
 struct PeriodicPass {
   IterationRange iterations;  ///< run (`from`, `to`]: paced by sim time in lockstep, one per pass otherwise
-  bool expire_replies = false;
 };
 /// The pass after `done` iterations ran; `sim_paced` (lockstep): with the sim at `sim_s` seconds.
 PeriodicPass periodic_pass(bool sim_paced, double sim_s, std::uint64_t done);

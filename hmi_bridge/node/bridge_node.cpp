@@ -95,7 +95,7 @@ struct BridgeNode::Impl {
       else
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
       const PeriodicPass pass = periodic_pass(sim_paced, sim_s, iteration);
-      if (pass.expire_replies) commands.expire(Clock::now());
+      commands.expire(Clock::now());  // every pass: whether or not sim time moved
       for (iteration = pass.iterations.from; iteration < pass.iterations.to;) periodic(Clock::now(), ++iteration);
       const auto now = Clock::now();
       const double period = profile.hmi.status_print_period_s;

@@ -65,21 +65,20 @@ TEST(LockstepIterations, NeverGoesBack) {
   EXPECT_EQ(r.to, 10u) << "a clock behind the iterations already run runs nothing";
 }
 
-TEST(PeriodicPass, ReplyDeadlinesAreCheckedOnEveryPassAlsoWhileTheLockstepSimIsHeld) {
+// The reply deadlines are not the pass's: the loop checks them on every pass (bridge_node.cpp;
+// reply_wait_test.cpp, AControllerKilledWhileTheSimIsHeldIsAnsweredWithinTheTimeoutOfWallTime).
+TEST(PeriodicPass, LockstepRunsTheIterationsSimTimeMovedAndNoneWhileTheSimIsHeld) {
   const PeriodicPass moved = periodic_pass(true, 0.5, 3);
   EXPECT_EQ(moved.iterations.from, 3u);
   EXPECT_EQ(moved.iterations.to, 10u);
-  EXPECT_TRUE(moved.expire_replies);
   const PeriodicPass held = periodic_pass(true, 0.5, 10);
   EXPECT_EQ(held.iterations.from, held.iterations.to) << "the sim did not move: no periodic work";
-  EXPECT_TRUE(held.expire_replies) << "the deadlines are in wall time";
 }
 
 TEST(PeriodicPass, RealTimeRunsOneIterationPerPass) {
   const PeriodicPass p = periodic_pass(false, 123.0, 7);
   EXPECT_EQ(p.iterations.from, 7u);
   EXPECT_EQ(p.iterations.to, 8u) << "the sim time is not used";
-  EXPECT_TRUE(p.expire_replies);
 }
 
 TEST(FullSnapshot, DueOncePeriodHasPassed) {

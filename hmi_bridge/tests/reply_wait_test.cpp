@@ -263,7 +263,7 @@ TEST_F(ReplyWaitTest, AControllerKilledWhileTheSimIsHeldIsAnsweredWithinTheTimeo
     const PeriodicPass pass = periodic_pass(true, held_at_s, done);
     EXPECT_EQ(pass.iterations.from, pass.iterations.to) << "the sim is held: no periodic work is due";
     done = pass.iterations.to;
-    if (pass.expire_replies) r = replies(dut_.expire(t));
+    r = replies(dut_.expire(t));  // as the bridge's loop: on every pass
     answered = t;
   }
   ASSERT_EQ(r.size(), 1u) << "not answered while the sim is held";
