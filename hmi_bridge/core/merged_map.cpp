@@ -10,6 +10,34 @@ namespace {
 constexpr std::size_t kMaxCells = 100000000;
 }  // namespace
 
+DisplayRaster::DisplayRaster(const GridGeometry& g, std::uint32_t f)
+    : factor(f),
+      grid_width(static_cast<std::uint32_t>(g.width)),
+      width((static_cast<std::uint32_t>(g.width) + f - 1) / f),
+      height((static_cast<std::uint32_t>(g.height) + f - 1) / f),
+      resolution(g.resolution * f),
+      origin_x(g.origin_x),
+      origin_y(g.origin_y) {}
+
+std::uint32_t DisplayRaster::factor_for(const GridGeometry& g, double resolution) {
+  return static_cast<std::uint32_t>(std::max(1, static_cast<int>(std::lround(resolution / g.resolution))));
+}
+
+void DisplayRaster::reset(foxglove::GridImage& img) const {
+  img.resolution = resolution;
+  img.width = width;
+  img.height = height;
+  img.origin_x = origin_x;
+  img.origin_y = origin_y;
+  img.classes.assign(pixels(), 0);
+}
+
+foxglove::GridImage DisplayRaster::blank() const {
+  foxglove::GridImage img;
+  reset(img);
+  return img;
+}
+
 bool MergedMap::apply(const GridGeometry& g, Tick tick, const std::vector<std::uint32_t>& cells,
                       const std::vector<std::int8_t>& values) {
   if (tick > kMaxTick) return false;
@@ -128,27 +156,18 @@ std::uint8_t MergedMap::display_class(const Cell& c, Tick now) const {
 }
 
 void MergedMap::fill_image(DisplayImage& d) const {
-  const GridGeometry& g = *geometry_;
-  const std::uint32_t factor = d.factor;
-  foxglove::GridImage& img = d.image;
-  img.resolution = g.resolution * factor;
-  const auto width = static_cast<std::uint32_t>(g.width);
-  img.width = (width + factor - 1) / factor;
-  img.height = (static_cast<std::uint32_t>(g.height) + factor - 1) / factor;
-  img.origin_x = g.origin_x;
-  img.origin_y = g.origin_y;
-  const std::size_t pixels = static_cast<std::size_t>(img.width) * img.height;
-  img.classes.assign(pixels, 0);
-  if (factor > 1) {
-    d.grey.assign(pixels, 0);
-    d.black.assign(pixels, 0);
+  const DisplayRaster& r = d.raster;
+  r.reset(d.image);
+  if (r.factor > 1) {
+    d.grey.assign(r.pixels(), 0);
+    d.black.assign(r.pixels(), 0);
   }
   for (std::uint32_t c : visible_) {
     const std::uint8_t cls = cell(c).shown;
     if (cls == 0) continue;
-    const std::size_t p = static_cast<std::size_t>((c / width) / factor) * img.width + (c % width) / factor;
-    if (factor > 1) ++(cls == 2 ? d.black : d.grey)[p];
-    img.classes[p] = std::max(img.classes[p], cls);
+    const std::size_t p = r.pixel(c);
+    if (r.factor > 1) ++(cls == 2 ? d.black : d.grey)[p];
+    d.image.classes[p] = std::max(d.image.classes[p], cls);
   }
 }
 
@@ -156,10 +175,9 @@ void MergedMap::set_shown(std::uint32_t c, Cell& e, std::uint8_t cls) const {
   const std::uint8_t old = e.shown;
   if (old == cls) return;
   e.shown = cls & 3u;
-  const auto width = static_cast<std::uint32_t>(geometry_->width);
   for (DisplayImage& d : images_) {
-    const std::size_t p = static_cast<std::size_t>((c / width) / d.factor) * d.image.width + (c % width) / d.factor;
-    if (d.factor == 1) {
+    const std::size_t p = d.raster.pixel(c);
+    if (d.raster.factor == 1) {
       d.image.classes[p] = cls;
       continue;
     }
@@ -214,22 +232,22 @@ void MergedMap::advance_display(Tick now) const {
 
 foxglove::GridImage MergedMap::display(Tick now, double resolution) const {
   if (!geometry_) return {};
-  const GridGeometry& g = *geometry_;
-  const auto factor = static_cast<std::uint32_t>(std::max(1, static_cast<int>(std::lround(resolution / g.resolution))));
+  const std::uint32_t factor = DisplayRaster::factor_for(*geometry_, resolution);
   if (!display_tick_ || now < *display_tick_)
     rebuild_display(now);
   else
     advance_display(now);
-  auto it = std::find_if(images_.begin(), images_.end(), [&](const DisplayImage& d) { return d.factor == factor; });
+  auto it = std::find_if(images_.begin(), images_.end(),
+                         [&](const DisplayImage& d) { return d.raster.factor == factor; });
   // A downsampled image counts up to factor^2 cells per display cell in 16 bits: a coarser one is not kept.
   if (it == images_.end() && factor <= 255) {
     if (images_.size() >= kDisplayImages) images_.erase(images_.begin());
-    images_.push_back({factor, {}, {}, {}});
+    images_.push_back({DisplayRaster(*geometry_, factor), {}, {}, {}});
     fill_image(images_.back());
     it = images_.end() - 1;
   }
   if (it != images_.end()) return it->image;
-  DisplayImage once{factor, {}, {}, {}};
+  DisplayImage once{DisplayRaster(*geometry_, factor), {}, {}, {}};
   fill_image(once);
   return once.image;
 }

@@ -12,6 +12,32 @@
 
 namespace usar::bridge {
 
+/// The geometry of a display image of grid `g` (MergedMap::display()): each pixel covers `factor`
+/// x `factor` grid cells, from the grid's origin (the last column and row may cover fewer), so the
+/// image is the grid's width and height divided by `factor`, rounded up, at `factor` times its
+/// resolution. The one place that says which pixel shows which grid cell.
+struct DisplayRaster {
+  /// `factor` >= 1.
+  DisplayRaster(const GridGeometry& g, std::uint32_t factor);
+  /// The factor of a read at `resolution` (m): `resolution` in grid cells, rounded, at least 1.
+  static std::uint32_t factor_for(const GridGeometry& g, double resolution);
+
+  /// An image of this geometry (origin, resolution, size), every pixel hidden (class 0).
+  foxglove::GridImage blank() const;
+  /// Makes `img` blank() in place (keeps its classes' allocation).
+  void reset(foxglove::GridImage& img) const;
+  std::size_t pixels() const { return static_cast<std::size_t>(width) * height; }
+  /// The index in the image's classes of the pixel that shows grid cell `c` (< g.cells()).
+  std::size_t pixel(std::uint32_t c) const {
+    return static_cast<std::size_t>((c / grid_width) / factor) * width + (c % grid_width) / factor;
+  }
+
+  std::uint32_t factor;
+  std::uint32_t grid_width;  ///< g.width
+  std::uint32_t width, height;
+  double resolution, origin_x, origin_y;
+};
+
 /// The fleet's merged occupancy grid: the cell-wise maximum of every robot's
 /// thesis map, under the one map rule (common/core/occupancy_grid.h:
 /// OccupancyRule, GridGeometry).
@@ -100,7 +126,7 @@ class MergedMap {
   /// One resolution's image at display_tick_ and, when it downsamples, per display cell the number
   /// of grey and of black grid cells it covers (so a cell that leaves a class updates it in O(1)).
   struct DisplayImage {
-    std::uint32_t factor = 1;
+    DisplayRaster raster;
     foxglove::GridImage image;
     std::vector<std::uint16_t> grey, black;  ///< empty for factor 1
   };

@@ -15,6 +15,7 @@
 #include "common/core/occupancy_grid.h"
 #include "common/core/sim_time.h"
 #include "hmi_bridge/core/foxglove/viz.h"
+#include "hmi_bridge/core/merged_map.h"  // DisplayRaster
 
 namespace usar::bridge::test {
 
@@ -156,23 +157,14 @@ inline std::size_t DenseMergedMap::known_cells(Tick now) const {
 }
 
 inline foxglove::GridImage DenseMergedMap::display(Tick now, double resolution) const {
-  foxglove::GridImage img;
-  if (!geometry_) return img;
-  const GridGeometry& g = *geometry_;
-  const int factor = std::max(1, static_cast<int>(std::lround(resolution / g.resolution)));
-  img.resolution = g.resolution * factor;
-  const auto width = static_cast<std::uint32_t>(g.width);
-  img.width = (width + factor - 1) / factor;
-  img.height = (static_cast<std::uint32_t>(g.height) + factor - 1) / factor;
-  img.origin_x = g.origin_x;
-  img.origin_y = g.origin_y;
-  img.classes.assign(static_cast<std::size_t>(img.width) * img.height, 0);
+  if (!geometry_) return {};
+  const DisplayRaster r(*geometry_, DisplayRaster::factor_for(*geometry_, resolution));
+  foxglove::GridImage img = r.blank();
   for (std::uint32_t c : visible_) {
     const CellShade s = shade(effective(c, now), rule_);
     if (s == CellShade::kHidden) continue;
     const std::uint8_t cls = s == CellShade::kBlack ? 2 : 1;
-    const std::uint32_t x = (c % width) / factor, y = (c / width) / factor;
-    auto& d = img.classes[static_cast<std::size_t>(y) * img.width + x];
+    auto& d = img.classes[r.pixel(c)];
     d = std::max(d, cls);
   }
   return img;

@@ -88,6 +88,38 @@ TEST(MergedMapDisplay, EqualsTheFullRebuildOnRandomUpdatesAndReads) {
   EXPECT_EQ(other.differing, 0) << "of " << other.reads << " reads";
 }
 
+// The one geometry every display image has (MergedMap::display, the references in tests/):
+// the size rounds up, the last column and row cover fewer cells, a read finer than the grid is
+// the grid itself.
+TEST(DisplayRaster, CoversTheGridFromItsOriginInFactorByFactorPixels) {
+  const GridGeometry g{0.02, 401, 299, -0.5, 1.5};
+  EXPECT_EQ(DisplayRaster::factor_for(g, 0.1), 5u);
+  EXPECT_EQ(DisplayRaster::factor_for(g, 0.109), 5u) << "rounded";
+  EXPECT_EQ(DisplayRaster::factor_for(g, 0.111), 6u) << "rounded";
+  EXPECT_EQ(DisplayRaster::factor_for(g, 0.2), 10u);
+  EXPECT_EQ(DisplayRaster::factor_for(g, 0.005), 1u) << "never finer than the grid";
+  const DisplayRaster r(g, 5);
+  EXPECT_EQ(r.width, 81u);
+  EXPECT_EQ(r.height, 60u);
+  EXPECT_EQ(r.pixels(), 81u * 60u);
+  EXPECT_EQ(r.pixel(0), 0u);
+  EXPECT_EQ(r.pixel(4), 0u);
+  EXPECT_EQ(r.pixel(5), 1u);
+  EXPECT_EQ(r.pixel(400), 80u) << "the last column: one grid cell wide";
+  EXPECT_EQ(r.pixel(5 * 401), 81u) << "the sixth grid row starts the second image row";
+  EXPECT_EQ(r.pixel(298 * 401 + 400), 81u * 60u - 1);
+  const foxglove::GridImage img = r.blank();
+  EXPECT_EQ(img.width, 81u);
+  EXPECT_EQ(img.height, 60u);
+  EXPECT_DOUBLE_EQ(img.resolution, 0.1);
+  EXPECT_EQ(img.origin_x, -0.5);
+  EXPECT_EQ(img.origin_y, 1.5);
+  EXPECT_EQ(img.classes, std::vector<std::uint8_t>(81 * 60, 0));
+  const DisplayRaster same(g, 1);
+  EXPECT_EQ(same.pixel(298 * 401 + 400), g.cells() - 1);
+  EXPECT_EQ(same.blank().resolution, 0.02);
+}
+
 // A grey cell is hidden by decay alone, exactly at OccupancyRule::hidden_at, in every image read
 // before (the cache must not keep it), also when only another resolution was read in between.
 TEST(MergedMapDisplay, AGreyCellFadesWithoutANewUpdate) {

@@ -16,19 +16,11 @@ namespace usar::bridge::test {
 
 inline foxglove::GridImage rebuilt_display(const MergedMap& map, Tick now, double resolution,
                                            int persist_threshold = OccupancyRule{}.persist_threshold) {
-  foxglove::GridImage img;
-  if (!map.geometry()) return img;
+  if (!map.geometry()) return {};
   OccupancyRule rule;
   rule.persist_threshold = persist_threshold;
-  const GridGeometry& g = *map.geometry();
-  const int factor = std::max(1, static_cast<int>(std::lround(resolution / g.resolution)));
-  img.resolution = g.resolution * factor;
-  const auto width = static_cast<std::uint32_t>(g.width);
-  img.width = (width + factor - 1) / factor;
-  img.height = (static_cast<std::uint32_t>(g.height) + factor - 1) / factor;
-  img.origin_x = g.origin_x;
-  img.origin_y = g.origin_y;
-  img.classes.assign(static_cast<std::size_t>(img.width) * img.height, 0);
+  const DisplayRaster r(*map.geometry(), DisplayRaster::factor_for(*map.geometry(), resolution));
+  foxglove::GridImage img = r.blank();
   static thread_local std::vector<std::uint32_t> cells;
   static thread_local std::vector<std::int8_t> values;
   map.snapshot(now, cells, values);
@@ -36,8 +28,7 @@ inline foxglove::GridImage rebuilt_display(const MergedMap& map, Tick now, doubl
     const CellShade s = shade(values[i], rule);
     if (s == CellShade::kHidden) continue;
     const std::uint8_t cls = s == CellShade::kBlack ? 2 : 1;
-    const std::uint32_t x = (cells[i] % width) / factor, y = (cells[i] / width) / factor;
-    auto& d = img.classes[static_cast<std::size_t>(y) * img.width + x];
+    auto& d = img.classes[r.pixel(cells[i])];
     d = std::max(d, cls);
   }
   return img;
