@@ -73,6 +73,17 @@ class ReplyWaitTest : public ::testing::Test {
     EXPECT_EQ(forwards(handle(mode(id), t0_)), 1u);
     return replies(dut_.expire(t0_ + after));
   }
+  /// robot_2's status comes from controller_, none of whose readers has matched: mode "m" to
+  /// robot_2 at t0_ is held.
+  void held_mode() {
+    dut_.status_from("robot_2", controller_);
+    EXPECT_TRUE(handle(mode("m"), t0_).empty()) << "held: no matched reader yet";
+  }
+  /// The reason a held forward to robot_2 gets when its time runs out before its reader matched.
+  static std::string not_reachable(const std::string& after) {
+    return "robot_2's controller is not reachable yet (no matched reader) after " + after +
+           "; the command was not sent";
+  }
   CommandGateway dut_;
   FleetKnowledge knowledge_;
   VictimRegistry registry_;
@@ -108,8 +119,7 @@ TEST_F(RealTimeReplyTest, ALiveControllerGetsTheTimeout) {
 // The control of AHeldForwardForAControllerTheSupervisorSaysRunsWaitsForItsReader: real time keeps 1 s.
 TEST_F(RealTimeReplyTest, AHeldForwardForAControllerTheSupervisorSaysRunsGetsTheTimeout) {
   dut_.supervisor_says("controller", {"robot_2"}, true);
-  dut_.status_from("robot_2", controller_);
-  EXPECT_TRUE(handle(mode("m"), t0_).empty());
+  held_mode();
   EXPECT_EQ(replies(dut_.expire(t0_ + 1s)).size(), 1u);
 }
 
@@ -178,8 +188,7 @@ TEST_F(ReplyWaitTest, ALateStatusOfAControllerDeclaredGoneDoesNotMakeItAliveAgai
 }
 
 TEST_F(ReplyWaitTest, AHeldForwardReleasedToALiveControllerIsWaitedFor) {
-  dut_.status_from("robot_2", controller_);
-  EXPECT_TRUE(handle(mode("m"), t0_).empty()) << "held: no matched reader yet";
+  held_mode();
   EXPECT_EQ(forwards(dut_.reader_changed(Route::kMode, controller_, true)), 1u);
   EXPECT_TRUE(replies(dut_.expire(t0_ + 10s)).empty());
   EXPECT_EQ(replies(dut_.verdict(verdict_on("m"), t0_ + 11s)).size(), 1u);
@@ -187,12 +196,10 @@ TEST_F(ReplyWaitTest, AHeldForwardReleasedToALiveControllerIsWaitedFor) {
 
 // Nobody vouches for the controller (no supervisor said it runs): the timeout.
 TEST_F(ReplyWaitTest, AHeldForwardWhoseRouteNeverCameUpGetsTheTimeout) {
-  dut_.status_from("robot_2", controller_);
-  EXPECT_TRUE(handle(mode("m"), t0_).empty());
+  held_mode();
   const auto r = replies(dut_.expire(t0_ + 1s));
   ASSERT_EQ(r.size(), 1u);
-  EXPECT_EQ(r[0].reason,
-            "robot_2's controller is not reachable yet (no matched reader) after 1 s; the command was not sent");
+  EXPECT_EQ(r[0].reason, not_reachable("1 s"));
 }
 
 // docs/operator-api.md, "After a controller starts": a controller the launcher started (or
@@ -200,8 +207,7 @@ TEST_F(ReplyWaitTest, AHeldForwardWhoseRouteNeverCameUpGetsTheTimeout) {
 // like a sent one for its verdict, not hmi.reply_timeout_s of a loaded machine's wall time.
 TEST_F(ReplyWaitTest, AHeldForwardForAControllerTheSupervisorSaysRunsWaitsForItsReader) {
   dut_.supervisor_says("controller", {"robot_1", "robot_2"}, true);
-  dut_.status_from("robot_2", controller_);
-  EXPECT_TRUE(handle(mode("m"), t0_).empty()) << "held: no matched reader yet";
+  held_mode();
   EXPECT_TRUE(replies(dut_.expire(t0_ + 1s)).empty());
   EXPECT_TRUE(replies(dut_.expire(t0_ + 60s)).empty()) << "a loaded machine: a minute for discovery";
   EXPECT_EQ(forwards(dut_.reader_changed(Route::kMode, controller_, true)), 1u) << "still held, released now";
@@ -226,26 +232,22 @@ TEST_F(ReplyWaitTest, AHeldForwardForARunningControllerWhoseReaderNeverMatchesGe
 TEST_F(ReplyWaitTest, AHeldForwardForAControllerTheSupervisorSaysIsNotRunningGetsTheTimeout) {
   dut_.supervisor_says("controller", {"robot_2"}, true);
   dut_.supervisor_says("controller", {"robot_2"}, false);
-  dut_.status_from("robot_2", controller_);
-  EXPECT_TRUE(handle(mode("m"), t0_).empty());
+  held_mode();
   const auto r = replies(dut_.expire(t0_ + 1s));
   ASSERT_EQ(r.size(), 1u);
-  EXPECT_EQ(r[0].reason,
-            "robot_2's controller is not reachable yet (no matched reader) after 1 s; the command was not sent");
+  EXPECT_EQ(r[0].reason, not_reachable("1 s"));
 }
 
 TEST_F(ReplyWaitTest, AHeldForwardWhoseControllerDiesWhileWaitingIsRejectedAtTheNextExpiry) {
   dut_.supervisor_says("controller", {"robot_1", "robot_2"}, true);
-  dut_.status_from("robot_2", controller_);
-  EXPECT_TRUE(handle(mode("m"), t0_).empty());
+  held_mode();
   EXPECT_TRUE(handle(mode("other", "robot_1"), t0_).empty());
   EXPECT_TRUE(replies(dut_.expire(t0_ + 5s)).empty());
   dut_.supervisor_says("controller", {"robot_2"}, false);  // its process hosts robot_2 only
   const auto r = replies(dut_.expire(t0_ + 5s));
   ASSERT_EQ(r.size(), 1u) << "robot_1's controller still starting: waited for";
   EXPECT_EQ(r[0].command_id, "m");
-  EXPECT_EQ(r[0].reason,
-            "robot_2's controller is not reachable yet (no matched reader) after 1 s; the command was not sent");
+  EXPECT_EQ(r[0].reason, not_reachable("1 s"));
 }
 
 // The bridge's periodic loop while the lockstep sim is held at a tick (here it could be waiting on
