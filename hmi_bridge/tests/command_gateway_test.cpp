@@ -12,29 +12,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
-std::vector<ReplyAction> replies(const GatewayActions& a) {
-  std::vector<ReplyAction> out;
-  for (const auto& x : a)
-    if (const auto* r = std::get_if<ReplyAction>(&x)) out.push_back(*r);
-  return out;
-}
-
-std::vector<ForwardAction> forwards(const GatewayActions& a) {
-  std::vector<ForwardAction> out;
-  for (const auto& x : a)
-    if (const auto* f = std::get_if<ForwardAction>(&x)) out.push_back(*f);
-  return out;
-}
-
-Reply verdict(const std::string& id, bool ok, const std::string& robot = "robot_1", const std::string& why = {}) {
-  Reply r;
-  r.command_id = id;
-  r.operator_id = "op";
-  r.robot_id = robot;
-  r.accepted = ok;
-  r.reason = why;
-  return r;
-}
+using testing::forwards;
+using testing::replies;
+using testing::verdict;
 
 class CommandGatewayTest : public ::testing::Test {
  protected:

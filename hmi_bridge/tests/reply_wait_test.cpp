@@ -23,12 +23,7 @@ using testing::mode;
 using testing::participant;
 
 Reply verdict_on(const std::string& id, const std::string& robot = "robot_2") {
-  Reply v;
-  v.command_id = id;
-  v.operator_id = "op";
-  v.robot_id = robot;
-  v.accepted = true;
-  return v;
+  return testing::verdict(id, true, robot);
 }
 
 std::vector<Reply> replies(const GatewayActions& a) {

@@ -21,20 +21,8 @@ using namespace std::chrono_literals;
 
 using testing::mode;
 using testing::participant;
-
-std::vector<ReplyAction> replies(const GatewayActions& a) {
-  std::vector<ReplyAction> out;
-  for (const auto& x : a)
-    if (const auto* r = std::get_if<ReplyAction>(&x)) out.push_back(*r);
-  return out;
-}
-
-std::vector<ForwardAction> forwards(const GatewayActions& a) {
-  std::vector<ForwardAction> out;
-  for (const auto& x : a)
-    if (const auto* f = std::get_if<ForwardAction>(&x)) out.push_back(*f);
-  return out;
-}
+using testing::forwards;
+using testing::replies;
 
 TEST(RouteGate, ARouteIsUpOnceTheWriterMatchedAReaderOfTheParticipantThatPublishesTheRobotsStatus) {
   RouteGate dut;
