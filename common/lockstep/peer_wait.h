@@ -20,7 +20,9 @@ using WriterKey = std::array<std::uint8_t, 16>;
 /// whose participant stopped announcing for dds.discovery.lease_s, or that left) and no
 /// supervisor (the launcher, rt/usar/launch/services) has said its process is not running. A
 /// peer that never answered is gone. The machine's load does not change any of this: a slow or
-/// stopped process (SIGSTOP) keeps its writers matched for the lease.
+/// stopped process (SIGSTOP) keeps its writers matched for the lease. The bridge applies the same
+/// idea to the recipients of the commands it forwards over its own writers' matched readers
+/// (bridge::RouteGate::reaches(), which says why it is not this class).
 class PeerLiveness {
  public:
   /// `peer`'s answer came from writer `w` (it is that writer's from now on).

@@ -60,8 +60,8 @@ using GatewayActions = std::vector<GatewayAction>;
 /// controller's reader has not matched the bridge's writer yet is held (RouteGate) until it has,
 /// at most the reply timeout. In lockstep a sent forward waits for its verdict past the reply
 /// timeout (up to `live_reply_wait_s`) while its recipient is alive (RouteGate::reaches(): the
-/// lockstep's rule, common/lockstep/peer_wait.h), and a held one waits for its route as long while
-/// a supervisor says its controller runs (RouteGate::held_for_running(): starting), so a loaded
+/// lockstep's rule, lockstep::PeerLiveness, on the bridge's readers), and a held one waits for
+/// its route as long while a supervisor says its controller runs (RouteGate::held_for_running(): starting), so a loaded
 /// machine does not change the operator's outcomes; a gone recipient (or a held forward nobody
 /// vouches for) gets the reply timeout. Not thread-safe: its owner serialises the calls.
 class CommandGateway {

@@ -68,6 +68,16 @@ class RouteGate {
   /// Whether a forward written to `r` may still be answered: for a robot, its participant still
   /// publishes the robot's newest status, still has a reader matched on the route and was not
   /// declared not running; for the intervention route, one of its participants still has.
+  ///
+  /// The same idea as the lockstep's lockstep::PeerLiveness (common/lockstep/peer_wait.h: a peer
+  /// is alive while the endpoint it last used is matched and no supervisor said its process is
+  /// not running), kept apart because the facts differ: PeerLiveness follows the *writer* of a
+  /// peer's last answer (the sim reads from its peers) and takes a writer that discovery unmatched
+  /// as gone for good; here the bridge writes to its peers, so it follows the *participant* that
+  /// published the robot's status and the bridge's writer's *readers* of it per route (counted: a
+  /// participant may have several), a route whose reader unmatched is up again when one matches
+  /// (and releases what it holds), and the intervention route has several recipients and no
+  /// status. Only a supervisor's word (down_) is for good in both.
   bool reaches(const Recipient& r) const;
   /// A supervisor (the launcher, rt/usar/launch/services) says the process of `robot`'s
   /// controller is not running (exited, restarting, down): the participant that published its

@@ -1,6 +1,7 @@
 // In lockstep a forwarded command waits for its verdict past hmi.reply_timeout_s while its
 // recipient is alive (docs/operator-api.md, "Replies in lockstep"): the lockstep's rule
-// (common/lockstep/peer_wait.h) applied to the bridge's forwards, without DDS. Each case that
+// (lockstep::PeerLiveness, common/lockstep/peer_wait.h) applied to the bridge's forwards by
+// RouteGate::reaches() (which says why it is not that class), without DDS. Each case that
 // waits has its control (the same recipient gone, or real time) that gets the timeout.
 #include <gtest/gtest.h>
 
