@@ -52,6 +52,7 @@
 #include "common/dds/convert.h"
 #include "common/dds/endpoint.h"
 #include "common/process/child_process.h"
+#include "bench/support/run.h"
 #include "bench/support/stats.h"
 #include "hmi_bridge/tools/foxglove_ws_client.h"
 #include "launcher/faults/core/fault_checks.h"
@@ -663,10 +664,7 @@ int main(int argc, char** argv) {
       .repeated("--set", "key=value", "a profile override for every service", o.sets);
   try {
     if (!parser.parse(argc, argv)) return 0;
-    if (o.domain == 0) {
-      const char* env = std::getenv("USAR_DOMAIN");
-      o.domain = env ? std::atoi(env) : 42;
-    }
+    if (o.domain == 0) o.domain = usar::bench::domain_from_env(42);
     if (o.domain <= 0 || o.domain > 232) throw usar::cli::UsageError("--domain: " + std::to_string(o.domain) +
                                                                      " (allowed: 1 .. 232; never 0, it kills processes on that domain)");
     if (o.kills < 0 || o.minutes < 0) throw usar::cli::UsageError("--kills and --minutes must not be negative");

@@ -45,9 +45,7 @@ struct Endpoints {
 
 /// The topics a usar_operator started with `extra` arguments reads and writes, over discovery.
 Endpoints announced(const std::vector<std::string>& extra, std::size_t readers_expected, std::size_t writers_expected) {
-  const char* env = std::getenv("USAR_DOMAIN");
-  EXPECT_NE(env, nullptr) << "run through ctest (needs USAR_DOMAIN)";
-  const int domain = env ? std::atoi(env) : 0;
+  const int domain = testing::test_domain();  // the test's own (USAR_DOMAIN), as the operator's
   Discovery listener;
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipant* observer =

@@ -26,6 +26,7 @@
 #include <thread>
 
 #include "bench/support/proc.h"
+#include "bench/support/run.h"
 #include "common/core/args.h"
 #include "common/core/progress.h"
 #include "common/dds/convert.h"
@@ -482,7 +483,7 @@ int main(int argc, char** argv) {
       .repeated("--set", "key=value", "a profile override", o.sets);
   try {
     if (!parser.parse(argc, argv)) return 0;
-    if (o.domain < 0) o.domain = std::getenv("USAR_DOMAIN") ? std::atoi(std::getenv("USAR_DOMAIN")) : 43;
+    if (o.domain < 0) o.domain = usar::bench::domain_from_env(43);
     if (o.domain == 0) throw usar::cli::UsageError("--domain: use a domain other than 0 (the soak starts a whole system on it)");
     if (o.robots < 1 || o.minutes <= 0 || o.sample_s <= 0 || o.period_s <= 0 || o.warmup_minutes < 0 ||
         o.warmup_minutes >= o.minutes || o.journal_kib < 4)
