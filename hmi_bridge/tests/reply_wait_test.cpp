@@ -1,6 +1,7 @@
 // In lockstep a forwarded command waits for its verdict past hmi.reply_timeout_s while its
 // recipient is alive (docs/operator-api.md, "Replies in lockstep"): the lockstep's rule
-// (common/lockstep/peer_wait.h) applied to the bridge's forwards, without DDS. Each case that
+// (lockstep::PeerLiveness, common/lockstep/peer_wait.h) applied to the bridge's forwards by
+// RouteGate::reaches() (which says why it is not that class), without DDS. Each case that
 // waits has its control (the same recipient gone, or real time) that gets the timeout.
 #include <gtest/gtest.h>
 
@@ -23,12 +24,7 @@ using testing::mode;
 using testing::participant;
 
 Reply verdict_on(const std::string& id, const std::string& robot = "robot_2") {
-  Reply v;
-  v.command_id = id;
-  v.operator_id = "op";
-  v.robot_id = robot;
-  v.accepted = true;
-  return v;
+  return testing::verdict(id, true, robot);
 }
 
 std::vector<Reply> replies(const GatewayActions& a) {
@@ -73,6 +69,17 @@ class ReplyWaitTest : public ::testing::Test {
     EXPECT_EQ(forwards(handle(mode(id), t0_)), 1u);
     return replies(dut_.expire(t0_ + after));
   }
+  /// robot_2's status comes from controller_, none of whose readers has matched: mode "m" to
+  /// robot_2 at t0_ is held.
+  void held_mode() {
+    dut_.status_from("robot_2", controller_);
+    EXPECT_TRUE(handle(mode("m"), t0_).empty()) << "held: no matched reader yet";
+  }
+  /// The reason a held forward to robot_2 gets when its time runs out before its reader matched.
+  static std::string not_reachable(const std::string& after) {
+    return "robot_2's controller is not reachable yet (no matched reader) after " + after +
+           "; the command was not sent";
+  }
   CommandGateway dut_;
   FleetKnowledge knowledge_;
   VictimRegistry registry_;
@@ -108,8 +115,7 @@ TEST_F(RealTimeReplyTest, ALiveControllerGetsTheTimeout) {
 // The control of AHeldForwardForAControllerTheSupervisorSaysRunsWaitsForItsReader: real time keeps 1 s.
 TEST_F(RealTimeReplyTest, AHeldForwardForAControllerTheSupervisorSaysRunsGetsTheTimeout) {
   dut_.supervisor_says("controller", {"robot_2"}, true);
-  dut_.status_from("robot_2", controller_);
-  EXPECT_TRUE(handle(mode("m"), t0_).empty());
+  held_mode();
   EXPECT_EQ(replies(dut_.expire(t0_ + 1s)).size(), 1u);
 }
 
@@ -178,8 +184,7 @@ TEST_F(ReplyWaitTest, ALateStatusOfAControllerDeclaredGoneDoesNotMakeItAliveAgai
 }
 
 TEST_F(ReplyWaitTest, AHeldForwardReleasedToALiveControllerIsWaitedFor) {
-  dut_.status_from("robot_2", controller_);
-  EXPECT_TRUE(handle(mode("m"), t0_).empty()) << "held: no matched reader yet";
+  held_mode();
   EXPECT_EQ(forwards(dut_.reader_changed(Route::kMode, controller_, true)), 1u);
   EXPECT_TRUE(replies(dut_.expire(t0_ + 10s)).empty());
   EXPECT_EQ(replies(dut_.verdict(verdict_on("m"), t0_ + 11s)).size(), 1u);
@@ -187,12 +192,10 @@ TEST_F(ReplyWaitTest, AHeldForwardReleasedToALiveControllerIsWaitedFor) {
 
 // Nobody vouches for the controller (no supervisor said it runs): the timeout.
 TEST_F(ReplyWaitTest, AHeldForwardWhoseRouteNeverCameUpGetsTheTimeout) {
-  dut_.status_from("robot_2", controller_);
-  EXPECT_TRUE(handle(mode("m"), t0_).empty());
+  held_mode();
   const auto r = replies(dut_.expire(t0_ + 1s));
   ASSERT_EQ(r.size(), 1u);
-  EXPECT_EQ(r[0].reason,
-            "robot_2's controller is not reachable yet (no matched reader) after 1 s; the command was not sent");
+  EXPECT_EQ(r[0].reason, not_reachable("1 s"));
 }
 
 // docs/operator-api.md, "After a controller starts": a controller the launcher started (or
@@ -200,8 +203,7 @@ TEST_F(ReplyWaitTest, AHeldForwardWhoseRouteNeverCameUpGetsTheTimeout) {
 // like a sent one for its verdict, not hmi.reply_timeout_s of a loaded machine's wall time.
 TEST_F(ReplyWaitTest, AHeldForwardForAControllerTheSupervisorSaysRunsWaitsForItsReader) {
   dut_.supervisor_says("controller", {"robot_1", "robot_2"}, true);
-  dut_.status_from("robot_2", controller_);
-  EXPECT_TRUE(handle(mode("m"), t0_).empty()) << "held: no matched reader yet";
+  held_mode();
   EXPECT_TRUE(replies(dut_.expire(t0_ + 1s)).empty());
   EXPECT_TRUE(replies(dut_.expire(t0_ + 60s)).empty()) << "a loaded machine: a minute for discovery";
   EXPECT_EQ(forwards(dut_.reader_changed(Route::kMode, controller_, true)), 1u) << "still held, released now";
@@ -226,26 +228,22 @@ TEST_F(ReplyWaitTest, AHeldForwardForARunningControllerWhoseReaderNeverMatchesGe
 TEST_F(ReplyWaitTest, AHeldForwardForAControllerTheSupervisorSaysIsNotRunningGetsTheTimeout) {
   dut_.supervisor_says("controller", {"robot_2"}, true);
   dut_.supervisor_says("controller", {"robot_2"}, false);
-  dut_.status_from("robot_2", controller_);
-  EXPECT_TRUE(handle(mode("m"), t0_).empty());
+  held_mode();
   const auto r = replies(dut_.expire(t0_ + 1s));
   ASSERT_EQ(r.size(), 1u);
-  EXPECT_EQ(r[0].reason,
-            "robot_2's controller is not reachable yet (no matched reader) after 1 s; the command was not sent");
+  EXPECT_EQ(r[0].reason, not_reachable("1 s"));
 }
 
 TEST_F(ReplyWaitTest, AHeldForwardWhoseControllerDiesWhileWaitingIsRejectedAtTheNextExpiry) {
   dut_.supervisor_says("controller", {"robot_1", "robot_2"}, true);
-  dut_.status_from("robot_2", controller_);
-  EXPECT_TRUE(handle(mode("m"), t0_).empty());
+  held_mode();
   EXPECT_TRUE(handle(mode("other", "robot_1"), t0_).empty());
   EXPECT_TRUE(replies(dut_.expire(t0_ + 5s)).empty());
   dut_.supervisor_says("controller", {"robot_2"}, false);  // its process hosts robot_2 only
   const auto r = replies(dut_.expire(t0_ + 5s));
   ASSERT_EQ(r.size(), 1u) << "robot_1's controller still starting: waited for";
   EXPECT_EQ(r[0].command_id, "m");
-  EXPECT_EQ(r[0].reason,
-            "robot_2's controller is not reachable yet (no matched reader) after 1 s; the command was not sent");
+  EXPECT_EQ(r[0].reason, not_reachable("1 s"));
 }
 
 // The bridge's periodic loop while the lockstep sim is held at a tick (here it could be waiting on
@@ -263,7 +261,7 @@ TEST_F(ReplyWaitTest, AControllerKilledWhileTheSimIsHeldIsAnsweredWithinTheTimeo
     const PeriodicPass pass = periodic_pass(true, held_at_s, done);
     EXPECT_EQ(pass.iterations.from, pass.iterations.to) << "the sim is held: no periodic work is due";
     done = pass.iterations.to;
-    if (pass.expire_replies) r = replies(dut_.expire(t));
+    r = replies(dut_.expire(t));  // as the bridge's loop: on every pass
     answered = t;
   }
   ASSERT_EQ(r.size(), 1u) << "not answered while the sim is held";
