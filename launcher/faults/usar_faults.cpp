@@ -82,17 +82,6 @@ using usar::testing::wait_until;
 /// machine; in lockstep a dead controller costs the sim's 2-s barrier timeout per tick).
 constexpr auto kDeadline = 60s;
 
-/// The pids of processes whose command line contains every one of `parts`.
-std::vector<pid_t> find_processes(const std::vector<std::string>& parts) {
-  std::vector<pid_t> out;
-  for (const auto& p : usar::testing::list_processes()) {
-    bool all = !p.cmdline.empty();
-    for (const auto& part : parts) all = all && p.cmdline.find(part) != std::string::npos;
-    if (all) out.push_back(p.pid);
-  }
-  return out;
-}
-
 struct Options {
   bool lockstep = false;
   int kills = 0;
@@ -470,11 +459,13 @@ class FaultRun {
   }
 
   std::vector<pid_t> pids_of(const std::string& service) const {
-    const std::string dom = "dds.domain=" + std::to_string(o_.domain);
-    if (service == "sim") return find_processes({"usar_sim", dom});
-    if (service == "hmi") return find_processes({"usar_bridge", dom});
-    if (service == "intervention") return find_processes({"usar_intervention", dom});
-    return find_processes({"usar_controller", "--robots " + service, dom});
+    // Whole arguments (a trailing space): domain 9 is not 90-99, robot_1 is not robot_10.
+    using usar::testing::find_processes;
+    const std::string dom = "dds.domain=" + std::to_string(o_.domain) + " ";
+    if (service == "sim") return find_processes({"usar_sim ", dom});
+    if (service == "hmi") return find_processes({"usar_bridge ", dom});
+    if (service == "intervention") return find_processes({"usar_intervention ", dom});
+    return find_processes({"usar_controller ", "--robots " + service + " ", dom});
   }
 
   static std::string role_of(const std::string& service) {

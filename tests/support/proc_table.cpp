@@ -34,14 +34,21 @@ std::vector<ProcEntry> list_processes() {
   return out;
 }
 
-pid_t find_process(const std::vector<std::string>& parts) {
-  pid_t found = -1;
+std::vector<pid_t> find_processes(const std::vector<std::string>& parts) {
+  std::vector<pid_t> out;
   for (const auto& e : list_processes()) {
+    if (e.cmdline.empty()) continue;  // a kernel thread, or a process that exited while read
+    const std::string line = e.cmdline + " ";
     bool all = true;
-    for (const auto& p : parts) all = all && e.cmdline.find(p) != std::string::npos;
-    if (all) found = e.pid;
+    for (const auto& p : parts) all = all && line.find(p) != std::string::npos;
+    if (all) out.push_back(e.pid);
   }
-  return found;
+  return out;
+}
+
+pid_t find_process(const std::vector<std::string>& parts) {
+  const auto found = find_processes(parts);
+  return found.empty() ? -1 : found.back();
 }
 
 std::optional<std::uint64_t> rss_kib(pid_t pid) {

@@ -19,7 +19,13 @@ struct ProcEntry {
 /// Every process readable in /proc now (one that exits while being read is left out).
 std::vector<ProcEntry> list_processes();
 
-/// The pid of a process whose command line contains every one of `parts`, or -1.
+/// The pids of every process whose command line (argv joined by spaces, with one space after the
+/// last argument) contains every one of `parts`. End a part with a space where an argument must
+/// end there: "dds.domain=9 " is domain 9, not 90-99.
+std::vector<pid_t> find_processes(const std::vector<std::string>& parts);
+
+/// The pid of a process whose command line contains every one of `parts` (as find_processes;
+/// the last one listed if several do), or -1.
 pid_t find_process(const std::vector<std::string>& parts);
 
 /// The process's resident set size (VmRSS of /proc/<pid>/status) in KiB; nothing once it has exited.
