@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/core/cone_cull.h"
+
 namespace usar {
 
 SearchedArea::SearchedArea(double w, double h, double cell)
@@ -57,14 +59,17 @@ std::size_t SearchedArea::mark_view(const Pose2D& pose, double half_fov, double 
   const Vec2 o = pose.position();
   const int r = static_cast<int>(std::ceil(range / cell_));
   const auto [cx, cy] = cell_of(o);
+  const ConeCull cone(pose, half_fov);
   std::size_t fresh = 0;
   for (int y = cy - r; y <= cy + r; ++y)
     for (int x = cx - r; x <= cx + r; ++x) {
-      if (!inside(x, y)) continue;
+      // A cell searched before stays searched: only the others need the wedge and the line of sight.
+      if (!inside(x, y) || searched(x, y)) continue;
       const Vec2 c = centre(x, y);
       const double d = (c - o).norm();
       if (d > range) continue;
-      if (d > 0.5 * cell_ && std::fabs(wrap_angle(std::atan2(c.y() - o.y(), c.x() - o.x()) - pose.theta)) > half_fov)
+      if (d > 0.5 * cell_ && (cone.surely_outside(c - o, d) ||
+                              std::fabs(wrap_angle(std::atan2(c.y() - o.y(), c.x() - o.x()) - pose.theta)) > half_fov))
         continue;
       // Line of sight: march from the camera to the cell at half-cell steps; a
       // known obstacle cell on the way (other than the target) hides it.

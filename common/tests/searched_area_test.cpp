@@ -3,6 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <set>
+#include <utility>
+
+#include "common/core/cone_cull.h"
+#include "common/core/rng.h"
+
 namespace usar {
 namespace {
 
@@ -89,6 +96,74 @@ TEST(SearchedArea, NewCellsAreTakenOnceAndTheSnapshotHoldsThemAll) {
   std::vector<std::uint32_t> rebuilt;
   copy.snapshot(rebuilt);
   EXPECT_EQ(rebuilt, all);
+}
+
+/// What a camera at `pose` sweeps, by the sweep's definition, cell by cell over the whole grid and
+/// without its shortcuts (no wedge pre-test, no skipping of cells searched before).
+std::set<std::pair<int, int>> swept_by_definition(const SearchedArea& a, const Pose2D& pose, double half_fov,
+                                                  double range) {
+  std::set<std::pair<int, int>> swept;
+  const Vec2 o = pose.position();
+  for (int y = 0; y < static_cast<int>(a.height()); ++y)
+    for (int x = 0; x < static_cast<int>(a.width()); ++x) {
+      const Vec2 c = a.centre(x, y);
+      const double d = (c - o).norm();
+      if (d > range) continue;
+      if (d > 0.5 * a.cell() && std::fabs(pose.bearing_to(c)) > half_fov) continue;
+      bool visible = true;
+      const int steps = static_cast<int>(std::ceil(d / (0.5 * a.cell())));
+      for (int k = 1; k < steps && visible; ++k) {
+        const auto [ix, iy] = a.cell_of(o + (c - o) * (static_cast<double>(k) / steps));
+        if ((ix != x || iy != y) && a.obstacle(ix, iy)) visible = false;
+      }
+      if (visible) swept.insert({x, y});
+    }
+  return swept;
+}
+
+TEST(SearchedArea, TheSweepMarksExactlyTheCellsOfItsDefinition) {
+  for (const double half_fov : {kHalfFov, 0.3, 1.5, kPi}) {
+    SearchedArea a(12, 10, 0.2);
+    Rng rng(7);
+    for (int k = 0; k < 150; ++k) a.mark_obstacle({rng.uniform(0.0, 12.0), rng.uniform(0.0, 10.0)});
+    std::set<std::pair<int, int>> searched;
+    for (int k = 0; k < 40; ++k) {
+      const Pose2D pose{rng.uniform(0.1, 11.9), rng.uniform(0.1, 9.9), rng.uniform(-8.0, 8.0)};
+      std::size_t expected_fresh = 0;
+      for (const auto& cell : swept_by_definition(a, pose, half_fov, 3.0))
+        expected_fresh += searched.insert(cell).second ? 1 : 0;
+      ASSERT_EQ(a.mark_view(pose, half_fov, 3.0), expected_fresh) << "look " << k << ", half fov " << half_fov;
+    }
+    EXPECT_EQ(a.searched_cells(), searched.size());
+    for (int y = 0; y < static_cast<int>(a.height()); ++y)
+      for (int x = 0; x < static_cast<int>(a.width()); ++x)
+        ASSERT_EQ(a.searched(x, y), searched.count({x, y}) == 1) << "cell (" << x << ", " << y << ")";
+    EXPECT_GT(searched.size(), a.width() * a.height() / 4) << "the looks reach a good part of the arena";
+  }
+}
+
+TEST(ConeCull, CullsOnlyWhatTheExactWedgeTestLeavesOut) {
+  Rng rng(11);
+  std::size_t culled = 0, outside = 0;
+  for (const double half_fov : {0.0, 0.3, kHalfFov, 1.5, 3.0, kPi}) {
+    for (int k = 0; k < 20000; ++k) {
+      const Pose2D pose{rng.uniform(-5.0, 5.0), rng.uniform(-5.0, 5.0), rng.uniform(-10.0, 10.0)};
+      // Half the points at random, half within a few 1e-7 rad of the wedge's edges.
+      const double bearing = k % 2 == 0 ? rng.uniform(-kPi, kPi)
+                                        : (k % 4 == 1 ? 1.0 : -1.0) * (half_fov + rng.uniform(-3e-6, 3e-6));
+      const double length = rng.uniform(0.01, 4.0);
+      const Vec2 p = pose.to_world({length * std::cos(bearing), length * std::sin(bearing)});
+      const Vec2 v = p - pose.position();
+      const bool exact_outside = std::fabs(pose.bearing_to(p)) > half_fov;
+      const bool cull = ConeCull(pose, half_fov).surely_outside(v, v.norm());
+      ASSERT_TRUE(!cull || exact_outside) << "culled inside the wedge: half fov " << half_fov << ", bearing " << bearing;
+      if (k % 2 == 0) {  // the points at random
+        culled += cull ? 1 : 0;
+        outside += exact_outside ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_GT(culled, outside * 99 / 100) << "of the points at random, it culls nearly all outside the wedge";
 }
 
 TEST(SearchedArea, SparseOnALargeArena) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/core/cone_cull.h"
 #include "sim_service/core/grid_rays.h"
 
 namespace usar::sim {
@@ -83,6 +84,7 @@ void CoverageTracker::observe(const Pose2D& pose) {
   const int y0 = std::max(0, static_cast<int>(std::floor((pose.y - r) / p_.cell_m)));
   const int y1 = std::min(ny_ - 1, static_cast<int>(std::floor((pose.y + r) / p_.cell_m)));
   const Vec2 eye = pose.position();
+  const ConeCull cone(pose, p_.fov_rad / 2);
   for (int iy = y0; iy <= y1; ++iy)
     for (int ix = x0; ix <= x1; ++ix) {
       auto& cell = state_[static_cast<std::size_t>(iy) * nx_ + ix];
@@ -90,7 +92,8 @@ void CoverageTracker::observe(const Pose2D& pose) {
       const Vec2 centre((ix + 0.5) * p_.cell_m, (iy + 0.5) * p_.cell_m);
       const double d = (centre - eye).norm();
       if (d > r) continue;
-      if (d > 1e-9 && std::abs(pose.bearing_to(centre)) > p_.fov_rad / 2) continue;
+      if (d > 1e-9 && (cone.surely_outside(centre - eye, d) || std::abs(pose.bearing_to(centre)) > p_.fov_rad / 2))
+        continue;
       // A free cell's centre is inside no obstacle, so it is seen iff no obstacle crosses the sight line.
       if (!rays_->line_of_sight(eye, centre)) continue;
       cell = 1;
