@@ -28,6 +28,16 @@ std::vector<ProcessSpec> plan_processes(const Profile& p, const std::string& pro
     }
     return args;
   };
+  // The launcher bounds the stall restarts per service and peer: each service but the sim (which
+  // only logs a stall) says which peer stalled in a file of its own.
+  auto report = [&](ProcessSpec s) {
+    if (p.dds.security.enabled() && restart_stalls) {
+      s.handshake_report = p.launch.run_dir + "/" + s.name + ".handshake_stall";
+      s.args.push_back("--set");
+      s.args.push_back("dds.security.handshake_report=" + s.handshake_report);
+    }
+    return s;
+  };
   std::vector<ProcessSpec> out;
   if (p.launch.sim) out.push_back({"sim", "usar_sim", as(common, "sim")});
   if (p.launch.controllers) {
@@ -40,11 +50,11 @@ std::vector<ProcessSpec> plan_processes(const Profile& p, const std::string& pro
       auto args = as(common, "controller_" + std::to_string(i / per + 1));
       args.push_back("--robots");
       args.push_back(list);
-      out.push_back({name, "usar_controller", args, {ids.begin() + i, ids.begin() + i + n}});
+      out.push_back(report({name, "usar_controller", args, {ids.begin() + i, ids.begin() + i + n}}));
     }
   }
-  if (p.launch.intervention) out.push_back({"intervention", "usar_intervention", as(common, "intervention")});
-  if (p.launch.bridge) out.push_back({"hmi", "usar_bridge", as(common, "bridge")});
+  if (p.launch.intervention) out.push_back(report({"intervention", "usar_intervention", as(common, "intervention")}));
+  if (p.launch.bridge) out.push_back(report({"hmi", "usar_bridge", as(common, "bridge")}));
   return out;
 }
 

@@ -42,7 +42,9 @@ class Supervision {
   std::function<void(const ServiceState&)> on_change_;
   std::vector<ServiceState> states_;
   std::map<std::string, double> due_;  ///< pending restarts: service -> when (now_s)
-  std::set<std::string> watch_off_;     ///< services past their handshake restarts: started without the stall watch
+  std::map<std::string, std::string> reports_;  ///< service -> its handshake report (ProcessSpec::handshake_report)
+  std::map<std::string, std::vector<std::string>> ignored_;  ///< service -> peers past its handshake bound
+  std::set<std::string> watch_off_;  ///< services past the bound of an unreported stall: started without the watch
 };
 
 }  // namespace usar::launch

@@ -50,6 +50,12 @@ struct SecurityConfig {
   /// new participant (Fast DDS 2.9.1's handshake stall, docs/security.md); the sim only logs it.
   /// Wall seconds; 0 = off.
   double handshake_timeout_s = 0.0;
+  /// GUID prefixes of peers whose stalls this service ignores (logged once each): the launcher
+  /// sets it for a peer past launch.restart.max_handshake_restarts with this service.
+  std::vector<std::string> handshake_ignore;
+  /// Where a service exiting for a stalled handshake writes that peer's GUID prefix and name
+  /// (the launcher sets it, and reads it to bound the restarts per peer); empty = nowhere.
+  std::string handshake_report;
 
   bool enabled() const { return !dir.empty(); }
 };

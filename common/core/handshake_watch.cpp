@@ -35,14 +35,29 @@ std::vector<std::string> HandshakeWatch::not_authenticated() const {
   return out;
 }
 
+void HandshakeWatch::ignore(const std::string& peer) { ignored_.insert(peer); }
+
 std::optional<HandshakeStall> HandshakeWatch::stalled(double now_s, double timeout_s) const {
   std::optional<HandshakeStall> oldest;
   for (const auto& [peer, p] : peers_) {
-    if (!p.secure || p.state != State::kPending) continue;
+    if (!p.secure || p.state != State::kPending || ignored_.count(peer)) continue;
     const double waited = now_s - p.since_s;
     if (waited >= timeout_s && (!oldest || waited > oldest->waited_s)) oldest = HandshakeStall{peer, p.name, waited};
   }
   return oldest;
+}
+
+std::vector<HandshakeStall> HandshakeWatch::take_ignored_stalls(double now_s, double timeout_s) {
+  std::vector<HandshakeStall> out;
+  for (auto& [peer, p] : peers_) {
+    if (!p.secure || p.state != State::kPending || p.said || !ignored_.count(peer)) continue;
+    const double waited = now_s - p.since_s;
+    if (waited < timeout_s) continue;
+    p.said = true;
+    out.push_back(HandshakeStall{peer, p.name, waited});
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.waited_s > b.waited_s; });
+  return out;
 }
 
 }  // namespace usar

@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -35,8 +36,15 @@ class HandshakeWatch {
   std::size_t authenticated() const;
   /// The names of the participants discovered and not (yet) authenticated, quoted and sorted.
   std::vector<std::string> not_authenticated() const;
-  /// The secure peer waiting longest for its handshake, if it has waited at least `timeout_s` (> 0).
+  /// Stalls with `peer` (a GUID prefix) are ignored from now on: the launcher restarted this
+  /// service for them as often as it allows (launch.restart.max_handshake_restarts, per peer).
+  void ignore(const std::string& peer);
+  /// The secure peer waiting longest for its handshake, if it has waited at least `timeout_s` (> 0);
+  /// ignored peers are left out.
   std::optional<HandshakeStall> stalled(double now_s, double timeout_s) const;
+  /// The ignored peers that have waited at least `timeout_s` and were not returned before: each
+  /// once per discovery, to be said in the log (oldest first).
+  std::vector<HandshakeStall> take_ignored_stalls(double now_s, double timeout_s);
 
  private:
   enum class State { kPending, kAuthenticated, kRefused };
@@ -45,8 +53,10 @@ class HandshakeWatch {
     bool secure = false;
     double since_s = 0.0;
     State state = State::kPending;
+    bool said = false;  ///< an ignored stall: returned by take_ignored_stalls
   };
   std::map<std::string, Peer> peers_;  // GUID prefix -> peer
+  std::set<std::string> ignored_;      // GUID prefixes
 };
 
 }  // namespace usar

@@ -3,7 +3,11 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
+
+#include "common/core/log.h"
 
 namespace usar::dds {
 
@@ -26,9 +30,49 @@ std::string handshake_stall_message(const std::string& self, const HandshakeStal
          "docs/security.md \"A handshake that never completes\")";
 }
 
-PeerAuthentication::PeerAuthentication(Participant& p, double stall_timeout_s, OnStall on_stall)
-    : participant_(p), stall_timeout_s_(stall_timeout_s), on_stall_(std::move(on_stall)) {
+std::pair<std::string, std::string> take_handshake_report(const std::string& path) {
+  if (path.empty()) return {};
+  std::string line;
+  {
+    std::ifstream in(path);
+    if (!in || !std::getline(in, line)) return {};
+  }
+  std::error_code ec;
+  std::filesystem::remove(path, ec);
+  const auto tab = line.find('\t');
+  if (tab == std::string::npos || tab == 0) return {};
+  return {line.substr(0, tab), line.substr(tab + 1)};
+}
+
+namespace {
+
+// Written whole or not at all (a new file renamed over the old), so the launcher never reads half a line.
+void write_report(const std::string& path, const HandshakeStall& s) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << s.peer << '\t' << s.name << '\n';
+    if (!out) {
+      log::warn("dds") << "could not write the handshake report '" << path << "'";
+      return;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) log::warn("dds") << "could not write the handshake report '" << path << "': " << ec.message();
+}
+
+}  // namespace
+
+PeerAuthentication::PeerAuthentication(Participant& p) : PeerAuthentication(p, SecurityConfig{}, {}) {}
+
+PeerAuthentication::PeerAuthentication(Participant& p, const SecurityConfig& security, OnStall on_stall)
+    : participant_(p),
+      stall_timeout_s_(security.handshake_timeout_s),
+      report_(security.handshake_report),
+      on_stall_(std::move(on_stall)) {
   if (!participant_.secure()) return;  // without DDS Security there is no handshake to watch
+  for (const auto& peer : security.handshake_ignore) watch_.ignore(peer);
   participant_.native()->set_listener(this, eprosima::fastdds::dds::StatusMask::none());
   if (stall_timeout_s_ > 0.0 && on_stall_) thread_ = std::thread([this] { watch_loop(); });
 }
@@ -83,8 +127,14 @@ void PeerAuthentication::watch_loop() {
   while (!stopping_) {
     wake_.wait_for(l, std::chrono::milliseconds(500));
     if (stopping_) return;
-    if (const auto s = watch_.stalled(now_s(), stall_timeout_s_)) {
+    const double now = now_s();
+    for (const auto& s : watch_.take_ignored_stalls(now, stall_timeout_s_))
+      log::warn("dds") << handshake_stall_message(participant_.native()->get_qos().name().to_string(), s)
+                       << "; ignored: the launcher restarted this service for that peer as often as "
+                          "launch.restart.max_handshake_restarts allows";
+    if (const auto s = watch_.stalled(now, stall_timeout_s_)) {
       const std::string why = handshake_stall_message(participant_.native()->get_qos().name().to_string(), *s);
+      if (!report_.empty()) write_report(report_, *s);
       l.unlock();
       on_stall_(why);
       return;  // once: the service restarts (or logs) and this watch has done its part

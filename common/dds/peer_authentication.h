@@ -9,8 +9,10 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
+#include "common/core/dds_config.h"
 #include "common/core/handshake_watch.h"
 #include "common/dds/participant.h"
 
@@ -25,10 +27,17 @@ namespace usar::dds {
 /// the first peer can be discovered (right after the participant). Replaces any other
 /// participant listener; at most one per participant. A participant without DDS Security gets
 /// no listener (and reports nothing).
+///
+/// From `security` (set by the launcher per process): `handshake_timeout_s` is the stall timeout;
+/// the stalls of the peers in `handshake_ignore` (GUID prefixes: past the launcher's bound for
+/// them) are only logged, once each; before `on_stall` the stalled peer's GUID prefix and name are
+/// written to `handshake_report` (if set), for the launcher's bound per peer.
 class PeerAuthentication : public eprosima::fastdds::dds::DomainParticipantListener {
  public:
   using OnStall = std::function<void(const std::string& why)>;
-  explicit PeerAuthentication(Participant& p, double stall_timeout_s = 0.0, OnStall on_stall = {});
+  /// Only counts authentications (no stall watch).
+  explicit PeerAuthentication(Participant& p);
+  PeerAuthentication(Participant& p, const SecurityConfig& security, OnStall on_stall);
   ~PeerAuthentication() override;
   PeerAuthentication(const PeerAuthentication&) = delete;
   PeerAuthentication& operator=(const PeerAuthentication&) = delete;
@@ -48,6 +57,7 @@ class PeerAuthentication : public eprosima::fastdds::dds::DomainParticipantListe
 
   Participant& participant_;
   const double stall_timeout_s_;
+  const std::string report_;
   const OnStall on_stall_;
   const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   mutable std::mutex mutex_;
@@ -59,5 +69,10 @@ class PeerAuthentication : public eprosima::fastdds::dds::DomainParticipantListe
 
 /// The line a service logs before it asks to be restarted for a stalled handshake.
 std::string handshake_stall_message(const std::string& self, const HandshakeStall& s);
+
+/// The stalled peer a service wrote to its dds.security.handshake_report ("<GUID prefix>\t<name>"
+/// on one line) before exiting to be restarted: {prefix, name}; {"", ""} if the file is missing or
+/// not of that form. Removes the file.
+std::pair<std::string, std::string> take_handshake_report(const std::string& path);
 
 }  // namespace usar::dds

@@ -68,5 +68,25 @@ TEST(HandshakeWatch, TheOldestOfSeveralStalledPeersIsNamed) {
   EXPECT_DOUBLE_EQ(s->waited_s, 28.0);
 }
 
+// Past the launcher's bound for one peer (launch.restart.max_handshake_restarts, per peer) that
+// peer's stalls are ignored, said once; a stall with any other peer still counts.
+TEST(HandshakeWatch, AnIgnoredPeerNeverStallsAndIsSaidOnceWhileAnotherStillStalls) {
+  HandshakeWatch dut_;
+  dut_.ignore("outsider");
+  dut_.discovered("outsider", "hostile_operator_alice", true, 0.0);
+  EXPECT_FALSE(dut_.stalled(100.0, 15.0));
+  EXPECT_TRUE(dut_.take_ignored_stalls(14.0, 15.0).empty());
+  const auto said = dut_.take_ignored_stalls(15.0, 15.0);
+  ASSERT_EQ(said.size(), 1u);
+  EXPECT_EQ(said[0].peer, "outsider");
+  EXPECT_EQ(said[0].name, "hostile_operator_alice");
+  EXPECT_TRUE(dut_.take_ignored_stalls(100.0, 15.0).empty());  // once
+  dut_.discovered("sim", "usar_sim", true, 50.0);
+  const auto s = dut_.stalled(65.0, 15.0);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->peer, "sim");
+  EXPECT_TRUE(dut_.take_ignored_stalls(100.0, 15.0).empty());  // the sim is not ignored
+}
+
 }  // namespace
 }  // namespace usar

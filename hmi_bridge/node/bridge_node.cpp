@@ -29,7 +29,7 @@ struct BridgeNode::Impl {
   dds::Participant participant;
   // Fast DDS 2.9.1 can leave a handshake unfinished for good: past dds.security.handshake_timeout_s
   // this service exits to be restarted with a new participant (docs/security.md).
-  dds::PeerAuthentication peers{participant, profile.dds.security.handshake_timeout_s,
+  dds::PeerAuthentication peers{participant, profile.dds.security,
                                 [](const std::string& why) { node::request_restart("hmi", why); }};
   // The topics the bridge passes on to WebSocket clients are read with RawCdr type support, so
   // the bytes go out as DDS delivered them (never re-encoded). MapUpdate_ is also written here

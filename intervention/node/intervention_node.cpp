@@ -64,7 +64,7 @@ struct InterventionNode::Impl {
   dds::Participant participant;
   // Fast DDS 2.9.1 can leave a handshake unfinished for good: past dds.security.handshake_timeout_s
   // this service exits to be restarted with a new participant (docs/security.md).
-  dds::PeerAuthentication peers{participant, profile.dds.security.handshake_timeout_s,
+  dds::PeerAuthentication peers{participant, profile.dds.security,
                                 [](const std::string& why) { node::request_restart("intervention", why); }};
   dds::Writer<msg::Alert_PubSubType> alert_writer{participant, dds::topic::kAlerts};
   dds::Writer<msg::AttentionState_PubSubType> attention_writer{participant, dds::topic::kAttention};

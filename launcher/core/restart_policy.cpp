@@ -79,8 +79,8 @@ double RestartPolicy::backoff_s(int n) const {
   return std::min(b, config_.max_backoff_s);
 }
 
-Decision RestartPolicy::on_death(const std::string& service, ServiceRole role, const ExitCause& cause,
-                                 double now_s) {
+Decision RestartPolicy::on_death(const std::string& service, ServiceRole role, const ExitCause& cause, double now_s,
+                                 const StalledPeer& stalled) {
   Decision d;
   const std::string how = service + " ended (" + cause.text() + ")";
   if (role == ServiceRole::kSim) {
@@ -94,20 +94,40 @@ Decision RestartPolicy::on_death(const std::string& service, ServiceRole role, c
     return d;
   }
   History& h = history_[service];
-  // A stalled DDS Security handshake is not a crash: it has its own budget for the whole run, and
-  // past it the service runs on without the stall watch rather than staying down, because a peer
-  // that never answers its handshake may be an outsider, which must not take a service down.
+  // A stalled DDS Security handshake is not a crash: it has its own budget for the whole run, per
+  // peer, and past it the service runs on ignoring that peer's stalls rather than staying down,
+  // because a peer that never answers its handshake may be an outsider, which must not take a
+  // service down. Per peer, so that an outsider that spends its budget does not turn the watch off
+  // for a later stall with a legitimate peer (docs/security.md, "A peer that never answers its
+  // handshake"). The key is the GUID prefix the stalled handshake names: the subject a peer
+  // announces before it is authenticated can be any (an outsider can announce one of ours).
   if (cause.exited && cause.code == kHandshakeRestartCode) {
-    ++h.handshake;
+    const int n = ++h.handshake[stalled.key];
     ++h.total;
     d.verdict = Verdict::kRestart;
     d.restart = h.total;
     d.delay_s = config_.initial_backoff_s;
-    d.handshake_watch_off = h.handshake > config_.max_handshake_restarts;
+    const bool past = n > config_.max_handshake_restarts;
+    const std::string peer =
+        stalled.key.empty() ? std::string("a peer it did not name")
+                            : "'" + stalled.name + "' (" + stalled.key + ")";
     d.reason = how + ", a stalled DDS Security handshake: restarting it in " + number(d.delay_s) + " s (" +
-               ordinal(h.handshake) + " handshake restart; launch.restart.max_handshake_restarts: " +
-               std::to_string(config_.max_handshake_restarts) + ")";
-    if (d.handshake_watch_off) d.reason += " with the stall watch off from now on (a stalled peer no longer restarts it)";
+               ordinal(n) + " handshake restart with " + peer + "; launch.restart.max_handshake_restarts: " +
+               std::to_string(config_.max_handshake_restarts) + " per peer)";
+    if (past && n == config_.max_handshake_restarts + 1) {
+      // Said once: later restarts of this service carry the ignore list without a new line here.
+      if (stalled.key.empty()) {
+        d.reason += " with the stall watch off from now on (the peer was not reported: nothing to key the bound by)";
+      } else {
+        d.reason += " with that peer's stalls ignored from now on (a stall with any other peer still restarts it)";
+      }
+    }
+    if (past) {
+      if (stalled.key.empty())
+        d.handshake_watch_off = true;
+      else
+        d.ignore_peer = stalled.key;
+    }
     return d;
   }
   while (!h.restarts_at.empty() && now_s - h.restarts_at.front() >= config_.window_s) h.restarts_at.pop_front();

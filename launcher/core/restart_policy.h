@@ -40,9 +40,20 @@ struct Decision {
   int restart = 0;        ///< kRestart: this is its n-th restart in this run (1 = first)
   int in_window = 0;      ///< restarts within the window, this one included (kRestart) or the budget spent
   std::string reason;     ///< one line for the operator: why this verdict
-  /// kRestart after a stalled handshake past launch.restart.max_handshake_restarts: start it with
-  /// the stall watch off (dds.security.handshake_timeout_s=0) from now on.
+  /// kRestart after a stalled handshake with one peer past launch.restart.max_handshake_restarts:
+  /// start it with that peer's stalls ignored from now on (dds.security.handshake_ignore); a stall
+  /// with any other peer still restarts it. Empty otherwise.
+  std::string ignore_peer;
+  /// The same for a stall whose peer the service did not report (no report file): nothing to key
+  /// the bound by, so past it the service is started with the stall watch off
+  /// (dds.security.handshake_timeout_s=0).
   bool handshake_watch_off = false;
+};
+
+/// The peer of a stalled handshake, as the service reported it before exiting to be restarted.
+struct StalledPeer {
+  std::string key;   ///< its GUID prefix (what the stalled handshake identifies); empty: not reported
+  std::string name;  ///< its participant name (as it announced it; for the log only)
 };
 
 /// The state of one supervised process, as the status monitor and the console show it.
@@ -71,8 +82,10 @@ class RestartPolicy {
   explicit RestartPolicy(RestartConfig config);
 
   /// `service` (of `role`) ended on its own at `now_s` (not a clean end of the sim's run, which the
-  /// caller handles). Records a restart when the verdict is kRestart.
-  Decision on_death(const std::string& service, ServiceRole role, const ExitCause& cause, double now_s);
+  /// caller handles). Records a restart when the verdict is kRestart. `stalled` names the peer of a
+  /// stalled handshake (exit code kHandshakeRestartCode): the bound is per service and peer.
+  Decision on_death(const std::string& service, ServiceRole role, const ExitCause& cause, double now_s,
+                    const StalledPeer& stalled = {});
 
   /// The wait before the n-th restart within a window (n >= 1), in seconds.
   double backoff_s(int n) const;
@@ -84,7 +97,7 @@ class RestartPolicy {
   struct History {
     std::deque<double> restarts_at;  ///< within the window
     int total = 0;
-    int handshake = 0;  ///< restarts for a stalled handshake (not in restarts_at)
+    std::map<std::string, int> handshake;  ///< restarts for a stalled handshake (not in restarts_at), per peer key
   };
   std::map<std::string, History> history_;
 };

@@ -22,23 +22,66 @@ RestartConfig config(int max_restarts, double window_s) {
 
 // A peer that announces an identity and never answers its handshake (an outsider can) makes a
 // secure service exit with code 75 every handshake_timeout_s: that must never spend the crash
-// budget nor end the run; past max_handshake_restarts the service runs on without the watch.
-TEST(RestartPolicy, StalledHandshakesNeverEndTheRunAndPastTheirBudgetTurnTheWatchOff) {
+// budget nor end the run; past max_handshake_restarts with that peer the service runs on with
+// that peer's stalls ignored.
+TEST(RestartPolicy, StalledHandshakesNeverEndTheRunAndPastTheirBudgetThePeerIsIgnored) {
   RestartConfig c = config(2, 300);
   c.max_handshake_restarts = 3;
   RestartPolicy dut_(c);
+  const StalledPeer outsider{"db.1a.00.01", "hostile_operator_alice"};
   double t = 0;
   for (int n = 1; n <= 10; ++n) {
-    const Decision d = dut_.on_death("hmi", ServiceRole::kBridge, exit_code(kHandshakeRestartCode), t += 1);
+    const Decision d = dut_.on_death("hmi", ServiceRole::kBridge, exit_code(kHandshakeRestartCode), t += 1, outsider);
     ASSERT_EQ(d.verdict, Verdict::kRestart) << n << ": " << d.reason;
-    EXPECT_EQ(d.handshake_watch_off, n > 3) << n;
+    EXPECT_EQ(d.ignore_peer, n > 3 ? outsider.key : "") << n;
+    EXPECT_FALSE(d.handshake_watch_off) << n;
     EXPECT_DOUBLE_EQ(d.delay_s, 0.5) << n;
     EXPECT_NE(d.reason.find("stalled DDS Security handshake"), std::string::npos) << d.reason;
+    EXPECT_NE(d.reason.find("'hostile_operator_alice' (db.1a.00.01)"), std::string::npos) << d.reason;
+    // Said once, when the bound is passed.
+    EXPECT_EQ(d.reason.find("that peer's stalls ignored from now on") != std::string::npos, n == 4) << d.reason;
   }
   // The crash budget is untouched: two crashes are still restarted, the third ends the run.
   EXPECT_EQ(dut_.on_death("hmi", ServiceRole::kBridge, killed(9), t += 1).verdict, Verdict::kRestart);
   EXPECT_EQ(dut_.on_death("hmi", ServiceRole::kBridge, killed(9), t += 1).verdict, Verdict::kRestart);
   EXPECT_EQ(dut_.on_death("hmi", ServiceRole::kBridge, killed(9), t += 1).verdict, Verdict::kStopAll);
+}
+
+// The bound is per peer (issue 18, stop 26's open defect): an outsider that used up its budget
+// with robot_1 does not spend the budget of robot_1's stalls with the sim, nor another service's.
+TEST(RestartPolicy, TheHandshakeBoundIsPerPeerAndPerService) {
+  RestartConfig c = config(2, 300);
+  c.max_handshake_restarts = 3;
+  RestartPolicy dut_(c);
+  const StalledPeer outsider{"db.1a.00.01", "hostile_operator_alice"}, sim{"8c.4e.00.02", "usar_sim"};
+  double t = 0;
+  for (int n = 1; n <= 4; ++n)
+    dut_.on_death("robot_1", ServiceRole::kController, exit_code(kHandshakeRestartCode), t += 1, outsider);
+  for (int n = 1; n <= 4; ++n) {
+    const Decision d =
+        dut_.on_death("robot_1", ServiceRole::kController, exit_code(kHandshakeRestartCode), t += 1, sim);
+    ASSERT_EQ(d.verdict, Verdict::kRestart) << d.reason;
+    EXPECT_EQ(d.ignore_peer, n > 3 ? sim.key : "") << n << ": " << d.reason;
+    EXPECT_EQ(d.restart, 4 + n);
+  }
+  const Decision other = dut_.on_death("hmi", ServiceRole::kBridge, exit_code(kHandshakeRestartCode), t += 1, outsider);
+  EXPECT_TRUE(other.ignore_peer.empty()) << other.reason;
+  EXPECT_NE(other.reason.find("1st handshake restart"), std::string::npos) << other.reason;
+}
+
+// A stall the service did not report (no report file: nothing to key by) is bounded all the same:
+// past the bound that service runs without the watch.
+TEST(RestartPolicy, AnUnreportedStallPastTheBoundTurnsTheWatchOff) {
+  RestartConfig c = config(2, 300);
+  c.max_handshake_restarts = 3;
+  RestartPolicy dut_(c);
+  double t = 0;
+  for (int n = 1; n <= 5; ++n) {
+    const Decision d = dut_.on_death("hmi", ServiceRole::kBridge, exit_code(kHandshakeRestartCode), t += 1);
+    EXPECT_EQ(d.handshake_watch_off, n > 3) << n;
+    EXPECT_TRUE(d.ignore_peer.empty());
+    EXPECT_NE(d.reason.find("a peer it did not name"), std::string::npos) << d.reason;
+  }
 }
 
 // Control: any other exit code is a crash, counted in the budget: the bridge's third ends the run.
@@ -47,7 +90,9 @@ TEST(RestartPolicy, AnotherExitCodeIsACrashThatSpendsTheBudget) {
   double t = 0;
   EXPECT_EQ(dut_.on_death("hmi", ServiceRole::kBridge, exit_code(kHandshakeRestartCode + 1), t += 1).verdict,
             Verdict::kRestart);
-  EXPECT_FALSE(dut_.on_death("hmi", ServiceRole::kBridge, exit_code(1), t += 1).handshake_watch_off);
+  const Decision crash = dut_.on_death("hmi", ServiceRole::kBridge, exit_code(1), t += 1);
+  EXPECT_FALSE(crash.handshake_watch_off);
+  EXPECT_TRUE(crash.ignore_peer.empty());
   EXPECT_EQ(dut_.on_death("hmi", ServiceRole::kBridge, exit_code(kHandshakeRestartCode + 1), t += 1).verdict,
             Verdict::kStopAll);
 }

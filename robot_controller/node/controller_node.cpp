@@ -49,7 +49,7 @@ struct ControllerNode::Impl {
   dds::Participant participant;
   // Fast DDS 2.9.1 can leave a handshake unfinished for good: past dds.security.handshake_timeout_s
   // this service exits to be restarted with a new participant (docs/security.md).
-  dds::PeerAuthentication peers{participant, profile.dds.security.handshake_timeout_s,
+  dds::PeerAuthentication peers{participant, profile.dds.security,
                                 [](const std::string& why) { node::request_restart("controller", why); }};
   ControllerOutputs outputs;
   std::unique_ptr<dds::Reader<msg::SensorFrame_PubSubType>> sensor_reader;

@@ -41,7 +41,7 @@ struct SimNode::Impl {
   dds::Participant participant;
   // A stalled handshake (docs/security.md) is only logged here: a new sim would end the mission;
   // the peer's own watch restarts the peer.
-  dds::PeerAuthentication peers{participant, profile.dds.security.handshake_timeout_s,
+  dds::PeerAuthentication peers{participant, profile.dds.security,
                                 [](const std::string& why) { log::warn("sim") << why << "; the peer restarts"; }};
   dds::Writer<msg::SimClock_PubSubType> clock_writer{participant, dds::topic::kClock};
   dds::Writer<msg::WorldInfo_PubSubType> world_writer{participant, dds::topic::kWorldInfo};

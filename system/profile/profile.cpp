@@ -131,6 +131,8 @@ void read_dds(MapReader& m, DdsConfig& d, const std::string& dir) {
     }
     sec->get("identity", d.security.identity);
     sec->get("handshake_timeout_s", d.security.handshake_timeout_s, Range{0.0, 3600.0, "s"});
+    sec->get("handshake_ignore", d.security.handshake_ignore);
+    sec->get("handshake_report", d.security.handshake_report);
     if (!d.security.identity.empty() &&
         d.security.identity.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.-") !=
             std::string::npos)

@@ -2,16 +2,18 @@
 // handshake"): security_hostile_peer announces an identity from another CA for the whole run.
 // Every service whose GUID prefix is lower than the outsider's initiates the handshake, and the
 // outsider drops the request (it cannot validate our certificate): that handshake never ends, the
-// service's stall watch restarts it. With the bound (launch.restart.max_handshake_restarts: 3)
-// each such service restarts at most 3 times with the watch on and once more with it off, and
-// the system keeps working; the control, without the bound, shows the outsider restarting the
-// bridge again and again.
+// service's stall watch restarts it. With the bound (launch.restart.max_handshake_restarts: 3, per
+// peer) each such service restarts at most 3 times for the outsider and once more with the
+// outsider's stalls ignored from then on (a stall with any other peer still restarts it), and the
+// system keeps working; the control, without the bound, shows the outsider restarting the bridge
+// again and again.
 #include <gtest/gtest.h>
 #include <usar_idl/simPubSubTypes.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 
 #include "system/profile/profile.h"
 #include "tests/support/observer.h"
@@ -32,6 +34,14 @@ using testing::wait_until;
 using namespace std::chrono_literals;
 
 bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
+
+// Whether one line of `s` contains both `a` and `b`.
+bool line_with(const std::string& s, const std::string& a, const std::string& b) {
+  std::istringstream in(s);
+  for (std::string line; std::getline(in, line);)
+    if (contains(line, a) && contains(line, b)) return true;
+  return false;
+}
 
 void run(const std::string& cmd) { ASSERT_EQ(std::system((cmd + " >/dev/null 2>&1").c_str()), 0) << cmd; }
 
@@ -61,6 +71,11 @@ class HostilePeer : public ::testing::Test {
                                  "dds.security.identity=operator_alice"});
     ASSERT_TRUE(wait_until([&] { return contains(hostile_->output(), "outsider hostile_operator_alice"); },
                            kEventDeadline)) << hostile_->output();
+    // "outsider hostile_operator_alice <GUID prefix>": the key of the launcher's bound for it.
+    std::istringstream line(hostile_->output().substr(hostile_->output().find("outsider hostile_operator_alice")));
+    std::string word, name;
+    line >> word >> name >> prefix_;
+    ASSERT_FALSE(prefix_.empty()) << hostile_->output();
   }
 
   std::unique_ptr<Process> launch(const std::string& name, const std::vector<std::string>& sets) {
@@ -74,6 +89,7 @@ class HostilePeer : public ::testing::Test {
   fs::path ours_ = dir_.path() / "ours";
   fs::path rogue_ = dir_.path() / "rogue";
   std::unique_ptr<Process> hostile_;
+  std::string prefix_;  // the outsider's GUID prefix
 };
 
 // The test's own view of the system: a tests participant with ground truth and a scripted
@@ -97,16 +113,24 @@ TEST_F(HostilePeer, NeverAnsweringCostsEachServiceBoundedRestartsAndTheSystemKee
   auto view = std::make_unique<TestsView>(t, "secout_tests");
   const auto sys = launch("secout_bounded", {kStallTimeout});
   // The bridge and robot_1 stall with the outsider again after every restart, until the bound.
-  const std::string off = " with the stall watch off from now on";
+  const std::string past = " with 'hostile_operator_alice' (" + prefix_ +
+                           "); launch.restart.max_handshake_restarts: 3 per peer) with that peer's stalls ignored "
+                           "from now on (a stall with any other peer still restarts it)";
   for (const std::string s : {"hmi", "robot_1"})
-    ASSERT_TRUE(wait_until([&] { return contains(sys->output(), handshake_restart(s, "4th") + "; launch.restart.max_handshake_restarts: 3)" + off); },
-                           4 * kEventDeadline)) << s << " never got its watch turned off\n" << sys->output() << hostile_->output();
+    ASSERT_TRUE(wait_until([&] { return contains(sys->output(), handshake_restart(s, "4th") + past); },
+                           4 * kEventDeadline)) << s << " never got past its bound for the outsider\n" << sys->output() << hostile_->output();
   ASSERT_TRUE(wait_until([&] {
     return contains(sys->output(), "hmi: bridge running (restarted 4 times") &&
            contains(sys->output(), "robot_1: controller running (restarted 4 times");
   }, kEventDeadline)) << sys->output();
-  // What each service logged names the outsider.
+  // What each service logged names the outsider; past the bound, the restarted service says once
+  // that it ignores the outsider's stall.
   EXPECT_TRUE(contains(sys->output(), "the handshake of 'usar_hmi_bridge' with 'hostile_operator_alice'")) << sys->output();
+  for (const std::string self : {"usar_hmi_bridge", "usar_controller_robot_1"})
+    EXPECT_TRUE(wait_until([&] {
+      return line_with(sys->output(), "the handshake of '" + self + "' with 'hostile_operator_alice' (" + prefix_ + ")",
+                       "; ignored: the launcher restarted this service for that peer");
+    }, kEventDeadline)) << self << "\n" << sys->output();
 
   if (!wait_until([&] { return view->truth.has("robot_1"); }, kEventDeadline)) {
     const std::string first = view->peers.str();
@@ -130,10 +154,10 @@ TEST_F(HostilePeer, NeverAnsweringCostsEachServiceBoundedRestartsAndTheSystemKee
       << "robot_1 did not approach its waypoint: " << d0 << " m -> " << dist(truth.get("robot_1")) << " m\n"
       << sys->output();
 
-  // Bounded as documented: no service restarted a 5th time for a stalled handshake, the bridge
-  // is not down, the run was not stopped.
+  // Bounded as documented: no service restarted a 5th time for the outsider (a stall with a
+  // legitimate peer still restarts it, counted apart), the bridge is not down, the run was not stopped.
   const std::string out = sys->output();
-  EXPECT_FALSE(contains(out, "(5th handshake restart")) << out;
+  EXPECT_FALSE(contains(out, "(5th handshake restart with 'hostile_operator_alice'")) << out;
   EXPECT_FALSE(contains(out, "bridge down")) << out;
   EXPECT_FALSE(contains(out, "stopping the other services")) << out;
   EXPECT_TRUE(sys->alive()) << out;
@@ -147,7 +171,7 @@ TEST_F(HostilePeer, WithoutTheBoundTheOutsiderKeepsRestartingTheBridge) {
   const auto sys = launch("secout_unbounded", {kStallTimeout, "launch.restart.max_handshake_restarts=1000"});
   EXPECT_TRUE(wait_until([&] { return contains(sys->output(), handshake_restart("hmi", "5th")); }, 5 * kEventDeadline))
       << sys->output() << hostile_->output();
-  EXPECT_FALSE(contains(sys->output(), "with the stall watch off")) << sys->output();
+  EXPECT_FALSE(contains(sys->output(), "stalls ignored from now on")) << sys->output();
   sys->stop(10s);
 }
 
