@@ -109,6 +109,25 @@ std::string setting_of(const launch::ProcessSpec& s, const std::string& key) {
   return "";
 }
 
+// The launcher's bound per stalled peer: every service it restarts for a stall but the sim
+// (which only logs one) reports the peer in a file of its own; a list of peers to ignore loads.
+TEST(SecurityConfig, EveryRestartedSecureServiceButTheSimReportsItsStalledPeer) {
+  unsetenv("USAR_DOMAIN");
+  for (const auto& s : launch::plan_processes(load_profile("secure"), "secure.yaml", {})) {
+    const std::string expected = s.name == "sim" ? "" : "run/" + s.name + ".handshake_stall";
+    EXPECT_EQ(setting_of(s, "dds.security.handshake_report"), expected) << s.name;
+    EXPECT_EQ(s.handshake_report, expected) << s.name;
+  }
+  // Controls: none without stall restarts, none without security.
+  for (const auto& s : launch::plan_processes(load_profile("secure", {"launch.restart.handshake_timeout_s=0"}),
+                                              "secure.yaml", {}))
+    EXPECT_EQ(setting_of(s, "dds.security.handshake_report"), "") << s.name;
+  for (const auto& s : launch::plan_processes(load_profile("default"), "default.yaml", {}))
+    EXPECT_EQ(setting_of(s, "dds.security.handshake_report"), "") << s.name;
+  const auto ignore = load_profile("secure", {"dds.security.handshake_ignore=[db.1a.a9, 9d.92.95]"}).dds.security.handshake_ignore;
+  EXPECT_EQ(ignore, (std::vector<std::string>{"db.1a.a9", "9d.92.95"}));
+}
+
 TEST(SecurityConfig, TheLauncherTellsEverySecureServiceToRestartOnAStalledHandshake) {
   unsetenv("USAR_DOMAIN");
   for (const auto& s : launch::plan_processes(load_profile("secure"), "secure.yaml", {}))
