@@ -47,10 +47,11 @@ target_link_libraries(security_hostile_peer PRIVATE usar_node usar_profile usar_
 set_target_properties(security_hostile_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 usar_warnings(security_hostile_peer)
 # usar_launch secure with that outsider on the domain: bounded handshake restarts and a working
-# system (44-88 s), and the control without the bound (about 30 s). open-defect (stop 26): under
-# load it fails about 1 run in 2 for the product's reasons in docs/security.md ("A peer that never
-# answers its handshake", "Open"): a service past its bound stalls with a legitimate peer and,
-# its watch off, stays unpaired; the intervention service hangs at its stop.
+# system (44-88 s), and the control without the bound (about 30 s). open-defect (stop 26, still in
+# stop 27): docs/security.md ("A peer that never answers its handshake", "Open"). The bound is per
+# stalled peer since stop 27 (a legitimate peer's stall past the outsider's bound still restarts);
+# still open: the intervention service that hung at its stop (cause not found) and restart cycles
+# of ~37 s under load that outlast the test's waits.
 usar_gtest(security_outsider_test SOURCES secure_outsider_test.cpp
   LINK usar_scripted_operator usar_profile usar_dds DDS TIMEOUT 400 LABELS security open-defect)
 add_dependencies(security_outsider_test security_hostile_peer ${USAR_SERVICE_TARGETS})
