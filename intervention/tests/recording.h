@@ -25,33 +25,73 @@ inline std::string data_file(const std::string& name) {
   return usar::testing::source_dir() + "/intervention/tests/data/" + name;
 }
 
-/// One robot's cycles from a usar_record_perception CSV, each with the
-/// command that answered it (if one was recorded), in tick order.
-inline std::vector<MemoryCycle> load_cycles(const std::string& path, const std::string& robot) {
+/// One row of a usar_record_perception CSV: a sensor frame ("F") or the command that answered
+/// the frame of its tick ("C").
+struct RecordedRow {
+  bool frame = false;
+  std::string robot;
+  Tick tick = 0;
+  SimTime stamp{};                        ///< frames
+  Pose2D pose{};                          ///< frames
+  double linear = 0.0, angular = 0.0;     ///< frames: odometry
+  std::vector<std::uint32_t> fiducials;   ///< frames
+  Velocity command{};                     ///< commands
+};
+
+/// Every row of a recording, in file order (comments and empty lines skipped). A row that is
+/// neither a whole frame (10 columns) nor a whole command (5) is an error in the test data.
+inline std::vector<RecordedRow> read_recording(const std::string& path) {
   std::ifstream f(path);
   if (!f) throw std::runtime_error("cannot read recording " + path);
-  std::map<Tick, MemoryCycle> frames;
-  std::map<Tick, Velocity> commands;
+  std::vector<RecordedRow> rows;
+  int n = 0;
   for (std::string line; std::getline(f, line);) {
+    ++n;
     if (line.empty() || line[0] == '#') continue;
     std::vector<std::string> col;
     std::stringstream ss(line);
     for (std::string c; std::getline(ss, c, ',');) col.push_back(c);
     if (line.back() == ',') col.push_back("");
-    if (col.size() < 2 || col[1] != robot) continue;
+    RecordedRow r;
     if (col[0] == "F" && col.size() >= 10) {
-      MemoryCycle c;
-      c.tick = std::stoull(col[2]);
-      c.stamp = SimTime{std::stoll(col[3])};
-      c.pose = Pose2D{std::stod(col[4]), std::stod(col[5]), std::stod(col[6])};
-      c.measured_linear = std::stod(col[7]);
-      c.measured_angular = std::stod(col[8]);
+      r.frame = true;
+      r.stamp = SimTime{std::stoll(col[3])};
+      r.pose = Pose2D{std::stod(col[4]), std::stod(col[5]), std::stod(col[6])};
+      r.linear = std::stod(col[7]);
+      r.angular = std::stod(col[8]);
       std::stringstream fs(col[9]);
       for (std::string id; std::getline(fs, id, ';');)
-        if (!id.empty()) c.fiducials.push_back(static_cast<std::uint32_t>(std::stoul(id)));
-      frames[c.tick] = c;
+        if (!id.empty()) r.fiducials.push_back(static_cast<std::uint32_t>(std::stoul(id)));
     } else if (col[0] == "C" && col.size() >= 5) {
-      commands[std::stoull(col[2])] = Velocity{std::stod(col[3]), std::stod(col[4])};
+      r.command = Velocity{std::stod(col[3]), std::stod(col[4])};
+    } else {
+      throw std::runtime_error(path + ":" + std::to_string(n) + ": neither a frame (F, 10 columns) nor a command (C, 5)");
+    }
+    r.robot = col[1];
+    r.tick = std::stoull(col[2]);
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+/// One robot's cycles from a usar_record_perception CSV, each with the
+/// command that answered it (if one was recorded), in tick order.
+inline std::vector<MemoryCycle> load_cycles(const std::string& path, const std::string& robot) {
+  std::map<Tick, MemoryCycle> frames;
+  std::map<Tick, Velocity> commands;
+  for (const RecordedRow& r : read_recording(path)) {
+    if (r.robot != robot) continue;
+    if (r.frame) {
+      MemoryCycle c;
+      c.tick = r.tick;
+      c.stamp = r.stamp;
+      c.pose = r.pose;
+      c.measured_linear = r.linear;
+      c.measured_angular = r.angular;
+      c.fiducials = r.fiducials;
+      frames[c.tick] = c;
+    } else {
+      commands[r.tick] = r.command;
     }
   }
   std::vector<MemoryCycle> out;

@@ -62,31 +62,22 @@ InterventionConfig config(const std::vector<RecogniserConfig>& extra = {}, const
 
 /// Replays a usar_record_perception CSV into the service, rows in arrival order.
 void replay_csv(InterventionService& s, Sink& sink, const std::string& path, Tick until = ~Tick{0}, Tick from = 0) {
-  std::ifstream f(path);
-  ASSERT_TRUE(f) << path;
   ServiceOutput out;
-  for (std::string line; std::getline(f, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> col;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) col.push_back(c);
-    if (line.back() == ',') col.push_back("");
-    if (std::stoull(col[2]) > until) break;
-    if (std::stoull(col[2]) < from) continue;
-    if (col[0] == "F") {
+  for (const test::RecordedRow& r : test::read_recording(path)) {
+    if (r.tick > until) break;
+    if (r.tick < from) continue;
+    if (r.frame) {
       FrameInput in;
-      in.robot_id = col[1];
-      in.tick = std::stoull(col[2]);
-      in.stamp = SimTime{std::stoll(col[3])};
-      in.pose = Pose2D{std::stod(col[4]), std::stod(col[5]), std::stod(col[6])};
-      in.linear = std::stod(col[7]);
-      in.angular = std::stod(col[8]);
-      std::stringstream fs(col[9]);
-      for (std::string id; std::getline(fs, id, ';');)
-        if (!id.empty()) in.fiducials.push_back(static_cast<std::uint32_t>(std::stoul(id)));
+      in.robot_id = r.robot;
+      in.tick = r.tick;
+      in.stamp = r.stamp;
+      in.pose = r.pose;
+      in.linear = r.linear;
+      in.angular = r.angular;
+      in.fiducials = r.fiducials;
       s.on_frame(in, out);
     } else {
-      s.on_command({col[1], std::stoull(col[2]), Velocity{std::stod(col[3]), std::stod(col[4])}}, out);
+      s.on_command({r.robot, r.tick, r.command}, out);
     }
     sink.take(out);
   }
