@@ -123,6 +123,17 @@ void InterventionService::restore(const JournalReplay& replay, ServiceOutput& ou
     if (a.open()) update_attention(robot(a.robot_id), out);
 }
 
+MemoryCycle memory_cycle(const FrameInput& in) {
+  MemoryCycle c;
+  c.tick = in.tick;
+  c.stamp = in.stamp;
+  c.pose = in.pose;
+  c.measured_linear = in.linear;
+  c.measured_angular = in.angular;
+  c.fiducials = in.fiducials;
+  return c;
+}
+
 void InterventionService::on_frame(const FrameInput& in, ServiceOutput& out) {
   shared_.now = std::max(shared_.now, in.stamp);
   shared_.tick = std::max(shared_.tick, in.tick);
@@ -134,14 +145,7 @@ void InterventionService::on_frame(const FrameInput& in, ServiceOutput& out) {
     evaluate(r, out);  // the previous cycle closes without a command
     r.newest_evaluated = true;
   }
-  MemoryCycle c;
-  c.tick = in.tick;
-  c.stamp = in.stamp;
-  c.pose = in.pose;
-  c.measured_linear = in.linear;
-  c.measured_angular = in.angular;
-  c.fiducials = in.fiducials;
-  m.push(std::move(c));
+  m.push(memory_cycle(in));
   r.newest_evaluated = false;
   if (r.pending) {
     if (r.pending->tick == in.tick) {

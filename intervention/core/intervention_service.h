@@ -34,6 +34,9 @@ struct FrameInput {
   std::vector<std::uint32_t> fiducials;
 };
 
+/// The perception cycle a frame opens (its command, if one comes, is added later).
+MemoryCycle memory_cycle(const FrameInput& in);
+
 /// A velocity command a controller sent.
 struct CommandInput {
   std::string robot_id;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "intervention/core/alert_manager.h"
+#include "intervention/core/intervention_service.h"
 #include "intervention/core/perception_memory.h"
 #include "intervention/core/recogniser.h"
 #include "intervention/core/recogniser_types.h"
@@ -25,17 +26,14 @@ inline std::string data_file(const std::string& name) {
   return usar::testing::source_dir() + "/intervention/tests/data/" + name;
 }
 
-/// One row of a usar_record_perception CSV: a sensor frame ("F") or the command that answered
-/// the frame of its tick ("C").
+/// One row of a usar_record_perception CSV, as the service's own inputs: a sensor frame ("F")
+/// or the command that answered the frame of its tick ("C").
 struct RecordedRow {
-  bool frame = false;
-  std::string robot;
-  Tick tick = 0;
-  SimTime stamp{};                        ///< frames
-  Pose2D pose{};                          ///< frames
-  double linear = 0.0, angular = 0.0;     ///< frames: odometry
-  std::vector<std::uint32_t> fiducials;   ///< frames
-  Velocity command{};                     ///< commands
+  bool is_frame = false;
+  FrameInput frame;      ///< is_frame
+  CommandInput command;  ///< !is_frame
+  Tick tick() const { return is_frame ? frame.tick : command.tick; }
+  const std::string& robot() const { return is_frame ? frame.robot_id : command.robot_id; }
 };
 
 /// Every row of a recording, in file order (comments and empty lines skipped). A row that is
@@ -54,21 +52,22 @@ inline std::vector<RecordedRow> read_recording(const std::string& path) {
     if (line.back() == ',') col.push_back("");
     RecordedRow r;
     if (col[0] == "F" && col.size() >= 10) {
-      r.frame = true;
-      r.stamp = SimTime{std::stoll(col[3])};
-      r.pose = Pose2D{std::stod(col[4]), std::stod(col[5]), std::stod(col[6])};
-      r.linear = std::stod(col[7]);
-      r.angular = std::stod(col[8]);
+      r.is_frame = true;
+      FrameInput& in = r.frame;
+      in.robot_id = col[1];
+      in.tick = std::stoull(col[2]);
+      in.stamp = SimTime{std::stoll(col[3])};
+      in.pose = Pose2D{std::stod(col[4]), std::stod(col[5]), std::stod(col[6])};
+      in.linear = std::stod(col[7]);
+      in.angular = std::stod(col[8]);
       std::stringstream fs(col[9]);
       for (std::string id; std::getline(fs, id, ';');)
-        if (!id.empty()) r.fiducials.push_back(static_cast<std::uint32_t>(std::stoul(id)));
+        if (!id.empty()) in.fiducials.push_back(static_cast<std::uint32_t>(std::stoul(id)));
     } else if (col[0] == "C" && col.size() >= 5) {
-      r.command = Velocity{std::stod(col[3]), std::stod(col[4])};
+      r.command = CommandInput{col[1], std::stoull(col[2]), Velocity{std::stod(col[3]), std::stod(col[4])}};
     } else {
       throw std::runtime_error(path + ":" + std::to_string(n) + ": neither a frame (F, 10 columns) nor a command (C, 5)");
     }
-    r.robot = col[1];
-    r.tick = std::stoull(col[2]);
     rows.push_back(std::move(r));
   }
   return rows;
@@ -80,19 +79,11 @@ inline std::vector<MemoryCycle> load_cycles(const std::string& path, const std::
   std::map<Tick, MemoryCycle> frames;
   std::map<Tick, Velocity> commands;
   for (const RecordedRow& r : read_recording(path)) {
-    if (r.robot != robot) continue;
-    if (r.frame) {
-      MemoryCycle c;
-      c.tick = r.tick;
-      c.stamp = r.stamp;
-      c.pose = r.pose;
-      c.measured_linear = r.linear;
-      c.measured_angular = r.angular;
-      c.fiducials = r.fiducials;
-      frames[c.tick] = c;
-    } else {
-      commands[r.tick] = r.command;
-    }
+    if (r.robot() != robot) continue;
+    if (r.is_frame)
+      frames[r.frame.tick] = memory_cycle(r.frame);
+    else
+      commands[r.command.tick] = r.command.velocity;
   }
   std::vector<MemoryCycle> out;
   for (auto& [tick, c] : frames) {

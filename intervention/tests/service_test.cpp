@@ -64,21 +64,12 @@ InterventionConfig config(const std::vector<RecogniserConfig>& extra = {}, const
 void replay_csv(InterventionService& s, Sink& sink, const std::string& path, Tick until = ~Tick{0}, Tick from = 0) {
   ServiceOutput out;
   for (const test::RecordedRow& r : test::read_recording(path)) {
-    if (r.tick > until) break;
-    if (r.tick < from) continue;
-    if (r.frame) {
-      FrameInput in;
-      in.robot_id = r.robot;
-      in.tick = r.tick;
-      in.stamp = r.stamp;
-      in.pose = r.pose;
-      in.linear = r.linear;
-      in.angular = r.angular;
-      in.fiducials = r.fiducials;
-      s.on_frame(in, out);
-    } else {
-      s.on_command({r.robot, r.tick, r.command}, out);
-    }
+    if (r.tick() > until) break;
+    if (r.tick() < from) continue;
+    if (r.is_frame)
+      s.on_frame(r.frame, out);
+    else
+      s.on_command(r.command, out);
     sink.take(out);
   }
 }
