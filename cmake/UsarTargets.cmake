@@ -29,18 +29,53 @@ endfunction()
 
 # Each test process gets its own DDS domain so concurrent tests (ctest -j) and
 # concurrent checkouts never talk to each other. Domains are handed out in
-# order at configure time from USAR_TEST_DOMAIN_BASE (default 100); Fast DDS
-# maps domain d to UDP ports 7400 + 250 d + ..., valid up to d = 232.
-set(USAR_TEST_DOMAIN_BASE 100 CACHE STRING "First DDS domain id used by tests")
-set_property(GLOBAL PROPERTY USAR_NEXT_TEST_DOMAIN ${USAR_TEST_DOMAIN_BASE})
-
-function(usar_next_domain out_var)
-  get_property(d GLOBAL PROPERTY USAR_NEXT_TEST_DOMAIN)
-  math(EXPR next "${d} + 1")
-  if(next GREATER 232)
-    set(next ${USAR_TEST_DOMAIN_BASE})
+# order at configure time from USAR_TEST_DOMAIN_BASE (default 1; 0 is the default
+# profile's, a running system's), skipping every domain whose 250 RTPS ports
+# (7400 + 250 d .. + 249, common/core/rtps_ports.h; valid up to d = 232) lie in
+# this host's ephemeral port range: there any process's outgoing socket can hold a
+# domain's discovery port, and no participant of that domain can then bind it (a
+# CI run failed so: Cyclone DDS "failed to bind to ANY:41400: address in use" on
+# domain 136). With Linux's default 32768-60999 that leaves 0-100 and 215-232.
+set(USAR_TEST_DOMAIN_BASE 1 CACHE STRING "First DDS domain id used by tests")
+set(usar_ephemeral_first 32768)
+set(usar_ephemeral_last 60999)
+if(EXISTS /proc/sys/net/ipv4/ip_local_port_range)
+  file(READ /proc/sys/net/ipv4/ip_local_port_range usar_range)
+  if(usar_range MATCHES "^[ \t]*([0-9]+)[ \t]+([0-9]+)")
+    set(usar_ephemeral_first ${CMAKE_MATCH_1})
+    set(usar_ephemeral_last ${CMAKE_MATCH_2})
   endif()
-  set_property(GLOBAL PROPERTY USAR_NEXT_TEST_DOMAIN ${next})
+endif()
+# The domains tests may use, in the order they are handed out: from the base up to 232, then
+# from 1 (never 0) up to below the base, each one's ports outside the ephemeral range.
+if(NOT USAR_TEST_DOMAIN_BASE MATCHES "^[0-9]+$" OR USAR_TEST_DOMAIN_BASE GREATER 232)
+  message(FATAL_ERROR "USAR_TEST_DOMAIN_BASE: '${USAR_TEST_DOMAIN_BASE}' (allowed: 0 .. 232)")
+endif()
+set(usar_test_domains)
+foreach(i RANGE 0 231)
+  math(EXPR d "(${USAR_TEST_DOMAIN_BASE} + ${i} - 1) % 232 + 1")
+  if(USAR_TEST_DOMAIN_BASE EQUAL 0)
+    math(EXPR d "${i} + 1")
+  endif()
+  math(EXPR first "7400 + 250 * ${d}")
+  math(EXPR last "${first} + 249")
+  if(last LESS usar_ephemeral_first OR first GREATER usar_ephemeral_last)
+    list(APPEND usar_test_domains ${d})
+  endif()
+endforeach()
+set_property(GLOBAL PROPERTY USAR_TEST_DOMAINS_LEFT ${usar_test_domains})
+
+# usar_next_domain(var): the next of those domains; the configure fails once all are given out.
+function(usar_next_domain out_var)
+  get_property(left GLOBAL PROPERTY USAR_TEST_DOMAINS_LEFT)
+  if(NOT left)
+    message(FATAL_ERROR "no DDS domain left for tests: every domain 1 .. 232 whose ports are outside this host's "
+                        "ephemeral port range ${usar_ephemeral_first}-${usar_ephemeral_last} "
+                        "(net.ipv4.ip_local_port_range) is given out; narrow that range, or reserve the ports "
+                        "with net.ipv4.ip_local_reserved_ports")
+  endif()
+  list(POP_FRONT left d)
+  set_property(GLOBAL PROPERTY USAR_TEST_DOMAINS_LEFT ${left})
   set(${out_var} ${d} PARENT_SCOPE)
 endfunction()
 

@@ -1,7 +1,7 @@
 # usar_common_core: geometry, sim time, RNG, parameters, logging, DDS/QoS descriptions, the command-line parser,
 # the occupancy grid (thesis 4.8.2) that robots build and the HMI bridge merges.
 usar_core_library(usar_common_core
-  SOURCES core/log.cpp core/params.cpp core/dds_config.cpp core/handshake_watch.cpp core/occupancy_grid.cpp core/searched_area.cpp core/robot_status.cpp core/args.cpp
+  SOURCES core/log.cpp core/params.cpp core/dds_config.cpp core/handshake_watch.cpp core/rtps_ports.cpp core/occupancy_grid.cpp core/searched_area.cpp core/robot_status.cpp core/args.cpp
           core/progress.cpp
   DEPENDS Eigen3::Eigen Threads::Threads)
 

@@ -146,9 +146,9 @@ int main(int argc, char** argv) {
       .option("--rate", "HZ", "publishing rate", rate)
       .option("--cells", "N", "cells per map update", cells)
       .option("--harness-nice", "N", "nice value of this process (the load generator), not the bridge's", harness_nice);
-  bench::add_service_flags(parser, flags, 190, "a profile override for usar_bridge");
+  bench::add_service_flags(parser, flags, 90, "a profile override for usar_bridge");
   if (const auto exit_code = bench::parse_or_exit(parser, argc, argv)) return *exit_code;
-  const int domain = flags.resolved_domain(190);
+  const int domain = flags.resolved_domain(90);
   const int port = 20000 + 2 * domain;
 
   std::vector<std::string> bridge_sets{"hmi.foxglove.port=" + std::to_string(port), "hmi.http.enabled=false",

@@ -116,9 +116,9 @@ int main(int argc, char** argv) {
       .option("--max-p99-ms", "MS", "fail if the calm replies' p99 exceeds this (0: report only)", max_p99_ms)
       .option("--flood-nice", "N", "nice value of the flooding thread (as if it ran on another machine)", flood_nice)
       .flag("--stages", "also time the calm commands' stages: forwarded to robot_1, its verdict, the reply", stages);
-  bench::add_service_flags(parser, flags, 191, "a profile override for usar_bridge");
+  bench::add_service_flags(parser, flags, 91, "a profile override for usar_bridge");
   if (const auto exit_code = bench::parse_or_exit(parser, argc, argv)) return *exit_code;
-  const int domain = flags.resolved_domain(191);
+  const int domain = flags.resolved_domain(91);
   std::vector<std::string> bridge_args{"--set", "hmi.foxglove.enabled=false", "--set", "hmi.http.enabled=false",
                                        "--set", "hmi.status_print_period_s=0"};
   for (const auto& s : flags.sets) bridge_args.insert(bridge_args.end(), {"--set", s});

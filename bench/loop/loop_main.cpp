@@ -59,7 +59,7 @@ using namespace std::chrono_literals;
 
 namespace {
 
-constexpr int kDefaultDomain = 192;  // not a running system's (0); `flood` uses 191
+constexpr int kDefaultDomain = 92;  // not a running system's (0); `flood` uses 91
 constexpr auto kEventDeadline = 60s;  // bounds a failure only (start-up of 100 robots on a loaded machine)
 
 bench::Summary summary_ms(const std::vector<double>& us) { return bench::summarize(bench::scaled(us, 1e-3)); }

@@ -3,8 +3,13 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <mutex>
+#include <set>
 
 #include "common/core/log.h"
+#include "common/core/rtps_ports.h"
 #include "common/dds/key_filter.h"
 #include "common/dds/key_filter_limits.h"
 #include "common/dds/qos.h"
@@ -46,12 +51,33 @@ std::vector<std::pair<std::string, std::string>> security_properties(const Secur
   };
 }
 
+namespace {
+
+// Says once per process and domain when the domain's RTPS ports lie in the kernel's ephemeral
+// port range (rtps::ephemeral_overlap): the failure it explains comes later, from elsewhere, and
+// names only a port.
+void warn_if_ports_ephemeral(int domain) {
+  static std::mutex mutex;
+  static std::set<int> warned;
+  std::ifstream in("/proc/sys/net/ipv4/ip_local_port_range");
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const auto range = rtps::parse_port_range(text);
+  if (!range) return;  // not Linux, or not readable: nothing to say
+  const std::string why = rtps::ephemeral_overlap(domain, *range);
+  if (why.empty()) return;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (warned.insert(domain).second) log::warn("dds") << why;
+}
+
+}  // namespace
+
 Participant::Participant(const DdsConfig& dds, const QosRoles& roles, const TimeScale& scale, const std::string& name)
     : roles_(roles),
       scale_(scale),
       heartbeat_(dds.heartbeat),
       domain_(dds.domain),
       identity_(dds.security.enabled() ? dds.security.identity : std::string()) {
+  warn_if_ports_ephemeral(dds.domain);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // Entities are enabled on creation; keep the factory default explicit.
   fdds::DomainParticipantFactoryQos fqos;

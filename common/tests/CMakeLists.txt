@@ -1,5 +1,6 @@
 usar_gtest(common_yaml_test SOURCES yaml_reader_test.cpp LINK usar_yaml)
-usar_gtest(common_core_test SOURCES core_test.cpp progress_test.cpp handshake_watch_test.cpp LINK usar_common_core)
+usar_gtest(common_core_test SOURCES core_test.cpp progress_test.cpp handshake_watch_test.cpp rtps_ports_test.cpp
+  LINK usar_common_core)
 usar_gtest(common_dds_test SOURCES dds_test.cpp key_filter_test.cpp key_filter_fleet_test.cpp
            LINK usar_dds usar_test_support DDS)
 usar_gtest(common_occupancy_grid_test SOURCES occupancy_grid_test.cpp LINK usar_common_core)

@@ -36,6 +36,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/core/rtps_ports.h"
 #include "system/profile/profile.h"
 #include "tests/support/observer.h"
 #include "tests/support/peer_log.h"
@@ -632,8 +633,8 @@ class UdpCapture {
  public:
   explicit UdpCapture(int domain)
       : fd_(::socket(AF_INET, SOCK_RAW, IPPROTO_UDP)),
-        first_port_(7400 + 250 * domain),  // RTPS port mapping: PB + DG * domain, 250 ports each
-        last_port_(7400 + 250 * domain + 249) {
+        first_port_(rtps::domain_ports(domain).first),
+        last_port_(rtps::domain_ports(domain).last) {
     if (fd_ < 0) return;
     timeval tv{0, 100000};
     ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);

@@ -26,7 +26,7 @@ std::string build_dir() {
   return s ? s : ".";
 }
 
-int test_domain() { return bench::domain_from_env(150); }
+int test_domain() { return bench::domain_from_env(100); }
 
 int test_ws_port() { return 20000 + 2 * test_domain(); }
 int test_http_port() { return test_ws_port() + 1; }

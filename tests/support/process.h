@@ -52,7 +52,7 @@ std::string state_dir();
 std::string source_dir();
 /// The build tree root (USAR_BUILD_DIR).
 std::string build_dir();
-/// This test's DDS domain (USAR_DOMAIN, set per test by CMake; 150 outside ctest).
+/// This test's DDS domain (USAR_DOMAIN, set per test by CMake; 100 outside ctest).
 int test_domain();
 
 /// Ports for this test's HMI bridge, derived from its DDS domain so parallel

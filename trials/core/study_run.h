@@ -15,7 +15,7 @@ namespace usar::trials {
 /// `domains[s % size]` when domains are given (tests), else on `domain_base + s`.
 struct SlotPlan {
   int parallel = 1;          ///< slots (trials at once), >= 1
-  int domain_base = 120;
+  int domain_base = 60;
   std::vector<int> domains;  ///< explicit DDS domain per slot, or empty
 };
 

@@ -21,7 +21,7 @@ struct StudyOptions {
   std::string config_dir;        ///< the studies and the default operator profile
   std::string out;               ///< the results folder, or empty: results/<study name>
   int parallel = 0;              ///< trials at once, or 0: the study's
-  int domain_base = 120;
+  int domain_base = 60;
   std::vector<int> domains;      ///< explicit DDS domain per slot (instead of domain_base)
   bool report_only = false;      ///< rewrite tables, plots and report from out/trials/*.csv
   bool keep_logs = false;

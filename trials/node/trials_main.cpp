@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
         .flag("--quick", "the same as --study quick", [&] { o.study = "quick"; })
         .option("--out", "DIR", "the results folder (default: results/<study>)", o.out)
         .option("--parallel", "N", "trials run at once (default: the study's)", o.parallel)
-        .option("--domain-base", "N", "parallel slot s runs its trials on DDS domain N + s (default: 120)",
+        .option("--domain-base", "N", "parallel slot s runs its trials on DDS domain N + s (default: 60)",
                 o.domain_base)
         .option("--domains", "A,B", "the DDS domain of each parallel slot (instead of --domain-base)",
                 [&](const std::string& v) {
