@@ -6,13 +6,18 @@
 #include <stdexcept>
 #include <vector>
 
+#include "common/core/rtps_ports.h"
+
 namespace usar::bench {
 
 std::filesystem::path build_dir() { return std::filesystem::read_symlink("/proc/self/exe").parent_path().parent_path(); }
 
 int domain_from_env(int fallback) {
   const char* env = std::getenv("USAR_DOMAIN");
-  return env ? std::atoi(env) : fallback;
+  if (env == nullptr || *env == '\0') return fallback;
+  if (const auto d = rtps::parse_domain(env)) return *d;
+  throw std::runtime_error(std::string("USAR_DOMAIN: '") + env + "' is not a DDS domain (allowed: 0 .. " +
+                           std::to_string(rtps::kMaxDomain) + ")");
 }
 
 std::filesystem::path fresh_run_dir(const std::string& prefix) {

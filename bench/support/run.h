@@ -9,7 +9,8 @@ namespace usar::bench {
 /// services it starts are in its bin/.
 std::filesystem::path build_dir();
 
-/// USAR_DOMAIN from the environment (ctest sets it per test), else `fallback`.
+/// USAR_DOMAIN from the environment (ctest sets it per test), else `fallback`; throws
+/// std::runtime_error naming the variable and its value when it is set but not a domain (0 .. 232).
 int domain_from_env(int fallback);
 
 /// A new, empty folder under TMPDIR (or /tmp), "<prefix>-XXXXXX", for the working directory of

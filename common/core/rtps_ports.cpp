@@ -5,6 +5,14 @@
 
 namespace usar::rtps {
 
+std::optional<int> parse_domain(std::string_view text) {
+  int d = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), d);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || d < 0 || d > kMaxDomain)
+    return std::nullopt;
+  return d;
+}
+
 std::optional<PortRange> parse_port_range(std::string_view text) {
   int values[2] = {0, 0};
   std::size_t i = 0;
@@ -27,7 +35,7 @@ std::string ephemeral_overlap(int domain, const PortRange& ephemeral) {
   int above = (ephemeral.last + 1 - kPortBase + kDomainGain - 1) / kDomainGain;
   std::string safe;
   if (below >= 0) safe = "0 .. " + std::to_string(below);
-  if (above <= 232) safe += (safe.empty() ? "" : " or ") + std::to_string(above) + " .. 232";
+  if (above <= kMaxDomain) safe += (safe.empty() ? "" : " or ") + std::to_string(above) + " .. " + std::to_string(kMaxDomain);
   if (safe.empty()) safe = "none with this range";
   return "DDS domain " + std::to_string(domain) + "'s ports " + std::to_string(ports.first) + "-" +
          std::to_string(ports.last) + " lie in this host's ephemeral port range " + std::to_string(ephemeral.first) +

@@ -20,6 +20,12 @@ struct PortRange {
 inline constexpr int kPortBase = 7400;
 inline constexpr int kDomainGain = 250;
 
+/// The highest domain id whose ports stay below 65,536 (participant 0's user unicast port, 7400 + 250 d + 11).
+inline constexpr int kMaxDomain = 232;
+
+/// A DDS domain id from text ("0" .. "232", nothing else): nothing when it is not one.
+std::optional<int> parse_domain(std::string_view text);
+
 /// The 250 ports of domain `domain`: every port a participant of it may bind by default.
 constexpr PortRange domain_ports(int domain) {
   return {kPortBase + kDomainGain * domain, kPortBase + kDomainGain * domain + kDomainGain - 1};

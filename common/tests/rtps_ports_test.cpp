@@ -17,6 +17,13 @@ TEST(RtpsPorts, TheWellKnownMapping) {
   EXPECT_EQ(domain_ports(232).last, 65649);
 }
 
+TEST(RtpsPorts, ParsesADomainAndNothingElse) {
+  EXPECT_EQ(parse_domain("0"), 0);
+  EXPECT_EQ(parse_domain("232"), 232);
+  for (const char* bad : {"", "233", "-1", "abc", "12x", " 7", "7 ", "+7", "1e2"})
+    EXPECT_FALSE(parse_domain(bad)) << "'" << bad << "'";
+}
+
 TEST(RtpsPorts, ParsesTheKernelsRange) {
   const auto r = parse_port_range("32768\t60999\n");
   ASSERT_TRUE(r);

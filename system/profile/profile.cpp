@@ -8,6 +8,7 @@
 
 #include "common/config/yaml_reader.h"
 #include "common/core/params.h"
+#include "common/core/rtps_ports.h"
 #include "common/journal/mission.h"
 #include "hmi_bridge/config/bridge_config_yaml.h"
 #include "intervention/config/intervention_config_yaml.h"
@@ -321,12 +322,10 @@ Profile load_profile(const std::string& name_or_path, const std::vector<std::str
     apply_layer(p, merged, "override " + names, errors);
   }
   if (const char* env = std::getenv("USAR_DOMAIN"); env != nullptr && *env != '\0') {
-    char* end = nullptr;
-    const long d = std::strtol(env, &end, 10);
-    if (*end != '\0' || d < 0 || d > 232)
-      errors.add({"environment", 0, 0, "USAR_DOMAIN", std::string("'") + env + "' is not a DDS domain (allowed: 0 .. 232)"});
+    if (const auto d = rtps::parse_domain(env))
+      p.dds.domain = *d;
     else
-      p.dds.domain = static_cast<int>(d);
+      errors.add({"environment", 0, 0, "USAR_DOMAIN", std::string("'") + env + "' is not a DDS domain (allowed: 0 .. 232)"});
   }
   if (p.dds.security.enabled() && p.dds.domain > kSecureDomainMax)
     errors.add({"profile", 0, 0, "dds.domain",

@@ -118,6 +118,17 @@ TEST(ServiceFlagsTest, WithoutDomainUsarDomainElseTheBenchsDefault) {
   EXPECT_EQ(p.flags.resolved_domain(83), 150);
   unsetenv("USAR_DOMAIN");
   EXPECT_EQ(p.flags.resolved_domain(83), 83);
+  // Set but not a domain: refused by name, never read as domain 0 (a running system's).
+  for (const char* bad : {"abc", "12x", "233", "-1", " 7"}) {
+    setenv("USAR_DOMAIN", bad, 1);
+    try {
+      (void)p.flags.resolved_domain(83);
+      ADD_FAILURE() << "USAR_DOMAIN='" << bad << "' was taken";
+    } catch (const std::runtime_error& e) {
+      EXPECT_EQ(std::string(e.what()), std::string("USAR_DOMAIN: '") + bad + "' is not a DDS domain (allowed: 0 .. 232)");
+    }
+  }
+  unsetenv("USAR_DOMAIN");
   if (saved) setenv("USAR_DOMAIN", keep.c_str(), 1);
 }
 
