@@ -1,6 +1,13 @@
 #include "common/dds/participant.h"
 
+#include <arpa/inet.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
 
 #include <filesystem>
 #include <fstream>
@@ -69,6 +76,33 @@ void warn_if_ports_ephemeral(int domain) {
   if (warned.insert(domain).second) log::warn("dds") << why;
 }
 
+// A socket that does not share its port (no SO_REUSEADDR: typically one the kernel gave another
+// process as an ephemeral port) on the domain's discovery multicast port keeps Fast DDS from
+// binding it, and Fast DDS 2.9.1 says nothing: the participant runs, deaf to multicast discovery,
+// and finds no peer until that socket closes. Probed after the participant exists, by binding the
+// port as a sharer would (SO_REUSEADDR, as Fast DDS and Cyclone DDS bind it): that fails only when
+// a socket that does not share holds it.
+void check_discovery_port(const DdsConfig& dds, const std::string& name) {
+  if (dds.discovery.mode != DiscoveryMode::kMulticast || dds.transport == Transport::kShm) return;
+  const int port = rtps::discovery_multicast_port(dds.domain);
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) return;
+  const int one = 1;
+  ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_ANY);
+  const bool held = ::bind(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0 && errno == EADDRINUSE;
+  ::close(fd);
+  if (held)
+    log::error("dds") << "participant '" << name << "' on domain " << dds.domain << ": its discovery port UDP " << port
+                      << " is held by a socket that does not share it (another process's; the kernel gives ports of "
+                         "net.ipv4.ip_local_port_range to any socket), so it receives no multicast discovery and finds "
+                         "no peer until that socket closes (ss -uapn 'sport = :"
+                      << port << "' names the holder; docs/deployment.md, \"Ports and firewalls\")";
+}
+
 }  // namespace
 
 Participant::Participant(const DdsConfig& dds, const QosRoles& roles, const TimeScale& scale, const std::string& name)
@@ -107,6 +141,7 @@ Participant::Participant(const DdsConfig& dds, const QosRoles& roles, const Time
     factory->delete_participant(participant_);
     throw std::runtime_error("could not create DDS publisher/subscriber for '" + name + "'");
   }
+  check_discovery_port(dds, name);
   log::debug("dds") << "participant '" << name << "' joined domain " << dds.domain;
 }
 

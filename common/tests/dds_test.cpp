@@ -1,6 +1,10 @@
 // The DDS layer against real Fast DDS on this test's isolated domain.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <malloc.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 #include <usar_idl/controlPubSubTypes.h>
 #include <usar_idl/mapPubSubTypes.h>
 #include <usar_idl/operatorPubSubTypes.h>
@@ -8,12 +12,14 @@
 #include <usar_idl/victimsPubSubTypes.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cstring>
 #include <cstdlib>
 #include <mutex>
 #include <set>
 #include <thread>
 
+#include "common/core/rtps_ports.h"
 #include "common/dds/cdr_only.h"
 #include "common/dds/endpoint.h"
 #include "common/dds/qos.h"
@@ -243,6 +249,35 @@ TEST(Participant, RefusesTopicsOutsideTheTableOrWithTheWrongType) {
   EXPECT_THROW(p.topic<msg::RobotStatus_PubSubType>("rt/usar/undocumented"), std::runtime_error);
   EXPECT_THROW(p.topic<msg::RobotStatus_PubSubType>(topic::kCmdVel), std::runtime_error);
   EXPECT_NE(p.topic<msg::RobotStatus_PubSubType>(topic::kStatus), nullptr);
+}
+
+// A socket that does not share its port (no SO_REUSEADDR, like one the kernel gave another process
+// as an ephemeral port) on the domain's discovery port leaves a participant deaf to multicast
+// discovery, and Fast DDS says nothing: ours says so, naming the port (a CI run lost 20 s and two
+// tests to one on domain 136's). Control: with the port free, no such line.
+TEST(Participant, SaysWhenASocketThatDoesNotShareItHoldsItsDiscoveryPort) {
+  const DdsConfig dds = test_dds();
+  const int port = rtps::discovery_multicast_port(dds.domain);
+  const std::string says = "its discovery port UDP " + std::to_string(port) + " is held by a socket that does not share it";
+  ::testing::internal::CaptureStderr();
+  { Participant p(dds, QosRoles{}, TimeScale{}, "dds_test_port_free"); }
+  const std::string free_port = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(free_port.find(says), std::string::npos) << free_port;
+
+  const int holder = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  ASSERT_GE(holder, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_ANY);
+  ASSERT_EQ(::bind(holder, reinterpret_cast<const sockaddr*>(&addr), sizeof addr), 0) << std::strerror(errno);
+  ::testing::internal::CaptureStderr();
+  { Participant p(dds, QosRoles{}, TimeScale{}, "dds_test_port_held"); }
+  const std::string held = ::testing::internal::GetCapturedStderr();
+  ::close(holder);
+  EXPECT_NE(held.find("participant 'dds_test_port_held' on domain " + std::to_string(dds.domain) + ": " + says),
+            std::string::npos)
+      << held;
 }
 
 // The CDR bytes of `m` as the generated type support encodes them.
