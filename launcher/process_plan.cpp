@@ -7,7 +7,7 @@
 namespace usar::launch {
 
 std::vector<ProcessSpec> plan_processes(const Profile& p, const std::string& profile_path,
-                                        const std::vector<std::string>& overrides) {
+                                        const std::vector<std::string>& overrides, HandshakeReports reports) {
   std::vector<std::string> common{"--profile", profile_path};
   for (const auto& o : overrides) {
     common.push_back("--set");
@@ -31,7 +31,7 @@ std::vector<ProcessSpec> plan_processes(const Profile& p, const std::string& pro
   // The launcher bounds the stall restarts per service and peer: each service but the sim (which
   // only logs a stall) says which peer stalled in a file of its own.
   auto report = [&](ProcessSpec s) {
-    if (p.dds.security.enabled() && restart_stalls) {
+    if (p.dds.security.enabled() && restart_stalls && reports == HandshakeReports::kWritten) {
       s.handshake_report = p.launch.run_dir + "/" + s.name + ".handshake_stall";
       s.args.push_back("--set");
       s.args.push_back("dds.security.handshake_report=" + s.handshake_report);

@@ -124,6 +124,12 @@ TEST(SecurityConfig, EveryRestartedSecureServiceButTheSimReportsItsStalledPeer) 
     EXPECT_EQ(setting_of(s, "dds.security.handshake_report"), "") << s.name;
   for (const auto& s : launch::plan_processes(load_profile("default"), "default.yaml", {}))
     EXPECT_EQ(setting_of(s, "dds.security.handshake_report"), "") << s.name;
+  // ... and none where no launcher reads them (the compose stack), the stall restarts kept.
+  for (const auto& s : launch::plan_processes(load_profile("secure"), "secure.yaml", {}, launch::HandshakeReports::kNone)) {
+    EXPECT_EQ(setting_of(s, "dds.security.handshake_report"), "") << s.name;
+    EXPECT_EQ(s.handshake_report, "") << s.name;
+    EXPECT_EQ(setting_of(s, "dds.security.handshake_timeout_s"), "15") << s.name;
+  }
   const auto ignore = load_profile("secure", {"dds.security.handshake_ignore=[db.1a.a9, 9d.92.95]"}).dds.security.handshake_ignore;
   EXPECT_EQ(ignore, (std::vector<std::string>{"db.1a.a9", "9d.92.95"}));
 }
