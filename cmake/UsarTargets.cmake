@@ -37,21 +37,28 @@ endfunction()
 # CI run failed so: Cyclone DDS "failed to bind to ANY:41400: address in use" on
 # domain 136). With Linux's default 32768-60999 that leaves 0-100 and 215-232.
 set(USAR_TEST_DOMAIN_BASE 1 CACHE STRING "First DDS domain id used by tests")
-set(usar_ephemeral_first 32768)
-set(usar_ephemeral_last 60999)
-if(EXISTS /proc/sys/net/ipv4/ip_local_port_range)
+# The range is this host's (Linux's default if unreadable) unless USAR_EPHEMERAL_PORT_RANGE
+# ("FIRST LAST") names the range of the host the tests will run on.
+set(USAR_EPHEMERAL_PORT_RANGE "" CACHE STRING "The ephemeral port range of the test host (default: this host's)")
+set(usar_range "32768 60999")
+if(USAR_EPHEMERAL_PORT_RANGE)
+  set(usar_range "${USAR_EPHEMERAL_PORT_RANGE}")
+elseif(EXISTS /proc/sys/net/ipv4/ip_local_port_range)
   file(READ /proc/sys/net/ipv4/ip_local_port_range usar_range)
-  if(usar_range MATCHES "^[ \t]*([0-9]+)[ \t]+([0-9]+)")
-    set(usar_ephemeral_first ${CMAKE_MATCH_1})
-    set(usar_ephemeral_last ${CMAKE_MATCH_2})
-  endif()
 endif()
+if(NOT usar_range MATCHES "^[ \t]*([0-9]+)[ \t]+([0-9]+)[ \t\n]*$")
+  message(FATAL_ERROR "USAR_EPHEMERAL_PORT_RANGE: '${usar_range}' (allowed: two ports, 'FIRST LAST')")
+endif()
+set(usar_ephemeral_first ${CMAKE_MATCH_1})
+set(usar_ephemeral_last ${CMAKE_MATCH_2})
 # The domains tests may use, in the order they are handed out: from the base up to 232, then
-# from 1 (never 0) up to below the base, each one's ports outside the ephemeral range.
+# from 1 (never 0) up to below the base; first those whose ports are outside the ephemeral
+# range, then (a host whose range leaves too few: a warning, not a failure) the others.
 if(NOT USAR_TEST_DOMAIN_BASE MATCHES "^[0-9]+$" OR USAR_TEST_DOMAIN_BASE GREATER 232)
   message(FATAL_ERROR "USAR_TEST_DOMAIN_BASE: '${USAR_TEST_DOMAIN_BASE}' (allowed: 0 .. 232)")
 endif()
 set(usar_test_domains)
+set(usar_test_domains_inside)
 foreach(i RANGE 0 231)
   math(EXPR d "(${USAR_TEST_DOMAIN_BASE} + ${i} - 1) % 232 + 1")
   if(USAR_TEST_DOMAIN_BASE EQUAL 0)
@@ -61,21 +68,34 @@ foreach(i RANGE 0 231)
   math(EXPR last "${first} + 249")
   if(last LESS usar_ephemeral_first OR first GREATER usar_ephemeral_last)
     list(APPEND usar_test_domains ${d})
+  else()
+    list(APPEND usar_test_domains_inside ${d})
   endif()
 endforeach()
+list(LENGTH usar_test_domains usar_test_domains_outside)
+list(APPEND usar_test_domains ${usar_test_domains_inside})
 set_property(GLOBAL PROPERTY USAR_TEST_DOMAINS_LEFT ${usar_test_domains})
+set_property(GLOBAL PROPERTY USAR_TEST_DOMAINS_GIVEN 0)
 
-# usar_next_domain(var): the next of those domains; the configure fails once all are given out.
+# usar_next_domain(var): the next of those domains. A domain inside the ephemeral range is given
+# only once those outside are used up, with a warning (once); past all 232 the configure fails.
 function(usar_next_domain out_var)
   get_property(left GLOBAL PROPERTY USAR_TEST_DOMAINS_LEFT)
+  get_property(given GLOBAL PROPERTY USAR_TEST_DOMAINS_GIVEN)
   if(NOT left)
-    message(FATAL_ERROR "no DDS domain left for tests: every domain 1 .. 232 whose ports are outside this host's "
-                        "ephemeral port range ${usar_ephemeral_first}-${usar_ephemeral_last} "
-                        "(net.ipv4.ip_local_port_range) is given out; narrow that range, or reserve the ports "
-                        "with net.ipv4.ip_local_reserved_ports")
+    message(FATAL_ERROR "no DDS domain left for tests: all 232 (1 .. 232) are given out")
+  endif()
+  if(given EQUAL usar_test_domains_outside)
+    message(WARNING "tests now get DDS domains whose ports lie in this host's ephemeral port range "
+                    "${usar_ephemeral_first}-${usar_ephemeral_last} (net.ipv4.ip_local_port_range): only "
+                    "${usar_test_domains_outside} are outside it. Another process's socket can then hold a "
+                    "test domain's discovery port and fail that test (docs/deployment.md, \"Ports and "
+                    "firewalls\"); narrow the range or reserve the ports (net.ipv4.ip_local_reserved_ports)")
   endif()
   list(POP_FRONT left d)
+  math(EXPR given "${given} + 1")
   set_property(GLOBAL PROPERTY USAR_TEST_DOMAINS_LEFT ${left})
+  set_property(GLOBAL PROPERTY USAR_TEST_DOMAINS_GIVEN ${given})
   set(${out_var} ${d} PARENT_SCOPE)
 endfunction()
 
