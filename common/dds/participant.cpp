@@ -46,7 +46,8 @@ std::vector<std::pair<std::string, std::string>> security_properties(const Secur
   };
 }
 
-Participant::Participant(const DdsConfig& dds, const QosRoles& roles, const TimeScale& scale, const std::string& name)
+Participant::Participant(const DdsConfig& dds, const QosRoles& roles, const TimeScale& scale, const std::string& name,
+                         fdds::DomainParticipantListener* listener)
     : roles_(roles),
       scale_(scale),
       heartbeat_(dds.heartbeat),
@@ -59,7 +60,7 @@ Participant::Participant(const DdsConfig& dds, const QosRoles& roles, const Time
   factory->set_qos(fqos);
   fdds::DomainParticipantQos qos = participant_qos(dds, name);
   for (const auto& [key, value] : security_properties(dds.security)) qos.properties().properties().emplace_back(key, value);
-  participant_ = factory->create_participant(dds.domain, qos);
+  participant_ = factory->create_participant(dds.domain, qos, listener, fdds::StatusMask::none());
   if (participant_ == nullptr) {
     std::string why;
     if (dds.security.enabled())

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/ContentFilteredTopic.hpp>
@@ -34,9 +35,12 @@ std::vector<std::pair<std::string, std::string>> security_properties(const Secur
 /// Readers and writers must be destroyed before their Participant.
 class Participant {
  public:
-  /// Joins DDS. `name` appears in discovery (and in tools like fastdds/ddsls).
-  /// Throws std::runtime_error if any entity cannot be created.
-  Participant(const DdsConfig& dds, const QosRoles& roles, const TimeScale& scale, const std::string& name);
+  /// Joins DDS. `name` appears in discovery (and in tools like fastdds/ddsls). `listener` (if
+  /// set; no status in its mask, it must outlive the participant) hears of every peer from the
+  /// first one: given at the creation, not attached after it, when a discovery must not be
+  /// missed (PeerAuthentication). Throws std::runtime_error if any entity cannot be created.
+  Participant(const DdsConfig& dds, const QosRoles& roles, const TimeScale& scale, const std::string& name,
+              eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;

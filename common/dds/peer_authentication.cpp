@@ -64,21 +64,22 @@ void write_report(const std::string& path, const HandshakeStall& s) {
 
 }  // namespace
 
-PeerAuthentication::PeerAuthentication(Participant& p) : PeerAuthentication(p, SecurityConfig{}, {}) {}
+PeerAuthentication::PeerAuthentication(const SecurityConfig& security) : PeerAuthentication(security, {}, {}) {}
 
-PeerAuthentication::PeerAuthentication(Participant& p, const SecurityConfig& security, OnStall on_stall)
-    : participant_(p),
+PeerAuthentication::PeerAuthentication(const SecurityConfig& security, std::string self, OnStall on_stall)
+    : secure_(security.enabled()),
+      self_(std::move(self)),
       stall_timeout_s_(security.handshake_timeout_s),
       report_(security.handshake_report),
       on_stall_(std::move(on_stall)) {
-  if (!participant_.secure()) return;  // without DDS Security there is no handshake to watch
+  if (!secure_) return;  // without DDS Security there is no handshake to watch
   for (const auto& peer : security.handshake_ignore) watch_.ignore(peer);
-  participant_.native()->set_listener(this, eprosima::fastdds::dds::StatusMask::none());
   if (stall_timeout_s_ > 0.0 && on_stall_) thread_ = std::thread([this] { watch_loop(); });
 }
 
+// The participant, created with this listener, was deleted before (declared after it): no
+// callback is running or will come.
 PeerAuthentication::~PeerAuthentication() {
-  if (participant_.secure()) participant_.native()->set_listener(nullptr);
   {
     std::lock_guard<std::mutex> l(mutex_);
     stopping_ = true;
@@ -129,11 +130,11 @@ void PeerAuthentication::watch_loop() {
     if (stopping_) return;
     const double now = now_s();
     for (const auto& s : watch_.take_ignored_stalls(now, stall_timeout_s_))
-      log::warn("dds") << handshake_stall_message(participant_.native()->get_qos().name().to_string(), s)
+      log::warn("dds") << handshake_stall_message(self_, s)
                        << "; ignored: the launcher restarted this service for that peer as often as "
                           "launch.restart.max_handshake_restarts allows";
     if (const auto s = watch_.stalled(now, stall_timeout_s_)) {
-      const std::string why = handshake_stall_message(participant_.native()->get_qos().name().to_string(), *s);
+      const std::string why = handshake_stall_message(self_, *s);
       if (!report_.empty()) write_report(report_, *s);
       l.unlock();
       on_stall_(why);

@@ -14,33 +14,40 @@
 
 #include "common/core/dds_config.h"
 #include "common/core/handshake_watch.h"
-#include "common/dds/participant.h"
 
 namespace usar::dds {
 
-/// Which participants `p` discovered and authenticated under DDS Security (HandshakeWatch), as
-/// the participant's listener (no status in its mask: the readers' own listeners keep their
-/// samples). With `stall_timeout_s` > 0 it also watches for Fast DDS 2.9.1's handshake stall
-/// (docs/security.md, "A handshake that never completes"): once a peer that announced an
-/// identity has been neither authenticated nor refused for that long, `on_stall` is called once,
-/// from the watch's own thread, with a line that names the peer and the wait. Attach it before
-/// the first peer can be discovered (right after the participant). Replaces any other
-/// participant listener; at most one per participant. A participant without DDS Security gets
-/// no listener (and reports nothing).
+/// Which participants a participant discovered and authenticated under DDS Security
+/// (HandshakeWatch), as the participant's listener, given to it at its creation
+/// (`Participant(..., peers.listener())`): a peer that answers the new participant's first
+/// announcement at once (every peer does) is discovered before create_participant returns, and a
+/// listener attached after it would miss that discovery for good (the peer's later announcements
+/// are no discovery), so a handshake with it that never ends would never be seen as a stall
+/// (docs/security.md, "A peer that never answers its handshake"). No status in its mask: the
+/// readers' own listeners keep their samples. With `stall_timeout_s` > 0 it also watches for
+/// Fast DDS 2.9.1's handshake stall (docs/security.md, "A handshake that never completes"): once a
+/// peer that announced an identity has been neither authenticated nor refused for that long,
+/// `on_stall` is called once, from the watch's own thread, with a line that names the peer and
+/// the wait. Without DDS Security (`security` not enabled) there is no listener (listener() is
+/// null) and it reports nothing. Declare it before its participant: it must outlive it.
 ///
 /// From `security` (set by the launcher per process): `handshake_timeout_s` is the stall timeout;
 /// the stalls of the peers in `handshake_ignore` (GUID prefixes: past the launcher's bound for
 /// them) are only logged, once each; before `on_stall` the stalled peer's GUID prefix and name are
-/// written to `handshake_report` (if set), for the launcher's bound per peer.
+/// written to `handshake_report` (if set), for the launcher's bound per peer. `self` is the
+/// participant's name, for the log.
 class PeerAuthentication : public eprosima::fastdds::dds::DomainParticipantListener {
  public:
   using OnStall = std::function<void(const std::string& why)>;
   /// Only counts authentications (no stall watch).
-  explicit PeerAuthentication(Participant& p);
-  PeerAuthentication(Participant& p, const SecurityConfig& security, OnStall on_stall);
+  explicit PeerAuthentication(const SecurityConfig& security);
+  PeerAuthentication(const SecurityConfig& security, std::string self, OnStall on_stall);
   ~PeerAuthentication() override;
   PeerAuthentication(const PeerAuthentication&) = delete;
   PeerAuthentication& operator=(const PeerAuthentication&) = delete;
+
+  /// What to give the participant at its creation: this, or null without DDS Security.
+  eprosima::fastdds::dds::DomainParticipantListener* listener() { return secure_ ? this : nullptr; }
 
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
@@ -55,7 +62,8 @@ class PeerAuthentication : public eprosima::fastdds::dds::DomainParticipantListe
   double now_s() const;
   void watch_loop();
 
-  Participant& participant_;
+  const bool secure_;
+  const std::string self_;
   const double stall_timeout_s_;
   const std::string report_;
   const OnStall on_stall_;

@@ -26,11 +26,13 @@ struct BridgeNode::Impl {
   using Clock = std::chrono::steady_clock;
 
   const Profile& profile;
-  dds::Participant participant;
   // Fast DDS 2.9.1 can leave a handshake unfinished for good: past dds.security.handshake_timeout_s
   // this service exits to be restarted with a new participant (docs/security.md).
-  dds::PeerAuthentication peers{participant, profile.dds.security,
+  // Before the participant, given to it at its creation: it must hear of every peer from the
+  // first (a listener attached later can miss a discovery, and then a stall: docs/security.md).
+  dds::PeerAuthentication peers{profile.dds.security, "usar_hmi_bridge",
                                 [](const std::string& why) { node::request_restart("hmi", why); }};
+  dds::Participant participant;
   // The topics the bridge passes on to WebSocket clients are read with RawCdr type support, so
   // the bytes go out as DDS delivered them (never re-encoded). MapUpdate_ is also written here
   // (the merged map): its raw support must be registered before that writer exists.
@@ -44,7 +46,7 @@ struct BridgeNode::Impl {
   std::unique_ptr<BridgeInputs> inputs;
   std::atomic<bool> stopping{false};
 
-  explicit Impl(const Profile& p) : profile(p), participant(p.dds, p.qos, p.time_scale(), "usar_hmi_bridge") {
+  explicit Impl(const Profile& p) : profile(p), participant(p.dds, p.qos, p.time_scale(), "usar_hmi_bridge", peers.listener()) {
     console.start({[this](std::uint64_t client, const foxglove::ClientChannel& ch, std::string_view payload) {
                      client_commands.on_message(client, ch, payload);
                    },

@@ -61,11 +61,13 @@ struct InterventionNode::Impl {
   std::mutex registry_mutex;
   std::map<std::string, std::uint32_t> registry_handles;  // instance handle -> victim id
   std::atomic<bool> stopping{false};
-  dds::Participant participant;
   // Fast DDS 2.9.1 can leave a handshake unfinished for good: past dds.security.handshake_timeout_s
   // this service exits to be restarted with a new participant (docs/security.md).
-  dds::PeerAuthentication peers{participant, profile.dds.security,
+  // Before the participant, given to it at its creation: it must hear of every peer from the
+  // first (a listener attached later can miss a discovery, and then a stall: docs/security.md).
+  dds::PeerAuthentication peers{profile.dds.security, "usar_intervention",
                                 [](const std::string& why) { node::request_restart("intervention", why); }};
+  dds::Participant participant;
   dds::Writer<msg::Alert_PubSubType> alert_writer{participant, dds::topic::kAlerts};
   dds::Writer<msg::AttentionState_PubSubType> attention_writer{participant, dds::topic::kAttention};
   dds::Writer<msg::CommandReply_PubSubType> reply_writer{participant, dds::topic::kInterventionReplies};
@@ -96,7 +98,7 @@ struct InterventionNode::Impl {
       : profile(p),
         journal(open_journal(p, replay)),
         service(p.intervention, journal.get(), p.qos.state.lease_s > 0 ? p.qos.state.lease_s : 1.0),
-        participant(p.dds, p.qos, p.time_scale(), "usar_intervention") {
+        participant(p.dds, p.qos, p.time_scale(), "usar_intervention", peers.listener()) {
     subscribe<msg::SensorFrame_PubSubType>(sensor_reader, dds::topic::kSensors);
     subscribe<msg::VelocityCommand_PubSubType>(cmd_reader, dds::topic::kCmdVel);
     if (sim::states_batched(p.sim)) {

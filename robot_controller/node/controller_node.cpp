@@ -46,11 +46,12 @@ struct ControllerNode::Impl {
   std::atomic<bool> sensors_alive{true};
   bool sensors_alive_reported = true;
   SimPace pace;  ///< real time: how fast the sim runs, from the frames (the stale watch's sim seconds)
-  dds::Participant participant;
   // Fast DDS 2.9.1 can leave a handshake unfinished for good: past dds.security.handshake_timeout_s
   // this service exits to be restarted with a new participant (docs/security.md).
-  dds::PeerAuthentication peers{participant, profile.dds.security,
-                                [](const std::string& why) { node::request_restart("controller", why); }};
+  // Before the participant, given to it at its creation: it must hear of every peer from the
+  // first (a listener attached later can miss a discovery, and then a stall: docs/security.md).
+  dds::PeerAuthentication peers;
+  dds::Participant participant;
   ControllerOutputs outputs;
   std::unique_ptr<dds::Reader<msg::SensorFrame_PubSubType>> sensor_reader;
   RegistrySync registry;
@@ -89,7 +90,9 @@ struct ControllerNode::Impl {
         robots(ids, p.controller),
         state_files(p.controller, robots, [this] { wake.notify(); }),
         pace(p.sim.clock.speed),
-        participant(p.dds, p.qos, p.time_scale(), participant_name(ids)),
+        peers(p.dds.security, participant_name(ids),
+              [](const std::string& why) { node::request_restart("controller", why); }),
+        participant(p.dds, p.qos, p.time_scale(), participant_name(ids), peers.listener()),
         outputs(participant, ids, p.controller.publish.candidates),
         sensor_reader(make_sensor_reader(ids)),
         registry(participant, wake, p, robots),

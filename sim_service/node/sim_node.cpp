@@ -38,11 +38,13 @@ struct SimNode::Impl {
   const Profile& profile;
   Simulation sim;
   std::string run_id;
-  dds::Participant participant;
   // A stalled handshake (docs/security.md) is only logged here: a new sim would end the mission;
   // the peer's own watch restarts the peer.
-  dds::PeerAuthentication peers{participant, profile.dds.security,
+  // Before the participant, given to it at its creation: it must hear of every peer from the
+  // first (a listener attached later can miss a discovery, and then a stall: docs/security.md).
+  dds::PeerAuthentication peers{profile.dds.security, "usar_sim",
                                 [](const std::string& why) { log::warn("sim") << why << "; the peer restarts"; }};
+  dds::Participant participant;
   dds::Writer<msg::SimClock_PubSubType> clock_writer{participant, dds::topic::kClock};
   dds::Writer<msg::WorldInfo_PubSubType> world_writer{participant, dds::topic::kWorldInfo};
   dds::Writer<msg::WorldDescription_PubSubType> truth_world_writer{participant, dds::topic::kTruthWorld};
@@ -81,7 +83,7 @@ struct SimNode::Impl {
       : profile(p),
         sim(make_world(p.world), p.sim, p.world.camera_occluded_by_obstacles),
         run_id(sim.world().name + "-" + std::to_string(Clock::now().time_since_epoch().count() % 1000000)),
-        participant(p.dds, p.qos, p.time_scale(), "usar_sim"),
+        participant(p.dds, p.qos, p.time_scale(), "usar_sim", peers.listener()),
         loop_probe_csv(std::move(probe_csv)),
         intake(sim.robot_count(), !loop_probe_csv.empty()) {
     batch.reserve(1024);

@@ -7,14 +7,27 @@
 // outsider's stalls ignored from then on (a stall with any other peer still restarts it), and the
 // system keeps working; the control, without the bound, shows the outsider restarting the bridge
 // again and again.
+//
+// Every restarted bridge and robot_1 stalls with the outsider again, and the first case asserts
+// it (a 4th restart for it): that is the product being right, not luck. In stop 27 one restarted
+// bridge never stalled with it (run 4) while the outsider went on dropping that bridge's
+// requests: the handshake was pending, not refused, and the bridge's watch did not know of the
+// outsider, because it was attached to the participant after its creation and the outsider's
+// answer to the new participant's first announcement came before it (docs/security.md, "A peer
+// that never answers its handshake"). The watch is now the participant's listener from its
+// creation (AServicesWatchHearsOfTheOutsiderHoweverLateTheServiceGoesOn), so a pending handshake
+// with the outsider is always seen.
 #include <gtest/gtest.h>
 #include <usar_idl/simPubSubTypes.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
+#include "common/dds/peer_authentication.h"
 #include "system/profile/profile.h"
 #include "tests/support/observer.h"
 #include "tests/support/peer_log.h"
@@ -65,8 +78,10 @@ class HostilePeer : public ::testing::Test {
     // The outsider announces operator_alice of the other CA (GUID prefix db.1a..., derived from
     // its subject): above the bridge's (b0.eb...) and robot_1's (9d.92...), so those two initiate
     // and stall; robot_2's (eb.68...) is above it: the outsider initiates and robot_2 refuses it.
+    // Its log is the case's own (secout_hostile_<case>.<pid>.log): both cases run in one process.
     hostile_ = std::make_unique<Process>(
-        "secout_hostile", "security_hostile_peer",
+        std::string("secout_hostile_") + ::testing::UnitTest::GetInstance()->current_test_info()->name(),
+        "security_hostile_peer",
         std::vector<std::string>{"--profile", "secure", "--set", "dds.security.dir=" + rogue_.string(), "--set",
                                  "dds.security.identity=operator_alice"});
     ASSERT_TRUE(wait_until([&] { return contains(hostile_->output(), "outsider hostile_operator_alice"); },
@@ -173,6 +188,37 @@ TEST_F(HostilePeer, WithoutTheBoundTheOutsiderKeepsRestartingTheBridge) {
       << sys->output() << hostile_->output();
   EXPECT_FALSE(contains(sys->output(), "stalls ignored from now on")) << sys->output();
   sys->stop(10s);
+}
+
+// The cause of a restarted bridge that never stalled with the outsider (stop 27): a service's
+// watch must hear of the outsider even when the outsider answered the new participant's first
+// announcement before the service got on (a loaded machine: the service preempted right after
+// creating its participant). The participant is made with the watch as its listener; the
+// service then does other things for 1 s, by which time the outsider's answer has come (it
+// announces every 0.5 s); the stall is still seen. Made the former way (the watch attached
+// after those 1 s), the outsider's discovery is missed and no stall ever comes (checked by hand).
+TEST_F(HostilePeer, AServicesWatchHearsOfTheOutsiderHoweverLateTheServiceGoesOn) {
+  // The bridge's identity: its GUID prefix (b0.eb...) is below the outsider's, so it initiates.
+  Profile b = load_profile("secure", {"dds.security.dir=" + ours_.string(), "dds.security.identity=bridge"});
+  b.dds.security.handshake_timeout_s = 3.0;
+  std::mutex m;
+  std::string why;
+  dds::PeerAuthentication peers(b.dds.security, "secout_watch", [&](const std::string& w) {
+    std::lock_guard<std::mutex> l(m);
+    why = w;
+  });
+  dds::Participant participant(b.dds, b.qos, b.time_scale(), "secout_watch", peers.listener());
+  std::this_thread::sleep_for(1s);  // the service busy after its participant's creation, as under load
+  const auto said = [&] {
+    std::lock_guard<std::mutex> l(m);
+    return why;
+  };
+  const bool stalled = wait_until([&] { return !said().empty(); }, kEventDeadline);
+  std::string pending;  // whom the watch knows of and has not seen authenticated
+  for (const auto& n : peers.not_authenticated()) pending += " " + n;
+  EXPECT_TRUE(stalled) << "no stall with the outsider; not authenticated:" << pending << "\n"
+      << hostile_->output();
+  EXPECT_TRUE(contains(said(), "with 'hostile_operator_alice' (" + prefix_ + ")")) << said();
 }
 
 }  // namespace

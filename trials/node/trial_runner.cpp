@@ -114,9 +114,11 @@ void TrialRunner::prepare() {
 }
 
 void TrialRunner::open_readers() {
+  // Given to the participant at its creation: it counts every authentication from the first.
+  if (identities_) peers_ = std::make_unique<PeerAuthentication>(profile_->dds.security);
   participant_ = std::make_unique<dds::Participant>(profile_->dds, profile_->qos, profile_->time_scale(),
-                                                    "usar_trials_" + std::to_string(slot_));
-  if (identities_) peers_ = std::make_unique<PeerAuthentication>(*participant_);
+                                                    "usar_trials_" + std::to_string(slot_),
+                                                    peers_ ? peers_->listener() : nullptr);
   // Durable in lockstep at both ends (the topic table): the sim starts once its writer has
   // matched this reader, but this side may match a moment later. The first ticks then come from
   // the writer's history (qos.state.history per robot); a volatile reader could miss them, and

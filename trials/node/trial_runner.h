@@ -115,8 +115,8 @@ class TrialRunner {
   lockstep::DigestLog digest_;
 
   std::optional<TrialIdentities> identities_;  // under DDS Security
+  std::unique_ptr<PeerAuthentication> peers_;  // under DDS Security; the participant's listener: outlives it
   std::unique_ptr<dds::Participant> participant_;
-  std::unique_ptr<PeerAuthentication> peers_;  // under DDS Security
   std::size_t expected_peers_ = 0;             // the trial's processes (each a participant)
   ReaderPtr<usar_msgs::msg::dds_::GroundTruthRobot_PubSubType> truth_reader_;
   ReaderPtr<usar_msgs::msg::dds_::VictimRecord_PubSubType> registry_reader_;
