@@ -3,7 +3,7 @@
 usar_core_library(launcher_core SOURCES core/restart_policy.cpp core/fleet_display.cpp)
 
 add_library(launcher_lib STATIC process_plan.cpp supervisor.cpp supervision.cpp service_topic.cpp monitor.cpp
-            live_display.cpp compose.cpp mission.cpp)
+            live_display.cpp compose.cpp mission.cpp thread_dump.cpp)
 target_include_directories(launcher_lib PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(launcher_lib PUBLIC launcher_core usar_profile usar_dds usar_node usar_process)
 usar_warnings(launcher_lib)

@@ -3,7 +3,16 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "launcher/thread_dump.h"
+
 namespace usar::launch {
+
+namespace {
+
+// How long gdb may take to print every thread's backtrace of a service that did not stop.
+constexpr std::chrono::milliseconds kGdbLimit{4000};
+
+}  // namespace
 
 Supervisor::Supervisor(std::string bin_dir, double stop_grace_s, bool colour)
     : bin_dir_(std::move(bin_dir)), grace_s_(stop_grace_s), colour_(colour) {}
@@ -76,8 +85,17 @@ std::vector<Supervisor::Exit> Supervisor::stop_all() {
   for (auto it = children_.rbegin(); it != children_.rend(); ++it) {
     Child& c = **it;
     if (!c.running) continue;
-    const process::StopResult r = c.process->stop(
-        std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::duration<double>(grace_s_)));
+    c.process->request_stop();
+    process::StopResult r;
+    if (const auto s = c.process->wait(
+            std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::duration<double>(grace_s_)))) {
+      r.status = *s;
+    } else {
+      // Before the kill, what its threads wait for: the only trace of a stop that hangs.
+      print(c, "did not exit within " + std::to_string(grace_s_) + " s of its stop; its threads before the kill:");
+      for (const auto& line : thread_dump(c.process->pid(), kGdbLimit)) print(c, "  " + line);
+      r = c.process->wait_or_kill(std::chrono::steady_clock::now());
+    }
     c.running = false;
     if (r.killed)
       bad.push_back({c.name, "did not stop within " + std::to_string(grace_s_) + " s and was killed", false, ExitCause{false, 0, 9}});

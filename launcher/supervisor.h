@@ -45,8 +45,9 @@ class Supervisor {
   };
   std::vector<Exit> poll(std::chrono::milliseconds timeout);
 
-  /// Stops every running child (reverse start order), waiting at most the grace period each.
-  /// Returns the children that did not exit cleanly.
+  /// Stops every running child (reverse start order), waiting at most the grace period each;
+  /// one still running then has its threads logged as its own lines (thread_dump()) before it is
+  /// killed. Returns the children that did not exit cleanly.
   std::vector<Exit> stop_all();
 
   bool any_running() const;

@@ -6,8 +6,12 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
+#include <mutex>
 #include <string>
+#include <vector>
 
 #include "bench/support/service.h"
 #include "common/process/child_process.h"
@@ -83,6 +87,38 @@ TEST(StopSignals, WithoutTheBlockAStopBeforeTheHandlersKillsTheService) {
   EXPECT_FALSE(r.killed);
   EXPECT_FALSE(r.status.exited) << r.status.describe();
   EXPECT_EQ(r.status.signal, SIGTERM);
+}
+
+// A service that does not exit within its stop grace (stop 26: an intervention service printed
+// "stopped" and hung): before the kill the launcher logs, as that service's lines, what each of
+// its threads waits in (/proc) and, with gdb on PATH, every thread's backtrace, which names where
+// it hangs. Without the dump there is no such line (the kill alone said nothing of why).
+TEST(StopSignals, AServiceThatDoesNotExitAtItsStopHasItsThreadsLoggedBeforeTheKill) {
+  launch::Supervisor dut(kBinDir, 1.0, false);
+  std::mutex m;
+  std::vector<std::string> lines;
+  dut.set_line_sink([&](const std::string& name, std::string_view line) {
+    std::lock_guard<std::mutex> l(m);
+    lines.push_back(name + "| " + std::string(line));
+  });
+  const auto has = [&](const std::string& what) {
+    std::lock_guard<std::mutex> l(m);
+    return std::any_of(lines.begin(), lines.end(), [&](const std::string& s) { return s.find(what) != std::string::npos; });
+  };
+  dut.start({"probe", "launcher_signal_probe", {"--hang-at-stop"}});
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (!has("probe| ready") && std::chrono::steady_clock::now() < deadline) dut.poll(100ms);
+  ASSERT_TRUE(has("probe| ready"));
+  const auto bad = dut.stop_all();
+  ASSERT_EQ(bad.size(), 1u);
+  EXPECT_NE(bad.front().how.find("was killed"), std::string::npos) << bad.front().how;
+  std::string all;
+  for (const auto& l : lines) all += l + "\n";
+  EXPECT_TRUE(has("probe| did not exit within 1.000000 s of its stop; its threads before the kill:")) << all;
+  EXPECT_TRUE(has("probe|   thread ")) << all;  // /proc: one line per thread
+  if (std::system("command -v gdb >/dev/null 2>&1") == 0) {
+    EXPECT_TRUE(has("probe_hangs_at_its_stop")) << all;  // gdb: the hanging thread's backtrace
+  }
 }
 
 }  // namespace
