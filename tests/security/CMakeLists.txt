@@ -47,13 +47,15 @@ target_link_libraries(security_hostile_peer PRIVATE usar_node usar_profile usar_
 set_target_properties(security_hostile_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 usar_warnings(security_hostile_peer)
 # usar_launch secure with that outsider on the domain: bounded handshake restarts and a working
-# system (44-88 s), and the control without the bound (about 30 s). open-defect (stop 26, still in
-# stop 27): docs/security.md ("A peer that never answers its handshake", "Open"). The bound is per
-# stalled peer since stop 27 (a legitimate peer's stall past the outsider's bound still restarts);
-# still open: the intervention service that hung at its stop (cause not found) and restart cycles
-# of ~37 s under load that outlast the test's waits.
+# system (44-93 s), the control without the bound (about 25-30 s), and a service's watch that hears
+# of the outsider however late the service goes on (about 7-13 s). No longer open-defect (stop 28):
+# the bound is per stalled peer (stop 27) and the watch is the participant's listener from its
+# creation (stop 28); 10 runs in a row beside security_dds_test (docs/security.md, "A peer that
+# never answers its handshake", "Open"). Still open there: an intervention service that once hung
+# at its stop (not reproduced; the launcher now logs its threads before the kill), restart cycles
+# of ~37 s under heavy load, and a waypoint goal that can lie behind a structure (1 of 15 runs).
 usar_gtest(security_outsider_test SOURCES secure_outsider_test.cpp
-  LINK usar_scripted_operator usar_profile usar_dds DDS TIMEOUT 400 LABELS security open-defect)
+  LINK usar_scripted_operator usar_profile usar_dds DDS TIMEOUT 400 LABELS security)
 add_dependencies(security_outsider_test security_hostile_peer ${USAR_SERVICE_TARGETS})
 
 # The secure tests that start secure services do not run beside each other: each one's
