@@ -24,10 +24,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
 #include "common/dds/peer_authentication.h"
+#include "sim_service/config/world_yaml.h"
+#include "sim_service/core/grid_rays.h"
 #include "system/profile/profile.h"
 #include "tests/support/observer.h"
 #include "tests/support/peer_log.h"
@@ -107,6 +110,27 @@ class HostilePeer : public ::testing::Test {
   std::string prefix_;  // the outsider's GUID prefix
 };
 
+// A waypoint robot_1 can drive straight to from `from`: 2.5 m away, inside the arena, with a
+// straight corridor as wide as its body and 0.3 m either side free of the world's static boxes.
+// A goal across the arena (the test's choice before) lay behind a structure in 1 run of 15 and left
+// robot_1 in a local minimum of its motor schemas, standing at 0 m/s: what this part checks is the
+// command path through the restarted bridge and controller, not navigation.
+std::optional<Vec2> straight_goal(const Profile& p, const Vec2& from) {
+  const sim::World w = sim::make_world(p.world);
+  sim::GridRays rays(sim::static_boxes(w), p.sim.robot.size_m);
+  const double half = p.sim.robot.size_m / 2 + 0.3, reach = 2.5, margin = 1.0;
+  for (int k = 0; k < 16; ++k) {
+    const double a = k * kPi / 8;
+    const Vec2 dir(std::cos(a), std::sin(a)), side(-dir.y(), dir.x());
+    const Vec2 goal = from + reach * dir;
+    if (goal.x() < margin || goal.y() < margin || goal.x() > w.width - margin || goal.y() > w.height - margin) continue;
+    bool free = true;
+    for (const double o : {-half, 0.0, half}) free = free && rays.line_of_sight(from + o * side, goal + o * side);
+    if (free) return goal;
+  }
+  return std::nullopt;
+}
+
 // The test's own view of the system: a tests participant with ground truth and a scripted
 // operator. Made again (a new participant, new handshakes) when it got no ground truth: the
 // services stalled with the outsider are restarted by the launcher, the test's participant only
@@ -155,9 +179,12 @@ TEST_F(HostilePeer, NeverAnsweringCostsEachServiceBoundedRestartsAndTheSystemKee
   }
   auto& truth = view->truth;
   auto& op = view->op;
-  // The system works through the bridge: robot_1 drives towards a waypoint across the arena.
+  // The system works through the bridge: robot_1 drives towards a waypoint it can drive straight to.
   const msg::GroundTruthRobot_ start = truth.get("robot_1");
-  const double gx = start.pose().x() < 10.0 ? 17.0 : 3.0, gy = start.pose().y() < 10.0 ? 17.0 : 3.0;
+  const auto goal = straight_goal(t, Vec2(start.pose().x(), start.pose().y()));
+  ASSERT_TRUE(goal) << "no free straight line of 2.5 m from robot_1 at (" << start.pose().x() << ", "
+                    << start.pose().y() << ")";
+  const double gx = goal->x(), gy = goal->y();
   const auto dist = [&](const msg::GroundTruthRobot_& g) { return std::hypot(g.pose().x() - gx, g.pose().y() - gy); };
   ASSERT_TRUE(op.matched() || wait_until([&] { return op.matched(); }, kEventDeadline)) << sys->output();
   std::optional<testing::ScriptedOperator::Reply> last;
