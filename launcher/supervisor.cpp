@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "common/core/params.h"
 #include "launcher/thread_dump.h"
 
 namespace usar::launch {
@@ -92,13 +93,13 @@ std::vector<Supervisor::Exit> Supervisor::stop_all() {
       r.status = *s;
     } else {
       // Before the kill, what its threads wait for: the only trace of a stop that hangs.
-      print(c, "did not exit within " + std::to_string(grace_s_) + " s of its stop; its threads before the kill:");
+      print(c, "did not exit within " + format_number(grace_s_) + " s of its stop; its threads before the kill:");
       for (const auto& line : thread_dump(c.process->pid(), kGdbLimit)) print(c, "  " + line);
       r = c.process->wait_or_kill(std::chrono::steady_clock::now());
     }
     c.running = false;
     if (r.killed)
-      bad.push_back({c.name, "did not stop within " + std::to_string(grace_s_) + " s and was killed", false, ExitCause{false, 0, 9}});
+      bad.push_back({c.name, "did not stop within " + format_number(grace_s_) + " s and was killed", false, ExitCause{false, 0, 9}});
     else if (!r.status.clean())
       bad.push_back({c.name, r.status.describe(), false, ExitCause{r.status.exited, r.status.code, r.status.signal}});
   }

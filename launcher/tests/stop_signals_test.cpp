@@ -114,7 +114,7 @@ TEST(StopSignals, AServiceThatDoesNotExitAtItsStopHasItsThreadsLoggedBeforeTheKi
   EXPECT_NE(bad.front().how.find("was killed"), std::string::npos) << bad.front().how;
   std::string all;
   for (const auto& l : lines) all += l + "\n";
-  EXPECT_TRUE(has("probe| did not exit within 1.000000 s of its stop; its threads before the kill:")) << all;
+  EXPECT_TRUE(has("probe| did not exit within 1 s of its stop; its threads before the kill:")) << all;
   EXPECT_TRUE(has("probe|   thread ")) << all;  // /proc: one line per thread
   if (std::system("command -v gdb >/dev/null 2>&1") == 0) {
     EXPECT_TRUE(has("probe_hangs_at_its_stop")) << all;  // gdb: the hanging thread's backtrace
