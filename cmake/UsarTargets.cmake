@@ -109,7 +109,7 @@ endfunction()
 # it has run the tests here.
 set(USAR_TEST_COSTS
     fuzz_build=10000 js_netns_deployment_test=9000
-    security_dds_test=176 security_launch_test=77 soak_short_test=43 trials_reproducible_test=37
+    security_dds_test=176 security_outsider_test=85 security_launch_test=77 soak_short_test=43 trials_reproducible_test=37
     integration_controller_route_test=35 js_console_ui_test=30 integration_launcher_test=30
     trials_lockstep_sigstop_test=26 launcher_summary_lines_test=26 controller_node_test=23
     js_console_scale_test=19 js_console_e2e_test=18 integration_durable_test=18
