@@ -103,7 +103,7 @@ void read_qos(MapReader& m, QosRoles& q) {
 constexpr int kSecureDomainMax = 230;
 
 void read_dds(MapReader& m, DdsConfig& d, const std::string& dir) {
-  m.get("domain", d.domain, IntRange{0, 232});
+  m.get("domain", d.domain, IntRange{0, rtps::kMaxDomain});
   m.get_enum<Transport>("transport", d.transport,
                         {{"udp", Transport::kUdp}, {"shm", Transport::kShm}, {"udp+shm", Transport::kUdpShm}});
   m.get("interfaces", d.interfaces);
@@ -325,7 +325,8 @@ Profile load_profile(const std::string& name_or_path, const std::vector<std::str
     if (const auto d = rtps::parse_domain(env))
       p.dds.domain = *d;
     else
-      errors.add({"environment", 0, 0, "USAR_DOMAIN", std::string("'") + env + "' is not a DDS domain (allowed: 0 .. 232)"});
+      errors.add({"environment", 0, 0, "USAR_DOMAIN", std::string("'") + env + "' is not a DDS domain (allowed: 0 .. " +
+                                                        std::to_string(rtps::kMaxDomain) + ")"});
   }
   if (p.dds.security.enabled() && p.dds.domain > kSecureDomainMax)
     errors.add({"profile", 0, 0, "dds.domain",
